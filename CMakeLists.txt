@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(HandGuide VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Sensorless hand guidance of industrial robots")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HG_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HG_BUILD_GUI "Build the Qt widgets and the handguide desktop app" ON)
+option(HG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(HG_USE_CCACHE "Use ccache when it is installed" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(HandGuideWarnings)
+
+if(HG_USE_CCACHE)
+  find_program(HG_CCACHE ccache)
+  if(HG_CCACHE)
+    set(CMAKE_CXX_COMPILER_LAUNCHER "${HG_CCACHE}")
+  endif()
+endif()
+
+# Where the bundled resources live; the CLI and tests find the KR 5 through it.
+set(HG_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
+
+add_subdirectory(core)
+if(HG_BUILD_GUI)
+  add_subdirectory(widgets)
+endif()
+add_subdirectory(app)
+
+if(HG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(HandGuidePackaging)

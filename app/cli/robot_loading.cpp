@@ -1,0 +1,54 @@
+#include "app/cli/robot_loading.hpp"
+
+#include <cstdlib>
+
+#include "core/model/model_loader.hpp"
+
+namespace hg::cli {
+namespace fs = std::filesystem;
+
+std::set<std::string> robotOptions() { return {"package-path", "arg", "base", "tip"}; }
+
+std::string robotOptionsHelp() {
+  return "  --package-path DIR   where package:// and $(find) look (repeatable; also\n"
+         "                       $ROS_PACKAGE_PATH and the model's own package)\n"
+         "  --arg NAME:=VALUE    xacro argument (repeatable)\n"
+         "  --base LINK          chain base (default: the root link)\n"
+         "  --tip LINK           chain tip (default: the deepest leaf)\n";
+}
+
+fs::path bundledKr5() {
+  const fs::path relative = "robots/kr5_arc/urdf/kr5_arc.urdf";
+  if (const char* dir = std::getenv("HANDGUIDE_RESOURCE_DIR")) return fs::path(dir) / relative;
+  std::error_code ec;
+  const fs::path installed = fs::path(HG_INSTALLED_RESOURCE_DIR) / relative;
+  const fs::path source = fs::path(HG_RESOURCE_DIR) / relative;
+  return fs::exists(source, ec) ? source : installed;
+}
+
+LoadedRobot loadRobot(const Arguments& args, bool load_meshes) {
+  ModelLoadSettings settings;
+  settings.load_meshes = load_meshes;
+  for (const auto& dir : args.values("package-path")) settings.packages.package_paths.emplace_back(dir);
+  for (const auto& arg : args.values("arg")) {
+    const auto sep = arg.find(":=");
+    if (sep == std::string::npos || sep == 0)
+      throw UsageError("--arg needs NAME:=VALUE, got '" + arg + "'");
+    settings.xacro_args[arg.substr(0, sep)] = arg.substr(sep + 2);
+  }
+  const fs::path file = args.positionals().empty() ? bundledKr5() : fs::path(args.positionals()[0]);
+  LoadedRobot robot;
+  robot.model = loadRobotModel(file, settings);
+  robot.chain = findChain(robot.model, args.value("base").value_or(""), args.value("tip").value_or(""));
+  robot.kinematics = KinematicModel::build(robot.model, robot.chain);
+  return robot;
+}
+
+Eigen::VectorXd jointsOption(const Arguments& args, const std::string& name,
+                             const KinematicModel& kinematics) {
+  const auto q = args.numbers(name, kinematics.dof());
+  if (!q) throw UsageError("missing required option --" + name);
+  return *q;
+}
+
+}  // namespace hg::cli

@@ -1,0 +1,34 @@
+#pragma once
+/// Loading MODEL for a command: the shared options --package-path, --arg, --base and --tip.
+
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include "app/cli/arguments.hpp"
+#include "core/kinematics/kinematic_model.hpp"
+#include "core/model/chain.hpp"
+#include "core/model/robot_model.hpp"
+
+namespace hg::cli {
+
+/// Option names every model-taking command accepts.
+std::set<std::string> robotOptions();
+/// The option help lines that go with robotOptions().
+std::string robotOptionsHelp();
+
+struct LoadedRobot {
+  RobotModel model;
+  Chain chain;
+  KinematicModel kinematics;
+};
+
+/// The bundled KR 5 arc URDF (the embedded default when MODEL is omitted).
+std::filesystem::path bundledKr5();
+/// Loads MODEL (positional 0, or the bundled KR 5 when absent) with the shared options.
+LoadedRobot loadRobot(const Arguments& args, bool load_meshes);
+/// Parses a joint vector option (e.g. --joints) of the model's dimension.
+Eigen::VectorXd jointsOption(const Arguments& args, const std::string& name,
+                             const KinematicModel& kinematics);
+
+}  // namespace hg::cli

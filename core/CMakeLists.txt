@@ -1,0 +1,37 @@
+# handguide::core — the headless library. No Qt. Heavy libraries (PCL, assimp, urdfdom) are
+# linked privately and stay out of the public headers.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+
+# One folder per capability; every .cpp in it belongs to the library.
+set(HG_CORE_CAPABILITIES common model kinematics guidance motion link registration trajectory
+    headset session)
+set(HG_CORE_SOURCES)
+foreach(capability IN LISTS HG_CORE_CAPABILITIES)
+  file(GLOB capability_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${capability}/*.cpp")
+  list(APPEND HG_CORE_SOURCES ${capability_sources})
+endforeach()
+
+add_library(handguide_core ${HG_CORE_SOURCES})
+add_library(handguide::core ALIAS handguide_core)
+set_target_properties(handguide_core PROPERTIES OUTPUT_NAME handguide-core
+                      POSITION_INDEPENDENT_CODE ON)
+target_include_directories(handguide_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/handguide>)
+target_link_libraries(handguide_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model assimp::assimp PkgConfig::TINYXML2)
+hg_set_warnings(handguide_core)
+
+include(GNUInstallDirs)
+install(TARGETS handguide_core EXPORT handguideTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/handguide/core
+        FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT handguideTargets NAMESPACE handguide:: FILE handguideTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handguide)

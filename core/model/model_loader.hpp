@@ -1,0 +1,27 @@
+#pragma once
+/// Loading a robot model from URDF (through urdfdom) or xacro (through our expander).
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "core/model/package_resolver.hpp"
+#include "core/model/robot_model.hpp"
+
+namespace hg {
+
+struct ModelLoadSettings {
+  PackagePathSettings packages;              ///< where package:// and $(find) look
+  std::map<std::string, std::string> xacro_args;  ///< --arg name:=value
+  bool load_meshes = true;                   ///< false: kinematics only, geometry left empty
+};
+
+/// Loads a `.urdf` or `.xacro` file. Validates the whole description and throws LoadError with
+/// the file, the line and the offending element on the first problem.
+RobotModel loadRobotModel(const std::filesystem::path& file, const ModelLoadSettings& settings = {});
+
+/// Parses URDF XML text; `origin` names it in messages and anchors relative mesh paths.
+RobotModel parseRobotModel(const std::string& urdf_xml, const std::filesystem::path& origin,
+                           const ModelLoadSettings& settings = {});
+
+}  // namespace hg

@@ -1,0 +1,52 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(hg_test_support STATIC support/test_paths.cpp support/robots.cpp)
+target_include_directories(hg_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hg_test_support PUBLIC handguide::core)
+target_compile_definitions(hg_test_support PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_DIR}"
+                           HG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+hg_set_warnings(hg_test_support)
+
+# KDL, the independent reference for kinematics tests and benchmarks (tests only).
+find_package(orocos_kdl REQUIRED)
+find_library(HG_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+find_library(HG_TINYXML_LIBRARY tinyxml REQUIRED)
+find_package(urdfdom REQUIRED)
+add_library(hg_kdl_reference STATIC support/kdl_reference.cpp)
+target_link_libraries(hg_kdl_reference PUBLIC ${HG_KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES}
+                      ${HG_TINYXML_LIBRARY} urdfdom::urdfdom_model hg_test_support Eigen3::Eigen)
+target_include_directories(hg_kdl_reference PUBLIC ${orocos_kdl_INCLUDE_DIRS})
+
+# tests/core/<capability>/*_test.cpp → one test program per capability: hg_<capability>_tests.
+set(HG_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+file(GLOB test_capabilities LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}/core"
+     CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/*")
+foreach(capability IN LISTS test_capabilities)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/${capability}/*.cpp")
+  if(NOT sources)
+    continue()
+  endif()
+  set(target hg_${capability}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE handguide::core hg_test_support GTest::gtest_main
+                        GTest::gmock)
+  hg_set_warnings(${target})
+  if(capability STREQUAL "kinematics" OR capability STREQUAL "guidance")
+    target_link_libraries(${target} PRIVATE hg_kdl_reference)
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${capability})
+endforeach()
+
+if(HG_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# The formatting check runs with the suite: every C++ file must match .clang-format.
+find_program(HG_CLANG_FORMAT clang-format)
+if(HG_CLANG_FORMAT)
+  add_test(NAME clang_format
+           COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${HG_CLANG_FORMAT} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -P ${PROJECT_SOURCE_DIR}/cmake/CheckFormat.cmake)
+  set_tests_properties(clang_format PROPERTIES LABELS format)
+endif()

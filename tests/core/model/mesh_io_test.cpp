@@ -1,0 +1,99 @@
+// Mesh loading through assimp: every format, COLLADA unit and up-axis, bad files.
+#include <gtest/gtest.h>
+
+#include "core/common/error.hpp"
+#include "core/model/mesh_io.hpp"
+#include "core/model/primitives.hpp"
+#include "tests/support/robots.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace hg {
+namespace {
+
+Eigen::Vector3f extent(const TriangleMesh& mesh) {
+  Eigen::Vector3f lo = mesh.vertices.front(), hi = lo;
+  for (const auto& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  return hi - lo;
+}
+
+TEST(MeshIo, EveryFormatLoadsTheUnitCube) {
+  for (const char* name : {"cube_ascii.stl", "cube_binary.stl", "cube.obj", "cube.ply"}) {
+    const TriangleMesh mesh = loadMesh(test::dataDir() / "meshes" / name);
+    EXPECT_EQ(mesh.triangles.size(), 12u) << name;
+    EXPECT_TRUE(extent(mesh).isApprox(Eigen::Vector3f(1, 1, 1), 1e-5f)) << name;
+    EXPECT_NEAR(mesh.area(), 6.0, 1e-5) << name;
+  }
+}
+
+TEST(MeshIo, ColladaHonoursTheUnitAndIgnoresTheUpAxis) {
+  const TriangleMesh mesh = loadMesh(test::dataDir() / "meshes/cube_mm_yup.dae");
+  EXPECT_TRUE(extent(mesh).isApprox(Eigen::Vector3f(0.1f, 0.2f, 0.3f), 1e-5f))
+      << extent(mesh).transpose();
+}
+
+TEST(MeshIo, ScaleIsAppliedPerAxis) {
+  const TriangleMesh mesh =
+      loadMesh(test::dataDir() / "meshes/cube_binary.stl", {Eigen::Vector3d(0.5, 2.0, 1.0)});
+  EXPECT_TRUE(extent(mesh).isApprox(Eigen::Vector3f(0.5f, 2.0f, 1.0f), 1e-5f));
+}
+
+TEST(MeshIo, BadFilesGetOneMessageNamingTheFile) {
+  for (const char* name : {"empty.stl", "garbage.stl", "truncated.stl", "missing.stl"}) {
+    const auto file = test::dataDir() / "meshes" / name;
+    try {
+      loadMesh(file);
+      ADD_FAILURE() << name << " loaded";
+    } catch (const LoadError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(file.string() + ": mesh: ", 0), 0u) << e.what();
+    }
+  }
+}
+
+/// Every edge of a closed, consistently oriented mesh appears once in each direction.
+bool isClosedAndOriented(const TriangleMesh& mesh) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+  for (const auto& t : mesh.triangles)
+    for (int i = 0; i < 3; ++i) ++edges[{t[i], t[(i + 1) % 3]}];
+  for (const auto& [edge, count] : edges)
+    if (count != 1 || edges.count({edge.second, edge.first}) == 0) return false;
+  return true;
+}
+
+double signedVolume(const TriangleMesh& mesh) {
+  double volume = 0;
+  for (const auto& t : mesh.triangles)
+    volume += mesh.vertices[t[0]].cast<double>().dot(
+                  mesh.vertices[t[1]].cast<double>().cross(mesh.vertices[t[2]].cast<double>())) /
+              6.0;
+  return volume;
+}
+
+TEST(Primitives, AreClosedOutwardAndOfTheRightSize) {
+  const TriangleMesh box = makeBox(1, 2, 3);
+  EXPECT_TRUE(isClosedAndOriented(box));
+  EXPECT_NEAR(signedVolume(box), 6.0, 1e-6);
+  const TriangleMesh cylinder = makeCylinder(0.5, 2.0, 64);
+  EXPECT_TRUE(isClosedAndOriented(cylinder));
+  EXPECT_NEAR(signedVolume(cylinder), M_PI * 0.25 * 2.0, 0.01);
+  const TriangleMesh sphere = makeSphere(1.0, 32, 64);
+  EXPECT_TRUE(isClosedAndOriented(sphere));
+  EXPECT_NEAR(signedVolume(sphere), 4.0 / 3.0 * M_PI, 0.03);
+}
+
+TEST(BundledKr5, EveryMeshIsClosedOutwardAndInMetres) {
+  for (const Link& link : test::kr5().model.links) {
+    for (const auto* list : {&link.visuals, &link.collisions})
+      for (const LinkGeometry& g : *list) {
+        EXPECT_TRUE(isClosedAndOriented(g.mesh)) << link.name << " " << g.source;
+        EXPECT_GT(signedVolume(g.mesh), 0.0) << link.name << " " << g.source;
+        EXPECT_LT(g.mesh.maxExtent(), 0.9) << link.name;
+        EXPECT_GT(g.mesh.maxExtent(), 0.05) << link.name;
+      }
+  }
+}
+
+}  // namespace
+}  // namespace hg

@@ -1,0 +1,1 @@
+# Qt widgets: added with the desktop app.
