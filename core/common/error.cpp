@@ -1,15 +1,18 @@
 #include "core/common/error.hpp"
 
+#include <sstream>
+
 namespace hg {
 namespace {
 
 std::string composeMessage(const std::string& file, int line, const std::string& element,
                            const std::string& problem) {
-  std::string message = file.empty() ? std::string("<input>") : file;
-  if (line > 0) message += ":" + std::to_string(line);
-  if (!element.empty()) message += ": " + element;
-  message += ": " + problem;
-  return message;
+  std::ostringstream message;
+  message << (file.empty() ? "<input>" : file);
+  if (line > 0) message << ':' << line;
+  if (!element.empty()) message << ": " << element;
+  message << ": " << problem;
+  return message.str();
 }
 
 }  // namespace

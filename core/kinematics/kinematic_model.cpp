@@ -1,8 +1,27 @@
 #include "core/kinematics/kinematic_model.hpp"
 
+#include "core/kinematics/fast_sincos.hpp"
+
 #include <cmath>
 
 namespace hg {
+namespace {
+
+/// Detects a rotation whose columns are ± unit vectors and snaps it to exactly that.
+void classifySignedPermutation(KinematicModel::Frame& frame) {
+  constexpr double kTolerance = 1e-12;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Index row = 0;
+    const double largest = frame.R_parent_joint.col(k).cwiseAbs().maxCoeff(&row);
+    if (std::abs(largest - 1.0) > kTolerance) return;
+    if (frame.R_parent_joint.col(k).cwiseAbs().sum() - largest > kTolerance) return;
+    frame.perm[k] = static_cast<int>(row);
+    frame.sign[k] = frame.R_parent_joint(row, k) > 0 ? 1.0 : -1.0;
+  }
+  frame.rotation_is_signed_permutation = true;
+}
+
+}  // namespace
 
 KinematicModel KinematicModel::build(const RobotModel& robot, const Chain& chain) {
   KinematicModel model;
@@ -23,6 +42,7 @@ KinematicModel KinematicModel::build(const RobotModel& robot, const Chain& chain
     frame.p_parent_joint = joint.T_parent_joint.translation();
     frame.axis = joint.axis;
     frame.axis_is_z = joint.axis.isApprox(Eigen::Vector3d::UnitZ(), 1e-15);
+    classifySignedPermutation(frame);
   }
   for (int j : chain.movable_joints) {
     const Joint& joint = robot.joints[j];
@@ -99,12 +119,20 @@ void forwardKinematics(const KinematicModel& model, KinematicData& data,
       T.setIdentity();
       continue;
     }
-    const Eigen::Isometry3d& P = data.T_base_link[frame.parent];
-    Eigen::Matrix3d R = P.linear() * frame.R_parent_joint;
-    Eigen::Vector3d p = P.linear() * frame.p_parent_joint + P.translation();
+    // Work on fixed-size copies: products of blocks of the 4×4 storage inline poorly.
+    const Eigen::Matrix3d PR = data.T_base_link[frame.parent].linear();
+    const Eigen::Vector3d Pp = data.T_base_link[frame.parent].translation();
+    Eigen::Matrix3d R;
+    if (frame.rotation_is_signed_permutation) {
+      for (int k = 0; k < 3; ++k) R.col(k) = frame.sign[k] * PR.col(frame.perm[k]);
+    } else {
+      R.noalias() = PR * frame.R_parent_joint;
+    }
+    Eigen::Vector3d p = Pp;
+    p.noalias() += PR * frame.p_parent_joint;
     if (frame.type == JointType::Revolute || frame.type == JointType::Continuous) {
       const double angle = q[frame.q_index];
-      const double c = std::cos(angle), s = std::sin(angle);
+      const auto [s, c] = fastSinCos(angle);
       if (frame.axis_is_z) {
         const Eigen::Vector3d x = R.col(0), y = R.col(1);
         R.col(0) = c * x + s * y;
@@ -113,7 +141,7 @@ void forwardKinematics(const KinematicModel& model, KinematicData& data,
         R = R * Eigen::AngleAxisd(angle, frame.axis).toRotationMatrix();
       }
     } else if (frame.type == JointType::Prismatic) {
-      p += R * (frame.axis * q[frame.q_index]);
+      p.noalias() += R * (frame.axis * q[frame.q_index]);
     }
     T.linear() = R;
     T.translation() = p;
@@ -126,7 +154,8 @@ void forwardKinematics(const KinematicModel& model, KinematicData& data,
   for (int i = 0; i < model.dof(); ++i) {
     const int f = model.joint_frames[i];
     data.joint_origins.col(i) = data.T_base_link[f].translation();
-    data.joint_axes.col(i) = data.T_base_link[f].linear() * model.frames[f].axis;
+    const Eigen::Matrix3d R = data.T_base_link[f].linear();
+    data.joint_axes.col(i).noalias() = R * model.frames[f].axis;
   }
 }
 

@@ -4,6 +4,7 @@
 /// so forwardKinematics() and computeJacobian() never allocate.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,11 @@ class KinematicModel {
     Eigen::Vector3d p_parent_joint = Eigen::Vector3d::Zero();
     Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit, joint frame
     bool axis_is_z = true;                            ///< fast path for the common case
+    /// R_parent_joint is a signed permutation (rpy in multiples of π/2, as most URDFs use):
+    /// column k of it is sign[k] · e_perm[k], so composing it only copies columns.
+    bool rotation_is_signed_permutation = false;
+    std::array<int, 3> perm{0, 1, 2};
+    std::array<double, 3> sign{1, 1, 1};
     int q_index = -1;  ///< position in the joint vector; -1: fixed or off the chain (held at 0)
   };
 

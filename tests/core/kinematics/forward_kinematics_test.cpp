@@ -4,6 +4,7 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 
+#include "core/kinematics/fast_sincos.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "tests/support/kdl_reference.hpp"
 #include "tests/support/robots.hpp"
@@ -123,6 +124,21 @@ TEST(KinematicModel, Kr5HasTheReferenceLimits) {
   }
   EXPECT_EQ(kin.link_names[kin.tip_frame], "tool0");
   EXPECT_EQ(kin.link_names[kin.base_frame], "base_link");
+}
+
+TEST(FastSinCos, MatchesTheStandardLibrary) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> angle(-1000.0, 1000.0);
+  double worst = 0;
+  for (int c = 0; c < 1000000; ++c) {
+    const double x = c < 1000 ? (c - 500) * M_PI / 4 : angle(rng);  // octant edges included
+    const auto [s, co] = fastSinCos(x);
+    worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(co - std::cos(x))});
+  }
+  EXPECT_LT(worst, 2e-16 * 1000);  // absolute error grows with |x| through the reduction
+  const auto [s, co] = fastSinCos(0.3);
+  EXPECT_NEAR(s, std::sin(0.3), 2e-16);
+  EXPECT_NEAR(co, std::cos(0.3), 2e-16);
 }
 
 }  // namespace

@@ -64,7 +64,9 @@ TEST(OpwIk, RoundTripsOnRandomReachablePoses) {
     }
     // The configuration that produced the pose is one of the enumerated solutions
     // (away from the wrist singularity, where θ4/θ6 are not unique).
-    if (std::abs(std::sin(truth[4])) > 1e-3) EXPECT_TRUE(truth_found) << "case " << c;
+    if (std::abs(std::sin(truth[4])) > 1e-3) {
+      EXPECT_TRUE(truth_found) << "case " << c;
+    }
   }
 }
 
@@ -122,7 +124,7 @@ TEST(NumericIk, AgreesWithTheClosedFormSolverOnTheKr5) {
   const OpwSolver opw = kr5Opw();
   KinematicData data(kin);
   std::mt19937 rng(22);
-  int compared = 0;
+  int compared = 0, identical = 0;
   for (int c = 0; c < 500; ++c) {
     const Eigen::VectorXd truth = test::randomJoints(kin, rng, 0.1);
     if (std::abs(std::sin(truth[4])) < 0.05) continue;  // keep away from the wrist singularity
@@ -134,8 +136,13 @@ TEST(NumericIk, AgreesWithTheClosedFormSolverOnTheKr5) {
     ASSERT_EQ(closed.status, IkStatus::Success);
     if (numeric.status != IkStatus::Success) continue;
     ++compared;
-    EXPECT_LT((numeric.q - closed.q).norm(), 1e-6) << "case " << c;
+    // Both are exact; near the stretched-elbow singularity two solutions lie close together and
+    // the numeric descent may settle on the other one. The closed form is never farther away.
+    EXPECT_LT(poseError(tipPose(kin, data, numeric.q), target).first, 1e-8);
+    EXPECT_LE((closed.q - seed).lpNorm<1>(), (numeric.q - seed).lpNorm<1>() + 1e-6) << "case " << c;
+    if ((numeric.q - closed.q).norm() < 1e-6) ++identical;
   }
+  EXPECT_GT(identical, compared * 95 / 100);
   EXPECT_GT(compared, 400);
 }
 

@@ -113,25 +113,27 @@ TEST(ModelLoaderErrors, MissingFile) {
 
 TEST(ModelLoaderErrors, MalformedXmlNamesTheLine) {
   EXPECT_EQ(loadError(replaced(kGoodUrdf, "<link name=\"tip\"/>", "<link name=\"tip\">")),
-            ":20: xml: malformed XML: XML_ERROR_MISMATCHED_ELEMENT");
+            ":7: xml: malformed XML: XML_ERROR_MISMATCHED_ELEMENT");
 }
 
 TEST(ModelLoaderErrors, UnknownParentAndChildLinks) {
   EXPECT_EQ(loadError(replaced(kGoodUrdf, "<parent link=\"base\"/>", "<parent link=\"bsae\"/>")),
             ":8: joint 'shoulder': unknown parent link 'bsae'");
   EXPECT_EQ(loadError(replaced(kGoodUrdf, "<child link=\"tip\"/>", "<child link=\"tpi\"/>")),
-            ":14: joint 'wrist': unknown child link 'tpi'");
+            ":13: joint 'wrist': unknown child link 'tpi'");
 }
 
 TEST(ModelLoaderErrors, CycleAndSeveralRoots) {
   // wrist: tip -> arm makes arm's parent twice.
   EXPECT_EQ(loadError(replaced(kGoodUrdf, "<child link=\"tip\"/>", "<child link=\"arm\"/>")),
-            ":14: joint 'wrist': link 'arm' already has parent joint 'shoulder'");
+            ":13: joint 'wrist': link 'arm' already has parent joint 'shoulder'");
   EXPECT_EQ(loadError(replaced(kGoodUrdf, "<link name=\"tip\"/>",
                                "<link name=\"tip\"/><link name=\"stray\"/>")),
-            ":3: robot: several root links: 'base' and 'stray'");
-  std::string cycle = replaced(kGoodUrdf, "<parent link=\"base\"/>", "<parent link=\"tip\"/>");
-  EXPECT_EQ(loadError(cycle), ":2: robot: the joints form a cycle: no root link");
+            ":7: robot: several root links: 'base' and 'stray'");
+  // shoulder: tip -> arm and wrist: arm -> tip close a loop beside the root 'base'.
+  const std::string cycle =
+      replaced(kGoodUrdf, "<parent link=\"base\"/>", "<parent link=\"tip\"/>");
+  EXPECT_EQ(loadError(cycle), ":8: joint 'shoulder': the joints form a cycle through link 'arm'");
 }
 
 TEST(ModelLoaderErrors, JointLimits) {

@@ -2,7 +2,8 @@
 """Generate the visual and collision meshes of the bundled KUKA KR 5 arc.
 
     python3 generate_meshes.py            # (re)write the STL files and check them
-    python3 generate_meshes.py --check    # only check the STL files already on disk
+    python3 generate_meshes.py --check    # write nothing; fail unless the files on disk are
+                                          # exactly what this script generates, and check them
 
 Output, next to this script (binary STL, metres, each in its LINK's own frame):
     kr5_arc/visual/{base_link,link_1,...,link_6}.stl     detailed, for display
@@ -21,11 +22,13 @@ How the geometry is made
     that link's frame with the inverse of the link's zero-configuration pose. (The link frames
     of this description are unusual, e.g. link_1 is flipped by rpy = pi 0 0, so authoring in the
     base frame and transforming is much less error-prone than authoring in link frames.)
-  * Collision meshes use the same parts with fewer segments, without small details, with
-    polygons circumscribed about their circles and every part inflated by COLLISION_MARGIN.
+  * Collision meshes use the same parts with far fewer segments, polygons circumscribed about
+    their circles, and every part inflated by COLLISION_MARGIN (the foot plate only upwards, so
+    nothing reaches below the mounting plane z = 0). Each part is convex or nearly so, and the
+    script checks that every visual vertex lies inside the collision mesh of its link.
   * Proportions follow the KR 5 arc silhouette: cast base (about 0.36 m footprint, 0.24 m high),
-    carousel with the A1 motor at the back and the A2 motor on its left (-y) side, a slender
-    upper arm on the carousel's right (+y) side, elbow housing with the A3 motor opposite the
+    carousel with the A1 motor at the back and the A2 motor on its -y side, a slender
+    upper arm on the carousel's +y side, elbow housing with the A3 motor opposite the
     upper arm and the A4-A6 motor pack behind the elbow, forearm tube, wrist fork, wrist and a
     63 mm mounting flange.
 
@@ -186,7 +189,8 @@ def place(shell, origin, X, Y):
 
 
 def revolve(profile, n):
-    """Surface of revolution about local z. profile: [(z, r)] from pole (r = 0) to pole (r = 0)."""
+    """Surface of revolution about local z. profile: [(z, r)] from pole (r = 0) to pole (r = 0),
+    z non-decreasing; n segments around. Winding is outward for this profile direction."""
     assert profile[0][1] == 0 and profile[-1][1] == 0 and len(profile) >= 3
     rings = profile[1:-1]
     verts = [(0.0, 0.0, profile[0][0])]
@@ -253,8 +257,6 @@ def rounded_box(hx, hy, hz, r, k):
         for i in range(nx - 1):
             quad(vid(i, ny - 1, l), vid(i, ny - 1, l + 1), vid(i + 1, ny - 1, l + 1), vid(i + 1, ny - 1, l))
             quad(vid(i, 0, l), vid(i + 1, 0, l), vid(i + 1, 0, l + 1), vid(i, 0, l + 1))
-    # Drop the zero-area quads that the duplicated flat/corner samples would create: there are
-    # none, because each axis list has distinct (position, direction) pairs.
     return Shell(verts, tris)
 
 
@@ -308,18 +310,6 @@ def hull_slab(circles, w0, w1, e, n, ne):
     return Shell(verts, tris)
 
 
-def taper(shell, z0, z1, s0, s1, sy0=None, sy1=None):
-    """Scale local x (and y) linearly from s0 at z = z0 to s1 at z = z1 (orientation-preserving)."""
-    sy0 = s0 if sy0 is None else sy0
-    sy1 = s1 if sy1 is None else sy1
-
-    def f(v):
-        t = (v[2] - z0) / (z1 - z0)
-        return (v[0] * (s0 + (s1 - s0) * t), v[1] * (sy0 + (sy1 - sy0) * t), v[2])
-
-    return shell.mapped(f)
-
-
 # ---------------------------------------------------------------------------------------------
 # Parts in the base frame, with a quality setting (visual or collision)
 
@@ -333,10 +323,22 @@ class Quality:
         self.k = k            # segments of a rounded-box corner (quarter circle)
         self.margin = margin  # inflation in metres
 
-    def radius(self, r):
-        """Radius of the polygon to use for a circle of radius r (circumscribed when inflated)."""
+    def segments(self, n=None):
+        """Circle segments for a part that asks for n (small parts ask for fewer)."""
+        return min(n or self.n, self.n)
+
+    def fillet_segments(self, f, asked=None):
+        """Segments of a quarter-circle fillet of radius f. An inflated (collision) part can
+        use a single chamfer when the fillet is small against the margin."""
+        nf = min(asked or self.nf, self.nf)
+        if self.margin > 0 and f <= 2 * self.margin:
+            return 1
+        return nf
+
+    def radius(self, r, n):
+        """Radius of the n-gon to use for a circle of radius r (circumscribed when inflated)."""
         if self.margin > 0:
-            return (r + self.margin) / math.cos(math.pi / self.n)
+            return (r + self.margin) / math.cos(math.pi / n)
         return r
 
 
@@ -358,15 +360,16 @@ def body_of_revolution(q, p0, p1, radii, fillet0=0.0, fillet1=0.0, n=None):
     axis = sub(p1, p0)
     L = norm(axis)
     m = q.margin
-    prof = [(t * L, q.radius(r)) for t, r in radii]
+    n = q.segments(n)
+    prof = [(t * L, q.radius(r, n)) for t, r in radii]
     z0, z1 = -m, L + m
     prof[0] = (z0, prof[0][1])
     prof[-1] = (z1, prof[-1][1])
     pts = [(z0, 0.0)]
-    nf = q.nf
     if fillet0 > 0:
         r0 = prof[0][1]
         f = min(fillet0, 0.9 * r0)
+        nf = q.fillet_segments(f)
         for i in range(nf + 1):
             a = 0.5 * math.pi * i / nf
             pts.append((z0 + f * (1 - math.cos(a)), r0 - f + f * math.sin(a)))
@@ -378,6 +381,7 @@ def body_of_revolution(q, p0, p1, radii, fillet0=0.0, fillet1=0.0, n=None):
     if fillet1 > 0:
         r1 = prof[-1][1]
         f = min(fillet1, 0.9 * r1)
+        nf = q.fillet_segments(f)
         for i in range(nf + 1):
             a = 0.5 * math.pi * i / nf
             end.append((z1 - f + f * math.sin(a), r1 - f * (1 - math.cos(a))))
@@ -387,7 +391,7 @@ def body_of_revolution(q, p0, p1, radii, fillet0=0.0, fillet1=0.0, n=None):
     pts += mid + end + [(z1, 0.0)]
     X = perpendicular(axis)
     Y = cross(unit(axis), X)
-    return place(revolve(pts, n or q.n), p0, X, Y)
+    return place(revolve(pts, n), p0, X, Y)
 
 
 def cylinder(q, p0, p1, r, fillet0=0.0, fillet1=0.0, r1=None, n=None):
@@ -396,16 +400,17 @@ def cylinder(q, p0, p1, r, fillet0=0.0, fillet1=0.0, r1=None, n=None):
 
 def box(q, center, half, r, X=(1.0, 0.0, 0.0), Y=(0.0, 1.0, 0.0), k=None):
     m = q.margin
-    shell = rounded_box(half[0] + m, half[1] + m, half[2] + m, r + m, min(k or q.k, q.k))
+    shell = rounded_box(half[0] + m, half[1] + m, half[2] + m, r + m,
+                        min(k or q.k, q.k) if q.margin == 0 else q.fillet_segments(r, q.k))
     return place(shell, center, X, Y)
 
 
 def slab_y(q, circles_xz, y0, y1, e, ne=None):
     """Hull of circles [(x, z, r)] in the x-z plane, extruded from y0 to y1 (y0 < y1)."""
     m = q.margin
-    circles = [(x, z, q.radius(r)) for x, z, r in circles_xz]
+    circles = [(x, z, q.radius(r, q.n_slab)) for x, z, r in circles_xz]
     # local (u, v, w) = (x, z, -y): X = +x, Y = +z, Z = X x Y = -y
-    shell = hull_slab(circles, -(y1 + m), -(y0 - m), e, q.n_slab, min(ne or q.nf, q.nf))
+    shell = hull_slab(circles, -(y1 + m), -(y0 - m), e, q.n_slab, q.fillet_segments(e, ne))
     return place(shell, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0))
 
 
@@ -432,8 +437,13 @@ def anchors(joints):
 
 def part_base_link(q, A):
     s = []
-    # foot plate, 0.36 m square; its collision part is inflated upwards only (nothing below z=0)
-    s.append(box(q, (0.0, 0.0, 0.0175 + q.margin), (0.18, 0.18, 0.0175), 0.008))
+    # foot plate, 0.36 m square, 35 mm thick; the collision part is inflated sideways and
+    # upwards only, so that nothing reaches below the mounting plane z = 0
+    m = q.margin
+    h = 0.5 * (0.035 + m)
+    s.append(place(rounded_box(0.18 + m, 0.18 + m, h, 0.008, q.fillet_segments(0.008, q.k)),
+                   (0.0, 0.0, h),
+                   (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)))
     body = [(0.0, 0.165), (0.15, 0.16), (0.75, 0.14), (1.0, 0.128)]
     s.append(body_of_revolution(q, (0, 0, 0.03), (0, 0, 0.236), body, 0.0, 0.02))
     s.append(box(q, (-0.145, 0.0, 0.10), (0.05, 0.075, 0.065), 0.012))  # connector housing
@@ -442,11 +452,6 @@ def part_base_link(q, A):
             s.append(cylinder(q, (x, y, 0.03), (x, y, 0.046), 0.016, 0.0, 0.003, n=16))
     s.append(cylinder(q, (-0.195, 0.03, 0.12), (-0.215, 0.03, 0.12), 0.022, 0.0, 0.004, n=24))
     s.append(cylinder(q, (-0.195, -0.035, 0.12), (-0.215, -0.035, 0.12), 0.018, 0.0, 0.004, n=24))
-    for a in range(4):  # ribs between plate and body
-        ang = math.pi / 4 + a * math.pi / 2
-        c, d = math.cos(ang), math.sin(ang)
-        s.append(box(q, (0.165 * c, 0.165 * d, 0.065), (0.03, 0.012, 0.035), 0.004,
-                     X=(c, d, 0.0), Y=(-d, c, 0.0), k=2))
     return s
 
 
@@ -503,7 +508,7 @@ def part_link_4(q, A):
     xw = A["WC"][0]
     s = []
     tube = [(0.0, 0.058), (0.2, 0.056), (0.85, 0.048), (1.0, 0.046)]
-    s.append(body_of_revolution(q, (1.002, 0, z4), (xw - 0.07, 0, z4), tube, 0.004, 0.02))
+    s.append(body_of_revolution(q, (1.002, 0, z4), (xw - 0.095, 0, z4), tube, 0.004, 0.02))
     for y0, y1 in ((0.043, 0.066), (-0.066, -0.043)):  # wrist fork
         s.append(slab_y(q, [(xw - 0.13, z4, 0.046), (xw, z4, 0.046)], y0, y1, 0.008))
     s.append(cylinder(q, (xw, 0.066, z4), (xw, 0.071, z4), 0.034, 0.0, 0.002))  # A5 caps
@@ -525,7 +530,7 @@ def part_link_6(q, A):
     zw = A["WC"][2]
     xf = A["FL"][0]
     s = [cylinder(q, (xf - 0.015, 0, zw), (xf, 0, zw), 0.0315, 0.0, 0.0015)]  # 63 mm flange
-    s.append(cylinder(q, (xf - 0.02, 0, zw), (xf - 0.015, 0, zw), 0.029, 0.0, 0.0))  # neck
+    s.append(cylinder(q, (xf - 0.0178, 0, zw), (xf - 0.015, 0, zw), 0.029, 0.0, 0.0))  # neck
     return s
 
 
@@ -578,8 +583,9 @@ def read_stl(path):
 
 
 def check_stl(path):
-    """Re-read a written file: weld vertices by exact coordinates; every directed edge must be
-    matched by the opposite edge equally often, every normal must agree with the winding."""
+    """Re-read a written file and weld vertices by exact coordinates (as a loader does): across
+    the whole file every directed edge must occur exactly once and its opposite exactly once,
+    so shells touch nowhere along an edge, and the enclosed volume must be positive."""
     tris = read_stl(path)
     ids = {}
     directed = {}
@@ -597,7 +603,7 @@ def check_stl(path):
                 lo[i] = min(lo[i], p[i])
                 hi[i] = max(hi[i], p[i])
     for (a, b), n in directed.items():
-        assert directed.get((b, a), 0) == n, f"{path}: open or inconsistently wound edge"
+        assert n == 1 and directed.get((b, a), 0) == 1, f"{path}: open, shared or misoriented edge"
     assert vol > 0
     return len(tris), vol, lo, hi
 
@@ -612,14 +618,14 @@ def to_link_frame(shells, pose):
     return [s.mapped(lambda v: matvec(Rt, sub(v, t))) for s in shells]
 
 
-def write_stl(path, shells, header):
+def stl_bytes(shells, header):
     f32 = struct.Struct("<f")
 
     def r32(x):
         return f32.unpack(f32.pack(x))[0]
 
     out = bytearray(header.encode("ascii")[:80].ljust(80, b" "))
-    assert not out.startswith(b"solid")
+    assert not out.startswith(b"solid")  # would look like ASCII STL to some readers
     count = sum(len(s.tris) for s in shells)
     out += struct.pack("<I", count)
     for s in shells:
@@ -628,13 +634,51 @@ def write_stl(path, shells, header):
             nrm = cross(sub(v32[b], v32[a]), sub(v32[c], v32[a]))
             nrm = unit(nrm) if norm(nrm) > 0 else (0.0, 0.0, 0.0)
             out += struct.pack("<12fH", *nrm, *v32[a], *v32[b], *v32[c], 0)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "wb") as f:
-        f.write(bytes(out))
+    return bytes(out)
 
 
 def fmt(v):
     return "(" + ", ".join(f"{x:+.4f}" for x in v) + ")"
+
+
+def face_planes(shell):
+    planes = []
+    for a, b, c in shell.tris:
+        va, vb, vc = shell.verts[a], shell.verts[b], shell.verts[c]
+        nrm = unit(cross(sub(vb, va), sub(vc, va)))
+        planes.append((nrm, dot(nrm, va)))
+    return planes
+
+
+def check_containment(visual, collision, what, tol=1e-6):
+    """Every visual vertex must lie behind all face planes of some collision shell. (For a
+    convex shell that is exactly "inside"; for any shell it is a sufficient condition.)"""
+    hulls = [face_planes(s) for s in collision]
+    boxes = [(tuple(min(v[i] for v in s.verts) for i in range(3)),
+              tuple(max(v[i] for v in s.verts) for i in range(3))) for s in collision]
+    last = 0
+    for shell in visual:
+        for p in shell.verts:
+            for i in [last] + [i for i in range(len(hulls)) if i != last]:
+                lo, hi = boxes[i]
+                if all(lo[k] - tol <= p[k] <= hi[k] + tol for k in range(3)) and \
+                        all(dot(nrm, p) - off <= tol for nrm, off in hulls[i]):
+                    last = i
+                    break
+            else:
+                raise AssertionError(f"{what}: visual vertex {fmt(p)} is outside the collision mesh")
+
+
+def build(link, q, A, pose):
+    """Shells of a link in the base frame (zero configuration), checked, and the STL bytes."""
+    shells = PARTS[link](q, A)
+    for i, s in enumerate(shells):
+        check_shell(s, f"{q.name}/{link} shell {i}")
+    local = to_link_frame(shells, pose)
+    for i, s in enumerate(local):
+        check_shell(s, f"{q.name}/{link} shell {i} (link frame)")
+    data = stl_bytes(local, f"HandGuide KUKA KR 5 arc {link} {q.name} mesh, metres, {link} frame")
+    return shells, data
 
 
 def main(argv):
@@ -646,41 +690,49 @@ def main(argv):
         R, t = P0[link]
         z = tuple(R[i][2] for i in range(3))
         print(f"  {link:10s} origin {fmt(t)}  z axis {fmt(z)}")
-    deg = math.radians
-    home = {f"joint_a{i + 1}": deg(a) for i, a in enumerate((0, -90, 90, 0, 90, 0))}
+    home = {f"joint_a{i + 1}": math.radians(a) for i, a in enumerate((0, -90, 90, 0, 90, 0))}
     Ph = forward_kinematics(joints, home)
-    print(f"tool0 at zero: {fmt(P0['tool0'][1])}; at home (0,-90,90,0,90,0 deg): {fmt(Ph['tool0'][1])}")
+    print(f"tool0 at zero: {fmt(P0['tool0'][1])}; "
+          f"at home (A1..A6 = 0,-90,90,0,90,0 deg): {fmt(Ph['tool0'][1])}")
     A = anchors(joints)
 
-    total = {"visual": 0, "collision": 0}
+    stale = []
+    for link in LINKS:
+        vis, vis_data = build(link, VISUAL, A, P0[link])
+        col, col_data = build(link, COLLISION, A, P0[link])
+        check_containment(vis, col, link)
+        for q, data in ((VISUAL, vis_data), (COLLISION, col_data)):
+            path = os.path.join(OUT, q.name, link + ".stl")
+            if check_only:
+                if not os.path.exists(path) or open(path, "rb").read() != data:
+                    stale.append(path)
+            else:
+                os.makedirs(os.path.dirname(path), exist_ok=True)
+                with open(path, "wb") as f:
+                    f.write(data)
+    total = {}
     for q in (VISUAL, COLLISION):
-        print(f"{q.name} meshes:")
+        print(f"{q.name} meshes (re-read from disk; bounding boxes in the base frame at zero):")
+        total[q.name] = 0
         for link in LINKS:
             path = os.path.join(OUT, q.name, link + ".stl")
-            if not check_only:
-                shells = PARTS[link](q, A)
-                vol = 0.0
-                for i, s in enumerate(shells):
-                    vol += check_shell(s, f"{q.name}/{link} shell {i}")
-                local = to_link_frame(shells, P0[link])
-                for i, s in enumerate(local):
-                    check_shell(s, f"{q.name}/{link} shell {i} (link frame)")
-                write_stl(path, local, f"HandGuide KUKA KR 5 arc {link} {q.name} mesh, metres, "
-                                       f"{link} frame")
+            if not os.path.exists(path):
+                continue
             n, vol, lo, hi = check_stl(path)
             total[q.name] += n
-            print(f"  {link:9s} {n:6d} triangles, volume {vol * 1e3:7.3f} dm^3, "
-                  f"bbox in link frame {fmt(lo)} .. {fmt(hi)}")
-            # bounding box in the base frame at the zero configuration, for eyeballing
             R, t = P0[link]
             pts = [add(matvec(R, p), t) for tri in read_stl(path) for p in tri]
             blo = [min(p[i] for p in pts) for i in range(3)]
             bhi = [max(p[i] for p in pts) for i in range(3)]
-            print(f"  {'':9s} {'':6s}            bbox in base frame at zero {fmt(blo)} .. {fmt(bhi)}")
+            print(f"  {link:9s} {n:6d} triangles  bbox {fmt(blo)} .. {fmt(bhi)}")
         print(f"  total {total[q.name]} triangles")
     assert total["visual"] < 40000
-    print("all meshes closed, consistently wound, positive volume")
+    if stale:
+        print("out of date (rerun without --check):\n  " + "\n  ".join(stale))
+        return 1
+    print("all shells closed, consistently wound, positive volume; collision contains visual")
+    return 0
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    sys.exit(main(sys.argv[1:]))
