@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(HandGuide VERSION 0.1.0 LANGUAGES CXX
+project(HandGuide VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Sensorless hand guidance of industrial robots")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -29,6 +29,13 @@ endif()
 
 # Where the bundled resources live; the CLI and tests find the KR 5 through it.
 set(HG_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
+
+# PCL at the top level: its imported targets (and VTK's, which its io component pulls in) must
+# be visible to every directory that links handguide::core. Debian's VTK expects MPI's C
+# targets (hence LANGUAGES C above).
+find_package(MPI QUIET COMPONENTS C)
+find_package(PCL 1.12 REQUIRED COMPONENTS common search kdtree surface features filters
+             registration sample_consensus io)
 
 add_subdirectory(core)
 if(HG_BUILD_GUI)

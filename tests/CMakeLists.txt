@@ -13,7 +13,7 @@ find_package(orocos_kdl REQUIRED)
 find_library(HG_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
 find_library(HG_TINYXML_LIBRARY tinyxml REQUIRED)
 find_package(urdfdom REQUIRED)
-add_library(hg_kdl_reference STATIC support/kdl_reference.cpp)
+add_library(hg_kdl_reference STATIC support/kdl_reference.cpp support/push_pull_reference.cpp)
 target_link_libraries(hg_kdl_reference PUBLIC ${HG_KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES}
                       ${HG_TINYXML_LIBRARY} urdfdom::urdfdom_model hg_test_support Eigen3::Eigen)
 target_include_directories(hg_kdl_reference PUBLIC ${orocos_kdl_INCLUDE_DIRS})

@@ -58,6 +58,9 @@ class OpwSolver {
   IkResult solve(const Eigen::Isometry3d& T_base_tip, const Eigen::VectorXd& seed) const;
   /// The OPW arm's own forward kinematics, mapped to the chain tip.
   Eigen::Isometry3d forward(const Eigen::VectorXd& q) const;
+  /// The arm configuration of `q` as bits: 1 shoulder front, 2 elbow up, 4 wrist unflipped.
+  /// Two solutions of one pose with different bits are different arm configurations.
+  int configuration(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
  private:
   OpwSolver(const KinematicModel& model, const OpwParameters& params);

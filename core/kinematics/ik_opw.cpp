@@ -2,6 +2,7 @@
 // M. Brandstötter, A. Angerer, M. Hofbaur, "An analytical solution of the inverse kinematics
 // problem of industrial serial manipulators with an ortho-parallel basis and a spherical wrist",
 // Austrian Robotics Workshop 2014. Equation numbers below refer to that paper.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -123,7 +124,7 @@ double nearestEquivalent(double value, double target, double lower, double upper
     if (candidate < lower - 1e-12 || candidate > upper + 1e-12) continue;
     if (std::isnan(best) || std::abs(candidate - target) < std::abs(best - target)) best = candidate;
   }
-  return best;
+  return std::isnan(best) ? best : std::clamp(best, lower, upper);
 }
 
 }  // namespace
@@ -163,6 +164,20 @@ Eigen::Isometry3d OpwSolver::forward(const Eigen::VectorXd& q) const {
   return opwForward(m_params, opw) * m_T_opw_tip;
 }
 
+int OpwSolver::configuration(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  Arm t;
+  for (int i = 0; i < 6; ++i) t[i] = q[i] * m_params.signs[i] - m_params.offsets[i];
+  const OpwParameters& p = m_params;
+  const double psi3 = std::atan2(p.a2, p.c3);
+  const double k = std::sqrt(p.a2 * p.a2 + p.c3 * p.c3);
+  const double cx1 = p.c2 * std::sin(t[1]) + k * std::sin(t[1] + t[2] + psi3) + p.a1;
+  int bits = 0;
+  if (cx1 >= 0) bits |= 1;
+  if (t[2] + psi3 >= 0) bits |= 2;
+  if (std::sin(t[4]) >= 0) bits |= 4;
+  return bits;
+}
+
 void OpwSolver::solveAll(const Eigen::Isometry3d& T_base_tip,
                          std::vector<Eigen::VectorXd>& solutions) const {
   solutions.clear();
@@ -175,7 +190,7 @@ void OpwSolver::solveAll(const Eigen::Isometry3d& T_base_tip,
       for (int k = -2; k <= 2 && valid; ++k) {
         const double candidate = q + 2.0 * kPi * k;
         if (candidate >= m_lower[i] - 1e-12 && candidate <= m_upper[i] + 1e-12)
-          choices[i].push_back(candidate);
+          choices[i].push_back(std::clamp(candidate, m_lower[i], m_upper[i]));
       }
       if (choices[i].empty()) valid = false;
     }

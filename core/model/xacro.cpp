@@ -994,14 +994,21 @@ struct Scope {
   std::map<std::string, std::unique_ptr<Scope>> namespaces;  ///< include ns="..."
 };
 
+/// The first scope along the dynamic chain, then along the definition scopes of the running
+/// macros, for which `pick` finds something. Each scope is visited once.
 template <typename Pick>
-auto searchScopes(Scope* scope, const Pick& pick, int depth = 0) -> decltype(pick(scope)) {
+auto searchScopes(Scope* scope, const Pick& pick) -> decltype(pick(scope)) {
   for (Scope* s = scope; s; s = s->parent)
     if (auto found = pick(s)) return found;
-  if (depth < kMaxDepth)
-    for (Scope* s = scope; s; s = s->parent)
-      if (s->lexical)
-        if (auto found = searchScopes(s->lexical, pick, depth + 1)) return found;
+  std::vector<Scope*> seen;
+  for (Scope* s = scope; s; s = s->parent) seen.push_back(s);
+  for (size_t k = 0; k < seen.size(); ++k) {
+    for (Scope* s = seen[k]->lexical; s; s = s->parent) {
+      if (std::find(seen.begin(), seen.end(), s) != seen.end()) continue;
+      seen.push_back(s);
+      if (auto found = pick(s)) return found;
+    }
+  }
   return {};
 }
 

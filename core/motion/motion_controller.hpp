@@ -12,35 +12,9 @@
 
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/motion/joint_vector.hpp"
+#include "core/motion/motion_types.hpp"
 
 namespace hg {
-
-struct MotionSettings {
-  double cycle_s = 0.004;               ///< control cycle (RSI: 0.004 or 0.012)
-  double velocity_fraction = 0.5;       ///< share of the URDF velocity limits used by default
-  double acceleration_per_velocity = 4.0;  ///< a_max = this × v_max (1/s), per joint
-  double jerk_per_acceleration = 20.0;     ///< j_max = this × a_max (1/s), per joint
-  double tcp_speed_cap_mps = 0.25;      ///< ISO 10218 reduced speed while hand-guiding; ≤0: off
-  double position_tolerance_rad = 1e-6; ///< "reached" when within this of the target and at rest
-};
-
-/// Per-joint limits the generator enforces (explicit values override the derived defaults).
-struct MotionLimits {
-  JointVector lower, upper;        ///< rad
-  JointVector max_velocity;        ///< rad/s
-  JointVector max_acceleration;    ///< rad/s²
-  JointVector max_jerk;            ///< rad/s³
-
-  /// Limits derived from the model and the settings' fractions.
-  static MotionLimits fromModel(const KinematicModel& model, const MotionSettings& settings);
-};
-
-enum class MotionStatus {
-  Moving,    ///< tracking the target
-  Reached,   ///< at rest on the target
-  Stopping,  ///< executing a requested stop
-  Stopped    ///< at rest after a requested stop; holds until the next target
-};
 
 class MotionController {
  public:

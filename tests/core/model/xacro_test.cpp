@@ -487,10 +487,13 @@ TEST(XacroInclude, RelativePathsAreRelativeToTheIncludingFile) {
 }
 
 TEST(XacroInclude, NamespacedIncludeGivesDottedNames) {
+  // Inside the namespace's own macros, its properties need no prefix.
   writeXacro(R"(<?xml version="1.0"?>
 <robot xmlns:xacro="http://wiki.ros.org/xacro">
   <xacro:property name="width" value="0.08"/>
-  <xacro:macro name="gripper" params="prefix"><link name="${prefix}finger"/></xacro:macro>
+  <xacro:macro name="gripper" params="prefix">
+    <link name="${prefix}finger" width="${width}"/>
+  </xacro:macro>
 </robot>)",
              "gripper.xacro");
   const fs::path top = writeXacro(R"(<?xml version="1.0"?>
@@ -499,8 +502,9 @@ TEST(XacroInclude, NamespacedIncludeGivesDottedNames) {
   <xacro:tool.gripper prefix="left_"/>
   <v w="${tool.width * 2}"/>
 </robot>)");
-  EXPECT_EQ(canonical(expandFile(top)),
-            canonical(R"(<robot name="r"><link name="left_finger"/><v w="0.16"/></robot>)"));
+  EXPECT_EQ(
+      canonical(expandFile(top)),
+      canonical(R"(<robot name="r"><link name="left_finger" width="0.08"/><v w="0.16"/></robot>)"));
 }
 
 TEST(XacroInclude, FindResolvesThroughThePackageResolver) {

@@ -1,0 +1,157 @@
+#include "core/motion/motion_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/common/error.hpp"
+#include "core/motion/online_trajectory_generator.hpp"
+#include "core/motion/tcp_speed_cap.hpp"
+
+namespace hg {
+namespace {
+
+/// Share of the cap the certificate may use: keeps rounding (~1e-15) far below the cap.
+constexpr double kCapBudget = 1.0 - 1e-4;
+/// Replan a cap-limited motion once the geometry frees this share of its budget.
+constexpr double kCapRefill = 0.9;
+
+const MotionSettings& checked(const MotionSettings& settings) {
+  if (const std::string problem = validateMotionSettings(settings); !problem.empty())
+    throw LoadError("", 0, "motion settings", problem);
+  return settings;
+}
+
+}  // namespace
+
+struct MotionController::Impl {
+  Impl(const KinematicModel& kinematic_model, const MotionLimits& limits,
+       const MotionSettings& motion_settings)
+      : model(kinematic_model),
+        settings(checked(motion_settings)),
+        otg(limits, settings.cycle_s, settings.position_tolerance_rad),
+        data(kinematic_model),
+        reach(tcpReachBounds(kinematic_model)),
+        horizon_s(tcpCertificateHorizon(limits, settings.cycle_s)),
+        cap_mps(settings.tcp_speed_cap_mps) {
+    if (limits.dof() != model.dof())
+      throw LoadError("", 0, "motion limits",
+                      "has " + std::to_string(limits.dof()) + " joints, robot '" +
+                          model.robot_name + "' has " + std::to_string(model.dof()));
+    planned_peak.setZero(model.dof());
+    updateKinematics();
+  }
+
+  bool capOn() const { return cap_mps > 0.0; }
+  double budget() const { return kCapBudget * cap_mps; }
+
+  /// FK and Jacobian at the new setpoint: the TCP speed and the weights for the next cycle.
+  void updateKinematics() {
+    forwardKinematics(model, data, otg.position());
+    computeJacobian(model, data);
+    tcp_speed = (data.jacobian.topRows<3>() * otg.velocity()).norm();
+    weight = tcpSpeedWeights(model, data.jacobian, reach, cap_mps, horizon_s);
+  }
+
+  /// Σ ρ_i·(peak speed of joint i on the rest of its plan): the certified TCP speed bound.
+  double certifiedSpeed() const {
+    double sum = 0.0;
+    for (int i = 0; i < otg.dof(); ++i) sum += weight[i] * otg.remainingPeakSpeed(i);
+    return sum;
+  }
+
+  void replanWithinCap() {
+    const int dof = otg.dof();
+    JointVector envelope(dof), direction(dof);
+    for (int i = 0; i < dof; ++i) {
+      envelope[i] = otg.velocityEnvelope(i);
+      const double target = otg.target()[i];
+      direction[i] = std::max(std::abs(target - otg.position()[i]),
+                              std::abs(target - otg.stopPosition(i)));
+    }
+    const TcpAllocation allocation =
+        allocateTcpSpeed(weight, envelope, direction, otg.scaledVelocityLimits(), budget());
+    if (!allocation.feasible) {
+      otg.brake();  // committed speeds already use the budget: brake, retry next cycle
+      cap_limited = true;
+      return;
+    }
+    otg.replan(allocation.velocity_limit);
+    cap_limited = allocation.limited;
+    planned_bound = 0.0;
+    for (int i = 0; i < dof; ++i) {
+      planned_peak[i] = otg.planPeakSpeed(i);
+      planned_bound += weight[i] * planned_peak[i];
+    }
+  }
+
+  MotionStatus step() {
+    if (capOn()) {
+      bool plan = otg.needsReplan() || certifiedSpeed() > budget();
+      if (!plan && cap_limited && otg.status() == MotionStatus::Moving)
+        plan = weight.dot(planned_peak) < kCapRefill * planned_bound;
+      if (plan) replanWithinCap();
+    } else if (otg.needsReplan()) {
+      otg.replan(otg.scaledVelocityLimits());
+    }
+    otg.advance();
+    updateKinematics();
+    return otg.status();
+  }
+
+  const KinematicModel& model;
+  MotionSettings settings;
+  OnlineTrajectoryGenerator otg;
+  KinematicData data;
+  JointVector reach;         ///< m, tcpReachBounds()
+  JointVector weight;        ///< m/rad, tcpSpeedWeights() at the current setpoint
+  JointVector planned_peak;  ///< rad/s, per joint, of the current plan
+  double planned_bound = 0.0;
+  double horizon_s;
+  double cap_mps;
+  double tcp_speed = 0.0;
+  bool cap_limited = false;
+  std::uint64_t rejected = 0;
+};
+
+MotionController::MotionController(const KinematicModel& model, const MotionLimits& limits,
+                                   const MotionSettings& settings)
+    : m_impl(std::make_unique<Impl>(model, limits, settings)) {}
+
+MotionController::~MotionController() = default;
+
+void MotionController::reset(const JointVector& position) {
+  m_impl->otg.reset(position);
+  m_impl->cap_limited = false;
+  m_impl->updateKinematics();
+}
+
+bool MotionController::setTarget(const JointVector& target) {
+  if (m_impl->otg.setTarget(target)) return true;
+  ++m_impl->rejected;
+  return false;
+}
+
+void MotionController::requestStop() { m_impl->otg.requestStop(); }
+
+void MotionController::setVelocityScale(double scale) { m_impl->otg.setVelocityScale(scale); }
+
+void MotionController::setTcpSpeedCap(double cap_mps) {
+  const double cap = cap_mps > 0.0 ? cap_mps : 0.0;
+  if (cap == m_impl->cap_mps) return;
+  m_impl->cap_mps = cap;
+  m_impl->weight = tcpSpeedWeights(m_impl->model, m_impl->data.jacobian, m_impl->reach, cap,
+                                   m_impl->horizon_s);
+  m_impl->otg.requestReplan();
+}
+
+MotionStatus MotionController::step() { return m_impl->step(); }
+
+const JointVector& MotionController::position() const { return m_impl->otg.position(); }
+const JointVector& MotionController::velocity() const { return m_impl->otg.velocity(); }
+const JointVector& MotionController::acceleration() const { return m_impl->otg.acceleration(); }
+const JointVector& MotionController::target() const { return m_impl->otg.target(); }
+double MotionController::tcpSpeed() const { return m_impl->tcp_speed; }
+std::uint64_t MotionController::rejectedTargets() const { return m_impl->rejected; }
+const MotionLimits& MotionController::limits() const { return m_impl->otg.limits(); }
+
+}  // namespace hg
