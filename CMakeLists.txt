@@ -36,6 +36,7 @@ set(HG_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
 find_package(MPI QUIET COMPONENTS C)
 find_package(PCL 1.12 REQUIRED COMPONENTS common search kdtree surface features filters
              registration sample_consensus io)
+find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(core)
 if(HG_BUILD_GUI)

@@ -1,4 +1,3 @@
-find_package(nlohmann_json 3.10 REQUIRED)
 
 # handguide-cli: the headless tool and server (scripts and acceptance checks use it).
 file(GLOB HG_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")

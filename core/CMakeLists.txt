@@ -24,7 +24,8 @@ target_include_directories(handguide_core PUBLIC
   $<INSTALL_INTERFACE:include/handguide>)
 target_link_libraries(handguide_core
   PUBLIC Eigen3::Eigen
-  PRIVATE urdfdom::urdfdom_model assimp::assimp PkgConfig::TINYXML2 ${PCL_LIBRARIES})
+  PRIVATE urdfdom::urdfdom_model assimp::assimp PkgConfig::TINYXML2 nlohmann_json::nlohmann_json
+          ${PCL_LIBRARIES})
 # PCL headers only for the .cpp files that need them (never in public headers).
 target_include_directories(handguide_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(handguide_core PRIVATE ${PCL_DEFINITIONS})

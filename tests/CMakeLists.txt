@@ -42,6 +42,18 @@ if(HG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
+# End-to-end tests drive the real handguide-cli binary.
+file(GLOB e2e_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp")
+if(e2e_sources)
+  add_executable(hg_e2e_tests ${e2e_sources} support/cli_runner.cpp)
+  target_link_libraries(hg_e2e_tests PRIVATE handguide::core hg_test_support hg_kdl_reference
+                        GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(hg_e2e_tests PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>")
+  add_dependencies(hg_e2e_tests handguide-cli)
+  hg_set_warnings(hg_e2e_tests)
+  gtest_discover_tests(hg_e2e_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+endif()
+
 # The formatting check runs with the suite: every C++ file must match .clang-format.
 find_program(HG_CLANG_FORMAT clang-format)
 if(HG_CLANG_FORMAT)

@@ -19,5 +19,6 @@ const std::vector<Command>& commands();
 
 // Each commands_*.cpp contributes its commands through one of these.
 std::vector<Command> modelCommands();
+std::vector<Command> guideCommands();
 
 }  // namespace hg::cli

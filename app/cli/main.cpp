@@ -10,7 +10,7 @@ namespace hg::cli {
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = [] {
     std::vector<Command> list;
-    for (auto&& group : {modelCommands()})
+    for (auto&& group : {modelCommands(), guideCommands()})
       for (auto&& command : group) list.push_back(command);
     return list;
   }();

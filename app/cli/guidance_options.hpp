@@ -1,0 +1,19 @@
+#pragma once
+/// The guidance options `guide` and `serve` share: --gain, --zones, --filter, --max-jump,
+/// --deadband. CLI defaults never change the DESIGN.md guidance rules: no filter, no jump
+/// rejection, no deadband unless asked for.
+
+#include <set>
+#include <string>
+
+#include "app/cli/arguments.hpp"
+#include "core/guidance/guidance_engine.hpp"
+
+namespace hg::cli {
+
+std::set<std::string> guidanceOptions();
+std::string guidanceOptionsHelp();
+/// Guidance settings from the options.
+GuidanceSettings guidanceSettings(const Arguments& args);
+
+}  // namespace hg::cli
