@@ -61,8 +61,8 @@ std::optional<Eigen::VectorXd> Arguments::numbers(const std::string& name, int e
   if (!text) return std::nullopt;
   Eigen::VectorXd list = parseNumberList(*text, "--" + name);
   if (expected > 0 && list.size() != expected)
-    throw UsageError("--" + name + " needs " + std::to_string(expected) + " comma-separated values, got " +
-                     std::to_string(list.size()));
+    throw UsageError("--" + name + " needs " + std::to_string(expected) +
+                     " comma-separated values, got " + std::to_string(list.size()));
   return list;
 }
 

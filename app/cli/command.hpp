@@ -1,5 +1,6 @@
 #pragma once
-/// The handguide-cli command table: every subcommand registers a name, a usage text and a runner.
+/// The handguide-cli command table. Each commands_*.cpp registers its commands with a static
+/// CommandRegistrar, so adding a command touches no central list.
 
 #include <functional>
 #include <string>
@@ -8,17 +9,19 @@
 namespace hg::cli {
 
 struct Command {
-  std::string name;     ///< e.g. "model info", "fk"
-  std::string summary;  ///< one line for the overview
-  std::string usage;    ///< full --help text
+  std::string name;                                              ///< e.g. "model info", "fk"
+  std::string summary;                                           ///< one line for the overview
+  std::string usage;                                             ///< full --help text
   std::function<int(const std::vector<std::string>& args)> run;  ///< returns the exit status
+  int order = 100;  ///< position in the overview (lower first)
 };
 
-/// Every command, in the order the overview lists them.
-const std::vector<Command>& commands();
+/// Every registered command, sorted by order then name.
+std::vector<Command> commands();
 
-// Each commands_*.cpp contributes its commands through one of these.
-std::vector<Command> modelCommands();
-std::vector<Command> guideCommands();
+/// Registers commands at static-initialisation time: `static CommandRegistrar r({...});`
+struct CommandRegistrar {
+  explicit CommandRegistrar(std::vector<Command> list);
+};
 
 }  // namespace hg::cli

@@ -11,9 +11,12 @@ namespace {
 
 const char* sampleName(HandSample sample) {
   switch (sample) {
-    case HandSample::Accepted: return "accepted";
-    case HandSample::NotFinite: return "not_finite";
-    case HandSample::Jump: return "jump";
+    case HandSample::Accepted:
+      return "accepted";
+    case HandSample::NotFinite:
+      return "not_finite";
+    case HandSample::Jump:
+      return "jump";
   }
   return "accepted";
 }
@@ -50,8 +53,9 @@ int guide(const std::vector<std::string>& argv) {
   for (std::size_t i = 0; i < track.size(); ++i) {
     const int frame = track[i].link.empty() ? -1 : kin.frameIndex(track[i].link);
     if (!track[i].link.empty() && frame < 0)
-      throw LoadError(track_file, 0, "link", "the model has no link '" + track[i].link +
-                                                 "' (frame " + std::to_string(i + 1) + ")");
+      throw LoadError(
+          track_file, 0, "link",
+          "the model has no link '" + track[i].link + "' (frame " + std::to_string(i + 1) + ")");
     frames.push_back(frame);
   }
 
@@ -61,10 +65,11 @@ int guide(const std::vector<std::string>& argv) {
   for (std::size_t i = 0; i < track.size(); ++i) {
     const GuidanceOutput out =
         engine.processHand({track[i].time_s, track[i].hand, track[i].hold, frames[i]});
-    nlohmann::json line = {{"t", track[i].time_s},
-                           {"link", out.held_frame >= 0 ? nlohmann::json(kin.link_names[out.held_frame])
-                                                        : nlohmann::json(nullptr)},
-                           {"q", array(engine.joints())}};
+    nlohmann::json line = {
+        {"t", track[i].time_s},
+        {"link", out.held_frame >= 0 ? nlohmann::json(kin.link_names[out.held_frame])
+                                     : nlohmann::json(nullptr)},
+        {"q", array(engine.joints())}};
     if (report) line["report"] = reportJson(out);
     printJson(line);
   }
@@ -73,16 +78,23 @@ int guide(const std::vector<std::string>& argv) {
 
 }  // namespace
 
+namespace {
+
 std::vector<Command> guideCommands() {
-  return {{"guide", "link push/pull over a hand track (one JSON line per frame)",
-           "usage: handguide-cli guide [MODEL] --joints q0 --track FILE [options]\n\n"
-           "Replays FILE (JSON lines {\"t\", \"hand\": [x,y,z], \"hold\", \"link\"?} in the base\n"
-           "frame) through the link push/pull rules and prints {t, link, q} per frame; link is\n"
-           "null when nothing is held. Targets are raw: limits beyond position belong to serve.\n\n"
-           "Options:\n" + guidanceOptionsHelp() +
+  return {
+      {"guide", "link push/pull over a hand track (one JSON line per frame)",
+       "usage: handguide-cli guide [MODEL] --joints q0 --track FILE [options]\n\n"
+       "Replays FILE (JSON lines {\"t\", \"hand\": [x,y,z], \"hold\", \"link\"?} in the base\n"
+       "frame) through the link push/pull rules and prints {t, link, q} per frame; link is\n"
+       "null when nothing is held. Targets are raw: limits beyond position belong to serve.\n\n"
+       "Options:\n" +
+           guidanceOptionsHelp() +
            "  --report             add the per-frame report (moved, clamped, skipped joints)\n" +
            robotOptionsHelp(),
-           guide}};
+       guide}};
 }
 
+const CommandRegistrar registrar(guideCommands());
+
+}  // namespace
 }  // namespace hg::cli

@@ -11,10 +11,14 @@ namespace {
 
 std::string jointTypeName(JointType type) {
   switch (type) {
-    case JointType::Revolute: return "revolute";
-    case JointType::Continuous: return "continuous";
-    case JointType::Prismatic: return "prismatic";
-    case JointType::Fixed: return "fixed";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Continuous:
+      return "continuous";
+    case JointType::Prismatic:
+      return "prismatic";
+    case JointType::Fixed:
+      return "fixed";
   }
   return "fixed";
 }
@@ -45,8 +49,8 @@ int modelInfo(const std::vector<std::string>& argv) {
              {"tip", model.links[robot.chain.tip_link].name},
              {"joints", joints},
              {"links", links},
-             {"closed_form_ik", model.opw.has_value() &&
-                                    OpwSolver::create(robot.kinematics, *model.opw).has_value()},
+             {"closed_form_ik",
+              model.opw.has_value() && OpwSolver::create(robot.kinematics, *model.opw).has_value()},
              {"visual_triangles", visual_triangles},
              {"collision_triangles", collision_triangles},
              {"warnings", model.warnings}});
@@ -82,8 +86,9 @@ int ik(const std::vector<std::string>& argv) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = rotation.normalized().toRotationMatrix();
   T.translation() = target->head<3>();
-  const Eigen::VectorXd seed = args.has("seed") ? jointsOption(args, "seed", kin)
-                                                : kin.clampToLimits(Eigen::VectorXd::Zero(kin.dof()));
+  const Eigen::VectorXd seed = args.has("seed")
+                                   ? jointsOption(args, "seed", kin)
+                                   : kin.clampToLimits(Eigen::VectorXd::Zero(kin.dof()));
   const std::string solver_choice = args.value("solver").value_or("auto");
   if (solver_choice != "auto" && solver_choice != "opw" && solver_choice != "numeric")
     throw UsageError("--solver must be auto, opw or numeric, got '" + solver_choice + "'");
@@ -102,8 +107,8 @@ int ik(const std::vector<std::string>& argv) {
              {"reached", reached},
              {"solver", opw ? "opw" : "numeric"}});
   if (!reached) {
-    std::cerr << "handguide-cli ik: target not reached (position error "
-              << result.position_error_m << " m)\n";
+    std::cerr << "handguide-cli ik: target not reached (position error " << result.position_error_m
+              << " m)\n";
     return 3;
   }
   return 0;
@@ -111,17 +116,23 @@ int ik(const std::vector<std::string>& argv) {
 
 }  // namespace
 
+namespace {
+
 std::vector<Command> modelCommands() {
-  const std::string model_help = "MODEL is a .urdf or .xacro file (default: the bundled KR 5 arc).\n\n"
-                                 "Options:\n" + robotOptionsHelp();
+  const std::string model_help =
+      "MODEL is a .urdf or .xacro file (default: the bundled KR 5 arc).\n\n"
+      "Options:\n" +
+      robotOptionsHelp();
   return {
       {"model info", "describe a robot model: joints, limits, links",
        "usage: handguide-cli model info [MODEL] [options]\n\nLoads and validates MODEL, meshes "
-       "included, and prints {robot, dof, base, tip, joints, links, warnings}.\n" + model_help,
+       "included, and prints {robot, dof, base, tip, joints, links, warnings}.\n" +
+           model_help,
        modelInfo},
       {"fk", "forward kinematics of a link",
        "usage: handguide-cli fk [MODEL] --joints q1,..,qn [--link NAME] [options]\n\nPrints "
-       "{link, T}: the link's pose in the base frame as 16 numbers, row-major (radians, metres).\n" +
+       "{link, T}: the link's pose in the base frame as 16 numbers, row-major (radians, "
+       "metres).\n" +
            model_help,
        fk},
       {"ik", "inverse kinematics of the tip, nearest the seed",
@@ -134,4 +145,7 @@ std::vector<Command> modelCommands() {
   };
 }
 
+const CommandRegistrar registrar(modelCommands());
+
+}  // namespace
 }  // namespace hg::cli

@@ -10,7 +10,8 @@ std::set<std::string> guidanceOptions() {
 
 std::string guidanceOptionsHelp() {
   return "  --gain K             motion scaling factor (default 1)\n"
-         "  --zones FACTOR       active-zone inflation when track lines carry no link (default 1.2)\n"
+         "  --zones FACTOR       active-zone inflation when track lines carry no link (default "
+         "1.2)\n"
          "  --filter one-euro    smooth hand positions (default: no filter)\n"
          "  --min-cutoff HZ      One Euro minimum cutoff (default 1)\n"
          "  --beta B             One Euro speed coefficient, Hz per m/s (default 10)\n"

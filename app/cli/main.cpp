@@ -1,4 +1,5 @@
 // handguide-cli: HandGuide's headless tool. JSON on stdout; one-line errors on stderr.
+#include <algorithm>
 #include <iostream>
 
 #include "app/cli/arguments.hpp"
@@ -7,14 +8,25 @@
 
 namespace hg::cli {
 
-const std::vector<Command>& commands() {
-  static const std::vector<Command> all = [] {
-    std::vector<Command> list;
-    for (auto&& group : {modelCommands(), guideCommands()})
-      for (auto&& command : group) list.push_back(command);
-    return list;
-  }();
+namespace {
+
+std::vector<Command>& registry() {
+  static std::vector<Command> all;
   return all;
+}
+
+}  // namespace
+
+CommandRegistrar::CommandRegistrar(std::vector<Command> list) {
+  for (auto& command : list) registry().push_back(std::move(command));
+}
+
+std::vector<Command> commands() {
+  std::vector<Command> sorted = registry();
+  std::stable_sort(sorted.begin(), sorted.end(), [](const Command& a, const Command& b) {
+    return a.order != b.order ? a.order < b.order : a.name < b.name;
+  });
+  return sorted;
 }
 
 namespace {
@@ -29,8 +41,9 @@ void printOverview(std::ostream& out) {
 }
 
 /// The command whose (possibly two-word) name starts argv; sets `consumed` to its word count.
-const Command* findCommand(const std::vector<std::string>& argv, std::size_t& consumed) {
-  for (const auto& command : commands()) {
+const Command* findCommand(const std::vector<Command>& all, const std::vector<std::string>& argv,
+                           std::size_t& consumed) {
+  for (const auto& command : all) {
     const auto space = command.name.find(' ');
     if (space == std::string::npos) {
       if (!argv.empty() && argv[0] == command.name) {
@@ -57,7 +70,8 @@ int main(int argc, char** argv) {
     return all.empty() ? 2 : 0;
   }
   std::size_t consumed = 0;
-  const Command* command = findCommand(all, consumed);
+  const std::vector<Command> table = commands();
+  const Command* command = findCommand(table, all, consumed);
   if (!command) {
     std::cerr << "handguide-cli: unknown command '" << all[0] << "' (try --help)\n";
     return 2;

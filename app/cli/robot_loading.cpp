@@ -29,7 +29,8 @@ fs::path bundledKr5() {
 LoadedRobot loadRobot(const Arguments& args, bool load_meshes) {
   ModelLoadSettings settings;
   settings.load_meshes = load_meshes;
-  for (const auto& dir : args.values("package-path")) settings.packages.package_paths.emplace_back(dir);
+  for (const auto& dir : args.values("package-path"))
+    settings.packages.package_paths.emplace_back(dir);
   for (const auto& arg : args.values("arg")) {
     const auto sep = arg.find(":=");
     if (sep == std::string::npos || sep == 0)
@@ -39,7 +40,8 @@ LoadedRobot loadRobot(const Arguments& args, bool load_meshes) {
   const fs::path file = args.positionals().empty() ? bundledKr5() : fs::path(args.positionals()[0]);
   LoadedRobot robot;
   robot.model = loadRobotModel(file, settings);
-  robot.chain = findChain(robot.model, args.value("base").value_or(""), args.value("tip").value_or(""));
+  robot.chain =
+      findChain(robot.model, args.value("base").value_or(""), args.value("tip").value_or(""));
   robot.kinematics = KinematicModel::build(robot.model, robot.chain);
   return robot;
 }

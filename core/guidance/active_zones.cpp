@@ -47,7 +47,8 @@ ConvexZone buildZone(const std::string& link_name, int frame,
   for (const auto& polygon : polygons) {
     if (polygon.vertices.size() < 3) continue;
     const auto& idx = polygon.vertices;
-    for (std::size_t k = 1; k + 1 < idx.size(); ++k) zone.hull.triangles.emplace_back(idx[0], idx[k], idx[k + 1]);
+    for (std::size_t k = 1; k + 1 < idx.size(); ++k)
+      zone.hull.triangles.emplace_back(idx[0], idx[k], idx[k + 1]);
     const Eigen::Vector3d a = zone.hull.vertices[idx[0]].cast<double>();
     const Eigen::Vector3d b = zone.hull.vertices[idx[1]].cast<double>();
     const Eigen::Vector3d c = zone.hull.vertices[idx[2]].cast<double>();

@@ -14,15 +14,15 @@ namespace hg {
 
 /// One link's convex hull in its link frame, as vertices, triangles and outward face planes.
 struct ConvexZone {
-  int frame = -1;                          ///< kinematic frame (link) index
+  int frame = -1;                                      ///< kinematic frame (link) index
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< link frame
-  TriangleMesh hull;                       ///< un-inflated hull, link frame (for drawing)
-  std::vector<Eigen::Vector4d> planes;     ///< n·x + d ≤ 0 inside; n unit, link frame
+  TriangleMesh hull;                    ///< un-inflated hull, link frame (for drawing)
+  std::vector<Eigen::Vector4d> planes;  ///< n·x + d ≤ 0 inside; n unit, link frame
 };
 
 struct ZoneHit {
-  int frame = -1;                  ///< the link whose zone holds the hand, or -1
-  double hull_distance_m = 0.0;    ///< signed distance to the un-inflated hull (<0 inside)
+  int frame = -1;                ///< the link whose zone holds the hand, or -1
+  double hull_distance_m = 0.0;  ///< signed distance to the un-inflated hull (<0 inside)
 };
 
 class ActiveZones {

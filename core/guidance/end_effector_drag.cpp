@@ -61,7 +61,8 @@ EndEffectorDragResult EndEffectorDrag::step(KinematicData& data,
   double previous_cost = e.squaredNorm();
   bool stalled = false;
   for (int it = 0; it < s.iterations_per_frame && remaining_step > 1e-12; ++it) {
-    std::tie(result.position_error_m, result.orientation_error_rad) = poseError(T_base_target, current);
+    std::tie(result.position_error_m, result.orientation_error_rad) =
+        poseError(T_base_target, current);
     if (result.position_error_m < s.position_tolerance_m &&
         result.orientation_error_rad < s.orientation_tolerance_rad)
       break;
@@ -84,7 +85,8 @@ EndEffectorDragResult EndEffectorDrag::step(KinematicData& data,
     const double largest = step.cwiseAbs().maxCoeff();
     if (largest > remaining_step) step *= remaining_step / largest;
     JointVector candidate = q + step;
-    for (int i = 0; i < n; ++i) candidate[i] = std::clamp(candidate[i], m_model.lower[i], m_model.upper[i]);
+    for (int i = 0; i < n; ++i)
+      candidate[i] = std::clamp(candidate[i], m_model.lower[i], m_model.upper[i]);
     const Eigen::Isometry3d trial = tipPose(m_model, data, candidate);
     const Vector6d trial_e = weightedError(T_base_target, trial, s.orientation_weight_m);
     if (trial_e.squaredNorm() >= previous_cost) {  // no progress: a limit, or beyond reach
@@ -98,7 +100,8 @@ EndEffectorDragResult EndEffectorDrag::step(KinematicData& data,
     previous_cost = trial_e.squaredNorm();
   }
   forwardKinematics(m_model, data, q);
-  std::tie(result.position_error_m, result.orientation_error_rad) = poseError(T_base_target, current);
+  std::tie(result.position_error_m, result.orientation_error_rad) =
+      poseError(T_base_target, current);
   result.reached = result.position_error_m < s.position_tolerance_m &&
                    result.orientation_error_rad < s.orientation_tolerance_rad;
   // Out of reach: the descent stalled short of the target (not merely rate-limited this frame).

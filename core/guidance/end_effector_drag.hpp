@@ -14,11 +14,11 @@
 namespace hg {
 
 struct EndEffectorDragSettings {
-  int iterations_per_frame = 30;          ///< damped least-squares iterations per frame
+  int iterations_per_frame = 30;  ///< damped least-squares iterations per frame
   double position_tolerance_m = 1e-7;
   double orientation_tolerance_rad = 1e-7;
-  double orientation_weight_m = 0.3;      ///< metres per radian when mixing the errors
-  double max_joint_step_rad = 0.25;       ///< per frame and joint: larger steps are damped
+  double orientation_weight_m = 0.3;       ///< metres per radian when mixing the errors
+  double max_joint_step_rad = 0.25;        ///< per frame and joint: larger steps are damped
   double singular_value_threshold = 0.02;  ///< σ_min of the weighted Jacobian where damping starts
   double max_damping = 0.05;               ///< λ at a singularity
 };

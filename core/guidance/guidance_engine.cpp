@@ -82,7 +82,8 @@ GuidanceOutput GuidanceEngine::processHand(const HandFrame& frame) {
     return out;
   }
   const JointVector before = m_q;
-  out.report = applyLinkPushPull(m_model, m_data, link, m_previous, hand, m_q, m_settings.push_pull);
+  out.report =
+      applyLinkPushPull(m_model, m_data, link, m_previous, hand, m_q, m_settings.push_pull);
   m_previous = hand;
   out.held_frame = link;
   out.moved = m_q != before;

@@ -20,9 +20,9 @@
 namespace hg {
 
 struct GuidanceSettings {
-  LinkPushPullSettings push_pull;       ///< gain K and the rule tolerances
-  double zone_factor = 1.2;             ///< active-zone inflation about each hull's centroid
-  HandFilterSettings filter;            ///< bad-frame rejection, One Euro, deadband
+  LinkPushPullSettings push_pull;  ///< gain K and the rule tolerances
+  double zone_factor = 1.2;        ///< active-zone inflation about each hull's centroid
+  HandFilterSettings filter;       ///< bad-frame rejection, One Euro, deadband
   EndEffectorDragSettings drag;
 };
 
@@ -30,15 +30,15 @@ struct GuidanceSettings {
 struct HandFrame {
   double time_s = 0.0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  bool hold = false;      ///< the hold gesture (or mouse button) is active
-  int link_frame = -1;    ///< the link the input says is held; -1: the active zones decide
+  bool hold = false;    ///< the hold gesture (or mouse button) is active
+  int link_frame = -1;  ///< the link the input says is held; -1: the active zones decide
 };
 
 struct GuidanceOutput {
-  int held_frame = -1;               ///< the held link, -1 when nothing is held
-  bool moved = false;                ///< the joint targets changed this frame
+  int held_frame = -1;  ///< the held link, -1 when nothing is held
+  bool moved = false;   ///< the joint targets changed this frame
   HandSample sample = HandSample::Accepted;
-  LinkPushPullReport report;         ///< valid when a push/pull step ran
+  LinkPushPullReport report;  ///< valid when a push/pull step ran
 };
 
 class GuidanceEngine {

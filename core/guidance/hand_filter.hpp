@@ -9,18 +9,18 @@
 namespace hg {
 
 struct HandFilterSettings {
-  bool one_euro = false;             ///< off by default (and in the CLI unless --filter one-euro)
-  double min_cutoff_hz = 1.0;        ///< One Euro: cutoff at rest
-  double beta = 10.0;                ///< One Euro: cutoff increase (Hz) per m/s of speed
-  double derivative_cutoff_hz = 1.0; ///< One Euro: cutoff of the speed estimate
-  double deadband_m = 0.0;           ///< the output trails the hand by up to this; 0 = off
-  double max_jump_m = 0.05;          ///< a larger jump between frames is a glitch; inf = off
+  bool one_euro = false;              ///< off by default (and in the CLI unless --filter one-euro)
+  double min_cutoff_hz = 1.0;         ///< One Euro: cutoff at rest
+  double beta = 10.0;                 ///< One Euro: cutoff increase (Hz) per m/s of speed
+  double derivative_cutoff_hz = 1.0;  ///< One Euro: cutoff of the speed estimate
+  double deadband_m = 0.0;            ///< the output trails the hand by up to this; 0 = off
+  double max_jump_m = 0.05;           ///< a larger jump between frames is a glitch; inf = off
 };
 
 enum class HandSample {
-  Accepted,  ///< use the filtered position
-  NotFinite, ///< NaN or infinite: ignored and counted
-  Jump       ///< farther than max_jump_m from the last accepted sample: ignored and counted
+  Accepted,   ///< use the filtered position
+  NotFinite,  ///< NaN or infinite: ignored and counted
+  Jump        ///< farther than max_jump_m from the last accepted sample: ignored and counted
 };
 
 class HandFilter {

@@ -39,7 +39,8 @@ std::vector<HandTrackFrame> parseHandTrack(const std::string& text, const std::s
       throw LoadError(origin, number, "hand", "needs [x, y, z]");
     for (int i = 0; i < 3; ++i) {
       if (!(*hand)[i].is_number())
-        throw LoadError(origin, number, "hand", "coordinate " + std::to_string(i) + " is not a number");
+        throw LoadError(origin, number, "hand",
+                        "coordinate " + std::to_string(i) + " is not a number");
       frame.hand[i] = (*hand)[i].get<double>();
     }
     const auto hold = j.find("hold");

@@ -12,18 +12,18 @@
 namespace hg {
 
 struct LinkPushPullSettings {
-  double gain = 1.0;                  ///< K, the paper's motion scaling factor (Eq. 4)
-  double on_axis_distance_m = 1e-3;   ///< skip a joint when a projection is this close to its axis
-  double residual_tolerance_m = 1e-9; ///< stop walking the chain once |r − h_t| is below this
+  double gain = 1.0;                   ///< K, the paper's motion scaling factor (Eq. 4)
+  double on_axis_distance_m = 1e-3;    ///< skip a joint when a projection is this close to its axis
+  double residual_tolerance_m = 1e-9;  ///< stop walking the chain once |r − h_t| is below this
 };
 
 /// What one joint did in one frame, for the UI's "why didn't it move" view.
 struct JointStep {
-  int joint = -1;               ///< index into the joint vector
-  double requested_rad = 0.0;   ///< K·Δθ before the limits
-  double applied_rad = 0.0;     ///< θ_new − θ after saturation
-  bool clamped = false;         ///< saturated at a joint limit
-  bool skipped_on_axis = false; ///< a projection lay within on_axis_distance_m of the axis
+  int joint = -1;                 ///< index into the joint vector
+  double requested_rad = 0.0;     ///< K·Δθ before the limits
+  double applied_rad = 0.0;       ///< θ_new − θ after saturation
+  bool clamped = false;           ///< saturated at a joint limit
+  bool skipped_on_axis = false;   ///< a projection lay within on_axis_distance_m of the axis
   double residual_after_m = 0.0;  ///< |r − h_t| after this joint
 };
 

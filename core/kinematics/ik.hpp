@@ -20,7 +20,7 @@ enum class IkStatus {
 
 struct IkResult {
   IkStatus status = IkStatus::InvalidInput;
-  Eigen::VectorXd q;                  ///< the solution (or the best effort)
+  Eigen::VectorXd q;  ///< the solution (or the best effort)
   double position_error_m = 0.0;
   double orientation_error_rad = 0.0;
   int iterations = 0;
@@ -30,9 +30,9 @@ struct NumericIkSettings {
   int max_iterations = 200;
   double position_tolerance_m = 1e-9;
   double orientation_tolerance_rad = 1e-9;
-  double initial_damping = 1e-3;   ///< Levenberg–Marquardt λ
+  double initial_damping = 1e-3;      ///< Levenberg–Marquardt λ
   double orientation_weight_m = 0.3;  ///< metres per radian when mixing the two errors
-  int random_restarts = 12;        ///< tried only when the seed's descent fails
+  int random_restarts = 12;           ///< tried only when the seed's descent fails
   unsigned random_seed = 7;
 };
 

@@ -113,10 +113,10 @@ IkResult solveIkNumeric(const KinematicModel& model, KinematicData& data,
       const bool better =
           attempt.converged
               ? (!best.converged || totalChange(attempt.q, seed) < totalChange(best.q, seed))
-              : (!best.converged && attempt.position_error + settings.orientation_weight_m *
-                                                                 attempt.orientation_error <
-                                        best.position_error + settings.orientation_weight_m *
-                                                                  best.orientation_error);
+              : (!best.converged &&
+                 attempt.position_error +
+                         settings.orientation_weight_m * attempt.orientation_error <
+                     best.position_error + settings.orientation_weight_m * best.orientation_error);
       if (better) best = std::move(attempt);
     }
   }

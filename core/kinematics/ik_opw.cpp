@@ -72,9 +72,9 @@ std::array<Arm, 8> opwSolutions(const OpwParameters& p, const Eigen::Isometry3d&
                                -R(0, 0) * s23 * cos1 - R(1, 0) * s23 * sin1 - R(2, 0) * c23);
     if (std::abs(std::sin(theta5)) < 1e-10) {
       // Wrist singularity: only θ4 ± θ6 is defined. Keep θ4 at the hint (the seed's value).
-      const Eigen::Matrix3d R0c =
-          (Eigen::AngleAxisd(t1, Eigen::Vector3d::UnitZ()) *
-           Eigen::AngleAxisd(t2 + t3, Eigen::Vector3d::UnitY())).toRotationMatrix();
+      const Eigen::Matrix3d R0c = (Eigen::AngleAxisd(t1, Eigen::Vector3d::UnitZ()) *
+                                   Eigen::AngleAxisd(t2 + t3, Eigen::Vector3d::UnitY()))
+                                      .toRotationMatrix();
       const Eigen::Matrix3d Rce = R0c.transpose() * R;
       theta4 = theta4_hint;
       if (m > 0) {  // R_ce = Rz(θ4 + θ6)
@@ -122,7 +122,8 @@ double nearestEquivalent(double value, double target, double lower, double upper
   for (int k = -2; k <= 2; ++k) {
     const double candidate = base + 2.0 * kPi * k;
     if (candidate < lower - 1e-12 || candidate > upper + 1e-12) continue;
-    if (std::isnan(best) || std::abs(candidate - target) < std::abs(best - target)) best = candidate;
+    if (std::isnan(best) || std::abs(candidate - target) < std::abs(best - target))
+      best = candidate;
   }
   return std::isnan(best) ? best : std::clamp(best, lower, upper);
 }

@@ -43,6 +43,9 @@ KinematicModel KinematicModel::build(const RobotModel& robot, const Chain& chain
     frame.axis = joint.axis;
     frame.axis_is_z = joint.axis.isApprox(Eigen::Vector3d::UnitZ(), 1e-15);
     classifySignedPermutation(frame);
+    for (int k = 0; k < 3; ++k)
+      if (frame.p_parent_joint.cwiseAbs().sum() == std::abs(frame.p_parent_joint[k]))
+        frame.translation_axis = k;
   }
   for (int j : chain.movable_joints) {
     const Joint& joint = robot.joints[j];
@@ -83,9 +86,7 @@ int KinematicModel::frameIndex(const std::string& link) const {
   return -1;
 }
 
-bool KinematicModel::jointMovesFrame(int q_index, int frame) const {
-  return moves[q_index][frame];
-}
+bool KinematicModel::jointMovesFrame(int q_index, int frame) const { return moves[q_index][frame]; }
 
 Eigen::VectorXd KinematicModel::clampToLimits(const Eigen::VectorXd& q) const {
   return q.cwiseMax(lower).cwiseMin(upper);
@@ -129,7 +130,10 @@ void forwardKinematics(const KinematicModel& model, KinematicData& data,
       R.noalias() = PR * frame.R_parent_joint;
     }
     Eigen::Vector3d p = Pp;
-    p.noalias() += PR * frame.p_parent_joint;
+    if (frame.translation_axis >= 0)
+      p += frame.p_parent_joint[frame.translation_axis] * PR.col(frame.translation_axis);
+    else
+      p.noalias() += PR * frame.p_parent_joint;
     if (frame.type == JointType::Revolute || frame.type == JointType::Continuous) {
       const double angle = q[frame.q_index];
       const auto [s, c] = fastSinCos(angle);
@@ -154,8 +158,12 @@ void forwardKinematics(const KinematicModel& model, KinematicData& data,
   for (int i = 0; i < model.dof(); ++i) {
     const int f = model.joint_frames[i];
     data.joint_origins.col(i) = data.T_base_link[f].translation();
-    const Eigen::Matrix3d R = data.T_base_link[f].linear();
-    data.joint_axes.col(i).noalias() = R * model.frames[f].axis;
+    if (model.frames[f].axis_is_z) {
+      data.joint_axes.col(i) = data.T_base_link[f].linear().col(2);
+    } else {
+      const Eigen::Matrix3d R = data.T_base_link[f].linear();
+      data.joint_axes.col(i).noalias() = R * model.frames[f].axis;
+    }
   }
 }
 

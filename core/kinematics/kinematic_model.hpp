@@ -28,6 +28,7 @@ class KinematicModel {
     bool rotation_is_signed_permutation = false;
     std::array<int, 3> perm{0, 1, 2};
     std::array<double, 3> sign{1, 1, 1};
+    int translation_axis = -1;  ///< p_parent_joint lies on this parent axis only (-1: general)
     int q_index = -1;  ///< position in the joint vector; -1: fixed or off the chain (held at 0)
   };
 
@@ -49,22 +50,22 @@ class KinematicModel {
   std::vector<std::string> link_names;  ///< per frame
   int base_frame = 0;
   int tip_frame = 0;
-  std::vector<int> chain_frames;        ///< frames from base to tip, both included
-  std::vector<int> joint_frames;        ///< per joint-vector entry: the child frame it moves
-  std::vector<std::string> joint_names; ///< movable chain joints, base → tip
+  std::vector<int> chain_frames;         ///< frames from base to tip, both included
+  std::vector<int> joint_frames;         ///< per joint-vector entry: the child frame it moves
+  std::vector<std::string> joint_names;  ///< movable chain joints, base → tip
   std::vector<JointType> joint_types;
-  Eigen::VectorXd lower, upper;         ///< rad or m
-  Eigen::VectorXd velocity_limit;       ///< rad/s or m/s
-  std::vector<std::vector<bool>> moves; ///< moves[q][frame]
+  Eigen::VectorXd lower, upper;          ///< rad or m
+  Eigen::VectorXd velocity_limit;        ///< rad/s or m/s
+  std::vector<std::vector<bool>> moves;  ///< moves[q][frame]
 };
 
 /// Everything a kinematics call writes. Construct once per model and reuse.
 struct KinematicData {
   explicit KinematicData(const KinematicModel& model);
 
-  std::vector<Eigen::Isometry3d> T_base_link;  ///< per frame, after forwardKinematics()
-  Eigen::Matrix3Xd joint_origins;              ///< per joint, base frame (origin s_j)
-  Eigen::Matrix3Xd joint_axes;                 ///< per joint, unit, base frame (axis a_j)
+  std::vector<Eigen::Isometry3d> T_base_link;         ///< per frame, after forwardKinematics()
+  Eigen::Matrix3Xd joint_origins;                     ///< per joint, base frame (origin s_j)
+  Eigen::Matrix3Xd joint_axes;                        ///< per joint, unit, base frame (axis a_j)
   Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian;  ///< after computeJacobian(): [v; ω]
 };
 

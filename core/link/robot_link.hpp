@@ -31,26 +31,26 @@ enum class LinkState {
 };
 
 struct RobotState {
-  double stamp_s = 0.0;       ///< link clock, seconds since connect()
-  JointVector position;       ///< measured joints, rad
-  JointVector velocity;       ///< measured joint speeds, rad/s
-  JointVector commanded;      ///< the setpoint last sent, rad
-  bool valid = false;         ///< false until the first state arrives
+  double stamp_s = 0.0;   ///< link clock, seconds since connect()
+  JointVector position;   ///< measured joints, rad
+  JointVector velocity;   ///< measured joint speeds, rad/s
+  JointVector commanded;  ///< the setpoint last sent, rad
+  bool valid = false;     ///< false until the first state arrives
 };
 
 struct LinkStatus {
   LinkState state = LinkState::Disconnected;
-  bool moving = false;        ///< the generator has not settled on its target
-  std::string message;        ///< human-readable detail for Fault and Lost (set at transitions)
+  bool moving = false;  ///< the generator has not settled on its target
+  std::string message;  ///< human-readable detail for Fault and Lost (set at transitions)
 };
 
 struct LinkStatistics {
-  std::uint64_t cycles = 0;             ///< state packets handled / simulator steps
-  std::uint64_t late_answers = 0;       ///< our answers that missed the cycle
-  std::uint64_t bad_packets = 0;        ///< malformed input, answered safely
-  std::uint64_t rejected_targets = 0;   ///< NaN or out-of-limit targets refused
-  std::uint64_t link_losses = 0;        ///< transitions into LinkState::Lost
-  std::uint64_t controller_delay = 0;   ///< the controller's own late-packet counter (RSI Delay)
+  std::uint64_t cycles = 0;            ///< state packets handled / simulator steps
+  std::uint64_t late_answers = 0;      ///< our answers that missed the cycle
+  std::uint64_t bad_packets = 0;       ///< malformed input, answered safely
+  std::uint64_t rejected_targets = 0;  ///< NaN or out-of-limit targets refused
+  std::uint64_t link_losses = 0;       ///< transitions into LinkState::Lost
+  std::uint64_t controller_delay = 0;  ///< the controller's own late-packet counter (RSI Delay)
   double latency_p50_us = 0, latency_p99_us = 0, latency_p999_us = 0, latency_max_us = 0;
 };
 
@@ -68,8 +68,10 @@ class RobotLink {
   virtual bool setTarget(const JointVector& target) = 0;
   /// Brings the robot to the shortest jerk-limited stop and holds there until the next target.
   virtual void requestStop() = 0;
-  /// Scales the generator's velocity limits (0, 1] from the next cycle; used for the TCP cap.
+  /// Operator speed override: scales the generator's velocity limits, (0, 1].
   virtual void setVelocityScale(double scale) = 0;
+  /// TCP speed cap in m/s (≤ 0: off); 0.25 m/s (ISO 10218 reduced speed) by default.
+  virtual void setTcpSpeedCap(double cap_mps) = 0;
 
   /// The latest measured state; returns false before the first state.
   virtual bool latestState(RobotState& out) const = 0;

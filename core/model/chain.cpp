@@ -10,7 +10,8 @@ namespace {
 /// Number of movable joints and of all joints from the root to `link`.
 std::pair<int, int> depthOf(const RobotModel& model, int link) {
   int movable = 0, all = 0;
-  for (int j = model.parentJoint(link); j >= 0; j = model.parentJoint(model.joints[j].parent_link)) {
+  for (int j = model.parentJoint(link); j >= 0;
+       j = model.parentJoint(model.joints[j].parent_link)) {
     ++all;
     if (model.joints[j].isMovable()) ++movable;
   }

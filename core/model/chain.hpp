@@ -17,7 +17,6 @@ struct Chain {
 
 /// The chain from `base` to `tip`. Empty names default to the root and the deepest leaf.
 /// Throws LoadError when a name is unknown or `tip` does not descend from `base`.
-Chain findChain(const RobotModel& model, const std::string& base = {},
-                const std::string& tip = {});
+Chain findChain(const RobotModel& model, const std::string& base = {}, const std::string& tip = {});
 
 }  // namespace hg

@@ -25,7 +25,8 @@ constexpr double kMillimetreSuspicionExtent = 5.0;
 class CapturingOutputHandler final : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty())
+      first_error = text;
   }
   std::string first_error;
 };
@@ -55,13 +56,15 @@ std::string attr(const tinyxml2::XMLElement* e, const char* name) {
 XmlIndex validateXml(const std::string& xml, const std::string& file) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
-    throw LoadError(file, doc.ErrorLineNum(), "xml", std::string("malformed XML: ") + doc.ErrorName());
+    throw LoadError(file, doc.ErrorLineNum(), "xml",
+                    std::string("malformed XML: ") + doc.ErrorName());
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) throw LoadError(file, 1, "robot", "no <robot> root element");
 
   XmlIndex index;
   index.robot_line = robot->GetLineNum();
-  for (auto* link = robot->FirstChildElement("link"); link; link = link->NextSiblingElement("link")) {
+  for (auto* link = robot->FirstChildElement("link"); link;
+       link = link->NextSiblingElement("link")) {
     const std::string name = attr(link, "name");
     if (name.empty()) throw LoadError(file, link->GetLineNum(), "link", "missing name attribute");
     if (!index.link_lines.emplace(name, link->GetLineNum()).second)
@@ -156,7 +159,8 @@ XmlIndex validateXml(const std::string& xml, const std::string& file) {
                     "several root links: '" + roots[0] + "' and '" + roots[1] + "'");
   for (const auto& [link, parent] : parent_of) {
     std::set<std::string> seen;
-    for (auto it = parent_of.find(link); it != parent_of.end(); it = parent_of.find(it->second.parent_link))
+    for (auto it = parent_of.find(link); it != parent_of.end();
+         it = parent_of.find(it->second.parent_link))
       if (!seen.insert(it->first).second)
         throw LoadError(file, index.joint_lines[parent.joint], "joint '" + parent.joint + "'",
                         "the joints form a cycle through link '" + link + "'");
@@ -173,7 +177,8 @@ std::optional<OpwParameters> readOpw(const std::string& xml, const std::string& 
   auto number = [&](const char* name) {
     double value = 0;
     if (e->QueryDoubleAttribute(name, &value) != tinyxml2::XML_SUCCESS)
-      throw LoadError(file, e->GetLineNum(), "handguide_opw", std::string("missing or bad ") + name);
+      throw LoadError(file, e->GetLineNum(), "handguide_opw",
+                      std::string("missing or bad ") + name);
     return value;
   };
   p.a1 = number("a1");
@@ -197,8 +202,10 @@ std::optional<OpwParameters> readOpw(const std::string& xml, const std::string& 
 
 Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                                  pose.rotation.z).normalized().toRotationMatrix();
+  T.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
   T.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
   return T;
 }
@@ -207,7 +214,9 @@ class GeometryBuilder {
  public:
   GeometryBuilder(const PackageResolver& resolver, fs::path base_dir, std::string file,
                   RobotModel& model)
-      : m_resolver(resolver), m_base_dir(std::move(base_dir)), m_file(std::move(file)),
+      : m_resolver(resolver),
+        m_base_dir(std::move(base_dir)),
+        m_file(std::move(file)),
         m_model(model) {}
 
   LinkGeometry build(const std::string& link, int line, const urdf::Geometry& geometry,
@@ -284,9 +293,9 @@ RobotModel parseRobotModel(const std::string& urdf_xml, const fs::path& origin,
   urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_xml);
   console_bridge::restorePreviousOutputHandler();
   if (!urdf)
-    throw LoadError(file, index.robot_line, "robot",
-                    capture.first_error.empty() ? "urdfdom rejected the description"
-                                                : capture.first_error);
+    throw LoadError(
+        file, index.robot_line, "robot",
+        capture.first_error.empty() ? "urdfdom rejected the description" : capture.first_error);
 
   RobotModel model;
   model.name = urdf->getName();
@@ -315,10 +324,18 @@ RobotModel parseRobotModel(const std::string& urdf_xml, const fs::path& origin,
     joint.T_parent_joint = toIsometry(uj.parent_to_joint_origin_transform);
     Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
     switch (uj.type) {
-      case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
-      case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
-      case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
-      default: joint.type = JointType::Fixed; break;
+      case urdf::Joint::REVOLUTE:
+        joint.type = JointType::Revolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        joint.type = JointType::Continuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        joint.type = JointType::Prismatic;
+        break;
+      default:
+        joint.type = JointType::Fixed;
+        break;
     }
     if (joint.isMovable()) {
       if (axis.norm() < 1e-12)

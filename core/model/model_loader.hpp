@@ -11,14 +11,15 @@
 namespace hg {
 
 struct ModelLoadSettings {
-  PackagePathSettings packages;              ///< where package:// and $(find) look
+  PackagePathSettings packages;                   ///< where package:// and $(find) look
   std::map<std::string, std::string> xacro_args;  ///< --arg name:=value
-  bool load_meshes = true;                   ///< false: kinematics only, geometry left empty
+  bool load_meshes = true;                        ///< false: kinematics only, geometry left empty
 };
 
 /// Loads a `.urdf` or `.xacro` file. Validates the whole description and throws LoadError with
 /// the file, the line and the offending element on the first problem.
-RobotModel loadRobotModel(const std::filesystem::path& file, const ModelLoadSettings& settings = {});
+RobotModel loadRobotModel(const std::filesystem::path& file,
+                          const ModelLoadSettings& settings = {});
 
 /// Parses URDF XML text; `origin` names it in messages and anchors relative mesh paths.
 RobotModel parseRobotModel(const std::string& urdf_xml, const std::filesystem::path& origin,

@@ -92,8 +92,8 @@ std::optional<fs::path> PackageResolver::resolve(const std::string& uri,
     if (fs::exists(file, ec)) return file;
     return std::nullopt;
   }
-  fs::path file = uri.rfind(file_scheme, 0) == 0 ? fs::path(uri.substr(file_scheme.size()))
-                                                 : fs::path(uri);
+  fs::path file =
+      uri.rfind(file_scheme, 0) == 0 ? fs::path(uri.substr(file_scheme.size())) : fs::path(uri);
   if (file.is_relative()) file = base_dir / file;
   if (fs::exists(file, ec)) return file;
   return std::nullopt;

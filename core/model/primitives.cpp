@@ -70,7 +70,8 @@ TriangleMesh makeSphere(double radius, int rings, int segments) {
   auto ring_vertex = [&](int r, int s) {
     return static_cast<Index>(1 + (r - 1) * segments + (s % segments));
   };
-  for (int s = 0; s < segments; ++s) addTriangle(mesh, south, ring_vertex(1, s + 1), ring_vertex(1, s));
+  for (int s = 0; s < segments; ++s)
+    addTriangle(mesh, south, ring_vertex(1, s + 1), ring_vertex(1, s));
   for (int r = 1; r < rings - 1; ++r)
     for (int s = 0; s < segments; ++s) {
       addTriangle(mesh, ring_vertex(r, s), ring_vertex(r, s + 1), ring_vertex(r + 1, s + 1));

@@ -18,10 +18,10 @@ enum class GeometryKind { Mesh, Box, Cylinder, Sphere };
 /// One visual or collision element of a link, tessellated and scaled.
 struct LinkGeometry {
   GeometryKind kind = GeometryKind::Mesh;
-  std::string source;                       ///< mesh URI as written, or the primitive's name
-  std::filesystem::path resolved_file;      ///< mesh file on disk (empty for primitives)
+  std::string source;                   ///< mesh URI as written, or the primitive's name
+  std::filesystem::path resolved_file;  ///< mesh file on disk (empty for primitives)
   Eigen::Isometry3d T_link_geometry = Eigen::Isometry3d::Identity();
-  TriangleMesh mesh;                        ///< in the geometry frame, metres, scale applied
+  TriangleMesh mesh;  ///< in the geometry frame, metres, scale applied
   Eigen::Vector4f rgba{0.8f, 0.8f, 0.8f, 1.0f};
 };
 
@@ -39,7 +39,7 @@ struct Joint {
   int parent_link = -1;  ///< index into RobotModel::links
   int child_link = -1;
   Eigen::Isometry3d T_parent_joint = Eigen::Isometry3d::Identity();  ///< origin in parent frame
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();                    ///< unit, joint frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();                   ///< unit, joint frame
   double lower = 0.0;           ///< rad or m (±inf for continuous joints)
   double upper = 0.0;           ///< rad or m
   double velocity_limit = 0.0;  ///< rad/s or m/s

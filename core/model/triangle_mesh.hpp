@@ -8,7 +8,7 @@
 namespace hg {
 
 struct TriangleMesh {
-  std::vector<Eigen::Vector3f> vertices;  ///< metres, in the mesh's own frame
+  std::vector<Eigen::Vector3f> vertices;                      ///< metres, in the mesh's own frame
   std::vector<Eigen::Matrix<std::uint32_t, 3, 1>> triangles;  ///< counter-clockwise = outward
 
   bool empty() const { return triangles.empty(); }

@@ -69,72 +69,23 @@ double restStopTime(double v, double A, double J) {
   return v <= A * A / J ? 2.0 * std::sqrt(v / J) : A / J + v / A;
 }
 
-/// The rest-target problem, mirrored (sign = −1) when the target lies behind the shortest stop,
-/// so that every profile of the family "change to v_p, cruise at v_p, stop" has v_p ≥ 0 and
-/// the target at or beyond the shortest stop: distance ≥ displacement(0).
-struct RestTarget {
-  double sign = 1.0;
-  double v0 = 0.0, a0 = 0.0;  ///< mirrored start velocity and acceleration
-  double distance = 0.0;      ///< mirrored target − start
-  double A = 0.0, J = 0.0;
-
-  RestTarget(const AxisState& state, double target, const AxisLimits& limits)
-      : A(limits.acceleration), J(limits.jerk) {
-    const double stop = travel(velocityChange(state.v, state.a, 0.0, A, J), state.v, state.a).distance;
-    const double to_target = target - state.p;
-    sign = to_target >= stop ? 1.0 : -1.0;
-    v0 = sign * state.v;
-    a0 = sign * state.a;
-    distance = sign * to_target;
-  }
-
-  /// Distance of "change to peak, stop" (no cruise), a continuous function of peak.
-  double displacement(double peak) const {
-    return travel(velocityChange(v0, a0, peak, A, J), v0, a0).distance +
-           restStopDistance(peak, A, J);
-  }
-
-  /// Peak velocity (≤ limit) of the fastest profile of the family; `cruise_s` its cruise time.
-  double fastestPeak(double limit, double& cruise_s) const;
-
-  /// Duration of "change to speed, cruise at speed, stop" covering `distance`; `feasible` is false
-  /// when that needs a negative cruise.
-  double cruiseDuration(double speed, bool& feasible) const {
-    const Travel change = travel(velocityChange(v0, a0, speed, A, J), v0, a0);
-    const double rest = distance - change.distance - restStopDistance(speed, A, J);
-    feasible = rest >= -kSameDistance;
-    return change.time + restStopTime(speed, A, J) + std::max(rest, 0.0) / speed;
-  }
-
-  /// Appends the profile with peak `peak` and cruise `cruise_s` to `profile` and ends it at rest on
-  /// `target`.
-  void build(double peak, double cruise_s, double target, JerkProfile& profile) const {
-    const Phase change = velocityChange(v0, a0, peak, A, J);
-    for (int k = 0; k < 3; ++k) profile.append(change.duration[k], sign * change.jerk[k]);
-    profile.settle(sign * peak, 0.0);
-    profile.append(cruise_s, 0.0);
-    const Phase stop = velocityChange(peak, 0.0, 0.0, A, J);
-    for (int k = 0; k < 3; ++k) profile.append(stop.duration[k], sign * stop.jerk[k]);
-    profile.endAtRest(target);
-  }
-};
-
-/// Root of an increasing-across-the-bracket f with f(lo) ≤ 0 < f(hi) by the Illinois variant of
-/// regula falsi (superlinear, bracket kept). Returns a point with f ≤ 0.
+/// Root of f, given f(lo) ≤ 0 < f(hi), by the Illinois variant of regula falsi (superlinear,
+/// bracket kept). Stops when the bracket is narrower than x_tolerance (returns its end with
+/// f ≤ 0) or when |f| ≤ f_tolerance (returns that point).
 template <typename F>
 double solveBracketed(const F& f, double lo, double f_lo, double hi, double f_hi,
-                      double tolerance) {
+                      double x_tolerance, double f_tolerance) {
   int kept = 0;  // +1: hi was kept by the last step, −1: lo was
-  for (int iteration = 0; iteration < 100 && hi - lo > tolerance; ++iteration) {
+  for (int iteration = 0; iteration < 100 && hi - lo > x_tolerance; ++iteration) {
     double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
     if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
     const double fx = f(x);
-    if (fx <= 0.0) {
+    if (std::abs(fx) <= f_tolerance) return x;
+    if (fx < 0.0) {
       lo = x;
       f_lo = fx;
       if (kept == 1) f_hi *= 0.5;
       kept = 1;
-      if (fx == 0.0) break;
     } else {
       hi = x;
       f_hi = fx;
@@ -143,26 +94,6 @@ double solveBracketed(const F& f, double lo, double f_lo, double hi, double f_hi
     }
   }
   return lo;
-}
-
-double RestTarget::fastestPeak(double limit, double& cruise_s) const {
-  cruise_s = 0.0;
-  const double at_limit = displacement(limit);
-  if (at_limit <= distance) {
-    cruise_s = (distance - at_limit) / limit;
-    return limit;
-  }
-  // displacement(0) ≤ distance < displacement(limit): bracket a root. Where the acceleration
-  // ramps to zero at w (0 < w < limit), the family splits into the braking branch [0, w] and the
-  // accelerating branch [w, limit]; the latter is monotonic and faster, so prefer it.
-  double lo = 0.0, hi = limit;
-  const double w = naturalVelocity(v0, a0, J);
-  if (w > 0.0 && w < limit) (displacement(w) <= distance ? lo : hi) = w;
-  auto excess = [this](double peak) { return displacement(peak) - distance; };
-  const double peak = solveBracketed(excess, lo, excess(lo), hi, excess(hi), 1e-15 * limit);
-  const double rest = distance - displacement(peak);
-  if (rest > 0.0 && peak > 1e-9 * limit) cruise_s = rest / peak;
-  return peak;
 }
 
 }  // namespace
@@ -262,61 +193,138 @@ double stopPosition(const AxisState& state, const AxisLimits& limits) {
   return state.p + travel(stop, state.v, state.a).distance;
 }
 
-bool planToTarget(const AxisState& state, double target, const AxisLimits& limits,
-                  JerkProfile& profile) {
-  const RestTarget problem(state, target, limits);
-  profile = JerkProfile(state);
-  if (problem.distance - problem.displacement(0.0) <= kSameDistance) {
-    problem.build(0.0, 0.0, target, profile);  // the shortest stop ends on the target
+RestTargetPlanner::RestTargetPlanner(const AxisState& state, double target,
+                                     const AxisLimits& limits)
+    : m_start(state),
+      m_target(target),
+      m_velocity_limit(limits.velocity > 0.0 ? limits.velocity : 0.0),
+      m_A(limits.acceleration),
+      m_J(limits.jerk) {
+  // Mirror when the target lies behind the shortest stop: then every profile of the family has a
+  // peak v_p ≥ 0 and m_distance ≥ displacement(0), the shortest stop's distance.
+  const double stop =
+      travel(velocityChange(state.v, state.a, 0.0, m_A, m_J), state.v, state.a).distance;
+  const double to_target = target - state.p;
+  m_sign = to_target >= stop ? 1.0 : -1.0;
+  m_v0 = m_sign * state.v;
+  m_a0 = m_sign * state.a;
+  m_distance = m_sign * to_target;
+}
+
+bool RestTargetPlanner::needsMotion() const {
+  return m_distance - displacement(0.0) > kSameDistance;
+}
+
+double RestTargetPlanner::displacement(double peak) const {
+  return travel(velocityChange(m_v0, m_a0, peak, m_A, m_J), m_v0, m_a0).distance +
+         restStopDistance(peak, m_A, m_J);
+}
+
+double RestTargetPlanner::cruiseDuration(double speed, bool& feasible) const {
+  const Travel change = travel(velocityChange(m_v0, m_a0, speed, m_A, m_J), m_v0, m_a0);
+  const double rest = m_distance - change.distance - restStopDistance(speed, m_A, m_J);
+  feasible = rest >= -kSameDistance;
+  return change.time + restStopTime(speed, m_A, m_J) + std::max(rest, 0.0) / speed;
+}
+
+void RestTargetPlanner::solveFastest() {
+  m_solved = true;
+  m_cruise_s = 0.0;
+  const double limit = m_velocity_limit;
+  const double at_limit = displacement(limit);
+  if (at_limit <= m_distance) {
+    m_peak = limit;
+    m_cruise_s = (m_distance - at_limit) / limit;
+    return;
+  }
+  // displacement(0) ≤ distance < displacement(limit): bracket a root. Where the acceleration
+  // ramps to zero at w (0 < w < limit), the family splits into the braking branch [0, w] and the
+  // accelerating branch [w, limit]; the latter is monotonic and faster, so prefer it.
+  double lo = 0.0, hi = limit;
+  const double w = naturalVelocity(m_v0, m_a0, m_J);
+  if (w > 0.0 && w < limit) {
+    if (displacement(w) <= m_distance)
+      lo = w;
+    else
+      hi = w;
+  }
+  auto excess = [this](double peak) { return displacement(peak) - m_distance; };
+  m_peak = solveBracketed(excess, lo, excess(lo), hi, excess(hi), 1e-13 * limit,
+                          1e-14 * (1.0 + m_distance));
+  // A residual distance becomes a short cruise, so the profile ends on the target exactly.
+  const double rest = m_distance - displacement(m_peak);
+  if (rest > 0.0 && m_peak > 1e-9 * limit) m_cruise_s = rest / m_peak;
+}
+
+void RestTargetPlanner::build(double peak, double cruise_s, JerkProfile& profile) const {
+  profile = JerkProfile(m_start);
+  const Phase change = velocityChange(m_v0, m_a0, peak, m_A, m_J);
+  for (int k = 0; k < 3; ++k) profile.append(change.duration[k], m_sign * change.jerk[k]);
+  profile.settle(m_sign * peak, 0.0);
+  profile.append(cruise_s, 0.0);
+  const Phase stop = velocityChange(peak, 0.0, 0.0, m_A, m_J);
+  for (int k = 0; k < 3; ++k) profile.append(stop.duration[k], m_sign * stop.jerk[k]);
+  profile.endAtRest(m_target);
+}
+
+bool RestTargetPlanner::planFastest(JerkProfile& profile) {
+  if (!needsMotion()) {
+    build(0.0, 0.0, profile);  // the shortest stop ends on the target
     return true;
   }
-  if (!(limits.velocity > 0.0)) {
-    profile = planStop(state, limits);
+  if (m_velocity_limit <= 0.0) {
+    profile = planStop(m_start, {0.0, m_A, m_J});
     return false;
   }
-  double cruise_s = 0.0;
-  const double peak = problem.fastestPeak(limits.velocity, cruise_s);
-  problem.build(peak, cruise_s, target, profile);
+  if (!m_solved) solveFastest();
+  build(m_peak, m_cruise_s, profile);
   return true;
 }
 
-bool planToTargetIn(const AxisState& state, double target, const AxisLimits& limits,
-                    double duration_s, JerkProfile& profile) {
-  const RestTarget problem(state, target, limits);
-  if (!(limits.velocity > 0.0) || problem.distance - problem.displacement(0.0) <= kSameDistance)
-    return false;
-  double cruise_s = 0.0;
-  const double fastest = problem.fastestPeak(limits.velocity, cruise_s);
+bool RestTargetPlanner::planStretched(double duration_s, JerkProfile& profile) {
+  if (m_velocity_limit <= 0.0 || !needsMotion()) return false;
+  if (!m_solved) solveFastest();
   bool feasible = true;
-  if (problem.cruiseDuration(fastest, feasible) >= duration_s) return false;
-  // Lower the cruise speed until the profile is long enough, then solve duration(speed) = T.
-  // From rest the duration decreases strictly with the speed; elsewhere the bracket still holds.
-  double hi = fastest, lo = fastest, lo_duration = 0.0;
-  for (int halving = 0; halving < 80; ++halving) {
-    lo *= 0.5;
-    lo_duration = problem.cruiseDuration(lo, feasible);
+  const double fastest = m_peak;
+  if (cruiseDuration(fastest, feasible) >= duration_s) return false;
+  // Duration as a function of the cruise speed u is close to c + distance/u: solve in s = 1/u,
+  // where it is nearly linear. From rest it decreases strictly with u; elsewhere the bracket
+  // still holds. First lower u until the profile is long enough (first guess distance/T).
+  double hi = fastest, lo = 0.5 * fastest, lo_duration = 0.0;
+  if (const double guess = m_distance / duration_s; guess > 1e-9 * fastest)
+    lo = std::min(lo, guess);
+  for (int halving = 0; halving < 80; ++halving, lo *= 0.5) {
+    lo_duration = cruiseDuration(lo, feasible);
     if (!feasible) return false;
     if (lo_duration >= duration_s) break;
     hi = lo;
   }
   if (lo_duration < duration_s) return false;
   bool all_feasible = true;
-  auto shortfall = [&](double speed) {
+  auto excess = [&](double slowness) {  // duration(1/s) − T, increasing in s = 1/u
     bool ok = true;
-    const double d = problem.cruiseDuration(speed, ok);
+    const double d = cruiseDuration(1.0 / slowness, ok);
     all_feasible = all_feasible && ok;
-    return duration_s - d;
+    return d - duration_s;
   };
-  const double speed =
-      solveBracketed(shortfall, lo, duration_s - lo_duration, hi, shortfall(hi), 1e-15 * hi);
+  const double slowness = solveBracketed(excess, 1.0 / hi, excess(1.0 / hi), 1.0 / lo,
+                                         lo_duration - duration_s, 1e-14 / lo, 1e-10 * duration_s);
   if (!all_feasible) return false;
-  const Travel change = travel(velocityChange(problem.v0, problem.a0, speed, problem.A, problem.J),
-                               problem.v0, problem.a0);
-  const double rest =
-      problem.distance - change.distance - restStopDistance(speed, problem.A, problem.J);
-  profile = JerkProfile(state);
-  problem.build(speed, std::max(rest, 0.0) / speed, target, profile);
+  const double speed = 1.0 / slowness;
+  const Travel change = travel(velocityChange(m_v0, m_a0, speed, m_A, m_J), m_v0, m_a0);
+  const double rest = m_distance - change.distance - restStopDistance(speed, m_A, m_J);
+  build(speed, std::max(rest, 0.0) / speed, profile);
   return true;
+}
+
+bool planToTarget(const AxisState& state, double target, const AxisLimits& limits,
+                  JerkProfile& profile) {
+  return RestTargetPlanner(state, target, limits).planFastest(profile);
+}
+
+bool planToTargetIn(const AxisState& state, double target, const AxisLimits& limits,
+                    double duration_s, JerkProfile& profile) {
+  return RestTargetPlanner(state, target, limits).planStretched(duration_s, profile);
 }
 
 }  // namespace hg

@@ -75,14 +75,44 @@ JerkProfile planStop(const AxisState& state, const AxisLimits& limits);
 /// Where the shortest stop ends, rad.
 double stopPosition(const AxisState& state, const AxisLimits& limits);
 
-/// Profile to rest at `target`: reach one velocity peak |v_p| ≤ limits.velocity, cruise, stop.
-/// Time-optimal from rest; from a moving state optimal within that family. Returns false, and the
-/// shortest stop, when the target needs motion but limits.velocity ≤ 0.
+/// Plans to rest at a target from one state, within the family "change to one velocity peak
+/// |v_p| ≤ limits.velocity, cruise at it, stop". The fastest member is time-optimal from rest and
+/// from most moving states (from an accelerating state whose target lies between its shortest
+/// stop and its natural stop, the braking is split in two). Construct once per replan: the
+/// stretched plan reuses the fastest plan's solution.
+class RestTargetPlanner {
+ public:
+  RestTargetPlanner(const AxisState& state, double target, const AxisLimits& limits);
+  RestTargetPlanner() = default;
+
+  /// The fastest profile. Returns false, and the shortest stop, when the target needs motion but
+  /// limits.velocity ≤ 0.
+  bool planFastest(JerkProfile& profile);
+  /// A profile of duration_s (≥ the fastest duration) that cruises slower. Returns false and
+  /// leaves `profile` untouched when the family has none (then the fastest one is the choice).
+  bool planStretched(double duration_s, JerkProfile& profile);
+
+ private:
+  bool needsMotion() const;
+  double displacement(double peak) const;
+  double cruiseDuration(double speed, bool& feasible) const;
+  void solveFastest();
+  void build(double peak, double cruise_s, JerkProfile& profile) const;
+
+  AxisState m_start;
+  double m_target = 0.0;
+  double m_velocity_limit = 0.0, m_A = 1.0, m_J = 1.0;
+  double m_sign = 1.0;  ///< −1: the problem is mirrored so that every peak is ≥ 0
+  double m_v0 = 0.0, m_a0 = 0.0, m_distance = 0.0;  ///< mirrored start and target − start
+  bool m_solved = false;
+  double m_peak = 0.0, m_cruise_s = 0.0;  ///< the fastest profile's peak and cruise
+};
+
+/// RestTargetPlanner(state, target, limits).planFastest(profile).
 bool planToTarget(const AxisState& state, double target, const AxisLimits& limits,
                   JerkProfile& profile);
 
-/// Profile to rest at `target` that takes duration_s (≥ the planToTarget() duration) by cruising
-/// slower. Returns false and leaves `profile` untouched when that family has no such profile.
+/// RestTargetPlanner(state, target, limits).planStretched(duration_s, profile).
 bool planToTargetIn(const AxisState& state, double target, const AxisLimits& limits,
                     double duration_s, JerkProfile& profile);
 

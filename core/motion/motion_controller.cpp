@@ -65,8 +65,8 @@ struct MotionController::Impl {
     for (int i = 0; i < dof; ++i) {
       envelope[i] = otg.velocityEnvelope(i);
       const double target = otg.target()[i];
-      direction[i] = std::max(std::abs(target - otg.position()[i]),
-                              std::abs(target - otg.stopPosition(i)));
+      direction[i] =
+          std::max(std::abs(target - otg.position()[i]), std::abs(target - otg.stopPosition(i)));
     }
     const TcpAllocation allocation =
         allocateTcpSpeed(weight, envelope, direction, otg.scaledVelocityLimits(), budget());
@@ -139,8 +139,8 @@ void MotionController::setTcpSpeedCap(double cap_mps) {
   const double cap = cap_mps > 0.0 ? cap_mps : 0.0;
   if (cap == m_impl->cap_mps) return;
   m_impl->cap_mps = cap;
-  m_impl->weight = tcpSpeedWeights(m_impl->model, m_impl->data.jacobian, m_impl->reach, cap,
-                                   m_impl->horizon_s);
+  m_impl->weight =
+      tcpSpeedWeights(m_impl->model, m_impl->data.jacobian, m_impl->reach, cap, m_impl->horizon_s);
   m_impl->otg.requestReplan();
 }
 

@@ -15,7 +15,7 @@ struct MotionSettings {
   double velocity_fraction = 0.5;          ///< share of the URDF velocity limits used by default
   double acceleration_per_velocity = 4.0;  ///< a_max = this × v_max (1/s), per joint
   double jerk_per_acceleration = 20.0;     ///< j_max = this × a_max (1/s), per joint
-  double tcp_speed_cap_mps = 0.25;  ///< ISO 10218 reduced speed while hand-guiding; ≤0: off
+  double tcp_speed_cap_mps = 0.25;       ///< ISO 10218 reduced speed while hand-guiding; ≤0: off
   double position_tolerance_rad = 1e-6;  ///< "reached" when within this of the target and at rest
 };
 

@@ -104,12 +104,14 @@ void OnlineTrajectoryGenerator::replan(const JointVector& velocity_limit) {
   m_cycles = 0;
   m_needs_replan = false;
   std::array<AxisLimits, kMaxJoints> limits;
+  std::array<RestTargetPlanner, kMaxJoints> planners;
   double slowest_s = 0.0;
   for (int i = 0; i < m_dof; ++i) {
     const double u = velocity_limit.size() == m_dof ? velocity_limit[i] : 0.0;
     limits[i] = axisLimits(i, u > 0.0 ? std::min(u, m_scale * m_limits.max_velocity[i]) : 0.0);
+    planners[i] = RestTargetPlanner(state(i), m_target[i], limits[i]);
     m_plan_start_s[i] = 0.0;
-    m_complete[i] = planToTarget(state(i), m_target[i], limits[i], m_plan[i]);
+    m_complete[i] = planners[i].planFastest(m_plan[i]);
     if (m_complete[i])
       slowest_s = std::max(slowest_s, m_plan[i].duration());
     else
@@ -118,14 +120,16 @@ void OnlineTrajectoryGenerator::replan(const JointVector& velocity_limit) {
   // Synchronise: stretch the faster joints to the slowest joint's duration.
   for (int i = 0; i < m_dof; ++i)
     if (m_complete[i] && m_plan[i].duration() < slowest_s - kSyncTolerance)
-      planToTargetIn(state(i), m_target[i], limits[i], slowest_s, m_plan[i]);
+      planners[i].planStretched(slowest_s, m_plan[i]);
   // A plan that would leave the position limits (a target jump against a fast motion) brakes
   // first; the joint replans from rest once stopped.
   for (int i = 0; i < m_dof; ++i) {
     const PositionRange range = m_plan[i].positionRange();
-    if (range.min < m_limits.lower[i] - kLimitSlack || range.max > m_limits.upper[i] + kLimitSlack) {
+    if (range.min < m_limits.lower[i] - kLimitSlack ||
+        range.max > m_limits.upper[i] + kLimitSlack) {
       m_plan[i] = planStop(state(i), limits[i]);
       m_complete[i] = false;
+      ++m_position_brakes;
     }
   }
   updateStatus();

@@ -80,8 +80,8 @@ class OnlineTrajectoryGenerator {
   double velocityEnvelope(int joint) const;
   /// Where joint i's shortest stop from the current state ends, rad.
   double stopPosition(int joint) const;
-  /// Number of cycles in which the position check made a joint brake instead of following its
-  /// plan (diagnostics).
+  /// How often a position check (at planning or in a cycle) made a joint brake instead of
+  /// following its plan to the target (diagnostics).
   long positionBrakes() const { return m_position_brakes; }
 
  private:

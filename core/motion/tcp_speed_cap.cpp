@@ -24,8 +24,8 @@ JointVector tcpReachBounds(const KinematicModel& model) {
       const KinematicModel::Frame& frame = model.frames[f];
       bound += frame.p_parent_joint.norm();
       if (frame.type == JointType::Prismatic && frame.q_index >= 0)
-        bound += std::max(std::abs(model.lower[frame.q_index]),
-                          std::abs(model.upper[frame.q_index]));
+        bound +=
+            std::max(std::abs(model.lower[frame.q_index]), std::abs(model.upper[frame.q_index]));
     }
     reach[i] = bound;
   }
@@ -76,8 +76,7 @@ TcpAllocation allocateTcpSpeed(const JointVector& weight, const JointVector& env
   };
   double top = 0.0;  // beyond this λ no limit changes
   for (int i = 0; i < dof; ++i)
-    if (weight[i] > 0.0 && direction[i] > 0.0)
-      top = std::max(top, max_velocity[i] / direction[i]);
+    if (weight[i] > 0.0 && direction[i] > 0.0) top = std::max(top, max_velocity[i] / direction[i]);
   double lambda = top;
   if (used(top) > budget_mps) {
     if (used(0.0) > budget_mps) {

@@ -21,7 +21,8 @@ const std::vector<hg::JointVector>& targets() {
   static const std::vector<hg::JointVector> list = [] {
     std::mt19937 rng(77);
     std::vector<hg::JointVector> out;
-    for (int i = 0; i < 256; ++i) out.push_back(hg::test::randomJoints(kr5().kinematics, rng, 0.05));
+    for (int i = 0; i < 256; ++i)
+      out.push_back(hg::test::randomJoints(kr5().kinematics, rng, 0.05));
     return out;
   }();
   return list;
@@ -67,7 +68,8 @@ void BM_Step_Stream(benchmark::State& state) {
   for (auto _ : state) {
     const std::size_t leg = cycle / 500;
     const double s = static_cast<double>(cycle % 500) / 500.0;
-    const hg::JointVector target = (1.0 - s) * targets()[leg & 255] + s * targets()[(leg + 1) & 255];
+    const hg::JointVector target =
+        (1.0 - s) * targets()[leg & 255] + s * targets()[(leg + 1) & 255];
     controller.setTarget(target);
     ++cycle;
     benchmark::DoNotOptimize(controller.step());

@@ -46,12 +46,14 @@ TEST(CliGuide, FollowsTheRulesOnLongRandomTracksForEveryLink) {
   std::mt19937 rng(2024);
   for (const std::string& link : kin.link_names) {
     const int frame = kin.frameIndex(link);
-    const auto track = randomTrack(data.T_base_link[frame] * Eigen::Vector3d(0.04, 0.05, 0.03),
-                                   rng, 1500);
+    const auto track =
+        randomTrack(data.T_base_link[frame] * Eigen::Vector3d(0.04, 0.05, 0.03), rng, 1500);
     std::string text;
     for (const auto& f : track)
-      text += nlohmann::json({{"t", f.t}, {"hand", {f.hand.x(), f.hand.y(), f.hand.z()}},
-                              {"hold", f.hold}, {"link", link}})
+      text += nlohmann::json({{"t", f.t},
+                              {"hand", {f.hand.x(), f.hand.y(), f.hand.z()}},
+                              {"hold", f.hold},
+                              {"link", link}})
                   .dump() +
               "\n";
     const auto file = test::writeTemp("guide/" + link + ".jsonl", text);
@@ -91,14 +93,17 @@ TEST(CliGuide, ZonesDecideWhenTheTrackNamesNoLinkAndGainScales) {
   std::string text;
   for (int i = 0; i < 30; ++i) {
     const Eigen::Vector3d hand = Eigen::AngleAxisd(0.003 * i, Eigen::Vector3d::UnitZ()) * grab;
-    text += nlohmann::json({{"t", i * 0.02}, {"hand", {hand.x(), hand.y(), hand.z()}}, {"hold", true}})
-                .dump() + "\n";
+    text +=
+        nlohmann::json({{"t", i * 0.02}, {"hand", {hand.x(), hand.y(), hand.z()}}, {"hold", true}})
+            .dump() +
+        "\n";
   }
   const auto file = test::writeTemp("guide/zones.jsonl", text);
   const std::string joints = "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0";
-  const auto full = test::runCli({"guide", "--joints", joints, "--track", file.string(), "--zones", "1.5"});
-  const auto half = test::runCli(
-      {"guide", "--joints", joints, "--track", file.string(), "--zones", "1.5", "--gain", "0.5", "--report"});
+  const auto full =
+      test::runCli({"guide", "--joints", joints, "--track", file.string(), "--zones", "1.5"});
+  const auto half = test::runCli({"guide", "--joints", joints, "--track", file.string(), "--zones",
+                                  "1.5", "--gain", "0.5", "--report"});
   ASSERT_EQ(full.status, 0) << full.err;
   ASSERT_EQ(half.status, 0) << half.err;
   const auto last_full = nlohmann::json::parse(full.lines().back());
@@ -113,9 +118,9 @@ TEST(CliGuide, ZonesDecideWhenTheTrackNamesNoLinkAndGainScales) {
 }
 
 TEST(CliGuide, BadTrackLinesNameTheFileAndLine) {
-  const auto file = test::writeTemp(
-      "guide/bad.jsonl",
-      "{\"t\": 0, \"hand\": [0, 0, 1], \"hold\": true}\n{\"t\": 0.1, \"hand\": [0, 0], \"hold\": true}\n");
+  const auto file = test::writeTemp("guide/bad.jsonl",
+                                    "{\"t\": 0, \"hand\": [0, 0, 1], \"hold\": true}\n{\"t\": 0.1, "
+                                    "\"hand\": [0, 0], \"hold\": true}\n");
   const auto r = test::runCli({"guide", "--joints", "0,0,0,0,0,0", "--track", file.string()});
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err, "handguide-cli guide: " + file.string() + ":2: hand: needs [x, y, z]\n");

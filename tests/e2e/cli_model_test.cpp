@@ -38,8 +38,8 @@ TEST(CliModelInfo, BundledKr5ReportsTheReferenceFigures) {
 }
 
 TEST(CliModelInfo, XacroWithPackageMeshes) {
-  const auto r = runCli({"model", "info",
-                         (test::resourceDir() / "robots/kr5_arc/urdf/kr5_arc.xacro").string()});
+  const auto r = runCli(
+      {"model", "info", (test::resourceDir() / "robots/kr5_arc/urdf/kr5_arc.xacro").string()});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["dof"], 6);
   const auto fake = test::dataDir() / "xacro/fake_robot_support/urdf/fake_arm.xacro";
@@ -56,7 +56,8 @@ TEST(CliModelInfo, XacroWithPackageMeshes) {
 
 TEST(CliModelInfo, MalformedModelsGetOneLineErrors) {
   const auto missing = runCli({"model", "info", "/no/such/robot.urdf"});
-  expectOneLineError(missing, "handguide-cli model info: /no/such/robot.urdf: file: file not found");
+  expectOneLineError(missing,
+                     "handguide-cli model info: /no/such/robot.urdf: file: file not found");
   const auto bad = test::writeTemp("cli/bad.urdf", "<robot name=\"x\"><link name=\"a\"></robot>");
   expectOneLineError(runCli({"model", "info", bad.string()}),
                      "handguide-cli model info: " + bad.string() + ":1: xml: malformed XML");
@@ -66,7 +67,8 @@ TEST(CliModelInfo, MalformedModelsGetOneLineErrors) {
 }
 
 TEST(CliFk, MatchesTheLibraryAndTakesALink) {
-  const auto r = runCli({"fk", test::kr5Urdf().string(), "--joints", "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0"});
+  const auto r = runCli({"fk", test::kr5Urdf().string(), "--joints",
+                         "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0"});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["link"], "tool0");

@@ -7,9 +7,9 @@
 namespace hg::test {
 
 struct CliResult {
-  int status = -1;      ///< exit status
-  std::string out;      ///< stdout
-  std::string err;      ///< stderr
+  int status = -1;  ///< exit status
+  std::string out;  ///< stdout
+  std::string err;  ///< stderr
   /// stdout split into lines.
   std::vector<std::string> lines() const;
 };

@@ -14,7 +14,9 @@ namespace hg::test {
 PushPullReference::PushPullReference(const std::string& urdf_path, const std::string& base,
                                      const std::string& tip, Eigen::VectorXd lower,
                                      Eigen::VectorXd upper)
-    : m_chain(kdlChain(urdf_path, base, tip)), m_lower(std::move(lower)), m_upper(std::move(upper)) {}
+    : m_chain(kdlChain(urdf_path, base, tip)),
+      m_lower(std::move(lower)),
+      m_upper(std::move(upper)) {}
 
 Eigen::VectorXd PushPullReference::step(const Eigen::VectorXd& q_in, const std::string& link,
                                         const Eigen::Vector3d& h_previous,
@@ -53,7 +55,8 @@ Eigen::VectorXd PushPullReference::step(const Eigen::VectorXd& q_in, const std::
     const double sine = a.dot(v0.cross(v1));
     double delta = std::acos(cosine) * (sine >= 0 ? 1.0 : -1.0);  // Eq. 3
     // Near 0 and π arccos loses precision; asin of the sine carries it there.
-    if (std::abs(cosine) > 0.99) delta = cosine > 0 ? std::asin(sine) : std::copysign(M_PI, sine) - std::asin(sine);
+    if (std::abs(cosine) > 0.99)
+      delta = cosine > 0 ? std::asin(sine) : std::copysign(M_PI, sine) - std::asin(sine);
     const double updated = std::clamp(q[j] + gain * delta, m_lower[j], m_upper[j]);
     const double applied = updated - q[j];
     q[j] = updated;
@@ -61,7 +64,8 @@ Eigen::VectorXd PushPullReference::step(const Eigen::VectorXd& q_in, const std::
     const Eigen::Quaterniond rotation(std::cos(applied / 2), std::sin(applied / 2) * a.x(),
                                       std::sin(applied / 2) * a.y(), std::sin(applied / 2) * a.z());
     const Eigen::Quaterniond vector(0, (r - s).x(), (r - s).y(), (r - s).z());
-    const Eigen::Quaterniond rotated = rotation.normalized() * vector * rotation.normalized().conjugate();
+    const Eigen::Quaterniond rotated =
+        rotation.normalized() * vector * rotation.normalized().conjugate();
     r = rotated.vec() + s;
     if ((r - h_current).norm() < 1e-9) break;
   }

@@ -1,9 +1,9 @@
 #include "tests/support/test_paths.hpp"
 
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace hg::test {
 
@@ -20,8 +20,8 @@ std::string readText(const std::filesystem::path& file) {
 }
 
 std::filesystem::path writeTemp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("handguide-tests-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("handguide-tests-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir / std::filesystem::path(name).parent_path());
   const auto file = dir / name;
   std::ofstream(file, std::ios::binary) << text;

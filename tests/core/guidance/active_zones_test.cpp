@@ -55,7 +55,8 @@ TEST_F(Kr5Zones, HandOutsideAllZones) {
 TEST_F(Kr5Zones, InflationGrowsTheZone) {
   pose(home());
   // Just outside the flange disk along the tool axis.
-  const Eigen::Vector3d outside = data.T_base_link[kin.frameIndex("tool0")] * Eigen::Vector3d(0, 0, 0.03);
+  const Eigen::Vector3d outside =
+      data.T_base_link[kin.frameIndex("tool0")] * Eigen::Vector3d(0, 0, 0.03);
   zones.setZoneFactor(1.0);
   const int before = zones.hitTest(data, outside).frame;
   zones.setZoneFactor(3.0);
@@ -71,7 +72,8 @@ TEST_F(Kr5Zones, OverlapPicksTheNearestUninflatedHull) {
   std::uniform_real_distribution<double> u(-0.6, 0.6);
   int overlaps = 0;
   for (int c = 0; c < 2000; ++c) {
-    const Eigen::Vector3d hand = data.joint_origins.col(2) + Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d hand =
+        data.joint_origins.col(2) + Eigen::Vector3d(u(rng), u(rng), u(rng));
     const ZoneHit hit = zones.hitTest(data, hand);
     if (hit.frame < 0) continue;
     int inside = 0;

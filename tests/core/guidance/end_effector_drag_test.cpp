@@ -53,7 +53,8 @@ TEST(EndEffectorDrag, PicksTheLeastChangeConfiguration) {
     // Away from singularities, where poses within tolerance pin the joints down.
     forwardKinematics(kin, data, start);
     computeJacobian(kin, data);
-    if (Eigen::JacobiSVD<Eigen::MatrixXd>(data.jacobian).singularValues().minCoeff() < 0.05) continue;
+    if (Eigen::JacobiSVD<Eigen::MatrixXd>(data.jacobian).singularValues().minCoeff() < 0.05)
+      continue;
     Eigen::VectorXd goal = start;
     for (int i = 0; i < 6; ++i) goal[i] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
     const Eigen::Isometry3d target = tipPose(kin, data, goal);
@@ -65,9 +66,8 @@ TEST(EndEffectorDrag, PicksTheLeastChangeConfiguration) {
       EndEffectorDragResult result;
       for (int frame = 0; frame < 60 && !result.reached; ++frame) result = d->step(data, target, q);
       ASSERT_TRUE(result.reached) << "case " << c << (d == &drag ? " closed" : " numeric") << " "
-                                  << result.position_error_m << " "
-                                  << result.orientation_error_rad << " q " << q.transpose()
-                                  << " start " << start.transpose();
+                                  << result.position_error_m << " " << result.orientation_error_rad
+                                  << " q " << q.transpose() << " start " << start.transpose();
       EXPECT_NEAR((Eigen::VectorXd(q) - start).lpNorm<1>(), least, 1e-5) << "case " << c;
     }
   }
@@ -87,7 +87,8 @@ TEST(EndEffectorDrag, NeverFlipsConfigurationAcrossTheWristSingularity) {
   bool damped = false;
   for (int frame = 0; frame <= 200; ++frame) {
     Eigen::Isometry3d target = start;
-    target.linear() = Eigen::AngleAxisd(-0.6 * frame / 200.0, start.linear().col(1)) * start.linear();
+    target.linear() =
+        Eigen::AngleAxisd(-0.6 * frame / 200.0, start.linear().col(1)) * start.linear();
     const auto result = drag.step(data, target, q);
     damped = damped || result.near_singularity;
     EXPECT_LE((q - previous).cwiseAbs().maxCoeff(), drag.settings().max_joint_step_rad + 1e-12);

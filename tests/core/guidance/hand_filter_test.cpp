@@ -60,9 +60,10 @@ TEST(HandFilter, OneEuroReducesJitterAtRestWithBoundedLag) {
   HandFilterSettings settings;
   settings.one_euro = true;
   const FilterFigures f = measure(settings);
-  std::printf("one-euro (min_cutoff %.1f Hz, beta %.2f): jitter at rest %.2f mm -> %.2f mm, "
-              "lag at 0.5 m/s %.1f mm\n",
-              settings.min_cutoff_hz, settings.beta, f.raw_jitter_mm, f.filtered_jitter_mm, f.lag_mm);
+  std::printf(
+      "one-euro (min_cutoff %.1f Hz, beta %.2f): jitter at rest %.2f mm -> %.2f mm, "
+      "lag at 0.5 m/s %.1f mm\n",
+      settings.min_cutoff_hz, settings.beta, f.raw_jitter_mm, f.filtered_jitter_mm, f.lag_mm);
   EXPECT_LT(f.filtered_jitter_mm, 0.5 * f.raw_jitter_mm);
   EXPECT_LT(f.lag_mm, 25.0);
   HandFilterSettings off;

@@ -85,7 +85,8 @@ TEST(LinkPushPull, HandOnTheAxisSkipsTheJoint) {
   const Eigen::Vector3d s6 = data.joint_origins.col(5), a6 = data.joint_axes.col(5);
   const Eigen::Vector3d h0 = s6 + 0.08 * a6 + 0.0005 * a6.unitOrthogonal();
   const Eigen::Vector3d h1 = h0 + 0.01 * a6.unitOrthogonal().cross(a6);
-  const LinkPushPullReport report = applyLinkPushPull(kin, data, kin.frameIndex("link_6"), h0, h1, q);
+  const LinkPushPullReport report =
+      applyLinkPushPull(kin, data, kin.frameIndex("link_6"), h0, h1, q);
   ASSERT_GE(report.steps, 2);
   EXPECT_TRUE(report.joints[0].skipped_on_axis);
   EXPECT_EQ(report.joints[0].applied_rad, 0.0);

@@ -163,8 +163,9 @@ TEST(NumericIk, UnreachableTargetReturnsBestEffort) {
 TEST(NumericIk, WrongSeedSizeIsInvalidInput) {
   const auto& kin = test::kr5().kinematics;
   KinematicData data(kin);
-  EXPECT_EQ(solveIkNumeric(kin, data, Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(3)).status,
-            IkStatus::InvalidInput);
+  EXPECT_EQ(
+      solveIkNumeric(kin, data, Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(3)).status,
+      IkStatus::InvalidInput);
 }
 
 }  // namespace

@@ -57,7 +57,8 @@ TEST(ModelLoader, Kr5LoadsWithTheReferenceFigures) {
   EXPECT_EQ(robot.kinematics.dof(), 6);
   EXPECT_TRUE(robot.model.warnings.empty());
   EXPECT_TRUE(robot.model.opw.has_value());
-  for (const char* name : {"base_link", "link_1", "link_2", "link_3", "link_4", "link_5", "link_6"}) {
+  for (const char* name :
+       {"base_link", "link_1", "link_2", "link_3", "link_4", "link_5", "link_6"}) {
     const Link& link = robot.model.links[robot.model.linkIndex(name)];
     ASSERT_EQ(link.visuals.size(), 1u) << name;
     ASSERT_EQ(link.collisions.size(), 1u) << name;
@@ -162,10 +163,11 @@ TEST(ModelLoaderErrors, MissingMeshNamesLinkUriAndFolders) {
   const std::string urdf = replaced(kGoodUrdf, "<box size=\"0.1 0.1 0.5\"/>",
                                     "<mesh filename=\"package://no_such_pkg/meshes/arm.stl\"/>");
   const std::string message = loadError(urdf);
-  EXPECT_EQ(message.rfind(":4: link 'arm' mesh: cannot find 'package://no_such_pkg/meshes/arm.stl'; "
-                          "searched package roots:",
-                          0),
-            0u)
+  EXPECT_EQ(
+      message.rfind(":4: link 'arm' mesh: cannot find 'package://no_such_pkg/meshes/arm.stl'; "
+                    "searched package roots:",
+                    0),
+      0u)
       << message;
   const std::string relative =
       replaced(kGoodUrdf, "<box size=\"0.1 0.1 0.5\"/>", "<mesh filename=\"meshes/arm.stl\"/>");
@@ -188,12 +190,13 @@ TEST(ModelLoaderErrors, EmptyAndCorruptMeshes) {
 
 TEST(ModelLoader, MillimetreMeshGetsAWarningNamingTheLink) {
   const auto mesh = test::dataDir() / "meshes/cube_mm.stl";
-  const auto file = test::writeTemp(
-      "loader/mm.urdf", replaced(kGoodUrdf, "<box size=\"0.1 0.1 0.5\"/>",
-                                 "<mesh filename=\"" + mesh.string() + "\"/>"));
+  const auto file =
+      test::writeTemp("loader/mm.urdf", replaced(kGoodUrdf, "<box size=\"0.1 0.1 0.5\"/>",
+                                                 "<mesh filename=\"" + mesh.string() + "\"/>"));
   const RobotModel model = loadRobotModel(file);
   ASSERT_EQ(model.warnings.size(), 1u);
-  EXPECT_EQ(model.warnings[0].rfind("link 'arm': mesh '" + mesh.string() + "' spans 1000 m;", 0), 0u)
+  EXPECT_EQ(model.warnings[0].rfind("link 'arm': mesh '" + mesh.string() + "' spans 1000 m;", 0),
+            0u)
       << model.warnings[0];
   // With the URDF scale the warning goes away.
   const auto scaled = test::writeTemp(

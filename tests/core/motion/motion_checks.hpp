@@ -49,8 +49,8 @@ class LimitChecker {
       if (!std::isfinite(p[i]) || !std::isfinite(v[i]) || !std::isfinite(a[i]))
         return fail("not finite", i, p[i], 0);
       if (p[i] < m_limits.lower[i] || p[i] > m_limits.upper[i])
-        return fail("position", i, p[i], p[i] < m_limits.lower[i] ? m_limits.lower[i]
-                                                                 : m_limits.upper[i]);
+        return fail("position", i, p[i],
+                    p[i] < m_limits.lower[i] ? m_limits.lower[i] : m_limits.upper[i]);
       const double vmax = m_limits.max_velocity[i], amax = m_limits.max_acceleration[i],
                    jmax = m_limits.max_jerk[i];
       if (std::abs(v[i]) > vmax * (1.0 + 1e-9)) return fail("velocity", i, v[i], vmax);
@@ -63,8 +63,8 @@ class LimitChecker {
       m_worst_velocity = std::max(m_worst_velocity, std::abs(v[i]) / vmax);
       m_worst_acceleration = std::max(m_worst_acceleration, std::abs(a[i]) / amax);
       if (m_has_previous)
-        m_worst_jerk = std::max(m_worst_jerk,
-                                std::abs(a[i] - m_previous_a[i]) / (m_cycle_s * jmax));
+        m_worst_jerk =
+            std::max(m_worst_jerk, std::abs(a[i] - m_previous_a[i]) / (m_cycle_s * jmax));
     }
     m_previous_a = a;
     m_has_previous = true;

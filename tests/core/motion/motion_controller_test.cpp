@@ -43,8 +43,8 @@ Eigen::Vector3d tcp(const KinematicModel& model, KinematicData& data, const Join
 }
 
 struct TcpRun {
-  double max_fk_mps = 0.0;        ///< max |Δp|/cycle over consecutive setpoints
-  double max_jacobian_mps = 0.0;  ///< max |J_v q̇| at the setpoints
+  double max_fk_mps = 0.0;          ///< max |Δp|/cycle over consecutive setpoints
+  double max_jacobian_mps = 0.0;    ///< max |J_v q̇| at the setpoints
   double max_reported_error = 0.0;  ///< max |tcpSpeed() − |J_v q̇||
   long steps = 0, reached = 0;
 };
@@ -70,14 +70,15 @@ TcpRun runTcp(const test::TestRobot& robot, double cap_mps, double cycle_s, int 
     auto step = [&]() {
       const MotionStatus status = controller.step();
       ++run.steps;
-      EXPECT_TRUE(checker.check(controller.position(), controller.velocity(),
-                                controller.acceleration()))
+      EXPECT_TRUE(
+          checker.check(controller.position(), controller.velocity(), controller.acceleration()))
           << checker.failure();
       const Eigen::Vector3d p = tcp(model, data, controller.position());
       run.max_fk_mps = std::max(run.max_fk_mps, (p - previous).norm() / cycle_s);
       previous = p;
       computeJacobian(model, data);
-      const double speed = (data.jacobian.topRows<3>() * Eigen::VectorXd(controller.velocity())).norm();
+      const double speed =
+          (data.jacobian.topRows<3>() * Eigen::VectorXd(controller.velocity())).norm();
       run.max_jacobian_mps = std::max(run.max_jacobian_mps, speed);
       run.max_reported_error =
           std::max(run.max_reported_error, std::abs(controller.tcpSpeed() - speed));
@@ -109,9 +110,10 @@ TEST(MotionController, TcpSpeedNeverExceedsTheCapOnTheKr5) {
   const int sequences = test::caseCount(40);
   for (double cycle_s : {0.004, 0.012}) {
     const TcpRun run = runTcp(test::kr5(), cap, cycle_s, sequences, 30, 11);
-    std::printf("[ stats    ] KR 5, cycle %.3f s, cap %.2f m/s: %ld cycles, %ld moves reached; "
-                "max TCP speed %.4f m/s (FK), %.4f m/s (Jacobian)\n",
-                cycle_s, cap, run.steps, run.reached, run.max_fk_mps, run.max_jacobian_mps);
+    std::printf(
+        "[ stats    ] KR 5, cycle %.3f s, cap %.2f m/s: %ld cycles, %ld moves reached; "
+        "max TCP speed %.4f m/s (FK), %.4f m/s (Jacobian)\n",
+        cycle_s, cap, run.steps, run.reached, run.max_fk_mps, run.max_jacobian_mps);
     // Guaranteed: ≤ cap·(1 − 1e-4) in exact arithmetic; rounding is ~1e-12.
     EXPECT_LE(run.max_fk_mps, cap * (1.0 + 1e-6));
     EXPECT_LE(run.max_jacobian_mps, cap * (1.0 + 1e-6));
@@ -150,10 +152,12 @@ TEST(MotionController, LoweringTheCapWhileMovingBrakesUnderTheNewCap) {
     controller.setTcpSpeedCap(0.25);
     // A full stop from the joint limits takes at most max(3a/j + v/a) = 0.4 s.
     for (int k = 0; k < 1500 && controller.step() != MotionStatus::Reached; ++k) {
-      ASSERT_TRUE(checker.check(controller.position(), controller.velocity(),
-                                controller.acceleration()))
+      ASSERT_TRUE(
+          checker.check(controller.position(), controller.velocity(), controller.acceleration()))
           << checker.failure();
-      if (k * settings.cycle_s > 0.45) ASSERT_LE(controller.tcpSpeed(), 0.25) << "case " << c;
+      if (k * settings.cycle_s > 0.45) {
+        ASSERT_LE(controller.tcpSpeed(), 0.25) << "case " << c;
+      }
     }
   }
 }
@@ -241,6 +245,11 @@ TEST(MotionController, DefaultLimitsAreAFractionOfTheUrdf) {
 
 TEST(MotionController, StepDoesNotAllocate) {
   const KinematicModel& model = test::kr5().kinematics;
+  {
+    const long probe = g_heap_allocations;
+    const Eigen::VectorXd heap = Eigen::VectorXd::Zero(100);
+    ASSERT_GT(g_heap_allocations, probe) << "the allocation counter is not hooked up";
+  }
   for (double cap : {0.25, 0.0}) {
     MotionSettings settings;
     settings.tcp_speed_cap_mps = cap;

@@ -51,7 +51,8 @@ double finiteUpper(const MotionLimits& limits, int i) {
 }
 
 /// A random valid target: anywhere, on a limit, or near the current target.
-JointVector randomTarget(std::mt19937& rng, const MotionLimits& limits, const JointVector& current) {
+JointVector randomTarget(std::mt19937& rng, const MotionLimits& limits,
+                         const JointVector& current) {
   const int dof = static_cast<int>(limits.lower.size());
   JointVector target(dof);
   const double kind = uniform(rng, 0.0, 1.0);
@@ -81,8 +82,8 @@ double reachBound(const OnlineTrajectoryGenerator& otg, const JointVector& targe
     const double stop_s = test::stopTimeBound(v, a, A, J);
     const double envelope = std::abs(v) + a * a / (2.0 * J);
     const double distance = std::abs(target[i] - otg.position()[i]) + envelope * stop_s;
-    const double move_s = test::restToRestTime(
-        distance, otg.velocityScale() * limits.max_velocity[i], A, J);
+    const double move_s =
+        test::restToRestTime(distance, otg.velocityScale() * limits.max_velocity[i], A, J);
     bound = std::max(bound, stop_s + move_s);
   }
   return 1.1 * bound + 3.0 * otg.cycle();
@@ -91,9 +92,9 @@ double reachBound(const OnlineTrajectoryGenerator& otg, const JointVector& targe
 double stopBound(const OnlineTrajectoryGenerator& otg) {
   double bound = 0.0;
   for (int i = 0; i < otg.dof(); ++i)
-    bound = std::max(bound, test::stopTimeBound(otg.velocity()[i], otg.acceleration()[i],
-                                                otg.limits().max_acceleration[i],
-                                                otg.limits().max_jerk[i]));
+    bound = std::max(
+        bound, test::stopTimeBound(otg.velocity()[i], otg.acceleration()[i],
+                                   otg.limits().max_acceleration[i], otg.limits().max_jerk[i]));
   return bound + 2.0 * otg.cycle();
 }
 
@@ -224,21 +225,21 @@ TEST(OnlineTrajectoryGenerator, PointToPointJointsArriveTogether) {
     }
     otg.reset(start);
     ASSERT_TRUE(otg.setTarget(target));
+    // Arrival: the first cycle on which the joint's setpoint is the target at rest.
     std::array<int, kMaxJoints> arrival{};
     arrival.fill(-1);
-    for (int k = 1; otg.step() != MotionStatus::Reached; ++k) {
+    MotionStatus status = MotionStatus::Moving;
+    for (int k = 1; status != MotionStatus::Reached; ++k) {
       ASSERT_LT(k, 100000);
+      status = otg.step();
       for (int i = 0; i < dof; ++i)
         if (arrival[i] < 0 && otg.position()[i] == target[i] && otg.velocity()[i] == 0.0)
           arrival[i] = k;
     }
-    int first = std::numeric_limits<int>::max(), last = 0;
-    for (int i = 0; i < dof; ++i) {
-      if (arrival[i] < 0) continue;  // arrived in the last step
-      first = std::min(first, arrival[i]);
-      last = std::max(last, arrival[i]);
-    }
-    if (first <= last) EXPECT_LE(last - first, 1) << "case " << c;
+    const int first = *std::min_element(arrival.begin(), arrival.begin() + dof);
+    const int last = *std::max_element(arrival.begin(), arrival.begin() + dof);
+    ASSERT_GT(first, 0);
+    EXPECT_LE(last - first, 1) << "case " << c;
   }
 }
 
@@ -260,9 +261,9 @@ TEST(OnlineTrajectoryGenerator, SingleJointMoveIsNearTimeOptimal) {
     int cycles = 0;
     while (otg.step() != MotionStatus::Reached) ASSERT_LT(++cycles, 100000);
     ++cycles;
-    const double minimum = test::restToRestTime(
-        target[joint] - start[joint], limits.max_velocity[joint], limits.max_acceleration[joint],
-        limits.max_jerk[joint]);
+    const double minimum =
+        test::restToRestTime(target[joint] - start[joint], limits.max_velocity[joint],
+                             limits.max_acceleration[joint], limits.max_jerk[joint]);
     EXPECT_LE(cycles * cycle_s, 1.05 * minimum + 2.0 * cycle_s) << "case " << c;
     EXPECT_GE(cycles * cycle_s, minimum - 1e-9) << "case " << c;
   }

@@ -3,7 +3,7 @@
   KUKA KR 5 arc, robot description bundled with HandGuide.
 
   Kinematics, limits and speeds: the figures of the ROS-Industrial kuka_kr5_support
-  package (see /work/shared/references/kr5_arc.md); joint values equal the controller's
+  package (the project's shared kr5_arc.md reference); joint values equal the controller's
   axis angles A1..A6 (in radians). Every movable axis is its child frame's z.
   Mesh geometry: authored for HandGuide by ../meshes/generate_meshes.py (metres, link frames).
   Effort limits are plausible estimates (N m), not KUKA data.

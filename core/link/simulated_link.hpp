@@ -1,0 +1,47 @@
+#pragma once
+/// The simulated KR 5: HandGuide's default robot and the reference RobotLink. Its measured state
+/// lags the command like a real arm's does: each joint follows the generator's setpoint through a
+/// second-order response (natural frequency and damping per joint, as the paper's plots show
+/// inertia filtering the commands). Runs in real time on its own thread, or stepped in tests.
+
+#include <memory>
+
+#include "core/kinematics/kinematic_model.hpp"
+#include "core/link/robot_link.hpp"
+#include "core/motion/motion_controller.hpp"
+
+namespace hg {
+
+struct SimulatedLinkSettings {
+  MotionSettings motion;              ///< generator limits and cycle (default 4 ms)
+  double natural_frequency_hz = 6.0;  ///< joint response bandwidth
+  double damping_ratio = 0.8;         ///< < 1: slight overshoot, as a real servo
+  bool real_time = true;              ///< false: nothing runs until step() is called
+  JointVector initial_joints;         ///< empty: the model's zero clamped into the limits
+};
+
+class SimulatedLink final : public RobotLink {
+ public:
+  /// The model must outlive the link.
+  SimulatedLink(const KinematicModel& model, const SimulatedLinkSettings& settings = {});
+  ~SimulatedLink() override;
+
+  bool connect(std::string& error) override;
+  void disconnect() override;
+  bool setTarget(const JointVector& target) override;
+  void requestStop() override;
+  void setVelocityScale(double scale) override;
+  void setTcpSpeedCap(double cap_mps) override;
+  bool latestState(RobotState& out) const override;
+  LinkStatus status() const override;
+  LinkStatistics statistics() const override;
+
+  /// Advances one cycle (only when settings.real_time is false). Returns the generator status.
+  MotionStatus step();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace hg
