@@ -12,15 +12,6 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;
 
-Vector6d weightedError(const Eigen::Isometry3d& target, const Eigen::Isometry3d& current,
-                       double weight) {
-  Vector6d e;
-  e.head<3>() = target.translation() - current.translation();
-  const Eigen::AngleAxisd rotation(target.linear() * current.linear().transpose());
-  e.tail<3>() = weight * rotation.angle() * rotation.axis();
-  return e;
-}
-
 }  // namespace
 
 EndEffectorDrag::EndEffectorDrag(const KinematicModel& model, std::optional<OpwSolver> opw,
@@ -57,7 +48,7 @@ EndEffectorDragResult EndEffectorDrag::step(KinematicData& data,
   JointVector step(n);
   double remaining_step = s.max_joint_step_rad;
   Eigen::Isometry3d current = tipPose(m_model, data, q);
-  Vector6d e = weightedError(T_base_target, current, s.orientation_weight_m);
+  Vector6d e = weightedPoseError(T_base_target, current, s.orientation_weight_m);
   double previous_cost = e.squaredNorm();
   bool stalled = false;
   for (int it = 0; it < s.iterations_per_frame && remaining_step > 1e-12; ++it) {
@@ -88,7 +79,7 @@ EndEffectorDragResult EndEffectorDrag::step(KinematicData& data,
     for (int i = 0; i < n; ++i)
       candidate[i] = std::clamp(candidate[i], m_model.lower[i], m_model.upper[i]);
     const Eigen::Isometry3d trial = tipPose(m_model, data, candidate);
-    const Vector6d trial_e = weightedError(T_base_target, trial, s.orientation_weight_m);
+    const Vector6d trial_e = weightedPoseError(T_base_target, trial, s.orientation_weight_m);
     if (trial_e.squaredNorm() >= previous_cost) {  // no progress: a limit, or beyond reach
       stalled = true;
       break;

@@ -39,6 +39,12 @@ struct NumericIkSettings {
 /// Position and orientation error between two poses (metres, radians).
 std::pair<double, double> poseError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
 
+/// The 6-vector [p_target − p; w·log(R_target Rᵀ)] in the base frame that IK solvers drive to
+/// zero; `orientation_weight_m` (metres per radian) mixes the two units.
+Eigen::Matrix<double, 6, 1> weightedPoseError(const Eigen::Isometry3d& target,
+                                              const Eigen::Isometry3d& current,
+                                              double orientation_weight_m);
+
 /// Levenberg–Marquardt IK with joint limits for the chain's tip. Allocation happens per call.
 IkResult solveIkNumeric(const KinematicModel& model, KinematicData& data,
                         const Eigen::Isometry3d& T_base_tip, const Eigen::VectorXd& seed,

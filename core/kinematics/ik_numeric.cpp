@@ -9,16 +9,6 @@ namespace {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-/// Weighted 6-vector error [p_target − p; w·log(R_target Rᵀ)] in the base frame.
-Vector6d weightedError(const Eigen::Isometry3d& target, const Eigen::Isometry3d& current,
-                       double orientation_weight) {
-  Vector6d e;
-  e.head<3>() = target.translation() - current.translation();
-  const Eigen::AngleAxisd rotation(target.linear() * current.linear().transpose());
-  e.tail<3>() = orientation_weight * rotation.angle() * rotation.axis();
-  return e;
-}
-
 struct Attempt {
   Eigen::VectorXd q;
   double position_error = 0, orientation_error = 0;
@@ -33,7 +23,7 @@ Attempt descend(const KinematicModel& model, KinematicData& data, const Eigen::I
   const double w = s.orientation_weight_m;
   double lambda = s.initial_damping;
   Eigen::Isometry3d current = tipPose(model, data, q);
-  Vector6d e = weightedError(target, current, w);
+  Vector6d e = weightedPoseError(target, current, w);
   double cost = e.squaredNorm();
   Eigen::MatrixXd J(6, n), A(n, n);
   Eigen::VectorXd g(n), candidate(n);
@@ -55,7 +45,7 @@ Attempt descend(const KinematicModel& model, KinematicData& data, const Eigen::I
       damped.diagonal().array() += lambda * (1.0 + A.diagonal().array());
       candidate = model.clampToLimits(q + damped.ldlt().solve(g));
       const Eigen::Isometry3d trial = tipPose(model, data, candidate);
-      const Vector6d trial_e = weightedError(target, trial, w);
+      const Vector6d trial_e = weightedPoseError(target, trial, w);
       if (trial_e.squaredNorm() < cost) {
         q = candidate;
         current = trial;
@@ -83,6 +73,15 @@ double totalChange(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 }
 
 }  // namespace
+
+Vector6d weightedPoseError(const Eigen::Isometry3d& target, const Eigen::Isometry3d& current,
+                           double orientation_weight_m) {
+  Vector6d e;
+  e.head<3>() = target.translation() - current.translation();
+  const Eigen::AngleAxisd rotation(target.linear() * current.linear().transpose());
+  e.tail<3>() = orientation_weight_m * rotation.angle() * rotation.axis();
+  return e;
+}
 
 std::pair<double, double> poseError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   const double position = (a.translation() - b.translation()).norm();

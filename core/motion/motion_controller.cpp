@@ -136,6 +136,7 @@ void MotionController::requestStop() { m_impl->otg.requestStop(); }
 void MotionController::setVelocityScale(double scale) { m_impl->otg.setVelocityScale(scale); }
 
 void MotionController::setTcpSpeedCap(double cap_mps) {
+  if (std::isnan(cap_mps)) return;  // never switch the cap off by accident
   const double cap = cap_mps > 0.0 ? cap_mps : 0.0;
   if (cap == m_impl->cap_mps) return;
   m_impl->cap_mps = cap;

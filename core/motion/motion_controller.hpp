@@ -3,6 +3,16 @@
 /// (jerk-limited, time-synchronised, always valid) plus the TCP speed cap. One instance per link,
 /// stepped once per control cycle by the link's cycle thread.
 ///
+/// Guarantees (exact arithmetic; rounding adds ~1e-12):
+/// - Every setpoint keeps the position limits, |v| ≤ max_velocity, |a| ≤ max_acceleration and
+///   |Δa| ≤ max_jerk·cycle_s, whatever the targets do (online_trajectory_generator.hpp).
+/// - TCP speed cap: the speed of the tip frame's origin along the setpoint trajectory, between
+///   setpoints too, stays ≤ (1 − 1e-4)·cap, so both |J_v·q̇| at a setpoint and
+///   |FK(q_k+1) − FK(q_k)| / cycle_s do. This holds whenever the cap was in force when the motion
+///   started from rest; after the cap is switched on or lowered during a motion, the setpoints
+///   brake under it within max_i(3·a_i/j_i + v_i/a_i) + 2 cycles. The certificate bounds the speed
+///   by Σ_i ρ_i·|q̇_i| ≥ |J_v·q̇| (tcp_speed_cap.hpp), so peaks are typically ~80 % of the cap.
+///
 /// Threading: not thread-safe. The owning link calls every method from its cycle thread, and
 /// hands targets over from other threads through its own lock-free or short-locked mailbox.
 /// No method allocates after construction.
@@ -35,7 +45,7 @@ class MotionController {
   void requestStop();
   /// Operator speed override in (0, 1]; applied with jerk-limited braking when lowered.
   void setVelocityScale(double scale);
-  /// Enables or changes the TCP speed cap (m/s; ≤0 switches it off).
+  /// Enables or changes the TCP speed cap (m/s; ≤0 switches it off, NaN is ignored).
   void setTcpSpeedCap(double cap_mps);
 
   /// Advances one cycle. Afterwards position()/velocity()/acceleration() hold the new setpoint.

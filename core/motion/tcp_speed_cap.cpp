@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/kinematics/kinematic_model.hpp"
 
@@ -74,11 +75,11 @@ TcpAllocation allocateTcpSpeed(const JointVector& weight, const JointVector& env
       if (weight[i] > 0.0) sum += weight[i] * std::max(envelope[i], limitAt(i, lambda));
     return sum;
   };
-  double top = 0.0;  // beyond this λ no limit changes
+  double top = 0.0;  // from this λ on no limit changes
   for (int i = 0; i < dof; ++i)
     if (weight[i] > 0.0 && direction[i] > 0.0) top = std::max(top, max_velocity[i] / direction[i]);
-  double lambda = top;
-  if (used(top) > budget_mps) {
+  double lambda = std::numeric_limits<double>::infinity();  // u_i = max_velocity_i
+  if (used(lambda) > budget_mps) {
     if (used(0.0) > budget_mps) {
       result.feasible = false;
       result.velocity_limit.setZero(dof);
@@ -87,7 +88,10 @@ TcpAllocation allocateTcpSpeed(const JointVector& weight, const JointVector& env
     double lo = 0.0, hi = top;
     for (int iteration = 0; iteration < 60; ++iteration) {
       const double mid = 0.5 * (lo + hi);
-      (used(mid) <= budget_mps ? lo : hi) = mid;
+      if (used(mid) <= budget_mps)
+        lo = mid;
+      else
+        hi = mid;
     }
     lambda = lo;
     result.limited = true;

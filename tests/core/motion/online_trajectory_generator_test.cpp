@@ -160,7 +160,7 @@ struct SequenceStats {
     const JointVector target = randomTarget(rng, limits, otg.target());
     if (!otg.setTarget(target)) return ::testing::AssertionFailure() << "rejected a valid target";
     ++stats.targets;
-    const bool hold_until_reached = change == changes - 1 || uniform(rng, 0.0, 1.0) < 0.1;
+    const bool hold_until_reached = change == changes - 1 || uniform(rng, 0.0, 1.0) < 0.06;
     if (hold_until_reached) {
       const double bound_s = reachBound(otg, target);
       double t = 0.0;

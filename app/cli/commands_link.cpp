@@ -1,0 +1,265 @@
+// handguide-cli rsi-sim / rsi-link: the KUKA RSI controller simulator and the RSI server, thin
+// wrappers over core/link (rsi_controller_sim.hpp, rsi_link.hpp).
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "app/cli/command.hpp"
+#include "app/cli/json_output.hpp"
+#include "app/cli/robot_loading.hpp"
+#include "core/link/rsi_controller_sim.hpp"
+#include "core/link/rsi_link.hpp"
+
+namespace hg::cli {
+namespace {
+
+constexpr double kDegPerRad = 180.0 / M_PI;
+
+struct HostPort {
+  std::string host;
+  int port = 0;
+};
+
+/// "HOST:PORT" (HOST may be empty in `optional_host` mode: ":49152").
+HostPort hostPort(const std::string& text, const std::string& option) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos)
+    throw UsageError("--" + option + " '" + text + "' must read HOST:PORT");
+  HostPort result{text.substr(0, colon), 0};
+  const double port = parseNumber(text.substr(colon + 1), "--" + option + " port");
+  if (port != std::floor(port) || port < 0 || port > 65535)
+    throw UsageError("--" + option + " port '" + text.substr(colon + 1) + "' must be 0..65535");
+  result.port = static_cast<int>(port);
+  if (result.host.empty()) result.host = "0.0.0.0";
+  return result;
+}
+
+double cycleOption(const Arguments& args) {
+  const double cycle_ms = args.number("cycle-ms").value_or(4.0);
+  if (cycle_ms != 4.0 && cycle_ms != 12.0)
+    throw UsageError("--cycle-ms must be 4 (#IPO_FAST) or 12 (#IPO), not " +
+                     std::to_string(cycle_ms));
+  return cycle_ms * 1e-3;
+}
+
+double probabilityOption(const Arguments& args, const std::string& name) {
+  const double p = args.number(name).value_or(0.0);
+  if (!(p >= 0.0 && p <= 1.0)) throw UsageError("--" + name + " must be a probability in [0, 1]");
+  return p;
+}
+
+std::uint64_t countOption(const Arguments& args, const std::string& name, double fallback) {
+  const double value = args.number(name).value_or(fallback);
+  if (!(value >= 0.0) || value != std::floor(value) || value > 1e15)
+    throw UsageError("--" + name + " must be a whole number ≥ 0");
+  return static_cast<std::uint64_t>(value);
+}
+
+nlohmann::json axesJson(const rsi::Axes& axes, double scale = 1.0) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const double value : axes) out.push_back(finiteOrNull(value * scale));
+  return out;
+}
+
+int rsiSim(const std::vector<std::string>& argv) {
+  auto options = robotOptions();
+  options.insert({"connect", "cycle-ms", "timeout", "duration", "drop", "delay-ms", "delay-every",
+                  "duplicate", "garbage", "start-joints", "seed", "sen-type",
+                  "max-correction-deg"});
+  const Arguments args(argv, options, {});
+  const HostPort target = hostPort(args.require("connect"), "connect");
+  if (target.port == 0) throw UsageError("--connect needs a port other than 0");
+
+  RsiControllerSimSettings settings;
+  settings.host = target.host;
+  settings.port = target.port;
+  settings.cycle_s = cycleOption(args);
+  settings.timeout = countOption(args, "timeout", 100);
+  settings.duration_s = args.number("duration").value_or(10.0);
+  if (!std::isfinite(settings.duration_s) || settings.duration_s < 0)
+    throw UsageError("--duration must be ≥ 0 seconds (0: until RSI stops)");
+  settings.drop_probability = probabilityOption(args, "drop");
+  settings.duplicate_probability = probabilityOption(args, "duplicate");
+  settings.garbage_probability = probabilityOption(args, "garbage");
+  settings.delay_s = args.number("delay-ms").value_or(0.0) * 1e-3;
+  settings.delay_every = countOption(args, "delay-every", settings.delay_s > 0 ? 1 : 0);
+  settings.seed = static_cast<std::uint32_t>(countOption(args, "seed", 1));
+  if (const auto type = args.value("sen-type")) settings.sen_type = *type;
+  if (const auto bound = args.number("max-correction-deg"))
+    settings.max_correction_deg.fill(*bound);
+  if (const auto start = args.numbers("start-joints", rsi::kAxisCount))
+    for (int i = 0; i < rsi::kAxisCount; ++i) settings.start_axes_rad[i] = (*start)[i];
+  if (const std::string problem = validateRsiControllerSimSettings(settings); !problem.empty())
+    throw UsageError(problem);
+
+  const LoadedRobot robot = loadRobot(args, /*load_meshes=*/false);
+  const RsiControllerSimResult result = runRsiControllerSim(settings, &robot.kinematics);
+  if (!result.error.empty()) throw std::runtime_error(result.error);
+  printJson({{"cycles", result.cycles},
+             {"answers", result.answers},
+             {"late_answers", result.late_answers},
+             {"bad_answers", result.bad_answers},
+             {"stale_answers", result.stale_answers},
+             {"injected",
+              {{"dropped", result.dropped},
+               {"delayed", result.delayed},
+               {"duplicated", result.duplicated},
+               {"garbage", result.garbage}}},
+             {"clamped_corrections", result.clamped_corrections},
+             {"stopped_on_timeout", result.stopped_on_timeout},
+             {"elapsed_s", result.elapsed_s},
+             {"start_axes_deg", axesJson(result.start_axes_deg)},
+             {"final_axes_deg", axesJson(result.final_axes_deg)},
+             {"final_axes_rad", axesJson(result.final_axes_deg, 1.0 / kDegPerRad)},
+             {"final_correction_deg", axesJson(result.final_correction_deg)},
+             {"max_axis_speed_deg_s", axesJson(result.max_axis_speed_deg_s)},
+             {"round_trip_us",
+              {{"p50", result.round_trip_p50_us},
+               {"p99", result.round_trip_p99_us},
+               {"p999", result.round_trip_p999_us},
+               {"max", result.round_trip_max_us}}}});
+  return result.stopped_on_timeout ? 3 : 0;
+}
+
+const char* stateName(LinkState state) {
+  switch (state) {
+    case LinkState::Disconnected:
+      return "disconnected";
+    case LinkState::Waiting:
+      return "waiting";
+    case LinkState::Connected:
+      return "connected";
+    case LinkState::Lost:
+      return "lost";
+    case LinkState::Fault:
+      return "fault";
+  }
+  return "fault";
+}
+
+int rsiLink(const std::vector<std::string>& argv) {
+  auto options = robotOptions();
+  options.insert({"bind", "cycle-ms", "duration", "target", "sen-type", "velocity-scale", "tcp-cap",
+                  "max-correction-deg"});
+  const Arguments args(argv, options, {});
+  const LoadedRobot robot = loadRobot(args, /*load_meshes=*/false);
+  const HostPort bind = hostPort(args.value("bind").value_or("0.0.0.0:49152"), "bind");
+
+  RsiLinkSettings settings;
+  settings.bind_address = bind.host;
+  settings.port = bind.port;
+  settings.motion.cycle_s = cycleOption(args);
+  if (const auto type = args.value("sen-type")) settings.sen_type = *type;
+  if (const auto cap = args.number("tcp-cap")) settings.motion.tcp_speed_cap_mps = *cap;
+  if (const auto bound = args.number("max-correction-deg"))
+    settings.max_correction_deg.fill(*bound);
+  if (const std::string problem = validateRsiLinkSettings(settings, robot.kinematics);
+      !problem.empty())
+    throw UsageError(problem);
+  const double duration_s = args.number("duration").value_or(10.0);
+  if (!(duration_s > 0.0) || !std::isfinite(duration_s))
+    throw UsageError("--duration must be a positive number of seconds");
+  std::optional<Eigen::VectorXd> target;
+  if (args.has("target")) {
+    target = jointsOption(args, "target", robot.kinematics);
+    if (!robot.kinematics.withinLimits(*target))
+      throw UsageError("--target lies outside the joint limits");
+  }
+
+  RsiLink link(robot.kinematics, settings);
+  if (const auto scale = args.number("velocity-scale")) link.setVelocityScale(*scale);
+  std::string error;
+  if (!link.connect(error)) throw std::runtime_error(error);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
+  bool target_sent = false;
+  std::uint64_t sessions = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // (Re)send the target after every (re)start: a new session holds at its start pose.
+    const RsiStatistics stats = link.rsiStatistics();
+    if (stats.sessions != sessions) {
+      sessions = stats.sessions;
+      target_sent = false;
+    }
+    if (target && !target_sent && link.status().state == LinkState::Connected)
+      target_sent = link.setTarget(JointVector(*target));
+  }
+  const LinkStatus status = link.status();
+  const RsiStatistics stats = link.rsiStatistics();
+  RobotState state;
+  const bool has_state = link.latestState(state);
+  rsi::Axes start{};
+  const bool has_start = link.startPose(start);
+  link.disconnect();
+  printJson({{"state", stateName(status.state)},
+             {"message", status.message},
+             {"port", bind.port},
+             {"cycles", stats.link.cycles},
+             {"late_answers", stats.link.late_answers},
+             {"bad_packets", stats.link.bad_packets},
+             {"duplicate_packets", stats.duplicate_packets},
+             {"link_losses", stats.link.link_losses},
+             {"sessions", stats.sessions},
+             {"controller_delay", stats.link.controller_delay},
+             {"clamped_corrections", stats.clamped_corrections},
+             {"clamped_targets", stats.clamped_targets},
+             {"latency_us",
+              {{"p50", stats.link.latency_p50_us},
+               {"p99", stats.link.latency_p99_us},
+               {"p999", stats.link.latency_p999_us},
+               {"max", stats.link.latency_max_us}}},
+             {"start_pose_deg", has_start ? axesJson(start) : nlohmann::json(nullptr)},
+             {"measured_rad",
+              has_state ? array(Eigen::VectorXd(state.position)) : nlohmann::json(nullptr)},
+             {"commanded_rad",
+              has_state ? array(Eigen::VectorXd(state.commanded)) : nlohmann::json(nullptr)}});
+  return 0;
+}
+
+std::vector<Command> linkCommands() {
+  return {
+      {"rsi-sim", "play a KUKA controller talking RSI to a server (JSON summary at the end)",
+       "usage: handguide-cli rsi-sim [MODEL] --connect HOST:PORT [options]\n\n"
+       "Sends a <Rob> packet (AIPos, ASPos, RIst, RSol, Delay, IPOC) every cycle to the RSI\n"
+       "server at HOST:PORT, applies the AK corrections of timely answers to its axes (absolute\n"
+       "mode: relative to the start pose) and stops RSI, like the controller, once more than\n"
+       "--timeout answers missed their cycle. Prints one JSON summary; exit status 3 when RSI\n"
+       "stopped on the timeout. MODEL (default: the bundled KR 5) gives RIst/RSol by FK.\n\n"
+       "Options:\n"
+       "  --connect HOST:PORT   the RSI server\n"
+       "  --cycle-ms 4|12       controller cycle (default 4)\n"
+       "  --timeout N           late answers tolerated (default 100)\n"
+       "  --duration S          seconds to run (default 10; 0: until RSI stops)\n"
+       "  --start-joints q1,..,q6  start axes in rad (default home 0,-90,90,0,90,0 deg)\n"
+       "  --max-correction-deg D   AXISCORR bound relative to the start (default 90)\n"
+       "  --sen-type T          expected answer Type (default ImFree)\n"
+       "  --drop P              probability that a packet is not sent\n"
+       "  --duplicate P         probability that a packet is sent twice\n"
+       "  --garbage P           probability that garbage is sent instead\n"
+       "  --delay-ms D          delay of every --delay-every'th packet (default every one)\n"
+       "  --delay-every N\n"
+       "  --seed N              fault-injection seed (default 1)\n" +
+           robotOptionsHelp(),
+       rsiSim, 60},
+      {"rsi-link", "run the RSI server for a while (optionally to a target); JSON statistics",
+       "usage: handguide-cli rsi-link [MODEL] [--bind HOST:PORT] [options]\n\n"
+       "Serves a KUKA controller (or rsi-sim) over RSI for --duration seconds; once connected\n"
+       "(and again after every reconnect) it sends --target to the motion generator. Prints the\n"
+       "link state, statistics (answer latency percentiles) and the final joints as JSON.\n\n"
+       "Options:\n"
+       "  --bind HOST:PORT      local address and UDP port (default 0.0.0.0:49152)\n"
+       "  --cycle-ms 4|12       controller cycle (default 4)\n"
+       "  --duration S          seconds to serve (default 10)\n"
+       "  --target q1,..,q6     joint target in rad\n"
+       "  --velocity-scale S    speed override (0, 1]\n"
+       "  --tcp-cap V           TCP speed cap in m/s (default 0.25; <= 0: off)\n"
+       "  --max-correction-deg D   correction window around the start pose (default 90)\n"
+       "  --sen-type T          answer Type (default ImFree)\n" +
+           robotOptionsHelp(),
+       rsiLink, 61}};
+}
+
+const CommandRegistrar registrar(linkCommands());
+
+}  // namespace
+}  // namespace hg::cli

@@ -1,0 +1,75 @@
+#pragma once
+/// The robot side of RSI, simulated: plays a KUKA controller with an ETHERNET object in
+/// absolute mode (RSI_ON(#ABSOLUTE), HOLDON=1). Every cycle it sends a `<Rob>` packet (RIst,
+/// RSol, AIPos, ASPos, Delay, IPOC and a few unknown elements), waits for the `<Sen>` answer
+/// until the next cycle is due, and applies its AK (clamped to the AXISCORR bounds) to the
+/// setpoints relative to the start pose; the actual axes follow one cycle later. An answer that
+/// misses the cycle (late, lost, wrong IPOC or type, malformed) counts late and the last
+/// correction holds; once the late count passes `timeout`, RSI stops, as on the real controller.
+///
+/// Fault injection (seeded): drop the packet, send it late, send it twice, or send garbage.
+/// Used by `handguide-cli rsi-sim` and in-process by the tests and the benchmark.
+///
+/// Threading: runRsiControllerSim() blocks the calling thread; `stop` may be set from any
+/// thread. The cycle allocates nothing.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <numbers>
+#include <string>
+
+#include "core/kinematics/kinematic_model.hpp"
+#include "core/link/rsi_protocol.hpp"
+
+namespace hg {
+
+struct RsiControllerSimSettings {
+  std::string host = "127.0.0.1";  ///< the RSI server (the PC)
+  int port = 49152;
+  double cycle_s = 0.004;       ///< 0.004 (#IPO_FAST) or 0.012 (#IPO)
+  std::uint64_t timeout = 100;  ///< late answers tolerated before RSI stops
+  double duration_s = 10.0;     ///< ≤ 0: until `stop`
+  /// Start axes A1..A6, rad (the bundled KR 5's home 0, −90, 90, 0, 90, 0°).
+  rsi::Axes start_axes_rad{0.0, -std::numbers::pi / 2, std::numbers::pi / 2,
+                           0.0, std::numbers::pi / 2,  0.0};
+  rsi::Axes max_correction_deg{90, 90, 90, 90, 90, 90};  ///< AXISCORR, relative to the start
+  std::string sen_type = "ImFree";                       ///< SENTYPE the answers must carry
+  double drop_probability = 0.0;                         ///< a packet is not sent
+  double duplicate_probability = 0.0;                    ///< a packet is sent twice
+  double garbage_probability = 0.0;  ///< garbage (random or mangled bytes) is sent instead
+  double delay_s = 0.0;              ///< every delay_every-th packet leaves this late
+  std::uint64_t delay_every = 0;     ///< 0: no delays
+  std::uint32_t seed = 1;
+};
+
+/// Empty when usable, otherwise the problem (naming the field and the value).
+std::string validateRsiControllerSimSettings(const RsiControllerSimSettings& settings);
+
+struct RsiControllerSimResult {
+  std::string error;                ///< set when the socket could not be opened (nothing ran)
+  std::uint64_t cycles = 0;         ///< packets due (sent or dropped)
+  std::uint64_t answers = 0;        ///< answers that made their cycle
+  std::uint64_t late_answers = 0;   ///< cycles without a timely valid answer (the Delay counter)
+  std::uint64_t bad_answers = 0;    ///< malformed or wrong-type answers
+  std::uint64_t stale_answers = 0;  ///< answers to an earlier cycle (arrived too late) or repeats
+  std::uint64_t dropped = 0, duplicated = 0, garbage = 0, delayed = 0;  ///< injected faults
+  std::uint64_t clamped_corrections = 0;  ///< AKs beyond max_correction_deg
+  bool stopped_on_timeout = false;        ///< RSI stopped: late_answers > timeout
+  rsi::Axes start_axes_deg{};
+  rsi::Axes final_axes_deg{};  ///< the setpoints (ASPos) when it ended
+  rsi::Axes final_correction_deg{};
+  rsi::Axes max_axis_speed_deg_s{};  ///< largest |ΔASPos| per cycle / cycle, per axis
+  double round_trip_p50_us = 0, round_trip_p99_us = 0, round_trip_p999_us = 0,
+         round_trip_max_us = 0;  ///< send → timely answer received
+  double elapsed_s = 0.0;
+};
+
+/// Runs the controller until duration_s, `stop`, or the RSI timeout. `model` (optional, 6
+/// joints) fills RIst/RSol by forward kinematics; without it they are zero. Throws LoadError
+/// when the settings are invalid.
+RsiControllerSimResult runRsiControllerSim(const RsiControllerSimSettings& settings,
+                                           const KinematicModel* model = nullptr,
+                                           const std::atomic<bool>* stop = nullptr);
+
+}  // namespace hg

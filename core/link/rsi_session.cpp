@@ -1,0 +1,185 @@
+#include "core/link/rsi_session.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/common/error.hpp"
+#include "core/link/command_mailbox.hpp"
+
+namespace hg {
+namespace {
+
+constexpr double kDegPerRad = 180.0 / M_PI;
+/// A start pose may lie this far outside the joint limits (rounding of the controller's
+/// degrees); the generator's reset clamps it in.
+constexpr double kStartTolerance_rad = 1e-6;
+/// Slack of the per-cycle step bound: two quanta of the answers' 1e-6 deg resolution.
+constexpr double kStepSlack_deg = 2e-6;
+
+const RsiLinkSettings& checked(const RsiLinkSettings& settings, const KinematicModel& model) {
+  if (const std::string problem = validateRsiLinkSettings(settings, model); !problem.empty())
+    throw LoadError("", 0, "RSI link settings", problem);
+  return settings;
+}
+
+}  // namespace
+
+RsiSession::RsiSession(const KinematicModel& model, const RsiLinkSettings& settings,
+                       CommandMailbox* mailbox)
+    : m_model(model),
+      m_settings(checked(settings, model)),
+      m_limits(MotionLimits::fromModel(model, settings.motion)),
+      m_controller(model, m_limits, settings.motion),
+      m_mailbox(mailbox) {
+  for (int i = 0; i < rsi::kAxisCount; ++i)
+    m_step_deg[i] =
+        m_limits.max_velocity[i] * kDegPerRad * settings.motion.cycle_s * (1.0 + 1e-9) +
+        kStepSlack_deg;
+  m_window_lower = m_limits.lower;
+  m_window_upper = m_limits.upper;
+  m_state.position.setZero(rsi::kAxisCount);
+  m_state.velocity.setZero(rsi::kAxisCount);
+  m_state.commanded.setZero(rsi::kAxisCount);
+}
+
+rsi::Axes RsiSession::toAxes(const JointVector& q) const {
+  rsi::Axes axes{};
+  for (int i = 0; i < rsi::kAxisCount; ++i)
+    axes[i] = m_settings.mapping.sign[i] * q[i] * kDegPerRad + m_settings.mapping.offset_deg[i];
+  return axes;
+}
+
+JointVector RsiSession::toJoints(const rsi::Axes& axes_deg) const {
+  JointVector q(rsi::kAxisCount);
+  for (int i = 0; i < rsi::kAxisCount; ++i)
+    q[i] =
+        (axes_deg[i] - m_settings.mapping.offset_deg[i]) / m_settings.mapping.sign[i] / kDegPerRad;
+  return q;
+}
+
+void RsiSession::rearm() {
+  m_started = false;
+  m_correction_deg = {};
+  m_have_ipoc = false;
+}
+
+void RsiSession::start(const rsi::Axes& start_deg) {
+  m_start_deg = start_deg;
+  m_correction_deg = {};
+  m_applied_deg = {};
+  m_has_delay = false;
+  for (int i = 0; i < rsi::kAxisCount; ++i) {
+    const double bound = m_settings.max_correction_deg[i];
+    const double sign = m_settings.mapping.sign[i], offset = m_settings.mapping.offset_deg[i];
+    const double a = (start_deg[i] - bound - offset) / sign / kDegPerRad;
+    const double b = (start_deg[i] + bound - offset) / sign / kDegPerRad;
+    m_window_lower[i] = std::max(std::min(a, b), m_limits.lower[i]);
+    m_window_upper[i] = std::min(std::max(a, b), m_limits.upper[i]);
+  }
+  m_controller.reset(toJoints(start_deg));
+  if (m_mailbox != nullptr) m_mailbox->discardPending();
+  m_state.valid = false;
+  m_started = true;
+}
+
+std::size_t RsiSession::answerHolding(std::uint64_t ipoc, std::span<char> answer) const {
+  rsi::SensorAnswer hold;
+  hold.type = m_settings.sen_type;
+  hold.correction_deg = m_started ? m_correction_deg : rsi::Axes{};
+  hold.ipoc = ipoc;
+  return rsi::formatSensorAnswer(hold, answer);
+}
+
+RsiCycle RsiSession::handle(std::string_view datagram, double stamp_s, std::span<char> answer) {
+  RsiCycle cycle;
+  const rsi::RobotPacketParse parsed = rsi::parseRobotPacket(datagram);
+  cycle.status = parsed.status;
+  if (parsed.status != rsi::ParseStatus::Ok) {
+    // Hold, and echo what IPOC can still be read (else the last one: the controller will count
+    // the answer late, which is the truth).
+    cycle.ipoc = rsi::salvageIpoc(datagram).value_or(m_last_ipoc);
+    cycle.answer_size = answerHolding(cycle.ipoc, answer);
+    return cycle;
+  }
+  const rsi::RobotPacket& packet = parsed.packet;
+  cycle.ipoc = packet.ipoc;
+  cycle.has_delay = packet.has_delay;
+  cycle.delay = packet.delay;
+  cycle.duplicate = m_have_ipoc && packet.ipoc <= m_last_ipoc;
+  if (cycle.duplicate) {  // a repeat or a reordered old packet: answer it, step nothing
+    cycle.answer_size = answerHolding(cycle.ipoc, answer);
+    return cycle;
+  }
+  m_have_ipoc = true;
+  m_last_ipoc = packet.ipoc;
+  if (!packet.has_actual && !packet.has_setpoint) {  // the KR C2 first packet: hold
+    cycle.answer_size = answerHolding(cycle.ipoc, answer);
+    return cycle;
+  }
+
+  if (!m_started) {
+    const rsi::Axes& pose = packet.has_setpoint ? packet.setpoint_deg : packet.actual_deg;
+    const JointVector q0 = toJoints(pose);
+    bool inside = true;
+    for (int i = 0; i < rsi::kAxisCount; ++i)
+      inside = inside && q0[i] >= m_limits.lower[i] - kStartTolerance_rad &&
+               q0[i] <= m_limits.upper[i] + kStartTolerance_rad;
+    if (!inside) {  // a wrong axis mapping, or the wrong robot model: never move
+      cycle.start_rejected = true;
+      cycle.answer_size = answerHolding(cycle.ipoc, answer);
+      return cycle;
+    }
+    start(pose);
+    cycle.started = true;
+  }
+
+  // Measured state: AIPos, velocity by differencing over the cycles that have passed.
+  const JointVector measured =
+      toJoints(packet.has_actual ? packet.actual_deg : packet.setpoint_deg);
+  const double cycle_s = m_settings.motion.cycle_s;
+  if (m_state.valid) {
+    const double cycles = std::max(1.0, std::round((stamp_s - m_last_stamp_s) / cycle_s));
+    m_state.velocity = (measured - m_state.position) / (cycles * cycle_s);
+  } else {
+    m_state.velocity.setZero(rsi::kAxisCount);
+  }
+  m_state.position = measured;
+  m_state.stamp_s = stamp_s;
+  m_state.valid = true;
+  m_last_stamp_s = stamp_s;
+
+  // The correction the controller applies now: our last AK, unless its Delay counter went up,
+  // i.e. it dropped our last answer and holds the one before (HOLDON). Steps are bounded from
+  // there, so the axes keep the velocity limit even when answers get lost.
+  const bool answer_missed =
+      !cycle.started && packet.has_delay && m_has_delay && packet.delay > m_last_delay;
+  if (!answer_missed) m_applied_deg = m_correction_deg;
+  m_has_delay = packet.has_delay;
+  m_last_delay = packet.delay;
+
+  if (m_mailbox != nullptr)
+    cycle.clamped_target = m_mailbox->deliver(m_controller, m_window_lower, m_window_upper);
+  cycle.motion = m_controller.step();
+
+  // AK = commanded − start pose, within the step the limits allow and the correction window.
+  const rsi::Axes commanded = toAxes(m_controller.position());
+  for (int i = 0; i < rsi::kAxisCount; ++i) {
+    const double previous = m_applied_deg[i];
+    double correction = commanded[i] - m_start_deg[i];
+    if (!std::isfinite(correction)) correction = m_correction_deg[i];
+    const double bounded =
+        std::clamp(std::clamp(correction, previous - m_step_deg[i], previous + m_step_deg[i]),
+                   -m_settings.max_correction_deg[i], m_settings.max_correction_deg[i]);
+    if (bounded != correction || correction != commanded[i] - m_start_deg[i])
+      cycle.clamped_correction = true;
+    m_correction_deg[i] = bounded;
+  }
+  rsi::Axes sent{};
+  for (int i = 0; i < rsi::kAxisCount; ++i) sent[i] = m_start_deg[i] + m_correction_deg[i];
+  m_state.commanded = toJoints(sent);
+  cycle.state = true;
+  cycle.answer_size = answerHolding(cycle.ipoc, answer);
+  return cycle;
+}
+
+}  // namespace hg

@@ -1,0 +1,153 @@
+#include "core/registration/cloud_ops.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "core/registration/kd_tree.hpp"
+
+namespace hg {
+
+long firstNonFinite(const PointCloud& cloud) {
+  for (std::size_t i = 0; i < cloud.points.size(); ++i)
+    if (!cloud.points[i].allFinite()) return static_cast<long>(i);
+  for (std::size_t i = 0; i < cloud.normals.size(); ++i)
+    if (!cloud.normals[i].allFinite()) return static_cast<long>(i);
+  return -1;
+}
+
+PointCloud cropSphere(const PointCloud& cloud, const Eigen::Vector3d& centre, double radius_m) {
+  PointCloud out;
+  const Eigen::Vector3f c = centre.cast<float>();
+  const float r2 = static_cast<float>(radius_m * radius_m);
+  const bool normals = cloud.hasNormals();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if ((cloud.points[i] - c).squaredNorm() > r2) continue;
+    out.points.push_back(cloud.points[i]);
+    if (normals) out.normals.push_back(cloud.normals[i]);
+  }
+  return out;
+}
+
+TriangleMesh cropSphere(const TriangleMesh& mesh, const Eigen::Vector3d& centre, double radius_m) {
+  TriangleMesh out;
+  const Eigen::Vector3f c = centre.cast<float>();
+  const float r2 = static_cast<float>(radius_m * radius_m);
+  std::vector<char> inside(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    inside[i] = (mesh.vertices[i] - c).squaredNorm() <= r2;
+  std::vector<std::uint32_t> remap(mesh.vertices.size(), UINT32_MAX);
+  auto use = [&](std::uint32_t v) {
+    if (remap[v] == UINT32_MAX) {
+      remap[v] = static_cast<std::uint32_t>(out.vertices.size());
+      out.vertices.push_back(mesh.vertices[v]);
+    }
+    return remap[v];
+  };
+  for (const auto& t : mesh.triangles) {
+    if (!inside[t[0]] && !inside[t[1]] && !inside[t[2]]) continue;
+    out.triangles.emplace_back(use(t[0]), use(t[1]), use(t[2]));
+  }
+  return out;
+}
+
+PointCloud voxelDownsample(const PointCloud& cloud, double voxel_m) {
+  if (!(voxel_m > 0.0) || cloud.empty()) return cloud;
+  Eigen::Vector3f lo = cloud.points.front();
+  for (const auto& p : cloud.points) lo = lo.cwiseMin(p);
+  const float inv = static_cast<float>(1.0 / voxel_m);
+  // 21 bits per axis: 2,097,152 voxels along each, far beyond any room at millimetre voxels.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f g = ((cloud.points[i] - lo) * inv).array().floor();
+    const auto x = static_cast<std::uint64_t>(std::clamp(g.x(), 0.0f, 2097151.0f));
+    const auto y = static_cast<std::uint64_t>(std::clamp(g.y(), 0.0f, 2097151.0f));
+    const auto z = static_cast<std::uint64_t>(std::clamp(g.z(), 0.0f, 2097151.0f));
+    keys[i] = {(x << 42) | (y << 21) | z, static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keys.begin(), keys.end());
+  PointCloud out;
+  const bool normals = cloud.hasNormals();
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), nsum = Eigen::Vector3d::Zero();
+    for (; j < keys.size() && keys[j].first == keys[i].first; ++j) {
+      sum += cloud.points[keys[j].second].cast<double>();
+      if (normals) {
+        // Unsigned normals: align with the run's first before summing.
+        Eigen::Vector3d n = cloud.normals[keys[j].second].cast<double>();
+        if (j > i && n.dot(cloud.normals[keys[i].second].cast<double>()) < 0.0) n = -n;
+        nsum += n;
+      }
+    }
+    out.points.push_back((sum / static_cast<double>(j - i)).cast<float>());
+    if (normals) {
+      const double len = nsum.norm();
+      out.normals.push_back(len > 1e-12 ? (nsum / len).cast<float>()
+                                        : cloud.normals[keys[i].second]);
+    }
+    i = j;
+  }
+  return out;
+}
+
+PointCloud withNormals(const PointCloud& cloud, const KdTree& tree,
+                       const NormalSettings& settings) {
+  PointCloud out;
+  out.points = cloud.points;
+  out.normals.resize(cloud.size());
+  const int k = std::clamp(settings.neighbors, 3, 64);
+  KdTree::Neighbor found[64];
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const int count = tree.knn(cloud.points[i], k, found);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int j = 0; j < count; ++j) mean += cloud.points[found[j].index].cast<double>();
+    mean /= std::max(1, count);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int j = 0; j < count; ++j) {
+      const Eigen::Vector3d d = cloud.points[found[j].index].cast<double>() - mean;
+      cov += d * d.transpose();
+    }
+    Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+    if (count >= 3) {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(cov);
+      n = eig.eigenvectors().col(0);
+    }
+    if (settings.viewpoint && n.dot(*settings.viewpoint - cloud.points[i].cast<double>()) < 0.0)
+      n = -n;
+    out.normals[i] = n.cast<float>();
+  }
+  return out;
+}
+
+double medianSpacing(const PointCloud& cloud, const KdTree& tree, int probes) {
+  if (cloud.size() < 2) return 0.0;
+  const std::size_t step =
+      std::max<std::size_t>(1, cloud.size() / static_cast<std::size_t>(probes));
+  std::vector<float> d;
+  KdTree::Neighbor found[2];
+  for (std::size_t i = 0; i < cloud.size(); i += step)
+    if (tree.knn(cloud.points[i], 2, found) == 2) d.push_back(std::sqrt(found[1].distance2));
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+Eigen::Vector3d covarianceEigenvalues(const PointCloud& cloud) {
+  if (cloud.empty()) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : cloud.points) mean += p.cast<double>();
+  mean /= static_cast<double>(cloud.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : cloud.points) {
+    const Eigen::Vector3d d = p.cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(cloud.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  return eig.eigenvalues();
+}
+
+}  // namespace hg

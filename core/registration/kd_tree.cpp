@@ -1,0 +1,164 @@
+#include "core/registration/kd_tree.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace hg {
+namespace {
+
+struct KnnHeap {
+  KdTree::Neighbor* out;
+  int k;
+  int count = 0;
+  float worst;
+
+  void push(int index, float d2) {
+    // Insertion into a sorted array: k is small (normals use 10–30).
+    int i = count < k ? count++ : k - 1;
+    while (i > 0 && out[i - 1].distance2 > d2) {
+      out[i] = out[i - 1];
+      --i;
+    }
+    out[i] = {index, d2};
+    if (count == k) worst = std::min(worst, out[k - 1].distance2);
+  }
+};
+
+}  // namespace
+
+KdTree::KdTree(const std::vector<Eigen::Vector3f>& points, int leaf_size)
+    : m_points(points), m_leaf_size(std::max(1, leaf_size)) {
+  m_index.resize(points.size());
+  std::iota(m_index.begin(), m_index.end(), 0);
+  if (points.empty()) return;
+  m_nodes.reserve(2 * points.size() / static_cast<std::size_t>(m_leaf_size) + 2);
+  buildNode(0, static_cast<int>(points.size()), 0);
+  std::vector<Eigen::Vector3f> ordered(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) ordered[i] = points[m_index[i]];
+  m_points.swap(ordered);
+}
+
+int KdTree::buildNode(int begin, int end, int depth) {
+  const int id = static_cast<int>(m_nodes.size());
+  m_nodes.emplace_back();
+  if (end - begin <= m_leaf_size || depth > 60) {
+    m_nodes[id] = {0.0f, -1, begin, end};
+    return id;
+  }
+  Eigen::Vector3f lo = m_points[m_index[begin]], hi = lo;
+  for (int i = begin + 1; i < end; ++i) {
+    lo = lo.cwiseMin(m_points[m_index[i]]);
+    hi = hi.cwiseMax(m_points[m_index[i]]);
+  }
+  int dim = 0;
+  (hi - lo).maxCoeff(&dim);
+  if (hi[dim] - lo[dim] <= 0.0f) {  // all points coincide: one leaf
+    m_nodes[id] = {0.0f, -1, begin, end};
+    return id;
+  }
+  const int mid = begin + (end - begin) / 2;
+  std::nth_element(m_index.begin() + begin, m_index.begin() + mid, m_index.begin() + end,
+                   [&](int x, int y) { return m_points[x][dim] < m_points[y][dim]; });
+  const float split = m_points[m_index[mid]][dim];
+  buildNode(begin, mid, depth + 1);
+  const int right = buildNode(mid, end, depth + 1);
+  m_nodes[id] = {split, dim, right, 0};
+  return id;
+}
+
+KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distance2) const {
+  Neighbor best{-1, max_distance2};
+  if (m_nodes.empty()) return best;
+  // Explicit stack of (node, lower bound on the squared distance to its cell).
+  struct Entry {
+    int node;
+    float bound;
+  };
+  Entry stack[128];
+  int top = 0;
+  stack[top++] = {0, 0.0f};
+  while (top > 0) {
+    const Entry entry = stack[--top];
+    if (entry.bound >= best.distance2) continue;
+    int node = entry.node;
+    for (;;) {
+      const Node& n = m_nodes[node];
+      if (n.dim < 0) {
+        for (int i = n.a; i < n.b; ++i) {
+          const float d2 = (m_points[i] - query).squaredNorm();
+          if (d2 < best.distance2) best = {i, d2};
+        }
+        break;
+      }
+      const float diff = query[n.dim] - n.split;
+      const int near_child = diff < 0.0f ? node + 1 : n.a;
+      const int far_child = diff < 0.0f ? n.a : node + 1;
+      const float bound = std::max(entry.bound, diff * diff);
+      if (bound < best.distance2 && top < 128) stack[top++] = {far_child, bound};
+      node = near_child;
+    }
+  }
+  if (best.index >= 0) best.index = m_index[best.index];
+  return best;
+}
+
+int KdTree::knn(const Eigen::Vector3f& query, int k, Neighbor* out, float max_distance2) const {
+  if (m_nodes.empty() || k <= 0) return 0;
+  KnnHeap heap{out, k, 0, max_distance2};
+  struct Entry {
+    int node;
+    float bound;
+  };
+  Entry stack[128];
+  int top = 0;
+  stack[top++] = {0, 0.0f};
+  while (top > 0) {
+    const Entry entry = stack[--top];
+    if (entry.bound >= heap.worst) continue;
+    int node = entry.node;
+    for (;;) {
+      const Node& n = m_nodes[node];
+      if (n.dim < 0) {
+        for (int i = n.a; i < n.b; ++i) {
+          const float d2 = (m_points[i] - query).squaredNorm();
+          if (d2 < heap.worst) heap.push(i, d2);
+        }
+        break;
+      }
+      const float diff = query[n.dim] - n.split;
+      const int near_child = diff < 0.0f ? node + 1 : n.a;
+      const int far_child = diff < 0.0f ? n.a : node + 1;
+      const float bound = std::max(entry.bound, diff * diff);
+      if (bound < heap.worst && top < 128) stack[top++] = {far_child, bound};
+      node = near_child;
+    }
+  }
+  for (int i = 0; i < heap.count; ++i) out[i].index = m_index[out[i].index];
+  return heap.count;
+}
+
+void KdTree::radius(const Eigen::Vector3f& query, float radius, std::vector<int>& out) const {
+  if (m_nodes.empty()) return;
+  const float r2 = radius * radius;
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    int node = stack[--top];
+    for (;;) {
+      const Node& n = m_nodes[node];
+      if (n.dim < 0) {
+        for (int i = n.a; i < n.b; ++i)
+          if ((m_points[i] - query).squaredNorm() <= r2) out.push_back(m_index[i]);
+        break;
+      }
+      const float diff = query[n.dim] - n.split;
+      const int near_child = diff < 0.0f ? node + 1 : n.a;
+      const int far_child = diff < 0.0f ? n.a : node + 1;
+      if (diff * diff <= r2 && top < 128) stack[top++] = far_child;
+      node = near_child;
+    }
+  }
+}
+
+}  // namespace hg

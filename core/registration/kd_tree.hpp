@@ -1,0 +1,51 @@
+#pragma once
+/// A static 3-D k-d tree over float points: nearest, k-nearest and radius queries. Built once,
+/// queried from any number of threads (queries are const and allocate nothing).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace hg {
+
+class KdTree {
+ public:
+  /// One query answer: the point's index in the input and its squared distance (m²).
+  struct Neighbor {
+    int index = -1;
+    float distance2 = std::numeric_limits<float>::infinity();
+  };
+
+  KdTree() = default;
+  /// Builds over a copy of `points` (indices refer to this vector).
+  explicit KdTree(const std::vector<Eigen::Vector3f>& points, int leaf_size = 10);
+
+  std::size_t size() const { return m_points.size(); }
+  bool empty() const { return m_points.empty(); }
+  /// The nearest point strictly closer than sqrt(max_distance2); index −1 when none is.
+  Neighbor nearest(const Eigen::Vector3f& query,
+                   float max_distance2 = std::numeric_limits<float>::infinity()) const;
+  /// Up to `k` nearest points into `out` (closest first); returns how many were found.
+  int knn(const Eigen::Vector3f& query, int k, Neighbor* out,
+          float max_distance2 = std::numeric_limits<float>::infinity()) const;
+  /// Indices of every point within `radius` metres (unordered), appended to `out`.
+  void radius(const Eigen::Vector3f& query, float radius, std::vector<int>& out) const;
+
+ private:
+  struct Node {
+    float split = 0.0f;
+    std::int32_t dim = -1;  ///< −1: leaf
+    std::int32_t a = 0;     ///< leaf: first point; inner: right child (left is the next node)
+    std::int32_t b = 0;     ///< leaf: one past the last point
+  };
+
+  int buildNode(int begin, int end, int depth);
+
+  std::vector<Node> m_nodes;
+  std::vector<Eigen::Vector3f> m_points;  ///< in tree order
+  std::vector<int> m_index;               ///< tree order → input index
+  int m_leaf_size = 10;
+};
+
+}  // namespace hg

@@ -1,0 +1,650 @@
+#include "core/registration/robot_registration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "core/registration/cloud_ops.hpp"
+#include "core/registration/depth_image.hpp"
+#include "core/registration/kd_tree.hpp"
+#include "core/registration/pcl_bridge.hpp"
+#include "core/registration/point_to_plane_icp.hpp"
+#include "core/registration/surface_sampling.hpp"
+
+namespace hg {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Unwinds registerRobot() when the progress sink asks to stop.
+struct Cancelled {};
+
+class Stages {
+ public:
+  Stages(std::vector<StageTime>& out, ProgressSink* progress)
+      : m_out(out), m_progress(progress), m_start(Clock::now()), m_lap(m_start) {}
+  /// Closes the running stage under `name`.
+  void lap(const char* name) {
+    const auto now = Clock::now();
+    m_out.push_back({name, std::chrono::duration<double, std::milli>(now - m_lap).count()});
+    m_lap = now;
+  }
+  double totalMs() const {
+    return std::chrono::duration<double, std::milli>(Clock::now() - m_start).count();
+  }
+  /// Reports progress; throws Cancelled when the sink says stop.
+  void check(const char* stage, std::size_t done, std::size_t total) const {
+    if (m_progress && !m_progress->update(stage, done, total)) throw Cancelled{};
+  }
+  ProgressSink* sink() const { return m_progress; }
+
+ private:
+  std::vector<StageTime>& m_out;
+  ProgressSink* m_progress;
+  Clock::time_point m_start, m_lap;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The model
+
+struct Model {
+  TriangleMesh occluder;  ///< what hides what (collision meshes when there are any), base frame
+  PointCloud samples;     ///< the posed surface, base frame, outward normals
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< bounding-box centre, base frame
+  double radius = 0.0;         ///< largest distance of the surface from the base origin
+  double half_diagonal = 0.0;  ///< of the bounding box
+};
+
+Model buildModel(const RobotModel& robot, const KinematicModel& kinematics,
+                 const Eigen::VectorXd& q, const RegistrationSettings& settings,
+                 std::size_t samples) {
+  Model model;
+  const TriangleMesh surface = posedRobotMesh(robot, kinematics, q, settings.geometry);
+  model.occluder = posedRobotMesh(robot, kinematics, q, RobotGeometry::Collision);
+  if (model.occluder.empty()) model.occluder = surface;
+  SurfaceSamplingSettings sampling;
+  sampling.samples = samples;
+  sampling.seed = settings.seed * 7919 + 17;
+  model.samples = sampleSurface(surface, sampling);
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+  for (const auto& v : surface.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+    model.radius = std::max(model.radius, static_cast<double>(v.norm()));
+  }
+  if (!surface.vertices.empty()) {
+    model.centre = (0.5f * (lo + hi)).cast<double>();
+    model.half_diagonal = 0.5 * static_cast<double>((hi - lo).norm());
+  }
+  return model;
+}
+
+/// Which model samples the headset at `head_base` (base frame) could see: facing it and not
+/// hidden by the robot itself.
+std::vector<char> visibleFrom(const Model& model, const Eigen::Vector3d& head_base) {
+  const double distance = (head_base - model.centre).norm();
+  const double fov = 2.0 * std::atan2(1.1 * model.half_diagonal, std::max(distance, 1e-3));
+  DepthImage depth(DepthCamera::lookAt(head_base, model.centre, std::min(fov, 2.6), 200));
+  depth.render(model.occluder);
+  const Eigen::Vector3f head = head_base.cast<float>();
+  std::vector<char> mask(model.samples.size(), 0);
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    const Eigen::Vector3f& p = model.samples.points[i];
+    if (model.samples.normals[i].dot(head - p) <= 0.0f) continue;
+    mask[i] = depth.visible(p, 0.015f);
+  }
+  return mask;
+}
+
+/// Facing the headset only (no occlusion test): cheap enough for every yaw of the search.
+std::vector<char> facing(const PointCloud& cloud, const Eigen::Vector3d& head_base) {
+  std::vector<char> mask(cloud.size(), 0);
+  const Eigen::Vector3f head = head_base.cast<float>();
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    mask[i] = cloud.normals[i].dot(head - cloud.points[i]) > 0.0f;
+  return mask;
+}
+
+PointCloud select(const PointCloud& cloud, const std::vector<char>& mask) {
+  PointCloud out;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!mask.empty() && !mask[i]) continue;
+    out.points.push_back(cloud.points[i]);
+    if (cloud.hasNormals()) out.normals.push_back(cloud.normals[i]);
+  }
+  return out;
+}
+
+/// At most `cap` points, evenly strided (deterministic).
+PointCloud capped(const PointCloud& cloud, std::size_t cap) {
+  if (cloud.size() <= cap || cap == 0) return cloud;
+  PointCloud out;
+  const double step = static_cast<double>(cloud.size()) / static_cast<double>(cap);
+  for (std::size_t k = 0; k < cap; ++k) {
+    const auto i = static_cast<std::size_t>(static_cast<double>(k) * step);
+    out.points.push_back(cloud.points[i]);
+    if (cloud.hasNormals()) out.normals.push_back(cloud.normals[i]);
+  }
+  return out;
+}
+
+/// The model at one pyramid level: the visible samples on a voxel grid, at most `cap` points.
+PointCloud modelLevel(const Model& model, const std::vector<char>& mask, double voxel,
+                      std::size_t cap) {
+  return capped(voxelDownsample(select(model.samples, mask), voxel), cap);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Evaluation
+
+struct Metrics {
+  double fitness = 0.0;
+  double rms_m = 0.0;
+  double overlap = 0.0;
+};
+
+/// Inlier share and closest-point RMS of `model` (base frame) posed by T against the scene.
+Metrics evaluate(const PointCloud& model, const KdTree& scene, const Eigen::Isometry3d& T,
+                 double inlier_m) {
+  Metrics m;
+  if (model.empty()) return m;
+  const Eigen::Matrix3f R = T.linear().cast<float>();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  const float limit = static_cast<float>(inlier_m * inlier_m);
+  double sum = 0.0;
+  std::size_t inliers = 0;
+  for (const auto& p : model.points) {
+    const KdTree::Neighbor nb = scene.nearest(R * p + t, limit);
+    if (nb.index < 0) continue;
+    ++inliers;
+    sum += nb.distance2;
+  }
+  m.fitness = static_cast<double>(inliers) / static_cast<double>(model.size());
+  m.rms_m = inliers ? std::sqrt(sum / static_cast<double>(inliers)) : 0.0;
+  return m;
+}
+
+double rotationAngle(const Eigen::Matrix3d& R) {
+  return std::acos(std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0));
+}
+
+bool samePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double metres, double rad) {
+  return (a.translation() - b.translation()).norm() < metres &&
+         rotationAngle(a.linear().transpose() * b.linear()) < rad;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scene preparation
+
+struct Level {
+  double voxel = 0.0;
+  PointCloud cloud;
+  KdTree tree;
+};
+
+Level makeLevel(const PointCloud& cloud, double voxel) {
+  Level level;
+  level.voxel = voxel;
+  level.cloud = voxelDownsample(cloud, voxel);
+  level.tree = KdTree(level.cloud.points);
+  return level;
+}
+
+/// The cropped scan as a cloud: meshes are sampled (area-uniform or Poisson-disk).
+PointCloud cropScene(const Scan& scene, const Eigen::Vector3d& centre, double radius,
+                     const RegistrationSettings& settings, const Stages& stages) {
+  if (!scene.isMesh()) return cropSphere(scene.cloud, centre, radius);
+  const TriangleMesh cropped = cropSphere(scene.mesh, centre, radius);
+  SurfaceSamplingSettings sampling;
+  sampling.samples = settings.scene_points > 0 ? settings.scene_points : 16000;
+  sampling.poisson_disk = settings.poisson_disk;
+  sampling.normals = false;
+  sampling.seed = settings.seed;
+  PointCloud cloud = sampleSurface(cropped, sampling, stages.sink());
+  if (cloud.empty() && !cropped.empty()) stages.check("prepare", 0, 1);  // cancelled?
+  return cropSphere(cloud, centre, radius);
+}
+
+std::string describe(const Eigen::Vector3d& p) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
+  return text;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The coarse search: a truncated "closeness" field of the scene, scored for every yaw of a ring
+// and every translation of a grid around the seed.
+
+class ClosenessField {
+ public:
+  ClosenessField(const PointCloud& scene, double cell, double kernel) : m_cell(cell) {
+    Eigen::Vector3f lo = scene.points.front(), hi = lo;
+    for (const auto& p : scene.points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const float pad = static_cast<float>(kernel + cell);
+    m_origin = lo - Eigen::Vector3f::Constant(pad);
+    const Eigen::Vector3f size = hi - lo + Eigen::Vector3f::Constant(2 * pad);
+    for (int k = 0; k < 3; ++k)
+      m_dims[k] = std::max(1, static_cast<int>(std::ceil(size[k] / cell)));
+    m_values.assign(static_cast<std::size_t>(m_dims[0]) * m_dims[1] * m_dims[2], 0);
+    const int reach = static_cast<int>(std::ceil(kernel / cell));
+    const double k2 = kernel * kernel;
+    for (const auto& p : scene.points) {
+      const Eigen::Vector3f g = (p - m_origin) / static_cast<float>(cell);
+      const int cx = static_cast<int>(g.x()), cy = static_cast<int>(g.y()),
+                cz = static_cast<int>(g.z());
+      for (int x = std::max(0, cx - reach); x <= std::min(m_dims[0] - 1, cx + reach); ++x)
+        for (int y = std::max(0, cy - reach); y <= std::min(m_dims[1] - 1, cy + reach); ++y)
+          for (int z = std::max(0, cz - reach); z <= std::min(m_dims[2] - 1, cz + reach); ++z) {
+            const Eigen::Vector3f c =
+                m_origin + Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f) * static_cast<float>(cell);
+            const double d2 = (c - p).squaredNorm();
+            if (d2 >= k2) continue;
+            // 1 − d²/τ² (an Epanechnikov kernel), as 0..255.
+            const auto v = static_cast<std::uint8_t>(255.0 * (1.0 - d2 / k2));
+            std::uint8_t& slot = m_values[index(x, y, z)];
+            slot = std::max(slot, v);
+          }
+    }
+  }
+
+  double cell() const { return m_cell; }
+  const Eigen::Vector3f& origin() const { return m_origin; }
+  int dim(int k) const { return m_dims[k]; }
+  std::size_t index(int x, int y, int z) const {
+    return (static_cast<std::size_t>(x) * m_dims[1] + y) * m_dims[2] + z;
+  }
+  std::uint8_t at(int x, int y, int z) const {
+    if (x < 0 || y < 0 || z < 0 || x >= m_dims[0] || y >= m_dims[1] || z >= m_dims[2]) return 0;
+    return m_values[index(x, y, z)];
+  }
+
+ private:
+  double m_cell;
+  Eigen::Vector3f m_origin;
+  int m_dims[3] = {1, 1, 1};
+  std::vector<std::uint8_t> m_values;
+};
+
+struct Candidate {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  double score = 0.0;
+  double yaw = 0.0;
+  int iterations = 0;
+  bool converged = false;
+  std::vector<char> mask;
+};
+
+std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
+                                    const Eigen::Isometry3d& guess,
+                                    const Eigen::Vector3d& head_world,
+                                    const RegistrationSettings& settings, const Stages& stages) {
+  const double cell = 0.04, kernel = 0.15, step = 0.1;
+  const ClosenessField field(scene, cell, kernel);
+  const PointCloud coarse_model = voxelDownsample(model.samples, 0.08);
+  const int yaws =
+      std::max(1, static_cast<int>(std::lround(360.0 / std::max(1.0, settings.yaw_step_deg))));
+  const int reach = static_cast<int>(std::floor(settings.search_extent_m / step + 1e-9));
+  const int step_cells = static_cast<int>(std::lround(step / cell));
+  const int side = 2 * reach + 1;
+  std::vector<Candidate> all;
+  std::vector<int> base;
+  std::vector<int> scores(static_cast<std::size_t>(side) * side * side);
+  for (int k = 0; k < yaws; ++k) {
+    stages.check("search", static_cast<std::size_t>(k), static_cast<std::size_t>(yaws));
+    const double yaw = 2.0 * M_PI * k / yaws;
+    Eigen::Isometry3d T = guess;
+    T.linear() =
+        guess.linear() * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d head_base = T.inverse() * head_world;
+    const PointCloud pts =
+        capped(settings.visible_only ? select(coarse_model, facing(coarse_model, head_base))
+                                     : coarse_model,
+               240);
+    if (pts.empty()) continue;
+    base.clear();
+    for (const auto& p : pts.points) {
+      const Eigen::Vector3f g = ((T.cast<float>() * p) - field.origin()) / static_cast<float>(cell);
+      base.push_back(static_cast<int>(std::floor(g.x())));
+      base.push_back(static_cast<int>(std::floor(g.y())));
+      base.push_back(static_cast<int>(std::floor(g.z())));
+    }
+    std::fill(scores.begin(), scores.end(), 0);
+    for (int a = 0; a < side; ++a)
+      for (int b = 0; b < side; ++b)
+        for (int c = 0; c < side; ++c) {
+          const int ox = (a - reach) * step_cells, oy = (b - reach) * step_cells,
+                    oz = (c - reach) * step_cells;
+          int sum = 0;
+          for (std::size_t i = 0; i < base.size(); i += 3)
+            sum += field.at(base[i] + ox, base[i + 1] + oy, base[i + 2] + oz);
+          scores[(static_cast<std::size_t>(a) * side + b) * side + c] = sum;
+        }
+    // Local maxima of this yaw's translation grid.
+    const double norm = 255.0 * static_cast<double>(pts.size());
+    for (int a = 0; a < side; ++a)
+      for (int b = 0; b < side; ++b)
+        for (int c = 0; c < side; ++c) {
+          const int s = scores[(static_cast<std::size_t>(a) * side + b) * side + c];
+          if (s == 0) continue;
+          bool peak = true;
+          for (int da = -1; da <= 1 && peak; ++da)
+            for (int db = -1; db <= 1 && peak; ++db)
+              for (int dc = -1; dc <= 1 && peak; ++dc) {
+                const int x = a + da, y = b + db, z = c + dc;
+                if ((da || db || dc) && x >= 0 && y >= 0 && z >= 0 && x < side && y < side &&
+                    z < side && scores[(static_cast<std::size_t>(x) * side + y) * side + z] > s)
+                  peak = false;
+              }
+          if (!peak) continue;
+          Candidate candidate;
+          candidate.T = T;
+          candidate.T.translation() +=
+              Eigen::Vector3d(a - reach, b - reach, c - reach) * (step_cells * cell);
+          candidate.score = s / norm;
+          candidate.yaw = yaw;
+          all.push_back(candidate);
+        }
+  }
+  std::sort(all.begin(), all.end(),
+            [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+  // Non-maximum suppression in pose space.
+  std::vector<Candidate> kept;
+  for (const auto& candidate : all) {
+    bool distinct = true;
+    for (const auto& k : kept)
+      if (samePose(candidate.T, k.T, 0.15, 25.0 * M_PI / 180.0)) {
+        distinct = false;
+        break;
+      }
+    if (distinct) kept.push_back(candidate);
+    if (static_cast<int>(kept.size()) >= std::max(1, settings.hypotheses)) break;
+  }
+  return kept;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+double methodMlsRadius(const RegistrationSettings& settings) {
+  if (settings.mls_radius_m >= 0.0) return settings.mls_radius_m;
+  return settings.method == RegistrationMethod::Paper ? 0.05 : 0.0;
+}
+
+}  // namespace
+
+Eigen::Isometry3d seedPose(const Eigen::Vector3d& base_origin, double yaw_rad) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = base_origin;
+  return T;
+}
+
+const char* methodName(RegistrationMethod method) {
+  return method == RegistrationMethod::Paper ? "paper" : "ours";
+}
+
+std::string validateRegistration(const Scan& scene, const KinematicModel& kinematics,
+                                 const Eigen::VectorXd& q, const Eigen::Isometry3d& guess,
+                                 const RegistrationSettings& settings) {
+  const std::string name = scene.file.empty() ? "the scan" : scene.file.string();
+  if (scene.pointCount() == 0) return name + " is empty: no points to register against";
+  if (scene.isMesh()) {
+    for (std::size_t i = 0; i < scene.mesh.vertices.size(); ++i)
+      if (!scene.mesh.vertices[i].allFinite())
+        return name + ": vertex " + std::to_string(i) + " of " +
+               std::to_string(scene.mesh.vertices.size()) + " is not finite (NaN or infinite)";
+  } else if (const long bad = firstNonFinite(scene.cloud); bad >= 0) {
+    return name + ": point " + std::to_string(bad) + " of " + std::to_string(scene.cloud.size()) +
+           " is not finite (NaN or infinite)";
+  }
+  if (q.size() != kinematics.dof())
+    return "expected " + std::to_string(kinematics.dof()) + " joint values, got " +
+           std::to_string(q.size());
+  if (!q.allFinite()) return "the joint values are not all finite";
+  if (!guess.matrix().allFinite()) return "the guess is not finite";
+  const Eigen::Matrix3d R = guess.linear();
+  if (!(R.transpose() * R).isIdentity(1e-3) || R.determinant() < 0.0)
+    return "the guess is not a rigid transform (its rotation is not orthonormal)";
+  if (settings.head_world && !settings.head_world->allFinite())
+    return "the head position is not finite";
+  if (settings.crop_radius_m < 0.0 || !std::isfinite(settings.crop_radius_m))
+    return "the crop radius must be positive";
+  if (!std::isfinite(settings.mls_radius_m)) return "the MLS radius must be finite";
+  if (settings.model_points < 100) return "at least 100 model points are needed";
+  return {};
+}
+
+QualityGate qualityGate(const RegistrationResult& result, const RegistrationSettings& settings) {
+  QualityGate gate;
+  char text[200];
+  if (result.status != RegistrationStatus::Ok) {
+    gate.failed = "status";
+    gate.reason = result.message;
+  } else if (!(result.fitness >= settings.min_fitness)) {
+    gate.failed = "fitness";
+    std::snprintf(text, sizeof text,
+                  "fitness %.2f is below %.2f: the model does not match the scan", result.fitness,
+                  settings.min_fitness);
+    gate.reason = text;
+  } else if (!(result.rms_mm <= settings.max_rms_mm)) {
+    gate.failed = "rms";
+    std::snprintf(text, sizeof text, "RMS %.1f mm exceeds %.1f mm", result.rms_mm,
+                  settings.max_rms_mm);
+    gate.reason = text;
+  } else if (std::isfinite(result.ambiguity) && result.ambiguity > settings.max_ambiguity) {
+    gate.failed = "ambiguity";
+    std::snprintf(text, sizeof text, "ambiguous: another pose fits %.0f%% as well (limit %.0f%%)",
+                  100.0 * result.ambiguity, 100.0 * settings.max_ambiguity);
+    gate.reason = text;
+  } else {
+    gate.accepted = true;
+  }
+  return gate;
+}
+
+RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
+                                 const KinematicModel& kinematics, const Eigen::VectorXd& q,
+                                 const Eigen::Isometry3d& guess,
+                                 const RegistrationSettings& settings, ProgressSink* progress) {
+  RegistrationResult result;
+  result.T_world_base = guess;
+  result.ambiguity = std::numeric_limits<double>::quiet_NaN();
+  Stages stages(result.time_ms, progress);
+  auto invalid = [&](const std::string& message) {
+    result.status = RegistrationStatus::InvalidInput;
+    result.message = message;
+    result.gate = qualityGate(result, settings);
+    result.total_ms = stages.totalMs();
+    return result;
+  };
+  if (std::string problem = validateRegistration(scene, kinematics, q, guess, settings);
+      !problem.empty())
+    return invalid(problem);
+  const bool paper = settings.method == RegistrationMethod::Paper;
+  const Eigen::Vector3d head_world =
+      settings.head_world ? *settings.head_world : guess * Eigen::Vector3d(2.0, 0.0, 1.6);
+  try {
+    // The model.
+    stages.check("model", 0, 1);
+    const Model model = buildModel(robot, kinematics, q, settings, settings.model_points);
+    if (model.samples.empty()) return invalid("the robot model has no surface to register");
+    const std::vector<char> visible_at_guess =
+        settings.visible_only ? visibleFrom(model, guess.inverse() * head_world)
+                              : std::vector<char>{};
+    stages.lap("model");
+
+    // The scene around the seed.
+    const double crop = settings.crop_radius_m > 0.0 ? settings.crop_radius_m
+                        : paper                      ? 2.5
+                                : model.radius + std::sqrt(3.0) * settings.search_extent_m + 0.1;
+    PointCloud cropped = cropScene(scene, guess.translation(), crop, settings, stages);
+    if (cropped.size() < 50)
+      return invalid("only " + std::to_string(cropped.size()) + " scan points lie within " +
+                     std::to_string(crop).substr(0, 4) + " m of the seed " +
+                     describe(guess.translation()) + ": is the seed near the robot?");
+    const Eigen::Vector3d spread = covarianceEigenvalues(cropped);
+    if (std::sqrt(std::max(0.0, spread[0])) < 0.02)
+      return invalid(
+          "the scan near the seed is planar (thickness " +
+          std::to_string(static_cast<int>(1000.0 * std::sqrt(std::max(0.0, spread[0])))) +
+          " mm): no robot to register against");
+    const KdTree cropped_tree(cropped.points);
+    const double spacing = medianSpacing(cropped, cropped_tree);
+    const double inlier = settings.inlier_distance_m > 0.0 ? settings.inlier_distance_m
+                                                           : std::clamp(1.5 * spacing, 0.02, 0.05);
+    result.inlier_distance_m = inlier;
+    stages.lap("prepare");
+
+    const double mls_radius = methodMlsRadius(settings);
+    PointCloud smoothed;
+    if (paper) {
+      smoothed = mls_radius > 0.0 ? mlsSmooth(cropped, {mls_radius, 2}, progress).cloud : cropped;
+      stages.check("mls", 1, 1);
+      stages.lap("mls");
+      // The paper's model cloud: the whole robot surface (as pcl_mesh_sampling makes it:
+      // 100,000 samples on a 1 cm voxel grid).
+      SurfaceSamplingSettings sampling;
+      sampling.samples = 100000;
+      sampling.seed = settings.seed;
+      const PointCloud model_cloud = voxelDownsample(
+          sampleSurface(posedRobotMesh(robot, kinematics, q, settings.geometry), sampling), 0.01);
+      stages.lap("model cloud");
+      const PclIcpResult icp = pclIcp(model_cloud, smoothed, guess, {}, progress);
+      if (icp.cancelled) throw Cancelled{};
+      stages.lap("icp");
+      result.T_world_base = icp.T_target_source;
+      result.iterations = icp.iterations;
+      result.converged = icp.converged;
+      result.hypotheses = 1;
+      result.scene_points = smoothed.size();
+      result.model_points = model_cloud.size();
+    } else {
+      // Fine level and pyramid.
+      const double fine_voxel = settings.voxel_m > 0.0 ? settings.voxel_m : 0.012;
+      PointCloud fine = voxelDownsample(cropped, fine_voxel);
+      if (mls_radius > 0.0) {
+        MlsResult mls = mlsSmooth(fine, {mls_radius, 2}, progress);
+        if (mls.cancelled) throw Cancelled{};
+        fine = std::move(mls.cloud);
+        stages.lap("mls");
+      }
+      const double voxels[3] = {0.08, 0.04, 0.02};
+      Level levels[4];
+      for (int k = 0; k < 3; ++k) levels[k] = makeLevel(fine, std::max(voxels[k], fine_voxel));
+      levels[3].voxel = fine_voxel;
+      levels[3].cloud = fine;
+      levels[3].tree = KdTree(fine.points);
+      result.scene_points = fine.size();
+      stages.lap("pyramid");
+
+      // Coarse search over yaw × translation.
+      std::vector<Candidate> candidates =
+          coarseSearch(model, levels[1].cloud, guess, head_world, settings, stages);
+      stages.lap("search");
+
+      // Coarse ICP (4 DoF) of every candidate, scored on the 4 cm level.
+      IcpSettings coarse_icp[2];
+      coarse_icp[0] = {0.25, 0.05, 0.2, 12, 1e-3, 1e-3, true};
+      coarse_icp[1] = {0.10, 0.02, 0.15, 12, 5e-4, 5e-4, true};
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        stages.check("refine", c, candidates.size());
+        Candidate& candidate = candidates[c];
+        candidate.mask = settings.visible_only
+                             ? visibleFrom(model, candidate.T.inverse() * head_world)
+                             : std::vector<char>{};
+        for (int k = 0; k < 2; ++k) {
+          const PointCloud pts =
+              modelLevel(model, candidate.mask, levels[k].voxel, k == 0 ? 300 : 700);
+          const IcpResult icp = pointToPlaneIcp(pts, levels[k].tree, levels[k].cloud.points,
+                                                candidate.T, coarse_icp[k]);
+          candidate.T = icp.T_scene_model;
+          candidate.iterations += icp.iterations;
+        }
+        const PointCloud pts = modelLevel(model, candidate.mask, levels[1].voxel, 700);
+        candidate.score = evaluate(pts, levels[1].tree, candidate.T, 0.04).fitness;
+      }
+      std::sort(candidates.begin(), candidates.end(),
+                [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+      std::vector<Candidate> finalists;
+      for (const auto& candidate : candidates) {
+        bool distinct = true;
+        for (const auto& f : finalists)
+          distinct = distinct && !samePose(candidate.T, f.T, 0.05, 5.0 * M_PI / 180.0);
+        if (distinct) finalists.push_back(candidate);
+        if (finalists.size() >= 3) break;
+      }
+      stages.lap("refine");
+
+      // Fine ICP (6 DoF) of the finalists; fitness on the finest level decides.
+      const double fine_kernel = std::max(0.008, 0.5 * spacing);
+      IcpSettings fine_icp[2];
+      fine_icp[0] = {0.05, 0.015, 0.1, 15, 1e-4, 1e-4, false};
+      fine_icp[1] = {
+          std::max(0.03, 1.5 * inlier), fine_kernel, settings.trim_fraction, 20, 1e-5, 1e-5, false};
+      double best = -1.0, second = 0.0;
+      std::vector<std::pair<Eigen::Isometry3d, double>> finals;
+      for (std::size_t c = 0; c < finalists.size(); ++c) {
+        stages.check("icp", c, finalists.size());
+        Candidate& candidate = finalists[c];
+        if (settings.visible_only)
+          candidate.mask = visibleFrom(model, candidate.T.inverse() * head_world);
+        IcpResult icp;
+        for (int k = 0; k < 2; ++k) {
+          const PointCloud pts =
+              modelLevel(model, candidate.mask, k == 0 ? 0.02 : 0.0, k == 0 ? 1500 : 4000);
+          const Level& level = levels[k == 0 ? 2 : 3];
+          icp = pointToPlaneIcp(pts, level.tree, level.cloud.points, candidate.T, fine_icp[k]);
+          candidate.T = icp.T_scene_model;
+          candidate.iterations += icp.iterations;
+        }
+        candidate.converged = icp.converged;
+        candidate.score =
+            evaluate(select(model.samples, candidate.mask), cropped_tree, candidate.T, inlier)
+                .fitness;
+        finals.emplace_back(candidate.T, candidate.score);
+      }
+      std::size_t chosen = 0;
+      for (std::size_t c = 0; c < finalists.size(); ++c)
+        if (finalists[c].score > best) {
+          best = finalists[c].score;
+          chosen = c;
+        }
+      for (std::size_t c = 0; c < finalists.size(); ++c)
+        if (c != chosen && !samePose(finalists[c].T, finalists[chosen].T, 0.03, 3.0 * M_PI / 180.0))
+          second = std::max(second, finalists[c].score);
+      stages.lap("icp");
+      if (finalists.empty()) return invalid("the search found no pose that touches the scan");
+      result.T_world_base = finalists[chosen].T;
+      result.iterations = finalists[chosen].iterations;
+      result.converged = finalists[chosen].converged;
+      result.ambiguity = best > 0.0 ? second / best : 1.0;
+      result.hypotheses = static_cast<int>(candidates.size());
+    }
+
+    // Common evaluation: the visible model against the cropped scan.
+    const std::vector<char> mask =
+        settings.visible_only ? visibleFrom(model, result.T_world_base.inverse() * head_world)
+                              : std::vector<char>{};
+    const PointCloud visible = select(model.samples, mask);
+    const Metrics metrics = evaluate(visible, cropped_tree, result.T_world_base, inlier);
+    result.fitness = metrics.fitness;
+    result.rms_mm = 1000.0 * metrics.rms_m;
+    result.overlap = evaluate(model.samples, cropped_tree, result.T_world_base, inlier).fitness;
+    if (!paper) result.model_points = visible.size();
+    (void)visible_at_guess;
+    stages.lap("evaluate");
+  } catch (const Cancelled&) {
+    result.status = RegistrationStatus::Cancelled;
+    result.message = "cancelled";
+    result.T_world_base = guess;
+  }
+  result.gate = qualityGate(result, settings);
+  result.total_ms = stages.totalMs();
+  return result;
+}
+
+}  // namespace hg

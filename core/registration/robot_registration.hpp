@@ -1,0 +1,123 @@
+#pragma once
+/// Referencing: registering the robot model, posed at its current joint values, to the headset's
+/// spatial scan, refining the user's seed guess into T_world_base (the paper's Section II-A).
+///
+/// Two pipelines share the inputs and the result:
+///  * Ours (default): crop → voxel grid (→ optional MLS) → model surface visible from the headset
+///    → exhaustive 4-DoF search (yaw ring × translation grid) on a truncated distance field →
+///    the best hypotheses refined by trimmed, robust point-to-plane ICP over a voxel pyramid →
+///    best by fitness, the runner-up's fitness kept as the ambiguity → quality gate.
+///  * Paper: crop 2.5 m → PCL MovingLeastSquares → pcl::IterativeClosestPoint (point to point)
+///    from the seed — the reference in tests and benchmarks.
+///
+/// Threading: registerRobot() runs on the calling thread and calls `progress` on it. It never
+/// throws for bad data: problems come back as RegistrationStatus::InvalidInput with a message.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/progress.hpp"
+#include "core/kinematics/kinematic_model.hpp"
+#include "core/model/robot_model.hpp"
+#include "core/registration/robot_surface.hpp"
+#include "core/registration/scan_io.hpp"
+
+namespace hg {
+
+enum class RegistrationMethod { Ours, Paper };
+
+struct RegistrationSettings {
+  RegistrationMethod method = RegistrationMethod::Ours;
+  std::uint64_t seed = 1;  ///< same seed, same result
+
+  // Scene preparation.
+  std::size_t scene_points = 16000;  ///< mesh scans: samples drawn from the cropped mesh (paper:
+                                     ///< 16,000 or 256,000); clouds are used as they are
+  bool poisson_disk = false;         ///< mesh scans: Poisson-disk instead of uniform samples
+  double crop_radius_m = 0.0;        ///< around the seed; 0: auto (ours: robot reach + search
+                                     ///< extent; paper: 2.5 m)
+  double mls_radius_m = -1.0;        ///< MLS radius; 0: no MLS; < 0: the method's default
+                                     ///< (ours: none, paper: 0.05 m)
+  double voxel_m = 0.0;              ///< finest voxel of ours; 0: auto from the scan's spacing
+
+  // The model cloud.
+  RobotGeometry geometry = RobotGeometry::Visual;
+  std::size_t model_points = 8000;            ///< samples of the posed robot surface
+  std::optional<Eigen::Vector3d> head_world;  ///< headset position while scanning; default:
+                                              ///< 2 m in front of the seed, 1.6 m above its base
+  bool visible_only = true;                   ///< keep only model surfaces the headset could see
+
+  // Robustness search (ours).
+  double search_extent_m = 0.6;  ///< translation searched around the seed, ± per axis
+  double yaw_step_deg = 10.0;    ///< coarse yaw ring over the full circle
+  int hypotheses = 12;           ///< coarse candidates refined by ICP
+
+  // Fine alignment (ours).
+  double inlier_distance_m = 0.0;  ///< fitness / RMS inlier distance; 0: auto (2.5σ or spacing)
+  double trim_fraction = 0.1;
+
+  // Quality gate.
+  double min_fitness = 0.5;     ///< inlier share of the visible model points
+  double max_rms_mm = 15.0;     ///< closest-point RMS over the inliers
+  double max_ambiguity = 0.85;  ///< runner-up fitness / best fitness (ours only)
+};
+
+/// Wall time of one stage.
+struct StageTime {
+  std::string stage;
+  double ms = 0.0;
+};
+
+/// The accept/reject verdict on a result, and which threshold failed first.
+struct QualityGate {
+  bool accepted = false;
+  std::string failed;  ///< "", "fitness", "rms", "ambiguity" or "status"
+  std::string reason;  ///< one line for the user
+};
+
+enum class RegistrationStatus { Ok, InvalidInput, Cancelled };
+
+struct RegistrationResult {
+  RegistrationStatus status = RegistrationStatus::Ok;
+  std::string message;  ///< why, when status is not Ok
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
+  double rms_mm = 0.0;     ///< closest-point RMS over inlier correspondences
+  double fitness = 0.0;    ///< inlier share of the (visible) model points
+  double overlap = 0.0;    ///< share of the whole robot surface covered by the scan
+  double ambiguity = 0.0;  ///< runner-up fitness / best fitness (distinct poses); NaN for paper
+  double inlier_distance_m = 0.0;
+  int iterations = 0;  ///< ICP iterations of the chosen hypothesis
+  bool converged = false;
+  int hypotheses = 0;            ///< poses refined by ICP
+  std::size_t scene_points = 0;  ///< scene points after preparation
+  std::size_t model_points = 0;  ///< model points used by the fine alignment
+  QualityGate gate;
+  std::vector<StageTime> time_ms;  ///< per stage, in order
+  double total_ms = 0.0;
+};
+
+/// A seed from the user's guess: base origin (world, m) and its yaw about world z (rad).
+Eigen::Isometry3d seedPose(const Eigen::Vector3d& base_origin, double yaw_rad);
+
+/// Checks the inputs without computing anything; empty when they are usable, else one line.
+std::string validateRegistration(const Scan& scene, const KinematicModel& kinematics,
+                                 const Eigen::VectorXd& q, const Eigen::Isometry3d& guess,
+                                 const RegistrationSettings& settings);
+
+/// Registers the robot at joints `q` to `scene`, starting from `guess` (T_world_base).
+RegistrationResult registerRobot(const Scan& scene, const RobotModel& model,
+                                 const KinematicModel& kinematics, const Eigen::VectorXd& q,
+                                 const Eigen::Isometry3d& guess,
+                                 const RegistrationSettings& settings = {},
+                                 ProgressSink* progress = nullptr);
+
+/// Applies the gate's thresholds to a result's metrics (also used on the paper's results).
+QualityGate qualityGate(const RegistrationResult& result, const RegistrationSettings& settings);
+
+/// Method names for the CLI and reports: "ours", "paper".
+const char* methodName(RegistrationMethod method);
+
+}  // namespace hg

@@ -1,0 +1,145 @@
+#include "core/registration/surface_sampling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+#include "core/registration/kd_tree.hpp"
+#include "core/registration/random.hpp"
+
+namespace hg {
+namespace {
+
+PointCloud uniformSamples(const TriangleMesh& mesh, std::size_t count, bool normals, Rng& rng,
+                          ProgressSink* progress, bool& cancelled) {
+  PointCloud out;
+  const std::size_t n = mesh.triangles.size();
+  std::vector<double> cdf(n);
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& t = mesh.triangles[i];
+    const Eigen::Vector3f e1 = mesh.vertices[t[1]] - mesh.vertices[t[0]];
+    const Eigen::Vector3f e2 = mesh.vertices[t[2]] - mesh.vertices[t[0]];
+    const double area = 0.5 * static_cast<double>(e1.cross(e2).norm());
+    total += std::isfinite(area) ? area : 0.0;
+    cdf[i] = total;
+  }
+  if (!(total > 0.0) || count == 0) return out;
+  out.points.resize(count);
+  if (normals) out.normals.resize(count);
+  // Stratified area-uniform sampling: sample s falls uniformly in the s-th of `count` equal
+  // slices of the cumulative area, so one linear sweep over the triangles finds them all.
+  constexpr std::size_t chunk = 1u << 15;
+  std::size_t i = 0;
+  const double slice = total / static_cast<double>(count);
+  for (std::size_t s = 0; s < count; ++s) {
+    if (progress && s % chunk == 0 && !progress->update("sample", s, count)) {
+      cancelled = true;
+      return {};
+    }
+    const double u = (static_cast<double>(s) + rng.uniform()) * slice;
+    while (i + 1 < n && cdf[i] <= u) ++i;
+    const auto& t = mesh.triangles[i];
+    const Eigen::Vector3f& a = mesh.vertices[t[0]];
+    const Eigen::Vector3f& b = mesh.vertices[t[1]];
+    const Eigen::Vector3f& c = mesh.vertices[t[2]];
+    // Uniform barycentric coordinates: fold the unit square onto the triangle.
+    float r1 = static_cast<float>(rng.uniform()), r2 = static_cast<float>(rng.uniform());
+    if (r1 + r2 > 1.0f) {
+      r1 = 1.0f - r1;
+      r2 = 1.0f - r2;
+    }
+    out.points[s] = a + r1 * (b - a) + r2 * (c - a);
+    if (normals) out.normals[s] = (b - a).cross(c - a).normalized();
+  }
+  // Shuffle, so that any prefix is itself an area-uniform sample.
+  for (std::size_t s = count - 1; s > 0; --s) {
+    const std::size_t j = rng.below(s + 1);
+    std::swap(out.points[s], out.points[j]);
+    if (normals) std::swap(out.normals[s], out.normals[j]);
+  }
+  return out;
+}
+
+/// Weighted sample elimination (Yuksel 2015, Eq. 1 with α = 8): removes the most crowded
+/// candidate until `count` remain.
+PointCloud eliminate(const PointCloud& candidates, std::size_t count, double area,
+                     ProgressSink* progress, bool& cancelled) {
+  const std::size_t n = candidates.size();
+  // r_max for a 2-D surface: hexagonal packing of `count` disks over `area` (Yuksel Eq. 5).
+  const double r_max = std::sqrt(area / (2.0 * std::sqrt(3.0) * static_cast<double>(count)));
+  const float r2 = static_cast<float>(2.0 * r_max);
+  const KdTree tree(candidates.points);
+  std::vector<std::vector<int>> neighbors(n);
+  std::vector<double> weight(n, 0.0);
+  auto w = [&](float d) { return std::pow(1.0 - std::min(1.0, d / (2.0 * r_max)), 8.0); };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (progress && i % 32768 == 0 && !progress->update("sample", i, 2 * n)) {
+      cancelled = true;
+      return {};
+    }
+    tree.radius(candidates.points[i], r2, neighbors[i]);
+    for (int j : neighbors[i])
+      if (static_cast<std::size_t>(j) != i)
+        weight[i] += w((candidates.points[i] - candidates.points[j]).norm());
+  }
+  std::vector<char> removed(n, 0);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item> heap;
+  for (std::size_t i = 0; i < n; ++i) heap.push({weight[i], static_cast<int>(i)});
+  std::size_t left = n;
+  while (left > count && !heap.empty()) {
+    const auto [wi, i] = heap.top();
+    heap.pop();
+    if (removed[i] || wi != weight[i]) continue;  // stale entry
+    removed[i] = 1;
+    --left;
+    for (int j : neighbors[i]) {
+      if (j == i || removed[j]) continue;
+      weight[j] -= w((candidates.points[i] - candidates.points[j]).norm());
+      heap.push({weight[j], j});
+    }
+  }
+  PointCloud out;
+  out.points.reserve(count);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (removed[i]) continue;
+    out.points.push_back(candidates.points[i]);
+    if (candidates.hasNormals()) out.normals.push_back(candidates.normals[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+PointCloud sampleSurface(const TriangleMesh& mesh, const SurfaceSamplingSettings& settings,
+                         ProgressSink* progress) {
+  Rng rng(settings.seed);
+  bool cancelled = false;
+  if (!settings.poisson_disk) {
+    PointCloud out =
+        uniformSamples(mesh, settings.samples, settings.normals, rng, progress, cancelled);
+    return cancelled ? PointCloud{} : out;
+  }
+  const auto candidates = static_cast<std::size_t>(
+      std::ceil(static_cast<double>(settings.samples) * std::max(1.0, settings.oversampling)));
+  PointCloud pool = uniformSamples(mesh, candidates, settings.normals, rng, progress, cancelled);
+  if (cancelled || pool.size() <= settings.samples) return pool;
+  PointCloud out = eliminate(pool, settings.samples, mesh.area(), progress, cancelled);
+  return cancelled ? PointCloud{} : out;
+}
+
+PointCloud transformed(const PointCloud& cloud, const Eigen::Isometry3d& T) {
+  PointCloud out;
+  const Eigen::Matrix3f R = T.linear().cast<float>();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  out.points.resize(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) out.points[i] = R * cloud.points[i] + t;
+  if (cloud.hasNormals()) {
+    out.normals.resize(cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i) out.normals[i] = R * cloud.normals[i];
+  }
+  return out;
+}
+
+}  // namespace hg

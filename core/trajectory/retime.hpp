@@ -1,0 +1,85 @@
+#pragma once
+/// Time parametrisation: new waypoint times, as short as the joint velocity and acceleration
+/// limits allow (and jerk, for StopAtWaypoints), with a speed override. The waypoints themselves
+/// never change. See FORMAT.md for the time laws.
+///
+/// Algorithm and guarantees (exact arithmetic; the result carries a 1e-9 relative margin):
+/// - StopAtWaypoints: each segment is the quintic rest-to-rest law, all joints synchronised on a
+///   straight joint-space line. Its duration is the closed-form minimum
+///   max_j max(1.875·|Δq_j|/v_j, √(5.774·|Δq_j|/a_j), ∛(60·|Δq_j|/j_j)), so every limit holds
+///   and no shorter duration of this law does.
+/// - Pchip: the motion passes the waypoints without stopping. Each segment's peaks are exact
+///   (hermitePeaks()); its limit ratio r = max_j max(v̂/v_j, √(â/a_j)) scales as 1/k when all
+///   durations scale by k. A fixed-point pass rescales every segment by r^0.7 until the ratios lie
+///   in [0.99, 1]; a final uniform scale by max r then makes max r = 1 exactly, so velocity and
+///   acceleration limits hold on the continuous motion, and positions never leave the interval
+///   between neighbouring waypoints (PCHIP is monotone per joint). Jerk is not limited: the
+///   acceleration may step at interior waypoints (the online generator smooths that on replay).
+///   Every segment ends up limited by some joint (ratio ≥ 0.99 unless it hit max_iterations), the
+///   local optimality condition of this family; it is not a global optimum.
+/// - Speed override p %: the 100 % durations are multiplied by 100/p, so speeds scale by p/100
+///   and accelerations by (p/100)².
+
+#include <string>
+#include <vector>
+
+#include "core/common/progress.hpp"
+#include "core/motion/motion_types.hpp"
+#include "core/trajectory/trajectory.hpp"
+
+namespace hg {
+
+struct RetimeSettings {
+  double speed_percent = 100.0;  ///< (0, 100]; 50 takes twice as long as 100
+  Interpolation interpolation = Interpolation::Pchip;  ///< time law of the result
+  double min_segment_s = 1e-3;  ///< floor for segments in which no joint moves, s
+  int max_iterations = 200;     ///< Pchip fixed-point passes
+};
+
+/// What sets a segment's duration.
+enum class LimitKind { Velocity, Acceleration, Jerk, MinDuration };
+
+/// The binding limit of one segment.
+struct SegmentLimit {
+  int joint = -1;                         ///< -1 for MinDuration
+  LimitKind kind = LimitKind::MinDuration;
+  double ratio = 0.0;  ///< peak / limit in time units (v̂/v, √(â/a), ∛(ĵ/j)); ≤ 1 is within
+};
+
+enum class RetimeStatus {
+  Ok,            ///< times assigned
+  InvalidInput,  ///< see RetimeResult::message (validateRetime())
+  Cancelled      ///< the progress sink asked to stop
+};
+
+struct RetimeResult {
+  RetimeStatus status = RetimeStatus::InvalidInput;
+  std::string message;               ///< why not Ok
+  std::vector<double> times;         ///< new t per waypoint, s (first = the old first time)
+  std::vector<SegmentLimit> limits;  ///< per segment, at the speed override
+  double duration_s = 0.0;
+  int iterations = 0;  ///< Pchip fixed-point passes used
+};
+
+/// Empty when retimeTrajectory() can run; otherwise the first problem (trajectory structure,
+/// limits of the wrong size or not positive, override outside (0, 100], fewer than 1 waypoint).
+std::string validateRetime(const Trajectory& trajectory, const MotionLimits& limits,
+                           const RetimeSettings& settings);
+
+/// Assigns new times (the trajectory is not modified; see applyTimes()).
+RetimeResult retimeTrajectory(const Trajectory& trajectory, const MotionLimits& limits,
+                              const RetimeSettings& settings = {},
+                              ProgressSink* progress = nullptr);
+
+/// The trajectory with `times` and `interpolation` (sizes must match; throws LoadError if not).
+Trajectory applyTimes(const Trajectory& trajectory, const std::vector<double>& times,
+                      Interpolation interpolation);
+
+/// Each segment's binding limit with the trajectory's own times: ratio > 1 means the segment is
+/// too fast for `limits` by that factor (jerk counts for StopAtWaypoints only).
+std::vector<SegmentLimit> segmentLimits(const Trajectory& trajectory, const MotionLimits& limits);
+
+/// "velocity", "acceleration", "jerk" or "min_duration".
+const char* limitKindName(LimitKind kind);
+
+}  // namespace hg

@@ -1,0 +1,20 @@
+#include "widgets/resource_paths.hpp"
+
+#include <cstdlib>
+
+namespace hg {
+namespace fs = std::filesystem;
+
+fs::path resourceDir() {
+  if (const char* dir = std::getenv("HANDGUIDE_RESOURCE_DIR"); dir && *dir) return fs::path(dir);
+  std::error_code ec;
+  const fs::path source = fs::path(HG_RESOURCE_DIR);
+  if (fs::exists(source / "robots", ec)) return source;
+  return fs::path(HG_INSTALLED_RESOURCE_DIR);
+}
+
+fs::path bundledKr5Urdf() { return resourceDir() / "robots/kr5_arc/urdf/kr5_arc.urdf"; }
+
+fs::path demoScanFile() { return resourceDir() / "scans/demo_cell.ply"; }
+
+}  // namespace hg

@@ -1,0 +1,370 @@
+#include "widgets/session_controller.hpp"
+
+#include <QDateTime>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "core/common/error.hpp"
+#include "core/link/simulated_link.hpp"
+#if HG_HAVE_RSI_LINK
+#include "core/link/rsi_link.hpp"
+#endif
+
+namespace hg {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr int kMaxMessages = 2000;
+constexpr std::size_t kMaxTrace = 240;
+
+QString stateName(LinkState state) {
+  switch (state) {
+    case LinkState::Disconnected: return SessionController::tr("disconnected");
+    case LinkState::Waiting: return SessionController::tr("waiting for the robot");
+    case LinkState::Connected: return SessionController::tr("connected");
+    case LinkState::Lost: return SessionController::tr("connection lost");
+    case LinkState::Fault: return SessionController::tr("fault");
+  }
+  return {};
+}
+
+bool isKr5(const std::string& name) {
+  std::string lower = name;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return lower.find("kr5") != std::string::npos;
+}
+
+}  // namespace
+
+Eigen::Isometry3d SeedPose::T_world_seed() const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = position_m;
+  T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+SessionController::SessionController(QObject* parent) : QObject(parent) {
+  m_timer.setInterval(16);
+  connect(&m_timer, &QTimer::timeout, this, &SessionController::poll);
+  m_timer.start();
+}
+
+SessionController::~SessionController() = default;
+
+bool SessionController::loadModel(const std::filesystem::path& file,
+                                  const std::vector<std::filesystem::path>& package_paths,
+                                  std::string& error) {
+  std::unique_ptr<Session> session;
+  try {
+    SessionSettings settings;
+    settings.model_file = file;
+    settings.model.packages.package_paths = package_paths;
+    settings.motion.tcp_speed_cap_mps = m_tcp_cap_mps;
+    session = std::make_unique<Session>(settings);
+  } catch (const std::exception& e) {
+    error = e.what();
+    log(Error, tr("Cannot load %1: %2").arg(QString::fromStdString(file.string()),
+                                            QString::fromStdString(error)));
+    return false;
+  }
+  const bool was_simulated = m_session && m_session->hasLink() && m_simulated;
+  const Eigen::Isometry3d T_world_base = m_session ? m_session->T_world_base()
+                                                   : Eigen::Isometry3d::Identity();
+  m_session = std::move(session);  // the old session detaches its link first
+  m_session->setT_world_base(T_world_base);
+  m_model_file = file;
+  m_measured_data = std::make_unique<KinematicData>(m_session->kinematics());
+  m_session->commandJoints(homeJoints());
+  m_link_name.clear();
+  m_simulated = false;
+  const RobotModel& model = m_session->model();
+  log(Info, tr("Loaded %1 (%2 joints) from %3")
+                .arg(QString::fromStdString(model.name))
+                .arg(m_session->kinematics().dof())
+                .arg(QString::fromStdString(file.string())));
+  for (const auto& warning : model.warnings) log(Warning, QString::fromStdString(warning));
+  updateMeasured();
+  emit modelChanged();
+  emit linkChanged();
+  if (was_simulated) {
+    std::string link_error;
+    connectSimulated(link_error);
+  }
+  return true;
+}
+
+bool SessionController::connectSimulated(std::string& error) {
+  if (!m_session) {
+    error = tr("No robot model is loaded.").toStdString();
+    return false;
+  }
+  SimulatedLinkSettings settings;
+  settings.motion = m_session->settings().motion;
+  settings.motion.tcp_speed_cap_mps = m_tcp_cap_mps;
+  settings.initial_joints = m_session->guidance().joints();
+  try {
+    auto link = std::make_unique<SimulatedLink>(m_session->kinematics(), settings);
+    if (!m_session->attachLink(std::move(link), error)) {
+      log(Error, tr("Simulated robot: %1").arg(QString::fromStdString(error)));
+      return false;
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+    log(Error, tr("Simulated robot: %1").arg(QString::fromStdString(error)));
+    return false;
+  }
+  m_session->link()->setTcpSpeedCap(m_tcp_cap_mps);
+  m_session->commandJoints(settings.initial_joints);
+  m_link_name = tr("Simulated robot");
+  m_simulated = true;
+  log(Info, tr("Connected the simulated robot."));
+  updateMeasured();
+  emit linkChanged();
+  return true;
+}
+
+bool SessionController::connectRsi(const std::string& host, int port, std::string& error) {
+  if (!m_session) {
+    error = tr("No robot model is loaded.").toStdString();
+    return false;
+  }
+#if HG_HAVE_RSI_LINK
+  RsiLinkSettings settings;
+  settings.bind_address = host;
+  settings.port = port;
+  settings.motion = m_session->settings().motion;
+  try {
+    if (!m_session->attachLink(std::make_unique<RsiLink>(m_session->kinematics(), settings),
+                               error)) {
+      log(Error, tr("KUKA RSI: %1").arg(QString::fromStdString(error)));
+      return false;
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+    log(Error, tr("KUKA RSI: %1").arg(QString::fromStdString(error)));
+    return false;
+  }
+  m_session->link()->setTcpSpeedCap(m_tcp_cap_mps);
+  m_simulated = false;
+  m_link_name = tr("KUKA RSI %1:%2").arg(QString::fromStdString(host)).arg(port);
+  log(Info, tr("Serving KUKA RSI on %1:%2.").arg(QString::fromStdString(host)).arg(port));
+  emit linkChanged();
+  return true;
+#else
+  (void)host;
+  (void)port;
+  error = tr("the KUKA RSI link is not part of this build yet; use the simulated robot (sim)")
+              .toStdString();
+  return false;
+#endif
+}
+
+void SessionController::disconnectRobot() {
+  if (!m_session || !m_session->hasLink()) return;
+  m_session->detachLink();
+  m_link_name.clear();
+  m_simulated = false;
+  m_status = LinkStatus{};
+  log(Info, tr("Disconnected the robot."));
+  updateMeasured();
+  emit linkChanged();
+}
+
+QString SessionController::linkName() const {
+  return m_session && m_session->hasLink() ? m_link_name : tr("No robot");
+}
+
+bool SessionController::loadScan(const std::filesystem::path& file, std::string& error) {
+  try {
+    m_scan = loadScanData(file);
+  } catch (const std::exception& e) {
+    error = e.what();
+    log(Error, tr("Cannot load the scan: %1").arg(QString::fromStdString(error)));
+    return false;
+  }
+  log(Info, tr("Loaded scan %1: %2 %3")
+                .arg(QString::fromStdString(file.filename().string()))
+                .arg(m_scan.points.size())
+                .arg(m_scan.isMesh() ? tr("vertices") : tr("points")));
+  emit scanChanged();
+  return true;
+}
+
+void SessionController::clearScan() {
+  m_scan = ScanData{};
+  emit scanChanged();
+}
+
+void SessionController::setScanColors(std::vector<Eigen::Vector4f> colors) {
+  if (colors.size() != m_scan.points.size()) return;
+  m_scan.colors = std::move(colors);
+  emit scanChanged();
+}
+
+JointVector SessionController::commandedJoints() const {
+  return m_session ? m_session->guidance().joints() : JointVector();
+}
+
+const std::vector<Eigen::Isometry3d>& SessionController::measuredPoses() const {
+  static const std::vector<Eigen::Isometry3d> none;
+  return m_measured_data ? m_measured_data->T_base_link : none;
+}
+
+LinkStatistics SessionController::linkStatistics() const {
+  return m_session && m_session->hasLink() ? m_session->link()->statistics() : LinkStatistics{};
+}
+
+bool SessionController::commandJoints(const JointVector& q) {
+  if (!m_session || !m_session->commandJoints(q)) return false;
+  emit targetsChanged();
+  return true;
+}
+
+JointVector SessionController::homeJoints() const {
+  if (!m_session) return {};
+  const KinematicModel& kin = m_session->kinematics();
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(kin.dof());
+  if (kin.dof() == 6 && isKr5(m_session->model().name)) {
+    q << 0, -90 * kDeg, 90 * kDeg, 0, 90 * kDeg, 0;
+    if (kin.withinLimits(q)) return q;
+  }
+  return kin.clampToLimits(Eigen::VectorXd::Zero(kin.dof()));
+}
+
+bool SessionController::home() {
+  if (!commandJoints(homeJoints())) return false;
+  log(Info, tr("Moving home."));
+  return true;
+}
+
+GuidanceOutput SessionController::handFrame(double time_s, const Eigen::Vector3d& hand_base,
+                                            bool hold, int link_frame) {
+  if (!m_session) return {};
+  const HandFrame frame{time_s, hand_base, hold, link_frame};
+  const GuidanceOutput out = m_session->handFrameInBase(frame);
+  m_trace.push_back(HandTracePoint{time_s, hand_base, out.held_frame});
+  while (m_trace.size() > kMaxTrace) m_trace.pop_front();
+  emit handFrameSent(frame);
+  emit guidanceFrame(out);
+  if (out.moved) emit targetsChanged();
+  return out;
+}
+
+EndEffectorDragResult SessionController::dragEndEffector(const Eigen::Isometry3d& T_base_target) {
+  if (!m_session) return {};
+  const EndEffectorDragResult result = m_session->dragEndEffector(T_base_target);
+  emit dragResult(result);
+  emit targetsChanged();
+  return result;
+}
+
+void SessionController::release() {
+  if (m_session) m_session->release();
+}
+
+void SessionController::stop() {
+  if (!m_session) return;
+  m_session->stop();
+  log(Warning, tr("Stop: all motion halted."));
+  emit stopped();
+}
+
+void SessionController::setMode(GuidanceMode mode) {
+  if (mode == m_mode) return;
+  release();
+  m_mode = mode;
+  emit modeChanged();
+}
+
+void SessionController::setGain(double gain) {
+  if (!m_session) return;
+  m_session->guidance().setGain(gain);
+  emit guidanceSettingsChanged();
+}
+
+void SessionController::setZoneFactor(double factor) {
+  if (!m_session) return;
+  m_session->guidance().setZoneFactor(factor);
+  emit guidanceSettingsChanged();
+}
+
+void SessionController::setFilterSettings(const HandFilterSettings& filter) {
+  if (!m_session) return;
+  m_session->guidance().setFilterSettings(filter);
+  emit guidanceSettingsChanged();
+}
+
+void SessionController::setTcpSpeedCap(double cap_mps) {
+  m_tcp_cap_mps = cap_mps;
+  if (m_session && m_session->hasLink()) m_session->link()->setTcpSpeedCap(cap_mps);
+  emit guidanceSettingsChanged();
+}
+
+const Eigen::Isometry3d& SessionController::T_world_base() const {
+  static const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  return m_session ? m_session->T_world_base() : identity;
+}
+
+void SessionController::setT_world_base(const Eigen::Isometry3d& T_world_base) {
+  if (!m_session) return;
+  m_session->setT_world_base(T_world_base);
+  emit placementChanged();
+}
+
+void SessionController::setDisplayScale(double scale) {
+  if (!(scale > 0) || !std::isfinite(scale)) return;
+  m_display_scale = scale;
+  emit placementChanged();
+}
+
+Eigen::Affine3d SessionController::T_world_display() const {
+  return Eigen::Affine3d(T_world_base().matrix()) * Eigen::Scaling(m_display_scale);
+}
+
+void SessionController::setSeed(const SeedPose& seed) {
+  m_seed = seed;
+  emit seedChanged();
+}
+
+void SessionController::log(Level level, const QString& text) {
+  const QString prefix = level == Error ? tr("error: ") : level == Warning ? tr("warning: ") : "";
+  m_messages << QDateTime::currentDateTime().toString("hh:mm:ss ") + prefix + text;
+  if (m_messages.size() > kMaxMessages) m_messages.removeFirst();
+  emit messageLogged(level, m_messages.back());
+}
+
+void SessionController::poll() {
+  if (!m_session) return;
+  const LinkState before = m_status.state;
+  updateMeasured();
+  if (m_status.state != before && m_session->hasLink()) {
+    const QString detail = m_status.message.empty()
+                               ? QString()
+                               : QStringLiteral(" (%1)").arg(QString::fromStdString(m_status.message));
+    const Level level = m_status.state == LinkState::Lost || m_status.state == LinkState::Fault
+                            ? Warning
+                            : Info;
+    log(level, tr("Robot link: %1%2").arg(stateName(m_status.state), detail));
+    emit linkChanged();
+  }
+  emit stateUpdated();
+}
+
+void SessionController::updateMeasured() {
+  if (!m_session) return;
+  const KinematicModel& kin = m_session->kinematics();
+  m_measured = m_session->guidance().joints();
+  if (RobotLink* link = m_session->link()) {
+    m_status = link->status();
+    RobotState state;
+    if (link->latestState(state) && state.valid && state.position.size() == kin.dof())
+      m_measured = state.position;
+  } else {
+    m_status = LinkStatus{};
+  }
+  forwardKinematics(kin, *m_measured_data, m_measured);
+}
+
+}  // namespace hg

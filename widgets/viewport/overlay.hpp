@@ -1,0 +1,64 @@
+#pragma once
+/// Everything the viewport draws besides the robot and the scan, built on the CPU each frame as
+/// plain data: coloured line pairs (grid, axes, zone wireframes, tracers) and instances of a few
+/// primitive solids (spheres, rings, arrows, the seed cube). The renderer only uploads and draws.
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "core/model/triangle_mesh.hpp"
+
+namespace hg {
+
+struct LineVertex {
+  Eigen::Vector3f position;
+  Eigen::Vector4f color;
+};
+
+enum class Primitive { Sphere, Cylinder, Cone, Torus, Cube };
+
+/// A unit primitive drawn at `T_world` (which scales it). Sphere: radius 1; cylinder and cone:
+/// radius 1 from z = 0 to z = 1; torus: ring radius 1 about z, tube radius kTorusTube; cube:
+/// edge 1, centred.
+struct Solid {
+  Primitive shape = Primitive::Sphere;
+  Eigen::Matrix4f T_world = Eigen::Matrix4f::Identity();
+  Eigen::Vector4f color{1, 1, 1, 1};  ///< alpha < 1: drawn translucent after the opaque pass
+};
+
+inline constexpr float kTorusTube = 0.035f;
+
+struct Overlay {
+  std::vector<LineVertex> lines;         ///< pairs, depth tested
+  std::vector<LineVertex> lines_on_top;  ///< pairs, drawn over everything
+  std::vector<Solid> solids;
+
+  void clear();
+  void line(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector4f& color,
+            bool on_top = false);
+  /// A shaft and a cone from `from` to `to`.
+  void arrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double radius,
+             const Eigen::Vector4f& color);
+  void sphere(const Eigen::Vector3d& center, double radius, const Eigen::Vector4f& color);
+  /// A ring of `radius` about `axis` through `center`; the tube scales with the radius.
+  void ring(const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double radius,
+            const Eigen::Vector4f& color);
+  void box(const Eigen::Affine3d& T_world_box, const Eigen::Vector4f& color);
+};
+
+/// A square grid in the world xy plane (z = 0), with the x and y axes brighter.
+void addGrid(Overlay& overlay, double half_size_m, double step_m);
+/// An RGB axis triad (x red, y green, z blue) drawn as arrows.
+void addAxes(Overlay& overlay, const Eigen::Isometry3d& T_world_frame, double length_m);
+/// The edges of a box of `size` centred on `T_world_box`.
+void addWireBox(Overlay& overlay, const Eigen::Affine3d& T_world_box, const Eigen::Vector3d& size,
+                const Eigen::Vector4f& color);
+/// A hull's edges, inflated by `factor` about `centroid` (both in the link frame).
+void addHullWireframe(Overlay& overlay, const TriangleMesh& hull, const Eigen::Vector3d& centroid,
+                      double factor, const Eigen::Affine3d& T_world_link,
+                      const Eigen::Vector4f& color);
+
+/// Unit primitive meshes (see Solid), tessellated once.
+TriangleMesh makeUnitPrimitive(Primitive shape);
+
+}  // namespace hg

@@ -1,0 +1,91 @@
+#pragma once
+/// The viewport's OpenGL renderer. GLSL 330 core or 300 es shaders through
+/// QOpenGLExtraFunctions, so it runs on desktop GL ≥ 3.3, GLES 3 and Mesa llvmpipe alike.
+/// The robot's visual meshes are uploaded once per model, one buffer per link geometry; a joint
+/// update changes only the per-draw transforms. Every method needs the widget's context current.
+
+#include <QOpenGLExtraFunctions>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/kinematics/kinematic_model.hpp"
+#include "core/model/robot_model.hpp"
+#include "widgets/scan_data.hpp"
+#include "widgets/viewport/overlay.hpp"
+
+namespace hg {
+
+/// One frame's view and state.
+struct RenderInput {
+  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d projection = Eigen::Matrix4d::Identity();
+  int width_px = 1, height_px = 1;  ///< device pixels
+  const std::vector<Eigen::Isometry3d>* T_base_link = nullptr;  ///< per frame; null: no robot
+  Eigen::Affine3d T_world_display = Eigen::Affine3d::Identity();
+  int highlight_frame = -1;  ///< drawn yellow (the held link)
+  int hover_frame = -1;      ///< drawn lighter (under the pointer)
+  bool show_scan = true;
+  float point_size_px = 2.0f;
+  const Overlay* overlay = nullptr;
+  Eigen::Vector4f background{0.17f, 0.18f, 0.2f, 1.0f};
+};
+
+class SceneRenderer : protected QOpenGLExtraFunctions {
+ public:
+  SceneRenderer();
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  /// Compiles the shaders and uploads the primitives. False with `error` when GL is unusable.
+  bool initialize(std::string& error);
+  bool initialized() const { return m_mesh_program != 0; }
+  /// Frees every GL object.
+  void destroy();
+  /// Uploads the model's visual meshes (replacing any previous robot).
+  void setRobot(const RobotModel& model, const KinematicModel& kinematics);
+  void clearRobot();
+  /// Uploads a scan: GL_POINTS for clouds, shaded triangles for meshes.
+  void setScan(const ScanData& scan);
+  void render(const RenderInput& input);
+
+  std::size_t robotTriangles() const { return m_robot_triangles; }
+  std::size_t scanVertices() const { return m_scan_vertices; }
+  /// "OpenGL 4.5 (Mesa llvmpipe ...)".
+  const std::string& description() const { return m_description; }
+
+ private:
+  struct GpuMesh {
+    unsigned vao = 0, vbo = 0, ibo = 0;
+    int count = 0;        ///< vertices (non-indexed) or indices
+    bool indexed = false;
+    bool points = false;
+  };
+  struct RobotItem {
+    int frame = -1;
+    Eigen::Affine3d T_link_geometry = Eigen::Affine3d::Identity();
+    Eigen::Vector4f color{0.8f, 0.8f, 0.8f, 1.0f};
+    GpuMesh mesh;
+  };
+
+  GpuMesh uploadShaded(const TriangleMesh& mesh);
+  void freeMesh(GpuMesh& mesh);
+  void drawMesh(const GpuMesh& mesh, const Eigen::Matrix4d& T_world, const Eigen::Vector4f& color,
+                const RenderInput& input, bool lit = true);
+  void drawLines(const std::vector<LineVertex>& lines, const RenderInput& input);
+  unsigned buildProgram(const char* vertex, const char* fragment, std::string& error);
+
+  unsigned m_mesh_program = 0, m_line_program = 0;
+  int m_u_mvp = -1, m_u_model_view = -1, m_u_normal = -1, m_u_tint = -1, m_u_lit = -1;
+  int m_u_line_mvp = -1, m_u_point_size = -1;
+  std::vector<RobotItem> m_robot;
+  GpuMesh m_scan;
+  std::array<GpuMesh, 5> m_primitives;
+  unsigned m_line_vao = 0, m_line_vbo = 0;
+  bool m_gles = false;
+  std::size_t m_robot_triangles = 0, m_scan_vertices = 0;
+  std::string m_description;
+};
+
+}  // namespace hg
