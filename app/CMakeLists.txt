@@ -7,3 +7,26 @@ target_compile_definitions(handguide-cli PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_
                            HG_INSTALLED_RESOURCE_DIR="${CMAKE_INSTALL_PREFIX}/share/handguide")
 hg_set_warnings(handguide-cli)
 install(TARGETS handguide-cli RUNTIME DESTINATION bin)
+
+# handguide: the desktop app (Qt 6), on top of handguide::widgets.
+if(TARGET handguide_widgets)
+  # Qt's imported targets are per directory; see widgets/CMakeLists.txt for the Qt 5 caveat.
+  set(QT_NO_CREATE_VERSIONLESS_TARGETS ON)
+  set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
+  find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets)
+  add_executable(handguide gui/main.cpp gui/gui_options.cpp)
+  target_link_libraries(handguide PRIVATE handguide::widgets)
+  target_compile_definitions(handguide PRIVATE HG_VERSION="${PROJECT_VERSION}")
+  hg_set_warnings(handguide)
+  install(TARGETS handguide RUNTIME DESTINATION bin)
+  if(HG_BUILD_TESTS)
+    enable_testing()  # this directory is added before the top level enables testing
+    # `handguide --screenshot FILE` writes a PNG of the main window (OpenGL needs an X server).
+    add_test(NAME handguide_screenshot
+             COMMAND ${CMAKE_COMMAND} -DHANDGUIDE=$<TARGET_FILE:handguide>
+                     -DXVFB_RUN=${HG_XVFB_RUN} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/screenshot_test.png
+                     -P ${PROJECT_SOURCE_DIR}/tests/widgets/check_screenshot.cmake)
+    set_tests_properties(handguide_screenshot PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                         LABELS widgets RESOURCE_LOCK hg_xvfb TIMEOUT 120)
+  endif()
+endif()

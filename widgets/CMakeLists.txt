@@ -1,1 +1,73 @@
-# Qt widgets: added with the desktop app.
+# handguide::widgets — the Qt widgets of the desktop app: 3D viewport, panels, main window.
+# Links handguide::core (never the other way); no PCL, OpenCV or VTK headers here.
+# PCL's VTK has already found Qt 5 (with its versionless Qt:: targets and qt_ commands): use
+# only the Qt6:: targets and the qt6_ commands here.
+set(QT_NO_CREATE_VERSIONLESS_TARGETS ON)
+set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
+find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets)
+find_package(Qt6 QUIET COMPONENTS LinguistTools)
+
+file(GLOB_RECURSE HG_WIDGETS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/*.hpp")
+add_library(handguide_widgets STATIC ${HG_WIDGETS_SOURCES})
+add_library(handguide::widgets ALIAS handguide_widgets)
+set_target_properties(handguide_widgets PROPERTIES AUTOMOC ON OUTPUT_NAME handguide-widgets)
+target_link_libraries(handguide_widgets PUBLIC handguide::core Qt6::Widgets Qt6::OpenGL
+                      Qt6::OpenGLWidgets)
+# handguide::core links PCL privately, and PCL's VTK pulls in VTK's Qt 5 support: keep every
+# library the program does not use (Qt 5 above all) out of the Qt 6 executables.
+target_link_options(handguide_widgets INTERFACE "LINKER:--as-needed")
+# The RSI link is used once its implementation is part of handguide::core.
+if(EXISTS "${PROJECT_SOURCE_DIR}/core/link/rsi_link.cpp")
+  set(HG_HAVE_RSI_LINK 1)
+else()
+  set(HG_HAVE_RSI_LINK 0)
+endif()
+target_compile_definitions(handguide_widgets
+  PUBLIC HG_HAVE_RSI_LINK=${HG_HAVE_RSI_LINK}
+  PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_DIR}"
+          HG_INSTALLED_RESOURCE_DIR="${CMAKE_INSTALL_PREFIX}/share/handguide")
+hg_set_warnings(handguide_widgets)
+
+file(GLOB HG_ICONS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/resources/icons/*.svg")
+qt6_add_resources(handguide_widgets hg_icons PREFIX "/icons"
+                  BASE "${PROJECT_SOURCE_DIR}/resources/icons" FILES ${HG_ICONS})
+
+# translations/handguide_<lang>.ts → embedded .qm under :/i18n (English is the source language).
+file(GLOB HG_TS_FILES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/translations/handguide_*.ts")
+if(Qt6LinguistTools_FOUND AND TARGET Qt6::lrelease AND HG_TS_FILES)
+  qt6_add_translations(handguide_widgets TS_FILES ${HG_TS_FILES} RESOURCE_PREFIX "/i18n"
+                      LUPDATE_OPTIONS -no-obsolete -locations none)
+else()
+  message(STATUS "Qt Linguist tools not found: the desktop app is built without translations")
+endif()
+
+# Widget tests (Qt Test). They run on the offscreen platform; OpenGL needs an X server there,
+# so they run inside xvfb-run when it is installed (the GL tests skip without a context).
+if(HG_BUILD_TESTS)
+  enable_testing()  # this directory is added before the top level enables testing
+  find_package(Qt6 REQUIRED COMPONENTS Test)
+  find_program(HG_XVFB_RUN xvfb-run)
+  set(HG_WIDGET_TEST_DIR "${PROJECT_SOURCE_DIR}/tests/widgets")
+  function(hg_widget_test name)
+    cmake_parse_arguments(arg "DISPLAY" "" "SOURCES" ${ARGN})
+    add_executable(${name} "${HG_WIDGET_TEST_DIR}/${name}.cpp" ${arg_SOURCES})
+    set_target_properties(${name} PROPERTIES AUTOMOC ON)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE handguide::widgets Qt6::Test)
+    hg_set_warnings(${name})
+    if(arg_DISPLAY AND HG_XVFB_RUN)
+      add_test(NAME ${name} COMMAND ${HG_XVFB_RUN} -a -s "-screen 0 1920x1200x24"
+                                    $<TARGET_FILE:${name}>)
+      set_tests_properties(${name} PROPERTIES RESOURCE_LOCK hg_xvfb)
+    else()
+      add_test(NAME ${name} COMMAND ${name})
+    endif()
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                         LABELS widgets TIMEOUT 300)
+  endfunction()
+  hg_widget_test(gui_options_test SOURCES "${PROJECT_SOURCE_DIR}/app/gui/gui_options.cpp")
+  hg_widget_test(viewport_math_test)
+  hg_widget_test(main_window_test DISPLAY)
+  hg_widget_test(viewport_test DISPLAY)
+endif()

@@ -1,5 +1,6 @@
 #include "widgets/session_controller.hpp"
 
+#include <QCoreApplication>
 #include <QDateTime>
 #include <algorithm>
 #include <cctype>
@@ -20,11 +21,11 @@ constexpr std::size_t kMaxTrace = 240;
 
 QString stateName(LinkState state) {
   switch (state) {
-    case LinkState::Disconnected: return SessionController::tr("disconnected");
-    case LinkState::Waiting: return SessionController::tr("waiting for the robot");
-    case LinkState::Connected: return SessionController::tr("connected");
-    case LinkState::Lost: return SessionController::tr("connection lost");
-    case LinkState::Fault: return SessionController::tr("fault");
+    case LinkState::Disconnected: return QCoreApplication::translate("hg::SessionController", "disconnected");
+    case LinkState::Waiting: return QCoreApplication::translate("hg::SessionController", "waiting for the robot");
+    case LinkState::Connected: return QCoreApplication::translate("hg::SessionController", "connected");
+    case LinkState::Lost: return QCoreApplication::translate("hg::SessionController", "connection lost");
+    case LinkState::Fault: return QCoreApplication::translate("hg::SessionController", "fault");
   }
   return {};
 }

@@ -100,6 +100,7 @@ int rsiSim(const std::vector<std::string>& argv) {
              {"late_answers", result.late_answers},
              {"bad_answers", result.bad_answers},
              {"stale_answers", result.stale_answers},
+             {"late_sends", result.late_sends},
              {"injected",
               {{"dropped", result.dropped},
                {"delayed", result.delayed},

@@ -144,8 +144,8 @@ int registerCommand(const std::vector<std::string>& argv) {
   auto options = robotOptions();
   options.insert({"joints", "scene", "guess", "guess-file", "method", "points", "crop-radius",
                   "mls-radius", "head", "seed", "voxel", "geometry", "model-points", "min-fitness",
-                  "max-rms-mm", "max-ambiguity", "search-extent"});
-  const Arguments args(argv, options, {"poisson", "all-surfaces"});
+                  "max-rms-mm", "max-ambiguity", "search-extent", "yaw-step"});
+  const Arguments args(argv, options, {"poisson", "all-surfaces", "candidates"});
   if (args.has("guess") == args.has("guess-file"))
     throw UsageError("give exactly one of --guess x,y,z,yaw_deg and --guess-file FILE");
   Eigen::Isometry3d guess;
@@ -177,6 +177,7 @@ int registerCommand(const std::vector<std::string>& argv) {
   positive("mls-radius", settings.mls_radius_m);
   positive("voxel", settings.voxel_m);
   positive("search-extent", settings.search_extent_m);
+  positive("yaw-step", settings.yaw_step_deg);
   positive("min-fitness", settings.min_fitness);
   positive("max-rms-mm", settings.max_rms_mm);
   positive("max-ambiguity", settings.max_ambiguity);
@@ -227,6 +228,18 @@ int registerCommand(const std::vector<std::string>& argv) {
       {"model_points", result.model_points},
       {"inlier_distance_m", result.inlier_distance_m},
       {"time_ms", times}};
+  if (args.flag("candidates")) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& c : result.candidates) {
+      const Eigen::Vector3d x = c.T_world_base.linear().col(0);
+      list.push_back({{"xyz", point(c.T_world_base.translation())},
+                      {"yaw_deg", std::atan2(x.y(), x.x()) * 180.0 / M_PI},
+                      {"search_score", c.search_score},
+                      {"score", c.score},
+                      {"finalist", c.finalist}});
+    }
+    report["candidates"] = list;
+  }
   printJson(report);
   if (!result.gate.accepted) {
     std::cerr << "handguide-cli register: rejected by the quality gate: " << result.gate.reason
@@ -275,10 +288,12 @@ std::vector<Command> registrationCommands() {
        "  --seed N             random seed (default 1)\n"
        "  --voxel M            finest voxel, m (default 0.012)\n"
        "  --search-extent M    translation searched around the seed, +-m per axis (default 0.6)\n"
+       "  --yaw-step DEG       step of the yaw ring searched over the full circle (default 10)\n"
        "  --geometry visual|collision   model surface to register (default visual)\n"
        "  --model-points N     samples of the robot surface (default 8000)\n"
        "  --all-surfaces       use the whole robot surface, not only what the headset saw\n"
        "  --poisson            Poisson-disk instead of uniform sampling of mesh scans\n"
+       "  --candidates         list every hypothesis the search refined (diagnostics)\n"
        "  --min-fitness F      gate: least inlier share (default 0.5)\n"
        "  --max-rms-mm R       gate: largest RMS (default 15)\n"
        "  --max-ambiguity A    gate: largest runner-up/best fitness ratio (default 0.85)\n" +

@@ -72,8 +72,11 @@ class Controller {
       m_ipoc = kFirstIpoc + k * cycle_ms;
       m_answered = false;
       m_sent_at = Clock::now();
+      if (m_sent_at - (t0 + period * static_cast<Clock::rep>(k)) > period / 4)
+        ++m_result.late_sends;  // this thread woke up late: the machine is overloaded
       sendCycle(k, m_sent_at);
       pump(t0 + period * static_cast<Clock::rep>(k + 1));
+      drain();  // what arrived before the next packet leaves is in time
       finishCycle();
       if (m_result.late_answers > m_settings.timeout) {
         m_result.stopped_on_timeout = true;
@@ -176,6 +179,16 @@ class Controller {
         continue;
       }
       if (in.status == UdpStatus::Ok) take(std::string_view(m_received.data(), in.size));
+    }
+  }
+
+  /// Takes in every answer already queued: it arrived before the next packet is sent, which is
+  /// all the controller asks for (even when this thread itself woke up late).
+  void drain() {
+    while (true) {
+      const UdpReceive in = m_socket.receive(m_received, 0.0);
+      if (in.status != UdpStatus::Ok) return;
+      take(std::string_view(m_received.data(), in.size));
     }
   }
 

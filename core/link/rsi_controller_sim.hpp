@@ -4,8 +4,9 @@
 /// RSol, AIPos, ASPos, Delay, IPOC and a few unknown elements), waits for the `<Sen>` answer
 /// until the next cycle is due, and applies its AK (clamped to the AXISCORR bounds) to the
 /// setpoints relative to the start pose; the actual axes follow one cycle later. An answer that
-/// misses the cycle (late, lost, wrong IPOC or type, malformed) counts late and the last
-/// correction holds; once the late count passes `timeout`, RSI stops, as on the real controller.
+/// misses the cycle (not arrived when the next packet leaves, lost, wrong IPOC or type,
+/// malformed) counts late and the last correction holds; once the late count passes `timeout`,
+/// RSI stops, as on the real controller.
 ///
 /// Fault injection (seeded): drop the packet, send it late, send it twice, or send garbage.
 /// Used by `handguide-cli rsi-sim` and in-process by the tests and the benchmark.
@@ -53,6 +54,7 @@ struct RsiControllerSimResult {
   std::uint64_t late_answers = 0;   ///< cycles without a timely valid answer (the Delay counter)
   std::uint64_t bad_answers = 0;    ///< malformed or wrong-type answers
   std::uint64_t stale_answers = 0;  ///< answers to an earlier cycle (arrived too late) or repeats
+  std::uint64_t late_sends = 0;     ///< packets the simulator itself sent > ¼ cycle late (load)
   std::uint64_t dropped = 0, duplicated = 0, garbage = 0, delayed = 0;  ///< injected faults
   std::uint64_t clamped_corrections = 0;  ///< AKs beyond max_correction_deg
   bool stopped_on_timeout = false;        ///< RSI stopped: late_answers > timeout

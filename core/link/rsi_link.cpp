@@ -127,7 +127,7 @@ struct RsiLink::Impl {
       }
       if (cycle.started) {
         sessions.fetch_add(1, std::memory_order_relaxed);
-        const std::unique_lock lock(state_mutex);  // rare: once per session
+        const std::unique_lock lock(state_mutex);  // waits, but only once per session
         start_pose = session.startPose();
         has_start_pose = true;
       }
@@ -166,7 +166,7 @@ struct RsiLink::Impl {
 
   std::atomic<bool> running{false};
   std::thread thread;
-  int port = 0;
+  std::atomic<int> port{0};
 };
 
 RsiLink::RsiLink(const KinematicModel& model, const RsiLinkSettings& settings)
@@ -187,7 +187,7 @@ bool RsiLink::connect(std::string& error) {
   }
   impl.port = impl.socket.localPort();
   impl.waiting_message = "waiting for the controller on UDP " + impl.settings.bind_address + ":" +
-                         std::to_string(impl.port);
+                         std::to_string(impl.port.load());
   impl.session.rearm();
   impl.mailbox.discardPending();
   for (auto* counter : {&impl.cycles, &impl.late, &impl.bad_packets, &impl.link_losses,
@@ -270,7 +270,7 @@ RsiStatistics RsiLink::rsiStatistics() const {
   return stats;
 }
 
-int RsiLink::port() const { return m_impl->port; }
+int RsiLink::port() const { return m_impl->port.load(); }
 
 bool RsiLink::startPose(rsi::Axes& out_deg) const {
   const std::lock_guard lock(m_impl->state_mutex);

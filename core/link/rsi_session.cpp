@@ -13,6 +13,11 @@ constexpr double kDegPerRad = 180.0 / M_PI;
 /// A start pose may lie this far outside the joint limits (rounding of the controller's
 /// degrees); the generator's reset clamps it in.
 constexpr double kStartTolerance_rad = 1e-6;
+/// An IPOC at most this far behind the last one is a repeat or a reordered packet; further
+/// back it is a new time base (a rogue stamp must not freeze the link).
+constexpr std::uint64_t kReorderWindow = 1000;
+/// Advancing stale stamps in a row after which the session follows them (see handle()).
+constexpr int kStaleRunToResync = 3;
 /// Slack of the per-cycle step bound: two quanta of the answers' 1e-6 deg resolution.
 constexpr double kStepSlack_deg = 2e-6;
 
@@ -32,9 +37,8 @@ RsiSession::RsiSession(const KinematicModel& model, const RsiLinkSettings& setti
       m_controller(model, m_limits, settings.motion),
       m_mailbox(mailbox) {
   for (int i = 0; i < rsi::kAxisCount; ++i)
-    m_step_deg[i] =
-        m_limits.max_velocity[i] * kDegPerRad * settings.motion.cycle_s * (1.0 + 1e-9) +
-        kStepSlack_deg;
+    m_step_deg[i] = m_limits.max_velocity[i] * kDegPerRad * settings.motion.cycle_s * (1.0 + 1e-9) +
+                    kStepSlack_deg;
   m_window_lower = m_limits.lower;
   m_window_upper = m_limits.upper;
   m_state.position.setZero(rsi::kAxisCount);
@@ -58,6 +62,7 @@ JointVector RsiSession::toJoints(const rsi::Axes& axes_deg) const {
 }
 
 void RsiSession::rearm() {
+  m_stale_run = 0;
   m_started = false;
   m_correction_deg = {};
   m_have_ipoc = false;
@@ -105,11 +110,20 @@ RsiCycle RsiSession::handle(std::string_view datagram, double stamp_s, std::span
   cycle.ipoc = packet.ipoc;
   cycle.has_delay = packet.has_delay;
   cycle.delay = packet.delay;
-  cycle.duplicate = m_have_ipoc && packet.ipoc <= m_last_ipoc;
+  cycle.duplicate =
+      m_have_ipoc && packet.ipoc <= m_last_ipoc && m_last_ipoc - packet.ipoc < kReorderWindow;
+  if (cycle.duplicate) {
+    // Older stamps that keep advancing mean the last stamp was the odd one (a corrupted
+    // packet): after a few, follow them again.
+    if (m_stale_run == 0 || packet.ipoc > m_stale_ipoc) ++m_stale_run;
+    m_stale_ipoc = packet.ipoc;
+    cycle.duplicate = m_stale_run < kStaleRunToResync;
+  }
   if (cycle.duplicate) {  // a repeat or a reordered old packet: answer it, step nothing
     cycle.answer_size = answerHolding(cycle.ipoc, answer);
     return cycle;
   }
+  m_stale_run = 0;
   m_have_ipoc = true;
   m_last_ipoc = packet.ipoc;
   if (!packet.has_actual && !packet.has_setpoint) {  // the KR C2 first packet: hold

@@ -91,6 +91,8 @@ class RsiSession {
   JointVector m_window_lower, m_window_upper;  ///< targets are clamped into these, rad
   bool m_have_ipoc = false;
   std::uint64_t m_last_ipoc = 0;
+  int m_stale_run = 0;  ///< stale packets with advancing stamps in a row
+  std::uint64_t m_stale_ipoc = 0;
   double m_last_stamp_s = 0.0;
   RobotState m_state;
 };

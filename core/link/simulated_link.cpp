@@ -1,5 +1,7 @@
 #include "core/link/simulated_link.hpp"
 
+#include <pthread.h>
+
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -73,6 +75,7 @@ struct SimulatedLink::Impl {
   }
 
   void run() {
+    pthread_setname_np(pthread_self(), "hg-sim");
     const Clock::time_point start = Clock::now();
     std::uint64_t deadline_index = 0;
     while (running.load(std::memory_order_acquire)) {

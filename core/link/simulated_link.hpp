@@ -3,6 +3,13 @@
 /// lags the command like a real arm's does: each joint follows the generator's setpoint through a
 /// second-order response (natural frequency and damping per joint, as the paper's plots show
 /// inertia filtering the commands). Runs in real time on its own thread, or stepped in tests.
+///
+/// Real time: a thread ("hg-sim") steps on absolute steady-clock deadlines (no drift; after a
+/// late wake-up it catches up, after more than 25 missed cycles it counts them late and
+/// resyncs). Statistics: latency = deadline → step done, late = over one cycle. Stepped: step()
+/// on the caller's thread. Either way commands reach the cycle through a CommandMailbox (one
+/// try-locked copy, no allocation), and the measured joints stop at the joint limits.
+/// connect() puts the arm at rest where the last session left it and drops pending commands.
 
 #include <memory>
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/registration/kd_tree.hpp"
+#include "core/registration/random.hpp"
 
 namespace hg {
 
@@ -132,6 +133,77 @@ double medianSpacing(const PointCloud& cloud, const KdTree& tree, int probes) {
   if (d.empty()) return 0.0;
   std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
   return d[d.size() / 2];
+}
+
+PlaneRemovalResult removeLargePlanes(const PointCloud& cloud,
+                                     const PlaneRemovalSettings& settings) {
+  PlaneRemovalResult result;
+  result.rest = cloud;
+  Rng rng(settings.seed);
+  const float band = static_cast<float>(settings.distance_m);
+  for (int plane = 0; plane < settings.max_planes; ++plane) {
+    const std::vector<Eigen::Vector3f>& pts = result.rest.points;
+    const std::size_t n = pts.size();
+    if (n < settings.min_points || n < 3) break;
+    // Hypotheses scored on a fixed random subset; the winner counted on everything.
+    std::vector<std::size_t> probe;
+    for (std::size_t k = 0; k < std::min<std::size_t>(n, 1500); ++k) probe.push_back(rng.below(n));
+    Eigen::Vector3f best_n = Eigen::Vector3f::UnitZ();
+    float best_d = 0.0f;
+    std::size_t best_count = 0;
+    for (int it = 0; it < settings.iterations; ++it) {
+      const Eigen::Vector3f& a = pts[rng.below(n)];
+      const Eigen::Vector3f& b = pts[rng.below(n)];
+      const Eigen::Vector3f& c = pts[rng.below(n)];
+      Eigen::Vector3f normal = (b - a).cross(c - a);
+      const float len = normal.norm();
+      if (!(len > 1e-6f)) continue;
+      normal /= len;
+      const float d = -normal.dot(a);
+      std::size_t count = 0;
+      for (std::size_t i : probe) count += std::abs(normal.dot(pts[i]) + d) < band;
+      if (count > best_count) {
+        best_count = count;
+        best_n = normal;
+        best_d = d;
+      }
+    }
+    std::size_t inliers = 0;
+    for (const auto& p : pts) inliers += std::abs(best_n.dot(p) + best_d) < band;
+    if (inliers < settings.min_points) break;
+    PointCloud rest;
+    const bool normals = result.rest.hasNormals();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::abs(best_n.dot(pts[i]) + best_d) < band) continue;
+      rest.points.push_back(pts[i]);
+      if (normals) rest.normals.push_back(result.rest.normals[i]);
+    }
+    result.planes.emplace_back(best_n.x(), best_n.y(), best_n.z(), best_d);
+    result.inliers.push_back(inliers);
+    result.rest = std::move(rest);
+  }
+  return result;
+}
+
+Eigen::Vector4d refinePlane(const PointCloud& cloud, const Eigen::Vector4d& plane, double band_m) {
+  const Eigen::Vector3d n0 = plane.head<3>();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> near;
+  for (const auto& p : cloud.points) {
+    const Eigen::Vector3d x = p.cast<double>();
+    if (std::abs(n0.dot(x) + plane[3]) >= band_m) continue;
+    near.push_back(x);
+    mean += x;
+  }
+  if (near.size() < 10) return plane;
+  mean /= static_cast<double>(near.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& x : near) cov += (x - mean) * (x - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  Eigen::Vector3d n = eig.eigenvectors().col(0);
+  if (n.dot(n0) < 0.0) n = -n;
+  return {n.x(), n.y(), n.z(), -n.dot(mean)};
 }
 
 Eigen::Vector3d covarianceEigenvalues(const PointCloud& cloud) {

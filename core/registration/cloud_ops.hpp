@@ -2,7 +2,9 @@
 /// Plain point-cloud preparation steps: finiteness check, crop, voxel grid, normals, spacing.
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "core/model/triangle_mesh.hpp"
 #include "core/registration/point_cloud.hpp"
@@ -30,6 +32,25 @@ struct NormalSettings {
 PointCloud withNormals(const PointCloud& cloud, const KdTree& tree, const NormalSettings& settings);
 /// Median distance from a point to its nearest neighbour, over up to `probes` points, metres.
 double medianSpacing(const PointCloud& cloud, const KdTree& tree, int probes = 2000);
+struct PlaneRemovalSettings {
+  double distance_m = 0.02;      ///< plane inlier band, ± metres
+  std::size_t min_points = 400;  ///< smaller planes are kept (a robot's faces are small)
+  int max_planes = 4;
+  int iterations = 300;  ///< RANSAC hypotheses per plane
+  std::uint64_t seed = 1;
+};
+
+struct PlaneRemovalResult {
+  PointCloud rest;                      ///< everything off the removed planes
+  std::vector<Eigen::Vector4d> planes;  ///< n·p + d = 0, |n| = 1
+  std::vector<std::size_t> inliers;     ///< points removed with each plane
+};
+
+/// Removes the large planes (floor, walls, table tops) by repeated RANSAC.
+PlaneRemovalResult removeLargePlanes(const PointCloud& cloud, const PlaneRemovalSettings& settings);
+/// The least-squares plane through the points within `band_m` of `plane` (n·p + d = 0), with n
+/// on the same side as the input's; the input when fewer than 10 points are that close.
+Eigen::Vector4d refinePlane(const PointCloud& cloud, const Eigen::Vector4d& plane, double band_m);
 /// Eigenvalues of the cloud's covariance, ascending (m²): a planar cloud has λ0 ≈ 0.
 Eigen::Vector3d covarianceEigenvalues(const PointCloud& cloud);
 

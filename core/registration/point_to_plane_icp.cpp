@@ -5,17 +5,24 @@
 
 namespace hg {
 
-IcpResult pointToPlaneIcp(const PointCloud& model, const KdTree& scene_tree,
-                          const std::vector<Eigen::Vector3f>& scene_points,
-                          const Eigen::Isometry3d& guess, const IcpSettings& settings) {
+IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& guess,
+                          const IcpSettings& settings) {
   IcpResult result;
   result.T_scene_model = guess;
-  if (model.empty() || !model.hasNormals() || scene_tree.empty()) return result;
-  const std::size_t n = model.size();
+  const bool from_model = settings.pairing == IcpPairing::ModelToScene;
+  if (!problem.model || !problem.scene || problem.model->empty() || !problem.model->hasNormals() ||
+      problem.scene->empty())
+    return result;
+  if ((from_model && (!problem.scene_tree || problem.scene_tree->empty())) ||
+      (!from_model && (!problem.model_tree || problem.model_tree->empty())))
+    return result;
+  const PointCloud& model = *problem.model;
+  const std::vector<Eigen::Vector3f>& scene = *problem.scene;
+  const std::size_t n = from_model ? model.size() : scene.size();
   struct Pair {
     Eigen::Vector3f q;  ///< scene point
     Eigen::Vector3f n;  ///< model normal, scene frame
-    float r;            ///< point-to-plane residual
+    float r;            ///< point-to-plane residual n·(p − q)
     float d2;           ///< squared distance
   };
   std::vector<Pair> pairs;
@@ -31,14 +38,27 @@ IcpResult pointToPlaneIcp(const PointCloud& model, const KdTree& scene_tree,
     const Eigen::Vector3f t = T.translation().cast<float>();
     pairs.clear();
     d2s.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3f p = R * model.points[i] + t;
-      const KdTree::Neighbor nb = scene_tree.nearest(p, max_d2);
-      if (nb.index < 0) continue;
-      const Eigen::Vector3f q = scene_points[nb.index];
-      const Eigen::Vector3f nn = R * model.normals[i];
-      pairs.push_back({q, nn, nn.dot(p - q), nb.distance2});
-      d2s.push_back(nb.distance2);
+    if (from_model) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector3f p = R * model.points[i] + t;
+        const KdTree::Neighbor nb = problem.scene_tree->nearest(p, max_d2);
+        if (nb.index < 0) continue;
+        const Eigen::Vector3f& q = scene[nb.index];
+        const Eigen::Vector3f nn = R * model.normals[i];
+        pairs.push_back({q, nn, nn.dot(p - q), nb.distance2});
+        d2s.push_back(nb.distance2);
+      }
+    } else {
+      const Eigen::Matrix3f Rt = R.transpose();
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector3f& q = scene[i];
+        const KdTree::Neighbor nb = problem.model_tree->nearest(Rt * (q - t), max_d2);
+        if (nb.index < 0) continue;
+        const Eigen::Vector3f p = R * model.points[nb.index] + t;
+        const Eigen::Vector3f nn = R * model.normals[nb.index];
+        pairs.push_back({q, nn, nn.dot(p - q), nb.distance2});
+        d2s.push_back(nb.distance2);
+      }
     }
     result.correspondences = static_cast<int>(pairs.size());
     if (pairs.size() < 6) break;
@@ -53,9 +73,10 @@ IcpResult pointToPlaneIcp(const PointCloud& model, const KdTree& scene_tree,
       }
     }
     // Gauss–Newton on the left perturbation T ← exp(ξ) T, ξ = (ω, v): with the model normal n
-    // rotating along, ∂r/∂ω = q × n and ∂r/∂v = n.
+    // rotating along, ∂r/∂ω = q × n and ∂r/∂v = n. Planar: ω = θ·up, ∂r/∂θ = (q × n)·up.
     Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    const Eigen::Vector3d up = settings.up.normalized();
     double sum_r2 = 0.0, sum_w = 0.0;
     int used = 0;
     for (const Pair& pair : pairs) {
@@ -64,12 +85,11 @@ IcpResult pointToPlaneIcp(const PointCloud& model, const KdTree& scene_tree,
       const double w = k2 / (k2 + r * r);
       const double weight = w * w;  // Geman–McClure
       Eigen::Matrix<double, 6, 1> J;
-      J.head<3>() = pair.q.cast<double>().cross(pair.n.cast<double>());
-      J.tail<3>() = pair.n.cast<double>();
-      if (settings.planar) {
-        J[0] = 0.0;
-        J[1] = 0.0;
-      }
+      const Eigen::Vector3d qxn = pair.q.cast<double>().cross(pair.n.cast<double>());
+      if (settings.planar)
+        J << qxn.dot(up), 0.0, 0.0, pair.n.cast<double>();
+      else
+        J << qxn, pair.n.cast<double>();
       H.noalias() += weight * J * J.transpose();
       g.noalias() += weight * r * J;
       sum_r2 += weight * r * r;
@@ -79,13 +99,12 @@ IcpResult pointToPlaneIcp(const PointCloud& model, const KdTree& scene_tree,
     result.correspondences = used;
     result.residual_rms_m = sum_w > 0.0 ? std::sqrt(sum_r2 / sum_w) : 0.0;
     if (used < 6) break;
-    if (settings.planar) {
-      H(0, 0) = H(1, 1) = 1.0;
-    }
+    if (settings.planar) H(1, 1) = H(2, 2) = 1.0;
     H.diagonal().array() += 1e-9 * (H.trace() / 6.0 + 1e-12);
     const Eigen::Matrix<double, 6, 1> xi = H.ldlt().solve(-g);
     if (!xi.allFinite()) break;
-    const Eigen::Vector3d omega = xi.head<3>();
+    const Eigen::Vector3d omega =
+        settings.planar ? Eigen::Vector3d(xi[0] * up) : Eigen::Vector3d(xi.head<3>());
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
     const double angle = omega.norm();
     if (angle > 1e-12) step.linear() = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();

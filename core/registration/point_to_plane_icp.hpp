@@ -1,6 +1,8 @@
 #pragma once
-/// Our fine alignment: point-to-plane ICP (model normals) with a Geman–McClure kernel and trimmed
-/// correspondences, model points searched in the scene's k-d tree.
+/// Our fine alignment: point-to-plane ICP on the model's exact normals, with a Geman–McClure
+/// kernel and trimmed correspondences. Pairs come from either direction: each model point's
+/// nearest scene point (robust when the scene is cluttered and far off), or each scene point's
+/// nearest model point (unbiased on curved parts when the model is denser than the scan).
 
 #include <Eigen/Geometry>
 #include <vector>
@@ -10,6 +12,8 @@
 
 namespace hg {
 
+enum class IcpPairing { ModelToScene, SceneToModel };
+
 struct IcpSettings {
   double max_correspondence_m = 0.05;  ///< pairs further apart are ignored
   double kernel_scale_m = 0.01;        ///< Geman–McClure scale of the point-to-plane residual
@@ -17,7 +21,9 @@ struct IcpSettings {
   int max_iterations = 30;
   double min_step_m = 1e-5;    ///< converged when the translation step is below this…
   double min_step_rad = 1e-5;  ///< …and the rotation step below this
-  bool planar = false;         ///< 4 DoF: only x, y, z and the yaw about world z
+  bool planar = false;         ///< 4 DoF: x, y, z and the rotation about `up` only
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< unit; the axis of planar rotations
+  IcpPairing pairing = IcpPairing::ModelToScene;
 };
 
 struct IcpResult {
@@ -28,10 +34,18 @@ struct IcpResult {
   double residual_rms_m = 0;  ///< point-to-plane RMS over the pairs used in the last iteration
 };
 
-/// Aligns `model` (points with unit normals, model frame) to the scene points in `scene_tree`
-/// starting from `guess`.
-IcpResult pointToPlaneIcp(const PointCloud& model, const KdTree& scene_tree,
-                          const std::vector<Eigen::Vector3f>& scene_points,
-                          const Eigen::Isometry3d& guess, const IcpSettings& settings);
+/// Both sides of an alignment: the model (points with unit normals, model frame) and the scene
+/// (points, scene frame), each with its k-d tree (the tree of the side that is searched must
+/// be built; the other may be empty).
+struct IcpProblem {
+  const PointCloud* model = nullptr;
+  const KdTree* model_tree = nullptr;  ///< needed for SceneToModel
+  const std::vector<Eigen::Vector3f>* scene = nullptr;
+  const KdTree* scene_tree = nullptr;  ///< needed for ModelToScene
+};
+
+/// Aligns the model to the scene starting from `guess` (T_scene_model).
+IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& guess,
+                          const IcpSettings& settings);
 
 }  // namespace hg

@@ -142,28 +142,63 @@ PointCloud modelLevel(const Model& model, const std::vector<char>& mask, double 
 struct Metrics {
   double fitness = 0.0;
   double rms_m = 0.0;
-  double overlap = 0.0;
 };
 
-/// Inlier share and closest-point RMS of `model` (base frame) posed by T against the scene.
-Metrics evaluate(const PointCloud& model, const KdTree& scene, const Eigen::Isometry3d& T,
+/// Inlier share of `model` (base frame) posed by T: points with a scene point within `inlier_m`.
+double fitnessOf(const PointCloud& model, const KdTree& scene, const Eigen::Isometry3d& T,
                  double inlier_m) {
-  Metrics m;
-  if (model.empty()) return m;
+  if (model.empty()) return 0.0;
   const Eigen::Matrix3f R = T.linear().cast<float>();
   const Eigen::Vector3f t = T.translation().cast<float>();
   const float limit = static_cast<float>(inlier_m * inlier_m);
-  double sum = 0.0;
   std::size_t inliers = 0;
-  for (const auto& p : model.points) {
-    const KdTree::Neighbor nb = scene.nearest(R * p + t, limit);
-    if (nb.index < 0) continue;
-    ++inliers;
-    sum += nb.distance2;
+  for (const auto& p : model.points)
+    if (scene.nearest(R * p + t, limit).index >= 0) ++inliers;
+  return static_cast<double>(inliers) / static_cast<double>(model.size());
+}
+
+/// Scene points within the posed model's bounding sphere (plus `margin_m`).
+std::vector<Eigen::Vector3f> sceneNear(const PointCloud& scene, const Model& model,
+                                       const Eigen::Isometry3d& T, double margin_m) {
+  std::vector<Eigen::Vector3f> out;
+  const Eigen::Vector3f c = (T * model.centre).cast<float>();
+  const float r = static_cast<float>(model.half_diagonal + margin_m);
+  for (const auto& p : scene.points)
+    if ((p - c).squaredNorm() <= r * r) out.push_back(p);
+  return out;
+}
+
+/// The points farther than `band_m` from every plane.
+std::vector<Eigen::Vector3f> offPlanes(const std::vector<Eigen::Vector3f>& points,
+                                       const std::vector<Eigen::Vector4d>& planes, double band_m) {
+  std::vector<Eigen::Vector3f> out;
+  for (const auto& p : points) {
+    bool on = false;
+    for (const auto& plane : planes)
+      on = on || std::abs(plane.head<3>().dot(p.cast<double>()) + plane[3]) < band_m;
+    if (!on) out.push_back(p);
   }
-  m.fitness = static_cast<double>(inliers) / static_cast<double>(model.size());
-  m.rms_m = inliers ? std::sqrt(sum / static_cast<double>(inliers)) : 0.0;
-  return m;
+  return out;
+}
+
+/// Closest-point RMS from the scene to the model surface: for every scene point whose nearest
+/// model sample lies within `inlier_m`, its distance to that sample's tangent plane.
+double surfaceRms(const std::vector<Eigen::Vector3f>& scene, const PointCloud& model,
+                  const KdTree& model_tree, const Eigen::Isometry3d& T, double inlier_m) {
+  const Eigen::Matrix3f Rt = T.linear().cast<float>().transpose();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  const float limit = static_cast<float>(inlier_m * inlier_m);
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (const auto& q : scene) {
+    const Eigen::Vector3f local = Rt * (q - t);
+    const KdTree::Neighbor nb = model_tree.nearest(local, limit);
+    if (nb.index < 0) continue;
+    const double r = model.normals[nb.index].dot(local - model.points[nb.index]);
+    sum += r * r;
+    ++count;
+  }
+  return count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
 }
 
 double rotationAngle(const Eigen::Matrix3d& R) {
@@ -273,6 +308,7 @@ class ClosenessField {
 struct Candidate {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   double score = 0.0;
+  double search_score = 0.0;
   double yaw = 0.0;
   int iterations = 0;
   bool converged = false;
@@ -346,6 +382,7 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
           candidate.T.translation() +=
               Eigen::Vector3d(a - reach, b - reach, c - reach) * (step_cells * cell);
           candidate.score = s / norm;
+          candidate.search_score = candidate.score;
           candidate.yaw = yaw;
           all.push_back(candidate);
         }
@@ -472,6 +509,7 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
     stages.check("model", 0, 1);
     const Model model = buildModel(robot, kinematics, q, settings, settings.model_points);
     if (model.samples.empty()) return invalid("the robot model has no surface to register");
+    const KdTree model_tree(model.samples.points);
     const std::vector<char> visible_at_guess =
         settings.visible_only ? visibleFrom(model, guess.inverse() * head_world)
                               : std::vector<char>{};
@@ -542,30 +580,53 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       stages.lap("pyramid");
 
       // Coarse search over yaw × translation.
+      // Large planes (floor, walls, table tops) are never the robot: the search ignores them.
+      PlaneRemovalSettings planes;
+      planes.seed = settings.seed;
+      planes.min_points =
+          std::max<std::size_t>(150, static_cast<std::size_t>(0.6 / (0.04 * 0.04) * 0.5));
+      const PlaneRemovalResult unplanar = removeLargePlanes(levels[1].cloud, planes);
+      const PointCloud& search_scene = unplanar.rest.size() >= 30 ? unplanar.rest : levels[1].cloud;
       std::vector<Candidate> candidates =
-          coarseSearch(model, levels[1].cloud, guess, head_world, settings, stages);
+          coarseSearch(model, search_scene, guess, head_world, settings, stages);
       stages.lap("search");
 
-      // Coarse ICP (4 DoF) of every candidate, scored on the 4 cm level.
+      // Coarse ICP (4 DoF: x, y, z and the yaw about the seed's up) of every candidate, scored
+      // on the 4 cm level.
+      const Eigen::Vector3d seed_up = guess.linear().col(2);
       IcpSettings coarse_icp[2];
-      coarse_icp[0] = {0.25, 0.05, 0.2, 12, 1e-3, 1e-3, true};
-      coarse_icp[1] = {0.10, 0.02, 0.15, 12, 5e-4, 5e-4, true};
+      coarse_icp[0] = {.max_correspondence_m = 0.25,
+                       .kernel_scale_m = 0.05,
+                       .trim_fraction = 0.2,
+                       .max_iterations = 12,
+                       .min_step_m = 1e-3,
+                       .min_step_rad = 1e-3,
+                       .planar = true,
+                       .up = seed_up};
+      coarse_icp[1] = {.max_correspondence_m = 0.10,
+                       .kernel_scale_m = 0.02,
+                       .trim_fraction = 0.15,
+                       .max_iterations = 12,
+                       .min_step_m = 5e-4,
+                       .min_step_rad = 5e-4,
+                       .planar = true,
+                       .up = seed_up};
       for (std::size_t c = 0; c < candidates.size(); ++c) {
         stages.check("refine", c, candidates.size());
         Candidate& candidate = candidates[c];
         candidate.mask = settings.visible_only
                              ? visibleFrom(model, candidate.T.inverse() * head_world)
                              : std::vector<char>{};
+        PointCloud pts;
         for (int k = 0; k < 2; ++k) {
-          const PointCloud pts =
-              modelLevel(model, candidate.mask, levels[k].voxel, k == 0 ? 300 : 700);
-          const IcpResult icp = pointToPlaneIcp(pts, levels[k].tree, levels[k].cloud.points,
-                                                candidate.T, coarse_icp[k]);
+          pts = modelLevel(model, candidate.mask, levels[k].voxel, k == 0 ? 300 : 700);
+          const IcpResult icp =
+              pointToPlaneIcp({&pts, nullptr, &levels[k].cloud.points, &levels[k].tree},
+                              candidate.T, coarse_icp[k]);
           candidate.T = icp.T_scene_model;
           candidate.iterations += icp.iterations;
         }
-        const PointCloud pts = modelLevel(model, candidate.mask, levels[1].voxel, 700);
-        candidate.score = evaluate(pts, levels[1].tree, candidate.T, 0.04).fitness;
+        candidate.score = fitnessOf(pts, levels[1].tree, candidate.T, 0.04);
       }
       std::sort(candidates.begin(), candidates.end(),
                 [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
@@ -579,45 +640,85 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       }
       stages.lap("refine");
 
-      // Fine ICP (6 DoF) of the finalists; fitness on the finest level decides.
-      const double fine_kernel = std::max(0.008, 0.5 * spacing);
-      IcpSettings fine_icp[2];
-      fine_icp[0] = {0.05, 0.015, 0.1, 15, 1e-4, 1e-4, false};
-      fine_icp[1] = {
-          std::max(0.03, 1.5 * inlier), fine_kernel, settings.trim_fraction, 20, 1e-5, 1e-5, false};
-      double best = -1.0, second = 0.0;
-      std::vector<std::pair<Eigen::Isometry3d, double>> finals;
+      // Fine ICP (6 DoF) of the finalists: the 2 cm level model → scene, then every scene point
+      // near the robot against the dense visible model. Fitness on the cropped scan decides.
+      // A level floor (the largest plane within 10° of level) fixes the base's z axis: the robot
+      // stands on it, so the fine alignment keeps 4 DoF about its normal.
+      std::optional<Eigen::Vector3d> floor_up;
+      if (settings.level_floor) {
+        std::size_t most = 0;
+        for (std::size_t k = 0; k < unplanar.planes.size(); ++k) {
+          const Eigen::Vector3d n = unplanar.planes[k].head<3>();
+          if (std::abs(n.dot(seed_up)) < std::cos(10.0 * M_PI / 180.0) ||
+              unplanar.inliers[k] <= most)
+            continue;
+          most = unplanar.inliers[k];
+          const Eigen::Vector4d plane = refinePlane(fine, unplanar.planes[k], 0.025);
+          floor_up = plane.head<3>().dot(seed_up) < 0.0 ? Eigen::Vector3d(-plane.head<3>())
+                                                        : Eigen::Vector3d(plane.head<3>());
+        }
+      }
+      result.floor_found = floor_up.has_value();
+      const bool level = floor_up.has_value();
+      const Eigen::Vector3d up = level ? *floor_up : seed_up;
+      const IcpSettings medium_icp{.max_correspondence_m = 0.05,
+                                   .kernel_scale_m = 0.015,
+                                   .trim_fraction = 0.1,
+                                   .max_iterations = 15,
+                                   .min_step_m = 1e-4,
+                                   .min_step_rad = 1e-4,
+                                   .planar = level,
+                                   .up = up};
+      const IcpSettings fine_icp{.max_correspondence_m = 0.03,
+                                 .kernel_scale_m = 0.01,
+                                 .trim_fraction = settings.trim_fraction,
+                                 .max_iterations = 25,
+                                 .min_step_m = 1e-5,
+                                 .min_step_rad = 1e-5,
+                                 .planar = level,
+                                 .up = up,
+                                 .pairing = IcpPairing::SceneToModel};
       for (std::size_t c = 0; c < finalists.size(); ++c) {
         stages.check("icp", c, finalists.size());
         Candidate& candidate = finalists[c];
+        if (level) {
+          // Tip the candidate's z onto the floor normal.
+          candidate.T.linear() = Eigen::Quaterniond::FromTwoVectors(candidate.T.linear().col(2), up)
+                                     .toRotationMatrix() *
+                                 candidate.T.linear();
+        }
         if (settings.visible_only)
           candidate.mask = visibleFrom(model, candidate.T.inverse() * head_world);
-        IcpResult icp;
-        for (int k = 0; k < 2; ++k) {
-          const PointCloud pts =
-              modelLevel(model, candidate.mask, k == 0 ? 0.02 : 0.0, k == 0 ? 1500 : 4000);
-          const Level& level = levels[k == 0 ? 2 : 3];
-          icp = pointToPlaneIcp(pts, level.tree, level.cloud.points, candidate.T, fine_icp[k]);
-          candidate.T = icp.T_scene_model;
-          candidate.iterations += icp.iterations;
-        }
+        const PointCloud medium = modelLevel(model, candidate.mask, 0.02, 1500);
+        IcpResult icp = pointToPlaneIcp(
+            {&medium, nullptr, &levels[2].cloud.points, &levels[2].tree}, candidate.T, medium_icp);
+        candidate.T = icp.T_scene_model;
+        candidate.iterations += icp.iterations;
+        // Scene to model needs no visibility: every scan point of the robot has its partner on the
+        // whole surface. Points on the large planes (floor, wall, table top) stay out.
+        const std::vector<Eigen::Vector3f> near =
+            offPlanes(sceneNear(fine, model, candidate.T, 0.1), unplanar.planes, 0.02);
+        icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, candidate.T, fine_icp);
+        candidate.T = icp.T_scene_model;
+        candidate.iterations += icp.iterations;
         candidate.converged = icp.converged;
-        candidate.score =
-            evaluate(select(model.samples, candidate.mask), cropped_tree, candidate.T, inlier)
-                .fitness;
-        finals.emplace_back(candidate.T, candidate.score);
+        candidate.score = fitnessOf(capped(select(model.samples, candidate.mask), 4000),
+                                    cropped_tree, candidate.T, inlier);
       }
+      for (const auto& candidate : candidates)
+        result.candidates.push_back({candidate.T, candidate.search_score, candidate.score, false});
+      for (const auto& finalist : finalists)
+        result.candidates.push_back({finalist.T, finalist.search_score, finalist.score, true});
+      stages.lap("icp");
+      if (finalists.empty()) return invalid("the search found no pose that touches the scan");
       std::size_t chosen = 0;
-      for (std::size_t c = 0; c < finalists.size(); ++c)
-        if (finalists[c].score > best) {
-          best = finalists[c].score;
-          chosen = c;
-        }
+      for (std::size_t c = 1; c < finalists.size(); ++c)
+        if (finalists[c].score > finalists[chosen].score) chosen = c;
+      double second = 0.0;
       for (std::size_t c = 0; c < finalists.size(); ++c)
         if (c != chosen && !samePose(finalists[c].T, finalists[chosen].T, 0.03, 3.0 * M_PI / 180.0))
           second = std::max(second, finalists[c].score);
-      stages.lap("icp");
-      if (finalists.empty()) return invalid("the search found no pose that touches the scan");
+      const double best = finalists[chosen].score;
       result.T_world_base = finalists[chosen].T;
       result.iterations = finalists[chosen].iterations;
       result.converged = finalists[chosen].converged;
@@ -625,17 +726,18 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       result.hypotheses = static_cast<int>(candidates.size());
     }
 
-    // Common evaluation: the visible model against the cropped scan.
+    // Common evaluation (both methods): the visible model against the cropped scan.
     const std::vector<char> mask =
         settings.visible_only ? visibleFrom(model, result.T_world_base.inverse() * head_world)
                               : std::vector<char>{};
     const PointCloud visible = select(model.samples, mask);
-    const Metrics metrics = evaluate(visible, cropped_tree, result.T_world_base, inlier);
-    result.fitness = metrics.fitness;
-    result.rms_mm = 1000.0 * metrics.rms_m;
-    result.overlap = evaluate(model.samples, cropped_tree, result.T_world_base, inlier).fitness;
+    const KdTree visible_tree(visible.points);
+    result.fitness = fitnessOf(capped(visible, 4000), cropped_tree, result.T_world_base, inlier);
+    result.overlap =
+        fitnessOf(capped(model.samples, 4000), cropped_tree, result.T_world_base, inlier);
+    result.rms_mm = 1000.0 * surfaceRms(sceneNear(cropped, model, result.T_world_base, 0.05),
+                                        visible, visible_tree, result.T_world_base, 0.025);
     if (!paper) result.model_points = visible.size();
-    (void)visible_at_guess;
     stages.lap("evaluate");
   } catch (const Cancelled&) {
     result.status = RegistrationStatus::Cancelled;

@@ -56,7 +56,10 @@ struct RegistrationSettings {
   int hypotheses = 12;           ///< coarse candidates refined by ICP
 
   // Fine alignment (ours).
-  double inlier_distance_m = 0.0;  ///< fitness / RMS inlier distance; 0: auto (2.5σ or spacing)
+  bool level_floor = true;  ///< the largest level plane in the scan is the base's mounting plane:
+                            ///< its normal fixes the base's z axis (floor-mounted robots)
+  double inlier_distance_m = 0.0;  ///< fitness inlier distance; 0: auto (1.5 × scan spacing,
+                                   ///< 2–5 cm)
   double trim_fraction = 0.1;
 
   // Quality gate.
@@ -80,20 +83,31 @@ struct QualityGate {
 
 enum class RegistrationStatus { Ok, InvalidInput, Cancelled };
 
+/// One pose the search considered (diagnostics): where it ended and how it scored.
+struct RegistrationHypothesis {
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
+  double search_score = 0.0;  ///< coarse search score, 0..1
+  double score = 0.0;         ///< after ICP: coarse fitness, or final support for finalists
+  bool finalist = false;
+};
+
 struct RegistrationResult {
   RegistrationStatus status = RegistrationStatus::Ok;
   std::string message;  ///< why, when status is not Ok
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
-  double rms_mm = 0.0;     ///< closest-point RMS over inlier correspondences
+  double rms_mm = 0.0;     ///< closest-point RMS over inlier correspondences: scan points within
+                           ///< 25 mm of the visible model, distance to its surface
   double fitness = 0.0;    ///< inlier share of the (visible) model points
   double overlap = 0.0;    ///< share of the whole robot surface covered by the scan
   double ambiguity = 0.0;  ///< runner-up fitness / best fitness (distinct poses); NaN for paper
   double inlier_distance_m = 0.0;
   int iterations = 0;  ///< ICP iterations of the chosen hypothesis
   bool converged = false;
-  int hypotheses = 0;            ///< poses refined by ICP
-  std::size_t scene_points = 0;  ///< scene points after preparation
-  std::size_t model_points = 0;  ///< model points used by the fine alignment
+  int hypotheses = 0;                              ///< poses refined by ICP
+  bool floor_found = false;                        ///< ours: a level floor fixed the base's z axis
+  std::size_t scene_points = 0;                    ///< scene points after preparation
+  std::size_t model_points = 0;                    ///< model points used by the fine alignment
+  std::vector<RegistrationHypothesis> candidates;  ///< ours: every hypothesis refined
   QualityGate gate;
   std::vector<StageTime> time_ms;  ///< per stage, in order
   double total_ms = 0.0;

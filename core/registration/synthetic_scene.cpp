@@ -113,7 +113,8 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
   if (!have_foot) foot = {Eigen::Vector3d(-0.15, -0.15, 0), Eigen::Vector3d(0.15, 0.15, 0.05)};
 
   // Ground truth: anywhere near the world origin, any yaw, on a floor 1.4–1.8 m below the headset's
-  // start, tilted by at most max_tilt.
+  // start. The whole cell is tilted by at most max_tilt: the headset's gravity error, so the floor
+  // stays the base's mounting plane.
   const double yaw = rng.uniform(-M_PI, M_PI);
   const double floor_z = rng.uniform(-1.8, -1.4);
   const Eigen::Vector3d base_xy(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), floor_z);
@@ -121,11 +122,11 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
   const double tilt = rng.uniform(0.0, settings.max_tilt_rad);
   Eigen::Isometry3d T_world_cell = Eigen::Isometry3d::Identity();
   T_world_cell.translation() = base_xy;
-  T_world_cell.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_world_cell.linear() =
+      (Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(tilt_dir), std::sin(tilt_dir), 0)) *
+       Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))
+          .toRotationMatrix();
   scene.T_world_base = T_world_cell;
-  scene.T_world_base.linear() =
-      Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(tilt_dir), std::sin(tilt_dir), 0)) *
-      scene.T_world_base.linear();
   scene.floor_z_m = floor_z;
 
   // Headset viewpoints, in front of or beside the robot (the wall is behind it).
@@ -215,7 +216,12 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
         continue;
       bool clear = true;
       for (const auto& o : obstacles) clear = clear && !box.overlaps(o, 0.05);
-      for (const auto& e : eyes_cell) clear = clear && (e.head<2>() - c.head<2>()).norm() > 0.5;
+      // Nothing stands between a viewpoint and the robot: whoever scans steps around it.
+      for (const auto& e : eyes_cell) {
+        const Eigen::Vector2d eye = e.head<2>(), p = c.head<2>();
+        const double along = std::clamp(p.dot(eye) / eye.squaredNorm(), 0.0, 1.0);
+        clear = clear && (p - along * eye).norm() > 0.4 + 0.5 * std::max(sx, sy);
+      }
       if (!clear) continue;
       if (rng.uniform() < 0.5)
         environment.append(boxMesh(box));

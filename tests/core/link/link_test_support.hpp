@@ -50,7 +50,10 @@ inline rsi::SensorAnswer parseAnswer(const std::array<char, rsi::kMaxAnswerBytes
 class ControllerStandIn {
  public:
   ControllerStandIn(RsiSession& session, const rsi::Axes& start_deg, double cycle_s = 0.004)
-      : m_session(session), m_start(start_deg), m_setpoint(start_deg), m_actual(start_deg),
+      : m_session(session),
+        m_start(start_deg),
+        m_setpoint(start_deg),
+        m_actual(start_deg),
         m_cycle_s(cycle_s) {}
 
   /// One cycle; returns the session's verdict and leaves the parsed answer in answer().

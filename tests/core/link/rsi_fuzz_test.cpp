@@ -26,11 +26,36 @@ const char* const kSamples[] = {
     "A5='60' A6='2'/><IPOC>99</IPOC></Rob>",
 };
 
-const char* const kTokens[] = {"<",     ">",     "/>",    "</",    "Rob",   " TYPE=\"KUKA\"",
-                               "AIPos", "ASPos", "IPOC",  "Delay", " A1=",  " A6=",
-                               "\"",    "'",     "1.5",   "-90",   "1e308", "nan",
-                               " ",     "\r\n",  "<!--",  "-->",   "<?",    "?>",
-                               "=",     "D=\"3\"", "</Rob>", "<Rob>", "<IPOC>7</IPOC>", "\0"};
+const char* const kTokens[] = {"<",
+                               ">",
+                               "/>",
+                               "</",
+                               "Rob",
+                               " TYPE=\"KUKA\"",
+                               "AIPos",
+                               "ASPos",
+                               "IPOC",
+                               "Delay",
+                               " A1=",
+                               " A6=",
+                               "\"",
+                               "'",
+                               "1.5",
+                               "-90",
+                               "1e308",
+                               "nan",
+                               " ",
+                               "\r\n",
+                               "<!--",
+                               "-->",
+                               "<?",
+                               "?>",
+                               "=",
+                               "D=\"3\"",
+                               "</Rob>",
+                               "<Rob>",
+                               "<IPOC>7</IPOC>",
+                               "\0"};
 
 /// One input through everything that reads untrusted bytes. Returns false on a bad answer.
 bool fuzzOne(RsiSession& session, std::string_view input, double stamp_s, std::string& why) {
@@ -102,11 +127,20 @@ TEST(RsiFuzz, RandomAndMutatedInputNeverBreaksTheAnswerPath) {
         for (int m = 0; m < mutations && !input.empty(); ++m) {
           const std::size_t at = static_cast<std::size_t>(pick(static_cast<int>(input.size())));
           switch (pick(5)) {
-            case 0: input[at] = static_cast<char>(byte(rng)); break;
-            case 1: input.erase(at, 1 + pick(8)); break;
-            case 2: input.insert(at, kTokens[pick(std::size(kTokens) - 1)]); break;
-            case 3: input.resize(at); break;
-            default: input.insert(at, input.substr(pick(static_cast<int>(input.size())), 20));
+            case 0:
+              input[at] = static_cast<char>(byte(rng));
+              break;
+            case 1:
+              input.erase(at, 1 + pick(8));
+              break;
+            case 2:
+              input.insert(at, kTokens[pick(std::size(kTokens) - 1)]);
+              break;
+            case 3:
+              input.resize(at);
+              break;
+            default:
+              input.insert(at, input.substr(pick(static_cast<int>(input.size())), 20));
           }
         }
         if (pick(50) == 0) input.append(rsi::kMaxDatagramBytes, ' ');
@@ -129,8 +163,7 @@ TEST(RsiFuzz, RandomAndMutatedInputNeverBreaksTheAnswerPath) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static hg::RsiSession session(hg::test::kr5().kinematics, hg::RsiLinkSettings{});
   std::string why;
-  if (!hg::fuzzOne(session, std::string_view(reinterpret_cast<const char*>(data), size), 0.0,
-                   why))
+  if (!hg::fuzzOne(session, std::string_view(reinterpret_cast<const char*>(data), size), 0.0, why))
     __builtin_trap();
   return 0;
 }

@@ -37,8 +37,9 @@ const char* const kCompactPacket =
     "<?xml version=\"1.0\" encoding=\"UTF-8\"?><!-- from the sim --><Rob TYPE='KUKA'>"
     "<AIPos A6='6' A5='5' A4='4' A3='3' A2='2' A1='1'/><IPOC> 17 </IPOC></Rob>";
 
-std::string valid(const std::string& aipos = "A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" A6=\"6\"",
-                  const std::string& ipoc = "<IPOC>42</IPOC>") {
+std::string valid(
+    const std::string& aipos = "A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" A6=\"6\"",
+    const std::string& ipoc = "<IPOC>42</IPOC>") {
   return "<Rob TYPE=\"KUKA\"><AIPos " + aipos + "/>" + ipoc + "</Rob>";
 }
 
@@ -148,23 +149,25 @@ std::vector<BadInput> badInputs() {
       {"duplicate_attribute",
        valid("A1=\"1\" A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" A6=\"6\""),
        ParseStatus::Duplicate},
-      {"duplicate_element", valid() .insert(17, "<IPOC>3</IPOC>"), ParseStatus::Duplicate},
-      {"missing_ipoc", "<Rob TYPE=\"KUKA\"><AIPos A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" "
-                       "A6=\"6\"/></Rob>",
+      {"duplicate_element", valid().insert(17, "<IPOC>3</IPOC>"), ParseStatus::Duplicate},
+      {"missing_ipoc",
+       "<Rob TYPE=\"KUKA\"><AIPos A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" "
+       "A6=\"6\"/></Rob>",
        ParseStatus::MissingIpoc},
       {"empty_root", "<Rob TYPE=\"KUKA\"/>", ParseStatus::MissingIpoc},
       {"negative_ipoc", valid(), ParseStatus::BadNumber},  // patched below
-      {"ipoc_letters", valid("A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" A6=\"6\"",
-                             "<IPOC>12a</IPOC>"),
+      {"ipoc_letters",
+       valid("A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" A6=\"6\"", "<IPOC>12a</IPOC>"),
        ParseStatus::BadNumber},
       {"ipoc_self_closing",
        valid("A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" A6=\"6\"", "<IPOC/>"),
        ParseStatus::BadNumber},
-      {"ipoc_overflow", valid("A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" A6=\"6\"",
-                              "<IPOC>99999999999999999999999</IPOC>"),
+      {"ipoc_overflow",
+       valid("A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" A6=\"6\"",
+             "<IPOC>99999999999999999999999</IPOC>"),
        ParseStatus::BadNumber},
-      {"ipoc_nested", valid("A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" A6=\"6\"",
-                            "<IPOC><X/>1</IPOC>"),
+      {"ipoc_nested",
+       valid("A1=\"1\" A2=\"2\" A3=\"3\" A4=\"4\" A5=\"5\" A6=\"6\"", "<IPOC><X/>1</IPOC>"),
        ParseStatus::Malformed},
       {"mismatched_end", "<Rob TYPE=\"KUKA\"><IPOC>1</IPOC></Robot>", ParseStatus::Malformed},
       {"mismatched_child", "<Rob><Vendor><A></B></Vendor><IPOC>1</IPOC></Rob>",
@@ -185,11 +188,12 @@ TEST(RsiProtocol, RejectsMalformedInputWithTheRightStatus) {
     if (std::string(input.name) == "negative_ipoc")
       input.text.replace(input.text.find("<IPOC>42"), 8, "<IPOC>-42");
     const RobotPacketParse parsed = parseRobotPacket(input.text);
-    EXPECT_EQ(parsed.status, input.expected)
-        << input.name << ": got '" << toString(parsed.status) << "', expected '"
-        << toString(input.expected) << "'";
+    EXPECT_EQ(parsed.status, input.expected) << input.name << ": got '" << toString(parsed.status)
+                                             << "', expected '" << toString(input.expected) << "'";
     EXPECT_LE(parsed.offset, input.text.size()) << input.name;
-    if (parsed.status != ParseStatus::Ok) EXPECT_EQ(parsed.packet.ipoc, 0u) << input.name;
+    if (parsed.status != ParseStatus::Ok) {
+      EXPECT_EQ(parsed.packet.ipoc, 0u) << input.name;
+    }
   }
 }
 
@@ -217,8 +221,8 @@ TEST(RsiProtocol, FormatsTheAnswerTheControllerExpects) {
 
 TEST(RsiProtocol, AnswerRoundTrip) {
   std::array<char, kMaxAnswerBytes> buffer{};
-  const SensorAnswer answer{"MySensor_2", {12.3456789, -89.9999994, 0.0000004, 359.5, -0.1, 7},
-                            18446744073709551615u};
+  const SensorAnswer answer{
+      "MySensor_2", {12.3456789, -89.9999994, 0.0000004, 359.5, -0.1, 7}, 18446744073709551615u};
   const std::size_t size = formatSensorAnswer(answer, buffer);
   ASSERT_GT(size, 0u);
   ASSERT_LE(size, kMaxAnswerBytes);
@@ -275,8 +279,7 @@ TEST(RsiProtocol, RobotPacketRoundTrip) {
     const std::size_t size = formatRobotPacket(packet, buffer, extras);
     ASSERT_GT(size, 0u);
     const RobotPacketParse parsed = parseRobotPacket(std::string_view(buffer.data(), size));
-    ASSERT_EQ(parsed.status, ParseStatus::Ok) << toString(parsed.status) << " at "
-                                              << parsed.offset;
+    ASSERT_EQ(parsed.status, ParseStatus::Ok) << toString(parsed.status) << " at " << parsed.offset;
     EXPECT_FALSE(parsed.packet.has_sol);
     EXPECT_EQ(parsed.packet.delay, 7u);
     EXPECT_EQ(parsed.packet.ipoc, 99u);

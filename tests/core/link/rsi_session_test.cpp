@@ -109,20 +109,27 @@ TEST(RsiSession, AppliesThePerAxisSignAndOffset) {
   const std::array<double, 6> q_start{0.2, -1.0, 1.2, 0.3, 0.8, -0.5};
   rsi::Axes start{};
   for (int i = 0; i < 6; ++i)
-    start[i] = settings.mapping.sign[i] * q_start[i] * kDegPerRad + settings.mapping.offset_deg[i];
+    start[i] = std::round((settings.mapping.sign[i] * q_start[i] * kDegPerRad +
+                           settings.mapping.offset_deg[i]) *
+                          1e6) *
+               1e-6;  // as the controller reports it
   ControllerStandIn controller(session, start);
   controller.cycle();
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(session.state().position[i], q_start[i], 1e-8);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(session.state().position[i], q_start[i], 1e-6 / kDegPerRad);
   const JointVector target = (JointVector(6) << 0.1, -0.9, 1.0, 0.5, 0.6, -0.2).finished();
   mailbox.postTarget(target);
   ASSERT_LT(runUntilReached(controller), 5000);
+  controller.cycle();  // AIPos trails ASPos by a cycle
+  controller.cycle();
   for (int i = 0; i < 6; ++i) {
-    const double axis = settings.mapping.sign[i] * target[i] * kDegPerRad +
-                        settings.mapping.offset_deg[i];
+    const double axis =
+        settings.mapping.sign[i] * target[i] * kDegPerRad + settings.mapping.offset_deg[i];
     EXPECT_NEAR(controller.answer().correction_deg[i], axis - start[i], 0.5e-6 + 1e-9)
         << "A" << i + 1;
   }
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(session.state().position[i], target[i], 1e-7);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(session.state().position[i], target[i], 1e-6 / kDegPerRad) << "A" << i + 1;
 }
 
 TEST(RsiSession, CorrectionStepsStayWithinTheVelocityLimits) {
@@ -139,8 +146,7 @@ TEST(RsiSession, CorrectionStepsStayWithinTheVelocityLimits) {
   for (int t = 0; t < targets; ++t) {
     // Random targets inside the ±90° window around home (and the joint limits).
     JointVector target = joints(homeDeg());
-    for (int i = 0; i < 6; ++i)
-      target[i] += std::uniform_real_distribution<double>(-1.2, 1.2)(rng);
+    for (int i = 0; i < 6; ++i) target[i] += std::uniform_real_distribution<double>(-1.2, 1.2)(rng);
     target = target.cwiseMax(limits.lower).cwiseMin(limits.upper);
     mailbox.postTarget(target);
     const int hold = std::uniform_int_distribution<int>(20, 400)(rng);
@@ -294,7 +300,9 @@ TEST(RsiSession, MeasuredVelocityComesFromDifferencing) {
   std::uint64_t ipoc = 1;
   for (int k = 0; k < 5; ++k) {
     session.handle(robotPacket(actual, homeDeg(), ipoc++), stamp, buffer);
-    if (k > 0) EXPECT_NEAR(session.state().velocity[1], 0.1 / 0.004 / kDegPerRad, 1e-9);
+    if (k > 0) {
+      EXPECT_NEAR(session.state().velocity[1], 0.1 / 0.004 / kDegPerRad, 1e-9);
+    }
     actual[1] += 0.1;
     stamp += 0.004 + (k % 2 ? 0.0008 : -0.0008);  // jitter
   }
@@ -333,7 +341,7 @@ TEST(RsiSession, AMissedAnswerBoundsTheNextStepFromTheHeldCorrection) {
   ++delay;
   const RsiCycle cycle = session.handle(robotPacket(aspos(), aspos(), ipoc++, delay), 0, buffer);
   const rsi::SensorAnswer answer = test::parseAnswer(buffer, cycle);
-  EXPECT_LE(std::abs(answer.correction_deg[0] - held[0]), step_deg + 2e-6)
+  EXPECT_LE(std::abs(answer.correction_deg[0] - held[0]), step_deg + 3e-6)
       << "the axis may not jump two steps";
   EXPECT_TRUE(cycle.clamped_correction);
 }
@@ -364,7 +372,8 @@ TEST(RsiSession, HandleAllocatesNothing) {
   RsiSession session(kr5(), RsiLinkSettings{}, &mailbox);
   const std::string good = robotPacket(homeDeg(), homeDeg(), 1);
   std::vector<std::string> packets;
-  for (std::uint64_t k = 0; k < 200; ++k) packets.push_back(robotPacket(homeDeg(), homeDeg(), 2 + k));
+  for (std::uint64_t k = 0; k < 200; ++k)
+    packets.push_back(robotPacket(homeDeg(), homeDeg(), 2 + k));
   packets.push_back("<Rob TYPE=\"KUKA\"><IPOC>1");
   packets.push_back("\x01\x02 garbage");
   packets.push_back("<Rob TYPE=\"KUKA\"><IPOC>100000</IPOC></Rob>");

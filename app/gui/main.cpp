@@ -1,0 +1,103 @@
+// handguide: the HandGuide desktop app.
+#include <QApplication>
+#include <QLibraryInfo>
+#include <QLocale>
+#include <QTimer>
+#include <QTranslator>
+#include <iostream>
+
+#include "app/gui/gui_options.hpp"
+#include "widgets/main_window.hpp"
+#include "widgets/session_controller.hpp"
+#include "widgets/startup.hpp"
+#include "widgets/viewport/viewport_widget.hpp"
+
+namespace {
+
+hg::StartupRequest startupRequest(const hg::gui::GuiOptions& options) {
+  hg::StartupRequest request;
+  request.model = options.model;
+  for (const auto& dir : options.package_paths) request.package_paths.emplace_back(dir);
+  request.robot = options.robot == hg::gui::GuiOptions::Robot::Rsi ? hg::StartupRequest::Robot::Rsi
+                                                                   : hg::StartupRequest::Robot::Simulated;
+  request.rsi_host = options.rsi_host;
+  request.rsi_port = options.rsi_port;
+  request.scan = options.scan;
+  return request;
+}
+
+void installTranslators(QApplication& app) {
+  auto* qt = new QTranslator(&app);
+  if (qt->load(QLocale(), "qtbase", "_", QLibraryInfo::path(QLibraryInfo::TranslationsPath)))
+    app.installTranslator(qt);
+  auto* ours = new QTranslator(&app);
+  if (ours->load(QLocale(), "handguide", "_", ":/i18n")) app.installTranslator(ours);
+}
+
+/// Shows the window, waits for the robot's first state and a few frames, writes the PNG.
+int takeScreenshot(QApplication& app, hg::MainWindow& window, const QString& file) {
+  window.resize(1600, 1000);
+  window.show();
+  int status = 1;
+  QTimer::singleShot(400, &window, [&] { window.viewport()->fitView(); });
+  QTimer::singleShot(1500, &window, [&] {
+    const QImage image = window.screenshot();
+    if (image.isNull() || !image.save(file, "PNG")) {
+      std::cerr << "handguide: cannot write the screenshot " << file.toStdString() << "\n";
+    } else {
+      status = 0;
+    }
+    app.quit();
+  });
+  app.exec();
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const hg::gui::GuiOptionsResult parsed = hg::gui::parseGuiOptions(args);
+  if (!parsed.error.empty()) {
+    std::cerr << "handguide: " << parsed.error << "\n";
+    return 2;
+  }
+  const hg::gui::GuiOptions& options = parsed.options;
+  if (options.help) {
+    std::cout << hg::gui::guiUsage();
+    return 0;
+  }
+  if (options.version) {
+    std::cout << "handguide " << HG_VERSION << "\n";
+    return 0;
+  }
+  if (const std::string error = hg::gui::validateGuiOptions(options, HG_HAVE_RSI_LINK);
+      !error.empty()) {
+    std::cerr << "handguide: " << error << "\n";
+    return 2;
+  }
+
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("HandGuide");
+  QApplication::setApplicationName("handguide");
+  QApplication::setApplicationDisplayName("HandGuide");
+  QApplication::setApplicationVersion(HG_VERSION);
+  QApplication::setDesktopFileName("handguide");
+  installTranslators(app);
+
+  hg::SessionController controller;
+  const hg::StartupResult started = hg::startSession(controller, startupRequest(options));
+  if (!started.error.empty()) {
+    std::cerr << "handguide: " << started.error << "\n";
+    return 1;
+  }
+  hg::MainWindowOptions window_options;
+  window_options.use_settings = options.screenshot.empty();
+  hg::MainWindow window(controller, window_options);
+  window.setScanStatus(QString::fromStdString(started.scan_status));
+  if (!options.screenshot.empty())
+    return takeScreenshot(app, window, QString::fromStdString(options.screenshot));
+  window.show();
+  QTimer::singleShot(0, &window, [&] { window.viewport()->fitView(); });
+  return app.exec();
+}

@@ -1,0 +1,222 @@
+#include "core/trajectory/replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/common/error.hpp"
+
+namespace hg {
+namespace {
+
+bool inUnitInterval(double value) { return value > 0.0 && value <= 1.0; }
+
+const ReplaySettings& checked(const ReplaySettings& settings) {
+  if (const std::string problem = validateReplaySettings(settings); !problem.empty())
+    throw LoadError("", 0, "replay settings", problem);
+  return settings;
+}
+
+const Trajectory& checked(const Trajectory& trajectory) {
+  if (trajectory.empty()) throw LoadError("", 0, "replay", "the trajectory has no waypoints");
+  return trajectory;
+}
+
+}  // namespace
+
+std::string validateReplaySettings(const ReplaySettings& settings) {
+  std::ostringstream text;
+  if (!inUnitInterval(settings.approach_velocity_scale))
+    text << "approach_velocity_scale = " << settings.approach_velocity_scale
+         << " must be in (0, 1]";
+  else if (!inUnitInterval(settings.play_velocity_scale))
+    text << "play_velocity_scale = " << settings.play_velocity_scale << " must be in (0, 1]";
+  else if (!inUnitInterval(settings.speed_override))
+    text << "speed_override = " << settings.speed_override << " must be in (0, 1]";
+  else if (!(settings.reached_tolerance_rad > 0.0))
+    text << "reached_tolerance_rad = " << settings.reached_tolerance_rad << " must be positive";
+  return text.str();
+}
+
+TrajectoryReplay::TrajectoryReplay(RobotLink& link, const Trajectory& trajectory,
+                                   const ReplaySettings& settings)
+    : m_link(link),
+      m_trajectory(checked(trajectory)),
+      m_interpolant(m_trajectory),
+      m_settings(checked(settings)),
+      m_clock_s(m_interpolant.startTime()) {}
+
+bool TrajectoryReplay::send(const Eigen::VectorXd& q) {
+  if (m_link.setTarget(JointVector(q))) return true;
+  std::ostringstream text;
+  text << "the robot link refused the target at t = " << m_clock_s
+       << " s (outside its limits or the wrong size)";
+  fault(text.str());
+  return false;
+}
+
+bool TrajectoryReplay::reached(const Eigen::VectorXd& q) const {
+  RobotState state;
+  if (!m_link.latestState(state) || m_link.status().moving) return false;
+  return (Eigen::VectorXd(state.position) - q).cwiseAbs().maxCoeff() <=
+         m_settings.reached_tolerance_rad;
+}
+
+void TrajectoryReplay::fault(const std::string& message) {
+  m_state = ReplayState::Fault;
+  m_message = message;
+}
+
+bool TrajectoryReplay::start(double now_s) {
+  if (m_state != ReplayState::Idle && m_state != ReplayState::Finished &&
+      m_state != ReplayState::Fault)
+    return false;
+  m_message.clear();
+  if (m_link.status().state != LinkState::Connected) {
+    fault("the robot link is not connected");
+    return false;
+  }
+  m_clock_s = m_interpolant.startTime();
+  m_hold = m_trajectory.waypoints.front().q;
+  m_last_now_s = now_s;
+  m_have_now = true;
+  m_link.setVelocityScale(m_settings.approach_velocity_scale);
+  if (!send(m_hold)) return false;
+  m_state = ReplayState::MovingToStart;
+  return true;
+}
+
+bool TrajectoryReplay::confirmStart(bool paused) {
+  if (m_state != ReplayState::AwaitingConfirmation) return false;
+  if (paused) {
+    m_state = ReplayState::Paused;
+    return true;
+  }
+  m_link.setVelocityScale(m_settings.play_velocity_scale);
+  m_state = ReplayState::Playing;
+  return true;
+}
+
+bool TrajectoryReplay::pause() {
+  if (m_state != ReplayState::Playing) return false;
+  m_hold = m_interpolant.positionAt(m_clock_s);
+  if (!send(m_hold)) return false;
+  m_state = ReplayState::Paused;
+  return true;
+}
+
+bool TrajectoryReplay::resume() {
+  if (m_state != ReplayState::Paused) return false;
+  m_link.setVelocityScale(m_settings.play_velocity_scale);
+  m_state = ReplayState::Playing;
+  return true;
+}
+
+bool TrajectoryReplay::step(int direction) {
+  if ((m_state != ReplayState::Paused && m_state != ReplayState::Stepping) || direction == 0)
+    return false;
+  const auto& waypoints = m_trajectory.waypoints;
+  int target = -1;
+  if (direction > 0) {
+    for (std::size_t k = 0; k < waypoints.size() && target < 0; ++k)
+      if (waypoints[k].t_s > m_clock_s) target = static_cast<int>(k);
+  } else {
+    for (std::size_t k = waypoints.size(); k-- > 0 && target < 0;)
+      if (waypoints[k].t_s < m_clock_s) target = static_cast<int>(k);
+  }
+  if (target < 0) return false;
+  m_clock_s = waypoints[static_cast<std::size_t>(target)].t_s;
+  m_hold = waypoints[static_cast<std::size_t>(target)].q;
+  m_link.setVelocityScale(m_settings.approach_velocity_scale);
+  if (!send(m_hold)) return false;
+  m_state = ReplayState::Stepping;
+  return true;
+}
+
+bool TrajectoryReplay::scrub(double t_s) {
+  if ((m_state != ReplayState::Paused && m_state != ReplayState::Stepping) || !std::isfinite(t_s))
+    return false;
+  m_clock_s = std::clamp(t_s, m_interpolant.startTime(), m_interpolant.endTime());
+  m_hold = m_interpolant.positionAt(m_clock_s);
+  m_link.setVelocityScale(m_settings.approach_velocity_scale);
+  if (!send(m_hold)) return false;
+  m_state = ReplayState::Stepping;
+  return true;
+}
+
+bool TrajectoryReplay::setSpeedOverride(double fraction) {
+  if (!inUnitInterval(fraction)) return false;
+  m_settings.speed_override = fraction;
+  return true;
+}
+
+void TrajectoryReplay::stop() {
+  if (m_state != ReplayState::Idle) m_link.requestStop();
+  m_link.setVelocityScale(m_settings.play_velocity_scale);
+  m_state = ReplayState::Idle;
+}
+
+ReplayState TrajectoryReplay::update(double now_s) {
+  const double dt = m_have_now ? std::max(0.0, now_s - m_last_now_s) : 0.0;
+  m_last_now_s = now_s;
+  m_have_now = true;
+  const bool active = m_state != ReplayState::Idle && m_state != ReplayState::Finished &&
+                      m_state != ReplayState::Fault;
+  if (active) {
+    const LinkStatus status = m_link.status();
+    if (status.state != LinkState::Connected) {
+      fault("the robot link dropped out" + (status.message.empty() ? "" : ": " + status.message));
+      return m_state;
+    }
+  }
+  switch (m_state) {
+    case ReplayState::MovingToStart:
+      if (reached(m_hold)) m_state = ReplayState::AwaitingConfirmation;
+      break;
+    case ReplayState::Playing: {
+      m_clock_s = std::min(m_clock_s + dt * m_settings.speed_override, m_interpolant.endTime());
+      const Eigen::VectorXd q = m_interpolant.positionAt(m_clock_s);
+      if (!send(q)) break;
+      if (m_clock_s >= m_interpolant.endTime() && reached(q)) m_state = ReplayState::Finished;
+      break;
+    }
+    case ReplayState::Stepping:
+      if (reached(m_hold)) m_state = ReplayState::Paused;
+      break;
+    default:
+      break;
+  }
+  return m_state;
+}
+
+int TrajectoryReplay::currentWaypoint() const {
+  const auto& waypoints = m_trajectory.waypoints;
+  int index = 0;
+  for (std::size_t k = 0; k < waypoints.size(); ++k)
+    if (waypoints[k].t_s <= m_clock_s) index = static_cast<int>(k);
+  return index;
+}
+
+const char* replayStateName(ReplayState state) {
+  switch (state) {
+    case ReplayState::Idle:
+      return "idle";
+    case ReplayState::MovingToStart:
+      return "moving_to_start";
+    case ReplayState::AwaitingConfirmation:
+      return "awaiting_confirmation";
+    case ReplayState::Playing:
+      return "playing";
+    case ReplayState::Paused:
+      return "paused";
+    case ReplayState::Stepping:
+      return "stepping";
+    case ReplayState::Finished:
+      return "finished";
+    case ReplayState::Fault:
+      return "fault";
+  }
+  return "idle";
+}
+
+}  // namespace hg

@@ -1,0 +1,59 @@
+#pragma once
+/// Path simplification (Ramer–Douglas–Peucker in joint or TCP space) and jerk-minimising
+/// smoothing of a trajectory's joints. Pure functions; edit_commands.hpp wraps them as undoable
+/// commands.
+
+#include <string>
+#include <vector>
+
+#include "core/kinematics/kinematic_model.hpp"
+#include "core/trajectory/trajectory.hpp"
+
+namespace hg {
+
+enum class SimplifySpace {
+  Joint,  ///< Euclidean distance in joint space, rad
+  Tcp     ///< distance of the tip position, m
+};
+
+struct SimplifySettings {
+  SimplifySpace space = SimplifySpace::Joint;
+  double tolerance = 0.01;     ///< rad (Joint) or m (Tcp)
+  int tcp_curve_samples = 32;  ///< Tcp: samples of the tip curve along each joint-space chord
+};
+
+struct SimplifyResult {
+  std::vector<int> kept;       ///< indices of the waypoints kept, increasing; first and last
+  double max_deviation = 0.0;  ///< largest distance of a dropped waypoint from the new path
+};
+
+/// Empty when simplifyTrajectory() can run; Tcp needs a model whose joints match.
+std::string validateSimplify(const Trajectory& trajectory, const SimplifySettings& settings,
+                             const KinematicModel* model);
+
+/// Ramer–Douglas–Peucker: keeps the fewest waypoints (greedy, as RDP does) such that every
+/// dropped waypoint lies within the tolerance of the path through the kept ones. The path
+/// between kept waypoints is the straight joint-space chord (Joint), or the tip curve that chord
+/// traces (Tcp, sampled at tcp_curve_samples and measured to the sampled polyline). Times of the
+/// kept waypoints are unchanged. Precondition: validateSimplify() is empty.
+SimplifyResult simplifyTrajectory(const Trajectory& trajectory, const SimplifySettings& settings,
+                                  const KinematicModel* model = nullptr);
+
+/// The trajectory with only the waypoints at `kept` (increasing indices).
+Trajectory keepWaypoints(const Trajectory& trajectory, const std::vector<int>& kept);
+
+struct SmoothSettings {
+  double strength = 10.0;  ///< λ in min Σ|q − q₀|² + λ·Σ|Δ³q|² (per joint); larger is smoother
+  Eigen::VectorXd lower, upper;  ///< clamp the result into these limits (empty: no clamp), rad
+};
+
+/// Empty when smoothJoints() can run.
+std::string validateSmooth(const Trajectory& trajectory, const SmoothSettings& settings);
+
+/// Jerk-minimising smoothing: per joint, the positions minimising the distance to the originals
+/// plus λ times the squared third differences (the discrete jerk of evenly spaced waypoints),
+/// with the first and last waypoint fixed. Returns dof × n positions; fewer than 4 waypoints are
+/// returned unchanged. Precondition: validateSmooth() is empty.
+Eigen::MatrixXd smoothJoints(const Trajectory& trajectory, const SmoothSettings& settings);
+
+}  // namespace hg

@@ -1,0 +1,395 @@
+// Registration benchmarks: the paper's pipeline (PCL MLS + PCL ICP) and ours, side by side in one
+// run, on the same synthetic scans and the same seeds.
+//
+//   hg_bench_registration                      Google Benchmark: loading, sampling, and one
+//                                              registration per pipeline and scan size
+//   hg_bench_registration --sweep [options]    the paper's seed sweeps against ground truth:
+//                                              success, errors, per-stage times, a table
+// Sweep options (defaults in brackets):
+//   --sizes 16000,256000    scan sizes            --scenes N        scenes per size [3]
+//   --methods ours,paper    pipelines             --noise-mm S      scan noise [8]
+//   --yaw-step DEG [18]     yaw sweep step over the full circle
+//   --grid-stride K [1]     ours: every K-th point of the 0.1 m grid in the 1 m cube (11³)
+//   --paper-grid-stride K [5]  paper: every K-th grid point (both pipelines run these)
+//   --head scan|default     pass the scan's headset position, or use the default [scan]
+//   --table-gap MIN,MAX     table gap range, m [0.15,0.3]   --quiet  no per-failure lines
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/registration/random.hpp"
+#include "core/registration/robot_registration.hpp"
+#include "core/registration/scan_io.hpp"
+#include "core/registration/surface_sampling.hpp"
+#include "core/registration/synthetic_scene.hpp"
+#include "tests/support/robots.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace {
+
+using hg::RegistrationMethod;
+
+Eigen::VectorXd homePose() {
+  Eigen::VectorXd q(6);
+  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
+  return q;
+}
+
+struct PoseError {
+  double mm = 0.0;
+  double deg = 0.0;
+  bool success() const { return mm < 10.0 && deg < 1.0; }
+};
+
+PoseError poseError(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& estimate) {
+  PoseError e;
+  e.mm = 1000.0 * (truth.translation() - estimate.translation()).norm();
+  const Eigen::Matrix3d R = truth.linear().transpose() * estimate.linear();
+  e.deg = std::acos(std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0)) * 180.0 / M_PI;
+  return e;
+}
+
+/// A user-like seed: the true base origin off by 5 cm in a random direction, the yaw by ±10°,
+/// no tilt (the seed cube is placed upright).
+Eigen::Isometry3d userSeed(const Eigen::Isometry3d& truth, std::uint64_t seed) {
+  hg::Rng rng(seed * 977 + 5);
+  Eigen::Vector3d d(rng.normal(), rng.normal(), rng.normal());
+  d = 0.05 * d.normalized();
+  const Eigen::Vector3d x = truth.linear().col(0);
+  const double yaw =
+      std::atan2(x.y(), x.x()) + (rng.uniform() < 0.5 ? -1.0 : 1.0) * 10.0 * M_PI / 180.0;
+  return hg::seedPose(truth.translation() + d, yaw);
+}
+
+struct Scene {
+  hg::SyntheticScene made;
+  hg::Scan scan;
+};
+
+Scene makeScene(std::size_t points, std::uint64_t seed, double noise_m, double gap_min,
+                double gap_max) {
+  const auto& robot = hg::test::kr5();
+  hg::SyntheticSceneSettings settings;
+  settings.seed = seed;
+  settings.points = points;
+  settings.noise_m = noise_m;
+  settings.table_gap_min_m = gap_min;
+  settings.table_gap_max_m = gap_max;
+  Scene scene;
+  scene.made = hg::makeSyntheticScene(robot.model, robot.kinematics, homePose(), settings);
+  scene.scan.cloud = scene.made.cloud;
+  return scene;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sweep mode
+
+struct Run {
+  std::string sweep;  ///< user, yaw, translation
+  PoseError error;
+  bool accepted = false;
+  bool ok = false;  ///< status Ok
+  double rms_mm = 0.0;
+  double total_ms = 0.0;
+  std::map<std::string, double> stages;
+  std::string failed;
+  std::string label;
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double at = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(at));
+  const auto hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+std::vector<double> splitNumbers(const std::string& text) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto comma = text.find(',', start);
+    out.push_back(std::atof(text.substr(start, comma - start).c_str()));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+void summarise(const char* title, const std::vector<Run>& runs) {
+  if (runs.empty()) return;
+  std::vector<double> mm, deg, total, rms;
+  int success = 0, wrong_accepted = 0, right_rejected = 0, accepted = 0;
+  std::map<std::string, std::vector<double>> stages;
+  for (const auto& r : runs) {
+    mm.push_back(r.error.mm);
+    deg.push_back(r.error.deg);
+    total.push_back(r.total_ms);
+    rms.push_back(r.rms_mm);
+    success += r.error.success();
+    accepted += r.accepted;
+    wrong_accepted += r.accepted && !r.error.success();
+    right_rejected += !r.accepted && r.error.success();
+    for (const auto& [k, v] : r.stages) stages[k].push_back(v);
+  }
+  const double n = static_cast<double>(runs.size());
+  std::printf(
+      "| %-26s | %5zu | %6.1f%% | %7.2f | %7.2f | %6.3f | %6.3f | %6.1f | %6.1f%% | %4d | %4d | "
+      "%9.1f | %9.1f |\n",
+      title, runs.size(), 100.0 * success / n, percentile(mm, 0.5), percentile(mm, 0.95),
+      percentile(deg, 0.5), percentile(deg, 0.95), percentile(rms, 0.5), 100.0 * accepted / n,
+      wrong_accepted, right_rejected, percentile(total, 0.5), percentile(total, 0.95));
+  std::string line = "|   stages (median ms):";
+  for (const auto& [k, v] : stages) {
+    char part[64];
+    std::snprintf(part, sizeof part, " %s %.1f;", k.c_str(), percentile(v, 0.5));
+    line += part;
+  }
+  std::printf("%s\n", line.c_str());
+}
+
+int sweep(int argc, char** argv) {
+  std::vector<double> sizes = {16000, 256000};
+  int scenes = 3, grid_stride = 1, paper_grid_stride = 5;
+  double noise_mm = 8.0, yaw_step = 18.0, gap_min = 0.15, gap_max = 0.3;
+  bool ours = true, paper = true, scan_head = true, quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+    if (a == "--sizes")
+      sizes = splitNumbers(next());
+    else if (a == "--scenes")
+      scenes = std::atoi(next().c_str());
+    else if (a == "--noise-mm")
+      noise_mm = std::atof(next().c_str());
+    else if (a == "--yaw-step")
+      yaw_step = std::atof(next().c_str());
+    else if (a == "--grid-stride")
+      grid_stride = std::max(1, std::atoi(next().c_str()));
+    else if (a == "--paper-grid-stride")
+      paper_grid_stride = std::max(1, std::atoi(next().c_str()));
+    else if (a == "--head")
+      scan_head = next() != "default";
+    else if (a == "--quiet")
+      quiet = true;
+    else if (a == "--table-gap") {
+      const auto g = splitNumbers(next());
+      gap_min = g.at(0);
+      gap_max = g.at(1);
+    } else if (a == "--methods") {
+      const std::string m = next();
+      ours = m.find("ours") != std::string::npos;
+      paper = m.find("paper") != std::string::npos;
+    }
+  }
+  const auto& robot = hg::test::kr5();
+  const Eigen::VectorXd q = homePose();
+  std::printf(
+      "# registration sweep: KR 5 arc at home (0,-90,90,0,90,0 deg), noise %.1f mm, table gap "
+      "%.2f-%.2f m, "
+      "head %s, %d scenes per size\n",
+      noise_mm, gap_min, gap_max, scan_head ? "from the scan" : "default", scenes);
+  std::printf(
+      "# yaw sweep: %.0f deg steps over the full circle; translation sweep: 0.1 m grid in a 1 m "
+      "cube "
+      "(11^3 = 1331 points), ours every %d-th, paper (and ours on the same) every %d-th\n",
+      yaw_step, grid_stride, paper_grid_stride);
+  std::printf(
+      "# success: < 10 mm and < 1 deg; wrong+acc: accepted by the gate but wrong; right+rej: "
+      "rejected but right\n\n");
+  for (double size : sizes) {
+    std::map<std::string, std::vector<Run>> table;  // "<method> <sweep>" → runs
+    for (int s = 0; s < scenes; ++s) {
+      const Scene scene =
+          makeScene(static_cast<std::size_t>(size), 1000 + s, noise_mm / 1000.0, gap_min, gap_max);
+      const Eigen::Isometry3d& truth = scene.made.T_world_base;
+      const Eigen::Isometry3d base_seed = userSeed(truth, static_cast<std::uint64_t>(s));
+      struct Seed {
+        std::string sweep;
+        Eigen::Isometry3d T;
+        bool paper;
+        std::string label;
+      };
+      std::vector<Seed> seeds;
+      seeds.push_back({"user", base_seed, true, "user"});
+      const int yaws = static_cast<int>(std::lround(360.0 / yaw_step));
+      for (int k = 0; k < yaws; ++k) {
+        Eigen::Isometry3d T = base_seed;
+        T.linear() = base_seed.linear() *
+                     Eigen::AngleAxisd(k * yaw_step * M_PI / 180.0, Eigen::Vector3d::UnitZ())
+                         .toRotationMatrix();
+        seeds.push_back({"yaw", T, true, "yaw " + std::to_string(static_cast<int>(k * yaw_step))});
+      }
+      int index = 0;
+      for (int i = -5; i <= 5; ++i)
+        for (int j = -5; j <= 5; ++j)
+          for (int k = -5; k <= 5; ++k, ++index) {
+            const bool for_paper = index % paper_grid_stride == 0;
+            if (index % grid_stride != 0 && !for_paper) continue;
+            Eigen::Isometry3d T = base_seed;
+            T.translation() += 0.1 * Eigen::Vector3d(i, j, k);
+            char label[64];
+            std::snprintf(label, sizeof label, "offset %+.1f,%+.1f,%+.1f", 0.1 * i, 0.1 * j,
+                          0.1 * k);
+            seeds.push_back({for_paper ? "translation" : "translation-full", T, for_paper, label});
+          }
+      for (const auto& seed : seeds) {
+        for (int m = 0; m < 2; ++m) {
+          const RegistrationMethod method =
+              m == 0 ? RegistrationMethod::Ours : RegistrationMethod::Paper;
+          if ((method == RegistrationMethod::Ours && !ours) ||
+              (method == RegistrationMethod::Paper && (!paper || !seed.paper)))
+            continue;
+          hg::RegistrationSettings settings;
+          settings.method = method;
+          settings.seed = 1;
+          if (scan_head) settings.head_world = scene.made.viewpoints.front();
+          const hg::RegistrationResult result =
+              hg::registerRobot(scene.scan, robot.model, robot.kinematics, q, seed.T, settings);
+          Run run;
+          run.sweep = seed.sweep;
+          run.error = poseError(truth, result.T_world_base);
+          run.ok = result.status == hg::RegistrationStatus::Ok;
+          run.accepted = result.gate.accepted;
+          run.failed = result.gate.failed;
+          run.rms_mm = result.rms_mm;
+          run.total_ms = result.total_ms;
+          for (const auto& st : result.time_ms) run.stages[st.stage] += st.ms;
+          const std::string name = hg::methodName(method);
+          table[name + " " + seed.sweep].push_back(run);
+          if (seed.sweep == "translation") table[name + " translation-full"].push_back(run);
+          if (!quiet && (!run.error.success() || !run.accepted) &&
+              method == RegistrationMethod::Ours)
+            std::printf(
+                "  [%s scene %d %s] err %.1f mm %.2f deg, fitness %.2f rms %.1f amb %.2f, gate "
+                "%s%s\n",
+                name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, result.fitness,
+                result.rms_mm, result.ambiguity,
+                run.accepted ? "accepted" : "rejected: ", result.gate.reason.c_str());
+        }
+      }
+      std::fflush(stdout);
+    }
+    std::printf("\n## %.0f-point scans\n\n", size);
+    std::printf(
+        "| %-26s | %5s | %7s | %7s | %7s | %6s | %6s | %6s | %7s | %4s | %4s | %9s | %9s |\n",
+        "pipeline / sweep", "runs", "success", "med mm", "p95 mm", "med °", "p95 °", "rms mm",
+        "accept", "w+a", "r+r", "med ms", "p95 ms");
+    std::printf("|%s|\n", std::string(150, '-').c_str());
+    for (const char* sweep_name : {"user", "yaw", "translation", "translation-full"})
+      for (const char* method : {"paper", "ours"}) {
+        const std::string key = std::string(method) + " " + sweep_name;
+        if (table.count(key)) summarise(key.c_str(), table[key]);
+      }
+    // Speed-up on identical seeds.
+    for (const char* sweep_name : {"user", "yaw", "translation"}) {
+      const auto a = table.find(std::string("paper ") + sweep_name);
+      const auto b = table.find(std::string("ours ") + sweep_name);
+      if (a == table.end() || b == table.end()) continue;
+      std::vector<double> ta, tb;
+      for (const auto& r : a->second) ta.push_back(r.total_ms);
+      for (const auto& r : b->second) tb.push_back(r.total_ms);
+      std::printf("speed-up (median end to end, %s seeds): %.1fx (paper %.0f ms, ours %.0f ms)\n",
+                  sweep_name, percentile(ta, 0.5) / percentile(tb, 0.5), percentile(ta, 0.5),
+                  percentile(tb, 0.5));
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Google Benchmark mode
+
+/// A 1-million-triangle spatial-mesh-like file (a finely tessellated, rippled floor), binary PLY.
+const std::filesystem::path& millionTriangleMesh() {
+  static const std::filesystem::path file = [] {
+    hg::TriangleMesh mesh;
+    const int n = 708;  // 2 · 707² ≈ 1.0 M triangles
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        mesh.vertices.emplace_back(0.005f * i, 0.005f * j,
+                                   0.01f * std::sin(0.05f * i) * std::cos(0.07f * j));
+    for (int i = 0; i + 1 < n; ++i)
+      for (int j = 0; j + 1 < n; ++j) {
+        const auto a = static_cast<std::uint32_t>(i * n + j);
+        mesh.triangles.emplace_back(a, a + n, a + 1);
+        mesh.triangles.emplace_back(a + 1, a + n, a + n + 1);
+      }
+    const auto path = hg::test::writeTemp("bench/mesh_1m.ply", "");
+    hg::saveMesh(path, mesh);
+    hg::saveMesh(path.parent_path() / "mesh_1m.stl", mesh);
+    return path;
+  }();
+  return file;
+}
+
+void BM_LoadMesh1M_Ply(benchmark::State& state) {
+  const auto& file = millionTriangleMesh();
+  for (auto _ : state) benchmark::DoNotOptimize(hg::loadScan(file).mesh.triangles.size());
+}
+BENCHMARK(BM_LoadMesh1M_Ply)->Unit(benchmark::kMillisecond);
+
+void BM_LoadMesh1M_Stl(benchmark::State& state) {
+  const auto file = millionTriangleMesh().parent_path() / "mesh_1m.stl";
+  for (auto _ : state) benchmark::DoNotOptimize(hg::loadScan(file).mesh.triangles.size());
+}
+BENCHMARK(BM_LoadMesh1M_Stl)->Unit(benchmark::kMillisecond);
+
+void BM_Sample256kFrom1M(benchmark::State& state) {
+  const hg::Scan scan = hg::loadScan(millionTriangleMesh());
+  hg::SurfaceSamplingSettings settings;
+  settings.samples = 256000;
+  settings.poisson_disk = state.range(0) != 0;
+  for (auto _ : state) benchmark::DoNotOptimize(hg::sampleSurface(scan.mesh, settings).size());
+}
+BENCHMARK(BM_Sample256kFrom1M)->Arg(0)->Arg(1)->ArgName("poisson")->Unit(benchmark::kMillisecond);
+
+/// One registration from a user-like seed; counters: ground-truth error and per-stage times.
+void BM_Register(benchmark::State& state) {
+  const auto method = state.range(0) == 0 ? RegistrationMethod::Paper : RegistrationMethod::Ours;
+  const auto points = static_cast<std::size_t>(state.range(1));
+  static std::map<std::size_t, Scene> cache;
+  if (!cache.count(points)) cache.emplace(points, makeScene(points, 1000, 0.008, 0.15, 0.3));
+  const Scene& scene = cache.at(points);
+  const auto& robot = hg::test::kr5();
+  hg::RegistrationSettings settings;
+  settings.method = method;
+  settings.head_world = scene.made.viewpoints.front();
+  const Eigen::Isometry3d seed = userSeed(scene.made.T_world_base, 0);
+  hg::RegistrationResult result;
+  for (auto _ : state)
+    result =
+        hg::registerRobot(scene.scan, robot.model, robot.kinematics, homePose(), seed, settings);
+  const PoseError e = poseError(scene.made.T_world_base, result.T_world_base);
+  state.counters["err_mm"] = e.mm;
+  state.counters["err_deg"] = e.deg;
+  state.counters["accepted"] = result.gate.accepted;
+  for (const auto& st : result.time_ms) state.counters[st.stage + "_ms"] = st.ms;
+}
+BENCHMARK(BM_Register)
+    ->ArgsProduct({{0, 1}, {16000, 256000}})
+    ->ArgNames({"ours", "points"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--sweep") == 0) return sweep(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

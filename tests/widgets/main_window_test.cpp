@@ -1,0 +1,176 @@
+// The main window on the embedded default (bundled KR 5 arc, simulated robot): construction,
+// the robot panel in both directions, the Stop action, settings and bad input.
+#include <QAction>
+#include <QLabel>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QStatusBar>
+#include <QTest>
+#include <QToolBar>
+#include <memory>
+
+#include "widget_test_support.hpp"
+#include "widgets/main_window.hpp"
+#include "widgets/panels/guidance_panel.hpp"
+#include "widgets/panels/robot_panel.hpp"
+#include "widgets/panels/text_panels.hpp"
+#include "widgets/resource_paths.hpp"
+
+using namespace hg;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+}  // namespace
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() {
+    test::isolateSettings();
+    QSettings().clear();
+    m_controller = std::make_unique<SessionController>();
+    const StartupResult started = startSession(*m_controller, StartupRequest{});
+    QVERIFY2(started.error.empty(), started.error.c_str());
+    m_window = std::make_unique<MainWindow>(*m_controller);
+    m_window->setScanStatus(QString::fromStdString(started.scan_status));
+    m_window->show();
+    QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+    QVERIFY(test::waitSettled(*m_controller));
+  }
+
+  void cleanupTestCase() {
+    m_window.reset();
+    m_controller.reset();
+  }
+
+  void constructsOnTheEmbeddedDefault() {
+    QCOMPARE(QString::fromStdString(m_controller->session()->model().name), QString("kuka_kr5_arc"));
+    QVERIFY(m_controller->isSimulated());
+    QVERIFY(m_window->windowTitle().contains("kuka_kr5_arc"));
+    QStringList docks;
+    for (QDockWidget* dock : m_window->findChildren<QDockWidget*>()) docks << dock->windowTitle();
+    docks.sort();
+    QCOMPARE(docks, (QStringList{"Connections", "Guidance", "Log", "Registration", "Robot",
+                                 "Trajectories"}));
+    // Stop sits on a toolbar that cannot be moved or hidden, and answers to Esc.
+    QAction* stop = m_window->stopAction();
+    QCOMPARE(stop->shortcut(), QKeySequence(Qt::Key_Escape));
+    bool on_fixed_toolbar = false;
+    for (QToolBar* bar : m_window->findChildren<QToolBar*>())
+      if (bar->actions().contains(stop) && !bar->isMovable() && bar->isVisible() &&
+          !bar->toggleViewAction()->isVisible())
+        on_fixed_toolbar = true;
+    QVERIFY(on_fixed_toolbar);
+    // The robot panel shows six joints at KUKA home; the log shows the session's messages.
+    for (int i = 0; i < 6; ++i) QVERIFY(m_window->robotPanel()->jointSpinBox(i));
+    QVERIFY(!m_window->robotPanel()->jointSpinBox(6));
+    const double home_deg[6] = {0, -90, 90, 0, 90, 0};
+    for (int i = 0; i < 6; ++i)
+      QCOMPARE(m_window->robotPanel()->jointSpinBox(i)->value(), home_deg[i]);
+    QVERIFY(m_window->logPanel()->text().contains("Loaded kuka_kr5_arc (6 joints)"));
+    QVERIFY(m_window->logPanel()->text().contains("Connected the simulated robot."));
+    QStringList status;
+    for (QLabel* label : m_window->statusBar()->findChildren<QLabel*>()) status << label->text();
+    QVERIFY2(status.join('|').contains("Simulated robot"), qPrintable(status.join('|')));
+    QVERIFY2(status.join('|').contains("Mode: link push/pull"), qPrintable(status.join('|')));
+    QVERIFY2(status.join('|').contains("Scan: ") || status.join('|').contains("demo scan"),
+             qPrintable(status.join('|')));
+  }
+
+  void robotPanelFollowsTheCore() {
+    // Core → panel: commanded targets appear in the spin boxes and sliders, in degrees.
+    JointVector q = m_controller->homeJoints();
+    q[0] = 20 * kDeg;
+    q[2] = 70 * kDeg;
+    QVERIFY(m_controller->commandJoints(q));
+    QCOMPARE(m_window->robotPanel()->jointSpinBox(0)->value(), 20.0);
+    QCOMPARE(m_window->robotPanel()->jointSpinBox(2)->value(), 70.0);
+    QCOMPARE(m_window->robotPanel()->jointSlider(0)->value(), 200);
+    // ... and the measured column follows the robot once it arrives.
+    QVERIFY(test::waitSettled(*m_controller));
+    QVERIFY(test::waitFor([&] {
+      return std::abs(m_window->robotPanel()->shownMeasured(0) - 20.0) < 0.05 &&
+             std::abs(m_window->robotPanel()->shownMeasured(2) - 70.0) < 0.05;
+    }));
+    // Panel → core: a spin box sets the session's target.
+    m_window->robotPanel()->jointSpinBox(1)->setValue(-80.0);
+    QVERIFY(std::abs(m_controller->commandedJoints()[1] - (-80 * kDeg)) < 1e-9);
+    QVERIFY(std::abs(m_controller->commandedJoints()[0] - 20 * kDeg) < 1e-9);
+    // The limits bound the spin boxes: A3 of the KR 5 ends at 158°.
+    m_window->robotPanel()->jointSpinBox(2)->setValue(400.0);
+    QVERIFY(std::abs(m_controller->commandedJoints()[2] -
+                     m_controller->session()->kinematics().upper[2]) < 1e-3);
+    QVERIFY(m_controller->home());
+    QVERIFY(test::waitSettled(*m_controller));
+  }
+
+  void stopHaltsAMotionInProgress() {
+    QSignalSpy stopped(m_controller.get(), &SessionController::stopped);
+    JointVector target = m_controller->homeJoints();
+    target[0] = 90 * kDeg;  // at the 250 mm/s TCP cap this takes seconds
+    QVERIFY(m_controller->commandJoints(target));
+    QVERIFY(test::waitFor([&] { return m_controller->linkStatus().moving; }, 2000));
+    QTest::qWait(300);
+    m_window->stopAction()->trigger();
+    QCOMPARE(stopped.count(), 1);
+    QVERIFY2(test::waitFor([&] { return !m_controller->linkStatus().moving; }, 3000),
+             "the robot kept moving after Stop");
+    QVERIFY(test::waitSettled(*m_controller));
+    const JointVector halted = m_controller->measuredJoints();
+    QVERIFY2(std::abs(halted[0] - target[0]) > 20 * kDeg, "Stop came too late to matter");
+    QVERIFY(halted[0] > 1 * kDeg);  // it had started
+    QTest::qWait(500);
+    m_controller->poll();
+    QVERIFY2(test::maxAbsDiff(m_controller->measuredJoints(), halted) < 1e-4,
+             "the robot moved on after stopping");
+    QCOMPARE(m_controller->session()->guidance().heldFrame(), -1);
+    // Esc reaches the same action from anywhere in the window.
+    QTest::keyClick(m_window->robotPanel()->jointSpinBox(3), Qt::Key_Escape);
+    QCOMPARE(stopped.count(), 2);
+    QVERIFY(m_controller->home());
+    QVERIFY(test::waitSettled(*m_controller, 15000));
+  }
+
+  void guidancePanelSetsTheEngine() {
+    m_window->guidancePanel()->gainBox()->setValue(0.5);
+    QCOMPARE(m_controller->session()->guidance().settings().push_pull.gain, 0.5);
+    QCOMPARE(m_window->guidancePanel()->tcpCapBox()->value(), 250.0);
+    m_window->guidancePanel()->tcpCapBox()->setValue(100.0);
+    QCOMPARE(m_controller->tcpSpeedCap(), 0.1);
+    m_window->guidancePanel()->tcpCapBox()->setValue(250.0);
+    m_window->guidancePanel()->gainBox()->setValue(1.0);
+  }
+
+  void rejectsAModelThatDoesNotLoad() {
+    QSignalSpy failed(m_window->robotPanel(), &RobotPanel::modelLoadFailed);
+    QVERIFY(!m_window->openModel("/nonexistent/robot.urdf"));
+    QCOMPARE(failed.count(), 1);
+    QVERIFY2(failed.at(0).at(0).toString().contains("/nonexistent/robot.urdf"),
+             qPrintable(failed.at(0).at(0).toString()));
+    QCOMPARE(QString::fromStdString(m_controller->session()->model().name), QString("kuka_kr5_arc"));
+    QVERIFY(m_window->logPanel()->text().contains("Cannot load /nonexistent/robot.urdf"));
+  }
+
+  void persistsLayoutAndRecentFiles() {
+    m_window->close();  // saves the settings
+    QSettings settings;
+    QVERIFY(!settings.value("window/state").toByteArray().isEmpty());
+    const QStringList recent = settings.value("recent/models").toStringList();
+    QVERIFY(!recent.isEmpty());
+    QVERIFY(recent.first().endsWith("kr5_arc.urdf"));
+    QCOMPARE(settings.value("connection/robot").toString(), QString("sim"));
+    m_window->show();
+  }
+
+ private:
+  std::unique_ptr<SessionController> m_controller;
+  std::unique_ptr<MainWindow> m_window;
+};
+
+QTEST_MAIN(MainWindowTest)
+#include "main_window_test.moc"

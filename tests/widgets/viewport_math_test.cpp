@@ -1,0 +1,162 @@
+// The viewport's CPU side: camera projection, picking, overlays and normals (no GL needed).
+#include <QTest>
+#include <random>
+
+#include "core/model/model_loader.hpp"
+#include "core/model/primitives.hpp"
+#include "widgets/resource_paths.hpp"
+#include "widgets/viewport/camera.hpp"
+#include "widgets/viewport/overlay.hpp"
+#include "widgets/viewport/picking.hpp"
+#include "widgets/viewport/shading.hpp"
+
+using namespace hg;
+
+namespace {
+
+void verifyNear(double actual, double expected, double tolerance, const char* what) {
+  QVERIFY2(std::abs(actual - expected) <= tolerance,
+           qPrintable(QString("%1: %2, expected %3 ± %4").arg(what).arg(actual).arg(expected).arg(tolerance)));
+}
+
+}  // namespace
+
+class ViewportMathTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void rayAndProjectionAreInverse() {
+    OrbitCamera camera;
+    camera.setViewport(800, 600);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int i = 0; i < 200; ++i) {
+      camera.setOrientation(u(rng) * 6 - 3, u(rng) * 3 - 1.5);
+      const double x = u(rng) * 800, y = u(rng) * 600;
+      const Ray ray = camera.rayThrough(x, y);
+      const Eigen::Vector3d p = camera.project(ray.at(0.5 + 5 * u(rng)));
+      verifyNear(p.x(), x, 1e-6, "x");
+      verifyNear(p.y(), y, 1e-6, "y");
+    }
+  }
+
+  void matricesAgreeWithProjection() {
+    OrbitCamera camera;
+    camera.setViewport(640, 480);
+    const Eigen::Vector3d world(0.4, -0.3, 0.9);
+    const Eigen::Vector4d clip = camera.projection() * camera.view() * world.homogeneous();
+    const Eigen::Vector3d p = camera.project(world);
+    verifyNear((clip.x() / clip.w() + 1) * 320, p.x(), 1e-9, "x from the matrices");
+    verifyNear((1 - clip.y() / clip.w()) * 240, p.y(), 1e-9, "y from the matrices");
+    const Eigen::Vector4d eye = camera.view() * camera.eye().homogeneous();
+    QVERIFY(eye.head<3>().norm() < 1e-12);
+    const Eigen::Vector4d target = camera.view() * camera.target().homogeneous();
+    verifyNear(target.z(), -camera.distance(), 1e-12, "target depth");
+  }
+
+  void presetsLookAlongTheirAxes() {
+    OrbitCamera camera;
+    camera.setPreset(ViewPreset::Front);
+    QVERIFY(camera.forward().isApprox(-Eigen::Vector3d::UnitX(), 1e-12));
+    QVERIFY(camera.up().isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
+    camera.setPreset(ViewPreset::Side);
+    QVERIFY(camera.forward().isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+    QVERIFY(camera.right().isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+    camera.setPreset(ViewPreset::Top);
+    QVERIFY(camera.forward().isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
+    QVERIFY(std::abs(camera.right().dot(camera.up())) < 1e-12);
+  }
+
+  void fitFramesTheSphere() {
+    OrbitCamera camera;
+    camera.setViewport(800, 600);
+    camera.fit({1, 2, 3}, 0.5);
+    QVERIFY(camera.target().isApprox(Eigen::Vector3d(1, 2, 3)));
+    for (const Eigen::Vector3d& d : {Eigen::Vector3d(camera.right()), Eigen::Vector3d(camera.up())}) {
+      const Eigen::Vector3d p = camera.project(Eigen::Vector3d(1, 2, 3) + 0.5 * d);
+      QVERIFY(p.x() > 0 && p.x() < 800 && p.y() > 0 && p.y() < 600);
+    }
+  }
+
+  void primitivesAreHitWhereExpected() {
+    const TriangleMesh box = makeBox(1, 1, 1);
+    Ray ray;
+    ray.origin = {-5, 0.1, 0.2};
+    ray.direction = Eigen::Vector3d::UnitX();
+    verifyNear(*intersectMesh(ray, box, Eigen::Affine3d::Identity()), 4.5, 1e-6, "unit box");
+    // Drawn at twice the size and moved: t stays a world distance.
+    const Eigen::Affine3d T = Eigen::Translation3d(1, 0, 0) * Eigen::Scaling(2.0);
+    verifyNear(*intersectMesh(ray, box, T), 5.0, 1e-6, "scaled box");
+    ray.origin = {-5, 3, 0};
+    QVERIFY(!intersectMesh(ray, box, T));
+    ray.origin = {-5, 0, 0};
+    verifyNear(*intersectSphere(ray, {0, 0, 0}, 1.0), 4.0, 1e-12, "sphere");
+    verifyNear(*intersectPlane(ray, {2, 0, 0}, {1, 0, 0}), 7.0, 1e-12, "plane");
+    ray.origin = {0.3, 0, 5};
+    ray.direction = -Eigen::Vector3d::UnitZ();
+    QVERIFY(intersectRing(ray, {0, 0, 0}, {0, 0, 1}, 0.3, 0.01));
+    QVERIFY(!intersectRing(ray, {0, 0, 0}, {0, 0, 1}, 0.5, 0.01));
+    verifyNear(*intersectSegment(ray, {0, -1, 0.5}, {0, 1, 0.5}, 0.31), 4.5, 1e-9, "segment");
+    QVERIFY(!intersectSegment(ray, {0, -1, 0.5}, {0, 1, 0.5}, 0.2));
+  }
+
+  void picksTheRobotLinkUnderTheRay() {
+    ModelLoadSettings settings;
+    const RobotModel model = loadRobotModel(bundledKr5Urdf(), settings);
+    const KinematicModel kin = KinematicModel::build(model, findChain(model));
+    KinematicData data(kin);
+    Eigen::VectorXd q(6);
+    q << 0, -1.5707963, 1.5707963, 0, 1.5707963, 0;
+    forwardKinematics(kin, data, q);
+    // A ray straight down onto the base's centre from just above it hits a link; one far off
+    // to the side hits nothing.
+    Ray ray;
+    ray.origin = {0, 0, 3};
+    ray.direction = -Eigen::Vector3d::UnitZ();
+    const RobotPick pick = pickRobot(model, kin, data.T_base_link, Eigen::Affine3d::Identity(), ray);
+    QVERIFY(pick.frame >= 0);
+    QVERIFY(pick.point.z() > 0.1);
+    ray.origin = {5, 5, 3};
+    QCOMPARE(pickRobot(model, kin, data.T_base_link, Eigen::Affine3d::Identity(), ray).frame, -1);
+    // The display scale shrinks the robot: the hit point scales with it.
+    ray.origin = {0, 0, 3};
+    const RobotPick half = pickRobot(model, kin, data.T_base_link,
+                                     Eigen::Affine3d(Eigen::Scaling(0.5)), ray);
+    verifyNear(half.point.z(), pick.point.z() * 0.5, 1e-4, "scaled pick height");
+  }
+
+  void creaseAnglesKeepCubeFacesFlatAndSpheresSmooth() {
+    const std::vector<float> cube = shadedVertices(makeBox(1, 1, 1));
+    QCOMPARE(cube.size(), std::size_t(12 * 3 * 6));
+    for (std::size_t i = 0; i < cube.size(); i += 6) {
+      const Eigen::Vector3f n(cube[i + 3], cube[i + 4], cube[i + 5]);
+      QVERIFY(std::abs(n.cwiseAbs().maxCoeff() - 1.0f) < 1e-5f);  // axis-aligned face normal
+    }
+    const std::vector<float> sphere = shadedVertices(makeSphere(1.0, 12, 24));
+    for (std::size_t i = 0; i < sphere.size(); i += 6) {
+      const Eigen::Vector3f p(sphere[i], sphere[i + 1], sphere[i + 2]);
+      const Eigen::Vector3f n(sphere[i + 3], sphere[i + 4], sphere[i + 5]);
+      QVERIFY2(n.dot(p.normalized()) > 0.97f, "sphere normals follow the radius");
+    }
+  }
+
+  void overlaysHaveTheExpectedGeometry() {
+    Overlay overlay;
+    addGrid(overlay, 1.0, 0.1);
+    // 20 lines per direction besides the axes, plus four half-axis lines.
+    QCOMPARE(overlay.lines.size(), std::size_t(2 * (2 * 20 + 4)));
+    overlay.clear();
+    addHullWireframe(overlay, makeBox(1, 1, 1), Eigen::Vector3d::Zero(), 2.0,
+                     Eigen::Affine3d::Identity(), {1, 1, 1, 1});
+    QCOMPARE(overlay.lines.size(), std::size_t(2 * 18));  // 12 edges + 6 face diagonals
+    for (const LineVertex& v : overlay.lines) QVERIFY(std::abs(v.position.cwiseAbs().maxCoeff() - 1.0f) < 1e-6f);
+    overlay.clear();
+    overlay.arrow({0, 0, 0}, {0, 0, 1}, 0.01, {1, 0, 0, 1});
+    QCOMPARE(overlay.solids.size(), std::size_t(2));
+    const Eigen::Vector4f tip = overlay.solids[1].T_world * Eigen::Vector4f(0, 0, 1, 1);
+    QVERIFY((tip.head<3>() - Eigen::Vector3f(0, 0, 1)).norm() < 1e-6f);
+  }
+};
+
+QTEST_APPLESS_MAIN(ViewportMathTest)
+#include "viewport_math_test.moc"

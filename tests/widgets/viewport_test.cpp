@@ -1,0 +1,266 @@
+// The 3D viewport on the embedded default, rendered offscreen (Mesa llvmpipe under Xvfb):
+// image content and placement, mouse teleoperation against an independent guidance engine,
+// end-effector drag, and frame times against an empty scene (printed, never asserted).
+#include <QOpenGLContext>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+#include <algorithm>
+#include <memory>
+#include <random>
+
+#include "core/registration/scan_io.hpp"
+#include "widget_test_support.hpp"
+#include "widgets/resource_paths.hpp"
+#include "widgets/viewport/picking.hpp"
+#include "widgets/viewport/viewport_widget.hpp"
+
+using namespace hg;
+
+namespace {
+
+/// The robot's bounding box on screen (widget pixels) at the measured pose.
+QRectF robotScreenRect(const SessionController& c, const OrbitCamera& camera) {
+  const Session& s = *c.session();
+  QRectF rect;
+  bool first = true;
+  for (const Link& link : s.model().links) {
+    const int frame = s.kinematics().frameIndex(link.name);
+    for (const LinkGeometry& g : link.visuals) {
+      const Eigen::Affine3d T = c.T_world_display() * c.measuredPoses()[frame] * g.T_link_geometry;
+      for (const auto& v : g.mesh.vertices) {
+        const Eigen::Vector3d p = camera.project(T * v.cast<double>());
+        const QRectF pixel(p.x(), p.y(), 0, 0);
+        rect = first ? pixel : rect.united(pixel);
+        first = false;
+      }
+    }
+  }
+  return rect;
+}
+
+int countPixels(const QImage& image, bool (*test)(QRgb), const QRectF& inside = {}, int* in = nullptr) {
+  int n = 0, n_in = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x)
+      if (test(image.pixel(x, y))) {
+        ++n;
+        if (inside.adjusted(-3, -3, 3, 3).contains(QPointF(x, y))) ++n_in;
+      }
+  if (in) *in = n_in;
+  return n;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+class ViewportTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() {
+    test::isolateSettings();
+    m_controller = std::make_unique<SessionController>();
+    const StartupResult started = startSession(*m_controller, StartupRequest{});
+    QVERIFY2(started.error.empty(), started.error.c_str());
+    QVERIFY(test::waitSettled(*m_controller));
+    m_view = std::make_unique<ViewportWidget>(*m_controller);
+    m_view->resize(800, 600);
+    m_view->show();
+    QVERIFY(QTest::qWaitForWindowExposed(m_view.get()));
+    m_view->grabFramebuffer();  // initialises GL
+    if (!m_view->glAvailable() || !m_view->context() || !m_view->context()->isValid())
+      QSKIP("no OpenGL context on this platform: run under xvfb-run");
+    qInfo("OpenGL: %s", qPrintable(m_view->glDescription()));
+    m_view->setViewPreset(ViewPreset::Front);
+    m_view->fitView();
+  }
+
+  void cleanupTestCase() {
+    m_view.reset();
+    m_controller.reset();
+  }
+
+  void rendersTheRobotWhereItIs() {
+    const QImage image = m_view->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    QVERIFY(!image.isNull());
+    const qreal dpr = image.width() / static_cast<qreal>(m_view->width());
+    QVERIFY(test::countNot(image, image.pixel(2, 2)) > image.width() * image.height() / 50);
+    QRectF expected = robotScreenRect(*m_controller, m_view->camera());
+    expected = QRectF(expected.topLeft() * dpr, expected.size() * dpr);
+    QVERIFY2(expected.width() > 100 && expected.height() > 100,
+             "the fitted robot should fill a good part of the view");
+    int inside = 0;
+    const int orange = countPixels(image, test::isOrange, expected, &inside);
+    qInfo("robot: %d orange pixels, %d inside its projected box", orange, inside);
+    QVERIFY2(orange > 3000, "the KR 5's orange links are missing from the image");
+    QVERIFY2(inside >= orange * 0.99, "orange pixels outside the robot's projected box");
+    // The orange comes from the robot: without it there is none.
+    ViewportDisplay display = m_view->display();
+    display.robot = false;
+    m_view->setDisplay(display);
+    const QImage empty = m_view->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    display.robot = true;
+    m_view->setDisplay(display);
+    QVERIFY(countPixels(empty, test::isOrange) < orange / 100);
+  }
+
+  void mouseDragOnLink3MovesJointsAsTheEnginePredicts() {
+    Session& session = *m_controller->session();
+    const int link3 = session.kinematics().frameIndex("link_3");
+    QVERIFY(link3 >= 0);
+    // A pixel on link 3: projected vertices of its mesh that picking confirms.
+    QPoint start;
+    {
+      const Link& link = session.model().links[session.model().linkIndex("link_3")];
+      const auto& g = link.visuals.front();
+      const Eigen::Affine3d T = m_controller->T_world_display() *
+                                m_controller->measuredPoses()[link3] * g.T_link_geometry;
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (const auto& v : g.mesh.vertices) centroid += T * v.cast<double>();
+      centroid /= static_cast<double>(g.mesh.vertices.size());
+      const Eigen::Vector3d c = m_view->camera().project(centroid);
+      double best = 1e9;
+      for (int dy = -60; dy <= 60; dy += 4)
+        for (int dx = -60; dx <= 60; dx += 4) {
+          const QPoint p(static_cast<int>(c.x()) + dx, static_cast<int>(c.y()) + dy);
+          if (m_view->pickFrameAt(p) == link3 && std::hypot(dx, dy) < best) {
+            best = std::hypot(dx, dy);
+            start = p;
+          }
+        }
+      QVERIFY2(best < 1e9, "no pixel of link 3 found");
+    }
+    std::vector<HandFrame> frames;
+    connect(m_controller.get(), &SessionController::handFrameSent, this,
+            [&](const HandFrame& f) { frames.push_back(f); });
+    GuidanceEngine expected(session.model(), session.kinematics(), session.guidance().settings());
+    expected.reset(session.guidance().joints());
+    const JointVector q0 = session.guidance().joints();
+
+    const OrbitCamera& camera = m_view->camera();
+    std::vector<QPoint> path{start};
+    for (int k = 1; k <= 12; ++k) path.push_back(start + QPoint(5 * k, -4 * k));
+    QTest::mousePress(m_view.get(), Qt::LeftButton, {}, start);
+    QCOMPARE(m_view->teleop().heldFrame(), link3);
+    for (std::size_t k = 1; k < path.size(); ++k) {
+      QTest::mouseMove(m_view.get(), path[k]);
+      QTest::qWait(5);
+    }
+    // The held link is drawn yellow while held.
+    const QImage held = m_view->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, path.back());
+    QCOMPARE(m_view->teleop().heldFrame(), -1);
+    QVERIFY2(countPixels(held, test::isYellow) > 200, "the held link is not highlighted");
+
+    QVERIFY2(frames.size() >= path.size(), qPrintable(QString::number(frames.size())));
+    // Every virtual hand point lies on the drag plane (facing the camera at the grab depth) and
+    // on the pointer's ray; the first is the grab point on link 3's surface.
+    const Eigen::Affine3d T_world_display = m_controller->T_world_display();
+    const Eigen::Vector3d p0 = T_world_display * frames.front().position;
+    const RobotPick pick = pickRobot(session.model(), session.kinematics(),
+                                     m_controller->measuredPoses(), T_world_display,
+                                     camera.rayThrough(start.x(), start.y()));
+    QCOMPARE(pick.frame, link3);
+    QVERIFY((pick.point - p0).norm() < 1e-9);
+    for (const HandFrame& f : frames) {
+      QCOMPARE(f.link_frame, link3);
+      QVERIFY(f.hold);
+      const Eigen::Vector3d p = T_world_display * f.position;
+      QVERIFY(std::abs((p - p0).dot(camera.forward())) < 1e-9);
+    }
+    const Eigen::Vector3d last = T_world_display * frames.back().position;
+    const Ray ray = camera.rayThrough(path.back().x(), path.back().y());
+    QVERIFY((last - ray.origin).cross(ray.direction).norm() < 1e-9);
+    // The independent engine fed the same hand points predicts the session's joints exactly.
+    for (const HandFrame& f : frames) expected.processHand(f);
+    const JointVector q = session.guidance().joints();
+    QVERIFY2(test::maxAbsDiff(q, expected.joints()) < 1e-12, "session and engine disagree");
+    QVERIFY2(test::maxAbsDiff(q, q0) > 0.01, "the drag did not move the robot");
+    for (int j = 3; j < 6; ++j) QCOMPARE(q[j], q0[j]);  // the wrist is outboard of link 3
+    // The simulated robot follows the commanded joints.
+    QVERIFY(test::waitSettled(*m_controller));
+    QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), q) < 1e-3);
+    QVERIFY(m_controller->home());
+    QVERIFY(test::waitSettled(*m_controller, 15000));
+  }
+
+  void endEffectorSphereDragTranslatesTheTool() {
+    m_controller->setMode(GuidanceMode::EndEffectorDrag);
+    Session& session = *m_controller->session();
+    const int tip = session.kinematics().tip_frame;
+    const Eigen::Isometry3d before = session.guidance().kinematics().T_base_link[tip];
+    const Eigen::Vector3d c = m_view->camera().project(m_view->teleop().layout().T_world_tool.translation());
+    const QPoint start(static_cast<int>(std::lround(c.x())), static_cast<int>(std::lround(c.y())));
+    QTest::mousePress(m_view.get(), Qt::LeftButton, {}, start);
+    QVERIFY(m_view->teleop().active() == Grab::EeTranslate);
+    const QPoint end = start + QPoint(30, 0);
+    QTest::mouseMove(m_view.get(), end);
+    QTest::qWait(500);  // hold-to-run: the drag keeps converging while the button is down
+    const Eigen::Isometry3d target = m_view->teleop().eeTarget();
+    QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, end);
+    const Eigen::Isometry3d after = session.guidance().kinematics().T_base_link[tip];
+    const Eigen::Vector3d moved = after.translation() - before.translation();
+    // In the front view, 30 px to the right moves the tool along world +y (base = world here).
+    QVERIFY2(moved.y() > 0.02, qPrintable(QString("moved %1 m").arg(moved.y())));
+    QVERIFY((after.translation() - target.translation()).norm() < 1e-3);
+    QVERIFY(std::abs(moved.x()) < 1e-3 && std::abs(moved.z()) < 1e-3);
+    QVERIFY(Eigen::AngleAxisd(after.linear().transpose() * before.linear()).angle() < 1e-3);
+    m_controller->setMode(GuidanceMode::LinkPushPull);
+    QVERIFY(m_controller->home());
+    QVERIFY(test::waitSettled(*m_controller, 15000));
+  }
+
+  void frameTimesAgainstAnEmptyScene() {
+    // Software rendering: printed for the record, never asserted.
+    QTemporaryDir dir;
+    std::string scan_note = "demo scan";
+    if (!std::filesystem::exists(demoScanFile())) {
+      PointCloud cloud;  // a stand-in cell: floor and two walls, 150 000 points
+      std::mt19937 rng(1);
+      std::uniform_real_distribution<float> u(-2.0f, 2.0f), h(0.0f, 2.5f);
+      for (int i = 0; i < 150000; ++i) {
+        const int wall = i % 3;
+        cloud.points.emplace_back(wall == 1 ? -2.0f : u(rng), wall == 2 ? 2.0f : u(rng),
+                                  wall == 0 ? 0.0f : h(rng));
+      }
+      saveCloud(dir.filePath("cell.ply").toStdString(), cloud);
+      std::string error;
+      QVERIFY(m_controller->loadScan(dir.filePath("cell.ply").toStdString(), error));
+      scan_note = "synthetic 150k-point cloud (demo scan missing)";
+    }
+    m_view->setMeasureFrames(true);
+    auto measure = [&](const ViewportDisplay& display) {
+      m_view->setDisplay(display);
+      std::vector<double> ms;
+      for (int i = 0; i < 25; ++i) {
+        m_view->repaint();
+        ms.push_back(m_view->lastFrameMs());
+      }
+      return median(ms);
+    };
+    ViewportDisplay empty{false, false, false, false, false, false};
+    ViewportDisplay robot{true, false, false, true, true, true};
+    ViewportDisplay full{true, true, true, true, true, true};
+    const double t_empty = measure(empty), t_robot = measure(robot), t_full = measure(full);
+    m_view->setMeasureFrames(false);
+    m_view->setDisplay(ViewportDisplay{});
+    qInfo("frame time at %dx%d, %s, %s:", m_view->width(), m_view->height(),
+          qPrintable(m_view->glDescription()), scan_note.c_str());
+    qInfo("  empty scene        %7.2f ms", t_empty);
+    qInfo("  robot + grid       %7.2f ms  (%.1fx empty)", t_robot, t_robot / t_empty);
+    qInfo("  robot + scan + zones %5.2f ms  (%.1fx empty)", t_full, t_full / t_empty);
+    QVERIFY(t_empty > 0 && t_full > 0);
+  }
+
+ private:
+  std::unique_ptr<SessionController> m_controller;
+  std::unique_ptr<ViewportWidget> m_view;
+};
+
+QTEST_MAIN(ViewportTest)
+#include "viewport_test.moc"

@@ -1,0 +1,346 @@
+#include "widgets/main_window.hpp"
+
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPainter>
+#include <QSettings>
+#include <QStatusBar>
+#include <QToolBar>
+
+#include "widgets/panels/connections_panel.hpp"
+#include "widgets/panels/guidance_panel.hpp"
+#include "widgets/panels/registration_panel.hpp"
+#include "widgets/panels/robot_panel.hpp"
+#include "widgets/panels/text_panels.hpp"
+#include "widgets/session_controller.hpp"
+#include "widgets/viewport/viewport_widget.hpp"
+
+namespace hg {
+namespace {
+
+constexpr int kMaxRecent = 8;
+
+QString linkStateText(const SessionController& controller) {
+  if (!controller.session() || !controller.session()->hasLink()) return MainWindow::tr("No robot");
+  switch (controller.linkStatus().state) {
+    case LinkState::Disconnected: return MainWindow::tr("%1: disconnected").arg(controller.linkName());
+    case LinkState::Waiting: return MainWindow::tr("%1: waiting").arg(controller.linkName());
+    case LinkState::Connected:
+      return controller.linkStatus().moving ? MainWindow::tr("%1: moving").arg(controller.linkName())
+                                            : MainWindow::tr("%1: at rest").arg(controller.linkName());
+    case LinkState::Lost: return MainWindow::tr("%1: LOST").arg(controller.linkName());
+    case LinkState::Fault: return MainWindow::tr("%1: FAULT").arg(controller.linkName());
+  }
+  return {};
+}
+
+}  // namespace
+
+MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& options,
+                       QWidget* parent)
+    : QMainWindow(parent), m_controller(controller), m_options(options) {
+  setWindowTitle(tr("HandGuide"));
+  setWindowIcon(QIcon(":/icons/handguide.svg"));
+  setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
+  m_viewport = new ViewportWidget(controller, this);
+  setCentralWidget(m_viewport);
+  createDocks();
+  createActions();
+
+  m_link_label = new QLabel(this);
+  m_mode_label = new QLabel(this);
+  m_fps_label = new QLabel(this);
+  m_scan_label = new QLabel(this);
+  statusBar()->addWidget(m_scan_label, 1);
+  statusBar()->addPermanentWidget(m_link_label);
+  statusBar()->addPermanentWidget(m_mode_label);
+  statusBar()->addPermanentWidget(m_fps_label);
+  connect(&controller, &SessionController::stateUpdated, this, &MainWindow::updateStatus);
+  connect(&controller, &SessionController::modeChanged, this, &MainWindow::updateStatus);
+  connect(&controller, &SessionController::scanChanged, this, &MainWindow::updateStatus);
+  connect(&controller, &SessionController::modelChanged, this, [this] {
+    addRecent("recent/models", QString::fromStdString(m_controller.modelFile().string()));
+    setWindowTitle(tr("HandGuide — %1")
+                       .arg(m_controller.session()
+                                ? QString::fromStdString(m_controller.session()->model().name)
+                                : QString()));
+  });
+  connect(&controller, &SessionController::scanChanged, this, [this] {
+    if (!m_controller.scan().empty())
+      addRecent("recent/scans", QString::fromStdString(m_controller.scan().file.string()));
+  });
+  connect(&controller, &SessionController::modeChanged, this, [this] {
+    (m_controller.mode() == GuidanceMode::EndEffectorDrag ? m_ee_drag : m_push_pull)
+        ->setChecked(true);
+  });
+  connect(m_viewport, &ViewportWidget::framesPerSecondChanged, this, [this](double fps) {
+    m_fps_label->setText(tr("%1 fps").arg(fps, 0, 'f', 0));
+  });
+  connect(m_viewport, &ViewportWidget::glUnavailable, this, [this](const QString& reason) {
+    m_controller.log(SessionController::Error, tr("3D view unavailable: %1").arg(reason));
+  });
+  resize(1440, 900);
+  if (m_options.use_settings) restoreSettings();
+  updateRecentMenus();
+  updateStatus();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::createDocks() {
+  auto dock = [this](QWidget* panel, const QString& title, const char* name, Qt::DockWidgetArea area) {
+    auto* widget = new QDockWidget(title, this);
+    widget->setObjectName(name);
+    widget->setWidget(panel);
+    addDockWidget(area, widget);
+    return widget;
+  };
+  m_robot = new RobotPanel(m_controller, this);
+  m_guidance = new GuidancePanel(m_controller, this);
+  m_connections = new ConnectionsPanel(m_controller, this);
+  m_log = new LogPanel(m_controller, this);
+  QDockWidget* robot = dock(m_robot, tr("Robot"), "dock_robot", Qt::LeftDockWidgetArea);
+  QDockWidget* guidance = dock(m_guidance, tr("Guidance"), "dock_guidance", Qt::LeftDockWidgetArea);
+  QDockWidget* registration = dock(new RegistrationPanel(m_controller, this), tr("Registration"),
+                                   "dock_registration", Qt::RightDockWidgetArea);
+  QDockWidget* trajectories = dock(new TrajectoriesPanel(this), tr("Trajectories"),
+                                   "dock_trajectories", Qt::RightDockWidgetArea);
+  QDockWidget* connections = dock(m_connections, tr("Connections"), "dock_connections",
+                                  Qt::RightDockWidgetArea);
+  QDockWidget* log = dock(m_log, tr("Log"), "dock_log", Qt::BottomDockWidgetArea);
+  tabifyDockWidget(trajectories, connections);
+  trajectories->raise();
+  resizeDocks({robot, registration}, {380, 300}, Qt::Horizontal);
+  resizeDocks({robot, guidance}, {420, 380}, Qt::Vertical);
+  resizeDocks({registration, trajectories}, {520, 160}, Qt::Vertical);
+  resizeDocks({log}, {110}, Qt::Vertical);
+}
+
+void MainWindow::createActions() {
+  auto action = [this](const QString& text, const QString& icon, const QKeySequence& key,
+                       auto slot) {
+    auto* a = new QAction(icon.isEmpty() ? QIcon() : QIcon(":/icons/" + icon + ".svg"), text, this);
+    if (!key.isEmpty()) a->setShortcut(key);
+    connect(a, &QAction::triggered, this, slot);
+    return a;
+  };
+  // The Stop action works from anywhere in the application, Esc included.
+  m_stop = action(tr("&Stop All Motion"), "stop", QKeySequence(Qt::Key_Escape),
+                  [this] { m_controller.stop(); });
+  m_stop->setShortcutContext(Qt::ApplicationShortcut);
+  m_stop->setToolTip(tr("Stop all motion now (Esc)"));
+  addAction(m_stop);
+  QAction* open_model = action(tr("Open &Model…"), "open", QKeySequence::Open, [this] {
+    const QString file = QFileDialog::getOpenFileName(
+        this, tr("Open Robot Model"), QString(),
+        tr("Robot descriptions (*.urdf *.xacro);;All files (*)"));
+    if (!file.isEmpty()) openModel(file);
+  });
+  QAction* open_scan = action(tr("Open S&can…"), "scan", QKeySequence(tr("Ctrl+Shift+O")), [this] {
+    const QString file = QFileDialog::getOpenFileName(
+        this, tr("Open Spatial Scan"), QString(),
+        tr("Scans (*.ply *.pcd *.obj *.stl);;All files (*)"));
+    if (!file.isEmpty()) openScan(file);
+  });
+  QAction* save_shot = action(tr("Save Screens&hot…"), "", QKeySequence(tr("Ctrl+Shift+S")), [this] {
+    const QString file = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), "handguide.png",
+                                                      tr("PNG images (*.png)"));
+    if (!file.isEmpty()) screenshot().save(file, "PNG");
+  });
+  QAction* quit = action(tr("&Quit"), "", QKeySequence::Quit, [this] { close(); });
+  QAction* home = action(tr("&Home"), "home", QKeySequence(tr("Ctrl+H")),
+                         [this] { m_controller.home(); });
+  QAction* connect_sim = action(tr("Connect &Simulated Robot"), "", QKeySequence(), [this] {
+    std::string error;
+    m_controller.connectSimulated(error);
+  });
+  QAction* disconnect = action(tr("&Disconnect Robot"), "", QKeySequence(),
+                               [this] { m_controller.disconnectRobot(); });
+  QAction* fit = action(tr("&Fit View"), "fit", QKeySequence(tr("F")), [this] { m_viewport->fitView(); });
+  QAction* front = action(tr("F&ront View"), "view-front", QKeySequence(tr("1")),
+                          [this] { m_viewport->setViewPreset(ViewPreset::Front); });
+  QAction* side = action(tr("&Side View"), "view-side", QKeySequence(tr("3")),
+                         [this] { m_viewport->setViewPreset(ViewPreset::Side); });
+  QAction* top = action(tr("&Top View"), "view-top", QKeySequence(tr("7")),
+                        [this] { m_viewport->setViewPreset(ViewPreset::Top); });
+  auto toggle = [this](const QString& text, const QString& icon, const QKeySequence& key,
+                       bool ViewportDisplay::*field) {
+    auto* a = new QAction(icon.isEmpty() ? QIcon() : QIcon(":/icons/" + icon + ".svg"), text, this);
+    a->setCheckable(true);
+    a->setChecked(m_viewport->display().*field);
+    if (!key.isEmpty()) a->setShortcut(key);
+    connect(a, &QAction::toggled, this, [this, field](bool on) {
+      ViewportDisplay display = m_viewport->display();
+      display.*field = on;
+      m_viewport->setDisplay(display);
+    });
+    return a;
+  };
+  QAction* zones = toggle(tr("Active &Zones"), "zones", QKeySequence(tr("Z")), &ViewportDisplay::zones);
+  QAction* scan = toggle(tr("S&can"), "", QKeySequence(tr("S")), &ViewportDisplay::scan);
+  QAction* grid = toggle(tr("&Grid"), "", QKeySequence(tr("G")), &ViewportDisplay::grid);
+  QAction* seed = toggle(tr("Seed &Cube"), "", QKeySequence(), &ViewportDisplay::seed);
+  QAction* tracer = toggle(tr("Hand &Tracer"), "", QKeySequence(), &ViewportDisplay::tracer);
+  auto* modes = new QActionGroup(this);
+  m_push_pull = action(tr("Link &Push/Pull"), "push-pull", QKeySequence(tr("Ctrl+1")),
+                       [this] { m_controller.setMode(GuidanceMode::LinkPushPull); });
+  m_ee_drag = action(tr("&End-Effector Drag"), "ee-drag", QKeySequence(tr("Ctrl+2")),
+                     [this] { m_controller.setMode(GuidanceMode::EndEffectorDrag); });
+  for (QAction* a : {m_push_pull, m_ee_drag}) {
+    a->setCheckable(true);
+    modes->addAction(a);
+  }
+  (m_controller.mode() == GuidanceMode::EndEffectorDrag ? m_ee_drag : m_push_pull)->setChecked(true);
+  QAction* about = action(tr("&About HandGuide"), "", QKeySequence(), [this] {
+    QMessageBox::about(this, tr("About HandGuide"),
+                       tr("<b>HandGuide</b> %1<br>Sensorless hand guidance of industrial robots."
+                          "<br>3D view: %2")
+                           .arg(QApplication::applicationVersion(), m_viewport->glDescription()));
+  });
+
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addActions({open_model, open_scan});
+  m_recent_models = file->addMenu(tr("Recent Models"));
+  m_recent_scans = file->addMenu(tr("Recent Scans"));
+  file->addSeparator();
+  file->addAction(save_shot);
+  file->addSeparator();
+  file->addAction(quit);
+  m_view_menu = menuBar()->addMenu(tr("&View"));
+  m_view_menu->addActions({fit, front, side, top});
+  m_view_menu->addSeparator();
+  m_view_menu->addActions({zones, scan, grid, seed, tracer});
+  m_view_menu->addSeparator();
+  QMenu* panels = m_view_menu->addMenu(tr("Panels"));
+  for (QDockWidget* d : findChildren<QDockWidget*>()) panels->addAction(d->toggleViewAction());
+  QMenu* robot = menuBar()->addMenu(tr("&Robot"));
+  robot->addActions({m_stop, home});
+  robot->addSeparator();
+  robot->addActions({connect_sim, disconnect});
+  QMenu* guidance = menuBar()->addMenu(tr("&Guidance"));
+  guidance->addActions({m_push_pull, m_ee_drag});
+  menuBar()->addMenu(tr("&Help"))->addAction(about);
+
+  auto* safety = addToolBar(tr("Safety"));
+  safety->setObjectName("toolbar_safety");
+  safety->setMovable(false);
+  safety->toggleViewAction()->setVisible(false);  // Stop can never be hidden
+  safety->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  safety->addAction(m_stop);
+  auto* main = addToolBar(tr("Main"));
+  main->setObjectName("toolbar_main");
+  main->addActions({open_model, open_scan});
+  main->addSeparator();
+  main->addAction(home);
+  main->addSeparator();
+  main->addActions({m_push_pull, m_ee_drag});
+  main->addSeparator();
+  main->addActions({fit, front, side, top, zones});
+}
+
+bool MainWindow::openModel(const QString& file) { return m_robot->loadModel(file); }
+
+bool MainWindow::openScan(const QString& file) {
+  std::string error;
+  if (!m_controller.loadScan(file.toStdString(), error)) {
+    statusBar()->showMessage(tr("Cannot load the scan: %1").arg(QString::fromStdString(error)), 8000);
+    return false;
+  }
+  m_scan_note.clear();
+  return true;
+}
+
+void MainWindow::setScanStatus(const QString& text) {
+  m_scan_note = text;
+  updateStatus();
+}
+
+QImage MainWindow::screenshot() {
+  QImage image = grab().toImage();
+  // Compose the 3D view from its framebuffer: QWidget::grab() may leave GL content blank.
+  const QImage view = m_viewport->grabFramebuffer();
+  if (!view.isNull()) {
+    QPainter painter(&image);
+    const qreal dpr = image.devicePixelRatio();
+    const QPoint at = m_viewport->mapTo(this, QPoint(0, 0));
+    painter.drawImage(QRectF(at, QSizeF(m_viewport->size())), view,
+                      QRectF(QPointF(0, 0), QSizeF(view.size())));
+    (void)dpr;
+  }
+  return image;
+}
+
+void MainWindow::updateStatus() {
+  m_link_label->setText(linkStateText(m_controller));
+  m_mode_label->setText(m_controller.mode() == GuidanceMode::EndEffectorDrag
+                            ? tr("Mode: end-effector drag")
+                            : tr("Mode: link push/pull"));
+  const ScanData& scan = m_controller.scan();
+  m_scan_label->setText(!scan.empty() ? tr("Scan: %1 (%2 points)")
+                                            .arg(QString::fromStdString(scan.file.filename().string()))
+                                            .arg(scan.points.size())
+                        : !m_scan_note.isEmpty() ? m_scan_note
+                                                 : tr("No scan loaded"));
+}
+
+void MainWindow::addRecent(const QString& key, const QString& file) {
+  if (!m_options.use_settings || file.isEmpty()) return;
+  QSettings settings;
+  QStringList files = settings.value(key).toStringList();
+  const QString absolute = QFileInfo(file).absoluteFilePath();
+  files.removeAll(absolute);
+  files.prepend(absolute);
+  while (files.size() > kMaxRecent) files.removeLast();
+  settings.setValue(key, files);
+  updateRecentMenus();
+}
+
+void MainWindow::updateRecentMenus() {
+  QSettings settings;
+  for (auto [menu, key] : {std::pair{m_recent_models, "recent/models"},
+                           std::pair{m_recent_scans, "recent/scans"}}) {
+    menu->clear();
+    const QStringList files = m_options.use_settings ? settings.value(key).toStringList() : QStringList();
+    for (const QString& file : files) {
+      const bool models = menu == m_recent_models;
+      menu->addAction(QFileInfo(file).fileName(), this, [this, file, models] {
+        models ? openModel(file) : openScan(file);
+      })->setToolTip(file);
+    }
+    menu->setEnabled(!files.isEmpty());
+  }
+}
+
+void MainWindow::saveSettings() {
+  if (!m_options.use_settings) return;
+  QSettings settings;
+  settings.setValue("window/geometry", saveGeometry());
+  settings.setValue("window/state", saveState());
+  settings.setValue("robot/package_paths", m_robot->packagePaths());
+  settings.setValue("connection/robot", m_connections->robotSpec());
+  settings.setValue("guidance/tcp_speed_cap_mps", m_controller.tcpSpeedCap());
+}
+
+void MainWindow::restoreSettings() {
+  QSettings settings;
+  restoreGeometry(settings.value("window/geometry").toByteArray());
+  restoreState(settings.value("window/state").toByteArray());
+  m_robot->setPackagePaths(settings.value("robot/package_paths").toStringList());
+  if (settings.contains("guidance/tcp_speed_cap_mps"))
+    m_controller.setTcpSpeedCap(settings.value("guidance/tcp_speed_cap_mps").toDouble());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  saveSettings();
+  m_controller.stop();
+  event->accept();
+}
+
+}  // namespace hg

@@ -1,0 +1,81 @@
+#pragma once
+/// The HandGuide main window, kept thin: a central 3D viewport, the dock panels (Robot,
+/// Guidance, Registration, Trajectories, Connections, Log), menus, toolbars with an always
+/// visible Stop, a status bar, and QSettings persistence. The panels own their logic through
+/// the SessionController.
+
+#include <QMainWindow>
+
+class QLabel;
+class QMenu;
+
+namespace hg {
+
+class ConnectionsPanel;
+class GuidancePanel;
+class LogPanel;
+class RobotPanel;
+class SessionController;
+class ViewportWidget;
+
+struct MainWindowOptions {
+  bool use_settings = true;  ///< restore and save geometry, docks, recent files (QSettings)
+};
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(SessionController& controller, const MainWindowOptions& options = {},
+                      QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  ViewportWidget* viewport() const { return m_viewport; }
+  RobotPanel* robotPanel() const { return m_robot; }
+  GuidancePanel* guidancePanel() const { return m_guidance; }
+  LogPanel* logPanel() const { return m_log; }
+  /// Halts all motion at once (Esc, the toolbar's Stop button).
+  QAction* stopAction() const { return m_stop; }
+
+  /// Loads a model (adds it to the recent models).
+  bool openModel(const QString& file);
+  /// Loads a scan (adds it to the recent scans).
+  bool openScan(const QString& file);
+  /// Permanent status-bar note about the scan (e.g. that the demo scan is missing).
+  void setScanStatus(const QString& text);
+  /// The window as shown, the 3D view's OpenGL content included.
+  QImage screenshot();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void createActions();
+  void createDocks();
+  void updateStatus();
+  void updateRecentMenus();
+  void addRecent(const QString& key, const QString& file);
+  void saveSettings();
+  void restoreSettings();
+
+  SessionController& m_controller;
+  MainWindowOptions m_options;
+  ViewportWidget* m_viewport = nullptr;
+  RobotPanel* m_robot = nullptr;
+  GuidancePanel* m_guidance = nullptr;
+  ConnectionsPanel* m_connections = nullptr;
+  LogPanel* m_log = nullptr;
+  QAction* m_stop = nullptr;
+  QAction* m_push_pull = nullptr;
+  QAction* m_ee_drag = nullptr;
+  QMenu* m_recent_models = nullptr;
+  QMenu* m_recent_scans = nullptr;
+  QMenu* m_view_menu = nullptr;
+  QLabel* m_link_label = nullptr;
+  QLabel* m_mode_label = nullptr;
+  QLabel* m_fps_label = nullptr;
+  QLabel* m_scan_label = nullptr;
+  QString m_scan_note;
+};
+
+}  // namespace hg

@@ -1,0 +1,134 @@
+#include "widgets/panels/registration_panel.hpp"
+
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "widgets/session_controller.hpp"
+
+namespace hg {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+void makePoseRows(QWidget* parent, QFormLayout* form, QDoubleSpinBox* boxes[4]) {
+  const char* labels[4] = {QT_TRANSLATE_NOOP("hg::RegistrationPanel", "X:"),
+                           QT_TRANSLATE_NOOP("hg::RegistrationPanel", "Y:"),
+                           QT_TRANSLATE_NOOP("hg::RegistrationPanel", "Z:"),
+                           QT_TRANSLATE_NOOP("hg::RegistrationPanel", "Yaw:")};
+  for (int i = 0; i < 4; ++i) {
+    boxes[i] = new QDoubleSpinBox(parent);
+    boxes[i]->setDecimals(1);
+    boxes[i]->setRange(i < 3 ? -20000.0 : -180.0, i < 3 ? 20000.0 : 180.0);
+    boxes[i]->setSingleStep(i < 3 ? 10.0 : 1.0);
+    boxes[i]->setSuffix(i < 3 ? RegistrationPanel::tr(" mm") : RegistrationPanel::tr("°"));
+    boxes[i]->setKeyboardTracking(false);
+    form->addRow(RegistrationPanel::tr(labels[i]), boxes[i]);
+  }
+}
+
+double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+}  // namespace
+
+RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* parent)
+    : QWidget(parent), m_controller(controller) {
+  auto* layout = new QVBoxLayout(this);
+  auto* seed_box = new QGroupBox(tr("Seed pose (world frame)"), this);
+  seed_box->setToolTip(tr("Place the seed cube on the robot base in the scan: it is the initial "
+                          "guess for registration. Drag its arrows or ring in the 3D view."));
+  auto* seed_form = new QFormLayout(seed_box);
+  makePoseRows(seed_box, seed_form, m_seed);
+  layout->addWidget(seed_box);
+
+  auto* place_box = new QGroupBox(tr("Robot placement (T_world_base)"), this);
+  auto* place_form = new QFormLayout(place_box);
+  makePoseRows(place_box, place_form, m_place);
+  m_scale = new QDoubleSpinBox(place_box);
+  m_scale->setRange(0.05, 20.0);
+  m_scale->setDecimals(2);
+  m_scale->setSingleStep(0.1);
+  m_scale->setKeyboardTracking(false);
+  m_scale->setToolTip(tr("Display scale of the robot hologram for teleoperation; hand motion is "
+                         "scaled back into the robot's own size"));
+  place_form->addRow(tr("Display scale:"), m_scale);
+  auto* to_seed = new QPushButton(tr("Place Robot at Seed"), place_box);
+  place_form->addRow(to_seed);
+  layout->addWidget(place_box);
+
+  auto* status = new QLabel(tr("Automatic registration (ICP against the scan) is not part of "
+                               "this build yet: place the robot by hand or at the seed."),
+                            this);
+  status->setWordWrap(true);
+  m_scan = new QLabel(this);
+  m_scan->setWordWrap(true);
+  layout->addWidget(status);
+  layout->addWidget(m_scan);
+  layout->addStretch(1);
+
+  for (QDoubleSpinBox* box : m_seed)
+    connect(box, &QDoubleSpinBox::valueChanged, this, &RegistrationPanel::applySeed);
+  for (QDoubleSpinBox* box : m_place)
+    connect(box, &QDoubleSpinBox::valueChanged, this, &RegistrationPanel::applyPlacement);
+  connect(m_scale, &QDoubleSpinBox::valueChanged, &controller,
+          [this](double s) { m_controller.setDisplayScale(s); });
+  connect(to_seed, &QPushButton::clicked, &controller,
+          [this] { m_controller.setT_world_base(m_controller.seed().T_world_seed()); });
+  connect(&controller, &SessionController::seedChanged, this, &RegistrationPanel::showSeed);
+  connect(&controller, &SessionController::placementChanged, this,
+          &RegistrationPanel::showPlacement);
+  connect(&controller, &SessionController::modelChanged, this, &RegistrationPanel::showPlacement);
+  connect(&controller, &SessionController::scanChanged, this, &RegistrationPanel::showScan);
+  showSeed();
+  showPlacement();
+  showScan();
+}
+
+void RegistrationPanel::showSeed() {
+  const SeedPose& seed = m_controller.seed();
+  for (int i = 0; i < 4; ++i) {
+    const QSignalBlocker block(m_seed[i]);
+    m_seed[i]->setValue(i < 3 ? seed.position_m[i] * 1000.0 : seed.yaw_rad / kDeg);
+  }
+}
+
+void RegistrationPanel::showPlacement() {
+  const Eigen::Isometry3d& T = m_controller.T_world_base();
+  for (int i = 0; i < 4; ++i) {
+    const QSignalBlocker block(m_place[i]);
+    m_place[i]->setValue(i < 3 ? T.translation()[i] * 1000.0 : yawOf(T.linear()) / kDeg);
+  }
+  const QSignalBlocker block(m_scale);
+  m_scale->setValue(m_controller.displayScale());
+}
+
+void RegistrationPanel::showScan() {
+  const ScanData& scan = m_controller.scan();
+  m_scan->setText(scan.empty()
+                      ? tr("No scan loaded.")
+                      : tr("Scan: %1 — %2 %3")
+                            .arg(QString::fromStdString(scan.file.filename().string()))
+                            .arg(scan.points.size())
+                            .arg(scan.isMesh() ? tr("vertices") : tr("points")));
+}
+
+void RegistrationPanel::applySeed() {
+  SeedPose seed;
+  seed.position_m = Eigen::Vector3d(m_seed[0]->value(), m_seed[1]->value(), m_seed[2]->value()) / 1000.0;
+  seed.yaw_rad = m_seed[3]->value() * kDeg;
+  m_controller.setSeed(seed);
+}
+
+void RegistrationPanel::applyPlacement() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(m_place[0]->value(), m_place[1]->value(), m_place[2]->value()) / 1000.0;
+  T.linear() = Eigen::AngleAxisd(m_place[3]->value() * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  m_controller.setT_world_base(T);
+}
+
+}  // namespace hg

@@ -1,0 +1,52 @@
+#include "widgets/startup.hpp"
+
+#include <QCoreApplication>
+
+#include "widgets/resource_paths.hpp"
+#include "widgets/session_controller.hpp"
+
+namespace hg {
+namespace {
+
+std::string translated(const char* text, const std::string& arg) {
+  return QCoreApplication::translate("hg::startSession", text)
+      .arg(QString::fromStdString(arg))
+      .toStdString();
+}
+
+}  // namespace
+
+StartupResult startSession(SessionController& controller, const StartupRequest& request) {
+  StartupResult result;
+  const std::filesystem::path model = request.model.empty() ? bundledKr5Urdf() : request.model;
+  std::string error;
+  if (!controller.loadModel(model, request.package_paths, error)) {
+    result.error = error;
+    return result;
+  }
+  switch (request.robot) {
+    case StartupRequest::Robot::Simulated:
+      if (!controller.connectSimulated(error)) result.error = translated(QT_TRANSLATE_NOOP("hg::startSession", "simulated robot: %1"), error);
+      break;
+    case StartupRequest::Robot::Rsi:
+      if (!controller.connectRsi(request.rsi_host, request.rsi_port, error))
+        result.error = translated(QT_TRANSLATE_NOOP("hg::startSession", "--robot rsi: %1"), error);
+      break;
+    case StartupRequest::Robot::None: break;
+  }
+  if (!result.error.empty()) return result;
+  std::error_code ec;
+  if (!request.scan.empty()) {
+    if (!controller.loadScan(request.scan, error)) result.error = translated(QT_TRANSLATE_NOOP("hg::startSession", "--scan: %1"), error);
+  } else if (std::filesystem::exists(demoScanFile(), ec)) {
+    if (!controller.loadScan(demoScanFile(), error))
+      result.scan_status = translated(QT_TRANSLATE_NOOP("hg::startSession", "Demo scan unreadable: %1"), error);
+  } else {
+    result.scan_status = translated(QT_TRANSLATE_NOOP("hg::startSession", "No scan shown: the demo scan %1 does not exist yet"),
+                            demoScanFile().string());
+    controller.log(SessionController::Warning, QString::fromStdString(result.scan_status));
+  }
+  return result;
+}
+
+}  // namespace hg

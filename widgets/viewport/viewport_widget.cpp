@@ -1,0 +1,303 @@
+#include "widgets/viewport/viewport_widget.hpp"
+
+#include <QMouseEvent>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
+#include <QWheelEvent>
+#include <algorithm>
+
+#include "widgets/session_controller.hpp"
+#include "widgets/viewport/overlay.hpp"
+#include "widgets/viewport/scene_renderer.hpp"
+
+namespace hg {
+namespace {
+
+const Eigen::Vector4f kAxisColor[3] = {
+    {0.9f, 0.25f, 0.25f, 1.0f}, {0.25f, 0.8f, 0.3f, 1.0f}, {0.3f, 0.5f, 1.0f, 1.0f}};
+const Eigen::Vector4f kActive{1.0f, 0.86f, 0.1f, 1.0f};
+const Eigen::Vector4f kSeedColor{0.3f, 0.9f, 0.95f, 1.0f};
+const Eigen::Vector4f kHandColor{0.2f, 0.95f, 1.0f, 1.0f};
+
+bool isEeGrab(Grab g) {
+  return g == Grab::EeTranslate || g == Grab::EeRotateX || g == Grab::EeRotateY ||
+         g == Grab::EeRotateZ;
+}
+
+}  // namespace
+
+ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
+    : QOpenGLWidget(parent),
+      m_controller(controller),
+      m_renderer(std::make_unique<SceneRenderer>()),
+      m_overlay(std::make_unique<Overlay>()),
+      m_teleop(controller) {
+  QSurfaceFormat format;
+  if (QOpenGLContext::openGLModuleType() == QOpenGLContext::LibGLES) {
+    format.setRenderableType(QSurfaceFormat::OpenGLES);
+    format.setVersion(3, 0);
+  } else {
+    format.setVersion(3, 3);
+    format.setProfile(QSurfaceFormat::CoreProfile);
+  }
+  format.setDepthBufferSize(24);
+  format.setSamples(4);
+  setFormat(format);
+  setMinimumSize(320, 240);
+  setFocusPolicy(Qt::StrongFocus);
+  setMouseTracking(true);
+  m_clock.start();
+  connect(&controller, &SessionController::modelChanged, this, [this] {
+    m_robot_dirty = true;
+    update();
+  });
+  connect(&controller, &SessionController::scanChanged, this, [this] {
+    m_scan_dirty = true;
+    update();
+  });
+  connect(&controller, &SessionController::stateUpdated, this, [this] {
+    if (m_drag == Drag::Teleop) m_teleop.tick(now());
+    update();
+  });
+  for (auto signal : {&SessionController::placementChanged, &SessionController::seedChanged,
+                      &SessionController::modeChanged, &SessionController::stopped})
+    connect(&controller, signal, this, qOverload<>(&QWidget::update));
+  connect(&controller, &SessionController::stopped, this, [this] {
+    if (m_drag == Drag::Teleop) m_teleop.release();
+    m_drag = Drag::None;
+  });
+}
+
+ViewportWidget::~ViewportWidget() { cleanupGl(); }
+
+void ViewportWidget::cleanupGl() {
+  if (!m_renderer || !context()) return;
+  makeCurrent();
+  m_renderer->destroy();
+  doneCurrent();
+}
+
+void ViewportWidget::setDisplay(const ViewportDisplay& display) {
+  m_display = display;
+  update();
+}
+
+double ViewportWidget::now() const { return static_cast<double>(m_clock.nsecsElapsed()) * 1e-9; }
+
+Ray ViewportWidget::rayAt(const QPointF& pos) const { return m_camera.rayThrough(pos.x(), pos.y()); }
+
+void ViewportWidget::fitView() {
+  Eigen::AlignedBox3d box;
+  box.extend(m_controller.seed().position_m);
+  if (const Session* session = m_controller.session()) {
+    const auto& poses = m_controller.measuredPoses();
+    const Eigen::Affine3d T_world_display = m_controller.T_world_display();
+    for (const Link& link : session->model().links) {
+      const int frame = session->kinematics().frameIndex(link.name);
+      if (frame < 0 || frame >= static_cast<int>(poses.size())) continue;
+      for (const LinkGeometry& g : link.visuals) {
+        const Eigen::Affine3d T = T_world_display * poses[frame] * g.T_link_geometry;
+        for (const auto& v : g.mesh.vertices) box.extend(T * v.cast<double>());
+      }
+    }
+  }
+  if (m_display.scan && !m_controller.scan().empty())
+    for (const auto& p : m_controller.scan().points) box.extend(p.cast<double>());
+  m_camera.fit(box.center(), 0.5 * box.diagonal().norm());
+  update();
+}
+
+void ViewportWidget::setViewPreset(ViewPreset preset) {
+  m_camera.setPreset(preset);
+  update();
+}
+
+int ViewportWidget::pickFrameAt(const QPointF& pos) const {
+  int frame = -1;
+  Eigen::Vector3d point;
+  const Grab grab = m_teleop.hitTest(rayAt(pos), frame, point);
+  return grab == Grab::Link ? frame : -1;
+}
+
+QString ViewportWidget::glDescription() const {
+  return QString::fromStdString(m_renderer->description());
+}
+
+void ViewportWidget::initializeGL() {
+  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &ViewportWidget::cleanupGl,
+          Qt::UniqueConnection);
+  std::string error;
+  m_gl_ok = m_renderer->initialize(error);
+  m_robot_dirty = m_scan_dirty = true;
+  if (!m_gl_ok) emit glUnavailable(QString::fromStdString(error));
+}
+
+void ViewportWidget::resizeGL(int w, int h) { m_camera.setViewport(w, h); }
+
+void ViewportWidget::paintGL() {
+  const double start = now();
+  m_camera.setViewport(width(), height());
+  const Session* session = m_controller.session();
+  if (m_robot_dirty && m_renderer->initialized()) {
+    if (session)
+      m_renderer->setRobot(session->model(), session->kinematics());
+    else
+      m_renderer->clearRobot();
+    m_robot_dirty = false;
+  }
+  if (m_scan_dirty && m_renderer->initialized()) {
+    m_renderer->setScan(m_controller.scan());
+    m_scan_dirty = false;
+  }
+  m_overlay->clear();
+  buildOverlay(*m_overlay);
+  RenderInput input;
+  input.view = m_camera.view();
+  input.projection = m_camera.projection();
+  const qreal dpr = devicePixelRatioF();
+  input.width_px = static_cast<int>(width() * dpr);
+  input.height_px = static_cast<int>(height() * dpr);
+  if (session && m_display.robot) input.T_base_link = &m_controller.measuredPoses();
+  input.T_world_display = m_controller.T_world_display();
+  input.highlight_frame = m_teleop.heldFrame();
+  if (input.highlight_frame < 0 && session) input.highlight_frame = session->guidance().heldFrame();
+  input.hover_frame = m_drag == Drag::None ? m_hover_frame : -1;
+  input.show_scan = m_display.scan;
+  input.overlay = m_overlay.get();
+  m_renderer->render(input);
+  if (m_measure) context()->functions()->glFinish();
+  m_last_frame_ms = (now() - start) * 1e3;
+  ++m_frames_in_window;
+  const double t = now();
+  if (t - m_window_start_s >= 1.0) {
+    m_fps = m_frames_in_window / (t - m_window_start_s);
+    m_frames_in_window = 0;
+    m_window_start_s = t;
+    emit framesPerSecondChanged(m_fps);
+  }
+}
+
+void ViewportWidget::buildOverlay(Overlay& overlay) const {
+  if (m_display.grid) {
+    addGrid(overlay, 3.0, 0.1);
+    addAxes(overlay, Eigen::Isometry3d::Identity(), 0.25);
+  }
+  const HandleLayout handles = m_teleop.layout();
+  const Grab active = m_teleop.active();
+  if (m_display.seed) {
+    const Eigen::Isometry3d& T_seed = handles.T_world_seed;
+    Eigen::Affine3d T_cube(T_seed.matrix());
+    T_cube.translate(Eigen::Vector3d(0, 0, handles.seed_cube_m / 2));
+    addWireBox(overlay, T_cube, Eigen::Vector3d::Constant(handles.seed_cube_m), kSeedColor);
+    Eigen::Affine3d T_fill = T_cube * Eigen::Scaling(handles.seed_cube_m);
+    overlay.box(T_fill, {kSeedColor[0], kSeedColor[1], kSeedColor[2], 0.12f});
+    const Grab axes[3] = {Grab::SeedTranslateX, Grab::SeedTranslateY, Grab::SeedTranslateZ};
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d o = T_seed.translation();
+      overlay.arrow(o + T_seed.linear().col(k) * handles.seed_arrow_m * 0.3,
+                    o + T_seed.linear().col(k) * handles.seed_arrow_m, 0.006,
+                    active == axes[k] ? kActive : kAxisColor[k]);
+    }
+    overlay.ring(T_seed.translation(), Eigen::Vector3d::UnitZ(), handles.seed_ring_m,
+                 active == Grab::SeedRotate ? kActive : Eigen::Vector4f(0.3f, 0.9f, 0.95f, 0.8f));
+  }
+  const Session* session = m_controller.session();
+  if (!session) return;
+  const auto& poses = session->guidance().kinematics().T_base_link;
+  const Eigen::Affine3d T_world_display = m_controller.T_world_display();
+  if (m_display.zones) {
+    const ActiveZones& zones = session->guidance().zones();
+    const int held = m_teleop.heldFrame();
+    for (const ConvexZone& zone : zones.zones()) {
+      if (zone.frame < 0 || zone.frame >= static_cast<int>(poses.size())) continue;
+      addHullWireframe(overlay, zone.hull, zone.centroid, zones.zoneFactor(),
+                       T_world_display * poses[zone.frame],
+                       zone.frame == held ? kActive : Eigen::Vector4f(0.35f, 0.85f, 1.0f, 1.0f));
+    }
+  }
+  // The end-effector sphere; its rotation rings in end-effector mode.
+  const Eigen::Vector3d c = handles.T_world_tool.translation();
+  const bool ee_mode = m_controller.mode() == GuidanceMode::EndEffectorDrag;
+  overlay.sphere(c, handles.sphere_radius_m,
+                 active == Grab::EeTranslate ? Eigen::Vector4f(1.0f, 0.86f, 0.1f, 0.5f)
+                 : ee_mode                   ? Eigen::Vector4f(0.35f, 0.75f, 1.0f, 0.4f)
+                                             : Eigen::Vector4f(0.8f, 0.8f, 0.85f, 0.22f));
+  if (ee_mode) {
+    const Grab rings[3] = {Grab::EeRotateX, Grab::EeRotateY, Grab::EeRotateZ};
+    for (int k = 0; k < 3; ++k)
+      overlay.ring(c, Eigen::Vector3d::Unit(k), handles.ring_radius_m,
+                   active == rings[k] ? kActive : kAxisColor[k]);
+  }
+  if (isEeGrab(active)) addAxes(overlay, m_teleop.eeTarget(), 0.12 * m_controller.displayScale());
+  // The hand point and a fading tracer of recent hand motion, with an arrow for its direction.
+  if (!m_display.tracer) return;
+  const auto& trace = m_controller.handTrace();
+  const double t_now = trace.empty() ? 0.0 : std::max(trace.back().time_s, now());
+  const double window_s = 2.0;
+  const Eigen::Vector3d* previous = nullptr;
+  std::vector<Eigen::Vector3d> world;
+  world.reserve(trace.size());
+  for (const HandTracePoint& p : trace) {
+    if (t_now - p.time_s > window_s) continue;
+    world.push_back(T_world_display * p.position_base);
+  }
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    const float age = static_cast<float>(i + 1) / static_cast<float>(world.size());
+    if (previous) overlay.line(*previous, world[i], {0.2f, 0.95f, 1.0f, 0.15f + 0.85f * age}, true);
+    previous = &world[i];
+  }
+  if (world.size() >= 2) {
+    const Eigen::Vector3d tip = world.back();
+    const Eigen::Vector3d tail = world[world.size() >= 8 ? world.size() - 8 : 0];
+    if ((tip - tail).norm() > 1e-3) overlay.arrow(tail, tip, 0.003, kHandColor);
+  }
+  if (m_teleop.heldFrame() >= 0) overlay.sphere(m_teleop.handPoint(), 0.012, kHandColor);
+}
+
+void ViewportWidget::mousePressEvent(QMouseEvent* event) {
+  m_last_pos = event->position();
+  const bool pan = event->button() == Qt::RightButton || event->button() == Qt::MiddleButton ||
+                   (event->button() == Qt::LeftButton && event->modifiers() & Qt::ShiftModifier);
+  if (pan) {
+    m_drag = Drag::Pan;
+  } else if (event->button() == Qt::LeftButton) {
+    m_drag = m_teleop.press(rayAt(event->position()), m_camera.forward(), now()) ? Drag::Teleop
+                                                                                  : Drag::Orbit;
+  }
+  update();
+}
+
+void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
+  const QPointF pos = event->position();
+  const QPointF delta = pos - m_last_pos;
+  m_last_pos = pos;
+  switch (m_drag) {
+    case Drag::Teleop: m_teleop.move(rayAt(pos), now()); break;
+    case Drag::Orbit: m_camera.orbit(delta.x(), delta.y()); break;
+    case Drag::Pan: m_camera.pan(delta.x(), delta.y()); break;
+    case Drag::None: {
+      int frame = -1;
+      Eigen::Vector3d point;
+      const Grab grab = m_teleop.hitTest(rayAt(pos), frame, point);
+      setCursor(grab == Grab::None ? Qt::ArrowCursor : Qt::OpenHandCursor);
+      if (frame == m_hover_frame) return;
+      m_hover_frame = frame;
+      break;
+    }
+  }
+  update();
+}
+
+void ViewportWidget::mouseReleaseEvent(QMouseEvent* event) {
+  (void)event;
+  if (m_drag == Drag::Teleop) m_teleop.release();
+  m_drag = Drag::None;
+  update();
+}
+
+void ViewportWidget::wheelEvent(QWheelEvent* event) {
+  m_camera.zoom(event->angleDelta().y() / 120.0);
+  update();
+}
+
+}  // namespace hg

@@ -1,0 +1,94 @@
+#pragma once
+/// The central 3D view: the robot posed live, the spatial scan, a floor grid and axes, the seed
+/// cube with its gizmo, active zones, the held link, the hand point with its tracer and the
+/// end-effector sphere. Mouse: left on the robot or a handle grabs (teleoperation), left
+/// elsewhere orbits, right or middle (or shift+left) pans, the wheel zooms.
+
+#include <QElapsedTimer>
+#include <QOpenGLWidget>
+#include <memory>
+
+#include "widgets/viewport/camera.hpp"
+#include "widgets/viewport/mouse_teleop.hpp"
+
+namespace hg {
+
+class SceneRenderer;
+class SessionController;
+struct Overlay;
+
+/// What the viewport draws besides the robot.
+struct ViewportDisplay {
+  bool grid = true;
+  bool scan = true;
+  bool zones = false;
+  bool seed = true;
+  bool tracer = true;
+  bool robot = true;
+};
+
+class ViewportWidget : public QOpenGLWidget {
+  Q_OBJECT
+
+ public:
+  explicit ViewportWidget(SessionController& controller, QWidget* parent = nullptr);
+  ~ViewportWidget() override;
+
+  OrbitCamera& camera() { return m_camera; }
+  const OrbitCamera& camera() const { return m_camera; }
+  MouseTeleop& teleop() { return m_teleop; }
+  const ViewportDisplay& display() const { return m_display; }
+  void setDisplay(const ViewportDisplay& display);
+
+  /// Frames the robot, the scan and the seed.
+  void fitView();
+  void setViewPreset(ViewPreset preset);
+  /// The robot frame (link) under a widget pixel, or -1.
+  int pickFrameAt(const QPointF& pos) const;
+  /// The renderer's GL version and device; empty before the first frame or without GL.
+  QString glDescription() const;
+  /// False when no OpenGL context could be made (e.g. no display at all).
+  bool glAvailable() const { return m_gl_ok; }
+
+  /// glFinish() after each frame so lastFrameMs() measures the whole frame (benchmarks).
+  void setMeasureFrames(bool on) { m_measure = on; }
+  double lastFrameMs() const { return m_last_frame_ms; }
+  double framesPerSecond() const { return m_fps; }
+
+ signals:
+  void framesPerSecondChanged(double fps);
+  void glUnavailable(const QString& reason);
+
+ protected:
+  void initializeGL() override;
+  void resizeGL(int w, int h) override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+
+ private:
+  void buildOverlay(Overlay& overlay) const;
+  void cleanupGl();
+  double now() const;
+  Ray rayAt(const QPointF& pos) const;
+
+  SessionController& m_controller;
+  std::unique_ptr<SceneRenderer> m_renderer;
+  std::unique_ptr<Overlay> m_overlay;
+  OrbitCamera m_camera;
+  MouseTeleop m_teleop;
+  ViewportDisplay m_display;
+  bool m_robot_dirty = true, m_scan_dirty = true, m_gl_ok = true;
+  enum class Drag { None, Orbit, Pan, Teleop } m_drag = Drag::None;
+  QPointF m_last_pos;
+  int m_hover_frame = -1;
+  QElapsedTimer m_clock;
+  bool m_measure = false;
+  double m_last_frame_ms = 0.0, m_fps = 0.0;
+  int m_frames_in_window = 0;
+  double m_window_start_s = 0.0;
+};
+
+}  // namespace hg
