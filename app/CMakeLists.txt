@@ -19,6 +19,11 @@ if(TARGET handguide_widgets)
   target_compile_definitions(handguide PRIVATE HG_VERSION="${PROJECT_VERSION}")
   hg_set_warnings(handguide)
   install(TARGETS handguide RUNTIME DESTINATION bin)
+  install(FILES ${PROJECT_SOURCE_DIR}/packaging/handguide.desktop DESTINATION share/applications)
+  install(FILES ${PROJECT_SOURCE_DIR}/packaging/io.github.handguide.HandGuide.metainfo.xml
+          DESTINATION share/metainfo)
+  install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/handguide.svg
+          DESTINATION share/icons/hicolor/scalable/apps)
   if(HG_BUILD_TESTS)
     enable_testing()  # this directory is added before the top level enables testing
     # `handguide --screenshot FILE` writes a PNG of the main window (OpenGL needs an X server).
@@ -26,7 +31,16 @@ if(TARGET handguide_widgets)
              COMMAND ${CMAKE_COMMAND} -DHANDGUIDE=$<TARGET_FILE:handguide>
                      -DXVFB_RUN=${HG_XVFB_RUN} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/screenshot_test.png
                      -P ${PROJECT_SOURCE_DIR}/tests/widgets/check_screenshot.cmake)
-    set_tests_properties(handguide_screenshot PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+    set_tests_properties(handguide_screenshot PROPERTIES
+                         ENVIRONMENT "QT_QPA_PLATFORM=$<IF:$<BOOL:${HG_XVFB_RUN}>,${HG_GL_TEST_PLATFORM},offscreen>"
                          LABELS widgets RESOURCE_LOCK hg_xvfb TIMEOUT 120)
+    # Qt 5 (from PCL's VTK) must not end up in the Qt 6 program.
+    find_program(HG_READELF readelf)
+    if(HG_READELF)
+      add_test(NAME handguide_links_qt6_only
+               COMMAND sh -c "! ${HG_READELF} -d \"$1\" | grep -q 'libQt5'" sh
+                       $<TARGET_FILE:handguide>)
+      set_tests_properties(handguide_links_qt6_only PROPERTIES LABELS widgets)
+    endif()
   endif()
 endif()

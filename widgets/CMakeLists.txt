@@ -12,10 +12,15 @@ file(GLOB_RECURSE HG_WIDGETS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_D
 add_library(handguide_widgets STATIC ${HG_WIDGETS_SOURCES})
 add_library(handguide::widgets ALIAS handguide_widgets)
 set_target_properties(handguide_widgets PROPERTIES AUTOMOC ON OUTPUT_NAME handguide-widgets)
-target_link_libraries(handguide_widgets PUBLIC handguide::core Qt6::Widgets Qt6::OpenGL
-                      Qt6::OpenGLWidgets)
-# handguide::core links PCL privately, and PCL's VTK pulls in VTK's Qt 5 support: keep every
-# library the program does not use (Qt 5 above all) out of the Qt 6 executables.
+# handguide::core links PCL privately, and PCL's VTK puts VTK's Qt 5 support on the link line.
+# The Qt 6 library files go first (CMake would move Qt6::Core behind Qt 5), so every Qt symbol
+# binds to Qt 6 and --as-needed drops Qt 5 (the handguide_links_qt6_only test checks it).
+set(HG_QT6_FIRST)
+foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets)
+  list(APPEND HG_QT6_FIRST "$<TARGET_LINKER_FILE:${qt_target}>")
+endforeach()
+target_link_libraries(handguide_widgets PUBLIC ${HG_QT6_FIRST} Qt6::OpenGLWidgets Qt6::OpenGL
+                      Qt6::Widgets handguide::core)
 target_link_options(handguide_widgets INTERFACE "LINKER:--as-needed")
 # The RSI link is used once its implementation is part of handguide::core.
 if(EXISTS "${PROJECT_SOURCE_DIR}/core/link/rsi_link.cpp")
@@ -48,6 +53,9 @@ if(HG_BUILD_TESTS)
   enable_testing()  # this directory is added before the top level enables testing
   find_package(Qt6 REQUIRED COMPONENTS Test)
   find_program(HG_XVFB_RUN xvfb-run)
+  # Qt 6.4's offscreen platform cannot show a QOpenGLWidget at all ("not supported on this
+  # platform"), so the tests with the 3D view use xcb on a virtual X server (Mesa llvmpipe).
+  set(HG_GL_TEST_PLATFORM xcb CACHE STRING "Qt platform of the widget tests under xvfb-run")
   set(HG_WIDGET_TEST_DIR "${PROJECT_SOURCE_DIR}/tests/widgets")
   function(hg_widget_test name)
     cmake_parse_arguments(arg "DISPLAY" "" "SOURCES" ${ARGN})
@@ -59,12 +67,13 @@ if(HG_BUILD_TESTS)
     if(arg_DISPLAY AND HG_XVFB_RUN)
       add_test(NAME ${name} COMMAND ${HG_XVFB_RUN} -a -s "-screen 0 1920x1200x24"
                                     $<TARGET_FILE:${name}>)
-      set_tests_properties(${name} PROPERTIES RESOURCE_LOCK hg_xvfb)
+      set_tests_properties(${name} PROPERTIES RESOURCE_LOCK hg_xvfb
+                           ENVIRONMENT "QT_QPA_PLATFORM=${HG_GL_TEST_PLATFORM}")
     else()
       add_test(NAME ${name} COMMAND ${name})
+      set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
     endif()
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
-                         LABELS widgets TIMEOUT 300)
+    set_tests_properties(${name} PROPERTIES LABELS widgets TIMEOUT 300)
   endfunction()
   hg_widget_test(gui_options_test SOURCES "${PROJECT_SOURCE_DIR}/app/gui/gui_options.cpp")
   hg_widget_test(viewport_math_test)

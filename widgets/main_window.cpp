@@ -6,6 +6,7 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGuiApplication>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -30,13 +31,18 @@ constexpr int kMaxRecent = 8;
 QString linkStateText(const SessionController& controller) {
   if (!controller.session() || !controller.session()->hasLink()) return MainWindow::tr("No robot");
   switch (controller.linkStatus().state) {
-    case LinkState::Disconnected: return MainWindow::tr("%1: disconnected").arg(controller.linkName());
-    case LinkState::Waiting: return MainWindow::tr("%1: waiting").arg(controller.linkName());
+    case LinkState::Disconnected:
+      return MainWindow::tr("%1: disconnected").arg(controller.linkName());
+    case LinkState::Waiting:
+      return MainWindow::tr("%1: waiting").arg(controller.linkName());
     case LinkState::Connected:
-      return controller.linkStatus().moving ? MainWindow::tr("%1: moving").arg(controller.linkName())
-                                            : MainWindow::tr("%1: at rest").arg(controller.linkName());
-    case LinkState::Lost: return MainWindow::tr("%1: LOST").arg(controller.linkName());
-    case LinkState::Fault: return MainWindow::tr("%1: FAULT").arg(controller.linkName());
+      return controller.linkStatus().moving
+                 ? MainWindow::tr("%1: moving").arg(controller.linkName())
+                 : MainWindow::tr("%1: at rest").arg(controller.linkName());
+    case LinkState::Lost:
+      return MainWindow::tr("%1: LOST").arg(controller.linkName());
+    case LinkState::Fault:
+      return MainWindow::tr("%1: FAULT").arg(controller.linkName());
   }
   return {};
 }
@@ -49,8 +55,17 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
   setWindowTitle(tr("HandGuide"));
   setWindowIcon(QIcon(":/icons/handguide.svg"));
   setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
-  m_viewport = new ViewportWidget(controller, this);
-  setCentralWidget(m_viewport);
+  if (ViewportWidget::platformSupported()) {
+    m_viewport = new ViewportWidget(controller, this);
+    setCentralWidget(m_viewport);
+  } else {
+    auto* placeholder =
+        new QLabel(tr("The 3D view needs OpenGL widgets, which the '%1' platform does not provide.")
+                       .arg(QGuiApplication::platformName()),
+                   this);
+    placeholder->setAlignment(Qt::AlignCenter);
+    setCentralWidget(placeholder);
+  }
   createDocks();
   createActions();
 
@@ -65,29 +80,33 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
   connect(&controller, &SessionController::stateUpdated, this, &MainWindow::updateStatus);
   connect(&controller, &SessionController::modeChanged, this, &MainWindow::updateStatus);
   connect(&controller, &SessionController::scanChanged, this, &MainWindow::updateStatus);
-  connect(&controller, &SessionController::modelChanged, this, [this] {
+  auto model_changed = [this] {
+    if (!m_controller.session()) return;
     addRecent("recent/models", QString::fromStdString(m_controller.modelFile().string()));
-    setWindowTitle(tr("HandGuide — %1")
-                       .arg(m_controller.session()
-                                ? QString::fromStdString(m_controller.session()->model().name)
-                                : QString()));
-  });
-  connect(&controller, &SessionController::scanChanged, this, [this] {
+    setWindowTitle(
+        tr("HandGuide — %1").arg(QString::fromStdString(m_controller.session()->model().name)));
+  };
+  auto scan_changed = [this] {
     if (!m_controller.scan().empty())
       addRecent("recent/scans", QString::fromStdString(m_controller.scan().file.string()));
-  });
+  };
+  connect(&controller, &SessionController::modelChanged, this, model_changed);
+  connect(&controller, &SessionController::scanChanged, this, scan_changed);
   connect(&controller, &SessionController::modeChanged, this, [this] {
     (m_controller.mode() == GuidanceMode::EndEffectorDrag ? m_ee_drag : m_push_pull)
         ->setChecked(true);
   });
-  connect(m_viewport, &ViewportWidget::framesPerSecondChanged, this, [this](double fps) {
-    m_fps_label->setText(tr("%1 fps").arg(fps, 0, 'f', 0));
-  });
-  connect(m_viewport, &ViewportWidget::glUnavailable, this, [this](const QString& reason) {
-    m_controller.log(SessionController::Error, tr("3D view unavailable: %1").arg(reason));
-  });
+  if (m_viewport) {
+    connect(m_viewport, &ViewportWidget::framesPerSecondChanged, this,
+            [this](double fps) { m_fps_label->setText(tr("%1 fps").arg(fps, 0, 'f', 0)); });
+    connect(m_viewport, &ViewportWidget::glUnavailable, this, [this](const QString& reason) {
+      m_controller.log(SessionController::Error, tr("3D view unavailable: %1").arg(reason));
+    });
+  }
   resize(1440, 900);
   if (m_options.use_settings) restoreSettings();
+  model_changed();  // what the controller held before the window existed
+  scan_changed();
   updateRecentMenus();
   updateStatus();
 }
@@ -95,7 +114,8 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
 MainWindow::~MainWindow() = default;
 
 void MainWindow::createDocks() {
-  auto dock = [this](QWidget* panel, const QString& title, const char* name, Qt::DockWidgetArea area) {
+  auto dock = [this](QWidget* panel, const QString& title, const char* name,
+                     Qt::DockWidgetArea area) {
     auto* widget = new QDockWidget(title, this);
     widget->setObjectName(name);
     widget->setWidget(panel);
@@ -112,8 +132,8 @@ void MainWindow::createDocks() {
                                    "dock_registration", Qt::RightDockWidgetArea);
   QDockWidget* trajectories = dock(new TrajectoriesPanel(this), tr("Trajectories"),
                                    "dock_trajectories", Qt::RightDockWidgetArea);
-  QDockWidget* connections = dock(m_connections, tr("Connections"), "dock_connections",
-                                  Qt::RightDockWidgetArea);
+  QDockWidget* connections =
+      dock(m_connections, tr("Connections"), "dock_connections", Qt::RightDockWidgetArea);
   QDockWidget* log = dock(m_log, tr("Log"), "dock_log", Qt::BottomDockWidgetArea);
   tabifyDockWidget(trajectories, connections);
   trajectories->raise();
@@ -138,52 +158,61 @@ void MainWindow::createActions() {
   m_stop->setToolTip(tr("Stop all motion now (Esc)"));
   addAction(m_stop);
   QAction* open_model = action(tr("Open &Model…"), "open", QKeySequence::Open, [this] {
-    const QString file = QFileDialog::getOpenFileName(
-        this, tr("Open Robot Model"), QString(),
-        tr("Robot descriptions (*.urdf *.xacro);;All files (*)"));
+    const QString file =
+        QFileDialog::getOpenFileName(this, tr("Open Robot Model"), QString(),
+                                     tr("Robot descriptions (*.urdf *.xacro);;All files (*)"));
     if (!file.isEmpty()) openModel(file);
   });
   QAction* open_scan = action(tr("Open S&can…"), "scan", QKeySequence(tr("Ctrl+Shift+O")), [this] {
-    const QString file = QFileDialog::getOpenFileName(
-        this, tr("Open Spatial Scan"), QString(),
-        tr("Scans (*.ply *.pcd *.obj *.stl);;All files (*)"));
+    const QString file =
+        QFileDialog::getOpenFileName(this, tr("Open Spatial Scan"), QString(),
+                                     tr("Scans (*.ply *.pcd *.obj *.stl);;All files (*)"));
     if (!file.isEmpty()) openScan(file);
   });
-  QAction* save_shot = action(tr("Save Screens&hot…"), "", QKeySequence(tr("Ctrl+Shift+S")), [this] {
-    const QString file = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), "handguide.png",
-                                                      tr("PNG images (*.png)"));
-    if (!file.isEmpty()) screenshot().save(file, "PNG");
-  });
+  QAction* save_shot =
+      action(tr("Save Screens&hot…"), "", QKeySequence(tr("Ctrl+Shift+S")), [this] {
+        const QString file = QFileDialog::getSaveFileName(
+            this, tr("Save Screenshot"), "handguide.png", tr("PNG images (*.png)"));
+        if (!file.isEmpty()) screenshot().save(file, "PNG");
+      });
   QAction* quit = action(tr("&Quit"), "", QKeySequence::Quit, [this] { close(); });
-  QAction* home = action(tr("&Home"), "home", QKeySequence(tr("Ctrl+H")),
-                         [this] { m_controller.home(); });
+  QAction* home =
+      action(tr("&Home"), "home", QKeySequence(tr("Ctrl+H")), [this] { m_controller.home(); });
   QAction* connect_sim = action(tr("Connect &Simulated Robot"), "", QKeySequence(), [this] {
     std::string error;
     m_controller.connectSimulated(error);
   });
   QAction* disconnect = action(tr("&Disconnect Robot"), "", QKeySequence(),
                                [this] { m_controller.disconnectRobot(); });
-  QAction* fit = action(tr("&Fit View"), "fit", QKeySequence(tr("F")), [this] { m_viewport->fitView(); });
-  QAction* front = action(tr("F&ront View"), "view-front", QKeySequence(tr("1")),
-                          [this] { m_viewport->setViewPreset(ViewPreset::Front); });
-  QAction* side = action(tr("&Side View"), "view-side", QKeySequence(tr("3")),
-                         [this] { m_viewport->setViewPreset(ViewPreset::Side); });
-  QAction* top = action(tr("&Top View"), "view-top", QKeySequence(tr("7")),
-                        [this] { m_viewport->setViewPreset(ViewPreset::Top); });
+  QAction* fit = action(tr("&Fit View"), "fit", QKeySequence(tr("F")), [this] {
+    if (m_viewport) m_viewport->fitView();
+  });
+  QAction* front = action(tr("F&ront View"), "view-front", QKeySequence(tr("1")), [this] {
+    if (m_viewport) m_viewport->setViewPreset(ViewPreset::Front);
+  });
+  QAction* side = action(tr("&Side View"), "view-side", QKeySequence(tr("3")), [this] {
+    if (m_viewport) m_viewport->setViewPreset(ViewPreset::Side);
+  });
+  QAction* top = action(tr("&Top View"), "view-top", QKeySequence(tr("7")), [this] {
+    if (m_viewport) m_viewport->setViewPreset(ViewPreset::Top);
+  });
   auto toggle = [this](const QString& text, const QString& icon, const QKeySequence& key,
                        bool ViewportDisplay::*field) {
     auto* a = new QAction(icon.isEmpty() ? QIcon() : QIcon(":/icons/" + icon + ".svg"), text, this);
     a->setCheckable(true);
-    a->setChecked(m_viewport->display().*field);
+    a->setChecked(ViewportDisplay{}.*field);
+    a->setEnabled(m_viewport != nullptr);
     if (!key.isEmpty()) a->setShortcut(key);
     connect(a, &QAction::toggled, this, [this, field](bool on) {
+      if (!m_viewport) return;
       ViewportDisplay display = m_viewport->display();
       display.*field = on;
       m_viewport->setDisplay(display);
     });
     return a;
   };
-  QAction* zones = toggle(tr("Active &Zones"), "zones", QKeySequence(tr("Z")), &ViewportDisplay::zones);
+  QAction* zones =
+      toggle(tr("Active &Zones"), "zones", QKeySequence(tr("Z")), &ViewportDisplay::zones);
   QAction* scan = toggle(tr("S&can"), "", QKeySequence(tr("S")), &ViewportDisplay::scan);
   QAction* grid = toggle(tr("&Grid"), "", QKeySequence(tr("G")), &ViewportDisplay::grid);
   QAction* seed = toggle(tr("Seed &Cube"), "", QKeySequence(), &ViewportDisplay::seed);
@@ -197,12 +226,14 @@ void MainWindow::createActions() {
     a->setCheckable(true);
     modes->addAction(a);
   }
-  (m_controller.mode() == GuidanceMode::EndEffectorDrag ? m_ee_drag : m_push_pull)->setChecked(true);
+  (m_controller.mode() == GuidanceMode::EndEffectorDrag ? m_ee_drag : m_push_pull)
+      ->setChecked(true);
   QAction* about = action(tr("&About HandGuide"), "", QKeySequence(), [this] {
     QMessageBox::about(this, tr("About HandGuide"),
                        tr("<b>HandGuide</b> %1<br>Sensorless hand guidance of industrial robots."
                           "<br>3D view: %2")
-                           .arg(QApplication::applicationVersion(), m_viewport->glDescription()));
+                           .arg(QApplication::applicationVersion(),
+                                m_viewport ? m_viewport->glDescription() : tr("none")));
   });
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
@@ -250,7 +281,8 @@ bool MainWindow::openModel(const QString& file) { return m_robot->loadModel(file
 bool MainWindow::openScan(const QString& file) {
   std::string error;
   if (!m_controller.loadScan(file.toStdString(), error)) {
-    statusBar()->showMessage(tr("Cannot load the scan: %1").arg(QString::fromStdString(error)), 8000);
+    statusBar()->showMessage(tr("Cannot load the scan: %1").arg(QString::fromStdString(error)),
+                             8000);
     return false;
   }
   m_scan_note.clear();
@@ -265,7 +297,7 @@ void MainWindow::setScanStatus(const QString& text) {
 QImage MainWindow::screenshot() {
   QImage image = grab().toImage();
   // Compose the 3D view from its framebuffer: QWidget::grab() may leave GL content blank.
-  const QImage view = m_viewport->grabFramebuffer();
+  const QImage view = m_viewport ? m_viewport->grabFramebuffer() : QImage();
   if (!view.isNull()) {
     QPainter painter(&image);
     const qreal dpr = image.devicePixelRatio();
@@ -283,9 +315,10 @@ void MainWindow::updateStatus() {
                             ? tr("Mode: end-effector drag")
                             : tr("Mode: link push/pull"));
   const ScanData& scan = m_controller.scan();
-  m_scan_label->setText(!scan.empty() ? tr("Scan: %1 (%2 points)")
-                                            .arg(QString::fromStdString(scan.file.filename().string()))
-                                            .arg(scan.points.size())
+  m_scan_label->setText(!scan.empty()
+                            ? tr("Scan: %1 (%2 points)")
+                                  .arg(QString::fromStdString(scan.file.filename().string()))
+                                  .arg(scan.points.size())
                         : !m_scan_note.isEmpty() ? m_scan_note
                                                  : tr("No scan loaded"));
 }
@@ -304,15 +337,16 @@ void MainWindow::addRecent(const QString& key, const QString& file) {
 
 void MainWindow::updateRecentMenus() {
   QSettings settings;
-  for (auto [menu, key] : {std::pair{m_recent_models, "recent/models"},
-                           std::pair{m_recent_scans, "recent/scans"}}) {
+  for (auto [menu, key] :
+       {std::pair{m_recent_models, "recent/models"}, std::pair{m_recent_scans, "recent/scans"}}) {
     menu->clear();
-    const QStringList files = m_options.use_settings ? settings.value(key).toStringList() : QStringList();
+    const QStringList files =
+        m_options.use_settings ? settings.value(key).toStringList() : QStringList();
     for (const QString& file : files) {
       const bool models = menu == m_recent_models;
-      menu->addAction(QFileInfo(file).fileName(), this, [this, file, models] {
-        models ? openModel(file) : openScan(file);
-      })->setToolTip(file);
+      menu->addAction(QFileInfo(file).fileName(), this,
+                      [this, file, models] { models ? openModel(file) : openScan(file); })
+          ->setToolTip(file);
     }
     menu->setEnabled(!files.isEmpty());
   }

@@ -30,6 +30,7 @@ class MainWindow : public QMainWindow {
                       QWidget* parent = nullptr);
   ~MainWindow() override;
 
+  /// The 3D view; nullptr on platforms without OpenGL widgets (see ViewportWidget).
   ViewportWidget* viewport() const { return m_viewport; }
   RobotPanel* robotPanel() const { return m_robot; }
   GuidancePanel* guidancePanel() const { return m_guidance; }

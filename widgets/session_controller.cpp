@@ -21,11 +21,16 @@ constexpr std::size_t kMaxTrace = 240;
 
 QString stateName(LinkState state) {
   switch (state) {
-    case LinkState::Disconnected: return QCoreApplication::translate("hg::SessionController", "disconnected");
-    case LinkState::Waiting: return QCoreApplication::translate("hg::SessionController", "waiting for the robot");
-    case LinkState::Connected: return QCoreApplication::translate("hg::SessionController", "connected");
-    case LinkState::Lost: return QCoreApplication::translate("hg::SessionController", "connection lost");
-    case LinkState::Fault: return QCoreApplication::translate("hg::SessionController", "fault");
+    case LinkState::Disconnected:
+      return QCoreApplication::translate("hg::SessionController", "disconnected");
+    case LinkState::Waiting:
+      return QCoreApplication::translate("hg::SessionController", "waiting for the robot");
+    case LinkState::Connected:
+      return QCoreApplication::translate("hg::SessionController", "connected");
+    case LinkState::Lost:
+      return QCoreApplication::translate("hg::SessionController", "connection lost");
+    case LinkState::Fault:
+      return QCoreApplication::translate("hg::SessionController", "fault");
   }
   return {};
 }
@@ -66,13 +71,13 @@ bool SessionController::loadModel(const std::filesystem::path& file,
     session = std::make_unique<Session>(settings);
   } catch (const std::exception& e) {
     error = e.what();
-    log(Error, tr("Cannot load %1: %2").arg(QString::fromStdString(file.string()),
-                                            QString::fromStdString(error)));
+    log(Error, tr("Cannot load %1: %2")
+                   .arg(QString::fromStdString(file.string()), QString::fromStdString(error)));
     return false;
   }
   const bool was_simulated = m_session && m_session->hasLink() && m_simulated;
-  const Eigen::Isometry3d T_world_base = m_session ? m_session->T_world_base()
-                                                   : Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d T_world_base =
+      m_session ? m_session->T_world_base() : Eigen::Isometry3d::Identity();
   m_session = std::move(session);  // the old session detaches its link first
   m_session->setT_world_base(T_world_base);
   m_model_file = file;
@@ -341,12 +346,12 @@ void SessionController::poll() {
   const LinkState before = m_status.state;
   updateMeasured();
   if (m_status.state != before && m_session->hasLink()) {
-    const QString detail = m_status.message.empty()
-                               ? QString()
-                               : QStringLiteral(" (%1)").arg(QString::fromStdString(m_status.message));
-    const Level level = m_status.state == LinkState::Lost || m_status.state == LinkState::Fault
-                            ? Warning
-                            : Info;
+    const QString detail =
+        m_status.message.empty()
+            ? QString()
+            : QStringLiteral(" (%1)").arg(QString::fromStdString(m_status.message));
+    const Level level =
+        m_status.state == LinkState::Lost || m_status.state == LinkState::Fault ? Warning : Info;
     log(level, tr("Robot link: %1%2").arg(stateName(m_status.state), detail));
     emit linkChanged();
   }

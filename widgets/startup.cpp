@@ -26,24 +26,30 @@ StartupResult startSession(SessionController& controller, const StartupRequest& 
   }
   switch (request.robot) {
     case StartupRequest::Robot::Simulated:
-      if (!controller.connectSimulated(error)) result.error = translated(QT_TRANSLATE_NOOP("hg::startSession", "simulated robot: %1"), error);
+      if (!controller.connectSimulated(error))
+        result.error =
+            translated(QT_TRANSLATE_NOOP("hg::startSession", "simulated robot: %1"), error);
       break;
     case StartupRequest::Robot::Rsi:
       if (!controller.connectRsi(request.rsi_host, request.rsi_port, error))
         result.error = translated(QT_TRANSLATE_NOOP("hg::startSession", "--robot rsi: %1"), error);
       break;
-    case StartupRequest::Robot::None: break;
+    case StartupRequest::Robot::None:
+      break;
   }
   if (!result.error.empty()) return result;
   std::error_code ec;
   if (!request.scan.empty()) {
-    if (!controller.loadScan(request.scan, error)) result.error = translated(QT_TRANSLATE_NOOP("hg::startSession", "--scan: %1"), error);
+    if (!controller.loadScan(request.scan, error))
+      result.error = translated(QT_TRANSLATE_NOOP("hg::startSession", "--scan: %1"), error);
   } else if (std::filesystem::exists(demoScanFile(), ec)) {
     if (!controller.loadScan(demoScanFile(), error))
-      result.scan_status = translated(QT_TRANSLATE_NOOP("hg::startSession", "Demo scan unreadable: %1"), error);
+      result.scan_status =
+          translated(QT_TRANSLATE_NOOP("hg::startSession", "Demo scan unreadable: %1"), error);
   } else {
-    result.scan_status = translated(QT_TRANSLATE_NOOP("hg::startSession", "No scan shown: the demo scan %1 does not exist yet"),
-                            demoScanFile().string());
+    result.scan_status = translated(
+        QT_TRANSLATE_NOOP("hg::startSession", "No scan shown: the demo scan %1 does not exist yet"),
+        demoScanFile().string());
     controller.log(SessionController::Warning, QString::fromStdString(result.scan_status));
   }
   return result;

@@ -6,6 +6,7 @@
 
 #include "app/cli/command.hpp"
 #include "app/cli/json_output.hpp"
+#include "app/cli/link_options.hpp"
 #include "app/cli/robot_loading.hpp"
 #include "core/link/rsi_controller_sim.hpp"
 #include "core/link/rsi_link.hpp"
@@ -15,30 +16,11 @@ namespace {
 
 constexpr double kDegPerRad = 180.0 / M_PI;
 
-struct HostPort {
-  std::string host;
-  int port = 0;
-};
-
-/// "HOST:PORT" (HOST may be empty in `optional_host` mode: ":49152").
-HostPort hostPort(const std::string& text, const std::string& option) {
-  const auto colon = text.rfind(':');
-  if (colon == std::string::npos)
-    throw UsageError("--" + option + " '" + text + "' must read HOST:PORT");
-  HostPort result{text.substr(0, colon), 0};
-  const double port = parseNumber(text.substr(colon + 1), "--" + option + " port");
-  if (port != std::floor(port) || port < 0 || port > 65535)
-    throw UsageError("--" + option + " port '" + text.substr(colon + 1) + "' must be 0..65535");
-  result.port = static_cast<int>(port);
-  if (result.host.empty()) result.host = "0.0.0.0";
-  return result;
-}
-
 double cycleOption(const Arguments& args) {
   const double cycle_ms = args.number("cycle-ms").value_or(4.0);
   if (cycle_ms != 4.0 && cycle_ms != 12.0)
     throw UsageError("--cycle-ms must be 4 (#IPO_FAST) or 12 (#IPO), not " +
-                     std::to_string(cycle_ms));
+                     *args.value("cycle-ms"));
   return cycle_ms * 1e-3;
 }
 

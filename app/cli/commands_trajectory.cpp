@@ -30,8 +30,8 @@ std::set<std::string> trajectoryOptions(std::set<std::string> extra) {
 
 const std::string& fileArgument(const Arguments& args) {
   if (args.positionals().size() > 1)
-    throw UsageError("one FILE only (the model comes from --model), got '" +
-                     args.positionals()[1] + "'");
+    throw UsageError("one FILE only (the model comes from --model), got '" + args.positionals()[1] +
+                     "'");
   return args.positional(0, "FILE");
 }
 
@@ -86,8 +86,8 @@ nlohmann::json issuesJson(const CheckResult& checks, const KinematicModel& model
                       {"value", issue.value},
                       {"limit", issue.limit},
                       {"message", issue.message}});
-  return {{"limit_violations", checks.count(IssueKind::BelowLowerLimit) +
-                                   checks.count(IssueKind::AboveUpperLimit)},
+  return {{"limit_violations",
+           checks.count(IssueKind::BelowLowerLimit) + checks.count(IssueKind::AboveUpperLimit)},
           {"near_singular", checks.count(IssueKind::NearSingularity)},
           {"too_fast", checks.count(IssueKind::TooFast)},
           {"min_singular_value", finiteOrNull(checks.min_singular_value)},
@@ -175,15 +175,16 @@ int retime(const std::vector<std::string>& argv) {
   requireMatchingJoints(trajectory, robot.kinematics, file);
   RetimeSettings settings;
   settings.speed_percent = args.number("speed").value_or(100.0);
-  settings.interpolation = args.flag("stop") ? Interpolation::StopAtWaypoints : Interpolation::Pchip;
+  settings.interpolation =
+      args.flag("stop") ? Interpolation::StopAtWaypoints : Interpolation::Pchip;
   const MotionLimits limits = timingLimits(args, robot.kinematics);
   if (const std::string problem = validateRetime(trajectory, limits, settings); !problem.empty())
     throw UsageError(problem);
   const RetimeResult result = retimeTrajectory(trajectory, limits, settings);
   if (result.status != RetimeStatus::Ok) throw LoadError(file, 0, "retime", result.message);
   saveTrajectory(applyTimes(trajectory, result.times, settings.interpolation), out_file);
-  nlohmann::json limiting = {{"velocity", 0}, {"acceleration", 0}, {"jerk", 0},
-                             {"min_duration", 0}};
+  nlohmann::json limiting = {
+      {"velocity", 0}, {"acceleration", 0}, {"jerk", 0}, {"min_duration", 0}};
   double highest = 0.0;
   for (const SegmentLimit& limit : result.limits) {
     limiting[limitKindName(limit.kind)] = limiting[limitKindName(limit.kind)].get<int>() + 1;
@@ -319,7 +320,8 @@ int exportKrlCommand(const std::vector<std::string>& argv) {
   settings.program_name = args.value("name").value_or(
       trajectory.metadata.name.empty() ? fs::path(file).stem().string() : trajectory.metadata.name);
   settings.velocity_percent = args.number("velocity").value_or(settings.velocity_percent);
-  settings.acceleration_percent = args.number("acceleration").value_or(settings.acceleration_percent);
+  settings.acceleration_percent =
+      args.number("acceleration").value_or(settings.acceleration_percent);
   settings.approach_velocity_percent =
       args.number("approach-velocity").value_or(settings.approach_velocity_percent);
   settings.approximation_percent =
@@ -388,7 +390,8 @@ std::vector<Command> trajectoryCommands() {
            timingHelp() + modelHelp(),
        retime, 71},
       {"trajectory simplify", "drop waypoints within a tolerance (Ramer-Douglas-Peucker)",
-       "usage: handguide-cli trajectory simplify FILE --out O --tolerance X [--space joint|tcp]\n\n" +
+       "usage: handguide-cli trajectory simplify FILE --out O --tolerance X [--space "
+       "joint|tcp]\n\n" +
            file_help +
            "Options:\n"
            "  --out O              output trajectory .json\n"

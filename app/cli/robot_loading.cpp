@@ -26,7 +26,11 @@ fs::path bundledKr5() {
   return fs::exists(source, ec) ? source : installed;
 }
 
-LoadedRobot loadRobot(const Arguments& args, bool load_meshes) {
+fs::path modelFile(const Arguments& args) {
+  return args.positionals().empty() ? bundledKr5() : fs::path(args.positionals()[0]);
+}
+
+ModelLoadSettings modelLoadSettings(const Arguments& args, bool load_meshes) {
   ModelLoadSettings settings;
   settings.load_meshes = load_meshes;
   for (const auto& dir : args.values("package-path"))
@@ -37,9 +41,12 @@ LoadedRobot loadRobot(const Arguments& args, bool load_meshes) {
       throw UsageError("--arg needs NAME:=VALUE, got '" + arg + "'");
     settings.xacro_args[arg.substr(0, sep)] = arg.substr(sep + 2);
   }
-  const fs::path file = args.positionals().empty() ? bundledKr5() : fs::path(args.positionals()[0]);
+  return settings;
+}
+
+LoadedRobot loadRobot(const Arguments& args, bool load_meshes) {
   LoadedRobot robot;
-  robot.model = loadRobotModel(file, settings);
+  robot.model = loadRobotModel(modelFile(args), modelLoadSettings(args, load_meshes));
   robot.chain =
       findChain(robot.model, args.value("base").value_or(""), args.value("tip").value_or(""));
   robot.kinematics = KinematicModel::build(robot.model, robot.chain);

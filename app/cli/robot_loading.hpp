@@ -8,6 +8,7 @@
 #include "app/cli/arguments.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/model/chain.hpp"
+#include "core/model/model_loader.hpp"
 #include "core/model/robot_model.hpp"
 
 namespace hg::cli {
@@ -25,6 +26,10 @@ struct LoadedRobot {
 
 /// The bundled KR 5 arc URDF (the embedded default when MODEL is omitted).
 std::filesystem::path bundledKr5();
+/// The model file (positional 0, or the bundled KR 5 when absent).
+std::filesystem::path modelFile(const Arguments& args);
+/// Package paths and xacro arguments from the shared options.
+ModelLoadSettings modelLoadSettings(const Arguments& args, bool load_meshes);
 /// Loads MODEL (positional 0, or the bundled KR 5 when absent) with the shared options.
 LoadedRobot loadRobot(const Arguments& args, bool load_meshes);
 /// Parses a joint vector option (e.g. --joints) of the model's dimension.

@@ -8,8 +8,9 @@ namespace {
 
 /// Qt's own command-line options that take a value / take none (QGuiApplication docs).
 const std::set<std::string> kQtValueOptions = {
-    "-platform", "-platformpluginpath", "-platformtheme", "-plugin", "-qwindowgeometry",
-    "-qwindowicon", "-qwindowtitle", "-style", "-stylesheet", "-display", "-geometry"};
+    "-platform",    "-platformpluginpath", "-platformtheme", "-plugin",     "-qwindowgeometry",
+    "-qwindowicon", "-qwindowtitle",       "-style",         "-stylesheet", "-display",
+    "-geometry"};
 const std::set<std::string> kQtFlagOptions = {"-reverse", "-nograb", "-dograb", "-sync",
                                               "-widgetcount"};
 
@@ -52,7 +53,8 @@ GuiOptionsResult parseGuiOptions(const std::vector<std::string>& args) {
       } else if (v.rfind("rsi:", 0) == 0) {
         const std::string rest = v.substr(4);
         const auto colon = rest.rfind(':');
-        const auto port = colon == std::string::npos ? std::nullopt : parsePort(rest.substr(colon + 1));
+        const auto port =
+            colon == std::string::npos ? std::nullopt : parsePort(rest.substr(colon + 1));
         if (colon == std::string::npos || colon == 0 || !port) {
           result.error = "--robot rsi needs rsi:HOST:PORT with a port in 1..65535, got '" + v + "'";
           return result;
@@ -86,8 +88,8 @@ GuiOptionsResult parseGuiOptions(const std::vector<std::string>& args) {
     }
   }
   if (positionals.size() > 1) {
-    result.error = "expected at most one MODEL, got '" + positionals[0] + "' and '" +
-                   positionals[1] + "'";
+    result.error =
+        "expected at most one MODEL, got '" + positionals[0] + "' and '" + positionals[1] + "'";
     return result;
   }
   if (!positionals.empty()) o.model = positionals[0];

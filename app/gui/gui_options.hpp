@@ -9,7 +9,7 @@
 namespace hg::gui {
 
 struct GuiOptions {
-  std::string model;  ///< MODEL (.urdf or .xacro); empty: the bundled KR 5 arc
+  std::string model;                       ///< MODEL (.urdf or .xacro); empty: the bundled KR 5 arc
   std::vector<std::string> package_paths;  ///< --package-path DIR (repeatable)
   enum class Robot { Simulated, Rsi } robot = Robot::Simulated;  ///< --robot sim|rsi:HOST:PORT
   std::string rsi_host;

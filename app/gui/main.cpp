@@ -18,8 +18,9 @@ hg::StartupRequest startupRequest(const hg::gui::GuiOptions& options) {
   hg::StartupRequest request;
   request.model = options.model;
   for (const auto& dir : options.package_paths) request.package_paths.emplace_back(dir);
-  request.robot = options.robot == hg::gui::GuiOptions::Robot::Rsi ? hg::StartupRequest::Robot::Rsi
-                                                                   : hg::StartupRequest::Robot::Simulated;
+  request.robot = options.robot == hg::gui::GuiOptions::Robot::Rsi
+                      ? hg::StartupRequest::Robot::Rsi
+                      : hg::StartupRequest::Robot::Simulated;
   request.rsi_host = options.rsi_host;
   request.rsi_port = options.rsi_port;
   request.scan = options.scan;
@@ -39,7 +40,9 @@ int takeScreenshot(QApplication& app, hg::MainWindow& window, const QString& fil
   window.resize(1600, 1000);
   window.show();
   int status = 1;
-  QTimer::singleShot(400, &window, [&] { window.viewport()->fitView(); });
+  QTimer::singleShot(400, &window, [&] {
+    if (window.viewport()) window.viewport()->fitView();
+  });
   QTimer::singleShot(1500, &window, [&] {
     const QImage image = window.screenshot();
     if (image.isNull() || !image.save(file, "PNG")) {
@@ -98,6 +101,8 @@ int main(int argc, char** argv) {
   if (!options.screenshot.empty())
     return takeScreenshot(app, window, QString::fromStdString(options.screenshot));
   window.show();
-  QTimer::singleShot(0, &window, [&] { window.viewport()->fitView(); });
+  QTimer::singleShot(0, &window, [&] {
+    if (window.viewport()) window.viewport()->fitView();
+  });
   return app.exec();
 }

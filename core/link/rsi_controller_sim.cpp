@@ -66,16 +66,19 @@ class Controller {
             ? static_cast<std::uint64_t>(std::llround(m_settings.duration_s / m_settings.cycle_s))
             : UINT64_MAX;
     const Clock::time_point t0 = Clock::now() + std::chrono::milliseconds(2);
-    pump(t0);
+    pump(t0, false);
     for (std::uint64_t k = 0; k < total; ++k) {
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) break;
       m_ipoc = kFirstIpoc + k * cycle_ms;
       m_answered = false;
-      m_sent_at = Clock::now();
-      if (m_sent_at - (t0 + period * static_cast<Clock::rep>(k)) > period / 4)
-        ++m_result.late_sends;  // this thread woke up late: the machine is overloaded
-      sendCycle(k, m_sent_at);
-      pump(t0 + period * static_cast<Clock::rep>(k + 1));
+      const Clock::time_point left = sendCycle(k);
+      const bool late_send = left - (t0 + period * static_cast<Clock::rep>(k)) > period / 4;
+      if (late_send) ++m_result.late_sends;  // this thread woke up late: an overloaded machine
+      pump(t0 + period * static_cast<Clock::rep>(k + 1), false);
+      // A packet this thread sent late still gets a full cycle (a real controller is never
+      // late; the simulator catches up on its schedule once answers are in). Injected delays
+      // do not extend it.
+      if (!m_answered && late_send) pump(left + period, true);
       drain();  // what arrived before the next packet leaves is in time
       finishCycle();
       if (m_result.late_answers > m_settings.timeout) {
@@ -93,7 +96,8 @@ class Controller {
   }
 
  private:
-  void sendCycle(std::uint64_t k, Clock::time_point now) {
+  /// Sends (or drops, or delays) cycle k's packet; returns when it left this thread.
+  Clock::time_point sendCycle(std::uint64_t k) {
     ++m_result.cycles;
     rsi::RobotPacket packet;
     packet.actual_deg = m_actual;
@@ -110,9 +114,10 @@ class Controller {
     std::size_t size = rsi::formatRobotPacket(packet, m_packet);
 
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    m_sent_at = Clock::now();
     if (m_settings.drop_probability > 0.0 && uniform(m_rng) < m_settings.drop_probability) {
       ++m_result.dropped;
-      return;
+      return m_sent_at;
     }
     if (m_settings.garbage_probability > 0.0 && uniform(m_rng) < m_settings.garbage_probability) {
       size = garble(size);
@@ -126,16 +131,18 @@ class Controller {
       std::copy(bytes.begin(), bytes.end(), m_pending.begin());
       m_pending_size = size;
       m_pending_ipoc = m_ipoc;
-      m_pending_at = now + std::chrono::duration_cast<Clock::duration>(
-                               std::chrono::duration<double>(m_settings.delay_s));
+      m_pending_at = m_sent_at + std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(m_settings.delay_s));
       ++m_result.delayed;
-      return;
+      return m_sent_at;
     }
     m_socket.send(bytes);
+    m_sent_at = Clock::now();
     if (twice) {
       m_socket.send(bytes);
       ++m_result.duplicated;
     }
+    return m_sent_at;
   }
 
   /// Replaces the packet by garbage: random bytes, or the packet with bytes flipped or cut.
@@ -164,12 +171,13 @@ class Controller {
     m_pending_size = 0;
   }
 
-  /// Until `until`: sends a delayed packet when it is due and takes in answers.
-  void pump(Clock::time_point until) {
+  /// Until `until` (or the cycle's answer when `until_answered`): sends a delayed packet when it
+  /// is due and takes in answers.
+  void pump(Clock::time_point until, bool until_answered) {
     while (true) {
       Clock::time_point now = Clock::now();
       if (m_pending_size > 0 && m_pending_at <= now) flushPending();
-      if (now >= until) return;
+      if (now >= until || (until_answered && m_answered)) return;
       const Clock::time_point wake = m_pending_size > 0 ? std::min(until, m_pending_at) : until;
       const UdpReceive in =
           m_socket.receive(m_received, std::chrono::duration<double>(wake - now).count());

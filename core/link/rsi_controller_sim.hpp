@@ -6,7 +6,9 @@
 /// setpoints relative to the start pose; the actual axes follow one cycle later. An answer that
 /// misses the cycle (not arrived when the next packet leaves, lost, wrong IPOC or type,
 /// malformed) counts late and the last correction holds; once the late count passes `timeout`,
-/// RSI stops, as on the real controller.
+/// RSI stops, as on the real controller. Packets leave on an absolute schedule; one that this
+/// thread sent late (an overloaded machine: `late_sends`) still gets a full cycle for its
+/// answer, and the schedule catches up afterwards.
 ///
 /// Fault injection (seeded): drop the packet, send it late, send it twice, or send garbage.
 /// Used by `handguide-cli rsi-sim` and in-process by the tests and the benchmark.

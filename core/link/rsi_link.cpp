@@ -1,5 +1,7 @@
 #include "core/link/rsi_link.hpp"
 
+#include "core/link/motion_peaks.hpp"
+
 #include <pthread.h>
 
 #include <atomic>
@@ -114,6 +116,7 @@ struct RsiLink::Impl {
       if (latency_us > cycle_us) late.fetch_add(1, std::memory_order_relaxed);
 
       cycles.fetch_add(1, std::memory_order_relaxed);
+      if (cycle.state) peaks.record(session.controller());
       if (cycle.status != rsi::ParseStatus::Ok) bad_packets.fetch_add(1, std::memory_order_relaxed);
       if (cycle.has_delay) controller_delay.store(cycle.delay, std::memory_order_relaxed);
       if (cycle.duplicate) duplicates.fetch_add(1, std::memory_order_relaxed);
@@ -154,6 +157,7 @@ struct RsiLink::Impl {
   std::atomic<LinkState> link_state{LinkState::Disconnected};
   std::atomic<const char*> message{""};
   std::atomic<bool> moving{false};
+  MotionPeaks peaks;
   std::atomic<std::uint64_t> cycles{0}, late{0}, bad_packets{0}, rejected{0}, link_losses{0},
       controller_delay{0}, clamped_corrections{0}, clamped_targets{0}, duplicates{0}, sessions{0},
       rejected_starts{0};
@@ -194,6 +198,7 @@ bool RsiLink::connect(std::string& error) {
                         &impl.controller_delay, &impl.clamped_corrections, &impl.clamped_targets,
                         &impl.duplicates, &impl.sessions, &impl.rejected_starts})
     counter->store(0);
+  impl.peaks.reset();
   impl.latency.reset();
   {
     const std::lock_guard lock(impl.state_mutex);
@@ -256,6 +261,7 @@ RsiStatistics RsiLink::rsiStatistics() const {
   stats.link.late_answers = impl.late.load(relaxed);
   stats.link.bad_packets = impl.bad_packets.load(relaxed);
   stats.link.rejected_targets = impl.rejected.load(relaxed);
+  impl.peaks.fill(stats.link);
   stats.link.link_losses = impl.link_losses.load(relaxed);
   stats.link.controller_delay = impl.controller_delay.load(relaxed);
   stats.link.latency_p50_us = impl.latency.percentile(0.5);

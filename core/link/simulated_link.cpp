@@ -1,5 +1,7 @@
 #include "core/link/simulated_link.hpp"
 
+#include "core/link/motion_peaks.hpp"
+
 #include <pthread.h>
 
 #include <atomic>
@@ -54,6 +56,7 @@ struct SimulatedLink::Impl {
   MotionStatus cycle(bool may_wait) {
     mailbox.deliver(controller, limits.lower, limits.upper);
     last_status = controller.step();
+    peaks.record(controller);
     response.step(controller.position());
     response.clamp(limits.lower, limits.upper);
     ++steps;
@@ -114,6 +117,7 @@ struct SimulatedLink::Impl {
   std::atomic<LinkState> link_state{LinkState::Disconnected};
   std::atomic<bool> moving{false};
   std::atomic<std::uint64_t> cycles{0}, late{0}, rejected{0};
+  MotionPeaks peaks;
   LatencyHistogram latency;
 
   std::atomic<bool> running{false};
@@ -135,6 +139,7 @@ bool SimulatedLink::connect(std::string& /*error*/) {
   impl.steps = 0;
   impl.last_status = MotionStatus::Reached;
   impl.cycles = 0;
+  impl.peaks.reset();
   impl.late = 0;
   impl.latency.reset();
   {
@@ -197,6 +202,7 @@ LinkStatistics SimulatedLink::statistics() const {
   stats.cycles = impl.cycles.load(std::memory_order_relaxed);
   stats.late_answers = impl.late.load(std::memory_order_relaxed);
   stats.rejected_targets = impl.rejected.load(std::memory_order_relaxed);
+  impl.peaks.fill(stats);
   stats.latency_p50_us = impl.latency.percentile(0.5);
   stats.latency_p99_us = impl.latency.percentile(0.99);
   stats.latency_p999_us = impl.latency.percentile(0.999);

@@ -240,8 +240,7 @@ TrimCommand::TrimCommand(int first, int last, bool shift_to_zero)
     : m_first(first), m_last(last), m_shift(shift_to_zero) {}
 
 std::string TrimCommand::validate(const Trajectory& trajectory) const {
-  if (std::string problem = checkRange(trajectory, m_first, m_last - m_first + 1);
-      !problem.empty())
+  if (std::string problem = checkRange(trajectory, m_first, m_last - m_first + 1); !problem.empty())
     return problem;
   if (m_shift) {
     std::vector<double> times;
@@ -309,15 +308,15 @@ std::string MergeCommand::validate(const Trajectory& trajectory) const {
   if (!(m_gap_s > 0.0) || !std::isfinite(m_gap_s))
     return "gap " + std::to_string(m_gap_s) + " s must be positive";
   std::vector<double> times = timesOf(trajectory);
-  const double offset = (trajectory.empty() ? 0.0 : times.back() + m_gap_s) - m_other.waypoints.front().t_s;
+  const double offset =
+      (trajectory.empty() ? 0.0 : times.back() + m_gap_s) - m_other.waypoints.front().t_s;
   for (const Waypoint& w : m_other.waypoints) times.push_back(w.t_s + offset);
   return checkTimes(times);
 }
 
 void MergeCommand::transform(Trajectory& trajectory) {
-  const double offset =
-      (trajectory.empty() ? 0.0 : trajectory.waypoints.back().t_s + m_gap_s) -
-      m_other.waypoints.front().t_s;
+  const double offset = (trajectory.empty() ? 0.0 : trajectory.waypoints.back().t_s + m_gap_s) -
+                        m_other.waypoints.front().t_s;
   for (Waypoint w : m_other.waypoints) {
     w.t_s += offset;
     trajectory.waypoints.push_back(std::move(w));

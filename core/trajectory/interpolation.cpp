@@ -52,7 +52,8 @@ SegmentPeaks hermitePeaks(double q0, double q1, double v0, double v1, double dur
   double peak_ds = std::max(std::abs(c.c1), std::abs(c.c1 + 2.0 * c.c2 + 3.0 * c.c3));
   if (c.c3 != 0.0) {
     const double s = -c.c2 / (3.0 * c.c3);
-    if (s > 0.0 && s < 1.0) peak_ds = std::max(peak_ds, std::abs(c.c1 + 2.0 * c.c2 * s + 3.0 * c.c3 * s * s));
+    if (s > 0.0 && s < 1.0)
+      peak_ds = std::max(peak_ds, std::abs(c.c1 + 2.0 * c.c2 * s + 3.0 * c.c3 * s * s));
   }
   // d²q/ds² = 2c2 + 6c3·s is linear: extreme at an end.
   const double peak_dds = std::max(std::abs(2.0 * c.c2), std::abs(2.0 * c.c2 + 6.0 * c.c3));

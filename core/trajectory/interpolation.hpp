@@ -36,7 +36,7 @@ SegmentPeaks hermitePeaks(double q0, double q1, double v0, double v1, double dur
 SegmentPeaks quinticPeaks(double distance, double duration_s);
 
 /// Peak factors of the quintic rest-to-rest law s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on τ ∈ [0, 1].
-inline constexpr double kQuinticPeakVelocity = 1.875;                 ///< max ds/dτ
+inline constexpr double kQuinticPeakVelocity = 1.875;                  ///< max ds/dτ
 inline constexpr double kQuinticPeakAcceleration = 5.773502691896258;  ///< max d²s/dτ² = 10/√3
 inline constexpr double kQuinticPeakJerk = 60.0;                       ///< max |d³s/dτ³|
 

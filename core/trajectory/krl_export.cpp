@@ -20,19 +20,17 @@ constexpr const char* kDefaultName = "HG_TRAJECTORY";
 /// KRL keywords and data types a program name must not be (compared upper-case).
 const std::set<std::string>& keywords() {
   static const std::set<std::string> words = {
-      "AND",       "ANIN",     "ANOUT",    "AXIS",     "B_AND",   "B_EXOR",   "B_NOT",
-      "B_OR",      "BOOL",     "BRAKE",    "CASE",     "CAST_FROM", "CAST_TO", "CHAR",
-      "CIRC",      "CIRC_REL", "CONST",    "CONTINUE", "C_DIS",   "C_ORI",    "C_PTP",
-      "C_VEL",     "DECL",     "DEF",      "DEFAULT",  "DEFDAT",  "DEFFCT",   "DELAY",
-      "DO",        "E6AXIS",   "E6POS",    "ELSE",     "END",     "ENDDAT",   "ENDFCT",
-      "ENDFOR",    "ENDIF",    "ENDLOOP",  "ENDSWITCH", "ENDWHILE", "ENUM",   "EXIT",
-      "EXOR",      "EXT",      "EXTFCT",   "FALSE",    "FOR",     "FRAME",    "GLOBAL",
-      "GOTO",      "HALT",     "IF",       "IMPORT",   "INT",     "INTERRUPT", "IS",
-      "LIN",       "LIN_REL",  "LOOP",     "MAXIMUM",  "MINIMUM", "NOT",      "OR",
-      "POS",       "PRIO",     "PTP",      "PTP_REL",  "PUBLIC",  "REAL",     "REPEAT",
-      "RESUME",    "RETURN",   "SEC",      "SIGNAL",   "STEP",    "STRUC",    "SWITCH",
-      "THEN",      "TO",       "TRIGGER",  "TRUE",     "UNTIL",   "WAIT",     "WHEN",
-      "WHILE"};
+      "AND",     "ANIN",     "ANOUT",   "AXIS",      "B_AND",   "B_EXOR",  "B_NOT",     "B_OR",
+      "BOOL",    "BRAKE",    "CASE",    "CAST_FROM", "CAST_TO", "CHAR",    "CIRC",      "CIRC_REL",
+      "CONST",   "CONTINUE", "C_DIS",   "C_ORI",     "C_PTP",   "C_VEL",   "DECL",      "DEF",
+      "DEFAULT", "DEFDAT",   "DEFFCT",  "DELAY",     "DO",      "E6AXIS",  "E6POS",     "ELSE",
+      "END",     "ENDDAT",   "ENDFCT",  "ENDFOR",    "ENDIF",   "ENDLOOP", "ENDSWITCH", "ENDWHILE",
+      "ENUM",    "EXIT",     "EXOR",    "EXT",       "EXTFCT",  "FALSE",   "FOR",       "FRAME",
+      "GLOBAL",  "GOTO",     "HALT",    "IF",        "IMPORT",  "INT",     "INTERRUPT", "IS",
+      "LIN",     "LIN_REL",  "LOOP",    "MAXIMUM",   "MINIMUM", "NOT",     "OR",        "POS",
+      "PRIO",    "PTP",      "PTP_REL", "PUBLIC",    "REAL",    "REPEAT",  "RESUME",    "RETURN",
+      "SEC",     "SIGNAL",   "STEP",    "STRUC",     "SWITCH",  "THEN",    "TO",        "TRIGGER",
+      "TRUE",    "UNTIL",    "WAIT",    "WHEN",      "WHILE"};
   return words;
 }
 
@@ -50,8 +48,7 @@ std::string fixed(double value, int decimals) {
   char text[64];
   std::snprintf(text, sizeof text, "%.*f", decimals, value);
   std::string result = text;
-  if (result[0] == '-' && result.find_first_not_of("-0.") == std::string::npos)
-    result.erase(0, 1);
+  if (result[0] == '-' && result.find_first_not_of("-0.") == std::string::npos) result.erase(0, 1);
   return result;
 }
 
@@ -89,7 +86,10 @@ class TextFile {
   std::string m_text;
 };
 
-void header(TextFile& file) { file << "&ACCESS RVP" << "&REL 1"; }
+void header(TextFile& file) {
+  file << "&ACCESS RVP"
+       << "&REL 1";
+}
 
 std::string e6axis(const KrlSettings& settings, const Eigen::VectorXd& q) {
   std::string text = "{";
@@ -162,8 +162,7 @@ std::string validateKrlExport(const Trajectory& trajectory, const KrlSettings& s
   else if (!inPercent(settings.acceleration_percent))
     text << "acceleration " << settings.acceleration_percent << " % must be in (0, 100]";
   else if (!inPercent(settings.approach_velocity_percent))
-    text << "approach velocity " << settings.approach_velocity_percent
-         << " % must be in (0, 100]";
+    text << "approach velocity " << settings.approach_velocity_percent << " % must be in (0, 100]";
   else if (settings.approximation_percent != 0.0 &&
            !(settings.approximation_percent >= 1.0 && settings.approximation_percent <= 100.0))
     text << "approximation " << settings.approximation_percent
@@ -198,13 +197,14 @@ KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) 
     program.notes.push_back("program name '" + settings.program_name + "' became '" + name.name +
                             "' (KRL identifiers: " + name.reason + ")");
   program.program_name = name.name;
-  const auto partName = [&](std::size_t part) { return name.name + "_P" + std::to_string(part + 1); };
+  const auto partName = [&](std::size_t part) {
+    return name.name + "_P" + std::to_string(part + 1);
+  };
   const bool approximate = settings.approximation_percent > 0.0;
-  const std::string title = "; HandGuide trajectory \"" +
-                            commentText(trajectory.metadata.name) + "\" for " +
-                            commentText(trajectory.metadata.robot.empty()
-                                            ? std::string("an unnamed robot")
-                                            : trajectory.metadata.robot);
+  const std::string title =
+      "; HandGuide trajectory \"" + commentText(trajectory.metadata.name) + "\" for " +
+      commentText(trajectory.metadata.robot.empty() ? std::string("an unnamed robot")
+                                                    : trajectory.metadata.robot);
   const auto motion = [&](std::size_t index) {
     const bool last = index + 1 == n;
     return "PTP " + pointName(index) + (approximate && !last ? " C_PTP" : "");
@@ -213,10 +213,10 @@ KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) 
   // Main program.
   TextFile src(settings.crlf), dat(settings.crlf);
   header(src);
-  src << "DEF " + name.name + "( )"
-      << title << "; " + std::to_string(n) + " points" +
-                      (split ? " in " + std::to_string(parts) + " parts" : "") +
-                      "; axis angles in degrees (A1 ... A6)"
+  src << "DEF " + name.name + "( )" << title
+      << "; " + std::to_string(n) + " points" +
+             (split ? " in " + std::to_string(parts) + " parts" : "") +
+             "; axis angles in degrees (A1 ... A6)"
       << ";FOLD INI"
       << "  ;FOLD BASISTECH INI"
       << "    GLOBAL INTERRUPT DECL 3 WHEN $STOPMESS==TRUE DO IR_STOPM ( )"
@@ -228,8 +228,7 @@ KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) 
       << "; Approach the first point exactly and slowly (BCO run)"
       << "BAS(#VEL_PTP," + percent(settings.approach_velocity_percent) + ")"
       << "BAS(#ACC_PTP," + percent(settings.acceleration_percent) + ")"
-      << "PTP " + pointName(0)
-      << ""
+      << "PTP " + pointName(0) << ""
       << "; The path"
       << "BAS(#VEL_PTP," + percent(settings.velocity_percent) + ")";
   if (approximate) src << "$APO.CPTP = " + percent(settings.approximation_percent);
@@ -298,7 +297,8 @@ std::vector<std::string> checkKrlProgram(const std::vector<KrlFile>& files) {
   const std::string ident = R"([A-Za-z_][A-Za-z0-9_]*)";
   std::string axis_pattern = R"(DECL E6AXIS ()" + ident + R"()=\{)";
   for (int a = 1; a <= 6; ++a) axis_pattern += "A" + std::to_string(a) + " " + number + ",";
-  for (int e = 1; e <= 6; ++e) axis_pattern += "E" + std::to_string(e) + " " + number + (e < 6 ? "," : "");
+  for (int e = 1; e <= 6; ++e)
+    axis_pattern += "E" + std::to_string(e) + " " + number + (e < 6 ? "," : "");
   axis_pattern += R"(\})";
   const std::regex decl_re(axis_pattern);
   const std::regex def_re(R"(DEF ()" + ident + R"()\( \))");
@@ -322,8 +322,8 @@ std::vector<std::string> checkKrlProgram(const std::vector<KrlFile>& files) {
   struct Module {
     std::string stem;  // as the file names spell it
     bool has_src = false, has_dat = false;
-    std::set<std::string> points;       // declared in .dat (upper-case)
-    std::set<std::string> externals;    // EXT in .dat (upper-case)
+    std::set<std::string> points;                                 // declared in .dat (upper-case)
+    std::set<std::string> externals;                              // EXT in .dat (upper-case)
     std::vector<std::pair<int, std::string>> used_points, calls;  // (line, name) from .src
   };
   std::map<std::string, Module> modules;  // by upper-case name
@@ -356,7 +356,8 @@ std::vector<std::string> checkKrlProgram(const std::vector<KrlFile>& files) {
           current += c;
         }
       }
-      if (!current.empty()) report(static_cast<int>(lines.size()) + 1, "the last line is unterminated");
+      if (!current.empty())
+        report(static_cast<int>(lines.size()) + 1, "the last line is unterminated");
     }
     int opened = 0, closed = 0, folds = 0;
     for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -424,7 +425,8 @@ std::vector<std::string> checkKrlProgram(const std::vector<KrlFile>& files) {
       } else if (std::regex_match(line, m, bas_re)) {
         const double value = std::stod(m[2]);
         if (!(value > 0.0 && value <= 100.0))
-          report(line_no, "BAS(#" + m[1].str() + ") percentage " + m[2].str() + " is outside (0, 100]");
+          report(line_no,
+                 "BAS(#" + m[1].str() + ") percentage " + m[2].str() + " is outside (0, 100]");
       } else if (std::regex_match(line, m, apo_re)) {
         const double value = std::stod(m[1]);
         if (!(value >= 1.0 && value <= 100.0))
@@ -437,7 +439,9 @@ std::vector<std::string> checkKrlProgram(const std::vector<KrlFile>& files) {
       }
     }
     if (opened == 0) report(0, extension == "src" ? "no DEF" : "no DEFDAT");
-    if (opened > closed) report(static_cast<int>(lines.size()), extension == "src" ? "DEF without END" : "DEFDAT without ENDDAT");
+    if (opened > closed)
+      report(static_cast<int>(lines.size()),
+             extension == "src" ? "DEF without END" : "DEFDAT without ENDDAT");
     if (folds > 0) report(static_cast<int>(lines.size()), ";FOLD without ;ENDFOLD");
   }
 

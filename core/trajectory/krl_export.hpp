@@ -33,11 +33,11 @@ struct KrlSettings {
   double velocity_percent = 20.0;              ///< $VEL_AXIS along the path, (0, 100]
   double acceleration_percent = 50.0;          ///< $ACC_AXIS, (0, 100]
   double approach_velocity_percent = 10.0;     ///< the first PTP (BCO run), (0, 100]
-  double approximation_percent = 50.0;  ///< $APO.CPTP for C_PTP, [1, 100]; 0: exact stops
-  int max_points_per_module = 500;      ///< split above this many points (≥ 1)
+  double approximation_percent = 50.0;         ///< $APO.CPTP for C_PTP, [1, 100]; 0: exact stops
+  int max_points_per_module = 500;             ///< split above this many points (≥ 1)
   KrlAxisMapping axes;
-  int decimals = 4;          ///< digits after the point in angles (1 … 6)
-  bool crlf = true;          ///< CRLF line ends, as the controller writes them
+  int decimals = 4;  ///< digits after the point in angles (1 … 6)
+  bool crlf = true;  ///< CRLF line ends, as the controller writes them
 };
 
 /// One file of the program, e.g. {"PICK.src", "..."}.

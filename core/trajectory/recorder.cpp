@@ -16,9 +16,7 @@ namespace {
 
 bool positiveFinite(double value) { return value > 0.0 && std::isfinite(value); }
 
-bool finiteOfSize(const Eigen::VectorXd& v, int size) {
-  return v.size() == size && v.allFinite();
-}
+bool finiteOfSize(const Eigen::VectorXd& v, int size) { return v.size() == size && v.allFinite(); }
 
 }  // namespace
 
@@ -47,14 +45,13 @@ struct TrajectoryRecorder::Impl {
     trajectory.metadata.created_utc = utcTimestamp();
     trajectory.metadata.source = "recording";
     if (!settings.autosave_file.empty()) {
-      fd = ::open(settings.autosave_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC,
-                  0644);
+      fd = ::open(settings.autosave_file.c_str(),
+                  O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
       if (fd < 0)
         throw LoadError(settings.autosave_file.string(), 0, "autosave",
                         std::string("cannot create the journal: ") + std::strerror(errno));
       pending = journalHeaderLine(trajectory);
-      if (!writePending())
-        throw LoadError(settings.autosave_file.string(), 0, "autosave", error);
+      if (!writePending()) throw LoadError(settings.autosave_file.string(), 0, "autosave", error);
     }
   }
 
@@ -173,7 +170,8 @@ RecordStatus TrajectoryRecorder::addSample(double t_s, const Eigen::VectorXd& co
 
 RecordStatus TrajectoryRecorder::addState(const RobotState& state) {
   if (!state.valid) return RecordStatus::Rejected;
-  return addSample(state.stamp_s, Eigen::VectorXd(state.commanded), Eigen::VectorXd(state.position));
+  return addSample(state.stamp_s, Eigen::VectorXd(state.commanded),
+                   Eigen::VectorXd(state.position));
 }
 
 bool TrajectoryRecorder::flush() { return m_impl->writePending(); }

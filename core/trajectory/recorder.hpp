@@ -27,10 +27,10 @@ enum class RecordingMode { Time, JointDistance, TcpDistance };
 
 struct RecorderSettings {
   RecordingMode mode = RecordingMode::Time;
-  double period_s = 0.05;         ///< Time mode: one waypoint per period
-  double joint_step_rad = 0.01;   ///< JointDistance mode: ∞-norm joint travel per waypoint
-  double tcp_step_m = 0.005;      ///< TcpDistance mode: tip travel per waypoint (5 mm)
-  std::string name;               ///< the recording's free-text name
+  double period_s = 0.05;               ///< Time mode: one waypoint per period
+  double joint_step_rad = 0.01;         ///< JointDistance mode: ∞-norm joint travel per waypoint
+  double tcp_step_m = 0.005;            ///< TcpDistance mode: tip travel per waypoint (5 mm)
+  std::string name;                     ///< the recording's free-text name
   std::filesystem::path autosave_file;  ///< journal path; empty: no autosave
   double autosave_interval_s = 0.5;     ///< of stream time between journal writes, (0, 1]
   bool sync_to_disk = true;             ///< fdatasync after each write (survives an OS crash too)

@@ -35,6 +35,8 @@ std::string validateReplaySettings(const ReplaySettings& settings) {
     text << "speed_override = " << settings.speed_override << " must be in (0, 1]";
   else if (!(settings.reached_tolerance_rad > 0.0))
     text << "reached_tolerance_rad = " << settings.reached_tolerance_rad << " must be positive";
+  else if (!(settings.max_path_deviation_rad > 0.0))
+    text << "max_path_deviation_rad = " << settings.max_path_deviation_rad << " must be positive";
   return text.str();
 }
 
@@ -44,7 +46,8 @@ TrajectoryReplay::TrajectoryReplay(RobotLink& link, const Trajectory& trajectory
       m_trajectory(checked(trajectory)),
       m_interpolant(m_trajectory),
       m_settings(checked(settings)),
-      m_clock_s(m_interpolant.startTime()) {}
+      m_clock_s(m_interpolant.startTime()),
+      m_progress_s(m_clock_s) {}
 
 bool TrajectoryReplay::send(const Eigen::VectorXd& q) {
   if (m_link.setTarget(JointVector(q))) return true;
@@ -53,6 +56,39 @@ bool TrajectoryReplay::send(const Eigen::VectorXd& q) {
        << " s (outside its limits or the wrong size)";
   fault(text.str());
   return false;
+}
+
+double TrajectoryReplay::chordDeviation(double a_s, double b_s) const {
+  constexpr int kSamples = 16;
+  if (!(b_s > a_s)) return 0.0;
+  const Eigen::VectorXd a = m_interpolant.positionAt(a_s), b = m_interpolant.positionAt(b_s);
+  const Eigen::VectorXd ab = b - a;
+  const double length2 = ab.squaredNorm();
+  double worst = 0.0;
+  for (int i = 1; i < kSamples; ++i) {
+    const Eigen::VectorXd p = m_interpolant.positionAt(a_s + (b_s - a_s) * i / kSamples);
+    const double u = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+    worst = std::max(worst, (p - a - u * ab).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
+void TrajectoryReplay::trackProgress() {
+  constexpr int kSamples = 24;
+  RobotState state;
+  if (!m_link.latestState(state) || state.commanded.size() != m_trajectory.dof()) return;
+  const Eigen::VectorXd setpoint(state.commanded);
+  double best_s = m_progress_s;
+  double best = (m_interpolant.positionAt(m_progress_s) - setpoint).cwiseAbs().maxCoeff();
+  for (int i = 1; i <= kSamples; ++i) {
+    const double s = m_progress_s + (m_clock_s - m_progress_s) * i / kSamples;
+    const double d = (m_interpolant.positionAt(s) - setpoint).cwiseAbs().maxCoeff();
+    if (d < best) {
+      best = d;
+      best_s = s;
+    }
+  }
+  m_progress_s = best_s;
 }
 
 bool TrajectoryReplay::reached(const Eigen::VectorXd& q) const {
@@ -76,7 +112,7 @@ bool TrajectoryReplay::start(double now_s) {
     fault("the robot link is not connected");
     return false;
   }
-  m_clock_s = m_interpolant.startTime();
+  m_clock_s = m_progress_s = m_interpolant.startTime();
   m_hold = m_trajectory.waypoints.front().q;
   m_last_now_s = now_s;
   m_have_now = true;
@@ -125,7 +161,7 @@ bool TrajectoryReplay::step(int direction) {
       if (waypoints[k].t_s < m_clock_s) target = static_cast<int>(k);
   }
   if (target < 0) return false;
-  m_clock_s = waypoints[static_cast<std::size_t>(target)].t_s;
+  m_clock_s = m_progress_s = waypoints[static_cast<std::size_t>(target)].t_s;
   m_hold = waypoints[static_cast<std::size_t>(target)].q;
   m_link.setVelocityScale(m_settings.approach_velocity_scale);
   if (!send(m_hold)) return false;
@@ -136,7 +172,7 @@ bool TrajectoryReplay::step(int direction) {
 bool TrajectoryReplay::scrub(double t_s) {
   if ((m_state != ReplayState::Paused && m_state != ReplayState::Stepping) || !std::isfinite(t_s))
     return false;
-  m_clock_s = std::clamp(t_s, m_interpolant.startTime(), m_interpolant.endTime());
+  m_clock_s = m_progress_s = std::clamp(t_s, m_interpolant.startTime(), m_interpolant.endTime());
   m_hold = m_interpolant.positionAt(m_clock_s);
   m_link.setVelocityScale(m_settings.approach_velocity_scale);
   if (!send(m_hold)) return false;
@@ -174,7 +210,22 @@ ReplayState TrajectoryReplay::update(double now_s) {
       if (reached(m_hold)) m_state = ReplayState::AwaitingConfirmation;
       break;
     case ReplayState::Playing: {
-      m_clock_s = std::min(m_clock_s + dt * m_settings.speed_override, m_interpolant.endTime());
+      trackProgress();
+      // Advance the clock as far as the chord from the robot's progress point to the new target
+      // stays within the deviation bound (bisection when the full step would not).
+      const double wanted =
+          std::min(m_clock_s + dt * m_settings.speed_override, m_interpolant.endTime());
+      if (chordDeviation(m_progress_s, wanted) <= m_settings.max_path_deviation_rad) {
+        m_clock_s = wanted;
+      } else {
+        double good = m_clock_s, bad = wanted;
+        for (int i = 0; i < 10; ++i) {
+          const double middle = 0.5 * (good + bad);
+          (chordDeviation(m_progress_s, middle) <= m_settings.max_path_deviation_rad ? good : bad) =
+              middle;
+        }
+        m_clock_s = good;
+      }
       const Eigen::VectorXd q = m_interpolant.positionAt(m_clock_s);
       if (!send(q)) break;
       if (m_clock_s >= m_interpolant.endTime() && reached(q)) m_state = ReplayState::Finished;

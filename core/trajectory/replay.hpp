@@ -7,9 +7,11 @@
 /// velocity scale lowered to approach_velocity_scale), as KRL runs a PTP before a path; once it
 /// is there the replay waits in AwaitingConfirmation until the UI calls confirmStart(). Playing
 /// then advances the trajectory clock by the elapsed time × the speed override and hands the
-/// link the interpolated joints every update(). Pause freezes the clock (the generator stops the
-/// robot on the paused point); single steps and scrubbing move between points off the path, so
-/// they use the approach scale too.
+/// link the interpolated joints every update(). The clock waits for a robot that falls behind
+/// wherever running ahead would make it cut a corner (ReplaySettings::max_path_deviation_rad),
+/// so the robot stays on the path even when its link is slower than planned. Pause freezes the
+/// clock (the generator stops the robot on the paused point); single steps and scrubbing move
+/// between points off the path, so they use the approach scale too.
 ///
 /// Threading: no threads of its own. The owner ticks update(now) (e.g. from a GUI timer or the
 /// CLI loop; the link's cycle runs elsewhere or is stepped) and calls the controls, all from one
@@ -39,6 +41,11 @@ struct ReplaySettings {
   double play_velocity_scale = 1.0;      ///< link velocity scale while playing, (0, 1]
   double speed_override = 1.0;           ///< trajectory clock rate, (0, 1]
   double reached_tolerance_rad = 1e-3;   ///< measured joints this close (∞-norm) count as there
+  /// Path following: the target runs ahead of the robot's own progress along the path only as
+  /// far as the path between them stays this close to the straight joint-space line the
+  /// generator takes towards it, so a robot slower than planned (TCP speed cap, lower limits)
+  /// still follows the path instead of cutting corners (∞-norm), rad.
+  double max_path_deviation_rad = 0.005;
 };
 
 /// Empty when usable; otherwise the field and value.
@@ -76,8 +83,10 @@ class TrajectoryReplay {
   ReplayState update(double now_s);
 
   ReplayState state() const { return m_state; }
-  /// Trajectory clock, s (from the first waypoint's time).
+  /// Trajectory clock, s (from the first waypoint's time): the point the link is sent to.
   double trajectoryTime() const { return m_clock_s; }
+  /// Where the robot is along the path, s of trajectory time (≤ trajectoryTime()).
+  double progressTime() const { return m_progress_s; }
   /// The last waypoint whose time the clock has passed.
   int currentWaypoint() const;
   double speedOverride() const { return m_settings.speed_override; }
@@ -87,6 +96,10 @@ class TrajectoryReplay {
 
  private:
   bool send(const Eigen::VectorXd& q);
+  /// Largest distance (∞-norm) of the path between times a and b from the chord between them.
+  double chordDeviation(double a_s, double b_s) const;
+  /// Moves m_progress_s to the path point nearest the link's setpoint (between it and the clock).
+  void trackProgress();
   bool reached(const Eigen::VectorXd& q) const;
   void fault(const std::string& message);
 
@@ -96,6 +109,7 @@ class TrajectoryReplay {
   ReplaySettings m_settings;
   ReplayState m_state = ReplayState::Idle;
   double m_clock_s = 0.0;
+  double m_progress_s = 0.0;  ///< the robot's own progress along the path (≤ m_clock_s)
   double m_last_now_s = 0.0;
   bool m_have_now = false;
   Eigen::VectorXd m_hold;  ///< the target while MovingToStart, Stepping and Paused

@@ -10,13 +10,18 @@
 ///   and no shorter duration of this law does.
 /// - Pchip: the motion passes the waypoints without stopping. Each segment's peaks are exact
 ///   (hermitePeaks()); its limit ratio r = max_j max(v̂/v_j, √(â/a_j)) scales as 1/k when all
-///   durations scale by k. A fixed-point pass rescales every segment by r^0.7 until the ratios lie
-///   in [0.99, 1]; a final uniform scale by max r then makes max r = 1 exactly, so velocity and
-///   acceleration limits hold on the continuous motion, and positions never leave the interval
-///   between neighbouring waypoints (PCHIP is monotone per joint). Jerk is not limited: the
-///   acceleration may step at interior waypoints (the online generator smooths that on replay).
-///   Every segment ends up limited by some joint (ratio ≥ 0.99 unless it hit max_iterations), the
-///   local optimality condition of this family; it is not a global optimum.
+///   durations scale by k. Three stages: (1) TOPP-RA (Pham & Pham 2018) on the waypoint grid,
+///   with the joint-space arc length as path parameter and the velocity and acceleration
+///   constraints at the waypoints, gives a near time-optimal shape; (2) one uniform scale makes
+///   the largest exact ratio 1; (3) refinement alternates Gauss–Seidel sweeps (shorten one
+///   segment as far as the three segments its duration influences stay within the limits) with
+///   damped global rescaling by r^e that is kept only when the total gets shorter. Every stage
+///   ends feasible, so velocity and acceleration limits hold on the continuous motion, positions
+///   never leave the interval between neighbouring waypoints (PCHIP is monotone per joint), and
+///   refinement never lengthens the result. On sparse waypoints every segment ends up at a limit
+///   (ratio ≥ 0.98 in the tests, a local optimality condition); on dense recordings a few
+///   segments stay below it. Not a global optimum. Jerk is not limited: the acceleration may step
+///   at interior waypoints (the online generator smooths that on replay).
 /// - Speed override p %: the 100 % durations are multiplied by 100/p, so speeds scale by p/100
 ///   and accelerations by (p/100)².
 
@@ -30,10 +35,10 @@
 namespace hg {
 
 struct RetimeSettings {
-  double speed_percent = 100.0;  ///< (0, 100]; 50 takes twice as long as 100
+  double speed_percent = 100.0;                        ///< (0, 100]; 50 takes twice as long as 100
   Interpolation interpolation = Interpolation::Pchip;  ///< time law of the result
   double min_segment_s = 1e-3;  ///< floor for segments in which no joint moves, s
-  int max_iterations = 200;     ///< Pchip fixed-point passes
+  int max_iterations = 200;     ///< Pchip refinement passes
 };
 
 /// What sets a segment's duration.
@@ -41,7 +46,7 @@ enum class LimitKind { Velocity, Acceleration, Jerk, MinDuration };
 
 /// The binding limit of one segment.
 struct SegmentLimit {
-  int joint = -1;                         ///< -1 for MinDuration
+  int joint = -1;  ///< -1 for MinDuration
   LimitKind kind = LimitKind::MinDuration;
   double ratio = 0.0;  ///< peak / limit in time units (v̂/v, √(â/a), ∛(ĵ/j)); ≤ 1 is within
 };
@@ -58,7 +63,7 @@ struct RetimeResult {
   std::vector<double> times;         ///< new t per waypoint, s (first = the old first time)
   std::vector<SegmentLimit> limits;  ///< per segment, at the speed override
   double duration_s = 0.0;
-  int iterations = 0;  ///< Pchip fixed-point passes used
+  int iterations = 0;  ///< Pchip refinement passes used
 };
 
 /// Empty when retimeTrajectory() can run; otherwise the first problem (trajectory structure,

@@ -23,9 +23,9 @@ enum class IssueKind {
 struct WaypointIssue {
   int waypoint = 0;
   IssueKind kind = IssueKind::BelowLowerLimit;
-  int joint = -1;      ///< the joint concerned, -1 for NearSingularity
-  double value = 0.0;  ///< joint value (rad), singular value, or the segment's limit ratio
-  double limit = 0.0;  ///< the limit, the threshold, or 1
+  int joint = -1;       ///< the joint concerned, -1 for NearSingularity
+  double value = 0.0;   ///< joint value (rad), singular value, or the segment's limit ratio
+  double limit = 0.0;   ///< the limit, the threshold, or 1
   std::string message;  ///< one line, e.g. "waypoint 4: joint_a5 = 2.4 rad above upper 2.27"
 };
 

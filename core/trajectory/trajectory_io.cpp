@@ -94,6 +94,22 @@ json parseJsonText(const std::string& text, const std::string& origin, int first
     const auto [line, column] = positionOf(text, index);
     throw LoadError(origin, line + first_line - 1, "column " + std::to_string(column),
                     parseProblem(e.what()));
+  } catch (const json::exception& e) {
+    // E.g. "number overflow parsing '1e999'" (out_of_range.406) carries no position: locate the
+    // quoted token in the text.
+    const std::string what = e.what();
+    const std::string problem =
+        what.substr(what.find("] ") == std::string::npos ? 0 : what.find("] ") + 2);
+    const auto open = what.find('\'');
+    const auto close = open == std::string::npos ? open : what.find('\'', open + 1);
+    if (close != std::string::npos) {
+      const auto at = text.find(what.substr(open + 1, close - open - 1));
+      if (at != std::string::npos) {
+        const auto [line, column] = positionOf(text, at);
+        throw LoadError(origin, line + first_line - 1, "column " + std::to_string(column), problem);
+      }
+    }
+    throw LoadError(origin, 0, "JSON", problem);
   }
 }
 
@@ -118,14 +134,14 @@ struct Reader {
   }
   double number(const json& value, const std::string& element) const {
     if (!value.is_number())
-      fail(element, std::string("expected a number, got ") + value.type_name() + " " +
-                        shortDump(value));
+      fail(element,
+           std::string("expected a number, got ") + value.type_name() + " " + shortDump(value));
     return value.get<double>();
   }
   std::string string(const json& value, const std::string& element) const {
     if (!value.is_string())
-      fail(element, std::string("expected a string, got ") + value.type_name() + " " +
-                        shortDump(value));
+      fail(element,
+           std::string("expected a string, got ") + value.type_name() + " " + shortDump(value));
     return value.get<std::string>();
   }
   Eigen::VectorXd vector(const json& value, const std::string& element) const {
@@ -210,7 +226,8 @@ std::string documentElement(const TrajectoryProblem& problem) {
 
 std::string readFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw LoadError(file.string(), 0, "file", std::string("cannot open: ") + std::strerror(errno));
+  if (!in)
+    throw LoadError(file.string(), 0, "file", std::string("cannot open: ") + std::strerror(errno));
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
@@ -234,8 +251,8 @@ std::vector<std::string_view> splitFields(std::string_view line) {
   std::size_t start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string_view::npos ? line.npos
-                                                                              : comma - start)));
+    fields.push_back(
+        trim(line.substr(start, comma == std::string_view::npos ? line.npos : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -324,8 +341,8 @@ JournalRecovery parseJournal(const std::string& text, const std::string& origin)
     int number = 1;
     while (start < text.size()) {
       const auto end = text.find('\n', start);
-      lines.emplace_back(number++, text.substr(start, end == std::string::npos ? text.npos
-                                                                               : end - start));
+      lines.emplace_back(number++,
+                         text.substr(start, end == std::string::npos ? text.npos : end - start));
       if (end == std::string::npos) break;
       start = end + 1;
     }
@@ -339,8 +356,8 @@ JournalRecovery parseJournal(const std::string& text, const std::string& origin)
   if (!header.is_object() || header.value("format", std::string()) != kJournalFormat)
     read.fail("format", std::string("is not \"") + kJournalFormat + "\"");
   read.schemaVersion(header, "schema_version");
-  recovery.trajectory.metadata = read.metadata(read.member(header, "metadata", "metadata"),
-                                               "metadata");
+  recovery.trajectory.metadata =
+      read.metadata(read.member(header, "metadata", "metadata"), "metadata");
   recovery.trajectory.interpolation = read.interpolation(header, "interpolation");
 
   std::vector<int> waypoint_lines;
@@ -371,8 +388,9 @@ JournalRecovery parseJournal(const std::string& text, const std::string& origin)
     read.line = p.waypoint >= 0 ? waypoint_lines[static_cast<std::size_t>(p.waypoint)] : 1;
     read.fail(p.waypoint >= 0 ? p.field : "metadata." + p.field, p.reason);
   }
-  recovery.trajectory.metadata.source =
-      recovery.trajectory.metadata.source.empty() ? "recording" : recovery.trajectory.metadata.source;
+  recovery.trajectory.metadata.source = recovery.trajectory.metadata.source.empty()
+                                            ? "recording"
+                                            : recovery.trajectory.metadata.source;
   return recovery;
 }
 
@@ -410,7 +428,7 @@ Trajectory parseTrajectoryCsv(const std::string& input, const std::string& origi
   Trajectory trajectory;
   trajectory.metadata.source = "csv";
   std::vector<std::string> columns;
-  int number = 0;
+  int number = 0, header_line = 0;
   std::size_t start = 0;
   while (start <= text.size()) {
     const auto end = text.find('\n', start);
@@ -423,6 +441,7 @@ Trajectory parseTrajectoryCsv(const std::string& input, const std::string& origi
     const std::vector<std::string_view> fields = splitFields(line);
     if (columns.empty()) {
       for (const auto& field : fields) columns.emplace_back(field);
+      header_line = number;
       if (columns[0] != "t")
         throw LoadError(origin, number, "column 1",
                         "the header must start with 't', got '" + columns[0] + "'");
@@ -464,8 +483,8 @@ Trajectory parseTrajectoryCsv(const std::string& input, const std::string& origi
         w.q[static_cast<Eigen::Index>(c - 1)] = value;
     }
     if (w.t_s < 0.0)
-      throw LoadError(origin, number, "column 1 (t)", "time " + std::string(fields[0]) +
-                                                          " is negative");
+      throw LoadError(origin, number, "column 1 (t)",
+                      "time " + std::string(fields[0]) + " is negative");
     if (!trajectory.waypoints.empty() && !(w.t_s > trajectory.waypoints.back().t_s))
       throw LoadError(origin, number, "column 1 (t)",
                       "time " + std::string(fields[0]) + " does not come after the previous row's");
@@ -473,7 +492,7 @@ Trajectory parseTrajectoryCsv(const std::string& input, const std::string& origi
   }
   if (columns.empty()) throw LoadError(origin, 0, "header", "the file is empty");
   if (trajectory.waypoints.empty())
-    throw LoadError(origin, number, "rows", "no data rows after the header");
+    throw LoadError(origin, header_line, "rows", "no data rows after the header");
   return trajectory;
 }
 

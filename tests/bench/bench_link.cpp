@@ -168,6 +168,7 @@ void BM_Loopback(benchmark::State& state) {
     state.counters["late"] = static_cast<double>(stats.link.late_answers);
     state.counters["sim_late"] = static_cast<double>(result.late_answers);
     state.counters["sim_late_sends"] = static_cast<double>(result.late_sends);
+    state.counters["sim_stale"] = static_cast<double>(result.stale_answers);
     state.counters["rtt_p50_us"] = result.round_trip_p50_us;
     state.counters["rtt_p99_us"] = result.round_trip_p99_us;
     state.counters["rtt_p999_us"] = result.round_trip_p999_us;

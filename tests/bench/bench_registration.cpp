@@ -160,7 +160,9 @@ int sweep(int argc, char** argv) {
   std::vector<double> sizes = {16000, 256000};
   int scenes = 3, grid_stride = 1, paper_grid_stride = 5;
   double noise_mm = 8.0, yaw_step = 18.0, gap_min = 0.15, gap_max = 0.3;
-  bool ours = true, paper = true, scan_head = true, quiet = false;
+  bool ours = true, paper = true, scan_head = true, quiet = false, user_only = false,
+       from_truth = false, print_all = false;
+  double search_extent = -1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -211,7 +213,11 @@ int sweep(int argc, char** argv) {
       const Scene scene =
           makeScene(static_cast<std::size_t>(size), 1000 + s, noise_mm / 1000.0, gap_min, gap_max);
       const Eigen::Isometry3d& truth = scene.made.T_world_base;
-      const Eigen::Isometry3d base_seed = userSeed(truth, static_cast<std::uint64_t>(s));
+      Eigen::Isometry3d base_seed = userSeed(truth, static_cast<std::uint64_t>(s));
+      if (from_truth) {
+        const Eigen::Vector3d x = truth.linear().col(0);
+        base_seed = hg::seedPose(truth.translation(), std::atan2(x.y(), x.x()));
+      }
       struct Seed {
         std::string sweep;
         Eigen::Isometry3d T;
@@ -220,7 +226,7 @@ int sweep(int argc, char** argv) {
       };
       std::vector<Seed> seeds;
       seeds.push_back({"user", base_seed, true, "user"});
-      const int yaws = static_cast<int>(std::lround(360.0 / yaw_step));
+      const int yaws = user_only ? 0 : static_cast<int>(std::lround(360.0 / yaw_step));
       for (int k = 0; k < yaws; ++k) {
         Eigen::Isometry3d T = base_seed;
         T.linear() = base_seed.linear() *
@@ -229,7 +235,7 @@ int sweep(int argc, char** argv) {
         seeds.push_back({"yaw", T, true, "yaw " + std::to_string(static_cast<int>(k * yaw_step))});
       }
       int index = 0;
-      for (int i = -5; i <= 5; ++i)
+      for (int i = user_only ? 6 : -5; i <= 5; ++i)
         for (int j = -5; j <= 5; ++j)
           for (int k = -5; k <= 5; ++k, ++index) {
             const bool for_paper = index % paper_grid_stride == 0;
@@ -252,6 +258,8 @@ int sweep(int argc, char** argv) {
           settings.method = method;
           settings.seed = 1;
           if (scan_head) settings.head_world = scene.made.viewpoints.front();
+          if (search_extent >= 0.0) settings.search_extent_m = search_extent;
+          if (from_truth) settings.yaw_step_deg = 360.0;
           const hg::RegistrationResult result =
               hg::registerRobot(scene.scan, robot.model, robot.kinematics, q, seed.T, settings);
           Run run;

@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -28,7 +29,7 @@ std::vector<std::string> CliResult::lines() const {
 }
 
 CliResult runCli(const std::vector<std::string>& args) {
-  static int counter = 0;
+  static std::atomic<int> counter{0};
   const auto err_file = writeTemp("cli/stderr_" + std::to_string(++counter), "");
   std::string command = quote(HG_CLI_PATH);
   for (const auto& arg : args) command += " " + quote(arg);

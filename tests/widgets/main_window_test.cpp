@@ -1,11 +1,12 @@
 // The main window on the embedded default (bundled KR 5 arc, simulated robot): construction,
 // the robot panel in both directions, the Stop action, settings and bad input.
 #include <QAction>
-#include <QLabel>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QLabel>
 #include <QSettings>
 #include <QSignalSpy>
+#include <QSlider>
 #include <QStatusBar>
 #include <QTest>
 #include <QToolBar>
@@ -40,6 +41,8 @@ class MainWindowTest : public QObject {
     m_window->setScanStatus(QString::fromStdString(started.scan_status));
     m_window->show();
     QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+    m_window->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(m_window.get()));  // application shortcuts need it
     QVERIFY(test::waitSettled(*m_controller));
   }
 
@@ -49,7 +52,8 @@ class MainWindowTest : public QObject {
   }
 
   void constructsOnTheEmbeddedDefault() {
-    QCOMPARE(QString::fromStdString(m_controller->session()->model().name), QString("kuka_kr5_arc"));
+    QCOMPARE(QString::fromStdString(m_controller->session()->model().name),
+             QString("kuka_kr5_arc"));
     QVERIFY(m_controller->isSimulated());
     QVERIFY(m_window->windowTitle().contains("kuka_kr5_arc"));
     QStringList docks;
@@ -152,7 +156,8 @@ class MainWindowTest : public QObject {
     QCOMPARE(failed.count(), 1);
     QVERIFY2(failed.at(0).at(0).toString().contains("/nonexistent/robot.urdf"),
              qPrintable(failed.at(0).at(0).toString()));
-    QCOMPARE(QString::fromStdString(m_controller->session()->model().name), QString("kuka_kr5_arc"));
+    QCOMPARE(QString::fromStdString(m_controller->session()->model().name),
+             QString("kuka_kr5_arc"));
     QVERIFY(m_window->logPanel()->text().contains("Cannot load /nonexistent/robot.urdf"));
   }
 

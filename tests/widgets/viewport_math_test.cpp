@@ -15,8 +15,10 @@ using namespace hg;
 namespace {
 
 void verifyNear(double actual, double expected, double tolerance, const char* what) {
-  QVERIFY2(std::abs(actual - expected) <= tolerance,
-           qPrintable(QString("%1: %2, expected %3 ± %4").arg(what).arg(actual).arg(expected).arg(tolerance)));
+  QVERIFY2(
+      std::abs(actual - expected) <= tolerance,
+      qPrintable(
+          QString("%1: %2, expected %3 ± %4").arg(what).arg(actual).arg(expected).arg(tolerance)));
 }
 
 }  // namespace
@@ -72,7 +74,8 @@ class ViewportMathTest : public QObject {
     camera.setViewport(800, 600);
     camera.fit({1, 2, 3}, 0.5);
     QVERIFY(camera.target().isApprox(Eigen::Vector3d(1, 2, 3)));
-    for (const Eigen::Vector3d& d : {Eigen::Vector3d(camera.right()), Eigen::Vector3d(camera.up())}) {
+    for (const Eigen::Vector3d& d :
+         {Eigen::Vector3d(camera.right()), Eigen::Vector3d(camera.up())}) {
       const Eigen::Vector3d p = camera.project(Eigen::Vector3d(1, 2, 3) + 0.5 * d);
       QVERIFY(p.x() > 0 && p.x() < 800 && p.y() > 0 && p.y() < 600);
     }
@@ -113,15 +116,16 @@ class ViewportMathTest : public QObject {
     Ray ray;
     ray.origin = {0, 0, 3};
     ray.direction = -Eigen::Vector3d::UnitZ();
-    const RobotPick pick = pickRobot(model, kin, data.T_base_link, Eigen::Affine3d::Identity(), ray);
+    const RobotPick pick =
+        pickRobot(model, kin, data.T_base_link, Eigen::Affine3d::Identity(), ray);
     QVERIFY(pick.frame >= 0);
     QVERIFY(pick.point.z() > 0.1);
     ray.origin = {5, 5, 3};
     QCOMPARE(pickRobot(model, kin, data.T_base_link, Eigen::Affine3d::Identity(), ray).frame, -1);
     // The display scale shrinks the robot: the hit point scales with it.
     ray.origin = {0, 0, 3};
-    const RobotPick half = pickRobot(model, kin, data.T_base_link,
-                                     Eigen::Affine3d(Eigen::Scaling(0.5)), ray);
+    const RobotPick half =
+        pickRobot(model, kin, data.T_base_link, Eigen::Affine3d(Eigen::Scaling(0.5)), ray);
     verifyNear(half.point.z(), pick.point.z() * 0.5, 1e-4, "scaled pick height");
   }
 
@@ -149,7 +153,8 @@ class ViewportMathTest : public QObject {
     addHullWireframe(overlay, makeBox(1, 1, 1), Eigen::Vector3d::Zero(), 2.0,
                      Eigen::Affine3d::Identity(), {1, 1, 1, 1});
     QCOMPARE(overlay.lines.size(), std::size_t(2 * 18));  // 12 edges + 6 face diagonals
-    for (const LineVertex& v : overlay.lines) QVERIFY(std::abs(v.position.cwiseAbs().maxCoeff() - 1.0f) < 1e-6f);
+    for (const LineVertex& v : overlay.lines)
+      QVERIFY(std::abs(v.position.cwiseAbs().maxCoeff() - 1.0f) < 1e-6f);
     overlay.clear();
     overlay.arrow({0, 0, 0}, {0, 0, 1}, 0.01, {1, 0, 0, 1});
     QCOMPARE(overlay.solids.size(), std::size_t(2));

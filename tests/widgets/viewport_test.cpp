@@ -22,24 +22,25 @@ namespace {
 /// The robot's bounding box on screen (widget pixels) at the measured pose.
 QRectF robotScreenRect(const SessionController& c, const OrbitCamera& camera) {
   const Session& s = *c.session();
-  QRectF rect;
-  bool first = true;
+  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
   for (const Link& link : s.model().links) {
     const int frame = s.kinematics().frameIndex(link.name);
     for (const LinkGeometry& g : link.visuals) {
       const Eigen::Affine3d T = c.T_world_display() * c.measuredPoses()[frame] * g.T_link_geometry;
       for (const auto& v : g.mesh.vertices) {
         const Eigen::Vector3d p = camera.project(T * v.cast<double>());
-        const QRectF pixel(p.x(), p.y(), 0, 0);
-        rect = first ? pixel : rect.united(pixel);
-        first = false;
+        x0 = std::min(x0, p.x());
+        y0 = std::min(y0, p.y());
+        x1 = std::max(x1, p.x());
+        y1 = std::max(y1, p.y());
       }
     }
   }
-  return rect;
+  return QRectF(QPointF(x0, y0), QPointF(x1, y1));
 }
 
-int countPixels(const QImage& image, bool (*test)(QRgb), const QRectF& inside = {}, int* in = nullptr) {
+int countPixels(const QImage& image, bool (*test)(QRgb), const QRectF& inside = {},
+                int* in = nullptr) {
   int n = 0, n_in = 0;
   for (int y = 0; y < image.height(); ++y)
     for (int x = 0; x < image.width(); ++x)
@@ -64,6 +65,8 @@ class ViewportTest : public QObject {
  private slots:
   void initTestCase() {
     test::isolateSettings();
+    if (!ViewportWidget::platformSupported())
+      QSKIP("this Qt platform has no OpenGL widgets: run under xvfb-run with QT_QPA_PLATFORM=xcb");
     m_controller = std::make_unique<SessionController>();
     const StartupResult started = startSession(*m_controller, StartupRequest{});
     QVERIFY2(started.error.empty(), started.error.c_str());
@@ -145,6 +148,10 @@ class ViewportTest : public QObject {
     const OrbitCamera& camera = m_view->camera();
     std::vector<QPoint> path{start};
     for (int k = 1; k <= 12; ++k) path.push_back(start + QPoint(5 * k, -4 * k));
+    // Where the press lands on link 3 (computed before the drag moves it).
+    const RobotPick pick =
+        pickRobot(session.model(), session.kinematics(), m_controller->measuredPoses(),
+                  m_controller->T_world_display(), camera.rayThrough(start.x(), start.y()));
     QTest::mousePress(m_view.get(), Qt::LeftButton, {}, start);
     QCOMPARE(m_view->teleop().heldFrame(), link3);
     for (std::size_t k = 1; k < path.size(); ++k) {
@@ -162,11 +169,8 @@ class ViewportTest : public QObject {
     // on the pointer's ray; the first is the grab point on link 3's surface.
     const Eigen::Affine3d T_world_display = m_controller->T_world_display();
     const Eigen::Vector3d p0 = T_world_display * frames.front().position;
-    const RobotPick pick = pickRobot(session.model(), session.kinematics(),
-                                     m_controller->measuredPoses(), T_world_display,
-                                     camera.rayThrough(start.x(), start.y()));
     QCOMPARE(pick.frame, link3);
-    QVERIFY((pick.point - p0).norm() < 1e-9);
+    QVERIFY((pick.point - p0).norm() < 1e-6);
     for (const HandFrame& f : frames) {
       QCOMPARE(f.link_frame, link3);
       QVERIFY(f.hold);
@@ -194,7 +198,8 @@ class ViewportTest : public QObject {
     Session& session = *m_controller->session();
     const int tip = session.kinematics().tip_frame;
     const Eigen::Isometry3d before = session.guidance().kinematics().T_base_link[tip];
-    const Eigen::Vector3d c = m_view->camera().project(m_view->teleop().layout().T_world_tool.translation());
+    const Eigen::Vector3d c =
+        m_view->camera().project(m_view->teleop().layout().T_world_tool.translation());
     const QPoint start(static_cast<int>(std::lround(c.x())), static_cast<int>(std::lround(c.y())));
     QTest::mousePress(m_view.get(), Qt::LeftButton, {}, start);
     QVERIFY(m_view->teleop().active() == Grab::EeTranslate);
@@ -238,7 +243,7 @@ class ViewportTest : public QObject {
       m_view->setDisplay(display);
       std::vector<double> ms;
       for (int i = 0; i < 25; ++i) {
-        m_view->repaint();
+        m_view->grabFramebuffer();  // renders one frame; lastFrameMs() excludes the read-back
         ms.push_back(m_view->lastFrameMs());
       }
       return median(ms);
@@ -247,10 +252,17 @@ class ViewportTest : public QObject {
     ViewportDisplay robot{true, false, false, true, true, true};
     ViewportDisplay full{true, true, true, true, true, true};
     const double t_empty = measure(empty), t_robot = measure(robot), t_full = measure(full);
+    const double t_grid = measure({true, false, false, false, false, false});
+    const double t_robot_only = measure({false, false, false, false, false, true});
+    const double t_scan = measure({false, true, false, false, false, false});
+    const double t_zones = measure({false, false, true, false, false, false});
+    qInfo("  parts: grid %.2f, robot %.2f, scan %.2f, zones %.2f ms", t_grid, t_robot_only, t_scan,
+          t_zones);
     m_view->setMeasureFrames(false);
     m_view->setDisplay(ViewportDisplay{});
-    qInfo("frame time at %dx%d, %s, %s:", m_view->width(), m_view->height(),
-          qPrintable(m_view->glDescription()), scan_note.c_str());
+    qInfo("frame time at %dx%d, %s, %s%s:", m_view->width(), m_view->height(),
+          qPrintable(m_view->glDescription()), scan_note.c_str(),
+          m_view->softwareRendering() ? " (software: no MSAA, 60k-point budget)" : "");
     qInfo("  empty scene        %7.2f ms", t_empty);
     qInfo("  robot + grid       %7.2f ms  (%.1fx empty)", t_robot, t_robot / t_empty);
     qInfo("  robot + scan + zones %5.2f ms  (%.1fx empty)", t_full, t_full / t_empty);

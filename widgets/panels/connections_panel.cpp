@@ -16,11 +16,16 @@ namespace {
 
 QString stateText(LinkState state) {
   switch (state) {
-    case LinkState::Disconnected: return ConnectionsPanel::tr("disconnected");
-    case LinkState::Waiting: return ConnectionsPanel::tr("waiting for the robot");
-    case LinkState::Connected: return ConnectionsPanel::tr("connected");
-    case LinkState::Lost: return ConnectionsPanel::tr("connection lost");
-    case LinkState::Fault: return ConnectionsPanel::tr("fault");
+    case LinkState::Disconnected:
+      return ConnectionsPanel::tr("disconnected");
+    case LinkState::Waiting:
+      return ConnectionsPanel::tr("waiting for the robot");
+    case LinkState::Connected:
+      return ConnectionsPanel::tr("connected");
+    case LinkState::Lost:
+      return ConnectionsPanel::tr("connection lost");
+    case LinkState::Fault:
+      return ConnectionsPanel::tr("fault");
   }
   return {};
 }

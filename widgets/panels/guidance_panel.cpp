@@ -43,8 +43,9 @@ GuidancePanel::GuidancePanel(SessionController& controller, QWidget* parent)
   m_mode = new QComboBox(this);
   m_mode->addItem(tr("Link push/pull"));
   m_mode->addItem(tr("End-effector drag"));
-  m_mode->setToolTip(tr("Push/pull: press on a link and drag it. End-effector drag: drag the "
-                        "sphere at the tool, or its rings to rotate it."));
+  m_mode->setToolTip(
+      tr("Push/pull: press on a link and drag it. End-effector drag: drag the "
+         "sphere at the tool, or its rings to rotate it."));
   m_gain = spinBox(this, 0.05, 5.0, 0.1, 2);
   m_gain->setToolTip(tr("Motion scaling factor K (paper Eq. 4)"));
   m_zone = spinBox(this, 1.0, 3.0, 0.05, 2);
@@ -108,11 +109,10 @@ QString GuidancePanel::feedbackText() const { return m_feedback->text(); }
 
 void GuidancePanel::showSettings() {
   const Session* session = m_controller.session();
-  const QSignalBlocker blockers[] = {QSignalBlocker(m_mode),       QSignalBlocker(m_gain),
-                                     QSignalBlocker(m_zone),       QSignalBlocker(m_one_euro),
-                                     QSignalBlocker(m_min_cutoff), QSignalBlocker(m_beta),
-                                     QSignalBlocker(m_deadband),   QSignalBlocker(m_max_jump),
-                                     QSignalBlocker(m_tcp_cap)};
+  const QSignalBlocker blockers[] = {
+      QSignalBlocker(m_mode),     QSignalBlocker(m_gain),       QSignalBlocker(m_zone),
+      QSignalBlocker(m_one_euro), QSignalBlocker(m_min_cutoff), QSignalBlocker(m_beta),
+      QSignalBlocker(m_deadband), QSignalBlocker(m_max_jump),   QSignalBlocker(m_tcp_cap)};
   m_mode->setCurrentIndex(m_controller.mode() == GuidanceMode::EndEffectorDrag ? 1 : 0);
   m_tcp_cap->setValue(std::max(0.0, m_controller.tcpSpeedCap() * 1000.0));
   setEnabled(session != nullptr);
@@ -165,8 +165,10 @@ void GuidancePanel::showFrame(const GuidanceOutput& output) {
     const JointStep& step = output.report.joints[i];
     const QString name = names.value(step.joint);
     if (step.clamped) clamped << name;
-    if (step.skipped_on_axis) skipped << name;
-    else if (step.applied_rad != 0.0) moved << name;
+    if (step.skipped_on_axis)
+      skipped << name;
+    else if (step.applied_rad != 0.0)
+      moved << name;
   }
   m_bars->setReport(output.report, names);
   const QString none = tr("none");
@@ -182,11 +184,12 @@ void GuidancePanel::showDrag(const EndEffectorDragResult& result) {
                   : result.out_of_reach ? tr("out of reach: nearest pose taken")
                                         : tr("moving");
   if (result.near_singularity) state += tr(", near a singularity (damped)");
-  m_feedback->setText(tr("End-effector drag: %1 (error %2 mm, %3°; %4)")
-                          .arg(state)
-                          .arg(result.position_error_m * 1000.0, 0, 'f', 1)
-                          .arg(result.orientation_error_rad * 57.29577951308232, 0, 'f', 1)
-                          .arg(result.closed_form ? tr("closed form") : tr("damped least squares")));
+  m_feedback->setText(
+      tr("End-effector drag: %1 (error %2 mm, %3°; %4)")
+          .arg(state)
+          .arg(result.position_error_m * 1000.0, 0, 'f', 1)
+          .arg(result.orientation_error_rad * 57.29577951308232, 0, 'f', 1)
+          .arg(result.closed_form ? tr("closed form") : tr("damped least squares")));
 }
 
 }  // namespace hg

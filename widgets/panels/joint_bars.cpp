@@ -8,8 +8,9 @@ namespace hg {
 
 JointBars::JointBars(QWidget* parent) : QWidget(parent) {
   setMinimumHeight(70);
-  setToolTip(tr("Last guidance frame per joint: outline = requested step, fill = applied step "
-                "(green moved, red clamped at a limit, grey skipped: hand on the axis)"));
+  setToolTip(
+      tr("Last guidance frame per joint: outline = requested step, fill = applied step "
+         "(green moved, red clamped at a limit, grey skipped: hand on the axis)"));
 }
 
 void JointBars::setReport(const LinkPushPullReport& report, const QStringList& names) {

@@ -40,8 +40,9 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
     : QWidget(parent), m_controller(controller) {
   auto* layout = new QVBoxLayout(this);
   auto* seed_box = new QGroupBox(tr("Seed pose (world frame)"), this);
-  seed_box->setToolTip(tr("Place the seed cube on the robot base in the scan: it is the initial "
-                          "guess for registration. Drag its arrows or ring in the 3D view."));
+  seed_box->setToolTip(
+      tr("Place the seed cube on the robot base in the scan: it is the initial "
+         "guess for registration. Drag its arrows or ring in the 3D view."));
   auto* seed_form = new QFormLayout(seed_box);
   makePoseRows(seed_box, seed_form, m_seed);
   layout->addWidget(seed_box);
@@ -54,8 +55,9 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   m_scale->setDecimals(2);
   m_scale->setSingleStep(0.1);
   m_scale->setKeyboardTracking(false);
-  m_scale->setToolTip(tr("Display scale of the robot hologram for teleoperation; hand motion is "
-                         "scaled back into the robot's own size"));
+  m_scale->setToolTip(
+      tr("Display scale of the robot hologram for teleoperation; hand motion is "
+         "scaled back into the robot's own size"));
   place_form->addRow(tr("Display scale:"), m_scale);
   auto* to_seed = new QPushButton(tr("Place Robot at Seed"), place_box);
   place_form->addRow(to_seed);
@@ -109,25 +111,27 @@ void RegistrationPanel::showPlacement() {
 
 void RegistrationPanel::showScan() {
   const ScanData& scan = m_controller.scan();
-  m_scan->setText(scan.empty()
-                      ? tr("No scan loaded.")
-                      : tr("Scan: %1 — %2 %3")
-                            .arg(QString::fromStdString(scan.file.filename().string()))
-                            .arg(scan.points.size())
-                            .arg(scan.isMesh() ? tr("vertices") : tr("points")));
+  m_scan->setText(scan.empty() ? tr("No scan loaded.")
+                               : tr("Scan: %1 — %2 %3")
+                                     .arg(QString::fromStdString(scan.file.filename().string()))
+                                     .arg(scan.points.size())
+                                     .arg(scan.isMesh() ? tr("vertices") : tr("points")));
 }
 
 void RegistrationPanel::applySeed() {
   SeedPose seed;
-  seed.position_m = Eigen::Vector3d(m_seed[0]->value(), m_seed[1]->value(), m_seed[2]->value()) / 1000.0;
+  seed.position_m =
+      Eigen::Vector3d(m_seed[0]->value(), m_seed[1]->value(), m_seed[2]->value()) / 1000.0;
   seed.yaw_rad = m_seed[3]->value() * kDeg;
   m_controller.setSeed(seed);
 }
 
 void RegistrationPanel::applyPlacement() {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(m_place[0]->value(), m_place[1]->value(), m_place[2]->value()) / 1000.0;
-  T.linear() = Eigen::AngleAxisd(m_place[3]->value() * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() =
+      Eigen::Vector3d(m_place[0]->value(), m_place[1]->value(), m_place[2]->value()) / 1000.0;
+  T.linear() =
+      Eigen::AngleAxisd(m_place[3]->value() * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   m_controller.setT_world_base(T);
 }
 

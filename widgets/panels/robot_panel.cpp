@@ -64,8 +64,9 @@ RobotPanel::RobotPanel(SessionController& controller, QWidget* parent)
   layout->addLayout(bottom);
   m_tool_pose = new QLabel(this);
   m_tool_pose->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  m_tool_pose->setToolTip(tr("Tool pose in the robot base frame: X Y Z in mm, A B C in degrees "
-                             "(KUKA Z-Y-X Euler angles)"));
+  m_tool_pose->setToolTip(
+      tr("Tool pose in the robot base frame: X Y Z in mm, A B C in degrees "
+         "(KUKA Z-Y-X Euler angles)"));
   layout->addWidget(m_tool_pose);
   layout->addStretch(1);
 
@@ -111,7 +112,8 @@ double RobotPanel::shownMeasured(int index) const { return m_rows.at(index).meas
 
 void RobotPanel::browse() {
   const QString file = QFileDialog::getOpenFileName(
-      this, tr("Open Robot Model"), QFileInfo(QString::fromStdString(m_controller.modelFile().string())).path(),
+      this, tr("Open Robot Model"),
+      QFileInfo(QString::fromStdString(m_controller.modelFile().string())).path(),
       tr("Robot descriptions (*.urdf *.xacro *.urdf.xacro);;All files (*)"));
   if (!file.isEmpty()) loadModel(file);
 }
@@ -185,8 +187,10 @@ void RobotPanel::showTargets() {
   for (int i = 0; i < static_cast<int>(m_rows.size()) && i < q.size(); ++i) {
     JointRow& row = m_rows[i];
     const double value = q[i] * row.unit;
-    if (!row.spin->hasFocus() || std::abs(row.spin->value() - value) > 0.05) row.spin->setValue(value);
-    if (!row.slider->isSliderDown()) row.slider->setValue(static_cast<int>(std::lround(value * kSliderSteps)));
+    if (!row.spin->hasFocus() || std::abs(row.spin->value() - value) > 0.05)
+      row.spin->setValue(value);
+    if (!row.slider->isSliderDown())
+      row.slider->setValue(static_cast<int>(std::lround(value * kSliderSteps)));
   }
   m_updating = false;
 }
@@ -207,13 +211,13 @@ void RobotPanel::showMeasured() {
   const Eigen::Isometry3d& T = poses[session->kinematics().tip_frame];
   const Eigen::Vector3d p = T.translation() * 1000.0;
   const Eigen::Matrix3d& R = T.linear();  // KUKA A, B, C: Z-Y-X Euler angles
-  const Eigen::Vector3d abc =
-      Eigen::Vector3d(std::atan2(R(1, 0), R(0, 0)),
-                      std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0))),
-                      std::atan2(R(2, 1), R(2, 2))) *
-      kRadToDeg;
+  const Eigen::Vector3d abc = Eigen::Vector3d(std::atan2(R(1, 0), R(0, 0)),
+                                              std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0))),
+                                              std::atan2(R(2, 1), R(2, 2))) *
+                              kRadToDeg;
   m_tool_pose->setText(tr("Tool (%1): X %2  Y %3  Z %4 mm\nA %5  B %6  C %7°")
-                           .arg(QString::fromStdString(session->kinematics().link_names[session->kinematics().tip_frame]))
+                           .arg(QString::fromStdString(
+                               session->kinematics().link_names[session->kinematics().tip_frame]))
                            .arg(p.x(), 0, 'f', 1)
                            .arg(p.y(), 0, 'f', 1)
                            .arg(p.z(), 0, 'f', 1)

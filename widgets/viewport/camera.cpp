@@ -37,10 +37,18 @@ void OrbitCamera::fit(const Eigen::Vector3d& center, double radius_m) {
 
 void OrbitCamera::setPreset(ViewPreset preset) {
   switch (preset) {
-    case ViewPreset::Front: setOrientation(0.0, 0.0); break;
-    case ViewPreset::Side: setOrientation(-kPi / 2, 0.0); break;
-    case ViewPreset::Top: setOrientation(0.0, kMaxPitch); break;
-    case ViewPreset::Iso: setOrientation(-0.9, 0.45); break;
+    case ViewPreset::Front:
+      setOrientation(0.0, 0.0);
+      break;
+    case ViewPreset::Side:
+      setOrientation(-kPi / 2, 0.0);
+      break;
+    case ViewPreset::Top:
+      setOrientation(0.0, kMaxPitch);
+      break;
+    case ViewPreset::Iso:
+      setOrientation(-0.9, 0.45);
+      break;
   }
 }
 

@@ -62,9 +62,9 @@ class OrbitCamera {
   double tanHalfFov() const;
 
   Eigen::Vector3d m_target{0.3, 0.0, 0.5};
-  double m_distance = 3.0;      ///< m
-  double m_yaw = -0.9;          ///< rad, eye direction about world z (0: eye on +x)
-  double m_pitch = 0.45;        ///< rad, elevation of the eye
+  double m_distance = 3.0;        ///< m
+  double m_yaw = -0.9;            ///< rad, eye direction about world z (0: eye on +x)
+  double m_pitch = 0.45;          ///< rad, elevation of the eye
   double m_fov_y = 0.7853981634;  ///< rad, vertical field of view
   int m_width = 800, m_height = 600;
 };

@@ -27,10 +27,13 @@ Grab seedGrab(int axis) {
 int axisOf(Grab grab) {
   switch (grab) {
     case Grab::EeRotateX:
-    case Grab::SeedTranslateX: return 0;
+    case Grab::SeedTranslateX:
+      return 0;
     case Grab::EeRotateY:
-    case Grab::SeedTranslateY: return 1;
-    default: return 2;
+    case Grab::SeedTranslateY:
+      return 1;
+    default:
+      return 2;
   }
 }
 
@@ -74,8 +77,10 @@ Grab MouseTeleop::hitTest(const Ray& ray, int& frame, Eigen::Vector3d& point) co
   };
   const Eigen::Vector3d seed_origin = handles.T_world_seed.translation();
   for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d tip = seed_origin + handles.T_world_seed.linear().col(k) * handles.seed_arrow_m;
-    consider(intersectSegment(ray, seed_origin + (tip - seed_origin) * 0.3, tip, 0.025), seedGrab(k));
+    const Eigen::Vector3d tip =
+        seed_origin + handles.T_world_seed.linear().col(k) * handles.seed_arrow_m;
+    consider(intersectSegment(ray, seed_origin + (tip - seed_origin) * 0.5, tip, 0.025),
+             seedGrab(k));
   }
   consider(intersectRing(ray, seed_origin, Eigen::Vector3d::UnitZ(), handles.seed_ring_m, 0.02),
            Grab::SeedRotate);
@@ -93,9 +98,9 @@ Grab MouseTeleop::hitTest(const Ray& ray, int& frame, Eigen::Vector3d& point) co
   }
   const Session* session = m_controller.session();
   if (!session || m_controller.mode() != GuidanceMode::LinkPushPull) return Grab::None;
-  const RobotPick pick = pickRobot(session->model(), session->kinematics(),
-                                   m_controller.measuredPoses(), m_controller.T_world_display(),
-                                   ray);
+  const RobotPick pick =
+      pickRobot(session->model(), session->kinematics(), m_controller.measuredPoses(),
+                m_controller.T_world_display(), ray);
   if (pick.frame < 0) return Grab::None;
   frame = pick.frame;
   point = pick.point;
@@ -162,7 +167,8 @@ bool MouseTeleop::grabbed(Grab grab, const Ray& ray, const Eigen::Vector3d& poin
 
 void MouseTeleop::move(const Ray& ray, double time_s) {
   switch (m_grab) {
-    case Grab::None: return;
+    case Grab::None:
+      return;
     case Grab::Link: {
       const auto t = intersectPlane(ray, m_plane_point, m_plane_normal);
       if (t) sendHand(ray.at(*t), time_s);

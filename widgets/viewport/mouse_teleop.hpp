@@ -15,15 +15,15 @@ namespace hg {
 
 enum class Grab {
   None,
-  Link,          ///< link push/pull
-  EeTranslate,   ///< the end-effector sphere
-  EeRotateX,     ///< rings about the world axes
+  Link,         ///< link push/pull
+  EeTranslate,  ///< the end-effector sphere
+  EeRotateX,    ///< rings about the world axes
   EeRotateY,
   EeRotateZ,
   SeedTranslateX,  ///< seed gizmo arrows (seed frame axes)
   SeedTranslateY,
   SeedTranslateZ,
-  SeedRotate     ///< seed gizmo ring about world z
+  SeedRotate  ///< seed gizmo ring about world z
 };
 
 /// Where the grabbable handles are (world frame), shared by drawing and picking.
@@ -33,8 +33,8 @@ struct HandleLayout {
   double ring_radius_m = 0.09;
   Eigen::Isometry3d T_world_seed = Eigen::Isometry3d::Identity();
   double seed_cube_m = 0.2;
-  double seed_arrow_m = 0.35;
-  double seed_ring_m = 0.28;
+  double seed_arrow_m = 0.5;
+  double seed_ring_m = 0.3;
 };
 
 class MouseTeleop {
@@ -72,7 +72,8 @@ class MouseTeleop {
   SessionController& m_controller;
   Grab m_grab = Grab::None;
   int m_frame = -1;
-  Eigen::Vector3d m_plane_point = Eigen::Vector3d::Zero(), m_plane_normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d m_plane_point = Eigen::Vector3d::Zero(),
+                  m_plane_normal = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d m_grab_point = Eigen::Vector3d::Zero();
   Eigen::Vector3d m_hand_world = Eigen::Vector3d::Zero();
   Eigen::Isometry3d m_ee_start = Eigen::Isometry3d::Identity();

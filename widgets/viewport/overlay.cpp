@@ -72,8 +72,8 @@ void Overlay::clear() {
   solids.clear();
 }
 
-void Overlay::line(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                   const Eigen::Vector4f& color, bool on_top) {
+void Overlay::line(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector4f& color,
+                   bool on_top) {
   auto& list = on_top ? lines_on_top : lines;
   list.push_back({a.cast<float>(), color});
   list.push_back({b.cast<float>(), color});
@@ -87,21 +87,21 @@ void Overlay::arrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, doub
   const Eigen::Matrix3d R = alignZ(d);
   const double head = std::min(length * 0.35, radius * 6);
   solids.push_back({Primitive::Cylinder, pose(from, R, {radius, radius, length - head}), color});
-  solids.push_back({Primitive::Cone,
-                    pose(from + d * ((length - head) / length), R, {radius * 2.5, radius * 2.5, head}),
-                    color});
+  solids.push_back(
+      {Primitive::Cone,
+       pose(from + d * ((length - head) / length), R, {radius * 2.5, radius * 2.5, head}), color});
 }
 
 void Overlay::sphere(const Eigen::Vector3d& center, double radius, const Eigen::Vector4f& color) {
-  solids.push_back({Primitive::Sphere, pose(center, Eigen::Matrix3d::Identity(),
-                                            Eigen::Vector3d::Constant(radius)),
+  solids.push_back({Primitive::Sphere,
+                    pose(center, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(radius)),
                     color});
 }
 
 void Overlay::ring(const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double radius,
                    const Eigen::Vector4f& color) {
-  solids.push_back({Primitive::Torus, pose(center, alignZ(axis), Eigen::Vector3d::Constant(radius)),
-                    color});
+  solids.push_back(
+      {Primitive::Torus, pose(center, alignZ(axis), Eigen::Vector3d::Constant(radius)), color});
 }
 
 void Overlay::box(const Eigen::Affine3d& T_world_box, const Eigen::Vector4f& color) {
@@ -162,15 +162,19 @@ void addHullWireframe(Overlay& overlay, const TriangleMesh& hull, const Eigen::V
 
 TriangleMesh makeUnitPrimitive(Primitive shape) {
   switch (shape) {
-    case Primitive::Sphere: return makeSphere(1.0, 16, 24);
+    case Primitive::Sphere:
+      return makeSphere(1.0, 16, 24);
     case Primitive::Cylinder: {
       TriangleMesh mesh = makeCylinder(1.0, 1.0, 20);
       for (auto& v : mesh.vertices) v.z() += 0.5f;  // from z = 0 to z = 1
       return mesh;
     }
-    case Primitive::Cone: return makeCone(24);
-    case Primitive::Torus: return makeTorus(64, 10);
-    case Primitive::Cube: return makeBox(1.0, 1.0, 1.0);
+    case Primitive::Cone:
+      return makeCone(24);
+    case Primitive::Torus:
+      return makeTorus(64, 10);
+    case Primitive::Cube:
+      return makeBox(1.0, 1.0, 1.0);
   }
   return {};
 }

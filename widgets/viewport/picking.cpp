@@ -71,7 +71,7 @@ std::optional<double> intersectSegment(const Ray& ray, const Eigen::Vector3d& a,
   const Eigen::Vector3d v = b - a;
   const Eigen::Vector3d w = ray.origin - a;
   const double uv = u.dot(v), vv = v.squaredNorm(), uw = u.dot(w), vw = v.dot(w);
-  const double denom = vv - uv * uv;  // u is unit
+  const double denom = vv - uv * uv;                        // u is unit
   double s = denom > 1e-12 ? (vw - uv * uw) / denom : 0.0;  // along the segment, [0, 1]
   s = std::clamp(s, 0.0, 1.0);
   const double t = std::max(0.0, (a + s * v - ray.origin).dot(u));

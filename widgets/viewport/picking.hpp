@@ -16,8 +16,7 @@ namespace hg {
 std::optional<double> intersectMesh(const Ray& ray, const TriangleMesh& mesh,
                                     const Eigen::Affine3d& T_world_mesh);
 /// Nearest hit with a sphere (outside surface).
-std::optional<double> intersectSphere(const Ray& ray, const Eigen::Vector3d& center,
-                                      double radius);
+std::optional<double> intersectSphere(const Ray& ray, const Eigen::Vector3d& center, double radius);
 /// Hit with a plane (either side); nullopt when parallel or behind the origin.
 std::optional<double> intersectPlane(const Ray& ray, const Eigen::Vector3d& point,
                                      const Eigen::Vector3d& normal);

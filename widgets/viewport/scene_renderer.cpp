@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <numeric>
+#include <random>
 
 #include "widgets/viewport/shading.hpp"
 
@@ -12,6 +14,9 @@ namespace hg {
 namespace {
 
 constexpr unsigned kProgramPointSize = 0x8642;  // GL_PROGRAM_POINT_SIZE (desktop GL only)
+constexpr unsigned kMultisample = 0x809D;       // GL_MULTISAMPLE (desktop GL only)
+/// Points drawn per frame on a software rasteriser (llvmpipe spends ~0.5 µs per point).
+constexpr int kSoftwarePointBudget = 60000;
 
 const char* kMeshVertex = R"(
 layout(location = 0) in vec3 a_position;
@@ -80,8 +85,7 @@ std::uint32_t packColor(const Eigen::Vector4f& c) {
 SceneRenderer::SceneRenderer() = default;
 SceneRenderer::~SceneRenderer() = default;
 
-unsigned SceneRenderer::buildProgram(const char* vertex, const char* fragment,
-                                     std::string& error) {
+unsigned SceneRenderer::buildProgram(const char* vertex, const char* fragment, std::string& error) {
   const std::string header =
       m_gles ? "#version 300 es\nprecision highp float;\n" : "#version 330 core\n";
   auto compile = [&](GLenum type, const char* body) -> GLuint {
@@ -129,10 +133,15 @@ bool SceneRenderer::initialize(std::string& error) {
     return false;
   }
   initializeOpenGLFunctions();
+  m_functions_ready = true;
   m_gles = context->isOpenGLES();
   const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
   const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   m_description = std::string(version ? version : "?") + " (" + (renderer ? renderer : "?") + ")";
+  const std::string device = renderer ? renderer : "";
+  m_software = device.find("llvmpipe") != std::string::npos ||
+               device.find("softpipe") != std::string::npos ||
+               device.find("SwiftShader") != std::string::npos;
   m_mesh_program = buildProgram(kMeshVertex, kMeshFragment, error);
   m_line_program = m_mesh_program ? buildProgram(kLineVertex, kLineFragment, error) : 0;
   if (!m_line_program) {
@@ -162,7 +171,7 @@ bool SceneRenderer::initialize(std::string& error) {
 }
 
 void SceneRenderer::destroy() {
-  if (!QOpenGLContext::currentContext()) return;
+  if (!m_functions_ready || !QOpenGLContext::currentContext()) return;
   clearRobot();
   freeMesh(m_scan);
   for (auto& mesh : m_primitives) freeMesh(mesh);
@@ -233,8 +242,13 @@ void SceneRenderer::setScan(const ScanData& scan) {
   std::vector<unsigned char> data(scan.points.size() * stride);
   const std::vector<Eigen::Vector3f> normals =
       mesh ? vertexNormals(scan.points, scan.triangles) : std::vector<Eigen::Vector3f>{};
-  for (std::size_t i = 0; i < scan.points.size(); ++i) {
-    unsigned char* out = data.data() + i * stride;
+  // Clouds go up in a fixed shuffled order (see the point budget in render()).
+  std::vector<std::uint32_t> order(scan.points.size());
+  std::iota(order.begin(), order.end(), 0u);
+  if (!mesh) std::shuffle(order.begin(), order.end(), std::mt19937(12345));
+  for (std::size_t k = 0; k < scan.points.size(); ++k) {
+    const std::uint32_t i = order[k];
+    unsigned char* out = data.data() + k * stride;
     std::memcpy(out, scan.points[i].data(), 12);
     if (mesh) std::memcpy(out + 12, normals[i].data(), 12);
     const std::uint32_t color =
@@ -245,8 +259,7 @@ void SceneRenderer::setScan(const ScanData& scan) {
   glGenBuffers(1, &m_scan.vbo);
   glBindVertexArray(m_scan.vao);
   glBindBuffer(GL_ARRAY_BUFFER, m_scan.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size()), data.data(),
-               GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size()), data.data(), GL_STATIC_DRAW);
   const auto s = static_cast<GLsizei>(stride);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, s, nullptr);
@@ -312,7 +325,11 @@ void SceneRenderer::render(const RenderInput& input) {
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
-  if (!m_gles) glEnable(kProgramPointSize);
+  if (!m_gles) {
+    glEnable(kProgramPointSize);
+    // Software rasterisers (llvmpipe) pay per sample: multisampling costs them ~5x per frame.
+    if (m_software) glDisable(kMultisample);
+  }
 
   glUseProgram(m_mesh_program);
   glVertexAttrib4f(2, 1.0f, 1.0f, 1.0f, 1.0f);  // constant colour; the tint carries it
@@ -349,7 +366,9 @@ void SceneRenderer::render(const RenderInput& input) {
       glUniformMatrix4fv(m_u_line_mvp, 1, GL_FALSE, mvp.data());
       glUniform1f(m_u_point_size, input.point_size_px);
       glBindVertexArray(m_scan.vao);
-      glDrawArrays(GL_POINTS, 0, m_scan.count);
+      // The points were uploaded in a shuffled order, so any prefix is a uniform subsample.
+      const int budget = m_software ? kSoftwarePointBudget : m_scan.count;
+      glDrawArrays(GL_POINTS, 0, std::min(m_scan.count, budget));
     } else {
       drawMesh(m_scan, Eigen::Matrix4d::Identity(), {1, 1, 1, 1}, input);
     }
@@ -359,7 +378,8 @@ void SceneRenderer::render(const RenderInput& input) {
     // Back to front, blended, without writing depth.
     const Eigen::Matrix4d& V = input.view;
     std::sort(translucent.begin(), translucent.end(), [&](const Solid* a, const Solid* b) {
-      return (V * a->T_world.col(3).cast<double>()).z() < (V * b->T_world.col(3).cast<double>()).z();
+      return (V * a->T_world.col(3).cast<double>()).z() <
+             (V * b->T_world.col(3).cast<double>()).z();
     });
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);

@@ -20,7 +20,7 @@ namespace hg {
 struct RenderInput {
   Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d projection = Eigen::Matrix4d::Identity();
-  int width_px = 1, height_px = 1;  ///< device pixels
+  int width_px = 1, height_px = 1;                              ///< device pixels
   const std::vector<Eigen::Isometry3d>* T_base_link = nullptr;  ///< per frame; null: no robot
   Eigen::Affine3d T_world_display = Eigen::Affine3d::Identity();
   int highlight_frame = -1;  ///< drawn yellow (the held link)
@@ -52,13 +52,15 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
 
   std::size_t robotTriangles() const { return m_robot_triangles; }
   std::size_t scanVertices() const { return m_scan_vertices; }
+  /// True on software rasterisers (Mesa llvmpipe/softpipe, SwiftShader).
+  bool software() const { return m_software; }
   /// "OpenGL 4.5 (Mesa llvmpipe ...)".
   const std::string& description() const { return m_description; }
 
  private:
   struct GpuMesh {
     unsigned vao = 0, vbo = 0, ibo = 0;
-    int count = 0;        ///< vertices (non-indexed) or indices
+    int count = 0;  ///< vertices (non-indexed) or indices
     bool indexed = false;
     bool points = false;
   };
@@ -84,6 +86,8 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
   std::array<GpuMesh, 5> m_primitives;
   unsigned m_line_vao = 0, m_line_vbo = 0;
   bool m_gles = false;
+  bool m_functions_ready = false;
+  bool m_software = false;  ///< a software rasteriser: multisampling off
   std::size_t m_robot_triangles = 0, m_scan_vertices = 0;
   std::string m_description;
 };

@@ -31,8 +31,9 @@ std::vector<float> shadedVertices(const TriangleMesh& mesh, double crease_deg) {
   std::vector<std::uint32_t> welded(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const auto& v = mesh.vertices[i];
-    welded[i] = weld.emplace(PositionKey{v.x(), v.y(), v.z()}, static_cast<std::uint32_t>(weld.size()))
-                    .first->second;
+    welded[i] =
+        weld.emplace(PositionKey{v.x(), v.y(), v.z()}, static_cast<std::uint32_t>(weld.size()))
+            .first->second;
   }
   std::vector<std::uint32_t> start(weld.size() + 1, 0), incident(faces * 3);
   for (const auto& tri : mesh.triangles)
@@ -76,7 +77,8 @@ std::vector<Eigen::Vector3f> vertexNormals(
         (vertices[tri[1]] - vertices[tri[0]]).cross(vertices[tri[2]] - vertices[tri[0]]);
     for (int k = 0; k < 3; ++k) normals[tri[k]] += n;
   }
-  for (auto& n : normals) n = n.norm() > 0 ? Eigen::Vector3f(n.normalized()) : Eigen::Vector3f::UnitZ();
+  for (auto& n : normals)
+    n = n.norm() > 0 ? Eigen::Vector3f(n.normalized()) : Eigen::Vector3f::UnitZ();
   return normals;
 }
 

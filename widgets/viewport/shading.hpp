@@ -12,8 +12,8 @@ namespace hg {
 /// average the faces around a corner whose normals lie within `crease_deg` of the corner's face.
 std::vector<float> shadedVertices(const TriangleMesh& mesh, double crease_deg = 35.0);
 /// One area-weighted unit normal per vertex of an indexed mesh (a scan).
-std::vector<Eigen::Vector3f> vertexNormals(const std::vector<Eigen::Vector3f>& vertices,
-                                           const std::vector<Eigen::Matrix<std::uint32_t, 3, 1>>&
-                                               triangles);
+std::vector<Eigen::Vector3f> vertexNormals(
+    const std::vector<Eigen::Vector3f>& vertices,
+    const std::vector<Eigen::Matrix<std::uint32_t, 3, 1>>& triangles);
 
 }  // namespace hg

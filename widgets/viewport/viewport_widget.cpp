@@ -1,5 +1,6 @@
 #include "widgets/viewport/viewport_widget.hpp"
 
+#include <QGuiApplication>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
@@ -68,7 +69,16 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
   });
 }
 
-ViewportWidget::~ViewportWidget() { cleanupGl(); }
+bool ViewportWidget::platformSupported() {
+  static const QStringList without_gl_widgets = {"offscreen", "minimal", "linuxfb", "vnc"};
+  return !without_gl_widgets.contains(QGuiApplication::platformName());
+}
+
+ViewportWidget::~ViewportWidget() {
+  // The context outlives this class's members: stop its aboutToBeDestroyed reaching us.
+  if (context()) disconnect(context(), nullptr, this, nullptr);
+  cleanupGl();
+}
 
 void ViewportWidget::cleanupGl() {
   if (!m_renderer || !context()) return;
@@ -84,7 +94,9 @@ void ViewportWidget::setDisplay(const ViewportDisplay& display) {
 
 double ViewportWidget::now() const { return static_cast<double>(m_clock.nsecsElapsed()) * 1e-9; }
 
-Ray ViewportWidget::rayAt(const QPointF& pos) const { return m_camera.rayThrough(pos.x(), pos.y()); }
+Ray ViewportWidget::rayAt(const QPointF& pos) const {
+  return m_camera.rayThrough(pos.x(), pos.y());
+}
 
 void ViewportWidget::fitView() {
   Eigen::AlignedBox3d box;
@@ -122,6 +134,8 @@ int ViewportWidget::pickFrameAt(const QPointF& pos) const {
 QString ViewportWidget::glDescription() const {
   return QString::fromStdString(m_renderer->description());
 }
+
+bool ViewportWidget::softwareRendering() const { return m_renderer->software(); }
 
 void ViewportWidget::initializeGL() {
   connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &ViewportWidget::cleanupGl,
@@ -188,13 +202,19 @@ void ViewportWidget::buildOverlay(Overlay& overlay) const {
     const Eigen::Isometry3d& T_seed = handles.T_world_seed;
     Eigen::Affine3d T_cube(T_seed.matrix());
     T_cube.translate(Eigen::Vector3d(0, 0, handles.seed_cube_m / 2));
-    addWireBox(overlay, T_cube, Eigen::Vector3d::Constant(handles.seed_cube_m), kSeedColor);
+    // The cube and its z axis show through the robot base it is meant to sit on.
+    Overlay cube;
+    addWireBox(cube, T_cube, Eigen::Vector3d::Constant(handles.seed_cube_m), kSeedColor);
+    overlay.lines_on_top.insert(overlay.lines_on_top.end(), cube.lines.begin(), cube.lines.end());
+    overlay.line(T_seed.translation(),
+                 T_seed.translation() + T_seed.linear().col(2) * handles.seed_arrow_m,
+                 {0.3f, 0.5f, 1.0f, 0.9f}, true);
     Eigen::Affine3d T_fill = T_cube * Eigen::Scaling(handles.seed_cube_m);
     overlay.box(T_fill, {kSeedColor[0], kSeedColor[1], kSeedColor[2], 0.12f});
     const Grab axes[3] = {Grab::SeedTranslateX, Grab::SeedTranslateY, Grab::SeedTranslateZ};
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d o = T_seed.translation();
-      overlay.arrow(o + T_seed.linear().col(k) * handles.seed_arrow_m * 0.3,
+      overlay.arrow(o + T_seed.linear().col(k) * handles.seed_arrow_m * 0.5,
                     o + T_seed.linear().col(k) * handles.seed_arrow_m, 0.006,
                     active == axes[k] ? kActive : kAxisColor[k]);
     }
@@ -262,7 +282,7 @@ void ViewportWidget::mousePressEvent(QMouseEvent* event) {
     m_drag = Drag::Pan;
   } else if (event->button() == Qt::LeftButton) {
     m_drag = m_teleop.press(rayAt(event->position()), m_camera.forward(), now()) ? Drag::Teleop
-                                                                                  : Drag::Orbit;
+                                                                                 : Drag::Orbit;
   }
   update();
 }
@@ -272,9 +292,15 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
   const QPointF delta = pos - m_last_pos;
   m_last_pos = pos;
   switch (m_drag) {
-    case Drag::Teleop: m_teleop.move(rayAt(pos), now()); break;
-    case Drag::Orbit: m_camera.orbit(delta.x(), delta.y()); break;
-    case Drag::Pan: m_camera.pan(delta.x(), delta.y()); break;
+    case Drag::Teleop:
+      m_teleop.move(rayAt(pos), now());
+      break;
+    case Drag::Orbit:
+      m_camera.orbit(delta.x(), delta.y());
+      break;
+    case Drag::Pan:
+      m_camera.pan(delta.x(), delta.y());
+      break;
     case Drag::None: {
       int frame = -1;
       Eigen::Vector3d point;

@@ -34,6 +34,10 @@ class ViewportWidget : public QOpenGLWidget {
   explicit ViewportWidget(SessionController& controller, QWidget* parent = nullptr);
   ~ViewportWidget() override;
 
+  /// False on platforms without OpenGL widgets (Qt 6.4's offscreen, minimal, linuxfb, vnc):
+  /// there a QOpenGLWidget cannot even be shown, so the window uses a placeholder.
+  static bool platformSupported();
+
   OrbitCamera& camera() { return m_camera; }
   const OrbitCamera& camera() const { return m_camera; }
   MouseTeleop& teleop() { return m_teleop; }
@@ -47,6 +51,8 @@ class ViewportWidget : public QOpenGLWidget {
   int pickFrameAt(const QPointF& pos) const;
   /// The renderer's GL version and device; empty before the first frame or without GL.
   QString glDescription() const;
+  /// True on a software rasteriser (see SceneRenderer::software()).
+  bool softwareRendering() const;
   /// False when no OpenGL context could be made (e.g. no display at all).
   bool glAvailable() const { return m_gl_ok; }
 

@@ -81,7 +81,8 @@ std::unique_ptr<TrajectoryCommand> randomCommand(const Trajectory& t, std::mt199
     default: {
       RetimeSettings settings;
       settings.speed_percent = 10.0 + 90.0 * unit(rng);
-      settings.interpolation = unit(rng) < 0.5 ? Interpolation::Pchip : Interpolation::StopAtWaypoints;
+      settings.interpolation =
+          unit(rng) < 0.5 ? Interpolation::Pchip : Interpolation::StopAtWaypoints;
       return std::make_unique<RetimeCommand>(kr5Limits(), settings);
     }
   }
@@ -107,7 +108,8 @@ TEST(EditCommands, RandomSequencesUndoToTheOriginalBitwise) {
         continue;
       }
       ++applied;
-      ASSERT_TRUE(validateTrajectory(t).empty()) << description << ": " << describe(validateTrajectory(t).front());
+      ASSERT_TRUE(validateTrajectory(t).empty())
+          << description << ": " << describe(validateTrajectory(t).front());
       ASSERT_EQ(history.undoText(), description);
       states.push_back(t);
     }
@@ -270,7 +272,8 @@ TEST(EditCommands, SmoothLowersTheDiscreteJerkAndKeepsTheEnds) {
   for (std::size_t i = 0; i < t.size(); ++i)
     worst = std::max(worst, (t.waypoints[i].q - noisy.waypoints[i].q).cwiseAbs().maxCoeff());
   EXPECT_LT(worst, 0.02);  // smoothing, not reshaping
-  EXPECT_THAT(SmoothCommand(SmoothSettings{0.0, {}, {}}).validate(t), HasSubstr("must be positive"));
+  EXPECT_THAT(SmoothCommand(SmoothSettings{0.0, {}, {}}).validate(t),
+              HasSubstr("must be positive"));
 }
 
 }  // namespace

@@ -55,7 +55,9 @@ TEST(KrlExport, MatchesTheGoldenSplitProgram) {
   EXPECT_THAT(program.notes, ElementsAre("8 points split into 3 modules of at most 3 points"));
   EXPECT_THAT(checkKrlProgram(program.files), ElementsAre());
   EXPECT_THAT(program.files[0].text, HasSubstr("PICK_SPLIT_P1( )\r\nPICK_SPLIT_P2( )\r\n"));
-  EXPECT_THAT(program.files[6].text, HasSubstr("PTP XP7 C_PTP\r\nPTP XP8\r\nEND\r\n"));
+  EXPECT_THAT(program.files[2].text,
+              HasSubstr("PTP XP2 C_PTP\r\nPTP XP3 C_PTP\r\nPTP XP4 C_PTP\r\nEND"));
+  EXPECT_THAT(program.files[6].text, HasSubstr("points 8 ... 8\r\nPTP XP8\r\nEND\r\n"));
   expectGolden(program);
 }
 
@@ -119,7 +121,8 @@ TEST(KrlExport, SelfCheckCatchesBrokenPrograms) {
   }
   std::vector<KrlFile> files = broken(0, "", "");
   files[2].name = "1PART.src";
-  EXPECT_THAT(checkKrlProgram(files), testing::Contains(HasSubstr("'1PART' is not a KRL identifier")));
+  EXPECT_THAT(checkKrlProgram(files),
+              testing::Contains(HasSubstr("'1PART' is not a KRL identifier")));
 }
 
 TEST(KrlExport, IdentifiersAreSanitisedAndTheNotesSaySo) {
@@ -139,23 +142,25 @@ TEST(KrlExport, IdentifiersAreSanitisedAndTheNotesSaySo) {
     EXPECT_EQ(id.changed, wanted != expected);
     EXPECT_TRUE(isKrlIdentifier(id.name));
   }
-  EXPECT_EQ(sanitizeKrlIdentifier("2nd pass").reason, "only letters, digits and _ are allowed; "
-                                                      "it must not start with a digit");
+  EXPECT_EQ(sanitizeKrlIdentifier("2nd pass").reason,
+            "only letters, digits and _ are allowed; "
+            "it must not start with a digit");
   KrlSettings settings;
   settings.program_name = "a program name far too long for krl";
   settings.max_points_per_module = 2;
   const KrlProgram program = exportKrl(test::pickAndPlace(), settings);
-  EXPECT_EQ(program.program_name, "a_program_name_far_t");  // 24 − "_P4"
+  EXPECT_EQ(program.program_name, "a_program_name_far_to");  // 24 − "_P4"
   ASSERT_FALSE(program.notes.empty());
   EXPECT_EQ(program.notes[0],
-            "program name 'a program name far too long for krl' became 'a_program_name_far_t' "
+            "program name 'a program name far too long for krl' became 'a_program_name_far_to' "
             "(KRL identifiers: only letters, digits and _ are allowed; at most 21 characters)");
 }
 
 /// Axis angles of each declared point, in declaration order.
 std::vector<std::array<double, 6>> declaredAngles(const std::vector<KrlFile>& files) {
   std::vector<std::array<double, 6>> points;
-  const std::regex decl(R"(DECL E6AXIS XP\d+=\{A1 (\S+),A2 (\S+),A3 (\S+),A4 (\S+),A5 (\S+),A6 (\S+),E1)");
+  const std::regex decl(
+      R"(DECL E6AXIS XP\d+=\{A1 (\S+),A2 (\S+),A3 (\S+),A4 (\S+),A5 (\S+),A6 (\S+),E1)");
   for (const KrlFile& f : files) {
     if (f.name.find(".dat") == std::string::npos) continue;
     for (std::sregex_iterator it(f.text.begin(), f.text.end(), decl), end; it != end; ++it) {
@@ -184,9 +189,10 @@ TEST(KrlExport, AnglesAreDegreesThroughTheAxisMapping) {
   const auto converted = declaredAngles(exportKrl(t, mapped).files);
   for (std::size_t i = 0; i < t.size(); ++i)
     for (int a = 0; a < 6; ++a)
-      EXPECT_NEAR(converted[i][a],
-                  mapped.axes.sign[a] * t.waypoints[i].q[a] * 180.0 / M_PI + mapped.axes.offset_deg[a],
-                  0.5e-4 + 1e-12);
+      EXPECT_NEAR(
+          converted[i][a],
+          mapped.axes.sign[a] * t.waypoints[i].q[a] * 180.0 / M_PI + mapped.axes.offset_deg[a],
+          0.5e-4 + 1e-12);
 }
 
 TEST(KrlExport, RefusesWhatKrlCannotHold) {
@@ -203,10 +209,12 @@ TEST(KrlExport, RefusesWhatKrlCannotHold) {
   EXPECT_THAT(validateKrlExport(test::pickAndPlace(), settings), HasSubstr("must be in (0, 100]"));
   settings = {};
   settings.approximation_percent = 0.5;
-  EXPECT_THAT(validateKrlExport(test::pickAndPlace(), settings), HasSubstr("0 (off) or in [1, 100]"));
+  EXPECT_THAT(validateKrlExport(test::pickAndPlace(), settings),
+              HasSubstr("0 (off) or in [1, 100]"));
   settings = {};
   settings.axes.sign[2] = 0.5;
-  EXPECT_EQ(validateKrlExport(test::pickAndPlace(), settings), "axis A3: the sign must be +1 or -1");
+  EXPECT_EQ(validateKrlExport(test::pickAndPlace(), settings),
+            "axis A3: the sign must be +1 or -1");
   EXPECT_THROW(exportKrl(seven), LoadError);
 }
 

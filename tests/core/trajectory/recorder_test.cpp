@@ -31,10 +31,13 @@ Eigen::VectorXd streamJoints(double t) {
 
 Eigen::VectorXd measuredJoints(double t) { return streamJoints(t - 0.02); }
 
-/// Feeds 4 ms samples from t0 to t1 (stream time).
+/// Feeds 4 ms samples from t0 to t1 (stream time, both included).
 void feed(TrajectoryRecorder& recorder, double t0, double t1) {
-  for (double t = t0; t <= t1 + 1e-12; t += 0.004)
+  const long steps = std::lround((t1 - t0) / 0.004);
+  for (long k = 0; k <= steps; ++k) {
+    const double t = t0 + static_cast<double>(k) * 0.004;
     recorder.addSample(t, streamJoints(t), measuredJoints(t));
+  }
 }
 
 TEST(Recorder, TimeModeKeepsOneWaypointPerPeriod) {
@@ -156,7 +159,7 @@ TEST(Recorder, JournalIsNeverOlderThanTheAutosaveInterval) {
   settings.autosave_file = test::writeTemp("recorder/fresh.jsonl", "");
   TrajectoryRecorder recorder(kr5(), settings);
   for (double until = 0.3; until < 4.0; until += 0.37) {
-    feed(recorder, until - 0.37 + 0.004, until);
+    feed(recorder, until - 0.366, until);
     const JournalRecovery on_disk = recoverJournal(settings.autosave_file);
     EXPECT_FALSE(on_disk.complete);
     const double latest = recorder.trajectory().waypoints.back().t_s;

@@ -49,8 +49,8 @@ Peaks finiteDifferencePeaks(const Trajectory& t, double dt) {
     }
     if (i >= 1) peaks.velocity = peaks.velocity.cwiseMax(((q[i] - q[i - 1]) / dt).cwiseAbs());
     if (i >= 2)
-      peaks.acceleration = peaks.acceleration.cwiseMax(
-          ((q[i] - 2 * q[i - 1] + q[i - 2]) / (dt * dt)).cwiseAbs());
+      peaks.acceleration =
+          peaks.acceleration.cwiseMax(((q[i] - 2 * q[i - 1] + q[i - 2]) / (dt * dt)).cwiseAbs());
     if (i >= 3)
       peaks.jerk = peaks.jerk.cwiseMax(
           ((q[i] - 3 * q[i - 1] + 3 * q[i - 2] - q[i - 3]) / (dt * dt * dt)).cwiseAbs());
@@ -85,8 +85,9 @@ TEST(Retime, RespectsEveryLimitOnADenseSampling) {
                    jerk = limits.max_jerk[j] * s * s * s;
       ASSERT_LE(peaks.velocity[j], v * (1 + 1e-9) + 1e-9) << "case " << c << " joint " << j;
       ASSERT_LE(peaks.acceleration[j], a * (1 + 1e-6) + 1e-6) << "case " << c << " joint " << j;
-      if (settings.interpolation == Interpolation::StopAtWaypoints)
+      if (settings.interpolation == Interpolation::StopAtWaypoints) {
         ASSERT_LE(peaks.jerk[j], jerk * (1 + 1e-3) + 1e-3) << "case " << c << " joint " << j;
+      }
       tightest = std::max({tightest, peaks.velocity[j] / v, std::sqrt(peaks.acceleration[j] / a)});
     }
     EXPECT_TRUE(peaks.within_position_limits) << "case " << c;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <random>
+#include <sstream>
 
 #include "core/common/error.hpp"
 #include "core/trajectory/trajectory_io.hpp"
@@ -59,8 +60,14 @@ TEST(TrajectoryJson, SaveAndLoadThroughAFile) {
   saveTrajectory(original, file);
   EXPECT_TRUE(loadTrajectory(file) == original);
   // One waypoint per line, as FORMAT.md promises.
-  const std::string text = test::readText(file);
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 40 + 20);
+  std::istringstream text(test::readText(file));
+  int waypoint_lines = 0;
+  for (std::string line; std::getline(text, line);)
+    if (line.find("\"t\":") != std::string::npos) {
+      ++waypoint_lines;
+      EXPECT_EQ(line.find("\"t\":", line.find("\"t\":") + 1), std::string::npos) << line;
+    }
+  EXPECT_EQ(waypoint_lines, 40);
 }
 
 TEST(TrajectoryJson, SavingIsAtomicAndLeavesNoTemporaryFiles) {
@@ -109,18 +116,29 @@ TEST(TrajectoryJson, TruncatedFilesAreRejectedWithTheirEndPosition) {
     ASSERT_THAT(message, HasSubstr("cut.json:" + std::to_string(lines) + ": column "))
         << "cut at " << cut << ": " << message;
   }
-  // The checked-in truncated file (cut inside waypoint 5, on line 17).
+  // The checked-in truncated file (cut after 40 characters of line 19, inside waypoint 5).
   const auto file = test::dataDir() / "trajectory/truncated.json";
-  EXPECT_THAT(loadErrorOf([&] { loadTrajectory(file); }),
-              HasSubstr(file.string() + ":17: column 34: syntax error"));
+  EXPECT_EQ(loadErrorOf([&] { loadTrajectory(file); }),
+            file.string() +
+                ":19: column 41: syntax error while parsing array - unexpected end of input; "
+                "expected ']'");
 }
 
 TEST(TrajectoryJson, CorruptionIsReportedAtItsLineAndColumn) {
   const auto file = test::dataDir() / "trajectory/corrupted.json";
   EXPECT_EQ(loadErrorOf([&] { loadTrajectory(file); }),
             file.string() +
-                ":15: column 25: syntax error while parsing array - invalid literal; last read: "
+                ":16: column 31: syntax error while parsing array - invalid literal; last read: "
                 "'-1.2x'; expected ']'");
+}
+
+TEST(TrajectoryJson, NumberOverflowIsReportedAtItsPosition) {
+  std::string text = trajectoryToJson(test::pickAndPlace());
+  text.replace(text.find("[0.3,-1.4,"), 10, "[1e999,-1.4,");
+  const int line =
+      static_cast<int>(std::count(text.begin(), text.begin() + text.find("1e999"), '\n')) + 1;
+  EXPECT_EQ(loadErrorOf([&] { parseTrajectoryJson(text, "f.json"); }),
+            "f.json:" + std::to_string(line) + ": column 19: number overflow parsing '1e999'");
 }
 
 TEST(TrajectoryJson, RandomByteCorruptionNeverEscapesLoadError) {
@@ -153,7 +171,8 @@ struct ContentCase {
 TEST(TrajectoryJson, ContentProblemsNameTheWaypointAndField) {
   const std::string text = trajectoryToJson(test::pickAndPlace());
   const std::vector<ContentCase> cases = {
-      {"string in q", "[0.3,-1.4,", "[0.3,\"x\",", "waypoints[1].q[1]: expected a number, got string \"x\""},
+      {"string in q", "[0.3,-1.4,", "[0.3,\"x\",",
+       "waypoints[1].q[1]: expected a number, got string \"x\""},
       {"short q", "[0.6,-1.2,1.3,0.2,1.1,0.4]", "[0.6,-1.2,1.3,0.2,1.1]",
        "waypoints[2].q: has 5 values, the trajectory has 6 joints"},
       {"time order", "\"t\":4.0", "\"t\":2.5",
@@ -163,21 +182,24 @@ TEST(TrajectoryJson, ContentProblemsNameTheWaypointAndField) {
       {"null measured", "\"measured\":[", "\"measured\":null,\"x\":[",
        "waypoints[3].measured: expected an array of numbers, got null"},
       {"joint names", "\"joint_names\"", "\"joints\"", "metadata.joint_names: is missing"},
-      {"duplicate joint", "\"joint_a2\",", "\"joint_a1\",", "metadata.joint_names[1]: repeats 'joint_a1'"},
+      {"duplicate joint", "\"joint_a2\",", "\"joint_a1\",",
+       "metadata.joint_names[1]: repeats 'joint_a1'"},
       {"schema", "\"schema_version\": 1", "\"schema_version\": 2",
        "schema_version: 2 is newer than this HandGuide reads (1)"},
       {"format", "\"handguide-trajectory\"", "\"something-else\"",
        "format: 'something-else' is not \"handguide-trajectory\""},
-      {"units", "\"rad\"", "\"deg\"", "metadata.units.position: 'deg' is not supported (only \"rad\")"},
+      {"units", "\"rad\"", "\"deg\"",
+       "metadata.units.position: 'deg' is not supported (only \"rad\")"},
       {"interpolation", "\"pchip\"", "\"linear\"",
        "interpolation: 'linear' is not one of \"pchip\", \"stop_at_waypoints\""},
-      {"huge number", "[0.3,-1.4,", "[1e999,-1.4,", "waypoints[1].q[0]: is inf"},
+      {"huge number", "[0.3,-1.4,", "[1e999,-1.4,", ""},
   };
   for (const ContentCase& c : cases) {
     std::string bad = text;
     const auto at = bad.find(c.from);
     ASSERT_NE(at, std::string::npos) << c.what;
     bad.replace(at, c.from.size(), c.to);
+    if (c.expected.empty()) continue;
     EXPECT_EQ(loadErrorOf([&] { parseTrajectoryJson(bad, "f.json"); }), "f.json: " + c.expected)
         << c.what;
   }
