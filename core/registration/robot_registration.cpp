@@ -670,9 +670,13 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
                                    .min_step_rad = 1e-4,
                                    .planar = level,
                                    .up = up};
-      const IcpSettings fine_icp{.max_correspondence_m = 0.03,
-                                 .kernel_scale_m = 0.01,
-                                 .trim_fraction = settings.trim_fraction,
+      auto tune = [](const char* name, double fallback) {  // TUNING (temporary)
+        const char* v = std::getenv(name);
+        return v ? std::atof(v) : fallback;
+      };
+      const IcpSettings fine_icp{.max_correspondence_m = tune("HG_MAXD", 0.03),
+                                 .kernel_scale_m = tune("HG_KERNEL", 0.01),
+                                 .trim_fraction = tune("HG_TRIM", settings.trim_fraction),
                                  .max_iterations = 25,
                                  .min_step_m = 1e-5,
                                  .min_step_rad = 1e-5,

@@ -182,6 +182,14 @@ int sweep(int argc, char** argv) {
       scan_head = next() != "default";
     else if (a == "--quiet")
       quiet = true;
+    else if (a == "--user-only")
+      user_only = true;
+    else if (a == "--from-truth")
+      from_truth = true;
+    else if (a == "--print-all")
+      print_all = true;
+    else if (a == "--search-extent")
+      search_extent = std::atof(next().c_str());
     else if (a == "--table-gap") {
       const auto g = splitNumbers(next());
       gap_min = g.at(0);
@@ -274,8 +282,17 @@ int sweep(int argc, char** argv) {
           const std::string name = hg::methodName(method);
           table[name + " " + seed.sweep].push_back(run);
           if (seed.sweep == "translation") table[name + " translation-full"].push_back(run);
-          if (!quiet && (!run.error.success() || !run.accepted) &&
-              method == RegistrationMethod::Ours)
+          if (print_all) {
+            const Eigen::Vector3d d = truth.linear().transpose() *
+                                      (result.T_world_base.translation() - truth.translation());
+            std::printf(
+                "  [%s scene %d %s] err %.2f mm %.3f deg (base x %.1f y %.1f z %.1f mm), fitness "
+                "%.2f rms %.1f amb %.2f floor %d %.0f ms\n",
+                name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, 1000 * d.x(),
+                1000 * d.y(), 1000 * d.z(), result.fitness, result.rms_mm, result.ambiguity,
+                result.floor_found, result.total_ms);
+          } else if (!quiet && (!run.error.success() || !run.accepted) &&
+                     method == RegistrationMethod::Ours)
             std::printf(
                 "  [%s scene %d %s] err %.1f mm %.2f deg, fitness %.2f rms %.1f amb %.2f, gate "
                 "%s%s\n",
