@@ -182,6 +182,24 @@ std::vector<Eigen::Vector3f> offPlanes(const std::vector<Eigen::Vector3f>& point
   return out;
 }
 
+/// How well the scene explains the posed model: every scan point whose nearest model sample is
+/// within 3 cm adds 1 − (r / 2.5 cm)² for its distance r to that sample's tangent plane.
+double supportOf(const std::vector<Eigen::Vector3f>& scene, const PointCloud& model,
+                 const KdTree& model_tree, const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3f Rt = T.linear().cast<float>().transpose();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  constexpr float near2 = 0.03f * 0.03f, band = 0.025f;
+  double sum = 0.0;
+  for (const auto& q : scene) {
+    const Eigen::Vector3f local = Rt * (q - t);
+    const KdTree::Neighbor nb = model_tree.nearest(local, near2);
+    if (nb.index < 0) continue;
+    const float r = model.normals[nb.index].dot(local - model.points[nb.index]) / band;
+    if (r * r < 1.0f) sum += 1.0 - r * r;
+  }
+  return sum;
+}
+
 /// Closest-point RMS from the scene to the model surface: for every scene point whose nearest
 /// model sample lies within `inlier_m`, its distance to that sample's tangent plane.
 double surfaceRms(const std::vector<Eigen::Vector3f>& scene, const PointCloud& model,
@@ -677,7 +695,7 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       const IcpSettings fine_icp{.max_correspondence_m = tune("HG_MAXD", 0.03),
                                  .kernel_scale_m = tune("HG_KERNEL", 0.01),
                                  .trim_fraction = tune("HG_TRIM", settings.trim_fraction),
-                                 .max_iterations = 25,
+                                 .max_iterations = static_cast<int>(tune("HG_ITER", 25)),
                                  .min_step_m = 1e-5,
                                  .min_step_rad = 1e-5,
                                  .planar = level,
@@ -707,8 +725,9 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
         candidate.T = icp.T_scene_model;
         candidate.iterations += icp.iterations;
         candidate.converged = icp.converged;
-        candidate.score = fitnessOf(capped(select(model.samples, candidate.mask), 4000),
-                                    cropped_tree, candidate.T, inlier);
+        candidate.score = supportOf(
+            offPlanes(sceneNear(cropped, model, candidate.T, 0.05), unplanar.planes, 0.02),
+            model.samples, model_tree, candidate.T);
       }
       for (const auto& candidate : candidates)
         result.candidates.push_back({candidate.T, candidate.search_score, candidate.score, false});
@@ -721,8 +740,36 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
         if (finalists[c].score > finalists[chosen].score) chosen = c;
       double second = 0.0;
       for (std::size_t c = 0; c < finalists.size(); ++c)
-        if (c != chosen && !samePose(finalists[c].T, finalists[chosen].T, 0.03, 3.0 * M_PI / 180.0))
+        if (c != chosen && !samePose(finalists[c].T, finalists[chosen].T, 0.05, 5.0 * M_PI / 180.0))
           second = std::max(second, finalists[c].score);
+      // Polish: the fine objective has shallow local minima a degree or so apart on sparse scans;
+      // restart the fine ICP from small yaw turns about the robot's centre and keep the best
+      // supported pose.
+      if (tune("HG_POLISH", 1) > 0) {
+        const double steps[] = {-3.0, -1.5, 1.5, 3.0};
+        Candidate& winner = finalists[chosen];
+        const Eigen::Vector3d pivot = winner.T * model.centre;
+        const Eigen::Isometry3d start = winner.T;
+        for (double deg : steps) {
+          Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+          turn.linear() = Eigen::AngleAxisd(deg * M_PI / 180.0, up).toRotationMatrix();
+          turn.translation() = pivot - turn.linear() * pivot;
+          const Eigen::Isometry3d T0 = turn * start;
+          const std::vector<Eigen::Vector3f> near =
+              offPlanes(sceneNear(fine, model, T0, 0.1), unplanar.planes, 0.02);
+          const IcpResult icp =
+              pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, T0, fine_icp);
+          const double support = supportOf(
+              offPlanes(sceneNear(cropped, model, icp.T_scene_model, 0.05), unplanar.planes, 0.02),
+              model.samples, model_tree, icp.T_scene_model);
+          if (support > winner.score) {
+            winner.score = support;
+            winner.T = icp.T_scene_model;
+            winner.converged = icp.converged;
+            winner.iterations += icp.iterations;
+          }
+        }
+      }
       const double best = finalists[chosen].score;
       result.T_world_base = finalists[chosen].T;
       result.iterations = finalists[chosen].iterations;

@@ -276,8 +276,9 @@ KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) 
   program.points = static_cast<int>(n);
   program.modules = static_cast<int>(1 + parts);
   if (split)
-    program.notes.push_back(std::to_string(n) + " points split into " + std::to_string(parts) +
-                            " modules of at most " + std::to_string(per_module) + " points");
+    program.notes.push_back(std::to_string(n) + " points: the first in " + name.name +
+                            ", the rest in " + std::to_string(parts) + " parts of at most " +
+                            std::to_string(per_module) + " points");
   return program;
 }
 

@@ -179,7 +179,10 @@ bool TrajectoryRecorder::flush() { return m_impl->writePending(); }
 Trajectory TrajectoryRecorder::finish() {
   Impl& impl = *m_impl;
   if (!impl.finished) {
-    if (impl.has_skipped) impl.keep(std::move(impl.skipped), impl.skipped.t_s);
+    if (impl.has_skipped) {
+      const double t = impl.skipped.t_s;
+      impl.keep(std::move(impl.skipped), t);
+    }
     impl.has_skipped = false;
     if (impl.fd >= 0) impl.pending += journalEndLine(impl.trajectory.size());
     impl.writePending();

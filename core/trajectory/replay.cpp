@@ -19,6 +19,10 @@ const ReplaySettings& checked(const ReplaySettings& settings) {
 
 const Trajectory& checked(const Trajectory& trajectory) {
   if (trajectory.empty()) throw LoadError("", 0, "replay", "the trajectory has no waypoints");
+  if (trajectory.dof() > kMaxJoints)
+    throw LoadError("", 0, "replay",
+                    "the trajectory has " + std::to_string(trajectory.dof()) +
+                        " joints; robot links handle up to " + std::to_string(kMaxJoints));
   return trajectory;
 }
 

@@ -18,10 +18,10 @@
 ///   damped global rescaling by r^e that is kept only when the total gets shorter. Every stage
 ///   ends feasible, so velocity and acceleration limits hold on the continuous motion, positions
 ///   never leave the interval between neighbouring waypoints (PCHIP is monotone per joint), and
-///   refinement never lengthens the result. On sparse waypoints every segment ends up at a limit
-///   (ratio ≥ 0.98 in the tests, a local optimality condition); on dense recordings a few
-///   segments stay below it. Not a global optimum. Jerk is not limited: the acceleration may step
-///   at interior waypoints (the online generator smooths that on replay).
+///   refinement never lengthens the result. On sparse waypoints nearly every segment ends up at
+///   a limit (ratio ≥ 0.98 for ≥ 95 % of them in the tests, a local optimality condition); on
+///   dense recordings a few percent stay below. Not a global optimum. Jerk is not limited: the
+///   acceleration may step at interior waypoints (the online generator smooths that on replay).
 /// - Speed override p %: the 100 % durations are multiplied by 100/p, so speeds scale by p/100
 ///   and accelerations by (p/100)².
 

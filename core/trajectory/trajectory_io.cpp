@@ -388,9 +388,6 @@ JournalRecovery parseJournal(const std::string& text, const std::string& origin)
     read.line = p.waypoint >= 0 ? waypoint_lines[static_cast<std::size_t>(p.waypoint)] : 1;
     read.fail(p.waypoint >= 0 ? p.field : "metadata." + p.field, p.reason);
   }
-  recovery.trajectory.metadata.source = recovery.trajectory.metadata.source.empty()
-                                            ? "recording"
-                                            : recovery.trajectory.metadata.source;
   return recovery;
 }
 

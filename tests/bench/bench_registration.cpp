@@ -163,6 +163,7 @@ int sweep(int argc, char** argv) {
   bool ours = true, paper = true, scan_head = true, quiet = false, user_only = false,
        from_truth = false, print_all = false;
   double search_extent = -1.0;
+  int first_scene = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -182,6 +183,8 @@ int sweep(int argc, char** argv) {
       scan_head = next() != "default";
     else if (a == "--quiet")
       quiet = true;
+    else if (a == "--first-scene")
+      first_scene = std::atoi(next().c_str());
     else if (a == "--user-only")
       user_only = true;
     else if (a == "--from-truth")
@@ -217,7 +220,7 @@ int sweep(int argc, char** argv) {
       "rejected but right\n\n");
   for (double size : sizes) {
     std::map<std::string, std::vector<Run>> table;  // "<method> <sweep>" → runs
-    for (int s = 0; s < scenes; ++s) {
+    for (int s = first_scene; s < first_scene + scenes; ++s) {
       const Scene scene =
           makeScene(static_cast<std::size_t>(size), 1000 + s, noise_mm / 1000.0, gap_min, gap_max);
       const Eigen::Isometry3d& truth = scene.made.T_world_base;

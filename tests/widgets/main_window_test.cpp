@@ -125,6 +125,8 @@ class MainWindowTest : public QObject {
     QVERIFY2(test::waitFor([&] { return !m_controller->linkStatus().moving; }, 3000),
              "the robot kept moving after Stop");
     QVERIFY(test::waitSettled(*m_controller));
+    QTest::qWait(400);  // the joints' own (second-order) response settles after the setpoint
+    m_controller->poll();
     const JointVector halted = m_controller->measuredJoints();
     QVERIFY2(std::abs(halted[0] - target[0]) > 20 * kDeg, "Stop came too late to matter");
     QVERIFY(halted[0] > 1 * kDeg);  // it had started

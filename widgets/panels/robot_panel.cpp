@@ -199,7 +199,7 @@ void RobotPanel::showMeasured() {
   const JointVector& q = m_controller.measuredJoints();
   for (int i = 0; i < static_cast<int>(m_rows.size()) && i < q.size(); ++i) {
     m_rows[i].measured_value = q[i] * m_rows[i].unit;
-    m_rows[i].measured->setText(QString::number(m_rows[i].measured_value, 'f', 1) +
+    m_rows[i].measured->setText(locale().toString(m_rows[i].measured_value, 'f', 1) +
                                 (m_rows[i].unit == 1000.0 ? tr(" mm") : tr("°")));
   }
   const Session* session = m_controller.session();

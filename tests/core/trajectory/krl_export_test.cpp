@@ -52,7 +52,9 @@ TEST(KrlExport, MatchesTheGoldenSplitProgram) {
   ASSERT_EQ(program.files.size(), 8u);
   EXPECT_EQ(program.files[6].name, "PICK_SPLIT_P3.src");
   EXPECT_EQ(program.modules, 4);
-  EXPECT_THAT(program.notes, ElementsAre("8 points split into 3 modules of at most 3 points"));
+  EXPECT_THAT(
+      program.notes,
+      ElementsAre("8 points: the first in PICK_SPLIT, the rest in 3 parts of at most 3 points"));
   EXPECT_THAT(checkKrlProgram(program.files), ElementsAre());
   EXPECT_THAT(program.files[0].text, HasSubstr("PICK_SPLIT_P1( )\r\nPICK_SPLIT_P2( )\r\n"));
   EXPECT_THAT(program.files[2].text,
