@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(HandGuide VERSION 0.1.0 LANGUAGES C CXX
+project(HandGuide VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Sensorless hand guidance of industrial robots")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -30,12 +30,12 @@ endif()
 # Where the bundled resources live; the CLI and tests find the KR 5 through it.
 set(HG_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
 
-# PCL at the top level: its imported targets (and VTK's, which its io component pulls in) must
-# be visible to every directory that links handguide::core. Debian's VTK expects MPI's C
-# targets (hence LANGUAGES C above).
-find_package(MPI QUIET COMPONENTS C)
+# PCL at the top level, so its imported targets are visible to every directory that links
+# handguide::core. Only the components we use, and without VTK: PCL finds it as an optional
+# dependency of surface, and Debian's VTK drags in Qt 5 and MPI, which core must never see.
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.12 REQUIRED COMPONENTS common search kdtree surface features filters
-             registration sample_consensus io)
+             registration sample_consensus)
 find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(core)

@@ -13,7 +13,7 @@ if(TARGET handguide_widgets)
   # Qt's imported targets are per directory; see widgets/CMakeLists.txt for the Qt 5 caveat.
   set(QT_NO_CREATE_VERSIONLESS_TARGETS ON)
   set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
-  find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets)
+  find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent)
   add_executable(handguide gui/main.cpp gui/gui_options.cpp)
   target_link_libraries(handguide PRIVATE handguide::widgets)
   target_compile_definitions(handguide PRIVATE HG_VERSION="${PROJECT_VERSION}")

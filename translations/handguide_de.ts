@@ -540,6 +540,17 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
     </message>
 </context>
 <context>
+    <name>hg::RegistrationJob</name>
+    <message>
+        <source>a registration is running already</source>
+        <translation>eine Registrierung läuft bereits</translation>
+    </message>
+    <message>
+        <source>registration needs a robot model and a scan</source>
+        <translation>die Registrierung braucht ein Robotermodell und einen Scan</translation>
+    </message>
+</context>
+<context>
     <name>hg::RegistrationPanel</name>
     <message>
         <source>X:</source>
@@ -590,10 +601,6 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <translation>Roboter am Startwürfel platzieren</translation>
     </message>
     <message>
-        <source>Automatic registration (ICP against the scan) is not part of this build yet: place the robot by hand or at the seed.</source>
-        <translation>Die automatische Registrierung (ICP gegen den Scan) ist in dieser Version noch nicht enthalten: Roboter von Hand oder am Startwürfel platzieren.</translation>
-    </message>
-    <message>
         <source>No scan loaded.</source>
         <translation>Kein Scan geladen.</translation>
     </message>
@@ -608,6 +615,58 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
     <message>
         <source>points</source>
         <translation>Punkte</translation>
+    </message>
+    <message>
+        <source>Registration</source>
+        <translation>Registrierung</translation>
+    </message>
+    <message>
+        <source>Register Robot to Scan</source>
+        <translation>Roboter am Scan registrieren</translation>
+    </message>
+    <message>
+        <source>Align the robot model, at its current joints, to the scan, starting from the seed pose</source>
+        <translation>Das Robotermodell in seiner aktuellen Gelenkstellung am Scan ausrichten, ausgehend von der Startpose</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>Abbrechen</translation>
+    </message>
+    <message>
+        <source>Cannot register: %1</source>
+        <translation>Registrierung nicht möglich: %1</translation>
+    </message>
+    <message>
+        <source>Registering the robot to the scan…</source>
+        <translation>Registriere den Roboter am Scan…</translation>
+    </message>
+    <message>
+        <source>Registering…</source>
+        <translation>Registriere…</translation>
+    </message>
+    <message>
+        <source>Registration cancelled.</source>
+        <translation>Registrierung abgebrochen.</translation>
+    </message>
+    <message>
+        <source>Registration failed: %1</source>
+        <translation>Registrierung fehlgeschlagen: %1</translation>
+    </message>
+    <message>
+        <source>RMS %1 mm, fitness %2, overlap %3, %4 ms — %5</source>
+        <translation>RMS %1 mm, Fitness %2, Überdeckung %3, %4 ms — %5</translation>
+    </message>
+    <message>
+        <source>accepted</source>
+        <translation>angenommen</translation>
+    </message>
+    <message>
+        <source>rejected: %1</source>
+        <translation>abgelehnt: %1</translation>
+    </message>
+    <message>
+        <source>Registration: %1</source>
+        <translation>Registrierung: %1</translation>
     </message>
 </context>
 <context>
@@ -797,8 +856,84 @@ A %5  B %6  C %7°</translation>
 <context>
     <name>hg::TrajectoriesPanel</name>
     <message>
-        <source>No trajectories. Recording, editing and replay of taught trajectories are not part of this build yet.</source>
-        <translation>Keine Bahnen. Aufzeichnen, Bearbeiten und Abspielen geteachter Bahnen sind in dieser Version noch nicht enthalten.</translation>
+        <source>Trajectories recorded or opened in this session</source>
+        <translation>In dieser Sitzung aufgezeichnete oder geöffnete Bahnen</translation>
+    </message>
+    <message>
+        <source>Record</source>
+        <translation>Aufzeichnen</translation>
+    </message>
+    <message>
+        <source>Record the robot's commanded and measured joints every 50 ms</source>
+        <translation>Soll- und Istgelenkwerte des Roboters alle 50 ms aufzeichnen</translation>
+    </message>
+    <message>
+        <source>Open…</source>
+        <translation>Öffnen…</translation>
+    </message>
+    <message>
+        <source>Save…</source>
+        <translation>Speichern…</translation>
+    </message>
+    <message>
+        <source>Replay and editing come with the trajectory editor.</source>
+        <translation>Abspielen und Bearbeiten kommen mit dem Bahneditor.</translation>
+    </message>
+    <message>
+        <source>Open Trajectory</source>
+        <translation>Bahn öffnen</translation>
+    </message>
+    <message>
+        <source>Trajectories (*.json *.journal);;All files (*)</source>
+        <translation>Bahnen (*.json *.journal);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>Save Trajectory</source>
+        <translation>Bahn speichern</translation>
+    </message>
+    <message>
+        <source>Trajectories (*.json)</source>
+        <translation>Bahnen (*.json)</translation>
+    </message>
+    <message>
+        <source>Recording needs a connected robot.</source>
+        <translation>Zum Aufzeichnen muss ein Roboter verbunden sein.</translation>
+    </message>
+    <message>
+        <source>Recording %1</source>
+        <translation>Aufzeichnung %1</translation>
+    </message>
+    <message>
+        <source>Cannot record: %1</source>
+        <translation>Aufzeichnung nicht möglich: %1</translation>
+    </message>
+    <message>
+        <source>Recording started.</source>
+        <translation>Aufzeichnung gestartet.</translation>
+    </message>
+    <message>
+        <source>Recording stopped: %1 waypoints.</source>
+        <translation>Aufzeichnung beendet: %1 Wegpunkte.</translation>
+    </message>
+    <message>
+        <source>Cannot open the trajectory: %1</source>
+        <translation>Die Bahn kann nicht geöffnet werden: %1</translation>
+    </message>
+    <message>
+        <source>Cannot save the trajectory: %1</source>
+        <translation>Die Bahn kann nicht gespeichert werden: %1</translation>
+    </message>
+    <message>
+        <source>Saved %1.</source>
+        <translation>%1 gespeichert.</translation>
+    </message>
+    <message>
+        <source>%1 — %2 waypoints, %3 s</source>
+        <translation>%1 — %2 Wegpunkte, %3 s</translation>
+    </message>
+    <message>
+        <source>Stop Recording</source>
+        <translation>Aufzeichnung beenden</translation>
     </message>
 </context>
 <context>

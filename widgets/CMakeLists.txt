@@ -4,7 +4,7 @@
 # only the Qt6:: targets and the qt6_ commands here.
 set(QT_NO_CREATE_VERSIONLESS_TARGETS ON)
 set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
-find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets)
+find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent)
 find_package(Qt6 QUIET COMPONENTS LinguistTools)
 
 file(GLOB_RECURSE HG_WIDGETS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp"
@@ -16,11 +16,11 @@ set_target_properties(handguide_widgets PROPERTIES AUTOMOC ON OUTPUT_NAME handgu
 # The Qt 6 library files go first (CMake would move Qt6::Core behind Qt 5), so every Qt symbol
 # binds to Qt 6 and --as-needed drops Qt 5 (the handguide_links_qt6_only test checks it).
 set(HG_QT6_FIRST)
-foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets)
+foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Concurrent)
   list(APPEND HG_QT6_FIRST "$<TARGET_LINKER_FILE:${qt_target}>")
 endforeach()
 target_link_libraries(handguide_widgets PUBLIC ${HG_QT6_FIRST} Qt6::OpenGLWidgets Qt6::OpenGL
-                      Qt6::Widgets handguide::core)
+                      Qt6::Widgets Qt6::Concurrent handguide::core)
 target_link_options(handguide_widgets INTERFACE "LINKER:--as-needed")
 # The RSI link is used once its implementation is part of handguide::core.
 if(EXISTS "${PROJECT_SOURCE_DIR}/core/link/rsi_link.cpp")
@@ -77,6 +77,7 @@ if(HG_BUILD_TESTS)
   endfunction()
   hg_widget_test(gui_options_test SOURCES "${PROJECT_SOURCE_DIR}/app/gui/gui_options.cpp")
   hg_widget_test(viewport_math_test)
+  hg_widget_test(panels_test)
   hg_widget_test(main_window_test DISPLAY)
   hg_widget_test(viewport_test DISPLAY)
 endif()

@@ -130,7 +130,7 @@ void MainWindow::createDocks() {
   QDockWidget* guidance = dock(m_guidance, tr("Guidance"), "dock_guidance", Qt::LeftDockWidgetArea);
   QDockWidget* registration = dock(new RegistrationPanel(m_controller, this), tr("Registration"),
                                    "dock_registration", Qt::RightDockWidgetArea);
-  QDockWidget* trajectories = dock(new TrajectoriesPanel(this), tr("Trajectories"),
+  QDockWidget* trajectories = dock(new TrajectoriesPanel(m_controller, this), tr("Trajectories"),
                                    "dock_trajectories", Qt::RightDockWidgetArea);
   QDockWidget* connections =
       dock(m_connections, tr("Connections"), "dock_connections", Qt::RightDockWidgetArea);

@@ -14,6 +14,8 @@
 #include "core/common/error.hpp"
 #include "core/guidance/hand_track.hpp"
 #include "core/session/session.hpp"
+#include "core/trajectory/recorder.hpp"
+#include "core/trajectory/trajectory_io.hpp"
 
 namespace hg::cli {
 namespace {
@@ -22,6 +24,38 @@ using Clock = std::chrono::steady_clock;
 
 Clock::time_point after(Clock::time_point start, double seconds) {
   return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
+
+/// Sleeps until `deadline`; meanwhile feeds the recorder (when recording) every 10 ms.
+void waitRecording(Session& session, TrajectoryRecorder* recorder, Clock::time_point deadline) {
+  if (!recorder) {
+    std::this_thread::sleep_until(deadline);
+    return;
+  }
+  RobotState state;
+  while (Clock::now() < deadline) {
+    if (session.link()->latestState(state) && state.valid) recorder->addState(state);
+    std::this_thread::sleep_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(10)));
+  }
+}
+
+RecorderSettings recorderSettings(const Arguments& args, const std::string& file) {
+  RecorderSettings settings;
+  settings.name = std::filesystem::path(file).stem().string();
+  settings.autosave_file = file + ".autosave.jsonl";
+  const std::string mode = args.value("record-mode").value_or("time");
+  if (mode == "time") settings.mode = RecordingMode::Time;
+  else if (mode == "joint") settings.mode = RecordingMode::JointDistance;
+  else if (mode == "tcp") settings.mode = RecordingMode::TcpDistance;
+  else throw UsageError("--record-mode must be time, joint or tcp, got '" + mode + "'");
+  if (const auto step = args.number("record-step")) {
+    if (settings.mode == RecordingMode::Time) settings.period_s = *step;
+    if (settings.mode == RecordingMode::JointDistance) settings.joint_step_rad = *step;
+    if (settings.mode == RecordingMode::TcpDistance) settings.tcp_step_m = *step;
+  }
+  if (const std::string problem = validateRecorderSettings(settings); !problem.empty())
+    throw UsageError("--record: " + problem);
+  return settings;
 }
 
 bool settled(Session& session) {
@@ -46,7 +80,7 @@ const char* stateName(LinkState state) {
 int serve(const std::vector<std::string>& argv) {
   auto options = robotOptions();
   options.merge(guidanceOptions());
-  options.insert({"robot", "joints", "track", "headset", "tcp-cap", "wait-s", "duration", "hand-timeout"});
+  options.insert({"record", "record-mode", "record-step", "robot", "joints", "track", "headset", "tcp-cap", "wait-s", "duration", "hand-timeout"});
   const Arguments args(argv, options, {});
   if (args.has("headset"))
     throw UsageError("--headset: the headset link is not part of this version yet");
@@ -94,12 +128,17 @@ int serve(const std::vector<std::string>& argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   session.syncGuidanceToRobot();
+  std::unique_ptr<TrajectoryRecorder> recorder;
+  const auto record_file = args.value("record");
+  if (record_file)
+    recorder = std::make_unique<TrajectoryRecorder>(session.kinematics(),
+                                                    recorderSettings(args, *record_file));
 
   std::uint64_t input_losses = 0, releases = 0;
   const auto start = Clock::now();
   const double t0 = track.empty() ? 0.0 : track.front().time_s;
   for (std::size_t i = 0; i < track.size(); ++i) {
-    std::this_thread::sleep_until(after(start, track[i].time_s - t0));
+    waitRecording(session, recorder.get(), after(start, track[i].time_s - t0));
     const bool was_held = i > 0 && track[i - 1].hold;
     if (was_held && track[i].hold && track[i].time_s - track[i - 1].time_s > hand_timeout) {
       session.inputLost();  // tracking gap: smooth stop, the hold restarts from the robot
@@ -113,13 +152,22 @@ int serve(const std::vector<std::string>& argv) {
   }
   // Without a track: hold the robot for --duration seconds (a headless server).
   if (track.empty())
-    std::this_thread::sleep_until(after(Clock::now(), args.number("duration").value_or(0.0)));
+    waitRecording(session, recorder.get(),
+                  after(Clock::now(), args.number("duration").value_or(0.0)));
   // Settle on the last target (or the stop), then report.
   const auto settle_deadline = Clock::now() + std::chrono::seconds(30);
   while (!settled(session) && Clock::now() < settle_deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    waitRecording(session, recorder.get(), Clock::now() + std::chrono::milliseconds(10));
 
   session.link()->latestState(state);
+  nlohmann::json recording = nullptr;
+  if (recorder) {
+    recorder->addState(state);
+    const Trajectory taught = recorder->finish();
+    saveTrajectory(taught, *record_file);
+    std::filesystem::remove(*record_file + ".autosave.jsonl");
+    recording = {{"file", *record_file}, {"waypoints", taught.size()}};
+  }
   const LinkStatus status = session.link()->status();
   const LinkStatistics stats = session.link()->statistics();
   printJson({{"final_joints", array(state.position)},
@@ -129,6 +177,7 @@ int serve(const std::vector<std::string>& argv) {
              {"peak_joint_acceleration_rad_s2", stats.peak_acceleration_rad_s2},
              {"peak_tcp_speed_mps", stats.peak_tcp_speed_mps},
              {"frames", track.size()},
+             {"recording", recording},
              {"releases", releases},
              {"input_losses", input_losses},
              {"rejected_frames", session.guidance().rejectedFrames()},
@@ -166,7 +215,13 @@ const CommandRegistrar registrar({{"serve", "run the whole pipeline headless (tr
                                    "  --tcp-cap M_S        TCP speed cap, m/s (default 0.25; 0: off)\n"
                                    "  --hand-timeout S     tracking gap that stops the robot (default 0.25)\n"
                                    "  --wait-s S           how long to wait for the robot's first state (30)\n"
-                                   "  --duration S         without --track: hold for S seconds\n" +
+                                   "  --duration S         without --track: hold for S seconds\n"
+                                   "  --record FILE        record the taught trajectory (commanded "
+                                   "and measured joints;\n"
+                                   "                       autosaved to FILE.autosave.jsonl while "
+                                   "running)\n"
+                                   "  --record-mode M      time (default), joint or tcp\n"
+                                   "  --record-step X      period s / joint step rad / TCP step m\n" +
                                        guidanceOptionsHelp() + robotOptionsHelp(),
                                    serve, 40}});
 

@@ -35,7 +35,7 @@ void printOverview(std::ostream& out) {
   out << "usage: handguide-cli COMMAND [args] (--help on any command)\n\ncommands:\n";
   for (const auto& command : commands()) {
     out << "  " << command.name;
-    for (std::size_t i = command.name.size(); i < 20; ++i) out << ' ';
+    for (std::size_t i = command.name.size(); i < 22; ++i) out << ' ';
     out << command.summary << '\n';
   }
 }

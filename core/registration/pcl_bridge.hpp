@@ -26,8 +26,8 @@ MlsResult mlsSmooth(const PointCloud& cloud, const MlsSettings& settings,
                     ProgressSink* progress = nullptr);
 
 struct PclIcpSettings {
-  double max_correspondence_m = 0.1;     ///< setMaxCorrespondenceDistance
-  int max_iterations = 100;              ///< setMaximumIterations
+  double max_correspondence_m = 0.03;    ///< setMaxCorrespondenceDistance
+  int max_iterations = 200;              ///< setMaximumIterations
   double transformation_epsilon = 1e-8;  ///< setTransformationEpsilon (squared translation, m²)
   double fitness_epsilon = 1e-8;         ///< setEuclideanFitnessEpsilon (relative MSE change)
 };

@@ -491,6 +491,12 @@ QualityGate qualityGate(const RegistrationResult& result, const RegistrationSett
     std::snprintf(text, sizeof text, "RMS %.1f mm exceeds %.1f mm", result.rms_mm,
                   settings.max_rms_mm);
     gate.reason = text;
+  } else if (!(result.explained >= settings.min_explained)) {
+    gate.failed = "explained";
+    std::snprintf(text, sizeof text,
+                  "only %.0f%% of the scan near the robot lies on it (need %.0f%%): misaligned",
+                  100.0 * result.explained, 100.0 * settings.min_explained);
+    gate.reason = text;
   } else if (std::isfinite(result.ambiguity) && result.ambiguity > settings.max_ambiguity) {
     gate.failed = "ambiguity";
     std::snprintf(text, sizeof text, "ambiguous: another pose fits %.0f%% as well (limit %.0f%%)",
@@ -567,10 +573,18 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       SurfaceSamplingSettings sampling;
       sampling.samples = 100000;
       sampling.seed = settings.seed;
-      const PointCloud model_cloud = voxelDownsample(
-          sampleSurface(posedRobotMesh(robot, kinematics, q, settings.geometry), sampling), 0.01);
+      auto ptune = [](const char* name, double fallback) {  // TUNING (temporary)
+        const char* v = std::getenv(name);
+        return v ? std::atof(v) : fallback;
+      };
+      PointCloud model_cloud = voxelDownsample(
+          sampleSurface(posedRobotMesh(robot, kinematics, q, settings.geometry), sampling), ptune("HG_P_LEAF", 0.01));
+      if (ptune("HG_P_VIS", 0) > 0) model_cloud = voxelDownsample(select(model.samples, visibleFrom(model, guess.inverse() * head_world)), ptune("HG_P_LEAF", 0.01));
       stages.lap("model cloud");
-      const PclIcpResult icp = pclIcp(model_cloud, smoothed, guess, {}, progress);
+      PclIcpSettings pcl_settings;
+      pcl_settings.max_correspondence_m = ptune("HG_P_MAXD", pcl_settings.max_correspondence_m);
+      pcl_settings.max_iterations = static_cast<int>(ptune("HG_P_ITER", pcl_settings.max_iterations));
+      const PclIcpResult icp = pclIcp(model_cloud, smoothed, guess, pcl_settings, progress);
       if (icp.cancelled) throw Cancelled{};
       stages.lap("icp");
       result.T_world_base = icp.T_target_source;
@@ -745,7 +759,7 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       // Polish: the fine objective has shallow local minima a degree or so apart on sparse scans;
       // restart the fine ICP from small yaw turns about the robot's centre and keep the best
       // supported pose.
-      if (tune("HG_POLISH", 1) > 0) {
+      if (tune("HG_POLISH", 0) > 0) {
         const double steps[] = {-3.0, -1.5, 1.5, 3.0};
         Candidate& winner = finalists[chosen];
         const Eigen::Vector3d pivot = winner.T * model.centre;
@@ -790,6 +804,22 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
     result.rms_mm = 1000.0 * surfaceRms(sceneNear(cropped, model, result.T_world_base, 0.05),
                                         visible, visible_tree, result.T_world_base, 0.025);
     if (!paper) result.model_points = visible.size();
+    {
+      // Explained: of the scan points within 6 cm of the posed robot, the share within 2 cm of
+      // its surface.
+      const Eigen::Matrix3f Rt = result.T_world_base.linear().cast<float>().transpose();
+      const Eigen::Vector3f t = result.T_world_base.translation().cast<float>();
+      std::size_t near = 0, good = 0;
+      for (const auto& q : sceneNear(cropped, model, result.T_world_base, 0.06)) {
+        const Eigen::Vector3f local = Rt * (q - t);
+        const KdTree::Neighbor nb = model_tree.nearest(local, 0.06f * 0.06f);
+        if (nb.index < 0) continue;
+        ++near;
+        const float r = model.samples.normals[nb.index].dot(local - model.samples.points[nb.index]);
+        good += nb.distance2 < 0.03f * 0.03f && std::abs(r) < 0.02f;
+      }
+      result.explained = near ? static_cast<double>(good) / static_cast<double>(near) : 0.0;
+    }
     stages.lap("evaluate");
   } catch (const Cancelled&) {
     result.status = RegistrationStatus::Cancelled;

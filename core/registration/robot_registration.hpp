@@ -63,9 +63,10 @@ struct RegistrationSettings {
   double trim_fraction = 0.1;
 
   // Quality gate.
-  double min_fitness = 0.5;     ///< inlier share of the visible model points
-  double max_rms_mm = 15.0;     ///< closest-point RMS over the inliers
-  double max_ambiguity = 0.85;  ///< runner-up fitness / best fitness (ours only)
+  double min_fitness = 0.3;     ///< inlier share of the visible model points
+  double max_rms_mm = 12.0;     ///< closest-point RMS over the inliers
+  double max_ambiguity = 0.85;  ///< runner-up support / best support (ours only)
+  double min_explained = 0.88;  ///< share of the scan near the posed robot that lies on it
 };
 
 /// Wall time of one stage.
@@ -77,7 +78,7 @@ struct StageTime {
 /// The accept/reject verdict on a result, and which threshold failed first.
 struct QualityGate {
   bool accepted = false;
-  std::string failed;  ///< "", "fitness", "rms", "ambiguity" or "status"
+  std::string failed;  ///< "", "status", "fitness", "rms", "explained" or "ambiguity"
   std::string reason;  ///< one line for the user
 };
 
@@ -99,6 +100,8 @@ struct RegistrationResult {
                            ///< 25 mm of the visible model, distance to its surface
   double fitness = 0.0;    ///< inlier share of the (visible) model points
   double overlap = 0.0;    ///< share of the whole robot surface covered by the scan
+  double explained = 0.0;  ///< of the scan points within 6 cm of the posed robot, the share
+                           ///< within 2 cm of its surface
   double ambiguity = 0.0;  ///< runner-up fitness / best fitness (distinct poses); NaN for paper
   double inlier_distance_m = 0.0;
   int iterations = 0;  ///< ICP iterations of the chosen hypothesis

@@ -164,6 +164,7 @@ int sweep(int argc, char** argv) {
        from_truth = false, print_all = false;
   double search_extent = -1.0;
   int first_scene = 0;
+  double mls_radius = -1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -183,6 +184,8 @@ int sweep(int argc, char** argv) {
       scan_head = next() != "default";
     else if (a == "--quiet")
       quiet = true;
+    else if (a == "--mls-radius")
+      mls_radius = std::atof(next().c_str());
     else if (a == "--first-scene")
       first_scene = std::atoi(next().c_str());
     else if (a == "--user-only")
@@ -270,6 +273,7 @@ int sweep(int argc, char** argv) {
           settings.seed = 1;
           if (scan_head) settings.head_world = scene.made.viewpoints.front();
           if (search_extent >= 0.0) settings.search_extent_m = search_extent;
+          settings.mls_radius_m = mls_radius;
           if (from_truth) settings.yaw_step_deg = 360.0;
           const hg::RegistrationResult result =
               hg::registerRobot(scene.scan, robot.model, robot.kinematics, q, seed.T, settings);
@@ -290,10 +294,10 @@ int sweep(int argc, char** argv) {
                                       (result.T_world_base.translation() - truth.translation());
             std::printf(
                 "  [%s scene %d %s] err %.2f mm %.3f deg (base x %.1f y %.1f z %.1f mm), fitness "
-                "%.2f rms %.1f amb %.2f floor %d %.0f ms\n",
+                "%.2f rms %.1f amb %.2f floor %d %.0f ms expl %.3f cov %.2f\n",
                 name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, 1000 * d.x(),
                 1000 * d.y(), 1000 * d.z(), result.fitness, result.rms_mm, result.ambiguity,
-                result.floor_found, result.total_ms);
+                result.floor_found, result.total_ms, result.explained, result.overlap);
           } else if (!quiet && (!run.error.success() || !run.accepted) &&
                      method == RegistrationMethod::Ours)
             std::printf(

@@ -187,8 +187,13 @@ class ViewportTest : public QObject {
     QVERIFY2(test::maxAbsDiff(q, q0) > 0.01, "the drag did not move the robot");
     for (int j = 3; j < 6; ++j) QCOMPARE(q[j], q0[j]);  // the wrist is outboard of link 3
     // The simulated robot follows the commanded joints.
-    QVERIFY(test::waitSettled(*m_controller));
-    QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), q) < 1e-3);
+    QVERIFY2(test::waitFor(
+                 [&] {
+                   m_controller->poll();
+                   return test::maxAbsDiff(m_controller->measuredJoints(), q) < 1e-3;
+                 },
+                 8000),
+             "the simulated robot did not arrive at the commanded joints");
     QVERIFY(m_controller->home());
     QVERIFY(test::waitSettled(*m_controller, 15000));
   }
@@ -256,8 +261,13 @@ class ViewportTest : public QObject {
     const double t_robot_only = measure({false, false, false, false, false, true});
     const double t_scan = measure({false, true, false, false, false, false});
     const double t_zones = measure({false, false, true, false, false, false});
-    qInfo("  parts: grid %.2f, robot %.2f, scan %.2f, zones %.2f ms", t_grid, t_robot_only, t_scan,
-          t_zones);
+    const double t_seed = measure({false, false, false, true, false, false});
+    const double t_no_scan = measure({true, false, true, true, true, true});
+    const double t_no_zones = measure({true, true, false, true, true, true});
+    qInfo(
+        "  parts: grid %.2f, robot %.2f, scan %.2f, zones %.2f, seed %.2f ms; full without scan "
+        "%.2f, without zones %.2f ms",
+        t_grid, t_robot_only, t_scan, t_zones, t_seed, t_no_scan, t_no_zones);
     m_view->setMeasureFrames(false);
     m_view->setDisplay(ViewportDisplay{});
     qInfo("frame time at %dx%d, %s, %s%s:", m_view->width(), m_view->height(),

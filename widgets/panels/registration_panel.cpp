@@ -3,12 +3,16 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGroupBox>
+#include <QHBoxLayout>
 #include <QLabel>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSignalBlocker>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "widgets/registration_job.hpp"
 #include "widgets/session_controller.hpp"
 
 namespace hg {
@@ -63,14 +67,35 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   place_form->addRow(to_seed);
   layout->addWidget(place_box);
 
-  auto* status = new QLabel(tr("Automatic registration (ICP against the scan) is not part of "
-                               "this build yet: place the robot by hand or at the seed."),
-                            this);
-  status->setWordWrap(true);
-  m_scan = new QLabel(this);
+  auto* run_box = new QGroupBox(tr("Registration"), this);
+  auto* run = new QVBoxLayout(run_box);
+  m_register = new QPushButton(tr("Register Robot to Scan"), run_box);
+  m_register->setToolTip(
+      tr("Align the robot model, at its current joints, to the scan, starting "
+         "from the seed pose"));
+  m_cancel = new QPushButton(tr("Cancel"), run_box);
+  m_progress = new QProgressBar(run_box);
+  m_progress->setRange(0, 100);
+  m_result = new QLabel(run_box);
+  m_result->setWordWrap(true);
+  m_result->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  m_scan = new QLabel(run_box);
   m_scan->setWordWrap(true);
-  layout->addWidget(status);
-  layout->addWidget(m_scan);
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(m_register, 1);
+  buttons->addWidget(m_cancel);
+  run->addWidget(m_scan);
+  run->addLayout(buttons);
+  run->addWidget(m_progress);
+  run->addWidget(m_result);
+  layout->addWidget(run_box);
+  m_job = new RegistrationJob(this);
+  m_poll = new QTimer(this);
+  m_poll->setInterval(100);
+  connect(m_poll, &QTimer::timeout, this, &RegistrationPanel::showProgress);
+  connect(m_register, &QPushButton::clicked, this, [this] { startRegistration(); });
+  connect(m_cancel, &QPushButton::clicked, m_job, &RegistrationJob::cancel);
+  connect(m_job, &RegistrationJob::finished, this, &RegistrationPanel::registrationFinished);
   layout->addStretch(1);
 
   for (QDoubleSpinBox* box : m_seed)
@@ -116,6 +141,60 @@ void RegistrationPanel::showScan() {
                                      .arg(QString::fromStdString(scan.file.filename().string()))
                                      .arg(scan.points.size())
                                      .arg(scan.isMesh() ? tr("vertices") : tr("points")));
+}
+
+bool RegistrationPanel::startRegistration() {
+  std::string error;
+  if (!m_job->start(m_controller, error)) {
+    m_result->setText(tr("Cannot register: %1").arg(QString::fromStdString(error)));
+    return false;
+  }
+  m_controller.log(SessionController::Info, tr("Registering the robot to the scan…"));
+  m_result->setText(tr("Registering…"));
+  m_poll->start();
+  showScan();
+  return true;
+}
+
+QString RegistrationPanel::resultText() const { return m_result->text(); }
+
+void RegistrationPanel::showProgress() {
+  const bool running = m_job->running();
+  m_progress->setVisible(running);
+  m_cancel->setVisible(running);
+  if (running) {
+    m_progress->setValue(static_cast<int>(m_job->progress() * 100));
+    m_progress->setFormat(m_job->stage() + " %p%");
+  }
+}
+
+void RegistrationPanel::registrationFinished(const RegistrationJobResult& result) {
+  m_poll->stop();
+  const RegistrationResult& r = result.registration;
+  QString text;
+  if (r.status == RegistrationStatus::Cancelled) {
+    text = tr("Registration cancelled.");
+  } else if (r.status == RegistrationStatus::InvalidInput) {
+    text = tr("Registration failed: %1").arg(QString::fromStdString(r.message));
+  } else {
+    text =
+        tr("RMS %1 mm, fitness %2, overlap %3, %4 ms — %5")
+            .arg(r.rms_mm, 0, 'f', 1)
+            .arg(r.fitness, 0, 'f', 2)
+            .arg(r.overlap, 0, 'f', 2)
+            .arg(r.total_ms, 0, 'f', 0)
+            .arg(r.gate.accepted ? tr("accepted")
+                                 : tr("rejected: %1").arg(QString::fromStdString(r.gate.reason)));
+  }
+  m_result->setText(text);
+  const bool accepted = r.status == RegistrationStatus::Ok && r.gate.accepted;
+  m_controller.log(accepted ? SessionController::Info : SessionController::Warning,
+                   tr("Registration: %1").arg(text));
+  if (accepted) {
+    m_controller.setT_world_base(r.T_world_base);
+    if (!result.colors.empty()) m_controller.setScanColors(result.colors);
+  }
+  showScan();
 }
 
 void RegistrationPanel::applySeed() {

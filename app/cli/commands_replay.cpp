@@ -1,0 +1,131 @@
+// handguide-cli trajectory replay: play a trajectory on the simulated robot or over RSI, through
+// the link's motion generator, after a slow approach to the first waypoint.
+#include <chrono>
+#include <iostream>
+#include <thread>
+
+#include "app/cli/command.hpp"
+#include "app/cli/json_output.hpp"
+#include "app/cli/link_options.hpp"
+#include "app/cli/robot_loading.hpp"
+#include "core/trajectory/replay.hpp"
+#include "core/trajectory/trajectory_io.hpp"
+
+namespace hg::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+/// Asks on the terminal whether to go on from the first waypoint.
+bool confirmOnTerminal() {
+  std::cerr << "handguide-cli trajectory replay: the robot is at the first waypoint. Play the "
+               "trajectory? [y/N] "
+            << std::flush;
+  std::string answer;
+  if (!std::getline(std::cin, answer)) return false;
+  return answer == "y" || answer == "Y" || answer == "yes";
+}
+
+int replay(const std::vector<std::string>& argv) {
+  auto options = robotOptions();
+  options.insert({"model", "robot", "speed", "approach-speed", "tcp-cap", "timeout-s"});
+  const Arguments args(argv, options, {"yes"});
+  const std::string file = args.positional(0, "FILE (the trajectory to replay)");
+  ModelLoadSettings model_settings = modelLoadSettings(args, false);
+  const RobotModel model =
+      loadRobotModel(args.value("model").value_or(bundledKr5().string()), model_settings);
+  const Chain chain = findChain(model, args.value("base").value_or(""), args.value("tip").value_or(""));
+  const KinematicModel kinematics = KinematicModel::build(model, chain);
+  const Trajectory trajectory = loadTrajectory(file);
+
+  ReplaySettings settings;
+  settings.speed_override = args.number("speed").value_or(100.0) / 100.0;
+  settings.approach_velocity_scale = args.number("approach-speed").value_or(20.0) / 100.0;
+  if (const std::string problem = validateReplaySettings(settings); !problem.empty())
+    throw UsageError(problem);
+  MotionSettings motion;
+  motion.tcp_speed_cap_mps = args.number("tcp-cap").value_or(0.25);
+  const std::string robot_spec = args.value("robot").value_or("sim");
+  JointVector sim_start;
+  if (robot_spec == "sim" && !trajectory.waypoints.empty())
+    sim_start = kinematics.clampToLimits(Eigen::VectorXd::Zero(kinematics.dof()));
+  auto link = makeRobotLink(robot_spec, kinematics, motion, sim_start);
+  std::string error;
+  if (!link->connect(error)) throw UsageError("--robot: " + error);
+  link->setTcpSpeedCap(motion.tcp_speed_cap_mps);
+  const double timeout_s = args.number("timeout-s").value_or(600.0);
+  const auto start = Clock::now();
+  while (link->status().state != LinkState::Connected) {  // RSI: wait for the controller
+    if (seconds(start) > 30.0) throw UsageError("--robot: no state from the robot within 30 s");
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+
+  TrajectoryReplay player(*link, trajectory, settings);
+  if (!player.start(seconds(start))) throw UsageError("replay: " + player.message());
+  double approach_s = 0, play_s = 0;
+  while (true) {
+    const ReplayState state = player.update(seconds(start));
+    if (state == ReplayState::AwaitingConfirmation) {
+      approach_s = seconds(start);
+      if (!(args.flag("yes") || confirmOnTerminal())) {
+        player.stop();
+        std::cerr << "handguide-cli trajectory replay: not confirmed; the robot stays at the first "
+                     "waypoint\n";
+        link->disconnect();
+        return 5;
+      }
+      player.confirmStart();
+    }
+    if (state == ReplayState::Finished || state == ReplayState::Fault) break;
+    if (seconds(start) > timeout_s) {
+      player.stop();
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(4));
+  }
+  play_s = seconds(start) - approach_s;
+  // Let the generator settle on the last waypoint before reporting.
+  RobotState robot;
+  for (int i = 0; i < 2000; ++i) {
+    if (!link->status().moving && link->latestState(robot) &&
+        (robot.position - robot.commanded).cwiseAbs().maxCoeff() < 1e-6)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  link->latestState(robot);
+  const LinkStatistics stats = link->statistics();
+  const bool finished = player.state() == ReplayState::Finished;
+  printJson({{"finished", finished},
+             {"state_message", player.message()},
+             {"waypoints", trajectory.waypoints.size()},
+             {"approach_s", approach_s},
+             {"play_s", play_s},
+             {"planned_s", trajectory.waypoints.empty() ? 0.0
+                                                        : trajectory.waypoints.back().t_s -
+                                                              trajectory.waypoints.front().t_s},
+             {"final_joints", array(robot.position)},
+             {"last_waypoint", array(trajectory.waypoints.back().q)},
+             {"peak_joint_speed_rad_s", stats.peak_velocity_rad_s},
+             {"peak_joint_acceleration_rad_s2", stats.peak_acceleration_rad_s2},
+             {"peak_tcp_speed_mps", stats.peak_tcp_speed_mps}});
+  link->disconnect();
+  return finished ? 0 : 1;
+}
+
+const CommandRegistrar registrar(
+    {{"trajectory replay", "play a trajectory on the simulated robot or over RSI",
+      "usage: handguide-cli trajectory replay FILE [--robot sim|rsi:HOST:PORT] [--speed PERCENT]\n"
+      "                                    [--yes] [--model M] [options]\n\n"
+      "Moves slowly (a PTP, --approach-speed percent of the limits, default 20) to the first\n"
+      "waypoint, asks before it goes on (--yes answers for you), then plays FILE through the\n"
+      "link's motion generator at --speed percent (default 100) within every joint limit and\n"
+      "the TCP cap (--tcp-cap m/s, default 0.25). Prints a JSON summary; exit 5 when not\n"
+      "confirmed.\n\nOptions:\n" + robotOptionsHelp(),
+      replay, 50}});
+
+}  // namespace
+}  // namespace hg::cli
