@@ -160,6 +160,7 @@ class ViewportTest : public QObject {
     }
     // The held link is drawn yellow while held.
     const QImage held = m_view->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    held.save("/tmp/held.png");
     QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, path.back());
     QCOMPARE(m_view->teleop().heldFrame(), -1);
     QVERIFY2(countPixels(held, test::isYellow) > 200, "the held link is not highlighted");
@@ -212,6 +213,8 @@ class ViewportTest : public QObject {
     QTest::mouseMove(m_view.get(), end);
     QTest::qWait(500);  // hold-to-run: the drag keeps converging while the button is down
     const Eigen::Isometry3d target = m_view->teleop().eeTarget();
+    { ViewportDisplay d = m_view->display(); d.zones = true; m_view->setDisplay(d);
+      m_view->grabFramebuffer().save("/tmp/ee_drag.png"); d.zones = false; m_view->setDisplay(d); }
     QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, end);
     const Eigen::Isometry3d after = session.guidance().kinematics().T_base_link[tip];
     const Eigen::Vector3d moved = after.translation() - before.translation();
