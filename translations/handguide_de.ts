@@ -601,10 +601,6 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <translation>Roboter am Startwürfel platzieren</translation>
     </message>
     <message>
-        <source>No scan loaded.</source>
-        <translation>Kein Scan geladen.</translation>
-    </message>
-    <message>
         <source>Scan: %1 — %2 %3</source>
         <translation>Scan: %1 — %2 %3</translation>
     </message>
@@ -667,6 +663,10 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
     <message>
         <source>Registration: %1</source>
         <translation>Registrierung: %1</translation>
+    </message>
+    <message>
+        <source>No scan loaded: open one to register the robot to it.</source>
+        <translation>Kein Scan geladen: einen öffnen, um den Roboter daran zu registrieren.</translation>
     </message>
 </context>
 <context>

@@ -1,7 +1,7 @@
 # handguide::widgets — the Qt widgets of the desktop app: 3D viewport, panels, main window.
 # Links handguide::core (never the other way); no PCL, OpenCV or VTK headers here.
-# PCL's VTK has already found Qt 5 (with its versionless Qt:: targets and qt_ commands): use
-# only the Qt6:: targets and the qt6_ commands here.
+# Only the Qt6:: targets and the qt6_ commands: a Qt 5 found elsewhere in the tree (it came with
+# PCL's VTK once) defines the versionless Qt:: targets and qt_ commands too.
 set(QT_NO_CREATE_VERSIONLESS_TARGETS ON)
 set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
 find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent)
@@ -12,9 +12,10 @@ file(GLOB_RECURSE HG_WIDGETS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_D
 add_library(handguide_widgets STATIC ${HG_WIDGETS_SOURCES})
 add_library(handguide::widgets ALIAS handguide_widgets)
 set_target_properties(handguide_widgets PROPERTIES AUTOMOC ON OUTPUT_NAME handguide-widgets)
-# handguide::core links PCL privately, and PCL's VTK puts VTK's Qt 5 support on the link line.
-# The Qt 6 library files go first (CMake would move Qt6::Core behind Qt 5), so every Qt symbol
-# binds to Qt 6 and --as-needed drops Qt 5 (the handguide_links_qt6_only test checks it).
+# Should PCL's VTK ever put Qt 5 on the link line again (it did before the top level disabled
+# VTK), CMake would move Qt6::Core behind it and Qt symbols could bind to Qt 5. So the Qt 6
+# library files go first and --as-needed drops anything unused; the handguide_links_qt6_only
+# test checks the result.
 set(HG_QT6_FIRST)
 foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Concurrent)
   list(APPEND HG_QT6_FIRST "$<TARGET_LINKER_FILE:${qt_target}>")

@@ -78,6 +78,7 @@ bool SessionController::loadModel(const std::filesystem::path& file,
   const bool was_simulated = m_session && m_session->hasLink() && m_simulated;
   const Eigen::Isometry3d T_world_base =
       m_session ? m_session->T_world_base() : Eigen::Isometry3d::Identity();
+  emit aboutToChangeModel();
   m_session = std::move(session);  // the old session detaches its link first
   m_session->setT_world_base(T_world_base);
   m_model_file = file;

@@ -129,6 +129,8 @@ class SessionController : public QObject {
   void poll();
 
  signals:
+  /// The session is about to be replaced: drop references into its model now.
+  void aboutToChangeModel();
   void modelChanged();
   void stateUpdated();
   void targetsChanged();

@@ -1,7 +1,6 @@
 #include "core/registration/kd_tree.hpp"
 
 #include <algorithm>
-#include <numeric>
 
 namespace hg {
 namespace {
@@ -27,41 +26,45 @@ struct KnnHeap {
 }  // namespace
 
 KdTree::KdTree(const std::vector<Eigen::Vector3f>& points, int leaf_size)
-    : m_points(points), m_leaf_size(std::max(1, leaf_size)) {
-  m_index.resize(points.size());
-  std::iota(m_index.begin(), m_index.end(), 0);
+    : m_leaf_size(std::max(1, leaf_size)) {
   if (points.empty()) return;
+  // Build on (point, index) records so that partitioning moves contiguous memory.
+  std::vector<Record> records(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) records[i] = {points[i], static_cast<int>(i)};
   m_nodes.reserve(2 * points.size() / static_cast<std::size_t>(m_leaf_size) + 2);
-  buildNode(0, static_cast<int>(points.size()), 0);
-  std::vector<Eigen::Vector3f> ordered(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) ordered[i] = points[m_index[i]];
-  m_points.swap(ordered);
+  buildNode(records, 0, static_cast<int>(points.size()), 0);
+  m_points.resize(points.size());
+  m_index.resize(points.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    m_points[i] = records[i].p;
+    m_index[i] = records[i].index;
+  }
 }
 
-int KdTree::buildNode(int begin, int end, int depth) {
+int KdTree::buildNode(std::vector<Record>& records, int begin, int end, int depth) {
   const int id = static_cast<int>(m_nodes.size());
   m_nodes.emplace_back();
   if (end - begin <= m_leaf_size || depth > 60) {
     m_nodes[id] = {0.0f, -1, begin, end};
     return id;
   }
-  Eigen::Vector3f lo = m_points[m_index[begin]], hi = lo;
+  Eigen::Vector3f lo = records[begin].p, hi = lo;
   for (int i = begin + 1; i < end; ++i) {
-    lo = lo.cwiseMin(m_points[m_index[i]]);
-    hi = hi.cwiseMax(m_points[m_index[i]]);
+    lo = lo.cwiseMin(records[i].p);
+    hi = hi.cwiseMax(records[i].p);
   }
   int dim = 0;
   (hi - lo).maxCoeff(&dim);
-  if (hi[dim] - lo[dim] <= 0.0f) {  // all points coincide: one leaf
+  if (!(hi[dim] - lo[dim] > 0.0f)) {  // all points coincide (or are not finite): one leaf
     m_nodes[id] = {0.0f, -1, begin, end};
     return id;
   }
   const int mid = begin + (end - begin) / 2;
-  std::nth_element(m_index.begin() + begin, m_index.begin() + mid, m_index.begin() + end,
-                   [&](int x, int y) { return m_points[x][dim] < m_points[y][dim]; });
-  const float split = m_points[m_index[mid]][dim];
-  buildNode(begin, mid, depth + 1);
-  const int right = buildNode(mid, end, depth + 1);
+  std::nth_element(records.begin() + begin, records.begin() + mid, records.begin() + end,
+                   [dim](const Record& x, const Record& y) { return x.p[dim] < y.p[dim]; });
+  const float split = records[mid].p[dim];
+  buildNode(records, begin, mid, depth + 1);
+  const int right = buildNode(records, mid, end, depth + 1);
   m_nodes[id] = {split, dim, right, 0};
   return id;
 }

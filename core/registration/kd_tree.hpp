@@ -40,7 +40,11 @@ class KdTree {
     std::int32_t b = 0;     ///< leaf: one past the last point
   };
 
-  int buildNode(int begin, int end, int depth);
+  struct Record {
+    Eigen::Vector3f p;
+    int index;
+  };
+  int buildNode(std::vector<Record>& records, int begin, int end, int depth);
 
   std::vector<Node> m_nodes;
   std::vector<Eigen::Vector3f> m_points;  ///< in tree order

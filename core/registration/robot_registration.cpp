@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 
@@ -18,6 +18,11 @@ namespace hg {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double tuneEnv(const char* name, double fallback) {  // TUNING (temporary)
+  const char* v = std::getenv(name);
+  return v ? std::atof(v) : fallback;
+}
 
 /// Unwinds registerRobot() when the progress sink asks to stop.
 struct Cancelled {};
@@ -56,6 +61,7 @@ struct Model {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< bounding-box centre, base frame
   double radius = 0.0;         ///< largest distance of the surface from the base origin
   double half_diagonal = 0.0;  ///< of the bounding box
+  PointCloud levels[3];        ///< the samples on 8, 4 and 2 cm voxel grids (normals averaged)
 };
 
 Model buildModel(const RobotModel& robot, const KinematicModel& kinematics,
@@ -68,35 +74,64 @@ Model buildModel(const RobotModel& robot, const KinematicModel& kinematics,
   SurfaceSamplingSettings sampling;
   sampling.samples = samples;
   sampling.seed = settings.seed * 7919 + 17;
-  model.samples = sampleSurface(surface, sampling);
+  const PointCloud all = sampleSurface(surface, sampling);
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
   for (const auto& v : surface.vertices) {
     lo = lo.cwiseMin(v);
     hi = hi.cwiseMax(v);
     model.radius = std::max(model.radius, static_cast<double>(v.norm()));
   }
-  if (!surface.vertices.empty()) {
-    model.centre = (0.5f * (lo + hi)).cast<double>();
-    model.half_diagonal = 0.5 * static_cast<double>((hi - lo).norm());
+  if (surface.vertices.empty()) return model;
+  model.centre = (0.5f * (lo + hi)).cast<double>();
+  model.half_diagonal = 0.5 * static_cast<double>((hi - lo).norm());
+  // Meshes made of interpenetrating shells have faces inside the body: keep only the samples
+  // that some viewpoint around the robot can see (14 directions: the cube's faces and corners).
+  std::vector<char> exterior(all.size(), 0);
+  for (int k = 0; k < 14; ++k) {
+    Eigen::Vector3d dir = k < 6 ? Eigen::Vector3d::Unit(k / 2) * (k % 2 ? -1.0 : 1.0)
+                                : Eigen::Vector3d((k - 6) & 1 ? -1 : 1, (k - 6) & 2 ? -1 : 1,
+                                                  (k - 6) & 4 ? -1 : 1)
+                                      .normalized();
+    const double distance = model.half_diagonal + 2.0;
+    const Eigen::Vector3d eye = model.centre + distance * dir;
+    const double fov = 2.0 * std::atan2(1.1 * model.half_diagonal, distance);
+    DepthImage depth(DepthCamera::lookAt(eye, model.centre, fov, 200));
+    depth.render(model.occluder);
+    const Eigen::Vector3f e = eye.cast<float>();
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (!exterior[i] && all.normals[i].dot(e - all.points[i]) > 0.0f)
+        exterior[i] = depth.visible(all.points[i], 0.01f);
   }
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (!exterior[i]) continue;
+    model.samples.points.push_back(all.points[i]);
+    model.samples.normals.push_back(all.normals[i]);
+  }
+  const double voxels[3] = {0.08, 0.04, 0.02};
+  for (int k = 0; k < 3; ++k) model.levels[k] = voxelDownsample(model.samples, voxels[k]);
   return model;
 }
 
 /// Which model samples the headset at `head_base` (base frame) could see: facing it and not
 /// hidden by the robot itself.
-std::vector<char> visibleFrom(const Model& model, const Eigen::Vector3d& head_base) {
+std::vector<char> visibleFrom(const Model& model, const PointCloud& points,
+                              const Eigen::Vector3d& head_base) {
   const double distance = (head_base - model.centre).norm();
   const double fov = 2.0 * std::atan2(1.1 * model.half_diagonal, std::max(distance, 1e-3));
-  DepthImage depth(DepthCamera::lookAt(head_base, model.centre, std::min(fov, 2.6), 200));
+  DepthImage depth(DepthCamera::lookAt(head_base, model.centre, std::min(fov, 2.6), 160));
   depth.render(model.occluder);
   const Eigen::Vector3f head = head_base.cast<float>();
-  std::vector<char> mask(model.samples.size(), 0);
+  std::vector<char> mask(points.size(), 0);
   for (std::size_t i = 0; i < mask.size(); ++i) {
-    const Eigen::Vector3f& p = model.samples.points[i];
-    if (model.samples.normals[i].dot(head - p) <= 0.0f) continue;
+    const Eigen::Vector3f& p = points.points[i];
+    if (points.normals[i].dot(head - p) <= 0.0f) continue;
     mask[i] = depth.visible(p, 0.015f);
   }
   return mask;
+}
+
+std::vector<char> visibleFrom(const Model& model, const Eigen::Vector3d& head_base) {
+  return visibleFrom(model, model.samples, head_base);
 }
 
 /// Facing the headset only (no occlusion test): cheap enough for every yaw of the search.
@@ -119,6 +154,16 @@ PointCloud select(const PointCloud& cloud, const std::vector<char>& mask) {
 }
 
 /// At most `cap` points, evenly strided (deterministic).
+std::vector<Eigen::Vector3f> capped(const std::vector<Eigen::Vector3f>& points, std::size_t cap) {
+  if (points.size() <= cap || cap == 0) return points;
+  std::vector<Eigen::Vector3f> out;
+  const double step = static_cast<double>(points.size()) / static_cast<double>(cap);
+  for (std::size_t k = 0; k < cap; ++k)
+    out.push_back(points[static_cast<std::size_t>(static_cast<double>(k) * step)]);
+  return out;
+}
+
+/// At most `cap` points, evenly strided (deterministic).
 PointCloud capped(const PointCloud& cloud, std::size_t cap) {
   if (cloud.size() <= cap || cap == 0) return cloud;
   PointCloud out;
@@ -129,12 +174,6 @@ PointCloud capped(const PointCloud& cloud, std::size_t cap) {
     if (cloud.hasNormals()) out.normals.push_back(cloud.normals[i]);
   }
   return out;
-}
-
-/// The model at one pyramid level: the visible samples on a voxel grid, at most `cap` points.
-PointCloud modelLevel(const Model& model, const std::vector<char>& mask, double voxel,
-                      std::size_t cap) {
-  return capped(voxelDownsample(select(model.samples, mask), voxel), cap);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -331,7 +370,6 @@ struct Candidate {
   double yaw = 0.0;
   int iterations = 0;
   bool converged = false;
-  std::vector<char> mask;
 };
 
 std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
@@ -340,7 +378,7 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
                                     const RegistrationSettings& settings, const Stages& stages) {
   const double cell = 0.04, kernel = 0.15, step = 0.1;
   const ClosenessField field(scene, cell, kernel);
-  const PointCloud coarse_model = voxelDownsample(model.samples, 0.08);
+  const PointCloud& coarse_model = model.levels[0];
   const int yaws =
       std::max(1, static_cast<int>(std::lround(360.0 / std::max(1.0, settings.yaw_step_deg))));
   const int reach = static_cast<int>(std::floor(settings.search_extent_m / step + 1e-9));
@@ -413,7 +451,7 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
   for (const auto& candidate : all) {
     bool distinct = true;
     for (const auto& k : kept)
-      if (samePose(candidate.T, k.T, 0.15, 25.0 * M_PI / 180.0)) {
+      if (samePose(candidate.T, k.T, 0.2, 20.0 * M_PI / 180.0)) {
         distinct = false;
         break;
       }
@@ -535,9 +573,6 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
     const Model model = buildModel(robot, kinematics, q, settings, settings.model_points);
     if (model.samples.empty()) return invalid("the robot model has no surface to register");
     const KdTree model_tree(model.samples.points);
-    const std::vector<char> visible_at_guess =
-        settings.visible_only ? visibleFrom(model, guess.inverse() * head_world)
-                              : std::vector<char>{};
     stages.lap("model");
 
     // The scene around the seed.
@@ -555,8 +590,13 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
           "the scan near the seed is planar (thickness " +
           std::to_string(static_cast<int>(1000.0 * std::sqrt(std::max(0.0, spread[0])))) +
           " mm): no robot to register against");
-    const KdTree cropped_tree(cropped.points);
-    const double spacing = medianSpacing(cropped, cropped_tree);
+    stages.check("prepare", 1, 3);
+    // The scan on the finest voxel grid: ours aligns to it, and both methods are evaluated on it.
+    const double fine_voxel = settings.voxel_m > 0.0 ? settings.voxel_m : 0.012;
+    const PointCloud fine = voxelDownsample(cropped, fine_voxel);
+    stages.check("prepare", 2, 3);
+    const KdTree fine_tree(fine.points);
+    const double spacing = medianSpacing(fine, fine_tree);
     const double inlier = settings.inlier_distance_m > 0.0 ? settings.inlier_distance_m
                                                            : std::clamp(1.5 * spacing, 0.02, 0.05);
     result.inlier_distance_m = inlier;
@@ -578,12 +618,17 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
         return v ? std::atof(v) : fallback;
       };
       PointCloud model_cloud = voxelDownsample(
-          sampleSurface(posedRobotMesh(robot, kinematics, q, settings.geometry), sampling), ptune("HG_P_LEAF", 0.01));
-      if (ptune("HG_P_VIS", 0) > 0) model_cloud = voxelDownsample(select(model.samples, visibleFrom(model, guess.inverse() * head_world)), ptune("HG_P_LEAF", 0.01));
+          sampleSurface(posedRobotMesh(robot, kinematics, q, settings.geometry), sampling),
+          ptune("HG_P_LEAF", 0.01));
+      if (ptune("HG_P_VIS", 0) > 0)
+        model_cloud =
+            voxelDownsample(select(model.samples, visibleFrom(model, guess.inverse() * head_world)),
+                            ptune("HG_P_LEAF", 0.01));
       stages.lap("model cloud");
       PclIcpSettings pcl_settings;
       pcl_settings.max_correspondence_m = ptune("HG_P_MAXD", pcl_settings.max_correspondence_m);
-      pcl_settings.max_iterations = static_cast<int>(ptune("HG_P_ITER", pcl_settings.max_iterations));
+      pcl_settings.max_iterations =
+          static_cast<int>(ptune("HG_P_ITER", pcl_settings.max_iterations));
       const PclIcpResult icp = pclIcp(model_cloud, smoothed, guess, pcl_settings, progress);
       if (icp.cancelled) throw Cancelled{};
       stages.lap("icp");
@@ -594,22 +639,23 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       result.scene_points = smoothed.size();
       result.model_points = model_cloud.size();
     } else {
-      // Fine level and pyramid.
-      const double fine_voxel = settings.voxel_m > 0.0 ? settings.voxel_m : 0.012;
-      PointCloud fine = voxelDownsample(cropped, fine_voxel);
+      // The pyramid, each level from the one below (optionally MLS-smoothed first).
       if (mls_radius > 0.0) {
         MlsResult mls = mlsSmooth(fine, {mls_radius, 2}, progress);
         if (mls.cancelled) throw Cancelled{};
-        fine = std::move(mls.cloud);
+        smoothed = std::move(mls.cloud);
         stages.lap("mls");
       }
+      const PointCloud& aligned = mls_radius > 0.0 ? smoothed : fine;
       const double voxels[3] = {0.08, 0.04, 0.02};
       Level levels[4];
-      for (int k = 0; k < 3; ++k) levels[k] = makeLevel(fine, std::max(voxels[k], fine_voxel));
       levels[3].voxel = fine_voxel;
-      levels[3].cloud = fine;
-      levels[3].tree = KdTree(fine.points);
-      result.scene_points = fine.size();
+      levels[3].cloud = aligned;
+      for (int k = 2; k >= 0; --k) {
+        stages.check("prepare", 3, 3);
+        levels[k] = makeLevel(levels[k + 1].cloud, std::max(voxels[k], fine_voxel));
+      }
+      result.scene_points = aligned.size();
       stages.lap("pyramid");
 
       // Coarse search over yaw × translation.
@@ -619,6 +665,10 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       planes.min_points =
           std::max<std::size_t>(150, static_cast<std::size_t>(0.6 / (0.04 * 0.04) * 0.5));
       const PlaneRemovalResult unplanar = removeLargePlanes(levels[1].cloud, planes);
+      if (tuneEnv("HG_DEBUG", 0) > 0)
+        for (std::size_t k = 0; k < unplanar.planes.size(); ++k)
+          std::fprintf(stderr, "plane %zu: n %.4f %.4f %.4f d %.4f inliers %zu\n", k, unplanar.planes[k][0],
+                       unplanar.planes[k][1], unplanar.planes[k][2], unplanar.planes[k][3], unplanar.inliers[k]);
       const PointCloud& search_scene = unplanar.rest.size() >= 30 ? unplanar.rest : levels[1].cloud;
       std::vector<Candidate> candidates =
           coarseSearch(model, search_scene, guess, head_world, settings, stages);
@@ -644,27 +694,55 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
                        .min_step_rad = 5e-4,
                        .planar = true,
                        .up = seed_up};
+      // Tier 1, every candidate: level 0, the model points that face the headset.
       for (std::size_t c = 0; c < candidates.size(); ++c) {
-        stages.check("refine", c, candidates.size());
+        stages.check("refine", c, 2 * candidates.size());
         Candidate& candidate = candidates[c];
-        candidate.mask = settings.visible_only
-                             ? visibleFrom(model, candidate.T.inverse() * head_world)
-                             : std::vector<char>{};
-        PointCloud pts;
-        for (int k = 0; k < 2; ++k) {
-          pts = modelLevel(model, candidate.mask, levels[k].voxel, k == 0 ? 300 : 700);
-          const IcpResult icp =
-              pointToPlaneIcp({&pts, nullptr, &levels[k].cloud.points, &levels[k].tree},
-                              candidate.T, coarse_icp[k]);
-          candidate.T = icp.T_scene_model;
-          candidate.iterations += icp.iterations;
-        }
-        candidate.score = fitnessOf(pts, levels[1].tree, candidate.T, 0.04);
+        const Eigen::Vector3d head = candidate.T.inverse() * head_world;
+        const PointCloud pts =
+            capped(settings.visible_only ? select(model.levels[0], facing(model.levels[0], head))
+                                         : model.levels[0],
+                   300);
+        const IcpResult icp = pointToPlaneIcp(
+            {&pts, nullptr, &levels[0].cloud.points, &levels[0].tree}, candidate.T, coarse_icp[0]);
+        candidate.T = icp.T_scene_model;
+        candidate.iterations += icp.iterations;
+        const PointCloud check =
+            capped(settings.visible_only ? select(model.levels[1], facing(model.levels[1], head))
+                                         : model.levels[1],
+                   700);
+        candidate.score = fitnessOf(check, levels[1].tree, candidate.T, 0.04);
       }
       std::sort(candidates.begin(), candidates.end(),
                 [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
-      std::vector<Candidate> finalists;
+      // Tier 2, the best distinct ones: level 1 with self-occlusion.
+      std::vector<Candidate> shortlist;
       for (const auto& candidate : candidates) {
+        bool distinct = true;
+        for (const auto& f : shortlist)
+          distinct = distinct && !samePose(candidate.T, f.T, 0.05, 5.0 * M_PI / 180.0);
+        if (distinct) shortlist.push_back(candidate);
+        if (shortlist.size() >= 10) break;
+      }
+      for (std::size_t c = 0; c < shortlist.size(); ++c) {
+        stages.check("refine", candidates.size() + c, 2 * candidates.size());
+        Candidate& candidate = shortlist[c];
+        const Eigen::Vector3d head = candidate.T.inverse() * head_world;
+        const PointCloud pts =
+            capped(settings.visible_only
+                       ? select(model.levels[1], visibleFrom(model, model.levels[1], head))
+                       : model.levels[1],
+                   700);
+        const IcpResult icp = pointToPlaneIcp(
+            {&pts, nullptr, &levels[1].cloud.points, &levels[1].tree}, candidate.T, coarse_icp[1]);
+        candidate.T = icp.T_scene_model;
+        candidate.iterations += icp.iterations;
+        candidate.score = fitnessOf(pts, levels[1].tree, candidate.T, 0.04);
+      }
+      std::sort(shortlist.begin(), shortlist.end(),
+                [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+      std::vector<Candidate> finalists;
+      for (const auto& candidate : shortlist) {
         bool distinct = true;
         for (const auto& f : finalists)
           distinct = distinct && !samePose(candidate.T, f.T, 0.05, 5.0 * M_PI / 180.0);
@@ -678,7 +756,8 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       // A level floor (the largest plane within 10° of level) fixes the base's z axis: the robot
       // stands on it, so the fine alignment keeps 4 DoF about its normal.
       std::optional<Eigen::Vector3d> floor_up;
-      if (settings.level_floor) {
+      std::vector<Eigen::Vector4d> floor_planes;  // the floor: its points stay out of fine ICP
+      {
         std::size_t most = 0;
         for (std::size_t k = 0; k < unplanar.planes.size(); ++k) {
           const Eigen::Vector3d n = unplanar.planes[k].head<3>();
@@ -686,12 +765,15 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
               unplanar.inliers[k] <= most)
             continue;
           most = unplanar.inliers[k];
-          const Eigen::Vector4d plane = refinePlane(fine, unplanar.planes[k], 0.025);
+          const Eigen::Vector4d plane =
+              refinePlane(fine, refinePlane(fine, unplanar.planes[k], 0.03), 0.02);
           floor_up = plane.head<3>().dot(seed_up) < 0.0 ? Eigen::Vector3d(-plane.head<3>())
                                                         : Eigen::Vector3d(plane.head<3>());
+          floor_planes = {plane};
         }
       }
       result.floor_found = floor_up.has_value();
+      if (!settings.level_floor) floor_up.reset();
       const bool level = floor_up.has_value();
       const Eigen::Vector3d up = level ? *floor_up : seed_up;
       const IcpSettings medium_icp{.max_correspondence_m = 0.05,
@@ -702,19 +784,18 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
                                    .min_step_rad = 1e-4,
                                    .planar = level,
                                    .up = up};
-      auto tune = [](const char* name, double fallback) {  // TUNING (temporary)
-        const char* v = std::getenv(name);
-        return v ? std::atof(v) : fallback;
-      };
-      const IcpSettings fine_icp{.max_correspondence_m = tune("HG_MAXD", 0.03),
-                                 .kernel_scale_m = tune("HG_KERNEL", 0.01),
-                                 .trim_fraction = tune("HG_TRIM", settings.trim_fraction),
-                                 .max_iterations = static_cast<int>(tune("HG_ITER", 25)),
-                                 .min_step_m = 1e-5,
-                                 .min_step_rad = 1e-5,
-                                 .planar = level,
-                                 .up = up,
-                                 .pairing = IcpPairing::SceneToModel};
+      IcpSettings fine_icp{.max_correspondence_m = tuneEnv("HG_FD", 0.03),
+                           .kernel_scale_m = tuneEnv("HG_FK", 0.01),
+                           .trim_fraction = tuneEnv("HG_TRIM", settings.trim_fraction),
+                           .max_iterations = 30,
+                           .min_step_m = 1e-5,
+                           .min_step_rad = 1e-5,
+                           .planar = level,
+                           .up = up,
+                           .pairing = IcpPairing::SceneToModel};
+      IcpSettings rank_icp = fine_icp;
+      rank_icp.max_iterations = 15;
+      rank_icp.min_step_m = rank_icp.min_step_rad = 1e-4;
       for (std::size_t c = 0; c < finalists.size(); ++c) {
         stages.check("icp", c, finalists.size());
         Candidate& candidate = finalists[c];
@@ -724,23 +805,27 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
                                      .toRotationMatrix() *
                                  candidate.T.linear();
         }
-        if (settings.visible_only)
-          candidate.mask = visibleFrom(model, candidate.T.inverse() * head_world);
-        const PointCloud medium = modelLevel(model, candidate.mask, 0.02, 1500);
+        const PointCloud medium = capped(
+            settings.visible_only
+                ? select(model.levels[2],
+                         visibleFrom(model, model.levels[2], candidate.T.inverse() * head_world))
+                : model.levels[2],
+            1500);
         IcpResult icp = pointToPlaneIcp(
             {&medium, nullptr, &levels[2].cloud.points, &levels[2].tree}, candidate.T, medium_icp);
         candidate.T = icp.T_scene_model;
         candidate.iterations += icp.iterations;
         // Scene to model needs no visibility: every scan point of the robot has its partner on the
         // whole surface. Points on the large planes (floor, wall, table top) stay out.
-        const std::vector<Eigen::Vector3f> near =
-            offPlanes(sceneNear(fine, model, candidate.T, 0.1), unplanar.planes, 0.02);
-        icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, candidate.T, fine_icp);
+        const std::vector<Eigen::Vector3f> near = capped(
+            offPlanes(sceneNear(aligned, model, candidate.T, 0.1), floor_planes, 0.02), 3000);
+        icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, candidate.T, rank_icp);
         candidate.T = icp.T_scene_model;
         candidate.iterations += icp.iterations;
         candidate.converged = icp.converged;
         candidate.score = supportOf(
-            offPlanes(sceneNear(cropped, model, candidate.T, 0.05), unplanar.planes, 0.02),
+            capped(offPlanes(sceneNear(fine, model, candidate.T, 0.05), floor_planes, 0.02),
+                   6000),
             model.samples, model_tree, candidate.T);
       }
       for (const auto& candidate : candidates)
@@ -754,33 +839,63 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
         if (finalists[c].score > finalists[chosen].score) chosen = c;
       double second = 0.0;
       for (std::size_t c = 0; c < finalists.size(); ++c)
-        if (c != chosen && !samePose(finalists[c].T, finalists[chosen].T, 0.05, 5.0 * M_PI / 180.0))
+        if (c != chosen &&
+            !samePose(finalists[c].T, finalists[chosen].T, 0.15, 15.0 * M_PI / 180.0))
           second = std::max(second, finalists[c].score);
-      // Polish: the fine objective has shallow local minima a degree or so apart on sparse scans;
-      // restart the fine ICP from small yaw turns about the robot's centre and keep the best
-      // supported pose.
-      if (tune("HG_POLISH", 0) > 0) {
-        const double steps[] = {-3.0, -1.5, 1.5, 3.0};
+      // The winner, at full resolution: every scan point near the robot (up to 20,000).
+      {
         Candidate& winner = finalists[chosen];
-        const Eigen::Vector3d pivot = winner.T * model.centre;
-        const Eigen::Isometry3d start = winner.T;
-        for (double deg : steps) {
-          Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-          turn.linear() = Eigen::AngleAxisd(deg * M_PI / 180.0, up).toRotationMatrix();
-          turn.translation() = pivot - turn.linear() * pivot;
-          const Eigen::Isometry3d T0 = turn * start;
-          const std::vector<Eigen::Vector3f> near =
-              offPlanes(sceneNear(fine, model, T0, 0.1), unplanar.planes, 0.02);
-          const IcpResult icp =
-              pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, T0, fine_icp);
-          const double support = supportOf(
-              offPlanes(sceneNear(cropped, model, icp.T_scene_model, 0.05), unplanar.planes, 0.02),
-              model.samples, model_tree, icp.T_scene_model);
-          if (support > winner.score) {
-            winner.score = support;
-            winner.T = icp.T_scene_model;
-            winner.converged = icp.converged;
-            winner.iterations += icp.iterations;
+        const std::vector<Eigen::Vector3f> near = capped(
+            offPlanes(sceneNear(aligned, model, winner.T, 0.1), floor_planes, 0.02), 20000);
+        // Annealed: a wide kernel first (fast, no small local minima), then the narrow one.
+        IcpSettings wide = fine_icp;
+        wide.max_correspondence_m = 0.05;
+        wide.kernel_scale_m = 0.03;
+        wide.min_step_m = wide.min_step_rad = 1e-5;
+        const std::vector<Eigen::Vector3f> sparse = capped(near, 4000);
+        IcpResult icp =
+            pointToPlaneIcp({&model.samples, &model_tree, &sparse, nullptr}, winner.T, wide);
+        icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, icp.T_scene_model,
+                              fine_icp);
+        winner.T = icp.T_scene_model;
+        winner.iterations += icp.iterations;
+        winner.converged = icp.converged;
+        if (tuneEnv("HG_POLISH", 0) > 0) {
+          // Restarts a fraction of a degree away; the lowest robust cost wins.
+          const double kappa = fine_icp.kernel_scale_m;
+          auto cost = [&](const Eigen::Isometry3d& T) {
+            const Eigen::Matrix3f Rt = T.linear().cast<float>().transpose();
+            const Eigen::Vector3f t = T.translation().cast<float>();
+            const float maxd2 = static_cast<float>(fine_icp.max_correspondence_m * fine_icp.max_correspondence_m);
+            double sum = 0.0;
+            for (const auto& q : near) {
+              const Eigen::Vector3f local = Rt * (q - t);
+              const KdTree::Neighbor nb = model_tree.nearest(local, maxd2);
+              if (nb.index < 0) {
+                sum += 1.0;
+                continue;
+              }
+              const double r = model.samples.normals[nb.index].dot(local - model.samples.points[nb.index]);
+              sum += r * r / (kappa * kappa + r * r);
+            }
+            return sum / static_cast<double>(std::max<std::size_t>(1, near.size()));
+          };
+          double best_cost = cost(winner.T);
+          const Eigen::Vector3d pivot = winner.T * model.centre;
+          const Eigen::Isometry3d start = winner.T;
+          const double step = tuneEnv("HG_POLISH", 0);
+          for (double deg : {-2 * step, -step, step, 2 * step}) {
+            Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+            turn.linear() = Eigen::AngleAxisd(deg * M_PI / 180.0, up).toRotationMatrix();
+            turn.translation() = pivot - turn.linear() * pivot;
+            const IcpResult again = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, turn * start, fine_icp);
+            const double c = cost(again.T_scene_model);
+            std::fprintf(stderr, "polish %+.2f deg: cost %.6f (best %.6f) yaw err vs start %.3f\n", deg, c, best_cost,
+                         rotationAngle(start.linear().transpose() * again.T_scene_model.linear()) * 180 / M_PI);
+            if (c < best_cost) {
+              best_cost = c;
+              winner.T = again.T_scene_model;
+            }
           }
         }
       }
@@ -798,11 +913,10 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
                               : std::vector<char>{};
     const PointCloud visible = select(model.samples, mask);
     const KdTree visible_tree(visible.points);
-    result.fitness = fitnessOf(capped(visible, 4000), cropped_tree, result.T_world_base, inlier);
-    result.overlap =
-        fitnessOf(capped(model.samples, 4000), cropped_tree, result.T_world_base, inlier);
-    result.rms_mm = 1000.0 * surfaceRms(sceneNear(cropped, model, result.T_world_base, 0.05),
-                                        visible, visible_tree, result.T_world_base, 0.025);
+    result.fitness = fitnessOf(capped(visible, 4000), fine_tree, result.T_world_base, inlier);
+    result.overlap = fitnessOf(capped(model.samples, 4000), fine_tree, result.T_world_base, inlier);
+    result.rms_mm = 1000.0 * surfaceRms(sceneNear(fine, model, result.T_world_base, 0.05), visible,
+                                        visible_tree, result.T_world_base, 0.025);
     if (!paper) result.model_points = visible.size();
     {
       // Explained: of the scan points within 6 cm of the posed robot, the share within 2 cm of
@@ -810,7 +924,7 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       const Eigen::Matrix3f Rt = result.T_world_base.linear().cast<float>().transpose();
       const Eigen::Vector3f t = result.T_world_base.translation().cast<float>();
       std::size_t near = 0, good = 0;
-      for (const auto& q : sceneNear(cropped, model, result.T_world_base, 0.06)) {
+      for (const auto& q : sceneNear(fine, model, result.T_world_base, 0.06)) {
         const Eigen::Vector3f local = Rt * (q - t);
         const KdTree::Neighbor nb = model_tree.nearest(local, 0.06f * 0.06f);
         if (nb.index < 0) continue;

@@ -53,7 +53,7 @@ struct RegistrationSettings {
   // Robustness search (ours).
   double search_extent_m = 0.6;  ///< translation searched around the seed, ± per axis
   double yaw_step_deg = 10.0;    ///< coarse yaw ring over the full circle
-  int hypotheses = 12;           ///< coarse candidates refined by ICP
+  int hypotheses = 32;           ///< coarse candidates refined by ICP
 
   // Fine alignment (ours).
   bool level_floor = true;  ///< the largest level plane in the scan is the base's mounting plane:

@@ -16,7 +16,7 @@ namespace {
 /// An axis-aligned box in the cell frame (x forward from the robot, z up, origin on the floor
 /// under the base).
 struct Box {
-  Eigen::Vector3d lo, hi;
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
   bool overlaps(const Box& o, double margin) const {
     return (lo.array() - margin < o.hi.array()).all() && (o.lo.array() - margin < hi.array()).all();
   }

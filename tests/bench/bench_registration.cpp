@@ -290,14 +290,22 @@ int sweep(int argc, char** argv) {
           table[name + " " + seed.sweep].push_back(run);
           if (seed.sweep == "translation") table[name + " translation-full"].push_back(run);
           if (print_all) {
+            const Eigen::Vector3d sx = seed.T.linear().col(0);
+            std::printf("  seed %.4f,%.4f,%.4f,%.3f\n", seed.T.translation().x(),
+                        seed.T.translation().y(), seed.T.translation().z(),
+                        std::atan2(sx.y(), sx.x()) * 180.0 / M_PI);
+            const Eigen::AngleAxisd rot(truth.linear().transpose() * result.T_world_base.linear());
+            const Eigen::Vector3d rotvec = rot.axis() * rot.angle() * 180.0 / M_PI;
             const Eigen::Vector3d d = truth.linear().transpose() *
                                       (result.T_world_base.translation() - truth.translation());
             std::printf(
                 "  [%s scene %d %s] err %.2f mm %.3f deg (base x %.1f y %.1f z %.1f mm), fitness "
-                "%.2f rms %.1f amb %.2f floor %d %.0f ms expl %.3f cov %.2f\n",
+                "%.2f rms %.1f amb %.2f floor %d %.0f ms expl %.3f cov %.2f rot %.3f %.3f %.3f "
+                "conv %d it %d\n",
                 name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, 1000 * d.x(),
                 1000 * d.y(), 1000 * d.z(), result.fitness, result.rms_mm, result.ambiguity,
-                result.floor_found, result.total_ms, result.explained, result.overlap);
+                result.floor_found, result.total_ms, result.explained, result.overlap,
+                rotvec.x(), rotvec.y(), rotvec.z(), result.converged, result.iterations);
           } else if (!quiet && (!run.error.success() || !run.accepted) &&
                      method == RegistrationMethod::Ours)
             std::printf(

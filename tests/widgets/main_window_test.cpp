@@ -96,7 +96,7 @@ class MainWindowTest : public QObject {
     QCOMPARE(m_window->robotPanel()->jointSpinBox(2)->value(), 70.0);
     QCOMPARE(m_window->robotPanel()->jointSlider(0)->value(), 200);
     // ... and the measured column follows the robot once it arrives.
-    QVERIFY(test::waitSettled(*m_controller));
+    QVERIFY(test::waitArrived(*m_controller, q));
     QVERIFY(test::waitFor([&] {
       return std::abs(m_window->robotPanel()->shownMeasured(0) - 20.0) < 0.05 &&
              std::abs(m_window->robotPanel()->shownMeasured(2) - 70.0) < 0.05;
@@ -110,7 +110,7 @@ class MainWindowTest : public QObject {
     QVERIFY(std::abs(m_controller->commandedJoints()[2] -
                      m_controller->session()->kinematics().upper[2]) < 1e-3);
     QVERIFY(m_controller->home());
-    QVERIFY(test::waitSettled(*m_controller));
+    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
   }
 
   void stopHaltsAMotionInProgress() {
@@ -139,7 +139,7 @@ class MainWindowTest : public QObject {
     QTest::keyClick(m_window->robotPanel()->jointSpinBox(3), Qt::Key_Escape);
     QCOMPARE(stopped.count(), 2);
     QVERIFY(m_controller->home());
-    QVERIFY(test::waitSettled(*m_controller, 15000));
+    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
   }
 
   void guidancePanelSetsTheEngine() {

@@ -91,7 +91,7 @@ class PanelsTest : public QObject {
     target[0] += 0.2;
     QVERIFY(m_controller->commandJoints(target));
     QVERIFY(test::waitFor([&] { return m_controller->linkStatus().moving; }, 2000));
-    QVERIFY(test::waitSettled(*m_controller, 15000));
+    QVERIFY(test::waitArrived(*m_controller, target));
     QTest::qWait(300);
     panel.stopRecording();
     QCOMPARE(panel.trajectories().size(), std::size_t(1));
@@ -109,7 +109,7 @@ class PanelsTest : public QObject {
     QVERIFY(panel.trajectories()[1].waypoints == recorded.waypoints);
     QVERIFY(!panel.openFile(dir.filePath("missing.json")));
     QVERIFY(m_controller->home());
-    QVERIFY(test::waitSettled(*m_controller, 15000));
+    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
   }
 
  private:

@@ -116,31 +116,11 @@ class ViewportTest : public QObject {
     Session& session = *m_controller->session();
     const int link3 = session.kinematics().frameIndex("link_3");
     QVERIFY(link3 >= 0);
-    // A pixel on link 3: projected vertices of its mesh that picking confirms.
-    QPoint start;
-    {
-      const Link& link = session.model().links[session.model().linkIndex("link_3")];
-      const auto& g = link.visuals.front();
-      const Eigen::Affine3d T = m_controller->T_world_display() *
-                                m_controller->measuredPoses()[link3] * g.T_link_geometry;
-      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-      for (const auto& v : g.mesh.vertices) centroid += T * v.cast<double>();
-      centroid /= static_cast<double>(g.mesh.vertices.size());
-      const Eigen::Vector3d c = m_view->camera().project(centroid);
-      double best = 1e9;
-      for (int dy = -60; dy <= 60; dy += 4)
-        for (int dx = -60; dx <= 60; dx += 4) {
-          const QPoint p(static_cast<int>(c.x()) + dx, static_cast<int>(c.y()) + dy);
-          if (m_view->pickFrameAt(p) == link3 && std::hypot(dx, dy) < best) {
-            best = std::hypot(dx, dy);
-            start = p;
-          }
-        }
-      QVERIFY2(best < 1e9, "no pixel of link 3 found");
-    }
+    const QPoint start = linkPixel("link_3");
+    QVERIFY2(!start.isNull(), "no pixel of link 3 found");
     std::vector<HandFrame> frames;
-    connect(m_controller.get(), &SessionController::handFrameSent, this,
-            [&](const HandFrame& f) { frames.push_back(f); });
+    const auto recording = connect(m_controller.get(), &SessionController::handFrameSent, this,
+                                   [&](const HandFrame& f) { frames.push_back(f); });
     GuidanceEngine expected(session.model(), session.kinematics(), session.guidance().settings());
     expected.reset(session.guidance().joints());
     const JointVector q0 = session.guidance().joints();
@@ -160,8 +140,8 @@ class ViewportTest : public QObject {
     }
     // The held link is drawn yellow while held.
     const QImage held = m_view->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
-    held.save("/tmp/held.png");
     QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, path.back());
+    disconnect(recording);
     QCOMPARE(m_view->teleop().heldFrame(), -1);
     QVERIFY2(countPixels(held, test::isYellow) > 200, "the held link is not highlighted");
 
@@ -196,7 +176,31 @@ class ViewportTest : public QObject {
                  8000),
              "the simulated robot did not arrive at the commanded joints");
     QVERIFY(m_controller->home());
-    QVERIFY(test::waitSettled(*m_controller, 15000));
+    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+  }
+
+  void stopEndsAMouseHold() {
+    // Press on the robot, drag a little, Stop, drag on with the button still down: nothing moves.
+    const QPoint start = linkPixel("link_3");
+    QVERIFY(!start.isNull());
+    int frames = 0;
+    auto counter = connect(m_controller.get(), &SessionController::handFrameSent, this,
+                           [&](const HandFrame&) { ++frames; });
+    QTest::mousePress(m_view.get(), Qt::LeftButton, {}, start);
+    QTest::mouseMove(m_view.get(), start + QPoint(10, -10));
+    QVERIFY(frames >= 2);
+    m_controller->stop();
+    QCOMPARE(m_view->teleop().active(), Grab::None);
+    const int before = frames;
+    const JointVector q = m_controller->commandedJoints();
+    for (int k = 2; k <= 6; ++k) QTest::mouseMove(m_view.get(), start + QPoint(10 * k, -10 * k));
+    QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, start + QPoint(60, -60));
+    disconnect(counter);
+    QCOMPARE(frames, before);
+    QCOMPARE(m_controller->commandedJoints(), q);
+    QVERIFY(test::waitSettled(*m_controller));
+    QVERIFY(m_controller->home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
   }
 
   void endEffectorSphereDragTranslatesTheTool() {
@@ -213,8 +217,6 @@ class ViewportTest : public QObject {
     QTest::mouseMove(m_view.get(), end);
     QTest::qWait(500);  // hold-to-run: the drag keeps converging while the button is down
     const Eigen::Isometry3d target = m_view->teleop().eeTarget();
-    { ViewportDisplay d = m_view->display(); d.zones = true; m_view->setDisplay(d);
-      m_view->grabFramebuffer().save("/tmp/ee_drag.png"); d.zones = false; m_view->setDisplay(d); }
     QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, end);
     const Eigen::Isometry3d after = session.guidance().kinematics().T_base_link[tip];
     const Eigen::Vector3d moved = after.translation() - before.translation();
@@ -225,7 +227,7 @@ class ViewportTest : public QObject {
     QVERIFY(Eigen::AngleAxisd(after.linear().transpose() * before.linear()).angle() < 1e-3);
     m_controller->setMode(GuidanceMode::LinkPushPull);
     QVERIFY(m_controller->home());
-    QVERIFY(test::waitSettled(*m_controller, 15000));
+    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
   }
 
   void frameTimesAgainstAnEmptyScene() {
@@ -250,6 +252,7 @@ class ViewportTest : public QObject {
     auto measure = [&](const ViewportDisplay& display) {
       m_view->setDisplay(display);
       std::vector<double> ms;
+      for (int i = 0; i < 8; ++i) m_view->grabFramebuffer();  // warm-up: uploads, shader variants
       for (int i = 0; i < 25; ++i) {
         m_view->grabFramebuffer();  // renders one frame; lastFrameMs() excludes the read-back
         ms.push_back(m_view->lastFrameMs());
@@ -283,6 +286,30 @@ class ViewportTest : public QObject {
   }
 
  private:
+  /// A pixel near the projected centre of a link's mesh where picking confirms that link.
+  QPoint linkPixel(const std::string& name) const {
+    const Session& session = *m_controller->session();
+    const int frame = session.kinematics().frameIndex(name);
+    const auto& g = session.model().links[session.model().linkIndex(name)].visuals.front();
+    const Eigen::Affine3d T =
+        m_controller->T_world_display() * m_controller->measuredPoses()[frame] * g.T_link_geometry;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const auto& v : g.mesh.vertices) centroid += T * v.cast<double>();
+    centroid /= static_cast<double>(g.mesh.vertices.size());
+    const Eigen::Vector3d c = m_view->camera().project(centroid);
+    QPoint best_pixel;
+    double best = 1e9;
+    for (int dy = -60; dy <= 60; dy += 4)
+      for (int dx = -60; dx <= 60; dx += 4) {
+        const QPoint p(static_cast<int>(c.x()) + dx, static_cast<int>(c.y()) + dy);
+        if (m_view->pickFrameAt(p) == frame && std::hypot(dx, dy) < best) {
+          best = std::hypot(dx, dy);
+          best_pixel = p;
+        }
+      }
+    return best_pixel;
+  }
+
   std::unique_ptr<SessionController> m_controller;
   std::unique_ptr<ViewportWidget> m_view;
 };

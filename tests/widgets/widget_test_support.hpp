@@ -2,6 +2,7 @@
 /// Helpers shared by the widget tests: settings isolation, waiting on the live simulated robot,
 /// the embedded default session and image measurements.
 
+#include <QElapsedTimer>
 #include <QImage>
 #include <QStandardPaths>
 #include <QTest>
@@ -24,20 +25,42 @@ inline bool waitFor(const std::function<bool()>& done, int timeout_ms = 5000) {
   return QTest::qWaitFor(done, timeout_ms);
 }
 
-/// Waits until the robot link reports state and its generator has settled.
+/// Largest absolute difference between two joint vectors.
+inline double maxAbsDiff(const JointVector& a, const JointVector& b) {
+  return (a - b).cwiseAbs().maxCoeff();
+}
+
+/// Waits until the robot link is connected, its generator at rest and the measured joints still
+/// (unchanged by more than 1e-6 rad over 150 ms). A target posted a moment ago may not have
+/// started moving yet, so "not moving" alone proves nothing.
 inline bool waitSettled(SessionController& controller, int timeout_ms = 8000) {
+  QElapsedTimer still;
+  JointVector last = controller.measuredJoints();
   return waitFor(
       [&] {
         controller.poll();
-        return controller.linkStatus().state == LinkState::Connected &&
-               !controller.linkStatus().moving;
+        const JointVector q = controller.measuredJoints();
+        const bool at_rest = controller.linkStatus().state == LinkState::Connected &&
+                             !controller.linkStatus().moving && q.size() == last.size() &&
+                             maxAbsDiff(q, last) < 1e-6;
+        last = q;
+        if (!at_rest) still.invalidate();
+        if (at_rest && !still.isValid()) still.start();
+        return still.isValid() && still.elapsed() >= 150;
       },
       timeout_ms);
 }
 
-/// Largest absolute difference between two joint vectors.
-inline double maxAbsDiff(const JointVector& a, const JointVector& b) {
-  return (a - b).cwiseAbs().maxCoeff();
+/// Waits until the measured joints are within `tolerance` of `q` and the robot is at rest.
+inline bool waitArrived(SessionController& controller, const JointVector& q, int timeout_ms = 15000,
+                        double tolerance = 1e-3) {
+  return waitFor(
+             [&] {
+               controller.poll();
+               return maxAbsDiff(controller.measuredJoints(), q) < tolerance;
+             },
+             timeout_ms) &&
+         waitSettled(controller, timeout_ms);
 }
 
 /// Pixels whose colour differs from `background` by more than a small tolerance.

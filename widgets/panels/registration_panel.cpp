@@ -136,7 +136,9 @@ void RegistrationPanel::showPlacement() {
 
 void RegistrationPanel::showScan() {
   const ScanData& scan = m_controller.scan();
-  m_scan->setText(scan.empty() ? tr("No scan loaded.")
+  m_register->setEnabled(!scan.empty() && m_controller.hasSession() && !m_job->running());
+  showProgress();
+  m_scan->setText(scan.empty() ? tr("No scan loaded: open one to register the robot to it.")
                                : tr("Scan: %1 — %2 %3")
                                      .arg(QString::fromStdString(scan.file.filename().string()))
                                      .arg(scan.points.size())

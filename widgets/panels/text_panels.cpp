@@ -67,8 +67,8 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
   });
   connect(m_list, &QListWidget::currentRowChanged, this, &TrajectoriesPanel::updateButtons);
   connect(&controller, &SessionController::stateUpdated, this, &TrajectoriesPanel::record);
-  connect(&controller, &SessionController::modelChanged, this, [this] {
-    if (recording()) stopRecording();
+  connect(&controller, &SessionController::aboutToChangeModel, this, [this] {
+    if (recording()) stopRecording();  // the recorder refers to the old model
   });
   updateButtons();
 }

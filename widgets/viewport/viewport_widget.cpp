@@ -63,10 +63,12 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
   for (auto signal : {&SessionController::placementChanged, &SessionController::seedChanged,
                       &SessionController::modeChanged, &SessionController::stopped})
     connect(&controller, signal, this, qOverload<>(&QWidget::update));
-  connect(&controller, &SessionController::stopped, this, [this] {
-    if (m_drag == Drag::Teleop) m_teleop.release();
-    m_drag = Drag::None;
-  });
+  // Stop ends any grab at once (the button may still be down); so does a model change.
+  for (auto signal : {&SessionController::stopped, &SessionController::aboutToChangeModel})
+    connect(&controller, signal, this, [this] {
+      if (m_drag == Drag::Teleop) m_teleop.release();
+      m_drag = Drag::None;
+    });
 }
 
 bool ViewportWidget::platformSupported() {
