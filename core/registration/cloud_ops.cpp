@@ -169,10 +169,11 @@ PlaneRemovalResult removeLargePlanes(const PointCloud& cloud,
       }
     }
     // Least-squares refinement on the inliers (RANSAC's three points tilt the plane).
-    Eigen::Vector4d plane(best_n.x(), best_n.y(), best_n.z(), best_d);
-    for (int pass = 0; pass < 2; ++pass) plane = refinePlane(result.rest, plane, 1.5 * settings.distance_m);
-    best_n = plane.head<3>().cast<float>();
-    best_d = static_cast<float>(plane[3]);
+    Eigen::Vector4d fit(best_n.x(), best_n.y(), best_n.z(), best_d);
+    for (int pass = 0; pass < 2; ++pass)
+      fit = refinePlane(result.rest, fit, 1.5 * settings.distance_m);
+    best_n = fit.head<3>().cast<float>();
+    best_d = static_cast<float>(fit[3]);
     std::size_t inliers = 0;
     for (const auto& p : pts) inliers += std::abs(best_n.dot(p) + best_d) < band;
     if (inliers < settings.min_points) break;

@@ -96,7 +96,7 @@ MlsResult mlsSmooth(const PointCloud& cloud, const MlsSettings& settings, Progre
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return cloud.points[a][axis] < cloud.points[b][axis]; });
-  const std::size_t slab = 20000;
+  const std::size_t slab = 5000;
   const float margin = static_cast<float>(settings.radius_m) * 1.01f;
   for (std::size_t begin = 0; begin < order.size(); begin += slab) {
     if (progress && !progress->update("mls", begin, cloud.size())) {

@@ -99,6 +99,8 @@ IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& gu
     result.correspondences = used;
     result.residual_rms_m = sum_w > 0.0 ? std::sqrt(sum_r2 / sum_w) : 0.0;
     if (used < 6) break;
+    result.information = H;
+    result.information = H;
     if (settings.planar) H(1, 1) = H(2, 2) = 1.0;
     H.diagonal().array() += 1e-9 * (H.trace() / 6.0 + 1e-12);
     const Eigen::Matrix<double, 6, 1> xi = H.ldlt().solve(-g);

@@ -32,6 +32,9 @@ struct IcpResult {
   bool converged = false;
   int correspondences = 0;    ///< pairs used in the last iteration
   double residual_rms_m = 0;  ///< point-to-plane RMS over the pairs used in the last iteration
+  /// Gauss–Newton information of the last iteration, Σ w·J·Jᵀ over ξ = (ω, v) (planar: the
+  /// ω rows hold (θ, unused, unused)); σ²·H⁻¹ approximates the pose covariance.
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 /// Both sides of an alignment: the model (points with unit normals, model frame) and the scene

@@ -1,5 +1,7 @@
 #include "core/registration/robot_registration.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,11 +20,6 @@ namespace hg {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double tuneEnv(const char* name, double fallback) {  // TUNING (temporary)
-  const char* v = std::getenv(name);
-  return v ? std::atof(v) : fallback;
-}
 
 /// Unwinds registerRobot() when the progress sink asks to stop.
 struct Cancelled {};
@@ -88,10 +85,10 @@ Model buildModel(const RobotModel& robot, const KinematicModel& kinematics,
   // that some viewpoint around the robot can see (14 directions: the cube's faces and corners).
   std::vector<char> exterior(all.size(), 0);
   for (int k = 0; k < 14; ++k) {
-    Eigen::Vector3d dir = k < 6 ? Eigen::Vector3d::Unit(k / 2) * (k % 2 ? -1.0 : 1.0)
-                                : Eigen::Vector3d((k - 6) & 1 ? -1 : 1, (k - 6) & 2 ? -1 : 1,
-                                                  (k - 6) & 4 ? -1 : 1)
-                                      .normalized();
+    Eigen::Vector3d dir =
+        k < 6 ? Eigen::Vector3d::Unit(k / 2) * (k % 2 ? -1.0 : 1.0)
+              : Eigen::Vector3d((k - 6) & 1 ? -1 : 1, (k - 6) & 2 ? -1 : 1, (k - 6) & 4 ? -1 : 1)
+                    .normalized();
     const double distance = model.half_diagonal + 2.0;
     const Eigen::Vector3d eye = model.centre + distance * dir;
     const double fov = 2.0 * std::atan2(1.1 * model.half_diagonal, distance);
@@ -613,22 +610,10 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       SurfaceSamplingSettings sampling;
       sampling.samples = 100000;
       sampling.seed = settings.seed;
-      auto ptune = [](const char* name, double fallback) {  // TUNING (temporary)
-        const char* v = std::getenv(name);
-        return v ? std::atof(v) : fallback;
-      };
-      PointCloud model_cloud = voxelDownsample(
-          sampleSurface(posedRobotMesh(robot, kinematics, q, settings.geometry), sampling),
-          ptune("HG_P_LEAF", 0.01));
-      if (ptune("HG_P_VIS", 0) > 0)
-        model_cloud =
-            voxelDownsample(select(model.samples, visibleFrom(model, guess.inverse() * head_world)),
-                            ptune("HG_P_LEAF", 0.01));
+      const PointCloud model_cloud = voxelDownsample(
+          sampleSurface(posedRobotMesh(robot, kinematics, q, settings.geometry), sampling), 0.01);
       stages.lap("model cloud");
-      PclIcpSettings pcl_settings;
-      pcl_settings.max_correspondence_m = ptune("HG_P_MAXD", pcl_settings.max_correspondence_m);
-      pcl_settings.max_iterations =
-          static_cast<int>(ptune("HG_P_ITER", pcl_settings.max_iterations));
+      const PclIcpSettings pcl_settings;
       const PclIcpResult icp = pclIcp(model_cloud, smoothed, guess, pcl_settings, progress);
       if (icp.cancelled) throw Cancelled{};
       stages.lap("icp");
@@ -665,10 +650,6 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       planes.min_points =
           std::max<std::size_t>(150, static_cast<std::size_t>(0.6 / (0.04 * 0.04) * 0.5));
       const PlaneRemovalResult unplanar = removeLargePlanes(levels[1].cloud, planes);
-      if (tuneEnv("HG_DEBUG", 0) > 0)
-        for (std::size_t k = 0; k < unplanar.planes.size(); ++k)
-          std::fprintf(stderr, "plane %zu: n %.4f %.4f %.4f d %.4f inliers %zu\n", k, unplanar.planes[k][0],
-                       unplanar.planes[k][1], unplanar.planes[k][2], unplanar.planes[k][3], unplanar.inliers[k]);
       const PointCloud& search_scene = unplanar.rest.size() >= 30 ? unplanar.rest : levels[1].cloud;
       std::vector<Candidate> candidates =
           coarseSearch(model, search_scene, guess, head_world, settings, stages);
@@ -784,9 +765,9 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
                                    .min_step_rad = 1e-4,
                                    .planar = level,
                                    .up = up};
-      IcpSettings fine_icp{.max_correspondence_m = tuneEnv("HG_FD", 0.03),
-                           .kernel_scale_m = tuneEnv("HG_FK", 0.01),
-                           .trim_fraction = tuneEnv("HG_TRIM", settings.trim_fraction),
+      IcpSettings fine_icp{.max_correspondence_m = 0.05,
+                           .kernel_scale_m = 0.03,
+                           .trim_fraction = settings.trim_fraction,
                            .max_iterations = 30,
                            .min_step_m = 1e-5,
                            .min_step_rad = 1e-5,
@@ -824,8 +805,7 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
         candidate.iterations += icp.iterations;
         candidate.converged = icp.converged;
         candidate.score = supportOf(
-            capped(offPlanes(sceneNear(fine, model, candidate.T, 0.05), floor_planes, 0.02),
-                   6000),
+            capped(offPlanes(sceneNear(fine, model, candidate.T, 0.05), floor_planes, 0.02), 6000),
             model.samples, model_tree, candidate.T);
       }
       for (const auto& candidate : candidates)
@@ -845,58 +825,59 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       // The winner, at full resolution: every scan point near the robot (up to 20,000).
       {
         Candidate& winner = finalists[chosen];
-        const std::vector<Eigen::Vector3f> near = capped(
-            offPlanes(sceneNear(aligned, model, winner.T, 0.1), floor_planes, 0.02), 20000);
-        // Annealed: a wide kernel first (fast, no small local minima), then the narrow one.
-        IcpSettings wide = fine_icp;
-        wide.max_correspondence_m = 0.05;
-        wide.kernel_scale_m = 0.03;
-        wide.min_step_m = wide.min_step_rad = 1e-5;
+        const std::vector<Eigen::Vector3f> near =
+            capped(offPlanes(sceneNear(aligned, model, winner.T, 0.1), floor_planes, 0.02), 20000);
+        // Up to 4,000 points first (cheap iterations do the long way), then all of them.
         const std::vector<Eigen::Vector3f> sparse = capped(near, 4000);
         IcpResult icp =
-            pointToPlaneIcp({&model.samples, &model_tree, &sparse, nullptr}, winner.T, wide);
+            pointToPlaneIcp({&model.samples, &model_tree, &sparse, nullptr}, winner.T, fine_icp);
         icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, icp.T_scene_model,
                               fine_icp);
         winner.T = icp.T_scene_model;
         winner.iterations += icp.iterations;
         winner.converged = icp.converged;
-        if (tuneEnv("HG_POLISH", 0) > 0) {
-          // Restarts a fraction of a degree away; the lowest robust cost wins.
-          const double kappa = fine_icp.kernel_scale_m;
-          auto cost = [&](const Eigen::Isometry3d& T) {
-            const Eigen::Matrix3f Rt = T.linear().cast<float>().transpose();
-            const Eigen::Vector3f t = T.translation().cast<float>();
-            const float maxd2 = static_cast<float>(fine_icp.max_correspondence_m * fine_icp.max_correspondence_m);
-            double sum = 0.0;
-            for (const auto& q : near) {
-              const Eigen::Vector3f local = Rt * (q - t);
-              const KdTree::Neighbor nb = model_tree.nearest(local, maxd2);
-              if (nb.index < 0) {
-                sum += 1.0;
-                continue;
-              }
-              const double r = model.samples.normals[nb.index].dot(local - model.samples.points[nb.index]);
-              sum += r * r / (kappa * kappa + r * r);
-            }
-            return sum / static_cast<double>(std::max<std::size_t>(1, near.size()));
-          };
-          double best_cost = cost(winner.T);
-          const Eigen::Vector3d pivot = winner.T * model.centre;
-          const Eigen::Isometry3d start = winner.T;
-          const double step = tuneEnv("HG_POLISH", 0);
-          for (double deg : {-2 * step, -step, step, 2 * step}) {
-            Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-            turn.linear() = Eigen::AngleAxisd(deg * M_PI / 180.0, up).toRotationMatrix();
-            turn.translation() = pivot - turn.linear() * pivot;
-            const IcpResult again = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, turn * start, fine_icp);
-            const double c = cost(again.T_scene_model);
-            std::fprintf(stderr, "polish %+.2f deg: cost %.6f (best %.6f) yaw err vs start %.3f\n", deg, c, best_cost,
-                         rotationAngle(start.linear().transpose() * again.T_scene_model.linear()) * 180 / M_PI);
-            if (c < best_cost) {
-              best_cost = c;
-              winner.T = again.T_scene_model;
-            }
+        // Expected precision: σ²·H⁻¹ over ξ = (ω, v), mapped to the base origin's translation
+        // (δt = ω × t + v) and the rotation.
+        const double s2 = icp.residual_rms_m * icp.residual_rms_m;
+        Eigen::Matrix<double, 6, 6> H = icp.information;
+        if (level) {
+          H(1, 1) = H(2, 2) = 1.0;
+          H.row(1).setZero();
+          H.row(2).setZero();
+          H.col(1).setZero();
+          H.col(2).setZero();
+          H(1, 1) = H(2, 2) = 1.0;
+        }
+        Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(H);
+        if (lu.isInvertible() && s2 > 0.0) {
+          Eigen::Matrix<double, 6, 6> cov = s2 * lu.inverse();
+          if (level) {
+            cov.row(1).setZero();
+            cov.row(2).setZero();
+            cov.col(1).setZero();
+            cov.col(2).setZero();
           }
+          Eigen::Matrix<double, 3, 6> Jt;
+          const Eigen::Vector3d t0 = winner.T.translation();
+          Eigen::Matrix<double, 6, 6> map = Eigen::Matrix<double, 6, 6>::Identity();
+          if (level) {  // ω = θ·up: column 0 is θ
+            map.block<3, 1>(0, 0) = up;
+            map(1, 1) = map(2, 2) = 0.0;
+          }
+          Jt << -(Eigen::Matrix3d() << 0, -t0.z(), t0.y(), t0.z(), 0, -t0.x(), -t0.y(), t0.x(), 0)
+                     .finished(),
+              Eigen::Matrix3d::Identity();
+          const Eigen::Matrix<double, 6, 6> full = map * cov * map.transpose();
+          const Eigen::Matrix3d ct = Jt * full * Jt.transpose();
+          const Eigen::Matrix3d cr = full.topLeftCorner<3, 3>();
+          result.sigma_translation_mm =
+              1000.0 * std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(ct)
+                                                   .eigenvalues()
+                                                   .maxCoeff()));
+          result.sigma_rotation_deg =
+              180.0 / M_PI *
+              std::sqrt(std::max(
+                  0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cr).eigenvalues().maxCoeff()));
         }
       }
       const double best = finalists[chosen].score;

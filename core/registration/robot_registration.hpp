@@ -104,6 +104,8 @@ struct RegistrationResult {
                            ///< within 2 cm of its surface
   double ambiguity = 0.0;  ///< runner-up fitness / best fitness (distinct poses); NaN for paper
   double inlier_distance_m = 0.0;
+  double sigma_translation_mm = 0.0;  ///< ours: expected 1σ error of the base origin (worst axis)
+  double sigma_rotation_deg = 0.0;    ///< ours: expected 1σ rotation error (worst axis)
   int iterations = 0;  ///< ICP iterations of the chosen hypothesis
   bool converged = false;
   int hypotheses = 0;                              ///< poses refined by ICP
