@@ -38,7 +38,8 @@ int replay(const std::vector<std::string>& argv) {
   ModelLoadSettings model_settings = modelLoadSettings(args, false);
   const RobotModel model =
       loadRobotModel(args.value("model").value_or(bundledKr5().string()), model_settings);
-  const Chain chain = findChain(model, args.value("base").value_or(""), args.value("tip").value_or(""));
+  const Chain chain =
+      findChain(model, args.value("base").value_or(""), args.value("tip").value_or(""));
   const KinematicModel kinematics = KinematicModel::build(model, chain);
   const Trajectory trajectory = loadTrajectory(file);
 
@@ -124,7 +125,8 @@ const CommandRegistrar registrar(
       "waypoint, asks before it goes on (--yes answers for you), then plays FILE through the\n"
       "link's motion generator at --speed percent (default 100) within every joint limit and\n"
       "the TCP cap (--tcp-cap m/s, default 0.25). Prints a JSON summary; exit 5 when not\n"
-      "confirmed.\n\nOptions:\n" + robotOptionsHelp(),
+      "confirmed.\n\nOptions:\n" +
+          robotOptionsHelp(),
       replay, 50}});
 
 }  // namespace

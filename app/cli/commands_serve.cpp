@@ -23,7 +23,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 Clock::time_point after(Clock::time_point start, double seconds) {
-  return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  return start +
+         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
 }
 
 /// Sleeps until `deadline`; meanwhile feeds the recorder (when recording) every 10 ms.
@@ -44,10 +45,14 @@ RecorderSettings recorderSettings(const Arguments& args, const std::string& file
   settings.name = std::filesystem::path(file).stem().string();
   settings.autosave_file = file + ".autosave.jsonl";
   const std::string mode = args.value("record-mode").value_or("time");
-  if (mode == "time") settings.mode = RecordingMode::Time;
-  else if (mode == "joint") settings.mode = RecordingMode::JointDistance;
-  else if (mode == "tcp") settings.mode = RecordingMode::TcpDistance;
-  else throw UsageError("--record-mode must be time, joint or tcp, got '" + mode + "'");
+  if (mode == "time")
+    settings.mode = RecordingMode::Time;
+  else if (mode == "joint")
+    settings.mode = RecordingMode::JointDistance;
+  else if (mode == "tcp")
+    settings.mode = RecordingMode::TcpDistance;
+  else
+    throw UsageError("--record-mode must be time, joint or tcp, got '" + mode + "'");
   if (const auto step = args.number("record-step")) {
     if (settings.mode == RecordingMode::Time) settings.period_s = *step;
     if (settings.mode == RecordingMode::JointDistance) settings.joint_step_rad = *step;
@@ -68,11 +73,16 @@ bool settled(Session& session) {
 
 const char* stateName(LinkState state) {
   switch (state) {
-    case LinkState::Disconnected: return "disconnected";
-    case LinkState::Waiting: return "waiting";
-    case LinkState::Connected: return "connected";
-    case LinkState::Lost: return "lost";
-    case LinkState::Fault: return "fault";
+    case LinkState::Disconnected:
+      return "disconnected";
+    case LinkState::Waiting:
+      return "waiting";
+    case LinkState::Connected:
+      return "connected";
+    case LinkState::Lost:
+      return "lost";
+    case LinkState::Fault:
+      return "fault";
   }
   return "fault";
 }
@@ -80,7 +90,8 @@ const char* stateName(LinkState state) {
 int serve(const std::vector<std::string>& argv) {
   auto options = robotOptions();
   options.merge(guidanceOptions());
-  options.insert({"record", "record-mode", "record-step", "robot", "joints", "track", "headset", "tcp-cap", "wait-s", "duration", "hand-timeout"});
+  options.insert({"record", "record-mode", "record-step", "robot", "joints", "track", "headset",
+                  "tcp-cap", "wait-s", "duration", "hand-timeout"});
   const Arguments args(argv, options, {});
   if (args.has("headset"))
     throw UsageError("--headset: the headset link is not part of this version yet");
@@ -199,31 +210,32 @@ int serve(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const CommandRegistrar registrar({{"serve", "run the whole pipeline headless (track → guidance → robot)",
-                                   "usage: handguide-cli serve [MODEL] [--robot sim|rsi:HOST:PORT] "
-                                   "[--track FILE] [options]\n\n"
-                                   "Replays FILE in real time as if from the headset, starting once "
-                                   "the robot link\nreports its first state: guidance → motion "
-                                   "generator (joint, velocity, acceleration,\njerk limits and the "
-                                   "TCP cap) → robot. A release stops the robot smoothly; a gap in\n"
-                                   "the track longer than --hand-timeout counts as lost tracking "
-                                   "(smooth stop). Exits\nwhen the track is done and the robot has "
-                                   "settled, printing a JSON summary.\n\nOptions:\n"
-                                   "  --robot SPEC         sim (default) or rsi:HOST:PORT (our RSI "
-                                   "server's address)\n"
-                                   "  --joints q1,..,qn    the simulated robot's start (default: zeros)\n"
-                                   "  --tcp-cap M_S        TCP speed cap, m/s (default 0.25; 0: off)\n"
-                                   "  --hand-timeout S     tracking gap that stops the robot (default 0.25)\n"
-                                   "  --wait-s S           how long to wait for the robot's first state (30)\n"
-                                   "  --duration S         without --track: hold for S seconds\n"
-                                   "  --record FILE        record the taught trajectory (commanded "
-                                   "and measured joints;\n"
-                                   "                       autosaved to FILE.autosave.jsonl while "
-                                   "running)\n"
-                                   "  --record-mode M      time (default), joint or tcp\n"
-                                   "  --record-step X      period s / joint step rad / TCP step m\n" +
-                                       guidanceOptionsHelp() + robotOptionsHelp(),
-                                   serve, 40}});
+const CommandRegistrar registrar(
+    {{"serve", "run the whole pipeline headless (track → guidance → robot)",
+      "usage: handguide-cli serve [MODEL] [--robot sim|rsi:HOST:PORT] "
+      "[--track FILE] [options]\n\n"
+      "Replays FILE in real time as if from the headset, starting once "
+      "the robot link\nreports its first state: guidance → motion "
+      "generator (joint, velocity, acceleration,\njerk limits and the "
+      "TCP cap) → robot. A release stops the robot smoothly; a gap in\n"
+      "the track longer than --hand-timeout counts as lost tracking "
+      "(smooth stop). Exits\nwhen the track is done and the robot has "
+      "settled, printing a JSON summary.\n\nOptions:\n"
+      "  --robot SPEC         sim (default) or rsi:HOST:PORT (our RSI "
+      "server's address)\n"
+      "  --joints q1,..,qn    the simulated robot's start (default: zeros)\n"
+      "  --tcp-cap M_S        TCP speed cap, m/s (default 0.25; 0: off)\n"
+      "  --hand-timeout S     tracking gap that stops the robot (default 0.25)\n"
+      "  --wait-s S           how long to wait for the robot's first state (30)\n"
+      "  --duration S         without --track: hold for S seconds\n"
+      "  --record FILE        record the taught trajectory (commanded "
+      "and measured joints;\n"
+      "                       autosaved to FILE.autosave.jsonl while "
+      "running)\n"
+      "  --record-mode M      time (default), joint or tcp\n"
+      "  --record-step X      period s / joint step rad / TCP step m\n" +
+          guidanceOptionsHelp() + robotOptionsHelp(),
+      serve, 40}});
 
 }  // namespace
 }  // namespace hg::cli

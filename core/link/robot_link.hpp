@@ -52,9 +52,9 @@ struct LinkStatistics {
   std::uint64_t link_losses = 0;       ///< transitions into LinkState::Lost
   std::uint64_t controller_delay = 0;  ///< the controller's own late-packet counter (RSI Delay)
   double latency_p50_us = 0, latency_p99_us = 0, latency_p999_us = 0, latency_max_us = 0;
-  double peak_velocity_rad_s = 0;      ///< largest |q̇| of any joint's setpoint since connect()
-  double peak_acceleration_rad_s2 = 0; ///< largest |q̈| of any joint's setpoint since connect()
-  double peak_tcp_speed_mps = 0;       ///< largest TCP speed of the setpoint motion
+  double peak_velocity_rad_s = 0;       ///< largest |q̇| of any joint's setpoint since connect()
+  double peak_acceleration_rad_s2 = 0;  ///< largest |q̈| of any joint's setpoint since connect()
+  double peak_tcp_speed_mps = 0;        ///< largest TCP speed of the setpoint motion
 };
 
 class RobotLink {

@@ -79,8 +79,8 @@ void Session::syncGuidanceToRobot() {
   // The generator's setpoint, not the lagging measurement: that is where motion continues from.
   RobotState state;
   if (!m_link || !m_link->latestState(state) || !state.valid) return;
-  const JointVector& q = state.commanded.size() == m_kinematics.dof() ? state.commanded
-                                                                      : state.position;
+  const JointVector& q =
+      state.commanded.size() == m_kinematics.dof() ? state.commanded : state.position;
   if (q.size() == m_kinematics.dof()) m_guidance->reset(m_kinematics.clampToLimits(q));
 }
 

@@ -27,9 +27,9 @@ namespace hg {
 struct SessionSettings {
   std::filesystem::path model_file;  ///< .urdf or .xacro
   ModelLoadSettings model;
-  std::string base_link, tip_link;   ///< empty: root and deepest leaf
+  std::string base_link, tip_link;  ///< empty: root and deepest leaf
   GuidanceSettings guidance;
-  MotionSettings motion;             ///< generator cycle, limit fractions, TCP cap
+  MotionSettings motion;  ///< generator cycle, limit fractions, TCP cap
 };
 
 class Session {

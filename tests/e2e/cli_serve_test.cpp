@@ -25,15 +25,18 @@ std::filesystem::path link3Track(double seconds, unsigned seed) {
   Eigen::VectorXd q(6);
   q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
   forwardKinematics(kin, data, q);
-  Eigen::Vector3d hand = data.T_base_link[kin.frameIndex("link_3")] * Eigen::Vector3d(0.2, 0.05, 0.1);
+  Eigen::Vector3d hand =
+      data.T_base_link[kin.frameIndex("link_3")] * Eigen::Vector3d(0.2, 0.05, 0.1);
   std::mt19937 rng(seed);
   std::normal_distribution<double> step(0.0, 0.002);
   std::string text;
   const int frames = static_cast<int>(seconds * 60);
   for (int i = 0; i < frames; ++i) {
     hand += Eigen::Vector3d(step(rng), step(rng), step(rng));
-    text += nlohmann::json({{"t", i / 60.0}, {"hand", {hand.x(), hand.y(), hand.z()}},
-                            {"hold", true}, {"link", "link_3"}})
+    text += nlohmann::json({{"t", i / 60.0},
+                            {"hand", {hand.x(), hand.y(), hand.z()}},
+                            {"hold", true},
+                            {"link", "link_3"}})
                 .dump() +
             "\n";
   }
@@ -59,7 +62,8 @@ void expectWithinLimits(const nlohmann::json& summary) {
 TEST(CliServe, SimulatedRobotEndsOnGuideTargetsWithinLimits) {
   const auto track = link3Track(4.0, 1);
   const auto expected = guideTargets(track);
-  const auto r = test::runCli({"serve", "--robot", "sim", "--joints", kHome, "--track", track.string()});
+  const auto r =
+      test::runCli({"serve", "--robot", "sim", "--joints", kHome, "--track", track.string()});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_TRUE(summary["settled"].get<bool>());
@@ -103,7 +107,8 @@ TEST(CliServe, RsiAgainstTheControllerSimulatorOnLoopback) {
 TEST(CliServe, HeadsetAndBadRobotAreClearErrors) {
   const auto headset = test::runCli({"serve", "--headset", "9000"});
   EXPECT_EQ(headset.status, 2);
-  EXPECT_EQ(headset.err, "handguide-cli serve: --headset: the headset link is not part of this version yet\n");
+  EXPECT_EQ(headset.err,
+            "handguide-cli serve: --headset: the headset link is not part of this version yet\n");
   const auto robot = test::runCli({"serve", "--robot", "ur5"});
   EXPECT_EQ(robot.status, 2);
   EXPECT_EQ(robot.err, "handguide-cli serve: --robot must be sim or rsi:HOST:PORT, got 'ur5'\n");
