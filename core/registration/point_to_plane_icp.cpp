@@ -34,6 +34,12 @@ IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& gu
   const double k2 = settings.kernel_scale_m * settings.kernel_scale_m;
   Eigen::Isometry3d T = guess;
   for (int iteration = 0; iteration < settings.max_iterations; ++iteration) {
+    if (problem.progress &&
+        !problem.progress->update("icp", static_cast<std::size_t>(iteration),
+                                  static_cast<std::size_t>(settings.max_iterations))) {
+      result.cancelled = true;
+      break;
+    }
     const Eigen::Matrix3f R = T.linear().cast<float>();
     const Eigen::Vector3f t = T.translation().cast<float>();
     pairs.clear();

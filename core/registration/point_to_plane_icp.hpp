@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "core/common/progress.hpp"
 #include "core/registration/kd_tree.hpp"
 #include "core/registration/point_cloud.hpp"
 
@@ -30,6 +31,7 @@ struct IcpResult {
   Eigen::Isometry3d T_scene_model = Eigen::Isometry3d::Identity();
   int iterations = 0;
   bool converged = false;
+  bool cancelled = false;     ///< the progress sink asked to stop
   int correspondences = 0;    ///< pairs used in the last iteration
   double residual_rms_m = 0;  ///< point-to-plane RMS over the pairs used in the last iteration
   /// Gauss–Newton information of the last iteration, Σ w·J·Jᵀ over ξ = (ω, v) (planar: the
@@ -45,6 +47,7 @@ struct IcpProblem {
   const KdTree* model_tree = nullptr;  ///< needed for SceneToModel
   const std::vector<Eigen::Vector3f>* scene = nullptr;
   const KdTree* scene_tree = nullptr;  ///< needed for ModelToScene
+  ProgressSink* progress = nullptr;    ///< asked once per iteration (stage "icp")
 };
 
 /// Aligns the model to the scene starting from `guess` (T_scene_model).

@@ -82,17 +82,17 @@ Model buildModel(const RobotModel& robot, const KinematicModel& kinematics,
   model.centre = (0.5f * (lo + hi)).cast<double>();
   model.half_diagonal = 0.5 * static_cast<double>((hi - lo).norm());
   // Meshes made of interpenetrating shells have faces inside the body: keep only the samples
-  // that some viewpoint around the robot can see (14 directions: the cube's faces and corners).
+  // that some viewpoint around the robot can see (10 directions: the cube's faces and its upper
+  // corners).
   std::vector<char> exterior(all.size(), 0);
-  for (int k = 0; k < 14; ++k) {
+  for (int k = 0; k < 10; ++k) {
     Eigen::Vector3d dir =
-        k < 6 ? Eigen::Vector3d::Unit(k / 2) * (k % 2 ? -1.0 : 1.0)
-              : Eigen::Vector3d((k - 6) & 1 ? -1 : 1, (k - 6) & 2 ? -1 : 1, (k - 6) & 4 ? -1 : 1)
-                    .normalized();
+        k < 6 ? Eigen::Vector3d(Eigen::Vector3d::Unit(k / 2) * (k % 2 ? -1.0 : 1.0))
+              : Eigen::Vector3d((k - 6) & 1 ? -1 : 1, (k - 6) & 2 ? -1 : 1, 1).normalized();
     const double distance = model.half_diagonal + 2.0;
     const Eigen::Vector3d eye = model.centre + distance * dir;
     const double fov = 2.0 * std::atan2(1.1 * model.half_diagonal, distance);
-    DepthImage depth(DepthCamera::lookAt(eye, model.centre, fov, 200));
+    DepthImage depth(DepthCamera::lookAt(eye, model.centre, fov, 128));
     depth.render(model.occluder);
     const Eigen::Vector3f e = eye.cast<float>();
     for (std::size_t i = 0; i < all.size(); ++i)
@@ -360,6 +360,16 @@ class ClosenessField {
   std::vector<std::uint8_t> m_values;
 };
 
+/// The headset's position while scanning, seen from a hypothesis.
+struct HeadPosition {
+  std::optional<Eigen::Vector3d> world;
+  /// In the base frame of the hypothesis T_world_base.
+  Eigen::Vector3d in(const Eigen::Isometry3d& T_world_base) const {
+    return world ? Eigen::Vector3d(T_world_base.inverse() * *world)
+                 : Eigen::Vector3d(2.0, 0.0, 1.6);
+  }
+};
+
 struct Candidate {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   double score = 0.0;
@@ -370,8 +380,7 @@ struct Candidate {
 };
 
 std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
-                                    const Eigen::Isometry3d& guess,
-                                    const Eigen::Vector3d& head_world,
+                                    const Eigen::Isometry3d& guess, const HeadPosition& head_world,
                                     const RegistrationSettings& settings, const Stages& stages) {
   const double cell = 0.04, kernel = 0.15, step = 0.1;
   const ClosenessField field(scene, cell, kernel);
@@ -390,7 +399,7 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
     Eigen::Isometry3d T = guess;
     T.linear() =
         guess.linear() * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d head_base = T.inverse() * head_world;
+    const Eigen::Vector3d head_base = head_world.in(T);
     const PointCloud pts =
         capped(settings.visible_only ? select(coarse_model, facing(coarse_model, head_base))
                                      : coarse_model,
@@ -562,8 +571,9 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       !problem.empty())
     return invalid(problem);
   const bool paper = settings.method == RegistrationMethod::Paper;
-  const Eigen::Vector3d head_world =
-      settings.head_world ? *settings.head_world : guess * Eigen::Vector3d(2.0, 0.0, 1.6);
+  // Where the headset was, in a hypothesis' base frame: as given, or by default 2 m in front of
+  // the robot and 1.6 m above its base (where a user placing the seed cube stands).
+  const HeadPosition head_world{settings.head_world};
   try {
     // The model.
     stages.check("model", 0, 1);
@@ -679,13 +689,15 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       for (std::size_t c = 0; c < candidates.size(); ++c) {
         stages.check("refine", c, 2 * candidates.size());
         Candidate& candidate = candidates[c];
-        const Eigen::Vector3d head = candidate.T.inverse() * head_world;
+        const Eigen::Vector3d head = head_world.in(candidate.T);
         const PointCloud pts =
             capped(settings.visible_only ? select(model.levels[0], facing(model.levels[0], head))
                                          : model.levels[0],
                    300);
-        const IcpResult icp = pointToPlaneIcp(
-            {&pts, nullptr, &levels[0].cloud.points, &levels[0].tree}, candidate.T, coarse_icp[0]);
+        const IcpResult icp =
+            pointToPlaneIcp({&pts, nullptr, &levels[0].cloud.points, &levels[0].tree, progress},
+                            candidate.T, coarse_icp[0]);
+        if (icp.cancelled) throw Cancelled{};
         candidate.T = icp.T_scene_model;
         candidate.iterations += icp.iterations;
         const PointCloud check =
@@ -708,14 +720,16 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
       for (std::size_t c = 0; c < shortlist.size(); ++c) {
         stages.check("refine", candidates.size() + c, 2 * candidates.size());
         Candidate& candidate = shortlist[c];
-        const Eigen::Vector3d head = candidate.T.inverse() * head_world;
+        const Eigen::Vector3d head = head_world.in(candidate.T);
         const PointCloud pts =
             capped(settings.visible_only
                        ? select(model.levels[1], visibleFrom(model, model.levels[1], head))
                        : model.levels[1],
                    700);
-        const IcpResult icp = pointToPlaneIcp(
-            {&pts, nullptr, &levels[1].cloud.points, &levels[1].tree}, candidate.T, coarse_icp[1]);
+        const IcpResult icp =
+            pointToPlaneIcp({&pts, nullptr, &levels[1].cloud.points, &levels[1].tree, progress},
+                            candidate.T, coarse_icp[1]);
+        if (icp.cancelled) throw Cancelled{};
         candidate.T = icp.T_scene_model;
         candidate.iterations += icp.iterations;
         candidate.score = fitnessOf(pts, levels[1].tree, candidate.T, 0.04);
@@ -787,20 +801,23 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
                                  candidate.T.linear();
         }
         const PointCloud medium = capped(
-            settings.visible_only
-                ? select(model.levels[2],
-                         visibleFrom(model, model.levels[2], candidate.T.inverse() * head_world))
-                : model.levels[2],
+            settings.visible_only ? select(model.levels[2], visibleFrom(model, model.levels[2],
+                                                                        head_world.in(candidate.T)))
+                                  : model.levels[2],
             1500);
-        IcpResult icp = pointToPlaneIcp(
-            {&medium, nullptr, &levels[2].cloud.points, &levels[2].tree}, candidate.T, medium_icp);
+        IcpResult icp =
+            pointToPlaneIcp({&medium, nullptr, &levels[2].cloud.points, &levels[2].tree, progress},
+                            candidate.T, medium_icp);
+        if (icp.cancelled) throw Cancelled{};
         candidate.T = icp.T_scene_model;
         candidate.iterations += icp.iterations;
         // Scene to model needs no visibility: every scan point of the robot has its partner on the
         // whole surface. Points on the large planes (floor, wall, table top) stay out.
         const std::vector<Eigen::Vector3f> near = capped(
             offPlanes(sceneNear(aligned, model, candidate.T, 0.1), floor_planes, 0.02), 3000);
-        icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, candidate.T, rank_icp);
+        icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr, progress}, candidate.T,
+                              rank_icp);
+        if (icp.cancelled) throw Cancelled{};
         candidate.T = icp.T_scene_model;
         candidate.iterations += icp.iterations;
         candidate.converged = icp.converged;
@@ -829,10 +846,12 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
             capped(offPlanes(sceneNear(aligned, model, winner.T, 0.1), floor_planes, 0.02), 20000);
         // Up to 4,000 points first (cheap iterations do the long way), then all of them.
         const std::vector<Eigen::Vector3f> sparse = capped(near, 4000);
-        IcpResult icp =
-            pointToPlaneIcp({&model.samples, &model_tree, &sparse, nullptr}, winner.T, fine_icp);
-        icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr}, icp.T_scene_model,
-                              fine_icp);
+        IcpResult icp = pointToPlaneIcp({&model.samples, &model_tree, &sparse, nullptr, progress},
+                                        winner.T, fine_icp);
+        if (icp.cancelled) throw Cancelled{};
+        icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr, progress},
+                              icp.T_scene_model, fine_icp);
+        if (icp.cancelled) throw Cancelled{};
         winner.T = icp.T_scene_model;
         winner.iterations += icp.iterations;
         winner.converged = icp.converged;
@@ -871,13 +890,15 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
           const Eigen::Matrix3d ct = Jt * full * Jt.transpose();
           const Eigen::Matrix3d cr = full.topLeftCorner<3, 3>();
           result.sigma_translation_mm =
-              1000.0 * std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(ct)
-                                                   .eigenvalues()
-                                                   .maxCoeff()));
+              1000.0 *
+              std::sqrt(std::max(
+                  0.0,
+                  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(ct).eigenvalues().maxCoeff()));
           result.sigma_rotation_deg =
               180.0 / M_PI *
               std::sqrt(std::max(
-                  0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cr).eigenvalues().maxCoeff()));
+                  0.0,
+                  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cr).eigenvalues().maxCoeff()));
         }
       }
       const double best = finalists[chosen].score;
@@ -889,9 +910,9 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
     }
 
     // Common evaluation (both methods): the visible model against the cropped scan.
-    const std::vector<char> mask =
-        settings.visible_only ? visibleFrom(model, result.T_world_base.inverse() * head_world)
-                              : std::vector<char>{};
+    const std::vector<char> mask = settings.visible_only
+                                       ? visibleFrom(model, head_world.in(result.T_world_base))
+                                       : std::vector<char>{};
     const PointCloud visible = select(model.samples, mask);
     const KdTree visible_tree(visible.points);
     result.fitness = fitnessOf(capped(visible, 4000), fine_tree, result.T_world_base, inlier);

@@ -46,8 +46,8 @@ struct RegistrationSettings {
   // The model cloud.
   RobotGeometry geometry = RobotGeometry::Visual;
   std::size_t model_points = 8000;            ///< samples of the posed robot surface
-  std::optional<Eigen::Vector3d> head_world;  ///< headset position while scanning; default:
-                                              ///< 2 m in front of the seed, 1.6 m above its base
+  std::optional<Eigen::Vector3d> head_world;  ///< headset position while scanning (world);
+                                              ///< default: 2 m in front of the robot, 1.6 m up
   bool visible_only = true;                   ///< keep only model surfaces the headset could see
 
   // Robustness search (ours).
@@ -106,7 +106,7 @@ struct RegistrationResult {
   double inlier_distance_m = 0.0;
   double sigma_translation_mm = 0.0;  ///< ours: expected 1σ error of the base origin (worst axis)
   double sigma_rotation_deg = 0.0;    ///< ours: expected 1σ rotation error (worst axis)
-  int iterations = 0;  ///< ICP iterations of the chosen hypothesis
+  int iterations = 0;                 ///< ICP iterations of the chosen hypothesis
   bool converged = false;
   int hypotheses = 0;                              ///< poses refined by ICP
   bool floor_found = false;                        ///< ours: a level floor fixed the base's z axis
