@@ -732,6 +732,7 @@ void saveCloud(const fs::path& file, const PointCloud& cloud, const ScanSaveSett
         << "\nproperty float x\nproperty float y\nproperty float z\n";
     if (normals) out << "property float nx\nproperty float ny\nproperty float nz\n";
     out << "end_header\n";
+    out.precision(9);
     for (std::size_t i = 0; i < cloud.size(); ++i) {
       float v[6] = {cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z(), 0, 0, 0};
       if (normals) std::memcpy(v + 3, cloud.normals[i].data(), 3 * sizeof(float));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "core/model/primitives.hpp"
 #include "core/registration/depth_image.hpp"
@@ -77,6 +78,29 @@ TriangleMesh visibleMesh(const TriangleMesh& scene, double piece_area, const Vis
         emit(id(i, j), id(i + 1, j), id(i, j + 1));
         if (i + j + 1 < k) emit(id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
       }
+  }
+  return out;
+}
+
+/// Merges vertices closer than 0.1 mm (shared corners and edges of neighbouring pieces), so the
+/// mesh is connected like a spatial mesh and its noise is per vertex.
+TriangleMesh weld(const TriangleMesh& mesh) {
+  std::unordered_map<std::uint64_t, std::uint32_t> index;
+  TriangleMesh out;
+  std::vector<std::uint32_t> remap(mesh.vertices.size());
+  auto key = [](float x) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::lround(x * 1e4f)) & 0x1fffff);
+  };
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3f& v = mesh.vertices[i];
+    const std::uint64_t k = (key(v.x()) << 42) | (key(v.y()) << 21) | key(v.z());
+    const auto [it, fresh] = index.emplace(k, static_cast<std::uint32_t>(out.vertices.size()));
+    if (fresh) out.vertices.push_back(v);
+    remap[i] = it->second;
+  }
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Matrix<std::uint32_t, 3, 1> r(remap[t[0]], remap[t[1]], remap[t[2]]);
+    if (r[0] != r[1] && r[1] != r[2] && r[0] != r[2]) out.triangles.push_back(r);
   }
   return out;
 }
@@ -326,7 +350,7 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
     // Visible area from the sampling ratio; pieces sized for about `points` vertices.
     const double visible_area = (robot_area + env_area) * seen_ratio;
     const double piece = std::max(1e-6, 0.5 * visible_area / static_cast<double>(wanted));
-    scene.mesh = visibleMesh(all, piece, visible);
+    scene.mesh = weld(visibleMesh(all, piece, visible));
     for (auto& v : scene.mesh.vertices) v = noisy(v);
     for (std::size_t i = 0; i < outliers / 3; ++i) {
       const Eigen::Vector3f c = outlier();

@@ -70,6 +70,8 @@ class ViewportTest : public QObject {
     m_controller = std::make_unique<SessionController>();
     const StartupResult started = startSession(*m_controller, StartupRequest{});
     QVERIFY2(started.error.empty(), started.error.c_str());
+    // The robot alone: these checks find it on screen, the demo scan would only crowd the view.
+    m_controller->clearScan();
     QVERIFY(test::waitSettled(*m_controller));
     m_view = std::make_unique<ViewportWidget>(*m_controller);
     m_view->resize(800, 600);

@@ -11,7 +11,7 @@ namespace {
 using test::cachedScene;
 using test::poseError;
 
-constexpr std::size_t kPoints = 50000;
+constexpr std::size_t kPoints = 256000;  // the paper's large cloud
 
 /// A seed within `radius` m of the truth (uniform in the ball) and any yaw in ±`yaw_deg`.
 Eigen::Isometry3d badSeed(const Eigen::Isometry3d& truth, Rng& rng, double radius, double yaw_deg) {
