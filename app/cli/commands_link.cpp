@@ -104,22 +104,6 @@ int rsiSim(const std::vector<std::string>& argv) {
   return result.stopped_on_timeout ? 3 : 0;
 }
 
-const char* stateName(LinkState state) {
-  switch (state) {
-    case LinkState::Disconnected:
-      return "disconnected";
-    case LinkState::Waiting:
-      return "waiting";
-    case LinkState::Connected:
-      return "connected";
-    case LinkState::Lost:
-      return "lost";
-    case LinkState::Fault:
-      return "fault";
-  }
-  return "fault";
-}
-
 int rsiLink(const std::vector<std::string>& argv) {
   auto options = robotOptions();
   options.insert({"bind", "cycle-ms", "duration", "target", "sen-type", "velocity-scale", "tcp-cap",
@@ -174,7 +158,7 @@ int rsiLink(const std::vector<std::string>& argv) {
   rsi::Axes start{};
   const bool has_start = link.startPose(start);
   link.disconnect();
-  printJson({{"state", stateName(status.state)},
+  printJson({{"state", linkStateName(status.state)},
              {"message", status.message},
              {"port", bind.port},
              {"cycles", stats.link.cycles},

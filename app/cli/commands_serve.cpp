@@ -71,22 +71,6 @@ bool settled(Session& session) {
          (state.position - state.commanded).cwiseAbs().maxCoeff() < 1e-4;
 }
 
-const char* stateName(LinkState state) {
-  switch (state) {
-    case LinkState::Disconnected:
-      return "disconnected";
-    case LinkState::Waiting:
-      return "waiting";
-    case LinkState::Connected:
-      return "connected";
-    case LinkState::Lost:
-      return "lost";
-    case LinkState::Fault:
-      return "fault";
-  }
-  return "fault";
-}
-
 int serve(const std::vector<std::string>& argv) {
   auto options = robotOptions();
   options.merge(guidanceOptions());
@@ -193,7 +177,7 @@ int serve(const std::vector<std::string>& argv) {
              {"input_losses", input_losses},
              {"rejected_frames", session.guidance().rejectedFrames()},
              {"link",
-              {{"state", stateName(status.state)},
+              {{"state", linkStateName(status.state)},
                {"message", status.message},
                {"cycles", stats.cycles},
                {"late_answers", stats.late_answers},

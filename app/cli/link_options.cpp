@@ -20,6 +20,22 @@ HostPort hostPort(const std::string& text, const std::string& option) {
   return result;
 }
 
+const char* linkStateName(LinkState state) {
+  switch (state) {
+    case LinkState::Disconnected:
+      return "disconnected";
+    case LinkState::Waiting:
+      return "waiting";
+    case LinkState::Connected:
+      return "connected";
+    case LinkState::Lost:
+      return "lost";
+    case LinkState::Fault:
+      return "fault";
+  }
+  return "fault";
+}
+
 std::unique_ptr<RobotLink> makeRobotLink(const std::string& spec, const KinematicModel& model,
                                          const MotionSettings& motion,
                                          const JointVector& sim_start) {

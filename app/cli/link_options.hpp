@@ -19,6 +19,9 @@ struct HostPort {
 /// Parses "HOST:PORT" (an empty HOST means 0.0.0.0); UsageError naming `option` otherwise.
 HostPort hostPort(const std::string& text, const std::string& option);
 
+/// The state's name in JSON output ("connected", "lost", ...).
+const char* linkStateName(LinkState state);
+
 /// The link named by a --robot value: "sim" (the real-time simulated KR 5, starting at
 /// `sim_start` or zeros clamped into the limits when empty) or "rsi:HOST:PORT" (our RSI server
 /// bound to HOST:PORT). Throws UsageError for anything else.
