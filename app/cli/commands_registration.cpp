@@ -144,7 +144,7 @@ int registerCommand(const std::vector<std::string>& argv) {
   auto options = robotOptions();
   options.insert({"joints", "scene", "guess", "guess-file", "method", "points", "crop-radius",
                   "mls-radius", "head", "seed", "voxel", "geometry", "model-points", "min-fitness",
-                  "max-rms-mm", "max-ambiguity", "search-extent", "yaw-step"});
+                  "max-rms-mm", "max-ambiguity", "min-explained", "search-extent", "yaw-step"});
   const Arguments args(argv, options, {"poisson", "all-surfaces", "candidates"});
   if (args.has("guess") == args.has("guess-file"))
     throw UsageError("give exactly one of --guess x,y,z,yaw_deg and --guess-file FILE");
@@ -181,6 +181,7 @@ int registerCommand(const std::vector<std::string>& argv) {
   positive("min-fitness", settings.min_fitness);
   positive("max-rms-mm", settings.max_rms_mm);
   positive("max-ambiguity", settings.max_ambiguity);
+  positive("min-explained", settings.min_explained);
   if (const auto head = args.numbers("head", 3)) settings.head_world = *head;
   if (const auto geometry = args.value("geometry")) {
     if (*geometry == "visual")
@@ -210,10 +211,14 @@ int registerCommand(const std::vector<std::string>& argv) {
       {"rms_mm", result.rms_mm},
       {"fitness", result.fitness},
       {"overlap", result.overlap},
+      {"explained", result.explained},
       {"converged", result.converged},
       {"iterations", result.iterations},
       {"ambiguity", finiteOrNull(result.ambiguity)},
       {"hypotheses", result.hypotheses},
+      {"floor_found", result.floor_found},
+      {"sigma_mm", result.sigma_translation_mm},
+      {"sigma_deg", result.sigma_rotation_deg},
       {"accepted", result.gate.accepted},
       {"gate",
        {{"accepted", result.gate.accepted},
@@ -222,6 +227,7 @@ int registerCommand(const std::vector<std::string>& argv) {
         {"reason", result.gate.reason},
         {"min_fitness", settings.min_fitness},
         {"max_rms_mm", settings.max_rms_mm},
+        {"min_explained", settings.min_explained},
         {"max_ambiguity", settings.max_ambiguity}}},
       {"method", methodName(settings.method)},
       {"scene_points", result.scene_points},
@@ -276,27 +282,31 @@ std::vector<Command> registrationCommands() {
        "Refines the guess (the robot base origin in the world frame and its yaw about world z;\n"
        "or a 4x4 T_world_base, row-major text) by registering the robot posed at q (radians)\n"
        "to the scan (.ply, .obj, .stl, .pcd). Prints {T_world_base:[16], rms_mm, fitness,\n"
-       "overlap, converged, ambiguity, accepted, gate:{failed, reason}, time_ms:{...}}.\n"
+       "overlap, explained, converged, iterations, ambiguity, accepted, gate:{failed, reason},\n"
+       "time_ms:{stage: ms, total}}. The gate accepts when fitness, RMS, explained and\n"
+       "ambiguity all pass; failed names the first that did not.\n"
        "Exit status 3 (with the JSON still printed) when the quality gate rejects the result.\n\n"
        "Options:\n"
        "  --method ours|paper  our pipeline (default) or the paper's (PCL MLS + PCL ICP)\n"
        "  --points N           samples drawn from mesh scans (default 16000)\n"
        "  --crop-radius M      scan kept around the seed, m (default: auto; paper 2.5)\n"
        "  --mls-radius M       MLS smoothing radius, m (0: none; default ours none, paper 0.05)\n"
-       "  --head x,y,z         headset position while scanning (default: 2 m in front of the\n"
-       "                       seed, 1.6 m above it)\n"
+       "  --head x,y,z         headset position while scanning, world frame (default: 2 m in\n"
+       "                       front of the robot, 1.6 m above its base)\n"
        "  --seed N             random seed (default 1)\n"
        "  --voxel M            finest voxel, m (default 0.012)\n"
        "  --search-extent M    translation searched around the seed, +-m per axis (default 0.6)\n"
        "  --yaw-step DEG       step of the yaw ring searched over the full circle (default 10)\n"
        "  --geometry visual|collision   model surface to register (default visual)\n"
-       "  --model-points N     samples of the robot surface (default 8000)\n"
+       "  --model-points N     samples of the robot surface (default 20000)\n"
        "  --all-surfaces       use the whole robot surface, not only what the headset saw\n"
        "  --poisson            Poisson-disk instead of uniform sampling of mesh scans\n"
        "  --candidates         list every hypothesis the search refined (diagnostics)\n"
-       "  --min-fitness F      gate: least inlier share (default 0.5)\n"
-       "  --max-rms-mm R       gate: largest RMS (default 15)\n"
-       "  --max-ambiguity A    gate: largest runner-up/best fitness ratio (default 0.85)\n" +
+       "  --min-fitness F      gate: least inlier share of the visible model (default 0.3)\n"
+       "  --max-rms-mm R       gate: largest closest-point RMS (default 12)\n"
+       "  --min-explained E    gate: least share of the scan near the robot that lies on it\n"
+       "                       (default 0.88)\n"
+       "  --max-ambiguity A    gate: largest runner-up/best support ratio (default 0.85)\n" +
            robotOptionsHelp(),
        registerCommand, 61}};
 }

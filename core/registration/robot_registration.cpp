@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <numeric>
 
 #include "core/registration/cloud_ops.hpp"
 #include "core/registration/depth_image.hpp"
@@ -175,11 +174,6 @@ PointCloud capped(const PointCloud& cloud, std::size_t cap) {
 
 // ---------------------------------------------------------------------------------------------
 // Evaluation
-
-struct Metrics {
-  double fitness = 0.0;
-  double rms_m = 0.0;
-};
 
 /// Inlier share of `model` (base frame) posed by T: points with a scene point within `inlier_m`.
 double fitnessOf(const PointCloud& model, const KdTree& scene, const Eigen::Isometry3d& T,
@@ -474,6 +468,362 @@ double methodMlsRadius(const RegistrationSettings& settings) {
   return settings.method == RegistrationMethod::Paper ? 0.05 : 0.0;
 }
 
+/// What both pipelines share once the inputs are read: the model and the scan around the seed.
+struct Context {
+  const RegistrationSettings& settings;
+  Stages& stages;
+  ProgressSink* progress;
+  const Eigen::Isometry3d& guess;
+  HeadPosition head;  ///< where the headset was
+  const Model& model;
+  const KdTree& model_tree;   ///< over model.samples (base frame)
+  const PointCloud& cropped;  ///< the scan within the crop radius
+  const PointCloud& fine;     ///< the same on the finest voxel grid (evaluation, ours)
+  const KdTree& fine_tree;
+  double inlier = 0.02;  ///< fitness inlier distance, m
+};
+
+/// The paper's pipeline: PCL MLS over the cropped scan, then PCL's point-to-point ICP from the
+/// seed, aligning the whole robot surface sampled as pcl_mesh_sampling does (100,000 samples on
+/// a 1 cm voxel grid). The paper names no parameters beyond the 2.5 m crop and the cloud sizes;
+/// PclIcpSettings holds the ones used.
+void alignPaper(const Context& c, const TriangleMesh& surface, RegistrationResult& result) {
+  const double mls_radius = methodMlsRadius(c.settings);
+  PointCloud smoothed = c.cropped;
+  if (mls_radius > 0.0) {
+    MlsResult mls = mlsSmooth(c.cropped, {mls_radius, 2}, c.progress);
+    if (mls.cancelled) throw Cancelled{};
+    smoothed = std::move(mls.cloud);
+  }
+  c.stages.lap("mls");
+  SurfaceSamplingSettings sampling;
+  sampling.samples = 100000;
+  sampling.seed = c.settings.seed;
+  const PointCloud model_cloud = voxelDownsample(sampleSurface(surface, sampling), 0.01);
+  c.stages.lap("model cloud");
+  const PclIcpResult icp = pclIcp(model_cloud, smoothed, c.guess, PclIcpSettings{}, c.progress);
+  if (icp.cancelled) throw Cancelled{};
+  c.stages.lap("icp");
+  result.T_world_base = icp.T_target_source;
+  result.iterations = icp.iterations;
+  result.converged = icp.converged;
+  result.hypotheses = 1;
+  result.scene_points = smoothed.size();
+  result.model_points = model_cloud.size();
+}
+
+/// The finest level of the scan and the 8, 4 and 2 cm levels above it, each from the one below.
+struct Pyramid {
+  PointCloud smoothed;  ///< the MLS-smoothed fine level, when MLS is on
+  Level levels[4];      ///< 0: 8 cm … 3: the finest (its tree unused: Context::fine_tree)
+  const PointCloud* aligned = nullptr;  ///< what the fine alignment uses
+};
+
+void buildPyramid(const Context& c, Pyramid& pyramid) {
+  const double fine_voxel = c.settings.voxel_m > 0.0 ? c.settings.voxel_m : 0.012;
+  const double mls_radius = methodMlsRadius(c.settings);
+  if (mls_radius > 0.0) {
+    MlsResult mls = mlsSmooth(c.fine, {mls_radius, 2}, c.progress);
+    if (mls.cancelled) throw Cancelled{};
+    pyramid.smoothed = std::move(mls.cloud);
+    c.stages.lap("mls");
+  }
+  pyramid.aligned = mls_radius > 0.0 ? &pyramid.smoothed : &c.fine;
+  const double voxels[3] = {0.08, 0.04, 0.02};
+  pyramid.levels[3].voxel = fine_voxel;
+  pyramid.levels[3].cloud = *pyramid.aligned;
+  for (int k = 2; k >= 0; --k) {
+    c.stages.check("prepare", 3, 3);
+    pyramid.levels[k] = makeLevel(pyramid.levels[k + 1].cloud, std::max(voxels[k], fine_voxel));
+  }
+}
+
+/// The best few distinct entries of `candidates` by score (sorted in place).
+std::vector<Candidate> bestDistinct(std::vector<Candidate>& candidates, std::size_t count) {
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+  std::vector<Candidate> kept;
+  for (const auto& candidate : candidates) {
+    bool distinct = true;
+    for (const auto& k : kept)
+      distinct = distinct && !samePose(candidate.T, k.T, 0.05, 5.0 * M_PI / 180.0);
+    if (distinct) kept.push_back(candidate);
+    if (kept.size() >= count) break;
+  }
+  return kept;
+}
+
+/// Coarse ICP of the search's candidates, 4 DoF about the seed's up: every candidate on the 8 cm
+/// level (model points facing the headset), the best 10 on the 4 cm level (with self-occlusion).
+/// Returns the best three distinct ones.
+std::vector<Candidate> refineCandidates(const Context& c, const Pyramid& pyramid,
+                                        std::vector<Candidate>& candidates) {
+  const Eigen::Vector3d seed_up = c.guess.linear().col(2);
+  const IcpSettings level0{.max_correspondence_m = 0.25,
+                           .kernel_scale_m = 0.05,
+                           .trim_fraction = 0.2,
+                           .max_iterations = 12,
+                           .min_step_m = 1e-3,
+                           .min_step_rad = 1e-3,
+                           .planar = true,
+                           .up = seed_up};
+  const IcpSettings level1{.max_correspondence_m = 0.10,
+                           .kernel_scale_m = 0.02,
+                           .trim_fraction = 0.15,
+                           .max_iterations = 12,
+                           .min_step_m = 5e-4,
+                           .min_step_rad = 5e-4,
+                           .planar = true,
+                           .up = seed_up};
+  const Model& model = c.model;
+  const bool visible = c.settings.visible_only;
+  const Level* levels = pyramid.levels;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    c.stages.check("refine", k, 2 * candidates.size());
+    Candidate& candidate = candidates[k];
+    const Eigen::Vector3d head = c.head.in(candidate.T);
+    const PointCloud pts = capped(
+        visible ? select(model.levels[0], facing(model.levels[0], head)) : model.levels[0], 300);
+    const IcpResult icp = pointToPlaneIcp(
+        {&pts, nullptr, &levels[0].cloud.points, &levels[0].tree, c.progress}, candidate.T, level0);
+    if (icp.cancelled) throw Cancelled{};
+    candidate.T = icp.T_scene_model;
+    candidate.iterations += icp.iterations;
+    const PointCloud check = capped(
+        visible ? select(model.levels[1], facing(model.levels[1], head)) : model.levels[1], 700);
+    candidate.score = fitnessOf(check, levels[1].tree, candidate.T, 0.04);
+  }
+  std::vector<Candidate> shortlist = bestDistinct(candidates, 10);
+  for (std::size_t k = 0; k < shortlist.size(); ++k) {
+    c.stages.check("refine", candidates.size() + k, 2 * candidates.size());
+    Candidate& candidate = shortlist[k];
+    const Eigen::Vector3d head = c.head.in(candidate.T);
+    const PointCloud pts =
+        capped(visible ? select(model.levels[1], visibleFrom(model, model.levels[1], head))
+                       : model.levels[1],
+               700);
+    const IcpResult icp = pointToPlaneIcp(
+        {&pts, nullptr, &levels[1].cloud.points, &levels[1].tree, c.progress}, candidate.T, level1);
+    if (icp.cancelled) throw Cancelled{};
+    candidate.T = icp.T_scene_model;
+    candidate.iterations += icp.iterations;
+    candidate.score = fitnessOf(pts, levels[1].tree, candidate.T, 0.04);
+  }
+  return bestDistinct(shortlist, 3);
+}
+
+/// The floor: the largest plane within 10° of level (refined by least squares on the finest
+/// level); nullopt when there is none.
+std::optional<Eigen::Vector4d> findFloor(const Context& c, const PlaneRemovalResult& planes) {
+  const Eigen::Vector3d seed_up = c.guess.linear().col(2);
+  std::optional<Eigen::Vector4d> floor;
+  std::size_t most = 0;
+  for (std::size_t k = 0; k < planes.planes.size(); ++k) {
+    const Eigen::Vector3d n = planes.planes[k].head<3>();
+    if (std::abs(n.dot(seed_up)) < std::cos(10.0 * M_PI / 180.0) || planes.inliers[k] <= most)
+      continue;
+    most = planes.inliers[k];
+    Eigen::Vector4d plane = refinePlane(c.fine, refinePlane(c.fine, planes.planes[k], 0.03), 0.02);
+    if (plane.head<3>().dot(seed_up) < 0.0) plane = -plane;
+    floor = plane;
+  }
+  return floor;
+}
+
+/// Expected 1σ errors of a fine ICP result from σ²·H⁻¹ over ξ = (ω, v): the rotation (worst
+/// axis) and the base origin's translation δt = ω × t + v (worst axis).
+void expectedPrecision(const IcpResult& icp, const Eigen::Isometry3d& T, bool planar,
+                       const Eigen::Vector3d& up, RegistrationResult& result) {
+  const double s2 = icp.residual_rms_m * icp.residual_rms_m;
+  Eigen::Matrix<double, 6, 6> H = icp.information;
+  if (planar) {  // only θ (row 0) and v: fill the unused rows with identity
+    H.row(1).setZero();
+    H.row(2).setZero();
+    H.col(1).setZero();
+    H.col(2).setZero();
+    H(1, 1) = H(2, 2) = 1.0;
+  }
+  const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(H);
+  if (!lu.isInvertible() || !(s2 > 0.0)) return;
+  Eigen::Matrix<double, 6, 6> cov = s2 * lu.inverse();
+  Eigen::Matrix<double, 6, 6> map = Eigen::Matrix<double, 6, 6>::Identity();
+  if (planar) {  // ω = θ·up
+    cov.row(1).setZero();
+    cov.row(2).setZero();
+    cov.col(1).setZero();
+    cov.col(2).setZero();
+    map.block<3, 1>(0, 0) = up;
+    map(1, 1) = map(2, 2) = 0.0;
+  }
+  const Eigen::Matrix<double, 6, 6> full = map * cov * map.transpose();
+  const Eigen::Vector3d t = T.translation();
+  Eigen::Matrix3d skew;
+  skew << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+  Eigen::Matrix<double, 3, 6> Jt;
+  Jt << -skew, Eigen::Matrix3d::Identity();
+  auto worst = [](const Eigen::Matrix3d& m) {
+    return std::sqrt(
+        std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().maxCoeff()));
+  };
+  result.sigma_translation_mm = 1000.0 * worst(Jt * full * Jt.transpose());
+  result.sigma_rotation_deg = 180.0 / M_PI * worst(full.topLeftCorner<3, 3>());
+}
+
+/// Our pipeline after preparation: search, coarse refinement, fine alignment of the finalists
+/// (scored by support, the winner polished at full resolution), ambiguity.
+void alignOurs(const Context& c, RegistrationResult& result) {
+  Pyramid pyramid;
+  buildPyramid(c, pyramid);
+  const PointCloud& aligned = *pyramid.aligned;
+  result.scene_points = aligned.size();
+  c.stages.lap("pyramid");
+
+  // Large planes (floor, walls, table tops) are never the robot: the search ignores them.
+  PlaneRemovalSettings plane_settings;
+  plane_settings.seed = c.settings.seed;
+  plane_settings.min_points = 187;  // 0.3 m² on the 4 cm level
+  const PlaneRemovalResult planes = removeLargePlanes(pyramid.levels[1].cloud, plane_settings);
+  const PointCloud& search_scene = planes.rest.size() >= 30 ? planes.rest : pyramid.levels[1].cloud;
+  std::vector<Candidate> candidates =
+      coarseSearch(c.model, search_scene, c.guess, c.head, c.settings, c.stages);
+  c.stages.lap("search");
+  if (candidates.empty())
+    throw std::runtime_error("the search found no pose that touches the scan");
+
+  std::vector<Candidate> finalists = refineCandidates(c, pyramid, candidates);
+  c.stages.lap("refine");
+
+  // A level floor fixes the base's z axis (the robot stands on it): the fine alignment keeps
+  // 4 DoF about its normal, and the floor's points stay out of it.
+  const std::optional<Eigen::Vector4d> floor = findFloor(c, planes);
+  result.floor_found = floor.has_value();
+  const std::vector<Eigen::Vector4d> floor_planes =
+      floor ? std::vector<Eigen::Vector4d>{*floor} : std::vector<Eigen::Vector4d>{};
+  const bool level = floor.has_value() && c.settings.level_floor;
+  const Eigen::Vector3d up = level ? Eigen::Vector3d(floor->head<3>()) : c.guess.linear().col(2);
+  const IcpSettings medium_icp{.max_correspondence_m = 0.05,
+                               .kernel_scale_m = 0.015,
+                               .trim_fraction = 0.1,
+                               .max_iterations = 15,
+                               .min_step_m = 1e-4,
+                               .min_step_rad = 1e-4,
+                               .planar = level,
+                               .up = up};
+  const IcpSettings fine_icp{.max_correspondence_m = 0.05,
+                             .kernel_scale_m = 0.03,
+                             .trim_fraction = c.settings.trim_fraction,
+                             .max_iterations = 30,
+                             .min_step_m = 1e-5,
+                             .min_step_rad = 1e-5,
+                             .planar = level,
+                             .up = up,
+                             .pairing = IcpPairing::SceneToModel};
+  IcpSettings rank_icp = fine_icp;
+  rank_icp.max_iterations = 15;
+  rank_icp.min_step_m = rank_icp.min_step_rad = 1e-4;
+  const Model& model = c.model;
+  const Level& level2 = pyramid.levels[2];
+  for (std::size_t k = 0; k < finalists.size(); ++k) {
+    c.stages.check("icp", k, finalists.size());
+    Candidate& candidate = finalists[k];
+    if (level)  // tip the candidate's z onto the floor normal
+      candidate.T.linear() =
+          Eigen::Quaterniond::FromTwoVectors(candidate.T.linear().col(2), up).toRotationMatrix() *
+          candidate.T.linear();
+    // The 2 cm level, model to scene (visible model points).
+    const PointCloud medium = capped(
+        c.settings.visible_only
+            ? select(model.levels[2], visibleFrom(model, model.levels[2], c.head.in(candidate.T)))
+            : model.levels[2],
+        1500);
+    IcpResult icp =
+        pointToPlaneIcp({&medium, nullptr, &level2.cloud.points, &level2.tree, c.progress},
+                        candidate.T, medium_icp);
+    if (icp.cancelled) throw Cancelled{};
+    candidate.T = icp.T_scene_model;
+    candidate.iterations += icp.iterations;
+    // Scene to model needs no visibility: every scan point of the robot has its partner on the
+    // whole (exterior) surface.
+    const std::vector<Eigen::Vector3f> near =
+        capped(offPlanes(sceneNear(aligned, model, candidate.T, 0.1), floor_planes, 0.02), 3000);
+    icp = pointToPlaneIcp({&model.samples, &c.model_tree, &near, nullptr, c.progress}, candidate.T,
+                          rank_icp);
+    if (icp.cancelled) throw Cancelled{};
+    candidate.T = icp.T_scene_model;
+    candidate.iterations += icp.iterations;
+    candidate.converged = icp.converged;
+    candidate.score = supportOf(
+        capped(offPlanes(sceneNear(c.fine, model, candidate.T, 0.05), floor_planes, 0.02), 6000),
+        model.samples, c.model_tree, candidate.T);
+  }
+  for (const auto& candidate : candidates)
+    result.candidates.push_back({candidate.T, candidate.search_score, candidate.score, false});
+  for (const auto& finalist : finalists)
+    result.candidates.push_back({finalist.T, finalist.search_score, finalist.score, true});
+
+  // The best supported wins; the runner-up among the poses of other basins (15 cm / 15° away)
+  // gives the ambiguity.
+  std::size_t chosen = 0;
+  for (std::size_t k = 1; k < finalists.size(); ++k)
+    if (finalists[k].score > finalists[chosen].score) chosen = k;
+  double second = 0.0;
+  for (std::size_t k = 0; k < finalists.size(); ++k)
+    if (k != chosen && !samePose(finalists[k].T, finalists[chosen].T, 0.15, 15.0 * M_PI / 180.0))
+      second = std::max(second, finalists[k].score);
+  Candidate& winner = finalists[chosen];
+  // The winner at full resolution: every scan point near the robot (up to 20,000), first a
+  // strided 4,000 of them (cheap iterations go the long way).
+  const std::vector<Eigen::Vector3f> near =
+      capped(offPlanes(sceneNear(aligned, model, winner.T, 0.1), floor_planes, 0.02), 20000);
+  const std::vector<Eigen::Vector3f> sparse = capped(near, 4000);
+  IcpResult icp = pointToPlaneIcp({&model.samples, &c.model_tree, &sparse, nullptr, c.progress},
+                                  winner.T, fine_icp);
+  if (icp.cancelled) throw Cancelled{};
+  icp = pointToPlaneIcp({&model.samples, &c.model_tree, &near, nullptr, c.progress},
+                        icp.T_scene_model, fine_icp);
+  if (icp.cancelled) throw Cancelled{};
+  winner.T = icp.T_scene_model;
+  winner.iterations += icp.iterations;
+  winner.converged = icp.converged;
+  expectedPrecision(icp, winner.T, level, up, result);
+  c.stages.lap("icp");
+
+  result.T_world_base = winner.T;
+  result.iterations = winner.iterations;
+  result.converged = winner.converged;
+  result.ambiguity = winner.score > 0.0 ? second / winner.score : 1.0;
+  result.hypotheses = static_cast<int>(candidates.size());
+}
+
+/// The metrics both methods report, on the same data: fitness, coverage, RMS, explained.
+void evaluate(const Context& c, RegistrationResult& result) {
+  const Eigen::Isometry3d& T = result.T_world_base;
+  const Model& model = c.model;
+  const std::vector<char> mask =
+      c.settings.visible_only ? visibleFrom(model, c.head.in(T)) : std::vector<char>{};
+  const PointCloud visible = select(model.samples, mask);
+  const KdTree visible_tree(visible.points);
+  result.fitness = fitnessOf(capped(visible, 4000), c.fine_tree, T, c.inlier);
+  result.overlap = fitnessOf(capped(model.samples, 4000), c.fine_tree, T, c.inlier);
+  result.rms_mm =
+      1000.0 * surfaceRms(sceneNear(c.fine, model, T, 0.05), visible, visible_tree, T, 0.025);
+  if (c.settings.method == RegistrationMethod::Ours) result.model_points = visible.size();
+  // Explained: of the scan points within 6 cm of the posed robot, the share within 2 cm of its
+  // surface (and 3 cm of a sample).
+  const Eigen::Matrix3f Rt = T.linear().cast<float>().transpose();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  std::size_t near = 0, good = 0;
+  for (const auto& q : sceneNear(c.fine, model, T, 0.06)) {
+    const Eigen::Vector3f local = Rt * (q - t);
+    const KdTree::Neighbor nb = c.model_tree.nearest(local, 0.06f * 0.06f);
+    if (nb.index < 0) continue;
+    ++near;
+    const float r = model.samples.normals[nb.index].dot(local - model.samples.points[nb.index]);
+    good += nb.distance2 < 0.03f * 0.03f && std::abs(r) < 0.02f;
+  }
+  result.explained = near ? static_cast<double>(good) / static_cast<double>(near) : 0.0;
+}
+
 }  // namespace
 
 Eigen::Isometry3d seedPose(const Eigen::Vector3d& base_origin, double yaw_rad) {
@@ -560,391 +910,68 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
   result.T_world_base = guess;
   result.ambiguity = std::numeric_limits<double>::quiet_NaN();
   Stages stages(result.time_ms, progress);
-  auto invalid = [&](const std::string& message) {
-    result.status = RegistrationStatus::InvalidInput;
+  auto finish = [&](RegistrationStatus status, const std::string& message) {
+    result.status = status;
     result.message = message;
+    if (status != RegistrationStatus::Ok) result.T_world_base = guess;
     result.gate = qualityGate(result, settings);
     result.total_ms = stages.totalMs();
     return result;
   };
   if (std::string problem = validateRegistration(scene, kinematics, q, guess, settings);
       !problem.empty())
-    return invalid(problem);
+    return finish(RegistrationStatus::InvalidInput, problem);
   const bool paper = settings.method == RegistrationMethod::Paper;
-  // Where the headset was, in a hypothesis' base frame: as given, or by default 2 m in front of
-  // the robot and 1.6 m above its base (where a user placing the seed cube stands).
-  const HeadPosition head_world{settings.head_world};
   try {
     // The model.
     stages.check("model", 0, 1);
     const Model model = buildModel(robot, kinematics, q, settings, settings.model_points);
-    if (model.samples.empty()) return invalid("the robot model has no surface to register");
+    if (model.samples.empty())
+      return finish(RegistrationStatus::InvalidInput, "the robot model has no surface to register");
     const KdTree model_tree(model.samples.points);
     stages.lap("model");
 
-    // The scene around the seed.
+    // The scan around the seed.
     const double crop = settings.crop_radius_m > 0.0 ? settings.crop_radius_m
                         : paper                      ? 2.5
                                 : model.radius + std::sqrt(3.0) * settings.search_extent_m + 0.1;
-    PointCloud cropped = cropScene(scene, guess.translation(), crop, settings, stages);
+    const PointCloud cropped = cropScene(scene, guess.translation(), crop, settings, stages);
     if (cropped.size() < 50)
-      return invalid("only " + std::to_string(cropped.size()) + " scan points lie within " +
-                     std::to_string(crop).substr(0, 4) + " m of the seed " +
-                     describe(guess.translation()) + ": is the seed near the robot?");
-    const Eigen::Vector3d spread = covarianceEigenvalues(cropped);
-    if (std::sqrt(std::max(0.0, spread[0])) < 0.02)
-      return invalid(
-          "the scan near the seed is planar (thickness " +
-          std::to_string(static_cast<int>(1000.0 * std::sqrt(std::max(0.0, spread[0])))) +
-          " mm): no robot to register against");
+      return finish(RegistrationStatus::InvalidInput,
+                    "only " + std::to_string(cropped.size()) + " scan points lie within " +
+                        std::to_string(crop).substr(0, 4) + " m of the seed " +
+                        describe(guess.translation()) + ": is the seed near the robot?");
+    const double thickness = std::sqrt(std::max(0.0, covarianceEigenvalues(cropped)[0]));
+    if (thickness < 0.02)
+      return finish(RegistrationStatus::InvalidInput,
+                    "the scan near the seed is planar (thickness " +
+                        std::to_string(static_cast<int>(1000.0 * thickness)) +
+                        " mm): no robot to register against");
     stages.check("prepare", 1, 3);
-    // The scan on the finest voxel grid: ours aligns to it, and both methods are evaluated on it.
-    const double fine_voxel = settings.voxel_m > 0.0 ? settings.voxel_m : 0.012;
-    const PointCloud fine = voxelDownsample(cropped, fine_voxel);
+    const PointCloud fine =
+        voxelDownsample(cropped, settings.voxel_m > 0.0 ? settings.voxel_m : 0.012);
     stages.check("prepare", 2, 3);
     const KdTree fine_tree(fine.points);
     const double spacing = medianSpacing(fine, fine_tree);
-    const double inlier = settings.inlier_distance_m > 0.0 ? settings.inlier_distance_m
-                                                           : std::clamp(1.5 * spacing, 0.02, 0.05);
-    result.inlier_distance_m = inlier;
+    Context context{settings, stages,     progress, guess, HeadPosition{settings.head_world},
+                    model,    model_tree, cropped,  fine,  fine_tree};
+    context.inlier = settings.inlier_distance_m > 0.0 ? settings.inlier_distance_m
+                                                      : std::clamp(1.5 * spacing, 0.02, 0.05);
+    result.inlier_distance_m = context.inlier;
     stages.lap("prepare");
 
-    const double mls_radius = methodMlsRadius(settings);
-    PointCloud smoothed;
-    if (paper) {
-      smoothed = mls_radius > 0.0 ? mlsSmooth(cropped, {mls_radius, 2}, progress).cloud : cropped;
-      stages.check("mls", 1, 1);
-      stages.lap("mls");
-      // The paper's model cloud: the whole robot surface (as pcl_mesh_sampling makes it:
-      // 100,000 samples on a 1 cm voxel grid).
-      SurfaceSamplingSettings sampling;
-      sampling.samples = 100000;
-      sampling.seed = settings.seed;
-      const PointCloud model_cloud = voxelDownsample(
-          sampleSurface(posedRobotMesh(robot, kinematics, q, settings.geometry), sampling), 0.01);
-      stages.lap("model cloud");
-      const PclIcpSettings pcl_settings;
-      const PclIcpResult icp = pclIcp(model_cloud, smoothed, guess, pcl_settings, progress);
-      if (icp.cancelled) throw Cancelled{};
-      stages.lap("icp");
-      result.T_world_base = icp.T_target_source;
-      result.iterations = icp.iterations;
-      result.converged = icp.converged;
-      result.hypotheses = 1;
-      result.scene_points = smoothed.size();
-      result.model_points = model_cloud.size();
-    } else {
-      // The pyramid, each level from the one below (optionally MLS-smoothed first).
-      if (mls_radius > 0.0) {
-        MlsResult mls = mlsSmooth(fine, {mls_radius, 2}, progress);
-        if (mls.cancelled) throw Cancelled{};
-        smoothed = std::move(mls.cloud);
-        stages.lap("mls");
-      }
-      const PointCloud& aligned = mls_radius > 0.0 ? smoothed : fine;
-      const double voxels[3] = {0.08, 0.04, 0.02};
-      Level levels[4];
-      levels[3].voxel = fine_voxel;
-      levels[3].cloud = aligned;
-      for (int k = 2; k >= 0; --k) {
-        stages.check("prepare", 3, 3);
-        levels[k] = makeLevel(levels[k + 1].cloud, std::max(voxels[k], fine_voxel));
-      }
-      result.scene_points = aligned.size();
-      stages.lap("pyramid");
-
-      // Coarse search over yaw × translation.
-      // Large planes (floor, walls, table tops) are never the robot: the search ignores them.
-      PlaneRemovalSettings planes;
-      planes.seed = settings.seed;
-      planes.min_points =
-          std::max<std::size_t>(150, static_cast<std::size_t>(0.6 / (0.04 * 0.04) * 0.5));
-      const PlaneRemovalResult unplanar = removeLargePlanes(levels[1].cloud, planes);
-      const PointCloud& search_scene = unplanar.rest.size() >= 30 ? unplanar.rest : levels[1].cloud;
-      std::vector<Candidate> candidates =
-          coarseSearch(model, search_scene, guess, head_world, settings, stages);
-      stages.lap("search");
-
-      // Coarse ICP (4 DoF: x, y, z and the yaw about the seed's up) of every candidate, scored
-      // on the 4 cm level.
-      const Eigen::Vector3d seed_up = guess.linear().col(2);
-      IcpSettings coarse_icp[2];
-      coarse_icp[0] = {.max_correspondence_m = 0.25,
-                       .kernel_scale_m = 0.05,
-                       .trim_fraction = 0.2,
-                       .max_iterations = 12,
-                       .min_step_m = 1e-3,
-                       .min_step_rad = 1e-3,
-                       .planar = true,
-                       .up = seed_up};
-      coarse_icp[1] = {.max_correspondence_m = 0.10,
-                       .kernel_scale_m = 0.02,
-                       .trim_fraction = 0.15,
-                       .max_iterations = 12,
-                       .min_step_m = 5e-4,
-                       .min_step_rad = 5e-4,
-                       .planar = true,
-                       .up = seed_up};
-      // Tier 1, every candidate: level 0, the model points that face the headset.
-      for (std::size_t c = 0; c < candidates.size(); ++c) {
-        stages.check("refine", c, 2 * candidates.size());
-        Candidate& candidate = candidates[c];
-        const Eigen::Vector3d head = head_world.in(candidate.T);
-        const PointCloud pts =
-            capped(settings.visible_only ? select(model.levels[0], facing(model.levels[0], head))
-                                         : model.levels[0],
-                   300);
-        const IcpResult icp =
-            pointToPlaneIcp({&pts, nullptr, &levels[0].cloud.points, &levels[0].tree, progress},
-                            candidate.T, coarse_icp[0]);
-        if (icp.cancelled) throw Cancelled{};
-        candidate.T = icp.T_scene_model;
-        candidate.iterations += icp.iterations;
-        const PointCloud check =
-            capped(settings.visible_only ? select(model.levels[1], facing(model.levels[1], head))
-                                         : model.levels[1],
-                   700);
-        candidate.score = fitnessOf(check, levels[1].tree, candidate.T, 0.04);
-      }
-      std::sort(candidates.begin(), candidates.end(),
-                [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
-      // Tier 2, the best distinct ones: level 1 with self-occlusion.
-      std::vector<Candidate> shortlist;
-      for (const auto& candidate : candidates) {
-        bool distinct = true;
-        for (const auto& f : shortlist)
-          distinct = distinct && !samePose(candidate.T, f.T, 0.05, 5.0 * M_PI / 180.0);
-        if (distinct) shortlist.push_back(candidate);
-        if (shortlist.size() >= 10) break;
-      }
-      for (std::size_t c = 0; c < shortlist.size(); ++c) {
-        stages.check("refine", candidates.size() + c, 2 * candidates.size());
-        Candidate& candidate = shortlist[c];
-        const Eigen::Vector3d head = head_world.in(candidate.T);
-        const PointCloud pts =
-            capped(settings.visible_only
-                       ? select(model.levels[1], visibleFrom(model, model.levels[1], head))
-                       : model.levels[1],
-                   700);
-        const IcpResult icp =
-            pointToPlaneIcp({&pts, nullptr, &levels[1].cloud.points, &levels[1].tree, progress},
-                            candidate.T, coarse_icp[1]);
-        if (icp.cancelled) throw Cancelled{};
-        candidate.T = icp.T_scene_model;
-        candidate.iterations += icp.iterations;
-        candidate.score = fitnessOf(pts, levels[1].tree, candidate.T, 0.04);
-      }
-      std::sort(shortlist.begin(), shortlist.end(),
-                [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
-      std::vector<Candidate> finalists;
-      for (const auto& candidate : shortlist) {
-        bool distinct = true;
-        for (const auto& f : finalists)
-          distinct = distinct && !samePose(candidate.T, f.T, 0.05, 5.0 * M_PI / 180.0);
-        if (distinct) finalists.push_back(candidate);
-        if (finalists.size() >= 3) break;
-      }
-      stages.lap("refine");
-
-      // Fine ICP (6 DoF) of the finalists: the 2 cm level model → scene, then every scene point
-      // near the robot against the dense visible model. Fitness on the cropped scan decides.
-      // A level floor (the largest plane within 10° of level) fixes the base's z axis: the robot
-      // stands on it, so the fine alignment keeps 4 DoF about its normal.
-      std::optional<Eigen::Vector3d> floor_up;
-      std::vector<Eigen::Vector4d> floor_planes;  // the floor: its points stay out of fine ICP
-      {
-        std::size_t most = 0;
-        for (std::size_t k = 0; k < unplanar.planes.size(); ++k) {
-          const Eigen::Vector3d n = unplanar.planes[k].head<3>();
-          if (std::abs(n.dot(seed_up)) < std::cos(10.0 * M_PI / 180.0) ||
-              unplanar.inliers[k] <= most)
-            continue;
-          most = unplanar.inliers[k];
-          const Eigen::Vector4d plane =
-              refinePlane(fine, refinePlane(fine, unplanar.planes[k], 0.03), 0.02);
-          floor_up = plane.head<3>().dot(seed_up) < 0.0 ? Eigen::Vector3d(-plane.head<3>())
-                                                        : Eigen::Vector3d(plane.head<3>());
-          floor_planes = {plane};
-        }
-      }
-      result.floor_found = floor_up.has_value();
-      if (!settings.level_floor) floor_up.reset();
-      const bool level = floor_up.has_value();
-      const Eigen::Vector3d up = level ? *floor_up : seed_up;
-      const IcpSettings medium_icp{.max_correspondence_m = 0.05,
-                                   .kernel_scale_m = 0.015,
-                                   .trim_fraction = 0.1,
-                                   .max_iterations = 15,
-                                   .min_step_m = 1e-4,
-                                   .min_step_rad = 1e-4,
-                                   .planar = level,
-                                   .up = up};
-      IcpSettings fine_icp{.max_correspondence_m = 0.05,
-                           .kernel_scale_m = 0.03,
-                           .trim_fraction = settings.trim_fraction,
-                           .max_iterations = 30,
-                           .min_step_m = 1e-5,
-                           .min_step_rad = 1e-5,
-                           .planar = level,
-                           .up = up,
-                           .pairing = IcpPairing::SceneToModel};
-      IcpSettings rank_icp = fine_icp;
-      rank_icp.max_iterations = 15;
-      rank_icp.min_step_m = rank_icp.min_step_rad = 1e-4;
-      for (std::size_t c = 0; c < finalists.size(); ++c) {
-        stages.check("icp", c, finalists.size());
-        Candidate& candidate = finalists[c];
-        if (level) {
-          // Tip the candidate's z onto the floor normal.
-          candidate.T.linear() = Eigen::Quaterniond::FromTwoVectors(candidate.T.linear().col(2), up)
-                                     .toRotationMatrix() *
-                                 candidate.T.linear();
-        }
-        const PointCloud medium = capped(
-            settings.visible_only ? select(model.levels[2], visibleFrom(model, model.levels[2],
-                                                                        head_world.in(candidate.T)))
-                                  : model.levels[2],
-            1500);
-        IcpResult icp =
-            pointToPlaneIcp({&medium, nullptr, &levels[2].cloud.points, &levels[2].tree, progress},
-                            candidate.T, medium_icp);
-        if (icp.cancelled) throw Cancelled{};
-        candidate.T = icp.T_scene_model;
-        candidate.iterations += icp.iterations;
-        // Scene to model needs no visibility: every scan point of the robot has its partner on the
-        // whole surface. Points on the large planes (floor, wall, table top) stay out.
-        const std::vector<Eigen::Vector3f> near = capped(
-            offPlanes(sceneNear(aligned, model, candidate.T, 0.1), floor_planes, 0.02), 3000);
-        icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr, progress}, candidate.T,
-                              rank_icp);
-        if (icp.cancelled) throw Cancelled{};
-        candidate.T = icp.T_scene_model;
-        candidate.iterations += icp.iterations;
-        candidate.converged = icp.converged;
-        candidate.score = supportOf(
-            capped(offPlanes(sceneNear(fine, model, candidate.T, 0.05), floor_planes, 0.02), 6000),
-            model.samples, model_tree, candidate.T);
-      }
-      for (const auto& candidate : candidates)
-        result.candidates.push_back({candidate.T, candidate.search_score, candidate.score, false});
-      for (const auto& finalist : finalists)
-        result.candidates.push_back({finalist.T, finalist.search_score, finalist.score, true});
-      stages.lap("icp");
-      if (finalists.empty()) return invalid("the search found no pose that touches the scan");
-      std::size_t chosen = 0;
-      for (std::size_t c = 1; c < finalists.size(); ++c)
-        if (finalists[c].score > finalists[chosen].score) chosen = c;
-      double second = 0.0;
-      for (std::size_t c = 0; c < finalists.size(); ++c)
-        if (c != chosen &&
-            !samePose(finalists[c].T, finalists[chosen].T, 0.15, 15.0 * M_PI / 180.0))
-          second = std::max(second, finalists[c].score);
-      // The winner, at full resolution: every scan point near the robot (up to 20,000).
-      {
-        Candidate& winner = finalists[chosen];
-        const std::vector<Eigen::Vector3f> near =
-            capped(offPlanes(sceneNear(aligned, model, winner.T, 0.1), floor_planes, 0.02), 20000);
-        // Up to 4,000 points first (cheap iterations do the long way), then all of them.
-        const std::vector<Eigen::Vector3f> sparse = capped(near, 4000);
-        IcpResult icp = pointToPlaneIcp({&model.samples, &model_tree, &sparse, nullptr, progress},
-                                        winner.T, fine_icp);
-        if (icp.cancelled) throw Cancelled{};
-        icp = pointToPlaneIcp({&model.samples, &model_tree, &near, nullptr, progress},
-                              icp.T_scene_model, fine_icp);
-        if (icp.cancelled) throw Cancelled{};
-        winner.T = icp.T_scene_model;
-        winner.iterations += icp.iterations;
-        winner.converged = icp.converged;
-        // Expected precision: σ²·H⁻¹ over ξ = (ω, v), mapped to the base origin's translation
-        // (δt = ω × t + v) and the rotation.
-        const double s2 = icp.residual_rms_m * icp.residual_rms_m;
-        Eigen::Matrix<double, 6, 6> H = icp.information;
-        if (level) {
-          H(1, 1) = H(2, 2) = 1.0;
-          H.row(1).setZero();
-          H.row(2).setZero();
-          H.col(1).setZero();
-          H.col(2).setZero();
-          H(1, 1) = H(2, 2) = 1.0;
-        }
-        Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(H);
-        if (lu.isInvertible() && s2 > 0.0) {
-          Eigen::Matrix<double, 6, 6> cov = s2 * lu.inverse();
-          if (level) {
-            cov.row(1).setZero();
-            cov.row(2).setZero();
-            cov.col(1).setZero();
-            cov.col(2).setZero();
-          }
-          Eigen::Matrix<double, 3, 6> Jt;
-          const Eigen::Vector3d t0 = winner.T.translation();
-          Eigen::Matrix<double, 6, 6> map = Eigen::Matrix<double, 6, 6>::Identity();
-          if (level) {  // ω = θ·up: column 0 is θ
-            map.block<3, 1>(0, 0) = up;
-            map(1, 1) = map(2, 2) = 0.0;
-          }
-          Jt << -(Eigen::Matrix3d() << 0, -t0.z(), t0.y(), t0.z(), 0, -t0.x(), -t0.y(), t0.x(), 0)
-                     .finished(),
-              Eigen::Matrix3d::Identity();
-          const Eigen::Matrix<double, 6, 6> full = map * cov * map.transpose();
-          const Eigen::Matrix3d ct = Jt * full * Jt.transpose();
-          const Eigen::Matrix3d cr = full.topLeftCorner<3, 3>();
-          result.sigma_translation_mm =
-              1000.0 *
-              std::sqrt(std::max(
-                  0.0,
-                  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(ct).eigenvalues().maxCoeff()));
-          result.sigma_rotation_deg =
-              180.0 / M_PI *
-              std::sqrt(std::max(
-                  0.0,
-                  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cr).eigenvalues().maxCoeff()));
-        }
-      }
-      const double best = finalists[chosen].score;
-      result.T_world_base = finalists[chosen].T;
-      result.iterations = finalists[chosen].iterations;
-      result.converged = finalists[chosen].converged;
-      result.ambiguity = best > 0.0 ? second / best : 1.0;
-      result.hypotheses = static_cast<int>(candidates.size());
-    }
-
-    // Common evaluation (both methods): the visible model against the cropped scan.
-    const std::vector<char> mask = settings.visible_only
-                                       ? visibleFrom(model, head_world.in(result.T_world_base))
-                                       : std::vector<char>{};
-    const PointCloud visible = select(model.samples, mask);
-    const KdTree visible_tree(visible.points);
-    result.fitness = fitnessOf(capped(visible, 4000), fine_tree, result.T_world_base, inlier);
-    result.overlap = fitnessOf(capped(model.samples, 4000), fine_tree, result.T_world_base, inlier);
-    result.rms_mm = 1000.0 * surfaceRms(sceneNear(fine, model, result.T_world_base, 0.05), visible,
-                                        visible_tree, result.T_world_base, 0.025);
-    if (!paper) result.model_points = visible.size();
-    {
-      // Explained: of the scan points within 6 cm of the posed robot, the share within 2 cm of
-      // its surface.
-      const Eigen::Matrix3f Rt = result.T_world_base.linear().cast<float>().transpose();
-      const Eigen::Vector3f t = result.T_world_base.translation().cast<float>();
-      std::size_t near = 0, good = 0;
-      for (const auto& q : sceneNear(fine, model, result.T_world_base, 0.06)) {
-        const Eigen::Vector3f local = Rt * (q - t);
-        const KdTree::Neighbor nb = model_tree.nearest(local, 0.06f * 0.06f);
-        if (nb.index < 0) continue;
-        ++near;
-        const float r = model.samples.normals[nb.index].dot(local - model.samples.points[nb.index]);
-        good += nb.distance2 < 0.03f * 0.03f && std::abs(r) < 0.02f;
-      }
-      result.explained = near ? static_cast<double>(good) / static_cast<double>(near) : 0.0;
-    }
+    if (paper)
+      alignPaper(context, posedRobotMesh(robot, kinematics, q, settings.geometry), result);
+    else
+      alignOurs(context, result);
+    evaluate(context, result);
     stages.lap("evaluate");
   } catch (const Cancelled&) {
-    result.status = RegistrationStatus::Cancelled;
-    result.message = "cancelled";
-    result.T_world_base = guess;
+    return finish(RegistrationStatus::Cancelled, "cancelled");
+  } catch (const std::runtime_error& e) {
+    return finish(RegistrationStatus::InvalidInput, e.what());
   }
-  result.gate = qualityGate(result, settings);
-  result.total_ms = stages.totalMs();
-  return result;
+  return finish(RegistrationStatus::Ok, "");
 }
 
 }  // namespace hg

@@ -304,8 +304,8 @@ int sweep(int argc, char** argv) {
                 "conv %d it %d sig %.2f mm %.3f deg\n",
                 name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, 1000 * d.x(),
                 1000 * d.y(), 1000 * d.z(), result.fitness, result.rms_mm, result.ambiguity,
-                result.floor_found, result.total_ms, result.explained, result.overlap,
-                rotvec.x(), rotvec.y(), rotvec.z(), result.converged, result.iterations,
+                result.floor_found, result.total_ms, result.explained, result.overlap, rotvec.x(),
+                rotvec.y(), rotvec.z(), result.converged, result.iterations,
                 result.sigma_translation_mm, result.sigma_rotation_deg);
           } else if (!quiet && (!run.error.success() || !run.accepted) &&
                      method == RegistrationMethod::Ours)

@@ -49,7 +49,9 @@ TEST(ScanIo, CloudsRoundTripInEveryFormat) {
       EXPECT_EQ(scan.cloud.hasNormals(), normals) << name;
       for (std::size_t i = 0; i < cloud.size(); ++i) {
         EXPECT_TRUE(scan.cloud.points[i].isApprox(cloud.points[i], 1e-6f)) << name << " " << i;
-        if (normals) EXPECT_TRUE(scan.cloud.normals[i].isApprox(cloud.normals[i], 1e-6f));
+        if (normals) {
+          EXPECT_TRUE(scan.cloud.normals[i].isApprox(cloud.normals[i], 1e-6f));
+        }
       }
     }
   }
