@@ -51,7 +51,8 @@ if(e2e_sources)
   target_compile_definitions(hg_e2e_tests PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>")
   add_dependencies(hg_e2e_tests handguide-cli)
   hg_set_warnings(hg_e2e_tests)
-  gtest_discover_tests(hg_e2e_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+  # Serial: these start real processes with real-time loops that must not share the cores.
+  gtest_discover_tests(hg_e2e_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e RUN_SERIAL TRUE)
 endif()
 
 # The formatting check runs with the suite: every C++ file must match .clang-format.

@@ -23,6 +23,7 @@ TriangleMesh cropSphere(const TriangleMesh& mesh, const Eigen::Vector3d& centre,
 /// is deterministic (sorted by voxel). `voxel_m` ≤ 0 returns the input.
 PointCloud voxelDownsample(const PointCloud& cloud, double voxel_m);
 
+/// How withNormals() estimates normals.
 struct NormalSettings {
   int neighbors = 12;                        ///< k of the k-nearest neighbourhood
   std::optional<Eigen::Vector3d> viewpoint;  ///< flip normals to face it (unsigned otherwise)
@@ -32,6 +33,7 @@ struct NormalSettings {
 PointCloud withNormals(const PointCloud& cloud, const KdTree& tree, const NormalSettings& settings);
 /// Median distance from a point to its nearest neighbour, over up to `probes` points, metres.
 double medianSpacing(const PointCloud& cloud, const KdTree& tree, int probes = 2000);
+/// Which planes removeLargePlanes() takes out.
 struct PlaneRemovalSettings {
   double distance_m = 0.02;      ///< plane inlier band, ± metres
   std::size_t min_points = 400;  ///< smaller planes are kept (a robot's faces are small)
@@ -40,6 +42,7 @@ struct PlaneRemovalSettings {
   std::uint64_t seed = 1;
 };
 
+/// The cloud without its large planes, and the planes.
 struct PlaneRemovalResult {
   PointCloud rest;                      ///< everything off the removed planes
   std::vector<Eigen::Vector4d> planes;  ///< n·p + d = 0, |n| = 1

@@ -22,6 +22,7 @@ struct DepthCamera {
                             double fov_rad, int size_px);
 };
 
+/// The depth (camera z) of the nearest surface per pixel of a DepthCamera.
 class DepthImage {
  public:
   explicit DepthImage(const DepthCamera& camera);

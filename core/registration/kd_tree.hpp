@@ -9,6 +9,7 @@
 
 namespace hg {
 
+/// Median-split k-d tree with leaf buckets; indices refer to the input vector.
 class KdTree {
  public:
   /// One query answer: the point's index in the input and its squared distance (m²).

@@ -9,11 +9,13 @@
 
 namespace hg {
 
+/// Parameters of pcl::MovingLeastSquares.
 struct MlsSettings {
   double radius_m = 0.05;    ///< pcl::MovingLeastSquares search radius
   int polynomial_order = 2;  ///< 2: a quadric per neighbourhood (PCL's default)
 };
 
+/// The smoothed cloud, or the cancellation.
 struct MlsResult {
   PointCloud cloud;  ///< smoothed points (PCL drops points it cannot fit)
   bool cancelled = false;
@@ -25,6 +27,9 @@ struct MlsResult {
 MlsResult mlsSmooth(const PointCloud& cloud, const MlsSettings& settings,
                     ProgressSink* progress = nullptr);
 
+/// The paper baseline's PCL ICP parameters (the paper gives none; these reproduce its behaviour
+/// from user seeds: the bounded correspondence distance keeps the floor and the table from
+/// pulling the model away).
 struct PclIcpSettings {
   double max_correspondence_m = 0.03;    ///< setMaxCorrespondenceDistance
   int max_iterations = 200;              ///< setMaximumIterations
@@ -32,6 +37,7 @@ struct PclIcpSettings {
   double fitness_epsilon = 1e-8;         ///< setEuclideanFitnessEpsilon (relative MSE change)
 };
 
+/// What PCL's ICP returned.
 struct PclIcpResult {
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();
   bool converged = false;  ///< PCL's hasConverged() (true on max iterations too, as in PCL)

@@ -7,6 +7,7 @@
 
 namespace hg {
 
+/// Points and, optionally, one unit normal per point.
 struct PointCloud {
   std::vector<Eigen::Vector3f> points;   ///< metres
   std::vector<Eigen::Vector3f> normals;  ///< unit; empty, or one per point

@@ -13,8 +13,10 @@
 
 namespace hg {
 
+/// Which side's points look for partners in the other side's k-d tree.
 enum class IcpPairing { ModelToScene, SceneToModel };
 
+/// One ICP run's parameters (metres, radians).
 struct IcpSettings {
   double max_correspondence_m = 0.05;  ///< pairs further apart are ignored
   double kernel_scale_m = 0.01;        ///< Geman–McClure scale of the point-to-plane residual
@@ -27,6 +29,7 @@ struct IcpSettings {
   IcpPairing pairing = IcpPairing::ModelToScene;
 };
 
+/// Where the ICP ended and how.
 struct IcpResult {
   Eigen::Isometry3d T_scene_model = Eigen::Isometry3d::Identity();
   int iterations = 0;

@@ -7,6 +7,7 @@
 
 namespace hg {
 
+/// xoshiro256**: 64-bit output, period 2^256 − 1.
 class Rng {
  public:
   /// Seeds the four state words from `seed` through splitmix64.

@@ -2,13 +2,18 @@
 /// Referencing: registering the robot model, posed at its current joint values, to the headset's
 /// spatial scan, refining the user's seed guess into T_world_base (the paper's Section II-A).
 ///
-/// Two pipelines share the inputs and the result:
-///  * Ours (default): crop → voxel grid (→ optional MLS) → model surface visible from the headset
-///    → exhaustive 4-DoF search (yaw ring × translation grid) on a truncated distance field →
-///    the best hypotheses refined by trimmed, robust point-to-plane ICP over a voxel pyramid →
-///    best by fitness, the runner-up's fitness kept as the ambiguity → quality gate.
-///  * Paper: crop 2.5 m → PCL MovingLeastSquares → pcl::IterativeClosestPoint (point to point)
-///    from the seed — the reference in tests and benchmarks.
+/// Two pipelines share the inputs, the evaluation and the result:
+///  * Ours (default): crop around the seed → 1.2 cm voxel grid (→ optional MLS) → the posed robot
+///    surface (exterior samples, those facing a headset position and not self-occluded) →
+///    large planes removed → exhaustive 4-DoF search (36-yaw ring × 13³ translations, 12 cm
+///    apart, ±0.72 m for the default extent) on a truncated closeness field → coarse 4-DoF
+///    point-to-plane ICP of the best 32 (8 cm level), the best 10 again (4 cm level) → 3 finalists:
+///    2 cm level, then the scan points near the robot against the model surface (scene → model,
+///    Geman–McClure, trimmed), 4 DoF about the floor's normal when a level floor is found → best by
+///    support (scan points on the model surface), the runner-up from another basin gives the
+///    ambiguity → the winner at full resolution → the quality gate.
+///  * Paper: crop 2.5 m → PCL MovingLeastSquares → pcl::IterativeClosestPoint (point to point,
+///    the whole robot surface) from the seed — the reference in tests and benchmarks.
 ///
 /// Threading: registerRobot() runs on the calling thread and calls `progress` on it. It never
 /// throws for bad data: problems come back as RegistrationStatus::InvalidInput with a message.
@@ -27,8 +32,10 @@
 
 namespace hg {
 
+/// Which pipeline registerRobot() runs.
 enum class RegistrationMethod { Ours, Paper };
 
+/// Everything registerRobot() can be told; the defaults are ours, tuned on synthetic scans.
 struct RegistrationSettings {
   RegistrationMethod method = RegistrationMethod::Ours;
   std::uint64_t seed = 1;  ///< same seed, same result
@@ -41,7 +48,7 @@ struct RegistrationSettings {
                                      ///< extent; paper: 2.5 m)
   double mls_radius_m = -1.0;        ///< MLS radius; 0: no MLS; < 0: the method's default
                                      ///< (ours: none, paper: 0.05 m)
-  double voxel_m = 0.0;              ///< finest voxel of ours; 0: auto from the scan's spacing
+  double voxel_m = 0.0;              ///< finest voxel (evaluation, ours); 0: 1.2 cm
 
   // The model cloud.
   RobotGeometry geometry = RobotGeometry::Visual;
@@ -51,7 +58,8 @@ struct RegistrationSettings {
   bool visible_only = true;                   ///< keep only model surfaces the headset could see
 
   // Robustness search (ours).
-  double search_extent_m = 0.6;  ///< translation searched around the seed, ± per axis
+  double search_extent_m = 0.6;  ///< translation searched around the seed, ± per axis (on a
+                                 ///< 12 cm grid: 0.6 gives 6 steps, ±0.72 m)
   double yaw_step_deg = 10.0;    ///< coarse yaw ring over the full circle
   int hypotheses = 32;           ///< coarse candidates refined by ICP
 
@@ -60,7 +68,7 @@ struct RegistrationSettings {
                             ///< its normal fixes the base's z axis (floor-mounted robots)
   double inlier_distance_m = 0.0;  ///< fitness inlier distance; 0: auto (1.5 × scan spacing,
                                    ///< 2–5 cm)
-  double trim_fraction = 0.1;
+  double trim_fraction = 0.1;      ///< share of the farthest pairs each fine ICP iteration drops
 
   // Quality gate.
   double min_fitness = 0.3;     ///< inlier share of the visible model points
@@ -71,7 +79,7 @@ struct RegistrationSettings {
 
 /// Wall time of one stage.
 struct StageTime {
-  std::string stage;
+  std::string stage;  ///< "model", "prepare", "mls", "pyramid", "search", "refine", "icp", …
   double ms = 0.0;
 };
 
@@ -82,6 +90,7 @@ struct QualityGate {
   std::string reason;  ///< one line for the user
 };
 
+/// Whether registerRobot() produced a pose (the gate judges it), refused the inputs, or stopped.
 enum class RegistrationStatus { Ok, InvalidInput, Cancelled };
 
 /// One pose the search considered (diagnostics): where it ended and how it scored.
@@ -92,6 +101,7 @@ struct RegistrationHypothesis {
   bool finalist = false;
 };
 
+/// The registered pose, its quality metrics, the gate's verdict and the stage timings.
 struct RegistrationResult {
   RegistrationStatus status = RegistrationStatus::Ok;
   std::string message;  ///< why, when status is not Ok
@@ -102,16 +112,17 @@ struct RegistrationResult {
   double overlap = 0.0;    ///< share of the whole robot surface covered by the scan
   double explained = 0.0;  ///< of the scan points within 6 cm of the posed robot, the share
                            ///< within 2 cm of its surface
-  double ambiguity = 0.0;  ///< runner-up fitness / best fitness (distinct poses); NaN for paper
-  double inlier_distance_m = 0.0;
+  double ambiguity = 0.0;  ///< runner-up support / best support (poses ≥ 15 cm or 15° apart);
+                           ///< NaN for the paper's pipeline
+  double inlier_distance_m = 0.0;     ///< the fitness inlier distance used
   double sigma_translation_mm = 0.0;  ///< ours: expected 1σ error of the base origin (worst axis)
   double sigma_rotation_deg = 0.0;    ///< ours: expected 1σ rotation error (worst axis)
   int iterations = 0;                 ///< ICP iterations of the chosen hypothesis
-  bool converged = false;
-  int hypotheses = 0;                              ///< poses refined by ICP
-  bool floor_found = false;                        ///< ours: a level floor fixed the base's z axis
-  std::size_t scene_points = 0;                    ///< scene points after preparation
-  std::size_t model_points = 0;                    ///< model points used by the fine alignment
+  bool converged = false;             ///< the last ICP stopped on its step threshold
+  int hypotheses = 0;                 ///< poses refined by ICP
+  bool floor_found = false;           ///< ours: a level floor fixed the base's z axis
+  std::size_t scene_points = 0;       ///< scene points after preparation
+  std::size_t model_points = 0;       ///< model points used by the fine alignment
   std::vector<RegistrationHypothesis> candidates;  ///< ours: every hypothesis refined
   QualityGate gate;
   std::vector<StageTime> time_ms;  ///< per stage, in order

@@ -8,6 +8,7 @@
 
 namespace hg {
 
+/// Which of a link's geometries to use.
 enum class RobotGeometry { Visual, Collision };
 
 /// Every link's visual (or collision) geometry posed at `q`, merged, in the chain's base frame.

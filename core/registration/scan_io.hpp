@@ -26,6 +26,7 @@ struct Scan {
 /// not "dense") are dropped, as PCL does; anything else is kept as written.
 Scan loadScan(const std::filesystem::path& file);
 
+/// How saveCloud() and saveMesh() write.
 struct ScanSaveSettings {
   bool binary = true;  ///< binary PLY/PCD/STL; false: ASCII
 };

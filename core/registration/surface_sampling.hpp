@@ -11,6 +11,7 @@
 
 namespace hg {
 
+/// How many samples, which kind, and the random seed.
 struct SurfaceSamplingSettings {
   std::size_t samples = 16000;  ///< points to produce (the paper used 16,000 and 256,000)
   bool poisson_disk = false;    ///< blue noise: eliminate from `oversampling`× uniform candidates

@@ -14,6 +14,7 @@
 
 namespace hg {
 
+/// The cell, the scan and its imperfections.
 struct SyntheticSceneSettings {
   std::uint64_t seed = 1;          ///< same seed, same scene
   std::size_t points = 16000;      ///< points in the scan (about this many vertices for meshes)
@@ -30,6 +31,7 @@ struct SyntheticSceneSettings {
   double max_tilt_rad = 0.005;  ///< the base's random tilt (headset gravity error)
 };
 
+/// The scan and its ground truth.
 struct SyntheticScene {
   PointCloud cloud;   ///< the scan, world frame (no normals)
   TriangleMesh mesh;  ///< the scan as a mesh, when requested
@@ -40,8 +42,8 @@ struct SyntheticScene {
   std::size_t robot_points = 0;             ///< scan points that lie on the robot (before noise)
 };
 
-/// Builds a synthetic scan of the robot at joints `q` (validated: throws LoadError-free
-/// std::invalid_argument on a wrong joint count).
+/// Builds a synthetic scan of the robot at joints `q`. Throws std::invalid_argument on a wrong
+/// joint count or a robot without visual geometry.
 SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel& kinematics,
                                   const Eigen::VectorXd& q, const SyntheticSceneSettings& settings);
 

@@ -87,7 +87,7 @@ TEST(CliServe, RsiAgainstTheControllerSimulatorOnLoopback) {
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto controller =
-      test::runCli({"rsi-sim", "--connect", "127.0.0.1:" + port, "--duration", "12"});
+      test::runCli({"rsi-sim", "--connect", "127.0.0.1:" + port, "--duration", "40"});
   server.join();
   ASSERT_EQ(served.status, 0) << served.err;
   const auto summary = nlohmann::json::parse(served.out);

@@ -128,14 +128,15 @@ class TimedCancel final : public ProgressSink {
 };
 
 TEST(RegistrationInputs, CancelReturnsWithin100ms) {
-  // Our pipeline on the paper's big cloud size, the paper's on its small one, cancelled at
-  // several moments of the run.
+  // Both pipelines on the paper's big and small cloud sizes, cancelled at several moments of
+  // the run (PCL's MLS runs in slabs and its ICP asks once per iteration).
   struct Case {
     RegistrationMethod method;
     std::size_t points;
   };
   for (const Case c :
-       {Case{RegistrationMethod::Ours, 256000}, Case{RegistrationMethod::Paper, 16000}}) {
+       {Case{RegistrationMethod::Ours, 256000}, Case{RegistrationMethod::Ours, 16000},
+        Case{RegistrationMethod::Paper, 16000}, Case{RegistrationMethod::Paper, 256000}}) {
     const SyntheticScene& scene = test::cachedScene(303, c.points);
     RegistrationSettings settings;
     settings.method = c.method;
