@@ -31,8 +31,10 @@ Cloud::Ptr toPcl(const PointCloud& cloud) {
   return out;
 }
 
-/// PCL's correspondence estimation, with a cancellation check per ICP iteration: a cancelled
-/// run returns no correspondences, which makes PCL's ICP stop at once.
+/// PCL's correspondence estimation (the same nearest-neighbour loop as
+/// CorrespondenceEstimation::determineCorrespondences for one point type), with a cancellation
+/// check every 2,048 source points: a cancelled run returns no correspondences, which makes PCL's
+/// ICP stop at once.
 class CancellableCorrespondences
     : public pcl::registration::CorrespondenceEstimation<pcl::PointXYZ, pcl::PointXYZ, float> {
  public:
@@ -49,7 +51,26 @@ class CancellableCorrespondences
       return;
     }
     ++m_calls;
-    CorrespondenceEstimation::determineCorrespondences(correspondences, max_distance);
+    if (!initCompute()) return;
+    const double max_dist_sqr = max_distance * max_distance;
+    correspondences.resize(indices_->size());
+    pcl::Indices index(1);
+    std::vector<float> distance(1);
+    std::size_t valid = 0, done = 0;
+    for (const auto& idx : *indices_) {
+      if (m_progress && ++done % 2048 == 0 &&
+          !m_progress->update("icp", static_cast<std::size_t>(m_calls),
+                              static_cast<std::size_t>(m_total))) {
+        m_cancelled = true;
+        correspondences.clear();
+        return;
+      }
+      tree_->nearestKSearch((*input_)[idx], 1, index, distance);
+      if (distance[0] > max_dist_sqr) continue;
+      correspondences[valid++] = pcl::Correspondence(idx, index[0], distance[0]);
+    }
+    correspondences.resize(valid);
+    deinitCompute();
   }
   bool cancelled() const { return m_cancelled; }
 
@@ -96,7 +117,7 @@ MlsResult mlsSmooth(const PointCloud& cloud, const MlsSettings& settings, Progre
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return cloud.points[a][axis] < cloud.points[b][axis]; });
-  const std::size_t slab = 5000;
+  const std::size_t slab = 2000;
   const float margin = static_cast<float>(settings.radius_m) * 1.01f;
   for (std::size_t begin = 0; begin < order.size(); begin += slab) {
     if (progress && !progress->update("mls", begin, cloud.size())) {

@@ -22,7 +22,7 @@ struct MlsResult {
 };
 
 /// MLS projection of every point onto its local polynomial surface. Runs in spatial slabs of
-/// about 5,000 points (each with its full neighbourhood, so the result equals one global run)
+/// about 2,000 points (each with its full neighbourhood, so the result equals one global run)
 /// and checks `progress` (stage "mls") between slabs.
 MlsResult mlsSmooth(const PointCloud& cloud, const MlsSettings& settings,
                     ProgressSink* progress = nullptr);

@@ -499,7 +499,11 @@ void alignPaper(const Context& c, const TriangleMesh& surface, RegistrationResul
   SurfaceSamplingSettings sampling;
   sampling.samples = 100000;
   sampling.seed = c.settings.seed;
-  const PointCloud model_cloud = voxelDownsample(sampleSurface(surface, sampling), 0.01);
+  c.stages.check("model", 0, 1);
+  const PointCloud samples = sampleSurface(surface, sampling, c.progress);
+  c.stages.check("model", 1, 2);
+  const PointCloud model_cloud = voxelDownsample(samples, 0.01);
+  c.stages.check("model", 2, 2);
   c.stages.lap("model cloud");
   const PclIcpResult icp = pclIcp(model_cloud, smoothed, c.guess, PclIcpSettings{}, c.progress);
   if (icp.cancelled) throw Cancelled{};

@@ -143,7 +143,8 @@ TEST(RegistrationInputs, CancelReturnsWithin100ms) {
     settings.head_world = scene.viewpoints.front();
     const Eigen::Isometry3d seed = test::seedNear(scene.T_world_base, {0.04, 0.03, 0}, 8.0);
     const Scan scan = test::asScan(scene);
-    for (double after : {0.0, 20.0, 60.0, 150.0, 400.0}) {
+    double worst = 0.0;
+    for (double after : {0.0, 20.0, 60.0, 150.0, 400.0, 1000.0, 3000.0}) {
       TimedCancel cancel(after);
       const RegistrationResult r = run(scan, seed, settings, &cancel);
       const double returned = cancel.elapsedMs();
@@ -151,9 +152,14 @@ TEST(RegistrationInputs, CancelReturnsWithin100ms) {
       EXPECT_EQ(r.status, RegistrationStatus::Cancelled) << methodName(c.method) << " " << after;
       EXPECT_EQ(r.message, "cancelled");
       EXPECT_FALSE(r.gate.accepted);
-      EXPECT_LT(returned - cancel.stoppedAtMs(), 100.0)
+      // From the moment the user asked (`after`) to the return.
+      worst = std::max(worst, returned - after);
+      EXPECT_LT(returned - after, 100.0)
           << methodName(c.method) << " cancelled at " << after << " ms";
     }
+    RecordProperty(
+        std::string(methodName(c.method)) + "_" + std::to_string(c.points) + "_worst_cancel_ms",
+        std::to_string(worst));
   }
   CancelFlag flag;
   flag.cancel();
