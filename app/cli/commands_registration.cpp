@@ -298,7 +298,7 @@ std::vector<Command> registrationCommands() {
        "  --search-extent M    translation searched around the seed, +-m per axis (default 0.6)\n"
        "  --yaw-step DEG       step of the yaw ring searched over the full circle (default 10)\n"
        "  --geometry visual|collision   model surface to register (default visual)\n"
-       "  --model-points N     samples of the robot surface (default 8000)\n"
+       "  --model-points N     samples of the robot surface (default 20000)\n"
        "  --all-surfaces       use the whole robot surface, not only what the headset saw\n"
        "  --poisson            Poisson-disk instead of uniform sampling of mesh scans\n"
        "  --candidates         list every hypothesis the search refined (diagnostics)\n"

@@ -373,6 +373,69 @@ struct Candidate {
   bool converged = false;
 };
 
+/// How many of the blurred search's strongest peaks sharpen() re-scores.
+constexpr std::size_t kSharpenedPeaks = 128;
+
+/// The sum of `field` over `points` posed by T, 0..1.
+double fieldScore(const ClosenessField& field, const PointCloud& points,
+                  const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3f R = T.linear().cast<float>();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  const float inv = 1.0f / static_cast<float>(field.cell());
+  long sum = 0;
+  for (const auto& p : points.points) {
+    const Eigen::Vector3f g = (R * p + t - field.origin()) * inv;
+    sum += field.at(static_cast<int>(std::floor(g.x())), static_cast<int>(std::floor(g.y())),
+                    static_cast<int>(std::floor(g.z())));
+  }
+  return points.empty() ? 0.0
+                        : static_cast<double>(sum) / (255.0 * static_cast<double>(points.size()));
+}
+
+/// Re-scores the strongest peaks of the blurred search on a sharp field (2 cm cells, 6 cm
+/// kernel), each at its best pose of a small local grid (±5 cm, ±5°): the blurred field finds
+/// the basins, the sharp one tells the robot from clutter of its size.
+void sharpen(const Model& model, const PointCloud& scene, const HeadPosition& head_world,
+             const RegistrationSettings& settings, const Stages& stages,
+             std::vector<Candidate>& peaks) {
+  const ClosenessField field(scene, 0.02, 0.06);
+  const std::size_t count = std::min(peaks.size(), kSharpenedPeaks);
+  for (std::size_t k = 0; k < count; ++k) {
+    if (k % 16 == 0) stages.check("search", k, count);
+    Candidate& peak = peaks[k];
+    const PointCloud pts =
+        capped(settings.visible_only
+                   ? select(model.levels[1], facing(model.levels[1], head_world.in(peak.T)))
+                   : model.levels[1],
+               250);
+    double best = -1.0;
+    Eigen::Isometry3d best_T = peak.T;
+    for (int dyaw = -1; dyaw <= 1; ++dyaw) {
+      Eigen::Isometry3d T = peak.T;
+      T.linear() =
+          peak.T.linear() *
+          Eigen::AngleAxisd(dyaw * 5.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const Eigen::Vector3d origin = T.translation();
+      for (int a = -1; a <= 1; ++a)
+        for (int b = -1; b <= 1; ++b)
+          for (int c = -1; c <= 1; ++c) {
+            T.translation() = origin + 0.05 * Eigen::Vector3d(a, b, c);
+            const double v = fieldScore(field, pts, T);
+            if (v > best) {
+              best = v;
+              best_T = T;
+            }
+          }
+    }
+    peak.T = best_T;
+    peak.score = best;
+    peak.search_score = best;
+  }
+  peaks.resize(count);
+  std::sort(peaks.begin(), peaks.end(),
+            [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+}
+
 std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
                                     const Eigen::Isometry3d& guess, const HeadPosition& head_world,
                                     const RegistrationSettings& settings, const Stages& stages) {
@@ -446,6 +509,7 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
   }
   std::sort(all.begin(), all.end(),
             [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+  sharpen(model, scene, head_world, settings, stages, all);
   // Non-maximum suppression in pose space.
   std::vector<Candidate> kept;
   for (const auto& candidate : all) {

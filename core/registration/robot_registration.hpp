@@ -52,7 +52,7 @@ struct RegistrationSettings {
 
   // The model cloud.
   RobotGeometry geometry = RobotGeometry::Visual;
-  std::size_t model_points = 8000;            ///< samples of the posed robot surface
+  std::size_t model_points = 20000;           ///< samples of the posed robot surface
   std::optional<Eigen::Vector3d> head_world;  ///< headset position while scanning (world);
                                               ///< default: 2 m in front of the robot, 1.6 m up
   bool visible_only = true;                   ///< keep only model surfaces the headset could see

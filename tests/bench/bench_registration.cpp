@@ -13,6 +13,8 @@
 //   --paper-grid-stride K [5]  paper: every K-th grid point (both pipelines run these)
 //   --head scan|default     pass the scan's headset position, or use the default [scan]
 //   --table-gap MIN,MAX     table gap range, m [0.15,0.3]   --quiet  no per-failure lines
+// Columns: w+a accepted by the gate but wrong, r+r rejected but right, w+c reported converged
+// but wrong (success: under 10 mm and 1°).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -95,7 +97,8 @@ struct Run {
   std::string sweep;  ///< user, yaw, translation
   PoseError error;
   bool accepted = false;
-  bool ok = false;  ///< status Ok
+  bool ok = false;         ///< status Ok
+  bool converged = false;  ///< the pipeline reported convergence
   double rms_mm = 0.0;
   double total_ms = 0.0;
   std::map<std::string, double> stages;
@@ -127,7 +130,7 @@ std::vector<double> splitNumbers(const std::string& text) {
 void summarise(const char* title, const std::vector<Run>& runs) {
   if (runs.empty()) return;
   std::vector<double> mm, deg, total, rms;
-  int success = 0, wrong_accepted = 0, right_rejected = 0, accepted = 0;
+  int success = 0, wrong_accepted = 0, right_rejected = 0, accepted = 0, wrong_converged = 0;
   std::map<std::string, std::vector<double>> stages;
   for (const auto& r : runs) {
     mm.push_back(r.error.mm);
@@ -138,15 +141,17 @@ void summarise(const char* title, const std::vector<Run>& runs) {
     accepted += r.accepted;
     wrong_accepted += r.accepted && !r.error.success();
     right_rejected += !r.accepted && r.error.success();
+    wrong_converged += r.converged && !r.error.success();
     for (const auto& [k, v] : r.stages) stages[k].push_back(v);
   }
   const double n = static_cast<double>(runs.size());
   std::printf(
       "| %-26s | %5zu | %6.1f%% | %7.2f | %7.2f | %6.3f | %6.3f | %6.1f | %6.1f%% | %4d | %4d | "
-      "%9.1f | %9.1f |\n",
+      "%4d | %9.1f | %9.1f |\n",
       title, runs.size(), 100.0 * success / n, percentile(mm, 0.5), percentile(mm, 0.95),
       percentile(deg, 0.5), percentile(deg, 0.95), percentile(rms, 0.5), 100.0 * accepted / n,
-      wrong_accepted, right_rejected, percentile(total, 0.5), percentile(total, 0.95));
+      wrong_accepted, right_rejected, wrong_converged, percentile(total, 0.5),
+      percentile(total, 0.95));
   std::string line = "|   stages (median ms):";
   for (const auto& [k, v] : stages) {
     char part[64];
@@ -165,6 +170,7 @@ int sweep(int argc, char** argv) {
   double search_extent = -1.0;
   int first_scene = 0;
   double mls_radius = -1.0;
+  int hypotheses = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -184,6 +190,8 @@ int sweep(int argc, char** argv) {
       scan_head = next() != "default";
     else if (a == "--quiet")
       quiet = true;
+    else if (a == "--hypotheses")
+      hypotheses = std::atoi(next().c_str());
     else if (a == "--mls-radius")
       mls_radius = std::atof(next().c_str());
     else if (a == "--first-scene")
@@ -219,8 +227,8 @@ int sweep(int argc, char** argv) {
       "(11^3 = 1331 points), ours every %d-th, paper (and ours on the same) every %d-th\n",
       yaw_step, grid_stride, paper_grid_stride);
   std::printf(
-      "# success: < 10 mm and < 1 deg; wrong+acc: accepted by the gate but wrong; right+rej: "
-      "rejected but right\n\n");
+      "# success: < 10 mm and < 1 deg; w+a: accepted by the gate but wrong; r+r: rejected but "
+      "right; w+c: reported converged but wrong\n\n");
   for (double size : sizes) {
     std::map<std::string, std::vector<Run>> table;  // "<method> <sweep>" → runs
     for (int s = first_scene; s < first_scene + scenes; ++s) {
@@ -274,6 +282,7 @@ int sweep(int argc, char** argv) {
           if (scan_head) settings.head_world = scene.made.viewpoints.front();
           if (search_extent >= 0.0) settings.search_extent_m = search_extent;
           settings.mls_radius_m = mls_radius;
+          if (hypotheses > 0) settings.hypotheses = hypotheses;
           if (from_truth) settings.yaw_step_deg = 360.0;
           const hg::RegistrationResult result =
               hg::registerRobot(scene.scan, robot.model, robot.kinematics, q, seed.T, settings);
@@ -281,6 +290,7 @@ int sweep(int argc, char** argv) {
           run.sweep = seed.sweep;
           run.error = poseError(truth, result.T_world_base);
           run.ok = result.status == hg::RegistrationStatus::Ok;
+          run.converged = result.converged;
           run.accepted = result.gate.accepted;
           run.failed = result.gate.failed;
           run.rms_mm = result.rms_mm;
@@ -321,10 +331,11 @@ int sweep(int argc, char** argv) {
     }
     std::printf("\n## %.0f-point scans\n\n", size);
     std::printf(
-        "| %-26s | %5s | %7s | %7s | %7s | %6s | %6s | %6s | %7s | %4s | %4s | %9s | %9s |\n",
+        "| %-26s | %5s | %7s | %7s | %7s | %6s | %6s | %6s | %7s | %4s | %4s | %4s | %9s | %9s "
+        "|\n",
         "pipeline / sweep", "runs", "success", "med mm", "p95 mm", "med °", "p95 °", "rms mm",
-        "accept", "w+a", "r+r", "med ms", "p95 ms");
-    std::printf("|%s|\n", std::string(150, '-').c_str());
+        "accept", "w+a", "r+r", "w+c", "med ms", "p95 ms");
+    std::printf("|%s|\n", std::string(157, '-').c_str());
     for (const char* sweep_name : {"user", "yaw", "translation", "translation-full"})
       for (const char* method : {"paper", "ours"}) {
         const std::string key = std::string(method) + " " + sweep_name;

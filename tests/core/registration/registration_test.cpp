@@ -66,6 +66,34 @@ TEST(Registration, ATableWithin20cmOfTheBaseDoesNotWin) {
   }
 }
 
+TEST(Registration, WorksAtOtherArmPoses) {
+  // The model cloud is the robot posed at its current joints: arm poses other than home, from
+  // seeds within 0.3 m and any yaw. (On 16,000 points the third pose shows the headset only about
+  // 200 robot points, and the gate rightly calls it ambiguous.)
+  const double deg = M_PI / 180.0;
+  Eigen::VectorXd poses[3] = {Eigen::VectorXd(6), Eigen::VectorXd(6), Eigen::VectorXd(6)};
+  poses[0] << 30 * deg, -60 * deg, 100 * deg, 45 * deg, 60 * deg, -30 * deg;
+  poses[1] << -70 * deg, -110 * deg, 80 * deg, -90 * deg, 30 * deg, 0;
+  poses[2] << 120 * deg, -45 * deg, 120 * deg, 0, -60 * deg, 90 * deg;
+  Rng rng(14);
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(test::kr5().kinematics.withinLimits(poses[k])) << "pose " << k;
+    SyntheticSceneSettings settings;
+    settings.seed = 330 + k;
+    settings.points = kPoints;
+    const SyntheticScene scene =
+        makeSyntheticScene(test::kr5().model, test::kr5().kinematics, poses[k], settings);
+    for (int s = 0; s < 2; ++s) {
+      const Eigen::Isometry3d seed = badSeed(scene.T_world_base, rng, 0.3, 180.0);
+      RegistrationSettings reg;
+      reg.head_world = scene.viewpoints.front();
+      const RegistrationResult result = registerRobot(test::asScan(scene), test::kr5().model,
+                                                      test::kr5().kinematics, poses[k], seed, reg);
+      expectFound(scene, seed, result, "pose " + std::to_string(k) + " seed " + std::to_string(s));
+    }
+  }
+}
+
 TEST(Registration, WithoutAHeadPositionTheDefaultViewpointWorks) {
   Rng rng(13);
   for (int s = 0; s < test::caseCount(3); ++s) {
