@@ -84,9 +84,11 @@ IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& gu
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
     const Eigen::Vector3d up = settings.up.normalized();
     double sum_r2 = 0.0, sum_w = 0.0;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     int used = 0;
     for (const Pair& pair : pairs) {
       if (pair.d2 > limit) continue;
+      centroid += pair.q.cast<double>();
       const double r = pair.r;
       const double w = k2 / (k2 + r * r);
       const double weight = w * w;  // Geman–McClure
@@ -106,7 +108,6 @@ IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& gu
     result.residual_rms_m = sum_w > 0.0 ? std::sqrt(sum_r2 / sum_w) : 0.0;
     if (used < 6) break;
     result.information = H;
-    result.information = H;
     if (settings.planar) H(1, 1) = H(2, 2) = 1.0;
     H.diagonal().array() += 1e-9 * (H.trace() / 6.0 + 1e-12);
     const Eigen::Matrix<double, 6, 1> xi = H.ldlt().solve(-g);
@@ -119,7 +120,11 @@ IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& gu
     step.translation() = xi.tail<3>();
     T = step * T;
     result.iterations = iteration + 1;
-    if (xi.tail<3>().norm() < settings.min_step_m && angle < settings.min_step_rad) {
+    // The step measured where the data is: how far it moves the paired points' centroid (v is
+    // the motion of the scene origin, which may lie metres away).
+    centroid /= static_cast<double>(used);
+    const double moved = (step * centroid - centroid).norm();
+    if (moved < settings.min_step_m && angle < settings.min_step_rad) {
       result.converged = true;
       break;
     }

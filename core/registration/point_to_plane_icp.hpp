@@ -22,7 +22,8 @@ struct IcpSettings {
   double kernel_scale_m = 0.01;        ///< Geman–McClure scale of the point-to-plane residual
   double trim_fraction = 0.1;          ///< share of the farthest pairs dropped each iteration
   int max_iterations = 30;
-  double min_step_m = 1e-5;    ///< converged when the translation step is below this…
+  double min_step_m = 1e-5;    ///< converged when the step moves the paired points' centroid
+                               ///< less than this…
   double min_step_rad = 1e-5;  ///< …and the rotation step below this
   bool planar = false;         ///< 4 DoF: x, y, z and the rotation about `up` only
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< unit; the axis of planar rotations

@@ -2,11 +2,13 @@
 /// Referencing: registering the robot model, posed at its current joint values, to the headset's
 /// spatial scan, refining the user's seed guess into T_world_base (the paper's Section II-A).
 ///
-/// Two pipelines share the inputs, the evaluation and the result:
+/// Two pipelines share the inputs, the evaluation and the result (the code: registration_model,
+/// coarse_search, align_ours, align_paper, registration_metrics):
 ///  * Ours (default): crop around the seed → 1.2 cm voxel grid (→ optional MLS) → the posed robot
 ///    surface (exterior samples, those facing a headset position and not self-occluded) →
 ///    large planes removed → exhaustive 4-DoF search (36-yaw ring × 13³ translations, 12 cm
-///    apart, ±0.72 m for the default extent) on a truncated closeness field → coarse 4-DoF
+///    apart, ±0.72 m for the default extent) on a truncated closeness field (15 cm kernel) →
+///    the 128 strongest peaks re-scored on a sharp field (6 cm kernel, ±5 cm, ±5°) → coarse 4-DoF
 ///    point-to-plane ICP of the best 32 (8 cm level), the best 10 again (4 cm level) → 3 finalists:
 ///    2 cm level, then the scan points near the robot against the model surface (scene → model,
 ///    Geman–McClure, trimmed), 4 DoF about the floor's normal when a level floor is found → best by

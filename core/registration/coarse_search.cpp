@@ -1,0 +1,219 @@
+#include "core/registration/coarse_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "core/registration/registration_metrics.hpp"
+
+namespace hg::registration_detail {
+namespace {
+
+class ClosenessField {
+ public:
+  ClosenessField(const PointCloud& scene, double cell, double kernel) : m_cell(cell) {
+    Eigen::Vector3f lo = scene.points.front(), hi = lo;
+    for (const auto& p : scene.points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const float pad = static_cast<float>(kernel + cell);
+    m_origin = lo - Eigen::Vector3f::Constant(pad);
+    const Eigen::Vector3f size = hi - lo + Eigen::Vector3f::Constant(2 * pad);
+    for (int k = 0; k < 3; ++k)
+      m_dims[k] = std::max(1, static_cast<int>(std::ceil(size[k] / cell)));
+    m_values.assign(static_cast<std::size_t>(m_dims[0]) * m_dims[1] * m_dims[2], 0);
+    const int reach = static_cast<int>(std::ceil(kernel / cell));
+    const double k2 = kernel * kernel;
+    for (const auto& p : scene.points) {
+      const Eigen::Vector3f g = (p - m_origin) / static_cast<float>(cell);
+      const int cx = static_cast<int>(g.x()), cy = static_cast<int>(g.y()),
+                cz = static_cast<int>(g.z());
+      for (int x = std::max(0, cx - reach); x <= std::min(m_dims[0] - 1, cx + reach); ++x)
+        for (int y = std::max(0, cy - reach); y <= std::min(m_dims[1] - 1, cy + reach); ++y)
+          for (int z = std::max(0, cz - reach); z <= std::min(m_dims[2] - 1, cz + reach); ++z) {
+            const Eigen::Vector3f c =
+                m_origin + Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f) * static_cast<float>(cell);
+            const double d2 = (c - p).squaredNorm();
+            if (d2 >= k2) continue;
+            // 1 − d²/τ² (an Epanechnikov kernel), as 0..255.
+            const auto v = static_cast<std::uint8_t>(255.0 * (1.0 - d2 / k2));
+            std::uint8_t& slot = m_values[index(x, y, z)];
+            slot = std::max(slot, v);
+          }
+    }
+  }
+
+  double cell() const { return m_cell; }
+  const Eigen::Vector3f& origin() const { return m_origin; }
+  int dim(int k) const { return m_dims[k]; }
+  std::size_t index(int x, int y, int z) const {
+    return (static_cast<std::size_t>(x) * m_dims[1] + y) * m_dims[2] + z;
+  }
+  std::uint8_t at(int x, int y, int z) const {
+    if (x < 0 || y < 0 || z < 0 || x >= m_dims[0] || y >= m_dims[1] || z >= m_dims[2]) return 0;
+    return m_values[index(x, y, z)];
+  }
+
+ private:
+  double m_cell;
+  Eigen::Vector3f m_origin;
+  int m_dims[3] = {1, 1, 1};
+  std::vector<std::uint8_t> m_values;
+};
+
+/// How many of the blurred search's strongest peaks sharpen() re-scores.
+constexpr std::size_t kSharpenedPeaks = 128;
+
+/// The sum of `field` over `points` posed by T, 0..1.
+double fieldScore(const ClosenessField& field, const PointCloud& points,
+                  const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3f R = T.linear().cast<float>();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  const float inv = 1.0f / static_cast<float>(field.cell());
+  long sum = 0;
+  for (const auto& p : points.points) {
+    const Eigen::Vector3f g = (R * p + t - field.origin()) * inv;
+    sum += field.at(static_cast<int>(std::floor(g.x())), static_cast<int>(std::floor(g.y())),
+                    static_cast<int>(std::floor(g.z())));
+  }
+  return points.empty() ? 0.0
+                        : static_cast<double>(sum) / (255.0 * static_cast<double>(points.size()));
+}
+
+/// Re-scores the strongest peaks of the blurred search on a sharp field (2 cm cells, 6 cm
+/// kernel), each at its best pose of a small local grid (±5 cm, ±5°): the blurred field finds
+/// the basins, the sharp one tells the robot from clutter of its size.
+void sharpen(const Model& model, const PointCloud& scene, const HeadPosition& head_world,
+             const RegistrationSettings& settings, const Stages& stages,
+             std::vector<Candidate>& peaks) {
+  const ClosenessField field(scene, 0.02, 0.06);
+  const std::size_t count = std::min(peaks.size(), kSharpenedPeaks);
+  for (std::size_t k = 0; k < count; ++k) {
+    if (k % 16 == 0) stages.check("search", k, count);
+    Candidate& peak = peaks[k];
+    const PointCloud pts =
+        capped(settings.visible_only
+                   ? select(model.levels[1], facing(model.levels[1], head_world.in(peak.T)))
+                   : model.levels[1],
+               250);
+    double best = -1.0;
+    Eigen::Isometry3d best_T = peak.T;
+    for (int dyaw = -1; dyaw <= 1; ++dyaw) {
+      Eigen::Isometry3d T = peak.T;
+      T.linear() =
+          peak.T.linear() *
+          Eigen::AngleAxisd(dyaw * 5.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const Eigen::Vector3d origin = T.translation();
+      for (int a = -1; a <= 1; ++a)
+        for (int b = -1; b <= 1; ++b)
+          for (int c = -1; c <= 1; ++c) {
+            T.translation() = origin + 0.05 * Eigen::Vector3d(a, b, c);
+            const double v = fieldScore(field, pts, T);
+            if (v > best) {
+              best = v;
+              best_T = T;
+            }
+          }
+    }
+    peak.T = best_T;
+    peak.score = best;
+    peak.search_score = best;
+  }
+  peaks.resize(count);
+  std::sort(peaks.begin(), peaks.end(),
+            [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+}
+
+}  // namespace
+
+std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
+                                    const Eigen::Isometry3d& guess, const HeadPosition& head_world,
+                                    const RegistrationSettings& settings, const Stages& stages) {
+  const double cell = 0.04, kernel = 0.15, step = 0.1;
+  const ClosenessField field(scene, cell, kernel);
+  const PointCloud& coarse_model = model.levels[0];
+  const int yaws =
+      std::max(1, static_cast<int>(std::lround(360.0 / std::max(1.0, settings.yaw_step_deg))));
+  const int reach = static_cast<int>(std::floor(settings.search_extent_m / step + 1e-9));
+  const int step_cells = static_cast<int>(std::lround(step / cell));
+  const int side = 2 * reach + 1;
+  std::vector<Candidate> all;
+  std::vector<int> base;
+  std::vector<int> scores(static_cast<std::size_t>(side) * side * side);
+  for (int k = 0; k < yaws; ++k) {
+    stages.check("search", static_cast<std::size_t>(k), static_cast<std::size_t>(yaws));
+    const double yaw = 2.0 * M_PI * k / yaws;
+    Eigen::Isometry3d T = guess;
+    T.linear() =
+        guess.linear() * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d head_base = head_world.in(T);
+    const PointCloud pts =
+        capped(settings.visible_only ? select(coarse_model, facing(coarse_model, head_base))
+                                     : coarse_model,
+               240);
+    if (pts.empty()) continue;
+    base.clear();
+    for (const auto& p : pts.points) {
+      const Eigen::Vector3f g = ((T.cast<float>() * p) - field.origin()) / static_cast<float>(cell);
+      base.push_back(static_cast<int>(std::floor(g.x())));
+      base.push_back(static_cast<int>(std::floor(g.y())));
+      base.push_back(static_cast<int>(std::floor(g.z())));
+    }
+    std::fill(scores.begin(), scores.end(), 0);
+    for (int a = 0; a < side; ++a)
+      for (int b = 0; b < side; ++b)
+        for (int c = 0; c < side; ++c) {
+          const int ox = (a - reach) * step_cells, oy = (b - reach) * step_cells,
+                    oz = (c - reach) * step_cells;
+          int sum = 0;
+          for (std::size_t i = 0; i < base.size(); i += 3)
+            sum += field.at(base[i] + ox, base[i + 1] + oy, base[i + 2] + oz);
+          scores[(static_cast<std::size_t>(a) * side + b) * side + c] = sum;
+        }
+    // Local maxima of this yaw's translation grid.
+    const double norm = 255.0 * static_cast<double>(pts.size());
+    for (int a = 0; a < side; ++a)
+      for (int b = 0; b < side; ++b)
+        for (int c = 0; c < side; ++c) {
+          const int s = scores[(static_cast<std::size_t>(a) * side + b) * side + c];
+          if (s == 0) continue;
+          bool peak = true;
+          for (int da = -1; da <= 1 && peak; ++da)
+            for (int db = -1; db <= 1 && peak; ++db)
+              for (int dc = -1; dc <= 1 && peak; ++dc) {
+                const int x = a + da, y = b + db, z = c + dc;
+                if ((da || db || dc) && x >= 0 && y >= 0 && z >= 0 && x < side && y < side &&
+                    z < side && scores[(static_cast<std::size_t>(x) * side + y) * side + z] > s)
+                  peak = false;
+              }
+          if (!peak) continue;
+          Candidate candidate;
+          candidate.T = T;
+          candidate.T.translation() +=
+              Eigen::Vector3d(a - reach, b - reach, c - reach) * (step_cells * cell);
+          candidate.score = s / norm;
+          candidate.search_score = candidate.score;
+          candidate.yaw = yaw;
+          all.push_back(candidate);
+        }
+  }
+  std::sort(all.begin(), all.end(),
+            [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+  sharpen(model, scene, head_world, settings, stages, all);
+  // Non-maximum suppression in pose space.
+  std::vector<Candidate> kept;
+  for (const auto& candidate : all) {
+    bool distinct = true;
+    for (const auto& k : kept)
+      if (samePose(candidate.T, k.T, 0.2, 20.0 * M_PI / 180.0)) {
+        distinct = false;
+        break;
+      }
+    if (distinct) kept.push_back(candidate);
+    if (static_cast<int>(kept.size()) >= std::max(1, settings.hypotheses)) break;
+  }
+  return kept;
+}
+
+}  // namespace hg::registration_detail
