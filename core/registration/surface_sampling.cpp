@@ -68,25 +68,43 @@ PointCloud eliminate(const PointCloud& candidates, std::size_t count, double are
   const std::size_t n = candidates.size();
   // r_max for a 2-D surface: hexagonal packing of `count` disks over `area` (Yuksel Eq. 5).
   const double r_max = std::sqrt(area / (2.0 * std::sqrt(3.0) * static_cast<double>(count)));
-  const float r2 = static_cast<float>(2.0 * r_max);
+  const float reach = static_cast<float>(2.0 * r_max);
   const KdTree tree(candidates.points);
-  std::vector<std::vector<int>> neighbors(n);
+  // Every candidate's neighbours within 2·r_max and the weight each adds, in one flat table
+  // (row i: first[i] .. first[i + 1]).
+  std::vector<std::size_t> first(n + 1, 0);
+  std::vector<int> neighbor;
+  std::vector<float> pair_weight;
+  neighbor.reserve(16 * n);
+  pair_weight.reserve(16 * n);
   std::vector<double> weight(n, 0.0);
-  auto w = [&](float d) { return std::pow(1.0 - std::min(1.0, d / (2.0 * r_max)), 8.0); };
+  std::vector<int> found;
   for (std::size_t i = 0; i < n; ++i) {
     if (progress && i % 32768 == 0 && !progress->update("sample", i, 2 * n)) {
       cancelled = true;
       return {};
     }
-    tree.radius(candidates.points[i], r2, neighbors[i]);
-    for (int j : neighbors[i])
-      if (static_cast<std::size_t>(j) != i)
-        weight[i] += w((candidates.points[i] - candidates.points[j]).norm());
+    found.clear();
+    tree.radius(candidates.points[i], reach, found);
+    for (int j : found) {
+      if (static_cast<std::size_t>(j) == i) continue;
+      const float d = (candidates.points[i] - candidates.points[j]).norm();
+      float x = 1.0f - std::min(1.0f, d / reach);  // (1 − d / 2r_max)^8
+      x *= x;
+      x *= x;
+      x *= x;
+      neighbor.push_back(j);
+      pair_weight.push_back(x);
+      weight[i] += x;
+    }
+    first[i + 1] = neighbor.size();
   }
   std::vector<char> removed(n, 0);
   using Item = std::pair<double, int>;
-  std::priority_queue<Item> heap;
-  for (std::size_t i = 0; i < n; ++i) heap.push({weight[i], static_cast<int>(i)});
+  std::vector<Item> items;
+  items.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) items.push_back({weight[i], static_cast<int>(i)});
+  std::priority_queue<Item> heap(std::less<Item>(), std::move(items));
   std::size_t left = n;
   while (left > count && !heap.empty()) {
     const auto [wi, i] = heap.top();
@@ -94,9 +112,10 @@ PointCloud eliminate(const PointCloud& candidates, std::size_t count, double are
     if (removed[i] || wi != weight[i]) continue;  // stale entry
     removed[i] = 1;
     --left;
-    for (int j : neighbors[i]) {
-      if (j == i || removed[j]) continue;
-      weight[j] -= w((candidates.points[i] - candidates.points[j]).norm());
+    for (std::size_t k = first[i]; k < first[i + 1]; ++k) {
+      const int j = neighbor[k];
+      if (removed[j]) continue;
+      weight[j] -= pair_weight[k];
       heap.push({weight[j], j});
     }
   }

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "core/model/mesh_io.hpp"
 #include "core/registration/random.hpp"
 #include "core/registration/robot_registration.hpp"
 #include "core/registration/scan_io.hpp"
@@ -396,6 +397,15 @@ void BM_LoadMesh1M_Stl(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(hg::loadScan(file).mesh.triangles.size());
 }
 BENCHMARK(BM_LoadMesh1M_Stl)->Unit(benchmark::kMillisecond);
+
+/// The baseline: the same files through assimp (core/model's robot-mesh loader: triangulate,
+/// join identical vertices, sort by primitive type).
+void BM_LoadMesh1M_Assimp(benchmark::State& state) {
+  const auto file = state.range(0) == 0 ? millionTriangleMesh()
+                                        : millionTriangleMesh().parent_path() / "mesh_1m.stl";
+  for (auto _ : state) benchmark::DoNotOptimize(hg::loadMesh(file).triangles.size());
+}
+BENCHMARK(BM_LoadMesh1M_Assimp)->Arg(0)->Arg(1)->ArgName("stl")->Unit(benchmark::kMillisecond);
 
 void BM_Sample256kFrom1M(benchmark::State& state) {
   const hg::Scan scan = hg::loadScan(millionTriangleMesh());
