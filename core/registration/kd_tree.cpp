@@ -69,9 +69,8 @@ int KdTree::buildNode(std::vector<Record>& records, int begin, int end, int dept
   return id;
 }
 
-KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distance2) const {
-  Neighbor best{-1, max_distance2};
-  if (m_nodes.empty()) return best;
+template <class Limit, class Visit>
+void KdTree::search(const Eigen::Vector3f& query, Limit limit, Visit visit) const {
   // Explicit stack of (node, lower bound on the squared distance to its cell).
   struct Entry {
     int node;
@@ -82,25 +81,32 @@ KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distanc
   stack[top++] = {0, 0.0f};
   while (top > 0) {
     const Entry entry = stack[--top];
-    if (entry.bound >= best.distance2) continue;
+    if (entry.bound > limit()) continue;
     int node = entry.node;
     for (;;) {
       const Node& n = m_nodes[node];
       if (n.dim < 0) {
-        for (int i = n.a; i < n.b; ++i) {
-          const float d2 = (m_points[i] - query).squaredNorm();
-          if (d2 < best.distance2) best = {i, d2};
-        }
+        for (int i = n.a; i < n.b; ++i) visit(i, (m_points[i] - query).squaredNorm());
         break;
       }
       const float diff = query[n.dim] - n.split;
       const int near_child = diff < 0.0f ? node + 1 : n.a;
       const int far_child = diff < 0.0f ? n.a : node + 1;
       const float bound = std::max(entry.bound, diff * diff);
-      if (bound < best.distance2 && top < 128) stack[top++] = {far_child, bound};
+      if (bound <= limit() && top < 128) stack[top++] = {far_child, bound};
       node = near_child;
     }
   }
+}
+
+KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distance2) const {
+  Neighbor best{-1, max_distance2};
+  if (m_nodes.empty()) return best;
+  search(
+      query, [&] { return best.distance2; },
+      [&](int i, float d2) {
+        if (d2 < best.distance2) best = {i, d2};
+      });
   if (best.index >= 0) best.index = m_index[best.index];
   return best;
 }
@@ -108,34 +114,11 @@ KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distanc
 int KdTree::knn(const Eigen::Vector3f& query, int k, Neighbor* out, float max_distance2) const {
   if (m_nodes.empty() || k <= 0) return 0;
   KnnHeap heap{out, k, 0, max_distance2};
-  struct Entry {
-    int node;
-    float bound;
-  };
-  Entry stack[128];
-  int top = 0;
-  stack[top++] = {0, 0.0f};
-  while (top > 0) {
-    const Entry entry = stack[--top];
-    if (entry.bound >= heap.worst) continue;
-    int node = entry.node;
-    for (;;) {
-      const Node& n = m_nodes[node];
-      if (n.dim < 0) {
-        for (int i = n.a; i < n.b; ++i) {
-          const float d2 = (m_points[i] - query).squaredNorm();
-          if (d2 < heap.worst) heap.push(i, d2);
-        }
-        break;
-      }
-      const float diff = query[n.dim] - n.split;
-      const int near_child = diff < 0.0f ? node + 1 : n.a;
-      const int far_child = diff < 0.0f ? n.a : node + 1;
-      const float bound = std::max(entry.bound, diff * diff);
-      if (bound < heap.worst && top < 128) stack[top++] = {far_child, bound};
-      node = near_child;
-    }
-  }
+  search(
+      query, [&] { return heap.worst; },
+      [&](int i, float d2) {
+        if (d2 < heap.worst) heap.push(i, d2);
+      });
   for (int i = 0; i < heap.count; ++i) out[i].index = m_index[out[i].index];
   return heap.count;
 }
@@ -143,25 +126,11 @@ int KdTree::knn(const Eigen::Vector3f& query, int k, Neighbor* out, float max_di
 void KdTree::radius(const Eigen::Vector3f& query, float radius, std::vector<int>& out) const {
   if (m_nodes.empty()) return;
   const float r2 = radius * radius;
-  int stack[128];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    int node = stack[--top];
-    for (;;) {
-      const Node& n = m_nodes[node];
-      if (n.dim < 0) {
-        for (int i = n.a; i < n.b; ++i)
-          if ((m_points[i] - query).squaredNorm() <= r2) out.push_back(m_index[i]);
-        break;
-      }
-      const float diff = query[n.dim] - n.split;
-      const int near_child = diff < 0.0f ? node + 1 : n.a;
-      const int far_child = diff < 0.0f ? n.a : node + 1;
-      if (diff * diff <= r2 && top < 128) stack[top++] = far_child;
-      node = near_child;
-    }
-  }
+  search(
+      query, [r2] { return r2; },
+      [&](int i, float d2) {
+        if (d2 <= r2) out.push_back(m_index[i]);
+      });
 }
 
 }  // namespace hg

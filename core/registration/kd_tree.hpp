@@ -46,6 +46,10 @@ class KdTree {
     int index;
   };
   int buildNode(std::vector<Record>& records, int begin, int end, int depth);
+  /// Visits every leaf point whose cell may lie closer than `limit()` (squared; it may shrink as
+  /// `visit(tree_index, d2)` sees points), nearest cells first along the way.
+  template <class Limit, class Visit>
+  void search(const Eigen::Vector3f& query, Limit limit, Visit visit) const;
 
   std::vector<Node> m_nodes;
   std::vector<Eigen::Vector3f> m_points;  ///< in tree order
