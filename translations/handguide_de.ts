@@ -951,6 +951,10 @@ A %5  B %6  C %7°</translation>
         <translation>--scan: %1</translation>
     </message>
     <message>
+        <source>Seed placed near the demo robot&apos;s base: Register Robot to Scan places the robot on the scan.</source>
+        <translation>Startwürfel am Fuß des Demo-Roboters platziert: „Roboter am Scan registrieren“ setzt den Roboter auf den Scan.</translation>
+    </message>
+    <message>
         <source>Demo scan unreadable: %1</source>
         <translation>Demo-Scan nicht lesbar: %1</translation>
     </message>

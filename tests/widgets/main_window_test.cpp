@@ -15,8 +15,10 @@
 #include "widget_test_support.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/guidance_panel.hpp"
+#include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/robot_panel.hpp"
 #include "widgets/panels/text_panels.hpp"
+#include "widgets/registration_job.hpp"
 #include "widgets/resource_paths.hpp"
 
 using namespace hg;
@@ -78,6 +80,10 @@ class MainWindowTest : public QObject {
       QCOMPARE(m_window->robotPanel()->jointSpinBox(i)->value(), home_deg[i]);
     QVERIFY(m_window->logPanel()->text().contains("Loaded kuka_kr5_arc (6 joints)"));
     QVERIFY(m_window->logPanel()->text().contains("Connected the simulated robot."));
+    // With the demo scan, the seed starts by the demo robot's base (resources/scans/README.md).
+    QVERIFY((m_controller->seed().position_m - Eigen::Vector3d(1.0, 0.6, -1.65)).norm() < 1e-9);
+    QCOMPARE(m_controller->seed().yaw_rad, 60.0 * M_PI / 180.0);
+    QVERIFY(m_window->logPanel()->text().contains("Seed placed near the demo robot's base"));
     QStringList status;
     for (QLabel* label : m_window->statusBar()->findChildren<QLabel*>()) status << label->text();
     QVERIFY2(status.join('|').contains("Simulated robot"), qPrintable(status.join('|')));
@@ -111,6 +117,29 @@ class MainWindowTest : public QObject {
                      m_controller->session()->kinematics().upper[2]) < 1e-3);
     QVERIFY(m_controller->home());
     QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+  }
+
+  void registersTheDemoRobotFromItsStartupSeed() {
+    // What a newcomer does first: press Register Robot to Scan on the embedded default. The
+    // demo scan's true pose is in resources/scans/README.md.
+    auto* panel = m_window->findChild<RegistrationPanel*>();
+    QVERIFY(panel);
+    QSignalSpy finished(panel->job(), &RegistrationJob::finished);
+    QVERIFY2(panel->startRegistration(), qPrintable(panel->resultText()));
+    QVERIFY(finished.wait(120000));
+    QVERIFY2(panel->resultText().contains("accepted"), qPrintable(panel->resultText()));
+    Eigen::Matrix4d truth;
+    truth << 0.305569582, -0.952169716, -0.000250464, 0.962195450, 0.952160376, 0.305567730,
+        -0.004356662, 0.679254924, 0.004224815, 0.001092782, 0.999990478, -1.688499508, 0, 0, 0, 1;
+    const Eigen::Isometry3d T = m_controller->T_world_base();
+    const double mm = 1e3 * (T.translation() - truth.topRightCorner<3, 1>()).norm();
+    const double deg =
+        Eigen::AngleAxisd(T.linear().transpose() * truth.topLeftCorner<3, 3>()).angle() * 180 /
+        M_PI;
+    qInfo("demo registration: %s; error %.1f mm, %.2f°", qPrintable(panel->resultText()), mm, deg);
+    QVERIFY(mm < 5.0);
+    QVERIFY(deg < 0.5);
+    m_controller->setT_world_base(Eigen::Isometry3d::Identity());
   }
 
   void stopHaltsAMotionInProgress() {

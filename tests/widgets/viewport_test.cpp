@@ -72,6 +72,7 @@ class ViewportTest : public QObject {
     QVERIFY2(started.error.empty(), started.error.c_str());
     // The robot alone: these checks find it on screen, the demo scan would only crowd the view.
     m_controller->clearScan();
+    m_controller->setSeed(SeedPose{});  // the demo's seed by its (unregistered) robot, out of view
     QVERIFY(test::waitSettled(*m_controller));
     m_view = std::make_unique<ViewportWidget>(*m_controller);
     m_view->resize(800, 600);
