@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <queue>
 
 #include "core/registration/kd_tree.hpp"
 #include "core/registration/random.hpp"
@@ -99,24 +98,38 @@ PointCloud eliminate(const PointCloud& candidates, std::size_t count, double are
     }
     first[i + 1] = neighbor.size();
   }
+  // An indexed max-heap on the weights: weights only fall, so an update sifts down in place
+  // (no stale entries, a heap of n, not of every update).
+  std::vector<int> heap(n), at(n);
+  for (std::size_t i = 0; i < n; ++i) heap[i] = at[i] = static_cast<int>(i);
+  std::size_t size = n;
+  auto siftDown = [&](std::size_t k) {
+    const int item = heap[k];
+    for (;;) {
+      std::size_t child = 2 * k + 1;
+      if (child >= size) break;
+      if (child + 1 < size && weight[heap[child + 1]] > weight[heap[child]]) ++child;
+      if (weight[heap[child]] <= weight[item]) break;
+      heap[k] = heap[child];
+      at[heap[k]] = static_cast<int>(k);
+      k = child;
+    }
+    heap[k] = item;
+    at[item] = static_cast<int>(k);
+  };
+  for (std::size_t k = n / 2; k-- > 0;) siftDown(k);
   std::vector<char> removed(n, 0);
-  using Item = std::pair<double, int>;
-  std::vector<Item> items;
-  items.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) items.push_back({weight[i], static_cast<int>(i)});
-  std::priority_queue<Item> heap(std::less<Item>(), std::move(items));
-  std::size_t left = n;
-  while (left > count && !heap.empty()) {
-    const auto [wi, i] = heap.top();
-    heap.pop();
-    if (removed[i] || wi != weight[i]) continue;  // stale entry
+  while (size > count) {
+    const int i = heap[0];
     removed[i] = 1;
-    --left;
+    heap[0] = heap[--size];
+    at[heap[0]] = 0;
+    siftDown(0);
     for (std::size_t k = first[i]; k < first[i + 1]; ++k) {
       const int j = neighbor[k];
       if (removed[j]) continue;
       weight[j] -= pair_weight[k];
-      heap.push({weight[j], j});
+      siftDown(static_cast<std::size_t>(at[j]));
     }
   }
   PointCloud out;
