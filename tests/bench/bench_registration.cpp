@@ -32,6 +32,7 @@
 #include "core/registration/scan_io.hpp"
 #include "core/registration/surface_sampling.hpp"
 #include "core/registration/synthetic_scene.hpp"
+#include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
 
@@ -39,25 +40,12 @@ namespace {
 
 using hg::RegistrationMethod;
 
-Eigen::VectorXd homePose() {
-  Eigen::VectorXd q(6);
-  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
-  return q;
-}
+using hg::test::homePose;
+using hg::test::PoseError;
+using hg::test::poseError;
 
-struct PoseError {
-  double mm = 0.0;
-  double deg = 0.0;
-  bool success() const { return mm < 10.0 && deg < 1.0; }
-};
-
-PoseError poseError(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& estimate) {
-  PoseError e;
-  e.mm = 1000.0 * (truth.translation() - estimate.translation()).norm();
-  const Eigen::Matrix3d R = truth.linear().transpose() * estimate.linear();
-  e.deg = std::acos(std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0)) * 180.0 / M_PI;
-  return e;
-}
+/// The paper's success criterion: under 10 mm and 1°.
+bool succeeded(const PoseError& e) { return e.mm < 10.0 && e.deg < 1.0; }
 
 /// A user-like seed: the true base origin off by 5 cm in a random direction, the yaw by ±10°,
 /// no tilt (the seed cube is placed upright).
@@ -138,11 +126,11 @@ void summarise(const char* title, const std::vector<Run>& runs) {
     deg.push_back(r.error.deg);
     total.push_back(r.total_ms);
     rms.push_back(r.rms_mm);
-    success += r.error.success();
+    success += succeeded(r.error);
     accepted += r.accepted;
-    wrong_accepted += r.accepted && !r.error.success();
-    right_rejected += !r.accepted && r.error.success();
-    wrong_converged += r.converged && !r.error.success();
+    wrong_accepted += r.accepted && !succeeded(r.error);
+    right_rejected += !r.accepted && succeeded(r.error);
+    wrong_converged += r.converged && !succeeded(r.error);
     for (const auto& [k, v] : r.stages) stages[k].push_back(v);
   }
   const double n = static_cast<double>(runs.size());
@@ -318,7 +306,7 @@ int sweep(int argc, char** argv) {
                 result.floor_found, result.total_ms, result.explained, result.overlap, rotvec.x(),
                 rotvec.y(), rotvec.z(), result.converged, result.iterations,
                 result.sigma_translation_mm, result.sigma_rotation_deg);
-          } else if (!quiet && (!run.error.success() || !run.accepted) &&
+          } else if (!quiet && (!succeeded(run.error) || !run.accepted) &&
                      method == RegistrationMethod::Ours)
             std::printf(
                 "  [%s scene %d %s] err %.1f mm %.2f deg, fitness %.2f rms %.1f amb %.2f, gate "

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/cli_runner.hpp"
+#include "tests/support/registration_truth.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace hg {
@@ -26,16 +27,6 @@ Eigen::Isometry3d pose(const nlohmann::json& row_major) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) T.matrix()(r, c) = row_major.at(4 * r + c).get<double>();
   return T;
-}
-
-struct PoseError {
-  double mm, deg;
-};
-
-PoseError errorOf(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& estimate) {
-  const Eigen::Matrix3d R = truth.linear().transpose() * estimate.linear();
-  return {1000.0 * (truth.translation() - estimate.translation()).norm(),
-          std::acos(std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0)) * 180.0 / M_PI};
 }
 
 /// `--guess x,y,z,yaw_deg`: the truth moved by (dx, dy, dz) and turned by dyaw degrees.
@@ -87,7 +78,7 @@ TEST(CliRegister, FindsTheRobotInASyntheticScanFromSeedsAtAnyYaw) {
                                  guessNear(truth, s[0], s[1], s[2], s[3]), "--head", headOf(made)});
     ASSERT_EQ(r.status, 0) << r.err << r.out;
     const auto j = nlohmann::json::parse(r.out);
-    const PoseError e = errorOf(truth, pose(j["T_world_base"]));
+    const test::PoseError e = test::poseError(truth, pose(j["T_world_base"]));
     EXPECT_LT(e.mm, 5.0) << "seed yaw " << s[3];
     EXPECT_LT(e.deg, 0.5) << "seed yaw " << s[3];
     EXPECT_TRUE(j["accepted"]);
@@ -113,7 +104,8 @@ TEST(CliRegister, MeshScansInEveryFormatAndThePapersPipeline) {
         test::runCli({"register", "--joints", kHome, "--scene", file, "--points", "64000",
                       "--guess", guessNear(truth, 0.1, -0.1, 0.0, 140), "--head", headOf(made)});
     ASSERT_EQ(r.status, 0) << ext << ": " << r.err;
-    const PoseError e = errorOf(truth, pose(nlohmann::json::parse(r.out)["T_world_base"]));
+    const test::PoseError e =
+        test::poseError(truth, pose(nlohmann::json::parse(r.out)["T_world_base"]));
     EXPECT_LT(e.mm, 5.0) << ext;
     EXPECT_LT(e.deg, 0.5) << ext;
   }
@@ -128,19 +120,18 @@ TEST(CliRegister, MeshScansInEveryFormatAndThePapersPipeline) {
   EXPECT_EQ(j["method"], "paper");
   EXPECT_TRUE(j["ambiguity"].is_null());
   EXPECT_TRUE(j["time_ms"].contains("mls"));
-  EXPECT_LT(errorOf(truth, pose(j["T_world_base"])).mm, 40.0);
+  EXPECT_LT(test::poseError(truth, pose(j["T_world_base"])).mm, 40.0);
 }
 
 TEST(CliRegister, TheDemoScanLandsOnItsDocumentedPose) {
   // resources/scans/README.md: the true pose and the seed a newcomer is told to try.
-  Eigen::Isometry3d truth;
-  truth.matrix() << 0.305569582, -0.952169716, -0.000250464, 0.962195450, 0.952160376, 0.305567730,
-      -0.004356662, 0.679254924, 0.004224815, 0.001092782, 0.999990478, -1.688499508, 0, 0, 0, 1;
+  const Eigen::Isometry3d truth = test::demoScanTruth();
   const std::string demo = (test::resourceDir() / "scans/demo_cell.ply").string();
   for (const std::string guess : {"1.0,0.6,-1.65,60", "1.0,0.6,-1.65,240"}) {
     const auto r = test::runCli({"register", "--joints", kHome, "--scene", demo, "--guess", guess});
     ASSERT_EQ(r.status, 0) << r.err;
-    const PoseError e = errorOf(truth, pose(nlohmann::json::parse(r.out)["T_world_base"]));
+    const test::PoseError e =
+        test::poseError(truth, pose(nlohmann::json::parse(r.out)["T_world_base"]));
     EXPECT_LT(e.mm, 5.0) << guess;
     EXPECT_LT(e.deg, 0.5) << guess;
   }

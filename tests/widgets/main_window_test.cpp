@@ -12,6 +12,7 @@
 #include <QToolBar>
 #include <memory>
 
+#include "tests/support/registration_truth.hpp"
 #include "widget_test_support.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/guidance_panel.hpp"
@@ -128,17 +129,11 @@ class MainWindowTest : public QObject {
     QVERIFY2(panel->startRegistration(), qPrintable(panel->resultText()));
     QVERIFY(finished.wait(120000));
     QVERIFY2(panel->resultText().contains("accepted"), qPrintable(panel->resultText()));
-    Eigen::Matrix4d truth;
-    truth << 0.305569582, -0.952169716, -0.000250464, 0.962195450, 0.952160376, 0.305567730,
-        -0.004356662, 0.679254924, 0.004224815, 0.001092782, 0.999990478, -1.688499508, 0, 0, 0, 1;
-    const Eigen::Isometry3d T = m_controller->T_world_base();
-    const double mm = 1e3 * (T.translation() - truth.topRightCorner<3, 1>()).norm();
-    const double deg =
-        Eigen::AngleAxisd(T.linear().transpose() * truth.topLeftCorner<3, 3>()).angle() * 180 /
-        M_PI;
-    qInfo("demo registration: %s; error %.1f mm, %.2f°", qPrintable(panel->resultText()), mm, deg);
-    QVERIFY(mm < 5.0);
-    QVERIFY(deg < 0.5);
+    const test::PoseError e = test::poseError(test::demoScanTruth(), m_controller->T_world_base());
+    qInfo("demo registration: %s; error %.1f mm, %.2f°", qPrintable(panel->resultText()), e.mm,
+          e.deg);
+    QVERIFY(e.mm < 5.0);
+    QVERIFY(e.deg < 0.5);
     m_controller->setT_world_base(Eigen::Isometry3d::Identity());
   }
 

@@ -1,6 +1,6 @@
 #pragma once
-// Shared by the registration tests: the KR 5 at home, synthetic scans cached per settings, and
-// the ground-truth pose error.
+// Shared by the registration tests: synthetic scans of the KR 5 at home cached per settings, and
+// seeds near the truth (home pose and pose error: tests/support/registration_truth.hpp).
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -9,27 +9,10 @@
 
 #include "core/registration/robot_registration.hpp"
 #include "core/registration/synthetic_scene.hpp"
+#include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 
 namespace hg::test {
-
-/// KUKA's home position A1..A6 = 0, −90, 90, 0, 90, 0 degrees.
-inline Eigen::VectorXd homePose() {
-  Eigen::VectorXd q(6);
-  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
-  return q;
-}
-
-struct PoseError {
-  double mm = 0.0;
-  double deg = 0.0;
-};
-
-inline PoseError poseError(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& estimate) {
-  const Eigen::Matrix3d R = truth.linear().transpose() * estimate.linear();
-  return {1000.0 * (truth.translation() - estimate.translation()).norm(),
-          std::acos(std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0)) * 180.0 / M_PI};
-}
 
 /// A synthetic scan of the KR 5 at home, made once per (seed, points, gap range).
 inline const SyntheticScene& cachedScene(std::uint64_t seed, std::size_t points,
