@@ -109,16 +109,11 @@ std::vector<Eigen::Vector3f> capped(const std::vector<Eigen::Vector3f>& points, 
   return out;
 }
 
-/// At most `cap` points, evenly strided (deterministic).
+/// At most `cap` points, evenly strided (deterministic); normals keep their points.
 PointCloud capped(const PointCloud& cloud, std::size_t cap) {
-  if (cloud.size() <= cap || cap == 0) return cloud;
   PointCloud out;
-  const double step = static_cast<double>(cloud.size()) / static_cast<double>(cap);
-  for (std::size_t k = 0; k < cap; ++k) {
-    const auto i = static_cast<std::size_t>(static_cast<double>(k) * step);
-    out.points.push_back(cloud.points[i]);
-    if (cloud.hasNormals()) out.normals.push_back(cloud.normals[i]);
-  }
+  out.points = capped(cloud.points, cap);
+  if (cloud.hasNormals()) out.normals = capped(cloud.normals, cap);
   return out;
 }
 
