@@ -29,6 +29,9 @@ endif()
 
 # Where the bundled resources live; the CLI and tests find the KR 5 through it.
 set(HG_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
+# Where the bundled web headset client lands in the build tree (served at / by the headset
+# server when it holds an index.html).
+set(HG_WEB_ROOT "${CMAKE_BINARY_DIR}/web")
 
 # PCL at the top level, so its imported targets are visible to every directory that links
 # handguide::core. Only the components we use, and without VTK: PCL finds it as an optional
@@ -39,6 +42,7 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common search kdtree surface features 
 find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(app/server)
 if(HG_BUILD_GUI)
   add_subdirectory(widgets)
 endif()

@@ -7,10 +7,7 @@
 #include <cmath>
 
 #include "core/common/error.hpp"
-#include "core/link/simulated_link.hpp"
-#if HG_HAVE_RSI_LINK
-#include "core/link/rsi_link.hpp"
-#endif
+#include "core/session/link_factory.hpp"
 
 namespace hg {
 namespace {
@@ -18,6 +15,7 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr int kMaxMessages = 2000;
 constexpr std::size_t kMaxTrace = 240;
+const InputId kMouse{InputKind::Mouse, 0};
 
 QString stateName(LinkState state) {
   switch (state) {
@@ -107,13 +105,12 @@ bool SessionController::connectSimulated(std::string& error) {
     error = tr("No robot model is loaded.").toStdString();
     return false;
   }
-  SimulatedLinkSettings settings;
-  settings.motion = m_session->settings().motion;
-  settings.motion.tcp_speed_cap_mps = m_tcp_cap_mps;
-  settings.initial_joints = m_session->guidance().joints();
+  LinkFactoryOptions options;
+  options.sim_start = m_session->guidance().joints();
   try {
-    auto link = std::make_unique<SimulatedLink>(m_session->kinematics(), settings);
-    if (!m_session->attachLink(std::move(link), error)) {
+    if (!m_session->attachLink(makeRobotLink(LinkSpec{}, m_session->kinematics(),
+                                             m_session->settings().motion, options),
+                               error)) {
       log(Error, tr("Simulated robot: %1").arg(QString::fromStdString(error)));
       return false;
     }
@@ -122,8 +119,8 @@ bool SessionController::connectSimulated(std::string& error) {
     log(Error, tr("Simulated robot: %1").arg(QString::fromStdString(error)));
     return false;
   }
-  m_session->link()->setTcpSpeedCap(m_tcp_cap_mps);
-  m_session->commandJoints(settings.initial_joints);
+  m_session->setTcpSpeedCap(m_tcp_cap_mps);
+  m_session->commandJoints(options.sim_start);
   m_link_name = tr("Simulated robot");
   m_simulated = true;
   log(Info, tr("Connected the simulated robot."));
@@ -137,14 +134,13 @@ bool SessionController::connectRsi(const std::string& host, int port, std::strin
     error = tr("No robot model is loaded.").toStdString();
     return false;
   }
-#if HG_HAVE_RSI_LINK
-  RsiLinkSettings settings;
-  settings.bind_address = host;
-  settings.port = port;
-  settings.motion = m_session->settings().motion;
+  LinkSpec spec;
+  spec.kind = LinkSpec::Kind::Rsi;
+  spec.host = host;
+  spec.port = port;
   try {
-    if (!m_session->attachLink(std::make_unique<RsiLink>(m_session->kinematics(), settings),
-                               error)) {
+    if (!m_session->attachLink(
+            makeRobotLink(spec, m_session->kinematics(), m_session->settings().motion), error)) {
       log(Error, tr("KUKA RSI: %1").arg(QString::fromStdString(error)));
       return false;
     }
@@ -153,19 +149,12 @@ bool SessionController::connectRsi(const std::string& host, int port, std::strin
     log(Error, tr("KUKA RSI: %1").arg(QString::fromStdString(error)));
     return false;
   }
-  m_session->link()->setTcpSpeedCap(m_tcp_cap_mps);
+  m_session->setTcpSpeedCap(m_tcp_cap_mps);
   m_simulated = false;
   m_link_name = tr("KUKA RSI %1:%2").arg(QString::fromStdString(host)).arg(port);
   log(Info, tr("Serving KUKA RSI on %1:%2.").arg(QString::fromStdString(host)).arg(port));
   emit linkChanged();
   return true;
-#else
-  (void)host;
-  (void)port;
-  error = tr("the KUKA RSI link is not part of this build yet; use the simulated robot (sim)")
-              .toStdString();
-  return false;
-#endif
 }
 
 void SessionController::disconnectRobot() {
@@ -250,7 +239,11 @@ GuidanceOutput SessionController::handFrame(double time_s, const Eigen::Vector3d
                                             bool hold, int link_frame) {
   if (!m_session) return {};
   const HandFrame frame{time_s, hand_base, hold, link_frame};
-  const GuidanceOutput out = m_session->handFrameInBase(frame);
+  const SessionInput input = m_session->handFrameInBase(kMouse, frame);
+  if (input.refused && input.why != m_last_refusal)
+    log(Warning, tr("Mouse guidance refused: %1").arg(QString::fromStdString(input.why)));
+  m_last_refusal = input.refused ? input.why : std::string();
+  const GuidanceOutput& out = input.guidance;
   m_trace.push_back(HandTracePoint{time_s, hand_base, out.held_frame});
   while (m_trace.size() > kMaxTrace) m_trace.pop_front();
   emit handFrameSent(frame);
@@ -261,14 +254,19 @@ GuidanceOutput SessionController::handFrame(double time_s, const Eigen::Vector3d
 
 EndEffectorDragResult SessionController::dragEndEffector(const Eigen::Isometry3d& T_base_target) {
   if (!m_session) return {};
-  const EndEffectorDragResult result = m_session->dragEndEffector(T_base_target);
+  const SessionDrag drag = m_session->dragInBase(kMouse, T_base_target, true,
+                                                 QDateTime::currentMSecsSinceEpoch() * 1e-3);
+  if (drag.refused && drag.why != m_last_refusal)
+    log(Warning, tr("Mouse guidance refused: %1").arg(QString::fromStdString(drag.why)));
+  m_last_refusal = drag.refused ? drag.why : std::string();
+  const EndEffectorDragResult& result = drag.drag;
   emit dragResult(result);
   emit targetsChanged();
   return result;
 }
 
 void SessionController::release() {
-  if (m_session) m_session->release();
+  if (m_session) m_session->release(kMouse);
 }
 
 void SessionController::stop() {
@@ -305,7 +303,7 @@ void SessionController::setFilterSettings(const HandFilterSettings& filter) {
 
 void SessionController::setTcpSpeedCap(double cap_mps) {
   m_tcp_cap_mps = cap_mps;
-  if (m_session && m_session->hasLink()) m_session->link()->setTcpSpeedCap(cap_mps);
+  if (m_session) m_session->setTcpSpeedCap(cap_mps);
   emit guidanceSettingsChanged();
 }
 
@@ -317,6 +315,19 @@ const Eigen::Isometry3d& SessionController::T_world_base() const {
 void SessionController::setT_world_base(const Eigen::Isometry3d& T_world_base) {
   if (!m_session) return;
   m_session->setT_world_base(T_world_base);
+  emit placementChanged();
+}
+
+void SessionController::acceptRegistration(const Eigen::Isometry3d& T_world_base,
+                                           const std::string& quality) {
+  if (!m_session) return;
+  m_session->acceptRegistration(T_world_base, quality);
+  emit placementChanged();
+}
+
+void SessionController::placeManually(const Eigen::Isometry3d& T_world_base) {
+  if (!m_session) return;
+  m_session->placeManually(T_world_base);
   emit placementChanged();
 }
 
@@ -344,6 +355,11 @@ void SessionController::log(Level level, const QString& text) {
 
 void SessionController::poll() {
   if (!m_session) return;
+  m_session->tick();
+  for (const SessionEvent& e : m_session->takeEvents())
+    if (e.kind == SessionEvent::Kind::Stopped && e.reason != StopReason::Released &&
+        e.reason != StopReason::StopCommand)
+      log(Warning, tr("Smooth stop: %1").arg(QString::fromStdString(e.message)));
   const LinkState before = m_status.state;
   updateMeasured();
   if (m_status.state != before && m_session->hasLink()) {
@@ -363,7 +379,7 @@ void SessionController::updateMeasured() {
   if (!m_session) return;
   const KinematicModel& kin = m_session->kinematics();
   m_measured = m_session->guidance().joints();
-  if (RobotLink* link = m_session->link()) {
+  if (const RobotLink* link = m_session->link()) {
     m_status = link->status();
     RobotState state;
     if (link->latestState(state) && state.valid && state.position.size() == kin.dof())

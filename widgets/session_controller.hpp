@@ -112,6 +112,10 @@ class SessionController : public QObject {
   /// Where the robot is drawn and guided: T_world_base and a display scale for teleoperation.
   const Eigen::Isometry3d& T_world_base() const;
   void setT_world_base(const Eigen::Isometry3d& T_world_base);
+  /// An accepted registration (unlocks headset input to a real robot; core/session rules).
+  void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality);
+  /// The operator's manual placement (teleoperation mode; unlocks headset input too).
+  void placeManually(const Eigen::Isometry3d& T_world_base);
   double displayScale() const { return m_display_scale; }
   void setDisplayScale(double scale);
   /// T_world_base with the display scale: base coordinates → world.
@@ -163,6 +167,7 @@ class SessionController : public QObject {
   SeedPose m_seed;
   QStringList m_messages;
   std::deque<HandTracePoint> m_trace;
+  std::string m_last_refusal;  ///< the last refusal logged, said once
   QTimer m_timer;
 };
 

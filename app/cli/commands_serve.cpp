@@ -1,224 +1,256 @@
-// handguide-cli serve: the whole pipeline headless — hand track (as if from the headset) →
-// guidance → motion generator → robot link — with a JSON summary at the end.
-#include <algorithm>
+// handguide-cli serve: the whole pipeline headless — hand input (a track played in real time, or
+// headsets over protocol v1) → the Session (guidance, safety rules) → the motion generator →
+// the robot link — with a JSON summary at the end. A thin driver: every rule lives in
+// core/session, every protocol detail in core/headset.
+#include <QCoreApplication>
+#include <QTimer>
 #include <chrono>
-#include <cmath>
+#include <csignal>
 #include <iostream>
-#include <thread>
 
 #include "app/cli/command.hpp"
 #include "app/cli/guidance_options.hpp"
 #include "app/cli/json_output.hpp"
 #include "app/cli/link_options.hpp"
 #include "app/cli/robot_loading.hpp"
+#include "app/cli/serve_options.hpp"
+#include "app/server/headset_server.hpp"
 #include "core/common/error.hpp"
 #include "core/guidance/hand_track.hpp"
+#include "core/headset/pairing_token.hpp"
+#include "core/session/link_factory.hpp"
 #include "core/session/session.hpp"
-#include "core/trajectory/recorder.hpp"
 #include "core/trajectory/trajectory_io.hpp"
 
 namespace hg::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+volatile std::sig_atomic_t g_interrupted = 0;
+void onSignal(int) { g_interrupted = 1; }
 
-Clock::time_point after(Clock::time_point start, double seconds) {
-  return start +
-         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+const InputId kTrackInput{InputKind::Track, 0};
+
+/// Runs the session on a 2 ms timer: plays the track, ticks the rules, decides when to stop.
+class ServeLoop {
+ public:
+  ServeLoop(Session& session, const ServeOptions& options, server::HeadsetServer* headset)
+      : m_session(session), m_options(options), m_headset(headset) {}
+
+  /// Returns the exit status (0, or 4 when the robot never reported).
+  int run(QCoreApplication& app) {
+    m_start = m_session.now_s();
+    QTimer timer;
+    timer.setTimerType(Qt::PreciseTimer);
+    QObject::connect(&timer, &QTimer::timeout, [&] {
+      if (!step()) app.quit();
+    });
+    timer.start(2);
+    app.exec();
+    return m_status;
+  }
+
+  std::size_t framesPlayed() const { return m_next; }
+  std::optional<Trajectory> recording;
+
+ private:
+  enum class Phase { WaitingForRobot, Running, Settling };
+
+  /// One loop step; false when the loop should end.
+  bool step() {
+    const double now = m_session.now_s();
+    if (m_phase == Phase::WaitingForRobot) {
+      RobotState state;
+      if (!m_session.robotState(state)) {
+        if (now - m_start > m_options.wait_s) {
+          std::cerr << "handguide-cli serve: no state from the robot within " << m_options.wait_s
+                    << " s\n";
+          m_status = 4;
+          return false;
+        }
+        return true;
+      }
+      m_session.syncGuidanceToRobot();
+      if (m_options.record) {
+        std::string error;
+        if (!m_session.startRecording(*m_options.record, error))
+          throw UsageError("--record: " + error);
+      }
+      m_phase = Phase::Running;
+      m_running_since = now;
+    }
+    if (m_phase == Phase::Running) {
+      playTrackUntil(now - m_running_since);
+      const bool track_done = !m_options.track.empty() && m_next >= m_options.track.size();
+      const bool serving = m_headset != nullptr;
+      const bool duration_over =
+          m_options.duration_s && now - m_running_since >= *m_options.duration_s;
+      const bool nothing_to_play = m_options.track.empty() && !m_options.duration_s;
+      const bool finished =
+          g_interrupted || duration_over || (!serving && (track_done || nothing_to_play));
+      if (finished) {
+        if (serving || g_interrupted) m_session.stop();  // a server's end: smooth stop
+        if (m_headset) m_headset->stop();
+        m_phase = Phase::Settling;
+        m_settle_deadline = now + 30.0;
+      }
+    }
+    m_session.tick();
+    const auto events = m_session.takeEvents();
+    if (m_headset && m_headset->listening()) m_headset->hub().noteEvents(events);
+    if (m_phase == Phase::Settling && (m_session.settled() || now > m_settle_deadline)) {
+      recording = m_session.stopRecording();
+      return false;
+    }
+    return true;
+  }
+
+  void playTrackUntil(double elapsed) {
+    const auto& track = m_options.track;
+    if (track.empty()) return;
+    const double t0 = track.front().time_s;
+    while (m_next < track.size() && track[m_next].time_s - t0 <= elapsed) {
+      const HandTrackFrame& f = track[m_next];
+      // A gap in the track while held is lost tracking, as the headset's watchdog would judge.
+      const bool was_held = m_next > 0 && track[m_next - 1].hold;
+      if (was_held && f.hold &&
+          f.time_s - track[m_next - 1].time_s > m_options.session.hand_timeout_s)
+        m_session.inputLost(kTrackInput, StopReason::TrackingLost);
+      m_session.handFrameInBase(kTrackInput,
+                                {f.time_s, f.hand, f.hold, m_options.track_frames[m_next]});
+      ++m_next;
+    }
+  }
+
+  Session& m_session;
+  const ServeOptions& m_options;
+  server::HeadsetServer* m_headset;
+  Phase m_phase = Phase::WaitingForRobot;
+  double m_start = 0, m_running_since = 0, m_settle_deadline = 0;
+  std::size_t m_next = 0;
+  int m_status = 0;
+};
+
+nlohmann::json linkJson(const RobotLink& link) {
+  const LinkStatus status = link.status();
+  const LinkStatistics stats = link.statistics();
+  return {{"state", linkStateName(status.state)},
+          {"message", status.message},
+          {"cycles", stats.cycles},
+          {"late_answers", stats.late_answers},
+          {"bad_packets", stats.bad_packets},
+          {"rejected_targets", stats.rejected_targets},
+          {"link_losses", stats.link_losses},
+          {"controller_delay", stats.controller_delay},
+          {"latency_us",
+           {{"p50", stats.latency_p50_us},
+            {"p99", stats.latency_p99_us},
+            {"p999", stats.latency_p999_us},
+            {"max", stats.latency_max_us}}}};
 }
 
-/// Sleeps until `deadline`; meanwhile feeds the recorder (when recording) every 10 ms.
-void waitRecording(Session& session, TrajectoryRecorder* recorder, Clock::time_point deadline) {
-  if (!recorder) {
-    std::this_thread::sleep_until(deadline);
-    return;
-  }
-  RobotState state;
-  while (Clock::now() < deadline) {
-    if (session.link()->latestState(state) && state.valid) recorder->addState(state);
-    std::this_thread::sleep_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(10)));
-  }
-}
-
-RecorderSettings recorderSettings(const Arguments& args, const std::string& file) {
-  RecorderSettings settings;
-  settings.name = std::filesystem::path(file).stem().string();
-  settings.autosave_file = file + ".autosave.jsonl";
-  const std::string mode = args.value("record-mode").value_or("time");
-  if (mode == "time")
-    settings.mode = RecordingMode::Time;
-  else if (mode == "joint")
-    settings.mode = RecordingMode::JointDistance;
-  else if (mode == "tcp")
-    settings.mode = RecordingMode::TcpDistance;
-  else
-    throw UsageError("--record-mode must be time, joint or tcp, got '" + mode + "'");
-  if (const auto step = args.number("record-step")) {
-    if (settings.mode == RecordingMode::Time) settings.period_s = *step;
-    if (settings.mode == RecordingMode::JointDistance) settings.joint_step_rad = *step;
-    if (settings.mode == RecordingMode::TcpDistance) settings.tcp_step_m = *step;
-  }
-  if (const std::string problem = validateRecorderSettings(settings); !problem.empty())
-    throw UsageError("--record: " + problem);
-  return settings;
-}
-
-bool settled(Session& session) {
-  RobotState state;
-  const LinkStatus status = session.link()->status();
-  return !status.moving && session.link()->latestState(state) &&
-         state.velocity.cwiseAbs().maxCoeff() < 1e-3 &&
-         (state.position - state.commanded).cwiseAbs().maxCoeff() < 1e-4;
+nlohmann::json headsetJson(const server::HeadsetServer& headset) {
+  const headset::HubCounters& c = headset.hub().counters();
+  nlohmann::json registration = nullptr;
+  if (const auto& r = headset.hub().lastRegistration())
+    registration = {{"T_world_base", rowMajor(r->T_world_base)},
+                    {"rms_mm", r->rms_mm},
+                    {"fitness", r->fitness},
+                    {"accepted_by_gate", r->gate.accepted}};
+  return {{"url", headset.url().toStdString()},
+          {"fingerprint", headset.fingerprint().toStdString()},
+          {"messages", c.messages},
+          {"malformed", c.malformed},
+          {"refused", c.refused},
+          {"rate_limited", c.rate_limited},
+          {"pairing_failures", c.pairing_failures},
+          {"connections_refused", c.connections_refused},
+          {"mesh_triangles",
+           headset.hub().uploadedMesh() ? headset.hub().uploadedMesh()->triangles.size() : 0},
+          {"registration", registration},
+          {"hand_latency_us",
+           {{"count", headset.hub().handLatency().count()},
+            {"p50", headset.hub().handLatency().percentile(0.5)},
+            {"p99", headset.hub().handLatency().percentile(0.99)},
+            {"max", headset.hub().handLatency().max()}}}};
 }
 
 int serve(const std::vector<std::string>& argv) {
-  auto options = robotOptions();
-  options.merge(guidanceOptions());
-  options.insert({"record", "record-mode", "record-step", "robot", "joints", "track", "headset",
-                  "tcp-cap", "wait-s", "duration", "hand-timeout"});
-  const Arguments args(argv, options, {});
-  if (args.has("headset"))
-    throw UsageError("--headset: the headset link is not part of this version yet");
+  ServeOptions options = parseServeOptions(argv);
+  int qt_argc = 1;
+  char qt_name[] = "handguide-cli";
+  char* qt_argv[] = {qt_name, nullptr};
+  QCoreApplication app(qt_argc, qt_argv);
 
-  SessionSettings settings;
-  settings.model_file = modelFile(args);
-  settings.model = modelLoadSettings(args, /*load_meshes=*/true);
-  settings.base_link = args.value("base").value_or("");
-  settings.tip_link = args.value("tip").value_or("");
-  settings.guidance = guidanceSettings(args);
-  settings.motion.tcp_speed_cap_mps = args.number("tcp-cap").value_or(0.25);
-  const double hand_timeout = args.number("hand-timeout").value_or(0.25);
-  std::vector<HandTrackFrame> track;
-  if (const auto file = args.value("track")) track = loadHandTrack(*file);
-
-  Session session(settings);
-  std::vector<int> frames;
-  for (const auto& f : track) {
-    const int frame = f.link.empty() ? -1 : session.kinematics().frameIndex(f.link);
-    if (!f.link.empty() && frame < 0)
-      throw UsageError("--track: the model has no link '" + f.link + "'");
-    frames.push_back(frame);
-  }
+  Session session(options.session);
+  resolveTrackLinks(options, session.kinematics());
+  const ServeOptions& o = options;
+  if (o.world_base) session.placeManually(*o.world_base);
+  if (o.sim_start.size() != 0 && o.robot.kind != LinkSpec::Kind::Simulated)
+    throw UsageError("--joints sets the simulated robot's start only");
+  if (o.sim_start.size() && !session.kinematics().withinLimits(o.sim_start))
+    throw UsageError("--joints lies outside the joint limits");
+  LinkFactoryOptions link_options;
+  link_options.sim_start = o.sim_start;
   std::string error;
-  const std::string robot_spec = args.value("robot").value_or("sim");
-  JointVector sim_start;
-  if (args.has("joints")) {
-    if (robot_spec != "sim") throw UsageError("--joints sets the simulated robot's start only");
-    sim_start = jointsOption(args, "joints", session.kinematics());
-    if (!session.kinematics().withinLimits(sim_start))
-      throw UsageError("--joints lies outside the joint limits");
-  }
-  auto link = makeRobotLink(robot_spec, session.kinematics(), settings.motion, sim_start);
-  if (!session.attachLink(std::move(link), error)) throw UsageError("--robot: " + error);
+  if (!session.attachLink(
+          makeRobotLink(o.robot, session.kinematics(), o.session.motion, link_options), error))
+    throw UsageError("--robot: " + error);
 
-  // The track starts once the robot link reports its first state.
-  const double wait_s = args.number("wait-s").value_or(30.0);
-  const auto give_up = Clock::now() + std::chrono::duration<double>(wait_s);
+  std::unique_ptr<server::HeadsetServer> headset;
+  if (o.headset) {
+    headset::HubSettings hub;
+    hub.token = headset::readOrCreateToken(o.headset->token_file);
+    hub.model_load = o.session.model;
+    hub.probe_latency = o.headset->probe_latency;
+    headset = std::make_unique<server::HeadsetServer>(session, hub, o.headset->server);
+    if (!headset->start(error)) throw UsageError("--headset: " + error);
+    std::cerr << "handguide-cli serve: headset server on " << headset->url().toStdString()
+              << ", page " << headset->pageUrl().toStdString();
+    if (headset->tls())
+      std::cerr << ", certificate SHA-256 " << headset->fingerprint().toStdString();
+    std::cerr << std::endl;
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+
+  ServeLoop loop(session, o, headset.get());
+  const int status = loop.run(app);
+  if (status != 0) return status;
+
   RobotState state;
-  while (!(session.link()->latestState(state) && state.valid)) {
-    if (Clock::now() > give_up) {
-      std::cerr << "handguide-cli serve: no state from the robot within " << wait_s << " s\n";
-      return 4;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  session.syncGuidanceToRobot();
-  std::unique_ptr<TrajectoryRecorder> recorder;
-  const auto record_file = args.value("record");
-  if (record_file)
-    recorder = std::make_unique<TrajectoryRecorder>(session.kinematics(),
-                                                    recorderSettings(args, *record_file));
-
-  std::uint64_t input_losses = 0, releases = 0;
-  const auto start = Clock::now();
-  const double t0 = track.empty() ? 0.0 : track.front().time_s;
-  for (std::size_t i = 0; i < track.size(); ++i) {
-    waitRecording(session, recorder.get(), after(start, track[i].time_s - t0));
-    const bool was_held = i > 0 && track[i - 1].hold;
-    if (was_held && track[i].hold && track[i].time_s - track[i - 1].time_s > hand_timeout) {
-      session.inputLost();  // tracking gap: smooth stop, the hold restarts from the robot
-      ++input_losses;
-    }
-    if (was_held && !track[i].hold) {
-      session.stop();  // a release inside the track brings the robot to a smooth stop
-      ++releases;
-    }
-    session.handFrameInBase({track[i].time_s, track[i].hand, track[i].hold, frames[i]});
-  }
-  // Without a track: hold the robot for --duration seconds (a headless server).
-  if (track.empty())
-    waitRecording(session, recorder.get(),
-                  after(Clock::now(), args.number("duration").value_or(0.0)));
-  // Settle on the last target (or the stop), then report.
-  const auto settle_deadline = Clock::now() + std::chrono::seconds(30);
-  while (!settled(session) && Clock::now() < settle_deadline)
-    waitRecording(session, recorder.get(), Clock::now() + std::chrono::milliseconds(10));
-
-  session.link()->latestState(state);
+  session.robotState(state);
   nlohmann::json recording = nullptr;
-  if (recorder) {
-    recorder->addState(state);
-    const Trajectory taught = recorder->finish();
-    saveTrajectory(taught, *record_file);
-    std::filesystem::remove(*record_file + ".autosave.jsonl");
-    recording = {{"file", *record_file}, {"waypoints", taught.size()}};
+  if (loop.recording) {
+    saveTrajectory(*loop.recording, o.record_file);
+    std::filesystem::remove(o.record_file + ".autosave.jsonl");
+    recording = {{"file", o.record_file}, {"waypoints", loop.recording->size()}};
   }
-  const LinkStatus status = session.link()->status();
   const LinkStatistics stats = session.link()->statistics();
-  printJson({{"final_joints", array(state.position)},
-             {"final_targets", array(session.guidance().joints())},
-             {"settled", settled(session)},
-             {"peak_joint_speed_rad_s", stats.peak_velocity_rad_s},
-             {"peak_joint_acceleration_rad_s2", stats.peak_acceleration_rad_s2},
-             {"peak_tcp_speed_mps", stats.peak_tcp_speed_mps},
-             {"frames", track.size()},
-             {"recording", recording},
-             {"releases", releases},
-             {"input_losses", input_losses},
-             {"rejected_frames", session.guidance().rejectedFrames()},
-             {"link",
-              {{"state", linkStateName(status.state)},
-               {"message", status.message},
-               {"cycles", stats.cycles},
-               {"late_answers", stats.late_answers},
-               {"bad_packets", stats.bad_packets},
-               {"rejected_targets", stats.rejected_targets},
-               {"link_losses", stats.link_losses},
-               {"controller_delay", stats.controller_delay},
-               {"latency_us",
-                {{"p50", stats.latency_p50_us},
-                 {"p99", stats.latency_p99_us},
-                 {"p999", stats.latency_p999_us},
-                 {"max", stats.latency_max_us}}}}}});
+  const SessionCounters& counters = session.counters();
+  nlohmann::json summary = {{"final_joints", array(state.position)},
+                            {"final_targets", array(session.guidance().joints())},
+                            {"settled", session.settled()},
+                            {"peak_joint_speed_rad_s", stats.peak_velocity_rad_s},
+                            {"peak_joint_acceleration_rad_s2", stats.peak_acceleration_rad_s2},
+                            {"peak_tcp_speed_mps", stats.peak_tcp_speed_mps},
+                            {"frames", loop.framesPlayed()},
+                            {"recording", recording},
+                            {"releases", counters.releases},
+                            {"input_losses", counters.input_losses},
+                            {"refused_frames", counters.refused_frames},
+                            {"stops", counters.stops},
+                            {"rejected_frames", session.guidance().rejectedFrames()},
+                            {"placement", placementName(session.placement())},
+                            {"link", linkJson(*session.link())}};
+  if (headset) summary["headset"] = headsetJson(*headset);
+  printJson(summary);
+  headset.reset();
   session.detachLink();
   return 0;
 }
 
 const CommandRegistrar registrar(
-    {{"serve", "run the whole pipeline headless (track → guidance → robot)",
-      "usage: handguide-cli serve [MODEL] [--robot sim|rsi:HOST:PORT] "
-      "[--track FILE] [options]\n\n"
-      "Replays FILE in real time as if from the headset, starting once "
-      "the robot link\nreports its first state: guidance → motion "
-      "generator (joint, velocity, acceleration,\njerk limits and the "
-      "TCP cap) → robot. A release stops the robot smoothly; a gap in\n"
-      "the track longer than --hand-timeout counts as lost tracking "
-      "(smooth stop). Exits\nwhen the track is done and the robot has "
-      "settled, printing a JSON summary.\n\nOptions:\n"
-      "  --robot SPEC         sim (default) or rsi:HOST:PORT (our RSI "
-      "server's address)\n"
-      "  --joints q1,..,qn    the simulated robot's start (default: zeros)\n"
-      "  --tcp-cap M_S        TCP speed cap, m/s (default 0.25; 0: off)\n"
-      "  --hand-timeout S     tracking gap that stops the robot (default 0.25)\n"
-      "  --wait-s S           how long to wait for the robot's first state (30)\n"
-      "  --duration S         without --track: hold for S seconds\n"
-      "  --record FILE        record the taught trajectory (commanded "
-      "and measured joints;\n"
-      "                       autosaved to FILE.autosave.jsonl while "
-      "running)\n"
-      "  --record-mode M      time (default), joint or tcp\n"
-      "  --record-step X      period s / joint step rad / TCP step m\n" +
-          guidanceOptionsHelp() + robotOptionsHelp(),
+    {{"serve", "run the whole pipeline headless (track or headset → guidance → robot)", serveHelp(),
       serve, 40}});
 
 }  // namespace

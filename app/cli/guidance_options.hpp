@@ -1,7 +1,7 @@
 #pragma once
 /// The guidance options `guide` and `serve` share: --gain, --zones, --filter, --max-jump,
-/// --deadband. CLI defaults never change the DESIGN.md guidance rules: no filter, no jump
-/// rejection, no deadband unless asked for.
+/// --deadband. CLI defaults never change the guidance rules (core/guidance/RULES.md): no filter, no
+/// jump rejection, no deadband unless asked for.
 
 #include <set>
 #include <string>

@@ -1,5 +1,6 @@
 #pragma once
-/// The robot link options of `serve` (and the app): `--robot sim|rsi:HOST:PORT`.
+/// The CLI's robot-link options (`--robot sim|rsi:HOST:PORT`, `--connect HOST:PORT`): thin
+/// wrappers over core/session/link_factory.hpp that report bad values as usage errors.
 
 #include <memory>
 #include <string>
@@ -8,6 +9,7 @@
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/robot_link.hpp"
 #include "core/motion/motion_types.hpp"
+#include "core/session/link_factory.hpp"
 
 namespace hg::cli {
 
@@ -19,12 +21,10 @@ struct HostPort {
 /// Parses "HOST:PORT" (an empty HOST means 0.0.0.0); UsageError naming `option` otherwise.
 HostPort hostPort(const std::string& text, const std::string& option);
 
-/// The state's name in JSON output ("connected", "lost", ...).
-const char* linkStateName(LinkState state);
+/// Parses a --robot value; UsageError for anything but sim or rsi:HOST:PORT.
+LinkSpec robotSpec(const std::string& text);
 
-/// The link named by a --robot value: "sim" (the real-time simulated KR 5, starting at
-/// `sim_start` or zeros clamped into the limits when empty) or "rsi:HOST:PORT" (our RSI server
-/// bound to HOST:PORT). Throws UsageError for anything else.
+/// The link named by a --robot value (see core/session/link_factory.hpp).
 std::unique_ptr<RobotLink> makeRobotLink(const std::string& spec, const KinematicModel& model,
                                          const MotionSettings& motion,
                                          const JointVector& sim_start = {});

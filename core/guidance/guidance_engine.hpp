@@ -50,7 +50,7 @@ class GuidanceEngine {
 
   /// Sets the commanded joints (e.g. from the robot at connect) and releases any hold.
   void reset(const JointVector& q);
-  /// Link push/pull for one hand frame (DESIGN.md rules).
+  /// Link push/pull for one hand frame (core/guidance/RULES.md).
   GuidanceOutput processHand(const HandFrame& frame);
   /// End-effector drag towards a target tool pose (base frame) for one frame.
   EndEffectorDragResult dragEndEffector(const Eigen::Isometry3d& T_base_target);

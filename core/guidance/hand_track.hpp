@@ -1,5 +1,6 @@
 #pragma once
-/// Hand tracks: recorded or synthetic hand frames, one JSON object per line (DESIGN.md):
+/// Hand tracks: recorded or synthetic hand frames, one JSON object per line (README "handguide-cli
+/// reference"):
 ///   {"t": s, "hand": [x, y, z], "hold": bool, "link": "link_3"}
 /// in the robot base frame; "link" is optional (absent: the active zones decide).
 

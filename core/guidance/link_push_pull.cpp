@@ -8,7 +8,7 @@ namespace hg {
 namespace {
 
 /// Projection of x onto the plane through s with unit normal a (Eq. 1, with the plane through
-/// s as DESIGN.md corrects it).
+/// s as core/guidance/RULES.md corrects it).
 Eigen::Vector3d projectOntoPlane(const Eigen::Vector3d& x, const Eigen::Vector3d& s,
                                  const Eigen::Vector3d& a) {
   return x - (x - s).dot(a) * a;

@@ -1,7 +1,7 @@
 #pragma once
-/// Link push/pull guidance (paper Eq. 1–7 with the corrections of DESIGN.md): one hand motion
-/// h_{t−1} → h_t on a held link is decomposed into rotations of the joints from the link's own
-/// joint towards the base, each joint taking what its plane of rotation can explain.
+/// Link push/pull guidance (paper Eq. 1–7 with the corrections of core/guidance/RULES.md): one hand
+/// motion h_{t−1} → h_t on a held link is decomposed into rotations of the joints from the link's
+/// own joint towards the base, each joint taking what its plane of rotation can explain.
 
 #include <Eigen/Core>
 #include <array>

@@ -80,6 +80,8 @@ class RobotLink {
   virtual bool latestState(RobotState& out) const = 0;
   virtual LinkStatus status() const = 0;
   virtual LinkStatistics statistics() const = 0;
+  /// True for a simulated robot: no real arm moves, so headset input needs no registration.
+  virtual bool simulated() const { return false; }
 };
 
 }  // namespace hg

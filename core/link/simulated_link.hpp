@@ -42,6 +42,7 @@ class SimulatedLink final : public RobotLink {
   bool latestState(RobotState& out) const override;
   LinkStatus status() const override;
   LinkStatistics statistics() const override;
+  bool simulated() const override { return true; }
 
   /// Advances one cycle (only when settings.real_time is false). Returns the generator status.
   MotionStatus step();

@@ -379,16 +379,20 @@ RobotModel parseRobotModel(const std::string& urdf_xml, const fs::path& origin,
   return model;
 }
 
-RobotModel loadRobotModel(const fs::path& file, const ModelLoadSettings& settings) {
+std::string loadRobotXml(const fs::path& file, const ModelLoadSettings& settings) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw LoadError(file.string(), 0, "file", "file not found");
   if (file.extension() == ".xacro") {
     const PackageResolver resolver(settings.packages, file);
     XacroSettings xacro;
     xacro.args = settings.xacro_args;
-    return parseRobotModel(expandXacro(file, resolver, xacro), file, settings);
+    return expandXacro(file, resolver, xacro);
   }
-  return parseRobotModel(readFile(file), file, settings);
+  return readFile(file);
+}
+
+RobotModel loadRobotModel(const fs::path& file, const ModelLoadSettings& settings) {
+  return parseRobotModel(loadRobotXml(file, settings), file, settings);
 }
 
 }  // namespace hg

@@ -16,6 +16,9 @@ struct ModelLoadSettings {
   bool load_meshes = true;                        ///< false: kinematics only, geometry left empty
 };
 
+/// The model's URDF XML: the file as written, or a .xacro expanded. Throws LoadError.
+std::string loadRobotXml(const std::filesystem::path& file, const ModelLoadSettings& settings = {});
+
 /// Loads a `.urdf` or `.xacro` file. Validates the whole description and throws LoadError with
 /// the file, the line and the offending element on the first problem.
 RobotModel loadRobotModel(const std::filesystem::path& file,

@@ -1,84 +1,357 @@
 #include "core/session/session.hpp"
 
+#include "core/session/link_factory.hpp"
+
 namespace hg {
+namespace {
+
+bool isDown(LinkState state) { return state == LinkState::Lost || state == LinkState::Fault; }
+
+}  // namespace
 
 Session::Session(const SessionSettings& settings)
     : m_settings(settings),
+      m_clock(settings.clock ? settings.clock : &m_steady_clock),
       m_model(loadRobotModel(settings.model_file, settings.model)),
       m_chain(findChain(m_model, settings.base_link, settings.tip_link)),
       m_kinematics(KinematicModel::build(m_model, m_chain)),
-      m_guidance(std::make_unique<GuidanceEngine>(m_model, m_kinematics, settings.guidance)) {}
+      m_guidance(std::make_unique<GuidanceEngine>(m_model, m_kinematics, settings.guidance)),
+      m_tcp_cap_mps(settings.motion.tcp_speed_cap_mps) {}
 
 Session::~Session() { detachLink(); }
+
+// --- The robot link ---------------------------------------------------------------------------
 
 bool Session::attachLink(std::unique_ptr<RobotLink> link, std::string& error) {
   detachLink();
   if (!link->connect(error)) return false;
   m_link = std::move(link);
-  m_link->setTcpSpeedCap(m_settings.motion.tcp_speed_cap_mps);
+  m_link->setTcpSpeedCap(m_tcp_cap_mps);
+  m_link->setVelocityScale(m_velocity_scale);
+  m_last_link_state = m_link->status().state;
+  m_stopping = false;
   syncGuidanceToRobot();
   return true;
 }
 
 void Session::detachLink() {
   if (!m_link) return;
+  if (m_holding) endHold(StopReason::StopCommand);
   m_link->requestStop();
   m_link->disconnect();
   m_link.reset();
+  m_last_link_state = LinkState::Disconnected;
+}
+
+bool Session::robotState(RobotState& out) const {
+  return m_link && m_link->latestState(out) && out.valid;
+}
+
+void Session::setVelocityScale(double scale) {
+  if (!(scale > 0.0 && scale <= 1.0)) return;
+  m_velocity_scale = scale;
+  if (m_link) m_link->setVelocityScale(scale);
+}
+
+void Session::setTcpSpeedCap(double cap_mps) {
+  if (cap_mps != cap_mps) return;  // NaN
+  m_tcp_cap_mps = cap_mps;
+  if (m_link) m_link->setTcpSpeedCap(cap_mps);
+}
+
+// --- Control ----------------------------------------------------------------------------------
+
+bool Session::acquireControl(InputId who, bool persistent, std::string* why) {
+  if (m_controller && !(*m_controller == who)) {
+    if (why) *why = m_controller->name() + " has control";
+    return false;
+  }
+  const bool changed = !m_controller;
+  m_controller = who;
+  m_controller_persistent = m_controller_persistent || persistent;
+  if (changed) emitEvent(SessionEvent::Kind::ControlAcquired, StopReason::Released, who.name());
+  return true;
+}
+
+void Session::releaseControl(InputId who, StopReason reason) {
+  if (!m_controller || !(*m_controller == who)) return;
+  if (m_holding) endHold(reason);
+  m_controller.reset();
+  m_controller_persistent = false;
+  emitEvent(SessionEvent::Kind::ControlReleased, reason, who.name());
+}
+
+bool Session::admitHeld(InputId who, std::string& why) {
+  if (m_controller && !(*m_controller == who)) {
+    why = m_controller->name() + " has control; " + who.name() + " observes";
+    return false;
+  }
+  if (m_link && isDown(m_link->status().state)) {
+    why = std::string("the robot link is ") + linkStateName(m_link->status().state);
+    return false;
+  }
+  if (!m_controller) acquireControl(who, /*persistent=*/false);
+  if (!m_holding) {
+    m_holding = true;
+    m_streaming_hold = who.streaming();
+    // After a stop the robot halted short of the old targets: this hold starts from there.
+    if (m_resync_on_next_hold) {
+      syncGuidanceToRobot();
+      m_resync_on_next_hold = false;
+    }
+  }
+  m_stopping = false;
+  m_last_input_s = m_clock->now_s();
+  return true;
+}
+
+void Session::endHold(StopReason reason) {
+  m_holding = false;
+  m_guidance->release();
+  if (m_link) m_link->requestStop();
+  m_stopping = true;
+  m_resync_on_next_hold = true;
+  if (reason == StopReason::Released) ++m_counters.releases;
+  if (reason == StopReason::TrackingLost || reason == StopReason::ConnectionLost)
+    ++m_counters.input_losses;
+  emitEvent(SessionEvent::Kind::Stopped, reason, stopReasonName(reason));
+  if (m_controller && !m_controller_persistent) {
+    const InputId who = *m_controller;
+    m_controller.reset();
+    emitEvent(SessionEvent::Kind::ControlReleased, reason, who.name());
+  }
+}
+
+// --- Inputs -----------------------------------------------------------------------------------
+
+SessionInput Session::handFrameInBase(InputId who, const HandFrame& frame) {
+  SessionInput result;
+  const bool from_controller = m_controller && *m_controller == who;
+  if (!frame.hold) {
+    if (from_controller || !m_controller) {
+      if (from_controller) m_last_input_s = m_clock->now_s();
+      if (m_holding && from_controller) endHold(StopReason::Released);
+      result.guidance = m_guidance->processHand(frame);
+    }
+    return result;
+  }
+  if (!admitHeld(who, result.why)) {
+    result.refused = true;
+    ++m_counters.refused_frames;
+    return result;
+  }
+  result.guidance = m_guidance->processHand(frame);
+  if (result.guidance.moved) forwardTargets();
+  return result;
+}
+
+SessionInput Session::handFrameInWorld(InputId who, const HandFrame& frame) {
+  if (frame.hold) {
+    if (std::string why = worldInputRefusal(); !why.empty()) {
+      ++m_counters.refused_frames;
+      return SessionInput{{}, true, std::move(why)};
+    }
+  }
+  HandFrame in_base = frame;
+  in_base.position = m_T_world_base.inverse() * frame.position;
+  return handFrameInBase(who, in_base);
+}
+
+SessionDrag Session::dragInBase(InputId who, const Eigen::Isometry3d& T_base_target, bool hold,
+                                double time_s) {
+  SessionDrag result;
+  const bool from_controller = m_controller && *m_controller == who;
+  if (!hold) {
+    if (m_holding && from_controller) endHold(StopReason::Released);
+    return result;
+  }
+  (void)time_s;
+  if (!admitHeld(who, result.why)) {
+    result.refused = true;
+    ++m_counters.refused_frames;
+    return result;
+  }
+  result.drag = m_guidance->dragEndEffector(T_base_target);
+  forwardTargets();
+  return result;
+}
+
+SessionDrag Session::dragInWorld(InputId who, const Eigen::Isometry3d& T_world_target, bool hold,
+                                 double time_s) {
+  if (hold) {
+    if (std::string why = worldInputRefusal(); !why.empty()) {
+      ++m_counters.refused_frames;
+      return SessionDrag{{}, true, std::move(why)};
+    }
+  }
+  return dragInBase(who, m_T_world_base.inverse() * T_world_target, hold, time_s);
+}
+
+bool Session::commandJoints(const JointVector& q, std::string* why) {
+  if (m_holding) {
+    if (why)
+      *why = (m_controller ? m_controller->name() : std::string("an input")) + " holds the robot";
+    return false;
+  }
+  if (q.size() != m_kinematics.dof() || !m_kinematics.withinLimits(q)) {
+    if (why) *why = "the joints lie outside the limits";
+    return false;
+  }
+  m_guidance->reset(q);
+  m_resync_on_next_hold = false;
+  m_stopping = false;
+  if (!m_link) return true;
+  if (!m_link->setTarget(q)) {
+    if (why) *why = "the robot link refused the target";
+    return false;
+  }
+  return true;
+}
+
+void Session::release(InputId who) {
+  if (m_holding && m_controller && *m_controller == who) endHold(StopReason::Released);
+}
+
+void Session::inputLost(InputId who, StopReason reason) {
+  if (!m_controller || !(*m_controller == who)) return;
+  if (m_holding) endHold(reason);
+  if (reason == StopReason::ConnectionLost) releaseControl(who, reason);
+}
+
+void Session::stop(StopReason reason) {
+  if (reason == StopReason::StopCommand) ++m_counters.stops;
+  if (m_holding) {
+    endHold(reason);
+    return;
+  }
+  m_guidance->release();
+  if (m_link) m_link->requestStop();
+  m_stopping = true;
+  m_resync_on_next_hold = true;
+  emitEvent(SessionEvent::Kind::Stopped, reason, stopReasonName(reason));
+}
+
+void Session::tick() {
+  // Silence is only lost tracking when we were looking: after a tick that came late (the
+  // process was not scheduled), input may still be queued for the driver, so that tick gives
+  // it one more turn. Only one: a driver that is always late still stops the robot.
+  const double now = m_clock->now_s();
+  const bool late = m_last_tick_s > 0 && now - m_last_tick_s > 0.5 * m_settings.hand_timeout_s;
+  const bool grace = late && !m_previous_tick_late;
+  m_previous_tick_late = late;
+  m_last_tick_s = now;
+  if (m_holding && m_streaming_hold && !grace && now - m_last_input_s > m_settings.hand_timeout_s)
+    inputLost(*m_controller, StopReason::TrackingLost);
+  watchLink();
+  if (m_recorder) {
+    RobotState state;
+    if (robotState(state)) m_recorder->addState(state);
+  }
+}
+
+void Session::watchLink() {
+  if (!m_link) return;
+  const LinkStatus status = m_link->status();
+  if (m_stopping && !status.moving) m_stopping = false;
+  if (status.state == m_last_link_state) return;
+  const bool went_down = isDown(status.state) && !isDown(m_last_link_state);
+  m_last_link_state = status.state;
+  std::string message = linkStateName(status.state);
+  if (!status.message.empty()) message += ": " + status.message;
+  emitEvent(SessionEvent::Kind::RobotLinkChanged, StopReason::RobotLinkLost, message);
+  if (went_down) {
+    ++m_counters.link_losses;
+    stop(StopReason::RobotLinkLost);
+  }
+}
+
+// --- Placement --------------------------------------------------------------------------------
+
+void Session::acceptRegistration(const Eigen::Isometry3d& T_world_base,
+                                 const std::string& quality) {
+  m_T_world_base = T_world_base;
+  m_placement = Placement::Registered;
+  m_registration_quality = quality;
+}
+
+void Session::placeManually(const Eigen::Isometry3d& T_world_base) {
+  m_T_world_base = T_world_base;
+  m_placement = Placement::Manual;
+  m_registration_quality.clear();
+}
+
+void Session::setT_world_base(const Eigen::Isometry3d& T) {
+  if (!T.isApprox(m_T_world_base, 1e-12)) {
+    m_placement = Placement::None;
+    m_registration_quality.clear();
+  }
+  m_T_world_base = T;
+}
+
+std::string Session::worldInputRefusal() const {
+  if (!m_link || m_link->simulated() || m_placement != Placement::None) return {};
+  return "the robot is not referenced yet: accept a registration, or place the robot by hand "
+         "(--world-base or manual placement), before headset input moves the real robot";
+}
+
+// --- Recording --------------------------------------------------------------------------------
+
+bool Session::startRecording(const RecorderSettings& settings, std::string& error) {
+  error = validateRecorderSettings(settings);
+  if (!error.empty()) return false;
+  m_recorder = std::make_unique<TrajectoryRecorder>(m_kinematics, settings);
+  RobotState state;
+  if (robotState(state)) m_recorder->addState(state);
+  return true;
+}
+
+std::optional<Trajectory> Session::stopRecording() {
+  if (!m_recorder) return std::nullopt;
+  RobotState state;
+  if (robotState(state)) m_recorder->addState(state);
+  Trajectory taught = m_recorder->finish();
+  m_recorder.reset();
+  return taught;
+}
+
+// --- State ------------------------------------------------------------------------------------
+
+bool Session::settled() const {
+  if (!m_link) return true;
+  RobotState state;
+  if (m_link->status().moving || !robotState(state)) return false;
+  return state.velocity.cwiseAbs().maxCoeff() < 1e-3 &&
+         (state.position - state.commanded).cwiseAbs().maxCoeff() < 1e-4;
+}
+
+MotionState Session::motionState() const {
+  if (!m_link) return MotionState::Idle;
+  const LinkStatus status = m_link->status();
+  if (isDown(status.state)) return MotionState::Fault;
+  if (!status.moving) return MotionState::Idle;
+  return m_stopping ? MotionState::Stopping : MotionState::Moving;
+}
+
+std::vector<SessionEvent> Session::takeEvents() {
+  std::vector<SessionEvent> events;
+  events.swap(m_events);
+  return events;
+}
+
+void Session::emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message) {
+  constexpr std::size_t kMaxPending = 1000;  // a driver that never reads does not grow us
+  if (m_events.size() >= kMaxPending) m_events.erase(m_events.begin());
+  m_events.push_back(SessionEvent{m_clock->now_s(), kind, reason, std::move(message)});
 }
 
 void Session::forwardTargets() {
   if (m_link) m_link->setTarget(m_guidance->joints());
 }
 
-GuidanceOutput Session::handFrameInBase(const HandFrame& frame) {
-  // After a stop the robot halted short of the old targets: the next hold starts from there.
-  if (m_resync_on_next_hold && frame.hold) {
-    syncGuidanceToRobot();
-    m_resync_on_next_hold = false;
-  }
-  const GuidanceOutput out = m_guidance->processHand(frame);
-  if (out.moved) forwardTargets();
-  return out;
-}
-
-GuidanceOutput Session::handFrameInWorld(const HandFrame& frame) {
-  HandFrame in_base = frame;
-  in_base.position = m_T_world_base.inverse() * frame.position;
-  return handFrameInBase(in_base);
-}
-
-EndEffectorDragResult Session::dragEndEffector(const Eigen::Isometry3d& T_base_target) {
-  if (m_resync_on_next_hold) {
-    syncGuidanceToRobot();
-    m_resync_on_next_hold = false;
-  }
-  const EndEffectorDragResult result = m_guidance->dragEndEffector(T_base_target);
-  forwardTargets();
-  return result;
-}
-
-bool Session::commandJoints(const JointVector& q) {
-  if (!m_kinematics.withinLimits(q)) return false;
-  m_guidance->reset(q);
-  if (!m_link) return true;
-  return m_link->setTarget(q);
-}
-
-void Session::release() { m_guidance->release(); }
-
-void Session::inputLost() { stop(); }
-
-void Session::stop() {
-  m_guidance->release();
-  if (m_link) m_link->requestStop();
-  m_resync_on_next_hold = true;
-}
-
 void Session::syncGuidanceToRobot() {
   // The generator's setpoint, not the lagging measurement: that is where motion continues from.
   RobotState state;
-  if (!m_link || !m_link->latestState(state) || !state.valid) return;
+  if (!robotState(state)) return;
   const JointVector& q =
       state.commanded.size() == m_kinematics.dof() ? state.commanded : state.position;
   if (q.size() == m_kinematics.dof()) m_guidance->reset(m_kinematics.clampToLimits(q));

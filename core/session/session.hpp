@@ -1,18 +1,38 @@
 #pragma once
-/// A HandGuide session ties the pieces together: the robot model, its kinematics, the guidance
-/// engine, the robot link and the registration result T_world_base. The GUI, `handguide-cli
-/// serve` and (later) the headset server all drive one Session.
+/// A HandGuide session owns the pipeline: the robot model, its kinematics, the guidance engine,
+/// the robot link, the registration result T_world_base and the recorder. The desktop app,
+/// `handguide-cli serve` and the headset server are thin drivers of one Session, so the safety
+/// rules below hold for every one of them and are enforced here only
+/// (the headset's view of them: core/headset/PROTOCOL.md, "Safety"):
+///
+/// - **One controller.** One controlling input at a time (the mouse, one headset, a track, a
+///   ROS bridge). The others observe: their hand frames move nothing and are counted refused.
+///   A headset takes control for its connection's lifetime; the mouse and a track take it while
+///   they hold and give it back on release.
+/// - **Enabling.** Motion only while the controller holds.
+/// - **Smooth stop** on release, lost tracking (no hand frame for `hand_timeout_s` while holding
+///   a streaming input), a lost input connection, a lost robot link, or stop(). The generator
+///   brakes on its jerk limits; the next hold starts from where the robot stopped.
+/// - **Registration first.** Input in the headset's world frame moves a non-simulated robot only
+///   after a registration was accepted or the operator placed the robot by hand (`--world-base`,
+///   the app's manual placement). Mouse guidance at the workstation and joint-space or
+///   base-frame commands need neither.
 ///
 /// Data flow: hand frames (world or base frame) → guidance engine → joint targets → the link's
-/// motion generator → robot. Safety: release of the hold lets the generator settle on the last
-/// target; lost hand tracking, a lost headset or stop() bring the robot to a smooth stop.
+/// motion generator → robot. tick() (≥ 50 Hz, from the driver's loop or timer) runs the input
+/// watchdog, watches the robot link and feeds the recorder.
 ///
-/// Threading: not thread-safe. One owner thread (the GUI thread or the CLI main thread) calls
-/// every method; the link runs its own cycle thread behind the RobotLink contract.
+/// Threading: not thread-safe. One owner thread (the GUI thread, the CLI main thread or the
+/// server's event loop) calls every method; the link runs its own cycle thread behind the
+/// RobotLink contract.
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "core/guidance/guidance_engine.hpp"
 #include "core/kinematics/kinematic_model.hpp"
@@ -21,6 +41,9 @@
 #include "core/model/model_loader.hpp"
 #include "core/model/robot_model.hpp"
 #include "core/motion/motion_controller.hpp"
+#include "core/session/session_clock.hpp"
+#include "core/session/session_types.hpp"
+#include "core/trajectory/recorder.hpp"
 
 namespace hg {
 
@@ -29,7 +52,10 @@ struct SessionSettings {
   ModelLoadSettings model;
   std::string base_link, tip_link;  ///< empty: root and deepest leaf
   GuidanceSettings guidance;
-  MotionSettings motion;  ///< generator cycle, limit fractions, TCP cap
+  MotionSettings motion;        ///< generator cycle, limit fractions, TCP cap
+  double hand_timeout_s = 0.1;  ///< streaming input silent this long while holding: tracking lost
+  /// The clock of the safety rules; null: the steady clock. Must outlive the session.
+  const SessionClock* clock = nullptr;
 };
 
 class Session {
@@ -37,32 +63,90 @@ class Session {
   /// Loads the model and builds kinematics and guidance. Throws LoadError.
   explicit Session(const SessionSettings& settings);
   ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
 
+  // --- The robot link -------------------------------------------------------------------------
   /// Takes ownership of a robot link (simulated, RSI, ...) and connects it. Returns false and
   /// fills `error` when it cannot start; the session keeps running without a robot.
   bool attachLink(std::unique_ptr<RobotLink> link, std::string& error);
-  /// Disconnects and drops the link.
+  /// Stops and drops the link.
   void detachLink();
   bool hasLink() const { return m_link != nullptr; }
-  RobotLink* link() { return m_link.get(); }
+  /// Read-only access for drivers (state, status, statistics). Commands go through the session.
+  const RobotLink* link() const { return m_link.get(); }
+  /// The latest measured state; false without a link or before its first state.
+  bool robotState(RobotState& out) const;
+  /// Operator speed override (0, 1] and the TCP cap (m/s, ≤ 0: off), now and at every attach.
+  void setVelocityScale(double scale);
+  void setTcpSpeedCap(double cap_mps);
+  double tcpSpeedCap() const { return m_tcp_cap_mps; }
 
-  /// Link push/pull for one hand frame in the robot base frame; forwards moved targets.
-  GuidanceOutput handFrameInBase(const HandFrame& frame);
-  /// The same for a hand frame in the headset world frame (uses T_world_base).
-  GuidanceOutput handFrameInWorld(const HandFrame& frame);
-  /// End-effector drag towards a tool pose in the base frame; forwards the new targets.
-  EndEffectorDragResult dragEndEffector(const Eigen::Isometry3d& T_base_target);
-  /// Sets joint targets directly (robot panel, trajectory replay); false when rejected.
-  bool commandJoints(const JointVector& q);
-  /// Ends a hold: no new targets; the generator settles on the last one.
-  void release();
-  /// Hand tracking or the headset was lost: release and bring the robot to a smooth stop.
-  void inputLost();
-  /// Stop everything now (the Stop action): smooth jerk-limited stop, guidance released.
-  void stop();
-  /// Re-aligns the guidance targets with the robot's measured joints (e.g. after a stop or at
-  /// connect), so the next hand frame starts from where the robot really is.
-  void syncGuidanceToRobot();
+  // --- Control --------------------------------------------------------------------------------
+  /// Makes `who` the controller. Refused (false, `why` filled) while another input controls.
+  /// `persistent`: kept until releaseControl() (a headset connection); otherwise given back on
+  /// the next release of the hold (the mouse, a track).
+  bool acquireControl(InputId who, bool persistent, std::string* why = nullptr);
+  /// Gives control back; a hold in progress ends with a smooth stop (`reason`).
+  void releaseControl(InputId who, StopReason reason = StopReason::Released);
+  std::optional<InputId> controller() const { return m_controller; }
+  bool holding() const { return m_holding; }
+
+  // --- Inputs ---------------------------------------------------------------------------------
+  /// Link push/pull for one hand frame in the robot base frame. A held frame from a
+  /// non-controller is refused (out.refused) unless nobody controls, when `who` takes transient
+  /// control. A release (hold false after a hold) brings the robot to a smooth stop.
+  SessionInput handFrameInBase(InputId who, const HandFrame& frame);
+  /// The same for a hand frame in the headset's world frame (z up, already converted): uses
+  /// T_world_base and obeys "registration first".
+  SessionInput handFrameInWorld(InputId who, const HandFrame& frame);
+  /// End-effector drag towards a tool pose in the base frame while `hold`; a release stops.
+  SessionDrag dragInBase(InputId who, const Eigen::Isometry3d& T_base_target, bool hold,
+                         double time_s);
+  /// The same for a tool pose in the headset's world frame ("registration first").
+  SessionDrag dragInWorld(InputId who, const Eigen::Isometry3d& T_world_target, bool hold,
+                          double time_s);
+  /// Joint targets in joint space (robot panel, replay): no registration needed. Refused while
+  /// an input holds, or outside the limits.
+  bool commandJoints(const JointVector& q, std::string* why = nullptr);
+  /// `who` lets go (the mouse button is released): smooth stop if it was holding.
+  void release(InputId who);
+  /// The input's tracking or connection was lost: smooth stop if it was holding.
+  void inputLost(InputId who, StopReason reason);
+  /// Stop everything now (the Stop action, a headset's `stop`): smooth jerk-limited stop.
+  void stop(StopReason reason = StopReason::StopCommand);
+  /// Runs the watchdog, watches the link, feeds the recorder. Call at ≥ 50 Hz.
+  void tick();
+
+  // --- Placement (T_world_base) ---------------------------------------------------------------
+  /// An accepted registration: headset input may now move the real robot.
+  void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality);
+  /// The operator's manual placement (teleoperation mode); unlocks headset input too.
+  void placeManually(const Eigen::Isometry3d& T_world_base);
+  /// Moves the hologram without unlocking anything (e.g. the GUI's display before a decision);
+  /// resets the placement to None when it changes T_world_base.
+  void setT_world_base(const Eigen::Isometry3d& T);
+  const Eigen::Isometry3d& T_world_base() const { return m_T_world_base; }
+  Placement placement() const { return m_placement; }
+  const std::string& registrationQuality() const { return m_registration_quality; }
+  /// Why headset (world-frame) input may not move the robot now; empty when it may.
+  std::string worldInputRefusal() const;
+
+  // --- Recording ------------------------------------------------------------------------------
+  /// Starts the recorder tap (fed by tick()). False with `error` on bad settings.
+  bool startRecording(const RecorderSettings& settings, std::string& error);
+  /// Ends the recording with the latest state and returns it; nullopt when none is running.
+  std::optional<Trajectory> stopRecording();
+  bool recording() const { return m_recorder != nullptr; }
+
+  // --- State ----------------------------------------------------------------------------------
+  /// The robot rests on its setpoint: generator settled, |q̇| < 1e-3, |q − q_cmd| < 1e-4.
+  bool settled() const;
+  MotionState motionState() const;
+  /// Events since the last call (stops with their reason, control changes, refusals).
+  std::vector<SessionEvent> takeEvents();
+  const SessionCounters& counters() const { return m_counters; }
+  double now_s() const { return m_clock->now_s(); }
 
   const RobotModel& model() const { return m_model; }
   const Chain& chain() const { return m_chain; }
@@ -70,21 +154,43 @@ class Session {
   GuidanceEngine& guidance() { return *m_guidance; }
   const GuidanceEngine& guidance() const { return *m_guidance; }
   const SessionSettings& settings() const { return m_settings; }
-
-  const Eigen::Isometry3d& T_world_base() const { return m_T_world_base; }
-  void setT_world_base(const Eigen::Isometry3d& T) { m_T_world_base = T; }
+  /// Re-aligns the guidance targets with the robot's setpoint (after a stop, at connect).
+  void syncGuidanceToRobot();
 
  private:
+  bool admitHeld(InputId who, std::string& why);
+  void endHold(StopReason reason);
   void forwardTargets();
+  void emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message);
+  void watchLink();
 
   SessionSettings m_settings;
+  SteadySessionClock m_steady_clock;
+  const SessionClock* m_clock;
   RobotModel m_model;
   Chain m_chain;
   KinematicModel m_kinematics;
   std::unique_ptr<GuidanceEngine> m_guidance;
   std::unique_ptr<RobotLink> m_link;
+  std::unique_ptr<TrajectoryRecorder> m_recorder;
   Eigen::Isometry3d m_T_world_base = Eigen::Isometry3d::Identity();
+  Placement m_placement = Placement::None;
+  std::string m_registration_quality;
+  double m_tcp_cap_mps;
+  double m_velocity_scale = 1.0;
+
+  std::optional<InputId> m_controller;
+  bool m_controller_persistent = false;
+  bool m_holding = false;
+  bool m_streaming_hold = false;  ///< the hold comes from a streaming input (watchdog applies)
+  double m_last_input_s = 0.0;
+  double m_last_tick_s = 0.0;
+  bool m_previous_tick_late = false;  ///< the watchdog's grace is one late tick, never two
   bool m_resync_on_next_hold = false;
+  bool m_stopping = false;
+  LinkState m_last_link_state = LinkState::Disconnected;
+  std::vector<SessionEvent> m_events;
+  SessionCounters m_counters;
 };
 
 }  // namespace hg

@@ -1,4 +1,4 @@
-// handguide-cli guide on the KR 5 follows the DESIGN.md rules (checked by an independent
+// handguide-cli guide on the KR 5 follows core/guidance/RULES.md (checked by an independent
 // implementation on KDL) to 1e-6 rad on long random hand tracks for every link.
 #include <gtest/gtest.h>
 

@@ -104,11 +104,7 @@ TEST(CliServe, RsiAgainstTheControllerSimulatorOnLoopback) {
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(axes[i], expected[i], 1e-6) << "axis " << i;
 }
 
-TEST(CliServe, HeadsetAndBadRobotAreClearErrors) {
-  const auto headset = test::runCli({"serve", "--headset", "9000"});
-  EXPECT_EQ(headset.status, 2);
-  EXPECT_EQ(headset.err,
-            "handguide-cli serve: --headset: the headset link is not part of this version yet\n");
+TEST(CliServe, ABadRobotIsAClearError) {
   const auto robot = test::runCli({"serve", "--robot", "ur5"});
   EXPECT_EQ(robot.status, 2);
   EXPECT_EQ(robot.err, "handguide-cli serve: --robot must be sim or rsi:HOST:PORT, got 'ur5'\n");

@@ -1,7 +1,8 @@
 #pragma once
-/// An independent implementation of DESIGN.md's link push/pull rules for tests: joint frames
-/// from KDL (not our kinematics), rotations by the paper's quaternion sandwich (Eq. 5–7), and
-/// the angle by the paper's arccos·sign (Eq. 3) with DESIGN.md's corrections.
+/// An independent implementation of the link push/pull rules (core/guidance/RULES.md) for tests:
+/// joint frames from KDL (not our kinematics), rotations by the paper's quaternion sandwich (Eq.
+/// 5–7), and the angle by the paper's arccos·sign (Eq. 3) with the corrections of
+/// core/guidance/RULES.md.
 
 #include <kdl/chain.hpp>
 

@@ -170,14 +170,19 @@ class ViewportTest : public QObject {
     QVERIFY2(test::maxAbsDiff(q, expected.joints()) < 1e-12, "session and engine disagree");
     QVERIFY2(test::maxAbsDiff(q, q0) > 0.01, "the drag did not move the robot");
     for (int j = 3; j < 6; ++j) QCOMPARE(q[j], q0[j]);  // the wrist is outboard of link 3
-    // The simulated robot follows the commanded joints.
+    // Releasing the button is letting go of the enabling switch: the simulated robot comes to a
+    // smooth stop on its way to the commanded joints (core/session rules), and rests there.
     QVERIFY2(test::waitFor(
                  [&] {
                    m_controller->poll();
-                   return test::maxAbsDiff(m_controller->measuredJoints(), q) < 1e-3;
+                   return m_controller->session()->motionState() == MotionState::Idle;
                  },
                  8000),
-             "the simulated robot did not arrive at the commanded joints");
+             "the simulated robot did not come to rest after the release");
+    const JointVector rest = m_controller->measuredJoints();
+    QVERIFY2(test::maxAbsDiff(rest, q0) > 0.005, "the robot did not follow the drag");
+    QVERIFY2(test::maxAbsDiff(rest, q0) <= test::maxAbsDiff(q, q0) + 1e-3,
+             "the robot overshot the commanded joints");
     QVERIFY(m_controller->home());
     QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
   }

@@ -105,7 +105,7 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   connect(m_scale, &QDoubleSpinBox::valueChanged, &controller,
           [this](double s) { m_controller.setDisplayScale(s); });
   connect(to_seed, &QPushButton::clicked, &controller,
-          [this] { m_controller.setT_world_base(m_controller.seed().T_world_seed()); });
+          [this] { m_controller.placeManually(m_controller.seed().T_world_seed()); });
   connect(&controller, &SessionController::seedChanged, this, &RegistrationPanel::showSeed);
   connect(&controller, &SessionController::placementChanged, this,
           &RegistrationPanel::showPlacement);
@@ -193,7 +193,7 @@ void RegistrationPanel::registrationFinished(const RegistrationJobResult& result
   m_controller.log(accepted ? SessionController::Info : SessionController::Warning,
                    tr("Registration: %1").arg(text));
   if (accepted) {
-    m_controller.setT_world_base(r.T_world_base);
+    m_controller.acceptRegistration(r.T_world_base, text.toStdString());
     if (!result.colors.empty()) m_controller.setScanColors(result.colors);
   }
   showScan();
@@ -213,7 +213,7 @@ void RegistrationPanel::applyPlacement() {
       Eigen::Vector3d(m_place[0]->value(), m_place[1]->value(), m_place[2]->value()) / 1000.0;
   T.linear() =
       Eigen::AngleAxisd(m_place[3]->value() * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  m_controller.setT_world_base(T);
+  m_controller.placeManually(T);
 }
 
 }  // namespace hg

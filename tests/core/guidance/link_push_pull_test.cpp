@@ -1,4 +1,4 @@
-// Link push/pull against DESIGN.md's rules: single-joint motion, the collinear case, limits,
+// Link push/pull against core/guidance/RULES.md: single-joint motion, the collinear case, limits,
 // gain and residual properties over random frames, and an independent reference implementation.
 #include <gtest/gtest.h>
 

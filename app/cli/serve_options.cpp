@@ -1,0 +1,179 @@
+#include "app/cli/serve_options.hpp"
+
+#include <cmath>
+
+#include "app/cli/guidance_options.hpp"
+#include "app/cli/link_options.hpp"
+#include "app/cli/robot_loading.hpp"
+#include "core/registration/robot_registration.hpp"
+
+#ifndef HG_WEB_ROOT
+#define HG_WEB_ROOT ""
+#endif
+
+namespace hg::cli {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+RecorderSettings recorderSettings(const Arguments& args, const std::string& file) {
+  RecorderSettings settings;
+  settings.name = std::filesystem::path(file).stem().string();
+  settings.autosave_file = file + ".autosave.jsonl";
+  const std::string mode = args.value("record-mode").value_or("time");
+  if (mode == "time")
+    settings.mode = RecordingMode::Time;
+  else if (mode == "joint")
+    settings.mode = RecordingMode::JointDistance;
+  else if (mode == "tcp")
+    settings.mode = RecordingMode::TcpDistance;
+  else
+    throw UsageError("--record-mode must be time, joint or tcp, got '" + mode + "'");
+  if (const auto step = args.number("record-step")) {
+    if (settings.mode == RecordingMode::Time) settings.period_s = *step;
+    if (settings.mode == RecordingMode::JointDistance) settings.joint_step_rad = *step;
+    if (settings.mode == RecordingMode::TcpDistance) settings.tcp_step_m = *step;
+  }
+  if (const std::string problem = validateRecorderSettings(settings); !problem.empty())
+    throw UsageError("--record: " + problem);
+  return settings;
+}
+
+/// The built web client: --web-root, else the build tree's bundle, else the installed one.
+std::filesystem::path webRoot(const Arguments& args) {
+  if (const auto root = args.value("web-root")) return *root;
+  std::error_code ec;
+  for (const std::filesystem::path& candidate :
+       {std::filesystem::path(HG_WEB_ROOT),
+        std::filesystem::path(HG_INSTALLED_RESOURCE_DIR) / "web"})
+    if (!candidate.empty() && std::filesystem::is_regular_file(candidate / "index.html", ec))
+      return candidate;
+  return {};
+}
+
+HeadsetOptions headsetOptions(const Arguments& args) {
+  HeadsetOptions h;
+  try {
+    server::parseListenAddress(args.require("headset"), h.server.address, h.server.port);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (!args.has("token-file"))
+    throw UsageError("--headset needs --token-file FILE (read, or created with a new token)");
+  h.token_file = args.require("token-file");
+  const std::string tls = args.value("tls").value_or("auto");
+  if (tls == "auto")
+    h.server.tls = server::TlsMode::Auto;
+  else if (tls == "on")
+    h.server.tls = server::TlsMode::On;
+  else if (tls == "off")
+    h.server.tls = server::TlsMode::Off;
+  else
+    throw UsageError("--tls must be auto, on or off, got '" + tls + "'");
+  if (h.server.tls == server::TlsMode::Off && !h.server.address.isLoopback())
+    throw UsageError("--tls off is allowed on a loopback address only: a LAN headset needs TLS");
+  if (const auto dir = args.value("tls-dir")) h.server.tls_folder = *dir;
+  h.server.web_root = webRoot(args);
+  if (const auto rate = args.number("state-rate")) {
+    if (!(*rate >= 30 && *rate <= 60)) throw UsageError("--state-rate must be 30..60 Hz");
+    h.server.state_rate_hz = *rate;
+  }
+  return h;
+}
+
+}  // namespace
+
+Eigen::Isometry3d worldBaseOption(const std::string& text, const std::string& option) {
+  const Eigen::VectorXd v = parseNumberList(text, "--" + option);
+  if (v.size() != 4) throw UsageError("--" + option + " must read x,y,z,yaw_deg");
+  return seedPose(v.head<3>(), v[3] * kPi / 180.0);
+}
+
+ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
+  auto allowed = robotOptions();
+  allowed.merge(guidanceOptions());
+  allowed.insert({"record", "record-mode", "record-step", "robot", "joints", "track", "headset",
+                  "token-file", "world-base", "tls", "tls-dir", "web-root", "state-rate", "tcp-cap",
+                  "wait-s", "duration", "hand-timeout"});
+  const Arguments args(argv, allowed, {"latency-probe"});
+  ServeOptions o;
+  o.session.model_file = modelFile(args);
+  o.session.model = modelLoadSettings(args, /*load_meshes=*/true);
+  o.session.base_link = args.value("base").value_or("");
+  o.session.tip_link = args.value("tip").value_or("");
+  o.session.guidance = guidanceSettings(args);
+  o.session.motion.tcp_speed_cap_mps = args.number("tcp-cap").value_or(0.25);
+  o.session.hand_timeout_s = args.number("hand-timeout").value_or(0.1);
+  if (!(o.session.hand_timeout_s > 0)) throw UsageError("--hand-timeout must be positive");
+  o.robot = robotSpec(args.value("robot").value_or("sim"));
+  if (const auto q = args.numbers("joints")) o.sim_start = *q;
+  if (const auto file = args.value("track")) o.track = loadHandTrack(*file);
+  if (const auto text = args.value("world-base"))
+    o.world_base = worldBaseOption(*text, "world-base");
+  if (args.has("headset")) {
+    o.headset = headsetOptions(args);
+    o.headset->probe_latency = args.flag("latency-probe");
+  } else if (args.has("token-file"))
+    throw UsageError("--token-file goes with --headset [ADDR:]PORT");
+  o.duration_s = args.number("duration");
+  if (o.duration_s && !(*o.duration_s >= 0)) throw UsageError("--duration must be ≥ 0");
+  o.wait_s = args.number("wait-s").value_or(30.0);
+  if (const auto file = args.value("record")) {
+    o.record = recorderSettings(args, *file);
+    o.record_file = *file;
+  }
+  return o;
+}
+
+void resolveTrackLinks(ServeOptions& options, const KinematicModel& kinematics) {
+  options.track_frames.clear();
+  for (const auto& f : options.track) {
+    const int frame = f.link.empty() ? -1 : kinematics.frameIndex(f.link);
+    if (!f.link.empty() && frame < 0)
+      throw UsageError("--track: the model has no link '" + f.link + "'");
+    options.track_frames.push_back(frame);
+  }
+  if (options.sim_start.size() && options.sim_start.size() != kinematics.dof())
+    throw UsageError("--joints needs " + std::to_string(kinematics.dof()) + " values, got " +
+                     std::to_string(options.sim_start.size()));
+}
+
+std::string serveHelp() {
+  return "usage: handguide-cli serve [MODEL] [--robot sim|rsi:HOST:PORT] [--track FILE]\n"
+         "                          [--headset [ADDR:]PORT --token-file FILE] [options]\n\n"
+         "Runs the whole pipeline: hand input → guidance → motion generator (joint, velocity,\n"
+         "acceleration, jerk limits and the TCP cap) → robot. --track replays FILE (base\n"
+         "frame) in real time, starting once the robot link reports its first state, and\n"
+         "exits when it is done and the robot has settled. --headset serves headsets\n"
+         "(protocol v1, core/headset/PROTOCOL.md) until SIGINT/SIGTERM or --duration. A\n"
+         "release, lost tracking (no frame for --hand-timeout while holding), a closed\n"
+         "headset, a lost robot link or a headset's stop bring the robot to a smooth stop.\n"
+         "Headset input moves a real robot only after an accepted registration or\n"
+         "--world-base. Prints a JSON summary.\n\nOptions:\n"
+         "  --robot SPEC         sim (default) or rsi:HOST:PORT (our RSI server's address)\n"
+         "  --joints q1,..,qn    the simulated robot's start (default: zeros)\n"
+         "  --tcp-cap M_S        TCP speed cap, m/s (default 0.25; 0: off)\n"
+         "  --hand-timeout S     silence while holding that counts as lost tracking (0.1)\n"
+         "  --wait-s S           how long to wait for the robot's first state (30)\n"
+         "  --duration S         serve (or hold) for S seconds, then stop and exit\n"
+         "  --headset [A:]PORT   serve headsets on ADDR (default 127.0.0.1) and PORT\n"
+         "  --token-file FILE    the pairing token: read, or FILE is created (mode 0600)\n"
+         "  --world-base x,y,z,yaw_deg  place the robot by hand in the headset's world\n"
+         "                       (teleoperation mode: unlocks headset input without a\n"
+         "                       registration)\n"
+         "  --tls auto|on|off    TLS for the headset server (auto: on for non-loopback)\n"
+         "  --tls-dir DIR        where the certificate is kept (default\n"
+         "                       ~/.local/share/handguide/tls)\n"
+         "  --web-root DIR       the web client to serve at / (default: the built one)\n"
+         "  --state-rate HZ      state messages per second, 30..60 (default 50)\n"
+         "  --latency-probe      report hand message → setpoint latency (the headsets stamp\n"
+         "                       t with this machine's steady clock: headset-sim\n"
+         "                       --steady-stamps)\n"
+         "  --record FILE        record the taught trajectory (commanded and measured joints;\n"
+         "                       autosaved to FILE.autosave.jsonl while running)\n"
+         "  --record-mode M      time (default), joint or tcp\n"
+         "  --record-step X      period s / joint step rad / TCP step m\n" +
+         guidanceOptionsHelp() + robotOptionsHelp();
+}
+
+}  // namespace hg::cli

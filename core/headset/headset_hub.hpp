@@ -1,0 +1,185 @@
+#pragma once
+/// The headset side of a session, transport-free: pairing, roles, the hand/drag/mode/stop
+/// messages into the Session, the spatial-mesh upload, registration, and the state stream out
+/// (core/headset/PROTOCOL.md). The WebSocket server (app/server) feeds it every message and
+/// sends what takeOutgoing() returns; tests drive it directly.
+///
+/// Rules it adds to the Session's: hello first (else 4001), the token (4001), protocol 1 (4002),
+/// one controlling headset (4003, or connect as observer), limits on message size, hand-message
+/// rate, mesh totals and connections per address. Every refusal is an `error` message with its
+/// reason, counted; a malformed message never moves the robot or closes the connection.
+///
+/// Threading: the owner thread of the Session calls everything. Registration runs on its own
+/// worker (BackgroundRegistration) and is collected by tick().
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/headset/headset_messages.hpp"
+#include "core/headset/robot_assets.hpp"
+#include "core/link/latency_histogram.hpp"
+#include "core/model/triangle_mesh.hpp"
+#include "core/registration/robot_registration.hpp"
+#include "core/session/background_registration.hpp"
+#include "core/session/session.hpp"
+
+namespace hg::headset {
+
+using ConnectionId = std::uint64_t;
+
+/// WebSocket close codes of protocol v1.
+enum CloseCode : int {
+  kCloseWrongToken = 4001,
+  kCloseUnsupportedVersion = 4002,
+  kCloseControlRefused = 4003,
+  kCloseTooLarge = 1009
+};
+
+struct HubLimits {
+  DecodeLimits decode;
+  std::size_t max_connections_per_address = 4;
+  double input_rate_hz = 240.0;               ///< hand + head + drag messages per second, sustained
+  double input_burst = 60.0;                  ///< … and in a burst
+  std::size_t max_mesh_vertices = 4'000'000;  ///< one upload, all chunks
+  std::size_t max_mesh_bytes = 256u * 1024 * 1024;  ///< one upload, all chunks as received
+  std::size_t max_head_poses = 2000;                ///< kept for the registration's viewpoints
+};
+
+struct HubSettings {
+  std::string token;
+  HubLimits limits;
+  RegistrationSettings registration;
+  std::string fingerprint;  ///< the TLS certificate's SHA-256, shown on the headset; "" on ws://
+  ModelLoadSettings model_load;  ///< to re-read the URDF for the robot description
+  /// The latency probe: the headsets stamp `t` with this machine's steady clock (headset-sim
+  /// --steady-stamps), so `now − t` at the moment a hand message hands its setpoint to the link
+  /// is the whole latency (socket, event loop, guidance). Off for real headsets.
+  bool probe_latency = false;
+};
+
+/// Something to send: a text message, then (when close_code ≠ 0) closing the connection.
+struct Outgoing {
+  ConnectionId to = 0;
+  std::string text;
+  int close_code = 0;
+  std::string close_reason;
+};
+
+struct ConnectionInfo {
+  ConnectionId id = 0;
+  std::string address, device;
+  bool paired = false;
+  Role role = Role::Observe;
+  bool controller = false;
+  Mode mode = Mode::PushPull;
+  std::optional<Eigen::Vector3d> left_hand, right_hand;  ///< world frame, last tracked
+  std::optional<Eigen::Isometry3d> head;                 ///< world frame, last received
+};
+
+struct HubCounters {
+  std::uint64_t messages = 0;
+  std::uint64_t malformed = 0;  ///< messages that did not decode
+  std::uint64_t refused = 0;    ///< decoded but refused (role, order, rules, limits)
+  std::uint64_t rate_limited = 0;
+  std::uint64_t pairing_failures = 0;  ///< wrong token, old version, refused control
+  std::uint64_t connections_refused = 0;
+};
+
+class HeadsetHub {
+ public:
+  /// The session must outlive the hub.
+  HeadsetHub(Session& session, HubSettings settings);
+  ~HeadsetHub();
+
+  /// A new connection from `address`; `base_url` is how the headset reached us
+  /// ("http://host:port"), for the robot's mesh URLs. nullopt (with `why`) when refused.
+  std::optional<ConnectionId> open(const std::string& address, const std::string& base_url,
+                                   std::string* why = nullptr);
+  void receiveText(ConnectionId id, std::string_view text);
+  void receiveBinary(ConnectionId id, std::span<const std::uint8_t> bytes);
+  /// The transport refused an oversized message (it closes with 1009); counted.
+  void receivedTooLarge(ConnectionId id);
+  /// The connection is gone (closed by either side): a controlling headset's hold stops.
+  void closed(ConnectionId id);
+
+  /// Collects a finished registration and streams its progress. Call at the state rate.
+  void tick();
+  /// Queues one `state` message to every paired connection.
+  void broadcastState();
+  /// The driver passes on the session's events (it owns takeEvents()).
+  void noteEvents(const std::vector<SessionEvent>& events);
+  std::vector<Outgoing> takeOutgoing();
+
+  std::vector<ConnectionInfo> connections() const;
+  std::optional<ConnectionId> controller() const;
+  const HubCounters& counters() const { return m_counters; }
+  /// Hand message (sender's steady stamp) → setpoint handed to the link, µs (probe_latency).
+  const LatencyHistogram& handLatency() const { return m_hand_latency; }
+  /// The last completed mesh upload (world frame, z up), for the GUI and tests.
+  const std::optional<TriangleMesh>& uploadedMesh() const { return m_uploaded; }
+  /// The last registration result (done, rejected or accepted).
+  const std::optional<RegistrationResult>& lastRegistration() const { return m_last_result; }
+  /// The robot's URDF with mesh URLs below `base_url` + "/robot/meshes" (cached per base).
+  const RobotAssets& assets(const std::string& base_url);
+
+ private:
+  struct Connection {
+    ConnectionInfo info;
+    std::string base_url;
+    bool closing = false;  ///< a close was queued: nothing more is accepted
+    double tokens = 0.0, last_refill_s = 0.0;
+    std::optional<Hand> guiding_hand;  ///< the hand whose hold guides, while it holds
+    std::string last_refusal;
+    double last_refusal_s = -1e9;
+    // The mesh upload in progress.
+    std::map<std::uint32_t, TriangleMesh> mesh_parts;
+    std::size_t mesh_vertices = 0, mesh_bytes = 0;
+  };
+
+  void handle(Connection& c, Message&& message);
+  void handleHello(Connection& c, const Hello& hello);
+  void handleHand(Connection& c, const HandMsg& hand);
+  void handleDrag(Connection& c, const DragMsg& drag);
+  void handleMesh(Connection& c, MeshChunk&& chunk, std::size_t bytes);
+  void handleMeshDone(Connection& c);
+  void handleRegister(Connection& c);
+  void handleAccept(Connection& c);
+  bool admitInput(Connection& c);
+  bool requireControl(Connection& c, const char* what);
+  void refuse(Connection& c, std::string_view code, const std::string& message);
+  void send(ConnectionId to, std::string text);
+  void sendAll(const std::string& text);
+  void close(ConnectionId to, int code, const std::string& reason);
+  InputId inputOf(const Connection& c) const { return {InputKind::Headset, c.info.id}; }
+
+  Session& m_session;
+  HubSettings m_settings;
+  std::map<ConnectionId, Connection> m_connections;
+  ConnectionId m_next_id = 1;
+  std::optional<ConnectionId> m_controller;
+  std::vector<Outgoing> m_outgoing;
+  HubCounters m_counters;
+  std::map<std::string, RobotAssets> m_assets;
+  KinematicData m_data;
+
+  std::optional<Eigen::Isometry3d> m_seed;  ///< T_world_seed
+  std::deque<Eigen::Vector3d> m_heads;      ///< head positions, world frame
+  std::optional<TriangleMesh> m_uploaded;
+  BackgroundRegistration m_registration;
+  double m_last_progress_sent = -1.0;
+  std::optional<RegistrationResult> m_last_result;
+  std::optional<std::string> m_stop_reason;
+  LatencyHistogram m_hand_latency;
+};
+
+/// The registration guess from a seed cube pose: its position is the base origin and its local
+/// +z axis, projected on the floor, points out of the robot's front (the paper's cube).
+Eigen::Isometry3d guessFromSeed(const Eigen::Isometry3d& T_world_seed);
+
+}  // namespace hg::headset

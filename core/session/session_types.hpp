@@ -1,0 +1,83 @@
+#pragma once
+/// The vocabulary of the session's rules: who gives input, why the robot stopped, what the
+/// motion is doing, and the events drivers report (session.hpp).
+
+#include <cstdint>
+#include <string>
+
+#include "core/guidance/end_effector_drag.hpp"
+#include "core/guidance/guidance_engine.hpp"
+
+namespace hg {
+
+/// Where input comes from. Streaming inputs (a headset, a ROS bridge) send frames at a steady
+/// rate, so silence while holding means lost tracking; the mouse sends only on change, and a
+/// track's player judges the gaps in its own timestamps (serve --hand-timeout).
+enum class InputKind { Mouse, Headset, Track, Ros };
+
+struct InputId {
+  InputKind kind = InputKind::Mouse;
+  std::uint64_t id = 0;  ///< distinguishes several headsets
+
+  bool operator==(const InputId&) const = default;
+  bool streaming() const { return kind == InputKind::Headset || kind == InputKind::Ros; }
+  /// "mouse", "headset 3", "track", "ros".
+  std::string name() const;
+};
+
+enum class StopReason {
+  Released,        ///< the controller let go
+  TrackingLost,    ///< no hand frame within the timeout while holding
+  ConnectionLost,  ///< the controlling input's connection closed
+  RobotLinkLost,   ///< the robot link went Lost or Fault
+  StopCommand      ///< the Stop action or a headset's `stop`
+};
+/// "released", "tracking_lost", "connection_lost", "robot_link_lost", "stop".
+const char* stopReasonName(StopReason reason);
+
+/// What the robot's motion is doing, as the headset protocol reports it.
+enum class MotionState { Idle, Moving, Stopping, Fault };
+/// "idle", "moving", "stopping", "fault".
+const char* motionStateName(MotionState state);
+
+/// How T_world_base came about.
+enum class Placement { None, Registered, Manual };
+const char* placementName(Placement placement);
+
+struct SessionEvent {
+  enum class Kind {
+    Stopped,          ///< a smooth stop began (`reason`)
+    ControlAcquired,  ///< `message` names the input
+    ControlReleased,
+    Refused,          ///< an input was refused (`message` says why)
+    RobotLinkChanged  ///< the robot link's state changed (`message` names the new state)
+  };
+  double time_s = 0.0;
+  Kind kind = Kind::Stopped;
+  StopReason reason = StopReason::StopCommand;
+  std::string message;
+};
+
+/// One hand frame's outcome.
+struct SessionInput {
+  GuidanceOutput guidance;
+  bool refused = false;  ///< the frame moved nothing because of a rule
+  std::string why;       ///< the rule, for the user
+};
+
+/// One drag frame's outcome.
+struct SessionDrag {
+  EndEffectorDragResult drag;
+  bool refused = false;
+  std::string why;
+};
+
+struct SessionCounters {
+  std::uint64_t refused_frames = 0;  ///< held frames refused by a rule
+  std::uint64_t releases = 0;        ///< holds ended by release
+  std::uint64_t input_losses = 0;    ///< holds ended by lost tracking or connection
+  std::uint64_t link_losses = 0;     ///< stops for a lost robot link
+  std::uint64_t stops = 0;           ///< stop() calls (Stop action, headset `stop`)
+};
+
+}  // namespace hg

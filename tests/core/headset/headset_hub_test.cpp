@@ -1,0 +1,433 @@
+// The headset hub without a transport: pairing and its close codes, roles, malformed input that
+// never moves the robot, the rate limit, the mesh upload in the headset's frame, the robot
+// description's mesh URLs, the state stream, lost connections, and a registration from an
+// uploaded mesh against the synthetic scene's ground truth.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "core/headset/headset_hub.hpp"
+#include "core/link/simulated_link.hpp"
+#include "core/registration/synthetic_scene.hpp"
+#include "tests/support/registration_truth.hpp"
+#include "tests/support/robots.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace hg::headset {
+namespace {
+
+using nlohmann::json;
+constexpr double kCycle = 0.004;
+const std::string kToken = "0123456789abcdef0123456789abcdef";
+
+class Hub : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    SessionSettings settings;
+    settings.model_file = test::kr5Urdf();
+    settings.clock = &clock;
+    session = std::make_unique<Session>(settings);
+    SimulatedLinkSettings s;
+    s.real_time = false;
+    s.initial_joints = test::homePose();
+    auto link = std::make_unique<SimulatedLink>(session->kinematics(), s);
+    sim = link.get();
+    std::string error;
+    ASSERT_TRUE(session->attachLink(std::move(link), error));
+    advance(0.02);
+    session->syncGuidanceToRobot();
+    HubSettings hub_settings;
+    hub_settings.token = kToken;
+    hub = std::make_unique<HeadsetHub>(*session, hub_settings);
+  }
+
+  void advance(double seconds) {
+    for (int i = 0; i < static_cast<int>(std::lround(seconds / kCycle)); ++i) {
+      clock.advance(kCycle);
+      sim->step();
+      session->tick();
+    }
+  }
+
+  ConnectionId connect(const std::string& address = "127.0.0.1") {
+    auto id = hub->open(address, "http://127.0.0.1:8765");
+    EXPECT_TRUE(id);
+    return *id;
+  }
+
+  ConnectionId pair(const std::string& role = "control") {
+    const ConnectionId id = connect();
+    send(id, {{"type", "hello"}, {"protocol", 1}, {"token", kToken}, {"role", role}});
+    const auto out = hub->takeOutgoing();
+    EXPECT_EQ(out.size(), 1u);
+    EXPECT_EQ(json::parse(out.at(0).text)["type"], "welcome");
+    return id;
+  }
+
+  void send(ConnectionId id, const json& message) { hub->receiveText(id, message.dump()); }
+
+  /// The single message queued for `id` (and no other); a failure otherwise.
+  json only(ConnectionId id) {
+    const auto out = hub->takeOutgoing();
+    EXPECT_EQ(out.size(), 1u);
+    if (out.empty()) return {};
+    EXPECT_EQ(out[0].to, id);
+    last_close = out[0].close_code;
+    return json::parse(out[0].text);
+  }
+
+  /// A hand message at `p_world` (z-up world), sent as the headset would (y up).
+  json hand(const Eigen::Vector3d& p_world, bool hold, double t) {
+    const Eigen::Vector3d p = worldToHeadset(p_world);
+    return {{"type", "hand"},  {"t", t},       {"hand", "right"},
+            {"tracked", true}, {"hold", hold}, {"p", {p.x(), p.y(), p.z()}}};
+  }
+
+  Eigen::Vector3d onLink3() const {
+    const auto& kin = session->kinematics();
+    return session->guidance().kinematics().T_base_link[kin.frameIndex("link_3")] *
+           Eigen::Vector3d(0.15, 0.0, 0.02);
+  }
+
+  ManualSessionClock clock;
+  std::unique_ptr<Session> session;
+  SimulatedLink* sim = nullptr;
+  std::unique_ptr<HeadsetHub> hub;
+  int last_close = 0;
+};
+
+TEST_F(Hub, PairsAndWelcomesWithTheRobotAndItsMeshUrls) {
+  const ConnectionId id = connect();
+  send(id, {{"type", "hello"}, {"protocol", 1}, {"token", kToken}, {"device", "Quest 3"}});
+  const json welcome = only(id);
+  EXPECT_EQ(last_close, 0);
+  EXPECT_EQ(welcome["role"], "control");
+  EXPECT_EQ(welcome["robot"]["joints"].size(), 6u);
+  EXPECT_EQ(welcome["robot"]["mesh_base_url"], "http://127.0.0.1:8765/robot/meshes");
+  EXPECT_TRUE(welcome["T_world_base"].is_null());
+  const std::string urdf = welcome["robot"]["urdf"];
+  EXPECT_EQ(urdf.find("package://"), std::string::npos);
+  const auto at = urdf.find("http://127.0.0.1:8765/robot/meshes/0/");
+  ASSERT_NE(at, std::string::npos);
+  // Every rewritten URL names a served file, and nothing else is served.
+  const RobotAssets& assets = hub->assets("http://127.0.0.1:8765");
+  ASSERT_FALSE(assets.files.empty());
+  EXPECT_EQ(assetFile(assets, "0/" + assets.names[0]), assets.files[0]);
+  EXPECT_TRUE(assetFile(assets, "0/../../etc/passwd").empty());
+  EXPECT_TRUE(assetFile(assets, std::to_string(assets.files.size()) + "/x.stl").empty());
+  ASSERT_TRUE(hub->controller());
+  EXPECT_EQ(hub->connections().at(0).device, "Quest 3");
+}
+
+TEST_F(Hub, RefusesAWrongTokenAnOldVersionAndASecondController) {
+  const ConnectionId wrong = connect();
+  send(wrong, {{"type", "hello"}, {"protocol", 1}, {"token", "guess"}});
+  json e = only(wrong);
+  EXPECT_EQ(last_close, kCloseWrongToken);
+  EXPECT_EQ(e["code"], "unauthorized");
+  hub->closed(wrong);
+
+  const ConnectionId old = connect();
+  send(old, {{"type", "hello"}, {"protocol", 0}, {"token", kToken}});
+  e = only(old);
+  EXPECT_EQ(last_close, kCloseUnsupportedVersion);
+  EXPECT_EQ(e["message"], "unsupported protocol version 0; this workstation speaks version 1");
+  hub->closed(old);
+
+  const ConnectionId first = pair();
+  const ConnectionId second = connect();
+  send(second, {{"type", "hello"}, {"protocol", 1}, {"token", kToken}});
+  e = only(second);
+  EXPECT_EQ(last_close, kCloseControlRefused);
+  EXPECT_EQ(e["message"], "another headset controls the robot; connect with role \"observe\"");
+  hub->closed(second);
+  // An observer is welcome beside the controller.
+  pair("observe");
+  EXPECT_EQ(*hub->controller(), first);
+  EXPECT_EQ(hub->counters().pairing_failures, 3u);
+}
+
+TEST_F(Hub, TheFirstMessageMustBeHello) {
+  const ConnectionId id = connect();
+  send(id, {{"type", "stop"}});
+  only(id);
+  EXPECT_EQ(last_close, kCloseWrongToken);
+  hub->receiveText(id, R"({"type":"hello","protocol":1,"token":")" + kToken + R"("})");
+  EXPECT_TRUE(hub->takeOutgoing().empty());  // closing: nothing more is accepted
+}
+
+TEST_F(Hub, MalformedMessagesAreAnsweredCountedAndMoveNothing) {
+  const ConnectionId id = pair();
+  const JointVector before = session->guidance().joints();
+  hub->receiveText(id, "{\"type\":\"hand\",\"t\":0,\"hand\":\"right\",\"tracked\":true}");
+  EXPECT_EQ(only(id)["message"], "'hold' is missing");
+  EXPECT_EQ(last_close, 0);
+  hub->receiveText(id, "garbage");
+  EXPECT_EQ(only(id)["code"], "malformed");
+  const std::vector<std::uint8_t> junk = {'H', 'G', 'M', '1', 1};
+  hub->receiveBinary(id, junk);
+  EXPECT_EQ(only(id)["code"], "malformed");
+  EXPECT_EQ(hub->counters().malformed, 3u);
+  EXPECT_EQ(session->guidance().joints(), before);
+}
+
+TEST_F(Hub, AControllingHandGuidesTheRobotLikeTheSession) {
+  const ConnectionId id = pair();
+  const JointVector start = session->guidance().joints();
+  Eigen::Vector3d p = onLink3();
+  for (int i = 0; i < 30; ++i) {
+    p.z() += 0.002;
+    send(id, hand(p, true, i / 60.0));
+    advance(1.0 / 60.0);
+  }
+  EXPECT_TRUE(hub->takeOutgoing().empty());  // nothing refused
+  const JointVector via_hub = session->guidance().joints();
+  EXPECT_GT((via_hub - start).norm(), 1e-3);
+  // The same frames straight into a fresh session's guidance give the same targets.
+  SessionSettings settings;
+  settings.model_file = test::kr5Urdf();
+  Session reference(settings);
+  reference.guidance().reset(start);
+  Eigen::Vector3d r =
+      reference.guidance().kinematics().T_base_link[reference.kinematics().frameIndex("link_3")] *
+      Eigen::Vector3d(0.15, 0.0, 0.02);
+  for (int i = 0; i < 30; ++i) {
+    r.z() += 0.002;
+    reference.handFrameInBase({InputKind::Track, 0}, {i / 60.0, r, true, -1});
+  }
+  EXPECT_LT((reference.guidance().joints() - via_hub).norm(), 1e-9);
+  // Releasing stops the robot smoothly.
+  send(id, hand(p, false, 1.0));
+  EXPECT_EQ(session->motionState(), MotionState::Stopping);
+}
+
+TEST_F(Hub, ObserversAndTheOtherHandAreShownOnly) {
+  pair();
+  const ConnectionId watcher = pair("observe");
+  const JointVector before = session->guidance().joints();
+  Eigen::Vector3d p = onLink3();
+  for (int i = 0; i < 5; ++i) {
+    p.z() += 0.002;
+    send(watcher, hand(p, true, i / 60.0));
+  }
+  EXPECT_EQ(session->guidance().joints(), before);
+  const auto infos = hub->connections();
+  ASSERT_EQ(infos.size(), 2u);
+  ASSERT_TRUE(infos[1].right_hand);
+  EXPECT_LT((*infos[1].right_hand - p).norm(), 1e-12);
+  send(watcher, {{"type", "seed"}, {"pose", {{"p", {0, 0, 0}}, {"q", {0, 0, 0, 1}}}}});
+  EXPECT_EQ(only(watcher)["code"], "not_controller");
+}
+
+TEST_F(Hub, ClosingTheControllingConnectionStopsTheRobot) {
+  const ConnectionId id = pair();
+  Eigen::Vector3d p = onLink3();
+  for (int i = 0; i < 20; ++i) {
+    p.z() += 0.002;
+    send(id, hand(p, true, i / 60.0));
+    advance(1.0 / 60.0);
+  }
+  session->takeEvents();
+  hub->closed(id);
+  bool stopped = false;
+  for (const auto& e : session->takeEvents())
+    stopped |= e.kind == SessionEvent::Kind::Stopped && e.reason == StopReason::ConnectionLost;
+  EXPECT_TRUE(stopped);
+  EXPECT_FALSE(hub->controller());
+  EXPECT_FALSE(session->controller());
+  // Another headset may now take control.
+  pair();
+}
+
+TEST_F(Hub, LimitsTheInputRate) {
+  const ConnectionId id = pair();
+  for (int i = 0; i < 100; ++i) send(id, hand(Eigen::Vector3d(2, 2, 2), false, i * 1e-4));
+  EXPECT_EQ(hub->counters().rate_limited, 40u);  // a burst of 60, then nothing refills
+  const auto out = hub->takeOutgoing();
+  ASSERT_EQ(out.size(), 1u);  // the refusal is said once, not 40 times
+  EXPECT_EQ(json::parse(out[0].text)["code"], "rate_limited");
+  advance(1.0);  // refilled
+  send(id, hand(Eigen::Vector3d(2, 2, 2), false, 1.0));
+  EXPECT_EQ(hub->counters().rate_limited, 40u);
+}
+
+TEST_F(Hub, LimitsConnectionsPerAddress) {
+  for (int i = 0; i < 4; ++i) ASSERT_TRUE(hub->open("10.0.0.7", "http://x"));
+  std::string why;
+  EXPECT_FALSE(hub->open("10.0.0.7", "http://x", &why));
+  EXPECT_EQ(why, "too many connections from 10.0.0.7 (at most 4)");
+  EXPECT_TRUE(hub->open("10.0.0.8", "http://x"));
+}
+
+TEST_F(Hub, AssemblesTheUploadedMeshInTheWorldFrame) {
+  const ConnectionId id = pair();
+  // Two chunks of one triangle each, in the headset's y-up frame.
+  send(id, {{"type", "mesh"},
+            {"id", 1},
+            {"vertices", {0, 0, 0, 1, 0, 0, 0, 1, 0}},
+            {"indices", {0, 1, 2}}});
+  send(id, {{"type", "mesh"},
+            {"id", 2},
+            {"vertices", {0, 0, -1, 1, 0, -1, 0, 0, -2}},
+            {"indices", {0, 1, 2}}});
+  EXPECT_FALSE(hub->uploadedMesh());
+  send(id, {{"type", "mesh_done"}});
+  EXPECT_TRUE(hub->takeOutgoing().empty());
+  ASSERT_TRUE(hub->uploadedMesh());
+  const TriangleMesh& mesh = *hub->uploadedMesh();
+  EXPECT_EQ(mesh.triangles.size(), 2u);
+  EXPECT_EQ(mesh.vertices.size(), 6u);
+  EXPECT_EQ(mesh.vertices[2], Eigen::Vector3f(0, 0, 1));  // y up → z up
+  EXPECT_EQ(mesh.vertices[5], Eigen::Vector3f(0, 2, 0));  // −z forward → +y
+  EXPECT_EQ(mesh.triangles[1], (Eigen::Matrix<std::uint32_t, 3, 1>(3, 4, 5)));
+  send(id, {{"type", "mesh_done"}});
+  EXPECT_EQ(only(id)["code"], "empty_mesh");
+}
+
+TEST_F(Hub, LimitsTheMeshUpload) {
+  SessionSettings settings;
+  HubSettings hub_settings;
+  hub_settings.token = kToken;
+  hub_settings.limits.max_mesh_vertices = 5;
+  hub = std::make_unique<HeadsetHub>(*session, hub_settings);
+  const ConnectionId id = pair();
+  const json chunk = {{"type", "mesh"},
+                      {"id", 1},
+                      {"vertices", {0, 0, 0, 1, 0, 0, 0, 1, 0}},
+                      {"indices", {0, 1, 2}}};
+  send(id, chunk);
+  send(id, chunk);
+  const json refusal = only(id);
+  EXPECT_EQ(refusal["code"], "too_large");
+  send(id, {{"type", "mesh_done"}});
+  EXPECT_EQ(hub->uploadedMesh()->triangles.size(), 1u);
+}
+
+TEST_F(Hub, RegisterNeedsAMeshAndASeed) {
+  const ConnectionId id = pair();
+  send(id, {{"type", "register"}});
+  EXPECT_EQ(only(id)["code"], "no_mesh");
+  send(id, {{"type", "mesh"},
+            {"id", 1},
+            {"vertices", {0, 0, 0, 1, 0, 0, 0, 1, 0}},
+            {"indices", {0, 1, 2}}});
+  send(id, {{"type", "mesh_done"}});
+  send(id, {{"type", "register"}});
+  EXPECT_EQ(only(id)["code"], "no_seed");
+  send(id, {{"type", "accept_registration"}});
+  EXPECT_EQ(only(id)["code"], "nothing_to_accept");
+}
+
+TEST_F(Hub, StreamsTheState) {
+  const ConnectionId id = pair();
+  pair("observe");
+  hub->broadcastState();
+  const auto out = hub->takeOutgoing();
+  ASSERT_EQ(out.size(), 2u);
+  const json state = json::parse(out[0].text);
+  EXPECT_EQ(out[0].to, id);
+  EXPECT_EQ(state["type"], "state");
+  EXPECT_EQ(state["q"].size(), 6u);
+  EXPECT_NEAR(state["q"][1].get<double>(), -M_PI / 2, 1e-6);
+  EXPECT_EQ(state["motion"], "idle");
+  EXPECT_EQ(state["robot_link"], "connected");
+  EXPECT_EQ(state["controller"], "headset 1");
+  EXPECT_EQ(state["tcp_cap_mps"], 0.25);
+  EXPECT_FALSE(state["referenced"].get<bool>());
+}
+
+TEST(HeadsetSeed, TheCubesZAxisPointsOutOfTheRobotsFront) {
+  // A cube whose local +z points along world +y: the robot faces +y, yaw 90°.
+  Eigen::Isometry3d cube = Eigen::Isometry3d::Identity();
+  cube.linear() << 1, 0, 0,  //
+      0, 0, 1,               //
+      0, -1, 0;              // columns: x → x, y → −z... local z → world +y
+  cube.translation() = Eigen::Vector3d(1, 2, 0.1);
+  const Eigen::Isometry3d guess = guessFromSeed(cube);
+  EXPECT_LT((guess.translation() - Eigen::Vector3d(1, 2, 0.1)).norm(), 1e-12);
+  EXPECT_LT((guess.linear().col(0) - Eigen::Vector3d::UnitY()).norm(), 1e-12);
+  EXPECT_LT((guess.linear().col(2) - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+}
+
+TEST_F(Hub, RegistersTheRobotToAnUploadedMeshAndAcceptsIt) {
+  // A synthetic cell as a spatial mesh, uploaded in chunks the way a headset would.
+  SyntheticSceneSettings scene_settings;
+  scene_settings.seed = 11;
+  scene_settings.mesh = true;
+  scene_settings.points = 60000;
+  const SyntheticScene scene =
+      makeSyntheticScene(session->model(), session->kinematics(), test::homePose(), scene_settings);
+  const ConnectionId id = pair();
+  const TriangleMesh& mesh = scene.mesh;
+  const std::size_t per_chunk = 5000;
+  std::uint32_t chunk_id = 1;
+  for (std::size_t first = 0; first < mesh.triangles.size(); first += per_chunk, ++chunk_id) {
+    json vertices = json::array(), indices = json::array();
+    std::map<std::uint32_t, std::uint32_t> local;
+    for (std::size_t t = first; t < std::min(mesh.triangles.size(), first + per_chunk); ++t)
+      for (int k = 0; k < 3; ++k) {
+        auto [it, added] = local.emplace(mesh.triangles[t][k], local.size());
+        if (added) {
+          const Eigen::Vector3d v =
+              worldToHeadset(mesh.vertices[mesh.triangles[t][k]].cast<double>());
+          vertices.insert(vertices.end(), {v.x(), v.y(), v.z()});
+        }
+        indices.push_back(it->second);
+      }
+    send(id, {{"type", "mesh"}, {"id", chunk_id}, {"vertices", vertices}, {"indices", indices}});
+  }
+  send(id, {{"type", "mesh_done"}});
+  // The seed cube 5 cm and 10° off the truth, its z out of the robot's front.
+  const Eigen::Isometry3d truth = scene.T_world_base;
+  const double yaw = std::atan2(truth(1, 0), truth(0, 0)) + 10 * M_PI / 180;
+  Eigen::Isometry3d cube = Eigen::Isometry3d::Identity();
+  cube.linear().col(2) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0);
+  cube.linear().col(1) = Eigen::Vector3d::UnitZ();
+  cube.linear().col(0) = cube.linear().col(1).cross(cube.linear().col(2));
+  cube.translation() = truth.translation() + Eigen::Vector3d(0.03, -0.04, 0.0);
+  const Pose seed = worldToHeadset(cube);
+  send(id, {{"type", "seed"},
+            {"pose",
+             {{"p", {seed.p.x(), seed.p.y(), seed.p.z()}},
+              {"q", {seed.q.x(), seed.q.y(), seed.q.z(), seed.q.w()}}}}});
+  const Pose head = worldToHeadset(Eigen::Isometry3d(Eigen::Translation3d(scene.viewpoints[0])));
+  send(id, {{"type", "head"},
+            {"t", 0},
+            {"pose", {{"p", {head.p.x(), head.p.y(), head.p.z()}}, {"q", {0, 0, 0, 1}}}}});
+  EXPECT_TRUE(hub->takeOutgoing().empty());
+  send(id, {{"type", "register"}});
+  EXPECT_EQ(only(id)["status"], "running");
+  json result;
+  for (int i = 0; i < 60000 && result.is_null(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    hub->tick();
+    for (const auto& out : hub->takeOutgoing()) {
+      const json j = json::parse(out.text);
+      if (j["status"] != "running") result = j;
+    }
+  }
+  ASSERT_EQ(result["status"], "done") << result.dump();
+  EXPECT_EQ(result["gate"], "accepted");
+  ASSERT_TRUE(hub->lastRegistration());
+  const test::PoseError error = test::poseError(truth, hub->lastRegistration()->T_world_base);
+  EXPECT_LT(error.mm, 5.0);
+  EXPECT_LT(error.deg, 0.5);
+  // The pose on the wire is the same, in the headset's frame.
+  const Pose wire{
+      Eigen::Vector3d(result["T_world_base"]["p"][0], result["T_world_base"]["p"][1],
+                      result["T_world_base"]["p"][2]),
+      Eigen::Quaterniond(result["T_world_base"]["q"][3], result["T_world_base"]["q"][0],
+                         result["T_world_base"]["q"][1], result["T_world_base"]["q"][2])};
+  EXPECT_LT(test::poseError(hub->lastRegistration()->T_world_base, headsetToWorld(wire)).mm, 1e-3);
+  EXPECT_EQ(session->placement(), Placement::None);
+  send(id, {{"type", "accept_registration"}});
+  EXPECT_EQ(only(id)["status"], "accepted");
+  EXPECT_EQ(session->placement(), Placement::Registered);
+  EXPECT_LT(test::poseError(truth, session->T_world_base()).mm, 5.0);
+}
+
+}  // namespace
+}  // namespace hg::headset

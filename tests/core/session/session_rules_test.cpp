@@ -1,0 +1,416 @@
+// The session's safety rules on a stepped clock and a stepped simulated KR 5 (no sleeps): one
+// controller, enabling, smooth stops for every cause, registration first, the recorder tap and
+// the settle test. A fake link stands in for a real robot where the rule depends on it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/link/simulated_link.hpp"
+#include "core/session/link_factory.hpp"
+#include "core/session/session.hpp"
+#include "tests/support/robots.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace hg {
+namespace {
+
+constexpr double kCycle = 0.004;
+const InputId kMouse{InputKind::Mouse, 0};
+const InputId kHeadset1{InputKind::Headset, 1};
+const InputId kHeadset2{InputKind::Headset, 2};
+
+JointVector home() {
+  JointVector q(6);
+  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
+  return q;
+}
+
+/// A robot link that is not simulated: records what the session asks of it, and lets the test
+/// set its state (Connected, Lost, …).
+class FakeRealLink final : public RobotLink {
+ public:
+  bool connect(std::string&) override { return true; }
+  void disconnect() override {}
+  bool setTarget(const JointVector& target) override {
+    ++targets;
+    last_target = target;
+    return true;
+  }
+  void requestStop() override { ++stops; }
+  void setVelocityScale(double) override {}
+  void setTcpSpeedCap(double) override {}
+  bool latestState(RobotState& out) const override {
+    out.valid = true;
+    out.position = out.commanded = home();
+    out.velocity = JointVector::Zero(6);
+    return true;
+  }
+  LinkStatus status() const override { return {state, moving, ""}; }
+  LinkStatistics statistics() const override { return {}; }
+
+  LinkState state = LinkState::Connected;
+  bool moving = false;
+  int targets = 0, stops = 0;
+  JointVector last_target;
+};
+
+class SessionRules : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    SessionSettings settings;
+    settings.model_file = test::kr5Urdf();
+    settings.clock = &clock;
+    session = std::make_unique<Session>(settings);
+  }
+
+  /// Attaches the stepped simulated KR 5 at home.
+  SimulatedLink& attachSimulated() {
+    SimulatedLinkSettings s;
+    s.real_time = false;
+    s.initial_joints = home();
+    auto link = std::make_unique<SimulatedLink>(session->kinematics(), s);
+    SimulatedLink& ref = *link;
+    std::string error;
+    EXPECT_TRUE(session->attachLink(std::move(link), error)) << error;
+    sim = &ref;
+    advance(0.02);
+    session->syncGuidanceToRobot();
+    return ref;
+  }
+
+  FakeRealLink& attachFake() {
+    auto link = std::make_unique<FakeRealLink>();
+    FakeRealLink& ref = *link;
+    std::string error;
+    EXPECT_TRUE(session->attachLink(std::move(link), error));
+    fake = &ref;
+    return ref;
+  }
+
+  /// Advances the clock and the simulator by `seconds`, ticking the session every cycle.
+  void advance(double seconds) {
+    const int cycles = static_cast<int>(std::lround(seconds / kCycle));
+    for (int i = 0; i < cycles; ++i) {
+      clock.advance(kCycle);
+      if (sim) sim->step();
+      session->tick();
+    }
+  }
+
+  /// A point on link_3's surface region at the current targets (base frame).
+  Eigen::Vector3d onLink3() const {
+    const auto& kin = session->kinematics();
+    return session->guidance().kinematics().T_base_link[kin.frameIndex("link_3")] *
+           Eigen::Vector3d(0.2, 0.05, 0.1);
+  }
+
+  /// Sends `frames` held frames at 60 Hz from `who` moving 2 mm per frame along +z, stepping
+  /// the robot in between. Returns the last outcome.
+  SessionInput pushUp(InputId who, int frames, bool world = false) {
+    const int link3 = session->kinematics().frameIndex("link_3");
+    Eigen::Vector3d hand = onLink3();
+    SessionInput out;
+    for (int i = 0; i < frames; ++i) {
+      hand.z() += 0.002;
+      const HandFrame f{clock.now_s(), hand, true, link3};
+      out = world ? session->handFrameInWorld(who, f) : session->handFrameInBase(who, f);
+      advance(1.0 / 60.0);
+    }
+    last_hand = hand;
+    return out;
+  }
+
+  bool hasStop(const std::vector<SessionEvent>& events, StopReason reason) const {
+    for (const auto& e : events)
+      if (e.kind == SessionEvent::Kind::Stopped && e.reason == reason) return true;
+    return false;
+  }
+
+  ManualSessionClock clock;
+  std::unique_ptr<Session> session;
+  SimulatedLink* sim = nullptr;
+  FakeRealLink* fake = nullptr;
+  Eigen::Vector3d last_hand = Eigen::Vector3d::Zero();
+};
+
+TEST_F(SessionRules, HeldFramesFromTheControllerMoveTheRobot) {
+  attachSimulated();
+  const JointVector before = session->guidance().joints();
+  const SessionInput out = pushUp(kMouse, 20);
+  EXPECT_FALSE(out.refused);
+  EXPECT_GT((session->guidance().joints() - before).norm(), 1e-3);
+  ASSERT_TRUE(session->controller());
+  EXPECT_EQ(*session->controller(), kMouse);  // transient control while holding
+  EXPECT_EQ(session->motionState(), MotionState::Moving);
+}
+
+TEST_F(SessionRules, FramesWithoutHoldNeverMoveAnything) {
+  attachSimulated();
+  const JointVector before = session->guidance().joints();
+  const int link3 = session->kinematics().frameIndex("link_3");
+  Eigen::Vector3d hand = onLink3();
+  for (int i = 0; i < 60; ++i) {
+    hand.z() += 0.003;
+    session->handFrameInBase(kMouse, {clock.now_s(), hand, false, link3});
+    advance(1.0 / 60.0);
+  }
+  EXPECT_EQ(session->guidance().joints(), before);
+  EXPECT_FALSE(session->controller());
+  EXPECT_EQ(session->motionState(), MotionState::Idle);
+}
+
+TEST_F(SessionRules, OneControllerTheOthersObserve) {
+  attachSimulated();
+  std::string why;
+  ASSERT_TRUE(session->acquireControl(kHeadset1, /*persistent=*/true, &why));
+  EXPECT_FALSE(session->acquireControl(kHeadset2, true, &why));
+  EXPECT_EQ(why, "headset 1 has control");
+  const JointVector before = session->guidance().joints();
+  const SessionInput refused = pushUp(kMouse, 5);
+  EXPECT_TRUE(refused.refused);
+  EXPECT_EQ(refused.why, "headset 1 has control; mouse observes");
+  EXPECT_EQ(session->guidance().joints(), before);
+  EXPECT_EQ(session->counters().refused_frames, 5u);
+  // The controller moves it; once it lets go of control, the mouse may.
+  EXPECT_FALSE(pushUp(kHeadset1, 5).refused);
+  session->releaseControl(kHeadset1);
+  EXPECT_FALSE(session->controller());
+  EXPECT_FALSE(pushUp(kMouse, 5).refused);
+}
+
+TEST_F(SessionRules, ReleaseBringsTheRobotToASmoothStopShortOfTheTarget) {
+  SimulatedLink& link = attachSimulated();
+  pushUp(kMouse, 30);
+  session->handFrameInBase(kMouse, {clock.now_s(), last_hand, false, -1});
+  EXPECT_TRUE(hasStop(session->takeEvents(), StopReason::Released));
+  EXPECT_EQ(session->motionState(), MotionState::Stopping);
+  EXPECT_FALSE(session->controller());  // the mouse gave control back
+  double t = 0;
+  while (!session->settled() && t < 5.0) {
+    advance(kCycle);
+    t += kCycle;
+  }
+  EXPECT_TRUE(session->settled());
+  EXPECT_LT(t, 1.0);
+  EXPECT_EQ(session->motionState(), MotionState::Idle);
+  const LinkStatistics stats = link.statistics();
+  const MotionLimits limits = MotionLimits::fromModel(session->kinematics(), MotionSettings{});
+  EXPECT_LE(stats.peak_acceleration_rad_s2, limits.max_acceleration.maxCoeff() * (1 + 1e-9));
+  EXPECT_EQ(session->counters().releases, 1u);
+}
+
+TEST_F(SessionRules, StreamingInputSilentForTheTimeoutIsLostTracking) {
+  attachSimulated();
+  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  const int link3 = session->kinematics().frameIndex("link_3");
+  Eigen::Vector3d hand = onLink3();
+  for (int i = 0; i < 20; ++i) {
+    hand.z() += 0.002;
+    session->handFrameInBase(kHeadset1, {clock.now_s(), hand, true, link3});
+    advance(0.012);
+  }
+  session->takeEvents();
+  advance(0.084);  // 12 + 84 = 96 ms of silence: still holding
+  EXPECT_TRUE(session->holding());
+  EXPECT_FALSE(hasStop(session->takeEvents(), StopReason::TrackingLost));
+  advance(0.008);  // past 100 ms
+  EXPECT_FALSE(session->holding());
+  EXPECT_TRUE(hasStop(session->takeEvents(), StopReason::TrackingLost));
+  EXPECT_EQ(session->counters().input_losses, 1u);
+  // A headset keeps control through lost tracking; the next hold starts from the robot.
+  ASSERT_TRUE(session->controller());
+  EXPECT_EQ(*session->controller(), kHeadset1);
+}
+
+TEST_F(SessionRules, ALateTickGivesQueuedInputOneMoreTurnButNoMore) {
+  attachSimulated();
+  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  const int link3 = session->kinematics().frameIndex("link_3");
+  Eigen::Vector3d hand = onLink3();
+  for (int i = 0; i < 10; ++i) {
+    hand.z() += 0.002;
+    session->handFrameInBase(kHeadset1, {clock.now_s(), hand, true, link3});
+    advance(0.012);
+  }
+  // The driver was not scheduled for 150 ms; the headset's next frame waits in its socket.
+  clock.advance(0.15);
+  session->tick();
+  EXPECT_TRUE(session->holding());
+  session->handFrameInBase(kHeadset1, {clock.now_s(), hand, true, link3});
+  advance(0.012);
+  EXPECT_TRUE(session->holding());
+  EXPECT_EQ(session->counters().input_losses, 0u);
+  // A driver that is late twice running still stops the robot.
+  clock.advance(0.15);
+  session->tick();
+  EXPECT_TRUE(session->holding());
+  clock.advance(0.15);
+  session->tick();
+  EXPECT_FALSE(session->holding());
+  EXPECT_EQ(session->counters().input_losses, 1u);
+}
+
+TEST_F(SessionRules, TheMouseHasNoWatchdog) {
+  attachSimulated();
+  pushUp(kMouse, 5);
+  advance(1.0);  // a mouse held still sends nothing
+  EXPECT_TRUE(session->holding());
+}
+
+TEST_F(SessionRules, ALostConnectionStopsAndGivesControlBack) {
+  attachSimulated();
+  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  pushUp(kHeadset1, 10);
+  session->inputLost(kHeadset1, StopReason::ConnectionLost);
+  EXPECT_TRUE(hasStop(session->takeEvents(), StopReason::ConnectionLost));
+  EXPECT_FALSE(session->controller());
+  EXPECT_EQ(session->motionState(), MotionState::Stopping);
+}
+
+TEST_F(SessionRules, ALostRobotLinkStopsAndRefusesHolds) {
+  FakeRealLink& link = attachFake();
+  session->placeManually(Eigen::Isometry3d::Identity());
+  pushUp(kMouse, 3);
+  const int stops_before = link.stops;
+  link.state = LinkState::Lost;
+  advance(kCycle);
+  EXPECT_GT(link.stops, stops_before);
+  const auto events = session->takeEvents();
+  EXPECT_TRUE(hasStop(events, StopReason::RobotLinkLost));
+  EXPECT_EQ(session->counters().link_losses, 1u);
+  EXPECT_EQ(session->motionState(), MotionState::Fault);
+  const SessionInput refused = pushUp(kMouse, 1);
+  EXPECT_TRUE(refused.refused);
+  EXPECT_EQ(refused.why, "the robot link is lost");
+}
+
+TEST_F(SessionRules, StopHaltsAndTheNextHoldStartsFromTheRobot) {
+  attachSimulated();
+  pushUp(kMouse, 30);
+  const JointVector targets = session->guidance().joints();
+  session->stop();
+  EXPECT_TRUE(hasStop(session->takeEvents(), StopReason::StopCommand));
+  advance(1.0);
+  RobotState state;
+  ASSERT_TRUE(session->robotState(state));
+  EXPECT_GT((state.position - targets).norm(), 1e-4);  // it stopped short
+  pushUp(kMouse, 1);
+  // The first held frame of the new hold re-synchronised the targets on the stopped robot.
+  EXPECT_LT((session->guidance().joints() - state.commanded).norm(), 0.05);
+}
+
+TEST_F(SessionRules, HeadsetInputNeedsARegistrationOrManualPlacementForARealRobot) {
+  FakeRealLink& link = attachFake();
+  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  const SessionInput refused = pushUp(kHeadset1, 3, /*world=*/true);
+  EXPECT_TRUE(refused.refused);
+  EXPECT_NE(refused.why.find("accept a registration, or place the robot by hand"),
+            std::string::npos);
+  EXPECT_EQ(link.targets, 0);
+  const SessionDrag drag = session->dragInWorld(kHeadset1, Eigen::Isometry3d::Identity(), true, 0);
+  EXPECT_TRUE(drag.refused);
+  // Manual placement unlocks it; a registration does too.
+  session->placeManually(Eigen::Isometry3d::Identity());
+  EXPECT_FALSE(pushUp(kHeadset1, 3, true).refused);
+  EXPECT_GT(link.targets, 0);
+  session->setT_world_base(Eigen::Translation3d(1, 0, 0) * Eigen::Isometry3d::Identity());
+  EXPECT_EQ(session->placement(), Placement::None);
+  EXPECT_TRUE(pushUp(kHeadset1, 1, true).refused);
+  session->acceptRegistration(Eigen::Isometry3d::Identity(), "rms 7.9 mm");
+  EXPECT_EQ(session->placement(), Placement::Registered);
+  EXPECT_FALSE(pushUp(kHeadset1, 1, true).refused);
+}
+
+TEST_F(SessionRules, MouseAndJointCommandsNeedNoRegistration) {
+  FakeRealLink& link = attachFake();
+  EXPECT_FALSE(pushUp(kMouse, 3).refused);
+  session->handFrameInBase(kMouse, {clock.now_s(), last_hand, false, -1});
+  JointVector q = home();
+  q[0] = 0.3;
+  std::string why;
+  EXPECT_TRUE(session->commandJoints(q, &why)) << why;
+  EXPECT_EQ(link.last_target, q);
+}
+
+TEST_F(SessionRules, TheSimulatedRobotNeedsNoRegistration) {
+  attachSimulated();
+  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  EXPECT_FALSE(pushUp(kHeadset1, 3, true).refused);
+}
+
+TEST_F(SessionRules, WorldFramesAreTakenIntoTheBaseFrame) {
+  attachSimulated();
+  // The same motion in a world where the base stands 1 m away and turned 90° gives the same
+  // targets as the base-frame motion.
+  const Eigen::Isometry3d T_world_base =
+      Eigen::Translation3d(1.0, 0.5, 0.2) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  session->placeManually(T_world_base);
+  const int link3 = session->kinematics().frameIndex("link_3");
+  const JointVector start = session->guidance().joints();
+  Eigen::Vector3d hand = onLink3();
+  for (int i = 0; i < 10; ++i) {
+    hand.z() += 0.002;
+    session->handFrameInWorld(kMouse, {i / 60.0, T_world_base * hand, true, link3});
+  }
+  const JointVector via_world = session->guidance().joints();
+  session->handFrameInBase(kMouse, {1.0, hand, false, link3});
+  session->guidance().reset(start);
+  hand = onLink3();
+  for (int i = 0; i < 10; ++i) {
+    hand.z() += 0.002;
+    session->handFrameInBase(kMouse, {2 + i / 60.0, hand, true, link3});
+  }
+  EXPECT_LT((session->guidance().joints() - via_world).norm(), 1e-12);
+}
+
+TEST_F(SessionRules, JointCommandsAreRefusedWhileAnInputHolds) {
+  attachSimulated();
+  pushUp(kMouse, 3);
+  std::string why;
+  EXPECT_FALSE(session->commandJoints(home(), &why));
+  EXPECT_EQ(why, "mouse holds the robot");
+  JointVector outside = home();
+  outside[1] = 10.0;
+  session->handFrameInBase(kMouse, {clock.now_s(), last_hand, false, -1});
+  EXPECT_FALSE(session->commandJoints(outside, &why));
+  EXPECT_EQ(why, "the joints lie outside the limits");
+}
+
+TEST_F(SessionRules, TheRecorderTapRecordsTheMotion) {
+  attachSimulated();
+  RecorderSettings settings;
+  settings.period_s = 0.05;
+  std::string error;
+  ASSERT_TRUE(session->startRecording(settings, error)) << error;
+  pushUp(kMouse, 60);  // 1 s
+  const auto taught = session->stopRecording();
+  ASSERT_TRUE(taught);
+  EXPECT_GE(taught->size(), 18u);
+  EXPECT_LE(taught->size(), 23u);
+  EXPECT_FALSE(session->recording());
+}
+
+TEST(LinkFactory, ParsesSpecsAndNamesBadOnes) {
+  EXPECT_EQ(parseLinkSpec("sim").kind, LinkSpec::Kind::Simulated);
+  const LinkSpec rsi = parseLinkSpec("rsi::49152");
+  EXPECT_EQ(rsi.kind, LinkSpec::Kind::Rsi);
+  EXPECT_EQ(rsi.host, "0.0.0.0");
+  EXPECT_EQ(rsi.port, 49152);
+  EXPECT_EQ(rsi.describe(), "KUKA RSI 0.0.0.0:49152");
+  try {
+    parseLinkSpec("ros");
+    FAIL();
+  } catch (const LinkSpecError& e) {
+    EXPECT_STREQ(e.what(), "--robot must be sim or rsi:HOST:PORT, got 'ros'");
+  }
+  try {
+    parseLinkSpec("rsi:127.0.0.1:70000");
+    FAIL();
+  } catch (const LinkSpecError& e) {
+    EXPECT_STREQ(e.what(), "--robot rsi: port '70000' must be 0..65535");
+  }
+  EXPECT_STREQ(linkStateName(LinkState::Lost), "lost");
+}
+
+}  // namespace
+}  // namespace hg
