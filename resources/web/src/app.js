@@ -51,6 +51,11 @@ window.handguide = {
   get inSession() { return app.session !== null; },
   get mode() { return app.mode; },
   get placementSource() { return app.placementSource; },
+  /** The world position of an in-headset panel button ('stop', 'mode', 'register', 'accept'). */
+  buttonCenter(id) {
+    const b = panel?.buttons.find((x) => x.id === id);
+    return b ? vec(b.mesh.getWorldPosition(new THREE.Vector3())) : null;
+  },
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -250,8 +255,8 @@ renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
 renderer.xr.enabled = true;
 renderer.xr.setReferenceSpaceType('local-floor');
 const scene = new THREE.Scene();
-scene.add(new THREE.HemisphereLight(0xffffff, 0x444444, 2.2));
-const sun = new THREE.DirectionalLight(0xffffff, 1.5);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x404040, 1.2));
+const sun = new THREE.DirectionalLight(0xffffff, 0.9);
 sun.position.set(2, 4, 3);
 scene.add(sun);
 const camera = new THREE.PerspectiveCamera(50, 1, 0.05, 50);

@@ -12,7 +12,9 @@ function labelTexture(text, width, height, background, color = '#ffffff', px = 6
     g.fillStyle = bg;
     g.fillRect(0, 0, width, height);
     g.fillStyle = color;
-    g.font = `bold ${px}px sans-serif`;
+    let size = px;
+    g.font = `bold ${size}px sans-serif`;
+    while (size > 12 && g.measureText(t).width > width * 0.92) g.font = `bold ${(size -= 4)}px sans-serif`;
     g.textAlign = 'center';
     g.textBaseline = 'middle';
     g.fillText(t, width / 2, height / 2);
@@ -100,14 +102,16 @@ export class Panel {
     this.hudTexture.needsUpdate = true;
   }
 
-  /** Puts the panel 0.55 m in front of the viewer, slightly below the eyes, facing them. */
+  /** Puts the panel 0.5 m in front of the viewer, low and to the left (clear of the robot), facing them. */
   placeInFrontOf(viewerMatrix) {
     const eye = new THREE.Vector3().setFromMatrixPosition(viewerMatrix);
     const fwd = new THREE.Vector3(0, 0, -1).transformDirection(viewerMatrix);
     fwd.y = 0;
     if (fwd.lengthSq() < 1e-6) fwd.set(0, 0, -1);
     fwd.normalize();
-    this.group.position.copy(eye).addScaledVector(fwd, 0.55).add(new THREE.Vector3(0, -0.25, 0));
+    const left = new THREE.Vector3(fwd.z, 0, -fwd.x); // fwd turned 90° about +y
+    this.group.position.copy(eye).addScaledVector(fwd, 0.5).addScaledVector(left, 0.32)
+      .add(new THREE.Vector3(0, -0.3, 0));
     this.group.lookAt(eye.x, this.group.position.y, eye.z);
   }
 }

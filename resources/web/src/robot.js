@@ -23,7 +23,7 @@ export async function loadHologram(welcome) {
   const pending = [];
   const base = new URL(robotInfo.mesh_base_url || '.', window.location.href).href;
   loader.packages = (pkg) => `package://${pkg}`; // kept as they are; resolved below
-  loader.loadMeshCb = (path, manager, done) => {
+  loader.loadMeshCb = (path, manager, material, done) => {
     const url = resolveMeshUrl(path, base);
     pending.push(new Promise((resolve, reject) => {
       if (!/\.stl$/i.test(url)) {
@@ -32,7 +32,7 @@ export async function loadHologram(welcome) {
       }
       stl.load(url, (geometry) => {
         geometry.computeVertexNormals();
-        const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial());
+        const mesh = new THREE.Mesh(geometry, material); // the URDF's <material> colour
         done(mesh);
         resolve();
       }, undefined, () => reject(new Error(`could not load the robot mesh ${url}`)));
@@ -58,6 +58,7 @@ export class Hologram {
       if (o.isMesh) {
         // urdf-loader gives each visual the URDF's colour; keep it to restore after a hold
         o.material = o.material.clone();
+        o.material.color.convertSRGBToLinear(); // URDF colours are sRGB; three.js works linear
         o.material.transparent = true;
         o.material.opacity = 0.85;
         this.baseColors.set(o, o.material.color.clone());

@@ -1,0 +1,310 @@
+// The web client in headless Chromium, a Meta Quest 3 with hands emulated by IWER.
+// The server is the real `handguide-cli serve --headset` when HG_CLI is set, else the mock
+// (server.mjs decides). The tests that need guidance (joints equal to `guide`'s) run on the
+// real server only and are reported skipped, with the reason, on the mock.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync, mkdirSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { chromiumPath, here, requireWeb, urdfPath, webDir } from './paths.mjs';
+import { startServer, observe, kind, cli, HOME } from './server.mjs';
+import { apply, fromPose, invert, robotCellScene } from './geometry.mjs';
+
+const puppeteer = requireWeb('puppeteer-core');
+const esbuild = requireWeb('esbuild');
+
+const artifacts = process.env.HG_WEB_ARTIFACTS ?? mkdtempSync(join(tmpdir(), 'hg-web-artifacts-'));
+mkdirSync(artifacts, { recursive: true });
+let browser;
+let harness;
+
+before(async () => {
+  const built = await esbuild.build({
+    entryPoints: [join(here, 'harness.js')], bundle: true, format: 'iife', write: false,
+    nodePaths: [join(webDir, 'node_modules')], logLevel: 'warning', target: ['es2020'],
+  });
+  harness = built.outputFiles[0].text;
+  browser = await puppeteer.launch({
+    executablePath: chromiumPath,
+    headless: true,
+    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+      '--ignore-gpu-blocklist', '--window-size=1024,768'],
+  });
+});
+
+after(async () => { await browser?.close(); });
+
+/** Opens the page with IWER installed; collects console errors and page errors. */
+async function openPage(url, { emulate = true } = {}) {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1024, height: 768 });
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => errors.push(`page: ${e.message}`));
+  page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+  if (emulate) await page.evaluateOnNewDocument(harness);
+  await page.goto(url, { waitUntil: 'load' });
+  return { page, errors };
+}
+
+const waitFor = (page, fn, arg, timeout = 15000) => page.waitForFunction(fn, { timeout, polling: 50 }, arg);
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+async function pairedPage(server, opts) {
+  const { page, errors } = await openPage(`${server.url}#token=${server.token}`, opts);
+  await waitFor(page, () => document.getElementById('status').dataset.state === 'paired' && window.handguide.robotReady);
+  return { page, errors };
+}
+
+async function enterSession(page) {
+  await page.evaluate(() => window.__iwer.setHead([0, 1.6, 0]));
+  await waitFor(page, () => !document.getElementById('enter-xr').disabled);
+  await page.click('#enter-xr');
+  await waitFor(page, () => window.handguide.inSession);
+  await waitFor(page, () => window.handguide.sent.head > 2);
+}
+
+/** Headset-frame point for a base-frame point, with the pose the page was given. */
+async function baseToHeadset(page) {
+  const pose = await page.evaluate(() => window.handguide.welcome.T_world_base);
+  const T = fromPose(pose);
+  return { toHeadset: (p) => apply(T, p), toBase: (p) => apply(invert(T), p) };
+}
+
+/** The forearm path (base frame): starts inside link_3's active zone at the home pose. */
+const FOREARM_START = [0.2, -0.03, 1.15];
+const FOREARM_PATH = Array.from({ length: 21 }, (_, i) => {
+  const s = i / 20;
+  return [FOREARM_START[0], FOREARM_START[1] + 0.06 * s, FOREARM_START[2] - 0.08 * s];
+});
+
+/** Moves the right hand's pinch point through `path` (headset frame), pinched; returns the pinch offset. */
+async function pinchAlong(page, path, { release = true } = {}) {
+  const offset = await page.evaluate(() => window.__iwer.pinchOffset('right'));
+  const handAt = (p) => [p[0] - offset[0], p[1] - offset[1], p[2] - offset[2]];
+  const sentHands = () => page.evaluate(() => window.handguide.sent.hand);
+  await page.evaluate((p) => window.__iwer.setHand('right', p, 0), handAt(path[0]));
+  await sleep(150);
+  for (const p of path) {
+    const n = await sentHands();
+    await page.evaluate((q) => window.__iwer.setHand('right', q, 1), handAt(p));
+    // each point is sent at least twice (both hands share the counter: wait for four)
+    await waitFor(page, (m) => window.handguide.sent.hand >= m, n + 4);
+  }
+  if (release) {
+    const n = await sentHands();
+    await page.evaluate((p) => window.__iwer.setHand('right', p, 0), handAt(path[path.length - 1]));
+    await waitFor(page, (m) => window.handguide.sent.hand >= m, n + 4);
+  }
+  return offset;
+}
+
+/** Presses an in-headset panel button by pinching on it with the right hand. */
+async function pressButton(page, id) {
+  const offset = await page.evaluate(() => window.__iwer.pinchOffset('right'));
+  const c = await page.evaluate((b) => window.handguide.buttonCenter(b), id);
+  assert.ok(c, `the panel has a ${id} button`);
+  const at = [c[0] - offset[0], c[1] - offset[1], c[2] - offset[2]];
+  for (const pinch of [0, 1, 0]) {
+    const n = await page.evaluate(() => window.handguide.sent.hand);
+    await page.evaluate((p, v) => window.__iwer.setHand('right', p, v), at, pinch);
+    await waitFor(page, (m) => window.handguide.sent.hand >= m, n + 4);
+  }
+}
+
+test('the page pairs from the #token fragment and builds the robot', async () => {
+  const server = await startServer();
+  try {
+    const { page, errors } = await pairedPage(server);
+    const status = await page.$eval('#status', (e) => e.textContent);
+    assert.match(status, /Paired with kuka_kr5_arc \(control\)/);
+    const joints = await page.evaluate(() => window.handguide.welcome.robot.joints.length);
+    assert.equal(joints, 6);
+    assert.deepEqual(errors, []);
+    await page.close();
+  } finally { await server.stop(); }
+});
+
+test('a wrong token shows the refusal', async () => {
+  const server = await startServer();
+  try {
+    const { page, errors } = await openPage(`${server.url}#token=not-the-token`);
+    await waitFor(page, () => document.getElementById('status').dataset.state === 'refused');
+    const status = await page.$eval('#status', (e) => e.textContent);
+    assert.match(status, /Refused: wrong or missing pairing token/);
+    assert.equal(await page.$eval('#pair', (e) => e.hidden), false, 'the token form is offered again');
+    assert.deepEqual(errors, []);
+    await page.close();
+  } finally { await server.stop(); }
+});
+
+test('entering the session shows the robot in the emulated view', async () => {
+  const server = await startServer();
+  try {
+    const { page, errors } = await pairedPage(server);
+    await enterSession(page);
+    await sleep(500);
+    const file = join(artifacts, 'emulated-view.png');
+    const png = await page.screenshot({ path: file, type: 'png' });
+    // count the KUKA orange (0.96, 0.47, 0.0) in the emulated view
+    const orange = await page.evaluate(async (b64) => {
+      const img = new Image();
+      img.src = `data:image/png;base64,${b64}`;
+      await img.decode();
+      const c = document.createElement('canvas');
+      c.width = img.width; c.height = img.height;
+      const g = c.getContext('2d');
+      g.drawImage(img, 0, 0);
+      const d = g.getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i] > 150 && d[i + 1] > 50 && d[i + 1] < 150 && d[i + 2] < 60) n++;
+      return n / (c.width * c.height);
+    }, Buffer.from(png).toString('base64'));
+    assert.ok(orange > 0.01, `the robot's orange covers ${(orange * 100).toFixed(2)} % of ${file}`);
+    assert.deepEqual(errors, []);
+    await page.close();
+  } finally { await server.stop(); }
+});
+
+test('a pinch on the forearm moved along a path sends that path and opening it releases', async () => {
+  const server = await startServer();
+  const obs = await observe(server);
+  try {
+    const { page, errors } = await pairedPage(server);
+    await enterSession(page);
+    const { toHeadset, toBase } = await baseToHeadset(page);
+    const sentFrom = server.kind === 'mock' ? server.log.hands.length : 0;
+    await pinchAlong(page, FOREARM_PATH.map(toHeadset));
+    if (server.kind === 'mock') {
+      const right = server.log.hands.slice(sentFrom).filter((h) => h.hand === 'right');
+      const held = right.filter((h) => h.hold);
+      assert.ok(held.length >= FOREARM_PATH.length, `${held.length} held frames`);
+      for (const h of held) {
+        assert.equal(h.tracked, true);
+        assert.equal(h.joints.length, 25);
+        const b = toBase(h.p);
+        const d = Math.min(...FOREARM_PATH.map((q) => Math.hypot(q[0] - b[0], q[1] - b[1], q[2] - b[2])));
+        assert.ok(d < 1e-3, `a held point ${b} is ${d} m off the path`);
+      }
+      const end = toBase(held[held.length - 1].p);
+      const last = FOREARM_PATH[FOREARM_PATH.length - 1];
+      assert.ok(Math.hypot(end[0] - last[0], end[1] - last[1], end[2] - last[2]) < 1e-3, 'the hold ends at the path end');
+      assert.equal(right[right.length - 1].hold, false, 'opening the pinch releases');
+      await sleep(200);
+      assert.equal(obs.last().motion, 'idle');
+      assert.equal(obs.last().held_link, null);
+    }
+    assert.deepEqual(errors, []);
+    await page.close();
+  } finally { obs.close(); await server.stop(); }
+});
+
+test("guiding the forearm reaches guide's targets; opening the pinch stops", { skip: kind === 'mock' && 'needs the real server (HG_CLI): the mock does not guide' }, async () => {
+  const server = await startServer();
+  const obs = await observe(server);
+  try {
+    const { page, errors } = await pairedPage(server);
+    await enterSession(page);
+    const { toHeadset } = await baseToHeadset(page);
+    await pinchAlong(page, FOREARM_PATH.map(toHeadset));
+    // the oracle: `guide` on the same path in the base frame
+    const dir = mkdtempSync(join(tmpdir(), 'hg-web-guide-'));
+    const track = join(dir, 'track.jsonl');
+    writeFileSync(track, FOREARM_PATH.map((p, i) => JSON.stringify({ t: i * 0.033, hand: p, hold: true })).join('\n') + '\n');
+    const lines = execFileSync(cli, ['guide', urdfPath, '--joints', HOME.join(','), '--track', track], { encoding: 'utf8' })
+      .trim().split('\n').map((l) => JSON.parse(l));
+    const target = lines[lines.length - 1].q;
+    assert.ok(lines.some((l) => l.link === 'link_3'), 'guide holds the forearm');
+    // settle: the motion generator reaches the target and stops
+    const end = Date.now() + 8000;
+    while (Date.now() < end && !(obs.last()?.motion === 'idle' && maxDiff(obs.last().q, target) < 1e-3)) await sleep(50);
+    const q = obs.last().q;
+    assert.ok(maxDiff(q, HOME) > 0.01, 'the robot moved');
+    assert.ok(maxDiff(q, target) < 1e-3, `joints ${q} vs guide's ${target}`);
+    assert.equal(obs.last().motion, 'idle', 'opening the pinch stopped the robot');
+    assert.deepEqual(errors, []);
+    await page.close();
+  } finally { obs.close(); await server.stop(); }
+});
+
+const maxDiff = (a, b) => Math.max(...a.map((v, i) => Math.abs(v - b[i])));
+
+test('closing the page mid-motion stops the robot within 0.5 s', async () => {
+  const server = await startServer();
+  const obs = await observe(server);
+  try {
+    const { page } = await pairedPage(server);
+    await enterSession(page);
+    const { toHeadset } = await baseToHeadset(page);
+    await pinchAlong(page, FOREARM_PATH.slice(0, 12).map(toHeadset), { release: false });
+    await waitFor(page, () => window.handguide.state?.motion === 'moving' || window.handguide.state?.held_link !== null);
+    const closedAt = Date.now();
+    await page.close();
+    const deadline = closedAt + 500;
+    let restAt = null;
+    while (Date.now() < closedAt + 2000) {
+      const recent = obs.states.filter((s) => s.at > closedAt);
+      const idle = recent.find((s) => s.motion === 'idle');
+      if (idle) { restAt = idle.at; break; }
+      await sleep(20);
+    }
+    assert.ok(restAt !== null, 'the robot came to rest');
+    assert.ok(restAt <= deadline, `at rest ${restAt - closedAt} ms after the page closed`);
+    if (server.kind === 'mock') {
+      const close = server.log.events.find((e) => e.type === 'close' && e.role === 'control');
+      assert.ok(close, 'the workstation saw the connection close');
+    }
+  } finally { obs.close(); await server.stop(); }
+});
+
+test('the synthetic environment mesh is uploaded, registered and accepted', async () => {
+  // the robot stands at the truth pose; the workstation starts unplaced
+  const server = await startServer({ placed: false });
+  try {
+    const { page, errors } = await pairedPage(server);
+    const truth = server.T_headset_base;
+    const scene = robotCellScene(HOME, truth, 0);
+    await page.evaluate((json) => window.__iwer.loadEnvironment(json), scene);
+    await enterSession(page);
+    await waitFor(page, () => !document.getElementById('register').disabled);
+    await pressButton(page, 'register');
+    await waitFor(page, () => window.handguide.registration?.status === 'done', undefined, 60000);
+    assert.match(await page.$eval('#hud-registration', (e) => e.textContent), /done, RMS [0-9.]+ mm, gate passed/);
+    await waitFor(page, () => !document.getElementById('accept').disabled);
+    await pressButton(page, 'accept');
+    await waitFor(page, () => window.handguide.registration?.status === 'accepted');
+    assert.equal(await page.evaluate(() => window.handguide.placementSource), 'registration');
+    assert.match(await page.$eval('#status', (e) => e.textContent), /registration: accepted/);
+    const T = fromPose(await page.evaluate(() => window.handguide.registration.T_world_base));
+    const off = Math.hypot(T[3] - truth[3], T[7] - truth[7], T[11] - truth[11]);
+    assert.ok(off < 0.01, `registered base ${off * 1000} mm from the truth`);
+    if (server.kind === 'mock') {
+      const log = server.log;
+      const uploaded = log.meshes.reduce((n, m) => n + m.indices.length / 3, 0);
+      assert.equal(uploaded, scene.triangleCount, 'every triangle arrives');
+      const types = log.events.map((e) => e.type);
+      assert.ok(types.indexOf('mesh_done') > types.lastIndexOf('mesh'), 'mesh_done ends the upload');
+      assert.ok(types.indexOf('register') > types.indexOf('mesh_done'), 'register after the upload');
+      // the uploaded vertices are in the headset world: the first robot vertex lies on the robot
+      const v = log.meshes[0].vertices;
+      const b = apply(invert(truth), [v[0], v[1], v[2]]);
+      assert.ok(Math.hypot(b[0], b[1]) < 0.5 && b[2] > -0.01 && b[2] < 1.6, `vertex ${b} in the base frame`);
+    }
+    assert.deepEqual(errors, []);
+    await page.close();
+  } finally { await server.stop(); }
+});
+
+test('the page served to a browser without WebXR pairs and offers no session', async () => {
+  const server = await startServer();
+  try {
+    const { page, errors } = await pairedPage(server, { emulate: false });
+    assert.equal(await page.$eval('#enter-xr', (e) => e.disabled), true);
+    assert.deepEqual(errors, []);
+    await page.close();
+  } finally { await server.stop(); }
+});
+
+process.on('exit', () => { console.log(`# web test artifacts: ${artifacts} (server: ${kind})`); });

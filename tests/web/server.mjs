@@ -1,0 +1,109 @@
+// The one place that starts the server the page talks to.
+//   HG_CLI=/path/to/handguide-cli  → the real `handguide-cli serve --headset` (sim robot)
+//   otherwise                      → mock-server.mjs (protocol only; it does not guide)
+import { spawn } from 'node:child_process';
+import { mkdtempSync, writeFileSync, rmSync } from 'node:fs';
+import { createServer } from 'node:net';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { startMock } from './mock-server.mjs';
+import { urdfPath, requireWeb } from './paths.mjs';
+import { fromPose, invert, mul, toPose, T_headset_world, worldBase } from './geometry.mjs';
+
+const WebSocket = requireWeb('ws');
+
+export const cli = process.env.HG_CLI || null;
+export const kind = cli ? 'real' : 'mock';
+
+/** The KUKA home pose A1..A6 = 0, -90, 90, 0, 90, 0 deg. */
+export const HOME = [0, -Math.PI / 2, Math.PI / 2, 0, Math.PI / 2, 0];
+
+/** The robot base 1.4 m in front of the headset origin, its front facing the operator. */
+export const WORLD_BASE = { x: 0, y: 1.4, z: 0, yaw: -90 };
+export const T_world_base = worldBase(WORLD_BASE.x, WORLD_BASE.y, WORLD_BASE.z, WORLD_BASE.yaw);
+export const T_headset_base = mul(T_headset_world, T_world_base);
+
+async function freePort() {
+  return new Promise((resolve, reject) => {
+    const s = createServer();
+    s.once('error', reject);
+    s.listen(0, '127.0.0.1', () => { const { port } = s.address(); s.close(() => resolve(port)); });
+  });
+}
+
+async function waitHttp(url, child, deadlineMs = 20000) {
+  const end = Date.now() + deadlineMs;
+  for (;;) {
+    if (child && child.exitCode !== null) throw new Error(`the server exited with ${child.exitCode}`);
+    try {
+      const r = await fetch(url);
+      if (r.ok) return;
+    } catch { /* not up yet */ }
+    if (Date.now() > end) throw new Error(`the server did not answer at ${url}`);
+    await new Promise((r) => setTimeout(r, 100));
+  }
+}
+
+/**
+ * Starts a server. `placed`: give it T_world_base (`--world-base`), else it starts unplaced.
+ * Returns {kind, url, token, T_headset_base, log (mock only), stderr (real only), stop()}.
+ */
+export async function startServer({ placed = true, truth = T_headset_base } = {}) {
+  const token = 'hg-test-' + Math.random().toString(36).slice(2);
+  if (kind === 'mock') {
+    const mock = await startMock({
+      token, q0: HOME, worldBasePose: placed ? toPose(T_headset_base) : null, truthPose: toPose(truth),
+    });
+    return {
+      kind, token, T_headset_base, url: `http://127.0.0.1:${mock.port}/`, log: mock.log,
+      stop: () => mock.close(),
+    };
+  }
+  const dir = mkdtempSync(join(tmpdir(), 'hg-web-'));
+  const tokenFile = join(dir, 'token');
+  writeFileSync(tokenFile, token + '\n', { mode: 0o600 });
+  const port = await freePort();
+  const args = ['serve', urdfPath, '--robot', 'sim', '--headset', `127.0.0.1:${port}`, '--token-file', tokenFile];
+  if (placed) args.push('--world-base', `${WORLD_BASE.x},${WORLD_BASE.y},${WORLD_BASE.z},${WORLD_BASE.yaw}`);
+  const child = spawn(cli, args, { stdio: ['ignore', 'pipe', 'pipe'] });
+  let stderr = '';
+  child.stderr.on('data', (d) => { stderr += d; });
+  child.stdout.on('data', () => {});
+  const url = `http://127.0.0.1:${port}/`;
+  await waitHttp(url, child);
+  return {
+    kind, token, T_headset_base, url, log: null,
+    get stderr() { return stderr; },
+    stop: () => new Promise((resolve) => {
+      child.once('exit', () => { rmSync(dir, { recursive: true, force: true }); resolve(); });
+      child.kill('SIGTERM');
+    }),
+  };
+}
+
+/** A protocol-v1 observer: records every `state` with its arrival time (ms). */
+export async function observe(server) {
+  const ws = new WebSocket(server.url.replace(/^http/, 'ws'));
+  const states = [];
+  let welcome = null;
+  await new Promise((resolve, reject) => {
+    ws.on('open', () => ws.send(JSON.stringify({ type: 'hello', protocol: 1, token: server.token, device: 'test observer', role: 'observe' })));
+    ws.on('message', (d, binary) => {
+      if (binary) return;
+      const m = JSON.parse(d.toString());
+      if (m.type === 'welcome') { welcome = m; resolve(); }
+      if (m.type === 'state') states.push({ at: Date.now(), ...m });
+    });
+    ws.on('error', reject);
+    ws.on('close', (code) => reject(new Error(`observer closed with ${code}`)));
+  });
+  return {
+    states, welcome,
+    last: () => states[states.length - 1],
+    close: () => ws.close(),
+  };
+}
+
+/** Headset-world point → base frame, with the pose the server placed the robot at. */
+export const headsetToBase = (T_hb) => invert(T_hb);
+export { fromPose };
