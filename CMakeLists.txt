@@ -48,5 +48,6 @@ if(HG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(resources/web) # the web headset client's bundle and its tests (label web)
 
 include(HandGuidePackaging)

@@ -37,10 +37,10 @@ function robotDescription(origin) {
     const limit = /<limit[^>]*lower="([^"]+)"[^>]*upper="([^"]+)"/.exec(m[0]);
     joints.push({ name: m[1], lower: limit ? Number(limit[1]) : -Math.PI, upper: limit ? Number(limit[2]) : Math.PI });
   }
-  const meshBase = `${origin}/robot/`;
+  const meshBase = `${origin}/robot/meshes`;
   return {
     name, joints, mesh_base_url: meshBase,
-    urdf: urdf.replace(/package:\/\/kuka_kr5_support\//g, meshBase),
+    urdf: urdf.replace(/package:\/\/kuka_kr5_support\/meshes\//g, `${meshBase}/`),
   };
 }
 
@@ -72,7 +72,7 @@ export function startMock({ port = 0, token, worldBasePose = null, truthPose = n
       res.end(JSON.stringify(log));
       return;
     }
-    if (url.pathname.startsWith('/robot/')) { sendFile(res, robotDir, url.pathname.slice(7)); return; }
+    if (url.pathname.startsWith('/robot/meshes/')) { sendFile(res, robotDir, url.pathname.slice(7)); return; }
     sendFile(res, distDir, url.pathname === '/' ? 'index.html' : url.pathname.slice(1));
   });
   const wss = new WebSocketServer({ server, maxPayload: 16 << 20 });
@@ -139,7 +139,7 @@ export function startMock({ port = 0, token, worldBasePose = null, truthPose = n
           setTimeout(() => {
             registration = {
               type: 'registration', status: 'done', progress: 1, T_world_base: truthPose,
-              rms_mm: 4.2, fitness: 0.87, gate: { passed: true, reason: 'mock' },
+              rms_mm: 4.2, fitness: 0.87, gate: 'accepted',
             };
             if (ws.readyState === 1) ws.send(JSON.stringify(registration));
           }, 200);
@@ -167,7 +167,8 @@ export function startMock({ port = 0, token, worldBasePose = null, truthPose = n
     const holding = controller ? sessions.get(controller)?.holding === true : false;
     const state = JSON.stringify({
       type: 'state', t: now(), q, q_cmd: q, held_link: holding ? 'link_3' : null, mode,
-      motion: holding ? 'moving' : 'idle', robot_link: 'sim (mock)',
+      motion: holding ? 'moving' : 'idle', robot_link: 'connected', controller: controller ? 'headset 1' : null,
+      tcp_speed_mps: 0, tcp_cap_mps: 0.25, referenced: worldBasePose !== null || registration?.status === 'accepted',
     });
     for (const c of clients) if (c.readyState === 1) c.send(state);
   }, 20);

@@ -271,7 +271,7 @@ test('the synthetic environment mesh is uploaded, registered and accepted', asyn
     await waitFor(page, () => !document.getElementById('register').disabled);
     await pressButton(page, 'register');
     await waitFor(page, () => window.handguide.registration?.status === 'done', undefined, 60000);
-    assert.match(await page.$eval('#hud-registration', (e) => e.textContent), /done, RMS [0-9.]+ mm, gate passed/);
+    assert.match(await page.$eval('#hud-registration', (e) => e.textContent), /done, RMS [0-9.]+ mm, gate accepted/);
     await waitFor(page, () => !document.getElementById('accept').disabled);
     await pressButton(page, 'accept');
     await waitFor(page, () => window.handguide.registration?.status === 'accepted');

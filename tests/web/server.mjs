@@ -7,7 +7,7 @@ import { createServer } from 'node:net';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { startMock } from './mock-server.mjs';
-import { urdfPath, requireWeb } from './paths.mjs';
+import { distDir, urdfPath, requireWeb } from './paths.mjs';
 import { fromPose, invert, mul, toPose, T_headset_world, worldBase } from './geometry.mjs';
 
 const WebSocket = requireWeb('ws');
@@ -63,7 +63,8 @@ export async function startServer({ placed = true, truth = T_headset_base } = {}
   const tokenFile = join(dir, 'token');
   writeFileSync(tokenFile, token + '\n', { mode: 0o600 });
   const port = await freePort();
-  const args = ['serve', urdfPath, '--robot', 'sim', '--headset', `127.0.0.1:${port}`, '--token-file', tokenFile];
+  const args = ['serve', urdfPath, '--robot', 'sim', '--headset', `127.0.0.1:${port}`, '--token-file', tokenFile,
+    '--web-root', distDir];
   if (placed) args.push('--world-base', `${WORLD_BASE.x},${WORLD_BASE.y},${WORLD_BASE.z},${WORLD_BASE.yaw}`);
   const child = spawn(cli, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   let stderr = '';

@@ -115,10 +115,11 @@ const fmt = (v, digits) => (Number.isFinite(v) ? v.toFixed(digits) : '–');
 function updateHud() {
   const s = app.state;
   ui.hudLink.textContent = s?.robot_link ?? '–';
-  ui.hudMotion.textContent = s?.motion ?? '–';
+  ui.hudMotion.textContent = (s?.motion ?? '–') + (s?.stop_reason ? ` (${s.stop_reason.replace(/_/g, ' ')})` : '');
   ui.hudHeld.textContent = s?.held_link ?? 'none';
-  const cap = s?.tcp_speed_cap ?? app.welcome?.robot?.tcp_speed_cap;
-  ui.hudSpeed.textContent = `${fmt(app.tcpSpeed, 3)} m/s` + (Number.isFinite(cap) ? ` of ${fmt(cap, 3)} m/s cap` : '');
+  const cap = s?.tcp_cap_mps;
+  const speed = Number.isFinite(s?.tcp_speed_mps) ? s.tcp_speed_mps : app.tcpSpeed;
+  ui.hudSpeed.textContent = `${fmt(speed, 3)} m/s` + (Number.isFinite(cap) ? ` of ${fmt(cap, 3)} m/s cap` : '');
   ui.hudRegistration.textContent = registrationSummary();
   ui.hudError.textContent = app.lastError ?? 'none';
   const control = app.client?.open && app.welcome && (app.welcome.role ?? app.role) === 'control';
@@ -130,9 +131,10 @@ function updateHud() {
   ui.accept.disabled = !control || app.registration?.status !== 'done' || !gatePassed(app.registration?.gate);
   if (panel) {
     panel.setHud([
-      `${app.welcome?.robot?.name ?? 'robot'} · link ${s?.robot_link ?? '–'} · ${s?.motion ?? '–'}`,
-      `held ${s?.held_link ?? 'none'} · mode ${app.mode === 'drag' ? 'drag' : 'push/pull'}`,
-      `TCP ${fmt(app.tcpSpeed, 3)} m/s` + (Number.isFinite(cap) ? ` / cap ${fmt(cap, 3)} m/s` : ''),
+      `${app.welcome?.robot?.name ?? 'robot'} · link ${s?.robot_link ?? '–'} · ${ui.hudMotion.textContent}`,
+      `held ${s?.held_link ?? 'none'} · mode ${app.mode === 'drag' ? 'drag' : 'push/pull'}` +
+        (s?.controller !== undefined ? ` · controller ${s.controller ?? 'none'}` : ''),
+      `TCP ${fmt(speed, 3)} m/s` + (Number.isFinite(cap) ? ` / cap ${fmt(cap, 3)} m/s` : ''),
       `registration: ${registrationSummary()}`,
       app.refused ?? (app.lastError ? `error: ${app.lastError}` : (app.client?.open ? 'connected' : 'not connected')),
     ]);
@@ -214,19 +216,11 @@ function connect(token) {
   client.connect();
 }
 
-async function showFingerprint(welcome) {
-  if (window.location.protocol !== 'https:') return;
-  let fp = welcome.tls_fingerprint ?? null;
-  if (!fp) {
-    try {
-      const r = await fetch('/fingerprint', { cache: 'no-store' });
-      if (r.ok) fp = (await r.text()).trim();
-    } catch { /* the server does not publish it */ }
-  }
-  if (fp) {
-    ui.fingerprint.textContent = `Workstation certificate: ${fp} — compare it with the one the workstation shows.`;
-    ui.fingerprint.hidden = false;
-  }
+/** Shows the workstation certificate's SHA-256 fingerprint (`welcome.fingerprint`) over HTTPS. */
+function showFingerprint(welcome) {
+  if (window.location.protocol !== 'https:' || !welcome.fingerprint) return;
+  ui.fingerprint.textContent = `Workstation certificate SHA-256: ${welcome.fingerprint} — compare it with the one the workstation shows.`;
+  ui.fingerprint.hidden = false;
 }
 
 let hudTimer = null;
@@ -376,7 +370,7 @@ function releaseHand(handedness) {
   if (hs.lastTracked || hs.lastHold) {
     app.client?.hand(now(), handedness, false, false, vec(readers[handedness].p), null);
   }
-  if (hs.capture === 'drag') app.client?.drag(now(), false, dragPose(readers[handedness]));
+  if (hs.capture === 'drag') app.client?.drag(now(), false, dragPose(readers[handedness], hs));
   hs.capture = null;
   hs.lastHold = false;
   hs.lastTracked = false;
@@ -396,9 +390,16 @@ function buildPanel() {
 
 const now = () => performance.now() / 1000;
 
-function dragPose(reader) {
-  const m = new THREE.Matrix4().compose(reader.p, reader.q, new THREE.Vector3(1, 1, 1));
-  return poseFromMatrix(m);
+/** The target tool pose: the tool carried by the hand from where it was grabbed. */
+function dragPose(reader, hs) {
+  const hand = new THREE.Matrix4().compose(reader.p, reader.q, new THREE.Vector3(1, 1, 1));
+  if (hs?.handToTool) hand.multiply(hs.handToTool);
+  return poseFromMatrix(hand);
+}
+
+function toolWorld() {
+  app.hologram.root.updateMatrixWorld(true);
+  return app.hologram.tcpLink.matrixWorld.clone();
 }
 
 function seedPose() {
@@ -452,7 +453,7 @@ function handFrame(frame, source, refSpace, t) {
   hs.pinching = r.pinching;
   if (!r.pinching) {
     if (hs.capture === 'drag') {
-      app.client?.drag(t, false, dragPose(reader));
+      app.client?.drag(t, false, dragPose(reader, hs));
       app.sent.drag++;
     }
     if (hs.capture === 'seed') {
@@ -469,7 +470,7 @@ function handFrame(frame, source, refSpace, t) {
   } else if (hs.capture === 'drag') {
     dragSphere.position.copy(r.p);
     if (t - hs.lastDrag >= HAND_PERIOD_S) {
-      app.client?.drag(t, true, dragPose(reader));
+      app.client?.drag(t, true, dragPose(reader, hs));
       app.sent.drag++;
       hs.lastDrag = t;
     }
@@ -502,7 +503,12 @@ function captureFor(r, hs) {
   if (seed.visible && r.p.distanceTo(seed.getWorldPosition(new THREE.Vector3())) < 0.1) {
     return grabSeed(r, hs);
   }
-  if (dragSphere.visible && r.p.distanceTo(dragSphere.position) < 0.07) return 'drag';
+  if (dragSphere.visible && app.hologram && r.p.distanceTo(dragSphere.position) < 0.07) {
+    const hand = new THREE.Matrix4().compose(r.p, r.q, new THREE.Vector3(1, 1, 1));
+    hs.handToTool = hand.invert().multiply(toolWorld());
+    hs.lastDrag = -1;
+    return 'drag';
+  }
   return null;
 }
 
@@ -532,7 +538,7 @@ function placeSeedNear(viewerMatrix) {
 function sendStop() {
   app.client?.stop();
   for (const h of ['left', 'right']) {
-    if (handState[h].capture === 'drag') app.client?.drag(now(), false, dragPose(readers[h]));
+    if (handState[h].capture === 'drag') app.client?.drag(now(), false, dragPose(readers[h], handState[h]));
     handState[h].capture = 'button'; // the pinch that pressed Stop never becomes a hold
   }
 }

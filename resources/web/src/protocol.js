@@ -11,6 +11,7 @@ export const REFUSALS = {
   4002: 'Refused: the workstation does not speak protocol version 1 (update the page or the workstation).',
   4003: 'Refused: another headset controls the robot. Connect as observer to watch.',
   1009: 'Refused: a message was too large for the workstation.',
+  1008: 'Refused: too many connections from this headset\'s address.',
 };
 
 /** The WebSocket URL of the server that served this page (same host and port). */

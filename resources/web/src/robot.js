@@ -21,7 +21,8 @@ export async function loadHologram(welcome) {
   const loader = new URDFLoader();
   const stl = new STLLoader();
   const pending = [];
-  const base = new URL(robotInfo.mesh_base_url || '.', window.location.href).href;
+  let base = new URL(robotInfo.mesh_base_url || '.', window.location.href).href;
+  if (!base.endsWith('/')) base += '/';
   loader.packages = (pkg) => `package://${pkg}`; // kept as they are; resolved below
   loader.loadMeshCb = (path, manager, material, done) => {
     const url = resolveMeshUrl(path, base);
