@@ -8,7 +8,8 @@ const device = new XRDevice(metaQuest3);
 device.primaryInputMode = 'hand';
 device.stereoEnabled = false;
 device.installRuntime({ forceInstall: true });
-device.installSEM(SyntheticEnvironmentModule);
+// @iwer/sem only where a test asks for a synthetic environment: it costs frame rate
+if (window.__HG_SEM) device.installSEM(SyntheticEnvironmentModule);
 
 function jointOffset(hand, name) {
   const m = hand.inputSource.hand.get(name)[P_SPACE].offsetMatrix;
@@ -18,7 +19,10 @@ function jointOffset(hand, name) {
 window.__iwer = {
   device,
   /** Loads a SEM scene JSON (the synthetic environment with its triangle mesh). */
-  loadEnvironment(json) { device.sem.loadEnvironment(json); },
+  loadEnvironment(json) {
+    if (!device.sem) throw new Error('open the page with { sem: true } to load an environment');
+    device.sem.loadEnvironment(json);
+  },
   /** The pinch point's offset from the hand's position when fully pinched (identity rotation). */
   pinchOffset(handedness) {
     const hand = device.hands[handedness];

@@ -19,6 +19,7 @@ const artifacts = process.env.HG_WEB_ARTIFACTS ?? mkdtempSync(join(tmpdir(), 'hg
 mkdirSync(artifacts, { recursive: true });
 let browser;
 let harness;
+const T = { timeout: 120000 };
 
 before(async () => {
   const built = await esbuild.build({
@@ -37,13 +38,14 @@ before(async () => {
 after(async () => { await browser?.close(); });
 
 /** Opens the page with IWER installed; collects console errors and page errors. */
-async function openPage(url, { emulate = true } = {}) {
+async function openPage(url, { emulate = true, sem = false } = {}) {
   const page = await browser.newPage();
   await page.setViewport({ width: 1024, height: 768 });
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => errors.push(`page: ${e.message}`));
   page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+  if (sem) await page.evaluateOnNewDocument(() => { window.__HG_SEM = true; });
   if (emulate) await page.evaluateOnNewDocument(harness);
   await page.goto(url, { waitUntil: 'load' });
   return { page, errors };
@@ -114,7 +116,7 @@ async function pressButton(page, id) {
   }
 }
 
-test('the page pairs from the #token fragment and builds the robot', async () => {
+test('the page pairs from the #token fragment and builds the robot', T, async () => {
   const server = await startServer();
   try {
     const { page, errors } = await pairedPage(server);
@@ -127,7 +129,7 @@ test('the page pairs from the #token fragment and builds the robot', async () =>
   } finally { await server.stop(); }
 });
 
-test('a wrong token shows the refusal', async () => {
+test('a wrong token shows the refusal', T, async () => {
   const server = await startServer();
   try {
     const { page, errors } = await openPage(`${server.url}#token=not-the-token`);
@@ -140,7 +142,7 @@ test('a wrong token shows the refusal', async () => {
   } finally { await server.stop(); }
 });
 
-test('entering the session shows the robot in the emulated view', async () => {
+test('entering the session shows the robot in the emulated view', T, async () => {
   const server = await startServer();
   try {
     const { page, errors } = await pairedPage(server);
@@ -168,7 +170,7 @@ test('entering the session shows the robot in the emulated view', async () => {
   } finally { await server.stop(); }
 });
 
-test('a pinch on the forearm moved along a path sends that path and opening it releases', async () => {
+test('a pinch on the forearm moved along a path sends that path and opening it releases', T, async () => {
   const server = await startServer();
   const obs = await observe(server);
   try {
@@ -201,7 +203,7 @@ test('a pinch on the forearm moved along a path sends that path and opening it r
   } finally { obs.close(); await server.stop(); }
 });
 
-test("guiding the forearm reaches guide's targets; opening the pinch stops", { skip: kind === 'mock' && 'needs the real server (HG_CLI): the mock does not guide' }, async () => {
+test("guiding the forearm reaches guide's targets; opening the pinch stops", { ...T, skip: kind === 'mock' && 'needs the real server (HG_CLI): the mock does not guide' }, async () => {
   const server = await startServer();
   const obs = await observe(server);
   try {
@@ -231,7 +233,7 @@ test("guiding the forearm reaches guide's targets; opening the pinch stops", { s
 
 const maxDiff = (a, b) => Math.max(...a.map((v, i) => Math.abs(v - b[i])));
 
-test('closing the page mid-motion stops the robot within 0.5 s', async () => {
+test('closing the page mid-motion stops the robot within 0.5 s', T, async () => {
   const server = await startServer();
   const obs = await observe(server);
   try {
@@ -259,11 +261,11 @@ test('closing the page mid-motion stops the robot within 0.5 s', async () => {
   } finally { obs.close(); await server.stop(); }
 });
 
-test('the synthetic environment mesh is uploaded, registered and accepted', async () => {
+test('the synthetic environment mesh is uploaded, registered and accepted', T, async () => {
   // the robot stands at the truth pose; the workstation starts unplaced
   const server = await startServer({ placed: false });
   try {
-    const { page, errors } = await pairedPage(server);
+    const { page, errors } = await pairedPage(server, { sem: true });
     const truth = server.T_headset_base;
     const scene = robotCellScene(HOME, truth, 0);
     await page.evaluate((json) => window.__iwer.loadEnvironment(json), scene);
@@ -297,7 +299,7 @@ test('the synthetic environment mesh is uploaded, registered and accepted', asyn
   } finally { await server.stop(); }
 });
 
-test('the page served to a browser without WebXR pairs and offers no session', async () => {
+test('the page served to a browser without WebXR pairs and offers no session', T, async () => {
   const server = await startServer();
   try {
     const { page, errors } = await pairedPage(server, { emulate: false });

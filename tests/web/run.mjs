@@ -25,6 +25,6 @@ if (server === 'real') {
 } else {
   delete env.HG_CLI;
 }
-const r = spawnSync(process.execPath, ['--test', '--test-timeout=120000', '--test-reporter=spec', join(here, 'page.test.mjs')],
+const r = spawnSync(process.execPath, ['--test-reporter=spec', join(here, 'page.test.mjs')],
   { stdio: 'inherit', env });
 process.exit(r.status ?? 1);

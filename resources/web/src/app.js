@@ -48,6 +48,8 @@ window.handguide = {
   get registration() { return app.registration; },
   get robotReady() { return app.robotReady; },
   get sent() { return { ...app.sent }; },
+  /** Frames drawn and the milliseconds the page spent in them. */
+  get frames() { return { ...frameStats }; },
   get inSession() { return app.session !== null; },
   get mode() { return app.mode; },
   get placementSource() { return app.placementSource; },
@@ -201,6 +203,7 @@ function connect(token) {
     setStatus(message, 'refused');
     if (app.client === client) {
       ui.pair.hidden = false;
+      if (!/token/.test(message)) ui.token.value = token; // only the role or the version was wrong
       if (!/observer/.test(message)) localStorage.removeItem(TOKEN_KEY);
     }
   });
@@ -346,6 +349,13 @@ async function enterXr() {
   session.addEventListener('inputsourceschange', (ev) => {
     for (const s of ev.removed) releaseHand(s.handedness);
   });
+  // controllers and transient pointers (no hand joints): select = hold
+  const onSelect = (held) => (ev) => {
+    const reader = readers[ev.inputSource.handedness];
+    if (reader && !ev.inputSource.hand) reader.selectHeld = held;
+  };
+  session.addEventListener('selectstart', onSelect(true));
+  session.addEventListener('selectend', onSelect(false));
   if (!panel) buildPanel();
   panelPlaced = false;
   seed.visible = app.placementSource !== 'registration';
@@ -447,7 +457,6 @@ function handFrame(frame, source, refSpace, t) {
   const h = source.handedness;
   const reader = readers[h];
   const hs = handState[h];
-  if (!source.hand) reader.selectHeld = selectPressed(source);
   const r = reader.read(frame, source, refSpace);
   const started = r.pinching && !hs.pinching;
   hs.pinching = r.pinching;
@@ -485,11 +494,6 @@ function handFrame(frame, source, refSpace, t) {
       hs.lastTracked = r.tracked;
     }
   }
-}
-
-function selectPressed(source) {
-  const b = source.gamepad?.buttons?.[0];
-  return !!(b && (b.pressed || b.value > 0.5));
 }
 
 function captureFor(r, hs) {
@@ -672,9 +676,13 @@ window.addEventListener('pagehide', () => {
   app.client?.close();
 });
 
+const frameStats = { frames: 0, busyMs: 0 };
 renderer.setAnimationLoop((time, frame) => {
+  const start = performance.now();
   if (frame) onXrFrame(frame);
   renderer.render(scene, camera);
+  frameStats.frames++;
+  frameStats.busyMs += performance.now() - start;
 });
 
 detectXr();
