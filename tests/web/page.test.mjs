@@ -270,6 +270,14 @@ test('the synthetic environment mesh is uploaded, registered and accepted', T, a
     const scene = robotCellScene(HOME, truth, 0);
     await page.evaluate((json) => window.__iwer.loadEnvironment(json), scene);
     await enterSession(page);
+    // pinch-drag the seed cube onto the robot base (4 cm off), its +z out of the robot's front
+    const seed0 = await page.evaluate(() => window.handguide.seed);
+    const base = apply(truth, [0, 0, 0]);
+    const target = [base[0] + 0.04, base[1] + 0.06, base[2] - 0.03];
+    const steps = Array.from({ length: 6 }, (_, i) => seed0.p.map((v, k) => v + ((target[k] - v) * (i + 1)) / 6));
+    await pinchAlong(page, [seed0.p, ...steps]);
+    const seed1 = await page.evaluate(() => window.handguide.seed);
+    assert.ok(Math.hypot(...seed1.p.map((v, k) => v - target[k])) < 1e-3, `seed at ${seed1.p}, wanted ${target}`);
     await waitFor(page, () => !document.getElementById('register').disabled);
     await pressButton(page, 'register');
     await waitFor(page, () => window.handguide.registration?.status === 'done', undefined, 60000);
@@ -286,6 +294,8 @@ test('the synthetic environment mesh is uploaded, registered and accepted', T, a
       const log = server.log;
       const uploaded = log.meshes.reduce((n, m) => n + m.indices.length / 3, 0);
       assert.equal(uploaded, scene.triangleCount, 'every triangle arrives');
+      const seedSent = log.seeds[log.seeds.length - 1];
+      assert.ok(Math.hypot(...seedSent.p.map((v, k) => v - target[k])) < 1e-3, 'the seed sent is where the cube is');
       const types = log.events.map((e) => e.type);
       assert.ok(types.indexOf('mesh_done') > types.lastIndexOf('mesh'), 'mesh_done ends the upload');
       assert.ok(types.indexOf('register') > types.indexOf('mesh_done'), 'register after the upload');

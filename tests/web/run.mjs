@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // ctest's entry for the web tests: exits 77 (ctest SKIP_RETURN_CODE) with the reason when this
 // machine cannot run them, else runs page.test.mjs under node's test runner.
-//   node run.mjs [--server mock|real]   (real: HG_CLI must name handguide-cli)
+//   node run.mjs [--server mock|real] [--test-name-pattern=RE]   (real: HG_CLI names handguide-cli)
 import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
@@ -25,6 +25,7 @@ if (server === 'real') {
 } else {
   delete env.HG_CLI;
 }
-const r = spawnSync(process.execPath, ['--test-reporter=spec', join(here, 'page.test.mjs')],
+const r = spawnSync(process.execPath, ['--test-reporter=spec', ...process.argv.filter((a) => a.startsWith('--test-name-pattern=')),
+  join(here, 'page.test.mjs')],
   { stdio: 'inherit', env });
 process.exit(r.status ?? 1);

@@ -53,6 +53,8 @@ window.handguide = {
   get inSession() { return app.session !== null; },
   get mode() { return app.mode; },
   get placementSource() { return app.placementSource; },
+  /** The seed cube's pose (WebXR world), or null before a session placed it. */
+  get seed() { return seed.userData.placed ? seedPose() : null; },
   /** The world position of an in-headset panel button ('stop', 'mode', 'register', 'accept'). */
   buttonCenter(id) {
     const b = panel?.buttons.find((x) => x.id === id);
