@@ -172,8 +172,9 @@ test('entering the session shows the robot in the emulated view', T, async () =>
 
 test('a pinch on the forearm moved along a path sends that path and opening it releases', T, async () => {
   const server = await startServer();
-  const obs = await observe(server);
+  let obs = null;
   try {
+    obs = await observe(server);
     const { page, errors } = await pairedPage(server);
     await enterSession(page);
     const { toHeadset, toBase } = await baseToHeadset(page);
@@ -200,13 +201,14 @@ test('a pinch on the forearm moved along a path sends that path and opening it r
     }
     assert.deepEqual(errors, []);
     await page.close();
-  } finally { obs.close(); await server.stop(); }
+  } finally { obs?.close(); await server.stop(); }
 });
 
 test("guiding the forearm reaches guide's targets; opening the pinch stops", { ...T, skip: kind === 'mock' && 'needs the real server (HG_CLI): the mock does not guide' }, async () => {
   const server = await startServer();
-  const obs = await observe(server);
+  let obs = null;
   try {
+    obs = await observe(server);
     const { page, errors } = await pairedPage(server);
     await enterSession(page);
     const { toHeadset } = await baseToHeadset(page);
@@ -228,15 +230,16 @@ test("guiding the forearm reaches guide's targets; opening the pinch stops", { .
     assert.equal(obs.last().motion, 'idle', 'opening the pinch stopped the robot');
     assert.deepEqual(errors, []);
     await page.close();
-  } finally { obs.close(); await server.stop(); }
+  } finally { obs?.close(); await server.stop(); }
 });
 
 const maxDiff = (a, b) => Math.max(...a.map((v, i) => Math.abs(v - b[i])));
 
 test('closing the page mid-motion stops the robot within 0.5 s', T, async () => {
   const server = await startServer();
-  const obs = await observe(server);
+  let obs = null;
   try {
+    obs = await observe(server);
     const { page } = await pairedPage(server);
     await enterSession(page);
     const { toHeadset } = await baseToHeadset(page);
@@ -258,7 +261,7 @@ test('closing the page mid-motion stops the robot within 0.5 s', T, async () => 
       const close = server.log.events.find((e) => e.type === 'close' && e.role === 'control');
       assert.ok(close, 'the workstation saw the connection close');
     }
-  } finally { obs.close(); await server.stop(); }
+  } finally { obs?.close(); await server.stop(); }
 });
 
 test('the synthetic environment mesh is uploaded, registered and accepted', T, async () => {

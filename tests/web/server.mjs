@@ -67,15 +67,24 @@ export async function startServer({ placed = true, truth = T_headset_base } = {}
     '--web-root', distDir];
   if (placed) args.push('--world-base', `${WORLD_BASE.x},${WORLD_BASE.y},${WORLD_BASE.z},${WORLD_BASE.yaw}`);
   const child = spawn(cli, args, { stdio: ['ignore', 'pipe', 'pipe'] });
+  const killOnExit = () => child.kill('SIGKILL');
+  process.once('exit', killOnExit);
   let stderr = '';
   child.stderr.on('data', (d) => { stderr += d; });
   child.stdout.on('data', () => {});
   const url = `http://127.0.0.1:${port}/`;
-  await waitHttp(url, child);
+  try {
+    await waitHttp(url, child);
+  } catch (e) {
+    child.kill('SIGKILL');
+    throw new Error(`${e.message}: ${stderr.trim()}`);
+  }
   return {
     kind, token, T_headset_base, url, log: null,
     get stderr() { return stderr; },
     stop: () => new Promise((resolve) => {
+      process.off('exit', killOnExit);
+      if (child.exitCode !== null || child.signalCode !== null) { rmSync(dir, { recursive: true, force: true }); resolve(); return; }
       child.once('exit', () => { rmSync(dir, { recursive: true, force: true }); resolve(); });
       child.kill('SIGTERM');
     }),
@@ -95,7 +104,7 @@ export async function observe(server) {
       if (m.type === 'welcome') { welcome = m; resolve(); }
       if (m.type === 'state') states.push({ at: Date.now(), ...m });
     });
-    ws.on('error', reject);
+    ws.on('error', (e) => { ws.terminate(); reject(new Error(`observer: ${e.message}`)); });
     ws.on('close', (code) => reject(new Error(`observer closed with ${code}`)));
   });
   return {

@@ -32,6 +32,7 @@ const app = {
   placement: null, // T_world_base in the WebXR world (Matrix4), from welcome or an accepted registration
   placementSource: 'none',
   mode: 'push_pull',
+  modeSetAt: -Infinity,
   refused: null,
   lastError: null,
   tcpSpeed: 0,
@@ -186,7 +187,8 @@ function connect(token) {
       app.hologram.applyState(msg);
       trackTcpSpeed(msg.t);
     }
-    if (msg.mode && msg.mode !== app.mode) app.mode = msg.mode;
+    // the workstation's mode wins, except just after the operator switched it here
+    if (msg.mode && msg.mode !== app.mode && now() > app.modeSetAt + 0.5) app.mode = msg.mode;
     updateHudThrottled();
   });
   client.on('registration', (msg) => {
@@ -419,6 +421,8 @@ function seedPose() {
   return poseFromMatrix(seed.matrixWorld);
 }
 
+const isController = () => (app.welcome?.role ?? app.role) === 'control';
+
 function onXrFrame(frame) {
   const refSpace = renderer.xr.getReferenceSpace();
   const t = now();
@@ -430,7 +434,7 @@ function onXrFrame(frame) {
       placeSeedNear(vm);
       panelPlaced = true;
     }
-    if (t - lastHeadSent >= HEAD_PERIOD_S && app.client?.head(t, poseFromTransform(viewer.transform))) {
+    if (isController() && t - lastHeadSent >= HEAD_PERIOD_S && app.client?.head(t, poseFromTransform(viewer.transform))) {
       lastHeadSent = t;
       app.sent.head++;
     }
@@ -488,7 +492,7 @@ function handFrame(frame, source, refSpace, t) {
   }
   const hold = r.pinching && hs.capture === null && app.mode === 'push_pull';
   const changed = hold !== hs.lastHold || r.tracked !== hs.lastTracked;
-  if (changed || t - hs.lastSent >= HAND_PERIOD_S) {
+  if (isController() && (changed || t - hs.lastSent >= HAND_PERIOD_S)) {
     if (app.client?.hand(t, h, r.tracked, hold, vec(r.p), r.joints)) {
       app.sent.hand++;
       hs.lastSent = t;
@@ -551,6 +555,7 @@ function sendStop() {
 
 function setMode(mode) {
   app.mode = mode;
+  app.modeSetAt = now();
   app.client?.mode(mode);
   updateHud();
 }
