@@ -83,7 +83,7 @@ const FOREARM_PATH = Array.from({ length: 21 }, (_, i) => {
 });
 
 /** Moves the right hand's pinch point through `path` (headset frame), pinched; returns the pinch offset. */
-async function pinchAlong(page, path, { release = true } = {}) {
+async function pinchAlong(page, path, { release = true, whileHeld = null } = {}) {
   const offset = await page.evaluate(() => window.__iwer.pinchOffset('right'));
   const handAt = (p) => [p[0] - offset[0], p[1] - offset[1], p[2] - offset[2]];
   const sentHands = () => page.evaluate(() => window.handguide.sent.hand);
@@ -95,6 +95,7 @@ async function pinchAlong(page, path, { release = true } = {}) {
     // each point is sent at least twice (both hands share the counter: wait for four)
     await waitFor(page, (m) => window.handguide.sent.hand >= m, n + 4);
   }
+  if (whileHeld) await whileHeld();
   if (release) {
     const n = await sentHands();
     await page.evaluate((p) => window.__iwer.setHand('right', p, 0), handAt(path[path.length - 1]));
@@ -102,6 +103,27 @@ async function pinchAlong(page, path, { release = true } = {}) {
   }
   return offset;
 }
+
+/** The share of a screenshot's pixels that pass `test` (an expression in r, g, b). */
+async function pixelShare(page, png, test) {
+  return page.evaluate(async (b64, src) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    const f = new Function('r', 'g', 'b', `return ${src};`);
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (f(d[i], d[i + 1], d[i + 2])) n++;
+    return n / (c.width * c.height);
+  }, Buffer.from(png).toString('base64'), test);
+}
+
+const ORANGE = 'r > 150 && g > 50 && g < 150 && b < 60'; // KUKA orange (0.96, 0.47, 0)
+const YELLOW = 'r > 120 && g > 0.8 * r && b < 0.45 * g'; // the held link's yellow (1, 0.85, 0)
 
 /** Presses an in-headset panel button by pinching on it with the right hand. */
 async function pressButton(page, id) {
@@ -150,20 +172,8 @@ test('entering the session shows the robot in the emulated view', T, async () =>
     await sleep(500);
     const file = join(artifacts, 'emulated-view.png');
     const png = await page.screenshot({ path: file, type: 'png' });
-    // count the KUKA orange (0.96, 0.47, 0.0) in the emulated view
-    const orange = await page.evaluate(async (b64) => {
-      const img = new Image();
-      img.src = `data:image/png;base64,${b64}`;
-      await img.decode();
-      const c = document.createElement('canvas');
-      c.width = img.width; c.height = img.height;
-      const g = c.getContext('2d');
-      g.drawImage(img, 0, 0);
-      const d = g.getImageData(0, 0, c.width, c.height).data;
-      let n = 0;
-      for (let i = 0; i < d.length; i += 4) if (d[i] > 150 && d[i + 1] > 50 && d[i + 1] < 150 && d[i + 2] < 60) n++;
-      return n / (c.width * c.height);
-    }, Buffer.from(png).toString('base64'));
+    const orange = await pixelShare(page, png, ORANGE);
+    assert.ok(await pixelShare(page, png, YELLOW) < 0.001, 'no link is shown held');
     assert.ok(orange > 0.01, `the robot's orange covers ${(orange * 100).toFixed(2)} % of ${file}`);
     assert.deepEqual(errors, []);
     await page.close();
@@ -179,7 +189,14 @@ test('a pinch on the forearm moved along a path sends that path and opening it r
     await enterSession(page);
     const { toHeadset, toBase } = await baseToHeadset(page);
     const sentFrom = server.kind === 'mock' ? server.log.hands.length : 0;
-    await pinchAlong(page, FOREARM_PATH.map(toHeadset));
+    await pinchAlong(page, FOREARM_PATH.map(toHeadset), {
+      whileHeld: async () => {
+        await waitFor(page, () => window.handguide.heldLinkShown === 'link_3');
+        await sleep(200);
+        const png = await page.screenshot({ path: join(artifacts, 'held-forearm.png'), type: 'png' });
+        assert.ok(await pixelShare(page, png, YELLOW) > 0.002, 'the held forearm is yellow');
+      },
+    });
     if (server.kind === 'mock') {
       const right = server.log.hands.slice(sentFrom).filter((h) => h.hand === 'right');
       const held = right.filter((h) => h.hold);
@@ -306,6 +323,57 @@ test('the synthetic environment mesh is uploaded, registered and accepted', T, a
       const v = log.meshes[0].vertices;
       const b = apply(invert(truth), [v[0], v[1], v[2]]);
       assert.ok(Math.hypot(b[0], b[1]) < 0.5 && b[2] > -0.01 && b[2] < 1.6, `vertex ${b} in the base frame`);
+    }
+    assert.deepEqual(errors, []);
+    await page.close();
+  } finally { await server.stop(); }
+});
+
+test('a second controlling headset is refused and may observe', T, async () => {
+  const server = await startServer();
+  try {
+    const first = await pairedPage(server, { emulate: false });
+    const { page, errors } = await openPage(`${server.url}#token=${server.token}`, { emulate: false });
+    await waitFor(page, () => document.getElementById('status').dataset.state === 'refused');
+    assert.match(await page.$eval('#status', (e) => e.textContent), /another headset controls the robot/);
+    assert.equal(await page.$eval('#token', (e) => e.value), server.token, 'the token stays typed');
+    await page.click('#observe');
+    await page.click('#pair button[type=submit]');
+    await waitFor(page, () => document.getElementById('status').dataset.state === 'paired');
+    assert.match(await page.$eval('#status', (e) => e.textContent), /\(observe\)/);
+    assert.deepEqual(errors, []);
+    assert.deepEqual(first.errors, []);
+    await page.close();
+    await first.page.close();
+  } finally { await server.stop(); }
+});
+
+test('drag mode: the sphere carries the tool; the panel switches mode and stops', T, async () => {
+  const server = await startServer();
+  try {
+    const { page, errors } = await pairedPage(server);
+    await enterSession(page);
+    await pressButton(page, 'mode');
+    await waitFor(page, () => window.handguide.mode === 'drag');
+    const tool = await page.evaluate(() => window.handguide.toolPose);
+    const path = Array.from({ length: 6 }, (_, i) => [tool.p[0], tool.p[1] + 0.01 * i, tool.p[2] + 0.005 * i]);
+    const dragsFrom = server.kind === 'mock' ? server.log.drags.length : 0;
+    await pinchAlong(page, path);
+    await pressButton(page, 'stop');
+    if (server.kind === 'mock') {
+      assert.deepEqual(server.log.modes, ['drag']);
+      const drags = server.log.drags.slice(dragsFrom);
+      const held = drags.filter((d) => d.hold);
+      assert.ok(held.length >= path.length, `${held.length} held drag poses`);
+      const last = held[held.length - 1].pose;
+      const end = path[path.length - 1];
+      // the hand is unrotated, so the carried tool moves with it and keeps its rotation
+      assert.ok(Math.hypot(...last.p.map((v, k) => v - end[k])) < 2e-3, `tool at ${last.p}, hand at ${end}`);
+      const dot = last.q.reduce((a, v, k) => a + v * tool.q[k], 0);
+      assert.ok(Math.abs(Math.abs(dot) - 1) < 1e-3, 'the tool keeps its rotation');
+      assert.equal(drags[drags.length - 1].hold, false, 'opening the pinch ends the drag');
+      assert.ok(server.log.stops >= 1, 'STOP sends stop');
+      assert.ok(server.log.hands.every((h) => !h.hold), 'no pinch on the panel or the sphere is a hand hold');
     }
     assert.deepEqual(errors, []);
     await page.close();

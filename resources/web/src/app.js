@@ -53,6 +53,10 @@ window.handguide = {
   get frames() { return { ...frameStats }; },
   get inSession() { return app.session !== null; },
   get mode() { return app.mode; },
+  /** The tool's pose in the WebXR world, from the hologram. */
+  get toolPose() { return app.hologram ? poseFromMatrix(toolWorld()) : null; },
+  /** The link the hologram shows held (yellow), or null. */
+  get heldLinkShown() { return app.hologram?.heldLink ?? null; },
   get placementSource() { return app.placementSource; },
   /** The seed cube's pose (WebXR world), or null before a session placed it. */
   get seed() { return seed.userData.placed ? seedPose() : null; },
