@@ -31,6 +31,7 @@ const app = {
   robotReady: false,
   placement: null, // T_world_base in the WebXR world (Matrix4), from welcome or an accepted registration
   placementSource: 'none',
+  preview: null, // a registration result that waits for Accept
   mode: 'push_pull',
   modeSetAt: -Infinity,
   refused: null,
@@ -196,10 +197,13 @@ function connect(token) {
     updateHudThrottled();
   });
   client.on('registration', (msg) => {
+    const previous = app.registration;
     app.registration = msg;
-    const m = matrixFromPose(msg.T_world_base);
+    // `accepted` may repeat the pose or leave it out: then it is the one that was done
+    const m = matrixFromPose(msg.T_world_base) ?? (msg.status === 'accepted' ? matrixFromPose(previous?.T_world_base) : null);
     if (msg.status === 'accepted' && m) setPlacement(m, 'registration');
-    else if (msg.status === 'done' && m && app.placementSource !== 'registration') setPreview(m);
+    else if (msg.status === 'done' && m) setPreview(m);
+    else if (msg.status === 'rejected') setPreview(null);
     updateHud();
   });
   client.on('error', (msg) => {
@@ -278,17 +282,21 @@ const SEED_TO_BASE = new THREE.Matrix4().makeBasis(
 function setPlacement(m, source) {
   app.placement = m.clone();
   app.placementSource = source;
+  app.preview = null;
   if (source === 'registration') seed.visible = false;
   applyPlacement();
 }
 
+/** A registration result not accepted yet: the hologram shows it until Accept or a new run. */
 function setPreview(m) {
-  if (app.hologram) app.hologram.place(m);
+  app.preview = m ? m.clone() : null;
+  applyPlacement();
 }
 
 function applyPlacement() {
   if (!app.hologram) return;
-  if (app.placement) app.hologram.place(app.placement);
+  if (app.preview && app.placementSource !== 'registration') app.hologram.place(app.preview);
+  else if (app.placement) app.hologram.place(app.placement);
   else if (app.session) app.hologram.place(new THREE.Matrix4().multiplyMatrices(seed.matrixWorld, SEED_TO_BASE));
   else app.hologram.place(Z_UP_TO_Y_UP);
 }
@@ -458,7 +466,7 @@ function onXrFrame(frame) {
   }
   if (app.mode === 'drag' && app.hologram && !isDragging()) dragSphere.position.copy(app.hologram.tcpWorld());
   dragSphere.visible = app.mode === 'drag' && !!app.hologram;
-  if (!app.placement) applyPlacement();
+  if (!app.placement && !app.preview) applyPlacement(); // the hologram follows the seed cube
 }
 
 const isDragging = () => handState.left.capture === 'drag' || handState.right.capture === 'drag';
