@@ -275,8 +275,9 @@ test('closing the page mid-motion stops the robot within 0.5 s', T, async () => 
     assert.ok(restAt !== null, 'the robot came to rest');
     assert.ok(restAt <= deadline, `at rest ${restAt - closedAt} ms after the page closed`);
     if (server.kind === 'mock') {
-      const close = server.log.events.find((e) => e.type === 'close' && e.role === 'control');
-      assert.ok(close, 'the workstation saw the connection close');
+      const closed = () => server.log.events.find((e) => e.type === 'close' && e.role === 'control');
+      for (let i = 0; i < 50 && !closed(); ++i) await sleep(20);
+      assert.ok(closed(), 'the workstation saw the connection close');
     }
   } finally { obs?.close(); await server.stop(); }
 });
