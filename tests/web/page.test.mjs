@@ -242,8 +242,11 @@ test("guiding the forearm reaches guide's targets; opening the pinch stops", { .
     const end = Date.now() + 8000;
     while (Date.now() < end && !(obs.last()?.motion === 'idle' && maxDiff(obs.last().q, target) < 1e-3)) await sleep(50);
     const q = obs.last().q;
-    assert.ok(maxDiff(q, HOME) > 0.01, 'the robot moved');
-    assert.ok(maxDiff(q, target) < 1e-3, `joints ${q} vs guide's ${target}`);
+    const seen = (k) => [...new Set(obs.states.map((s) => s[k]))].join(', ');
+    const why = `held: ${seen('held_link')}; motion: ${seen('motion')}; stop reasons: ${seen('stop_reason')}; ` +
+      `page error: ${await page.$eval('#hud-error', (e) => e.textContent)}`;
+    assert.ok(maxDiff(q, HOME) > 0.01, `the robot moved (${why})`);
+    assert.ok(maxDiff(q, target) < 1e-3, `joints ${q} vs guide's ${target} (${why})`);
     assert.equal(obs.last().motion, 'idle', 'opening the pinch stopped the robot');
     assert.deepEqual(errors, []);
     await page.close();

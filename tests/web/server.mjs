@@ -15,6 +15,15 @@ const WebSocket = requireWeb('ws');
 export const cli = process.env.HG_CLI || null;
 export const kind = cli ? 'real' : 'mock';
 
+/**
+ * The real server's hand watchdog for these tests (`serve --hand-timeout`, default 0.1 s).
+ * Headless Chromium with software WebGL draws the emulated headset at 4–10 frames a second on a
+ * busy 2-core machine (a headset: 72–120), so frames come further apart than 100 ms and the
+ * default would stop each hold as tracking lost. The tests of stopping use release, stop and a
+ * closed connection, which do not depend on it.
+ */
+export const HAND_TIMEOUT_S = 0.5;
+
 /** The KUKA home pose A1..A6 = 0, -90, 90, 0, 90, 0 deg. */
 export const HOME = [0, -Math.PI / 2, Math.PI / 2, 0, Math.PI / 2, 0];
 
@@ -64,7 +73,7 @@ export async function startServer({ placed = true, truth = T_headset_base } = {}
   writeFileSync(tokenFile, token + '\n', { mode: 0o600 });
   const port = await freePort();
   const args = ['serve', urdfPath, '--robot', 'sim', '--headset', `127.0.0.1:${port}`, '--token-file', tokenFile,
-    '--web-root', distDir];
+    '--web-root', distDir, '--joints', HOME.join(','), '--hand-timeout', String(HAND_TIMEOUT_S)];
   if (placed) args.push('--world-base', `${WORLD_BASE.x},${WORLD_BASE.y},${WORLD_BASE.z},${WORLD_BASE.yaw}`);
   const child = spawn(cli, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   const killOnExit = () => child.kill('SIGKILL');

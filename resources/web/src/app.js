@@ -373,6 +373,7 @@ async function enterXr() {
   session.addEventListener('selectstart', onSelect(true));
   session.addEventListener('selectend', onSelect(false));
   if (!panel) buildPanel();
+  document.body.classList.add('in-xr');
   panelPlaced = false;
   seed.visible = app.placementSource !== 'registration';
   await renderer.xr.setSession(session);
@@ -381,6 +382,7 @@ async function enterXr() {
 }
 
 function onSessionEnd() {
+  document.body.classList.remove('in-xr');
   for (const h of ['left', 'right']) releaseHand(h);
   app.session = null;
   panelPlaced = false;
