@@ -215,6 +215,11 @@ test('a pinch on the forearm moved along a path sends that path and opening it r
       await sleep(200);
       assert.equal(obs.last().motion, 'idle');
       assert.equal(obs.last().held_link, null);
+    } else {
+      assert.ok(obs.states.some((s) => s.held_link === 'link_3' && s.motion === 'moving'), 'the workstation held the forearm');
+      for (let i = 0; i < 150 && obs.last().motion !== 'idle'; ++i) await sleep(20);
+      assert.equal(obs.last().motion, 'idle', 'released, the robot comes to rest');
+      assert.equal(obs.last().held_link, null);
     }
     assert.deepEqual(errors, []);
     await page.close();
