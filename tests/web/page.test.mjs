@@ -31,7 +31,9 @@ before(async () => {
     executablePath: chromiumPath,
     headless: true,
     args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-      '--ignore-gpu-blocklist', '--window-size=1024,768'],
+      '--ignore-gpu-blocklist', '--window-size=1024,768',
+      // the workstation's self-signed certificate; the TLS test compares its fingerprint
+      '--ignore-certificate-errors'],
   });
 });
 
@@ -384,6 +386,18 @@ test('drag mode: the sphere carries the tool; the panel switches mode and stops'
       assert.ok(server.log.stops >= 1, 'STOP sends stop');
       assert.ok(server.log.hands.every((h) => !h.hold), 'no pinch on the panel or the sphere is a hand hold');
     }
+    assert.deepEqual(errors, []);
+    await page.close();
+  } finally { await server.stop(); }
+});
+
+test('over TLS the page shows the certificate fingerprint that serve prints', { ...T, skip: kind === 'mock' && 'needs the real server (HG_CLI): the mock speaks no TLS' }, async () => {
+  const server = await startServer({ tls: true });
+  try {
+    assert.ok(server.fingerprint, `serve printed no fingerprint: ${server.stderr}`);
+    const { page, errors } = await pairedPage(server);
+    const shown = await page.$eval('#fingerprint', (e) => (e.hidden ? '' : e.textContent));
+    assert.ok(shown.includes(server.fingerprint), `the page shows "${shown}", serve printed ${server.fingerprint}`);
     assert.deepEqual(errors, []);
     await page.close();
   } finally { await server.stop(); }

@@ -4,6 +4,7 @@
 import { spawn } from 'node:child_process';
 import { mkdtempSync, writeFileSync, rmSync } from 'node:fs';
 import { createServer } from 'node:net';
+import { get as httpsGet } from 'node:https';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { startMock } from './mock-server.mjs';
@@ -40,13 +41,19 @@ async function freePort() {
   });
 }
 
+// The workstation's certificate is self-signed: the tests compare its fingerprint instead.
+const getStatus = (url) => (url.startsWith('https:')
+  ? new Promise((resolve, reject) => {
+    httpsGet(url, { rejectUnauthorized: false }, (r) => { r.resume(); resolve(r.statusCode); }).on('error', reject);
+  })
+  : fetch(url).then((r) => r.status));
+
 async function waitHttp(url, child, deadlineMs = 20000) {
   const end = Date.now() + deadlineMs;
   for (;;) {
     if (child && child.exitCode !== null) throw new Error(`the server exited with ${child.exitCode}`);
     try {
-      const r = await fetch(url);
-      if (r.ok) return;
+      if ((await getStatus(url)) === 200) return;
     } catch { /* not up yet */ }
     if (Date.now() > end) throw new Error(`the server did not answer at ${url}`);
     await new Promise((r) => setTimeout(r, 100));
@@ -57,9 +64,10 @@ async function waitHttp(url, child, deadlineMs = 20000) {
  * Starts a server. `placed`: give it T_world_base (`--world-base`), else it starts unplaced.
  * Returns {kind, url, token, T_headset_base, log (mock only), stderr (real only), stop()}.
  */
-export async function startServer({ placed = true, truth = T_headset_base } = {}) {
+export async function startServer({ placed = true, truth = T_headset_base, tls = false } = {}) {
   const token = 'hg-test-' + Math.random().toString(36).slice(2);
   if (kind === 'mock') {
+    if (tls) throw new Error('the mock server speaks no TLS');
     const mock = await startMock({
       token, q0: HOME, worldBasePose: placed ? toPose(T_headset_base) : null, truthPose: toPose(truth),
     });
@@ -75,13 +83,14 @@ export async function startServer({ placed = true, truth = T_headset_base } = {}
   const args = ['serve', urdfPath, '--robot', 'sim', '--headset', `127.0.0.1:${port}`, '--token-file', tokenFile,
     '--web-root', distDir, '--joints', HOME.join(','), '--hand-timeout', String(HAND_TIMEOUT_S)];
   if (placed) args.push('--world-base', `${WORLD_BASE.x},${WORLD_BASE.y},${WORLD_BASE.z},${WORLD_BASE.yaw}`);
+  if (tls) args.push('--tls', 'on', '--tls-dir', join(dir, 'tls'));
   const child = spawn(cli, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   const killOnExit = () => child.kill('SIGKILL');
   process.once('exit', killOnExit);
   let stderr = '';
   child.stderr.on('data', (d) => { stderr += d; });
   child.stdout.on('data', () => {});
-  const url = `http://127.0.0.1:${port}/`;
+  const url = `${tls ? 'https' : 'http'}://127.0.0.1:${port}/`;
   try {
     await waitHttp(url, child);
   } catch (e) {
@@ -91,6 +100,8 @@ export async function startServer({ placed = true, truth = T_headset_base } = {}
   return {
     kind, token, T_headset_base, url, log: null,
     get stderr() { return stderr; },
+    /** The certificate fingerprint that `serve` printed (TLS only). */
+    get fingerprint() { return /SHA-256 ([0-9A-F:]{95})/.exec(stderr)?.[1] ?? null; },
     stop: () => new Promise((resolve) => {
       process.off('exit', killOnExit);
       if (child.exitCode !== null || child.signalCode !== null) { rmSync(dir, { recursive: true, force: true }); resolve(); return; }
@@ -102,7 +113,7 @@ export async function startServer({ placed = true, truth = T_headset_base } = {}
 
 /** A protocol-v1 observer: records every `state` with its arrival time (ms). */
 export async function observe(server) {
-  const ws = new WebSocket(server.url.replace(/^http/, 'ws'));
+  const ws = new WebSocket(server.url.replace(/^http/, 'ws'), { rejectUnauthorized: false });
   const states = [];
   let welcome = null;
   await new Promise((resolve, reject) => {
