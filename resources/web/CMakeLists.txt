@@ -16,9 +16,9 @@ if(HG_NODE AND EXISTS ${hg_web_dir}/node_modules/esbuild/package.json)
     COMMENT "Bundling the web headset client into ${HG_WEB_ROOT}"
     VERBATIM)
   add_custom_target(handguide_web ALL DEPENDS ${HG_WEB_ROOT}/index.html)
-  install(FILES ${HG_WEB_ROOT}/index.html ${HG_WEB_ROOT}/app.js ${HG_WEB_ROOT}/style.css
-                ${HG_WEB_ROOT}/app.js.LEGAL.txt
-          DESTINATION ${CMAKE_INSTALL_DATADIR}/handguide/web)
+  # the bundle, its licence notes, no source map
+  install(DIRECTORY ${HG_WEB_ROOT}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handguide/web
+          PATTERN "*.map" EXCLUDE)
 else()
   message(STATUS "web client: not bundled (needs node and `npm ci` in ${hg_web_dir}; "
                  "packaging/install-deps does both)")
