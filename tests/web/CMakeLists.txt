@@ -7,6 +7,11 @@ if(HG_NODE)
 else()
   set(hg_web_run sh -c "echo 'SKIP: no node on this machine (packaging/install-deps installs it)'; exit 77" --)
 endif()
+# The page's pure parts (pinch hysteresis, HGM1, token fragment, poses): node only.
+if(HG_NODE)
+  add_test(NAME web_unit COMMAND ${HG_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/run.mjs --unit)
+  set_tests_properties(web_unit PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 60)
+endif()
 # Against the mock protocol-v1 server in this folder (pairing, refusals, upload, registration).
 add_test(NAME web_mock COMMAND ${hg_web_run} --server mock)
 set_tests_properties(web_mock PROPERTIES LABELS web SKIP_RETURN_CODE 77 RUN_SERIAL TRUE

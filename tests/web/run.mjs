@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // ctest's entry for the web tests: exits 77 (ctest SKIP_RETURN_CODE) with the reason when this
 // machine cannot run them, else runs page.test.mjs under node's test runner.
-//   node run.mjs [--server mock|real] [--test-name-pattern=RE]   (real: HG_CLI names handguide-cli)
+//   node run.mjs --unit | [--server mock|real] [--test-name-pattern=RE]   (real: HG_CLI names handguide-cli)
 import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
@@ -9,6 +9,14 @@ import { chromiumPath, distDir, here, webDir } from './paths.mjs';
 
 const SKIP = 77;
 const skip = (why) => { console.log(`SKIP: ${why}`); process.exit(SKIP); };
+
+if (process.argv.includes('--unit')) {
+  if (!existsSync(join(webDir, 'node_modules', 'three', 'package.json'))) {
+    skip('three is not installed in resources/web/node_modules (packaging/install-deps runs npm ci there)');
+  }
+  const r = spawnSync(process.execPath, ['--test-reporter=spec', join(here, 'unit.test.mjs')], { stdio: 'inherit' });
+  process.exit(r.status ?? 1);
+}
 
 const i = process.argv.indexOf('--server');
 const server = i > 0 ? process.argv[i + 1] : 'mock';
