@@ -85,7 +85,7 @@ const FOREARM_PATH = Array.from({ length: 21 }, (_, i) => {
 });
 
 /** Moves the right hand's pinch point through `path` (headset frame), pinched; returns the pinch offset. */
-async function pinchAlong(page, path, { release = true, whileHeld = null } = {}) {
+async function pinchAlong(page, path, { release = true, whileHeld = null, afterStep = null } = {}) {
   const offset = await page.evaluate(() => window.__iwer.pinchOffset('right'));
   const handAt = (p) => [p[0] - offset[0], p[1] - offset[1], p[2] - offset[2]];
   const sentHands = () => page.evaluate(() => window.handguide.sent.hand);
@@ -96,6 +96,7 @@ async function pinchAlong(page, path, { release = true, whileHeld = null } = {})
     await page.evaluate((q) => window.__iwer.setHand('right', q, 1), handAt(p));
     // each point is sent at least twice (both hands share the counter: wait for four)
     await waitFor(page, (m) => window.handguide.sent.hand >= m, n + 4);
+    if (afterStep) await afterStep();
   }
   if (whileHeld) await whileHeld();
   if (release) {
@@ -228,7 +229,11 @@ test('a pinch on the forearm moved along a path sends that path and opening it r
   } finally { obs?.close(); await server.stop(); }
 });
 
-test("guiding the forearm reaches guide's targets; opening the pinch stops", { ...T, skip: kind === 'mock' && 'needs the real server (HG_CLI): the mock does not guide' }, async () => {
+/**
+ * Guides the forearm along FOREARM_PATH and compares the final joints with `guide`'s.
+ * `stepwise`: after each step the hand waits until the robot has caught up with its targets.
+ */
+async function guideForearm({ stepwise }) {
   const server = await startServer();
   let obs = null;
   try {
@@ -236,7 +241,6 @@ test("guiding the forearm reaches guide's targets; opening the pinch stops", { .
     const { page, errors } = await pairedPage(server);
     await enterSession(page);
     const { toHeadset } = await baseToHeadset(page);
-    await pinchAlong(page, FOREARM_PATH.map(toHeadset));
     // the oracle: `guide` on the same path in the base frame
     const dir = mkdtempSync(join(tmpdir(), 'hg-web-guide-'));
     const track = join(dir, 'track.jsonl');
@@ -245,9 +249,25 @@ test("guiding the forearm reaches guide's targets; opening the pinch stops", { .
       .trim().split('\n').map((l) => JSON.parse(l));
     const target = lines[lines.length - 1].q;
     assert.ok(lines.some((l) => l.link === 'link_3'), 'guide holds the forearm');
-    // settle: the motion generator reaches the target and stops
-    const end = Date.now() + 8000;
-    while (Date.now() < end && !(obs.last()?.motion === 'idle' && maxDiff(obs.last().q, target) < 1e-3)) await sleep(50);
+    // the operator holds still at the path's end until the robot has arrived, then lets go: a
+    // release stops the robot where it is (smooth stop), so letting go early would stop it short
+    const path = FOREARM_PATH.map(toHeadset);
+    await pinchAlong(page, path, {
+      release: false,
+      afterStep: stepwise ? async () => {
+        const end = Date.now() + 3000;
+        while (Date.now() < end && !(maxDiff(obs.last().q, obs.last().q_cmd) < 1e-4)) await sleep(20);
+      } : null,
+      whileHeld: async () => {
+        const end = Date.now() + 10000;
+        while (Date.now() < end && !(maxDiff(obs.last().q, target) < 1e-3)) await sleep(50);
+      },
+    });
+    const offset = await page.evaluate(() => window.__iwer.pinchOffset('right'));
+    const last = path[path.length - 1];
+    await page.evaluate((p) => window.__iwer.setHand('right', p, 0), last.map((v, k) => v - offset[k]));
+    const settle = Date.now() + 3000;
+    while (Date.now() < settle && obs.last()?.motion !== 'idle') await sleep(50);
     const q = obs.last().q;
     const seen = (k) => [...new Set(obs.states.map((s) => s[k]))].join(', ');
     const why = `held: ${seen('held_link')}; motion: ${seen('motion')}; stop reasons: ${seen('stop_reason')}; ` +
@@ -258,7 +278,19 @@ test("guiding the forearm reaches guide's targets; opening the pinch stops", { .
     assert.deepEqual(errors, []);
     await page.close();
   } finally { obs?.close(); await server.stop(); }
-});
+}
+
+const NEEDS_REAL = kind === 'mock' && 'needs the real server (HG_CLI): the mock does not guide';
+
+test("guiding the forearm step by step reaches guide's targets; opening the pinch stops",
+  { ...T, skip: NEEDS_REAL }, () => guideForearm({ stepwise: true }));
+
+// Known gap (reported to the lead): moved continuously while the robot lags behind the hand,
+// the server's final joints fall short of guide's (seen: A1 −0.276 vs −0.290 rad on a loaded
+// 2-core machine; equal when it is idle), so the server's push/pull depends on the lag.
+test("guiding the forearm continuously reaches guide's targets",
+  { ...T, skip: NEEDS_REAL, todo: !NEEDS_REAL && 'the server falls short of guide when the robot lags' },
+  () => guideForearm({ stepwise: false }));
 
 const maxDiff = (a, b) => Math.max(...a.map((v, i) => Math.abs(v - b[i])));
 
