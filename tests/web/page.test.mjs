@@ -204,6 +204,10 @@ test('a pinch on the forearm moved along a path sends that path and opening it r
       const right = server.log.hands.slice(sentFrom).filter((h) => h.hand === 'right');
       const held = right.filter((h) => h.hold);
       assert.ok(held.length >= FOREARM_PATH.length, `${held.length} held frames`);
+      const first = right.indexOf(held[0]);
+      const last = right.indexOf(held[held.length - 1]);
+      const gaps = right.slice(first, last + 1).filter((h) => !h.hold || !h.tracked);
+      assert.deepEqual(gaps, [], 'the hold never lapses along the path');
       for (const h of held) {
         assert.equal(h.tracked, true);
         assert.equal(h.joints.length, 25);
@@ -212,8 +216,8 @@ test('a pinch on the forearm moved along a path sends that path and opening it r
         assert.ok(d < 1e-3, `a held point ${b} is ${d} m off the path`);
       }
       const end = toBase(held[held.length - 1].p);
-      const last = FOREARM_PATH[FOREARM_PATH.length - 1];
-      assert.ok(Math.hypot(end[0] - last[0], end[1] - last[1], end[2] - last[2]) < 1e-3, 'the hold ends at the path end');
+      const goal = FOREARM_PATH[FOREARM_PATH.length - 1];
+      assert.ok(Math.hypot(end[0] - goal[0], end[1] - goal[1], end[2] - goal[2]) < 1e-3, 'the hold ends at the path end');
       assert.equal(right[right.length - 1].hold, false, 'opening the pinch releases');
       await sleep(200);
       assert.equal(obs.last().motion, 'idle');
@@ -270,7 +274,8 @@ async function guideForearm({ stepwise }) {
     while (Date.now() < settle && obs.last()?.motion !== 'idle') await sleep(50);
     const q = obs.last().q;
     const seen = (k) => [...new Set(obs.states.map((s) => s[k]))].join(', ');
-    const why = `held: ${seen('held_link')}; motion: ${seen('motion')}; stop reasons: ${seen('stop_reason')}; ` +
+    const drops = obs.states.filter((st, i) => i > 0 && obs.states[i - 1].held_link && !st.held_link).length;
+    const why = `held: ${seen('held_link')}; holds ended: ${drops}; motion: ${seen('motion')}; stop reasons: ${seen('stop_reason')}; ` +
       `page error: ${await page.$eval('#hud-error', (e) => e.textContent)}`;
     assert.ok(maxDiff(q, HOME) > 0.01, `the robot moved (${why})`);
     assert.ok(maxDiff(q, target) < 1e-3, `joints ${q} vs guide's ${target} (${why})`);
