@@ -291,8 +291,9 @@ test("guiding the forearm step by step reaches guide's targets; opening the pinc
   { ...T, skip: NEEDS_REAL }, () => guideForearm({ stepwise: true }));
 
 // Known gap (reported to the lead): moved continuously while the robot lags behind the hand,
-// the server's final joints fall short of guide's (seen: A1 −0.276 vs −0.290 rad on a loaded
-// 2-core machine; equal when it is idle), so the server's push/pull depends on the lag.
+// the server's final joints sometimes fall short of guide's (A1 −0.276 vs −0.290 rad in 3 of 5
+// runs on a loaded 2-core machine), with one mid-path `held_link: null` although the page held
+// throughout; equal in the other runs and always when the robot catches up at each step.
 test("guiding the forearm continuously reaches guide's targets",
   { ...T, skip: NEEDS_REAL, todo: !NEEDS_REAL && 'the server falls short of guide when the robot lags' },
   () => guideForearm({ stepwise: false }));
