@@ -10,6 +10,7 @@
 #include "app/cli/robot_loading.hpp"
 #include "core/link/rsi_controller_sim.hpp"
 #include "core/link/rsi_link.hpp"
+#include "core/trajectory/trajectory_io.hpp"
 
 namespace hg::cli {
 namespace {
@@ -46,8 +47,8 @@ nlohmann::json axesJson(const rsi::Axes& axes, double scale = 1.0) {
 int rsiSim(const std::vector<std::string>& argv) {
   auto options = robotOptions();
   options.insert({"connect", "cycle-ms", "timeout", "duration", "drop", "delay-ms", "delay-every",
-                  "duplicate", "garbage", "start-joints", "seed", "sen-type",
-                  "max-correction-deg"});
+                  "duplicate", "garbage", "start-joints", "seed", "sen-type", "max-correction-deg",
+                  "trace"});
   const Arguments args(argv, options, {});
   const HostPort target = hostPort(args.require("connect"), "connect");
   if (target.port == 0) throw UsageError("--connect needs a port other than 0");
@@ -75,9 +76,25 @@ int rsiSim(const std::vector<std::string>& argv) {
     throw UsageError(problem);
 
   const LoadedRobot robot = loadRobot(args, /*load_meshes=*/false);
+  const auto trace_file = args.value("trace");
+  if (trace_file) {  // every cycle's setpoints; 10 min when the run has no fixed duration
+    const double traced_s = settings.duration_s > 0.0 ? settings.duration_s : 600.0;
+    settings.trace_capacity = static_cast<std::size_t>(traced_s / settings.cycle_s) + 2;
+  }
   const RsiControllerSimResult result = runRsiControllerSim(settings, &robot.kinematics);
   if (!result.error.empty()) throw std::runtime_error(result.error);
+  if (trace_file) {
+    std::vector<Waypoint> samples;
+    samples.reserve(result.trace_deg.size());
+    for (std::size_t k = 0; k < result.trace_deg.size(); ++k) {
+      Eigen::VectorXd q(rsi::kAxisCount);
+      for (int i = 0; i < rsi::kAxisCount; ++i) q[i] = result.trace_deg[k][i] / kDegPerRad;
+      samples.push_back({static_cast<double>(k) * settings.cycle_s, q, {}});
+    }
+    writeFileAtomically(*trace_file, samplesToCsv(robot.kinematics.joint_names, samples));
+  }
   printJson({{"cycles", result.cycles},
+             {"traced_cycles", result.trace_deg.size()},
              {"answers", result.answers},
              {"late_answers", result.late_answers},
              {"bad_answers", result.bad_answers},
@@ -197,6 +214,7 @@ std::vector<Command> linkCommands() {
        "  --cycle-ms 4|12       controller cycle (default 4)\n"
        "  --timeout N           late answers tolerated (default 100)\n"
        "  --duration S          seconds to run (default 10; 0: until RSI stops)\n"
+       "  --trace FILE          write every cycle's setpoints (ASPos) as CSV t,<joints> (rad)\n"
        "  --start-joints q1,..,q6  start axes in rad (default home 0,-90,90,0,90,0 deg)\n"
        "  --max-correction-deg D   AXISCORR bound relative to the start (default 90)\n"
        "  --sen-type T          expected answer Type (default ImFree)\n"

@@ -1,5 +1,6 @@
-// handguide-cli trajectory replay: play a trajectory on the simulated robot or over RSI, through
-// the link's motion generator, after a slow approach to the first waypoint.
+// handguide-cli trajectory replay: play a trajectory on the simulated robot or over RSI, streamed
+// setpoint by setpoint with the link's generator as the safety filter, after a slow approach to
+// the first waypoint.
 #include <chrono>
 #include <iostream>
 #include <thread>
@@ -9,6 +10,7 @@
 #include "app/cli/link_options.hpp"
 #include "app/cli/robot_loading.hpp"
 #include "core/trajectory/replay.hpp"
+#include "core/trajectory/retime.hpp"
 #include "core/trajectory/trajectory_io.hpp"
 
 namespace hg::cli {
@@ -50,6 +52,9 @@ int replay(const std::vector<std::string>& argv) {
     throw UsageError(problem);
   MotionSettings motion;
   motion.tcp_speed_cap_mps = args.number("tcp-cap").value_or(0.25);
+  // Override changes and pauses brake along the path within the limits the retime left free.
+  settings.path_rates = pathStreamRates(MotionLimits::fromModel(kinematics, motion),
+                                        RetimeSettings{}.transition_margin);
   const std::string robot_spec = args.value("robot").value_or("sim");
   JointVector sim_start;
   if (robot_spec == "sim" && !trajectory.waypoints.empty())
@@ -122,10 +127,12 @@ const CommandRegistrar registrar(
       "usage: handguide-cli trajectory replay FILE [--robot sim|rsi:HOST:PORT] [--speed PERCENT]\n"
       "                                    [--yes] [--model M] [options]\n\n"
       "Moves slowly (a PTP, --approach-speed percent of the limits, default 20) to the first\n"
-      "waypoint, asks before it goes on (--yes answers for you), then plays FILE through the\n"
-      "link's motion generator at --speed percent (default 100) within every joint limit and\n"
-      "the TCP cap (--tcp-cap m/s, default 0.25). Prints a JSON summary; exit 5 when not\n"
-      "confirmed.\n\nOptions:\n" +
+      "waypoint, asks before it goes on (--yes answers for you), then streams FILE's path\n"
+      "itself, one setpoint per cycle, at --speed percent (default 100) of its time law. The\n"
+      "link's generator checks every setpoint against the joint limits and the TCP cap\n"
+      "(--tcp-cap m/s, default 0.25); if one breaks them (a file not retimed for these limits)\n"
+      "the robot brakes and the replay stops with the reason. Prints a JSON summary; exit 5\n"
+      "when not confirmed.\n\nOptions:\n" +
           robotOptionsHelp(),
       replay, 50}});
 

@@ -66,6 +66,49 @@ MotionLimits timingLimits(const Arguments& args, const KinematicModel& model) {
   return MotionLimits::fromModel(model, settings);
 }
 
+/// --tcp-cap M_S (default 0.25, the links' hand-guiding default; 0 switches it off).
+double tcpCapOption(const Arguments& args) {
+  const double cap = args.number("tcp-cap").value_or(0.25);
+  if (!(cap >= 0.0) || !std::isfinite(cap)) throw UsageError("--tcp-cap must be ≥ 0 m/s");
+  return cap;
+}
+
+/// The TCP speed profile: per segment the largest |J_v(q)·q̇| along the time law (32 samples
+/// per segment), and whether the cap binds (some segment within 3 % of it).
+nlohmann::json tcpSpeedJson(const Trajectory& trajectory, const KinematicModel& model,
+                            double cap_mps) {
+  nlohmann::json profile = nlohmann::json::array();
+  double peak = 0.0;
+  int peak_segment = -1, at_cap = 0;
+  if (trajectory.size() >= 2) {
+    const TrajectoryInterpolant interpolant(trajectory);
+    KinematicData data(model);
+    for (std::size_t k = 0; k + 1 < trajectory.size(); ++k) {
+      const double t0 = trajectory.waypoints[k].t_s, t1 = trajectory.waypoints[k + 1].t_s;
+      double segment_peak = 0.0;
+      for (int i = 0; i <= 32; ++i) {
+        const TrajectorySample sample = interpolant.at(t0 + (t1 - t0) * i / 32.0);
+        forwardKinematics(model, data, sample.q);
+        computeJacobian(model, data);
+        segment_peak = std::max(segment_peak, (data.jacobian.topRows<3>() * sample.v).norm());
+      }
+      profile.push_back(segment_peak);
+      if (segment_peak > peak) {
+        peak = segment_peak;
+        peak_segment = static_cast<int>(k);
+      }
+      if (cap_mps > 0.0 && segment_peak >= 0.97 * cap_mps) ++at_cap;
+    }
+  }
+  return {{"cap_mps", cap_mps > 0.0 ? nlohmann::json(cap_mps) : nlohmann::json(nullptr)},
+          {"peak_mps", peak},
+          {"peak_segment", peak_segment},
+          {"cap_binds", at_cap > 0},
+          {"exceeds_cap", cap_mps > 0.0 && peak > cap_mps},
+          {"segments_at_cap", at_cap},
+          {"segment_peaks_mps", profile}};
+}
+
 std::string timingHelp() {
   return "  --velocity-fraction F share of the URDF joint speeds (default 0.5, the online\n"
          "                       generator's; accelerations 4/s and jerks 20/s of them)\n";
@@ -98,7 +141,8 @@ nlohmann::json issuesJson(const CheckResult& checks, const KinematicModel& model
 // ---------------------------------------------------------------------------------------------
 
 int info(const std::vector<std::string>& argv) {
-  const Arguments args(argv, trajectoryOptions({"singular-threshold", "velocity-fraction"}), {});
+  const Arguments args(
+      argv, trajectoryOptions({"singular-threshold", "velocity-fraction", "tcp-cap"}), {});
   const std::string file = fileArgument(args);
   const LoadedRobot robot = trajectoryRobot(args);
   const auto& kin = robot.kinematics;
@@ -160,6 +204,7 @@ int info(const std::vector<std::string>& argv) {
                         {"has_measured", has_measured},
                         {"tcp_path_length_m", tcp_length},
                         {"joint_ranges", ranges},
+                        {"tcp_speed", tcpSpeedJson(trajectory, kin, tcpCapOption(args))},
                         {"checks", issuesJson(checks, kin)}};
   if (!journal.is_null()) out["journal"] = journal;
   printJson(out);
@@ -167,7 +212,8 @@ int info(const std::vector<std::string>& argv) {
 }
 
 int retime(const std::vector<std::string>& argv) {
-  const Arguments args(argv, trajectoryOptions({"out", "speed", "velocity-fraction"}), {"stop"});
+  const Arguments args(argv, trajectoryOptions({"out", "speed", "velocity-fraction", "tcp-cap"}),
+                       {"stop", "pchip"});
   const std::string file = fileArgument(args);
   const std::string out_file = args.require("out");
   const LoadedRobot robot = trajectoryRobot(args);
@@ -175,8 +221,12 @@ int retime(const std::vector<std::string>& argv) {
   requireMatchingJoints(trajectory, robot.kinematics, file);
   RetimeSettings settings;
   settings.speed_percent = args.number("speed").value_or(100.0);
-  settings.interpolation =
-      args.flag("stop") ? Interpolation::StopAtWaypoints : Interpolation::Pchip;
+  if (args.flag("stop") && args.flag("pchip")) throw UsageError("--stop or --pchip, not both");
+  settings.interpolation = args.flag("stop")    ? Interpolation::StopAtWaypoints
+                           : args.flag("pchip") ? Interpolation::Pchip
+                                                : Interpolation::Quintic;
+  settings.tcp_speed_cap_mps = tcpCapOption(args);
+  settings.tcp_model = &robot.kinematics;
   const MotionLimits limits = timingLimits(args, robot.kinematics);
   if (const std::string problem = validateRetime(trajectory, limits, settings); !problem.empty())
     throw UsageError(problem);
@@ -184,7 +234,7 @@ int retime(const std::vector<std::string>& argv) {
   if (result.status != RetimeStatus::Ok) throw LoadError(file, 0, "retime", result.message);
   saveTrajectory(applyTimes(trajectory, result.times, settings.interpolation), out_file);
   nlohmann::json limiting = {
-      {"velocity", 0}, {"acceleration", 0}, {"jerk", 0}, {"min_duration", 0}};
+      {"velocity", 0}, {"acceleration", 0}, {"jerk", 0}, {"min_duration", 0}, {"tcp_speed", 0}};
   double highest = 0.0;
   for (const SegmentLimit& limit : result.limits) {
     limiting[limitKindName(limit.kind)] = limiting[limitKindName(limit.kind)].get<int>() + 1;
@@ -198,6 +248,9 @@ int retime(const std::vector<std::string>& argv) {
              {"interpolation", interpolationName(settings.interpolation)},
              {"iterations", result.iterations},
              {"max_limit_ratio", highest},
+             {"tcp_speed_cap_mps", settings.interpolation == Interpolation::Quintic
+                                       ? nlohmann::json(settings.tcp_speed_cap_mps)
+                                       : nlohmann::json(nullptr)},
              {"segments_limited_by", limiting}});
   return 0;
 }
@@ -372,21 +425,28 @@ std::vector<Command> trajectoryCommands() {
   return {
       {"trajectory info", "summary and checks of a trajectory (limits, singularities, timing)",
        "usage: handguide-cli trajectory info FILE [--model M] [options]\n\n" + file_help +
-           "Prints {name, robot, joints, waypoints, duration_s, joint_ranges, checks:{issues by\n"
-           "waypoint}}.\n\nOptions:\n"
+           "Prints {name, robot, joints, waypoints, duration_s, joint_ranges, tcp_speed:{cap_mps,\n"
+           "peak_mps, cap_binds, segment_peaks_mps}, checks:{issues by waypoint}}.\n\nOptions:\n"
+           "  --tcp-cap M_S        the TCP speed cap the profile is compared with (default 0.25)\n"
            "  --singular-threshold S  smallest Jacobian singular value that is still fine\n"
            "                       (default 0.02)\n" +
            timingHelp() + modelHelp(),
        info, 70},
       {"trajectory retime", "new waypoint times within the joint limits, with a speed override",
-       "usage: handguide-cli trajectory retime FILE --out O [--speed PERCENT] [--stop]\n\n" +
+       "usage: handguide-cli trajectory retime FILE --out O [--speed PERCENT] [--tcp-cap M_S]\n"
+       "                                   [--stop | --pchip]\n\n" +
            file_help +
-           "Keeps the waypoints and assigns them the shortest times the joint velocity and\n"
-           "acceleration limits allow (pchip: passes the waypoints; --stop: stops at each with\n"
-           "a jerk-limited quintic), then stretches them by 100/PERCENT.\n\nOptions:\n"
+           "Keeps the waypoints and assigns them the shortest times the limits allow, then\n"
+           "stretches them by 100/PERCENT. Default: the quintic law, which passes the waypoints\n"
+           "within the joint velocity, acceleration and jerk limits and the TCP speed cap along\n"
+           "the path, so replay follows it exactly (20 % of acceleration and jerk stay free for\n"
+           "speed changes and pauses along the path).\n\nOptions:\n"
            "  --out O              output trajectory .json\n"
            "  --speed PERCENT      speed override in (0, 100] (default 100)\n"
-           "  --stop               stop at every waypoint (stop_at_waypoints interpolation)\n" +
+           "  --tcp-cap M_S        TCP speed cap along the path (default 0.25, as the links; 0: "
+           "off)\n"
+           "  --stop               stop at every waypoint (stop_at_waypoints interpolation)\n"
+           "  --pchip              the older pchip law (no jerk limit; cannot be replayed)\n" +
            timingHelp() + modelHelp(),
        retime, 71},
       {"trajectory simplify", "drop waypoints within a tolerance (Ramer-Douglas-Peucker)",

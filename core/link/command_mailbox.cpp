@@ -34,6 +34,7 @@ void CommandMailbox::postTcpSpeedCap(double cap_mps) {
 
 bool CommandMailbox::deliver(MotionController& controller, const JointVector& lower,
                              const JointVector& upper) {
+  m_delivered_stop = false;
   {
     const std::unique_lock lock(m_mutex, std::try_to_lock);
     if (!lock.owns_lock() || m_posted.events == m_delivered.events) return false;
@@ -46,6 +47,7 @@ bool CommandMailbox::deliver(MotionController& controller, const JointVector& lo
     controller.setTcpSpeedCap(now.tcp_speed_cap_mps);
   const bool new_target = now.target_event > m_delivered.target_event;
   const bool new_stop = now.stop_event > m_delivered.stop_event;
+  m_delivered_stop = new_stop;
   bool clamped = false;
   auto applyTarget = [&] {
     JointVector target = now.target;

@@ -29,6 +29,8 @@ class CommandMailbox {
   /// targets are first clamped into [lower, upper] (e.g. a correction window). Returns true
   /// when that clamp changed the target. Never waits.
   bool deliver(MotionController& controller, const JointVector& lower, const JointVector& upper);
+  /// True when the last deliver() passed on a stop request (cycle thread).
+  bool deliveredStop() const { return m_delivered_stop; }
   /// Forgets pending targets and stops (a restart holds at the new start pose); keeps the
   /// velocity scale and the TCP cap. Waits for the lock (rare: only at restarts).
   void discardPending();
@@ -44,9 +46,10 @@ class CommandMailbox {
   };
 
   std::mutex m_mutex;
-  Commands m_posted;     ///< guarded by m_mutex
-  Commands m_delivered;  ///< cycle thread only: what the controller has
-  Commands m_snapshot;   ///< cycle thread only: scratch copy
+  Commands m_posted;              ///< guarded by m_mutex
+  Commands m_delivered;           ///< cycle thread only: what the controller has
+  Commands m_snapshot;            ///< cycle thread only: scratch copy
+  bool m_delivered_stop = false;  ///< cycle thread only
 };
 
 }  // namespace hg

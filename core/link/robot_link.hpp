@@ -22,6 +22,8 @@
 
 namespace hg {
 
+class SetpointSource;
+
 enum class LinkState {
   Disconnected,  ///< not started
   Waiting,       ///< started, no state from the robot yet
@@ -75,6 +77,18 @@ class RobotLink {
   virtual void setVelocityScale(double scale) = 0;
   /// TCP speed cap in m/s (≤ 0: off); 0.25 m/s (ISO 10218 reduced speed) by default.
   virtual void setTcpSpeedCap(double cap_mps) = 0;
+
+  /// Setpoint-stream mode (setpoint_source.hpp): from the next cycle on, the link commands the
+  /// setpoints `source` supplies, exactly, with the generator as the safety filter only; targets
+  /// posted meanwhile are overridden, a requestStop() ends the stream. Returns false when the
+  /// link does not stream. The source must stay alive until detachSource() has returned.
+  virtual bool attachSource(SetpointSource& source) {
+    (void)source;
+    return false;
+  }
+  /// Back to targets; returns once the cycle no longer uses the source (the robot holds the
+  /// last setpoint; call requestStop() as well to brake a moving robot).
+  virtual void detachSource() {}
 
   /// The latest measured state; returns false before the first state.
   virtual bool latestState(RobotState& out) const = 0;

@@ -54,6 +54,7 @@ class Controller {
       m_start[i] = m_setpoint[i] = m_actual[i] =
           std::round(settings.start_axes_rad[i] * kDegPerRad * 1e6) * 1e-6;
     m_result.start_axes_deg = m_start;
+    m_result.trace_deg.reserve(settings.trace_capacity);
   }
 
   void run(const std::atomic<bool>* stop) {
@@ -228,6 +229,7 @@ class Controller {
     m_actual = m_setpoint;
     if (!m_answered) {
       ++m_result.late_answers;
+      record();
       return;
     }
     for (int i = 0; i < rsi::kAxisCount; ++i) {
@@ -237,6 +239,12 @@ class Controller {
       m_setpoint[i] = next;
     }
     m_correction = m_next_correction;
+    record();
+  }
+
+  void record() {
+    if (m_result.trace_deg.size() < m_settings.trace_capacity)
+      m_result.trace_deg.push_back(m_setpoint);
   }
 
   const RsiControllerSimSettings& m_settings;

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/rsi_protocol.hpp"
@@ -44,6 +45,9 @@ struct RsiControllerSimSettings {
   double delay_s = 0.0;              ///< every delay_every-th packet leaves this late
   std::uint64_t delay_every = 0;     ///< 0: no delays
   std::uint32_t seed = 1;
+  /// Setpoints (ASPos) to record, one per cycle from the first (reserved before the run, so
+  /// the cycle still allocates nothing); 0: none.
+  std::size_t trace_capacity = 0;
 };
 
 /// Empty when usable, otherwise the problem (naming the field and the value).
@@ -67,6 +71,7 @@ struct RsiControllerSimResult {
   double round_trip_p50_us = 0, round_trip_p99_us = 0, round_trip_p999_us = 0,
          round_trip_max_us = 0;  ///< send → timely answer received
   double elapsed_s = 0.0;
+  std::vector<rsi::Axes> trace_deg;  ///< the setpoints of the first trace_capacity cycles, deg
 };
 
 /// Runs the controller until duration_s, `stop`, or the RSI timeout. `model` (optional, 6

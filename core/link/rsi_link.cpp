@@ -16,6 +16,7 @@
 #include "core/link/command_mailbox.hpp"
 #include "core/link/latency_histogram.hpp"
 #include "core/link/rsi_session.hpp"
+#include "core/link/setpoint_source.hpp"
 #include "core/link/udp_socket.hpp"
 #include "core/motion/online_trajectory_generator.hpp"
 
@@ -68,7 +69,7 @@ struct RsiLink::Impl {
   Impl(const KinematicModel& model, const RsiLinkSettings& link_settings)
       : settings(link_settings),
         mailbox(link_settings.motion.tcp_speed_cap_mps),
-        session(model, link_settings, &mailbox) {}
+        session(model, link_settings, &mailbox, &source) {}
 
   void publishState(LinkState state, const char* text) {
     message.store(text, std::memory_order_relaxed);
@@ -150,6 +151,7 @@ struct RsiLink::Impl {
 
   const RsiLinkSettings settings;
   CommandMailbox mailbox;
+  SourceSlot source;   // before the session, which points at it
   RsiSession session;  // answer thread only (while running)
   UdpSocket socket;
   std::string waiting_message, fault_message;  // written by connect() before the thread runs
@@ -213,6 +215,7 @@ bool RsiLink::connect(std::string& error) {
 
 void RsiLink::disconnect() {
   Impl& impl = *m_impl;
+  impl.source.detach();
   impl.running.store(false, std::memory_order_release);
   if (impl.thread.joinable()) impl.thread.join();
   impl.socket.close();
@@ -229,6 +232,14 @@ bool RsiLink::setTarget(const JointVector& target) {
   m_impl->mailbox.postTarget(target);
   return true;
 }
+
+bool RsiLink::attachSource(SetpointSource& source) {
+  if (m_impl->link_state.load() != LinkState::Connected) return false;
+  m_impl->source.attach(source);
+  return true;
+}
+
+void RsiLink::detachSource() { m_impl->source.detach(); }
 
 void RsiLink::requestStop() { m_impl->mailbox.postStop(); }
 

@@ -5,6 +5,7 @@
 
 #include "core/common/error.hpp"
 #include "core/link/command_mailbox.hpp"
+#include "core/link/setpoint_source.hpp"
 
 namespace hg {
 namespace {
@@ -30,12 +31,13 @@ const RsiLinkSettings& checked(const RsiLinkSettings& settings, const KinematicM
 }  // namespace
 
 RsiSession::RsiSession(const KinematicModel& model, const RsiLinkSettings& settings,
-                       CommandMailbox* mailbox)
+                       CommandMailbox* mailbox, SourceSlot* source)
     : m_model(model),
       m_settings(checked(settings, model)),
       m_limits(MotionLimits::fromModel(model, settings.motion)),
       m_controller(model, m_limits, settings.motion),
-      m_mailbox(mailbox) {
+      m_mailbox(mailbox),
+      m_source(source) {
   for (int i = 0; i < rsi::kAxisCount; ++i)
     m_step_deg[i] = m_limits.max_velocity[i] * kDegPerRad * settings.motion.cycle_s * (1.0 + 1e-9) +
                     kStepSlack_deg;
@@ -173,7 +175,12 @@ RsiCycle RsiSession::handle(std::string_view datagram, double stamp_s, std::span
 
   if (m_mailbox != nullptr)
     cycle.clamped_target = m_mailbox->deliver(m_controller, m_window_lower, m_window_upper);
-  cycle.motion = m_controller.step();
+  const bool stop = m_mailbox != nullptr && m_mailbox->deliveredStop();
+  if (m_source != nullptr && m_source->cycle(m_controller, m_settings.motion.cycle_s, stop,
+                                             m_window_lower, m_window_upper))
+    cycle.motion = m_controller.status();
+  else
+    cycle.motion = m_controller.step();
 
   // AK = commanded − start pose, within the step the limits allow and the correction window.
   const rsi::Axes commanded = toAxes(m_controller.position());

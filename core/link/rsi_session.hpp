@@ -27,6 +27,7 @@
 namespace hg {
 
 class CommandMailbox;
+class SourceSlot;
 
 /// What one handled packet did.
 struct RsiCycle {
@@ -48,8 +49,10 @@ class RsiSession {
  public:
   /// Throws LoadError when the settings do not fit the model. `mailbox` (may be null) supplies
   /// targets and stops each cycle. Model and mailbox must outlive the session.
+  /// `source` (may be null) is the setpoint-stream slot: while a source is attached, each
+  /// cycle commands its setpoint (refused outside the correction window) instead of a step.
   RsiSession(const KinematicModel& model, const RsiLinkSettings& settings,
-             CommandMailbox* mailbox = nullptr);
+             CommandMailbox* mailbox = nullptr, SourceSlot* source = nullptr);
 
   /// Handles one datagram received at `stamp_s` (any monotonic clock, s); writes the answer
   /// into `answer` (kMaxAnswerBytes suffice).
@@ -80,6 +83,7 @@ class RsiSession {
   MotionLimits m_limits;
   MotionController m_controller;
   CommandMailbox* m_mailbox;
+  SourceSlot* m_source;
   rsi::Axes m_step_deg{};  ///< largest AK change per cycle the velocity limits allow, deg
 
   bool m_started = false;

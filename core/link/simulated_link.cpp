@@ -13,6 +13,7 @@
 #include "core/link/command_mailbox.hpp"
 #include "core/link/latency_histogram.hpp"
 #include "core/link/second_order_response.hpp"
+#include "core/link/setpoint_source.hpp"
 #include "core/motion/online_trajectory_generator.hpp"
 
 namespace hg {
@@ -55,7 +56,10 @@ struct SimulatedLink::Impl {
   /// One cycle: commands in, one generator step, the joints' response, the state out.
   MotionStatus cycle(bool may_wait) {
     mailbox.deliver(controller, limits.lower, limits.upper);
-    last_status = controller.step();
+    if (source.cycle(controller, settings.motion.cycle_s, mailbox.deliveredStop(), {}, {}))
+      last_status = controller.status();
+    else
+      last_status = controller.step();
     peaks.record(controller);
     response.step(controller.position());
     response.clamp(limits.lower, limits.upper);
@@ -106,6 +110,7 @@ struct SimulatedLink::Impl {
   MotionController controller;   // cycle thread (or the stepping thread) only
   SecondOrderResponse response;  // cycle thread only
   CommandMailbox mailbox;
+  SourceSlot source;
   JointVector position;  // cycle thread; control thread while no cycle runs
   const Clock::duration period;
   std::uint64_t steps = 0;
@@ -161,6 +166,7 @@ bool SimulatedLink::connect(std::string& /*error*/) {
 
 void SimulatedLink::disconnect() {
   Impl& impl = *m_impl;
+  impl.source.detach();
   impl.running.store(false, std::memory_order_release);
   if (impl.thread.joinable()) impl.thread.join();
   impl.link_state = LinkState::Disconnected;
@@ -175,6 +181,14 @@ bool SimulatedLink::setTarget(const JointVector& target) {
   m_impl->mailbox.postTarget(target);
   return true;
 }
+
+bool SimulatedLink::attachSource(SetpointSource& source) {
+  if (m_impl->link_state.load() != LinkState::Connected) return false;
+  m_impl->source.attach(source);
+  return true;
+}
+
+void SimulatedLink::detachSource() { m_impl->source.detach(); }
 
 void SimulatedLink::requestStop() { m_impl->mailbox.postStop(); }
 

@@ -39,6 +39,8 @@ class SimulatedLink final : public RobotLink {
   void requestStop() override;
   void setVelocityScale(double scale) override;
   void setTcpSpeedCap(double cap_mps) override;
+  bool attachSource(SetpointSource& source) override;
+  void detachSource() override;
   bool latestState(RobotState& out) const override;
   LinkStatus status() const override;
   LinkStatistics statistics() const override;

@@ -147,6 +147,29 @@ void MotionController::setTcpSpeedCap(double cap_mps) {
 
 MotionStatus MotionController::step() { return m_impl->step(); }
 
+FollowVerdict MotionController::follow(const Setpoint& setpoint) {
+  Impl& impl = *m_impl;
+  FollowVerdict verdict = impl.otg.checkFollow(setpoint);
+  if (verdict.result == FollowResult::Followed && impl.capOn()) {
+    forwardKinematics(impl.model, impl.data, setpoint.position);
+    computeJacobian(impl.model, impl.data);
+    const double speed = (impl.data.jacobian.topRows<3>() * setpoint.velocity).norm();
+    if (speed > impl.cap_mps * (1.0 + 1e-9)) verdict = {FollowResult::TcpTooFast, -1};
+  }
+  if (verdict.result != FollowResult::Followed) {
+    impl.updateKinematics();  // back to the current setpoint
+    impl.otg.requestStop();
+    impl.step();
+    return verdict;
+  }
+  impl.otg.adopt(setpoint);
+  impl.cap_limited = false;
+  impl.updateKinematics();
+  return verdict;
+}
+
+MotionStatus MotionController::status() const { return m_impl->otg.status(); }
+
 const JointVector& MotionController::position() const { return m_impl->otg.position(); }
 const JointVector& MotionController::velocity() const { return m_impl->otg.velocity(); }
 const JointVector& MotionController::acceleration() const { return m_impl->otg.acceleration(); }

@@ -23,6 +23,7 @@
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/motion/joint_vector.hpp"
 #include "core/motion/motion_types.hpp"
+#include "core/motion/setpoint.hpp"
 
 namespace hg {
 
@@ -50,6 +51,13 @@ class MotionController {
 
   /// Advances one cycle. Afterwards position()/velocity()/acceleration() hold the new setpoint.
   MotionStatus step();
+  /// Advances one cycle in setpoint-stream mode: the generator is only the safety filter.
+  /// `setpoint` becomes the new setpoint exactly when it keeps every limit the generator
+  /// enforces (OnlineTrajectoryGenerator::checkFollow()) and the TCP cap (|J_v·q̇| ≤ cap);
+  /// otherwise it is refused, and this cycle starts the shortest jerk-limited stop instead.
+  FollowVerdict follow(const Setpoint& setpoint);
+  /// The status after the last step() or follow().
+  MotionStatus status() const;
 
   const JointVector& position() const;
   const JointVector& velocity() const;

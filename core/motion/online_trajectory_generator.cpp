@@ -165,6 +165,51 @@ MotionStatus OnlineTrajectoryGenerator::step() {
   return m_status;
 }
 
+FollowVerdict OnlineTrajectoryGenerator::checkFollow(const Setpoint& setpoint) const {
+  constexpr double kSlack = 1e-9;      // relative, of each bound
+  constexpr double kAbsolute = 1e-12;  // rad (and per second): rounding of the path's samples
+  const JointVector& p = setpoint.position;
+  const JointVector& v = setpoint.velocity;
+  const JointVector& a = setpoint.acceleration;
+  if (p.size() != m_dof || v.size() != m_dof || a.size() != m_dof || !p.allFinite() ||
+      !v.allFinite() || !a.allFinite())
+    return {FollowResult::WrongSize, -1};
+  const double T = m_cycle_s;
+  const auto within = [](double value, double bound) {
+    return std::abs(value) <= bound * (1.0 + kSlack) + kAbsolute;
+  };
+  for (int i = 0; i < m_dof; ++i) {
+    if (p[i] < m_limits.lower[i] - kLimitSlack || p[i] > m_limits.upper[i] + kLimitSlack)
+      return {FollowResult::OutsideLimits, i};
+    if (!within(v[i], m_scale * m_limits.max_velocity[i])) return {FollowResult::TooFast, i};
+    if (!within(a[i], m_limits.max_acceleration[i])) return {FollowResult::TooMuchAcceleration, i};
+    const double j = m_limits.max_jerk[i];
+    const double p0 = m_position[i], v0 = m_velocity[i], a0 = m_acceleration[i];
+    if (!within(a[i] - a0, j * T) || !within(v[i] - v0 - a0 * T, j * T * T / 2.0) ||
+        !within(p[i] - p0 - v0 * T - a0 * T * T / 2.0, j * T * T * T / 6.0))
+      return {FollowResult::Discontinuous, i};
+    if (!stopsWithinLimits(i, {p[i], v[i], a[i]})) return {FollowResult::NoStopInLimits, i};
+  }
+  return {};
+}
+
+void OnlineTrajectoryGenerator::adopt(const Setpoint& setpoint) {
+  m_position = setpoint.position.cwiseMax(m_limits.lower).cwiseMin(m_limits.upper);
+  m_velocity = setpoint.velocity;
+  m_acceleration = setpoint.acceleration;
+  m_target = m_position;
+  for (int i = 0; i < m_dof; ++i) {
+    m_plan[i] = JerkProfile(state(i));
+    m_plan_start_s[i] = 0.0;
+    m_complete[i] = true;
+  }
+  m_cycles = 0;
+  m_stop_requested = false;
+  const bool at_rest = m_velocity.isZero(0.0) && m_acceleration.isZero(0.0);
+  m_needs_replan = !at_rest;  // should no setpoint follow: brake and settle on this one
+  m_status = at_rest ? MotionStatus::Reached : MotionStatus::Moving;
+}
+
 double OnlineTrajectoryGenerator::remainingPeakSpeed(int joint) const {
   return m_plan[joint].peakSpeed(planTime() - m_plan_start_s[joint]);
 }

@@ -20,6 +20,7 @@
 #include "core/motion/jerk_profile.hpp"
 #include "core/motion/joint_vector.hpp"
 #include "core/motion/motion_types.hpp"
+#include "core/motion/setpoint.hpp"
 
 namespace hg {
 
@@ -58,6 +59,16 @@ class OnlineTrajectoryGenerator {
   void advance();
   /// replan(scaledVelocityLimits()) when needed, then advance(); returns the new status.
   MotionStatus step();
+
+  /// Safety filter of setpoint streams: whether `setpoint` may be the next cycle's state. It
+  /// must lie within the position limits with its shortest stop, keep |v| ≤ the scaled
+  /// max_velocity and |a| ≤ max_acceleration, and be reachable from the current state with
+  /// |jerk| ≤ max_jerk over one cycle: |a − a0| ≤ j·T, |v − v0 − a0·T| ≤ j·T²/2 and
+  /// |p − p0 − v0·T − a0·T²/2| ≤ j·T³/6 (Taylor's remainder), each with a 1e-9 relative slack.
+  FollowVerdict checkFollow(const Setpoint& setpoint) const;
+  /// Makes `setpoint` the current state exactly, with the target on its position (a later
+  /// step() without a new target brakes and settles there). Call after checkFollow() passed.
+  void adopt(const Setpoint& setpoint);
 
   MotionStatus status() const { return m_status; }
   const JointVector& position() const { return m_position; }

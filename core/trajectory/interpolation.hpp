@@ -15,6 +15,7 @@ struct TrajectorySample {
   Eigen::VectorXd q;  ///< rad
   Eigen::VectorXd v;  ///< rad/s
   Eigen::VectorXd a;  ///< rad/s² (one-sided at waypoints, where PCHIP's acceleration may step)
+  Eigen::VectorXd j;  ///< rad/s³ (one-sided at waypoints)
 };
 
 /// Peak magnitudes of one joint over one segment (exact, not sampled).
@@ -31,6 +32,31 @@ Eigen::MatrixXd pchipVelocities(const Eigen::MatrixXd& positions,
 
 /// Peaks of the cubic Hermite segment from q0 to q1 in duration_s with end velocities v0, v1.
 SegmentPeaks hermitePeaks(double q0, double q1, double v0, double v1, double duration_s);
+
+/// Knot velocities of the Quintic law (FORMAT.md §2): PCHIP's, each limited to twice the smaller
+/// neighbouring secant, which keeps every quintic segment monotone per joint.
+Eigen::MatrixXd quinticVelocities(const Eigen::MatrixXd& positions,
+                                  const std::vector<double>& durations);
+
+/// A quintic Hermite segment with zero end accelerations on s ∈ [0, 1]:
+/// q(s) = q0 + c1·s + c3·s³ + c4·s⁴ + c5·s⁵, from q0 to q1 with end slopes dq/ds = V0, V1.
+struct QuinticSegment {
+  double q0, c1, c3, c4, c5;
+  /// q, dq/ds, d²q/ds², d³q/ds³ at s.
+  double position(double s) const { return q0 + s * (c1 + s * s * (c3 + s * (c4 + s * c5))); }
+  double slope(double s) const { return c1 + s * s * (3.0 * c3 + s * (4.0 * c4 + 5.0 * s * c5)); }
+  double curvature(double s) const { return s * (6.0 * c3 + s * (12.0 * c4 + 20.0 * s * c5)); }
+  double third(double s) const { return 6.0 * c3 + s * (24.0 * c4 + 60.0 * s * c5); }
+};
+inline QuinticSegment quinticSegment(double q0, double q1, double V0, double V1) {
+  const double d = q1 - q0;
+  return {q0, V0, 10.0 * d - 6.0 * V0 - 4.0 * V1, -15.0 * d + 8.0 * V0 + 7.0 * V1,
+          6.0 * d - 3.0 * V0 - 3.0 * V1};
+}
+
+/// Exact peaks of the Quintic-law segment from q0 to q1 in duration_s with end velocities v0, v1
+/// (zero end accelerations): the extremes of the derivative polynomials, found in closed form.
+SegmentPeaks quinticHermitePeaks(double q0, double q1, double v0, double v1, double duration_s);
 
 /// Peaks of the quintic rest-to-rest segment (StopAtWaypoints) of displacement `distance`.
 SegmentPeaks quinticPeaks(double distance, double duration_s);

@@ -39,8 +39,9 @@ std::string validateReplaySettings(const ReplaySettings& settings) {
     text << "speed_override = " << settings.speed_override << " must be in (0, 1]";
   else if (!(settings.reached_tolerance_rad > 0.0))
     text << "reached_tolerance_rad = " << settings.reached_tolerance_rad << " must be positive";
-  else if (!(settings.max_path_deviation_rad > 0.0))
-    text << "max_path_deviation_rad = " << settings.max_path_deviation_rad << " must be positive";
+  else if (!(settings.path_rates.acceleration > 0.0) || !(settings.path_rates.jerk > 0.0))
+    text << "path_rates = {" << settings.path_rates.acceleration << ", " << settings.path_rates.jerk
+         << "} must be positive";
   return text.str();
 }
 
@@ -50,8 +51,13 @@ TrajectoryReplay::TrajectoryReplay(RobotLink& link, const Trajectory& trajectory
       m_trajectory(checked(trajectory)),
       m_interpolant(m_trajectory),
       m_settings(checked(settings)),
-      m_clock_s(m_interpolant.startTime()),
-      m_progress_s(m_clock_s) {}
+      m_clock_s(m_interpolant.startTime()) {
+  m_stream_problem = validateTimedPath(m_trajectory);
+  if (m_stream_problem.empty())
+    m_stream = std::make_unique<PathStream>(m_trajectory, m_settings.path_rates);
+}
+
+TrajectoryReplay::~TrajectoryReplay() { detachStream(); }
 
 bool TrajectoryReplay::send(const Eigen::VectorXd& q) {
   if (m_link.setTarget(JointVector(q))) return true;
@@ -62,39 +68,6 @@ bool TrajectoryReplay::send(const Eigen::VectorXd& q) {
   return false;
 }
 
-double TrajectoryReplay::chordDeviation(double a_s, double b_s) const {
-  constexpr int kSamples = 16;
-  if (!(b_s > a_s)) return 0.0;
-  const Eigen::VectorXd a = m_interpolant.positionAt(a_s), b = m_interpolant.positionAt(b_s);
-  const Eigen::VectorXd ab = b - a;
-  const double length2 = ab.squaredNorm();
-  double worst = 0.0;
-  for (int i = 1; i < kSamples; ++i) {
-    const Eigen::VectorXd p = m_interpolant.positionAt(a_s + (b_s - a_s) * i / kSamples);
-    const double u = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
-    worst = std::max(worst, (p - a - u * ab).cwiseAbs().maxCoeff());
-  }
-  return worst;
-}
-
-void TrajectoryReplay::trackProgress() {
-  constexpr int kSamples = 24;
-  RobotState state;
-  if (!m_link.latestState(state) || state.commanded.size() != m_trajectory.dof()) return;
-  const Eigen::VectorXd setpoint(state.commanded);
-  double best_s = m_progress_s;
-  double best = (m_interpolant.positionAt(m_progress_s) - setpoint).cwiseAbs().maxCoeff();
-  for (int i = 1; i <= kSamples; ++i) {
-    const double s = m_progress_s + (m_clock_s - m_progress_s) * i / kSamples;
-    const double d = (m_interpolant.positionAt(s) - setpoint).cwiseAbs().maxCoeff();
-    if (d < best) {
-      best = d;
-      best_s = s;
-    }
-  }
-  m_progress_s = best_s;
-}
-
 bool TrajectoryReplay::reached(const Eigen::VectorXd& q) const {
   RobotState state;
   if (!m_link.latestState(state) || m_link.status().moving) return false;
@@ -103,11 +76,51 @@ bool TrajectoryReplay::reached(const Eigen::VectorXd& q) const {
 }
 
 void TrajectoryReplay::fault(const std::string& message) {
+  detachStream();
   m_state = ReplayState::Fault;
   m_message = message;
 }
 
+bool TrajectoryReplay::attachStream() {
+  if (!m_stream) {
+    fault("the trajectory cannot be streamed: " + m_stream_problem);
+    return false;
+  }
+  detachStream();
+  m_stream->restart(m_clock_s);
+  m_stream->setRate(m_settings.speed_override);
+  m_link.setVelocityScale(m_settings.play_velocity_scale);
+  if (!m_link.attachSource(*m_stream)) {
+    fault("the robot link cannot stream setpoints");
+    return false;
+  }
+  m_attached = true;
+  return true;
+}
+
+void TrajectoryReplay::detachStream() {
+  if (!m_attached) return;
+  m_link.detachSource();
+  m_attached = false;
+}
+
+bool TrajectoryReplay::checkRefusal() {
+  FollowVerdict verdict;
+  if (!m_stream || !m_stream->refusal(verdict)) return false;
+  std::ostringstream text;
+  text << "the safety filter refused the path at t = " << m_stream->pathTime() << " s ("
+       << followResultName(verdict.result);
+  if (verdict.joint >= 0 && verdict.joint < m_trajectory.dof())
+    text << ", " << m_trajectory.metadata.joint_names[static_cast<std::size_t>(verdict.joint)];
+  text << "); the robot braked to a stop. Retime the trajectory for this robot's limits and TCP "
+          "cap";
+  m_link.requestStop();
+  fault(text.str());
+  return true;
+}
+
 bool TrajectoryReplay::start(double now_s) {
+  (void)now_s;
   if (m_state != ReplayState::Idle && m_state != ReplayState::Finished &&
       m_state != ReplayState::Fault)
     return false;
@@ -116,10 +129,8 @@ bool TrajectoryReplay::start(double now_s) {
     fault("the robot link is not connected");
     return false;
   }
-  m_clock_s = m_progress_s = m_interpolant.startTime();
+  m_clock_s = m_interpolant.startTime();
   m_hold = m_trajectory.waypoints.front().q;
-  m_last_now_s = now_s;
-  m_have_now = true;
   m_link.setVelocityScale(m_settings.approach_velocity_scale);
   if (!send(m_hold)) return false;
   m_state = ReplayState::MovingToStart;
@@ -132,28 +143,32 @@ bool TrajectoryReplay::confirmStart(bool paused) {
     m_state = ReplayState::Paused;
     return true;
   }
-  m_link.setVelocityScale(m_settings.play_velocity_scale);
+  if (!attachStream()) return false;
   m_state = ReplayState::Playing;
   return true;
 }
 
 bool TrajectoryReplay::pause() {
   if (m_state != ReplayState::Playing) return false;
-  m_hold = m_interpolant.positionAt(m_clock_s);
-  if (!send(m_hold)) return false;
+  m_stream->setRate(0.0);
   m_state = ReplayState::Paused;
   return true;
 }
 
 bool TrajectoryReplay::resume() {
   if (m_state != ReplayState::Paused) return false;
-  m_link.setVelocityScale(m_settings.play_velocity_scale);
+  if (m_attached) {
+    m_stream->setRate(m_settings.speed_override);
+  } else if (!attachStream()) {
+    return false;
+  }
   m_state = ReplayState::Playing;
   return true;
 }
 
 bool TrajectoryReplay::step(int direction) {
-  if ((m_state != ReplayState::Paused && m_state != ReplayState::Stepping) || direction == 0)
+  if ((m_state != ReplayState::Paused && m_state != ReplayState::Stepping) || direction == 0 ||
+      m_attached)
     return false;
   const auto& waypoints = m_trajectory.waypoints;
   int target = -1;
@@ -165,7 +180,7 @@ bool TrajectoryReplay::step(int direction) {
       if (waypoints[k].t_s < m_clock_s) target = static_cast<int>(k);
   }
   if (target < 0) return false;
-  m_clock_s = m_progress_s = waypoints[static_cast<std::size_t>(target)].t_s;
+  m_clock_s = waypoints[static_cast<std::size_t>(target)].t_s;
   m_hold = waypoints[static_cast<std::size_t>(target)].q;
   m_link.setVelocityScale(m_settings.approach_velocity_scale);
   if (!send(m_hold)) return false;
@@ -174,9 +189,10 @@ bool TrajectoryReplay::step(int direction) {
 }
 
 bool TrajectoryReplay::scrub(double t_s) {
-  if ((m_state != ReplayState::Paused && m_state != ReplayState::Stepping) || !std::isfinite(t_s))
+  if ((m_state != ReplayState::Paused && m_state != ReplayState::Stepping) || !std::isfinite(t_s) ||
+      m_attached)
     return false;
-  m_clock_s = m_progress_s = std::clamp(t_s, m_interpolant.startTime(), m_interpolant.endTime());
+  m_clock_s = std::clamp(t_s, m_interpolant.startTime(), m_interpolant.endTime());
   m_hold = m_interpolant.positionAt(m_clock_s);
   m_link.setVelocityScale(m_settings.approach_velocity_scale);
   if (!send(m_hold)) return false;
@@ -187,19 +203,19 @@ bool TrajectoryReplay::scrub(double t_s) {
 bool TrajectoryReplay::setSpeedOverride(double fraction) {
   if (!inUnitInterval(fraction)) return false;
   m_settings.speed_override = fraction;
+  if (m_attached && m_state == ReplayState::Playing) m_stream->setRate(fraction);
   return true;
 }
 
 void TrajectoryReplay::stop() {
+  detachStream();
   if (m_state != ReplayState::Idle) m_link.requestStop();
   m_link.setVelocityScale(m_settings.play_velocity_scale);
   m_state = ReplayState::Idle;
 }
 
 ReplayState TrajectoryReplay::update(double now_s) {
-  const double dt = m_have_now ? std::max(0.0, now_s - m_last_now_s) : 0.0;
-  m_last_now_s = now_s;
-  m_have_now = true;
+  (void)now_s;
   const bool active = m_state != ReplayState::Idle && m_state != ReplayState::Finished &&
                       m_state != ReplayState::Fault;
   if (active) {
@@ -209,32 +225,28 @@ ReplayState TrajectoryReplay::update(double now_s) {
       return m_state;
     }
   }
+  if (m_attached) {
+    m_clock_s = m_stream->pathTime();
+    if (checkRefusal()) return m_state;
+  }
   switch (m_state) {
     case ReplayState::MovingToStart:
       if (reached(m_hold)) m_state = ReplayState::AwaitingConfirmation;
       break;
-    case ReplayState::Playing: {
-      trackProgress();
-      // Advance the clock as far as the chord from the robot's progress point to the new target
-      // stays within the deviation bound (bisection when the full step would not).
-      const double wanted =
-          std::min(m_clock_s + dt * m_settings.speed_override, m_interpolant.endTime());
-      if (chordDeviation(m_progress_s, wanted) <= m_settings.max_path_deviation_rad) {
-        m_clock_s = wanted;
-      } else {
-        double good = m_clock_s, bad = wanted;
-        for (int i = 0; i < 10; ++i) {
-          const double middle = 0.5 * (good + bad);
-          (chordDeviation(m_progress_s, middle) <= m_settings.max_path_deviation_rad ? good : bad) =
-              middle;
-        }
-        m_clock_s = good;
+    case ReplayState::Playing:
+      if (m_stream->ended()) {
+        detachStream();
+        m_clock_s = m_interpolant.endTime();
       }
-      const Eigen::VectorXd q = m_interpolant.positionAt(m_clock_s);
-      if (!send(q)) break;
-      if (m_clock_s >= m_interpolant.endTime() && reached(q)) m_state = ReplayState::Finished;
+      if (!m_attached && reached(m_trajectory.waypoints.back().q)) m_state = ReplayState::Finished;
       break;
-    }
+    case ReplayState::Paused:
+      // Braked along the path: hand the robot back to the generator for steps and scrubbing.
+      if (m_attached && m_stream->resting()) {
+        detachStream();
+        m_hold = m_interpolant.positionAt(m_clock_s);
+      }
+      break;
     case ReplayState::Stepping:
       if (reached(m_hold)) m_state = ReplayState::Paused;
       break;

@@ -1,26 +1,32 @@
 #pragma once
-/// Replays a trajectory on a robot (simulated or real) through its RobotLink, so every setpoint
-/// passes the link's online generator and keeps its limits. Controls: play, pause, resume,
-/// single step (waypoint by waypoint, both ways), scrub and speed override.
+/// Replays a trajectory on a robot (simulated or real) through its RobotLink: the robot follows
+/// the time-parameterised path itself, one exact setpoint per cycle (the link's setpoint-stream
+/// mode, path_stream.hpp), with the link's online generator as the safety filter. Controls:
+/// play, pause, resume, single step (waypoint by waypoint, both ways), scrub and speed override.
 ///
 /// Sequence: start() moves the robot to the first waypoint with a slow joint move (the link's
 /// velocity scale lowered to approach_velocity_scale), as KRL runs a PTP before a path; once it
 /// is there the replay waits in AwaitingConfirmation until the UI calls confirmStart(). Playing
-/// then advances the trajectory clock by the elapsed time × the speed override and hands the
-/// link the interpolated joints every update(). The clock waits for a robot that falls behind
-/// wherever running ahead would make it cut a corner (ReplaySettings::max_path_deviation_rad),
-/// so the robot stays on the path even when its link is slower than planned. Pause freezes the
-/// clock (the generator stops the robot on the paused point); single steps and scrubbing move
-/// between points off the path, so they use the approach scale too.
+/// attaches a PathStream to the link: every cycle the link commands q(σ(t)), the path sampled at
+/// its own time σ, whose rate is the speed override. The speed override and pause scale time
+/// along the path (path-consistent: the same path at another speed; a pause brakes along it
+/// within the limits). The generator never reshapes the path: when it refuses a setpoint (a
+/// trajectory not retimed for these limits, another model, the TCP cap) the robot brakes to
+/// its shortest stop and the replay goes to Fault saying which check failed. Only the Quintic
+/// and StopAtWaypoints laws can be followed exactly; a Pchip trajectory faults at
+/// confirmStart() (retime it first). Single steps and scrubbing move between points of the
+/// path through the generator (targets) at the approach scale; resume streams on from there.
 ///
 /// Threading: no threads of its own. The owner ticks update(now) (e.g. from a GUI timer or the
 /// CLI loop; the link's cycle runs elsewhere or is stepped) and calls the controls, all from one
 /// thread. The link must outlive the replay; the trajectory is copied.
 
+#include <memory>
 #include <string>
 
 #include "core/link/robot_link.hpp"
 #include "core/trajectory/interpolation.hpp"
+#include "core/trajectory/path_stream.hpp"
 #include "core/trajectory/trajectory.hpp"
 
 namespace hg {
@@ -41,11 +47,9 @@ struct ReplaySettings {
   double play_velocity_scale = 1.0;      ///< link velocity scale while playing, (0, 1]
   double speed_override = 1.0;           ///< trajectory clock rate, (0, 1]
   double reached_tolerance_rad = 1e-3;   ///< measured joints this close (∞-norm) count as there
-  /// Path following: the target runs ahead of the robot's own progress along the path only as
-  /// far as the path between them stays this close to the straight joint-space line the
-  /// generator takes towards it, so a robot slower than planned (TCP speed cap, lower limits)
-  /// still follows the path instead of cutting corners (∞-norm), rad.
-  double max_path_deviation_rad = 0.005;
+  /// Bounds of the rate of path time for override changes and pauses: pathStreamRates() of the
+  /// link's limits with the retime's transition margin.
+  PathRateLimits path_rates;
 };
 
 /// Empty when usable; otherwise the field and value.
@@ -57,6 +61,10 @@ class TrajectoryReplay {
   /// structural problems).
   TrajectoryReplay(RobotLink& link, const Trajectory& trajectory,
                    const ReplaySettings& settings = {});
+  /// Detaches its stream from the link (the robot holds the last setpoint).
+  ~TrajectoryReplay();
+  TrajectoryReplay(const TrajectoryReplay&) = delete;
+  TrajectoryReplay& operator=(const TrajectoryReplay&) = delete;
 
   /// Starts the approach to the first waypoint. False (state Fault) when the link is not
   /// connected or refuses the target (e.g. outside its limits).
@@ -64,7 +72,8 @@ class TrajectoryReplay {
   /// From AwaitingConfirmation: play (or, with paused = true, wait Paused at the first waypoint
   /// for single steps). False in any other state.
   bool confirmStart(bool paused = false);
-  /// Playing → Paused. False in any other state.
+  /// Playing → Paused: brakes along the path (the state is Paused at once; single steps and
+  /// scrubbing wait until the robot has stopped). False in any other state.
   bool pause();
   /// Paused → Playing from the paused point. False in any other state.
   bool resume();
@@ -73,20 +82,23 @@ class TrajectoryReplay {
   bool step(int direction);
   /// Paused/Stepping → Stepping to the trajectory point at time t_s (clamped).
   bool scrub(double t_s);
-  /// Changes the clock rate, (0, 1]; false (unchanged) outside.
+  /// Changes the rate of path time, (0, 1] (ramped along the path); false (unchanged) outside.
   bool setSpeedOverride(double fraction);
-  /// Stops the robot (shortest jerk-limited stop) and returns to Idle.
+  /// Ends the stream and stops the robot (the generator's shortest jerk-limited stop, which may
+  /// leave the path; pause() brakes along it) and returns to Idle.
   void stop();
 
   /// Advances the replay to the owner's time now_s (seconds, any monotonic clock) and sends the
   /// link its next target. Returns the new state.
   ReplayState update(double now_s);
+  /// True while the path stream is attached to the link.
+  bool streaming() const { return m_attached; }
 
   ReplayState state() const { return m_state; }
   /// Trajectory clock, s (from the first waypoint's time): the point the link is sent to.
   double trajectoryTime() const { return m_clock_s; }
-  /// Where the robot is along the path, s of trajectory time (≤ trajectoryTime()).
-  double progressTime() const { return m_progress_s; }
+  /// Where the robot is along the path, s of trajectory time (the setpoint's path time).
+  double progressTime() const { return m_clock_s; }
   /// The last waypoint whose time the clock has passed.
   int currentWaypoint() const;
   double speedOverride() const { return m_settings.speed_override; }
@@ -96,12 +108,13 @@ class TrajectoryReplay {
 
  private:
   bool send(const Eigen::VectorXd& q);
-  /// Largest distance (∞-norm) of the path between times a and b from the chord between them.
-  double chordDeviation(double a_s, double b_s) const;
-  /// Moves m_progress_s to the path point nearest the link's setpoint (between it and the clock).
-  void trackProgress();
   bool reached(const Eigen::VectorXd& q) const;
   void fault(const std::string& message);
+  /// Streams the path from m_clock_s at the speed override (false and Fault when it cannot).
+  bool attachStream();
+  void detachStream();
+  /// Fault when the link refused a setpoint; true then.
+  bool checkRefusal();
 
   RobotLink& m_link;
   Trajectory m_trajectory;
@@ -109,9 +122,9 @@ class TrajectoryReplay {
   ReplaySettings m_settings;
   ReplayState m_state = ReplayState::Idle;
   double m_clock_s = 0.0;
-  double m_progress_s = 0.0;  ///< the robot's own progress along the path (≤ m_clock_s)
-  double m_last_now_s = 0.0;
-  bool m_have_now = false;
+  std::unique_ptr<PathStream> m_stream;  ///< null when the time law cannot be streamed
+  std::string m_stream_problem;          ///< why not
+  bool m_attached = false;
   Eigen::VectorXd m_hold;  ///< the target while MovingToStart, Stepping and Paused
   std::string m_message;
 };

@@ -6,6 +6,7 @@
 
 #include "core/common/error.hpp"
 #include "core/trajectory/interpolation.hpp"
+#include "core/trajectory/retime_quintic.hpp"
 
 namespace hg {
 namespace {
@@ -39,12 +40,14 @@ SegmentLimit limitOf(const Eigen::MatrixXd& q, const Eigen::MatrixXd& velocities
     const SegmentPeaks peaks =
         law == Interpolation::Pchip
             ? hermitePeaks(q(j, k), q(j, k + 1), velocities(j, k), velocities(j, k + 1), h)
+        : law == Interpolation::Quintic
+            ? quinticHermitePeaks(q(j, k), q(j, k + 1), velocities(j, k), velocities(j, k + 1), h)
             : quinticPeaks(q(j, k + 1) - q(j, k), h);
     const int joint = static_cast<int>(j);
     consider(joint, LimitKind::Velocity, peaks.velocity / limits.max_velocity[j]);
     consider(joint, LimitKind::Acceleration,
              std::sqrt(peaks.acceleration / limits.max_acceleration[j]));
-    if (law == Interpolation::StopAtWaypoints)
+    if (law != Interpolation::Pchip)
       consider(joint, LimitKind::Jerk, std::cbrt(peaks.jerk / limits.max_jerk[j]));
   }
   return best;
@@ -52,8 +55,9 @@ SegmentLimit limitOf(const Eigen::MatrixXd& q, const Eigen::MatrixXd& velocities
 
 std::vector<SegmentLimit> limitsOf(const Eigen::MatrixXd& q, const std::vector<double>& durations,
                                    Interpolation law, const MotionLimits& limits) {
-  const Eigen::MatrixXd velocities = law == Interpolation::Pchip
-                                         ? pchipVelocities(q, durations)
+  const Eigen::MatrixXd velocities = law == Interpolation::Pchip ? pchipVelocities(q, durations)
+                                     : law == Interpolation::Quintic
+                                         ? quinticVelocities(q, durations)
                                          : Eigen::MatrixXd::Zero(q.rows(), q.cols());
   std::vector<SegmentLimit> result;
   result.reserve(durations.size());
@@ -279,6 +283,12 @@ std::string validateRetime(const Trajectory& trajectory, const MotionLimits& lim
   if (!positiveFinite(settings.min_segment_s))
     return "min_segment_s = " + std::to_string(settings.min_segment_s) + " must be positive";
   if (settings.max_iterations < 1) return "max_iterations must be at least 1";
+  if (!(settings.transition_margin >= 0.0 && settings.transition_margin < 1.0))
+    return "transition_margin = " + std::to_string(settings.transition_margin) +
+           " must be in [0, 1)";
+  if (!(settings.tcp_margin >= 0.0 && settings.tcp_margin < 1.0))
+    return "tcp_margin = " + std::to_string(settings.tcp_margin) + " must be in [0, 1)";
+  if (std::isnan(settings.tcp_speed_cap_mps)) return "tcp_speed_cap_mps must be a number";
   return {};
 }
 
@@ -299,6 +309,14 @@ RetimeResult retimeTrajectory(const Trajectory& trajectory, const MotionLimits& 
     h[k] = moving[k] ? quinticDuration(q, index, limits) * (1.0 + kMargin) : settings.min_segment_s;
   }
 
+  if (law == Interpolation::Quintic && segments > 0) {
+    h = toppDurations(q, moving, limits, h);
+    if (!quinticDurations(q, moving, limits, settings, h, result.iterations, progress)) {
+      result.status = RetimeStatus::Cancelled;
+      result.message = "cancelled";
+      return result;
+    }
+  }
   if (law == Interpolation::Pchip && segments > 0) {
     h = toppDurations(q, moving, limits, h);
     double total = normalise(q, moving, limits, h);
@@ -348,7 +366,8 @@ RetimeResult retimeTrajectory(const Trajectory& trajectory, const MotionLimits& 
   }
   // Report the ratios of the durations as the times will round them.
   for (std::size_t k = 0; k < segments; ++k) h[k] = result.times[k + 1] - result.times[k];
-  result.limits = limitsOf(q, h, law, limits);
+  result.limits = law == Interpolation::Quintic ? quinticLimits(q, h, limits, settings)
+                                                : limitsOf(q, h, law, limits);
   for (std::size_t k = 0; k < segments; ++k)
     if (!moving[k]) result.limits[k] = {-1, LimitKind::MinDuration, 0.0};
   result.duration_s = result.times.back() - result.times.front();
@@ -389,6 +408,8 @@ const char* limitKindName(LimitKind kind) {
       return "jerk";
     case LimitKind::MinDuration:
       return "min_duration";
+    case LimitKind::TcpSpeed:
+      return "tcp_speed";
   }
   return "min_duration";
 }

@@ -22,6 +22,17 @@
 ///   a limit (ratio ≥ 0.98 for ≥ 95 % of them in the tests, a local optimality condition); on
 ///   dense recordings a few percent stay below. Not a global optimum. Jerk is not limited: the
 ///   acceleration may step at interior waypoints (the online generator smooths that on replay).
+/// - Quintic (the default): the motion passes the waypoints without stopping and its position,
+///   velocity and acceleration are continuous (FORMAT.md §2), so a robot can follow it exactly
+///   (replay streams it, path_stream.hpp). Each segment's exact peaks (quinticHermitePeaks())
+///   give the ratio r = max_j max(v̂/v_j, √(â/((1−η)·a_j)), ∛(ĵ/((1−η)·j_j))), and with a model
+///   the TCP speed from FK along the path, r_tcp = max |J_v(q)·q̇| / ((1 − tcp_margin)·cap)
+///   (sampled, 32 points per segment), the Cartesian speed constraint TOPP-RA takes (Pham & Pham
+///   2018, §5). Every ratio scales as 1/k under a uniform scale k. The same three stages as for
+///   Pchip (without the global step) end with every ratio ≤ 1. The margin η (default 0.2) is
+///   the share of acceleration and jerk kept free for time scaling: a speed override change or a
+///   pause brakes along the path within the full limits (path_stream.hpp derives the bounds).
+///   Knot velocities are limited to two secants, so each joint stays between its waypoints.
 /// - Speed override p %: the 100 % durations are multiplied by 100/p, so speeds scale by p/100
 ///   and accelerations by (p/100)².
 
@@ -34,19 +45,26 @@
 
 namespace hg {
 
+class KinematicModel;
+
 struct RetimeSettings {
-  double speed_percent = 100.0;                        ///< (0, 100]; 50 takes twice as long as 100
-  Interpolation interpolation = Interpolation::Pchip;  ///< time law of the result
-  double min_segment_s = 1e-3;  ///< floor for segments in which no joint moves, s
-  int max_iterations = 200;     ///< Pchip refinement passes
+  double speed_percent = 100.0;  ///< (0, 100]; 50 takes twice as long as 100
+  Interpolation interpolation = Interpolation::Quintic;  ///< time law of the result
+  /// Quintic: the TCP speed cap along the path, m/s (≤ 0 or no tcp_model: none).
+  double tcp_speed_cap_mps = 0.0;
+  const KinematicModel* tcp_model = nullptr;  ///< FK for the TCP cap (its tip is the TCP)
+  double transition_margin = 0.2;  ///< Quintic: η, the share of a and j left for time scaling
+  double tcp_margin = 0.02;        ///< Quintic: share of the cap left for sampling between points
+  double min_segment_s = 1e-3;     ///< floor for segments in which no joint moves, s
+  int max_iterations = 200;        ///< Pchip refinement passes
 };
 
 /// What sets a segment's duration.
-enum class LimitKind { Velocity, Acceleration, Jerk, MinDuration };
+enum class LimitKind { Velocity, Acceleration, Jerk, MinDuration, TcpSpeed };
 
 /// The binding limit of one segment.
 struct SegmentLimit {
-  int joint = -1;  ///< -1 for MinDuration
+  int joint = -1;  ///< -1 for MinDuration and TcpSpeed
   LimitKind kind = LimitKind::MinDuration;
   double ratio = 0.0;  ///< peak / limit in time units (v̂/v, √(â/a), ∛(ĵ/j)); ≤ 1 is within
 };
@@ -81,10 +99,11 @@ Trajectory applyTimes(const Trajectory& trajectory, const std::vector<double>& t
                       Interpolation interpolation);
 
 /// Each segment's binding limit with the trajectory's own times: ratio > 1 means the segment is
-/// too fast for `limits` by that factor (jerk counts for StopAtWaypoints only).
+/// too fast for `limits` by that factor (jerk counts for StopAtWaypoints and Quintic; the TCP
+/// cap is not checked here).
 std::vector<SegmentLimit> segmentLimits(const Trajectory& trajectory, const MotionLimits& limits);
 
-/// "velocity", "acceleration", "jerk" or "min_duration".
+/// "velocity", "acceleration", "jerk", "min_duration" or "tcp_speed".
 const char* limitKindName(LimitKind kind);
 
 }  // namespace hg

@@ -96,7 +96,15 @@ std::string utcTimestamp() {
 }
 
 const char* interpolationName(Interpolation interpolation) {
-  return interpolation == Interpolation::Pchip ? "pchip" : "stop_at_waypoints";
+  switch (interpolation) {
+    case Interpolation::Pchip:
+      return "pchip";
+    case Interpolation::StopAtWaypoints:
+      return "stop_at_waypoints";
+    case Interpolation::Quintic:
+      return "quintic";
+  }
+  return "pchip";
 }
 
 }  // namespace hg

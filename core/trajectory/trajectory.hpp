@@ -17,7 +17,12 @@ enum class Interpolation {
   Pchip,
   /// Straight joint-space segments with a quintic rest-to-rest (minimum-jerk) time law: stops at
   /// every waypoint; position, velocity, acceleration and jerk are continuous.
-  StopAtWaypoints
+  StopAtWaypoints,
+  /// Piecewise quintic Hermite through the waypoints, at rest at both ends: passes every
+  /// waypoint without stopping, never overshoots it per joint, and position, velocity and
+  /// acceleration are continuous (bounded jerk), so a robot can follow it exactly and any time
+  /// scaling of it keeps the same path. What `trajectory retime` writes by default.
+  Quintic
 };
 
 /// One timed point.
@@ -70,7 +75,7 @@ std::string describe(const TrajectoryProblem& problem);
 /// The current time as ISO 8601 UTC with second resolution.
 std::string utcTimestamp();
 
-/// "pchip" or "stop_at_waypoints" (the names FORMAT.md uses).
+/// "pchip", "stop_at_waypoints" or "quintic" (the names FORMAT.md uses).
 const char* interpolationName(Interpolation interpolation);
 
 }  // namespace hg

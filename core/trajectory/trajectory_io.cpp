@@ -192,7 +192,8 @@ struct Reader {
     const std::string name = string(*it, element);
     if (name == "pchip") return Interpolation::Pchip;
     if (name == "stop_at_waypoints") return Interpolation::StopAtWaypoints;
-    fail(element, "'" + name + "' is not one of \"pchip\", \"stop_at_waypoints\"");
+    if (name == "quintic") return Interpolation::Quintic;
+    fail(element, "'" + name + "' is not one of \"pchip\", \"stop_at_waypoints\", \"quintic\"");
   }
 
   Waypoint waypoint(const json& value, const std::string& element) const {

@@ -57,13 +57,25 @@ struct Rig {
   double now = 100.0;
 };
 
-/// The fixture retimed to the simulated link's own limits at `percent`.
-Trajectory replayable(double percent) {
+/// The fixture retimed (quintic law) to the simulated link's own limits and TCP cap at
+/// `percent`.
+Trajectory replayable(double percent, double tcp_cap_mps = 0.0) {
   RetimeSettings settings;
   settings.speed_percent = percent;
+  settings.tcp_speed_cap_mps = tcp_cap_mps;
+  settings.tcp_model = &kr5();
   const MotionLimits limits = MotionLimits::fromModel(kr5(), Rig::linkSettings().motion);
   const Trajectory t = test::pickAndPlace();
-  return applyTimes(t, retimeTrajectory(t, limits, settings).times, Interpolation::Pchip);
+  return applyTimes(t, retimeTrajectory(t, limits, settings).times, Interpolation::Quintic);
+}
+
+/// Replay settings whose path-time rate bounds fit the link's limits.
+ReplaySettings replaySettings(double speed_override = 1.0) {
+  ReplaySettings settings;
+  settings.speed_override = speed_override;
+  settings.path_rates = pathStreamRates(MotionLimits::fromModel(kr5(), Rig::linkSettings().motion),
+                                        RetimeSettings{}.transition_margin);
+  return settings;
 }
 
 double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -75,8 +87,8 @@ class ReplayPath : public ::testing::TestWithParam<double> {};
 TEST_P(ReplayPath, ApproachesSlowlyWaitsForConfirmationThenReachesTheWaypointsInOrder) {
   const double cap = GetParam();
   Rig rig(cap);
-  const Trajectory t = replayable(60.0);
-  TrajectoryReplay replay(rig.link, t);
+  const Trajectory t = replayable(60.0, cap);
+  TrajectoryReplay replay(rig.link, t, replaySettings());
   ASSERT_EQ(replay.state(), ReplayState::Idle);
   ASSERT_TRUE(replay.start(rig.now));
   EXPECT_EQ(replay.state(), ReplayState::MovingToStart);
@@ -107,15 +119,12 @@ TEST_P(ReplayPath, ApproachesSlowlyWaitsForConfirmationThenReachesTheWaypointsIn
       replay, [&] { return replay.state() == ReplayState::Finished; }, 60.0, &trace);
   ASSERT_EQ(replay.state(), ReplayState::Finished);
   EXPECT_GE(played, t.duration());
-  if (cap == 0.0) {
-    EXPECT_LE(played, t.duration() + 1.0);  // on time (the cap makes the robot slower)
-  }
+  EXPECT_LE(played, t.duration() + 1.0);  // on time: the retime planned the cap in
 
   EXPECT_LE(distance(rig.measured(), t.waypoints.back().q), 1e-3);
-  // Every waypoint is passed, in order: the closest approach to waypoint k comes after that to
-  // waypoint k − 1 and lies within 0.025 rad (the jerk-limited generator rounds the sharpest
-  // reversals slightly), also when the TCP speed cap makes the robot three times slower than
-  // planned: the replay's clock waits instead of letting it cut corners.
+  // Every waypoint is passed, in order, by the measured joints: the closest approach to
+  // waypoint k comes after that to waypoint k − 1 and lies within 0.025 rad (the simulated
+  // arm's 6 Hz response lags the exact setpoints; replay_property_test checks those).
   std::size_t from = 0;
   for (std::size_t k = 0; k < t.size(); ++k) {
     double best = INFINITY;
@@ -140,17 +149,23 @@ INSTANTIATE_TEST_SUITE_P(TcpCap, ReplayPath, ::testing::Values(0.0, 0.25));
 TEST(Replay, PauseHoldsAndResumeFinishes) {
   Rig rig;
   const Trajectory t = replayable(100.0);
-  TrajectoryReplay replay(rig.link, t);
+  TrajectoryReplay replay(rig.link, t, replaySettings());
   replay.start(rig.now);
   rig.run(
       replay, [&] { return replay.state() == ReplayState::AwaitingConfirmation; }, 30.0);
   replay.confirmStart();
   rig.run(
       replay, [] { return false; }, 0.4 * t.duration());
+  const double paused_at = replay.trajectoryTime();
   ASSERT_TRUE(replay.pause());
-  const double frozen = replay.trajectoryTime();
+  // It brakes along the path: the path time still advances a little, then freezes.
   rig.run(
-      replay, [] { return false; }, 2.0);
+      replay, [] { return false; }, 3.0);
+  const double frozen = replay.trajectoryTime();
+  EXPECT_GT(frozen, paused_at);
+  EXPECT_FALSE(replay.streaming());  // at rest: handed back to the generator
+  rig.run(
+      replay, [] { return false; }, 1.0);
   EXPECT_EQ(replay.state(), ReplayState::Paused);
   EXPECT_EQ(replay.trajectoryTime(), frozen);
   EXPECT_FALSE(rig.link.status().moving);
@@ -165,7 +180,7 @@ TEST(Replay, PauseHoldsAndResumeFinishes) {
 TEST(Replay, SingleStepsAndScrubbingReachTheirPoints) {
   Rig rig;
   const Trajectory t = replayable(100.0);
-  TrajectoryReplay replay(rig.link, t);
+  TrajectoryReplay replay(rig.link, t, replaySettings());
   replay.start(rig.now);
   rig.run(
       replay, [&] { return replay.state() == ReplayState::AwaitingConfirmation; }, 30.0);
@@ -198,12 +213,10 @@ TEST(Replay, SingleStepsAndScrubbingReachTheirPoints) {
   EXPECT_EQ(replay.state(), ReplayState::Finished);
 }
 
-TEST(Replay, SpeedOverrideSlowsTheClock) {
+TEST(Replay, SpeedOverrideScalesTimeAlongThePath) {
   Rig rig;
   const Trajectory t = replayable(100.0);
-  ReplaySettings settings;
-  settings.speed_override = 0.5;
-  TrajectoryReplay replay(rig.link, t, settings);
+  TrajectoryReplay replay(rig.link, t, replaySettings(0.5));
   replay.start(rig.now);
   rig.run(
       replay, [&] { return replay.state() == ReplayState::AwaitingConfirmation; }, 30.0);

@@ -191,7 +191,7 @@ TEST(TrajectoryJson, ContentProblemsNameTheWaypointAndField) {
       {"units", "\"rad\"", "\"deg\"",
        "metadata.units.position: 'deg' is not supported (only \"rad\")"},
       {"interpolation", "\"pchip\"", "\"linear\"",
-       "interpolation: 'linear' is not one of \"pchip\", \"stop_at_waypoints\""},
+       "interpolation: 'linear' is not one of \"pchip\", \"stop_at_waypoints\", \"quintic\""},
       {"huge number", "[0.3,-1.4,", "[1e999,-1.4,", ""},
   };
   for (const ContentCase& c : cases) {
