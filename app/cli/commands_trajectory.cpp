@@ -389,6 +389,16 @@ int exportKrlCommand(const std::vector<std::string>& argv) {
   if (const auto offsets = args.numbers("axis-offset-deg", 6))
     for (int a = 0; a < 6; ++a) settings.axes.offset_deg[a] = (*offsets)[a];
   settings.crlf = !args.flag("lf");
+  // A retimed trajectory (quintic or stop_at_waypoints) exports its own velocities per segment,
+  // relative to the URDF axis speeds the controller's machine data hold; --velocity overrides.
+  const bool retimed_velocities =
+      !args.has("velocity") && trajectory.interpolation != Interpolation::Pchip;
+  if (retimed_velocities) {
+    MotionSettings full_speed;
+    full_speed.velocity_fraction = 1.0;
+    settings.segment_velocity_percent = retimedVelocityPercents(
+        trajectory, Eigen::VectorXd(MotionLimits::fromModel(kin, full_speed).max_velocity));
+  }
   if (const std::string problem = validateKrlExport(trajectory, settings); !problem.empty())
     throw UsageError(problem);
 
@@ -407,14 +417,17 @@ int exportKrlCommand(const std::vector<std::string>& argv) {
   writeKrl(program, out_dir);
   nlohmann::json files = nlohmann::json::array();
   for (const KrlFile& f : program.files) files.push_back((fs::path(out_dir) / f.name).string());
-  printJson({{"program", program.program_name},
-             {"files", files},
-             {"points", program.points},
-             {"modules", program.modules},
-             {"velocity_percent", settings.velocity_percent},
-             {"approximation_percent", settings.approximation_percent},
-             {"notes", program.notes},
-             {"warnings", warnings}});
+  printJson(
+      {{"program", program.program_name},
+       {"files", files},
+       {"points", program.points},
+       {"modules", program.modules},
+       {"velocity_percent", retimed_velocities ? nlohmann::json(settings.segment_velocity_percent)
+                                               : nlohmann::json(settings.velocity_percent)},
+       {"velocity_source", retimed_velocities ? "retimed" : "uniform"},
+       {"approximation_percent", settings.approximation_percent},
+       {"notes", program.notes},
+       {"warnings", warnings}});
   return 0;
 }
 
@@ -483,7 +496,9 @@ std::vector<Command> trajectoryCommands() {
            "  --out DIR            output folder\n"
            "  --name NAME          program name (default: the trajectory's name; sanitised\n"
            "                       to a KRL identifier, the notes say how)\n"
-           "  --velocity PERCENT   $VEL_AXIS along the path (default 20)\n"
+           "  --velocity PERCENT   $VEL_AXIS along the path (default: a retimed trajectory's own\n"
+           "                       speed per segment, relative to the URDF axis speeds; 20 for\n"
+           "                       pchip)\n"
            "  --acceleration PERCENT  $ACC_AXIS (default 50)\n"
            "  --approach-velocity PERCENT  the first PTP (default 10)\n"
            "  --approximation PERCENT  $APO.CPTP for C_PTP, 0 = exact stops (default 50)\n"

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/common/error.hpp"
+#include "core/trajectory/interpolation.hpp"
 #include "core/trajectory/trajectory_io.hpp"
 
 namespace hg {
@@ -172,6 +173,14 @@ std::string validateKrlExport(const Trajectory& trajectory, const KrlSettings& s
   else if (settings.decimals < 1 || settings.decimals > 6)
     text << "decimals = " << settings.decimals << " must be in 1 … 6";
   if (!text.str().empty()) return text.str();
+  const auto& segments = settings.segment_velocity_percent;
+  if (!segments.empty() && segments.size() + 1 != trajectory.size())
+    return std::to_string(segments.size()) + " segment velocities for " +
+           std::to_string(trajectory.size()) + " points";
+  for (std::size_t k = 0; k < segments.size(); ++k)
+    if (!inPercent(segments[k]))
+      return "segment velocity " + std::to_string(k + 1) + " = " + std::to_string(segments[k]) +
+             " % must be in (0, 100]";
   for (int axis = 0; axis < 6; ++axis) {
     if (std::abs(settings.axes.sign[axis]) != 1.0)
       return "axis A" + std::to_string(axis + 1) + ": the sign must be +1 or -1";
@@ -179,6 +188,24 @@ std::string validateKrlExport(const Trajectory& trajectory, const KrlSettings& s
       return "axis A" + std::to_string(axis + 1) + ": the offset is not finite";
   }
   return {};
+}
+
+std::vector<double> retimedVelocityPercents(const Trajectory& trajectory,
+                                            const Eigen::VectorXd& max_speed_rad_s) {
+  std::vector<double> percents;
+  if (trajectory.size() < 2) return percents;
+  const TrajectoryInterpolant interpolant(trajectory);
+  constexpr int kSamples = 32;
+  for (std::size_t k = 0; k + 1 < trajectory.size(); ++k) {
+    const double t0 = trajectory.waypoints[k].t_s, t1 = trajectory.waypoints[k + 1].t_s;
+    double ratio = 0.0;
+    for (int i = 0; i <= kSamples; ++i) {
+      const Eigen::VectorXd v = interpolant.at(t0 + (t1 - t0) * i / kSamples).v;
+      ratio = std::max(ratio, v.cwiseAbs().cwiseQuotient(max_speed_rad_s).maxCoeff());
+    }
+    percents.push_back(std::clamp(100.0 * ratio, 1.0, 100.0));
+  }
+  return percents;
 }
 
 KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) {
@@ -205,9 +232,18 @@ KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) 
       "; HandGuide trajectory \"" + commentText(trajectory.metadata.name) + "\" for " +
       commentText(trajectory.metadata.robot.empty() ? std::string("an unnamed robot")
                                                     : trajectory.metadata.robot);
-  const auto motion = [&](std::size_t index) {
+  const bool retimed = settings.segment_velocity_percent.size() + 1 == n;
+  std::string path_velocity =
+      percent(retimed ? settings.segment_velocity_percent.front() : settings.velocity_percent);
+  // The motion to point `index`, after its own velocity when the retimed velocities change.
+  const auto motion = [&](TextFile& file, std::size_t index) {
+    if (retimed) {
+      const std::string velocity = percent(settings.segment_velocity_percent[index - 1]);
+      if (velocity != path_velocity) file << "BAS(#VEL_PTP," + velocity + ")";
+      path_velocity = velocity;
+    }
     const bool last = index + 1 == n;
-    return "PTP " + pointName(index) + (approximate && !last ? " C_PTP" : "");
+    file << "PTP " + pointName(index) + (approximate && !last ? " C_PTP" : "");
   };
 
   // Main program.
@@ -230,7 +266,7 @@ KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) 
       << "BAS(#ACC_PTP," + percent(settings.acceleration_percent) + ")"
       << "PTP " + pointName(0) << ""
       << "; The path"
-      << "BAS(#VEL_PTP," + percent(settings.velocity_percent) + ")";
+      << "BAS(#VEL_PTP," + path_velocity + ")";
   if (approximate) src << "$APO.CPTP = " + percent(settings.approximation_percent);
   src << "$ADVANCE = 3";
   header(dat);
@@ -242,7 +278,7 @@ KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) 
       dat << "EXT " + partName(part) + " ( )";
     }
   } else {
-    for (std::size_t i = 1; i < n; ++i) src << motion(i);
+    for (std::size_t i = 1; i < n; ++i) motion(src, i);
   }
   src << "END";
   dat << ";ENDFOLD (EXTERNAL DECLARATIONS)";
@@ -263,7 +299,7 @@ KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) 
     part_src << "DEF " + partName(part) + "( )"
              << title + ", part " + std::to_string(part + 1) + " of " + std::to_string(parts) +
                     ": points " + std::to_string(first + 1) + " ... " + std::to_string(last);
-    for (std::size_t i = first; i < last; ++i) part_src << motion(i);
+    for (std::size_t i = first; i < last; ++i) motion(part_src, i);
     part_src << "END";
     header(part_dat);
     part_dat << "DEFDAT " + partName(part);

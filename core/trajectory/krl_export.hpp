@@ -36,6 +36,10 @@ struct KrlSettings {
   double approximation_percent = 50.0;         ///< $APO.CPTP for C_PTP, [1, 100]; 0: exact stops
   int max_points_per_module = 500;             ///< split above this many points (≥ 1)
   KrlAxisMapping axes;
+  /// Per point 1 … n−1 the path velocity (percent of the axes' maximum speeds) of the motion
+  /// that reaches it, as the retimed trajectory moves (retimedVelocityPercents()); when empty,
+  /// velocity_percent holds for the whole path.
+  std::vector<double> segment_velocity_percent;
   int decimals = 4;  ///< digits after the point in angles (1 … 6)
   bool crlf = true;  ///< CRLF line ends, as the controller writes them
 };
@@ -70,6 +74,13 @@ KrlIdentifier sanitizeKrlIdentifier(const std::string& wanted, std::size_t max_l
 /// Empty when exportKrl() can run: 6 joints, finite values, settings within their ranges, and
 /// every mapped angle finite.
 std::string validateKrlExport(const Trajectory& trajectory, const KrlSettings& settings);
+
+/// The velocity of each segment of a retimed trajectory as KRL PTP velocities: per segment the
+/// largest of the joints' peak speeds over their maximum speeds (`max_speed_rad_s`, the URDF
+/// limits the controller's machine data hold), in percent, at least 1 %. PTP synchronises the
+/// axes, so the leading axis moves as fast as in the retimed motion and the others follow.
+std::vector<double> retimedVelocityPercents(const Trajectory& trajectory,
+                                            const Eigen::VectorXd& max_speed_rad_s);
 
 /// Builds the program text (precondition: validateKrlExport() is empty; throws LoadError if not).
 KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings = {});

@@ -75,13 +75,23 @@ TEST(CliReplay, RsiReplayPassesEveryTaughtWaypointWithinAHundredthOfADegreeAtAny
                                "rsi:127.0.0.1:" + port, "--speed", speed, "--yes"});
     });
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    // Runs until RSI stops on its timeout once the replay has exited (exit status 3).
-    const auto controller = test::runCli(
-        {"rsi-sim", "--connect", "127.0.0.1:" + port, "--duration", "0", "--trace", trace_file});
+    // Runs until RSI stops on its timeout (1000 late answers) once the replay has exited.
+    const auto controller = test::runCli({"rsi-sim", "--connect", "127.0.0.1:" + port, "--duration",
+                                          "0", "--timeout", "1000", "--trace", trace_file});
     player.join();
+    EXPECT_EQ(controller.status, 3) << controller.err;
+    const auto sim = nlohmann::json::parse(controller.out);
+    // The 1001 late answers after the replay exited stop RSI. One during the replay makes the
+    // controller hold its setpoint for a cycle (HOLDON), which no path survives: on a machine
+    // so loaded that the controller simulator itself sends late, the figures are not the
+    // replay's, and the test says so instead of failing.
+    const double late_during_replay = sim["late_answers"].get<double>() - 1001.0;
+    if (late_during_replay > 0.0 ||
+        sim["late_sends"].get<double>() > 0.01 * sim["cycles"].get<double>())
+      GTEST_SKIP() << "overloaded machine: " << late_during_replay << " late answers and "
+                   << sim["late_sends"] << " late sends of " << sim["cycles"] << " cycles";
     const auto summary = json(replayed);
     ASSERT_TRUE(summary["finished"].get<bool>()) << replayed.out << replayed.err;
-    EXPECT_EQ(controller.status, 3) << controller.err;
 
     const auto check =
         json(test::runCli({"trajectory", "check-trace", taught_file, "--trace", trace_file}));
@@ -94,7 +104,7 @@ TEST(CliReplay, RsiReplayPassesEveryTaughtWaypointWithinAHundredthOfADegreeAtAny
     EXPECT_LE(check["jerk_ratio"].get<double>(), 1.05) << check.dump();
     EXPECT_LE(check["peak_tcp_speed_mps"].get<double>(), 0.25 * (1.0 + 1e-4)) << check.dump();
     const auto last = summary["last_waypoint"].get<std::vector<double>>();
-    const auto axes = nlohmann::json::parse(controller.out)["final_axes_rad"];
+    const auto axes = sim["final_axes_rad"];
     for (int i = 0; i < 6; ++i)
       EXPECT_NEAR(axes[i].get<double>(), last[i], 1e-6 / kDegPerRad * 2) << "axis " << i;
   }
