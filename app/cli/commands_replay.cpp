@@ -117,7 +117,12 @@ int replay(const std::vector<std::string>& argv) {
              {"last_waypoint", array(trajectory.waypoints.back().q)},
              {"peak_joint_speed_rad_s", stats.peak_velocity_rad_s},
              {"peak_joint_acceleration_rad_s2", stats.peak_acceleration_rad_s2},
-             {"peak_tcp_speed_mps", stats.peak_tcp_speed_mps}});
+             {"peak_tcp_speed_mps", stats.peak_tcp_speed_mps},
+             {"link",
+              {{"cycles", stats.cycles},
+               {"late_answers", stats.late_answers},
+               {"link_losses", stats.link_losses},
+               {"bad_packets", stats.bad_packets}}}});
   link->disconnect();
   return finished ? 0 : 1;
 }

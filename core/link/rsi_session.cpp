@@ -85,6 +85,8 @@ void RsiSession::start(const rsi::Axes& start_deg) {
   }
   m_controller.reset(toJoints(start_deg));
   if (m_mailbox != nullptr) m_mailbox->discardPending();
+  // A stream cannot go on from a new start pose at rest.
+  if (m_source != nullptr) m_source->end({FollowResult::LinkRestarted, -1});
   m_state.valid = false;
   m_started = true;
 }

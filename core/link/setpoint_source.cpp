@@ -15,6 +15,18 @@ void SourceSlot::detach() {
   while (m_in_use.load() == old) std::this_thread::yield();  // at most one cycle's next()
 }
 
+void SourceSlot::end(const FollowVerdict& verdict) {
+  SetpointSource* const source = m_source.load();
+  if (source == nullptr) return;
+  m_in_use.store(source);
+  if (m_source.load() == source) {
+    source->refused(verdict);
+    SetpointSource* expected = source;
+    m_source.compare_exchange_strong(expected, nullptr);
+  }
+  m_in_use.store(nullptr);
+}
+
 bool SourceSlot::cycle(MotionController& controller, double cycle_s, bool stop_requested,
                        const JointVector& lower, const JointVector& upper) {
   SetpointSource* const source = m_source.load();

@@ -47,6 +47,8 @@ class SourceSlot {
   /// steps its generator as usual).
   bool cycle(MotionController& controller, double cycle_s, bool stop_requested,
              const JointVector& lower, const JointVector& upper);
+  /// Cycle thread: ends the stream with `verdict` (e.g. the link restarted its session).
+  void end(const FollowVerdict& verdict);
 
  private:
   std::atomic<SetpointSource*> m_source{nullptr};

@@ -22,6 +22,8 @@ const char* followResultName(FollowResult result) {
       return "tcp_too_fast";
     case FollowResult::StopRequested:
       return "stop_requested";
+    case FollowResult::LinkRestarted:
+      return "link_restarted";
   }
   return "followed";
 }

@@ -24,7 +24,8 @@ enum class FollowResult {
   TooMuchAcceleration,  ///< |q̈| above the acceleration limit
   Discontinuous,        ///< not reachable from the previous setpoint within the jerk limit
   TcpTooFast,           ///< TCP speed above the cap
-  StopRequested         ///< a stop was requested while streaming
+  StopRequested,        ///< a stop was requested while streaming
+  LinkRestarted         ///< the link lost its robot and started a new session (RSI re-armed)
 };
 
 /// A refusal: which check, and the joint (−1 when none applies).
@@ -34,7 +35,8 @@ struct FollowVerdict {
 };
 
 /// "followed", "wrong_size", "outside_limits", "no_stop_within_limits", "too_fast",
-/// "too_much_acceleration", "discontinuous", "tcp_too_fast" or "stop_requested".
+/// "too_much_acceleration", "discontinuous", "tcp_too_fast", "stop_requested" or
+/// "link_restarted".
 const char* followResultName(FollowResult result);
 
 }  // namespace hg

@@ -108,6 +108,12 @@ bool TrajectoryReplay::checkRefusal() {
   FollowVerdict verdict;
   if (!m_stream || !m_stream->refusal(verdict)) return false;
   std::ostringstream text;
+  if (verdict.result == FollowResult::LinkRestarted) {
+    text << "the robot link dropped out at t = " << m_stream->pathTime()
+         << " s and restarted (link_restarted); the replay stopped";
+    fault(text.str());
+    return true;
+  }
   text << "the safety filter refused the path at t = " << m_stream->pathTime() << " s ("
        << followResultName(verdict.result);
   if (verdict.joint >= 0 && verdict.joint < m_trajectory.dof())

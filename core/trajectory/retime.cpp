@@ -310,7 +310,8 @@ RetimeResult retimeTrajectory(const Trajectory& trajectory, const MotionLimits& 
   }
 
   if (law == Interpolation::Quintic && segments > 0) {
-    h = toppDurations(q, moving, limits, h);
+    // Starts from the rest-to-rest durations: TOPP-RA's grid profile knows no jerk, and a
+    // segment it makes far too fast would stretch every other one in the first normalisation.
     if (!quinticDurations(q, moving, limits, settings, h, result.iterations, progress)) {
       result.status = RetimeStatus::Cancelled;
       result.message = "cancelled";

@@ -28,8 +28,9 @@
 ///   give the ratio r = max_j max(v̂/v_j, √(â/((1−η)·a_j)), ∛(ĵ/((1−η)·j_j))), and with a model
 ///   the TCP speed from FK along the path, r_tcp = max |J_v(q)·q̇| / ((1 − tcp_margin)·cap)
 ///   (sampled, 32 points per segment), the Cartesian speed constraint TOPP-RA takes (Pham & Pham
-///   2018, §5). Every ratio scales as 1/k under a uniform scale k. The same three stages as for
-///   Pchip (without the global step) end with every ratio ≤ 1. The margin η (default 0.2) is
+///   2018, §5). Every ratio scales as 1/k under a uniform scale k. Stages (2) and (3) of Pchip,
+///   started from the closed-form rest-to-rest durations instead of TOPP-RA's jerk-free grid
+///   profile, end with every ratio ≤ 1. The margin η (default 0.2) is
 ///   the share of acceleration and jerk kept free for time scaling: a speed override change or a
 ///   pause brakes along the path within the full limits (path_stream.hpp derives the bounds).
 ///   Knot velocities are limited to two secants, so each joint stays between its waypoints.

@@ -17,6 +17,10 @@ constexpr double kMargin = 1e-9;
 constexpr double kSweepGain = 1e-4;
 /// A segment is shortened at most to this share of its duration per sweep.
 constexpr double kSmallestFactor = 0.25;
+/// Global refinement step: each segment is rescaled by its ratio to this power (halved whenever
+/// a step does not shorten the total), until it falls below kMinStepExponent.
+constexpr double kStepExponent = 0.5;
+constexpr double kMinStepExponent = 0.01;
 /// TCP speed samples per segment.
 constexpr int kTcpSamples = 32;
 
@@ -147,16 +151,35 @@ bool quinticDurations(const Eigen::MatrixXd& q, const std::vector<bool>& moving,
                       std::vector<double>& h, int& iterations, ProgressSink* progress) {
   QuinticRatios ratios(q, limits, settings, h);
   double total = ratios.normalise(moving);
+  double exponent = kStepExponent;
   for (iterations = 0; iterations < settings.max_iterations; ++iterations) {
     const double before = total;
     for (std::size_t k = 0; k < h.size(); ++k)
       if (moving[k]) ratios.shorten(k);
     total = 0.0;
     for (double d : h) total += d;
+    // The sweeps alone can lock: a segment at its limit whose neighbour could only get shorter
+    // if it got a little longer. The global step rescales every segment by its own ratio
+    // (damped by `exponent`), renormalises, and is kept only when the total gets shorter.
+    if (exponent > kMinStepExponent) {
+      const std::vector<double> kept = h;
+      std::vector<double> ratio(h.size(), 0.0);
+      for (std::size_t k = 0; k < h.size(); ++k)
+        if (moving[k]) ratio[k] = ratios.limit(k).ratio;
+      for (std::size_t k = 0; k < h.size(); ++k)
+        if (moving[k] && ratio[k] > 0.0) h[k] *= std::pow(ratio[k], exponent);
+      const double candidate = ratios.normalise(moving);
+      if (candidate < total) {
+        total = candidate;
+      } else {
+        h = kept;
+        exponent *= 0.5;
+      }
+    }
     if (progress && !progress->update("retime", static_cast<std::size_t>(iterations),
                                       static_cast<std::size_t>(settings.max_iterations)))
       return false;
-    if (total > before * (1.0 - kSweepGain)) break;
+    if (total > before * (1.0 - kSweepGain) && exponent <= kMinStepExponent) break;
   }
   ratios.normalise(moving);
   return true;

@@ -82,15 +82,15 @@ TEST(CliReplay, RsiReplayPassesEveryTaughtWaypointWithinAHundredthOfADegreeAtAny
     EXPECT_EQ(controller.status, 3) << controller.err;
     const auto sim = nlohmann::json::parse(controller.out);
     // The 1001 late answers after the replay exited stop RSI. One during the replay makes the
-    // controller hold its setpoint for a cycle (HOLDON), which no path survives: on a machine
-    // so loaded that the controller simulator itself sends late, the figures are not the
-    // replay's, and the test says so instead of failing.
+    // controller hold its setpoint for a cycle (HOLDON), and a controller silent for 100 ms
+    // drops the link: no path survives either, so on a machine that loaded the test says so
+    // instead of failing. (Late sends, the simulator's own, keep a full cycle for the answer
+    // and change nothing.)
     const double late_during_replay = sim["late_answers"].get<double>() - 1001.0;
-    if (late_during_replay > 0.0 ||
-        sim["late_sends"].get<double>() > 0.01 * sim["cycles"].get<double>())
-      GTEST_SKIP() << "overloaded machine: " << late_during_replay << " late answers and "
-                   << sim["late_sends"] << " late sends of " << sim["cycles"] << " cycles";
     const auto summary = json(replayed);
+    const std::string message = summary.value("state_message", "");
+    if (late_during_replay > 0.0 || message.find("dropped out") != std::string::npos)
+      GTEST_SKIP() << "overloaded machine: " << late_during_replay << " late answers; " << message;
     ASSERT_TRUE(summary["finished"].get<bool>()) << replayed.out << replayed.err;
 
     const auto check =

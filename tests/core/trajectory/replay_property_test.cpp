@@ -14,6 +14,7 @@
 #include "core/trajectory/replay.hpp"
 #include "core/trajectory/retime.hpp"
 #include "core/trajectory/trace_check.hpp"
+#include "tests/core/trajectory/stepped_rsi_link.hpp"
 #include "tests/core/trajectory/trajectory_fixtures.hpp"
 
 namespace hg {
@@ -189,6 +190,76 @@ TEST(ReplayProperty, APchipTrajectoryIsRefusedBeforeAnythingMoves) {
   EXPECT_EQ(run.state, ReplayState::Fault);
   EXPECT_NE(run.message.find("retime it first"), std::string::npos) << run.message;
   EXPECT_EQ(run.setpoints.size(), 1u);  // only the final state: nothing was streamed
+}
+
+/// Replays `trajectory` over the RSI answer path (stepped, no sockets) from the KR 5 home at
+/// `speed`; returns the controller's setpoint trace while playing.
+Replayed replayOverRsi(const Trajectory& trajectory, double speed, double cap_mps) {
+  RsiLinkSettings rsi_settings;
+  rsi_settings.motion = linkMotion(cap_mps);
+  test::SteppedRsiLink link(kr5(), rsi_settings, test::homeDeg());
+  std::string error;
+  EXPECT_TRUE(link.connect(error));
+  ReplaySettings settings;
+  settings.speed_override = speed;
+  settings.path_rates = pathStreamRates(MotionLimits::fromModel(kr5(), rsi_settings.motion),
+                                        RetimeSettings{}.transition_margin);
+  TrajectoryReplay player(link, trajectory, settings);
+  EXPECT_TRUE(player.start(0.0));
+  Replayed out;
+  for (long cycle = 0; cycle < 2'000'000; ++cycle) {
+    const ReplayState state = player.update(0.0);
+    if (state == ReplayState::AwaitingConfirmation) {
+      player.confirmStart();
+      link.clearTrace();  // from here on: the path
+    }
+    if (state == ReplayState::Finished || state == ReplayState::Fault) break;
+    link.step();
+  }
+  out.setpoints = link.trace();
+  out.state = player.state();
+  out.message = player.message() + " [path time " + std::to_string(player.trajectoryTime()) +
+                " of " + std::to_string(trajectory.waypoints.back().t_s) +
+                (player.streaming() ? ", streaming]" : "]");
+  return out;
+}
+
+TEST(ReplayProperty, OverTheRsiAnswerPathEveryTaughtWaypointIsPassedWithinAHundredthOfADegree) {
+  // The setup in process: 15 and 40 taught waypoints around the home pose (near the
+  // wrist singularity, with 2 mrad steps), retimed with the 0.25 m/s cap, replayed at 10-100 %
+  // through RsiSession and a controller that applies the AKs in absolute mode.
+  const MotionLimits limits = MotionLimits::fromModel(kr5(), linkMotion());
+  double worst = 0.0, worst_tcp = 0.0, worst_jerk = 0.0;
+  for (const char* file : {"taught_15.csv", "taught_40.csv"}) {
+    Trajectory taught = loadTrajectoryCsv(test::dataDir() / "trajectory" / file);
+    RetimeSettings retime;
+    retime.tcp_speed_cap_mps = kCap;
+    retime.tcp_model = &kr5();
+    const RetimeResult timing = retimeTrajectory(taught, limits, retime);
+    ASSERT_EQ(timing.status, RetimeStatus::Ok) << timing.message;
+    const Trajectory retimed = applyTimes(taught, timing.times, Interpolation::Quintic);
+    for (const double speed : {1.0, 0.3, 0.1}) {
+      SCOPED_TRACE(std::string(file) + " at " + std::to_string(speed));
+      const Replayed run = replayOverRsi(retimed, speed, kCap);
+      ASSERT_EQ(run.state, ReplayState::Finished) << run.message;
+      const TraceCheck check = checkTrace(taught, run.setpoints, kCycle, limits, kr5());
+      EXPECT_LE(check.worst_waypoint_distance_rad, 0.01 / test::kDegPerRad);
+      EXPECT_LE(check.end_error_rad, 1e-6 / test::kDegPerRad);  // the AK resolution
+      EXPECT_TRUE(check.within_position_limits);
+      EXPECT_LE(check.velocity_ratio, 1.0 + 1e-5);
+      EXPECT_LE(check.acceleration_ratio, 1.0 + 1e-3);
+      EXPECT_LE(check.jerk_ratio, 1.05);  // 1e-6° steps in a third difference over 4 ms
+      EXPECT_LE(check.peak_tcp_speed_mps, kCap);
+      worst = std::max(worst, check.worst_waypoint_distance_rad);
+      worst_tcp = std::max(worst_tcp, check.peak_tcp_speed_mps);
+      worst_jerk = std::max(worst_jerk, check.jerk_ratio);
+    }
+  }
+  std::ostringstream text;
+  text << worst * test::kDegPerRad;
+  RecordProperty("worst_waypoint_distance_deg", text.str());
+  RecordProperty("peak_tcp_speed_mps", std::to_string(worst_tcp));
+  RecordProperty("worst_jerk_ratio", std::to_string(worst_jerk));
 }
 
 }  // namespace
