@@ -253,6 +253,16 @@ TEST(ReplayProperty, OverTheRsiAnswerPathEveryTaughtWaypointIsPassedWithinAHundr
       worst = std::max(worst, check.worst_waypoint_distance_rad);
       worst_tcp = std::max(worst_tcp, check.peak_tcp_speed_mps);
       worst_jerk = std::max(worst_jerk, check.jerk_ratio);
+      std::ostringstream run_figures;  // README's table
+      run_figures << "worst_waypoint_deg=" << check.worst_waypoint_distance_rad * test::kDegPerRad
+                  << " end_error_deg=" << check.end_error_rad * test::kDegPerRad
+                  << " peak_tcp_mps=" << check.peak_tcp_speed_mps
+                  << " velocity_ratio=" << check.velocity_ratio
+                  << " acceleration_ratio=" << check.acceleration_ratio
+                  << " jerk_ratio=" << check.jerk_ratio
+                  << " play_s=" << static_cast<double>(run.setpoints.size()) * kCycle;
+      RecordProperty(std::string(file) + "@" + std::to_string(static_cast<int>(speed * 100)),
+                     run_figures.str());
     }
   }
   std::ostringstream text;
