@@ -5,15 +5,21 @@
 # and check-trace measures the worst distance of a taught waypoint to the traced path, the end
 # error and the finite-difference peaks against the limits. One JSON line per run.
 #   tests/bench/replay_over_rsi.sh [build/ci/app/handguide-cli] [speeds...]
+# WAYPOINTS="15" runs one of the two; KEEP_DIR=DIR keeps the files (trace.csv, ...) there.
 set -eu
 cli=${1:-build/ci/app/handguide-cli}
 [ $# -gt 0 ] && shift
 speeds=${*:-100 30 10}
 data=$(dirname "$0")/../data/trajectory
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+if [ -n "${KEEP_DIR:-}" ]; then
+  work=$KEEP_DIR
+  mkdir -p "$work"
+else
+  work=$(mktemp -d)
+  trap 'rm -rf "$work"' EXIT
+fi
 port=$((49000 + $$ % 500))
-for n in 15 40; do
+for n in ${WAYPOINTS:-15 40}; do
   "$cli" trajectory from-csv "$data/taught_$n.csv" --out "$work/taught.json" >/dev/null
   "$cli" trajectory retime "$work/taught.json" --tcp-cap 0.25 --out "$work/retimed.json" >/dev/null
   for speed in $speeds; do
@@ -31,6 +37,7 @@ print(json.dumps({'waypoints': $n, 'speed_percent': $speed, 'finished': r['finis
   'velocity_ratio': c['velocity_ratio'], 'acceleration_ratio': c['acceleration_ratio'],
   'jerk_ratio': c['jerk_ratio'], 'peak_tcp_mps': c['peak_tcp_speed_mps'],
   'play_s': r['play_s'], 'late_answers_during_replay': s['late_answers'] - 1001,
+  'link_losses': r['link']['link_losses'],
   'message': r['state_message']}))"
   done
 done

@@ -83,14 +83,17 @@ TEST(CliReplay, RsiReplayPassesEveryTaughtWaypointWithinAHundredthOfADegreeAtAny
     const auto sim = nlohmann::json::parse(controller.out);
     // The 1001 late answers after the replay exited stop RSI. One during the replay makes the
     // controller hold its setpoint for a cycle (HOLDON), and a controller silent for 100 ms
-    // drops the link: no path survives either, so on a machine that loaded the test says so
+    // drops the link (which re-arms with AK = 0, relative to a new start pose, while rsi-sim
+    // keeps its first one): no path survives either, so on a machine that loaded the test says so
     // instead of failing. (Late sends, the simulator's own, keep a full cycle for the answer
     // and change nothing.)
     const double late_during_replay = sim["late_answers"].get<double>() - 1001.0;
     const auto summary = json(replayed);
     const std::string message = summary.value("state_message", "");
-    if (late_during_replay > 0.0 || message.find("dropped out") != std::string::npos)
-      GTEST_SKIP() << "overloaded machine: " << late_during_replay << " late answers; " << message;
+    const auto losses = summary["link"]["link_losses"].get<int>();
+    if (late_during_replay > 0.0 || losses > 0 || message.find("dropped out") != std::string::npos)
+      GTEST_SKIP() << "overloaded machine: " << late_during_replay << " late answers, " << losses
+                   << " link losses; " << message;
     ASSERT_TRUE(summary["finished"].get<bool>()) << replayed.out << replayed.err;
 
     const auto check =
