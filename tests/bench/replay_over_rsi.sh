@@ -36,7 +36,7 @@ print(json.dumps({'waypoints': $n, 'speed_percent': $speed, 'finished': r['finis
   'worst_waypoint_deg': c['worst_waypoint_distance_deg'], 'end_error_deg': c['end_error_deg'],
   'velocity_ratio': c['velocity_ratio'], 'acceleration_ratio': c['acceleration_ratio'],
   'jerk_ratio': c['jerk_ratio'], 'peak_tcp_mps': c['peak_tcp_speed_mps'],
-  'play_s': r['play_s'], 'late_answers_during_replay': s['late_answers'] - 1001,
+  'play_s': r['play_s'], 'late_answers': r['link']['late_answers'] + s['stale_answers'],
   'link_losses': r['link']['link_losses'],
   'message': r['state_message']}))"
   done

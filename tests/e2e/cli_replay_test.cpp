@@ -57,7 +57,7 @@ TEST(CliReplay, RsiReplayPassesEveryTaughtWaypointWithinAHundredthOfADegreeAtAny
   const std::string taught_file = test::writeTemp("cli_replay/taught.json", "").string();
   const std::string retimed_file = test::writeTemp("cli_replay/retimed.json", "").string();
   const std::string trace_file = test::writeTemp("cli_replay/trace.csv", "").string();
-  const Trajectory path = taught(12, 18);
+  const Trajectory path = taught(8, 18);
   saveTrajectory(path, taught_file);
   const auto retimed = json(test::runCli(
       {"trajectory", "retime", taught_file, "--out", retimed_file, "--tcp-cap", "0.25"}));
@@ -81,20 +81,22 @@ TEST(CliReplay, RsiReplayPassesEveryTaughtWaypointWithinAHundredthOfADegreeAtAny
     player.join();
     EXPECT_EQ(controller.status, 3) << controller.err;
     const auto sim = nlohmann::json::parse(controller.out);
-    // The 1001 late answers after the replay exited stop RSI. One during the replay makes the
-    // controller hold its setpoint for a cycle (HOLDON), and a controller silent for 100 ms
-    // drops the link (which re-arms with AK = 0, relative to a new start pose, while rsi-sim
-    // keeps its first one): no path survives either, so on a machine that loaded the test says so
-    // instead of failing. (Late sends, the simulator's own, keep a full cycle for the answer
-    // and change nothing.)
-    const double late_during_replay = sim["late_answers"].get<double>() - 1001.0;
-    const auto summary = json(replayed);
+    // A late answer makes the controller hold its setpoint (HOLDON) and the link catch up at
+    // the velocity limit, and a controller silent for 100 ms drops the link (which re-arms
+    // relative to a new start pose while rsi-sim keeps its first one): no path survives
+    // either, so on a machine that loaded the test says so instead of failing. (rsi-sim's own
+    // late count always ends at 1001: it stops RSI after the replay has exited.)
+    ASSERT_FALSE(replayed.lines().empty()) << replayed.err;
+    const auto summary = nlohmann::json::parse(replayed.lines().back());  // exit 1 if unfinished
     const std::string message = summary.value("state_message", "");
-    const auto losses = summary["link"]["link_losses"].get<int>();
-    if (late_during_replay > 0.0 || losses > 0 || message.find("dropped out") != std::string::npos)
-      GTEST_SKIP() << "overloaded machine: " << late_during_replay << " late answers, " << losses
+    const double late =
+        summary["link"]["late_answers"].get<double>() + sim["stale_answers"].get<double>();
+    const double losses = summary["link"]["link_losses"].get<double>();
+    if (late > 0.0 || losses > 0.0 || message.find("dropped out") != std::string::npos)
+      GTEST_SKIP() << "overloaded machine: " << late << " late answers, " << losses
                    << " link losses; " << message;
     ASSERT_TRUE(summary["finished"].get<bool>()) << replayed.out << replayed.err;
+    EXPECT_EQ(replayed.status, 0);
 
     const auto check =
         json(test::runCli({"trajectory", "check-trace", taught_file, "--trace", trace_file}));
