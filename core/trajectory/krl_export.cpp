@@ -232,7 +232,8 @@ KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) 
       "; HandGuide trajectory \"" + commentText(trajectory.metadata.name) + "\" for " +
       commentText(trajectory.metadata.robot.empty() ? std::string("an unnamed robot")
                                                     : trajectory.metadata.robot);
-  const bool retimed = settings.segment_velocity_percent.size() + 1 == n;
+  const bool retimed = !settings.segment_velocity_percent.empty() &&
+                       settings.segment_velocity_percent.size() + 1 == n;
   std::string path_velocity =
       percent(retimed ? settings.segment_velocity_percent.front() : settings.velocity_percent);
   // The motion to point `index`, after its own velocity when the retimed velocities change.
