@@ -26,10 +26,12 @@
 
 namespace hg {
 
-/// Bounds of the rate of path time.
+/// Bounds of the rate of path time. The defaults are below pathStreamRates() of the KR 5's
+/// default limits (0.8/s and 8.3/s²); other limits need their own (too high: the safety filter
+/// refuses the setpoints of a pause or an override change, and the replay stops).
 struct PathRateLimits {
-  double acceleration = 1.0;  ///< |σ̈|, 1/s
-  double jerk = 10.0;         ///< |σ⃛|, 1/s²
+  double acceleration = 0.5;  ///< |σ̈|, 1/s
+  double jerk = 5.0;          ///< |σ⃛|, 1/s²
 };
 
 /// The rate bounds that keep `limits` on any path retimed with margin η (see above).
