@@ -74,7 +74,9 @@ if(HG_BUILD_TESTS)
       add_test(NAME ${name} COMMAND ${name})
       set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
     endif()
-    set_tests_properties(${name} PROPERTIES LABELS widgets TIMEOUT 300)
+    # A QSKIP (no GL context) shows as skipped in ctest, not as passed; a failure still fails.
+    set_tests_properties(${name} PROPERTIES LABELS widgets TIMEOUT 300
+                         SKIP_REGULAR_EXPRESSION "Totals: [0-9]+ passed, 0 failed, [1-9]")
   endfunction()
   hg_widget_test(gui_options_test SOURCES "${PROJECT_SOURCE_DIR}/app/gui/gui_options.cpp")
   hg_widget_test(viewport_math_test)

@@ -37,7 +37,8 @@ nlohmann::json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 
 int scene(const std::vector<std::string>& argv) {
   auto options = robotOptions();
-  options.insert({"joints", "out", "seed", "points", "noise-mm", "outliers", "views", "table-gap"});
+  options.insert({"joints", "out", "seed", "points", "noise-mm", "outliers", "views", "table-gap",
+                  "variant", "warp-mm", "voxel-mm"});
   const Arguments args(argv, options, {"mesh", "ascii", "no-table", "no-wall", "no-clutter"});
   const LoadedRobot robot = loadRobot(args, /*load_meshes=*/true);
   const Eigen::VectorXd q = jointsOption(args, "joints", robot.kinematics);
@@ -47,10 +48,27 @@ int scene(const std::vector<std::string>& argv) {
   if (ext != ".ply" && ext != ".pcd" && ext != ".obj" && ext != ".stl")
     throw UsageError("--out must end in .ply, .pcd (clouds) or .ply, .obj, .stl (meshes)");
 
-  SyntheticSceneSettings settings;
-  settings.seed = countOption(args, "seed", 1);
+  const std::string variant = args.value("variant").value_or("ideal");
+  if (variant != "ideal" && variant != "realistic")
+    throw UsageError("--variant must be ideal or realistic");
+  const std::uint64_t seed = countOption(args, "seed", 1);
+  SyntheticSceneSettings settings =
+      variant == "realistic" ? realisticSceneSettings(seed) : SyntheticSceneSettings{};
+  settings.seed = seed;
   settings.points = countOption(args, "points", settings.points);
-  settings.mesh = args.flag("mesh") || ext == ".obj" || ext == ".stl";
+  settings.mesh = settings.mesh || args.flag("mesh") || ext == ".obj" || ext == ".stl";
+  if (settings.fusion_voxel_m > 0.0 && ext == ".pcd")
+    throw UsageError("the realistic variant is a mesh: write it as .ply, .obj or .stl");
+  if (const auto warp = args.number("warp-mm")) {
+    if (variant != "realistic") throw UsageError("--warp-mm needs --variant realistic");
+    if (*warp < 0.0 || *warp > 100.0) throw UsageError("--warp-mm must lie in [0, 100]");
+    settings.warp_m = *warp / 1000.0;
+  }
+  if (const auto voxel = args.number("voxel-mm")) {
+    if (variant != "realistic") throw UsageError("--voxel-mm needs --variant realistic");
+    if (*voxel < 10.0 || *voxel > 100.0) throw UsageError("--voxel-mm must lie in [10, 100]");
+    settings.fusion_voxel_m = *voxel / 1000.0;
+  }
   if (settings.mesh && ext == ".pcd") throw UsageError("a .pcd file holds a cloud, not a mesh");
   if (const auto noise = args.number("noise-mm")) {
     if (*noise < 0.0 || *noise > 500.0) throw UsageError("--noise-mm must lie in [0, 500]");
@@ -90,7 +108,11 @@ int scene(const std::vector<std::string>& argv) {
                            {"viewpoints", views},
                            {"floor_z_m", made.floor_z_m},
                            {"table_gap_m", made.table_gap_m},
-                           {"robot_points", made.robot_points}};
+                           {"robot_points", made.robot_points},
+                           {"variant", variant},
+                           {"outlier_fraction", made.outlier_fraction},
+                           {"warp_mm", 1000.0 * made.warp_m},
+                           {"T_world_base_warped", rowMajor(made.T_world_base_warped)}};
   if (settings.mesh) {
     report["vertices"] = made.mesh.vertices.size();
     report["triangles"] = made.mesh.triangles.size();
@@ -213,6 +235,7 @@ int registerCommand(const std::vector<std::string>& argv) {
       {"overlap", result.overlap},
       {"explained", result.explained},
       {"converged", result.converged},
+      {"hit_max_iterations", result.hit_max_iterations},
       {"iterations", result.iterations},
       {"ambiguity", finiteOrNull(result.ambiguity)},
       {"hypotheses", result.hypotheses},
@@ -272,6 +295,12 @@ std::vector<Command> registrationCommands() {
        "  --views 1|2          headset viewpoints (default: random)\n"
        "  --table-gap MIN,MAX  gap between the robot's foot and the table, m (default 0.15,0.3)\n"
        "  --no-table, --no-wall, --no-clutter   leave parts of the cell out\n"
+       "  --variant ideal|realistic  ideal (default): the model's own surface, the base level\n"
+       "                       on the floor; realistic: a headset-like mesh (the visible surface\n"
+       "                       fused into a 2-5 cm TSDF, holes at grazing views, a 0-2 cm warp,\n"
+       "                       the collision surface, a dress pack on odd seeds, the base tilted\n"
+       "                       0-2 deg or on a plinth, 2-15 % floating fragments)\n"
+       "  --warp-mm A, --voxel-mm V   realistic: the warp amplitude and the TSDF voxel\n"
        "  --mesh               write a triangle mesh instead of a cloud\n"
        "  --ascii              ASCII instead of binary files\n" +
            robotOptionsHelp(),

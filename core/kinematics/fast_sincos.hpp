@@ -1,7 +1,8 @@
 #pragma once
 /// sin and cos of one angle together, inline, for the FK hot path. Cody–Waite range reduction
-/// to [−π/4, π/4] and Taylor polynomials to degree 17/16: absolute error below 2e-16 for
-/// |x| ≤ 1e3 rad (checked against std::sin/std::cos in tests/core/kinematics).
+/// to [−π/4, π/4] and Taylor polynomials to degree 17/16: absolute error about 2e-16 near the
+/// reduced range, growing with |x| through the reduction to below 2e-13 for |x| ≤ 1e3 rad
+/// (both checked against std::sin/std::cos in tests/core/kinematics).
 
 #include <cmath>
 

@@ -48,8 +48,9 @@ TriangleMesh loadMesh(const std::filesystem::path& file, const MeshLoadSettings&
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_COLORS |
                                                           aiComponent_TEXCOORDS |
                                                           aiComponent_TANGENTS_AND_BITANGENTS);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                         aiProcess_RemoveComponent | aiProcess_SortByPType;
+  const unsigned flags =
+      aiProcess_Triangulate | aiProcess_RemoveComponent | aiProcess_SortByPType |
+      (settings.join_identical_vertices ? unsigned{aiProcess_JoinIdenticalVertices} : 0u);
   const aiScene* scene = importer.ReadFile(file.string(), flags);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
     std::string reason = importer.GetErrorString();

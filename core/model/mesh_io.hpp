@@ -10,6 +10,8 @@ namespace hg {
 
 struct MeshLoadSettings {
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< the URDF's per-axis scale
+  bool join_identical_vertices = true;  ///< weld equal vertices (assimp's JoinIdenticalVertices);
+                                        ///< the scan readers (core/registration) never do
 };
 
 /// Loads every mesh in `file`, merged into one, in metres. COLLADA units are honoured and the

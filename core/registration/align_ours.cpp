@@ -241,6 +241,12 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   IcpSettings rank_icp = fine_icp;
   rank_icp.max_iterations = 15;
   rank_icp.min_step_m = rank_icp.min_step_rad = 1e-4;
+  // The floor guides the search and the ranking. The winner is polished both about the floor's
+  // normal and free in all 6 DoF; the free pose wins when it explains the scan clearly better (a
+  // base that is not level with the floor: a shim, a tilted plinth), as one-sided scans leave the
+  // tilt weakly constrained and a free polish otherwise tilts to fit the noise.
+  IcpSettings free_icp = fine_icp;
+  free_icp.planar = false;
   const Model& model = c.model;
   const Level& level2 = pyramid.levels[2];
   for (std::size_t k = 0; k < finalists.size(); ++k) {
@@ -296,21 +302,36 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   const std::vector<Eigen::Vector3f> near =
       capped(offPlanes(sceneNear(aligned, model, winner.T, 0.1), floor_planes, 0.02), 20000);
   const std::vector<Eigen::Vector3f> sparse = capped(near, 4000);
-  IcpResult icp = pointToPlaneIcp({&model.samples, &c.model_tree, &sparse, nullptr, c.progress},
-                                  winner.T, fine_icp);
-  if (icp.cancelled) throw Cancelled{};
-  icp = pointToPlaneIcp({&model.samples, &c.model_tree, &near, nullptr, c.progress},
-                        icp.T_scene_model, fine_icp);
-  if (icp.cancelled) throw Cancelled{};
+  auto polish = [&](const IcpSettings& settings) {
+    IcpResult out = pointToPlaneIcp({&model.samples, &c.model_tree, &sparse, nullptr, c.progress},
+                                    winner.T, settings);
+    if (out.cancelled) throw Cancelled{};
+    out = pointToPlaneIcp({&model.samples, &c.model_tree, &near, nullptr, c.progress},
+                          out.T_scene_model, settings);
+    if (out.cancelled) throw Cancelled{};
+    return out;
+  };
+  IcpResult icp = polish(fine_icp);
+  bool planar = level;
+  if (level) {
+    const IcpResult free = polish(free_icp);
+    const std::vector<Eigen::Vector3f> judge = capped(near, 6000);
+    if (supportOf(judge, model.samples, c.model_tree, free.T_scene_model) >
+        1.02 * supportOf(judge, model.samples, c.model_tree, icp.T_scene_model)) {
+      icp = free;
+      planar = false;
+    }
+  }
   winner.T = icp.T_scene_model;
   winner.iterations += icp.iterations;
   winner.converged = icp.converged;
-  expectedPrecision(icp, winner.T, level, up, result);
+  expectedPrecision(icp, winner.T, planar, up, result);
   c.stages.lap("icp");
 
   result.T_world_base = winner.T;
   result.iterations = winner.iterations;
   result.converged = winner.converged;
+  result.hit_max_iterations = icp.iterations >= fine_icp.max_iterations;
   result.ambiguity = winner.score > 0.0 ? second / winner.score : 1.0;
   result.hypotheses = static_cast<int>(candidates.size());
 }

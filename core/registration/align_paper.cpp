@@ -33,6 +33,7 @@ void alignPaper(const Context& c, const TriangleMesh& surface, RegistrationResul
   result.T_world_base = icp.T_target_source;
   result.iterations = icp.iterations;
   result.converged = icp.converged;
+  result.hit_max_iterations = icp.hit_max_iterations;
   result.hypotheses = 1;
   result.scene_points = smoothed.size();
   result.model_points = model_cloud.size();

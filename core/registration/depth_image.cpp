@@ -112,6 +112,17 @@ bool DepthImage::visible(const Eigen::Vector3f& p_world, float tolerance_m) cons
   return p.z() <= m_depth[static_cast<std::size_t>(v) * m_camera.width_px + u] + slack;
 }
 
+float DepthImage::distanceToSurface(const Eigen::Vector3f& p_world) const {
+  const Eigen::Vector3f p = m_R_camera_world * p_world + m_t_camera_world;
+  if (p.z() < m_camera.near_m) return std::nanf("");
+  const float f = static_cast<float>(m_camera.focal_px);
+  const int u = static_cast<int>(std::floor(f * p.x() / p.z() + 0.5f * m_camera.width_px));
+  const int v = static_cast<int>(std::floor(f * p.y() / p.z() + 0.5f * m_camera.height_px));
+  if (u < 0 || v < 0 || u >= m_camera.width_px || v >= m_camera.height_px) return std::nanf("");
+  const float depth = m_depth[static_cast<std::size_t>(v) * m_camera.width_px + u];
+  return (depth - p.z()) * p.norm() / p.z();  // camera z → along the ray
+}
+
 CubeDepthImage::CubeDepthImage(const Eigen::Vector3d& eye, int face_px) : m_eye(eye.cast<float>()) {
   const Eigen::Vector3d dirs[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(),
                                    Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY(),
@@ -126,12 +137,19 @@ void CubeDepthImage::render(const TriangleMesh& mesh, const Eigen::Isometry3d& T
   for (auto& face : m_faces) face.render(mesh, T_world_mesh);
 }
 
-bool CubeDepthImage::visible(const Eigen::Vector3f& p_world, float tolerance_m) const {
+int CubeDepthImage::faceOf(const Eigen::Vector3f& p_world) const {
   const Eigen::Vector3f d = p_world - m_eye;
   int axis = 0;
   d.cwiseAbs().maxCoeff(&axis);
-  const int face = 2 * axis + (d[axis] < 0.0f ? 1 : 0);
-  return m_faces[face].visible(p_world, tolerance_m);
+  return 2 * axis + (d[axis] < 0.0f ? 1 : 0);
+}
+
+bool CubeDepthImage::visible(const Eigen::Vector3f& p_world, float tolerance_m) const {
+  return m_faces[faceOf(p_world)].visible(p_world, tolerance_m);
+}
+
+float CubeDepthImage::distanceToSurface(const Eigen::Vector3f& p_world) const {
+  return m_faces[faceOf(p_world)].distanceToSurface(p_world);
 }
 
 }  // namespace hg

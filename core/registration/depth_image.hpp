@@ -35,6 +35,9 @@ class DepthImage {
   bool visible(const Eigen::Vector3f& p_world, float tolerance_m) const;
   /// True when `p_world` projects inside the image, in front of the near plane.
   bool inView(const Eigen::Vector3f& p_world) const;
+  /// How far beyond `p_world`, along its ray, the rendered surface of its pixel lies: > 0 in
+  /// free space, < 0 behind the surface; +inf where nothing was rendered, NaN outside the image.
+  float distanceToSurface(const Eigen::Vector3f& p_world) const;
   const DepthCamera& camera() const { return m_camera; }
 
  private:
@@ -53,8 +56,12 @@ class CubeDepthImage {
   void render(const TriangleMesh& mesh,
               const Eigen::Isometry3d& T_world_mesh = Eigen::Isometry3d::Identity());
   bool visible(const Eigen::Vector3f& p_world, float tolerance_m) const;
+  /// DepthImage::distanceToSurface() in the face that holds `p_world`.
+  float distanceToSurface(const Eigen::Vector3f& p_world) const;
+  const Eigen::Vector3f& eye() const { return m_eye; }
 
  private:
+  int faceOf(const Eigen::Vector3f& p_world) const;
   Eigen::Vector3f m_eye;
   std::vector<DepthImage> m_faces;  ///< +x, −x, +y, −y, +z, −z
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "core/registration/cloud_ops.hpp"
@@ -40,29 +41,54 @@ std::string describe(const Eigen::Vector3d& p) {
 void evaluate(const Context& c, RegistrationResult& result) {
   const Eigen::Isometry3d& T = result.T_world_base;
   const Model& model = c.model;
-  const std::vector<char> mask =
-      c.settings.visible_only ? visibleFrom(model, c.head.in(T)) : std::vector<char>{};
-  const PointCloud visible = select(model.samples, mask);
+  // The visible part of the model: from where the headset was; when nobody said, from the one of
+  // eight places around the robot (2 m out, 1.6 m up) that explains the scan best.
+  std::vector<Eigen::Vector3d> heads = {c.head.in(T)};
+  if (!c.head.world)
+    for (int k = 1; k < 8; ++k)
+      heads.emplace_back(2.0 * std::cos(k * M_PI / 4.0), 2.0 * std::sin(k * M_PI / 4.0), 1.6);
+  PointCloud visible;
+  result.fitness = -1.0;
+  for (const Eigen::Vector3d& head : heads) {
+    PointCloud seen =
+        c.settings.visible_only ? select(model.samples, visibleFrom(model, head)) : model.samples;
+    const double fitness = fitnessOf(capped(seen, 4000), c.fine_tree, T, c.inlier);
+    if (fitness > result.fitness) {
+      result.fitness = fitness;
+      visible = std::move(seen);
+    }
+    if (!c.settings.visible_only) break;
+  }
   const KdTree visible_tree(visible.points);
-  result.fitness = fitnessOf(capped(visible, 4000), c.fine_tree, T, c.inlier);
   result.overlap = fitnessOf(capped(model.samples, 4000), c.fine_tree, T, c.inlier);
   result.rms_mm =
       1000.0 * surfaceRms(sceneNear(c.fine, model, T, 0.05), visible, visible_tree, T, 0.025);
   if (c.settings.method == RegistrationMethod::Ours) result.model_points = visible.size();
-  // Explained: of the scan points within 6 cm of the posed robot, the share within 2 cm of its
-  // surface (and 3 cm of a sample).
+  // Explained, relative to the background: the scan points on the posed robot's surface (within
+  // 2.5 cm of a sample and 2 cm of its tangent plane, a band about 4 cm thick) and those just off
+  // it (up to 6 cm from the samples, about 8 cm), each less the background the shell beyond
+  // (6–9.5 cm, about 7 cm) shows at the same density, over all the points on it and the excess
+  // off it. Outliers and clutter fill all three shells alike and cancel, whatever their share;
+  // a pose where the robot is not leaves only background on its surface and scores near 0.
   const Eigen::Matrix3f Rt = T.linear().cast<float>().transpose();
   const Eigen::Vector3f t = T.translation().cast<float>();
-  std::size_t near = 0, good = 0;
-  for (const auto& q : sceneNear(c.fine, model, T, 0.06)) {
+  std::size_t on = 0, off = 0, beyond = 0;
+  for (const auto& q : sceneNear(c.fine, model, T, 0.1)) {
     const Eigen::Vector3f local = Rt * (q - t);
-    const KdTree::Neighbor nb = c.model_tree.nearest(local, 0.06f * 0.06f);
+    const KdTree::Neighbor nb = c.model_tree.nearest(local, 0.095f * 0.095f);
     if (nb.index < 0) continue;
-    ++near;
     const float r = model.samples.normals[nb.index].dot(local - model.samples.points[nb.index]);
-    good += nb.distance2 < 0.03f * 0.03f && std::abs(r) < 0.02f;
+    if (nb.distance2 < 0.025f * 0.025f && std::abs(r) < 0.02f)
+      ++on;
+    else if (nb.distance2 < 0.06f * 0.06f)
+      ++off;
+    else
+      ++beyond;
   }
-  result.explained = near ? static_cast<double>(good) / static_cast<double>(near) : 0.0;
+  const double background = static_cast<double>(beyond) / 7.0;  // per cm of shell
+  const double signal = std::max(0.0, static_cast<double>(on) - 4.0 * background);
+  const double misfit = std::max(0.0, static_cast<double>(off) - 8.0 * background);
+  result.explained = signal > 0.0 ? signal / (static_cast<double>(on) + misfit) : 0.0;
 }
 
 }  // namespace
@@ -143,10 +169,14 @@ QualityGate qualityGate(const RegistrationResult& result, const RegistrationSett
   return gate;
 }
 
-RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
-                                 const KinematicModel& kinematics, const Eigen::VectorXd& q,
-                                 const Eigen::Isometry3d& guess,
-                                 const RegistrationSettings& settings, ProgressSink* progress) {
+namespace {
+
+/// What registerRobot() and evaluatePose() share: the checks, the model, the scan around the
+/// guess, then `align` (which sets result.T_world_base), then the evaluation and the gate.
+RegistrationResult prepareAlignEvaluate(
+    const Scan& scene, const RobotModel& robot, const KinematicModel& kinematics,
+    const Eigen::VectorXd& q, const Eigen::Isometry3d& guess, const RegistrationSettings& settings,
+    ProgressSink* progress, const std::function<void(const Context&, RegistrationResult&)>& align) {
   RegistrationResult result;
   result.T_world_base = guess;
   result.ambiguity = std::numeric_limits<double>::quiet_NaN();
@@ -201,10 +231,7 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
     result.inlier_distance_m = context.inlier;
     stages.lap("prepare");
 
-    if (paper)
-      alignPaper(context, posedRobotMesh(robot, kinematics, q, settings.geometry), result);
-    else
-      alignOurs(context, result);
+    align(context, result);
     evaluate(context, result);
     stages.lap("evaluate");
   } catch (const Cancelled&) {
@@ -213,6 +240,30 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
     return finish(RegistrationStatus::InvalidInput, e.what());
   }
   return finish(RegistrationStatus::Ok, "");
+}
+
+}  // namespace
+
+RegistrationResult registerRobot(const Scan& scene, const RobotModel& robot,
+                                 const KinematicModel& kinematics, const Eigen::VectorXd& q,
+                                 const Eigen::Isometry3d& guess,
+                                 const RegistrationSettings& settings, ProgressSink* progress) {
+  return prepareAlignEvaluate(
+      scene, robot, kinematics, q, guess, settings, progress,
+      [&](const Context& context, RegistrationResult& result) {
+        if (settings.method == RegistrationMethod::Paper)
+          alignPaper(context, posedRobotMesh(robot, kinematics, q, settings.geometry), result);
+        else
+          alignOurs(context, result);
+      });
+}
+
+RegistrationResult evaluatePose(const Scan& scene, const RobotModel& robot,
+                                const KinematicModel& kinematics, const Eigen::VectorXd& q,
+                                const Eigen::Isometry3d& T_world_base,
+                                const RegistrationSettings& settings) {
+  return prepareAlignEvaluate(scene, robot, kinematics, q, T_world_base, settings, nullptr,
+                              [](const Context&, RegistrationResult&) {});
 }
 
 }  // namespace hg

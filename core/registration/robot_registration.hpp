@@ -13,7 +13,9 @@
 ///    2 cm level, then the scan points near the robot against the model surface (scene → model,
 ///    Geman–McClure, trimmed), 4 DoF about the floor's normal when a level floor is found → best by
 ///    support (scan points on the model surface), the runner-up from another basin gives the
-///    ambiguity → the winner at full resolution → the quality gate.
+///    ambiguity → the winner at full resolution, about the floor's normal and free in 6 DoF (the
+///    free pose kept when its support is 2 % higher: a base not level with the floor) → the
+///    quality gate.
 ///  * Paper: crop 2.5 m → PCL MovingLeastSquares → pcl::IterativeClosestPoint (point to point,
 ///    the whole robot surface) from the seed — the reference in tests and benchmarks.
 ///
@@ -76,7 +78,8 @@ struct RegistrationSettings {
   double min_fitness = 0.3;     ///< inlier share of the visible model points
   double max_rms_mm = 12.0;     ///< closest-point RMS over the inliers
   double max_ambiguity = 0.85;  ///< runner-up support / best support (ours only)
-  double min_explained = 0.88;  ///< share of the scan near the posed robot that lies on it
+  double min_explained = 0.88;  ///< of the scan near the posed robot, the share on its surface
+                                ///< beyond the background (see RegistrationResult::explained)
 };
 
 /// Wall time of one stage.
@@ -112,15 +115,19 @@ struct RegistrationResult {
                            ///< 25 mm of the visible model, distance to its surface
   double fitness = 0.0;    ///< inlier share of the (visible) model points
   double overlap = 0.0;    ///< share of the whole robot surface covered by the scan
-  double explained = 0.0;  ///< of the scan points within 6 cm of the posed robot, the share
-                           ///< within 2 cm of its surface
+  double explained = 0.0;  ///< scan points on the posed robot's surface (2 cm band) less the
+                           ///< background, over all on it plus the excess just off it (to 6 cm);
+                           ///< the background density comes from the 6–9.5 cm shell, so the
+                           ///< share of outliers cancels
   double ambiguity = 0.0;  ///< runner-up support / best support (poses ≥ 15 cm or 15° apart);
                            ///< NaN for the paper's pipeline
   double inlier_distance_m = 0.0;     ///< the fitness inlier distance used
   double sigma_translation_mm = 0.0;  ///< ours: expected 1σ error of the base origin (worst axis)
   double sigma_rotation_deg = 0.0;    ///< ours: expected 1σ rotation error (worst axis)
   int iterations = 0;                 ///< ICP iterations of the chosen hypothesis
-  bool converged = false;             ///< the last ICP stopped on its step threshold
+  bool converged = false;             ///< the last ICP stopped on its step threshold (paper:
+                                      ///< PCL's hasConverged(), true on max iterations too)
+  bool hit_max_iterations = false;    ///< the last ICP stopped on its iteration limit
   int hypotheses = 0;                 ///< poses refined by ICP
   bool floor_found = false;           ///< ours: a level floor fixed the base's z axis
   std::size_t scene_points = 0;       ///< scene points after preparation
@@ -145,6 +152,14 @@ RegistrationResult registerRobot(const Scan& scene, const RobotModel& model,
                                  const Eigen::Isometry3d& guess,
                                  const RegistrationSettings& settings = {},
                                  ProgressSink* progress = nullptr);
+
+/// The metrics and the gate's verdict for a given pose, without aligning: how the gate judges
+/// `T_world_base` on this scan (the scan is cropped around it). No other basin is searched, so
+/// the ambiguity is NaN and does not count.
+RegistrationResult evaluatePose(const Scan& scene, const RobotModel& model,
+                                const KinematicModel& kinematics, const Eigen::VectorXd& q,
+                                const Eigen::Isometry3d& T_world_base,
+                                const RegistrationSettings& settings = {});
 
 /// Applies the gate's thresholds to a result's metrics (also used on the paper's results).
 QualityGate qualityGate(const RegistrationResult& result, const RegistrationSettings& settings);

@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "core/model/primitives.hpp"
 #include "core/registration/depth_image.hpp"
+#include "core/registration/kd_tree.hpp"
 #include "core/registration/random.hpp"
 #include "core/registration/robot_surface.hpp"
+#include "core/registration/scene_realism.hpp"
 #include "core/registration/surface_sampling.hpp"
 
 namespace hg {
@@ -105,7 +108,86 @@ TriangleMesh weld(const TriangleMesh& mesh) {
   return out;
 }
 
+/// The base in the cell frame: tilted about a random horizontal axis and lifted clear of the floor
+/// (or onto the plinth). Identity for the ideal variant.
+Eigen::Isometry3d baseInCell(const SyntheticSceneSettings& settings, Rng& realism) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (settings.base_tilt_rad > 0.0) {
+    const double direction = realism.uniform(0.0, 2.0 * M_PI);
+    T.linear() = Eigen::AngleAxisd(settings.base_tilt_rad,
+                                   Eigen::Vector3d(std::cos(direction), std::sin(direction), 0))
+                     .toRotationMatrix();
+  }
+  const double lift =
+      0.25 * std::sin(settings.base_tilt_rad) + std::max(0.0, settings.plinth_height_m);
+  T.translation().z() = lift;
+  return T;
+}
+
+/// The realistic variant's scan: the headset's fused mesh of what it sees (`all`, the robot's
+/// `robot_triangles` first, world frame), warped, noisy, with floating fragments; the cloud is
+/// sampled from it.
+void headsetScan(const TriangleMesh& all, std::size_t robot_triangles,
+                 const std::vector<CubeDepthImage>& cubes,
+                 const std::function<bool(const Eigen::Vector3f&)>& visible,
+                 const SyntheticSceneSettings& settings, Rng& realism, SyntheticScene& scene) {
+  using namespace scene_detail;
+  std::vector<Eigen::Vector3f> on_robot;
+  std::vector<const CubeDepthImage*> views;
+  for (const auto& cube : cubes) views.push_back(&cube);
+  TriangleMesh fused = headsetMesh(all, robot_triangles, views, visible, settings.fusion_voxel_m,
+                                   settings.grazing_deg * M_PI / 180.0, settings.max_range_m,
+                                   realism.next(), &on_robot);
+  if (settings.warp_m > 0.0) {
+    const Warp warp = Warp::random(realism, settings.warp_m);
+    for (auto& v : fused.vertices) v = warp.apply(v);
+    scene.T_world_base_warped = rigidFitOfWarp(on_robot, warp) * scene.T_world_base;
+    for (auto& p : on_robot) p = warp.apply(p);
+    scene.warp_m = settings.warp_m;
+  }
+  const float sigma = static_cast<float>(settings.noise_m);
+  for (auto& v : fused.vertices)
+    v += sigma * Eigen::Vector3f(static_cast<float>(realism.normal()),
+                                 static_cast<float>(realism.normal()),
+                                 static_cast<float>(realism.normal()));
+  if (fused.vertices.empty()) return;
+  Eigen::Vector3f lo = fused.vertices.front(), hi = lo;
+  for (const auto& v : fused.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const double f = scene.outlier_fraction;
+  const double clean_area = fused.area();
+  scene.mesh = fused;
+  if (f > 0.0)
+    scene.mesh.append(
+        outlierFragments(lo, hi, fused.vertices, f / (1.0 - f) * clean_area, realism));
+  SurfaceSamplingSettings sampling;
+  sampling.samples = settings.points;
+  sampling.normals = false;
+  sampling.seed = realism.next();
+  scene.cloud = sampleSurface(scene.mesh, sampling);
+  const KdTree robot_tree(on_robot);
+  for (const auto& p : scene.cloud.points)
+    scene.robot_points += robot_tree.nearest(p, 0.03f * 0.03f).index >= 0;
+}
+
 }  // namespace
+
+SyntheticSceneSettings realisticSceneSettings(std::uint64_t seed) {
+  SyntheticSceneSettings settings;
+  settings.seed = seed;
+  Rng rng(seed * 7349 + 3);
+  settings.mesh = true;
+  settings.cables = seed % 2 == 1;
+  settings.fusion_voxel_m = rng.uniform(0.02, 0.05);
+  settings.grazing_deg = 75.0;
+  settings.warp_m = rng.uniform(0.0, 0.02);
+  settings.outlier_fraction = rng.uniform(0.02, 0.15);
+  settings.base_tilt_rad = rng.uniform(0.0, 2.0) * M_PI / 180.0;
+  if (seed % 2 == 0) settings.plinth_height_m = rng.uniform(0.1, 0.4);
+  return settings;
+}
 
 SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel& kinematics,
                                   const Eigen::VectorXd& q,
@@ -115,19 +197,28 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
                                 " joint values for a robot with " +
                                 std::to_string(kinematics.dof()) + " joints");
   Rng rng(settings.seed);
+  Rng realism(settings.seed * 0x2545f4914f6cdd1dull + 99);  // the ideal variant never draws it
   SyntheticScene scene;
+  scene.outlier_fraction = std::clamp(settings.outlier_fraction, 0.0, 0.9);
 
-  // The robot in its base frame; its foot and its overall box.
-  TriangleMesh robot = posedRobotMesh(model, kinematics, q, RobotGeometry::Visual);
+  // The robot (with its dress pack) in the cell frame; its foot and its overall box.
+  TriangleMesh robot = posedRobotMesh(model, kinematics, q, settings.scan_geometry);
   if (robot.empty())
-    throw std::invalid_argument("makeSyntheticScene: the robot has no visual mesh");
+    throw std::invalid_argument(
+        "makeSyntheticScene: the robot has no " +
+        std::string(settings.scan_geometry == RobotGeometry::Visual ? "visual" : "collision") +
+        " mesh");
+  if (settings.cables) robot.append(scene_detail::dressPack(kinematics, q, realism));
+  const Eigen::Isometry3d T_cell_base = baseInCell(settings, realism);
+  const float foot_top = static_cast<float>(T_cell_base.translation().z()) + 0.05f;
+  if (!T_cell_base.isApprox(Eigen::Isometry3d::Identity())) transformMesh(robot, T_cell_base);
   Box robot_box{robot.vertices.front().cast<double>(), robot.vertices.front().cast<double>()};
   Box foot = robot_box;
   bool have_foot = false;
   for (const auto& v : robot.vertices) {
     robot_box.lo = robot_box.lo.cwiseMin(v.cast<double>());
     robot_box.hi = robot_box.hi.cwiseMax(v.cast<double>());
-    if (v.z() < 0.05f) {
+    if (v.z() < foot_top) {
       if (!have_foot) foot = {v.cast<double>(), v.cast<double>()};
       have_foot = true;
       foot.lo = foot.lo.cwiseMin(v.cast<double>());
@@ -150,7 +241,8 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
       (Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(tilt_dir), std::sin(tilt_dir), 0)) *
        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))
           .toRotationMatrix();
-  scene.T_world_base = T_world_cell;
+  scene.T_world_base = T_world_cell * T_cell_base;
+  scene.T_world_base_warped = scene.T_world_base;
   scene.floor_z_m = floor_z;
 
   // Headset viewpoints, in front of or beside the robot (the wall is behind it).
@@ -174,6 +266,10 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
   TriangleMesh environment;
   const Box floor_box{Eigen::Vector3d(-1.5, -2.6, -0.05), Eigen::Vector3d(3.2, 2.6, 0.0)};
   environment.append(boxMesh(floor_box));
+  if (settings.plinth_height_m > 0.0)
+    environment.append(
+        boxMesh({{foot.lo.x() - 0.05, foot.lo.y() - 0.05, 0.0},
+                 {foot.hi.x() + 0.05, foot.hi.y() + 0.05, settings.plinth_height_m}}));
   if (settings.wall) {
     const double gap = std::max(rng.uniform(0.5, 0.9), -robot_box.lo.x() + 0.15);
     const Box wall{Eigen::Vector3d(-gap - 0.1, -2.4, 0.0), Eigen::Vector3d(-gap, 2.4, 2.5)};
@@ -257,7 +353,7 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
   }
 
   // Everything into the world frame.
-  transformMesh(robot, scene.T_world_base);
+  transformMesh(robot, T_world_cell);
   transformMesh(environment, T_world_cell);
   for (const auto& e : eyes_cell) scene.viewpoints.push_back(T_world_cell * e);
 
@@ -277,6 +373,11 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
         return true;
     return false;
   };
+
+  if (settings.fusion_voxel_m > 0.0) {
+    headsetScan(all, robot.triangles.size(), cubes, visible, settings, realism, scene);
+    return scene;
+  }
 
   const auto outliers = static_cast<std::size_t>(std::round(
       static_cast<double>(settings.points) * std::clamp(settings.outlier_fraction, 0.0, 0.9)));

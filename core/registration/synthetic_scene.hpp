@@ -3,6 +3,14 @@
 /// values on a floor, a table close to its base (the paper's problem case), a wall behind it and
 /// clutter around it; only what one or two headset viewpoints 1.5–2.5 m away can see, with
 /// Gaussian noise and a share of outliers. World frame: z up.
+///
+/// Two variants. The ideal one (the defaults) samples the very surface the model uses, stands the
+/// base level on the floor and keeps every visible surface. The realistic one
+/// (realisticSceneSettings()) is made like a headset's spatial mesh: depth images of the cell
+/// fused into a TSDF at 2–5 cm and its mesh extracted (another tessellation than the model's),
+/// holes where the view grazes, a smooth warp, a dress pack on the arm, the base tilted from the
+/// floor or on a plinth, and 2–15 % floating fragments. The scan can also show the robot's
+/// collision surface (coarser, 6 mm larger on the bundled KR 5) instead of its visual one.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -11,6 +19,7 @@
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/model/robot_model.hpp"
 #include "core/registration/point_cloud.hpp"
+#include "core/registration/robot_surface.hpp"
 
 namespace hg {
 
@@ -29,7 +38,22 @@ struct SyntheticSceneSettings {
   bool mesh = false;            ///< also build the scan as a triangle mesh (spatial mesh)
   double max_range_m = 4.0;     ///< the headset sees no further
   double max_tilt_rad = 0.005;  ///< the base's random tilt (headset gravity error)
+
+  // What the realistic variant changes (all off by default).
+  RobotGeometry scan_geometry = RobotGeometry::Visual;  ///< the robot surface the headset sees
+  bool cables = false;           ///< a dress pack along the arm (seen, but not in the model)
+  double base_tilt_rad = 0.0;    ///< the base tilted from the floor by this much
+  double plinth_height_m = 0.0;  ///< > 0: the base stands on a plinth this high
+  double fusion_voxel_m = 0.0;   ///< > 0: the scan is the mesh of a TSDF with this voxel, fused
+                                 ///< from the visible surface (the cloud is sampled from it)
+  double grazing_deg = 90.0;     ///< surfaces only seen more obliquely than this leave holes
+  double warp_m = 0.0;           ///< amplitude of a smooth warp (wavelengths 2–6 m)
 };
+
+/// The realistic variant for `seed`: 2–5 cm TSDF, 0–2 cm warp, holes beyond 75°, a dress pack
+/// on every other seed, the base tilted 0–2° or (every other seed) on a
+/// 0.1–0.4 m plinth, 2–15 % outliers, one or two viewpoints.
+SyntheticSceneSettings realisticSceneSettings(std::uint64_t seed);
 
 /// The scan and its ground truth.
 struct SyntheticScene {
@@ -40,6 +64,11 @@ struct SyntheticScene {
   double table_gap_m = 0.0;                 ///< gap between the foot and the table (0: no table)
   double floor_z_m = 0.0;                   ///< floor height in the world frame
   std::size_t robot_points = 0;             ///< scan points that lie on the robot (before noise)
+  /// The pose that best explains the warped robot surface: the truth moved by the least-squares
+  /// rigid fit of the robot's visible points to their warped positions (the truth when unwarped).
+  Eigen::Isometry3d T_world_base_warped = Eigen::Isometry3d::Identity();
+  double outlier_fraction = 0.0;  ///< as made
+  double warp_m = 0.0;            ///< as made
 };
 
 /// Builds a synthetic scan of the robot at joints `q`. Throws std::invalid_argument on a wrong

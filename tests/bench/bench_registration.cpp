@@ -6,15 +6,28 @@
 //   hg_bench_registration --sweep [options]    the paper's seed sweeps against ground truth:
 //                                              success, errors, per-stage times, a table
 // Sweep options (defaults in brackets):
-//   --sizes 16000,256000    scan sizes            --scenes N        scenes per size [3]
+//   --variants ideal,realistic  scene variants (synthetic_scene.hpp): ideal = the model's own
+//                           surface as a cloud, level base; realistic = a fused headset mesh
+//                           (TSDF, warp, holes, cables, tilt/plinth, fragments, no viewpoint)
+//   --sizes 16000,256000    scan sizes (realistic: samples drawn from the mesh)
+//   --scenes N              scenes per size [3]
 //   --methods ours,paper    pipelines             --noise-mm S      scan noise [8]
 //   --yaw-step DEG [18]     yaw sweep step over the full circle
 //   --grid-stride K [1]     ours: every K-th point of the 0.1 m grid in the 1 m cube (11³)
 //   --paper-grid-stride K [5]  paper: every K-th grid point (both pipelines run these)
-//   --head scan|default     pass the scan's headset position, or use the default [scan]
+//   --head scan|default     pass the scan's headset position, or use the default [ideal: scan,
+//                           realistic: default, the viewpoint unknown]
 //   --table-gap MIN,MAX     table gap range, m [0.15,0.3]   --quiet  no per-failure lines
-// Columns: w+a accepted by the gate but wrong, r+r rejected but right, w+c reported converged
-// but wrong (success: under 10 mm and 1°).
+//   --realistic-set K=V,... override the realistic variant (voxel, warp, outliers, tilt_deg,
+//                           plinth, cables, collision, grazing_deg) to see what each costs
+// Columns: success = under 10 mm and 1° from the truth; fit = the error against the best rigid
+// explanation of the warped robot (the truth when unwarped). The gate can only judge whether a
+// pose explains the scan, so "right" for it means under 10 mm and 1° from that fit: acc|rgt is
+// the share of right results accepted, acc|wrg the wrong ones accepted / all wrong ones.
+// w+c: wrong (against the truth) but stopped on the convergence test; w+max: wrong and stopped on
+// the iteration limit (PCL's hasConverged() is true for both). Per variant and size: the gate on
+// poses known to be wrong (the truth moved by 3–15 cm or turned by 4–180°) and the reasons of
+// rejections.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -61,13 +74,35 @@ Eigen::Isometry3d userSeed(const Eigen::Isometry3d& truth, std::uint64_t seed) {
 
 struct Scene {
   hg::SyntheticScene made;
-  hg::Scan scan;
+  hg::Scan scan;  ///< ideal: the cloud; realistic: the mesh
 };
 
-Scene makeScene(std::size_t points, std::uint64_t seed, double noise_m, double gap_min,
-                double gap_max) {
+/// --realistic-set NAME=VALUE,...: overrides of the realistic variant's settings (voxel, warp,
+/// outliers, tilt_deg, plinth, cables 0|1, collision 0|1, grazing_deg), to see what each costs.
+std::map<std::string, double> realistic_overrides;
+
+void applyOverrides(hg::SyntheticSceneSettings& s) {
+  for (const auto& [name, value] : realistic_overrides) {
+    if (name == "voxel") s.fusion_voxel_m = value;
+    if (name == "warp") s.warp_m = value;
+    if (name == "outliers") s.outlier_fraction = value;
+    if (name == "tilt_deg") s.base_tilt_rad = value * M_PI / 180.0;
+    if (name == "plinth") s.plinth_height_m = value;
+    if (name == "cables") s.cables = value != 0.0;
+    if (name == "collision")
+      s.scan_geometry = value != 0.0 ? hg::RobotGeometry::Collision : hg::RobotGeometry::Visual;
+    if (name == "grazing_deg") s.grazing_deg = value;
+  }
+}
+
+/// A scene of the ideal variant (a cloud of `points`) or the realistic one (a mesh; the
+/// registration samples it).
+Scene makeScene(bool realistic, std::size_t points, std::uint64_t seed, double noise_m,
+                double gap_min, double gap_max) {
   const auto& robot = hg::test::kr5();
-  hg::SyntheticSceneSettings settings;
+  hg::SyntheticSceneSettings settings =
+      realistic ? hg::realisticSceneSettings(seed) : hg::SyntheticSceneSettings{};
+  if (realistic) applyOverrides(settings);
   settings.seed = seed;
   settings.points = points;
   settings.noise_m = noise_m;
@@ -75,7 +110,10 @@ Scene makeScene(std::size_t points, std::uint64_t seed, double noise_m, double g
   settings.table_gap_max_m = gap_max;
   Scene scene;
   scene.made = hg::makeSyntheticScene(robot.model, robot.kinematics, homePose(), settings);
-  scene.scan.cloud = scene.made.cloud;
+  if (realistic)
+    scene.scan.mesh = scene.made.mesh;
+  else
+    scene.scan.cloud = scene.made.cloud;
   return scene;
 }
 
@@ -85,6 +123,8 @@ Scene makeScene(std::size_t points, std::uint64_t seed, double noise_m, double g
 struct Run {
   std::string sweep;  ///< user, yaw, translation
   PoseError error;
+  PoseError fit_error;  ///< against the best rigid explanation of the warped robot
+  bool hit_max = false;
   bool accepted = false;
   bool ok = false;         ///< status Ok
   bool converged = false;  ///< the pipeline reported convergence
@@ -118,44 +158,78 @@ std::vector<double> splitNumbers(const std::string& text) {
 
 void summarise(const char* title, const std::vector<Run>& runs) {
   if (runs.empty()) return;
-  std::vector<double> mm, deg, total, rms;
-  int success = 0, wrong_accepted = 0, right_rejected = 0, accepted = 0, wrong_converged = 0;
+  std::vector<double> mm, deg, total, fit_mm, fit_deg;
+  int success = 0, explaining = 0, right_accepted = 0, wrong_accepted = 0, wrong_converged = 0,
+      wrong_max = 0;
   std::map<std::string, std::vector<double>> stages;
   for (const auto& r : runs) {
     mm.push_back(r.error.mm);
     deg.push_back(r.error.deg);
+    fit_mm.push_back(r.fit_error.mm);
+    fit_deg.push_back(r.fit_error.deg);
     total.push_back(r.total_ms);
-    rms.push_back(r.rms_mm);
-    success += succeeded(r.error);
-    accepted += r.accepted;
-    wrong_accepted += r.accepted && !succeeded(r.error);
-    right_rejected += !r.accepted && succeeded(r.error);
-    wrong_converged += r.converged && !succeeded(r.error);
+    const bool right = succeeded(r.error);
+    success += right;
+    // The gate can only tell whether the pose explains the scan: judged against the best rigid
+    // explanation of the (warped) robot.
+    const bool explains = succeeded(r.fit_error);
+    explaining += explains;
+    right_accepted += r.accepted && explains;
+    wrong_accepted += r.accepted && !explains;
+    wrong_converged += r.converged && !r.hit_max && !right;
+    wrong_max += r.hit_max && !right;
     for (const auto& [k, v] : r.stages) stages[k].push_back(v);
   }
   const double n = static_cast<double>(runs.size());
+  char wrong[32];
+  std::snprintf(wrong, sizeof wrong, "%d/%d", wrong_accepted, static_cast<int>(n) - explaining);
   std::printf(
-      "| %-26s | %5zu | %6.1f%% | %7.2f | %7.2f | %6.3f | %6.3f | %6.1f | %6.1f%% | %4d | %4d | "
-      "%4d | %9.1f | %9.1f |\n",
+      "| %-26s | %5zu | %6.1f%% | %7.2f | %7.2f | %6.3f | %6.3f | %6.2f | %6.3f | %6.1f%% | %7s | "
+      "%4d | %5d | %8.1f | %8.1f |\n",
       title, runs.size(), 100.0 * success / n, percentile(mm, 0.5), percentile(mm, 0.95),
-      percentile(deg, 0.5), percentile(deg, 0.95), percentile(rms, 0.5), 100.0 * accepted / n,
-      wrong_accepted, right_rejected, wrong_converged, percentile(total, 0.5),
-      percentile(total, 0.95));
+      percentile(deg, 0.5), percentile(deg, 0.95), percentile(fit_mm, 0.5),
+      percentile(fit_deg, 0.5), explaining ? 100.0 * right_accepted / explaining : std::nan(""),
+      wrong, wrong_converged, wrong_max, percentile(total, 0.5), percentile(total, 0.95));
   std::string line = "|   stages (median ms):";
   for (const auto& [k, v] : stages) {
     char part[64];
     std::snprintf(part, sizeof part, " %s %.1f;", k.c_str(), percentile(v, 0.5));
     line += part;
   }
+  std::map<std::string, int> reasons;
+  for (const auto& r : runs)
+    if (!r.accepted) ++reasons[r.failed + (succeeded(r.fit_error) ? " (right)" : " (wrong)")];
+  if (!reasons.empty()) line += " rejections:";
+  for (const auto& [k, v] : reasons) line += " " + k + " " + std::to_string(v) + ";";
   std::printf("%s\n", line.c_str());
+}
+
+/// Poses known to be wrong: the truth moved by 3–15 cm or turned by 4–180° about its z.
+std::vector<Eigen::Isometry3d> wrongPoses(const Eigen::Isometry3d& truth) {
+  std::vector<Eigen::Isometry3d> out;
+  for (const double cm : {3.0, 5.0, 15.0})
+    for (int axis = 0; axis < 3; ++axis) {
+      Eigen::Isometry3d T = truth;
+      T.translation() += 0.01 * cm * truth.linear().col(axis);
+      out.push_back(T);
+    }
+  for (const double deg : {4.0, 10.0, -25.0, 90.0, 180.0}) {
+    Eigen::Isometry3d T = truth;
+    T.linear() = truth.linear() *
+                 Eigen::AngleAxisd(deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    out.push_back(T);
+  }
+  return out;
 }
 
 int sweep(int argc, char** argv) {
   std::vector<double> sizes = {16000, 256000};
   int scenes = 3, grid_stride = 1, paper_grid_stride = 5;
   double noise_mm = 8.0, yaw_step = 18.0, gap_min = 0.15, gap_max = 0.3;
-  bool ours = true, paper = true, scan_head = true, quiet = false, user_only = false,
-       from_truth = false, print_all = false;
+  std::string head_mode = "auto";  // auto: ideal from the scan, realistic the default
+  std::vector<bool> variants = {false, true};
+  bool ours = true, paper = true, quiet = false, user_only = false, from_truth = false,
+       print_all = false;
   double search_extent = -1.0;
   int first_scene = 0;
   double mls_radius = -1.0;
@@ -176,7 +250,7 @@ int sweep(int argc, char** argv) {
     else if (a == "--paper-grid-stride")
       paper_grid_stride = std::max(1, std::atoi(next().c_str()));
     else if (a == "--head")
-      scan_head = next() != "default";
+      head_mode = next();
     else if (a == "--quiet")
       quiet = true;
     else if (a == "--hypotheses")
@@ -197,6 +271,22 @@ int sweep(int argc, char** argv) {
       const auto g = splitNumbers(next());
       gap_min = g.at(0);
       gap_max = g.at(1);
+    } else if (a == "--realistic-set") {
+      const std::string list = next();
+      std::size_t start = 0;
+      while (start < list.size()) {
+        const auto comma = std::min(list.find(',', start), list.size());
+        const std::string item = list.substr(start, comma - start);
+        const auto eq = item.find('=');
+        if (eq != std::string::npos)
+          realistic_overrides[item.substr(0, eq)] = std::atof(item.substr(eq + 1).c_str());
+        start = comma + 1;
+      }
+    } else if (a == "--variants") {
+      const std::string v = next();
+      variants.clear();
+      if (v.find("ideal") != std::string::npos) variants.push_back(false);
+      if (v.find("realistic") != std::string::npos) variants.push_back(true);
     } else if (a == "--methods") {
       const std::string m = next();
       ours = m.find("ours") != std::string::npos;
@@ -209,142 +299,183 @@ int sweep(int argc, char** argv) {
       "# registration sweep: KR 5 arc at home (0,-90,90,0,90,0 deg), noise %.1f mm, table gap "
       "%.2f-%.2f m, "
       "head %s, %d scenes per size\n",
-      noise_mm, gap_min, gap_max, scan_head ? "from the scan" : "default", scenes);
+      noise_mm, gap_min, gap_max,
+      head_mode == "auto" ? "ideal: from the scan, realistic: default (unknown)"
+                          : head_mode.c_str(),
+      scenes);
   std::printf(
       "# yaw sweep: %.0f deg steps over the full circle; translation sweep: 0.1 m grid in a 1 m "
       "cube "
       "(11^3 = 1331 points), ours every %d-th, paper (and ours on the same) every %d-th\n",
       yaw_step, grid_stride, paper_grid_stride);
   std::printf(
-      "# success: < 10 mm and < 1 deg; w+a: accepted by the gate but wrong; r+r: rejected but "
-      "right; w+c: reported converged but wrong\n\n");
-  for (double size : sizes) {
-    std::map<std::string, std::vector<Run>> table;  // "<method> <sweep>" → runs
-    for (int s = first_scene; s < first_scene + scenes; ++s) {
-      const Scene scene =
-          makeScene(static_cast<std::size_t>(size), 1000 + s, noise_mm / 1000.0, gap_min, gap_max);
-      const Eigen::Isometry3d& truth = scene.made.T_world_base;
-      Eigen::Isometry3d base_seed = userSeed(truth, static_cast<std::uint64_t>(s));
-      if (from_truth) {
-        const Eigen::Vector3d x = truth.linear().col(0);
-        base_seed = hg::seedPose(truth.translation(), std::atan2(x.y(), x.x()));
-      }
-      struct Seed {
-        std::string sweep;
-        Eigen::Isometry3d T;
-        bool paper;
-        std::string label;
-      };
-      std::vector<Seed> seeds;
-      seeds.push_back({"user", base_seed, true, "user"});
-      const int yaws = user_only ? 0 : static_cast<int>(std::lround(360.0 / yaw_step));
-      for (int k = 0; k < yaws; ++k) {
-        Eigen::Isometry3d T = base_seed;
-        T.linear() = base_seed.linear() *
-                     Eigen::AngleAxisd(k * yaw_step * M_PI / 180.0, Eigen::Vector3d::UnitZ())
-                         .toRotationMatrix();
-        seeds.push_back({"yaw", T, true, "yaw " + std::to_string(static_cast<int>(k * yaw_step))});
-      }
-      int index = 0;
-      for (int i = user_only ? 6 : -5; i <= 5; ++i)
-        for (int j = -5; j <= 5; ++j)
-          for (int k = -5; k <= 5; ++k, ++index) {
-            const bool for_paper = index % paper_grid_stride == 0;
-            if (index % grid_stride != 0 && !for_paper) continue;
-            Eigen::Isometry3d T = base_seed;
-            T.translation() += 0.1 * Eigen::Vector3d(i, j, k);
-            char label[64];
-            std::snprintf(label, sizeof label, "offset %+.1f,%+.1f,%+.1f", 0.1 * i, 0.1 * j,
-                          0.1 * k);
-            seeds.push_back({for_paper ? "translation" : "translation-full", T, for_paper, label});
-          }
-      for (const auto& seed : seeds) {
-        for (int m = 0; m < 2; ++m) {
-          const RegistrationMethod method =
-              m == 0 ? RegistrationMethod::Ours : RegistrationMethod::Paper;
-          if ((method == RegistrationMethod::Ours && !ours) ||
-              (method == RegistrationMethod::Paper && (!paper || !seed.paper)))
-            continue;
+      "# right: < 10 mm and < 1 deg from the truth; acc|right: right results accepted; "
+      "acc|wrong: wrong results accepted / wrong results; w+c: wrong, stopped on the convergence "
+      "test; w+max: wrong, stopped on the iteration limit; fit: error against the best rigid "
+      "explanation of the warped robot\n\n");
+  std::map<std::uint64_t, Scene> realistic_scenes;  // the mesh does not depend on the size
+  for (const bool realistic : variants)
+    for (double size : sizes) {
+      const bool scan_head = head_mode == "scan" || (head_mode == "auto" && !realistic);
+      std::map<std::string, std::vector<Run>> table;  // "<method> <sweep>" → runs
+      int wrong_poses = 0, wrong_poses_accepted = 0;
+      std::map<std::string, int> wrong_pose_reasons;
+      for (int s = first_scene; s < first_scene + scenes; ++s) {
+        const std::uint64_t scene_seed = 1000 + static_cast<std::uint64_t>(s);
+        if (realistic && !realistic_scenes.count(scene_seed))
+          realistic_scenes.emplace(
+              scene_seed, makeScene(true, 16000, scene_seed, noise_mm / 1000.0, gap_min, gap_max));
+        const Scene scene = realistic ? realistic_scenes.at(scene_seed)
+                                      : makeScene(false, static_cast<std::size_t>(size), scene_seed,
+                                                  noise_mm / 1000.0, gap_min, gap_max);
+        const Eigen::Isometry3d& truth = scene.made.T_world_base;
+        for (const auto& wrong : wrongPoses(truth)) {
           hg::RegistrationSettings settings;
-          settings.method = method;
-          settings.seed = 1;
+          settings.scene_points = static_cast<std::size_t>(size);
           if (scan_head) settings.head_world = scene.made.viewpoints.front();
-          if (search_extent >= 0.0) settings.search_extent_m = search_extent;
-          settings.mls_radius_m = mls_radius;
-          if (hypotheses > 0) settings.hypotheses = hypotheses;
-          if (from_truth) settings.yaw_step_deg = 360.0;
-          const hg::RegistrationResult result =
-              hg::registerRobot(scene.scan, robot.model, robot.kinematics, q, seed.T, settings);
-          Run run;
-          run.sweep = seed.sweep;
-          run.error = poseError(truth, result.T_world_base);
-          run.ok = result.status == hg::RegistrationStatus::Ok;
-          run.converged = result.converged;
-          run.accepted = result.gate.accepted;
-          run.failed = result.gate.failed;
-          run.rms_mm = result.rms_mm;
-          run.total_ms = result.total_ms;
-          for (const auto& st : result.time_ms) run.stages[st.stage] += st.ms;
-          const std::string name = hg::methodName(method);
-          table[name + " " + seed.sweep].push_back(run);
-          if (seed.sweep == "translation") table[name + " translation-full"].push_back(run);
-          if (print_all) {
-            const Eigen::Vector3d sx = seed.T.linear().col(0);
-            std::printf("  seed %.4f,%.4f,%.4f,%.3f\n", seed.T.translation().x(),
-                        seed.T.translation().y(), seed.T.translation().z(),
-                        std::atan2(sx.y(), sx.x()) * 180.0 / M_PI);
-            const Eigen::AngleAxisd rot(truth.linear().transpose() * result.T_world_base.linear());
-            const Eigen::Vector3d rotvec = rot.axis() * rot.angle() * 180.0 / M_PI;
-            const Eigen::Vector3d d = truth.linear().transpose() *
-                                      (result.T_world_base.translation() - truth.translation());
+          const hg::RegistrationResult judged =
+              hg::evaluatePose(scene.scan, robot.model, robot.kinematics, q, wrong, settings);
+          ++wrong_poses;
+          wrong_poses_accepted += judged.gate.accepted;
+          ++wrong_pose_reasons[judged.gate.accepted ? "accepted" : judged.gate.failed];
+          if (print_all)
             std::printf(
-                "  [%s scene %d %s] err %.2f mm %.3f deg (base x %.1f y %.1f z %.1f mm), fitness "
-                "%.2f rms %.1f amb %.2f floor %d %.0f ms expl %.3f cov %.2f rot %.3f %.3f %.3f "
-                "conv %d it %d sig %.2f mm %.3f deg\n",
-                name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, 1000 * d.x(),
-                1000 * d.y(), 1000 * d.z(), result.fitness, result.rms_mm, result.ambiguity,
-                result.floor_found, result.total_ms, result.explained, result.overlap, rotvec.x(),
-                rotvec.y(), rotvec.z(), result.converged, result.iterations,
-                result.sigma_translation_mm, result.sigma_rotation_deg);
-          } else if (!quiet && (!succeeded(run.error) || !run.accepted) &&
-                     method == RegistrationMethod::Ours)
-            std::printf(
-                "  [%s scene %d %s] err %.1f mm %.2f deg, fitness %.2f rms %.1f amb %.2f, gate "
-                "%s%s\n",
-                name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, result.fitness,
-                result.rms_mm, result.ambiguity,
-                run.accepted ? "accepted" : "rejected: ", result.gate.reason.c_str());
+                "  [wrong pose, scene %d] err %.0f mm %.0f deg: fitness %.2f rms %.1f expl %.3f "
+                "%s\n",
+                s, poseError(truth, wrong).mm, poseError(truth, wrong).deg, judged.fitness,
+                judged.rms_mm, judged.explained, judged.gate.accepted ? "ACCEPTED" : "");
         }
+        Eigen::Isometry3d base_seed = userSeed(truth, static_cast<std::uint64_t>(s));
+        if (from_truth) {
+          const Eigen::Vector3d x = truth.linear().col(0);
+          base_seed = hg::seedPose(truth.translation(), std::atan2(x.y(), x.x()));
+        }
+        struct Seed {
+          std::string sweep;
+          Eigen::Isometry3d T;
+          bool paper;
+          std::string label;
+        };
+        std::vector<Seed> seeds;
+        seeds.push_back({"user", base_seed, true, "user"});
+        const int yaws = user_only ? 0 : static_cast<int>(std::lround(360.0 / yaw_step));
+        for (int k = 0; k < yaws; ++k) {
+          Eigen::Isometry3d T = base_seed;
+          T.linear() = base_seed.linear() *
+                       Eigen::AngleAxisd(k * yaw_step * M_PI / 180.0, Eigen::Vector3d::UnitZ())
+                           .toRotationMatrix();
+          seeds.push_back(
+              {"yaw", T, true, "yaw " + std::to_string(static_cast<int>(k * yaw_step))});
+        }
+        int index = 0;
+        for (int i = user_only ? 6 : -5; i <= 5; ++i)
+          for (int j = -5; j <= 5; ++j)
+            for (int k = -5; k <= 5; ++k, ++index) {
+              const bool for_paper = index % paper_grid_stride == 0;
+              if (index % grid_stride != 0 && !for_paper) continue;
+              Eigen::Isometry3d T = base_seed;
+              T.translation() += 0.1 * Eigen::Vector3d(i, j, k);
+              char label[64];
+              std::snprintf(label, sizeof label, "offset %+.1f,%+.1f,%+.1f", 0.1 * i, 0.1 * j,
+                            0.1 * k);
+              seeds.push_back(
+                  {for_paper ? "translation" : "translation-full", T, for_paper, label});
+            }
+        for (const auto& seed : seeds) {
+          for (int m = 0; m < 2; ++m) {
+            const RegistrationMethod method =
+                m == 0 ? RegistrationMethod::Ours : RegistrationMethod::Paper;
+            if ((method == RegistrationMethod::Ours && !ours) ||
+                (method == RegistrationMethod::Paper && (!paper || !seed.paper)))
+              continue;
+            hg::RegistrationSettings settings;
+            settings.method = method;
+            settings.seed = 1;
+            settings.scene_points = static_cast<std::size_t>(size);
+            if (scan_head) settings.head_world = scene.made.viewpoints.front();
+            if (search_extent >= 0.0) settings.search_extent_m = search_extent;
+            settings.mls_radius_m = mls_radius;
+            if (hypotheses > 0) settings.hypotheses = hypotheses;
+            if (from_truth) settings.yaw_step_deg = 360.0;
+            const hg::RegistrationResult result =
+                hg::registerRobot(scene.scan, robot.model, robot.kinematics, q, seed.T, settings);
+            Run run;
+            run.sweep = seed.sweep;
+            run.error = poseError(truth, result.T_world_base);
+            run.fit_error = poseError(scene.made.T_world_base_warped, result.T_world_base);
+            run.hit_max = result.hit_max_iterations;
+            run.ok = result.status == hg::RegistrationStatus::Ok;
+            run.converged = result.converged;
+            run.accepted = result.gate.accepted;
+            run.failed = result.gate.failed;
+            run.rms_mm = result.rms_mm;
+            run.total_ms = result.total_ms;
+            for (const auto& st : result.time_ms) run.stages[st.stage] += st.ms;
+            const std::string name = hg::methodName(method);
+            table[name + " " + seed.sweep].push_back(run);
+            if (seed.sweep == "translation") table[name + " translation-full"].push_back(run);
+            if (print_all) {
+              const Eigen::Vector3d sx = seed.T.linear().col(0);
+              std::printf("  seed %.4f,%.4f,%.4f,%.3f\n", seed.T.translation().x(),
+                          seed.T.translation().y(), seed.T.translation().z(),
+                          std::atan2(sx.y(), sx.x()) * 180.0 / M_PI);
+              const Eigen::AngleAxisd rot(truth.linear().transpose() *
+                                          result.T_world_base.linear());
+              const Eigen::Vector3d rotvec = rot.axis() * rot.angle() * 180.0 / M_PI;
+              const Eigen::Vector3d d = truth.linear().transpose() *
+                                        (result.T_world_base.translation() - truth.translation());
+              std::printf(
+                  "  [%s scene %d %s] err %.2f mm %.3f deg (base x %.1f y %.1f z %.1f mm), fitness "
+                  "%.2f rms %.1f amb %.2f floor %d %.0f ms expl %.3f cov %.2f rot %.3f %.3f %.3f "
+                  "conv %d it %d sig %.2f mm %.3f deg\n",
+                  name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, 1000 * d.x(),
+                  1000 * d.y(), 1000 * d.z(), result.fitness, result.rms_mm, result.ambiguity,
+                  result.floor_found, result.total_ms, result.explained, result.overlap, rotvec.x(),
+                  rotvec.y(), rotvec.z(), result.converged, result.iterations,
+                  result.sigma_translation_mm, result.sigma_rotation_deg);
+            } else if (!quiet && (!succeeded(run.error) || !run.accepted) &&
+                       method == RegistrationMethod::Ours)
+              std::printf(
+                  "  [%s scene %d %s] err %.1f mm %.2f deg, fitness %.2f rms %.1f amb %.2f, gate "
+                  "%s%s\n",
+                  name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, result.fitness,
+                  result.rms_mm, result.ambiguity,
+                  run.accepted ? "accepted" : "rejected: ", result.gate.reason.c_str());
+          }
+        }
+        std::fflush(stdout);
       }
+      std::printf("\n## %s variant, %.0f-point scans\n\n", realistic ? "realistic" : "ideal", size);
+      std::printf(
+          "| %-26s | %5s | %7s | %7s | %7s | %6s | %6s | %6s | %6s | %7s | %7s | %4s | %5s | %8s | "
+          "%8s |\n",
+          "pipeline / sweep", "runs", "success", "med mm", "p95 mm", "med °", "p95 °", "fit mm",
+          "fit °", "acc|rgt", "acc|wrg", "w+c", "w+max", "med ms", "p95 ms");
+      std::printf("|%s|\n", std::string(165, '-').c_str());
+      for (const char* sweep_name : {"user", "yaw", "translation", "translation-full"})
+        for (const char* method : {"paper", "ours"}) {
+          const std::string key = std::string(method) + " " + sweep_name;
+          if (table.count(key)) summarise(key.c_str(), table[key]);
+        }
+      std::printf("gate on %d poses known to be wrong: %d accepted;", wrong_poses,
+                  wrong_poses_accepted);
+      for (const auto& [k, v] : wrong_pose_reasons) std::printf(" %s %d;", k.c_str(), v);
+      std::printf("\n");
+      // Speed-up on identical seeds.
+      for (const char* sweep_name : {"user", "yaw", "translation"}) {
+        const auto a = table.find(std::string("paper ") + sweep_name);
+        const auto b = table.find(std::string("ours ") + sweep_name);
+        if (a == table.end() || b == table.end()) continue;
+        std::vector<double> ta, tb;
+        for (const auto& r : a->second) ta.push_back(r.total_ms);
+        for (const auto& r : b->second) tb.push_back(r.total_ms);
+        std::printf("speed-up (median end to end, %s seeds): %.1fx (paper %.0f ms, ours %.0f ms)\n",
+                    sweep_name, percentile(ta, 0.5) / percentile(tb, 0.5), percentile(ta, 0.5),
+                    percentile(tb, 0.5));
+      }
+      std::printf("\n");
       std::fflush(stdout);
     }
-    std::printf("\n## %.0f-point scans\n\n", size);
-    std::printf(
-        "| %-26s | %5s | %7s | %7s | %7s | %6s | %6s | %6s | %7s | %4s | %4s | %4s | %9s | %9s "
-        "|\n",
-        "pipeline / sweep", "runs", "success", "med mm", "p95 mm", "med °", "p95 °", "rms mm",
-        "accept", "w+a", "r+r", "w+c", "med ms", "p95 ms");
-    std::printf("|%s|\n", std::string(157, '-').c_str());
-    for (const char* sweep_name : {"user", "yaw", "translation", "translation-full"})
-      for (const char* method : {"paper", "ours"}) {
-        const std::string key = std::string(method) + " " + sweep_name;
-        if (table.count(key)) summarise(key.c_str(), table[key]);
-      }
-    // Speed-up on identical seeds.
-    for (const char* sweep_name : {"user", "yaw", "translation"}) {
-      const auto a = table.find(std::string("paper ") + sweep_name);
-      const auto b = table.find(std::string("ours ") + sweep_name);
-      if (a == table.end() || b == table.end()) continue;
-      std::vector<double> ta, tb;
-      for (const auto& r : a->second) ta.push_back(r.total_ms);
-      for (const auto& r : b->second) tb.push_back(r.total_ms);
-      std::printf("speed-up (median end to end, %s seeds): %.1fx (paper %.0f ms, ours %.0f ms)\n",
-                  sweep_name, percentile(ta, 0.5) / percentile(tb, 0.5), percentile(ta, 0.5),
-                  percentile(tb, 0.5));
-    }
-    std::printf("\n");
-    std::fflush(stdout);
-  }
   return 0;
 }
 
@@ -386,14 +517,29 @@ void BM_LoadMesh1M_Stl(benchmark::State& state) {
 }
 BENCHMARK(BM_LoadMesh1M_Stl)->Unit(benchmark::kMillisecond);
 
-/// The baseline: the same files through assimp (core/model's robot-mesh loader: triangulate,
-/// join identical vertices, sort by primitive type).
+/// The baseline: the same files through assimp, as core/model's robot-mesh loader reads them
+/// (triangulate, join identical vertices, drop normals/colours/UVs, sort by primitive type).
 void BM_LoadMesh1M_Assimp(benchmark::State& state) {
   const auto file = state.range(0) == 0 ? millionTriangleMesh()
                                         : millionTriangleMesh().parent_path() / "mesh_1m.stl";
   for (auto _ : state) benchmark::DoNotOptimize(hg::loadMesh(file).triangles.size());
 }
 BENCHMARK(BM_LoadMesh1M_Assimp)->Arg(0)->Arg(1)->ArgName("stl")->Unit(benchmark::kMillisecond);
+
+/// The like-for-like baseline: assimp without joining identical vertices, as our readers do
+/// (they keep the file's vertices: an STL stays a triangle soup).
+void BM_LoadMesh1M_AssimpNoJoin(benchmark::State& state) {
+  const auto file = state.range(0) == 0 ? millionTriangleMesh()
+                                        : millionTriangleMesh().parent_path() / "mesh_1m.stl";
+  hg::MeshLoadSettings settings;
+  settings.join_identical_vertices = false;
+  for (auto _ : state) benchmark::DoNotOptimize(hg::loadMesh(file, settings).triangles.size());
+}
+BENCHMARK(BM_LoadMesh1M_AssimpNoJoin)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("stl")
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Sample256kFrom1M(benchmark::State& state) {
   const hg::Scan scan = hg::loadScan(millionTriangleMesh());
@@ -409,7 +555,7 @@ void BM_Register(benchmark::State& state) {
   const auto method = state.range(0) == 0 ? RegistrationMethod::Paper : RegistrationMethod::Ours;
   const auto points = static_cast<std::size_t>(state.range(1));
   static std::map<std::size_t, Scene> cache;
-  if (!cache.count(points)) cache.emplace(points, makeScene(points, 1000, 0.008, 0.15, 0.3));
+  if (!cache.count(points)) cache.emplace(points, makeScene(false, points, 1000, 0.008, 0.15, 0.3));
   const Scene& scene = cache.at(points);
   const auto& robot = hg::test::kr5();
   hg::RegistrationSettings settings;

@@ -123,6 +123,33 @@ TEST(CliRegister, MeshScansInEveryFormatAndThePapersPipeline) {
   EXPECT_LT(test::poseError(truth, pose(j["T_world_base"])).mm, 40.0);
 }
 
+TEST(CliRegister, TheRealisticVariantIsAHeadsetMeshThatStillRegisters) {
+  const std::string file = temp("realistic_cell.ply");
+  const auto made = makeScene(file, {"--variant", "realistic", "--seed", "22"});
+  EXPECT_EQ(made["variant"], "realistic");
+  EXPECT_GT(made["triangles"].get<double>(), 10000);
+  EXPECT_GE(made["outlier_fraction"].get<double>(), 0.02);
+  EXPECT_LE(made["outlier_fraction"].get<double>(), 0.15);
+  EXPECT_LE(made["warp_mm"].get<double>(), 20.0);
+  // No head position: the viewpoint is unknown, as from a headset that sent only its mesh.
+  const Eigen::Isometry3d truth = pose(made["T_world_base"]);
+  const auto r = test::runCli({"register", "--joints", kHome, "--scene", file, "--guess",
+                               guessNear(truth, 0.04, -0.03, 0.0, 10)});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const test::PoseError e = test::poseError(truth, pose(j["T_world_base"]));
+  EXPECT_LT(e.mm, 10.0);
+  EXPECT_LT(e.deg, 1.0);
+  EXPECT_TRUE(j.contains("hit_max_iterations"));
+  // A realistic scan is a mesh, and its knobs need the variant.
+  expectOneLineError(
+      test::runCli({"scene", "--joints", kHome, "--variant", "realistic", "--out", temp("r.pcd")}),
+      "handguide-cli scene: the realistic variant is a mesh");
+  expectOneLineError(
+      test::runCli({"scene", "--joints", kHome, "--warp-mm", "5", "--out", temp("w.ply")}),
+      "handguide-cli scene: --warp-mm needs --variant realistic");
+}
+
 TEST(CliRegister, TheDemoScanLandsOnItsDocumentedPose) {
   // resources/scans/README.md: the true pose and the seed a newcomer is told to try.
   const Eigen::Isometry3d truth = test::demoScanTruth();

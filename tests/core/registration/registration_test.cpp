@@ -151,12 +151,16 @@ TEST(Registration, TheResultCarriesItsMetricsAndTimings) {
   EXPECT_GE(r.hypotheses, 8);
   EXPECT_TRUE(r.floor_found);
   EXPECT_GT(r.sigma_rotation_deg, 0.0);
+  // Every stage of our pipeline is timed, once and in order, and the stages add up to no more
+  // than the total.
+  std::vector<std::string> stages;
   double sum = 0;
   for (const auto& stage : r.time_ms) {
-    EXPECT_GE(stage.ms, 0.0) << stage.stage;
+    stages.push_back(stage.stage);
     sum += stage.ms;
   }
-  EXPECT_GE(r.time_ms.size(), 6u);
+  EXPECT_EQ(stages, (std::vector<std::string>{"model", "prepare", "pyramid", "search", "refine",
+                                              "icp", "evaluate"}));
   EXPECT_LE(sum, r.total_ms + 1e-6);
 }
 
@@ -176,7 +180,7 @@ TEST(Registration, OursMatchesOrBeatsThePaperPipelineFromAUserSeed) {
   EXPECT_LT(e_theirs.mm, 40.0);
   EXPECT_LE(e_ours.mm, e_theirs.mm + 1.0);
   EXPECT_LE(e_ours.deg, e_theirs.deg + 0.1);
-  EXPECT_LT(ours.total_ms, theirs.total_ms);
+  // Which is faster is the benchmark's business (tests/bench), never a test's.
 }
 
 TEST(QualityGate, NamesTheThresholdThatFailed) {

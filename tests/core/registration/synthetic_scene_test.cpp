@@ -1,5 +1,9 @@
-// Synthetic scans: size, ground truth, viewpoints, the table gap, determinism and the mesh form.
+// Synthetic scans: size, ground truth, viewpoints, the table gap, determinism and the mesh form;
+// the realistic variant: a coarse fused mesh, not the model's surface, a tilted or lifted base.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
 
 #include "core/registration/kd_tree.hpp"
 #include "core/registration/robot_surface.hpp"
@@ -80,6 +84,70 @@ TEST(SyntheticScene, SameSeedSameScanAndMeshesToo) {
   EXPECT_GT(mesh.mesh.vertices.size(), 2500u);
   EXPECT_LT(mesh.mesh.vertices.size(), 20000u);
   EXPECT_GT(mesh.mesh.triangles.size(), mesh.mesh.vertices.size() / 2);
+}
+
+/// The realistic variant of `seed`, made once per seed.
+const SyntheticScene& realisticScene(std::uint64_t seed) {
+  static std::map<std::uint64_t, SyntheticScene> cache;
+  auto it = cache.find(seed);
+  if (it == cache.end())
+    it = cache
+             .emplace(seed, makeSyntheticScene(test::kr5().model, test::kr5().kinematics,
+                                               test::homePose(), realisticSceneSettings(seed)))
+             .first;
+  return it->second;
+}
+
+TEST(SyntheticScene, RealisticVariantIsACoarseFusedMeshNotTheModelsSurface) {
+  for (std::uint64_t seed : {11u, 12u}) {
+    const SyntheticSceneSettings settings = realisticSceneSettings(seed);
+    EXPECT_GE(settings.fusion_voxel_m, 0.02);
+    EXPECT_LE(settings.fusion_voxel_m, 0.05);
+    EXPECT_GE(settings.outlier_fraction, 0.02);
+    EXPECT_LE(settings.outlier_fraction, 0.15);
+    EXPECT_LE(settings.warp_m, 0.02);
+    const SyntheticScene& scene = realisticScene(seed);
+    ASSERT_FALSE(scene.mesh.empty());
+    EXPECT_EQ(scene.cloud.size(), settings.points);
+    // Coarse triangles: the median edge is a good part of a voxel, not the model's fine facets.
+    std::vector<float> edges;
+    for (const auto& t : scene.mesh.triangles)
+      edges.push_back((scene.mesh.vertices[t[0]] - scene.mesh.vertices[t[1]]).norm());
+    std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
+    EXPECT_GT(edges[edges.size() / 2], 0.3 * settings.fusion_voxel_m);
+    // The robot is there, but not sampled from the model's mesh: a fused re-tessellation, few
+    // scan points lie within 2 mm of the model's surface.
+    const PointCloud visual =
+        sampleSurface(posedRobotMesh(test::kr5().model, test::kr5().kinematics, test::homePose(),
+                                     RobotGeometry::Visual),
+                      {.samples = 200000});
+    const KdTree tree(transformed(visual, scene.T_world_base).points);
+    std::size_t exact = 0;
+    for (const auto& p : scene.cloud.points) exact += tree.nearest(p, 0.002f * 0.002f).index >= 0;
+    EXPECT_GT(scene.robot_points, 100u);
+    EXPECT_LT(static_cast<double>(exact), 0.3 * static_cast<double>(scene.robot_points));
+    // The base is not level with the floor (tilt up to 2°, never more).
+    const double tilt = std::acos(std::clamp(scene.T_world_base.linear()(2, 2), -1.0, 1.0));
+    EXPECT_LE(tilt, settings.base_tilt_rad + settings.max_tilt_rad + 1e-9);
+    EXPECT_GE(tilt, settings.base_tilt_rad - settings.max_tilt_rad - 1e-9);
+    // The warp moves the best rigid explanation of the robot by less than its amplitude.
+    const Eigen::Vector3d moved =
+        scene.T_world_base_warped.translation() - scene.T_world_base.translation();
+    EXPECT_LE(moved.norm(), settings.warp_m + 0.01);  // + the fit's lever arm over the robot
+  }
+}
+
+TEST(SyntheticScene, RealisticPlinthLiftsTheBaseAndTheSameSeedGivesTheSameMesh) {
+  const SyntheticSceneSettings settings = realisticSceneSettings(12);
+  ASSERT_GT(settings.plinth_height_m, 0.0);
+  const SyntheticScene& scene = realisticScene(12);
+  EXPECT_GT(scene.T_world_base.translation().z() - scene.floor_z_m,
+            settings.plinth_height_m - 1e-6);
+  const SyntheticScene again =
+      makeSyntheticScene(test::kr5().model, test::kr5().kinematics, test::homePose(), settings);
+  ASSERT_EQ(again.mesh.vertices.size(), scene.mesh.vertices.size());
+  for (std::size_t i = 0; i < again.mesh.vertices.size(); i += 97)
+    ASSERT_EQ(again.mesh.vertices[i], scene.mesh.vertices[i]);
 }
 
 TEST(SyntheticScene, RejectsAWrongJointCount) {

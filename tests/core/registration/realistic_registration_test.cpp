@@ -1,0 +1,99 @@
+// Registration and its quality gate on the realistic scene variant (a fused, warped headset mesh
+// of the collision surface, the base tilted or on a plinth, floating fragments, no viewpoint):
+// against the scene's ground truth.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "tests/core/registration/fixtures.hpp"
+
+namespace hg {
+namespace {
+
+using test::poseError;
+
+/// The realistic scene of `seed` (with `outliers` when given), as a mesh scan; made once.
+const SyntheticScene& realistic(std::uint64_t seed, double outliers = -1.0) {
+  static std::map<std::pair<std::uint64_t, double>, SyntheticScene> cache;
+  const auto key = std::make_pair(seed, outliers);
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    SyntheticSceneSettings settings = realisticSceneSettings(seed);
+    if (outliers >= 0.0) settings.outlier_fraction = outliers;
+    it = cache
+             .emplace(key, makeSyntheticScene(test::kr5().model, test::kr5().kinematics,
+                                              test::homePose(), settings))
+             .first;
+  }
+  return it->second;
+}
+
+Scan meshScan(const SyntheticScene& scene) {
+  Scan scan;
+  scan.mesh = scene.mesh;
+  return scan;
+}
+
+/// The pose moved along its own axes by `offset` and turned by `yaw_deg` about its z.
+Eigen::Isometry3d moved(const Eigen::Isometry3d& T, const Eigen::Vector3d& offset, double yaw_deg) {
+  Eigen::Isometry3d out = T;
+  out.translation() += T.linear() * offset;
+  out.linear() =
+      T.linear() * Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).matrix();
+  return out;
+}
+
+TEST(RealisticRegistration, FindsTheRobotOnAFusedWarpedMeshFromUserSeeds) {
+  // Seed 21: dress pack, tilted base; seed 22: plinth, no dress pack. No head position given.
+  for (std::uint64_t seed : {21u, 22u}) {
+    const SyntheticScene& scene = realistic(seed);
+    for (const Eigen::Vector3d& offset :
+         {Eigen::Vector3d(0.05, 0.0, 0.0), Eigen::Vector3d(-0.03, 0.04, 0.02)}) {
+      const RegistrationResult r =
+          registerRobot(meshScan(scene), test::kr5().model, test::kr5().kinematics,
+                        test::homePose(), test::seedNear(scene.T_world_base, offset, -10.0));
+      ASSERT_EQ(r.status, RegistrationStatus::Ok) << r.message;
+      const auto e = poseError(scene.T_world_base, r.T_world_base);
+      EXPECT_LT(e.mm, 10.0) << "seed " << seed;
+      EXPECT_LT(e.deg, 1.0) << "seed " << seed;
+      EXPECT_TRUE(r.gate.accepted) << "seed " << seed << ": " << r.gate.reason;
+    }
+  }
+}
+
+TEST(RealisticQualityGate, RejectsPosesKnownToBeWrongAndNamesWhy) {
+  const SyntheticScene& scene = realistic(21);
+  const Scan scan = meshScan(scene);
+  const auto& robot = test::kr5();
+  const RegistrationResult truth =
+      evaluatePose(scan, robot.model, robot.kinematics, test::homePose(), scene.T_world_base);
+  EXPECT_TRUE(truth.gate.accepted) << truth.gate.reason;
+  EXPECT_TRUE(std::isnan(truth.ambiguity));
+  for (const Eigen::Isometry3d& wrong :
+       {moved(scene.T_world_base, {0.06, 0, 0}, 0), moved(scene.T_world_base, {0, 0.06, 0}, 0),
+        moved(scene.T_world_base, {0, 0, 0.06}, 0), moved(scene.T_world_base, {0.15, 0, 0}, 0),
+        moved(scene.T_world_base, {0, 0, 0}, 10), moved(scene.T_world_base, {0, 0, 0}, 180)}) {
+    const RegistrationResult r =
+        evaluatePose(scan, robot.model, robot.kinematics, test::homePose(), wrong);
+    EXPECT_FALSE(r.gate.accepted) << "error " << poseError(scene.T_world_base, wrong).mm << " mm "
+                                  << poseError(scene.T_world_base, wrong).deg << "°";
+    EXPECT_FALSE(r.gate.failed.empty());
+    EXPECT_FALSE(r.gate.reason.empty());
+  }
+}
+
+TEST(RealisticQualityGate, ExplainedDoesNotDependOnTheOutlierShare) {
+  const auto& robot = test::kr5();
+  const SyntheticScene& few = realistic(22, 0.02);
+  const SyntheticScene& many = realistic(22, 0.15);
+  const RegistrationResult a = evaluatePose(meshScan(few), robot.model, robot.kinematics,
+                                            test::homePose(), few.T_world_base);
+  const RegistrationResult b = evaluatePose(meshScan(many), robot.model, robot.kinematics,
+                                            test::homePose(), many.T_world_base);
+  EXPECT_NEAR(a.explained, b.explained, 0.05);
+  EXPECT_TRUE(a.gate.accepted) << a.gate.reason;
+  EXPECT_TRUE(b.gate.accepted) << b.gate.reason;
+}
+
+}  // namespace
+}  // namespace hg
