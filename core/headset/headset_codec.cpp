@@ -1,5 +1,6 @@
 // Protocol v1 codec: JSON text and the binary HGM1 mesh chunk → typed messages, and the
 // workstation's messages → JSON text. Every refusal names the field (core/headset/PROTOCOL.md).
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -201,12 +202,41 @@ const Eigen::Matrix3d& yUpToZUp() {
   return C;
 }
 
+/// The deepest array/object nesting outside strings, stopping once past `limit` (protocol v1
+/// nests at most 4 deep; refusing deep input before parsing keeps a hostile 16 MiB of '['
+/// from costing the parser and the destructor anything).
+int nestingDepth(std::string_view text, int limit) {
+  int depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+      continue;
+    }
+    if (c == '"') in_string = true;
+    if (c == '[' || c == '{') deepest = std::max(deepest, ++depth);
+    if (c == ']' || c == '}') --depth;
+    if (deepest > limit) break;
+  }
+  return deepest;
+}
+
+constexpr int kMaxNesting = 8;
+
 }  // namespace
 
 Decoded decodeText(std::string_view message, const DecodeLimits& limits) {
   if (message.size() > limits.max_mesh_bytes)
     return DecodeError{"too_large", "a message may hold at most " +
                                         std::to_string(limits.max_mesh_bytes) + " bytes"};
+  if (nestingDepth(message, kMaxNesting) > kMaxNesting)
+    return DecodeError{"malformed",
+                       "the message nests deeper than " + std::to_string(kMaxNesting) + " levels"};
   const json j = json::parse(message, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) return DecodeError{"malformed", "the message is not valid JSON"};
   if (!j.is_object()) return DecodeError{"malformed", "the message must be a JSON object"};

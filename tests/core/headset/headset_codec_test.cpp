@@ -100,6 +100,12 @@ TEST(HeadsetCodec, DecodesPosesModesAndCommands) {
 TEST(HeadsetCodec, NamesEveryDefect) {
   EXPECT_EQ(error("{nope").message, "the message is not valid JSON");
   EXPECT_EQ(error("[1,2]").message, "the message must be a JSON object");
+  EXPECT_EQ(error(std::string(100000, '[')).message, "the message nests deeper than 8 levels");
+  EXPECT_EQ(error(R"({"type":"hand","p":[[[[[[[[[1]]]]]]]]]})").message,
+            "the message nests deeper than 8 levels");
+  // Brackets inside strings are text, not nesting.
+  EXPECT_EQ(decoded<Hello>(R"({"type":"hello","protocol":1,"token":"[[[[[[[[[[[[\"]"})").token,
+            "[[[[[[[[[[[[\"]");
   EXPECT_EQ(error(R"({"t":1})").message, "the message has no \"type\" string");
   EXPECT_EQ(error(R"({"type":"teleport"})").code, "unknown_type");
   EXPECT_EQ(error(R"({"type":"teleport"})").message, "unknown message type 'teleport'");
