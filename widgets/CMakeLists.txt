@@ -1,10 +1,11 @@
 # handguide::widgets — the Qt widgets of the desktop app: 3D viewport, panels, main window.
 # Links handguide::core (never the other way); no PCL, OpenCV or VTK headers here.
-# Only the Qt6:: targets and the qt6_ commands: a Qt 5 found elsewhere in the tree (it came with
-# PCL's VTK once) defines the versionless Qt:: targets and qt_ commands too.
-set(QT_NO_CREATE_VERSIONLESS_TARGETS ON)
+# Only the Qt6:: targets and the qt6_ commands here: a Qt 5 found elsewhere in the tree (it came
+# with PCL's VTK once) defines the versionless qt_ commands too. The versionless targets stay:
+# Qt WebSockets and Qt HTTP Server (through handguide::server) name Qt::Core in their links.
 set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
-find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent Network WebSockets
+             HttpServer)
 find_package(Qt6 QUIET COMPONENTS LinguistTools)
 
 file(GLOB_RECURSE HG_WIDGETS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp"
@@ -17,11 +18,12 @@ set_target_properties(handguide_widgets PROPERTIES AUTOMOC ON OUTPUT_NAME handgu
 # library files go first and --as-needed drops anything unused; the handguide_links_qt6_only
 # test checks the result.
 set(HG_QT6_FIRST)
-foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Concurrent)
+foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Concurrent
+                  Qt6::Network Qt6::WebSockets Qt6::HttpServer)
   list(APPEND HG_QT6_FIRST "$<TARGET_LINKER_FILE:${qt_target}>")
 endforeach()
 target_link_libraries(handguide_widgets PUBLIC ${HG_QT6_FIRST} Qt6::OpenGLWidgets Qt6::OpenGL
-                      Qt6::Widgets Qt6::Concurrent handguide::core)
+                      Qt6::Widgets Qt6::Concurrent handguide::server handguide::core)
 target_link_options(handguide_widgets INTERFACE "LINKER:--as-needed")
 # The RSI link is used once its implementation is part of handguide::core.
 if(EXISTS "${PROJECT_SOURCE_DIR}/core/link/rsi_link.cpp")
@@ -81,6 +83,7 @@ if(HG_BUILD_TESTS)
   hg_widget_test(gui_options_test SOURCES "${PROJECT_SOURCE_DIR}/app/gui/gui_options.cpp")
   hg_widget_test(viewport_math_test)
   hg_widget_test(panels_test)
+  hg_widget_test(headset_server_test)
   hg_widget_test(main_window_test DISPLAY)
   hg_widget_test(viewport_test DISPLAY)
 endif()

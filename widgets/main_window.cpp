@@ -8,13 +8,16 @@
 #include <QFileInfo>
 #include <QGuiApplication>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPainter>
 #include <QSettings>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QToolBar>
 
+#include "widgets/headset_server_adapter.hpp"
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/guidance_panel.hpp"
 #include "widgets/panels/registration_panel.hpp"
@@ -55,8 +58,10 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
   setWindowTitle(tr("HandGuide"));
   setWindowIcon(QIcon(":/icons/handguide.svg"));
   setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
+  m_headset = new HeadsetServerAdapter(controller, this);
   if (ViewportWidget::platformSupported()) {
     m_viewport = new ViewportWidget(controller, this);
+    m_viewport->setHeadset(m_headset);
     setCentralWidget(m_viewport);
   } else {
     auto* placeholder =
@@ -78,6 +83,12 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
   statusBar()->addPermanentWidget(m_mode_label);
   statusBar()->addPermanentWidget(m_fps_label);
   connect(&controller, &SessionController::stateUpdated, this, &MainWindow::updateStatus);
+  // Stops, refusals and errors (the session's, the robot link's, the headset server's) show in
+  // the status bar too; the Log panel keeps them all.
+  connect(&controller, &SessionController::messageLogged, this,
+          [this](int level, const QString& line) {
+            if (level != SessionController::Info) statusBar()->showMessage(line, 10000);
+          });
   connect(&controller, &SessionController::modeChanged, this, &MainWindow::updateStatus);
   connect(&controller, &SessionController::scanChanged, this, &MainWindow::updateStatus);
   auto model_changed = [this] {
@@ -124,7 +135,7 @@ void MainWindow::createDocks() {
   };
   m_robot = new RobotPanel(m_controller, this);
   m_guidance = new GuidancePanel(m_controller, this);
-  m_connections = new ConnectionsPanel(m_controller, this);
+  m_connections = new ConnectionsPanel(m_controller, *m_headset, this);
   m_log = new LogPanel(m_controller, this);
   QDockWidget* robot = dock(m_robot, tr("Robot"), "dock_robot", Qt::LeftDockWidgetArea);
   QDockWidget* guidance = dock(m_guidance, tr("Guidance"), "dock_guidance", Qt::LeftDockWidgetArea);
@@ -359,6 +370,8 @@ void MainWindow::saveSettings() {
   settings.setValue("window/state", saveState());
   settings.setValue("robot/package_paths", m_robot->packagePaths());
   settings.setValue("connection/robot", m_connections->robotSpec());
+  settings.setValue("headset/address", m_connections->headsetAddressEdit()->text());
+  settings.setValue("headset/port", m_connections->headsetPortBox()->value());
   settings.setValue("guidance/tcp_speed_cap_mps", m_controller.tcpSpeedCap());
 }
 
@@ -367,6 +380,10 @@ void MainWindow::restoreSettings() {
   restoreGeometry(settings.value("window/geometry").toByteArray());
   restoreState(settings.value("window/state").toByteArray());
   m_robot->setPackagePaths(settings.value("robot/package_paths").toStringList());
+  if (settings.contains("headset/address"))
+    m_connections->headsetAddressEdit()->setText(settings.value("headset/address").toString());
+  if (settings.contains("headset/port"))
+    m_connections->headsetPortBox()->setValue(settings.value("headset/port").toInt());
   if (settings.contains("guidance/tcp_speed_cap_mps"))
     m_controller.setTcpSpeedCap(settings.value("guidance/tcp_speed_cap_mps").toDouble());
 }
@@ -374,6 +391,7 @@ void MainWindow::restoreSettings() {
 void MainWindow::closeEvent(QCloseEvent* event) {
   saveSettings();
   m_controller.stop();
+  m_headset->stop();
   event->accept();
 }
 

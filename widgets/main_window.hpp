@@ -1,7 +1,8 @@
 #pragma once
 /// The HandGuide main window, kept thin: a central 3D viewport, the dock panels (Robot,
 /// Guidance, Registration, Trajectories, Connections, Log), menus, toolbars with an always
-/// visible Stop, a status bar, and QSettings persistence. The panels own their logic through
+/// visible Stop, a status bar (showing the session's and the headset server's warnings and
+/// errors), and QSettings persistence. The panels own their logic through
 /// the SessionController.
 
 #include <QMainWindow>
@@ -13,6 +14,7 @@ namespace hg {
 
 class ConnectionsPanel;
 class GuidancePanel;
+class HeadsetServerAdapter;
 class LogPanel;
 class RobotPanel;
 class SessionController;
@@ -35,6 +37,9 @@ class MainWindow : public QMainWindow {
   RobotPanel* robotPanel() const { return m_robot; }
   GuidancePanel* guidancePanel() const { return m_guidance; }
   LogPanel* logPanel() const { return m_log; }
+  ConnectionsPanel* connectionsPanel() const { return m_connections; }
+  /// The headset server the Connections panel starts and stops.
+  HeadsetServerAdapter* headset() const { return m_headset; }
   /// Halts all motion at once (Esc, the toolbar's Stop button).
   QAction* stopAction() const { return m_stop; }
 
@@ -61,6 +66,7 @@ class MainWindow : public QMainWindow {
 
   SessionController& m_controller;
   MainWindowOptions m_options;
+  HeadsetServerAdapter* m_headset = nullptr;
   ViewportWidget* m_viewport = nullptr;
   RobotPanel* m_robot = nullptr;
   GuidancePanel* m_guidance = nullptr;

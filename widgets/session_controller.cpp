@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/common/error.hpp"
+#include "core/link/simulated_link.hpp"
 #include "core/session/link_factory.hpp"
 
 namespace hg {
@@ -49,10 +50,14 @@ Eigen::Isometry3d SeedPose::T_world_seed() const {
   return T;
 }
 
-SessionController::SessionController(QObject* parent) : QObject(parent) {
+SessionController::SessionController(QObject* parent)
+    : SessionController(SessionControllerOptions{}, parent) {}
+
+SessionController::SessionController(const SessionControllerOptions& options, QObject* parent)
+    : QObject(parent), m_options(options) {
   m_timer.setInterval(16);
   connect(&m_timer, &QTimer::timeout, this, &SessionController::poll);
-  m_timer.start();
+  if (m_options.poll_timer) m_timer.start();
 }
 
 SessionController::~SessionController() = default;
@@ -66,6 +71,7 @@ bool SessionController::loadModel(const std::filesystem::path& file,
     settings.model_file = file;
     settings.model.packages.package_paths = package_paths;
     settings.motion.tcp_speed_cap_mps = m_tcp_cap_mps;
+    settings.clock = m_options.clock;
     session = std::make_unique<Session>(settings);
   } catch (const std::exception& e) {
     error = e.what();
@@ -77,6 +83,7 @@ bool SessionController::loadModel(const std::filesystem::path& file,
   const Eigen::Isometry3d T_world_base =
       m_session ? m_session->T_world_base() : Eigen::Isometry3d::Identity();
   emit aboutToChangeModel();
+  m_stepped = nullptr;
   m_session = std::move(session);  // the old session detaches its link first
   m_session->setT_world_base(T_world_base);
   m_model_file = file;
@@ -107,13 +114,17 @@ bool SessionController::connectSimulated(std::string& error) {
   }
   LinkFactoryOptions options;
   options.sim_start = m_session->guidance().joints();
+  options.sim_real_time = m_options.sim_real_time;
+  m_stepped = nullptr;
   try {
-    if (!m_session->attachLink(makeRobotLink(LinkSpec{}, m_session->kinematics(),
-                                             m_session->settings().motion, options),
-                               error)) {
+    std::unique_ptr<RobotLink> link =
+        makeRobotLink(LinkSpec{}, m_session->kinematics(), m_session->settings().motion, options);
+    SimulatedLink* simulated = dynamic_cast<SimulatedLink*>(link.get());
+    if (!m_session->attachLink(std::move(link), error)) {
       log(Error, tr("Simulated robot: %1").arg(QString::fromStdString(error)));
       return false;
     }
+    if (!m_options.sim_real_time) m_stepped = simulated;
   } catch (const std::exception& e) {
     error = e.what();
     log(Error, tr("Simulated robot: %1").arg(QString::fromStdString(error)));
@@ -134,6 +145,7 @@ bool SessionController::connectRsi(const std::string& host, int port, std::strin
     error = tr("No robot model is loaded.").toStdString();
     return false;
   }
+  m_stepped = nullptr;
   LinkSpec spec;
   spec.kind = LinkSpec::Kind::Rsi;
   spec.host = host;
@@ -159,6 +171,7 @@ bool SessionController::connectRsi(const std::string& host, int port, std::strin
 
 void SessionController::disconnectRobot() {
   if (!m_session || !m_session->hasLink()) return;
+  m_stepped = nullptr;
   m_session->detachLink();
   m_link_name.clear();
   m_simulated = false;
@@ -166,6 +179,12 @@ void SessionController::disconnectRobot() {
   log(Info, tr("Disconnected the robot."));
   updateMeasured();
   emit linkChanged();
+}
+
+bool SessionController::stepSimulation() {
+  if (!m_stepped || !m_session || !m_session->hasLink()) return false;
+  m_stepped->step();
+  return true;
 }
 
 QString SessionController::linkName() const {
@@ -272,6 +291,7 @@ void SessionController::release() {
 void SessionController::stop() {
   if (!m_session) return;
   m_session->stop();
+  ++m_own_stops;
   log(Warning, tr("Stop: all motion halted."));
   emit stopped();
 }
@@ -356,10 +376,9 @@ void SessionController::log(Level level, const QString& text) {
 void SessionController::poll() {
   if (!m_session) return;
   m_session->tick();
-  for (const SessionEvent& e : m_session->takeEvents())
-    if (e.kind == SessionEvent::Kind::Stopped && e.reason != StopReason::Released &&
-        e.reason != StopReason::StopCommand)
-      log(Warning, tr("Smooth stop: %1").arg(QString::fromStdString(e.message)));
+  const std::vector<SessionEvent> events = m_session->takeEvents();
+  for (const SessionEvent& e : events) logEvent(e);
+  if (!events.empty()) emit sessionEvents(events);
   const LinkState before = m_status.state;
   updateMeasured();
   if (m_status.state != before && m_session->hasLink()) {
@@ -373,6 +392,34 @@ void SessionController::poll() {
     emit linkChanged();
   }
   emit stateUpdated();
+}
+
+void SessionController::logEvent(const SessionEvent& e) {
+  const QString message = QString::fromStdString(e.message);
+  switch (e.kind) {
+    case SessionEvent::Kind::Stopped:
+      // A release is the operator letting go; Stop is logged where it is pressed.
+      if (e.reason == StopReason::Released) return;
+      if (e.reason != StopReason::StopCommand)
+        log(Warning, tr("Smooth stop: %1").arg(message));
+      else if (m_own_stops > 0)
+        --m_own_stops;  // stop() logged it
+      else
+        log(Warning, tr("Stop requested by a headset."));
+      return;
+    case SessionEvent::Kind::ControlAcquired:
+      if (message != "mouse") log(Info, tr("%1 takes control.").arg(message));
+      return;
+    case SessionEvent::Kind::ControlReleased:
+      if (message != "mouse") log(Info, tr("%1 gives up control.").arg(message));
+      return;
+    case SessionEvent::Kind::Refused:
+      if (e.message != m_last_refusal) log(Warning, tr("Refused: %1").arg(message));
+      m_last_refusal = e.message;
+      return;
+    case SessionEvent::Kind::RobotLinkChanged:
+      return;  // poll() reports the link's state with its detail
+  }
 }
 
 void SessionController::updateMeasured() {

@@ -4,7 +4,8 @@
 /// GUI makes goes through here, so panels stay in step with each other and with the robot.
 ///
 /// Threading: GUI thread only. The link runs its own cycle thread; poll() (on a 60 Hz timer)
-/// reads its state through the RobotLink contract.
+/// reads its state through the RobotLink contract. Tests inject a ManualSessionClock and the
+/// stepped simulated robot (SessionControllerOptions) and drive both with stepSimulation().
 
 #include <QObject>
 #include <QStringList>
@@ -19,6 +20,8 @@
 #include "widgets/scan_data.hpp"
 
 namespace hg {
+
+class SimulatedLink;
 
 enum class GuidanceMode { LinkPushPull, EndEffectorDrag };
 
@@ -38,6 +41,14 @@ struct HandTracePoint {
   int held_frame = -1;
 };
 
+struct SessionControllerOptions {
+  /// The session's clock (the input watchdog, event stamps); null: the steady clock. Must
+  /// outlive the controller.
+  const SessionClock* clock = nullptr;
+  bool sim_real_time = true;  ///< false: the simulated robot moves only on stepSimulation()
+  bool poll_timer = true;     ///< false: nothing polls the session but the caller (tests)
+};
+
 class SessionController : public QObject {
   Q_OBJECT
 
@@ -45,6 +56,7 @@ class SessionController : public QObject {
   enum Level { Info, Warning, Error };
 
   explicit SessionController(QObject* parent = nullptr);
+  explicit SessionController(const SessionControllerOptions& options, QObject* parent = nullptr);
   ~SessionController() override;
 
   /// Loads a .urdf/.xacro model and rebuilds the session (reconnecting the simulated robot if
@@ -60,6 +72,9 @@ class SessionController : public QObject {
   bool connectSimulated(std::string& error);
   /// Connects a KUKA RSI link serving HOST:PORT; false with a message when unavailable.
   bool connectRsi(const std::string& host, int port, std::string& error);
+  /// Advances the stepped simulated robot by one generator cycle; false unless the link is the
+  /// simulated robot built with sim_real_time = false.
+  bool stepSimulation();
   /// Drops the robot link; the session runs on without a robot.
   void disconnectRobot();
   bool isSimulated() const { return m_session && m_session->hasLink() && m_simulated; }
@@ -148,12 +163,18 @@ class SessionController : public QObject {
   void modeChanged();
   void guidanceSettingsChanged();
   void messageLogged(int level, const QString& text);
+  /// The session's events since the last poll (stops, control changes, refusals). poll() is
+  /// their only consumer (Session::takeEvents()); every other driver gets them here.
+  void sessionEvents(const std::vector<hg::SessionEvent>& events);
   void stopped();
 
  private:
   void updateMeasured();
+  void logEvent(const SessionEvent& event);
 
+  SessionControllerOptions m_options;
   std::unique_ptr<Session> m_session;
+  SimulatedLink* m_stepped = nullptr;  ///< the stepped simulated robot, owned by the session
   std::unique_ptr<KinematicData> m_measured_data;
   std::filesystem::path m_model_file;
   QString m_link_name;
@@ -168,6 +189,7 @@ class SessionController : public QObject {
   QStringList m_messages;
   std::deque<HandTracePoint> m_trace;
   std::string m_last_refusal;  ///< the last refusal logged, said once
+  int m_own_stops = 0;         ///< stop() calls whose Stopped event poll() has not seen yet
   QTimer m_timer;
 };
 

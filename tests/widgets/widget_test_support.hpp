@@ -1,12 +1,15 @@
 #pragma once
-/// Helpers shared by the widget tests: settings isolation, waiting on the live simulated robot,
-/// the embedded default session and image measurements.
+/// Helpers shared by the widget tests: settings isolation, waiting on the live simulated robot or
+/// stepping the simulated one, the embedded default session and image measurements.
 
 #include <QElapsedTimer>
 #include <QImage>
 #include <QStandardPaths>
 #include <QTest>
+#include <cmath>
 #include <functional>
+
+#include "core/session/session_clock.hpp"
 
 #include "widgets/session_controller.hpp"
 #include "widgets/startup.hpp"
@@ -23,6 +26,18 @@ inline void isolateSettings() {
 /// Polls (processing events) until `done` holds or `timeout_ms` passes.
 inline bool waitFor(const std::function<bool()>& done, int timeout_ms = 5000) {
   return QTest::qWaitFor(done, timeout_ms);
+}
+
+/// Moves the stepped robot and the manual session clock on by `seconds` (whole generator
+/// cycles), polling the controller at 50 Hz as its timer would: deterministic, no sleeping.
+inline void advance(SessionController& controller, ManualSessionClock& clock, double seconds) {
+  const double cycle_s = controller.session()->settings().motion.cycle_s;
+  const int cycles = static_cast<int>(std::lround(seconds / cycle_s));
+  for (int i = 1; i <= cycles; ++i) {
+    clock.advance(cycle_s);
+    controller.stepSimulation();
+    if (i % 5 == 0 || i == cycles) controller.poll();
+  }
 }
 
 /// Largest absolute difference between two joint vectors.

@@ -1,5 +1,7 @@
 #include "widgets/panels/connections_panel.hpp"
 
+#include <QApplication>
+#include <QClipboard>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -7,8 +9,11 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QTreeWidget>
 #include <QVBoxLayout>
 
+#include "core/headset/headset_messages.hpp"
+#include "widgets/headset_server_adapter.hpp"
 #include "widgets/session_controller.hpp"
 
 namespace hg {
@@ -32,8 +37,9 @@ QString stateText(LinkState state) {
 
 }  // namespace
 
-ConnectionsPanel::ConnectionsPanel(SessionController& controller, QWidget* parent)
-    : QWidget(parent), m_controller(controller) {
+ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerAdapter& headset,
+                                   QWidget* parent)
+    : QWidget(parent), m_controller(controller), m_headset(headset) {
   auto* layout = new QVBoxLayout(this);
   auto* robot_box = new QGroupBox(tr("Robot"), this);
   auto* robot = new QVBoxLayout(robot_box);
@@ -71,13 +77,47 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, QWidget* paren
 #endif
   layout->addWidget(robot_box);
   auto* headset_box = new QGroupBox(tr("Headset"), this);
-  auto* headset = new QVBoxLayout(headset_box);
-  auto* headset_text = new QLabel(
-      tr("The headset server is not part of this build yet; teleoperate with the mouse in the "
-         "3D view."),
-      headset_box);
-  headset_text->setWordWrap(true);
-  headset->addWidget(headset_text);
+  auto* form = new QFormLayout(headset_box);
+  m_address = new QLineEdit("127.0.0.1", headset_box);
+  m_address->setToolTip(
+      tr("The address the headset server binds: 127.0.0.1 for this machine only; a LAN address "
+         "(or 0.0.0.0) serves headsets on the network over TLS"));
+  m_port = new QSpinBox(headset_box);
+  m_port->setRange(1, 65535);
+  m_port->setValue(8765);
+  m_token = new QLineEdit(headset_box);
+  m_token->setReadOnly(true);
+  m_token->setToolTip(tr("The pairing token a headset presents; kept in %1")
+                          .arg(QString::fromStdString(m_headset.tokenFile().string())));
+  m_copy_token = new QPushButton(tr("Copy"), headset_box);
+  m_copy_token->setToolTip(tr("Copy the pairing token to the clipboard"));
+  m_new_token = new QPushButton(tr("New Token"), headset_box);
+  m_new_token->setToolTip(tr("Replace the pairing token; paired headsets must pair again"));
+  auto* token_row = new QHBoxLayout;
+  token_row->addWidget(m_token, 1);
+  token_row->addWidget(m_copy_token);
+  token_row->addWidget(m_new_token);
+  m_serve = new QPushButton(tr("Start Server"), headset_box);
+  m_url = new QLabel(headset_box);
+  m_url->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  m_fingerprint = new QLabel(headset_box);
+  m_fingerprint->setWordWrap(true);
+  m_fingerprint->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  m_protocol = new QLabel(tr("version %1").arg(headset::kProtocolVersion), headset_box);
+  m_controller_label = new QLabel(headset_box);
+  m_devices = new QTreeWidget(headset_box);
+  m_devices->setHeaderLabels({tr("Address"), tr("Device"), tr("Role")});
+  m_devices->setRootIsDecorated(false);
+  m_devices->setMinimumHeight(70);
+  form->addRow(tr("Bind address:"), m_address);
+  form->addRow(tr("Port:"), m_port);
+  form->addRow(tr("Token:"), token_row);
+  form->addRow(m_serve);
+  form->addRow(tr("URL:"), m_url);
+  form->addRow(tr("TLS fingerprint:"), m_fingerprint);
+  form->addRow(tr("Protocol:"), m_protocol);
+  form->addRow(tr("Controller:"), m_controller_label);
+  form->addRow(m_devices);
   layout->addWidget(headset_box);
   layout->addStretch(1);
 
@@ -92,7 +132,35 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, QWidget* paren
   connect(&controller, &SessionController::linkChanged, this, &ConnectionsPanel::showLink);
   connect(&controller, &SessionController::modelChanged, this, &ConnectionsPanel::showLink);
   connect(&controller, &SessionController::stateUpdated, this, &ConnectionsPanel::showStatistics);
+
+  connect(m_serve, &QPushButton::clicked, this, [this] {
+    if (m_headset.listening()) {
+      m_headset.stop();
+      return;
+    }
+    std::string error;
+    m_headset.start(m_address->text().trimmed(), static_cast<quint16>(m_port->value()), error);
+    showServer();  // a failed start changes nothing but is logged
+  });
+  connect(m_copy_token, &QPushButton::clicked, this,
+          [this] { QApplication::clipboard()->setText(m_headset.token()); });
+  connect(m_new_token, &QPushButton::clicked, this, [this] {
+    std::string error;
+    if (!m_headset.regenerateToken(error))
+      m_controller.log(
+          SessionController::Error,
+          tr("Cannot make a new pairing token: %1").arg(QString::fromStdString(error)));
+    showServer();
+  });
+  connect(&headset, &HeadsetServerAdapter::serverChanged, this, &ConnectionsPanel::showServer);
+  connect(&headset, &HeadsetServerAdapter::connectionsChanged, this,
+          &ConnectionsPanel::showDevices);
+  // The controller can be the mouse too: follow the session.
+  connect(&controller, &SessionController::sessionEvents, this,
+          [this] { m_controller_label->setText(controllerText()); });
+  connect(&controller, &SessionController::modelChanged, this, &ConnectionsPanel::showServer);
   showLink();
+  showServer();
 }
 
 QString ConnectionsPanel::robotSpec() const {
@@ -125,6 +193,57 @@ void ConnectionsPanel::showStatistics() {
                             .arg(status.moving ? tr("moving") : tr("at rest"))
                             .arg(s.latency_p50_us, 0, 'f', 0)
                             .arg(s.latency_p99_us, 0, 'f', 0));
+}
+
+void ConnectionsPanel::showServer() {
+  const bool serving = m_headset.listening();
+  m_serve->setText(serving ? tr("Stop Server") : tr("Start Server"));
+  m_serve->setEnabled(m_controller.hasSession());
+  m_address->setEnabled(!serving);
+  m_port->setEnabled(!serving);
+  m_new_token->setEnabled(!serving);
+  std::string error;
+  const QString token = m_headset.token(&error);
+  m_token->setText(token);
+  m_copy_token->setEnabled(!token.isEmpty());
+  if (token.isEmpty()) m_token->setPlaceholderText(QString::fromStdString(error));
+  m_url->setText(serving ? m_headset.url() : tr("not serving"));
+  m_fingerprint->setText(serving && m_headset.tls() ? m_headset.fingerprint()
+                         : serving                  ? tr("none (loopback, no TLS)")
+                                                    : QString());
+  showDevices();
+}
+
+void ConnectionsPanel::showDevices() {
+  const std::vector<headset::ConnectionInfo> connections = m_headset.connections();
+  m_devices->clear();
+  for (const headset::ConnectionInfo& c : connections) {
+    const QString role = !c.paired                          ? tr("pairing")
+                         : c.controller                     ? tr("controls")
+                         : c.role == headset::Role::Control ? tr("control")
+                                                            : tr("observes");
+    auto* item = new QTreeWidgetItem(
+        m_devices, {QString::fromStdString(c.address), QString::fromStdString(c.device), role});
+    item->setData(0, Qt::UserRole, QVariant::fromValue<qulonglong>(c.id));
+  }
+  m_controller_label->setText(controllerText());
+}
+
+QString ConnectionsPanel::headsetUrlText() const { return m_url->text(); }
+
+QString ConnectionsPanel::fingerprintText() const { return m_fingerprint->text(); }
+
+QString ConnectionsPanel::controllerText() const {
+  const Session* session = m_controller.session();
+  const std::optional<InputId> who = session ? session->controller() : std::nullopt;
+  if (!who) return tr("none");
+  if (who->kind == InputKind::Headset)
+    if (const auto c = m_headset.controllerConnection())
+      return tr("headset %1 (%2, %3)")
+          .arg(c->id)
+          .arg(QString::fromStdString(c->device), QString::fromStdString(c->address));
+  if (who->kind == InputKind::Mouse) return tr("the mouse");
+  return QString::fromStdString(who->name());
 }
 
 }  // namespace hg

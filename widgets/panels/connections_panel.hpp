@@ -1,6 +1,8 @@
 #pragma once
 /// The Connections panel: the robot link (kind, state, statistics) with connect and disconnect,
-/// and what exists of the headset server.
+/// and the headset server: bind address, port, the pairing token (copy, regenerate), start and
+/// stop, its URL, the TLS fingerprint on a LAN address, the protocol version, the connected
+/// devices and the controlling one.
 
 #include <QWidget>
 
@@ -8,25 +10,45 @@ class QLabel;
 class QLineEdit;
 class QPushButton;
 class QSpinBox;
+class QTreeWidget;
 
 namespace hg {
 
+class HeadsetServerAdapter;
 class SessionController;
 
 class ConnectionsPanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit ConnectionsPanel(SessionController& controller, QWidget* parent = nullptr);
+  ConnectionsPanel(SessionController& controller, HeadsetServerAdapter& headset,
+                   QWidget* parent = nullptr);
 
   /// The last connection as a --robot value: "sim", "rsi:HOST:PORT" or "none".
   QString robotSpec() const;
 
+  // The headset server's controls, for tests and settings.
+  QLineEdit* headsetAddressEdit() const { return m_address; }
+  QSpinBox* headsetPortBox() const { return m_port; }
+  QLineEdit* tokenEdit() const { return m_token; }
+  QPushButton* serveButton() const { return m_serve; }
+  QPushButton* copyTokenButton() const { return m_copy_token; }
+  QPushButton* newTokenButton() const { return m_new_token; }
+  /// The device list: one row per connection (address, device, role).
+  QTreeWidget* deviceList() const { return m_devices; }
+  /// "ws://…" while serving, else what the server is doing.
+  QString headsetUrlText() const;
+  QString controllerText() const;
+  QString fingerprintText() const;
+
  private:
   void showLink();
   void showStatistics();
+  void showServer();
+  void showDevices();
 
   SessionController& m_controller;
+  HeadsetServerAdapter& m_headset;
   QLabel* m_link = nullptr;
   QLabel* m_statistics = nullptr;
   QPushButton* m_connect_sim = nullptr;
@@ -34,6 +56,18 @@ class ConnectionsPanel : public QWidget {
   QLineEdit* m_rsi_host = nullptr;
   QSpinBox* m_rsi_port = nullptr;
   QString m_spec = "none";
+
+  QLineEdit* m_address = nullptr;
+  QSpinBox* m_port = nullptr;
+  QLineEdit* m_token = nullptr;
+  QPushButton* m_copy_token = nullptr;
+  QPushButton* m_new_token = nullptr;
+  QPushButton* m_serve = nullptr;
+  QLabel* m_url = nullptr;
+  QLabel* m_fingerprint = nullptr;
+  QLabel* m_protocol = nullptr;
+  QLabel* m_controller_label = nullptr;
+  QTreeWidget* m_devices = nullptr;
 };
 
 }  // namespace hg

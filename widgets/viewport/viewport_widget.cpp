@@ -7,6 +7,7 @@
 #include <QWheelEvent>
 #include <algorithm>
 
+#include "widgets/headset_server_adapter.hpp"
 #include "widgets/session_controller.hpp"
 #include "widgets/viewport/overlay.hpp"
 #include "widgets/viewport/scene_renderer.hpp"
@@ -19,6 +20,8 @@ const Eigen::Vector4f kAxisColor[3] = {
 const Eigen::Vector4f kActive{1.0f, 0.86f, 0.1f, 1.0f};
 const Eigen::Vector4f kSeedColor{0.3f, 0.9f, 0.95f, 1.0f};
 const Eigen::Vector4f kHandColor{0.2f, 0.95f, 1.0f, 1.0f};
+const Eigen::Vector4f kLeftHandColor{0.95f, 0.35f, 0.9f, 1.0f};
+const Eigen::Vector4f kRightHandColor{0.4f, 1.0f, 0.45f, 1.0f};
 
 bool isEeGrab(Grab g) {
   return g == Grab::EeTranslate || g == Grab::EeRotateX || g == Grab::EeRotateY ||
@@ -87,6 +90,14 @@ void ViewportWidget::cleanupGl() {
   makeCurrent();
   m_renderer->destroy();
   doneCurrent();
+}
+
+void ViewportWidget::setHeadset(const HeadsetServerAdapter* headset) {
+  if (m_headset) disconnect(m_headset, nullptr, this, nullptr);
+  m_headset = headset;
+  if (m_headset)
+    connect(m_headset, &HeadsetServerAdapter::handsChanged, this, qOverload<>(&QWidget::update));
+  update();
 }
 
 void ViewportWidget::setDisplay(const ViewportDisplay& display) {
@@ -274,6 +285,19 @@ void ViewportWidget::buildOverlay(Overlay& overlay) const {
     if ((tip - tail).norm() > 1e-3) overlay.arrow(tail, tip, 0.003, kHandColor);
   }
   if (m_teleop.heldFrame() >= 0) overlay.sphere(m_teleop.handPoint(), 0.012, kHandColor);
+  // The headsets' hands (world frame, as the headset sees them): a trail and the latest point.
+  if (!m_headset) return;
+  for (const HeadsetHandTrace& trace : m_headset->handTraces()) {
+    const Eigen::Vector4f color =
+        trace.hand == headset::Hand::Left ? kLeftHandColor : kRightHandColor;
+    const auto& points = trace.points_world;
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      const float age = static_cast<float>(i + 1) / static_cast<float>(points.size());
+      overlay.line(points[i - 1], points[i], {color.x(), color.y(), color.z(), 0.15f + 0.85f * age},
+                   true);
+    }
+    if (!points.empty()) overlay.sphere(points.back(), 0.015, color);
+  }
 }
 
 void ViewportWidget::mousePressEvent(QMouseEvent* event) {

@@ -13,6 +13,7 @@
 
 namespace hg {
 
+class HeadsetServerAdapter;
 class SceneRenderer;
 class SessionController;
 struct Overlay;
@@ -43,6 +44,8 @@ class ViewportWidget : public QOpenGLWidget {
   MouseTeleop& teleop() { return m_teleop; }
   const ViewportDisplay& display() const { return m_display; }
   void setDisplay(const ViewportDisplay& display);
+  /// Draws the connected headsets' hands as tracers (null: none). Must outlive the view.
+  void setHeadset(const HeadsetServerAdapter* headset);
 
   /// Frames the robot, the scan and the seed.
   void fitView();
@@ -81,6 +84,7 @@ class ViewportWidget : public QOpenGLWidget {
   Ray rayAt(const QPointF& pos) const;
 
   SessionController& m_controller;
+  const HeadsetServerAdapter* m_headset = nullptr;
   std::unique_ptr<SceneRenderer> m_renderer;
   std::unique_ptr<Overlay> m_overlay;
   OrbitCamera m_camera;
