@@ -90,7 +90,7 @@ bool HeadsetServerAdapter::regenerateToken(std::string& error) {
 
 bool HeadsetServerAdapter::start(const QString& address, quint16 port, std::string& error) {
   stop();
-  Session* session = m_controller.session();
+  Session* session = m_controller.mutableSession();
   if (!session) {
     error = tr("No robot model is loaded.").toStdString();
     return false;

@@ -33,19 +33,19 @@ constexpr int kMaxRecent = 8;
 
 QString linkStateText(const SessionController& controller) {
   if (!controller.session() || !controller.session()->hasLink()) return MainWindow::tr("No robot");
-  switch (controller.linkStatus().state) {
+  switch (controller.robot().status().state) {
     case LinkState::Disconnected:
-      return MainWindow::tr("%1: disconnected").arg(controller.linkName());
+      return MainWindow::tr("%1: disconnected").arg(controller.robot().name());
     case LinkState::Waiting:
-      return MainWindow::tr("%1: waiting").arg(controller.linkName());
+      return MainWindow::tr("%1: waiting").arg(controller.robot().name());
     case LinkState::Connected:
-      return controller.linkStatus().moving
-                 ? MainWindow::tr("%1: moving").arg(controller.linkName())
-                 : MainWindow::tr("%1: at rest").arg(controller.linkName());
+      return controller.robot().status().moving
+                 ? MainWindow::tr("%1: moving").arg(controller.robot().name())
+                 : MainWindow::tr("%1: at rest").arg(controller.robot().name());
     case LinkState::Lost:
-      return MainWindow::tr("%1: LOST").arg(controller.linkName());
+      return MainWindow::tr("%1: LOST").arg(controller.robot().name());
     case LinkState::Fault:
-      return MainWindow::tr("%1: FAULT").arg(controller.linkName());
+      return MainWindow::tr("%1: FAULT").arg(controller.robot().name());
   }
   return {};
 }
@@ -90,7 +90,7 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
             if (level != SessionController::Info) statusBar()->showMessage(line, 10000);
           });
   connect(&controller, &SessionController::modeChanged, this, &MainWindow::updateStatus);
-  connect(&controller, &SessionController::scanChanged, this, &MainWindow::updateStatus);
+  connect(&controller.scans(), &ScanAdapter::scanChanged, this, &MainWindow::updateStatus);
   auto model_changed = [this] {
     if (!m_controller.session()) return;
     addRecent("recent/models", QString::fromStdString(m_controller.modelFile().string()));
@@ -98,11 +98,11 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
         tr("HandGuide — %1").arg(QString::fromStdString(m_controller.session()->model().name)));
   };
   auto scan_changed = [this] {
-    if (!m_controller.scan().empty())
-      addRecent("recent/scans", QString::fromStdString(m_controller.scan().file.string()));
+    if (!m_controller.scans().scan().empty())
+      addRecent("recent/scans", QString::fromStdString(m_controller.scans().scan().file.string()));
   };
   connect(&controller, &SessionController::modelChanged, this, model_changed);
-  connect(&controller, &SessionController::scanChanged, this, scan_changed);
+  connect(&controller.scans(), &ScanAdapter::scanChanged, this, scan_changed);
   connect(&controller, &SessionController::modeChanged, this, [this] {
     (m_controller.mode() == GuidanceMode::EndEffectorDrag ? m_ee_drag : m_push_pull)
         ->setChecked(true);
@@ -191,10 +191,10 @@ void MainWindow::createActions() {
       action(tr("&Home"), "home", QKeySequence(tr("Ctrl+H")), [this] { m_controller.home(); });
   QAction* connect_sim = action(tr("Connect &Simulated Robot"), "", QKeySequence(), [this] {
     std::string error;
-    m_controller.connectSimulated(error);
+    m_controller.robot().connectSimulated(error);
   });
   QAction* disconnect = action(tr("&Disconnect Robot"), "", QKeySequence(),
-                               [this] { m_controller.disconnectRobot(); });
+                               [this] { m_controller.robot().disconnectRobot(); });
   QAction* fit = action(tr("&Fit View"), "fit", QKeySequence(tr("F")), [this] {
     if (m_viewport) m_viewport->fitView();
   });
@@ -291,7 +291,7 @@ bool MainWindow::openModel(const QString& file) { return m_robot->loadModel(file
 
 bool MainWindow::openScan(const QString& file) {
   std::string error;
-  if (!m_controller.loadScan(file.toStdString(), error)) {
+  if (!m_controller.scans().load(file.toStdString(), error)) {
     statusBar()->showMessage(tr("Cannot load the scan: %1").arg(QString::fromStdString(error)),
                              8000);
     return false;
@@ -325,7 +325,7 @@ void MainWindow::updateStatus() {
   m_mode_label->setText(m_controller.mode() == GuidanceMode::EndEffectorDrag
                             ? tr("Mode: end-effector drag")
                             : tr("Mode: link push/pull"));
-  const ScanData& scan = m_controller.scan();
+  const ScanData& scan = m_controller.scans().scan();
   m_scan_label->setText(!scan.empty()
                             ? tr("Scan: %1 (%2 points)")
                                   .arg(QString::fromStdString(scan.file.filename().string()))

@@ -67,7 +67,7 @@ bool RegistrationJob::start(const SessionController& controller, std::string& er
     return false;
   }
   const Session* session = controller.session();
-  const ScanData& data = controller.scan();
+  const ScanData& data = controller.scans().scan();
   if (!session || data.empty()) {
     error = tr("registration needs a robot model and a scan").toStdString();
     return false;
@@ -81,7 +81,7 @@ bool RegistrationJob::start(const SessionController& controller, std::string& er
     scan.cloud.points = data.points;
   }
   const Eigen::VectorXd q = controller.measuredJoints();
-  const Eigen::Isometry3d guess = controller.seed().T_world_seed();
+  const Eigen::Isometry3d guess = controller.placement().seed().T_world_seed();
   const RegistrationSettings settings;
   error = validateRegistration(scan, session->kinematics(), q, guess, settings);
   if (!error.empty()) return false;

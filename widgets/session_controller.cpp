@@ -7,7 +7,6 @@
 #include <cmath>
 
 #include "core/common/error.hpp"
-#include "core/link/simulated_link.hpp"
 #include "core/session/link_factory.hpp"
 
 namespace hg {
@@ -18,22 +17,6 @@ constexpr int kMaxMessages = 2000;
 constexpr std::size_t kMaxTrace = 240;
 const InputId kMouse{InputKind::Mouse, 0};
 
-QString stateName(LinkState state) {
-  switch (state) {
-    case LinkState::Disconnected:
-      return QCoreApplication::translate("hg::SessionController", "disconnected");
-    case LinkState::Waiting:
-      return QCoreApplication::translate("hg::SessionController", "waiting for the robot");
-    case LinkState::Connected:
-      return QCoreApplication::translate("hg::SessionController", "connected");
-    case LinkState::Lost:
-      return QCoreApplication::translate("hg::SessionController", "connection lost");
-    case LinkState::Fault:
-      return QCoreApplication::translate("hg::SessionController", "fault");
-  }
-  return {};
-}
-
 bool isKr5(const std::string& name) {
   std::string lower = name;
   std::transform(lower.begin(), lower.end(), lower.begin(),
@@ -43,18 +26,15 @@ bool isKr5(const std::string& name) {
 
 }  // namespace
 
-Eigen::Isometry3d SeedPose::T_world_seed() const {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = position_m;
-  T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return T;
-}
-
 SessionController::SessionController(QObject* parent)
     : SessionController(SessionControllerOptions{}, parent) {}
 
 SessionController::SessionController(const SessionControllerOptions& options, QObject* parent)
-    : QObject(parent), m_options(options) {
+    : QObject(parent),
+      m_options(options),
+      m_placement(new PlacementAdapter(*this)),
+      m_scans(new ScanAdapter(*this)),
+      m_robot(new RobotLinkAdapter(*this)) {
   m_timer.setInterval(16);
   connect(&m_timer, &QTimer::timeout, this, &SessionController::poll);
   if (m_options.poll_timer) m_timer.start();
@@ -79,18 +59,16 @@ bool SessionController::loadModel(const std::filesystem::path& file,
                    .arg(QString::fromStdString(file.string()), QString::fromStdString(error)));
     return false;
   }
-  const bool was_simulated = m_session && m_session->hasLink() && m_simulated;
+  const bool was_simulated = m_robot->isSimulated();
   const Eigen::Isometry3d T_world_base =
       m_session ? m_session->T_world_base() : Eigen::Isometry3d::Identity();
   emit aboutToChangeModel();
-  m_stepped = nullptr;
+  m_robot->sessionReplaced();
   m_session = std::move(session);  // the old session detaches its link first
   m_session->setT_world_base(T_world_base);
   m_model_file = file;
   m_measured_data = std::make_unique<KinematicData>(m_session->kinematics());
   m_session->commandJoints(homeJoints());
-  m_link_name.clear();
-  m_simulated = false;
   const RobotModel& model = m_session->model();
   log(Info, tr("Loaded %1 (%2 joints) from %3")
                 .arg(QString::fromStdString(model.name))
@@ -99,123 +77,12 @@ bool SessionController::loadModel(const std::filesystem::path& file,
   for (const auto& warning : model.warnings) log(Warning, QString::fromStdString(warning));
   updateMeasured();
   emit modelChanged();
-  emit linkChanged();
+  emit m_robot->linkChanged();
   if (was_simulated) {
     std::string link_error;
-    connectSimulated(link_error);
+    m_robot->connectSimulated(link_error);
   }
   return true;
-}
-
-bool SessionController::connectSimulated(std::string& error) {
-  if (!m_session) {
-    error = tr("No robot model is loaded.").toStdString();
-    return false;
-  }
-  LinkFactoryOptions options;
-  options.sim_start = m_session->guidance().joints();
-  options.sim_real_time = m_options.sim_real_time;
-  m_stepped = nullptr;
-  try {
-    std::unique_ptr<RobotLink> link =
-        makeRobotLink(LinkSpec{}, m_session->kinematics(), m_session->settings().motion, options);
-    SimulatedLink* simulated = dynamic_cast<SimulatedLink*>(link.get());
-    if (!m_session->attachLink(std::move(link), error)) {
-      log(Error, tr("Simulated robot: %1").arg(QString::fromStdString(error)));
-      return false;
-    }
-    if (!m_options.sim_real_time) m_stepped = simulated;
-  } catch (const std::exception& e) {
-    error = e.what();
-    log(Error, tr("Simulated robot: %1").arg(QString::fromStdString(error)));
-    return false;
-  }
-  m_session->setTcpSpeedCap(m_tcp_cap_mps);
-  m_session->commandJoints(options.sim_start);
-  m_link_name = tr("Simulated robot");
-  m_simulated = true;
-  log(Info, tr("Connected the simulated robot."));
-  updateMeasured();
-  emit linkChanged();
-  return true;
-}
-
-bool SessionController::connectRsi(const std::string& host, int port, std::string& error) {
-  if (!m_session) {
-    error = tr("No robot model is loaded.").toStdString();
-    return false;
-  }
-  m_stepped = nullptr;
-  LinkSpec spec;
-  spec.kind = LinkSpec::Kind::Rsi;
-  spec.host = host;
-  spec.port = port;
-  try {
-    if (!m_session->attachLink(
-            makeRobotLink(spec, m_session->kinematics(), m_session->settings().motion), error)) {
-      log(Error, tr("KUKA RSI: %1").arg(QString::fromStdString(error)));
-      return false;
-    }
-  } catch (const std::exception& e) {
-    error = e.what();
-    log(Error, tr("KUKA RSI: %1").arg(QString::fromStdString(error)));
-    return false;
-  }
-  m_session->setTcpSpeedCap(m_tcp_cap_mps);
-  m_simulated = false;
-  m_link_name = tr("KUKA RSI %1:%2").arg(QString::fromStdString(host)).arg(port);
-  log(Info, tr("Serving KUKA RSI on %1:%2.").arg(QString::fromStdString(host)).arg(port));
-  emit linkChanged();
-  return true;
-}
-
-void SessionController::disconnectRobot() {
-  if (!m_session || !m_session->hasLink()) return;
-  m_stepped = nullptr;
-  m_session->detachLink();
-  m_link_name.clear();
-  m_simulated = false;
-  m_status = LinkStatus{};
-  log(Info, tr("Disconnected the robot."));
-  updateMeasured();
-  emit linkChanged();
-}
-
-bool SessionController::stepSimulation() {
-  if (!m_stepped || !m_session || !m_session->hasLink()) return false;
-  m_stepped->step();
-  return true;
-}
-
-QString SessionController::linkName() const {
-  return m_session && m_session->hasLink() ? m_link_name : tr("No robot");
-}
-
-bool SessionController::loadScan(const std::filesystem::path& file, std::string& error) {
-  try {
-    m_scan = loadScanData(file);
-  } catch (const std::exception& e) {
-    error = e.what();
-    log(Error, tr("Cannot load the scan: %1").arg(QString::fromStdString(error)));
-    return false;
-  }
-  log(Info, tr("Loaded scan %1: %2 %3")
-                .arg(QString::fromStdString(file.filename().string()))
-                .arg(m_scan.points.size())
-                .arg(m_scan.isMesh() ? tr("vertices") : tr("points")));
-  emit scanChanged();
-  return true;
-}
-
-void SessionController::clearScan() {
-  m_scan = ScanData{};
-  emit scanChanged();
-}
-
-void SessionController::setScanColors(std::vector<Eigen::Vector4f> colors) {
-  if (colors.size() != m_scan.points.size()) return;
-  m_scan.colors = std::move(colors);
-  emit scanChanged();
 }
 
 JointVector SessionController::commandedJoints() const {
@@ -225,10 +92,6 @@ JointVector SessionController::commandedJoints() const {
 const std::vector<Eigen::Isometry3d>& SessionController::measuredPoses() const {
   static const std::vector<Eigen::Isometry3d> none;
   return m_measured_data ? m_measured_data->T_base_link : none;
-}
-
-LinkStatistics SessionController::linkStatistics() const {
-  return m_session && m_session->hasLink() ? m_session->link()->statistics() : LinkStatistics{};
 }
 
 bool SessionController::commandJoints(const JointVector& q) {
@@ -327,43 +190,16 @@ void SessionController::setTcpSpeedCap(double cap_mps) {
   emit guidanceSettingsChanged();
 }
 
-const Eigen::Isometry3d& SessionController::T_world_base() const {
-  static const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
-  return m_session ? m_session->T_world_base() : identity;
+bool SessionController::startRecording(const RecorderSettings& settings, std::string& error) {
+  if (!m_session) {
+    error = tr("No robot model is loaded.").toStdString();
+    return false;
+  }
+  return m_session->startRecording(settings, error);
 }
 
-void SessionController::setT_world_base(const Eigen::Isometry3d& T_world_base) {
-  if (!m_session) return;
-  m_session->setT_world_base(T_world_base);
-  emit placementChanged();
-}
-
-void SessionController::acceptRegistration(const Eigen::Isometry3d& T_world_base,
-                                           const std::string& quality) {
-  if (!m_session) return;
-  m_session->acceptRegistration(T_world_base, quality);
-  emit placementChanged();
-}
-
-void SessionController::placeManually(const Eigen::Isometry3d& T_world_base) {
-  if (!m_session) return;
-  m_session->placeManually(T_world_base);
-  emit placementChanged();
-}
-
-void SessionController::setDisplayScale(double scale) {
-  if (!(scale > 0) || !std::isfinite(scale)) return;
-  m_display_scale = scale;
-  emit placementChanged();
-}
-
-Eigen::Affine3d SessionController::T_world_display() const {
-  return Eigen::Affine3d(T_world_base().matrix()) * Eigen::Scaling(m_display_scale);
-}
-
-void SessionController::setSeed(const SeedPose& seed) {
-  m_seed = seed;
-  emit seedChanged();
+std::optional<Trajectory> SessionController::stopRecording() {
+  return m_session ? m_session->stopRecording() : std::nullopt;
 }
 
 void SessionController::log(Level level, const QString& text) {
@@ -379,18 +215,8 @@ void SessionController::poll() {
   const std::vector<SessionEvent> events = m_session->takeEvents();
   for (const SessionEvent& e : events) logEvent(e);
   if (!events.empty()) emit sessionEvents(events);
-  const LinkState before = m_status.state;
   updateMeasured();
-  if (m_status.state != before && m_session->hasLink()) {
-    const QString detail =
-        m_status.message.empty()
-            ? QString()
-            : QStringLiteral(" (%1)").arg(QString::fromStdString(m_status.message));
-    const Level level =
-        m_status.state == LinkState::Lost || m_status.state == LinkState::Fault ? Warning : Info;
-    log(level, tr("Robot link: %1%2").arg(stateName(m_status.state), detail));
-    emit linkChanged();
-  }
+  m_robot->poll();
   emit stateUpdated();
 }
 
@@ -427,12 +253,9 @@ void SessionController::updateMeasured() {
   const KinematicModel& kin = m_session->kinematics();
   m_measured = m_session->guidance().joints();
   if (const RobotLink* link = m_session->link()) {
-    m_status = link->status();
     RobotState state;
     if (link->latestState(state) && state.valid && state.position.size() == kin.dof())
       m_measured = state.position;
-  } else {
-    m_status = LinkStatus{};
   }
   forwardKinematics(kin, *m_measured_data, m_measured);
 }

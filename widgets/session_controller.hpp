@@ -1,11 +1,13 @@
 #pragma once
-/// The GUI's one owner of the core Session: loads models and scans, connects the robot link,
+/// The GUI's one owner of the core Session: loads models, connects the robot link,
 /// polls the link's state and tells panels and the viewport what changed. Every Session call the
 /// GUI makes goes through here, so panels stay in step with each other and with the robot.
 ///
 /// Threading: GUI thread only. The link runs its own cycle thread; poll() (on a 60 Hz timer)
 /// reads its state through the RobotLink contract. Tests inject a ManualSessionClock and the
-/// stepped simulated robot (SessionControllerOptions) and drive both with stepSimulation().
+/// stepped simulated robot (SessionControllerOptions) and drive both (robot().stepSimulation()).
+/// The adapters (robot(), placement(), scans(), and the HeadsetServerAdapter beside it) hold
+/// the GUI side of each concern; the rules stay the Session's.
 
 #include <QObject>
 #include <QStringList>
@@ -17,22 +19,13 @@
 #include <vector>
 
 #include "core/session/session.hpp"
-#include "widgets/scan_data.hpp"
+#include "widgets/placement_adapter.hpp"
+#include "widgets/robot_link_adapter.hpp"
+#include "widgets/scan_adapter.hpp"
 
 namespace hg {
 
-class SimulatedLink;
-
 enum class GuidanceMode { LinkPushPull, EndEffectorDrag };
-
-/// The registration seed (the paper's cube the user places on the robot base): base origin in
-/// the world frame and the rotation about world z.
-struct SeedPose {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
-  double yaw_rad = 0.0;
-
-  Eigen::Isometry3d T_world_seed() const;
-};
 
 /// One recent hand sample, for the viewport's tracer.
 struct HandTracePoint {
@@ -45,7 +38,7 @@ struct SessionControllerOptions {
   /// The session's clock (the input watchdog, event stamps); null: the steady clock. Must
   /// outlive the controller.
   const SessionClock* clock = nullptr;
-  bool sim_real_time = true;  ///< false: the simulated robot moves only on stepSimulation()
+  bool sim_real_time = true;  ///< false: the simulated robot moves only when stepped
   bool poll_timer = true;     ///< false: nothing polls the session but the caller (tests)
 };
 
@@ -64,29 +57,17 @@ class SessionController : public QObject {
   bool loadModel(const std::filesystem::path& file,
                  const std::vector<std::filesystem::path>& package_paths, std::string& error);
   bool hasSession() const { return m_session != nullptr; }
-  Session* session() { return m_session.get(); }
+  /// Read-only: every command goes through the controller or one of its adapters.
   const Session* session() const { return m_session.get(); }
   const std::filesystem::path& modelFile() const { return m_model_file; }
 
-  /// Connects the simulated robot (real time, starting at home). Replaces any link.
-  bool connectSimulated(std::string& error);
-  /// Connects a KUKA RSI link serving HOST:PORT; false with a message when unavailable.
-  bool connectRsi(const std::string& host, int port, std::string& error);
-  /// Advances the stepped simulated robot by one generator cycle; false unless the link is the
-  /// simulated robot built with sim_real_time = false.
-  bool stepSimulation();
-  /// Drops the robot link; the session runs on without a robot.
-  void disconnectRobot();
-  bool isSimulated() const { return m_session && m_session->hasLink() && m_simulated; }
-  /// "Simulated robot", "KUKA RSI host:port" or "No robot".
-  QString linkName() const;
+  /// The robot link: connect, disconnect, its state.
+  RobotLinkAdapter& robot() { return *m_robot; }
+  const RobotLinkAdapter& robot() const { return *m_robot; }
 
-  /// Loads a spatial scan (world frame). On failure the old scan stays.
-  bool loadScan(const std::filesystem::path& file, std::string& error);
-  void clearScan();
-  const ScanData& scan() const { return m_scan; }
-  /// Replaces the per-vertex colours (e.g. distance to the model after registration).
-  void setScanColors(std::vector<Eigen::Vector4f> colors);
+  /// The spatial scan and its colouring.
+  ScanAdapter& scans() { return *m_scans; }
+  const ScanAdapter& scans() const { return *m_scans; }
 
   /// Measured joints (the commanded ones when no robot is connected).
   const JointVector& measuredJoints() const { return m_measured; }
@@ -94,8 +75,6 @@ class SessionController : public QObject {
   JointVector commandedJoints() const;
   /// Every frame's pose in the base frame at the measured joints.
   const std::vector<Eigen::Isometry3d>& measuredPoses() const;
-  LinkStatus linkStatus() const { return m_status; }
-  LinkStatistics linkStatistics() const;
 
   /// Sets joint targets (robot panel); false when outside the limits.
   bool commandJoints(const JointVector& q);
@@ -124,19 +103,15 @@ class SessionController : public QObject {
   double tcpSpeedCap() const { return m_tcp_cap_mps; }
   void setTcpSpeedCap(double cap_mps);
 
-  /// Where the robot is drawn and guided: T_world_base and a display scale for teleoperation.
-  const Eigen::Isometry3d& T_world_base() const;
-  void setT_world_base(const Eigen::Isometry3d& T_world_base);
-  /// An accepted registration (unlocks headset input to a real robot; core/session rules).
-  void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality);
-  /// The operator's manual placement (teleoperation mode; unlocks headset input too).
-  void placeManually(const Eigen::Isometry3d& T_world_base);
-  double displayScale() const { return m_display_scale; }
-  void setDisplayScale(double scale);
-  /// T_world_base with the display scale: base coordinates → world.
-  Eigen::Affine3d T_world_display() const;
-  const SeedPose& seed() const { return m_seed; }
-  void setSeed(const SeedPose& seed);
+  /// The seed, T_world_base, registration and manual placement, the display scale.
+  PlacementAdapter& placement() { return *m_placement; }
+  const PlacementAdapter& placement() const { return *m_placement; }
+
+  /// Starts the Session's recorder tap (fed by poll()); false with `error` on bad settings.
+  bool startRecording(const RecorderSettings& settings, std::string& error);
+  /// Ends the recording; nullopt when none runs.
+  std::optional<Trajectory> stopRecording();
+  bool recording() const { return m_session && m_session->recording(); }
 
   /// Appends to the session log (and emits messageLogged).
   void log(Level level, const QString& text);
@@ -156,10 +131,6 @@ class SessionController : public QObject {
   void handFrameSent(const hg::HandFrame& frame);
   void guidanceFrame(const hg::GuidanceOutput& output);
   void dragResult(const hg::EndEffectorDragResult& result);
-  void linkChanged();
-  void scanChanged();
-  void placementChanged();
-  void seedChanged();
   void modeChanged();
   void guidanceSettingsChanged();
   void messageLogged(int level, const QString& text);
@@ -169,23 +140,23 @@ class SessionController : public QObject {
   void stopped();
 
  private:
+  friend class HeadsetServerAdapter;  // drives the Session as the headset server
+  friend class PlacementAdapter;
+  friend class RobotLinkAdapter;
+  Session* mutableSession() { return m_session.get(); }
   void updateMeasured();
   void logEvent(const SessionEvent& event);
 
   SessionControllerOptions m_options;
   std::unique_ptr<Session> m_session;
-  SimulatedLink* m_stepped = nullptr;  ///< the stepped simulated robot, owned by the session
   std::unique_ptr<KinematicData> m_measured_data;
   std::filesystem::path m_model_file;
-  QString m_link_name;
-  bool m_simulated = false;  ///< the link is the simulated robot
-  ScanData m_scan;
   JointVector m_measured;
-  LinkStatus m_status;
   GuidanceMode m_mode = GuidanceMode::LinkPushPull;
   double m_tcp_cap_mps = 0.25;
-  double m_display_scale = 1.0;
-  SeedPose m_seed;
+  PlacementAdapter* m_placement = nullptr;  ///< a child
+  ScanAdapter* m_scans = nullptr;           ///< a child
+  RobotLinkAdapter* m_robot = nullptr;      ///< a child
   QStringList m_messages;
   std::deque<HandTracePoint> m_trace;
   std::string m_last_refusal;  ///< the last refusal logged, said once

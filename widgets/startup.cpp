@@ -27,12 +27,12 @@ StartupResult startSession(SessionController& controller, const StartupRequest& 
   }
   switch (request.robot) {
     case StartupRequest::Robot::Simulated:
-      if (!controller.connectSimulated(error))
+      if (!controller.robot().connectSimulated(error))
         result.error =
             translated(QT_TRANSLATE_NOOP("hg::startSession", "simulated robot: %1"), error);
       break;
     case StartupRequest::Robot::Rsi:
-      if (!controller.connectRsi(request.rsi_host, request.rsi_port, error))
+      if (!controller.robot().connectRsi(request.rsi_host, request.rsi_port, error))
         result.error = translated(QT_TRANSLATE_NOOP("hg::startSession", "--robot rsi: %1"), error);
       break;
     case StartupRequest::Robot::None:
@@ -41,10 +41,10 @@ StartupResult startSession(SessionController& controller, const StartupRequest& 
   if (!result.error.empty()) return result;
   std::error_code ec;
   if (!request.scan.empty()) {
-    if (!controller.loadScan(request.scan, error))
+    if (!controller.scans().load(request.scan, error))
       result.error = translated(QT_TRANSLATE_NOOP("hg::startSession", "--scan: %1"), error);
   } else if (std::filesystem::exists(demoScanFile(), ec)) {
-    if (!controller.loadScan(demoScanFile(), error)) {
+    if (!controller.scans().load(demoScanFile(), error)) {
       result.scan_status =
           translated(QT_TRANSLATE_NOOP("hg::startSession", "Demo scan unreadable: %1"), error);
     } else if (request.model.empty()) {
@@ -55,7 +55,7 @@ StartupResult startSession(SessionController& controller, const StartupRequest& 
       SeedPose seed;
       seed.position_m = Eigen::Vector3d(1.0, 0.6, -1.65);
       seed.yaw_rad = 60.0 * M_PI / 180.0;
-      controller.setSeed(seed);
+      controller.placement().setSeed(seed);
       controller.log(SessionController::Info,
                      QCoreApplication::translate(
                          "hg::startSession",

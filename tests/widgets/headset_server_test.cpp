@@ -59,9 +59,9 @@ class HeadsetServerTest : public QObject {
     m_controller = std::make_unique<SessionController>(options);
     std::string error;
     QVERIFY2(m_controller->loadModel(bundledKr5Urdf(), {}, error), error.c_str());
-    QVERIFY2(m_controller->connectSimulated(error), error.c_str());
+    QVERIFY2(m_controller->robot().connectSimulated(error), error.c_str());
     test::advance(*m_controller, m_clock, 0.1);
-    QCOMPARE(m_controller->linkStatus().state, LinkState::Connected);
+    QCOMPARE(m_controller->robot().status().state, LinkState::Connected);
     m_headset = std::make_unique<HeadsetServerAdapter>(*m_controller);
     m_headset->setTokenFile((m_dir.path() + "/headset-token").toStdString());
     m_panel = std::make_unique<ConnectionsPanel>(*m_controller, *m_headset);

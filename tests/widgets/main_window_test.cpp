@@ -57,7 +57,7 @@ class MainWindowTest : public QObject {
   void constructsOnTheEmbeddedDefault() {
     QCOMPARE(QString::fromStdString(m_controller->session()->model().name),
              QString("kuka_kr5_arc"));
-    QVERIFY(m_controller->isSimulated());
+    QVERIFY(m_controller->robot().isSimulated());
     QVERIFY(m_window->windowTitle().contains("kuka_kr5_arc"));
     QStringList docks;
     for (QDockWidget* dock : m_window->findChildren<QDockWidget*>()) docks << dock->windowTitle();
@@ -82,8 +82,10 @@ class MainWindowTest : public QObject {
     QVERIFY(m_window->logPanel()->text().contains("Loaded kuka_kr5_arc (6 joints)"));
     QVERIFY(m_window->logPanel()->text().contains("Connected the simulated robot."));
     // With the demo scan, the seed starts by the demo robot's base (resources/scans/README.md).
-    QVERIFY((m_controller->seed().position_m - Eigen::Vector3d(1.0, 0.6, -1.65)).norm() < 1e-9);
-    QCOMPARE(m_controller->seed().yaw_rad, 60.0 * M_PI / 180.0);
+    QVERIFY(
+        (m_controller->placement().seed().position_m - Eigen::Vector3d(1.0, 0.6, -1.65)).norm() <
+        1e-9);
+    QCOMPARE(m_controller->placement().seed().yaw_rad, 60.0 * M_PI / 180.0);
     QVERIFY(m_window->logPanel()->text().contains("Seed placed near the demo robot's base"));
     QStringList status;
     for (QLabel* label : m_window->statusBar()->findChildren<QLabel*>()) status << label->text();
@@ -129,12 +131,13 @@ class MainWindowTest : public QObject {
     QVERIFY2(panel->startRegistration(), qPrintable(panel->resultText()));
     QVERIFY(finished.wait(120000));
     QVERIFY2(panel->resultText().contains("accepted"), qPrintable(panel->resultText()));
-    const test::PoseError e = test::poseError(test::demoScanTruth(), m_controller->T_world_base());
+    const test::PoseError e =
+        test::poseError(test::demoScanTruth(), m_controller->placement().T_world_base());
     qInfo("demo registration: %s; error %.1f mm, %.2f°", qPrintable(panel->resultText()), e.mm,
           e.deg);
     QVERIFY(e.mm < 5.0);
     QVERIFY(e.deg < 0.5);
-    m_controller->setT_world_base(Eigen::Isometry3d::Identity());
+    m_controller->placement().setT_world_base(Eigen::Isometry3d::Identity());
   }
 
   void stopHaltsAMotionInProgress() {
@@ -142,11 +145,11 @@ class MainWindowTest : public QObject {
     JointVector target = m_controller->homeJoints();
     target[0] = 90 * kDeg;  // at the 250 mm/s TCP cap this takes seconds
     QVERIFY(m_controller->commandJoints(target));
-    QVERIFY(test::waitFor([&] { return m_controller->linkStatus().moving; }, 2000));
+    QVERIFY(test::waitFor([&] { return m_controller->robot().status().moving; }, 2000));
     QTest::qWait(300);
     m_window->stopAction()->trigger();
     QCOMPARE(stopped.count(), 1);
-    QVERIFY2(test::waitFor([&] { return !m_controller->linkStatus().moving; }, 3000),
+    QVERIFY2(test::waitFor([&] { return !m_controller->robot().status().moving; }, 3000),
              "the robot kept moving after Stop");
     QVERIFY(test::waitSettled(*m_controller));
     QTest::qWait(400);  // the joints' own (second-order) response settles after the setpoint

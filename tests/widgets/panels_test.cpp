@@ -34,7 +34,7 @@ class PanelsTest : public QObject {
   void cleanupTestCase() { m_controller.reset(); }
 
   void registersTheRobotToASyntheticScan() {
-    Session& session = *m_controller->session();
+    const Session& session = *m_controller->session();
     SyntheticSceneSettings scene_settings;
     scene_settings.seed = 5;
     scene_settings.viewpoints = 2;
@@ -44,13 +44,13 @@ class PanelsTest : public QObject {
     const std::string file = dir.filePath("cell.ply").toStdString();
     saveCloud(file, scene.cloud);
     std::string error;
-    QVERIFY2(m_controller->loadScan(file, error), error.c_str());
+    QVERIFY2(m_controller->scans().load(file, error), error.c_str());
     // The seed: the true base 6 cm and 8° off.
     SeedPose seed;
     seed.position_m = scene.T_world_base.translation() + Eigen::Vector3d(0.05, -0.03, 0.0);
     const Eigen::Matrix3d& R = scene.T_world_base.linear();
     seed.yaw_rad = std::atan2(R(1, 0), R(0, 0)) + 8.0 * 3.14159265358979 / 180.0;
-    m_controller->setSeed(seed);
+    m_controller->placement().setSeed(seed);
 
     RegistrationPanel panel(*m_controller);
     QSignalSpy finished(panel.job(), &RegistrationJob::finished);
@@ -59,7 +59,7 @@ class PanelsTest : public QObject {
     QVERIFY2(!panel.startRegistration(), "a second registration started while one runs");
     QVERIFY(finished.wait(120000));
     QVERIFY2(panel.resultText().contains("accepted"), qPrintable(panel.resultText()));
-    const Eigen::Isometry3d T = m_controller->T_world_base();
+    const Eigen::Isometry3d T = m_controller->placement().T_world_base();
     const double position_error = (T.translation() - scene.T_world_base.translation()).norm();
     const double angle_error = Eigen::AngleAxisd(T.linear().transpose() * R).angle();
     qInfo("registration: %s; error %.1f mm, %.2f°", qPrintable(panel.resultText()),
@@ -68,11 +68,11 @@ class PanelsTest : public QObject {
     QVERIFY(angle_error < 2.0 * 3.14159265358979 / 180.0);
     // The scan is coloured by distance: points on the robot turn green.
     int green = 0;
-    for (const Eigen::Vector4f& c : m_controller->scan().colors)
+    for (const Eigen::Vector4f& c : m_controller->scans().scan().colors)
       if (c.y() > 0.8f && c.x() < 0.3f) ++green;
     QVERIFY2(green > static_cast<int>(scene.robot_points) / 3,
              qPrintable(QString("%1 green of %2 robot points").arg(green).arg(scene.robot_points)));
-    m_controller->setT_world_base(Eigen::Isometry3d::Identity());
+    m_controller->placement().setT_world_base(Eigen::Isometry3d::Identity());
   }
 
   void cancelsARegistration() {
@@ -90,7 +90,7 @@ class PanelsTest : public QObject {
     JointVector target = m_controller->homeJoints();
     target[0] += 0.2;
     QVERIFY(m_controller->commandJoints(target));
-    QVERIFY(test::waitFor([&] { return m_controller->linkStatus().moving; }, 2000));
+    QVERIFY(test::waitFor([&] { return m_controller->robot().status().moving; }, 2000));
     QVERIFY(test::waitArrived(*m_controller, target));
     QTest::qWait(300);
     panel.stopRecording();

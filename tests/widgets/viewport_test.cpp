@@ -26,7 +26,8 @@ QRectF robotScreenRect(const SessionController& c, const OrbitCamera& camera) {
   for (const Link& link : s.model().links) {
     const int frame = s.kinematics().frameIndex(link.name);
     for (const LinkGeometry& g : link.visuals) {
-      const Eigen::Affine3d T = c.T_world_display() * c.measuredPoses()[frame] * g.T_link_geometry;
+      const Eigen::Affine3d T =
+          c.placement().T_world_display() * c.measuredPoses()[frame] * g.T_link_geometry;
       for (const auto& v : g.mesh.vertices) {
         const Eigen::Vector3d p = camera.project(T * v.cast<double>());
         x0 = std::min(x0, p.x());
@@ -71,8 +72,9 @@ class ViewportTest : public QObject {
     const StartupResult started = startSession(*m_controller, StartupRequest{});
     QVERIFY2(started.error.empty(), started.error.c_str());
     // The robot alone: these checks find it on screen, the demo scan would only crowd the view.
-    m_controller->clearScan();
-    m_controller->setSeed(SeedPose{});  // the demo's seed by its (unregistered) robot, out of view
+    m_controller->scans().clear();
+    // The demo's seed by its (unregistered) robot would be out of view.
+    m_controller->placement().setSeed(SeedPose{});
     QVERIFY(test::waitSettled(*m_controller));
     m_view = std::make_unique<ViewportWidget>(*m_controller);
     m_view->resize(800, 600);
@@ -116,7 +118,7 @@ class ViewportTest : public QObject {
   }
 
   void mouseDragOnLink3MovesJointsAsTheEnginePredicts() {
-    Session& session = *m_controller->session();
+    const Session& session = *m_controller->session();
     const int link3 = session.kinematics().frameIndex("link_3");
     QVERIFY(link3 >= 0);
     const QPoint start = linkPixel("link_3");
@@ -132,9 +134,9 @@ class ViewportTest : public QObject {
     std::vector<QPoint> path{start};
     for (int k = 1; k <= 12; ++k) path.push_back(start + QPoint(5 * k, -4 * k));
     // Where the press lands on link 3 (computed before the drag moves it).
-    const RobotPick pick =
-        pickRobot(session.model(), session.kinematics(), m_controller->measuredPoses(),
-                  m_controller->T_world_display(), camera.rayThrough(start.x(), start.y()));
+    const RobotPick pick = pickRobot(
+        session.model(), session.kinematics(), m_controller->measuredPoses(),
+        m_controller->placement().T_world_display(), camera.rayThrough(start.x(), start.y()));
     QTest::mousePress(m_view.get(), Qt::LeftButton, {}, start);
     QCOMPARE(m_view->teleop().heldFrame(), link3);
     for (std::size_t k = 1; k < path.size(); ++k) {
@@ -151,7 +153,7 @@ class ViewportTest : public QObject {
     QVERIFY2(frames.size() >= path.size(), qPrintable(QString::number(frames.size())));
     // Every virtual hand point lies on the drag plane (facing the camera at the grab depth) and
     // on the pointer's ray; the first is the grab point on link 3's surface.
-    const Eigen::Affine3d T_world_display = m_controller->T_world_display();
+    const Eigen::Affine3d T_world_display = m_controller->placement().T_world_display();
     const Eigen::Vector3d p0 = T_world_display * frames.front().position;
     QCOMPARE(pick.frame, link3);
     QVERIFY((pick.point - p0).norm() < 1e-6);
@@ -213,7 +215,7 @@ class ViewportTest : public QObject {
 
   void endEffectorSphereDragTranslatesTheTool() {
     m_controller->setMode(GuidanceMode::EndEffectorDrag);
-    Session& session = *m_controller->session();
+    const Session& session = *m_controller->session();
     const int tip = session.kinematics().tip_frame;
     const Eigen::Isometry3d before = session.guidance().kinematics().T_base_link[tip];
     const Eigen::Vector3d c =
@@ -253,7 +255,7 @@ class ViewportTest : public QObject {
       }
       saveCloud(dir.filePath("cell.ply").toStdString(), cloud);
       std::string error;
-      QVERIFY(m_controller->loadScan(dir.filePath("cell.ply").toStdString(), error));
+      QVERIFY(m_controller->scans().load(dir.filePath("cell.ply").toStdString(), error));
       scan_note = "synthetic 150k-point cloud (demo scan missing)";
     }
     m_view->setMeasureFrames(true);
@@ -299,8 +301,8 @@ class ViewportTest : public QObject {
     const Session& session = *m_controller->session();
     const int frame = session.kinematics().frameIndex(name);
     const auto& g = session.model().links[session.model().linkIndex(name)].visuals.front();
-    const Eigen::Affine3d T =
-        m_controller->T_world_display() * m_controller->measuredPoses()[frame] * g.T_link_geometry;
+    const Eigen::Affine3d T = m_controller->placement().T_world_display() *
+                              m_controller->measuredPoses()[frame] * g.T_link_geometry;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (const auto& v : g.mesh.vertices) centroid += T * v.cast<double>();
     centroid /= static_cast<double>(g.mesh.vertices.size());

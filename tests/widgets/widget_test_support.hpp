@@ -35,7 +35,7 @@ inline void advance(SessionController& controller, ManualSessionClock& clock, do
   const int cycles = static_cast<int>(std::lround(seconds / cycle_s));
   for (int i = 1; i <= cycles; ++i) {
     clock.advance(cycle_s);
-    controller.stepSimulation();
+    controller.robot().stepSimulation();
     if (i % 5 == 0 || i == cycles) controller.poll();
   }
 }
@@ -55,8 +55,8 @@ inline bool waitSettled(SessionController& controller, int timeout_ms = 8000) {
       [&] {
         controller.poll();
         const JointVector q = controller.measuredJoints();
-        const bool at_rest = controller.linkStatus().state == LinkState::Connected &&
-                             !controller.linkStatus().moving && q.size() == last.size() &&
+        const bool at_rest = controller.robot().status().state == LinkState::Connected &&
+                             !controller.robot().status().moving && q.size() == last.size() &&
                              maxAbsDiff(q, last) < 1e-6;
         last = q;
         if (!at_rest) still.invalidate();

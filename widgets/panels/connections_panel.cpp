@@ -67,8 +67,7 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   robot->addLayout(rsi);
   connect(serve, &QPushButton::clicked, this, [this] {
     std::string error;
-    if (m_controller.connectRsi(m_rsi_host->text().toStdString(), m_rsi_port->value(), error))
-      m_spec = QString("rsi:%1:%2").arg(m_rsi_host->text()).arg(m_rsi_port->value());
+    m_controller.robot().connectRsi(m_rsi_host->text().toStdString(), m_rsi_port->value(), error);
   });
 #else
   auto* rsi = new QLabel(tr("KUKA RSI: not part of this build yet."), robot_box);
@@ -123,13 +122,11 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
 
   connect(m_connect_sim, &QPushButton::clicked, this, [this] {
     std::string error;
-    if (m_controller.connectSimulated(error)) m_spec = "sim";
+    m_controller.robot().connectSimulated(error);
   });
-  connect(m_disconnect, &QPushButton::clicked, this, [this] {
-    m_controller.disconnectRobot();
-    m_spec = "none";
-  });
-  connect(&controller, &SessionController::linkChanged, this, &ConnectionsPanel::showLink);
+  connect(m_disconnect, &QPushButton::clicked, this,
+          [this] { m_controller.robot().disconnectRobot(); });
+  connect(&controller.robot(), &RobotLinkAdapter::linkChanged, this, &ConnectionsPanel::showLink);
   connect(&controller, &SessionController::modelChanged, this, &ConnectionsPanel::showLink);
   connect(&controller, &SessionController::stateUpdated, this, &ConnectionsPanel::showStatistics);
 
@@ -163,17 +160,15 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   showServer();
 }
 
-QString ConnectionsPanel::robotSpec() const {
-  return m_controller.isSimulated() ? QString("sim") : m_spec;
-}
+QString ConnectionsPanel::robotSpec() const { return m_controller.robot().specText(); }
 
 void ConnectionsPanel::showLink() {
   const bool has_link = m_controller.session() && m_controller.session()->hasLink();
-  m_link->setText(tr("<b>%1</b> — %2")
-                      .arg(m_controller.linkName(), stateText(m_controller.linkStatus().state)));
+  m_link->setText(
+      tr("<b>%1</b> — %2")
+          .arg(m_controller.robot().name(), stateText(m_controller.robot().status().state)));
   m_connect_sim->setEnabled(m_controller.hasSession());
   m_disconnect->setEnabled(has_link);
-  if (m_controller.isSimulated()) m_spec = "sim";
   showStatistics();
 }
 
@@ -183,8 +178,8 @@ void ConnectionsPanel::showStatistics() {
     m_statistics->setText(tr("No robot link."));
     return;
   }
-  const LinkStatistics s = m_controller.linkStatistics();
-  const LinkStatus status = m_controller.linkStatus();
+  const LinkStatistics s = m_controller.robot().statistics();
+  const LinkStatus status = m_controller.robot().status();
   m_statistics->setText(tr("%1 cycles, %2 rejected targets, %3 losses, %4\n"
                            "latency p50 %5 µs, p99 %6 µs")
                             .arg(s.cycles)

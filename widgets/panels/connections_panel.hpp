@@ -55,7 +55,6 @@ class ConnectionsPanel : public QWidget {
   QPushButton* m_disconnect = nullptr;
   QLineEdit* m_rsi_host = nullptr;
   QSpinBox* m_rsi_port = nullptr;
-  QString m_spec = "none";
 
   QLineEdit* m_address = nullptr;
   QSpinBox* m_port = nullptr;

@@ -103,21 +103,23 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   for (QDoubleSpinBox* box : m_place)
     connect(box, &QDoubleSpinBox::valueChanged, this, &RegistrationPanel::applyPlacement);
   connect(m_scale, &QDoubleSpinBox::valueChanged, &controller,
-          [this](double s) { m_controller.setDisplayScale(s); });
-  connect(to_seed, &QPushButton::clicked, &controller,
-          [this] { m_controller.placeManually(m_controller.seed().T_world_seed()); });
-  connect(&controller, &SessionController::seedChanged, this, &RegistrationPanel::showSeed);
-  connect(&controller, &SessionController::placementChanged, this,
+          [this](double s) { m_controller.placement().setDisplayScale(s); });
+  connect(to_seed, &QPushButton::clicked, &controller, [this] {
+    m_controller.placement().placeManually(m_controller.placement().seed().T_world_seed());
+  });
+  connect(&controller.placement(), &PlacementAdapter::seedChanged, this,
+          &RegistrationPanel::showSeed);
+  connect(&controller.placement(), &PlacementAdapter::placementChanged, this,
           &RegistrationPanel::showPlacement);
   connect(&controller, &SessionController::modelChanged, this, &RegistrationPanel::showPlacement);
-  connect(&controller, &SessionController::scanChanged, this, &RegistrationPanel::showScan);
+  connect(&controller.scans(), &ScanAdapter::scanChanged, this, &RegistrationPanel::showScan);
   showSeed();
   showPlacement();
   showScan();
 }
 
 void RegistrationPanel::showSeed() {
-  const SeedPose& seed = m_controller.seed();
+  const SeedPose& seed = m_controller.placement().seed();
   for (int i = 0; i < 4; ++i) {
     const QSignalBlocker block(m_seed[i]);
     m_seed[i]->setValue(i < 3 ? seed.position_m[i] * 1000.0 : seed.yaw_rad / kDeg);
@@ -125,17 +127,17 @@ void RegistrationPanel::showSeed() {
 }
 
 void RegistrationPanel::showPlacement() {
-  const Eigen::Isometry3d& T = m_controller.T_world_base();
+  const Eigen::Isometry3d& T = m_controller.placement().T_world_base();
   for (int i = 0; i < 4; ++i) {
     const QSignalBlocker block(m_place[i]);
     m_place[i]->setValue(i < 3 ? T.translation()[i] * 1000.0 : yawOf(T.linear()) / kDeg);
   }
   const QSignalBlocker block(m_scale);
-  m_scale->setValue(m_controller.displayScale());
+  m_scale->setValue(m_controller.placement().displayScale());
 }
 
 void RegistrationPanel::showScan() {
-  const ScanData& scan = m_controller.scan();
+  const ScanData& scan = m_controller.scans().scan();
   m_register->setEnabled(!scan.empty() && m_controller.hasSession() && !m_job->running());
   showProgress();
   m_scan->setText(scan.empty() ? tr("No scan loaded: open one to register the robot to it.")
@@ -193,8 +195,8 @@ void RegistrationPanel::registrationFinished(const RegistrationJobResult& result
   m_controller.log(accepted ? SessionController::Info : SessionController::Warning,
                    tr("Registration: %1").arg(text));
   if (accepted) {
-    m_controller.acceptRegistration(r.T_world_base, text.toStdString());
-    if (!result.colors.empty()) m_controller.setScanColors(result.colors);
+    m_controller.placement().acceptRegistration(r.T_world_base, text.toStdString());
+    if (!result.colors.empty()) m_controller.scans().setColors(result.colors);
   }
   showScan();
 }
@@ -204,7 +206,7 @@ void RegistrationPanel::applySeed() {
   seed.position_m =
       Eigen::Vector3d(m_seed[0]->value(), m_seed[1]->value(), m_seed[2]->value()) / 1000.0;
   seed.yaw_rad = m_seed[3]->value() * kDeg;
-  m_controller.setSeed(seed);
+  m_controller.placement().setSeed(seed);
 }
 
 void RegistrationPanel::applyPlacement() {
@@ -213,7 +215,7 @@ void RegistrationPanel::applyPlacement() {
       Eigen::Vector3d(m_place[0]->value(), m_place[1]->value(), m_place[2]->value()) / 1000.0;
   T.linear() =
       Eigen::AngleAxisd(m_place[3]->value() * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  m_controller.placeManually(T);
+  m_controller.placement().placeManually(T);
 }
 
 }  // namespace hg

@@ -66,27 +66,27 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
     if (!file.isEmpty()) saveSelected(file);
   });
   connect(m_list, &QListWidget::currentRowChanged, this, &TrajectoriesPanel::updateButtons);
-  connect(&controller, &SessionController::stateUpdated, this, &TrajectoriesPanel::record);
   connect(&controller, &SessionController::aboutToChangeModel, this, [this] {
-    if (recording()) stopRecording();  // the recorder refers to the old model
+    if (recording()) stopRecording();  // keep what the old session recorded
   });
   updateButtons();
 }
 
 TrajectoriesPanel::~TrajectoriesPanel() = default;
 
+bool TrajectoriesPanel::recording() const { return m_controller.recording(); }
+
 bool TrajectoriesPanel::startRecording() {
-  const Session* session = m_controller.session();
-  if (!session || !m_controller.session()->hasLink()) {
+  if (!m_controller.robot().connected()) {
     m_controller.log(SessionController::Warning, tr("Recording needs a connected robot."));
     return false;
   }
   RecorderSettings settings;
   settings.name = tr("Recording %1").arg(m_trajectories.size() + 1).toStdString();
-  try {
-    m_recorder = std::make_unique<TrajectoryRecorder>(session->kinematics(), settings);
-  } catch (const std::exception& e) {
-    m_controller.log(SessionController::Error, tr("Cannot record: %1").arg(e.what()));
+  std::string error;
+  if (!m_controller.startRecording(settings, error)) {
+    m_controller.log(SessionController::Error,
+                     tr("Cannot record: %1").arg(QString::fromStdString(error)));
     return false;
   }
   m_controller.log(SessionController::Info, tr("Recording started."));
@@ -95,21 +95,13 @@ bool TrajectoriesPanel::startRecording() {
   return true;
 }
 
-void TrajectoriesPanel::record() {
-  if (!m_recorder || !m_controller.session() || !m_controller.session()->hasLink()) return;
-  RobotState state;
-  if (m_controller.session()->link()->latestState(state) && state.valid)
-    m_recorder->addState(state);
-}
-
 void TrajectoriesPanel::stopRecording() {
-  if (!m_recorder) return;
-  Trajectory trajectory = m_recorder->finish();
-  m_recorder.reset();
+  std::optional<Trajectory> trajectory = m_controller.stopRecording();
   m_record->setChecked(false);
+  if (!trajectory) return;
   m_controller.log(SessionController::Info,
-                   tr("Recording stopped: %1 waypoints.").arg(trajectory.size()));
-  if (!trajectory.empty()) add(std::move(trajectory));
+                   tr("Recording stopped: %1 waypoints.").arg(trajectory->size()));
+  if (!trajectory->empty()) add(std::move(*trajectory));
   updateButtons();
 }
 

@@ -28,8 +28,6 @@ class LogPanel : public QWidget {
   QPlainTextEdit* m_text = nullptr;
 };
 
-class TrajectoryRecorder;
-
 class TrajectoriesPanel : public QWidget {
   Q_OBJECT
 
@@ -37,11 +35,12 @@ class TrajectoriesPanel : public QWidget {
   explicit TrajectoriesPanel(SessionController& controller, QWidget* parent = nullptr);
   ~TrajectoriesPanel() override;
 
-  /// Starts recording the robot's state (commanded and measured joints, every 50 ms).
+  /// Starts recording the robot's state (commanded and measured joints, every 50 ms) through
+  /// the Session's recorder tap.
   bool startRecording();
   /// Ends the recording and adds it to the list.
   void stopRecording();
-  bool recording() const { return m_recorder != nullptr; }
+  bool recording() const;
   const std::vector<Trajectory>& trajectories() const { return m_trajectories; }
   /// Opens a trajectory file (JSON or a recorder journal) into the list.
   bool openFile(const QString& file);
@@ -49,12 +48,10 @@ class TrajectoriesPanel : public QWidget {
   bool saveSelected(const QString& file);
 
  private:
-  void record();
   void add(Trajectory trajectory);
   void updateButtons();
 
   SessionController& m_controller;
-  std::unique_ptr<TrajectoryRecorder> m_recorder;
   std::vector<Trajectory> m_trajectories;
   QListWidget* m_list = nullptr;
   QPushButton* m_record = nullptr;

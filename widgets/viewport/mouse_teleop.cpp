@@ -43,10 +43,10 @@ MouseTeleop::MouseTeleop(SessionController& controller) : m_controller(controlle
 
 HandleLayout MouseTeleop::layout() const {
   HandleLayout layout;
-  layout.T_world_seed = m_controller.seed().T_world_seed();
+  layout.T_world_seed = m_controller.placement().seed().T_world_seed();
   const Session* session = m_controller.session();
   if (!session) return layout;
-  const double scale = m_controller.displayScale();
+  const double scale = m_controller.placement().displayScale();
   layout.sphere_radius_m *= scale;
   layout.ring_radius_m *= scale;
   const bool ee_grab = m_grab == Grab::EeTranslate || m_grab == Grab::EeRotateX ||
@@ -58,8 +58,10 @@ HandleLayout MouseTeleop::layout() const {
   const auto& poses = m_controller.measuredPoses();
   const int tip = session->kinematics().tip_frame;
   if (tip < static_cast<int>(poses.size())) {
-    layout.T_world_tool.translation() = m_controller.T_world_display() * poses[tip].translation();
-    layout.T_world_tool.linear() = m_controller.T_world_base().linear() * poses[tip].linear();
+    layout.T_world_tool.translation() =
+        m_controller.placement().T_world_display() * poses[tip].translation();
+    layout.T_world_tool.linear() =
+        m_controller.placement().T_world_base().linear() * poses[tip].linear();
   }
   return layout;
 }
@@ -100,7 +102,7 @@ Grab MouseTeleop::hitTest(const Ray& ray, int& frame, Eigen::Vector3d& point) co
   if (!session || m_controller.mode() != GuidanceMode::LinkPushPull) return Grab::None;
   const RobotPick pick =
       pickRobot(session->model(), session->kinematics(), m_controller.measuredPoses(),
-                m_controller.T_world_display(), ray);
+                m_controller.placement().T_world_display(), ray);
   if (pick.frame < 0) return Grab::None;
   frame = pick.frame;
   point = pick.point;
@@ -137,8 +139,9 @@ bool MouseTeleop::grabbed(Grab grab, const Ray& ray, const Eigen::Vector3d& poin
       const Session* session = m_controller.session();
       const int tip = session->kinematics().tip_frame;
       const Eigen::Isometry3d& T_base_tip = session->guidance().kinematics().T_base_link[tip];
-      m_ee_start.translation() = m_controller.T_world_display() * T_base_tip.translation();
-      m_ee_start.linear() = m_controller.T_world_base().linear() * T_base_tip.linear();
+      m_ee_start.translation() =
+          m_controller.placement().T_world_display() * T_base_tip.translation();
+      m_ee_start.linear() = m_controller.placement().T_world_base().linear() * T_base_tip.linear();
       m_ee_target = m_ee_start;
       m_plane_point = handles.T_world_tool.translation();
       if (grab != Grab::EeTranslate) m_plane_normal = Eigen::Vector3d::Unit(axisOf(grab));
@@ -148,7 +151,7 @@ bool MouseTeleop::grabbed(Grab grab, const Ray& ray, const Eigen::Vector3d& poin
       return true;
     }
     case Grab::SeedRotate: {
-      m_seed_start = m_controller.seed();
+      m_seed_start = m_controller.placement().seed();
       m_plane_point = m_seed_start.position_m;
       m_plane_normal = Eigen::Vector3d::UnitZ();
       const auto t = intersectPlane(ray, m_plane_point, m_plane_normal);
@@ -156,7 +159,7 @@ bool MouseTeleop::grabbed(Grab grab, const Ray& ray, const Eigen::Vector3d& poin
       return true;
     }
     default: {  // seed translation along one of its axes
-      m_seed_start = m_controller.seed();
+      m_seed_start = m_controller.placement().seed();
       m_plane_point = m_seed_start.position_m;
       m_plane_normal = handles.T_world_seed.linear().col(axisOf(grab));
       m_grab_point.x() = closestOnLine(ray, m_plane_point, m_plane_normal);
@@ -199,14 +202,14 @@ void MouseTeleop::move(const Ray& ray, double time_s) {
       const Eigen::Vector3d v0 = m_grab_point - m_plane_point, v1 = ray.at(*t) - m_plane_point;
       SeedPose seed = m_seed_start;
       seed.yaw_rad += std::atan2(m_plane_normal.dot(v0.cross(v1)), v0.dot(v1));
-      m_controller.setSeed(seed);
+      m_controller.placement().setSeed(seed);
       return;
     }
     default: {
       SeedPose seed = m_seed_start;
       const double s = closestOnLine(ray, m_plane_point, m_plane_normal);
       seed.position_m += (s - m_grab_point.x()) * m_plane_normal;
-      m_controller.setSeed(seed);
+      m_controller.placement().setSeed(seed);
       return;
     }
   }
@@ -247,13 +250,14 @@ void MouseTeleop::sendHand(const Eigen::Vector3d& world, double time_s) {
 }
 
 Eigen::Vector3d MouseTeleop::toBase(const Eigen::Vector3d& world) const {
-  return m_controller.T_world_display().inverse() * world;
+  return m_controller.placement().T_world_display().inverse() * world;
 }
 
 void MouseTeleop::sendEeTarget() {
   Eigen::Isometry3d T_base_target = Eigen::Isometry3d::Identity();
   T_base_target.translation() = toBase(m_ee_target.translation());
-  T_base_target.linear() = m_controller.T_world_base().linear().transpose() * m_ee_target.linear();
+  T_base_target.linear() =
+      m_controller.placement().T_world_base().linear().transpose() * m_ee_target.linear();
   const EndEffectorDragResult result = m_controller.dragEndEffector(T_base_target);
   m_ee_reached = result.reached || result.out_of_reach;
 }

@@ -55,7 +55,7 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
     m_robot_dirty = true;
     update();
   });
-  connect(&controller, &SessionController::scanChanged, this, [this] {
+  connect(&controller.scans(), &ScanAdapter::scanChanged, this, [this] {
     m_scan_dirty = true;
     update();
   });
@@ -63,9 +63,10 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
     if (m_drag == Drag::Teleop) m_teleop.tick(now());
     update();
   });
-  for (auto signal : {&SessionController::placementChanged, &SessionController::seedChanged,
-                      &SessionController::modeChanged, &SessionController::stopped})
+  for (auto signal : {&SessionController::modeChanged, &SessionController::stopped})
     connect(&controller, signal, this, qOverload<>(&QWidget::update));
+  for (auto signal : {&PlacementAdapter::placementChanged, &PlacementAdapter::seedChanged})
+    connect(&controller.placement(), signal, this, qOverload<>(&QWidget::update));
   // Stop ends any grab at once (the button may still be down); so does a model change.
   for (auto signal : {&SessionController::stopped, &SessionController::aboutToChangeModel})
     connect(&controller, signal, this, [this] {
@@ -113,10 +114,10 @@ Ray ViewportWidget::rayAt(const QPointF& pos) const {
 
 void ViewportWidget::fitView() {
   Eigen::AlignedBox3d box;
-  box.extend(m_controller.seed().position_m);
+  box.extend(m_controller.placement().seed().position_m);
   if (const Session* session = m_controller.session()) {
     const auto& poses = m_controller.measuredPoses();
-    const Eigen::Affine3d T_world_display = m_controller.T_world_display();
+    const Eigen::Affine3d T_world_display = m_controller.placement().T_world_display();
     for (const Link& link : session->model().links) {
       const int frame = session->kinematics().frameIndex(link.name);
       if (frame < 0 || frame >= static_cast<int>(poses.size())) continue;
@@ -126,8 +127,8 @@ void ViewportWidget::fitView() {
       }
     }
   }
-  if (m_display.scan && !m_controller.scan().empty())
-    for (const auto& p : m_controller.scan().points) box.extend(p.cast<double>());
+  if (m_display.scan && !m_controller.scans().scan().empty())
+    for (const auto& p : m_controller.scans().scan().points) box.extend(p.cast<double>());
   m_camera.fit(box.center(), 0.5 * box.diagonal().norm());
   update();
 }
@@ -173,7 +174,7 @@ void ViewportWidget::paintGL() {
     m_robot_dirty = false;
   }
   if (m_scan_dirty && m_renderer->initialized()) {
-    m_renderer->setScan(m_controller.scan());
+    m_renderer->setScan(m_controller.scans().scan());
     m_scan_dirty = false;
   }
   m_overlay->clear();
@@ -185,7 +186,7 @@ void ViewportWidget::paintGL() {
   input.width_px = static_cast<int>(width() * dpr);
   input.height_px = static_cast<int>(height() * dpr);
   if (session && m_display.robot) input.T_base_link = &m_controller.measuredPoses();
-  input.T_world_display = m_controller.T_world_display();
+  input.T_world_display = m_controller.placement().T_world_display();
   input.highlight_frame = m_teleop.heldFrame();
   if (input.highlight_frame < 0 && session) input.highlight_frame = session->guidance().heldFrame();
   input.hover_frame = m_drag == Drag::None ? m_hover_frame : -1;
@@ -237,7 +238,7 @@ void ViewportWidget::buildOverlay(Overlay& overlay) const {
   const Session* session = m_controller.session();
   if (!session) return;
   const auto& poses = session->guidance().kinematics().T_base_link;
-  const Eigen::Affine3d T_world_display = m_controller.T_world_display();
+  const Eigen::Affine3d T_world_display = m_controller.placement().T_world_display();
   if (m_display.zones) {
     const ActiveZones& zones = session->guidance().zones();
     const int held = m_teleop.heldFrame();
@@ -261,7 +262,8 @@ void ViewportWidget::buildOverlay(Overlay& overlay) const {
       overlay.ring(c, Eigen::Vector3d::Unit(k), handles.ring_radius_m,
                    active == rings[k] ? kActive : kAxisColor[k]);
   }
-  if (isEeGrab(active)) addAxes(overlay, m_teleop.eeTarget(), 0.12 * m_controller.displayScale());
+  if (isEeGrab(active))
+    addAxes(overlay, m_teleop.eeTarget(), 0.12 * m_controller.placement().displayScale());
   // The hand point and a fading tracer of recent hand motion, with an arrow for its direction.
   if (!m_display.tracer) return;
   const auto& trace = m_controller.handTrace();

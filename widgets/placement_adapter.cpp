@@ -1,0 +1,64 @@
+#include "widgets/placement_adapter.hpp"
+
+#include <cmath>
+
+#include "widgets/session_controller.hpp"
+
+namespace hg {
+
+Eigen::Isometry3d SeedPose::T_world_seed() const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = position_m;
+  T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+PlacementAdapter::PlacementAdapter(SessionController& owner) : QObject(&owner), m_owner(owner) {}
+
+const Eigen::Isometry3d& PlacementAdapter::T_world_base() const {
+  static const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  return m_owner.session() ? m_owner.session()->T_world_base() : identity;
+}
+
+void PlacementAdapter::setT_world_base(const Eigen::Isometry3d& T_world_base) {
+  Session* session = m_owner.mutableSession();
+  if (!session) return;
+  session->setT_world_base(T_world_base);
+  emit placementChanged();
+}
+
+void PlacementAdapter::acceptRegistration(const Eigen::Isometry3d& T_world_base,
+                                          const std::string& quality) {
+  Session* session = m_owner.mutableSession();
+  if (!session) return;
+  session->acceptRegistration(T_world_base, quality);
+  emit placementChanged();
+}
+
+void PlacementAdapter::placeManually(const Eigen::Isometry3d& T_world_base) {
+  Session* session = m_owner.mutableSession();
+  if (!session) return;
+  session->placeManually(T_world_base);
+  emit placementChanged();
+}
+
+Placement PlacementAdapter::placement() const {
+  return m_owner.session() ? m_owner.session()->placement() : Placement::None;
+}
+
+void PlacementAdapter::setDisplayScale(double scale) {
+  if (!(scale > 0) || !std::isfinite(scale)) return;
+  m_display_scale = scale;
+  emit placementChanged();
+}
+
+Eigen::Affine3d PlacementAdapter::T_world_display() const {
+  return Eigen::Affine3d(T_world_base().matrix()) * Eigen::Scaling(m_display_scale);
+}
+
+void PlacementAdapter::setSeed(const SeedPose& seed) {
+  m_seed = seed;
+  emit seedChanged();
+}
+
+}  // namespace hg

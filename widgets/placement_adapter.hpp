@@ -1,0 +1,61 @@
+#pragma once
+/// Where the robot is drawn and guided: the registration seed, the Session's T_world_base, an
+/// accepted registration or the operator's manual placement (the Session decides what each
+/// unlocks: core/session "registration first"), and the display scale for teleoperation.
+///
+/// Threading: GUI thread only.
+
+#include <Eigen/Geometry>
+#include <QObject>
+#include <string>
+
+#include "core/session/session_types.hpp"
+
+namespace hg {
+
+class SessionController;
+
+/// The registration seed (the paper's cube the user places on the robot base): base origin in
+/// the world frame and the rotation about world z.
+struct SeedPose {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;
+
+  Eigen::Isometry3d T_world_seed() const;
+};
+
+class PlacementAdapter : public QObject {
+  Q_OBJECT
+
+ public:
+  /// `owner` holds the Session and outlives this adapter.
+  explicit PlacementAdapter(SessionController& owner);
+
+  /// T_world_base: base coordinates → world (identity without a session).
+  const Eigen::Isometry3d& T_world_base() const;
+  /// Moves the hologram without unlocking anything (Session::setT_world_base).
+  void setT_world_base(const Eigen::Isometry3d& T_world_base);
+  /// An accepted registration (unlocks headset input to a real robot).
+  void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality);
+  /// The operator's manual placement (teleoperation mode; unlocks headset input too).
+  void placeManually(const Eigen::Isometry3d& T_world_base);
+  /// How T_world_base came about, as the Session keeps it.
+  Placement placement() const;
+  double displayScale() const { return m_display_scale; }
+  void setDisplayScale(double scale);
+  /// T_world_base with the display scale: base coordinates → world.
+  Eigen::Affine3d T_world_display() const;
+  const SeedPose& seed() const { return m_seed; }
+  void setSeed(const SeedPose& seed);
+
+ signals:
+  void placementChanged();
+  void seedChanged();
+
+ private:
+  SessionController& m_owner;
+  double m_display_scale = 1.0;
+  SeedPose m_seed;
+};
+
+}  // namespace hg

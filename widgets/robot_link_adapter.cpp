@@ -1,0 +1,142 @@
+#include "widgets/robot_link_adapter.hpp"
+
+#include "core/link/simulated_link.hpp"
+#include "widgets/session_controller.hpp"
+
+namespace hg {
+namespace {
+
+QString stateName(LinkState state) {
+  switch (state) {
+    case LinkState::Disconnected:
+      return RobotLinkAdapter::tr("disconnected");
+    case LinkState::Waiting:
+      return RobotLinkAdapter::tr("waiting for the robot");
+    case LinkState::Connected:
+      return RobotLinkAdapter::tr("connected");
+    case LinkState::Lost:
+      return RobotLinkAdapter::tr("connection lost");
+    case LinkState::Fault:
+      return RobotLinkAdapter::tr("fault");
+  }
+  return {};
+}
+
+}  // namespace
+
+RobotLinkAdapter::RobotLinkAdapter(SessionController& owner) : QObject(&owner), m_owner(owner) {}
+
+bool RobotLinkAdapter::connectTo(const LinkSpec& spec, std::string& error) {
+  Session* session = m_owner.mutableSession();
+  const bool simulated = spec.kind == LinkSpec::Kind::Simulated;
+  const QString what = simulated ? tr("Simulated robot") : tr("KUKA RSI");
+  if (!session) {
+    error = tr("No robot model is loaded.").toStdString();
+    return false;
+  }
+  LinkFactoryOptions options;
+  options.sim_start = session->guidance().joints();
+  options.sim_real_time = m_owner.m_options.sim_real_time;
+  m_stepped = nullptr;
+  try {
+    std::unique_ptr<RobotLink> link =
+        makeRobotLink(spec, session->kinematics(), session->settings().motion, options);
+    SimulatedLink* stepped =
+        simulated && !options.sim_real_time ? dynamic_cast<SimulatedLink*>(link.get()) : nullptr;
+    if (!session->attachLink(std::move(link), error)) {
+      m_owner.log(SessionController::Error, tr("%1: %2").arg(what, QString::fromStdString(error)));
+      return false;
+    }
+    m_stepped = stepped;
+  } catch (const std::exception& e) {
+    error = e.what();
+    m_owner.log(SessionController::Error, tr("%1: %2").arg(what, QString::fromStdString(error)));
+    return false;
+  }
+  m_spec = spec;
+  session->setTcpSpeedCap(m_owner.tcpSpeedCap());
+  if (simulated) {
+    session->commandJoints(options.sim_start);
+    m_owner.log(SessionController::Info, tr("Connected the simulated robot."));
+  } else {
+    m_owner.log(
+        SessionController::Info,
+        tr("Serving KUKA RSI on %1:%2.").arg(QString::fromStdString(spec.host)).arg(spec.port));
+  }
+  m_owner.updateMeasured();
+  m_status = session->link()->status();
+  emit linkChanged();
+  return true;
+}
+
+bool RobotLinkAdapter::connectSimulated(std::string& error) { return connectTo(LinkSpec{}, error); }
+
+bool RobotLinkAdapter::connectRsi(const std::string& host, int port, std::string& error) {
+  LinkSpec spec;
+  spec.kind = LinkSpec::Kind::Rsi;
+  spec.host = host;
+  spec.port = port;
+  return connectTo(spec, error);
+}
+
+void RobotLinkAdapter::disconnectRobot() {
+  Session* session = m_owner.mutableSession();
+  if (!session || !session->hasLink()) return;
+  m_stepped = nullptr;
+  session->detachLink();
+  m_status = LinkStatus{};
+  m_owner.log(SessionController::Info, tr("Disconnected the robot."));
+  m_owner.updateMeasured();
+  emit linkChanged();
+}
+
+bool RobotLinkAdapter::connected() const {
+  return m_owner.session() && m_owner.session()->hasLink();
+}
+
+QString RobotLinkAdapter::name() const {
+  if (!connected()) return tr("No robot");
+  if (m_spec.kind == LinkSpec::Kind::Simulated) return tr("Simulated robot");
+  return tr("KUKA RSI %1:%2").arg(QString::fromStdString(m_spec.host)).arg(m_spec.port);
+}
+
+QString RobotLinkAdapter::specText() const {
+  if (!connected()) return "none";
+  if (m_spec.kind == LinkSpec::Kind::Simulated) return "sim";
+  return QString("rsi:%1:%2").arg(QString::fromStdString(m_spec.host)).arg(m_spec.port);
+}
+
+LinkStatistics RobotLinkAdapter::statistics() const {
+  return connected() ? m_owner.session()->link()->statistics() : LinkStatistics{};
+}
+
+bool RobotLinkAdapter::stepSimulation() {
+  if (!m_stepped || !connected()) return false;
+  m_stepped->step();
+  return true;
+}
+
+void RobotLinkAdapter::poll() {
+  if (!connected()) {
+    m_status = LinkStatus{};
+    return;
+  }
+  const LinkState before = m_status.state;
+  m_status = m_owner.session()->link()->status();
+  if (m_status.state == before) return;
+  const QString detail =
+      m_status.message.empty()
+          ? QString()
+          : QStringLiteral(" (%1)").arg(QString::fromStdString(m_status.message));
+  const bool down = m_status.state == LinkState::Lost || m_status.state == LinkState::Fault;
+  m_owner.log(down ? SessionController::Warning : SessionController::Info,
+              tr("Robot link: %1%2").arg(stateName(m_status.state), detail));
+  emit linkChanged();
+}
+
+void RobotLinkAdapter::sessionReplaced() {
+  m_stepped = nullptr;
+  m_status = LinkStatus{};
+}
+
+}  // namespace hg

@@ -1,0 +1,37 @@
+#include "widgets/scan_adapter.hpp"
+
+#include "widgets/session_controller.hpp"
+
+namespace hg {
+
+ScanAdapter::ScanAdapter(SessionController& owner) : QObject(&owner), m_owner(owner) {}
+
+bool ScanAdapter::load(const std::filesystem::path& file, std::string& error) {
+  try {
+    m_scan = loadScanData(file);
+  } catch (const std::exception& e) {
+    error = e.what();
+    m_owner.log(SessionController::Error,
+                tr("Cannot load the scan: %1").arg(QString::fromStdString(error)));
+    return false;
+  }
+  m_owner.log(SessionController::Info, tr("Loaded scan %1: %2 %3")
+                                           .arg(QString::fromStdString(file.filename().string()))
+                                           .arg(m_scan.points.size())
+                                           .arg(m_scan.isMesh() ? tr("vertices") : tr("points")));
+  emit scanChanged();
+  return true;
+}
+
+void ScanAdapter::clear() {
+  m_scan = ScanData{};
+  emit scanChanged();
+}
+
+void ScanAdapter::setColors(std::vector<Eigen::Vector4f> colors) {
+  if (colors.size() != m_scan.points.size()) return;
+  m_scan.colors = std::move(colors);
+  emit scanChanged();
+}
+
+}  // namespace hg

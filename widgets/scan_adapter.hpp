@@ -1,0 +1,40 @@
+#pragma once
+/// The spatial scan the GUI shows and registers against (world frame), with its colouring.
+///
+/// Threading: GUI thread only.
+
+#include <QObject>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "widgets/scan_data.hpp"
+
+namespace hg {
+
+class SessionController;
+
+class ScanAdapter : public QObject {
+  Q_OBJECT
+
+ public:
+  /// `owner` logs for it and outlives it.
+  explicit ScanAdapter(SessionController& owner);
+
+  /// Loads a spatial scan (world frame). On failure the old scan stays and `error` says why.
+  bool load(const std::filesystem::path& file, std::string& error);
+  void clear();
+  const ScanData& scan() const { return m_scan; }
+  /// Replaces the per-vertex colours (e.g. distance to the model after registration); ignored
+  /// unless there is one per point.
+  void setColors(std::vector<Eigen::Vector4f> colors);
+
+ signals:
+  void scanChanged();
+
+ private:
+  SessionController& m_owner;
+  ScanData m_scan;
+};
+
+}  // namespace hg
