@@ -8,13 +8,16 @@
 #include <QFileInfo>
 #include <QGuiApplication>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPainter>
 #include <QSettings>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QToolBar>
 
+#include "widgets/headset_server_adapter.hpp"
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/guidance_panel.hpp"
 #include "widgets/panels/registration_panel.hpp"
@@ -30,19 +33,19 @@ constexpr int kMaxRecent = 8;
 
 QString linkStateText(const SessionController& controller) {
   if (!controller.session() || !controller.session()->hasLink()) return MainWindow::tr("No robot");
-  switch (controller.linkStatus().state) {
+  switch (controller.robot().status().state) {
     case LinkState::Disconnected:
-      return MainWindow::tr("%1: disconnected").arg(controller.linkName());
+      return MainWindow::tr("%1: disconnected").arg(controller.robot().name());
     case LinkState::Waiting:
-      return MainWindow::tr("%1: waiting").arg(controller.linkName());
+      return MainWindow::tr("%1: waiting").arg(controller.robot().name());
     case LinkState::Connected:
-      return controller.linkStatus().moving
-                 ? MainWindow::tr("%1: moving").arg(controller.linkName())
-                 : MainWindow::tr("%1: at rest").arg(controller.linkName());
+      return controller.robot().status().moving
+                 ? MainWindow::tr("%1: moving").arg(controller.robot().name())
+                 : MainWindow::tr("%1: at rest").arg(controller.robot().name());
     case LinkState::Lost:
-      return MainWindow::tr("%1: LOST").arg(controller.linkName());
+      return MainWindow::tr("%1: LOST").arg(controller.robot().name());
     case LinkState::Fault:
-      return MainWindow::tr("%1: FAULT").arg(controller.linkName());
+      return MainWindow::tr("%1: FAULT").arg(controller.robot().name());
   }
   return {};
 }
@@ -55,8 +58,10 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
   setWindowTitle(tr("HandGuide"));
   setWindowIcon(QIcon(":/icons/handguide.svg"));
   setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
+  m_headset = new HeadsetServerAdapter(controller, this);
   if (ViewportWidget::platformSupported()) {
     m_viewport = new ViewportWidget(controller, this);
+    m_viewport->setHeadset(m_headset);
     setCentralWidget(m_viewport);
   } else {
     auto* placeholder =
@@ -78,8 +83,14 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
   statusBar()->addPermanentWidget(m_mode_label);
   statusBar()->addPermanentWidget(m_fps_label);
   connect(&controller, &SessionController::stateUpdated, this, &MainWindow::updateStatus);
+  // Stops, refusals and errors (the session's, the robot link's, the headset server's) show in
+  // the status bar too; the Log panel keeps them all.
+  connect(&controller, &SessionController::messageLogged, this,
+          [this](int level, const QString& line) {
+            if (level != SessionController::Info) statusBar()->showMessage(line, 10000);
+          });
   connect(&controller, &SessionController::modeChanged, this, &MainWindow::updateStatus);
-  connect(&controller, &SessionController::scanChanged, this, &MainWindow::updateStatus);
+  connect(&controller.scans(), &ScanAdapter::scanChanged, this, &MainWindow::updateStatus);
   auto model_changed = [this] {
     if (!m_controller.session()) return;
     addRecent("recent/models", QString::fromStdString(m_controller.modelFile().string()));
@@ -87,11 +98,11 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
         tr("HandGuide — %1").arg(QString::fromStdString(m_controller.session()->model().name)));
   };
   auto scan_changed = [this] {
-    if (!m_controller.scan().empty())
-      addRecent("recent/scans", QString::fromStdString(m_controller.scan().file.string()));
+    if (!m_controller.scans().scan().empty())
+      addRecent("recent/scans", QString::fromStdString(m_controller.scans().scan().file.string()));
   };
   connect(&controller, &SessionController::modelChanged, this, model_changed);
-  connect(&controller, &SessionController::scanChanged, this, scan_changed);
+  connect(&controller.scans(), &ScanAdapter::scanChanged, this, scan_changed);
   connect(&controller, &SessionController::modeChanged, this, [this] {
     (m_controller.mode() == GuidanceMode::EndEffectorDrag ? m_ee_drag : m_push_pull)
         ->setChecked(true);
@@ -124,7 +135,7 @@ void MainWindow::createDocks() {
   };
   m_robot = new RobotPanel(m_controller, this);
   m_guidance = new GuidancePanel(m_controller, this);
-  m_connections = new ConnectionsPanel(m_controller, this);
+  m_connections = new ConnectionsPanel(m_controller, *m_headset, this);
   m_log = new LogPanel(m_controller, this);
   QDockWidget* robot = dock(m_robot, tr("Robot"), "dock_robot", Qt::LeftDockWidgetArea);
   QDockWidget* guidance = dock(m_guidance, tr("Guidance"), "dock_guidance", Qt::LeftDockWidgetArea);
@@ -180,10 +191,10 @@ void MainWindow::createActions() {
       action(tr("&Home"), "home", QKeySequence(tr("Ctrl+H")), [this] { m_controller.home(); });
   QAction* connect_sim = action(tr("Connect &Simulated Robot"), "", QKeySequence(), [this] {
     std::string error;
-    m_controller.connectSimulated(error);
+    m_controller.robot().connectSimulated(error);
   });
   QAction* disconnect = action(tr("&Disconnect Robot"), "", QKeySequence(),
-                               [this] { m_controller.disconnectRobot(); });
+                               [this] { m_controller.robot().disconnectRobot(); });
   QAction* fit = action(tr("&Fit View"), "fit", QKeySequence(tr("F")), [this] {
     if (m_viewport) m_viewport->fitView();
   });
@@ -280,7 +291,7 @@ bool MainWindow::openModel(const QString& file) { return m_robot->loadModel(file
 
 bool MainWindow::openScan(const QString& file) {
   std::string error;
-  if (!m_controller.loadScan(file.toStdString(), error)) {
+  if (!m_controller.scans().load(file.toStdString(), error)) {
     statusBar()->showMessage(tr("Cannot load the scan: %1").arg(QString::fromStdString(error)),
                              8000);
     return false;
@@ -314,7 +325,7 @@ void MainWindow::updateStatus() {
   m_mode_label->setText(m_controller.mode() == GuidanceMode::EndEffectorDrag
                             ? tr("Mode: end-effector drag")
                             : tr("Mode: link push/pull"));
-  const ScanData& scan = m_controller.scan();
+  const ScanData& scan = m_controller.scans().scan();
   m_scan_label->setText(!scan.empty()
                             ? tr("Scan: %1 (%2 points)")
                                   .arg(QString::fromStdString(scan.file.filename().string()))
@@ -359,6 +370,8 @@ void MainWindow::saveSettings() {
   settings.setValue("window/state", saveState());
   settings.setValue("robot/package_paths", m_robot->packagePaths());
   settings.setValue("connection/robot", m_connections->robotSpec());
+  settings.setValue("headset/address", m_connections->headsetAddressEdit()->text());
+  settings.setValue("headset/port", m_connections->headsetPortBox()->value());
   settings.setValue("guidance/tcp_speed_cap_mps", m_controller.tcpSpeedCap());
 }
 
@@ -367,6 +380,10 @@ void MainWindow::restoreSettings() {
   restoreGeometry(settings.value("window/geometry").toByteArray());
   restoreState(settings.value("window/state").toByteArray());
   m_robot->setPackagePaths(settings.value("robot/package_paths").toStringList());
+  if (settings.contains("headset/address"))
+    m_connections->headsetAddressEdit()->setText(settings.value("headset/address").toString());
+  if (settings.contains("headset/port"))
+    m_connections->headsetPortBox()->setValue(settings.value("headset/port").toInt());
   if (settings.contains("guidance/tcp_speed_cap_mps"))
     m_controller.setTcpSpeedCap(settings.value("guidance/tcp_speed_cap_mps").toDouble());
 }
@@ -374,6 +391,7 @@ void MainWindow::restoreSettings() {
 void MainWindow::closeEvent(QCloseEvent* event) {
   saveSettings();
   m_controller.stop();
+  m_headset->stop();
   event->accept();
 }
 

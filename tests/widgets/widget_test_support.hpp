@@ -1,12 +1,15 @@
 #pragma once
-/// Helpers shared by the widget tests: settings isolation, waiting on the live simulated robot,
-/// the embedded default session and image measurements.
+/// Helpers shared by the widget tests: settings isolation, waiting on the live simulated robot or
+/// stepping the simulated one, the embedded default session and image measurements.
 
 #include <QElapsedTimer>
 #include <QImage>
 #include <QStandardPaths>
 #include <QTest>
+#include <cmath>
 #include <functional>
+
+#include "core/session/session_clock.hpp"
 
 #include "widgets/session_controller.hpp"
 #include "widgets/startup.hpp"
@@ -25,6 +28,18 @@ inline bool waitFor(const std::function<bool()>& done, int timeout_ms = 5000) {
   return QTest::qWaitFor(done, timeout_ms);
 }
 
+/// Moves the stepped robot and the manual session clock on by `seconds` (whole generator
+/// cycles), polling the controller at 50 Hz as its timer would: deterministic, no sleeping.
+inline void advance(SessionController& controller, ManualSessionClock& clock, double seconds) {
+  const double cycle_s = controller.session()->settings().motion.cycle_s;
+  const int cycles = static_cast<int>(std::lround(seconds / cycle_s));
+  for (int i = 1; i <= cycles; ++i) {
+    clock.advance(cycle_s);
+    controller.robot().stepSimulation();
+    if (i % 5 == 0 || i == cycles) controller.poll();
+  }
+}
+
 /// Largest absolute difference between two joint vectors.
 inline double maxAbsDiff(const JointVector& a, const JointVector& b) {
   return (a - b).cwiseAbs().maxCoeff();
@@ -40,8 +55,8 @@ inline bool waitSettled(SessionController& controller, int timeout_ms = 8000) {
       [&] {
         controller.poll();
         const JointVector q = controller.measuredJoints();
-        const bool at_rest = controller.linkStatus().state == LinkState::Connected &&
-                             !controller.linkStatus().moving && q.size() == last.size() &&
+        const bool at_rest = controller.robot().status().state == LinkState::Connected &&
+                             !controller.robot().status().moving && q.size() == last.size() &&
                              maxAbsDiff(q, last) < 1e-6;
         last = q;
         if (!at_rest) still.invalidate();

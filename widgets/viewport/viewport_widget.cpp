@@ -7,6 +7,7 @@
 #include <QWheelEvent>
 #include <algorithm>
 
+#include "widgets/headset_server_adapter.hpp"
 #include "widgets/session_controller.hpp"
 #include "widgets/viewport/overlay.hpp"
 #include "widgets/viewport/scene_renderer.hpp"
@@ -19,6 +20,8 @@ const Eigen::Vector4f kAxisColor[3] = {
 const Eigen::Vector4f kActive{1.0f, 0.86f, 0.1f, 1.0f};
 const Eigen::Vector4f kSeedColor{0.3f, 0.9f, 0.95f, 1.0f};
 const Eigen::Vector4f kHandColor{0.2f, 0.95f, 1.0f, 1.0f};
+const Eigen::Vector4f kLeftHandColor{0.95f, 0.35f, 0.9f, 1.0f};
+const Eigen::Vector4f kRightHandColor{0.4f, 1.0f, 0.45f, 1.0f};
 
 bool isEeGrab(Grab g) {
   return g == Grab::EeTranslate || g == Grab::EeRotateX || g == Grab::EeRotateY ||
@@ -52,7 +55,7 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
     m_robot_dirty = true;
     update();
   });
-  connect(&controller, &SessionController::scanChanged, this, [this] {
+  connect(&controller.scans(), &ScanAdapter::scanChanged, this, [this] {
     m_scan_dirty = true;
     update();
   });
@@ -60,9 +63,10 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
     if (m_drag == Drag::Teleop) m_teleop.tick(now());
     update();
   });
-  for (auto signal : {&SessionController::placementChanged, &SessionController::seedChanged,
-                      &SessionController::modeChanged, &SessionController::stopped})
+  for (auto signal : {&SessionController::modeChanged, &SessionController::stopped})
     connect(&controller, signal, this, qOverload<>(&QWidget::update));
+  for (auto signal : {&PlacementAdapter::placementChanged, &PlacementAdapter::seedChanged})
+    connect(&controller.placement(), signal, this, qOverload<>(&QWidget::update));
   // Stop ends any grab at once (the button may still be down); so does a model change.
   for (auto signal : {&SessionController::stopped, &SessionController::aboutToChangeModel})
     connect(&controller, signal, this, [this] {
@@ -89,6 +93,14 @@ void ViewportWidget::cleanupGl() {
   doneCurrent();
 }
 
+void ViewportWidget::setHeadset(const HeadsetServerAdapter* headset) {
+  if (m_headset) disconnect(m_headset, nullptr, this, nullptr);
+  m_headset = headset;
+  if (m_headset)
+    connect(m_headset, &HeadsetServerAdapter::handsChanged, this, qOverload<>(&QWidget::update));
+  update();
+}
+
 void ViewportWidget::setDisplay(const ViewportDisplay& display) {
   m_display = display;
   update();
@@ -102,10 +114,10 @@ Ray ViewportWidget::rayAt(const QPointF& pos) const {
 
 void ViewportWidget::fitView() {
   Eigen::AlignedBox3d box;
-  box.extend(m_controller.seed().position_m);
+  box.extend(m_controller.placement().seed().position_m);
   if (const Session* session = m_controller.session()) {
     const auto& poses = m_controller.measuredPoses();
-    const Eigen::Affine3d T_world_display = m_controller.T_world_display();
+    const Eigen::Affine3d T_world_display = m_controller.placement().T_world_display();
     for (const Link& link : session->model().links) {
       const int frame = session->kinematics().frameIndex(link.name);
       if (frame < 0 || frame >= static_cast<int>(poses.size())) continue;
@@ -115,8 +127,8 @@ void ViewportWidget::fitView() {
       }
     }
   }
-  if (m_display.scan && !m_controller.scan().empty())
-    for (const auto& p : m_controller.scan().points) box.extend(p.cast<double>());
+  if (m_display.scan && !m_controller.scans().scan().empty())
+    for (const auto& p : m_controller.scans().scan().points) box.extend(p.cast<double>());
   m_camera.fit(box.center(), 0.5 * box.diagonal().norm());
   update();
 }
@@ -162,7 +174,7 @@ void ViewportWidget::paintGL() {
     m_robot_dirty = false;
   }
   if (m_scan_dirty && m_renderer->initialized()) {
-    m_renderer->setScan(m_controller.scan());
+    m_renderer->setScan(m_controller.scans().scan());
     m_scan_dirty = false;
   }
   m_overlay->clear();
@@ -174,7 +186,7 @@ void ViewportWidget::paintGL() {
   input.width_px = static_cast<int>(width() * dpr);
   input.height_px = static_cast<int>(height() * dpr);
   if (session && m_display.robot) input.T_base_link = &m_controller.measuredPoses();
-  input.T_world_display = m_controller.T_world_display();
+  input.T_world_display = m_controller.placement().T_world_display();
   input.highlight_frame = m_teleop.heldFrame();
   if (input.highlight_frame < 0 && session) input.highlight_frame = session->guidance().heldFrame();
   input.hover_frame = m_drag == Drag::None ? m_hover_frame : -1;
@@ -226,7 +238,7 @@ void ViewportWidget::buildOverlay(Overlay& overlay) const {
   const Session* session = m_controller.session();
   if (!session) return;
   const auto& poses = session->guidance().kinematics().T_base_link;
-  const Eigen::Affine3d T_world_display = m_controller.T_world_display();
+  const Eigen::Affine3d T_world_display = m_controller.placement().T_world_display();
   if (m_display.zones) {
     const ActiveZones& zones = session->guidance().zones();
     const int held = m_teleop.heldFrame();
@@ -250,7 +262,8 @@ void ViewportWidget::buildOverlay(Overlay& overlay) const {
       overlay.ring(c, Eigen::Vector3d::Unit(k), handles.ring_radius_m,
                    active == rings[k] ? kActive : kAxisColor[k]);
   }
-  if (isEeGrab(active)) addAxes(overlay, m_teleop.eeTarget(), 0.12 * m_controller.displayScale());
+  if (isEeGrab(active))
+    addAxes(overlay, m_teleop.eeTarget(), 0.12 * m_controller.placement().displayScale());
   // The hand point and a fading tracer of recent hand motion, with an arrow for its direction.
   if (!m_display.tracer) return;
   const auto& trace = m_controller.handTrace();
@@ -274,6 +287,19 @@ void ViewportWidget::buildOverlay(Overlay& overlay) const {
     if ((tip - tail).norm() > 1e-3) overlay.arrow(tail, tip, 0.003, kHandColor);
   }
   if (m_teleop.heldFrame() >= 0) overlay.sphere(m_teleop.handPoint(), 0.012, kHandColor);
+  // The headsets' hands (world frame, as the headset sees them): a trail and the latest point.
+  if (!m_headset) return;
+  for (const HeadsetHandTrace& trace : m_headset->handTraces()) {
+    const Eigen::Vector4f color =
+        trace.hand == headset::Hand::Left ? kLeftHandColor : kRightHandColor;
+    const auto& points = trace.points_world;
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      const float age = static_cast<float>(i + 1) / static_cast<float>(points.size());
+      overlay.line(points[i - 1], points[i], {color.x(), color.y(), color.z(), 0.15f + 0.85f * age},
+                   true);
+    }
+    if (!points.empty()) overlay.sphere(points.back(), 0.015, color);
+  }
 }
 
 void ViewportWidget::mousePressEvent(QMouseEvent* event) {
