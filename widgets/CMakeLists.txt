@@ -34,7 +34,8 @@ endif()
 target_compile_definitions(handguide_widgets
   PUBLIC HG_HAVE_RSI_LINK=${HG_HAVE_RSI_LINK}
   PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_DIR}"
-          HG_INSTALLED_RESOURCE_DIR="${CMAKE_INSTALL_PREFIX}/share/handguide")
+          HG_INSTALLED_RESOURCE_DIR="${CMAKE_INSTALL_PREFIX}/share/handguide"
+          HG_WEB_ROOT="${HG_WEB_ROOT}")
 hg_set_warnings(handguide_widgets)
 
 file(GLOB HG_ICONS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/resources/icons/*.svg")

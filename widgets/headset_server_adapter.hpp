@@ -37,6 +37,8 @@ class HeadsetServerAdapter : public QObject {
   Q_OBJECT
 
  public:
+  /// Where the web headset client served at `/` lives (empty: not built).
+  static std::filesystem::path webClientRoot();
   explicit HeadsetServerAdapter(SessionController& controller, QObject* parent = nullptr);
   ~HeadsetServerAdapter() override;
 
