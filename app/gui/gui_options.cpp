@@ -100,9 +100,6 @@ std::string validateGuiOptions(const GuiOptions& options, bool have_rsi_link) {
   if (options.robot == GuiOptions::Robot::Rsi && !have_rsi_link)
     return "--robot rsi:" + options.rsi_host + ":" + std::to_string(options.rsi_port) +
            ": the KUKA RSI link is not part of this build yet; only --robot sim is available";
-  if (options.headset_port)
-    return "--headset " + std::to_string(*options.headset_port) +
-           ": the headset server is not part of this build yet";
   return {};
 }
 
@@ -114,7 +111,8 @@ std::string guiUsage() {
          "  --package-path DIR      where package:// and $(find) look (repeatable)\n"
          "  --robot sim|rsi:HOST:PORT  robot link (default: sim, the simulated robot)\n"
          "  --scan FILE             spatial scan to show (.ply, .pcd, .obj, .stl)\n"
-         "  --headset PORT          headset server port (not available yet)\n"
+         "  --headset PORT          the headset server's port on 127.0.0.1 at launch (default\n"
+         "                          8765; the web headset client at http://127.0.0.1:PORT/)\n"
          "  --screenshot FILE       render the main window to a PNG and exit\n"
          "  --version               print the version\n"
          "  -h, --help              print this help\n";

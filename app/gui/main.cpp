@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "app/gui/gui_options.hpp"
+#include "widgets/headset_server_adapter.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/session_controller.hpp"
 #include "widgets/startup.hpp"
@@ -100,6 +101,14 @@ int main(int argc, char** argv) {
   window.setScanStatus(QString::fromStdString(started.scan_status));
   if (!options.screenshot.empty())
     return takeScreenshot(app, window, QString::fromStdString(options.screenshot));
+  // The headset server starts on loopback at launch (the web client at http://127.0.0.1:PORT/);
+  // a port in use is reported and the app runs on without it.
+  if (window.headset()) {
+    const int port = options.headset_port.value_or(8765);
+    std::string error;
+    if (!window.headset()->start("127.0.0.1", static_cast<quint16>(port), error))
+      std::cerr << "handguide: headset server on 127.0.0.1:" << port << ": " << error << "\n";
+  }
   window.show();
   QTimer::singleShot(0, &window, [&] {
     if (window.viewport()) window.viewport()->fitView();

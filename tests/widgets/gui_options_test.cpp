@@ -78,8 +78,7 @@ class GuiOptionsTest : public QObject {
     result = parseGuiOptions({"--headset", "9000"});
     QVERIFY(result.error.empty());
     QCOMPARE(*result.options.headset_port, 9000);
-    QCOMPARE(validateGuiOptions(result.options, true),
-             std::string("--headset 9000: the headset server is not part of this build yet"));
+    QVERIFY(validateGuiOptions(result.options, true).empty());  // the app serves headsets
   }
 
   void helpAndVersion() {
