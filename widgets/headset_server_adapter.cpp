@@ -91,13 +91,8 @@ bool HeadsetServerAdapter::regenerateToken(std::string& error) {
 /// The built web headset client: the build tree's bundle, else the installed one (as
 /// handguide-cli serve finds it); empty when neither holds an index.html.
 std::filesystem::path HeadsetServerAdapter::webClientRoot() {
-  std::error_code ec;
-  for (const std::filesystem::path& candidate :
-       {std::filesystem::path(HG_WEB_ROOT),
-        std::filesystem::path(HG_INSTALLED_RESOURCE_DIR) / "web"})
-    if (!candidate.empty() && std::filesystem::is_regular_file(candidate / "index.html", ec))
-      return candidate;
-  return {};
+  return server::findWebClient({std::filesystem::path(HG_WEB_ROOT),
+                                std::filesystem::path(HG_INSTALLED_RESOURCE_DIR) / "web"});
 }
 
 bool HeadsetServerAdapter::start(const QString& address, quint16 port, std::string& error) {

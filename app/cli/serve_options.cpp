@@ -42,13 +42,8 @@ RecorderSettings recorderSettings(const Arguments& args, const std::string& file
 /// The built web client: --web-root, else the build tree's bundle, else the installed one.
 std::filesystem::path webRoot(const Arguments& args) {
   if (const auto root = args.value("web-root")) return *root;
-  std::error_code ec;
-  for (const std::filesystem::path& candidate :
-       {std::filesystem::path(HG_WEB_ROOT),
-        std::filesystem::path(HG_INSTALLED_RESOURCE_DIR) / "web"})
-    if (!candidate.empty() && std::filesystem::is_regular_file(candidate / "index.html", ec))
-      return candidate;
-  return {};
+  return server::findWebClient({std::filesystem::path(HG_WEB_ROOT),
+                                std::filesystem::path(HG_INSTALLED_RESOURCE_DIR) / "web"});
 }
 
 HeadsetOptions headsetOptions(const Arguments& args) {

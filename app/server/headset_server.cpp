@@ -103,6 +103,14 @@ std::filesystem::path webFile(const std::filesystem::path& root, const QString& 
 
 }  // namespace
 
+std::filesystem::path findWebClient(const std::vector<std::filesystem::path>& candidates) {
+  std::error_code ec;
+  for (const std::filesystem::path& candidate : candidates)
+    if (!candidate.empty() && std::filesystem::is_regular_file(candidate / "index.html", ec))
+      return candidate;
+  return {};
+}
+
 void parseListenAddress(const std::string& text, QHostAddress& address, quint16& port) {
   std::string host = "127.0.0.1";
   std::string digits = text;

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "core/headset/headset_hub.hpp"
 
@@ -84,6 +85,9 @@ class HeadsetServer : public QObject {
   QString m_url, m_page_url;  ///< of the last start, kept after stop() for reports
   headset::HubSettings m_hub_settings;
 };
+
+/// The first of `candidates` that holds a built web client (an index.html); empty when none.
+std::filesystem::path findWebClient(const std::vector<std::filesystem::path>& candidates);
 
 /// Parses `[ADDR:]PORT` (ADDR defaults to 127.0.0.1). Throws std::invalid_argument.
 void parseListenAddress(const std::string& text, QHostAddress& address, quint16& port);
