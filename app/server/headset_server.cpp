@@ -239,7 +239,7 @@ QString HeadsetServer::hostFor(const QString& host_header) const {
     host = "127.0.0.1";
   }
   if (m_settings.address.protocol() == QAbstractSocket::IPv6Protocol) host = "[" + host + "]";
-  return host + (host_header.isEmpty() ? QString() : QString());
+  return host;
 }
 
 void HeadsetServer::acceptWebSocket() {
