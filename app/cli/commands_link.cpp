@@ -8,6 +8,7 @@
 #include "app/cli/json_output.hpp"
 #include "app/cli/link_options.hpp"
 #include "app/cli/robot_loading.hpp"
+#include "core/common/atomic_file.hpp"
 #include "core/link/rsi_controller_sim.hpp"
 #include "core/link/rsi_link.hpp"
 #include "core/trajectory/trajectory_io.hpp"

@@ -7,6 +7,7 @@
 #include "app/cli/command.hpp"
 #include "app/cli/json_output.hpp"
 #include "app/cli/robot_loading.hpp"
+#include "core/common/atomic_file.hpp"
 #include "core/common/error.hpp"
 #include "core/motion/motion_types.hpp"
 #include "core/trajectory/interpolation.hpp"

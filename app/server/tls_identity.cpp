@@ -13,6 +13,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/common/atomic_file.hpp"
+
 namespace hg::server {
 namespace fs = std::filesystem;
 namespace {
@@ -31,17 +33,6 @@ std::string readText(const fs::path& file) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-void writePrivate(const fs::path& file, const std::string& text, mode_t mode) {
-  const std::string tmp = file.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, mode);
-  const bool ok = fd >= 0 &&
-                  ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) &&
-                  ::fsync(fd) == 0;
-  if (fd >= 0) ::close(fd);
-  if (!ok || ::rename(tmp.c_str(), file.c_str()) != 0)
-    throw std::runtime_error(file.string() + ": cannot write");
 }
 
 std::string bioText(BIO* bio) {
@@ -110,8 +101,8 @@ void generate(const fs::path& folder, const std::vector<std::string>& names) {
   Bio key_bio(BIO_new(BIO_s_mem())), cert_bio(BIO_new(BIO_s_mem()));
   PEM_write_bio_PrivateKey(key_bio.get(), key.get(), nullptr, nullptr, 0, nullptr, nullptr);
   PEM_write_bio_X509(cert_bio.get(), cert.get());
-  writePrivate(folder / "key.pem", bioText(key_bio.get()), 0600);
-  writePrivate(folder / "cert.pem", bioText(cert_bio.get()), 0644);
+  writeFileAtomically(folder / "key.pem", bioText(key_bio.get()), 0600);
+  writeFileAtomically(folder / "cert.pem", bioText(cert_bio.get()), 0644);
 }
 
 }  // namespace

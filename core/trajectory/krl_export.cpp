@@ -1,4 +1,5 @@
 #include "core/trajectory/krl_export.hpp"
+#include "core/common/atomic_file.hpp"
 
 #include <algorithm>
 #include <cctype>

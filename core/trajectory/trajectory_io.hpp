@@ -58,8 +58,4 @@ Trajectory parseTrajectoryCsv(const std::string& text, const std::string& origin
 /// Reads a CSV file (parseTrajectoryCsv()).
 Trajectory loadTrajectoryCsv(const std::filesystem::path& file);
 
-/// Writes `text` to `file` atomically: a temporary file beside it, fsync, rename. Throws
-/// LoadError naming the file and the system error.
-void writeFileAtomically(const std::filesystem::path& file, const std::string& text);
-
 }  // namespace hg
