@@ -245,6 +245,9 @@ void SessionController::logEvent(const SessionEvent& e) {
       return;
     case SessionEvent::Kind::RobotLinkChanged:
       return;  // poll() reports the link's state with its detail
+    case SessionEvent::Kind::CollisionBlocked:
+      log(Warning, message);
+      return;
   }
 }
 

@@ -5,6 +5,7 @@
 #include <QCoreApplication>
 #include <QTimer>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <iostream>
 
@@ -15,9 +16,11 @@
 #include "app/cli/robot_loading.hpp"
 #include "app/cli/serve_options.hpp"
 #include "app/server/headset_server.hpp"
+#include "core/collision/collision_monitor.hpp"
 #include "core/common/error.hpp"
 #include "core/guidance/hand_track.hpp"
 #include "core/headset/pairing_token.hpp"
+#include "core/registration/scan_io.hpp"
 #include "core/session/link_factory.hpp"
 #include "core/session/session.hpp"
 #include "core/trajectory/trajectory_io.hpp"
@@ -35,6 +38,11 @@ class ServeLoop {
  public:
   ServeLoop(Session& session, const ServeOptions& options, server::HeadsetServer* headset)
       : m_session(session), m_options(options), m_headset(headset) {}
+
+  /// Adds `points` (world frame) to the collision world once a registration is accepted.
+  void scanOnRegistration(std::vector<Eigen::Vector3f> points) {
+    m_pending_scan = std::move(points);
+  }
 
   /// Returns the exit status (0, or 4 when the robot never reported).
   int run(QCoreApplication& app) {
@@ -94,8 +102,16 @@ class ServeLoop {
         m_settle_deadline = now + 30.0;
       }
     }
+    if (m_pending_scan && m_session.placement() != Placement::None) {
+      std::string error;
+      m_session.setCollisionScan(*m_pending_scan, error);
+      m_pending_scan.reset();
+    }
     m_session.tick();
     const auto events = m_session.takeEvents();
+    for (const SessionEvent& e : events)
+      if (e.kind == SessionEvent::Kind::CollisionBlocked)
+        std::cerr << "handguide-cli serve: " << e.message << std::endl;
     if (m_headset && m_headset->listening()) m_headset->hub().noteEvents(events);
     if (m_phase == Phase::Settling && (m_session.settled() || now > m_settle_deadline)) {
       recording = m_session.stopRecording();
@@ -121,6 +137,7 @@ class ServeLoop {
     }
   }
 
+  std::optional<std::vector<Eigen::Vector3f>> m_pending_scan;
   Session& m_session;
   const ServeOptions& m_options;
   server::HeadsetServer* m_headset;
@@ -193,8 +210,17 @@ int serve(const std::vector<std::string>& argv) {
   link_options.sim_start = o.sim_start;
   std::string error;
   if (!session.attachLink(
-          makeRobotLink(o.robot, session.kinematics(), o.session.motion, link_options), error))
+          makeRobotLink(o.robot, session.kinematics(), session.settings().motion, link_options),
+          error))
     throw UsageError("--robot: " + error);
+  std::vector<Eigen::Vector3f> scan_points;
+  if (!o.scan_file.empty()) {
+    const Scan scan = loadScan(o.scan_file);
+    scan_points = scan.isMesh() ? scan.mesh.vertices : scan.cloud.points;
+    session.setCollisionEnabled(o.collision);
+    if (session.placement() != Placement::None && !session.setCollisionScan(scan_points, error))
+      throw UsageError("--scan: " + error);
+  }
 
   std::unique_ptr<server::HeadsetServer> headset;
   if (o.headset) {
@@ -214,6 +240,8 @@ int serve(const std::vector<std::string>& argv) {
   std::signal(SIGTERM, onSignal);
 
   ServeLoop loop(session, o, headset.get());
+  if (!o.scan_file.empty() && session.placement() == Placement::None)
+    loop.scanOnRegistration(std::move(scan_points));
   const int status = loop.run(app);
   if (status != 0) return status;
 
@@ -243,6 +271,21 @@ int serve(const std::vector<std::string>& argv) {
                             {"placement", placementName(session.placement())},
                             {"link", linkJson(*session.link())}};
   if (headset) summary["headset"] = headsetJson(*headset);
+  if (!o.scan_file.empty()) {
+    nlohmann::json clearance = nullptr;
+    if (const CollisionMonitor* monitor = session.collision()) {
+      const CollisionStatistics c = monitor->statistics();
+      auto metres = [](double d) { return std::isfinite(d) ? nlohmann::json(d) : nullptr; };
+      clearance = {{"scene", metres(c.min_scene_m)}, {"self", metres(c.min_self_m)}};
+      summary["collision_queries"] = c.queries;
+      summary["collision_query_ms"] = {{"mean", c.mean_query_ms}, {"max", c.max_query_ms}};
+      summary["scan_points"] = monitor->world().scanPoints();
+    }
+    summary["collision"] = session.collisionEnabled();
+    summary["min_clearance_m"] = clearance;
+    summary["collision_slowdowns"] = counters.collision_slowdowns;
+    summary["collision_stops"] = counters.collision_stops;
+  }
   printJson(summary);
   headset.reset();
   session.detachLink();

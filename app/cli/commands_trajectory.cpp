@@ -7,9 +7,12 @@
 #include "app/cli/command.hpp"
 #include "app/cli/json_output.hpp"
 #include "app/cli/robot_loading.hpp"
+#include "app/cli/serve_options.hpp"
+#include "core/collision/trajectory_clearance.hpp"
 #include "core/common/atomic_file.hpp"
 #include "core/common/error.hpp"
 #include "core/motion/motion_types.hpp"
+#include "core/registration/scan_io.hpp"
 #include "core/trajectory/interpolation.hpp"
 #include "core/trajectory/krl_export.hpp"
 #include "core/trajectory/retime.hpp"
@@ -37,7 +40,7 @@ const std::string& fileArgument(const Arguments& args) {
 }
 
 /// The robot from --model (default: the bundled KR 5) with the shared options.
-LoadedRobot trajectoryRobot(const Arguments& args) {
+LoadedRobot trajectoryRobot(const Arguments& args, bool load_meshes = false) {
   std::vector<std::string> argv;
   if (const auto model = args.value("model")) argv.push_back(*model);
   for (const std::string& name : robotOptions())
@@ -45,7 +48,41 @@ LoadedRobot trajectoryRobot(const Arguments& args) {
       argv.push_back("--" + name);
       argv.push_back(value);
     }
-  return loadRobot(Arguments(argv, robotOptions(), {}), /*load_meshes=*/false);
+  return loadRobot(Arguments(argv, robotOptions(), {}), load_meshes);
+}
+
+/// --scan S --world-base x,y,z,yaw_deg: the waypoints and segments within a stop distance.
+nlohmann::json collisionJson(const Arguments& args, const LoadedRobot& robot,
+                             const Trajectory& trajectory) {
+  const std::string scan_file = *args.value("scan");
+  const auto world_base = args.value("world-base");
+  if (!world_base)
+    throw UsageError("--scan needs --world-base x,y,z,yaw_deg (the robot's place in it)");
+  const Eigen::Isometry3d T_base_world = worldBaseOption(*world_base, "world-base").inverse();
+  const Scan scan = loadScan(scan_file);
+  std::vector<Eigen::Vector3f> points = scan.isMesh() ? scan.mesh.vertices : scan.cloud.points;
+  for (auto& p : points) p = (T_base_world * p.cast<double>()).cast<float>();
+  CollisionWorld world(robot.model, robot.kinematics);
+  // The robot's own points are those around its first waypoint (where it stood in the scan).
+  const std::size_t own =
+      world.setScan(points, trajectory.empty() ? Eigen::VectorXd::Zero(robot.kinematics.dof())
+                                               : trajectory.waypoints.front().q);
+  const TrajectoryClearance c = checkTrajectoryClearance(world, trajectory);
+  auto hits = [](const std::vector<ClearanceHit>& list) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const ClearanceHit& h : list)
+      out.push_back({{"index", h.waypoint}, {"distance_m", h.distance_m}, {"message", h.message}});
+    return out;
+  };
+  const ClearanceSettings& stops = world.settings().clearance;
+  return {{"scan", scan_file},
+          {"scan_points", world.scanPoints()},
+          {"own_points_removed", own},
+          {"stop_m", {{"scene", stops.scene_stop_m}, {"self", stops.self_stop_m}}},
+          {"min_clearance_m",
+           {{"scene", finiteOrNull(c.min_scene_m)}, {"self", finiteOrNull(c.min_self_m)}}},
+          {"waypoints", hits(c.waypoints)},
+          {"segments", hits(c.segments)}};
 }
 
 /// Throws LoadError naming the file when the trajectory's joints differ from the robot's.
@@ -142,10 +179,14 @@ nlohmann::json issuesJson(const CheckResult& checks, const KinematicModel& model
 // ---------------------------------------------------------------------------------------------
 
 int info(const std::vector<std::string>& argv) {
-  const Arguments args(
-      argv, trajectoryOptions({"singular-threshold", "velocity-fraction", "tcp-cap"}), {});
+  const Arguments args(argv,
+                       trajectoryOptions({"singular-threshold", "velocity-fraction", "tcp-cap",
+                                          "scan", "world-base"}),
+                       {});
   const std::string file = fileArgument(args);
-  const LoadedRobot robot = trajectoryRobot(args);
+  if (args.has("world-base") && !args.has("scan"))
+    throw UsageError("--world-base goes with --scan FILE");
+  const LoadedRobot robot = trajectoryRobot(args, /*load_meshes=*/args.has("scan"));
   const auto& kin = robot.kinematics;
   const std::string text_head = [&] {
     std::ifstream in(file);
@@ -208,6 +249,7 @@ int info(const std::vector<std::string>& argv) {
                         {"tcp_speed", tcpSpeedJson(trajectory, kin, tcpCapOption(args))},
                         {"checks", issuesJson(checks, kin)}};
   if (!journal.is_null()) out["journal"] = journal;
+  if (args.has("scan")) out["collision"] = collisionJson(args, robot, trajectory);
   printJson(out);
   return 0;
 }
@@ -443,7 +485,10 @@ std::vector<Command> trajectoryCommands() {
            "peak_mps, cap_binds, segment_peaks_mps}, checks:{issues by waypoint}}.\n\nOptions:\n"
            "  --tcp-cap M_S        the TCP speed cap the profile is compared with (default 0.25)\n"
            "  --singular-threshold S  smallest Jacobian singular value that is still fine\n"
-           "                       (default 0.02)\n" +
+           "                       (default 0.02)\n"
+           "  --scan S --world-base x,y,z,yaw_deg  also list in collision:{waypoints, segments}\n"
+           "                       those within the stop distance of the scan S (0.02 m) or\n"
+           "                       between two links (0.01 m), and the smallest clearances\n" +
            timingHelp() + modelHelp(),
        info, 70},
       {"trajectory retime", "new waypoint times within the joint limits, with a speed override",

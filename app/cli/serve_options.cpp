@@ -89,7 +89,7 @@ ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
   allowed.merge(guidanceOptions());
   allowed.insert({"record", "record-mode", "record-step", "robot", "joints", "track", "headset",
                   "token-file", "world-base", "tls", "tls-dir", "web-root", "state-rate", "tcp-cap",
-                  "wait-s", "duration", "hand-timeout"});
+                  "wait-s", "duration", "hand-timeout", "scan", "collision"});
   const Arguments args(argv, allowed, {"latency-probe"});
   ServeOptions o;
   o.session.model_file = modelFile(args);
@@ -117,6 +117,17 @@ ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
     o.record = recorderSettings(args, *file);
     o.record_file = *file;
   }
+  o.scan_file = args.value("scan").value_or("");
+  if (const auto mode = args.value("collision")) {
+    if (*mode != "on" && *mode != "off")
+      throw UsageError("--collision must be on or off, got '" + *mode + "'");
+    if (o.scan_file.empty()) throw UsageError("--collision goes with --scan FILE");
+    o.collision = *mode == "on";
+  }
+  if (!o.scan_file.empty() && !o.world_base && !o.headset)
+    throw UsageError(
+        "--scan needs the robot's place in it: --world-base x,y,z,yaw_deg or a headset "
+        "registration (--headset)");
   return o;
 }
 
@@ -167,7 +178,12 @@ std::string serveHelp() {
          "  --record FILE        record the taught trajectory (commanded and measured joints;\n"
          "                       autosaved to FILE.autosave.jsonl while running)\n"
          "  --record-mode M      time (default), joint or tcp\n"
-         "  --record-step X      period s / joint step rad / TCP step m\n" +
+         "  --record-step X      period s / joint step rad / TCP step m\n"
+         "  --scan FILE          add FILE (a headset scan, world frame) to the collision world,\n"
+         "                       placed by --world-base or an accepted registration: motion\n"
+         "                       slows within 0.10 m and stops 0.02 m short of it (0.01 m\n"
+         "                       between links)\n"
+         "  --collision on|off   collision scaling with --scan (default on)\n" +
          guidanceOptionsHelp() + robotOptionsHelp();
 }
 

@@ -31,6 +31,8 @@ struct ServeOptions {
   double wait_s = 30.0;                         ///< --wait-s
   std::optional<RecorderSettings> record;       ///< --record FILE
   std::string record_file;
+  std::string scan_file;  ///< --scan FILE: the collision world's scene (world frame)
+  bool collision = true;  ///< --collision on|off (only with --scan)
 };
 
 /// Parses argv; throws UsageError naming the option on bad input.

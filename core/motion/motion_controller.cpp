@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/common/error.hpp"
+#include "core/motion/clearance_governor.hpp"
 #include "core/motion/online_trajectory_generator.hpp"
 #include "core/motion/tcp_speed_cap.hpp"
 
@@ -14,6 +15,9 @@ namespace {
 constexpr double kCapBudget = 1.0 - 1e-4;
 /// Replan a cap-limited motion once the geometry frees this share of its budget.
 constexpr double kCapRefill = 0.9;
+/// Replan when the collision override falls by this much (or rises by kScaleRise).
+constexpr double kScaleDrop = 0.02;
+constexpr double kScaleRise = 0.05;
 
 const MotionSettings& checked(const MotionSettings& settings) {
   if (const std::string problem = validateMotionSettings(settings); !problem.empty())
@@ -32,7 +36,8 @@ struct MotionController::Impl {
         data(kinematic_model),
         reach(tcpReachBounds(kinematic_model)),
         horizon_s(tcpCertificateHorizon(limits, settings.cycle_s)),
-        cap_mps(settings.tcp_speed_cap_mps) {
+        cap_mps(settings.tcp_speed_cap_mps),
+        feed(settings.clearance) {
     if (limits.dof() != model.dof())
       throw LoadError("", 0, "motion limits",
                       "has " + std::to_string(limits.dof()) + " joints, robot '" +
@@ -69,7 +74,7 @@ struct MotionController::Impl {
           std::max(std::abs(target - otg.position()[i]), std::abs(target - otg.stopPosition(i)));
     }
     const TcpAllocation allocation =
-        allocateTcpSpeed(weight, envelope, direction, otg.scaledVelocityLimits(), budget());
+        allocateTcpSpeed(weight, envelope, direction, velocityLimits(), budget());
     if (!allocation.feasible) {
       otg.brake();  // committed speeds already use the budget: brake, retry next cycle
       cap_limited = true;
@@ -84,17 +89,76 @@ struct MotionController::Impl {
     }
   }
 
+  /// The scaled velocity limits times the collision override.
+  JointVector velocityLimits() const { return otg.scaledVelocityLimits() * collision_scale; }
+
+  /// The worker's latest clearances → the collision override of this cycle. Returns true when
+  /// a pair blocks (the caller brakes).
+  bool governCollision() {
+    if (!feed) return false;
+    feed->readSnapshot(snapshot, snapshot_sequence);
+    const int dof = otg.dof();
+    governor.q = otg.position();
+    governor.velocity = otg.velocity();
+    governor.target = otg.target();
+    governor.stop_position.resize(dof);
+    for (int i = 0; i < dof; ++i) governor.stop_position[i] = otg.stopPosition(i);
+    verdict = governClearance(snapshot, governor);
+    const double scale = verdict.blocked ? 0.0 : verdict.scale;
+    const bool changed =
+        scale < collision_scale - kScaleDrop || scale > collision_scale + kScaleRise ||
+        (scale == 0.0) != (collision_scale == 0.0) || (scale == 1.0 && collision_scale < 1.0);
+    if (changed) {
+      collision_scale = scale;
+      otg.requestReplan();
+    }
+    return verdict.blocked;
+  }
+
+  /// Whether a streamed setpoint's shortest stop comes too close to a pair.
+  bool setpointCollides(const Setpoint& setpoint) {
+    if (!feed) return false;
+    feed->readSnapshot(snapshot, snapshot_sequence);
+    const MotionLimits& limits = otg.limits();
+    const int dof = otg.dof();
+    governor.q = setpoint.position;
+    governor.velocity = setpoint.velocity;
+    governor.target = setpoint.position;  // the direction is the setpoint's velocity
+    governor.stop_position.resize(dof);
+    for (int i = 0; i < dof; ++i)
+      governor.stop_position[i] =
+          stopPosition({setpoint.position[i], setpoint.velocity[i], setpoint.acceleration[i]},
+                       {limits.max_velocity[i], limits.max_acceleration[i], limits.max_jerk[i]});
+    verdict = governClearance(snapshot, governor);
+    verdict.scale = verdict.blocked ? 0.0 : 1.0;  // a stream is followed or refused, not slowed
+    return verdict.blocked;
+  }
+
+  void publishClearance() {
+    if (!feed) return;
+    feed->publishPosition(otg.position());
+    feed->publishVerdict(verdict);
+  }
+
   MotionStatus step() {
+    if (governCollision()) {
+      otg.brake();  // shortest stop; the next cycle governs again
+      otg.advance();
+      updateKinematics();
+      publishClearance();
+      return otg.status();
+    }
     if (capOn()) {
       bool plan = otg.needsReplan() || certifiedSpeed() > budget();
       if (!plan && cap_limited && otg.status() == MotionStatus::Moving)
         plan = weight.dot(planned_peak) < kCapRefill * planned_bound;
       if (plan) replanWithinCap();
     } else if (otg.needsReplan()) {
-      otg.replan(otg.scaledVelocityLimits());
+      otg.replan(velocityLimits());
     }
     otg.advance();
     updateKinematics();
+    publishClearance();
     return otg.status();
   }
 
@@ -111,6 +175,13 @@ struct MotionController::Impl {
   double tcp_speed = 0.0;
   bool cap_limited = false;
   std::uint64_t rejected = 0;
+
+  std::shared_ptr<ClearanceFeed> feed;  ///< null: no collision scaling
+  ClearanceSnapshot snapshot;
+  std::uint64_t snapshot_sequence = 0;
+  GovernorInput governor;
+  ClearanceVerdict verdict;
+  double collision_scale = 1.0;  ///< the override in the current plan
 };
 
 MotionController::MotionController(const KinematicModel& model, const MotionLimits& limits,
@@ -123,6 +194,7 @@ void MotionController::reset(const JointVector& position) {
   m_impl->otg.reset(position);
   m_impl->cap_limited = false;
   m_impl->updateKinematics();
+  m_impl->publishClearance();
 }
 
 bool MotionController::setTarget(const JointVector& target) {
@@ -156,6 +228,8 @@ FollowVerdict MotionController::follow(const Setpoint& setpoint) {
     const double speed = (impl.data.jacobian.topRows<3>() * setpoint.velocity).norm();
     if (speed > impl.cap_mps * (1.0 + 1e-9)) verdict = {FollowResult::TcpTooFast, -1};
   }
+  if (verdict.result == FollowResult::Followed && impl.setpointCollides(setpoint))
+    verdict = {FollowResult::Collision, -1};
   if (verdict.result != FollowResult::Followed) {
     impl.updateKinematics();  // back to the current setpoint
     impl.otg.requestStop();
@@ -165,6 +239,7 @@ FollowVerdict MotionController::follow(const Setpoint& setpoint) {
   impl.otg.adopt(setpoint);
   impl.cap_limited = false;
   impl.updateKinematics();
+  impl.publishClearance();
   return verdict;
 }
 

@@ -2,6 +2,7 @@
 /// Settings, limits and status of the motion layer (shared by the trajectory generator and the
 /// MotionController wrapper).
 
+#include <memory>
 #include <string>
 
 #include "core/motion/joint_vector.hpp"
@@ -9,6 +10,7 @@
 namespace hg {
 
 class KinematicModel;
+class ClearanceFeed;
 
 struct MotionSettings {
   double cycle_s = 0.004;                  ///< control cycle (RSI: 0.004 or 0.012)
@@ -17,6 +19,9 @@ struct MotionSettings {
   double jerk_per_acceleration = 20.0;     ///< j_max = this × a_max (1/s), per joint
   double tcp_speed_cap_mps = 0.25;       ///< ISO 10218 reduced speed while hand-guiding; ≤0: off
   double position_tolerance_rad = 1e-6;  ///< "reached" when within this of the target and at rest
+  /// Collision speed scaling (clearance_feed.hpp): the generator publishes its setpoints here and
+  /// slows or stops on the worker's clearances. Null: no collision scaling.
+  std::shared_ptr<ClearanceFeed> clearance;
 };
 
 /// Per-joint limits the generator enforces (explicit values override the derived defaults).

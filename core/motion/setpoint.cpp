@@ -24,6 +24,8 @@ const char* followResultName(FollowResult result) {
       return "stop_requested";
     case FollowResult::LinkRestarted:
       return "link_restarted";
+    case FollowResult::Collision:
+      return "collision";
   }
   return "followed";
 }

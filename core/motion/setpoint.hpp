@@ -25,7 +25,8 @@ enum class FollowResult {
   Discontinuous,        ///< not reachable from the previous setpoint within the jerk limit
   TcpTooFast,           ///< TCP speed above the cap
   StopRequested,        ///< a stop was requested while streaming
-  LinkRestarted         ///< the link lost its robot and started a new session (RSI re-armed)
+  LinkRestarted,        ///< the link lost its robot and started a new session (RSI re-armed)
+  Collision             ///< its shortest stop would come within a collision stop distance
 };
 
 /// A refusal: which check, and the joint (−1 when none applies).
@@ -35,8 +36,8 @@ struct FollowVerdict {
 };
 
 /// "followed", "wrong_size", "outside_limits", "no_stop_within_limits", "too_fast",
-/// "too_much_acceleration", "discontinuous", "tcp_too_fast", "stop_requested" or
-/// "link_restarted".
+/// "too_much_acceleration", "discontinuous", "tcp_too_fast", "stop_requested",
+/// "link_restarted" or "collision".
 const char* followResultName(FollowResult result);
 
 }  // namespace hg

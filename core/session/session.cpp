@@ -1,5 +1,6 @@
 #include "core/session/session.hpp"
 
+#include "core/collision/collision_monitor.hpp"
 #include "core/session/link_factory.hpp"
 
 namespace hg {
@@ -16,9 +17,14 @@ Session::Session(const SessionSettings& settings)
       m_chain(findChain(m_model, settings.base_link, settings.tip_link)),
       m_kinematics(KinematicModel::build(m_model, m_chain)),
       m_guidance(std::make_unique<GuidanceEngine>(m_model, m_kinematics, settings.guidance)),
-      m_tcp_cap_mps(settings.motion.tcp_speed_cap_mps) {}
+      m_tcp_cap_mps(settings.motion.tcp_speed_cap_mps) {
+  if (!m_settings.motion.clearance) m_settings.motion.clearance = std::make_shared<ClearanceFeed>();
+}
 
-Session::~Session() { detachLink(); }
+Session::~Session() {
+  detachLink();
+  m_collision.reset();
+}
 
 // --- The robot link ---------------------------------------------------------------------------
 
@@ -243,6 +249,7 @@ void Session::tick() {
   if (m_holding && m_streaming_hold && !grace && now - m_last_input_s > m_settings.hand_timeout_s)
     inputLost(*m_controller, StopReason::TrackingLost);
   watchLink();
+  watchCollision();
   if (m_recorder) {
     RobotState state;
     if (robotState(state)) m_recorder->addState(state);
@@ -263,6 +270,72 @@ void Session::watchLink() {
     ++m_counters.link_losses;
     stop(StopReason::RobotLinkLost);
   }
+}
+
+// --- Collision --------------------------------------------------------------------------------
+
+CollisionMonitor& Session::collisionMonitor() {
+  if (!m_collision)
+    m_collision = std::make_unique<CollisionMonitor>(
+        std::make_unique<CollisionWorld>(m_model, m_kinematics), m_settings.motion.clearance);
+  return *m_collision;
+}
+
+bool Session::setCollisionScan(const std::vector<Eigen::Vector3f>& points_world,
+                               std::string& error) {
+  if (m_placement == Placement::None) {
+    error =
+        "the scan needs the robot's place in it: accept a registration or place the robot "
+        "by hand (--world-base) first";
+    return false;
+  }
+  const Eigen::Isometry3f T_base_world = m_T_world_base.inverse().cast<float>();
+  std::vector<Eigen::Vector3f> points_base;
+  points_base.reserve(points_world.size());
+  for (const Eigen::Vector3f& p : points_world) points_base.push_back(T_base_world * p);
+  Eigen::VectorXd q = m_guidance->joints();
+  RobotState state;
+  if (robotState(state)) q = state.commanded;
+  CollisionMonitor& monitor = collisionMonitor();
+  monitor.stop();
+  monitor.world().setScan(points_base, q);
+  if (m_collision_enabled) monitor.start();
+  return true;
+}
+
+void Session::addCollisionBox(const CollisionBox& box) {
+  CollisionMonitor& monitor = collisionMonitor();
+  monitor.stop();
+  monitor.world().addBox(box);
+  if (m_collision_enabled) monitor.start();
+}
+
+void Session::setCollisionEnabled(bool on) {
+  m_collision_enabled = on;
+  if (!m_collision) return;
+  if (on)
+    m_collision->start();
+  else
+    m_collision->stop();
+}
+
+bool Session::collisionEnabled() const { return m_collision_enabled && m_collision != nullptr; }
+
+void Session::watchCollision() {
+  const ClearanceFeed& feed = *m_settings.motion.clearance;
+  m_counters.collision_slowdowns = feed.slowdowns();
+  const std::uint64_t stops = feed.stops();
+  m_counters.collision_stops = stops;
+  if (stops == m_collision_stops_seen) return;
+  m_collision_stops_seen = stops;
+  const ClearanceVerdict blocked = feed.lastStop();
+  std::string message = "blocked by collision: ";
+  if (m_collision && blocked.object_a >= 0)
+    message += describePair(m_collision->world(), blocked.object_a, blocked.object_b,
+                            std::max(blocked.distance_m, 0.0));
+  else
+    message += "clearance not measured yet";
+  emitEvent(SessionEvent::Kind::CollisionBlocked, StopReason::StopCommand, message);
 }
 
 // --- Placement --------------------------------------------------------------------------------

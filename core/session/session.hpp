@@ -40,6 +40,7 @@
 #include "core/model/chain.hpp"
 #include "core/model/model_loader.hpp"
 #include "core/model/robot_model.hpp"
+#include "core/motion/clearance_feed.hpp"
 #include "core/motion/motion_controller.hpp"
 #include "core/session/session_clock.hpp"
 #include "core/session/session_types.hpp"
@@ -47,12 +48,18 @@
 
 namespace hg {
 
+class CollisionMonitor;
+struct CollisionBox;
+struct CollisionWorldSettings;
+
 struct SessionSettings {
   std::filesystem::path model_file;  ///< .urdf or .xacro
   ModelLoadSettings model;
   std::string base_link, tip_link;  ///< empty: root and deepest leaf
   GuidanceSettings guidance;
-  MotionSettings motion;        ///< generator cycle, limit fractions, TCP cap
+  /// Generator cycle, limit fractions, TCP cap. The session sets `motion.clearance` (when
+  /// null) to its collision feed: links built from settings().motion slow and stop on it.
+  MotionSettings motion;
   double hand_timeout_s = 0.1;  ///< streaming input silent this long while holding: tracking lost
   /// The clock of the safety rules; null: the steady clock. Must outlive the session.
   const SessionClock* clock = nullptr;
@@ -132,6 +139,24 @@ class Session {
   /// Why headset (world-frame) input may not move the robot now; empty when it may.
   std::string worldInputRefusal() const;
 
+  // --- Collision (core/collision) ------------------------------------------------------------
+  /// Adds a scan (points in the headset's world frame) to the collision world, in the base frame
+  /// through T_world_base, without the robot's own points (posed at its current setpoint), and
+  /// starts the collision worker: every motion then slows near the scene and stops short of it.
+  /// Needs an accepted registration or a manual placement; false with `error` otherwise.
+  bool setCollisionScan(const std::vector<Eigen::Vector3f>& points_world, std::string& error);
+  /// Adds a box (base frame) to the collision world and starts the worker.
+  void addCollisionBox(const CollisionBox& box);
+  /// Collision scaling on or off (on once a scene is given); off withdraws every scaling.
+  void setCollisionEnabled(bool on);
+  bool collisionEnabled() const;
+  /// The worker (null before any scene): its world, latest report and statistics.
+  const CollisionMonitor* collision() const { return m_collision.get(); }
+  /// The motion layer's collision feed (what links built from settings().motion read).
+  const std::shared_ptr<ClearanceFeed>& clearanceFeed() const {
+    return m_settings.motion.clearance;
+  }
+
   // --- Recording ------------------------------------------------------------------------------
   /// Starts the recorder tap (fed by tick()). False with `error` on bad settings.
   bool startRecording(const RecorderSettings& settings, std::string& error);
@@ -163,6 +188,8 @@ class Session {
   void forwardTargets();
   void emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message);
   void watchLink();
+  void watchCollision();
+  CollisionMonitor& collisionMonitor();
 
   SessionSettings m_settings;
   SteadySessionClock m_steady_clock;
@@ -191,6 +218,9 @@ class Session {
   LinkState m_last_link_state = LinkState::Disconnected;
   std::vector<SessionEvent> m_events;
   SessionCounters m_counters;
+  std::unique_ptr<CollisionMonitor> m_collision;
+  bool m_collision_enabled = true;
+  std::uint64_t m_collision_stops_seen = 0;
 };
 
 }  // namespace hg

@@ -49,8 +49,9 @@ struct SessionEvent {
     Stopped,          ///< a smooth stop began (`reason`)
     ControlAcquired,  ///< `message` names the input
     ControlReleased,
-    Refused,          ///< an input was refused (`message` says why)
-    RobotLinkChanged  ///< the robot link's state changed (`message` names the new state)
+    Refused,           ///< an input was refused (`message` says why)
+    RobotLinkChanged,  ///< the robot link's state changed (`message` names the new state)
+    CollisionBlocked   ///< motion braked for a collision (`message`: "blocked by collision: …")
   };
   double time_s = 0.0;
   Kind kind = Kind::Stopped;
@@ -73,11 +74,13 @@ struct SessionDrag {
 };
 
 struct SessionCounters {
-  std::uint64_t refused_frames = 0;  ///< held frames refused by a rule
-  std::uint64_t releases = 0;        ///< holds ended by release
-  std::uint64_t input_losses = 0;    ///< holds ended by lost tracking or connection
-  std::uint64_t link_losses = 0;     ///< stops for a lost robot link
-  std::uint64_t stops = 0;           ///< stop() calls (Stop action, headset `stop`)
+  std::uint64_t refused_frames = 0;       ///< held frames refused by a rule
+  std::uint64_t releases = 0;             ///< holds ended by release
+  std::uint64_t input_losses = 0;         ///< holds ended by lost tracking or connection
+  std::uint64_t link_losses = 0;          ///< stops for a lost robot link
+  std::uint64_t stops = 0;                ///< stop() calls (Stop action, headset `stop`)
+  std::uint64_t collision_slowdowns = 0;  ///< the collision override fell below 1
+  std::uint64_t collision_stops = 0;      ///< a pair came within its stop distance (brake)
 };
 
 }  // namespace hg

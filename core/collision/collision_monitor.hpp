@@ -1,0 +1,70 @@
+#pragma once
+/// The collision worker: a thread ("hg-collision") that reads the setpoint the motion layer
+/// commands (ClearanceFeed::readPosition()), measures every clearance there with the
+/// CollisionWorld and publishes the snapshot the 4 ms path scales the speed with, at
+/// `rate_hz` (≥ 50 Hz; a query takes a few ms). It also keeps the smallest clearances seen and
+/// the query times, for summaries and the viewport.
+///
+/// Threading: start(), stop(), world() and updateNow() from the owner's thread; latest() and
+/// statistics() from any thread. world() may be changed only while stopped.
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "core/collision/collision_world.hpp"
+#include "core/motion/clearance_feed.hpp"
+
+namespace hg {
+
+struct CollisionMonitorSettings {
+  double rate_hz = 100.0;  ///< queries per second (the worker sleeps between them)
+};
+
+struct CollisionStatistics {
+  std::uint64_t queries = 0;
+  double min_scene_m = std::numeric_limits<double>::infinity();  ///< smallest seen
+  double min_self_m = std::numeric_limits<double>::infinity();
+  double last_query_ms = 0.0, max_query_ms = 0.0, mean_query_ms = 0.0;
+};
+
+class CollisionMonitor {
+ public:
+  CollisionMonitor(std::unique_ptr<CollisionWorld> world, std::shared_ptr<ClearanceFeed> feed,
+                   const CollisionMonitorSettings& settings = {});
+  ~CollisionMonitor();
+  CollisionMonitor(const CollisionMonitor&) = delete;
+  CollisionMonitor& operator=(const CollisionMonitor&) = delete;
+
+  /// Starts the worker thread (no-op when running).
+  void start();
+  /// Stops it and withdraws the snapshot (the motion layer stops scaling).
+  void stop();
+  bool running() const { return m_thread.joinable(); }
+  /// One query on the caller's thread for the feed's latest position (stepped tests, while
+  /// stopped). False when no position was published yet.
+  bool updateNow();
+
+  /// The world; change it only while stopped.
+  CollisionWorld& world() { return *m_world; }
+  const CollisionWorld& world() const { return *m_world; }
+  /// The report of the latest query (empty before the first).
+  ClearanceReport latest() const;
+  CollisionStatistics statistics() const;
+
+ private:
+  void run();
+  bool queryOnce();
+
+  std::unique_ptr<CollisionWorld> m_world;
+  std::shared_ptr<ClearanceFeed> m_feed;
+  CollisionMonitorSettings m_settings;
+  std::atomic<bool> m_running{false};
+  std::thread m_thread;
+  mutable std::mutex m_mutex;
+  ClearanceReport m_latest;          // guarded by m_mutex
+  CollisionStatistics m_statistics;  // guarded by m_mutex
+};
+
+}  // namespace hg

@@ -1,0 +1,57 @@
+#include "core/motion/clearance_governor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hg {
+namespace {
+
+/// d + g·Δ − reach·‖Δ‖₁² − margin: a lower estimate of the distance after a joint step Δ.
+double predicted(const ClearancePair& pair, const JointVector& delta, double reach_m) {
+  const double l1 = delta.cwiseAbs().sum();
+  return pair.distance_m + pair.gradient.dot(delta) - reach_m * l1 * l1 -
+         kClearancePredictionMargin;
+}
+
+}  // namespace
+
+ClearanceVerdict governClearance(const ClearanceSnapshot& snapshot, const GovernorInput& in) {
+  ClearanceVerdict verdict;
+  if (!snapshot.valid) return verdict;
+  const int dof = static_cast<int>(in.q.size());
+  if (snapshot.q.size() != dof || (in.q - snapshot.q).cwiseAbs().maxCoeff() > kClearanceStaleRad) {
+    verdict.scale = 0.0;
+    verdict.blocked = true;  // not measured near here: hold until the worker catches up
+    return verdict;
+  }
+  double closest = INFINITY;
+  for (int k = 0; k < snapshot.count; ++k) {
+    const ClearancePair& pair = snapshot.pairs[k];
+    if (pair.gradient.size() != dof) continue;
+    const double rate = pair.gradient.dot(in.velocity);
+    const double towards = pair.gradient.dot(in.target - in.q);
+    const double now = predicted(pair, in.q - snapshot.q, snapshot.reach_m);
+    closest = std::min(closest, now);
+    const bool approaching = rate < 0.0 || towards < 0.0 || pair.distance_m <= 0.0;
+    if (!approaching) continue;  // backing out is always allowed
+    const double band = std::max(snapshot.slow_down_m - pair.stop_m, 1e-6);
+    double scale = std::clamp((now - pair.stop_m) / band, 0.0, 1.0);
+    const double approach_per_cycle =
+        pair.gradient.cwiseAbs().dot(in.velocity.cwiseAbs()) * in.cycle_s;
+    const double at_stop =
+        predicted(pair, in.stop_position - snapshot.q, snapshot.reach_m) - 2.0 * approach_per_cycle;
+    const bool blocks = at_stop < pair.stop_m || pair.distance_m <= 0.0;
+    if (blocks) scale = 0.0;
+    if (scale < verdict.scale || (blocks && !verdict.blocked)) {
+      verdict.scale = scale;
+      verdict.blocked = verdict.blocked || blocks;
+      verdict.object_a = pair.object_a;
+      verdict.object_b = pair.object_b;
+      verdict.distance_m = now;
+    }
+  }
+  if (verdict.object_a < 0 && std::isfinite(closest)) verdict.distance_m = closest;
+  return verdict;
+}
+
+}  // namespace hg

@@ -1,0 +1,38 @@
+#pragma once
+/// The collision speed override of one cycle (used by MotionController), from the worker's
+/// latest ClearanceSnapshot and the generator's state. Pure; allocation-free.
+///
+/// For every pair the motion approaches (its distance gradient g falls along the velocity or
+/// along the way to the target):
+/// - the distance now is predicted from the snapshot: d + g·(q − q_snap), less the second-order
+///   term reach·‖q − q_snap‖₁² (a robot point's second derivative by the joints is bounded by its
+///   distance from the axes);
+/// - the override is (d_now − stop) / (slow_down − stop), clamped to [0, 1];
+/// - the pair blocks (brake now) when the same prediction at the generator's shortest stop, less
+///   two cycles of approach, falls below the pair's stop distance.
+/// Pairs the motion leaves (g·v ≥ 0 and g·(target − q) ≥ 0) never slow it: backing out is free.
+/// A snapshot measured farther than kStaleRad from q blocks every motion until it catches up.
+
+#include "core/motion/clearance_feed.hpp"
+#include "core/motion/joint_vector.hpp"
+
+namespace hg {
+
+/// The generator's state and intent in one cycle.
+struct GovernorInput {
+  JointVector q;              ///< setpoint, rad
+  JointVector velocity;       ///< rad/s
+  JointVector target;         ///< rad (where the plan goes)
+  JointVector stop_position;  ///< where each joint's shortest stop ends, rad
+  double cycle_s = 0.004;
+};
+
+/// A snapshot older than this (max-norm distance of its joints from q, rad) blocks motion.
+inline constexpr double kClearanceStaleRad = 0.1;
+/// Safety margin on every predicted distance, m.
+inline constexpr double kClearancePredictionMargin = 0.002;
+
+/// The override and the limiting pair; scale 1 and no pair when the snapshot is not valid.
+ClearanceVerdict governClearance(const ClearanceSnapshot& snapshot, const GovernorInput& in);
+
+}  // namespace hg

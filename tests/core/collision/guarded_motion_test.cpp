@@ -1,0 +1,175 @@
+// The motion layer with the collision worker on the demo cell (the demo scan registered at its
+// true pose): no generator limit breaks while the speed is scaled, no link comes within its stop
+// distance — checked by brute force on the posed collision meshes against the raw scan points —
+// and backing out is free.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/collision/collision_monitor.hpp"
+#include "core/motion/motion_controller.hpp"
+#include "core/registration/robot_surface.hpp"
+#include "core/registration/scan_io.hpp"
+#include "tests/support/brute_distance.hpp"
+#include "tests/support/registration_truth.hpp"
+#include "tests/support/robots.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace hg {
+namespace {
+
+/// Raw demo-scan points in the base frame that are neither the robot's own at home (brute
+/// force: farther than the world's margin from the posed collision meshes) nor isolated specks
+/// (brute force: fewer than the world's 3 neighbours within 5 cm).
+struct DemoCell {
+  std::vector<Eigen::Vector3f> points;  ///< all, base frame
+  std::vector<test::V3> obstacles;      ///< the raw points off the robot
+};
+
+const DemoCell& demoCell() {
+  static const DemoCell cell = [] {
+    DemoCell c;
+    const Scan scan = loadScan(test::resourceDir() / "scans" / "demo_cell.ply");
+    const Eigen::Isometry3f T_base_world = test::demoScanTruth().inverse().cast<float>();
+    for (const auto& p : scan.cloud.points) c.points.push_back(T_base_world * p);
+    const test::BruteMesh home = test::bruteMesh(posedRobotMesh(
+        test::kr5().model, test::kr5().kinematics, test::homePose(), RobotGeometry::Collision));
+    const CollisionWorldSettings defaults;
+    const float r2 = static_cast<float>(defaults.outlier_radius_m * defaults.outlier_radius_m);
+    for (const auto& p : c.points) {
+      if (test::pointsDistance({p.cast<double>()}, home) <= defaults.own_points_margin_m) continue;
+      int neighbours = 0;
+      for (const auto& other : c.points)
+        if (&other != &p && (other - p).squaredNorm() <= r2) ++neighbours;
+      if (neighbours >= defaults.outlier_min_neighbours) c.obstacles.push_back(p.cast<double>());
+    }
+    return c;
+  }();
+  return cell;
+}
+
+/// Brute-force clearance of the robot posed at q to the raw scan points off the robot.
+double bruteClearance(const Eigen::VectorXd& q) {
+  return test::pointsDistance(demoCell().obstacles, test::bruteMesh(posedRobotMesh(
+                                                        test::kr5().model, test::kr5().kinematics,
+                                                        q, RobotGeometry::Collision)));
+}
+
+/// A controller with the collision worker run synchronously every 5 cycles (50 Hz).
+struct GuardedArm {
+  GuardedArm() {
+    CollisionWorldSettings world_settings;
+    world_settings.cache_dir = std::filesystem::temp_directory_path() / "hg_collision_test_cache";
+    auto world =
+        std::make_unique<CollisionWorld>(test::kr5().model, test::kr5().kinematics, world_settings);
+    world->setScan(demoCell().points, test::homePose());
+    settings.clearance = feed;
+    monitor = std::make_unique<CollisionMonitor>(std::move(world), feed);
+    limits = MotionLimits::fromModel(test::kr5().kinematics, settings);
+    controller = std::make_unique<MotionController>(test::kr5().kinematics, limits, settings);
+    controller->reset(test::homePose());
+    monitor->updateNow();
+  }
+
+  /// One cycle, checking every generator limit; the worker every 5th.
+  void step() {
+    const JointVector v0 = controller->velocity(), a0 = controller->acceleration();
+    controller->step();
+    ++cycles;
+    const JointVector& q = controller->position();
+    const JointVector& v = controller->velocity();
+    const JointVector& a = controller->acceleration();
+    for (int i = 0; i < q.size(); ++i) {
+      ASSERT_GE(q[i], limits.lower[i] - 1e-9);
+      ASSERT_LE(q[i], limits.upper[i] + 1e-9);
+      ASSERT_LE(std::abs(v[i]), limits.max_velocity[i] * (1 + 1e-9)) << "joint " << i;
+      ASSERT_LE(std::abs(a[i]), limits.max_acceleration[i] * (1 + 1e-9)) << "joint " << i;
+      ASSERT_LE(std::abs(a[i] - a0[i]), limits.max_jerk[i] * settings.cycle_s * (1 + 1e-9) + 1e-12)
+          << "joint " << i;
+    }
+    (void)v0;
+    if (cycles % 5 == 0) {
+      monitor->updateNow();
+      const ClearanceReport report = monitor->latest();
+      min_scene = std::min(min_scene, report.scene_m);
+      min_self = std::min(min_self, report.self_m);
+    }
+  }
+
+  /// Steps until the generator rests (reached or blocked) or `max_cycles` pass.
+  void run(int max_cycles) {
+    for (int k = 0; k < max_cycles; ++k) {
+      step();
+      if (::testing::Test::HasFatalFailure()) return;
+      if (controller->velocity().cwiseAbs().maxCoeff() < 1e-9 && k > 10) return;
+    }
+  }
+
+  std::shared_ptr<ClearanceFeed> feed = std::make_shared<ClearanceFeed>();
+  MotionSettings settings;
+  MotionLimits limits;
+  std::unique_ptr<CollisionMonitor> monitor;
+  std::unique_ptr<MotionController> controller;
+  long cycles = 0;
+  double min_scene = INFINITY, min_self = INFINITY;
+};
+
+TEST(GuardedMotion, PushingTheForearmIntoTheTableStopsShortAndBackingOutIsFree) {
+  GuardedArm arm;
+  // Over the table (+y in the base frame): the arm swung by −90°.
+  Eigen::VectorXd over = test::homePose();
+  over[0] = -M_PI / 2;
+  arm.controller->setTarget(over);
+  arm.run(5000);
+  ASSERT_FALSE(HasFatalFailure());
+  ASSERT_LT((Eigen::VectorXd(arm.controller->position()) - over).cwiseAbs().maxCoeff(), 1e-5)
+      << describePair(arm.monitor->world(), arm.feed->lastStop().object_a,
+                      arm.feed->lastStop().object_b, arm.feed->lastStop().distance_m);
+  const std::uint64_t stops_before = arm.feed->stops();
+  // Down into the table top (0.75 m high): A2 forward lowers the wrist to 0.67 m.
+  Eigen::VectorXd into = over;
+  into[1] = -1.0;
+  arm.controller->setTarget(into);
+  std::vector<Eigen::VectorXd> path;
+  for (int k = 0; k < 6000; ++k) {
+    arm.step();
+    ASSERT_FALSE(HasFatalFailure());
+    if (k % 250 == 0) path.push_back(arm.controller->position());
+  }
+  const Eigen::VectorXd stopped = arm.controller->position();
+  EXPECT_GT((stopped - into).cwiseAbs().maxCoeff(), 0.02) << "it must not reach the target";
+  EXPECT_GT(arm.feed->stops(), stops_before);
+  const ClearanceVerdict blocked = arm.feed->lastStop();
+  EXPECT_EQ(arm.monitor->world().objectName(blocked.object_b), "scan");
+  const double clearance = bruteClearance(stopped);
+  EXPECT_GE(clearance, 0.02);
+  EXPECT_LT(clearance, 0.05) << "it should slow down, not stop far away";
+  for (const Eigen::VectorXd& q : path) EXPECT_GE(bruteClearance(q), 0.02);
+  EXPECT_GE(arm.min_scene, 0.02);
+  // Backing out: straight back up, at full speed again.
+  arm.controller->setTarget(over);
+  arm.run(5000);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_LT((Eigen::VectorXd(arm.controller->position()) - over).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_DOUBLE_EQ(arm.feed->readVerdict().scale, 1.0);
+}
+
+TEST(GuardedMotion, NoLimitBreaksAndNoPairComesWithinItsStopDistanceOverRandomTargets) {
+  GuardedArm arm;
+  std::mt19937 rng(11);
+  const int cases = test::caseCount(6);
+  int blocked_cases = 0;
+  for (int c = 0; c < cases; ++c) {
+    const std::uint64_t stops = arm.feed->stops();
+    arm.controller->setTarget(test::randomJoints(test::kr5().kinematics, rng));
+    arm.run(3000);
+    ASSERT_FALSE(HasFatalFailure());
+    if (arm.feed->stops() > stops) ++blocked_cases;
+  }
+  EXPECT_GE(arm.min_scene, 0.02 - 1e-4);
+  EXPECT_GE(arm.min_self, 0.01 - 1e-4);
+  RecordProperty("blocked_cases", blocked_cases);
+}
+
+}  // namespace
+}  // namespace hg
