@@ -9,6 +9,9 @@
 #include "app/cli/json_output.hpp"
 #include "app/cli/link_options.hpp"
 #include "app/cli/robot_loading.hpp"
+#include "app/cli/serve_options.hpp"
+#include "core/collision/collision_monitor.hpp"
+#include "core/registration/scan_io.hpp"
 #include "core/trajectory/replay.hpp"
 #include "core/trajectory/retime.hpp"
 #include "core/trajectory/trajectory_io.hpp"
@@ -34,10 +37,11 @@ bool confirmOnTerminal() {
 
 int replay(const std::vector<std::string>& argv) {
   auto options = robotOptions();
-  options.insert({"model", "robot", "speed", "approach-speed", "tcp-cap", "timeout-s"});
+  options.insert(
+      {"model", "robot", "speed", "approach-speed", "tcp-cap", "timeout-s", "scan", "world-base"});
   const Arguments args(argv, options, {"yes"});
   const std::string file = args.positional(0, "FILE (the trajectory to replay)");
-  ModelLoadSettings model_settings = modelLoadSettings(args, false);
+  ModelLoadSettings model_settings = modelLoadSettings(args, /*load_meshes=*/args.has("scan"));
   const RobotModel model =
       loadRobotModel(args.value("model").value_or(bundledKr5().string()), model_settings);
   const Chain chain =
@@ -55,6 +59,26 @@ int replay(const std::vector<std::string>& argv) {
   // Override changes and pauses brake along the path within the limits the retime left free.
   settings.path_rates = pathStreamRates(MotionLimits::fromModel(kinematics, motion),
                                         RetimeSettings{}.transition_margin);
+  // --scan S --world-base …: the collision world; the link's generator stops short of it.
+  std::unique_ptr<CollisionMonitor> collision;
+  if (args.has("scan")) {
+    const auto world_base = args.value("world-base");
+    if (!world_base)
+      throw UsageError("--scan needs --world-base x,y,z,yaw_deg (the robot's place in it)");
+    const Eigen::Isometry3f T_base_world =
+        worldBaseOption(*world_base, "world-base").inverse().cast<float>();
+    const Scan scan = loadScan(*args.value("scan"));
+    std::vector<Eigen::Vector3f> points = scan.isMesh() ? scan.mesh.vertices : scan.cloud.points;
+    for (auto& p : points) p = T_base_world * p;
+    auto world = std::make_unique<CollisionWorld>(model, kinematics);
+    // The robot's own points: those around the first waypoint, where it stood for the scan.
+    world->setScan(points, trajectory.empty() ? Eigen::VectorXd::Zero(kinematics.dof())
+                                              : trajectory.waypoints.front().q);
+    motion.clearance = std::make_shared<ClearanceFeed>();
+    collision = std::make_unique<CollisionMonitor>(std::move(world), motion.clearance);
+  } else if (args.has("world-base")) {
+    throw UsageError("--world-base goes with --scan FILE");
+  }
   const std::string robot_spec = args.value("robot").value_or("sim");
   JointVector sim_start;
   if (robot_spec == "sim" && !trajectory.waypoints.empty())
@@ -63,6 +87,7 @@ int replay(const std::vector<std::string>& argv) {
   std::string error;
   if (!link->connect(error)) throw UsageError("--robot: " + error);
   link->setTcpSpeedCap(motion.tcp_speed_cap_mps);
+  if (collision) collision->start();
   const double timeout_s = args.number("timeout-s").value_or(600.0);
   const auto start = Clock::now();
   while (link->status().state != LinkState::Connected) {  // RSI: wait for the controller
@@ -105,7 +130,22 @@ int replay(const std::vector<std::string>& argv) {
   link->latestState(robot);
   const LinkStatistics stats = link->statistics();
   const bool finished = player.state() == ReplayState::Finished;
+  nlohmann::json clearance = nullptr;
+  if (collision) {
+    collision->stop();
+    const CollisionStatistics c = collision->statistics();
+    const ClearanceVerdict blocked = motion.clearance->lastStop();
+    clearance = {{"min_clearance_m",
+                  {{"scene", finiteOrNull(c.min_scene_m)}, {"self", finiteOrNull(c.min_self_m)}}},
+                 {"collision_stops", motion.clearance->stops()},
+                 {"blocked_by", motion.clearance->stops() > 0
+                                    ? nlohmann::json(describePair(
+                                          collision->world(), blocked.object_a, blocked.object_b,
+                                          std::max(blocked.distance_m, 0.0)))
+                                    : nlohmann::json(nullptr)}};
+  }
   printJson({{"finished", finished},
+             {"collision", clearance},
              {"state_message", player.message()},
              {"waypoints", trajectory.waypoints.size()},
              {"approach_s", approach_s},
@@ -136,7 +176,9 @@ const CommandRegistrar registrar(
       "itself, one setpoint per cycle, at --speed percent (default 100) of its time law. The\n"
       "link's generator checks every setpoint against the joint limits and the TCP cap\n"
       "(--tcp-cap m/s, default 0.25); if one breaks them (a file not retimed for these limits)\n"
-      "the robot brakes and the replay stops with the reason. Prints a JSON summary; exit 5\n"
+      "the robot brakes and the replay stops with the reason. --scan S --world-base\n"
+      "x,y,z,yaw_deg adds a scan to the collision world: the robot stops 0.02 m short of it\n"
+      "(its own points are those around the first waypoint). Prints a JSON summary; exit 5\n"
       "when not confirmed.\n\nOptions:\n" +
           robotOptionsHelp(),
       replay, 50}});

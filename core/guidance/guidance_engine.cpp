@@ -33,6 +33,12 @@ void GuidanceEngine::reset(const JointVector& q) {
   release();
 }
 
+void GuidanceEngine::syncJoints(const JointVector& q) {
+  if (q.size() != m_q.size()) return;
+  m_q = q;
+  forwardKinematics(m_model, m_data, m_q);
+}
+
 void GuidanceEngine::release() {
   m_held = -1;
   m_has_previous = false;

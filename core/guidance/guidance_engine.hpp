@@ -50,6 +50,9 @@ class GuidanceEngine {
 
   /// Sets the commanded joints (e.g. from the robot at connect) and releases any hold.
   void reset(const JointVector& q);
+  /// Moves the guidance joints to `q` and keeps the hold (the arm was held back, e.g. by a
+  /// collision stop: the next frame pushes from where the robot is).
+  void syncJoints(const JointVector& q);
   /// Link push/pull for one hand frame (core/guidance/RULES.md).
   GuidanceOutput processHand(const HandFrame& frame);
   /// End-effector drag towards a target tool pose (base frame) for one frame.

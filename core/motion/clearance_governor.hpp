@@ -28,9 +28,10 @@ struct GovernorInput {
 };
 
 /// A snapshot older than this (max-norm distance of its joints from q, rad) blocks motion.
-inline constexpr double kClearanceStaleRad = 0.1;
-/// Safety margin on every predicted distance, m.
-inline constexpr double kClearancePredictionMargin = 0.002;
+inline constexpr double kClearanceStaleRad = 0.05;
+/// Safety margin on every predicted distance, m (covers a closest feature that changes
+/// between two measurements).
+inline constexpr double kClearancePredictionMargin = 0.005;
 
 /// The override and the limiting pair; scale 1 and no pair when the snapshot is not valid.
 ClearanceVerdict governClearance(const ClearanceSnapshot& snapshot, const GovernorInput& in);

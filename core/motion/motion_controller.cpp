@@ -228,8 +228,10 @@ FollowVerdict MotionController::follow(const Setpoint& setpoint) {
     const double speed = (impl.data.jacobian.topRows<3>() * setpoint.velocity).norm();
     if (speed > impl.cap_mps * (1.0 + 1e-9)) verdict = {FollowResult::TcpTooFast, -1};
   }
-  if (verdict.result == FollowResult::Followed && impl.setpointCollides(setpoint))
+  if (verdict.result == FollowResult::Followed && impl.setpointCollides(setpoint)) {
     verdict = {FollowResult::Collision, -1};
+    impl.feed->publishVerdict(impl.verdict);  // counted and reported as a collision stop
+  }
   if (verdict.result != FollowResult::Followed) {
     impl.updateKinematics();  // back to the current setpoint
     impl.otg.requestStop();

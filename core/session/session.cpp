@@ -146,6 +146,11 @@ SessionInput Session::handFrameInBase(InputId who, const HandFrame& frame) {
     ++m_counters.refused_frames;
     return result;
   }
+  // Held back by a collision stop: push from where the robot is, so that backing out moves it.
+  RobotState state;
+  if (m_settings.motion.clearance->readVerdict().blocked && robotState(state) &&
+      state.commanded.size() == m_kinematics.dof())
+    m_guidance->syncJoints(m_kinematics.clampToLimits(state.commanded));
   result.guidance = m_guidance->processHand(frame);
   if (result.guidance.moved) forwardTargets();
   return result;

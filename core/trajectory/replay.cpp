@@ -114,6 +114,14 @@ bool TrajectoryReplay::checkRefusal() {
     fault(text.str());
     return true;
   }
+  if (verdict.result == FollowResult::Collision) {
+    text << "blocked by collision at t = " << m_stream->pathTime()
+         << " s: the path comes within the stop distance of the scene or between links; the "
+            "robot braked to a stop short of it";
+    m_link.requestStop();
+    fault(text.str());
+    return true;
+  }
   text << "the safety filter refused the path at t = " << m_stream->pathTime() << " s ("
        << followResultName(verdict.result);
   if (verdict.joint >= 0 && verdict.joint < m_trajectory.dof())

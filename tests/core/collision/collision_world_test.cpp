@@ -9,7 +9,7 @@
 
 #include "core/collision/allowed_pairs.hpp"
 #include "core/registration/scan_io.hpp"
-#include "tests/support/brute_distance.hpp"
+#include "tests/support/demo_cell.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
@@ -25,15 +25,6 @@ CollisionWorldSettings testSettings() {
   CollisionWorldSettings s;
   s.cache_dir = cacheDir();
   return s;
-}
-
-/// The demo scan's points in the base frame (its true T_world_base).
-std::vector<Eigen::Vector3f> demoScanInBase() {
-  const Scan scan = loadScan(test::resourceDir() / "scans" / "demo_cell.ply");
-  const Eigen::Isometry3f T_base_world = test::demoScanTruth().inverse().cast<float>();
-  std::vector<Eigen::Vector3f> points;
-  for (const auto& p : scan.cloud.points) points.push_back(T_base_world * p);
-  return points;
 }
 
 /// Link object `object`'s geometry posed at q, for brute force.
@@ -89,7 +80,7 @@ TEST(CollisionWorld, SelfDistancesMatchBruteForceMeshDistancesToOneMillimetre) {
 
 TEST(CollisionWorld, TheRobotsOwnPointsLeaveTheDemoScanAndTheTableStays) {
   CollisionWorld world(test::kr5().model, test::kr5().kinematics, testSettings());
-  const std::vector<Eigen::Vector3f> points = demoScanInBase();
+  const std::vector<Eigen::Vector3f> points = test::demoCell().points;
   const std::size_t own = world.setScan(points, test::homePose());
   // The README: 985 of the 30,000 points lie on the robot (8 mm noise, 2 % outliers).
   EXPECT_GE(own, 940u);
@@ -109,7 +100,7 @@ TEST(CollisionWorld, SceneDistanceAndGradientMatchBruteForceAndFiniteDifferences
   CollisionWorldSettings settings = testSettings();
   settings.outlier_min_neighbours = 0;  // every raw point off the robot counts
   CollisionWorld world(test::kr5().model, test::kr5().kinematics, settings);
-  std::vector<Eigen::Vector3f> points = demoScanInBase();
+  std::vector<Eigen::Vector3f> points = test::demoCell().points;
   world.setScan(points, test::homePose());
   // The forearm swung over the table (+y) and lowered towards it.
   Eigen::VectorXd q = test::homePose();

@@ -10,7 +10,7 @@
 #include "core/motion/motion_controller.hpp"
 #include "core/registration/robot_surface.hpp"
 #include "core/registration/scan_io.hpp"
-#include "tests/support/brute_distance.hpp"
+#include "tests/support/demo_cell.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
@@ -18,42 +18,8 @@
 namespace hg {
 namespace {
 
-/// Raw demo-scan points in the base frame that are neither the robot's own at home (brute
-/// force: farther than the world's margin from the posed collision meshes) nor isolated specks
-/// (brute force: fewer than the world's 3 neighbours within 5 cm).
-struct DemoCell {
-  std::vector<Eigen::Vector3f> points;  ///< all, base frame
-  std::vector<test::V3> obstacles;      ///< the raw points off the robot
-};
-
-const DemoCell& demoCell() {
-  static const DemoCell cell = [] {
-    DemoCell c;
-    const Scan scan = loadScan(test::resourceDir() / "scans" / "demo_cell.ply");
-    const Eigen::Isometry3f T_base_world = test::demoScanTruth().inverse().cast<float>();
-    for (const auto& p : scan.cloud.points) c.points.push_back(T_base_world * p);
-    const test::BruteMesh home = test::bruteMesh(posedRobotMesh(
-        test::kr5().model, test::kr5().kinematics, test::homePose(), RobotGeometry::Collision));
-    const CollisionWorldSettings defaults;
-    const float r2 = static_cast<float>(defaults.outlier_radius_m * defaults.outlier_radius_m);
-    for (const auto& p : c.points) {
-      if (test::pointsDistance({p.cast<double>()}, home) <= defaults.own_points_margin_m) continue;
-      int neighbours = 0;
-      for (const auto& other : c.points)
-        if (&other != &p && (other - p).squaredNorm() <= r2) ++neighbours;
-      if (neighbours >= defaults.outlier_min_neighbours) c.obstacles.push_back(p.cast<double>());
-    }
-    return c;
-  }();
-  return cell;
-}
-
-/// Brute-force clearance of the robot posed at q to the raw scan points off the robot.
-double bruteClearance(const Eigen::VectorXd& q) {
-  return test::pointsDistance(demoCell().obstacles, test::bruteMesh(posedRobotMesh(
-                                                        test::kr5().model, test::kr5().kinematics,
-                                                        q, RobotGeometry::Collision)));
-}
+using test::bruteClearance;
+using test::demoCell;
 
 /// A controller with the collision worker run synchronously every 5 cycles (50 Hz).
 struct GuardedArm {
