@@ -14,6 +14,13 @@
 namespace hg::registration_detail {
 namespace {
 
+/// How much more support (registration_metrics: supportOf) the free 6-DoF polish needs than
+/// the one about the floor's normal to be kept. On the bench's 16 ideal scenes (level bases) the
+/// free polish gained at most 0.42 % while tilting up to 0.8° to fit the noise; on the realistic
+/// scenes with a base tilted 0.8–2° from the floor it gained 1.2–7.6 %
+/// (`hg_bench_registration --sweep --sizes 16000 --scenes 16 --user-only`).
+constexpr double kFreeTiltGain = 1.008;
+
 struct Level {
   double voxel = 0.0;
   PointCloud cloud;
@@ -242,9 +249,10 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   rank_icp.max_iterations = 15;
   rank_icp.min_step_m = rank_icp.min_step_rad = 1e-4;
   // The floor guides the search and the ranking. The winner is polished both about the floor's
-  // normal and free in all 6 DoF; the free pose wins when it explains the scan clearly better (a
-  // base that is not level with the floor: a shim, a tilted plinth), as one-sided scans leave the
-  // tilt weakly constrained and a free polish otherwise tilts to fit the noise.
+  // normal and free in all 6 DoF; the free pose wins when it explains the scan better by more
+  // than kFreeTiltGain (a base that is not level with the floor: a shim, a tilted plinth), as
+  // one-sided scans leave the tilt weakly constrained and a free polish otherwise tilts to fit
+  // the noise.
   IcpSettings free_icp = fine_icp;
   free_icp.planar = false;
   const Model& model = c.model;
@@ -317,7 +325,7 @@ void alignOurs(const Context& c, RegistrationResult& result) {
     const IcpResult free = polish(free_icp);
     const std::vector<Eigen::Vector3f> judge = capped(near, 6000);
     if (supportOf(judge, model.samples, c.model_tree, free.T_scene_model) >
-        1.02 * supportOf(judge, model.samples, c.model_tree, icp.T_scene_model)) {
+        kFreeTiltGain * supportOf(judge, model.samples, c.model_tree, icp.T_scene_model)) {
       icp = free;
       planar = false;
     }

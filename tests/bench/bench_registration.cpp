@@ -234,6 +234,7 @@ int sweep(int argc, char** argv) {
   int first_scene = 0;
   double mls_radius = -1.0;
   int hypotheses = 0;
+  bool level_floor = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -265,6 +266,8 @@ int sweep(int argc, char** argv) {
       from_truth = true;
     else if (a == "--print-all")
       print_all = true;
+    else if (a == "--no-level-floor")
+      level_floor = false;
     else if (a == "--search-extent")
       search_extent = std::atof(next().c_str());
     else if (a == "--table-gap") {
@@ -329,6 +332,16 @@ int sweep(int argc, char** argv) {
                                       : makeScene(false, static_cast<std::size_t>(size), scene_seed,
                                                   noise_mm / 1000.0, gap_min, gap_max);
         const Eigen::Isometry3d& truth = scene.made.T_world_base;
+        if (print_all && realistic) {
+          hg::SyntheticSceneSettings made = hg::realisticSceneSettings(scene_seed);
+          applyOverrides(made);
+          std::printf(
+              "  scene %d: tsdf %.1f cm, warp %.1f cm, outliers %.0f%%, tilt %.2f deg, plinth %.2f "
+              "m, dress pack %d, %zu viewpoints\n",
+              s, 100 * made.fusion_voxel_m, 100 * made.warp_m, 100 * made.outlier_fraction,
+              made.base_tilt_rad * 180 / M_PI, made.plinth_height_m, made.cables ? 1 : 0,
+              scene.made.viewpoints.size());
+        }
         for (const auto& wrong : wrongPoses(truth)) {
           hg::RegistrationSettings settings;
           settings.scene_points = static_cast<std::size_t>(size);
@@ -396,6 +409,7 @@ int sweep(int argc, char** argv) {
             if (search_extent >= 0.0) settings.search_extent_m = search_extent;
             settings.mls_radius_m = mls_radius;
             if (hypotheses > 0) settings.hypotheses = hypotheses;
+            settings.level_floor = level_floor;
             if (from_truth) settings.yaw_step_deg = 360.0;
             const hg::RegistrationResult result =
                 hg::registerRobot(scene.scan, robot.model, robot.kinematics, q, seed.T, settings);
@@ -425,10 +439,11 @@ int sweep(int argc, char** argv) {
               const Eigen::Vector3d d = truth.linear().transpose() *
                                         (result.T_world_base.translation() - truth.translation());
               std::printf(
-                  "  [%s scene %d %s] err %.2f mm %.3f deg (base x %.1f y %.1f z %.1f mm), fitness "
+                  "  [%s scene %d %s] err %.2f mm %.3f deg (fit %.2f mm %.3f deg; base x %.1f y %.1f z %.1f mm), fitness "
                   "%.2f rms %.1f amb %.2f floor %d %.0f ms expl %.3f cov %.2f rot %.3f %.3f %.3f "
                   "conv %d it %d sig %.2f mm %.3f deg\n",
-                  name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, 1000 * d.x(),
+                  name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, run.fit_error.mm,
+                  run.fit_error.deg, 1000 * d.x(),
                   1000 * d.y(), 1000 * d.z(), result.fitness, result.rms_mm, result.ambiguity,
                   result.floor_found, result.total_ms, result.explained, result.overlap, rotvec.x(),
                   rotvec.y(), rotvec.z(), result.converged, result.iterations,
