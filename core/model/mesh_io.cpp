@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "core/common/error.hpp"
+#include "core/model/mesh_cache.hpp"
 
 namespace hg {
 namespace {
@@ -42,6 +43,9 @@ TriangleMesh loadMesh(const std::filesystem::path& file, const MeshLoadSettings&
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec))
     throw LoadError(file.string(), 0, "mesh", "file not found");
+  const std::string cache_key = settings.use_cache ? meshCacheKey(file, settings) : std::string();
+  if (!cache_key.empty())
+    if (std::optional<TriangleMesh> cached = readCachedMesh(cache_key)) return std::move(*cached);
 
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
@@ -61,6 +65,7 @@ TriangleMesh loadMesh(const std::filesystem::path& file, const MeshLoadSettings&
   TriangleMesh mesh;
   appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), settings.scale, mesh);
   if (mesh.empty()) throw LoadError(file.string(), 0, "mesh", "the mesh has no triangles");
+  if (!cache_key.empty()) writeCachedMesh(cache_key, mesh);
   return mesh;
 }
 

@@ -439,15 +439,16 @@ int sweep(int argc, char** argv) {
               const Eigen::Vector3d d = truth.linear().transpose() *
                                         (result.T_world_base.translation() - truth.translation());
               std::printf(
-                  "  [%s scene %d %s] err %.2f mm %.3f deg (fit %.2f mm %.3f deg; base x %.1f y %.1f z %.1f mm), fitness "
+                  "  [%s scene %d %s] err %.2f mm %.3f deg (fit %.2f mm %.3f deg; base x %.1f y "
+                  "%.1f z %.1f mm), fitness "
                   "%.2f rms %.1f amb %.2f floor %d %.0f ms expl %.3f cov %.2f rot %.3f %.3f %.3f "
                   "conv %d it %d sig %.2f mm %.3f deg\n",
-                  name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg, run.fit_error.mm,
-                  run.fit_error.deg, 1000 * d.x(),
-                  1000 * d.y(), 1000 * d.z(), result.fitness, result.rms_mm, result.ambiguity,
-                  result.floor_found, result.total_ms, result.explained, result.overlap, rotvec.x(),
-                  rotvec.y(), rotvec.z(), result.converged, result.iterations,
-                  result.sigma_translation_mm, result.sigma_rotation_deg);
+                  name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg,
+                  run.fit_error.mm, run.fit_error.deg, 1000 * d.x(), 1000 * d.y(), 1000 * d.z(),
+                  result.fitness, result.rms_mm, result.ambiguity, result.floor_found,
+                  result.total_ms, result.explained, result.overlap, rotvec.x(), rotvec.y(),
+                  rotvec.z(), result.converged, result.iterations, result.sigma_translation_mm,
+                  result.sigma_rotation_deg);
             } else if (!quiet && (!succeeded(run.error) || !run.accepted) &&
                        method == RegistrationMethod::Ours)
               std::printf(
@@ -537,7 +538,9 @@ BENCHMARK(BM_LoadMesh1M_Stl)->Unit(benchmark::kMillisecond);
 void BM_LoadMesh1M_Assimp(benchmark::State& state) {
   const auto file = state.range(0) == 0 ? millionTriangleMesh()
                                         : millionTriangleMesh().parent_path() / "mesh_1m.stl";
-  for (auto _ : state) benchmark::DoNotOptimize(hg::loadMesh(file).triangles.size());
+  hg::MeshLoadSettings settings;
+  settings.use_cache = false;  // the parse itself (the cache came later; the baseline is unchanged)
+  for (auto _ : state) benchmark::DoNotOptimize(hg::loadMesh(file, settings).triangles.size());
 }
 BENCHMARK(BM_LoadMesh1M_Assimp)->Arg(0)->Arg(1)->ArgName("stl")->Unit(benchmark::kMillisecond);
 
@@ -548,6 +551,7 @@ void BM_LoadMesh1M_AssimpNoJoin(benchmark::State& state) {
                                         : millionTriangleMesh().parent_path() / "mesh_1m.stl";
   hg::MeshLoadSettings settings;
   settings.join_identical_vertices = false;
+  settings.use_cache = false;
   for (auto _ : state) benchmark::DoNotOptimize(hg::loadMesh(file, settings).triangles.size());
 }
 BENCHMARK(BM_LoadMesh1M_AssimpNoJoin)
@@ -555,6 +559,58 @@ BENCHMARK(BM_LoadMesh1M_AssimpNoJoin)
     ->Arg(1)
     ->ArgName("stl")
     ->Unit(benchmark::kMillisecond);
+
+/// A COLLADA file like a robot package's visual mesh (100,000 triangles, millimetres), written
+/// as plain COLLADA 1.4 text.
+const std::filesystem::path& colladaMesh() {
+  static const std::filesystem::path file = [] {
+    const int n = 224;  // 2 · 223² ≈ 100 k triangles
+    std::string positions, indices;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        positions += std::to_string(5.0 * i) + " " + std::to_string(5.0 * j) + " " +
+                     std::to_string(10.0 * std::sin(0.05 * i) * std::cos(0.07 * j)) + " ";
+    for (int i = 0; i + 1 < n; ++i)
+      for (int j = 0; j + 1 < n; ++j) {
+        const int a = i * n + j;
+        indices += std::to_string(a) + " " + std::to_string(a + n) + " " + std::to_string(a + 1) +
+                   " " + std::to_string(a + 1) + " " + std::to_string(a + n) + " " +
+                   std::to_string(a + n + 1) + " ";
+      }
+    const int triangles = 2 * (n - 1) * (n - 1);
+    const std::string text =
+        "<?xml version=\"1.0\"?>\n<COLLADA xmlns=\"http://www.collada.org/2005/11/"
+        "COLLADASchema\" version=\"1.4.1\"><asset><unit name=\"millimeter\" "
+        "meter=\"0.001\"/><up_axis>Z_UP</up_axis></asset><library_geometries><geometry "
+        "id=\"g\"><mesh><source id=\"p\"><float_array id=\"pa\" count=\"" +
+        std::to_string(3 * n * n) + "\">" + positions +
+        "</float_array><technique_common><accessor source=\"#pa\" count=\"" +
+        std::to_string(n * n) +
+        "\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" "
+        "type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor></technique_common>"
+        "</source><vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>"
+        "<triangles count=\"" +
+        std::to_string(triangles) +
+        "\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>" + indices +
+        "</p></triangles></mesh></geometry></library_geometries><library_visual_scenes>"
+        "<visual_scene id=\"s\"><node id=\"n\"><instance_geometry url=\"#g\"/></node>"
+        "</visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#s\"/>"
+        "</scene></COLLADA>\n";
+    return hg::test::writeTemp("bench/visual_100k.dae", text);
+  }();
+  return file;
+}
+
+/// A robot's COLLADA mesh as the model loader reads it: parsed by assimp (cache off), and from
+/// the mesh cache (core/model/mesh_cache) once it has been parsed.
+void BM_LoadColladaMesh(benchmark::State& state) {
+  const auto& file = colladaMesh();
+  hg::MeshLoadSettings settings;
+  settings.use_cache = state.range(0) == 1;
+  if (settings.use_cache) hg::loadMesh(file, settings);  // the first start parses and stores
+  for (auto _ : state) benchmark::DoNotOptimize(hg::loadMesh(file, settings).triangles.size());
+}
+BENCHMARK(BM_LoadColladaMesh)->Arg(0)->Arg(1)->ArgName("cached")->Unit(benchmark::kMillisecond);
 
 void BM_Sample256kFrom1M(benchmark::State& state) {
   const hg::Scan scan = hg::loadScan(millionTriangleMesh());
