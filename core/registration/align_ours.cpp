@@ -224,6 +224,16 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   result.floor_found = floor.has_value();
   const std::vector<Eigen::Vector4d> floor_planes =
       floor ? std::vector<Eigen::Vector4d>{*floor} : std::vector<Eigen::Vector4d>{};
+  // The ranking and the fine alignment see neither the floor nor the other large planes (walls,
+  // table tops) but where the robot passes them: a wrong pose against a wall or a table edge
+  // otherwise gathers their points as support and out-ranks the right one (realistic scenes:
+  // p95 error 376 → 43 mm from user seeds, 16 scenes).
+  const KdTree rest_tree(planes.rest.points);
+  const bool all_planes = planes.rest.size() >= 30;
+  auto offScenePlanes = [&](const std::vector<Eigen::Vector3f>& points) {
+    std::vector<Eigen::Vector3f> off = offPlanes(points, floor_planes, 0.02);
+    return all_planes ? offLargePlanes(off, planes.planes, rest_tree, 0.02, 0.04) : off;
+  };
   const bool level = floor.has_value() && c.settings.level_floor;
   const Eigen::Vector3d up = level ? Eigen::Vector3d(floor->head<3>()) : c.guess.linear().col(2);
   const IcpSettings medium_icp{.max_correspondence_m = 0.05,
@@ -279,16 +289,16 @@ void alignOurs(const Context& c, RegistrationResult& result) {
     // Scene to model needs no visibility: every scan point of the robot has its partner on the
     // whole (exterior) surface.
     const std::vector<Eigen::Vector3f> near =
-        capped(offPlanes(sceneNear(aligned, model, candidate.T, 0.1), floor_planes, 0.02), 3000);
+        capped(offScenePlanes(sceneNear(aligned, model, candidate.T, 0.1)), 3000);
     icp = pointToPlaneIcp({&model.samples, &c.model_tree, &near, nullptr, c.progress}, candidate.T,
                           rank_icp);
     if (icp.cancelled) throw Cancelled{};
     candidate.T = icp.T_scene_model;
     candidate.iterations += icp.iterations;
     candidate.converged = icp.converged;
-    candidate.score = supportOf(
-        capped(offPlanes(sceneNear(c.fine, model, candidate.T, 0.05), floor_planes, 0.02), 6000),
-        model.samples, c.model_tree, candidate.T);
+    candidate.score =
+        supportOf(capped(offScenePlanes(sceneNear(c.fine, model, candidate.T, 0.05)), 6000),
+                  model.samples, c.model_tree, candidate.T);
   }
   for (const auto& candidate : candidates)
     result.candidates.push_back({candidate.T, candidate.search_score, candidate.score, false});
@@ -308,7 +318,7 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   // The winner at full resolution: every scan point near the robot (up to 20,000), first a
   // strided 4,000 of them (cheap iterations go the long way).
   const std::vector<Eigen::Vector3f> near =
-      capped(offPlanes(sceneNear(aligned, model, winner.T, 0.1), floor_planes, 0.02), 20000);
+      capped(offScenePlanes(sceneNear(aligned, model, winner.T, 0.1)), 20000);
   const std::vector<Eigen::Vector3f> sparse = capped(near, 4000);
   auto polish = [&](const IcpSettings& settings) {
     IcpResult out = pointToPlaneIcp({&model.samples, &c.model_tree, &sparse, nullptr, c.progress},

@@ -42,6 +42,20 @@ std::vector<Eigen::Vector3f> offPlanes(const std::vector<Eigen::Vector3f>& point
   return out;
 }
 
+std::vector<Eigen::Vector3f> offLargePlanes(const std::vector<Eigen::Vector3f>& points,
+                                            const std::vector<Eigen::Vector4d>& planes,
+                                            const KdTree& rest, double band_m, double near_rest_m) {
+  std::vector<Eigen::Vector3f> out;
+  const float near2 = static_cast<float>(near_rest_m * near_rest_m);
+  for (const auto& p : points) {
+    bool on = false;
+    for (const auto& plane : planes)
+      on = on || std::abs(plane.head<3>().dot(p.cast<double>()) + plane[3]) < band_m;
+    if (!on || rest.nearest(p, near2).index >= 0) out.push_back(p);
+  }
+  return out;
+}
+
 /// How well the scene explains the posed model: every scan point whose nearest model sample is
 /// within 3 cm adds 1 − (r / 2.5 cm)² for its distance r to that sample's tangent plane.
 double supportOf(const std::vector<Eigen::Vector3f>& scene, const PointCloud& model,

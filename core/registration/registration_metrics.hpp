@@ -23,6 +23,12 @@ std::vector<Eigen::Vector3f> sceneNear(const PointCloud& scene, const Model& mod
 std::vector<Eigen::Vector3f> offPlanes(const std::vector<Eigen::Vector3f>& points,
                                        const std::vector<Eigen::Vector4d>& planes, double band_m);
 
+/// The points off every plane in `planes`, or on one but within `near_rest_m` of a point of
+/// `rest` (what the plane removal kept: the robot where it passes a wall's or a table's plane).
+std::vector<Eigen::Vector3f> offLargePlanes(const std::vector<Eigen::Vector3f>& points,
+                                            const std::vector<Eigen::Vector4d>& planes,
+                                            const KdTree& rest, double band_m, double near_rest_m);
+
 /// How well the scene explains the posed model: every scan point whose nearest model sample is
 /// within 3 cm adds 1 − (r / 2.5 cm)² for its distance r to that sample's tangent plane.
 double supportOf(const std::vector<Eigen::Vector3f>& scene, const PointCloud& model,
