@@ -6,7 +6,7 @@ target_link_libraries(handguide-cli PRIVATE handguide::core handguide::server
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(handguide-cli PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_DIR}"
                            HG_INSTALLED_RESOURCE_DIR="${CMAKE_INSTALL_PREFIX}/share/handguide"
-                           HG_WEB_ROOT="${HG_WEB_ROOT}")
+                           HG_WEB_ROOT="${HG_WEB_ROOT}" HG_VERSION="${PROJECT_VERSION}")
 hg_set_warnings(handguide-cli)
 install(TARGETS handguide-cli RUNTIME DESTINATION bin)
 

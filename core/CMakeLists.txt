@@ -5,10 +5,12 @@ find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+# OpenCV: the pairing QR code (core/headset/pairing_qr.cpp); private, never in public headers.
+find_package(OpenCV 4.5 REQUIRED COMPONENTS core objdetect)
 
 # One folder per capability; every .cpp in it belongs to the library.
 set(HG_CORE_CAPABILITIES common model kinematics guidance motion link registration trajectory
-    headset session)
+    headset session cell)
 set(HG_CORE_SOURCES)
 foreach(capability IN LISTS HG_CORE_CAPABILITIES)
   file(GLOB capability_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${capability}/*.cpp")
@@ -25,9 +27,12 @@ target_include_directories(handguide_core PUBLIC
 target_link_libraries(handguide_core
   PUBLIC Eigen3::Eigen
   PRIVATE urdfdom::urdfdom_model assimp::assimp PkgConfig::TINYXML2 nlohmann_json::nlohmann_json
-          ${PCL_LIBRARIES})
+          ${PCL_LIBRARIES} opencv_core opencv_objdetect)
 # PCL headers only for the .cpp files that need them (never in public headers).
 target_include_directories(handguide_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+# OpenCV headers only where the QR code is drawn.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/headset/pairing_qr.cpp PROPERTIES
+                            INCLUDE_DIRECTORIES "${OpenCV_INCLUDE_DIRS}")
 target_compile_definitions(handguide_core PRIVATE ${PCL_DEFINITIONS})
 hg_set_warnings(handguide_core)
 

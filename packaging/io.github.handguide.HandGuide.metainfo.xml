@@ -14,12 +14,18 @@
     <p>
       The desktop app shows the robot posed live in a 3D view with the spatial scan of its cell,
       its active zones and the registration seed, and drives the simulated KUKA KR 5 arc or a
-      real robot.
+      real robot through KUKA RSI.
+    </p>
+    <p>
+      A cell file keeps a whole robot cell: the model, the robot link and headset settings, the
+      accepted registration and the taught trajectories. The interface is in English and German.
     </p>
   </description>
   <launchable type="desktop-id">handguide.desktop</launchable>
   <provides>
     <binary>handguide</binary>
+    <binary>handguide-cli</binary>
+    <mediatype>application/x-handguide-cell</mediatype>
   </provides>
   <categories>
     <category>Science</category>

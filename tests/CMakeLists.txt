@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
 include(GoogleTest)
 
 add_library(hg_test_support STATIC support/test_paths.cpp support/robots.cpp)
@@ -35,6 +36,11 @@ foreach(capability IN LISTS test_capabilities)
   if(capability STREQUAL "kinematics" OR capability STREQUAL "guidance")
     target_link_libraries(${target} PRIVATE hg_kdl_reference)
   endif()
+  if(capability STREQUAL "headset")
+    # ZBar decodes the pairing QR code: a decoder independent of the OpenCV encoder.
+    pkg_check_modules(ZBAR REQUIRED IMPORTED_TARGET zbar)
+    target_link_libraries(${target} PRIVATE PkgConfig::ZBAR)
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${capability})
 endforeach()
 
@@ -48,7 +54,8 @@ if(e2e_sources)
   add_executable(hg_e2e_tests ${e2e_sources} support/cli_runner.cpp)
   target_link_libraries(hg_e2e_tests PRIVATE handguide::core hg_test_support hg_kdl_reference
                         GTest::gtest_main nlohmann_json::nlohmann_json)
-  target_compile_definitions(hg_e2e_tests PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>")
+  target_compile_definitions(hg_e2e_tests PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>"
+                             HG_PROJECT_VERSION="${PROJECT_VERSION}")
   add_dependencies(hg_e2e_tests handguide-cli)
   hg_set_warnings(hg_e2e_tests)
   # Serial: these start real processes with real-time loops that must not share the cores.
@@ -76,6 +83,38 @@ foreach(source IN LISTS fuzz_sources)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   endif()
 endforeach()
+
+# Translations: lupdate on the sources must leave no unfinished German entry
+# (translations/update-ts --check runs it on a temporary copy).
+find_program(HG_LUPDATE NAMES lupdate PATHS /usr/lib/qt6/bin NO_DEFAULT_PATH)
+if(HG_LUPDATE)
+  add_test(NAME translations_complete
+           COMMAND ${PROJECT_SOURCE_DIR}/translations/update-ts --check)
+  set_tests_properties(translations_complete PROPERTIES LABELS translations
+                       ENVIRONMENT "LUPDATE=${HG_LUPDATE}")
+endif()
+
+# Packaging: the desktop file and the AppStream metainfo validate, and the .deb (built by
+# CPack from this build folder) holds the programs, resources and translations and runs from
+# its own prefix.
+find_program(HG_DESKTOP_FILE_VALIDATE desktop-file-validate)
+find_program(HG_APPSTREAMCLI appstreamcli)
+if(HG_DESKTOP_FILE_VALIDATE)
+  add_test(NAME desktop_file_valid COMMAND ${HG_DESKTOP_FILE_VALIDATE}
+                                           ${PROJECT_SOURCE_DIR}/packaging/handguide.desktop)
+  set_tests_properties(desktop_file_valid PROPERTIES LABELS packaging)
+endif()
+if(HG_APPSTREAMCLI)
+  add_test(NAME appstream_metainfo_valid
+           COMMAND ${HG_APPSTREAMCLI} validate --no-net
+                   ${PROJECT_SOURCE_DIR}/packaging/io.github.handguide.HandGuide.metainfo.xml)
+  set_tests_properties(appstream_metainfo_valid PROPERTIES LABELS packaging)
+endif()
+if(HG_BUILD_GUI)
+  add_test(NAME package_deb COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/check_deb.sh
+                                    ${CMAKE_BINARY_DIR} ${PROJECT_VERSION})
+  set_tests_properties(package_deb PROPERTIES LABELS packaging TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
 
 # The formatting check runs with the suite: every C++ file must match .clang-format.
 find_program(HG_CLANG_FORMAT clang-format)

@@ -1,4 +1,4 @@
-<?xml version='1.0' encoding='utf-8'?>
+<?xml version="1.0" encoding="utf-8"?>
 <!DOCTYPE TS>
 <TS version="2.1" language="de" sourcelanguage="en">
 <context>
@@ -56,10 +56,6 @@
         <translation>Headset</translation>
     </message>
     <message>
-        <source>The headset server is not part of this build yet; teleoperate with the mouse in the 3D view.</source>
-        <translation>Der Headset-Server ist in dieser Version noch nicht enthalten; mit der Maus in der 3D-Ansicht teleoperieren.</translation>
-    </message>
-    <message>
         <source>&lt;b&gt;%1&lt;/b&gt; — %2</source>
         <translation>&lt;b&gt;%1&lt;/b&gt; — %2</translation>
     </message>
@@ -81,6 +77,178 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <source>at rest</source>
         <translation>in Ruhe</translation>
     </message>
+    <message>
+        <source>The address of this machine&apos;s interface the controller sends to</source>
+        <translation>Die Adresse der Schnittstelle dieses Rechners, an die die Steuerung sendet</translation>
+    </message>
+    <message>
+        <source>4 ms (KR C4)</source>
+        <translation>4 ms (KR C4)</translation>
+    </message>
+    <message>
+        <source>12 ms (KR C2)</source>
+        <translation>12 ms (KR C2)</translation>
+    </message>
+    <message>
+        <source>The controller&apos;s RSI cycle; an answer later than that is a late packet</source>
+        <translation>Der RSI-Takt der Steuerung; eine spätere Antwort ist ein verspätetes Paket</translation>
+    </message>
+    <message>
+        <source>The late answers the controller tolerates before it stops RSI (its configuration&apos;s limit)</source>
+        <translation>Die verspäteten Antworten, die die Steuerung toleriert, bevor sie RSI beendet (die Grenze ihrer Konfiguration)</translation>
+    </message>
+    <message>
+        <source>RSI cycle:</source>
+        <translation>RSI-Takt:</translation>
+    </message>
+    <message>
+        <source>Late packets tolerated:</source>
+        <translation>Tolerierte verspätete Pakete:</translation>
+    </message>
+    <message>
+        <source>The address the headset server binds: 127.0.0.1 for this machine only; a LAN address (or 0.0.0.0) serves headsets on the network over TLS</source>
+        <translation>Die Adresse, an die sich der Headset-Server bindet: 127.0.0.1 nur für diesen Rechner; eine LAN-Adresse (oder 0.0.0.0) bedient Headsets im Netzwerk über TLS</translation>
+    </message>
+    <message>
+        <source>The pairing token a headset presents; kept in %1</source>
+        <translation>Das Kopplungstoken, das ein Headset vorlegt; gespeichert in %1</translation>
+    </message>
+    <message>
+        <source>Copy</source>
+        <translation>Kopieren</translation>
+    </message>
+    <message>
+        <source>Copy the pairing token to the clipboard</source>
+        <translation>Das Kopplungstoken in die Zwischenablage kopieren</translation>
+    </message>
+    <message>
+        <source>New Token</source>
+        <translation>Neues Token</translation>
+    </message>
+    <message>
+        <source>Replace the pairing token; paired headsets must pair again</source>
+        <translation>Das Kopplungstoken ersetzen; gekoppelte Headsets müssen sich neu koppeln</translation>
+    </message>
+    <message>
+        <source>Start Server</source>
+        <translation>Server starten</translation>
+    </message>
+    <message>
+        <source>version %1</source>
+        <translation>Version %1</translation>
+    </message>
+    <message>
+        <source>Copy Link</source>
+        <translation>Link kopieren</translation>
+    </message>
+    <message>
+        <source>Copy the pairing link (the page with the token) to the clipboard</source>
+        <translation>Den Kopplungslink (die Seite mit dem Token) in die Zwischenablage kopieren</translation>
+    </message>
+    <message>
+        <source>Scan with the headset to open the web client already paired</source>
+        <translation>Mit dem Headset scannen, um den Web-Client bereits gekoppelt zu öffnen</translation>
+    </message>
+    <message>
+        <source>Address</source>
+        <translation>Adresse</translation>
+    </message>
+    <message>
+        <source>Device</source>
+        <translation>Gerät</translation>
+    </message>
+    <message>
+        <source>Role</source>
+        <translation>Rolle</translation>
+    </message>
+    <message>
+        <source>Bind address:</source>
+        <translation>Bindeadresse:</translation>
+    </message>
+    <message>
+        <source>Port:</source>
+        <translation>Port:</translation>
+    </message>
+    <message>
+        <source>Token:</source>
+        <translation>Token:</translation>
+    </message>
+    <message>
+        <source>URL:</source>
+        <translation>URL:</translation>
+    </message>
+    <message>
+        <source>Pairing link:</source>
+        <translation>Kopplungslink:</translation>
+    </message>
+    <message>
+        <source>TLS fingerprint:</source>
+        <translation>TLS-Fingerabdruck:</translation>
+    </message>
+    <message>
+        <source>Protocol:</source>
+        <translation>Protokoll:</translation>
+    </message>
+    <message>
+        <source>Controller:</source>
+        <translation>Steuernd:</translation>
+    </message>
+    <message>
+        <source>Cannot make a new pairing token: %1</source>
+        <translation>Kein neues Kopplungstoken möglich: %1</translation>
+    </message>
+    <message>
+        <source>%1, moving</source>
+        <translation>%1, in Bewegung</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1: %2</translation>
+    </message>
+    <message>
+        <source>Stop Server</source>
+        <translation>Server stoppen</translation>
+    </message>
+    <message>
+        <source>not serving</source>
+        <translation>nicht aktiv</translation>
+    </message>
+    <message>
+        <source>Cannot draw the pairing QR code: %1</source>
+        <translation>Der Kopplungs-QR-Code kann nicht erzeugt werden: %1</translation>
+    </message>
+    <message>
+        <source>none (loopback, no TLS)</source>
+        <translation>keiner (Loopback, kein TLS)</translation>
+    </message>
+    <message>
+        <source>pairing</source>
+        <translation>koppelt</translation>
+    </message>
+    <message>
+        <source>controls</source>
+        <translation>steuert</translation>
+    </message>
+    <message>
+        <source>control</source>
+        <translation>Steuerung</translation>
+    </message>
+    <message>
+        <source>observes</source>
+        <translation>beobachtet</translation>
+    </message>
+    <message>
+        <source>none</source>
+        <translation>keine</translation>
+    </message>
+    <message>
+        <source>headset %1 (%2, %3)</source>
+        <translation>Headset %1 (%2, %3)</translation>
+    </message>
+    <message>
+        <source>the mouse</source>
+        <translation>die Maus</translation>
+    </message>
 </context>
 <context>
     <name>hg::GuidancePanel</name>
@@ -101,7 +269,7 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <translation>Bewegungsskalierung K (Gl. 4 des Artikels)</translation>
     </message>
     <message>
-        <source>Inflation of each link's convex hull into its active zone</source>
+        <source>Inflation of each link&apos;s convex hull into its active zone</source>
         <translation>Aufweitung der konvexen Hülle jedes Glieds zu seiner aktiven Zone</translation>
     </message>
     <message>
@@ -230,10 +398,71 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
     </message>
 </context>
 <context>
+    <name>hg::HeadsetServerAdapter</name>
+    <message>
+        <source>Headset server: restarting for the new robot model.</source>
+        <translation>Headset-Server: Neustart für das neue Robotermodell.</translation>
+    </message>
+    <message>
+        <source>Stop the headset server before making a new token.</source>
+        <translation>Den Headset-Server stoppen, bevor ein neues Token erzeugt wird.</translation>
+    </message>
+    <message>
+        <source>Headset server: new pairing token in %1; paired headsets must pair again.</source>
+        <translation>Headset-Server: neues Kopplungstoken in %1; gekoppelte Headsets müssen sich neu koppeln.</translation>
+    </message>
+    <message>
+        <source>No robot model is loaded.</source>
+        <translation>Kein Robotermodell geladen.</translation>
+    </message>
+    <message>
+        <source>%1 is not an IP address.</source>
+        <translation>%1 ist keine IP-Adresse.</translation>
+    </message>
+    <message>
+        <source>Headset server: %1</source>
+        <translation>Headset-Server: %1</translation>
+    </message>
+    <message>
+        <source>Headset server TLS fingerprint (SHA-256): %1</source>
+        <translation>TLS-Fingerabdruck des Headset-Servers (SHA-256): %1</translation>
+    </message>
+    <message>
+        <source>Headset server stopped.</source>
+        <translation>Headset-Server gestoppt.</translation>
+    </message>
+</context>
+<context>
     <name>hg::JointBars</name>
     <message>
         <source>Last guidance frame per joint: outline = requested step, fill = applied step (green moved, red clamped at a limit, grey skipped: hand on the axis)</source>
         <translation>Letzter Führungsschritt je Gelenk: Umriss = angeforderter Schritt, Füllung = ausgeführter Schritt (grün bewegt, rot an einer Grenze begrenzt, grau übersprungen: Hand auf der Achse)</translation>
+    </message>
+</context>
+<context>
+    <name>hg::Language</name>
+    <message>
+        <source>&amp;Language</source>
+        <translation>&amp;Sprache</translation>
+    </message>
+    <message>
+        <source>System Default</source>
+        <translation>Systemvorgabe</translation>
+    </message>
+    <message>
+        <source>Language</source>
+        <translation>Sprache</translation>
+    </message>
+    <message>
+        <source>The language changes at the next start of HandGuide.</source>
+        <translation>Die Sprache wechselt beim nächsten Start von HandGuide.</translation>
+    </message>
+</context>
+<context>
+    <name>hg::LatencyMeter</name>
+    <message>
+        <source>answer latency p50 %1 µs, p99 %2 µs, max %3 µs of %4 µs; late answers %5 of %8 tolerated (%6 in the last second), controller delay %7</source>
+        <translation>Antwortlatenz p50 %1 µs, p99 %2 µs, max. %3 µs von %4 µs; verspätete Antworten %5 von %8 tolerierten (%6 in der letzten Sekunde), Verzögerung laut Steuerung %7</translation>
     </message>
 </context>
 <context>
@@ -271,8 +500,8 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <translation>HandGuide</translation>
     </message>
     <message>
-        <source>The 3D view needs OpenGL widgets, which the '%1' platform does not provide.</source>
-        <translation>Die 3D-Ansicht benötigt OpenGL-Widgets, die die Plattform '%1' nicht bietet.</translation>
+        <source>The 3D view needs OpenGL widgets, which the &apos;%1&apos; platform does not provide.</source>
+        <translation>Die 3D-Ansicht benötigt OpenGL-Widgets, die die Plattform &apos;%1&apos; nicht bietet.</translation>
     </message>
     <message>
         <source>HandGuide — %1</source>
@@ -538,6 +767,65 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <source>No scan loaded</source>
         <translation>Kein Scan geladen</translation>
     </message>
+    <message>
+        <source>Save &amp;Cell…</source>
+        <translation>&amp;Zelle speichern…</translation>
+    </message>
+    <message>
+        <source>Ctrl+Alt+S</source>
+        <translation>Ctrl+Alt+S</translation>
+    </message>
+    <message>
+        <source>Save Cell</source>
+        <translation>Zelle speichern</translation>
+    </message>
+    <message>
+        <source>HandGuide cells (*.hgcell)</source>
+        <translation>HandGuide-Zellen (*.hgcell)</translation>
+    </message>
+    <message>
+        <source>Open C&amp;ell…</source>
+        <translation>Z&amp;elle öffnen…</translation>
+    </message>
+    <message>
+        <source>Ctrl+Alt+O</source>
+        <translation>Ctrl+Alt+O</translation>
+    </message>
+    <message>
+        <source>Open Cell</source>
+        <translation>Zelle öffnen</translation>
+    </message>
+    <message>
+        <source>HandGuide cells (*.hgcell);;All files (*)</source>
+        <translation>HandGuide-Zellen (*.hgcell);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>Cannot save the cell: %1</source>
+        <translation>Die Zelle kann nicht gespeichert werden: %1</translation>
+    </message>
+    <message>
+        <source>Saved the cell %1.</source>
+        <translation>Zelle %1 gespeichert.</translation>
+    </message>
+    <message>
+        <source>Cannot open the cell: %1</source>
+        <translation>Die Zelle kann nicht geöffnet werden: %1</translation>
+    </message>
+    <message>
+        <source>Cannot open the cell %1: %2</source>
+        <translation>Die Zelle %1 kann nicht geöffnet werden: %2</translation>
+    </message>
+    <message numerus="yes">
+        <source>The cell holds %n inline trajectory document(s); the Trajectories panel lists trajectory files only.</source>
+        <translation>
+            <numerusform>Die Zelle enthält %n eingebettete Bahn; die Bahnen-Ansicht listet nur Bahndateien.</numerusform>
+            <numerusform>Die Zelle enthält %n eingebettete Bahnen; die Bahnen-Ansicht listet nur Bahndateien.</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>Opened the cell %1.</source>
+        <translation>Zelle %1 geöffnet.</translation>
+    </message>
 </context>
 <context>
     <name>hg::RegistrationJob</name>
@@ -589,7 +877,7 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <translation>Roboterplatzierung (T_world_base)</translation>
     </message>
     <message>
-        <source>Display scale of the robot hologram for teleoperation; hand motion is scaled back into the robot's own size</source>
+        <source>Display scale of the robot hologram for teleoperation; hand motion is scaled back into the robot&apos;s own size</source>
         <translation>Anzeigemaßstab des Roboterhologramms für die Teleoperation; Handbewegungen werden auf die Größe des Roboters zurückskaliert</translation>
     </message>
     <message>
@@ -670,6 +958,69 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
     </message>
 </context>
 <context>
+    <name>hg::RobotLinkAdapter</name>
+    <message>
+        <source>disconnected</source>
+        <translation>getrennt</translation>
+    </message>
+    <message>
+        <source>waiting for the robot</source>
+        <translation>wartet auf den Roboter</translation>
+    </message>
+    <message>
+        <source>connected</source>
+        <translation>verbunden</translation>
+    </message>
+    <message>
+        <source>connection lost</source>
+        <translation>Verbindung verloren</translation>
+    </message>
+    <message>
+        <source>fault</source>
+        <translation>Fehler</translation>
+    </message>
+    <message>
+        <source>Simulated robot</source>
+        <translation>Simulierter Roboter</translation>
+    </message>
+    <message>
+        <source>KUKA RSI</source>
+        <translation>KUKA RSI</translation>
+    </message>
+    <message>
+        <source>No robot model is loaded.</source>
+        <translation>Kein Robotermodell geladen.</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1: %2</translation>
+    </message>
+    <message>
+        <source>Connected the simulated robot.</source>
+        <translation>Simulierter Roboter verbunden.</translation>
+    </message>
+    <message>
+        <source>Serving KUKA RSI on %1:%2.</source>
+        <translation>KUKA RSI auf %1:%2 bereitgestellt.</translation>
+    </message>
+    <message>
+        <source>Disconnected the robot.</source>
+        <translation>Roboter getrennt.</translation>
+    </message>
+    <message>
+        <source>No robot</source>
+        <translation>Kein Roboter</translation>
+    </message>
+    <message>
+        <source>KUKA RSI %1:%2</source>
+        <translation>KUKA RSI %1:%2</translation>
+    </message>
+    <message>
+        <source>Robot link: %1%2</source>
+        <translation>Roboterverbindung: %1%2</translation>
+    </message>
+</context>
+<context>
     <name>hg::RobotPanel</name>
     <message>
         <source>Model</source>
@@ -684,11 +1035,11 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <translation>Eine URDF- oder xacro-Roboterbeschreibung öffnen</translation>
     </message>
     <message>
-        <source>folders separated by ':'</source>
-        <translation>Ordner, durch ':' getrennt</translation>
+        <source>folders separated by &apos;:&apos;</source>
+        <translation>Ordner, durch &apos;:&apos; getrennt</translation>
     </message>
     <message>
-        <source>Where package:// URIs and $(find) look, before ROS_PACKAGE_PATH and the model's own package</source>
+        <source>Where package:// URIs and $(find) look, before ROS_PACKAGE_PATH and the model&apos;s own package</source>
         <translation>Wo package://-URIs und $(find) suchen, vor ROS_PACKAGE_PATH und dem eigenen Paket des Modells</translation>
     </message>
     <message>
@@ -747,75 +1098,7 @@ A %5  B %6  C %7°</translation>
     </message>
 </context>
 <context>
-    <name>hg::SessionController</name>
-    <message>
-        <source>disconnected</source>
-        <translation>getrennt</translation>
-    </message>
-    <message>
-        <source>waiting for the robot</source>
-        <translation>wartet auf den Roboter</translation>
-    </message>
-    <message>
-        <source>connected</source>
-        <translation>verbunden</translation>
-    </message>
-    <message>
-        <source>connection lost</source>
-        <translation>Verbindung verloren</translation>
-    </message>
-    <message>
-        <source>fault</source>
-        <translation>Fehler</translation>
-    </message>
-    <message>
-        <source>Cannot load %1: %2</source>
-        <translation>%1 kann nicht geladen werden: %2</translation>
-    </message>
-    <message>
-        <source>Loaded %1 (%2 joints) from %3</source>
-        <translation>%1 (%2 Gelenke) aus %3 geladen</translation>
-    </message>
-    <message>
-        <source>No robot model is loaded.</source>
-        <translation>Kein Robotermodell geladen.</translation>
-    </message>
-    <message>
-        <source>Simulated robot: %1</source>
-        <translation>Simulierter Roboter: %1</translation>
-    </message>
-    <message>
-        <source>Simulated robot</source>
-        <translation>Simulierter Roboter</translation>
-    </message>
-    <message>
-        <source>Connected the simulated robot.</source>
-        <translation>Simulierter Roboter verbunden.</translation>
-    </message>
-    <message>
-        <source>KUKA RSI: %1</source>
-        <translation>KUKA RSI: %1</translation>
-    </message>
-    <message>
-        <source>KUKA RSI %1:%2</source>
-        <translation>KUKA RSI %1:%2</translation>
-    </message>
-    <message>
-        <source>Serving KUKA RSI on %1:%2.</source>
-        <translation>KUKA RSI auf %1:%2 bereitgestellt.</translation>
-    </message>
-    <message>
-        <source>the KUKA RSI link is not part of this build yet; use the simulated robot (sim)</source>
-        <translation>die KUKA-RSI-Verbindung ist in dieser Version noch nicht enthalten; den simulierten Roboter (sim) verwenden</translation>
-    </message>
-    <message>
-        <source>Disconnected the robot.</source>
-        <translation>Roboter getrennt.</translation>
-    </message>
-    <message>
-        <source>No robot</source>
-        <translation>Kein Roboter</translation>
-    </message>
+    <name>hg::ScanAdapter</name>
     <message>
         <source>Cannot load the scan: %1</source>
         <translation>Der Scan kann nicht geladen werden: %1</translation>
@@ -831,6 +1114,21 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>points</source>
         <translation>Punkte</translation>
+    </message>
+</context>
+<context>
+    <name>hg::SessionController</name>
+    <message>
+        <source>Cannot load %1: %2</source>
+        <translation>%1 kann nicht geladen werden: %2</translation>
+    </message>
+    <message>
+        <source>Loaded %1 (%2 joints) from %3</source>
+        <translation>%1 (%2 Gelenke) aus %3 geladen</translation>
+    </message>
+    <message>
+        <source>No robot model is loaded.</source>
+        <translation>Kein Robotermodell geladen.</translation>
     </message>
     <message>
         <source>Moving home.</source>
@@ -849,8 +1147,32 @@ A %5  B %6  C %7°</translation>
         <translation>Warnung: </translation>
     </message>
     <message>
-        <source>Robot link: %1%2</source>
-        <translation>Roboterverbindung: %1%2</translation>
+        <source>Cell: the scan cannot be opened: %1</source>
+        <translation>Zelle: Der Scan kann nicht geöffnet werden: %1</translation>
+    </message>
+    <message>
+        <source>Mouse guidance refused: %1</source>
+        <translation>Mausführung abgelehnt: %1</translation>
+    </message>
+    <message>
+        <source>Smooth stop: %1</source>
+        <translation>Sanfter Stopp: %1</translation>
+    </message>
+    <message>
+        <source>Stop requested by a headset.</source>
+        <translation>Stopp von einem Headset angefordert.</translation>
+    </message>
+    <message>
+        <source>%1 takes control.</source>
+        <translation>%1 übernimmt die Steuerung.</translation>
+    </message>
+    <message>
+        <source>%1 gives up control.</source>
+        <translation>%1 gibt die Steuerung ab.</translation>
+    </message>
+    <message>
+        <source>Refused: %1</source>
+        <translation>Abgelehnt: %1</translation>
     </message>
 </context>
 <context>
@@ -864,7 +1186,7 @@ A %5  B %6  C %7°</translation>
         <translation>Aufzeichnen</translation>
     </message>
     <message>
-        <source>Record the robot's commanded and measured joints every 50 ms</source>
+        <source>Record the robot&apos;s commanded and measured joints every 50 ms</source>
         <translation>Soll- und Istgelenkwerte des Roboters alle 50 ms aufzeichnen</translation>
     </message>
     <message>

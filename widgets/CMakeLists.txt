@@ -45,8 +45,15 @@ qt6_add_resources(handguide_widgets hg_icons PREFIX "/icons"
 # translations/handguide_<lang>.ts → embedded .qm under :/i18n (English is the source language).
 file(GLOB HG_TS_FILES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/translations/handguide_*.ts")
 if(Qt6LinguistTools_FOUND AND TARGET Qt6::lrelease AND HG_TS_FILES)
+  # The lupdate target (update_translations) runs what translations/update-ts runs.
   qt6_add_translations(handguide_widgets TS_FILES ${HG_TS_FILES} RESOURCE_PREFIX "/i18n"
                       LUPDATE_OPTIONS -no-obsolete -locations none)
+  # The compiled .qm files install beside the resources too (the app uses the embedded ones).
+  foreach(ts IN LISTS HG_TS_FILES)
+    get_filename_component(qm_name "${ts}" NAME_WE)
+    install(FILES "${CMAKE_CURRENT_BINARY_DIR}/${qm_name}.qm"
+            DESTINATION ${CMAKE_INSTALL_DATADIR}/handguide/translations)
+  endforeach()
 else()
   message(STATUS "Qt Linguist tools not found: the desktop app is built without translations")
 endif()
@@ -86,5 +93,18 @@ if(HG_BUILD_TESTS)
   hg_widget_test(panels_test)
   hg_widget_test(headset_server_test)
   hg_widget_test(main_window_test DISPLAY)
+  hg_widget_test(cell_test)
+  # Against real peers (handguide-cli rsi-sim and headset-sim) with real-time loops: serial.
+  hg_widget_test(connections_test)
+  target_compile_definitions(connections_test PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>")
+  target_link_libraries(connections_test PRIVATE nlohmann_json::nlohmann_json)
+  add_dependencies(connections_test handguide-cli)
+  set_tests_properties(connections_test PROPERTIES RUN_SERIAL TRUE)
+  # The app in German when the locale says so, and no English left on screen.
+  hg_widget_test(language_test)
+  target_compile_definitions(language_test PRIVATE
+                             HG_TS_FILE="${PROJECT_SOURCE_DIR}/translations/handguide_de.ts")
+  set_tests_properties(language_test PROPERTIES
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;LANG=de_DE.UTF-8;LC_ALL=;LC_MESSAGES=;LANGUAGE=")
   hg_widget_test(viewport_test DISPLAY)
 endif()

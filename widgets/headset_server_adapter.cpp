@@ -5,6 +5,8 @@
 #include <system_error>
 
 #include "app/server/headset_server.hpp"
+#include "core/common/install_paths.hpp"
+#include "core/headset/pairing_qr.hpp"
 #include "core/headset/pairing_token.hpp"
 #include "widgets/session_controller.hpp"
 
@@ -91,7 +93,7 @@ bool HeadsetServerAdapter::regenerateToken(std::string& error) {
 /// The built web headset client: the build tree's bundle, else the installed one (as
 /// handguide-cli serve finds it); empty when neither holds an index.html.
 std::filesystem::path HeadsetServerAdapter::webClientRoot() {
-  return server::findWebClient({std::filesystem::path(HG_WEB_ROOT),
+  return server::findWebClient({installedDataPath("web"), std::filesystem::path(HG_WEB_ROOT),
                                 std::filesystem::path(HG_INSTALLED_RESOURCE_DIR) / "web"});
 }
 
@@ -160,6 +162,15 @@ quint16 HeadsetServerAdapter::port() const { return listening() ? m_server->port
 bool HeadsetServerAdapter::tls() const { return listening() && m_server->tls(); }
 
 QString HeadsetServerAdapter::url() const { return listening() ? m_server->url() : QString(); }
+
+QString HeadsetServerAdapter::pageUrl() const {
+  return listening() ? m_server->pageUrl() : QString();
+}
+
+QString HeadsetServerAdapter::pairingUrl() {
+  if (!listening()) return {};
+  return QString::fromStdString(headset::pairingUrl(pageUrl().toStdString(), m_token));
+}
 
 QString HeadsetServerAdapter::fingerprint() const {
   return listening() ? m_server->fingerprint() : QString();

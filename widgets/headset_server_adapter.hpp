@@ -61,6 +61,11 @@ class HeadsetServerAdapter : public QObject {
   bool tls() const;
   /// ws:// or wss:// URL of the running server; empty when stopped.
   QString url() const;
+  /// The web client's page (http:// or https://, ending in '/'); empty when stopped.
+  QString pageUrl() const;
+  /// The page with the token in its fragment, as the pairing QR code encodes it; empty when
+  /// stopped.
+  QString pairingUrl();
   /// The TLS certificate's SHA-256 fingerprint; empty without TLS.
   QString fingerprint() const;
   /// The connected headsets (empty when stopped).

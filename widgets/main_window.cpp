@@ -17,7 +17,12 @@
 #include <QStatusBar>
 #include <QToolBar>
 
+#include "core/cell/cell_file.hpp"
+#include "core/common/error.hpp"
+#include "core/trajectory/trajectory_io.hpp"
+#include "widgets/cell_adapter.hpp"
 #include "widgets/headset_server_adapter.hpp"
+#include "widgets/language.hpp"
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/guidance_panel.hpp"
 #include "widgets/panels/registration_panel.hpp"
@@ -186,6 +191,17 @@ void MainWindow::createActions() {
             this, tr("Save Screenshot"), "handguide.png", tr("PNG images (*.png)"));
         if (!file.isEmpty()) screenshot().save(file, "PNG");
       });
+  QAction* save_cell = action(tr("Save &Cell…"), "", QKeySequence(tr("Ctrl+Alt+S")), [this] {
+    const QString file = QFileDialog::getSaveFileName(
+        this, tr("Save Cell"), m_cell_file.isEmpty() ? "cell.hgcell" : m_cell_file,
+        tr("HandGuide cells (*.hgcell)"));
+    if (!file.isEmpty()) saveCell(file);
+  });
+  QAction* open_cell = action(tr("Open C&ell…"), "", QKeySequence(tr("Ctrl+Alt+O")), [this] {
+    const QString file = QFileDialog::getOpenFileName(
+        this, tr("Open Cell"), QString(), tr("HandGuide cells (*.hgcell);;All files (*)"));
+    if (!file.isEmpty()) openCell(file);
+  });
   QAction* quit = action(tr("&Quit"), "", QKeySequence::Quit, [this] { close(); });
   QAction* home =
       action(tr("&Home"), "home", QKeySequence(tr("Ctrl+H")), [this] { m_controller.home(); });
@@ -252,6 +268,8 @@ void MainWindow::createActions() {
   m_recent_models = file->addMenu(tr("Recent Models"));
   m_recent_scans = file->addMenu(tr("Recent Scans"));
   file->addSeparator();
+  file->addActions({open_cell, save_cell});
+  file->addSeparator();
   file->addAction(save_shot);
   file->addSeparator();
   file->addAction(quit);
@@ -260,6 +278,7 @@ void MainWindow::createActions() {
   m_view_menu->addSeparator();
   m_view_menu->addActions({zones, scan, grid, seed, tracer});
   m_view_menu->addSeparator();
+  addLanguageMenu(*m_view_menu, m_options.use_settings);
   QMenu* panels = m_view_menu->addMenu(tr("Panels"));
   for (QDockWidget* d : findChildren<QDockWidget*>()) panels->addAction(d->toggleViewAction());
   QMenu* robot = menuBar()->addMenu(tr("&Robot"));
@@ -288,6 +307,86 @@ void MainWindow::createActions() {
 }
 
 bool MainWindow::openModel(const QString& file) { return m_robot->loadModel(file); }
+
+bool MainWindow::saveCell(const QString& file) {
+  namespace fs = std::filesystem;
+  const fs::path cell_path = fs::absolute(file.toStdString());
+  CellWindowState state;
+  state.headset_address = m_connections->headsetAddressEdit()->text().trimmed();
+  state.headset_port = m_connections->headsetPortBox()->value();
+  state.token_file = fs::absolute(m_headset->tokenFile());
+  state.headset_serving = m_headset->listening();
+  Cell cell = captureCell(m_controller, state);
+  try {
+    // The trajectories go beside the cell, one file each, and the cell refers to them.
+    const auto* list = findChild<TrajectoriesPanel*>();
+    const std::vector<Trajectory> none;
+    const std::vector<Trajectory>& trajectories = list ? list->trajectories() : none;
+    const fs::path dir = fs::path(cell_path).replace_extension(".trajectories");
+    if (!trajectories.empty()) fs::create_directories(dir);
+    for (std::size_t i = 0; i < trajectories.size(); ++i) {
+      const fs::path path = dir / (std::to_string(i + 1) + ".json");
+      saveTrajectory(trajectories[i], path);
+      cell.trajectories.push_back({path, trajectories[i]});
+    }
+    hg::saveCell(cell, cell_path);
+  } catch (const std::exception& e) {
+    m_controller.log(SessionController::Error,
+                     tr("Cannot save the cell: %1").arg(QString::fromStdString(e.what())));
+    return false;
+  }
+  m_cell_file = QString::fromStdString(cell_path.string());
+  m_controller.log(SessionController::Info, tr("Saved the cell %1.").arg(m_cell_file));
+  return true;
+}
+
+bool MainWindow::openCell(const QString& file) {
+  Cell cell;
+  try {
+    cell = hg::loadCell(file.toStdString());
+  } catch (const std::exception& e) {
+    m_controller.log(SessionController::Error,
+                     tr("Cannot open the cell: %1").arg(QString::fromStdString(e.what())));
+    return false;
+  }
+  std::string error;
+  if (!restoreCell(m_controller, cell, error)) {
+    m_controller.log(SessionController::Error,
+                     tr("Cannot open the cell %1: %2").arg(file, QString::fromStdString(error)));
+    return false;
+  }
+  QStringList paths;
+  for (const auto& p : cell.package_paths) paths << QString::fromStdString(p.string());
+  m_robot->setPackagePaths(paths);
+  m_connections->headsetAddressEdit()->setText(QString::fromStdString(cell.headset.address));
+  m_connections->headsetPortBox()->setValue(cell.headset.port);
+  if (!cell.headset.token_file.empty()) {
+    m_headset->stop();
+    m_headset->setTokenFile(cell.headset.token_file);
+  }
+  if (cell.headset.start_at_open) {
+    std::string headset_error;
+    m_headset->start(QString::fromStdString(cell.headset.address),
+                     static_cast<quint16>(cell.headset.port), headset_error);
+  }
+  if (auto* list = findChild<TrajectoriesPanel*>()) {
+    int inline_documents = 0;
+    for (const CellTrajectory& t : cell.trajectories) {
+      if (t.file.empty())
+        ++inline_documents;
+      else
+        list->openFile(QString::fromStdString(t.file.string()));
+    }
+    if (inline_documents > 0)
+      m_controller.log(SessionController::Warning,
+                       tr("The cell holds %n inline trajectory document(s); the Trajectories "
+                          "panel lists trajectory files only.",
+                          "", inline_documents));
+  }
+  m_cell_file = QString::fromStdString(std::filesystem::absolute(file.toStdString()).string());
+  m_controller.log(SessionController::Info, tr("Opened the cell %1.").arg(m_cell_file));
+  return true;
+}
 
 bool MainWindow::openScan(const QString& file) {
   std::string error;

@@ -47,6 +47,13 @@ class MainWindow : public QMainWindow {
   bool openModel(const QString& file);
   /// Loads a scan (adds it to the recent scans).
   bool openScan(const QString& file);
+  /// Writes the workstation to a cell file (core/cell/FORMAT.md); the trajectories go beside it
+  /// in CELL.trajectories/ and the cell refers to them. False (and logged) on failure.
+  bool saveCell(const QString& file);
+  /// Restores a cell file: model, robot link, placement, scan, headset settings, trajectories.
+  bool openCell(const QString& file);
+  /// The cell file last saved or opened; empty when none.
+  const QString& cellFile() const { return m_cell_file; }
   /// Permanent status-bar note about the scan (e.g. that the demo scan is missing).
   void setScanStatus(const QString& text);
   /// The window as shown, the 3D view's OpenGL content included.
@@ -83,6 +90,7 @@ class MainWindow : public QMainWindow {
   QLabel* m_fps_label = nullptr;
   QLabel* m_scan_label = nullptr;
   QString m_scan_note;
+  QString m_cell_file;
 };
 
 }  // namespace hg

@@ -1,5 +1,7 @@
 #include "widgets/placement_adapter.hpp"
 
+#include "core/trajectory/trajectory.hpp"
+
 #include <cmath>
 
 #include "widgets/session_controller.hpp"
@@ -28,10 +30,14 @@ void PlacementAdapter::setT_world_base(const Eigen::Isometry3d& T_world_base) {
 }
 
 void PlacementAdapter::acceptRegistration(const Eigen::Isometry3d& T_world_base,
-                                          const std::string& quality) {
+                                          const std::string& quality, double rms_mm, double fitness,
+                                          const std::string& date_utc) {
   Session* session = m_owner.mutableSession();
   if (!session) return;
   session->acceptRegistration(T_world_base, quality);
+  m_accepted_date = date_utc.empty() ? utcTimestamp() : date_utc;
+  m_accepted_rms_mm = rms_mm;
+  m_accepted_fitness = fitness;
   emit placementChanged();
 }
 

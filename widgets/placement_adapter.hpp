@@ -35,8 +35,15 @@ class PlacementAdapter : public QObject {
   const Eigen::Isometry3d& T_world_base() const;
   /// Moves the hologram without unlocking anything (Session::setT_world_base).
   void setT_world_base(const Eigen::Isometry3d& T_world_base);
-  /// An accepted registration (unlocks headset input to a real robot).
-  void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality);
+  /// An accepted registration (unlocks headset input to a real robot), with its figures
+  /// (< 0: unknown) and date (empty: now), which cell files keep.
+  void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
+                          double rms_mm = -1, double fitness = -1,
+                          const std::string& date_utc = {});
+  /// The last accepted registration's date (ISO 8601 UTC) and figures.
+  const std::string& acceptedDate() const { return m_accepted_date; }
+  double acceptedRmsMm() const { return m_accepted_rms_mm; }
+  double acceptedFitness() const { return m_accepted_fitness; }
   /// The operator's manual placement (teleoperation mode; unlocks headset input too).
   void placeManually(const Eigen::Isometry3d& T_world_base);
   /// How T_world_base came about, as the Session keeps it.
@@ -56,6 +63,8 @@ class PlacementAdapter : public QObject {
   SessionController& m_owner;
   double m_display_scale = 1.0;
   SeedPose m_seed;
+  std::string m_accepted_date;
+  double m_accepted_rms_mm = -1, m_accepted_fitness = -1;
 };
 
 }  // namespace hg

@@ -2,12 +2,17 @@
 
 #include <cstdlib>
 
+#include "core/common/install_paths.hpp"
+
 namespace hg {
 namespace fs = std::filesystem;
 
 fs::path resourceDir() {
   if (const char* dir = std::getenv("HANDGUIDE_RESOURCE_DIR"); dir && *dir) return fs::path(dir);
   std::error_code ec;
+  if (const fs::path installed = installedDataDir();
+      !installed.empty() && fs::exists(installed / "robots", ec))
+    return installed;
   const fs::path source = fs::path(HG_RESOURCE_DIR);
   if (fs::exists(source / "robots", ec)) return source;
   return fs::path(HG_INSTALLED_RESOURCE_DIR);

@@ -1,6 +1,7 @@
 #pragma once
-/// Where the bundled resources are: $HANDGUIDE_RESOURCE_DIR, the source tree (HG_RESOURCE_DIR) or
-/// the installed share folder, in that order — as handguide-cli looks them up.
+/// Where the bundled resources are: $HANDGUIDE_RESOURCE_DIR, the share folder of the prefix the
+/// program runs from (installedDataDir()), the source tree (HG_RESOURCE_DIR) or the configured
+/// install prefix's share folder, in that order — as handguide-cli looks them up.
 
 #include <filesystem>
 

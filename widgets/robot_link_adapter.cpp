@@ -39,8 +39,9 @@ bool RobotLinkAdapter::connectTo(const LinkSpec& spec, std::string& error) {
   options.sim_real_time = m_owner.m_options.sim_real_time;
   m_stepped = nullptr;
   try {
-    std::unique_ptr<RobotLink> link =
-        makeRobotLink(spec, session->kinematics(), session->settings().motion, options);
+    MotionSettings motion = session->settings().motion;
+    if (!simulated) motion.cycle_s = m_rsi_cycle_s;
+    std::unique_ptr<RobotLink> link = makeRobotLink(spec, session->kinematics(), motion, options);
     SimulatedLink* stepped =
         simulated && !options.sim_real_time ? dynamic_cast<SimulatedLink*>(link.get()) : nullptr;
     if (!session->attachLink(std::move(link), error)) {

@@ -38,6 +38,11 @@ class RobotLinkAdapter : public QObject {
   QString name() const;
   /// The link as a --robot value: "sim", "rsi:HOST:PORT" or "none".
   QString specText() const;
+  /// The link spec of the last connection (meaningful while connected()).
+  const LinkSpec& spec() const { return m_spec; }
+  /// The RSI controller's cycle (0.004 or 0.012 s) used by the next RSI connection.
+  double rsiCycle() const { return m_rsi_cycle_s; }
+  void setRsiCycle(double cycle_s) { m_rsi_cycle_s = cycle_s; }
   /// The state as of the last poll.
   LinkStatus status() const { return m_status; }
   LinkStatistics statistics() const;
@@ -59,6 +64,7 @@ class RobotLinkAdapter : public QObject {
   LinkSpec m_spec;
   SimulatedLink* m_stepped = nullptr;  ///< the stepped simulated robot, owned by the session
   LinkStatus m_status;
+  double m_rsi_cycle_s = 0.004;
 };
 
 }  // namespace hg

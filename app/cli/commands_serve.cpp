@@ -185,6 +185,8 @@ int serve(const std::vector<std::string>& argv) {
   resolveTrackLinks(options, session.kinematics());
   const ServeOptions& o = options;
   if (o.world_base) session.placeManually(*o.world_base);
+  if (o.accepted_registration)
+    session.acceptRegistration(*o.accepted_registration, o.registration_quality);
   if (o.sim_start.size() != 0 && o.robot.kind != LinkSpec::Kind::Simulated)
     throw UsageError("--joints sets the simulated robot's start only");
   if (o.sim_start.size() && !session.kinematics().withinLimits(o.sim_start))
@@ -243,6 +245,7 @@ int serve(const std::vector<std::string>& argv) {
                             {"placement", placementName(session.placement())},
                             {"link", linkJson(*session.link())}};
   if (headset) summary["headset"] = headsetJson(*headset);
+  if (!o.cell_file.empty()) summary["cell"] = o.cell_file;
   printJson(summary);
   headset.reset();
   session.detachLink();

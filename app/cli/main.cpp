@@ -32,7 +32,8 @@ std::vector<Command> commands() {
 namespace {
 
 void printOverview(std::ostream& out) {
-  out << "usage: handguide-cli COMMAND [args] (--help on any command)\n\ncommands:\n";
+  out << "usage: handguide-cli COMMAND [args] (--help on any command; --version)\n\n"
+         "commands:\n";
   for (const auto& command : commands()) {
     out << "  " << command.name;
     for (std::size_t i = command.name.size(); i < 22; ++i) out << ' ';
@@ -68,6 +69,10 @@ int main(int argc, char** argv) {
   if (all.empty() || all[0] == "--help" || all[0] == "-h" || all[0] == "help") {
     printOverview(all.empty() ? std::cerr : std::cout);
     return all.empty() ? 2 : 0;
+  }
+  if (all[0] == "--version") {
+    std::cout << "handguide-cli " << HG_VERSION << '\n';
+    return 0;
   }
   std::size_t consumed = 0;
   const std::vector<Command> table = commands();

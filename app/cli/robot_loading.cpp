@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 
+#include "core/common/install_paths.hpp"
 #include "core/model/model_loader.hpp"
 
 namespace hg::cli {
@@ -21,6 +22,9 @@ fs::path bundledKr5() {
   const fs::path relative = "robots/kr5_arc/urdf/kr5_arc.urdf";
   if (const char* dir = std::getenv("HANDGUIDE_RESOURCE_DIR")) return fs::path(dir) / relative;
   std::error_code ec;
+  if (const fs::path prefix = installedDataDir();
+      !prefix.empty() && fs::exists(prefix / relative, ec))
+    return prefix / relative;
   const fs::path installed = fs::path(HG_INSTALLED_RESOURCE_DIR) / relative;
   const fs::path source = fs::path(HG_RESOURCE_DIR) / relative;
   return fs::exists(source, ec) ? source : installed;

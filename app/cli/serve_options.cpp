@@ -5,6 +5,9 @@
 #include "app/cli/guidance_options.hpp"
 #include "app/cli/link_options.hpp"
 #include "app/cli/robot_loading.hpp"
+#include "core/cell/cell_file.hpp"
+#include "core/common/error.hpp"
+#include "core/common/install_paths.hpp"
 #include "core/registration/robot_registration.hpp"
 
 #ifndef HG_WEB_ROOT
@@ -42,7 +45,7 @@ RecorderSettings recorderSettings(const Arguments& args, const std::string& file
 /// The built web client: --web-root, else the build tree's bundle, else the installed one.
 std::filesystem::path webRoot(const Arguments& args) {
   if (const auto root = args.value("web-root")) return *root;
-  return server::findWebClient({std::filesystem::path(HG_WEB_ROOT),
+  return server::findWebClient({installedDataPath("web"), std::filesystem::path(HG_WEB_ROOT),
                                 std::filesystem::path(HG_INSTALLED_RESOURCE_DIR) / "web"});
 }
 
@@ -76,6 +79,43 @@ HeadsetOptions headsetOptions(const Arguments& args) {
   return h;
 }
 
+/// --cell FILE: the model, package paths, robot link and placement the cell holds; command-line
+/// options given beside it win (--robot, --world-base, --package-path adds folders).
+void applyCell(const Arguments& args, ServeOptions& o) {
+  const std::string file = args.require("cell");
+  if (!args.positionals().empty())
+    throw UsageError("--cell names the model; drop MODEL '" + args.positionals()[0] + "'");
+  const Cell cell = loadCell(file);  // LoadError names the file and the field
+  o.cell_file = file;
+  o.session.model_file = cell.model_file;
+  std::vector<std::filesystem::path> paths = cell.package_paths;
+  for (const auto& p : o.session.model.packages.package_paths) paths.push_back(p);
+  o.session.model.packages.package_paths = paths;
+  if (!args.has("robot")) {
+    switch (cell.robot_link.kind) {
+      case CellRobotLink::Kind::None:
+        throw UsageError("--cell " + file + " has no robot link: give --robot sim|rsi:HOST:PORT");
+      case CellRobotLink::Kind::Simulated:
+        o.robot = LinkSpec{};
+        break;
+      case CellRobotLink::Kind::Rsi:
+        o.robot.kind = LinkSpec::Kind::Rsi;
+        o.robot.host = cell.robot_link.host;
+        o.robot.port = cell.robot_link.port;
+        o.session.motion.cycle_s = cell.robot_link.cycle_ms / 1000.0;
+        break;
+    }
+  }
+  if (cell.registration && !o.world_base) {
+    if (cell.registration->kind == CellRegistration::Kind::Registered) {
+      o.accepted_registration = cell.registration->T_world_base;
+      o.registration_quality = cell.registration->quality;
+    } else {
+      o.world_base = cell.registration->T_world_base;
+    }
+  }
+}
+
 }  // namespace
 
 Eigen::Isometry3d worldBaseOption(const std::string& text, const std::string& option) {
@@ -89,7 +129,7 @@ ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
   allowed.merge(guidanceOptions());
   allowed.insert({"record", "record-mode", "record-step", "robot", "joints", "track", "headset",
                   "token-file", "world-base", "tls", "tls-dir", "web-root", "state-rate", "tcp-cap",
-                  "wait-s", "duration", "hand-timeout"});
+                  "wait-s", "duration", "hand-timeout", "cell"});
   const Arguments args(argv, allowed, {"latency-probe"});
   ServeOptions o;
   o.session.model_file = modelFile(args);
@@ -110,6 +150,7 @@ ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
     o.headset->probe_latency = args.flag("latency-probe");
   } else if (args.has("token-file"))
     throw UsageError("--token-file goes with --headset [ADDR:]PORT");
+  if (args.has("cell")) applyCell(args, o);
   o.duration_s = args.number("duration");
   if (o.duration_s && !(*o.duration_s >= 0)) throw UsageError("--duration must be ≥ 0");
   o.wait_s = args.number("wait-s").value_or(30.0);
@@ -134,7 +175,8 @@ void resolveTrackLinks(ServeOptions& options, const KinematicModel& kinematics) 
 }
 
 std::string serveHelp() {
-  return "usage: handguide-cli serve [MODEL] [--robot sim|rsi:HOST:PORT] [--track FILE]\n"
+  return "usage: handguide-cli serve [MODEL | --cell FILE] [--robot sim|rsi:HOST:PORT] [--track "
+         "FILE]\n"
          "                          [--headset [ADDR:]PORT --token-file FILE] [options]\n\n"
          "Runs the whole pipeline: hand input → guidance → motion generator (joint, velocity,\n"
          "acceleration, jerk limits and the TCP cap) → robot. --track replays FILE (base\n"
@@ -146,6 +188,9 @@ std::string serveHelp() {
          "Headset input moves a real robot only after an accepted registration or\n"
          "--world-base. Prints a JSON summary.\n\nOptions:\n"
          "  --robot SPEC         sim (default) or rsi:HOST:PORT (our RSI server's address)\n"
+         "  --cell FILE          a cell file (core/cell/FORMAT.md): its model, package paths,\n"
+         "                       robot link and accepted registration (or manual placement);\n"
+         "                       --robot and --world-base given beside it win\n"
          "  --joints q1,..,qn    the simulated robot's start (default: zeros)\n"
          "  --tcp-cap M_S        TCP speed cap, m/s (default 0.25; 0: off)\n"
          "  --hand-timeout S     silence while holding that counts as lost tracking (0.1)\n"

@@ -26,10 +26,14 @@ struct ServeOptions {
   std::vector<HandTrackFrame> track;            ///< --track, base frame
   std::vector<int> track_frames;                ///< per track frame: the named link, -1: zones
   std::optional<Eigen::Isometry3d> world_base;  ///< --world-base x,y,z,yaw_deg
-  std::optional<HeadsetOptions> headset;        ///< --headset [ADDR:]PORT --token-file FILE
-  std::optional<double> duration_s;             ///< --duration
-  double wait_s = 30.0;                         ///< --wait-s
-  std::optional<RecorderSettings> record;       ///< --record FILE
+  /// --cell's accepted registration (restored as accepted, quality text beside it).
+  std::optional<Eigen::Isometry3d> accepted_registration;
+  std::string registration_quality;
+  std::string cell_file;                   ///< --cell FILE
+  std::optional<HeadsetOptions> headset;   ///< --headset [ADDR:]PORT --token-file FILE
+  std::optional<double> duration_s;        ///< --duration
+  double wait_s = 30.0;                    ///< --wait-s
+  std::optional<RecorderSettings> record;  ///< --record FILE
   std::string record_file;
 };
 

@@ -77,6 +77,12 @@ GuiOptionsResult parseGuiOptions(const std::vector<std::string>& args) {
       }
     } else if (arg == "--screenshot") {
       if (!value(o.screenshot)) return result;
+    } else if (arg == "--language") {
+      if (!value(o.language)) return result;
+      if (o.language != "en" && o.language != "de") {
+        result.error = "--language must be en or de, got '" + o.language + "'";
+        return result;
+      }
     } else if (kQtValueOptions.count(arg)) {
       ++i;  // QApplication handles it
     } else if (kQtFlagOptions.count(arg)) {
@@ -92,7 +98,19 @@ GuiOptionsResult parseGuiOptions(const std::vector<std::string>& args) {
         "expected at most one MODEL, got '" + positionals[0] + "' and '" + positionals[1] + "'";
     return result;
   }
-  if (!positionals.empty()) o.model = positionals[0];
+  if (!positionals.empty()) {
+    const std::string& file = positionals[0];
+    const std::string cell_ext = ".hgcell";
+    const bool is_cell =
+        file.size() > cell_ext.size() &&
+        file.compare(file.size() - cell_ext.size(), cell_ext.size(), cell_ext) == 0;
+    (is_cell ? o.cell : o.model) = file;
+  }
+  if (!o.cell.empty() && (!o.package_paths.empty() || !o.scan.empty())) {
+    result.error =
+        "a cell file holds the package paths and the scan: drop --package-path and --scan";
+    return result;
+  }
   return result;
 }
 
@@ -104,16 +122,20 @@ std::string validateGuiOptions(const GuiOptions& options, bool have_rsi_link) {
 }
 
 std::string guiUsage() {
-  return "Usage: handguide [MODEL] [options]\n"
+  return "Usage: handguide [MODEL | CELLFILE] [options]\n"
          "HandGuide desktop app: sensorless hand guidance of industrial robots.\n"
          "Opens the bundled KUKA KR 5 arc on the simulated robot with the demo scan.\n\n"
          "  MODEL                   robot description (.urdf or .xacro)\n"
+         "  CELLFILE                a cell file (.hgcell, File > Save Cell): model, robot link,\n"
+         "                          headset, registration, scan and trajectories\n"
          "  --package-path DIR      where package:// and $(find) look (repeatable)\n"
          "  --robot sim|rsi:HOST:PORT  robot link (default: sim, the simulated robot)\n"
          "  --scan FILE             spatial scan to show (.ply, .pcd, .obj, .stl)\n"
          "  --headset PORT          the headset server's port on 127.0.0.1 at launch (default\n"
          "                          8765; the web headset client at http://127.0.0.1:PORT/)\n"
          "  --screenshot FILE       render the main window to a PNG and exit\n"
+         "  --language en|de        the interface language (default: the setting, else the\n"
+         "                          locale)\n"
          "  --version               print the version\n"
          "  -h, --help              print this help\n";
 }

@@ -17,6 +17,8 @@ struct GuiOptions {
   std::string scan;                 ///< --scan FILE; empty: the demo scan
   std::optional<int> headset_port;  ///< --headset PORT
   std::string screenshot;           ///< --screenshot FILE: render the window to a PNG and exit
+  std::string cell;                 ///< CELLFILE (*.hgcell): the cell to open instead of MODEL
+  std::string language;             ///< --language de|en; empty: settings, else the locale
   bool help = false;
   bool version = false;
 };

@@ -1,13 +1,12 @@
 // handguide: the HandGuide desktop app.
 #include <QApplication>
-#include <QLibraryInfo>
-#include <QLocale>
 #include <QTimer>
-#include <QTranslator>
 #include <iostream>
 
 #include "app/gui/gui_options.hpp"
+#include "core/cell/cell_file.hpp"
 #include "widgets/headset_server_adapter.hpp"
+#include "widgets/language.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/session_controller.hpp"
 #include "widgets/startup.hpp"
@@ -26,14 +25,6 @@ hg::StartupRequest startupRequest(const hg::gui::GuiOptions& options) {
   request.rsi_port = options.rsi_port;
   request.scan = options.scan;
   return request;
-}
-
-void installTranslators(QApplication& app) {
-  auto* qt = new QTranslator(&app);
-  if (qt->load(QLocale(), "qtbase", "_", QLibraryInfo::path(QLibraryInfo::TranslationsPath)))
-    app.installTranslator(qt);
-  auto* ours = new QTranslator(&app);
-  if (ours->load(QLocale(), "handguide", "_", ":/i18n")) app.installTranslator(ours);
 }
 
 /// Shows the window, waits for the robot's first state and a few frames, writes the PNG.
@@ -87,10 +78,25 @@ int main(int argc, char** argv) {
   QApplication::setApplicationDisplayName("HandGuide");
   QApplication::setApplicationVersion(HG_VERSION);
   QApplication::setDesktopFileName("handguide");
-  installTranslators(app);
+  hg::installTranslators(app, hg::interfaceLocale(QString::fromStdString(options.language)));
 
   hg::SessionController controller;
-  const hg::StartupResult started = hg::startSession(controller, startupRequest(options));
+  std::optional<hg::Cell> cell;
+  hg::StartupRequest request = startupRequest(options);
+  if (!options.cell.empty()) {
+    try {
+      cell = hg::loadCell(options.cell);
+    } catch (const std::exception& e) {
+      std::cerr << "handguide: " << e.what() << "\n";
+      return 1;
+    }
+    // The cell's model and link come in through MainWindow::openCell; start without a link.
+    request.model = cell->model_file;
+    request.package_paths = cell->package_paths;
+    request.robot = hg::StartupRequest::Robot::None;
+    if (!cell->scan_file.empty()) request.scan = cell->scan_file;
+  }
+  const hg::StartupResult started = hg::startSession(controller, request);
   if (!started.error.empty()) {
     std::cerr << "handguide: " << started.error << "\n";
     return 1;
@@ -98,12 +104,18 @@ int main(int argc, char** argv) {
   hg::MainWindowOptions window_options;
   window_options.use_settings = options.screenshot.empty();
   hg::MainWindow window(controller, window_options);
+  if (cell && !window.openCell(QString::fromStdString(options.cell))) {
+    std::cerr << "handguide: "
+              << controller.messages().value(controller.messages().size() - 1).toStdString()
+              << "\n";
+    return 1;
+  }
   window.setScanStatus(QString::fromStdString(started.scan_status));
   if (!options.screenshot.empty())
     return takeScreenshot(app, window, QString::fromStdString(options.screenshot));
   // The headset server starts on loopback at launch (the web client at http://127.0.0.1:PORT/);
   // a port in use is reported and the app runs on without it.
-  if (window.headset()) {
+  if (window.headset() && !cell) {
     const int port = options.headset_port.value_or(8765);
     std::string error;
     if (!window.headset()->start("127.0.0.1", static_cast<quint16>(port), error))

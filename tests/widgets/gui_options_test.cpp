@@ -81,6 +81,19 @@ class GuiOptionsTest : public QObject {
     QVERIFY(validateGuiOptions(result.options, true).empty());  // the app serves headsets
   }
 
+  void aCellFileInsteadOfAModel() {
+    auto result = parseGuiOptions({"line3/welding.hgcell", "--language", "de"});
+    QVERIFY(result.error.empty());
+    QCOMPARE(result.options.cell, std::string("line3/welding.hgcell"));
+    QVERIFY(result.options.model.empty());
+    QCOMPARE(result.options.language, std::string("de"));
+    QVERIFY(parseGuiOptions({"robot.urdf"}).options.cell.empty());
+    expectError({"c.hgcell", "--scan", "s.ply"},
+                "a cell file holds the package paths and the scan: drop --package-path and --scan");
+    expectError({"--language", "fr"}, "--language must be en or de, got 'fr'");
+    QVERIFY(hg::gui::guiUsage().find("CELLFILE") != std::string::npos);
+  }
+
   void helpAndVersion() {
     QVERIFY(parseGuiOptions({"--help"}).options.help);
     QVERIFY(parseGuiOptions({"-h"}).options.help);

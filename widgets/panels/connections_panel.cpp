@@ -2,6 +2,8 @@
 
 #include <QApplication>
 #include <QClipboard>
+#include <QComboBox>
+#include <QElapsedTimer>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -14,6 +16,8 @@
 
 #include "core/headset/headset_messages.hpp"
 #include "widgets/headset_server_adapter.hpp"
+#include "widgets/panels/latency_meter.hpp"
+#include "widgets/panels/qr_code_view.hpp"
 #include "widgets/session_controller.hpp"
 
 namespace hg {
@@ -51,22 +55,45 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   m_disconnect = new QPushButton(tr("Disconnect"), robot_box);
   buttons->addWidget(m_connect_sim);
   buttons->addWidget(m_disconnect);
+  m_meter = new LatencyMeter(robot_box);
+  m_meter_label = new QLabel(robot_box);
+  m_meter_label->setWordWrap(true);
   robot->addWidget(m_link);
   robot->addWidget(m_statistics);
+  robot->addWidget(m_meter);
+  robot->addWidget(m_meter_label);
   robot->addLayout(buttons);
 #if HG_HAVE_RSI_LINK
   auto* rsi = new QFormLayout;
   m_rsi_host = new QLineEdit("0.0.0.0", robot_box);
+  m_rsi_host->setToolTip(tr("The address of this machine's interface the controller sends to"));
   m_rsi_port = new QSpinBox(robot_box);
   m_rsi_port->setRange(1, 65535);
   m_rsi_port->setValue(49152);
-  auto* serve = new QPushButton(tr("Serve KUKA RSI"), robot_box);
+  m_rsi_cycle = new QComboBox(robot_box);
+  m_rsi_cycle->addItem(tr("4 ms (KR C4)"), 0.004);
+  m_rsi_cycle->addItem(tr("12 ms (KR C2)"), 0.012);
+  m_rsi_cycle->setToolTip(
+      tr("The controller's RSI cycle; an answer later than that is a late "
+         "packet"));
+  m_rsi_late_limit = new QSpinBox(robot_box);
+  m_rsi_late_limit->setRange(1, 100000);
+  m_rsi_late_limit->setValue(100);
+  m_rsi_late_limit->setToolTip(
+      tr("The late answers the controller tolerates before it stops "
+         "RSI (its configuration's limit)"));
+  connect(m_rsi_late_limit, &QSpinBox::valueChanged, this,
+          [this](int limit) { m_meter->setLateLimit(limit); });
+  m_serve_rsi = new QPushButton(tr("Serve KUKA RSI"), robot_box);
   rsi->addRow(tr("RSI address:"), m_rsi_host);
   rsi->addRow(tr("RSI port:"), m_rsi_port);
-  rsi->addRow(serve);
+  rsi->addRow(tr("RSI cycle:"), m_rsi_cycle);
+  rsi->addRow(tr("Late packets tolerated:"), m_rsi_late_limit);
+  rsi->addRow(m_serve_rsi);
   robot->addLayout(rsi);
-  connect(serve, &QPushButton::clicked, this, [this] {
+  connect(m_serve_rsi, &QPushButton::clicked, this, [this] {
     std::string error;
+    m_controller.robot().setRsiCycle(m_rsi_cycle->currentData().toDouble());
     m_controller.robot().connectRsi(m_rsi_host->text().toStdString(), m_rsi_port->value(), error);
   });
 #else
@@ -103,6 +130,16 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   m_fingerprint->setWordWrap(true);
   m_fingerprint->setTextInteractionFlags(Qt::TextSelectableByMouse);
   m_protocol = new QLabel(tr("version %1").arg(headset::kProtocolVersion), headset_box);
+  m_pairing = new QLabel(headset_box);
+  m_pairing->setWordWrap(true);
+  m_pairing->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  m_copy_link = new QPushButton(tr("Copy Link"), headset_box);
+  m_copy_link->setToolTip(tr("Copy the pairing link (the page with the token) to the clipboard"));
+  m_qr = new QrCodeView(headset_box);
+  m_qr->setToolTip(tr("Scan with the headset to open the web client already paired"));
+  auto* pairing_row = new QHBoxLayout;
+  pairing_row->addWidget(m_pairing, 1);
+  pairing_row->addWidget(m_copy_link);
   m_controller_label = new QLabel(headset_box);
   m_devices = new QTreeWidget(headset_box);
   m_devices->setHeaderLabels({tr("Address"), tr("Device"), tr("Role")});
@@ -113,6 +150,8 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   form->addRow(tr("Token:"), token_row);
   form->addRow(m_serve);
   form->addRow(tr("URL:"), m_url);
+  form->addRow(tr("Pairing link:"), pairing_row);
+  form->addRow(m_qr);
   form->addRow(tr("TLS fingerprint:"), m_fingerprint);
   form->addRow(tr("Protocol:"), m_protocol);
   form->addRow(tr("Controller:"), m_controller_label);
@@ -141,6 +180,8 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   });
   connect(m_copy_token, &QPushButton::clicked, this,
           [this] { QApplication::clipboard()->setText(m_headset.token()); });
+  connect(m_copy_link, &QPushButton::clicked, this,
+          [this] { QApplication::clipboard()->setText(m_headset.pairingUrl()); });
   connect(m_new_token, &QPushButton::clicked, this, [this] {
     std::string error;
     if (!m_headset.regenerateToken(error))
@@ -164,12 +205,25 @@ QString ConnectionsPanel::robotSpec() const { return m_controller.robot().specTe
 
 void ConnectionsPanel::showLink() {
   const bool has_link = m_controller.session() && m_controller.session()->hasLink();
-  m_link->setText(
-      tr("<b>%1</b> — %2")
-          .arg(m_controller.robot().name(), stateText(m_controller.robot().status().state)));
+  m_link->setText(linkText());
   m_connect_sim->setEnabled(m_controller.hasSession());
   m_disconnect->setEnabled(has_link);
+  if (m_serve_rsi) m_serve_rsi->setEnabled(m_controller.hasSession());
+  const bool rsi = has_link && m_controller.robot().spec().kind == LinkSpec::Kind::Rsi;
+  m_meter->setVisible(rsi);
+  m_meter_label->setVisible(rsi);
+  m_meter->reset();
   showStatistics();
+}
+
+QString ConnectionsPanel::linkText() const {
+  const LinkStatus status = m_controller.robot().status();
+  QString state = stateText(status.state);
+  if (status.state == LinkState::Connected && status.moving) state = tr("%1, moving").arg(state);
+  if (!status.message.empty() &&
+      (status.state == LinkState::Fault || status.state == LinkState::Lost))
+    state = tr("%1: %2").arg(state, QString::fromStdString(status.message));
+  return tr("<b>%1</b> — %2").arg(m_controller.robot().name(), state);
 }
 
 void ConnectionsPanel::showStatistics() {
@@ -180,6 +234,16 @@ void ConnectionsPanel::showStatistics() {
   }
   const LinkStatistics s = m_controller.robot().statistics();
   const LinkStatus status = m_controller.robot().status();
+  m_link->setText(linkText());
+  if (m_meter->isVisibleTo(this)) {
+    static const QElapsedTimer clock = [] {
+      QElapsedTimer t;
+      t.start();
+      return t;
+    }();
+    m_meter->setStatistics(s, m_controller.robot().rsiCycle() * 1e6, clock.elapsed() / 1000.0);
+    m_meter_label->setText(m_meter->summary());
+  }
   m_statistics->setText(tr("%1 cycles, %2 rejected targets, %3 losses, %4\n"
                            "latency p50 %5 µs, p99 %6 µs")
                             .arg(s.cycles)
@@ -203,6 +267,15 @@ void ConnectionsPanel::showServer() {
   m_copy_token->setEnabled(!token.isEmpty());
   if (token.isEmpty()) m_token->setPlaceholderText(QString::fromStdString(error));
   m_url->setText(serving ? m_headset.url() : tr("not serving"));
+  const QString pairing = serving && !token.isEmpty() ? m_headset.pairingUrl() : QString();
+  m_pairing->setText(pairing);
+  m_copy_link->setEnabled(!pairing.isEmpty());
+  std::string qr_error;
+  if (!m_qr->setText(pairing, &qr_error))
+    m_controller.log(
+        SessionController::Error,
+        tr("Cannot draw the pairing QR code: %1").arg(QString::fromStdString(qr_error)));
+  m_qr->setVisible(!pairing.isEmpty());
   m_fingerprint->setText(serving && m_headset.tls() ? m_headset.fingerprint()
                          : serving                  ? tr("none (loopback, no TLS)")
                                                     : QString());
@@ -225,6 +298,8 @@ void ConnectionsPanel::showDevices() {
 }
 
 QString ConnectionsPanel::headsetUrlText() const { return m_url->text(); }
+
+QString ConnectionsPanel::pairingUrlText() const { return m_pairing->text(); }
 
 QString ConnectionsPanel::fingerprintText() const { return m_fingerprint->text(); }
 

@@ -1,11 +1,14 @@
 #pragma once
-/// The Connections panel: the robot link (kind, state, statistics) with connect and disconnect,
-/// and the headset server: bind address, port, the pairing token (copy, regenerate), start and
-/// stop, its URL, the TLS fingerprint on a LAN address, the protocol version, the connected
-/// devices and the controlling one.
+/// The Connections panel: the robot link — simulated, or KUKA RSI with address, port and cycle —
+/// with its state (connected, moving, fault), statistics and a live meter of the RSI answer
+/// latency and late packets against the controller's cycle; and the headset server: bind
+/// address, port, the pairing token (copy, regenerate), start and stop, its URL, the pairing
+/// link with the token as a QR code (copy), the TLS fingerprint on a LAN address, the protocol
+/// version, the connected devices and the controlling one.
 
 #include <QWidget>
 
+class QComboBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
@@ -15,6 +18,8 @@ class QTreeWidget;
 namespace hg {
 
 class HeadsetServerAdapter;
+class LatencyMeter;
+class QrCodeView;
 class SessionController;
 
 class ConnectionsPanel : public QWidget {
@@ -38,6 +43,18 @@ class ConnectionsPanel : public QWidget {
   QTreeWidget* deviceList() const { return m_devices; }
   /// "ws://…" while serving, else what the server is doing.
   QString headsetUrlText() const;
+  /// The page URL with the token, as the QR code holds it; empty when not serving.
+  QString pairingUrlText() const;
+  QrCodeView* pairingCode() const { return m_qr; }
+  QPushButton* copyLinkButton() const { return m_copy_link; }
+  // The robot link's controls.
+  QLineEdit* rsiHostEdit() const { return m_rsi_host; }
+  QSpinBox* rsiPortBox() const { return m_rsi_port; }
+  QComboBox* rsiCycleBox() const { return m_rsi_cycle; }
+  QPushButton* serveRsiButton() const { return m_serve_rsi; }
+  LatencyMeter* latencyMeter() const { return m_meter; }
+  /// "<b>Simulated robot</b> — connected, moving" as shown.
+  QString linkText() const;
   QString controllerText() const;
   QString fingerprintText() const;
 
@@ -55,6 +72,14 @@ class ConnectionsPanel : public QWidget {
   QPushButton* m_disconnect = nullptr;
   QLineEdit* m_rsi_host = nullptr;
   QSpinBox* m_rsi_port = nullptr;
+  QComboBox* m_rsi_cycle = nullptr;
+  QSpinBox* m_rsi_late_limit = nullptr;
+  QPushButton* m_serve_rsi = nullptr;
+  LatencyMeter* m_meter = nullptr;
+  QLabel* m_meter_label = nullptr;
+  QrCodeView* m_qr = nullptr;
+  QLabel* m_pairing = nullptr;
+  QPushButton* m_copy_link = nullptr;
 
   QLineEdit* m_address = nullptr;
   QSpinBox* m_port = nullptr;

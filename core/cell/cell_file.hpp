@@ -1,0 +1,81 @@
+#pragma once
+/// Cell files: one JSON document (schema in FORMAT.md) that holds everything an engineer sets up
+/// for a robot cell — the model and its package paths, the robot link and headset settings (the
+/// pairing token only as a reference to its token file), the accepted registration or manual
+/// placement with its date and quality, the scan and the trajectories (inline or as files).
+/// Saving is atomic (hg::writeFileAtomically). Loading validates everything and throws LoadError
+/// naming the file and the field of the first problem; a newer schema version is refused.
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/trajectory/trajectory.hpp"
+
+namespace hg {
+
+/// The cell schema version this build writes and the newest it reads.
+inline constexpr int kCellSchemaVersion = 1;
+
+struct CellRobotLink {
+  enum class Kind { None, Simulated, Rsi };
+  Kind kind = Kind::Simulated;
+  std::string host = "0.0.0.0";  ///< RSI: the address our server binds
+  int port = 49152;              ///< RSI: the UDP port
+  int cycle_ms = 4;              ///< RSI: the controller's cycle, 4 or 12 ms
+};
+
+struct CellHeadset {
+  std::string address = "127.0.0.1";  ///< the address the headset server binds
+  int port = 8765;                    ///< its TCP port
+  std::filesystem::path token_file;   ///< where the pairing token is kept (never the token)
+  bool start_at_open = true;          ///< start the server when the cell opens
+};
+
+/// How the robot was placed in the headset's world, and how well.
+struct CellRegistration {
+  enum class Kind { Registered, Manual };
+  Kind kind = Kind::Registered;
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
+  std::string date_utc;  ///< ISO 8601 UTC, when it was accepted
+  std::string quality;   ///< the gate's verdict as the Session keeps it (free text)
+  double rms_mm = -1;    ///< < 0: unknown
+  double fitness = -1;   ///< 0..1; < 0: unknown
+};
+
+/// One trajectory of the cell: stored inline, or a reference to a trajectory file.
+struct CellTrajectory {
+  std::filesystem::path file;            ///< a reference (empty when inline)
+  std::optional<Trajectory> trajectory;  ///< the trajectory (always set after loadCell())
+};
+
+struct Cell {
+  std::filesystem::path model_file;  ///< .urdf or .xacro
+  std::vector<std::filesystem::path> package_paths;
+  CellRobotLink robot_link;
+  CellHeadset headset;
+  std::optional<CellRegistration> registration;
+  std::filesystem::path scan_file;  ///< empty: none
+  std::vector<CellTrajectory> trajectories;
+};
+
+/// The document text. Paths inside the cell's folder are written relative to `cell_dir`
+/// (so a cell folder can move); others stay absolute. Throws LoadError for an invalid
+/// trajectory or a non-finite number.
+std::string cellToJson(const Cell& cell, const std::filesystem::path& cell_dir);
+/// Parses a document; relative paths resolve against `cell_dir`, referenced trajectory files
+/// are loaded. `origin` names the document in error messages.
+Cell parseCellJson(const std::string& text, const std::string& origin,
+                   const std::filesystem::path& cell_dir);
+
+/// Writes the cell atomically.
+void saveCell(const Cell& cell, const std::filesystem::path& file);
+/// Reads and validates a cell file.
+Cell loadCell(const std::filesystem::path& file);
+
+/// "none", "sim" or "rsi" (the names FORMAT.md uses).
+const char* cellLinkKindName(CellRobotLink::Kind kind);
+
+}  // namespace hg

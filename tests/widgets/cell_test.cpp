@@ -1,0 +1,145 @@
+// Cell files in the app: File → Save Cell writes the workstation (model and package paths,
+// robot link, headset settings with the token file, the accepted registration with its date and
+// figures, the scan and the trajectories), and opening it in a fresh window restores it all.
+#include <QDir>
+#include <QFile>
+#include <QLineEdit>
+#include <QSpinBox>
+#include <QTemporaryDir>
+#include <QTest>
+#include <memory>
+#include <random>
+
+#include "core/cell/cell_file.hpp"
+#include "core/trajectory/trajectory_io.hpp"
+#include "widget_test_support.hpp"
+#include "widgets/headset_server_adapter.hpp"
+#include "widgets/main_window.hpp"
+#include "widgets/panels/connections_panel.hpp"
+#include "widgets/panels/robot_panel.hpp"
+#include "widgets/panels/text_panels.hpp"
+#include "widgets/resource_paths.hpp"
+
+using namespace hg;
+
+namespace {
+
+Trajectory taughtPath(const KinematicModel& model, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  Trajectory t;
+  t.metadata.name = "taught " + std::to_string(seed);
+  t.metadata.robot = model.robot_name;
+  t.metadata.joint_names = model.joint_names;
+  t.metadata.created_utc = "2026-12-17T18:30:00Z";
+  t.metadata.source = "recording";
+  for (int i = 0; i < n; ++i) {
+    Waypoint w;
+    w.t_s = 0.1 * i;
+    w.q = JointVector::Zero(model.dof());
+    for (int j = 0; j < model.dof(); ++j) w.q[j] = u(rng);
+    t.waypoints.push_back(w);
+  }
+  return t;
+}
+
+Eigen::Isometry3d registrationPose() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(1.047, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(1.01, 0.59, -1.7);
+  return T;
+}
+
+}  // namespace
+
+class CellTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() { test::isolateSettings(); }
+
+  void saveCellAndReopenRestoresTheWorkstation() {
+    const QString cell_file = m_dir.path() + "/line 3/welding.hgcell";
+    QDir().mkpath(m_dir.path() + "/line 3");
+    std::vector<Trajectory> saved;
+    {
+      SessionController controller;
+      QVERIFY(startSession(controller, {}).error.empty());  // KR 5, simulated, demo scan
+      MainWindowOptions options;
+      options.use_settings = false;
+      MainWindow window(controller, options);
+      window.headset()->setTokenFile((m_dir.path() + "/line 3/token").toStdString());
+      window.connectionsPanel()->headsetPortBox()->setValue(9876);
+      window.connectionsPanel()->headsetAddressEdit()->setText("0.0.0.0");
+      controller.placement().acceptRegistration(registrationPose(), "RMS 1.8 mm — accepted", 1.8,
+                                                0.93, "2026-12-17T18:00:00Z");
+      auto* list = window.findChild<TrajectoriesPanel*>();
+      QVERIFY(list);
+      for (unsigned seed : {1u, 2u}) {
+        const QString file = m_dir.path() + QString("/path%1.json").arg(seed);
+        saveTrajectory(taughtPath(controller.session()->kinematics(), 30, seed),
+                       file.toStdString());
+        QVERIFY(list->openFile(file));
+      }
+      saved = list->trajectories();
+      QVERIFY(window.saveCell(cell_file));
+      QCOMPARE(window.cellFile(), cell_file);
+    }
+    // The document on disk: no token in it, the registration with its figures.
+    const Cell on_disk = loadCell(cell_file.toStdString());
+    QCOMPARE(on_disk.model_file, bundledKr5Urdf());
+    QVERIFY(on_disk.registration.has_value());
+    QCOMPARE(on_disk.registration->rms_mm, 1.8);
+    QCOMPARE(on_disk.trajectories.size(), std::size_t(2));
+
+    SessionController controller;
+    // A different start: no robot link, no scan; the cell brings them.
+    StartupRequest bare;
+    bare.robot = StartupRequest::Robot::None;
+    QVERIFY(startSession(controller, bare).error.empty());
+    MainWindowOptions options;
+    options.use_settings = false;
+    MainWindow window(controller, options);
+    QVERIFY2(window.openCell(cell_file), qPrintable(controller.messages().join("\n")));
+    QCOMPARE(controller.modelFile(), bundledKr5Urdf());
+    QCOMPARE(controller.robot().specText(), QString("sim"));
+    QCOMPARE(controller.placement().placement(), Placement::Registered);
+    QVERIFY(controller.placement().T_world_base().matrix() == registrationPose().matrix());
+    QCOMPARE(controller.placement().acceptedDate(), std::string("2026-12-17T18:00:00Z"));
+    QCOMPARE(controller.placement().acceptedFitness(), 0.93);
+    QCOMPARE(controller.session()->registrationQuality(), std::string("RMS 1.8 mm — accepted"));
+    QCOMPARE(controller.scans().scan().file, demoScanFile());
+    QCOMPARE(window.connectionsPanel()->headsetPortBox()->value(), 9876);
+    QCOMPARE(window.connectionsPanel()->headsetAddressEdit()->text(), QString("0.0.0.0"));
+    QCOMPARE(window.headset()->tokenFile(),
+             std::filesystem::path((m_dir.path() + "/line 3/token").toStdString()));
+    auto* list = window.findChild<TrajectoriesPanel*>();
+    QCOMPARE(list->trajectories().size(), saved.size());
+    for (std::size_t i = 0; i < saved.size(); ++i)
+      QVERIFY2(list->trajectories()[i] == saved[i], "a trajectory changed on the way");
+  }
+
+  void aNewerCellIsRefusedNamingItsVersion() {
+    const QString file = m_dir.path() + "/future.hgcell";
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(R"({"format":"handguide-cell","schema_version":3,"model":{"file":"x.urdf"}})");
+    f.close();
+    SessionController controller;
+    QVERIFY(startSession(controller, {}).error.empty());
+    MainWindowOptions options;
+    options.use_settings = false;
+    MainWindow window(controller, options);
+    QVERIFY(!window.openCell(file));
+    QVERIFY2(controller.messages().last().contains(
+                 "schema_version: 3 is newer than this HandGuide reads (1)"),
+             qPrintable(controller.messages().last()));
+    QCOMPARE(controller.modelFile(), bundledKr5Urdf());  // nothing changed
+  }
+
+ private:
+  QTemporaryDir m_dir;
+};
+
+QTEST_MAIN(CellTest)
+#include "cell_test.moc"

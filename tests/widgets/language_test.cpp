@@ -1,0 +1,156 @@
+// The interface language: the app starts in German when the locale says so (ctest runs this
+// with LANG=de_DE.UTF-8), the setting and --language override the locale, and — walking every
+// widget, action and menu of the main window in German — no user-visible text is left in
+// English: each one is a German translation from translations/handguide_de.ts (a string that
+// does not go through tr() cannot be), or data (names, numbers, paths).
+#include <QAbstractButton>
+#include <QAction>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QFile>
+#include <QGroupBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMenu>
+#include <QMenuBar>
+#include <QRegularExpression>
+#include <QSettings>
+#include <QSpinBox>
+#include <QTabBar>
+#include <QTest>
+#include <QTreeWidget>
+#include <QXmlStreamReader>
+#include <memory>
+
+#include "widget_test_support.hpp"
+#include "widgets/headset_server_adapter.hpp"
+#include "widgets/language.hpp"
+#include "widgets/main_window.hpp"
+#include "widgets/resource_paths.hpp"
+
+using namespace hg;
+
+namespace {
+
+/// Every German translation in the .ts as a pattern (%1, %n, %L1 match any text; mnemonic
+/// ampersands dropped, as tool buttons show them).
+std::vector<QRegularExpression> germanPatterns(const QString& ts_file) {
+  QFile file(ts_file);
+  if (!file.open(QIODevice::ReadOnly)) qFatal("cannot read %s", qPrintable(ts_file));
+  const QString ts = QString::fromUtf8(file.readAll());
+  static const QRegularExpression entry(
+      R"(<translation>([^<]+)</translation>|<numerusform>([^<]*)</numerusform>)");
+  static const QRegularExpression placeholder(R"(%L?[0-9n])");
+  std::vector<QRegularExpression> patterns;
+  for (auto it = entry.globalMatch(ts); it.hasNext();) {
+    const auto m = it.next();
+    QString text = m.captured(1).isEmpty() ? m.captured(2) : m.captured(1);
+    text.replace("&lt;", "<").replace("&gt;", ">").replace("&apos;", "'").replace("&quot;", "\"");
+    text.replace("&amp;", "&").remove('&');
+    if (text.trimmed().isEmpty()) continue;
+    QStringList pieces;
+    for (const QString& piece : text.split(placeholder))
+      pieces << QRegularExpression::escape(piece);
+    patterns.emplace_back("^" + pieces.join("(?:.|\\n)*") + "$");
+    if (!patterns.back().isValid()) qFatal("bad pattern from '%s'", qPrintable(text));
+  }
+  return patterns;
+}
+
+/// Text that is data, not language: no letters, a path or URL, a name from the model, numbers
+/// with units, the language names (each in its own language).
+bool isData(const QString& text, const QStringList& names) {
+  static const QRegularExpression letters("[A-Za-zÄÖÜäöüß]{2,}");
+  if (!text.contains(letters)) return true;
+  if (text.contains('/') || text.startsWith("ws://") || text.startsWith("http")) return true;
+  static const QStringList fixed = {"HandGuide", "English", "Deutsch", "OpenGL"};
+  if (fixed.contains(text)) return true;
+  for (const QString& name : names)
+    if (text == name) return true;
+  // A unit after a number: " mm", " m/s", " °", " fps".
+  static const QRegularExpression unit(R"(^\s*(mm|m|m/s|s|rad|deg|°|fps|ms|µs|Hz|%)\s*$)");
+  return unit.match(text).hasMatch();
+}
+
+}  // namespace
+
+class LanguageTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() { test::isolateSettings(); }
+
+  void theLocaleChoosesGermanAndTheSettingOverridesIt() {
+    QSettings().remove("ui/language");
+    QCOMPARE(qgetenv("LANG"), QByteArray("de_DE.UTF-8"));
+    QCOMPARE(interfaceLocale().language(), QLocale::German);
+    QSettings().setValue("ui/language", "en");
+    QCOMPARE(interfaceLocale().language(), QLocale::English);
+    QCOMPARE(interfaceLocale("de").language(), QLocale::German);  // handguide --language de
+    QSettings().remove("ui/language");
+  }
+
+  void theAppStartsInGermanWithNoEnglishLeft() {
+    // What handguide's main() does at start.
+    QVERIFY(installTranslators(*QCoreApplication::instance(), interfaceLocale()));
+    SessionController controller;
+    QVERIFY(startSession(controller, {}).error.empty());
+    MainWindowOptions options;
+    options.use_settings = false;
+    MainWindow window(controller, options);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QTest::qWait(200);
+
+    QStringList menus;
+    for (QAction* a : window.menuBar()->actions()) menus << a->text();
+    QCOMPARE(menus.first(), QString("&Datei"));
+    QVERIFY2(menus.contains("&Ansicht"), qPrintable(menus.join(", ")));
+    QVERIFY2(window.stopAction()->text() != "&Stop All Motion", "the Stop action is in English");
+
+    const auto patterns = germanPatterns(HG_TS_FILE);
+    QVERIFY(patterns.size() > 250);
+    QStringList names;
+    const Session& session = *controller.session();
+    for (const auto& n : session.kinematics().joint_names) names << QString::fromStdString(n);
+    for (const auto& l : session.model().links) names << QString::fromStdString(l.name);
+    names << QString::fromStdString(session.model().name) << QCoreApplication::applicationName();
+    QStringList english;
+    auto check = [&](const QString& text, const QString& where) {
+      const QString t = QString(text).remove('&').trimmed();
+      if (t.isEmpty() || isData(t, names)) return;
+      for (const QRegularExpression& p : patterns)
+        if (p.match(t).hasMatch()) return;
+      english << where + ": \"" + t + "\"";
+    };
+    for (QWidget* w : window.findChildren<QWidget*>()) {
+      const QString where = w->metaObject()->className();
+      check(w->toolTip(), where + " tooltip");
+      if (auto* l = qobject_cast<QLabel*>(w)) check(l->text(), where);
+      if (auto* b = qobject_cast<QAbstractButton*>(w)) check(b->text(), where);
+      if (auto* g = qobject_cast<QGroupBox*>(w)) check(g->title(), where);
+      if (auto* d = qobject_cast<QDockWidget*>(w)) check(d->windowTitle(), where);
+      if (auto* m = qobject_cast<QMenu*>(w)) check(m->title(), where);
+      if (auto* e = qobject_cast<QLineEdit*>(w)) check(e->placeholderText(), where);
+      if (auto* s = qobject_cast<QSpinBox*>(w)) check(s->suffix(), where + " suffix");
+      if (auto* s = qobject_cast<QDoubleSpinBox*>(w)) check(s->suffix(), where + " suffix");
+      if (auto* c = qobject_cast<QComboBox*>(w))
+        for (int i = 0; i < c->count(); ++i) check(c->itemText(i), where + " item");
+      if (auto* t = qobject_cast<QTabBar*>(w))
+        for (int i = 0; i < t->count(); ++i) check(t->tabText(i), where + " tab");
+      if (auto* t = qobject_cast<QTreeWidget*>(w))
+        for (int i = 0; i < t->columnCount(); ++i)
+          check(t->headerItem()->text(i), where + " header");
+    }
+    for (QAction* a : window.findChildren<QAction*>()) {
+      check(a->text(), "QAction");
+      if (a->toolTip() != QString(a->text()).remove('&').remove(QStringLiteral("…")))
+        check(a->toolTip(), "QAction tooltip");
+    }
+    for (const QString& line : controller.messages()) check(line, "log");
+    QVERIFY2(english.isEmpty(), qPrintable("untranslated:\n  " + english.join("\n  ")));
+  }
+};
+
+QTEST_MAIN(LanguageTest)
+#include "language_test.moc"
