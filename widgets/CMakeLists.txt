@@ -49,6 +49,7 @@ if(Qt6LinguistTools_FOUND AND TARGET Qt6::lrelease AND HG_TS_FILES)
   qt6_add_translations(handguide_widgets TS_FILES ${HG_TS_FILES} RESOURCE_PREFIX "/i18n"
                       LUPDATE_OPTIONS -no-obsolete -locations none)
   # The compiled .qm files install beside the resources too (the app uses the embedded ones).
+  include(GNUInstallDirs)
   foreach(ts IN LISTS HG_TS_FILES)
     get_filename_component(qm_name "${ts}" NAME_WE)
     install(FILES "${CMAKE_CURRENT_BINARY_DIR}/${qm_name}.qm"

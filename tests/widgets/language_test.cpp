@@ -147,7 +147,16 @@ class LanguageTest : public QObject {
       if (a->toolTip() != QString(a->text()).remove('&').remove(QStringLiteral("…")))
         check(a->toolTip(), "QAction tooltip");
     }
-    for (const QString& line : controller.messages()) check(line, "log");
+    // Log lines: "hh:mm:ss " and the translated level ("Fehler: ", "Warnung: ") before the text.
+    const QString error_prefix = SessionController::tr("error: ");
+    const QString warning_prefix = SessionController::tr("warning: ");
+    QCOMPARE(error_prefix, QString("Fehler: "));
+    for (QString line : controller.messages()) {
+      line.remove(QRegularExpression("^[0-9]{2}:[0-9]{2}:[0-9]{2} "));
+      if (line.startsWith(error_prefix)) line.remove(0, error_prefix.size());
+      if (line.startsWith(warning_prefix)) line.remove(0, warning_prefix.size());
+      check(line, "log");
+    }
     QVERIFY2(english.isEmpty(), qPrintable("untranslated:\n  " + english.join("\n  ")));
   }
 };
