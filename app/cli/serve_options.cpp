@@ -49,16 +49,18 @@ std::filesystem::path webRoot(const Arguments& args) {
                                 std::filesystem::path(HG_INSTALLED_RESOURCE_DIR) / "web"});
 }
 
-HeadsetOptions headsetOptions(const Arguments& args) {
+/// `cell_token_file`: the token file of --cell, used when --token-file is not given.
+HeadsetOptions headsetOptions(const Arguments& args, const std::filesystem::path& cell_token_file) {
   HeadsetOptions h;
   try {
     server::parseListenAddress(args.require("headset"), h.server.address, h.server.port);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  if (!args.has("token-file"))
+  if (!args.has("token-file") && cell_token_file.empty())
     throw UsageError("--headset needs --token-file FILE (read, or created with a new token)");
-  h.token_file = args.require("token-file");
+  h.token_file =
+      args.has("token-file") ? std::filesystem::path(args.require("token-file")) : cell_token_file;
   const std::string tls = args.value("tls").value_or("auto");
   if (tls == "auto")
     h.server.tls = server::TlsMode::Auto;
@@ -81,11 +83,8 @@ HeadsetOptions headsetOptions(const Arguments& args) {
 
 /// --cell FILE: the model, package paths, robot link and placement the cell holds; command-line
 /// options given beside it win (--robot, --world-base, --package-path adds folders).
-void applyCell(const Arguments& args, ServeOptions& o) {
+void applyCell(const Arguments& args, const Cell& cell, ServeOptions& o) {
   const std::string file = args.require("cell");
-  if (!args.positionals().empty())
-    throw UsageError("--cell names the model; drop MODEL '" + args.positionals()[0] + "'");
-  const Cell cell = loadCell(file);  // LoadError names the file and the field
   o.cell_file = file;
   o.session.model_file = cell.model_file;
   std::vector<std::filesystem::path> paths = cell.package_paths;
@@ -145,12 +144,18 @@ ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
   if (const auto file = args.value("track")) o.track = loadHandTrack(*file);
   if (const auto text = args.value("world-base"))
     o.world_base = worldBaseOption(*text, "world-base");
+  std::optional<Cell> cell;
+  if (args.has("cell")) {
+    if (!args.positionals().empty())
+      throw UsageError("--cell names the model; drop MODEL '" + args.positionals()[0] + "'");
+    cell = loadCell(args.require("cell"));  // LoadError names the file and the field
+  }
   if (args.has("headset")) {
-    o.headset = headsetOptions(args);
+    o.headset = headsetOptions(args, cell ? cell->headset.token_file : std::filesystem::path());
     o.headset->probe_latency = args.flag("latency-probe");
   } else if (args.has("token-file"))
     throw UsageError("--token-file goes with --headset [ADDR:]PORT");
-  if (args.has("cell")) applyCell(args, o);
+  if (cell) applyCell(args, *cell, o);
   o.duration_s = args.number("duration");
   if (o.duration_s && !(*o.duration_s >= 0)) throw UsageError("--duration must be ≥ 0");
   o.wait_s = args.number("wait-s").value_or(30.0);
@@ -190,7 +195,8 @@ std::string serveHelp() {
          "  --robot SPEC         sim (default) or rsi:HOST:PORT (our RSI server's address)\n"
          "  --cell FILE          a cell file (core/cell/FORMAT.md): its model, package paths,\n"
          "                       robot link and accepted registration (or manual placement);\n"
-         "                       --robot and --world-base given beside it win\n"
+         "                       --robot and --world-base given beside it win; --headset\n"
+         "                       uses the cell's token file unless --token-file is given\n"
          "  --joints q1,..,qn    the simulated robot's start (default: zeros)\n"
          "  --tcp-cap M_S        TCP speed cap, m/s (default 0.25; 0: off)\n"
          "  --hand-timeout S     silence while holding that counts as lost tracking (0.1)\n"

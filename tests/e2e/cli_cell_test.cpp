@@ -51,6 +51,19 @@ TEST(CliCell, ServeTakesModelLinkAndRegistrationFromTheCell) {
   const auto manual = test::runCli({"serve", "--cell", file.string(), "--duration", "0.1"});
   ASSERT_EQ(manual.status, 0) << manual.err;
   EXPECT_EQ(nlohmann::json::parse(manual.out)["placement"], "manual");
+
+  // --headset without --token-file pairs with the cell's token file (created 0600 when new).
+  cell.headset.token_file = file.parent_path() / "seven.token";
+  std::filesystem::remove(cell.headset.token_file);
+  saveCell(cell, file);
+  const auto served =
+      test::runCli({"serve", "--cell", file.string(), "--headset", "0", "--duration", "0.2"});
+  ASSERT_EQ(served.status, 0) << served.err;
+  EXPECT_TRUE(nlohmann::json::parse(served.out).contains("headset"));
+  EXPECT_EQ(test::readText(cell.headset.token_file).size(), 65u) << "64 hex digits and a newline";
+  EXPECT_EQ(std::filesystem::status(cell.headset.token_file).permissions() &
+                std::filesystem::perms::group_all,
+            std::filesystem::perms::none);
 }
 
 TEST(CliCell, ServeRefusesBadCells) {
