@@ -5,7 +5,7 @@
 # Qt WebSockets and Qt HTTP Server (through handguide::server) name Qt::Core in their links.
 set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent Network WebSockets
-             HttpServer)
+             HttpServer Charts)
 find_package(Qt6 QUIET COMPONENTS LinguistTools)
 
 file(GLOB_RECURSE HG_WIDGETS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp"
@@ -19,11 +19,11 @@ set_target_properties(handguide_widgets PROPERTIES AUTOMOC ON OUTPUT_NAME handgu
 # test checks the result.
 set(HG_QT6_FIRST)
 foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Concurrent
-                  Qt6::Network Qt6::WebSockets Qt6::HttpServer)
+                  Qt6::Network Qt6::WebSockets Qt6::HttpServer Qt6::Charts)
   list(APPEND HG_QT6_FIRST "$<TARGET_LINKER_FILE:${qt_target}>")
 endforeach()
 target_link_libraries(handguide_widgets PUBLIC ${HG_QT6_FIRST} Qt6::OpenGLWidgets Qt6::OpenGL
-                      Qt6::Widgets Qt6::Concurrent handguide::server handguide::core)
+                      Qt6::Widgets Qt6::Concurrent Qt6::Charts handguide::server handguide::core)
 target_link_options(handguide_widgets INTERFACE "LINKER:--as-needed")
 # The RSI link is used once its implementation is part of handguide::core.
 if(EXISTS "${PROJECT_SOURCE_DIR}/core/link/rsi_link.cpp")
@@ -85,6 +85,7 @@ if(HG_BUILD_TESTS)
   hg_widget_test(viewport_math_test)
   hg_widget_test(panels_test)
   hg_widget_test(headset_server_test)
+  hg_widget_test(trajectory_panel_test)
   hg_widget_test(main_window_test DISPLAY)
   hg_widget_test(viewport_test DISPLAY)
 endif()

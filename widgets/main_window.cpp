@@ -23,6 +23,7 @@
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/robot_panel.hpp"
 #include "widgets/panels/text_panels.hpp"
+#include "widgets/panels/trajectory_panel.hpp"
 #include "widgets/session_controller.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
 
@@ -139,10 +140,16 @@ void MainWindow::createDocks() {
   m_log = new LogPanel(m_controller, this);
   QDockWidget* robot = dock(m_robot, tr("Robot"), "dock_robot", Qt::LeftDockWidgetArea);
   QDockWidget* guidance = dock(m_guidance, tr("Guidance"), "dock_guidance", Qt::LeftDockWidgetArea);
-  QDockWidget* registration = dock(new RegistrationPanel(m_controller, this), tr("Registration"),
-                                   "dock_registration", Qt::RightDockWidgetArea);
-  QDockWidget* trajectories = dock(new TrajectoriesPanel(m_controller, this), tr("Trajectories"),
-                                   "dock_trajectories", Qt::RightDockWidgetArea);
+  auto* registration_panel = new RegistrationPanel(m_controller, this);
+  registration_panel->setHeadset(m_headset);
+  QDockWidget* registration =
+      dock(registration_panel, tr("Registration"), "dock_registration", Qt::RightDockWidgetArea);
+  m_trajectories = new TrajectoriesPanel(m_controller, this);
+  QDockWidget* trajectories =
+      dock(m_trajectories, tr("Trajectories"), "dock_trajectories", Qt::RightDockWidgetArea);
+  if (m_viewport)
+    connect(m_trajectories, &TrajectoriesPanel::previewChanged, m_viewport,
+            &ViewportWidget::setTrajectoryPreview);
   QDockWidget* connections =
       dock(m_connections, tr("Connections"), "dock_connections", Qt::RightDockWidgetArea);
   QDockWidget* log = dock(m_log, tr("Log"), "dock_log", Qt::BottomDockWidgetArea);
@@ -187,6 +194,23 @@ void MainWindow::createActions() {
         if (!file.isEmpty()) screenshot().save(file, "PNG");
       });
   QAction* quit = action(tr("&Quit"), "", QKeySequence::Quit, [this] { close(); });
+  QAction* new_trajectory = action(tr("&New Trajectory"), "", QKeySequence::New,
+                                   [this] { m_trajectories->newTrajectory(); });
+  QAction* open_trajectory =
+      action(tr("Open &Trajectory…"), "", QKeySequence(tr("Ctrl+T")), [this] {
+        const QString file = QFileDialog::getOpenFileName(
+            this, tr("Open Trajectory"), QString(),
+            tr("Trajectories (*.json *.journal *.csv);;All files (*)"));
+        if (!file.isEmpty()) m_trajectories->openFileInBackground(file);
+      });
+  QAction* save_trajectory =
+      action(tr("&Save Trajectory"), "", QKeySequence::Save, [this] { m_trajectories->save(); });
+  QAction* save_trajectory_as =
+      action(tr("Save Trajectory &As…"), "", QKeySequence(tr("Ctrl+Alt+S")), [this] {
+        const QString file = QFileDialog::getSaveFileName(
+            this, tr("Save Trajectory As"), "trajectory.json", tr("Trajectories (*.json)"));
+        if (!file.isEmpty()) m_trajectories->saveAs(file);
+      });
   QAction* home =
       action(tr("&Home"), "home", QKeySequence(tr("Ctrl+H")), [this] { m_controller.home(); });
   QAction* connect_sim = action(tr("Connect &Simulated Robot"), "", QKeySequence(), [this] {
@@ -251,6 +275,8 @@ void MainWindow::createActions() {
   file->addActions({open_model, open_scan});
   m_recent_models = file->addMenu(tr("Recent Models"));
   m_recent_scans = file->addMenu(tr("Recent Scans"));
+  file->addSeparator();
+  file->addActions({new_trajectory, open_trajectory, save_trajectory, save_trajectory_as});
   file->addSeparator();
   file->addAction(save_shot);
   file->addSeparator();
@@ -389,6 +415,10 @@ void MainWindow::restoreSettings() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!m_trajectories->confirmClose()) {  // unsaved trajectories: the user cancelled
+    event->ignore();
+    return;
+  }
   saveSettings();
   m_controller.stop();
   m_headset->stop();

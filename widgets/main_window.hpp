@@ -18,6 +18,7 @@ class HeadsetServerAdapter;
 class LogPanel;
 class RobotPanel;
 class SessionController;
+class TrajectoriesPanel;
 class ViewportWidget;
 
 struct MainWindowOptions {
@@ -38,6 +39,7 @@ class MainWindow : public QMainWindow {
   GuidancePanel* guidancePanel() const { return m_guidance; }
   LogPanel* logPanel() const { return m_log; }
   ConnectionsPanel* connectionsPanel() const { return m_connections; }
+  TrajectoriesPanel* trajectoriesPanel() const { return m_trajectories; }
   /// The headset server the Connections panel starts and stops.
   HeadsetServerAdapter* headset() const { return m_headset; }
   /// Halts all motion at once (Esc, the toolbar's Stop button).
@@ -72,6 +74,7 @@ class MainWindow : public QMainWindow {
   GuidancePanel* m_guidance = nullptr;
   ConnectionsPanel* m_connections = nullptr;
   LogPanel* m_log = nullptr;
+  TrajectoriesPanel* m_trajectories = nullptr;
   QAction* m_stop = nullptr;
   QAction* m_push_pull = nullptr;
   QAction* m_ee_drag = nullptr;

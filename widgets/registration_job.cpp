@@ -61,7 +61,8 @@ RegistrationJob::~RegistrationJob() {
   m_watcher.waitForFinished();
 }
 
-bool RegistrationJob::start(const SessionController& controller, std::string& error) {
+bool RegistrationJob::start(const SessionController& controller,
+                            const RegistrationSettings& settings, std::string& error) {
   if (running()) {
     error = tr("a registration is running already").toStdString();
     return false;
@@ -82,7 +83,6 @@ bool RegistrationJob::start(const SessionController& controller, std::string& er
   }
   const Eigen::VectorXd q = controller.measuredJoints();
   const Eigen::Isometry3d guess = controller.placement().seed().T_world_seed();
-  const RegistrationSettings settings;
   error = validateRegistration(scan, session->kinematics(), q, guess, settings);
   if (!error.empty()) return false;
   m_progress = std::make_shared<Progress>();
@@ -91,9 +91,10 @@ bool RegistrationJob::start(const SessionController& controller, std::string& er
                                          kinematics = session->kinematics(), q, guess, settings,
                                          colors = data.colors, progress = m_progress]() {
     RegistrationJobResult out;
+    out.settings = settings;
     out.registration = registerRobot(scan, model, kinematics, q, guess, settings, progress.get());
     const RegistrationResult& r = out.registration;
-    if (r.status == RegistrationStatus::Ok && r.gate.accepted) {
+    if (r.status == RegistrationStatus::Ok) {
       TriangleMesh robot = posedRobotMesh(model, kinematics, q, RobotGeometry::Visual);
       for (auto& v : robot.vertices) v = (r.T_world_base * v.cast<double>()).cast<float>();
       const auto& points = scan.isMesh() ? scan.mesh.vertices : scan.cloud.points;

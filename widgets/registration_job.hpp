@@ -20,7 +20,9 @@ class SessionController;
 
 struct RegistrationJobResult {
   RegistrationResult registration;
-  std::vector<Eigen::Vector4f> colors;  ///< per scan point at the result; empty when rejected
+  RegistrationSettings settings;        ///< what the run was told
+  std::vector<Eigen::Vector4f> colors;  ///< per scan point at the result pose (accepted by the
+                                        ///< gate or not); empty unless the status is Ok
 };
 
 /// Per scan point (world), its distance to the robot surface (world): green ≤ 5 mm, yellow at
@@ -38,7 +40,8 @@ class RegistrationJob : public QObject {
 
   /// Registers the robot at its measured joints to the scan from the seed. False with `error`
   /// when a job runs already or the inputs are unusable.
-  bool start(const SessionController& controller, std::string& error);
+  bool start(const SessionController& controller, const RegistrationSettings& settings,
+             std::string& error);
   void cancel();
   bool running() const { return m_watcher.isRunning(); }
   /// Progress of the current stage, 0..1, and its name.

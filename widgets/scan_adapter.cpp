@@ -1,5 +1,6 @@
 #include "widgets/scan_adapter.hpp"
 
+#include "widgets/scan_floor.hpp"
 #include "widgets/session_controller.hpp"
 
 namespace hg {
@@ -9,6 +10,7 @@ ScanAdapter::ScanAdapter(SessionController& owner) : QObject(&owner), m_owner(ow
 bool ScanAdapter::load(const std::filesystem::path& file, std::string& error) {
   try {
     m_scan = loadScanData(file);
+    m_floor = findScanFloor(m_scan);
   } catch (const std::exception& e) {
     error = e.what();
     m_owner.log(SessionController::Error,
@@ -25,6 +27,21 @@ bool ScanAdapter::load(const std::filesystem::path& file, std::string& error) {
 
 void ScanAdapter::clear() {
   m_scan = ScanData{};
+  m_floor.reset();
+  emit scanChanged();
+}
+
+void ScanAdapter::setMesh(const TriangleMesh& mesh, const std::string& name) {
+  m_scan = ScanData{};
+  m_scan.file = name;
+  m_scan.points = mesh.vertices;
+  m_scan.triangles = mesh.triangles;
+  colorByHeight(m_scan);
+  m_floor = findScanFloor(m_scan);
+  m_owner.log(SessionController::Info, tr("Took the scan %1: %2 vertices, %3 triangles")
+                                           .arg(QString::fromStdString(name))
+                                           .arg(m_scan.points.size())
+                                           .arg(m_scan.triangles.size()));
   emit scanChanged();
 }
 

@@ -5,9 +5,11 @@
 
 #include <QObject>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/model/triangle_mesh.hpp"
 #include "widgets/scan_data.hpp"
 
 namespace hg {
@@ -24,7 +26,12 @@ class ScanAdapter : public QObject {
   /// Loads a spatial scan (world frame). On failure the old scan stays and `error` says why.
   bool load(const std::filesystem::path& file, std::string& error);
   void clear();
+  /// Takes a mesh as the scan (e.g. the one the headset uploaded, world frame); `name` is shown
+  /// where a file name would be.
+  void setMesh(const TriangleMesh& mesh, const std::string& name);
   const ScanData& scan() const { return m_scan; }
+  /// The scan's floor plane (n·p + d = 0, n up), found when the scan was loaded.
+  const std::optional<Eigen::Vector4d>& floor() const { return m_floor; }
   /// Replaces the per-vertex colours (e.g. distance to the model after registration); ignored
   /// unless there is one per point.
   void setColors(std::vector<Eigen::Vector4f> colors);
@@ -35,6 +42,7 @@ class ScanAdapter : public QObject {
  private:
   SessionController& m_owner;
   ScanData m_scan;
+  std::optional<Eigen::Vector4d> m_floor;
 };
 
 }  // namespace hg

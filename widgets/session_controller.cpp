@@ -151,6 +151,12 @@ void SessionController::release() {
   if (m_session) m_session->release(kMouse);
 }
 
+void SessionController::syncGuidanceToRobot() {
+  if (!m_session) return;
+  m_session->syncGuidanceToRobot();
+  emit targetsChanged();
+}
+
 void SessionController::stop() {
   if (!m_session) return;
   m_session->stop();

@@ -65,6 +65,11 @@ class SessionController : public QObject {
   RobotLinkAdapter& robot() { return *m_robot; }
   const RobotLinkAdapter& robot() const { return *m_robot; }
 
+  /// The link a trajectory replay streams through (Session::replayLink); null without one.
+  RobotLink* replayLink() { return m_session ? m_session->replayLink() : nullptr; }
+  /// After a replay: the guidance targets take the robot's setpoint again.
+  void syncGuidanceToRobot();
+
   /// The spatial scan and its colouring.
   ScanAdapter& scans() { return *m_scans; }
   const ScanAdapter& scans() const { return *m_scans; }

@@ -303,12 +303,14 @@ void alignOurs(const Context& c, RegistrationResult& result) {
       capped(offPlanes(sceneNear(aligned, model, winner.T, 0.1), floor_planes, 0.02), 20000);
   const std::vector<Eigen::Vector3f> sparse = capped(near, 4000);
   auto polish = [&](const IcpSettings& settings) {
-    IcpResult out = pointToPlaneIcp({&model.samples, &c.model_tree, &sparse, nullptr, c.progress},
-                                    winner.T, settings);
+    const IcpResult first = pointToPlaneIcp(
+        {&model.samples, &c.model_tree, &sparse, nullptr, c.progress}, winner.T, settings);
+    if (first.cancelled) throw Cancelled{};
+    IcpResult out = pointToPlaneIcp({&model.samples, &c.model_tree, &near, nullptr, c.progress},
+                                    first.T_scene_model, settings);
     if (out.cancelled) throw Cancelled{};
-    out = pointToPlaneIcp({&model.samples, &c.model_tree, &near, nullptr, c.progress},
-                          out.T_scene_model, settings);
-    if (out.cancelled) throw Cancelled{};
+    out.residual_history_m.insert(out.residual_history_m.begin(), first.residual_history_m.begin(),
+                                  first.residual_history_m.end());
     return out;
   };
   IcpResult icp = polish(fine_icp);
@@ -330,6 +332,8 @@ void alignOurs(const Context& c, RegistrationResult& result) {
 
   result.T_world_base = winner.T;
   result.iterations = winner.iterations;
+  for (const double rms_m : icp.residual_history_m)
+    result.residual_history_mm.push_back(rms_m * 1000.0);
   result.converged = winner.converged;
   result.hit_max_iterations = icp.iterations >= fine_icp.max_iterations;
   result.ambiguity = winner.score > 0.0 ? second / winner.score : 1.0;

@@ -106,6 +106,7 @@ IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& gu
     }
     result.correspondences = used;
     result.residual_rms_m = sum_w > 0.0 ? std::sqrt(sum_r2 / sum_w) : 0.0;
+    result.residual_history_m.push_back(result.residual_rms_m);
     if (used < 6) break;
     result.information = H;
     if (settings.planar) H(1, 1) = H(2, 2) = 1.0;

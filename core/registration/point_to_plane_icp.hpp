@@ -38,6 +38,7 @@ struct IcpResult {
   bool cancelled = false;     ///< the progress sink asked to stop
   int correspondences = 0;    ///< pairs used in the last iteration
   double residual_rms_m = 0;  ///< point-to-plane RMS over the pairs used in the last iteration
+  std::vector<double> residual_history_m;  ///< residual_rms_m of every iteration, in order
   /// Gauss–Newton information of the last iteration, Σ w·J·Jᵀ over ξ = (ω, v) (planar: the
   /// ω rows hold (θ, unused, unused)); σ²·H⁻¹ approximates the pose covariance.
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();

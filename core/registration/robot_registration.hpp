@@ -125,13 +125,16 @@ struct RegistrationResult {
   double sigma_translation_mm = 0.0;  ///< ours: expected 1σ error of the base origin (worst axis)
   double sigma_rotation_deg = 0.0;    ///< ours: expected 1σ rotation error (worst axis)
   int iterations = 0;                 ///< ICP iterations of the chosen hypothesis
-  bool converged = false;             ///< the last ICP stopped on its step threshold (paper:
-                                      ///< PCL's hasConverged(), true on max iterations too)
-  bool hit_max_iterations = false;    ///< the last ICP stopped on its iteration limit
-  int hypotheses = 0;                 ///< poses refined by ICP
-  bool floor_found = false;           ///< ours: a level floor fixed the base's z axis
-  std::size_t scene_points = 0;       ///< scene points after preparation
-  std::size_t model_points = 0;       ///< model points used by the fine alignment
+  std::vector<double> residual_history_mm;  ///< ours: point-to-plane residual RMS of each
+                                            ///< iteration of the final alignment (empty for the
+                                            ///< paper's pipeline, whose PCL ICP reports none)
+  bool converged = false;                   ///< the last ICP stopped on its step threshold (paper:
+                                            ///< PCL's hasConverged(), true on max iterations too)
+  bool hit_max_iterations = false;          ///< the last ICP stopped on its iteration limit
+  int hypotheses = 0;                       ///< poses refined by ICP
+  bool floor_found = false;                 ///< ours: a level floor fixed the base's z axis
+  std::size_t scene_points = 0;             ///< scene points after preparation
+  std::size_t model_points = 0;             ///< model points used by the fine alignment
   std::vector<RegistrationHypothesis> candidates;  ///< ours: every hypothesis refined
   QualityGate gate;
   std::vector<StageTime> time_ms;  ///< per stage, in order

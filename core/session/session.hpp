@@ -75,6 +75,10 @@ class Session {
   bool hasLink() const { return m_link != nullptr; }
   /// Read-only access for drivers (state, status, statistics). Commands go through the session.
   const RobotLink* link() const { return m_link.get(); }
+  /// The link for a trajectory replay (core/trajectory/replay.hpp), which streams joint-space
+  /// setpoints through the link's own generator and so needs no registration; stop() still
+  /// ends it (requestStop() ends a stream). Null without a link.
+  RobotLink* replayLink() { return m_link.get(); }
   /// The latest measured state; false without a link or before its first state.
   bool robotState(RobotState& out) const;
   /// Operator speed override (0, 1] and the TCP cap (m/s, ≤ 0: off), now and at every attach.

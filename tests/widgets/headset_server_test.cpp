@@ -52,15 +52,8 @@ class HeadsetServerTest : public QObject {
  private slots:
   void initTestCase() {
     test::isolateSettings();
-    SessionControllerOptions options;
-    options.clock = &m_clock;
-    options.sim_real_time = false;  // the robot moves only when the test steps it
-    options.poll_timer = false;
-    m_controller = std::make_unique<SessionController>(options);
-    std::string error;
-    QVERIFY2(m_controller->loadModel(bundledKr5Urdf(), {}, error), error.c_str());
-    QVERIFY2(m_controller->robot().connectSimulated(error), error.c_str());
-    test::advance(*m_controller, m_clock, 0.1);
+    m_controller = test::steppedKr5(m_clock);
+    QVERIFY(m_controller);
     QCOMPARE(m_controller->robot().status().state, LinkState::Connected);
     m_headset = std::make_unique<HeadsetServerAdapter>(*m_controller);
     m_headset->setTokenFile((m_dir.path() + "/headset-token").toStdString());

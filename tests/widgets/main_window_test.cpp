@@ -21,6 +21,7 @@
 #include "widgets/panels/text_panels.hpp"
 #include "widgets/registration_job.hpp"
 #include "widgets/resource_paths.hpp"
+#include "widgets/viewport/viewport_widget.hpp"
 
 using namespace hg;
 
@@ -122,6 +123,39 @@ class MainWindowTest : public QObject {
     QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
   }
 
+  void levelsTheGridOnTheScanFloorAndSaysWhatToDoNext() {
+    ViewportWidget* view = m_window->viewport();
+    if (!view) QSKIP("no OpenGL widgets on this platform");
+    // The demo scan's floor is the plane through the true base with the true base's z axis
+    // (resources/scans/README.md): the grid lies on it, below the seed.
+    const Eigen::Isometry3d truth = test::demoScanTruth();
+    const Eigen::Isometry3d grid = view->T_world_grid();
+    const Eigen::Vector3d n = truth.linear().col(2);
+    const double tilt_deg =
+        std::acos(std::min(1.0, grid.linear().col(2).dot(n))) * 180.0 / 3.14159265358979;
+    const double offset_mm = 1000.0 * n.dot(grid.translation() - truth.translation());
+    qInfo("grid on the scan floor: %.2f° and %.1f mm from the true floor", tilt_deg, offset_mm);
+    QVERIFY(tilt_deg < 0.5);
+    QVERIFY(std::abs(offset_mm) < 15.0);
+    const Eigen::Vector3d seed = m_controller->placement().seed().position_m;
+    QVERIFY((grid.translation().head<2>() - seed.head<2>()).norm() < 1e-9);
+    QVERIFY2(view->hintText().contains("seed cube"), qPrintable(view->hintText()));
+
+    // A trajectory preview: the TCP path through every waypoint, at most kMaxGhosts ghosts.
+    const JointVector q = m_controller->measuredJoints();
+    std::vector<Eigen::VectorXd> joints(20, q);
+    for (int i = 0; i < 20; ++i) joints[i][0] += 0.02 * i;
+    view->setTrajectoryPreview(joints);
+    QCOMPARE(view->previewPath().size(), std::size_t(20));
+    QCOMPARE(view->previewGhosts(), std::size_t(ViewportWidget::kMaxGhosts));
+    const int tip = m_controller->session()->kinematics().tip_frame;
+    const Eigen::Vector3d measured_tip = m_controller->placement().T_world_display() *
+                                         m_controller->measuredPoses()[tip].translation();
+    QVERIFY((view->previewPath().front() - measured_tip).norm() < 1e-9);
+    view->setTrajectoryPreview({});
+    QVERIFY(view->previewPath().empty());
+  }
+
   void registersTheDemoRobotFromItsStartupSeed() {
     // What a newcomer does first: press Register Robot to Scan on the embedded default. The
     // demo scan's true pose is in resources/scans/README.md.
@@ -130,7 +164,13 @@ class MainWindowTest : public QObject {
     QSignalSpy finished(panel->job(), &RegistrationJob::finished);
     QVERIFY2(panel->startRegistration(), qPrintable(panel->resultText()));
     QVERIFY(finished.wait(120000));
-    QVERIFY2(panel->resultText().contains("accepted"), qPrintable(panel->resultText()));
+    QVERIFY2(panel->resultText().contains("passes the gate"), qPrintable(panel->resultText()));
+    QVERIFY(panel->acceptResult());
+    QVERIFY2(panel->resultText().startsWith("Accepted"), qPrintable(panel->resultText()));
+    QCOMPARE(m_controller->placement().placement(), Placement::Registered);
+    if (m_window->viewport())
+      QVERIFY2(m_window->viewport()->hintText().contains("referenced"),
+               qPrintable(m_window->viewport()->hintText()));
     const test::PoseError e =
         test::poseError(test::demoScanTruth(), m_controller->placement().T_world_base());
     qInfo("demo registration: %s; error %.1f mm, %.2f°", qPrintable(panel->resultText()), e.mm,

@@ -1,5 +1,6 @@
 // The Registration and Trajectories panels on the embedded default, headless (no 3D view):
-// registration of the KR 5 to a synthetic scan with known ground truth, and recording.
+// registration of the KR 5 to a synthetic scan with known ground truth (results, Accept and
+// Reject through the Session, the rule shown), Cancel, and recording.
 #include <QListWidget>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -10,8 +11,11 @@
 #include "core/registration/synthetic_scene.hpp"
 #include "widget_test_support.hpp"
 #include "widgets/panels/registration_panel.hpp"
-#include "widgets/panels/text_panels.hpp"
+#include "widgets/panels/registration_results.hpp"
+#include "widgets/panels/registration_settings_form.hpp"
+#include "widgets/panels/trajectory_panel.hpp"
 #include "widgets/registration_job.hpp"
+#include "widgets/trajectory_document.hpp"
 
 using namespace hg;
 
@@ -58,7 +62,26 @@ class PanelsTest : public QObject {
     QVERIFY(panel.job()->running());
     QVERIFY2(!panel.startRegistration(), "a second registration started while one runs");
     QVERIFY(finished.wait(120000));
-    QVERIFY2(panel.resultText().contains("accepted"), qPrintable(panel.resultText()));
+    QVERIFY2(panel.resultText().contains("passes the gate"), qPrintable(panel.resultText()));
+    QVERIFY(panel.hasPendingResult());
+    // Before Accept the hologram shows the result, but the Session has accepted nothing.
+    QCOMPARE(m_controller->placement().placement(), Placement::None);
+    const RegistrationResult& r =
+        finished.front().at(0).value<RegistrationJobResult>().registration;
+    QCOMPARE(panel.results()->metric("rms"), QString("%1 mm").arg(r.rms_mm, 0, 'f', 2));
+    QCOMPARE(panel.results()->metric("gate"), QString("passed"));
+    // The RMS plot: one point per iteration of the final alignment, ending at its last residual.
+    const QList<QPointF> plotted = panel.results()->plottedRms();
+    QVERIFY(!plotted.isEmpty());
+    QCOMPARE(plotted.size(), static_cast<qsizetype>(r.residual_history_mm.size()));
+    QCOMPARE(plotted.back().y(), r.residual_history_mm.back());
+    for (const QPointF& p : plotted)  // point-to-plane residuals within the 5 cm pair limit
+      QVERIFY2(p.y() > 0.0 && p.y() < 50.0, qPrintable(QString::number(p.y())));
+    qInfo("RMS per iteration: %lld iterations, %.2f mm → %.2f mm",
+          static_cast<long long>(plotted.size()), plotted.front().y(), plotted.back().y());
+    QVERIFY(panel.acceptResult());
+    QCOMPARE(m_controller->placement().placement(), Placement::Registered);
+    QVERIFY(!panel.acceptResult());  // nothing pending any more
     const Eigen::Isometry3d T = m_controller->placement().T_world_base();
     const double position_error = (T.translation() - scene.T_world_base.translation()).norm();
     const double angle_error = Eigen::AngleAxisd(T.linear().transpose() * R).angle();
@@ -72,16 +95,71 @@ class PanelsTest : public QObject {
       if (c.y() > 0.8f && c.x() < 0.3f) ++green;
     QVERIFY2(green > static_cast<int>(scene.robot_points) / 3,
              qPrintable(QString("%1 green of %2 robot points").arg(green).arg(scene.robot_points)));
+
+    // A second run from another seed, rejected: the accepted placement comes back, and so do
+    // the colours. While it waits for the decision the hologram shows it, unaccepted.
+    const std::vector<Eigen::Vector4f> colors = m_controller->scans().scan().colors;
+    seed.position_m += Eigen::Vector3d(-0.04, 0.05, 0.0);
+    m_controller->placement().setSeed(seed);
+    QSignalSpy again(panel.job(), &RegistrationJob::finished);
+    QVERIFY(panel.startRegistration());
+    QVERIFY(again.wait(120000));
+    QVERIFY(panel.hasPendingResult());
+    QVERIFY(!m_controller->placement().T_world_base().isApprox(T, 1e-12));
+    QCOMPARE(m_controller->placement().placement(), Placement::None);
+    QVERIFY(panel.rejectResult());
+    QCOMPARE(m_controller->placement().placement(), Placement::Registered);
+    QVERIFY(m_controller->placement().T_world_base().isApprox(T, 1e-12));
+    QVERIFY(m_controller->scans().scan().colors == colors);
     m_controller->placement().setT_world_base(Eigen::Isometry3d::Identity());
+  }
+
+  void showsTheSessionsRule() {
+    RegistrationPanel panel(*m_controller);
+    // On the simulated robot the Session lets headset input through unreferenced.
+    m_controller->placement().setT_world_base(Eigen::Isometry3d::Identity());
+    QVERIFY2(panel.ruleText().contains("not referenced") &&
+                 panel.ruleText().contains("may move the robot"),
+             qPrintable(panel.ruleText()));
+    m_controller->placement().placeManually(Eigen::Isometry3d::Identity());
+    QVERIFY2(panel.ruleText().contains("teleoperation mode"), qPrintable(panel.ruleText()));
+    m_controller->placement().setT_world_base(Eigen::Isometry3d::Identity());
+  }
+
+  void refusesAFailedResult() {
+    // Gate thresholds no result can meet: the gate fails it, Accept is refused, Reject works.
+    RegistrationPanel panel(*m_controller);
+    RegistrationSettings settings = panel.settingsForm()->settings();
+    settings.max_rms_mm = 0.5;
+    settings.min_fitness = 1.0;
+    panel.settingsForm()->setSettings(settings);
+    QCOMPARE(panel.settingsForm()->settings().max_rms_mm, 0.5);
+    QSignalSpy finished(panel.job(), &RegistrationJob::finished);
+    QVERIFY(panel.startRegistration());
+    QVERIFY(finished.wait(120000));
+    QVERIFY2(panel.resultText().contains("fails the gate"), qPrintable(panel.resultText()));
+    QVERIFY(panel.results()->metric("gate").startsWith("failed"));
+    QVERIFY(!panel.acceptResult());
+    QCOMPARE(m_controller->placement().placement(), Placement::None);
+    QVERIFY(panel.rejectResult());
+    QVERIFY(m_controller->placement().T_world_base().isApprox(Eigen::Isometry3d::Identity()));
   }
 
   void cancelsARegistration() {
     RegistrationPanel panel(*m_controller);
     QSignalSpy finished(panel.job(), &RegistrationJob::finished);
     QVERIFY(panel.startRegistration());
+    // Cancel once the search runs (a full run takes far longer than that stage's start).
+    QVERIFY(test::waitFor([&] { return panel.job()->progress() > 0.0; }, 60000));
+    const QString stage = panel.job()->stage();
     panel.job()->cancel();
     QVERIFY(finished.wait(60000));
     QVERIFY2(panel.resultText().contains("cancelled"), qPrintable(panel.resultText()));
+    const RegistrationJobResult result = finished.front().at(0).value<RegistrationJobResult>();
+    qInfo("cancelled during stage '%s'", qPrintable(stage));
+    QCOMPARE(result.registration.status, RegistrationStatus::Cancelled);
+    QVERIFY(result.colors.empty());
+    QVERIFY(!panel.hasPendingResult());
   }
 
   void recordsSavesAndOpensATrajectory() {
@@ -94,8 +172,8 @@ class PanelsTest : public QObject {
     QVERIFY(test::waitArrived(*m_controller, target));
     QTest::qWait(300);
     panel.stopRecording();
-    QCOMPARE(panel.trajectories().size(), std::size_t(1));
-    const Trajectory& recorded = panel.trajectories().front();
+    QCOMPARE(panel.documents().size(), std::size_t(1));
+    const Trajectory& recorded = panel.documents().front()->trajectory();
     QVERIFY(recorded.size() > 5);
     QCOMPARE(recorded.metadata.joint_names.size(), std::size_t(6));
     QVERIFY(std::abs(recorded.waypoints.back().q[0] - target[0]) < 1e-3);
@@ -105,8 +183,8 @@ class PanelsTest : public QObject {
     const QString file = dir.filePath("taught.json");
     QVERIFY(panel.saveSelected(file));
     QVERIFY(panel.openFile(file));
-    QCOMPARE(panel.trajectories().size(), std::size_t(2));
-    QVERIFY(panel.trajectories()[1].waypoints == recorded.waypoints);
+    QCOMPARE(panel.documents().size(), std::size_t(2));
+    QVERIFY(panel.documents()[1]->trajectory().waypoints == recorded.waypoints);
     QVERIFY(!panel.openFile(dir.filePath("missing.json")));
     QVERIFY(m_controller->home());
     QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));

@@ -8,9 +8,11 @@
 #include <QTest>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include "core/session/session_clock.hpp"
 
+#include "widgets/resource_paths.hpp"
 #include "widgets/session_controller.hpp"
 #include "widgets/startup.hpp"
 
@@ -38,6 +40,25 @@ inline void advance(SessionController& controller, ManualSessionClock& clock, do
     controller.robot().stepSimulation();
     if (i % 5 == 0 || i == cycles) controller.poll();
   }
+}
+
+/// The bundled KR 5 on the stepped simulated robot with `clock` as the session's clock and no
+/// poll timer (advance() drives both), connected and polled for 0.1 s; null with a QTest
+/// failure when that does not work.
+inline std::unique_ptr<SessionController> steppedKr5(ManualSessionClock& clock) {
+  SessionControllerOptions options;
+  options.clock = &clock;
+  options.sim_real_time = false;  // the robot moves only when the test steps it
+  options.poll_timer = false;
+  auto controller = std::make_unique<SessionController>(options);
+  std::string error;
+  if (!controller->loadModel(bundledKr5Urdf(), {}, error) ||
+      !controller->robot().connectSimulated(error)) {
+    QTest::qFail(error.c_str(), __FILE__, __LINE__);
+    return nullptr;
+  }
+  advance(*controller, clock, 0.1);
+  return controller;
 }
 
 /// Largest absolute difference between two joint vectors.

@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "widgets/panels/joint_bars.hpp"
+#include "widgets/panels/spin_boxes.hpp"
 #include "widgets/session_controller.hpp"
 
 namespace hg {
@@ -18,13 +19,7 @@ namespace {
 
 QDoubleSpinBox* spinBox(QWidget* parent, double lo, double hi, double step, int decimals,
                         const QString& suffix = {}) {
-  auto* box = new QDoubleSpinBox(parent);
-  box->setRange(lo, hi);
-  box->setSingleStep(step);
-  box->setDecimals(decimals);
-  box->setSuffix(suffix);
-  box->setKeyboardTracking(false);
-  return box;
+  return makeSpinBox(parent, lo, hi, step, decimals, suffix);
 }
 
 /// "joint_a3" → "A3": short labels for the bars.

@@ -1,6 +1,7 @@
 #include "widgets/panels/registration_panel.hpp"
 
 #include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -12,6 +13,10 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "app/server/headset_server.hpp"
+#include "widgets/headset_server_adapter.hpp"
+#include "widgets/panels/registration_results.hpp"
+#include "widgets/panels/registration_settings_form.hpp"
 #include "widgets/registration_job.hpp"
 #include "widgets/session_controller.hpp"
 
@@ -38,11 +43,32 @@ void makePoseRows(QWidget* parent, QFormLayout* form, QDoubleSpinBox* boxes[4]) 
 
 double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
+const TriangleMesh* uploadedMesh(const HeadsetServerAdapter* headset) {
+  if (!headset || !headset->server()) return nullptr;
+  const auto& mesh = headset->server()->hub().uploadedMesh();
+  return mesh && !mesh->empty() ? &*mesh : nullptr;
+}
+
 }  // namespace
 
 RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* parent)
     : QWidget(parent), m_controller(controller) {
   auto* layout = new QVBoxLayout(this);
+  auto* scan_box = new QGroupBox(tr("Scan (world frame)"), this);
+  auto* scan_layout = new QVBoxLayout(scan_box);
+  m_scan = new QLabel(scan_box);
+  m_scan->setWordWrap(true);
+  auto* open_scan = new QPushButton(tr("Open Scan…"), scan_box);
+  open_scan->setToolTip(tr("Load a spatial scan: PLY, OBJ, STL or PCD"));
+  m_headset_mesh = new QPushButton(tr("Use Headset Mesh"), scan_box);
+  m_headset_mesh->setToolTip(tr("Take the spatial mesh the connected headset uploaded"));
+  auto* scan_buttons = new QHBoxLayout;
+  scan_buttons->addWidget(open_scan);
+  scan_buttons->addWidget(m_headset_mesh);
+  scan_layout->addWidget(m_scan);
+  scan_layout->addLayout(scan_buttons);
+  layout->addWidget(scan_box);
+
   auto* seed_box = new QGroupBox(tr("Seed pose (world frame)"), this);
   seed_box->setToolTip(
       tr("Place the seed cube on the robot base in the scan: it is the initial "
@@ -51,7 +77,43 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   makePoseRows(seed_box, seed_form, m_seed);
   layout->addWidget(seed_box);
 
-  auto* place_box = new QGroupBox(tr("Robot placement (T_world_base)"), this);
+  m_settings = new RegistrationSettingsForm(this);
+  layout->addWidget(m_settings);
+
+  auto* run_box = new QGroupBox(tr("Registration"), this);
+  auto* run = new QVBoxLayout(run_box);
+  m_register = new QPushButton(tr("Register Robot to Scan"), run_box);
+  m_register->setToolTip(
+      tr("Align the robot model, at its current joints, to the scan, starting "
+         "from the seed pose"));
+  m_cancel = new QPushButton(tr("Cancel"), run_box);
+  m_progress = new QProgressBar(run_box);
+  m_progress->setRange(0, 100);
+  m_result = new QLabel(run_box);
+  m_result->setWordWrap(true);
+  m_result->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(m_register, 1);
+  buttons->addWidget(m_cancel);
+  run->addLayout(buttons);
+  run->addWidget(m_progress);
+  run->addWidget(m_result);
+  m_results = new RegistrationResults(run_box);
+  run->addWidget(m_results);
+  m_accept = new QPushButton(tr("Accept"), run_box);
+  m_accept->setToolTip(tr("Use this pose: headset input may then move the real robot"));
+  m_reject = new QPushButton(tr("Reject"), run_box);
+  m_reject->setToolTip(tr("Discard this pose and go back to the placement before the run"));
+  auto* decide = new QHBoxLayout;
+  decide->addWidget(m_accept);
+  decide->addWidget(m_reject);
+  run->addLayout(decide);
+  layout->addWidget(run_box);
+
+  auto* place_box = new QGroupBox(tr("Manual placement (teleoperation mode)"), this);
+  place_box->setToolTip(
+      tr("Typing a placement here is the operator's explicit choice of teleoperation mode: "
+         "it references the robot without a registration"));
   auto* place_form = new QFormLayout(place_box);
   makePoseRows(place_box, place_form, m_place);
   m_scale = new QDoubleSpinBox(place_box);
@@ -67,28 +129,11 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   place_form->addRow(to_seed);
   layout->addWidget(place_box);
 
-  auto* run_box = new QGroupBox(tr("Registration"), this);
-  auto* run = new QVBoxLayout(run_box);
-  m_register = new QPushButton(tr("Register Robot to Scan"), run_box);
-  m_register->setToolTip(
-      tr("Align the robot model, at its current joints, to the scan, starting "
-         "from the seed pose"));
-  m_cancel = new QPushButton(tr("Cancel"), run_box);
-  m_progress = new QProgressBar(run_box);
-  m_progress->setRange(0, 100);
-  m_result = new QLabel(run_box);
-  m_result->setWordWrap(true);
-  m_result->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  m_scan = new QLabel(run_box);
-  m_scan->setWordWrap(true);
-  auto* buttons = new QHBoxLayout;
-  buttons->addWidget(m_register, 1);
-  buttons->addWidget(m_cancel);
-  run->addWidget(m_scan);
-  run->addLayout(buttons);
-  run->addWidget(m_progress);
-  run->addWidget(m_result);
-  layout->addWidget(run_box);
+  m_rule = new QLabel(this);
+  m_rule->setWordWrap(true);
+  layout->addWidget(m_rule);
+  layout->addStretch(1);
+
   m_job = new RegistrationJob(this);
   m_poll = new QTimer(this);
   m_poll->setInterval(100);
@@ -96,7 +141,16 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   connect(m_register, &QPushButton::clicked, this, [this] { startRegistration(); });
   connect(m_cancel, &QPushButton::clicked, m_job, &RegistrationJob::cancel);
   connect(m_job, &RegistrationJob::finished, this, &RegistrationPanel::registrationFinished);
-  layout->addStretch(1);
+  connect(m_accept, &QPushButton::clicked, this, [this] { acceptResult(); });
+  connect(m_reject, &QPushButton::clicked, this, [this] { rejectResult(); });
+  connect(open_scan, &QPushButton::clicked, this, [this] {
+    const QString file =
+        QFileDialog::getOpenFileName(this, tr("Open Spatial Scan"), QString(),
+                                     tr("Scans (*.ply *.pcd *.obj *.stl);;All files (*)"));
+    std::string error;
+    if (!file.isEmpty()) m_controller.scans().load(file.toStdString(), error);
+  });
+  connect(m_headset_mesh, &QPushButton::clicked, this, [this] { useHeadsetMesh(); });
 
   for (QDoubleSpinBox* box : m_seed)
     connect(box, &QDoubleSpinBox::valueChanged, this, &RegistrationPanel::applySeed);
@@ -113,9 +167,27 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
           &RegistrationPanel::showPlacement);
   connect(&controller, &SessionController::modelChanged, this, &RegistrationPanel::showPlacement);
   connect(&controller.scans(), &ScanAdapter::scanChanged, this, &RegistrationPanel::showScan);
+  connect(&controller.robot(), &RobotLinkAdapter::linkChanged, this, &RegistrationPanel::showRule);
+  connect(&controller, &SessionController::stateUpdated, this, [this] {
+    m_headset_mesh->setEnabled(uploadedMesh(m_headset) != nullptr && !m_job->running());
+  });
   showSeed();
   showPlacement();
   showScan();
+  updateDecisionButtons();
+  m_headset_mesh->setEnabled(false);
+}
+
+void RegistrationPanel::setHeadset(HeadsetServerAdapter* headset) { m_headset = headset; }
+
+bool RegistrationPanel::useHeadsetMesh() {
+  const TriangleMesh* mesh = uploadedMesh(m_headset);
+  if (!mesh) {
+    m_controller.log(SessionController::Warning, tr("No headset has uploaded a mesh yet."));
+    return false;
+  }
+  m_controller.scans().setMesh(*mesh, tr("headset mesh").toStdString());
+  return true;
 }
 
 void RegistrationPanel::showSeed() {
@@ -134,14 +206,42 @@ void RegistrationPanel::showPlacement() {
   }
   const QSignalBlocker block(m_scale);
   m_scale->setValue(m_controller.placement().displayScale());
+  showRule();
 }
+
+void RegistrationPanel::showRule() {
+  const Session* session = m_controller.session();
+  if (!session) {
+    m_rule->setText(tr("No robot model loaded."));
+    return;
+  }
+  QString how;
+  switch (session->placement()) {
+    case Placement::None:
+      how = tr("The robot is not referenced to the scan.");
+      break;
+    case Placement::Registered:
+      how = tr("Registration accepted (%1).")
+                .arg(QString::fromStdString(session->registrationQuality()));
+      break;
+    case Placement::Manual:
+      how = tr("Placed by hand (teleoperation mode).");
+      break;
+  }
+  const std::string why = session->worldInputRefusal();
+  m_rule->setText(
+      why.empty() ? tr("%1 Headset input may move the robot.").arg(how)
+                  : tr("%1 Headset input is blocked: %2").arg(how, QString::fromStdString(why)));
+}
+
+QString RegistrationPanel::ruleText() const { return m_rule->text(); }
 
 void RegistrationPanel::showScan() {
   const ScanData& scan = m_controller.scans().scan();
   m_register->setEnabled(!scan.empty() && m_controller.hasSession() && !m_job->running());
   showProgress();
   m_scan->setText(scan.empty() ? tr("No scan loaded: open one to register the robot to it.")
-                               : tr("Scan: %1 — %2 %3")
+                               : tr("%1 — %2 %3")
                                      .arg(QString::fromStdString(scan.file.filename().string()))
                                      .arg(scan.points.size())
                                      .arg(scan.isMesh() ? tr("vertices") : tr("points")));
@@ -149,12 +249,14 @@ void RegistrationPanel::showScan() {
 
 bool RegistrationPanel::startRegistration() {
   std::string error;
-  if (!m_job->start(m_controller, error)) {
+  if (m_pending) rejectResult();
+  if (!m_job->start(m_controller, m_settings->settings(), error)) {
     m_result->setText(tr("Cannot register: %1").arg(QString::fromStdString(error)));
     return false;
   }
   m_controller.log(SessionController::Info, tr("Registering the robot to the scan…"));
   m_result->setText(tr("Registering…"));
+  m_results->clear();
   m_poll->start();
   showScan();
   return true;
@@ -166,6 +268,7 @@ void RegistrationPanel::showProgress() {
   const bool running = m_job->running();
   m_progress->setVisible(running);
   m_cancel->setVisible(running);
+  m_settings->setEnabled(!running);
   if (running) {
     m_progress->setValue(static_cast<int>(m_job->progress() * 100));
     m_progress->setFormat(m_job->stage() + " %p%");
@@ -181,24 +284,79 @@ void RegistrationPanel::registrationFinished(const RegistrationJobResult& result
   } else if (r.status == RegistrationStatus::InvalidInput) {
     text = tr("Registration failed: %1").arg(QString::fromStdString(r.message));
   } else {
-    text =
-        tr("RMS %1 mm, fitness %2, overlap %3, %4 ms — %5")
-            .arg(r.rms_mm, 0, 'f', 1)
-            .arg(r.fitness, 0, 'f', 2)
-            .arg(r.overlap, 0, 'f', 2)
-            .arg(r.total_ms, 0, 'f', 0)
-            .arg(r.gate.accepted ? tr("accepted")
-                                 : tr("rejected: %1").arg(QString::fromStdString(r.gate.reason)));
+    text = tr("RMS %1 mm, fitness %2, overlap %3, %4 ms — %5")
+               .arg(r.rms_mm, 0, 'f', 1)
+               .arg(r.fitness, 0, 'f', 2)
+               .arg(r.overlap, 0, 'f', 2)
+               .arg(r.total_ms, 0, 'f', 0)
+               .arg(r.gate.accepted
+                        ? tr("passes the gate: Accept or Reject it")
+                        : tr("fails the gate: %1").arg(QString::fromStdString(r.gate.reason)));
   }
   m_result->setText(text);
-  const bool accepted = r.status == RegistrationStatus::Ok && r.gate.accepted;
-  m_controller.log(accepted ? SessionController::Info : SessionController::Warning,
+  m_controller.log(r.status == RegistrationStatus::Ok && r.gate.accepted
+                       ? SessionController::Info
+                       : SessionController::Warning,
                    tr("Registration: %1").arg(text));
-  if (accepted) {
-    m_controller.placement().acceptRegistration(r.T_world_base, text.toStdString());
+  if (r.status == RegistrationStatus::Ok) {
+    // Preview: the hologram moves to the result (which unlocks nothing) and the scan shows
+    // its distance to the model; Reject puts both back.
+    const Session* session = m_controller.session();
+    m_previous.T_world_base = m_controller.placement().T_world_base();
+    m_previous.placement = m_controller.placement().placement();
+    m_previous.quality = session ? session->registrationQuality() : std::string();
+    m_previous.colors = m_controller.scans().scan().colors;
+    m_pending = r;
+    m_pending_text = text;
+    m_results->show(r);
+    m_controller.placement().setT_world_base(r.T_world_base);
     if (!result.colors.empty()) m_controller.scans().setColors(result.colors);
   }
+  updateDecisionButtons();
   showScan();
+  showRule();
+}
+
+bool RegistrationPanel::acceptResult() {
+  if (!m_pending || !m_pending->gate.accepted) return false;
+  const RegistrationResult r = *m_pending;
+  m_pending.reset();
+  const QString quality =
+      tr("RMS %1 mm, fitness %2").arg(r.rms_mm, 0, 'f', 1).arg(r.fitness, 0, 'f', 2);
+  m_controller.placement().acceptRegistration(r.T_world_base, quality.toStdString());
+  m_result->setText(tr("Accepted: %1").arg(m_pending_text));
+  m_controller.log(SessionController::Info, tr("Registration accepted: %1").arg(quality));
+  updateDecisionButtons();
+  showRule();
+  return true;
+}
+
+bool RegistrationPanel::rejectResult() {
+  if (!m_pending) return false;
+  m_pending.reset();
+  PlacementAdapter& placement = m_controller.placement();
+  switch (m_previous.placement) {
+    case Placement::Registered:
+      placement.acceptRegistration(m_previous.T_world_base, m_previous.quality);
+      break;
+    case Placement::Manual:
+      placement.placeManually(m_previous.T_world_base);
+      break;
+    case Placement::None:
+      placement.setT_world_base(m_previous.T_world_base);
+      break;
+  }
+  m_controller.scans().setColors(m_previous.colors);
+  m_result->setText(tr("Rejected: %1").arg(m_pending_text));
+  m_controller.log(SessionController::Info, tr("Registration rejected."));
+  updateDecisionButtons();
+  showRule();
+  return true;
+}
+
+void RegistrationPanel::updateDecisionButtons() {
+  m_accept->setEnabled(m_pending && m_pending->gate.accepted);
+  m_reject->setEnabled(m_pending.has_value());
 }
 
 void RegistrationPanel::applySeed() {
@@ -215,6 +373,7 @@ void RegistrationPanel::applyPlacement() {
       Eigen::Vector3d(m_place[0]->value(), m_place[1]->value(), m_place[2]->value()) / 1000.0;
   T.linear() =
       Eigen::AngleAxisd(m_place[3]->value() * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  if (m_pending) rejectResult();
   m_controller.placement().placeManually(T);
 }
 

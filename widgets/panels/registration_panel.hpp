@@ -1,10 +1,19 @@
 #pragma once
-/// The Registration panel: the seed pose (the cube placed on the robot base in the scan), the
-/// robot placement T_world_base with the display scale, the scan's status, and registration of
-/// the robot to the scan from the seed (on a worker thread, with progress and cancel). An
-/// accepted result becomes T_world_base and colours the scan by distance to the model.
+/// The Registration panel: the scan (a file, or the mesh the connected headset uploaded), the
+/// seed pose (the cube placed on the robot base in the scan: gizmo or typed numbers), the
+/// parameters, registration of the robot to the scan from the seed (on a worker thread, with
+/// progress and cancel), the result (metrics, RMS per iteration, the scan coloured by distance
+/// to the model, the hologram moved to the result) and Accept / Reject, which call the Session.
+/// Manual placement (teleoperation mode) is the other way to reference the robot. The panel
+/// shows what the Session's "registration first" rule allows now; it does not decide it.
 
 #include <QWidget>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/registration/robot_registration.hpp"
+#include "core/session/session_types.hpp"
 
 class QDoubleSpinBox;
 class QLabel;
@@ -14,7 +23,10 @@ class QTimer;
 
 namespace hg {
 
+class HeadsetServerAdapter;
 class RegistrationJob;
+class RegistrationResults;
+class RegistrationSettingsForm;
 class SessionController;
 struct RegistrationJobResult;
 
@@ -24,32 +36,67 @@ class RegistrationPanel : public QWidget {
  public:
   explicit RegistrationPanel(SessionController& controller, QWidget* parent = nullptr);
 
+  /// The headset server whose uploaded mesh "Use Headset Mesh" takes (may be null).
+  void setHeadset(HeadsetServerAdapter* headset);
   /// Starts registration (the "Register" button); false when it cannot start (reason shown).
   bool startRegistration();
   RegistrationJob* job() const { return m_job; }
-  /// The result line ("rms 3.1 mm, fitness 0.93, accepted …").
+  /// The result line ("RMS 3.1 mm, fitness 0.93, … — passes the gate").
   QString resultText() const;
+  /// Accepts the shown result (Session::acceptRegistration); false when there is none or the
+  /// gate failed it.
+  bool acceptResult();
+  /// Rejects the shown result: the placement before the run comes back.
+  bool rejectResult();
+  /// A result waits for Accept or Reject.
+  bool hasPendingResult() const { return m_pending.has_value(); }
+  RegistrationSettingsForm* settingsForm() const { return m_settings; }
+  RegistrationResults* results() const { return m_results; }
+  /// What the Session allows headset input to do now, as shown.
+  QString ruleText() const;
+  /// Takes the connected headset's uploaded mesh as the scan; false when there is none.
+  bool useHeadsetMesh();
 
  private:
   void showSeed();
   void showPlacement();
   void showScan();
+  void showRule();
   void applySeed();
   void applyPlacement();
   void showProgress();
   void registrationFinished(const RegistrationJobResult& result);
+  void updateDecisionButtons();
+
+  /// The placement before the pending result was previewed, to restore on Reject.
+  struct Previous {
+    Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
+    Placement placement = Placement::None;
+    std::string quality;
+    std::vector<Eigen::Vector4f> colors;
+  };
 
   SessionController& m_controller;
+  HeadsetServerAdapter* m_headset = nullptr;
   QDoubleSpinBox* m_seed[4] = {};   ///< x, y, z (mm), yaw (deg)
   QDoubleSpinBox* m_place[4] = {};  ///< x, y, z (mm), yaw (deg)
   QDoubleSpinBox* m_scale = nullptr;
   QLabel* m_scan = nullptr;
+  QPushButton* m_headset_mesh = nullptr;
+  RegistrationSettingsForm* m_settings = nullptr;
   QPushButton* m_register = nullptr;
   QPushButton* m_cancel = nullptr;
   QProgressBar* m_progress = nullptr;
   QLabel* m_result = nullptr;
+  RegistrationResults* m_results = nullptr;
+  QPushButton* m_accept = nullptr;
+  QPushButton* m_reject = nullptr;
+  QLabel* m_rule = nullptr;
   QTimer* m_poll = nullptr;
   RegistrationJob* m_job = nullptr;
+  std::optional<RegistrationResult> m_pending;
+  QString m_pending_text;
+  Previous m_previous;
 };
 
 }  // namespace hg

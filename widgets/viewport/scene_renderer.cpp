@@ -391,6 +391,23 @@ void SceneRenderer::render(const RenderInput& input) {
                solid->color, input);
     glDepthMask(GL_TRUE);
   }
+  if (input.ghosts && !input.ghosts->empty()) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glUseProgram(m_mesh_program);
+    glVertexAttrib4f(2, 1.0f, 1.0f, 1.0f, 1.0f);
+    const Eigen::Vector4f ghost_color(0.55f, 0.8f, 1.0f, 0.3f);
+    for (const std::vector<Eigen::Isometry3d>& poses : *input.ghosts)
+      for (const RobotItem& item : m_robot) {
+        if (item.frame >= static_cast<int>(poses.size())) continue;
+        const Eigen::Affine3d T_world = input.T_world_display *
+                                        Eigen::Affine3d(poses[item.frame].matrix()) *
+                                        item.T_link_geometry;
+        drawMesh(item.mesh, T_world.matrix(), ghost_color, input);
+      }
+    glDepthMask(GL_TRUE);
+  }
   if (overlay && !overlay->lines_on_top.empty()) {
     glDisable(GL_DEPTH_TEST);
     glEnable(GL_BLEND);

@@ -28,6 +28,8 @@ struct RenderInput {
   bool show_scan = true;
   float point_size_px = 2.0f;
   const Overlay* overlay = nullptr;
+  /// Translucent ghost robots (trajectory preview): per ghost, every frame's pose (base).
+  const std::vector<std::vector<Eigen::Isometry3d>>* ghosts = nullptr;
   Eigen::Vector4f background{0.17f, 0.18f, 0.2f, 1.0f};
 };
 

@@ -1,13 +1,16 @@
 #include "widgets/viewport/viewport_widget.hpp"
 
 #include <QGuiApplication>
+#include <QLabel>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
 #include <QWheelEvent>
 #include <algorithm>
 
+#include "core/kinematics/kinematic_model.hpp"
 #include "widgets/headset_server_adapter.hpp"
+#include "widgets/scan_floor.hpp"
 #include "widgets/session_controller.hpp"
 #include "widgets/viewport/overlay.hpp"
 #include "widgets/viewport/scene_renderer.hpp"
@@ -73,6 +76,81 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
       if (m_drag == Drag::Teleop) m_teleop.release();
       m_drag = Drag::None;
     });
+  connect(&controller, &SessionController::aboutToChangeModel, this,
+          [this] { setTrajectoryPreview({}); });
+  // What to do next, in the corner of the view.
+  m_hint = new QLabel(this);
+  m_hint->setObjectName("viewport_hint");
+  m_hint->setWordWrap(true);
+  m_hint->setMaximumWidth(460);
+  m_hint->setAttribute(Qt::WA_TransparentForMouseEvents);
+  m_hint->setStyleSheet(
+      "QLabel { color: #e8eaed; background: rgba(20, 22, 26, 170); padding: 6px; "
+      "border-radius: 4px; }");
+  m_hint->move(8, 8);
+  connect(&controller.scans(), &ScanAdapter::scanChanged, this, &ViewportWidget::updateHint);
+  connect(&controller.placement(), &PlacementAdapter::placementChanged, this,
+          &ViewportWidget::updateHint);
+  connect(&controller, &SessionController::modelChanged, this, &ViewportWidget::updateHint);
+  updateHint();
+}
+
+QString ViewportWidget::hintText() const { return m_hint->text(); }
+
+void ViewportWidget::updateHint() {
+  const Session* session = m_controller.session();
+  QString text;
+  if (!session)
+    text = tr("Open a robot model (File → Open Model).");
+  else if (m_controller.scans().scan().empty())
+    text =
+        tr("Next: open a scan of the cell (File → Open Scan) to register the robot to it, "
+           "or drag a robot link to guide it with the mouse.");
+  else if (session->placement() == Placement::None)
+    text =
+        tr("The scan is in the headset's frame, the robot is not placed in it yet. Next: put "
+           "the cyan seed cube on the robot base in the scan (drag it, or type it in the "
+           "Registration panel), then press Register Robot to Scan.");
+  else
+    text =
+        tr("The robot is referenced to the scan. Drag a link to guide it; record, edit and "
+           "replay in the Trajectories panel.");
+  m_hint->setText(text);
+  m_hint->adjustSize();
+}
+
+Eigen::Isometry3d ViewportWidget::T_world_grid() const {
+  const auto& floor = m_controller.scans().floor();
+  if (!floor || !m_display.scan || m_controller.scans().scan().empty())
+    return Eigen::Isometry3d::Identity();
+  return floorFrame(*floor, m_controller.placement().seed().position_m);
+}
+
+void ViewportWidget::setTrajectoryPreview(const std::vector<Eigen::VectorXd>& joints) {
+  m_ghosts.clear();
+  m_preview_path.clear();
+  const Session* session = m_controller.session();
+  if (session && !joints.empty()) {
+    const KinematicModel& model = session->kinematics();
+    KinematicData data(model);
+    const Eigen::Affine3d T_world_display = m_controller.placement().T_world_display();
+    const std::size_t n = joints.size();
+    const std::size_t ghosts = std::min<std::size_t>(n, kMaxGhosts);
+    std::size_t next_ghost = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (joints[i].size() != model.dof()) continue;
+      forwardKinematics(model, data, joints[i]);
+      m_preview_path.push_back(T_world_display * data.T_base_link[model.tip_frame].translation());
+      // Ghost k sits at index round(k·(n−1)/(ghosts−1)).
+      const std::size_t at =
+          ghosts <= 1 ? 0 : (next_ghost * (n - 1) + (ghosts - 1) / 2) / (ghosts - 1);
+      if (next_ghost < ghosts && i == at) {
+        m_ghosts.push_back(data.T_base_link);
+        ++next_ghost;
+      }
+    }
+  }
+  update();
 }
 
 bool ViewportWidget::platformSupported() {
@@ -192,6 +270,7 @@ void ViewportWidget::paintGL() {
   input.hover_frame = m_drag == Drag::None ? m_hover_frame : -1;
   input.show_scan = m_display.scan;
   input.overlay = m_overlay.get();
+  input.ghosts = &m_ghosts;
   m_renderer->render(input);
   if (m_measure) context()->functions()->glFinish();
   m_last_frame_ms = (now() - start) * 1e3;
@@ -207,9 +286,19 @@ void ViewportWidget::paintGL() {
 
 void ViewportWidget::buildOverlay(Overlay& overlay) const {
   if (m_display.grid) {
-    addGrid(overlay, 3.0, 0.1);
+    // The grid lies on the scan's floor when there is one (the scan's own frame is the
+    // headset's, often below the world origin); the axes stay at the world origin.
+    Overlay grid;
+    addGrid(grid, 3.0, 0.1);
+    const Eigen::Isometry3f T = T_world_grid().cast<float>();
+    for (LineVertex& v : grid.lines) v.position = T * v.position;
+    overlay.lines.insert(overlay.lines.end(), grid.lines.begin(), grid.lines.end());
     addAxes(overlay, Eigen::Isometry3d::Identity(), 0.25);
   }
+  const Eigen::Vector4f path_color(1.0f, 0.6f, 0.15f, 1.0f);
+  for (std::size_t i = 1; i < m_preview_path.size(); ++i)
+    overlay.line(m_preview_path[i - 1], m_preview_path[i], path_color, true);
+  if (!m_preview_path.empty()) overlay.sphere(m_preview_path.front(), 0.012, path_color);
   const HandleLayout handles = m_teleop.layout();
   const Grab active = m_teleop.active();
   if (m_display.seed) {

@@ -4,12 +4,16 @@
 /// end-effector sphere. Mouse: left on the robot or a handle grabs (teleoperation), left
 /// elsewhere orbits, right or middle (or shift+left) pans, the wheel zooms.
 
+#include <Eigen/Geometry>
 #include <QElapsedTimer>
 #include <QOpenGLWidget>
 #include <memory>
+#include <vector>
 
 #include "widgets/viewport/camera.hpp"
 #include "widgets/viewport/mouse_teleop.hpp"
+
+class QLabel;
 
 namespace hg {
 
@@ -47,6 +51,19 @@ class ViewportWidget : public QOpenGLWidget {
   /// Draws the connected headsets' hands as tracers (null: none). Must outlive the view.
   void setHeadset(const HeadsetServerAdapter* headset);
 
+  /// Previews trajectory waypoints (joint space): translucent ghost robots (at most kMaxGhosts,
+  /// spread evenly, first and last included) and the TCP path through all of them. Empty: none.
+  void setTrajectoryPreview(const std::vector<Eigen::VectorXd>& joints);
+  /// The previewed TCP path (world frame) and the ghosts' poses, as drawn.
+  const std::vector<Eigen::Vector3d>& previewPath() const { return m_preview_path; }
+  std::size_t previewGhosts() const { return m_ghosts.size(); }
+  /// Where the grid lies: the scan's floor when it has one, else the world xy plane.
+  Eigen::Isometry3d T_world_grid() const;
+  /// The next-step hint shown over the view.
+  QString hintText() const;
+
+  static constexpr int kMaxGhosts = 8;
+
   /// Frames the robot, the scan and the seed.
   void fitView();
   void setViewPreset(ViewPreset preset);
@@ -79,6 +96,7 @@ class ViewportWidget : public QOpenGLWidget {
 
  private:
   void buildOverlay(Overlay& overlay) const;
+  void updateHint();
   void cleanupGl();
   double now() const;
   Ray rayAt(const QPointF& pos) const;
@@ -99,6 +117,9 @@ class ViewportWidget : public QOpenGLWidget {
   double m_last_frame_ms = 0.0, m_fps = 0.0;
   int m_frames_in_window = 0;
   double m_window_start_s = 0.0;
+  std::vector<std::vector<Eigen::Isometry3d>> m_ghosts;  ///< per ghost, every frame (base)
+  std::vector<Eigen::Vector3d> m_preview_path;           ///< TCP positions, world
+  QLabel* m_hint = nullptr;
 };
 
 }  // namespace hg

@@ -1,0 +1,290 @@
+// The Trajectories panel on the stepped simulated robot with a manual clock (no sleeping):
+// record a mouse-guided motion, edit a waypoint in the table, undo and redo, retime and replay it
+// on the simulated robot, save, reopen and export KRL; the unsaved-changes prompt; the decimated
+// joint plot of a 100,000-waypoint trajectory.
+#include <QDir>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
+#include <QUndoGroup>
+#include <cmath>
+#include <memory>
+
+#include "core/trajectory/interpolation.hpp"
+#include "core/trajectory/trajectory_io.hpp"
+#include "widget_test_support.hpp"
+#include "widgets/panels/joint_plot.hpp"
+#include "widgets/panels/trajectory_panel.hpp"
+#include "widgets/panels/trajectory_replay_bar.hpp"
+#include "widgets/panels/trajectory_table_model.hpp"
+#include "widgets/replay_controller.hpp"
+#include "widgets/resource_paths.hpp"
+#include "widgets/trajectory_document.hpp"
+
+using namespace hg;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+}  // namespace
+
+class TrajectoryPanelTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() {
+    test::isolateSettings();
+    m_controller = test::steppedKr5(m_clock);
+    QVERIFY(m_controller);
+    QCOMPARE(m_controller->robot().status().state, LinkState::Connected);
+    m_panel = std::make_unique<TrajectoriesPanel>(*m_controller);
+  }
+
+  void cleanupTestCase() {
+    m_panel.reset();
+    m_controller.reset();
+  }
+
+  void recordsEditsReplaysSavesAndExports() {
+    // Record a mouse-guided motion: the virtual hand (what the viewport's mouse teleoperation
+    // sends) holds link 3 and moves sideways; A1 turns.
+    QVERIFY(m_panel->startRecording());
+    const Session& session = *m_controller->session();
+    const int link3 = session.kinematics().frameIndex("link_3");
+    const ConvexZone* zone = nullptr;
+    for (const ConvexZone& z : session.guidance().zones().zones())
+      if (z.frame == link3) zone = &z;
+    QVERIFY(zone);
+    const JointVector q0 = m_controller->measuredJoints();
+    const Eigen::Vector3d start = m_controller->measuredPoses()[link3] * zone->centroid;
+    for (int k = 0; k <= 30; ++k) {
+      m_controller->handFrame(m_clock.now_s(), start + Eigen::Vector3d(0.0, 0.01 * k, 0.0), true,
+                              link3);
+      test::advance(*m_controller, m_clock, 0.02);
+    }
+    m_controller->release();
+    test::advance(*m_controller, m_clock, 1.5);
+    m_panel->stopRecording();
+    QCOMPARE(m_panel->documents().size(), std::size_t(1));
+    TrajectoryDocument* document = m_panel->current();
+    QVERIFY(document);
+    const Trajectory recorded = document->trajectory();
+    qInfo("recorded %zu waypoints over %.2f s; A1 turned %.2f°", recorded.size(),
+          recorded.duration(), (m_controller->measuredJoints()[0] - q0[0]) / kDeg);
+    QVERIFY(recorded.size() > 20);
+    QVERIFY2(std::abs(m_controller->measuredJoints()[0] - q0[0]) > 2.0 * kDeg,
+             "the guided hand did not move the robot");
+    QVERIFY(test::maxAbsDiff(recorded.waypoints.back().q, m_controller->measuredJoints()) < 1e-3);
+    QVERIFY(std::abs(recorded.waypoints.front().q[0] - q0[0]) < 1e-3);
+    QCOMPARE(m_panel->model()->rowCount(), static_cast<int>(recorded.size()));
+    QCOMPARE(m_panel->model()->columnCount(), 7);
+
+    // Edit A2 of waypoint 5 in the table (degrees), then undo and redo.
+    const QModelIndex cell = m_panel->model()->index(5, 2);
+    const double a2_deg = recorded.waypoints[5].q[1] / kDeg;
+    QVERIFY(m_panel->model()->setData(cell, a2_deg + 10.0, Qt::EditRole));
+    const Trajectory edited = document->trajectory();
+    QVERIFY(std::abs(edited.waypoints[5].q[1] - (recorded.waypoints[5].q[1] + 10.0 * kDeg)) <
+            1e-12);
+    QCOMPARE(edited.waypoints[5].q[0], recorded.waypoints[5].q[0]);
+    QVERIFY(edited.waypoints[5].measured.size() == 0);  // an edited waypoint lost its measurement
+    QVERIFY(edited.waypoints[4] == recorded.waypoints[4]);
+    QVERIFY(m_panel->model()->data(cell, Qt::DisplayRole).toString() ==
+            QString::number(a2_deg + 10.0, 'f', 2));
+    QVERIFY(document->modified());
+    QVERIFY(m_panel->undoGroup()->canUndo());
+    m_panel->undoGroup()->undo();
+    QVERIFY(document->trajectory() == recorded);
+    m_panel->undoGroup()->redo();
+    QVERIFY(document->trajectory() == edited);
+    // A value outside the joint limits is refused before anything changes.
+    QSignalSpy refused(m_panel->model(), &TrajectoryTableModel::editRefused);
+    QVERIFY(!m_panel->model()->setData(cell, 720.0, Qt::EditRole));
+    QCOMPARE(refused.size(), 1);
+    QVERIFY2(refused.front().at(0).toString().contains("720.00° is outside its limits"),
+             qPrintable(refused.front().at(0).toString()));
+    QVERIFY(document->trajectory() == edited);
+
+    // Replay needs a time law the robot can follow: retime (undoable too), then play it.
+    QVERIFY(m_panel->retime());
+    const Trajectory retimed = document->trajectory();
+    QCOMPARE(retimed.interpolation, Interpolation::Quintic);
+    QCOMPARE(retimed.size(), edited.size());
+    ReplayController& replay = *m_panel->replay();
+    QVERIFY2(m_panel->replayBar()->play(), qPrintable(replay.message()));
+    QCOMPARE(replay.state(), ReplayState::MovingToStart);
+    QVERIFY(!m_panel->replayBar()->confirmButton()->isEnabled());
+    auto run = [&](ReplayState until, double max_s) {
+      for (double t = 0.0; t < max_s && replay.state() != until; t += 0.02) {
+        test::advance(*m_controller, m_clock, 0.02);
+        replay.tick();
+        if (replay.state() == ReplayState::Fault) return false;
+      }
+      return replay.state() == until;
+    };
+    QVERIFY2(run(ReplayState::AwaitingConfirmation, 30.0), qPrintable(replay.stateText()));
+    // Approach to start: the robot waits at the first waypoint for the confirmation.
+    QVERIFY(m_panel->replayBar()->confirmButton()->isEnabled());
+    QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), retimed.waypoints.front().q) < 2e-3);
+    m_panel->replayBar()->confirmButton()->click();
+    QCOMPARE(replay.state(), ReplayState::Playing);
+    const TrajectoryInterpolant path(retimed);
+    double worst = 0.0;
+    for (double t = 0.0; t < retimed.duration() + 10.0 && replay.state() == ReplayState::Playing;
+         t += 0.02) {
+      test::advance(*m_controller, m_clock, 0.02);
+      replay.tick();
+      const Eigen::VectorXd expected =
+          path.positionAt(retimed.waypoints.front().t_s + replay.time());
+      worst = std::max(worst, test::maxAbsDiff(m_controller->measuredJoints(), expected));
+    }
+    qInfo("replay: %s; worst distance to the path %.2e rad", qPrintable(replay.stateText()), worst);
+    QCOMPARE(replay.state(), ReplayState::Finished);
+    QVERIFY(worst < 0.02);
+    test::advance(*m_controller, m_clock, 0.5);
+    QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), retimed.waypoints.back().q) < 1e-3);
+    // The edited waypoint was visited: the path passes through it.
+    QVERIFY(test::maxAbsDiff(path.positionAt(retimed.waypoints[5].t_s), edited.waypoints[5].q) <
+            1e-9);
+
+    // Save, reopen, export KRL.
+    QTemporaryDir dir;
+    const QString file = dir.filePath("taught.json");
+    QVERIFY(m_panel->saveAs(file));
+    QVERIFY(!document->modified());
+    QVERIFY(!document->title().contains('*'));
+    QVERIFY(m_panel->openFile(file));
+    QCOMPARE(m_panel->documents().size(), std::size_t(2));
+    QVERIFY(m_panel->documents()[1]->trajectory() == retimed);
+    QVERIFY(!m_panel->openFile(dir.filePath("missing.json")));
+    const QString krl_dir = dir.filePath("krl");
+    QVERIFY(QDir().mkpath(krl_dir));
+    QVERIFY(m_panel->exportKrl(krl_dir));
+    const QStringList sources = QDir(krl_dir).entryList({"*.src"});
+    const QStringList data = QDir(krl_dir).entryList({"*.dat"});
+    QVERIFY2(!sources.isEmpty() && sources.size() == data.size(), qPrintable(sources.join(",")));
+    int points = 0;
+    QString first_point;
+    for (const QString& name : data) {
+      QFile dat(QDir(krl_dir).filePath(name));
+      QVERIFY(dat.open(QIODevice::ReadOnly));
+      for (const QString& line : QString::fromUtf8(dat.readAll()).split('\n'))
+        if (line.startsWith("DECL E6AXIS")) {
+          if (points++ == 0) first_point = line;
+        }
+    }
+    QCOMPARE(points, static_cast<int>(retimed.size()));
+    // The first point's A1 in degrees, as the controller reads it.
+    const QString a1 = QString("A1 %1").arg(retimed.waypoints[0].q[0] / kDeg, 0, 'f', 4);
+    QVERIFY2(first_point.contains(a1), qPrintable(first_point + " lacks " + a1));
+    const QString csv = dir.filePath("taught.csv");
+    QVERIFY(m_panel->exportCsv(csv));
+    QVERIFY(m_panel->openFile(csv));
+    QCOMPARE(m_panel->documents()[2]->trajectory().size(), retimed.size());
+
+    // Unsaved changes: Cancel keeps the window open, Discard closes.
+    m_panel->setCurrent(0);
+    QVERIFY(m_panel->simplify(0.02));
+    QVERIFY(document->trajectory().size() < retimed.size());
+    QVERIFY(document->modified());
+    QStringList asked;
+    m_panel->setUnsavedPrompt([&](const QString& title) {
+      asked << title;
+      return TrajectoriesPanel::UnsavedChoice::Cancel;
+    });
+    QVERIFY(!m_panel->confirmClose());
+    QVERIFY(!asked.isEmpty());
+    m_panel->setUnsavedPrompt(
+        [](const QString&) { return TrajectoriesPanel::UnsavedChoice::Discard; });
+    QVERIFY(m_panel->confirmClose());
+  }
+
+  void previewsASelection() {
+    m_panel->setCurrent(0);
+    std::vector<Eigen::VectorXd> joints;
+    int previews = 0;
+    const auto connection = connect(m_panel.get(), &TrajectoriesPanel::previewChanged,
+                                    [&](const std::vector<Eigen::VectorXd>& shown) {
+                                      joints = shown;
+                                      ++previews;
+                                    });
+    m_panel->table()->selectRow(1);
+    QVERIFY(previews > 0);
+    QCOMPARE(joints.size(), std::size_t(1));
+    QVERIFY(joints[0] == m_panel->current()->trajectory().waypoints[1].q);
+    m_panel->table()->selectAll();
+    QCOMPARE(joints.size(), m_panel->current()->trajectory().size());
+    QVERIFY(joints.back() == m_panel->current()->trajectory().waypoints.back().q);
+    disconnect(connection);
+  }
+
+  void decimatesTheJointPlot() {
+    // A 100,000-waypoint trajectory: the table is a model (nothing per row is built) and the plot
+    // an envelope of at most 2 × 1000 points that keeps every extreme.
+    Trajectory big;
+    big.metadata.name = "big";
+    big.metadata.joint_names = m_controller->session()->kinematics().joint_names;
+    big.interpolation = Interpolation::Pchip;
+    constexpr int kWaypoints = 100000;
+    double low = 1e9, high = -1e9;
+    for (int i = 0; i < kWaypoints; ++i) {
+      Waypoint w;
+      w.t_s = 0.004 * i;
+      w.q = m_controller->homeJoints();
+      w.q[0] = 0.5 * std::sin(0.0021 * i) + (i == 77777 ? 0.3 : 0.0);  // one spike
+      low = std::min(low, w.q[0]);
+      high = std::max(high, w.q[0]);
+      big.waypoints.push_back(w);
+    }
+    QTemporaryDir dir;
+    const QString file = dir.filePath("big.json");
+    saveTrajectory(big, file.toStdString());
+    // Opened in the background: the event loop keeps turning; its longest gap is reported (a
+    // measurement, not a timed assertion).
+    QSignalSpy opened(m_panel.get(), &TrajectoriesPanel::opened);
+    QElapsedTimer timer, gap;
+    qint64 longest_gap_ms = 0;
+    QTimer beat;
+    beat.setInterval(2);
+    connect(&beat, &QTimer::timeout,
+            [&] { longest_gap_ms = std::max(longest_gap_ms, gap.restart()); });
+    timer.start();
+    gap.start();
+    beat.start();
+    m_panel->openFileInBackground(file);
+    QVERIFY(opened.wait(60000));
+    QTest::qWait(20);
+    beat.stop();
+    QCOMPARE(opened.front().at(1).toBool(), true);
+    QCOMPARE(m_panel->model()->rowCount(), kWaypoints);
+    const QList<QPointF> plotted = m_panel->plot()->commanded();
+    qInfo(
+        "100,000 waypoints: opened, tabled and plotted in %lld ms, longest GUI stall %lld ms "
+        "(%lld points plotted)",
+        static_cast<long long>(timer.elapsed()), static_cast<long long>(longest_gap_ms),
+        static_cast<long long>(plotted.size()));
+    QVERIFY(plotted.size() <= 2 * JointPlot::kBuckets);
+    double plotted_low = 1e9, plotted_high = -1e9;
+    for (int i = 0; i < plotted.size(); ++i) {
+      if (i > 0) QVERIFY(plotted[i].x() >= plotted[i - 1].x());
+      plotted_low = std::min(plotted_low, plotted[i].y());
+      plotted_high = std::max(plotted_high, plotted[i].y());
+    }
+    QCOMPARE(plotted_low, low / kDeg);
+    QCOMPARE(plotted_high, high / kDeg);  // the spike survives
+  }
+
+ private:
+  ManualSessionClock m_clock;
+  std::unique_ptr<SessionController> m_controller;
+  std::unique_ptr<TrajectoriesPanel> m_panel;
+};
+
+QTEST_MAIN(TrajectoryPanelTest)
+#include "trajectory_panel_test.moc"

@@ -1,0 +1,55 @@
+#pragma once
+/// One trajectory being edited in the app: the core Trajectory, its file, and a QUndoStack whose
+/// commands wrap the core's undoable edits (core/trajectory/edit_commands.hpp), so undo and redo
+/// restore the waypoints bitwise as the core promises. Modified = not at the stack's clean state
+/// (or never saved).
+///
+/// Threading: GUI thread only.
+
+#include <QObject>
+#include <QString>
+#include <memory>
+
+#include "core/trajectory/edit_commands.hpp"
+#include "core/trajectory/trajectory.hpp"
+
+class QUndoStack;
+
+namespace hg {
+
+class TrajectoryDocument : public QObject {
+  Q_OBJECT
+
+ public:
+  /// `file` empty: not saved yet (modified until saved).
+  explicit TrajectoryDocument(Trajectory trajectory, const QString& file = {},
+                              QObject* parent = nullptr);
+  ~TrajectoryDocument() override;
+
+  const Trajectory& trajectory() const { return m_trajectory; }
+  QUndoStack* undoStack() const { return m_undo; }
+  /// Validates `command` and applies it as an undoable step; returns the core's validation
+  /// message (empty: applied).
+  QString push(std::unique_ptr<TrajectoryCommand> command);
+  const QString& file() const { return m_file; }
+  bool modified() const;
+  /// Writes the trajectory as JSON (atomic save) and marks the document clean. Throws on errors
+  /// (the message names the file).
+  void save(const QString& file);
+  /// "name — 120 waypoints, 6.0 s" with a "*" when modified.
+  QString title() const;
+
+ signals:
+  /// The waypoints changed (an edit, undo or redo).
+  void changed();
+  void modifiedChanged();
+
+ private:
+  friend class CoreUndoCommand;
+  Trajectory m_trajectory;
+  QString m_file;
+  bool m_saved_once = false;
+  QUndoStack* m_undo = nullptr;
+};
+
+}  // namespace hg
