@@ -6,6 +6,7 @@
 #include "core/model/primitives.hpp"
 #include "widgets/resource_paths.hpp"
 #include "widgets/viewport/camera.hpp"
+#include "widgets/viewport/mesh_lod.hpp"
 #include "widgets/viewport/overlay.hpp"
 #include "widgets/viewport/picking.hpp"
 #include "widgets/viewport/shading.hpp"
@@ -160,6 +161,43 @@ class ViewportMathTest : public QObject {
     QCOMPARE(overlay.solids.size(), std::size_t(2));
     const Eigen::Vector4f tip = overlay.solids[1].T_world * Eigen::Vector4f(0, 0, 1, 1);
     QVERIFY((tip.head<3>() - Eigen::Vector3f(0, 0, 1)).norm() < 1e-6f);
+  }
+
+  void clustersALargeMeshWithinItsBudget() {
+    // A 2 m × 1 m flat grid at z = 0.5 with 80,000 triangles, clustered to 5,000: every vertex
+    // stays on the plane (means of points on it), the extent shrinks by less than a cell, and
+    // no triangle is degenerate.
+    ScanData grid;
+    const int nx = 201, ny = 101;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        grid.points.emplace_back(0.01f * i, 0.01f * j, 0.5f);
+        grid.colors.emplace_back(1.0f, 0.0f, 0.0f, 1.0f);
+      }
+    for (int j = 0; j + 1 < ny; ++j)
+      for (int i = 0; i + 1 < nx; ++i) {
+        const std::uint32_t a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;
+        grid.triangles.emplace_back(a, b, d);
+        grid.triangles.emplace_back(a, d, c);
+      }
+    QCOMPARE(grid.triangles.size(), std::size_t(40000));
+    double cell = 0.0;
+    const ScanData coarse = clusterVertices(grid, 5000, &cell);
+    qInfo("40,000 → %zu triangles, %zu vertices, cell %.3f m", coarse.triangles.size(),
+          coarse.points.size(), cell);
+    QVERIFY(coarse.triangles.size() <= 5000);
+    QVERIFY(coarse.triangles.size() > 1000);  // the surface is still there
+    Eigen::AlignedBox3f box;
+    for (const Eigen::Vector3f& p : coarse.points) {
+      QVERIFY(std::abs(p.z() - 0.5f) < 1e-6f);
+      box.extend(p);
+    }
+    QVERIFY(box.min().x() < cell && box.max().x() > 2.0 - cell);
+    QVERIFY(box.min().y() < cell && box.max().y() > 1.0 - cell);
+    for (const auto& t : coarse.triangles) QVERIFY(t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+    QVERIFY(coarse.colors.front().isApprox(Eigen::Vector4f(1, 0, 0, 1)));
+    // Within the budget already: unchanged.
+    QCOMPARE(clusterVertices(grid, 40000).triangles.size(), grid.triangles.size());
   }
 };
 

@@ -284,6 +284,33 @@ class ViewportTest : public QObject {
         "  parts: grid %.2f, robot %.2f, scan %.2f, zones %.2f, seed %.2f ms; full without scan "
         "%.2f, without zones %.2f ms",
         t_grid, t_robot_only, t_scan, t_zones, t_seed, t_no_scan, t_no_zones);
+    // A 1-million-triangle scan mesh (a wavy 708 × 708 vertex sheet) against the robot alone.
+    ScanData before = m_controller->scans().scan();
+    TriangleMesh sheet;
+    const int n = 708;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const float x = -2.0f + 4.0f * i / (n - 1), y = -2.0f + 4.0f * j / (n - 1);
+        sheet.vertices.emplace_back(x, y, 0.05f * std::sin(3.0f * x) * std::cos(2.0f * y));
+      }
+    for (int j = 0; j + 1 < n; ++j)
+      for (int i = 0; i + 1 < n; ++i) {
+        const std::uint32_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+        sheet.triangles.emplace_back(a, b, d);
+        sheet.triangles.emplace_back(a, d, c);
+      }
+    m_controller->scans().setMesh(sheet, "sheet");
+    const double t_robot_alone = measure({false, false, false, false, false, true});
+    const double t_big = measure({false, true, false, false, false, true});
+    qInfo(
+        "1M-triangle scan (%zu triangles, %zu drawn): robot alone %.2f ms, robot + scan %.2f ms "
+        "(%.2fx)",
+        sheet.triangles.size(), m_view->scanTrianglesDrawn(), t_robot_alone, t_big,
+        t_big / t_robot_alone);
+    if (!before.empty()) {
+      std::string error;
+      QVERIFY(m_controller->scans().load(before.file, error));
+    }
     m_view->setMeasureFrames(false);
     m_view->setDisplay(ViewportDisplay{});
     qInfo("frame time at %dx%d, %s, %s%s:", m_view->width(), m_view->height(),

@@ -286,7 +286,7 @@ void TrajectoriesPanel::openFileInBackground(const QString& file) {
   };
   auto* watcher = new QFutureWatcher<Read>(this);
   connect(watcher, &QFutureWatcher<Read>::finished, this, [this, watcher, file] {
-    Read read = watcher->result();
+    Read read = watcher->future().takeResult();
     watcher->deleteLater();
     if (!read.error.isEmpty()) {
       m_controller.log(SessionController::Error,

@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <cstring>
 #include <numeric>
+#include <optional>
 #include <random>
 
+#include "widgets/viewport/mesh_lod.hpp"
 #include "widgets/viewport/shading.hpp"
 
 namespace hg {
@@ -17,6 +19,7 @@ constexpr unsigned kProgramPointSize = 0x8642;  // GL_PROGRAM_POINT_SIZE (deskto
 constexpr unsigned kMultisample = 0x809D;       // GL_MULTISAMPLE (desktop GL only)
 /// Points drawn per frame on a software rasteriser (llvmpipe spends ~0.5 µs per point).
 constexpr int kSoftwarePointBudget = 60000;
+constexpr std::size_t kSoftwareTriangleBudget = 150000;
 
 const char* kMeshVertex = R"(
 layout(location = 0) in vec3 a_position;
@@ -233,10 +236,19 @@ void SceneRenderer::clearRobot() {
   m_robot_triangles = 0;
 }
 
-void SceneRenderer::setScan(const ScanData& scan) {
+void SceneRenderer::setScan(const ScanData& full) {
   freeMesh(m_scan);
-  m_scan_vertices = scan.points.size();
-  if (scan.empty()) return;
+  m_scan_vertices = full.points.size();
+  m_scan_triangles_drawn = full.triangles.size();
+  if (full.empty()) return;
+  // Level of detail: software rasterisers pay per triangle, so a large scan mesh is drawn as
+  // its vertex-clustered simplification (the scan stays, coarser).
+  std::optional<ScanData> lod;
+  if (m_software && full.triangles.size() > kSoftwareTriangleBudget) {
+    lod = clusterVertices(full, kSoftwareTriangleBudget);
+    m_scan_triangles_drawn = lod->triangles.size();
+  }
+  const ScanData& scan = lod ? *lod : full;
   const bool mesh = scan.isMesh();
   const std::size_t stride = mesh ? 28 : 16;  // position (+ normal) + rgba8
   std::vector<unsigned char> data(scan.points.size() * stride);

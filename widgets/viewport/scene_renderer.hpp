@@ -54,6 +54,9 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
 
   std::size_t robotTriangles() const { return m_robot_triangles; }
   std::size_t scanVertices() const { return m_scan_vertices; }
+  /// Triangles of the scan as drawn (fewer than the scan's on software renderers above the
+  /// triangle budget: the level of detail).
+  std::size_t scanTrianglesDrawn() const { return m_scan_triangles_drawn; }
   /// True on software rasterisers (Mesa llvmpipe/softpipe, SwiftShader).
   bool software() const { return m_software; }
   /// "OpenGL 4.5 (Mesa llvmpipe ...)".
@@ -90,7 +93,7 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
   bool m_gles = false;
   bool m_functions_ready = false;
   bool m_software = false;  ///< a software rasteriser: multisampling off
-  std::size_t m_robot_triangles = 0, m_scan_vertices = 0;
+  std::size_t m_robot_triangles = 0, m_scan_vertices = 0, m_scan_triangles_drawn = 0;
   std::string m_description;
 };
 

@@ -95,6 +95,8 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
   updateHint();
 }
 
+std::size_t ViewportWidget::scanTrianglesDrawn() const { return m_renderer->scanTrianglesDrawn(); }
+
 QString ViewportWidget::hintText() const { return m_hint->text(); }
 
 void ViewportWidget::updateHint() {

@@ -79,6 +79,8 @@ class ViewportWidget : public QOpenGLWidget {
   /// glFinish() after each frame so lastFrameMs() measures the whole frame (benchmarks).
   void setMeasureFrames(bool on) { m_measure = on; }
   double lastFrameMs() const { return m_last_frame_ms; }
+  /// Scan triangles as drawn (the level of detail on software renderers); 0 before a frame.
+  std::size_t scanTrianglesDrawn() const;
   double framesPerSecond() const { return m_fps; }
 
  signals:
