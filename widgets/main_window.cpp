@@ -341,6 +341,9 @@ QImage MainWindow::screenshot() {
     const QPoint at = m_viewport->mapTo(this, QPoint(0, 0));
     painter.drawImage(QRectF(at, QSizeF(m_viewport->size())), view,
                       QRectF(QPointF(0, 0), QSizeF(view.size())));
+    // The view's own child widgets (the next-step hint) go over its framebuffer.
+    for (QWidget* child : m_viewport->findChildren<QWidget*>(Qt::FindDirectChildrenOnly))
+      if (child->isVisible()) painter.drawPixmap(at + child->pos(), child->grab());
     (void)dpr;
   }
   return image;
