@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <cstring>
 #include <numeric>
+#include <optional>
 #include <random>
 
+#include "widgets/viewport/mesh_lod.hpp"
 #include "widgets/viewport/shading.hpp"
 
 namespace hg {
@@ -17,6 +19,7 @@ constexpr unsigned kProgramPointSize = 0x8642;  // GL_PROGRAM_POINT_SIZE (deskto
 constexpr unsigned kMultisample = 0x809D;       // GL_MULTISAMPLE (desktop GL only)
 /// Points drawn per frame on a software rasteriser (llvmpipe spends ~0.5 µs per point).
 constexpr int kSoftwarePointBudget = 60000;
+constexpr std::size_t kSoftwareTriangleBudget = 150000;
 
 const char* kMeshVertex = R"(
 layout(location = 0) in vec3 a_position;
@@ -233,10 +236,19 @@ void SceneRenderer::clearRobot() {
   m_robot_triangles = 0;
 }
 
-void SceneRenderer::setScan(const ScanData& scan) {
+void SceneRenderer::setScan(const ScanData& full) {
   freeMesh(m_scan);
-  m_scan_vertices = scan.points.size();
-  if (scan.empty()) return;
+  m_scan_vertices = full.points.size();
+  m_scan_triangles_drawn = full.triangles.size();
+  if (full.empty()) return;
+  // Level of detail: software rasterisers pay per triangle, so a large scan mesh is drawn as
+  // its vertex-clustered simplification (the scan stays, coarser).
+  std::optional<ScanData> lod;
+  if (m_software && full.triangles.size() > kSoftwareTriangleBudget) {
+    lod = clusterVertices(full, kSoftwareTriangleBudget);
+    m_scan_triangles_drawn = lod->triangles.size();
+  }
+  const ScanData& scan = lod ? *lod : full;
   const bool mesh = scan.isMesh();
   const std::size_t stride = mesh ? 28 : 16;  // position (+ normal) + rgba8
   std::vector<unsigned char> data(scan.points.size() * stride);
@@ -389,6 +401,23 @@ void SceneRenderer::render(const RenderInput& input) {
     for (const Solid* solid : translucent)
       drawMesh(m_primitives[static_cast<int>(solid->shape)], solid->T_world.cast<double>(),
                solid->color, input);
+    glDepthMask(GL_TRUE);
+  }
+  if (input.ghosts && !input.ghosts->empty()) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glUseProgram(m_mesh_program);
+    glVertexAttrib4f(2, 1.0f, 1.0f, 1.0f, 1.0f);
+    const Eigen::Vector4f ghost_color(0.55f, 0.8f, 1.0f, 0.3f);
+    for (const std::vector<Eigen::Isometry3d>& poses : *input.ghosts)
+      for (const RobotItem& item : m_robot) {
+        if (item.frame >= static_cast<int>(poses.size())) continue;
+        const Eigen::Affine3d T_world = input.T_world_display *
+                                        Eigen::Affine3d(poses[item.frame].matrix()) *
+                                        item.T_link_geometry;
+        drawMesh(item.mesh, T_world.matrix(), ghost_color, input);
+      }
     glDepthMask(GL_TRUE);
   }
   if (overlay && !overlay->lines_on_top.empty()) {
