@@ -30,6 +30,7 @@
 #include "widgets/panels/text_panels.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
 #include "widgets/session_controller.hpp"
+#include "widgets/trajectory_document.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
 
 namespace hg {
@@ -345,9 +346,9 @@ bool MainWindow::saveCell(const QString& file) {
   Cell cell = captureCell(m_controller, state);
   try {
     // The trajectories go beside the cell, one file each, and the cell refers to them.
-    const auto* list = findChild<TrajectoriesPanel*>();
-    const std::vector<Trajectory> none;
-    const std::vector<Trajectory>& trajectories = list ? list->trajectories() : none;
+    std::vector<Trajectory> trajectories;
+    for (const TrajectoryDocument* document : m_trajectories->documents())
+      trajectories.push_back(document->trajectory());
     const fs::path dir = fs::path(cell_path).replace_extension(".trajectories");
     if (!trajectories.empty()) fs::create_directories(dir);
     for (std::size_t i = 0; i < trajectories.size(); ++i) {

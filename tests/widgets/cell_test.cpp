@@ -18,11 +18,20 @@
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/robot_panel.hpp"
 #include "widgets/panels/text_panels.hpp"
+#include "widgets/panels/trajectory_panel.hpp"
 #include "widgets/resource_paths.hpp"
+#include "widgets/trajectory_document.hpp"
 
 using namespace hg;
 
 namespace {
+
+std::vector<Trajectory> trajectoriesOf(const TrajectoriesPanel& panel) {
+  std::vector<Trajectory> out;
+  for (const TrajectoryDocument* document : panel.documents())
+    out.push_back(document->trajectory());
+  return out;
+}
 
 Trajectory taughtPath(const KinematicModel& model, int n, unsigned seed) {
   std::mt19937 rng(seed);
@@ -81,7 +90,7 @@ class CellTest : public QObject {
                        file.toStdString());
         QVERIFY(list->openFile(file));
       }
-      saved = list->trajectories();
+      saved = trajectoriesOf(*list);
       QVERIFY(window.saveCell(cell_file));
       QCOMPARE(window.cellFile(), cell_file);
     }
@@ -114,9 +123,10 @@ class CellTest : public QObject {
     QCOMPARE(window.headset()->tokenFile(),
              std::filesystem::path((m_dir.path() + "/line 3/token").toStdString()));
     auto* list = window.findChild<TrajectoriesPanel*>();
-    QCOMPARE(list->trajectories().size(), saved.size());
+    const std::vector<Trajectory> reopened = trajectoriesOf(*list);
+    QCOMPARE(reopened.size(), saved.size());
     for (std::size_t i = 0; i < saved.size(); ++i)
-      QVERIFY2(list->trajectories()[i] == saved[i], "a trajectory changed on the way");
+      QVERIFY2(reopened[i] == saved[i], "a trajectory changed on the way");
   }
 
   void aNewerCellIsRefusedNamingItsVersion() {
