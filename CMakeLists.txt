@@ -27,6 +27,16 @@ if(HG_USE_CCACHE)
   endif()
 endif()
 
+# The `fuzz` preset (clang): only the libFuzzer targets and the parsers they exercise, with
+# ASan and UBSan (tests/fuzz/CMakeLists.txt); nothing else is configured.
+option(HG_BUILD_FUZZERS "Build only the libFuzzer targets (clang; the fuzz preset)" OFF)
+if(HG_BUILD_FUZZERS)
+  enable_testing()
+  find_package(nlohmann_json 3.10 REQUIRED)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 # Where the bundled resources live; the CLI and tests find the KR 5 through it.
 set(HG_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
 # Where the bundled web headset client lands in the build tree (served at / by the headset

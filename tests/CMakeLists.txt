@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(hg_test_support STATIC support/test_paths.cpp support/robots.cpp)
+add_library(hg_test_support STATIC support/test_paths.cpp support/robots.cpp
+            support/heap_counter.cpp)
 target_include_directories(hg_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hg_test_support PUBLIC handguide::core)
 target_compile_definitions(hg_test_support PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_DIR}"
@@ -55,27 +56,7 @@ if(e2e_sources)
   gtest_discover_tests(hg_e2e_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e RUN_SERIAL TRUE)
 endif()
 
-# Fuzz targets (tests/fuzz/<name>_fuzz.cpp, corpus in tests/fuzz/corpus/<name>/). Every build
-# replays the committed corpus through each target (tests/fuzz/replay_main.cpp); with
-# HG_BUILD_FUZZERS (clang, the `fuzz` preset) they are libFuzzer programs as well.
-option(HG_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
-file(GLOB fuzz_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*_fuzz.cpp")
-foreach(source IN LISTS fuzz_sources)
-  get_filename_component(target ${source} NAME_WE)
-  string(REGEX REPLACE "_fuzz$" "" corpus ${target})
-  set(corpus_dir "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${corpus}")
-  add_executable(${target}_replay ${source} fuzz/replay_main.cpp)
-  target_link_libraries(${target}_replay PRIVATE handguide::core hg_test_support)
-  hg_set_warnings(${target}_replay)
-  add_test(NAME fuzz_replay_${corpus} COMMAND ${target}_replay ${corpus_dir})
-  set_tests_properties(fuzz_replay_${corpus} PROPERTIES LABELS "fuzz")
-  if(HG_BUILD_FUZZERS)
-    add_executable(${target} ${source})
-    target_link_libraries(${target} PRIVATE handguide::core hg_test_support)
-    target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
-    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
-  endif()
-endforeach()
+add_subdirectory(fuzz) # the fuzz targets' corpus replays (label fuzz)
 
 # The formatting check runs with the suite: every C++ file must match .clang-format.
 find_program(HG_CLANG_FORMAT clang-format)

@@ -64,6 +64,8 @@ JointVector RsiSession::toJoints(const rsi::Axes& axes_deg) const {
 }
 
 void RsiSession::rearm() {
+  m_resumable = m_started && m_has_delay;
+  m_rearm_delay = m_last_delay;
   m_stale_run = 0;
   m_started = false;
   m_correction_deg = {};
@@ -91,10 +93,23 @@ void RsiSession::start(const rsi::Axes& start_deg) {
   m_started = true;
 }
 
+void RsiSession::resume(const rsi::Axes& pose_deg) {
+  // The controller holds pose = start + its correction; go on from there, from rest.
+  for (int i = 0; i < rsi::kAxisCount; ++i) m_correction_deg[i] = pose_deg[i] - m_start_deg[i];
+  m_applied_deg = m_correction_deg;
+  m_has_delay = false;
+  m_controller.reset(toJoints(pose_deg));
+  if (m_mailbox != nullptr) m_mailbox->discardPending();
+  if (m_source != nullptr) m_source->end({FollowResult::LinkRestarted, -1});
+  m_state.valid = false;
+  m_started = true;
+}
+
 std::size_t RsiSession::answerHolding(std::uint64_t ipoc, std::span<char> answer) const {
   rsi::SensorAnswer hold;
   hold.type = m_settings.sen_type;
-  hold.correction_deg = m_started ? m_correction_deg : rsi::Axes{};
+  // Before the first state zero; while a resume may follow a loss, what the controller holds.
+  hold.correction_deg = m_started ? m_correction_deg : m_resumable ? m_applied_deg : rsi::Axes{};
   hold.ipoc = ipoc;
   return rsi::formatSensorAnswer(hold, answer);
 }
@@ -131,6 +146,7 @@ RsiCycle RsiSession::handle(std::string_view datagram, double stamp_s, std::span
   m_have_ipoc = true;
   m_last_ipoc = packet.ipoc;
   if (!packet.has_actual && !packet.has_setpoint) {  // the KR C2 first packet: hold
+    if (!m_started) m_resumable = false;             // (it opens a new RSI context)
     cycle.answer_size = answerHolding(cycle.ipoc, answer);
     return cycle;
   }
@@ -147,7 +163,13 @@ RsiCycle RsiSession::handle(std::string_view datagram, double stamp_s, std::span
       cycle.answer_size = answerHolding(cycle.ipoc, answer);
       return cycle;
     }
-    start(pose);
+    if (m_resumable && packet.has_delay && packet.delay > m_rearm_delay) {
+      resume(pose);
+      cycle.resumed = true;
+    } else {
+      start(pose);
+    }
+    m_resumable = false;
     cycle.started = true;
   }
 

@@ -11,6 +11,10 @@
 /// the last correction (zero before the first state), with the IPOC echoed (salvaged when
 /// possible). When the controller's Delay counter shows that it dropped our last answer, the
 /// next step is bounded from the correction it still holds.
+/// After a loss (rearm()), the next packet with axes starts a new session at its pose, unless
+/// the controller's Delay counter kept counting: then it is the same RSI context, which still
+/// applies AK relative to its first start pose, and the session resumes there from the
+/// correction the controller holds (a fresh start would send AK = 0: a jump back to the start).
 ///
 /// Threading: none; one thread calls everything. handle() never allocates and never throws.
 
@@ -35,7 +39,8 @@ struct RsiCycle {
   std::size_t answer_size = 0;      ///< bytes written to the answer buffer (0: send nothing)
   std::uint64_t ipoc = 0;           ///< the IPOC answered
   bool state = false;               ///< the packet carried axes: measured state updated, one step
-  bool started = false;             ///< this packet set a new start pose
+  bool started = false;             ///< this packet set a new start pose (or resumed, below)
+  bool resumed = false;             ///< after a loss, the same RSI context: start pose kept
   bool start_rejected = false;      ///< its start pose lies outside the joint limits (held at 0)
   bool duplicate = false;           ///< same IPOC as the previous packet
   bool has_delay = false;           ///< the packet carried the controller's Delay counter
@@ -57,7 +62,8 @@ class RsiSession {
   /// Handles one datagram received at `stamp_s` (any monotonic clock, s); writes the answer
   /// into `answer` (kMaxAnswerBytes suffice).
   RsiCycle handle(std::string_view datagram, double stamp_s, std::span<char> answer);
-  /// Forgets the start pose: the next packet with axes starts a new session (after a loss).
+  /// After a loss: the next packet with axes starts a new session, or resumes this one when its
+  /// Delay counter shows the same RSI context.
   void rearm();
 
   bool started() const { return m_started; }
@@ -77,6 +83,7 @@ class RsiSession {
  private:
   std::size_t answerHolding(std::uint64_t ipoc, std::span<char> answer) const;
   void start(const rsi::Axes& start_deg);
+  void resume(const rsi::Axes& pose_deg);
 
   const KinematicModel& m_model;
   RsiLinkSettings m_settings;
@@ -92,6 +99,8 @@ class RsiSession {
   rsi::Axes m_applied_deg{};     ///< the AK the controller is believed to apply
   bool m_has_delay = false;
   std::uint64_t m_last_delay = 0;
+  bool m_resumable = false;         ///< rearmed from a session whose packets carried Delay
+  std::uint64_t m_rearm_delay = 0;  ///< the Delay counter when it was rearmed
   JointVector m_window_lower, m_window_upper;  ///< targets are clamped into these, rad
   bool m_have_ipoc = false;
   std::uint64_t m_last_ipoc = 0;

@@ -5,12 +5,21 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include "core/common/error.hpp"
 
 namespace hg {
 namespace {
+
+/// The most rows (vertices, faces) a PLY mesh's header may announce; a header that claims more,
+/// or more rows than the file's bytes can hold, is refused before assimp allocates for them.
+constexpr std::size_t kMaxMeshElements = 100'000'000;
 
 void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& T_parent,
                 const Eigen::Vector3d& scale, TriangleMesh& out) {
@@ -36,12 +45,83 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& T_p
     appendNode(scene, *node.mChildren[c], T, scale, out);
 }
 
+bool isPlyType(const std::string& name) {
+  static const char* const types[] = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                      "float", "double", "int8",    "uint8",  "int16", "uint16",
+                                      "int32", "uint32", "float32", "float64"};
+  for (const char* type : types)
+    if (name == type) return true;
+  return false;
+}
+
+/// assimp's PLY reader trusts its header: it reserves what the counts announce, and loops or
+/// leaks on some malformed lines (found by tests/fuzz). So the header is checked first: only
+/// the lines PLY defines, every count within kMaxMeshElements and within what the file's bytes
+/// can hold (a row takes at least a byte per property in binary, two in ASCII).
+void checkPlyHeader(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;  // not PLY: assimp decides
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) return;
+  const auto refuse = [&](const std::string& problem) {
+    throw LoadError(file.string(), 0, "mesh", problem);
+  };
+  const auto isCount = [](const std::string& text) {
+    return !text.empty() && text.size() <= 19 &&
+           text.find_first_not_of("0123456789") == std::string::npos;
+  };
+  std::uintmax_t needed = 0, per_byte = 1, count = 0, row = 0;
+  bool in_element = false;
+  const auto closeElement = [&] {
+    if (in_element) needed += count * row * per_byte;  // ≤ 1e8 · lines · 2: no overflow
+  };
+  while (std::getline(in, line)) {
+    std::istringstream stream(line);
+    const std::vector<std::string> words{std::istream_iterator<std::string>(stream), {}};
+    const std::string key = words.empty() ? "" : words[0];
+    if (key == "end_header") {
+      closeElement();
+      if (needed > size)
+        refuse("truncated: the header's element counts need at least " + std::to_string(needed) +
+               " bytes, the file has " + std::to_string(size));
+      return;
+    }
+    bool valid = key == "comment" || key == "obj_info";
+    if (key == "format") {
+      valid = words.size() == 3 && (words[1] == "ascii" || words[1] == "binary_little_endian" ||
+                                    words[1] == "binary_big_endian");
+      per_byte = valid && words[1] == "ascii" ? 2 : 1;
+    } else if (key == "element") {
+      valid = words.size() == 3 && isCount(words[2]);
+      if (valid) {
+        closeElement();
+        count = std::stoull(words[2]);
+        row = 0;
+        in_element = true;
+        if (count > kMaxMeshElements)
+          refuse("element '" + words[1] + "' count " + words[2] + " is over the limit of " +
+                 std::to_string(kMaxMeshElements) + " (hg::kMaxMeshElements)");
+      }
+    } else if (key == "property") {
+      const bool list = words.size() > 1 && words[1] == "list";
+      valid = in_element && (list ? words.size() == 5 && isPlyType(words[2]) && isPlyType(words[3])
+                                  : words.size() == 3 && isPlyType(words[1]));
+      ++row;
+    }
+    if (!valid) refuse("bad PLY header line '" + line + "'");
+  }
+}
+
 }  // namespace
 
 TriangleMesh loadMesh(const std::filesystem::path& file, const MeshLoadSettings& settings) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec))
     throw LoadError(file.string(), 0, "mesh", "file not found");
+
+  checkPlyHeader(file);
 
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);

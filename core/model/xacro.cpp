@@ -30,6 +30,9 @@ using tinyxml2::XMLNode;
 
 constexpr int kMaxDepth = 100;      // nesting of macro calls, includes and block insertions
 constexpr size_t kShownFrames = 4;  // macro call frames quoted in an error message
+// Nesting of one ${...} expression (parentheses, operators, calls): Python's own parser stops at
+// 200 nested parentheses. Bounds the recursion of parsing, evaluating and freeing the tree.
+constexpr int kMaxExpressionDepth = 200;
 
 // ---------------------------------------------------------------------------------------------
 // Values with Python's types, since xacro evaluates ${...} as Python.
@@ -317,12 +320,19 @@ struct Expr {
   std::string name;              ///< Name, Call, or the operator of Unary and Binary
   std::vector<std::string> ops;  ///< Compare: the operators between args
   std::vector<ExprPtr> args;
+  int depth = 1;  ///< levels of the tree below and including this node
 };
+
+[[noreturn]] void tooDeep() {
+  throw ExprError("nested deeper than " + std::to_string(kMaxExpressionDepth) + " levels");
+}
 
 ExprPtr makeExpr(Expr::Kind kind, std::string name, std::vector<ExprPtr> args) {
   auto expr = std::make_unique<Expr>();
   expr->kind = kind;
   expr->name = std::move(name);
+  for (const ExprPtr& arg : args) expr->depth = std::max(expr->depth, arg->depth + 1);
+  if (expr->depth > kMaxExpressionDepth) tooDeep();
   expr->args = std::move(args);
   return expr;
 }
@@ -358,7 +368,17 @@ class Parser {
     throw ExprError("unexpected '" + peek().text + "'");
   }
 
+  /// Counts the parser's recursion (parentheses, unary operators, `not`, nested conditionals).
+  struct Nesting {
+    explicit Nesting(int& depth) : m_depth(depth) {
+      if (++m_depth > kMaxExpressionDepth) tooDeep();
+    }
+    ~Nesting() { --m_depth; }
+    int& m_depth;
+  };
+
   ExprPtr conditional() {
+    const Nesting nesting(m_depth);
     ExprPtr then_value = orTest();
     if (!isKeyword("if")) return then_value;
     ++m_pos;
@@ -394,6 +414,7 @@ class Parser {
 
   ExprPtr notTest() {
     if (!isKeyword("not")) return comparison();
+    const Nesting nesting(m_depth);
     ++m_pos;
     return makeExpr(Expr::Kind::Not, "", exprList(notTest()));
   }
@@ -439,6 +460,7 @@ class Parser {
 
   ExprPtr factor() {
     if (isSymbol("-") || isSymbol("+")) {
+      const Nesting nesting(m_depth);
       std::string op = peek().text;
       ++m_pos;
       return makeExpr(Expr::Kind::Unary, op, exprList(factor()));
@@ -449,6 +471,7 @@ class Parser {
   ExprPtr power() {
     ExprPtr base = atom();
     if (!isSymbol("**")) return base;
+    const Nesting nesting(m_depth);
     ++m_pos;
     return makeExpr(Expr::Kind::Binary, "**", exprList(std::move(base), factor()));
   }
@@ -513,6 +536,7 @@ class Parser {
 
   std::vector<Token> m_tokens;
   size_t m_pos = 0;
+  int m_depth = 0;
 };
 
 long long checkedInt(bool overflow, long long value) {
@@ -1631,6 +1655,7 @@ std::string Expander::findPackage(const std::string& package, const Where& where
 }
 
 std::string Expander::substitute(const std::string& inner, const Where& where, Scope& scope) {
+  const Nesting nesting(*this, where, "$(...) substitutions");
   const std::string command_text = evalString(inner, where, scope);
   const std::string trimmed(trim(command_text));
   const size_t space = std::min(trimmed.find_first_of(" \t\r\n"), trimmed.size());

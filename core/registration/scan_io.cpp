@@ -7,15 +7,22 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
 
+#include "core/common/atomic_file.hpp"
 #include "core/common/error.hpp"
 
 namespace hg {
 namespace fs = std::filesystem;
 namespace {
+
+/// The most rows (points, vertices, faces) one element of a scan file may announce. A headset's
+/// spatial mesh holds well under 10^7; a header claiming more is refused before anything is
+/// allocated, and so is one claiming more rows than the file's bytes can hold.
+constexpr std::size_t kMaxScanElements = 100'000'000;
 
 [[noreturn]] void fail(const fs::path& file, const std::string& element, const std::string& what) {
   throw LoadError(file.string(), 0, element, what);
@@ -178,6 +185,26 @@ double loadValue(const char* p, Type type, bool swap) {
   return 0.0;
 }
 
+/// Refuses a header count above kMaxScanElements, naming the limit.
+void checkCount(const fs::path& file, const std::string& element, const std::string& what,
+                std::size_t count) {
+  if (count > kMaxScanElements)
+    fail(file, element,
+         what + " " + std::to_string(count) + " is over the limit of " +
+             std::to_string(kMaxScanElements) + " (hg::kMaxScanElements)");
+}
+
+/// Refuses counts whose rows cannot fit in the bytes left: `min_row_bytes` is the least a row
+/// takes (binary: its scalar bytes; text: a character and a separator per value).
+void checkFits(const fs::path& file, const std::string& element, std::size_t count,
+               std::size_t min_row_bytes, std::size_t remaining) {
+  if (min_row_bytes > 0 && count > remaining / min_row_bytes)
+    fail(file, element,
+         "truncated: " + std::to_string(count) + " rows need at least " +
+             std::to_string(count * min_row_bytes) + " bytes, " + std::to_string(remaining) +
+             " remain");
+}
+
 // ---------------------------------------------------------------------------------------------
 // PLY
 
@@ -227,6 +254,7 @@ Scan loadPly(const fs::path& file, const std::string& data) {
       if (!parseInt(header.token(), count) || count < 0)
         fail(file, "header", "element '" + element.name + "' has no valid count");
       element.count = static_cast<std::size_t>(count);
+      checkCount(file, "header", "element '" + element.name + "' count", element.count);
       elements.push_back(element);
     } else if (key == "property") {
       if (elements.empty()) fail(file, "header", "property before any element");
@@ -250,6 +278,19 @@ Scan loadPly(const fs::path& file, const std::string& data) {
                                                                           : "binary_little_endian");
   if (!ascii && format != "binary_little_endian" && format != "binary_big_endian")
     fail(file, "header", "unknown format '" + format + "'");
+
+  // Every row takes some bytes: refuse counts the file cannot hold before allocating for them.
+  std::size_t remaining = data.size() - body;
+  for (const PlyElement& element : elements) {
+    std::size_t min_row = 0;
+    for (const PlyProperty& property : element.properties)
+      min_row += ascii ? 2
+                       : static_cast<std::size_t>(
+                             typeSize(property.list ? property.count_type : property.type));
+    const std::string where = "element '" + element.name + "'";
+    checkFits(file, where, element.count, min_row, remaining);
+    remaining -= element.count * min_row;
+  }
 
   Scan scan;
   scan.file = file;
@@ -297,12 +338,7 @@ Scan loadPly(const fs::path& file, const std::string& data) {
     row.assign(element.properties.size(), 0.0);
     const std::string where = "element '" + element.name + "'";
     if (!ascii && scalars_only) {
-      if (element.count > 0 &&
-          (data.size() - pos) / std::max<std::size_t>(1, stride) < element.count)
-        fail(file, where,
-             "truncated: " + std::to_string(element.count) + " rows need " +
-                 std::to_string(element.count * stride) + " bytes, " +
-                 std::to_string(data.size() - pos) + " remain");
+      // checkFits() above: the rows are all there.
       if (is_vertex) {
         const auto& P = element.properties;
         for (std::size_t i = 0; i < element.count; ++i, pos += stride) {
@@ -346,7 +382,7 @@ Scan loadPly(const fs::path& file, const std::string& data) {
             count = loadValue(data.data() + pos, property.count_type, swap);
             pos += static_cast<std::size_t>(size);
           }
-          if (count < 0 || count > 1e6)
+          if (!(count >= 0 && count <= 1e6))  // NaN too
             fail(file, where, "bad list length " + std::to_string(count));
           items = static_cast<std::size_t>(count);
         }
@@ -371,7 +407,7 @@ Scan loadPly(const fs::path& file, const std::string& data) {
             pos += static_cast<std::size_t>(size);
           }
           if (wanted_list) {
-            if (value < 0 || value > 4294967295.0)
+            if (!(value >= 0 && value <= 4294967295.0))  // NaN too
               fail(file, "face " + std::to_string(i), "bad vertex index " + std::to_string(value));
             polygon.push_back(static_cast<std::uint32_t>(value));
           } else if (!property.list) {
@@ -576,6 +612,7 @@ Scan loadPcd(const fs::path& file, const std::string& data) {
       long long value = 0;
       if (!parseInt(text.token(), value) || value < 0)
         fail(file, "header", "bad " + std::string(key));
+      checkCount(file, "header", std::string(key), static_cast<std::size_t>(value));
       if (key == "WIDTH") width = static_cast<std::size_t>(value);
       if (key == "HEIGHT") height = static_cast<std::size_t>(value);
       if (key == "POINTS") {
@@ -591,7 +628,10 @@ Scan loadPcd(const fs::path& file, const std::string& data) {
   } while (text.nextLine());
   if (fields.empty() || body == std::string::npos)
     fail(file, "header", "not a PCD file (no FIELDS or DATA line)");
-  if (!have_points) points = width * height;
+  if (!have_points) {
+    points = width * height;  // both ≤ kMaxScanElements: no overflow
+    checkCount(file, "header", "WIDTH × HEIGHT", points);
+  }
   int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1;
   std::size_t stride = 0;
   std::vector<std::size_t> offset;
@@ -622,7 +662,15 @@ Scan loadPcd(const fs::path& file, const std::string& data) {
   Scan scan;
   scan.file = file;
   PointCloud& cloud = scan.cloud;
-  cloud.points.reserve(points);
+  const std::size_t remaining = data.size() - body;
+  if (encoding == "ascii") {
+    std::size_t values = 0;
+    for (const Field& f : fields) values += static_cast<std::size_t>(f.count);
+    checkFits(file, "DATA", points, 2 * values, remaining);
+  } else if (encoding == "binary") {
+    checkFits(file, "DATA", points, stride, remaining);
+  }
+  if (encoding != "binary_compressed") cloud.points.reserve(points);
   auto keep = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& n) {
     if (!p.allFinite()) return;  // PCL's marker for "no measurement"
     cloud.points.push_back(p);
@@ -649,11 +697,6 @@ Scan loadPcd(const fs::path& file, const std::string& data) {
                    : Eigen::Vector3f());
     }
   } else if (encoding == "binary") {
-    if ((data.size() - body) / std::max<std::size_t>(1, stride) < points)
-      fail(file, "DATA",
-           "truncated: " + std::to_string(points) + " points need " +
-               std::to_string(points * stride) + " bytes, " + std::to_string(data.size() - body) +
-               " remain");
     for (std::size_t i = 0; i < points; ++i) {
       const char* r = data.data() + body + i * stride;
       auto at = [&](int k) {
@@ -670,6 +713,11 @@ Scan loadPcd(const fs::path& file, const std::string& data) {
     if (data.size() < body + 8 + packed)
       fail(file, "DATA",
            "truncated: the compressed block needs " + std::to_string(packed) + " bytes");
+    // An LZF back reference of 2 bytes yields at most 264: a larger claim is corrupt.
+    if (unpacked / 132 > packed)
+      fail(file, "DATA",
+           "the compressed block claims " + std::to_string(unpacked) + " bytes from " +
+               std::to_string(packed) + ", more than LZF can expand to (132:1)");
     if (unpacked != points * stride)
       fail(file, "DATA",
            "the compressed block holds " + std::to_string(unpacked) + " bytes, expected " +
@@ -698,15 +746,9 @@ Scan loadPcd(const fs::path& file, const std::string& data) {
 // ---------------------------------------------------------------------------------------------
 // Writers
 
-std::ofstream openOut(const fs::path& file) {
-  std::ofstream out(file, std::ios::binary);
-  if (!out) fail(file, "scan", "cannot write the file");
-  return out;
-}
-
-void checkWritten(const fs::path& file, std::ofstream& out) {
-  out.flush();
-  if (!out) fail(file, "scan", "write error");
+/// Scans are written whole in memory, then saved atomically (core/common/atomic_file).
+void save(const fs::path& file, const std::ostringstream& out) {
+  writeFileAtomically(file, out.str());
 }
 
 }  // namespace
@@ -726,7 +768,7 @@ void saveCloud(const fs::path& file, const PointCloud& cloud, const ScanSaveSett
   const std::string ext = lower(file.extension().string());
   const bool normals = cloud.hasNormals();
   if (ext == ".ply") {
-    std::ofstream out = openOut(file);
+    std::ostringstream out;
     out << "ply\nformat " << (settings.binary ? "binary_little_endian" : "ascii")
         << " 1.0\ncomment HandGuide scan\nelement vertex " << cloud.size()
         << "\nproperty float x\nproperty float y\nproperty float z\n";
@@ -745,9 +787,9 @@ void saveCloud(const fs::path& file, const PointCloud& cloud, const ScanSaveSett
         out << '\n';
       }
     }
-    checkWritten(file, out);
+    save(file, out);
   } else if (ext == ".pcd") {
-    std::ofstream out = openOut(file);
+    std::ostringstream out;
     out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z"
         << (normals ? " normal_x normal_y normal_z" : "") << "\nSIZE 4 4 4"
         << (normals ? " 4 4 4" : "") << "\nTYPE F F F" << (normals ? " F F F" : "")
@@ -766,7 +808,7 @@ void saveCloud(const fs::path& file, const PointCloud& cloud, const ScanSaveSett
         out << '\n';
       }
     }
-    checkWritten(file, out);
+    save(file, out);
   } else {
     fail(file, "scan", "clouds are written as .ply or .pcd, not '" + ext + "'");
   }
@@ -774,7 +816,7 @@ void saveCloud(const fs::path& file, const PointCloud& cloud, const ScanSaveSett
 
 void saveMesh(const fs::path& file, const TriangleMesh& mesh, const ScanSaveSettings& settings) {
   const std::string ext = lower(file.extension().string());
-  std::ofstream out = openOut(file);
+  std::ostringstream out;
   out.precision(9);
   if (ext == ".ply") {
     out << "ply\nformat " << (settings.binary ? "binary_little_endian" : "ascii")
@@ -836,7 +878,7 @@ void saveMesh(const fs::path& file, const TriangleMesh& mesh, const ScanSaveSett
   } else {
     fail(file, "scan", "meshes are written as .ply, .obj or .stl, not '" + ext + "'");
   }
-  checkWritten(file, out);
+  save(file, out);
 }
 
 }  // namespace hg

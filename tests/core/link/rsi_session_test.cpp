@@ -8,27 +8,8 @@
 #include "core/common/error.hpp"
 #include "core/link/command_mailbox.hpp"
 #include "tests/core/link/link_test_support.hpp"
+#include "tests/support/heap_counter.hpp"
 #include "tests/support/robots.hpp"
-
-// Counts heap allocations of the whole program (operator new and Eigen both end in malloc).
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
-extern "C" void* __libc_realloc(void* pointer, std::size_t size);
-namespace {
-std::atomic<long> g_heap_allocations{0};
-}
-extern "C" void* malloc(std::size_t size) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* pointer, std::size_t size) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
 
 namespace hg {
 namespace {
@@ -346,6 +327,76 @@ TEST(RsiSession, AMissedAnswerBoundsTheNextStepFromTheHeldCorrection) {
   EXPECT_TRUE(cycle.clamped_correction);
 }
 
+/// A controller that applies every answer in absolute mode and counts missed cycles in Delay, as
+/// the KUKA does, for the loss tests below.
+struct AbsoluteController {
+  rsi::Axes start = homeDeg(), applied{};
+  std::uint64_t delay = 0, ipoc = 1;
+  std::array<char, rsi::kMaxAnswerBytes> buffer{};
+  rsi::Axes pose() const {
+    rsi::Axes a = start;
+    for (int i = 0; i < 6; ++i) a[i] += applied[i];
+    return a;
+  }
+  RsiCycle cycle(RsiSession& session) {
+    const RsiCycle c = session.handle(robotPacket(pose(), pose(), ipoc++, delay), 0, buffer);
+    applied = test::parseAnswer(buffer, c).correction_deg;
+    return c;
+  }
+};
+
+TEST(RsiSession, ALossInTheSameRsiContextResumesWithoutAJump) {
+  // Found by the soak (tests/soak): 100 ms without packets rearmed the link, which then took
+  // the controller's pose as a fresh start and answered AK = 0, but the controller still
+  // applied AK relative to its first start: the axes jumped back by the whole correction.
+  CommandMailbox mailbox(0.0);
+  RsiSession session(kr5(), fastSettings(), &mailbox);
+  const double step_deg = session.limits().max_velocity[0] * kDegPerRad * 0.004;
+  AbsoluteController controller;
+  controller.cycle(session);
+  JointVector target = joints(homeDeg());
+  target[0] += 1.0;
+  mailbox.postTarget(target);
+  for (int k = 0; k < 150; ++k) controller.cycle(session);
+  const rsi::Axes held = controller.applied;
+  ASSERT_GT(held[0], 10.0) << "should have moved";
+
+  session.rearm();         // the link saw 100 ms of silence
+  controller.delay += 25;  // which the controller counted as late answers
+  const RsiCycle resumed = controller.cycle(session);
+  EXPECT_TRUE(resumed.started);
+  EXPECT_TRUE(resumed.resumed);
+  EXPECT_EQ(session.startPose(), homeDeg()) << "the controller's start pose is kept";
+  for (int k = 0; k < 200; ++k) {
+    const rsi::Axes before = controller.applied;
+    controller.cycle(session);
+    for (int i = 0; i < 6; ++i)
+      ASSERT_LE(std::abs(controller.applied[i] - before[i]), step_deg + 1e-6) << "cycle " << k;
+  }
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(controller.applied[i], held[i], 1e-6) << "holds there";
+}
+
+TEST(RsiSession, ALossFollowedByANewRsiContextStartsAfresh) {
+  CommandMailbox mailbox(0.0);
+  RsiSession session(kr5(), fastSettings(), &mailbox);
+  AbsoluteController controller;
+  controller.delay = 7;
+  controller.cycle(session);
+  JointVector target = joints(homeDeg());
+  target[0] += 0.5;
+  mailbox.postTarget(target);
+  for (int k = 0; k < 100; ++k) controller.cycle(session);
+  session.rearm();
+  // The controller restarted RSI where the axes stand: new start pose, Delay from zero.
+  AbsoluteController restarted;
+  restarted.start = controller.pose();
+  const RsiCycle started = restarted.cycle(session);
+  EXPECT_TRUE(started.started);
+  EXPECT_FALSE(started.resumed);
+  EXPECT_EQ(session.startPose(), restarted.start);
+  EXPECT_EQ(restarted.applied, rsi::Axes{});
+}
+
 TEST(RsiSession, RejectsSettingsThatDoNotFit) {
   RsiLinkSettings settings;
   settings.mapping.sign[3] = 0.5;
@@ -368,6 +419,7 @@ TEST(RsiSession, RejectsSettingsThatDoNotFit) {
 }
 
 TEST(RsiSession, HandleAllocatesNothing) {
+  if (!test::heapCounting()) GTEST_SKIP() << "sanitizer build: allocations are not counted";
   CommandMailbox mailbox(0.25);
   RsiSession session(kr5(), RsiLinkSettings{}, &mailbox);
   const std::string good = robotPacket(homeDeg(), homeDeg(), 1);
@@ -381,10 +433,10 @@ TEST(RsiSession, HandleAllocatesNothing) {
   std::array<char, rsi::kMaxAnswerBytes> buffer{};
   session.handle(good, 0.0, buffer);
   mailbox.postTarget(target);
-  const long before = g_heap_allocations.load();
+  const long before = test::heapAllocations();
   double stamp = 0.0;
   for (const std::string& packet : packets) session.handle(packet, stamp += 0.004, buffer);
-  EXPECT_EQ(g_heap_allocations.load() - before, 0);
+  EXPECT_EQ(test::heapAllocations() - before, 0);
 }
 
 }  // namespace

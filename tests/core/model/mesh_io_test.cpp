@@ -52,6 +52,43 @@ TEST(MeshIo, BadFilesGetOneMessageNamingTheFile) {
   }
 }
 
+/// The message of the LoadError that loading `file` throws.
+std::string meshErrorOf(const std::filesystem::path& file) {
+  try {
+    loadMesh(file);
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "<loaded>";
+}
+
+TEST(MeshIoLimits, PlyHeadersAreCheckedBeforeAssimpAllocates) {
+  // Found by tests/fuzz/mesh_fuzz: assimp reserves what a PLY header announces and loops on
+  // some malformed property lines. These are refused first, with the limit or the line.
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const auto huge = test::writeTemp(
+      "mesh_limits/huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4294967296\n" +
+                                  xyz + "end_header\n" + std::string(12, '\0'));
+  EXPECT_EQ(meshErrorOf(huge), huge.string() +
+                                   ": mesh: element 'vertex' count 4294967296 is over the limit "
+                                   "of 100000000 (hg::kMaxMeshElements)");
+  const auto claims = test::writeTemp(
+      "mesh_limits/claims.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+          "element face 99999999\nproperty list uchar int vertex_indices\nend_header\n"
+          "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(meshErrorOf(claims), claims.string() +
+                                     ": mesh: truncated: the header's element counts need at "
+                                     "least 200000016 bytes, the file has 187");
+  const auto hang = test::writeTemp("mesh_limits/hang.ply",
+                                    "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+                                        "element face 1\nproperty list uchar\nend_header\n"
+                                        "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(meshErrorOf(hang), hang.string() + ": mesh: bad PLY header line 'property list uchar'");
+  EXPECT_EQ(loadMesh(test::dataDir() / "meshes/cube.ply").triangles.size(), 12u)
+      << "a well-formed PLY still loads";
+}
+
 /// Every edge of a closed, consistently oriented mesh appears once in each direction.
 bool isClosedAndOriented(const TriangleMesh& mesh) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;

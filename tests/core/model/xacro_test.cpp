@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <tinyxml2.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -810,6 +812,69 @@ TEST(XacroError, BadMacroParams) {
 TEST(XacroError, UnsupportedXacroAttributeOnPlainElement) {
   expectError(std::string(kOpen) + "  <link xacro:foo=\"1\"/>\n</robot>\n", 3,
               "link: attribute 'xacro:foo': unsupported xacro attribute");
+}
+
+}  // namespace
+}  // namespace hg
+
+// ---------------------------------------------------------------------------------------------
+// Limits that keep hostile input from exhausting the stack or memory (found by tests/fuzz).
+
+namespace hg {
+namespace {
+
+TEST(XacroLimit, DeepExpressionsAreRefusedWithTheLimit) {
+  const std::string limit = "nested deeper than 200 levels";
+  for (const std::string& expr :
+       {std::string(300, '(') + "1" + std::string(300, ')'), std::string(300, '-') + "1",
+        [] {
+          std::string e;
+          for (int i = 0; i < 300; ++i) e += "not ";
+          return e + "1";
+        }(),
+        [] {
+          std::string e = "1";
+          for (int i = 0; i < 300; ++i) e += "**1";
+          return e;
+        }(),
+        [] {
+          std::string e = "1";
+          for (int i = 0; i < 300; ++i) e += "+1";
+          return e;
+        }()}) {
+    expectError(std::string(kOpen) + "  <v x=\"${" + expr + "}\"/>\n</robot>\n", 3,
+                "v: attribute 'x': in '${" + expr + "}': " + limit);
+  }
+  // Just below the limit still evaluates, as Python does.
+  EXPECT_EQ(valueOf(std::string(150, '(') + "2" + std::string(150, ')')), "2");
+  std::string sum = "1";
+  for (int i = 0; i < 150; ++i) sum += "+1";
+  EXPECT_EQ(valueOf(sum), "151");
+}
+
+TEST(XacroLimit, NestedSubstitutionsAreRefused) {
+  std::string text = "x";
+  for (int i = 0; i < 150; ++i) text = "$(optenv HG_UNSET_FOR_TEST " + text + ")";
+  const fs::path file = writeXacro(std::string(kOpen) + "  <v x=\"" + text + "\"/>\n</robot>\n");
+  const std::string error = errorOf(file);
+  EXPECT_NE(error.find("$(...) substitutions nested deeper than 100 levels (endless recursion?)"),
+            std::string::npos)
+      << error;
+}
+
+TEST(XacroLimit, IncludingAFolderOrAPipeIsRefusedWithoutReadingIt) {
+  const fs::path folder = writeXacro("", "sub/placeholder").parent_path();
+  const fs::path fifo = folder / "pipe.xacro";
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const fs::path& target : {folder, fifo}) {
+    const fs::path file = writeXacro(std::string(kOpen) + "  <xacro:include filename=\"" +
+                                     target.string() + "\"/>\n</robot>\n");
+    EXPECT_EQ(errorOf(file), file.string() +
+                                 ":3: xacro:include: attribute 'filename': included file not "
+                                 "found: " +
+                                 target.string());
+  }
 }
 
 }  // namespace

@@ -10,27 +10,8 @@
 #include "core/common/error.hpp"
 #include "core/motion/motion_controller.hpp"
 #include "tests/core/motion/motion_checks.hpp"
+#include "tests/support/heap_counter.hpp"
 #include "tests/support/robots.hpp"
-
-// Counts heap allocations of the whole program (operator new and Eigen both end in malloc).
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
-extern "C" void* __libc_realloc(void* pointer, std::size_t size);
-namespace {
-long g_heap_allocations = 0;
-}
-extern "C" void* malloc(std::size_t size) {
-  ++g_heap_allocations;
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) {
-  ++g_heap_allocations;
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* pointer, std::size_t size) {
-  ++g_heap_allocations;
-  return __libc_realloc(pointer, size);
-}
 
 namespace hg {
 namespace {
@@ -244,11 +225,12 @@ TEST(MotionController, DefaultLimitsAreAFractionOfTheUrdf) {
 }
 
 TEST(MotionController, StepDoesNotAllocate) {
+  if (!test::heapCounting()) GTEST_SKIP() << "sanitizer build: allocations are not counted";
   const KinematicModel& model = test::kr5().kinematics;
   {
-    const long probe = g_heap_allocations;
+    const long probe = test::heapAllocations();
     const Eigen::VectorXd heap = Eigen::VectorXd::Zero(100);
-    ASSERT_GT(g_heap_allocations, probe) << "the allocation counter is not hooked up";
+    ASSERT_GT(test::heapAllocations(), probe) << "the allocation counter is not hooked up";
   }
   for (double cap : {0.25, 0.0}) {
     MotionSettings settings;
@@ -259,7 +241,7 @@ TEST(MotionController, StepDoesNotAllocate) {
     for (int k = 0; k < 64; ++k) targets.push_back(toJoints(test::randomJoints(model, rng)));
     JointVector bad = targets[0];
     bad[0] = std::numeric_limits<double>::quiet_NaN();
-    const long before = g_heap_allocations;
+    const long before = test::heapAllocations();
     for (int k = 0; k < 20000; ++k) {
       if (k % 97 == 0) controller.setTarget(targets[(k / 97) % targets.size()]);
       if (k % 31 == 0) controller.setTarget(bad);
@@ -270,7 +252,7 @@ TEST(MotionController, StepDoesNotAllocate) {
       controller.step();
       (void)controller.tcpSpeed();
     }
-    EXPECT_EQ(g_heap_allocations - before, 0) << "cap " << cap;
+    EXPECT_EQ(test::heapAllocations() - before, 0) << "cap " << cap;
   }
 }
 

@@ -159,5 +159,84 @@ TEST(ScanIo, DamagedFilesNameTheFileAndTheProblem) {
   expectLoadError(short_pcd, "truncated", [&] { loadScan(short_pcd); });
 }
 
+/// The message of the LoadError that loading `file` throws.
+std::string loadErrorOf(const std::filesystem::path& file) {
+  try {
+    loadScan(file);
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "<loaded>";
+}
+
+TEST(ScanIoLimits, HeaderCountsAboveTheLimitAreRefusedNamingIt) {
+  // A 128-byte PLY that claims 2^32 vertices.
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4294967296\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n";
+  ply += std::string(128 - ply.size(), '\0');
+  ASSERT_EQ(ply.size(), 128u);
+  const auto huge_ply = test::writeTemp("limits/huge.ply", ply);
+  EXPECT_EQ(loadErrorOf(huge_ply), huge_ply.string() +
+                                       ": header: element 'vertex' count 4294967296 is over the "
+                                       "limit of 100000000 (hg::kMaxScanElements)");
+
+  const auto huge_pcd =
+      test::writeTemp("limits/huge.pcd",
+                      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4294967295\n"
+                      "HEIGHT 1\nDATA binary\n" +
+                          std::string(12, '\0'));
+  EXPECT_EQ(loadErrorOf(huge_pcd), huge_pcd.string() +
+                                       ": header: WIDTH 4294967295 is over the limit of "
+                                       "100000000 (hg::kMaxScanElements)");
+  // WIDTH × HEIGHT, each within the limit, whose product is not.
+  const auto product_pcd =
+      test::writeTemp("limits/product.pcd",
+                      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100000\n"
+                      "HEIGHT 100000\nDATA ascii\n1 2 3\n");
+  EXPECT_EQ(loadErrorOf(product_pcd), product_pcd.string() +
+                                          ": header: WIDTH × HEIGHT 10000000000 is over the "
+                                          "limit of 100000000 (hg::kMaxScanElements)");
+}
+
+TEST(ScanIoLimits, CountsTheFileCannotHoldAreRefusedBeforeAllocating) {
+  // Below the limit, but 12 bytes cannot hold 50 million float rows (or ASCII rows of 3 values).
+  const auto binary_ply =
+      test::writeTemp("limits/claims.ply",
+                      "ply\nformat binary_little_endian 1.0\nelement vertex 50000000\n"
+                      "property float x\nproperty float y\nproperty float z\nend_header\n" +
+                          std::string(12, '\0'));
+  EXPECT_EQ(loadErrorOf(binary_ply),
+            binary_ply.string() +
+                ": element 'vertex': truncated: 50000000 rows need at least 600000000 bytes, "
+                "12 remain");
+  const auto ascii_faces = test::writeTemp(
+      "limits/faces.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 99999999\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(loadErrorOf(ascii_faces),
+            ascii_faces.string() +
+                ": element 'face': truncated: 99999999 rows need at least 199999998 bytes, 8 "
+                "remain");
+  const auto ascii_pcd = test::writeTemp(
+      "limits/claims.pcd",
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nPOINTS 1000000\nDATA ascii\n1 2 3\n");
+  EXPECT_EQ(
+      loadErrorOf(ascii_pcd),
+      ascii_pcd.string() + ": DATA: truncated: 1000000 rows need at least 6000000 bytes, 6 remain");
+  // A compressed block may not claim more than LZF can expand its bytes to.
+  std::string lzf =
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nPOINTS 1000000\nDATA "
+      "binary_compressed\n";
+  const std::uint32_t sizes[2] = {4, 12000000};
+  lzf.append(reinterpret_cast<const char*>(sizes), 8);
+  lzf += std::string("\x1f\0\0\0", 4);
+  const auto lzf_pcd = test::writeTemp("limits/lzf.pcd", lzf);
+  EXPECT_EQ(loadErrorOf(lzf_pcd), lzf_pcd.string() +
+                                      ": DATA: the compressed block claims 12000000 bytes from 4, "
+                                      "more than LZF can expand to (132:1)");
+}
+
 }  // namespace
 }  // namespace hg

@@ -207,6 +207,28 @@ TEST(TrajectoryJson, ContentProblemsNameTheWaypointAndField) {
 
 // ---------------------------------------------------------------------------------------------
 
+TEST(TrajectoryFiles, NewerSchemaIsRefusedWithItsVersionAndNothingIsLoaded) {
+  // A document and a recorder journal from a newer HandGuide: refused whole, naming the version,
+  // through every entry point (loadTrajectory() recognises a journal by its content).
+  std::string document = test::readText(test::dataDir() / "trajectory/pick_and_place.json");
+  const auto version = document.find("\"schema_version\": 1");
+  ASSERT_NE(version, std::string::npos);
+  document.replace(version, 19, "\"schema_version\": 3");
+  const auto newer_document = test::writeTemp("schema/newer.json", document);
+  EXPECT_EQ(loadErrorOf([&] { loadTrajectory(newer_document); }),
+            newer_document.string() + ": schema_version: 3 is newer than this HandGuide reads (1)");
+
+  std::string journal = test::readText(test::dataDir() / "trajectory/crashed_recording.jsonl");
+  const auto journal_version = journal.find("\"schema_version\":1");
+  ASSERT_NE(journal_version, std::string::npos);
+  journal.replace(journal_version, 18, "\"schema_version\":2");
+  const auto newer_journal = test::writeTemp("schema/newer.journal.jsonl", journal);
+  const std::string expected =
+      newer_journal.string() + ":1: schema_version: 2 is newer than this HandGuide reads (1)";
+  EXPECT_EQ(loadErrorOf([&] { loadTrajectory(newer_journal); }), expected);
+  EXPECT_EQ(loadErrorOf([&] { recoverJournal(newer_journal); }), expected);
+}
+
 TEST(TrajectoryCsv, RoundTripIsBitwiseExactForTimesAndJoints) {
   std::mt19937 rng(21);
   for (int c = 0; c < test::caseCount(20); ++c) {
