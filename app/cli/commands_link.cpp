@@ -48,8 +48,8 @@ nlohmann::json axesJson(const rsi::Axes& axes, double scale = 1.0) {
 int rsiSim(const std::vector<std::string>& argv) {
   auto options = robotOptions();
   options.insert({"connect", "cycle-ms", "timeout", "duration", "drop", "delay-ms", "delay-every",
-                  "duplicate", "garbage", "start-joints", "seed", "sen-type", "max-correction-deg",
-                  "trace"});
+                  "duplicate", "garbage", "stall-ms", "stall-every", "start-joints", "seed",
+                  "sen-type", "max-correction-deg", "trace"});
   const Arguments args(argv, options, {});
   const HostPort target = hostPort(args.require("connect"), "connect");
   if (target.port == 0) throw UsageError("--connect needs a port other than 0");
@@ -67,6 +67,8 @@ int rsiSim(const std::vector<std::string>& argv) {
   settings.garbage_probability = probabilityOption(args, "garbage");
   settings.delay_s = args.number("delay-ms").value_or(0.0) * 1e-3;
   settings.delay_every = countOption(args, "delay-every", settings.delay_s > 0 ? 1 : 0);
+  settings.stall_s = args.number("stall-ms").value_or(0.0) * 1e-3;
+  settings.stall_every = countOption(args, "stall-every", 0);
   settings.seed = static_cast<std::uint32_t>(countOption(args, "seed", 1));
   if (const auto type = args.value("sen-type")) settings.sen_type = *type;
   if (const auto bound = args.number("max-correction-deg"))
@@ -101,6 +103,7 @@ int rsiSim(const std::vector<std::string>& argv) {
              {"bad_answers", result.bad_answers},
              {"stale_answers", result.stale_answers},
              {"late_sends", result.late_sends},
+             {"stalled_cycles", result.stalled_cycles},
              {"injected",
               {{"dropped", result.dropped},
                {"delayed", result.delayed},
@@ -224,6 +227,9 @@ std::vector<Command> linkCommands() {
        "  --garbage P           probability that garbage is sent instead\n"
        "  --delay-ms D          delay of every --delay-every'th packet (default every one)\n"
        "  --delay-every N\n"
+       "  --stall-ms D          the controller's thread sleeps D ms after every\n"
+       "  --stall-every N       N'th cycle; the cycles it sleeps through count as\n"
+       "                        unanswered, as a real controller's would\n"
        "  --seed N              fault-injection seed (default 1)\n" +
            robotOptionsHelp(),
        rsiSim, 60},

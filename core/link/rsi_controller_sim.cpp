@@ -70,6 +70,22 @@ class Controller {
     pump(t0, false);
     for (std::uint64_t k = 0; k < total; ++k) {
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) break;
+      // Short stalls of this thread are caught up (a real controller is never late). Longer
+      // ones look like a silent network to the PC, which may declare the link lost: the cycles
+      // slept through count as unanswered, the axes hold, as a real controller's would.
+      const auto behind = Clock::now() - (t0 + period * static_cast<Clock::rep>(k));
+      if (behind > std::chrono::duration<double>(kMaxCatchUpS)) {
+        for (auto missed = behind / period; missed > 0 && k + 1 < total; --missed, ++k) {
+          ++m_result.cycles;
+          ++m_result.stalled_cycles;
+          m_answered = false;
+          finishCycle();
+        }
+        if (m_result.late_answers > m_settings.timeout) {
+          m_result.stopped_on_timeout = true;
+          break;
+        }
+      }
       m_ipoc = kFirstIpoc + k * cycle_ms;
       m_answered = false;
       const Clock::time_point left = sendCycle(k);
@@ -82,6 +98,8 @@ class Controller {
       if (!m_answered && late_send) pump(left + period, true);
       drain();  // what arrived before the next packet leaves is in time
       finishCycle();
+      if (m_settings.stall_every > 0 && (k + 1) % m_settings.stall_every == 0)
+        std::this_thread::sleep_for(std::chrono::duration<double>(m_settings.stall_s));
       if (m_result.late_answers > m_settings.timeout) {
         m_result.stopped_on_timeout = true;
         break;
@@ -285,6 +303,8 @@ std::string validateRsiControllerSimSettings(const RsiControllerSimSettings& s) 
     text << "garbage_probability = " << s.garbage_probability << " must be in [0, 1]";
   else if (!(s.delay_s >= 0.0 && s.delay_s <= 10.0))
     text << "delay_s = " << s.delay_s << " must be in [0, 10]";
+  else if (!(s.stall_s >= 0.0 && s.stall_s <= 10.0))
+    text << "stall_s = " << s.stall_s << " must be in [0, 10]";
   else if (!rsi::isValidSenType(s.sen_type))
     text << "sen_type = '" << s.sen_type << "' must be 1-32 letters, digits or '_'";
   for (int i = 0; i < rsi::kAxisCount && text.tellp() == 0; ++i) {

@@ -28,6 +28,12 @@
 
 namespace hg {
 
+/// Stalls of the simulator's own thread up to this long are caught up on its schedule; longer
+/// ones count the cycles slept through as unanswered (RsiControllerSimResult::stalled_cycles).
+/// Below the RSI link's 100 ms loss timeout by more than a cycle: whenever the link sees a
+/// silence long enough to declare a loss, the simulator has counted it as a real one would.
+inline constexpr double kMaxCatchUpS = 0.08;
+
 struct RsiControllerSimSettings {
   std::string host = "127.0.0.1";  ///< the RSI server (the PC)
   int port = 49152;
@@ -44,6 +50,8 @@ struct RsiControllerSimSettings {
   double garbage_probability = 0.0;  ///< garbage (random or mangled bytes) is sent instead
   double delay_s = 0.0;              ///< every delay_every-th packet leaves this late
   std::uint64_t delay_every = 0;     ///< 0: no delays
+  double stall_s = 0.0;              ///< the controller's thread sleeps this long ...
+  std::uint64_t stall_every = 0;     ///< ... after every stall_every-th cycle (0: never)
   std::uint32_t seed = 1;
   /// Setpoints (ASPos) to record, one per cycle from the first (reserved before the run, so
   /// the cycle still allocates nothing); 0: none.
@@ -61,6 +69,9 @@ struct RsiControllerSimResult {
   std::uint64_t bad_answers = 0;    ///< malformed or wrong-type answers
   std::uint64_t stale_answers = 0;  ///< answers to an earlier cycle (arrived too late) or repeats
   std::uint64_t late_sends = 0;     ///< packets the simulator itself sent > ¼ cycle late (load)
+  /// Cycles this thread slept through (a stall over kMaxCatchUpS): counted as sent and left
+  /// unanswered, as a real controller, whose clock never stops, would count them.
+  std::uint64_t stalled_cycles = 0;
   std::uint64_t dropped = 0, duplicated = 0, garbage = 0, delayed = 0;  ///< injected faults
   std::uint64_t clamped_corrections = 0;  ///< AKs beyond max_correction_deg
   bool stopped_on_timeout = false;        ///< RSI stopped: late_answers > timeout

@@ -3,12 +3,16 @@
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <tinyxml2.h>
 
+#include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -114,6 +118,60 @@ void checkPlyHeader(const std::filesystem::path& file) {
   }
 }
 
+/// assimp's COLLADA reader loops forever on bytes other than numbers inside its number arrays
+/// (found by tests/fuzz/mesh_fuzz): check them, and the XML, first.
+void checkColladaArrays(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".dae") return;
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(file.c_str()) != tinyxml2::XML_SUCCESS)
+    throw LoadError(file.string(), doc.ErrorLineNum(), "mesh",
+                    std::string("COLLADA is not well-formed XML: ") + doc.ErrorStr());
+  std::vector<const tinyxml2::XMLElement*> stack{doc.RootElement()};
+  while (!stack.empty()) {
+    const tinyxml2::XMLElement* element = stack.back();
+    stack.pop_back();
+    if (!element) continue;
+    const std::string name = element->Name();
+    if (name == "p" || name == "vcount" || name == "v" || name == "float_array" ||
+        name == "int_array") {
+      const char* text = element->GetText();
+      const std::string_view numbers = text ? text : "";
+      if (numbers.find_first_not_of("0123456789+-.eE \t\r\n") != std::string_view::npos)
+        throw LoadError(file.string(), element->GetLineNum(), "mesh",
+                        "<" + name + "> holds something other than numbers");
+    }
+    for (const auto* child = element->FirstChildElement(); child;
+         child = child->NextSiblingElement())
+      stack.push_back(child);
+  }
+}
+
+/// Triangulation asserts (aborts) when a mesh claims polygons but has none: refuse such a mesh.
+void checkPrimitiveTypes(const std::filesystem::path& file, const aiScene& scene) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene.mMeshes[m];
+    unsigned types = 0;
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const unsigned n = mesh.mFaces[f].mNumIndices;
+      if (n == 0)
+        throw LoadError(file.string(), 0, "mesh",
+                        "corrupt mesh " + std::to_string(m) + ": face " + std::to_string(f) +
+                            " has no vertices");
+      types |= n == 1   ? aiPrimitiveType_POINT
+               : n == 2 ? aiPrimitiveType_LINE
+               : n == 3 ? aiPrimitiveType_TRIANGLE
+                        : aiPrimitiveType_POLYGON;
+    }
+    if (types != (mesh.mPrimitiveTypes & types) || (mesh.mPrimitiveTypes & ~types) != 0)
+      throw LoadError(
+          file.string(), 0, "mesh",
+          "corrupt mesh " + std::to_string(m) + ": its faces do not match its primitive types");
+  }
+}
+
 }  // namespace
 
 TriangleMesh loadMesh(const std::filesystem::path& file, const MeshLoadSettings& settings) {
@@ -122,21 +180,29 @@ TriangleMesh loadMesh(const std::filesystem::path& file, const MeshLoadSettings&
     throw LoadError(file.string(), 0, "mesh", "file not found");
 
   checkPlyHeader(file);
+  checkColladaArrays(file);
 
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_COLORS |
                                                           aiComponent_TEXCOORDS |
                                                           aiComponent_TANGENTS_AND_BITANGENTS);
-  const unsigned flags =
-      aiProcess_Triangulate | aiProcess_RemoveComponent | aiProcess_SortByPType |
-      (settings.join_identical_vertices ? unsigned{aiProcess_JoinIdenticalVertices} : 0u);
-  const aiScene* scene = importer.ReadFile(file.string(), flags);
-  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+  // Two passes: read and validate, check what assimp's later steps assume (they abort the
+  // process on some corrupt files, found by tests/fuzz/mesh_fuzz), then post-process.
+  const auto failed = [&](const aiScene* scene) {
+    if (scene && scene->mRootNode && !(scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) return;
     std::string reason = importer.GetErrorString();
     if (reason.empty()) reason = "unreadable or unsupported mesh";
     throw LoadError(file.string(), 0, "mesh", reason);
-  }
+  };
+  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
+  failed(scene);
+  checkPrimitiveTypes(file, *scene);
+  const unsigned flags =
+      aiProcess_Triangulate | aiProcess_RemoveComponent | aiProcess_SortByPType |
+      (settings.join_identical_vertices ? unsigned{aiProcess_JoinIdenticalVertices} : 0u);
+  scene = importer.ApplyPostProcessing(flags);
+  failed(scene);
 
   TriangleMesh mesh;
   appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), settings.scale, mesh);

@@ -5,7 +5,8 @@ Starts `handguide-cli serve` on the KUKA RSI link with the headset server, plays
 with `rsi-sim` and a headset with `headset-sim`, and guides the KR 5 for --minutes (10 by
 default) while injecting faults:
   - controller segments cycle through: clean, dropped packets, late packets, duplicates,
-    garbage, and all of them together; every segment ends with a controller restart (a new
+    garbage, a controller silent for 150 ms (past the link's loss timeout), and all of them
+    together; every segment ends with a controller restart (a new
     rsi-sim after a pause), and a segment RSI stopped on its timeout restarts the same way;
   - headset sessions of 20-60 s, every other one killed (SIGKILL: a disconnect without a close);
   - CPU load (one busy loop per core, like a parallel build) through the third quarter, or
@@ -37,6 +38,7 @@ FAULTS = [  # name, rsi-sim options
     ("late", ["--delay-ms", "6", "--delay-every", "25"]),
     ("duplicate", ["--duplicate", "0.02"]),
     ("garbage", ["--garbage", "0.02"]),
+    ("stall", ["--stall-ms", "150", "--stall-every", "2500"]),  # silent past the loss timeout
     ("all", ["--drop", "0.01", "--duplicate", "0.01", "--garbage", "0.01", "--delay-ms", "6",
              "--delay-every", "50"]),
 ]

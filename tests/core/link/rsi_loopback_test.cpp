@@ -250,6 +250,37 @@ TEST(RsiLoopback, AStoppedControllerIsLostAndARestartReconnects) {
   expectAxesOn(result.final_axes_deg, target);
 }
 
+TEST(RsiLoopback, AControllerSilentPastTheLossTimeoutResumesWithoutAJump) {
+  // Found by the soak (tests/soak): after 100 ms without packets the link took the controller's
+  // pose as a fresh start and answered AK = 0, and the controller, still in the same RSI
+  // context, jumped back to its start pose. Here the controller's thread stalls 150 ms once the
+  // robot stands on its target; it counts the cycles it slept through as a real controller
+  // would, and the link resumes the session instead of starting a new one.
+  const RsiLinkSettings settings = loopbackSettings();
+  RsiLink link(kr5(), settings);
+  std::string error;
+  ASSERT_TRUE(link.connect(error)) << error;
+  RsiControllerSimSettings stalls = simSettings(link.port(), 2.0);
+  stalls.stall_s = 0.150;
+  stalls.stall_every = 300;  // once, after 1.2 s
+  stalls.timeout = 100000;
+  SimThread sim(stalls);
+  ASSERT_TRUE(waitForState(link, LinkState::Connected, 1.0));
+  const JointVector target = homeJoints() + JointVector::Constant(6, 0.02);
+  ASSERT_TRUE(link.setTarget(target));
+  const RsiControllerSimResult result = sim.join();
+  const RsiStatistics stats = link.rsiStatistics();
+  EXPECT_GE(result.stalled_cycles, 20u) << "a 150 ms stall is 37 cycles";
+  EXPECT_GE(stats.link.link_losses, 1u);
+  // The first start and a resume per loss (a loaded machine may stall the simulator once more).
+  EXPECT_GE(stats.sessions, 2u);
+  rsi::Axes start{};
+  ASSERT_TRUE(link.startPose(start));
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(start[i], test::homeDeg()[i], 5e-7) << "kept";
+  expectSpeedsWithinLimits(result, settings);   // no jump back to the start pose
+  expectAxesOn(result.final_axes_deg, target);  // still where the robot stood
+}
+
 TEST(RsiLoopback, TheSimulatorStopsRsiWhenNobodyAnswers) {
   int port = 0;
   {

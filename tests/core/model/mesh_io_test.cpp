@@ -85,6 +85,21 @@ TEST(MeshIoLimits, PlyHeadersAreCheckedBeforeAssimpAllocates) {
                                         "element face 1\nproperty list uchar\nend_header\n"
                                         "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   EXPECT_EQ(meshErrorOf(hang), hang.string() + ": mesh: bad PLY header line 'property list uchar'");
+  // A face without vertices made assimp's triangulation abort the process.
+  const auto empty_face = test::writeTemp("mesh_limits/empty_face.ply",
+                                          "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+                                              "element face 2\nproperty list uchar int "
+                                              "vertex_indices\nend_header\n"
+                                              "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n");
+  EXPECT_EQ(meshErrorOf(empty_face),
+            empty_face.string() + ": mesh: corrupt mesh 0: face 1 has no vertices");
+  // Bytes other than numbers in a COLLADA <p> made assimp loop forever.
+  std::string dae = test::readText(test::dataDir() / "meshes/cube_mm_yup.dae");
+  dae.replace(dae.find("<p>0 3 2"), 8, "<p>0 3 \xff");
+  const auto bad_dae = test::writeTemp("mesh_limits/bad.dae", dae);
+  const std::string message = meshErrorOf(bad_dae);
+  EXPECT_EQ(message.rfind(bad_dae.string() + ":", 0), 0u) << message;
+  EXPECT_TRUE(message.ends_with(": mesh: <p> holds something other than numbers")) << message;
   EXPECT_EQ(loadMesh(test::dataDir() / "meshes/cube.ply").triangles.size(), 12u)
       << "a well-formed PLY still loads";
 }
