@@ -66,6 +66,7 @@ foreach(source IN LISTS fuzz_sources)
            COMMAND ${target} -max_total_time=${HG_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
                    -print_final_stats=1 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${corpus}-
                    ${found} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
-  set_tests_properties(fuzz_${corpus} PROPERTIES LABELS fuzz TIMEOUT 300 ENVIRONMENT
+  math(EXPR timeout "${HG_FUZZ_SECONDS} + 120")
+  set_tests_properties(fuzz_${corpus} PROPERTIES LABELS fuzz TIMEOUT ${timeout} ENVIRONMENT
                       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()
