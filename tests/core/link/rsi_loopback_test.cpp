@@ -118,9 +118,10 @@ TEST(RsiLoopback, FourMillisecondCyclesReachTheTarget) {
   // Our own late answers (kernel arrival → send > 4 ms) under 2 %; the controller's count may
   // add the cycles in which the simulator thread itself was starved of CPU.
   EXPECT_LT(stats.link.late_answers, stats.link.cycles / 50 + 1) << "our own late answers";
-  EXPECT_LT(result.late_answers, result.cycles / 50 + 1 + result.late_sends)
+  EXPECT_LT(result.late_answers, result.cycles / 50 + 1 + result.late_sends + result.stalled_cycles)
       << "late answers seen by the controller; its own late sends: " << result.late_sends;
-  EXPECT_EQ(stats.link.cycles, result.cycles);
+  // Every packet sent reached the link (cycles a starved simulator slept through were not).
+  EXPECT_EQ(stats.link.cycles, result.cycles - result.stalled_cycles);
   EXPECT_EQ(stats.link.bad_packets, 0u);
   EXPECT_EQ(stats.link.link_losses, 0u);
   EXPECT_EQ(stats.sessions, 1u);
@@ -155,7 +156,8 @@ TEST(RsiLoopback, TwelveMillisecondCycles) {
   ASSERT_TRUE(link.setTarget(target));
   const RsiControllerSimResult result = sim.join();
   EXPECT_EQ(result.cycles, 125u);
-  EXPECT_LT(result.late_answers, result.cycles / 50 + 2 + result.late_sends);
+  EXPECT_LT(result.late_answers,
+            result.cycles / 50 + 2 + result.late_sends + result.stalled_cycles);
   expectAxesOn(result.final_axes_deg, target);
   expectSpeedsWithinLimits(result, settings);
 }
@@ -195,7 +197,8 @@ TEST(RsiLoopback, SurvivesDroppedDelayedDuplicatedAndGarbagePackets) {
   // garbage has no IPOC left to echo; a loaded machine adds a few).
   EXPECT_GE(result.late_answers, result.dropped + result.delayed);
   EXPECT_LE(result.late_answers, result.dropped + result.delayed + result.garbage +
-                                     result.cycles / 50 + 2 + result.late_sends);
+                                     result.cycles / 50 + 2 + result.late_sends +
+                                     result.stalled_cycles);
   expectAxesOn(result.final_axes_deg, target);
   expectSpeedsWithinLimits(result, settings);
 }
