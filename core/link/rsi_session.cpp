@@ -64,8 +64,10 @@ JointVector RsiSession::toJoints(const rsi::Axes& axes_deg) const {
 }
 
 void RsiSession::rearm() {
-  m_resumable = m_started && m_has_delay;
-  m_rearm_delay = m_last_delay;
+  if (m_started) {  // a second loss before any packet with axes keeps the first one's verdict
+    m_resumable = m_has_delay;
+    m_rearm_delay = m_last_delay;
+  }
   m_stale_run = 0;
   m_started = false;
   m_correction_deg = {};

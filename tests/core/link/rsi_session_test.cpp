@@ -361,7 +361,8 @@ TEST(RsiSession, ALossInTheSameRsiContextResumesWithoutAJump) {
   const rsi::Axes held = controller.applied;
   ASSERT_GT(held[0], 10.0) << "should have moved";
 
-  session.rearm();         // the link saw 100 ms of silence
+  session.rearm();         // the link saw 100 ms of silence,
+  session.rearm();         // and again before the controller's next packet came
   controller.delay += 25;  // which the controller counted as late answers
   const RsiCycle resumed = controller.cycle(session);
   EXPECT_TRUE(resumed.started);
