@@ -65,7 +65,10 @@ bool isPlyType(const std::string& name) {
 void checkPlyHeader(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::string line;
-  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;  // not PLY: assimp decides
+  if (!std::getline(in, line)) return;
+  std::transform(line.begin(), line.end(), line.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (line.rfind("ply", 0) != 0) return;  // not PLY (assimp's test ignores case): assimp decides
   std::error_code ec;
   const auto size = std::filesystem::file_size(file, ec);
   if (ec) return;
