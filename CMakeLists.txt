@@ -40,9 +40,13 @@ set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.12 REQUIRED COMPONENTS common search kdtree surface features filters
              registration sample_consensus)
 find_package(nlohmann_json 3.10 REQUIRED)
+include(HandGuideRos)  # HG_WITH_ROS: on when Debian's ROS 1 packages are found
 
 add_subdirectory(core)
 add_subdirectory(app/server)
+if(HG_WITH_ROS)
+  add_subdirectory(app/ros)
+endif()
 if(HG_BUILD_GUI)
   add_subdirectory(widgets)
 endif()

@@ -8,6 +8,10 @@ target_compile_definitions(handguide-cli PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_
                            HG_INSTALLED_RESOURCE_DIR="${CMAKE_INSTALL_PREFIX}/share/handguide"
                            HG_WEB_ROOT="${HG_WEB_ROOT}")
 hg_set_warnings(handguide-cli)
+if(HG_WITH_ROS)
+  target_link_libraries(handguide-cli PRIVATE handguide::ros)
+  target_compile_definitions(handguide-cli PRIVATE HG_WITH_ROS=1)
+endif()
 install(TARGETS handguide-cli RUNTIME DESTINATION bin)
 
 # handguide: the desktop app (Qt 6), on top of handguide::widgets.

@@ -6,7 +6,9 @@
 #include <QTimer>
 #include <chrono>
 #include <csignal>
+#include <functional>
 #include <iostream>
+#include <map>
 
 #include "app/cli/command.hpp"
 #include "app/cli/guidance_options.hpp"
@@ -18,9 +20,13 @@
 #include "core/common/error.hpp"
 #include "core/guidance/hand_track.hpp"
 #include "core/headset/pairing_token.hpp"
+#include "core/registration/scan_io.hpp"
 #include "core/session/link_factory.hpp"
 #include "core/session/session.hpp"
 #include "core/trajectory/trajectory_io.hpp"
+#ifdef HG_WITH_ROS
+#include "app/ros/ros_node.hpp"
+#endif
 
 namespace hg::cli {
 namespace {
@@ -30,13 +36,22 @@ void onSignal(int) { g_interrupted = 1; }
 
 const InputId kTrackInput{InputKind::Track, 0};
 
+/// Another input driver on the loop's thread (the ROS node): `spin` runs its callbacks each
+/// step, `note` gets the session's events.
+struct ExtraInput {
+  std::function<void()> spin;
+  std::function<void(const std::vector<SessionEvent>&)> note;
+};
+
 /// Runs the session on a 2 ms timer: plays the track, ticks the rules, decides when to stop.
 class ServeLoop {
  public:
-  ServeLoop(Session& session, const ServeOptions& options, server::HeadsetServer* headset)
-      : m_session(session), m_options(options), m_headset(headset) {}
+  ServeLoop(Session& session, const ServeOptions& options, server::HeadsetServer* headset,
+            ExtraInput extra)
+      : m_session(session), m_options(options), m_headset(headset), m_extra(std::move(extra)) {}
 
-  /// Returns the exit status (0, or 4 when the robot never reported).
+  /// Returns the exit status (0, 4 when the robot never reported, 5 when the robot link was
+  /// lost while playing a track).
   int run(QCoreApplication& app) {
     m_start = m_session.now_s();
     QTimer timer;
@@ -50,6 +65,8 @@ class ServeLoop {
   }
 
   std::size_t framesPlayed() const { return m_next; }
+  /// Smooth stops begun, by reason ("released", "robot_link_lost", ...).
+  const std::map<std::string, int>& stopsByReason() const { return m_stops; }
   std::optional<Trajectory> recording;
 
  private:
@@ -80,6 +97,7 @@ class ServeLoop {
     }
     if (m_phase == Phase::Running) {
       playTrackUntil(now - m_running_since);
+      if (m_extra.spin) m_extra.spin();
       const bool track_done = !m_options.track.empty() && m_next >= m_options.track.size();
       const bool serving = m_headset != nullptr;
       const bool duration_over =
@@ -97,6 +115,20 @@ class ServeLoop {
     m_session.tick();
     const auto events = m_session.takeEvents();
     if (m_headset && m_headset->listening()) m_headset->hub().noteEvents(events);
+    if (m_extra.note) m_extra.note(events);
+    for (const SessionEvent& e : events)
+      if (e.kind == SessionEvent::Kind::Stopped) ++m_stops[stopReasonName(e.reason)];
+    // A track needs the robot: once its link is down and the generator has braked, it ends.
+    const LinkStatus link = m_session.link()->status();
+    const bool link_down = link.state == LinkState::Lost || link.state == LinkState::Fault;
+    if (link_down && !link.moving && m_headset == nullptr && !m_options.track.empty() &&
+        m_phase != Phase::WaitingForRobot) {
+      std::cerr << "handguide-cli serve: the robot link is " << linkStateName(link.state) << " ("
+                << link.message << "); the robot was brought to a smooth stop\n";
+      recording = m_session.stopRecording();
+      m_status = 5;
+      return false;
+    }
     if (m_phase == Phase::Settling && (m_session.settled() || now > m_settle_deadline)) {
       recording = m_session.stopRecording();
       return false;
@@ -124,6 +156,8 @@ class ServeLoop {
   Session& m_session;
   const ServeOptions& m_options;
   server::HeadsetServer* m_headset;
+  ExtraInput m_extra;
+  std::map<std::string, int> m_stops;
   Phase m_phase = Phase::WaitingForRobot;
   double m_start = 0, m_running_since = 0, m_settle_deadline = 0;
   std::size_t m_next = 0;
@@ -192,9 +226,32 @@ int serve(const std::vector<std::string>& argv) {
   LinkFactoryOptions link_options;
   link_options.sim_start = o.sim_start;
   std::string error;
-  if (!session.attachLink(
-          makeRobotLink(o.robot, session.kinematics(), o.session.motion, link_options), error))
-    throw UsageError("--robot: " + error);
+  std::unique_ptr<RobotLink> link;
+  try {
+    link = makeRobotLink(o.robot, session.kinematics(), o.session.motion, link_options);
+  } catch (const LinkSpecError& e) {
+    throw UsageError(e.what());
+  }
+  if (!session.attachLink(std::move(link), error)) throw UsageError("--robot: " + error);
+#ifdef HG_WITH_ROS
+  std::unique_ptr<ros_bridge::RosNode> ros;
+  if (o.ros_master) {
+    ros_bridge::RosNodeSettings settings;
+    settings.master_uri = *o.ros_master;
+    settings.bag_file = o.rosbag_file;
+    ros = std::make_unique<ros_bridge::RosNode>(session, settings);
+    if (!ros->start(error)) throw UsageError("--ros: " + error);
+    if (!o.scan_file.empty()) {
+      const Scan scan = loadScan(o.scan_file);
+      ros->setScan(scan.isMesh() ? scan.mesh.vertices : scan.cloud.points);
+    }
+  }
+#else
+  if (o.ros_master)
+    throw UsageError(
+        "--ros: this build of HandGuide has no ROS support (built without "
+        "HG_WITH_ROS)");
+#endif
 
   std::unique_ptr<server::HeadsetServer> headset;
   if (o.headset) {
@@ -213,9 +270,16 @@ int serve(const std::vector<std::string>& argv) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
-  ServeLoop loop(session, o, headset.get());
+  ExtraInput extra;
+#ifdef HG_WITH_ROS
+  if (ros) {
+    extra.spin = [&ros] { ros->spinOnce(); };
+    extra.note = [&ros](const std::vector<SessionEvent>& events) { ros->noteEvents(events); };
+  }
+#endif
+  ServeLoop loop(session, o, headset.get(), std::move(extra));
   const int status = loop.run(app);
-  if (status != 0) return status;
+  if (status != 0 && status != 5) return status;
 
   RobotState state;
   session.robotState(state);
@@ -239,14 +303,29 @@ int serve(const std::vector<std::string>& argv) {
                             {"input_losses", counters.input_losses},
                             {"refused_frames", counters.refused_frames},
                             {"stops", counters.stops},
+                            {"link_losses", counters.link_losses},
+                            {"stops_by_reason", loop.stopsByReason()},
                             {"rejected_frames", session.guidance().rejectedFrames()},
                             {"placement", placementName(session.placement())},
                             {"link", linkJson(*session.link())}};
   if (headset) summary["headset"] = headsetJson(*headset);
+#ifdef HG_WITH_ROS
+  if (ros)
+    summary["ros"] = {
+        {"namespace", ros->ns()},
+        {"hand_points", ros->counters().hand_points},
+        {"refused_points", ros->counters().refused_points},
+        {"stops", ros->counters().stops},
+        {"published", ros->counters().published},
+        {"rosbag", o.rosbag_file.empty() ? nlohmann::json() : nlohmann::json(o.rosbag_file)}};
+#endif
   printJson(summary);
   headset.reset();
   session.detachLink();
-  return 0;
+#ifdef HG_WITH_ROS
+  if (ros) ros->stop();
+#endif
+  return status;
 }
 
 const CommandRegistrar registrar(

@@ -5,6 +5,9 @@
 #include "app/cli/arguments.hpp"
 #include "app/cli/command.hpp"
 #include "core/common/error.hpp"
+#ifdef HG_WITH_ROS
+#include "app/ros/ros_runtime.hpp"
+#endif
 
 namespace hg::cli {
 
@@ -64,6 +67,9 @@ const Command* findCommand(const std::vector<Command>& all, const std::vector<st
 
 int main(int argc, char** argv) {
   using namespace hg::cli;
+#ifdef HG_WITH_ROS
+  hg::ros_bridge::registerRosLink();  // `--robot ros` (core/session/link_factory.hpp)
+#endif
   const std::vector<std::string> all(argv + 1, argv + argc);
   if (all.empty() || all[0] == "--help" || all[0] == "-h" || all[0] == "help") {
     printOverview(all.empty() ? std::cerr : std::cout);

@@ -84,12 +84,31 @@ Eigen::Isometry3d worldBaseOption(const std::string& text, const std::string& op
   return seedPose(v.head<3>(), v[3] * kPi / 180.0);
 }
 
-ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
+/// `--ros` takes an optional MASTER_URI: alone (or before another option) it means the
+/// environment's ROS_MASTER_URI, passed on as "".
+std::vector<std::string> withRosDefault(const std::vector<std::string>& argv) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    out.push_back(argv[i]);
+    const bool has_value = i + 1 < argv.size() && argv[i + 1].rfind("--", 0) != 0 &&
+                           argv[i + 1].find("://") != std::string::npos;
+    if (argv[i] == "--ros" && !has_value) out.emplace_back();
+  }
+  return out;
+}
+
+ServeOptions parseServeOptions(const std::vector<std::string>& raw_argv) {
+  const std::vector<std::string> argv = withRosDefault(raw_argv);
   auto allowed = robotOptions();
   allowed.merge(guidanceOptions());
-  allowed.insert({"record", "record-mode", "record-step", "robot", "joints", "track", "headset",
-                  "token-file", "world-base", "tls", "tls-dir", "web-root", "state-rate", "tcp-cap",
-                  "wait-s", "duration", "hand-timeout"});
+  allowed.insert({"record",     "record-mode",    "record-step",
+                  "robot",      "joints",         "track",
+                  "headset",    "token-file",     "world-base",
+                  "tls",        "tls-dir",        "web-root",
+                  "state-rate", "tcp-cap",        "wait-s",
+                  "duration",   "hand-timeout",   "ros",
+                  "rosbag",     "ros-controller", "ros-controller-type",
+                  "scan"});
   const Arguments args(argv, allowed, {"latency-probe"});
   ServeOptions o;
   o.session.model_file = modelFile(args);
@@ -101,6 +120,27 @@ ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
   o.session.hand_timeout_s = args.number("hand-timeout").value_or(0.1);
   if (!(o.session.hand_timeout_s > 0)) throw UsageError("--hand-timeout must be positive");
   o.robot = robotSpec(args.value("robot").value_or("sim"));
+  if (o.robot.kind != LinkSpec::Kind::Ros &&
+      (args.has("ros-controller") || args.has("ros-controller-type")))
+    throw UsageError("--ros-controller and --ros-controller-type go with --robot ros");
+  if (const auto name = args.value("ros-controller")) o.robot.ros_controller = *name;
+  if (const auto type = args.value("ros-controller-type")) {
+    if (*type == "trajectory")
+      o.robot.ros_controller_type = RosControllerType::Trajectory;
+    else if (*type == "group")
+      o.robot.ros_controller_type = RosControllerType::Group;
+    else
+      throw UsageError("--ros-controller-type must be trajectory or group, got '" + *type + "'");
+  }
+  if (args.has("ros")) o.ros_master = args.value("ros");
+  if (const auto file = args.value("rosbag")) {
+    if (!o.ros_master) throw UsageError("--rosbag FILE goes with --ros [MASTER_URI]");
+    o.rosbag_file = *file;
+  }
+  if (const auto file = args.value("scan")) {
+    if (!o.ros_master) throw UsageError("--scan FILE is published by the ROS node: add --ros");
+    o.scan_file = *file;
+  }
   if (const auto q = args.numbers("joints")) o.sim_start = *q;
   if (const auto file = args.value("track")) o.track = loadHandTrack(*file);
   if (const auto text = args.value("world-base"))
@@ -134,7 +174,7 @@ void resolveTrackLinks(ServeOptions& options, const KinematicModel& kinematics) 
 }
 
 std::string serveHelp() {
-  return "usage: handguide-cli serve [MODEL] [--robot sim|rsi:HOST:PORT] [--track FILE]\n"
+  return "usage: handguide-cli serve [MODEL] [--robot sim|rsi:HOST:PORT|ros] [--track FILE]\n"
          "                          [--headset [ADDR:]PORT --token-file FILE] [options]\n\n"
          "Runs the whole pipeline: hand input → guidance → motion generator (joint, velocity,\n"
          "acceleration, jerk limits and the TCP cap) → robot. --track replays FILE (base\n"
@@ -145,7 +185,16 @@ std::string serveHelp() {
          "headset, a lost robot link or a headset's stop bring the robot to a smooth stop.\n"
          "Headset input moves a real robot only after an accepted registration or\n"
          "--world-base. Prints a JSON summary.\n\nOptions:\n"
-         "  --robot SPEC         sim (default) or rsi:HOST:PORT (our RSI server's address)\n"
+         "  --robot SPEC         sim (default), rsi:HOST:PORT (our RSI server's address) or\n"
+         "                       ros (a ros_control robot through ROS_MASTER_URI: commands on\n"
+         "                       /NAME/command, measured joints from /joint_states by name)\n"
+         "  --ros-controller NAME  the ros_control controller (position_trajectory_controller)\n"
+         "  --ros-controller-type trajectory|group  a one-point JointTrajectory per cycle\n"
+         "                       (default) or a Float64MultiArray\n"
+         "  --ros [MASTER_URI]   make HandGuide a ROS node (/handguide/...: joint states, tf,\n"
+         "                       scan, markers, status; hand and stop topics; README \"ROS\")\n"
+         "  --rosbag FILE        record the node's topics to FILE (with --ros)\n"
+         "  --scan FILE          a scan (.ply/.obj/.stl/.pcd, world frame) for the scan topic\n"
          "  --joints q1,..,qn    the simulated robot's start (default: zeros)\n"
          "  --tcp-cap M_S        TCP speed cap, m/s (default 0.25; 0: off)\n"
          "  --hand-timeout S     silence while holding that counts as lost tracking (0.1)\n"

@@ -31,6 +31,9 @@ struct ServeOptions {
   double wait_s = 30.0;                         ///< --wait-s
   std::optional<RecorderSettings> record;       ///< --record FILE
   std::string record_file;
+  std::optional<std::string> ros_master;  ///< --ros [MASTER_URI]: "" for ROS_MASTER_URI
+  std::string rosbag_file;                ///< --rosbag FILE (with --ros)
+  std::string scan_file;                  ///< --scan FILE: published on the ROS node's scan topic
 };
 
 /// Parses argv; throws UsageError naming the option on bad input.

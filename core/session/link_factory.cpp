@@ -1,16 +1,30 @@
 #include "core/session/link_factory.hpp"
 
 #include <charconv>
+#include <map>
 
 #include "core/link/rsi_link.hpp"
 #include "core/link/simulated_link.hpp"
 
 namespace hg {
+namespace {
+
+std::map<LinkSpec::Kind, LinkMaker>& makers() {
+  static std::map<LinkSpec::Kind, LinkMaker> all;
+  return all;
+}
+
+}  // namespace
 
 std::string LinkSpec::describe() const {
   if (kind == Kind::Simulated) return "simulated robot";
+  if (kind == Kind::Ros)
+    return "ROS /" + ros_controller + "/command (" +
+           (ros_controller_type == RosControllerType::Trajectory ? "trajectory" : "group") + ")";
   return "KUKA RSI " + host + ":" + std::to_string(port);
 }
+
+void registerLinkMaker(LinkSpec::Kind kind, LinkMaker maker) { makers()[kind] = std::move(maker); }
 
 void splitHostPort(const std::string& text, const std::string& what, std::string& host, int& port,
                    const std::string& default_host) {
@@ -37,7 +51,11 @@ LinkSpec parseLinkSpec(const std::string& text) {
     splitHostPort(text.substr(4), "--robot rsi:", spec.host, spec.port);
     return spec;
   }
-  throw LinkSpecError("--robot must be sim or rsi:HOST:PORT, got '" + text + "'");
+  if (text == "ros") {
+    spec.kind = LinkSpec::Kind::Ros;
+    return spec;
+  }
+  throw LinkSpecError("--robot must be sim, rsi:HOST:PORT or ros, got '" + text + "'");
 }
 
 std::unique_ptr<RobotLink> makeRobotLink(const LinkSpec& spec, const KinematicModel& model,
@@ -49,6 +67,13 @@ std::unique_ptr<RobotLink> makeRobotLink(const LinkSpec& spec, const KinematicMo
     settings.initial_joints = options.sim_start;
     settings.real_time = options.sim_real_time;
     return std::make_unique<SimulatedLink>(model, settings);
+  }
+  if (spec.kind == LinkSpec::Kind::Ros) {
+    const auto maker = makers().find(spec.kind);
+    if (maker == makers().end())
+      throw LinkSpecError(
+          "--robot ros: this build of HandGuide has no ROS support (built without HG_WITH_ROS)");
+    return maker->second(spec, model, motion);
   }
   RsiLinkSettings settings;
   settings.bind_address = spec.host;

@@ -107,7 +107,8 @@ TEST(CliServe, RsiAgainstTheControllerSimulatorOnLoopback) {
 TEST(CliServe, ABadRobotIsAClearError) {
   const auto robot = test::runCli({"serve", "--robot", "ur5"});
   EXPECT_EQ(robot.status, 2);
-  EXPECT_EQ(robot.err, "handguide-cli serve: --robot must be sim or rsi:HOST:PORT, got 'ur5'\n");
+  EXPECT_EQ(robot.err,
+            "handguide-cli serve: --robot must be sim, rsi:HOST:PORT or ros, got 'ur5'\n");
 }
 
 }  // namespace

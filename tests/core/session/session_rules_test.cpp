@@ -397,11 +397,14 @@ TEST(LinkFactory, ParsesSpecsAndNamesBadOnes) {
   EXPECT_EQ(rsi.host, "0.0.0.0");
   EXPECT_EQ(rsi.port, 49152);
   EXPECT_EQ(rsi.describe(), "KUKA RSI 0.0.0.0:49152");
+  const LinkSpec ros = parseLinkSpec("ros");
+  EXPECT_EQ(ros.kind, LinkSpec::Kind::Ros);
+  EXPECT_EQ(ros.describe(), "ROS /position_trajectory_controller/command (trajectory)");
   try {
-    parseLinkSpec("ros");
+    parseLinkSpec("ros:1");
     FAIL();
   } catch (const LinkSpecError& e) {
-    EXPECT_STREQ(e.what(), "--robot must be sim or rsi:HOST:PORT, got 'ros'");
+    EXPECT_STREQ(e.what(), "--robot must be sim, rsi:HOST:PORT or ros, got 'ros:1'");
   }
   try {
     parseLinkSpec("rsi:127.0.0.1:70000");
@@ -410,6 +413,19 @@ TEST(LinkFactory, ParsesSpecsAndNamesBadOnes) {
     EXPECT_STREQ(e.what(), "--robot rsi: port '70000' must be 0..65535");
   }
   EXPECT_STREQ(linkStateName(LinkState::Lost), "lost");
+}
+
+TEST(LinkFactory, RosNeedsTheBridgeToRegisterItsMaker) {
+  // Core has no ROS: without app/ros's maker (this test program has none) the kind is refused.
+  const auto& kr5 = test::kr5();
+  try {
+    makeRobotLink(parseLinkSpec("ros"), kr5.kinematics, MotionSettings{});
+    FAIL();
+  } catch (const LinkSpecError& e) {
+    EXPECT_STREQ(e.what(),
+                 "--robot ros: this build of HandGuide has no ROS support (built without "
+                 "HG_WITH_ROS)");
+  }
 }
 
 }  // namespace
