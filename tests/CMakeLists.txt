@@ -45,7 +45,7 @@ endif()
 # End-to-end tests drive the real handguide-cli binary.
 file(GLOB e2e_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp")
 if(e2e_sources)
-  add_executable(hg_e2e_tests ${e2e_sources} support/cli_runner.cpp)
+  add_executable(hg_e2e_tests ${e2e_sources} support/cli_runner.cpp support/guidance_tracks.cpp)
   target_link_libraries(hg_e2e_tests PRIVATE handguide::core hg_test_support hg_kdl_reference
                         GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(hg_e2e_tests PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>")
@@ -53,6 +53,16 @@ if(e2e_sources)
   hg_set_warnings(hg_e2e_tests)
   # Serial: these start real processes with real-time loops that must not share the cores.
   gtest_discover_tests(hg_e2e_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e RUN_SERIAL TRUE)
+endif()
+
+# The ROS bridge (label ros): each test starts its own rosmaster. Without ROS they are skipped
+# (reported as skipped, never as passed).
+if(HG_WITH_ROS)
+  add_subdirectory(ros)
+else()
+  add_test(NAME ros_bridge_unavailable
+           COMMAND sh -c "echo 'ROS tests skipped: built without HG_WITH_ROS (packaging/install-deps installs the ROS packages)'; exit 77")
+  set_tests_properties(ros_bridge_unavailable PROPERTIES LABELS ros SKIP_RETURN_CODE 77)
 endif()
 
 # Fuzz targets (tests/fuzz/<name>_fuzz.cpp, corpus in tests/fuzz/corpus/<name>/). Every build

@@ -16,6 +16,7 @@
 
 #include "core/kinematics/kinematic_model.hpp"
 #include "tests/support/cli_runner.hpp"
+#include "tests/support/guidance_tracks.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
@@ -24,7 +25,7 @@ namespace hg {
 namespace {
 
 using nlohmann::json;
-const std::string kHome = "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0";
+const std::string& kHome = test::kHomeJoints;
 const std::string kWorldBase = "0.8,-0.3,0.1,35";
 
 double steadyNow() {
@@ -37,31 +38,8 @@ std::string tokenFile() {
   return file.string();
 }
 
-/// A hand track on link_3 without link names (the zones decide, as for a headset): a smooth
-/// push at about `speed` m/s for `seconds`, at 60 Hz, held throughout.
-std::filesystem::path pushTrack(double seconds, double speed, const std::string& name) {
-  const auto& kin = test::kr5().kinematics;
-  KinematicData data(kin);
-  forwardKinematics(kin, data, test::homePose());
-  Eigen::Vector3d hand =
-      data.T_base_link[kin.frameIndex("link_3")] * Eigen::Vector3d(0.15, 0.0, 0.02);
-  std::string text;
-  const int frames = static_cast<int>(seconds * 60);
-  for (int i = 0; i < frames; ++i) {
-    const double t = i / 60.0;
-    hand += Eigen::Vector3d(0.3 * std::sin(2 * t), 0.5, 0.8 * std::cos(1.3 * t)).normalized() *
-            speed / 60.0;
-    text +=
-        json({{"t", t}, {"hand", {hand.x(), hand.y(), hand.z()}}, {"hold", true}}).dump() + "\n";
-  }
-  return test::writeTemp("headset/" + name + ".jsonl", text);
-}
-
-std::vector<double> guideTargets(const std::filesystem::path& track) {
-  const auto r = test::runCli({"guide", "--joints", kHome, "--track", track.string()});
-  EXPECT_EQ(r.status, 0) << r.err;
-  return json::parse(r.lines().back())["q"].get<std::vector<double>>();
-}
+using test::guideTargets;
+using test::pushTrack;
 
 std::vector<json> messages(const std::string& out, const std::string& type = "") {
   std::vector<json> found;

@@ -10,54 +10,16 @@
 
 #include "core/kinematics/kinematic_model.hpp"
 #include "tests/support/cli_runner.hpp"
+#include "tests/support/guidance_tracks.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace hg {
 namespace {
 
-const std::string kHome = "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0";
-
-/// A random walk on link_3 at 60 Hz from the home pose, held throughout.
-std::filesystem::path link3Track(double seconds, unsigned seed) {
-  const auto& kin = test::kr5().kinematics;
-  KinematicData data(kin);
-  Eigen::VectorXd q(6);
-  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
-  forwardKinematics(kin, data, q);
-  Eigen::Vector3d hand =
-      data.T_base_link[kin.frameIndex("link_3")] * Eigen::Vector3d(0.2, 0.05, 0.1);
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> step(0.0, 0.002);
-  std::string text;
-  const int frames = static_cast<int>(seconds * 60);
-  for (int i = 0; i < frames; ++i) {
-    hand += Eigen::Vector3d(step(rng), step(rng), step(rng));
-    text += nlohmann::json({{"t", i / 60.0},
-                            {"hand", {hand.x(), hand.y(), hand.z()}},
-                            {"hold", true},
-                            {"link", "link_3"}})
-                .dump() +
-            "\n";
-  }
-  return test::writeTemp("serve/link3_" + std::to_string(seed) + ".jsonl", text);
-}
-
-std::vector<double> guideTargets(const std::filesystem::path& track) {
-  const auto r = test::runCli({"guide", "--joints", kHome, "--track", track.string()});
-  EXPECT_EQ(r.status, 0) << r.err;
-  return nlohmann::json::parse(r.lines().back())["q"].get<std::vector<double>>();
-}
-
-void expectWithinLimits(const nlohmann::json& summary) {
-  const auto& kin = test::kr5().kinematics;
-  // Defaults: half the URDF speed; a = 4·v; the TCP cap 0.25 m/s.
-  EXPECT_LE(summary["peak_joint_speed_rad_s"].get<double>(), 0.5 * kin.velocity_limit.maxCoeff());
-  EXPECT_LE(summary["peak_joint_acceleration_rad_s2"].get<double>(),
-            4 * 0.5 * kin.velocity_limit.maxCoeff() + 1e-9);
-  EXPECT_LE(summary["peak_tcp_speed_mps"].get<double>(), 0.25);
-  EXPECT_GT(summary["peak_tcp_speed_mps"].get<double>(), 0.0);
-}
+using test::guideTargets;
+using test::link3Track;
+const std::string& kHome = test::kHomeJoints;
 
 TEST(CliServe, SimulatedRobotEndsOnGuideTargetsWithinLimits) {
   const auto track = link3Track(4.0, 1);
@@ -73,7 +35,7 @@ TEST(CliServe, SimulatedRobotEndsOnGuideTargetsWithinLimits) {
     EXPECT_NEAR(targets[i], expected[i], 1e-9) << "joint " << i;  // same targets as guide
     EXPECT_NEAR(joints[i], expected[i], 1e-4) << "joint " << i;   // the robot got there
   }
-  expectWithinLimits(summary);
+  test::expectServeWithinLimits(summary);
   EXPECT_EQ(summary["link"]["rejected_targets"], 0);
 }
 
@@ -93,7 +55,7 @@ TEST(CliServe, RsiAgainstTheControllerSimulatorOnLoopback) {
   const auto summary = nlohmann::json::parse(served.out);
   const auto joints = summary["final_joints"].get<std::vector<double>>();
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(joints[i], expected[i], 1e-6) << "joint " << i;
-  expectWithinLimits(summary);
+  test::expectServeWithinLimits(summary);
   // Late answers: none expected on an idle machine; CI shares 2 cores with the build.
   EXPECT_LT(summary["link"]["late_answers"].get<double>(),
             0.02 * summary["link"]["cycles"].get<double>());

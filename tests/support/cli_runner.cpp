@@ -55,14 +55,16 @@ CliResult runCli(const std::vector<std::string>& args) {
   return result;
 }
 
-CliProcess::CliProcess(const std::vector<std::string>& args) {
+CliProcess::CliProcess(const std::vector<std::string>& args) : CliProcess(HG_CLI_PATH, args) {}
+
+CliProcess::CliProcess(const std::string& program, const std::vector<std::string>& args) {
   static std::atomic<int> counter{0};
   const int n = ++counter;
   m_out_file =
       writeTemp("cli/bg_stdout_" + std::to_string(::getpid()) + "_" + std::to_string(n), "");
   m_err_file =
       writeTemp("cli/bg_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(n), "");
-  std::vector<std::string> argv_strings = {HG_CLI_PATH};
+  std::vector<std::string> argv_strings = {program};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
   m_pid = ::fork();
   if (m_pid == 0) {

@@ -22,6 +22,8 @@ CliResult runCli(const std::vector<std::string>& args);
 class CliProcess {
  public:
   explicit CliProcess(const std::vector<std::string>& args);
+  /// Any other program (`program` is its path), run the same way.
+  CliProcess(const std::string& program, const std::vector<std::string>& args);
   ~CliProcess();
   CliProcess(const CliProcess&) = delete;
   CliProcess& operator=(const CliProcess&) = delete;

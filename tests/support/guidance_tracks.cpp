@@ -1,0 +1,79 @@
+#include "tests/support/guidance_tracks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "core/kinematics/kinematic_model.hpp"
+#include "tests/support/cli_runner.hpp"
+#include "tests/support/registration_truth.hpp"
+#include "tests/support/robots.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace hg::test {
+
+std::filesystem::path link3Track(double seconds, unsigned seed) {
+  const auto& kin = kr5().kinematics;
+  KinematicData data(kin);
+  forwardKinematics(kin, data, homePose());
+  Eigen::Vector3d hand =
+      data.T_base_link[kin.frameIndex("link_3")] * Eigen::Vector3d(0.2, 0.05, 0.1);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> step(0.0, 0.002);
+  std::string text;
+  const int frames = static_cast<int>(seconds * 60);
+  for (int i = 0; i < frames; ++i) {
+    hand += Eigen::Vector3d(step(rng), step(rng), step(rng));
+    text += nlohmann::json({{"t", i / 60.0},
+                            {"hand", {hand.x(), hand.y(), hand.z()}},
+                            {"hold", true},
+                            {"link", "link_3"}})
+                .dump() +
+            "\n";
+  }
+  return writeTemp("tracks/link3_" + std::to_string(seed) + ".jsonl", text);
+}
+
+std::filesystem::path pushTrack(double seconds, double speed, const std::string& name) {
+  const auto& kin = kr5().kinematics;
+  KinematicData data(kin);
+  forwardKinematics(kin, data, homePose());
+  Eigen::Vector3d hand =
+      data.T_base_link[kin.frameIndex("link_3")] * Eigen::Vector3d(0.15, 0.0, 0.02);
+  std::string text;
+  const int frames = static_cast<int>(seconds * 60);
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / 60.0;
+    hand += Eigen::Vector3d(0.3 * std::sin(2 * t), 0.5, 0.8 * std::cos(1.3 * t)).normalized() *
+            speed / 60.0;
+    text += nlohmann::json({{"t", t}, {"hand", {hand.x(), hand.y(), hand.z()}}, {"hold", true}})
+                .dump() +
+            "\n";
+  }
+  return writeTemp("tracks/" + name + ".jsonl", text);
+}
+
+std::vector<double> guideTargets(const std::filesystem::path& track) {
+  const auto r = runCli({"guide", "--joints", kHomeJoints, "--track", track.string()});
+  EXPECT_EQ(r.status, 0) << r.err;
+  if (r.lines().empty()) return {};
+  return nlohmann::json::parse(r.lines().back())["q"].get<std::vector<double>>();
+}
+
+}  // namespace hg::test
+
+namespace hg::test {
+
+void expectServeWithinLimits(const nlohmann::json& summary) {
+  const auto& kin = kr5().kinematics;
+  EXPECT_LE(summary["peak_joint_speed_rad_s"].get<double>(), 0.5 * kin.velocity_limit.maxCoeff());
+  EXPECT_LE(summary["peak_joint_acceleration_rad_s2"].get<double>(),
+            4 * 0.5 * kin.velocity_limit.maxCoeff() + 1e-9);
+  EXPECT_LE(summary["peak_tcp_speed_mps"].get<double>(), 0.25);
+  EXPECT_GT(summary["peak_tcp_speed_mps"].get<double>(), 0.0);
+}
+
+}  // namespace hg::test
