@@ -2,10 +2,12 @@
 // headsets over protocol v1) → the Session (guidance, safety rules) → the motion generator →
 // the robot link — with a JSON summary at the end. A thin driver: every rule lives in
 // core/session, every protocol detail in core/headset.
+#include <unistd.h>
 #include <QCoreApplication>
 #include <QTimer>
 #include <chrono>
 #include <csignal>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -26,6 +28,7 @@
 #include "core/trajectory/trajectory_io.hpp"
 #ifdef HG_WITH_ROS
 #include "app/ros/ros_node.hpp"
+#include "app/ros/ros_runtime.hpp"
 #endif
 
 namespace hg::cli {
@@ -214,6 +217,31 @@ int serve(const std::vector<std::string>& argv) {
   char qt_name[] = "handguide-cli";
   char* qt_argv[] = {qt_name, nullptr};
   QCoreApplication app(qt_argc, qt_argv);
+
+  std::filesystem::path description_file;  // --robot-description: the URDF read from ROS
+  if (options.robot_description) {
+#ifdef HG_WITH_ROS
+    std::string urdf, error;
+    if (!ros_bridge::readParameter(options.ros_master.value_or(""), *options.robot_description,
+                                   urdf, error))
+      throw UsageError("--robot-description: " + error);
+    description_file = std::filesystem::temp_directory_path() /
+                       ("handguide-robot-description-" + std::to_string(::getpid()) + ".urdf");
+    std::ofstream(description_file) << urdf;
+    options.session.model_file = description_file;
+#else
+    throw UsageError(
+        "--robot-description: this build of HandGuide has no ROS support (built "
+        "without HG_WITH_ROS)");
+#endif
+  }
+  struct RemoveOnExit {
+    std::filesystem::path file;
+    ~RemoveOnExit() {
+      std::error_code ec;
+      if (!file.empty()) std::filesystem::remove(file, ec);
+    }
+  } remove_description{description_file};
 
   Session session(options.session);
   resolveTrackLinks(options, session.kinematics());

@@ -101,14 +101,14 @@ ServeOptions parseServeOptions(const std::vector<std::string>& raw_argv) {
   const std::vector<std::string> argv = withRosDefault(raw_argv);
   auto allowed = robotOptions();
   allowed.merge(guidanceOptions());
-  allowed.insert({"record",     "record-mode",    "record-step",
-                  "robot",      "joints",         "track",
-                  "headset",    "token-file",     "world-base",
-                  "tls",        "tls-dir",        "web-root",
-                  "state-rate", "tcp-cap",        "wait-s",
-                  "duration",   "hand-timeout",   "ros",
-                  "rosbag",     "ros-controller", "ros-controller-type",
-                  "scan"});
+  allowed.insert({"record",     "record-mode",      "record-step",
+                  "robot",      "joints",           "track",
+                  "headset",    "token-file",       "world-base",
+                  "tls",        "tls-dir",          "web-root",
+                  "state-rate", "tcp-cap",          "wait-s",
+                  "duration",   "hand-timeout",     "ros",
+                  "rosbag",     "ros-controller",   "ros-controller-type",
+                  "scan",       "robot-description"});
   const Arguments args(argv, allowed, {"latency-probe"});
   ServeOptions o;
   o.session.model_file = modelFile(args);
@@ -136,6 +136,11 @@ ServeOptions parseServeOptions(const std::vector<std::string>& raw_argv) {
   if (const auto file = args.value("rosbag")) {
     if (!o.ros_master) throw UsageError("--rosbag FILE goes with --ros [MASTER_URI]");
     o.rosbag_file = *file;
+  }
+  if (const auto param = args.value("robot-description")) {
+    if (!args.positionals().empty())
+      throw UsageError("give MODEL or --robot-description PARAM, not both");
+    o.robot_description = *param;
   }
   if (const auto file = args.value("scan")) {
     if (!o.ros_master) throw UsageError("--scan FILE is published by the ROS node: add --ros");
@@ -195,6 +200,8 @@ std::string serveHelp() {
          "                       scan, markers, status; hand and stop topics; README \"ROS\")\n"
          "  --rosbag FILE        record the node's topics to FILE (with --ros)\n"
          "  --scan FILE          a scan (.ply/.obj/.stl/.pcd, world frame) for the scan topic\n"
+         "  --robot-description PARAM  read MODEL (URDF text) from the ROS parameter PARAM,\n"
+         "                       e.g. robot_description, at --ros's master or ROS_MASTER_URI\n"
          "  --joints q1,..,qn    the simulated robot's start (default: zeros)\n"
          "  --tcp-cap M_S        TCP speed cap, m/s (default 0.25; 0: off)\n"
          "  --hand-timeout S     silence while holding that counts as lost tracking (0.1)\n"

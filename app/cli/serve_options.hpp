@@ -34,6 +34,7 @@ struct ServeOptions {
   std::optional<std::string> ros_master;  ///< --ros [MASTER_URI]: "" for ROS_MASTER_URI
   std::string rosbag_file;                ///< --rosbag FILE (with --ros)
   std::string scan_file;                  ///< --scan FILE: published on the ROS node's scan topic
+  std::optional<std::string> robot_description;  ///< --robot-description PARAM: MODEL from ROS
 };
 
 /// Parses argv; throws UsageError naming the option on bad input.

@@ -16,10 +16,8 @@ int g_users = 0;           // guarded by g_mutex
 bool g_shut_down = false;  // guarded by g_mutex
 std::string g_master;      // guarded by g_mutex
 
-}  // namespace
-
-bool start(const std::string& master_uri, std::string& error) {
-  const std::lock_guard lock(g_mutex);
+/// roscpp initialised for `master_uri` and the master answering (g_mutex held).
+bool initialize(const std::string& master_uri, std::string& error) {
   if (g_shut_down) {
     error = "the ROS node was shut down in this process and cannot start again";
     return false;
@@ -44,6 +42,14 @@ bool start(const std::string& master_uri, std::string& error) {
     error = "no ROS master answers at " + g_master;
     return false;
   }
+  return true;
+}
+
+}  // namespace
+
+bool start(const std::string& master_uri, std::string& error) {
+  const std::lock_guard lock(g_mutex);
+  if (!initialize(master_uri, error)) return false;
   if (!ros::isStarted()) ros::start();
   ++g_users;
   return true;
@@ -56,6 +62,15 @@ void release() {
     ros::shutdown();
     g_shut_down = true;
   }
+}
+
+bool readParameter(const std::string& master_uri, const std::string& name, std::string& value,
+                   std::string& error) {
+  const std::lock_guard lock(g_mutex);
+  if (!initialize(master_uri, error)) return false;
+  if (ros::param::get(name, value)) return true;
+  error = "the ROS parameter '" + name + "' is not set, or not a string";
+  return false;
 }
 
 std::string masterUri() {

@@ -15,6 +15,10 @@ namespace hg::ros_bridge {
 bool start(const std::string& master_uri, std::string& error);
 /// Ends one start(); the last one shuts the node down (roscpp cannot start again afterwards).
 void release();
+/// Reads the string parameter `name` (e.g. "robot_description", as ROS tools read the robot's
+/// URDF) from the master; false with `error` when it does not answer or the parameter is missing.
+bool readParameter(const std::string& master_uri, const std::string& name, std::string& value,
+                   std::string& error);
 /// The master the node uses (after start()).
 std::string masterUri();
 

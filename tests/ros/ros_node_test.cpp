@@ -1,7 +1,7 @@
 // HandGuide as a ROS node (`serve --ros`) on a private rosmaster: tf and joint_states match the
 // model's forward kinematics to 1e-9; the hand topics drive guidance to `guide`'s targets as the
 // headset protocol does, with its 100 ms deadman and stop; the rosbag holds every topic with
-// the counts the node published.
+// the counts the node published; the model can come from the robot_description parameter.
 #include <geometry_msgs/PointStamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -198,8 +198,8 @@ TEST(RosNode, HandTopicsDriveGuidanceToGuidesTargets) {
   }
   EXPECT_GE(summary["ros"]["hand_points"], 180 + 60);  // the track, then the still hand
   EXPECT_EQ(summary["ros"]["refused_points"], 0);
-  EXPECT_EQ(summary["releases"], 1);  // hold false let go, as a hand message with hold false
-  EXPECT_EQ(summary["input_losses"], 0);
+  EXPECT_EQ(summary["releases"], 1) << result.out;  // hold false let go, as over the headset
+  EXPECT_EQ(summary["input_losses"], 0) << result.out;
   EXPECT_EQ(summary["placement"], "manual");
 }
 
@@ -276,6 +276,22 @@ TEST(RosNode, TheRosbagHoldsEveryTopicWithThePublishedCounts) {
   EXPECT_GE(counts["/handguide/markers"], 10);  // 10 Hz
   EXPECT_EQ(counts["/handguide/scan"], 1);
   EXPECT_EQ(cloud_points, scene_points);
+}
+
+TEST(RosNode, TheModelCanComeFromTheRobotDescriptionParameter) {
+  test::RosMaster master;
+  HG_REQUIRE_ROSMASTER(master);
+  test::joinRos();
+  ros::param::set("robot_description", test::readText(test::dataDir() / "robots/seven_dof.urdf"));
+  const auto result = test::runCli(
+      {"serve", "--robot", "sim", "--robot-description", "robot_description", "--duration", "0.3"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_EQ(json::parse(result.out)["final_joints"].size(), 7u);  // the 7-joint arm, not the KR 5
+  const auto missing = test::runCli({"serve", "--robot-description", "no_such_param"});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.err,
+            "handguide-cli serve: --robot-description: the ROS parameter 'no_such_param' is not "
+            "set, or not a string\n");
 }
 
 TEST(RosNode, RosOptionsNameTheirProblems) {
