@@ -52,7 +52,7 @@ endif()
 # End-to-end tests drive the real handguide-cli binary.
 file(GLOB e2e_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp")
 if(e2e_sources)
-  add_executable(hg_e2e_tests ${e2e_sources} support/cli_runner.cpp)
+  add_executable(hg_e2e_tests ${e2e_sources} support/cli_runner.cpp support/guidance_tracks.cpp)
   target_link_libraries(hg_e2e_tests PRIVATE handguide::core hg_test_support hg_kdl_reference
                         GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(hg_e2e_tests PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>"
@@ -96,6 +96,17 @@ if(HG_BUILD_GUI)
                                     ${CMAKE_BINARY_DIR} ${PROJECT_VERSION})
   set_tests_properties(package_deb PROPERTIES LABELS packaging TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
+
+# The ROS bridge (label ros): each test starts its own rosmaster. Without ROS they are skipped
+# (reported as skipped, never as passed).
+if(HG_WITH_ROS)
+  add_subdirectory(ros)
+else()
+  add_test(NAME ros_bridge_unavailable
+           COMMAND sh -c "echo 'ROS tests skipped: built without HG_WITH_ROS (packaging/install-deps installs the ROS packages)'; exit 77")
+  set_tests_properties(ros_bridge_unavailable PROPERTIES LABELS ros SKIP_RETURN_CODE 77)
+endif()
+
 
 # The formatting check runs with the suite: every C++ file must match .clang-format.
 find_program(HG_CLANG_FORMAT clang-format)
