@@ -27,6 +27,16 @@ if(HG_USE_CCACHE)
   endif()
 endif()
 
+# The `fuzz` preset (clang): only the libFuzzer targets and the parsers they exercise, with
+# ASan and UBSan (tests/fuzz/CMakeLists.txt); nothing else is configured.
+option(HG_BUILD_FUZZERS "Build only the libFuzzer targets (clang; the fuzz preset)" OFF)
+if(HG_BUILD_FUZZERS)
+  enable_testing()
+  find_package(nlohmann_json 3.10 REQUIRED)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 # Where the bundled resources live; the CLI and tests find the KR 5 through it.
 set(HG_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
 # Where the bundled web headset client lands in the build tree (served at / by the headset
@@ -40,9 +50,13 @@ set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.12 REQUIRED COMPONENTS common search kdtree surface features filters
              registration sample_consensus)
 find_package(nlohmann_json 3.10 REQUIRED)
+include(HandGuideRos)  # HG_WITH_ROS: on when Debian's ROS 1 packages are found
 
 add_subdirectory(core)
 add_subdirectory(app/server)
+if(HG_WITH_ROS)
+  add_subdirectory(app/ros)
+endif()
 if(HG_BUILD_GUI)
   add_subdirectory(widgets)
 endif()

@@ -1,7 +1,9 @@
 find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
 include(GoogleTest)
 
-add_library(hg_test_support STATIC support/test_paths.cpp support/robots.cpp)
+add_library(hg_test_support STATIC support/test_paths.cpp support/robots.cpp
+            support/heap_counter.cpp)
 target_include_directories(hg_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hg_test_support PUBLIC handguide::core)
 target_compile_definitions(hg_test_support PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_DIR}"
@@ -35,6 +37,11 @@ foreach(capability IN LISTS test_capabilities)
   if(capability STREQUAL "kinematics" OR capability STREQUAL "guidance")
     target_link_libraries(${target} PRIVATE hg_kdl_reference)
   endif()
+  if(capability STREQUAL "headset")
+    # ZBar decodes the pairing QR code: a decoder independent of the OpenCV encoder.
+    pkg_check_modules(ZBAR REQUIRED IMPORTED_TARGET zbar)
+    target_link_libraries(${target} PRIVATE PkgConfig::ZBAR)
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${capability})
 endforeach()
 
@@ -45,37 +52,61 @@ endif()
 # End-to-end tests drive the real handguide-cli binary.
 file(GLOB e2e_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp")
 if(e2e_sources)
-  add_executable(hg_e2e_tests ${e2e_sources} support/cli_runner.cpp)
+  add_executable(hg_e2e_tests ${e2e_sources} support/cli_runner.cpp support/guidance_tracks.cpp)
   target_link_libraries(hg_e2e_tests PRIVATE handguide::core hg_test_support hg_kdl_reference
                         GTest::gtest_main nlohmann_json::nlohmann_json)
-  target_compile_definitions(hg_e2e_tests PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>")
+  target_compile_definitions(hg_e2e_tests PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>"
+                             HG_PROJECT_VERSION="${PROJECT_VERSION}")
   add_dependencies(hg_e2e_tests handguide-cli)
   hg_set_warnings(hg_e2e_tests)
   # Serial: these start real processes with real-time loops that must not share the cores.
   gtest_discover_tests(hg_e2e_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e RUN_SERIAL TRUE)
 endif()
 
-# Fuzz targets (tests/fuzz/<name>_fuzz.cpp, corpus in tests/fuzz/corpus/<name>/). Every build
-# replays the committed corpus through each target (tests/fuzz/replay_main.cpp); with
-# HG_BUILD_FUZZERS (clang, the `fuzz` preset) they are libFuzzer programs as well.
-option(HG_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
-file(GLOB fuzz_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*_fuzz.cpp")
-foreach(source IN LISTS fuzz_sources)
-  get_filename_component(target ${source} NAME_WE)
-  string(REGEX REPLACE "_fuzz$" "" corpus ${target})
-  set(corpus_dir "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${corpus}")
-  add_executable(${target}_replay ${source} fuzz/replay_main.cpp)
-  target_link_libraries(${target}_replay PRIVATE handguide::core hg_test_support)
-  hg_set_warnings(${target}_replay)
-  add_test(NAME fuzz_replay_${corpus} COMMAND ${target}_replay ${corpus_dir})
-  set_tests_properties(fuzz_replay_${corpus} PROPERTIES LABELS "fuzz")
-  if(HG_BUILD_FUZZERS)
-    add_executable(${target} ${source})
-    target_link_libraries(${target} PRIVATE handguide::core hg_test_support)
-    target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
-    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
-  endif()
-endforeach()
+add_subdirectory(fuzz) # the fuzz targets' corpus replays (label fuzz)
+
+# Translations: lupdate on the sources must leave no unfinished German entry
+# (translations/update-ts --check runs it on a temporary copy).
+find_program(HG_LUPDATE NAMES lupdate PATHS /usr/lib/qt6/bin NO_DEFAULT_PATH)
+if(HG_LUPDATE)
+  add_test(NAME translations_complete
+           COMMAND ${PROJECT_SOURCE_DIR}/translations/update-ts --check)
+  set_tests_properties(translations_complete PROPERTIES LABELS translations
+                       ENVIRONMENT "LUPDATE=${HG_LUPDATE}")
+endif()
+
+# Packaging: the desktop file and the AppStream metainfo validate, and the .deb (built by
+# CPack from this build folder) holds the programs, resources and translations and runs from
+# its own prefix.
+find_program(HG_DESKTOP_FILE_VALIDATE desktop-file-validate)
+find_program(HG_APPSTREAMCLI appstreamcli)
+if(HG_DESKTOP_FILE_VALIDATE)
+  add_test(NAME desktop_file_valid COMMAND ${HG_DESKTOP_FILE_VALIDATE}
+                                           ${PROJECT_SOURCE_DIR}/packaging/handguide.desktop)
+  set_tests_properties(desktop_file_valid PROPERTIES LABELS packaging)
+endif()
+if(HG_APPSTREAMCLI)
+  add_test(NAME appstream_metainfo_valid
+           COMMAND ${HG_APPSTREAMCLI} validate --no-net
+                   ${PROJECT_SOURCE_DIR}/packaging/io.github.handguide.HandGuide.metainfo.xml)
+  set_tests_properties(appstream_metainfo_valid PROPERTIES LABELS packaging)
+endif()
+if(HG_BUILD_GUI)
+  add_test(NAME package_deb COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/check_deb.sh
+                                    ${CMAKE_BINARY_DIR} ${PROJECT_VERSION})
+  set_tests_properties(package_deb PROPERTIES LABELS packaging TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
+
+# The ROS bridge (label ros): each test starts its own rosmaster. Without ROS they are skipped
+# (reported as skipped, never as passed).
+if(HG_WITH_ROS)
+  add_subdirectory(ros)
+else()
+  add_test(NAME ros_bridge_unavailable
+           COMMAND sh -c "echo 'ROS tests skipped: built without HG_WITH_ROS (packaging/install-deps installs the ROS packages)'; exit 77")
+  set_tests_properties(ros_bridge_unavailable PROPERTIES LABELS ros SKIP_RETURN_CODE 77)
+endif()
+
 
 # The formatting check runs with the suite: every C++ file must match .clang-format.
 find_program(HG_CLANG_FORMAT clang-format)

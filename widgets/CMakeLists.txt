@@ -5,7 +5,7 @@
 # Qt WebSockets and Qt HTTP Server (through handguide::server) name Qt::Core in their links.
 set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent Network WebSockets
-             HttpServer)
+             HttpServer Charts)
 find_package(Qt6 QUIET COMPONENTS LinguistTools)
 
 file(GLOB_RECURSE HG_WIDGETS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp"
@@ -19,11 +19,11 @@ set_target_properties(handguide_widgets PROPERTIES AUTOMOC ON OUTPUT_NAME handgu
 # test checks the result.
 set(HG_QT6_FIRST)
 foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Concurrent
-                  Qt6::Network Qt6::WebSockets Qt6::HttpServer)
+                  Qt6::Network Qt6::WebSockets Qt6::HttpServer Qt6::Charts)
   list(APPEND HG_QT6_FIRST "$<TARGET_LINKER_FILE:${qt_target}>")
 endforeach()
 target_link_libraries(handguide_widgets PUBLIC ${HG_QT6_FIRST} Qt6::OpenGLWidgets Qt6::OpenGL
-                      Qt6::Widgets Qt6::Concurrent handguide::server handguide::core)
+                      Qt6::Widgets Qt6::Concurrent Qt6::Charts handguide::server handguide::core)
 target_link_options(handguide_widgets INTERFACE "LINKER:--as-needed")
 # The RSI link is used once its implementation is part of handguide::core.
 if(EXISTS "${PROJECT_SOURCE_DIR}/core/link/rsi_link.cpp")
@@ -45,8 +45,16 @@ qt6_add_resources(handguide_widgets hg_icons PREFIX "/icons"
 # translations/handguide_<lang>.ts → embedded .qm under :/i18n (English is the source language).
 file(GLOB HG_TS_FILES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/translations/handguide_*.ts")
 if(Qt6LinguistTools_FOUND AND TARGET Qt6::lrelease AND HG_TS_FILES)
+  # The lupdate target (update_translations) runs what translations/update-ts runs.
   qt6_add_translations(handguide_widgets TS_FILES ${HG_TS_FILES} RESOURCE_PREFIX "/i18n"
                       LUPDATE_OPTIONS -no-obsolete -locations none)
+  # The compiled .qm files install beside the resources too (the app uses the embedded ones).
+  include(GNUInstallDirs)
+  foreach(ts IN LISTS HG_TS_FILES)
+    get_filename_component(qm_name "${ts}" NAME_WE)
+    install(FILES "${CMAKE_CURRENT_BINARY_DIR}/${qm_name}.qm"
+            DESTINATION ${CMAKE_INSTALL_DATADIR}/handguide/translations)
+  endforeach()
 else()
   message(STATUS "Qt Linguist tools not found: the desktop app is built without translations")
 endif()
@@ -85,6 +93,20 @@ if(HG_BUILD_TESTS)
   hg_widget_test(viewport_math_test)
   hg_widget_test(panels_test)
   hg_widget_test(headset_server_test)
+  hg_widget_test(trajectory_panel_test)
   hg_widget_test(main_window_test DISPLAY)
+  hg_widget_test(cell_test)
+  # Against real peers (handguide-cli rsi-sim and headset-sim) with real-time loops: serial.
+  hg_widget_test(connections_test)
+  target_compile_definitions(connections_test PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>")
+  target_link_libraries(connections_test PRIVATE nlohmann_json::nlohmann_json)
+  add_dependencies(connections_test handguide-cli)
+  set_tests_properties(connections_test PROPERTIES RUN_SERIAL TRUE)
+  # The app in German when the locale says so, and no English left on screen.
+  hg_widget_test(language_test)
+  target_compile_definitions(language_test PRIVATE
+                             HG_TS_FILE="${PROJECT_SOURCE_DIR}/translations/handguide_de.ts")
+  set_tests_properties(language_test PROPERTIES
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;LANG=de_DE.UTF-8;LC_ALL=;LC_MESSAGES=;LANGUAGE=")
   hg_widget_test(viewport_test DISPLAY)
 endif()

@@ -18,6 +18,7 @@ class HeadsetServerAdapter;
 class LogPanel;
 class RobotPanel;
 class SessionController;
+class TrajectoriesPanel;
 class ViewportWidget;
 
 struct MainWindowOptions {
@@ -38,6 +39,7 @@ class MainWindow : public QMainWindow {
   GuidancePanel* guidancePanel() const { return m_guidance; }
   LogPanel* logPanel() const { return m_log; }
   ConnectionsPanel* connectionsPanel() const { return m_connections; }
+  TrajectoriesPanel* trajectoriesPanel() const { return m_trajectories; }
   /// The headset server the Connections panel starts and stops.
   HeadsetServerAdapter* headset() const { return m_headset; }
   /// Halts all motion at once (Esc, the toolbar's Stop button).
@@ -47,6 +49,13 @@ class MainWindow : public QMainWindow {
   bool openModel(const QString& file);
   /// Loads a scan (adds it to the recent scans).
   bool openScan(const QString& file);
+  /// Writes the workstation to a cell file (core/cell/FORMAT.md); the trajectories go beside it
+  /// in CELL.trajectories/ and the cell refers to them. False (and logged) on failure.
+  bool saveCell(const QString& file);
+  /// Restores a cell file: model, robot link, placement, scan, headset settings, trajectories.
+  bool openCell(const QString& file);
+  /// The cell file last saved or opened; empty when none.
+  const QString& cellFile() const { return m_cell_file; }
   /// Permanent status-bar note about the scan (e.g. that the demo scan is missing).
   void setScanStatus(const QString& text);
   /// The window as shown, the 3D view's OpenGL content included.
@@ -72,6 +81,7 @@ class MainWindow : public QMainWindow {
   GuidancePanel* m_guidance = nullptr;
   ConnectionsPanel* m_connections = nullptr;
   LogPanel* m_log = nullptr;
+  TrajectoriesPanel* m_trajectories = nullptr;
   QAction* m_stop = nullptr;
   QAction* m_push_pull = nullptr;
   QAction* m_ee_drag = nullptr;
@@ -83,6 +93,7 @@ class MainWindow : public QMainWindow {
   QLabel* m_fps_label = nullptr;
   QLabel* m_scan_label = nullptr;
   QString m_scan_note;
+  QString m_cell_file;
 };
 
 }  // namespace hg

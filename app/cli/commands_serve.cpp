@@ -2,12 +2,16 @@
 // headsets over protocol v1) → the Session (guidance, safety rules) → the motion generator →
 // the robot link — with a JSON summary at the end. A thin driver: every rule lives in
 // core/session, every protocol detail in core/headset.
+#include <unistd.h>
 #include <QCoreApplication>
 #include <QTimer>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <fstream>
+#include <functional>
 #include <iostream>
+#include <map>
 
 #include "app/cli/command.hpp"
 #include "app/cli/guidance_options.hpp"
@@ -24,6 +28,10 @@
 #include "core/session/link_factory.hpp"
 #include "core/session/session.hpp"
 #include "core/trajectory/trajectory_io.hpp"
+#ifdef HG_WITH_ROS
+#include "app/ros/ros_node.hpp"
+#include "app/ros/ros_runtime.hpp"
+#endif
 
 namespace hg::cli {
 namespace {
@@ -33,18 +41,27 @@ void onSignal(int) { g_interrupted = 1; }
 
 const InputId kTrackInput{InputKind::Track, 0};
 
+/// Another input driver on the loop's thread (the ROS node): `spin` runs its callbacks each
+/// step, `note` gets the session's events.
+struct ExtraInput {
+  std::function<void()> spin;
+  std::function<void(const std::vector<SessionEvent>&)> note;
+};
+
 /// Runs the session on a 2 ms timer: plays the track, ticks the rules, decides when to stop.
 class ServeLoop {
  public:
-  ServeLoop(Session& session, const ServeOptions& options, server::HeadsetServer* headset)
-      : m_session(session), m_options(options), m_headset(headset) {}
+  ServeLoop(Session& session, const ServeOptions& options, server::HeadsetServer* headset,
+            ExtraInput extra)
+      : m_session(session), m_options(options), m_headset(headset), m_extra(std::move(extra)) {}
 
   /// Adds `points` (world frame) to the collision world once a registration is accepted.
   void scanOnRegistration(std::vector<Eigen::Vector3f> points) {
     m_pending_scan = std::move(points);
   }
 
-  /// Returns the exit status (0, or 4 when the robot never reported).
+  /// Returns the exit status (0, 4 when the robot never reported, 5 when the robot link was
+  /// lost while playing a track).
   int run(QCoreApplication& app) {
     m_start = m_session.now_s();
     QTimer timer;
@@ -58,6 +75,8 @@ class ServeLoop {
   }
 
   std::size_t framesPlayed() const { return m_next; }
+  /// Smooth stops begun, by reason ("released", "robot_link_lost", ...).
+  const std::map<std::string, int>& stopsByReason() const { return m_stops; }
   std::optional<Trajectory> recording;
 
  private:
@@ -88,6 +107,7 @@ class ServeLoop {
     }
     if (m_phase == Phase::Running) {
       playTrackUntil(now - m_running_since);
+      if (m_extra.spin) m_extra.spin();
       const bool track_done = !m_options.track.empty() && m_next >= m_options.track.size();
       const bool serving = m_headset != nullptr;
       const bool duration_over =
@@ -113,6 +133,20 @@ class ServeLoop {
       if (e.kind == SessionEvent::Kind::CollisionBlocked)
         std::cerr << "handguide-cli serve: " << e.message << std::endl;
     if (m_headset && m_headset->listening()) m_headset->hub().noteEvents(events);
+    if (m_extra.note) m_extra.note(events);
+    for (const SessionEvent& e : events)
+      if (e.kind == SessionEvent::Kind::Stopped) ++m_stops[stopReasonName(e.reason)];
+    // A track needs the robot: once its link is down and the generator has braked, it ends.
+    const LinkStatus link = m_session.link()->status();
+    const bool link_down = link.state == LinkState::Lost || link.state == LinkState::Fault;
+    if (link_down && !link.moving && m_headset == nullptr && !m_options.track.empty() &&
+        m_phase != Phase::WaitingForRobot) {
+      std::cerr << "handguide-cli serve: the robot link is " << linkStateName(link.state) << " ("
+                << link.message << "); the robot was brought to a smooth stop\n";
+      recording = m_session.stopRecording();
+      m_status = 5;
+      return false;
+    }
     if (m_phase == Phase::Settling && (m_session.settled() || now > m_settle_deadline)) {
       recording = m_session.stopRecording();
       return false;
@@ -141,6 +175,8 @@ class ServeLoop {
   Session& m_session;
   const ServeOptions& m_options;
   server::HeadsetServer* m_headset;
+  ExtraInput m_extra;
+  std::map<std::string, int> m_stops;
   Phase m_phase = Phase::WaitingForRobot;
   double m_start = 0, m_running_since = 0, m_settle_deadline = 0;
   std::size_t m_next = 0;
@@ -198,10 +234,37 @@ int serve(const std::vector<std::string>& argv) {
   char* qt_argv[] = {qt_name, nullptr};
   QCoreApplication app(qt_argc, qt_argv);
 
+  std::filesystem::path description_file;  // --robot-description: the URDF read from ROS
+  if (options.robot_description) {
+#ifdef HG_WITH_ROS
+    std::string urdf, error;
+    if (!ros_bridge::readParameter(options.ros_master.value_or(""), *options.robot_description,
+                                   urdf, error))
+      throw UsageError("--robot-description: " + error);
+    description_file = std::filesystem::temp_directory_path() /
+                       ("handguide-robot-description-" + std::to_string(::getpid()) + ".urdf");
+    std::ofstream(description_file) << urdf;
+    options.session.model_file = description_file;
+#else
+    throw UsageError(
+        "--robot-description: this build of HandGuide has no ROS support (built "
+        "without HG_WITH_ROS)");
+#endif
+  }
+  struct RemoveOnExit {
+    std::filesystem::path file;
+    ~RemoveOnExit() {
+      std::error_code ec;
+      if (!file.empty()) std::filesystem::remove(file, ec);
+    }
+  } remove_description{description_file};
+
   Session session(options.session);
   resolveTrackLinks(options, session.kinematics());
   const ServeOptions& o = options;
   if (o.world_base) session.placeManually(*o.world_base);
+  if (o.accepted_registration)
+    session.acceptRegistration(*o.accepted_registration, o.registration_quality);
   if (o.sim_start.size() != 0 && o.robot.kind != LinkSpec::Kind::Simulated)
     throw UsageError("--joints sets the simulated robot's start only");
   if (o.sim_start.size() && !session.kinematics().withinLimits(o.sim_start))
@@ -209,10 +272,13 @@ int serve(const std::vector<std::string>& argv) {
   LinkFactoryOptions link_options;
   link_options.sim_start = o.sim_start;
   std::string error;
-  if (!session.attachLink(
-          makeRobotLink(o.robot, session.kinematics(), session.settings().motion, link_options),
-          error))
-    throw UsageError("--robot: " + error);
+  std::unique_ptr<RobotLink> link;
+  try {
+    link = makeRobotLink(o.robot, session.kinematics(), session.settings().motion, link_options);
+  } catch (const LinkSpecError& e) {
+    throw UsageError(e.what());
+  }
+  if (!session.attachLink(std::move(link), error)) throw UsageError("--robot: " + error);
   std::vector<Eigen::Vector3f> scan_points;
   if (!o.scan_file.empty()) {
     const Scan scan = loadScan(o.scan_file);
@@ -221,6 +287,25 @@ int serve(const std::vector<std::string>& argv) {
     if (session.placement() != Placement::None && !session.setCollisionScan(scan_points, error))
       throw UsageError("--scan: " + error);
   }
+#ifdef HG_WITH_ROS
+  std::unique_ptr<ros_bridge::RosNode> ros;
+  if (o.ros_master) {
+    ros_bridge::RosNodeSettings settings;
+    settings.master_uri = *o.ros_master;
+    settings.bag_file = o.rosbag_file;
+    ros = std::make_unique<ros_bridge::RosNode>(session, settings);
+    if (!ros->start(error)) throw UsageError("--ros: " + error);
+    if (!o.scan_file.empty()) {
+      const Scan scan = loadScan(o.scan_file);
+      ros->setScan(scan.isMesh() ? scan.mesh.vertices : scan.cloud.points);
+    }
+  }
+#else
+  if (o.ros_master)
+    throw UsageError(
+        "--ros: this build of HandGuide has no ROS support (built without "
+        "HG_WITH_ROS)");
+#endif
 
   std::unique_ptr<server::HeadsetServer> headset;
   if (o.headset) {
@@ -239,11 +324,18 @@ int serve(const std::vector<std::string>& argv) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
-  ServeLoop loop(session, o, headset.get());
+  ExtraInput extra;
+#ifdef HG_WITH_ROS
+  if (ros) {
+    extra.spin = [&ros] { ros->spinOnce(); };
+    extra.note = [&ros](const std::vector<SessionEvent>& events) { ros->noteEvents(events); };
+  }
+#endif
+  ServeLoop loop(session, o, headset.get(), std::move(extra));
   if (!o.scan_file.empty() && session.placement() == Placement::None)
     loop.scanOnRegistration(std::move(scan_points));
   const int status = loop.run(app);
-  if (status != 0) return status;
+  if (status != 0 && status != 5) return status;
 
   RobotState state;
   session.robotState(state);
@@ -267,6 +359,8 @@ int serve(const std::vector<std::string>& argv) {
                             {"input_losses", counters.input_losses},
                             {"refused_frames", counters.refused_frames},
                             {"stops", counters.stops},
+                            {"link_losses", counters.link_losses},
+                            {"stops_by_reason", loop.stopsByReason()},
                             {"rejected_frames", session.guidance().rejectedFrames()},
                             {"placement", placementName(session.placement())},
                             {"link", linkJson(*session.link())}};
@@ -286,10 +380,24 @@ int serve(const std::vector<std::string>& argv) {
     summary["collision_slowdowns"] = counters.collision_slowdowns;
     summary["collision_stops"] = counters.collision_stops;
   }
+  if (!o.cell_file.empty()) summary["cell"] = o.cell_file;
+#ifdef HG_WITH_ROS
+  if (ros)
+    summary["ros"] = {
+        {"namespace", ros->ns()},
+        {"hand_points", ros->counters().hand_points},
+        {"refused_points", ros->counters().refused_points},
+        {"stops", ros->counters().stops},
+        {"published", ros->counters().published},
+        {"rosbag", o.rosbag_file.empty() ? nlohmann::json() : nlohmann::json(o.rosbag_file)}};
+#endif
   printJson(summary);
   headset.reset();
   session.detachLink();
-  return 0;
+#ifdef HG_WITH_ROS
+  if (ros) ros->stop();
+#endif
+  return status;
 }
 
 const CommandRegistrar registrar(

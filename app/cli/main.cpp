@@ -5,6 +5,9 @@
 #include "app/cli/arguments.hpp"
 #include "app/cli/command.hpp"
 #include "core/common/error.hpp"
+#ifdef HG_WITH_ROS
+#include "app/ros/ros_runtime.hpp"
+#endif
 
 namespace hg::cli {
 
@@ -32,7 +35,8 @@ std::vector<Command> commands() {
 namespace {
 
 void printOverview(std::ostream& out) {
-  out << "usage: handguide-cli COMMAND [args] (--help on any command)\n\ncommands:\n";
+  out << "usage: handguide-cli COMMAND [args] (--help on any command; --version)\n\n"
+         "commands:\n";
   for (const auto& command : commands()) {
     out << "  " << command.name;
     for (std::size_t i = command.name.size(); i < 22; ++i) out << ' ';
@@ -64,10 +68,17 @@ const Command* findCommand(const std::vector<Command>& all, const std::vector<st
 
 int main(int argc, char** argv) {
   using namespace hg::cli;
+#ifdef HG_WITH_ROS
+  hg::ros_bridge::registerRosLink();  // `--robot ros` (core/session/link_factory.hpp)
+#endif
   const std::vector<std::string> all(argv + 1, argv + argc);
   if (all.empty() || all[0] == "--help" || all[0] == "-h" || all[0] == "help") {
     printOverview(all.empty() ? std::cerr : std::cout);
     return all.empty() ? 2 : 0;
+  }
+  if (all[0] == "--version") {
+    std::cout << "handguide-cli " << HG_VERSION << '\n';
+    return 0;
   }
   std::size_t consumed = 0;
   const std::vector<Command> table = commands();

@@ -5,6 +5,9 @@
 #include "app/cli/guidance_options.hpp"
 #include "app/cli/link_options.hpp"
 #include "app/cli/robot_loading.hpp"
+#include "core/cell/cell_file.hpp"
+#include "core/common/error.hpp"
+#include "core/common/install_paths.hpp"
 #include "core/registration/robot_registration.hpp"
 
 #ifndef HG_WEB_ROOT
@@ -42,20 +45,22 @@ RecorderSettings recorderSettings(const Arguments& args, const std::string& file
 /// The built web client: --web-root, else the build tree's bundle, else the installed one.
 std::filesystem::path webRoot(const Arguments& args) {
   if (const auto root = args.value("web-root")) return *root;
-  return server::findWebClient({std::filesystem::path(HG_WEB_ROOT),
+  return server::findWebClient({installedDataPath("web"), std::filesystem::path(HG_WEB_ROOT),
                                 std::filesystem::path(HG_INSTALLED_RESOURCE_DIR) / "web"});
 }
 
-HeadsetOptions headsetOptions(const Arguments& args) {
+/// `cell_token_file`: the token file of --cell, used when --token-file is not given.
+HeadsetOptions headsetOptions(const Arguments& args, const std::filesystem::path& cell_token_file) {
   HeadsetOptions h;
   try {
     server::parseListenAddress(args.require("headset"), h.server.address, h.server.port);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  if (!args.has("token-file"))
+  if (!args.has("token-file") && cell_token_file.empty())
     throw UsageError("--headset needs --token-file FILE (read, or created with a new token)");
-  h.token_file = args.require("token-file");
+  h.token_file =
+      args.has("token-file") ? std::filesystem::path(args.require("token-file")) : cell_token_file;
   const std::string tls = args.value("tls").value_or("auto");
   if (tls == "auto")
     h.server.tls = server::TlsMode::Auto;
@@ -76,6 +81,40 @@ HeadsetOptions headsetOptions(const Arguments& args) {
   return h;
 }
 
+/// --cell FILE: the model, package paths, robot link and placement the cell holds; command-line
+/// options given beside it win (--robot, --world-base, --package-path adds folders).
+void applyCell(const Arguments& args, const Cell& cell, ServeOptions& o) {
+  const std::string file = args.require("cell");
+  o.cell_file = file;
+  o.session.model_file = cell.model_file;
+  std::vector<std::filesystem::path> paths = cell.package_paths;
+  for (const auto& p : o.session.model.packages.package_paths) paths.push_back(p);
+  o.session.model.packages.package_paths = paths;
+  if (!args.has("robot")) {
+    switch (cell.robot_link.kind) {
+      case CellRobotLink::Kind::None:
+        throw UsageError("--cell " + file + " has no robot link: give --robot sim|rsi:HOST:PORT");
+      case CellRobotLink::Kind::Simulated:
+        o.robot = LinkSpec{};
+        break;
+      case CellRobotLink::Kind::Rsi:
+        o.robot.kind = LinkSpec::Kind::Rsi;
+        o.robot.host = cell.robot_link.host;
+        o.robot.port = cell.robot_link.port;
+        o.session.motion.cycle_s = cell.robot_link.cycle_ms / 1000.0;
+        break;
+    }
+  }
+  if (cell.registration && !o.world_base) {
+    if (cell.registration->kind == CellRegistration::Kind::Registered) {
+      o.accepted_registration = cell.registration->T_world_base;
+      o.registration_quality = cell.registration->quality;
+    } else {
+      o.world_base = cell.registration->T_world_base;
+    }
+  }
+}
+
 }  // namespace
 
 Eigen::Isometry3d worldBaseOption(const std::string& text, const std::string& option) {
@@ -84,12 +123,48 @@ Eigen::Isometry3d worldBaseOption(const std::string& text, const std::string& op
   return seedPose(v.head<3>(), v[3] * kPi / 180.0);
 }
 
-ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
+/// `--ros` takes an optional MASTER_URI: alone (or before another option) it means the
+/// environment's ROS_MASTER_URI, passed on as "".
+std::vector<std::string> withRosDefault(const std::vector<std::string>& argv) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    out.push_back(argv[i]);
+    const bool has_value = i + 1 < argv.size() && argv[i + 1].rfind("--", 0) != 0 &&
+                           argv[i + 1].find("://") != std::string::npos;
+    if (argv[i] == "--ros" && !has_value) out.emplace_back();
+  }
+  return out;
+}
+
+ServeOptions parseServeOptions(const std::vector<std::string>& raw_argv) {
+  const std::vector<std::string> argv = withRosDefault(raw_argv);
   auto allowed = robotOptions();
   allowed.merge(guidanceOptions());
-  allowed.insert({"record", "record-mode", "record-step", "robot", "joints", "track", "headset",
-                  "token-file", "world-base", "tls", "tls-dir", "web-root", "state-rate", "tcp-cap",
-                  "wait-s", "duration", "hand-timeout", "scan", "collision"});
+  allowed.insert({"record",
+                  "record-mode",
+                  "record-step",
+                  "robot",
+                  "joints",
+                  "track",
+                  "headset",
+                  "token-file",
+                  "world-base",
+                  "tls",
+                  "tls-dir",
+                  "web-root",
+                  "state-rate",
+                  "tcp-cap",
+                  "wait-s",
+                  "duration",
+                  "hand-timeout",
+                  "cell",
+                  "ros",
+                  "rosbag",
+                  "ros-controller",
+                  "ros-controller-type",
+                  "scan",
+                  "robot-description",
+                  "collision"});
   const Arguments args(argv, allowed, {"latency-probe"});
   ServeOptions o;
   o.session.model_file = modelFile(args);
@@ -101,15 +176,44 @@ ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
   o.session.hand_timeout_s = args.number("hand-timeout").value_or(0.1);
   if (!(o.session.hand_timeout_s > 0)) throw UsageError("--hand-timeout must be positive");
   o.robot = robotSpec(args.value("robot").value_or("sim"));
+  if (o.robot.kind != LinkSpec::Kind::Ros &&
+      (args.has("ros-controller") || args.has("ros-controller-type")))
+    throw UsageError("--ros-controller and --ros-controller-type go with --robot ros");
+  if (const auto name = args.value("ros-controller")) o.robot.ros_controller = *name;
+  if (const auto type = args.value("ros-controller-type")) {
+    if (*type == "trajectory")
+      o.robot.ros_controller_type = RosControllerType::Trajectory;
+    else if (*type == "group")
+      o.robot.ros_controller_type = RosControllerType::Group;
+    else
+      throw UsageError("--ros-controller-type must be trajectory or group, got '" + *type + "'");
+  }
+  if (args.has("ros")) o.ros_master = args.value("ros");
+  if (const auto file = args.value("rosbag")) {
+    if (!o.ros_master) throw UsageError("--rosbag FILE goes with --ros [MASTER_URI]");
+    o.rosbag_file = *file;
+  }
+  if (const auto param = args.value("robot-description")) {
+    if (!args.positionals().empty())
+      throw UsageError("give MODEL or --robot-description PARAM, not both");
+    o.robot_description = *param;
+  }
   if (const auto q = args.numbers("joints")) o.sim_start = *q;
   if (const auto file = args.value("track")) o.track = loadHandTrack(*file);
   if (const auto text = args.value("world-base"))
     o.world_base = worldBaseOption(*text, "world-base");
+  std::optional<Cell> cell;
+  if (args.has("cell")) {
+    if (!args.positionals().empty())
+      throw UsageError("--cell names the model; drop MODEL '" + args.positionals()[0] + "'");
+    cell = loadCell(args.require("cell"));  // LoadError names the file and the field
+  }
   if (args.has("headset")) {
-    o.headset = headsetOptions(args);
+    o.headset = headsetOptions(args, cell ? cell->headset.token_file : std::filesystem::path());
     o.headset->probe_latency = args.flag("latency-probe");
   } else if (args.has("token-file"))
     throw UsageError("--token-file goes with --headset [ADDR:]PORT");
+  if (cell) applyCell(args, *cell, o);
   o.duration_s = args.number("duration");
   if (o.duration_s && !(*o.duration_s >= 0)) throw UsageError("--duration must be ≥ 0");
   o.wait_s = args.number("wait-s").value_or(30.0);
@@ -124,7 +228,7 @@ ServeOptions parseServeOptions(const std::vector<std::string>& argv) {
     if (o.scan_file.empty()) throw UsageError("--collision goes with --scan FILE");
     o.collision = *mode == "on";
   }
-  if (!o.scan_file.empty() && !o.world_base && !o.headset)
+  if (!o.scan_file.empty() && !o.world_base && !o.headset && !o.ros_master)
     throw UsageError(
         "--scan needs the robot's place in it: --world-base x,y,z,yaw_deg or a headset "
         "registration (--headset)");
@@ -145,7 +249,8 @@ void resolveTrackLinks(ServeOptions& options, const KinematicModel& kinematics) 
 }
 
 std::string serveHelp() {
-  return "usage: handguide-cli serve [MODEL] [--robot sim|rsi:HOST:PORT] [--track FILE]\n"
+  return "usage: handguide-cli serve [MODEL | --cell FILE] [--robot sim|rsi:HOST:PORT|ros] "
+         "[--track FILE]\n"
          "                          [--headset [ADDR:]PORT --token-file FILE] [options]\n\n"
          "Runs the whole pipeline: hand input → guidance → motion generator (joint, velocity,\n"
          "acceleration, jerk limits and the TCP cap) → robot. --track replays FILE (base\n"
@@ -156,7 +261,21 @@ std::string serveHelp() {
          "headset, a lost robot link or a headset's stop bring the robot to a smooth stop.\n"
          "Headset input moves a real robot only after an accepted registration or\n"
          "--world-base. Prints a JSON summary.\n\nOptions:\n"
-         "  --robot SPEC         sim (default) or rsi:HOST:PORT (our RSI server's address)\n"
+         "  --robot SPEC         sim (default), rsi:HOST:PORT (our RSI server's address) or\n"
+         "                       ros (a ros_control robot through ROS_MASTER_URI: commands on\n"
+         "                       /NAME/command, measured joints from /joint_states by name)\n"
+         "  --ros-controller NAME  the ros_control controller (position_trajectory_controller)\n"
+         "  --ros-controller-type trajectory|group  a one-point JointTrajectory per cycle\n"
+         "                       (default) or a Float64MultiArray\n"
+         "  --ros [MASTER_URI]   make HandGuide a ROS node (/handguide/...: joint states, tf,\n"
+         "                       scan, markers, status; hand and stop topics; README \"ROS\")\n"
+         "  --rosbag FILE        record the node's topics to FILE (with --ros)\n"
+         "  --robot-description PARAM  read MODEL (URDF text) from the ROS parameter PARAM,\n"
+         "                       e.g. robot_description, at --ros's master or ROS_MASTER_URI\n"
+         "  --cell FILE          a cell file (core/cell/FORMAT.md): its model, package paths,\n"
+         "                       robot link and accepted registration (or manual placement);\n"
+         "                       --robot and --world-base given beside it win; --headset\n"
+         "                       uses the cell's token file unless --token-file is given\n"
          "  --joints q1,..,qn    the simulated robot's start (default: zeros)\n"
          "  --tcp-cap M_S        TCP speed cap, m/s (default 0.25; 0: off)\n"
          "  --hand-timeout S     silence while holding that counts as lost tracking (0.1)\n"
@@ -182,7 +301,7 @@ std::string serveHelp() {
          "  --scan FILE          add FILE (a headset scan, world frame) to the collision world,\n"
          "                       placed by --world-base or an accepted registration: motion\n"
          "                       slows within 0.10 m and stops 0.02 m short of it (0.01 m\n"
-         "                       between links)\n"
+         "                       between links); with --ros also on the node's scan topic\n"
          "  --collision on|off   collision scaling with --scan (default on)\n" +
          guidanceOptionsHelp() + robotOptionsHelp();
 }

@@ -26,13 +26,21 @@ struct ServeOptions {
   std::vector<HandTrackFrame> track;            ///< --track, base frame
   std::vector<int> track_frames;                ///< per track frame: the named link, -1: zones
   std::optional<Eigen::Isometry3d> world_base;  ///< --world-base x,y,z,yaw_deg
-  std::optional<HeadsetOptions> headset;        ///< --headset [ADDR:]PORT --token-file FILE
-  std::optional<double> duration_s;             ///< --duration
-  double wait_s = 30.0;                         ///< --wait-s
-  std::optional<RecorderSettings> record;       ///< --record FILE
+  /// --cell's accepted registration (restored as accepted, quality text beside it).
+  std::optional<Eigen::Isometry3d> accepted_registration;
+  std::string registration_quality;
+  std::string cell_file;                   ///< --cell FILE
+  std::optional<HeadsetOptions> headset;   ///< --headset [ADDR:]PORT --token-file FILE
+  std::optional<double> duration_s;        ///< --duration
+  double wait_s = 30.0;                    ///< --wait-s
+  std::optional<RecorderSettings> record;  ///< --record FILE
   std::string record_file;
-  std::string scan_file;  ///< --scan FILE: the collision world's scene (world frame)
+  std::optional<std::string> ros_master;  ///< --ros [MASTER_URI]: "" for ROS_MASTER_URI
+  std::string rosbag_file;                ///< --rosbag FILE (with --ros)
+  std::string scan_file;  ///< --scan FILE: the collision world's scene (world frame), also
+                          ///< published on the ROS node's scan topic
   bool collision = true;  ///< --collision on|off (only with --scan)
+  std::optional<std::string> robot_description;  ///< --robot-description PARAM: MODEL from ROS
 };
 
 /// Parses argv; throws UsageError naming the option on bad input.

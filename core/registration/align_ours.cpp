@@ -14,6 +14,13 @@
 namespace hg::registration_detail {
 namespace {
 
+/// How much more support (registration_metrics: supportOf) the free 6-DoF polish needs than
+/// the one about the floor's normal to be kept. On the bench's 16 ideal scenes (level bases) the
+/// free polish gained at most 0.42 % while tilting up to 0.8° to fit the noise; on the realistic
+/// scenes with a base tilted 0.8–2° from the floor it gained 1.2–7.6 %
+/// (`hg_bench_registration --sweep --sizes 16000 --scenes 16 --user-only`).
+constexpr double kFreeTiltGain = 1.008;
+
 struct Level {
   double voxel = 0.0;
   PointCloud cloud;
@@ -217,6 +224,16 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   result.floor_found = floor.has_value();
   const std::vector<Eigen::Vector4d> floor_planes =
       floor ? std::vector<Eigen::Vector4d>{*floor} : std::vector<Eigen::Vector4d>{};
+  // The ranking and the fine alignment see neither the floor nor the other large planes (walls,
+  // table tops) but where the robot passes them: a wrong pose against a wall or a table edge
+  // otherwise gathers their points as support and out-ranks the right one (realistic scenes:
+  // p95 error 376 → 43 mm from user seeds, 16 scenes).
+  const KdTree rest_tree(planes.rest.points);
+  const bool all_planes = planes.rest.size() >= 30;
+  auto offScenePlanes = [&](const std::vector<Eigen::Vector3f>& points) {
+    std::vector<Eigen::Vector3f> off = offPlanes(points, floor_planes, 0.02);
+    return all_planes ? offLargePlanes(off, planes.planes, rest_tree, 0.02, 0.04) : off;
+  };
   const bool level = floor.has_value() && c.settings.level_floor;
   const Eigen::Vector3d up = level ? Eigen::Vector3d(floor->head<3>()) : c.guess.linear().col(2);
   const IcpSettings medium_icp{.max_correspondence_m = 0.05,
@@ -242,9 +259,10 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   rank_icp.max_iterations = 15;
   rank_icp.min_step_m = rank_icp.min_step_rad = 1e-4;
   // The floor guides the search and the ranking. The winner is polished both about the floor's
-  // normal and free in all 6 DoF; the free pose wins when it explains the scan clearly better (a
-  // base that is not level with the floor: a shim, a tilted plinth), as one-sided scans leave the
-  // tilt weakly constrained and a free polish otherwise tilts to fit the noise.
+  // normal and free in all 6 DoF; the free pose wins when it explains the scan better by more
+  // than kFreeTiltGain (a base that is not level with the floor: a shim, a tilted plinth), as
+  // one-sided scans leave the tilt weakly constrained and a free polish otherwise tilts to fit
+  // the noise.
   IcpSettings free_icp = fine_icp;
   free_icp.planar = false;
   const Model& model = c.model;
@@ -271,16 +289,16 @@ void alignOurs(const Context& c, RegistrationResult& result) {
     // Scene to model needs no visibility: every scan point of the robot has its partner on the
     // whole (exterior) surface.
     const std::vector<Eigen::Vector3f> near =
-        capped(offPlanes(sceneNear(aligned, model, candidate.T, 0.1), floor_planes, 0.02), 3000);
+        capped(offScenePlanes(sceneNear(aligned, model, candidate.T, 0.1)), 3000);
     icp = pointToPlaneIcp({&model.samples, &c.model_tree, &near, nullptr, c.progress}, candidate.T,
                           rank_icp);
     if (icp.cancelled) throw Cancelled{};
     candidate.T = icp.T_scene_model;
     candidate.iterations += icp.iterations;
     candidate.converged = icp.converged;
-    candidate.score = supportOf(
-        capped(offPlanes(sceneNear(c.fine, model, candidate.T, 0.05), floor_planes, 0.02), 6000),
-        model.samples, c.model_tree, candidate.T);
+    candidate.score =
+        supportOf(capped(offScenePlanes(sceneNear(c.fine, model, candidate.T, 0.05)), 6000),
+                  model.samples, c.model_tree, candidate.T);
   }
   for (const auto& candidate : candidates)
     result.candidates.push_back({candidate.T, candidate.search_score, candidate.score, false});
@@ -300,15 +318,17 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   // The winner at full resolution: every scan point near the robot (up to 20,000), first a
   // strided 4,000 of them (cheap iterations go the long way).
   const std::vector<Eigen::Vector3f> near =
-      capped(offPlanes(sceneNear(aligned, model, winner.T, 0.1), floor_planes, 0.02), 20000);
+      capped(offScenePlanes(sceneNear(aligned, model, winner.T, 0.1)), 20000);
   const std::vector<Eigen::Vector3f> sparse = capped(near, 4000);
   auto polish = [&](const IcpSettings& settings) {
-    IcpResult out = pointToPlaneIcp({&model.samples, &c.model_tree, &sparse, nullptr, c.progress},
-                                    winner.T, settings);
+    const IcpResult first = pointToPlaneIcp(
+        {&model.samples, &c.model_tree, &sparse, nullptr, c.progress}, winner.T, settings);
+    if (first.cancelled) throw Cancelled{};
+    IcpResult out = pointToPlaneIcp({&model.samples, &c.model_tree, &near, nullptr, c.progress},
+                                    first.T_scene_model, settings);
     if (out.cancelled) throw Cancelled{};
-    out = pointToPlaneIcp({&model.samples, &c.model_tree, &near, nullptr, c.progress},
-                          out.T_scene_model, settings);
-    if (out.cancelled) throw Cancelled{};
+    out.residual_history_m.insert(out.residual_history_m.begin(), first.residual_history_m.begin(),
+                                  first.residual_history_m.end());
     return out;
   };
   IcpResult icp = polish(fine_icp);
@@ -317,7 +337,7 @@ void alignOurs(const Context& c, RegistrationResult& result) {
     const IcpResult free = polish(free_icp);
     const std::vector<Eigen::Vector3f> judge = capped(near, 6000);
     if (supportOf(judge, model.samples, c.model_tree, free.T_scene_model) >
-        1.02 * supportOf(judge, model.samples, c.model_tree, icp.T_scene_model)) {
+        kFreeTiltGain * supportOf(judge, model.samples, c.model_tree, icp.T_scene_model)) {
       icp = free;
       planar = false;
     }
@@ -330,6 +350,8 @@ void alignOurs(const Context& c, RegistrationResult& result) {
 
   result.T_world_base = winner.T;
   result.iterations = winner.iterations;
+  for (const double rms_m : icp.residual_history_m)
+    result.residual_history_mm.push_back(rms_m * 1000.0);
   result.converged = winner.converged;
   result.hit_max_iterations = icp.iterations >= fine_icp.max_iterations;
   result.ambiguity = winner.score > 0.0 ? second / winner.score : 1.0;
