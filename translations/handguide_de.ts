@@ -440,6 +440,33 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
     </message>
 </context>
 <context>
+    <name>hg::JointPlot</name>
+    <message>
+        <source>Joint:</source>
+        <translation>Gelenk:</translation>
+    </message>
+    <message>
+        <source>commanded</source>
+        <translation>Sollwert</translation>
+    </message>
+    <message>
+        <source>measured</source>
+        <translation>Istwert</translation>
+    </message>
+    <message>
+        <source>now</source>
+        <translation>jetzt</translation>
+    </message>
+    <message>
+        <source>t (s)</source>
+        <translation>t (s)</translation>
+    </message>
+    <message>
+        <source>angle (°)</source>
+        <translation>Winkel (°)</translation>
+    </message>
+</context>
+<context>
     <name>hg::Language</name>
     <message>
         <source>&amp;Language</source>
@@ -826,6 +853,42 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <source>Opened the cell %1.</source>
         <translation>Zelle %1 geöffnet.</translation>
     </message>
+    <message>
+        <source>&amp;New Trajectory</source>
+        <translation>&amp;Neue Bahn</translation>
+    </message>
+    <message>
+        <source>Open &amp;Trajectory…</source>
+        <translation>B&amp;ahn öffnen…</translation>
+    </message>
+    <message>
+        <source>Ctrl+T</source>
+        <translation>Ctrl+T</translation>
+    </message>
+    <message>
+        <source>Open Trajectory</source>
+        <translation>Bahn öffnen</translation>
+    </message>
+    <message>
+        <source>Trajectories (*.json *.journal *.csv);;All files (*)</source>
+        <translation>Bahnen (*.json *.journal *.csv);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>&amp;Save Trajectory</source>
+        <translation>Bahn s&amp;peichern</translation>
+    </message>
+    <message>
+        <source>Save Trajectory &amp;As…</source>
+        <translation>Bahn speichern &amp;unter…</translation>
+    </message>
+    <message>
+        <source>Save Trajectory As</source>
+        <translation>Bahn speichern unter</translation>
+    </message>
+    <message>
+        <source>Trajectories (*.json)</source>
+        <translation>Bahnen (*.json)</translation>
+    </message>
 </context>
 <context>
     <name>hg::RegistrationJob</name>
@@ -873,10 +936,6 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <translation>Den Startwürfel im Scan auf den Roboterfuß setzen: er ist die Anfangsschätzung der Registrierung. Seine Pfeile oder seinen Ring in der 3D-Ansicht ziehen.</translation>
     </message>
     <message>
-        <source>Robot placement (T_world_base)</source>
-        <translation>Roboterplatzierung (T_world_base)</translation>
-    </message>
-    <message>
         <source>Display scale of the robot hologram for teleoperation; hand motion is scaled back into the robot&apos;s own size</source>
         <translation>Anzeigemaßstab des Roboterhologramms für die Teleoperation; Handbewegungen werden auf die Größe des Roboters zurückskaliert</translation>
     </message>
@@ -887,10 +946,6 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
     <message>
         <source>Place Robot at Seed</source>
         <translation>Roboter am Startwürfel platzieren</translation>
-    </message>
-    <message>
-        <source>Scan: %1 — %2 %3</source>
-        <translation>Scan: %1 — %2 %3</translation>
     </message>
     <message>
         <source>vertices</source>
@@ -941,20 +996,329 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <translation>RMS %1 mm, Fitness %2, Überdeckung %3, %4 ms — %5</translation>
     </message>
     <message>
-        <source>accepted</source>
-        <translation>angenommen</translation>
-    </message>
-    <message>
-        <source>rejected: %1</source>
-        <translation>abgelehnt: %1</translation>
-    </message>
-    <message>
         <source>Registration: %1</source>
         <translation>Registrierung: %1</translation>
     </message>
     <message>
         <source>No scan loaded: open one to register the robot to it.</source>
         <translation>Kein Scan geladen: einen öffnen, um den Roboter daran zu registrieren.</translation>
+    </message>
+    <message>
+        <source>Scan (world frame)</source>
+        <translation>Scan (Weltkoordinaten)</translation>
+    </message>
+    <message>
+        <source>Open Scan…</source>
+        <translation>Scan öffnen…</translation>
+    </message>
+    <message>
+        <source>Load a spatial scan: PLY, OBJ, STL or PCD</source>
+        <translation>Einen Raumscan laden: PLY, OBJ, STL oder PCD</translation>
+    </message>
+    <message>
+        <source>Use Headset Mesh</source>
+        <translation>Headset-Mesh verwenden</translation>
+    </message>
+    <message>
+        <source>Take the spatial mesh the connected headset uploaded</source>
+        <translation>Das Raum-Mesh verwenden, das das verbundene Headset hochgeladen hat</translation>
+    </message>
+    <message>
+        <source>Accept</source>
+        <translation>Übernehmen</translation>
+    </message>
+    <message>
+        <source>Use this pose: headset input may then move the real robot</source>
+        <translation>Diese Pose verwenden: Headset-Eingaben können danach den realen Roboter bewegen</translation>
+    </message>
+    <message>
+        <source>Reject</source>
+        <translation>Verwerfen</translation>
+    </message>
+    <message>
+        <source>Discard this pose and go back to the placement before the run</source>
+        <translation>Diese Pose verwerfen und zur Platzierung vor dem Lauf zurückkehren</translation>
+    </message>
+    <message>
+        <source>Manual placement (teleoperation mode)</source>
+        <translation>Manuelle Platzierung (Teleoperationsmodus)</translation>
+    </message>
+    <message>
+        <source>Typing a placement here is the operator&apos;s explicit choice of teleoperation mode: it references the robot without a registration</source>
+        <translation>Eine hier eingegebene Platzierung ist die ausdrückliche Wahl des Teleoperationsmodus durch den Bediener: Damit wird der Roboter ohne Registrierung referenziert</translation>
+    </message>
+    <message>
+        <source>Open Spatial Scan</source>
+        <translation>Raumscan öffnen</translation>
+    </message>
+    <message>
+        <source>Scans (*.ply *.pcd *.obj *.stl);;All files (*)</source>
+        <translation>Scans (*.ply *.pcd *.obj *.stl);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>No headset has uploaded a mesh yet.</source>
+        <translation>Noch kein Headset hat ein Mesh hochgeladen.</translation>
+    </message>
+    <message>
+        <source>headset mesh</source>
+        <translation>Headset-Mesh</translation>
+    </message>
+    <message>
+        <source>No robot model loaded.</source>
+        <translation>Kein Robotermodell geladen.</translation>
+    </message>
+    <message>
+        <source>The robot is not referenced to the scan.</source>
+        <translation>Der Roboter ist nicht auf den Scan referenziert.</translation>
+    </message>
+    <message>
+        <source>Registration accepted (%1).</source>
+        <translation>Registrierung übernommen (%1).</translation>
+    </message>
+    <message>
+        <source>Placed by hand (teleoperation mode).</source>
+        <translation>Von Hand platziert (Teleoperationsmodus).</translation>
+    </message>
+    <message>
+        <source>%1 Headset input may move the robot.</source>
+        <translation>%1 Headset-Eingaben dürfen den Roboter bewegen.</translation>
+    </message>
+    <message>
+        <source>%1 Headset input is blocked: %2</source>
+        <translation>%1 Headset-Eingaben sind gesperrt: %2</translation>
+    </message>
+    <message>
+        <source>%1 — %2 %3</source>
+        <translation>%1 — %2 %3</translation>
+    </message>
+    <message>
+        <source>passes the gate: Accept or Reject it</source>
+        <translation>besteht die Qualitätsprüfung: „Übernehmen“ oder „Verwerfen“ wählen</translation>
+    </message>
+    <message>
+        <source>fails the gate: %1</source>
+        <translation>besteht die Qualitätsprüfung nicht: %1</translation>
+    </message>
+    <message>
+        <source>RMS %1 mm, fitness %2</source>
+        <translation>RMS %1 mm, Fitness %2</translation>
+    </message>
+    <message>
+        <source>Accepted: %1</source>
+        <translation>Übernommen: %1</translation>
+    </message>
+    <message>
+        <source>Registration accepted: %1</source>
+        <translation>Registrierung übernommen: %1</translation>
+    </message>
+    <message>
+        <source>Rejected: %1</source>
+        <translation>Verworfen: %1</translation>
+    </message>
+    <message>
+        <source>Registration rejected.</source>
+        <translation>Registrierung verworfen.</translation>
+    </message>
+</context>
+<context>
+    <name>hg::RegistrationResults</name>
+    <message>
+        <source>RMS:</source>
+        <translation>RMS:</translation>
+    </message>
+    <message>
+        <source>Fitness:</source>
+        <translation>Fitness:</translation>
+    </message>
+    <message>
+        <source>Overlap:</source>
+        <translation>Überdeckung:</translation>
+    </message>
+    <message>
+        <source>Explained:</source>
+        <translation>Erklärter Anteil:</translation>
+    </message>
+    <message>
+        <source>Ambiguity:</source>
+        <translation>Mehrdeutigkeit:</translation>
+    </message>
+    <message>
+        <source>Time:</source>
+        <translation>Zeit:</translation>
+    </message>
+    <message>
+        <source>Quality gate:</source>
+        <translation>Qualitätsprüfung:</translation>
+    </message>
+    <message>
+        <source>Residual RMS per ICP iteration (final alignment)</source>
+        <translation>RMS des Restfehlers je ICP-Iteration (abschließende Ausrichtung)</translation>
+    </message>
+    <message>
+        <source>iteration</source>
+        <translation>Iteration</translation>
+    </message>
+    <message>
+        <source>RMS (mm)</source>
+        <translation>RMS (mm)</translation>
+    </message>
+    <message>
+        <source>The paper&apos;s pipeline (PCL&apos;s ICP) reports no residual per iteration.</source>
+        <translation>Die Pipeline des Artikels (ICP von PCL) liefert keinen Restfehler je Iteration.</translation>
+    </message>
+    <message>
+        <source>—</source>
+        <translation>—</translation>
+    </message>
+    <message>
+        <source>%1 mm</source>
+        <translation>%1 mm</translation>
+    </message>
+    <message>
+        <source>not measured by this method</source>
+        <translation>von dieser Methode nicht gemessen</translation>
+    </message>
+    <message>
+        <source>%1 ms, %2 hypotheses, %3 iterations</source>
+        <translation>%1 ms, %2 Hypothesen, %3 Iterationen</translation>
+    </message>
+    <message>
+        <source>passed</source>
+        <translation>bestanden</translation>
+    </message>
+    <message>
+        <source>failed: %1</source>
+        <translation>nicht bestanden: %1</translation>
+    </message>
+</context>
+<context>
+    <name>hg::RegistrationSettingsForm</name>
+    <message>
+        <source>Parameters</source>
+        <translation>Parameter</translation>
+    </message>
+    <message>
+        <source>Ours (search, point-to-plane ICP)</source>
+        <translation>Eigene (Suche, Punkt-zu-Ebene-ICP)</translation>
+    </message>
+    <message>
+        <source>Paper (PCL MLS + ICP)</source>
+        <translation>Artikel (PCL MLS + ICP)</translation>
+    </message>
+    <message>
+        <source>Ours searches around the seed and survives a rough seed; the paper&apos;s pipeline runs PCL&apos;s ICP from the seed as it is</source>
+        <translation>Die eigene Methode sucht um die Startpose herum und verkraftet eine grobe Startpose; die Pipeline des Artikels führt den ICP von PCL unverändert ab der Startpose aus</translation>
+    </message>
+    <message>
+        <source>Method:</source>
+        <translation>Methode:</translation>
+    </message>
+    <message>
+        <source>Points drawn from a mesh scan (point clouds are used as they are)</source>
+        <translation>Aus einem Mesh-Scan entnommene Punkte (Punktwolken werden unverändert verwendet)</translation>
+    </message>
+    <message>
+        <source>Samples:</source>
+        <translation>Abtastpunkte:</translation>
+    </message>
+    <message>
+        <source> m</source>
+        <translation> m</translation>
+    </message>
+    <message>
+        <source>automatic</source>
+        <translation>automatisch</translation>
+    </message>
+    <message>
+        <source>The scan is cropped to this radius around the seed</source>
+        <translation>Der Scan wird auf diesen Radius um die Startpose zugeschnitten</translation>
+    </message>
+    <message>
+        <source>Crop radius:</source>
+        <translation>Zuschnittradius:</translation>
+    </message>
+    <message>
+        <source> mm</source>
+        <translation> mm</translation>
+    </message>
+    <message>
+        <source>method default</source>
+        <translation>Methodenvorgabe</translation>
+    </message>
+    <message>
+        <source>Moving-least-squares smoothing radius; 0 mm: no smoothing</source>
+        <translation>Radius der Moving-Least-Squares-Glättung; 0 mm: keine Glättung</translation>
+    </message>
+    <message>
+        <source>MLS radius:</source>
+        <translation>MLS-Radius:</translation>
+    </message>
+    <message>
+        <source>Least share of the visible model points with a scan point near</source>
+        <translation>Mindestanteil der sichtbaren Modellpunkte mit einem nahen Scanpunkt</translation>
+    </message>
+    <message>
+        <source>Gate: min. fitness:</source>
+        <translation>Prüfung: min. Fitness:</translation>
+    </message>
+    <message>
+        <source>Gate: max. RMS:</source>
+        <translation>Prüfung: max. RMS:</translation>
+    </message>
+    <message>
+        <source>Largest support of the runner-up pose over the best one (ours only)</source>
+        <translation>Größte Unterstützung der zweitbesten Pose im Verhältnis zur besten (nur eigene Methode)</translation>
+    </message>
+    <message>
+        <source>Gate: max. ambiguity:</source>
+        <translation>Prüfung: max. Mehrdeutigkeit:</translation>
+    </message>
+    <message>
+        <source>Least share of the scan near the posed robot that lies on its surface</source>
+        <translation>Mindestanteil des Scans nahe dem platzierten Roboter, der auf dessen Oberfläche liegt</translation>
+    </message>
+    <message>
+        <source>Gate: min. explained:</source>
+        <translation>Prüfung: min. erklärter Anteil:</translation>
+    </message>
+</context>
+<context>
+    <name>hg::ReplayController</name>
+    <message>
+        <source>Replay needs a connected robot.</source>
+        <translation>Zum Abspielen muss ein Roboter verbunden sein.</translation>
+    </message>
+    <message>
+        <source>Idle</source>
+        <translation>Bereit</translation>
+    </message>
+    <message>
+        <source>Moving slowly to the first waypoint…</source>
+        <translation>Fahre langsam zum ersten Wegpunkt…</translation>
+    </message>
+    <message>
+        <source>At the first waypoint: confirm to play.</source>
+        <translation>Am ersten Wegpunkt: zum Abspielen bestätigen.</translation>
+    </message>
+    <message>
+        <source>Playing</source>
+        <translation>Wird abgespielt</translation>
+    </message>
+    <message>
+        <source>Paused</source>
+        <translation>Angehalten</translation>
+    </message>
+    <message>
+        <source>Stepping</source>
+        <translation>Schrittbetrieb</translation>
+    </message>
+    <message>
+        <source>Finished at the last waypoint</source>
+        <translation>Am letzten Wegpunkt beendet</translation>
+    </message>
+    <message>
+        <source>Fault: %1</source>
+        <translation>Fehler: %1</translation>
     </message>
 </context>
 <context>
@@ -1115,6 +1479,10 @@ A %5  B %6  C %7°</translation>
         <source>points</source>
         <translation>Punkte</translation>
     </message>
+    <message>
+        <source>Took the scan %1: %2 vertices, %3 triangles</source>
+        <translation>Scan %1 übernommen: %2 Eckpunkte, %3 Dreiecke</translation>
+    </message>
 </context>
 <context>
     <name>hg::SessionController</name>
@@ -1186,10 +1554,6 @@ A %5  B %6  C %7°</translation>
         <translation>Aufzeichnen</translation>
     </message>
     <message>
-        <source>Record the robot&apos;s commanded and measured joints every 50 ms</source>
-        <translation>Soll- und Istgelenkwerte des Roboters alle 50 ms aufzeichnen</translation>
-    </message>
-    <message>
         <source>Open…</source>
         <translation>Öffnen…</translation>
     </message>
@@ -1198,16 +1562,8 @@ A %5  B %6  C %7°</translation>
         <translation>Speichern…</translation>
     </message>
     <message>
-        <source>Replay and editing come with the trajectory editor.</source>
-        <translation>Abspielen und Bearbeiten kommen mit dem Bahneditor.</translation>
-    </message>
-    <message>
         <source>Open Trajectory</source>
         <translation>Bahn öffnen</translation>
-    </message>
-    <message>
-        <source>Trajectories (*.json *.journal);;All files (*)</source>
-        <translation>Bahnen (*.json *.journal);;Alle Dateien (*)</translation>
     </message>
     <message>
         <source>Save Trajectory</source>
@@ -1250,12 +1606,220 @@ A %5  B %6  C %7°</translation>
         <translation>%1 gespeichert.</translation>
     </message>
     <message>
-        <source>%1 — %2 waypoints, %3 s</source>
-        <translation>%1 — %2 Wegpunkte, %3 s</translation>
-    </message>
-    <message>
         <source>Stop Recording</source>
         <translation>Aufzeichnung beenden</translation>
+    </message>
+    <message>
+        <source>Unsaved Trajectory</source>
+        <translation>Ungespeicherte Bahn</translation>
+    </message>
+    <message>
+        <source>%1 has unsaved changes. Save them?</source>
+        <translation>%1 enthält ungespeicherte Änderungen. Möchten Sie sie speichern?</translation>
+    </message>
+    <message>
+        <source>Record the robot&apos;s motion (commanded and measured joints)</source>
+        <translation>Die Bewegung des Roboters aufzeichnen (Soll- und Istgelenkwerte)</translation>
+    </message>
+    <message>
+        <source>Undo</source>
+        <translation>Rückgängig</translation>
+    </message>
+    <message>
+        <source>Redo</source>
+        <translation>Wiederholen</translation>
+    </message>
+    <message>
+        <source>Add Robot Pose</source>
+        <translation>Roboterpose hinzufügen</translation>
+    </message>
+    <message>
+        <source>Append the robot&apos;s measured joints as a waypoint, 1 s after the last</source>
+        <translation>Die gemessenen Gelenkwerte des Roboters als Wegpunkt anhängen, 1 s nach dem letzten</translation>
+    </message>
+    <message>
+        <source>Delete</source>
+        <translation>Löschen</translation>
+    </message>
+    <message>
+        <source>Delete the selected waypoints</source>
+        <translation>Die ausgewählten Wegpunkte löschen</translation>
+    </message>
+    <message>
+        <source>Simplify</source>
+        <translation>Vereinfachen</translation>
+    </message>
+    <message>
+        <source>Drop waypoints the path does not need (within 0.01 rad in joint space)</source>
+        <translation>Für den Bahnverlauf entbehrliche Wegpunkte entfernen (innerhalb von 0,01 rad im Gelenkraum)</translation>
+    </message>
+    <message>
+        <source>Retime</source>
+        <translation>Zeiten anpassen</translation>
+    </message>
+    <message>
+        <source>New times within the robot&apos;s joint limits and TCP speed cap (needed before a replay)</source>
+        <translation>Neue Zeiten innerhalb der Gelenkgrenzen und der TCP-Geschwindigkeitsgrenze des Roboters (vor dem Abspielen nötig)</translation>
+    </message>
+    <message>
+        <source>Export KRL…</source>
+        <translation>KRL exportieren…</translation>
+    </message>
+    <message>
+        <source>Export CSV…</source>
+        <translation>CSV exportieren…</translation>
+    </message>
+    <message>
+        <source>Trajectories (*.json *.journal *.csv);;All files (*)</source>
+        <translation>Bahnen (*.json *.journal *.csv);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>Export KRL Into Folder</source>
+        <translation>KRL in Ordner exportieren</translation>
+    </message>
+    <message>
+        <source>Export CSV</source>
+        <translation>CSV exportieren</translation>
+    </message>
+    <message>
+        <source>CSV files (*.csv)</source>
+        <translation>CSV-Dateien (*.csv)</translation>
+    </message>
+    <message>
+        <source>Edit refused: %1</source>
+        <translation>Bearbeitung abgelehnt: %1</translation>
+    </message>
+    <message>
+        <source>Untitled %1</source>
+        <translation>Unbenannt %1</translation>
+    </message>
+    <message>
+        <source>Delete works on one contiguous block of waypoints.</source>
+        <translation>Löschen wirkt nur auf einen zusammenhängenden Block von Wegpunkten.</translation>
+    </message>
+    <message>
+        <source>Cannot export KRL: %1</source>
+        <translation>KRL-Export nicht möglich: %1</translation>
+    </message>
+    <message>
+        <source>Exported KRL program %1 (%2 points) to %3.</source>
+        <translation>KRL-Programm %1 (%2 Punkte) nach %3 exportiert.</translation>
+    </message>
+    <message>
+        <source>Cannot export CSV: %1</source>
+        <translation>CSV-Export nicht möglich: %1</translation>
+    </message>
+    <message>
+        <source>Exported %1.</source>
+        <translation>%1 exportiert.</translation>
+    </message>
+</context>
+<context>
+    <name>hg::TrajectoryDocument</name>
+    <message>
+        <source>Untitled</source>
+        <translation>Unbenannt</translation>
+    </message>
+    <message>
+        <source>%1%2 — %3 waypoints, %4 s</source>
+        <translation>%1%2 — %3 Wegpunkte, %4 s</translation>
+    </message>
+</context>
+<context>
+    <name>hg::TrajectoryReplayBar</name>
+    <message>
+        <source>Timeline: preview a time, or move the paused robot there</source>
+        <translation>Zeitleiste: einen Zeitpunkt in der Vorschau zeigen oder den angehaltenen Roboter dorthin fahren</translation>
+    </message>
+    <message>
+        <source>Play</source>
+        <translation>Abspielen</translation>
+    </message>
+    <message>
+        <source>Move slowly to the first waypoint, then play after your confirmation</source>
+        <translation>Langsam zum ersten Wegpunkt fahren, dann nach Ihrer Bestätigung abspielen</translation>
+    </message>
+    <message>
+        <source>Confirm Start</source>
+        <translation>Start bestätigen</translation>
+    </message>
+    <message>
+        <source>The robot is at the first waypoint: play the trajectory from here</source>
+        <translation>Der Roboter steht am ersten Wegpunkt: die Bahn von hier aus abspielen</translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>Pause</translation>
+    </message>
+    <message>
+        <source>◀ Step</source>
+        <translation>◀ Schritt</translation>
+    </message>
+    <message>
+        <source>Paused: move to the previous waypoint</source>
+        <translation>Angehalten: zum vorherigen Wegpunkt fahren</translation>
+    </message>
+    <message>
+        <source>Step ▶</source>
+        <translation>Schritt ▶</translation>
+    </message>
+    <message>
+        <source>Paused: move to the next waypoint</source>
+        <translation>Angehalten: zum nächsten Wegpunkt fahren</translation>
+    </message>
+    <message>
+        <source>Stop</source>
+        <translation>Stopp</translation>
+    </message>
+    <message>
+        <source> %</source>
+        <translation> %</translation>
+    </message>
+    <message>
+        <source>Speed override: the share of the trajectory&apos;s own speed</source>
+        <translation>Geschwindigkeits-Override: der Anteil an der eigenen Geschwindigkeit der Bahn</translation>
+    </message>
+    <message>
+        <source>Select a trajectory to replay.</source>
+        <translation>Wählen Sie eine Bahn zum Abspielen aus.</translation>
+    </message>
+    <message>
+        <source>Cannot replay: %1</source>
+        <translation>Abspielen nicht möglich: %1</translation>
+    </message>
+</context>
+<context>
+    <name>hg::TrajectoryTableModel</name>
+    <message>
+        <source>t (s)</source>
+        <translation>t (s)</translation>
+    </message>
+    <message>
+        <source>%1 (°)</source>
+        <translation>%1 (°)</translation>
+    </message>
+    <message>
+        <source>%1 = %2° is outside its limits %3° … %4°</source>
+        <translation>%1 = %2° liegt außerhalb seiner Grenzen %3° … %4°</translation>
+    </message>
+</context>
+<context>
+    <name>hg::ViewportWidget</name>
+    <message>
+        <source>Open a robot model (File → Open Model).</source>
+        <translation>Öffnen Sie ein Robotermodell (Datei → Modell öffnen).</translation>
+    </message>
+    <message>
+        <source>Next: open a scan of the cell (File → Open Scan) to register the robot to it, or drag a robot link to guide it with the mouse.</source>
+        <translation>Als Nächstes: Öffnen Sie einen Scan der Zelle (Datei → Scan öffnen), um den Roboter daran zu registrieren, oder ziehen Sie ein Roboterglied, um den Roboter mit der Maus zu führen.</translation>
+    </message>
+    <message>
+        <source>The scan is in the headset&apos;s frame, the robot is not placed in it yet. Next: put the cyan seed cube on the robot base in the scan (drag it, or type it in the Registration panel), then press Register Robot to Scan.</source>
+        <translation>Der Scan liegt im Koordinatensystem des Headsets, der Roboter ist darin noch nicht platziert. Als Nächstes: Setzen Sie den cyanfarbenen Startwürfel im Scan auf den Roboterfuß (ziehen Sie ihn oder geben Sie die Pose im Fenster „Registrierung“ ein) und klicken Sie dann auf „Roboter am Scan registrieren“.</translation>
+    </message>
+    <message>
+        <source>The robot is referenced to the scan. Drag a link to guide it; record, edit and replay in the Trajectories panel.</source>
+        <translation>Der Roboter ist auf den Scan referenziert. Ziehen Sie ein Glied, um ihn zu führen; im Fenster „Bahnen“ können Sie aufzeichnen, bearbeiten und abspielen.</translation>
     </message>
 </context>
 <context>
