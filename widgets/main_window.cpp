@@ -223,7 +223,7 @@ void MainWindow::createActions() {
   QAction* save_trajectory =
       action(tr("&Save Trajectory"), "", QKeySequence::Save, [this] { m_trajectories->save(); });
   QAction* save_trajectory_as =
-      action(tr("Save Trajectory &As…"), "", QKeySequence(tr("Ctrl+Alt+S")), [this] {
+      action(tr("Save Trajectory &As…"), "", QKeySequence::SaveAs, [this] {
         const QString file = QFileDialog::getSaveFileName(
             this, tr("Save Trajectory As"), "trajectory.json", tr("Trajectories (*.json)"));
         if (!file.isEmpty()) m_trajectories->saveAs(file);

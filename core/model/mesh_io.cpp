@@ -120,6 +120,7 @@ void checkPlyHeader(const std::filesystem::path& file) {
     }
     if (!valid) refuse("bad PLY header line '" + line + "'");
   }
+  refuse("truncated: the PLY header has no end_header line");  // assimp reads on forever
 }
 
 /// assimp's COLLADA reader loops forever on bytes other than numbers inside its number arrays
@@ -143,9 +144,16 @@ void checkColladaArrays(const std::filesystem::path& file) {
         name == "int_array") {
       const char* text = element->GetText();
       const std::string_view numbers = text ? text : "";
-      if (numbers.find_first_not_of("0123456789+-.eE \t\r\n") != std::string_view::npos)
+      // Index lists hold whole numbers only: assimp reads "2." in a <p> as a number without
+      // end and allocates until memory runs out (found by mesh_fuzz).
+      const bool integers = name != "float_array";
+      const char* allowed = !integers             ? "0123456789+-.eE \t\r\n"
+                            : name == "int_array" ? "0123456789+- \t\r\n"
+                                                  : "0123456789 \t\r\n";
+      if (numbers.find_first_not_of(allowed) != std::string_view::npos)
         throw LoadError(file.string(), element->GetLineNum(), "mesh",
-                        "<" + name + "> holds something other than numbers");
+                        "<" + name + "> holds something other than " +
+                            (integers ? "whole numbers" : "numbers"));
     }
     for (const auto* child = element->FirstChildElement(); child;
          child = child->NextSiblingElement())

@@ -24,7 +24,11 @@ endif()
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "HG_BUILD_FUZZERS needs clang (libFuzzer): use the fuzz preset")
 endif()
-set(HG_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz_<name> test fuzzes")
+set(HG_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz_<name> test fuzzes at most")
+# A fixed seed and a fixed number of inputs make CI's run a prefix of one deterministic sequence
+# that was run to the end before committing: a CI run can only fail on a change, never on luck.
+# Fuzz longer by hand with other seeds (README "Reliability").
+set(HG_FUZZ_RUNS 20000 CACHE STRING "Inputs each fuzz_<name> test tries at most")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -63,7 +67,8 @@ foreach(source IN LISTS fuzz_sources)
   set(found "${CMAKE_CURRENT_BINARY_DIR}/found/${corpus}")
   file(MAKE_DIRECTORY ${found})
   add_test(NAME fuzz_${corpus}
-           COMMAND ${target} -max_total_time=${HG_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+           COMMAND ${target} -seed=1 -runs=${HG_FUZZ_RUNS} -max_total_time=${HG_FUZZ_SECONDS}
+                   -timeout=10 -rss_limit_mb=2048
                    -print_final_stats=1 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${corpus}-
                    ${found} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
   math(EXPR timeout "${HG_FUZZ_SECONDS} + 120")

@@ -99,7 +99,19 @@ TEST(MeshIoLimits, PlyHeadersAreCheckedBeforeAssimpAllocates) {
   const auto bad_dae = test::writeTemp("mesh_limits/bad.dae", dae);
   const std::string message = meshErrorOf(bad_dae);
   EXPECT_EQ(message.rfind(bad_dae.string() + ":", 0), 0u) << message;
-  EXPECT_TRUE(message.ends_with(": mesh: <p> holds something other than numbers")) << message;
+  EXPECT_TRUE(message.ends_with(": mesh: <p> holds something other than whole numbers")) << message;
+  // "2." in a <p> made assimp allocate without end; a PLY header without end_header made it
+  // read on forever (both found by mesh_fuzz with -seed=1).
+  std::string dotted = test::readText(test::dataDir() / "meshes/cube_mm_yup.dae");
+  dotted.replace(dotted.find("3 6 2 0 4 7"), 11, "3 6 2. 0 4 7");
+  const auto dotted_dae = test::writeTemp("mesh_limits/dotted.dae", dotted);
+  EXPECT_TRUE(
+      meshErrorOf(dotted_dae).ends_with(": mesh: <p> holds something other than whole numbers"))
+      << meshErrorOf(dotted_dae);
+  const auto headless = test::writeTemp("mesh_limits/headless.ply",
+                                        "ply\nformat ascii 1.0\ncomment no end of the header\n");
+  EXPECT_EQ(meshErrorOf(headless),
+            headless.string() + ": mesh: truncated: the PLY header has no end_header line");
   EXPECT_EQ(loadMesh(test::dataDir() / "meshes/cube.ply").triangles.size(), 12u)
       << "a well-formed PLY still loads";
 }
