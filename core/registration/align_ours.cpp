@@ -228,8 +228,8 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   // table tops) but where the robot passes them: a wrong pose against a wall or a table edge
   // otherwise gathers their points as support and out-ranks the right one (realistic scenes:
   // p95 error 376 → 43 mm from user seeds, 16 scenes).
-  const KdTree rest_tree(planes.rest.points);
   const bool all_planes = planes.rest.size() >= 30;
+  const KdTree rest_tree(all_planes ? planes.rest.points : std::vector<Eigen::Vector3f>{});
   auto offScenePlanes = [&](const std::vector<Eigen::Vector3f>& points) {
     std::vector<Eigen::Vector3f> off = offPlanes(points, floor_planes, 0.02);
     return all_planes ? offLargePlanes(off, planes.planes, rest_tree, 0.02, 0.04) : off;

@@ -30,15 +30,22 @@ std::vector<Eigen::Vector3f> sceneNear(const PointCloud& scene, const Model& mod
 }
 
 /// The points farther than `band_m` from every plane.
+namespace {
+
+bool onAnyPlane(const Eigen::Vector3f& p, const std::vector<Eigen::Vector4d>& planes,
+                double band_m) {
+  for (const auto& plane : planes)
+    if (std::abs(plane.head<3>().dot(p.cast<double>()) + plane[3]) < band_m) return true;
+  return false;
+}
+
+}  // namespace
+
 std::vector<Eigen::Vector3f> offPlanes(const std::vector<Eigen::Vector3f>& points,
                                        const std::vector<Eigen::Vector4d>& planes, double band_m) {
   std::vector<Eigen::Vector3f> out;
-  for (const auto& p : points) {
-    bool on = false;
-    for (const auto& plane : planes)
-      on = on || std::abs(plane.head<3>().dot(p.cast<double>()) + plane[3]) < band_m;
-    if (!on) out.push_back(p);
-  }
+  for (const auto& p : points)
+    if (!onAnyPlane(p, planes, band_m)) out.push_back(p);
   return out;
 }
 
@@ -47,12 +54,8 @@ std::vector<Eigen::Vector3f> offLargePlanes(const std::vector<Eigen::Vector3f>& 
                                             const KdTree& rest, double band_m, double near_rest_m) {
   std::vector<Eigen::Vector3f> out;
   const float near2 = static_cast<float>(near_rest_m * near_rest_m);
-  for (const auto& p : points) {
-    bool on = false;
-    for (const auto& plane : planes)
-      on = on || std::abs(plane.head<3>().dot(p.cast<double>()) + plane[3]) < band_m;
-    if (!on || rest.nearest(p, near2).index >= 0) out.push_back(p);
-  }
+  for (const auto& p : points)
+    if (!onAnyPlane(p, planes, band_m) || rest.nearest(p, near2).index >= 0) out.push_back(p);
   return out;
 }
 
