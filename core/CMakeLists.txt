@@ -37,6 +37,12 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/headset/pairing_qr.cpp P
                             INCLUDE_DIRECTORIES "${OpenCV_INCLUDE_DIRS}")
 target_compile_definitions(handguide_core PRIVATE ${PCL_DEFINITIONS})
 hg_set_warnings(handguide_core)
+# The sanitizer presets build the core as a unity build: 8 files per unit parse the heavy
+# headers (Eigen, PCL, assimp) once per unit, which a cold sanitized build needs to fit CI.
+option(HG_UNITY_CORE "Build handguide::core as a unity build (8 files per unit)" OFF)
+if(HG_UNITY_CORE)
+  set_target_properties(handguide_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 include(GNUInstallDirs)
 install(TARGETS handguide_core EXPORT handguideTargets

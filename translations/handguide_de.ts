@@ -2,6 +2,64 @@
 <!DOCTYPE TS>
 <TS version="2.1" language="de" sourcelanguage="en">
 <context>
+    <name>hg::AutosaveRecoveryDialog</name>
+    <message>
+        <source>%1 — cannot be recovered: %2</source>
+        <translation>%1 — nicht wiederherstellbar: %2</translation>
+    </message>
+    <message>
+        <source>%1 — %2 waypoints, %3, not saved</source>
+        <translation>%1 — %2 Wegpunkte, %3, nicht gespeichert</translation>
+    </message>
+    <message>
+        <source>%1 — %2 waypoints, %3, interrupted</source>
+        <translation>%1 — %2 Wegpunkte, %3, unterbrochen</translation>
+    </message>
+    <message>
+        <source>Recover Recordings</source>
+        <translation>Aufnahmen wiederherstellen</translation>
+    </message>
+    <message>
+        <source>HandGuide did not close normally. These recordings were not saved:</source>
+        <translation>HandGuide wurde nicht normal beendet. Diese Aufnahmen wurden nicht gespeichert:</translation>
+    </message>
+    <message>
+        <source>Recover</source>
+        <translation>Wiederherstellen</translation>
+    </message>
+    <message>
+        <source>Open the checked recordings as unsaved trajectories</source>
+        <translation>Die markierten Aufnahmen als ungespeicherte Bahnen öffnen</translation>
+    </message>
+    <message>
+        <source>Delete</source>
+        <translation>Löschen</translation>
+    </message>
+    <message>
+        <source>Delete the checked recordings for good</source>
+        <translation>Die markierten Aufnahmen endgültig löschen</translation>
+    </message>
+    <message>
+        <source>Later</source>
+        <translation>Später</translation>
+    </message>
+    <message>
+        <source>Keep them all and ask again at the next start</source>
+        <translation>Alle behalten und beim nächsten Start erneut fragen</translation>
+    </message>
+    <message>
+        <source>Delete Recordings</source>
+        <translation>Aufnahmen löschen</translation>
+    </message>
+    <message numerus="yes">
+        <source>Delete %n checked recording(s)? This cannot be undone.</source>
+        <translation>
+            <numerusform>%n markierte Aufnahme löschen? Das lässt sich nicht rückgängig machen.</numerusform>
+            <numerusform>%n markierte Aufnahmen löschen? Das lässt sich nicht rückgängig machen.</numerusform>
+        </translation>
+    </message>
+</context>
+<context>
     <name>hg::ConnectionsPanel</name>
     <message>
         <source>disconnected</source>
@@ -1712,6 +1770,26 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>Exported %1.</source>
         <translation>%1 exportiert.</translation>
+    </message>
+    <message>
+        <source>Recording without autosave: cannot create %1: %2</source>
+        <translation>Aufnahme ohne automatische Sicherung: %1 kann nicht angelegt werden: %2</translation>
+    </message>
+    <message>
+        <source>Cannot delete %1: %2</source>
+        <translation>%1 kann nicht gelöscht werden: %2</translation>
+    </message>
+    <message>
+        <source>Deleted the recording %1.</source>
+        <translation>Aufnahme %1 gelöscht.</translation>
+    </message>
+    <message>
+        <source>Recovered %1 waypoints from %2; save the trajectory to keep it.</source>
+        <translation>%1 Wegpunkte aus %2 wiederhergestellt; speichern Sie die Bahn, um sie zu behalten.</translation>
+    </message>
+    <message>
+        <source>Cannot recover: %1</source>
+        <translation>Wiederherstellen nicht möglich: %1</translation>
     </message>
 </context>
 <context>

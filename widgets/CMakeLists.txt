@@ -88,6 +88,9 @@ if(HG_BUILD_TESTS)
     # A QSKIP (no GL context) shows as skipped in ctest, not as passed; a failure still fails.
     set_tests_properties(${name} PROPERTIES LABELS widgets TIMEOUT 300
                          SKIP_REGULAR_EXPRESSION "Totals: [0-9]+ passed, 0 failed, [1-9]")
+    # Recordings journal into $XDG_STATE_HOME/handguide/autosave: the build tree's, not the user's.
+    set_property(TEST ${name} APPEND PROPERTY ENVIRONMENT
+                 "XDG_STATE_HOME=${CMAKE_CURRENT_BINARY_DIR}/test-state/${name}")
   endfunction()
   hg_widget_test(gui_options_test SOURCES "${PROJECT_SOURCE_DIR}/app/gui/gui_options.cpp")
   hg_widget_test(viewport_math_test)
@@ -106,7 +109,7 @@ if(HG_BUILD_TESTS)
   hg_widget_test(language_test)
   target_compile_definitions(language_test PRIVATE
                              HG_TS_FILE="${PROJECT_SOURCE_DIR}/translations/handguide_de.ts")
-  set_tests_properties(language_test PROPERTIES
-                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;LANG=de_DE.UTF-8;LC_ALL=;LC_MESSAGES=;LANGUAGE=")
+  set_property(TEST language_test APPEND PROPERTY ENVIRONMENT
+               "LANG=de_DE.UTF-8;LC_ALL=;LC_MESSAGES=;LANGUAGE=")
   hg_widget_test(viewport_test DISPLAY)
 endif()

@@ -55,7 +55,15 @@ void TrajectoryDocument::save(const QString& file) {
   m_file = file;
   m_saved_once = true;
   m_undo->setClean();
+  discardAutosave();
   emit modifiedChanged();
+}
+
+void TrajectoryDocument::discardAutosave() {
+  if (m_journal.empty()) return;
+  std::error_code ignored;  // already gone is fine; a journal that stays is offered again
+  std::filesystem::remove(m_journal, ignored);
+  m_journal.clear();
 }
 
 QString TrajectoryDocument::title() const {

@@ -2,12 +2,15 @@
 /// One trajectory being edited in the app: the core Trajectory, its file, and a QUndoStack whose
 /// commands wrap the core's undoable edits (core/trajectory/edit_commands.hpp), so undo and redo
 /// restore the waypoints bitwise as the core promises. Modified = not at the stack's clean state
-/// (or never saved).
+/// (or never saved). A recording (or one recovered after a crash) keeps its recorder journal in
+/// the autosave folder until it is saved or discarded: then discardAutosave() removes it, so a
+/// journal left there at the next start is work a crash would otherwise have lost.
 ///
 /// Threading: GUI thread only.
 
 #include <QObject>
 #include <QString>
+#include <filesystem>
 #include <memory>
 
 #include "core/trajectory/edit_commands.hpp"
@@ -36,6 +39,11 @@ class TrajectoryDocument : public QObject {
   /// Writes the trajectory as JSON (atomic save) and marks the document clean. Throws on errors
   /// (the message names the file).
   void save(const QString& file);
+  /// The autosave journal that holds this trajectory until it is saved (empty: none).
+  const std::filesystem::path& autosaveJournal() const { return m_journal; }
+  void setAutosaveJournal(std::filesystem::path journal) { m_journal = std::move(journal); }
+  /// Removes the autosave journal (after a save, or when the user discards the trajectory).
+  void discardAutosave();
   /// "name — 120 waypoints, 6.0 s" with a "*" when modified.
   QString title() const;
 
@@ -49,6 +57,7 @@ class TrajectoryDocument : public QObject {
   Trajectory m_trajectory;
   QString m_file;
   bool m_saved_once = false;
+  std::filesystem::path m_journal;
   QUndoStack* m_undo = nullptr;
 };
 

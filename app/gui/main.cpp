@@ -8,6 +8,7 @@
 #include "widgets/headset_server_adapter.hpp"
 #include "widgets/language.hpp"
 #include "widgets/main_window.hpp"
+#include "widgets/panels/trajectory_panel.hpp"
 #include "widgets/session_controller.hpp"
 #include "widgets/startup.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
@@ -124,6 +125,8 @@ int main(int argc, char** argv) {
   window.show();
   QTimer::singleShot(0, &window, [&] {
     if (window.viewport()) window.viewport()->fitView();
+    // Recordings a crash left in the autosave folder are offered once the window is up.
+    window.trajectoriesPanel()->recoverAutosaves();
   });
   return app.exec();
 }

@@ -2,13 +2,12 @@
 #include <sstream>
 
 #include "core/common/error.hpp"
+#include "core/common/numeric.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/motion/motion_types.hpp"
 
 namespace hg {
 namespace {
-
-bool positiveFinite(double value) { return value > 0.0 && std::isfinite(value); }
 
 /// "joint 2: max_velocity = -1 must be positive and finite".
 std::string jointProblem(int joint, const char* field, double value, const char* rule) {

@@ -10,7 +10,7 @@
 namespace hg {
 namespace fs = std::filesystem;
 
-std::vector<AutosaveEntry> findRecoverableJournals(const fs::path& folder) {
+std::vector<AutosaveEntry> findRecoverableJournals(const fs::path& folder, bool include_finished) {
   std::vector<std::pair<fs::file_time_type, AutosaveEntry>> found;
   std::error_code ec;
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
@@ -20,7 +20,8 @@ std::vector<AutosaveEntry> findRecoverableJournals(const fs::path& folder) {
     entry.file = file;
     try {
       const JournalRecovery recovery = recoverJournal(file);
-      if (recovery.complete || recovery.trajectory.empty()) continue;
+      if ((recovery.complete && !include_finished) || recovery.trajectory.empty()) continue;
+      entry.finished = recovery.complete;
       entry.name = recovery.trajectory.metadata.name;
       entry.waypoints = recovery.trajectory.size();
     } catch (const LoadError& error) {

@@ -9,12 +9,11 @@
 #include <sstream>
 
 #include "core/common/error.hpp"
+#include "core/common/numeric.hpp"
 #include "core/trajectory/trajectory_io.hpp"
 
 namespace hg {
 namespace {
-
-bool positiveFinite(double value) { return value > 0.0 && std::isfinite(value); }
 
 bool finiteOfSize(const Eigen::VectorXd& v, int size) { return v.size() == size && v.allFinite(); }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/common/error.hpp"
+#include "core/common/numeric.hpp"
 #include "core/trajectory/interpolation.hpp"
 #include "core/trajectory/retime_quintic.hpp"
 
@@ -78,8 +79,6 @@ double quinticDuration(const Eigen::MatrixXd& q, Eigen::Index k, const MotionLim
   }
   return h;
 }
-
-bool positiveFinite(double value) { return value > 0.0 && std::isfinite(value); }
 
 /// Limit ratios of Pchip segments computed locally (the same formulas and operation order as
 /// pchipVelocities() and hermitePeaks(), so the results agree bitwise).

@@ -1,10 +1,12 @@
 // The Trajectories panel on the stepped simulated robot with a manual clock (no sleeping):
 // record a mouse-guided motion, edit a waypoint in the table, undo and redo, retime and replay it
 // on the simulated robot, save, reopen and export KRL; the unsaved-changes prompt; the decimated
-// joint plot of a 100,000-waypoint trajectory.
+// joint plot of a 100,000-waypoint trajectory; the autosave journal of a recording and the
+// recovery of what a crash left at the next start.
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QListWidget>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTableView>
@@ -13,11 +15,14 @@
 #include <QTimer>
 #include <QUndoGroup>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "core/trajectory/interpolation.hpp"
 #include "core/trajectory/trajectory_io.hpp"
 #include "widget_test_support.hpp"
+#include "widgets/panels/autosave_recovery_dialog.hpp"
 #include "widgets/panels/joint_plot.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
 #include "widgets/panels/trajectory_replay_bar.hpp"
@@ -44,6 +49,8 @@ class TrajectoryPanelTest : public QObject {
     QVERIFY(m_controller);
     QCOMPARE(m_controller->robot().status().state, LinkState::Connected);
     m_panel = std::make_unique<TrajectoriesPanel>(*m_controller);
+    QVERIFY(m_state.isValid());
+    m_panel->setAutosaveFolder(std::filesystem::path(m_state.path().toStdString()) / "autosave");
   }
 
   void cleanupTestCase() {
@@ -75,6 +82,14 @@ class TrajectoryPanelTest : public QObject {
     TrajectoryDocument* document = m_panel->current();
     QVERIFY(document);
     const Trajectory recorded = document->trajectory();
+    // The recording was journalled in the autosave folder, and the journal stays (finished)
+    // until the trajectory is saved: it holds what the list shows.
+    const std::filesystem::path journal = document->autosaveJournal();
+    QCOMPARE(journal.parent_path(), m_panel->autosaveFolder());
+    QVERIFY(std::filesystem::exists(journal));
+    const JournalRecovery journalled = recoverJournal(journal);
+    QVERIFY(journalled.complete);
+    QVERIFY(journalled.trajectory == recorded);
     qInfo("recorded %zu waypoints over %.2f s; A1 turned %.2f°", recorded.size(),
           recorded.duration(), (m_controller->measuredJoints()[0] - q0[0]) / kDeg);
     QVERIFY(recorded.size() > 20);
@@ -159,6 +174,8 @@ class TrajectoryPanelTest : public QObject {
     QVERIFY(m_panel->saveAs(file));
     QVERIFY(!document->modified());
     QVERIFY(!document->title().contains('*'));
+    QVERIFY(!std::filesystem::exists(journal));  // saved: the journal has done its job
+    QVERIFY(document->autosaveJournal().empty());
     QVERIFY(m_panel->openFile(file));
     QCOMPARE(m_panel->documents().size(), std::size_t(2));
     QVERIFY(m_panel->documents()[1]->trajectory() == retimed);
@@ -203,6 +220,93 @@ class TrajectoryPanelTest : public QObject {
     m_panel->setUnsavedPrompt(
         [](const QString&) { return TrajectoriesPanel::UnsavedChoice::Discard; });
     QVERIFY(m_panel->confirmClose());
+  }
+
+  void recoversWhatACrashLeft() {
+    // What a killed app leaves: a journal without its end record, its last line torn, and a
+    // damaged file beside it.
+    QTemporaryDir state;
+    const std::filesystem::path folder = std::filesystem::path(state.path().toStdString());
+    Trajectory taught;
+    taught.metadata.name = "before the crash";
+    taught.metadata.robot = m_controller->session()->kinematics().robot_name;
+    taught.metadata.joint_names = m_controller->session()->kinematics().joint_names;
+    taught.metadata.source = "recording";
+    taught.metadata.created_utc = "2026-12-17T12:00:00Z";
+    for (int i = 0; i < 12; ++i) {
+      JointVector q = m_controller->measuredJoints();
+      q[0] += 0.01 * i;
+      taught.waypoints.push_back({0.05 * i, q, q});
+    }
+    std::string text = journalHeaderLine(taught);
+    for (const Waypoint& w : taught.waypoints) text += journalWaypointLine(w);
+    text += "{\"t\":0.6,\"q\":[0.1,";
+    const std::filesystem::path crashed = folder / "recording-crashed.jsonl";
+    std::ofstream(crashed) << text;
+    const std::filesystem::path damaged = folder / "damaged.jsonl";
+    std::ofstream(damaged) << "garbage\n";
+
+    TrajectoriesPanel panel(*m_controller);
+    panel.setAutosaveFolder(folder);
+    std::vector<AutosaveEntry> offered;
+    TrajectoriesPanel::RecoveryChoice answer;
+    panel.setRecoveryPrompt([&](const std::vector<AutosaveEntry>& found) {
+      offered = found;
+      return answer;
+    });
+    // Later: nothing opened, nothing deleted, asked again next time.
+    QCOMPARE(panel.recoverAutosaves(), 0);
+    QCOMPARE(offered.size(), std::size_t(2));
+    QVERIFY(panel.documents().empty());
+    QVERIFY(std::filesystem::exists(crashed) && std::filesystem::exists(damaged));
+    const std::size_t good = offered[0].file == crashed ? 0 : 1;
+    QCOMPARE(offered[good].name, std::string("before the crash"));
+    QCOMPARE(offered[good].waypoints, taught.size());
+    QVERIFY(!offered[good].finished);
+    QVERIFY(offered[1 - good].error.rfind(damaged.string() + ":1:", 0) == 0);
+
+    // The dialog shows both, the damaged one with its reason and unchecked.
+    {
+      AutosaveRecoveryDialog dialog(offered);
+      QCOMPARE(dialog.list()->count(), 2);
+      const QString good_row = dialog.list()->item(static_cast<int>(good))->text();
+      const QString bad_row = dialog.list()->item(static_cast<int>(1 - good))->text();
+      QVERIFY2(
+          good_row.contains("before the crash — 12 waypoints") && good_row.contains("interrupted"),
+          qPrintable(good_row));
+      QVERIFY2(bad_row.contains("damaged.jsonl — cannot be recovered: "), qPrintable(bad_row));
+      QCOMPARE(dialog.checked(), std::vector<std::size_t>{good});
+      dialog.choose(TrajectoriesPanel::RecoveryChoice::Action::Recover);
+      QCOMPARE(dialog.result(), int(QDialog::Accepted));
+      QCOMPARE(dialog.choice().chosen, std::vector<std::size_t>{good});
+    }
+
+    // Recover both: the good one opens as an unsaved trajectory holding the waypoints before
+    // the torn line, the damaged one is refused with its reason.
+    answer = {TrajectoriesPanel::RecoveryChoice::Action::Recover, {0, 1}};
+    QCOMPARE(panel.recoverAutosaves(), 1);
+    QCOMPARE(panel.documents().size(), std::size_t(1));
+    TrajectoryDocument* recovered = panel.documents().front();
+    QVERIFY(recovered->trajectory() == taught);
+    QVERIFY(recovered->modified());
+    QCOMPARE(m_controller->messages()
+                 .filter("Cannot recover: " + QString::fromStdString(damaged.string()) + ":1:")
+                 .size(),
+             1);
+    // Until it is saved, the journal stays: a second crash would offer it again.
+    QCOMPARE(recovered->autosaveJournal(), crashed);
+    QCOMPARE(findRecoverableJournals(folder, true).size(), std::size_t(2));
+    QVERIFY(panel.saveAs(QString::fromStdString((folder / "recovered.json").string())));
+    QVERIFY(!std::filesystem::exists(crashed));
+    QVERIFY(loadTrajectory(folder / "recovered.json") == taught);
+
+    // Delete: the damaged one is gone, and an empty folder asks nothing.
+    answer = {TrajectoriesPanel::RecoveryChoice::Action::Discard, {0}};
+    QCOMPARE(panel.recoverAutosaves(), 0);
+    QVERIFY(!std::filesystem::exists(damaged));
+    offered.clear();
+    QCOMPARE(panel.recoverAutosaves(), 0);
+    QVERIFY(offered.empty());
   }
 
   void previewsASelection() {
@@ -284,6 +388,7 @@ class TrajectoryPanelTest : public QObject {
   ManualSessionClock m_clock;
   std::unique_ptr<SessionController> m_controller;
   std::unique_ptr<TrajectoriesPanel> m_panel;
+  QTemporaryDir m_state;  ///< the autosave folder's parent
 };
 
 QTEST_MAIN(TrajectoryPanelTest)

@@ -1,5 +1,6 @@
 #include "widgets/panels/trajectory_panel.hpp"
 
+#include <QDateTime>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFutureWatcher>
@@ -15,6 +16,7 @@
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 #include <algorithm>
+#include <system_error>
 
 #include "core/common/atomic_file.hpp"
 #include "core/trajectory/edit_commands.hpp"
@@ -22,6 +24,7 @@
 #include "core/trajectory/krl_export.hpp"
 #include "core/trajectory/recorder.hpp"
 #include "core/trajectory/trajectory_io.hpp"
+#include "widgets/panels/autosave_recovery_dialog.hpp"
 #include "widgets/panels/joint_plot.hpp"
 #include "widgets/panels/trajectory_replay_bar.hpp"
 #include "widgets/panels/trajectory_table_model.hpp"
@@ -50,6 +53,10 @@ TrajectoriesPanel::UnsavedChoice askOnScreen(QWidget* parent, const QString& tit
 TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* parent)
     : QWidget(parent), m_controller(controller) {
   m_prompt = [this](const QString& title) { return askOnScreen(this, title); };
+  m_recovery_prompt = [this](const std::vector<AutosaveEntry>& found) {
+    return AutosaveRecoveryDialog::ask(this, found);
+  };
+  m_autosave_folder = defaultAutosaveFolder();
   m_undo = new QUndoGroup(this);
   m_replay = new ReplayController(controller, this);
   m_model = new TrajectoryTableModel(this);
@@ -174,12 +181,25 @@ bool TrajectoriesPanel::startRecording() {
   }
   RecorderSettings settings;
   settings.name = tr("Recording %1").arg(m_documents.size() + 1).toStdString();
+  // Journalled into the autosave folder so that a crash loses at most the last 0.5 s.
+  std::error_code ec;
+  std::filesystem::create_directories(m_autosave_folder, ec);
+  if (!ec) {
+    const QString stamp = QDateTime::currentDateTimeUtc().toString("yyyyMMdd-hhmmss-zzz");
+    settings.autosave_file = m_autosave_folder / ("recording-" + stamp.toStdString() + ".jsonl");
+  }
   std::string error;
   if (!m_controller.startRecording(settings, error)) {
     m_controller.log(SessionController::Error,
                      tr("Cannot record: %1").arg(QString::fromStdString(error)));
     return false;
   }
+  m_recording_journal = settings.autosave_file;
+  if (ec)
+    m_controller.log(SessionController::Warning,
+                     tr("Recording without autosave: cannot create %1: %2")
+                         .arg(QString::fromStdString(m_autosave_folder.string()),
+                              QString::fromStdString(ec.message())));
   m_controller.log(SessionController::Info, tr("Recording started."));
   m_record->setChecked(true);
   updateButtons();
@@ -190,10 +210,54 @@ void TrajectoriesPanel::stopRecording() {
   std::optional<Trajectory> trajectory = m_controller.stopRecording();
   m_record->setChecked(false);
   updateButtons();
+  const std::filesystem::path journal = std::exchange(m_recording_journal, {});
   if (!trajectory) return;
   m_controller.log(SessionController::Info,
                    tr("Recording stopped: %1 waypoints.").arg(trajectory->size()));
-  if (!trajectory->empty()) add(std::move(*trajectory), QString());
+  std::error_code ignored;
+  if (trajectory->empty()) {
+    if (!journal.empty()) std::filesystem::remove(journal, ignored);
+    return;
+  }
+  // The journal stays until the trajectory is saved or discarded.
+  add(std::move(*trajectory), QString())->setAutosaveJournal(journal);
+}
+
+int TrajectoriesPanel::recoverAutosaves() {
+  const std::vector<AutosaveEntry> found = findRecoverableJournals(m_autosave_folder, true);
+  if (found.empty()) return 0;
+  const RecoveryChoice choice = m_recovery_prompt(found);
+  int recovered = 0;
+  for (const std::size_t index : choice.chosen) {
+    if (index >= found.size()) continue;
+    const AutosaveEntry& entry = found[index];
+    const QString file = QString::fromStdString(entry.file.string());
+    if (choice.action == RecoveryChoice::Action::Discard) {
+      std::error_code ec;
+      std::filesystem::remove(entry.file, ec);
+      if (ec)
+        m_controller.log(
+            SessionController::Error,
+            tr("Cannot delete %1: %2").arg(file, QString::fromStdString(ec.message())));
+      else
+        m_controller.log(SessionController::Info, tr("Deleted the recording %1.").arg(file));
+      continue;
+    }
+    if (choice.action != RecoveryChoice::Action::Recover) continue;
+    try {
+      JournalRecovery recovery = recoverJournal(entry.file);
+      const std::size_t waypoints = recovery.trajectory.size();
+      add(std::move(recovery.trajectory), QString())->setAutosaveJournal(entry.file);
+      ++recovered;
+      m_controller.log(SessionController::Info,
+                       tr("Recovered %1 waypoints from %2; save the trajectory to keep it.")
+                           .arg(waypoints)
+                           .arg(file));
+    } catch (const std::exception& e) {
+      m_controller.log(SessionController::Error, tr("Cannot recover: %1").arg(e.what()));
+    }
+  }
+  return recovered;
 }
 
 std::vector<TrajectoryDocument*> TrajectoriesPanel::documents() const { return m_documents; }
@@ -346,6 +410,8 @@ bool TrajectoriesPanel::confirmClose() {
   if (recording()) stopRecording();
   for (TrajectoryDocument* document : m_documents)
     if (!maybeSave(document)) return false;
+  // Saved or discarded, each one: their journals are no longer needed.
+  for (TrajectoryDocument* document : m_documents) document->discardAutosave();
   return true;
 }
 

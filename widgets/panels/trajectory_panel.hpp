@@ -5,12 +5,16 @@
 /// timeline, and the actions: add the robot's pose as a waypoint, delete, simplify, retime,
 /// export KRL and CSV. A selection of waypoints is previewed in the 3D view (previewChanged).
 /// The File menu's New / Open / Save / Save As call newTrajectory(), openFile(), save() and
-/// saveAs(); closing asks about unsaved changes (confirmClose()).
+/// saveAs(); closing asks about unsaved changes (confirmClose()). Recordings are journalled in
+/// the autosave folder until saved or discarded; recoverAutosaves() offers what a crash left
+/// there (the app calls it at start).
 
 #include <QWidget>
+#include <filesystem>
 #include <functional>
 #include <vector>
 
+#include "core/trajectory/autosave.hpp"
 #include "core/trajectory/trajectory.hpp"
 
 class QListWidget;
@@ -34,12 +38,19 @@ class TrajectoriesPanel : public QWidget {
   /// What to do with unsaved changes.
   enum class UnsavedChoice { Save, Discard, Cancel };
   using UnsavedPrompt = std::function<UnsavedChoice(const QString& title)>;
+  /// What to do with recordings a crash left: recover or discard the chosen ones, or keep all
+  /// of them for the next start.
+  struct RecoveryChoice {
+    enum class Action { Recover, Discard, Later } action = Action::Later;
+    std::vector<std::size_t> chosen;  ///< indices into the offered entries
+  };
+  using RecoveryPrompt = std::function<RecoveryChoice(const std::vector<AutosaveEntry>& found)>;
 
   explicit TrajectoriesPanel(SessionController& controller, QWidget* parent = nullptr);
   ~TrajectoriesPanel() override;
 
   /// Starts recording the robot's state (commanded and measured joints, every 50 ms) through
-  /// the Session's recorder tap.
+  /// the Session's recorder tap, journalled into the autosave folder.
   bool startRecording();
   /// Ends the recording and adds it to the list.
   void stopRecording();
@@ -66,6 +77,17 @@ class TrajectoriesPanel : public QWidget {
   bool confirmClose();
   /// Replaces the Save / Discard / Cancel question (tests).
   void setUnsavedPrompt(UnsavedPrompt prompt) { m_prompt = std::move(prompt); }
+
+  /// Where recordings are journalled (default: defaultAutosaveFolder()).
+  void setAutosaveFolder(std::filesystem::path folder) { m_autosave_folder = std::move(folder); }
+  const std::filesystem::path& autosaveFolder() const { return m_autosave_folder; }
+  /// Offers the journals left in the autosave folder (findRecoverableJournals, finished ones
+  /// included) through the recovery prompt: recovered ones open as unsaved trajectories that
+  /// keep their journal until saved, discarded ones are deleted. Returns how many were
+  /// recovered; nothing is asked when the folder holds none.
+  int recoverAutosaves();
+  /// Replaces the recovery dialog (tests).
+  void setRecoveryPrompt(RecoveryPrompt prompt) { m_recovery_prompt = std::move(prompt); }
 
   /// Appends the robot's measured joints as a waypoint 1 s after the last one.
   bool addRobotPose();
@@ -115,7 +137,10 @@ class TrajectoriesPanel : public QWidget {
   ReplayController* m_replay = nullptr;
   TrajectoryReplayBar* m_bar = nullptr;
   UnsavedPrompt m_prompt;
-  double m_preview_time = -1.0;  ///< the scrubber's preview time, s; < 0: none
+  RecoveryPrompt m_recovery_prompt;
+  std::filesystem::path m_autosave_folder;
+  std::filesystem::path m_recording_journal;  ///< of the recording in progress
+  double m_preview_time = -1.0;               ///< the scrubber's preview time, s; < 0: none
 };
 
 }  // namespace hg

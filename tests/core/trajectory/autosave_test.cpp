@@ -75,6 +75,15 @@ TEST(Autosave, UnfinishedJournalsAreFoundNewestFirstWithTheirProblems) {
 
   // What was found is what loadTrajectory() recovers.
   EXPECT_EQ(loadTrajectory(newer), recording("noon", 7));
+
+  // The desktop app's view: a finished journal still in the folder is unsaved work as well.
+  const std::vector<AutosaveEntry> all = findRecoverableJournals(folder, true);
+  ASSERT_EQ(all.size(), 6u);
+  EXPECT_EQ(all[0].name, "done");
+  EXPECT_TRUE(all[0].finished);
+  EXPECT_EQ(all[0].waypoints, 5u);
+  EXPECT_FALSE(all[1].finished);
+  EXPECT_EQ(all[1].file, newer);
 }
 
 TEST(Autosave, MissingFolderHoldsNothing) {
