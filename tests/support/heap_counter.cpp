@@ -3,13 +3,7 @@
 #include <atomic>
 #include <cstddef>
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define HG_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define HG_SANITIZED 1
-#endif
-#endif
+#include "tests/support/sanitizer.hpp"
 
 namespace {
 std::atomic<long> g_heap_allocations{0};
@@ -37,12 +31,6 @@ namespace hg::test {
 
 long heapAllocations() { return g_heap_allocations.load(std::memory_order_relaxed); }
 
-bool heapCounting() {
-#ifdef HG_SANITIZED
-  return false;
-#else
-  return true;
-#endif
-}
+bool heapCounting() { return !kSanitized; }
 
 }  // namespace hg::test

@@ -1,9 +1,11 @@
 #include "tests/support/robots.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
 #include "core/model/model_loader.hpp"
+#include "tests/support/sanitizer.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace hg::test {
@@ -44,7 +46,9 @@ int caseCount(int fallback) {
     const int value = std::atoi(text);
     if (value > 0) return value;
   }
-  return fallback;
+  // Sanitized code runs several times slower: a tenth of the random cases still walks every
+  // code path the property tests reach, and the sanitizer stages stay within CI's time.
+  return kSanitized ? std::max(1, fallback / 10) : fallback;
 }
 
 }  // namespace hg::test

@@ -20,7 +20,8 @@ const TestRobot& kr5();
 const TestRobot& sevenDof();
 /// A uniformly random configuration within the limits (continuous joints in [−π, π]).
 Eigen::VectorXd randomJoints(const KinematicModel& model, std::mt19937& rng, double margin = 0.0);
-/// How many random cases property tests run: HG_TEST_CASES in the environment, else `fallback`.
+/// How many random cases property tests run: HG_TEST_CASES in the environment, else `fallback`
+/// (a tenth of it in sanitizer builds).
 int caseCount(int fallback);
 
 }  // namespace hg::test

@@ -9,6 +9,7 @@
 #include "core/registration/robot_surface.hpp"
 #include "core/registration/surface_sampling.hpp"
 #include "tests/core/registration/fixtures.hpp"
+#include "tests/support/sanitizer.hpp"
 
 namespace hg {
 namespace {
@@ -161,7 +162,8 @@ TEST(RegistrationInputs, CancelReturnsWithin100ms) {
       EXPECT_FALSE(r.gate.accepted);
       // From the moment the user asked (`after`) to the return.
       worst = std::max(worst, returned - after);
-      EXPECT_LT(returned - after, 100.0)
+      // 100 ms of thread CPU time; sanitized code is slower, its bound scales with it.
+      EXPECT_LT(returned - after, 100.0 * test::kSanitizerSlowdown)
           << methodName(c.method) << " cancelled at " << after << " ms";
     }
     RecordProperty(
