@@ -184,10 +184,11 @@ void summarise(const char* title, const std::vector<Run>& runs) {
   char wrong[32];
   std::snprintf(wrong, sizeof wrong, "%d/%d", wrong_accepted, static_cast<int>(n) - explaining);
   std::printf(
-      "| %-26s | %5zu | %6.1f%% | %6.1f%% | %7.2f | %7.2f | %6.3f | %6.3f | %6.2f | %6.3f | %6.1f%% "
+      "| %-26s | %5zu | %6.1f%% | %6.1f%% | %7.2f | %7.2f | %6.3f | %6.3f | %6.2f | %6.3f | "
+      "%6.1f%% "
       "| %7s | %4d | %5d | %8.1f | %8.1f |\n",
-      title, runs.size(), 100.0 * success / n, 100.0 * explaining / n, percentile(mm, 0.5), percentile(mm, 0.95),
-      percentile(deg, 0.5), percentile(deg, 0.95), percentile(fit_mm, 0.5),
+      title, runs.size(), 100.0 * success / n, 100.0 * explaining / n, percentile(mm, 0.5),
+      percentile(mm, 0.95), percentile(deg, 0.5), percentile(deg, 0.95), percentile(fit_mm, 0.5),
       percentile(fit_deg, 0.5), explaining ? 100.0 * right_accepted / explaining : std::nan(""),
       wrong, wrong_converged, wrong_max, percentile(total, 0.5), percentile(total, 0.95));
   std::string line = "|   stages (median ms):";
@@ -466,8 +467,8 @@ int sweep(int argc, char** argv) {
       std::printf(
           "| %-26s | %5s | %7s | %7s | %7s | %7s | %6s | %6s | %6s | %6s | %7s | %7s | %4s | %5s | "
           "%8s | %8s |\n",
-          "pipeline / sweep", "runs", "success", "fit ok", "med mm", "p95 mm", "med °", "p95 °", "fit mm",
-          "fit °", "acc|rgt", "acc|wrg", "w+c", "w+max", "med ms", "p95 ms");
+          "pipeline / sweep", "runs", "success", "fit ok", "med mm", "p95 mm", "med °", "p95 °",
+          "fit mm", "fit °", "acc|rgt", "acc|wrg", "w+c", "w+max", "med ms", "p95 ms");
       std::printf("|%s|\n", std::string(175, '-').c_str());
       for (const char* sweep_name : {"user", "yaw", "translation", "translation-full"})
         for (const char* method : {"paper", "ours"}) {
