@@ -235,11 +235,20 @@ std::string readFile(const std::filesystem::path& file) {
   return text.str();
 }
 
+/// A JSON object whose "format" is the journal's (a "format" of another type is not: json's
+/// value() would throw a type_error there, which no caller expects; found by trajectory_fuzz).
+bool hasJournalFormat(const json& header) {
+  if (!header.is_object()) return false;
+  const auto format = header.find("format");
+  return format != header.end() && format->is_string() &&
+         format->get_ref<const std::string&>() == kJournalFormat;
+}
+
 /// True when the first line of `text` is a journal header.
 bool looksLikeJournal(const std::string& text) {
   const std::string first = text.substr(0, text.find('\n'));
   const json header = json::parse(first, nullptr, /*allow_exceptions=*/false);
-  return header.is_object() && header.value("format", std::string()) == kJournalFormat;
+  return hasJournalFormat(header);
 }
 
 std::string_view trim(std::string_view text) {
@@ -355,7 +364,7 @@ JournalRecovery parseJournal(const std::string& text, const std::string& origin)
 
   const json header = parseJsonText(lines[0].second, origin, 1);
   Reader read{origin, 1};
-  if (!header.is_object() || header.value("format", std::string()) != kJournalFormat)
+  if (!hasJournalFormat(header))
     read.fail("format", std::string("is not \"") + kJournalFormat + "\"");
   read.schemaVersion(header, "schema_version");
   recovery.trajectory.metadata =

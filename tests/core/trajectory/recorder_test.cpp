@@ -193,6 +193,16 @@ TEST(Recorder, TornLastLineIsDroppedOtherDamageIsAnError) {
   } catch (const LoadError& e) {
     EXPECT_THAT(e.what(), HasSubstr("damaged.jsonl:3: column "));
   }
+  // A header whose "format" is not a string is refused as such (trajectory_fuzz found json's
+  // type_error escaping here once: corpus/trajectory/journal_format_not_a_string).
+  std::string odd_format = text;
+  odd_format.replace(odd_format.find("\"handguide-trajectory-journal\""), 30, "[1,2]");
+  try {
+    parseJournal(odd_format, "odd.jsonl");
+    FAIL();
+  } catch (const LoadError& e) {
+    EXPECT_STREQ(e.what(), "odd.jsonl:1: format: is not \"handguide-trajectory-journal\"");
+  }
   // The checked-in journal of a crashed recording: its torn last line is dropped.
   const JournalRecovery fixture =
       recoverJournal(test::dataDir() / "trajectory/crashed_recording.jsonl");
