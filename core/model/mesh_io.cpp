@@ -150,6 +150,14 @@ void checkColladaArrays(const std::filesystem::path& file) {
       const char* allowed = !integers             ? "0123456789+-.eE \t\r\n"
                             : name == "int_array" ? "0123456789+- \t\r\n"
                                                   : "0123456789 \t\r\n";
+      // assimp dereferences a missing count of a number array (a crash found by mesh_fuzz).
+      const char* count = element->Attribute("count");
+      if (!integers || name == "int_array") {
+        const std::string_view digits = count ? count : "";
+        if (digits.empty() || digits.find_first_not_of("0123456789") != std::string_view::npos)
+          throw LoadError(file.string(), element->GetLineNum(), "mesh",
+                          "<" + name + "> has no whole-number count attribute");
+      }
       if (numbers.find_first_not_of(allowed) != std::string_view::npos)
         throw LoadError(file.string(), element->GetLineNum(), "mesh",
                         "<" + name + "> holds something other than " +
