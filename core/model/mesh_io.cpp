@@ -151,8 +151,8 @@ void checkColladaArrays(const std::filesystem::path& file) {
                             : name == "int_array" ? "0123456789+- \t\r\n"
                                                   : "0123456789 \t\r\n";
       // assimp dereferences a missing count of a number array (a crash found by mesh_fuzz).
-      const char* count = element->Attribute("count");
-      if (!integers || name == "int_array") {
+      if (name == "float_array" || name == "int_array") {
+        const char* count = element->Attribute("count");
         const std::string_view digits = count ? count : "";
         if (digits.empty() || digits.find_first_not_of("0123456789") != std::string_view::npos)
           throw LoadError(file.string(), element->GetLineNum(), "mesh",
