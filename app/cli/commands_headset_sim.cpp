@@ -47,6 +47,7 @@ struct SimOptions {
   std::string fingerprint;
   bool insecure = false;
   bool steady_stamps = false;  ///< t = this machine's steady clock (serve --latency-probe)
+  std::optional<double> wait_for_robot_s;  ///< play only once a state says the robot is connected
 };
 
 json poseJson(const headset::Pose& p) {
@@ -103,7 +104,16 @@ class HeadsetSim : public QObject {
   }
 
  private:
-  enum class Phase { Connecting, Registering, Accepting, Playing, Holding, Lingering, Done };
+  enum class Phase {
+    Connecting,
+    Registering,
+    Accepting,
+    WaitingForRobot,
+    Playing,
+    Holding,
+    Lingering,
+    Done
+  };
 
   void send(const json& message) {
     m_socket.sendTextMessage(QString::fromStdString(message.dump()));
@@ -124,6 +134,10 @@ class HeadsetSim : public QObject {
     const std::string type = j.is_object() ? j.value("type", "") : "";
     if (type != "state" || m_o.print_state) std::cout << text << '\n' << std::flush;
     if (type == "error") ++m_errors;
+    if (type == "state" && j.value("robot_link", "") == "connected") {
+      m_robot_connected = true;
+      if (m_phase == Phase::WaitingForRobot) startPlaying();
+    }
     if (type == "welcome" && !m_welcomed) {
       m_welcomed = true;
       afterWelcome();
@@ -209,6 +223,16 @@ class HeadsetSim : public QObject {
   }
 
   void startPlaying() {
+    // An operator waits for the robot before grabbing it: input before its first state is refused.
+    if (m_o.wait_for_robot_s && !m_robot_connected) {
+      if (m_phase == Phase::WaitingForRobot) return;
+      m_phase = Phase::WaitingForRobot;
+      QTimer::singleShot(static_cast<int>(*m_o.wait_for_robot_s * 1000), this, [this] {
+        if (m_phase == Phase::WaitingForRobot)
+          finish("the robot link was not connected within --wait-for-robot", 7);
+      });
+      return;
+    }
     m_phase = Phase::Playing;
     m_clock.start();
     m_timer.start(2);
@@ -304,7 +328,7 @@ class HeadsetSim : public QObject {
   QTimer m_timer;
   QElapsedTimer m_clock;
   Phase m_phase = Phase::Connecting;
-  bool m_welcomed = false, m_closed = false;
+  bool m_welcomed = false, m_closed = false, m_robot_connected = false;
   std::size_t m_next = 0;
   double m_phase_start_s = 0, m_last_hold_s = -1, m_last_head_s = -1;
   std::uint64_t m_sent = 0, m_received = 0, m_errors = 0;
@@ -317,7 +341,7 @@ SimOptions simOptions(const std::vector<std::string>& argv) {
       argv,
       {"connect", "token", "token-file", "device", "role", "protocol", "hand", "track",
        "world-base", "mesh", "chunk-triangles", "seed", "head", "hold-at-end", "duration",
-       "silent-after", "fingerprint", "register-timeout"},
+       "silent-after", "fingerprint", "register-timeout", "wait-for-robot"},
       {"register", "accept", "binary", "quiet-state", "insecure", "no-release", "steady-stamps"});
   SimOptions o;
   o.url = QUrl(QString::fromStdString(args.require("connect")));
@@ -364,6 +388,9 @@ SimOptions simOptions(const std::vector<std::string>& argv) {
   o.fingerprint = args.value("fingerprint").value_or("");
   o.insecure = args.flag("insecure");
   o.steady_stamps = args.flag("steady-stamps");
+  o.wait_for_robot_s = args.number("wait-for-robot");
+  if (o.wait_for_robot_s && !(*o.wait_for_robot_s > 0 && *o.wait_for_robot_s <= 600))
+    throw UsageError("--wait-for-robot must be more than 0 and at most 600 s");
   return o;
 }
 
@@ -386,7 +413,7 @@ const CommandRegistrar registrar(
       "as a JSON line and a summary line {\"type\":\"headset-sim\", close_code, …} at the end.\n"
       "Exit 3 when the server closed the connection with a protocol code (4001 token,\n"
       "4002 version, 4003 control), 4 when it could not connect, 6 when the\n"
-      "registration was rejected or timed out.\n\nOptions:\n"
+      "registration was rejected or timed out, 7 when --wait-for-robot ran out.\n\nOptions:\n"
       "  --connect URL          ws://HOST:PORT or wss://HOST:PORT\n"
       "  --token-file FILE      the pairing token (or --token T)\n"
       "  --role R               control (default) or observe\n"
@@ -396,6 +423,8 @@ const CommandRegistrar registrar(
       "                         its link fields are ignored: the zones decide)\n"
       "  --world-base x,y,z,yaw_deg  where the base stands in the world (converts the track)\n"
       "  --hand left|right      the hand that plays the track (right)\n"
+      "  --wait-for-robot S     play the track once a state reports the robot link\n"
+      "                         connected; give up after S seconds\n"
       "  --hold-at-end S        keep holding the last position for S seconds\n"
       "  --no-release           end without releasing the hold\n"
       "  --silent-after S       stop sending after S s (the connection stays open for\n"

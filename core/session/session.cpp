@@ -36,7 +36,9 @@ bool Session::attachLink(std::unique_ptr<RobotLink> link, std::string& error) {
   m_link->setVelocityScale(m_velocity_scale);
   m_last_link_state = m_link->status().state;
   m_stopping = false;
-  syncGuidanceToRobot();
+  // A controller that has not answered yet (RSI waits for its first packet): the first hold
+  // starts from where the robot turns out to be.
+  m_resync_on_next_hold = !syncGuidanceToRobot();
   return true;
 }
 
@@ -94,6 +96,12 @@ bool Session::admitHeld(InputId who, std::string& why) {
   }
   if (m_link && isDown(m_link->status().state)) {
     why = std::string("the robot link is ") + linkStateName(m_link->status().state);
+    return false;
+  }
+  // The robot's pose is not known yet: a push would start from a guess.
+  if (RobotState state; m_link && !robotState(state)) {
+    why = std::string("the robot link is ") + linkStateName(m_link->status().state) +
+          ": the robot has not reported its joints yet";
     return false;
   }
   if (!m_controller) acquireControl(who, /*persistent=*/false);
@@ -426,13 +434,15 @@ void Session::forwardTargets() {
   if (m_link) m_link->setTarget(m_guidance->joints());
 }
 
-void Session::syncGuidanceToRobot() {
+bool Session::syncGuidanceToRobot() {
   // The generator's setpoint, not the lagging measurement: that is where motion continues from.
   RobotState state;
-  if (!robotState(state)) return;
+  if (!robotState(state)) return false;
   const JointVector& q =
       state.commanded.size() == m_kinematics.dof() ? state.commanded : state.position;
-  if (q.size() == m_kinematics.dof()) m_guidance->reset(m_kinematics.clampToLimits(q));
+  if (q.size() != m_kinematics.dof()) return false;
+  m_guidance->reset(m_kinematics.clampToLimits(q));
+  return true;
 }
 
 }  // namespace hg

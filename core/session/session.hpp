@@ -183,8 +183,9 @@ class Session {
   GuidanceEngine& guidance() { return *m_guidance; }
   const GuidanceEngine& guidance() const { return *m_guidance; }
   const SessionSettings& settings() const { return m_settings; }
-  /// Re-aligns the guidance targets with the robot's setpoint (after a stop, at connect).
-  void syncGuidanceToRobot();
+  /// Re-aligns the guidance targets with the robot's setpoint (after a stop, at connect); false
+  /// while the robot has not reported a state yet.
+  bool syncGuidanceToRobot();
 
  private:
   bool admitHeld(InputId who, std::string& why);

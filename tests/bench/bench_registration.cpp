@@ -339,10 +339,11 @@ int sweep(int argc, char** argv) {
           applyOverrides(made);
           std::printf(
               "  scene %d: tsdf %.1f cm, warp %.1f cm, outliers %.0f%%, tilt %.2f deg, plinth %.2f "
-              "m, dress pack %d, %zu viewpoints\n",
+              "m, dress pack %d, %zu viewpoints; warp fit %.1f mm %.2f deg from the truth\n",
               s, 100 * made.fusion_voxel_m, 100 * made.warp_m, 100 * made.outlier_fraction,
               made.base_tilt_rad * 180 / M_PI, made.plinth_height_m, made.cables ? 1 : 0,
-              scene.made.viewpoints.size());
+              scene.made.viewpoints.size(), poseError(truth, scene.made.T_world_base_warped).mm,
+              poseError(truth, scene.made.T_world_base_warped).deg);
         }
         for (const auto& wrong : wrongPoses(truth)) {
           hg::RegistrationSettings settings;

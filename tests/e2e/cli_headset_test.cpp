@@ -98,9 +98,10 @@ TEST(CliHeadset, ATrackOverRsiReachesGuidesTargets) {
   ASSERT_TRUE(served.ready);
   test::CliProcess controller(
       {"rsi-sim", "--connect", "127.0.0.1:" + rsi_port, "--duration", "25"});
-  const auto headset = test::runCli({"headset-sim", "--connect", served.url(), "--token-file",
-                                     token, "--track", track.string(), "--world-base", kWorldBase,
-                                     "--hold-at-end", "3", "--quiet-state"});
+  const auto headset =
+      test::runCli({"headset-sim", "--connect", served.url(), "--token-file", token, "--track",
+                    track.string(), "--world-base", kWorldBase, "--hold-at-end", "3",
+                    "--wait-for-robot", "10", "--quiet-state"});
   EXPECT_EQ(headset.status, 0) << headset.err << headset.out;
   EXPECT_TRUE(messages(headset.out, "error").empty()) << headset.out;
   const auto result = served.process->wait();

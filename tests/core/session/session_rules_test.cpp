@@ -40,8 +40,9 @@ class FakeRealLink final : public RobotLink {
   void setVelocityScale(double) override {}
   void setTcpSpeedCap(double) override {}
   bool latestState(RobotState& out) const override {
+    if (!reported) return false;
     out.valid = true;
-    out.position = out.commanded = home();
+    out.position = out.commanded = joints;
     out.velocity = JointVector::Zero(6);
     return true;
   }
@@ -49,6 +50,8 @@ class FakeRealLink final : public RobotLink {
   LinkStatistics statistics() const override { return {}; }
 
   LinkState state = LinkState::Connected;
+  bool reported = true;  ///< false: the controller has not sent its first state
+  JointVector joints = home();
   bool moving = false;
   int targets = 0, stops = 0;
   JointVector last_target;
@@ -282,6 +285,36 @@ TEST_F(SessionRules, ALostRobotLinkStopsAndRefusesHolds) {
   const SessionInput refused = pushUp(kMouse, 1);
   EXPECT_TRUE(refused.refused);
   EXPECT_EQ(refused.why, "the robot link is lost");
+}
+
+TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
+  auto link = std::make_unique<FakeRealLink>();
+  FakeRealLink& fake_link = *link;
+  fake_link.state = LinkState::Waiting;
+  fake_link.reported = false;
+  std::string error;
+  ASSERT_TRUE(session->attachLink(std::move(link), error));
+  session->placeManually(Eigen::Isometry3d::Identity());
+  const SessionInput refused = pushUp(kMouse, 3);
+  EXPECT_TRUE(refused.refused);
+  EXPECT_EQ(refused.why, "the robot link is waiting: the robot has not reported its joints yet");
+  EXPECT_EQ(fake_link.targets, 0);
+  EXPECT_EQ(session->counters().refused_frames, 3u);
+  // The controller answers with the robot somewhere other than the guidance's start.
+  JointVector reported = home();
+  reported[0] = 0.3;
+  reported[2] = 1.2;
+  fake_link.joints = reported;
+  fake_link.reported = true;
+  fake_link.state = LinkState::Connected;
+  advance(kCycle);
+  pushUp(kMouse, 1);
+  EXPECT_LT((session->guidance().joints() - reported).norm(), 1e-12);
+  session->release(kMouse);
+  pushUp(kMouse, 5);
+  EXPECT_GT(fake_link.targets, 0);
+  EXPECT_GT((fake_link.last_target - reported).norm(), 1e-4);
+  EXPECT_LT((fake_link.last_target - reported).norm(), 0.05) << fake_link.last_target.transpose();
 }
 
 TEST_F(SessionRules, StopHaltsAndTheNextHoldStartsFromTheRobot) {
