@@ -1378,6 +1378,10 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <source>Fault: %1</source>
         <translation>Fehler: %1</translation>
     </message>
+    <message>
+        <source>Replay waits: %1.</source>
+        <translation>Die Wiedergabe wartet: %1.</translation>
+    </message>
 </context>
 <context>
     <name>hg::RobotLinkAdapter</name>
@@ -1599,6 +1603,10 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>Refused: %1</source>
         <translation>Abgelehnt: %1</translation>
+    </message>
+    <message>
+        <source>Joint command refused: %1</source>
+        <translation>Gelenkbefehl abgelehnt: %1</translation>
     </message>
 </context>
 <context>

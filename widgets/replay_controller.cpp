@@ -22,10 +22,15 @@ ReplayController::~ReplayController() = default;
 
 bool ReplayController::start(const Trajectory& trajectory, double speed_override) {
   stop();
-  RobotLink* link = m_controller.replayLink();
   const Session* session = m_controller.session();
-  if (!link || !session || !m_controller.robot().connected()) {
+  if (!session || !m_controller.robot().connected()) {
     m_message = tr("Replay needs a connected robot.");
+    return false;
+  }
+  std::string why;
+  RobotLink* link = m_controller.beginReplay(why);
+  if (!link) {
+    m_message = tr("Replay waits: %1.").arg(QString::fromStdString(why));
     return false;
   }
   ReplaySettings settings;
@@ -38,6 +43,7 @@ bool ReplayController::start(const Trajectory& trajectory, double speed_override
     m_replay = std::make_unique<TrajectoryReplay>(*link, trajectory, settings);
   } catch (const std::exception& e) {
     m_message = QString::fromStdString(e.what());
+    m_controller.endReplay();
     return false;
   }
   m_message.clear();
@@ -77,7 +83,7 @@ void ReplayController::stop() {
 
 void ReplayController::finish() {
   m_timer.stop();
-  m_controller.syncGuidanceToRobot();
+  m_controller.endReplay();
   if (m_state != ReplayState::Idle) {
     m_state = ReplayState::Idle;
     emit stateChanged(m_state);
@@ -91,7 +97,10 @@ void ReplayController::tick() {
   if (m_state == ReplayState::Fault) m_message = QString::fromStdString(m_replay->message());
   emit timeChanged(m_replay->trajectoryTime());
   if (m_state != before) emit stateChanged(m_state);
-  if (m_state == ReplayState::Finished || m_state == ReplayState::Fault) m_timer.stop();
+  if (m_state == ReplayState::Finished || m_state == ReplayState::Fault) {
+    m_timer.stop();
+    m_controller.endReplay();  // the others may guide again; the result stays on show
+  }
 }
 
 bool ReplayController::active() const {

@@ -95,7 +95,16 @@ const std::vector<Eigen::Isometry3d>& SessionController::measuredPoses() const {
 }
 
 bool SessionController::commandJoints(const JointVector& q) {
-  if (!m_session || !m_session->commandJoints(q)) return false;
+  if (!m_session) return false;
+  std::string why;
+  if (!m_session->commandJoints(q, &why)) {
+    // A slider drag sends many: the log says it once until a command goes through.
+    if (why != m_last_refusal)
+      log(Warning, tr("Joint command refused: %1").arg(QString::fromStdString(why)));
+    m_last_refusal = why;
+    return false;
+  }
+  m_last_refusal.clear();
   emit targetsChanged();
   return true;
 }
@@ -151,9 +160,17 @@ void SessionController::release() {
   if (m_session) m_session->release(kMouse);
 }
 
-void SessionController::syncGuidanceToRobot() {
+RobotLink* SessionController::beginReplay(std::string& why) {
+  if (!m_session) {
+    why = "no robot model is loaded";
+    return nullptr;
+  }
+  return m_session->beginReplay(why);
+}
+
+void SessionController::endReplay() {
   if (!m_session) return;
-  m_session->syncGuidanceToRobot();
+  m_session->endReplay();
   emit targetsChanged();
 }
 

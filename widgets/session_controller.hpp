@@ -65,10 +65,11 @@ class SessionController : public QObject {
   RobotLinkAdapter& robot() { return *m_robot; }
   const RobotLinkAdapter& robot() const { return *m_robot; }
 
-  /// The link a trajectory replay streams through (Session::replayLink); null without one.
-  RobotLink* replayLink() { return m_session ? m_session->replayLink() : nullptr; }
-  /// After a replay: the guidance targets take the robot's setpoint again.
-  void syncGuidanceToRobot();
+  /// The link a trajectory replay streams through, with control taken for the replay
+  /// (Session::beginReplay); null with `why` without a link or while another input controls.
+  RobotLink* beginReplay(std::string& why);
+  /// After a replay: control is given back and the guidance targets take the robot's setpoint.
+  void endReplay();
 
   /// The spatial scan and its colouring.
   ScanAdapter& scans() { return *m_scans; }
@@ -81,7 +82,8 @@ class SessionController : public QObject {
   /// Every frame's pose in the base frame at the measured joints.
   const std::vector<Eigen::Isometry3d>& measuredPoses() const;
 
-  /// Sets joint targets (robot panel); false when outside the limits.
+  /// Sets joint targets (robot panel); false when outside the limits or while an input or a
+  /// replay has control (logged once).
   bool commandJoints(const JointVector& q);
   /// KUKA home (0, −90, 90, 0, 90, 0°) for the KR 5, else zero clamped into the limits.
   JointVector homeJoints() const;

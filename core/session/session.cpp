@@ -206,7 +206,30 @@ SessionDrag Session::dragInWorld(InputId who, const Eigen::Isometry3d& T_world_t
   return dragInBase(who, m_T_world_base.inverse() * T_world_target, hold, time_s);
 }
 
+RobotLink* Session::beginReplay(std::string& why) {
+  if (!m_link) {
+    why = "there is no robot link";
+    return nullptr;
+  }
+  if (m_holding && !(m_controller && *m_controller == kReplayInput)) {
+    why = (m_controller ? m_controller->name() : std::string("an input")) + " holds the robot";
+    return nullptr;
+  }
+  if (!acquireControl(kReplayInput, /*persistent=*/true, &why)) return nullptr;
+  return m_link.get();
+}
+
+void Session::endReplay() {
+  if (!m_controller || !(*m_controller == kReplayInput)) return;
+  releaseControl(kReplayInput);
+  syncGuidanceToRobot();
+}
+
 bool Session::commandJoints(const JointVector& q, std::string* why) {
+  if (m_controller && *m_controller == kReplayInput) {
+    if (why) *why = "replay has control";
+    return false;
+  }
   if (m_holding) {
     if (why)
       *why = (m_controller ? m_controller->name() : std::string("an input")) + " holds the robot";

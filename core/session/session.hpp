@@ -84,8 +84,12 @@ class Session {
   const RobotLink* link() const { return m_link.get(); }
   /// The link for a trajectory replay (core/trajectory/replay.hpp), which streams joint-space
   /// setpoints through the link's own generator and so needs no registration; stop() still
-  /// ends it (requestStop() ends a stream). Null without a link.
-  RobotLink* replayLink() { return m_link.get(); }
+  /// ends it (requestStop() ends a stream). The replay takes control as kReplayInput: while it
+  /// runs, held frames of every other input and joint commands are refused ("replay has
+  /// control"). Null with `why` when there is no link or another input has control.
+  RobotLink* beginReplay(std::string& why);
+  /// Gives control back after a replay; the guidance targets take the robot's setpoint.
+  void endReplay();
   /// The latest measured state; false without a link or before its first state.
   bool robotState(RobotState& out) const;
   /// Operator speed override (0, 1] and the TCP cap (m/s, ≤ 0: off), now and at every attach.

@@ -12,6 +12,8 @@ std::string InputId::name() const {
       return "track";
     case InputKind::Ros:
       return "ros";
+    case InputKind::Replay:
+      return "replay";
   }
   return "input";
 }

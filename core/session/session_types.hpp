@@ -13,7 +13,7 @@ namespace hg {
 /// Where input comes from. Streaming inputs (a headset, a ROS bridge) send frames at a steady
 /// rate, so silence while holding means lost tracking; the mouse sends only on change, and a
 /// track's player judges the gaps in its own timestamps (serve --hand-timeout).
-enum class InputKind { Mouse, Headset, Track, Ros };
+enum class InputKind { Mouse, Headset, Track, Ros, Replay };
 
 struct InputId {
   InputKind kind = InputKind::Mouse;
@@ -21,9 +21,12 @@ struct InputId {
 
   bool operator==(const InputId&) const = default;
   bool streaming() const { return kind == InputKind::Headset || kind == InputKind::Ros; }
-  /// "mouse", "headset 3", "track", "ros".
+  /// "mouse", "headset 3", "track", "ros", "replay".
   std::string name() const;
 };
+
+/// The input a trajectory replay controls the robot as (Session::beginReplay).
+inline constexpr InputId kReplayInput{InputKind::Replay, 0};
 
 enum class StopReason {
   Released,        ///< the controller let go

@@ -149,6 +149,14 @@ class TrajectoryPanelTest : public QObject {
     QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), retimed.waypoints.front().q) < 2e-3);
     m_panel->replayBar()->confirmButton()->click();
     QCOMPARE(replay.state(), ReplayState::Playing);
+    // The replay has control: the mouse and the robot panel are refused while it plays.
+    QVERIFY(!m_controller->commandJoints(m_controller->homeJoints()));
+    QVERIFY(m_controller->messages().back().endsWith(
+        "warning: Joint command refused: replay has control"));
+    m_controller->handFrame(m_clock.now_s(), Eigen::Vector3d(0.5, 0.0, 0.8), true, 3);
+    QVERIFY(m_controller->messages().back().endsWith(
+        "warning: Mouse guidance refused: replay has control; mouse observes"));
+    m_controller->release();
     const TrajectoryInterpolant path(retimed);
     double worst = 0.0;
     for (double t = 0.0; t < retimed.duration() + 10.0 && replay.state() == ReplayState::Playing;
@@ -161,6 +169,7 @@ class TrajectoryPanelTest : public QObject {
     }
     qInfo("replay: %s; worst distance to the path %.2e rad", qPrintable(replay.stateText()), worst);
     QCOMPARE(replay.state(), ReplayState::Finished);
+    QVERIFY(!m_controller->session()->controller().has_value());  // given back when finished
     QVERIFY(worst < 0.02);
     test::advance(*m_controller, m_clock, 0.5);
     QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), retimed.waypoints.back().q) < 1e-3);

@@ -317,6 +317,36 @@ TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
   EXPECT_LT((fake_link.last_target - reported).norm(), 0.05) << fake_link.last_target.transpose();
 }
 
+TEST_F(SessionRules, AReplayHasControlUntilItEnds) {
+  attachSimulated();
+  std::string why;
+  ASSERT_NE(session->beginReplay(why), nullptr) << why;
+  EXPECT_EQ(session->controller(), kReplayInput);
+  const SessionInput mouse = pushUp(kMouse, 2);
+  EXPECT_TRUE(mouse.refused);
+  EXPECT_EQ(mouse.why, "replay has control; mouse observes");
+  EXPECT_FALSE(session->commandJoints(home(), &why));
+  EXPECT_EQ(why, "replay has control");
+  EXPECT_FALSE(session->acquireControl(kHeadset1, /*persistent=*/true, &why));
+  EXPECT_EQ(why, "replay has control");
+  session->endReplay();
+  EXPECT_FALSE(session->controller().has_value());
+  EXPECT_FALSE(pushUp(kMouse, 2).refused);
+  // While an input holds, a replay cannot start; once it lets go, it can.
+  RobotLink* link = session->beginReplay(why);
+  EXPECT_EQ(link, nullptr);
+  EXPECT_EQ(why, "mouse holds the robot");
+  session->release(kMouse);
+  EXPECT_NE(session->beginReplay(why), nullptr) << why;
+  // endReplay gives back only the replay's own control: a headset's stays.
+  session->endReplay();
+  ASSERT_TRUE(session->acquireControl(kHeadset1, /*persistent=*/true));
+  EXPECT_EQ(session->beginReplay(why), nullptr);
+  EXPECT_EQ(why, "headset 1 has control");
+  session->endReplay();
+  EXPECT_EQ(session->controller(), kHeadset1);
+}
+
 TEST_F(SessionRules, StopHaltsAndTheNextHoldStartsFromTheRobot) {
   attachSimulated();
   pushUp(kMouse, 30);
