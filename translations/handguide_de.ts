@@ -900,13 +900,6 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <source>Cannot open the cell %1: %2</source>
         <translation>Die Zelle %1 kann nicht geöffnet werden: %2</translation>
     </message>
-    <message numerus="yes">
-        <source>The cell holds %n inline trajectory document(s); the Trajectories panel lists trajectory files only.</source>
-        <translation>
-            <numerusform>Die Zelle enthält %n eingebettete Bahn; die Bahnen-Ansicht listet nur Bahndateien.</numerusform>
-            <numerusform>Die Zelle enthält %n eingebettete Bahnen; die Bahnen-Ansicht listet nur Bahndateien.</numerusform>
-        </translation>
-    </message>
     <message>
         <source>Opened the cell %1.</source>
         <translation>Zelle %1 geöffnet.</translation>

@@ -396,20 +396,11 @@ bool MainWindow::openCell(const QString& file) {
     m_headset->start(QString::fromStdString(cell.headset.address),
                      static_cast<quint16>(cell.headset.port), headset_error);
   }
-  if (auto* list = findChild<TrajectoriesPanel*>()) {
-    int inline_documents = 0;
-    for (const CellTrajectory& t : cell.trajectories) {
-      if (t.file.empty())
-        ++inline_documents;
-      else
-        list->openFile(QString::fromStdString(t.file.string()));
-    }
-    if (inline_documents > 0)
-      m_controller.log(SessionController::Warning,
-                       tr("The cell holds %n inline trajectory document(s); the Trajectories "
-                          "panel lists trajectory files only.",
-                          "", inline_documents));
-  }
+  // loadCell() has read every trajectory, the referenced files and the inline documents alike.
+  if (auto* list = findChild<TrajectoriesPanel*>())
+    for (CellTrajectory& t : cell.trajectories)
+      if (t.trajectory)
+        list->addFromCell(std::move(*t.trajectory), QString::fromStdString(t.file.string()));
   m_cell_file = QString::fromStdString(std::filesystem::absolute(file.toStdString()).string());
   m_controller.log(SessionController::Info, tr("Opened the cell %1.").arg(m_cell_file));
   return true;

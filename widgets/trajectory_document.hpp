@@ -27,6 +27,9 @@ class TrajectoryDocument : public QObject {
   /// `file` empty: not saved yet (modified until saved).
   explicit TrajectoryDocument(Trajectory trajectory, const QString& file = {},
                               QObject* parent = nullptr);
+  /// The trajectory is kept where it came from though it has no file of its own (a cell's
+  /// inline document): not modified until edited; Save asks for a file.
+  void markKeptElsewhere() { m_saved_once = true; }
   ~TrajectoryDocument() override;
 
   const Trajectory& trajectory() const { return m_trajectory; }

@@ -129,6 +129,44 @@ class CellTest : public QObject {
       QVERIFY2(reopened[i] == saved[i], "a trajectory changed on the way");
   }
 
+  void inlineTrajectoriesAreListedUnmodified() {
+    SessionController controller;
+    QVERIFY(startSession(controller, {}).error.empty());
+    const KinematicModel& kin = controller.session()->kinematics();
+    const Trajectory inline_path = taughtPath(kin, 12, 7);
+    const Trajectory file_path = taughtPath(kin, 20, 8);
+    const QString file = m_dir.path() + "/referenced.json";
+    saveTrajectory(file_path, file.toStdString());
+    Cell cell;
+    cell.model_file = bundledKr5Urdf();
+    cell.trajectories.push_back({{}, inline_path});
+    cell.trajectories.push_back({file.toStdString(), file_path});
+    const QString cell_file = m_dir.path() + "/inline.hgcell";
+    saveCell(cell, cell_file.toStdString());
+    const QString text = [&] {
+      QFile f(cell_file);
+      return f.open(QIODevice::ReadOnly) ? QString::fromUtf8(f.readAll()) : QString();
+    }();
+    QVERIFY2(text.contains("\"document\""), "the test needs an inline document");
+
+    MainWindowOptions options;
+    options.use_settings = false;
+    MainWindow window(controller, options);
+    QVERIFY2(window.openCell(cell_file), qPrintable(controller.messages().join("\n")));
+    auto* list = window.findChild<TrajectoriesPanel*>();
+    const std::vector<TrajectoryDocument*> documents = list->documents();
+    QCOMPARE(documents.size(), std::size_t(2));
+    QVERIFY(documents[0]->trajectory() == inline_path);
+    QVERIFY(documents[0]->file().isEmpty());
+    QVERIFY(!documents[0]->modified());  // it is stored in the cell
+    QVERIFY(!documents[0]->title().contains("*"));
+    QVERIFY(documents[1]->trajectory() == file_path);
+    QCOMPARE(documents[1]->file(), file);
+    QVERIFY(!documents[1]->modified());
+    for (const QString& message : controller.messages())
+      QVERIFY2(!message.contains("warning") && !message.contains("error"), qPrintable(message));
+  }
+
   void aNewerCellIsRefusedNamingItsVersion() {
     const QString file = m_dir.path() + "/future.hgcell";
     QFile f(file);

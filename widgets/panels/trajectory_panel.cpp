@@ -343,6 +343,16 @@ bool TrajectoriesPanel::openFile(const QString& file) {
   return true;
 }
 
+TrajectoryDocument* TrajectoriesPanel::addFromCell(Trajectory trajectory, const QString& file) {
+  TrajectoryDocument* document = add(std::move(trajectory), file);
+  if (file.isEmpty()) {
+    document->markKeptElsewhere();
+    refreshList();
+    updateButtons();
+  }
+  return document;
+}
+
 void TrajectoriesPanel::openFileInBackground(const QString& file) {
   struct Read {
     Trajectory trajectory;

@@ -64,6 +64,9 @@ class TrajectoriesPanel : public QWidget {
   void newTrajectory();
   /// Opens a trajectory file (JSON, a recorder journal, or CSV) into the list.
   bool openFile(const QString& file);
+  /// Adds a trajectory that a cell file brought, already read: `file` is the file it refers
+  /// to, or empty for a document stored inline in the cell (listed unmodified, without a file).
+  TrajectoryDocument* addFromCell(Trajectory trajectory, const QString& file);
   /// The same with the file read and parsed on a worker thread (the File menu and the Open
   /// button use it, so a 100,000-waypoint file does not stall the GUI); opened() follows.
   void openFileInBackground(const QString& file);
