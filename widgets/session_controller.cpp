@@ -145,8 +145,7 @@ GuidanceOutput SessionController::handFrame(double time_s, const Eigen::Vector3d
 
 EndEffectorDragResult SessionController::dragEndEffector(const Eigen::Isometry3d& T_base_target) {
   if (!m_session) return {};
-  const SessionDrag drag = m_session->dragInBase(kMouse, T_base_target, true,
-                                                 QDateTime::currentMSecsSinceEpoch() * 1e-3);
+  const SessionDrag drag = m_session->dragInBase(kMouse, T_base_target, true);
   if (drag.refused && drag.why != m_last_refusal)
     log(Warning, tr("Mouse guidance refused: %1").arg(QString::fromStdString(drag.why)));
   m_last_refusal = drag.refused ? drag.why : std::string();

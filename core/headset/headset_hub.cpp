@@ -271,7 +271,7 @@ void HeadsetHub::handleDrag(Connection& c, const DragMsg& drag) {
     return;
   }
   const SessionDrag result =
-      m_session.dragInWorld(inputOf(c), headsetToWorld(drag.pose), drag.hold, drag.t);
+      m_session.dragInWorld(inputOf(c), headsetToWorld(drag.pose), drag.hold);
   if (result.refused) refuse(c, "refused", result.why);
 }
 

@@ -176,15 +176,13 @@ SessionInput Session::handFrameInWorld(InputId who, const HandFrame& frame) {
   return handFrameInBase(who, in_base);
 }
 
-SessionDrag Session::dragInBase(InputId who, const Eigen::Isometry3d& T_base_target, bool hold,
-                                double time_s) {
+SessionDrag Session::dragInBase(InputId who, const Eigen::Isometry3d& T_base_target, bool hold) {
   SessionDrag result;
   const bool from_controller = m_controller && *m_controller == who;
   if (!hold) {
     if (m_holding && from_controller) endHold(StopReason::Released);
     return result;
   }
-  (void)time_s;
   if (!admitHeld(who, result.why)) {
     result.refused = true;
     ++m_counters.refused_frames;
@@ -195,15 +193,14 @@ SessionDrag Session::dragInBase(InputId who, const Eigen::Isometry3d& T_base_tar
   return result;
 }
 
-SessionDrag Session::dragInWorld(InputId who, const Eigen::Isometry3d& T_world_target, bool hold,
-                                 double time_s) {
+SessionDrag Session::dragInWorld(InputId who, const Eigen::Isometry3d& T_world_target, bool hold) {
   if (hold) {
     if (std::string why = worldInputRefusal(); !why.empty()) {
       ++m_counters.refused_frames;
       return SessionDrag{{}, true, std::move(why)};
     }
   }
-  return dragInBase(who, m_T_world_base.inverse() * T_world_target, hold, time_s);
+  return dragInBase(who, m_T_world_base.inverse() * T_world_target, hold);
 }
 
 RobotLink* Session::beginReplay(std::string& why) {

@@ -116,11 +116,10 @@ class Session {
   /// T_world_base and obeys "registration first".
   SessionInput handFrameInWorld(InputId who, const HandFrame& frame);
   /// End-effector drag towards a tool pose in the base frame while `hold`; a release stops.
-  SessionDrag dragInBase(InputId who, const Eigen::Isometry3d& T_base_target, bool hold,
-                         double time_s);
+  /// (The input watchdog counts from the arrival, as for hand frames: no sender time is needed.)
+  SessionDrag dragInBase(InputId who, const Eigen::Isometry3d& T_base_target, bool hold);
   /// The same for a tool pose in the headset's world frame ("registration first").
-  SessionDrag dragInWorld(InputId who, const Eigen::Isometry3d& T_world_target, bool hold,
-                          double time_s);
+  SessionDrag dragInWorld(InputId who, const Eigen::Isometry3d& T_world_target, bool hold);
   /// Joint targets in joint space (robot panel, replay): no registration needed. Refused while
   /// an input holds, or outside the limits.
   bool commandJoints(const JointVector& q, std::string* why = nullptr);

@@ -370,7 +370,7 @@ TEST_F(SessionRules, HeadsetInputNeedsARegistrationOrManualPlacementForARealRobo
   EXPECT_NE(refused.why.find("accept a registration, or place the robot by hand"),
             std::string::npos);
   EXPECT_EQ(link.targets, 0);
-  const SessionDrag drag = session->dragInWorld(kHeadset1, Eigen::Isometry3d::Identity(), true, 0);
+  const SessionDrag drag = session->dragInWorld(kHeadset1, Eigen::Isometry3d::Identity(), true);
   EXPECT_TRUE(drag.refused);
   // Manual placement unlocks it; a registration does too.
   session->placeManually(Eigen::Isometry3d::Identity());
