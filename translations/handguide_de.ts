@@ -940,6 +940,14 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <source>Trajectories (*.json)</source>
         <translation>Bahnen (*.json)</translation>
     </message>
+    <message>
+        <source>&amp;Collision Checking Against the Scan</source>
+        <translation>&amp;Kollisionsprüfung gegen den Scan</translation>
+    </message>
+    <message>
+        <source>Slow down near the scan and stop short of it once the robot is placed in it</source>
+        <translation>Nahe am Scan langsamer werden und vor ihm anhalten, sobald der Roboter darin platziert ist</translation>
+    </message>
 </context>
 <context>
     <name>hg::RegistrationJob</name>
@@ -1600,6 +1608,22 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>Joint command refused: %1</source>
         <translation>Gelenkbefehl abgelehnt: %1</translation>
+    </message>
+    <message>
+        <source>Collision checking on.</source>
+        <translation>Kollisionsprüfung ein.</translation>
+    </message>
+    <message>
+        <source>Collision checking off.</source>
+        <translation>Kollisionsprüfung aus.</translation>
+    </message>
+    <message>
+        <source>Collision checking: %1</source>
+        <translation>Kollisionsprüfung: %1</translation>
+    </message>
+    <message>
+        <source>Collision checking against the scan (%1 points): motion slows near it and stops short of it.</source>
+        <translation>Kollisionsprüfung gegen den Scan (%1 Punkte): Bewegungen werden in seiner Nähe langsamer und halten vor ihm an.</translation>
     </message>
 </context>
 <context>

@@ -99,6 +99,7 @@ if(HG_BUILD_TESTS)
   hg_widget_test(trajectory_panel_test)
   hg_widget_test(main_window_test DISPLAY)
   hg_widget_test(cell_test)
+  hg_widget_test(collision_test)
   # Against real peers (handguide-cli rsi-sim and headset-sim) with real-time loops: serial.
   hg_widget_test(connections_test)
   target_compile_definitions(connections_test PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>")

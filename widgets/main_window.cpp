@@ -312,6 +312,15 @@ void MainWindow::createActions() {
   robot->addActions({m_stop, home});
   robot->addSeparator();
   robot->addActions({connect_sim, disconnect});
+  robot->addSeparator();
+  m_collision_action = new QAction(tr("&Collision Checking Against the Scan"), this);
+  m_collision_action->setCheckable(true);
+  m_collision_action->setChecked(m_controller.collisionChecking());
+  m_collision_action->setToolTip(
+      tr("Slow down near the scan and stop short of it once the robot is placed in it"));
+  connect(m_collision_action, &QAction::toggled, this,
+          [this](bool on) { m_controller.setCollisionChecking(on); });
+  robot->addAction(m_collision_action);
   QMenu* guidance = menuBar()->addMenu(tr("&Guidance"));
   guidance->addActions({m_push_pull, m_ee_drag});
   menuBar()->addMenu(tr("&Help"))->addAction(about);

@@ -44,6 +44,7 @@ class MainWindow : public QMainWindow {
   HeadsetServerAdapter* headset() const { return m_headset; }
   /// Halts all motion at once (Esc, the toolbar's Stop button).
   QAction* stopAction() const { return m_stop; }
+  QAction* collisionAction() const { return m_collision_action; }
 
   /// Loads a model (adds it to the recent models).
   bool openModel(const QString& file);
@@ -83,6 +84,7 @@ class MainWindow : public QMainWindow {
   LogPanel* m_log = nullptr;
   TrajectoriesPanel* m_trajectories = nullptr;
   QAction* m_stop = nullptr;
+  QAction* m_collision_action = nullptr;  ///< Robot → Collision Checking Against the Scan
   QAction* m_push_pull = nullptr;
   QAction* m_ee_drag = nullptr;
   QMenu* m_recent_models = nullptr;

@@ -37,6 +37,9 @@ SessionController::SessionController(const SessionControllerOptions& options, QO
       m_robot(new RobotLinkAdapter(*this)) {
   m_timer.setInterval(16);
   connect(&m_timer, &QTimer::timeout, this, &SessionController::poll);
+  connect(m_scans, &ScanAdapter::scanChanged, this, &SessionController::refreshCollisionScan);
+  connect(m_placement, &PlacementAdapter::placementChanged, this,
+          &SessionController::refreshCollisionScan);
   if (m_options.poll_timer) m_timer.start();
 }
 
@@ -66,6 +69,8 @@ bool SessionController::loadModel(const std::filesystem::path& file,
   m_robot->sessionReplaced();
   m_session = std::move(session);  // the old session detaches its link first
   m_session->setT_world_base(T_world_base);
+  m_session->setCollisionEnabled(m_collision_checking);
+  m_collision_key = {};  // the new session's collision world is empty
   m_model_file = file;
   m_measured_data = std::make_unique<KinematicData>(m_session->kinematics());
   m_session->commandJoints(homeJoints());
@@ -222,6 +227,44 @@ bool SessionController::startRecording(const RecorderSettings& settings, std::st
 
 std::optional<Trajectory> SessionController::stopRecording() {
   return m_session ? m_session->stopRecording() : std::nullopt;
+}
+
+void SessionController::setCollisionChecking(bool on) {
+  m_collision_checking = on;
+  if (m_session) m_session->setCollisionEnabled(on);
+  log(Info, on ? tr("Collision checking on.") : tr("Collision checking off."));
+  refreshCollisionScan();
+}
+
+void SessionController::refreshCollisionScan() {
+  if (!m_session) return;
+  const ScanData& scan = m_scans->scan();
+  CollisionKey key;
+  if (m_collision_checking && !scan.empty() && m_session->placement() != Placement::None) {
+    key.points = scan.points.data();
+    key.count = scan.points.size();
+    key.T_world_base = m_session->T_world_base().matrix();
+  }
+  if (key == m_collision_key) return;  // recolouring, display scale: nothing to rebuild
+  if (!key.points) {
+    m_session->clearCollisionScan();
+    m_collision_key = key;
+    return;
+  }
+  std::string error;
+  try {
+    if (!m_session->setCollisionScan(scan.points, error)) {
+      log(Warning, tr("Collision checking: %1").arg(QString::fromStdString(error)));
+      return;
+    }
+  } catch (const std::exception& e) {
+    log(Error, tr("Collision checking: %1").arg(QString::fromStdString(e.what())));
+    return;
+  }
+  m_collision_key = key;
+  log(Info, tr("Collision checking against the scan (%1 points): motion slows near it and stops "
+               "short of it.")
+                .arg(scan.points.size()));
 }
 
 void SessionController::log(Level level, const QString& text) {

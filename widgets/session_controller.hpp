@@ -114,6 +114,14 @@ class SessionController : public QObject {
   PlacementAdapter& placement() { return *m_placement; }
   const PlacementAdapter& placement() const { return *m_placement; }
 
+  /// Collision checking against the scan (core/collision): on by default. While on, the scan
+  /// joins the collision world whenever the robot has a place in it (an accepted registration
+  /// or a manual placement), and leaves it when the scan or that place changes.
+  bool collisionChecking() const { return m_collision_checking; }
+  void setCollisionChecking(bool on);
+  /// Whether the scan is in the collision world now.
+  bool collisionScanActive() const { return m_collision_key.points != nullptr; }
+
   /// Starts the Session's recorder tap (fed by poll()); false with `error` on bad settings.
   bool startRecording(const RecorderSettings& settings, std::string& error);
   /// Ends the recording; nullopt when none runs.
@@ -151,6 +159,8 @@ class SessionController : public QObject {
   friend class PlacementAdapter;
   friend class RobotLinkAdapter;
   Session* mutableSession() { return m_session.get(); }
+  /// Puts the scan into the collision world, or takes it out, as the scan and placement stand.
+  void refreshCollisionScan();
   void updateMeasured();
   void logEvent(const SessionEvent& event);
 
@@ -167,7 +177,15 @@ class SessionController : public QObject {
   QStringList m_messages;
   std::deque<HandTracePoint> m_trace;
   std::string m_last_refusal;  ///< the last refusal logged, said once
-  int m_own_stops = 0;         ///< stop() calls whose Stopped event poll() has not seen yet
+  bool m_collision_checking = true;
+  /// What the collision world's scan was built from (points null: no scan in it).
+  struct CollisionKey {
+    const void* points = nullptr;
+    std::size_t count = 0;
+    Eigen::Matrix4d T_world_base = Eigen::Matrix4d::Zero();
+    bool operator==(const CollisionKey&) const = default;
+  } m_collision_key;
+  int m_own_stops = 0;  ///< stop() calls whose Stopped event poll() has not seen yet
   QTimer m_timer;
 };
 

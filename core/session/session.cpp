@@ -336,6 +336,13 @@ bool Session::setCollisionScan(const std::vector<Eigen::Vector3f>& points_world,
   return true;
 }
 
+void Session::clearCollisionScan() {
+  if (!m_collision) return;
+  m_collision->stop();
+  m_collision->world().setScan({}, m_guidance->joints());
+  if (m_collision_enabled) m_collision->start();
+}
+
 void Session::addCollisionBox(const CollisionBox& box) {
   CollisionMonitor& monitor = collisionMonitor();
   monitor.stop();

@@ -152,6 +152,9 @@ class Session {
   /// starts the collision worker: every motion then slows near the scene and stops short of it.
   /// Needs an accepted registration or a manual placement; false with `error` otherwise.
   bool setCollisionScan(const std::vector<Eigen::Vector3f>& points_world, std::string& error);
+  /// Takes the scan out of the collision world (the robot was moved in the scan, or the scan
+  /// went); the worker keeps checking the links against each other and any boxes.
+  void clearCollisionScan();
   /// Adds a box (base frame) to the collision world and starts the worker.
   void addCollisionBox(const CollisionBox& box);
   /// Collision scaling on or off (on once a scene is given); off withdraws every scaling.

@@ -1,0 +1,112 @@
+// Collision checking in the app: the demo scan joins the collision world once the robot is placed
+// in it, a joint command into the table stops short of it (and reaches it with checking off), and
+// the scan leaves the world when the placement is withdrawn.
+#include <QTest>
+#include <chrono>
+#include <thread>
+
+#include "core/collision/collision_monitor.hpp"
+#include "widget_test_support.hpp"
+
+using namespace hg;
+
+namespace {
+
+/// The demo scan's true T_world_base (resources/scans/README.md), its 0.25° tilt left out.
+Eigen::Isometry3d demoPlacement() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() =
+      Eigen::AngleAxisd(72.207 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.962195450, 0.679254924, -1.688499508);
+  return T;
+}
+
+JointVector homeKr5() {
+  JointVector q(6);
+  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
+  return q;
+}
+
+bool logged(const SessionController& controller, const QString& text) {
+  for (const QString& message : controller.messages())
+    if (message.contains(text)) return true;
+  return false;
+}
+
+}  // namespace
+
+class CollisionTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() { test::isolateSettings(); }
+
+  void theScanJoinsOncePlacedAndStopsACommandShortOfTheTable() {
+    ManualSessionClock clock;
+    auto controller = test::steppedKr5(clock);
+    QVERIFY(controller);
+    std::string error;
+    QVERIFY2(controller->scans().load(demoScanFile(), error), error.c_str());
+    QVERIFY(!controller->collisionScanActive());  // no place in the scan yet
+    controller->placement().placeManually(demoPlacement());
+    QVERIFY(controller->collisionScanActive());
+    QVERIFY(controller->session()->collisionEnabled());
+    QVERIFY(logged(*controller, "Collision checking against the scan (30000 points)"));
+
+    // Over the table, then down into it: the wrist would end 8 cm under the table top.
+    JointVector over = homeKr5(), into = homeKr5();
+    over[0] = into[0] = -M_PI / 2;
+    into[1] = -1.0;
+    QVERIFY(driveTo(*controller, clock, over));
+    QVERIFY2(test::maxAbsDiff(controller->measuredJoints(), over) < 1e-3,
+             qPrintable(controller->messages().join("\n")));
+    QVERIFY(driveTo(*controller, clock, into));
+    const double short_of_it = std::abs(controller->measuredJoints()[1] - into[1]);
+    QVERIFY2(short_of_it > 0.05, qPrintable(QString::number(short_of_it)));
+    QVERIFY(logged(*controller, "blocked by collision"));
+    const ClearanceReport report = controller->session()->collision()->latest();
+    qInfo("stopped %.3f rad short of the command, %.1f mm from the scan", short_of_it,
+          1000 * report.scene_m);
+    QVERIFY2(report.scene_m >= 0.02 && report.scene_m < 0.06,
+             qPrintable(QString::number(report.scene_m)));
+
+    // Recolouring the scan rebuilds nothing; withdrawing the placement takes the scan out.
+    const std::size_t messages = controller->messages().size();
+    controller->scans().setColors(controller->scans().scan().colors);
+    QCOMPARE(controller->messages().size(), messages);
+    controller->placement().setT_world_base(demoPlacement() * Eigen::Translation3d(0.2, 0, 0));
+    QVERIFY(!controller->collisionScanActive());
+
+    // With checking off the same command goes into the table: it was the scan that stopped it.
+    controller->placement().placeManually(demoPlacement());
+    QVERIFY(controller->collisionScanActive());
+    controller->setCollisionChecking(false);
+    QVERIFY(!controller->collisionScanActive());
+    QVERIFY(!controller->session()->collisionEnabled());
+    QVERIFY(driveTo(*controller, clock, over));
+    QVERIFY(driveTo(*controller, clock, into));
+    QVERIFY(test::maxAbsDiff(controller->measuredJoints(), into) < 1e-3);
+  }
+
+ private:
+  /// Commands `q` and steps the robot until it has stood still for 0.5 s, giving the 100 Hz
+  /// collision worker real time to keep up with the stepped robot.
+  static bool driveTo(SessionController& controller, ManualSessionClock& clock,
+                      const JointVector& q) {
+    if (!controller.commandJoints(q)) return false;
+    int at_rest = 0;  // held by a collision stop the target stays pending: rest is "still"
+    JointVector last = controller.measuredJoints();
+    for (int i = 0; i < 3000; ++i) {
+      test::advance(controller, clock, 0.02);
+      std::this_thread::sleep_for(std::chrono::milliseconds(3));
+      const JointVector now = controller.measuredJoints();
+      at_rest = test::maxAbsDiff(now, last) < 1e-7 ? at_rest + 1 : 0;
+      last = now;
+      if (i > 50 && at_rest >= 25) return true;
+    }
+    return false;
+  }
+};
+
+QTEST_MAIN(CollisionTest)
+#include "collision_test.moc"
