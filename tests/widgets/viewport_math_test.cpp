@@ -163,6 +163,36 @@ class ViewportMathTest : public QObject {
     QVERIFY((tip.head<3>() - Eigen::Vector3f(0, 0, 1)).norm() < 1e-6f);
   }
 
+  void theClearanceLineIsColouredByWhatItDoesToMotion() {
+    Eigen::Affine3d T_world_base = Eigen::Affine3d::Identity();
+    T_world_base.translate(Eigen::Vector3d(1, 2, 0));
+    PairClearance pair;
+    pair.point_a = Eigen::Vector3d(0.5, 0, 0.3);
+    pair.point_b = Eigen::Vector3d(0.5, 0, 0.25);
+    pair.stop_m = 0.02;
+    auto drawn = [&](double distance) {
+      pair.distance_m = distance;
+      Overlay overlay;
+      addClearanceLine(overlay, &pair, T_world_base);
+      return overlay;
+    };
+    QVERIFY(drawn(0.2).lines_on_top.empty());  // beyond what is shown
+    Overlay none;
+    addClearanceLine(none, nullptr, T_world_base);
+    QVERIFY(none.lines_on_top.empty() && none.solids.empty());
+    const Overlay far = drawn(0.12), near = drawn(0.05), stop = drawn(0.015);
+    for (const Overlay* o : {&far, &near, &stop}) {
+      QCOMPARE(o->lines_on_top.size(), std::size_t(2));
+      QCOMPARE(o->solids.size(), std::size_t(2));
+      QVERIFY(o->lines_on_top[0].position.isApprox(Eigen::Vector3f(1.5f, 2.0f, 0.3f)));
+      QVERIFY(o->lines_on_top[1].position.isApprox(Eigen::Vector3f(1.5f, 2.0f, 0.25f)));
+    }
+    auto rgb = [](const Overlay& o) { return o.lines_on_top[0].color.head<3>(); };
+    QVERIFY(rgb(far).y() > rgb(far).x());                   // green: beyond the slow-down distance
+    QVERIFY(rgb(near).x() > 0.9f && rgb(near).y() > 0.5f);  // amber: slowing
+    QVERIFY(rgb(stop).x() > 0.9f && rgb(stop).y() < 0.3f);  // red: within the stop distance
+  }
+
   void clustersALargeMeshWithinItsBudget() {
     // A 2 m × 1 m flat grid at z = 0.5 with 80,000 triangles, clustered to 5,000: every vertex
     // stays on the plane (means of points on it), the extent shrinks by less than a cell, and

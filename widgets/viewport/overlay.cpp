@@ -160,6 +160,20 @@ void addHullWireframe(Overlay& overlay, const TriangleMesh& hull, const Eigen::V
   for (const auto& [a, b] : edges) overlay.line(inflated(a), inflated(b), color);
 }
 
+void addClearanceLine(Overlay& overlay, const PairClearance* closest,
+                      const Eigen::Affine3d& T_world_base, double slow_down_m, double show_m) {
+  if (!closest || !(closest->distance_m <= show_m)) return;
+  const Eigen::Vector4f color =
+      closest->distance_m <= closest->stop_m ? Eigen::Vector4f(1.0f, 0.15f, 0.1f, 1.0f)
+      : closest->distance_m < slow_down_m    ? Eigen::Vector4f(1.0f, 0.7f, 0.1f, 1.0f)
+                                             : Eigen::Vector4f(0.3f, 0.9f, 0.4f, 0.8f);
+  const Eigen::Vector3d a = T_world_base * closest->point_a;
+  const Eigen::Vector3d b = T_world_base * closest->point_b;
+  overlay.line(a, b, color, true);
+  overlay.sphere(a, 0.008, color);
+  overlay.sphere(b, 0.008, color);
+}
+
 TriangleMesh makeUnitPrimitive(Primitive shape) {
   switch (shape) {
     case Primitive::Sphere:

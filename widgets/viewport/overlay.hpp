@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "core/collision/collision_world.hpp"
 #include "core/model/triangle_mesh.hpp"
 
 namespace hg {
@@ -57,6 +58,14 @@ void addWireBox(Overlay& overlay, const Eigen::Affine3d& T_world_box, const Eige
 void addHullWireframe(Overlay& overlay, const TriangleMesh& hull, const Eigen::Vector3d& centroid,
                       double factor, const Eigen::Affine3d& T_world_link,
                       const Eigen::Vector4f& color);
+
+/// The closest pair of a clearance report (base frame, drawn through `T_world_base`) as a line
+/// between its two points, over everything, with a dot at each end: green beyond `slow_down_m`,
+/// amber inside it (the motion slows), red within the pair's stop distance. Nothing when there
+/// is no pair or it is farther than `show_m`.
+void addClearanceLine(Overlay& overlay, const PairClearance* closest,
+                      const Eigen::Affine3d& T_world_base, double slow_down_m = 0.10,
+                      double show_m = 0.15);
 
 /// Unit primitive meshes (see Solid), tessellated once.
 TriangleMesh makeUnitPrimitive(Primitive shape);

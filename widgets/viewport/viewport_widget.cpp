@@ -8,6 +8,7 @@
 #include <QWheelEvent>
 #include <algorithm>
 
+#include "core/collision/collision_monitor.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "widgets/headset_server_adapter.hpp"
 #include "widgets/scan_floor.hpp"
@@ -339,6 +340,12 @@ void ViewportWidget::buildOverlay(Overlay& overlay) const {
                        T_world_display * poses[zone.frame],
                        zone.frame == held ? kActive : Eigen::Vector4f(0.35f, 0.85f, 1.0f, 1.0f));
     }
+  }
+  // The closest pair of the collision check (scene or self), coloured by what it does to motion.
+  if (const CollisionMonitor* monitor = session->collision();
+      monitor && session->collisionEnabled()) {
+    const ClearanceReport report = monitor->latest();
+    addClearanceLine(overlay, report.closest(), T_world_display, ClearanceSettings{}.slow_down_m);
   }
   // The end-effector sphere; its rotation rings in end-effector mode.
   const Eigen::Vector3d c = handles.T_world_tool.translation();
