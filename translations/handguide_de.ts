@@ -941,12 +941,12 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <translation>Bahnen (*.json)</translation>
     </message>
     <message>
-        <source>&amp;Collision Checking Against the Scan</source>
-        <translation>&amp;Kollisionsprüfung gegen den Scan</translation>
+        <source>&amp;Collision Checking</source>
+        <translation>&amp;Kollisionsprüfung</translation>
     </message>
     <message>
-        <source>Slow down near the scan and stop short of it once the robot is placed in it</source>
-        <translation>Nahe am Scan langsamer werden und vor ihm anhalten, sobald der Roboter darin platziert ist</translation>
+        <source>Slow down near the scan and near the robot&apos;s own links, and stop short of them (the scan once the robot is placed in it)</source>
+        <translation>Nahe am Scan und an den eigenen Gliedern des Roboters langsamer werden und vor ihnen anhalten (den Scan, sobald der Roboter darin platziert ist)</translation>
     </message>
 </context>
 <context>

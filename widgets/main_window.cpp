@@ -313,11 +313,12 @@ void MainWindow::createActions() {
   robot->addSeparator();
   robot->addActions({connect_sim, disconnect});
   robot->addSeparator();
-  m_collision_action = new QAction(tr("&Collision Checking Against the Scan"), this);
+  m_collision_action = new QAction(tr("&Collision Checking"), this);
   m_collision_action->setCheckable(true);
   m_collision_action->setChecked(m_controller.collisionChecking());
   m_collision_action->setToolTip(
-      tr("Slow down near the scan and stop short of it once the robot is placed in it"));
+      tr("Slow down near the scan and near the robot's own links, and stop short of them (the "
+         "scan once the robot is placed in it)"));
   connect(m_collision_action, &QAction::toggled, this,
           [this](bool on) { m_controller.setCollisionChecking(on); });
   robot->addAction(m_collision_action);

@@ -84,7 +84,7 @@ class MainWindow : public QMainWindow {
   LogPanel* m_log = nullptr;
   TrajectoriesPanel* m_trajectories = nullptr;
   QAction* m_stop = nullptr;
-  QAction* m_collision_action = nullptr;  ///< Robot → Collision Checking Against the Scan
+  QAction* m_collision_action = nullptr;  ///< Robot → Collision Checking
   QAction* m_push_pull = nullptr;
   QAction* m_ee_drag = nullptr;
   QMenu* m_recent_models = nullptr;

@@ -16,6 +16,10 @@ ReplayController::ReplayController(SessionController& controller, QObject* paren
     m_replay.reset();  // it refers to the old session's link
     finish();
   });
+  connect(&controller.robot(), &RobotLinkAdapter::aboutToChangeLink, this, [this] {
+    m_replay.reset();  // it refers to the link that goes
+    finish();
+  });
 }
 
 ReplayController::~ReplayController() = default;
@@ -49,7 +53,10 @@ bool ReplayController::start(const Trajectory& trajectory, double speed_override
   m_message.clear();
   const bool started = m_replay->start(session->now_s());
   m_state = m_replay->state();
-  if (!started) m_message = QString::fromStdString(m_replay->message());
+  if (!started) {
+    m_message = QString::fromStdString(m_replay->message());
+    m_controller.endReplay();  // the others may guide at once; the fault stays on show
+  }
   m_timer.start();
   emit stateChanged(m_state);
   return started;

@@ -37,6 +37,7 @@ bool RobotLinkAdapter::connectTo(const LinkSpec& spec, std::string& error) {
   LinkFactoryOptions options;
   options.sim_start = session->guidance().joints();
   options.sim_real_time = m_owner.m_options.sim_real_time;
+  emit aboutToChangeLink();  // attachLink() detaches the old link first
   m_stepped = nullptr;
   try {
     MotionSettings motion = session->settings().motion;
@@ -83,6 +84,7 @@ bool RobotLinkAdapter::connectRsi(const std::string& host, int port, std::string
 void RobotLinkAdapter::disconnectRobot() {
   Session* session = m_owner.mutableSession();
   if (!session || !session->hasLink()) return;
+  emit aboutToChangeLink();
   m_stepped = nullptr;
   session->detachLink();
   m_status = LinkStatus{};

@@ -51,6 +51,8 @@ class RobotLinkAdapter : public QObject {
   bool stepSimulation();
 
  signals:
+  /// The link is about to be detached or replaced: drop everything that points into it.
+  void aboutToChangeLink();
   void linkChanged();
 
  private:

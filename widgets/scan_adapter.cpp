@@ -10,6 +10,7 @@ ScanAdapter::ScanAdapter(SessionController& owner) : QObject(&owner), m_owner(ow
 bool ScanAdapter::load(const std::filesystem::path& file, std::string& error) {
   try {
     m_scan = loadScanData(file);
+    ++m_generation;
     m_floor = findScanFloor(m_scan);
   } catch (const std::exception& e) {
     error = e.what();
@@ -27,6 +28,7 @@ bool ScanAdapter::load(const std::filesystem::path& file, std::string& error) {
 
 void ScanAdapter::clear() {
   m_scan = ScanData{};
+  ++m_generation;
   m_floor.reset();
   emit scanChanged();
 }
@@ -35,6 +37,7 @@ void ScanAdapter::setMesh(const TriangleMesh& mesh, const std::string& name) {
   m_scan = ScanData{};
   m_scan.file = name;
   m_scan.points = mesh.vertices;
+  ++m_generation;
   m_scan.triangles = mesh.triangles;
   colorByHeight(m_scan);
   m_floor = findScanFloor(m_scan);

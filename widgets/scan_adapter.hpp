@@ -30,6 +30,8 @@ class ScanAdapter : public QObject {
   /// where a file name would be.
   void setMesh(const TriangleMesh& mesh, const std::string& name);
   const ScanData& scan() const { return m_scan; }
+  /// Counts the changes of the scan's points (a load, a mesh taken, a clear; not a recolouring).
+  std::uint64_t generation() const { return m_generation; }
   /// The scan's floor plane (n·p + d = 0, n up), found when the scan was loaded.
   const std::optional<Eigen::Vector4d>& floor() const { return m_floor; }
   /// Replaces the per-vertex colours (e.g. distance to the model after registration); ignored
@@ -42,6 +44,7 @@ class ScanAdapter : public QObject {
  private:
   SessionController& m_owner;
   ScanData m_scan;
+  std::uint64_t m_generation = 0;
   std::optional<Eigen::Vector4d> m_floor;
 };
 

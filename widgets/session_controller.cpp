@@ -70,7 +70,7 @@ bool SessionController::loadModel(const std::filesystem::path& file,
   m_session = std::move(session);  // the old session detaches its link first
   m_session->setT_world_base(T_world_base);
   m_session->setCollisionEnabled(m_collision_checking);
-  m_collision_key = {};  // the new session's collision world is empty
+  m_collision_key = m_collision_failed = {};  // the new session's collision world is empty
   m_model_file = file;
   m_measured_data = std::make_unique<KinematicData>(m_session->kinematics());
   m_session->commandJoints(homeJoints());
@@ -241,24 +241,30 @@ void SessionController::refreshCollisionScan() {
   const ScanData& scan = m_scans->scan();
   CollisionKey key;
   if (m_collision_checking && !scan.empty() && m_session->placement() != Placement::None) {
-    key.points = scan.points.data();
-    key.count = scan.points.size();
+    key.active = true;
+    key.scan_generation = m_scans->generation();
     key.T_world_base = m_session->T_world_base().matrix();
   }
-  if (key == m_collision_key) return;  // recolouring, display scale: nothing to rebuild
-  if (!key.points) {
+  // Recolouring, the display scale, a rebuild that failed just now: nothing to do.
+  if (key == m_collision_key || (key.active && key == m_collision_failed)) return;
+  if (!key.active) {
     m_session->clearCollisionScan();
     m_collision_key = key;
     return;
   }
   std::string error;
+  bool added = false;
   try {
-    if (!m_session->setCollisionScan(scan.points, error)) {
-      log(Warning, tr("Collision checking: %1").arg(QString::fromStdString(error)));
-      return;
-    }
+    added = m_session->setCollisionScan(scan.points, error);
   } catch (const std::exception& e) {
-    log(Error, tr("Collision checking: %1").arg(QString::fromStdString(e.what())));
+    error = e.what();
+  }
+  if (!added) {
+    // Not in the world, nor the old scan either: the links still check each other.
+    m_session->clearCollisionScan();
+    m_collision_key = CollisionKey{};
+    m_collision_failed = key;  // said once, tried again when the scan or the place changes
+    log(Warning, tr("Collision checking: %1").arg(QString::fromStdString(error)));
     return;
   }
   m_collision_key = key;
@@ -282,6 +288,7 @@ void SessionController::poll() {
   if (!events.empty()) emit sessionEvents(events);
   updateMeasured();
   m_robot->poll();
+  refreshCollisionScan();  // a headset's accepted registration moves the robot in the scan
   emit stateUpdated();
 }
 
@@ -295,8 +302,10 @@ void SessionController::logEvent(const SessionEvent& e) {
         log(Warning, tr("Smooth stop: %1").arg(message));
       else if (m_own_stops > 0)
         --m_own_stops;  // stop() logged it
-      else
+      else {
         log(Warning, tr("Stop requested by a headset."));
+        emit stopped();  // a replay ends on it as on the app's own Stop
+      }
       return;
     case SessionEvent::Kind::ControlAcquired:
       if (message != "mouse") log(Info, tr("%1 takes control.").arg(message));

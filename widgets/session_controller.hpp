@@ -114,13 +114,14 @@ class SessionController : public QObject {
   PlacementAdapter& placement() { return *m_placement; }
   const PlacementAdapter& placement() const { return *m_placement; }
 
-  /// Collision checking against the scan (core/collision): on by default. While on, the scan
-  /// joins the collision world whenever the robot has a place in it (an accepted registration
-  /// or a manual placement), and leaves it when the scan or that place changes.
+  /// Collision checking (core/collision): on by default; off withdraws every check, the links'
+  /// own pairs too. While on, the scan joins the collision world whenever the robot has a
+  /// place in it (an accepted registration, from the app or a headset, or a manual placement),
+  /// and is rebuilt or withdrawn when the scan or that place changes.
   bool collisionChecking() const { return m_collision_checking; }
   void setCollisionChecking(bool on);
   /// Whether the scan is in the collision world now.
-  bool collisionScanActive() const { return m_collision_key.points != nullptr; }
+  bool collisionScanActive() const { return m_collision_key.active; }
 
   /// Starts the Session's recorder tap (fed by poll()); false with `error` on bad settings.
   bool startRecording(const RecorderSettings& settings, std::string& error);
@@ -178,13 +179,13 @@ class SessionController : public QObject {
   std::deque<HandTracePoint> m_trace;
   std::string m_last_refusal;  ///< the last refusal logged, said once
   bool m_collision_checking = true;
-  /// What the collision world's scan was built from (points null: no scan in it).
+  /// What the collision world's scan was built from (inactive: no scan in it).
   struct CollisionKey {
-    const void* points = nullptr;
-    std::size_t count = 0;
+    bool active = false;
+    std::uint64_t scan_generation = 0;  ///< ScanAdapter::generation()
     Eigen::Matrix4d T_world_base = Eigen::Matrix4d::Zero();
     bool operator==(const CollisionKey&) const = default;
-  } m_collision_key;
+  } m_collision_key, m_collision_failed;
   int m_own_stops = 0;  ///< stop() calls whose Stopped event poll() has not seen yet
   QTimer m_timer;
 };

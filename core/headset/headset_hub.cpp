@@ -431,8 +431,7 @@ void HeadsetHub::broadcastState() {
   if (m_controller) s.mode = m_connections.at(*m_controller).info.mode;
   const MotionState motion = m_session.motionState();
   s.motion = motionStateName(motion);
-  s.robot_link =
-      m_session.hasLink() ? linkStateName(m_session.link()->status().state) : "disconnected";
+  s.robot_link = linkStateName(m_session.robotLinkState());
   if (const auto who = m_session.controller()) s.controller = who->name();
   if (has_state && robot.velocity.size() == kin.dof()) {
     forwardKinematics(kin, m_data, robot.position);

@@ -8,6 +8,9 @@ namespace {
 
 bool isDown(LinkState state) { return state == LinkState::Lost || state == LinkState::Fault; }
 
+constexpr const char* kNoJointsYet =
+    "the robot link is waiting: the robot has not reported its joints yet";
+
 }  // namespace
 
 Session::Session(const SessionSettings& settings)
@@ -45,6 +48,7 @@ bool Session::attachLink(std::unique_ptr<RobotLink> link, std::string& error) {
 void Session::detachLink() {
   if (!m_link) return;
   if (m_holding) endHold(StopReason::StopCommand);
+  releaseControl(kReplayInput);  // a replay streams through this link only
   m_link->requestStop();
   m_link->disconnect();
   m_link.reset();
@@ -53,6 +57,14 @@ void Session::detachLink() {
 
 bool Session::robotState(RobotState& out) const {
   return m_link && m_link->latestState(out) && out.valid;
+}
+
+LinkState Session::robotLinkState() const {
+  if (!m_link) return LinkState::Disconnected;
+  const LinkState state = m_link->status().state;
+  RobotState robot;
+  if (state == LinkState::Connected && !robotState(robot)) return LinkState::Waiting;
+  return state;
 }
 
 void Session::setVelocityScale(double scale) {
@@ -100,8 +112,7 @@ bool Session::admitHeld(InputId who, std::string& why) {
   }
   // The robot's pose is not known yet: a push would start from a guess.
   if (RobotState state; m_link && !robotState(state)) {
-    why = std::string("the robot link is ") + linkStateName(m_link->status().state) +
-          ": the robot has not reported its joints yet";
+    why = kNoJointsYet;
     return false;
   }
   if (!m_controller) acquireControl(who, /*persistent=*/false);
@@ -234,6 +245,12 @@ bool Session::commandJoints(const JointVector& q, std::string* why) {
   }
   if (q.size() != m_kinematics.dof() || !m_kinematics.withinLimits(q)) {
     if (why) *why = "the joints lie outside the limits";
+    return false;
+  }
+  // Before the robot reports, a controller drops what it is sent (RSI answers its first packet
+  // with the robot where it stands): the next hold must start from the robot, not from q.
+  if (RobotState state; m_link && !robotState(state)) {
+    if (why) *why = kNoJointsYet;
     return false;
   }
   m_guidance->reset(q);

@@ -92,6 +92,9 @@ class Session {
   void endReplay();
   /// The latest measured state; false without a link or before its first state.
   bool robotState(RobotState& out) const;
+  /// The link's state as inputs should see it: Waiting while the link is up but the robot has
+  /// not reported its joints yet (nothing can be guided then); Disconnected without a link.
+  LinkState robotLinkState() const;
   /// Operator speed override (0, 1] and the TCP cap (m/s, ≤ 0: off), now and at every attach.
   void setVelocityScale(double scale);
   void setTcpSpeedCap(double cap_mps);

@@ -171,6 +171,15 @@ class TrajectoryPanelTest : public QObject {
     QCOMPARE(replay.state(), ReplayState::Finished);
     QVERIFY(!m_controller->session()->controller().has_value());  // given back when finished
     QVERIFY(worst < 0.02);
+    // A replay whose link goes (disconnect, another robot) ends with it and gives control back.
+    QVERIFY2(m_panel->replayBar()->play(), qPrintable(replay.message()));
+    QVERIFY(m_controller->session()->controller().has_value());
+    m_controller->robot().disconnectRobot();
+    QCOMPARE(replay.state(), ReplayState::Idle);
+    QVERIFY(!m_controller->session()->controller().has_value());
+    replay.tick();  // nothing left that points at the old link
+    std::string reconnect_error;
+    QVERIFY2(m_controller->robot().connectSimulated(reconnect_error), reconnect_error.c_str());
     test::advance(*m_controller, m_clock, 0.5);
     QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), retimed.waypoints.back().q) < 1e-3);
     // The edited waypoint was visited: the path passes through it.

@@ -300,13 +300,21 @@ TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
   EXPECT_EQ(refused.why, "the robot link is waiting: the robot has not reported its joints yet");
   EXPECT_EQ(fake_link.targets, 0);
   EXPECT_EQ(session->counters().refused_frames, 3u);
+  // Nor a joint command: the controller would drop it and the next hold start from q.
+  std::string why;
+  EXPECT_FALSE(session->commandJoints(home(), &why));
+  EXPECT_EQ(why, "the robot link is waiting: the robot has not reported its joints yet");
+  EXPECT_EQ(fake_link.targets, 0);
+  // A link that says Connected a cycle before its first state is still waiting to inputs.
+  fake_link.state = LinkState::Connected;
+  EXPECT_EQ(session->robotLinkState(), LinkState::Waiting);
   // The controller answers with the robot somewhere other than the guidance's start.
   JointVector reported = home();
   reported[0] = 0.3;
   reported[2] = 1.2;
   fake_link.joints = reported;
   fake_link.reported = true;
-  fake_link.state = LinkState::Connected;
+  EXPECT_EQ(session->robotLinkState(), LinkState::Connected);
   advance(kCycle);
   pushUp(kMouse, 1);
   EXPECT_LT((session->guidance().joints() - reported).norm(), 1e-12);
@@ -345,6 +353,11 @@ TEST_F(SessionRules, AReplayHasControlUntilItEnds) {
   EXPECT_EQ(why, "headset 1 has control");
   session->endReplay();
   EXPECT_EQ(session->controller(), kHeadset1);
+  // Detaching the link ends a replay's control with it (the replay streamed through it).
+  session->releaseControl(kHeadset1);
+  ASSERT_NE(session->beginReplay(why), nullptr) << why;
+  session->detachLink();
+  EXPECT_FALSE(session->controller().has_value());
 }
 
 TEST_F(SessionRules, StopHaltsAndTheNextHoldStartsFromTheRobot) {
