@@ -59,11 +59,19 @@ bool Session::robotState(RobotState& out) const {
   return m_link && m_link->latestState(out) && out.valid;
 }
 
+bool Session::awaitingJoints() const {
+  RobotState state;
+  return m_link && !robotState(state);
+}
+
+std::string Session::holderHoldsTheRobot() const {
+  return (m_controller ? m_controller->name() : std::string("an input")) + " holds the robot";
+}
+
 LinkState Session::robotLinkState() const {
   if (!m_link) return LinkState::Disconnected;
   const LinkState state = m_link->status().state;
-  RobotState robot;
-  if (state == LinkState::Connected && !robotState(robot)) return LinkState::Waiting;
+  if (state == LinkState::Connected && awaitingJoints()) return LinkState::Waiting;
   return state;
 }
 
@@ -111,7 +119,7 @@ bool Session::admitHeld(InputId who, std::string& why) {
     return false;
   }
   // The robot's pose is not known yet: a push would start from a guess.
-  if (RobotState state; m_link && !robotState(state)) {
+  if (awaitingJoints()) {
     why = kNoJointsYet;
     return false;
   }
@@ -220,7 +228,7 @@ RobotLink* Session::beginReplay(std::string& why) {
     return nullptr;
   }
   if (m_holding && !(m_controller && *m_controller == kReplayInput)) {
-    why = (m_controller ? m_controller->name() : std::string("an input")) + " holds the robot";
+    why = holderHoldsTheRobot();
     return nullptr;
   }
   if (!acquireControl(kReplayInput, /*persistent=*/true, &why)) return nullptr;
@@ -239,8 +247,7 @@ bool Session::commandJoints(const JointVector& q, std::string* why) {
     return false;
   }
   if (m_holding) {
-    if (why)
-      *why = (m_controller ? m_controller->name() : std::string("an input")) + " holds the robot";
+    if (why) *why = holderHoldsTheRobot();
     return false;
   }
   if (q.size() != m_kinematics.dof() || !m_kinematics.withinLimits(q)) {
@@ -249,7 +256,7 @@ bool Session::commandJoints(const JointVector& q, std::string* why) {
   }
   // Before the robot reports, a controller drops what it is sent (RSI answers its first packet
   // with the robot where it stands): the next hold must start from the robot, not from q.
-  if (RobotState state; m_link && !robotState(state)) {
+  if (awaitingJoints()) {
     if (why) *why = kNoJointsYet;
     return false;
   }

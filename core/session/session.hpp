@@ -198,6 +198,10 @@ class Session {
 
  private:
   bool admitHeld(InputId who, std::string& why);
+  /// A link is attached but the robot has not reported its joints yet.
+  bool awaitingJoints() const;
+  /// "<controller> holds the robot" (or "an input …"), the refusal while a hold runs.
+  std::string holderHoldsTheRobot() const;
   void endHold(StopReason reason);
   void forwardTargets();
   void emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message);

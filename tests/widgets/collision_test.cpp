@@ -21,16 +21,8 @@ Eigen::Isometry3d demoPlacement() {
   return T;
 }
 
-JointVector homeKr5() {
-  JointVector q(6);
-  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
-  return q;
-}
-
 bool logged(const SessionController& controller, const QString& text) {
-  for (const QString& message : controller.messages())
-    if (message.contains(text)) return true;
-  return false;
+  return !controller.messages().filter(text).isEmpty();
 }
 
 }  // namespace
@@ -54,7 +46,7 @@ class CollisionTest : public QObject {
     QVERIFY(logged(*controller, "Collision checking against the scan (30000 points)"));
 
     // Over the table, then down into it: the wrist would end 8 cm under the table top.
-    JointVector over = homeKr5(), into = homeKr5();
+    JointVector over = controller->homeJoints(), into = over;
     over[0] = into[0] = -M_PI / 2;
     into[1] = -1.0;
     QVERIFY(driveTo(*controller, clock, over));
