@@ -130,6 +130,10 @@ struct Run {
   bool converged = false;  ///< the pipeline reported convergence
   double rms_mm = 0.0;
   double total_ms = 0.0;
+  /// Ours, outside the warp fit's tolerance: the gate's explained share (evaluatePose) at the
+  /// result and at the warp fit; NaN otherwise.
+  double explained_at_result = std::nan("");
+  double explained_at_fit = std::nan("");
   std::map<std::string, double> stages;
   std::string failed;
   std::string label;
@@ -203,6 +207,26 @@ void summarise(const char* title, const std::vector<Run>& runs) {
   if (!reasons.empty()) line += " rejections:";
   for (const auto& [k, v] : reasons) line += " " + k + " " + std::to_string(v) + ";";
   std::printf("%s\n", line.c_str());
+  // Whether the scan could tell a wrong result from the warp fit: how many results outside the
+  // tolerance explain the scan at least as well as the fit does (within half a point).
+  int judged = 0, as_well = 0;
+  double worst_accepted_mm = 0.0, worst_accepted_deg = 0.0;
+  for (const auto& r : runs) {
+    if (!std::isnan(r.explained_at_result)) {
+      ++judged;
+      as_well += r.explained_at_result >= r.explained_at_fit - 0.005;
+    }
+    if (r.accepted && !succeeded(r.fit_error)) {
+      worst_accepted_mm = std::max(worst_accepted_mm, r.fit_error.mm);
+      worst_accepted_deg = std::max(worst_accepted_deg, r.fit_error.deg);
+    }
+  }
+  if (judged > 0)
+    std::printf(
+        "|   outside the warp fit's tolerance: %d, of which the scan is explained as well at the "
+        "result as at the fit: %d; the wrong results accepted lie within %.1f mm and %.2f deg of "
+        "the fit\n",
+        judged, as_well, worst_accepted_mm, worst_accepted_deg);
 }
 
 /// Poses known to be wrong: the truth moved by 3–15 cm or turned by 4–180° about its z.
@@ -362,6 +386,7 @@ int sweep(int argc, char** argv) {
                 judged.rms_mm, judged.explained, judged.gate.accepted ? "ACCEPTED" : "");
         }
         Eigen::Isometry3d base_seed = userSeed(truth, static_cast<std::uint64_t>(s));
+        double explained_at_fit = std::nan("");  // evaluated once, when a result needs it
         if (from_truth) {
           const Eigen::Vector3d x = truth.linear().col(0);
           base_seed = hg::seedPose(truth.translation(), std::atan2(x.y(), x.x()));
@@ -427,6 +452,16 @@ int sweep(int argc, char** argv) {
             run.failed = result.gate.failed;
             run.rms_mm = result.rms_mm;
             run.total_ms = result.total_ms;
+            if (method == RegistrationMethod::Ours && !succeeded(run.fit_error)) {
+              if (std::isnan(explained_at_fit))
+                explained_at_fit = hg::evaluatePose(scene.scan, robot.model, robot.kinematics, q,
+                                                    scene.made.T_world_base_warped, settings)
+                                       .explained;
+              run.explained_at_fit = explained_at_fit;
+              run.explained_at_result = hg::evaluatePose(scene.scan, robot.model, robot.kinematics,
+                                                         q, result.T_world_base, settings)
+                                            .explained;
+            }
             for (const auto& st : result.time_ms) run.stages[st.stage] += st.ms;
             const std::string name = hg::methodName(method);
             table[name + " " + seed.sweep].push_back(run);
@@ -452,6 +487,11 @@ int sweep(int argc, char** argv) {
                   result.total_ms, result.explained, result.overlap, rotvec.x(), rotvec.y(),
                   rotvec.z(), result.converged, result.iterations, result.sigma_translation_mm,
                   result.sigma_rotation_deg);
+              if (!std::isnan(run.explained_at_result))
+                std::printf(
+                    "  [%s scene %d %s] explained at the result %.3f, at the warp fit %.3f\n",
+                    name.c_str(), s, seed.label.c_str(), run.explained_at_result,
+                    run.explained_at_fit);
             } else if (!quiet && (!succeeded(run.error) || !run.accepted) &&
                        method == RegistrationMethod::Ours)
               std::printf(
