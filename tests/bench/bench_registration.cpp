@@ -346,7 +346,8 @@ int sweep(int argc, char** argv) {
   for (const bool realistic : variants)
     for (double size : sizes) {
       const bool scan_head = head_mode == "scan" || (head_mode == "auto" && !realistic);
-      std::map<std::string, std::vector<Run>> table;  // "<method> <sweep>" → runs
+      std::map<std::string, std::vector<Run>> table;    // "<method> <sweep>" → runs
+      std::map<std::string, std::vector<Run>> by_kind;  // the user seeds by viewpoints and cables
       int wrong_poses = 0, wrong_poses_accepted = 0;
       std::map<std::string, int> wrong_pose_reasons;
       for (int s = first_scene; s < first_scene + scenes; ++s) {
@@ -465,6 +466,14 @@ int sweep(int argc, char** argv) {
             for (const auto& st : result.time_ms) run.stages[st.stage] += st.ms;
             const std::string name = hg::methodName(method);
             table[name + " " + seed.sweep].push_back(run);
+            if (realistic && seed.sweep == "user") {  // what the scene's kind costs
+              hg::SyntheticSceneSettings made = hg::realisticSceneSettings(scene_seed);
+              applyOverrides(made);
+              const std::size_t views = scene.made.viewpoints.size();
+              by_kind[name + " user, " + std::to_string(views) + (views == 1 ? " view" : " views") +
+                      (made.cables ? ", dress pack" : ", no dress pack")]
+                  .push_back(run);
+            }
             if (seed.sweep == "translation") table[name + " translation-full"].push_back(run);
             if (print_all) {
               const Eigen::Vector3d sx = seed.T.linear().col(0);
@@ -516,6 +525,7 @@ int sweep(int argc, char** argv) {
           const std::string key = std::string(method) + " " + sweep_name;
           if (table.count(key)) summarise(key.c_str(), table[key]);
         }
+      for (const auto& [kind, runs] : by_kind) summarise(kind.c_str(), runs);
       std::printf("gate on %d poses known to be wrong: %d accepted;", wrong_poses,
                   wrong_poses_accepted);
       for (const auto& [k, v] : wrong_pose_reasons) std::printf(" %s %d;", k.c_str(), v);
