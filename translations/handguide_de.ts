@@ -1625,6 +1625,10 @@ A %5  B %6  C %7°</translation>
         <source>Collision checking against the scan (%1 points): motion slows near it and stops short of it.</source>
         <translation>Kollisionsprüfung gegen den Scan (%1 Punkte): Bewegungen werden in seiner Nähe langsamer und halten vor ihm an.</translation>
     </message>
+    <message>
+        <source>A headset&apos;s registration was accepted: %1</source>
+        <translation>Die Registrierung eines Headsets wurde übernommen: %1</translation>
+    </message>
 </context>
 <context>
     <name>hg::TrajectoriesPanel</name>

@@ -54,6 +54,12 @@ class PlacementAdapter : public QObject {
   Eigen::Affine3d T_world_display() const;
   const SeedPose& seed() const { return m_seed; }
   void setSeed(const SeedPose& seed);
+  /// The Session's PlacementChanged event (SessionController::poll()): announces a change that
+  /// came from elsewhere (a headset's accepted registration) and dates it; a change made through
+  /// this adapter was announced when it was made. True when it announced one.
+  bool sessionPlacementChanged();
+  /// A new Session: the old one's events, and with them this adapter's changes, are gone.
+  void sessionReplaced() { m_own_changes = 0; }
 
  signals:
   void placementChanged();
@@ -61,6 +67,7 @@ class PlacementAdapter : public QObject {
 
  private:
   SessionController& m_owner;
+  int m_own_changes = 0;  ///< changes made here whose PlacementChanged event poll() has not seen
   double m_display_scale = 1.0;
   SeedPose m_seed;
   std::string m_accepted_date;

@@ -67,6 +67,7 @@ bool SessionController::loadModel(const std::filesystem::path& file,
       m_session ? m_session->T_world_base() : Eigen::Isometry3d::Identity();
   emit aboutToChangeModel();
   m_robot->sessionReplaced();
+  m_placement->sessionReplaced();
   m_session = std::move(session);  // the old session detaches its link first
   m_session->setT_world_base(T_world_base);
   m_session->setCollisionEnabled(m_collision_checking);
@@ -288,7 +289,6 @@ void SessionController::poll() {
   if (!events.empty()) emit sessionEvents(events);
   updateMeasured();
   m_robot->poll();
-  refreshCollisionScan();  // a headset's accepted registration moves the robot in the scan
   emit stateUpdated();
 }
 
@@ -321,6 +321,13 @@ void SessionController::logEvent(const SessionEvent& e) {
       return;  // poll() reports the link's state with its detail
     case SessionEvent::Kind::CollisionBlocked:
       log(Warning, message);
+      return;
+    case SessionEvent::Kind::PlacementChanged:
+      // The collision scan follows through placementChanged (a headset's accepted registration
+      // moves the robot in the scan).
+      if (m_placement->sessionPlacementChanged() && m_session->placement() == Placement::Registered)
+        log(Info, tr("A headset's registration was accepted: %1")
+                      .arg(QString::fromStdString(m_session->registrationQuality())));
       return;
   }
 }

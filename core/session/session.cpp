@@ -409,20 +409,27 @@ void Session::acceptRegistration(const Eigen::Isometry3d& T_world_base,
   m_T_world_base = T_world_base;
   m_placement = Placement::Registered;
   m_registration_quality = quality;
+  emitPlacementChanged();
 }
 
 void Session::placeManually(const Eigen::Isometry3d& T_world_base) {
   m_T_world_base = T_world_base;
   m_placement = Placement::Manual;
   m_registration_quality.clear();
+  emitPlacementChanged();
 }
 
 void Session::setT_world_base(const Eigen::Isometry3d& T) {
-  if (!T.isApprox(m_T_world_base, 1e-12)) {
-    m_placement = Placement::None;
-    m_registration_quality.clear();
-  }
+  if (T.isApprox(m_T_world_base, 1e-12)) return;
+  m_placement = Placement::None;
+  m_registration_quality.clear();
   m_T_world_base = T;
+  emitPlacementChanged();
+}
+
+void Session::emitPlacementChanged() {
+  emitEvent(SessionEvent::Kind::PlacementChanged, StopReason::StopCommand,
+            placementName(m_placement));
 }
 
 std::string Session::worldInputRefusal() const {

@@ -136,6 +136,8 @@ class Session {
   void tick();
 
   // --- Placement (T_world_base) ---------------------------------------------------------------
+  // Each change is a PlacementChanged event, so every driver hears of a headset's accepted
+  // registration (core/headset calls acceptRegistration) as of its own.
   /// An accepted registration: headset input may now move the real robot.
   void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality);
   /// The operator's manual placement (teleoperation mode); unlocks headset input too.
@@ -205,6 +207,7 @@ class Session {
   void endHold(StopReason reason);
   void forwardTargets();
   void emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message);
+  void emitPlacementChanged();
   void watchLink();
   void watchCollision();
   CollisionMonitor& collisionMonitor();

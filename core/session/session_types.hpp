@@ -54,7 +54,8 @@ struct SessionEvent {
     ControlReleased,
     Refused,           ///< an input was refused (`message` says why)
     RobotLinkChanged,  ///< the robot link's state changed (`message` names the new state)
-    CollisionBlocked   ///< motion braked for a collision (`message`: "blocked by collision: …")
+    CollisionBlocked,  ///< motion braked for a collision (`message`: "blocked by collision: …")
+    PlacementChanged   ///< T_world_base or how it came about changed (`message`: placementName)
   };
   double time_s = 0.0;
   Kind kind = Kind::Stopped;

@@ -1,6 +1,7 @@
 // Collision checking in the app: the demo scan joins the collision world once the robot is placed
 // in it, a joint command into the table stops short of it (and reaches it with checking off), and
 // the scan leaves the world when the placement is withdrawn.
+#include <QSignalSpy>
 #include <QTest>
 #include <chrono>
 #include <thread>
@@ -19,6 +20,12 @@ Eigen::Isometry3d demoPlacement() {
       Eigen::AngleAxisd(72.207 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T.translation() = Eigen::Vector3d(0.962195450, 0.679254924, -1.688499508);
   return T;
+}
+
+/// The Session as the headset server drives it (HeadsetServerAdapter, the controller's friend,
+/// calls it directly; the app hears of it only through the Session's events).
+Session& headsetServersView(const SessionController& controller) {
+  return const_cast<Session&>(*controller.session());
 }
 
 bool logged(const SessionController& controller, const QString& text) {
@@ -78,6 +85,43 @@ class CollisionTest : public QObject {
     QVERIFY(driveTo(*controller, clock, over));
     QVERIFY(driveTo(*controller, clock, into));
     QVERIFY(test::maxAbsDiff(controller->measuredJoints(), into) < 1e-3);
+  }
+
+  // The headset server calls the Session directly: its accepted registration reaches the app
+  // through the Session's PlacementChanged event, once, dated, with its figures unknown.
+  void aHeadsetsAcceptedRegistrationMovesTheRobotIntoTheScan() {
+    ManualSessionClock clock;
+    auto controller = test::steppedKr5(clock);
+    QVERIFY(controller);
+    std::string error;
+    QVERIFY2(controller->scans().load(demoScanFile(), error), error.c_str());
+    const Eigen::Isometry3d off = demoPlacement() * Eigen::Translation3d(0.3, 0, 0);
+    controller->placement().placeManually(off);
+    QVERIFY(controller->collisionScanActive());
+    const QString rebuilt = "Collision checking against the scan";
+    QCOMPARE(controller->messages().filter(rebuilt).size(), 1);
+    QSignalSpy announced(&controller->placement(), &PlacementAdapter::placementChanged);
+    controller->poll();  // the workstation's own placement was announced when it was made
+    QCOMPARE(announced.count(), 0);
+
+    headsetServersView(*controller).acceptRegistration(demoPlacement(), "rms 5.1 mm, fitness 0.88");
+    QCOMPARE(controller->messages().filter(rebuilt).size(), 1);  // not before the event is seen
+    controller->poll();
+    QCOMPARE(announced.count(), 1);
+    QCOMPARE(controller->messages().filter(rebuilt).size(), 2);  // rebuilt at the new place
+    QVERIFY(controller->collisionScanActive());
+    QVERIFY(logged(*controller, "A headset's registration was accepted: rms 5.1 mm, fitness 0.88"));
+    QVERIFY(!controller->placement().acceptedDate().empty());
+    QCOMPARE(controller->placement().acceptedRmsMm(), -1.0);
+    QCOMPARE(controller->placement().acceptedFitness(), -1.0);
+    controller->poll();
+    QCOMPARE(announced.count(), 1);
+
+    // Moved elsewhere without an accept: announced, and the scan leaves the collision world.
+    headsetServersView(*controller).setT_world_base(off);
+    controller->poll();
+    QCOMPARE(announced.count(), 2);
+    QVERIFY(!controller->collisionScanActive());
   }
 
  private:

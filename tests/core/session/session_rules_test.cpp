@@ -397,6 +397,26 @@ TEST_F(SessionRules, HeadsetInputNeedsARegistrationOrManualPlacementForARealRobo
   EXPECT_FALSE(pushUp(kHeadset1, 1, true).refused);
 }
 
+TEST_F(SessionRules, EveryPlacementChangeIsAnEventForEveryDriver) {
+  session->takeEvents();
+  auto placementEvents = [&] {
+    std::vector<std::string> out;
+    for (const SessionEvent& e : session->takeEvents())
+      if (e.kind == SessionEvent::Kind::PlacementChanged) out.push_back(e.message);
+    return out;
+  };
+  const Eigen::Isometry3d there(Eigen::Translation3d(1, 0, 0));
+  session->acceptRegistration(there, "rms 7.9 mm");
+  session->acceptRegistration(there, "rms 7.1 mm");  // a new accept, though at the same place
+  EXPECT_EQ(placementEvents(), (std::vector<std::string>{"registered", "registered"}));
+  session->setT_world_base(there);  // where it already is: nothing changes, nothing is said
+  EXPECT_TRUE(placementEvents().empty());
+  EXPECT_EQ(session->placement(), Placement::Registered);
+  session->setT_world_base(Eigen::Isometry3d::Identity());
+  session->placeManually(there);
+  EXPECT_EQ(placementEvents(), (std::vector<std::string>{"none", "manual"}));
+}
+
 TEST_F(SessionRules, MouseAndJointCommandsNeedNoRegistration) {
   FakeRealLink& link = attachFake();
   EXPECT_FALSE(pushUp(kMouse, 3).refused);
