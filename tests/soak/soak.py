@@ -141,7 +141,9 @@ class Soak:
             connected = self.now()
             proc = subprocess.Popen(
                 [self.cli, "headset-sim", "--connect", f"ws://127.0.0.1:{self.headset_port}",
-                 "--token-file", os.path.join(self.work, "token"), "--track", path],
+                 "--token-file", os.path.join(self.work, "token"), "--track", path,
+                 # a session that starts while RSI is down plays once the robot is back
+                 "--wait-for-robot", "120"],
                 stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
             if killed:
                 threading.Timer(seconds, lambda p=proc: p.kill()).start()
