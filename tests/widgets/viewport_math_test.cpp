@@ -193,6 +193,34 @@ class ViewportMathTest : public QObject {
     QVERIFY(rgb(stop).x() > 0.9f && rgb(stop).y() < 0.3f);  // red: within the stop distance
   }
 
+  void tintsTheClosestPairsLinksWhileTheySlowOrStopMotion() {
+    // Objects 0–5 are links on frames 1–6; 6 is the scan.
+    auto frameOf = [](int object) { return object < 6 ? object + 1 : -1; };
+    PairClearance scene;
+    scene.object_a = 3;
+    scene.object_b = 6;
+    scene.stop_m = 0.02;
+    scene.distance_m = 0.12;  // beyond the slow-down distance: the line is green, no tint
+    QVERIFY(clearanceTints(&scene, frameOf).empty());
+    QVERIFY(clearanceTints(nullptr, frameOf).empty());
+    scene.distance_m = 0.05;
+    std::vector<FrameTint> tints = clearanceTints(&scene, frameOf);
+    QCOMPARE(tints.size(), std::size_t(1));
+    QCOMPARE(tints[0].frame, 4);
+    QVERIFY(tints[0].color.isApprox(clearanceColor(0.05, 0.02, 0.10)));
+    QVERIFY(tints[0].color.x() > 0.9f && tints[0].color.y() > 0.5f);  // amber
+    PairClearance self = scene;
+    self.object_b = 5;
+    self.self = true;
+    self.stop_m = 0.01;
+    self.distance_m = 0.005;  // within the stop distance: both links red
+    tints = clearanceTints(&self, frameOf);
+    QCOMPARE(tints.size(), std::size_t(2));
+    QCOMPARE(tints[0].frame, 4);
+    QCOMPARE(tints[1].frame, 6);
+    for (const FrameTint& t : tints) QVERIFY(t.color.x() > 0.9f && t.color.y() < 0.3f);
+  }
+
   void clustersALargeMeshWithinItsBudget() {
     // A 2 m × 1 m flat grid at z = 0.5 with 80,000 triangles, clustered to 5,000: every vertex
     // stays on the plane (means of points on it), the extent shrinks by less than a cell, and

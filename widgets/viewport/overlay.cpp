@@ -163,15 +163,30 @@ void addHullWireframe(Overlay& overlay, const TriangleMesh& hull, const Eigen::V
 void addClearanceLine(Overlay& overlay, const PairClearance* closest,
                       const Eigen::Affine3d& T_world_base, double slow_down_m, double show_m) {
   if (!closest || !(closest->distance_m <= show_m)) return;
-  const Eigen::Vector4f color =
-      closest->distance_m <= closest->stop_m ? Eigen::Vector4f(1.0f, 0.15f, 0.1f, 1.0f)
-      : closest->distance_m < slow_down_m    ? Eigen::Vector4f(1.0f, 0.7f, 0.1f, 1.0f)
-                                             : Eigen::Vector4f(0.3f, 0.9f, 0.4f, 0.8f);
+  const Eigen::Vector4f color = clearanceColor(closest->distance_m, closest->stop_m, slow_down_m);
   const Eigen::Vector3d a = T_world_base * closest->point_a;
   const Eigen::Vector3d b = T_world_base * closest->point_b;
   overlay.line(a, b, color, true);
   overlay.sphere(a, 0.008, color);
   overlay.sphere(b, 0.008, color);
+}
+
+Eigen::Vector4f clearanceColor(double distance_m, double stop_m, double slow_down_m) {
+  return distance_m <= stop_m       ? Eigen::Vector4f(1.0f, 0.15f, 0.1f, 1.0f)
+         : distance_m < slow_down_m ? Eigen::Vector4f(1.0f, 0.7f, 0.1f, 1.0f)
+                                    : Eigen::Vector4f(0.3f, 0.9f, 0.4f, 0.8f);
+}
+
+std::vector<FrameTint> clearanceTints(const PairClearance* closest,
+                                      const std::function<int(int)>& frameOfObject,
+                                      double slow_down_m) {
+  std::vector<FrameTint> tints;
+  if (!closest || !(closest->distance_m < slow_down_m)) return tints;
+  const Eigen::Vector4f color = clearanceColor(closest->distance_m, closest->stop_m, slow_down_m);
+  for (const int object : {closest->object_a, closest->object_b})
+    if (const int frame = object >= 0 ? frameOfObject(object) : -1; frame >= 0)
+      tints.push_back({frame, color});
+  return tints;
 }
 
 TriangleMesh makeUnitPrimitive(Primitive shape) {

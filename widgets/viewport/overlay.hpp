@@ -4,6 +4,7 @@
 /// primitive solids (spheres, rings, arrows, the seed cube). The renderer only uploads and draws.
 
 #include <Eigen/Geometry>
+#include <functional>
 #include <vector>
 
 #include "core/collision/collision_world.hpp"
@@ -66,6 +67,22 @@ void addHullWireframe(Overlay& overlay, const TriangleMesh& hull, const Eigen::V
 void addClearanceLine(Overlay& overlay, const PairClearance* closest,
                       const Eigen::Affine3d& T_world_base, double slow_down_m = 0.10,
                       double show_m = 0.15);
+
+/// The colour of a clearance: green beyond `slow_down_m`, amber inside it, red within `stop_m`.
+Eigen::Vector4f clearanceColor(double distance_m, double stop_m, double slow_down_m);
+
+/// A link drawn in another colour (RenderInput::tints).
+struct FrameTint {
+  int frame = -1;  ///< kinematic frame
+  Eigen::Vector4f color = Eigen::Vector4f::Ones();
+};
+
+/// The links of the closest pair while it slows or stops the motion (inside `slow_down_m`),
+/// amber or red as addClearanceLine draws the pair: one link against the scene or a box, both of
+/// a self pair. `frameOfObject` gives a collision object's kinematic frame (< 0: not a link).
+std::vector<FrameTint> clearanceTints(const PairClearance* closest,
+                                      const std::function<int(int)>& frameOfObject,
+                                      double slow_down_m = 0.10);
 
 /// Unit primitive meshes (see Solid), tessellated once.
 TriangleMesh makeUnitPrimitive(Primitive shape);

@@ -356,6 +356,10 @@ void SceneRenderer::render(const RenderInput& input) {
         color = {1.0f, 0.86f, 0.1f, 1.0f};
       else if (item.frame == input.hover_frame)
         color.head<3>() = color.head<3>() * 0.6f + Eigen::Vector3f::Constant(0.4f);
+      if (input.tints && item.frame != input.highlight_frame)
+        for (const FrameTint& tint : *input.tints)
+          if (tint.frame == item.frame)
+            color.head<3>() = color.head<3>() * 0.35f + tint.color.head<3>() * 0.65f;
       drawMesh(item.mesh, T_world.matrix(), color, input);
     }
   }

@@ -23,8 +23,9 @@ struct RenderInput {
   int width_px = 1, height_px = 1;                              ///< device pixels
   const std::vector<Eigen::Isometry3d>* T_base_link = nullptr;  ///< per frame; null: no robot
   Eigen::Affine3d T_world_display = Eigen::Affine3d::Identity();
-  int highlight_frame = -1;  ///< drawn yellow (the held link)
-  int hover_frame = -1;      ///< drawn lighter (under the pointer)
+  int highlight_frame = -1;                       ///< drawn yellow (the held link)
+  int hover_frame = -1;                           ///< drawn lighter (under the pointer)
+  const std::vector<FrameTint>* tints = nullptr;  ///< links mixed with a colour (clearance)
   bool show_scan = true;
   float point_size_px = 2.0f;
   const Overlay* overlay = nullptr;

@@ -271,6 +271,16 @@ void ViewportWidget::paintGL() {
   input.highlight_frame = m_teleop.heldFrame();
   if (input.highlight_frame < 0 && session) input.highlight_frame = session->guidance().heldFrame();
   input.hover_frame = m_drag == Drag::None ? m_hover_frame : -1;
+  m_tints.clear();
+  if (const CollisionMonitor* monitor = session ? session->collision() : nullptr;
+      monitor && session->collisionEnabled()) {
+    const CollisionWorld& world = monitor->world();
+    const ClearanceReport report = monitor->latest();
+    m_tints = clearanceTints(report.closest(), [&world](int object) {
+      return object < world.linkObjects() ? world.linkFrame(object) : -1;
+    });
+  }
+  input.tints = &m_tints;
   input.show_scan = m_display.scan;
   input.overlay = m_overlay.get();
   input.ghosts = &m_ghosts;

@@ -12,6 +12,7 @@
 
 #include "widgets/viewport/camera.hpp"
 #include "widgets/viewport/mouse_teleop.hpp"
+#include "widgets/viewport/overlay.hpp"
 
 class QLabel;
 
@@ -20,7 +21,6 @@ namespace hg {
 class HeadsetServerAdapter;
 class SceneRenderer;
 class SessionController;
-struct Overlay;
 
 /// What the viewport draws besides the robot.
 struct ViewportDisplay {
@@ -120,7 +120,8 @@ class ViewportWidget : public QOpenGLWidget {
   int m_frames_in_window = 0;
   double m_window_start_s = 0.0;
   std::vector<std::vector<Eigen::Isometry3d>> m_ghosts;  ///< per ghost, every frame (base)
-  std::vector<Eigen::Vector3d> m_preview_path;           ///< TCP positions, world
+  std::vector<FrameTint> m_tints;  ///< the closest pair's links while they slow or stop motion
+  std::vector<Eigen::Vector3d> m_preview_path;  ///< TCP positions, world
   QLabel* m_hint = nullptr;
 };
 
