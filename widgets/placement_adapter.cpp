@@ -25,8 +25,8 @@ const Eigen::Isometry3d& PlacementAdapter::T_world_base() const {
 void PlacementAdapter::setT_world_base(const Eigen::Isometry3d& T_world_base) {
   Session* session = m_owner.mutableSession();
   if (!session) return;
-  m_own_changes += !T_world_base.isApprox(session->T_world_base(), 1e-12);  // else no event
   session->setT_world_base(T_world_base);
+  m_announced_generation = session->placementGeneration();
   emit placementChanged();
 }
 
@@ -35,8 +35,8 @@ void PlacementAdapter::acceptRegistration(const Eigen::Isometry3d& T_world_base,
                                           const std::string& date_utc) {
   Session* session = m_owner.mutableSession();
   if (!session) return;
-  ++m_own_changes;
   session->acceptRegistration(T_world_base, quality);
+  m_announced_generation = session->placementGeneration();
   m_accepted_date = date_utc.empty() ? utcTimestamp() : date_utc;
   m_accepted_rms_mm = rms_mm;
   m_accepted_fitness = fitness;
@@ -46,22 +46,25 @@ void PlacementAdapter::acceptRegistration(const Eigen::Isometry3d& T_world_base,
 void PlacementAdapter::placeManually(const Eigen::Isometry3d& T_world_base) {
   Session* session = m_owner.mutableSession();
   if (!session) return;
-  ++m_own_changes;
   session->placeManually(T_world_base);
+  m_announced_generation = session->placementGeneration();
   emit placementChanged();
 }
 
 bool PlacementAdapter::sessionPlacementChanged() {
-  if (m_own_changes > 0) {
-    --m_own_changes;
-    return false;
-  }
+  const Session* session = m_owner.session();
+  if (!session || session->placementGeneration() == m_announced_generation) return false;
+  m_announced_generation = session->placementGeneration();
   if (placement() == Placement::Registered) {  // accepted elsewhere: dated now, figures unknown
     m_accepted_date = utcTimestamp();
     m_accepted_rms_mm = m_accepted_fitness = -1;
   }
   emit placementChanged();
   return true;
+}
+
+void PlacementAdapter::sessionReplaced() {
+  m_announced_generation = m_owner.session() ? m_owner.session()->placementGeneration() : 0;
 }
 
 Placement PlacementAdapter::placement() const {

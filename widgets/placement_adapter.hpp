@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <QObject>
+#include <cstdint>
 #include <string>
 
 #include "core/session/session_types.hpp"
@@ -54,12 +55,12 @@ class PlacementAdapter : public QObject {
   Eigen::Affine3d T_world_display() const;
   const SeedPose& seed() const { return m_seed; }
   void setSeed(const SeedPose& seed);
-  /// The Session's PlacementChanged event (SessionController::poll()): announces a change that
-  /// came from elsewhere (a headset's accepted registration) and dates it; a change made through
-  /// this adapter was announced when it was made. True when it announced one.
+  /// The Session's PlacementChanged event (SessionController::poll()): announces a change made
+  /// elsewhere since the last one announced (a headset's accepted registration) and dates it; a
+  /// change made through this adapter was announced when it was made. True when it announced.
   bool sessionPlacementChanged();
-  /// A new Session: the old one's events, and with them this adapter's changes, are gone.
-  void sessionReplaced() { m_own_changes = 0; }
+  /// A new Session, placed as the controller carried over: nothing to announce of it yet.
+  void sessionReplaced();
 
  signals:
   void placementChanged();
@@ -67,7 +68,9 @@ class PlacementAdapter : public QObject {
 
  private:
   SessionController& m_owner;
-  int m_own_changes = 0;  ///< changes made here whose PlacementChanged event poll() has not seen
+  /// Session::placementGeneration() as last announced (by this adapter's own changes or
+  /// sessionPlacementChanged()).
+  std::uint64_t m_announced_generation = 0;
   double m_display_scale = 1.0;
   SeedPose m_seed;
   std::string m_accepted_date;

@@ -67,9 +67,9 @@ bool SessionController::loadModel(const std::filesystem::path& file,
       m_session ? m_session->T_world_base() : Eigen::Isometry3d::Identity();
   emit aboutToChangeModel();
   m_robot->sessionReplaced();
-  m_placement->sessionReplaced();
   m_session = std::move(session);  // the old session detaches its link first
   m_session->setT_world_base(T_world_base);
+  m_placement->sessionReplaced();  // the carried-over place is no news (modelChanged follows)
   m_session->setCollisionEnabled(m_collision_checking);
   m_collision_key = m_collision_failed = {};  // the new session's collision world is empty
   m_model_file = file;

@@ -428,6 +428,7 @@ void Session::setT_world_base(const Eigen::Isometry3d& T) {
 }
 
 void Session::emitPlacementChanged() {
+  ++m_placement_generation;
   emitEvent(SessionEvent::Kind::PlacementChanged, StopReason::StopCommand,
             placementName(m_placement));
 }

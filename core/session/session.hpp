@@ -147,6 +147,9 @@ class Session {
   void setT_world_base(const Eigen::Isometry3d& T);
   const Eigen::Isometry3d& T_world_base() const { return m_T_world_base; }
   Placement placement() const { return m_placement; }
+  /// Counts the placement's changes (each one a PlacementChanged event): a driver that remembers
+  /// it knows whether anything changed since, whoever changed it and whatever events it missed.
+  std::uint64_t placementGeneration() const { return m_placement_generation; }
   const std::string& registrationQuality() const { return m_registration_quality; }
   /// Why headset (world-frame) input may not move the robot now; empty when it may.
   std::string worldInputRefusal() const;
@@ -223,6 +226,7 @@ class Session {
   std::unique_ptr<TrajectoryRecorder> m_recorder;
   Eigen::Isometry3d m_T_world_base = Eigen::Isometry3d::Identity();
   Placement m_placement = Placement::None;
+  std::uint64_t m_placement_generation = 0;
   std::string m_registration_quality;
   double m_tcp_cap_mps;
   double m_velocity_scale = 1.0;

@@ -124,6 +124,26 @@ class CollisionTest : public QObject {
     QVERIFY(!controller->collisionScanActive());
   }
 
+  // Opening a cell for another robot loads the model (carrying the place over) and then accepts
+  // the cell's registration: that is the workstation's own accept, with its figures.
+  void anAcceptAfterAModelLoadKeepsItsFigures() {
+    ManualSessionClock clock;
+    auto controller = test::steppedKr5(clock);
+    QVERIFY(controller);
+    controller->placement().placeManually(demoPlacement());
+    controller->poll();
+    std::string error;
+    QVERIFY2(controller->loadModel(bundledKr5Urdf(), {}, error), error.c_str());
+    controller->placement().acceptRegistration(demoPlacement(), "from the cell", 4.2, 0.9,
+                                               "2026-01-02T03:04:05Z");
+    QSignalSpy announced(&controller->placement(), &PlacementAdapter::placementChanged);
+    controller->poll();
+    QCOMPARE(announced.count(), 0);
+    QCOMPARE(controller->placement().acceptedDate(), std::string("2026-01-02T03:04:05Z"));
+    QCOMPARE(controller->placement().acceptedRmsMm(), 4.2);
+    QVERIFY(!logged(*controller, "A headset's registration was accepted"));
+  }
+
  private:
   /// Commands `q` and steps the robot until it has stood still for 0.5 s, giving the 100 Hz
   /// collision worker real time to keep up with the stepped robot.

@@ -276,9 +276,12 @@ void ViewportWidget::paintGL() {
       monitor && session->collisionEnabled()) {
     const CollisionWorld& world = monitor->world();
     const ClearanceReport report = monitor->latest();
-    m_tints = clearanceTints(report.closest(), [&world](int object) {
-      return object < world.linkObjects() ? world.linkFrame(object) : -1;
-    });
+    m_tints = clearanceTints(
+        report.closest(),
+        [&world](int object) {
+          return object < world.linkObjects() ? world.linkFrame(object) : -1;
+        },
+        world.settings().clearance.slow_down_m);
   }
   input.tints = &m_tints;
   input.show_scan = m_display.scan;
@@ -355,7 +358,8 @@ void ViewportWidget::buildOverlay(Overlay& overlay) const {
   if (const CollisionMonitor* monitor = session->collision();
       monitor && session->collisionEnabled()) {
     const ClearanceReport report = monitor->latest();
-    addClearanceLine(overlay, report.closest(), T_world_display, ClearanceSettings{}.slow_down_m);
+    addClearanceLine(overlay, report.closest(), T_world_display,
+                     monitor->world().settings().clearance.slow_down_m);
   }
   // The end-effector sphere; its rotation rings in end-effector mode.
   const Eigen::Vector3d c = handles.T_world_tool.translation();

@@ -415,6 +415,7 @@ TEST_F(SessionRules, EveryPlacementChangeIsAnEventForEveryDriver) {
   session->setT_world_base(Eigen::Isometry3d::Identity());
   session->placeManually(there);
   EXPECT_EQ(placementEvents(), (std::vector<std::string>{"none", "manual"}));
+  EXPECT_EQ(session->placementGeneration(), 4u);  // one per change, whoever reads the events
 }
 
 TEST_F(SessionRules, MouseAndJointCommandsNeedNoRegistration) {
