@@ -359,9 +359,9 @@ int sweep(int argc, char** argv) {
                                       : makeScene(false, static_cast<std::size_t>(size), scene_seed,
                                                   noise_mm / 1000.0, gap_min, gap_max);
         const Eigen::Isometry3d& truth = scene.made.T_world_base;
+        hg::SyntheticSceneSettings made = hg::realisticSceneSettings(scene_seed);
+        applyOverrides(made);  // what the realistic scene was made with
         if (print_all && realistic) {
-          hg::SyntheticSceneSettings made = hg::realisticSceneSettings(scene_seed);
-          applyOverrides(made);
           std::printf(
               "  scene %d: tsdf %.1f cm, warp %.1f cm, outliers %.0f%%, tilt %.2f deg, plinth %.2f "
               "m, dress pack %d, %zu viewpoints; warp fit %.1f mm %.2f deg from the truth\n",
@@ -467,8 +467,6 @@ int sweep(int argc, char** argv) {
             const std::string name = hg::methodName(method);
             table[name + " " + seed.sweep].push_back(run);
             if (realistic && seed.sweep == "user") {  // what the scene's kind costs
-              hg::SyntheticSceneSettings made = hg::realisticSceneSettings(scene_seed);
-              applyOverrides(made);
               const std::size_t views = scene.made.viewpoints.size();
               by_kind[name + " user, " + std::to_string(views) + (views == 1 ? " view" : " views") +
                       (made.cables ? ", dress pack" : ", no dress pack")]

@@ -7,6 +7,7 @@
 #include <QOpenGLFunctions>
 #include <QWheelEvent>
 #include <algorithm>
+#include <optional>
 
 #include "core/collision/collision_monitor.hpp"
 #include "core/kinematics/kinematic_model.hpp"
@@ -258,8 +259,24 @@ void ViewportWidget::paintGL() {
     m_renderer->setScan(m_controller.scans().scan());
     m_scan_dirty = false;
   }
+  // The collision check's latest report, read once for the closest pair's line and its links.
+  std::optional<ClearanceReport> clearance;
+  double slow_down_m = 0.0;
+  m_tints.clear();
+  if (const CollisionMonitor* monitor = session ? session->collision() : nullptr;
+      monitor && session->collisionEnabled()) {
+    const CollisionWorld& world = monitor->world();
+    clearance = monitor->latest();
+    slow_down_m = world.settings().clearance.slow_down_m;
+    m_tints = clearanceTints(
+        clearance->closest(),
+        [&world](int object) {
+          return object < world.linkObjects() ? world.linkFrame(object) : -1;
+        },
+        slow_down_m);
+  }
   m_overlay->clear();
-  buildOverlay(*m_overlay);
+  buildOverlay(*m_overlay, clearance ? clearance->closest() : nullptr, slow_down_m);
   RenderInput input;
   input.view = m_camera.view();
   input.projection = m_camera.projection();
@@ -271,18 +288,6 @@ void ViewportWidget::paintGL() {
   input.highlight_frame = m_teleop.heldFrame();
   if (input.highlight_frame < 0 && session) input.highlight_frame = session->guidance().heldFrame();
   input.hover_frame = m_drag == Drag::None ? m_hover_frame : -1;
-  m_tints.clear();
-  if (const CollisionMonitor* monitor = session ? session->collision() : nullptr;
-      monitor && session->collisionEnabled()) {
-    const CollisionWorld& world = monitor->world();
-    const ClearanceReport report = monitor->latest();
-    m_tints = clearanceTints(
-        report.closest(),
-        [&world](int object) {
-          return object < world.linkObjects() ? world.linkFrame(object) : -1;
-        },
-        world.settings().clearance.slow_down_m);
-  }
   input.tints = &m_tints;
   input.show_scan = m_display.scan;
   input.overlay = m_overlay.get();
@@ -300,7 +305,8 @@ void ViewportWidget::paintGL() {
   }
 }
 
-void ViewportWidget::buildOverlay(Overlay& overlay) const {
+void ViewportWidget::buildOverlay(Overlay& overlay, const PairClearance* closest,
+                                  double slow_down_m) const {
   if (m_display.grid) {
     // The grid lies on the scan's floor when there is one (the scan's own frame is the
     // headset's, often below the world origin); the axes stay at the world origin.
@@ -355,12 +361,7 @@ void ViewportWidget::buildOverlay(Overlay& overlay) const {
     }
   }
   // The closest pair of the collision check (scene or self), coloured by what it does to motion.
-  if (const CollisionMonitor* monitor = session->collision();
-      monitor && session->collisionEnabled()) {
-    const ClearanceReport report = monitor->latest();
-    addClearanceLine(overlay, report.closest(), T_world_display,
-                     monitor->world().settings().clearance.slow_down_m);
-  }
+  addClearanceLine(overlay, closest, T_world_display, slow_down_m);
   // The end-effector sphere; its rotation rings in end-effector mode.
   const Eigen::Vector3d c = handles.T_world_tool.translation();
   const bool ee_mode = m_controller.mode() == GuidanceMode::EndEffectorDrag;

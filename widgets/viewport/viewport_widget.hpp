@@ -97,7 +97,9 @@ class ViewportWidget : public QOpenGLWidget {
   void wheelEvent(QWheelEvent* event) override;
 
  private:
-  void buildOverlay(Overlay& overlay) const;
+  /// Everything but the robot and the scan; `closest`: the collision check's closest pair (null
+  /// when checking is off), drawn against `slow_down_m`.
+  void buildOverlay(Overlay& overlay, const PairClearance* closest, double slow_down_m) const;
   void updateHint();
   void cleanupGl();
   double now() const;
