@@ -454,6 +454,10 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <source>damped least squares</source>
         <translation>gedämpfte kleinste Quadrate</translation>
     </message>
+    <message>
+        <source>Live</source>
+        <translation>Live</translation>
+    </message>
 </context>
 <context>
     <name>hg::HeadsetServerAdapter</name>
@@ -548,6 +552,33 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
     <message>
         <source>answer latency p50 %1 µs, p99 %2 µs, max %3 µs of %4 µs; late answers %5 of %8 tolerated (%6 in the last second), controller delay %7</source>
         <translation>Antwortlatenz p50 %1 µs, p99 %2 µs, max. %3 µs von %4 µs; verspätete Antworten %5 von %8 tolerierten (%6 in der letzten Sekunde), Verzögerung laut Steuerung %7</translation>
+    </message>
+</context>
+<context>
+    <name>hg::LiveMotionView</name>
+    <message>
+        <source>TCP speed:</source>
+        <translation>TCP-Geschwindigkeit:</translation>
+    </message>
+    <message>
+        <source>s</source>
+        <translation>s</translation>
+    </message>
+    <message>
+        <source>% of range</source>
+        <translation>% des Bereichs</translation>
+    </message>
+    <message>
+        <source>The last 10 s of each joint&apos;s measured angle, from its lower (0 %) to its upper limit (100 %)</source>
+        <translation>Die letzten 10 s des gemessenen Winkels jedes Gelenks, von seiner unteren (0 %) bis zu seiner oberen Grenze (100 %)</translation>
+    </message>
+    <message>
+        <source>%1 mm/s of %2 mm/s</source>
+        <translation>%1 mm/s von %2 mm/s</translation>
+    </message>
+    <message>
+        <source>%1 mm/s (no cap)</source>
+        <translation>%1 mm/s (keine Grenze)</translation>
     </message>
 </context>
 <context>
@@ -1733,10 +1764,6 @@ A %5  B %6  C %7°</translation>
         <translation>Aufzeichnung gestartet.</translation>
     </message>
     <message>
-        <source>Recording stopped: %1 waypoints.</source>
-        <translation>Aufzeichnung beendet: %1 Wegpunkte.</translation>
-    </message>
-    <message>
         <source>Cannot open the trajectory: %1</source>
         <translation>Die Bahn kann nicht geöffnet werden: %1</translation>
     </message>
@@ -1791,10 +1818,6 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>Simplify</source>
         <translation>Vereinfachen</translation>
-    </message>
-    <message>
-        <source>Drop waypoints the path does not need (within 0.01 rad in joint space)</source>
-        <translation>Für den Bahnverlauf entbehrliche Wegpunkte entfernen (innerhalb von 0,01 rad im Gelenkraum)</translation>
     </message>
     <message>
         <source>Retime</source>
@@ -1879,6 +1902,38 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>Recording %1 · %2 waypoints</source>
         <translation>Aufzeichnung %1 · %2 Wegpunkte</translation>
+    </message>
+    <message>
+        <source>Drop the waypoints the path does not need: each dropped one lies within the tolerance of the path through the others (joint space)</source>
+        <translation>Die Wegpunkte entfernen, die die Bahn nicht braucht: Jeder entfernte liegt innerhalb der Toleranz der Bahn durch die übrigen (im Gelenkraum)</translation>
+    </message>
+    <message>
+        <source>How far (joint space) a dropped waypoint may lie from the simplified path</source>
+        <translation>Wie weit (im Gelenkraum) ein entfernter Wegpunkt von der vereinfachten Bahn liegen darf</translation>
+    </message>
+    <message>
+        <source>Simplify tolerance:</source>
+        <translation>Toleranz beim Vereinfachen:</translation>
+    </message>
+    <message>
+        <source>Recording stopped: %1 waypoints, %2 s (standing still trimmed: %3 s at the start, %4 s at the end).</source>
+        <translation>Aufzeichnung beendet: %1 Wegpunkte, %2 s (Stillstand abgeschnitten: %3 s am Anfang, %4 s am Ende).</translation>
+    </message>
+    <message>
+        <source>Recording stopped: %1 waypoints, %2 s.</source>
+        <translation>Aufzeichnung beendet: %1 Wegpunkte, %2 s.</translation>
+    </message>
+    <message>
+        <source>Simplified: %1 → %2 waypoints; each dropped one lies within %3° of the path in joint space (the farthest %4°). Undo brings them back.</source>
+        <translation>Vereinfacht: %1 → %2 Wegpunkte; jeder entfernte liegt im Gelenkraum innerhalb von %3° der Bahn (der entfernteste %4°). Rückgängig holt sie zurück.</translation>
+    </message>
+    <message>
+        <source>Retimed: %1 s → %2 s, within the joint limits and the TCP speed cap of %3 mm/s. Undo restores the old times.</source>
+        <translation>Zeiten angepasst: %1 s → %2 s, innerhalb der Gelenkgrenzen und der TCP-Geschwindigkeitsgrenze von %3 mm/s. Rückgängig stellt die alten Zeiten wieder her.</translation>
+    </message>
+    <message>
+        <source>Exported KRL program %1 (%2 points; %3 dropped that moved no axis more than %4°) to %5.</source>
+        <translation>KRL-Programm %1 (%2 Punkte; %3 entfernt, die keine Achse um mehr als %4° bewegten) nach %5 exportiert.</translation>
     </message>
 </context>
 <context>

@@ -328,10 +328,22 @@ void SessionController::updateMeasured() {
   if (!m_session) return;
   const KinematicModel& kin = m_session->kinematics();
   m_measured = m_session->guidance().joints();
+  m_tcp_speed_mps = 0.0;
+  JointVector velocity;
   if (const RobotLink* link = m_session->link()) {
     RobotState state;
-    if (link->latestState(state) && state.valid && state.position.size() == kin.dof())
+    if (link->latestState(state) && state.valid && state.position.size() == kin.dof()) {
       m_measured = state.position;
+      velocity = state.velocity;
+    }
+  }
+  if (velocity.size() == kin.dof() && velocity.allFinite() && velocity.cwiseAbs().maxCoeff() > 0) {
+    // The tip's travel over 1 ms at the measured joint speeds (a numeric J·q̇).
+    constexpr double kStepS = 1e-3;
+    const Eigen::Vector3d ahead =
+        tipPose(kin, *m_measured_data, m_measured + kStepS * velocity).translation();
+    const Eigen::Vector3d here = tipPose(kin, *m_measured_data, m_measured).translation();
+    m_tcp_speed_mps = (ahead - here).norm() / kStepS;
   }
   forwardKinematics(kin, *m_measured_data, m_measured);
 }

@@ -78,6 +78,10 @@ class SessionController : public QObject {
 
   /// Measured joints (the commanded ones when no robot is connected).
   const JointVector& measuredJoints() const { return m_measured; }
+  /// The tool tip's speed from the measured joint speeds, m/s (0 without a robot).
+  double measuredTcpSpeed() const { return m_tcp_speed_mps; }
+  /// The session's clock, s (0 without a session).
+  double sessionTime() const { return m_session ? m_session->now_s() : 0.0; }
   /// The guidance engine's commanded joint targets.
   JointVector commandedJoints() const;
   /// Every frame's pose in the base frame at the measured joints.
@@ -132,6 +136,8 @@ class SessionController : public QObject {
   /// Ends the recording; nullopt when none runs.
   std::optional<Trajectory> stopRecording();
   bool recording() const { return m_session && m_session->recording(); }
+  /// The waypoints of the running recording so far (0 when none runs).
+  std::size_t recordedWaypoints() const { return m_session ? m_session->recordedWaypoints() : 0; }
 
   /// Appends to the session log (and emits messageLogged).
   void log(Level level, const QString& text);
@@ -178,6 +184,7 @@ class SessionController : public QObject {
   std::unique_ptr<KinematicData> m_measured_data;
   std::filesystem::path m_model_file;
   JointVector m_measured;
+  double m_tcp_speed_mps = 0.0;
   GuidanceMode m_mode = GuidanceMode::LinkPushPull;
   double m_tcp_cap_mps = 0.25;
   PlacementAdapter* m_placement = nullptr;  ///< a child

@@ -464,6 +464,7 @@ int exportKrlCommand(const std::vector<std::string>& argv) {
       {{"program", program.program_name},
        {"files", files},
        {"points", program.points},
+       {"dropped_points", program.dropped_points},
        {"modules", program.modules},
        {"velocity_percent", retimed_velocities ? nlohmann::json(settings.segment_velocity_percent)
                                                : nlohmann::json(settings.velocity_percent)},

@@ -510,6 +510,10 @@ std::optional<Trajectory> Session::stopRecording() {
   return taught;
 }
 
+std::size_t Session::recordedWaypoints() const {
+  return m_recorder ? m_recorder->trajectory().size() : 0;
+}
+
 // --- State ------------------------------------------------------------------------------------
 
 bool Session::settled() const {

@@ -214,6 +214,8 @@ class Session {
   /// Ends the recording with the latest state and returns it; nullopt when none is running.
   std::optional<Trajectory> stopRecording();
   bool recording() const { return m_recorder != nullptr; }
+  /// The waypoints the running recording holds so far (0 when none runs).
+  std::size_t recordedWaypoints() const;
 
   // --- State ----------------------------------------------------------------------------------
   /// The robot rests on its setpoint: generator settled, |q̇| < 1e-3, |q − q_cmd| < 1e-4.

@@ -173,6 +173,8 @@ std::string validateKrlExport(const Trajectory& trajectory, const KrlSettings& s
     text << "max_points_per_module = " << settings.max_points_per_module << " must be ≥ 1";
   else if (settings.decimals < 1 || settings.decimals > 6)
     text << "decimals = " << settings.decimals << " must be in 1 … 6";
+  else if (!(settings.min_step_deg >= 0.0 && std::isfinite(settings.min_step_deg)))
+    text << "min_step_deg = " << settings.min_step_deg << " must be finite and ≥ 0";
   if (!text.str().empty()) return text.str();
   const auto& segments = settings.segment_velocity_percent;
   if (!segments.empty() && segments.size() + 1 != trajectory.size())
@@ -209,10 +211,56 @@ std::vector<double> retimedVelocityPercents(const Trajectory& trajectory,
   return percents;
 }
 
-KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings) {
-  if (const std::string problem = validateKrlExport(trajectory, settings); !problem.empty())
+namespace {
+
+/// The points exportKrl() writes: every waypoint that moves some axis by more than
+/// min_step_deg from the last one kept, and the last; each kept point's segment velocity is the
+/// largest of the segments it replaces.
+struct ThinnedPath {
+  Trajectory trajectory;
+  std::vector<double> segment_velocity_percent;
+  int dropped = 0;
+};
+
+ThinnedPath thinPoints(const Trajectory& trajectory, const KrlSettings& settings) {
+  ThinnedPath thin;
+  thin.trajectory.metadata = trajectory.metadata;
+  const auto& w = trajectory.waypoints;
+  const auto& velocities = settings.segment_velocity_percent;
+  const bool retimed = !velocities.empty();
+  const double min_step_rad = settings.min_step_deg * M_PI / 180.0;
+  thin.trajectory.waypoints.push_back(w.front());
+  double merged_velocity = 0.0;
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    if (retimed) merged_velocity = std::max(merged_velocity, velocities[i - 1]);
+    const bool last = i + 1 == w.size();
+    const double step = (w[i].q - thin.trajectory.waypoints.back().q).cwiseAbs().maxCoeff();
+    if (!last && !(step > min_step_rad)) {
+      ++thin.dropped;
+      continue;
+    }
+    thin.trajectory.waypoints.push_back(w[i]);
+    if (retimed) thin.segment_velocity_percent.push_back(merged_velocity);
+    merged_velocity = 0.0;
+  }
+  return thin;
+}
+
+}  // namespace
+
+KrlProgram exportKrl(const Trajectory& input, const KrlSettings& input_settings) {
+  if (const std::string problem = validateKrlExport(input, input_settings); !problem.empty())
     throw LoadError("", 0, "KRL export", problem);
+  ThinnedPath thin = thinPoints(input, input_settings);
+  const Trajectory& trajectory = thin.trajectory;
+  KrlSettings settings = input_settings;
+  settings.segment_velocity_percent = std::move(thin.segment_velocity_percent);
   KrlProgram program;
+  program.dropped_points = thin.dropped;
+  if (thin.dropped > 0)
+    program.notes.push_back(std::to_string(thin.dropped) + " of " + std::to_string(input.size()) +
+                            " points dropped: within " + fixed(settings.min_step_deg, 3) +
+                            "° of the point before in every axis");
   const std::size_t n = trajectory.size();
   const auto per_module = static_cast<std::size_t>(settings.max_points_per_module);
   // Points after the first go into the parts when they do not fit into one module.

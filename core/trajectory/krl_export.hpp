@@ -12,6 +12,11 @@
 /// starting with a digit, not a keyword); a name that breaks them is sanitised and the program's
 /// notes say so. The trajectory's times are not exported: the controller plans its own PTP
 /// profiles (see FORMAT.md).
+///
+/// Points that move no axis by more than min_step_deg from the last point written (a recording's
+/// standing still, 50 of them a second) are dropped before writing: each would cost the
+/// controller an interpreter step and an approximation for no motion. The last point is always
+/// written; a dropped point's segment velocity passes to the next point written (the larger).
 
 #include <array>
 #include <filesystem>
@@ -40,8 +45,9 @@ struct KrlSettings {
   /// that reaches it, as the retimed trajectory moves (retimedVelocityPercents()); when empty,
   /// velocity_percent holds for the whole path.
   std::vector<double> segment_velocity_percent;
-  int decimals = 4;  ///< digits after the point in angles (1 … 6)
-  bool crlf = true;  ///< CRLF line ends, as the controller writes them
+  int decimals = 4;            ///< digits after the point in angles (1 … 6)
+  double min_step_deg = 0.01;  ///< drop points closer than this in every axis (0: keep all)
+  bool crlf = true;            ///< CRLF line ends, as the controller writes them
 };
 
 /// One file of the program, e.g. {"PICK.src", "..."}.
@@ -55,6 +61,7 @@ struct KrlProgram {
   std::vector<KrlFile> files;      ///< main .src, main .dat, then each part's .src and .dat
   std::vector<std::string> notes;  ///< e.g. how a name was sanitised
   int points = 0;                  ///< E6AXIS points declared
+  int dropped_points = 0;          ///< waypoints within min_step_deg of the point before
   int modules = 0;                 ///< modules written (main included)
 };
 

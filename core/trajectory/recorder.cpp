@@ -113,6 +113,36 @@ struct TrajectoryRecorder::Impl {
     return RecordStatus::Recorded;
   }
 
+  /// Steady Time mode: the grid times in (previous sample, t] become waypoints, each the linear
+  /// interpolation of the previous stream sample and this one; this one is remembered as the
+  /// possible last sample (finish() keeps it when it is off the grid).
+  RecordStatus keepOnGrid(Waypoint sample) {
+    RecordStatus status = RecordStatus::Skipped;
+    const double period = settings.period_s;
+    double next = trajectory.waypoints.empty()
+                      ? 0.0
+                      : period * (std::round(trajectory.waypoints.back().t_s / period) + 1.0);
+    for (; next <= sample.t_s + 1e-9 * period; next += period) {
+      Waypoint point = sample;
+      if (has_previous && next < sample.t_s) {
+        const double s = (next - previous.t_s) / (sample.t_s - previous.t_s);
+        point.q = previous.q + s * (sample.q - previous.q);
+        if (previous.measured.size() == sample.measured.size() && sample.measured.size() != 0)
+          point.measured = previous.measured + s * (sample.measured - previous.measured);
+      }
+      point.t_s = next;
+      const RecordStatus kept = keep(std::move(point), sample.t_s);
+      if (status != RecordStatus::AutosaveFailed) status = kept;
+    }
+    previous = sample;
+    has_previous = true;
+    if (trajectory.waypoints.empty() || trajectory.waypoints.back().t_s < sample.t_s) {
+      skipped = std::move(sample);
+      has_skipped = true;
+    }
+    return status;
+  }
+
   const KinematicModel& model;
   const RecorderSettings settings;
   KinematicData data;
@@ -128,6 +158,8 @@ struct TrajectoryRecorder::Impl {
   Eigen::Vector3d last_tip = Eigen::Vector3d::Zero();
   bool has_skipped = false;  ///< `skipped` holds a sample after the last waypoint
   Waypoint skipped;
+  bool has_previous = false;  ///< steady Time mode: `previous` holds the last stream sample
+  Waypoint previous;
 };
 
 TrajectoryRecorder::TrajectoryRecorder(const KinematicModel& model,
@@ -153,6 +185,8 @@ RecordStatus TrajectoryRecorder::addSample(double t_s, const Eigen::VectorXd& co
   if (!(t > (impl.trajectory.waypoints.empty() ? -1.0 : impl.trajectory.waypoints.back().t_s)))
     return RecordStatus::Rejected;  // the relative time rounded onto the previous one
   Waypoint waypoint{t, commanded, measured};
+  if (impl.settings.mode == RecordingMode::Time && impl.settings.steady)
+    return impl.keepOnGrid(std::move(waypoint));
   if (!impl.due(commanded, t)) {
     impl.skipped = std::move(waypoint);
     impl.has_skipped = true;

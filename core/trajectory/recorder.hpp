@@ -4,7 +4,9 @@
 /// the recording in progress to an append-only journal (trajectory_io.hpp) so that a crash loses
 /// at most autosave_interval_s of it (≤ 1 s). loadTrajectory() recovers a journal.
 ///
-/// Modes: Time keeps a sample every period_s; JointDistance whenever some joint has moved
+/// Modes: Time keeps a sample every period_s (with `steady`, exactly on the grid k · period_s,
+/// interpolated linearly between the two stream samples around each grid time, so a 62 Hz
+/// poll still records at a steady 50 Hz); JointDistance whenever some joint has moved
 /// joint_step_rad since the last kept sample (∞-norm); TcpDistance whenever the tip (forward
 /// kinematics of the model's chain tip) has travelled tcp_step_m in a straight line. The first
 /// sample is always kept, and finish() keeps the last one, so the recording spans the whole stream.
@@ -28,6 +30,7 @@ enum class RecordingMode { Time, JointDistance, TcpDistance };
 struct RecorderSettings {
   RecordingMode mode = RecordingMode::Time;
   double period_s = 0.05;               ///< Time mode: one waypoint per period
+  bool steady = false;                  ///< Time mode: waypoints on the period's grid
   double joint_step_rad = 0.01;         ///< JointDistance mode: ∞-norm joint travel per waypoint
   double tcp_step_m = 0.005;            ///< TcpDistance mode: tip travel per waypoint (5 mm)
   std::string name;                     ///< the recording's free-text name

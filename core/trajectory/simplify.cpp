@@ -134,6 +134,33 @@ Trajectory keepWaypoints(const Trajectory& trajectory, const std::vector<int>& k
   return result;
 }
 
+IdleTrim trimIdleEnds(Trajectory& trajectory, double tolerance_rad) {
+  IdleTrim trim;
+  std::vector<Waypoint>& w = trajectory.waypoints;
+  const int n = static_cast<int>(w.size());
+  if (n < 3) return trim;
+  const auto moved = [&](int i, int from) {
+    return (w[i].q - w[from].q).cwiseAbs().maxCoeff() > tolerance_rad;
+  };
+  int first_moving = 1;
+  while (first_moving < n && !moved(first_moving, 0)) ++first_moving;
+  if (first_moving == n) return trim;  // it never moved: nothing to tell the ends from
+  int last_moving = n - 2;
+  while (last_moving > 0 && !moved(last_moving, n - 1)) --last_moving;
+  // Kept: [begin, end], at least the step that first moves.
+  const int begin = first_moving - 1, end = std::max(last_moving + 1, first_moving);
+  trim.front_waypoints = begin;
+  trim.back_waypoints = n - 1 - end;
+  trim.front_s = w[begin].t_s - w[0].t_s;
+  trim.back_s = w[n - 1].t_s - w[end].t_s;
+  const double t0 = w[0].t_s;
+  w.erase(w.begin() + end + 1, w.end());
+  w.erase(w.begin(), w.begin() + begin);
+  for (Waypoint& waypoint : w) waypoint.t_s -= trim.front_s;
+  w.front().t_s = t0;  // exact, not shifted by rounding
+  return trim;
+}
+
 std::string validateSmooth(const Trajectory& trajectory, const SmoothSettings& settings) {
   if (const auto problems = validateTrajectory(trajectory); !problems.empty())
     return describe(problems.front());

@@ -42,6 +42,20 @@ SimplifyResult simplifyTrajectory(const Trajectory& trajectory, const SimplifySe
 /// The trajectory with only the waypoints at `kept` (increasing indices).
 Trajectory keepWaypoints(const Trajectory& trajectory, const std::vector<int>& kept);
 
+/// What trimIdleEnds() cut: the waypoints and the seconds of standing still at each end.
+struct IdleTrim {
+  int front_waypoints = 0, back_waypoints = 0;
+  double front_s = 0.0, back_s = 0.0;
+  bool any() const { return front_waypoints > 0 || back_waypoints > 0; }
+};
+
+/// Cuts the standing still at both ends of a recording: the waypoints before the last one at
+/// which no joint has yet moved more than `tolerance_rad` from the first waypoint, and the
+/// waypoints after the first one from which no joint moves more than that to the last. Times
+/// are shifted so the trajectory still starts at its first time. A trajectory that never moves
+/// is left as it is. Returns what was cut.
+IdleTrim trimIdleEnds(Trajectory& trajectory, double tolerance_rad = 1e-4);
+
 struct SmoothSettings {
   double strength = 10.0;  ///< λ in min Σ|q − q₀|² + λ·Σ|Δ³q|² (per joint); larger is smoother
   Eigen::VectorXd lower, upper;  ///< clamp the result into these limits (empty: no clamp), rad

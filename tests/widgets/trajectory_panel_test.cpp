@@ -9,6 +9,7 @@
 #include <QLabel>
 #include <QListWidget>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QTableView>
 #include <QTemporaryDir>
@@ -90,7 +91,27 @@ class TrajectoryPanelTest : public QObject {
     QVERIFY(std::filesystem::exists(journal));
     const JournalRecovery journalled = recoverJournal(journal);
     QVERIFY(journalled.complete);
-    QVERIFY(journalled.trajectory == recorded);
+    // The journal holds the raw 50 Hz recording; the list holds it with the standing still at
+    // its ends cut: a contiguous run of the journal's waypoints, shifted in time.
+    const std::vector<Waypoint>& raw = journalled.trajectory.waypoints;
+    for (std::size_t i = 1; i < raw.size(); ++i)
+      QVERIFY(std::abs(raw[i].t_s - raw[i - 1].t_s - 0.02) < 1e-9 || i + 1 == raw.size());
+    QVERIFY(recorded.size() > 2);
+    std::size_t offset = 0;  // where the kept run starts: the still pose just before it moves
+    while (offset + 1 < raw.size() && !(raw[offset + 1].q == recorded.waypoints[1].q)) ++offset;
+    QVERIFY(offset + recorded.size() <= raw.size());
+    for (std::size_t i = 0; i < recorded.size(); ++i) {
+      QVERIFY(raw[offset + i].q == recorded.waypoints[i].q);
+      QVERIFY(std::abs(raw[offset + i].t_s - raw[offset].t_s -
+                       (recorded.waypoints[i].t_s - recorded.waypoints[0].t_s)) < 1e-9);
+    }
+    // The robot stood still for most of the 1.5 s after the release: that went.
+    QVERIFY2(journalled.trajectory.duration() - recorded.duration() > 1.0,
+             qPrintable(QString("%1 s raw, %2 s kept")
+                            .arg(journalled.trajectory.duration())
+                            .arg(recorded.duration())));
+    QVERIFY2(m_controller->messages().back().contains("standing still trimmed"),
+             qPrintable(m_controller->messages().back()));
     qInfo("recorded %zu waypoints over %.2f s; A1 turned %.2f°", recorded.size(),
           recorded.duration(), (m_controller->measuredJoints()[0] - q0[0]) / kDeg);
     QVERIFY(recorded.size() > 20);
@@ -128,8 +149,14 @@ class TrajectoryPanelTest : public QObject {
     QVERIFY(document->trajectory() == edited);
 
     // Replay needs a time law the robot can follow: retime (undoable too), then play it.
+    const double edited_s = edited.duration();
     QVERIFY(m_panel->retime());
     const Trajectory retimed = document->trajectory();
+    QVERIFY2(m_controller->messages().back().contains(
+                 QString("Retimed: %1 s → %2 s, within the joint limits and the TCP speed cap of ")
+                     .arg(edited_s, 0, 'f', 2)
+                     .arg(retimed.duration(), 0, 'f', 2)),
+             qPrintable(m_controller->messages().back()));
     QCOMPARE(retimed.interpolation, Interpolation::Quintic);
     QCOMPARE(retimed.size(), edited.size());
     ReplayController& replay = *m_panel->replay();
@@ -215,7 +242,14 @@ class TrajectoryPanelTest : public QObject {
           if (points++ == 0) first_point = line;
         }
     }
-    QCOMPARE(points, static_cast<int>(retimed.size()));
+    // Points that move no axis more than 0.01° (the ramps' ends) are dropped, and the log says
+    // how many: together they are every waypoint.
+    const QRegularExpression exported(R"(\((\d+) points(; (\d+) dropped)?)");
+    const QRegularExpressionMatch said = exported.match(m_controller->messages().back());
+    QVERIFY2(said.hasMatch(), qPrintable(m_controller->messages().back()));
+    QCOMPARE(said.captured(1).toInt(), points);
+    QCOMPARE(points + said.captured(3).toInt(), static_cast<int>(retimed.size()));
+    QVERIFY(points >= 2);
     // The first point's A1 in degrees, as the controller reads it.
     const QString a1 = QString("A1 %1").arg(retimed.waypoints[0].q[0] / kDeg, 0, 'f', 4);
     QVERIFY2(first_point.contains(a1), qPrintable(first_point + " lacks " + a1));
@@ -228,6 +262,14 @@ class TrajectoryPanelTest : public QObject {
     m_panel->setCurrent(0);
     QVERIFY(m_panel->simplify(0.02));
     QVERIFY(document->trajectory().size() < retimed.size());
+    QVERIFY2(m_controller->messages().back().contains(
+                 QString("Simplified: %1 → %2 waypoints; each dropped one lies within 1.15° ")
+                     .arg(retimed.size())
+                     .arg(document->trajectory().size())),
+             qPrintable(m_controller->messages().back()));
+    m_panel->undoGroup()->undo();
+    QVERIFY(document->trajectory() == retimed);  // Undo brings them back
+    m_panel->undoGroup()->redo();
     QVERIFY(document->modified());
     QStringList asked;
     m_panel->setUnsavedPrompt([&](const QString& title) {
@@ -413,13 +455,20 @@ class TrajectoryPanelTest : public QObject {
     QVERIFY(panel.recordingStatus().isEmpty());
     QVERIFY(panel.startRecording());
     QVERIFY(!dot->isHidden());
-    QVERIFY2(panel.recordingStatus().startsWith("Recording 0:00"),
+    QVERIFY2(panel.recordingStatus().startsWith("Recording 0:00 · "),
              qPrintable(panel.recordingStatus()));
-    // The timer moves the elapsed time on (and the waypoints, where the controller tells them).
+    // The timer moves the elapsed time and the waypoints on.
     test::advance(*m_controller, m_clock, 0.5);
     QVERIFY(
         test::waitFor([&] { return panel.recordingStatus().startsWith("Recording 0:01"); }, 3000));
     qInfo("while recording: %s", qPrintable(panel.recordingStatus()));
+    // The count is the recorder's own: 50 waypoints a second of the session's clock.
+    const QRegularExpression count(R"(· (\d+) waypoints$)");
+    const QRegularExpressionMatch shown = count.match(panel.recordingStatus());
+    QVERIFY2(shown.hasMatch(), qPrintable(panel.recordingStatus()));
+    QCOMPARE(static_cast<std::size_t>(shown.captured(1).toInt()),
+             m_controller->session()->recordedWaypoints());
+    QVERIFY(m_controller->session()->recordedWaypoints() >= 25);
     panel.stopRecording();
     QVERIFY(dot->isHidden());
     QVERIFY(panel.recordingStatus().isEmpty());

@@ -12,6 +12,7 @@
 
 #include "widgets/number_format.hpp"
 #include "widgets/panels/joint_bars.hpp"
+#include "widgets/panels/live_motion_view.hpp"
 #include "widgets/panels/spin_boxes.hpp"
 #include "widgets/session_controller.hpp"
 
@@ -78,7 +79,11 @@ GuidancePanel::GuidancePanel(SessionController& controller, QWidget* parent)
   feedback->addWidget(m_bars);
   feedback->addWidget(m_feedback);
   layout->addWidget(feedback_box);
-  layout->addStretch(1);
+  auto* live_box = new QGroupBox(tr("Live"), this);
+  auto* live = new QVBoxLayout(live_box);
+  m_live = new LiveMotionView(controller, live_box);
+  live->addWidget(m_live);
+  layout->addWidget(live_box, 1);
 
   connect(m_mode, &QComboBox::currentIndexChanged, &controller, [this](int index) {
     m_controller.setMode(index == 1 ? GuidanceMode::EndEffectorDrag : GuidanceMode::LinkPushPull);

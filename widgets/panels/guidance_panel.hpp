@@ -1,7 +1,7 @@
 #pragma once
 /// The Guidance panel: mode (link push/pull or end-effector drag), gain K, zone factor, hand
-/// filter settings, the TCP speed cap, and per-frame feedback (which joints moved, which were
-/// clamped) as a small bar display.
+/// filter settings, the TCP speed cap, per-frame feedback (which joints moved, which were
+/// clamped) as a small bar display, and the live TCP speed and joint plot (LiveMotionView).
 
 #include <QWidget>
 
@@ -15,6 +15,7 @@ class QLabel;
 namespace hg {
 
 class JointBars;
+class LiveMotionView;
 class SessionController;
 
 class GuidancePanel : public QWidget {
@@ -28,6 +29,8 @@ class GuidancePanel : public QWidget {
   QDoubleSpinBox* tcpCapBox() const { return m_tcp_cap; }
   /// The feedback line under the bars ("Held link_3: moved A3, A2 …").
   QString feedbackText() const;
+  /// The live TCP speed and joint plot.
+  LiveMotionView* live() const { return m_live; }
 
  private:
   void showSettings();
@@ -47,6 +50,7 @@ class GuidancePanel : public QWidget {
   QDoubleSpinBox* m_tcp_cap = nullptr;
   JointBars* m_bars = nullptr;
   QLabel* m_feedback = nullptr;
+  LiveMotionView* m_live = nullptr;
 };
 
 }  // namespace hg

@@ -1,6 +1,7 @@
 #include "widgets/panels/trajectory_panel.hpp"
 
 #include <QDateTime>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFutureWatcher>
@@ -27,7 +28,9 @@
 #include "core/trajectory/interpolation.hpp"
 #include "core/trajectory/krl_export.hpp"
 #include "core/trajectory/recorder.hpp"
+#include "core/trajectory/simplify.hpp"
 #include "core/trajectory/trajectory_io.hpp"
+#include "widgets/number_format.hpp"
 #include "widgets/panels/autosave_recovery_dialog.hpp"
 #include "widgets/panels/joint_plot.hpp"
 #include "widgets/panels/trajectory_replay_bar.hpp"
@@ -41,15 +44,13 @@ namespace {
 
 /// At most this many TCP path points previewed for a selection.
 constexpr int kMaxPathPoints = 2000;
-
-/// The waypoints recorded so far, when the controller tells them (recordedWaypoints()).
-template <class Controller>
-std::optional<std::size_t> recordedWaypoints(const Controller& controller) {
-  if constexpr (requires { controller.recordedWaypoints(); })
-    return controller.recordedWaypoints();
-  else
-    return std::nullopt;
-}
+constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+/// Simplify's default tolerance, rad (0.5°).
+constexpr double kDefaultSimplifyToleranceRad = 0.5 / kDegPerRad;
+/// Recordings keep a waypoint every 20 ms (50 Hz).
+constexpr double kRecordPeriodS = 0.02;
+/// A recording's ends where no joint moves more than this are standing still (trimmed).
+constexpr double kIdleToleranceRad = 1e-4;
 
 TrajectoriesPanel::UnsavedChoice askOnScreen(QWidget* parent, const QString& title) {
   const auto answer = QMessageBox::question(
@@ -99,7 +100,8 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
   remove->setToolTip(tr("Delete the selected waypoints"));
   auto* simplify_button = new QPushButton(tr("Simplify"), top);
   simplify_button->setToolTip(
-      tr("Drop waypoints the path does not need (within 0.01 rad in joint space)"));
+      tr("Drop the waypoints the path does not need: each dropped one lies within the tolerance "
+         "of the path through the others (joint space)"));
   auto* retime_button = new QPushButton(tr("Retime"), top);
   retime_button->setToolTip(
       tr("New times within the robot's joint limits and TCP speed cap (needed before a replay)"));
@@ -110,6 +112,22 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
                                     retime_button, krl,      csv};
   for (int i = 0; i < grid.size(); ++i) buttons->addWidget(grid[i], i / 4, i % 4);
   top_layout->addLayout(buttons);
+  auto* tolerance_row = new QHBoxLayout;
+  m_simplify_tolerance = new QDoubleSpinBox(top);
+  m_simplify_tolerance->setObjectName("simplify_tolerance");
+  m_simplify_tolerance->setRange(0.01, 10.0);
+  m_simplify_tolerance->setDecimals(2);
+  m_simplify_tolerance->setSingleStep(0.1);
+  m_simplify_tolerance->setSuffix(QStringLiteral(" °"));
+  m_simplify_tolerance->setValue(kDefaultSimplifyToleranceRad * kDegPerRad);
+  m_simplify_tolerance->setToolTip(
+      tr("How far (joint space) a dropped waypoint may lie from the simplified path"));
+  auto* tolerance_label = new QLabel(tr("Simplify tolerance:"), top);
+  tolerance_label->setBuddy(m_simplify_tolerance);
+  tolerance_row->addWidget(tolerance_label);
+  tolerance_row->addWidget(m_simplify_tolerance);
+  tolerance_row->addStretch(1);
+  top_layout->addLayout(tolerance_row);
   // While recording: a red dot, the time since Record and the waypoints so far.
   auto* status = new QHBoxLayout;
   m_record_dot = new QLabel(QStringLiteral("\u25CF"), top);
@@ -164,7 +182,8 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
   redo->setEnabled(false);
   connect(add_pose, &QPushButton::clicked, this, [this] { addRobotPose(); });
   connect(remove, &QPushButton::clicked, this, [this] { deleteSelected(); });
-  connect(simplify_button, &QPushButton::clicked, this, [this] { simplify(); });
+  connect(simplify_button, &QPushButton::clicked, this,
+          [this] { simplify(m_simplify_tolerance->value() / kDegPerRad); });
   connect(retime_button, &QPushButton::clicked, this, [this] { retime(); });
   connect(krl, &QPushButton::clicked, this, [this] {
     const QString dir = QFileDialog::getExistingDirectory(this, tr("Export KRL Into Folder"));
@@ -207,6 +226,8 @@ bool TrajectoriesPanel::startRecording() {
   }
   RecorderSettings settings;
   settings.name = tr("Recording %1").arg(m_documents.size() + 1).toStdString();
+  settings.period_s = kRecordPeriodS;  // 50 Hz on the grid, whatever the poll's jitter
+  settings.steady = true;
   // Journalled into the autosave folder so that a crash loses at most the last 0.5 s.
   std::error_code ec;
   std::filesystem::create_directories(m_autosave_folder, ec);
@@ -241,8 +262,19 @@ void TrajectoriesPanel::stopRecording() {
   updateButtons();
   const std::filesystem::path journal = std::exchange(m_recording_journal, {});
   if (!trajectory) return;
-  m_controller.log(SessionController::Info,
-                   tr("Recording stopped: %1 waypoints.").arg(trajectory->size()));
+  const IdleTrim trim = trimIdleEnds(*trajectory, kIdleToleranceRad);
+  if (trim.any())
+    m_controller.log(SessionController::Info,
+                     tr("Recording stopped: %1 waypoints, %2 s (standing still trimmed: %3 s at "
+                        "the start, %4 s at the end).")
+                         .arg(trajectory->size())
+                         .arg(localNumber(trajectory->duration(), 1))
+                         .arg(localNumber(trim.front_s, 1))
+                         .arg(localNumber(trim.back_s, 1)));
+  else
+    m_controller.log(SessionController::Info, tr("Recording stopped: %1 waypoints, %2 s.")
+                                                  .arg(trajectory->size())
+                                                  .arg(localNumber(trajectory->duration(), 1)));
   std::error_code ignored;
   if (trajectory->empty()) {
     if (!journal.empty()) std::filesystem::remove(journal, ignored);
@@ -491,9 +523,22 @@ bool TrajectoriesPanel::deleteSelected() {
 }
 
 bool TrajectoriesPanel::simplify(double tolerance_rad) {
+  TrajectoryDocument* document = current();
+  if (!document) return false;
   SimplifySettings settings;
   settings.tolerance = tolerance_rad;
-  return push(std::make_unique<SimplifyCommand>(settings));
+  const std::size_t before = document->trajectory().size();
+  auto command = std::make_unique<SimplifyCommand>(settings);
+  const SimplifyCommand& done = *command;  // kept by the document's history
+  if (!push(std::move(command))) return false;
+  m_controller.log(SessionController::Info,
+                   tr("Simplified: %1 → %2 waypoints; each dropped one lies within %3° of the "
+                      "path in joint space (the farthest %4°). Undo brings them back.")
+                       .arg(before)
+                       .arg(done.result().kept.size())
+                       .arg(localNumber(tolerance_rad * kDegPerRad, 2))
+                       .arg(localNumber(done.result().max_deviation * kDegPerRad, 2)));
+  return true;
 }
 
 bool TrajectoriesPanel::retime() {
@@ -504,8 +549,20 @@ bool TrajectoriesPanel::retime() {
   RetimeSettings settings;
   settings.tcp_speed_cap_mps = m_controller.tcpSpeedCap();
   settings.tcp_model = &session->kinematics();
-  return push(std::make_unique<RetimeCommand>(
-      MotionLimits::fromModel(session->kinematics(), motion), settings));
+  TrajectoryDocument* document = current();
+  if (!document) return false;
+  const double before_s = document->trajectory().duration();
+  auto command = std::make_unique<RetimeCommand>(
+      MotionLimits::fromModel(session->kinematics(), motion), settings);
+  const RetimeCommand& done = *command;  // kept by the document's history
+  if (!push(std::move(command))) return false;
+  m_controller.log(SessionController::Info,
+                   tr("Retimed: %1 s → %2 s, within the joint limits and the TCP speed cap of "
+                      "%3 mm/s. Undo restores the old times.")
+                       .arg(localNumber(before_s, 2))
+                       .arg(localNumber(done.result().duration_s, 2))
+                       .arg(localNumber(settings.tcp_speed_cap_mps * 1000.0, 0)));
+  return true;
 }
 
 bool TrajectoriesPanel::exportKrl(const QString& directory) {
@@ -523,10 +580,21 @@ bool TrajectoriesPanel::exportKrl(const QString& directory) {
   try {
     const KrlProgram program = hg::exportKrl(trajectory, settings);
     writeKrl(program, directory.toStdString());
-    m_controller.log(SessionController::Info, tr("Exported KRL program %1 (%2 points) to %3.")
-                                                  .arg(QString::fromStdString(program.program_name))
-                                                  .arg(program.points)
-                                                  .arg(directory));
+    if (program.dropped_points > 0)
+      m_controller.log(SessionController::Info,
+                       tr("Exported KRL program %1 (%2 points; %3 dropped that moved no axis "
+                          "more than %4°) to %5.")
+                           .arg(QString::fromStdString(program.program_name))
+                           .arg(program.points)
+                           .arg(program.dropped_points)
+                           .arg(localNumber(settings.min_step_deg, 2))
+                           .arg(directory));
+    else
+      m_controller.log(SessionController::Info,
+                       tr("Exported KRL program %1 (%2 points) to %3.")
+                           .arg(QString::fromStdString(program.program_name))
+                           .arg(program.points)
+                           .arg(directory));
   } catch (const std::exception& e) {
     m_controller.log(SessionController::Error, tr("Cannot export KRL: %1").arg(e.what()));
     return false;
@@ -569,10 +637,8 @@ void TrajectoriesPanel::showRecordingStatus() {
   const qint64 seconds = m_record_clock.isValid() ? m_record_clock.elapsed() / 1000 : 0;
   const QString elapsed =
       QStringLiteral("%1:%2").arg(seconds / 60).arg(seconds % 60, 2, 10, QLatin1Char('0'));
-  const std::optional<std::size_t> waypoints = recordedWaypoints(m_controller);
-  m_record_status->setText(waypoints
-                               ? tr("Recording %1 · %2 waypoints").arg(elapsed).arg(*waypoints)
-                               : tr("Recording %1").arg(elapsed));
+  m_record_status->setText(
+      tr("Recording %1 · %2 waypoints").arg(elapsed).arg(m_controller.recordedWaypoints()));
 }
 
 void TrajectoriesPanel::updatePreview() {

@@ -18,6 +18,7 @@
 #include "core/trajectory/autosave.hpp"
 #include "core/trajectory/trajectory.hpp"
 
+class QDoubleSpinBox;
 class QLabel;
 class QListWidget;
 class QPushButton;
@@ -140,6 +141,7 @@ class TrajectoriesPanel : public QWidget {
   QPushButton* m_record = nullptr;
   QLabel* m_record_dot = nullptr;
   QLabel* m_record_status = nullptr;
+  QDoubleSpinBox* m_simplify_tolerance = nullptr;  ///< degrees
   QTimer* m_record_timer = nullptr;
   QElapsedTimer m_record_clock;  ///< since Record
   QPushButton* m_save = nullptr;

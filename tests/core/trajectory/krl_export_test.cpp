@@ -197,6 +197,63 @@ TEST(KrlExport, AnglesAreDegreesThroughTheAxisMapping) {
           0.5e-4 + 1e-12);
 }
 
+TEST(KrlExport, DropsPointsThatDoNotMoveAnyAxisBeyondTheMinimumStep) {
+  // A recording's shape: 1 s standing still at 50 Hz, a motion, 1 s standing still, with
+  // jitter below the step; and one point that moves a single axis by just over the step.
+  std::mt19937 rng(73);
+  std::uniform_real_distribution<double> jitter(-0.004, 0.004);  // degrees, < 0.01°
+  const double deg = M_PI / 180.0;
+  Trajectory t = test::pickAndPlace();
+  const Trajectory motion = t;
+  t.waypoints.clear();
+  double time = 0.0;
+  const auto still = [&](const Eigen::VectorXd& q, int count) {
+    for (int i = 0; i < count; ++i, time += 0.02) {
+      Eigen::VectorXd noisy = q;
+      for (int a = 0; a < 6; ++a) noisy[a] += jitter(rng) * deg;
+      t.waypoints.push_back({time, noisy, {}});
+    }
+  };
+  still(motion.waypoints.front().q, 50);
+  for (std::size_t i = 1; i + 1 < motion.size(); ++i, time += 0.5)
+    t.waypoints.push_back({time, motion.waypoints[i].q, {}});
+  Eigen::VectorXd nudged = t.waypoints.back().q;
+  nudged[4] += 0.012 * deg;
+  t.waypoints.push_back({time, nudged, {}});
+  time += 0.5;
+  still(motion.waypoints.back().q, 50);
+  ASSERT_TRUE(validateTrajectory(t).empty());
+
+  KrlSettings settings;
+  settings.segment_velocity_percent.assign(t.size() - 1, 10.0);
+  settings.segment_velocity_percent[2] = 40.0;  // merged into the motion to the first kept point
+  const KrlProgram program = exportKrl(t, settings);
+  // Kept: the first point, the 6 inner points of the motion, the nudge, the first of the final
+  // standstill (it moves), and the very last.
+  const int kept = 1 + static_cast<int>(motion.size()) - 2 + 1 + 1 + 1;
+  EXPECT_EQ(program.points, kept);
+  EXPECT_EQ(program.dropped_points, static_cast<int>(t.size()) - kept);
+  EXPECT_THAT(program.notes,
+              ElementsAre(std::to_string(t.size() - kept) + " of " + std::to_string(t.size()) +
+                          " points dropped: within 0.010° of the point before in every axis"));
+  EXPECT_THAT(checkKrlProgram(program.files), ElementsAre());
+  const auto angles = declaredAngles(program.files);
+  ASSERT_EQ(angles.size(), static_cast<std::size_t>(kept));
+  for (int a = 0; a < 6; ++a) {
+    EXPECT_NEAR(angles.back()[a], t.waypoints.back().q[a] / deg, 0.5e-4 + 1e-12);
+    EXPECT_NEAR(angles[1][a], motion.waypoints[1].q[a] / deg, 0.5e-4 + 1e-12);
+  }
+  // The first motion replaces 50 segments, one of them at 40 %: it runs at 40 %.
+  EXPECT_THAT(program.files[0].text, HasSubstr("; The path\r\nBAS(#VEL_PTP,40)\r\n"));
+  EXPECT_THAT(program.files[0].text, HasSubstr("BAS(#VEL_PTP,10)\r\nPTP XP3 C_PTP\r\n"));
+
+  KrlSettings keep_all = settings;
+  keep_all.min_step_deg = 0.0;
+  EXPECT_EQ(exportKrl(t, keep_all).points, static_cast<int>(t.size()));
+  keep_all.min_step_deg = -1.0;
+  EXPECT_EQ(validateKrlExport(t, keep_all), "min_step_deg = -1 must be finite and ≥ 0");
+}
+
 TEST(KrlExport, RefusesWhatKrlCannotHold) {
   const Trajectory seven = [] {
     Trajectory t;

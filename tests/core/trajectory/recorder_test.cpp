@@ -69,6 +69,32 @@ TEST(Recorder, TimeModeKeepsOneWaypointPerPeriod) {
   EXPECT_TRUE(validateTrajectory(t).empty());
 }
 
+TEST(Recorder, SteadyTimeModeRecordsOnTheGridWhateverThePollsJitter) {
+  // A GUI poll: samples 10 … 30 ms apart, as a 62 Hz timer on a busy machine delivers them.
+  RecorderSettings settings;
+  settings.period_s = 0.02;
+  settings.steady = true;
+  TrajectoryRecorder recorder(kr5(), settings);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> gap(0.010, 0.030);
+  double t = 100.0;
+  for (; t < 102.0; t += gap(rng)) recorder.addSample(t, streamJoints(t), measuredJoints(t));
+  const double last = t;  // one more, off the grid
+  recorder.addSample(last, streamJoints(last), measuredJoints(last));
+  const Trajectory out = recorder.finish();
+  ASSERT_GE(out.size(), 101u);
+  for (std::size_t i = 0; i + 1 < out.size(); ++i) {
+    const Waypoint& w = out.waypoints[i];
+    EXPECT_NEAR(w.t_s, 0.02 * static_cast<double>(i), 1e-9) << i;
+    // Linear interpolation of the smooth stream over ≤ 30 ms: |q''| ≤ 0.5 · 0.8² = 0.32 rad/s²
+    // (A6), so the error is at most 0.32 · 0.03² / 8 = 3.6e-5 rad.
+    EXPECT_LT((w.q - streamJoints(100.0 + w.t_s)).cwiseAbs().maxCoeff(), 3.6e-5) << i;
+    EXPECT_LT((w.measured - measuredJoints(100.0 + w.t_s)).cwiseAbs().maxCoeff(), 3.6e-5) << i;
+  }
+  EXPECT_NEAR(out.waypoints.back().t_s, last - 100.0, 1e-9);  // finish() keeps the last sample
+  EXPECT_TRUE(validateTrajectory(out).empty());
+}
+
 TEST(Recorder, JointDistanceModeKeepsAWaypointPerJointStep) {
   RecorderSettings settings;
   settings.mode = RecordingMode::JointDistance;

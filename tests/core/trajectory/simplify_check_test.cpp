@@ -98,6 +98,51 @@ TEST(Simplify, TcpSpaceKeepsEveryDroppedWaypointNearTheTipPath) {
 
 // ---------------------------------------------------------------------------------------------
 
+TEST(TrimIdleEnds, CutsTheStandingStillAtBothEndsAndKeepsTheMotion) {
+  // 1.5 s still (with jitter under the tolerance), the pick-and-place motion, 0.8 s still.
+  const Trajectory motion = test::pickAndPlace();
+  std::mt19937 rng(62);
+  std::uniform_real_distribution<double> jitter(-4e-5, 4e-5);
+  Trajectory t;
+  t.metadata = motion.metadata;
+  const double t_start = 3.0;
+  const auto still = [&](const Eigen::VectorXd& q, double from, int count) {
+    for (int i = 0; i < count; ++i) {
+      Eigen::VectorXd noisy = q;
+      for (int a = 0; a < noisy.size(); ++a) noisy[a] += jitter(rng);
+      t.waypoints.push_back({from + 0.02 * i, noisy, {}});
+    }
+  };
+  still(motion.waypoints.front().q, t_start, 76);  // 3.00 … 4.50 s
+  const double motion_start = t_start + 1.5;       // the last still one, where it starts off
+  for (std::size_t i = 1; i < motion.size(); ++i)
+    t.waypoints.push_back({motion_start + motion.waypoints[i].t_s - motion.waypoints[0].t_s,
+                           motion.waypoints[i].q,
+                           {}});
+  const double motion_end = t.waypoints.back().t_s;
+  still(motion.waypoints.back().q, motion_end + 0.02, 40);  // 0.8 s after the motion
+  ASSERT_TRUE(validateTrajectory(t).empty());
+  const std::size_t before = t.size();
+
+  const IdleTrim trim = trimIdleEnds(t, 1e-4);
+  EXPECT_EQ(trim.front_waypoints, 75);  // all but the still one the motion leaves from
+  EXPECT_NEAR(trim.front_s, 1.5, 1e-9);
+  // The motion's last waypoint stays; the 40 still ones after it (within the jitter) go.
+  EXPECT_EQ(trim.back_waypoints, 40);
+  EXPECT_NEAR(trim.back_s, 0.8, 1e-9);
+  EXPECT_EQ(t.size(), before - 115);
+  EXPECT_EQ(t.waypoints.front().t_s, t_start);  // the trajectory still starts at its start time
+  EXPECT_NEAR(t.waypoints[1].t_s - t.waypoints[0].t_s,
+              motion.waypoints[1].t_s - motion.waypoints[0].t_s, 1e-9);
+  EXPECT_EQ(t.waypoints.back().q, motion.waypoints.back().q);
+  EXPECT_TRUE(validateTrajectory(t).empty());
+
+  t.waypoints.clear();  // standing still all along: nothing to tell the ends from
+  still(motion.waypoints.front().q, 0.0, 10);
+  EXPECT_FALSE(trimIdleEnds(t).any());
+  EXPECT_EQ(t.size(), 10u);
+}
+
 TEST(Checks, ListLimitViolationsAndSingularitiesByWaypoint) {
   Trajectory t = test::pickAndPlace();
   t.waypoints[2].q[1] = 1.5;   // A2 above +65°
