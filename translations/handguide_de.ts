@@ -1565,10 +1565,6 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <translation>Grundstellung</translation>
     </message>
     <message>
-        <source>Move to the home position (KUKA home 0, −90, 90, 0, 90, 0° on the KR 5)</source>
-        <translation>In die Grundstellung fahren (KUKA-Grundstellung 0, −90, 90, 0, 90, 0° beim KR 5)</translation>
-    </message>
-    <message>
         <source>Tool pose in the robot base frame: X Y Z in mm, A B C in degrees (KUKA Z-Y-X Euler angles)</source>
         <translation>Werkzeugpose im Roboterfußkoordinatensystem: X Y Z in mm, A B C in Grad (KUKA-Z-Y-X-Eulerwinkel)</translation>
     </message>
@@ -1605,6 +1601,10 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
 A %5  B %6  C %7°</source>
         <translation>Werkzeug (%1): X %2  Y %3  Z %4 mm
 A %5  B %6  C %7°</translation>
+    </message>
+    <message>
+        <source>Move to the robot&apos;s home pose (the group state &quot;home&quot; of its SRDF; without one, every joint at zero)</source>
+        <translation>In die Grundstellung des Roboters fahren (der Gruppenzustand „home“ seines SRDF; ohne ihn alle Gelenke auf null)</translation>
     </message>
 </context>
 <context>
@@ -1715,6 +1715,18 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>The headset&apos;s world frame was reset: the robot was stopped and the registration is stale; headset input waits for a new accept.</source>
         <translation>Das Weltkoordinatensystem des Headsets wurde zurückgesetzt: Der Roboter wurde angehalten und die Registrierung ist veraltet; Headset-Eingaben warten auf eine neue Bestätigung.</translation>
+    </message>
+    <message>
+        <source>Named poses from %1; Home goes to its &quot;home&quot;.</source>
+        <translation>Benannte Posen aus %1; Grundstellung fährt zu dessen „home“.</translation>
+    </message>
+    <message>
+        <source>No SRDF beside %1: Home puts every joint at zero, within its limits.</source>
+        <translation>Kein SRDF neben %1: Die Grundstellung setzt jedes Gelenk auf null, innerhalb seiner Grenzen.</translation>
+    </message>
+    <message>
+        <source>%1 has no group state &quot;home&quot;: Home puts every joint at zero, within its limits.</source>
+        <translation>%1 hat keinen Gruppenzustand „home“: Die Grundstellung setzt jedes Gelenk auf null, innerhalb seiner Grenzen.</translation>
     </message>
 </context>
 <context>

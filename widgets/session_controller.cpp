@@ -7,22 +7,15 @@
 #include <cmath>
 
 #include "core/common/error.hpp"
+#include "core/kinematics/home_pose.hpp"
 #include "core/session/link_factory.hpp"
 
 namespace hg {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr int kMaxMessages = 2000;
 constexpr std::size_t kMaxTrace = 240;
 const InputId kMouse{InputKind::Mouse, 0};
-
-bool isKr5(const std::string& name) {
-  std::string lower = name;
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return lower.find("kr5") != std::string::npos;
-}
 
 }  // namespace
 
@@ -82,6 +75,17 @@ bool SessionController::loadModel(const std::filesystem::path& file,
                 .arg(m_session->kinematics().dof())
                 .arg(QString::fromStdString(file.string())));
   for (const auto& warning : model.warnings) log(Warning, QString::fromStdString(warning));
+  const HomePose home = homePose(model, m_session->kinematics());
+  if (home.from_srdf)
+    log(Info, tr("Named poses from %1; Home goes to its \"home\".")
+                  .arg(QString::fromStdString(model.semantic_file.string())));
+  else if (model.semantic_file.empty())
+    log(Warning, tr("No SRDF beside %1: Home puts every joint at zero, within its limits.")
+                     .arg(QString::fromStdString(file.string())));
+  else
+    log(Warning, tr("%1 has no group state \"home\": Home puts every joint at zero, within its "
+                    "limits.")
+                     .arg(QString::fromStdString(model.semantic_file.string())));
   updateMeasured();
   emit modelChanged();
   emit m_robot->linkChanged();
@@ -118,13 +122,7 @@ bool SessionController::commandJoints(const JointVector& q) {
 
 JointVector SessionController::homeJoints() const {
   if (!m_session) return {};
-  const KinematicModel& kin = m_session->kinematics();
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(kin.dof());
-  if (kin.dof() == 6 && isKr5(m_session->model().name)) {
-    q << 0, -90 * kDeg, 90 * kDeg, 0, 90 * kDeg, 0;
-    if (kin.withinLimits(q)) return q;
-  }
-  return kin.clampToLimits(Eigen::VectorXd::Zero(kin.dof()));
+  return homePose(m_session->model(), m_session->kinematics()).q;
 }
 
 bool SessionController::home() {

@@ -90,7 +90,8 @@ class SessionController : public QObject {
   /// Sets joint targets (robot panel); false when outside the limits or while an input or a
   /// replay has control (logged once).
   bool commandJoints(const JointVector& q);
-  /// KUKA home (0, −90, 90, 0, 90, 0°) for the KR 5, else zero clamped into the limits.
+  /// The model's home pose (the SRDF's group state "home"; without one, zeros clamped into the
+  /// limits: core/kinematics/home_pose.hpp).
   JointVector homeJoints() const;
   bool home();
   /// One virtual hand frame (mouse or headset) in the base frame, for link push/pull.

@@ -8,6 +8,7 @@
 #include "app/cli/robot_loading.hpp"
 #include "core/common/atomic_file.hpp"
 #include "core/common/error.hpp"
+#include "core/kinematics/home_pose.hpp"
 #include "core/link/kuka_package.hpp"
 
 namespace hg::cli {
@@ -45,7 +46,8 @@ int kukaPackage(const std::vector<std::string>& argv) {
     throw UsageError("--cycle must be 4 (#IPO_FAST) or 12 (#IPO) ms");
   settings.timeout = wholeOption(args, "timeout", settings.timeout);
   if (const auto name = args.value("name")) settings.name = *name;
-  if (args.has("start")) settings.start = jointsOption(args, "start", robot.kinematics);
+  settings.start = args.has("start") ? jointsOption(args, "start", robot.kinematics)
+                                     : homePose(robot.model, robot.kinematics).q;
   settings.robot_name = robot.model.name;
   if (!args.positionals().empty()) settings.model_file = args.positionals()[0];
   const fs::path out = args.require("out");
@@ -91,8 +93,8 @@ const CommandRegistrar registrar(
       "  --out DIR            the folder to write (created if missing)\n"
       "  --rsi 3|4            RSI 3.x (KSS 8.2/8.3) or 4.x (KSS 8.5+; default 4)\n"
       "  --cycle 4|12         RSI cycle in ms (default 4, #IPO_FAST)\n"
-      "  --start q1,..,q6     start pose in rad (default: the robot's home; KR 5:\n"
-      "                       0,-90,90,0,90,0 deg)\n"
+      "  --start q1,..,q6     start pose in rad (default: the robot's home pose, the\n"
+      "                       group state \"home\" of its SRDF)\n"
       "  --timeout N          late answers before RSI stops (default 100)\n"
       "  --name NAME          file and program name (default handguide_rsi)\n" +
           robotOptionsHelp(),

@@ -11,8 +11,10 @@
 #include "app/cli/robot_loading.hpp"
 #include "app/cli/robot_run.hpp"
 #include "core/common/atomic_file.hpp"
+#include "core/kinematics/home_pose.hpp"
 #include "core/link/rsi_controller_sim.hpp"
 #include "core/link/rsi_link.hpp"
+#include "core/model/model_loader.hpp"
 #include "core/session/session_runner.hpp"
 #include "core/trajectory/trajectory_io.hpp"
 
@@ -90,8 +92,17 @@ int rsiSim(const std::vector<std::string>& argv) {
   if (const auto type = args.value("sen-type")) settings.sen_type = *type;
   if (const auto bound = args.number("max-correction-deg"))
     settings.max_correction_deg.fill(*bound);
-  if (const auto start = args.numbers("start-joints", rsi::kAxisCount))
+  if (const auto start = args.numbers("start-joints", rsi::kAxisCount)) {
     for (int i = 0; i < rsi::kAxisCount; ++i) settings.start_axes_rad[i] = (*start)[i];
+  } else {  // the bundled KR 5's home, from its SRDF
+    ModelLoadSettings load;
+    load.load_meshes = false;
+    const RobotModel kr5 = loadRobotModel(bundledKr5(), load);
+    const KinematicModel kinematics = KinematicModel::build(kr5, findChain(kr5, "", ""));
+    const Eigen::VectorXd home = homePose(kr5, kinematics).q;
+    for (int i = 0; i < rsi::kAxisCount && i < home.size(); ++i)
+      settings.start_axes_rad[i] = home[i];
+  }
   settings.send_actual = !args.flag("no-aipos");
   settings.malformed_every = countOption(args, "malformed-every", 0);
   settings.switch_port_after = countOption(args, "switch-port-after", 0);
@@ -263,7 +274,7 @@ std::vector<Command> linkCommands() {
        "  --timeout N           late answers tolerated (default 100)\n"
        "  --duration S          seconds to run (default 10; 0: until RSI stops)\n"
        "  --trace FILE          write every cycle's setpoints (ASPos) as CSV t,<joints> (rad)\n"
-       "  --start-joints q1,..,q6  start axes in rad (default home 0,-90,90,0,90,0 deg)\n"
+       "  --start-joints q1,..,q6  start axes in rad (default: the bundled KR 5's home)\n"
        "  --max-correction-deg D   AXISCORR bound relative to the start (default 90)\n"
        "  --sen-type T          expected answer Type (default ImFree)\n"
        "  --drop P              probability that a packet is not sent\n"

@@ -8,14 +8,16 @@
 namespace hg::cli {
 namespace fs = std::filesystem;
 
-std::set<std::string> robotOptions() { return {"package-path", "arg", "base", "tip"}; }
+std::set<std::string> robotOptions() { return {"package-path", "arg", "base", "tip", "srdf"}; }
 
 std::string robotOptionsHelp() {
   return "  --package-path DIR   where package:// and $(find) look (repeatable; also\n"
          "                       $ROS_PACKAGE_PATH and the model's own package)\n"
          "  --arg NAME:=VALUE    xacro argument (repeatable)\n"
          "  --base LINK          chain base (default: the root link)\n"
-         "  --tip LINK           chain tip (default: the deepest leaf)\n";
+         "  --tip LINK           chain tip (default: the deepest leaf)\n"
+         "  --srdf FILE          named poses, \"home\" among them (default: ROBOT.srdf\n"
+         "                       beside the model or in ../config)\n";
 }
 
 fs::path bundledKr5() {
@@ -37,6 +39,7 @@ fs::path modelFile(const Arguments& args) {
 ModelLoadSettings modelLoadSettings(const Arguments& args, bool load_meshes) {
   ModelLoadSettings settings;
   settings.load_meshes = load_meshes;
+  if (const auto srdf = args.value("srdf")) settings.srdf_file = *srdf;
   for (const auto& dir : args.values("package-path"))
     settings.packages.package_paths.emplace_back(dir);
   for (const auto& arg : args.values("arg")) {

@@ -20,13 +20,6 @@ constexpr const char* kSensorFolder = "C:\\KRC\\ROBOTER\\Config\\User\\Common\\S
 constexpr const char* kProgramFolder = "KRC:\\R1\\Program";
 constexpr const char* kStartPoint = "XHG_START";
 
-bool isKr5(const std::string& name) {
-  std::string lower = name;
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return lower.find("kr5") != std::string::npos;
-}
-
 /// Up to 4 decimals, trailing zeros dropped (one kept), never "-0.0".
 std::string number(double value) {
   char text[64];
@@ -446,16 +439,6 @@ double controllerAngle(const RsiAxisMapping& m, int axis, double q_rad) {
 
 }  // namespace
 
-JointVector rsiHomeJoints(const KinematicModel& model, const std::string& robot_name) {
-  const double deg = 1.0 / rsi::kDegPerRad;
-  if (model.dof() == kAxes && isKr5(robot_name)) {
-    Eigen::VectorXd q(kAxes);
-    q << 0, -90 * deg, 90 * deg, 0, 90 * deg, 0;
-    if (model.withinLimits(q)) return q;
-  }
-  return model.clampToLimits(Eigen::VectorXd::Zero(model.dof()));
-}
-
 std::string validateKukaPackage(const KinematicModel& model, const KukaPackageSettings& s) {
   if (model.dof() != kAxes)
     return "the model has " + std::to_string(model.dof()) +
@@ -507,7 +490,9 @@ KukaPackage generateKukaPackage(const KinematicModel& model, const KukaPackageSe
   if (const std::string problem = validateKukaPackage(model, s); !problem.empty())
     throw LoadError("", 0, "KUKA package", problem);
   KukaPackage p;
-  const JointVector start = s.start.size() ? s.start : rsiHomeJoints(model, s.robot_name);
+  const JointVector start =
+      s.start.size() ? s.start
+                     : JointVector(model.clampToLimits(Eigen::VectorXd::Zero(model.dof())));
   for (int i = 0; i < kAxes; ++i) {
     const double a = controllerAngle(s.mapping, i, model.lower[i]);
     const double b = controllerAngle(s.mapping, i, model.upper[i]);

@@ -24,11 +24,11 @@
 namespace hg {
 
 struct KukaPackageSettings {
-  std::string pc_address;              ///< the PC's IPv4 address on the RSI network (IP_NUMBER)
-  int port = 49152;                    ///< the PC's UDP port (PORT)
-  int rsi_version = 4;                 ///< 3 (RSI 3.x, KSS 8.2/8.3) or 4 (RSI 4.x, KSS 8.5+)
-  int cycle_ms = 4;                    ///< 4 (#IPO_FAST) or 12 (#IPO)
-  JointVector start;                   ///< the start pose, rad; empty: rsiHomeJoints()
+  std::string pc_address;  ///< the PC's IPv4 address on the RSI network (IP_NUMBER)
+  int port = 49152;        ///< the PC's UDP port (PORT)
+  int rsi_version = 4;     ///< 3 (RSI 3.x, KSS 8.2/8.3) or 4 (RSI 4.x, KSS 8.5+)
+  int cycle_ms = 4;        ///< 4 (#IPO_FAST) or 12 (#IPO)
+  JointVector start;       ///< the start pose, rad (callers pass homePose()); empty: zeros, clamped
   std::string name = "handguide_rsi";  ///< file stem, context and KRL program name
   std::string sen_type = "ImFree";     ///< SENTYPE: RsiLinkSettings' default
   int timeout = 100;                   ///< ETHERNET Timeout: late answers before RSI stops
@@ -54,11 +54,6 @@ struct KukaPackage {
   std::string serve_command;                       ///< the PC's `handguide-cli serve …` line
   std::string app_command;                         ///< the same for the desktop app
 };
-
-/// The home pose the package starts from by default: the KR 5's 0, −90, 90, 0, 90, 0° when the
-/// robot's name says KR 5 and the pose is within the limits; otherwise zeros clamped into the
-/// limits (the rule of the app's Home button).
-JointVector rsiHomeJoints(const KinematicModel& model, const std::string& robot_name);
 
 /// Empty when generateKukaPackage() can run; otherwise the first problem, naming the setting.
 std::string validateKukaPackage(const KinematicModel& model, const KukaPackageSettings& settings);

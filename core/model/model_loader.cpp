@@ -12,6 +12,7 @@
 #include "core/common/error.hpp"
 #include "core/model/mesh_io.hpp"
 #include "core/model/primitives.hpp"
+#include "core/model/srdf.hpp"
 #include "core/model/xacro.hpp"
 
 namespace hg {
@@ -392,7 +393,13 @@ std::string loadRobotXml(const fs::path& file, const ModelLoadSettings& settings
 }
 
 RobotModel loadRobotModel(const fs::path& file, const ModelLoadSettings& settings) {
-  return parseRobotModel(loadRobotXml(file, settings), file, settings);
+  RobotModel model = parseRobotModel(loadRobotXml(file, settings), file, settings);
+  const fs::path srdf = settings.srdf_file.empty() ? srdfBeside(file) : settings.srdf_file;
+  if (!srdf.empty()) {
+    model.named_poses = loadSrdf(srdf, model);
+    model.semantic_file = srdf;
+  }
+  return model;
 }
 
 }  // namespace hg

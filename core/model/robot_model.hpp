@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/model/triangle_mesh.hpp"
@@ -56,9 +57,19 @@ struct OpwParameters {
   std::array<double, 6> signs{1, 1, 1, 1, 1, 1};
 };
 
+/// A named joint configuration of the SRDF (MoveIt's `<group_state>`), e.g. "home".
+struct NamedPose {
+  std::string name;   ///< "home"
+  std::string group;  ///< the planning group it belongs to, as written
+  std::vector<std::pair<std::string, double>> joints;  ///< joint name → value, rad or m
+};
+
 struct RobotModel {
   std::string name;
   std::filesystem::path source_file;
+  /// The SRDF read beside the model (ROBOT.srdf) or given; empty when none.
+  std::filesystem::path semantic_file;
+  std::vector<NamedPose> named_poses;  ///< from semantic_file, in file order
   std::vector<Link> links;
   std::vector<Joint> joints;
   int root_link = -1;

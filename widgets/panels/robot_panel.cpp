@@ -59,7 +59,9 @@ RobotPanel::RobotPanel(SessionController& controller, QWidget* parent)
 
   auto* bottom = new QHBoxLayout;
   auto* home = new QPushButton(tr("Home"), this);
-  home->setToolTip(tr("Move to the home position (KUKA home 0, −90, 90, 0, 90, 0° on the KR 5)"));
+  home->setToolTip(
+      tr("Move to the robot's home pose (the group state \"home\" of its SRDF; without one, every "
+         "joint at zero)"));
   bottom->addWidget(home);
   bottom->addStretch(1);
   layout->addLayout(bottom);

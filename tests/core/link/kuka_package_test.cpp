@@ -10,6 +10,7 @@
 #include <map>
 
 #include "core/common/error.hpp"
+#include "core/kinematics/home_pose.hpp"
 #include "core/link/kuka_package.hpp"
 #include "core/link/rsi_ethernet_config.hpp"
 #include "core/model/model_loader.hpp"
@@ -42,6 +43,7 @@ KukaPackageSettings settingsFor(const test::TestRobot& robot, int rsi, int cycle
   s.rsi_version = rsi;
   s.cycle_ms = cycle_ms;
   s.robot_name = robot.model.name;
+  s.start = homePose(robot.model, robot.kinematics).q;  // what the CLI and the app pass
   return s;
 }
 
@@ -131,7 +133,7 @@ TEST(KukaPackage, Kr5Rsi4FilesMatchOurServerAndTheModelsLimits) {
   const auto params = contextParameters(file(p, "handguide_rsi.rsix").text);
   EXPECT_EQ(params.at("ConfigFile"), "handguide_rsi_ethernet.xml");
   EXPECT_EQ(params.at("Timeout"), "100");
-  const Eigen::VectorXd home = rsiHomeJoints(kr5.kinematics, kr5.model.name);
+  const Eigen::VectorXd home = homePose(kr5.model, kr5.kinematics).q;
   ASSERT_EQ(home.size(), 6);
   EXPECT_NEAR(home[1] * kDeg, -90, 1e-12);
   EXPECT_NEAR(home[2] * kDeg, 90, 1e-12);
@@ -171,7 +173,7 @@ TEST(KukaPackage, Rsi3WritesTheThreeContextFilesAnd12MsUsesIpo) {
                                  "handguide_rsi.rsi.xml", "handguide_rsi.rsi.diagram",
                                  "handguide_rsi.src", "handguide_rsi.dat", "INSTALL.txt"));
   expectWellFormed(p);
-  const Eigen::VectorXd home = rsiHomeJoints(kr5.kinematics, kr5.model.name);
+  const Eigen::VectorXd home = homePose(kr5.model, kr5.kinematics).q;
   expectLimits(contextParameters(file(p, "handguide_rsi.rsi.xml").text), kr5.kinematics, home);
   // The RSIVisual model holds the same values (rSIParameter name/value).
   tinyxml2::XMLDocument model;
@@ -199,7 +201,7 @@ TEST(KukaPackage, AnotherArmsLimitsRelativeToItsHomeAndToAGivenStart) {
   const auto& arm = otherArm();
   ASSERT_EQ(arm.kinematics.dof(), 6);
   KukaPackageSettings s = settingsFor(arm, 4);
-  // Default start: not a KR 5, so zeros clamped into the limits (all inside here).
+  // Its home: no SRDF beside it, so zeros clamped into the limits (all inside here).
   const KukaPackage home = generateKukaPackage(arm.kinematics, s);
   expectLimits(contextParameters(file(home, "handguide_rsi.rsix").text), arm.kinematics,
                Eigen::VectorXd::Zero(6));
