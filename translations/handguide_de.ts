@@ -307,6 +307,121 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <source>the mouse</source>
         <translation>die Maus</translation>
     </message>
+    <message>
+        <source>Controller Files…</source>
+        <translation>Steuerungsdateien…</translation>
+    </message>
+    <message>
+        <source>Write the KUKA controller&apos;s RSI files for these settings: the ETHERNET configuration, the RSI context, the KRL program and INSTALL.txt</source>
+        <translation>Die RSI-Dateien der KUKA-Steuerung für diese Einstellungen schreiben: die ETHERNET-Konfiguration, den RSI-Kontext, das KRL-Programm und INSTALL.txt</translation>
+    </message>
+</context>
+<context>
+    <name>hg::ControllerFilesDialog</name>
+    <message>
+        <source>KUKA Controller Files</source>
+        <translation>KUKA-Steuerungsdateien</translation>
+    </message>
+    <message>
+        <source>The files a KR C4 needs to be guided by HandGuide over RSI: the ETHERNET configuration, the RSI context, the KRL program and INSTALL.txt, which says where each file goes.</source>
+        <translation>Die Dateien, die eine KR C4 braucht, um von HandGuide über RSI geführt zu werden: die ETHERNET-Konfiguration, der RSI-Kontext, das KRL-Programm und INSTALL.txt, das sagt, wohin jede Datei gehört.</translation>
+    </message>
+    <message>
+        <source>This PC&apos;s address on the RSI network: the controller sends its packets there (IP_NUMBER)</source>
+        <translation>Die Adresse dieses PCs im RSI-Netz: Die Steuerung sendet ihre Pakete dorthin (IP_NUMBER)</translation>
+    </message>
+    <message>
+        <source>The UDP port the RSI server listens on (PORT)</source>
+        <translation>Der UDP-Port, auf dem der RSI-Server lauscht (PORT)</translation>
+    </message>
+    <message>
+        <source>RSI 4.x (KSS 8.5 and later)</source>
+        <translation>RSI 4.x (KSS 8.5 und neuer)</translation>
+    </message>
+    <message>
+        <source>RSI 3.x (KSS 8.2, 8.3)</source>
+        <translation>RSI 3.x (KSS 8.2, 8.3)</translation>
+    </message>
+    <message>
+        <source>4 ms (#IPO_FAST)</source>
+        <translation>4 ms (#IPO_FAST)</translation>
+    </message>
+    <message>
+        <source>12 ms (#IPO)</source>
+        <translation>12 ms (#IPO)</translation>
+    </message>
+    <message>
+        <source>PC address:</source>
+        <translation>PC-Adresse:</translation>
+    </message>
+    <message>
+        <source>Port:</source>
+        <translation>Port:</translation>
+    </message>
+    <message>
+        <source>RSI version:</source>
+        <translation>RSI-Version:</translation>
+    </message>
+    <message>
+        <source>Cycle:</source>
+        <translation>Takt:</translation>
+    </message>
+    <message>
+        <source> °</source>
+        <translation> °</translation>
+    </message>
+    <message>
+        <source>Start %1:</source>
+        <translation>Start %1:</translation>
+    </message>
+    <message>
+        <source>the folder to write the files to</source>
+        <translation>der Ordner, in den die Dateien geschrieben werden</translation>
+    </message>
+    <message>
+        <source>Choose…</source>
+        <translation>Auswählen…</translation>
+    </message>
+    <message>
+        <source>Output folder:</source>
+        <translation>Zielordner:</translation>
+    </message>
+    <message>
+        <source>Write Files</source>
+        <translation>Dateien schreiben</translation>
+    </message>
+    <message>
+        <source>Open Folder</source>
+        <translation>Ordner öffnen</translation>
+    </message>
+    <message>
+        <source>Folder for the Controller Files</source>
+        <translation>Ordner für die Steuerungsdateien</translation>
+    </message>
+    <message>
+        <source>Open a robot model first.</source>
+        <translation>Zuerst ein Robotermodell öffnen.</translation>
+    </message>
+    <message>
+        <source>Choose the output folder.</source>
+        <translation>Den Zielordner auswählen.</translation>
+    </message>
+    <message numerus="yes">
+        <source>Wrote %n file(s) to %1:
+%2
+
+Read %3 first: it says where each file goes on the controller and how to start HandGuide for it.</source>
+        <translation>
+            <numerusform>%n Datei nach %1 geschrieben:
+%2
+
+Zuerst %3 lesen: Dort steht, wohin jede Datei auf der Steuerung gehört und wie HandGuide dafür gestartet wird.</numerusform>
+            <numerusform>%n Dateien nach %1 geschrieben:
+%2
+
+Zuerst %3 lesen: Dort steht, wohin jede Datei auf der Steuerung gehört und wie HandGuide dafür gestartet wird.</numerusform>
+        </translation>
+    </message>
 </context>
 <context>
     <name>hg::GuidancePanel</name>
@@ -1574,6 +1689,77 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
 A %5  B %6  C %7°</source>
         <translation>Werkzeug (%1): X %2  Y %3  Z %4 mm
 A %5  B %6  C %7°</translation>
+    </message>
+</context>
+<context>
+    <name>hg::RsiDoctorBox</name>
+    <message>
+        <source> s</source>
+        <translation> s</translation>
+    </message>
+    <message>
+        <source>How long to listen for the controller: start the KRL program on it meanwhile</source>
+        <translation>Wie lange auf die Steuerung gewartet wird: währenddessen das KRL-Programm auf ihr starten</translation>
+    </message>
+    <message>
+        <source>optional</source>
+        <translation>optional</translation>
+    </message>
+    <message>
+        <source>The controller&apos;s ETHERNET configuration file (Controller Files writes it): its IP_NUMBER, PORT, SENTYPE and elements are checked too</source>
+        <translation>Die ETHERNET-Konfigurationsdatei der Steuerung (Steuerungsdateien schreibt sie): Auch ihre IP_NUMBER, ihr PORT, ihr SENTYPE und ihre Elemente werden geprüft</translation>
+    </message>
+    <message>
+        <source>Choose…</source>
+        <translation>Auswählen…</translation>
+    </message>
+    <message>
+        <source>Listen for:</source>
+        <translation>Lauschen für:</translation>
+    </message>
+    <message>
+        <source>ETHERNET file:</source>
+        <translation>ETHERNET-Datei:</translation>
+    </message>
+    <message>
+        <source>Test Connection</source>
+        <translation>Verbindung testen</translation>
+    </message>
+    <message>
+        <source>Listen on the RSI address and port, answer the controller with zero corrections (the robot holds its pose) and say what is wrong with the connection</source>
+        <translation>Auf RSI-Adresse und -Port lauschen, der Steuerung mit Nullkorrekturen antworten (der Roboter hält seine Pose) und sagen, was an der Verbindung nicht stimmt</translation>
+    </message>
+    <message>
+        <source>The Controller&apos;s ETHERNET Configuration</source>
+        <translation>Die ETHERNET-Konfiguration der Steuerung</translation>
+    </message>
+    <message>
+        <source>ETHERNET configuration (*.xml);;All files (*)</source>
+        <translation>ETHERNET-Konfiguration (*.xml);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>Test cancelled after %1 s: nothing judged.</source>
+        <translation>Test nach %1 s abgebrochen: nichts beurteilt.</translation>
+    </message>
+    <message>
+        <source>Open a robot model first: the doctor checks the axes against its limits.</source>
+        <translation>Zuerst ein Robotermodell öffnen: Der Test prüft die Achsen gegen seine Grenzen.</translation>
+    </message>
+    <message>
+        <source>The RSI server serves on port %1 now: disconnect it first, the test would have to listen on the same port.</source>
+        <translation>Der RSI-Server ist gerade auf Port %1 aktiv: zuerst trennen, der Test müsste auf demselben Port lauschen.</translation>
+    </message>
+    <message>
+        <source>Listening on %1:%2 for %3 s: start the KRL program on the controller now.</source>
+        <translation>Lausche %3 s auf %1:%2: jetzt das KRL-Programm auf der Steuerung starten.</translation>
+    </message>
+    <message>
+        <source>Cannot listen on %1: %2</source>
+        <translation>Lauschen auf %1 nicht möglich: %2</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>Abbrechen</translation>
     </message>
 </context>
 <context>

@@ -6,7 +6,6 @@
 #include "app/cli/command.hpp"
 #include "app/cli/json_output.hpp"
 #include "app/cli/robot_loading.hpp"
-#include "core/common/atomic_file.hpp"
 #include "core/common/error.hpp"
 #include "core/link/kuka_package.hpp"
 
@@ -56,11 +55,12 @@ int kukaPackage(const std::vector<std::string>& argv) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw LoadError(out.string(), 0, "--out", "cannot create the folder: " + ec.message());
+  const std::vector<fs::path> written = writeKukaPackage(package, out);
   nlohmann::json files = nlohmann::json::array();
-  for (const KukaPackageFile& file : package.files) {
-    writeFileAtomically(out / file.name, file.text);
+  for (std::size_t i = 0; i < package.files.size(); ++i) {
+    const KukaPackageFile& file = package.files[i];
     files.push_back({{"name", file.name},
-                     {"path", (out / file.name).string()},
+                     {"path", written[i].string()},
                      {"destination", file.destination.empty() ? nlohmann::json(nullptr)
                                                               : nlohmann::json(file.destination)}});
   }

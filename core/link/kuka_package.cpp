@@ -7,7 +7,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
+#include <system_error>
 
+#include "core/common/atomic_file.hpp"
 #include "core/common/error.hpp"
 #include "core/link/rsi_ethernet_config.hpp"
 #include "core/trajectory/krl_export.hpp"
@@ -540,6 +542,20 @@ KukaPackage generateKukaPackage(const KinematicModel& model, const KukaPackageSe
   p.files.push_back({"INSTALL.txt", "", ""});
   p.files.back().text = install(c);
   return p;
+}
+
+std::vector<std::filesystem::path> writeKukaPackage(const KukaPackage& package,
+                                                    const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec)
+    throw LoadError(folder.string(), 0, "folder", "cannot create the folder: " + ec.message());
+  std::vector<std::filesystem::path> written;
+  for (const KukaPackageFile& file : package.files) {
+    writeFileAtomically(folder / file.name, file.text);
+    written.push_back(folder / file.name);
+  }
+  return written;
 }
 
 }  // namespace hg

@@ -14,6 +14,7 @@
 /// are SI like the rest of core.
 
 #include <array>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -65,5 +66,11 @@ std::string validateKukaPackage(const KinematicModel& model, const KukaPackageSe
 
 /// Builds every file's text (throws LoadError when validateKukaPackage() is not empty).
 KukaPackage generateKukaPackage(const KinematicModel& model, const KukaPackageSettings& settings);
+
+/// Writes every file of `package` into `folder` (created when missing), each atomically, and
+/// returns their paths in the package's order. Throws LoadError naming the folder ("cannot
+/// create the folder: …") or the file that could not be written.
+std::vector<std::filesystem::path> writeKukaPackage(const KukaPackage& package,
+                                                    const std::filesystem::path& folder);
 
 }  // namespace hg

@@ -2,26 +2,40 @@
 // controller simulator) connects to the RSI server the panel starts, the latency meter runs
 // against the 4 ms cycle, and killing rsi-sim loses the link, stops the motion and says so;
 // headset-sim pairs through the panel's token file and pairing link (shown as a QR code), guides
-// the robot, and killing it stops the motion and says so.
+// the robot, and killing it stops the motion and says so. The controller side: Controller
+// Files writes the KUKA package (its ETHERNET file parsed back), and Test Connection runs the
+// RSI doctor off the GUI thread against RsiControllerSim or silence.
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QFileInfo>
 #include <QLineEdit>
 #include <QProcess>
+#include <QProgressBar>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSpinBox>
 #include <QTcpServer>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUdpSocket>
+#include <QXmlStreamReader>
+#include <atomic>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <thread>
 
 #include "core/headset/pairing_qr.hpp"
+#include "core/link/rsi_controller_sim.hpp"
 #include "widget_test_support.hpp"
 #include "widgets/headset_server_adapter.hpp"
 #include "widgets/panels/connections_panel.hpp"
+#include "widgets/panels/controller_files_dialog.hpp"
 #include "widgets/panels/latency_meter.hpp"
 #include "widgets/panels/qr_code_view.hpp"
+#include "widgets/panels/rsi_doctor_box.hpp"
 #include "widgets/panels/text_panels.hpp"
 #include "widgets/resource_paths.hpp"
 
@@ -37,6 +51,37 @@ quint16 freeTcpPort() {
 quint16 freeUdpPort() {
   QUdpSocket probe;
   return probe.bind(QHostAddress::LocalHost, 0) ? probe.localPort() : 0;
+}
+
+/// Waits until a socket is bound to UDP `port` (read from /proc/net/udp, so the check never
+/// races the doctor's own bind), processing events; false after `timeout_ms`.
+bool waitForUdpPort(quint16 port, int timeout_ms = 10000) {
+  const QString suffix = QString(":%1").arg(port, 4, 16, QChar('0')).toUpper();
+  return test::waitFor(
+      [&] {
+        QFile table("/proc/net/udp");
+        if (!table.open(QIODevice::ReadOnly)) return false;
+        for (const QByteArray& line : table.readAll().split('\n')) {
+          const QList<QByteArray> fields = line.simplified().split(' ');
+          if (fields.size() > 1 && QString(fields[1]).endsWith(suffix)) return true;
+        }
+        return false;
+      },
+      timeout_ms);
+}
+
+/// The text of every element named `name` in the XML file.
+QStringList xmlTexts(const QString& file, const QString& name) {
+  QFile in(file);
+  if (!in.open(QIODevice::ReadOnly)) return {"cannot read " + file};
+  QXmlStreamReader xml(&in);
+  QStringList texts;
+  while (!xml.atEnd()) {
+    xml.readNext();
+    if (xml.isStartElement() && xml.name() == name) texts << xml.readElementText();
+  }
+  if (xml.hasError()) return {"XML error: " + xml.errorString()};
+  return texts;
 }
 
 }  // namespace
@@ -170,8 +215,179 @@ class ConnectionsTest : public QObject {
     QVERIFY(!m_panel->pairingCode()->isVisible());
   }
 
+  void controllerFilesWriteThePackage() {
+    const quint16 port = freeUdpPort();
+    m_panel->rsiHostEdit()->setText("127.0.0.1");
+    m_panel->rsiPortBox()->setValue(port);
+    m_panel->rsiCycleBox()->setCurrentIndex(1);  // 12 ms
+    QVERIFY(m_panel->controllerFilesButton()->isEnabled());
+    m_panel->controllerFilesButton()->click();
+    ControllerFilesDialog* dialog = m_panel->controllerFilesDialog();
+    QVERIFY(dialog && dialog->isVisible());
+    // The RSI fields' values, the robot's joints in degrees.
+    QCOMPARE(dialog->addressBox()->currentText(), QString("127.0.0.1"));
+    QCOMPARE(dialog->portBox()->value(), int(port));
+    QCOMPARE(dialog->cycleBox()->currentData().toInt(), 12);
+    const JointVector q = m_controller->measuredJoints();
+    for (int i = 0; i < 6; ++i)
+      QVERIFY(std::abs(dialog->startBox(i)->value() - q[i] * 180.0 / std::numbers::pi) <=
+              0.005 + 1e-9);
+    // Every local address is offered.
+    for (const LocalAddress& a : localIpv4Addresses())
+      QVERIFY(dialog->addressBox()->findText(QString::fromStdString(a.address)) >= 0);
+
+    dialog->versionBox()->setCurrentIndex(dialog->versionBox()->findData(3));
+    const double start[6] = {10, -80, 95, 5, 60, 15};
+    for (int i = 0; i < 6; ++i) dialog->startBox(i)->setValue(start[i]);
+    const QString folder = m_dir.path() + "/kuka/rsi3";
+    dialog->folderEdit()->setText(folder);
+    dialog->writeButton()->click();
+    QCOMPARE(dialog->problemText(), QString());
+    QStringList names;
+    for (const QString& file : dialog->writtenFiles()) {
+      QVERIFY2(QFileInfo(file).size() > 0, qPrintable(file));
+      names << QFileInfo(file).fileName();
+    }
+    QCOMPARE(names, QStringList({"handguide_rsi_ethernet.xml", "handguide_rsi.rsi",
+                                 "handguide_rsi.rsi.xml", "handguide_rsi.rsi.diagram",
+                                 "handguide_rsi.src", "handguide_rsi.dat", "INSTALL.txt"}));
+    QCOMPARE(QFileInfo(dialog->writtenFiles().front()).absolutePath(), folder);
+    QVERIFY(dialog->openFolderButton()->isEnabled());
+    // The ETHERNET configuration sends to the address and port given.
+    const QString ethernet = folder + "/handguide_rsi_ethernet.xml";
+    QCOMPARE(xmlTexts(ethernet, "IP_NUMBER"), QStringList({"127.0.0.1"}));
+    QCOMPARE(xmlTexts(ethernet, "PORT"), QStringList({QString::number(port)}));
+    // The KRL program starts from the pose entered.
+    QFile dat(folder + "/handguide_rsi.dat");
+    QVERIFY(dat.open(QIODevice::ReadOnly));
+    QVERIFY(
+        dat.readAll().contains("DECL E6AXIS XHG_START={A1 10.0000,A2 -80.0000,A3 95.0000,"
+                               "A4 5.0000,A5 60.0000,A6 15.0000,E1 0.0000"));
+    m_ethernet_file = ethernet;
+    dialog->close();
+  }
+
+  void controllerFilesShowCoreProblemsAndKeepTheEntries() {
+    m_panel->controllerFilesButton()->click();
+    ControllerFilesDialog* dialog = m_panel->controllerFilesDialog();
+    QVERIFY(dialog);
+    const QString folder = m_dir.path() + "/kuka/bad";
+    dialog->addressBox()->setEditText("192.168.1.300");
+    dialog->portBox()->setValue(50000);
+    dialog->folderEdit()->setText(folder);
+    QVERIFY(!dialog->writeFiles());
+    QCOMPARE(dialog->problemText(),
+             QString("pc_address = '192.168.1.300' must be an IPv4 address (the PC's RSI "
+                     "address)"));
+    QVERIFY(!QFileInfo::exists(folder));
+    QVERIFY(dialog->writtenFiles().isEmpty());
+    QVERIFY(!dialog->openFolderButton()->isEnabled());
+    QCOMPARE(dialog->addressBox()->currentText(), QString("192.168.1.300"));
+    QCOMPARE(dialog->portBox()->value(), 50000);
+    QCOMPARE(dialog->folderEdit()->text(), folder);
+    // A folder that cannot be made (below a file): the core's words, naming it.
+    dialog->addressBox()->setEditText("192.168.1.30");
+    const QString blocked = m_dir.path() + "/headset-token/kuka";
+    dialog->folderEdit()->setText(blocked);
+    QVERIFY(!dialog->writeFiles());
+    QVERIFY2(dialog->problemText().startsWith(blocked + ": folder: cannot create the folder: "),
+             qPrintable(dialog->problemText()));
+    QCOMPARE(dialog->addressBox()->currentText(), QString("192.168.1.30"));
+    dialog->close();
+  }
+
+  void testConnectionSaysAllGoodWithTheCycleTime() {
+    const quint16 port = freeUdpPort();
+    m_panel->rsiHostEdit()->setText("127.0.0.1");
+    m_panel->rsiPortBox()->setValue(port);
+    RsiDoctorBox* doctor = m_panel->doctorBox();
+    QCOMPARE(doctor->secondsBox()->value(), 5.0);  // as the CLI's --seconds
+    // As the e2e doctor tests: the controller sends for 1.5 s of the 2.5, so the 2 % of late
+    // answers the doctor tolerates are ~7 packets, not 2 or 3.
+    doctor->secondsBox()->setValue(2.5);
+    doctor->configEdit()->clear();
+    doctor->testButton()->click();
+    QVERIFY2(doctor->running(), qPrintable(doctor->resultLines().join('\n')));
+    // The window stays live: Cancel and the progress bar show, Serve KUKA RSI waits.
+    QCOMPARE(doctor->testButton()->text(), QString("Cancel"));
+    QVERIFY(doctor->progressBar()->isVisible());
+    QVERIFY(!m_panel->serveRsiButton()->isEnabled());
+    QVERIFY(waitForUdpPort(port));
+    RsiControllerSimSettings sim;
+    sim.port = port;
+    sim.duration_s = 1.5;
+    RsiControllerSimResult played;
+    std::thread controller([&] { played = runRsiControllerSim(sim); });
+    const bool done = test::waitFor([&] { return !doctor->running(); }, 15000);
+    controller.join();
+    QVERIFY(done);
+    QVERIFY2(played.error.empty(), played.error.c_str());
+    const QStringList lines = doctor->resultLines();
+    qInfo("Test Connection against RsiControllerSim: %s", qPrintable(lines.join(" | ")));
+    QCOMPARE(lines.value(0), QString("all good: the controller sends every 4 ms and takes the "
+                                     "answers; its axes lie within the model's limits"));
+    // The cycle time as measured, against the simulator's 4 ms.
+    const QStringList cycle = lines.filter(QRegularExpression("^cycle: "));
+    QCOMPARE(cycle.size(), 1);
+    const double mean_ms = cycle[0].section(' ', 1, 1).toDouble();
+    QVERIFY2(std::abs(mean_ms - 4.0) < 1.0, qPrintable(cycle[0]));
+    // One sender, the simulator.
+    QCOMPARE(lines.filter(QRegularExpression("^from 127\\.0\\.0\\.1:\\d+: \\d+ packets$")).size(),
+             1);
+    QCOMPARE(doctor->testButton()->text(), QString("Test Connection"));
+    QVERIFY(!doctor->progressBar()->isVisible());
+    QVERIFY(m_panel->serveRsiButton()->isEnabled());
+  }
+
+  void testConnectionSaysNothingArrives() {
+    QVERIFY(!m_ethernet_file.isEmpty());  // controllerFilesWriteThePackage wrote it
+    const quint16 port = static_cast<quint16>(xmlTexts(m_ethernet_file, "PORT").value(0).toInt());
+    m_panel->rsiHostEdit()->setText("127.0.0.1");
+    m_panel->rsiPortBox()->setValue(port);
+    RsiDoctorBox* doctor = m_panel->doctorBox();
+    doctor->secondsBox()->setValue(0.5);
+    doctor->configEdit()->setText(m_ethernet_file);
+    QVERIFY(doctor->start());
+    QVERIFY(test::waitFor([&] { return !doctor->running(); }, 10000));
+    QCOMPARE(doctor->resultLines().value(0),
+             QString("nothing arrived on 127.0.0.1:%1 within 0.5 s; this PC has the configured "
+                     "IP_NUMBER 127.0.0.1, so a firewall or the wrong network card is the next "
+                     "suspect")
+                 .arg(port));
+    // A file that is not an ETHERNET configuration: its loader's message, nothing runs.
+    doctor->configEdit()->setText(m_dir.path() + "/headset-token");
+    QVERIFY(!doctor->start());
+    QVERIFY2(doctor->resultLines().value(0).startsWith(m_dir.path() + "/headset-token"),
+             qPrintable(doctor->resultLines().join('\n')));
+    doctor->configEdit()->clear();
+  }
+
+  void testConnectionCancelsAndRefusesWhileServing() {
+    RsiDoctorBox* doctor = m_panel->doctorBox();
+    const quint16 port = freeUdpPort();
+    m_panel->rsiHostEdit()->setText("127.0.0.1");
+    m_panel->rsiPortBox()->setValue(port);
+    doctor->secondsBox()->setValue(600);
+    doctor->testButton()->click();
+    QVERIFY(doctor->running());
+    doctor->testButton()->click();  // Cancel
+    QVERIFY(test::waitFor([&] { return !doctor->running(); }, 3000));
+    QVERIFY2(doctor->resultLines().value(0).startsWith("Test cancelled after "),
+             qPrintable(doctor->resultLines().join('\n')));
+
+    m_panel->serveRsiButton()->click();
+    QVERIFY2(m_controller->robot().connected(), qPrintable(m_log->text()));
+    QVERIFY(!doctor->start());
+    QCOMPARE(doctor->resultLines(),
+             QStringList({QString("The RSI server serves on port %1 now: disconnect it first, the "
+                                  "test would have to listen on the same port.")
+                              .arg(port)}));
+    m_controller->robot().disconnectRobot();
+  }
+
  private:
   QTemporaryDir m_dir;
+  QString m_ethernet_file;  ///< the ETHERNET configuration Controller Files wrote
   std::unique_ptr<SessionController> m_controller;
   std::unique_ptr<HeadsetServerAdapter> m_headset;
   std::unique_ptr<ConnectionsPanel> m_panel;

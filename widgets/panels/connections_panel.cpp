@@ -17,8 +17,10 @@
 #include "core/headset/headset_messages.hpp"
 #include "widgets/headset_server_adapter.hpp"
 #include "widgets/number_format.hpp"
+#include "widgets/panels/controller_files_dialog.hpp"
 #include "widgets/panels/latency_meter.hpp"
 #include "widgets/panels/qr_code_view.hpp"
+#include "widgets/panels/rsi_doctor_box.hpp"
 #include "widgets/session_controller.hpp"
 
 namespace hg {
@@ -91,7 +93,23 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   rsi->addRow(tr("RSI cycle:"), m_rsi_cycle);
   rsi->addRow(tr("Late packets tolerated:"), m_rsi_late_limit);
   rsi->addRow(m_serve_rsi);
+  m_controller_files = new QPushButton(tr("Controller Files…"), robot_box);
+  m_controller_files->setToolTip(
+      tr("Write the KUKA controller's RSI files for these settings: the ETHERNET configuration, "
+         "the RSI context, the KRL program and INSTALL.txt"));
+  rsi->addRow(m_controller_files);
+  m_doctor = new RsiDoctorBox(controller, *m_rsi_host, *m_rsi_port, robot_box);
+  rsi->addRow(m_doctor);
   robot->addLayout(rsi);
+  connect(m_controller_files, &QPushButton::clicked, this, [this] {
+    if (m_files_dialog) m_files_dialog->close();
+    const ControllerFilesDefaults defaults{m_rsi_host->text(), m_rsi_port->value(),
+                                           m_rsi_cycle->currentData().toDouble() > 0.008 ? 12 : 4};
+    m_files_dialog = new ControllerFilesDialog(m_controller, defaults, this);
+    m_files_dialog->setAttribute(Qt::WA_DeleteOnClose);
+    m_files_dialog->show();
+  });
+  connect(m_doctor, &RsiDoctorBox::runningChanged, this, &ConnectionsPanel::showLink);
   connect(m_serve_rsi, &QPushButton::clicked, this, [this] {
     std::string error;
     m_controller.robot().setRsiCycle(m_rsi_cycle->currentData().toDouble());
@@ -209,7 +227,9 @@ void ConnectionsPanel::showLink() {
   m_link->setText(linkText());
   m_connect_sim->setEnabled(m_controller.hasSession());
   m_disconnect->setEnabled(has_link);
-  if (m_serve_rsi) m_serve_rsi->setEnabled(m_controller.hasSession());
+  // While the doctor listens on the RSI port, the server could not bind it.
+  if (m_serve_rsi) m_serve_rsi->setEnabled(m_controller.hasSession() && !m_doctor->running());
+  if (m_controller_files) m_controller_files->setEnabled(m_controller.hasSession());
   const bool rsi = has_link && m_controller.robot().spec().kind == LinkSpec::Kind::Rsi;
   m_meter->setVisible(rsi);
   m_meter_label->setVisible(rsi);
@@ -297,6 +317,8 @@ void ConnectionsPanel::showDevices() {
   }
   m_controller_label->setText(controllerText());
 }
+
+ControllerFilesDialog* ConnectionsPanel::controllerFilesDialog() const { return m_files_dialog; }
 
 QString ConnectionsPanel::headsetUrlText() const { return m_url->text(); }
 

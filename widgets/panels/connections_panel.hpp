@@ -4,8 +4,10 @@
 /// latency and late packets against the controller's cycle; and the headset server: bind
 /// address, port, the pairing token (copy, regenerate), start and stop, its URL, the pairing
 /// link with the token as a QR code (copy), the TLS fingerprint on a LAN address, the protocol
-/// version, the connected devices and the controlling one.
+/// version, the connected devices and the controlling one. For the controller side: its files
+/// (ControllerFilesDialog) and a connection test (RsiDoctorBox).
 
+#include <QPointer>
 #include <QWidget>
 
 class QComboBox;
@@ -19,7 +21,9 @@ namespace hg {
 
 class HeadsetServerAdapter;
 class LatencyMeter;
+class ControllerFilesDialog;
 class QrCodeView;
+class RsiDoctorBox;
 class SessionController;
 
 class ConnectionsPanel : public QWidget {
@@ -53,6 +57,12 @@ class ConnectionsPanel : public QWidget {
   QComboBox* rsiCycleBox() const { return m_rsi_cycle; }
   QPushButton* serveRsiButton() const { return m_serve_rsi; }
   LatencyMeter* latencyMeter() const { return m_meter; }
+  /// "Controller Files…": opens the dialog (non-modal) with the RSI fields' values.
+  QPushButton* controllerFilesButton() const { return m_controller_files; }
+  /// The dialog the button opened last; null before (or after it was closed).
+  ControllerFilesDialog* controllerFilesDialog() const;
+  /// "Test Connection": the RSI doctor on the RSI address and port.
+  RsiDoctorBox* doctorBox() const { return m_doctor; }
   /// "<b>Simulated robot</b> — connected, moving" as shown.
   QString linkText() const;
   QString controllerText() const;
@@ -75,6 +85,9 @@ class ConnectionsPanel : public QWidget {
   QComboBox* m_rsi_cycle = nullptr;
   QSpinBox* m_rsi_late_limit = nullptr;
   QPushButton* m_serve_rsi = nullptr;
+  QPushButton* m_controller_files = nullptr;
+  QPointer<ControllerFilesDialog> m_files_dialog;
+  RsiDoctorBox* m_doctor = nullptr;
   LatencyMeter* m_meter = nullptr;
   QLabel* m_meter_label = nullptr;
   QrCodeView* m_qr = nullptr;

@@ -239,6 +239,29 @@ TEST(KukaPackage, ValidationNamesTheSetting) {
   EXPECT_THROW(generateKukaPackage(kr5.kinematics, s), LoadError);
 }
 
+TEST(KukaPackage, WritesEveryFileIntoTheFolderOrNamesTheFolder) {
+  const KukaPackage package =
+      generateKukaPackage(test::kr5().kinematics, settingsFor(test::kr5(), 4));
+  const std::filesystem::path folder =
+      test::writeTemp("kuka_write/.keep", "").parent_path() / "a/b";
+  std::filesystem::remove_all(folder);
+  const std::vector<std::filesystem::path> written = writeKukaPackage(package, folder);
+  ASSERT_EQ(written.size(), package.files.size());
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    EXPECT_EQ(written[i], folder / package.files[i].name);
+    EXPECT_EQ(test::readText(written[i]), package.files[i].text) << package.files[i].name;
+  }
+  // Below a regular file no folder can be made: the error names it, and nothing is written.
+  const std::filesystem::path blocker = test::writeTemp("kuka_write/blocker", "x");
+  try {
+    writeKukaPackage(package, blocker / "kuka");
+    ADD_FAILURE() << "wrote below a file";
+  } catch (const LoadError& e) {
+    EXPECT_THAT(e.what(), testing::StartsWith((blocker / "kuka").string() +
+                                              ": folder: cannot create the folder: "));
+  }
+}
+
 TEST(KukaPackage, TheKrlCheckCatchesABrokenRsiProgram) {
   const auto& kr5 = test::kr5();
   const KukaPackage p = generateKukaPackage(kr5.kinematics, settingsFor(kr5, 4));
