@@ -1325,6 +1325,10 @@ Zuerst %3 lesen: Dort steht, wohin jede Datei auf der Steuerung gehört und wie 
         <source>The headset&apos;s world frame was reset: the registration is stale.</source>
         <translation>Das Weltkoordinatensystem des Headsets wurde zurückgesetzt: Die Registrierung ist veraltet.</translation>
     </message>
+    <message>
+        <source>From the cell file: %1</source>
+        <translation>Aus der Zellendatei: %1</translation>
+    </message>
 </context>
 <context>
     <name>hg::RegistrationResults</name>

@@ -105,7 +105,7 @@ if(HG_BUILD_TESTS)
   hg_widget_test(headset_server_test)
   hg_widget_test(trajectory_panel_test)
   hg_widget_test(main_window_test DISPLAY)
-  hg_widget_test(cell_test)
+  hg_widget_test(cell_test DISPLAY)
   hg_widget_test(collision_test)
   # Against real peers (handguide-cli rsi-sim and headset-sim) with real-time loops: serial.
   hg_widget_test(connections_test)

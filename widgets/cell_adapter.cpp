@@ -3,9 +3,40 @@
 #include <cmath>
 
 #include "core/session/session_setup.hpp"
+#include "widgets/registration_job.hpp"
+#include "widgets/scan_data.hpp"
 #include "widgets/session_controller.hpp"
 
 namespace hg {
+
+CellRegistrationResult cellRegistrationResult(const RegistrationResult& r) {
+  CellRegistrationResult figures;
+  figures.rms_mm = r.rms_mm;
+  figures.fitness = r.fitness;
+  figures.overlap = r.overlap;
+  figures.explained = r.explained;
+  figures.ambiguity = r.ambiguity;
+  figures.hypotheses = r.hypotheses;
+  figures.iterations = r.iterations;
+  figures.total_ms = r.total_ms;
+  figures.residual_history_mm = r.residual_history_mm;
+  return figures;
+}
+
+RegistrationResult registrationResult(const CellRegistrationResult& figures) {
+  RegistrationResult r;
+  r.status = RegistrationStatus::Ok;
+  r.rms_mm = figures.rms_mm;
+  r.fitness = figures.fitness;
+  r.overlap = figures.overlap;
+  r.explained = figures.explained;
+  r.ambiguity = figures.ambiguity;
+  r.hypotheses = figures.hypotheses;
+  r.iterations = figures.iterations;
+  r.total_ms = figures.total_ms;
+  r.residual_history_mm = figures.residual_history_mm;
+  return r;
+}
 
 Cell captureCell(const SessionController& controller, const CellWindowState& window) {
   Cell cell;
@@ -44,7 +75,16 @@ Cell captureCell(const SessionController& controller, const CellWindowState& win
     }
     cell.registration = r;
   }
+  const SeedPose& seed = placement.seed();
+  cell.seed = CellSeed{seed.position_m, seed.yaw_rad};
+  if (window.registration_result)
+    cell.registration_result = cellRegistrationResult(*window.registration_result);
   cell.scan_file = controller.scans().scan().file;
+  if (!controller.scans().scan().empty())
+    cell.view.scan_coloring = controller.scans().coloring() == ScanColoring::Distance
+                                  ? CellView::ScanColoring::Distance
+                                  : CellView::ScanColoring::Height;
+  cell.view.camera = window.camera;
   for (const Trajectory& t : window.trajectories) cell.trajectories.push_back({{}, t});
   return cell;
 }
@@ -73,12 +113,26 @@ bool restoreCell(SessionController& controller, const Cell& cell, std::string& e
   } else {
     placement.setT_world_base(Eigen::Isometry3d::Identity());
   }
+  if (cell.seed) placement.setSeed(SeedPose{cell.seed->position_m, cell.seed->yaw_rad});
+  bool scan_loaded = false;
   if (!setup.scan_file.empty() && controller.scans().scan().file != setup.scan_file) {
     std::string scan_error;
-    if (!controller.scans().load(setup.scan_file, scan_error))
+    scan_loaded = controller.scans().load(setup.scan_file, scan_error);
+    if (!scan_loaded)
       controller.log(SessionController::Warning,
                      SessionController::tr("Cell: the scan cannot be opened: %1")
                          .arg(QString::fromStdString(scan_error)));
+  }
+  // The colouring the cell was saved with: distance to the placed robot needs a placement.
+  ScanAdapter& scans = controller.scans();
+  if (cell.view.scan_coloring == CellView::ScanColoring::Distance &&
+      placement.placement() != Placement::None) {
+    scans.setColors(placedRobotDistanceColors(controller), ScanColoring::Distance);
+  } else if (cell.view.scan_coloring == CellView::ScanColoring::Height &&
+             scans.coloring() != ScanColoring::Height && !scan_loaded) {
+    ScanData heights = scans.scan();
+    colorByHeight(heights);
+    scans.setColors(std::move(heights.colors), ScanColoring::Height);
   }
   return true;
 }

@@ -457,6 +457,13 @@ bool MainWindow::saveCell(const QString& file) {
   state.headset_port = m_connections->headsetPortBox()->value();
   state.token_file = fs::absolute(m_headset->tokenFile());
   state.headset_serving = m_headset->listening();
+  if (const auto* registration = findChild<RegistrationPanel*>())
+    state.registration_result = registration->shownResult();
+  if (m_viewport) {
+    const OrbitCamera& camera = m_viewport->camera();
+    state.camera =
+        CellView::Camera{camera.target(), camera.distance(), camera.yaw(), camera.pitch()};
+  }
   Cell cell = captureCell(m_controller, state);
   try {
     // The trajectories go beside the cell, one file each, and the cell refers to them.
@@ -496,6 +503,14 @@ bool MainWindow::openCell(const QString& file) {
                      tr("Cannot open the cell %1: %2").arg(file, QString::fromStdString(error)));
     return false;
   }
+  if (auto* registration = findChild<RegistrationPanel*>())
+    registration->showRestoredResult(
+        cell.registration_result
+            ? std::optional<RegistrationResult>(registrationResult(*cell.registration_result))
+            : std::nullopt);
+  if (m_viewport && cell.view.camera)
+    m_viewport->restoreCamera(cell.view.camera->target, cell.view.camera->distance_m,
+                              cell.view.camera->yaw_rad, cell.view.camera->pitch_rad);
   QStringList paths;
   for (const auto& p : cell.package_paths) paths << QString::fromStdString(p.string());
   m_robot->setPackagePaths(paths);

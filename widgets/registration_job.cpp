@@ -50,6 +50,17 @@ std::vector<Eigen::Vector4f> distanceColors(const std::vector<Eigen::Vector3f>& 
   return colors;
 }
 
+std::vector<Eigen::Vector4f> placedRobotDistanceColors(const SessionController& controller) {
+  const Session* session = controller.session();
+  const ScanData& scan = controller.scans().scan();
+  if (!session || scan.empty()) return {};
+  TriangleMesh robot = posedRobotMesh(session->model(), session->kinematics(),
+                                      controller.measuredJoints(), RobotGeometry::Visual);
+  const Eigen::Isometry3d& T_world_base = controller.placement().T_world_base();
+  for (auto& v : robot.vertices) v = (T_world_base * v.cast<double>()).cast<float>();
+  return distanceColors(scan.points, robot, scan.colors);
+}
+
 RegistrationJob::RegistrationJob(QObject* parent)
     : QObject(parent), m_progress(std::make_shared<Progress>()) {
   connect(&m_watcher, &QFutureWatcher<RegistrationJobResult>::finished, this,

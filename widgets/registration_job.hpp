@@ -31,6 +31,10 @@ std::vector<Eigen::Vector4f> distanceColors(const std::vector<Eigen::Vector3f>& 
                                             const TriangleMesh& robot,
                                             const std::vector<Eigen::Vector4f>& base);
 
+/// The scan coloured by distance to the robot model at the measured joints where the
+/// placement puts it (as a registration's preview colours it); empty without a session or scan.
+std::vector<Eigen::Vector4f> placedRobotDistanceColors(const SessionController& controller);
+
 class RegistrationJob : public QObject {
   Q_OBJECT
 

@@ -10,6 +10,7 @@ ScanAdapter::ScanAdapter(SessionController& owner) : QObject(&owner), m_owner(ow
 bool ScanAdapter::load(const std::filesystem::path& file, std::string& error) {
   try {
     m_scan = loadScanData(file);
+    m_coloring = ScanColoring::Height;
     ++m_generation;
     m_floor = findScanFloor(m_scan);
   } catch (const std::exception& e) {
@@ -28,6 +29,7 @@ bool ScanAdapter::load(const std::filesystem::path& file, std::string& error) {
 
 void ScanAdapter::clear() {
   m_scan = ScanData{};
+  m_coloring = ScanColoring::Height;
   ++m_generation;
   m_floor.reset();
   emit scanChanged();
@@ -40,6 +42,7 @@ void ScanAdapter::setMesh(const TriangleMesh& mesh, const std::string& name) {
   ++m_generation;
   m_scan.triangles = mesh.triangles;
   colorByHeight(m_scan);
+  m_coloring = ScanColoring::Height;
   m_floor = findScanFloor(m_scan);
   m_owner.log(SessionController::Info, tr("Took the scan %1: %2 vertices, %3 triangles")
                                            .arg(QString::fromStdString(name))
@@ -48,9 +51,10 @@ void ScanAdapter::setMesh(const TriangleMesh& mesh, const std::string& name) {
   emit scanChanged();
 }
 
-void ScanAdapter::setColors(std::vector<Eigen::Vector4f> colors) {
+void ScanAdapter::setColors(std::vector<Eigen::Vector4f> colors, ScanColoring coloring) {
   if (colors.size() != m_scan.points.size()) return;
   m_scan.colors = std::move(colors);
+  m_coloring = coloring;
   emit scanChanged();
 }
 

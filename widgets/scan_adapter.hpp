@@ -16,6 +16,10 @@ namespace hg {
 
 class SessionController;
 
+/// How the scan's points are coloured: the height ramp it gets on loading, or the distance to
+/// the robot model at a registration's pose (RegistrationJob's distanceColors()).
+enum class ScanColoring { Height, Distance };
+
 class ScanAdapter : public QObject {
   Q_OBJECT
 
@@ -34,9 +38,11 @@ class ScanAdapter : public QObject {
   std::uint64_t generation() const { return m_generation; }
   /// The scan's floor plane (n·p + d = 0, n up), found when the scan was loaded.
   const std::optional<Eigen::Vector4d>& floor() const { return m_floor; }
-  /// Replaces the per-vertex colours (e.g. distance to the model after registration); ignored
-  /// unless there is one per point.
-  void setColors(std::vector<Eigen::Vector4f> colors);
+  /// Replaces the per-vertex colours, which are `coloring` (e.g. distance to the model after
+  /// registration); ignored unless there is one per point.
+  void setColors(std::vector<Eigen::Vector4f> colors, ScanColoring coloring);
+  /// What the colours show now (Height after a load or a mesh taken).
+  ScanColoring coloring() const { return m_coloring; }
 
  signals:
   void scanChanged();
@@ -46,6 +52,7 @@ class ScanAdapter : public QObject {
   ScanData m_scan;
   std::uint64_t m_generation = 0;
   std::optional<Eigen::Vector4d> m_floor;
+  ScanColoring m_coloring = ScanColoring::Height;
 };
 
 }  // namespace hg

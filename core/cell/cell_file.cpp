@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "core/common/atomic_file.hpp"
@@ -17,6 +19,7 @@ using nlohmann::json;
 using nlohmann::ordered_json;
 
 constexpr const char* kFormat = "handguide-cell";
+constexpr double kPi = std::numbers::pi;
 
 /// `path` relative to `dir` when it lies inside it, else as given (absolute when it was).
 std::string portablePath(const fs::path& path, const fs::path& dir) {
@@ -42,6 +45,55 @@ ordered_json poseJson(const Eigen::Isometry3d& T, const std::string& origin) {
       rows.push_back(T.matrix()(r, c));
     }
   return rows;
+}
+
+/// `value` for the document; LoadError naming `field` when it is not finite.
+double finiteValue(double value, const std::string& origin, const std::string& field) {
+  if (!std::isfinite(value)) throw LoadError(origin, 0, field, "is not finite");
+  return value;
+}
+
+ordered_json vectorJson(const Eigen::Vector3d& v, const std::string& origin,
+                        const std::string& field) {
+  ordered_json out = ordered_json::array();
+  for (int i = 0; i < 3; ++i) out.push_back(finiteValue(v[i], origin, field));
+  return out;
+}
+
+ordered_json seedJson(const CellSeed& seed, const std::string& origin) {
+  return {{"position_m", vectorJson(seed.position_m, origin, "seed.position_m")},
+          {"yaw_rad", finiteValue(seed.yaw_rad, origin, "seed.yaw_rad")}};
+}
+
+ordered_json resultJson(const CellRegistrationResult& r, const std::string& origin) {
+  const std::string field = "registration_result.";
+  ordered_json history = ordered_json::array();
+  for (const double v : r.residual_history_mm)
+    history.push_back(finiteValue(v, origin, field + "residual_history_mm"));
+  return {{"rms_mm", finiteValue(r.rms_mm, origin, field + "rms_mm")},
+          {"fitness", finiteValue(r.fitness, origin, field + "fitness")},
+          {"overlap", finiteValue(r.overlap, origin, field + "overlap")},
+          {"explained", finiteValue(r.explained, origin, field + "explained")},
+          {"ambiguity", std::isnan(r.ambiguity)
+                            ? ordered_json(nullptr)
+                            : ordered_json(finiteValue(r.ambiguity, origin, field + "ambiguity"))},
+          {"hypotheses", r.hypotheses},
+          {"iterations", r.iterations},
+          {"total_ms", finiteValue(r.total_ms, origin, field + "total_ms")},
+          {"residual_history_mm", history}};
+}
+
+ordered_json viewJson(const CellView& view, const std::string& origin) {
+  ordered_json out = ordered_json::object();
+  if (view.scan_coloring) out["scan_coloring"] = cellScanColoringName(*view.scan_coloring);
+  if (view.camera) {
+    const CellView::Camera& c = *view.camera;
+    out["camera"] = {{"target", vectorJson(c.target, origin, "view.camera.target")},
+                     {"distance_m", finiteValue(c.distance_m, origin, "view.camera.distance_m")},
+                     {"yaw_rad", finiteValue(c.yaw_rad, origin, "view.camera.yaw_rad")},
+                     {"pitch_rad", finiteValue(c.pitch_rad, origin, "view.camera.pitch_rad")}};
+  }
+  return out;
 }
 
 /// Reads the document's members, naming the cell file and the field in every error.
@@ -86,6 +138,29 @@ struct Reader {
     if (!value.is_boolean())
       fail(field, std::string("expected true or false, got ") + value.dump());
     return value.get<bool>();
+  }
+  double finite(const json& value, const std::string& field) const {
+    const double v = number(value, field);
+    if (!std::isfinite(v)) fail(field, "is not finite");
+    return v;
+  }
+  double within(const json& value, const std::string& field, double lo, double hi) const {
+    const double v = finite(value, field);
+    if (v < lo || v > hi)
+      fail(field, json(v).dump() + " is outside " + json(lo).dump() + ".." + json(hi).dump());
+    return v;
+  }
+  double positive(const json& value, const std::string& field) const {
+    const double v = finite(value, field);
+    if (!(v > 0.0)) fail(field, json(v).dump() + " must be greater than 0");
+    return v;
+  }
+  Eigen::Vector3d vector3(const json& value, const std::string& field) const {
+    if (!value.is_array() || value.size() != 3)
+      fail(field, "expected 3 numbers, got " + value.dump().substr(0, 60));
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) v[i] = finite(value[i], field + "[" + std::to_string(i) + "]");
+    return v;
   }
   std::string optionalString(const json& object, const char* key, const std::string& field) const {
     const json* value = optional(object, key);
@@ -168,6 +243,74 @@ struct Reader {
     return r;
   }
 
+  CellSeed seed(const json& value, const std::string& field) const {
+    object(value, field);
+    CellSeed seed;
+    seed.position_m =
+        vector3(member(value, "position_m", field + ".position_m"), field + ".position_m");
+    seed.yaw_rad =
+        within(member(value, "yaw_rad", field + ".yaw_rad"), field + ".yaw_rad", -2 * kPi, 2 * kPi);
+    return seed;
+  }
+
+  CellRegistrationResult registrationResult(const json& value, const std::string& field) const {
+    object(value, field);
+    CellRegistrationResult r;
+    const auto share = [&](const char* key) {
+      return within(member(value, key, field + "." + key), field + "." + key, 0.0, 1.0);
+    };
+    r.rms_mm = within(member(value, "rms_mm", field + ".rms_mm"), field + ".rms_mm", 0.0, 1e6);
+    r.fitness = share("fitness");
+    r.overlap = share("overlap");
+    r.explained = share("explained");
+    const json* ambiguity = optional(value, "ambiguity");
+    r.ambiguity = ambiguity ? within(*ambiguity, field + ".ambiguity", 0.0, 1e6)
+                            : std::numeric_limits<double>::quiet_NaN();
+    if (const json* n = optional(value, "hypotheses"))
+      r.hypotheses = integer(*n, field + ".hypotheses", 0, 1000000);
+    if (const json* n = optional(value, "iterations"))
+      r.iterations = integer(*n, field + ".iterations", 0, 1000000);
+    if (const json* t = optional(value, "total_ms"))
+      r.total_ms = within(*t, field + ".total_ms", 0.0, 1e9);
+    if (const json* history = optional(value, "residual_history_mm")) {
+      const std::string name = field + ".residual_history_mm";
+      if (!history->is_array())
+        fail(name, std::string("expected an array, got ") + history->type_name());
+      for (std::size_t i = 0; i < history->size(); ++i)
+        r.residual_history_mm.push_back(
+            within((*history)[i], name + "[" + std::to_string(i) + "]", 0.0, 1e6));
+    }
+    return r;
+  }
+
+  CellView view(const json& value, const std::string& field) const {
+    object(value, field);
+    CellView view;
+    if (const json* coloring = optional(value, "scan_coloring")) {
+      const std::string name = string(*coloring, field + ".scan_coloring");
+      if (name == "height")
+        view.scan_coloring = CellView::ScanColoring::Height;
+      else if (name == "distance")
+        view.scan_coloring = CellView::ScanColoring::Distance;
+      else
+        fail(field + ".scan_coloring", "'" + name + "' is not height or distance");
+    }
+    if (const json* camera = optional(value, "camera")) {
+      const std::string name = field + ".camera";
+      object(*camera, name);
+      CellView::Camera c;
+      c.target = vector3(member(*camera, "target", name + ".target"), name + ".target");
+      c.distance_m =
+          positive(member(*camera, "distance_m", name + ".distance_m"), name + ".distance_m");
+      c.yaw_rad = within(member(*camera, "yaw_rad", name + ".yaw_rad"), name + ".yaw_rad", -2 * kPi,
+                         2 * kPi);
+      c.pitch_rad = within(member(*camera, "pitch_rad", name + ".pitch_rad"), name + ".pitch_rad",
+                           -kPi / 2, kPi / 2);
+      view.camera = c;
+    }
+    return view;
+  }
+
   CellTrajectory trajectory(const json& value, const std::string& field,
                             const fs::path& dir) const {
     object(value, field);
@@ -221,6 +364,10 @@ const char* cellLinkKindName(CellRobotLink::Kind kind) {
   return "none";
 }
 
+const char* cellScanColoringName(CellView::ScanColoring coloring) {
+  return coloring == CellView::ScanColoring::Distance ? "distance" : "height";
+}
+
 namespace {
 
 std::string cellText(const Cell& cell, const fs::path& cell_dir, const std::string& origin) {
@@ -249,7 +396,11 @@ std::string cellText(const Cell& cell, const fs::path& cell_dir, const std::stri
   } else {
     document["registration"] = nullptr;
   }
+  if (cell.seed) document["seed"] = seedJson(*cell.seed, origin);
+  if (cell.registration_result)
+    document["registration_result"] = resultJson(*cell.registration_result, origin);
   document["scan"] = portablePath(cell.scan_file, cell_dir);
+  if (cell.view.scan_coloring || cell.view.camera) document["view"] = viewJson(cell.view, origin);
   ordered_json trajectories = ordered_json::array();
   for (const CellTrajectory& t : cell.trajectories) {
     if (!t.file.empty())
@@ -299,6 +450,10 @@ Cell parseCellJson(const std::string& text, const std::string& origin, const fs:
     cell.headset = read.headset(*headset, "headset", cell_dir);
   if (const json* registration = read.optional(document, "registration"))
     cell.registration = read.registration(*registration, "registration");
+  if (const json* seed = read.optional(document, "seed")) cell.seed = read.seed(*seed, "seed");
+  if (const json* result = read.optional(document, "registration_result"))
+    cell.registration_result = read.registrationResult(*result, "registration_result");
+  if (const json* view = read.optional(document, "view")) cell.view = read.view(*view, "view");
   if (const json* scan = read.optional(document, "scan"))
     cell.scan_file = resolvedPath(read.string(*scan, "scan"), cell_dir);
   if (const json* trajectories = read.optional(document, "trajectories")) {

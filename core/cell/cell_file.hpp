@@ -2,7 +2,9 @@
 /// Cell files: one JSON document (schema in FORMAT.md) that holds everything an engineer sets up
 /// for a robot cell — the model and its package paths, the robot link and headset settings (the
 /// pairing token only as a reference to its token file), the accepted registration or manual
-/// placement with its date and quality, the scan and the trajectories (inline or as files).
+/// placement with its date and quality, the registration seed and the last result's figures,
+/// the scan, the view (the scan's colouring, the camera) and the trajectories (inline or as
+/// files).
 /// Saving is atomic (hg::writeFileAtomically). Loading validates everything and throws LoadError
 /// naming the file and the field of the first problem; a newer schema version is refused.
 
@@ -45,6 +47,38 @@ struct CellRegistration {
   double fitness = -1;   ///< 0..1; < 0: unknown
 };
 
+/// The registration seed: the cube the operator places on the robot base in the scan (world).
+struct CellSeed {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< the base origin's guess, world, m
+  double yaw_rad = 0.0;                                  ///< its rotation about world z
+};
+
+/// The figures of the last registration result the app showed (RegistrationResults).
+struct CellRegistrationResult {
+  double rms_mm = 0;     ///< closest-point RMS over the inliers, mm
+  double fitness = 0;    ///< inlier share of the model points, 0..1
+  double overlap = 0;    ///< share of the robot surface the scan covers, 0..1
+  double explained = 0;  ///< scan share near the robot that lies on it, 0..1
+  double ambiguity = 0;  ///< runner-up / best support; NaN: not measured by the method
+  int hypotheses = 0;    ///< poses refined by ICP
+  int iterations = 0;    ///< ICP iterations of the chosen hypothesis
+  double total_ms = 0;   ///< the run's time, ms
+  std::vector<double> residual_history_mm;  ///< the final alignment's residual per iteration
+};
+
+/// How the 3D view looked: the scan's colouring and the orbit camera.
+struct CellView {
+  enum class ScanColoring { Height, Distance };
+  std::optional<ScanColoring> scan_coloring;  ///< height ramp, or distance to the placed robot
+  struct Camera {
+    Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< the orbit centre, world, m
+    double distance_m = 3.0;                           ///< eye to target, > 0
+    double yaw_rad = 0.0;                              ///< the eye's direction about world z
+    double pitch_rad = 0.0;                            ///< the eye's elevation, [-pi/2, pi/2]
+  };
+  std::optional<Camera> camera;
+};
+
 /// One trajectory of the cell: stored inline, or a reference to a trajectory file.
 struct CellTrajectory {
   std::filesystem::path file;            ///< a reference (empty when inline)
@@ -57,7 +91,10 @@ struct Cell {
   CellRobotLink robot_link;
   CellHeadset headset;
   std::optional<CellRegistration> registration;
-  std::filesystem::path scan_file;  ///< empty: none
+  std::optional<CellSeed> seed;                               ///< none: the app's own
+  std::optional<CellRegistrationResult> registration_result;  ///< none: no result shown
+  std::filesystem::path scan_file;                            ///< empty: none
+  CellView view;
   std::vector<CellTrajectory> trajectories;
 };
 
@@ -77,5 +114,7 @@ Cell loadCell(const std::filesystem::path& file);
 
 /// "none", "sim" or "rsi" (the names FORMAT.md uses).
 const char* cellLinkKindName(CellRobotLink::Kind kind);
+/// "height" or "distance" (the names FORMAT.md uses).
+const char* cellScanColoringName(CellView::ScanColoring coloring);
 
 }  // namespace hg

@@ -1,9 +1,12 @@
 // Cell files in the app: File → Save Cell writes the workstation (model and package paths,
 // robot link, headset settings with the token file, the accepted registration with its date and
-// figures, the scan and the trajectories), and opening it in a fresh window restores it all.
+// figures, the registration seed, the last result's figures, the scan and its colouring, the
+// camera and the trajectories), and opening it in a fresh window restores it all: Register
+// works right after opening the demo cell.
 #include <QDir>
 #include <QFile>
 #include <QLineEdit>
+#include <QSignalSpy>
 #include <QSpinBox>
 #include <QTemporaryDir>
 #include <QTest>
@@ -12,15 +15,20 @@
 
 #include "core/cell/cell_file.hpp"
 #include "core/trajectory/trajectory_io.hpp"
+#include "tests/support/registration_truth.hpp"
 #include "widget_test_support.hpp"
 #include "widgets/headset_server_adapter.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/connections_panel.hpp"
+#include "widgets/panels/registration_panel.hpp"
+#include "widgets/panels/registration_results.hpp"
 #include "widgets/panels/robot_panel.hpp"
 #include "widgets/panels/text_panels.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
+#include "widgets/registration_job.hpp"
 #include "widgets/resource_paths.hpp"
 #include "widgets/trajectory_document.hpp"
+#include "widgets/viewport/viewport_widget.hpp"
 
 using namespace hg;
 
@@ -128,6 +136,89 @@ class CellTest : public QObject {
     QCOMPARE(reopened.size(), saved.size());
     for (std::size_t i = 0; i < saved.size(); ++i)
       QVERIFY2(reopened[i] == saved[i], "a trajectory changed on the way");
+  }
+
+  void theSeedTheResultTheColouringAndTheCameraReopen() {
+    const QString cell_file = m_dir.path() + "/demo/demo.hgcell";
+    QDir().mkpath(m_dir.path() + "/demo");
+    // Near the demo robot's base (resources/scans/README.md), not the startup's seed.
+    SeedPose seed;
+    seed.position_m = Eigen::Vector3d(1.0, 0.65, -1.66);
+    seed.yaw_rad = 66.0 * M_PI / 180.0;
+    const Eigen::Vector3d target(0.9, 0.7, -1.2);
+    const RegistrationResult shown = test::fakeRegistrationResult(0.93, 12).registration;
+    std::vector<Eigen::Vector4f> colors;
+    QStringList metrics;
+    const QStringList names = {"rms",       "fitness", "overlap", "explained",
+                               "ambiguity", "time",    "gate"};
+    {
+      SessionController controller;
+      QVERIFY(startSession(controller, {}).error.empty());  // KR 5, simulated, demo scan
+      MainWindowOptions options;
+      options.use_settings = false;
+      MainWindow window(controller, options);
+      QVERIFY2(window.viewport(), "the camera needs the 3D view (xvfb-run)");
+      controller.placement().setSeed(seed);
+      controller.placement().acceptRegistration(test::demoScanTruth(), "RMS 1.8 mm", 1.8, 0.93);
+      controller.scans().setColors(placedRobotDistanceColors(controller), ScanColoring::Distance);
+      colors = controller.scans().scan().colors;
+      auto* panel = window.findChild<RegistrationPanel*>();
+      panel->showRestoredResult(shown);
+      for (const QString& name : names) metrics << panel->results()->metric(name);
+      window.viewport()->restoreCamera(target, 2.75, -0.9, 0.45);
+      QVERIFY(window.saveCell(cell_file));
+    }
+    // The distance colouring is green where the robot stands in the scan (within 5 mm).
+    const Eigen::Vector4f green(0.2f, 0.85f, 0.3f, 1.0f);
+    const auto greens = std::count(colors.begin(), colors.end(), green);
+    qInfo("distance colouring: %lld of %zu scan points within 5 mm of the robot",
+          static_cast<long long>(greens), colors.size());
+    QVERIFY2(greens > 100, qPrintable(QString::number(greens)));
+
+    SessionController controller;
+    StartupRequest bare;  // no robot link, no scan, so no startup seed
+    bare.robot = StartupRequest::Robot::None;
+    QVERIFY(startSession(controller, bare).error.empty());
+    MainWindowOptions options;
+    options.use_settings = false;
+    MainWindow window(controller, options);
+    QVERIFY(controller.placement().seed().position_m != seed.position_m);
+    QVERIFY2(window.openCell(cell_file), qPrintable(controller.messages().join("\n")));
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QTest::qWait(200);  // the view's first frames, which frame the robot unless a camera came
+    QVERIFY(controller.placement().seed().position_m == seed.position_m);
+    QCOMPARE(controller.placement().seed().yaw_rad, seed.yaw_rad);
+    QCOMPARE(controller.scans().coloring(), ScanColoring::Distance);
+    QCOMPARE(controller.scans().scan().colors.size(), colors.size());
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < colors.size(); ++i)
+      worst =
+          std::max(worst, (controller.scans().scan().colors[i] - colors[i]).cwiseAbs().maxCoeff());
+    QVERIFY2(worst < 1e-6f, qPrintable(QString::number(worst)));
+    const OrbitCamera& camera = window.viewport()->camera();
+    QVERIFY(camera.target() == target);
+    QCOMPARE(camera.distance(), 2.75);
+    QCOMPARE(camera.yaw(), -0.9);
+    QCOMPARE(camera.pitch(), 0.45);
+    auto* panel = window.findChild<RegistrationPanel*>();
+    QStringList reopened;
+    for (const QString& name : names) reopened << panel->results()->metric(name);
+    QCOMPARE(reopened, metrics);
+    QVERIFY2(reopened[0] == "7.73 mm" && reopened[5].contains("41 iterations"),
+             qPrintable(reopened.join(" | ")));
+    QVERIFY(!panel->hasPendingResult());
+
+    // Register right away: the restored seed is where registration starts, and it passes.
+    QSignalSpy finished(panel->job(), &RegistrationJob::finished);
+    QVERIFY2(panel->startRegistration(), qPrintable(panel->resultText()));
+    QVERIFY(finished.wait(120000));
+    QVERIFY2(panel->resultText().contains("passes the gate"), qPrintable(panel->resultText()));
+    const test::PoseError e =
+        test::poseError(test::demoScanTruth(), panel->shownResult()->T_world_base);
+    qInfo("Register after reopening: %s; error %.1f mm, %.2f°", qPrintable(panel->resultText()),
+          e.mm, e.deg);
+    QVERIFY2(e.mm < 5.0 && e.deg < 0.5, qPrintable(QString("%1 mm, %2°").arg(e.mm).arg(e.deg)));
   }
 
   void inlineTrajectoriesAreListedUnmodified() {

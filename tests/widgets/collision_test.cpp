@@ -93,7 +93,8 @@ class CollisionTest : public QObject {
 
     // Recolouring the scan rebuilds nothing; withdrawing the placement takes the scan out.
     const std::size_t messages = controller->messages().size();
-    controller->scans().setColors(controller->scans().scan().colors);
+    controller->scans().setColors(controller->scans().scan().colors,
+                                  controller->scans().coloring());
     QCOMPARE(controller->messages().size(), messages);
     controller->placement().setT_world_base(demoPlacement() * Eigen::Translation3d(0.2, 0, 0));
     QVERIFY(test::settleCollisionScene(*controller));

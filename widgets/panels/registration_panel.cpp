@@ -280,6 +280,7 @@ bool RegistrationPanel::startRegistration() {
   m_controller.log(SessionController::Info, tr("Registering the robot to the scan…"));
   m_result->setText(tr("Registering…"));
   m_results->clear();
+  m_shown.reset();
   m_poll->start();
   showScan();
   return true;
@@ -336,12 +337,31 @@ void RegistrationPanel::registrationFinished(const RegistrationJobResult& result
     m_pending = r;
     m_pending_settings = result.settings;
     m_results->show(r, result.settings);
+    m_shown = r;
     m_controller.placement().setT_world_base(r.T_world_base);
-    if (!result.colors.empty()) m_controller.scans().setColors(result.colors);
+    m_previous.coloring = m_controller.scans().coloring();
+    if (!result.colors.empty())
+      m_controller.scans().setColors(result.colors, ScanColoring::Distance);
   }
   updateDecisionButtons();
   showScan();
   showRule();
+}
+
+void RegistrationPanel::showRestoredResult(const std::optional<RegistrationResult>& result) {
+  m_pending.reset();
+  m_shown.reset();
+  m_results->clear();
+  m_result->clear();
+  if (result) {
+    const RegistrationSettings settings = m_settings->settings();
+    RegistrationResult r = *result;
+    r.gate = qualityGate(r, settings);
+    m_shown = r;
+    m_results->show(r, settings);
+    m_result->setText(tr("From the cell file: %1").arg(summary(r, settings, false)));
+  }
+  updateDecisionButtons();
 }
 
 bool RegistrationPanel::acceptResult() {
@@ -383,7 +403,7 @@ bool RegistrationPanel::rejectResult() {
       placement.setT_world_base(m_previous.T_world_base);
       break;
   }
-  m_controller.scans().setColors(m_previous.colors);
+  m_controller.scans().setColors(m_previous.colors, m_previous.coloring);
   m_result->setText(tr("Rejected: %1").arg(summary(r, m_pending_settings, false)));
   m_controller.log(SessionController::Info, tr("Registration rejected."));
   updateDecisionButtons();

@@ -15,6 +15,7 @@
 
 #include "core/registration/robot_registration.hpp"
 #include "core/session/session_types.hpp"
+#include "widgets/scan_adapter.hpp"
 
 class QDoubleSpinBox;
 class QLabel;
@@ -61,6 +62,11 @@ class RegistrationPanel : public QWidget {
   /// The folded "Advanced" section that holds the settings form.
   CollapsibleSection* advancedSection() const { return m_advanced; }
   RegistrationResults* results() const { return m_results; }
+  /// The result whose figures are shown (pending, accepted or rejected); none before a run.
+  const std::optional<RegistrationResult>& shownResult() const { return m_shown; }
+  /// Shows a result's figures restored from a cell file, judged by the current settings, with
+  /// no decision pending; none clears them.
+  void showRestoredResult(const std::optional<RegistrationResult>& result);
   /// What the Session allows headset input to do now, as shown.
   QString ruleText() const;
   /// Takes the connected headset's uploaded mesh as the scan; false when there is none.
@@ -85,6 +91,7 @@ class RegistrationPanel : public QWidget {
     Placement placement = Placement::None;
     std::string quality;
     std::vector<Eigen::Vector4f> colors;
+    ScanColoring coloring = ScanColoring::Height;
   };
 
   SessionController& m_controller;
@@ -107,7 +114,8 @@ class RegistrationPanel : public QWidget {
   QTimer* m_poll = nullptr;
   RegistrationJob* m_job = nullptr;
   std::optional<RegistrationResult> m_pending;
-  RegistrationSettings m_pending_settings;  ///< what the shown result was judged against
+  std::optional<RegistrationResult> m_shown;  ///< the figures in m_results
+  RegistrationSettings m_pending_settings;    ///< what the shown result was judged against
   Previous m_previous;
 };
 

@@ -70,6 +70,13 @@ void OrbitCamera::setOrientation(double yaw_rad, double pitch_rad) {
   m_pitch = std::clamp(pitch_rad, -kMaxPitch, kMaxPitch);
 }
 
+void OrbitCamera::setView(const Eigen::Vector3d& target, double distance_m, double yaw_rad,
+                          double pitch_rad) {
+  m_target = target;
+  m_distance = std::clamp(distance_m, 0.05, 500.0);
+  setOrientation(yaw_rad, pitch_rad);
+}
+
 Eigen::Vector3d OrbitCamera::eye() const { return m_target - m_distance * forward(); }
 
 Eigen::Vector3d OrbitCamera::forward() const {

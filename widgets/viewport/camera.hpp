@@ -36,6 +36,9 @@ class OrbitCamera {
   /// Keeps target and distance, sets the angles of a standard view.
   void setPreset(ViewPreset preset);
   void setOrientation(double yaw_rad, double pitch_rad);
+  /// A saved view: the target, the eye's distance (clamped to the zoom's 0.05 ... 500 m) and
+  /// the angles (as setOrientation()).
+  void setView(const Eigen::Vector3d& target, double distance_m, double yaw_rad, double pitch_rad);
 
   Eigen::Vector3d eye() const;
   /// Unit vectors of the camera in the world frame.

@@ -240,6 +240,13 @@ void ViewportWidget::setViewPreset(ViewPreset preset) {
   update();
 }
 
+void ViewportWidget::restoreCamera(const Eigen::Vector3d& target, double distance_m, double yaw_rad,
+                                   double pitch_rad) {
+  m_camera.setView(target, distance_m, yaw_rad, pitch_rad);
+  m_fit_pending = false;
+  update();
+}
+
 int ViewportWidget::pickFrameAt(const QPointF& pos) const {
   int frame = -1;
   Eigen::Vector3d point;

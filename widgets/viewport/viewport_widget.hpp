@@ -70,6 +70,9 @@ class ViewportWidget : public QOpenGLWidget {
   /// The one-line mouse help the status bar shows over the view.
   static QString mouseHelp();
   void setViewPreset(ViewPreset preset);
+  /// Takes a saved camera (a cell's view) instead of framing the scene at the next frame.
+  void restoreCamera(const Eigen::Vector3d& target, double distance_m, double yaw_rad,
+                     double pitch_rad);
   /// The robot frame (link) under a widget pixel, or -1.
   int pickFrameAt(const QPointF& pos) const;
   /// The renderer's GL version and device; empty before the first frame or without GL.

@@ -4,8 +4,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "core/cell/cell_file.hpp"
@@ -173,6 +175,72 @@ TEST(CellFile, WithoutRegistrationOrTrajectories) {
   EXPECT_TRUE(back.scan_file.empty());
 }
 
+TEST(CellFile, SeedResultAndViewRoundTrip) {
+  const fs::path dir = freshDir("view");
+  Cell cell;
+  cell.model_file = dir / "robot.urdf";
+  cell.seed = CellSeed{Eigen::Vector3d(1.0, 0.6, -1.65), 1.0471975511965976};
+  CellRegistrationResult r;
+  r.rms_mm = 1.8375;
+  r.fitness = 0.9312;
+  r.overlap = 0.4123;
+  r.explained = 0.8877;
+  r.ambiguity = 0.125;
+  r.hypotheses = 12;
+  r.iterations = 41;
+  r.total_ms = 912.5;
+  r.residual_history_mm = {6.0, 3.25, 1.0 / 3.0};
+  cell.registration_result = r;
+  cell.view.scan_coloring = CellView::ScanColoring::Distance;
+  cell.view.camera = CellView::Camera{Eigen::Vector3d(0.9, 0.7, -1.2), 2.75, -0.9, 0.45};
+  saveCell(cell, dir / "view.hgcell");
+  const Cell back = loadCell(dir / "view.hgcell");
+  ASSERT_TRUE(back.seed);
+  EXPECT_TRUE(back.seed->position_m == cell.seed->position_m);
+  EXPECT_EQ(back.seed->yaw_rad, cell.seed->yaw_rad);
+  ASSERT_TRUE(back.registration_result);
+  const CellRegistrationResult& b = *back.registration_result;
+  EXPECT_EQ(b.rms_mm, r.rms_mm);
+  EXPECT_EQ(b.fitness, r.fitness);
+  EXPECT_EQ(b.overlap, r.overlap);
+  EXPECT_EQ(b.explained, r.explained);
+  EXPECT_EQ(b.ambiguity, r.ambiguity);
+  EXPECT_EQ(b.hypotheses, 12);
+  EXPECT_EQ(b.iterations, 41);
+  EXPECT_EQ(b.total_ms, r.total_ms);
+  EXPECT_EQ(b.residual_history_mm, r.residual_history_mm);  // bitwise, 1/3 included
+  EXPECT_EQ(back.view.scan_coloring, CellView::ScanColoring::Distance);
+  ASSERT_TRUE(back.view.camera);
+  EXPECT_TRUE(back.view.camera->target == cell.view.camera->target);
+  EXPECT_EQ(back.view.camera->distance_m, 2.75);
+  EXPECT_EQ(back.view.camera->yaw_rad, -0.9);
+  EXPECT_EQ(back.view.camera->pitch_rad, 0.45);
+
+  // A method that measures no ambiguity (the paper's) keeps it unmeasured: null in the file.
+  cell.registration_result->ambiguity = std::numeric_limits<double>::quiet_NaN();
+  cell.view.scan_coloring = CellView::ScanColoring::Height;
+  saveCell(cell, dir / "view.hgcell");
+  EXPECT_THAT(test::readText(dir / "view.hgcell"), HasSubstr("\"ambiguity\": null"));
+  const Cell nan = loadCell(dir / "view.hgcell");
+  EXPECT_TRUE(std::isnan(nan.registration_result->ambiguity));
+  EXPECT_EQ(nan.view.scan_coloring, CellView::ScanColoring::Height);
+}
+
+TEST(CellFile, OlderDocumentsWithoutTheNewFieldsLoadAsBefore) {
+  const Cell cell =
+      parseCellJson(R"({"format":"handguide-cell","schema_version":1,"model":{"file":"r.urdf"},)"
+                    R"("registration":null,"scan":"","trajectories":[]})",
+                    "old.hgcell", "/cells");
+  EXPECT_FALSE(cell.seed);
+  EXPECT_FALSE(cell.registration_result);
+  EXPECT_FALSE(cell.view.scan_coloring);
+  EXPECT_FALSE(cell.view.camera);
+  // And a cell without them writes none of them.
+  const std::string text = cellToJson(cell, "/cells");
+  for (const char* key : {"\"seed\"", "\"registration_result\"", "\"view\""})
+    EXPECT_EQ(text.find(key), std::string::npos) << key;
+}
+
 /// The error parsing `text` as a cell in /cells.
 std::string parseErrorOf(const std::string& text) {
   return loadErrorOf([&] { parseCellJson(text, "c.hgcell", "/cells"); });
@@ -209,6 +277,34 @@ TEST(CellFile, BadDocumentsNameTheFieldAndValue) {
   EXPECT_EQ(parseErrorOf(minimalWith(R"(,"trajectories":[{"file":"missing.json"}])")),
             "c.hgcell: trajectories[0].file: " +
                 loadErrorOf([] { loadTrajectory("/cells/missing.json"); }));
+  EXPECT_EQ(parseErrorOf(minimalWith(R"(,"seed":{"position_m":[1,2],"yaw_rad":0})")),
+            "c.hgcell: seed.position_m: expected 3 numbers, got [1,2]");
+  EXPECT_EQ(parseErrorOf(minimalWith(R"(,"seed":{"position_m":[1,2,"3"],"yaw_rad":0})")),
+            "c.hgcell: seed.position_m[2]: expected a number, got string");
+  EXPECT_EQ(parseErrorOf(minimalWith(R"(,"seed":{"position_m":[1,2,3]})")),
+            "c.hgcell: seed.yaw_rad: is missing");
+  EXPECT_EQ(parseErrorOf(
+                minimalWith(R"(,"registration_result":{"rms_mm":1.8,"fitness":1.5,"overlap":0.4,)"
+                            R"("explained":0.9})")),
+            "c.hgcell: registration_result.fitness: 1.5 is outside 0.0..1.0");
+  EXPECT_EQ(parseErrorOf(
+                minimalWith(R"(,"registration_result":{"rms_mm":1.8,"fitness":0.9,"overlap":0.4,)"
+                            R"("explained":0.9,"iterations":4.5})")),
+            "c.hgcell: registration_result.iterations: expected an integer, got 4.5");
+  EXPECT_EQ(parseErrorOf(
+                minimalWith(R"(,"registration_result":{"rms_mm":1.8,"fitness":0.9,"overlap":0.4,)"
+                            R"("explained":0.9,"residual_history_mm":[3,-1]})")),
+            "c.hgcell: registration_result.residual_history_mm[1]: -1.0 is outside 0.0..1000000.0");
+  EXPECT_EQ(parseErrorOf(minimalWith(R"(,"view":{"scan_coloring":"rainbow"})")),
+            "c.hgcell: view.scan_coloring: 'rainbow' is not height or distance");
+  EXPECT_EQ(
+      parseErrorOf(minimalWith(
+          R"(,"view":{"camera":{"target":[0,0,0],"distance_m":0,"yaw_rad":0,"pitch_rad":0}})")),
+      "c.hgcell: view.camera.distance_m: 0.0 must be greater than 0");
+  EXPECT_EQ(
+      parseErrorOf(minimalWith(
+          R"(,"view":{"camera":{"target":[0,0,0],"distance_m":2,"yaw_rad":0,"pitch_rad":2}})")),
+      "c.hgcell: view.camera.pitch_rad: 2.0 is outside -1.5707963267948966..1.5707963267948966");
   EXPECT_THAT(parseErrorOf("{not json"), HasSubstr("c.hgcell: document: not JSON"));
   EXPECT_THAT(
       parseErrorOf(minimalWith(
