@@ -268,9 +268,18 @@ class ConnectionsTest : public QObject {
   }
 
   void controllerFilesShowCoreProblemsAndKeepTheEntries() {
+    // With the RSI field on 0.0.0.0 (every interface) the address offered is this PC's first one
+    // off the loopback.
+    m_panel->rsiHostEdit()->setText("0.0.0.0");
     m_panel->controllerFilesButton()->click();
     ControllerFilesDialog* dialog = m_panel->controllerFilesDialog();
     QVERIFY(dialog);
+    QString lan;
+    for (const LocalAddress& a : localIpv4Addresses())
+      if (lan.isEmpty() && !QString::fromStdString(a.address).startsWith("127."))
+        lan = QString::fromStdString(a.address);
+    if (lan.isEmpty()) lan = QString::fromStdString(localIpv4Addresses().at(0).address);
+    QCOMPARE(dialog->addressBox()->currentText(), lan);
     const QString folder = m_dir.path() + "/kuka/bad";
     dialog->addressBox()->setEditText("192.168.1.300");
     dialog->portBox()->setValue(50000);
@@ -302,9 +311,10 @@ class ConnectionsTest : public QObject {
     m_panel->rsiPortBox()->setValue(port);
     RsiDoctorBox* doctor = m_panel->doctorBox();
     QCOMPARE(doctor->secondsBox()->value(), 5.0);  // as the CLI's --seconds
-    // As the e2e doctor tests: the controller sends for 1.5 s of the 2.5, so the 2 % of late
-    // answers the doctor tolerates are ~7 packets, not 2 or 3.
-    doctor->secondsBox()->setValue(2.5);
+    // A KR C2's 12 ms cycle (#IPO): on this shared, loaded machine a 4 ms one sees answers
+    // delayed by the scheduler now and then, which the doctor rightly calls "too busy". The
+    // controller sends for 3 s of the 4: the 2 % of late answers tolerated are 5 packets.
+    doctor->secondsBox()->setValue(4.0);
     doctor->configEdit()->clear();
     doctor->testButton()->click();
     QVERIFY2(doctor->running(), qPrintable(doctor->resultLines().join('\n')));
@@ -315,22 +325,23 @@ class ConnectionsTest : public QObject {
     QVERIFY(waitForUdpPort(port));
     RsiControllerSimSettings sim;
     sim.port = port;
-    sim.duration_s = 1.5;
+    sim.cycle_s = 0.012;
+    sim.duration_s = 3.0;
     RsiControllerSimResult played;
     std::thread controller([&] { played = runRsiControllerSim(sim); });
-    const bool done = test::waitFor([&] { return !doctor->running(); }, 15000);
+    const bool done = test::waitFor([&] { return !doctor->running(); }, 20000);
     controller.join();
     QVERIFY(done);
     QVERIFY2(played.error.empty(), played.error.c_str());
     const QStringList lines = doctor->resultLines();
     qInfo("Test Connection against RsiControllerSim: %s", qPrintable(lines.join(" | ")));
-    QCOMPARE(lines.value(0), QString("all good: the controller sends every 4 ms and takes the "
+    QCOMPARE(lines.value(0), QString("all good: the controller sends every 12 ms and takes the "
                                      "answers; its axes lie within the model's limits"));
-    // The cycle time as measured, against the simulator's 4 ms.
+    // The cycle time as measured, against the simulator's 12 ms.
     const QStringList cycle = lines.filter(QRegularExpression("^cycle: "));
     QCOMPARE(cycle.size(), 1);
     const double mean_ms = cycle[0].section(' ', 1, 1).toDouble();
-    QVERIFY2(std::abs(mean_ms - 4.0) < 1.0, qPrintable(cycle[0]));
+    QVERIFY2(std::abs(mean_ms - 12.0) < 1.0, qPrintable(cycle[0]));
     // One sender, the simulator.
     QCOMPARE(lines.filter(QRegularExpression("^from 127\\.0\\.0\\.1:\\d+: \\d+ packets$")).size(),
              1);

@@ -80,6 +80,7 @@ RsiDoctorBox::RsiDoctorBox(SessionController& controller, const QLineEdit& host,
   });
   connect(&m_watcher, &QFutureWatcher<RsiDoctorReport>::finished, this, [this] {
     m_tick.stop();
+    m_running = false;
     if (m_cancelled)
       showLines({tr("Test cancelled after %1 s: nothing judged.")
                      .arg(QLocale().toString(m_clock.elapsed() / 1000.0, 'f', 1))});
@@ -128,6 +129,7 @@ bool RsiDoctorBox::start() {
     showLines({QString::fromStdString(problem)});
     return false;
   }
+  m_running = true;
   m_stop = std::make_shared<std::atomic<bool>>(false);
   m_cancelled = false;
   m_duration_s = settings.duration_s;

@@ -42,7 +42,8 @@ class RsiDoctorBox : public QWidget {
   bool start();
   /// Ends a running test early; nothing is judged.
   void cancel();
-  bool running() const { return m_watcher.isRunning(); }
+  /// From start() until its result is shown (finished() is emitted).
+  bool running() const { return m_running; }
 
   QDoubleSpinBox* secondsBox() const { return m_seconds; }
   QLineEdit* configEdit() const { return m_config; }
@@ -71,6 +72,7 @@ class RsiDoctorBox : public QWidget {
   QLabel* m_result = nullptr;
   QStringList m_lines;
   std::shared_ptr<std::atomic<bool>> m_stop;
+  bool m_running = false;
   bool m_cancelled = false;
   double m_duration_s = 0.0;
   QElapsedTimer m_clock;
