@@ -120,4 +120,7 @@ if(HG_BUILD_TESTS)
   set_property(TEST language_test APPEND PROPERTY ENVIRONMENT
                "LANG=de_DE.UTF-8;LC_ALL=;LC_MESSAGES=;LANGUAGE=")
   hg_widget_test(viewport_test DISPLAY)
+  # A new user's path through the app, step by step; its screenshots go to $HG_WALKTHROUGH_SHOTS
+  # (docs/make-screenshots points it at docs/images/), else to a temporary folder.
+  hg_widget_test(walkthrough_test DISPLAY)
 endif()

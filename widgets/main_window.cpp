@@ -328,6 +328,16 @@ void MainWindow::createActions() {
                            QKeySequence::Redo);
   undo->setObjectName("action_undo");
   redo->setObjectName("action_redo");
+  m_stop->setObjectName("action_stop");
+  open_model->setObjectName("action_open_model");
+  open_scan->setObjectName("action_open_scan");
+  save_shot->setObjectName("action_save_screenshot");
+  save_cell->setObjectName("action_save_cell");
+  open_cell->setObjectName("action_open_cell");
+  new_trajectory->setObjectName("action_new_trajectory");
+  open_trajectory->setObjectName("action_open_trajectory");
+  save_trajectory->setObjectName("action_save_trajectory");
+  save_trajectory_as->setObjectName("action_save_trajectory_as");
   QAction* home =
       action(tr("&Home"), "home", QKeySequence(tr("Ctrl+H")), [this] { m_controller.home(); });
   QAction* connect_sim = action(tr("Connect &Simulated Robot"), "", QKeySequence(), [this] {
@@ -339,6 +349,10 @@ void MainWindow::createActions() {
   QAction* fit = action(tr("&Fit View"), "fit", QKeySequence(tr("F")), [this] {
     if (m_viewport) m_viewport->fitView();
   });
+  home->setObjectName("action_home");
+  connect_sim->setObjectName("action_connect_simulated");
+  disconnect->setObjectName("action_disconnect_robot");
+  fit->setObjectName("action_fit_view");
   QAction* front = action(tr("F&ront View"), "view-front", QKeySequence(tr("1")), [this] {
     if (m_viewport) m_viewport->setViewPreset(ViewPreset::Front);
   });
@@ -363,6 +377,9 @@ void MainWindow::createActions() {
     });
     return a;
   };
+  front->setObjectName("action_front_view");
+  side->setObjectName("action_side_view");
+  top->setObjectName("action_top_view");
   QAction* zones =
       toggle(tr("Active &Zones"), "zones", QKeySequence(tr("Z")), &ViewportDisplay::zones);
   QAction* scan = toggle(tr("S&can"), "", QKeySequence(tr("S")), &ViewportDisplay::scan);
@@ -374,6 +391,8 @@ void MainWindow::createActions() {
                        [this] { m_controller.setMode(GuidanceMode::LinkPushPull); });
   m_ee_drag = action(tr("&End-Effector Drag"), "ee-drag", QKeySequence(tr("Ctrl+2")),
                      [this] { m_controller.setMode(GuidanceMode::EndEffectorDrag); });
+  m_push_pull->setObjectName("action_link_push_pull");
+  m_ee_drag->setObjectName("action_end_effector_drag");
   for (QAction* a : {m_push_pull, m_ee_drag}) {
     a->setCheckable(true);
     modes->addAction(a);
@@ -416,6 +435,7 @@ void MainWindow::createActions() {
   robot->addActions({connect_sim, disconnect});
   robot->addSeparator();
   m_collision_action = new QAction(tr("&Collision Checking"), this);
+  m_collision_action->setObjectName("action_collision_checking");
   m_collision_action->setCheckable(true);
   m_collision_action->setChecked(m_controller.collisionChecking());
   m_collision_action->setToolTip(

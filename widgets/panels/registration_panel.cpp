@@ -62,6 +62,7 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   m_scan = new QLabel(scan_box);
   m_scan->setWordWrap(true);
   auto* open_scan = new QPushButton(tr("Open Scan…"), scan_box);
+  open_scan->setObjectName("registration_open_scan");
   open_scan->setToolTip(tr("Load a spatial scan: PLY, OBJ, STL or PCD"));
   m_headset_mesh = new QPushButton(tr("Use Headset Mesh"), scan_box);
   m_headset_mesh->setToolTip(tr("Take the spatial mesh the connected headset uploaded"));
@@ -87,9 +88,12 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
       tr("Align the robot model, at its current joints, to the scan, starting "
          "from the seed pose"));
   m_cancel = new QPushButton(tr("Cancel"), run_box);
+  m_register->setObjectName("registration_register");
+  m_cancel->setObjectName("registration_cancel");
   m_progress = new QProgressBar(run_box);
   m_progress->setRange(0, 100);
   m_result = new QLabel(run_box);
+  m_result->setObjectName("registration_result");
   m_result->setWordWrap(true);
   m_result->setTextInteractionFlags(Qt::TextSelectableByMouse);
   auto* buttons = new QHBoxLayout;
@@ -102,6 +106,8 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   m_accept = new QPushButton(tr("Accept"), run_box);
   m_accept->setToolTip(tr("Use this pose: headset input may then move the real robot"));
   m_reject = new QPushButton(tr("Reject"), run_box);
+  m_accept->setObjectName("registration_accept");
+  m_reject->setObjectName("registration_reject");
   m_reject->setToolTip(tr("Discard this pose and go back to the placement before the run"));
   auto* decide = new QHBoxLayout;
   decide->addWidget(m_accept);
@@ -133,6 +139,7 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
          "scaled back into the robot's own size"));
   place_form->addRow(tr("Display scale:"), m_scale);
   auto* to_seed = new QPushButton(tr("Place Robot at Seed"), place_box);
+  to_seed->setObjectName("registration_place_at_seed");
   place_form->addRow(to_seed);
   layout->addWidget(place_box);
 

@@ -59,6 +59,7 @@ RobotPanel::RobotPanel(SessionController& controller, QWidget* parent)
 
   auto* bottom = new QHBoxLayout;
   auto* home = new QPushButton(tr("Home"), this);
+  home->setObjectName("robot_home");
   home->setToolTip(tr("Move to the home position (KUKA home 0, −90, 90, 0, 90, 0° on the KR 5)"));
   bottom->addWidget(home);
   bottom->addStretch(1);
@@ -153,6 +154,7 @@ void RobotPanel::rebuild() {
     row.spin->setSuffix(prismatic ? tr(" mm") : tr("°"));
     row.spin->setKeyboardTracking(false);
     row.spin->setAccessibleName(QString::fromStdString(kin.joint_names[i]));
+    row.spin->setObjectName(QStringLiteral("joint_spin_%1").arg(i + 1));
     row.measured = new QLabel(this);
     row.measured->setMinimumWidth(70);
     row.measured->setAlignment(Qt::AlignRight | Qt::AlignVCenter);

@@ -83,6 +83,7 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
   auto* top_layout = new QVBoxLayout(top);
   top_layout->setContentsMargins(0, 0, 0, 0);
   m_list = new QListWidget(top);
+  m_list->setObjectName("trajectory_list");
   m_list->setToolTip(tr("Trajectories recorded or opened in this session"));
   top_layout->addWidget(m_list, 1);
   auto* buttons = new QGridLayout;
@@ -108,6 +109,19 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
   const QList<QPushButton*> grid = {m_record,      open,     m_save, undo,
                                     redo,          add_pose, remove, simplify_button,
                                     retime_button, krl,      csv};
+  // Named for tests that click them (tests/widgets/walkthrough_test.cpp).
+  const std::pair<QPushButton*, const char*> names[] = {{m_record, "trajectory_record"},
+                                                        {open, "trajectory_open"},
+                                                        {m_save, "trajectory_save"},
+                                                        {undo, "trajectory_undo"},
+                                                        {redo, "trajectory_redo"},
+                                                        {add_pose, "trajectory_add_pose"},
+                                                        {remove, "trajectory_delete"},
+                                                        {simplify_button, "trajectory_simplify"},
+                                                        {retime_button, "trajectory_retime"},
+                                                        {krl, "trajectory_export_krl"},
+                                                        {csv, "trajectory_export_csv"}};
+  for (const auto& [button, name] : names) button->setObjectName(name);
   for (int i = 0; i < grid.size(); ++i) buttons->addWidget(grid[i], i / 4, i % 4);
   top_layout->addLayout(buttons);
   // While recording: a red dot, the time since Record and the waypoints so far.
@@ -126,6 +140,7 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
   m_edit_buttons = {m_save, add_pose, remove, simplify_button, retime_button, krl, csv};
 
   m_table = new QTableView(splitter);
+  m_table->setObjectName("trajectory_table");
   m_table->setModel(m_model);
   m_table->setSelectionBehavior(QAbstractItemView::SelectRows);
   m_table->setSelectionMode(QAbstractItemView::ExtendedSelection);

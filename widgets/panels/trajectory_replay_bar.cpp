@@ -44,6 +44,15 @@ TrajectoryReplayBar::TrajectoryReplayBar(ReplayController& replay, QWidget* pare
                                                     m_stop, m_speed})
     layout->addWidget(w, 1, column++);
   layout->addWidget(m_state, 2, 0, 1, 7);
+  m_scrubber->setObjectName("replay_timeline");
+  m_play->setObjectName("replay_play");
+  m_confirm->setObjectName("replay_confirm");
+  m_pause->setObjectName("replay_pause");
+  m_back->setObjectName("replay_step_back");
+  m_forward->setObjectName("replay_step_forward");
+  m_stop->setObjectName("replay_stop");
+  m_speed->setObjectName("replay_speed");
+  m_state->setObjectName("replay_state");
 
   connect(m_play, &QPushButton::clicked, this, [this] { play(); });
   connect(m_confirm, &QPushButton::clicked, this, [this] { m_replay.confirmStart(); });
