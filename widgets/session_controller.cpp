@@ -276,6 +276,12 @@ void SessionController::poll() {
   if (const auto report = m_runner->scene().takeReport()) logSceneReport(*report);
   for (const SessionEvent& e : events) logEvent(e);
   if (!events.empty()) emit sessionEvents(events);
+  // The session changes its targets by itself too: the robot panel shows where they went.
+  if (const JointVector targets = commandedJoints();
+      targets.size() != m_polled_targets.size() || targets != m_polled_targets) {
+    m_polled_targets = targets;
+    emit targetsChanged();
+  }
   updateMeasured();
   m_robot->poll();
   emit stateUpdated();

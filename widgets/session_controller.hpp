@@ -178,6 +178,9 @@ class SessionController : public QObject {
   std::unique_ptr<KinematicData> m_measured_data;
   std::filesystem::path m_model_file;
   JointVector m_measured;
+  /// The commanded joints at the last poll: a change the session made by itself (a collision
+  /// stop adopted where the robot stopped, a headset's hand) is announced with targetsChanged().
+  JointVector m_polled_targets;
   GuidanceMode m_mode = GuidanceMode::LinkPushPull;
   double m_tcp_cap_mps = 0.25;
   PlacementAdapter* m_placement = nullptr;  ///< a child

@@ -215,15 +215,15 @@ class WalkthroughTest : public QObject {
   void recordsEditsRetimesReplaysAndExportsKrl() {
     raise("dock_trajectories");
     TrajectoriesPanel* panel = m_window->trajectoriesPanel();
-    // Record a short motion the Robot panel commands: A1 and A3 turn by 10°.
+    // Record a short motion the Robot panel commands: A1 turns by 25°, A3 by −20°.
     button("trajectory_record")->click();
     QVERIFY(panel->recording());
     step(0.3);
-    spin("joint_spin_1")->setValue(spin("joint_spin_1")->value() + 10.0);
-    spin("joint_spin_3")->setValue(spin("joint_spin_3")->value() - 10.0);
+    spin("joint_spin_1")->setValue(spin("joint_spin_1")->value() + 25.0);
+    spin("joint_spin_3")->setValue(spin("joint_spin_3")->value() - 20.0);
     const JointVector taught_end = m_controller->commandedJoints();
-    QVERIFY(test::maxAbsDiff(taught_end, m_controller->measuredJoints()) > 9 * kDeg);
-    step(3.0);
+    QVERIFY(test::maxAbsDiff(taught_end, m_controller->measuredJoints()) > 24 * kDeg);
+    step(5.0);
     QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), taught_end) < 1e-3);
     button("trajectory_record")->click();
     QVERIFY(!panel->recording());
@@ -338,6 +338,13 @@ class WalkthroughTest : public QObject {
     QVERIFY(report.scene_m >= 0.02 && report.scene_m < 0.06);
     QVERIFY(std::abs(logged_m - report.scene_m) < 0.01);
     QVERIFY(withinLimits(*m_controller, m_controller->measuredJoints()));
+    // After the stop the commanded state is the robot's, and the Robot panel shows it.
+    const JointVector stopped_at = m_controller->measuredJoints();
+    QVERIFY(test::maxAbsDiff(m_controller->commandedJoints(), stopped_at) < 2e-3);
+    QVERIFY2(std::abs(spin("joint_spin_2")->value() - stopped_at[1] / kDeg) < 0.05,
+             qPrintable(QString("A2 shows %1°, stopped at %2°")
+                            .arg(spin("joint_spin_2")->value())
+                            .arg(stopped_at[1] / kDeg)));
     frameTheRobot();
     shoot("walkthrough-collision");
     // Backing out, away from the table, is taken.
