@@ -309,6 +309,7 @@ void SessionController::logEvent(const SessionEvent& e) {
     case SessionEvent::Kind::RobotLinkChanged:
       return;  // poll() reports the link's state with its detail
     case SessionEvent::Kind::CollisionBlocked:
+    case SessionEvent::Kind::OperatorUnprotected:
       log(Warning, message);
       return;
     case SessionEvent::Kind::PlacementChanged:

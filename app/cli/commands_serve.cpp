@@ -50,7 +50,8 @@ class ServeLoop {
         m_spin(std::move(spin)) {
     runner.addObserver([this](const std::vector<SessionEvent>& events) {
       for (const SessionEvent& e : events) {
-        if (e.kind == SessionEvent::Kind::CollisionBlocked)
+        if (e.kind == SessionEvent::Kind::CollisionBlocked ||
+            e.kind == SessionEvent::Kind::OperatorUnprotected)
           std::cerr << "handguide-cli serve: " << e.message << std::endl;
         if (e.kind == SessionEvent::Kind::Stopped) ++m_stops[stopReasonName(e.reason)];
       }

@@ -42,6 +42,10 @@ bool CollisionMonitor::queryOnce() {
   const Eigen::VectorXd qd = q;
   const auto start = Clock::now();
   std::unique_lock world_lock(m_world_mutex);
+  {
+    const std::lock_guard lock(m_mutex);
+    m_world->setOperator(m_operator);
+  }
   ClearanceReport report = m_world->query(qd);
   m_feed->publishSnapshot(m_world->snapshot(report, qd));
   world_lock.unlock();
@@ -51,6 +55,7 @@ bool CollisionMonitor::queryOnce() {
   ++s.queries;
   s.min_scene_m = std::min(s.min_scene_m, report.scene_m);
   s.min_self_m = std::min(s.min_self_m, report.self_m);
+  s.min_operator_m = std::min(s.min_operator_m, report.operator_m);
   s.last_query_ms = ms;
   s.max_query_ms = std::max(s.max_query_ms, ms);
   s.mean_query_ms += (ms - s.mean_query_ms) / static_cast<double>(s.queries);
@@ -70,6 +75,11 @@ void CollisionMonitor::run() {
     if (next < now) next = now;  // a slow query: go on at once, never in a burst
     std::this_thread::sleep_until(next);
   }
+}
+
+void CollisionMonitor::setOperator(const OperatorObstacles& obstacles) {
+  const std::lock_guard lock(m_mutex);
+  m_operator = obstacles;
 }
 
 ClearanceReport CollisionMonitor::latest() const {

@@ -6,8 +6,8 @@
 /// the query times, for summaries and the viewport.
 ///
 /// Threading: start(), stop(), replaceWorld(), world() and updateNow() from the owner's thread;
-/// latest() and statistics() from any thread. world() may be changed only while stopped; a
-/// running worker is given a new world with replaceWorld().
+/// setOperator(), latest() and statistics() from any thread. world() may be changed only while
+/// stopped; a running worker is given a new world with replaceWorld().
 
 #include <atomic>
 #include <memory>
@@ -27,6 +27,7 @@ struct CollisionStatistics {
   std::uint64_t queries = 0;
   double min_scene_m = std::numeric_limits<double>::infinity();  ///< smallest seen
   double min_self_m = std::numeric_limits<double>::infinity();
+  double min_operator_m = std::numeric_limits<double>::infinity();
   double last_query_ms = 0.0, max_query_ms = 0.0, mean_query_ms = 0.0;
 };
 
@@ -48,6 +49,9 @@ class CollisionMonitor {
   /// Returns the old world (destroy it off the cycle's path if it is large).
   std::unique_ptr<CollisionWorld> replaceWorld(std::unique_ptr<CollisionWorld> world);
   bool running() const { return m_thread.joinable(); }
+  /// Where the operator is now: the next query moves the world's operator shapes there (and
+  /// every later world's, after a replaceWorld()).
+  void setOperator(const OperatorObstacles& obstacles);
   /// One query on the caller's thread for the feed's latest position (stepped tests, while
   /// stopped). False when no position was published yet.
   bool updateNow();
@@ -72,6 +76,7 @@ class CollisionMonitor {
   mutable std::mutex m_mutex;
   ClearanceReport m_latest;          // guarded by m_mutex
   CollisionStatistics m_statistics;  // guarded by m_mutex
+  OperatorObstacles m_operator;      // guarded by m_mutex
 };
 
 }  // namespace hg

@@ -3,6 +3,7 @@
 #include <fcl/fcl.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <random>
@@ -41,7 +42,67 @@ struct SceneObject {
   std::string name;
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   std::unique_ptr<fcl::CollisionObjectd> object;
+  double radius = 0.0, length = 0.0;  ///< an operator part's shape, to know when it changes
+  Eigen::Vector3d core_a = Eigen::Vector3d::Zero(), core_b = Eigen::Vector3d::Zero();  ///< its
+  ///< core, base frame: the centre (a = b) or the capsule's axis; the surface lies radius out
 };
+
+/// The point of segment a–b nearest to p.
+Eigen::Vector3d nearestOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                 const Eigen::Vector3d& p) {
+  const Eigen::Vector3d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  if (l2 < 1e-18) return a;
+  return a + std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) * ab;
+}
+
+constexpr int kOperatorParts = 4;  ///< head, body, left hand, right hand
+const char* const kOperatorNames[kOperatorParts] = {
+    "operator's head", "operator's body", "operator's left hand", "operator's right hand"};
+
+/// Moves a sphere of `radius` to `centre` (a new shape only when the radius changes); none:
+/// the part leaves the world.
+void placeSphere(SceneObject& part, const std::optional<Eigen::Vector3d>& centre, double radius) {
+  if (!centre || !(radius > 0.0)) {
+    part.object.reset();
+    return;
+  }
+  if (!part.object || part.radius != radius) {
+    part.geometry = std::make_shared<fcl::Sphered>(radius);
+    part.object = std::make_unique<fcl::CollisionObjectd>(part.geometry);
+    part.radius = radius;
+  }
+  part.object->setTransform(Eigen::Isometry3d(Eigen::Translation3d(*centre)));
+  part.object->computeAABB();
+  part.core_a = part.core_b = *centre;
+}
+
+/// Moves a capsule of `radius` onto the axis top–bottom (FCL's capsule lies along its z axis,
+/// centred).
+void placeCapsule(SceneObject& part, const std::optional<Eigen::Vector3d>& top,
+                  const std::optional<Eigen::Vector3d>& bottom, double radius) {
+  if (!top || !bottom || !(radius > 0.0)) {
+    part.object.reset();
+    return;
+  }
+  const Eigen::Vector3d axis = *top - *bottom;
+  const double length = axis.norm();
+  if (!part.object || part.radius != radius || std::abs(part.length - length) > 1e-4) {
+    part.geometry = std::make_shared<fcl::Capsuled>(radius, length);
+    part.object = std::make_unique<fcl::CollisionObjectd>(part.geometry);
+    part.radius = radius;
+    part.length = length;
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (length > 1e-9)
+    T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / length)
+                     .toRotationMatrix();
+  T.translation() = 0.5 * (*top + *bottom);
+  part.object->setTransform(T);
+  part.object->computeAABB();
+  part.core_a = *top;
+  part.core_b = *bottom;
+}
 
 /// Merged collision geometry (visual where a link has none) in the link frame.
 TriangleMesh linkGeometry(const Link& link) {
@@ -135,10 +196,12 @@ struct CollisionWorld::Impl {
     names.clear();
     for (const LinkObject& l : links) names.push_back(l.name);
     names.push_back("scan");
+    for (const char* part : kOperatorNames) names.push_back(part);
     for (const SceneObject& b : boxes) names.push_back(b.name);
   }
 
   int scanIndex() const { return static_cast<int>(links.size()); }
+  bool isOperator(int i) const { return i > scanIndex() && i <= scanIndex() + kOperatorParts; }
 
   void pose(const Eigen::VectorXd& q) {
     forwardKinematics(kinematics, data, q);
@@ -153,7 +216,8 @@ struct CollisionWorld::Impl {
     const int n = static_cast<int>(links.size());
     if (i < n) return links[i].object.get();
     if (i == n) return scan.object.get();
-    return boxes[i - n - 1].object.get();
+    if (i <= n + kOperatorParts) return operator_parts[i - n - 1].object.get();
+    return boxes[i - n - 1 - kOperatorParts].object.get();
   }
 
   void buildSelfPairs() {
@@ -221,12 +285,39 @@ struct CollisionWorld::Impl {
     }
   }
 
+  /// The closest points of link `a` and operator part `b`. FCL's mesh–primitive distance
+  /// returns the mesh's point in the mesh's own frame for some primitives and in the world for
+  /// others: of the candidates, the link point is the one that lies distance + radius from the
+  /// part's core; the part's point lies radius out from the core towards it.
+  void operatorPoints(int a, int b, PairClearance& pair) const {
+    const SceneObject& part = operator_parts[static_cast<std::size_t>(b - scanIndex() - 1)];
+    const Eigen::Isometry3d T_base_link = links[a].object->getTransform();
+    const Eigen::Vector3d candidates[] = {pair.point_a, T_base_link * pair.point_a, pair.point_b,
+                                          T_base_link * pair.point_b};
+    double best = INFINITY;
+    for (const Eigen::Vector3d& p : candidates) {
+      const Eigen::Vector3d core = nearestOnSegment(part.core_a, part.core_b, p);
+      const double error = std::abs((p - core).norm() - part.radius - pair.distance_m);
+      if (error >= best) continue;
+      best = error;
+      pair.point_a = p;
+      const Eigen::Vector3d out = p - core;
+      pair.point_b =
+          out.norm() > 1e-12 ? Eigen::Vector3d(core + part.radius * out.normalized()) : core;
+    }
+  }
+
   PairClearance measure(int a, int b) {
     PairClearance pair;
     pair.object_a = a;
     pair.object_b = b;
     pair.self = b < static_cast<int>(links.size());
     pair.stop_m = pair.self ? settings.clearance.self_stop_m : settings.clearance.scene_stop_m;
+    pair.slow_down_m = settings.clearance.slow_down_m;
+    if (isOperator(b)) {
+      pair.stop_m = operator_band.stop_m;
+      pair.slow_down_m = operator_band.slow_down_m;
+    }
     pair.gradient.setZero(kinematics.dof());
     fcl::DistanceRequestd request(true);
     fcl::DistanceResultd result;
@@ -235,6 +326,7 @@ struct CollisionWorld::Impl {
     if (result.min_distance <= 0.0) return pair;  // in contact: no direction (the pair blocks)
     pair.point_a = result.nearest_points[0];
     pair.point_b = result.nearest_points[1];
+    if (isOperator(b)) operatorPoints(a, b, pair);
     const Eigen::Vector3d offset = pair.point_a - pair.point_b;
     if (offset.norm() < 1e-12) return pair;
     const Eigen::Vector3d normal = offset.normalized();
@@ -251,6 +343,9 @@ struct CollisionWorld::Impl {
   SceneObject scan;
   std::size_t scan_points = 0;
   std::vector<SceneObject> boxes;
+  std::array<SceneObject, kOperatorParts> operator_parts;
+  ClearanceBand operator_band;
+  int operator_exempt_frame = -1;
   std::vector<std::string> names;
   std::vector<std::pair<int, int>> self_pairs;
   std::string pair_source;
@@ -327,6 +422,17 @@ int CollisionWorld::addBox(const CollisionBox& box) {
   return objectCount() - 1;
 }
 
+void CollisionWorld::setOperator(const OperatorObstacles& obstacles) {
+  Impl& impl = *m_impl;
+  placeSphere(impl.operator_parts[0], obstacles.head, obstacles.head_radius_m);
+  placeCapsule(impl.operator_parts[1], obstacles.body_top, obstacles.body_bottom,
+               obstacles.body_radius_m);
+  placeSphere(impl.operator_parts[2], obstacles.left_hand, obstacles.hand_radius_m);
+  placeSphere(impl.operator_parts[3], obstacles.right_hand, obstacles.hand_radius_m);
+  impl.operator_band = obstacles.band;
+  impl.operator_exempt_frame = obstacles.exempt_frame;
+}
+
 void CollisionWorld::clearScene() {
   m_impl->scan = {};
   m_impl->scan_points = 0;
@@ -345,8 +451,11 @@ ClearanceReport CollisionWorld::query(const Eigen::VectorXd& q) {
   for (int a = 0; a < n; ++a)
     for (int b = n; b < objectCount(); ++b) {
       if (impl.object(b) == nullptr || !impl.links[a].moves) continue;
+      const bool operator_part = impl.isOperator(b);
+      if (operator_part && impl.links[a].frame == impl.operator_exempt_frame) continue;
       report.pairs.push_back(impl.measure(a, b));
-      report.scene_m = std::min(report.scene_m, report.pairs.back().distance_m);
+      double& closest = operator_part ? report.operator_m : report.scene_m;
+      closest = std::min(closest, report.pairs.back().distance_m);
     }
   for (const auto& [a, b] : impl.self_pairs) {
     report.pairs.push_back(impl.measure(a, b));
@@ -366,11 +475,26 @@ ClearanceSnapshot CollisionWorld::snapshot(const ClearanceReport& report, const 
   s.q = q;
   s.slow_down_m = m_impl->settings.clearance.slow_down_m;
   s.reach_m = m_impl->reach;
-  for (const PairClearance& p : report.pairs) {
-    if (s.count == ClearanceSnapshot::kMaxPairs) break;
-    if (p.distance_m > s.slow_down_m + lookahead_m) continue;
-    s.pairs[s.count++] = {p.distance_m, p.stop_m, p.gradient, p.object_a, p.object_b};
-  }
+  // The report is ordered by margin to stop. The operator's closest pairs take their reserved
+  // slots first, then every pair in order fills what is left.
+  std::vector<bool> taken(report.pairs.size(), false);
+  auto take = [&](std::size_t i) {
+    const PairClearance& p = report.pairs[i];
+    taken[i] = true;
+    s.pairs[s.count++] = {p.distance_m, p.stop_m,   p.slow_down_m,
+                          p.gradient,   p.object_a, p.object_b};
+  };
+  auto within = [lookahead_m](const PairClearance& p) {
+    return p.distance_m <= p.slow_down_m + lookahead_m;
+  };
+  for (std::size_t i = 0; i < report.pairs.size() && s.count < kOperatorSlots; ++i)
+    if (m_impl->isOperator(report.pairs[i].object_b) && within(report.pairs[i])) take(i);
+  for (std::size_t i = 0; i < report.pairs.size() && s.count < ClearanceSnapshot::kMaxPairs; ++i)
+    if (!taken[i] && within(report.pairs[i])) take(i);
+  std::sort(s.pairs.begin(), s.pairs.begin() + s.count,
+            [](const ClearancePair& x, const ClearancePair& y) {
+              return x.distance_m - x.stop_m < y.distance_m - y.stop_m;
+            });
   return s;
 }
 
@@ -393,6 +517,7 @@ const std::string& CollisionWorld::objectName(int object) const {
 int CollisionWorld::objectCount() const { return static_cast<int>(m_impl->names.size()); }
 int CollisionWorld::linkObjects() const { return static_cast<int>(m_impl->links.size()); }
 int CollisionWorld::scanObject() const { return m_impl->scanIndex(); }
+bool CollisionWorld::isOperatorObject(int object) const { return m_impl->isOperator(object); }
 const std::vector<std::pair<int, int>>& CollisionWorld::selfPairs() const {
   return m_impl->self_pairs;
 }
@@ -411,6 +536,16 @@ std::string describePair(const CollisionWorld& world, int object_a, int object_b
   std::ostringstream out;
   out << world.objectName(object_a) << " \u2194 " << world.objectName(object_b) << ", "
       << std::fixed << std::setprecision(1) << 100.0 * distance_m << " cm";
+  return out.str();
+}
+
+std::string describeStop(const CollisionWorld& world, int object_a, int object_b,
+                         double distance_m) {
+  if (!world.isOperatorObject(object_b))
+    return "blocked by collision: " + describePair(world, object_a, object_b, distance_m);
+  std::ostringstream out;
+  out << "stopped: " << world.objectName(object_a) << ' ' << std::fixed << std::setprecision(2)
+      << distance_m << " m from the " << world.objectName(object_b);
   return out.str();
 }
 

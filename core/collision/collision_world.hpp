@@ -4,6 +4,9 @@
 /// boxes the user adds), and the self-collision pairs worth checking (allowed_pairs.hpp).
 /// Distances come from FCL (linked privately; no FCL type appears here).
 ///
+/// The operator (operator_obstacles.hpp) is a set of primitive shapes (head and hands: spheres,
+/// the body: a capsule) that setOperator() moves between two queries; nothing else is rebuilt.
+///
 /// The scan is held as a BVH of tiny triangles, one per point (edge scan_point_size_m), so the
 /// distance to it is the distance to the raw points within that size; an octree would blur it
 /// by half a voxel diagonal.
@@ -18,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "core/collision/operator_obstacles.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/model/robot_model.hpp"
 #include "core/motion/clearance_feed.hpp"
@@ -50,7 +54,8 @@ struct PairClearance {
   int object_a = -1, object_b = -1;  ///< CollisionWorld::objectName() indices
   double distance_m = std::numeric_limits<double>::infinity();  ///< ≤ 0: in contact
   double stop_m = 0.0;                                          ///< the pair's stop distance
-  Eigen::Vector3d point_a = Eigen::Vector3d::Zero();            ///< closest points, base frame
+  double slow_down_m = 0.0;  ///< the pair's slow-down distance (the settings', or the operator's)
+  Eigen::Vector3d point_a = Eigen::Vector3d::Zero();  ///< closest points, base frame
   Eigen::Vector3d point_b = Eigen::Vector3d::Zero();
   JointVector gradient;  ///< ∂distance/∂q, m/rad
   bool self = false;     ///< between two links
@@ -58,9 +63,10 @@ struct PairClearance {
 
 /// Every checked pair at one configuration.
 struct ClearanceReport {
-  double scene_m = std::numeric_limits<double>::infinity();  ///< closest link to the scene
-  double self_m = std::numeric_limits<double>::infinity();   ///< closest checked link pair
-  std::vector<PairClearance> pairs;                          ///< closest first
+  double scene_m = std::numeric_limits<double>::infinity();     ///< closest link to the scene
+  double self_m = std::numeric_limits<double>::infinity();      ///< closest checked link pair
+  double operator_m = std::numeric_limits<double>::infinity();  ///< closest link to the operator
+  std::vector<PairClearance> pairs;                             ///< closest first
   /// The closest pair (nullptr when nothing is checked).
   const PairClearance* closest() const { return pairs.empty() ? nullptr : &pairs.front(); }
 };
@@ -83,6 +89,9 @@ class CollisionWorld {
                       const Eigen::VectorXd& q_robot);
   /// Adds a box; returns its object index.
   int addBox(const CollisionBox& box);
+  /// Places the operator's head, body and free hands (those absent leave the world), with the
+  /// mode's distances and the exempt guided link. Moves primitive shapes only.
+  void setOperator(const OperatorObstacles& obstacles);
   /// Removes the scan and every box.
   void clearScene();
   std::size_t scanPoints() const;
@@ -90,19 +99,26 @@ class CollisionWorld {
 
   /// Distances of every link to the scene and of every checked self pair at `q`.
   ClearanceReport query(const Eigen::VectorXd& q);
-  /// The report as the motion layer takes it: the pairs within slow-down + `lookahead_m`.
+  /// The report as the motion layer takes it: the pairs within their slow-down distance +
+  /// `lookahead_m`, closest to their stop first; kOperatorSlots of the kMaxPairs are kept for
+  /// the operator's pairs, so scan pairs cannot crowd them out.
   ClearanceSnapshot snapshot(const ClearanceReport& report, const Eigen::VectorXd& q,
                              double lookahead_m = 0.05) const;
 
   /// Distance between two objects at `q` (links, the scan or boxes), m.
   double distance(const Eigen::VectorXd& q, int object_a, int object_b);
 
-  /// "link_4", "scan", "table box": links first (linkObjects() of them), then the scan, then
-  /// the boxes.
+  /// Snapshot slots reserved for the operator's pairs (when it has that many within reach).
+  static constexpr int kOperatorSlots = 3;
+
+  /// "link_4", "scan", "operator's head", "table box": links first (linkObjects() of them), then
+  /// the scan, the operator's head, body, left and right hand, then the boxes.
   const std::string& objectName(int object) const;
   int objectCount() const;
   int linkObjects() const;
   int scanObject() const;  ///< the scan's index (also when no scan is loaded)
+  /// The operator's head, body, left and right hand are objects scanObject() + 1 … + 4.
+  bool isOperatorObject(int object) const;
   /// The self pairs that are checked (object indices, a < b).
   const std::vector<std::pair<int, int>>& selfPairs() const;
   /// How the self pairs came about: "computed" or "cache".
@@ -122,6 +138,10 @@ class CollisionWorld {
 
 /// "link_4 ↔ scan, 1.8 cm" for a pair and its distance.
 std::string describePair(const CollisionWorld& world, int object_a, int object_b,
+                         double distance_m);
+/// A stop for a pair, as the session reports it: "stopped: link_4 0.48 m from the operator's
+/// head" for the operator, "blocked by collision: link_4 ↔ scan, 2.0 cm" otherwise.
+std::string describeStop(const CollisionWorld& world, int object_a, int object_b,
                          double distance_m);
 
 }  // namespace hg

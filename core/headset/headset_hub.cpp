@@ -66,6 +66,7 @@ std::optional<ConnectionId> HeadsetHub::open(const std::string& address,
 void HeadsetHub::closed(ConnectionId id) {
   const auto it = m_connections.find(id);
   if (it == m_connections.end()) return;
+  if (protects(it->second)) untrackOperator();
   if (m_controller == id) {
     m_session.inputLost(inputOf(it->second), StopReason::ConnectionLost);
     m_session.releaseControl(inputOf(it->second), StopReason::ConnectionLost);
@@ -141,6 +142,8 @@ void HeadsetHub::handle(Connection& c, Message&& message) {
           std::string why;
           if (headJumped(c, m, why)) worldReset(why);
           c.info.head = headsetToWorld(m.pose);
+          c.head_arrival_s = m_session.now_s();
+          if (protects(c)) m_session.trackOperator(OperatorPart::Head, c.info.head->translation());
           m_heads.push_back(c.info.head->translation());
           if (m_heads.size() > m_settings.limits.max_head_poses) m_heads.pop_front();
         } else if constexpr (std::is_same_v<T, SeedMsg>) {
@@ -251,6 +254,11 @@ void HeadsetHub::handleHand(Connection& c, const HandMsg& hand) {
     shown = p_world;
   else
     shown.reset();
+  guideWithHand(c, hand, p_world);
+  trackOperatorHand(c, hand.hand);
+}
+
+void HeadsetHub::guideWithHand(Connection& c, const HandMsg& hand, const Eigen::Vector3d& p_world) {
   if (m_controller != c.info.id || c.info.mode != Mode::PushPull) return;  // display only
   // The hand that took hold guides until it lets go; the other hand is shown only.
   if (c.guiding_hand && *c.guiding_hand != hand.hand) return;
@@ -266,6 +274,38 @@ void HeadsetHub::handleHand(Connection& c, const HandMsg& hand) {
     m_hand_latency.record(1e6 * (m_session.now_s() - hand.t));
   c.guiding_hand = hand.hold ? std::optional<Hand>(hand.hand) : std::nullopt;
   if (result.refused) refuse(c, "refused", result.why);
+}
+
+bool HeadsetHub::protects(const Connection& c) const {
+  if (!c.info.paired) return false;
+  if (m_controller) return *m_controller == c.info.id;
+  // No headset controls (a replay, the desktop, a track): the first paired headset whose head
+  // is tracked (connections are ordered by id).
+  const double now = m_session.now_s();
+  const double stale_s = m_session.settings().operator_protection.stale_s;
+  for (const auto& [id, other] : m_connections)
+    if (other.info.paired && now - other.head_arrival_s <= stale_s) return id == c.info.id;
+  return true;
+}
+
+void HeadsetHub::trackOperatorHand(const Connection& c, Hand side) {
+  if (!protects(c)) return;
+  const auto part = [](Hand h) {
+    return h == Hand::Left ? OperatorPart::LeftHand : OperatorPart::RightHand;
+  };
+  const auto& shown = side == Hand::Left ? c.info.left_hand : c.info.right_hand;
+  // A controlling headset's hands are its input: the hand that does not guide while the other
+  // holds is an obstacle, the guiding one and both between holds (the robot rests) are not.
+  const bool controls = m_controller == c.info.id;
+  const bool obstacle = !controls || (c.guiding_hand && *c.guiding_hand != side);
+  m_session.trackOperator(part(side), obstacle ? shown : std::nullopt);
+  if (controls && !c.guiding_hand)
+    m_session.trackOperator(part(side == Hand::Left ? Hand::Right : Hand::Left), std::nullopt);
+}
+
+void HeadsetHub::untrackOperator() {
+  for (OperatorPart part : {OperatorPart::Head, OperatorPart::LeftHand, OperatorPart::RightHand})
+    m_session.trackOperator(part, std::nullopt);
 }
 
 void HeadsetHub::handleDrag(Connection& c, const DragMsg& drag) {

@@ -4,6 +4,10 @@
 /// (core/headset/PROTOCOL.md). The WebSocket server (app/server) feeds it every message and
 /// sends what takeOutgoing() returns; tests drive it directly.
 ///
+/// Operator protection: the head and the hands that do not guide of one headset's wearer go to
+/// Session::trackOperator() (the controlling headset's, else the first paired one that sends
+/// head poses), so the robot stops short of them (PROTOCOL.md, "Operator protection").
+///
 /// Rules it adds to the Session's: hello first (else 4001), the token (4001), protocol 1 (4002),
 /// one controlling headset (4003, or connect as observer), limits on message size, hand-message
 /// rate, mesh totals and connections per address. Every refusal is an `error` message with its
@@ -139,6 +143,7 @@ class HeadsetHub {
     std::string last_refusal;
     double last_refusal_s = -1e9;
     std::optional<std::pair<double, Eigen::Vector3d>> last_head;  ///< sender's t, world position
+    double head_arrival_s = -1e9;  ///< the session's clock at the last head message
     // The mesh upload in progress.
     std::map<std::uint32_t, TriangleMesh> mesh_parts;
     std::size_t mesh_vertices = 0, mesh_bytes = 0;
@@ -147,6 +152,13 @@ class HeadsetHub {
   void handle(Connection& c, Message&& message);
   void handleHello(Connection& c, const Hello& hello);
   void handleHand(Connection& c, const HandMsg& hand);
+  void guideWithHand(Connection& c, const HandMsg& hand, const Eigen::Vector3d& p_world);
+  /// Whether `c`'s wearer is the operator the session protects.
+  bool protects(const Connection& c) const;
+  /// Hands `c`'s `side` hand to the session as an obstacle, or withdraws it while it guides.
+  void trackOperatorHand(const Connection& c, Hand side);
+  /// The protected wearer leaves: their head and hands leave the collision world.
+  void untrackOperator();
   void handleDrag(Connection& c, const DragMsg& drag);
   void handleMesh(Connection& c, MeshChunk&& chunk, std::size_t bytes);
   void handleMeshDone(Connection& c);

@@ -29,13 +29,14 @@ struct ClearanceSettings {
   double self_stop_m = 0.01;   ///< to 0 at this distance between two links
 };
 
-/// One closest pair (a link against the scene or against another link).
+/// One closest pair (a link against the scene, the operator or another link).
 struct ClearancePair {
-  double distance_m = 0.0;  ///< at the snapshot's joints (≤ 0: in contact)
-  double stop_m = 0.0;      ///< the pair's stop distance (scene or self)
-  JointVector gradient;     ///< ∂distance/∂q at the snapshot's joints, m/rad
-  int object_a = -1;        ///< the link (index into CollisionWorld::objectName())
-  int object_b = -1;        ///< the other link, the scan or a box (same table)
+  double distance_m = 0.0;   ///< at the snapshot's joints (≤ 0: in contact)
+  double stop_m = 0.0;       ///< the pair's stop distance (scene, self or the operator's)
+  double slow_down_m = 0.0;  ///< the pair's own slow-down distance (≤ stop_m: the snapshot's)
+  JointVector gradient;      ///< ∂distance/∂q at the snapshot's joints, m/rad
+  int object_a = -1;         ///< the link (index into CollisionWorld::objectName())
+  int object_b = -1;         ///< the other link, the scan or a box (same table)
 };
 
 /// What the worker measured at one configuration.
@@ -45,7 +46,7 @@ struct ClearanceSnapshot {
   JointVector q;              ///< where it was measured, rad
   double slow_down_m = 0.10;  ///< the settings' slow-down distance
   double reach_m = 1.0;       ///< bound of any robot point's distance from any axis (curvature)
-  int count = 0;              ///< pairs within the slow-down distance, closest first
+  int count = 0;              ///< pairs within their slow-down distance, closest first
   std::array<ClearancePair, kMaxPairs> pairs;
 };
 
@@ -84,7 +85,7 @@ class ClearanceFeed {
   ClearanceVerdict lastStop() const;
 
  private:
-  static constexpr int kPairWords = 4 + kMaxJoints;
+  static constexpr int kPairWords = 5 + kMaxJoints;
   static constexpr int kSnapshotWords = 4 + kMaxJoints + ClearanceSnapshot::kMaxPairs * kPairWords;
 
   std::atomic<std::uint64_t> m_position_seq{0};

@@ -34,7 +34,9 @@ ClearanceVerdict governClearance(const ClearanceSnapshot& snapshot, const Govern
     closest = std::min(closest, now);
     const bool approaching = rate < 0.0 || towards < 0.0 || pair.distance_m <= 0.0;
     if (!approaching) continue;  // backing out is always allowed
-    const double band = std::max(snapshot.slow_down_m - pair.stop_m, 1e-6);
+    const double slow_down =
+        pair.slow_down_m > pair.stop_m ? pair.slow_down_m : snapshot.slow_down_m;
+    const double band = std::max(slow_down - pair.stop_m, 1e-6);
     double scale = std::clamp((now - pair.stop_m) / band, 0.0, 1.0);
     const double approach_per_cycle =
         pair.gradient.cwiseAbs().dot(in.velocity.cwiseAbs()) * in.cycle_s;

@@ -7,7 +7,8 @@
 /// - the distance now is predicted from the snapshot: d + g·(q − q_snap), less the second-order
 ///   term reach·‖q − q_snap‖₁² (a robot point's second derivative by the joints is bounded by its
 ///   distance from the axes);
-/// - the override is (d_now − stop) / (slow_down − stop), clamped to [0, 1];
+/// - the override is (d_now − stop) / (slow_down − stop), clamped to [0, 1], with the pair's own
+///   slow-down distance when it has one (the operator's pairs), else the snapshot's;
 /// - the pair blocks (brake now) when the same prediction at the generator's shortest stop, less
 ///   two cycles of approach, falls below the pair's stop distance.
 /// Pairs the motion leaves (g·v ≥ 0 and g·(target − q) ≥ 0) never slow it: backing out is free.

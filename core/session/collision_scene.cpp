@@ -60,9 +60,11 @@ void CollisionScene::followSession() {
   const Key wanted = wantedKey();
   if (!wanted.placed) {
     m_status = hasScan() ? Status::WaitingForPlace : Status::NoScan;
-    // Withdraw a scan that is in; a world that never held one needs nothing.
-    if (m_installed && m_installed->placed && !(m_failed && *m_failed == wanted))
-      startBuild(wanted);
+    // Withdraw a scan that is in; without one, a world of the links alone once a headset tracks
+    // the operator (their head and hands join it as obstacles).
+    const bool build = m_installed ? m_installed->placed
+                                   : m_session.operatorSeen() && m_session.collision() == nullptr;
+    if (build && !(m_failed && *m_failed == wanted)) startBuild(wanted);
     return;
   }
   if (m_installed && *m_installed == wanted) {

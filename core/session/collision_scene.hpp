@@ -9,6 +9,8 @@
 /// - The robot's own points (CollisionWorldSettings::own_points_margin_m around the robot) are
 ///   cut out at the joints the link *reported*, and again whenever the robot starts reporting
 ///   afresh (Session::robotEpoch(): a link attached or replaced, an RSI controller restarted).
+/// - Without a scan, a world of the links alone is built once a headset has tracked the
+///   operator (Session::operatorSeen()), so the operator's head and hands have a world to join.
 /// - Every new world is built on a worker thread and handed over whole
 ///   (Session::setCollisionWorld): until it is in, the previous world keeps guarding the
 ///   motion. Before the scan is in a world for the first time, motion is held

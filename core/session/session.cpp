@@ -192,6 +192,7 @@ SessionInput Session::handFrameInBase(InputId who, const HandFrame& frame) {
       state.commanded.size() == m_kinematics.dof())
     m_guidance->syncJoints(m_kinematics.clampToLimits(state.commanded));
   result.guidance = m_guidance->processHand(frame);
+  updateOperator();  // the held link is exempt from the operator's pairs at once
   if (result.guidance.moved) forwardTargets();
   return result;
 }
@@ -333,6 +334,7 @@ void Session::tick() {
   if (m_holding && m_streaming_hold && !grace && now - m_last_input_s > m_settings.hand_timeout_s)
     inputLost(*m_controller, StopReason::TrackingLost);
   watchLink();
+  updateOperator();
   watchCollision();
   if (m_recorder) {
     RobotState state;
@@ -365,6 +367,7 @@ void Session::setCollisionWorld(std::unique_ptr<CollisionWorld> world) {
   } else {
     m_collision->replaceWorld(std::move(world));
   }
+  m_collision->setOperator(m_operator);
   if (m_collision_enabled) m_collision->start();
 }
 
@@ -385,20 +388,29 @@ void Session::watchCollision() {
   const std::uint64_t stops = feed.stops();
   m_counters.collision_stops = stops;
   adoptCollisionStop();
+  const ClearanceVerdict verdict = feed.readVerdict();
+  if (!verdict.blocked && verdict.scale >= 1.0) m_reported_operator_stop = -1;
   if (stops == m_collision_stops_seen) return;
   m_collision_stops_seen = stops;
-  m_adopt_collision_stop = true;
   const ClearanceVerdict blocked = feed.lastStop();
-  std::string message = "blocked by collision: ";
+  // A stop for the operator waits for them to step back (the governor resumes the motion, as
+  // speed and separation monitoring does); a stop for the scene gives the command up.
+  const bool for_operator = m_collision && m_collision->world().isOperatorObject(blocked.object_b);
+  m_adopt_collision_stop = !for_operator;
+  if (for_operator) {
+    if (blocked.object_b == m_reported_operator_stop) return;  // the same stop, creeping in
+    m_reported_operator_stop = blocked.object_b;
+  }
+  std::string message;
   if (m_collision && blocked.object_a >= 0) {
     // The clearance measured at the latest query, not the prediction the brake acted on.
     double distance = std::max(blocked.distance_m, 0.0);
     for (const PairClearance& pair : m_collision->latest().pairs)
       if (pair.object_a == blocked.object_a && pair.object_b == blocked.object_b)
         distance = std::max(pair.distance_m, 0.0);
-    message += describePair(m_collision->world(), blocked.object_a, blocked.object_b, distance);
+    message = describeStop(m_collision->world(), blocked.object_a, blocked.object_b, distance);
   } else {
-    message += "clearance not measured yet";
+    message = "blocked by collision: clearance not measured yet";
   }
   emitEvent(SessionEvent::Kind::CollisionBlocked, StopReason::StopCommand, message);
 }
@@ -419,6 +431,70 @@ void Session::adoptCollisionStop() {
   m_guidance->syncJoints(stopped_at);
   const bool replaying = m_controller && *m_controller == kReplayInput;
   if (!m_holding && !replaying && m_link) m_link->setTarget(stopped_at);
+}
+
+// --- Operator protection ---------------------------------------------------------------------
+
+void Session::trackOperator(OperatorPart part, const std::optional<Eigen::Vector3d>& p_world) {
+  TrackedPart& tracked = m_operator_parts[static_cast<std::size_t>(part)];
+  tracked.p_world = p_world && p_world->allFinite() ? p_world : std::nullopt;
+  tracked.time_s = m_clock->now_s();
+  m_operator_seen = m_operator_seen || tracked.p_world.has_value();
+  updateOperator();
+}
+
+void Session::updateOperator() {
+  const OperatorProtectionSettings& settings = m_settings.operator_protection;
+  const double now = m_clock->now_s();
+  std::array<std::optional<Eigen::Vector3d>, 3> fresh;
+  bool any = false;
+  for (std::size_t i = 0; i < fresh.size(); ++i) {
+    const TrackedPart& part = m_operator_parts[i];
+    if (part.p_world && now - part.time_s <= settings.stale_s) fresh[i] = part.p_world;
+    any = any || fresh[i].has_value();
+  }
+  OperatorObstacles obstacles;
+  obstacles.head_radius_m = settings.head_radius_m;
+  obstacles.body_radius_m = settings.body_radius_m;
+  obstacles.hand_radius_m = settings.hand_radius_m;
+  const bool headset_guides = m_controller && m_controller->kind == InputKind::Headset;
+  obstacles.band = headset_guides ? settings.guidance : settings.remote;
+  obstacles.exempt_frame = headset_guides && m_holding ? m_guidance->heldFrame() : -1;
+  const bool placed = m_placement != Placement::None && m_placement != Placement::Stale;
+  if (any && !placed && !m_operator_unprotected_said) {
+    m_operator_unprotected_said = true;
+    emitEvent(SessionEvent::Kind::OperatorUnprotected, StopReason::StopCommand,
+              m_placement == Placement::Stale
+                  ? "the operator is not protected: the headset's world frame was reset, so "
+                    "their head and hands cannot be placed around the robot until it is "
+                    "registered or placed again"
+                  : "the operator is not protected: the robot has no place in the headset's "
+                    "world yet, so their head and hands cannot be placed around it (accept a "
+                    "registration or place the robot)");
+  }
+  if (placed) {
+    m_operator_unprotected_said = false;
+    const Eigen::Isometry3d T_base_world = m_T_world_base.inverse();
+    const auto toBase = [&T_base_world](const std::optional<Eigen::Vector3d>& p) {
+      return p ? std::optional<Eigen::Vector3d>(T_base_world * *p) : std::nullopt;
+    };
+    const auto& head = fresh[static_cast<std::size_t>(OperatorPart::Head)];
+    obstacles.head = toBase(head);
+    if (head) {
+      // The body: a vertical capsule from just below the head sphere down to the floor.
+      const double r = settings.body_radius_m;
+      const double top_z = head->z() - settings.head_radius_m - r;
+      const double bottom_z = settings.floor_z_world_m + r;
+      if (r > 0.0 && top_z >= bottom_z) {
+        obstacles.body_top = T_base_world * Eigen::Vector3d(head->x(), head->y(), top_z);
+        obstacles.body_bottom = T_base_world * Eigen::Vector3d(head->x(), head->y(), bottom_z);
+      }
+    }
+    obstacles.left_hand = toBase(fresh[static_cast<std::size_t>(OperatorPart::LeftHand)]);
+    obstacles.right_hand = toBase(fresh[static_cast<std::size_t>(OperatorPart::RightHand)]);
+  }
+  m_operator = obstacles;
+  if (m_collision) m_collision->setOperator(m_operator);
 }
 
 // --- Placement --------------------------------------------------------------------------------

@@ -24,6 +24,10 @@
 /// - **One controller covers joint commands and replays too.** While any input has control (a
 ///   headset keeps it between pinches), joint commands and replays are refused with the
 ///   controller's name ("headset 1 has control"), as its held frames are.
+/// - **The operator is an obstacle.** The head, body and free hands a headset tracks are posed in
+///   the base frame through T_world_base and join the collision world (trackOperator()): the
+///   robot slows and stops short of them, with SessionSettings::operator_protection's distances
+///   for the mode (a headset guiding, or anything else); a part silent for its `stale_s` leaves.
 /// - **The leash.** Hand and drag targets lead the robot's setpoint by at most
 ///   SessionSettings::leash_s of motion per joint (forwardTargets()).
 /// - **Deadman.** A stop starts no later than `hand_timeout_s` plus one tick after the last
@@ -45,6 +49,7 @@
 /// RobotLink contract.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -52,6 +57,7 @@
 #include <string>
 #include <vector>
 
+#include "core/collision/operator_obstacles.hpp"
 #include "core/guidance/guidance_engine.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/robot_link.hpp"
@@ -83,6 +89,8 @@ struct SessionSettings {
   /// would add beyond it is not applied; the next frame continues from the held-back target,
   /// so a release stops the robot close to where the hologram was let go.
   double leash_s = 0.25;
+  /// The operator as obstacles: sizes, staleness, the distances by mode (operator_obstacles.hpp).
+  OperatorProtectionSettings operator_protection;
   /// The clock of the safety rules; null: the steady clock. Must outlive the session.
   const SessionClock* clock = nullptr;
 };
@@ -208,6 +216,17 @@ class Session {
   /// The worker (null before any scene): its world, latest report and statistics.
   const CollisionMonitor* collision() const { return m_collision.get(); }
 
+  // --- Operator protection (core/collision/operator_obstacles.hpp) -------------------------
+  /// Where a headset sees the operator's `part` now, in its world frame (z up); nullopt: not
+  /// tracked (or the hand that guides), it leaves the collision world at once. Without a valid
+  /// placement (None, Stale) nothing can be posed: an OperatorUnprotected event says so once.
+  void trackOperator(OperatorPart part, const std::optional<Eigen::Vector3d>& p_world);
+  /// A headset has tracked the operator in this session (the collision scene then builds a
+  /// world even without a scan).
+  bool operatorSeen() const { return m_operator_seen; }
+  /// The operator's obstacles as last handed to the collision worker (base frame).
+  const OperatorObstacles& operatorObstacles() const { return m_operator; }
+
   // --- Recording ------------------------------------------------------------------------------
   /// Starts the recorder tap (fed by tick()). False with `error` on bad settings.
   bool startRecording(const RecorderSettings& settings, std::string& error);
@@ -248,6 +267,9 @@ class Session {
   void watchLink();
   void watchCollision();
   void adoptCollisionStop();
+  /// Poses the fresh operator parts in the base frame with the mode's band and hands them to the
+  /// collision worker; drops the stale ones.
+  void updateOperator();
 
   SessionSettings m_settings;
   SteadySessionClock m_steady_clock;
@@ -283,9 +305,19 @@ class Session {
   std::unique_ptr<CollisionMonitor> m_collision;
   bool m_collision_enabled = true;
   std::uint64_t m_collision_stops_seen = 0;
-  bool m_adopt_collision_stop = false;
-  std::string m_motion_hold;  ///< holdMotion()'s reason; empty: not held  ///< a collision stop's
-                              ///< setpoint is still to be adopted
+  bool m_adopt_collision_stop = false;  ///< a collision stop's setpoint is still to be adopted
+  std::string m_motion_hold;            ///< holdMotion()'s reason; empty: not held
+  struct TrackedPart {
+    std::optional<Eigen::Vector3d> p_world;
+    double time_s = 0.0;  ///< when it was heard of
+  };
+  std::array<TrackedPart, 3> m_operator_parts;  ///< by OperatorPart
+  OperatorObstacles m_operator;
+  bool m_operator_seen = false;
+  bool m_operator_unprotected_said = false;
+  /// The operator part whose stop was reported, until the motion runs free again: a stop that
+  /// creeps in (blocked, a cycle free, blocked) is one event.
+  int m_reported_operator_stop = -1;
 };
 
 }  // namespace hg

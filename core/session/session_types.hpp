@@ -53,6 +53,9 @@ enum class Placement { None, Registered, Manual, Unverified, Stale };
 /// "none", "accepted", "manual", "unverified", "stale" (the protocol's `placement` names).
 const char* placementName(Placement placement);
 
+/// A part of the operator the headset tracks (Session::trackOperator).
+enum class OperatorPart { Head, LeftHand, RightHand };
+
 struct SessionEvent {
   enum class Kind {
     Stopped,          ///< a smooth stop began (`reason`)
@@ -60,8 +63,13 @@ struct SessionEvent {
     ControlReleased,
     Refused,           ///< an input was refused (`message` says why)
     RobotLinkChanged,  ///< the robot link's state changed (`message` names the new state)
-    CollisionBlocked,  ///< motion braked for a collision (`message`: "blocked by collision: …")
-    PlacementChanged   ///< T_world_base or how it came about changed (`message`: placementName)
+    /// Motion braked for a collision (`message`: "blocked by collision: link_4 ↔ scan, 2.0 cm")
+    /// or for the operator ("stopped: link_4 0.48 m from the operator's head").
+    CollisionBlocked,
+    PlacementChanged,  ///< T_world_base or how it came about changed (`message`: placementName)
+    /// The headset tracks the operator, but the robot has no valid place in its world: the
+    /// operator is not protected (`message` says why); said once until the robot is placed.
+    OperatorUnprotected
   };
   double time_s = 0.0;
   Kind kind = Kind::Stopped;

@@ -393,6 +393,64 @@ TEST_F(Hub, AHeadThatJumpsFasterThanAPersonMovesCountsAsAWorldReset) {
   EXPECT_EQ(hub->counters().world_resets, 1u);
 }
 
+/// A head message at `p_world` (z-up world), as the headset sends it.
+json headAt(const Eigen::Vector3d& p_world, double t) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = p_world;
+  const Pose pose = worldToHeadset(T);
+  return json{{"type", "head"},
+              {"t", t},
+              {"pose",
+               {{"p", {pose.p.x(), pose.p.y(), pose.p.z()}},
+                {"q", {pose.q.x(), pose.q.y(), pose.q.z(), pose.q.w()}}}}};
+}
+
+json handAt(const std::string& side, const Eigen::Vector3d& p_world, bool hold, double t) {
+  const Eigen::Vector3d p = worldToHeadset(p_world);
+  return {{"type", "hand"},  {"t", t},       {"hand", side},
+          {"tracked", true}, {"hold", hold}, {"p", {p.x(), p.y(), p.z()}}};
+}
+
+TEST_F(Hub, TheOperatorsHeadAndFreeHandsReachTheSessionInTheBaseFrame) {
+  const Eigen::Isometry3d T_world_base(Eigen::Translation3d(1.0, 0.0, 0.0));
+  session->placeManually(T_world_base);
+  // An observer (a replay may run): its head, body and both hands are obstacles.
+  const ConnectionId observer = pair("observe");
+  send(observer, headAt({0.0, 0.5, 1.6}, 0.0));
+  send(observer, handAt("left", {0.2, 0.3, 1.1}, false, 0.0));
+  send(observer, handAt("right", {0.2, 0.7, 1.1}, false, 0.0));
+  const OperatorObstacles& seen = session->operatorObstacles();
+  ASSERT_TRUE(seen.head && seen.body_top && seen.left_hand && seen.right_hand);
+  EXPECT_TRUE(seen.head->isApprox(Eigen::Vector3d(-1.0, 0.5, 1.6), 1e-9));
+  EXPECT_TRUE(seen.left_hand->isApprox(Eigen::Vector3d(-0.8, 0.3, 1.1), 1e-9));
+  EXPECT_TRUE(seen.right_hand->isApprox(Eigen::Vector3d(-0.8, 0.7, 1.1), 1e-9));
+  const OperatorProtectionSettings defaults;
+  EXPECT_EQ(seen.band.stop_m, defaults.remote.stop_m);
+  EXPECT_EQ(seen.band.slow_down_m, defaults.remote.slow_down_m);
+  // Silent for longer than stale_s: dropped.
+  advance(0.24);
+  EXPECT_FALSE(session->operatorObstacles().any());
+  hub->closed(observer);
+
+  // A controlling headset guides with its right hand: that hand is exempt, the left one is an
+  // obstacle only while the right one holds, and the held link is exempt.
+  const ConnectionId id = pair("control");
+  send(id, headAt({0.0, 0.5, 1.6}, 1.0));
+  send(id, handAt("left", {0.2, 0.3, 1.1}, false, 1.0));
+  EXPECT_TRUE(session->operatorObstacles().head);
+  EXPECT_FALSE(session->operatorObstacles().left_hand) << "between holds the hands are input";
+  EXPECT_EQ(session->operatorObstacles().band.stop_m, defaults.guidance.stop_m);
+  send(id, hand(T_world_base * onLink3(), true, 1.0));
+  advance(0.02);
+  send(id, handAt("left", {0.2, 0.3, 1.1}, false, 1.02));
+  EXPECT_TRUE(session->operatorObstacles().left_hand);
+  EXPECT_FALSE(session->operatorObstacles().right_hand) << "the guiding hand is no obstacle";
+  EXPECT_EQ(session->operatorObstacles().exempt_frame, session->kinematics().frameIndex("link_3"));
+  // The connection closes: the operator leaves the collision world at once.
+  hub->closed(id);
+  EXPECT_FALSE(session->operatorObstacles().any());
+}
+
 TEST(HeadsetSeed, TheCubesZAxisPointsOutOfTheRobotsFront) {
   // A cube whose local +z points along world +y: the robot faces +y, yaw 90°.
   Eigen::Isometry3d cube = Eigen::Isometry3d::Identity();

@@ -1,0 +1,328 @@
+// Operator protection (core/collision/operator_obstacles.hpp, Session::trackOperator) on the
+// stepped simulated KR 5 and a stepped clock, against brute-force distances from the head
+// sphere's centre to the posed collision meshes: a joint command that swings the arm through
+// the head stops 0.5 m short of it, resumes once the head moves away or goes silent; while a
+// headset guides link_3, the other links stop 0.1 m from the head.
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "core/collision/collision_monitor.hpp"
+#include "core/link/simulated_link.hpp"
+#include "core/session/session_runner.hpp"
+#include "tests/support/brute_distance.hpp"
+#include "tests/support/registration_truth.hpp"
+#include "tests/support/robots.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace hg {
+namespace {
+
+constexpr double kCycle = 0.004;
+constexpr double kDeg = M_PI / 180.0;
+const InputId kHeadset{InputKind::Headset, 1};
+
+/// The collision meshes of the moving links posed at q (base frame), by link name.
+std::map<std::string, test::BruteMesh> posedLinks(const Eigen::VectorXd& q) {
+  const KinematicModel& kin = test::kr5().kinematics;
+  KinematicData data(kin);
+  forwardKinematics(kin, data, q);
+  std::map<std::string, test::BruteMesh> out;
+  for (const Link& link : test::kr5().model.links) {
+    const int frame = kin.frameIndex(link.name);
+    bool moves = false;
+    for (int i = 0; frame >= 0 && i < kin.dof(); ++i) moves = moves || kin.moves[i][frame];
+    if (!moves) continue;
+    test::BruteMesh& mesh = out[link.name];
+    for (const LinkGeometry& part : link.collisions) {
+      const test::BruteMesh posed =
+          test::bruteMesh(part.mesh, data.T_base_link[frame] * part.T_link_geometry);
+      mesh.triangles.insert(mesh.triangles.end(), posed.triangles.begin(), posed.triangles.end());
+      mesh.centres.insert(mesh.centres.end(), posed.centres.begin(), posed.centres.end());
+      mesh.radii.insert(mesh.radii.end(), posed.radii.begin(), posed.radii.end());
+    }
+  }
+  return out;
+}
+
+/// Distance from a link's mesh to the head sphere (centre distance less the radius), brute force.
+double headDistance(const test::BruteMesh& link, const Eigen::Vector3d& head) {
+  return test::pointsDistance({head}, link) - OperatorProtectionSettings{}.head_radius_m;
+}
+
+/// Distance from a link's mesh to the body capsule below a head (world = base frame, floor at
+/// z = 0): from 0.15 + 0.20 m below the head down to 0.20 m above the floor, radius 0.20 m.
+/// Brute force: the axis's endpoints and its distances to every triangle edge.
+double bodyDistance(const test::BruteMesh& link, const Eigen::Vector3d& head) {
+  const OperatorProtectionSettings defaults;
+  const test::V3 top =
+      head - Eigen::Vector3d(0, 0, defaults.head_radius_m + defaults.body_radius_m);
+  const test::V3 bottom(head.x(), head.y(), defaults.body_radius_m);
+  double best = test::pointsDistance({top, bottom}, link);
+  for (const auto& t : link.triangles)
+    for (int k = 0; k < 3; ++k)
+      best = std::min(best, test::segmentDistance(top, bottom, t[k], t[(k + 1) % 3]));
+  return best - defaults.body_radius_m;
+}
+
+/// Where the head stands in link_3's path at q: 0.1 m beyond the elbow's outermost point, so the
+/// head sphere overlaps the ring link_3 sweeps as A1 turns.
+Eigen::Vector3d inLink3sPath(const Eigen::VectorXd& q) {
+  Eigen::Vector3d outer = Eigen::Vector3d::Zero();
+  for (const auto& t : posedLinks(q).at("link_3").triangles)
+    for (const auto& v : t)
+      if (std::hypot(v.x(), v.y()) > std::hypot(outer.x(), outer.y())) outer = v;
+  const Eigen::Vector3d radial = Eigen::Vector3d(outer.x(), outer.y(), 0).normalized();
+  return outer + 0.1 * radial;
+}
+
+/// The mean of link_3's collision-mesh vertices posed at q.
+Eigen::Vector3d link3Centre(const Eigen::VectorXd& q) {
+  const test::BruteMesh mesh = posedLinks(q).at("link_3");
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& t : mesh.triangles) sum += t[0] + t[1] + t[2];
+  return sum / (3.0 * static_cast<double>(mesh.triangles.size()));
+}
+
+Eigen::VectorXd withA1(double a1_rad) {
+  Eigen::VectorXd q = test::homePose();
+  q[0] = a1_rad;
+  return q;
+}
+
+/// The arm reaching out (the elbow 0.64 m from the base axis, 0.79 m high), turned to A1.
+Eigen::VectorXd reachingOut(double a1_rad) {
+  Eigen::VectorXd q = withA1(a1_rad);
+  q[1] = -0.7;
+  q[2] = 0.7;
+  return q;
+}
+
+class OperatorProtection : public ::testing::Test {
+ protected:
+  /// The session, with the operator's body or without (the head alone).
+  void makeSession(bool with_body) {
+    SessionSettings settings;
+    settings.model_file = test::kr5Urdf();
+    settings.clock = &clock;
+    if (!with_body) settings.operator_protection.body_radius_m = 0.0;
+    session = std::make_unique<Session>(settings);
+    session->setCollisionEnabled(false);  // no worker thread: advance() queries in step
+    CollisionWorldSettings world;
+    world.cache_dir = std::filesystem::temp_directory_path() / "hg_operator_test_cache";
+    runner = std::make_unique<SessionRunner>(*session, world);
+  }
+
+  /// The stepped simulated KR 5 at `q`, placed at the world's origin (base on the floor), and
+  /// the operator's head at `head` (world = base frame): the links-only world is built.
+  void start(const Eigen::VectorXd& q, const Eigen::Vector3d& head_at, bool with_body) {
+    makeSession(with_body);
+    LinkFactoryOptions options;
+    options.sim_start = q;
+    options.sim_real_time = false;
+    std::string error;
+    sim = dynamic_cast<SimulatedLink*>(runner->attach(LinkSpec{}, options, error));
+    ASSERT_NE(sim, nullptr) << error;
+    sim->step();
+    session->syncGuidanceToRobot();
+    session->setTcpSpeedCap(1.0);  // swing fast: the stop has to come from the governor
+    session->placeManually(Eigen::Isometry3d::Identity());
+    head = head_at;
+    session->trackOperator(OperatorPart::Head, head);
+    runner->scene().update();
+    runner->scene().finishBuild();
+    runner->scene().update();
+    ASSERT_NE(session->collision(), nullptr);
+  }
+
+  /// Advances clock and robot by `seconds`, ticking the session every cycle; the head is sent
+  /// at 50 Hz while `head` is set (std::nullopt: the headset went silent), the collision world
+  /// is queried every 3 cycles (12 ms, slower than the worker's 10 ms). Tracks the smallest
+  /// distance to the head or the body of every link and of all but `exempt` (brute force).
+  void advance(double seconds, const std::string& exempt = "") {
+    const int cycles = static_cast<int>(std::lround(seconds / kCycle));
+    for (int i = 0; i < cycles; ++i) {
+      clock.advance(kCycle);
+      if (head && i % 5 == 0) session->trackOperator(OperatorPart::Head, head);
+      sim->step();
+      if (i % 3 == 0) const_cast<CollisionMonitor*>(session->collision())->updateNow();
+      for (const SessionEvent& e : runner->step()) events.push_back(e);
+      if (!head || i % 5 != 0) continue;
+      RobotState state;
+      ASSERT_TRUE(session->robotState(state));
+      for (const auto& [name, mesh] : posedLinks(state.position)) {
+        double d = headDistance(mesh, *head);
+        if (session->settings().operator_protection.body_radius_m > 0.0)
+          d = std::min(d, bodyDistance(mesh, *head));
+        if (name != exempt) closest_other = std::min(closest_other, d);
+        closest_any = std::min(closest_any, d);
+      }
+    }
+  }
+
+  double a1() const {
+    RobotState state;
+    return session->robotState(state) ? state.position[0] : NAN;
+  }
+
+  std::vector<std::string> stopMessages() const {
+    std::vector<std::string> out;
+    for (const SessionEvent& e : events)
+      if (e.kind == SessionEvent::Kind::CollisionBlocked) out.push_back(e.message);
+    return out;
+  }
+
+  ManualSessionClock clock;
+  std::unique_ptr<Session> session;
+  std::unique_ptr<SessionRunner> runner;
+  SimulatedLink* sim = nullptr;
+  std::optional<Eigen::Vector3d> head;
+  std::vector<SessionEvent> events;
+  double closest_any = INFINITY, closest_other = INFINITY;
+};
+
+// The head stands in the path link_3 (the elbow) sweeps at A1 = 30°; the command swings the
+// reaching arm from A1 = −60° to +60°.
+// The body is left out here: standing where the elbow passes, 0.5 m from the base column is out
+// of reach, and the body would (rightly) hold the arm from the start.
+TEST_F(OperatorProtection, ACommandThroughTheHeadStopsHalfAMetreShortAndResumesWhenItMovesAway) {
+  const Eigen::Vector3d in_path = inLink3sPath(reachingOut(30 * kDeg));
+  ASSERT_LT(headDistance(posedLinks(reachingOut(30 * kDeg)).at("link_3"), in_path), 0.0);
+  start(reachingOut(-60 * kDeg), in_path, /*with_body=*/false);
+  std::string why;
+  ASSERT_TRUE(session->commandJoints(reachingOut(60 * kDeg), &why)) << why;
+  advance(6.0);
+  // Stopped short: the arm never came within 0.5 m of the head sphere or the body.
+  EXPECT_GE(closest_any, 0.5);
+  EXPECT_LT(closest_any, 0.56) << "stopped much earlier than needed";
+  EXPECT_LT(a1(), 30 * kDeg);
+  const std::vector<std::string> stops = stopMessages();
+  ASSERT_EQ(stops.size(), 1u) << "one stop, reported once";
+  // "stopped: link_4 0.50 m from the operator's head": the link and the measured distance.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(stops[0], m,
+                               std::regex("stopped: (link_[1-6]) (0\\.[0-9]{2}) m from the "
+                                          "operator's (head|body)")))
+      << stops[0];
+  if (m[3] == "head") {
+    RobotState state;
+    ASSERT_TRUE(session->robotState(state));
+    EXPECT_NEAR(std::stod(m[2]), headDistance(posedLinks(state.position).at(m[1]), *head), 0.02);
+  }
+  // The head steps out of the way (3 m behind the robot): the command resumes and finishes.
+  head = Eigen::Vector3d(-3.0, 0.0, 1.7);
+  advance(10.0);
+  EXPECT_NEAR(a1(), 60 * kDeg, 1e-3);
+  EXPECT_TRUE(session->settled());
+}
+
+TEST_F(OperatorProtection, AHeadThatGoesSilentIsDroppedAndTheMotionResumes) {
+  start(reachingOut(-60 * kDeg), inLink3sPath(reachingOut(30 * kDeg)), /*with_body=*/false);
+  std::string why;
+  ASSERT_TRUE(session->commandJoints(reachingOut(60 * kDeg), &why)) << why;
+  advance(6.0);
+  const double stopped_at = a1();
+  ASSERT_LT(stopped_at, 30 * kDeg);
+  ASSERT_TRUE(session->operatorObstacles().head);
+  // No head message from now on: still an obstacle for 0.2 s, then dropped.
+  head.reset();
+  advance(0.16);
+  EXPECT_TRUE(session->operatorObstacles().head);
+  EXPECT_NEAR(a1(), stopped_at, 1e-6) << "moved while the head was still fresh";
+  advance(0.08);
+  EXPECT_FALSE(session->operatorObstacles().head);
+  advance(10.0);
+  EXPECT_NEAR(a1(), 60 * kDeg, 1e-3);
+}
+
+TEST_F(OperatorProtection, WhileAHeadsetGuidesLink3TheOtherLinksStopATenthOfAMetreFromTheHead) {
+  // The head where the wrist passes when link_3 is pushed round by A1 = −40° (KUKA's A1 turns
+  // clockwise seen from above), at the wrist's height: link_3 (guided) is exempt, the wrist
+  // is not. The body stands below, 0.8 m out.
+  const Eigen::VectorXd there = withA1(-40 * kDeg);
+  const auto links_there = posedLinks(there);
+  const test::BruteMesh& wrist = links_there.at("link_5");
+  Eigen::Vector3d wrist_centre = Eigen::Vector3d::Zero();
+  for (const auto& t : wrist.triangles) wrist_centre += t[0] + t[1] + t[2];
+  wrist_centre /= 3.0 * static_cast<double>(wrist.triangles.size());
+  start(test::homePose(), wrist_centre, /*with_body=*/true);
+  ASSERT_TRUE(session->acquireControl(kHeadset, /*persistent=*/true));
+  const int link3 = session->kinematics().frameIndex("link_3");
+  // The hand takes link_3 and pushes it round the base axis at 0.3 m/s, 50 frames a second.
+  Eigen::Vector3d hand = link3Centre(test::homePose());
+  const double radius = std::hypot(hand.x(), hand.y());
+  double angle = std::atan2(hand.y(), hand.x());
+  double hand_to_guided = INFINITY;
+  for (int frame = 0; frame < 200; ++frame) {
+    const HandFrame f{clock.now_s(), hand, true, link3};
+    const SessionInput out = session->handFrameInWorld(kHeadset, f);
+    ASSERT_FALSE(out.refused) << out.why;
+    advance(0.02, "link_3");
+    RobotState state;
+    ASSERT_TRUE(session->robotState(state));
+    hand_to_guided = std::min(
+        hand_to_guided, test::pointsDistance({hand}, posedLinks(state.position).at("link_3")));
+    angle += 0.3 * 0.02 / radius;
+    hand.x() = radius * std::cos(angle);
+    hand.y() = radius * std::sin(angle);
+  }
+  EXPECT_LT(hand_to_guided, 0.1) << "the guiding hand is no obstacle to the link it guides";
+  EXPECT_LT(a1(), -10 * kDeg) << "the push moved the arm";
+  EXPECT_GT(a1(), -40 * kDeg) << "the wrist went through the head";
+  EXPECT_GE(closest_other, 0.1);
+  EXPECT_LT(closest_other, 0.2) << "stopped with the guidance distances, not the remote ones";
+  bool head_stop = false;
+  for (const std::string& m : stopMessages())
+    head_stop = head_stop || m.find("from the operator's head") != std::string::npos;
+  EXPECT_TRUE(head_stop);
+}
+
+TEST_F(OperatorProtection, WithoutAPlaceTheOperatorCannotBePosedAndTheSessionSaysSoOnce) {
+  makeSession(/*with_body=*/true);
+  LinkFactoryOptions options;
+  options.sim_start = test::homePose();
+  options.sim_real_time = false;
+  std::string error;
+  sim = dynamic_cast<SimulatedLink*>(runner->attach(LinkSpec{}, options, error));
+  ASSERT_NE(sim, nullptr) << error;
+  for (int i = 0; i < 20; ++i) {
+    session->trackOperator(OperatorPart::Head, Eigen::Vector3d(1.0, 0.0, 1.7));
+    clock.advance(0.02);
+    session->tick();
+  }
+  int said = 0;
+  for (const SessionEvent& e : session->takeEvents())
+    if (e.kind == SessionEvent::Kind::OperatorUnprotected) {
+      ++said;
+      EXPECT_EQ(e.message,
+                "the operator is not protected: the robot has no place in the headset's world "
+                "yet, so their head and hands cannot be placed around it (accept a registration "
+                "or place the robot)");
+    }
+  EXPECT_EQ(said, 1);
+  EXPECT_FALSE(session->operatorObstacles().head);
+  // Placed: the head is posed in the base frame (the base 2 m along world x).
+  session->placeManually(Eigen::Isometry3d(Eigen::Translation3d(2.0, 0.0, 0.0)));
+  session->trackOperator(OperatorPart::Head, Eigen::Vector3d(1.0, 0.0, 1.7));
+  ASSERT_TRUE(session->operatorObstacles().head);
+  EXPECT_TRUE(session->operatorObstacles().head->isApprox(Eigen::Vector3d(-1.0, 0.0, 1.7)));
+  // The body reaches from below the head sphere down to the floor (world z = 0).
+  ASSERT_TRUE(session->operatorObstacles().body_bottom);
+  EXPECT_NEAR(session->operatorObstacles().body_bottom->z(), 0.2, 1e-12);
+  EXPECT_NEAR(session->operatorObstacles().body_top->z(), 1.7 - 0.15 - 0.2, 1e-12);
+  // A world reset makes the placement stale: the head leaves, said once more.
+  session->worldReset("the head moved 0.6 m in 0.02 s");
+  session->trackOperator(OperatorPart::Head, Eigen::Vector3d(1.0, 0.0, 1.7));
+  session->tick();
+  EXPECT_FALSE(session->operatorObstacles().head);
+  said = 0;
+  for (const SessionEvent& e : session->takeEvents())
+    if (e.kind == SessionEvent::Kind::OperatorUnprotected) {
+      ++said;
+      EXPECT_NE(e.message.find("world frame was reset"), std::string::npos) << e.message;
+    }
+  EXPECT_EQ(said, 1);
+}
+
+}  // namespace
+}  // namespace hg
