@@ -270,7 +270,7 @@ class HeadsetSim : public QObject {
       sendHead(elapsed + 0.02);
       m_last_head_s = elapsed;
     }
-    if (m_o.head && elapsed - m_last_head_s >= 0.1) {
+    if (m_o.head && elapsed - m_last_head_s >= 0.02) {  // the page sends its head at ~50 Hz
       sendHead(elapsed);
       m_last_head_s = elapsed;
     }
@@ -470,7 +470,7 @@ const CommandRegistrar registrar(
       "  --mesh FILE            a spatial mesh (PLY/OBJ/STL, world frame, z up) to upload\n"
       "  --chunk-triangles N    triangles per chunk (20000); --binary sends HGM1 chunks\n"
       "  --seed x,y,z,yaw_deg   the seed cube at the base guess\n"
-      "  --head x,y,z           the headset's position (world), sent at 10 Hz\n"
+      "  --head x,y,z           the headset's position (world), sent at 50 Hz\n"
       "  --world-reset-at S     S s after the start, send stop and world_reset (the page's\n"
       "                         answer to a reset of its reference space)\n"
       "  --head-jump-at S       S s after the start, the head pose jumps 0.5 m in 20 ms\n"

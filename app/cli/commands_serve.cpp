@@ -359,6 +359,12 @@ int serve(const std::vector<std::string>& argv) {
     summary["collision_slowdowns"] = counters.collision_slowdowns;
     summary["collision_stops"] = counters.collision_stops;
   }
+  if (session.operatorSeen()) {
+    // The headset's wearer as an obstacle (core/collision/operator_obstacles.hpp).
+    const CollisionMonitor* monitor = session.collision();
+    const double d = monitor ? monitor->statistics().min_operator_m : INFINITY;
+    summary["min_operator_clearance_m"] = std::isfinite(d) ? nlohmann::json(d) : nullptr;
+  }
   if (!o.cell_file.empty()) summary["cell"] = o.cell_file;
 #ifdef HG_WITH_ROS
   if (ros)

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "core/kinematics/kinematic_model.hpp"
+#include "tests/support/brute_distance.hpp"
 #include "tests/support/cli_runner.hpp"
 #include "tests/support/guidance_tracks.hpp"
 #include "tests/support/registration_truth.hpp"
@@ -327,6 +328,70 @@ TEST(CliHeadset, AHeadJumpStopsARealRobotAndRefusesPinchesUntilANewPlacement) {
   EXPECT_GT(summary["refused_frames"].get<int>(), 30);
   test::expectServeWithinLimits(summary);
   controller.kill(SIGTERM);
+}
+
+/// T_world_base of a `--world-base x,y,z,yaw_deg` placement.
+Eigen::Isometry3d placement(double x, double y, double z, double yaw_deg) {
+  return Eigen::Translation3d(x, y, z) *
+         Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ());
+}
+
+/// Brute-force distance from every moving link but `exempt`, posed at q, to a head sphere at
+/// `head_base` (less its 0.15 m radius).
+double headClearance(const std::vector<double>& q, const Eigen::Vector3d& head_base,
+                     const std::string& exempt) {
+  const auto& kin = test::kr5().kinematics;
+  KinematicData data(kin);
+  forwardKinematics(kin, data, Eigen::Map<const Eigen::VectorXd>(q.data(), 6));
+  double best = INFINITY;
+  for (const Link& link : test::kr5().model.links) {
+    const int frame = kin.frameIndex(link.name);
+    bool moves = false;
+    for (int i = 0; frame >= 0 && i < kin.dof(); ++i) moves = moves || kin.moves[i][frame];
+    if (!moves || link.name == exempt) continue;
+    for (const LinkGeometry& part : link.collisions)
+      best = std::min(best, test::pointsDistance(
+                                {head_base}, test::bruteMesh(part.mesh, data.T_base_link[frame] *
+                                                                            part.T_link_geometry)));
+  }
+  return best - 0.15;
+}
+
+TEST(CliHeadset, TheWearersHeadInTheArmsWayStopsItATenthOfAMetreShort) {
+  // The push (link_3) alone would bring the wrist to `expected`: the head stands there.
+  const auto track = pushTrack(3.0, 0.08, "operator_push");
+  const auto expected = guideTargets(track);
+  ASSERT_EQ(expected.size(), 6u);
+  const auto& kin = test::kr5().kinematics;
+  KinematicData data(kin);
+  forwardKinematics(kin, data, Eigen::Map<const Eigen::VectorXd>(expected.data(), 6));
+  const Eigen::Vector3d head_base = data.T_base_link[kin.frameIndex("link_6")].translation();
+  ASSERT_LT(headClearance(expected, head_base, "link_3"), 0.0);
+  const Eigen::Vector3d head = placement(0.8, -0.3, 0.1, 35) * head_base;
+  const std::string token = tokenFile();
+  Served served(
+      {"--robot", "sim", "--joints", kHome, "--world-base", kWorldBase, "--duration", "7"}, token);
+  ASSERT_TRUE(served.ready);
+  const auto headset = test::runCli(
+      {"headset-sim", "--connect", served.url(), "--token-file", token, "--track", track.string(),
+       "--world-base", kWorldBase, "--head",
+       std::to_string(head.x()) + "," + std::to_string(head.y()) + "," + std::to_string(head.z()),
+       "--hold-at-end", "2", "--wait-for-robot", "10", "--quiet-state"});
+  EXPECT_EQ(headset.status, 0) << headset.err << headset.out;
+  const auto result = served.process->wait();
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_NE(result.err.find("handguide-cli serve: stopped: link_"), std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find(" m from the operator's"), std::string::npos) << result.err;
+  const json summary = json::parse(result.out);
+  const auto joints = summary["final_joints"].get<std::vector<double>>();
+  const double clearance = headClearance(joints, head_base, "link_3");
+  EXPECT_GE(clearance, 0.1) << result.err;
+  EXPECT_LT(clearance, 0.3) << "stopped with the guidance distances";
+  // The server's own smallest clearance to the head, body and free hands, over the run.
+  ASSERT_TRUE(summary["min_operator_clearance_m"].is_number()) << result.out;
+  EXPECT_GE(summary["min_operator_clearance_m"].get<double>(), 0.1 - 0.005);
+  test::expectServeWithinLimits(summary);
 }
 
 TEST(CliHeadset, ServesTheRobotsMeshesOverHttpAndNamesBadOptions) {
