@@ -50,7 +50,8 @@ class ServeLoop {
         m_spin(std::move(spin)) {
     runner.addObserver([this](const std::vector<SessionEvent>& events) {
       for (const SessionEvent& e : events) {
-        if (e.kind == SessionEvent::Kind::CollisionBlocked)
+        if (e.kind == SessionEvent::Kind::CollisionBlocked ||
+            e.kind == SessionEvent::Kind::OperatorUnprotected)
           std::cerr << "handguide-cli serve: " << e.message << std::endl;
         if (e.kind == SessionEvent::Kind::Stopped) ++m_stops[stopReasonName(e.reason)];
       }
@@ -357,6 +358,12 @@ int serve(const std::vector<std::string>& argv) {
     summary["min_clearance_m"] = clearance;
     summary["collision_slowdowns"] = counters.collision_slowdowns;
     summary["collision_stops"] = counters.collision_stops;
+  }
+  if (session.operatorSeen()) {
+    // The headset's wearer as an obstacle (core/collision/operator_obstacles.hpp).
+    const CollisionMonitor* monitor = session.collision();
+    const double d = monitor ? monitor->statistics().min_operator_m : INFINITY;
+    summary["min_operator_clearance_m"] = std::isfinite(d) ? nlohmann::json(d) : nullptr;
   }
   if (!o.cell_file.empty()) summary["cell"] = o.cell_file;
 #ifdef HG_WITH_ROS
