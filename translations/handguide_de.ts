@@ -1210,6 +1210,14 @@ Latenz p50 %5 µs, p99 %6 µs</translation>
         <source>The headset&apos;s world frame was reset: the registration is stale.</source>
         <translation>Das Weltkoordinatensystem des Headsets wurde zurückgesetzt: Die Registrierung ist veraltet.</translation>
     </message>
+    <message>
+        <source>Last drift check: the spatial map moved %1 mm / %2° under the robot, within the bound.</source>
+        <translation>Letzte Driftprüfung: Die Raumkarte hat sich um %1 mm / %2° unter dem Roboter verschoben, innerhalb der Grenze.</translation>
+    </message>
+    <message>
+        <source>The spatial map moved %1 mm / %2° under the robot: the registration is stale.</source>
+        <translation>Die Raumkarte hat sich um %1 mm / %2° unter dem Roboter verschoben: Die Registrierung ist veraltet.</translation>
+    </message>
 </context>
 <context>
     <name>hg::RegistrationResults</name>
@@ -1684,6 +1692,14 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>The headset&apos;s world frame was reset: the robot was stopped and the registration is stale; headset input waits for a new accept.</source>
         <translation>Das Weltkoordinatensystem des Headsets wurde zurückgesetzt: Der Roboter wurde angehalten und die Registrierung ist veraltet; Headset-Eingaben warten auf eine neue Bestätigung.</translation>
+    </message>
+    <message>
+        <source>Drift check: %1.</source>
+        <translation>Driftprüfung: %1.</translation>
+    </message>
+    <message>
+        <source>Drift check: %1. The robot was stopped and the registration is stale; headset input waits for a new accept.</source>
+        <translation>Driftprüfung: %1. Der Roboter wurde angehalten und die Registrierung ist veraltet; Headset-Eingaben warten auf eine neue Bestätigung.</translation>
     </message>
 </context>
 <context>

@@ -311,10 +311,20 @@ void SessionController::logEvent(const SessionEvent& e) {
     case SessionEvent::Kind::CollisionBlocked:
       log(Warning, message);
       return;
+    case SessionEvent::Kind::DriftChecked:
+      // A drift beyond the bound is logged with the placement going stale (below).
+      if (!m_session->lastDrift() || !m_session->lastDrift()->drifted)
+        log(Info, tr("Drift check: %1.").arg(message));
+      return;
     case SessionEvent::Kind::PlacementChanged:
       // Announced once, whoever changed it; the collision scene follows in the runner.
       if (!m_placement->sessionPlacementChanged()) return;
-      if (m_session->placement() == Placement::Stale)
+      if (m_session->placement() == Placement::Stale &&
+          m_session->staleCause() == StopReason::Drift)
+        log(Warning, tr("Drift check: %1. The robot was stopped and the registration is stale; "
+                        "headset input waits for a new accept.")
+                         .arg(QString::fromStdString(m_session->staleReason())));
+      else if (m_session->placement() == Placement::Stale)
         log(Warning, tr("The headset's world frame was reset: the robot was stopped and the "
                         "registration is stale; headset input waits for a new accept."));
       else if (m_session->placement() == Placement::Registered)

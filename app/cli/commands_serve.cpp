@@ -214,6 +214,7 @@ nlohmann::json headsetJson(const server::HeadsetServer& headset) {
           {"rate_limited", c.rate_limited},
           {"pairing_failures", c.pairing_failures},
           {"connections_refused", c.connections_refused},
+          {"drift_checks", c.drift_checks},
           {"mesh_triangles",
            headset.hub().uploadedMesh() ? headset.hub().uploadedMesh()->triangles.size() : 0},
           {"registration", registration},

@@ -180,7 +180,13 @@ Message decodeObject(const json& j, const std::string& type, std::size_t size,
   }
   if (type == "drag") return DragMsg{number(j, "t"), boolean(j, "hold"), pose(j, "pose")};
   if (type == "mesh") return decodeMesh(j, limits);
-  if (type == "mesh_done") return MeshDone{};
+  if (type == "mesh_done") {
+    if (!j.contains("purpose")) return MeshDone{};
+    const std::string purpose = text(j, "purpose");
+    if (purpose == "register") return MeshDone{false};
+    if (purpose == "drift") return MeshDone{true};
+    fail("purpose", "must be \"register\" or \"drift\"");
+  }
   if (type == "register") return RegisterRequest{};
   if (type == "accept_registration") return AcceptRegistration{};
   if (type == "stop") return StopRequest{};
@@ -357,6 +363,8 @@ std::string encodeState(const StateUpdate& s) {
             {"referenced", s.referenced},
             {"placement", s.placement}};
   if (s.stop_reason) j["stop_reason"] = *s.stop_reason;
+  if (s.drift_mm) j["drift_mm"] = *s.drift_mm;
+  if (s.drift_deg) j["drift_deg"] = *s.drift_deg;
   return j.dump();
 }
 
@@ -369,6 +377,8 @@ std::string encodeRegistration(const RegistrationUpdate& u) {
     j["gate"] = u.gate;
   }
   if (!u.message.empty()) j["message"] = u.message;
+  if (u.drift_mm) j["drift_mm"] = *u.drift_mm;
+  if (u.drift_deg) j["drift_deg"] = *u.drift_deg;
   return j.dump();
 }
 

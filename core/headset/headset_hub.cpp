@@ -20,6 +20,16 @@ std::string qualityLine(const RegistrationResult& r) {
   return out.str();
 }
 
+/// The registration settings with the headset's viewpoint: the mean of the head positions.
+RegistrationSettings seenFrom(RegistrationSettings settings,
+                              const std::deque<Eigen::Vector3d>& heads) {
+  if (heads.empty()) return settings;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : heads) mean += p;
+  settings.head_world = mean / static_cast<double>(heads.size());
+  return settings;
+}
+
 }  // namespace
 
 Eigen::Isometry3d guessFromSeed(const Eigen::Isometry3d& T_world_seed) {
@@ -34,6 +44,7 @@ HeadsetHub::HeadsetHub(Session& session, HubSettings settings)
 
 HeadsetHub::~HeadsetHub() {
   m_registration.cancel();
+  m_drift.cancel();
   if (m_controller)
     m_session.releaseControl({InputKind::Headset, *m_controller}, StopReason::ConnectionLost);
 }
@@ -155,7 +166,7 @@ void HeadsetHub::handle(Connection& c, Message&& message) {
         } else if constexpr (std::is_same_v<T, DragMsg>) {
           handleDrag(c, m);
         } else if constexpr (std::is_same_v<T, MeshDone>) {
-          handleMeshDone(c);
+          handleMeshDone(c, m);
         } else if constexpr (std::is_same_v<T, RegisterRequest>) {
           handleRegister(c);
         } else if constexpr (std::is_same_v<T, AcceptRegistration>) {
@@ -308,17 +319,71 @@ void HeadsetHub::handleMesh(Connection& c, MeshChunk&& chunk, std::size_t bytes)
                                 offset + chunk.indices[i + 2]);
 }
 
-void HeadsetHub::handleMeshDone(Connection& c) {
+void HeadsetHub::handleMeshDone(Connection& c, const MeshDone& done) {
   if (!requireControl(c, "upload the spatial mesh")) return;
-  TriangleMesh mesh;
-  for (const auto& [id, part] : c.mesh_parts) mesh.append(part);
-  c.mesh_parts.clear();
+  std::map<std::uint32_t, TriangleMesh> parts;
+  parts.swap(c.mesh_parts);
   c.mesh_vertices = c.mesh_bytes = 0;
-  if (mesh.triangles.empty()) {
+  if (done.drift_check && m_session.placement() != Placement::Registered) {
+    refuse(c, "refused",
+           "a drift check (mesh_done purpose \"drift\") needs an accepted registration");
+    return;
+  }
+  const bool empty = std::all_of(parts.begin(), parts.end(),
+                                 [](const auto& part) { return part.second.triangles.empty(); });
+  if (empty) {
     refuse(c, "empty_mesh", "mesh_done ended an upload without triangles");
     return;
   }
+  // A drift upload carries the meshes that changed: they replace the parts with their ids, the
+  // others stay as uploaded before (PROTOCOL.md, "Drift checks").
+  if (done.drift_check) {
+    for (auto& [id, part] : parts) m_uploaded_parts[id] = std::move(part);
+  } else {
+    m_uploaded_parts = std::move(parts);
+  }
+  TriangleMesh mesh;
+  for (const auto& [id, part] : m_uploaded_parts) mesh.append(part);
   m_uploaded = std::move(mesh);
+  if (done.drift_check) {
+    m_drift_pending = true;
+    tickDriftCheck();
+  }
+}
+
+void HeadsetHub::tickDriftCheck() {
+  if (m_drift.running()) return;
+  if (std::optional<DriftCheck> check = m_drift.takeResult()) {
+    // A placement made since (a new accept, a reset) is not judged by an old check.
+    if (check->status != RegistrationStatus::Cancelled &&
+        m_session.placementGeneration() == m_drift_generation &&
+        m_session.placement() == Placement::Registered) {
+      ++m_counters.drift_checks;
+      m_session.noteDrift({check->translation_m, check->rotation_rad, check->drifted},
+                          check->summary);
+      if (check->drifted) {
+        RegistrationUpdate update;
+        update.status = "stale";
+        update.message = check->summary;
+        update.drift_mm = 1000.0 * check->translation_m;
+        update.drift_deg = check->rotation_rad * 180.0 / M_PI;
+        sendAll(encodeRegistration(update));
+      }
+    }
+  }
+  if (!m_drift_pending || !m_uploaded) return;
+  m_drift_pending = false;
+  if (m_session.placement() != Placement::Registered) return;
+  Scan scan;
+  scan.file = "headset mesh";
+  scan.mesh = *m_uploaded;
+  const RegistrationSettings settings = seenFrom(m_settings.registration, m_heads);
+  RobotState state;
+  const JointVector q =
+      m_session.robotState(state) ? state.position : m_session.guidance().joints();
+  m_drift_generation = m_session.placementGeneration();
+  m_drift.start(std::move(scan), m_session.model(), m_session.kinematics(), q,
+                m_session.T_world_base(), settings, m_settings.drift);
 }
 
 void HeadsetHub::handleRegister(Connection& c) {
@@ -338,12 +403,7 @@ void HeadsetHub::handleRegister(Connection& c) {
   Scan scan;
   scan.file = "headset mesh";
   scan.mesh = *m_uploaded;
-  RegistrationSettings settings = m_settings.registration;
-  if (!m_heads.empty()) {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : m_heads) mean += p;
-    settings.head_world = mean / static_cast<double>(m_heads.size());
-  }
+  const RegistrationSettings settings = seenFrom(m_settings.registration, m_heads);
   RobotState state;
   const JointVector q =
       m_session.robotState(state) ? state.position : m_session.guidance().joints();
@@ -408,6 +468,7 @@ void HeadsetHub::handleAccept(Connection& c) {
 }
 
 void HeadsetHub::tick() {
+  tickDriftCheck();
   if (m_registration.running()) {
     const double progress = m_registration.progress();
     if (progress - m_last_progress_sent >= 0.02) {
@@ -474,6 +535,10 @@ void HeadsetHub::broadcastState() {
   s.referenced = m_session.placement() != Placement::None;
   s.placement = placementName(m_session.placement());
   if (motion == MotionState::Stopping) s.stop_reason = m_stop_reason;
+  if (const auto& drift = m_session.lastDrift()) {
+    s.drift_mm = 1000.0 * drift->translation_m;
+    s.drift_deg = drift->rotation_rad * 180.0 / M_PI;
+  }
   const std::string text = encodeState(s);
   for (const auto& [id, c] : m_connections)
     if (c.info.paired) send(id, text);

@@ -10,7 +10,8 @@
 /// reason, counted; a malformed message never moves the robot or closes the connection.
 ///
 /// Threading: the owner thread of the Session calls everything. Registration runs on its own
-/// worker (BackgroundRegistration) and is collected by tick().
+/// worker (BackgroundRegistration), the drift check of an accepted registration on another
+/// (BackgroundDriftCheck); tick() collects both.
 
 #include <cstdint>
 #include <deque>
@@ -25,7 +26,9 @@
 #include "core/headset/robot_assets.hpp"
 #include "core/link/latency_histogram.hpp"
 #include "core/model/triangle_mesh.hpp"
+#include "core/registration/drift_check.hpp"
 #include "core/registration/robot_registration.hpp"
+#include "core/session/background_drift_check.hpp"
 #include "core/session/background_registration.hpp"
 #include "core/session/session.hpp"
 
@@ -55,6 +58,8 @@ struct HubSettings {
   std::string token;
   HubLimits limits;
   RegistrationSettings registration;
+  /// The drift watch's bound for an accepted registration (`mesh_done` with purpose "drift").
+  DriftSettings drift;
   std::string fingerprint;  ///< the TLS certificate's SHA-256, shown on the headset; "" on ws://
   ModelLoadSettings model_load;  ///< to re-read the URDF for the robot description
   /// The latency probe: the headsets stamp `t` with this machine's steady clock (headset-sim
@@ -90,6 +95,7 @@ struct HubCounters {
   std::uint64_t pairing_failures = 0;  ///< wrong token, old version, refused control
   std::uint64_t connections_refused = 0;
   std::uint64_t world_resets = 0;  ///< `world_reset` messages and head jumps
+  std::uint64_t drift_checks = 0;  ///< drift checks completed
 };
 
 class HeadsetHub {
@@ -149,7 +155,9 @@ class HeadsetHub {
   void handleHand(Connection& c, const HandMsg& hand);
   void handleDrag(Connection& c, const DragMsg& drag);
   void handleMesh(Connection& c, MeshChunk&& chunk, std::size_t bytes);
-  void handleMeshDone(Connection& c);
+  void handleMeshDone(Connection& c, const MeshDone& done);
+  /// Starts the pending drift check when none runs; collects a finished one.
+  void tickDriftCheck();
   void handleRegister(Connection& c);
   void handleAccept(Connection& c);
   bool admitInput(Connection& c);
@@ -176,6 +184,10 @@ class HeadsetHub {
   std::optional<Eigen::Isometry3d> m_seed;  ///< T_world_seed
   std::deque<Eigen::Vector3d> m_heads;      ///< head positions, world frame
   std::optional<TriangleMesh> m_uploaded;
+  std::map<std::uint32_t, TriangleMesh> m_uploaded_parts;  ///< m_uploaded by chunk id
+  BackgroundDriftCheck m_drift;
+  bool m_drift_pending = false;          ///< a drift upload waits for the worker
+  std::uint64_t m_drift_generation = 0;  ///< the placement the running check judges
   BackgroundRegistration m_registration;
   double m_last_progress_sent = -1.0;
   std::optional<RegistrationResult> m_last_result;

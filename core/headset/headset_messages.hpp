@@ -64,7 +64,11 @@ struct MeshChunk {
   std::vector<float> vertices;
   std::vector<std::uint32_t> indices;
 };
-struct MeshDone {};
+/// Ends an upload. `drift_check` (`"purpose":"drift"`): the re-upload of the meshes that changed
+/// since, for the drift watch of the accepted registration; else the mesh `register` uses.
+struct MeshDone {
+  bool drift_check = false;
+};
 struct RegisterRequest {};
 struct AcceptRegistration {};
 struct StopRequest {};
@@ -136,6 +140,7 @@ struct StateUpdate {
   bool referenced = false;  ///< the robot has a place in the headset's world (any but "none")
   std::string placement = "none";          ///< placementName(): none, accepted, manual, unverified
   std::optional<std::string> stop_reason;  ///< the last stop's reason, while stopping
+  std::optional<double> drift_mm, drift_deg;  ///< the last drift check, since the placement
 };
 std::string encodeState(const StateUpdate& state);
 
@@ -144,8 +149,9 @@ struct RegistrationUpdate {
   double progress = 0.0;
   std::optional<Eigen::Isometry3d> T_world_base;
   double rms_mm = 0.0, fitness = 0.0;
-  std::string gate;     ///< "accepted" or the gate's reason
-  std::string message;  ///< a failure's explanation
+  std::string gate;                           ///< "accepted" or the gate's reason
+  std::string message;                        ///< a failure's explanation
+  std::optional<double> drift_mm, drift_deg;  ///< a drift check's figure (status "stale")
 };
 std::string encodeRegistration(const RegistrationUpdate& update);
 

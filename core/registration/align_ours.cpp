@@ -358,4 +358,48 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   result.hypotheses = static_cast<int>(candidates.size());
 }
 
+/// The fine stage from a known pose (the drift check): the scan points near the posed robot, off
+/// the scan's large planes but where the robot passes them (as the full run's polish), each
+/// paired with the model surface, in 4 DoF about the base's z axis (a free 6-DoF polish tilts
+/// to fit the noise of a one-sided scan: 0.25° on the synthetic scan, against 0.002°): a map
+/// that slid or turned under the robot shows as the pose that explains it.
+void alignFromPose(const Context& c, int iterations, RegistrationResult& result) {
+  PlaneRemovalSettings plane_settings;
+  plane_settings.seed = c.settings.seed;
+  plane_settings.min_points = 187;  // 0.3 m² on the 4 cm level, as alignOurs()
+  const PlaneRemovalResult planes =
+      removeLargePlanes(voxelDownsample(c.fine, 0.04), plane_settings);
+  const KdTree rest_tree(planes.rest.points);
+  std::vector<Eigen::Vector3f> near = sceneNear(c.fine, c.model, c.guess, 0.1);
+  if (!planes.planes.empty() && planes.rest.size() >= 30)
+    near = offLargePlanes(near, planes.planes, rest_tree, 0.02, 0.04);
+  near = capped(near, 20000);
+  if (near.size() < 50)
+    throw std::runtime_error("only " + std::to_string(near.size()) +
+                             " scan points lie near the robot at the given pose");
+  c.stages.lap("pyramid");
+  const IcpSettings fine_icp{.max_correspondence_m = 0.05,
+                             .kernel_scale_m = 0.03,
+                             .trim_fraction = c.settings.trim_fraction,
+                             .max_iterations = std::max(1, iterations),
+                             .min_step_m = 1e-4,
+                             .min_step_rad = 1.7e-4,
+                             .planar = true,
+                             .up = c.guess.linear().col(2),
+                             .pairing = IcpPairing::SceneToModel};
+  const IcpResult icp = pointToPlaneIcp(
+      {&c.model.samples, &c.model_tree, &near, nullptr, c.progress}, c.guess, fine_icp);
+  if (icp.cancelled) throw Cancelled{};
+  c.stages.lap("icp");
+  result.T_world_base = icp.T_scene_model;
+  result.iterations = icp.iterations;
+  for (const double rms_m : icp.residual_history_m)
+    result.residual_history_mm.push_back(rms_m * 1000.0);
+  result.converged = icp.converged;
+  result.hit_max_iterations = icp.iterations >= fine_icp.max_iterations;
+  result.scene_points = near.size();
+  result.model_points = c.model.samples.size();
+  result.hypotheses = 1;
+}
+
 }  // namespace hg::registration_detail

@@ -72,4 +72,7 @@ void alignPaper(const Context& c, const TriangleMesh& surface, RegistrationResul
 /// the finalists, ambiguity.
 void alignOurs(const Context& c, RegistrationResult& result);
 
+/// The fine stage alone from c.guess, at most `iterations` (refinePose(), align_ours.cpp).
+void alignFromPose(const Context& c, int iterations, RegistrationResult& result);
+
 }  // namespace hg::registration_detail

@@ -281,4 +281,15 @@ RegistrationResult evaluatePose(const Scan& scene, const RobotModel& robot,
                               [](const Context&, RegistrationResult&) {});
 }
 
+RegistrationResult refinePose(const Scan& scene, const RobotModel& robot,
+                              const KinematicModel& kinematics, const Eigen::VectorXd& q,
+                              const Eigen::Isometry3d& T_world_base,
+                              const RegistrationSettings& settings, int iterations,
+                              ProgressSink* progress) {
+  return prepareAlignEvaluate(scene, robot, kinematics, q, T_world_base, settings, progress,
+                              [&](const Context& context, RegistrationResult& result) {
+                                alignFromPose(context, iterations, result);
+                              });
+}
+
 }  // namespace hg

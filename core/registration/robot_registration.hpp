@@ -164,6 +164,16 @@ RegistrationResult evaluatePose(const Scan& scene, const RobotModel& model,
                                 const Eigen::Isometry3d& T_world_base,
                                 const RegistrationSettings& settings = {});
 
+/// A short fine alignment from a known pose (the drift check, drift_check.hpp): at most
+/// `iterations` of the fine stage's point-to-plane ICP (scan near the posed robot → model, off
+/// the scan's large planes), 4 DoF about its z axis, from `T_world_base`; then the metrics and the
+/// gate as registerRobot() reports them (no other basin is searched: the ambiguity is NaN).
+RegistrationResult refinePose(const Scan& scene, const RobotModel& model,
+                              const KinematicModel& kinematics, const Eigen::VectorXd& q,
+                              const Eigen::Isometry3d& T_world_base,
+                              const RegistrationSettings& settings, int iterations,
+                              ProgressSink* progress = nullptr);
+
 /// Applies the gate's thresholds to a result's metrics (also used on the paper's results).
 QualityGate qualityGate(const RegistrationResult& result, const RegistrationSettings& settings);
 

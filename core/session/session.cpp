@@ -428,6 +428,7 @@ void Session::acceptRegistration(const Eigen::Isometry3d& T_world_base,
   m_T_world_base = T_world_base;
   m_placement = Placement::Registered;
   m_registration_quality = quality;
+  m_last_drift.reset();
   emitPlacementChanged();
 }
 
@@ -435,6 +436,7 @@ void Session::placeManually(const Eigen::Isometry3d& T_world_base) {
   m_T_world_base = T_world_base;
   m_placement = Placement::Manual;
   m_registration_quality.clear();
+  m_last_drift.reset();
   emitPlacementChanged();
 }
 
@@ -443,6 +445,7 @@ void Session::restoreRegistration(const Eigen::Isometry3d& T_world_base,
   m_T_world_base = T_world_base;
   m_placement = Placement::Unverified;
   m_registration_quality = quality;
+  m_last_drift.reset();
   emitPlacementChanged();
 }
 
@@ -452,6 +455,20 @@ void Session::worldReset(const std::string& why) {
   if (m_placement == Placement::None || m_placement == Placement::Stale) return;
   m_placement = Placement::Stale;
   m_stale_reason = why;
+  m_stale_cause = StopReason::WorldReset;
+  emitPlacementChanged();
+}
+
+void Session::noteDrift(const DriftFigure& figure, const std::string& summary) {
+  if (m_placement != Placement::Registered) return;
+  m_last_drift = figure;
+  emitEvent(SessionEvent::Kind::DriftChecked, StopReason::Drift, summary);
+  if (!figure.drifted) return;
+  ++m_counters.drift_stops;
+  stop(StopReason::Drift);
+  m_placement = Placement::Stale;
+  m_stale_reason = summary;
+  m_stale_cause = StopReason::Drift;
   emitPlacementChanged();
 }
 
@@ -459,6 +476,7 @@ void Session::setT_world_base(const Eigen::Isometry3d& T) {
   if (T.isApprox(m_T_world_base, 1e-12)) return;
   m_placement = Placement::None;
   m_registration_quality.clear();
+  m_last_drift.reset();
   m_T_world_base = T;
   emitPlacementChanged();
 }
@@ -476,6 +494,10 @@ std::string Session::worldInputRefusal() const {
     case Placement::Manual:
       return {};
     case Placement::Stale:
+      if (m_stale_cause == StopReason::Drift)
+        return "the registration is stale (" + m_stale_reason +
+               "): accept a new registration, or place the robot by hand, before headset input "
+               "moves the real robot";
       return "the headset's world frame was reset (" + m_stale_reason +
              "): register and accept again, or place the robot by hand, before headset input "
              "moves the real robot";

@@ -176,6 +176,16 @@ class Session {
   /// The headset's world frame was reset (`why`): a smooth stop, and a placement in that frame
   /// (accepted, restored or manual) becomes Stale until a new accept or placement.
   void worldReset(const std::string& why);
+  /// A drift check of the accepted registration (core/headset's drift watch): recorded as
+  /// lastDrift() with a DriftChecked event (`summary`); when it drifted, a smooth stop
+  /// (StopReason::Drift) and the placement becomes Stale (`summary` says by how much). Ignored
+  /// unless the placement is Registered.
+  void noteDrift(const DriftFigure& figure, const std::string& summary);
+  /// The last drift check since the placement was made; nullopt before one.
+  const std::optional<DriftFigure>& lastDrift() const { return m_last_drift; }
+  /// Why a Stale placement went stale: the reset's or the drift's message, and which it was.
+  const std::string& staleReason() const { return m_stale_reason; }
+  StopReason staleCause() const { return m_stale_cause; }
   /// Moves the hologram without unlocking anything (e.g. the GUI's display before a decision);
   /// resets the placement to None when it changes T_world_base.
   void setT_world_base(const Eigen::Isometry3d& T);
@@ -264,7 +274,9 @@ class Session {
   std::uint64_t m_placement_generation = 0;
   std::uint64_t m_robot_epoch = 0;
   std::string m_registration_quality;
-  std::string m_stale_reason;  ///< why the placement went stale
+  std::string m_stale_reason;                         ///< why the placement went stale
+  StopReason m_stale_cause = StopReason::WorldReset;  ///< WorldReset or Drift
+  std::optional<DriftFigure> m_last_drift;
   double m_tcp_cap_mps;
   double m_velocity_scale = 1.0;
 

@@ -30,6 +30,8 @@ const char* stopReasonName(StopReason reason) {
       return "robot_link_lost";
     case StopReason::WorldReset:
       return "world_reset";
+    case StopReason::Drift:
+      return "drift";
     case StopReason::StopCommand:
       return "stop";
   }

@@ -34,9 +34,11 @@ enum class StopReason {
   ConnectionLost,  ///< the controlling input's connection closed
   RobotLinkLost,   ///< the robot link went Lost or Fault
   StopCommand,     ///< the Stop action or a headset's `stop`
-  WorldReset       ///< the headset's world frame was reset (`world_reset`, or a head jump)
+  WorldReset,      ///< the headset's world frame was reset (`world_reset`, or a head jump)
+  Drift            ///< the spatial map moved under the accepted registration (drift check)
 };
-/// "released", "tracking_lost", "connection_lost", "robot_link_lost", "stop", "world_reset".
+/// "released", "tracking_lost", "connection_lost", "robot_link_lost", "stop", "world_reset",
+/// "drift".
 const char* stopReasonName(StopReason reason);
 
 /// What the robot's motion is doing, as the headset protocol reports it.
@@ -61,12 +63,21 @@ struct SessionEvent {
     Refused,           ///< an input was refused (`message` says why)
     RobotLinkChanged,  ///< the robot link's state changed (`message` names the new state)
     CollisionBlocked,  ///< motion braked for a collision (`message`: "blocked by collision: …")
-    PlacementChanged   ///< T_world_base or how it came about changed (`message`: placementName)
+    PlacementChanged,  ///< T_world_base or how it came about changed (`message`: placementName)
+    DriftChecked       ///< a drift check of the accepted registration (`message`: its summary)
   };
   double time_s = 0.0;
   Kind kind = Kind::Stopped;
   StopReason reason = StopReason::StopCommand;
   std::string message;
+};
+
+/// The last drift check of the accepted registration (core/registration/drift_check.hpp): how
+/// far the pose that explains the headset's refined spatial map lies from the accepted one.
+struct DriftFigure {
+  double translation_m = 0.0;
+  double rotation_rad = 0.0;
+  bool drifted = false;  ///< beyond the bound: the robot was stopped, the placement is stale
 };
 
 /// One hand frame's outcome.
@@ -92,6 +103,7 @@ struct SessionCounters {
   std::uint64_t collision_slowdowns = 0;  ///< the collision override fell below 1
   std::uint64_t collision_stops = 0;      ///< a pair came within its stop distance (brake)
   std::uint64_t world_resets = 0;         ///< the headset's world frame was reset
+  std::uint64_t drift_stops = 0;          ///< drift checks that found the map moved too far
 };
 
 }  // namespace hg

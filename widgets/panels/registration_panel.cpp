@@ -178,6 +178,11 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   connect(&controller, &SessionController::stateUpdated, this, [this] {
     m_headset_mesh->setEnabled(uploadedMesh(m_headset) != nullptr && !m_job->running());
   });
+  connect(&controller, &SessionController::sessionEvents, this,
+          [this](const std::vector<SessionEvent>& events) {
+            for (const SessionEvent& e : events)
+              if (e.kind == SessionEvent::Kind::DriftChecked) return showRule();
+          });
   showSeed();
   showPlacement();
   showScan();
@@ -230,6 +235,11 @@ void RegistrationPanel::showRule() {
     case Placement::Registered:
       how = tr("Registration accepted (%1).")
                 .arg(QString::fromStdString(session->registrationQuality()));
+      if (const auto& drift = session->lastDrift())
+        how += QLatin1Char(' ') + tr("Last drift check: the spatial map moved %1 mm / %2° under "
+                                     "the robot, within the bound.")
+                                      .arg(localNumber(1000.0 * drift->translation_m, 1),
+                                           localNumber(drift->rotation_rad / kDeg, 2));
       break;
     case Placement::Manual:
       how = tr("Placed by hand (teleoperation mode).");
@@ -239,7 +249,12 @@ void RegistrationPanel::showRule() {
                 .arg(QString::fromStdString(session->registrationQuality()));
       break;
     case Placement::Stale:
-      how = tr("The headset's world frame was reset: the registration is stale.");
+      if (session->staleCause() == StopReason::Drift && session->lastDrift())
+        how = tr("The spatial map moved %1 mm / %2° under the robot: the registration is stale.")
+                  .arg(localNumber(1000.0 * session->lastDrift()->translation_m, 1),
+                       localNumber(session->lastDrift()->rotation_rad / kDeg, 2));
+      else
+        how = tr("The headset's world frame was reset: the registration is stale.");
       break;
   }
   const std::string why = session->worldInputRefusal();

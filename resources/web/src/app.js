@@ -6,6 +6,8 @@ import { poseFromMatrix, poseFromTransform, matrixFromPose, vec } from './frames
 import { HandReader } from './hands.js';
 import { loadHologram } from './robot.js';
 import { Panel } from './panel.js';
+import { registrationSummary as summarize, fmt } from './summary.js';
+import { DriftWatch, MeshIds } from './drift.js';
 
 const TOKEN_KEY = 'handguide.token';
 const HAND_PERIOD_S = 1 / 60; // at most 60 hand messages a second per hand
@@ -40,7 +42,7 @@ const app = {
   tcpSpeed: 0,
   tcpPrev: null,
   uploading: null,
-  sent: { hand: 0, head: 0, mesh: 0, seed: 0, drag: 0 },
+  sent: { hand: 0, head: 0, mesh: 0, seed: 0, drag: 0, drift: 0 },
   session: null,
   role: 'control',
 };
@@ -98,31 +100,10 @@ function meshErrorText(errors) {
 }
 
 function registrationSummary() {
-  const r = app.registration;
-  if (app.uploading) return app.uploading;
-  if (!r) return app.placementSource === 'welcome' ? 'placed by the workstation' : 'none yet';
-  switch (r.status) {
-    case 'running': return `running ${Math.round((r.progress ?? 0) * 100)} %`;
-    case 'done': return `done, RMS ${fmt(r.rms_mm, 1)} mm, gate ${gateText(r.gate)} (not accepted yet)`;
-    case 'accepted': return `accepted, RMS ${fmt(r.rms_mm, 1)} mm`;
-    case 'rejected': return `rejected${r.gate ? `: ${gateText(r.gate)}` : ''}`;
-    case 'stale': return 'stale: the headset relocalised; register again';
-    default: return String(r.status);
-  }
-}
-
-function gateText(gate) {
-  if (gate === undefined || gate === null) return 'n/a';
-  if (typeof gate === 'string') return gate;
-  if (typeof gate === 'boolean') return gate ? 'passed' : 'failed';
-  if (typeof gate === 'object') {
-    const verdict = gate.verdict ?? gate.result ?? (gate.passed ?? gate.ok ?? gate.accepted);
-    const reason = gate.reason ? ` (${gate.reason})` : '';
-    if (typeof verdict === 'boolean') return (verdict ? 'passed' : 'failed') + reason;
-    if (verdict !== undefined) return String(verdict) + reason;
-    return JSON.stringify(gate);
-  }
-  return String(gate);
+  return summarize({
+    registration: app.registration, state: app.state, uploading: app.uploading,
+    placedByWelcome: app.placementSource === 'welcome',
+  });
 }
 
 function gatePassed(gate) {
@@ -132,8 +113,6 @@ function gatePassed(gate) {
   const v = gate.passed ?? gate.ok ?? gate.accepted ?? gate.verdict;
   return typeof v === 'boolean' ? v : !/fail|reject/i.test(String(v));
 }
-
-const fmt = (v, digits) => (Number.isFinite(v) ? v.toFixed(digits) : '–');
 
 function updateHud() {
   const s = app.state;
@@ -219,6 +198,9 @@ function connect(token) {
     app.registration = msg;
     // `accepted` may repeat the pose or leave it out: then it is the one that was done
     const m = matrixFromPose(msg.T_world_base) ?? (msg.status === 'accepted' ? matrixFromPose(previous?.T_world_base) : null);
+    // the next state will say so too; until then the summary must not read the older placement
+    if ((msg.status === 'accepted' || msg.status === 'stale') && app.state) app.state = { ...app.state, placement: msg.status };
+    if (msg.status === 'accepted') driftWatch.accepted(now());
     if (msg.status === 'accepted' && m) setPlacement(m, 'registration');
     else if (msg.status === 'done' && m) setPreview(m);
     else if (msg.status === 'rejected') setPreview(null);
@@ -372,6 +354,9 @@ const handState = {
 let lastHeadSent = -1;
 let panelPlaced = false;
 let meshRequest = null; // set by Register: the next frame snapshots the detected meshes
+const meshIds = new MeshIds();
+const driftWatch = new DriftWatch();
+let driftUploading = false;
 
 async function enterXr() {
   if (app.session || !xrMode) return;
@@ -491,7 +476,11 @@ function onXrFrame(frame) {
   if (meshRequest) {
     const req = meshRequest;
     meshRequest = null;
-    uploadMeshes(snapshotMeshes(frame, refSpace)).then(req.resolve, req.reject);
+    const meshes = snapshotMeshes(frame, refSpace);
+    driftWatch.uploaded(meshes.map((m) => m.source), t);
+    uploadMeshes(meshes).then(req.resolve, req.reject);
+  } else if (isController() && !app.uploading && !driftUploading) {
+    watchDrift(frame, refSpace, t);
   }
   if (app.mode === 'drag' && app.hologram && !isDragging()) dragSphere.position.copy(app.hologram.tcpWorld());
   dragSphere.visible = app.mode === 'drag' && !!app.hologram;
@@ -637,10 +626,28 @@ function startRegistration() {
     });
 }
 
-/** The detected meshes (or, without them, the detected planes) as world-frame triangles. */
-function snapshotMeshes(frame, refSpace) {
+/**
+ * While a registration is accepted: every DRIFT_PERIOD_S the detected meshes that changed since
+ * their last upload go up again, marked as a drift check (PROTOCOL.md, Drift checks).
+ */
+function watchDrift(frame, refSpace, t) {
+  const changed = driftWatch.due(t, app.registration?.status === 'accepted', frame.detectedMeshes ?? []);
+  if (changed.length === 0) return;
+  driftWatch.uploaded(changed, t);
+  driftUploading = true;
+  uploadMeshes(snapshotMeshes(frame, refSpace, changed), 'drift')
+    .then(() => { app.sent.drift++; })
+    .catch((e) => { app.lastError = `drift check: ${e.message}`; updateHud(); })
+    .finally(() => { driftUploading = false; });
+}
+
+/**
+ * The detected meshes (or, without them, the detected planes) as world-frame triangles, each with
+ * its id and `source` (the XRMesh or XRPlane). `only`: these meshes, not every detected one.
+ */
+function snapshotMeshes(frame, refSpace, only = null) {
   const out = [];
-  const push = (space, vertices, indices) => {
+  const push = (source, space, vertices, indices) => {
     const pose = frame.getPose(space, refSpace);
     if (!pose || !vertices || !indices || indices.length < 3) return;
     const m = new THREE.Matrix4().fromArray(pose.transform.matrix);
@@ -650,10 +657,10 @@ function snapshotMeshes(frame, refSpace) {
       v.set(vertices[i], vertices[i + 1], vertices[i + 2]).applyMatrix4(m);
       world[i] = v.x; world[i + 1] = v.y; world[i + 2] = v.z;
     }
-    out.push({ vertices: world, indices: Uint32Array.from(indices) });
+    out.push({ id: meshIds.of(source), source, vertices: world, indices: Uint32Array.from(indices) });
   };
-  for (const mesh of frame.detectedMeshes ?? []) push(mesh.meshSpace, mesh.vertices, mesh.indices);
-  if (out.length === 0) {
+  for (const mesh of only ?? frame.detectedMeshes ?? []) push(mesh, mesh.meshSpace, mesh.vertices, mesh.indices);
+  if (out.length === 0 && !only) {
     for (const plane of frame.detectedPlanes ?? []) {
       const poly = plane.polygon;
       if (!poly || poly.length < 3) continue;
@@ -661,33 +668,38 @@ function snapshotMeshes(frame, refSpace) {
       poly.forEach((p, i) => { vertices[3 * i] = p.x; vertices[3 * i + 1] = p.y; vertices[3 * i + 2] = p.z; });
       const indices = [];
       for (let i = 1; i + 1 < poly.length; ++i) indices.push(0, i, i + 1);
-      push(plane.planeSpace, vertices, indices);
+      push(plane, plane.planeSpace, vertices, indices);
     }
   }
   return out;
 }
 
-/** Uploads meshes in chunks of at most MESH_CHUNK_TRIANGLES triangles (binary HGM1). */
-async function uploadMeshes(meshes) {
+/**
+ * Uploads meshes in chunks of at most MESH_CHUNK_TRIANGLES triangles (binary HGM1), each chunk
+ * under its mesh's id. `purpose` 'drift': a drift check's re-upload, without progress on the HUD.
+ */
+async function uploadMeshes(meshes, purpose = null) {
   if (meshes.length === 0) throw new Error('the headset reports no spatial mesh or planes to register against');
   const chunks = [];
   for (const mesh of meshes) {
     for (let first = 0; first < mesh.indices.length; first += 3 * MESH_CHUNK_TRIANGLES) {
-      chunks.push(rebase(mesh, first, Math.min(mesh.indices.length, first + 3 * MESH_CHUNK_TRIANGLES)));
+      chunks.push({ id: mesh.id, ...rebase(mesh, first, Math.min(mesh.indices.length, first + 3 * MESH_CHUNK_TRIANGLES)) });
     }
   }
-  let id = 1;
+  let n = 1;
   for (const c of chunks) {
-    app.uploading = `uploading mesh ${id}/${chunks.length}`;
-    updateHudThrottled();
-    if (!app.client?.sendBinary(encodeMeshBinary(id, c.vertices, c.indices))) {
+    if (!purpose) {
+      app.uploading = `uploading mesh ${n}/${chunks.length}`;
+      updateHudThrottled();
+    }
+    if (!app.client?.sendBinary(encodeMeshBinary(c.id, c.vertices, c.indices))) {
       throw new Error('the connection closed during the mesh upload');
     }
     app.sent.mesh++;
-    id++;
+    n++;
     await app.client.drained();
   }
-  app.client.meshDone();
+  app.client.meshDone(purpose);
 }
 
 function rebase(mesh, begin, end) {

@@ -140,7 +140,8 @@ export class HeadsetClient {
   seed(pose) { return this.send({ type: 'seed', pose }); }
   mode(mode) { return this.send({ type: 'mode', mode }); }
   drag(t, hold, pose) { return this.send({ type: 'drag', t, hold, pose }); }
-  meshDone() { return this.send({ type: 'mesh_done' }); }
+  /** Ends an upload; `purpose` 'drift' marks a drift check's re-upload (PROTOCOL.md, Drift checks). */
+  meshDone(purpose = null) { return this.send(purpose ? { type: 'mesh_done', purpose } : { type: 'mesh_done' }); }
   register() { return this.send({ type: 'register' }); }
   acceptRegistration() { return this.send({ type: 'accept_registration' }); }
   stop() { return this.send({ type: 'stop' }); }

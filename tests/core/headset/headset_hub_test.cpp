@@ -86,6 +86,62 @@ class Hub : public ::testing::Test {
             {"tracked", true}, {"hold", hold}, {"p", {p.x(), p.y(), p.z()}}};
   }
 
+  /// Uploads `mesh` (world frame) moved by `shift` in chunks of 5,000 triangles (or in `chunks`
+  /// chunks), ids from 1, the way a headset would, then mesh_done (with `purpose` unless empty).
+  /// Returns the number of chunks.
+  std::size_t uploadMesh(ConnectionId id, const TriangleMesh& mesh,
+                         const Eigen::Vector3d& shift = Eigen::Vector3d::Zero(),
+                         const std::string& purpose = "", std::size_t chunks = 0) {
+    const std::size_t per_chunk =
+        chunks > 0 ? (mesh.triangles.size() + chunks - 1) / chunks : std::size_t{5000};
+    std::uint32_t chunk_id = 1;
+    for (std::size_t first = 0; first < mesh.triangles.size(); first += per_chunk, ++chunk_id) {
+      json vertices = json::array(), indices = json::array();
+      std::map<std::uint32_t, std::uint32_t> local;
+      for (std::size_t t = first; t < std::min(mesh.triangles.size(), first + per_chunk); ++t)
+        for (int k = 0; k < 3; ++k) {
+          auto [it, added] = local.emplace(mesh.triangles[t][k], local.size());
+          if (added) {
+            const Eigen::Vector3d v =
+                worldToHeadset(mesh.vertices[mesh.triangles[t][k]].cast<double>() + shift);
+            vertices.insert(vertices.end(), {v.x(), v.y(), v.z()});
+          }
+          indices.push_back(it->second);
+        }
+      send(id, {{"type", "mesh"}, {"id", chunk_id}, {"vertices", vertices}, {"indices", indices}});
+    }
+    json done = {{"type", "mesh_done"}};
+    if (!purpose.empty()) done["purpose"] = purpose;
+    send(id, done);
+    return chunk_id - 1;
+  }
+
+  /// Ticks the hub (the robot held still meanwhile) until a drift check is done; the messages
+  /// queued meanwhile.
+  std::vector<json> awaitDriftCheck(std::uint64_t checks) {
+    std::vector<json> out;
+    for (int i = 0; i < 12000 && hub->counters().drift_checks < checks; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      hub->tick();
+    }
+    for (const auto& o : hub->takeOutgoing()) out.push_back(json::parse(o.text));
+    return out;
+  }
+
+  /// The cell the registration tests use as a spatial mesh, the KR 5 at joints `q`.
+  static SyntheticScene meshSceneAt(const Session& session, const Eigen::VectorXd& q) {
+    SyntheticSceneSettings scene_settings;
+    scene_settings.seed = 11;
+    scene_settings.mesh = true;
+    scene_settings.points = 60000;
+    return makeSyntheticScene(session.model(), session.kinematics(), q, scene_settings);
+  }
+  /// … with the KR 5 at home.
+  static const SyntheticScene& meshScene(const Session& session) {
+    static const SyntheticScene scene = meshSceneAt(session, test::homePose());
+    return scene;
+  }
+
   Eigen::Vector3d onLink3() const {
     const auto& kin = session->kinematics();
     return session->guidance().kinematics().T_base_link[kin.frameIndex("link_3")] *
@@ -408,32 +464,9 @@ TEST(HeadsetSeed, TheCubesZAxisPointsOutOfTheRobotsFront) {
 
 TEST_F(Hub, RegistersTheRobotToAnUploadedMeshAndAcceptsIt) {
   // A synthetic cell as a spatial mesh, uploaded in chunks the way a headset would.
-  SyntheticSceneSettings scene_settings;
-  scene_settings.seed = 11;
-  scene_settings.mesh = true;
-  scene_settings.points = 60000;
-  const SyntheticScene scene =
-      makeSyntheticScene(session->model(), session->kinematics(), test::homePose(), scene_settings);
+  const SyntheticScene& scene = meshScene(*session);
   const ConnectionId id = pair();
-  const TriangleMesh& mesh = scene.mesh;
-  const std::size_t per_chunk = 5000;
-  std::uint32_t chunk_id = 1;
-  for (std::size_t first = 0; first < mesh.triangles.size(); first += per_chunk, ++chunk_id) {
-    json vertices = json::array(), indices = json::array();
-    std::map<std::uint32_t, std::uint32_t> local;
-    for (std::size_t t = first; t < std::min(mesh.triangles.size(), first + per_chunk); ++t)
-      for (int k = 0; k < 3; ++k) {
-        auto [it, added] = local.emplace(mesh.triangles[t][k], local.size());
-        if (added) {
-          const Eigen::Vector3d v =
-              worldToHeadset(mesh.vertices[mesh.triangles[t][k]].cast<double>());
-          vertices.insert(vertices.end(), {v.x(), v.y(), v.z()});
-        }
-        indices.push_back(it->second);
-      }
-    send(id, {{"type", "mesh"}, {"id", chunk_id}, {"vertices", vertices}, {"indices", indices}});
-  }
-  send(id, {{"type", "mesh_done"}});
+  uploadMesh(id, scene.mesh);
   // The seed cube 5 cm and 10° off the truth, its z out of the robot's front.
   const Eigen::Isometry3d truth = scene.T_world_base;
   const double yaw = std::atan2(truth(1, 0), truth(0, 0)) + 10 * M_PI / 180;
@@ -481,6 +514,113 @@ TEST_F(Hub, RegistersTheRobotToAnUploadedMeshAndAcceptsIt) {
   EXPECT_EQ(only(id)["status"], "accepted");
   EXPECT_EQ(session->placement(), Placement::Registered);
   EXPECT_LT(test::poseError(truth, session->T_world_base()).mm, 5.0);
+}
+
+// The drift watch: the headset re-uploads its refined map while a registration is accepted.
+class HubDrift : public Hub {
+ protected:
+  /// The robot registered where it stands, the map uploaded, a hold moving the forearm.
+  ConnectionId acceptAndGuide() {
+    const SyntheticScene& scene = meshScene(*session);
+    const ConnectionId id = pair();
+    chunks = uploadMesh(id, scene.mesh);
+    session->acceptRegistration(scene.T_world_base, "rms 5.0 mm");
+    const Eigen::Vector3d p_base = onLink3();
+    Eigen::Vector3d p = scene.T_world_base * p_base;
+    for (int i = 0; i < 20; ++i) {
+      p.z() += 0.003;
+      send(id, hand(p, true, i / 60.0));
+      advance(1.0 / 60.0);
+    }
+    EXPECT_EQ(session->motionState(), MotionState::Moving);
+    hub->takeOutgoing();
+    return id;
+  }
+
+  /// The refined map moved by `shift`: the same cell with the robot where it stands now (the
+  /// simulator is not stepped while the check runs), re-uploaded under the same chunk ids.
+  void uploadMovedMap(ConnectionId id, const Eigen::Vector3d& shift) {
+    RobotState state;
+    ASSERT_TRUE(session->robotState(state));
+    ASSERT_GT((state.position - test::homePose()).cwiseAbs().maxCoeff(), 0.01);  // it moved
+    const SyntheticScene now = meshSceneAt(*session, state.position);
+    ASSERT_TRUE(now.T_world_base.isApprox(meshScene(*session).T_world_base, 1e-12));
+    ASSERT_EQ(uploadMesh(id, now.mesh, shift, "drift", chunks), chunks);
+  }
+
+  std::size_t chunks = 0;  ///< of the registration's upload
+};
+
+TEST_F(HubDrift, AMapThatMoved3cmUnderTheRobotStopsItAndMakesTheRegistrationStale) {
+  const ConnectionId id = acceptAndGuide();
+  uploadMovedMap(id, Eigen::Vector3d(0.03, 0.0, 0.0));
+  const std::vector<json> out = awaitDriftCheck(1);
+  ASSERT_EQ(hub->counters().drift_checks, 1u);
+  EXPECT_EQ(session->placement(), Placement::Stale);
+  EXPECT_EQ(session->staleCause(), StopReason::Drift);
+  EXPECT_EQ(session->motionState(), MotionState::Stopping);
+  EXPECT_FALSE(session->holding());
+  ASSERT_TRUE(session->lastDrift());
+  RecordProperty("drift_mm", std::to_string(1000.0 * session->lastDrift()->translation_m));
+  EXPECT_NEAR(session->lastDrift()->translation_m, 0.03, 0.005);
+  json stale;
+  for (const json& j : out)
+    if (j["type"] == "registration") stale = j;
+  ASSERT_EQ(stale["status"], "stale") << stale.dump();
+  EXPECT_NEAR(stale["drift_mm"].get<double>(), 30.0, 5.0);
+  const std::string message = stale["message"];
+  EXPECT_EQ(message.rfind("the spatial map moved ", 0), 0u) << message;
+  EXPECT_NE(message.find(" mm / "), std::string::npos) << message;
+  EXPECT_NE(message.find("under the robot: register again"), std::string::npos) << message;
+  // The state stream says so too: stopping for the drift, the placement stale, the figure.
+  hub->broadcastState();
+  hub->noteEvents(session->takeEvents());
+  hub->broadcastState();
+  const auto states = hub->takeOutgoing();
+  const json state = json::parse(states.back().text);
+  EXPECT_EQ(state["placement"], "stale");
+  EXPECT_EQ(state["stop_reason"], "drift");
+  EXPECT_NEAR(state["drift_mm"].get<double>(), 30.0, 5.0);
+}
+
+TEST_F(HubDrift, AMapThatMoved2mmIsRecordedAndTheRobotGoesOn) {
+  const ConnectionId id = acceptAndGuide();
+  const Eigen::Isometry3d accepted = session->T_world_base();
+  uploadMovedMap(id, Eigen::Vector3d(0.0, 0.002, 0.0));
+  const std::vector<json> out = awaitDriftCheck(1);
+  ASSERT_EQ(hub->counters().drift_checks, 1u);
+  EXPECT_EQ(session->placement(), Placement::Registered);
+  EXPECT_TRUE(session->holding());
+  EXPECT_TRUE(session->T_world_base().isApprox(accepted));
+  ASSERT_TRUE(session->lastDrift());
+  EXPECT_FALSE(session->lastDrift()->drifted);
+  RecordProperty("drift_mm", std::to_string(1000.0 * session->lastDrift()->translation_m));
+  EXPECT_NEAR(session->lastDrift()->translation_m, 0.002, 0.0015);
+  for (const json& j : out) EXPECT_NE(j["type"], "registration") << j.dump();
+  hub->broadcastState();
+  const json state = json::parse(hub->takeOutgoing().back().text);
+  EXPECT_EQ(state["placement"], "accepted");
+  EXPECT_NEAR(state["drift_mm"].get<double>(), 2.0, 1.5);
+}
+
+TEST_F(HubDrift, ADriftUploadNeedsAnAcceptedRegistrationAndReplacesOnlyItsIds) {
+  const SyntheticScene& scene = meshScene(*session);
+  const ConnectionId id = pair();
+  uploadMesh(id, scene.mesh);
+  const std::size_t triangles = hub->uploadedMesh()->triangles.size();
+  uploadMesh(id, scene.mesh, Eigen::Vector3d::Zero(), "drift");
+  const json refused = only(id);
+  EXPECT_EQ(refused["code"], "refused");
+  EXPECT_EQ(refused["message"],
+            "a drift check (mesh_done purpose \"drift\") needs an accepted registration");
+  // One changed chunk (id 1) replaces its part; the others stay.
+  session->acceptRegistration(scene.T_world_base, "rms 5.0 mm");
+  json vertices = json::array({0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.1, 0.0});
+  send(id, {{"type", "mesh"}, {"id", 1}, {"vertices", vertices}, {"indices", {0, 1, 2}}});
+  send(id, {{"type", "mesh_done"}, {"purpose", "drift"}});
+  EXPECT_EQ(hub->uploadedMesh()->triangles.size(), triangles - 5000 + 1);
+  send(id, {{"type", "mesh_done"}, {"purpose", "check"}});
+  EXPECT_EQ(only(id)["message"], "'purpose' must be \"register\" or \"drift\"");
 }
 
 }  // namespace

@@ -589,6 +589,51 @@ TEST_F(SessionRules, AWorldResetStopsAndRefusesHeadsetInputUntilANewPlacement) {
   EXPECT_EQ(session->placement(), Placement::None);
 }
 
+TEST_F(SessionRules, ADriftBeyondTheBoundStopsAndRefusesHeadsetInputUntilANewAccept) {
+  FakeRealLink& link = attachFake();
+  // Only an accepted registration is judged by the drift watch.
+  session->placeManually(Eigen::Isometry3d::Identity());
+  session->noteDrift({0.03, 0.0, true}, "ignored");
+  EXPECT_EQ(session->placement(), Placement::Manual);
+  EXPECT_FALSE(session->lastDrift());
+  session->acceptRegistration(Eigen::Isometry3d::Identity(), "rms 5.0 mm");
+  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  EXPECT_FALSE(pushUp(kHeadset1, 3, /*world=*/true).refused);
+  session->takeEvents();
+  // Within the bound: recorded, an event, and the hold goes on.
+  const int stops = link.stops;
+  session->noteDrift({0.002, 0.001, false}, "the spatial map moved 2 mm / 0.1° under the robot");
+  EXPECT_EQ(link.stops, stops);
+  EXPECT_TRUE(session->holding());
+  ASSERT_TRUE(session->lastDrift());
+  EXPECT_DOUBLE_EQ(session->lastDrift()->translation_m, 0.002);
+  auto events = session->takeEvents();
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, SessionEvent::Kind::DriftChecked);
+  EXPECT_FALSE(hasStop(events, StopReason::Drift));
+  EXPECT_FALSE(pushUp(kHeadset1, 2, true).refused);
+  // Beyond: a smooth stop with its own reason, the placement stale, headset input refused.
+  const std::string moved = "the spatial map moved 31 mm / 0.4° under the robot: register again";
+  session->noteDrift({0.031, 0.007, true}, moved);
+  EXPECT_GT(link.stops, stops);
+  events = session->takeEvents();
+  EXPECT_TRUE(hasStop(events, StopReason::Drift));
+  EXPECT_EQ(std::string(stopReasonName(StopReason::Drift)), "drift");
+  EXPECT_EQ(session->placement(), Placement::Stale);
+  EXPECT_EQ(session->staleCause(), StopReason::Drift);
+  EXPECT_EQ(session->counters().drift_stops, 1u);
+  EXPECT_EQ(session->counters().world_resets, 0u);
+  const SessionInput refused = pushUp(kHeadset1, 2, true);
+  EXPECT_TRUE(refused.refused);
+  EXPECT_EQ(refused.why, "the registration is stale (" + moved +
+                             "): accept a new registration, or place the robot by hand, before "
+                             "headset input moves the real robot");
+  // A new accept unlocks headset input and starts without a drift figure.
+  session->acceptRegistration(Eigen::Isometry3d::Identity(), "rms 4.0 mm");
+  EXPECT_FALSE(session->lastDrift());
+  EXPECT_FALSE(pushUp(kHeadset1, 2, true).refused);
+}
+
 TEST_F(SessionRules, TheRecorderTapRecordsTheMotion) {
   attachSimulated();
   RecorderSettings settings;
