@@ -18,6 +18,10 @@ function jointOffset(hand, name) {
 
 window.__iwer = {
   device,
+  /** Installs @iwer/sem mid-session (a test that needs the environment only later). */
+  installSem() {
+    if (!device.sem) device.installSEM(SyntheticEnvironmentModule);
+  },
   /** Loads a SEM scene JSON (the synthetic environment with its triangle mesh). */
   loadEnvironment(json) {
     if (!device.sem) throw new Error('open the page with { sem: true } to load an environment');
@@ -41,6 +45,14 @@ window.__iwer = {
     hand.position.set(position[0], position[1], position[2]);
     hand.quaternion.set(0, 0, 0, 1);
     hand.setPinchValueImmediate(pinch);
+  },
+  /**
+   * Resets the reference spaces as a relocalising headset does: IWER's recenter() moves the
+   * origin under the head (none when the head is at x = z = 0 looking along −z) and the session
+   * dispatches `reset` on its local(-floor) spaces at the next frame.
+   */
+  resetReferenceSpace() {
+    device.recenter();
   },
   setHead(position, quaternion = [0, 0, 0, 1]) {
     device.position.set(position[0], position[1], position[2]);

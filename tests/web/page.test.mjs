@@ -41,7 +41,7 @@ before(async () => {
 after(async () => { await browser?.close(); });
 
 /** Opens the page with IWER installed; collects console errors and page errors. */
-async function openPage(url, { emulate = true, sem = false } = {}) {
+async function openPage(url, { emulate = true, sem = false, before = null } = {}) {
   const page = await browser.newPage();
   await page.setViewport({ width: 1024, height: 768 });
   const errors = [];
@@ -49,6 +49,7 @@ async function openPage(url, { emulate = true, sem = false } = {}) {
   page.on('pageerror', (e) => errors.push(`page: ${e.message}`));
   page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
   if (sem) await page.evaluateOnNewDocument(() => { window.__HG_SEM = true; });
+  if (before) await page.evaluateOnNewDocument(before);
   if (emulate) await page.evaluateOnNewDocument(harness);
   await page.goto(url, { waitUntil: 'load' });
   return { page, errors };
@@ -331,6 +332,99 @@ test('closing the page mid-motion stops the robot within 0.5 s', T, async () => 
     }
   } finally { obs?.close(); await server.stop(); }
 });
+
+/** Records the type of every text message the page sends but hand and head (window.__sent). */
+function spyOnSentMessages() {
+  window.__sent = [];
+  const send = WebSocket.prototype.send;
+  WebSocket.prototype.send = function spy(data) {
+    if (typeof data === 'string') {
+      const { type } = JSON.parse(data);
+      if (type !== 'hand' && type !== 'head') window.__sent.push({ type, at: Date.now() });
+    }
+    return send.call(this, data);
+  };
+}
+
+test('a reference-space reset mid-motion stops a real robot within 0.5 s; pinches are refused until a new accept',
+  { ...T, skip: kind === 'mock' && 'needs the real server (HG_CLI): the mock has no robot link to refuse for' }, async (t) => {
+    const server = await startServer({ robot: 'rsi' });
+    let obs = null;
+    try {
+      obs = await observe(server);
+      const { page, errors } = await pairedPage(server, { before: spyOnSentMessages });
+      await enterSession(page);
+      await waitFor(page, () => window.handguide.state?.robot_link === 'connected');
+      const { toHeadset } = await baseToHeadset(page);
+      let resetAt = null;
+      // pinch the forearm and move it a few steps; then the hand leaps 8 cm on, and while the
+      // robot follows, the headset relocalises (the page's reference space fires `reset`)
+      const path = FOREARM_PATH.map(toHeadset);
+      const offset = await page.evaluate(() => window.__iwer.pinchOffset('right'));
+      const handAt = (p) => p.map((v, k) => v - offset[k]);
+      await pinchAlong(page, path.slice(0, 6), {
+        release: false,
+        whileHeld: async () => {
+          const from = obs.states.length;
+          await page.evaluate((p) => window.__iwer.setHand('right', p, 1), handAt(path[20]));
+          const end = Date.now() + 5000;
+          while (Date.now() < end && !obs.states.slice(from).some((st) => st.motion === 'moving')) await sleep(5);
+          if (!obs.states.slice(from).some((st) => st.motion === 'moving')) return;
+          resetAt = Date.now();
+          await page.evaluate(() => window.__iwer.resetReferenceSpace());
+        },
+      });
+      const seen = (k) => [...new Set(obs.states.map((st) => st[k]))].join(', ');
+      assert.ok(resetAt !== null, `the robot moved when the reference space was reset (motion: ${seen('motion')}; held: ${seen('held_link')})`);
+      const sent = await page.evaluate(() => window.__sent);
+      const stopAt = sent.findIndex((m) => m.type === 'stop' && m.at >= resetAt);
+      const resetSent = sent.findIndex((m) => m.type === 'world_reset' && m.at >= resetAt);
+      assert.ok(stopAt >= 0 && resetSent > stopAt, `the page sends stop, then world_reset: ${JSON.stringify(sent.slice(-6))}`);
+      let restAt = null;
+      while (Date.now() < resetAt + 3000 && restAt === null) {
+        restAt = obs.states.find((s) => s.at > resetAt && s.motion === 'idle')?.at ?? null;
+        await sleep(20);
+      }
+      assert.ok(restAt !== null, 'the robot came to rest');
+      assert.ok(restAt - resetAt <= 500, `at rest ${restAt - resetAt} ms after the reset`);
+      const movingAfterReset = obs.states.some((st) => st.at > resetAt && st.motion === 'moving');
+      t.diagnostic(`at rest ${restAt - resetAt} ms after the reset${movingAfterReset ? ' (still moving when it arrived)' : ''}`);
+      assert.ok(obs.states.some((s) => s.at > resetAt && s.stop_reason === 'world_reset'), 'stopped for the world reset');
+      assert.equal(obs.last().placement, 'stale');
+      // a new pinch is refused and moves nothing, until a new registration is accepted
+      const q = obs.last().q;
+      await page.evaluate((p) => window.__iwer.setHand('right', p, 0), handAt(path[0]));
+      await sleep(300);
+      await pinchAlong(page, FOREARM_PATH.slice(0, 10).map(toHeadset));
+      await waitFor(page, () => /^refused: the headset's world frame was reset/.test(document.getElementById('hud-error').textContent));
+      const hud = await page.$eval('#hud-error', (e) => e.textContent);
+      assert.match(hud, /register and accept again, or place the robot by hand, before headset input moves the real robot/);
+      assert.ok(maxDiff(obs.last().q, q) < 1e-6, 'the refused pinch moved nothing');
+      assert.equal(obs.last().motion, 'idle');
+      assert.match(await page.$eval('#status', (e) => e.textContent), /registration: stale: the headset relocalised; register again/);
+      // a new registration, against the cell's mesh with the robot where it rests, unlocks them
+      await page.evaluate(() => window.__iwer.installSem());
+      await page.evaluate((json) => window.__iwer.loadEnvironment(json), robotCellScene(q, server.T_headset_base, 0));
+      const seed0 = await page.evaluate(() => window.handguide.seed);
+      const base = apply(server.T_headset_base, [0, 0, 0]);
+      const target = [base[0] + 0.04, base[1] + 0.06, base[2] - 0.03];
+      await pinchAlong(page, [seed0.p, ...Array.from({ length: 6 }, (_, i) => seed0.p.map((v, k) => v + ((target[k] - v) * (i + 1)) / 6))]);
+      await waitFor(page, () => !document.getElementById('register').disabled);
+      await pressButton(page, 'register');
+      await waitFor(page, () => ['done', 'rejected'].includes(window.handguide.registration?.status), undefined, 90000);
+      assert.equal(await page.evaluate(() => window.handguide.registration.status), 'done',
+        await page.$eval('#hud-registration', (e) => e.textContent));
+      await pressButton(page, 'accept');
+      await waitFor(page, () => window.handguide.state?.placement === 'accepted');
+      const before = obs.states.length;
+      await pinchAlong(page, path.slice(6, 12));
+      const after = obs.states.slice(before);
+      assert.ok(after.some((st) => st.held_link === 'link_3'), 'after the accept a pinch holds the forearm again');
+      assert.ok(maxDiff(obs.last().q, q) > 1e-3, 'and moves it');
+      assert.deepEqual(errors, []);
+      await page.close();
+    } finally { obs?.close(); await server.stop(); }
+  });
 
 test('the synthetic environment mesh is uploaded, registered and accepted', T, async () => {
   // the robot stands at the truth pose; the workstation starts unplaced

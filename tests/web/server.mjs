@@ -1,5 +1,6 @@
 // The one place that starts the server the page talks to.
-//   HG_CLI=/path/to/handguide-cli  → the real `handguide-cli serve --headset` (sim robot)
+//   HG_CLI=/path/to/handguide-cli  → the real `handguide-cli serve --headset` (sim robot, or a
+//                                    real robot link: RSI to `handguide-cli rsi-sim`)
 //   otherwise                      → mock-server.mjs (protocol only; it does not guide)
 import { spawn } from 'node:child_process';
 import { mkdtempSync, writeFileSync, rmSync } from 'node:fs';
@@ -24,6 +25,8 @@ export const kind = cli ? 'real' : 'mock';
  * closed connection, which do not depend on it.
  */
 export const HAND_TIMEOUT_S = 0.5;
+/** The same with a real robot link (`rsi:`), where serve takes at most 0.2 s. */
+export const REAL_ROBOT_HAND_TIMEOUT_S = 0.2;
 
 /** The KUKA home pose A1..A6 = 0, -90, 90, 0, 90, 0 deg. */
 export const HOME = [0, -Math.PI / 2, Math.PI / 2, 0, Math.PI / 2, 0];
@@ -65,14 +68,17 @@ export const BUNDLED_MODEL = { file: urdfPath, urdf: urdfPath, dir: robotDir };
 
 /**
  * Starts a server. `placed`: give it T_world_base (`--world-base`), else it starts unplaced.
+ * `robot`: 'sim' (the simulated KR 5), or 'rsi' (real server only: a real robot link over RSI
+ * to `handguide-cli rsi-sim`, so headset input needs an accepted or manual placement).
  * `model`: {file (the real server's MODEL), urdf (the mock's expanded URDF), dir (the package
  * folder whose meshes/ the mock serves)}, the bundled KR 5 arc by default.
  * Returns {kind, url, token, T_headset_base, log (mock only), stderr (real only), stop()}.
  */
-export async function startServer({ placed = true, truth = T_headset_base, tls = false, model = BUNDLED_MODEL } = {}) {
+export async function startServer({ placed = true, truth = T_headset_base, tls = false, model = BUNDLED_MODEL, robot = 'sim' } = {}) {
   const token = 'hg-test-' + Math.random().toString(36).slice(2);
   if (kind === 'mock') {
     if (tls) throw new Error('the mock server speaks no TLS');
+    if (robot !== 'sim') throw new Error('the mock server has no robot link');
     const mock = await startMock({
       token, q0: HOME, worldBasePose: placed ? toPose(T_headset_base) : null, truthPose: toPose(truth), model,
     });
@@ -85,12 +91,16 @@ export async function startServer({ placed = true, truth = T_headset_base, tls =
   const tokenFile = join(dir, 'token');
   writeFileSync(tokenFile, token + '\n', { mode: 0o600 });
   const port = await freePort();
-  const args = ['serve', model.file, '--robot', 'sim', '--headset', `127.0.0.1:${port}`, '--token-file', tokenFile,
-    '--web-root', distDir, '--joints', HOME.join(','), '--hand-timeout', String(HAND_TIMEOUT_S)];
+  const rsiPort = robot === 'rsi' ? await freePort() : null;
+  const args = ['serve', model.file, '--robot', rsiPort ? `rsi:127.0.0.1:${rsiPort}` : 'sim',
+    '--headset', `127.0.0.1:${port}`, '--token-file', tokenFile, '--web-root', distDir,
+    '--hand-timeout', String(rsiPort ? REAL_ROBOT_HAND_TIMEOUT_S : HAND_TIMEOUT_S)];
+  if (!rsiPort) args.push('--joints', HOME.join(','));
   if (placed) args.push('--world-base', `${WORLD_BASE.x},${WORLD_BASE.y},${WORLD_BASE.z},${WORLD_BASE.yaw}`);
   if (tls) args.push('--tls', 'on', '--tls-dir', join(dir, 'tls'));
   const child = spawn(cli, args, { stdio: ['ignore', 'pipe', 'pipe'] });
-  const killOnExit = () => child.kill('SIGKILL');
+  let controller = null; // rsi-sim: the KUKA controller, at home
+  const killOnExit = () => { child.kill('SIGKILL'); controller?.kill('SIGKILL'); };
   process.once('exit', killOnExit);
   let stderr = '';
   child.stderr.on('data', (d) => { stderr += d; });
@@ -102,6 +112,9 @@ export async function startServer({ placed = true, truth = T_headset_base, tls =
     child.kill('SIGKILL');
     throw new Error(`${e.message}: ${stderr.trim()}`);
   }
+  if (rsiPort) {
+    controller = spawn(cli, ['rsi-sim', model.file, '--connect', `127.0.0.1:${rsiPort}`, '--duration', '0'], { stdio: 'ignore' });
+  }
   return {
     kind, token, T_headset_base, url, log: null,
     get stderr() { return stderr; },
@@ -109,6 +122,7 @@ export async function startServer({ placed = true, truth = T_headset_base, tls =
     get fingerprint() { return /SHA-256 ([0-9A-F:]{95})/.exec(stderr)?.[1] ?? null; },
     stop: () => new Promise((resolve) => {
       process.off('exit', killOnExit);
+      controller?.kill('SIGTERM');
       if (child.exitCode !== null || child.signalCode !== null) { rmSync(dir, { recursive: true, force: true }); resolve(); return; }
       child.once('exit', () => { rmSync(dir, { recursive: true, force: true }); resolve(); });
       child.kill('SIGTERM');
