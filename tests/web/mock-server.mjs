@@ -133,7 +133,7 @@ export function startMock({ port = 0, token, worldBasePose = null, truthPose = n
         case 'drag': log.drags.push(msg); break;
         case 'stop': log.stops++; session.holding = false; ev('stop'); break;
         case 'mesh': log.meshes.push(msg); ev('mesh', { id: msg.id }); break;
-        case 'mesh_done': ev('mesh_done'); break;
+        case 'mesh_done': ev('mesh_done', { purpose: msg.purpose ?? null }); break;
         case 'register':
           ev('register');
           registration = { type: 'registration', status: 'running', progress: 0.5 };

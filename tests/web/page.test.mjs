@@ -457,13 +457,23 @@ test('the synthetic environment mesh is uploaded, registered and accepted', T, a
     assert.ok(off < 0.01, `registered base ${off * 1000} mm from the truth`);
     if (server.kind === 'mock') {
       const log = server.log;
-      const uploaded = log.meshes.reduce((n, m) => n + m.indices.length / 3, 0);
+      const types = log.events.map((e) => e.type);
+      const done = types.indexOf('mesh_done');
+      const accepted = types.indexOf('accept_registration');
+      // Register's upload; after the accept the drift watch may re-upload (IWER's meshes report a
+      // change every frame), never before it
+      const registerChunks = types.slice(0, done).filter((t) => t === 'mesh').length;
+      const uploaded = log.meshes.slice(0, registerChunks).reduce((n, m) => n + m.indices.length / 3, 0);
       assert.equal(uploaded, scene.triangleCount, 'every triangle arrives');
+      assert.equal(log.events[done].purpose, null, "Register's upload is no drift check");
       const seedSent = log.seeds[log.seeds.length - 1];
       assert.ok(Math.hypot(...seedSent.p.map((v, k) => v - target[k])) < 1e-3, 'the seed sent is where the cube is');
-      const types = log.events.map((e) => e.type);
-      assert.ok(types.indexOf('mesh_done') > types.lastIndexOf('mesh'), 'mesh_done ends the upload');
-      assert.ok(types.indexOf('register') > types.indexOf('mesh_done'), 'register after the upload');
+      assert.ok(done > types.slice(0, done).lastIndexOf('mesh'), 'mesh_done ends the upload');
+      assert.ok(types.indexOf('register') > done, 'register after the upload');
+      assert.ok(accepted > done && !types.slice(done + 1, accepted).includes('mesh'), 'no re-upload before the accept');
+      const ids = new Set(log.meshes.slice(0, registerChunks).map((m) => m.id));
+      for (const m of log.meshes.slice(registerChunks)) assert.ok(ids.has(m.id), `a re-uploaded mesh keeps its id (${m.id})`);
+      for (const e of log.events.slice(done + 1).filter((x) => x.type === 'mesh_done')) assert.equal(e.purpose, 'drift');
       // the uploaded vertices are in the headset world: the first robot vertex lies on the robot
       const v = log.meshes[0].vertices;
       const b = apply(invert(truth), [v[0], v[1], v[2]]);
