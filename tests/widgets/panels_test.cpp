@@ -219,6 +219,37 @@ class PanelsTest : public QObject {
     m_controller->placement().setT_world_base(Eigen::Isometry3d::Identity());
   }
 
+  void showsTheDriftFigureAndLogsIt() {
+    RegistrationPanel panel(*m_controller);
+    m_controller->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 5.0 mm");
+    m_controller->poll();
+    // The headset hub's drift watch reports on the session it drives; here the test does.
+    Session& session = const_cast<Session&>(*m_controller->session());
+    session.noteDrift({0.0024, 0.1 * M_PI / 180.0, false},
+                      "the spatial map moved 2 mm / 0.1° under the robot (within 10 mm / 1°)");
+    m_controller->poll();
+    QVERIFY2(panel.ruleText().contains(
+                 "Last drift check: the spatial map moved 2.4 mm / 0.10° under the robot, within "
+                 "the bound."),
+             qPrintable(panel.ruleText()));
+    QVERIFY2(m_controller->messages().last().contains(
+                 "Drift check: the spatial map moved 2 mm / 0.1° under the robot (within 10 mm / "
+                 "1°)."),
+             qPrintable(m_controller->messages().last()));
+    session.noteDrift({0.031, 0.4 * M_PI / 180.0, true},
+                      "the spatial map moved 31 mm / 0.4° under the robot: register again");
+    m_controller->poll();
+    QVERIFY2(panel.ruleText().contains("The spatial map moved 31.0 mm / 0.40° under the robot: the "
+                                       "registration is stale."),
+             qPrintable(panel.ruleText()));
+    QVERIFY2(m_controller->messages().join('\n').contains(
+                 "Drift check: the spatial map moved 31 mm / 0.4° under the robot: register again. "
+                 "The robot was stopped and the registration is stale"),
+             qPrintable(m_controller->messages().join('\n')));
+    m_controller->placement().setT_world_base(Eigen::Isometry3d::Identity());
+    m_controller->poll();
+  }
+
   void refusesAFailedResult() {
     // Gate thresholds no result can meet: the gate fails it, Accept is refused, Reject works.
     RegistrationPanel panel(*m_controller);
