@@ -1360,6 +1360,14 @@ Zuerst %3 lesen: Dort steht, wohin jede Datei auf der Steuerung gehört und wie 
         <source>From the cell file: %1</source>
         <translation>Aus der Zellendatei: %1</translation>
     </message>
+    <message>
+        <source>Last drift check: the spatial map moved %1 mm / %2° under the robot, within the bound.</source>
+        <translation>Letzte Driftprüfung: Die Raumkarte hat sich um %1 mm / %2° unter dem Roboter verschoben, innerhalb der Grenze.</translation>
+    </message>
+    <message>
+        <source>The spatial map moved %1 mm / %2° under the robot: the registration is stale.</source>
+        <translation>Die Raumkarte hat sich um %1 mm / %2° unter dem Roboter verschoben: Die Registrierung ist veraltet.</translation>
+    </message>
 </context>
 <context>
     <name>hg::RegistrationResults</name>
@@ -1917,6 +1925,14 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>%1 has no group state &quot;home&quot;: Home puts every joint at zero, within its limits.</source>
         <translation>%1 hat keinen Gruppenzustand „home“: Die Grundstellung setzt jedes Gelenk auf null, innerhalb seiner Grenzen.</translation>
+    </message>
+    <message>
+        <source>Drift check: %1.</source>
+        <translation>Driftprüfung: %1.</translation>
+    </message>
+    <message>
+        <source>Drift check: %1. The robot was stopped and the registration is stale; headset input waits for a new accept.</source>
+        <translation>Driftprüfung: %1. Der Roboter wurde angehalten und die Registrierung ist veraltet; Headset-Eingaben warten auf eine neue Bestätigung.</translation>
     </message>
 </context>
 <context>

@@ -41,7 +41,7 @@ before(async () => {
 after(async () => { await browser?.close(); });
 
 /** Opens the page with IWER installed; collects console errors and page errors. */
-async function openPage(url, { emulate = true, sem = false } = {}) {
+async function openPage(url, { emulate = true, sem = false, before = null } = {}) {
   const page = await browser.newPage();
   await page.setViewport({ width: 1024, height: 768 });
   const errors = [];
@@ -49,6 +49,7 @@ async function openPage(url, { emulate = true, sem = false } = {}) {
   page.on('pageerror', (e) => errors.push(`page: ${e.message}`));
   page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
   if (sem) await page.evaluateOnNewDocument(() => { window.__HG_SEM = true; });
+  if (before) await page.evaluateOnNewDocument(before);
   if (emulate) await page.evaluateOnNewDocument(harness);
   await page.goto(url, { waitUntil: 'load' });
   return { page, errors };
@@ -332,6 +333,102 @@ test('closing the page mid-motion stops the robot within 0.5 s', T, async () => 
   } finally { obs?.close(); await server.stop(); }
 });
 
+/** Records the type of every text message the page sends but hand and head (window.__sent). */
+function spyOnSentMessages() {
+  window.__sent = [];
+  const send = WebSocket.prototype.send;
+  WebSocket.prototype.send = function spy(data) {
+    if (typeof data === 'string') {
+      const { type } = JSON.parse(data);
+      if (type !== 'hand' && type !== 'head') window.__sent.push({ type, at: Date.now() });
+    }
+    return send.call(this, data);
+  };
+}
+
+test('a reference-space reset mid-motion stops a real robot within 0.5 s; pinches are refused until a new accept',
+  { ...T, skip: kind === 'mock' && 'needs the real server (HG_CLI): the mock has no robot link to refuse for' }, async (t) => {
+    const server = await startServer({ robot: 'rsi' });
+    let obs = null;
+    try {
+      obs = await observe(server);
+      const { page, errors } = await pairedPage(server, { before: spyOnSentMessages });
+      await enterSession(page);
+      await waitFor(page, () => window.handguide.state?.robot_link === 'connected');
+      const { toHeadset } = await baseToHeadset(page);
+      let resetAt = null;
+      // pinch the forearm and move it a few steps; then the hand leaps 8 cm on, and while the
+      // robot follows, the headset relocalises (the page's reference space fires `reset`)
+      const path = FOREARM_PATH.map(toHeadset);
+      const offset = await page.evaluate(() => window.__iwer.pinchOffset('right'));
+      const handAt = (p) => p.map((v, k) => v - offset[k]);
+      await pinchAlong(page, path.slice(0, 6), {
+        release: false,
+        whileHeld: async () => {
+          const from = obs.states.length;
+          await page.evaluate((p) => window.__iwer.setHand('right', p, 1), handAt(path[20]));
+          const end = Date.now() + 5000;
+          while (Date.now() < end && !obs.states.slice(from).some((st) => st.motion === 'moving')) await sleep(5);
+          if (!obs.states.slice(from).some((st) => st.motion === 'moving')) return;
+          resetAt = Date.now();
+          await page.evaluate(() => window.__iwer.resetReferenceSpace());
+        },
+      });
+      const seen = (k) => [...new Set(obs.states.map((st) => st[k]))].join(', ');
+      assert.ok(resetAt !== null, `the robot moved when the reference space was reset (motion: ${seen('motion')}; held: ${seen('held_link')})`);
+      const sent = await page.evaluate(() => window.__sent);
+      const stopAt = sent.findIndex((m) => m.type === 'stop' && m.at >= resetAt);
+      const resetSent = sent.findIndex((m) => m.type === 'world_reset' && m.at >= resetAt);
+      assert.ok(stopAt >= 0 && resetSent > stopAt, `the page sends stop, then world_reset: ${JSON.stringify(sent.slice(-6))}`);
+      // at rest for good: idle, the joints unchanged, from some state on until 2 s after the reset
+      // (the robot pauses between the hand's steps, so the first idle state proves nothing)
+      await sleep(Math.max(0, resetAt + 2000 - Date.now()));
+      const after = obs.states.filter((st) => st.at > resetAt);
+      let rest = after.length;
+      while (rest > 0 && after[rest - 1].motion === 'idle' && (rest === after.length || maxDiff(after[rest - 1].q, after[rest].q) < 1e-6)) rest--;
+      assert.ok(rest < after.length, 'the robot came to rest');
+      const restAt = after[rest].at;
+      assert.ok(restAt - resetAt <= 500, `at rest ${restAt - resetAt} ms after the reset`);
+      const movingAfterReset = after.some((st) => st.motion === 'moving');
+      t.diagnostic(`at rest ${restAt - resetAt} ms after the reset${movingAfterReset ? ' (still moving when it arrived)' : ''}`);
+      // (a stop reason shows only while the robot is still braking when a state goes out: the page's
+      // `stop` and the world reset usually end the motion within one state period)
+      assert.equal(obs.last().placement, 'stale');
+      // a new pinch is refused and moves nothing, until a new registration is accepted
+      const q = obs.last().q;
+      await page.evaluate((p) => window.__iwer.setHand('right', p, 0), handAt(path[0]));
+      await sleep(300);
+      await pinchAlong(page, FOREARM_PATH.slice(0, 10).map(toHeadset));
+      await waitFor(page, () => /^refused: the headset's world frame was reset/.test(document.getElementById('hud-error').textContent));
+      const hud = await page.$eval('#hud-error', (e) => e.textContent);
+      assert.match(hud, /register and accept again, or place the robot by hand, before headset input moves the real robot/);
+      assert.ok(maxDiff(obs.last().q, q) < 1e-6, 'the refused pinch moved nothing');
+      assert.equal(obs.last().motion, 'idle');
+      assert.match(await page.$eval('#status', (e) => e.textContent), /registration: stale: the headset relocalised; register again/);
+      // a new registration, against the cell's mesh with the robot where it rests, unlocks them
+      await page.evaluate(() => window.__iwer.installSem());
+      await page.evaluate((json) => window.__iwer.loadEnvironment(json), robotCellScene(q, server.T_headset_base, 0));
+      const seed0 = await page.evaluate(() => window.handguide.seed);
+      const base = apply(server.T_headset_base, [0, 0, 0]);
+      const target = [base[0] + 0.04, base[1] + 0.06, base[2] - 0.03];
+      await pinchAlong(page, [seed0.p, ...Array.from({ length: 6 }, (_, i) => seed0.p.map((v, k) => v + ((target[k] - v) * (i + 1)) / 6))]);
+      await waitFor(page, () => !document.getElementById('register').disabled);
+      await pressButton(page, 'register');
+      await waitFor(page, () => ['done', 'rejected'].includes(window.handguide.registration?.status), undefined, 90000);
+      assert.equal(await page.evaluate(() => window.handguide.registration.status), 'done',
+        await page.$eval('#hud-registration', (e) => e.textContent));
+      await pressButton(page, 'accept');
+      await waitFor(page, () => window.handguide.state?.placement === 'accepted');
+      const before = obs.states.length;
+      await pinchAlong(page, path.slice(6, 12));
+      const unlocked = obs.states.slice(before);
+      assert.ok(unlocked.some((st) => st.held_link === 'link_3'), 'after the accept a pinch holds the forearm again');
+      assert.ok(maxDiff(obs.last().q, q) > 1e-3, 'and moves it');
+      assert.deepEqual(errors, []);
+      await page.close();
+    } finally { obs?.close(); await server.stop(); }
+  });
+
 test('the synthetic environment mesh is uploaded, registered and accepted', T, async () => {
   // the robot stands at the truth pose; the workstation starts unplaced
   const server = await startServer({ placed: false });
@@ -363,13 +460,23 @@ test('the synthetic environment mesh is uploaded, registered and accepted', T, a
     assert.ok(off < 0.01, `registered base ${off * 1000} mm from the truth`);
     if (server.kind === 'mock') {
       const log = server.log;
-      const uploaded = log.meshes.reduce((n, m) => n + m.indices.length / 3, 0);
+      const types = log.events.map((e) => e.type);
+      const done = types.indexOf('mesh_done');
+      const accepted = types.indexOf('accept_registration');
+      // Register's upload; after the accept the drift watch may re-upload (IWER's meshes report a
+      // change every frame), never before it
+      const registerChunks = types.slice(0, done).filter((t) => t === 'mesh').length;
+      const uploaded = log.meshes.slice(0, registerChunks).reduce((n, m) => n + m.indices.length / 3, 0);
       assert.equal(uploaded, scene.triangleCount, 'every triangle arrives');
+      assert.equal(log.events[done].purpose, null, "Register's upload is no drift check");
       const seedSent = log.seeds[log.seeds.length - 1];
       assert.ok(Math.hypot(...seedSent.p.map((v, k) => v - target[k])) < 1e-3, 'the seed sent is where the cube is');
-      const types = log.events.map((e) => e.type);
-      assert.ok(types.indexOf('mesh_done') > types.lastIndexOf('mesh'), 'mesh_done ends the upload');
-      assert.ok(types.indexOf('register') > types.indexOf('mesh_done'), 'register after the upload');
+      assert.ok(done > types.slice(0, done).lastIndexOf('mesh'), 'mesh_done ends the upload');
+      assert.ok(types.indexOf('register') > done, 'register after the upload');
+      assert.ok(accepted > done && !types.slice(done + 1, accepted).includes('mesh'), 'no re-upload before the accept');
+      const ids = new Set(log.meshes.slice(0, registerChunks).map((m) => m.id));
+      for (const m of log.meshes.slice(registerChunks)) assert.ok(ids.has(m.id), `a re-uploaded mesh keeps its id (${m.id})`);
+      for (const e of log.events.slice(done + 1).filter((x) => x.type === 'mesh_done')) assert.equal(e.purpose, 'drift');
       // the uploaded vertices are in the headset world: the first robot vertex lies on the robot
       const v = log.meshes[0].vertices;
       const b = apply(invert(truth), [v[0], v[1], v[2]]);
