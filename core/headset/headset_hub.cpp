@@ -30,6 +30,12 @@ RegistrationSettings seenFrom(RegistrationSettings settings,
   return settings;
 }
 
+/// The robot's joints now: measured when the link reports them, else the guidance targets.
+JointVector robotJointsNow(const Session& session) {
+  RobotState state;
+  return session.robotState(state) ? state.position : session.guidance().joints();
+}
+
 }  // namespace
 
 Eigen::Isometry3d guessFromSeed(const Eigen::Isometry3d& T_world_seed) {
@@ -414,16 +420,19 @@ void HeadsetHub::tickDriftCheck() {
   if (!m_drift_pending || !m_uploaded) return;
   m_drift_pending = false;
   if (m_session.placement() != Placement::Registered) return;
-  Scan scan;
-  scan.file = "headset mesh";
-  scan.mesh = *m_uploaded;
+  Scan scan = uploadedScan();
   const RegistrationSettings settings = seenFrom(m_settings.registration, m_heads);
-  RobotState state;
-  const JointVector q =
-      m_session.robotState(state) ? state.position : m_session.guidance().joints();
+  const JointVector q = robotJointsNow(m_session);
   m_drift_generation = m_session.placementGeneration();
   m_drift.start(std::move(scan), m_session.model(), m_session.kinematics(), q,
                 m_session.T_world_base(), settings, m_settings.drift);
+}
+
+Scan HeadsetHub::uploadedScan() const {
+  Scan scan;
+  scan.file = "headset mesh";
+  scan.mesh = *m_uploaded;
+  return scan;
 }
 
 void HeadsetHub::handleRegister(Connection& c) {
@@ -440,13 +449,9 @@ void HeadsetHub::handleRegister(Connection& c) {
     refuse(c, "busy", "a registration is already running");
     return;
   }
-  Scan scan;
-  scan.file = "headset mesh";
-  scan.mesh = *m_uploaded;
+  Scan scan = uploadedScan();
   const RegistrationSettings settings = seenFrom(m_settings.registration, m_heads);
-  RobotState state;
-  const JointVector q =
-      m_session.robotState(state) ? state.position : m_session.guidance().joints();
+  const JointVector q = robotJointsNow(m_session);
   const Eigen::Isometry3d guess = guessFromSeed(*m_seed);
   if (const std::string problem =
           validateRegistration(scan, m_session.kinematics(), q, guess, settings);

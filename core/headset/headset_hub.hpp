@@ -170,6 +170,8 @@ class HeadsetHub {
   void handleMeshDone(Connection& c, const MeshDone& done);
   /// Starts the pending drift check when none runs; collects a finished one.
   void tickDriftCheck();
+  /// The uploaded spatial mesh (m_uploaded, set) as a scan.
+  Scan uploadedScan() const;
   void handleRegister(Connection& c);
   void handleAccept(Connection& c);
   bool admitInput(Connection& c);

@@ -15,7 +15,7 @@ namespace hg {
 namespace {
 
 constexpr std::array<const char*, 6> kPose = {"X", "Y", "Z", "A", "B", "C"};
-constexpr std::array<const char*, 6> kAxes = {"A1", "A2", "A3", "A4", "A5", "A6"};
+constexpr std::array<const char*, 6> kAxisNames = {"A1", "A2", "A3", "A4", "A5", "A6"};
 constexpr std::array<const char*, 6> kExternal = {"E1", "E2", "E3", "E4", "E5", "E6"};
 
 /// What a DEF_ tag (a controller value, INDX="INTERNAL") puts into the packet.
@@ -26,11 +26,11 @@ struct InternalValue {
 };
 constexpr std::array<InternalValue, 8> kInternal = {{{"DEF_RIst", "RIst", &kPose},
                                                      {"DEF_RSol", "RSol", &kPose},
-                                                     {"DEF_AIPos", "AIPos", &kAxes},
-                                                     {"DEF_ASPos", "ASPos", &kAxes},
+                                                     {"DEF_AIPos", "AIPos", &kAxisNames},
+                                                     {"DEF_ASPos", "ASPos", &kAxisNames},
                                                      {"DEF_EIPos", "EIPos", &kExternal},
                                                      {"DEF_ESPos", "ESPos", &kExternal},
-                                                     {"DEF_MACur", "MACur", &kAxes},
+                                                     {"DEF_MACur", "MACur", &kAxisNames},
                                                      {"DEF_MECur", "MECur", &kExternal}}};
 
 std::string trimmed(const char* text) {
@@ -149,7 +149,7 @@ class ConfigWriter {
 bool knownValue(const rsi::RobotPacket& p, std::string_view element, std::string_view attribute,
                 double& value) {
   const rsi::Axes* values = nullptr;
-  const std::array<const char*, 6>* names = &kAxes;
+  const std::array<const char*, 6>* names = &kAxisNames;
   if (element == "RIst" && p.has_ist) {
     values = &p.ist;
     names = &kPose;

@@ -15,9 +15,13 @@
 #include <QItemSelectionModel>
 #include <QLabel>
 #include <QListWidget>
+#include <QPushButton>
 #include <QRegularExpression>
+#include <QScrollArea>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QTableView>
+#include <QTcpServer>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
@@ -27,9 +31,12 @@
 #include <thread>
 
 #include "core/collision/collision_monitor.hpp"
+#include "core/headset/pairing_qr.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "widget_test_support.hpp"
 #include "widgets/main_window.hpp"
+#include "widgets/panels/connections_panel.hpp"
+#include "widgets/panels/qr_code_view.hpp"
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
 #include "widgets/replay_controller.hpp"
@@ -388,6 +395,29 @@ class WalkthroughTest : public QObject {
     QVERIFY(test::settleCollisionScene(*m_controller));
     frameTheRobot();
     shoot("walkthrough-cell");
+  }
+
+  void startsTheHeadsetServerForPairing() {
+    raise("dock_connections");
+    ConnectionsPanel& panel = *m_window->connectionsPanel();
+    QTcpServer probe;  // a free port, so a running HandGuide does not collide
+    QVERIFY(probe.listen(QHostAddress::LocalHost, 0));
+    const quint16 port = probe.serverPort();
+    probe.close();
+    panel.headsetPortBox()->setValue(port);
+    panel.serveButton()->click();
+    // The pairing link is the page with the token; the QR code holds exactly that link.
+    const QString pairing = panel.pairingUrlText();
+    QVERIFY2(pairing.startsWith(QString("http://127.0.0.1:%1/#token=").arg(port)),
+             qPrintable(pairing + "\n" + m_controller->messages().join("\n")));
+    QVERIFY(panel.pairingCode()->isVisible());
+    QVERIFY(panel.pairingCode()->bitmap().modules ==
+            headset::encodeQr(pairing.toStdString()).modules);
+    for (QWidget* w = panel.pairingCode(); w; w = w->parentWidget())  // scrolled into the picture
+      if (auto* area = qobject_cast<QScrollArea*>(w))
+        area->ensureWidgetVisible(panel.pairingCode());
+    shoot("walkthrough-connections");
+    panel.serveButton()->click();  // stops the server
   }
 
  private:
