@@ -24,6 +24,7 @@
 #include <QTcpServer>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QThread>
 #include <QTimer>
 #include <QWheelEvent>
 #include <chrono>
@@ -56,9 +57,13 @@ QTimer* answerFileDialog(const QString& path, bool& answered) {
   answered = false;
   auto* timer = new QTimer(qApp);
   timer->setInterval(20);
-  QObject::connect(timer, &QTimer::timeout, timer, [timer, path, &answered] {
+  // Only from inside the dialog's own event loop: answered while exec() is still showing it
+  // (before its loop runs), the dialog would hide and exec() then wait for ever.
+  const int outer_loops = QThread::currentThread()->loopLevel();
+  QObject::connect(timer, &QTimer::timeout, timer, [timer, path, &answered, outer_loops] {
+    if (QThread::currentThread()->loopLevel() <= outer_loops) return;
     auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
-    if (!dialog) return;
+    if (!dialog || !dialog->isVisible()) return;
     timer->stop();
     dialog->selectFile(path);
     static_cast<QDialog*>(dialog)->accept();  // QFileDialog's own accept() checks the path
