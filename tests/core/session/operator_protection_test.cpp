@@ -69,7 +69,8 @@ double bodyDistance(const test::BruteMesh& link, const Eigen::Vector3d& head) {
 /// head sphere overlaps the ring link_3 sweeps as A1 turns.
 Eigen::Vector3d inLink3sPath(const Eigen::VectorXd& q) {
   Eigen::Vector3d outer = Eigen::Vector3d::Zero();
-  for (const auto& t : posedLinks(q).at("link_3").triangles)
+  const test::BruteMesh link = posedLinks(q).at("link_3");  // kept: the map is a temporary
+  for (const auto& t : link.triangles)
     for (const auto& v : t)
       if (std::hypot(v.x(), v.y()) > std::hypot(outer.x(), outer.y())) outer = v;
   const Eigen::Vector3d radial = Eigen::Vector3d(outer.x(), outer.y(), 0).normalized();
