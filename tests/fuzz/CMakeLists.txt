@@ -42,6 +42,7 @@ set(core "${PROJECT_SOURCE_DIR}/core")
 add_library(hg_fuzz_parsers STATIC
   ${core}/common/atomic_file.cpp ${core}/common/error.cpp
   ${core}/model/chain.cpp ${core}/model/mesh_cache.cpp ${core}/model/mesh_io.cpp ${core}/model/model_loader.cpp
+  ${core}/model/srdf.cpp
   ${core}/model/package_resolver.cpp ${core}/model/primitives.cpp ${core}/model/robot_model.cpp
   ${core}/model/triangle_mesh.cpp ${core}/model/xacro.cpp
   ${core}/registration/scan_io.cpp
