@@ -352,15 +352,15 @@ void SessionController::updateMeasured() {
       velocity = state.velocity;
     }
   }
-  if (velocity.size() == kin.dof() && velocity.allFinite() && velocity.cwiseAbs().maxCoeff() > 0) {
-    // The tip's travel over 1 ms at the measured joint speeds (a numeric J·q̇).
-    constexpr double kStepS = 1e-3;
-    const Eigen::Vector3d ahead =
-        tipPose(kin, *m_measured_data, m_measured + kStepS * velocity).translation();
-    const Eigen::Vector3d here = tipPose(kin, *m_measured_data, m_measured).translation();
-    m_tcp_speed_mps = (ahead - here).norm() / kStepS;
-  }
-  forwardKinematics(kin, *m_measured_data, m_measured);
+  const bool moving =
+      velocity.size() == kin.dof() && velocity.allFinite() && velocity.cwiseAbs().maxCoeff() > 0;
+  // The tip's travel over 1 ms at the measured joint speeds (a numeric J·q̇); the forward
+  // kinematics at the measured joints runs last, since measuredPoses() reads it.
+  constexpr double kStepS = 1e-3;
+  Eigen::Vector3d ahead = Eigen::Vector3d::Zero();
+  if (moving) ahead = tipPose(kin, *m_measured_data, m_measured + kStepS * velocity).translation();
+  const Eigen::Vector3d here = tipPose(kin, *m_measured_data, m_measured).translation();
+  if (moving) m_tcp_speed_mps = (ahead - here).norm() / kStepS;
 }
 
 }  // namespace hg

@@ -421,34 +421,6 @@ TEST_F(Hub, AWorldResetStopsTheRobotAndMakesThePlacementStale) {
   EXPECT_EQ(session->placement(), Placement::Registered);
 }
 
-TEST_F(Hub, AHeadThatJumpsFasterThanAPersonMovesCountsAsAWorldReset) {
-  const ConnectionId id = pair();
-  session->placeManually(Eigen::Isometry3d::Identity());
-  auto head = [](const Eigen::Vector3d& p_world, double t) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translation() = p_world;
-    const Pose pose = worldToHeadset(T);
-    return json{{"type", "head"},
-                {"t", t},
-                {"pose",
-                 {{"p", {pose.p.x(), pose.p.y(), pose.p.z()}},
-                  {"q", {pose.q.x(), pose.q.y(), pose.q.z(), pose.q.w()}}}}};
-  };
-  send(id, head({0.0, 0.0, 1.6}, 0.00));
-  send(id, head({0.2, 0.0, 1.6}, 0.05));  // a quick step: 0.2 m in 50 ms
-  send(id, head({0.5, 0.0, 1.6}, 0.30));  // walking: 0.3 m in 250 ms
-  EXPECT_EQ(session->placement(), Placement::Manual);
-  EXPECT_TRUE(hub->takeOutgoing().empty());
-  send(id, head({0.9, 0.0, 1.6}, 0.32));  // 0.4 m in 20 ms: the origin moved, not the person
-  EXPECT_EQ(session->placement(), Placement::Stale);
-  const json update = only(id);
-  EXPECT_EQ(update["status"], "stale");
-  EXPECT_EQ(update["message"],
-            "the head moved 0.40 m in 0.02 s: the registration is stale; register and accept "
-            "again");
-  EXPECT_EQ(hub->counters().world_resets, 1u);
-}
-
 /// A head message at `p_world` (z-up world), as the headset sends it.
 json headAt(const Eigen::Vector3d& p_world, double t) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -459,6 +431,24 @@ json headAt(const Eigen::Vector3d& p_world, double t) {
               {"pose",
                {{"p", {pose.p.x(), pose.p.y(), pose.p.z()}},
                 {"q", {pose.q.x(), pose.q.y(), pose.q.z(), pose.q.w()}}}}};
+}
+
+TEST_F(Hub, AHeadThatJumpsFasterThanAPersonMovesCountsAsAWorldReset) {
+  const ConnectionId id = pair();
+  session->placeManually(Eigen::Isometry3d::Identity());
+  send(id, headAt({0.0, 0.0, 1.6}, 0.00));
+  send(id, headAt({0.2, 0.0, 1.6}, 0.05));  // a quick step: 0.2 m in 50 ms
+  send(id, headAt({0.5, 0.0, 1.6}, 0.30));  // walking: 0.3 m in 250 ms
+  EXPECT_EQ(session->placement(), Placement::Manual);
+  EXPECT_TRUE(hub->takeOutgoing().empty());
+  send(id, headAt({0.9, 0.0, 1.6}, 0.32));  // 0.4 m in 20 ms: the origin moved, not the person
+  EXPECT_EQ(session->placement(), Placement::Stale);
+  const json update = only(id);
+  EXPECT_EQ(update["status"], "stale");
+  EXPECT_EQ(update["message"],
+            "the head moved 0.40 m in 0.02 s: the registration is stale; register and accept "
+            "again");
+  EXPECT_EQ(hub->counters().world_resets, 1u);
 }
 
 json handAt(const std::string& side, const Eigen::Vector3d& p_world, bool hold, double t) {
