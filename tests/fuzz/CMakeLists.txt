@@ -45,6 +45,7 @@ add_library(hg_fuzz_parsers STATIC
   ${core}/model/srdf.cpp
   ${core}/model/package_resolver.cpp ${core}/model/primitives.cpp ${core}/model/robot_model.cpp
   ${core}/model/triangle_mesh.cpp ${core}/model/xacro.cpp
+  ${core}/model/xacro_expression.cpp
   ${core}/registration/scan_io.cpp
   ${core}/link/rsi_protocol.cpp
   ${core}/trajectory/trajectory.cpp ${core}/trajectory/trajectory_io.cpp
