@@ -106,10 +106,6 @@
         <translation>RSI-Port:</translation>
     </message>
     <message>
-        <source>KUKA RSI: not part of this build yet.</source>
-        <translation>KUKA RSI: in dieser Version noch nicht enthalten.</translation>
-    </message>
-    <message>
         <source>Headset</source>
         <translation>Headset</translation>
     </message>

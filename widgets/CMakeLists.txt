@@ -25,14 +25,7 @@ endforeach()
 target_link_libraries(handguide_widgets PUBLIC ${HG_QT6_FIRST} Qt6::OpenGLWidgets Qt6::OpenGL
                       Qt6::Widgets Qt6::Concurrent Qt6::Charts handguide::server handguide::core)
 target_link_options(handguide_widgets INTERFACE "LINKER:--as-needed")
-# The RSI link is used once its implementation is part of handguide::core.
-if(EXISTS "${PROJECT_SOURCE_DIR}/core/link/rsi_link.cpp")
-  set(HG_HAVE_RSI_LINK 1)
-else()
-  set(HG_HAVE_RSI_LINK 0)
-endif()
 target_compile_definitions(handguide_widgets
-  PUBLIC HG_HAVE_RSI_LINK=${HG_HAVE_RSI_LINK}
   PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_DIR}"
           HG_INSTALLED_RESOURCE_DIR="${CMAKE_INSTALL_PREFIX}/share/handguide"
           HG_WEB_ROOT="${HG_WEB_ROOT}")

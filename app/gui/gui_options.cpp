@@ -114,13 +114,6 @@ GuiOptionsResult parseGuiOptions(const std::vector<std::string>& args) {
   return result;
 }
 
-std::string validateGuiOptions(const GuiOptions& options, bool have_rsi_link) {
-  if (options.robot == GuiOptions::Robot::Rsi && !have_rsi_link)
-    return "--robot rsi:" + options.rsi_host + ":" + std::to_string(options.rsi_port) +
-           ": the KUKA RSI link is not part of this build yet; only --robot sim is available";
-  return {};
-}
-
 std::string guiUsage() {
   return "Usage: handguide [MODEL | CELLFILE] [options]\n"
          "HandGuide desktop app: sensorless hand guidance of industrial robots.\n"

@@ -31,8 +31,6 @@ struct GuiOptionsResult {
 /// Parses the arguments after the program name. Qt's own options (-platform NAME, -style NAME,
 /// ...) are skipped and left to QApplication.
 GuiOptionsResult parseGuiOptions(const std::vector<std::string>& args);
-/// Empty when this build can honour the options; else why not (RSI, headset availability).
-std::string validateGuiOptions(const GuiOptions& options, bool have_rsi_link);
 /// The --help text.
 std::string guiUsage();
 

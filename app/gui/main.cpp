@@ -67,11 +67,6 @@ int main(int argc, char** argv) {
     std::cout << "handguide " << HG_VERSION << "\n";
     return 0;
   }
-  if (const std::string error = hg::gui::validateGuiOptions(options, HG_HAVE_RSI_LINK);
-      !error.empty()) {
-    std::cerr << "handguide: " << error << "\n";
-    return 2;
-  }
 
   QApplication app(argc, argv);
   QApplication::setOrganizationName("HandGuide");

@@ -441,7 +441,6 @@ void CollisionWorld::clearScene() {
 }
 
 std::size_t CollisionWorld::scanPoints() const { return m_impl->scan_points; }
-bool CollisionWorld::hasScene() const { return m_impl->scan.object || !m_impl->boxes.empty(); }
 
 ClearanceReport CollisionWorld::query(const Eigen::VectorXd& q) {
   Impl& impl = *m_impl;

@@ -95,7 +95,6 @@ class CollisionWorld {
   /// Removes the scan and every box.
   void clearScene();
   std::size_t scanPoints() const;
-  bool hasScene() const;
 
   /// Distances of every link to the scene and of every checked self pair at `q`.
   ClearanceReport query(const Eigen::VectorXd& q);

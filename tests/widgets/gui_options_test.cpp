@@ -5,7 +5,6 @@
 
 using hg::gui::GuiOptions;
 using hg::gui::parseGuiOptions;
-using hg::gui::validateGuiOptions;
 
 namespace {
 
@@ -30,7 +29,6 @@ class GuiOptionsTest : public QObject {
     QVERIFY(result.options.scan.empty());
     QVERIFY(!result.options.headset_port);
     QVERIFY(result.options.screenshot.empty());
-    QVERIFY(validateGuiOptions(result.options, false).empty());
   }
 
   void parsesEveryOption() {
@@ -69,16 +67,10 @@ class GuiOptionsTest : public QObject {
     QCOMPARE(result.options.model, std::string("m.urdf"));
   }
 
-  void validatesWhatThisBuildCanDo() {
-    auto result = parseGuiOptions({"--robot", "rsi:10.0.0.2:49152"});
-    QCOMPARE(validateGuiOptions(result.options, false),
-             std::string("--robot rsi:10.0.0.2:49152: the KUKA RSI link is not part of this "
-                         "build yet; only --robot sim is available"));
-    QVERIFY(validateGuiOptions(result.options, true).empty());
-    result = parseGuiOptions({"--headset", "9000"});
+  void parsesTheHeadsetPort() {
+    const auto result = parseGuiOptions({"--headset", "9000"});
     QVERIFY(result.error.empty());
     QCOMPARE(*result.options.headset_port, 9000);
-    QVERIFY(validateGuiOptions(result.options, true).empty());  // the app serves headsets
   }
 
   void aCellFileInsteadOfAModel() {

@@ -66,7 +66,6 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   robot->addWidget(m_meter);
   robot->addWidget(m_meter_label);
   robot->addLayout(buttons);
-#if HG_HAVE_RSI_LINK
   auto* rsi = new QFormLayout;
   m_rsi_host = new QLineEdit("0.0.0.0", robot_box);
   m_rsi_host->setToolTip(tr("The address of this machine's interface the controller sends to"));
@@ -115,11 +114,6 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
     m_controller.robot().setRsiCycle(m_rsi_cycle->currentData().toDouble());
     m_controller.robot().connectRsi(m_rsi_host->text().toStdString(), m_rsi_port->value(), error);
   });
-#else
-  auto* rsi = new QLabel(tr("KUKA RSI: not part of this build yet."), robot_box);
-  rsi->setWordWrap(true);
-  robot->addWidget(rsi);
-#endif
   layout->addWidget(robot_box);
   auto* headset_box = new QGroupBox(tr("Headset"), this);
   auto* form = new QFormLayout(headset_box);
