@@ -53,7 +53,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 include(HandGuideRos)  # HG_WITH_ROS: on when Debian's ROS 1 packages are found
 
 add_subdirectory(core)
-add_subdirectory(app/server)
+add_subdirectory(synthetic)
+add_subdirectory(server)
 if(HG_WITH_ROS)
   add_subdirectory(app/ros)
 endif()

@@ -11,7 +11,7 @@ find_package(fcl 0.7 REQUIRED)
 find_package(OpenCV 4.5 REQUIRED COMPONENTS core objdetect)
 
 # One folder per capability; every .cpp in it belongs to the library.
-set(HG_CORE_CAPABILITIES common model kinematics guidance motion link registration trajectory
+set(HG_CORE_CAPABILITIES common model kinematics guidance motion link registration trajectory kuka
     headset collision session cell)
 set(HG_CORE_SOURCES)
 foreach(capability IN LISTS HG_CORE_CAPABILITIES)

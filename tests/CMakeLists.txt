@@ -5,7 +5,7 @@ include(GoogleTest)
 add_library(hg_test_support STATIC support/test_paths.cpp support/robots.cpp
             support/heap_counter.cpp)
 target_include_directories(hg_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hg_test_support PUBLIC handguide::core)
+target_link_libraries(hg_test_support PUBLIC handguide::core handguide::synthetic)
 target_compile_definitions(hg_test_support PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_DIR}"
                            HG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 hg_set_warnings(hg_test_support)
@@ -113,6 +113,14 @@ else()
   set_tests_properties(ros_bridge_unavailable PROPERTIES LABELS ros SKIP_RETURN_CODE 77)
 endif()
 
+
+# Includes run downward through the layers of docs/design.md#architecture, and core headers
+# stay free of Qt, ROS, PCL, VTK, OpenCV, FCL, OpenVDB and octomap.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME include_layers
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_layers.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(include_layers PROPERTIES LABELS format)
 
 # The formatting check runs with the suite: every C++ file must match .clang-format.
 find_program(HG_CLANG_FORMAT clang-format)

@@ -73,7 +73,7 @@ if(HG_BUILD_TESTS)
     add_executable(${name} "${HG_WIDGET_TEST_DIR}/${name}.cpp" ${arg_SOURCES})
     set_target_properties(${name} PROPERTIES AUTOMOC ON)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-    target_link_libraries(${name} PRIVATE handguide::widgets Qt6::Test)
+    target_link_libraries(${name} PRIVATE handguide::widgets Qt6::Test hg_test_support)
     hg_set_warnings(${name})
     if(arg_DISPLAY AND HG_XVFB_RUN)
       add_test(NAME ${name} COMMAND ${HG_XVFB_RUN} -a -s "-screen 0 1920x1200x24"

@@ -4,10 +4,10 @@
 #include <QStandardPaths>
 #include <system_error>
 
-#include "app/server/headset_server.hpp"
 #include "core/common/install_paths.hpp"
 #include "core/headset/pairing_qr.hpp"
 #include "core/headset/pairing_token.hpp"
+#include "server/headset_server.hpp"
 #include "widgets/session_controller.hpp"
 
 namespace hg {

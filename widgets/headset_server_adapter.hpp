@@ -1,5 +1,5 @@
 #pragma once
-/// The desktop app's headset server: starts and stops an app/server HeadsetServer on the GUI's
+/// The desktop app's headset server: starts and stops an server HeadsetServer on the GUI's
 /// Session, keeps the pairing token file, passes the Session's events on to the hub, reports
 /// devices and the controller, and keeps the headsets' recent hand positions for the viewport's
 /// tracers. The safety rules stay the Session's and the hub's; this only drives and shows them.

@@ -1,8 +1,14 @@
 #include "widgets/startup.hpp"
 
 #include <QCoreApplication>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <cmath>
+#include <optional>
 
+#include "widgets/placement_adapter.hpp"
 #include "widgets/resource_paths.hpp"
 #include "widgets/session_controller.hpp"
 
@@ -13,6 +19,39 @@ std::string translated(const char* text, const std::string& arg) {
   return QCoreApplication::translate("hg::startSession", text)
       .arg(QString::fromStdString(arg))
       .toStdString();
+}
+
+/// The demo scan's seed (resources/scans/demo_cell.seed.json, beside the scan), or why there is
+/// none in `error`.
+std::optional<SeedPose> readDemoSeed(const std::filesystem::path& file, QString& error) {
+  const QString name = QString::fromStdString(file.string());
+  QFile in(name);
+  if (!in.open(QIODevice::ReadOnly)) {
+    error = QCoreApplication::translate("hg::startSession", "%1: cannot be read").arg(name);
+    return std::nullopt;
+  }
+  QJsonParseError parse;
+  const QJsonDocument document = QJsonDocument::fromJson(in.readAll(), &parse);
+  if (parse.error != QJsonParseError::NoError || !document.isObject()) {
+    error = QCoreApplication::translate("hg::startSession", "%1: not a JSON object (%2)")
+                .arg(name, parse.errorString());
+    return std::nullopt;
+  }
+  const QJsonArray position = document.object().value("position_m").toArray();
+  const QJsonValue yaw = document.object().value("yaw_deg");
+  const bool numbers = position.size() == 3 && position[0].isDouble() && position[1].isDouble() &&
+                       position[2].isDouble() && yaw.isDouble();
+  if (!numbers) {
+    error = QCoreApplication::translate(
+                "hg::startSession", "%1: needs \"position_m\": [x, y, z] and \"yaw_deg\": a number")
+                .arg(name);
+    return std::nullopt;
+  }
+  SeedPose seed;
+  seed.position_m =
+      Eigen::Vector3d(position[0].toDouble(), position[1].toDouble(), position[2].toDouble());
+  seed.yaw_rad = yaw.toDouble() * M_PI / 180.0;
+  return seed;
 }
 
 }  // namespace
@@ -49,18 +88,23 @@ StartupResult startSession(SessionController& controller, const StartupRequest& 
           translated(QT_TRANSLATE_NOOP("hg::startSession", "Demo scan unreadable: %1"), error);
     } else if (request.model.empty()) {
       // The demo cell's robot stands about 1 m from the headset's start and 1.7 m below it
-      // (resources/scans/README.md): the seed starts where an operator would drop the cube by
-      // its base — 10 cm and 12° off, as the README's register example — so that Register
-      // Robot to Scan places the bundled KR 5 at once.
-      SeedPose seed;
-      seed.position_m = Eigen::Vector3d(1.0, 0.6, -1.65);
-      seed.yaw_rad = 60.0 * M_PI / 180.0;
-      controller.placement().setSeed(seed);
-      controller.log(SessionController::Info,
-                     QCoreApplication::translate(
-                         "hg::startSession",
-                         "Seed placed near the demo robot's base: Register Robot to Scan "
-                         "places the robot on the scan."));
+      // (resources/scans/README.md): the seed starts where its seed file says an operator would
+      // drop the cube by the base, so that Register Robot to Scan places the bundled KR 5 at once.
+      QString why;
+      std::filesystem::path seed_file = demoScanFile();
+      seed_file.replace_extension(".seed.json");
+      if (const std::optional<SeedPose> seed = readDemoSeed(seed_file, why)) {
+        controller.placement().setSeed(*seed);
+        controller.log(SessionController::Info,
+                       QCoreApplication::translate(
+                           "hg::startSession",
+                           "Seed placed near the demo robot's base: Register Robot to Scan "
+                           "places the robot on the scan."));
+      } else {
+        controller.log(
+            SessionController::Warning,
+            QCoreApplication::translate("hg::startSession", "No seed placed: %1").arg(why));
+      }
     }
   } else {
     result.scan_status = translated(

@@ -45,7 +45,7 @@ int guide(const std::vector<std::string>& argv) {
   const Arguments args(argv, options, {"report"});
   const LoadedRobot robot = loadRobot(args, /*load_meshes=*/true);
   const auto& kin = robot.kinematics;
-  const Eigen::VectorXd q0 = jointsOption(args, "joints", kin);
+  const Eigen::VectorXd q0 = jointsOption(args, "joints", robot.model, kin);
   if (!kin.withinLimits(q0)) throw UsageError("--joints lies outside the joint limits");
   const std::string track_file = args.require("track");
   const std::vector<HandTrackFrame> track = loadHandTrack(track_file);

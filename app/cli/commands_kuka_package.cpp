@@ -1,5 +1,5 @@
 // handguide-cli kuka-package: the controller-side files of a KUKA RSI connection, a thin wrapper
-// over core/link/kuka_package.hpp.
+// over core/kuka/kuka_package.hpp.
 #include <filesystem>
 #include <system_error>
 
@@ -8,7 +8,7 @@
 #include "app/cli/robot_loading.hpp"
 #include "core/common/error.hpp"
 #include "core/kinematics/home_pose.hpp"
-#include "core/link/kuka_package.hpp"
+#include "core/kuka/kuka_package.hpp"
 
 namespace hg::cli {
 namespace {
@@ -45,7 +45,7 @@ int kukaPackage(const std::vector<std::string>& argv) {
     throw UsageError("--cycle must be 4 (#IPO_FAST) or 12 (#IPO) ms");
   settings.timeout = wholeOption(args, "timeout", settings.timeout);
   if (const auto name = args.value("name")) settings.name = *name;
-  settings.start = args.has("start") ? jointsOption(args, "start", robot.kinematics)
+  settings.start = args.has("start") ? jointsOption(args, "start", robot.model, robot.kinematics)
                                      : homePose(robot.model, robot.kinematics).q;
   settings.robot_name = robot.model.name;
   if (!args.positionals().empty()) settings.model_file = args.positionals()[0];

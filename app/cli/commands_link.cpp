@@ -188,7 +188,7 @@ int rsiLink(const std::vector<std::string>& argv) {
     throw UsageError("--duration must be a positive number of seconds");
   std::optional<Eigen::VectorXd> target;
   if (args.has("target")) {
-    target = jointsOption(args, "target", session.kinematics());
+    target = jointsOption(args, "target", session.model(), session.kinematics());
     if (!session.kinematics().withinLimits(*target))
       throw UsageError("--target lies outside the joint limits");
   }

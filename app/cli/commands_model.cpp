@@ -63,7 +63,7 @@ int fk(const std::vector<std::string>& argv) {
   const Arguments args(argv, options, {});
   const LoadedRobot robot = loadRobot(args, false);
   const auto& kin = robot.kinematics;
-  const Eigen::VectorXd q = jointsOption(args, "joints", kin);
+  const Eigen::VectorXd q = jointsOption(args, "joints", robot.model, kin);
   const std::string link = args.value("link").value_or(kin.link_names[kin.tip_frame]);
   const int frame = kin.frameIndex(link);
   if (frame < 0) throw UsageError("--link: the model has no link named '" + link + "'");
@@ -87,7 +87,7 @@ int ik(const std::vector<std::string>& argv) {
   T.linear() = rotation.normalized().toRotationMatrix();
   T.translation() = target->head<3>();
   const Eigen::VectorXd seed = args.has("seed")
-                                   ? jointsOption(args, "seed", kin)
+                                   ? jointsOption(args, "seed", robot.model, kin)
                                    : kin.clampToLimits(Eigen::VectorXd::Zero(kin.dof()));
   const std::string solver_choice = args.value("solver").value_or("auto");
   if (solver_choice != "auto" && solver_choice != "opw" && solver_choice != "numeric")

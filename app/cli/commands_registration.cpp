@@ -13,7 +13,7 @@
 #include "core/common/error.hpp"
 #include "core/registration/robot_registration.hpp"
 #include "core/registration/scan_io.hpp"
-#include "core/registration/synthetic_scene.hpp"
+#include "synthetic/synthetic_scene.hpp"
 
 namespace hg::cli {
 namespace {
@@ -41,7 +41,7 @@ int scene(const std::vector<std::string>& argv) {
                   "variant", "warp-mm", "voxel-mm"});
   const Arguments args(argv, options, {"mesh", "ascii", "no-table", "no-wall", "no-clutter"});
   const LoadedRobot robot = loadRobot(args, /*load_meshes=*/true);
-  const Eigen::VectorXd q = jointsOption(args, "joints", robot.kinematics);
+  const Eigen::VectorXd q = jointsOption(args, "joints", robot.model, robot.kinematics);
   if (!robot.kinematics.withinLimits(q)) throw UsageError("--joints lies outside the joint limits");
   const std::string out = args.require("out");
   const std::string ext = lowerExtension(out);
@@ -217,7 +217,7 @@ int registerCommand(const std::vector<std::string>& argv) {
   settings.visible_only = !args.flag("all-surfaces");
 
   const LoadedRobot robot = loadRobot(args, /*load_meshes=*/true);
-  const Eigen::VectorXd q = jointsOption(args, "joints", robot.kinematics);
+  const Eigen::VectorXd q = jointsOption(args, "joints", robot.model, robot.kinematics);
   if (!robot.kinematics.withinLimits(q)) throw UsageError("--joints lies outside the joint limits");
   const Scan scan = loadScan(args.require("scene"));
 

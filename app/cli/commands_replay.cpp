@@ -47,11 +47,8 @@ SessionSetup replaySetup(const Arguments& args) {
   setup.session.tip_link = args.value("tip").value_or("");
   setup.session.motion.tcp_speed_cap_mps = args.number("tcp-cap").value_or(0.25);
   setup.robot = robotSpec(args.value("robot").value_or("sim"));
-  if (const auto q = args.numbers("joints")) {
-    if (setup.robot.kind != LinkSpec::Kind::Simulated)
-      throw UsageError("--joints sets the simulated robot's start only");
-    setup.link.sim_start = *q;
-  }
+  if (args.has("joints") && setup.robot.kind != LinkSpec::Kind::Simulated)
+    throw UsageError("--joints sets the simulated robot's start only");
   if (args.has("scan")) {
     const auto world_base = args.value("world-base");
     if (!world_base)
@@ -82,7 +79,7 @@ int replay(const std::vector<std::string>& argv) {
                   "scan", "world-base"});
   const Arguments args(argv, options, {"yes"});
   const std::string file = args.positional(0, "FILE (the trajectory to replay)");
-  const SessionSetup setup = replaySetup(args);
+  SessionSetup setup = replaySetup(args);
   const Trajectory trajectory = loadTrajectory(file);
   ReplaySettings settings;
   settings.speed_override = args.number("speed").value_or(100.0) / 100.0;
@@ -91,11 +88,13 @@ int replay(const std::vector<std::string>& argv) {
     throw UsageError(problem);
 
   Session session(setup.session);
-  const JointVector& sim_start = setup.link.sim_start;
-  if (sim_start.size() != 0 && (sim_start.size() != session.kinematics().dof() ||
-                                !session.kinematics().withinLimits(Eigen::VectorXd(sim_start))))
-    throw UsageError("--joints needs " + std::to_string(session.kinematics().dof()) +
-                     " values within the joint limits");
+  if (const auto joints = args.value("joints")) {
+    const Eigen::VectorXd start =
+        jointsValue(*joints, "joints", session.model(), session.kinematics());
+    if (!session.kinematics().withinLimits(start))
+      throw UsageError("--joints lies outside the joint limits");
+    setup.link.sim_start = start;
+  }
   SessionRunner runner(session);
   installInterruptHandlers();
   std::string error;

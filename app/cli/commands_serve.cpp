@@ -19,7 +19,6 @@
 #include "app/cli/robot_loading.hpp"
 #include "app/cli/robot_run.hpp"
 #include "app/cli/serve_options.hpp"
-#include "app/server/headset_server.hpp"
 #include "core/collision/collision_monitor.hpp"
 #include "core/common/error.hpp"
 #include "core/guidance/hand_track.hpp"
@@ -27,6 +26,7 @@
 #include "core/registration/scan_io.hpp"
 #include "core/session/session_runner.hpp"
 #include "core/trajectory/trajectory_io.hpp"
+#include "server/headset_server.hpp"
 #ifdef HG_WITH_ROS
 #include "app/ros/ros_node.hpp"
 #include "app/ros/ros_runtime.hpp"
@@ -259,7 +259,7 @@ int serve(const std::vector<std::string>& argv) {
   } remove_description{description_file};
 
   Session session(options.setup.session);
-  resolveTrackLinks(options, session.kinematics());
+  resolveTrackLinks(options, session.model(), session.kinematics());
   const ServeOptions& o = options;
   SessionRunner runner(session);
   std::string error;

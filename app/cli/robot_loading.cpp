@@ -1,8 +1,10 @@
 #include "app/cli/robot_loading.hpp"
 
+#include <cctype>
 #include <cstdlib>
 
 #include "core/common/install_paths.hpp"
+#include "core/kinematics/home_pose.hpp"
 #include "core/model/model_loader.hpp"
 
 namespace hg::cli {
@@ -17,7 +19,8 @@ std::string robotOptionsHelp() {
          "  --base LINK          chain base (default: the root link)\n"
          "  --tip LINK           chain tip (default: the deepest leaf)\n"
          "  --srdf FILE          named poses, \"home\" among them (default: ROBOT.srdf\n"
-         "                       beside the model or in ../config)\n";
+         "                       beside the model or in ../config); a joint option\n"
+         "                       (--joints, --start, --target, --seed) takes a pose's name\n";
 }
 
 fs::path bundledKr5() {
@@ -60,11 +63,33 @@ LoadedRobot loadRobot(const Arguments& args, bool load_meshes) {
   return robot;
 }
 
+Eigen::VectorXd jointsValue(const std::string& text, const std::string& option,
+                            const RobotModel& model, const KinematicModel& kinematics) {
+  if (!text.empty() && std::isalpha(static_cast<unsigned char>(text[0]))) {
+    Eigen::VectorXd q;
+    if (namedJoints(model, kinematics, text, q)) return q;
+    std::string known;
+    for (const NamedPose& pose : model.named_poses)
+      known += (known.empty() ? "" : ", ") + pose.name;
+    throw UsageError("--" + option + ": the robot has no named pose '" + text + "' (" +
+                     (model.semantic_file.empty()
+                          ? std::string("it has no SRDF: give --srdf FILE or the joint values")
+                          : model.semantic_file.filename().string() + " names " +
+                                (known.empty() ? std::string("none") : known)) +
+                     ")");
+  }
+  const Eigen::VectorXd q = parseNumberList(text, "--" + option);
+  if (q.size() != kinematics.dof())
+    throw UsageError("--" + option + " needs " + std::to_string(kinematics.dof()) +
+                     " comma-separated values, got " + std::to_string(q.size()));
+  return q;
+}
+
 Eigen::VectorXd jointsOption(const Arguments& args, const std::string& name,
-                             const KinematicModel& kinematics) {
-  const auto q = args.numbers(name, kinematics.dof());
-  if (!q) throw UsageError("missing required option --" + name);
-  return *q;
+                             const RobotModel& model, const KinematicModel& kinematics) {
+  const auto text = args.value(name);
+  if (!text) throw UsageError("missing required option --" + name);
+  return jointsValue(*text, name, model, kinematics);
 }
 
 }  // namespace hg::cli

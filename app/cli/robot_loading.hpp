@@ -32,8 +32,12 @@ std::filesystem::path modelFile(const Arguments& args);
 ModelLoadSettings modelLoadSettings(const Arguments& args, bool load_meshes);
 /// Loads MODEL (positional 0, or the bundled KR 5 when absent) with the shared options.
 LoadedRobot loadRobot(const Arguments& args, bool load_meshes);
-/// Parses a joint vector option (e.g. --joints) of the model's dimension.
+/// A joint vector option's text (e.g. --joints): the model's dimension of comma-separated values,
+/// or the name of one of the robot's named poses (its SRDF's group states: "home").
+Eigen::VectorXd jointsValue(const std::string& text, const std::string& option,
+                            const RobotModel& model, const KinematicModel& kinematics);
+/// The option `name` parsed by jointsValue(); a usage error when it is missing.
 Eigen::VectorXd jointsOption(const Arguments& args, const std::string& name,
-                             const KinematicModel& kinematics);
+                             const RobotModel& model, const KinematicModel& kinematics);
 
 }  // namespace hg::cli

@@ -173,7 +173,7 @@ ServeOptions parseServeOptions(const std::vector<std::string>& raw_argv) {
       throw UsageError("give MODEL or --robot-description PARAM, not both");
     o.robot_description = *param;
   }
-  if (const auto q = args.numbers("joints")) setup.link.sim_start = *q;
+  o.joints = args.value("joints").value_or("");
   if (const auto file = args.value("track")) o.track = loadHandTrack(*file);
   if (const auto text = args.value("world-base"))
     setup.world_base = worldBaseOption(*text, "world-base");
@@ -216,13 +216,14 @@ ServeOptions parseServeOptions(const std::vector<std::string>& raw_argv) {
     throw UsageError(
         "--scan needs the robot's place in it: --world-base x,y,z,yaw_deg or a headset "
         "registration (--headset)");
-  if (setup.link.sim_start.size() != 0 && setup.robot.kind != LinkSpec::Kind::Simulated)
+  if (!o.joints.empty() && setup.robot.kind != LinkSpec::Kind::Simulated)
     throw UsageError("--joints sets the simulated robot's start only");
   if (const std::string problem = validateSetup(setup); !problem.empty()) throw UsageError(problem);
   return o;
 }
 
-void resolveTrackLinks(ServeOptions& options, const KinematicModel& kinematics) {
+void resolveTrackLinks(ServeOptions& options, const RobotModel& model,
+                       const KinematicModel& kinematics) {
   options.track_frames.clear();
   for (const auto& f : options.track) {
     const int frame = f.link.empty() ? -1 : kinematics.frameIndex(f.link);
@@ -230,12 +231,10 @@ void resolveTrackLinks(ServeOptions& options, const KinematicModel& kinematics) 
       throw UsageError("--track: the model has no link '" + f.link + "'");
     options.track_frames.push_back(frame);
   }
-  const JointVector& start = options.setup.link.sim_start;
-  if (start.size() && start.size() != kinematics.dof())
-    throw UsageError("--joints needs " + std::to_string(kinematics.dof()) + " values, got " +
-                     std::to_string(start.size()));
-  if (start.size() && !kinematics.withinLimits(Eigen::VectorXd(start)))
-    throw UsageError("--joints lies outside the joint limits");
+  if (options.joints.empty()) return;
+  const Eigen::VectorXd start = jointsValue(options.joints, "joints", model, kinematics);
+  if (!kinematics.withinLimits(start)) throw UsageError("--joints lies outside the joint limits");
+  options.setup.link.sim_start = start;
 }
 
 std::string serveHelp() {

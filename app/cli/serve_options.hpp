@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "app/server/headset_server.hpp"
 #include "core/guidance/hand_track.hpp"
 #include "core/session/session_setup.hpp"
+#include "server/headset_server.hpp"
 
 namespace hg::cli {
 
@@ -19,9 +19,10 @@ struct HeadsetOptions {
 };
 
 struct ServeOptions {
-  /// The model, session settings, --robot, --joints (link.sim_start), --world-base, --cell's
-  /// registration (restored unverified), --scan and --collision.
+  /// The model, session settings, --robot, --joints (link.sim_start, once resolved),
+  /// --world-base, --cell's registration (restored unverified), --scan and --collision.
   SessionSetup setup;
+  std::string joints;                      ///< --joints: values or a named pose, unresolved
   std::vector<HandTrackFrame> track;       ///< --track, base frame
   std::vector<int> track_frames;           ///< per track frame: the named link, -1: zones
   std::string cell_file;                   ///< --cell FILE
@@ -37,8 +38,10 @@ struct ServeOptions {
 
 /// Parses argv; throws UsageError naming the option on bad input.
 ServeOptions parseServeOptions(const std::vector<std::string>& argv);
-/// Resolves the track's link names and the --joints size against the loaded model.
-void resolveTrackLinks(ServeOptions& options, const KinematicModel& kinematics);
+/// Resolves the track's link names and --joints (values or a named pose) against the loaded
+/// model.
+void resolveTrackLinks(ServeOptions& options, const RobotModel& model,
+                       const KinematicModel& kinematics);
 /// The text of `serve --help`.
 std::string serveHelp();
 

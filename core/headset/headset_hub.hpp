@@ -1,7 +1,7 @@
 #pragma once
 /// The headset side of a session, transport-free: pairing, roles, the hand/drag/mode/stop
 /// messages into the Session, the spatial-mesh upload, registration, and the state stream out
-/// (core/headset/PROTOCOL.md). The WebSocket server (app/server) feeds it every message and
+/// (core/headset/PROTOCOL.md). The WebSocket server (server/) feeds it every message and
 /// sends what takeOutgoing() returns; tests drive it directly.
 ///
 /// Operator protection: the head and the hands that do not guide of one headset's wearer go to

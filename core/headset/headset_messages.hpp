@@ -1,7 +1,7 @@
 #pragma once
 /// Headset protocol, version 1: the typed messages and their codec (core/headset/PROTOCOL.md).
 /// Free of any transport, so the codec is tested and fuzzed headless; the WebSocket server
-/// (app/server) hands it every message it receives.
+/// (server/) hands it every message it receives.
 ///
 /// Frames: positions arrive in the headset's world frame as WebXR/OpenXR give them (right-handed,
 /// y up, metres). decode*() keeps them as received; headsetToWorld() converts them once, at the

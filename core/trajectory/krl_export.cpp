@@ -395,7 +395,7 @@ std::vector<std::string> checkKrlProgram(const std::vector<KrlFile>& files) {
   const std::regex ext_re(R"(EXT ()" + ident + R"() \( \))");
   const std::regex bas_re(R"(BAS\(#(VEL_PTP|ACC_PTP),([0-9]+(\.[0-9]+)?)\))");
   const std::regex apo_re(R"(\$APO\.CPTP = ([0-9]+(\.[0-9]+)?))");
-  // The RSI program's forms (core/link/kuka_package.cpp): INT variables, the RSI calls with their
+  // The RSI program's forms (core/kuka/kuka_package.cpp): INT variables, the RSI calls with their
   // return value checked, RSI_MOVECORR().
   const std::regex decl_int_re(R"(DECL INT ()" + ident + R"())");
   const std::regex rsi_create_re(R"(()" + ident + R"x() = RSI_CREATE\("([A-Za-z0-9_]+)",()x" +

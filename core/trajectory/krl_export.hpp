@@ -99,7 +99,7 @@ void writeKrl(const KrlProgram& program, const std::filesystem::path& directory)
 /// file names matching their DEF/DEFDAT, every statement one of the forms the exporter writes,
 /// every PTP point declared in its module's .dat, every called module present and declared EXT,
 /// identifier rules, and numeric formats; also the RSI program's forms
-/// (core/link/kuka_package.hpp): DECL INT before the first statement, RSI_CREATE/ON/OFF/DELETE on
+/// (core/kuka/kuka_package.hpp): DECL INT before the first statement, RSI_CREATE/ON/OFF/DELETE on
 /// declared variables, each checked by a balanced `IF (RET <> RSIOK) THEN HALT ENDIF`, and
 /// RSI_MOVECORR(). Returns one line per problem ("FILE:LINE: problem").
 std::vector<std::string> checkKrlProgram(const std::vector<KrlFile>& files);

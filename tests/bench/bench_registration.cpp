@@ -44,7 +44,7 @@
 #include "core/registration/robot_registration.hpp"
 #include "core/registration/scan_io.hpp"
 #include "core/registration/surface_sampling.hpp"
-#include "core/registration/synthetic_scene.hpp"
+#include "synthetic/synthetic_scene.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"

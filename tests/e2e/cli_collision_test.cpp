@@ -12,13 +12,14 @@
 #include "core/trajectory/trajectory_io.hpp"
 #include "tests/support/cli_runner.hpp"
 #include "tests/support/demo_cell.hpp"
+#include "tests/support/robots.hpp"
 
 namespace hg {
 namespace {
 
 /// The demo scan's true T_world_base as --world-base (its 0.25° tilt is left out: 4 mm at 1 m).
 const std::string kWorldBase = "0.962195450,0.679254924,-1.688499508,72.207";
-const std::string kHome = "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0";
+const std::string& kHome() { return test::kr5HomeArgument(); }
 
 std::string demoScan() { return (test::resourceDir() / "scans" / "demo_cell.ply").string(); }
 
@@ -55,7 +56,7 @@ TEST(CliCollision, PushingTheForearmIntoTheTableStopsShortOfItAndBackingOutWorks
   const std::string track = test::writeTemp("cli_collision/push.jsonl", pushTrack()).string();
   const std::string record = test::writeTemp("cli_collision/push_record.json", "").string();
   const test::CliResult r =
-      test::runCli({"serve", "--track", track, "--joints", kHome, "--scan", demoScan(),
+      test::runCli({"serve", "--track", track, "--joints", kHome(), "--scan", demoScan(),
                     "--world-base", kWorldBase, "--record", record, "--record-step", "0.05"});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.lines().back());
@@ -118,7 +119,7 @@ TEST(CliCollision, AWaypointInsideTheTableIsFlaggedAndReplayStopsBeforeIt) {
 
   const test::CliResult replay =
       test::runCli({"trajectory", "replay", retimed, "--yes", "--scan", demoScan(), "--world-base",
-                    kWorldBase, "--timeout-s", "120", "--tcp-cap", "0", "--joints", kHome});
+                    kWorldBase, "--timeout-s", "120", "--tcp-cap", "0", "--joints", kHome()});
   EXPECT_EQ(replay.status, 1) << replay.err;
   const auto result = nlohmann::json::parse(replay.lines().back());
   EXPECT_FALSE(result["finished"].get<bool>());

@@ -88,8 +88,7 @@ TEST(CliGuide, FollowsTheRulesOnLongRandomTracksForEveryLink) {
 TEST(CliGuide, ZonesDecideWhenTheTrackNamesNoLinkAndGainScales) {
   const auto& kin = test::kr5().kinematics;
   KinematicData data(kin);
-  Eigen::VectorXd q0(6);
-  q0 << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
+  const Eigen::VectorXd q0 = test::kr5Home();
   forwardKinematics(kin, data, q0);
   // Grab the rotating column (link_1) off its axis and swing it about A1: only A1 can move.
   const int link_1 = kin.frameIndex("link_1");
@@ -103,7 +102,7 @@ TEST(CliGuide, ZonesDecideWhenTheTrackNamesNoLinkAndGainScales) {
         "\n";
   }
   const auto file = test::writeTemp("guide/zones.jsonl", text);
-  const std::string joints = "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0";
+  const std::string& joints = test::kr5HomeArgument();
   const auto full =
       test::runCli({"guide", "--joints", joints, "--track", file.string(), "--zones", "1.5"});
   const auto half = test::runCli({"guide", "--joints", joints, "--track", file.string(), "--zones",
@@ -201,8 +200,7 @@ TEST(CliGuide, AHandNearTheForearmAxisMovesA4OnlyUnderThePaperRules) {
   // Issue 26: hold the forearm 2 cm off A4's axis and move 3 cm sideways in one frame.
   const auto& kin = test::kr5().kinematics;
   KinematicData data(kin);
-  Eigen::VectorXd q0(6);
-  q0 << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
+  const Eigen::VectorXd q0 = test::kr5Home();
   forwardKinematics(kin, data, q0);
   const Eigen::Isometry3d& T_base_link4 = data.T_base_link[kin.frameIndex("link_4")];
   const Eigen::Vector3d h0 = T_base_link4 * Eigen::Vector3d(0.02, 0.0, -0.3);
@@ -214,10 +212,10 @@ TEST(CliGuide, AHandNearTheForearmAxisMovesA4OnlyUnderThePaperRules) {
                 .dump() +
             "\n";
   const auto file = test::writeTemp("guide/forearm.jsonl", text);
-  const auto bounded =
-      test::runCli({"guide", "--joints", test::kHomeJoints, "--track", file.string(), "--report"});
-  const auto paper = test::runCli({"guide", "--joints", test::kHomeJoints, "--track", file.string(),
-                                   "--min-lever", "0.001", "--max-step", "0"});
+  const auto bounded = test::runCli(
+      {"guide", "--joints", test::kr5HomeArgument(), "--track", file.string(), "--report"});
+  const auto paper = test::runCli({"guide", "--joints", test::kr5HomeArgument(), "--track",
+                                   file.string(), "--min-lever", "0.001", "--max-step", "0"});
   ASSERT_EQ(bounded.status, 0) << bounded.err;
   ASSERT_EQ(paper.status, 0) << paper.err;
   const auto last = nlohmann::json::parse(bounded.lines().back());

@@ -26,7 +26,7 @@ namespace hg {
 namespace {
 
 using nlohmann::json;
-const std::string& kHome = test::kHomeJoints;
+const std::string& kHome() { return test::kr5HomeArgument(); }
 const std::string kWorldBase = "0.8,-0.3,0.1,35";
 
 double steadyNow() {
@@ -130,7 +130,7 @@ std::vector<json> stopScenario(const std::vector<std::string>& controller_extra,
                                json* summary = nullptr) {
   const auto track = pushTrack(6.0, 0.2, "fast_push");
   const std::string token = tokenFile();
-  Served served({"--robot", "sim", "--joints", kHome, "--duration", "8"}, token);
+  Served served({"--robot", "sim", "--joints", kHome(), "--duration", "8"}, token);
   EXPECT_TRUE(served.ready);
   test::CliProcess observer({"headset-sim", "--connect", served.url(), "--token-file", token,
                              "--role", "observe", "--duration", "7"});
@@ -233,7 +233,7 @@ TEST(CliHeadset, PairingRefusalsCarryTheirCloseCodes) {
 
 TEST(CliHeadset, AnUploadedMeshIsRegisteredAndAccepted) {
   const auto scan = test::writeTemp("headset/cell.ply", "");
-  const auto made = test::runCli({"scene", "--joints", kHome, "--out", scan.string(), "--seed",
+  const auto made = test::runCli({"scene", "--joints", kHome(), "--out", scan.string(), "--seed",
                                   "21", "--points", "60000", "--mesh"});
   ASSERT_EQ(made.status, 0) << made.err;
   Eigen::Isometry3d truth;
@@ -245,7 +245,7 @@ TEST(CliHeadset, AnUploadedMeshIsRegisteredAndAccepted) {
                            std::to_string(truth(1, 3) - 0.03) + "," + std::to_string(truth(2, 3)) +
                            "," + std::to_string(yaw);
   const std::string token = tokenFile();
-  Served served({"--robot", "sim", "--joints", kHome, "--duration", "60"}, token);
+  Served served({"--robot", "sim", "--joints", kHome(), "--duration", "60"}, token);
   ASSERT_TRUE(served.ready);
   const auto headset = test::runCli({"headset-sim", "--connect", served.url(), "--token-file",
                                      token, "--mesh", scan.string(), "--binary", "--seed", seed,
@@ -370,7 +370,8 @@ TEST(CliHeadset, TheWearersHeadInTheArmsWayStopsItATenthOfAMetreShort) {
   const Eigen::Vector3d head = placement(0.8, -0.3, 0.1, 35) * head_base;
   const std::string token = tokenFile();
   Served served(
-      {"--robot", "sim", "--joints", kHome, "--world-base", kWorldBase, "--duration", "7"}, token);
+      {"--robot", "sim", "--joints", kHome(), "--world-base", kWorldBase, "--duration", "7"},
+      token);
   ASSERT_TRUE(served.ready);
   const auto headset = test::runCli(
       {"headset-sim", "--connect", served.url(), "--token-file", token, "--track", track.string(),

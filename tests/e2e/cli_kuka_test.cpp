@@ -11,6 +11,7 @@
 
 #include "tests/support/cli_runner.hpp"
 #include "tests/support/guidance_tracks.hpp"
+#include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace hg {
@@ -143,8 +144,9 @@ TEST_F(DoctorCase, AllGood) {
   EXPECT_TRUE(json["ok"].get<bool>());
   EXPECT_NEAR(json["cycle_ms"]["mean"].get<double>(), 4.0, 1.0);
   const auto axes = json["axes_deg"].get<std::vector<double>>();
-  EXPECT_NEAR(axes[1], -90.0, 1e-6);  // the KR 5's home, held by the zero corrections
-  EXPECT_NEAR(axes[4], 90.0, 1e-6);
+  ASSERT_EQ(axes.size(), 6u);
+  for (int i = 0; i < 6; ++i)  // rsi-sim starts at the SRDF's home, held by the zero corrections
+    EXPECT_NEAR(axes[i], test::kr5Home()[i] * 180.0 / M_PI, 1e-6) << "A" << i + 1;
   EXPECT_TRUE(json["within_limits"].get<bool>());
   EXPECT_EQ(json["senders"].size(), 1u);
 }

@@ -67,8 +67,7 @@ TEST(CliModelInfo, MalformedModelsGetOneLineErrors) {
 }
 
 TEST(CliFk, MatchesTheLibraryAndTakesALink) {
-  const auto r = runCli({"fk", test::kr5Urdf().string(), "--joints",
-                         "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0"});
+  const auto r = runCli({"fk", test::kr5Urdf().string(), "--joints", test::kr5HomeArgument()});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["link"], "tool0");
@@ -84,6 +83,21 @@ TEST(CliFk, MatchesTheLibraryAndTakesALink) {
                      "handguide-cli fk: --joints needs 6 comma-separated values, got 3");
   expectOneLineError(runCli({"fk", "--joints", "0,0,0,0,0,x"}),
                      "handguide-cli fk: --joints: 'x' is not a finite number");
+}
+
+TEST(CliFk, TakesANamedPoseFromTheSrdf) {
+  const auto named = runCli({"fk", "--joints", "home", "--link", "link_4"});
+  const auto values = runCli({"fk", "--joints", test::kr5HomeArgument(), "--link", "link_4"});
+  ASSERT_EQ(named.status, 0) << named.err;
+  ASSERT_EQ(values.status, 0) << values.err;
+  EXPECT_EQ(nlohmann::json::parse(named.out), nlohmann::json::parse(values.out));
+  expectOneLineError(runCli({"fk", "--joints", "park"}),
+                     "handguide-cli fk: --joints: the robot has no named pose 'park' "
+                     "(kr5_arc.srdf names home)");
+  expectOneLineError(
+      runCli({"fk", test::dataDir().string() + "/robots/seven_dof.urdf", "--joints", "home"}),
+      "handguide-cli fk: --joints: the robot has no named pose 'home' (it has no SRDF: give "
+      "--srdf FILE or the joint values)");
 }
 
 TEST(CliIk, RoundTripsAndReportsUnreachable) {

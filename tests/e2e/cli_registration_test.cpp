@@ -11,12 +11,13 @@
 
 #include "tests/support/cli_runner.hpp"
 #include "tests/support/registration_truth.hpp"
+#include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace hg {
 namespace {
 
-const std::string kHome = "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0";
+const std::string& kHome() { return test::kr5HomeArgument(); }
 
 std::string temp(const std::string& name) {
   return test::writeTemp("cli_reg/" + name, "").string();
@@ -49,7 +50,7 @@ std::string headOf(const nlohmann::json& scene) {
 
 /// A synthetic scan written by `scene`, and what it printed.
 nlohmann::json makeScene(const std::string& file, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {"scene", "--joints", kHome, "--out", file};
+  std::vector<std::string> args = {"scene", "--joints", kHome(), "--out", file};
   args.insert(args.end(), extra.begin(), extra.end());
   const auto r = test::runCli(args);
   EXPECT_EQ(r.status, 0) << r.err;
@@ -74,7 +75,7 @@ TEST(CliRegister, FindsTheRobotInASyntheticScanFromSeedsAtAnyYaw) {
   const double seeds[4][4] = {
       {0.05, -0.04, 0.0, 10}, {0.2, 0.1, -0.05, 95}, {-0.15, 0.2, 0.1, -170}, {0.0, -0.25, 0, 250}};
   for (const auto& s : seeds) {
-    const auto r = test::runCli({"register", "--joints", kHome, "--scene", file, "--guess",
+    const auto r = test::runCli({"register", "--joints", kHome(), "--scene", file, "--guess",
                                  guessNear(truth, s[0], s[1], s[2], s[3]), "--head", headOf(made)});
     ASSERT_EQ(r.status, 0) << r.err << r.out;
     const auto j = nlohmann::json::parse(r.out);
@@ -101,7 +102,7 @@ TEST(CliRegister, MeshScansInEveryFormatAndThePapersPipeline) {
     ASSERT_GT(made["triangles"].get<double>(), 0) << ext;
     const Eigen::Isometry3d truth = pose(made["T_world_base"]);
     const auto r =
-        test::runCli({"register", "--joints", kHome, "--scene", file, "--points", "64000",
+        test::runCli({"register", "--joints", kHome(), "--scene", file, "--points", "64000",
                       "--guess", guessNear(truth, 0.1, -0.1, 0.0, 140), "--head", headOf(made)});
     ASSERT_EQ(r.status, 0) << ext << ": " << r.err;
     const test::PoseError e =
@@ -113,8 +114,8 @@ TEST(CliRegister, MeshScansInEveryFormatAndThePapersPipeline) {
   const std::string file = temp("paper_cell.pcd");
   const auto made = makeScene(file, {"--seed", "43"});
   const Eigen::Isometry3d truth = pose(made["T_world_base"]);
-  const auto r = test::runCli({"register", "--joints", kHome, "--scene", file, "--method", "paper",
-                               "--guess", guessNear(truth, 0.03, 0.03, 0.0, 8)});
+  const auto r = test::runCli({"register", "--joints", kHome(), "--scene", file, "--method",
+                               "paper", "--guess", guessNear(truth, 0.03, 0.03, 0.0, 8)});
   ASSERT_NE(r.out, "") << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "paper");
@@ -133,7 +134,7 @@ TEST(CliRegister, TheRealisticVariantIsAHeadsetMeshThatStillRegisters) {
   EXPECT_LE(made["warp_mm"].get<double>(), 20.0);
   // No head position: the viewpoint is unknown, as from a headset that sent only its mesh.
   const Eigen::Isometry3d truth = pose(made["T_world_base"]);
-  const auto r = test::runCli({"register", "--joints", kHome, "--scene", file, "--guess",
+  const auto r = test::runCli({"register", "--joints", kHome(), "--scene", file, "--guess",
                                guessNear(truth, 0.04, -0.03, 0.0, 10)});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -142,11 +143,11 @@ TEST(CliRegister, TheRealisticVariantIsAHeadsetMeshThatStillRegisters) {
   EXPECT_LT(e.deg, 1.0);
   EXPECT_TRUE(j.contains("hit_max_iterations"));
   // A realistic scan is a mesh, and its knobs need the variant.
+  expectOneLineError(test::runCli({"scene", "--joints", kHome(), "--variant", "realistic", "--out",
+                                   temp("r.pcd")}),
+                     "handguide-cli scene: the realistic variant is a mesh");
   expectOneLineError(
-      test::runCli({"scene", "--joints", kHome, "--variant", "realistic", "--out", temp("r.pcd")}),
-      "handguide-cli scene: the realistic variant is a mesh");
-  expectOneLineError(
-      test::runCli({"scene", "--joints", kHome, "--warp-mm", "5", "--out", temp("w.ply")}),
+      test::runCli({"scene", "--joints", kHome(), "--warp-mm", "5", "--out", temp("w.ply")}),
       "handguide-cli scene: --warp-mm needs --variant realistic");
 }
 
@@ -155,7 +156,8 @@ TEST(CliRegister, TheDemoScanLandsOnItsDocumentedPose) {
   const Eigen::Isometry3d truth = test::demoScanTruth();
   const std::string demo = (test::resourceDir() / "scans/demo_cell.ply").string();
   for (const std::string guess : {"1.0,0.6,-1.65,60", "1.0,0.6,-1.65,240"}) {
-    const auto r = test::runCli({"register", "--joints", kHome, "--scene", demo, "--guess", guess});
+    const auto r =
+        test::runCli({"register", "--joints", kHome(), "--scene", demo, "--guess", guess});
     ASSERT_EQ(r.status, 0) << r.err;
     const test::PoseError e =
         test::poseError(truth, pose(nlohmann::json::parse(r.out)["T_world_base"]));
@@ -169,7 +171,7 @@ TEST(CliRegister, ABadGuessFileOrAGuessWithoutTheRobotIsRejected) {
   const auto made = makeScene(file, {"--seed", "44"});
   const Eigen::Isometry3d truth = pose(made["T_world_base"]);
   // A seed over the far end of the cell: the gate says no (exit 3), the JSON still comes.
-  const auto far = test::runCli({"register", "--joints", kHome, "--scene", file, "--guess",
+  const auto far = test::runCli({"register", "--joints", kHome(), "--scene", file, "--guess",
                                  guessNear(truth, 2.2, 0.0, 0.0, 0), "--search-extent", "0.3"});
   if (far.status == 3) {
     EXPECT_FALSE(nlohmann::json::parse(far.out)["accepted"]);
@@ -182,7 +184,7 @@ TEST(CliRegister, ABadGuessFileOrAGuessWithoutTheRobotIsRejected) {
   const std::string guess_file =
       test::writeTemp("cli_reg/guess.txt", "1 0 0 0\n0 1 0 0\n").string();
   expectOneLineError(
-      test::runCli({"register", "--joints", kHome, "--scene", file, "--guess-file", guess_file}),
+      test::runCli({"register", "--joints", kHome(), "--scene", file, "--guess-file", guess_file}),
       "handguide-cli register: " + guess_file +
           ": guess: needs 16 numbers (a 4x4 T_world_base, row-major), found 8");
 }
@@ -192,7 +194,7 @@ TEST(CliRegister, BadScansGetOneLineNamingTheFile) {
   const auto made = makeScene(good, {"--seed", "45"});
   const std::string guess = guessNear(pose(made["T_world_base"]), 0.05, 0.0, 0.0, 10);
   auto registerScene = [&](const std::string& scene) {
-    return test::runCli({"register", "--joints", kHome, "--scene", scene, "--guess", guess});
+    return test::runCli({"register", "--joints", kHome(), "--scene", scene, "--guess", guess});
   };
   // A truncated binary PLY: its header promises more points than the file holds.
   std::ifstream in(good, std::ios::binary);
@@ -218,11 +220,11 @@ TEST(CliRegister, BadScansGetOneLineNamingTheFile) {
   expectOneLineError(registerScene(nan_cloud), "handguide-cli register: " + nan_cloud);
   // Usage errors: exit 2, one line.
   const auto bad_method = test::runCli(
-      {"register", "--joints", kHome, "--scene", good, "--guess", guess, "--method", "icp"});
+      {"register", "--joints", kHome(), "--scene", good, "--guess", guess, "--method", "icp"});
   EXPECT_EQ(bad_method.status, 2);
   expectOneLineError(bad_method,
                      "handguide-cli register: --method must be 'ours' or 'paper', got 'icp'");
-  const auto no_guess = test::runCli({"register", "--joints", kHome, "--scene", good});
+  const auto no_guess = test::runCli({"register", "--joints", kHome(), "--scene", good});
   EXPECT_EQ(no_guess.status, 2);
   expectOneLineError(no_guess,
                      "handguide-cli register: give exactly one of --guess x,y,z,yaw_deg and "
@@ -237,7 +239,7 @@ TEST(CliScene, TheSameSeedWritesTheSameScanAndBadOptionsAreRefused) {
   EXPECT_EQ(test::readText(a), test::readText(b));
   EXPECT_EQ(ja["points"], 5000);
   EXPECT_GT(ja["robot_points"].get<double>(), 0);
-  const auto bad = test::runCli({"scene", "--joints", kHome, "--out", temp("c.xyz")});
+  const auto bad = test::runCli({"scene", "--joints", kHome(), "--out", temp("c.xyz")});
   EXPECT_EQ(bad.status, 2);
   expectOneLineError(bad, "handguide-cli scene: --out must end in .ply, .pcd");
   const auto outside = test::runCli({"scene", "--joints", "0,0,0,0,0,9", "--out", temp("d.ply")});

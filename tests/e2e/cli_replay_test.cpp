@@ -33,8 +33,7 @@ constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 /// every third one near the wrist singularity (A5 ≈ 0), every fourth a 2 mrad step.
 Trajectory taught(int n, unsigned seed) {
   const KinematicModel& model = test::kr5().kinematics;
-  Eigen::VectorXd home(6);
-  home << 0.0, -1.5708, 1.5708, 0.0, 1.5708, 0.0;
+  const Eigen::VectorXd& home = test::kr5Home();
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> offset(-0.7, 0.7);
   Trajectory t;

@@ -20,13 +20,13 @@ namespace {
 
 using test::guideTargets;
 using test::link3Track;
-const std::string& kHome = test::kHomeJoints;
+const std::string& kHome() { return test::kr5HomeArgument(); }
 
 TEST(CliServe, SimulatedRobotEndsOnGuideTargetsWithinLimits) {
   const auto track = link3Track(4.0, 1);
   const auto expected = guideTargets(track);
   const auto r =
-      test::runCli({"serve", "--robot", "sim", "--joints", kHome, "--track", track.string()});
+      test::runCli({"serve", "--robot", "sim", "--joints", kHome(), "--track", track.string()});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_TRUE(summary["settled"].get<bool>());
@@ -90,7 +90,7 @@ TEST(CliServe, AHandTimeoutOverTwoTenthsIsRefusedForARealRobotOnly) {
 TEST(CliServe, SigintStopsAServerSmoothlyAndSaysSo) {
   const auto track = link3Track(20.0, 3);
   test::CliProcess served(
-      {"serve", "--robot", "sim", "--joints", kHome, "--track", track.string()});
+      {"serve", "--robot", "sim", "--joints", kHome(), "--track", track.string()});
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   served.kill(SIGINT);
   const auto result = served.wait(30.0);

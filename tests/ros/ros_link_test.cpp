@@ -32,7 +32,7 @@ void guideThroughController(const std::string& controller, const std::string& ty
   const auto track = test::link3Track(3.0, seed);
   const auto expected = test::guideTargets(track);
   ASSERT_EQ(expected.size(), 6u);
-  const auto robot = test::startFakeRobot(test::kHomeJoints, controller, type);
+  const auto robot = test::startFakeRobot(test::kr5HomeArgument(), controller, type);
   std::vector<std::string> args = {"serve", "--robot", "ros", "--track", track.string()};
   args.insert(args.end(), extra.begin(), extra.end());
   const auto served = test::runCli(args);
@@ -103,7 +103,7 @@ TEST(RosLink, KillingTheRobotNodeIsLostAndBrakesSmoothly) {
 
   const auto track = test::pushTrack(10.0, 0.15, "ros_kill_push");
   const auto robot =
-      test::startFakeRobot(test::kHomeJoints, "position_trajectory_controller", "trajectory");
+      test::startFakeRobot(test::kr5HomeArgument(), "position_trajectory_controller", "trajectory");
   test::CliProcess served({"serve", "--robot", "ros", "--track", track.string()});
   // Kill the robot once the arm is well under way.
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);

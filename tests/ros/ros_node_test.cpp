@@ -183,8 +183,8 @@ TEST(RosNode, HandTopicsDriveGuidanceToGuidesTargets) {
   const auto track = test::pushTrack(3.0, 0.08, "ros_push");
   const auto expected = test::guideTargets(track);
   ASSERT_EQ(expected.size(), 6u);
-  test::CliProcess served({"serve", "--robot", "sim", "--joints", test::kHomeJoints, "--world-base",
-                           kWorldBase, "--ros", "--duration", "30"});
+  test::CliProcess served({"serve", "--robot", "sim", "--joints", test::kr5HomeArgument(),
+                           "--world-base", kWorldBase, "--ros", "--duration", "30"});
   playOverRos(track, 2.0);
   served.kill(SIGTERM);
   const auto result = served.wait(30);
@@ -208,8 +208,8 @@ TEST(RosNode, SilentHandPointsAreLostTrackingAndStopIsHonoured) {
   HG_REQUIRE_ROSMASTER(master);
   test::joinRos();
   const auto track = test::pushTrack(1.0, 0.08, "ros_silent");
-  test::CliProcess served({"serve", "--robot", "sim", "--joints", test::kHomeJoints, "--world-base",
-                           kWorldBase, "--ros", "--duration", "30"});
+  test::CliProcess served({"serve", "--robot", "sim", "--joints", test::kr5HomeArgument(),
+                           "--world-base", kWorldBase, "--ros", "--duration", "30"});
   playOverRos(track, 0.0);  // hold stays true, the points stop: the 100 ms deadman
   ros::NodeHandle node;
   ros::Publisher stop = node.advertise<std_msgs::Empty>("/handguide/stop", 10);
@@ -231,14 +231,14 @@ TEST(RosNode, TheRosbagHoldsEveryTopicWithThePublishedCounts) {
   test::RosMaster master;
   HG_REQUIRE_ROSMASTER(master);
   const auto scan = test::writeTemp("ros/scene_" + std::to_string(::getpid()) + ".ply", "");
-  const auto scene = test::runCli({"scene", "--joints", test::kHomeJoints, "--out", scan.string(),
-                                   "--points", "3000", "--seed", "4"});
+  const auto scene = test::runCli({"scene", "--joints", test::kr5HomeArgument(), "--out",
+                                   scan.string(), "--points", "3000", "--seed", "4"});
   ASSERT_EQ(scene.status, 0) << scene.err;
   const std::size_t scene_points = json::parse(scene.out)["points"].get<std::size_t>();
   const auto bag_file = test::writeTemp("ros/session_" + std::to_string(::getpid()) + ".bag", "");
   const auto result =
-      test::runCli({"serve", "--robot", "sim", "--joints", test::kHomeJoints, "--ros", "--rosbag",
-                    bag_file.string(), "--scan", scan.string(), "--duration", "2"});
+      test::runCli({"serve", "--robot", "sim", "--joints", test::kr5HomeArgument(), "--ros",
+                    "--rosbag", bag_file.string(), "--scan", scan.string(), "--duration", "2"});
   ASSERT_EQ(result.status, 0) << result.err;
   const json summary = json::parse(result.out);
 
@@ -256,7 +256,7 @@ TEST(RosNode, TheRosbagHoldsEveryTopicWithThePublishedCounts) {
       cloud_points = std::size_t(cloud->width) * cloud->height;
     if (auto state = m.instantiate<sensor_msgs::JointState>()) {
       ASSERT_EQ(state->position.size(), 6u);
-      EXPECT_NEAR(state->position[1], -M_PI / 2, 1e-12);
+      EXPECT_NEAR(state->position[1], test::kr5Home()[1], 1e-12);
     }
   }
   EXPECT_EQ(total, summary["ros"]["published"].get<int>());

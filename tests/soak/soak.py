@@ -30,8 +30,19 @@ import sys
 import tempfile
 import threading
 import time
+import xml.etree.ElementTree as ElementTree
 
-HOME = "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0"
+SRDF = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "resources", "robots",
+                    "kr5_arc", "urdf", "kr5_arc.srdf")
+
+
+def srdf_home():
+    """The bundled KR 5's home pose from its SRDF, as a --joints value (A1..A6 in file order)."""
+    state = ElementTree.parse(SRDF).getroot().find("group_state[@name='home']")
+    return ",".join(repr(float(joint.get("value"))) for joint in state.findall("joint"))
+
+
+HOME = srdf_home()
 FAULTS = [  # name, rsi-sim options
     ("clean", []),
     ("drop", ["--drop", "0.02"]),

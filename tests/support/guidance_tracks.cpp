@@ -57,7 +57,7 @@ std::filesystem::path pushTrack(double seconds, double speed, const std::string&
 }
 
 std::vector<double> guideTargets(const std::filesystem::path& track) {
-  const auto r = runCli({"guide", "--joints", kHomeJoints, "--track", track.string()});
+  const auto r = runCli({"guide", "--joints", kr5HomeArgument(), "--track", track.string()});
   EXPECT_EQ(r.status, 0) << r.err;
   if (r.lines().empty()) return {};
   return nlohmann::json::parse(r.lines().back())["q"].get<std::vector<double>>();

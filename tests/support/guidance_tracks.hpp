@@ -10,10 +10,6 @@
 
 namespace hg::test {
 
-/// The KR 5's home pose as a --joints value.
-inline const std::string kHomeJoints =
-    "0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0";
-
 /// A random walk on link_3 at 60 Hz from the home pose, held throughout, naming link_3.
 std::filesystem::path link3Track(double seconds, unsigned seed);
 /// A smooth push on link_3 at about `speed` m/s for `seconds` at 60 Hz, held throughout, with no

@@ -6,14 +6,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tests/support/robots.hpp"
+
 namespace hg::test {
 
-/// KUKA's home position A1..A6 = 0, −90, 90, 0, 90, 0 degrees.
-inline Eigen::VectorXd homePose() {
-  Eigen::VectorXd q(6);
-  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
-  return q;
-}
+/// The KR 5's home pose from its SRDF (tests/support/robots.hpp).
+inline Eigen::VectorXd homePose() { return kr5Home(); }
 
 /// How far an estimated pose lies from the truth: its origin (mm) and its rotation (degrees).
 struct PoseError {

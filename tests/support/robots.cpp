@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 
+#include "core/kinematics/home_pose.hpp"
 #include "core/model/model_loader.hpp"
 #include "tests/support/sanitizer.hpp"
 #include "tests/support/test_paths.hpp"
@@ -24,6 +27,29 @@ TestRobot load(const std::filesystem::path& file) {
 const TestRobot& kr5() {
   static const TestRobot robot = load(kr5Urdf());
   return robot;
+}
+
+const Eigen::VectorXd& kr5Home() {
+  static const Eigen::VectorXd q = [] {
+    const HomePose home = homePose(kr5().model, kr5().kinematics);
+    if (!home.from_srdf)
+      throw std::runtime_error("the bundled KR 5 has no home pose: " + home.source);
+    return home.q;
+  }();
+  return q;
+}
+
+const std::string& kr5HomeArgument() {
+  static const std::string text = [] {
+    std::string joined;
+    for (int i = 0; i < kr5Home().size(); ++i) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%.17g", kr5Home()[i]);
+      joined += (i ? "," : "") + std::string(value);
+    }
+    return joined;
+  }();
+  return text;
 }
 
 const TestRobot& sevenDof() {

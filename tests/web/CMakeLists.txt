@@ -17,7 +17,7 @@ add_test(NAME web_mock COMMAND ${hg_web_run} --server mock)
 set_tests_properties(web_mock PROPERTIES LABELS web SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
                      ENVIRONMENT "${hg_web_env}" TIMEOUT 600)
 # Against the real `handguide-cli serve --headset` (sim robot), where the tree has the server.
-if(TARGET handguide-cli AND EXISTS ${PROJECT_SOURCE_DIR}/app/server/headset_server.cpp)
+if(TARGET handguide-cli AND EXISTS ${PROJECT_SOURCE_DIR}/server/headset_server.cpp)
   add_test(NAME web_server COMMAND ${hg_web_run} --server real)
   set_tests_properties(web_server PROPERTIES LABELS web SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
                        ENVIRONMENT "${hg_web_env};HG_CLI=$<TARGET_FILE:handguide-cli>" TIMEOUT 600)

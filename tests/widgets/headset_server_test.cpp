@@ -18,8 +18,8 @@
 #include <QWebSocket>
 #include <memory>
 
-#include "app/server/headset_server.hpp"
 #include "core/headset/headset_messages.hpp"
+#include "server/headset_server.hpp"
 #include "widget_test_support.hpp"
 #include "widgets/headset_server_adapter.hpp"
 #include "widgets/panels/connections_panel.hpp"

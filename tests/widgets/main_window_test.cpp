@@ -78,9 +78,9 @@ class MainWindowTest : public QObject {
     // The robot panel shows six joints at KUKA home; the log shows the session's messages.
     for (int i = 0; i < 6; ++i) QVERIFY(m_window->robotPanel()->jointSpinBox(i));
     QVERIFY(!m_window->robotPanel()->jointSpinBox(6));
-    const double home_deg[6] = {0, -90, 90, 0, 90, 0};
-    for (int i = 0; i < 6; ++i)
-      QCOMPARE(m_window->robotPanel()->jointSpinBox(i)->value(), home_deg[i]);
+    for (int i = 0; i < 6; ++i)  // the home pose of the KR 5's SRDF
+      QCOMPARE(m_window->robotPanel()->jointSpinBox(i)->value(),
+               hg::test::kr5Home()[i] * 180.0 / M_PI);
     QVERIFY(m_window->logPanel()->text().contains("Loaded kuka_kr5_arc (6 joints)"));
     QVERIFY(m_window->logPanel()->text().contains("Connected the simulated robot."));
     // With the demo scan, the seed starts by the demo robot's base (resources/scans/README.md).

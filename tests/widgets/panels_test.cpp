@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "core/registration/scan_io.hpp"
-#include "core/registration/synthetic_scene.hpp"
+#include "synthetic/synthetic_scene.hpp"
 #include "widget_test_support.hpp"
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/registration_results.hpp"

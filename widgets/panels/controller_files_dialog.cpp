@@ -17,7 +17,7 @@
 #include <numbers>
 
 #include "core/common/error.hpp"
-#include "core/link/kuka_package.hpp"
+#include "core/kuka/kuka_package.hpp"
 #include "core/link/rsi_doctor.hpp"
 #include "widgets/panels/spin_boxes.hpp"
 #include "widgets/resource_paths.hpp"

@@ -14,7 +14,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
-#include "app/server/headset_server.hpp"
+#include "server/headset_server.hpp"
 #include "widgets/headset_server_adapter.hpp"
 #include "widgets/number_format.hpp"
 #include "widgets/panels/collapsible_section.hpp"

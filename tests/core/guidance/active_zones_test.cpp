@@ -14,11 +14,7 @@ struct Kr5Zones : ::testing::Test {
   KinematicData data{kin};
   ActiveZones zones{robot.model, kin, 1.0};
   void pose(const JointVector& q) { forwardKinematics(kin, data, q); }
-  static JointVector home() {
-    JointVector q(6);
-    q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
-    return q;
-  }
+  static JointVector home() { return test::kr5Home(); }
 };
 
 TEST_F(Kr5Zones, EveryLinkWithGeometryHasAClosedHull) {
@@ -99,9 +95,7 @@ TEST(GuidanceEngineHold, HysteresisKeepsTheLinkUntilRelease) {
   settings.zone_factor = 1.0;
   settings.filter.max_jump_m = std::numeric_limits<double>::infinity();
   GuidanceEngine engine(robot.model, robot.kinematics, settings);
-  JointVector q(6);
-  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
-  engine.reset(q);
+  engine.reset(test::kr5Home());
   const auto& data = engine.kinematics();
   const int link_2 = robot.kinematics.frameIndex("link_2");
   const Eigen::Vector3d upper_arm =
@@ -117,7 +111,7 @@ TEST(GuidanceEngineHold, HysteresisKeepsTheLinkUntilRelease) {
     out = engine.processHand({0.01 * t, hand, true, -1});
     EXPECT_EQ(out.held_frame, link_2) << t;
   }
-  EXPECT_NE(engine.joints()[0], q[0]);
+  EXPECT_NE(engine.joints()[0], test::kr5Home()[0]);
   // Release, then hold again out in free space: nothing is held, nothing moves.
   out = engine.processHand({0.6, hand, false, -1});
   EXPECT_EQ(out.held_frame, -1);

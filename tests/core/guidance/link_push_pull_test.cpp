@@ -216,8 +216,7 @@ TEST(LinkPushPull, HandNearTheForearmAxisLeavesA4Alone) {
   // lever (3 cm) leaves A4 where it was and passes the motion on towards the base.
   const auto& kin = kr5();
   KinematicData data(kin);
-  JointVector q(6);
-  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;  // home
+  const JointVector q = test::kr5Home();
   forwardKinematics(kin, data, q);
   const int link_4 = kin.frameIndex("link_4");
   const Eigen::Isometry3d& T_base_link4 = data.T_base_link[link_4];  // A4 is link_4's z axis

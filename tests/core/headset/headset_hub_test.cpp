@@ -11,7 +11,7 @@
 
 #include "core/headset/headset_hub.hpp"
 #include "core/link/simulated_link.hpp"
-#include "core/registration/synthetic_scene.hpp"
+#include "synthetic/synthetic_scene.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"

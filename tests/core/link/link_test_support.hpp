@@ -13,13 +13,19 @@
 
 #include "core/link/rsi_protocol.hpp"
 #include "core/link/rsi_session.hpp"
+#include "tests/support/robots.hpp"
 
 namespace hg::test {
 
 inline constexpr double kDegPerRad = 180.0 / M_PI;
 
-/// The KR 5 controller's home pose, deg.
-inline rsi::Axes homeDeg() { return {0.0, -90.0, 90.0, 0.0, 90.0, 0.0}; }
+/// The KR 5's home pose from its SRDF (tests/support/robots.hpp), deg.
+inline rsi::Axes homeDeg() {
+  rsi::Axes axes{};
+  for (std::size_t i = 0; i < axes.size(); ++i)
+    axes[i] = kr5Home()[static_cast<int>(i)] * kDegPerRad;
+  return axes;
+}
 
 /// A `<Rob>` packet with AIPos = `actual`, ASPos = `setpoint` (deg).
 inline std::string robotPacket(const rsi::Axes& actual, const rsi::Axes& setpoint,

@@ -8,7 +8,7 @@
 #include <tuple>
 
 #include "core/registration/robot_registration.hpp"
-#include "core/registration/synthetic_scene.hpp"
+#include "synthetic/synthetic_scene.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 

@@ -19,11 +19,7 @@ const InputId kMouse{InputKind::Mouse, 0};
 const InputId kHeadset1{InputKind::Headset, 1};
 const InputId kHeadset2{InputKind::Headset, 2};
 
-JointVector home() {
-  JointVector q(6);
-  q << 0, -M_PI / 2, M_PI / 2, 0, M_PI / 2, 0;
-  return q;
-}
+JointVector home() { return test::kr5Home(); }
 
 /// A robot link that is not simulated: records what the session asks of it, and lets the test
 /// set its state (Connected, Lost, …).

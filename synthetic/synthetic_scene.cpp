@@ -1,4 +1,4 @@
-#include "core/registration/synthetic_scene.hpp"
+#include "synthetic/synthetic_scene.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +11,8 @@
 #include "core/registration/kd_tree.hpp"
 #include "core/registration/random.hpp"
 #include "core/registration/robot_surface.hpp"
-#include "core/registration/scene_realism.hpp"
 #include "core/registration/surface_sampling.hpp"
+#include "synthetic/scene_realism.hpp"
 
 namespace hg {
 namespace {

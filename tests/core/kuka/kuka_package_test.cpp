@@ -1,4 +1,4 @@
-// The KUKA package generator (core/link/kuka_package.hpp): every XML file well-formed (tinyxml2),
+// The KUKA package generator (core/kuka/kuka_package.hpp): every XML file well-formed (tinyxml2),
 // the ETHERNET configuration matching what our server parses and answers, AXISCORR equal to the
 // model's joint limits relative to the start pose (the bundled KR 5 and a 6-joint arm with other
 // limits), AXISCORRMON just outside them, and the KRL passing the project's KRL check.
@@ -11,7 +11,7 @@
 
 #include "core/common/error.hpp"
 #include "core/kinematics/home_pose.hpp"
-#include "core/link/kuka_package.hpp"
+#include "core/kuka/kuka_package.hpp"
 #include "core/link/rsi_ethernet_config.hpp"
 #include "core/model/model_loader.hpp"
 #include "core/trajectory/krl_export.hpp"

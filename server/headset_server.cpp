@@ -1,4 +1,4 @@
-#include "app/server/headset_server.hpp"
+#include "server/headset_server.hpp"
 
 #include <QAbstractHttpServer>
 #include <QFile>
@@ -15,7 +15,7 @@
 #include <functional>
 #include <stdexcept>
 
-#include "app/server/tls_identity.hpp"
+#include "server/tls_identity.hpp"
 
 namespace hg::server {
 namespace {

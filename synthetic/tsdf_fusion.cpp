@@ -1,4 +1,4 @@
-#include "core/registration/tsdf_fusion.hpp"
+#include "synthetic/tsdf_fusion.hpp"
 
 #include <algorithm>
 #include <cmath>

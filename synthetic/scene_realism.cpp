@@ -1,4 +1,4 @@
-#include "core/registration/scene_realism.hpp"
+#include "synthetic/scene_realism.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -6,7 +6,7 @@
 
 #include "core/model/primitives.hpp"
 #include "core/registration/surface_sampling.hpp"
-#include "core/registration/tsdf_fusion.hpp"
+#include "synthetic/tsdf_fusion.hpp"
 
 namespace hg::scene_detail {
 namespace {

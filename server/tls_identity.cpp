@@ -1,4 +1,4 @@
-#include "app/server/tls_identity.hpp"
+#include "server/tls_identity.hpp"
 
 #include <fcntl.h>
 #include <openssl/evp.h>

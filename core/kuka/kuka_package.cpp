@@ -1,4 +1,4 @@
-#include "core/link/kuka_package.hpp"
+#include "core/kuka/kuka_package.hpp"
 #include "core/link/rsi_protocol.hpp"
 
 #include <algorithm>
