@@ -1,6 +1,5 @@
 #include "widgets/replay_controller.hpp"
 
-#include "core/trajectory/retime.hpp"
 #include "widgets/session_controller.hpp"
 
 namespace hg {
@@ -37,12 +36,9 @@ bool ReplayController::start(const Trajectory& trajectory, double speed_override
     m_message = tr("Replay waits: %1.").arg(QString::fromStdString(why));
     return false;
   }
-  ReplaySettings settings;
+  // The session's: path rates within the limits, and the operator's slow-down and stop.
+  ReplaySettings settings = session->replaySettings();
   settings.speed_override = speed_override;
-  MotionSettings motion = session->settings().motion;
-  motion.tcp_speed_cap_mps = m_controller.tcpSpeedCap();
-  settings.path_rates = pathStreamRates(MotionLimits::fromModel(session->kinematics(), motion),
-                                        RetimeSettings{}.transition_margin);
   try {
     m_replay = std::make_unique<TrajectoryReplay>(*link, trajectory, settings);
   } catch (const std::exception& e) {

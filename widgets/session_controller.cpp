@@ -316,6 +316,9 @@ void SessionController::logEvent(const SessionEvent& e) {
     case SessionEvent::Kind::OperatorUnprotected:
       log(Warning, message);
       return;
+    case SessionEvent::Kind::OperatorCleared:
+      log(Info, message);
+      return;
     case SessionEvent::Kind::DriftChecked:
       // A drift beyond the bound is logged with the placement going stale (below).
       if (!m_session->lastDrift() || !m_session->lastDrift()->drifted)

@@ -16,7 +16,6 @@
 #include "core/collision/collision_monitor.hpp"
 #include "core/session/session_runner.hpp"
 #include "core/trajectory/replay.hpp"
-#include "core/trajectory/retime.hpp"
 #include "core/trajectory/trajectory_io.hpp"
 
 namespace hg::cli {
@@ -84,7 +83,7 @@ int replay(const std::vector<std::string>& argv) {
   const std::string file = args.positional(0, "FILE (the trajectory to replay)");
   const SessionSetup setup = replaySetup(args);
   const Trajectory trajectory = loadTrajectory(file);
-  ReplaySettings settings;
+  ReplaySettings settings;  // the session's own once it runs (below)
   settings.speed_override = args.number("speed").value_or(100.0) / 100.0;
   settings.approach_velocity_scale = args.number("approach-speed").value_or(20.0) / 100.0;
   if (const std::string problem = validateReplaySettings(settings); !problem.empty())
@@ -100,10 +99,14 @@ int replay(const std::vector<std::string>& argv) {
   installInterruptHandlers();
   std::string error;
   if (!runner.start(setup, error)) throw UsageError(error);
-  // Override changes and pauses brake along the path within the limits the retime left free.
+  // The session's path rates and the operator's slow-down and stop, with the speeds asked for.
   const MotionSettings& motion = session.settings().motion;
-  settings.path_rates = pathStreamRates(MotionLimits::fromModel(session.kinematics(), motion),
-                                        RetimeSettings{}.transition_margin);
+  {
+    const ReplaySettings asked = settings;
+    settings = session.replaySettings();
+    settings.speed_override = asked.speed_override;
+    settings.approach_velocity_scale = asked.approach_velocity_scale;
+  }
   const double timeout_s = args.number("timeout-s").value_or(600.0);
   RobotState robot;
   if (!stepUntil(runner, 30.0, [&] { return session.robotState(robot); })) {

@@ -51,6 +51,7 @@ class ServeLoop {
     runner.addObserver([this](const std::vector<SessionEvent>& events) {
       for (const SessionEvent& e : events) {
         if (e.kind == SessionEvent::Kind::CollisionBlocked ||
+            e.kind == SessionEvent::Kind::OperatorCleared ||
             e.kind == SessionEvent::Kind::OperatorUnprotected)
           std::cerr << "handguide-cli serve: " << e.message << std::endl;
         if (e.kind == SessionEvent::Kind::Stopped) ++m_stops[stopReasonName(e.reason)];

@@ -481,8 +481,13 @@ ClearanceSnapshot CollisionWorld::snapshot(const ClearanceReport& report, const 
   auto take = [&](std::size_t i) {
     const PairClearance& p = report.pairs[i];
     taken[i] = true;
-    s.pairs[s.count++] = {p.distance_m, p.stop_m,   p.slow_down_m,
-                          p.gradient,   p.object_a, p.object_b};
+    s.pairs[s.count++] = {p.distance_m,
+                          p.stop_m,
+                          p.slow_down_m,
+                          p.gradient,
+                          p.object_a,
+                          p.object_b,
+                          m_impl->isOperator(p.object_b)};
   };
   auto within = [lookahead_m](const PairClearance& p) {
     return p.distance_m <= p.slow_down_m + lookahead_m;

@@ -99,7 +99,8 @@ void ClearanceFeed::publishSnapshot(const ClearanceSnapshot& s) {
       put(w[base + 2], static_cast<double>(p.object_a));
       put(w[base + 3], static_cast<double>(p.object_b));
       put(w[base + 4], p.slow_down_m);
-      for (int i = 0; i < p.gradient.size(); ++i) put(w[base + 5 + i], p.gradient[i]);
+      put(w[base + 5], p.for_operator ? 1.0 : 0.0);
+      for (int i = 0; i < p.gradient.size(); ++i) put(w[base + 6 + i], p.gradient[i]);
     }
   });
 }
@@ -125,8 +126,9 @@ bool ClearanceFeed::readSnapshot(ClearanceSnapshot& out, std::uint64_t& out_sequ
     p.object_a = static_cast<int>(w[base + 2]);
     p.object_b = static_cast<int>(w[base + 3]);
     p.slow_down_m = w[base + 4];
+    p.for_operator = w[base + 5] != 0.0;
     p.gradient.resize(dof);
-    for (int i = 0; i < dof; ++i) p.gradient[i] = w[base + 5 + i];
+    for (int i = 0; i < dof; ++i) p.gradient[i] = w[base + 6 + i];
   }
   out_sequence = sequence;
   return true;

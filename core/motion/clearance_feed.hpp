@@ -37,6 +37,9 @@ struct ClearancePair {
   JointVector gradient;      ///< ∂distance/∂q at the snapshot's joints, m/rad
   int object_a = -1;         ///< the link (index into CollisionWorld::objectName())
   int object_b = -1;         ///< the other link, the scan or a box (same table)
+  /// A pair with the operator (head, body or a hand): a path stream slows and stops for these
+  /// along its own path, so it can resume where it stopped (core/trajectory/path_stream.hpp).
+  bool for_operator = false;
 };
 
 /// What the worker measured at one configuration.
@@ -85,7 +88,7 @@ class ClearanceFeed {
   ClearanceVerdict lastStop() const;
 
  private:
-  static constexpr int kPairWords = 5 + kMaxJoints;
+  static constexpr int kPairWords = 6 + kMaxJoints;
   static constexpr int kSnapshotWords = 4 + kMaxJoints + ClearanceSnapshot::kMaxPairs * kPairWords;
 
   std::atomic<std::uint64_t> m_position_seq{0};

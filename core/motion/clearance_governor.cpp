@@ -24,25 +24,28 @@ ClearanceVerdict governClearance(const ClearanceSnapshot& snapshot, const Govern
     verdict.blocked = true;  // not measured near here: hold until the worker catches up
     return verdict;
   }
+  const double reach_m = in.second_order ? snapshot.reach_m : 0.0;
   double closest = INFINITY;
   for (int k = 0; k < snapshot.count; ++k) {
     const ClearancePair& pair = snapshot.pairs[k];
     if (pair.gradient.size() != dof) continue;
+    if (in.pairs == GovernedPairs::Operator && !pair.for_operator) continue;
+    const double stop_m = pair.stop_m + in.stop_margin_m;
     const double rate = pair.gradient.dot(in.velocity);
     const double towards = pair.gradient.dot(in.target - in.q);
-    const double now = predicted(pair, in.q - snapshot.q, snapshot.reach_m);
+    const double now = predicted(pair, in.q - snapshot.q, reach_m);
     closest = std::min(closest, now);
     const bool approaching = rate < 0.0 || towards < 0.0 || pair.distance_m <= 0.0;
     if (!approaching) continue;  // backing out is always allowed
     const double slow_down =
         pair.slow_down_m > pair.stop_m ? pair.slow_down_m : snapshot.slow_down_m;
-    const double band = std::max(slow_down - pair.stop_m, 1e-6);
-    double scale = std::clamp((now - pair.stop_m) / band, 0.0, 1.0);
+    const double band = std::max(slow_down - stop_m, 1e-6);
+    double scale = std::clamp((now - stop_m) / band, 0.0, 1.0);
     const double approach_per_cycle =
         pair.gradient.cwiseAbs().dot(in.velocity.cwiseAbs()) * in.cycle_s;
     const double at_stop =
-        predicted(pair, in.stop_position - snapshot.q, snapshot.reach_m) - 2.0 * approach_per_cycle;
-    const bool blocks = at_stop < pair.stop_m || pair.distance_m <= 0.0;
+        predicted(pair, in.stop_position - snapshot.q, reach_m) - 2.0 * approach_per_cycle;
+    const bool blocks = at_stop < stop_m || pair.distance_m <= 0.0;
     if (blocks) scale = 0.0;
     if (scale < verdict.scale || (blocks && !verdict.blocked)) {
       verdict.scale = scale;

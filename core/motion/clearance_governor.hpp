@@ -19,6 +19,12 @@
 
 namespace hg {
 
+/// Which of the snapshot's pairs a verdict weighs.
+enum class GovernedPairs {
+  All,
+  Operator,  ///< only the operator's (a path stream slows for those along its path)
+};
+
 /// The generator's state and intent in one cycle.
 struct GovernorInput {
   JointVector q;              ///< setpoint, rad
@@ -26,6 +32,11 @@ struct GovernorInput {
   JointVector target;         ///< rad (where the plan goes)
   JointVector stop_position;  ///< where each joint's shortest stop ends, rad
   double cycle_s = 0.004;
+  GovernedPairs pairs = GovernedPairs::All;
+  double stop_margin_m = 0.0;  ///< added to every pair's stop distance (decide early), m
+  /// Less the second-order bound (true), or first order only: for a source whose brake is long
+  /// and backed by this check at the generator's shortest stop (the link's safety filter).
+  bool second_order = true;
 };
 
 /// A snapshot older than this (max-norm distance of its joints from q, rad) blocks motion.

@@ -130,8 +130,17 @@ struct MotionController::Impl {
           stopPosition({setpoint.position[i], setpoint.velocity[i], setpoint.acceleration[i]},
                        {limits.max_velocity[i], limits.max_acceleration[i], limits.max_jerk[i]});
     verdict = governClearance(snapshot, governor);
-    verdict.scale = verdict.blocked ? 0.0 : 1.0;  // a stream is followed or refused, not slowed
-    return verdict.blocked;
+    if (verdict.blocked) {
+      verdict.scale = 0.0;
+      return true;
+    }
+    // A stream is followed or refused, never slowed by the filter; a source that slows for the
+    // operator itself reports what it did as the cycle's verdict.
+    if (setpoint.clearance.object_a >= 0)
+      verdict = setpoint.clearance;
+    else
+      verdict.scale = 1.0;
+    return false;
   }
 
   void publishClearance() {

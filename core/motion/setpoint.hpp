@@ -2,6 +2,7 @@
 /// One exact setpoint of a time-parameterised path (setpoint-stream mode, see
 /// core/link/setpoint_source.hpp) and the safety filter's verdict on it.
 
+#include "core/motion/clearance_feed.hpp"
 #include "core/motion/joint_vector.hpp"
 
 namespace hg {
@@ -11,6 +12,11 @@ struct Setpoint {
   JointVector position;      ///< rad
   JointVector velocity;      ///< rad/s
   JointVector acceleration;  ///< rad/s²
+  /// What the source did for the operator's clearance pairs this cycle, when it slows and stops
+  /// for them itself (a path stream, along its path): its speed scale and the pair it slowed or
+  /// stopped for. Published as the cycle's clearance verdict when the filter follows the
+  /// setpoint (object_a < 0: the source did nothing of the kind).
+  ClearanceVerdict clearance;
 };
 
 /// What the safety filter (MotionController::follow()) found. Anything but Followed means the

@@ -1,9 +1,14 @@
 #include "core/session/session.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include "core/collision/collision_monitor.hpp"
 #include "core/session/link_factory.hpp"
+#include "core/trajectory/replay.hpp"
+#include "core/trajectory/retime.hpp"
 
 namespace hg {
 namespace {
@@ -263,6 +268,15 @@ void Session::endReplay() {
   syncGuidanceToRobot();
 }
 
+ReplaySettings Session::replaySettings() const {
+  ReplaySettings settings;
+  // Override changes, pauses and the operator's slow-downs brake along the path within the
+  // limits the retime left free.
+  settings.path_rates = pathStreamRates(m_limits, RetimeSettings{}.transition_margin);
+  settings.clearance = m_settings.motion.clearance;
+  return settings;
+}
+
 bool Session::commandJoints(const JointVector& q, std::string* why) {
   if (m_holding) {
     if (why) *why = holderHoldsTheRobot();
@@ -389,6 +403,27 @@ void Session::watchCollision() {
   m_counters.collision_stops = stops;
   adoptCollisionStop();
   const ClearanceVerdict verdict = feed.readVerdict();
+  if (m_reported_operator_stop >= 0 && !verdict.blocked && !m_operator_resume_said &&
+      stops == m_collision_stops_seen && m_collision) {
+    // The operator stepped back: the motion goes on (said once for the stop).
+    m_operator_resume_said = true;
+    const CollisionWorld& world = m_collision->world();
+    const ClearanceReport latest = m_collision->latest();  // by value: kept for `closest`
+    const PairClearance* closest = nullptr;
+    for (const PairClearance& pair : latest.pairs)
+      if (pair.object_b == m_reported_operator_stop &&
+          (!closest || pair.distance_m < closest->distance_m))
+        closest = &pair;
+    std::ostringstream message;
+    message << "resumed: ";
+    if (closest && std::isfinite(closest->distance_m))
+      message << world.objectName(closest->object_a) << ' ' << std::fixed << std::setprecision(2)
+              << closest->distance_m << " m from the "
+              << world.objectName(m_reported_operator_stop);
+    else
+      message << "the " << world.objectName(m_reported_operator_stop) << " is out of the way";
+    emitEvent(SessionEvent::Kind::OperatorCleared, StopReason::StopCommand, message.str());
+  }
   if (!verdict.blocked && verdict.scale >= 1.0) m_reported_operator_stop = -1;
   if (stops == m_collision_stops_seen) return;
   m_collision_stops_seen = stops;
@@ -400,6 +435,7 @@ void Session::watchCollision() {
   if (for_operator) {
     if (blocked.object_b == m_reported_operator_stop) return;  // the same stop, creeping in
     m_reported_operator_stop = blocked.object_b;
+    m_operator_resume_said = false;
   }
   std::string message;
   if (m_collision && blocked.object_a >= 0) {

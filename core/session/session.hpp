@@ -74,6 +74,7 @@ namespace hg {
 
 class CollisionMonitor;
 class CollisionWorld;
+struct ReplaySettings;
 
 struct SessionSettings {
   std::filesystem::path model_file;  ///< .urdf or .xacro
@@ -125,6 +126,10 @@ class Session {
   RobotLink* beginReplay(std::string& why);
   /// Gives control back after a replay; the guidance targets take the robot's setpoint.
   void endReplay();
+  /// What every replay on this session starts from (drivers set the speeds): the path-rate
+  /// bounds of the generator's limits with the retime's margin, and the collision feed, so the
+  /// replay slows and stops along its path for the operator and resumes once they step back.
+  ReplaySettings replaySettings() const;
   /// The latest measured state; false without a link or before its first state.
   bool robotState(RobotState& out) const;
   /// The link's state as inputs should see it: Waiting while the link is up but the robot has
@@ -332,6 +337,7 @@ class Session {
   /// The operator part whose stop was reported, until the motion runs free again: a stop that
   /// creeps in (blocked, a cycle free, blocked) is one event.
   int m_reported_operator_stop = -1;
+  bool m_operator_resume_said = false;  ///< the reported stop's resume was said
 };
 
 }  // namespace hg

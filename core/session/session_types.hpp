@@ -68,6 +68,9 @@ struct SessionEvent {
     /// Motion braked for a collision (`message`: "blocked by collision: link_4 ↔ scan, 2.0 cm")
     /// or for the operator ("stopped: link_4 0.48 m from the operator's head").
     CollisionBlocked,
+    /// Motion that stopped for the operator goes on again ("resumed: link_4 0.62 m from the
+    /// operator's head"): once per stop.
+    OperatorCleared,
     PlacementChanged,  ///< T_world_base or how it came about changed (`message`: placementName)
     /// The headset tracks the operator, but the robot has no valid place in its world: the
     /// operator is not protected (`message` says why); said once until the robot is placed.

@@ -54,7 +54,8 @@ TrajectoryReplay::TrajectoryReplay(RobotLink& link, const Trajectory& trajectory
       m_clock_s(m_interpolant.startTime()) {
   m_stream_problem = validateTimedPath(m_trajectory);
   if (m_stream_problem.empty())
-    m_stream = std::make_unique<PathStream>(m_trajectory, m_settings.path_rates);
+    m_stream =
+        std::make_unique<PathStream>(m_trajectory, m_settings.path_rates, m_settings.clearance);
 }
 
 TrajectoryReplay::~TrajectoryReplay() { detachStream(); }
@@ -114,10 +115,18 @@ bool TrajectoryReplay::checkRefusal() {
     fault(text.str());
     return true;
   }
+  if (verdict.result == FollowResult::StopRequested) {
+    // The session's stop (the Stop action, a world reset, a drift, a lost input): the robot
+    // brakes to its shortest stop and the replay ends.
+    text << "stopped at t = " << m_stream->pathTime() << " s: a stop was requested";
+    fault(text.str());
+    return true;
+  }
   if (verdict.result == FollowResult::Collision) {
     text << "blocked by collision at t = " << m_stream->pathTime()
-         << " s: the path comes within the stop distance of the scene or between links; the "
-            "robot braked to a stop short of it";
+         << " s: the path comes within the stop distance of the scene or between links (or "
+            "the operator came closer than braking along the path allows); the robot braked to "
+            "a stop short of it";
     m_link.requestStop();
     fault(text.str());
     return true;

@@ -10,7 +10,8 @@
 /// attaches a PathStream to the link: every cycle the link commands q(σ(t)), the path sampled at
 /// its own time σ, whose rate is the speed override. The speed override and pause scale time
 /// along the path (path-consistent: the same path at another speed; a pause brakes along it
-/// within the limits). The generator never reshapes the path: when it refuses a setpoint (a
+/// within the limits; so does the slow-down and stop for the operator, from which it goes on by
+/// itself). The generator never reshapes the path: when it refuses a setpoint (a
 /// trajectory not retimed for these limits, another model, the TCP cap) the robot brakes to
 /// its shortest stop and the replay goes to Fault saying which check failed. Only the Quintic
 /// and StopAtWaypoints laws can be followed exactly; a Pchip trajectory faults at
@@ -50,6 +51,11 @@ struct ReplaySettings {
   /// Bounds of the rate of path time for override changes and pauses: pathStreamRates() of the
   /// link's limits with the retime's transition margin.
   PathRateLimits path_rates;
+  /// The link's collision feed: the replay slows and stops along its path for the operator and
+  /// goes on where it stopped once they step back (path_stream.hpp). Null: the operator's pairs
+  /// are the safety filter's alone, whose stop ends the replay as a scene stop does.
+  /// Session::replaySettings() fills it.
+  std::shared_ptr<const ClearanceFeed> clearance;
 };
 
 /// Empty when usable; otherwise the field and value.
@@ -93,6 +99,8 @@ class TrajectoryReplay {
   ReplayState update(double now_s);
   /// True while the path stream is attached to the link.
   bool streaming() const { return m_attached; }
+  /// True while playing is held (or braking) for the operator: it goes on once they step back.
+  bool waitingForOperator() const { return m_attached && m_stream->heldForOperator(); }
 
   ReplayState state() const { return m_state; }
   /// Trajectory clock, s (from the first waypoint's time): the point the link is sent to.

@@ -31,7 +31,7 @@ struct Follower {
   /// The constant-jerk continuation of joint `joint` from rest after `cycles` cycles.
   Setpoint ramp(int joint, double jerk, int cycles) const {
     const double t = cycles * settings.cycle_s;
-    Setpoint s{home, JointVector::Zero(6), JointVector::Zero(6)};
+    Setpoint s{home, JointVector::Zero(6), JointVector::Zero(6), {}};
     s.position[joint] += jerk * t * t * t / 6.0;
     s.velocity[joint] = jerk * t * t / 2.0;
     s.acceleration[joint] = jerk * t;
