@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/registration/cloud_ops.hpp"
+#include "core/registration/registration_bound.hpp"
 #include "core/registration/registration_context.hpp"
 #include "core/registration/registration_metrics.hpp"
 #include "core/registration/robot_surface.hpp"
@@ -248,6 +249,13 @@ RegistrationResult prepareAlignEvaluate(
 
     align(context, result);
     evaluate(context, result);
+    if (result.sigma_translation_mm > 0.0) {  // ours' fit: its 95 % bound
+      const RegistrationBound bound = registrationBound(
+          result.sigma_translation_mm, result.sigma_rotation_deg, spacing,
+          meshResolution(scene, result.T_world_base.translation(), model.radius), model.radius);
+      result.bound_mm = bound.mm;
+      result.bound_deg = bound.deg;
+    }
     stages.lap("evaluate");
   } catch (const Cancelled&) {
     return finish(RegistrationStatus::Cancelled, "cancelled");

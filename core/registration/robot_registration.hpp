@@ -124,7 +124,10 @@ struct RegistrationResult {
   double inlier_distance_m = 0.0;     ///< the fitness inlier distance used
   double sigma_translation_mm = 0.0;  ///< ours: expected 1σ error of the base origin (worst axis)
   double sigma_rotation_deg = 0.0;    ///< ours: expected 1σ rotation error (worst axis)
-  int iterations = 0;                 ///< ICP iterations of the chosen hypothesis
+  double bound_mm = 0.0;  ///< ours: 95 % bound on the base origin's error (registration_bound.hpp);
+                          ///< 0: none (the paper's pipeline, evaluatePose, refinePose)
+  double bound_deg = 0.0;                   ///< ours: 95 % bound on the rotation error; 0: none
+  int iterations = 0;                       ///< ICP iterations of the chosen hypothesis
   std::vector<double> residual_history_mm;  ///< ours: point-to-plane residual RMS of each
                                             ///< iteration of the final alignment (empty for the
                                             ///< paper's pipeline, whose PCL ICP reports none)

@@ -20,10 +20,13 @@
 //   --table-gap MIN,MAX     table gap range, m [0.15,0.3]   --quiet  no per-failure lines
 //   --realistic-set K=V,... override the realistic variant (voxel, warp, outliers, tilt_deg,
 //                           plinth, cables, collision, grazing_deg) to see what each costs
-// Columns: success = under 10 mm and 1° from the truth; fit = the error against the best rigid
-// explanation of the warped robot (the truth when unwarped). The gate can only judge whether a
-// pose explains the scan, so "right" for it means under 10 mm and 1° from that fit: acc|rgt is
-// the share of right results accepted, acc|wrg the wrong ones accepted / all wrong ones.
+// Columns: success = under 10 mm and 1° from the truth (the paper's); fit = the error against
+// the best rigid explanation of the warped robot (the truth when unwarped); rgt = right in issue
+// #27's sense, within the variant's tolerance of the truth (kIdealTolerance 10 mm / 1°,
+// kRealisticTolerance 20 mm / 2°): acc|rgt is the share of right results accepted, acc|wrg the
+// wrong ones accepted / all wrong ones. b cover: the accepted results whose translation and
+// rotation errors both lie within their 95 % bound (RegistrationResult::bound_mm, bound_deg);
+// b/e mm, b/e °: the median over accepted results of bound / true error.
 // w+c: wrong (against the truth) but stopped on the convergence test; w+max: wrong and stopped on
 // the iteration limit (PCL's hasConverged() is true for both). Per variant and size: the gate on
 // poses known to be wrong (the truth moved by 3–15 cm or turned by 4–180°) and the reasons of
@@ -41,6 +44,7 @@
 
 #include "core/model/mesh_io.hpp"
 #include "core/registration/random.hpp"
+#include "core/registration/registration_bound.hpp"
 #include "core/registration/robot_registration.hpp"
 #include "core/registration/scan_io.hpp"
 #include "core/registration/surface_sampling.hpp"
@@ -59,6 +63,15 @@ using hg::test::poseError;
 
 /// The paper's success criterion: under 10 mm and 1°.
 bool succeeded(const PoseError& e) { return e.mm < 10.0 && e.deg < 1.0; }
+
+/// Issue #27's tolerance: a result is right within this of the truth. The ideal variant keeps
+/// the paper's; a headset-quality mesh (2–5 cm, warped) can tell no better than 20 mm / 2°.
+constexpr PoseError kIdealTolerance{10.0, 1.0};
+constexpr PoseError kRealisticTolerance{20.0, 2.0};
+
+bool within(const PoseError& e, const PoseError& tolerance) {
+  return e.mm <= tolerance.mm && e.deg <= tolerance.deg;
+}
 
 /// A user-like seed: the true base origin off by 5 cm in a random direction, the yaw by ±10°,
 /// no tilt (the seed cube is placed upright).
@@ -130,6 +143,8 @@ struct Run {
   bool converged = false;  ///< the pipeline reported convergence
   double rms_mm = 0.0;
   double total_ms = 0.0;
+  double bound_mm = 0.0;  ///< the result's 95 % bound (ours; 0 for the paper's)
+  double bound_deg = 0.0;
   /// Ours, outside the warp fit's tolerance: the gate's explained share (evaluatePose) at the
   /// result and at the warp fit; NaN otherwise.
   double explained_at_result = std::nan("");
@@ -160,11 +175,11 @@ std::vector<double> splitNumbers(const std::string& text) {
   return out;
 }
 
-void summarise(const char* title, const std::vector<Run>& runs) {
+void summarise(const char* title, const std::vector<Run>& runs, const PoseError& tolerance) {
   if (runs.empty()) return;
-  std::vector<double> mm, deg, total, fit_mm, fit_deg;
-  int success = 0, explaining = 0, right_accepted = 0, wrong_accepted = 0, wrong_converged = 0,
-      wrong_max = 0;
+  std::vector<double> mm, deg, total, fit_mm, fit_deg, ratio_mm, ratio_deg;
+  int success = 0, explaining = 0, right = 0, right_accepted = 0, wrong_accepted = 0,
+      wrong_converged = 0, wrong_max = 0, bounded = 0, covered = 0;
   std::map<std::string, std::vector<double>> stages;
   for (const auto& r : runs) {
     mm.push_back(r.error.mm);
@@ -172,29 +187,37 @@ void summarise(const char* title, const std::vector<Run>& runs) {
     fit_mm.push_back(r.fit_error.mm);
     fit_deg.push_back(r.fit_error.deg);
     total.push_back(r.total_ms);
-    const bool right = succeeded(r.error);
-    success += right;
-    // The gate can only tell whether the pose explains the scan: judged against the best rigid
-    // explanation of the (warped) robot.
-    const bool explains = succeeded(r.fit_error);
-    explaining += explains;
-    right_accepted += r.accepted && explains;
-    wrong_accepted += r.accepted && !explains;
-    wrong_converged += r.converged && !r.hit_max && !right;
-    wrong_max += r.hit_max && !right;
+    success += succeeded(r.error);
+    explaining += succeeded(r.fit_error);
+    // Right and wrong in issue #27's sense: within the variant's tolerance of the truth.
+    const bool is_right = within(r.error, tolerance);
+    right += is_right;
+    right_accepted += r.accepted && is_right;
+    wrong_accepted += r.accepted && !is_right;
+    wrong_converged += r.converged && !r.hit_max && !is_right;
+    wrong_max += r.hit_max && !is_right;
+    // The 95 % bound over accepted results: covered when both errors lie within it.
+    if (r.accepted && r.bound_mm > 0.0) {
+      ++bounded;
+      covered += r.error.mm <= r.bound_mm && r.error.deg <= r.bound_deg;
+      ratio_mm.push_back(r.bound_mm / std::max(r.error.mm, 1e-3));
+      ratio_deg.push_back(r.bound_deg / std::max(r.error.deg, 1e-4));
+    }
     for (const auto& [k, v] : r.stages) stages[k].push_back(v);
   }
   const double n = static_cast<double>(runs.size());
   char wrong[32];
-  std::snprintf(wrong, sizeof wrong, "%d/%d", wrong_accepted, static_cast<int>(n) - explaining);
+  std::snprintf(wrong, sizeof wrong, "%d/%d", wrong_accepted, static_cast<int>(n) - right);
   std::printf(
-      "| %-26s | %5zu | %6.1f%% | %6.1f%% | %7.2f | %7.2f | %6.3f | %6.3f | %6.2f | %6.3f | "
-      "%6.1f%% "
-      "| %7s | %4d | %5d | %8.1f | %8.1f |\n",
-      title, runs.size(), 100.0 * success / n, 100.0 * explaining / n, percentile(mm, 0.5),
-      percentile(mm, 0.95), percentile(deg, 0.5), percentile(deg, 0.95), percentile(fit_mm, 0.5),
-      percentile(fit_deg, 0.5), explaining ? 100.0 * right_accepted / explaining : std::nan(""),
-      wrong, wrong_converged, wrong_max, percentile(total, 0.5), percentile(total, 0.95));
+      "| %-26s | %5zu | %6.1f%% | %6.1f%% | %6.1f%% | %7.2f | %7.2f | %6.3f | %6.3f | %6.2f | "
+      "%6.3f | %6.1f%% | %7s | %6.1f%% | %5.2f | %5.2f | %4d | %5d | %8.1f | %8.1f |\n",
+      title, runs.size(), 100.0 * success / n, 100.0 * explaining / n, 100.0 * right / n,
+      percentile(mm, 0.5), percentile(mm, 0.95), percentile(deg, 0.5), percentile(deg, 0.95),
+      percentile(fit_mm, 0.5), percentile(fit_deg, 0.5),
+      right ? 100.0 * right_accepted / right : std::nan(""), wrong,
+      bounded ? 100.0 * covered / bounded : std::nan(""), percentile(ratio_mm, 0.5),
+      percentile(ratio_deg, 0.5), wrong_converged, wrong_max, percentile(total, 0.5),
+      percentile(total, 0.95));
   std::string line = "|   stages (median ms):";
   for (const auto& [k, v] : stages) {
     char part[64];
@@ -203,7 +226,7 @@ void summarise(const char* title, const std::vector<Run>& runs) {
   }
   std::map<std::string, int> reasons;
   for (const auto& r : runs)
-    if (!r.accepted) ++reasons[r.failed + (succeeded(r.fit_error) ? " (right)" : " (wrong)")];
+    if (!r.accepted) ++reasons[r.failed + (within(r.error, tolerance) ? " (right)" : " (wrong)")];
   if (!reasons.empty()) line += " rejections:";
   for (const auto& [k, v] : reasons) line += " " + k + " " + std::to_string(v) + ";";
   std::printf("%s\n", line.c_str());
@@ -216,7 +239,7 @@ void summarise(const char* title, const std::vector<Run>& runs) {
       ++judged;
       as_well += r.explained_at_result >= r.explained_at_fit - 0.005;
     }
-    if (r.accepted && !succeeded(r.fit_error)) {
+    if (r.accepted && !within(r.error, tolerance)) {
       worst_accepted_mm = std::max(worst_accepted_mm, r.fit_error.mm);
       worst_accepted_deg = std::max(worst_accepted_deg, r.fit_error.deg);
     }
@@ -337,11 +360,13 @@ int sweep(int argc, char** argv) {
       "(11^3 = 1331 points), ours every %d-th, paper (and ours on the same) every %d-th\n",
       yaw_step, grid_stride, paper_grid_stride);
   std::printf(
-      "# right: < 10 mm and < 1 deg from the truth; fit ok: < 10 mm and < 1 deg from the warp fit; "
-      "acc|right: right results accepted; "
-      "acc|wrong: wrong results accepted / wrong results; w+c: wrong, stopped on the convergence "
-      "test; w+max: wrong, stopped on the iteration limit; fit: error against the best rigid "
-      "explanation of the warped robot\n\n");
+      "# success: < 10 mm and < 1 deg from the truth; fit ok: < 10 mm and < 1 deg from the warp "
+      "fit; rgt MM/DEG: right, within the variant's tolerance of the truth (ideal 10 mm / 1 deg, "
+      "realistic 20 mm / 2 deg); acc|rgt: right results accepted; acc|wrg: wrong results "
+      "accepted / wrong results; b cover: accepted results whose errors lie within their 95 %% "
+      "bound; b/e: median bound / true error over accepted results; w+c: wrong, stopped on the "
+      "convergence test; w+max: wrong, stopped on the iteration limit; fit: error against the "
+      "best rigid explanation of the warped robot\n\n");
   std::map<std::uint64_t, Scene> realistic_scenes;  // the mesh does not depend on the size
   for (const bool realistic : variants)
     for (double size : sizes) {
@@ -453,6 +478,8 @@ int sweep(int argc, char** argv) {
             run.failed = result.gate.failed;
             run.rms_mm = result.rms_mm;
             run.total_ms = result.total_ms;
+            run.bound_mm = result.bound_mm;
+            run.bound_deg = result.bound_deg;
             if (method == RegistrationMethod::Ours && !succeeded(run.fit_error)) {
               if (std::isnan(explained_at_fit))
                 explained_at_fit = hg::evaluatePose(scene.scan, robot.model, robot.kinematics, q,
@@ -487,13 +514,15 @@ int sweep(int argc, char** argv) {
                   "  [%s scene %d %s] err %.2f mm %.3f deg (fit %.2f mm %.3f deg; base x %.1f y "
                   "%.1f z %.1f mm), fitness "
                   "%.2f rms %.1f amb %.2f floor %d %.0f ms expl %.3f cov %.2f rot %.3f %.3f %.3f "
-                  "conv %d it %d sig %.2f mm %.3f deg\n",
+                  "conv %d it %d sig %.2f mm %.3f deg bound %.2f mm %.3f deg res %.1f mm acc %d\n",
                   name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg,
                   run.fit_error.mm, run.fit_error.deg, 1000 * d.x(), 1000 * d.y(), 1000 * d.z(),
                   result.fitness, result.rms_mm, result.ambiguity, result.floor_found,
                   result.total_ms, result.explained, result.overlap, rotvec.x(), rotvec.y(),
                   rotvec.z(), result.converged, result.iterations, result.sigma_translation_mm,
-                  result.sigma_rotation_deg);
+                  result.sigma_rotation_deg, result.bound_mm, result.bound_deg,
+                  1000.0 * hg::meshResolution(scene.scan, result.T_world_base.translation(), 1.5),
+                  result.gate.accepted);
               if (!std::isnan(run.explained_at_result))
                 std::printf(
                     "  [%s scene %d %s] explained at the result %.3f, at the warp fit %.3f\n",
@@ -511,19 +540,24 @@ int sweep(int argc, char** argv) {
         }
         std::fflush(stdout);
       }
+      const PoseError tolerance = realistic ? kRealisticTolerance : kIdealTolerance;
       std::printf("\n## %s variant, %.0f-point scans\n\n", realistic ? "realistic" : "ideal", size);
+      char right_header[16];
+      std::snprintf(right_header, sizeof right_header, "rgt %.0f/%.0f", tolerance.mm,
+                    tolerance.deg);
       std::printf(
-          "| %-26s | %5s | %7s | %7s | %7s | %7s | %6s | %6s | %6s | %6s | %7s | %7s | %4s | %5s | "
-          "%8s | %8s |\n",
-          "pipeline / sweep", "runs", "success", "fit ok", "med mm", "p95 mm", "med °", "p95 °",
-          "fit mm", "fit °", "acc|rgt", "acc|wrg", "w+c", "w+max", "med ms", "p95 ms");
-      std::printf("|%s|\n", std::string(175, '-').c_str());
+          "| %-26s | %5s | %7s | %7s | %7s | %7s | %7s | %6s | %6s | %6s | %6s | %7s | %7s | %7s | "
+          "%5s | %5s | %4s | %5s | %8s | %8s |\n",
+          "pipeline / sweep", "runs", "success", "fit ok", right_header, "med mm", "p95 mm",
+          "med °", "p95 °", "fit mm", "fit °", "acc|rgt", "acc|wrg", "b cover", "b/e mm", "b/e °",
+          "w+c", "w+max", "med ms", "p95 ms");
+      std::printf("|%s|\n", std::string(217, '-').c_str());
       for (const char* sweep_name : {"user", "yaw", "translation", "translation-full"})
         for (const char* method : {"paper", "ours"}) {
           const std::string key = std::string(method) + " " + sweep_name;
-          if (table.count(key)) summarise(key.c_str(), table[key]);
+          if (table.count(key)) summarise(key.c_str(), table[key], tolerance);
         }
-      for (const auto& [kind, runs] : by_kind) summarise(kind.c_str(), runs);
+      for (const auto& [kind, runs] : by_kind) summarise(kind.c_str(), runs, tolerance);
       std::printf("gate on %d poses known to be wrong: %d accepted;", wrong_poses,
                   wrong_poses_accepted);
       for (const auto& [k, v] : wrong_pose_reasons) std::printf(" %s %d;", k.c_str(), v);
