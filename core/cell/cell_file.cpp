@@ -80,6 +80,8 @@ ordered_json resultJson(const CellRegistrationResult& r, const std::string& orig
           {"hypotheses", r.hypotheses},
           {"iterations", r.iterations},
           {"total_ms", finiteValue(r.total_ms, origin, field + "total_ms")},
+          {"bound_mm", finiteValue(r.bound_mm, origin, field + "bound_mm")},
+          {"bound_deg", finiteValue(r.bound_deg, origin, field + "bound_deg")},
           {"residual_history_mm", history}};
 }
 
@@ -240,6 +242,10 @@ struct Reader {
     if (const json* rms = optional(value, "rms_mm")) r.rms_mm = number(*rms, field + ".rms_mm");
     if (const json* fitness = optional(value, "fitness"))
       r.fitness = number(*fitness, field + ".fitness");
+    if (const json* b = optional(value, "bound_mm"))
+      r.bound_mm = within(*b, field + ".bound_mm", 0.0, 1e6);
+    if (const json* b = optional(value, "bound_deg"))
+      r.bound_deg = within(*b, field + ".bound_deg", 0.0, 180.0);
     return r;
   }
 
@@ -272,6 +278,10 @@ struct Reader {
       r.iterations = integer(*n, field + ".iterations", 0, 1000000);
     if (const json* t = optional(value, "total_ms"))
       r.total_ms = within(*t, field + ".total_ms", 0.0, 1e9);
+    if (const json* b = optional(value, "bound_mm"))
+      r.bound_mm = within(*b, field + ".bound_mm", 0.0, 1e6);
+    if (const json* b = optional(value, "bound_deg"))
+      r.bound_deg = within(*b, field + ".bound_deg", 0.0, 180.0);
     if (const json* history = optional(value, "residual_history_mm")) {
       const std::string name = field + ".residual_history_mm";
       if (!history->is_array())
@@ -392,7 +402,9 @@ std::string cellText(const Cell& cell, const fs::path& cell_dir, const std::stri
         {"date", r.date_utc},
         {"quality", r.quality},
         {"rms_mm", std::isfinite(r.rms_mm) ? r.rms_mm : -1.0},
-        {"fitness", std::isfinite(r.fitness) ? r.fitness : -1.0}};
+        {"fitness", std::isfinite(r.fitness) ? r.fitness : -1.0},
+        {"bound_mm", std::isfinite(r.bound_mm) ? r.bound_mm : 0.0},
+        {"bound_deg", std::isfinite(r.bound_deg) ? r.bound_deg : 0.0}};
   } else {
     document["registration"] = nullptr;
   }

@@ -45,6 +45,8 @@ struct CellRegistration {
   std::string quality;   ///< the gate's verdict as the Session keeps it (free text)
   double rms_mm = -1;    ///< < 0: unknown
   double fitness = -1;   ///< 0..1; < 0: unknown
+  double bound_mm = 0;   ///< the result's 95 % bound on the base origin's error, mm; 0: none
+  double bound_deg = 0;  ///< its 95 % bound on the rotation error, degrees; 0: none
 };
 
 /// The registration seed: the cube the operator places on the robot base in the scan (world).
@@ -63,6 +65,8 @@ struct CellRegistrationResult {
   int hypotheses = 0;    ///< poses refined by ICP
   int iterations = 0;    ///< ICP iterations of the chosen hypothesis
   double total_ms = 0;   ///< the run's time, ms
+  double bound_mm = 0;   ///< 95 % bound on the base origin's error, mm; 0: none
+  double bound_deg = 0;  ///< 95 % bound on the rotation error, degrees; 0: none
   std::vector<double> residual_history_mm;  ///< the final alignment's residual per iteration
 };
 

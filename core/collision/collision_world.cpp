@@ -307,6 +307,15 @@ struct CollisionWorld::Impl {
     }
   }
 
+  /// The scan's placement bound at this pair: a rigid error (t, θ) of the scan's pose moves a
+  /// point r from the base origin by at most t + θ·r; the true obstacle lies within r ≤ |a| + d.
+  void addScanBound(PairClearance& pair) const {
+    const double r = pair.point_a.norm() + pair.distance_m;
+    pair.bound_m = settings.scan_bound_m + settings.scan_bound_rad * r;
+    pair.stop_m += pair.bound_m;
+    pair.slow_down_m += pair.bound_m;
+  }
+
   PairClearance measure(int a, int b) {
     PairClearance pair;
     pair.object_a = a;
@@ -323,10 +332,14 @@ struct CollisionWorld::Impl {
     fcl::DistanceResultd result;
     fcl::distance(object(a), object(b), request, result);
     pair.distance_m = std::max(result.min_distance, 0.0);
-    if (result.min_distance <= 0.0) return pair;  // in contact: no direction (the pair blocks)
+    if (result.min_distance <= 0.0) {  // in contact: no direction (the pair blocks)
+      if (b == scanIndex()) addScanBound(pair);
+      return pair;
+    }
     pair.point_a = result.nearest_points[0];
     pair.point_b = result.nearest_points[1];
     if (isOperator(b)) operatorPoints(a, b, pair);
+    if (b == scanIndex()) addScanBound(pair);
     const Eigen::Vector3d offset = pair.point_a - pair.point_b;
     if (offset.norm() < 1e-12) return pair;
     const Eigen::Vector3d normal = offset.normalized();

@@ -38,6 +38,13 @@ struct CollisionWorldSettings {
   /// counts and the arm also stops short of specks in free space).
   double outlier_radius_m = 0.05;
   int outlier_min_neighbours = 3;
+  /// The scan's placement bound (a registration's 95 % bound, Session::placementBound()): a
+  /// scan point r from the base origin may lie up to scan_bound_m + scan_bound_rad · r from
+  /// where the placement puts it, so each scan pair's stop and slow-down distances grow by that
+  /// (r: the link's closest point's distance from the base plus the pair's distance, which
+  /// bounds the true obstacle's). 0: none (a manual placement, no registration).
+  double scan_bound_m = 0.0;
+  double scan_bound_rad = 0.0;
   int pair_samples = 5000;          ///< random configurations for the self-pair matrix
   std::filesystem::path cache_dir;  ///< self-pair cache; empty: $XDG_CACHE_HOME/handguide
 };
@@ -55,6 +62,7 @@ struct PairClearance {
   double distance_m = std::numeric_limits<double>::infinity();  ///< ≤ 0: in contact
   double stop_m = 0.0;                                          ///< the pair's stop distance
   double slow_down_m = 0.0;  ///< the pair's slow-down distance (the settings', or the operator's)
+  double bound_m = 0.0;      ///< of stop_m and slow_down_m, what the scan's placement bound added
   Eigen::Vector3d point_a = Eigen::Vector3d::Zero();  ///< closest points, base frame
   Eigen::Vector3d point_b = Eigen::Vector3d::Zero();
   JointVector gradient;  ///< ∂distance/∂q, m/rad

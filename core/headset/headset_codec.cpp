@@ -374,6 +374,8 @@ std::string encodeRegistration(const RegistrationUpdate& u) {
     j["T_world_base"] = poseJson(worldToHeadset(*u.T_world_base));
     j["rms_mm"] = u.rms_mm;
     j["fitness"] = u.fitness;
+    j["bound_mm"] = u.bound_mm;
+    j["bound_deg"] = u.bound_deg;
     j["gate"] = u.gate;
   }
   if (!u.message.empty()) j["message"] = u.message;

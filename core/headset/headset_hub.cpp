@@ -20,6 +20,11 @@ std::string qualityLine(const RegistrationResult& r) {
   return out.str();
 }
 
+/// The result's 95 % bound as the session keeps it with the placement (metres, radians).
+PlacementBound placementBound(const RegistrationResult& r) {
+  return {r.bound_mm / 1000.0, r.bound_deg * M_PI / 180.0};
+}
+
 /// The registration settings with the headset's viewpoint: the mean of the head positions.
 RegistrationSettings seenFrom(RegistrationSettings settings,
                               const std::deque<Eigen::Vector3d>& heads) {
@@ -501,13 +506,16 @@ void HeadsetHub::handleAccept(Connection& c) {
     refuse(c, "nothing_to_accept", "no registration that passed the quality gate to accept");
     return;
   }
-  m_session.acceptRegistration(m_last_result->T_world_base, qualityLine(*m_last_result));
+  m_session.acceptRegistration(m_last_result->T_world_base, qualityLine(*m_last_result),
+                               placementBound(*m_last_result));
   RegistrationUpdate update;
   update.status = "accepted";
   update.progress = 1.0;
   update.T_world_base = m_last_result->T_world_base;
   update.rms_mm = m_last_result->rms_mm;
   update.fitness = m_last_result->fitness;
+  update.bound_mm = m_last_result->bound_mm;
+  update.bound_deg = m_last_result->bound_deg;
   update.gate = "accepted";
   sendAll(encodeRegistration(update));
 }
@@ -538,6 +546,8 @@ void HeadsetHub::tick() {
     update.T_world_base = result->T_world_base;
     update.rms_mm = result->rms_mm;
     update.fitness = result->fitness;
+    update.bound_mm = result->bound_mm;
+    update.bound_deg = result->bound_deg;
     update.gate = result->gate.accepted ? "accepted" : result->gate.reason;
   }
   m_last_result = std::move(result);

@@ -34,6 +34,7 @@ CollisionScene::Key CollisionScene::wantedKey() const {
   key.placed = true;
   key.T_world_base = m_session.T_world_base().matrix();
   key.robot_epoch = m_session.robotEpoch();
+  if (m_session.placement() == Placement::Registered) key.bound = m_session.placementBound();
   return key;
 }
 
@@ -94,12 +95,15 @@ void CollisionScene::startBuild(const Key& key) {
   std::vector<Eigen::Vector3f> points;
   if (key.placed) points = m_points_world;
   const Eigen::Isometry3f T_base_world = m_session.T_world_base().inverse().cast<float>();
+  CollisionWorldSettings world_settings = m_settings;
+  world_settings.scan_bound_m = key.bound.translation_m;
+  world_settings.scan_bound_rad = key.bound.rotation_rad;
   m_building = key;
   m_status = Status::Building;
-  m_build =
-      std::async(std::launch::async, [&model = m_session.model(),
-                                      &kinematics = m_session.kinematics(), settings = m_settings,
-                                      points = std::move(points), T_base_world, q_robot]() mutable {
+  m_build = std::async(
+      std::launch::async,
+      [&model = m_session.model(), &kinematics = m_session.kinematics(), settings = world_settings,
+       points = std::move(points), T_base_world, q_robot]() mutable {
         Built built;
         built.report.scan_points = points.size();
         built.report.with_scan = !points.empty();

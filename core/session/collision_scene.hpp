@@ -6,6 +6,10 @@
 ///   its joints, is re-posed on every placement change (an accept, a manual placement, a
 ///   restored registration, from any driver or a headset) and leaves when the place is
 ///   withdrawn.
+/// - While the placement is Registered, the registration's 95 % bound (Session::placementBound)
+///   widens the scan pairs' stop and slow-down distances (CollisionWorldSettings::scan_bound_m,
+///   scan_bound_rad): a registration error within it cannot eat the stop distance. A manual,
+///   restored (unverified) or stale placement adds nothing.
 /// - The robot's own points (CollisionWorldSettings::own_points_margin_m around the robot) are
 ///   cut out at the joints the link *reported*, and again whenever the robot starts reporting
 ///   afresh (Session::robotEpoch(): a link attached or replaced, an RSI controller restarted).
@@ -28,6 +32,7 @@
 #include <vector>
 
 #include "core/collision/collision_world.hpp"
+#include "core/session/session_types.hpp"
 
 namespace hg {
 
@@ -81,6 +86,7 @@ class CollisionScene {
     bool placed = false;
     Eigen::Matrix4d T_world_base = Eigen::Matrix4d::Zero();
     std::uint64_t robot_epoch = 0;
+    PlacementBound bound;  ///< the registration's, while the placement is Registered
     bool operator==(const Key&) const = default;
   };
   struct Built {

@@ -499,11 +499,12 @@ void Session::updateOperator() {
 
 // --- Placement --------------------------------------------------------------------------------
 
-void Session::acceptRegistration(const Eigen::Isometry3d& T_world_base,
-                                 const std::string& quality) {
+void Session::acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
+                                 const PlacementBound& bound) {
   m_T_world_base = T_world_base;
   m_placement = Placement::Registered;
   m_registration_quality = quality;
+  m_placement_bound = bound;
   m_last_drift.reset();
   emitPlacementChanged();
 }
@@ -512,15 +513,17 @@ void Session::placeManually(const Eigen::Isometry3d& T_world_base) {
   m_T_world_base = T_world_base;
   m_placement = Placement::Manual;
   m_registration_quality.clear();
+  m_placement_bound = {};
   m_last_drift.reset();
   emitPlacementChanged();
 }
 
-void Session::restoreRegistration(const Eigen::Isometry3d& T_world_base,
-                                  const std::string& quality) {
+void Session::restoreRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
+                                  const PlacementBound& bound) {
   m_T_world_base = T_world_base;
   m_placement = Placement::Unverified;
   m_registration_quality = quality;
+  m_placement_bound = bound;
   m_last_drift.reset();
   emitPlacementChanged();
 }
@@ -552,6 +555,7 @@ void Session::setT_world_base(const Eigen::Isometry3d& T) {
   if (T.isApprox(m_T_world_base, 1e-12)) return;
   m_placement = Placement::None;
   m_registration_quality.clear();
+  m_placement_bound = {};
   m_last_drift.reset();
   m_T_world_base = T;
   emitPlacementChanged();

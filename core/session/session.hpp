@@ -175,12 +175,14 @@ class Session {
   // Each change is a PlacementChanged event, so every driver hears of a headset's accepted
   // registration (core/headset calls acceptRegistration) as of its own.
   /// An accepted registration: headset input may now move the real robot.
-  void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality);
+  void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
+                          const PlacementBound& bound = {});
   /// The operator's manual placement (teleoperation mode); unlocks headset input too.
   void placeManually(const Eigen::Isometry3d& T_world_base);
   /// A registration restored from a cell file: places the hologram, unlocks nothing until it is
   /// accepted again (Placement::Unverified).
-  void restoreRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality);
+  void restoreRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
+                           const PlacementBound& bound = {});
   /// The headset's world frame was reset (`why`): a smooth stop, and a placement in that frame
   /// (accepted, restored or manual) becomes Stale until a new accept or placement.
   void worldReset(const std::string& why);
@@ -203,6 +205,9 @@ class Session {
   /// it knows whether anything changed since, whoever changed it and whatever events it missed.
   std::uint64_t placementGeneration() const { return m_placement_generation; }
   const std::string& registrationQuality() const { return m_registration_quality; }
+  /// The registration's 95 % bound, kept with an accepted or restored registration (zero for
+  /// any other placement); the collision scene adds it only while the placement is Registered.
+  const PlacementBound& placementBound() const { return m_placement_bound; }
   /// Why headset (world-frame) input may not move the robot now; empty when it may.
   std::string worldInputRefusal() const;
 
@@ -298,6 +303,7 @@ class Session {
   std::uint64_t m_placement_generation = 0;
   std::uint64_t m_robot_epoch = 0;
   std::string m_registration_quality;
+  PlacementBound m_placement_bound;
   std::string m_stale_reason;                         ///< why the placement went stale
   StopReason m_stale_cause = StopReason::WorldReset;  ///< WorldReset or Drift
   std::optional<DriftFigure> m_last_drift;

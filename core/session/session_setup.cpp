@@ -34,8 +34,10 @@ SessionSetup setupFromCell(const Cell& cell, bool* has_link) {
   }
   if (cell.registration) {
     if (cell.registration->kind == CellRegistration::Kind::Registered)
-      setup.registration =
-          RestoredRegistration{cell.registration->T_world_base, cell.registration->quality};
+      setup.registration = RestoredRegistration{
+          cell.registration->T_world_base,
+          cell.registration->quality,
+          {cell.registration->bound_mm / 1000.0, cell.registration->bound_deg * M_PI / 180.0}};
     else
       setup.world_base = cell.registration->T_world_base;
   }

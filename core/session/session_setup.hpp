@@ -25,7 +25,8 @@ inline constexpr double kMaxRealHandTimeoutS = 0.2;
 /// (Session::restoreRegistration).
 struct RestoredRegistration {
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
-  std::string quality;  ///< the gate's verdict as it was accepted
+  std::string quality;   ///< the gate's verdict as it was accepted
+  PlacementBound bound;  ///< its 95 % bound (kept; an unverified placement adds none)
 };
 
 struct SessionSetup {

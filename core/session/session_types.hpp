@@ -55,6 +55,16 @@ enum class Placement { None, Registered, Manual, Unverified, Stale };
 /// "none", "accepted", "manual", "unverified", "stale" (the protocol's `placement` names).
 const char* placementName(Placement placement);
 
+/// A registration's 95 % bound on its error (RegistrationResult::bound_mm, bound_deg), kept with
+/// the placement: the collision stop against the scan adds it while the placement is Registered
+/// (core/session/collision_scene.hpp). Zero: none (a manual placement, a registration without
+/// one).
+struct PlacementBound {
+  double translation_m = 0.0;  ///< of the base origin
+  double rotation_rad = 0.0;
+  bool operator==(const PlacementBound&) const = default;
+};
+
 /// A part of the operator the headset tracks (Session::trackOperator).
 enum class OperatorPart { Head, LeftHand, RightHand };
 

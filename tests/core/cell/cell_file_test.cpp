@@ -69,6 +69,8 @@ Cell exampleCell(const fs::path& dir, std::mt19937& rng) {
   r.quality = "rms 1.8 mm, fitness 0.93, explained 0.88";
   r.rms_mm = 1.8;
   r.fitness = 0.93;
+  r.bound_mm = 14.25;
+  r.bound_deg = 0.625;
   cell.registration = r;
   cell.scan_file = dir / "scans/cell.ply";
   const KinematicModel& model = test::kr5().kinematics;
@@ -116,6 +118,8 @@ TEST(CellFile, SaveAndReopenRestoresEverything) {
   EXPECT_EQ(back.registration->quality, cell.registration->quality);
   EXPECT_EQ(back.registration->rms_mm, 1.8);
   EXPECT_EQ(back.registration->fitness, 0.93);
+  EXPECT_EQ(back.registration->bound_mm, 14.25);
+  EXPECT_EQ(back.registration->bound_deg, 0.625);
   EXPECT_EQ(back.scan_file, cell.scan_file);
   ASSERT_EQ(back.trajectories.size(), 2u);
   EXPECT_TRUE(back.trajectories[0].file.empty());
@@ -189,6 +193,8 @@ TEST(CellFile, SeedResultAndViewRoundTrip) {
   r.hypotheses = 12;
   r.iterations = 41;
   r.total_ms = 912.5;
+  r.bound_mm = 6.125;
+  r.bound_deg = 0.3125;
   r.residual_history_mm = {6.0, 3.25, 1.0 / 3.0};
   cell.registration_result = r;
   cell.view.scan_coloring = CellView::ScanColoring::Distance;
@@ -208,6 +214,8 @@ TEST(CellFile, SeedResultAndViewRoundTrip) {
   EXPECT_EQ(b.hypotheses, 12);
   EXPECT_EQ(b.iterations, 41);
   EXPECT_EQ(b.total_ms, r.total_ms);
+  EXPECT_EQ(b.bound_mm, 6.125);
+  EXPECT_EQ(b.bound_deg, 0.3125);
   EXPECT_EQ(b.residual_history_mm, r.residual_history_mm);  // bitwise, 1/3 included
   EXPECT_EQ(back.view.scan_coloring, CellView::ScanColoring::Distance);
   ASSERT_TRUE(back.view.camera);
@@ -235,6 +243,18 @@ TEST(CellFile, OlderDocumentsWithoutTheNewFieldsLoadAsBefore) {
   EXPECT_FALSE(cell.registration_result);
   EXPECT_FALSE(cell.view.scan_coloring);
   EXPECT_FALSE(cell.view.camera);
+  // A registration and its result from before the 95 % bound: none (0), as before.
+  const Cell placed = parseCellJson(
+      R"({"format":"handguide-cell","schema_version":1,"model":{"file":"r.urdf"},)"
+      R"("registration":{"kind":"registered","T_world_base":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],)"
+      R"("rms_mm":1.8,"fitness":0.93},"registration_result":{"rms_mm":1.8,"fitness":0.9,)"
+      R"("overlap":0.4,"explained":0.9}})",
+      "old.hgcell", "/cells");
+  ASSERT_TRUE(placed.registration);
+  EXPECT_EQ(placed.registration->bound_mm, 0.0);
+  EXPECT_EQ(placed.registration->bound_deg, 0.0);
+  ASSERT_TRUE(placed.registration_result);
+  EXPECT_EQ(placed.registration_result->bound_mm, 0.0);
   // And a cell without them writes none of them.
   const std::string text = cellToJson(cell, "/cells");
   for (const char* key : {"\"seed\"", "\"registration_result\"", "\"view\""})
@@ -295,6 +315,14 @@ TEST(CellFile, BadDocumentsNameTheFieldAndValue) {
                 minimalWith(R"(,"registration_result":{"rms_mm":1.8,"fitness":0.9,"overlap":0.4,)"
                             R"("explained":0.9,"residual_history_mm":[3,-1]})")),
             "c.hgcell: registration_result.residual_history_mm[1]: -1.0 is outside 0.0..1000000.0");
+  EXPECT_EQ(parseErrorOf(minimalWith(
+                R"(,"registration":{"kind":"registered","T_world_base":[1,0,0,0,0,1,0,0,0,0,1,0,)"
+                R"(0,0,0,1],"bound_mm":-2})")),
+            "c.hgcell: registration.bound_mm: -2.0 is outside 0.0..1000000.0");
+  EXPECT_EQ(parseErrorOf(
+                minimalWith(R"(,"registration_result":{"rms_mm":1.8,"fitness":0.9,"overlap":0.4,)"
+                            R"("explained":0.9,"bound_deg":400})")),
+            "c.hgcell: registration_result.bound_deg: 400.0 is outside 0.0..180.0");
   EXPECT_EQ(parseErrorOf(minimalWith(R"(,"view":{"scan_coloring":"rainbow"})")),
             "c.hgcell: view.scan_coloring: 'rainbow' is not height or distance");
   EXPECT_EQ(

@@ -23,12 +23,13 @@ using test::demoCell;
 
 /// A controller with the collision worker run synchronously every 5 cycles (50 Hz).
 struct GuardedArm {
-  GuardedArm() {
-    CollisionWorldSettings world_settings;
+  /// The demo scan at its true place, or `scan_base` (base frame) with `world_settings`.
+  explicit GuardedArm(const std::vector<Eigen::Vector3f>& scan_base = demoCell().points,
+                      CollisionWorldSettings world_settings = {}) {
     world_settings.cache_dir = std::filesystem::temp_directory_path() / "hg_collision_test_cache";
     auto world =
         std::make_unique<CollisionWorld>(test::kr5().model, test::kr5().kinematics, world_settings);
-    world->setScan(demoCell().points, test::homePose());
+    world->setScan(scan_base, test::homePose());
     settings.clearance = feed;
     monitor = std::make_unique<CollisionMonitor>(std::move(world), feed);
     limits = MotionLimits::fromModel(test::kr5().kinematics, settings);
@@ -118,6 +119,63 @@ TEST(GuardedMotion, PushingTheForearmIntoTheTableStopsShortAndBackingOutIsFree) 
   ASSERT_FALSE(HasFatalFailure());
   EXPECT_LT((Eigen::VectorXd(arm.controller->position()) - over).cwiseAbs().maxCoeff(), 1e-5);
   EXPECT_DOUBLE_EQ(arm.feed->readVerdict().scale, 1.0);
+}
+
+/// The demo scan as a registration off by (t, θ) would place it: lowered by t and turned by θ
+/// about the base's x axis so that the table (at +y) sinks by θ·y more: the worst direction for
+/// an arm pushed down onto the table top.
+std::vector<Eigen::Vector3f> misplacedScan(double t_m, double theta_rad) {
+  Eigen::Isometry3f error = Eigen::Isometry3f::Identity();
+  error.translation() = Eigen::Vector3f(0.0f, 0.0f, static_cast<float>(-t_m));
+  error.linear() =
+      Eigen::AngleAxisf(static_cast<float>(theta_rad), Eigen::Vector3f::UnitX()).toRotationMatrix();
+  std::vector<Eigen::Vector3f> out;
+  for (const Eigen::Vector3f& p : demoCell().points) out.push_back(error * p);
+  return out;
+}
+
+/// Pushes the forearm down onto the table (as the test above) and returns where it stopped.
+Eigen::VectorXd pushOntoTheTable(GuardedArm& arm) {
+  Eigen::VectorXd over = test::homePose();
+  over[0] = -M_PI / 2;
+  arm.controller->setTarget(over);
+  arm.run(5000);
+  Eigen::VectorXd into = over;
+  into[1] = -1.0;
+  arm.controller->setTarget(into);
+  for (int k = 0; k < 6000 && !::testing::Test::HasFatalFailure(); ++k) arm.step();
+  return arm.controller->position();
+}
+
+// Issue #27: a registration off by its 95 % bound, in the worst direction, still stops the arm
+// 2 cm from the true table (brute force against the scan at its true place); without the bound
+// in the stop distance the same misplaced scan lets it come closer.
+TEST(GuardedMotion, ARegistrationOffByItsBoundStillStopsTwoCentimetresFromTheTrueTable) {
+  const double bound_m = 0.015, bound_rad = 0.6 * M_PI / 180.0;  // a realistic-scan bound
+  // A turn by θ about x lifts points at +y by θ·y: turned by −θ when the table top (0.75 m)
+  // lies at +y, +θ when at −y, it sinks by θ·|y| on top of t.
+  double table_y = 0.0;
+  for (const Eigen::Vector3d& p : demoCell().obstacles)
+    if (std::abs(p.z() - 0.75) < 0.05) table_y += p.y();
+  const double theta = -std::copysign(bound_rad, table_y);
+  CollisionWorldSettings with_bound;
+  with_bound.scan_bound_m = bound_m;
+  with_bound.scan_bound_rad = bound_rad;
+  GuardedArm guarded(misplacedScan(bound_m, theta), with_bound);
+  const Eigen::VectorXd stopped = pushOntoTheTable(guarded);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_EQ(guarded.monitor->world().objectName(guarded.feed->lastStop().object_b), "scan");
+  const double clearance = bruteClearance(stopped);
+  EXPECT_GE(clearance, 0.02);
+  EXPECT_LT(clearance, 0.02 + bound_m + 1.5 * bound_rad + 0.03) << "it should not stop far away";
+
+  GuardedArm unguarded(misplacedScan(bound_m, theta));  // the bound ignored
+  const double ignored = bruteClearance(pushOntoTheTable(unguarded));
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_LT(ignored, 0.02) << "without the bound the misplaced scan eats the margin";
+  EXPECT_LT(ignored, clearance - bound_m);
+  RecordProperty("clearance_with_bound_mm", std::to_string(1000.0 * clearance));
+  RecordProperty("clearance_bound_ignored_mm", std::to_string(1000.0 * ignored));
 }
 
 TEST(GuardedMotion, NoLimitBreaksAndNoPairComesWithinItsStopDistanceOverRandomTargets) {

@@ -550,6 +550,11 @@ TEST_F(Hub, RegistersTheRobotToAnUploadedMeshAndAcceptsIt) {
   const test::PoseError error = test::poseError(truth, hub->lastRegistration()->T_world_base);
   EXPECT_LT(error.mm, 5.0);
   EXPECT_LT(error.deg, 0.5);
+  // Its 95 % bound on the wire, holding the true error.
+  EXPECT_EQ(result["bound_mm"].get<double>(), hub->lastRegistration()->bound_mm);
+  EXPECT_EQ(result["bound_deg"].get<double>(), hub->lastRegistration()->bound_deg);
+  EXPECT_GE(result["bound_mm"].get<double>(), error.mm);
+  EXPECT_GE(result["bound_deg"].get<double>(), error.deg);
   // The pose on the wire is the same, in the headset's frame.
   const Pose wire{
       Eigen::Vector3d(result["T_world_base"]["p"][0], result["T_world_base"]["p"][1],
@@ -562,6 +567,11 @@ TEST_F(Hub, RegistersTheRobotToAnUploadedMeshAndAcceptsIt) {
   EXPECT_EQ(only(id)["status"], "accepted");
   EXPECT_EQ(session->placement(), Placement::Registered);
   EXPECT_LT(test::poseError(truth, session->T_world_base()).mm, 5.0);
+  // The session keeps the bound with the placement (the collision stop adds it).
+  EXPECT_DOUBLE_EQ(session->placementBound().translation_m,
+                   hub->lastRegistration()->bound_mm / 1000.0);
+  EXPECT_DOUBLE_EQ(session->placementBound().rotation_rad,
+                   hub->lastRegistration()->bound_deg * M_PI / 180.0);
 }
 
 // The drift watch: the headset re-uploads its refined map while a registration is accepted.

@@ -203,6 +203,49 @@ TEST_F(SceneOnTheSimulator, TheScanFollowsEveryPlacementChangeToItsTruePlace) {
   EXPECT_EQ(worldSceneDistance(test::homePose()), std::numeric_limits<double>::infinity());
 }
 
+/// The stop distance of the closest scan pair at `q`, and what the placement's bound added.
+PairClearance closestScanPair(const Session& session, const Eigen::VectorXd& q) {
+  auto& world = const_cast<CollisionWorld&>(session.collision()->world());
+  for (const PairClearance& pair : world.query(q).pairs)
+    if (pair.object_b == world.scanObject()) return pair;
+  return {};
+}
+
+// Issue #27: an accepted registration's 95 % bound widens the stop against the scan by its
+// translation plus its rotation times the distance from the base (the pair's link point, an
+// independent figure: its norm in the base frame); a manual or restored placement adds none.
+TEST_F(SceneOnTheSimulator, OnlyAnAcceptedRegistrationsBoundWidensTheStopAgainstTheScan) {
+  session->setCollisionEnabled(false);
+  runner->scene().setScan(table(0.7));
+  const Eigen::Isometry3d place(Eigen::Translation3d(0.0, 0.0, -0.15));
+  const PlacementBound bound{0.012, 0.5 * kDeg};
+  session->acceptRegistration(place, "rms 7.9 mm", bound);
+  EXPECT_EQ(session->placementBound(), bound);
+  settleScene();
+  ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
+  const PairClearance accepted = closestScanPair(*session, test::homePose());
+  ASSERT_GE(accepted.object_a, 0);
+  const double lever = accepted.point_a.norm() + accepted.distance_m;
+  EXPECT_NEAR(accepted.bound_m, 0.012 + 0.5 * kDeg * lever, 1e-9);
+  EXPECT_NEAR(accepted.stop_m, 0.02 + accepted.bound_m, 1e-9);
+  EXPECT_NEAR(accepted.slow_down_m, 0.10 + accepted.bound_m, 1e-9);
+
+  session->restoreRegistration(place, "rms 7.9 mm", bound);  // unverified: kept, not added
+  EXPECT_EQ(session->placementBound(), bound);
+  settleScene();
+  EXPECT_EQ(closestScanPair(*session, test::homePose()).bound_m, 0.0);
+  EXPECT_EQ(closestScanPair(*session, test::homePose()).stop_m, 0.02);
+
+  session->acceptRegistration(place, "rms 7.9 mm", bound);
+  settleScene();
+  EXPECT_GT(closestScanPair(*session, test::homePose()).bound_m, 0.012);
+  session->placeManually(place);  // by hand: no bound
+  EXPECT_EQ(session->placementBound(), PlacementBound{});
+  settleScene();
+  EXPECT_EQ(closestScanPair(*session, test::homePose()).bound_m, 0.0);
+  EXPECT_EQ(closestScanPair(*session, test::homePose()).stop_m, 0.02);
+}
+
 TEST_F(SceneOnTheSimulator, ACommandIntoTheTableIsStoppedWhileTheSceneIsRebuilt) {
   const std::vector<Eigen::Vector3f> world_table = table(0.7);
   const Eigen::Isometry3d first(Eigen::Translation3d(0, 0, 0));
