@@ -242,6 +242,8 @@ int registerCommand(const std::vector<std::string>& argv) {
       {"floor_found", result.floor_found},
       {"sigma_mm", result.sigma_translation_mm},
       {"sigma_deg", result.sigma_rotation_deg},
+      {"bound_mm", result.bound_mm},
+      {"bound_deg", result.bound_deg},
       {"accepted", result.gate.accepted},
       {"gate",
        {{"accepted", result.gate.accepted},
