@@ -87,6 +87,11 @@ TEST(CliRegister, FindsTheRobotInASyntheticScanFromSeedsAtAnyYaw) {
     EXPECT_NEAR(j["rms_mm"].get<double>(), 8.0, 1.5);  // the scan's noise
     EXPECT_GT(j["fitness"].get<double>(), 0.3);
     EXPECT_TRUE(j["converged"]);
+    // The 95 % bound holds the true error (and is not vacuous: well under the tolerance).
+    EXPECT_GE(j["bound_mm"].get<double>(), e.mm) << "seed yaw " << s[3];
+    EXPECT_GE(j["bound_deg"].get<double>(), e.deg) << "seed yaw " << s[3];
+    EXPECT_LT(j["bound_mm"].get<double>(), 10.0);
+    EXPECT_LT(j["bound_deg"].get<double>(), 1.0);
     EXPECT_GT(j["time_ms"]["total"].get<double>(), 0.0);
     EXPECT_TRUE(j["time_ms"].contains("search"));
   }
