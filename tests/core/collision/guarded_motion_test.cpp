@@ -121,14 +121,19 @@ TEST(GuardedMotion, PushingTheForearmIntoTheTableStopsShortAndBackingOutIsFree) 
   EXPECT_DOUBLE_EQ(arm.feed->readVerdict().scale, 1.0);
 }
 
-/// The demo scan as a registration off by (t, θ) would place it: lowered by t and turned by θ
-/// about the base's x axis so that the table (at +y) sinks by θ·y more: the worst direction for
-/// an arm pushed down onto the table top.
+/// The demo scan as a registration off by (t, θ) would place it for an arm pushed down onto
+/// the table top: lowered by t and turned by θ about the base's x axis the way that sinks the
+/// table (a turn by θ about x lifts points at +y by θ·y), so the arm believes the table top
+/// lower than it is by t + θ·|y|.
 std::vector<Eigen::Vector3f> misplacedScan(double t_m, double theta_rad) {
+  double table_y = 0.0;  // which side of the base the table top (0.75 m) lies on
+  for (const Eigen::Vector3d& p : demoCell().obstacles)
+    if (std::abs(p.z() - 0.75) < 0.05) table_y += p.y();
   Eigen::Isometry3f error = Eigen::Isometry3f::Identity();
   error.translation() = Eigen::Vector3f(0.0f, 0.0f, static_cast<float>(-t_m));
-  error.linear() =
-      Eigen::AngleAxisf(static_cast<float>(theta_rad), Eigen::Vector3f::UnitX()).toRotationMatrix();
+  error.linear() = Eigen::AngleAxisf(static_cast<float>(-std::copysign(theta_rad, table_y)),
+                                     Eigen::Vector3f::UnitX())
+                       .toRotationMatrix();
   std::vector<Eigen::Vector3f> out;
   for (const Eigen::Vector3f& p : demoCell().points) out.push_back(error * p);
   return out;
@@ -147,21 +152,16 @@ Eigen::VectorXd pushOntoTheTable(GuardedArm& arm) {
   return arm.controller->position();
 }
 
-// Issue #27: a registration off by its 95 % bound, in the worst direction, still stops the arm
-// 2 cm from the true table (brute force against the scan at its true place); without the bound
-// in the stop distance the same misplaced scan lets it come closer.
+// Issue #27: a registration off by its 95 % bound, towards the table, still stops the arm 2 cm
+// from the true table (brute force against the scan at its true place); without the bound in
+// the stop distance the same misplaced scan lets it come closer than 2 cm.
 TEST(GuardedMotion, ARegistrationOffByItsBoundStillStopsTwoCentimetresFromTheTrueTable) {
   const double bound_m = 0.015, bound_rad = 0.6 * M_PI / 180.0;  // a realistic-scan bound
-  // A turn by θ about x lifts points at +y by θ·y: turned by −θ when the table top (0.75 m)
-  // lies at +y, +θ when at −y, it sinks by θ·|y| on top of t.
-  double table_y = 0.0;
-  for (const Eigen::Vector3d& p : demoCell().obstacles)
-    if (std::abs(p.z() - 0.75) < 0.05) table_y += p.y();
-  const double theta = -std::copysign(bound_rad, table_y);
+  const std::vector<Eigen::Vector3f> misplaced = misplacedScan(bound_m, bound_rad);
   CollisionWorldSettings with_bound;
   with_bound.scan_bound_m = bound_m;
   with_bound.scan_bound_rad = bound_rad;
-  GuardedArm guarded(misplacedScan(bound_m, theta), with_bound);
+  GuardedArm guarded(misplaced, with_bound);
   const Eigen::VectorXd stopped = pushOntoTheTable(guarded);
   ASSERT_FALSE(HasFatalFailure());
   EXPECT_EQ(guarded.monitor->world().objectName(guarded.feed->lastStop().object_b), "scan");
@@ -169,7 +169,7 @@ TEST(GuardedMotion, ARegistrationOffByItsBoundStillStopsTwoCentimetresFromTheTru
   EXPECT_GE(clearance, 0.02);
   EXPECT_LT(clearance, 0.02 + bound_m + 1.5 * bound_rad + 0.03) << "it should not stop far away";
 
-  GuardedArm unguarded(misplacedScan(bound_m, theta));  // the bound ignored
+  GuardedArm unguarded(misplaced);  // the bound ignored
   const double ignored = bruteClearance(pushOntoTheTable(unguarded));
   ASSERT_FALSE(HasFatalFailure());
   EXPECT_LT(ignored, 0.02) << "without the bound the misplaced scan eats the margin";
