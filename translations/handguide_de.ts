@@ -1459,6 +1459,18 @@ Zuerst %3 lesen: Dort steht, wohin jede Datei auf der Steuerung gehört und wie 
         <source>The %1 iterations of the final alignment, as its point-to-plane residual. The RMS above is the closest-point distance over the inliers; its iteration count includes the search&apos;s refinements.</source>
         <translation>Die %1 Iterationen der abschließenden Ausrichtung, als deren Punkt-zu-Ebene-Restfehler. Der RMS oben ist der Abstand zum nächsten Punkt über die Inlier; seine Iterationszahl enthält die Verfeinerungen der Suche.</translation>
     </message>
+    <message>
+        <source>95 % bound:</source>
+        <translation>95-%-Schranke:</translation>
+    </message>
+    <message>
+        <source>%1 mm, %2° (the collision stop against the scan adds it)</source>
+        <translation>%1 mm, %2° (der Kollisionsstopp vor dem Scan rechnet sie hinzu)</translation>
+    </message>
+    <message>
+        <source>none from this method</source>
+        <translation>keine bei diesem Verfahren</translation>
+    </message>
 </context>
 <context>
     <name>hg::RegistrationSettingsForm</name>
@@ -2264,6 +2276,14 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>Left drag: rotate · Left drag on the robot or a handle: guide · Right, middle or Shift+left drag: pan · Wheel: zoom to the pointer</source>
         <translation>Ziehen mit links: drehen · Ziehen mit links am Roboter oder an einem Griff: führen · Ziehen mit rechts, Mitte oder Umschalt+links: verschieben · Mausrad: zum Zeiger zoomen</translation>
+    </message>
+    <message>
+        <source>Clearance %1 cm (margin %2 + %3 cm registration)</source>
+        <translation>Abstand %1 cm (Reserve %2 + %3 cm Registrierung)</translation>
+    </message>
+    <message>
+        <source>Clearance %1 cm (margin %2 cm)</source>
+        <translation>Abstand %1 cm (Reserve %2 cm)</translation>
     </message>
 </context>
 <context>

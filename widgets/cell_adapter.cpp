@@ -19,6 +19,8 @@ CellRegistrationResult cellRegistrationResult(const RegistrationResult& r) {
   figures.hypotheses = r.hypotheses;
   figures.iterations = r.iterations;
   figures.total_ms = r.total_ms;
+  figures.bound_mm = r.bound_mm;
+  figures.bound_deg = r.bound_deg;
   figures.residual_history_mm = r.residual_history_mm;
   return figures;
 }
@@ -34,6 +36,8 @@ RegistrationResult registrationResult(const CellRegistrationResult& figures) {
   r.hypotheses = figures.hypotheses;
   r.iterations = figures.iterations;
   r.total_ms = figures.total_ms;
+  r.bound_mm = figures.bound_mm;
+  r.bound_deg = figures.bound_deg;
   r.residual_history_mm = figures.residual_history_mm;
   return r;
 }
@@ -70,6 +74,8 @@ Cell captureCell(const SessionController& controller, const CellWindowState& win
       r.date_utc = placement.acceptedDate();
       r.rms_mm = placement.acceptedRmsMm();
       r.fitness = placement.acceptedFitness();
+      r.bound_mm = 1000.0 * placement.acceptedBound().translation_m;
+      r.bound_deg = placement.acceptedBound().rotation_rad * 180.0 / M_PI;
     } else {
       r.kind = CellRegistration::Kind::Manual;
     }
@@ -109,7 +115,8 @@ bool restoreCell(SessionController& controller, const Cell& cell, std::string& e
   } else if (setup.registration) {
     // Restored unverified: a headset's world frame is new every session.
     const CellRegistration& r = *cell.registration;
-    placement.restoreRegistration(r.T_world_base, r.quality, r.rms_mm, r.fitness, r.date_utc);
+    placement.restoreRegistration(r.T_world_base, r.quality, r.rms_mm, r.fitness, r.date_utc,
+                                  setup.registration->bound);
   } else {
     placement.setT_world_base(Eigen::Isometry3d::Identity());
   }

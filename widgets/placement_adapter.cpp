@@ -32,10 +32,11 @@ void PlacementAdapter::setT_world_base(const Eigen::Isometry3d& T_world_base) {
 
 void PlacementAdapter::acceptRegistration(const Eigen::Isometry3d& T_world_base,
                                           const std::string& quality, double rms_mm, double fitness,
-                                          const std::string& date_utc) {
+                                          const std::string& date_utc,
+                                          const PlacementBound& bound) {
   Session* session = m_owner.mutableSession();
   if (!session) return;
-  session->acceptRegistration(T_world_base, quality);
+  session->acceptRegistration(T_world_base, quality, bound);
   m_announced_generation = session->placementGeneration();
   m_accepted_date = date_utc.empty() ? utcTimestamp() : date_utc;
   m_accepted_rms_mm = rms_mm;
@@ -45,15 +46,20 @@ void PlacementAdapter::acceptRegistration(const Eigen::Isometry3d& T_world_base,
 
 void PlacementAdapter::restoreRegistration(const Eigen::Isometry3d& T_world_base,
                                            const std::string& quality, double rms_mm,
-                                           double fitness, const std::string& date_utc) {
+                                           double fitness, const std::string& date_utc,
+                                           const PlacementBound& bound) {
   Session* session = m_owner.mutableSession();
   if (!session) return;
-  session->restoreRegistration(T_world_base, quality);
+  session->restoreRegistration(T_world_base, quality, bound);
   m_announced_generation = session->placementGeneration();
   m_accepted_date = date_utc;
   m_accepted_rms_mm = rms_mm;
   m_accepted_fitness = fitness;
   emit placementChanged();
+}
+
+PlacementBound PlacementAdapter::acceptedBound() const {
+  return m_owner.session() ? m_owner.session()->placementBound() : PlacementBound{};
 }
 
 void PlacementAdapter::placeManually(const Eigen::Isometry3d& T_world_base) {

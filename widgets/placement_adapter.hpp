@@ -37,18 +37,22 @@ class PlacementAdapter : public QObject {
   /// Moves the hologram without unlocking anything (Session::setT_world_base).
   void setT_world_base(const Eigen::Isometry3d& T_world_base);
   /// An accepted registration (unlocks headset input to a real robot), with its figures
-  /// (< 0: unknown) and date (empty: now), which cell files keep.
+  /// (< 0: unknown), date (empty: now) and 95 % bound (the Session keeps it; the collision stop
+  /// against the scan adds it), which cell files keep.
   void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
-                          double rms_mm = -1, double fitness = -1,
-                          const std::string& date_utc = {});
-  /// A registration restored from a cell file, with its figures and date: it places the robot
-  /// but unlocks nothing until accepted again (Session::restoreRegistration).
+                          double rms_mm = -1, double fitness = -1, const std::string& date_utc = {},
+                          const PlacementBound& bound = {});
+  /// A registration restored from a cell file, with its figures, date and bound: it places the
+  /// robot but unlocks nothing until accepted again (Session::restoreRegistration).
   void restoreRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
-                           double rms_mm, double fitness, const std::string& date_utc);
+                           double rms_mm, double fitness, const std::string& date_utc,
+                           const PlacementBound& bound = {});
   /// The last accepted registration's date (ISO 8601 UTC) and figures.
   const std::string& acceptedDate() const { return m_accepted_date; }
   double acceptedRmsMm() const { return m_accepted_rms_mm; }
   double acceptedFitness() const { return m_accepted_fitness; }
+  /// The registration's 95 % bound as the Session keeps it (zero: none).
+  PlacementBound acceptedBound() const;
   /// The operator's manual placement (teleoperation mode; unlocks headset input too).
   void placeManually(const Eigen::Isometry3d& T_world_base);
   /// How T_world_base came about, as the Session keeps it.

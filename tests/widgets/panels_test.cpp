@@ -93,6 +93,11 @@ class PanelsTest : public QObject {
         finished.front().at(0).value<RegistrationJobResult>().registration;
     QCOMPARE(panel.results()->metric("rms"), QString("%1 mm").arg(r.rms_mm, 0, 'f', 2));
     QCOMPARE(panel.results()->metric("gate"), QString("passed"));
+    QVERIFY(r.bound_mm > 0.0);
+    QCOMPARE(panel.results()->metric("bound"),
+             QString("%1 mm, %2° (the collision stop against the scan adds it)")
+                 .arg(r.bound_mm, 0, 'f', 1)
+                 .arg(r.bound_deg, 0, 'f', 2));
     // The RMS plot: one point per iteration of the final alignment, ending at its last residual.
     const QList<QPointF> plotted = panel.results()->plottedRms();
     QVERIFY(!plotted.isEmpty());
@@ -104,6 +109,9 @@ class PanelsTest : public QObject {
           static_cast<long long>(plotted.size()), plotted.front().y(), plotted.back().y());
     QVERIFY(panel.acceptResult());
     QCOMPARE(m_controller->placement().placement(), Placement::Registered);
+    // The session keeps the accepted result's bound with the placement.
+    QCOMPARE(m_controller->placement().acceptedBound().translation_m, r.bound_mm / 1000.0);
+    QCOMPARE(m_controller->placement().acceptedBound().rotation_rad, r.bound_deg * M_PI / 180.0);
     QVERIFY(!panel.acceptResult());  // nothing pending any more
     const Eigen::Isometry3d T = m_controller->placement().T_world_base();
     const double position_error = (T.translation() - scene.T_world_base.translation()).norm();

@@ -10,6 +10,7 @@
 #include "widgets/viewport/overlay.hpp"
 #include "widgets/viewport/picking.hpp"
 #include "widgets/viewport/shading.hpp"
+#include "widgets/viewport/viewport_widget.hpp"
 
 using namespace hg;
 
@@ -229,6 +230,23 @@ class ViewportMathTest : public QObject {
     QVERIFY(rgb(far).y() > rgb(far).x());                   // green: beyond the slow-down distance
     QVERIFY(rgb(near).x() > 0.9f && rgb(near).y() > 0.5f);  // amber: slowing
     QVERIFY(rgb(stop).x() > 0.9f && rgb(stop).y() < 0.3f);  // red: within the stop distance
+  }
+
+  // Issue #27: the clearance line says which margin the stop used, the registration's bound
+  // apart from the 2 cm.
+  void theClearanceLineNamesTheMarginItUsed() {
+    PairClearance pair;
+    pair.distance_m = 0.031;
+    pair.stop_m = 0.028;
+    pair.bound_m = 0.008;
+    QCOMPARE(ViewportWidget::clearanceLine(&pair),
+             QString("Clearance 3.1 cm (margin 2.0 + 0.8 cm registration)"));
+    pair.stop_m = 0.02;
+    pair.bound_m = 0.0;  // a manual placement: no bound
+    QCOMPARE(ViewportWidget::clearanceLine(&pair), QString("Clearance 3.1 cm (margin 2.0 cm)"));
+    pair.distance_m = 0.2;  // beyond what the line shows
+    QVERIFY(ViewportWidget::clearanceLine(&pair).isEmpty());
+    QVERIFY(ViewportWidget::clearanceLine(nullptr).isEmpty());
   }
 
   void tintsTheClosestPairsLinksWhileTheySlowOrStopMotion() {

@@ -355,6 +355,7 @@ void RegistrationPanel::registrationFinished(const RegistrationJobResult& result
     m_previous.T_world_base = m_controller.placement().T_world_base();
     m_previous.placement = m_controller.placement().placement();
     m_previous.quality = session ? session->registrationQuality() : std::string();
+    m_previous.bound = m_controller.placement().acceptedBound();
     m_previous.colors = m_controller.scans().scan().colors;
     m_pending = r;
     m_pending_settings = result.settings;
@@ -392,8 +393,9 @@ bool RegistrationPanel::acceptResult() {
   m_pending.reset();
   const QString quality =
       tr("RMS %1 mm, fitness %2").arg(localNumber(r.rms_mm, 1), localNumber(r.fitness, 2));
-  m_controller.placement().acceptRegistration(r.T_world_base, quality.toStdString(), r.rms_mm,
-                                              r.fitness);
+  m_controller.placement().acceptRegistration(
+      r.T_world_base, quality.toStdString(), r.rms_mm, r.fitness, {},
+      PlacementBound{r.bound_mm / 1000.0, r.bound_deg * M_PI / 180.0});
   m_result->setText(tr("Accepted: %1").arg(summary(r, m_pending_settings, false)));
   m_controller.log(SessionController::Info, tr("Registration accepted: %1").arg(quality));
   updateDecisionButtons();
@@ -408,7 +410,8 @@ bool RegistrationPanel::rejectResult() {
   PlacementAdapter& placement = m_controller.placement();
   switch (m_previous.placement) {
     case Placement::Registered:
-      placement.acceptRegistration(m_previous.T_world_base, m_previous.quality);
+      placement.acceptRegistration(m_previous.T_world_base, m_previous.quality, -1, -1, {},
+                                   m_previous.bound);
       break;
     case Placement::Manual:
       placement.placeManually(m_previous.T_world_base);
@@ -419,7 +422,7 @@ bool RegistrationPanel::rejectResult() {
     case Placement::Unverified:
       placement.restoreRegistration(m_previous.T_world_base, m_previous.quality,
                                     placement.acceptedRmsMm(), placement.acceptedFitness(),
-                                    placement.acceptedDate());
+                                    placement.acceptedDate(), m_previous.bound);
       break;
     case Placement::None:
       placement.setT_world_base(m_previous.T_world_base);

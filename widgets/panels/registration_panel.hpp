@@ -90,6 +90,7 @@ class RegistrationPanel : public QWidget {
     Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
     Placement placement = Placement::None;
     std::string quality;
+    PlacementBound bound;
     std::vector<Eigen::Vector4f> colors;
     ScanColoring coloring = ScanColoring::Height;
   };

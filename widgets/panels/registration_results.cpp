@@ -71,6 +71,7 @@ RegistrationResults::RegistrationResults(QWidget* parent) : QWidget(parent) {
                                                   {"overlap", tr("Overlap:")},
                                                   {"explained", tr("Explained:")},
                                                   {"ambiguity", tr("Ambiguity:")},
+                                                  {"bound", tr("95 % bound:")},
                                                   {"time", tr("Time:")},
                                                   {"gate", tr("Quality gate:")}};
   for (const auto& [name, text] : rows) {
@@ -142,7 +143,8 @@ double RegistrationResults::iterationTickInterval() const {
 }
 
 void RegistrationResults::clear() {
-  for (const char* name : {"rms", "fitness", "overlap", "explained", "ambiguity", "time", "gate"})
+  for (const char* name :
+       {"rms", "fitness", "overlap", "explained", "ambiguity", "bound", "time", "gate"})
     label(name)->setText(tr("—"));
   m_series->clear();
   m_chart->setVisible(false);
@@ -158,6 +160,10 @@ void RegistrationResults::show(const RegistrationResult& r, const RegistrationSe
   label("ambiguity")
       ->setText(std::isnan(r.ambiguity) ? tr("not measured by this method")
                                         : localNumber(r.ambiguity, 3));
+  label("bound")->setText(r.bound_mm > 0.0
+                              ? tr("%1 mm, %2° (the collision stop against the scan adds it)")
+                                    .arg(localNumber(r.bound_mm, 1), localNumber(r.bound_deg, 2))
+                              : tr("none from this method"));
   label("time")->setText(tr("%1 ms, %2 hypotheses, %3 iterations")
                              .arg(localNumber(r.total_ms, 0))
                              .arg(r.hypotheses)

@@ -1,8 +1,8 @@
 #pragma once
 /// The readout of one registration result: RMS (mm), fitness, overlap, explained share, the
-/// ambiguity between hypotheses, the time, the gate's verdict, and a plot of the ICP's
-/// point-to-plane residual per iteration of the final alignment (Qt Charts). Numbers are in the
-/// user's locale (widgets/number_format.hpp).
+/// ambiguity between hypotheses, the 95 % error bound, the time, the gate's verdict, and a plot of
+/// the ICP's point-to-plane residual per iteration of the final alignment (Qt Charts). Numbers are
+/// in the user's locale (widgets/number_format.hpp).
 
 #include <QWidget>
 
@@ -32,8 +32,8 @@ class RegistrationResults : public QWidget {
   double iterationAxisMin() const;
   double iterationAxisMax() const;
   double iterationTickInterval() const;
-  /// The text of one metric row ("rms", "fitness", "overlap", "explained", "ambiguity", "time",
-  /// "gate") or of the note under the plot ("plot_note").
+  /// The text of one metric row ("rms", "fitness", "overlap", "explained", "ambiguity", "bound",
+  /// "time", "gate") or of the note under the plot ("plot_note").
   QString metric(const QString& name) const;
 
  private:

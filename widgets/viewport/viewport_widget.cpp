@@ -12,6 +12,7 @@
 #include "core/collision/collision_monitor.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "widgets/headset_server_adapter.hpp"
+#include "widgets/number_format.hpp"
 #include "widgets/scan_floor.hpp"
 #include "widgets/session_controller.hpp"
 #include "widgets/viewport/overlay.hpp"
@@ -93,6 +94,11 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
       "QLabel { color: #e8eaed; background: rgba(20, 22, 26, 170); padding: 6px; "
       "border-radius: 4px; }");
   m_hint->move(8, 8);
+  m_clearance = new QLabel(this);
+  m_clearance->setObjectName("viewport_clearance");
+  m_clearance->setAttribute(Qt::WA_TransparentForMouseEvents);
+  m_clearance->setStyleSheet(m_hint->styleSheet());
+  m_clearance->hide();
   connect(&controller.scans(), &ScanAdapter::scanChanged, this, &ViewportWidget::updateHint);
   connect(&controller.placement(), &PlacementAdapter::placementChanged, this,
           &ViewportWidget::updateHint);
@@ -103,6 +109,20 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
 std::size_t ViewportWidget::scanTrianglesDrawn() const { return m_renderer->scanTrianglesDrawn(); }
 
 QString ViewportWidget::hintText() const { return m_hint->text(); }
+
+QString ViewportWidget::clearanceText() const {
+  return m_clearance->isVisible() ? m_clearance->text() : QString();
+}
+
+QString ViewportWidget::clearanceLine(const PairClearance* closest, double show_m) {
+  if (!closest || !(closest->distance_m <= show_m)) return {};
+  const QString distance = localNumber(100.0 * closest->distance_m, 1);
+  const QString margin = localNumber(100.0 * (closest->stop_m - closest->bound_m), 1);
+  if (closest->bound_m > 0.0)
+    return tr("Clearance %1 cm (margin %2 + %3 cm registration)")
+        .arg(distance, margin, localNumber(100.0 * closest->bound_m, 1));
+  return tr("Clearance %1 cm (margin %2 cm)").arg(distance, margin);
+}
 
 QString ViewportWidget::mouseHelp() {
   return tr(
@@ -305,6 +325,14 @@ void ViewportWidget::paintGL() {
   }
   m_overlay->clear();
   buildOverlay(*m_overlay, clearance ? clearance->closest() : nullptr, slow_down_m);
+  const QString clearance_line = clearanceLine(clearance ? clearance->closest() : nullptr);
+  if (clearance_line != m_clearance->text() ||
+      clearance_line.isEmpty() == m_clearance->isVisible()) {
+    m_clearance->setText(clearance_line);
+    m_clearance->adjustSize();
+    m_clearance->move(8, height() - m_clearance->height() - 8);
+    m_clearance->setVisible(!clearance_line.isEmpty());
+  }
   RenderInput input;
   input.view = m_camera.view();
   input.projection = m_camera.projection();

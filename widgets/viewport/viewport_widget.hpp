@@ -62,6 +62,13 @@ class ViewportWidget : public QOpenGLWidget {
   Eigen::Isometry3d T_world_grid() const;
   /// The next-step hint shown over the view.
   QString hintText() const;
+  /// The clearance line shown under the view while the closest pair is drawn (empty: none).
+  QString clearanceText() const;
+  /// The closest pair's clearance and the margin its stop used, when it is within `show_m`:
+  /// "Clearance 3.1 cm (margin 2.0 + 0.8 cm registration)" against a scan placed by a
+  /// registration with a bound (PairClearance::bound_m), "Clearance 3.1 cm (margin 2.0 cm)"
+  /// otherwise; empty without a pair or beyond `show_m`.
+  static QString clearanceLine(const PairClearance* closest, double show_m = 0.15);
 
   static constexpr int kMaxGhosts = 8;
 
@@ -134,6 +141,7 @@ class ViewportWidget : public QOpenGLWidget {
   std::vector<FrameTint> m_tints;  ///< the closest pair's links while they slow or stop motion
   std::vector<Eigen::Vector3d> m_preview_path;  ///< TCP positions, world
   QLabel* m_hint = nullptr;
+  QLabel* m_clearance = nullptr;  ///< clearanceLine() of the closest pair, bottom left
 };
 
 }  // namespace hg
