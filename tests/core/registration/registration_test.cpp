@@ -151,6 +151,12 @@ TEST(Registration, TheResultCarriesItsMetricsAndTimings) {
   EXPECT_GE(r.hypotheses, 8);
   EXPECT_TRUE(r.floor_found);
   EXPECT_GT(r.sigma_rotation_deg, 0.0);
+  // The 95 % bound holds this result's true error and is not vacuous (under the tolerance).
+  const test::PoseError e = test::poseError(scene.T_world_base, r.T_world_base);
+  EXPECT_GE(r.bound_mm, e.mm);
+  EXPECT_GE(r.bound_deg, e.deg);
+  EXPECT_LT(r.bound_mm, 10.0);
+  EXPECT_LT(r.bound_deg, 1.0);
   // Every stage of our pipeline is timed, once and in order, and the stages add up to no more
   // than the total.
   std::vector<std::string> stages;
