@@ -377,6 +377,7 @@ std::string encodeRegistration(const RegistrationUpdate& u) {
     j["gate"] = u.gate;
   }
   if (!u.message.empty()) j["message"] = u.message;
+  if (!u.advice.empty()) j["advice"] = u.advice;
   if (u.drift_mm) j["drift_mm"] = *u.drift_mm;
   if (u.drift_deg) j["drift_deg"] = *u.drift_deg;
   return j.dump();

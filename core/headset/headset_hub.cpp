@@ -21,12 +21,16 @@ std::string qualityLine(const RegistrationResult& r) {
 }
 
 /// The registration settings with the headset's viewpoint: the mean of the head positions.
+Eigen::Vector3d meanOf(const std::deque<Eigen::Vector3d>& heads) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : heads) mean += p;
+  return mean / static_cast<double>(heads.size());
+}
+
 RegistrationSettings seenFrom(RegistrationSettings settings,
                               const std::deque<Eigen::Vector3d>& heads) {
   if (heads.empty()) return settings;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : heads) mean += p;
-  settings.head_world = mean / static_cast<double>(heads.size());
+  settings.head_world = meanOf(heads);
   return settings;
 }
 
@@ -381,13 +385,11 @@ void HeadsetHub::handleMeshDone(Connection& c, const MeshDone& done) {
     refuse(c, "empty_mesh", "mesh_done ended an upload without triangles");
     return;
   }
-  // A drift upload carries the meshes that changed: they replace the parts with their ids, the
-  // others stay as uploaded before (PROTOCOL.md, "Drift checks").
-  if (done.drift_check) {
-    for (auto& [id, part] : parts) m_uploaded_parts[id] = std::move(part);
-  } else {
-    m_uploaded_parts = std::move(parts);
-  }
+  // Either upload replaces the parts with its ids and keeps the others: a drift upload carries
+  // the meshes that changed (PROTOCOL.md, "Drift checks"); an upload for `register` from a second
+  // position adds what the headset saw from there to the session's meshes until a world reset.
+  for (auto& [id, part] : parts) m_uploaded_parts[id] = std::move(part);
+  if (!done.drift_check && !m_heads.empty()) m_upload_heads.push_back(meanOf(m_heads));
   TriangleMesh mesh;
   for (const auto& [id, part] : m_uploaded_parts) mesh.append(part);
   m_uploaded = std::move(mesh);
@@ -421,11 +423,20 @@ void HeadsetHub::tickDriftCheck() {
   m_drift_pending = false;
   if (m_session.placement() != Placement::Registered) return;
   Scan scan = uploadedScan();
-  const RegistrationSettings settings = seenFrom(m_settings.registration, m_heads);
+  const RegistrationSettings settings = scanSettings();
   const JointVector q = robotJointsNow(m_session);
   m_drift_generation = m_session.placementGeneration();
   m_drift.start(std::move(scan), m_session.model(), m_session.kinematics(), q,
                 m_session.T_world_base(), settings, m_settings.drift);
+}
+
+RegistrationSettings HeadsetHub::scanSettings() const {
+  // Meshes from two sides of the robot: no one viewpoint saw them all, and the registration
+  // judges what is visible from its default places instead.
+  for (const Eigen::Vector3d& a : m_upload_heads)
+    for (const Eigen::Vector3d& b : m_upload_heads)
+      if ((a - b).norm() > 1.0) return m_settings.registration;
+  return seenFrom(m_settings.registration, m_heads);
 }
 
 Scan HeadsetHub::uploadedScan() const {
@@ -450,7 +461,7 @@ void HeadsetHub::handleRegister(Connection& c) {
     return;
   }
   Scan scan = uploadedScan();
-  const RegistrationSettings settings = seenFrom(m_settings.registration, m_heads);
+  const RegistrationSettings settings = scanSettings();
   const JointVector q = robotJointsNow(m_session);
   const Eigen::Isometry3d guess = guessFromSeed(*m_seed);
   if (const std::string problem =
@@ -485,6 +496,11 @@ bool HeadsetHub::headJumped(Connection& c, const HeadMsg& head, std::string& why
 
 void HeadsetHub::worldReset(const std::string& why) {
   ++m_counters.world_resets;
+  // The session's meshes lie in the reference space that is gone: the next register needs an
+  // upload in the new one.
+  m_uploaded_parts.clear();
+  m_uploaded.reset();
+  m_upload_heads.clear();
   const bool was_placed = m_session.placement() != Placement::None;
   m_session.worldReset(why);
   if (!was_placed) return;
@@ -539,6 +555,7 @@ void HeadsetHub::tick() {
     update.rms_mm = result->rms_mm;
     update.fitness = result->fitness;
     update.gate = result->gate.accepted ? "accepted" : result->gate.reason;
+    update.advice = result->advice;
   }
   m_last_result = std::move(result);
   sendAll(encodeRegistration(update));

@@ -172,6 +172,9 @@ class HeadsetHub {
   void tickDriftCheck();
   /// The uploaded spatial mesh (m_uploaded, set) as a scan.
   Scan uploadedScan() const;
+  /// The registration settings with the headset's position while it scanned, unless the
+  /// session's meshes were uploaded from places more than 1 m apart.
+  RegistrationSettings scanSettings() const;
   void handleRegister(Connection& c);
   void handleAccept(Connection& c);
   bool admitInput(Connection& c);
@@ -199,6 +202,8 @@ class HeadsetHub {
   std::deque<Eigen::Vector3d> m_heads;      ///< head positions, world frame
   std::optional<TriangleMesh> m_uploaded;
   std::map<std::uint32_t, TriangleMesh> m_uploaded_parts;  ///< m_uploaded by chunk id
+  std::vector<Eigen::Vector3d> m_upload_heads;  ///< the mean head position at each upload for
+                                                ///< register, world frame
   BackgroundDriftCheck m_drift;
   bool m_drift_pending = false;          ///< a drift upload waits for the worker
   std::uint64_t m_drift_generation = 0;  ///< the placement the running check judges

@@ -16,6 +16,11 @@ namespace {
 
 using namespace registration_detail;
 
+/// secondViewAdvice(): a side counts as seen when the scan covers this share of it, and the
+/// opposite one as lacking below this share of that.
+constexpr double kSeenSide = 0.25;
+constexpr double kLackingSide = 0.35;
+
 /// The cropped scan as a cloud: meshes are sampled (area-uniform or Poisson-disk).
 PointCloud cropScene(const Scan& scene, const Eigen::Vector3d& centre, double radius,
                      const RegistrationSettings& settings, const Stages& stages) {
@@ -35,6 +40,28 @@ std::string describe(const Eigen::Vector3d& p) {
   char text[96];
   std::snprintf(text, sizeof text, "(%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
   return text;
+}
+
+/// The share of the posed samples facing each side (their outward normal within 53° of the
+/// base's ±x or ±y) that has a scan point within `inlier_m`.
+SideCoverage sideCoverage(const PointCloud& samples, const KdTree& scene,
+                          const Eigen::Isometry3d& T, double inlier_m) {
+  const Eigen::Isometry3f Tf = T.cast<float>();
+  const float inlier2 = static_cast<float>(inlier_m * inlier_m);
+  double covered[4] = {0, 0, 0, 0}, total[4] = {0, 0, 0, 0};  // front, back, left, right
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Eigen::Vector3f& n = samples.normals[i];
+    int side = -1;
+    if (n.x() >= 0.6f) side = 0;
+    if (n.x() <= -0.6f) side = 1;
+    if (n.y() >= 0.6f) side = 2;
+    if (n.y() <= -0.6f) side = 3;
+    if (side < 0) continue;
+    total[side] += 1.0;
+    covered[side] += scene.nearest(Tf * samples.points[i], inlier2).index >= 0;
+  }
+  auto share = [&](int k) { return total[k] > 0.0 ? covered[k] / total[k] : 0.0; };
+  return {share(0), share(1), share(2), share(3)};
 }
 
 /// The metrics both methods report, on the same data: fitness, coverage, RMS, explained.
@@ -60,6 +87,7 @@ void evaluate(const Context& c, RegistrationResult& result) {
     if (!c.settings.visible_only) break;
   }
   const KdTree visible_tree(visible.points);
+  result.side_coverage = sideCoverage(model.samples, c.fine_tree, T, c.inlier);
   result.overlap = fitnessOf(capped(model.samples, 4000), c.fine_tree, T, c.inlier);
   result.rms_mm =
       1000.0 * surfaceRms(sceneNear(c.fine, model, T, 0.05), visible, visible_tree, T, 0.025);
@@ -109,6 +137,40 @@ Eigen::Isometry3d seedPose(const Eigen::Vector3d& base_origin, double yaw_rad) {
   T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T.translation() = base_origin;
   return T;
+}
+
+std::optional<RobotSide> sideToScan(const SideCoverage& coverage) {
+  struct Pair {
+    double seen, lacking;
+    RobotSide scan_from;
+  };
+  const Pair pairs[4] = {{coverage.left, coverage.right, RobotSide::Right},
+                         {coverage.right, coverage.left, RobotSide::Left},
+                         {coverage.front, coverage.back, RobotSide::Back},
+                         {coverage.back, coverage.front, RobotSide::Front}};
+  const Pair* most = nullptr;
+  for (const Pair& pair : pairs)
+    if (pair.seen >= kSeenSide && pair.lacking < kLackingSide * pair.seen &&
+        (!most || pair.seen - pair.lacking > most->seen - most->lacking))
+      most = &pair;
+  if (!most) return std::nullopt;
+  return most->scan_from;
+}
+
+std::string secondViewAdvice(const SideCoverage& coverage) {
+  const std::optional<RobotSide> side = sideToScan(coverage);
+  if (!side) return {};
+  switch (*side) {
+    case RobotSide::Right:
+      return "the scan shows the robot's left side only: scan it from its right";
+    case RobotSide::Left:
+      return "the scan shows the robot's right side only: scan it from its left";
+    case RobotSide::Back:
+      return "the scan shows the robot's front only: scan it from its back";
+    case RobotSide::Front:
+      return "the scan shows the robot's back only: scan it from its front";
+  }
+  return {};
 }
 
 const char* methodName(RegistrationMethod method) {
@@ -201,6 +263,8 @@ RegistrationResult prepareAlignEvaluate(
     result.message = message;
     if (status != RegistrationStatus::Ok) result.T_world_base = guess;
     result.gate = qualityGate(result, settings);
+    if (status == RegistrationStatus::Ok && !result.gate.accepted)
+      result.advice = secondViewAdvice(result.side_coverage);
     result.total_ms = stages.totalMs();
     return result;
   };

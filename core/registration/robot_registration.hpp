@@ -106,6 +106,12 @@ struct RegistrationHypothesis {
   bool finalist = false;
 };
 
+/// Share of the posed robot's surface facing each side of its base (front = +x, left = +y)
+/// that the scan covers: which sides the headset saw.
+struct SideCoverage {
+  double front = 0.0, back = 0.0, left = 0.0, right = 0.0;
+};
+
 /// The registered pose, its quality metrics, the gate's verdict and the stage timings.
 struct RegistrationResult {
   RegistrationStatus status = RegistrationStatus::Ok;
@@ -137,6 +143,10 @@ struct RegistrationResult {
   std::size_t model_points = 0;             ///< model points used by the fine alignment
   std::vector<RegistrationHypothesis> candidates;  ///< ours: every hypothesis refined
   QualityGate gate;
+  SideCoverage side_coverage;  ///< at the result
+  std::string advice;  ///< when rejected on a scan that shows one side of the robot: which side
+                       ///< to scan it from as well ("the scan shows the robot's left side only:
+                       ///< scan it from its right"); empty otherwise
   std::vector<StageTime> time_ms;  ///< per stage, in order
   double total_ms = 0.0;
 };
@@ -176,6 +186,17 @@ RegistrationResult refinePose(const Scan& scene, const RobotModel& model,
 
 /// Applies the gate's thresholds to a result's metrics (also used on the paper's results).
 QualityGate qualityGate(const RegistrationResult& result, const RegistrationSettings& settings);
+
+/// A side of the robot, in its base frame: front = +x, left = +y.
+enum class RobotSide { Front, Back, Left, Right };
+
+/// The side a second view should scan the robot from: the one opposite a side the scan covers
+/// well while covering it hardly; nullopt when the coverage is balanced.
+std::optional<RobotSide> sideToScan(const SideCoverage& coverage);
+
+/// sideToScan() for the user: "the scan shows the robot's left side only: scan it from its
+/// right"; empty when there is no side to name.
+std::string secondViewAdvice(const SideCoverage& coverage);
 
 /// Method names for the CLI and reports: "ours", "paper".
 const char* methodName(RegistrationMethod method);

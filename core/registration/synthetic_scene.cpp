@@ -258,6 +258,17 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
     const double r = rng.uniform(1.5, 2.5);
     eyes_cell.emplace_back(r * std::cos(azimuth), r * std::sin(azimuth), rng.uniform(1.5, 1.8));
   }
+  // Chosen azimuths replace the random ones (the draws above stay, so the rest of the scene
+  // is the one the seed makes anyway), at the same distance and height.
+  if (!settings.view_azimuths_deg.empty()) {
+    const std::size_t chosen = std::min<std::size_t>(settings.view_azimuths_deg.size(), 2);
+    eyes_cell.resize(chosen, eyes_cell.front());
+    for (std::size_t v = 0; v < chosen; ++v) {
+      const double r = eyes_cell[v].head<2>().norm();
+      const double a = settings.view_azimuths_deg[v] * M_PI / 180.0;
+      eyes_cell[v].head<2>() = r * Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
+  }
 
   // The cell, in the cell frame.
   std::vector<Box> obstacles;

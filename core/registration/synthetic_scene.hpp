@@ -30,7 +30,10 @@ struct SyntheticSceneSettings {
   double noise_m = 0.008;          ///< standard deviation of the Gaussian noise per axis
   double outlier_fraction = 0.02;  ///< share of points scattered uniformly over the cell
   int viewpoints = 0;              ///< 1 or 2; 0 picks one at random
-  double table_gap_min_m = 0.15;   ///< gap between the robot's foot and the table edge
+  std::vector<double> view_azimuths_deg;  ///< where the viewpoints stand about the robot (its
+                                          ///< base frame's +x = 0°, +y = 90°); empty: at random
+                                          ///< (−100…100°); given, one viewpoint each (at most 2)
+  double table_gap_min_m = 0.15;  ///< gap between the robot's foot and the table edge
   double table_gap_max_m = 0.30;
   bool table = true;
   bool wall = true;

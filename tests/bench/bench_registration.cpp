@@ -18,6 +18,8 @@
 //   --head scan|default     pass the scan's headset position, or use the default [ideal: scan,
 //                           realistic: default, the viewpoint unknown]
 //   --table-gap MIN,MAX     table gap range, m [0.15,0.3]   --quiet  no per-failure lines
+//   --second-view           realistic one-viewpoint scenes rejected with advice: the same cell
+//                           scanned from the advised side as well, registered again
 //   --realistic-set K=V,... override the realistic variant (voxel, warp, outliers, tilt_deg,
 //                           plinth, cables, collision, grazing_deg) to see what each costs
 // Columns: success = under 10 mm and 1° from the truth; fit = the error against the best rigid
@@ -36,6 +38,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,7 +77,8 @@ Eigen::Isometry3d userSeed(const Eigen::Isometry3d& truth, std::uint64_t seed) {
 
 struct Scene {
   hg::SyntheticScene made;
-  hg::Scan scan;  ///< ideal: the cloud; realistic: the mesh
+  hg::Scan scan;                                       ///< ideal: the cloud; realistic: the mesh
+  double noise_m = 0.0, gap_min = 0.0, gap_max = 0.0;  ///< as made
 };
 
 /// --realistic-set NAME=VALUE,...: overrides of the realistic variant's settings (voxel, warp,
@@ -98,7 +102,7 @@ void applyOverrides(hg::SyntheticSceneSettings& s) {
 /// A scene of the ideal variant (a cloud of `points`) or the realistic one (a mesh; the
 /// registration samples it).
 Scene makeScene(bool realistic, std::size_t points, std::uint64_t seed, double noise_m,
-                double gap_min, double gap_max) {
+                double gap_min, double gap_max, const std::vector<double>& azimuths_deg = {}) {
   const auto& robot = hg::test::kr5();
   hg::SyntheticSceneSettings settings =
       realistic ? hg::realisticSceneSettings(seed) : hg::SyntheticSceneSettings{};
@@ -108,8 +112,12 @@ Scene makeScene(bool realistic, std::size_t points, std::uint64_t seed, double n
   settings.noise_m = noise_m;
   settings.table_gap_min_m = gap_min;
   settings.table_gap_max_m = gap_max;
+  settings.view_azimuths_deg = azimuths_deg;
   Scene scene;
   scene.made = hg::makeSyntheticScene(robot.model, robot.kinematics, homePose(), settings);
+  scene.noise_m = noise_m;
+  scene.gap_min = gap_min;
+  scene.gap_max = gap_max;
   if (realistic)
     scene.scan.mesh = scene.made.mesh;
   else
@@ -247,6 +255,62 @@ std::vector<Eigen::Isometry3d> wrongPoses(const Eigen::Isometry3d& truth) {
   return out;
 }
 
+/// --second-view: on the realistic one-viewpoint scenes, the user seed's result and, when it
+/// was rejected with a side to scan from, the same cell scanned from there as well.
+struct SecondViews {
+  int scenes = 0, right = 0, accepted_right = 0, rejected = 0, advised = 0, advised_right = 0;
+  int then_right = 0, then_accepted_right = 0, then_accepted_wrong = 0;
+  void print() const {
+    std::printf(
+        "second view (one-viewpoint scenes, user seeds; right: within 20 mm / 2 deg of the truth): "
+        "%d scenes, %d right, %d accepted and right; %d rejected, %d of them with advice (%d of "
+        "those right); scanned again from the advised side: %d right, %d accepted and right, %d "
+        "accepted and wrong\n",
+        scenes, right, accepted_right, rejected, advised, advised_right, then_right,
+        then_accepted_right, then_accepted_wrong);
+  }
+};
+
+/// Right on a headset mesh: within 20 mm and 2° of the truth (issue 27's tolerance).
+bool rightOnAMesh(const PoseError& e) { return e.mm < 20.0 && e.deg < 2.0; }
+
+void secondView(const Scene& scene, int s, const Eigen::Isometry3d& seed,
+                const hg::RegistrationSettings& settings, const hg::RegistrationResult& first,
+                SecondViews& tally) {
+  const auto& robot = hg::test::kr5();
+  const Eigen::Isometry3d& truth = scene.made.T_world_base;
+  const bool right = rightOnAMesh(poseError(truth, first.T_world_base));
+  ++tally.scenes;
+  tally.right += right;
+  tally.accepted_right += right && first.gate.accepted;
+  if (first.gate.accepted) return;
+  ++tally.rejected;
+  const std::optional<hg::RobotSide> side = hg::sideToScan(first.side_coverage);
+  if (!side) return;
+  ++tally.advised;
+  tally.advised_right += right;
+  // The viewpoint's azimuth about the base, and the advised side's (the wall stands behind the
+  // robot: its back is scanned from beside it).
+  const Eigen::Vector3d eye = truth.inverse() * scene.made.viewpoints.front();
+  const double seen = std::atan2(eye.y(), eye.x()) * 180.0 / M_PI;
+  const double from = *side == hg::RobotSide::Left    ? 90.0
+                      : *side == hg::RobotSide::Right ? -90.0
+                      : *side == hg::RobotSide::Front ? 0.0
+                                                      : (seen > 0.0 ? -100.0 : 100.0);
+  const Scene again = makeScene(true, 16000, 1000 + static_cast<std::uint64_t>(s), scene.noise_m,
+                                scene.gap_min, scene.gap_max, {seen, from});
+  const hg::RegistrationResult second =
+      hg::registerRobot(again.scan, robot.model, robot.kinematics, homePose(), seed, settings);
+  const PoseError e = poseError(again.made.T_world_base, second.T_world_base);
+  tally.then_right += rightOnAMesh(e);
+  tally.then_accepted_right += rightOnAMesh(e) && second.gate.accepted;
+  tally.then_accepted_wrong += !rightOnAMesh(e) && second.gate.accepted;
+  std::printf(
+      "  [second view, scene %d] %s: scanned from %.0f and %.0f deg: err %.1f mm %.2f deg, %s\n", s,
+      first.advice.c_str(), seen, from, e.mm, e.deg,
+      second.gate.accepted ? "accepted" : second.gate.reason.c_str());
+}
+
 int sweep(int argc, char** argv) {
   std::vector<double> sizes = {16000, 256000};
   int scenes = 3, grid_stride = 1, paper_grid_stride = 5;
@@ -254,7 +318,7 @@ int sweep(int argc, char** argv) {
   std::string head_mode = "auto";  // auto: ideal from the scan, realistic the default
   std::vector<bool> variants = {false, true};
   bool ours = true, paper = true, quiet = false, user_only = false, from_truth = false,
-       print_all = false;
+       print_all = false, second_view = false;
   double search_extent = -1.0;
   int first_scene = 0;
   double mls_radius = -1.0;
@@ -291,6 +355,8 @@ int sweep(int argc, char** argv) {
       from_truth = true;
     else if (a == "--print-all")
       print_all = true;
+    else if (a == "--second-view")
+      second_view = true;
     else if (a == "--no-level-floor")
       level_floor = false;
     else if (a == "--search-extent")
@@ -348,6 +414,7 @@ int sweep(int argc, char** argv) {
       const bool scan_head = head_mode == "scan" || (head_mode == "auto" && !realistic);
       std::map<std::string, std::vector<Run>> table;    // "<method> <sweep>" → runs
       std::map<std::string, std::vector<Run>> by_kind;  // the user seeds by viewpoints and cables
+      SecondViews second_views;  // --second-view: the one-viewpoint scenes scanned again
       int wrong_poses = 0, wrong_poses_accepted = 0;
       std::map<std::string, int> wrong_pose_reasons;
       for (int s = first_scene; s < first_scene + scenes; ++s) {
@@ -473,6 +540,9 @@ int sweep(int argc, char** argv) {
                   .push_back(run);
             }
             if (seed.sweep == "translation") table[name + " translation-full"].push_back(run);
+            if (second_view && realistic && seed.sweep == "user" &&
+                method == RegistrationMethod::Ours && scene.made.viewpoints.size() == 1)
+              secondView(scene, s, seed.T, settings, result, second_views);
             if (print_all) {
               const Eigen::Vector3d sx = seed.T.linear().col(0);
               std::printf("  seed %.4f,%.4f,%.4f,%.3f\n", seed.T.translation().x(),
@@ -499,6 +569,10 @@ int sweep(int argc, char** argv) {
                     "  [%s scene %d %s] explained at the result %.3f, at the warp fit %.3f\n",
                     name.c_str(), s, seed.label.c_str(), run.explained_at_result,
                     run.explained_at_fit);
+              std::printf("  [%s scene %d %s] gate %s%s; advice %s\n", name.c_str(), s,
+                          seed.label.c_str(),
+                          run.accepted ? "accepted" : "rejected: ", result.gate.reason.c_str(),
+                          result.advice.empty() ? "none" : result.advice.c_str());
             } else if (!quiet && (!succeeded(run.error) || !run.accepted) &&
                        method == RegistrationMethod::Ours)
               std::printf(
@@ -524,6 +598,7 @@ int sweep(int argc, char** argv) {
           if (table.count(key)) summarise(key.c_str(), table[key]);
         }
       for (const auto& [kind, runs] : by_kind) summarise(kind.c_str(), runs);
+      if (second_view) second_views.print();
       std::printf("gate on %d poses known to be wrong: %d accepted;", wrong_poses,
                   wrong_poses_accepted);
       for (const auto& [k, v] : wrong_pose_reasons) std::printf(" %s %d;", k.c_str(), v);

@@ -87,14 +87,15 @@ class Hub : public ::testing::Test {
   }
 
   /// Uploads `mesh` (world frame) moved by `shift` in chunks of 5,000 triangles (or in `chunks`
-  /// chunks), ids from 1, the way a headset would, then mesh_done (with `purpose` unless empty).
-  /// Returns the number of chunks.
+  /// chunks), ids from `first_id`, the way a headset would, then mesh_done (with `purpose` unless
+  /// empty). Returns the number of chunks.
   std::size_t uploadMesh(ConnectionId id, const TriangleMesh& mesh,
                          const Eigen::Vector3d& shift = Eigen::Vector3d::Zero(),
-                         const std::string& purpose = "", std::size_t chunks = 0) {
+                         const std::string& purpose = "", std::size_t chunks = 0,
+                         std::uint32_t first_id = 1) {
     const std::size_t per_chunk =
         chunks > 0 ? (mesh.triangles.size() + chunks - 1) / chunks : std::size_t{5000};
-    std::uint32_t chunk_id = 1;
+    std::uint32_t chunk_id = first_id;
     for (std::size_t first = 0; first < mesh.triangles.size(); first += per_chunk, ++chunk_id) {
       json vertices = json::array(), indices = json::array();
       std::map<std::uint32_t, std::uint32_t> local;
@@ -113,7 +114,40 @@ class Hub : public ::testing::Test {
     json done = {{"type", "mesh_done"}};
     if (!purpose.empty()) done["purpose"] = purpose;
     send(id, done);
-    return chunk_id - 1;
+    return chunk_id - first_id;
+  }
+
+  /// Sends the seed cube `offset` (world) off `truth`, its z out of the robot's front turned by
+  /// `yaw_deg`.
+  void sendSeed(ConnectionId id, const Eigen::Isometry3d& truth, const Eigen::Vector3d& offset,
+                double yaw_deg) {
+    const double yaw = std::atan2(truth(1, 0), truth(0, 0)) + yaw_deg * M_PI / 180;
+    Eigen::Isometry3d cube = Eigen::Isometry3d::Identity();
+    cube.linear().col(2) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0);
+    cube.linear().col(1) = Eigen::Vector3d::UnitZ();
+    cube.linear().col(0) = cube.linear().col(1).cross(cube.linear().col(2));
+    cube.translation() = truth.translation() + offset;
+    const Pose seed = worldToHeadset(cube);
+    send(id, {{"type", "seed"},
+              {"pose",
+               {{"p", {seed.p.x(), seed.p.y(), seed.p.z()}},
+                {"q", {seed.q.x(), seed.q.y(), seed.q.z(), seed.q.w()}}}}});
+  }
+
+  /// Sends register and ticks the hub until the result: the registration message that ends it.
+  json registerAndWait(ConnectionId id) {
+    send(id, {{"type", "register"}});
+    EXPECT_EQ(only(id)["status"], "running");
+    json result;
+    for (int i = 0; i < 60000 && result.is_null(); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      hub->tick();
+      for (const auto& out : hub->takeOutgoing()) {
+        const json j = json::parse(out.text);
+        if (j["status"] != "running") result = j;
+      }
+    }
+    return result;
   }
 
   /// Ticks the hub (the robot held still meanwhile) until a drift check is done; the messages
@@ -562,6 +596,44 @@ TEST_F(Hub, RegistersTheRobotToAnUploadedMeshAndAcceptsIt) {
   EXPECT_EQ(only(id)["status"], "accepted");
   EXPECT_EQ(session->placement(), Placement::Registered);
   EXPECT_LT(test::poseError(truth, session->T_world_base()).mm, 5.0);
+}
+
+TEST_F(Hub, AMeshFromASecondPositionAddsToTheFirstAndTheyRegisterTogether) {
+  // Realistic cell 3 (a fused 2–5 cm mesh) as the headset maps it from the robot's left, then
+  // from its right: two uploads, each mesh under its own ids.
+  auto scanned = [&](double azimuth_deg) {
+    SyntheticSceneSettings settings = realisticSceneSettings(3);
+    settings.view_azimuths_deg = {azimuth_deg};
+    return makeSyntheticScene(session->model(), session->kinematics(), test::homePose(), settings);
+  };
+  const SyntheticScene left = scanned(90.0), right = scanned(-90.0);
+  ASSERT_TRUE(left.T_world_base.isApprox(right.T_world_base, 1e-12));  // one cell
+  const ConnectionId id = pair();
+  const std::size_t left_chunks = uploadMesh(id, left.mesh);
+  sendSeed(id, left.T_world_base, Eigen::Vector3d(0.05, 0.0, 0.0), -10.0);
+  const json first = registerAndWait(id);
+  ASSERT_EQ(first["status"], "rejected") << first.dump();
+  EXPECT_EQ(first["advice"], "the scan shows the robot's left side only: scan it from its right");
+
+  uploadMesh(id, right.mesh, Eigen::Vector3d::Zero(), "", 0,
+             static_cast<std::uint32_t>(left_chunks + 1));
+  ASSERT_TRUE(hub->uploadedMesh());
+  EXPECT_EQ(hub->uploadedMesh()->triangles.size(),
+            left.mesh.triangles.size() + right.mesh.triangles.size());
+  const json second = registerAndWait(id);
+  ASSERT_EQ(second["status"], "done") << second.dump();
+  EXPECT_EQ(second["gate"], "accepted");
+  EXPECT_FALSE(second.contains("advice"));
+  ASSERT_TRUE(hub->lastRegistration());
+  // The realistic variant's tolerance: 20 mm and 2° from the truth.
+  const test::PoseError error =
+      test::poseError(left.T_world_base, hub->lastRegistration()->T_world_base);
+  EXPECT_LT(error.mm, 20.0);
+  EXPECT_LT(error.deg, 2.0);
+
+  // A world reset leaves the meshes in a reference space that is gone.
+  send(id, {{"type", "world_reset"}});
+  EXPECT_FALSE(hub->uploadedMesh());
 }
 
 // The drift watch: the headset re-uploads its refined map while a registration is accepted.
