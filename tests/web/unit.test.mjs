@@ -104,6 +104,13 @@ test('the registration line names how the robot was placed', () => {
   assert.equal(registrationSummary({ state: state('manual'), registration: { status: 'done', rms_mm: 8, gate: 'accepted' } }),
     'done, RMS 8.0 mm, gate accepted (not accepted yet)');
   assert.equal(registrationSummary({ state: state('manual'), uploading: 'uploading mesh 2/9' }), 'uploading mesh 2/9');
+  // a rejection on a one-sided scan says where to scan from as well
+  assert.equal(registrationSummary({
+    state: state('none'),
+    registration: { status: 'rejected', gate: 'only 83% of the scan near the robot lies on it (need 88%): misaligned', advice: "the scan shows the robot's left side only: scan it from its right" },
+  }), "rejected: only 83% of the scan near the robot lies on it (need 88%): misaligned; the scan shows the robot's left side only: scan it from its right");
+  assert.equal(registrationSummary({ state: state('none'), registration: { status: 'rejected', gate: 'fitness 0.21 is below 0.30: the model does not match the scan' } }),
+    'rejected: fitness 0.21 is below 0.30: the model does not match the scan');
   // before the first state: the welcome's placement
   assert.equal(registrationSummary({ placedByWelcome: true }), 'placed by the workstation');
   assert.equal(registrationSummary({}), 'none yet');

@@ -33,7 +33,7 @@ export function registrationSummary({ registration: r = null, state = null, uplo
   switch (r?.status) {
     case 'running': return `running ${Math.round((r.progress ?? 0) * 100)} %`;
     case 'done': return `done, RMS ${fmt(r.rms_mm, 1)} mm, gate ${gateText(r.gate)} (not accepted yet)`;
-    case 'rejected': return `rejected${r.gate ? `: ${gateText(r.gate)}` : ''}`;
+    case 'rejected': return `rejected${r.gate ? `: ${gateText(r.gate)}` : ''}${r.advice ? `; ${r.advice}` : ''}`;
     default: break;
   }
   switch (state?.placement) {
