@@ -1368,6 +1368,10 @@ Zuerst %3 lesen: Dort steht, wohin jede Datei auf der Steuerung gehört und wie 
         <source>The spatial map moved %1 mm / %2° under the robot: the registration is stale.</source>
         <translation>Die Raumkarte hat sich um %1 mm / %2° unter dem Roboter verschoben: Die Registrierung ist veraltet.</translation>
     </message>
+    <message>
+        <source>%1; %2</source>
+        <translation>%1; %2</translation>
+    </message>
 </context>
 <context>
     <name>hg::RegistrationResults</name>
@@ -1458,6 +1462,30 @@ Zuerst %3 lesen: Dort steht, wohin jede Datei auf der Steuerung gehört und wie 
     <message>
         <source>The %1 iterations of the final alignment, as its point-to-plane residual. The RMS above is the closest-point distance over the inliers; its iteration count includes the search&apos;s refinements.</source>
         <translation>Die %1 Iterationen der abschließenden Ausrichtung, als deren Punkt-zu-Ebene-Restfehler. Der RMS oben ist der Abstand zum nächsten Punkt über die Inlier; seine Iterationszahl enthält die Verfeinerungen der Suche.</translation>
+    </message>
+    <message>
+        <source>the scan shows the robot&apos;s left side only: scan it from its right</source>
+        <translation>der Scan zeigt nur die linke Seite des Roboters: scannen Sie ihn auch von rechts</translation>
+    </message>
+    <message>
+        <source>the scan shows the robot&apos;s right side only: scan it from its left</source>
+        <translation>der Scan zeigt nur die rechte Seite des Roboters: scannen Sie ihn auch von links</translation>
+    </message>
+    <message>
+        <source>the scan shows the robot&apos;s front only: scan it from its back</source>
+        <translation>der Scan zeigt nur die Vorderseite des Roboters: scannen Sie ihn auch von hinten</translation>
+    </message>
+    <message>
+        <source>the scan shows the robot&apos;s back only: scan it from its front</source>
+        <translation>der Scan zeigt nur die Rückseite des Roboters: scannen Sie ihn auch von vorn</translation>
+    </message>
+    <message>
+        <source>Second view:</source>
+        <translation>Zweite Ansicht:</translation>
+    </message>
+    <message>
+        <source>not needed</source>
+        <translation>nicht nötig</translation>
     </message>
 </context>
 <context>

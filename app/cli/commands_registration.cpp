@@ -243,6 +243,7 @@ int registerCommand(const std::vector<std::string>& argv) {
       {"sigma_mm", result.sigma_translation_mm},
       {"sigma_deg", result.sigma_rotation_deg},
       {"accepted", result.gate.accepted},
+      {"advice", result.advice.empty() ? nlohmann::json(nullptr) : nlohmann::json(result.advice)},
       {"gate",
        {{"accepted", result.gate.accepted},
         {"failed",
@@ -272,7 +273,7 @@ int registerCommand(const std::vector<std::string>& argv) {
   printJson(report);
   if (!result.gate.accepted) {
     std::cerr << "handguide-cli register: rejected by the quality gate: " << result.gate.reason
-              << '\n';
+              << (result.advice.empty() ? "" : "; " + result.advice) << '\n';
     return 3;
   }
   return 0;
@@ -314,7 +315,8 @@ std::vector<Command> registrationCommands() {
        "to the scan (.ply, .obj, .stl, .pcd). Prints {T_world_base:[16], rms_mm, fitness,\n"
        "overlap, explained, converged, iterations, ambiguity, accepted, gate:{failed, reason},\n"
        "time_ms:{stage: ms, total}}. The gate accepts when fitness, RMS, explained and\n"
-       "ambiguity all pass; failed names the first that did not.\n"
+       "ambiguity all pass; failed names the first that did not. advice (null when none): on a\n"
+       "rejected scan of one side of the robot, the side to scan it from as well.\n"
        "Exit status 3 (with the JSON still printed) when the quality gate rejects the result.\n\n"
        "Options:\n"
        "  --method ours|paper  our pipeline (default) or the paper's (PCL MLS + PCL ICP)\n"

@@ -214,6 +214,13 @@ class LanguageTest : public QObject {
     QCOMPARE(results.metric("fitness"), QString("0,297"));
     QVERIFY2(results.metric("gate").contains("0,297") && results.metric("gate").contains("0,300"),
              qPrintable(results.metric("gate")));
+    QCOMPARE(results.metric("advice"), QString("nicht nötig"));
+    r.side_coverage = {.front = 0.4, .back = 0.45, .left = 0.1, .right = 0.8};
+    r.advice = secondViewAdvice(r.side_coverage);
+    results.show(r, settings);
+    QCOMPARE(results.metric("advice"),
+             QString("der Scan zeigt nur die rechte Seite des Roboters: scannen Sie ihn auch von "
+                     "links"));
     const QString line = RegistrationPanel::summary(r, settings, true);
     QVERIFY2(line.startsWith("RMS 7,7 mm, Fitness 0,30,"), qPrintable(line));
     QVERIFY2(line.contains("1234 ms"), qPrintable(line));  // no group separator, as spin boxes

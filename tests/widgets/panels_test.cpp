@@ -185,6 +185,23 @@ class PanelsTest : public QObject {
     m_controller->placement().setT_world_base(Eigen::Isometry3d::Identity());
   }
 
+  void aRejectionOnAOneSidedScanSaysWhereToScanFrom() {
+    RegistrationPanel panel(*m_controller);
+    RegistrationJobResult job = test::fakeRegistrationResult(0.297, 5);
+    job.registration.side_coverage = {.front = 0.34, .back = 0.42, .left = 0.71, .right = 0.08};
+    job.registration.advice = secondViewAdvice(job.registration.side_coverage);
+    emit panel.job()->finished(job);
+    const QString advice("the scan shows the robot's left side only: scan it from its right");
+    QCOMPARE(panel.results()->metric("advice"), advice);
+    QVERIFY2(panel.resultText().endsWith("0.300: the model does not match the scan; " + advice),
+             qPrintable(panel.resultText()));
+    QVERIFY(panel.rejectResult());
+    emit panel.job()->finished(test::fakeRegistrationResult(0.9, 5));
+    QCOMPARE(panel.results()->metric("advice"), QString("not needed"));
+    QVERIFY(panel.rejectResult());
+    m_controller->placement().setT_world_base(Eigen::Isometry3d::Identity());
+  }
+
   void plotsWholeIterations() {
     RegistrationResults results;
     // Two iterations: ticks at 1 and 2 (the default five ticks over 1..2 read "1 1 1 1 2").

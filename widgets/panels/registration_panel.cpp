@@ -315,9 +315,11 @@ QString RegistrationPanel::summary(const RegistrationResult& r, const Registrati
   const QString verdict = !r.gate.accepted    ? tr("fails the gate: %1").arg(gateReasonText(r, s))
                           : awaiting_decision ? tr("passes the gate: Accept or Reject it")
                                               : tr("passes the gate");
-  return tr("RMS %1 mm, fitness %2, overlap %3, %4 ms — %5")
-      .arg(localNumber(r.rms_mm, 1), localNumber(r.fitness, 2), localNumber(r.overlap, 2),
-           localNumber(r.total_ms, 0), verdict);
+  const QString line = tr("RMS %1 mm, fitness %2, overlap %3, %4 ms — %5")
+                           .arg(localNumber(r.rms_mm, 1), localNumber(r.fitness, 2),
+                                localNumber(r.overlap, 2), localNumber(r.total_ms, 0), verdict);
+  const QString second_view = secondViewText(r);
+  return second_view.isEmpty() ? line : tr("%1; %2").arg(line, second_view);
 }
 
 void RegistrationPanel::showProgress() {

@@ -62,6 +62,27 @@ QString gateReasonText(const RegistrationResult& r, const RegistrationSettings& 
   return QString::fromStdString(gate.reason);  // the run's own message (status)
 }
 
+QString secondViewText(const RegistrationResult& r) {
+  if (r.advice.empty()) return {};
+  const std::optional<RobotSide> side = sideToScan(r.side_coverage);
+  if (!side) return QString::fromStdString(r.advice);
+  switch (*side) {
+    case RobotSide::Right:
+      return RegistrationResults::tr(
+          "the scan shows the robot's left side only: scan it from its right");
+    case RobotSide::Left:
+      return RegistrationResults::tr(
+          "the scan shows the robot's right side only: scan it from its left");
+    case RobotSide::Back:
+      return RegistrationResults::tr(
+          "the scan shows the robot's front only: scan it from its back");
+    case RobotSide::Front:
+      return RegistrationResults::tr(
+          "the scan shows the robot's back only: scan it from its front");
+  }
+  return QString::fromStdString(r.advice);
+}
+
 RegistrationResults::RegistrationResults(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
@@ -72,7 +93,8 @@ RegistrationResults::RegistrationResults(QWidget* parent) : QWidget(parent) {
                                                   {"explained", tr("Explained:")},
                                                   {"ambiguity", tr("Ambiguity:")},
                                                   {"time", tr("Time:")},
-                                                  {"gate", tr("Quality gate:")}};
+                                                  {"gate", tr("Quality gate:")},
+                                                  {"advice", tr("Second view:")}};
   for (const auto& [name, text] : rows) {
     auto* value = new QLabel(this);
     value->setObjectName(name);
@@ -142,7 +164,8 @@ double RegistrationResults::iterationTickInterval() const {
 }
 
 void RegistrationResults::clear() {
-  for (const char* name : {"rms", "fitness", "overlap", "explained", "ambiguity", "time", "gate"})
+  for (const char* name :
+       {"rms", "fitness", "overlap", "explained", "ambiguity", "time", "gate", "advice"})
     label(name)->setText(tr("—"));
   m_series->clear();
   m_chart->setVisible(false);
@@ -164,6 +187,7 @@ void RegistrationResults::show(const RegistrationResult& r, const RegistrationSe
                              .arg(r.iterations));
   label("gate")->setText(r.gate.accepted ? tr("passed")
                                          : tr("failed: %1").arg(gateReasonText(r, settings)));
+  label("advice")->setText(r.advice.empty() ? tr("not needed") : secondViewText(r));
   // The series holds the final alignment's own residual (point to plane, over the pairs it
   // kept), not the closest-point RMS above, and only the iterations of that last stage.
   QList<QPointF> points;

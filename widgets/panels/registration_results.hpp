@@ -1,8 +1,8 @@
 #pragma once
 /// The readout of one registration result: RMS (mm), fitness, overlap, explained share, the
-/// ambiguity between hypotheses, the time, the gate's verdict, and a plot of the ICP's
-/// point-to-plane residual per iteration of the final alignment (Qt Charts). Numbers are in the
-/// user's locale (widgets/number_format.hpp).
+/// ambiguity between hypotheses, the time, the gate's verdict, the second view a one-sided scan
+/// needs, and a plot of the ICP's point-to-plane residual per iteration of the final alignment
+/// (Qt Charts). Numbers are in the user's locale (widgets/number_format.hpp).
 
 #include <QWidget>
 
@@ -13,6 +13,10 @@ class QLabel;
 class QLineSeries;
 
 namespace hg {
+
+/// The second view a rejected `result` asks for (RegistrationResult::advice), in the interface
+/// language; empty when it asks for none.
+QString secondViewText(const RegistrationResult& result);
 
 /// Why the gate failed `result`, in the interface language, with enough digits to tell each
 /// value from its limit in `settings` ("fitness 0.297 is below 0.300"); empty when it passed.
@@ -33,7 +37,7 @@ class RegistrationResults : public QWidget {
   double iterationAxisMax() const;
   double iterationTickInterval() const;
   /// The text of one metric row ("rms", "fitness", "overlap", "explained", "ambiguity", "time",
-  /// "gate") or of the note under the plot ("plot_note").
+  /// "gate", "advice") or of the note under the plot ("plot_note").
   QString metric(const QString& name) const;
 
  private:
