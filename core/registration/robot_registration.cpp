@@ -19,7 +19,7 @@ using namespace registration_detail;
 /// secondViewAdvice(): a side counts as seen when the scan covers this share of it, and the
 /// opposite one as lacking below this share of that.
 constexpr double kSeenSide = 0.25;
-constexpr double kLackingSide = 0.35;
+constexpr double kLackingSide = 0.45;
 
 /// The cropped scan as a cloud: meshes are sampled (area-uniform or Poisson-disk).
 PointCloud cropScene(const Scan& scene, const Eigen::Vector3d& centre, double radius,

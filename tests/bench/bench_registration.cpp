@@ -569,10 +569,14 @@ int sweep(int argc, char** argv) {
                     "  [%s scene %d %s] explained at the result %.3f, at the warp fit %.3f\n",
                     name.c_str(), s, seed.label.c_str(), run.explained_at_result,
                     run.explained_at_fit);
-              std::printf("  [%s scene %d %s] gate %s%s; advice %s\n", name.c_str(), s,
-                          seed.label.c_str(),
-                          run.accepted ? "accepted" : "rejected: ", result.gate.reason.c_str(),
-                          result.advice.empty() ? "none" : result.advice.c_str());
+              const hg::SideCoverage& side = result.side_coverage;
+              std::printf(
+                  "  [%s scene %d %s] gate %s%s; advice %s; covered front %.2f back %.2f left "
+                  "%.2f right %.2f\n",
+                  name.c_str(), s, seed.label.c_str(),
+                  run.accepted ? "accepted" : "rejected: ", result.gate.reason.c_str(),
+                  result.advice.empty() ? "none" : result.advice.c_str(), side.front, side.back,
+                  side.left, side.right);
             } else if (!quiet && (!succeeded(run.error) || !run.accepted) &&
                        method == RegistrationMethod::Ours)
               std::printf(

@@ -43,7 +43,7 @@ TEST(SecondView, AOneSidedScanIsRejectedWithTheSideItLacksAndTwoSidesAreAccepted
   EXPECT_LT(e.mm, 20.0);
   EXPECT_LT(e.deg, 2.0);
   // Both sides seen: their coverage no longer one-sided.
-  EXPECT_GT(two.side_coverage.right, 0.35 * two.side_coverage.left);
+  EXPECT_GT(two.side_coverage.right, 0.45 * two.side_coverage.left);
 }
 
 TEST(SecondView, TheAdviceNamesTheSideTheScanLacks) {
