@@ -152,6 +152,7 @@ struct RegistrationUpdate {
   double bound_mm = 0.0, bound_deg = 0.0;     ///< the result's 95 % error bound (0: none)
   std::string gate;                           ///< "accepted" or the gate's reason
   std::string message;                        ///< a failure's explanation
+  std::string advice;  ///< a rejection's second view: which side of the robot to scan as well
   std::optional<double> drift_mm, drift_deg;  ///< a drift check's figure (status "stale")
 };
 std::string encodeRegistration(const RegistrationUpdate& update);
