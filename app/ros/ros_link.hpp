@@ -14,15 +14,16 @@
 /// keeps commanding that stop until it rests, then sends nothing; joint states again → a new
 /// start at the measured pose → Connected. Targets posted before Connected are dropped.
 ///
-/// Threading (on top of robot_link.hpp): the cycle runs on the link's own thread ("hg-ros") on
-/// absolute deadlines of motion.cycle_s; it takes the joint-state callbacks from its own queue,
-/// so no roscpp thread touches the generator. Publishing a ROS message allocates (roscpp does).
+/// Threading (on top of robot_link.hpp and cyclic_link.hpp): the cyclic core's exchange runs on
+/// the link's own thread ("hg-ros") on absolute deadlines of motion.cycle_s (cycle_timer.hpp); it
+/// takes the joint-state callbacks from its own queue, so no roscpp thread touches the
+/// generator. Publishing a ROS message allocates (roscpp does).
 
 #include <memory>
 #include <string>
 
 #include "core/kinematics/kinematic_model.hpp"
-#include "core/link/robot_link.hpp"
+#include "core/link/cyclic_link.hpp"
 #include "core/motion/motion_types.hpp"
 #include "core/session/link_factory.hpp"
 
@@ -40,32 +41,26 @@ struct RosLinkSettings {
 /// Empty when usable; otherwise what is wrong, naming the field and the value.
 std::string validateRosLinkSettings(const RosLinkSettings& settings);
 
-class RosLink final : public RobotLink {
+class RosLink final : public CyclicLink {
  public:
   /// Throws LoadError on bad settings. The model must outlive the link.
   RosLink(const KinematicModel& model, const RosLinkSettings& settings = {});
   ~RosLink() override;
 
-  /// Joins the ROS node (ros_runtime.hpp), subscribes and advertises, starts the cycle
-  /// (→ Waiting); false with `error` (and Fault) when no master answers.
-  bool connect(std::string& error) override;
-  void disconnect() override;
-  bool setTarget(const JointVector& target) override;
-  void requestStop() override;
-  void setVelocityScale(double scale) override;
-  void setTcpSpeedCap(double cap_mps) override;
-  bool attachSource(SetpointSource& source) override;
-  void detachSource() override;
-  bool latestState(RobotState& out) const override;
-  LinkStatus status() const override;
-  LinkStatistics statistics() const override;
-
   /// The topic commands go to ("/NAME/command").
   std::string commandTopic() const;
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> m_impl;
+  struct Topics;
+  /// Joins the ROS node (ros_runtime.hpp), subscribes and advertises (→ Waiting); false with
+  /// `error` (→ Fault) when no master answers.
+  bool open(std::string& error) override;
+  void close() override;
+  /// One cycle on the link's own deadline: joint states in, the start and loss checks, one
+  /// generator step, the command out.
+  CycleOutcome exchange() override;
+
+  std::unique_ptr<Topics> m_topics;
 };
 
 }  // namespace hg::ros_bridge

@@ -1,24 +1,15 @@
 #include "core/link/rsi_link.hpp"
 
-#include "core/link/motion_peaks.hpp"
-
-#include <pthread.h>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "core/common/error.hpp"
-#include "core/link/command_mailbox.hpp"
-#include "core/link/latency_histogram.hpp"
 #include "core/link/rsi_session.hpp"
-#include "core/link/setpoint_source.hpp"
 #include "core/link/udp_socket.hpp"
-#include "core/motion/online_trajectory_generator.hpp"
 
 namespace hg {
 namespace {
@@ -34,6 +25,12 @@ std::int64_t realtimeNs() {
 constexpr const char* kLostMessage = "no packet from the controller within the loss timeout";
 constexpr const char* kRejectedStartMessage =
     "the controller's start pose lies outside the model's joint limits (check the axis mapping)";
+
+const RsiLinkSettings& checked(const RsiLinkSettings& settings, const KinematicModel& model) {
+  if (const std::string problem = validateRsiLinkSettings(settings, model); !problem.empty())
+    throw LoadError("", 0, "RSI link settings", problem);
+  return settings;
+}
 
 }  // namespace
 
@@ -65,234 +62,143 @@ std::string validateRsiLinkSettings(const RsiLinkSettings& settings, const Kinem
   return text.str();
 }
 
-struct RsiLink::Impl {
-  Impl(const KinematicModel& model, const RsiLinkSettings& link_settings)
-      : settings(link_settings),
-        mailbox(link_settings.motion.tcp_speed_cap_mps),
-        session(model, link_settings, &mailbox, &source) {}
-
-  void publishState(LinkState state, const char* text) {
-    message.store(text, std::memory_order_relaxed);
-    link_state.store(state, std::memory_order_release);
-  }
-
-  void run() {
-    pthread_setname_np(pthread_self(), "hg-rsi");
-    std::array<char, rsi::kMaxDatagramBytes + 1> received{};
-    std::array<char, rsi::kMaxAnswerBytes> answer{};
-    const double poll_s = std::min(0.01, settings.loss_timeout_s / 4.0);
-    const double cycle_us = settings.motion.cycle_s * 1e6;
-    const Clock::time_point connected_at = Clock::now();
-    Clock::time_point last_packet = connected_at;
-    bool receiving = false;  // packets have arrived since connect() or the last loss
-    while (running.load(std::memory_order_acquire)) {
-      const UdpReceive in = socket.receive(received, poll_s);
-      const Clock::time_point now = Clock::now();
-      if (in.status != UdpStatus::Ok) {
-        const double silent_s = std::chrono::duration<double>(now - last_packet).count();
-        if (receiving && silent_s > settings.loss_timeout_s) {
-          receiving = false;
-          session.rearm();
-          moving.store(false, std::memory_order_relaxed);
-          link_losses.fetch_add(1, std::memory_order_relaxed);
-          publishState(LinkState::Lost, kLostMessage);
-        }
-        continue;
-      }
-      last_packet = now;
-      receiving = true;
-      const double stamp_s = std::chrono::duration<double>(now - connected_at).count();
-      const std::string_view datagram(received.data(), in.size);
-      const RsiCycle cycle = session.handle(datagram, stamp_s, answer);
-      if (cycle.answer_size > 0)
-        socket.sendTo(std::span<const char>(answer.data(), cycle.answer_size), in.from);
-
-      // Latency from the kernel's arrival stamp when there is one (it includes our wake-up).
-      double latency_us = std::chrono::duration<double, std::micro>(Clock::now() - now).count();
-      if (in.kernel_stamp_ns > 0) {
-        const double kernel_us = static_cast<double>(realtimeNs() - in.kernel_stamp_ns) * 1e-3;
-        if (kernel_us >= latency_us && kernel_us < 1e7) latency_us = kernel_us;  // clock steps
-      }
-      latency.record(latency_us);
-      if (latency_us > cycle_us) late.fetch_add(1, std::memory_order_relaxed);
-
-      cycles.fetch_add(1, std::memory_order_relaxed);
-      if (cycle.state) peaks.record(session.controller());
-      if (cycle.status != rsi::ParseStatus::Ok) bad_packets.fetch_add(1, std::memory_order_relaxed);
-      if (cycle.has_delay) controller_delay.store(cycle.delay, std::memory_order_relaxed);
-      if (cycle.duplicate) duplicates.fetch_add(1, std::memory_order_relaxed);
-      if (cycle.clamped_correction) clamped_corrections.fetch_add(1, std::memory_order_relaxed);
-      if (cycle.clamped_target) clamped_targets.fetch_add(1, std::memory_order_relaxed);
-      if (cycle.start_rejected) {
-        rejected_starts.fetch_add(1, std::memory_order_relaxed);
-        if (link_state.load(std::memory_order_relaxed) != LinkState::Waiting ||
-            message.load(std::memory_order_relaxed) != kRejectedStartMessage)
-          publishState(LinkState::Waiting, kRejectedStartMessage);
-      }
-      if (cycle.started) {
-        sessions.fetch_add(1, std::memory_order_relaxed);
-        const std::unique_lock lock(state_mutex);  // waits, but only once per session
-        start_pose = session.startPose();
-        has_start_pose = true;
-      }
-      if (cycle.state) {
-        moving.store(cycle.motion == MotionStatus::Moving || cycle.motion == MotionStatus::Stopping,
-                     std::memory_order_relaxed);
-        const std::unique_lock lock(state_mutex, std::try_to_lock);
-        if (lock.owns_lock()) state = session.state();  // else: next cycle
-      }
-      if (cycle.started) {
-        publishState(LinkState::Connected, "");
-      } else if (link_state.load(std::memory_order_relaxed) == LinkState::Lost) {
-        publishState(LinkState::Waiting, waiting_message.c_str());  // packets again, no axes yet
-      }
-    }
-  }
+/// The socket, the answer path and the RSI-specific counters.
+struct RsiLink::Transport {
+  Transport(const KinematicModel& model, const RsiLinkSettings& link_settings, MotionCycle& motion)
+      : settings(link_settings), session(model, link_settings, motion) {}
 
   const RsiLinkSettings settings;
-  CommandMailbox mailbox;
-  SourceSlot source;   // before the session, which points at it
-  RsiSession session;  // answer thread only (while running)
+  RsiSession session;  // cycle thread only (while running)
   UdpSocket socket;
-  std::string waiting_message, fault_message;  // written by connect() before the thread runs
+  std::string waiting_message;  // written by open() before the thread runs
+  std::array<char, rsi::kMaxDatagramBytes + 1> received{};  // cycle thread only
+  std::array<char, rsi::kMaxAnswerBytes> answer{};          // cycle thread only
+  Clock::time_point connected_at, last_packet;              // cycle thread after open()
+  bool receiving = false;  // packets have arrived since connect() or the last loss
 
-  std::atomic<LinkState> link_state{LinkState::Disconnected};
-  std::atomic<const char*> message{""};
-  std::atomic<bool> moving{false};
-  MotionPeaks peaks;
-  std::atomic<std::uint64_t> cycles{0}, late{0}, bad_packets{0}, rejected{0}, link_losses{0},
-      controller_delay{0}, clamped_corrections{0}, clamped_targets{0}, duplicates{0}, sessions{0},
+  std::atomic<std::uint64_t> clamped_corrections{0}, clamped_targets{0}, duplicates{0}, sessions{0},
       rejected_starts{0};
-  LatencyHistogram latency;
-
-  mutable std::mutex state_mutex;
-  RobotState state;             // guarded by state_mutex
-  rsi::Axes start_pose{};       // guarded by state_mutex
-  bool has_start_pose = false;  // guarded by state_mutex
-
-  std::atomic<bool> running{false};
-  std::thread thread;
+  mutable std::mutex start_mutex;
+  rsi::Axes start_pose{};       // guarded by start_mutex
+  bool has_start_pose = false;  // guarded by start_mutex
   std::atomic<int> port{0};
 };
 
 RsiLink::RsiLink(const KinematicModel& model, const RsiLinkSettings& settings)
-    : m_impl(std::make_unique<Impl>(model, settings)) {}
+    : CyclicLink(model, checked(settings, model).motion, "hg-rsi"),
+      m_transport(std::make_unique<Transport>(model, settings, motion())) {}
 
 RsiLink::~RsiLink() { disconnect(); }
 
-bool RsiLink::connect(std::string& error) {
-  Impl& impl = *m_impl;
-  if (impl.running.load()) return true;
-  if (std::string problem = impl.socket.bind(impl.settings.bind_address, impl.settings.port,
-                                             /*kernel_timestamps=*/true);
+bool RsiLink::open(std::string& error) {
+  Transport& t = *m_transport;
+  if (std::string problem = t.socket.bind(t.settings.bind_address, t.settings.port,
+                                          /*kernel_timestamps=*/true);
       !problem.empty()) {
-    impl.fault_message = problem;
-    impl.publishState(LinkState::Fault, impl.fault_message.c_str());
     error = problem;
     return false;
   }
-  impl.port = impl.socket.localPort();
-  impl.waiting_message = "waiting for the controller on UDP " + impl.settings.bind_address + ":" +
-                         std::to_string(impl.port.load());
-  impl.session.rearm();
-  impl.mailbox.discardPending();
-  for (auto* counter : {&impl.cycles, &impl.late, &impl.bad_packets, &impl.link_losses,
-                        &impl.controller_delay, &impl.clamped_corrections, &impl.clamped_targets,
-                        &impl.duplicates, &impl.sessions, &impl.rejected_starts})
+  t.port = t.socket.localPort();
+  t.waiting_message = "waiting for the controller on UDP " + t.settings.bind_address + ":" +
+                      std::to_string(t.port.load());
+  t.session.rearm();
+  for (auto* counter :
+       {&t.clamped_corrections, &t.clamped_targets, &t.duplicates, &t.sessions, &t.rejected_starts})
     counter->store(0);
-  impl.peaks.reset();
-  impl.latency.reset();
   {
-    const std::lock_guard lock(impl.state_mutex);
-    impl.has_start_pose = false;
+    const std::lock_guard lock(t.start_mutex);
+    t.has_start_pose = false;
   }
-  impl.moving = false;
-  impl.publishState(LinkState::Waiting, impl.waiting_message.c_str());
-  impl.running.store(true, std::memory_order_release);
-  impl.thread = std::thread([&impl] { impl.run(); });
+  t.connected_at = t.last_packet = Clock::now();
+  t.receiving = false;
+  publishState(LinkState::Waiting, t.waiting_message.c_str());
   return true;
 }
 
-void RsiLink::disconnect() {
-  Impl& impl = *m_impl;
-  impl.source.detach();
-  impl.running.store(false, std::memory_order_release);
-  if (impl.thread.joinable()) impl.thread.join();
-  impl.socket.close();
-  impl.port = 0;
-  impl.moving = false;
-  if (impl.link_state.load() != LinkState::Fault) impl.publishState(LinkState::Disconnected, "");
+void RsiLink::close() {
+  m_transport->socket.close();
+  m_transport->port = 0;
 }
 
-bool RsiLink::setTarget(const JointVector& target) {
-  if (!isValidTarget(m_impl->session.limits(), target)) {
-    m_impl->rejected.fetch_add(1, std::memory_order_relaxed);
-    return false;
+CycleOutcome RsiLink::exchange() {
+  Transport& t = *m_transport;
+  constexpr auto relaxed = std::memory_order_relaxed;
+  CycleOutcome outcome;
+  const double poll_s = std::min(0.01, t.settings.loss_timeout_s / 4.0);
+  const UdpReceive in = t.socket.receive(t.received, poll_s);
+  const Clock::time_point now = Clock::now();
+  if (in.status != UdpStatus::Ok) {
+    const double silent_s = std::chrono::duration<double>(now - t.last_packet).count();
+    if (t.receiving && silent_s > t.settings.loss_timeout_s) {
+      t.receiving = false;
+      t.session.rearm();
+      motion().setMoving(false);
+      countLinkLoss();
+      publishState(LinkState::Lost, kLostMessage);
+    }
+    return outcome;
   }
-  m_impl->mailbox.postTarget(target);
-  return true;
+  t.last_packet = now;
+  t.receiving = true;
+  // The controller's cycle is the clock: this packet's arrival starts the cycle; the latency
+  // runs from the kernel's arrival stamp when there is one (it includes our wake-up).
+  outcome.counted = outcome.timed = true;
+  outcome.began = now;
+  if (in.kernel_stamp_ns > 0) {
+    const double waited_ns = static_cast<double>(realtimeNs() - in.kernel_stamp_ns);
+    if (waited_ns >= 0 && waited_ns < 1e10)  // else the realtime clock stepped
+      outcome.began -= std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double, std::nano>(waited_ns));
+  }
+  const double stamp_s = std::chrono::duration<double>(now - t.connected_at).count();
+  const std::string_view datagram(t.received.data(), in.size);
+  const RsiCycle cycle = t.session.handle(datagram, stamp_s, t.answer);
+  if (cycle.answer_size > 0)
+    t.socket.sendTo(std::span<const char>(t.answer.data(), cycle.answer_size), in.from);
+
+  if (cycle.status != rsi::ParseStatus::Ok) countBadPacket();
+  if (cycle.has_delay) reportControllerDelay(cycle.delay);
+  if (cycle.duplicate) t.duplicates.fetch_add(1, relaxed);
+  if (cycle.clamped_correction) t.clamped_corrections.fetch_add(1, relaxed);
+  if (cycle.clamped_target) t.clamped_targets.fetch_add(1, relaxed);
+  if (cycle.start_rejected) {
+    t.rejected_starts.fetch_add(1, relaxed);
+    if (linkState() != LinkState::Waiting || stateMessage() != kRejectedStartMessage)
+      publishState(LinkState::Waiting, kRejectedStartMessage);
+  }
+  if (cycle.started) {
+    t.sessions.fetch_add(1, relaxed);
+    const std::unique_lock lock(t.start_mutex);  // waits, but only once per session
+    t.start_pose = t.session.startPose();
+    t.has_start_pose = true;
+  }
+  if (cycle.state) publish(t.session.state());
+  if (cycle.started)
+    publishState(LinkState::Connected, "");
+  else if (linkState() == LinkState::Lost)
+    publishState(LinkState::Waiting, t.waiting_message.c_str());  // packets again, no axes yet
+  return outcome;
 }
-
-bool RsiLink::attachSource(SetpointSource& source) {
-  if (m_impl->link_state.load() != LinkState::Connected) return false;
-  m_impl->source.attach(source);
-  return true;
-}
-
-void RsiLink::detachSource() { m_impl->source.detach(); }
-
-void RsiLink::requestStop() { m_impl->mailbox.postStop(); }
-
-void RsiLink::setVelocityScale(double scale) { m_impl->mailbox.postVelocityScale(scale); }
-
-void RsiLink::setTcpSpeedCap(double cap_mps) { m_impl->mailbox.postTcpSpeedCap(cap_mps); }
-
-bool RsiLink::latestState(RobotState& out) const {
-  const std::lock_guard lock(m_impl->state_mutex);
-  if (!m_impl->state.valid) return false;
-  out = m_impl->state;
-  return true;
-}
-
-LinkStatus RsiLink::status() const {
-  LinkStatus status;
-  status.state = m_impl->link_state.load(std::memory_order_acquire);
-  status.moving = m_impl->moving.load(std::memory_order_relaxed);
-  status.message = m_impl->message.load(std::memory_order_relaxed);
-  return status;
-}
-
-LinkStatistics RsiLink::statistics() const { return rsiStatistics().link; }
 
 RsiStatistics RsiLink::rsiStatistics() const {
-  const Impl& impl = *m_impl;
+  const Transport& t = *m_transport;
   constexpr auto relaxed = std::memory_order_relaxed;
   RsiStatistics stats;
-  stats.link.cycles = impl.cycles.load(relaxed);
-  stats.link.late_answers = impl.late.load(relaxed);
-  stats.link.bad_packets = impl.bad_packets.load(relaxed);
-  stats.link.rejected_targets = impl.rejected.load(relaxed);
-  impl.peaks.fill(stats.link);
-  stats.link.link_losses = impl.link_losses.load(relaxed);
-  stats.link.controller_delay = impl.controller_delay.load(relaxed);
-  stats.link.latency_p50_us = impl.latency.percentile(0.5);
-  stats.link.latency_p99_us = impl.latency.percentile(0.99);
-  stats.link.latency_p999_us = impl.latency.percentile(0.999);
-  stats.link.latency_max_us = impl.latency.max();
-  stats.clamped_corrections = impl.clamped_corrections.load(relaxed);
-  stats.clamped_targets = impl.clamped_targets.load(relaxed);
-  stats.duplicate_packets = impl.duplicates.load(relaxed);
-  stats.sessions = impl.sessions.load(relaxed);
-  stats.rejected_start_poses = impl.rejected_starts.load(relaxed);
+  stats.link = statistics();
+  stats.clamped_corrections = t.clamped_corrections.load(relaxed);
+  stats.clamped_targets = t.clamped_targets.load(relaxed);
+  stats.duplicate_packets = t.duplicates.load(relaxed);
+  stats.sessions = t.sessions.load(relaxed);
+  stats.rejected_start_poses = t.rejected_starts.load(relaxed);
   return stats;
 }
 
-int RsiLink::port() const { return m_impl->port.load(); }
+int RsiLink::port() const { return m_transport->port.load(); }
 
 bool RsiLink::startPose(rsi::Axes& out_deg) const {
-  const std::lock_guard lock(m_impl->state_mutex);
-  if (!m_impl->has_start_pose) return false;
-  out_deg = m_impl->start_pose;
+  const std::lock_guard lock(m_transport->start_mutex);
+  if (!m_transport->has_start_pose) return false;
+  out_deg = m_transport->start_pose;
   return true;
 }
 

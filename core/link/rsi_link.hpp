@@ -11,16 +11,17 @@
 /// fresh start pose → Connected again. At every (re)start the generator holds at the start pose
 /// and targets posted before it are dropped: wait for Connected before sending targets.
 ///
-/// Threading (on top of robot_link.hpp): the answer path runs on the link's own thread
-/// ("hg-rsi"). It allocates nothing, takes the command mailbox and the state only with
-/// try-locks, and publishes status and statistics through atomics.
+/// Threading (on top of robot_link.hpp and cyclic_link.hpp): the answer path is the cyclic
+/// core's exchange on the link's own thread ("hg-rsi"). It allocates nothing, takes the command
+/// mailbox and the state only with try-locks, and publishes status and statistics through
+/// atomics.
 
 #include <array>
 #include <memory>
 #include <string>
 
 #include "core/kinematics/kinematic_model.hpp"
-#include "core/link/robot_link.hpp"
+#include "core/link/cyclic_link.hpp"
 #include "core/link/rsi_protocol.hpp"
 #include "core/motion/motion_types.hpp"
 
@@ -57,26 +58,12 @@ struct RsiStatistics {
   std::uint64_t rejected_start_poses = 0;  ///< start poses outside the model's joint limits
 };
 
-class RsiLink final : public RobotLink {
+class RsiLink final : public CyclicLink {
  public:
   /// Throws LoadError when the settings do not fit the model (validateRsiLinkSettings()).
   /// The model must outlive the link.
   RsiLink(const KinematicModel& model, const RsiLinkSettings& settings = {});
   ~RsiLink() override;
-
-  /// Binds the UDP port and starts the answer thread (→ Waiting); false with `error` (and
-  /// LinkState::Fault) when the address or port cannot be used.
-  bool connect(std::string& error) override;
-  void disconnect() override;
-  bool setTarget(const JointVector& target) override;
-  void requestStop() override;
-  void setVelocityScale(double scale) override;
-  void setTcpSpeedCap(double cap_mps) override;
-  bool attachSource(SetpointSource& source) override;
-  void detachSource() override;
-  bool latestState(RobotState& out) const override;
-  LinkStatus status() const override;
-  LinkStatistics statistics() const override;
 
   RsiStatistics rsiStatistics() const;
   /// The bound UDP port (after connect(); useful with port 0), else 0.
@@ -85,8 +72,15 @@ class RsiLink final : public RobotLink {
   bool startPose(rsi::Axes& out_deg) const;
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> m_impl;
+  struct Transport;
+  /// Binds the UDP port (→ Waiting); false with `error` (→ Fault) when the address or port
+  /// cannot be used.
+  bool open(std::string& error) override;
+  void close() override;
+  /// One received packet answered, or a poll without one (the loss check).
+  CycleOutcome exchange() override;
+
+  std::unique_ptr<Transport> m_transport;
 };
 
 }  // namespace hg

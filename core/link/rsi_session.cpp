@@ -5,8 +5,6 @@
 #include <cmath>
 
 #include "core/common/error.hpp"
-#include "core/link/command_mailbox.hpp"
-#include "core/link/setpoint_source.hpp"
 
 namespace hg {
 namespace {
@@ -31,19 +29,26 @@ const RsiLinkSettings& checked(const RsiLinkSettings& settings, const KinematicM
 }  // namespace
 
 RsiSession::RsiSession(const KinematicModel& model, const RsiLinkSettings& settings,
-                       CommandMailbox* mailbox, SourceSlot* source)
+                       MotionCycle& motion)
+    : RsiSession(model, settings, &motion) {}
+
+RsiSession::RsiSession(const KinematicModel& model, const RsiLinkSettings& settings)
+    : RsiSession(model, settings, nullptr) {}
+
+RsiSession::RsiSession(const KinematicModel& model, const RsiLinkSettings& settings,
+                       MotionCycle* motion)
     : m_model(model),
       m_settings(checked(settings, model)),
-      m_limits(MotionLimits::fromModel(model, settings.motion)),
-      m_controller(model, m_limits, settings.motion),
-      m_mailbox(mailbox),
-      m_source(source) {
+      m_own_motion(motion != nullptr ? nullptr
+                                     : std::make_unique<MotionCycle>(model, m_settings.motion)),
+      m_motion(motion != nullptr ? *motion : *m_own_motion) {
+  const MotionLimits& limits = m_motion.limits();
   for (int i = 0; i < rsi::kAxisCount; ++i)
     m_step_deg[i] =
-        m_limits.max_velocity[i] * rsi::kDegPerRad * settings.motion.cycle_s * (1.0 + 1e-9) +
+        limits.max_velocity[i] * rsi::kDegPerRad * settings.motion.cycle_s * (1.0 + 1e-9) +
         kStepSlack_deg;
-  m_window_lower = m_limits.lower;
-  m_window_upper = m_limits.upper;
+  m_window_lower = limits.lower;
+  m_window_upper = limits.upper;
   m_state.position.setZero(rsi::kAxisCount);
   m_state.velocity.setZero(rsi::kAxisCount);
   m_state.commanded.setZero(rsi::kAxisCount);
@@ -86,13 +91,10 @@ void RsiSession::start(const rsi::Axes& start_deg) {
     const double sign = m_settings.mapping.sign[i], offset = m_settings.mapping.offset_deg[i];
     const double a = (start_deg[i] - bound - offset) / sign / rsi::kDegPerRad;
     const double b = (start_deg[i] + bound - offset) / sign / rsi::kDegPerRad;
-    m_window_lower[i] = std::max(std::min(a, b), m_limits.lower[i]);
-    m_window_upper[i] = std::min(std::max(a, b), m_limits.upper[i]);
+    m_window_lower[i] = std::max(std::min(a, b), m_motion.limits().lower[i]);
+    m_window_upper[i] = std::min(std::max(a, b), m_motion.limits().upper[i]);
   }
-  m_controller.reset(toJoints(start_deg));
-  if (m_mailbox != nullptr) m_mailbox->discardPending();
-  // A stream cannot go on from a new start pose at rest.
-  if (m_source != nullptr) m_source->end({FollowResult::LinkRestarted, -1});
+  m_motion.restart(toJoints(start_deg));  // a stream cannot go on from a new start pose
   m_state.valid = false;
   m_started = true;
 }
@@ -102,9 +104,7 @@ void RsiSession::resume(const rsi::Axes& pose_deg) {
   for (int i = 0; i < rsi::kAxisCount; ++i) m_correction_deg[i] = pose_deg[i] - m_start_deg[i];
   m_applied_deg = m_correction_deg;
   m_has_delay = false;
-  m_controller.reset(toJoints(pose_deg));
-  if (m_mailbox != nullptr) m_mailbox->discardPending();
-  if (m_source != nullptr) m_source->end({FollowResult::LinkRestarted, -1});
+  m_motion.restart(toJoints(pose_deg));
   m_state.valid = false;
   m_started = true;
 }
@@ -165,8 +165,8 @@ RsiCycle RsiSession::handle(std::string_view datagram, double stamp_s, std::span
     const JointVector q0 = toJoints(pose);
     bool inside = true;
     for (int i = 0; i < rsi::kAxisCount; ++i)
-      inside = inside && q0[i] >= m_limits.lower[i] - kStartTolerance_rad &&
-               q0[i] <= m_limits.upper[i] + kStartTolerance_rad;
+      inside = inside && q0[i] >= m_motion.limits().lower[i] - kStartTolerance_rad &&
+               q0[i] <= m_motion.limits().upper[i] + kStartTolerance_rad;
     if (!inside) {  // a wrong axis mapping, or the wrong robot model: never move
       cycle.start_rejected = true;
       cycle.answer_size = answerHolding(cycle.ipoc, answer);
@@ -206,25 +206,19 @@ RsiCycle RsiSession::handle(std::string_view datagram, double stamp_s, std::span
   m_has_delay = packet.has_delay;
   m_last_delay = packet.delay;
 
-  if (m_mailbox != nullptr)
-    cycle.clamped_target = m_mailbox->deliver(m_controller, m_window_lower, m_window_upper);
-  const bool stop = m_mailbox != nullptr && m_mailbox->deliveredStop();
   // The controller's cycle is the clock: each cycle it applies one answer. When it dropped our
   // answer to the packet just before, that setpoint never reached the drives, so it goes again
   // now and the path (stream or generator) runs one cycle later. Stepping on would make this
   // one cycle carry two cycles of motion: a speed and jerk spike at the drives.
   cycle.resent = answer_missed && follows_answered;
-  if (cycle.resent)
-    cycle.motion = m_controller.status();
-  else if (m_source != nullptr && m_source->cycle(m_controller, m_settings.motion.cycle_s, stop,
-                                                  m_window_lower, m_window_upper))
-    cycle.motion = m_controller.status();
-  else
-    cycle.motion = m_controller.step();
+  const MotionStep step = cycle.resent ? m_motion.resend(m_window_lower, m_window_upper)
+                                       : m_motion.advance(m_window_lower, m_window_upper);
+  cycle.clamped_target = step.clamped_target;
+  cycle.motion = step.status;
   m_last_answer_stepped = true;
 
   // AK = commanded − start pose, within the step the limits allow and the correction window.
-  const rsi::Axes commanded = toAxes(m_controller.position());
+  const rsi::Axes commanded = toAxes(m_motion.controller().position());
   for (int i = 0; i < rsi::kAxisCount; ++i) {
     const double previous = m_applied_deg[i];
     double correction = commanded[i] - m_start_deg[i];

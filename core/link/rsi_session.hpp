@@ -1,7 +1,7 @@
 #pragma once
 /// The RSI answer path without the socket: one received datagram in, one answer out, one
-/// MotionController step in between. RsiLink runs it on its thread; tests and the benchmark
-/// feed it bytes directly.
+/// step of the cyclic core's generator (motion_cycle.hpp) in between. RsiLink runs it as its
+/// exchange on its thread; tests and the benchmark feed it bytes directly.
 ///
 /// Per packet: parse → (first packet with axes) take the start pose, reset the generator there
 /// → measured state from AIPos (velocity by differencing) → hand over the mailbox's commands →
@@ -22,16 +22,15 @@
 #include <span>
 #include <string_view>
 
+#include <memory>
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/robot_link.hpp"
 #include "core/link/rsi_link.hpp"
+
+#include "core/link/motion_cycle.hpp"
 #include "core/link/rsi_protocol.hpp"
-#include "core/motion/motion_controller.hpp"
 
 namespace hg {
-
-class CommandMailbox;
-class SourceSlot;
 
 /// What one handled packet did.
 struct RsiCycle {
@@ -55,12 +54,13 @@ struct RsiCycle {
 
 class RsiSession {
  public:
-  /// Throws LoadError when the settings do not fit the model. `mailbox` (may be null) supplies
-  /// targets and stops each cycle. Model and mailbox must outlive the session.
-  /// `source` (may be null) is the setpoint-stream slot: while a source is attached, each
-  /// cycle commands its setpoint (refused outside the correction window) instead of a step.
-  RsiSession(const KinematicModel& model, const RsiLinkSettings& settings,
-             CommandMailbox* mailbox = nullptr, SourceSlot* source = nullptr);
+  /// Throws LoadError when the settings do not fit the model. `motion` (the link's cyclic core,
+  /// built with settings.motion) supplies the generator, and each cycle its mailbox's targets and
+  /// stops, or, while a source is attached, the stream's setpoint (refused outside the correction
+  /// window) instead of a step. Model and motion must outlive the session.
+  RsiSession(const KinematicModel& model, const RsiLinkSettings& settings, MotionCycle& motion);
+  /// The same with a MotionCycle of its own (tests, benchmarks): see motion().
+  RsiSession(const KinematicModel& model, const RsiLinkSettings& settings);
 
   /// Handles one datagram received at `stamp_s` (any monotonic clock, s); writes the answer
   /// into `answer` (kMaxAnswerBytes suffice).
@@ -76,8 +76,10 @@ class RsiSession {
   const rsi::Axes& lastCorrection() const { return m_correction_deg; }
   /// Measured (AIPos) and commanded (sent) state of the last state packet, URDF radians.
   const RobotState& state() const { return m_state; }
-  const MotionController& controller() const { return m_controller; }
-  const MotionLimits& limits() const { return m_limits; }
+  const MotionController& controller() const { return m_motion.controller(); }
+  const MotionLimits& limits() const { return m_motion.limits(); }
+  /// The generator, mailbox and stream slot it steps.
+  MotionCycle& motion() { return m_motion; }
 
   /// Controller axes (deg) of URDF joints (rad), and back, through the settings' mapping.
   rsi::Axes toAxes(const JointVector& q) const;
@@ -88,12 +90,12 @@ class RsiSession {
   void start(const rsi::Axes& start_deg);
   void resume(const rsi::Axes& pose_deg);
 
+  RsiSession(const KinematicModel& model, const RsiLinkSettings& settings, MotionCycle* motion);
+
   const KinematicModel& m_model;
   RsiLinkSettings m_settings;
-  MotionLimits m_limits;
-  MotionController m_controller;
-  CommandMailbox* m_mailbox;
-  SourceSlot* m_source;
+  std::unique_ptr<MotionCycle> m_own_motion;  ///< without a link's cycle
+  MotionCycle& m_motion;
   rsi::Axes m_step_deg{};  ///< largest AK change per cycle the velocity limits allow, deg
 
   bool m_started = false;

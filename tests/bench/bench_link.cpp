@@ -103,8 +103,8 @@ BENCHMARK(BM_Answer);
 void BM_Session(benchmark::State& state) {
   hg::RsiLinkSettings settings;
   settings.motion.tcp_speed_cap_mps = state.range(0) != 0 ? 0.25 : 0.0;
-  hg::CommandMailbox mailbox(settings.motion.tcp_speed_cap_mps);
-  hg::RsiSession session(kr5().kinematics, settings, &mailbox);
+  hg::RsiSession session(kr5().kinematics, settings);
+  hg::CommandMailbox& mailbox = session.motion().mailbox();
   std::vector<std::string> packets;
   hg::rsi::RobotPacket packet;
   packet.actual_deg = packet.setpoint_deg = {0, -90, 90, 0, 90, 0};

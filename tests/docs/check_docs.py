@@ -8,7 +8,9 @@ For every tracked .md file:
   * every repository path quoted in backticks outside code blocks (`core/session/session.hpp`,
     `tests/bench/`) exists: a word that starts with a top-level folder of the repository.
     A path without its extension (`core/common/atomic_file`) may name its .hpp/.cpp; paths with
-    placeholders (`<target>`, `*`, `…`, `NAME`) are skipped.
+    placeholders (`<target>`, `*`, `…`, `NAME`) are skipped;
+  * every fenced code block right after a line `<!-- quoted from PATH -->` stands in that
+    repository file verbatim (docs/add-a-robot-link.md quotes a link that a test builds).
 
 Usage: tests/docs/check_docs.py [REPO_ROOT]   (default: the repository holding this script)
 Exit status 0 when everything resolves, 1 with one line per problem otherwise.
@@ -149,9 +151,39 @@ def check_file(md):
     return problems
 
 
+QUOTE = re.compile(r"^<!-- quoted from (\S+) -->\s*$")
+
+
+def check_quotes(md):
+    """Fenced blocks announced by `<!-- quoted from PATH -->` must appear verbatim in PATH."""
+    problems = []
+    with open(os.path.join(ROOT, md), encoding="utf-8") as f:
+        lines = f.read().split("\n")
+    for i, line in enumerate(lines):
+        m = QUOTE.match(line)
+        if not m:
+            continue
+        source = os.path.join(ROOT, m.group(1))
+        fence = re.match(r"^(`{3,}|~{3,})", lines[i + 1]) if i + 1 < len(lines) else None
+        if not fence:
+            problems.append(f"{md}:{i + 1}: no code block follows the quote of {m.group(1)}")
+            continue
+        end = next((k for k in range(i + 2, len(lines)) if lines[k].startswith(fence.group(1))),
+                   None)
+        if end is None or not os.path.isfile(source):
+            problems.append(f"{md}:{i + 1}: {m.group(1)} or the end of its code block is missing")
+            continue
+        with open(source, encoding="utf-8") as f:
+            text = f.read()
+        block = "\n".join(lines[i + 2:end]) + "\n"
+        if block not in text:
+            problems.append(f"{md}:{i + 2}: the code block is no longer in {m.group(1)} verbatim")
+    return problems
+
+
 def main():
     files = tracked_markdown()
-    problems = [p for md in files for p in check_file(md)]
+    problems = [p for md in files for p in check_file(md) + check_quotes(md)]
     for p in problems:
         print(p)
     print(f"check_docs: {len(files)} documents, {len(problems)} problems")

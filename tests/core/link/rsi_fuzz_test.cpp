@@ -86,8 +86,8 @@ bool fuzzOne(RsiSession& session, std::string_view input, double stamp_s, std::s
 
 TEST(RsiFuzz, RandomAndMutatedInputNeverBreaksTheAnswerPath) {
   const KinematicModel& model = test::kr5().kinematics;
-  CommandMailbox mailbox(0.25);
-  RsiSession session(model, RsiLinkSettings{}, &mailbox);
+  RsiSession session(model, RsiLinkSettings{});
+  CommandMailbox& mailbox = session.motion().mailbox();
   test::ControllerStandIn controller(session, homeDeg());
   std::mt19937 rng(20240607);
   std::uniform_int_distribution<int> byte(0, 255);

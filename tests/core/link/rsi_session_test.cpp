@@ -62,8 +62,8 @@ TEST(RsiSession, FirstPacketSetsTheStartPoseFromAspos) {
 }
 
 TEST(RsiSession, CorrectionIsTheCommandedAngleMinusTheStartPose) {
-  CommandMailbox mailbox(0.0);
-  RsiSession session(kr5(), fastSettings(), &mailbox);
+  RsiSession session(kr5(), fastSettings());
+  CommandMailbox& mailbox = session.motion().mailbox();
   ControllerStandIn controller(session, homeDeg());
   controller.cycle();
   const JointVector target =
@@ -85,8 +85,8 @@ TEST(RsiSession, AppliesThePerAxisSignAndOffset) {
   RsiLinkSettings settings = fastSettings();
   settings.mapping.sign = {-1, 1, 1, -1, 1, -1};
   settings.mapping.offset_deg = {0, 90, -90, 0, 0, 10};
-  CommandMailbox mailbox(0.0);
-  RsiSession session(kr5(), settings, &mailbox);
+  RsiSession session(kr5(), settings);
+  CommandMailbox& mailbox = session.motion().mailbox();
   const std::array<double, 6> q_start{0.2, -1.0, 1.2, 0.3, 0.8, -0.5};
   rsi::Axes start{};
   for (int i = 0; i < 6; ++i)
@@ -115,8 +115,8 @@ TEST(RsiSession, AppliesThePerAxisSignAndOffset) {
 
 TEST(RsiSession, CorrectionStepsStayWithinTheVelocityLimits) {
   RsiLinkSettings settings;  // TCP cap on (default)
-  CommandMailbox mailbox(settings.motion.tcp_speed_cap_mps);
-  RsiSession session(kr5(), settings, &mailbox);
+  RsiSession session(kr5(), settings);
+  CommandMailbox& mailbox = session.motion().mailbox();
   const MotionLimits& limits = session.limits();
   ControllerStandIn controller(session, homeDeg());
   controller.cycle();
@@ -151,8 +151,8 @@ TEST(RsiSession, CorrectionStepsStayWithinTheVelocityLimits) {
 TEST(RsiSession, TargetsAreClampedIntoTheCorrectionWindow) {
   RsiLinkSettings settings = fastSettings();
   settings.max_correction_deg = {5, 5, 5, 5, 5, 5};
-  CommandMailbox mailbox(0.0);
-  RsiSession session(kr5(), settings, &mailbox);
+  RsiSession session(kr5(), settings);
+  CommandMailbox& mailbox = session.motion().mailbox();
   ControllerStandIn controller(session, homeDeg());
   controller.cycle();
   JointVector target = joints(homeDeg());
@@ -172,8 +172,8 @@ TEST(RsiSession, TargetsAreClampedIntoTheCorrectionWindow) {
 }
 
 TEST(RsiSession, MalformedPacketsHoldTheLastCorrection) {
-  CommandMailbox mailbox(0.0);
-  RsiSession session(kr5(), fastSettings(), &mailbox);
+  RsiSession session(kr5(), fastSettings());
+  CommandMailbox& mailbox = session.motion().mailbox();
   ControllerStandIn controller(session, homeDeg());
   controller.cycle();
   mailbox.postTarget(joints(homeDeg()) + JointVector::Constant(6, 0.5));
@@ -219,8 +219,8 @@ TEST(RsiSession, BeforeTheFirstStateEverythingAnswersZero) {
 }
 
 TEST(RsiSession, RepeatedAndReorderedIpocsHoldWithoutAStep) {
-  CommandMailbox mailbox(0.0);
-  RsiSession session(kr5(), fastSettings(), &mailbox);
+  RsiSession session(kr5(), fastSettings());
+  CommandMailbox& mailbox = session.motion().mailbox();
   ControllerStandIn controller(session, homeDeg());
   controller.cycle();
   mailbox.postTarget(joints(homeDeg()) + JointVector::Constant(6, 0.3));
@@ -239,8 +239,8 @@ TEST(RsiSession, RepeatedAndReorderedIpocsHoldWithoutAStep) {
 }
 
 TEST(RsiSession, RefusesAStartPoseOutsideTheJointLimits) {
-  CommandMailbox mailbox(0.0);
-  RsiSession session(kr5(), fastSettings(), &mailbox);
+  RsiSession session(kr5(), fastSettings());
+  CommandMailbox& mailbox = session.motion().mailbox();
   rsi::Axes outside = homeDeg();
   outside[2] = 170.0;  // A3 upper limit is 158°
   std::array<char, rsi::kMaxAnswerBytes> buffer{};
@@ -255,8 +255,8 @@ TEST(RsiSession, RefusesAStartPoseOutsideTheJointLimits) {
 }
 
 TEST(RsiSession, RearmTakesAFreshStartPoseAndDropsOldTargets) {
-  CommandMailbox mailbox(0.0);
-  RsiSession session(kr5(), fastSettings(), &mailbox);
+  RsiSession session(kr5(), fastSettings());
+  CommandMailbox& mailbox = session.motion().mailbox();
   ControllerStandIn first(session, homeDeg());
   first.cycle();
   mailbox.postTarget(joints(homeDeg()) + JointVector::Constant(6, 0.2));
@@ -295,8 +295,8 @@ TEST(RsiSession, MeasuredVelocityComesFromDifferencing) {
 }
 
 TEST(RsiSession, AMissedAnswerIsSentAgainSoNoCycleTakesTwoSteps) {
-  CommandMailbox mailbox(0.0);
-  RsiSession session(kr5(), fastSettings(), &mailbox);
+  RsiSession session(kr5(), fastSettings());
+  CommandMailbox& mailbox = session.motion().mailbox();
   const double step_deg = session.limits().max_velocity[0] * kDegPerRad * 0.004;
   std::array<char, rsi::kMaxAnswerBytes> buffer{};
   rsi::Axes applied{};  // what the controller applies
@@ -362,8 +362,8 @@ TEST(RsiSession, ALossInTheSameRsiContextResumesWithoutAJump) {
   // Found by the soak (tests/soak): 100 ms without packets rearmed the link, which then took
   // the controller's pose as a fresh start and answered AK = 0, but the controller still
   // applied AK relative to its first start: the axes jumped back by the whole correction.
-  CommandMailbox mailbox(0.0);
-  RsiSession session(kr5(), fastSettings(), &mailbox);
+  RsiSession session(kr5(), fastSettings());
+  CommandMailbox& mailbox = session.motion().mailbox();
   const double step_deg = session.limits().max_velocity[0] * kDegPerRad * 0.004;
   AbsoluteController controller;
   controller.cycle(session);
@@ -391,8 +391,8 @@ TEST(RsiSession, ALossInTheSameRsiContextResumesWithoutAJump) {
 }
 
 TEST(RsiSession, ALossFollowedByANewRsiContextStartsAfresh) {
-  CommandMailbox mailbox(0.0);
-  RsiSession session(kr5(), fastSettings(), &mailbox);
+  RsiSession session(kr5(), fastSettings());
+  CommandMailbox& mailbox = session.motion().mailbox();
   AbsoluteController controller;
   controller.delay = 7;
   controller.cycle(session);
@@ -434,8 +434,8 @@ TEST(RsiSession, RejectsSettingsThatDoNotFit) {
 
 TEST(RsiSession, HandleAllocatesNothing) {
   if (!test::heapCounting()) GTEST_SKIP() << "sanitizer build: allocations are not counted";
-  CommandMailbox mailbox(0.25);
-  RsiSession session(kr5(), RsiLinkSettings{}, &mailbox);
+  RsiSession session(kr5(), RsiLinkSettings{});
+  CommandMailbox& mailbox = session.motion().mailbox();
   const std::string good = robotPacket(homeDeg(), homeDeg(), 1);
   std::vector<std::string> packets;
   for (std::uint64_t k = 0; k < 200; ++k)

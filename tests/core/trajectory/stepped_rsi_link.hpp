@@ -18,8 +18,9 @@ class SteppedRsiLink final : public RobotLink {
  public:
   SteppedRsiLink(const KinematicModel& model, const RsiLinkSettings& settings,
                  const rsi::Axes& start_deg)
-      : m_mailbox(settings.motion.tcp_speed_cap_mps),
-        m_session(model, settings, &m_mailbox, &m_source),
+      : m_session(model, settings),
+        m_mailbox(m_session.motion().mailbox()),
+        m_source(m_session.motion().source()),
         m_controller(m_session, start_deg, settings.motion.cycle_s) {}
 
   bool connect(std::string& /*error*/) override {
@@ -63,9 +64,9 @@ class SteppedRsiLink final : public RobotLink {
   void clearTrace() { m_trace.clear(); }
 
  private:
-  CommandMailbox m_mailbox;
-  SourceSlot m_source;
   RsiSession m_session;
+  CommandMailbox& m_mailbox;
+  SourceSlot& m_source;
   ControllerStandIn m_controller;
   bool m_moving = false;
   std::vector<Eigen::VectorXd> m_trace;
