@@ -24,6 +24,7 @@
 #include "core/common/error.hpp"
 #include "core/guidance/hand_track.hpp"
 #include "core/headset/pairing_token.hpp"
+#include "core/link/cyclic_link.hpp"
 #include "core/registration/scan_io.hpp"
 #include "core/session/session_runner.hpp"
 #include "core/trajectory/trajectory_io.hpp"
@@ -199,7 +200,23 @@ nlohmann::json linkJson(const RobotLink& link) {
             {"max", stats.latency_max_us}}}};
 }
 
-nlohmann::json headsetJson(const server::HeadsetServer& headset) {
+/// A latency histogram in µs, and each figure as a share of the link's cycle.
+nlohmann::json latencyJson(const LatencyHistogram& h, double cycle_s) {
+  const double cycle_us = cycle_s * 1e6;
+  const double p50 = h.percentile(0.5), p99 = h.percentile(0.99), max = h.max();
+  return {{"count", h.count()},
+          {"p50", p50},
+          {"p99", p99},
+          {"max", max},
+          {"cycle_us", cycle_us},
+          {"p50_cycles", p50 / cycle_us},
+          {"p99_cycles", p99 / cycle_us},
+          {"max_cycles", max / cycle_us}};
+}
+
+nlohmann::json headsetJson(const server::HeadsetServer& headset, const RobotLink* link,
+                           double cycle_s) {
+  const auto* cyclic = dynamic_cast<const CyclicLink*>(link);
   const headset::HubCounters& c = headset.hub().counters();
   nlohmann::json registration = nullptr;
   if (const auto& r = headset.hub().lastRegistration())
@@ -219,11 +236,10 @@ nlohmann::json headsetJson(const server::HeadsetServer& headset) {
           {"mesh_triangles",
            headset.hub().uploadedMesh() ? headset.hub().uploadedMesh()->triangles.size() : 0},
           {"registration", registration},
-          {"hand_latency_us",
-           {{"count", headset.hub().handLatency().count()},
-            {"p50", headset.hub().handLatency().percentile(0.5)},
-            {"p99", headset.hub().handLatency().percentile(0.99)},
-            {"max", headset.hub().handLatency().max()}}}};
+          {"hand_to_mailbox_us", latencyJson(headset.hub().handToMailboxLatency(), cycle_s)},
+          {"arrival_to_answer_us",
+           cyclic ? latencyJson(cyclic->latencyProbe().latency(), cyclic->cycleSeconds())
+                  : nlohmann::json(nullptr)}};
 }
 
 int serve(const std::vector<std::string>& argv) {
@@ -344,7 +360,8 @@ int serve(const std::vector<std::string>& argv) {
                             {"placement", placementName(session.placement())},
                             {"link", linkJson(*session.link())}};
   summary.update(peakFractions(stats, session.kinematics(), session.settings().motion));
-  if (headset) summary["headset"] = headsetJson(*headset);
+  if (headset)
+    summary["headset"] = headsetJson(*headset, session.link(), session.settings().motion.cycle_s);
   if (!o.setup.scan_file.empty()) {
     nlohmann::json clearance = nullptr;
     if (const CollisionMonitor* monitor = session.collision()) {

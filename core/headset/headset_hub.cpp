@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/headset/pairing_token.hpp"
+#include "core/link/cyclic_link.hpp"
 #include "core/session/link_factory.hpp"
 
 namespace hg::headset {
@@ -98,6 +99,7 @@ void HeadsetHub::receivedTooLarge(ConnectionId id) {
 }
 
 void HeadsetHub::receiveText(ConnectionId id, std::string_view text) {
+  if (m_settings.probe_latency) m_received_s = TargetLatencyProbe::nowSeconds();
   const auto it = m_connections.find(id);
   if (it == m_connections.end() || it->second.closing) return;
   ++m_counters.messages;
@@ -286,9 +288,14 @@ void HeadsetHub::guideWithHand(Connection& c, const HandMsg& hand, const Eigen::
   }
   if (!c.guiding_hand && !hand.hold) return;
   const HandFrame frame{hand.t, p_world, hand.hold, -1};
+  // The probe: the target this frame posts (if any) answers the message's arrival.
+  const auto* probed =
+      m_settings.probe_latency ? dynamic_cast<const CyclicLink*>(m_session.link()) : nullptr;
+  if (probed) probed->latencyProbe().stampNext(m_received_s);
   const SessionInput result = m_session.handFrameInWorld(inputOf(c), frame);
+  if (probed) probed->latencyProbe().take();  // no target posted: the stamp is void
   if (m_settings.probe_latency && result.guidance.moved)
-    m_hand_latency.record(1e6 * (m_session.now_s() - hand.t));
+    m_hand_to_mailbox.record(1e6 * (m_session.now_s() - hand.t));
   c.guiding_hand = hand.hold ? std::optional<Hand>(hand.hand) : std::nullopt;
   if (result.refused) refuse(c, "refused", result.why);
 }

@@ -66,9 +66,11 @@ struct HubSettings {
   DriftSettings drift;
   std::string fingerprint;  ///< the TLS certificate's SHA-256, shown on the headset; "" on ws://
   ModelLoadSettings model_load;  ///< to re-read the URDF for the robot description
-  /// The latency probe: the headsets stamp `t` with this machine's steady clock (headset-sim
-  /// --steady-stamps), so `now − t` at the moment a hand message hands its setpoint to the link
-  /// is the whole latency (socket, event loop, guidance). Off for real headsets.
+  /// The latency probe. Hand → mailbox: the headsets stamp `t` with this machine's steady clock
+  /// (headset-sim --steady-stamps), and `now − t` when a hand message hands its target to the
+  /// link's mailbox is the socket, the event loop and guidance. End to end: the hub stamps each
+  /// hand message when it receives it, and the link (a CyclicLink) stamps again at its first
+  /// command that target changed, the RSI answer (core/link/target_latency_probe.hpp).
   bool probe_latency = false;
 };
 
@@ -130,8 +132,9 @@ class HeadsetHub {
   std::vector<ConnectionInfo> connections() const;
   std::optional<ConnectionId> controller() const;
   const HubCounters& counters() const { return m_counters; }
-  /// Hand message (sender's steady stamp) → setpoint handed to the link, µs (probe_latency).
-  const LatencyHistogram& handLatency() const { return m_hand_latency; }
+  /// Hand message (sender's steady stamp) → target posted to the link's mailbox, µs
+  /// (probe_latency). The end-to-end figure is the link's (CyclicLink::latencyProbe()).
+  const LatencyHistogram& handToMailboxLatency() const { return m_hand_to_mailbox; }
   /// The last completed mesh upload (world frame, z up), for the GUI and tests.
   const std::optional<TriangleMesh>& uploadedMesh() const { return m_uploaded; }
   /// The last registration result (done, rejected or accepted).
@@ -206,7 +209,8 @@ class HeadsetHub {
   double m_last_progress_sent = -1.0;
   std::optional<RegistrationResult> m_last_result;
   std::optional<std::string> m_stop_reason;
-  LatencyHistogram m_hand_latency;
+  LatencyHistogram m_hand_to_mailbox;
+  double m_received_s = 0.0;  ///< steady clock when the message being handled arrived (probe)
 };
 
 /// The registration guess from a seed cube pose: its position is the base origin and its local

@@ -9,9 +9,10 @@ CommandMailbox::CommandMailbox(double tcp_speed_cap_mps) {
   m_delivered = m_posted;
 }
 
-void CommandMailbox::postTarget(const JointVector& target) {
+void CommandMailbox::postTarget(const JointVector& target, double arrival_s) {
   const std::lock_guard lock(m_mutex);
   m_posted.target = target;
+  m_posted.target_arrival_s = arrival_s;
   m_posted.target_event = ++m_posted.events;
 }
 
@@ -35,6 +36,8 @@ void CommandMailbox::postTcpSpeedCap(double cap_mps) {
 bool CommandMailbox::deliver(MotionController& controller, const JointVector& lower,
                              const JointVector& upper) {
   m_delivered_stop = false;
+  m_delivered_target = false;
+  m_delivered_arrival_s = 0.0;
   {
     const std::unique_lock lock(m_mutex, std::try_to_lock);
     if (!lock.owns_lock() || m_posted.events == m_delivered.events) return false;
@@ -48,6 +51,8 @@ bool CommandMailbox::deliver(MotionController& controller, const JointVector& lo
   const bool new_target = now.target_event > m_delivered.target_event;
   const bool new_stop = now.stop_event > m_delivered.stop_event;
   m_delivered_stop = new_stop;
+  m_delivered_target = new_target;
+  if (new_target) m_delivered_arrival_s = now.target_arrival_s;
   bool clamped = false;
   auto applyTarget = [&] {
     JointVector target = now.target;

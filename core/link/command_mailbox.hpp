@@ -20,7 +20,9 @@ class CommandMailbox {
  public:
   explicit CommandMailbox(double tcp_speed_cap_mps);
 
-  void postTarget(const JointVector& target);
+  /// `arrival_s` (steady clock, s; 0: none) stamps what the target answers, e.g. a hand message's
+  /// arrival, for the latency probe (target_latency_probe.hpp).
+  void postTarget(const JointVector& target, double arrival_s = 0.0);
   void postStop();
   void postVelocityScale(double scale);
   void postTcpSpeedCap(double cap_mps);
@@ -31,6 +33,10 @@ class CommandMailbox {
   bool deliver(MotionController& controller, const JointVector& lower, const JointVector& upper);
   /// True when the last deliver() passed on a stop request (cycle thread).
   bool deliveredStop() const { return m_delivered_stop; }
+  /// True when the last deliver() passed on a new target (cycle thread).
+  bool deliveredTarget() const { return m_delivered_target; }
+  /// That target's arrival stamp; 0 when it had none (cycle thread).
+  double deliveredArrival() const { return m_delivered_arrival_s; }
   /// Forgets pending targets and stops (a restart holds at the new start pose); keeps the
   /// velocity scale and the TCP cap. Waits for the lock (rare: only at restarts).
   void discardPending();
@@ -38,6 +44,7 @@ class CommandMailbox {
  private:
   struct Commands {
     JointVector target;
+    double target_arrival_s = 0.0;   ///< the latest target's arrival stamp (0: none)
     std::uint64_t target_event = 0;  ///< event number of the latest target (0: none)
     std::uint64_t stop_event = 0;    ///< event number of the latest stop request
     std::uint64_t events = 0;        ///< posts so far
@@ -46,10 +53,12 @@ class CommandMailbox {
   };
 
   std::mutex m_mutex;
-  Commands m_posted;              ///< guarded by m_mutex
-  Commands m_delivered;           ///< cycle thread only: what the controller has
-  Commands m_snapshot;            ///< cycle thread only: scratch copy
-  bool m_delivered_stop = false;  ///< cycle thread only
+  Commands m_posted;                   ///< guarded by m_mutex
+  Commands m_delivered;                ///< cycle thread only: what the controller has
+  Commands m_snapshot;                 ///< cycle thread only: scratch copy
+  bool m_delivered_stop = false;       ///< cycle thread only
+  bool m_delivered_target = false;     ///< cycle thread only
+  double m_delivered_arrival_s = 0.0;  ///< cycle thread only
 };
 
 }  // namespace hg

@@ -21,6 +21,7 @@ bool CyclicLink::connect(std::string& error) {
   m_motion.resetPeaks();
   m_motion.setMoving(false);
   m_latency.reset();
+  m_probe.reset();
   {
     const std::lock_guard lock(m_state_mutex);
     m_published = RobotState{};
@@ -57,7 +58,12 @@ CycleOutcome CyclicLink::cycleOnce() {
   const CycleOutcome outcome = exchange();
   constexpr auto relaxed = std::memory_order_relaxed;
   if (outcome.missed > 0) m_late.fetch_add(outcome.missed, relaxed);
-  if (outcome.counted) m_cycles.fetch_add(1, relaxed);
+  if (outcome.counted) {
+    m_cycles.fetch_add(1, relaxed);
+    if (const std::optional<double> arrival_s = m_motion.takeDeliveredArrival())
+      m_probe.delivered(*arrival_s);
+    m_probe.sent(m_motion.controller().position());
+  }
   if (outcome.timed) {
     const auto took = CycleOutcome::Clock::now() - outcome.began;
     const double took_us = std::chrono::duration<double, std::micro>(took).count();
@@ -68,11 +74,12 @@ CycleOutcome CyclicLink::cycleOnce() {
 }
 
 bool CyclicLink::setTarget(const JointVector& target) {
+  const double arrival_s = m_probe.take();  // a refused target uses up its stamp too
   if (!isValidTarget(m_motion.limits(), target)) {
     m_rejected.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
-  m_motion.mailbox().postTarget(target);
+  m_motion.mailbox().postTarget(target, arrival_s);
   return true;
 }
 

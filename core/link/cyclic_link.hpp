@@ -30,6 +30,7 @@
 #include "core/link/latency_histogram.hpp"
 #include "core/link/motion_cycle.hpp"
 #include "core/link/robot_link.hpp"
+#include "core/link/target_latency_probe.hpp"
 
 namespace hg {
 
@@ -58,6 +59,12 @@ class CyclicLink : public RobotLink {
   LinkStatus status() const final;
   LinkStatistics statistics() const final;
 
+  /// The end-to-end latency probe (target_latency_probe.hpp): an instrument, not link state, so
+  /// a driver that holds the link read-only can stamp and read it.
+  TargetLatencyProbe& latencyProbe() const { return m_probe; }
+  /// The generator's cycle, s.
+  double cycleSeconds() const { return m_cycle_s; }
+
  protected:
   /// `thread_name` (≤ 15 characters, e.g. "hg-sim"): the cycle's own thread; nullptr: no thread,
   /// the owner calls cycleOnce(). The model must outlive the link; `motion` must be valid.
@@ -76,7 +83,6 @@ class CyclicLink : public RobotLink {
 
   MotionCycle& motion() { return m_motion; }
   const MotionCycle& motion() const { return m_motion; }
-  double cycleSeconds() const { return m_cycle_s; }
   /// The link's state and its message (a string that outlives the state, e.g. a literal).
   void publishState(LinkState state, const char* message);
   LinkState linkState() const { return m_state.load(std::memory_order_relaxed); }
@@ -108,6 +114,7 @@ class CyclicLink : public RobotLink {
   std::atomic<std::uint64_t> m_cycles{0}, m_late{0}, m_bad_packets{0}, m_rejected{0},
       m_link_losses{0}, m_controller_delay{0};
   LatencyHistogram m_latency;
+  mutable TargetLatencyProbe m_probe;
 
   std::atomic<bool> m_running{false};
   std::thread m_thread;

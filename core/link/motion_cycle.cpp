@@ -27,6 +27,7 @@ MotionStep MotionCycle::advanceWithin(const JointVector& target_lower,
                                       const JointVector& stream_upper) {
   MotionStep step;
   step.clamped_target = m_mailbox.deliver(m_controller, target_lower, target_upper);
+  if (m_mailbox.deliveredTarget()) m_arrival_s = m_mailbox.deliveredArrival();
   if (m_source.cycle(m_controller, m_cycle_s, m_mailbox.deliveredStop(), stream_lower,
                      stream_upper))
     step.status = settle(m_controller.status());
@@ -38,6 +39,7 @@ MotionStep MotionCycle::advanceWithin(const JointVector& target_lower,
 MotionStep MotionCycle::resend(const JointVector& lower, const JointVector& upper) {
   MotionStep step;
   step.clamped_target = m_mailbox.deliver(m_controller, lower, upper);
+  if (m_mailbox.deliveredTarget()) m_arrival_s = m_mailbox.deliveredArrival();
   step.status = settle(m_controller.status());
   return step;
 }

@@ -9,6 +9,7 @@
 /// stepped link), or on the control thread while no cycle runs.
 
 #include <atomic>
+#include <optional>
 
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/command_mailbox.hpp"
@@ -53,6 +54,13 @@ class MotionCycle {
   /// The generator has not settled on its target (any thread).
   bool moving() const { return m_moving.load(std::memory_order_relaxed); }
   void setMoving(bool moving) { m_moving.store(moving, std::memory_order_relaxed); }
+  /// The arrival stamp (0: unstamped) of the newest target advance() or resend() delivered
+  /// since the last call; empty when none was (target_latency_probe.hpp).
+  std::optional<double> takeDeliveredArrival() {
+    const std::optional<double> arrival_s = m_arrival_s;
+    m_arrival_s.reset();
+    return arrival_s;
+  }
   const MotionPeaks& peaks() const { return m_peaks; }
   void resetPeaks() { m_peaks.reset(); }
 
@@ -67,6 +75,7 @@ class MotionCycle {
   SourceSlot m_source;
   MotionPeaks m_peaks;
   std::atomic<bool> m_moving{false};
+  std::optional<double> m_arrival_s;  ///< cycle thread
   const double m_cycle_s;
 };
 

@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
-# Headset link latency benchmark (not a test): the time from a hand message sent by the headset
-# to the setpoint handed to the KUKA RSI link, end to end on loopback — the WebSocket, the
-# server's event loop, the session, guidance — with `rsi-sim` as the controller. headset-sim
-# stamps each hand message with this machine's steady clock (--steady-stamps) and
-# `serve --latency-probe` measures now − t when the message hands its setpoint to the link.
+# Headset latency benchmark (not a test), end to end on loopback with `rsi-sim` as the KUKA
+# controller, two figures per run from `serve --latency-probe`:
+# - arrival → answer: from the hub's receive of a hand message to the first RSI answer whose
+#   correction the target it posted changed (core/link/target_latency_probe.hpp): the session,
+#   guidance, the wait for the controller's next packet (0–4 ms) and the generator's step;
+#   the goal is p99 within one cycle plus 2 ms;
+# - hand → mailbox (the old figure): from the hand message sent by headset-sim, stamped with
+#   this machine's steady clock (--steady-stamps), to its target posted to the link's mailbox:
+#   the WebSocket, the server's event loop, the session, guidance.
+# Each is printed in µs and as a share of the RSI cycle.
 #
-# Runs twice: idle, then under CPU load (default: one busy loop per core, as a parallel build
-# loads the machine; --load "CMD" runs CMD instead, e.g. a real build). Prints p50/p99/max per
-# run and the loaded/idle ratio.
+# Runs twice: idle, then under load (default: one busy loop per core; --load "CMD" runs CMD
+# instead, e.g. a niced 2-job build). Prints p50/p99/max per run and the loaded/idle ratio.
 #
 #   tests/bench/headset_latency.sh [--cli build/ci/app/handguide-cli] [--seconds 20] [--load CMD]
 set -euo pipefail
@@ -56,11 +60,19 @@ run() {
     --track "$work/track.jsonl" --steady-stamps --quiet-state > /dev/null
   wait $served || true
   kill $controller 2>/dev/null || true
-  python3 - "$work/$label.json" "$label" <<'PY'
+  python3 - "$work/$label.json" "$label" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
 import json, sys
-s = json.load(open(sys.argv[1])); h = s["headset"]["hand_latency_us"]; l = s["link"]
-print(f"{sys.argv[2]:>7}: {h['count']} hand messages  p50 {h['p50']:.0f} µs  p99 {h['p99']:.0f} µs  "
-      f"max {h['max']:.0f} µs   (RSI answers p99 {l['latency_us']['p99']:.0f} µs, late {l['late_answers']} of {l['cycles']})")
+s = json.load(open(sys.argv[1])); l = s["link"]
+def line(name, h):
+    return (f"  {name:<17} {h['count']:>5}  p50 {h['p50']:7.0f} µs ({h['p50_cycles']:.2f} cycles)  "
+            f"p99 {h['p99']:7.0f} µs ({h['p99_cycles']:.2f})  max {h['max']:7.0f} µs ({h['max_cycles']:.2f})")
+print(f"{sys.argv[2]} (load average {sys.argv[3]}; RSI answers p99 {l['latency_us']['p99']:.0f} µs, "
+      f"late {l['late_answers']} of {l['cycles']}):")
+print(line("arrival → answer", s["headset"]["arrival_to_answer_us"]))
+print(line("hand → mailbox", s["headset"]["hand_to_mailbox_us"]))
+goal = s["headset"]["arrival_to_answer_us"]["cycle_us"] + 2000
+p99 = s["headset"]["arrival_to_answer_us"]["p99"]
+print(f"  goal p99 ≤ one cycle + 2 ms = {goal:.0f} µs: {'met' if p99 <= goal else 'not met'}")
 PY
 }
 
@@ -73,6 +85,9 @@ fi
 run loaded
 python3 - "$work/idle.json" "$work/loaded.json" <<'PY'
 import json, sys
-idle, loaded = (json.load(open(f))["headset"]["hand_latency_us"] for f in sys.argv[1:3])
-print(f"  ratio: p50 {loaded['p50'] / max(idle['p50'], 1):.2f}×, p99 {loaded['p99'] / max(idle['p99'], 1):.2f}× (loaded / idle)")
+runs = [json.load(open(f))["headset"] for f in sys.argv[1:3]]
+for key, name in (("arrival_to_answer_us", "arrival → answer"), ("hand_to_mailbox_us", "hand → mailbox")):
+    idle, loaded = (r[key] for r in runs)
+    print(f"  {name} loaded / idle: p50 {loaded['p50'] / max(idle['p50'], 1):.2f}×, "
+          f"p99 {loaded['p99'] / max(idle['p99'], 1):.2f}×")
 PY
