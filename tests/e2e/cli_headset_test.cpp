@@ -122,6 +122,41 @@ TEST(CliHeadset, ATrackOverRsiReachesGuidesTargets) {
   controller.kill(SIGTERM);
 }
 
+TEST(CliHeadset, TheLatencyProbeReportsArrivalToAnswerInCyclesOverRsi) {
+  const auto track = pushTrack(3.0, 0.08, "rsi_probe_push");
+  const std::string token = tokenFile();
+  const std::string rsi_port = std::to_string(test::freeTcpPort());
+  Served served({"--robot", "rsi:127.0.0.1:" + rsi_port, "--world-base", kWorldBase, "--duration",
+                 "9", "--latency-probe"},
+                token);
+  ASSERT_TRUE(served.ready);
+  test::CliProcess controller(
+      {"rsi-sim", "--connect", "127.0.0.1:" + rsi_port, "--duration", "25"});
+  const auto headset = test::runCli({"headset-sim", "--connect", served.url(), "--token-file",
+                                     token, "--track", track.string(), "--world-base", kWorldBase,
+                                     "--wait-for-robot", "10", "--steady-stamps", "--quiet-state"});
+  EXPECT_EQ(headset.status, 0) << headset.err << headset.out;
+  const auto result = served.process->wait();
+  ASSERT_EQ(result.status, 0) << result.err;
+  const json probe = json::parse(result.out)["headset"];
+  const json& end_to_end = probe["arrival_to_answer_us"];
+  const json& mailbox = probe["hand_to_mailbox_us"];
+  // Every hand message that moved the target was posted once; some are overtaken by a newer
+  // one before the controller's next packet, the rest reach an answer.
+  ASSERT_GT(mailbox["count"].get<double>(), 0) << result.out;
+  EXPECT_GT(end_to_end["count"].get<double>(), 0) << result.out;
+  EXPECT_LE(end_to_end["count"].get<double>(), mailbox["count"].get<double>());
+  for (const json* h : {&end_to_end, &mailbox}) {
+    const double p50 = (*h)["p50"], p99 = (*h)["p99"], max = (*h)["max"];
+    EXPECT_GT(p50, 0.0) << "an answer comes after the arrival";
+    EXPECT_LE(p50, p99);
+    EXPECT_LE(p99, max);
+    EXPECT_EQ((*h)["cycle_us"].get<double>(), 4000.0);
+    EXPECT_DOUBLE_EQ((*h)["p99_cycles"].get<double>(), p99 / 4000.0);
+  }
+  controller.kill(SIGTERM);
+}
+
 /// Plays a fast push from a controlling headset-sim, watched by an observer; `disrupt` ends the
 /// controller's input at some moment and returns that moment (steady clock). Returns the
 /// observer's states.
