@@ -7,6 +7,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 # FCL 0.7 (Debian libfcl-dev) for the collision world: private, headers only in core/collision/*.cpp.
 find_package(fcl 0.7 REQUIRED)
+# octomap's DynamicEDT3D (Debian libdynamicedt3d-dev): the scan's distance field for the check on
+# every controller cycle; private, its header only in core/collision/scan_distance_field.cpp.
+find_package(dynamicEDT3D REQUIRED)
 # OpenCV: the pairing QR code (core/headset/pairing_qr.cpp); private, never in public headers.
 find_package(OpenCV 4.5 REQUIRED COMPONENTS core objdetect)
 
@@ -29,7 +32,7 @@ target_include_directories(handguide_core PUBLIC
 target_link_libraries(handguide_core
   PUBLIC Eigen3::Eigen
   PRIVATE urdfdom::urdfdom_model assimp::assimp PkgConfig::TINYXML2 nlohmann_json::nlohmann_json
-          ${PCL_LIBRARIES} fcl opencv_core opencv_objdetect)
+          ${PCL_LIBRARIES} fcl opencv_core opencv_objdetect ${DYNAMICEDT3D_LIBRARIES})
 # PCL headers only for the .cpp files that need them (never in public headers).
 target_include_directories(handguide_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # OpenCV headers only where the QR code is drawn.

@@ -25,6 +25,7 @@ void CollisionMonitor::stop() {
   m_running.store(false, std::memory_order_release);
   if (m_thread.joinable()) m_thread.join();
   m_feed->publishSnapshot(ClearanceSnapshot{});  // invalid: the motion layer stops scaling
+  m_feed->installCycleCheck(nullptr);
 }
 
 bool CollisionMonitor::updateNow() { return queryOnce(); }
@@ -48,6 +49,7 @@ bool CollisionMonitor::queryOnce() {
   }
   ClearanceReport report = m_world->query(qd);
   m_feed->publishSnapshot(m_world->snapshot(report, qd));
+  m_feed->installCycleCheck(m_world->cycleCheck());  // with its world's first snapshot
   world_lock.unlock();
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   const std::lock_guard lock(m_mutex);

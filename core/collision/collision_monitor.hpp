@@ -3,7 +3,9 @@
 /// commands (ClearanceFeed::readPosition()), measures every clearance there with the
 /// CollisionWorld and publishes the snapshot the 4 ms path scales the speed with, at
 /// `rate_hz` (≥ 50 Hz; a query takes a few ms). It also keeps the smallest clearances seen and
-/// the query times, for summaries and the viewport.
+/// the query times, for summaries and the viewport. With its world's snapshot it installs the
+/// world's scan check for every controller cycle (CollisionWorld::cycleCheck()) in the feed;
+/// stop() withdraws both.
 ///
 /// Threading: start(), stop(), replaceWorld(), world() and updateNow() from the owner's thread;
 /// setOperator(), latest() and statistics() from any thread. world() may be changed only while

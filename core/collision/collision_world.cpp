@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "core/collision/allowed_pairs.hpp"
+#include "core/collision/scan_cycle_check.hpp"
 #include "core/common/error.hpp"
 
 namespace hg {
@@ -350,6 +351,7 @@ struct CollisionWorld::Impl {
   std::vector<std::pair<int, int>> self_pairs;
   std::string pair_source;
   double reach = 1.0;
+  std::shared_ptr<CycleClearanceCheck> cycle_check;
 };
 
 CollisionWorld::CollisionWorld(const RobotModel& robot, const KinematicModel& kinematics,
@@ -408,6 +410,7 @@ std::size_t CollisionWorld::setScan(const std::vector<Eigen::Vector3f>& points_b
     impl.scan.geometry = buildBvh(cloud);
     impl.scan.object = std::make_unique<fcl::CollisionObjectd>(impl.scan.geometry);
   }
+  impl.cycle_check = buildScanCycleCheck(*this, impl.kinematics, cloud);
   return own;
 }
 
@@ -434,6 +437,7 @@ void CollisionWorld::setOperator(const OperatorObstacles& obstacles) {
 }
 
 void CollisionWorld::clearScene() {
+  m_impl->cycle_check.reset();
   m_impl->scan = {};
   m_impl->scan_points = 0;
   m_impl->boxes.clear();
@@ -441,6 +445,9 @@ void CollisionWorld::clearScene() {
 }
 
 std::size_t CollisionWorld::scanPoints() const { return m_impl->scan_points; }
+std::shared_ptr<CycleClearanceCheck> CollisionWorld::cycleCheck() const {
+  return m_impl->cycle_check;
+}
 bool CollisionWorld::hasScene() const { return m_impl->scan.object || !m_impl->boxes.empty(); }
 
 ClearanceReport CollisionWorld::query(const Eigen::VectorXd& q) {

@@ -22,12 +22,15 @@
 #include <vector>
 
 #include "core/collision/operator_obstacles.hpp"
+#include "core/collision/scan_distance_field.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/model/robot_model.hpp"
 #include "core/motion/clearance_feed.hpp"
 #include "core/motion/joint_vector.hpp"
 
 namespace hg {
+
+class CycleClearanceCheck;
 
 struct CollisionWorldSettings {
   ClearanceSettings clearance;
@@ -38,8 +41,12 @@ struct CollisionWorldSettings {
   /// counts and the arm also stops short of specks in free space).
   double outlier_radius_m = 0.05;
   int outlier_min_neighbours = 3;
-  int pair_samples = 5000;          ///< random configurations for the self-pair matrix
-  std::filesystem::path cache_dir;  ///< self-pair cache; empty: $XDG_CACHE_HOME/handguide
+  int pair_samples = 5000;  ///< random configurations for the self-pair matrix
+  /// The scan's distance field for the check on every controller cycle (cycleCheck());
+  /// resolution 0: none. Its region is set from the robot's reach.
+  ScanDistanceFieldSettings scan_field;
+  double cycle_sample_spacing_m = 0.005;  ///< spacing of the links' sample points for it
+  std::filesystem::path cache_dir;        ///< self-pair cache; empty: $XDG_CACHE_HOME/handguide
 };
 
 /// A box obstacle the user adds, in the base frame.
@@ -96,6 +103,9 @@ class CollisionWorld {
   void clearScene();
   std::size_t scanPoints() const;
   bool hasScene() const;
+  /// The scan's check for every controller cycle, built by setScan() from the points it kept
+  /// (scan_cycle_check.hpp; null without a scan or with scan_field.resolution_m 0).
+  std::shared_ptr<CycleClearanceCheck> cycleCheck() const;
 
   /// Distances of every link to the scene and of every checked self pair at `q`.
   ClearanceReport query(const Eigen::VectorXd& q);

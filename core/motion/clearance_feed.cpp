@@ -1,5 +1,9 @@
 #include "core/motion/clearance_feed.hpp"
 
+#include <thread>
+
+#include "core/motion/cycle_clearance.hpp"
+
 namespace hg {
 namespace {
 
@@ -149,5 +153,34 @@ ClearanceVerdict ClearanceFeed::readVerdict() const {
 }
 
 ClearanceVerdict ClearanceFeed::lastStop() const { return readVerdictWords(m_stop_seq, m_stop); }
+
+void ClearanceFeed::installCycleCheck(std::shared_ptr<CycleClearanceCheck> check) {
+  const std::lock_guard lock(m_check_mutex);
+  CycleClearanceCheck* const old = m_check.exchange(check.get(), std::memory_order_seq_cst);
+  // The reader publishes its hazard before it re-reads m_check: once the hazard is not `old`,
+  // it never will be again.
+  while (old != nullptr && old != check.get() &&
+         m_check_in_use.load(std::memory_order_seq_cst) == old)
+    std::this_thread::yield();
+  m_check_owner.swap(check);  // the old check goes with `check`
+}
+
+bool ClearanceFeed::measureCycle(const JointVector& q, CycleClearance& out) {
+  out.count = 0;
+  CycleClearanceCheck* check = m_check.load(std::memory_order_seq_cst);
+  while (true) {
+    if (check == nullptr) {
+      m_check_in_use.store(nullptr, std::memory_order_release);
+      return false;
+    }
+    m_check_in_use.store(check, std::memory_order_seq_cst);
+    CycleClearanceCheck* const again = m_check.load(std::memory_order_seq_cst);
+    if (again == check) break;
+    check = again;
+  }
+  check->measure(q, out);
+  m_check_in_use.store(nullptr, std::memory_order_release);
+  return true;
+}
 
 }  // namespace hg

@@ -6,20 +6,29 @@
 ///   the closest pairs within the slow-down distance, each with its distance and its gradient
 ///   with respect to the joints (publishSnapshot());
 /// - the cycle thread reads the latest snapshot (readSnapshot()) and reports what it did with it
-///   (the speed override it applied and the pair that blocked it, publishVerdict()).
+///   (the speed override it applied and the pair that blocked it, publishVerdict());
+/// - the worker installs a check the cycle thread runs itself at every setpoint
+///   (installCycleCheck(), measureCycle(): the scan's distance field, cycle_clearance.hpp).
 ///
 /// Each direction is a seqlock of relaxed atomics: writers never wait, readers never block (a
 /// read that meets a write in progress keeps the previous copy and retries next cycle).
 /// Threading: one writer per direction (position and verdict: the link's cycle thread; the
-/// snapshot: the worker); any number of readers. Nothing allocates after construction.
+/// snapshot: the worker); any number of readers. Nothing allocates after construction. The cycle
+/// check is a hazard pointer with one reader (the cycle thread, which never waits); its
+/// installers (any other thread) wait for that reader to leave the check they replace.
 
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 
 #include "core/motion/joint_vector.hpp"
 
 namespace hg {
+
+class CycleClearanceCheck;
+struct CycleClearance;
 
 /// Distances of the speed scaling. MoveIt Servo starts slowing at 0.02 m (scene) and 0.01 m
 /// (self); here the motion has stopped there (stricter), slowing from slow_down_m.
@@ -84,6 +93,13 @@ class ClearanceFeed {
   /// Any thread: the verdict at the last transition into a stop (what blocked).
   ClearanceVerdict lastStop() const;
 
+  /// Any thread but the cycle thread: the check the cycle runs at its own setpoint (null:
+  /// none). Returns once the cycle thread no longer uses the check it replaces (one measure()).
+  void installCycleCheck(std::shared_ptr<CycleClearanceCheck> check);
+  /// Cycle thread: the installed check's clearances at `q` into `out`; false (and no pair) when
+  /// none is installed. Never locks, waits or allocates.
+  bool measureCycle(const JointVector& q, CycleClearance& out);
+
  private:
   static constexpr int kPairWords = 5 + kMaxJoints;
   static constexpr int kSnapshotWords = 4 + kMaxJoints + ClearanceSnapshot::kMaxPairs * kPairWords;
@@ -100,6 +116,11 @@ class ClearanceFeed {
   std::array<std::atomic<double>, 5> m_stop{};
   std::atomic<std::uint64_t> m_slowdowns{0}, m_stops{0};
   bool m_was_slow = false, m_was_blocked = false;  ///< verdict writer only
+
+  std::mutex m_check_mutex;                            ///< installers only
+  std::shared_ptr<CycleClearanceCheck> m_check_owner;  ///< guarded by m_check_mutex
+  std::atomic<CycleClearanceCheck*> m_check{nullptr};
+  std::atomic<CycleClearanceCheck*> m_check_in_use{nullptr};  ///< the cycle thread's hazard
 };
 
 }  // namespace hg

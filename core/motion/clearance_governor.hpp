@@ -13,8 +13,11 @@
 ///   two cycles of approach, falls below the pair's stop distance.
 /// Pairs the motion leaves (g·v ≥ 0 and g·(target − q) ≥ 0) never slow it: backing out is free.
 /// A snapshot measured farther than kStaleRad from q blocks every motion until it catches up.
+/// The pairs the cycle measured at its own setpoint (`cycle`, the scan's distance field) are
+/// governed the same way, with q − q_snap = 0, whether or not a snapshot is valid.
 
 #include "core/motion/clearance_feed.hpp"
+#include "core/motion/cycle_clearance.hpp"
 #include "core/motion/joint_vector.hpp"
 
 namespace hg {
@@ -34,7 +37,9 @@ inline constexpr double kClearanceStaleRad = 0.05;
 /// between two measurements).
 inline constexpr double kClearancePredictionMargin = 0.005;
 
-/// The override and the limiting pair; scale 1 and no pair when the snapshot is not valid.
-ClearanceVerdict governClearance(const ClearanceSnapshot& snapshot, const GovernorInput& in);
+/// The override and the limiting pair; scale 1 and no pair when neither the snapshot is valid
+/// nor the cycle measured a pair.
+ClearanceVerdict governClearance(const ClearanceSnapshot& snapshot, const GovernorInput& in,
+                                 const CycleClearance* cycle = nullptr);
 
 }  // namespace hg

@@ -103,7 +103,8 @@ struct MotionController::Impl {
     governor.target = otg.target();
     governor.stop_position.resize(dof);
     for (int i = 0; i < dof; ++i) governor.stop_position[i] = otg.stopPosition(i);
-    verdict = governClearance(snapshot, governor);
+    feed->measureCycle(governor.q, cycle);  // the scan at this very setpoint
+    verdict = governClearance(snapshot, governor, &cycle);
     const double scale = verdict.blocked ? 0.0 : verdict.scale;
     const bool changed =
         scale < collision_scale - kScaleDrop || scale > collision_scale + kScaleRise ||
@@ -129,7 +130,8 @@ struct MotionController::Impl {
       governor.stop_position[i] =
           stopPosition({setpoint.position[i], setpoint.velocity[i], setpoint.acceleration[i]},
                        {limits.max_velocity[i], limits.max_acceleration[i], limits.max_jerk[i]});
-    verdict = governClearance(snapshot, governor);
+    feed->measureCycle(governor.q, cycle);
+    verdict = governClearance(snapshot, governor, &cycle);
     verdict.scale = verdict.blocked ? 0.0 : 1.0;  // a stream is followed or refused, not slowed
     return verdict.blocked;
   }
@@ -180,6 +182,7 @@ struct MotionController::Impl {
   ClearanceSnapshot snapshot;
   std::uint64_t snapshot_sequence = 0;
   GovernorInput governor;
+  CycleClearance cycle;  ///< the pairs measured at this cycle's own setpoint
   ClearanceVerdict verdict;
   double collision_scale = 1.0;  ///< the override in the current plan
 };

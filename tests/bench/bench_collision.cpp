@@ -1,12 +1,17 @@
 // Clearance query speed: the KR 5 against the 30,000-point demo scan (registered at its true
 // pose), FCL (CollisionWorld::query(): every link against the scan plus the self pairs) against
-// the brute-force distance of the posed collision meshes to the same points, in the same run.
+// the brute-force distance of the posed collision meshes to the same points, in the same run;
+// and the check on every controller cycle (the scan's distance field, scan_cycle_check.hpp) on
+// the same poses, with its distance error against FCL and its build time.
 //   hg_bench_collision --benchmark_min_time=0.5
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <random>
 
 #include "core/collision/collision_world.hpp"
+#include "core/collision/scan_cycle_check.hpp"
 #include "core/registration/robot_surface.hpp"
 #include "core/registration/scan_io.hpp"
 #include "tests/support/demo_cell.hpp"
@@ -17,6 +22,12 @@
 namespace {
 
 using namespace hg;
+
+/// Wall time of setScan() (FCL's BVH and the distance field), s.
+double& setScanSeconds() {
+  static double seconds = 0.0;
+  return seconds;
+}
 
 /// Configurations over the table, some near it (the slow-down zone).
 std::vector<Eigen::VectorXd> configurations() {
@@ -40,10 +51,19 @@ CollisionWorld& world() {
     settings.outlier_min_neighbours = 0;
     auto made =
         std::make_unique<CollisionWorld>(test::kr5().model, test::kr5().kinematics, settings);
+    const auto start = std::chrono::steady_clock::now();
     made->setScan(test::demoCell().points, test::homePose());
+    setScanSeconds() =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return made;
   }();
   return *w;
+}
+
+/// The world's check on every cycle (built by setScan()).
+ScanCycleCheck& cycleCheck() {
+  static ScanCycleCheck& check = *std::dynamic_pointer_cast<ScanCycleCheck>(world().cycleCheck());
+  return check;
 }
 
 /// The points the world kept, for the brute force.
@@ -76,6 +96,60 @@ void BM_ClearanceQuery_Fcl(benchmark::State& state) {
   state.counters["mean_scene_m"] = scene / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_ClearanceQuery_Fcl)->Unit(benchmark::kMillisecond);
+
+/// The check on every controller cycle on the same poses: each moving link's distance to the
+/// scan from the distance field at its sample points, with its gradient. Counters: the field's
+/// error against FCL over the link–scan pairs FCL finds within the slow-down distance (FCL −
+/// field: ≥ 0 is conservative) and within the field's exact band (where the robot stops), and
+/// the build.
+void BM_ClearanceQuery_DistanceField(benchmark::State& state) {
+  CollisionWorld& w = world();
+  ScanCycleCheck& check = cycleCheck();
+  const auto qs = configurations();
+  CycleClearance cycle;
+  std::vector<double> below, band;  // FCL − field per pair: all, and those within the exact band
+  const double exact_band = check.field().settings().exact_band_m;
+  for (const Eigen::VectorXd& q : qs) {
+    check.measure(q, cycle);
+    for (int k = 0; k < cycle.count; ++k) {
+      const double fcl = w.distance(q, cycle.pairs[k].object_a, w.scanObject());
+      if (fcl <= CollisionWorldSettings{}.clearance.slow_down_m)
+        below.push_back(fcl - cycle.pairs[k].distance_m);
+      if (fcl <= exact_band) band.push_back(fcl - cycle.pairs[k].distance_m);
+    }
+  }
+  std::sort(below.begin(), below.end());
+  std::sort(band.begin(), band.end());
+  std::size_t i = 0, lookups = 0;
+  for (auto _ : state) {
+    const JointVector q = qs[i++ % qs.size()];
+    check.measure(q, cycle);
+    lookups += check.lookups();
+    benchmark::DoNotOptimize(cycle);
+  }
+  const ScanDistanceField& field = check.field();
+  state.counters["pairs_compared"] = static_cast<double>(below.size());
+  if (!below.empty()) {
+    state.counters["err_max_mm"] = 1e3 * std::max(std::abs(below.front()), below.back());
+    state.counters["err_p95_mm"] = 1e3 * below[below.size() * 95 / 100];
+    state.counters["min_fcl_minus_field_mm"] = 1e3 * below.front();
+  }
+  state.counters["band_pairs"] = static_cast<double>(band.size());
+  if (!band.empty()) {
+    state.counters["band_err_max_mm"] = 1e3 * std::max(std::abs(band.front()), band.back());
+    state.counters["band_err_p95_mm"] = 1e3 * band[band.size() * 95 / 100];
+  }
+  state.counters["resolution_mm"] = 1e3 * field.settings().resolution_m;
+  state.counters["reach_sphere_m"] = field.settings().region_radius_m - field.settings().range_m;
+  state.counters["cells_M"] = 1e-6 * field.cells().cast<double>().prod();
+  state.counters["exact_cells_M"] = 1e-6 * static_cast<double>(field.exactCells());
+  state.counters["field_build_s"] = field.buildSeconds();
+  state.counters["setScan_s"] = setScanSeconds();
+  state.counters["samples"] = static_cast<double>(check.samples());
+  state.counters["lookups"] =
+      static_cast<double>(lookups) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_ClearanceQuery_DistanceField)->Unit(benchmark::kMillisecond);
 
 /// Baseline: scene distance only (no self pairs), every point against every posed triangle of
 /// the moving links (pruned by bounding spheres and the mesh box).

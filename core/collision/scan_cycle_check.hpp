@@ -1,0 +1,90 @@
+#pragma once
+/// The scan check on every controller cycle: each moving link's collision geometry as sample
+/// points with a sphere radius each (sampled once), posed by the forward kinematics of the
+/// cycle's setpoint and looked up in the scan's distance field (scan_distance_field.hpp).
+///
+/// Per link: distance = min_k (field(s_k) − ρ_k), where every point of the link's surface lies
+/// within ρ_k of some sample s_k, so it is a lower bound of the link's distance to the scan
+/// (the field is one itself); its gradient ∂d/∂q is the field's gradient at the closest sample
+/// times that point's Jacobian. The samples (5 mm apart) are grouped under spheres (2 cm cells):
+/// a group whose sphere's bound, field(centre) − radius, is already no closer than the closest
+/// found so far (or beyond the slow-down distance plus 1 cm) keeps that bound, a lower one too,
+/// and its samples are not looked at. Links whose bounding sphere lies beyond the field's range
+/// are left out (as the snapshot leaves out far pairs).
+///
+/// Threading: built off the cycle thread; measure() on the cycle thread only (it owns a
+/// kinematics workspace), allocation- and lock-free.
+
+#include <memory>
+#include <vector>
+
+#include "core/collision/collision_world.hpp"
+#include "core/collision/scan_distance_field.hpp"
+#include "core/kinematics/kinematic_model.hpp"
+#include "core/model/triangle_mesh.hpp"
+#include "core/motion/cycle_clearance.hpp"
+
+namespace hg {
+
+/// Points on a mesh's surface, each with the radius of the sphere that covers its share, in
+/// groups under coarse spheres.
+struct SurfaceSamples {
+  std::vector<Eigen::Vector3d> points;  ///< mesh frame, group by group
+  std::vector<double> radius_m;         ///< per point: every surface point is this close to one
+  std::vector<Eigen::Vector3d> group_centre;  ///< mesh frame
+  std::vector<double> group_radius_m;         ///< ≥ |s_k − centre| + ρ_k of its points
+  std::vector<int> group_first;  ///< group g's points: [group_first[g], group_first[g + 1])
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< of the bounding sphere, mesh frame
+  double bound_m = 0.0;  ///< every surface point lies within this of `centre`
+};
+
+/// Samples `mesh` about `spacing_m` apart (one per cell of that edge) with covering radii, in
+/// groups of cells `group_m` wide.
+SurfaceSamples sampleSurface(const TriangleMesh& mesh, double spacing_m, double group_m);
+
+/// One link as the check measures it.
+struct CycleLink {
+  int object = -1;  ///< CollisionWorld object index
+  int frame = -1;   ///< kinematic frame that carries it
+  SurfaceSamples samples;
+};
+
+struct ScanCycleCheckSettings {
+  ClearanceSettings clearance;
+  double group_m = 0.02;  ///< edge of the cells that group the samples
+  int scan_object = -1;   ///< the scan's object index (the pairs' object_b)
+  double reach_m = 1.0;   ///< CollisionWorld::reach()
+};
+
+class ScanCycleCheck : public CycleClearanceCheck {
+ public:
+  /// The model must outlive the check.
+  ScanCycleCheck(const KinematicModel& kinematics, std::vector<CycleLink> links,
+                 std::shared_ptr<const ScanDistanceField> field,
+                 const ScanCycleCheckSettings& settings);
+
+  void measure(const JointVector& q, CycleClearance& out) override;
+
+  const ScanDistanceField& field() const { return *m_field; }
+  std::size_t samples() const;  ///< over all links
+  /// Sample points and group spheres the last measure() looked up.
+  std::size_t lookups() const { return m_lookups; }
+
+ private:
+  const KinematicModel& m_kinematics;
+  std::vector<CycleLink> m_links;
+  std::shared_ptr<const ScanDistanceField> m_field;
+  ScanCycleCheckSettings m_settings;
+  KinematicData m_data;
+  std::size_t m_lookups = 0;
+  std::vector<double> m_group_bound;  ///< per group of the link measured, m (sized once)
+};
+
+/// The check of `world`'s moving links against `scan_cloud` (the world's scan: one tiny
+/// triangle per point, its first vertex the point), with the world's settings; null when the
+/// scan is empty or the field is off.
+std::shared_ptr<ScanCycleCheck> buildScanCycleCheck(const CollisionWorld& world,
+                                                    const KinematicModel& kinematics,
+                                                    const TriangleMesh& scan_cloud);
+
+}  // namespace hg
