@@ -3,6 +3,7 @@ find_package(benchmark REQUIRED)
 # tests/bench/bench_<topic>.cpp → hg_bench_<topic>. Never run by ctest: benchmarks report
 # ratios against their baselines (KDL, PCL) measured in the same run.
 file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
+list(REMOVE_ITEM bench_sources "${CMAKE_CURRENT_SOURCE_DIR}/bench_viewport.cpp")
 foreach(source IN LISTS bench_sources)
   get_filename_component(name ${source} NAME_WE)
   string(REPLACE "bench_" "" topic ${name})
@@ -11,3 +12,12 @@ foreach(source IN LISTS bench_sources)
                         benchmark::benchmark)
   hg_set_warnings(hg_bench_${topic})
 endforeach()
+
+# The viewport's frame time along a fixed camera path (a Qt program: it needs an X server).
+if(TARGET handguide::widgets)
+  find_package(Qt6 REQUIRED COMPONENTS Test)
+  add_executable(hg_bench_viewport bench_viewport.cpp)
+  target_include_directories(hg_bench_viewport PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(hg_bench_viewport PRIVATE handguide::widgets Qt6::Test)
+  hg_set_warnings(hg_bench_viewport)
+endif()
