@@ -106,8 +106,8 @@ int main(int argc, char** argv) {
   }
   const Stats gl = stats(gl_ms), frame = stats(frame_ms), cpu = stats(cpu_ms);
   std::printf("OpenGL: %s\n", qPrintable(view.glDescription()));
-  std::printf("scene: %zu scan points, %zu scan triangles drawn, 1920 x 1080, %d frames\n",
-              controller.scans().scan().points.size(), view.scanTrianglesDrawn(), frames);
+  std::printf("scene: %zu scan points (%zu drawn), 1920 x 1080, %d frames\n",
+              controller.scans().scan().points.size(), view.scanPointsDrawn(), frames);
   std::printf("%-28s %10s %10s %10s\n", "", "median ms", "p95 ms", "max ms");
   std::printf("%-28s %10.2f %10.2f %10.2f\n", "paintGL + glFinish", gl.median_ms, gl.p95_ms,
               gl.max_ms);

@@ -1,10 +1,12 @@
 // The 3D viewport on the embedded default, rendered offscreen (Mesa llvmpipe under Xvfb):
 // image content and placement, mouse teleoperation against an independent guidance engine,
 // end-effector drag, and frame times against an empty scene (printed, never asserted).
+#include <QApplication>
 #include <QOpenGLContext>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QWheelEvent>
 #include <algorithm>
 #include <memory>
 #include <random>
@@ -246,6 +248,39 @@ class ViewportTest : public QObject {
     QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
   }
 
+  void drawsOnlyWhenSomethingChanged() {
+    // The session polls at 60 Hz; the view draws a frame only when a poll moved something.
+    QVERIFY(test::waitSettled(*m_controller));
+    QSignalSpy polls(m_controller.get(), &SessionController::stateUpdated);
+    const auto waitPolls = [&](int n) {
+      const qsizetype target = polls.count() + n;
+      return test::waitFor([&] { return polls.count() >= target; });
+    };
+    QVERIFY(waitPolls(3));  // any frame still pending is drawn
+    const std::size_t at_rest = m_view->framesDrawn();
+    QVERIFY(waitPolls(30));
+    QCOMPARE(m_view->framesDrawn(), at_rest);
+    // The robot moves: frames follow it; once it stands still again, they stop.
+    JointVector q = m_controller->homeJoints();
+    q[0] += 0.2;
+    QVERIFY(m_controller->commandJoints(q));
+    QVERIFY(test::waitArrived(*m_controller, q));
+    QVERIFY(waitPolls(3));
+    const std::size_t after_motion = m_view->framesDrawn();
+    QVERIFY2(after_motion >= at_rest + 5, "the moving robot was not redrawn");
+    QVERIFY(waitPolls(30));
+    QCOMPARE(m_view->framesDrawn(), after_motion);
+    // A wheel step moves the camera: one more frame.
+    const QPoint centre(m_view->width() / 2, m_view->height() / 2);
+    QWheelEvent wheel(centre, m_view->mapToGlobal(centre), QPoint(), QPoint(0, 120), Qt::NoButton,
+                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(m_view.get(), &wheel);
+    QVERIFY(test::waitFor([&] { return m_view->framesDrawn() > after_motion; }));
+    QVERIFY(m_controller->home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    m_view->fitView();
+  }
+
   void frameTimesAgainstAnEmptyScene() {
     // Software rendering: printed for the record, never asserted.
     QTemporaryDir dir;
@@ -321,7 +356,8 @@ class ViewportTest : public QObject {
     m_view->setDisplay(ViewportDisplay{});
     qInfo("frame time at %dx%d, %s, %s%s:", m_view->width(), m_view->height(),
           qPrintable(m_view->glDescription()), scan_note.c_str(),
-          m_view->softwareRendering() ? " (software: no MSAA, 60k-point budget)" : "");
+          m_view->softwareRendering() ? " (software: no MSAA, lit per vertex, 12k-point budget)"
+                                      : "");
     qInfo("  empty scene        %7.2f ms", t_empty);
     qInfo("  robot + grid       %7.2f ms  (%.1fx empty)", t_robot, t_robot / t_empty);
     qInfo("  robot + scan + zones %5.2f ms  (%.1fx empty)", t_full, t_full / t_empty);

@@ -1,6 +1,8 @@
 #include "widgets/viewport/scene_renderer.hpp"
 
+#include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -17,8 +19,10 @@ namespace {
 
 constexpr unsigned kProgramPointSize = 0x8642;  // GL_PROGRAM_POINT_SIZE (desktop GL only)
 constexpr unsigned kMultisample = 0x809D;       // GL_MULTISAMPLE (desktop GL only)
-/// Points drawn per frame on a software rasteriser (llvmpipe spends ~0.5 µs per point).
-constexpr int kSoftwarePointBudget = 60000;
+/// Points drawn per frame on a software rasteriser: llvmpipe spends 0.4–0.8 µs on each (its
+/// setup and one 4 × 4 fragment block, whatever the point size), so the 30,000-point demo scan
+/// alone took 23 ms of a 1920 × 1080 frame (hg_bench_viewport); 12,000 keep it near 9 ms.
+constexpr int kSoftwarePointBudget = 12000;
 constexpr std::size_t kSoftwareTriangleBudget = 150000;
 
 const char* kMeshVertex = R"(
@@ -57,6 +61,38 @@ void main() {
   frag_color = vec4(mix(v_color.rgb, shaded, u_lit), v_color.a);
 })";
 
+// The same lighting per vertex (Gouraud) for software rasterisers, which pay per fragment: the
+// robot covers a tenth of a 1920 × 1080 view, ~20 times the corners of its 28,500 triangles.
+// The normal faces the eye as gl_FrontFacing turns it per fragment above.
+const char* kVertexLitVertex = R"(
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_color;
+uniform mat4 u_mvp;
+uniform mat4 u_model_view;
+uniform mat3 u_normal_matrix;
+uniform vec4 u_tint;
+uniform float u_lit;
+out vec4 v_color;
+void main() {
+  vec4 color = a_color * u_tint;
+  vec3 n = normalize(u_normal_matrix * a_normal);
+  vec3 view_dir = normalize(-(u_model_view * vec4(a_position, 1.0)).xyz);
+  if (dot(n, view_dir) < 0.0) n = -n;
+  vec3 key = normalize(vec3(0.35, 0.6, 0.7));
+  vec3 fill = normalize(vec3(-0.5, -0.2, 0.6));
+  float diffuse = max(dot(n, key), 0.0) * 0.7 + max(dot(n, fill), 0.0) * 0.25;
+  float specular = pow(max(dot(reflect(-key, n), view_dir), 0.0), 40.0) * 0.25;
+  vec3 shaded = color.rgb * (0.3 + diffuse) + vec3(specular);
+  v_color = vec4(mix(color.rgb, shaded, u_lit), color.a);
+  gl_Position = u_mvp * vec4(a_position, 1.0);
+})";
+
+const char* kVertexLitFragment = R"(
+in vec4 v_color;
+out vec4 frag_color;
+void main() { frag_color = v_color; })";
+
 const char* kLineVertex = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 2) in vec4 a_color;
@@ -84,6 +120,34 @@ std::uint32_t packColor(const Eigen::Vector4f& c) {
 }
 
 }  // namespace
+
+bool SceneRenderer::isSoftwareRasteriser(const std::string& gl_renderer) {
+  return gl_renderer.find("llvmpipe") != std::string::npos ||
+         gl_renderer.find("softpipe") != std::string::npos ||
+         gl_renderer.find("SwiftShader") != std::string::npos;
+}
+
+bool SceneRenderer::defaultContextIsSoftware() {
+  static const bool software = [] {
+    QOpenGLContext context;
+    QOffscreenSurface surface;
+    surface.setFormat(context.format());
+    surface.create();
+    if (!context.create() || !surface.isValid() || !context.makeCurrent(&surface)) return false;
+    const auto* renderer =
+        reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER));
+    const bool result = isSoftwareRasteriser(renderer ? renderer : "");
+    context.doneCurrent();
+    return result;
+  }();
+  return software;
+}
+
+std::size_t SceneRenderer::scanPointsDrawn() const {
+  if (!m_scan.points) return 0;
+  return static_cast<std::size_t>(m_software ? std::min(m_scan.count, kSoftwarePointBudget)
+                                             : m_scan.count);
+}
 
 SceneRenderer::SceneRenderer() = default;
 SceneRenderer::~SceneRenderer() = default;
@@ -141,11 +205,9 @@ bool SceneRenderer::initialize(std::string& error) {
   const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
   const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   m_description = std::string(version ? version : "?") + " (" + (renderer ? renderer : "?") + ")";
-  const std::string device = renderer ? renderer : "";
-  m_software = device.find("llvmpipe") != std::string::npos ||
-               device.find("softpipe") != std::string::npos ||
-               device.find("SwiftShader") != std::string::npos;
-  m_mesh_program = buildProgram(kMeshVertex, kMeshFragment, error);
+  m_software = isSoftwareRasteriser(renderer ? renderer : "");
+  m_mesh_program = m_software ? buildProgram(kVertexLitVertex, kVertexLitFragment, error)
+                              : buildProgram(kMeshVertex, kMeshFragment, error);
   m_line_program = m_mesh_program ? buildProgram(kLineVertex, kLineFragment, error) : 0;
   if (!m_line_program) {
     destroy();
@@ -364,7 +426,8 @@ void SceneRenderer::render(const RenderInput& input) {
     }
   }
   const Overlay* overlay = input.overlay;
-  std::vector<const Solid*> translucent;
+  std::vector<const Solid*>& translucent = m_translucent;
+  translucent.clear();
   if (overlay) {
     for (const Solid& solid : overlay->solids) {
       if (solid.color[3] < 1.0f) {
@@ -383,8 +446,7 @@ void SceneRenderer::render(const RenderInput& input) {
       glUniform1f(m_u_point_size, input.point_size_px);
       glBindVertexArray(m_scan.vao);
       // The points were uploaded in a shuffled order, so any prefix is a uniform subsample.
-      const int budget = m_software ? kSoftwarePointBudget : m_scan.count;
-      glDrawArrays(GL_POINTS, 0, std::min(m_scan.count, budget));
+      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(scanPointsDrawn()));
     } else {
       drawMesh(m_scan, Eigen::Matrix4d::Identity(), {1, 1, 1, 1}, input);
     }

@@ -58,8 +58,17 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
   /// Triangles of the scan as drawn (fewer than the scan's on software renderers above the
   /// triangle budget: the level of detail).
   std::size_t scanTrianglesDrawn() const { return m_scan_triangles_drawn; }
-  /// True on software rasterisers (Mesa llvmpipe/softpipe, SwiftShader).
+  /// Points of a cloud scan as drawn: a uniform subsample on software renderers above the point
+  /// budget (the points go up shuffled, so any prefix is one).
+  std::size_t scanPointsDrawn() const;
+  /// True on software rasterisers (Mesa llvmpipe/softpipe, SwiftShader): no multisampling,
+  /// lighting per vertex, the scan's point and triangle budgets.
   bool software() const { return m_software; }
+  /// True when a GL_RENDERER string names a software rasteriser.
+  static bool isSoftwareRasteriser(const std::string& gl_renderer);
+  /// Whether a default OpenGL context here renders in software (probed once, offscreen), so a
+  /// view can ask for its surface format before it has a context. Needs a QGuiApplication.
+  static bool defaultContextIsSoftware();
   /// "OpenGL 4.5 (Mesa llvmpipe ...)".
   const std::string& description() const { return m_description; }
 
@@ -93,9 +102,10 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
   unsigned m_line_vao = 0, m_line_vbo = 0;
   bool m_gles = false;
   bool m_functions_ready = false;
-  bool m_software = false;  ///< a software rasteriser: multisampling off
+  bool m_software = false;  ///< a software rasteriser (see software())
   std::size_t m_robot_triangles = 0, m_scan_vertices = 0, m_scan_triangles_drawn = 0;
   std::string m_description;
+  std::vector<const Solid*> m_translucent;  ///< this frame's translucent solids, reused
 };
 
 }  // namespace hg

@@ -7,6 +7,7 @@
 #include <QOpenGLFunctions>
 #include <QWheelEvent>
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "core/collision/collision_monitor.hpp"
@@ -50,7 +51,10 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
     format.setProfile(QSurfaceFormat::CoreProfile);
   }
   format.setDepthBufferSize(24);
-  format.setSamples(4);
+  // Software rasterisers (llvmpipe) pay per sample: a 4× multisampled 1920 × 1080 target costs
+  // them a fourfold clear and a resolve every frame, so they get a single-sampled one.
+  const bool software = platformSupported() && SceneRenderer::defaultContextIsSoftware();
+  format.setSamples(software ? 0 : 4);
   setFormat(format);
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
@@ -67,9 +71,11 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
     m_scan_dirty = true;
     update();
   });
+  // The session polls at 60 Hz; a poll that changed nothing on screen draws no frame.
   connect(&controller, &SessionController::stateUpdated, this, [this] {
     if (m_drag == Drag::Teleop) m_teleop.tick(now());
-    update();
+    sceneKey(m_poll_key);
+    if (m_drag == Drag::Teleop || m_poll_key != m_drawn_key) update();
   });
   for (auto signal : {&SessionController::modeChanged, &SessionController::stopped})
     connect(&controller, signal, this, qOverload<>(&QWidget::update));
@@ -101,6 +107,8 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
 }
 
 std::size_t ViewportWidget::scanTrianglesDrawn() const { return m_renderer->scanTrianglesDrawn(); }
+
+std::size_t ViewportWidget::scanPointsDrawn() const { return m_renderer->scanPointsDrawn(); }
 
 QString ViewportWidget::hintText() const { return m_hint->text(); }
 
@@ -321,6 +329,8 @@ void ViewportWidget::paintGL() {
   input.overlay = m_overlay.get();
   input.ghosts = &m_ghosts;
   m_renderer->render(input);
+  sceneKey(m_drawn_key);
+  ++m_frames_drawn;
   if (m_measure) context()->functions()->glFinish();
   m_last_frame_ms = (now() - start) * 1e3;
   ++m_frames_in_window;
@@ -333,16 +343,50 @@ void ViewportWidget::paintGL() {
   }
 }
 
+void ViewportWidget::sceneKey(std::vector<double>& key) const {
+  key.clear();
+  const Session* session = m_controller.session();
+  if (!session) return;
+  // Joints in whole µrad (a µm at a metre, far below a pixel): a robot settling towards its
+  // target by ever smaller steps stops drawing once the steps are invisible.
+  for (const double q : m_controller.measuredJoints()) key.push_back(std::round(q * 1e6));
+  key.push_back(session->guidance().heldFrame());
+  // The tracer shows the last 2 s of hand points: it changes as points come and expire.
+  const auto& trace = m_controller.handTrace();
+  if (m_display.tracer && !trace.empty()) {
+    const double t_now = std::max(trace.back().time_s, now());
+    const auto in_window = std::count_if(trace.begin(), trace.end(),
+                                         [&](const auto& p) { return t_now - p.time_s <= 2.0; });
+    key.push_back(static_cast<double>(in_window));
+    key.push_back(trace.back().time_s);
+  }
+  if (const CollisionMonitor* monitor = session->collision();
+      monitor && session->collisionEnabled()) {
+    const ClearanceReport report = monitor->latest();
+    if (const PairClearance* closest = report.closest()) {
+      key.push_back(closest->distance_m);
+      key.insert(key.end(), closest->point_a.data(), closest->point_a.data() + 3);
+      key.insert(key.end(), closest->point_b.data(), closest->point_b.data() + 3);
+    }
+  }
+}
+
 void ViewportWidget::buildOverlay(Overlay& overlay, const PairClearance* closest,
-                                  double slow_down_m) const {
+                                  double slow_down_m) {
   if (m_display.grid) {
     // The grid lies on the scan's floor when there is one (the scan's own frame is the
-    // headset's, often below the world origin); the axes stay at the world origin.
-    Overlay grid;
-    addGrid(grid, 3.0, 0.1);
-    const Eigen::Isometry3f T = T_world_grid().cast<float>();
-    for (LineVertex& v : grid.lines) v.position = T * v.position;
-    overlay.lines.insert(overlay.lines.end(), grid.lines.begin(), grid.lines.end());
+    // headset's, often below the world origin); the axes stay at the world origin. Its lines
+    // are rebuilt only when the floor moves.
+    const Eigen::Isometry3d T_grid = T_world_grid();
+    if (m_grid_lines.empty() || T_grid.matrix() != m_T_world_grid.matrix()) {
+      Overlay grid;
+      addGrid(grid, 3.0, 0.1);
+      const Eigen::Isometry3f T = T_grid.cast<float>();
+      for (LineVertex& v : grid.lines) v.position = T * v.position;
+      m_grid_lines = std::move(grid.lines);
+      m_T_world_grid = T_grid;
+    }
+    overlay.lines.insert(overlay.lines.end(), m_grid_lines.begin(), m_grid_lines.end());
     addAxes(overlay, Eigen::Isometry3d::Identity(), 0.25);
   }
   const Eigen::Vector4f path_color(1.0f, 0.6f, 0.15f, 1.0f);
@@ -356,9 +400,11 @@ void ViewportWidget::buildOverlay(Overlay& overlay, const PairClearance* closest
     Eigen::Affine3d T_cube(T_seed.matrix());
     T_cube.translate(Eigen::Vector3d(0, 0, handles.seed_cube_m / 2));
     // The cube and its z axis show through the robot base it is meant to sit on.
-    Overlay cube;
-    addWireBox(cube, T_cube, Eigen::Vector3d::Constant(handles.seed_cube_m), kSeedColor);
-    overlay.lines_on_top.insert(overlay.lines_on_top.end(), cube.lines.begin(), cube.lines.end());
+    const std::size_t cube_start = overlay.lines.size();
+    addWireBox(overlay, T_cube, Eigen::Vector3d::Constant(handles.seed_cube_m), kSeedColor);
+    overlay.lines_on_top.insert(overlay.lines_on_top.end(), overlay.lines.begin() + cube_start,
+                                overlay.lines.end());
+    overlay.lines.resize(cube_start);
     overlay.line(T_seed.translation(),
                  T_seed.translation() + T_seed.linear().col(2) * handles.seed_arrow_m,
                  {0.3f, 0.5f, 1.0f, 0.9f}, true);
@@ -411,8 +457,8 @@ void ViewportWidget::buildOverlay(Overlay& overlay, const PairClearance* closest
   const double t_now = trace.empty() ? 0.0 : std::max(trace.back().time_s, now());
   const double window_s = 2.0;
   const Eigen::Vector3d* previous = nullptr;
-  std::vector<Eigen::Vector3d> world;
-  world.reserve(trace.size());
+  std::vector<Eigen::Vector3d>& world = m_trace_world;
+  world.clear();
   for (const HandTracePoint& p : trace) {
     if (t_now - p.time_s > window_s) continue;
     world.push_back(T_world_display * p.position_base);

@@ -87,7 +87,12 @@ class ViewportWidget : public QOpenGLWidget {
   double lastFrameMs() const { return m_last_frame_ms; }
   /// Scan triangles as drawn (the level of detail on software renderers); 0 before a frame.
   std::size_t scanTrianglesDrawn() const;
+  /// Scan points as drawn (the point budget on software renderers); 0 for a mesh or no scan.
+  std::size_t scanPointsDrawn() const;
   double framesPerSecond() const { return m_fps; }
+  /// Frames drawn since the view was made. The view draws only when what it shows changed
+  /// (the robot, the camera, the hand tracer, the collision check's closest pair, a setting).
+  std::size_t framesDrawn() const { return m_frames_drawn; }
 
  signals:
   void framesPerSecondChanged(double fps);
@@ -105,7 +110,11 @@ class ViewportWidget : public QOpenGLWidget {
  private:
   /// Everything but the robot and the scan; `closest`: the collision check's closest pair (null
   /// when checking is off), drawn against `slow_down_m`.
-  void buildOverlay(Overlay& overlay, const PairClearance* closest, double slow_down_m) const;
+  void buildOverlay(Overlay& overlay, const PairClearance* closest, double slow_down_m);
+  /// What a poll can change in the picture, flattened into `key` (the measured joints, the held
+  /// frame, the tracer's points in its window, the closest pair): a poll redraws only when it
+  /// differs from the drawn frame's.
+  void sceneKey(std::vector<double>& key) const;
   void updateHint();
   void cleanupGl();
   double now() const;
@@ -134,6 +143,11 @@ class ViewportWidget : public QOpenGLWidget {
   std::vector<FrameTint> m_tints;  ///< the closest pair's links while they slow or stop motion
   std::vector<Eigen::Vector3d> m_preview_path;  ///< TCP positions, world
   QLabel* m_hint = nullptr;
+  std::size_t m_frames_drawn = 0;
+  std::vector<double> m_drawn_key, m_poll_key;  ///< sceneKey() of the last frame, of the poll
+  std::vector<LineVertex> m_grid_lines;         ///< the grid at m_T_world_grid (world)
+  Eigen::Isometry3d m_T_world_grid = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector3d> m_trace_world;  ///< the tracer's points, reused every frame
 };
 
 }  // namespace hg
