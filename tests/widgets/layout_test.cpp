@@ -5,11 +5,14 @@
 // toolbar tooltips name their shortcuts; Edit → Undo / Redo act on the current trajectory.
 #include <QAction>
 #include <QDockWidget>
+#include <QHeaderView>
 #include <QLayout>
 #include <QMenu>
 #include <QMenuBar>
 #include <QScreen>
 #include <QScrollArea>
+#include <QScrollBar>
+#include <QTableView>
 #include <QTest>
 #include <QToolBar>
 #include <QToolButton>
@@ -132,6 +135,43 @@ class LayoutTest : public QObject {
       if (m_window->dockWidgetArea(dock) == Qt::RightDockWidgetArea) right << dock;
     QCOMPARE(right.size(), 5);
     QCOMPARE(m_window->tabifiedDockWidgets(right.front()).size(), 4);
+  }
+
+  void theConnectionsAndTrajectoriesPanelsFitTheirDocks() {
+    // At 1366 × 768 neither panel scrolls sideways, and no column of the waypoint table is
+    // narrower than its title (the table scrolls its columns inside the dock when it must).
+    m_window->show();
+    QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+    m_window->resize(1366, 768);
+    QTRY_COMPARE(m_window->size(), QSize(1366, 768));
+    TrajectoriesPanel* panel = m_window->trajectoriesPanel();
+    panel->newTrajectory();
+    QVERIFY(panel->addRobotPose());
+    for (const char* name : {"dock_connections", "dock_trajectories"}) {
+      QDockWidget* dock = m_window->findChild<QDockWidget*>(name);
+      QVERIFY2(dock, name);
+      dock->raise();
+      QCoreApplication::processEvents();
+      auto* area = qobject_cast<QScrollArea*>(dock->widget());
+      QVERIFY2(area, name);
+      const int overflow = area->horizontalScrollBar()->maximum();
+      QVERIFY2(overflow == 0, qPrintable(QString("%1 scrolls sideways by %2 px in a %3 px dock")
+                                             .arg(name)
+                                             .arg(overflow)
+                                             .arg(dock->width())));
+    }
+    auto* table = m_window->findChild<QTableView*>("trajectory_table");
+    QVERIFY(table);
+    QHeaderView* header = table->horizontalHeader();
+    QCOMPARE(header->count(), 7);  // t and the KR 5's six axes
+    for (int i = 0; i < header->count(); ++i) {
+      const QString title = table->model()->headerData(i, Qt::Horizontal).toString();
+      const int needed = header->fontMetrics().horizontalAdvance(title);
+      QVERIFY2(header->sectionSize(i) >= needed, qPrintable(QString("\"%1\" gets %2 of its %3 px")
+                                                                .arg(title)
+                                                                .arg(header->sectionSize(i))
+                                                                .arg(needed)));
+    }
   }
 
   void theRegistrationPanelFoldsItsParameters() {

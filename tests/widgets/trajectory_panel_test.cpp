@@ -160,8 +160,17 @@ class TrajectoryPanelTest : public QObject {
     QCOMPARE(retimed.interpolation, Interpolation::Quintic);
     QCOMPARE(retimed.size(), edited.size());
     ReplayController& replay = *m_panel->replay();
+    // Scrubbing previews a ghost robot at that time of the trajectory.
+    std::size_t ghosts = 0;
+    const QMetaObject::Connection preview =
+        connect(m_panel.get(), &TrajectoriesPanel::previewChanged,
+                [&](const std::vector<Eigen::VectorXd>& joints) { ghosts = joints.size(); });
+    m_panel->findChild<QTableView*>("trajectory_table")->clearSelection();
+    m_panel->replayBar()->scrubber()->setValue(m_panel->replayBar()->scrubber()->maximum() / 2);
+    QCOMPARE(ghosts, std::size_t(1));
     QVERIFY2(m_panel->replayBar()->play(), qPrintable(replay.message()));
     QCOMPARE(replay.state(), ReplayState::MovingToStart);
+    QCOMPARE(ghosts, std::size_t(0));  // the replay moves the robot itself
     QVERIFY(!m_panel->replayBar()->confirmButton()->isEnabled());
     auto run = [&](ReplayState until, double max_s) {
       for (double t = 0.0; t < max_s && replay.state() != until; t += 0.02) {
@@ -197,6 +206,8 @@ class TrajectoryPanelTest : public QObject {
     }
     qInfo("replay: %s; worst distance to the path %.2e rad", qPrintable(replay.stateText()), worst);
     QCOMPARE(replay.state(), ReplayState::Finished);
+    QCOMPARE(ghosts, std::size_t(0));  // no ghost left behind at the end of the replay
+    disconnect(preview);
     QVERIFY(!m_controller->session()->controller().has_value());  // given back when finished
     QVERIFY(worst < 0.02);
     // A replay whose link goes (disconnect, another robot) ends with it and gives control back.

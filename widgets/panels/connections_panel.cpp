@@ -5,6 +5,7 @@
 #include <QComboBox>
 #include <QElapsedTimer>
 #include <QFormLayout>
+#include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -51,9 +52,11 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   auto* robot_box = new QGroupBox(tr("Robot"), this);
   auto* robot = new QVBoxLayout(robot_box);
   m_link = new QLabel(robot_box);
+  m_link->setWordWrap(true);
   m_statistics = new QLabel(robot_box);
   m_statistics->setWordWrap(true);
-  auto* buttons = new QHBoxLayout;
+  // One above the other: side by side they need more than a 1366 × 768 screen's dock.
+  auto* buttons = new QVBoxLayout;
   m_connect_sim = new QPushButton(tr("Connect Simulated Robot"), robot_box);
   m_disconnect = new QPushButton(tr("Disconnect"), robot_box);
   buttons->addWidget(m_connect_sim);
@@ -68,6 +71,7 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   robot->addLayout(buttons);
 #if HG_HAVE_RSI_LINK
   auto* rsi = new QFormLayout;
+  rsi->setRowWrapPolicy(QFormLayout::WrapLongRows);  // a narrow dock puts fields below labels
   m_rsi_host = new QLineEdit("0.0.0.0", robot_box);
   m_rsi_host->setToolTip(tr("The address of this machine's interface the controller sends to"));
   m_rsi_port = new QSpinBox(robot_box);
@@ -123,6 +127,7 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   layout->addWidget(robot_box);
   auto* headset_box = new QGroupBox(tr("Headset"), this);
   auto* form = new QFormLayout(headset_box);
+  form->setRowWrapPolicy(QFormLayout::WrapLongRows);
   m_address = new QLineEdit("127.0.0.1", headset_box);
   m_address->setToolTip(
       tr("The address the headset server binds: 127.0.0.1 for this machine only; a LAN address "
@@ -138,19 +143,24 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
   m_copy_token->setToolTip(tr("Copy the pairing token to the clipboard"));
   m_new_token = new QPushButton(tr("New Token"), headset_box);
   m_new_token->setToolTip(tr("Replace the pairing token; paired headsets must pair again"));
-  auto* token_row = new QHBoxLayout;
-  token_row->addWidget(m_token, 1);
-  token_row->addWidget(m_copy_token);
-  token_row->addWidget(m_new_token);
+  // The token above its buttons, so the row fits a narrow dock.
+  auto* token_row = new QGridLayout;
+  token_row->addWidget(m_token, 0, 0, 1, 2);
+  token_row->addWidget(m_copy_token, 1, 0);
+  token_row->addWidget(m_new_token, 1, 1);
   m_serve = new QPushButton(tr("Start Server"), headset_box);
+  // The URL and the pairing link have no spaces to wrap at: they take the dock's width and are
+  // read (and copied) whole from their tooltips, the selection or Copy Link.
   m_url = new QLabel(headset_box);
   m_url->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  m_url->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   m_fingerprint = new QLabel(headset_box);
   m_fingerprint->setWordWrap(true);
   m_fingerprint->setTextInteractionFlags(Qt::TextSelectableByMouse);
   m_protocol = new QLabel(tr("version %1").arg(headset::kProtocolVersion), headset_box);
   m_pairing = new QLabel(headset_box);
   m_pairing->setWordWrap(true);
+  m_pairing->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   m_pairing->setTextInteractionFlags(Qt::TextSelectableByMouse);
   m_copy_link = new QPushButton(tr("Copy Link"), headset_box);
   m_copy_link->setToolTip(tr("Copy the pairing link (the page with the token) to the clipboard"));
@@ -288,6 +298,7 @@ void ConnectionsPanel::showServer() {
   m_copy_token->setEnabled(!token.isEmpty());
   if (token.isEmpty()) m_token->setPlaceholderText(QString::fromStdString(error));
   m_url->setText(serving ? m_headset.url() : tr("not serving"));
+  m_url->setToolTip(serving ? m_headset.url() : QString());
   const QString pairing = serving && !token.isEmpty() ? m_headset.pairingUrl() : QString();
   m_pairing->setText(pairing);
   m_copy_link->setEnabled(!pairing.isEmpty());

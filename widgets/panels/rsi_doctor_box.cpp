@@ -26,6 +26,7 @@ RsiDoctorBox::RsiDoctorBox(SessionController& controller, const QLineEdit& host,
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   auto* form = new QFormLayout;
+  form->setRowWrapPolicy(QFormLayout::WrapLongRows);
   m_seconds = new QDoubleSpinBox(this);
   m_seconds->setRange(0.5, 3600.0);
   m_seconds->setDecimals(1);

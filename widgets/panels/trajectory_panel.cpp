@@ -124,7 +124,8 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
                                                         {krl, "trajectory_export_krl"},
                                                         {csv, "trajectory_export_csv"}};
   for (const auto& [button, name] : names) button->setObjectName(name);
-  for (int i = 0; i < grid.size(); ++i) buttons->addWidget(grid[i], i / 4, i % 4);
+  // Two columns: four side by side need more than a 1366 × 768 screen's dock.
+  for (int i = 0; i < grid.size(); ++i) buttons->addWidget(grid[i], i / 2, i % 2);
   top_layout->addLayout(buttons);
   auto* tolerance_row = new QHBoxLayout;
   m_simplify_tolerance = new QDoubleSpinBox(top);
@@ -164,8 +165,17 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
   m_table->setSelectionMode(QAbstractItemView::ExtendedSelection);
   m_table->verticalHeader()->setSectionResizeMode(QHeaderView::Fixed);
   m_table->verticalHeader()->setDefaultSectionSize(m_table->fontMetrics().height() + 6);
-  m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Fixed);
-  m_table->horizontalHeader()->setDefaultSectionSize(72);
+  // Every column as wide as its title (a joint's name), the last one taking what is left; in a
+  // narrow dock the table scrolls its columns, the panel stays within the dock.
+  QHeaderView* columns = m_table->horizontalHeader();
+  columns->setSectionResizeMode(QHeaderView::Interactive);
+  columns->setStretchLastSection(true);
+  const auto fitTitles = [columns] {
+    for (int i = 0; i < columns->count(); ++i)
+      columns->resizeSection(i, std::max(columns->sectionSizeHint(i), 64));
+  };
+  connect(m_model, &QAbstractItemModel::modelReset, columns, fitTitles);
+  connect(m_model, &QAbstractItemModel::headerDataChanged, columns, fitTitles);
 
   auto* bottom = new QWidget(splitter);
   auto* bottom_layout = new QVBoxLayout(bottom);
@@ -217,9 +227,16 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
   });
   connect(m_bar, &TrajectoryReplayBar::message, this,
           [this](const QString& text) { m_controller.log(SessionController::Warning, text); });
-  connect(m_bar, &TrajectoryReplayBar::timeChanged, this, [this](double t_s) {
-    m_plot->setCursor(t_s);
+  connect(m_bar, &TrajectoryReplayBar::timeChanged, m_plot, &JointPlot::setCursor);
+  // The ghost robot previews where the user scrubs; a replay moves the robot itself, so its
+  // start and its end (finished, stopped or faulted) take the ghost away.
+  connect(m_bar, &TrajectoryReplayBar::scrubbed, this, [this](double t_s) {
     m_preview_time = m_replay->active() ? -1.0 : t_s;
+    updatePreview();
+  });
+  connect(m_replay, &ReplayController::stateChanged, this, [this] {
+    if (m_preview_time < 0.0) return;
+    m_preview_time = -1.0;
     updatePreview();
   });
   connect(&controller, &SessionController::aboutToChangeModel, this, [this] {

@@ -38,12 +38,15 @@ TrajectoryReplayBar::TrajectoryReplayBar(ReplayController& replay, QWidget* pare
   m_speed->setToolTip(tr("Speed override: the share of the trajectory's own speed"));
   m_state = new QLabel(this);
   m_state->setWordWrap(true);
-  layout->addWidget(m_scrubber, 0, 0, 1, 7);
-  int column = 0;
-  for (QWidget* w : std::initializer_list<QWidget*>{m_play, m_confirm, m_pause, m_back, m_forward,
-                                                    m_stop, m_speed})
-    layout->addWidget(w, 1, column++);
-  layout->addWidget(m_state, 2, 0, 1, 7);
+  // Two columns under the timeline, so the bar fits a 1366 × 768 screen's dock.
+  layout->addWidget(m_scrubber, 0, 0, 1, 2);
+  int cell = 0;
+  for (QWidget* w : std::initializer_list<QWidget*>{m_play, m_pause, m_confirm, m_stop, m_back,
+                                                    m_forward, m_speed}) {
+    layout->addWidget(w, 1 + cell / 2, cell % 2);
+    ++cell;
+  }
+  layout->addWidget(m_state, 1 + (cell + 1) / 2, 0, 1, 2);
   m_scrubber->setObjectName("replay_timeline");
   m_play->setObjectName("replay_play");
   m_confirm->setObjectName("replay_confirm");
@@ -68,6 +71,7 @@ TrajectoryReplayBar::TrajectoryReplayBar(ReplayController& replay, QWidget* pare
     const ReplayState state = m_replay.state();
     if (state == ReplayState::Paused || state == ReplayState::Stepping) m_replay.scrub(t);
     emit timeChanged(t);
+    emit scrubbed(t);
   });
   connect(&m_replay, &ReplayController::stateChanged, this, &TrajectoryReplayBar::showState);
   connect(&m_replay, &ReplayController::timeChanged, this, [this](double t_s) {

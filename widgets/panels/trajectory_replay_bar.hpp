@@ -40,6 +40,8 @@ class TrajectoryReplayBar : public QWidget {
  signals:
   /// The scrubber or the replay moved: t_s from the first waypoint.
   void timeChanged(double t_s);
+  /// The user moved the scrubber (not the replay): t_s from the first waypoint.
+  void scrubbed(double t_s);
   void message(const QString& text);
 
  private:
