@@ -86,35 +86,51 @@ int main(int argc, char** argv) {
   const Eigen::Vector3d target = camera.target();
   const double distance = camera.distance(), yaw = camera.yaw(), pitch = camera.pitch();
 
-  std::vector<double> gl_ms, frame_ms, cpu_ms;
-  gl_ms.reserve(frames);
-  frame_ms.reserve(frames);
-  cpu_ms.reserve(frames);
-  QElapsedTimer clock;
-  for (int i = -10; i < frames; ++i) {  // ten frames of warm-up
-    const double t = std::max(0, i) / static_cast<double>(frames);
-    camera.setView(target, distance * (1.0 - 0.45 * std::sin(2.0 * M_PI * t)), yaw + 2.0 * M_PI * t,
-                   pitch);
-    const double cpu_start_ms = processCpuMs();
-    clock.start();
-    view.repaint();
-    const double wall_ms = static_cast<double>(clock.nsecsElapsed()) * 1e-6;
-    if (i < 0) continue;
-    gl_ms.push_back(view.lastFrameMs());
-    frame_ms.push_back(wall_ms);
-    cpu_ms.push_back(processCpuMs() - cpu_start_ms);
-  }
-  const Stats gl = stats(gl_ms), frame = stats(frame_ms), cpu = stats(cpu_ms);
+  struct Run {
+    Stats gl, frame, cpu;
+  };
+  // Draws `n` frames along the camera path (after ten of warm-up).
+  const auto run = [&](int n) {
+    std::vector<double> gl_ms, frame_ms, cpu_ms;
+    gl_ms.reserve(n);
+    frame_ms.reserve(n);
+    cpu_ms.reserve(n);
+    QElapsedTimer clock;
+    for (int i = -10; i < n; ++i) {
+      const double t = std::max(0, i) / static_cast<double>(n);
+      camera.setView(target, distance * (1.0 - 0.45 * std::sin(2.0 * M_PI * t)),
+                     yaw + 2.0 * M_PI * t, pitch);
+      const double cpu_start_ms = processCpuMs();
+      clock.start();
+      view.repaint();
+      const double wall_ms = static_cast<double>(clock.nsecsElapsed()) * 1e-6;
+      if (i < 0) continue;
+      gl_ms.push_back(view.lastFrameMs());
+      frame_ms.push_back(wall_ms);
+      cpu_ms.push_back(processCpuMs() - cpu_start_ms);
+    }
+    return Run{stats(gl_ms), stats(frame_ms), stats(cpu_ms)};
+  };
+  const Run cell = run(frames);
+  // The floor: the same path with nothing drawn, so only the clear and Qt's composition remain.
+  const ViewportDisplay shown = view.display();
+  view.setDisplay(ViewportDisplay{false, false, false, false, false, false});
+  const Run empty = run(std::max(10, frames / 3));
+  view.setDisplay(shown);
+
   std::printf("OpenGL: %s\n", qPrintable(view.glDescription()));
   std::printf("scene: %zu scan points (%zu drawn), 1920 x 1080, %d frames\n",
               controller.scans().scan().points.size(), view.scanPointsDrawn(), frames);
-  std::printf("%-28s %10s %10s %10s\n", "", "median ms", "p95 ms", "max ms");
-  std::printf("%-28s %10.2f %10.2f %10.2f\n", "paintGL + glFinish", gl.median_ms, gl.p95_ms,
-              gl.max_ms);
-  std::printf("%-28s %10.2f %10.2f %10.2f\n", "frame (with composition)", frame.median_ms,
-              frame.p95_ms, frame.max_ms);
-  std::printf("%-28s %10.2f %10.2f %10.2f\n", "CPU per frame (all threads)", cpu.median_ms,
-              cpu.p95_ms, cpu.max_ms);
-  std::printf("frames per second (median frame): %.1f\n", 1000.0 / frame.median_ms);
+  std::printf("%-36s %10s %10s %10s\n", "", "median ms", "p95 ms", "max ms");
+  const auto row = [](const char* name, const Stats& s) {
+    std::printf("%-36s %10.2f %10.2f %10.2f\n", name, s.median_ms, s.p95_ms, s.max_ms);
+  };
+  row("paintGL + glFinish", cell.gl);
+  row("frame (with composition)", cell.frame);
+  row("CPU per frame (all threads)", cell.cpu);
+  row("empty view: paintGL + glFinish", empty.gl);
+  row("empty view: frame (with composition)", empty.frame);
+  row("empty view: CPU per frame", empty.cpu);
+  std::printf("frames per second (median frame): %.1f\n", 1000.0 / cell.frame.median_ms);
   return 0;
 }
