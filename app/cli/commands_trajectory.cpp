@@ -62,9 +62,7 @@ nlohmann::json collisionJson(const Arguments& args, const LoadedRobot& robot,
   const Scan scan = loadScan(scan_file);
   std::vector<Eigen::Vector3f> points = scan.isMesh() ? scan.mesh.vertices : scan.cloud.points;
   for (auto& p : points) p = (T_base_world * p.cast<double>()).cast<float>();
-  CollisionWorldSettings settings;
-  settings.scan_field.resolution_m = 0.0;  // nothing moves here: no check on every cycle to build
-  CollisionWorld world(robot.model, robot.kinematics, settings);
+  CollisionWorld world(robot.model, robot.kinematics, CollisionWorldSettings{});
   // The robot's own points are those around its first waypoint (where it stood in the scan).
   const std::size_t own =
       world.setScan(points, trajectory.empty() ? Eigen::VectorXd::Zero(robot.kinematics.dof())

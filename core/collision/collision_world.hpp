@@ -50,8 +50,11 @@ struct CollisionWorldSettings {
   double scan_bound_rad = 0.0;
   int pair_samples = 5000;  ///< random configurations for the self-pair matrix
   /// The scan's distance field for the check on every controller cycle (cycleCheck());
-  /// resolution 0: none. Its region is set from the robot's reach.
-  ScanDistanceFieldSettings scan_field;
+  /// resolution 0: none. Its region is set from the robot's reach. Off by default: a 1 cm field
+  /// of the demo cell takes about 12 s to build on an idle 2-core machine, inside the world's
+  /// build, so every placement would hold the world that long (tests/bench/RESULTS.md); set
+  /// resolution_m (0.01) to check the scan on every cycle.
+  ScanDistanceFieldSettings scan_field = {.resolution_m = 0.0};
   double cycle_sample_spacing_m = 0.005;  ///< spacing of the links' sample points for it
   std::filesystem::path cache_dir;        ///< self-pair cache; empty: $XDG_CACHE_HOME/handguide
 };

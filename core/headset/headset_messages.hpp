@@ -149,9 +149,9 @@ struct RegistrationUpdate {
   double progress = 0.0;
   std::optional<Eigen::Isometry3d> T_world_base;
   double rms_mm = 0.0, fitness = 0.0;
-  double bound_mm = 0.0, bound_deg = 0.0;     ///< the result's 95 % error bound (0: none)
-  std::string gate;                           ///< "accepted" or the gate's reason
-  std::string message;                        ///< a failure's explanation
+  double bound_mm = 0.0, bound_deg = 0.0;  ///< the result's 95 % error bound (0: none)
+  std::string gate;                        ///< "accepted" or the gate's reason
+  std::string message;                     ///< a failure's explanation
   std::string advice;  ///< a rejection's second view: which side of the robot to scan as well
   std::optional<double> drift_mm, drift_deg;  ///< a drift check's figure (status "stale")
 };

@@ -49,6 +49,7 @@ CollisionWorld& world() {
   static const std::unique_ptr<CollisionWorld> w = [] {
     CollisionWorldSettings settings;
     settings.outlier_min_neighbours = 0;
+    settings.scan_field.resolution_m = 0.01;  // off by default
     auto made =
         std::make_unique<CollisionWorld>(test::kr5().model, test::kr5().kinematics, settings);
     const auto start = std::chrono::steady_clock::now();

@@ -32,7 +32,7 @@ trap 'rm -rf "$work"; jobs -p | xargs -r kill 2>/dev/null || true' EXIT
 free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
 
 # A push on link_3 from the KR 5's home pose at 90 Hz (a headset's hand-tracking rate).
-home="0,-1.5707963267948966,1.5707963267948966,0,1.5707963267948966,0"
+home=home  # the SRDF's named pose (resources/robots/kr5_arc/urdf/kr5_arc.srdf)
 T=$("$cli" fk --joints "$home" --link link_3)
 python3 - "$T" "$seconds" > "$work/track.jsonl" <<'PY'
 import json, math, sys

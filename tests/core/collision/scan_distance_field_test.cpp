@@ -20,6 +20,7 @@ using test::demoCell;
 CollisionWorld& demoWorld() {
   static const std::unique_ptr<CollisionWorld> world = [] {
     CollisionWorldSettings settings;
+    settings.scan_field.resolution_m = 0.01;  // off by default
     settings.cache_dir = std::filesystem::temp_directory_path() / "hg_collision_test_cache";
     auto made =
         std::make_unique<CollisionWorld>(test::kr5().model, test::kr5().kinematics, settings);
