@@ -23,7 +23,7 @@ constexpr const char* kProgramFolder = "KRC:\\R1\\Program";
 constexpr const char* kStartPoint = "XHG_START";
 
 /// Up to 4 decimals, trailing zeros dropped (one kept), never "-0.0".
-std::string number(double value) {
+std::string decimal4(double value) {
   char text[64];
   std::snprintf(text, sizeof text, "%.4f", value);
   std::string s = text;
@@ -77,7 +77,7 @@ struct Context {
 
 std::string limitsComment(const Context& c) {
   std::string text = "start pose A1..A6 =";
-  for (int i = 0; i < kAxes; ++i) text += (i ? ", " : " ") + number(c.p.start_deg[i]);
+  for (int i = 0; i < kAxes; ++i) text += (i ? ", " : " ") + decimal4(c.p.start_deg[i]);
   return text + " deg";
 }
 
@@ -108,16 +108,16 @@ std::string rsi3Xml(const Context& c) {
   o << "    </Inputs>\n    <Parameters>\n";
   for (int i = 0; i < kAxes; ++i)
     o << "      <Parameter Name=\"LowerLimA" << i + 1 << "\" ParamID=\"" << i + 1
-      << "\" ParamValue=\"" << number(c.p.lower_deg[i]) << "\" />\n";
+      << "\" ParamValue=\"" << decimal4(c.p.lower_deg[i]) << "\" />\n";
   for (int i = 0; i < kAxes; ++i)
     o << "      <Parameter Name=\"UpperLimA" << i + 1 << "\" ParamID=\"" << i + 13
-      << "\" ParamValue=\"" << number(c.p.upper_deg[i]) << "\" />\n";
+      << "\" ParamValue=\"" << decimal4(c.p.upper_deg[i]) << "\" />\n";
   o << "    </Parameters>\n  </RSIObject>\n"
     << "  <RSIObject ObjType=\"AXISCORRMON\" ObjTypeID=\"82\" ObjID=\"AXISCORRMON1\">\n"
     << "    <Parameters>\n";
   for (int i = 0; i < kAxes; ++i)
     o << "      <Parameter Name=\"MaxA" << i + 1 << "\" ParamID=\"" << i + 1 << "\" ParamValue=\""
-      << number(c.p.monitor_deg[i]) << "\" />\n";
+      << decimal4(c.p.monitor_deg[i]) << "\" />\n";
   for (int i = 0; i < kAxes; ++i)
     o << "      <Parameter Name=\"MaxE" << i + 1 << "\" ParamID=\"" << i + 7
       << "\" ParamValue=\"6.0\" />\n";
@@ -161,11 +161,11 @@ std::string rsi3Model(const Context& c) {
   for (int i = 1; i <= kAxes; ++i) o << "        <rSIOutPort name=\"A" << i << "\" />\n";
   o << "      </rSIOutPorts>\n      <rSIParameters>\n";
   for (int i = 0; i < kAxes; ++i)
-    rsiParameter(o, "LowerLimA" + std::to_string(i + 1), number(c.p.lower_deg[i]), "System.Double",
-                 "-2147483648", i + 1);
+    rsiParameter(o, "LowerLimA" + std::to_string(i + 1), decimal4(c.p.lower_deg[i]),
+                 "System.Double", "-2147483648", i + 1);
   for (int i = 0; i < kAxes; ++i)
-    rsiParameter(o, "UpperLimA" + std::to_string(i + 1), number(c.p.upper_deg[i]), "System.Double",
-                 "-2147483648", i + 13);
+    rsiParameter(o, "UpperLimA" + std::to_string(i + 1), decimal4(c.p.upper_deg[i]),
+                 "System.Double", "-2147483648", i + 13);
   o << "      </rSIParameters>\n    </rSIElement>\n"
     << "    <rSIElement name=\"AXISCORRMON1\" objType=\"AXISCORRMON\" objTypeID=\"82\" "
        "maxInputs=\"0\" maxOutputs=\"0\">\n"
@@ -174,7 +174,7 @@ std::string rsi3Model(const Context& c) {
     o << "        <rSIOutPort name=\"" << axis << "\" />\n";
   o << "      </rSIOutPorts>\n      <rSIParameters>\n";
   for (int i = 0; i < kAxes; ++i)
-    rsiParameter(o, "MaxA" + std::to_string(i + 1), number(c.p.monitor_deg[i]), "System.Double",
+    rsiParameter(o, "MaxA" + std::to_string(i + 1), decimal4(c.p.monitor_deg[i]), "System.Double",
                  "0", i + 1);
   for (int i = 0; i < kAxes; ++i)
     rsiParameter(o, "MaxE" + std::to_string(i + 1), "6.0", "System.Double", "0", i + 7);
@@ -268,16 +268,16 @@ std::string rsix(const Context& c) {
   o << "      </Inputs>\n      <Parameters>\n";
   for (int i = 0; i < kAxes; ++i)
     o << "        <Parameter Name=\"LowerLimA" << i + 1 << "\" ParamId=\"" << i
-      << "\" ParamValue=\"" << number(c.p.lower_deg[i]) << "\" />\n";
+      << "\" ParamValue=\"" << decimal4(c.p.lower_deg[i]) << "\" />\n";
   for (int i = 0; i < kAxes; ++i)
     o << "        <Parameter Name=\"UpperLimA" << i + 1 << "\" ParamId=\"" << i + 6
-      << "\" ParamValue=\"" << number(c.p.upper_deg[i]) << "\" />\n";
+      << "\" ParamValue=\"" << decimal4(c.p.upper_deg[i]) << "\" />\n";
   o << "      </Parameters>\n    </RsiObject>\n"
     << "    <RsiObject ObjTypeId=\"82\" ObjType=\"AxisCorrMon\" ObjId=\"AxisCorrMon_1\">\n"
     << "      <Parameters>\n";
   for (int i = 0; i < kAxes; ++i)
     o << "        <Parameter Name=\"MaxA" << i + 1 << "\" ParamId=\"" << i << "\" ParamValue=\""
-      << number(c.p.monitor_deg[i]) << "\" />\n";
+      << decimal4(c.p.monitor_deg[i]) << "\" />\n";
   for (int i = 0; i < kAxes; ++i)
     o << "        <Parameter Name=\"MaxE" << i + 1 << "\" ParamId=\"" << i + 6
       << "\" ParamValue=\"6.0\" />\n";
@@ -427,11 +427,11 @@ std::string install(const Context& c) {
     << "   object's Timeout) or when a correction passes AXISCORRMON.\n\n"
     << "Start pose (deg): ";
   for (int i = 0; i < kAxes; ++i)
-    o << (i ? ", " : "") << "A" << i + 1 << " " << number(c.p.start_deg[i]);
+    o << (i ? ", " : "") << "A" << i + 1 << " " << decimal4(c.p.start_deg[i]);
   o << "\nAXISCORR limits relative to it (deg):\n";
   for (int i = 0; i < kAxes; ++i)
-    o << "   A" << i + 1 << " " << number(c.p.lower_deg[i]) << " ... " << number(c.p.upper_deg[i])
-      << "  (AXISCORRMON " << number(c.p.monitor_deg[i]) << ")\n";
+    o << "   A" << i + 1 << " " << decimal4(c.p.lower_deg[i]) << " ... "
+      << decimal4(c.p.upper_deg[i]) << "  (AXISCORRMON " << decimal4(c.p.monitor_deg[i]) << ")\n";
   return o.str();
 }
 
@@ -479,10 +479,10 @@ std::string validateKukaPackage(const KinematicModel& model, const KukaPackageSe
       if (!std::isfinite(s.start[i]))
         return "start[" + model.joint_names[i] + "] is not a finite number";
       if (s.start[i] <= model.lower[i] || s.start[i] >= model.upper[i])
-        return "start[" + model.joint_names[i] + "] = " + number(s.start[i] * rsi::kDegPerRad) +
+        return "start[" + model.joint_names[i] + "] = " + decimal4(s.start[i] * rsi::kDegPerRad) +
                " deg must lie inside the joint's limits " +
-               number(model.lower[i] * rsi::kDegPerRad) + " ... " +
-               number(model.upper[i] * rsi::kDegPerRad) + " deg";
+               decimal4(model.lower[i] * rsi::kDegPerRad) + " ... " +
+               decimal4(model.upper[i] * rsi::kDegPerRad) + " deg";
     }
   }
   return {};
