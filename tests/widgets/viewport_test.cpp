@@ -256,10 +256,18 @@ class ViewportTest : public QObject {
       const qsizetype target = polls.count() + n;
       return test::waitFor([&] { return polls.count() >= target; });
     };
-    QVERIFY(waitPolls(3));  // any frame still pending is drawn
-    const std::size_t at_rest = m_view->framesDrawn();
-    QVERIFY(waitPolls(30));
-    QCOMPARE(m_view->framesDrawn(), at_rest);
+    // At rest, 30 polls pass without a frame. Something may still arrive first and be drawn
+    // once (the collision world of the demo scan, built off the GUI thread, brings the clearance
+    // line), so the quiet window is looked for over 20 such windows; a view that redraws on
+    // every poll never finds one.
+    std::size_t at_rest = m_view->framesDrawn();
+    bool quiet = false;
+    for (int window = 0; window < 20 && !quiet; ++window) {
+      at_rest = m_view->framesDrawn();
+      QVERIFY(waitPolls(30));
+      quiet = m_view->framesDrawn() == at_rest;
+    }
+    QVERIFY2(quiet, "the view at rest kept drawing frames");
     // The robot moves: frames follow it; once it stands still again, they stop.
     JointVector q = m_controller->homeJoints();
     q[0] += 0.2;
