@@ -24,3 +24,17 @@ LoadError::LoadError(std::string file, int line, std::string element, const std:
       m_element(std::move(element)) {}
 
 }  // namespace hg
+
+#include "core/common/result.hpp"
+
+namespace hg {
+
+Error Error::fromLoadError(const LoadError& e) {
+  std::string where = e.file().empty() ? "<input>" : e.file();
+  if (e.line() > 0) where += ':' + std::to_string(e.line());
+  std::string message = e.what();
+  if (message.rfind(where + ": ", 0) == 0) message.erase(0, where.size() + 2);
+  return Error{ErrorKind::Parse, std::move(where), std::move(message)};
+}
+
+}  // namespace hg
