@@ -1,7 +1,7 @@
-# Finds Debian's ROS 1 packages for the ROS bridge (app/ros) and sets HG_WITH_ROS's default:
+# Finds Debian's ROS 1 packages for the ROS bridge (ros_bridge) and sets HG_WITH_ROS's default:
 # on when everything is found. Everything found lands in the imported target hg_ros_deps.
 # Debian's generated ROS 1 messages use std::allocator<void>::rebind, which C++20 removed: the
-# files that include ROS headers compile as C++17 (app/ros/CMakeLists.txt).
+# files that include ROS headers compile as C++17 (ros_bridge/CMakeLists.txt).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HG_ROS_PC QUIET IMPORTED_TARGET GLOBAL roscpp tf2_ros)
 find_library(HG_ROSBAG_STORAGE_LIBRARY rosbag_storage)

@@ -29,8 +29,8 @@
 #include "core/trajectory/trajectory_io.hpp"
 #include "server/headset_server.hpp"
 #ifdef HG_WITH_ROS
-#include "app/ros/ros_node.hpp"
-#include "app/ros/ros_runtime.hpp"
+#include "ros_bridge/ros_node.hpp"
+#include "ros_bridge/ros_runtime.hpp"
 #endif
 
 namespace hg::cli {

@@ -6,7 +6,7 @@
 #include "app/cli/command.hpp"
 #include "core/common/error.hpp"
 #ifdef HG_WITH_ROS
-#include "app/ros/ros_runtime.hpp"
+#include "ros_bridge/ros_runtime.hpp"
 #endif
 
 namespace hg::cli {

@@ -3,7 +3,7 @@
 /// `trajectory replay`, the desktop app):
 /// - `sim`: the simulated KR 5 (real time, or stepped for tests);
 /// - `rsi:HOST:PORT`: our KUKA RSI server bound to HOST:PORT (an empty HOST means 0.0.0.0);
-/// - `ros`: a ros_control robot through ROS_MASTER_URI. Core has no ROS: the ROS bridge (app/ros)
+/// - `ros`: a ros_control robot through ROS_MASTER_URI. Core has no ROS: the ROS bridge (ros_bridge)
 ///   registers its maker with registerLinkMaker(), and a program without it reports so.
 
 #include <functional>

@@ -1,4 +1,4 @@
-# ROS bridge tests (label ros). C++17 like app/ros's ROS files: Debian's generated ROS messages do
+# ROS bridge tests (label ros). C++17 like ros_bridge's ROS files: Debian's generated ROS messages do
 # not compile as C++20. A test skips (GTEST_SKIP, reported as skipped) when rosmaster is missing.
 find_program(HG_ROSMASTER rosmaster)
 if(NOT HG_ROSMASTER)

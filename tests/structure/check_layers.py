@@ -22,7 +22,7 @@ LEVELS = [
     ["core/kuka", "core/collision", "core/cell"],
     ["core/session"],
     ["core/headset"],
-    ["server", "app/ros", "synthetic"],
+    ["server", "ros_bridge", "synthetic"],
     ["widgets"],
     ["app/cli", "app/gui"],
 ]

@@ -670,7 +670,7 @@ TEST(LinkFactory, ParsesSpecsAndNamesBadOnes) {
 }
 
 TEST(LinkFactory, RosNeedsTheBridgeToRegisterItsMaker) {
-  // Core has no ROS: without app/ros's maker (this test program has none) the kind is refused.
+  // Core has no ROS: without ros_bridge's maker (this test program has none) the kind is refused.
   const auto& kr5 = test::kr5();
   try {
     makeRobotLink(parseLinkSpec("ros"), kr5.kinematics, MotionSettings{});

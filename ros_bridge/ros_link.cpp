@@ -1,4 +1,4 @@
-#include "app/ros/ros_link.hpp"
+#include "ros_bridge/ros_link.hpp"
 
 #include <pthread.h>
 #include <ros/callback_queue.h>
@@ -11,7 +11,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "app/ros/ros_runtime.hpp"
+#include "ros_bridge/ros_runtime.hpp"
 #include "core/common/error.hpp"
 #include "core/link/cycle_timer.hpp"
 

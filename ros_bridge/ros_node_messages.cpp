@@ -1,4 +1,4 @@
-#include "app/ros/ros_node_messages.hpp"
+#include "ros_bridge/ros_node_messages.hpp"
 
 #include <sensor_msgs/point_cloud2_iterator.h>
 

@@ -1,9 +1,9 @@
-#include "app/ros/ros_node.hpp"
+#include "ros_bridge/ros_node.hpp"
 
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "app/ros/ros_node_transport.hpp"
+#include "ros_bridge/ros_node_transport.hpp"
 #include "core/session/link_factory.hpp"
 
 namespace hg::ros_bridge {

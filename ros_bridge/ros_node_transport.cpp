@@ -1,4 +1,4 @@
-#include "app/ros/ros_node_transport.hpp"
+#include "ros_bridge/ros_node_transport.hpp"
 
 #include <geometry_msgs/PointStamped.h>
 #include <ros/callback_queue.h>
@@ -12,8 +12,8 @@
 
 #include <optional>
 
-#include "app/ros/ros_node_messages.hpp"
-#include "app/ros/ros_runtime.hpp"
+#include "ros_bridge/ros_node_messages.hpp"
+#include "ros_bridge/ros_runtime.hpp"
 
 namespace hg::ros_bridge {
 

@@ -1,4 +1,4 @@
-#include "app/ros/ros_runtime.hpp"
+#include "ros_bridge/ros_runtime.hpp"
 
 #include <ros/console.h>
 #include <ros/master.h>

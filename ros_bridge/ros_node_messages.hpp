@@ -1,5 +1,5 @@
 #pragma once
-/// The ROS messages the node publishes, built from core types (internal to app/ros and its
+/// The ROS messages the node publishes, built from core types (internal to ros_bridge and its
 /// tests: this header includes ROS).
 
 #include <geometry_msgs/TransformStamped.h>
