@@ -2337,18 +2337,6 @@ A %5  B %6  C %7°</translation>
         <translation>Kein Scan angezeigt: der Demo-Scan %1 existiert noch nicht</translation>
     </message>
     <message>
-        <source>%1: cannot be read</source>
-        <translation>%1: nicht lesbar</translation>
-    </message>
-    <message>
-        <source>%1: not a JSON object (%2)</source>
-        <translation>%1: kein JSON-Objekt (%2)</translation>
-    </message>
-    <message>
-        <source>%1: needs &quot;position_m&quot;: [x, y, z] and &quot;yaw_deg&quot;: a number</source>
-        <translation>%1: braucht &quot;position_m&quot;: [x, y, z] und &quot;yaw_deg&quot;: eine Zahl</translation>
-    </message>
-    <message>
         <source>No seed placed: %1</source>
         <translation>Kein Startwürfel gesetzt: %1</translation>
     </message>

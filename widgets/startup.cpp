@@ -1,13 +1,10 @@
 #include "widgets/startup.hpp"
 
 #include <QCoreApplication>
-#include <QFile>
-#include <QJsonArray>
-#include <QJsonDocument>
-#include <QJsonObject>
 #include <cmath>
 #include <optional>
 
+#include "core/cell/cell_file.hpp"
 #include "widgets/placement_adapter.hpp"
 #include "widgets/resource_paths.hpp"
 #include "widgets/session_controller.hpp"
@@ -24,34 +21,12 @@ std::string translated(const char* text, const std::string& arg) {
 /// The demo scan's seed (resources/scans/demo_cell.seed.json, beside the scan), or why there is
 /// none in `error`.
 std::optional<SeedPose> readDemoSeed(const std::filesystem::path& file, QString& error) {
-  const QString name = QString::fromStdString(file.string());
-  QFile in(name);
-  if (!in.open(QIODevice::ReadOnly)) {
-    error = QCoreApplication::translate("hg::startSession", "%1: cannot be read").arg(name);
+  const Result<CellSeed> seed = loadSeedFile(file);
+  if (!seed) {
+    error = QString::fromStdString(seed.error().text());
     return std::nullopt;
   }
-  QJsonParseError parse;
-  const QJsonDocument document = QJsonDocument::fromJson(in.readAll(), &parse);
-  if (parse.error != QJsonParseError::NoError || !document.isObject()) {
-    error = QCoreApplication::translate("hg::startSession", "%1: not a JSON object (%2)")
-                .arg(name, parse.errorString());
-    return std::nullopt;
-  }
-  const QJsonArray position = document.object().value("position_m").toArray();
-  const QJsonValue yaw = document.object().value("yaw_deg");
-  const bool numbers = position.size() == 3 && position[0].isDouble() && position[1].isDouble() &&
-                       position[2].isDouble() && yaw.isDouble();
-  if (!numbers) {
-    error = QCoreApplication::translate(
-                "hg::startSession", "%1: needs \"position_m\": [x, y, z] and \"yaw_deg\": a number")
-                .arg(name);
-    return std::nullopt;
-  }
-  SeedPose seed;
-  seed.position_m =
-      Eigen::Vector3d(position[0].toDouble(), position[1].toDouble(), position[2].toDouble());
-  seed.yaw_rad = yaw.toDouble() * M_PI / 180.0;
-  return seed;
+  return SeedPose{seed->position_m, seed->yaw_rad};
 }
 
 }  // namespace

@@ -59,7 +59,11 @@ std::optional<double> Arguments::number(const std::string& name) const {
 std::optional<Eigen::VectorXd> Arguments::numbers(const std::string& name, int expected) const {
   const auto text = value(name);
   if (!text) return std::nullopt;
-  Eigen::VectorXd list = parseNumberList(*text, "--" + name);
+  return parseOptionNumbers(*text, name, expected);
+}
+
+Eigen::VectorXd parseOptionNumbers(const std::string& text, const std::string& name, int expected) {
+  Eigen::VectorXd list = parseNumberList(text, "--" + name);
   if (expected > 0 && list.size() != expected)
     throw UsageError("--" + name + " needs " + std::to_string(expected) +
                      " comma-separated values, got " + std::to_string(list.size()));

@@ -48,6 +48,9 @@ class Arguments {
 
 /// Parses "1,2.5,-3" strictly; UsageError naming `what` on anything else.
 Eigen::VectorXd parseNumberList(const std::string& text, const std::string& what);
+/// The value of option `--name` as exactly `expected` numbers (> 0; 0: any count); UsageError
+/// "--name needs N comma-separated values, got M" otherwise.
+Eigen::VectorXd parseOptionNumbers(const std::string& text, const std::string& name, int expected);
 /// Parses one number strictly.
 double parseNumber(const std::string& text, const std::string& what);
 

@@ -276,7 +276,7 @@ int serve(const std::vector<std::string>& argv) {
   } remove_description{description_file};
 
   Session session(options.setup.session);
-  resolveTrackLinks(options, session.model(), session.kinematics());
+  resolveAgainstModel(options, session.model(), session.kinematics());
   const ServeOptions& o = options;
   SessionRunner runner(session);
   std::string error;

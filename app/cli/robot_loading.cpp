@@ -78,18 +78,12 @@ Eigen::VectorXd jointsValue(const std::string& text, const std::string& option,
                                 (known.empty() ? std::string("none") : known)) +
                      ")");
   }
-  const Eigen::VectorXd q = parseNumberList(text, "--" + option);
-  if (q.size() != kinematics.dof())
-    throw UsageError("--" + option + " needs " + std::to_string(kinematics.dof()) +
-                     " comma-separated values, got " + std::to_string(q.size()));
-  return q;
+  return parseOptionNumbers(text, option, kinematics.dof());
 }
 
 Eigen::VectorXd jointsOption(const Arguments& args, const std::string& name,
                              const RobotModel& model, const KinematicModel& kinematics) {
-  const auto text = args.value(name);
-  if (!text) throw UsageError("missing required option --" + name);
-  return jointsValue(*text, name, model, kinematics);
+  return jointsValue(args.require(name), name, model, kinematics);
 }
 
 }  // namespace hg::cli

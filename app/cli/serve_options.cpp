@@ -222,8 +222,8 @@ ServeOptions parseServeOptions(const std::vector<std::string>& raw_argv) {
   return o;
 }
 
-void resolveTrackLinks(ServeOptions& options, const RobotModel& model,
-                       const KinematicModel& kinematics) {
+void resolveAgainstModel(ServeOptions& options, const RobotModel& model,
+                         const KinematicModel& kinematics) {
   options.track_frames.clear();
   for (const auto& f : options.track) {
     const int frame = f.link.empty() ? -1 : kinematics.frameIndex(f.link);

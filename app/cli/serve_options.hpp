@@ -38,10 +38,10 @@ struct ServeOptions {
 
 /// Parses argv; throws UsageError naming the option on bad input.
 ServeOptions parseServeOptions(const std::vector<std::string>& argv);
-/// Resolves the track's link names and --joints (values or a named pose) against the loaded
-/// model.
-void resolveTrackLinks(ServeOptions& options, const RobotModel& model,
-                       const KinematicModel& kinematics);
+/// What needs the loaded model: the track's link names (as frame indices) and --joints (values
+/// or a named pose, within the limits). Throws UsageError naming the option.
+void resolveAgainstModel(ServeOptions& options, const RobotModel& model,
+                         const KinematicModel& kinematics);
 /// The text of `serve --help`.
 std::string serveHelp();
 

@@ -491,4 +491,17 @@ Cell loadCell(const fs::path& file) {
   return parseCellJson(text.str(), file.string(), fs::absolute(file).parent_path());
 }
 
+Result<CellSeed> loadSeedFile(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return fail(ErrorKind::Io, file.string(), "cannot be opened");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    const Reader read{file.string()};
+    return read.seed(parseDocument(text.str(), file.string()), "seed");
+  } catch (const LoadError& e) {
+    return Error::fromLoadError(e);
+  }
+}
+
 }  // namespace hg

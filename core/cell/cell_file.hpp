@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/result.hpp"
 #include "core/trajectory/trajectory.hpp"
 
 namespace hg {
@@ -115,6 +116,10 @@ Cell parseCellJson(const std::string& text, const std::string& origin,
 void saveCell(const Cell& cell, const std::filesystem::path& file);
 /// Reads and validates a cell file.
 Cell loadCell(const std::filesystem::path& file);
+/// Reads a seed file kept beside a scan (resources/scans/demo_cell.seed.json): one JSON object
+/// shaped as a cell's "seed" ("position_m", "yaw_rad"; other keys, such as "about", are
+/// ignored). The error names the file and the field.
+Result<CellSeed> loadSeedFile(const std::filesystem::path& file);
 
 /// "none", "sim" or "rsi" (the names FORMAT.md uses).
 const char* cellLinkKindName(CellRobotLink::Kind kind);

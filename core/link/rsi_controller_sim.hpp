@@ -25,7 +25,6 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -47,9 +46,9 @@ struct RsiControllerSimSettings {
   double cycle_s = 0.004;       ///< 0.004 (#IPO_FAST) or 0.012 (#IPO)
   std::uint64_t timeout = 100;  ///< late answers tolerated before RSI stops
   double duration_s = 10.0;     ///< ≤ 0: until `stop`
-  /// Start axes A1..A6, rad (the bundled KR 5's home 0, −90, 90, 0, 90, 0°).
-  rsi::Axes start_axes_rad{0.0, -std::numbers::pi / 2, std::numbers::pi / 2,
-                           0.0, std::numbers::pi / 2,  0.0};
+  /// Start axes A1..A6, rad. The robot's zero; `handguide-cli rsi-sim` starts at the robot's
+  /// home from its SRDF (resources/robots/kr5_arc/urdf/kr5_arc.srdf for the bundled KR 5).
+  rsi::Axes start_axes_rad{};
   rsi::Axes max_correction_deg{90, 90, 90, 90, 90, 90};  ///< AXISCORR, relative to the start
   std::string sen_type = "ImFree";                       ///< SENTYPE the answers must carry
   double drop_probability = 0.0;                         ///< a packet is not sent

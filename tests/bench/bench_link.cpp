@@ -23,6 +23,7 @@
 #include "core/link/rsi_controller_sim.hpp"
 #include "core/link/rsi_link.hpp"
 #include "core/link/rsi_session.hpp"
+#include "tests/core/link/link_test_support.hpp"
 #include "tests/support/robots.hpp"
 
 namespace {
@@ -107,7 +108,7 @@ void BM_Session(benchmark::State& state) {
   hg::CommandMailbox& mailbox = session.motion().mailbox();
   std::vector<std::string> packets;
   hg::rsi::RobotPacket packet;
-  packet.actual_deg = packet.setpoint_deg = {0, -90, 90, 0, 90, 0};
+  packet.actual_deg = packet.setpoint_deg = hg::test::homeDeg();
   packet.has_actual = packet.has_setpoint = packet.has_delay = true;
   for (std::uint64_t k = 0; k < 4096; ++k) {
     std::array<char, hg::rsi::kMaxDatagramBytes> buffer{};
@@ -145,6 +146,7 @@ void BM_Loopback(benchmark::State& state) {
     hg::RsiControllerSimSettings sim;
     sim.port = link.port();
     sim.duration_s = seconds;
+    for (int i = 0; i < 6; ++i) sim.start_axes_rad[i] = hg::test::kr5Home()[i];
     sim.timeout = 1u << 30;  // measure, never stop
     hg::RsiControllerSimResult result;
     std::thread controller([&] { result = hg::runRsiControllerSim(sim, &kr5().kinematics); });

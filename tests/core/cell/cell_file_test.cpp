@@ -16,6 +16,7 @@
 #include "core/model/model_loader.hpp"
 #include "core/trajectory/trajectory_io.hpp"
 #include "tests/core/trajectory/trajectory_fixtures.hpp"
+#include "tests/support/test_paths.hpp"
 
 namespace hg {
 namespace {
@@ -339,6 +340,26 @@ TEST(CellFile, BadDocumentsNameTheFieldAndValue) {
           R"(,"trajectories":[{"document":{"format":"handguide-trajectory","schema_version":1,)"
           R"("metadata":{"joint_names":["a"]},"waypoints":[{"t":1,"q":[0]},{"t":0.5,"q":[0]}]}}])")),
       HasSubstr("c.hgcell: trajectories[0].document: waypoints[1].t"));
+}
+
+TEST(SeedFile, TheDemoScansSeedIsWhereItsReadmeSaysAndBadOnesNameTheField) {
+  const Result<CellSeed> demo = loadSeedFile(test::resourceDir() / "scans" / "demo_cell.seed.json");
+  ASSERT_TRUE(demo) << demo.error().text();
+  // resources/scans/README.md: the first seed, --guess 1.0,0.6,-1.65,60.
+  EXPECT_EQ(demo->position_m, Eigen::Vector3d(1.0, 0.6, -1.65));
+  EXPECT_NEAR(demo->yaw_rad * 180.0 / M_PI, 60.0, 1e-12);
+
+  const fs::path dir = freshDir("seed");
+  const fs::path bad = dir / "bad.seed.json";
+  std::ofstream(bad) << R"({"position_m": [1, 2], "yaw_rad": 0})";
+  const Result<CellSeed> short_position = loadSeedFile(bad);
+  ASSERT_FALSE(short_position);
+  EXPECT_EQ(short_position.error().text(),
+            bad.string() + ": seed.position_m: expected 3 numbers, got [1,2]");
+  const Result<CellSeed> missing = loadSeedFile(dir / "none.seed.json");
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().kind, ErrorKind::Io);
+  EXPECT_EQ(missing.error().text(), (dir / "none.seed.json").string() + ": cannot be opened");
 }
 
 }  // namespace

@@ -35,6 +35,7 @@ RsiControllerSimSettings simSettings(int port, double duration_s, double cycle_s
   settings.port = port;
   settings.duration_s = duration_s;
   settings.cycle_s = cycle_s;
+  for (int i = 0; i < 6; ++i) settings.start_axes_rad[i] = test::kr5Home()[i];
   return settings;
 }
 

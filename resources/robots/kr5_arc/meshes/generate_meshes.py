@@ -44,6 +44,7 @@ import xml.etree.ElementTree as ET
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 URDF = os.path.join(HERE, "..", "urdf", "kr5_arc.urdf")
+SRDF = os.path.join(HERE, "..", "urdf", "kr5_arc.srdf")
 OUT = os.path.join(HERE, "kr5_arc")
 LINKS = ["base_link", "link_1", "link_2", "link_3", "link_4", "link_5", "link_6"]
 COLLISION_MARGIN = 0.006  # metres added around every collision part
@@ -129,6 +130,14 @@ def compose(P, Q):
 IDENTITY = (((1, 0, 0), (0, 1, 0), (0, 0, 1)), (0.0, 0.0, 0.0))
 
 # ---------------------------------------------------------------------------------------------
+def read_named_pose(path, name):
+    """A <group_state name="..."> of an SRDF as {joint name: value}."""
+    for state in ET.parse(path).getroot().iter("group_state"):
+        if state.get("name") == name:
+            return {j.get("name"): float(j.get("value")) for j in state.iter("joint")}
+    sys.exit(f"{path}: no group_state named '{name}'")
+
+
 # Forward kinematics from the URDF
 
 
@@ -690,10 +699,11 @@ def main(argv):
         R, t = P0[link]
         z = tuple(R[i][2] for i in range(3))
         print(f"  {link:10s} origin {fmt(t)}  z axis {fmt(z)}")
-    home = {f"joint_a{i + 1}": math.radians(a) for i, a in enumerate((0, -90, 90, 0, 90, 0))}
+    home = read_named_pose(SRDF, "home")
     Ph = forward_kinematics(joints, home)
+    home_deg = ",".join(f"{math.degrees(home[j]):g}" for j in sorted(home))
     print(f"tool0 at zero: {fmt(P0['tool0'][1])}; "
-          f"at home (A1..A6 = 0,-90,90,0,90,0 deg): {fmt(Ph['tool0'][1])}")
+          f"at home (A1..A6 = {home_deg} deg, from the SRDF): {fmt(Ph['tool0'][1])}")
     A = anchors(joints)
 
     stale = []
