@@ -573,18 +573,14 @@ void MainWindow::setScanStatus(const QString& text) {
 
 QImage MainWindow::screenshot() {
   QImage image = grab().toImage();
-  // Compose the 3D view from its framebuffer: QWidget::grab() may leave GL content blank.
+  // Compose the 3D view from its framebuffer (its hint and clearance line drawn in it): the
+  // view's native GL window is not part of QWidget::grab().
   const QImage view = m_viewport ? m_viewport->grabFramebuffer() : QImage();
   if (!view.isNull()) {
     QPainter painter(&image);
-    const qreal dpr = image.devicePixelRatio();
     const QPoint at = m_viewport->mapTo(this, QPoint(0, 0));
     painter.drawImage(QRectF(at, QSizeF(m_viewport->size())), view,
                       QRectF(QPointF(0, 0), QSizeF(view.size())));
-    // The view's own child widgets (the next-step hint) go over its framebuffer.
-    for (QWidget* child : m_viewport->findChildren<QWidget*>(Qt::FindDirectChildrenOnly))
-      if (child->isVisible()) painter.drawPixmap(at + child->pos(), child->grab());
-    (void)dpr;
   }
   return image;
 }

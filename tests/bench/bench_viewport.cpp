@@ -1,19 +1,29 @@
 // The viewport's frame time on the demo cell: the bundled KR 5 placed in the demo scan at its
 // true pose, the grid and the seed, at 1920 × 1080 along a fixed camera path (one orbit while
-// zooming in and out, 300 frames). Each frame is drawn synchronously (repaint()) and finished
-// with glFinish (ViewportWidget::setMeasureFrames), so the times are the whole GL work of a
-// frame; "frame" adds Qt's composition of the view into its window. Not a test: figures only.
+// zooming in and out). Two ways to show the same view, each run twice, interleaved:
+//   window — the product: ViewportWidget's native GL window, its frame swapped to the window
+//            (ViewportWidget::renderNow());
+//   widget — the path before it, kept here only: a QOpenGLWidget drawing the same frame
+//            (ViewportWidget::drawFrame into its framebuffer object), which Qt then composes
+//            into its window (QWidget::repaint()).
+// "draw" is the view's own GL work (finished with glFinish, ViewportWidget::setMeasureFrames),
+// "frame" all of it up to the picture in the X server's window, "CPU" this process's (all its
+// threads). "drag lag": a left drag's mouse move handed to Qt until the frame it brought is
+// shown (the view orbits). Not a test: figures only.
 //
 // Run under an X server with Mesa's software renderer (tests/bench/RESULTS.md):
 //   LIBGL_ALWAYS_SOFTWARE=1 QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1920x1200x24"
 //     build/ci/tests/bench/hg_bench_viewport [frames]   (one line)
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QMouseEvent>
+#include <QOpenGLWidget>
 #include <QTest>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <functional>
 #include <vector>
 
 #include "tests/support/registration_truth.hpp"
@@ -47,6 +57,97 @@ Stats stats(std::vector<double> v) {
   return {at(0.5), at(0.95), v.back()};
 }
 
+/// The viewport as it was shown before: a QOpenGLWidget, here drawing `view`'s frame (the
+/// view itself is never shown). Its input goes on to the view, which asks it for frames.
+class ComposedView : public QOpenGLWidget {
+ public:
+  explicit ComposedView(ViewportWidget& view) : m_view(view) {
+    setFormat(ViewportWidget::surfaceFormat());
+  }
+  ~ComposedView() override {
+    makeCurrent();
+    m_view.releaseGl();
+    doneCurrent();
+  }
+
+ protected:
+  void initializeGL() override { m_view.initializeGl(); }
+  void paintGL() override {
+    m_view.drawFrame(defaultFramebufferObject(), size(), devicePixelRatioF());
+  }
+  void mousePressEvent(QMouseEvent* event) override { forward(event); }
+  void mouseMoveEvent(QMouseEvent* event) override { forward(event); }
+  void mouseReleaseEvent(QMouseEvent* event) override { forward(event); }
+
+ private:
+  void forward(QEvent* event) {
+    QCoreApplication::sendEvent(&m_view, event);
+    update();
+  }
+  ViewportWidget& m_view;
+};
+
+struct Run {
+  Stats draw, frame, cpu;
+};
+
+struct Path {
+  const char* name;
+  ViewportWidget& view;         ///< whose camera moves and whose frames are counted
+  QWidget& shown;               ///< the widget on screen
+  std::function<void()> frame;  ///< draws one frame and shows it, synchronously
+};
+
+/// Draws `n` frames along the camera path (after ten of warm-up).
+Run runPath(const Path& path, int n, const Eigen::Vector3d& target, double distance, double yaw,
+            double pitch) {
+  std::vector<double> draw_ms, frame_ms, cpu_ms;
+  QElapsedTimer clock;
+  for (int i = -10; i < n; ++i) {
+    const double t = std::max(0, i) / static_cast<double>(n);
+    path.view.camera().setView(target, distance * (1.0 - 0.45 * std::sin(2.0 * M_PI * t)),
+                               yaw + 2.0 * M_PI * t, pitch);
+    const double cpu_start_ms = processCpuMs();
+    clock.start();
+    path.frame();
+    const double wall_ms = static_cast<double>(clock.nsecsElapsed()) * 1e-6;
+    if (i < 0) continue;
+    draw_ms.push_back(path.view.lastFrameMs());
+    frame_ms.push_back(wall_ms);
+    cpu_ms.push_back(processCpuMs() - cpu_start_ms);
+  }
+  return Run{stats(draw_ms), stats(frame_ms), stats(cpu_ms)};
+}
+
+/// A left drag from the view's corner (off the robot: it orbits) sent to `receiver` (what the
+/// window system's events reach: the view's native window, or the QOpenGLWidget): per mouse
+/// move, the time from handing it to Qt until the view has drawn the frame it asked for.
+Stats dragLag(const Path& path, QObject& receiver, int moves) {
+  const auto send = [&](QEvent::Type type, QPoint at, Qt::MouseButton button,
+                        Qt::MouseButtons buttons) {
+    QMouseEvent event(type, at, path.shown.mapToGlobal(at), button, buttons, Qt::NoModifier);
+    QCoreApplication::sendEvent(&receiver, &event);
+  };
+  const QPoint start(60, path.shown.height() - 60);
+  send(QEvent::MouseButtonPress, start, Qt::LeftButton, Qt::LeftButton);
+  QCoreApplication::processEvents();
+  std::vector<double> lag_ms;
+  QElapsedTimer clock;
+  QPoint at = start;
+  for (int k = 1; k <= moves; ++k) {
+    at = start + QPoint(4 * k, -2 * k);
+    const std::size_t before = path.view.framesDrawn();
+    clock.start();
+    send(QEvent::MouseMove, at, Qt::NoButton, Qt::LeftButton);
+    while (path.view.framesDrawn() == before && clock.elapsed() < 2000)
+      QCoreApplication::processEvents(QEventLoop::AllEvents, 1);
+    lag_ms.push_back(static_cast<double>(clock.nsecsElapsed()) * 1e-6);
+  }
+  send(QEvent::MouseButtonRelease, at, Qt::LeftButton, Qt::NoButton);
+  QCoreApplication::processEvents();
+  return stats(lag_ms);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,69 +169,87 @@ int main(int argc, char** argv) {
   controller.placement().placeManually(test::demoScanTruth());
   controller.poll();
 
+  const QSize size(1920, 1080);
   ViewportWidget view(controller);
-  view.setFixedSize(1920, 1080);
-  view.show();
-  if (!QTest::qWaitForWindowExposed(&view)) {
+  view.setFixedSize(size);
+  ViewportWidget composed_view(controller);  // never shown: ComposedView shows its frames
+  composed_view.resize(size);
+  ComposedView composed(composed_view);
+  composed.setFixedSize(size);
+  const auto show = [](QWidget& widget) {
+    widget.show();
+    const bool exposed = QTest::qWaitForWindowExposed(&widget);
+    QTest::qWait(100);
+    return exposed;
+  };
+  if (!show(view) || !view.renderNow()) {
     std::fprintf(stderr, "bench_viewport: the view was never exposed (no X server?)\n");
     return 1;
   }
-  view.repaint();
   if (!view.glAvailable()) {
     std::fprintf(stderr, "bench_viewport: no OpenGL context\n");
     return 1;
   }
   view.fitView();
   view.setMeasureFrames(true);
-  OrbitCamera& camera = view.camera();
+  composed_view.setMeasureFrames(true);
+  const OrbitCamera& camera = view.camera();
   const Eigen::Vector3d target = camera.target();
   const double distance = camera.distance(), yaw = camera.yaw(), pitch = camera.pitch();
+  composed_view.restoreCamera(target, distance, yaw, pitch);
+  view.hide();
 
-  struct Run {
-    Stats gl, frame, cpu;
-  };
-  // Draws `n` frames along the camera path (after ten of warm-up).
-  const auto run = [&](int n) {
-    std::vector<double> gl_ms, frame_ms, cpu_ms;
-    gl_ms.reserve(n);
-    frame_ms.reserve(n);
-    cpu_ms.reserve(n);
-    QElapsedTimer clock;
-    for (int i = -10; i < n; ++i) {
-      const double t = std::max(0, i) / static_cast<double>(n);
-      camera.setView(target, distance * (1.0 - 0.45 * std::sin(2.0 * M_PI * t)),
-                     yaw + 2.0 * M_PI * t, pitch);
-      const double cpu_start_ms = processCpuMs();
-      clock.start();
-      view.repaint();
-      const double wall_ms = static_cast<double>(clock.nsecsElapsed()) * 1e-6;
-      if (i < 0) continue;
-      gl_ms.push_back(view.lastFrameMs());
-      frame_ms.push_back(wall_ms);
-      cpu_ms.push_back(processCpuMs() - cpu_start_ms);
-    }
-    return Run{stats(gl_ms), stats(frame_ms), stats(cpu_ms)};
-  };
-  const Run cell = run(frames);
-  // The floor: the same path with nothing drawn, so only the clear and Qt's composition remain.
+  const Path window{"window", view, view, [&] { view.renderNow(); }};
+  const Path widget{"widget", composed_view, composed, [&] { composed.repaint(); }};
   const ViewportDisplay shown = view.display();
-  view.setDisplay(ViewportDisplay{false, false, false, false, false, false});
-  const Run empty = run(std::max(10, frames / 3));
-  view.setDisplay(shown);
+  const ViewportDisplay nothing{false, false, false, false, false, false};
+  struct Row {
+    const char* name;
+    Run cell, empty;
+    Stats lag;
+  };
+  std::vector<Row> rows;
+  for (int round = 0; round < 2; ++round)
+    for (const Path* path : {&widget, &window}) {
+      if (!show(path->shown)) {
+        std::fprintf(stderr, "bench_viewport: the %s was never exposed\n", path->name);
+        return 1;
+      }
+      Row row{path->name, {}, {}, {}};
+      row.cell = runPath(*path, frames, target, distance, yaw, pitch);
+      // The floor: the same path with nothing drawn, only the clear and the way to the screen.
+      path->view.setDisplay(nothing);
+      row.empty = runPath(*path, std::max(10, frames / 3), target, distance, yaw, pitch);
+      path->view.setDisplay(shown);
+      path->view.restoreCamera(target, distance, yaw, pitch);
+      row.lag = dragLag(*path,
+                        path == &window ? static_cast<QObject&>(*view.surface())
+                                        : static_cast<QObject&>(composed),
+                        30);
+      rows.push_back(row);
+      path->shown.hide();
+      QTest::qWait(100);
+    }
 
   std::printf("OpenGL: %s\n", qPrintable(view.glDescription()));
-  std::printf("scene: %zu scan points (%zu drawn), 1920 x 1080, %d frames\n",
-              controller.scans().scan().points.size(), view.scanPointsDrawn(), frames);
-  std::printf("%-36s %10s %10s %10s\n", "", "median ms", "p95 ms", "max ms");
-  const auto row = [](const char* name, const Stats& s) {
-    std::printf("%-36s %10.2f %10.2f %10.2f\n", name, s.median_ms, s.p95_ms, s.max_ms);
-  };
-  row("paintGL + glFinish", cell.gl);
-  row("frame (with composition)", cell.frame);
-  row("CPU per frame (all threads)", cell.cpu);
-  row("empty view: paintGL + glFinish", empty.gl);
-  row("empty view: frame (with composition)", empty.frame);
-  row("empty view: CPU per frame", empty.cpu);
-  std::printf("frames per second (median frame): %.1f\n", 1000.0 / cell.frame.median_ms);
+  std::printf("scene: %zu scan points (%zu drawn), %d x %d, %d frames per run\n",
+              controller.scans().scan().points.size(), view.scanPointsDrawn(), size.width(),
+              size.height(), frames);
+  std::printf("%-34s %10s %10s %10s\n", "median / p95 / max, ms", "median", "p95", "max");
+  for (const Row& r : rows) {
+    const auto line = [&](const char* what, const Stats& s) {
+      std::printf("%-6s %-27s %10.2f %10.2f %10.2f\n", r.name, what, s.median_ms, s.p95_ms,
+                  s.max_ms);
+    };
+    line("draw (GL + glFinish)", r.cell.draw);
+    line("frame", r.cell.frame);
+    line("CPU per frame", r.cell.cpu);
+    line("empty view: draw", r.empty.draw);
+    line("empty view: frame", r.empty.frame);
+    line("empty view: CPU per frame", r.empty.cpu);
+    line("drag lag (move to frame)", r.lag);
+    std::printf("%-6s frames per second (median frame): %.1f\n", r.name,
+                1000.0 / r.cell.frame.median_ms);
+  }
   return 0;
 }

@@ -1,10 +1,11 @@
 #include "widgets/viewport/viewport_widget.hpp"
 
 #include <QGuiApplication>
-#include <QLabel>
 #include <QMouseEvent>
 #include <QOpenGLContext>
+#include <QOpenGLFramebufferObject>
 #include <QOpenGLFunctions>
+#include <QOpenGLTextureBlitter>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include "widgets/session_controller.hpp"
 #include "widgets/viewport/overlay.hpp"
 #include "widgets/viewport/scene_renderer.hpp"
+#include "widgets/viewport/viewport_surface.hpp"
 
 namespace hg {
 namespace {
@@ -38,25 +40,16 @@ bool isEeGrab(Grab g) {
 }  // namespace
 
 ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
-    : QOpenGLWidget(parent),
+    : QWidget(parent),
       m_controller(controller),
       m_renderer(std::make_unique<SceneRenderer>()),
       m_overlay(std::make_unique<Overlay>()),
+      m_blitter(std::make_unique<QOpenGLTextureBlitter>()),
       m_teleop(controller) {
-  QSurfaceFormat format;
-  if (QOpenGLContext::openGLModuleType() == QOpenGLContext::LibGLES) {
-    format.setRenderableType(QSurfaceFormat::OpenGLES);
-    format.setVersion(3, 0);
-  } else {
-    format.setVersion(3, 3);
-    format.setProfile(QSurfaceFormat::CoreProfile);
-  }
-  format.setDepthBufferSize(24);
-  // Software rasterisers (llvmpipe) pay per sample: a 4× multisampled 1920 × 1080 target costs
-  // them a fourfold clear and a resolve every frame, so they get a single-sampled one.
-  const bool software = platformSupported() && SceneRenderer::defaultContextIsSoftware();
-  format.setSamples(software ? 0 : 4);
-  setFormat(format);
+  m_surface = new ViewportSurface(*this, surfaceFormat());
+  m_container = QWidget::createWindowContainer(m_surface, this);
+  m_container->setObjectName("viewport_surface");
+  m_container->setFocusPolicy(Qt::NoFocus);
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
   setMouseTracking(true);
@@ -66,22 +59,22 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
   connect(&controller, &SessionController::modelChanged, this, [this] {
     m_robot_dirty = true;
     m_fit_pending = true;  // a model (or a cell) just opened: frame it at the next frame
-    update();
+    requestFrame();
   });
   connect(&controller.scans(), &ScanAdapter::scanChanged, this, [this] {
     m_scan_dirty = true;
-    update();
+    requestFrame();
   });
   // The session polls at 60 Hz; a poll that changed nothing on screen draws no frame.
   connect(&controller, &SessionController::stateUpdated, this, [this] {
     if (m_drag == Drag::Teleop) m_teleop.tick(now());
     sceneKey(m_poll_key);
-    if (m_drag == Drag::Teleop || m_poll_key != m_drawn_key) update();
+    if (m_drag == Drag::Teleop || m_poll_key != m_drawn_key) requestFrame();
   });
   for (auto signal : {&SessionController::modeChanged, &SessionController::stopped})
-    connect(&controller, signal, this, qOverload<>(&QWidget::update));
+    connect(&controller, signal, this, &ViewportWidget::requestFrame);
   for (auto signal : {&PlacementAdapter::placementChanged, &PlacementAdapter::seedChanged})
-    connect(&controller.placement(), signal, this, qOverload<>(&QWidget::update));
+    connect(&controller.placement(), signal, this, &ViewportWidget::requestFrame);
   // Stop ends any grab at once (the button may still be down); so does a model change.
   for (auto signal : {&SessionController::stopped, &SessionController::aboutToChangeModel})
     connect(&controller, signal, this, [this] {
@@ -91,20 +84,6 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
   connect(&controller, &SessionController::aboutToChangeModel, this,
           [this] { setTrajectoryPreview({}); });
   // What to do next, in the corner of the view.
-  m_hint = new QLabel(this);
-  m_hint->setObjectName("viewport_hint");
-  m_hint->setWordWrap(true);
-  m_hint->setMaximumWidth(460);
-  m_hint->setAttribute(Qt::WA_TransparentForMouseEvents);
-  m_hint->setStyleSheet(
-      "QLabel { color: #e8eaed; background: rgba(20, 22, 26, 170); padding: 6px; "
-      "border-radius: 4px; }");
-  m_hint->move(8, 8);
-  m_clearance = new QLabel(this);
-  m_clearance->setObjectName("viewport_clearance");
-  m_clearance->setAttribute(Qt::WA_TransparentForMouseEvents);
-  m_clearance->setStyleSheet(m_hint->styleSheet());
-  m_clearance->hide();
   connect(&controller.scans(), &ScanAdapter::scanChanged, this, &ViewportWidget::updateHint);
   connect(&controller.placement(), &PlacementAdapter::placementChanged, this,
           &ViewportWidget::updateHint);
@@ -116,11 +95,9 @@ std::size_t ViewportWidget::scanTrianglesDrawn() const { return m_renderer->scan
 
 std::size_t ViewportWidget::scanPointsDrawn() const { return m_renderer->scanPointsDrawn(); }
 
-QString ViewportWidget::hintText() const { return m_hint->text(); }
+QString ViewportWidget::hintText() const { return m_hint.text(); }
 
-QString ViewportWidget::clearanceText() const {
-  return m_clearance->isVisible() ? m_clearance->text() : QString();
-}
+QString ViewportWidget::clearanceText() const { return m_clearance.text(); }
 
 QString ViewportWidget::clearanceLine(const PairClearance* closest, double show_m) {
   if (!closest || !(closest->distance_m <= show_m)) return {};
@@ -156,8 +133,8 @@ void ViewportWidget::updateHint() {
     text =
         tr("The robot is referenced to the scan. Drag a link to guide it; record, edit and "
            "replay in the Trajectories panel.");
-  m_hint->setText(text);
-  m_hint->adjustSize();
+  m_hint.setText(text, font());
+  requestFrame();
 }
 
 Eigen::Isometry3d ViewportWidget::T_world_grid() const {
@@ -191,7 +168,7 @@ void ViewportWidget::setTrajectoryPreview(const std::vector<Eigen::VectorXd>& jo
       }
     }
   }
-  update();
+  requestFrame();
 }
 
 bool ViewportWidget::platformSupported() {
@@ -199,30 +176,79 @@ bool ViewportWidget::platformSupported() {
   return !without_gl_widgets.contains(QGuiApplication::platformName());
 }
 
-ViewportWidget::~ViewportWidget() {
-  // The context outlives this class's members: stop its aboutToBeDestroyed reaching us.
-  if (context()) disconnect(context(), nullptr, this, nullptr);
-  cleanupGl();
+QSurfaceFormat ViewportWidget::surfaceFormat() {
+  QSurfaceFormat format;
+  if (QOpenGLContext::openGLModuleType() == QOpenGLContext::LibGLES) {
+    format.setRenderableType(QSurfaceFormat::OpenGLES);
+    format.setVersion(3, 0);
+  } else {
+    format.setVersion(3, 3);
+    format.setProfile(QSurfaceFormat::CoreProfile);
+  }
+  format.setDepthBufferSize(24);
+  // Software rasterisers (llvmpipe) pay per sample: a 4× multisampled 1920 × 1080 target costs
+  // them a fourfold clear and a resolve every frame, so they get a single-sampled one.
+  const bool software = platformSupported() && SceneRenderer::defaultContextIsSoftware();
+  format.setSamples(software ? 0 : 4);
+  return format;
 }
 
-void ViewportWidget::cleanupGl() {
-  if (!m_renderer || !context()) return;
-  makeCurrent();
-  m_renderer->destroy();
-  doneCurrent();
+ViewportWidget::~ViewportWidget() {
+  // The surface (a child of the container) is still there: free the GL side in its context.
+  if (m_renderer->initialized() && m_surface->context() && m_surface->makeCurrent()) {
+    releaseGl();
+    m_surface->doneCurrent();
+  }
+}
+
+QOpenGLContext* ViewportWidget::context() const { return m_surface->context(); }
+
+QWindow* ViewportWidget::surface() const { return m_surface; }
+
+void ViewportWidget::requestFrame() { m_surface->requestUpdate(); }
+
+bool ViewportWidget::renderNow() { return m_surface->renderNow(); }
+
+void ViewportWidget::reportGlUnavailable(const QString& reason) {
+  m_gl_ok = false;
+  emit glUnavailable(reason);
+}
+
+QImage ViewportWidget::grabFramebuffer() {
+  if (!m_surface->makeCurrent()) return {};
+  const qreal dpr = m_surface->devicePixelRatio();
+  QOpenGLFramebufferObjectFormat format;
+  format.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
+  QOpenGLFramebufferObject target(
+      QSize(static_cast<int>(width() * dpr), static_cast<int>(height() * dpr)), format);
+  drawFrame(target.handle(), size(), dpr);
+  QImage image = target.toImage();
+  image.setDevicePixelRatio(dpr);
+  m_surface->doneCurrent();
+  return image;
+}
+
+void ViewportWidget::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  m_container->setGeometry(rect());
+}
+
+void ViewportWidget::setViewCursor(Qt::CursorShape shape) {
+  setCursor(shape);
+  m_surface->setCursor(shape);
 }
 
 void ViewportWidget::setHeadset(const HeadsetServerAdapter* headset) {
   if (m_headset) disconnect(m_headset, nullptr, this, nullptr);
   m_headset = headset;
   if (m_headset)
-    connect(m_headset, &HeadsetServerAdapter::handsChanged, this, qOverload<>(&QWidget::update));
-  update();
+    connect(m_headset, &HeadsetServerAdapter::handsChanged, this, &ViewportWidget::requestFrame);
+  requestFrame();
 }
 
 void ViewportWidget::setDisplay(const ViewportDisplay& display) {
   m_display = display;
-  update();
+  requestFrame();
 }
 
 double ViewportWidget::now() const { return static_cast<double>(m_clock.nsecsElapsed()) * 1e-9; }
@@ -235,7 +261,7 @@ void ViewportWidget::fitView() {
   m_fit_pending = false;
   const Eigen::AlignedBox3d box = framedBox();
   m_camera.fit(box.center(), 0.5 * box.diagonal().norm());
-  update();
+  requestFrame();
 }
 
 Eigen::AlignedBox3d ViewportWidget::framedBox() const {
@@ -265,14 +291,14 @@ Eigen::AlignedBox3d ViewportWidget::framedBox() const {
 
 void ViewportWidget::setViewPreset(ViewPreset preset) {
   m_camera.setPreset(preset);
-  update();
+  requestFrame();
 }
 
 void ViewportWidget::restoreCamera(const Eigen::Vector3d& target, double distance_m, double yaw_rad,
                                    double pitch_rad) {
   m_camera.setView(target, distance_m, yaw_rad, pitch_rad);
   m_fit_pending = false;
-  update();
+  requestFrame();
 }
 
 int ViewportWidget::pickFrameAt(const QPointF& pos) const {
@@ -288,20 +314,29 @@ QString ViewportWidget::glDescription() const {
 
 bool ViewportWidget::softwareRendering() const { return m_renderer->software(); }
 
-void ViewportWidget::initializeGL() {
-  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &ViewportWidget::cleanupGl,
-          Qt::UniqueConnection);
+void ViewportWidget::initializeGl() {
   std::string error;
   m_gl_ok = m_renderer->initialize(error);
   m_robot_dirty = m_scan_dirty = true;
-  if (!m_gl_ok) emit glUnavailable(QString::fromStdString(error));
+  if (!m_gl_ok) {
+    reportGlUnavailable(QString::fromStdString(error));
+    return;
+  }
+  m_blitter->create();
 }
 
-void ViewportWidget::resizeGL(int w, int h) { m_camera.setViewport(w, h); }
+void ViewportWidget::releaseGl() {
+  m_renderer->destroy();
+  if (m_blitter->isCreated()) m_blitter->destroy();
+  m_hint.releaseGl();
+  m_clearance.releaseGl();
+}
 
-void ViewportWidget::paintGL() {
+void ViewportWidget::drawFrame(unsigned framebuffer, QSize size, qreal dpr) {
   const double start = now();
-  m_camera.setViewport(width(), height());
+  QOpenGLFunctions* gl = QOpenGLContext::currentContext()->functions();
+  gl->glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+  m_camera.setViewport(size.width(), size.height());
   if (m_fit_pending) fitView();  // on open, at the view's real size
   const Session* session = m_controller.session();
   if (m_robot_dirty && m_renderer->initialized()) {
@@ -333,20 +368,12 @@ void ViewportWidget::paintGL() {
   }
   m_overlay->clear();
   buildOverlay(*m_overlay, clearance ? clearance->closest() : nullptr, slow_down_m);
-  const QString clearance_line = clearanceLine(clearance ? clearance->closest() : nullptr);
-  if (clearance_line != m_clearance->text() ||
-      clearance_line.isEmpty() == m_clearance->isVisible()) {
-    m_clearance->setText(clearance_line);
-    m_clearance->adjustSize();
-    m_clearance->move(8, height() - m_clearance->height() - 8);
-    m_clearance->setVisible(!clearance_line.isEmpty());
-  }
+  m_clearance.setText(clearanceLine(clearance ? clearance->closest() : nullptr), font());
   RenderInput input;
   input.view = m_camera.view();
   input.projection = m_camera.projection();
-  const qreal dpr = devicePixelRatioF();
-  input.width_px = static_cast<int>(width() * dpr);
-  input.height_px = static_cast<int>(height() * dpr);
+  input.width_px = static_cast<int>(size.width() * dpr);
+  input.height_px = static_cast<int>(size.height() * dpr);
   if (session && m_display.robot) input.T_base_link = &m_controller.measuredPoses();
   input.T_world_display = m_controller.placement().T_world_display();
   input.highlight_frame = m_teleop.heldFrame();
@@ -357,9 +384,15 @@ void ViewportWidget::paintGL() {
   input.overlay = m_overlay.get();
   input.ghosts = &m_ghosts;
   m_renderer->render(input);
+  if (m_renderer->initialized()) {
+    const QSize size_px(input.width_px, input.height_px);
+    m_hint.draw(*m_blitter, QPoint(8, 8), size_px, dpr);
+    m_clearance.draw(*m_blitter, QPoint(8, size.height() - m_clearance.size().height() - 8),
+                     size_px, dpr);
+  }
   sceneKey(m_drawn_key);
   ++m_frames_drawn;
-  if (m_measure) context()->functions()->glFinish();
+  if (m_measure) gl->glFinish();
   m_last_frame_ms = (now() - start) * 1e3;
   ++m_frames_in_window;
   const double t = now();
@@ -527,7 +560,7 @@ void ViewportWidget::mousePressEvent(QMouseEvent* event) {
     m_drag = m_teleop.press(rayAt(event->position()), m_camera.forward(), now()) ? Drag::Teleop
                                                                                  : Drag::Orbit;
   }
-  update();
+  requestFrame();
 }
 
 void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
@@ -548,26 +581,26 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
       int frame = -1;
       Eigen::Vector3d point;
       const Grab grab = m_teleop.hitTest(rayAt(pos), frame, point);
-      setCursor(grab == Grab::None ? Qt::ArrowCursor : Qt::OpenHandCursor);
+      setViewCursor(grab == Grab::None ? Qt::ArrowCursor : Qt::OpenHandCursor);
       if (frame == m_hover_frame) return;
       m_hover_frame = frame;
       break;
     }
   }
-  update();
+  requestFrame();
 }
 
 void ViewportWidget::mouseReleaseEvent(QMouseEvent* event) {
   (void)event;
   if (m_drag == Drag::Teleop) m_teleop.release();
   m_drag = Drag::None;
-  update();
+  requestFrame();
 }
 
 void ViewportWidget::wheelEvent(QWheelEvent* event) {
   m_camera.setViewport(width(), height());
   m_camera.zoomAt(event->angleDelta().y() / 120.0, event->position().x(), event->position().y());
-  update();
+  requestFrame();
 }
 
 }  // namespace hg

@@ -4,24 +4,32 @@
 /// end-effector sphere. Mouse: left on the robot or a handle grabs (teleoperation), left
 /// elsewhere orbits, right or middle (or shift+left) pans, the wheel zooms towards the pointer
 /// (mouseHelp(), the view's status tip). The view frames the robot when a model opens.
+/// It draws into a native OpenGL window (ViewportSurface) that fills it, only when what it
+/// shows changed.
 
 #include <Eigen/Geometry>
 #include <QElapsedTimer>
-#include <QOpenGLWidget>
+#include <QImage>
+#include <QSurfaceFormat>
+#include <QWidget>
 #include <memory>
 #include <vector>
 
 #include "widgets/viewport/camera.hpp"
 #include "widgets/viewport/mouse_teleop.hpp"
 #include "widgets/viewport/overlay.hpp"
+#include "widgets/viewport/text_box.hpp"
 
-class QLabel;
+class QOpenGLContext;
+class QOpenGLTextureBlitter;
+class QWindow;
 
 namespace hg {
 
 class HeadsetServerAdapter;
 class SceneRenderer;
 class SessionController;
+class ViewportSurface;
 
 /// What the viewport draws besides the robot.
 struct ViewportDisplay {
@@ -33,16 +41,19 @@ struct ViewportDisplay {
   bool robot = true;
 };
 
-class ViewportWidget : public QOpenGLWidget {
+class ViewportWidget : public QWidget {
   Q_OBJECT
 
  public:
   explicit ViewportWidget(SessionController& controller, QWidget* parent = nullptr);
   ~ViewportWidget() override;
 
-  /// False on platforms without OpenGL widgets (Qt 6.4's offscreen, minimal, linuxfb, vnc):
-  /// there a QOpenGLWidget cannot even be shown, so the window uses a placeholder.
+  /// False on platforms without OpenGL windows in widgets (Qt 6.4's offscreen, minimal,
+  /// linuxfb, vnc): there the window uses a placeholder.
   static bool platformSupported();
+  /// What the view asks of OpenGL: 3.3 core (GLES 3), depth, 4× multisampling but on software
+  /// rasterisers (which pay per sample).
+  static QSurfaceFormat surfaceFormat();
 
   OrbitCamera& camera() { return m_camera; }
   const OrbitCamera& camera() const { return m_camera; }
@@ -88,8 +99,31 @@ class ViewportWidget : public QOpenGLWidget {
   bool softwareRendering() const;
   /// False when no OpenGL context could be made (e.g. no display at all).
   bool glAvailable() const { return m_gl_ok; }
+  /// The view's context; null before it was first shown.
+  QOpenGLContext* context() const;
+  /// The native window the view draws into, over all of it: the window system's input reaches
+  /// the view through it.
+  QWindow* surface() const;
+  /// Draws a frame into an image (device pixels, the view's devicePixelRatio), the labels over
+  /// it as on screen; a null image before the view was shown or without OpenGL.
+  QImage grabFramebuffer();
+  /// Draws a frame and shows it at once, without waiting for the event loop (benchmarks);
+  /// false when the view is not on screen.
+  bool renderNow();
+  /// Asks for a frame at the next update of the window (what update() is for a widget).
+  void requestFrame();
 
-  /// glFinish() after each frame so lastFrameMs() measures the whole frame (benchmarks).
+  /// The GL side, for the surface that shows the view (ViewportSurface, or a benchmark's
+  /// QOpenGLWidget), each with that surface's context current: initializeGl() once, then
+  /// drawFrame() per frame into `framebuffer` (`size` in widget pixels, `dpr` device pixels
+  /// per widget pixel), releaseGl() before the context goes.
+  void initializeGl();
+  void drawFrame(unsigned framebuffer, QSize size, qreal dpr);
+  void releaseGl();
+  /// Records that OpenGL is unavailable and says why (glUnavailable).
+  void reportGlUnavailable(const QString& reason);
+
+  /// glFinish() after each frame so lastFrameMs() measures the whole GL work (benchmarks).
   void setMeasureFrames(bool on) { m_measure = on; }
   double lastFrameMs() const { return m_last_frame_ms; }
   /// Scan triangles as drawn (the level of detail on software renderers); 0 before a frame.
@@ -106,9 +140,7 @@ class ViewportWidget : public QOpenGLWidget {
   void glUnavailable(const QString& reason);
 
  protected:
-  void initializeGL() override;
-  void resizeGL(int w, int h) override;
-  void paintGL() override;
+  void resizeEvent(QResizeEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
@@ -123,7 +155,8 @@ class ViewportWidget : public QOpenGLWidget {
   /// differs from the drawn frame's.
   void sceneKey(std::vector<double>& key) const;
   void updateHint();
-  void cleanupGl();
+  /// The pointer's shape over the view (the native window's, which covers the widget).
+  void setViewCursor(Qt::CursorShape shape);
   double now() const;
   Ray rayAt(const QPointF& pos) const;
   /// What fitView() frames (world frame).
@@ -133,6 +166,9 @@ class ViewportWidget : public QOpenGLWidget {
   const HeadsetServerAdapter* m_headset = nullptr;
   std::unique_ptr<SceneRenderer> m_renderer;
   std::unique_ptr<Overlay> m_overlay;
+  std::unique_ptr<QOpenGLTextureBlitter> m_blitter;  ///< draws the text boxes
+  ViewportSurface* m_surface = nullptr;              ///< owned by m_container
+  QWidget* m_container = nullptr;
   OrbitCamera m_camera;
   MouseTeleop m_teleop;
   ViewportDisplay m_display;
@@ -149,8 +185,8 @@ class ViewportWidget : public QOpenGLWidget {
   std::vector<std::vector<Eigen::Isometry3d>> m_ghosts;  ///< per ghost, every frame (base)
   std::vector<FrameTint> m_tints;  ///< the closest pair's links while they slow or stop motion
   std::vector<Eigen::Vector3d> m_preview_path;  ///< TCP positions, world
-  QLabel* m_hint = nullptr;
-  QLabel* m_clearance = nullptr;  ///< clearanceLine() of the closest pair, bottom left
+  TextBox m_hint{460};                          ///< top left
+  TextBox m_clearance;  ///< clearanceLine() of the closest pair, bottom left
   std::size_t m_frames_drawn = 0;
   std::vector<double> m_drawn_key, m_poll_key;  ///< sceneKey() of the last frame, of the poll
   std::vector<LineVertex> m_grid_lines;         ///< the grid at m_T_world_grid (world)

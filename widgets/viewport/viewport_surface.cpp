@@ -1,0 +1,76 @@
+#include "widgets/viewport/viewport_surface.hpp"
+
+#include <QCoreApplication>
+#include <QOpenGLContext>
+
+#include "widgets/viewport/viewport_widget.hpp"
+
+namespace hg {
+
+ViewportSurface::ViewportSurface(ViewportWidget& view, const QSurfaceFormat& format)
+    : m_view(view) {
+  setSurfaceType(QSurface::OpenGLSurface);
+  setFormat(format);
+}
+
+ViewportSurface::~ViewportSurface() = default;
+
+bool ViewportSurface::makeCurrent() {
+  if (!handle() || m_context_failed) return false;
+  if (!m_context) {
+    m_context = std::make_unique<QOpenGLContext>();
+    m_context->setFormat(requestedFormat());
+    if (!m_context->create()) {
+      m_context_failed = true;
+      m_context.reset();
+      m_view.reportGlUnavailable(QCoreApplication::translate(
+          "hg::ViewportSurface", "no OpenGL context could be made for the 3D view"));
+      return false;
+    }
+  }
+  if (!m_context->makeCurrent(this)) return false;
+  if (!m_gl_ready) {
+    m_gl_ready = true;
+    m_view.initializeGl();
+  }
+  return true;
+}
+
+void ViewportSurface::doneCurrent() {
+  if (m_context) m_context->doneCurrent();
+}
+
+bool ViewportSurface::renderNow() {
+  if (!isExposed() || !makeCurrent()) return false;
+  m_view.drawFrame(m_context->defaultFramebufferObject(), size(), devicePixelRatio());
+  m_context->swapBuffers(this);
+  return true;
+}
+
+bool ViewportSurface::event(QEvent* event) {
+  switch (event->type()) {
+    case QEvent::UpdateRequest:
+      renderNow();
+      return true;
+    // The view handles its input as a widget (and its tests send it there): the window covers
+    // it exactly, so the positions hold.
+    case QEvent::MouseButtonPress:
+    case QEvent::MouseButtonRelease:
+    case QEvent::MouseButtonDblClick:
+    case QEvent::MouseMove:
+    case QEvent::Wheel:
+    case QEvent::Enter:
+    case QEvent::Leave:
+      QCoreApplication::sendEvent(&m_view, event);
+      return true;
+    default:
+      return QWindow::event(event);
+  }
+}
+
+void ViewportSurface::exposeEvent(QExposeEvent* event) {
+  (void)event;
+  if (isExposed()) renderNow();
+}
+
+}  // namespace hg
