@@ -2280,6 +2280,13 @@ A %5  B %6  C %7°</translation>
     </message>
 </context>
 <context>
+    <name>hg::ViewportSurface</name>
+    <message>
+        <source>no OpenGL context could be made for the 3D view</source>
+        <translation>für die 3D-Ansicht ließ sich kein OpenGL-Kontext anlegen</translation>
+    </message>
+</context>
+<context>
     <name>hg::ViewportWidget</name>
     <message>
         <source>Open a robot model (File → Open Model).</source>

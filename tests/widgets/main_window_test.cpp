@@ -11,6 +11,7 @@
 #include <QStatusBar>
 #include <QTest>
 #include <QToolBar>
+#include <QWindow>
 #include <memory>
 
 #include "tests/support/registration_truth.hpp"
@@ -133,6 +134,12 @@ class MainWindowTest : public QObject {
     QEvent leave(QEvent::Leave);
     QCoreApplication::sendEvent(view, &leave);
     QVERIFY(m_window->statusBar()->currentMessage().isEmpty());
+    // The pointer meets the view's native window, which covers it: the same help.
+    QEnterEvent enter_window(centre, centre, view->mapToGlobal(centre));
+    QCoreApplication::sendEvent(view->surface(), &enter_window);
+    QCOMPARE(m_window->statusBar()->currentMessage(), ViewportWidget::mouseHelp());
+    QCoreApplication::sendEvent(view->surface(), &leave);
+    QVERIFY(m_window->statusBar()->currentMessage().isEmpty());
   }
 
   void robotPanelFollowsTheCore() {
@@ -241,9 +248,13 @@ class MainWindowTest : public QObject {
     QVERIFY2(test::maxAbsDiff(m_controller->measuredJoints(), halted) < 1e-4,
              "the robot moved on after stopping");
     QCOMPARE(m_controller->session()->guidance().heldFrame(), -1);
-    // Esc reaches the same action from anywhere in the window.
+    // Esc reaches the same action from anywhere in the window, the 3D view's native window too.
     QTest::keyClick(m_window->robotPanel()->jointSpinBox(3), Qt::Key_Escape);
     QCOMPARE(stopped.count(), 2);
+    if (QWindow* view = m_window->viewport() ? m_window->viewport()->surface() : nullptr) {
+      QTest::keyClick(view, Qt::Key_Escape);
+      QCOMPARE(stopped.count(), 3);
+    }
     QVERIFY(m_controller->home());
     QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
   }

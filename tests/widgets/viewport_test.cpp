@@ -1,12 +1,15 @@
 // The 3D viewport on the embedded default, rendered offscreen (Mesa llvmpipe under Xvfb):
-// image content and placement, mouse teleoperation against an independent guidance engine,
+// image content and placement, the screen showing the frame, input through its native window,
+// mouse teleoperation against an independent guidance engine,
 // end-effector drag, and frame times against an empty scene (printed, never asserted).
 #include <QApplication>
 #include <QOpenGLContext>
+#include <QScreen>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QWheelEvent>
+#include <QWindow>
 #include <algorithm>
 #include <memory>
 #include <random>
@@ -117,6 +120,64 @@ class ViewportTest : public QObject {
     display.robot = true;
     m_view->setDisplay(display);
     QVERIFY(countPixels(empty, test::isOrange) < orange / 100);
+  }
+
+  void theScreenShowsTheFrame() {
+    // The view swaps its frames straight to its native window: what the X server shows there is
+    // the frame grabFramebuffer() draws, the hint's box included.
+    const std::size_t before = m_view->framesDrawn();
+    m_view->requestFrame();
+    QVERIFY(test::waitFor([&] { return m_view->framesDrawn() > before; }));
+    QCoreApplication::processEvents();
+    const QImage frame = m_view->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    const QPoint at = m_view->mapToGlobal(QPoint(0, 0));
+    const QImage screen = m_view->screen()
+                              ->grabWindow(0, at.x(), at.y(), m_view->width(), m_view->height())
+                              .toImage()
+                              .convertToFormat(QImage::Format_RGB32);
+    QCOMPARE(screen.size(), frame.size());  // Xvfb's screen: one device pixel per pixel
+    int differ = 0;
+    for (int y = 0; y < frame.height(); ++y)
+      for (int x = 0; x < frame.width(); ++x) {
+        const QRgb a = frame.pixel(x, y), b = screen.pixel(x, y);
+        if (std::max({std::abs(qRed(a) - qRed(b)), std::abs(qGreen(a) - qGreen(b)),
+                      std::abs(qBlue(a) - qBlue(b))}) > 8)
+          ++differ;
+      }
+    qInfo("screen against frame: %d of %lld pixels differ", differ,
+          static_cast<long long>(frame.width()) * frame.height());
+    QVERIFY2(countPixels(screen, test::isOrange) > 3000, "the robot is not on the screen");
+    QVERIFY2(differ < frame.width() * frame.height() / 1000, "the screen shows another picture");
+    // The hint's dark box sits in the top left corner, over the lighter background.
+    const QRgb box = screen.pixel(12, 12), background = screen.pixel(m_view->width() - 12, 12);
+    QVERIFY2(qGray(box) < qGray(background), "no hint box on the screen");
+  }
+
+  void theNativeWindowsInputReachesTheView() {
+    // The window system's events go to the native window; it passes them on to the view.
+    const int link3 = m_controller->session()->kinematics().frameIndex("link_3");
+    const QPoint on_link = linkPixel("link_3");
+    QVERIFY(!on_link.isNull());
+    QWindow* surface = m_view->surface();
+    QTest::mouseMove(surface, QPoint(4, m_view->height() - 4));
+    QCOMPARE(surface->cursor().shape(), Qt::ArrowCursor);
+    QTest::mouseMove(surface, on_link);
+    QCOMPARE(surface->cursor().shape(), Qt::OpenHandCursor);
+    QTest::mousePress(surface, Qt::LeftButton, {}, on_link);
+    QCOMPARE(m_view->teleop().heldFrame(), link3);
+    QTest::mouseRelease(surface, Qt::LeftButton, {}, on_link);
+    QCOMPARE(m_view->teleop().heldFrame(), -1);
+    // A wheel step on it zooms the camera.
+    const double distance = m_view->camera().distance();
+    const QPoint centre(m_view->width() / 2, m_view->height() / 2);
+    QWheelEvent wheel(centre, m_view->mapToGlobal(centre), QPoint(), QPoint(0, 120), Qt::NoButton,
+                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QCoreApplication::sendEvent(surface, &wheel);
+    QVERIFY(m_view->camera().distance() < distance);
+    QVERIFY(test::waitSettled(*m_controller));
+    QVERIFY(m_controller->home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    m_view->fitView();
   }
 
   void mouseDragOnLink3MovesJointsAsTheEnginePredicts() {

@@ -222,7 +222,15 @@ QImage ViewportWidget::grabFramebuffer() {
   QOpenGLFramebufferObject target(
       QSize(static_cast<int>(width() * dpr), static_cast<int>(height() * dpr)), format);
   drawFrame(target.handle(), size(), dpr);
+  // The window shows the colour channels alone; where translucent parts (the text boxes, the
+  // tool's sphere, ghosts) left alpha below one, the image's (premultiplied) pixels are taken
+  // as opaque, as on screen.
   QImage image = target.toImage();
+  for (int y = 0; y < image.height(); ++y) {
+    auto* line = reinterpret_cast<QRgb*>(image.scanLine(y));
+    for (int x = 0; x < image.width(); ++x) line[x] |= 0xff000000u;
+  }
+  image.reinterpretAsFormat(QImage::Format_RGB32);
   image.setDevicePixelRatio(dpr);
   m_surface->doneCurrent();
   return image;

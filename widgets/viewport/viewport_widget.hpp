@@ -104,8 +104,9 @@ class ViewportWidget : public QWidget {
   /// The native window the view draws into, over all of it: the window system's input reaches
   /// the view through it.
   QWindow* surface() const;
-  /// Draws a frame into an image (device pixels, the view's devicePixelRatio), the labels over
-  /// it as on screen; a null image before the view was shown or without OpenGL.
+  /// Draws a frame into an opaque image (device pixels, the view's devicePixelRatio), its text
+  /// boxes over it, as the screen shows it; a null image before the view was shown or without
+  /// OpenGL.
   QImage grabFramebuffer();
   /// Draws a frame and shows it at once, without waiting for the event loop (benchmarks);
   /// false when the view is not on screen.
