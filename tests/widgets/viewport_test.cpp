@@ -135,7 +135,8 @@ class ViewportTest : public QObject {
                               ->grabWindow(0, at.x(), at.y(), m_view->width(), m_view->height())
                               .toImage()
                               .convertToFormat(QImage::Format_RGB32);
-    QCOMPARE(screen.size(), frame.size());  // Xvfb's screen: one device pixel per pixel
+    QCOMPARE(screen.size(), frame.size());  // both in device pixels
+    const int dpr = frame.width() / m_view->width();
     int differ = 0;
     for (int y = 0; y < frame.height(); ++y)
       for (int x = 0; x < frame.width(); ++x) {
@@ -149,7 +150,8 @@ class ViewportTest : public QObject {
     QVERIFY2(countPixels(screen, test::isOrange) > 3000, "the robot is not on the screen");
     QVERIFY2(differ < frame.width() * frame.height() / 1000, "the screen shows another picture");
     // The hint's dark box sits in the top left corner, over the lighter background.
-    const QRgb box = screen.pixel(12, 12), background = screen.pixel(m_view->width() - 12, 12);
+    const QRgb box = screen.pixel(12 * dpr, 12 * dpr);
+    const QRgb background = screen.pixel((m_view->width() - 12) * dpr, 12 * dpr);
     QVERIFY2(qGray(box) < qGray(background), "no hint box on the screen");
   }
 
