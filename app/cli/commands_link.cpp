@@ -12,6 +12,7 @@
 #include "app/cli/robot_run.hpp"
 #include "core/common/atomic_file.hpp"
 #include "core/kinematics/home_pose.hpp"
+#include "core/link/realtime.hpp"
 #include "core/link/rsi_controller_sim.hpp"
 #include "core/link/rsi_link.hpp"
 #include "core/model/model_loader.hpp"
@@ -116,6 +117,8 @@ int rsiSim(const std::vector<std::string>& argv) {
     const double traced_s = settings.duration_s > 0.0 ? settings.duration_s : 600.0;
     settings.trace_capacity = static_cast<std::size_t>(traced_s / settings.cycle_s) + 2;
   }
+  // This thread plays the controller's clock (a KR C4 keeps it on its own machine).
+  requestRealtime("rsi-sim", nullptr, kCycleThreadPriority, "the controller's cycle thread");
   const RsiControllerSimResult result = runRsiControllerSim(settings, &robot.kinematics);
   if (!result.error.empty()) throw std::runtime_error(result.error);
   if (trace_file) {
@@ -198,6 +201,7 @@ int rsiLink(const std::vector<std::string>& argv) {
   installInterruptHandlers();
   std::string error;
   if (!runner.start(setup, error)) throw std::runtime_error(error);
+  requestRealtime("rsi-link", session.link());
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
   // --target goes once, after the robot first reported its joints. A controller that restarts
   // holds the robot at its new start pose: nothing is sent again behind the operator's back.

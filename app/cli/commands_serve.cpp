@@ -24,6 +24,7 @@
 #include "core/guidance/hand_track.hpp"
 #include "core/headset/pairing_token.hpp"
 #include "core/link/cyclic_link.hpp"
+#include "core/link/realtime.hpp"
 #include "core/registration/scan_io.hpp"
 #include "core/session/session_runner.hpp"
 #include "core/trajectory/trajectory_io.hpp"
@@ -329,6 +330,8 @@ int serve(const std::vector<std::string>& argv) {
   }
 #endif
   ServeLoop loop(runner, o, headset.get(), std::move(spin));
+  // The event loop receives the hand messages and steps the session: real time, below the cycle.
+  requestRealtime("serve", session.link(), kInputThreadPriority, "the event loop (input, session)");
   const int status = loop.run(app);
   if (status != 0 && status != 5) return status;
 

@@ -4,6 +4,10 @@
 #include <csignal>
 #include <iostream>
 #include <thread>
+#include <vector>
+
+#include "core/link/cyclic_link.hpp"
+#include "core/link/realtime.hpp"
 
 namespace hg::cli {
 namespace {
@@ -44,6 +48,19 @@ void reportInterrupt(const std::string& command, bool at_rest) {
             << (at_rest ? ": the robot was brought to a smooth stop and is at rest"
                         : ": the robot was told to stop but has not come to rest")
             << std::endl;
+}
+
+void requestRealtime(const std::string& command, const RobotLink* link, int thread_priority,
+                     const char* thread_what) {
+  std::vector<RealtimeRequest> requests;
+  if (const auto* cyclic = dynamic_cast<const CyclicLink*>(link);
+      cyclic != nullptr && cyclic->threadName() != nullptr)
+    requests.push_back({"the link's cycle thread", kCycleThreadPriority, cyclic->realtime()});
+  if (thread_priority > 0)
+    requests.push_back({thread_what, thread_priority, requestRealtimeThread(thread_priority)});
+  requests.push_back({"memory locking", 0, lockProcessMemory()});
+  if (const std::string notice = realtimeNotice(requests); !notice.empty())
+    std::cerr << "handguide-cli " << command << ": " << notice << std::endl;
 }
 
 nlohmann::json peakFractions(const LinkStatistics& stats, const KinematicModel& kinematics,

@@ -32,9 +32,15 @@ bool CyclicLink::connect(std::string& error) {
     return false;
   }
   m_open = true;
+  m_realtime = RealtimeOutcome{};
   if (m_thread_name != nullptr) {
     m_running.store(true, std::memory_order_release);
-    m_thread = std::thread([this] { run(m_thread_name); });
+    std::promise<RealtimeOutcome> started;
+    std::future<RealtimeOutcome> outcome = started.get_future();
+    // The thread owns the promise: it outlives set_value() there.
+    m_thread = std::thread(
+        [this, started = std::move(started)]() mutable { run(m_thread_name, started); });
+    m_realtime = outcome.get();
   }
   return true;
 }
@@ -49,8 +55,9 @@ void CyclicLink::disconnect() {
   if (linkState() != LinkState::Fault) publishState(LinkState::Disconnected, "");
 }
 
-void CyclicLink::run(const char* thread_name) {
+void CyclicLink::run(const char* thread_name, std::promise<RealtimeOutcome>& started) {
   pthread_setname_np(pthread_self(), thread_name);
+  started.set_value(requestRealtimeThread(kCycleThreadPriority));
   while (m_running.load(std::memory_order_acquire)) cycleOnce();
 }
 

@@ -18,10 +18,13 @@
 /// real-time link, and reaches the shared state only through the protected helpers below, which
 /// take nothing but try-locks and atomics (publish() with may_wait: a short lock).
 /// A derived link's destructor calls disconnect() (the cycle calls its exchange()).
+/// The cycle thread asks for SCHED_FIFO at kCycleThreadPriority (realtime.hpp) before its first
+/// exchange; connect() returns once it has, and realtime() says what it got.
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <future>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -29,6 +32,7 @@
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/latency_histogram.hpp"
 #include "core/link/motion_cycle.hpp"
+#include "core/link/realtime.hpp"
 #include "core/link/robot_link.hpp"
 #include "core/link/target_latency_probe.hpp"
 
@@ -64,6 +68,11 @@ class CyclicLink : public RobotLink {
   TargetLatencyProbe& latencyProbe() const { return m_probe; }
   /// The generator's cycle, s.
   double cycleSeconds() const { return m_cycle_s; }
+  /// Control thread: the cycle thread's real-time request at the last connect() (NotAsked for a
+  /// link without a thread).
+  RealtimeOutcome realtime() const { return m_realtime; }
+  /// The cycle thread's name (e.g. "hg-rsi"); nullptr for a link without a thread.
+  const char* threadName() const { return m_thread_name; }
 
  protected:
   /// `thread_name` (≤ 15 characters, e.g. "hg-sim"): the cycle's own thread; nullptr: no thread,
@@ -98,13 +107,14 @@ class CyclicLink : public RobotLink {
   }
 
  private:
-  void run(const char* thread_name);
+  void run(const char* thread_name, std::promise<RealtimeOutcome>& started);
 
   MotionCycle m_motion;
   const double m_cycle_s;
   const char* const m_thread_name;
-  bool m_open = false;       ///< control thread: open() succeeded, close() not yet run
-  std::string m_open_error;  ///< control thread: the message behind a Fault
+  bool m_open = false;         ///< control thread: open() succeeded, close() not yet run
+  std::string m_open_error;    ///< control thread: the message behind a Fault
+  RealtimeOutcome m_realtime;  ///< control thread: the cycle thread's scheduling
 
   mutable std::mutex m_state_mutex;
   RobotState m_published;  ///< guarded by m_state_mutex
