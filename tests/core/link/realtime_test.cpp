@@ -33,11 +33,23 @@
 namespace hg {
 namespace {
 
-/// HANDGUIDE_NO_REALTIME set for one scope.
+/// HANDGUIDE_NO_REALTIME set for one scope (the suite's own value restored after).
 class NoRealtimeVariable {
  public:
-  explicit NoRealtimeVariable(const char* value) { setenv("HANDGUIDE_NO_REALTIME", value, 1); }
-  ~NoRealtimeVariable() { unsetenv("HANDGUIDE_NO_REALTIME"); }
+  explicit NoRealtimeVariable(const char* value) {
+    if (const char* before = std::getenv(kName)) m_before = before;
+    setenv(kName, value, 1);
+  }
+  ~NoRealtimeVariable() {
+    if (m_before)
+      setenv(kName, m_before->c_str(), 1);
+    else
+      unsetenv(kName);
+  }
+
+ private:
+  static constexpr const char* kName = "HANDGUIDE_NO_REALTIME";
+  std::optional<std::string> m_before;
 };
 
 /// The calling thread's policy (SCHED_OTHER, SCHED_FIFO, ...) and priority, from the kernel.
@@ -88,8 +100,10 @@ void expectSchedulingMatches(const RealtimeOutcome& outcome, const Scheduling& g
   if (outcome.status == RealtimeStatus::Granted) {
     EXPECT_EQ(got.policy, SCHED_FIFO);
     EXPECT_EQ(got.priority, priority);
-  } else {
-    EXPECT_EQ(outcome.status, RealtimeStatus::NotPermitted) << "errno " << outcome.error;
+  } else {  // refused, or not asked for (HANDGUIDE_NO_REALTIME=1 around the whole suite)
+    EXPECT_TRUE(outcome.status == RealtimeStatus::NotPermitted ||
+                outcome.status == RealtimeStatus::Disabled)
+        << "status " << static_cast<int>(outcome.status) << ", errno " << outcome.error;
     EXPECT_EQ(got.policy, SCHED_OTHER);
   }
 }
@@ -150,7 +164,9 @@ TEST(Realtime, MemoryIsLockedWhenTheRequestSaysSo) {
       EXPECT_GT(locked_kb, 1000);
     }
   } else {
-    EXPECT_EQ(outcome.status, RealtimeStatus::NotPermitted) << "errno " << outcome.error;
+    EXPECT_TRUE(outcome.status == RealtimeStatus::NotPermitted ||
+                outcome.status == RealtimeStatus::Disabled)
+        << "status " << static_cast<int>(outcome.status) << ", errno " << outcome.error;
     EXPECT_EQ(locked_kb, 0);
   }
 }
@@ -171,6 +187,7 @@ TEST(Realtime, WithoutTheRightsBothRequestsAreRefusedAndNothingChanges) {
   ASSERT_GE(child, 0);
   if (child == 0) {
     const rlimit no_rtprio{0, 0}, small_memlock{64 * 1024, 64 * 1024};
+    unsetenv("HANDGUIDE_NO_REALTIME");  // the refusal itself, whatever the suite runs with
     if (setrlimit(RLIMIT_RTPRIO, &no_rtprio) != 0 ||
         setrlimit(RLIMIT_MEMLOCK, &small_memlock) != 0 ||
         !dropCapabilities({CAP_SYS_NICE, CAP_IPC_LOCK}))
