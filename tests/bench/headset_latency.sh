@@ -10,6 +10,12 @@
 #   the WebSocket, the server's event loop, the session, guidance.
 # Each is printed in µs and as a share of the RSI cycle.
 #
+# Scheduling (core/link/realtime.hpp): serve's RSI cycle thread runs SCHED_FIFO 50 and its event
+# loop (the headset hub) SCHED_FIFO 40, and `rsi-sim`, which plays the controller (a KR C4 keeps
+# its clock on its own machine), runs SCHED_FIFO 50, all with locked memory, when the process is
+# allowed to (else each says so once on stderr). Each run prints what the threads got.
+# HANDGUIDE_NO_REALTIME=1 in the environment measures without (the figures before).
+#
 # Runs twice: idle, then under load (default: one busy loop per core; --load "CMD" runs CMD
 # instead, e.g. a niced 2-job build). Prints p50/p99/max per run and the loaded/idle ratio.
 #
@@ -52,14 +58,36 @@ run() {
   "$cli" serve --robot "rsi:127.0.0.1:$rsi" --headset "127.0.0.1:$port" --token-file "$work/token" \
     --world-base 0,0,0,0 --duration $((seconds + 8)) --latency-probe > "$work/$label.json" 2>/dev/null &
   local served=$!
-  "$cli" rsi-sim --connect "127.0.0.1:$rsi" --duration $((seconds + 20)) > /dev/null 2>&1 &
+  "$cli" rsi-sim --connect "127.0.0.1:$rsi" --duration $((seconds + 20)) > "$work/$label.rsi-sim.json" 2>&1 &
   local controller=$!
   for _ in $(seq 100); do [[ -s "$work/token" ]] && break; sleep 0.1; done
   sleep 1
+  local scheduling=""
+  for task in /proc/$served/task/* /proc/$controller/task/*; do
+    local name; name=$(cat "$task/comm" 2>/dev/null) || continue
+    case $name in handguide-cli|hg-rsi)
+      scheduling+=" $name $(chrt -p "${task##*/}" | sed -n 's/.*policy: //p;s/.*priority: //p' | tr '\n' ' ')" ;;
+    esac
+  done
   "$cli" headset-sim --connect "ws://127.0.0.1:$port" --token-file "$work/token" \
     --track "$work/track.jsonl" --steady-stamps --quiet-state > /dev/null
-  wait $served || true
-  kill $controller 2>/dev/null || true
+  echo "$label scheduling (serve's event loop, its hg-rsi cycle, rsi-sim):$scheduling"
+  local status=0
+  wait $served || status=$?
+  if ! kill $controller 2>/dev/null; then  # the controller ended before serve did: say why
+    python3 - "$work/$label.rsi-sim.json" "$label" <<'PY'
+import json, sys
+try: r = json.load(open(sys.argv[1]))
+except ValueError: r = None
+print(f"  {sys.argv[2]}: rsi-sim ended first: " + (
+    f"stopped_on_timeout {r['stopped_on_timeout']}, late answers {r['late_answers']} of {r['cycles']} cycles"
+    if r else open(sys.argv[1]).read().strip()))
+PY
+  fi
+  if [[ ! -s "$work/$label.json" ]]; then  # 4: no state from the robot; 5: the link was lost
+    echo "$label: serve printed no summary (exit status $status; load average $(cut -d' ' -f1-3 /proc/loadavg))"
+    return
+  fi
   python3 - "$work/$label.json" "$label" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); l = s["link"]
@@ -83,6 +111,7 @@ else
   for _ in $(seq "$(nproc)"); do (while :; do :; done) & done
 fi
 run loaded
+[[ -s "$work/idle.json" && -s "$work/loaded.json" ]] || exit 1
 python3 - "$work/idle.json" "$work/loaded.json" <<'PY'
 import json, sys
 runs = [json.load(open(f))["headset"] for f in sys.argv[1:3]]
