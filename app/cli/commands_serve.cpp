@@ -331,7 +331,7 @@ int serve(const std::vector<std::string>& argv) {
 #endif
   ServeLoop loop(runner, o, headset.get(), std::move(spin));
   // The event loop receives the hand messages and steps the session: real time, below the cycle.
-  requestRealtime("serve", session.link(), kInputThreadPriority, "the event loop (input, session)");
+  requestRealtime("serve", session.link(), kInputThreadPriority, "the event loop");
   const int status = loop.run(app);
   if (status != 0 && status != 5) return status;
 
