@@ -15,7 +15,7 @@ namespace {
 
 constexpr int kCapIpcLock = 14;  // linux/capability.h: CAP_IPC_LOCK
 
-RealtimeOutcome refused(int error) {
+RealtimeOutcome refusalOutcome(int error) {
   return {error == EPERM ? RealtimeStatus::NotPermitted : RealtimeStatus::Failed, error};
 }
 
@@ -41,19 +41,20 @@ RealtimeOutcome requestRealtimeThread(int priority) {
   sched_param param{};
   param.sched_priority = priority;
   // pid 0: the calling thread (Linux schedules threads, not processes).
-  if (sched_setscheduler(0, SCHED_FIFO | SCHED_RESET_ON_FORK, &param) != 0) return refused(errno);
+  if (sched_setscheduler(0, SCHED_FIFO | SCHED_RESET_ON_FORK, &param) != 0)
+    return refusalOutcome(errno);
   return {RealtimeStatus::Granted, 0};
 }
 
 RealtimeOutcome lockProcessMemory() {
   if (realtimeDisabled()) return {RealtimeStatus::Disabled, 0};
   rlimit limit{};
-  if (getrlimit(RLIMIT_MEMLOCK, &limit) != 0) return refused(errno);
-  if (limit.rlim_cur != RLIM_INFINITY && !hasCapability(kCapIpcLock)) return refused(EPERM);
+  if (getrlimit(RLIMIT_MEMLOCK, &limit) != 0) return refusalOutcome(errno);
+  if (limit.rlim_cur != RLIM_INFINITY && !hasCapability(kCapIpcLock)) return refusalOutcome(EPERM);
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     const int error = errno;
     munlockall();  // nothing half-locked, no future allocation refused
-    return refused(error);
+    return refusalOutcome(error);
   }
   return {RealtimeStatus::Granted, 0};
 }
