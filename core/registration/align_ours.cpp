@@ -21,6 +21,16 @@ namespace {
 /// (`hg_bench_registration --sweep --sizes 16000 --scenes 16 --user-only`).
 constexpr double kFreeTiltGain = 1.008;
 
+/// The yaw ring around the winner (issue 27): turns of ±4, 8 and 12° about its z axis, each
+/// refined; one is kept when it explains a share of the scan kYawRingGain times the winner's.
+/// Realistic scenes 1000–1031, user seeds: it brings scene 1 (a dress pack beside the arm,
+/// 87 mm off) to 5 mm and scene 9 (a flat yaw valley, 6.3°) to 1.9°; without a margin it turns
+/// 3 of 32 ideal results by 1.1–1.2° on the explained share's noise
+/// (tests/bench/RESULTS.md, "Issue 27: a yaw ring").
+constexpr double kYawRingStepDeg = 4.0;
+constexpr int kYawRingSteps = 3;
+constexpr double kYawRingGain = 1.02;
+
 struct Level {
   double voxel = 0.0;
   PointCloud cloud;
@@ -315,6 +325,27 @@ void alignOurs(const Context& c, RegistrationResult& result) {
     if (k != chosen && !samePose(finalists[k].T, finalists[chosen].T, 0.15, 15.0 * M_PI / 180.0))
       second = std::max(second, finalists[k].score);
   Candidate& winner = finalists[chosen];
+  // The yaw ring: a flat yaw valley, or a dress pack beside the arm, can hold the winner a few
+  // degrees off a pose that explains the scan clearly better.
+  double best_explained = explainedShare(c.fine, model, c.model_tree, winner.T);
+  const Eigen::Isometry3d ring_centre = winner.T;
+  for (int k = -kYawRingSteps; k <= kYawRingSteps; ++k) {
+    if (k == 0) continue;
+    Eigen::Isometry3d T = ring_centre;
+    T.linear() = Eigen::AngleAxisd(k * kYawRingStepDeg * M_PI / 180.0, ring_centre.linear().col(2))
+                     .toRotationMatrix() *
+                 ring_centre.linear();
+    const std::vector<Eigen::Vector3f> ring_near =
+        capped(offScenePlanes(sceneNear(aligned, model, T, 0.1)), 3000);
+    const IcpResult turned = pointToPlaneIcp(
+        {&model.samples, &c.model_tree, &ring_near, nullptr, c.progress}, T, rank_icp);
+    if (turned.cancelled) throw Cancelled{};
+    const double explained = explainedShare(c.fine, model, c.model_tree, turned.T_scene_model);
+    if (explained > kYawRingGain * best_explained) {
+      best_explained = explained;
+      winner.T = turned.T_scene_model;
+    }
+  }
   // The winner at full resolution: every scan point near the robot (up to 20,000), first a
   // strided 4,000 of them (cheap iterations go the long way).
   const std::vector<Eigen::Vector3f> near =

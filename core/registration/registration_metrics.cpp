@@ -101,6 +101,29 @@ double rotationAngle(const Eigen::Matrix3d& R) {
   return std::acos(std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0));
 }
 
+double explainedShare(const PointCloud& scene, const Model& model, const KdTree& model_tree,
+                      const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3f Rt = T.linear().cast<float>().transpose();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  std::size_t on = 0, off = 0, beyond = 0;
+  for (const auto& q : sceneNear(scene, model, T, 0.1)) {
+    const Eigen::Vector3f local = Rt * (q - t);
+    const KdTree::Neighbor nb = model_tree.nearest(local, 0.095f * 0.095f);
+    if (nb.index < 0) continue;
+    const float r = model.samples.normals[nb.index].dot(local - model.samples.points[nb.index]);
+    if (nb.distance2 < 0.025f * 0.025f && std::abs(r) < 0.02f)
+      ++on;
+    else if (nb.distance2 < 0.06f * 0.06f)
+      ++off;
+    else
+      ++beyond;
+  }
+  const double background = static_cast<double>(beyond) / 7.0;  // per cm of shell
+  const double signal = std::max(0.0, static_cast<double>(on) - 4.0 * background);
+  const double misfit = std::max(0.0, static_cast<double>(off) - 8.0 * background);
+  return signal > 0.0 ? signal / (static_cast<double>(on) + misfit) : 0.0;
+}
+
 bool samePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double metres, double rad) {
   return (a.translation() - b.translation()).norm() < metres &&
          rotationAngle(a.linear().transpose() * b.linear()) < rad;

@@ -93,31 +93,7 @@ void evaluate(const Context& c, RegistrationResult& result) {
   result.rms_mm =
       1000.0 * surfaceRms(sceneNear(c.fine, model, T, 0.05), visible, visible_tree, T, 0.025);
   if (c.settings.method == RegistrationMethod::Ours) result.model_points = visible.size();
-  // Explained, relative to the background: the scan points on the posed robot's surface (within
-  // 2.5 cm of a sample and 2 cm of its tangent plane, a band about 4 cm thick) and those just off
-  // it (up to 6 cm from the samples, about 8 cm), each less the background the shell beyond
-  // (6–9.5 cm, about 7 cm) shows at the same density, over all the points on it and the excess
-  // off it. Outliers and clutter fill all three shells alike and cancel, whatever their share;
-  // a pose where the robot is not leaves only background on its surface and scores near 0.
-  const Eigen::Matrix3f Rt = T.linear().cast<float>().transpose();
-  const Eigen::Vector3f t = T.translation().cast<float>();
-  std::size_t on = 0, off = 0, beyond = 0;
-  for (const auto& q : sceneNear(c.fine, model, T, 0.1)) {
-    const Eigen::Vector3f local = Rt * (q - t);
-    const KdTree::Neighbor nb = c.model_tree.nearest(local, 0.095f * 0.095f);
-    if (nb.index < 0) continue;
-    const float r = model.samples.normals[nb.index].dot(local - model.samples.points[nb.index]);
-    if (nb.distance2 < 0.025f * 0.025f && std::abs(r) < 0.02f)
-      ++on;
-    else if (nb.distance2 < 0.06f * 0.06f)
-      ++off;
-    else
-      ++beyond;
-  }
-  const double background = static_cast<double>(beyond) / 7.0;  // per cm of shell
-  const double signal = std::max(0.0, static_cast<double>(on) - 4.0 * background);
-  const double misfit = std::max(0.0, static_cast<double>(off) - 8.0 * background);
-  result.explained = signal > 0.0 ? signal / (static_cast<double>(on) + misfit) : 0.0;
+  result.explained = explainedShare(c.fine, model, c.model_tree, T);
 }
 
 /// The fewest decimals, from `at_least` to 4, at which `a` and `b` no longer print alike: a

@@ -5,6 +5,7 @@
 
 #include <map>
 
+#include "core/registration/random.hpp"
 #include "tests/core/registration/fixtures.hpp"
 
 namespace hg {
@@ -59,6 +60,26 @@ TEST(RealisticRegistration, FindsTheRobotOnAFusedWarpedMeshFromUserSeeds) {
       EXPECT_TRUE(r.gate.accepted) << "seed " << seed << ": " << r.gate.reason;
     }
   }
+}
+
+TEST(RealisticRegistration, TheYawRingLeavesAWrongBasinForThePoseThatExplainsTheScan) {
+  // Seed 1001 (the registration bench's scene 1): a dress pack beside the arm, one viewpoint.
+  // From the bench's user seed (5 cm and 10° off) the three finalists all end 87 mm and 1.8° off
+  // the truth, explaining 0.67 of the scan; the winner turned by 4–12° about its z axis and
+  // refined explains more than 0.84 and lies within issue 27's tolerance (20 mm / 2°).
+  const SyntheticScene& scene = realistic(1001);
+  Rng rng(1 * 977 + 5);  // the bench's userSeed() of scene 1
+  Eigen::Vector3d offset(rng.normal(), rng.normal(), rng.normal());
+  offset = 0.05 * offset.normalized();
+  const double yaw_deg = rng.uniform() < 0.5 ? -10.0 : 10.0;
+  const RegistrationResult r =
+      registerRobot(meshScan(scene), test::kr5().model, test::kr5().kinematics, test::homePose(),
+                    test::seedNear(scene.T_world_base, offset, yaw_deg));
+  ASSERT_EQ(r.status, RegistrationStatus::Ok) << r.message;
+  const auto e = poseError(scene.T_world_base, r.T_world_base);
+  EXPECT_LT(e.mm, 20.0);
+  EXPECT_LT(e.deg, 2.0);
+  EXPECT_GT(r.explained, 0.8);
 }
 
 TEST(RealisticQualityGate, RejectsPosesKnownToBeWrongAndNamesWhy) {
