@@ -23,10 +23,10 @@ constexpr double kFreeTiltGain = 1.008;
 
 /// The yaw ring around the winner (issue 27): turns of ±4, 8 and 12° about its z axis, each
 /// refined; one is kept when it explains a share of the scan kYawRingGain times the winner's.
-/// Realistic scenes 1000–1031, user seeds: it brings scene 1 (a dress pack beside the arm,
-/// 87 mm off) to 5 mm and scene 9 (a flat yaw valley, 6.3°) to 1.9°; without a margin it turns
-/// 3 of 32 ideal results by 1.1–1.2° on the explained share's noise
-/// (tests/bench/RESULTS.md, "Issue 27: a yaw ring").
+/// On the bench's realistic scenes 0–31 (user seeds) it brings scene 1 (a dress pack beside the
+/// arm, 87 mm off) to 5 mm and scene 9 (a flat yaw valley, 6.3°) to 1.9°; without the 2 % margin
+/// it turns 3 of the 32 ideal results by 1.1–1.2° on the explained share's noise
+/// (tests/bench/RESULTS.md, "Issue 27: the yaw ring, and the gate calibrated on other scenes").
 constexpr double kYawRingStepDeg = 4.0;
 constexpr int kYawRingSteps = 3;
 constexpr double kYawRingGain = 1.02;
