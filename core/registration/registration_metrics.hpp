@@ -39,8 +39,8 @@ double supportOf(const std::vector<Eigen::Vector3f>& scene, const PointCloud& mo
 double surfaceRms(const std::vector<Eigen::Vector3f>& scene, const PointCloud& model,
                   const KdTree& model_tree, const Eigen::Isometry3d& T, double inlier_m);
 
-/// The share of the scan near the posed model that it explains (RegistrationResult::explained).
-/// Explained, relative to the background: the scan points on the posed robot's surface (within
+/// The share of the scan near the posed model that it explains (RegistrationResult::explained),
+/// relative to the background: the scan points on the posed robot's surface (within
 /// 2.5 cm of a sample and 2 cm of its tangent plane, a band about 4 cm thick) and those just off
 /// it (up to 6 cm from the samples, about 8 cm), each less the background the shell beyond
 /// (6–9.5 cm, about 7 cm) shows at the same density, over all the points on it and the excess
