@@ -1970,6 +1970,14 @@ A %5  B %6  C %7°</translation>
         <source>Drift check: %1. The robot was stopped and the registration is stale; headset input waits for a new accept.</source>
         <translation>Driftprüfung: %1. Der Roboter wurde angehalten und die Registrierung ist veraltet; Headset-Eingaben warten auf eine neue Bestätigung.</translation>
     </message>
+    <message>
+        <source>Per-cycle scan check on (%1 cm field).</source>
+        <translation>Scan-Prüfung in jedem Zyklus aktiv (%1-cm-Distanzfeld).</translation>
+    </message>
+    <message>
+        <source>Per-cycle scan check not built: %1</source>
+        <translation>Scan-Prüfung in jedem Zyklus nicht aufgebaut: %1</translation>
+    </message>
 </context>
 <context>
     <name>hg::TrajectoriesPanel</name>

@@ -9,6 +9,7 @@
 #include "core/common/error.hpp"
 #include "core/kinematics/home_pose.hpp"
 #include "core/session/link_factory.hpp"
+#include "widgets/number_format.hpp"
 
 namespace hg {
 namespace {
@@ -272,6 +273,15 @@ void SessionController::poll() {
   if (!m_session) return;
   const std::vector<SessionEvent> events = m_runner->step();
   if (const auto report = m_runner->scene().takeReport()) logSceneReport(*report);
+  if (const auto cycle = m_runner->scene().takeCycleCheckReport()) {
+    const double cm = cycle->resolution_m * 100.0;
+    if (cycle->ok)
+      log(Info, tr("Per-cycle scan check on (%1 cm field).")
+                    .arg(localNumber(cm, std::abs(cm - std::round(cm)) < 1e-9 ? 0 : 1)));
+    else
+      log(Warning,
+          tr("Per-cycle scan check not built: %1").arg(QString::fromStdString(cycle->error)));
+  }
   for (const SessionEvent& e : events) logEvent(e);
   if (!events.empty()) emit sessionEvents(events);
   // The session changes its targets by itself too: the robot panel shows where they went.

@@ -135,6 +135,8 @@ class ServeLoop {
     if (const auto report = m_runner.scene().takeReport(); report && !report->ok)
       std::cerr << "handguide-cli serve: the scan is not in the collision world: " << report->error
                 << std::endl;
+    if (const auto cycle = m_runner.scene().takeCycleCheckReport())
+      std::cerr << "handguide-cli serve: " << describeCycleCheck(*cycle) << std::endl;
     // A track needs the robot: once its link is down and the generator has braked, it ends.
     const LinkStatus link = m_session.link()->status();
     const bool link_down = link.state == LinkState::Lost || link.state == LinkState::Fault;

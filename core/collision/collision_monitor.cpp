@@ -34,7 +34,20 @@ std::unique_ptr<CollisionWorld> CollisionMonitor::replaceWorld(
     std::unique_ptr<CollisionWorld> world) {
   const std::lock_guard lock(m_world_mutex);
   std::swap(m_world, world);
+  m_cycle_check.reset();
+  m_feed->installCycleCheck(nullptr);
   return world;
+}
+
+void CollisionMonitor::setCycleCheck(std::shared_ptr<CycleClearanceCheck> check) {
+  const std::lock_guard lock(m_world_mutex);
+  m_cycle_check = std::move(check);
+  if (!m_cycle_check) m_feed->installCycleCheck(nullptr);
+}
+
+std::shared_ptr<CycleClearanceCheck> CollisionMonitor::cycleCheck() const {
+  const std::lock_guard lock(m_world_mutex);
+  return m_cycle_check;
 }
 
 bool CollisionMonitor::queryOnce() {
@@ -49,7 +62,7 @@ bool CollisionMonitor::queryOnce() {
   }
   ClearanceReport report = m_world->query(qd);
   m_feed->publishSnapshot(m_world->snapshot(report, qd));
-  m_feed->installCycleCheck(m_world->cycleCheck());  // with its world's first snapshot
+  m_feed->installCycleCheck(m_cycle_check);  // with its world's snapshot
   world_lock.unlock();
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   const std::lock_guard lock(m_mutex);

@@ -4,10 +4,11 @@
 /// CollisionWorld and publishes the snapshot the 4 ms path scales the speed with, at
 /// `rate_hz` (≥ 50 Hz; a query takes a few ms). It also keeps the smallest clearances seen and
 /// the query times, for summaries and the viewport. With its world's snapshot it installs the
-/// world's scan check for every controller cycle (CollisionWorld::cycleCheck()) in the feed;
-/// stop() withdraws both.
+/// world's scan check for every controller cycle (setCycleCheck(), built beside the world:
+/// CollisionScene) in the feed; stop() withdraws both.
 ///
-/// Threading: start(), stop(), replaceWorld(), world() and updateNow() from the owner's thread;
+/// Threading: start(), stop(), replaceWorld(), setCycleCheck(), world() and updateNow() from
+/// the owner's thread;
 /// setOperator(), latest() and statistics() from any thread. world() may be changed only while
 /// stopped; a running worker is given a new world with replaceWorld().
 
@@ -18,6 +19,7 @@
 
 #include "core/collision/collision_world.hpp"
 #include "core/motion/clearance_feed.hpp"
+#include "core/motion/cycle_clearance.hpp"
 
 namespace hg {
 
@@ -48,8 +50,15 @@ class CollisionMonitor {
   void stop();
   /// Swaps in `world` between two queries, running or not; the last snapshot (of the old world)
   /// stays published until the new world's first query, so the motion is guarded throughout.
-  /// Returns the old world (destroy it off the cycle's path if it is large).
+  /// Returns the old world (destroy it off the cycle's path if it is large). The old world's
+  /// cycle check is withdrawn at once: a check guards only the world it was built from.
   std::unique_ptr<CollisionWorld> replaceWorld(std::unique_ptr<CollisionWorld> world);
+  /// The current world's scan check for every controller cycle: installed in the feed with the
+  /// next query (while running); null withdraws it at once (returns once the cycle thread has
+  /// left it).
+  void setCycleCheck(std::shared_ptr<CycleClearanceCheck> check);
+  /// The check set for the current world (null: none).
+  std::shared_ptr<CycleClearanceCheck> cycleCheck() const;
   bool running() const { return m_thread.joinable(); }
   /// Where the operator is now: the next query moves the world's operator shapes there (and
   /// every later world's, after a replaceWorld()).
@@ -69,8 +78,9 @@ class CollisionMonitor {
   void run();
   bool queryOnce();
 
-  std::unique_ptr<CollisionWorld> m_world;  // swapped under m_world_mutex
-  std::mutex m_world_mutex;                 // held by the worker for a whole query
+  std::unique_ptr<CollisionWorld> m_world;             // swapped under m_world_mutex
+  mutable std::mutex m_world_mutex;                    // held by the worker for a whole query
+  std::shared_ptr<CycleClearanceCheck> m_cycle_check;  // guarded by m_world_mutex
   std::shared_ptr<ClearanceFeed> m_feed;
   CollisionMonitorSettings m_settings;
   std::atomic<bool> m_running{false};

@@ -11,7 +11,6 @@
 #include <unordered_map>
 
 #include "core/collision/allowed_pairs.hpp"
-#include "core/collision/scan_cycle_check.hpp"
 #include "core/common/error.hpp"
 
 namespace hg {
@@ -364,7 +363,7 @@ struct CollisionWorld::Impl {
   std::vector<std::pair<int, int>> self_pairs;
   std::string pair_source;
   double reach = 1.0;
-  std::shared_ptr<CycleClearanceCheck> cycle_check;
+  std::vector<Eigen::Vector3f> scan_kept;  ///< the scan points setScan() kept
 };
 
 CollisionWorld::CollisionWorld(const RobotModel& robot, const KinematicModel& kinematics,
@@ -423,7 +422,9 @@ std::size_t CollisionWorld::setScan(const std::vector<Eigen::Vector3f>& points_b
     impl.scan.geometry = buildBvh(cloud);
     impl.scan.object = std::make_unique<fcl::CollisionObjectd>(impl.scan.geometry);
   }
-  impl.cycle_check = buildScanCycleCheck(*this, impl.kinematics, cloud);
+  impl.scan_kept.clear();
+  impl.scan_kept.reserve(cloud.triangles.size());
+  for (const auto& t : cloud.triangles) impl.scan_kept.push_back(cloud.vertices[t[0]]);
   return own;
 }
 
@@ -450,7 +451,7 @@ void CollisionWorld::setOperator(const OperatorObstacles& obstacles) {
 }
 
 void CollisionWorld::clearScene() {
-  m_impl->cycle_check.reset();
+  m_impl->scan_kept.clear();
   m_impl->scan = {};
   m_impl->scan_points = 0;
   m_impl->boxes.clear();
@@ -458,8 +459,8 @@ void CollisionWorld::clearScene() {
 }
 
 std::size_t CollisionWorld::scanPoints() const { return m_impl->scan_points; }
-std::shared_ptr<CycleClearanceCheck> CollisionWorld::cycleCheck() const {
-  return m_impl->cycle_check;
+const std::vector<Eigen::Vector3f>& CollisionWorld::scanPointsBase() const {
+  return m_impl->scan_kept;
 }
 
 ClearanceReport CollisionWorld::query(const Eigen::VectorXd& q) {

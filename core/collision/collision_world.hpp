@@ -30,8 +30,6 @@
 
 namespace hg {
 
-class CycleClearanceCheck;
-
 struct CollisionWorldSettings {
   ClearanceSettings clearance;
   double own_points_margin_m = 0.04;  ///< scan points this close to the posed robot are its own
@@ -49,12 +47,10 @@ struct CollisionWorldSettings {
   double scan_bound_m = 0.0;
   double scan_bound_rad = 0.0;
   int pair_samples = 5000;  ///< random configurations for the self-pair matrix
-  /// The scan's distance field for the check on every controller cycle (cycleCheck());
-  /// resolution 0: none. Its region is set from the robot's reach. Off by default: a 1 cm field
-  /// of the demo cell takes about 12 s to build on an idle 2-core machine, inside the world's
-  /// build, so every placement would hold the world that long (tests/bench/RESULTS.md); set
-  /// resolution_m (0.01) to check the scan on every cycle.
-  ScanDistanceFieldSettings scan_field = {.resolution_m = 0.0};
+  /// The scan's distance field for the check on every controller cycle (scan_cycle_check.hpp:
+  /// planScanCycleCheck(), built beside the world by CollisionScene); resolution 0: none. Its
+  /// region and grid are set from the robot's reach.
+  ScanDistanceFieldSettings scan_field;
   double cycle_sample_spacing_m = 0.005;  ///< spacing of the links' sample points for it
   std::filesystem::path cache_dir;        ///< self-pair cache; empty: $XDG_CACHE_HOME/handguide
 };
@@ -113,9 +109,8 @@ class CollisionWorld {
   /// Removes the scan and every box.
   void clearScene();
   std::size_t scanPoints() const;
-  /// The scan's check for every controller cycle, built by setScan() from the points it kept
-  /// (scan_cycle_check.hpp; null without a scan or with scan_field.resolution_m 0).
-  std::shared_ptr<CycleClearanceCheck> cycleCheck() const;
+  /// The scan points setScan() kept (base frame), for the scan's distance field.
+  const std::vector<Eigen::Vector3f>& scanPointsBase() const;
 
   /// Distances of every link to the scene and of every checked self pair at `q`.
   ClearanceReport query(const Eigen::VectorXd& q);

@@ -216,37 +216,53 @@ std::size_t ScanCycleCheck::samples() const {
   return n;
 }
 
-std::shared_ptr<ScanCycleCheck> buildScanCycleCheck(const CollisionWorld& world,
-                                                    const KinematicModel& kinematics,
-                                                    const TriangleMesh& scan_cloud) {
+std::optional<ScanCycleCheckPlan> planScanCycleCheck(const CollisionWorld& world,
+                                                     const KinematicModel& kinematics) {
   const CollisionWorldSettings& settings = world.settings();
-  if (scan_cloud.empty() || settings.scan_field.resolution_m <= 0.0) return nullptr;
-  std::vector<Eigen::Vector3f> points;
-  points.reserve(scan_cloud.triangles.size());
-  for (const auto& t : scan_cloud.triangles) points.push_back(scan_cloud.vertices[t[0]]);
-  ScanDistanceFieldSettings field_settings = settings.scan_field;
+  if (world.scanPoints() == 0 || settings.scan_field.resolution_m <= 0.0) return std::nullopt;
+  ScanCycleCheckPlan plan;
+  plan.points_base = world.scanPointsBase();
+  plan.field = settings.scan_field;
   const auto [centre, radius] = linkRegion(world, kinematics);
-  field_settings.region_centre = centre;
-  field_settings.region_radius_m = radius + field_settings.range_m;
-  auto field = std::make_shared<const ScanDistanceField>(points, field_settings);
-  ScanCycleCheckSettings check_settings;
-  std::vector<CycleLink> links;
+  plan.field.region_centre = centre;
+  plan.field.region_radius_m = radius + plan.field.range_m;  // points within range of a link
+  plan.field.grid_radius_m = radius;                         // cells where a link can be
   for (int object = 0; object < world.linkObjects(); ++object) {
     const int frame = world.linkFrame(object);
     bool moves = false;
     for (int i = 0; i < kinematics.dof(); ++i) moves = moves || kinematics.moves[i][frame];
     if (!moves) continue;  // fixed to the base: never nears the scan
-    links.push_back({object, frame,
-                     sampleSurface(world.linkMesh(object), settings.cycle_sample_spacing_m,
-                                   check_settings.group_m)});
+    plan.links.push_back({object, frame, {}});
+    plan.meshes.push_back(world.linkMesh(object));
   }
-  check_settings.clearance = settings.clearance;
-  check_settings.scan_object = world.scanObject();
-  check_settings.reach_m = world.reach();
-  check_settings.scan_bound_m = settings.scan_bound_m;
-  check_settings.scan_bound_rad = settings.scan_bound_rad;
+  plan.sample_spacing_m = settings.cycle_sample_spacing_m;
+  plan.check.clearance = settings.clearance;
+  plan.check.scan_object = world.scanObject();
+  plan.check.reach_m = world.reach();
+  plan.check.scan_bound_m = settings.scan_bound_m;
+  plan.check.scan_bound_rad = settings.scan_bound_rad;
+  return plan;
+}
+
+std::shared_ptr<ScanCycleCheck> buildScanCycleCheck(const ScanCycleCheckPlan& plan,
+                                                    const KinematicModel& kinematics,
+                                                    const std::atomic<bool>* cancel) {
+  auto field = std::make_shared<const ScanDistanceField>(plan.points_base, plan.field, cancel);
+  if (!field->complete()) return nullptr;
+  std::vector<CycleLink> links = plan.links;
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) return nullptr;
+    if (links[i].samples.points.empty())
+      links[i].samples = sampleSurface(plan.meshes[i], plan.sample_spacing_m, plan.check.group_m);
+  }
   return std::make_shared<ScanCycleCheck>(kinematics, std::move(links), std::move(field),
-                                          check_settings);
+                                          plan.check);
+}
+
+std::shared_ptr<ScanCycleCheck> buildScanCycleCheck(const CollisionWorld& world,
+                                                    const KinematicModel& kinematics) {
+  const std::optional<ScanCycleCheckPlan> plan = planScanCycleCheck(world, kinematics);
+  return plan ? buildScanCycleCheck(*plan, kinematics) : nullptr;
 }
 
 }  // namespace hg

@@ -15,7 +15,9 @@
 /// Threading: built off the cycle thread; measure() on the cycle thread only (it owns a
 /// kinematics workspace), allocation- and lock-free.
 
+#include <atomic>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/collision/collision_world.hpp"
@@ -71,6 +73,8 @@ class ScanCycleCheck : public CycleClearanceCheck {
   void measure(const JointVector& q, CycleClearance& out) override;
 
   const ScanDistanceField& field() const { return *m_field; }
+  /// The links with their samples (a later check of the same robot can reuse them).
+  const std::vector<CycleLink>& links() const { return m_links; }
   std::size_t samples() const;  ///< over all links
   /// Sample points and group spheres the last measure() looked up.
   std::size_t lookups() const { return m_lookups; }
@@ -85,11 +89,29 @@ class ScanCycleCheck : public CycleClearanceCheck {
   std::vector<double> m_group_bound;  ///< per group of the link measured, m (sized once)
 };
 
-/// The check of `world`'s moving links against `scan_cloud` (the world's scan: one tiny
-/// triangle per point, its first vertex the point), with the world's settings; null when the
-/// scan is empty or the field is off.
-std::shared_ptr<ScanCycleCheck> buildScanCycleCheck(const CollisionWorld& world,
+/// What the check of a world's scan is built from, copied out of the world: the build (the
+/// field takes seconds) may then run on its own thread while the world is queried, replaced or
+/// gone.
+struct ScanCycleCheckPlan {
+  std::vector<Eigen::Vector3f> points_base;  ///< the scan points the world kept
+  ScanDistanceFieldSettings field;           ///< its region and grid: the links' reach
+  ScanCycleCheckSettings check;
+  std::vector<CycleLink> links;      ///< the moving links, samples not taken yet
+  std::vector<TriangleMesh> meshes;  ///< their collision geometry, link frame
+  double sample_spacing_m = 0.005;
+};
+
+/// The plan of `world`'s check, with the world's settings (CollisionWorldSettings::scan_field);
+/// nullopt when the world holds no scan or the field is off (resolution 0).
+std::optional<ScanCycleCheckPlan> planScanCycleCheck(const CollisionWorld& world,
+                                                     const KinematicModel& kinematics);
+/// Builds the check of `plan` (the field, and the links' samples it lacks): null when `cancel`
+/// turned true first. The model must outlive the check.
+std::shared_ptr<ScanCycleCheck> buildScanCycleCheck(const ScanCycleCheckPlan& plan,
                                                     const KinematicModel& kinematics,
-                                                    const TriangleMesh& scan_cloud);
+                                                    const std::atomic<bool>* cancel = nullptr);
+/// Both in one, blocking (tests, benchmarks): null without a scan or with the field off.
+std::shared_ptr<ScanCycleCheck> buildScanCycleCheck(const CollisionWorld& world,
+                                                    const KinematicModel& kinematics);
 
 }  // namespace hg

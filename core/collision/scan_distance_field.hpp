@@ -14,12 +14,15 @@
 /// so does the trilinear mean raw(p) − e(p), with e(p) = Σ w_i·|c_i − p| ≤ h. distance(p) is the
 /// largest of these nine bounds: conservative (≤ d(p), so a stop never comes later than FCL's),
 /// and within the band d(p) − distance(p) ≤ e(p) + (raw − d) ≤ 2h; on a plane raw = d.
-/// Beyond range_m, or outside the grid, distance() is range_m − h (a lower bound there too).
+/// Beyond range_m, or outside the grid, distance() is range_m − h (a lower bound there too);
+/// outside the box of grid_radius_m, where the grid is cropped, it is 0.
 ///
-/// Threading: build once (the constructor, off the cycle thread); then the const queries from
-/// any thread. Queries neither allocate nor lock.
+/// Threading: build once (the constructor, off the cycle thread; it may be cancelled from any
+/// other thread); then the const queries from any thread. Queries neither allocate nor lock.
 
 #include <Eigen/Core>
+#include <atomic>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -31,14 +34,20 @@ struct ScanDistanceFieldSettings {
   double exact_band_m = 0.06;  ///< exact point distances at the cell centres up to this
   Eigen::Vector3d region_centre = Eigen::Vector3d::Zero();  ///< base frame
   double region_radius_m = 2.0;  ///< points farther than this from the centre are left out
+  /// The grid's cells only within this of the centre along each axis (the queries' region, the
+  /// links' reach); a point beyond it is moved onto the grid's box for the EDT, which brings it
+  /// nearer every cell (still a lower bound there). Queries outside the box get 0.
+  double grid_radius_m = std::numeric_limits<double>::infinity();
 };
 
 class ScanDistanceField {
  public:
   /// Builds the field of `points_base` (robot base frame). No point within the region: an empty
-  /// field, every distance range_m − h.
+  /// field, every distance range_m − h. When `cancel` turns true the build stops early: the
+  /// field is not complete() and every distance is 0 (a newer placement wants another field).
   ScanDistanceField(const std::vector<Eigen::Vector3f>& points_base,
-                    const ScanDistanceFieldSettings& settings = {});
+                    const ScanDistanceFieldSettings& settings = {},
+                    const std::atomic<bool>* cancel = nullptr);
   ~ScanDistanceField();
   ScanDistanceField(const ScanDistanceField&) = delete;
   ScanDistanceField& operator=(const ScanDistanceField&) = delete;
@@ -54,7 +63,9 @@ class ScanDistanceField {
   const ScanDistanceFieldSettings& settings() const;
   std::size_t points() const;      ///< points inside the region
   Eigen::Vector3i cells() const;   ///< grid size
-  double buildSeconds() const;     ///< time the EDT took (wall)
+  double buildSeconds() const;     ///< time the whole build took (wall)
+  double edtSeconds() const;       ///< of it, DynamicEDT3D's grid and update (wall)
+  bool complete() const;           ///< built to the end (not cancelled)
   double halfDiagonal() const;     ///< h, m
   std::size_t exactCells() const;  ///< cell centres with the exact point distance
 

@@ -1,5 +1,8 @@
 #include "core/session/collision_scene.hpp"
 
+#include <cmath>
+#include <sstream>
+
 #include "core/session/session.hpp"
 
 namespace hg {
@@ -10,21 +13,33 @@ constexpr const char* kSceneBuilding =
 
 }  // namespace
 
+std::string describeCycleCheck(const CycleCheckReport& report) {
+  if (!report.ok) return "per-cycle scan check not built: " + report.error;
+  std::ostringstream text;
+  text << "per-cycle scan check on (" << std::round(report.resolution_m * 1e4) / 1e2
+       << " cm field)";
+  return text.str();
+}
+
 CollisionScene::CollisionScene(Session& session, const CollisionWorldSettings& settings)
     : m_session(session), m_settings(settings) {}
 
 CollisionScene::~CollisionScene() {
-  if (m_build.valid()) m_build.wait();  // the build reads the session's model
+  if (m_cycle_job) m_cycle_job->cancel->store(true);
+  if (m_build.valid()) m_build.wait();  // the builds read the session's model
+  if (m_cycle_job) m_cycle_job->result.wait();
 }
 
 void CollisionScene::setScan(std::vector<Eigen::Vector3f> points_world) {
   m_points_world = std::move(points_world);
   ++m_scan_version;
+  dropStaleCycleCheck(wantedKey());
 }
 
 void CollisionScene::clearScan() {
   m_points_world.clear();
   ++m_scan_version;
+  dropStaleCycleCheck(wantedKey());
 }
 
 CollisionScene::Key CollisionScene::wantedKey() const {
@@ -39,7 +54,9 @@ CollisionScene::Key CollisionScene::wantedKey() const {
 }
 
 void CollisionScene::update() {
+  followCycleCheck();  // before followSession(): a check started by an install waits a step
   followSession();
+  dropStaleCycleCheck(wantedKey());
   // Until the scan is in a world for the first time nothing guards against it: motion waits.
   // A rebuild (the scan re-posed) is guarded by the world it replaces.
   const bool unguarded = hasScan() && !(m_installed && m_installed->placed) &&
@@ -112,6 +129,7 @@ void CollisionScene::startBuild(const Key& key) {
           if (!points.empty()) {
             for (Eigen::Vector3f& p : points) p = T_base_world * p;
             built.report.own_points = built.world->setScan(points, q_robot);
+            built.cycle_plan = planScanCycleCheck(*built.world, kinematics);
           }
           built.report.ok = true;
         } catch (const std::exception& e) {
@@ -126,13 +144,96 @@ void CollisionScene::install(Built built) {
   const Key key = *m_building;
   m_building.reset();
   if (built.report.ok) {
-    m_session.setCollisionWorld(std::move(built.world));
+    m_session.setCollisionWorld(std::move(built.world));  // withdraws any old per-cycle check
+    m_cycle_active.reset();
     m_installed = key;
     m_failed.reset();
+    m_cycle_failed.reset();
+    if (built.cycle_plan) startCycleCheck(key, std::move(*built.cycle_plan));
   } else {
     m_failed = key;
   }
   m_report = std::move(built.report);
+}
+
+void CollisionScene::startCycleCheck(const Key& key, ScanCycleCheckPlan plan) {
+  // The links' samples (seconds of work) do not change with the scan or the place.
+  if (m_cycle_links.size() == plan.links.size())
+    for (std::size_t i = 0; i < plan.links.size(); ++i)
+      if (m_cycle_links[i].object == plan.links[i].object)
+        plan.links[i].samples = m_cycle_links[i].samples;
+  if (m_cycle_job) {  // one build at a time: the running one is cancelled, this one waits
+    m_cycle_job->cancel->store(true);
+    m_cycle_next.emplace(key, std::move(plan));
+    return;
+  }
+  auto cancel = std::make_shared<std::atomic<bool>>(false);
+  auto result = std::async(
+      std::launch::async, [&kinematics = m_session.kinematics(), plan = std::move(plan), cancel]() {
+        CycleBuilt built;
+        built.report.resolution_m = plan.field.resolution_m;
+        const auto start = std::chrono::steady_clock::now();
+        try {
+          built.check = buildScanCycleCheck(plan, kinematics, cancel.get());
+          built.report.ok = built.check != nullptr;
+        } catch (const std::exception& e) {
+          built.check.reset();
+          built.report.error = e.what();
+        }
+        built.report.build_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return built;
+      });
+  m_cycle_job = CycleJob{key, std::move(cancel), std::move(result)};
+}
+
+void CollisionScene::followCycleCheck() {
+  if (!m_cycle_job ||
+      m_cycle_job->result.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    return;
+  CycleBuilt built = m_cycle_job->result.get();
+  const Key key = m_cycle_job->key;
+  const bool cancelled = m_cycle_job->cancel->load();
+  m_cycle_job.reset();
+  if (!cancelled && m_installed && *m_installed == key && wantedKey() == key) {
+    if (built.check) {
+      m_cycle_links = built.check->links();
+      m_session.setCollisionCycleCheck(std::move(built.check));
+      m_cycle_active = key;
+    } else {
+      m_cycle_failed = key;
+    }
+    m_cycle_report = std::move(built.report);
+  }
+  if (m_cycle_next) {
+    auto [next_key, plan] = std::move(*m_cycle_next);
+    m_cycle_next.reset();
+    if (m_installed && *m_installed == next_key) startCycleCheck(next_key, std::move(plan));
+  }
+}
+
+void CollisionScene::dropStaleCycleCheck(const Key& wanted) {
+  if (m_cycle_active && *m_cycle_active != wanted) {
+    m_session.setCollisionCycleCheck(nullptr);
+    m_cycle_active.reset();
+  }
+  if (m_cycle_job && m_cycle_job->key != wanted) m_cycle_job->cancel->store(true);
+  if (m_cycle_next && m_cycle_next->first != wanted) m_cycle_next.reset();
+}
+
+CollisionScene::CycleCheckStatus CollisionScene::cycleCheckStatus() const {
+  if (m_cycle_active) return CycleCheckStatus::Active;
+  if ((m_cycle_job && !m_cycle_job->cancel->load()) || m_cycle_next)
+    return CycleCheckStatus::Building;
+  if (m_cycle_failed && m_installed && *m_cycle_failed == *m_installed)
+    return CycleCheckStatus::Failed;
+  return CycleCheckStatus::Off;
+}
+
+std::optional<CycleCheckReport> CollisionScene::takeCycleCheckReport() {
+  std::optional<CycleCheckReport> report;
+  report.swap(m_cycle_report);
+  return report;
 }
 
 std::optional<CollisionSceneReport> CollisionScene::takeReport() {

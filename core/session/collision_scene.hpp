@@ -19,11 +19,19 @@
 ///   (Session::setCollisionWorld): until it is in, the previous world keeps guarding the
 ///   motion. Before the scan is in a world for the first time, motion is held
 ///   (Session::holdMotion): nothing runs unguarded while the scene is built.
+/// - The scan's check on every controller cycle (CollisionWorldSettings::scan_field, 1 cm) is
+///   built beside the world, on a thread of its own, from the points the world kept, once that
+///   world is in: motion never waits for it (the world's 100 Hz snapshot guards meanwhile). It
+///   joins (Session::setCollisionCycleCheck) when it is ready and the world it was built for is
+///   still the one the session should hold; the moment the scan or the place changes it is
+///   withdrawn and its build, if still running, cancelled: an old placement's field never
+///   guards, nor delays, the new one.
 ///
-/// Threading: owner thread only (the runner's). The build thread touches only the world it
-/// builds and the session's const model and kinematics; the destructor waits for it.
+/// Threading: owner thread only (the runner's). The build threads touch only what they build
+/// and the session's const model and kinematics; the destructor cancels and waits for them.
 
 #include <Eigen/Geometry>
+#include <atomic>
 #include <cstdint>
 #include <future>
 #include <memory>
@@ -32,6 +40,7 @@
 #include <vector>
 
 #include "core/collision/collision_world.hpp"
+#include "core/collision/scan_cycle_check.hpp"
 #include "core/session/session_types.hpp"
 
 namespace hg {
@@ -46,6 +55,16 @@ struct CollisionSceneReport {
   std::size_t own_points = 0;   ///< of them the robot's own, cut out
   std::string error;            ///< why the build failed (the previous world stays in charge)
 };
+
+/// What a finished build of the per-cycle check did, for the driver to say (once per build).
+struct CycleCheckReport {
+  bool ok = false;
+  double resolution_m = 0.0;  ///< of the field
+  double build_s = 0.0;       ///< wall time of the field's build
+  std::string error;          ///< why it failed (the snapshot alone guards the scan)
+};
+/// "per-cycle scan check on (1 cm field)", or "per-cycle scan check not built: …".
+std::string describeCycleCheck(const CycleCheckReport& report);
 
 class CollisionScene {
  public:
@@ -79,6 +98,17 @@ class CollisionScene {
   /// The last finished build's report, once: nullopt when none finished since the last call.
   std::optional<CollisionSceneReport> takeReport();
 
+  /// The scan's check on every controller cycle.
+  enum class CycleCheckStatus {
+    Off,       ///< none: no scan in the world in charge, or the field is off (resolution 0)
+    Building,  ///< being built for the world in charge, which guards meanwhile
+    Active,    ///< in the session: the scan is checked at every cycle's setpoint
+    Failed     ///< its last build failed (takeCycleCheckReport()); retried on the next change
+  };
+  CycleCheckStatus cycleCheckStatus() const;
+  /// The last per-cycle check that joined or failed, once: nullopt when none since the last call.
+  std::optional<CycleCheckReport> takeCycleCheckReport();
+
  private:
   /// What the collision world should hold: the scan's version, the place, the robot's epoch.
   struct Key {
@@ -92,11 +122,26 @@ class CollisionScene {
   struct Built {
     std::unique_ptr<CollisionWorld> world;
     CollisionSceneReport report;
+    std::optional<ScanCycleCheckPlan> cycle_plan;  ///< of the world's scan, when the field is on
+  };
+  struct CycleBuilt {
+    std::shared_ptr<ScanCycleCheck> check;  ///< null: cancelled or failed
+    CycleCheckReport report;
+  };
+  struct CycleJob {
+    Key key;
+    std::shared_ptr<std::atomic<bool>> cancel;
+    std::future<CycleBuilt> result;
   };
   Key wantedKey() const;
   void followSession();
   void startBuild(const Key& key);
   void install(Built built);
+  /// Installs a finished per-cycle check, or discards it; starts the one waiting.
+  void followCycleCheck();
+  /// Withdraws the per-cycle check, and cancels its build, when it is not of `wanted`.
+  void dropStaleCycleCheck(const Key& wanted);
+  void startCycleCheck(const Key& key, ScanCycleCheckPlan plan);
 
   Session& m_session;
   CollisionWorldSettings m_settings;
@@ -107,6 +152,12 @@ class CollisionScene {
   std::future<Built> m_build;
   Status m_status = Status::NoScan;
   std::optional<CollisionSceneReport> m_report;
+  std::optional<CycleJob> m_cycle_job;  ///< running, or cancelled and running out
+  std::optional<std::pair<Key, ScanCycleCheckPlan>> m_cycle_next;  ///< after m_cycle_job
+  std::optional<Key> m_cycle_active;  ///< what the check in the session was built for
+  std::optional<Key> m_cycle_failed;
+  std::optional<CycleCheckReport> m_cycle_report;
+  std::vector<CycleLink> m_cycle_links;  ///< sampled by the first check, reused by the next
 };
 
 }  // namespace hg

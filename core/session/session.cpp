@@ -385,6 +385,10 @@ void Session::setCollisionWorld(std::unique_ptr<CollisionWorld> world) {
   if (m_collision_enabled) m_collision->start();
 }
 
+void Session::setCollisionCycleCheck(std::shared_ptr<CycleClearanceCheck> check) {
+  if (m_collision) m_collision->setCycleCheck(std::move(check));
+}
+
 void Session::setCollisionEnabled(bool on) {
   m_collision_enabled = on;
   if (!m_collision) return;

@@ -73,6 +73,7 @@
 namespace hg {
 
 class CollisionMonitor;
+class CycleClearanceCheck;
 class CollisionWorld;
 struct ReplaySettings;
 
@@ -223,6 +224,9 @@ class Session {
   /// replaceWorld). The scene policy (which scan, posed where, without which points) is the
   /// runner's: CollisionScene (collision_scene.hpp).
   void setCollisionWorld(std::unique_ptr<CollisionWorld> world);
+  /// The scan's check on every controller cycle for the world in charge (CollisionScene builds
+  /// it beside the world); null withdraws it at once. A new world drops it.
+  void setCollisionCycleCheck(std::shared_ptr<CycleClearanceCheck> check);
   /// Holds every motion command (holds, joint commands, replays) with `why` as the refusal,
   /// while what should guard the motion is not there yet (the first collision world with the
   /// scan being built: CollisionScene); releaseMotionHold() lifts it.

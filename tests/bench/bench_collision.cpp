@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <random>
 
 #include "core/collision/collision_world.hpp"
@@ -23,7 +24,7 @@ namespace {
 
 using namespace hg;
 
-/// Wall time of setScan() (FCL's BVH and the distance field), s.
+/// Wall time of setScan() (FCL's BVH; the distance field is built beside it), s.
 double& setScanSeconds() {
   static double seconds = 0.0;
   return seconds;
@@ -49,7 +50,6 @@ CollisionWorld& world() {
   static const std::unique_ptr<CollisionWorld> w = [] {
     CollisionWorldSettings settings;
     settings.outlier_min_neighbours = 0;
-    settings.scan_field.resolution_m = 0.01;  // off by default
     auto made =
         std::make_unique<CollisionWorld>(test::kr5().model, test::kr5().kinematics, settings);
     const auto start = std::chrono::steady_clock::now();
@@ -61,10 +61,12 @@ CollisionWorld& world() {
   return *w;
 }
 
-/// The world's check on every cycle (built by setScan()).
+/// The world's check on every cycle, at the default 1 cm (built beside the world, as the
+/// collision scene builds it).
 ScanCycleCheck& cycleCheck() {
-  static ScanCycleCheck& check = *std::dynamic_pointer_cast<ScanCycleCheck>(world().cycleCheck());
-  return check;
+  static const std::shared_ptr<ScanCycleCheck> check =
+      buildScanCycleCheck(world(), test::kr5().kinematics);
+  return *check;
 }
 
 /// The points the world kept, for the brute force.
@@ -145,12 +147,30 @@ void BM_ClearanceQuery_DistanceField(benchmark::State& state) {
   state.counters["cells_M"] = 1e-6 * field.cells().cast<double>().prod();
   state.counters["exact_cells_M"] = 1e-6 * static_cast<double>(field.exactCells());
   state.counters["field_build_s"] = field.buildSeconds();
+  state.counters["field_edt_s"] = field.edtSeconds();
   state.counters["setScan_s"] = setScanSeconds();
   state.counters["samples"] = static_cast<double>(check.samples());
   state.counters["lookups"] =
       static_cast<double>(lookups) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_ClearanceQuery_DistanceField)->Unit(benchmark::kMillisecond);
+
+/// The field's build, once each: its grid cropped to the links' reach (as the check builds it,
+/// arg 1) against the grid over every point within reach + range (arg 0), same points and
+/// region, in the same run.
+void BM_DistanceFieldBuild(benchmark::State& state) {
+  ScanDistanceFieldSettings settings = cycleCheck().field().settings();
+  if (state.range(0) == 0) settings.grid_radius_m = std::numeric_limits<double>::infinity();
+  std::unique_ptr<ScanDistanceField> field;
+  for (auto _ : state)
+    field = std::make_unique<ScanDistanceField>(world().scanPointsBase(), settings);
+  state.counters["cropped"] = static_cast<double>(state.range(0));
+  state.counters["cells_M"] = 1e-6 * field->cells().cast<double>().prod();
+  state.counters["exact_cells_M"] = 1e-6 * static_cast<double>(field->exactCells());
+  state.counters["build_s"] = field->buildSeconds();
+  state.counters["edt_s"] = field->edtSeconds();
+}
+BENCHMARK(BM_DistanceFieldBuild)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
 
 /// Baseline: scene distance only (no self pairs), every point against every posed triangle of
 /// the moving links (pruned by bounding spheres and the mesh box).

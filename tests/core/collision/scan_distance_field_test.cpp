@@ -4,6 +4,8 @@
 // by the cycle check alone (no snapshot) drives the forearm into the table at full speed.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <limits>
 #include <random>
 
 #include "core/collision/collision_monitor.hpp"
@@ -20,7 +22,6 @@ using test::demoCell;
 CollisionWorld& demoWorld() {
   static const std::unique_ptr<CollisionWorld> world = [] {
     CollisionWorldSettings settings;
-    settings.scan_field.resolution_m = 0.01;  // off by default
     settings.cache_dir = std::filesystem::temp_directory_path() / "hg_collision_test_cache";
     auto made =
         std::make_unique<CollisionWorld>(test::kr5().model, test::kr5().kinematics, settings);
@@ -30,10 +31,16 @@ CollisionWorld& demoWorld() {
   return *world;
 }
 
+/// The demo world's check on every cycle, at the default 1 cm (built once, blocking).
+const std::shared_ptr<ScanCycleCheck>& demoCheckPtr() {
+  static const std::shared_ptr<ScanCycleCheck> check =
+      buildScanCycleCheck(demoWorld(), test::kr5().kinematics);
+  return check;
+}
+
 ScanCycleCheck& demoCheck() {
-  auto check = std::dynamic_pointer_cast<ScanCycleCheck>(demoWorld().cycleCheck());
-  EXPECT_NE(check, nullptr);
-  return *check;
+  EXPECT_NE(demoCheckPtr(), nullptr);
+  return *demoCheckPtr();
 }
 
 double nearestObstacle(const Eigen::Vector3d& p) {
@@ -97,11 +104,75 @@ TEST(ScanDistanceField, StaysWithinItsResolutionOfThePointsAndBelowThem) {
   RecordProperty("worst_below_mm", std::to_string(worst_below * 1e3));
 }
 
-TEST(ScanDistanceField, FarFromThePointsItIsItsRangeLessHalfACell) {
+TEST(ScanDistanceField, FarFromThePointsItIsItsRangeLessHalfACellAndBeyondTheReachZero) {
   const ScanDistanceField& field = demoCheck().field();
-  const Eigen::Vector3d far(0.0, 0.0, 5.0);  // 5 m over the base, out of the grid
-  ASSERT_GT(nearestObstacle(far), field.settings().range_m);
-  EXPECT_DOUBLE_EQ(field.distance(far), field.settings().range_m - field.halfDiagonal());
+  const ScanDistanceFieldSettings& settings = field.settings();
+  const double h = field.halfDiagonal();
+  // Within the links' reach, over the base, far from every point: range − h less at most h of
+  // interpolation (on or off the grid).
+  const Eigen::Vector3d over =
+      settings.region_centre + Eigen::Vector3d(0.0, 0.0, 0.9 * settings.grid_radius_m);
+  ASSERT_GT(nearestObstacle(over), settings.range_m + 0.02);
+  EXPECT_LE(field.distance(over), settings.range_m - h);
+  EXPECT_GE(field.distance(over), settings.range_m - 2.0 * h);
+  // Beyond the reach the grid is cropped (no link goes there): 0, a lower bound of anything.
+  const Eigen::Vector3d far = settings.region_centre + Eigen::Vector3d(0.0, 0.0, 5.0);
+  ASSERT_GT(nearestObstacle(far), settings.range_m);
+  EXPECT_EQ(field.distance(far), 0.0);
+  EXPECT_GE(settings.grid_radius_m, 1.5) << "the KR 5 reaches 1.4 m from axis 1";
+  EXPECT_LT(settings.grid_radius_m, 1.8);
+}
+
+/// The grid cropped to the reach against the grid over every point within reach + range (at
+/// 2 cm, 8× cheaper than the default): fewer cells, and wherever a link can be both stay below
+/// the brute-force point distance, within 2h of it in the exact band.
+TEST(ScanDistanceField, TheGridCroppedToTheReachHasFewerCellsAndStaysAsClose) {
+  const ScanDistanceField& cropped = demoCheck().field();
+  ScanDistanceFieldSettings settings = cropped.settings();
+  settings.resolution_m = 0.02;
+  settings.grid_radius_m = std::numeric_limits<double>::infinity();
+  const ScanDistanceField whole(demoWorld().scanPointsBase(), settings);
+  settings.grid_radius_m = cropped.settings().grid_radius_m;
+  const ScanDistanceField crop(demoWorld().scanPointsBase(), settings);
+  ASSERT_TRUE(whole.complete());
+  ASSERT_TRUE(crop.complete());
+  EXPECT_LT(crop.cells().cast<double>().prod(), whole.cells().cast<double>().prod());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int compared = 0, in_band = 0;
+  for (int i = 0; i < 4000 && compared < 300; ++i) {
+    const Eigen::Vector3d p =
+        settings.region_centre +
+        settings.grid_radius_m * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    if ((p - settings.region_centre).norm() > settings.grid_radius_m) continue;
+    const double truth = nearestObstacle(p);
+    if (truth > settings.range_m) continue;
+    ++compared;
+    // Conservative everywhere (points beyond the box moved onto it only lower D), and where
+    // the exact band holds (truth within the band less a cell diagonal) as close as the whole.
+    for (const ScanDistanceField* field : {&crop, &whole}) {
+      EXPECT_LE(field->distance(p), truth) << "at " << p.transpose();
+      if (truth < settings.exact_band_m - 2.0 * field->halfDiagonal()) {
+        ++in_band;
+        EXPECT_LE(truth - field->distance(p), 2.0 * field->halfDiagonal()) << p.transpose();
+      }
+    }
+  }
+  EXPECT_GT(in_band, 40);  // of both fields
+  EXPECT_GT(compared, 100);
+}
+
+TEST(ScanDistanceField, ACancelledBuildIsIncompleteAndAnswersZeroEverywhere) {
+  const std::atomic<bool> cancel{true};
+  const ScanDistanceField field(demoWorld().scanPointsBase(), demoCheck().field().settings(),
+                                &cancel);
+  EXPECT_FALSE(field.complete());
+  EXPECT_TRUE(demoCheck().field().complete());
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.0, 0.0, 5.0), Eigen::Vector3d(0.6, 0.0, 1.0),
+                                   demoCell().obstacles.front()})
+    EXPECT_EQ(field.distance(p), 0.0) << "at " << p.transpose();
+  ScanCycleCheckPlan plan = *planScanCycleCheck(demoWorld(), test::kr5().kinematics);
+  EXPECT_EQ(buildScanCycleCheck(plan, test::kr5().kinematics, &cancel), nullptr);
 }
 
 TEST(ScanCycleCheck, LinkDistancesNeverExceedFclAndStayWithinTheirBoundBelowIt) {
@@ -158,7 +229,7 @@ void expectWithinLimits(const MotionController& c, const MotionLimits& limits, d
 TEST(ScanCycleCheck, AloneItStopsTheForearmDrivenIntoTheTableAtFullSpeedShortOfTheMargin) {
   // No collision worker, no snapshot: only the check on every cycle guards the motion.
   auto feed = std::make_shared<ClearanceFeed>();
-  feed->installCycleCheck(demoWorld().cycleCheck());
+  feed->installCycleCheck(demoCheckPtr());
   MotionSettings settings;
   settings.clearance = feed;
   const MotionLimits limits = MotionLimits::fromModel(test::kr5().kinematics, settings);

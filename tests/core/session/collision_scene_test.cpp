@@ -27,10 +27,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kDeg = M_PI / 180.0;
 
-CollisionWorldSettings sceneSettings(bool outliers_off) {
+/// Without the per-cycle check (resolution 0) unless `cycle_field_m` is given; its link samples
+/// 2 cm apart (each sample's radius covers the gap: still a lower bound).
+CollisionWorldSettings sceneSettings(bool outliers_off, double cycle_field_m = 0.0) {
   CollisionWorldSettings s;
   s.cache_dir = std::filesystem::temp_directory_path() / "hg_collision_scene_test_cache";
   if (outliers_off) s.outlier_radius_m = 0;  // lone points count: the test places single ones
+  s.scan_field.resolution_m = cycle_field_m;
+  s.cycle_sample_spacing_m = 0.02;  // the links' samples: 1/16 of the default's work
   return s;
 }
 
@@ -139,9 +143,15 @@ TEST(CollisionScene, TheRobotsOwnPointsAreCutAtTheJointsTheRobotReportedOverRsi)
 /// The stepped simulated KR 5 at home, placed in a world with a table, on a stepped clock.
 class SceneOnTheSimulator : public ::testing::Test {
  protected:
-  void SetUp() override {
+  void SetUp() override { start(0.0); }
+
+  /// The session, runner and robot, the scene's per-cycle field at `cycle_field_m` (0: none).
+  void start(double cycle_field_m) {
+    sim = nullptr;
+    runner.reset();
     session = std::make_unique<Session>(kr5Settings());
-    runner = std::make_unique<SessionRunner>(*session, sceneSettings(/*outliers_off=*/false));
+    runner = std::make_unique<SessionRunner>(*session,
+                                             sceneSettings(/*outliers_off=*/false, cycle_field_m));
     LinkFactoryOptions options;
     options.sim_start = test::homePose();
     options.sim_real_time = false;
@@ -278,6 +288,134 @@ TEST_F(SceneOnTheSimulator, ACommandIntoTheTableIsStoppedWhileTheSceneIsRebuilt)
   EXPECT_LT(clearance, ClearanceSettings{}.slow_down_m);
   EXPECT_GT(session->counters().collision_stops, 0u);
   runner->scene().finishBuild();
+}
+
+/// How far the per-cycle check may lie below the true distance with the tests' 2 cm link samples:
+/// twice the field's half cell diagonal (2 × 8.7 mm) plus a sample's covering radius (≤ 1.8 cm).
+constexpr double kCycleSlack = 0.04;
+
+/// The closest link-to-scan distance the per-cycle check in the session measures at `q` (the
+/// test thread steps the simulated robot, so it is the check's cycle thread); +inf: no pair.
+double cycleCheckDistance(const Session& session, const Eigen::VectorXd& q) {
+  const auto check = session.collision()->cycleCheck();
+  if (!check) return -1.0;
+  CycleClearance out;
+  check->measure(q, out);
+  double closest = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < out.count; ++k) closest = std::min(closest, out.pairs[k].distance_m);
+  return closest;
+}
+
+// Issue #31: the per-cycle check's field is built beside the world. The world is in, motion
+// released and a command admitted while the field is still being built; it joins later, at
+// 1 cm, as the scene says, and measures this placement's table (a lower bound of the brute-force
+// distance, within kCycleSlack of it).
+TEST_F(SceneOnTheSimulator, MotionIsAdmittedOnTheWorldBeforeItsPerCycleCheckJoins) {
+  start(0.01);
+  const std::vector<Eigen::Vector3f> world_table = table(0.7);
+  const Eigen::Isometry3d place(Eigen::Translation3d(0.0, 0.0, -0.22));  // 8 cm under the arm
+  runner->scene().setScan(world_table);
+  session->placeManually(place);
+  runner->step();
+  EXPECT_EQ(runner->scene().status(), CollisionScene::Status::Building);
+  EXPECT_FALSE(session->motionHold().empty()) << "nothing guards the scan yet";
+  // The step that installs the world starts the field; it is looked at from the next step on.
+  ASSERT_TRUE(stepUntil(
+      *runner, 60.0, [&] { return runner->scene().status() != CollisionScene::Status::Building; }));
+  ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
+  EXPECT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Building);
+  EXPECT_EQ(session->collision()->cycleCheck(), nullptr);
+  EXPECT_EQ(session->motionHold(), "");
+  Eigen::VectorXd target = test::homePose();
+  target[0] += 10 * kDeg;  // A1: along the table, never nearer it
+  std::string why;
+  ASSERT_TRUE(session->commandJoints(target, &why)) << why;
+  // It moves on the FCL world alone (the worker's snapshot): 4 ms steps until A1 has turned.
+  RobotState state;
+  for (int k = 0; k < 1500; ++k) {
+    sim->step();
+    session->tick();
+    ASSERT_TRUE(session->robotState(state));
+    if (state.position[0] > test::homePose()[0] + 1 * kDeg) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(4));
+  }
+  EXPECT_GT(state.position[0], test::homePose()[0] + 1 * kDeg) << "motion waited for the field";
+
+  ASSERT_TRUE(stepUntil(*runner, 120.0, [&] {
+    return runner->scene().cycleCheckStatus() != CollisionScene::CycleCheckStatus::Building;
+  }));
+  ASSERT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Active);
+  const auto report = runner->scene().takeCycleCheckReport();
+  ASSERT_TRUE(report && report->ok) << (report ? report->error : "no report");
+  EXPECT_EQ(describeCycleCheck(*report), "per-cycle scan check on (1 cm field)");
+  EXPECT_FALSE(runner->scene().takeCycleCheckReport()) << "said once";
+  RecordProperty("cycle_check_build_s", std::to_string(report->build_s));
+  ASSERT_TRUE(session->robotState(state));
+  const double brute =
+      test::pointsDistance(toBase(world_table, place), test::posedMovingLinks(state.position));
+  ASSERT_LT(brute, 0.12) << "the table should be within the field's range";
+  const double field = cycleCheckDistance(*session, state.position);
+  EXPECT_LE(field, brute);
+  EXPECT_GT(field, brute - kCycleSlack);
+}
+
+// Issue #31: a placement change withdraws the per-cycle check in the runner's next step (the
+// previous world guards alone until the new one is in) and a new field comes, of the new
+// placement; a field still being built when the place changes again is cancelled for the
+// newest one.
+TEST_F(SceneOnTheSimulator, APlacementChangeDropsThePerCycleCheckAtOnceAndANewOneComes) {
+  start(0.01);
+  session->setCollisionEnabled(false);  // the test measures; no worker, no motion
+  const std::vector<Eigen::Vector3f> world_table = table(0.7);
+  const test::BruteMesh arm = test::posedMovingLinks(test::homePose());
+  const Eigen::Isometry3d places[] = {Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.20)),
+                                      Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.19)),
+                                      Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.25))};
+  double brute[3];
+  for (int i = 0; i < 3; ++i) {
+    brute[i] = test::pointsDistance(toBase(world_table, places[i]), arm);
+    ASSERT_LT(brute[i], 0.12) << "place " << i << ": the table should be within range";
+  }
+  const auto active = [&] {
+    return stepUntil(*runner, 120.0, [&] {
+      return runner->scene().status() == CollisionScene::Status::InPlace &&
+             runner->scene().cycleCheckStatus() != CollisionScene::CycleCheckStatus::Building;
+    });
+  };
+  runner->scene().setScan(world_table);
+  session->placeManually(places[0]);
+  ASSERT_TRUE(active());
+  ASSERT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Active);
+  const auto first = session->collision()->cycleCheck();
+  const double first_field = cycleCheckDistance(*session, test::homePose());
+  EXPECT_LE(first_field, brute[0]);
+  EXPECT_GT(first_field, brute[0] - kCycleSlack);
+
+  session->placeManually(places[1]);
+  runner->step();  // the world for places[1] is being built: the old check is gone already
+  EXPECT_EQ(runner->scene().status(), CollisionScene::Status::Building);
+  EXPECT_NE(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Active);
+  EXPECT_EQ(session->collision()->cycleCheck(), nullptr);
+  // Once places[1]'s world is in, its field is being built; the place changes again before it
+  // is ready: that build is cancelled and the field that joins is places[2]'s.
+  ASSERT_TRUE(stepUntil(
+      *runner, 60.0, [&] { return runner->scene().status() == CollisionScene::Status::InPlace; }));
+  ASSERT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Building);
+  session->placeManually(places[2]);
+  runner->step();
+  EXPECT_EQ(session->collision()->cycleCheck(), nullptr);
+  ASSERT_TRUE(active());
+  ASSERT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Active);
+  const auto last = session->collision()->cycleCheck();
+  EXPECT_NE(last, first);
+  const double last_field = cycleCheckDistance(*session, test::homePose());
+  EXPECT_LE(last_field, brute[2]);
+  EXPECT_GT(last_field, brute[2] - kCycleSlack);
+  EXPECT_GT(first_field, brute[2]) << "the first place's field would not do for the last";
+  // Cleared scan: withdrawn at once, before any step.
+  runner->scene().clearScan();
+  EXPECT_EQ(session->collision()->cycleCheck(), nullptr);
+  EXPECT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Off);
 }
 
 }  // namespace
