@@ -70,7 +70,7 @@ Cell captureCell(const SessionController& controller, const CellWindowState& win
         placement.placement() == Placement::Unverified ||
         placement.placement() == Placement::Stale) {
       r.kind = CellRegistration::Kind::Registered;
-      r.quality = session->registrationQuality();
+      r.quality = session->placement().registrationQuality();
       r.date_utc = placement.acceptedDate();
       r.rms_mm = placement.acceptedRmsMm();
       r.fitness = placement.acceptedFitness();

@@ -78,7 +78,8 @@ void nameShortcutInToolTip(QAction* action) {
 }
 
 QString linkStateText(const SessionController& controller) {
-  if (!controller.session() || !controller.session()->hasLink()) return MainWindow::tr("No robot");
+  if (!controller.session() || !controller.session()->link().hasLink())
+    return MainWindow::tr("No robot");
   switch (controller.robot().status().state) {
     case LinkState::Disconnected:
       return MainWindow::tr("%1: disconnected").arg(controller.robot().name());
@@ -144,8 +145,8 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
   auto model_changed = [this] {
     if (!m_controller.session()) return;
     addRecent("recent/models", QString::fromStdString(m_controller.modelFile().string()));
-    setWindowTitle(
-        tr("HandGuide — %1").arg(QString::fromStdString(m_controller.session()->model().name)));
+    setWindowTitle(tr("HandGuide — %1")
+                       .arg(QString::fromStdString(m_controller.session()->robot().model().name)));
   };
   auto scan_changed = [this] {
     if (!m_controller.scans().scan().empty())

@@ -19,14 +19,14 @@ PlacementAdapter::PlacementAdapter(SessionController& owner) : QObject(&owner), 
 
 const Eigen::Isometry3d& PlacementAdapter::T_world_base() const {
   static const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
-  return m_owner.session() ? m_owner.session()->T_world_base() : identity;
+  return m_owner.session() ? m_owner.session()->placement().T_world_base() : identity;
 }
 
 void PlacementAdapter::setT_world_base(const Eigen::Isometry3d& T_world_base) {
   Session* session = m_owner.mutableSession();
   if (!session) return;
-  session->setT_world_base(T_world_base);
-  m_announced_generation = session->placementGeneration();
+  session->placement().setT_world_base(T_world_base);
+  m_announced_generation = session->placement().generation();
   emit placementChanged();
 }
 
@@ -36,8 +36,8 @@ void PlacementAdapter::acceptRegistration(const Eigen::Isometry3d& T_world_base,
                                           const PlacementBound& bound) {
   Session* session = m_owner.mutableSession();
   if (!session) return;
-  session->acceptRegistration(T_world_base, quality, bound);
-  m_announced_generation = session->placementGeneration();
+  session->placement().acceptRegistration(T_world_base, quality, bound);
+  m_announced_generation = session->placement().generation();
   m_accepted_date = date_utc.empty() ? utcTimestamp() : date_utc;
   m_accepted_rms_mm = rms_mm;
   m_accepted_fitness = fitness;
@@ -50,8 +50,8 @@ void PlacementAdapter::restoreRegistration(const Eigen::Isometry3d& T_world_base
                                            const PlacementBound& bound) {
   Session* session = m_owner.mutableSession();
   if (!session) return;
-  session->restoreRegistration(T_world_base, quality, bound);
-  m_announced_generation = session->placementGeneration();
+  session->placement().restoreRegistration(T_world_base, quality, bound);
+  m_announced_generation = session->placement().generation();
   m_accepted_date = date_utc;
   m_accepted_rms_mm = rms_mm;
   m_accepted_fitness = fitness;
@@ -59,21 +59,21 @@ void PlacementAdapter::restoreRegistration(const Eigen::Isometry3d& T_world_base
 }
 
 PlacementBound PlacementAdapter::acceptedBound() const {
-  return m_owner.session() ? m_owner.session()->placementBound() : PlacementBound{};
+  return m_owner.session() ? m_owner.session()->placement().bound() : PlacementBound{};
 }
 
 void PlacementAdapter::placeManually(const Eigen::Isometry3d& T_world_base) {
   Session* session = m_owner.mutableSession();
   if (!session) return;
-  session->placeManually(T_world_base);
-  m_announced_generation = session->placementGeneration();
+  session->placement().placeManually(T_world_base);
+  m_announced_generation = session->placement().generation();
   emit placementChanged();
 }
 
 bool PlacementAdapter::sessionPlacementChanged() {
   const Session* session = m_owner.session();
-  if (!session || session->placementGeneration() == m_announced_generation) return false;
-  m_announced_generation = session->placementGeneration();
+  if (!session || session->placement().generation() == m_announced_generation) return false;
+  m_announced_generation = session->placement().generation();
   if (placement() == Placement::Registered) {  // accepted elsewhere: dated now, figures unknown
     m_accepted_date = utcTimestamp();
     m_accepted_rms_mm = m_accepted_fitness = -1;
@@ -83,11 +83,11 @@ bool PlacementAdapter::sessionPlacementChanged() {
 }
 
 void PlacementAdapter::sessionReplaced() {
-  m_announced_generation = m_owner.session() ? m_owner.session()->placementGeneration() : 0;
+  m_announced_generation = m_owner.session() ? m_owner.session()->placement().generation() : 0;
 }
 
 Placement PlacementAdapter::placement() const {
-  return m_owner.session() ? m_owner.session()->placement() : Placement::None;
+  return m_owner.session() ? m_owner.session()->placement().kind() : Placement::None;
 }
 
 void PlacementAdapter::setDisplayScale(double scale) {

@@ -34,7 +34,7 @@ class PlacementAdapter : public QObject {
 
   /// T_world_base: base coordinates → world (identity without a session).
   const Eigen::Isometry3d& T_world_base() const;
-  /// Moves the hologram without unlocking anything (Session::setT_world_base).
+  /// Moves the hologram without unlocking anything (PlacementKeeper::setT_world_base).
   void setT_world_base(const Eigen::Isometry3d& T_world_base);
   /// An accepted registration (unlocks headset input to a real robot), with its figures
   /// (< 0: unknown), date (empty: now) and 95 % bound (the Session keeps it; the collision stop
@@ -43,7 +43,7 @@ class PlacementAdapter : public QObject {
                           double rms_mm = -1, double fitness = -1, const std::string& date_utc = {},
                           const PlacementBound& bound = {});
   /// A registration restored from a cell file, with its figures, date and bound: it places the
-  /// robot but unlocks nothing until accepted again (Session::restoreRegistration).
+  /// robot but unlocks nothing until accepted again (PlacementKeeper::restoreRegistration).
   void restoreRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
                            double rms_mm, double fitness, const std::string& date_utc,
                            const PlacementBound& bound = {});
@@ -76,7 +76,7 @@ class PlacementAdapter : public QObject {
 
  private:
   SessionController& m_owner;
-  /// Session::placementGeneration() as last announced (by this adapter's own changes or
+  /// PlacementKeeper::generation() as last announced (by this adapter's own changes or
   /// sessionPlacementChanged()).
   std::uint64_t m_announced_generation = 0;
   double m_display_scale = 1.0;

@@ -54,7 +54,7 @@ std::vector<Eigen::Vector4f> placedRobotDistanceColors(const SessionController& 
   const Session* session = controller.session();
   const ScanData& scan = controller.scans().scan();
   if (!session || scan.empty()) return {};
-  TriangleMesh robot = posedRobotMesh(session->model(), session->kinematics(),
+  TriangleMesh robot = posedRobotMesh(session->robot().model(), session->robot().kinematics(),
                                       controller.measuredJoints(), RobotGeometry::Visual);
   const Eigen::Isometry3d& T_world_base = controller.placement().T_world_base();
   for (auto& v : robot.vertices) v = (T_world_base * v.cast<double>()).cast<float>();
@@ -94,13 +94,13 @@ bool RegistrationJob::start(const SessionController& controller,
   }
   const Eigen::VectorXd q = controller.measuredJoints();
   const Eigen::Isometry3d guess = controller.placement().seed().T_world_seed();
-  error = validateRegistration(scan, session->kinematics(), q, guess, settings);
+  error = validateRegistration(scan, session->robot().kinematics(), q, guess, settings);
   if (!error.empty()) return false;
   m_progress = std::make_shared<Progress>();
   // The worker owns copies: the session may load another model meanwhile.
-  m_watcher.setFuture(QtConcurrent::run([scan = std::move(scan), model = session->model(),
-                                         kinematics = session->kinematics(), q, guess, settings,
-                                         colors = data.colors, progress = m_progress]() {
+  m_watcher.setFuture(QtConcurrent::run([scan = std::move(scan), model = session->robot().model(),
+                                         kinematics = session->robot().kinematics(), q, guess,
+                                         settings, colors = data.colors, progress = m_progress]() {
     RegistrationJobResult out;
     out.settings = settings;
     out.registration = registerRobot(scan, model, kinematics, q, guess, settings, progress.get());

@@ -37,7 +37,7 @@ bool ReplayController::start(const Trajectory& trajectory, double speed_override
     return false;
   }
   // The session's: path rates within the limits, and the operator's slow-down and stop.
-  ReplaySettings settings = session->replaySettings();
+  ReplaySettings settings = session->control().replaySettings();
   settings.speed_override = speed_override;
   try {
     m_replay = std::make_unique<TrajectoryReplay>(*link, trajectory, settings);

@@ -48,7 +48,7 @@ bool RobotLinkAdapter::connectTo(const LinkSpec& spec, std::string& error) {
   }
   if (simulated && !options.sim_real_time) m_stepped = dynamic_cast<SimulatedLink*>(link);
   m_spec = spec;
-  session->setTcpSpeedCap(m_owner.tcpSpeedCap());
+  session->link().setTcpSpeedCap(m_owner.tcpSpeedCap());
   if (simulated) {
     session->commandJoints(options.sim_start);
     m_owner.log(SessionController::Info, tr("Connected the simulated robot."));
@@ -58,7 +58,7 @@ bool RobotLinkAdapter::connectTo(const LinkSpec& spec, std::string& error) {
         tr("Serving KUKA RSI on %1:%2.").arg(QString::fromStdString(spec.host)).arg(spec.port));
   }
   m_owner.updateMeasured();
-  m_status = session->link()->status();
+  m_status = session->link().get()->status();
   emit linkChanged();
   return true;
 }
@@ -75,7 +75,7 @@ bool RobotLinkAdapter::connectRsi(const std::string& host, int port, std::string
 
 void RobotLinkAdapter::disconnectRobot() {
   Session* session = m_owner.mutableSession();
-  if (!session || !session->hasLink()) return;
+  if (!session || !session->link().hasLink()) return;
   emit aboutToChangeLink();
   m_stepped = nullptr;
   m_owner.mutableRunner()->detach();
@@ -86,7 +86,7 @@ void RobotLinkAdapter::disconnectRobot() {
 }
 
 bool RobotLinkAdapter::connected() const {
-  return m_owner.session() && m_owner.session()->hasLink();
+  return m_owner.session() && m_owner.session()->link().hasLink();
 }
 
 QString RobotLinkAdapter::name() const {
@@ -102,7 +102,7 @@ QString RobotLinkAdapter::specText() const {
 }
 
 LinkStatistics RobotLinkAdapter::statistics() const {
-  return connected() ? m_owner.session()->link()->statistics() : LinkStatistics{};
+  return connected() ? m_owner.session()->link().get()->statistics() : LinkStatistics{};
 }
 
 bool RobotLinkAdapter::stepSimulation() {
@@ -117,7 +117,7 @@ void RobotLinkAdapter::poll() {
     return;
   }
   const LinkState before = m_status.state;
-  m_status = m_owner.session()->link()->status();
+  m_status = m_owner.session()->link().get()->status();
   if (m_status.state == before) return;
   const QString detail =
       m_status.message.empty()

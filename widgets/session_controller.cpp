@@ -55,27 +55,27 @@ bool SessionController::loadModel(const std::filesystem::path& file,
   }
   const bool was_simulated = m_robot->isSimulated();
   const Eigen::Isometry3d T_world_base =
-      m_session ? m_session->T_world_base() : Eigen::Isometry3d::Identity();
+      m_session ? m_session->placement().T_world_base() : Eigen::Isometry3d::Identity();
   emit aboutToChangeModel();
   m_robot->sessionReplaced();
   m_runner.reset();                // it refers to the old session
   m_session = std::move(session);  // the old session detaches its link first
   m_runner = std::make_unique<SessionRunner>(*m_session);
-  m_session->setT_world_base(T_world_base);
+  m_session->placement().setT_world_base(T_world_base);
   m_placement->sessionReplaced();  // the carried-over place is no news (modelChanged follows)
-  m_session->setCollisionEnabled(m_collision_checking);
+  m_session->guard().setCollisionEnabled(m_collision_checking);
   m_scene_scan_generation = 0;  // the new scene holds no scan yet
   refreshCollisionScan();
   m_model_file = file;
-  m_measured_data = std::make_unique<KinematicData>(m_session->kinematics());
+  m_measured_data = std::make_unique<KinematicData>(m_session->robot().kinematics());
   m_session->commandJoints(homeJoints());
-  const RobotModel& model = m_session->model();
+  const RobotModel& model = m_session->robot().model();
   log(Info, tr("Loaded %1 (%2 joints) from %3")
                 .arg(QString::fromStdString(model.name))
-                .arg(m_session->kinematics().dof())
+                .arg(m_session->robot().kinematics().dof())
                 .arg(QString::fromStdString(file.string())));
   for (const auto& warning : model.warnings) log(Warning, QString::fromStdString(warning));
-  const HomePose home = homePose(model, m_session->kinematics());
+  const HomePose home = homePose(model, m_session->robot().kinematics());
   if (home.from_srdf)
     log(Info, tr("Named poses from %1; Home goes to its \"home\".")
                   .arg(QString::fromStdString(model.semantic_file.string())));
@@ -122,7 +122,7 @@ bool SessionController::commandJoints(const JointVector& q) {
 
 JointVector SessionController::homeJoints() const {
   if (!m_session) return {};
-  return homePose(m_session->model(), m_session->kinematics()).q;
+  return homePose(m_session->robot().model(), m_session->robot().kinematics()).q;
 }
 
 bool SessionController::home() {
@@ -169,12 +169,12 @@ RobotLink* SessionController::beginReplay(std::string& why) {
     why = "no robot model is loaded";
     return nullptr;
   }
-  return m_session->beginReplay(why);
+  return m_session->control().beginReplay(why);
 }
 
 void SessionController::endReplay() {
   if (!m_session) return;
-  m_session->endReplay();
+  m_session->control().endReplay();
   emit targetsChanged();
 }
 
@@ -213,7 +213,7 @@ void SessionController::setFilterSettings(const HandFilterSettings& filter) {
 
 void SessionController::setTcpSpeedCap(double cap_mps) {
   m_tcp_cap_mps = cap_mps;
-  if (m_session) m_session->setTcpSpeedCap(cap_mps);
+  if (m_session) m_session->link().setTcpSpeedCap(cap_mps);
   emit guidanceSettingsChanged();
 }
 
@@ -222,16 +222,16 @@ bool SessionController::startRecording(const RecorderSettings& settings, std::st
     error = tr("No robot model is loaded.").toStdString();
     return false;
   }
-  return m_session->startRecording(settings, error);
+  return m_session->link().startRecording(settings, error);
 }
 
 std::optional<Trajectory> SessionController::stopRecording() {
-  return m_session ? m_session->stopRecording() : std::nullopt;
+  return m_session ? m_session->link().stopRecording() : std::nullopt;
 }
 
 void SessionController::setCollisionChecking(bool on) {
   m_collision_checking = on;
-  if (m_session) m_session->setCollisionEnabled(on);
+  if (m_session) m_session->guard().setCollisionEnabled(on);
   log(Info, on ? tr("Collision checking on.") : tr("Collision checking off."));
 }
 
@@ -321,34 +321,34 @@ void SessionController::logEvent(const SessionEvent& e) {
       return;
     case SessionEvent::Kind::DriftChecked:
       // A drift beyond the bound is logged with the placement going stale (below).
-      if (!m_session->lastDrift() || !m_session->lastDrift()->drifted)
+      if (!m_session->placement().lastDrift() || !m_session->placement().lastDrift()->drifted)
         log(Info, tr("Drift check: %1.").arg(message));
       return;
     case SessionEvent::Kind::PlacementChanged:
       // Announced once, whoever changed it; the collision scene follows in the runner.
       if (!m_placement->sessionPlacementChanged()) return;
-      if (m_session->placement() == Placement::Stale &&
-          m_session->staleCause() == StopReason::Drift)
+      if (m_session->placement().kind() == Placement::Stale &&
+          m_session->placement().staleCause() == StopReason::Drift)
         log(Warning, tr("Drift check: %1. The robot was stopped and the registration is stale; "
                         "headset input waits for a new accept.")
-                         .arg(QString::fromStdString(m_session->staleReason())));
-      else if (m_session->placement() == Placement::Stale)
+                         .arg(QString::fromStdString(m_session->placement().staleReason())));
+      else if (m_session->placement().kind() == Placement::Stale)
         log(Warning, tr("The headset's world frame was reset: the robot was stopped and the "
                         "registration is stale; headset input waits for a new accept."));
-      else if (m_session->placement() == Placement::Registered)
+      else if (m_session->placement().kind() == Placement::Registered)
         log(Info, tr("A headset's registration was accepted: %1")
-                      .arg(QString::fromStdString(m_session->registrationQuality())));
+                      .arg(QString::fromStdString(m_session->placement().registrationQuality())));
       return;
   }
 }
 
 void SessionController::updateMeasured() {
   if (!m_session) return;
-  const KinematicModel& kin = m_session->kinematics();
+  const KinematicModel& kin = m_session->robot().kinematics();
   m_measured = m_session->guidance().joints();
   m_tcp_speed_mps = 0.0;
   JointVector velocity;
-  if (const RobotLink* link = m_session->link()) {
+  if (const RobotLink* link = m_session->link().get()) {
     RobotState state;
     if (link->latestState(state) && state.valid && state.position.size() == kin.dof()) {
       m_measured = state.position;

@@ -67,7 +67,7 @@ class SessionController : public QObject {
   const RobotLinkAdapter& robot() const { return *m_robot; }
 
   /// The link a trajectory replay streams through, with control taken for the replay
-  /// (Session::beginReplay); null with `why` without a link or while another input controls.
+  /// (SessionControl::beginReplay); null with `why` without a link or while another input controls.
   RobotLink* beginReplay(std::string& why);
   /// After a replay: control is given back and the guidance targets take the robot's setpoint.
   void endReplay();
@@ -136,9 +136,11 @@ class SessionController : public QObject {
   bool startRecording(const RecorderSettings& settings, std::string& error);
   /// Ends the recording; nullopt when none runs.
   std::optional<Trajectory> stopRecording();
-  bool recording() const { return m_session && m_session->recording(); }
+  bool recording() const { return m_session && m_session->link().recording(); }
   /// The waypoints of the running recording so far (0 when none runs).
-  std::size_t recordedWaypoints() const { return m_session ? m_session->recordedWaypoints() : 0; }
+  std::size_t recordedWaypoints() const {
+    return m_session ? m_session->link().recordedWaypoints() : 0;
+  }
 
   /// Appends to the session log (and emits messageLogged).
   void log(Level level, const QString& text);

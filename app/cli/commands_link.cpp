@@ -180,7 +180,7 @@ int rsiLink(const std::vector<std::string>& argv) {
   if (const auto bound = args.number("max-correction-deg")) setup.robot.max_correction_deg = *bound;
   Session session(setup.session);
   if (const std::string problem = validateRsiLinkSettings(
-          rsiLinkSettings(setup.robot, session.settings().motion), session.kinematics());
+          rsiLinkSettings(setup.robot, session.settings().motion), session.robot().kinematics());
       !problem.empty())
     throw UsageError(problem);
   const double duration_s = args.number("duration").value_or(10.0);
@@ -188,11 +188,11 @@ int rsiLink(const std::vector<std::string>& argv) {
     throw UsageError("--duration must be a positive number of seconds");
   std::optional<Eigen::VectorXd> target;
   if (args.has("target")) {
-    target = jointsOption(args, "target", session.model(), session.kinematics());
-    if (!session.kinematics().withinLimits(*target))
+    target = jointsOption(args, "target", session.robot().model(), session.robot().kinematics());
+    if (!session.robot().kinematics().withinLimits(*target))
       throw UsageError("--target lies outside the joint limits");
   }
-  if (const auto scale = args.number("velocity-scale")) session.setVelocityScale(*scale);
+  if (const auto scale = args.number("velocity-scale")) session.link().setVelocityScale(*scale);
 
   SessionRunner runner(session);
   installInterruptHandlers();
@@ -207,14 +207,14 @@ int rsiLink(const std::vector<std::string>& argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     runner.step();
     RobotState state;
-    if (target && !target_sent && session.robotState(state))
+    if (target && !target_sent && session.link().robotState(state))
       target_sent = session.commandJoints(JointVector(*target), &refusal);
   }
   if (interruptRequested()) {
     runner.stopSmoothly();
     reportInterrupt("rsi-link", waitUntilAtRest(runner, 10.0));
   }
-  const RsiLink& link = dynamic_cast<const RsiLink&>(*session.link());
+  const RsiLink& link = dynamic_cast<const RsiLink&>(*session.link().get());
   const LinkStatus status = link.status();
   const RsiStatistics stats = link.rsiStatistics();
   RobotState state;
@@ -248,7 +248,8 @@ int rsiLink(const std::vector<std::string>& argv) {
        has_state ? array(Eigen::VectorXd(state.position)) : nlohmann::json(nullptr)},
       {"commanded_rad",
        has_state ? array(Eigen::VectorXd(state.commanded)) : nlohmann::json(nullptr)}};
-  summary.update(peakFractions(stats.link, session.kinematics(), session.settings().motion));
+  summary.update(
+      peakFractions(stats.link, session.robot().kinematics(), session.settings().motion));
   runner.detach();
   printJson(summary);
   if (target && !target_sent && !refusal.empty())

@@ -1,8 +1,8 @@
 // handguide-cli trajectory replay: play a trajectory on the simulated robot or over RSI, streamed
 // setpoint by setpoint with the link's generator as the safety filter, after a slow approach to
 // the first waypoint. A driver on the SessionRunner: the replay takes control through the
-// Session (Session::beginReplay), the collision scene follows the robot's reported joints, and
-// SIGINT/SIGTERM bring the robot to a smooth stop.
+// Session (SessionControl::beginReplay), the collision scene follows the robot's reported joints,
+// and SIGINT/SIGTERM bring the robot to a smooth stop.
 #include <chrono>
 #include <iostream>
 #include <thread>
@@ -89,8 +89,8 @@ int replay(const std::vector<std::string>& argv) {
   Session session(setup.session);
   if (const auto joints = args.value("joints")) {
     const Eigen::VectorXd start =
-        jointsValue(*joints, "joints", session.model(), session.kinematics());
-    if (!session.kinematics().withinLimits(start))
+        jointsValue(*joints, "joints", session.robot().model(), session.robot().kinematics());
+    if (!session.robot().kinematics().withinLimits(start))
       throw UsageError("--joints lies outside the joint limits");
     setup.link.sim_start = start;
   }
@@ -102,13 +102,13 @@ int replay(const std::vector<std::string>& argv) {
   const MotionSettings& motion = session.settings().motion;
   {
     const ReplaySettings asked = settings;
-    settings = session.replaySettings();
+    settings = session.control().replaySettings();
     settings.speed_override = asked.speed_override;
     settings.approach_velocity_scale = asked.approach_velocity_scale;
   }
   const double timeout_s = args.number("timeout-s").value_or(600.0);
   RobotState robot;
-  if (!stepUntil(runner, 30.0, [&] { return session.robotState(robot); })) {
+  if (!stepUntil(runner, 30.0, [&] { return session.link().robotState(robot); })) {
     if (interruptRequested()) {
       reportInterrupt("trajectory replay", true);
       return 0;
@@ -125,7 +125,7 @@ int replay(const std::vector<std::string>& argv) {
   if (const auto report = runner.scene().takeReport(); report && !report->ok)
     throw UsageError("--scan: " + report->error);
 
-  RobotLink* link = session.beginReplay(error);
+  RobotLink* link = session.control().beginReplay(error);
   if (!link) throw UsageError("replay: " + error);
   const auto start = Clock::now();
   TrajectoryReplay player(*link, trajectory, settings);
@@ -145,7 +145,7 @@ int replay(const std::vector<std::string>& argv) {
       approach_s = seconds(start);
       if (!(args.flag("yes") || confirmOnTerminal())) {
         player.stop();
-        session.endReplay();
+        session.control().endReplay();
         std::cerr << "handguide-cli trajectory replay: not confirmed; the robot stays at the first "
                      "waypoint\n";
         return 5;
@@ -163,12 +163,12 @@ int replay(const std::vector<std::string>& argv) {
   // Let the generator settle on the last waypoint (or the stop) before reporting.
   const bool at_rest = waitUntilAtRest(runner, 8.0);
   if (interrupted) reportInterrupt("trajectory replay", at_rest);
-  session.endReplay();
-  session.robotState(robot);
+  session.control().endReplay();
+  session.link().robotState(robot);
   const LinkStatistics stats = link->statistics();
   const bool finished = player.state() == ReplayState::Finished;
   nlohmann::json clearance = nullptr;
-  if (const CollisionMonitor* collision = session.collision()) {
+  if (const CollisionMonitor* collision = session.guard().collision()) {
     const CollisionStatistics c = collision->statistics();
     const ClearanceFeed& feed = *motion.clearance;
     const ClearanceVerdict blocked = feed.lastStop();
@@ -203,7 +203,7 @@ int replay(const std::vector<std::string>& argv) {
         {"late_answers", stats.late_answers},
         {"link_losses", stats.link_losses},
         {"bad_packets", stats.bad_packets}}}};
-  summary.update(peakFractions(stats, session.kinematics(), motion));
+  summary.update(peakFractions(stats, session.robot().kinematics(), motion));
   printJson(summary);
   runner.detach();
   if (interrupted) return 0;

@@ -87,7 +87,7 @@ class ServeLoop {
     const double now = m_session.now_s();
     if (m_phase == Phase::WaitingForRobot) {
       RobotState state;
-      if (!m_session.robotState(state)) {
+      if (!m_session.link().robotState(state)) {
         if (interruptRequested()) {  // nothing was commanded: nothing to stop
           m_runner.step();
           reportInterrupt("serve", true);
@@ -104,11 +104,11 @@ class ServeLoop {
       // The scan joins the collision world before anything moves (CollisionScene holds the
       // motion meanwhile): a track starts once it is in.
       m_runner.step();
-      if (!m_session.motionHold().empty() && now - m_start <= m_options.wait_s) return true;
-      m_session.syncGuidanceToRobot();
+      if (!m_session.guard().motionHold().empty() && now - m_start <= m_options.wait_s) return true;
+      m_session.link().syncGuidanceToRobot();
       if (m_options.record) {
         std::string error;
-        if (!m_session.startRecording(*m_options.record, error))
+        if (!m_session.link().startRecording(*m_options.record, error))
           throw UsageError("--record: " + error);
       }
       m_phase = Phase::Running;
@@ -136,18 +136,18 @@ class ServeLoop {
       std::cerr << "handguide-cli serve: the scan is not in the collision world: " << report->error
                 << std::endl;
     // A track needs the robot: once its link is down and the generator has braked, it ends.
-    const LinkStatus link = m_session.link()->status();
+    const LinkStatus link = m_session.link().get()->status();
     const bool link_down = link.state == LinkState::Lost || link.state == LinkState::Fault;
     if (link_down && !link.moving && m_headset == nullptr && !m_options.track.empty() &&
         m_phase != Phase::WaitingForRobot) {
       std::cerr << "handguide-cli serve: the robot link is " << linkStateName(link.state) << " ("
                 << link.message << "); the robot was brought to a smooth stop\n";
-      recording = m_session.stopRecording();
+      recording = m_session.link().stopRecording();
       m_status = 5;
       return false;
     }
     if (m_phase == Phase::Settling && (m_runner.atRest() || now > m_settle_deadline)) {
-      recording = m_session.stopRecording();
+      recording = m_session.link().stopRecording();
       if (interruptRequested()) reportInterrupt("serve", m_runner.atRest());
       return false;
     }
@@ -164,7 +164,7 @@ class ServeLoop {
       const bool was_held = m_next > 0 && track[m_next - 1].hold;
       if (was_held && f.hold &&
           f.time_s - track[m_next - 1].time_s > m_options.setup.session.hand_timeout_s)
-        m_session.inputLost(kTrackInput, StopReason::TrackingLost);
+        m_session.release(kTrackInput, StopReason::TrackingLost);
       m_session.handFrameInBase(kTrackInput,
                                 {f.time_s, f.hand, f.hold, m_options.track_frames[m_next]});
       ++m_next;
@@ -276,7 +276,7 @@ int serve(const std::vector<std::string>& argv) {
   } remove_description{description_file};
 
   Session session(options.setup.session);
-  resolveTrackLinks(options, session.model(), session.kinematics());
+  resolveTrackLinks(options, session.robot().model(), session.robot().kinematics());
   const ServeOptions& o = options;
   SessionRunner runner(session);
   std::string error;
@@ -333,18 +333,18 @@ int serve(const std::vector<std::string>& argv) {
   if (status != 0 && status != 5) return status;
 
   RobotState state;
-  session.robotState(state);
+  session.link().robotState(state);
   nlohmann::json recording = nullptr;
   if (loop.recording) {
     saveTrajectory(*loop.recording, o.record_file);
     std::filesystem::remove(o.record_file + ".autosave.jsonl");
     recording = {{"file", o.record_file}, {"waypoints", loop.recording->size()}};
   }
-  const LinkStatistics stats = session.link()->statistics();
+  const LinkStatistics stats = session.link().get()->statistics();
   const SessionCounters& counters = session.counters();
   nlohmann::json summary = {{"final_joints", array(state.position)},
                             {"final_targets", array(session.guidance().joints())},
-                            {"settled", session.settled()},
+                            {"settled", session.link().settled()},
                             {"peak_joint_speed_rad_s", stats.peak_velocity_rad_s},
                             {"peak_joint_acceleration_rad_s2", stats.peak_acceleration_rad_s2},
                             {"peak_tcp_speed_mps", stats.peak_tcp_speed_mps},
@@ -358,14 +358,15 @@ int serve(const std::vector<std::string>& argv) {
                             {"link_losses", counters.link_losses},
                             {"stops_by_reason", loop.stopsByReason()},
                             {"rejected_frames", session.guidance().rejectedFrames()},
-                            {"placement", placementName(session.placement())},
-                            {"link", linkJson(*session.link())}};
-  summary.update(peakFractions(stats, session.kinematics(), session.settings().motion));
+                            {"placement", placementName(session.placement().kind())},
+                            {"link", linkJson(*session.link().get())}};
+  summary.update(peakFractions(stats, session.robot().kinematics(), session.settings().motion));
   if (headset)
-    summary["headset"] = headsetJson(*headset, session.link(), session.settings().motion.cycle_s);
+    summary["headset"] =
+        headsetJson(*headset, session.link().get(), session.settings().motion.cycle_s);
   if (!o.setup.scan_file.empty()) {
     nlohmann::json clearance = nullptr;
-    if (const CollisionMonitor* monitor = session.collision()) {
+    if (const CollisionMonitor* monitor = session.guard().collision()) {
       const CollisionStatistics c = monitor->statistics();
       auto metres = [](double d) { return std::isfinite(d) ? nlohmann::json(d) : nullptr; };
       clearance = {{"scene", metres(c.min_scene_m)}, {"self", metres(c.min_self_m)}};
@@ -373,14 +374,14 @@ int serve(const std::vector<std::string>& argv) {
       summary["collision_query_ms"] = {{"mean", c.mean_query_ms}, {"max", c.max_query_ms}};
       summary["scan_points"] = monitor->world().scanPoints();
     }
-    summary["collision"] = session.collisionEnabled();
+    summary["collision"] = session.guard().collisionEnabled();
     summary["min_clearance_m"] = clearance;
     summary["collision_slowdowns"] = counters.collision_slowdowns;
     summary["collision_stops"] = counters.collision_stops;
   }
-  if (session.operatorSeen()) {
+  if (session.guard().operatorSeen()) {
     // The headset's wearer as an obstacle (core/collision/operator_obstacles.hpp).
-    const CollisionMonitor* monitor = session.collision();
+    const CollisionMonitor* monitor = session.guard().collision();
     const double d = monitor ? monitor->statistics().min_operator_m : INFINITY;
     summary["min_operator_clearance_m"] = std::isfinite(d) ? nlohmann::json(d) : nullptr;
   }

@@ -17,7 +17,7 @@ int side(HandSide hand) { return static_cast<int>(hand); }
 
 struct RosNode::Impl {
   Impl(Session& s, RosNodeSettings node_settings)
-      : session(s), settings(std::move(node_settings)), data(s.kinematics()) {}
+      : session(s), settings(std::move(node_settings)), data(s.robot().kinematics()) {}
 
   /// A guidance point, as the headset hub handles a tracked hand message: the hand that took
   /// hold guides until it lets go; the other hand is shown only.
@@ -26,7 +26,8 @@ struct RosNode::Impl {
     last_point[side(hand)] = p;
     if (guiding && *guiding != hand) return;
     if (!guiding && !hold[side(hand)]) return;
-    const std::string& base = session.kinematics().link_names[session.kinematics().base_frame];
+    const std::string& base =
+        session.robot().kinematics().link_names[session.robot().kinematics().base_frame];
     const bool world = frame == settings.world_frame;
     if (!world && frame != base) {
       ++counters.refused_points;
@@ -60,16 +61,16 @@ struct RosNode::Impl {
 
   std::string statusJson() const {
     const int held = session.guidance().heldFrame();
-    const auto controller = session.controller();
+    const auto controller = session.control().controller();
     const nlohmann::json status = {
-        {"motion", motionStateName(session.motionState())},
-        {"holding", session.holding()},
-        {"held_link",
-         held >= 0 ? nlohmann::json(session.kinematics().link_names[held]) : nlohmann::json()},
+        {"motion", motionStateName(session.link().motionState())},
+        {"holding", session.control().holding()},
+        {"held_link", held >= 0 ? nlohmann::json(session.robot().kinematics().link_names[held])
+                                : nlohmann::json()},
         {"controller", controller ? nlohmann::json(controller->name()) : nlohmann::json()},
-        {"robot_link",
-         session.link() ? linkStateName(session.link()->status().state) : "disconnected"},
-        {"placement", placementName(session.placement())},
+        {"robot_link", session.link().get() ? linkStateName(session.link().get()->status().state)
+                                            : "disconnected"},
+        {"placement", placementName(session.placement().kind())},
         {"last_error", last_error}};
     return status.dump();
   }
@@ -121,10 +122,11 @@ void RosNode::spinOnce() {
   if (now >= impl.next_state_s) {
     impl.next_state_s = now + 1.0 / impl.settings.state_rate_hz;
     RobotState state;
-    if (impl.session.robotState(state)) {
-      forwardKinematics(impl.session.kinematics(), impl.data, state.position);
-      impl.transport.publishJoints(impl.session.kinematics(), impl.data, state.position,
-                                   state.velocity, state.commanded, impl.session.T_world_base());
+    if (impl.session.link().robotState(state)) {
+      forwardKinematics(impl.session.robot().kinematics(), impl.data, state.position);
+      impl.transport.publishJoints(impl.session.robot().kinematics(), impl.data, state.position,
+                                   state.velocity, state.commanded,
+                                   impl.session.placement().T_world_base());
     }
     impl.transport.publishStatus(impl.statusJson());
   }
@@ -132,7 +134,8 @@ void RosNode::spinOnce() {
   if (now >= impl.next_marker_s || held != impl.last_marker_held) {
     impl.next_marker_s = now + 1.0 / impl.settings.marker_rate_hz;
     impl.last_marker_held = held;
-    impl.transport.publishMarkers(impl.session.kinematics(), impl.session.guidance().zones(), held);
+    impl.transport.publishMarkers(impl.session.robot().kinematics(),
+                                  impl.session.guidance().zones(), held);
   }
 }
 

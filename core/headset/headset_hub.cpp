@@ -43,7 +43,7 @@ RegistrationSettings seenFrom(RegistrationSettings settings,
 /// The robot's joints now: measured when the link reports them, else the guidance targets.
 JointVector robotJointsNow(const Session& session) {
   RobotState state;
-  return session.robotState(state) ? state.position : session.guidance().joints();
+  return session.link().robotState(state) ? state.position : session.guidance().joints();
 }
 
 }  // namespace
@@ -56,13 +56,14 @@ Eigen::Isometry3d guessFromSeed(const Eigen::Isometry3d& T_world_seed) {
 }
 
 HeadsetHub::HeadsetHub(Session& session, HubSettings settings)
-    : m_session(session), m_settings(std::move(settings)), m_data(session.kinematics()) {}
+    : m_session(session), m_settings(std::move(settings)), m_data(session.robot().kinematics()) {}
 
 HeadsetHub::~HeadsetHub() {
   m_registration.cancel();
   m_drift.cancel();
   if (m_controller)
-    m_session.releaseControl({InputKind::Headset, *m_controller}, StopReason::ConnectionLost);
+    m_session.control().releaseControl({InputKind::Headset, *m_controller},
+                                       StopReason::ConnectionLost);
 }
 
 // --- Connections ------------------------------------------------------------------------------
@@ -95,8 +96,8 @@ void HeadsetHub::closed(ConnectionId id) {
   if (it == m_connections.end()) return;
   if (protects(it->second)) untrackOperator();
   if (m_controller == id) {
-    m_session.inputLost(inputOf(it->second), StopReason::ConnectionLost);
-    m_session.releaseControl(inputOf(it->second), StopReason::ConnectionLost);
+    m_session.release(inputOf(it->second), StopReason::ConnectionLost);
+    m_session.control().releaseControl(inputOf(it->second), StopReason::ConnectionLost);
     m_controller.reset();
   }
   m_connections.erase(it);
@@ -171,7 +172,8 @@ void HeadsetHub::handle(Connection& c, Message&& message) {
           if (headJumped(c, m, why)) worldReset(why);
           c.info.head = headsetToWorld(m.pose);
           c.head_arrival_s = m_session.now_s();
-          if (protects(c)) m_session.trackOperator(OperatorPart::Head, c.info.head->translation());
+          if (protects(c))
+            m_session.guard().trackOperator(OperatorPart::Head, c.info.head->translation());
           m_heads.push_back(c.info.head->translation());
           if (m_heads.size() > m_settings.limits.max_head_poses) m_heads.pop_front();
         } else if constexpr (std::is_same_v<T, SeedMsg>) {
@@ -179,8 +181,8 @@ void HeadsetHub::handle(Connection& c, Message&& message) {
         } else if constexpr (std::is_same_v<T, ModeMsg>) {
           if (!requireControl(c, "change the mode")) return;
           // Switching modes ends a hold in progress (smooth stop); control stays.
-          if (m.mode != c.info.mode && m_session.holding())
-            m_session.inputLost(inputOf(c), StopReason::Released);
+          if (m.mode != c.info.mode && m_session.control().holding())
+            m_session.release(inputOf(c), StopReason::Released);
           c.info.mode = m.mode;
           c.guiding_hand.reset();
         } else if constexpr (std::is_same_v<T, DragMsg>) {
@@ -222,7 +224,8 @@ void HeadsetHub::handleHello(Connection& c, const Hello& hello) {
   }
   if (hello.role == Role::Control) {
     std::string why;
-    if (m_controller || !m_session.acquireControl(inputOf(c), /*persistent=*/true, &why)) {
+    if (m_controller ||
+        !m_session.control().acquireControl(inputOf(c), /*persistent=*/true, &why)) {
       ++m_counters.pairing_failures;
       close(c.info.id, kCloseControlRefused,
             (m_controller ? "another headset controls the robot" : why) +
@@ -235,7 +238,7 @@ void HeadsetHub::handleHello(Connection& c, const Hello& hello) {
   c.info.paired = true;
   c.info.role = hello.role;
   c.info.device = hello.device.substr(0, 128);
-  const KinematicModel& kin = m_session.kinematics();
+  const KinematicModel& kin = m_session.robot().kinematics();
   const RobotAssets& robot_assets = assets(c.base_url);
   RobotDescription robot;
   robot.name = kin.robot_name;
@@ -246,7 +249,7 @@ void HeadsetHub::handleHello(Connection& c, const Hello& hello) {
   robot.mesh_base_url = c.base_url + "/robot/meshes";
   robot.hand_timeout_s = m_session.settings().hand_timeout_s;
   std::optional<Eigen::Isometry3d> T;
-  if (m_session.placement() != Placement::None) T = m_session.T_world_base();
+  if (m_session.placement().kind() != Placement::None) T = m_session.placement().T_world_base();
   send(c.info.id, encodeWelcome(hello.role, robot, T, m_settings.fingerprint));
 }
 
@@ -291,7 +294,7 @@ void HeadsetHub::guideWithHand(Connection& c, const HandMsg& hand, const Eigen::
   // The hand that took hold guides until it lets go; the other hand is shown only.
   if (c.guiding_hand && *c.guiding_hand != hand.hand) return;
   if (!hand.tracked) {
-    if (c.guiding_hand) m_session.inputLost(inputOf(c), StopReason::TrackingLost);
+    if (c.guiding_hand) m_session.release(inputOf(c), StopReason::TrackingLost);
     c.guiding_hand.reset();
     return;
   }
@@ -299,7 +302,7 @@ void HeadsetHub::guideWithHand(Connection& c, const HandMsg& hand, const Eigen::
   const HandFrame frame{hand.t, p_world, hand.hold, -1};
   // The probe: the target this frame posts (if any) answers the message's arrival.
   const auto* probed =
-      m_settings.probe_latency ? dynamic_cast<const CyclicLink*>(m_session.link()) : nullptr;
+      m_settings.probe_latency ? dynamic_cast<const CyclicLink*>(m_session.link().get()) : nullptr;
   if (probed) probed->latencyProbe().stampNext(m_received_s);
   const SessionInput result = m_session.handFrameInWorld(inputOf(c), frame);
   if (probed) probed->latencyProbe().take();  // no target posted: the stamp is void
@@ -331,14 +334,15 @@ void HeadsetHub::trackOperatorHand(const Connection& c, Hand side) {
   // holds is an obstacle, the guiding one and both between holds (the robot rests) are not.
   const bool controls = m_controller == c.info.id;
   const bool obstacle = !controls || (c.guiding_hand && *c.guiding_hand != side);
-  m_session.trackOperator(part(side), obstacle ? shown : std::nullopt);
+  m_session.guard().trackOperator(part(side), obstacle ? shown : std::nullopt);
   if (controls && !c.guiding_hand)
-    m_session.trackOperator(part(side == Hand::Left ? Hand::Right : Hand::Left), std::nullopt);
+    m_session.guard().trackOperator(part(side == Hand::Left ? Hand::Right : Hand::Left),
+                                    std::nullopt);
 }
 
 void HeadsetHub::untrackOperator() {
   for (OperatorPart part : {OperatorPart::Head, OperatorPart::LeftHand, OperatorPart::RightHand})
-    m_session.trackOperator(part, std::nullopt);
+    m_session.guard().trackOperator(part, std::nullopt);
 }
 
 void HeadsetHub::handleDrag(Connection& c, const DragMsg& drag) {
@@ -386,7 +390,7 @@ void HeadsetHub::handleMeshDone(Connection& c, const MeshDone& done) {
   std::map<std::uint32_t, TriangleMesh> parts;
   parts.swap(c.mesh_parts);
   c.mesh_vertices = c.mesh_bytes = 0;
-  if (done.drift_check && m_session.placement() != Placement::Registered) {
+  if (done.drift_check && m_session.placement().kind() != Placement::Registered) {
     refuse(c, "refused",
            "a drift check (mesh_done purpose \"drift\") needs an accepted registration");
     return;
@@ -416,11 +420,11 @@ void HeadsetHub::tickDriftCheck() {
   if (std::optional<DriftCheck> check = m_drift.takeResult()) {
     // A placement made since (a new accept, a reset) is not judged by an old check.
     if (check->status != RegistrationStatus::Cancelled &&
-        m_session.placementGeneration() == m_drift_generation &&
-        m_session.placement() == Placement::Registered) {
+        m_session.placement().generation() == m_drift_generation &&
+        m_session.placement().kind() == Placement::Registered) {
       ++m_counters.drift_checks;
-      m_session.noteDrift({check->translation_m, check->rotation_rad, check->drifted},
-                          check->summary);
+      m_session.placement().noteDrift({check->translation_m, check->rotation_rad, check->drifted},
+                                      check->summary);
       if (check->drifted) {
         RegistrationUpdate update;
         update.status = "stale";
@@ -433,13 +437,13 @@ void HeadsetHub::tickDriftCheck() {
   }
   if (!m_drift_pending || !m_uploaded) return;
   m_drift_pending = false;
-  if (m_session.placement() != Placement::Registered) return;
+  if (m_session.placement().kind() != Placement::Registered) return;
   Scan scan = uploadedScan();
   const RegistrationSettings settings = scanSettings();
   const JointVector q = robotJointsNow(m_session);
-  m_drift_generation = m_session.placementGeneration();
-  m_drift.start(std::move(scan), m_session.model(), m_session.kinematics(), q,
-                m_session.T_world_base(), settings, m_settings.drift);
+  m_drift_generation = m_session.placement().generation();
+  m_drift.start(std::move(scan), m_session.robot().model(), m_session.robot().kinematics(), q,
+                m_session.placement().T_world_base(), settings, m_settings.drift);
 }
 
 RegistrationSettings HeadsetHub::scanSettings() const {
@@ -477,13 +481,13 @@ void HeadsetHub::handleRegister(Connection& c) {
   const JointVector q = robotJointsNow(m_session);
   const Eigen::Isometry3d guess = guessFromSeed(*m_seed);
   if (const std::string problem =
-          validateRegistration(scan, m_session.kinematics(), q, guess, settings);
+          validateRegistration(scan, m_session.robot().kinematics(), q, guess, settings);
       !problem.empty()) {
     refuse(c, "bad_registration_input", problem);
     return;
   }
-  m_registration.start(std::move(scan), m_session.model(), m_session.kinematics(), q, guess,
-                       settings);
+  m_registration.start(std::move(scan), m_session.robot().model(), m_session.robot().kinematics(),
+                       q, guess, settings);
   m_last_progress_sent = -1.0;
   RegistrationUpdate update;
   update.status = "running";
@@ -513,8 +517,8 @@ void HeadsetHub::worldReset(const std::string& why) {
   m_uploaded_parts.clear();
   m_uploaded.reset();
   m_upload_heads.clear();
-  const bool was_placed = m_session.placement() != Placement::None;
-  m_session.worldReset(why);
+  const bool was_placed = m_session.placement().kind() != Placement::None;
+  m_session.placement().worldReset(why);
   if (!was_placed) return;
   RegistrationUpdate update;
   update.status = "stale";
@@ -529,8 +533,8 @@ void HeadsetHub::handleAccept(Connection& c) {
     refuse(c, "nothing_to_accept", "no registration that passed the quality gate to accept");
     return;
   }
-  m_session.acceptRegistration(m_last_result->T_world_base, qualityLine(*m_last_result),
-                               placementBound(*m_last_result));
+  m_session.placement().acceptRegistration(m_last_result->T_world_base, qualityLine(*m_last_result),
+                                           placementBound(*m_last_result));
   RegistrationUpdate update;
   update.status = "accepted";
   update.progress = 1.0;
@@ -588,33 +592,33 @@ void HeadsetHub::noteEvents(const std::vector<SessionEvent>& events) {
 }
 
 void HeadsetHub::broadcastState() {
-  const KinematicModel& kin = m_session.kinematics();
+  const KinematicModel& kin = m_session.robot().kinematics();
   StateUpdate s;
   s.t = m_session.now_s();
   RobotState robot;
   const JointVector& targets = m_session.guidance().joints();
-  const bool has_state = m_session.robotState(robot) && robot.position.size() == kin.dof();
+  const bool has_state = m_session.link().robotState(robot) && robot.position.size() == kin.dof();
   const JointVector q = has_state ? robot.position : targets;
   s.q.assign(q.data(), q.data() + q.size());
   s.q_cmd.assign(targets.data(), targets.data() + targets.size());
   const int held = m_session.guidance().heldFrame();
-  if (held >= 0 && m_session.holding()) s.held_link = kin.link_names[held];
+  if (held >= 0 && m_session.control().holding()) s.held_link = kin.link_names[held];
   s.mode = Mode::PushPull;
   if (m_controller) s.mode = m_connections.at(*m_controller).info.mode;
-  const MotionState motion = m_session.motionState();
+  const MotionState motion = m_session.link().motionState();
   s.motion = motionStateName(motion);
-  s.robot_link = linkStateName(m_session.robotLinkState());
-  if (const auto who = m_session.controller()) s.controller = who->name();
+  s.robot_link = linkStateName(m_session.link().robotLinkState());
+  if (const auto who = m_session.control().controller()) s.controller = who->name();
   if (has_state && robot.velocity.size() == kin.dof()) {
     forwardKinematics(kin, m_data, robot.position);
     computeJacobian(kin, m_data);
     s.tcp_speed_mps = (m_data.jacobian.topRows<3>() * robot.velocity).norm();
   }
-  s.tcp_cap_mps = m_session.tcpSpeedCap();
-  s.referenced = m_session.placement() != Placement::None;
-  s.placement = placementName(m_session.placement());
+  s.tcp_cap_mps = m_session.link().tcpSpeedCap();
+  s.referenced = m_session.placement().kind() != Placement::None;
+  s.placement = placementName(m_session.placement().kind());
   if (motion == MotionState::Stopping) s.stop_reason = m_stop_reason;
-  if (const auto& drift = m_session.lastDrift()) {
+  if (const auto& drift = m_session.placement().lastDrift()) {
     s.drift_mm = 1000.0 * drift->translation_m;
     s.drift_deg = drift->rotation_rad * 180.0 / M_PI;
   }
@@ -642,8 +646,9 @@ const RobotAssets& HeadsetHub::assets(const std::string& base_url) {
   if (it == m_assets.end()) {
     if (m_assets.size() > 16) m_assets.clear();  // a bounded cache of host names
     it = m_assets
-             .emplace(base_url, buildRobotAssets(m_session.model(), m_session.settings().model_file,
-                                                 m_settings.model_load, base_url + "/robot/meshes"))
+             .emplace(base_url,
+                      buildRobotAssets(m_session.robot().model(), m_session.settings().model_file,
+                                       m_settings.model_load, base_url + "/robot/meshes"))
              .first;
   }
   return it->second;

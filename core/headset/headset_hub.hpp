@@ -5,7 +5,7 @@
 /// sends what takeOutgoing() returns; tests drive it directly.
 ///
 /// Operator protection: the head and the hands that do not guide of one headset's wearer go to
-/// Session::trackOperator() (the controlling headset's, else the first paired one that sends
+/// SessionGuard::trackOperator() (the controlling headset's, else the first paired one that sends
 /// head poses), so the robot stops short of them (PROTOCOL.md, "Operator protection").
 ///
 /// Rules it adds to the Session's: hello first (else 4001), the token (4001), protocol 1 (4002),

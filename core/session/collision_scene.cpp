@@ -29,12 +29,13 @@ void CollisionScene::clearScan() {
 
 CollisionScene::Key CollisionScene::wantedKey() const {
   Key key;  // all zero: the links' own pairs only
-  if (!hasScan() || m_session.placement() == Placement::None) return key;
+  if (!hasScan() || m_session.placement().kind() == Placement::None) return key;
   key.scan = m_scan_version;
   key.placed = true;
-  key.T_world_base = m_session.T_world_base().matrix();
-  key.robot_epoch = m_session.robotEpoch();
-  if (m_session.placement() == Placement::Registered) key.bound = m_session.placementBound();
+  key.T_world_base = m_session.placement().T_world_base().matrix();
+  key.robot_epoch = m_session.link().robotEpoch();
+  if (m_session.placement().kind() == Placement::Registered)
+    key.bound = m_session.placement().bound();
   return key;
 }
 
@@ -45,9 +46,9 @@ void CollisionScene::update() {
   const bool unguarded = hasScan() && !(m_installed && m_installed->placed) &&
                          (m_status == Status::Building || m_status == Status::WaitingForJoints);
   if (unguarded)
-    m_session.holdMotion(kSceneBuilding);
-  else if (m_session.motionHold() == kSceneBuilding)
-    m_session.releaseMotionHold();
+    m_session.guard().holdMotion(kSceneBuilding);
+  else if (m_session.guard().motionHold() == kSceneBuilding)
+    m_session.guard().releaseMotionHold();
 }
 
 void CollisionScene::followSession() {
@@ -63,8 +64,9 @@ void CollisionScene::followSession() {
     m_status = hasScan() ? Status::WaitingForPlace : Status::NoScan;
     // Withdraw a scan that is in; without one, a world of the links alone once a headset tracks
     // the operator (their head and hands join it as obstacles).
-    const bool build = m_installed ? m_installed->placed
-                                   : m_session.operatorSeen() && m_session.collision() == nullptr;
+    const bool build =
+        m_installed ? m_installed->placed
+                    : m_session.guard().operatorSeen() && m_session.guard().collision() == nullptr;
     if (build && !(m_failed && *m_failed == wanted)) startBuild(wanted);
     return;
   }
@@ -77,7 +79,8 @@ void CollisionScene::followSession() {
     return;
   }
   RobotState state;
-  if (!m_session.robotState(state) || state.position.size() != m_session.kinematics().dof()) {
+  if (!m_session.link().robotState(state) ||
+      state.position.size() != m_session.robot().kinematics().dof()) {
     m_status = Status::WaitingForJoints;  // cutting the robot out at a guess deletes obstacles
     return;
   }
@@ -89,12 +92,13 @@ void CollisionScene::finishBuild() {
 }
 
 void CollisionScene::startBuild(const Key& key) {
-  Eigen::VectorXd q_robot = Eigen::VectorXd::Zero(m_session.kinematics().dof());
+  Eigen::VectorXd q_robot = Eigen::VectorXd::Zero(m_session.robot().kinematics().dof());
   RobotState state;
-  if (key.placed && m_session.robotState(state)) q_robot = state.position;
+  if (key.placed && m_session.link().robotState(state)) q_robot = state.position;
   std::vector<Eigen::Vector3f> points;
   if (key.placed) points = m_points_world;
-  const Eigen::Isometry3f T_base_world = m_session.T_world_base().inverse().cast<float>();
+  const Eigen::Isometry3f T_base_world =
+      m_session.placement().T_world_base().inverse().cast<float>();
   CollisionWorldSettings world_settings = m_settings;
   world_settings.scan_bound_m = key.bound.translation_m;
   world_settings.scan_bound_rad = key.bound.rotation_rad;
@@ -102,8 +106,8 @@ void CollisionScene::startBuild(const Key& key) {
   m_status = Status::Building;
   m_build = std::async(
       std::launch::async,
-      [&model = m_session.model(), &kinematics = m_session.kinematics(), settings = world_settings,
-       points = std::move(points), T_base_world, q_robot]() mutable {
+      [&model = m_session.robot().model(), &kinematics = m_session.robot().kinematics(),
+       settings = world_settings, points = std::move(points), T_base_world, q_robot]() mutable {
         Built built;
         built.report.scan_points = points.size();
         built.report.with_scan = !points.empty();
@@ -126,7 +130,7 @@ void CollisionScene::install(Built built) {
   const Key key = *m_building;
   m_building.reset();
   if (built.report.ok) {
-    m_session.setCollisionWorld(std::move(built.world));
+    m_session.guard().setCollisionWorld(std::move(built.world));
     m_installed = key;
     m_failed.reset();
   } else {

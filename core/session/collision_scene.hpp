@@ -6,19 +6,19 @@
 ///   its joints, is re-posed on every placement change (an accept, a manual placement, a
 ///   restored registration, from any driver or a headset) and leaves when the place is
 ///   withdrawn.
-/// - While the placement is Registered, the registration's 95 % bound (Session::placementBound)
+/// - While the placement is Registered, the registration's 95 % bound (PlacementKeeper::bound)
 ///   widens the scan pairs' stop and slow-down distances (CollisionWorldSettings::scan_bound_m,
 ///   scan_bound_rad): a registration error within it cannot eat the stop distance. A manual,
 ///   restored (unverified) or stale placement adds nothing.
 /// - The robot's own points (CollisionWorldSettings::own_points_margin_m around the robot) are
 ///   cut out at the joints the link *reported*, and again whenever the robot starts reporting
-///   afresh (Session::robotEpoch(): a link attached or replaced, an RSI controller restarted).
+///   afresh (SessionLink::robotEpoch(): a link attached or replaced, an RSI controller restarted).
 /// - Without a scan, a world of the links alone is built once a headset has tracked the
-///   operator (Session::operatorSeen()), so the operator's head and hands have a world to join.
+///   operator (SessionGuard::operatorSeen()), so the operator's head and hands have a world.
 /// - Every new world is built on a worker thread and handed over whole
-///   (Session::setCollisionWorld): until it is in, the previous world keeps guarding the
+///   (SessionGuard::setCollisionWorld): until it is in, the previous world keeps guarding the
 ///   motion. Before the scan is in a world for the first time, motion is held
-///   (Session::holdMotion): nothing runs unguarded while the scene is built.
+///   (SessionGuard::holdMotion): nothing runs unguarded while the scene is built.
 ///
 /// Threading: owner thread only (the runner's). The build thread touches only the world it
 /// builds and the session's const model and kinematics; the destructor waits for it.

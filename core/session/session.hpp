@@ -44,6 +44,12 @@
 /// motion generator → robot. tick() (≥ 50 Hz, from the driver's loop or timer) runs the input
 /// watchdog, watches the robot link and feeds the recorder.
 ///
+/// The Session composes its parts, each with one job and its own header: the robot it drives
+/// (SessionRobot), the link to it (SessionLink), the one-controller arbiter (SessionControl),
+/// the placement (PlacementKeeper) and what guards the motion (SessionGuard: collision world,
+/// motion hold, the operator). Drivers reach them through robot(), link(), control(),
+/// placement() and guard(); the rules between them are enforced here.
+///
 /// Threading: not thread-safe. One owner thread (the GUI thread, the CLI main thread or the
 /// server's event loop) calls every method; the link runs its own cycle thread behind the
 /// RobotLink contract.
@@ -59,22 +65,19 @@
 
 #include "core/collision/operator_obstacles.hpp"
 #include "core/guidance/guidance_engine.hpp"
-#include "core/kinematics/kinematic_model.hpp"
 #include "core/link/robot_link.hpp"
-#include "core/model/chain.hpp"
 #include "core/model/model_loader.hpp"
-#include "core/model/robot_model.hpp"
 #include "core/motion/clearance_feed.hpp"
 #include "core/motion/motion_controller.hpp"
+#include "core/session/placement_keeper.hpp"
 #include "core/session/session_clock.hpp"
+#include "core/session/session_control.hpp"
+#include "core/session/session_guard.hpp"
+#include "core/session/session_link.hpp"
+#include "core/session/session_robot.hpp"
 #include "core/session/session_types.hpp"
-#include "core/trajectory/recorder.hpp"
 
 namespace hg {
-
-class CollisionMonitor;
-class CollisionWorld;
-struct ReplaySettings;
 
 struct SessionSettings {
   std::filesystem::path model_file;  ///< .urdf or .xacro
@@ -109,46 +112,8 @@ class Session {
   /// fills `error` when it cannot start; the session keeps running without a robot. Drivers
   /// attach through SessionRunner::attach(), which builds the link from its spec.
   bool attachLink(std::unique_ptr<RobotLink> link, std::string& error);
-  /// Counts the times the robot started reporting its joints afresh: a link attached, or a link
-  /// back in Connected after Waiting or Lost (an RSI controller restarted, maybe elsewhere).
-  std::uint64_t robotEpoch() const { return m_robot_epoch; }
   /// Stops and drops the link.
   void detachLink();
-  bool hasLink() const { return m_link != nullptr; }
-  /// Read-only access for drivers (state, status, statistics). Commands go through the session.
-  const RobotLink* link() const { return m_link.get(); }
-  /// The link for a trajectory replay (core/trajectory/replay.hpp), which streams joint-space
-  /// setpoints through the link's own generator and so needs no registration; stop() still
-  /// ends it (requestStop() ends a stream). The replay takes control as kReplayInput: while it
-  /// runs, held frames of every other input and joint commands are refused ("replay has
-  /// control"). Null with `why` when there is no link, the robot has not reported its joints
-  /// yet, or another input has control.
-  RobotLink* beginReplay(std::string& why);
-  /// Gives control back after a replay; the guidance targets take the robot's setpoint.
-  void endReplay();
-  /// What every replay on this session starts from (drivers set the speeds): the path-rate
-  /// bounds of the generator's limits with the retime's margin, and the collision feed, so the
-  /// replay slows and stops along its path for the operator and resumes once they step back.
-  ReplaySettings replaySettings() const;
-  /// The latest measured state; false without a link or before its first state.
-  bool robotState(RobotState& out) const;
-  /// The link's state as inputs should see it: Waiting while the link is up but the robot has
-  /// not reported its joints yet (nothing can be guided then); Disconnected without a link.
-  LinkState robotLinkState() const;
-  /// Operator speed override (0, 1] and the TCP cap (m/s, ≤ 0: off), now and at every attach.
-  void setVelocityScale(double scale);
-  void setTcpSpeedCap(double cap_mps);
-  double tcpSpeedCap() const { return m_tcp_cap_mps; }
-
-  // --- Control --------------------------------------------------------------------------------
-  /// Makes `who` the controller. Refused (false, `why` filled) while another input controls.
-  /// `persistent`: kept until releaseControl() (a headset connection); otherwise given back on
-  /// the next release of the hold (the mouse, a track).
-  bool acquireControl(InputId who, bool persistent, std::string* why = nullptr);
-  /// Gives control back; a hold in progress ends with a smooth stop (`reason`).
-  void releaseControl(InputId who, StopReason reason = StopReason::Released);
-  std::optional<InputId> controller() const { return m_controller; }
-  bool holding() const { return m_holding; }
 
   // --- Inputs ---------------------------------------------------------------------------------
   /// Link push/pull for one hand frame in the robot base frame. A held frame from a
@@ -167,179 +132,79 @@ class Session {
   /// needed. Refused while any input has control or holds, before the robot reported its
   /// joints, or outside the limits.
   bool commandJoints(const JointVector& q, std::string* why = nullptr);
-  /// `who` lets go (the mouse button is released): smooth stop if it was holding.
-  void release(InputId who);
-  /// The input's tracking or connection was lost: smooth stop if it was holding.
-  void inputLost(InputId who, StopReason reason);
+  /// `who` lets go (`reason` Released: the mouse button is released) or its tracking or
+  /// connection was lost: a smooth stop if it was holding; a lost connection also gives its
+  /// control back.
+  void release(InputId who, StopReason reason = StopReason::Released);
   /// Stop everything now (the Stop action, a headset's `stop`): smooth jerk-limited stop.
   void stop(StopReason reason = StopReason::StopCommand);
   /// Runs the watchdog, watches the link, feeds the recorder. Call at ≥ 50 Hz.
   void tick();
 
-  // --- Placement (T_world_base) ---------------------------------------------------------------
-  // Each change is a PlacementChanged event, so every driver hears of a headset's accepted
-  // registration (core/headset calls acceptRegistration) as of its own.
-  /// An accepted registration: headset input may now move the real robot.
-  void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
-                          const PlacementBound& bound = {});
-  /// The operator's manual placement (teleoperation mode); unlocks headset input too.
-  void placeManually(const Eigen::Isometry3d& T_world_base);
-  /// A registration restored from a cell file: places the hologram, unlocks nothing until it is
-  /// accepted again (Placement::Unverified).
-  void restoreRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
-                           const PlacementBound& bound = {});
-  /// The headset's world frame was reset (`why`): a smooth stop, and a placement in that frame
-  /// (accepted, restored or manual) becomes Stale until a new accept or placement.
-  void worldReset(const std::string& why);
-  /// A drift check of the accepted registration (core/headset's drift watch): recorded as
-  /// lastDrift() with a DriftChecked event (`summary`); when it drifted, a smooth stop
-  /// (StopReason::Drift) and the placement becomes Stale (`summary` says by how much). Ignored
-  /// unless the placement is Registered.
-  void noteDrift(const DriftFigure& figure, const std::string& summary);
-  /// The last drift check since the placement was made; nullopt before one.
-  const std::optional<DriftFigure>& lastDrift() const { return m_last_drift; }
-  /// Why a Stale placement went stale: the reset's or the drift's message, and which it was.
-  const std::string& staleReason() const { return m_stale_reason; }
-  StopReason staleCause() const { return m_stale_cause; }
-  /// Moves the hologram without unlocking anything (e.g. the GUI's display before a decision);
-  /// resets the placement to None when it changes T_world_base.
-  void setT_world_base(const Eigen::Isometry3d& T);
-  const Eigen::Isometry3d& T_world_base() const { return m_T_world_base; }
-  Placement placement() const { return m_placement; }
-  /// Counts the placement's changes (each one a PlacementChanged event): a driver that remembers
-  /// it knows whether anything changed since, whoever changed it and whatever events it missed.
-  std::uint64_t placementGeneration() const { return m_placement_generation; }
-  const std::string& registrationQuality() const { return m_registration_quality; }
-  /// The registration's 95 % bound, kept with an accepted or restored registration (zero for
-  /// any other placement); the collision scene adds it only while the placement is Registered.
-  const PlacementBound& placementBound() const { return m_placement_bound; }
-  /// Why headset (world-frame) input may not move the robot now; empty when it may.
-  std::string worldInputRefusal() const;
-
-  // --- Collision (core/collision) ------------------------------------------------------------
-  /// Puts `world` (the links and a scene in the base frame) in charge: the first one starts the
-  /// collision worker, a later one replaces the world the worker queries between two queries,
-  /// so the old world guards the motion until the new one is in (CollisionMonitor::
-  /// replaceWorld). The scene policy (which scan, posed where, without which points) is the
-  /// runner's: CollisionScene (collision_scene.hpp).
-  void setCollisionWorld(std::unique_ptr<CollisionWorld> world);
-  /// Holds every motion command (holds, joint commands, replays) with `why` as the refusal,
-  /// while what should guard the motion is not there yet (the first collision world with the
-  /// scan being built: CollisionScene); releaseMotionHold() lifts it.
-  void holdMotion(const std::string& why);
-  void releaseMotionHold() { m_motion_hold.clear(); }
-  /// Why motion is held now (empty: it is not).
-  const std::string& motionHold() const { return m_motion_hold; }
-  /// Collision scaling on or off (on once a world is given); off withdraws every scaling.
-  void setCollisionEnabled(bool on);
-  bool collisionEnabled() const;
-  /// The worker (null before any scene): its world, latest report and statistics.
-  const CollisionMonitor* collision() const { return m_collision.get(); }
-
-  // --- Operator protection (core/collision/operator_obstacles.hpp) -------------------------
-  /// Where a headset sees the operator's `part` now, in its world frame (z up); nullopt: not
-  /// tracked (or the hand that guides), it leaves the collision world at once. Without a valid
-  /// placement (None, Stale) nothing can be posed: an OperatorUnprotected event says so once.
-  void trackOperator(OperatorPart part, const std::optional<Eigen::Vector3d>& p_world);
-  /// A headset has tracked the operator in this session (the collision scene then builds a
-  /// world even without a scan).
-  bool operatorSeen() const { return m_operator_seen; }
-  /// The operator's obstacles as last handed to the collision worker (base frame).
-  const OperatorObstacles& operatorObstacles() const { return m_operator; }
-
-  // --- Recording ------------------------------------------------------------------------------
-  /// Starts the recorder tap (fed by tick()). False with `error` on bad settings.
-  bool startRecording(const RecorderSettings& settings, std::string& error);
-  /// Ends the recording with the latest state and returns it; nullopt when none is running.
-  std::optional<Trajectory> stopRecording();
-  bool recording() const { return m_recorder != nullptr; }
-  /// The waypoints the running recording holds so far (0 when none runs).
-  std::size_t recordedWaypoints() const;
-
-  // --- State ----------------------------------------------------------------------------------
-  /// The robot rests on its setpoint: generator settled, |q̇| < 1e-3, |q − q_cmd| < 1e-4.
-  bool settled() const;
-  MotionState motionState() const;
+  // --- Events and state -----------------------------------------------------------------------
   /// Events since the last call (stops with their reason, control changes, refusals).
   std::vector<SessionEvent> takeEvents();
   const SessionCounters& counters() const { return m_counters; }
   double now_s() const { return m_clock->now_s(); }
+  const SessionSettings& settings() const { return m_settings; }
 
-  const RobotModel& model() const { return m_model; }
-  const Chain& chain() const { return m_chain; }
-  const KinematicModel& kinematics() const { return m_kinematics; }
+  // --- The parts ------------------------------------------------------------------------------
+  /// The robot: model, chain, kinematics, the generator's limits.
+  const SessionRobot& robot() const { return *m_robot; }
   GuidanceEngine& guidance() { return *m_guidance; }
   const GuidanceEngine& guidance() const { return *m_guidance; }
-  const SessionSettings& settings() const { return m_settings; }
-  /// Re-aligns the guidance targets with the robot's setpoint (after a stop, at connect); false
-  /// while the robot has not reported a state yet.
-  bool syncGuidanceToRobot();
+  /// The robot link's state, the speed limits, the recorder tap.
+  SessionLink& link() { return m_link; }
+  const SessionLink& link() const { return m_link; }
+  /// Who controls the robot; a replay's turn at control.
+  SessionControl& control() { return m_control; }
+  const SessionControl& control() const { return m_control; }
+  /// T_world_base and how it came about.
+  PlacementKeeper& placement() { return m_placement; }
+  const PlacementKeeper& placement() const { return m_placement; }
+  /// The collision world, the motion hold, the operator.
+  SessionGuard& guard() { return m_guard; }
+  const SessionGuard& guard() const { return m_guard; }
 
  private:
+  friend class PlacementKeeper;
+  friend class SessionControl;
+  friend class SessionGuard;
+  friend class SessionLink;
+
+  static constexpr const char* kNoJointsYet =
+      "the robot link is waiting: the robot has not reported its joints yet";
+
   bool admitHeld(InputId who, std::string& why);
   /// A link is attached but the robot has not reported its joints yet.
-  bool awaitingJoints() const;
+  bool awaitingJoints() const { return m_link.awaitingJoints(); }
   /// "<controller> holds the robot" (or "an input …"), the refusal while a hold runs.
   std::string holderHoldsTheRobot() const;
   void endHold(StopReason reason);
   /// Holds the guidance targets on the leash and hands them to the link.
   void forwardTargets();
-  void emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message);
-  void emitPlacementChanged();
+  void emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message,
+                 std::optional<InputId> origin = std::nullopt);
   void watchLink();
   void watchCollision();
   void adoptCollisionStop();
-  /// Poses the fresh operator parts in the base frame with the mode's band and hands them to the
-  /// collision worker; drops the stale ones.
-  void updateOperator();
 
   SessionSettings m_settings;
   SteadySessionClock m_steady_clock;
   const SessionClock* m_clock;
-  RobotModel m_model;
-  Chain m_chain;
-  KinematicModel m_kinematics;
-  MotionLimits m_limits;  ///< the generator's, for the leash
+  std::unique_ptr<SessionRobot> m_robot;
   std::unique_ptr<GuidanceEngine> m_guidance;
-  std::unique_ptr<RobotLink> m_link;
-  std::unique_ptr<TrajectoryRecorder> m_recorder;
-  Eigen::Isometry3d m_T_world_base = Eigen::Isometry3d::Identity();
-  Placement m_placement = Placement::None;
-  std::uint64_t m_placement_generation = 0;
-  std::uint64_t m_robot_epoch = 0;
-  std::string m_registration_quality;
-  PlacementBound m_placement_bound;
-  std::string m_stale_reason;                         ///< why the placement went stale
-  StopReason m_stale_cause = StopReason::WorldReset;  ///< WorldReset or Drift
-  std::optional<DriftFigure> m_last_drift;
-  double m_tcp_cap_mps;
-  double m_velocity_scale = 1.0;
-
-  std::optional<InputId> m_controller;
-  bool m_controller_persistent = false;
-  bool m_holding = false;
-  bool m_streaming_hold = false;  ///< the hold comes from a streaming input (watchdog applies)
-  double m_last_input_s = 0.0;
+  SessionLink m_link;
+  SessionControl m_control;
+  PlacementKeeper m_placement;
+  SessionGuard m_guard;
   double m_last_tick_s = 0.0;
   bool m_previous_tick_late = false;  ///< the watchdog's grace is one late tick, never two
   bool m_resync_on_next_hold = false;
-  bool m_stopping = false;
-  LinkState m_last_link_state = LinkState::Disconnected;
   std::vector<SessionEvent> m_events;
   SessionCounters m_counters;
-  std::unique_ptr<CollisionMonitor> m_collision;
-  bool m_collision_enabled = true;
   std::uint64_t m_collision_stops_seen = 0;
   bool m_adopt_collision_stop = false;  ///< a collision stop's setpoint is still to be adopted
-  std::string m_motion_hold;            ///< holdMotion()'s reason; empty: not held
-  struct TrackedPart {
-    std::optional<Eigen::Vector3d> p_world;
-    double time_s = 0.0;  ///< when it was heard of
-  };
-  std::array<TrackedPart, 3> m_operator_parts;  ///< by OperatorPart
-  OperatorObstacles m_operator;
-  bool m_operator_seen = false;
-  bool m_operator_unprotected_said = false;
   /// The operator part whose stop was reported, until the motion runs free again: a stop that
   /// creeps in (blocked, a cycle free, blocked) is one event.
   int m_reported_operator_stop = -1;

@@ -26,11 +26,11 @@ bool SessionRunner::start(const SessionSetup& setup, std::string& error) {
     return false;
   }
   if (setup.world_base)
-    m_session.placeManually(*setup.world_base);
+    m_session.placement().placeManually(*setup.world_base);
   else if (setup.registration)
-    m_session.restoreRegistration(setup.registration->T_world_base, setup.registration->quality,
-                                  setup.registration->bound);
-  m_session.setCollisionEnabled(setup.collision);
+    m_session.placement().restoreRegistration(
+        setup.registration->T_world_base, setup.registration->quality, setup.registration->bound);
+  m_session.guard().setCollisionEnabled(setup.collision);
   if (!scan_points.empty()) m_scene.setScan(std::move(scan_points));
   return true;
 }
@@ -39,7 +39,8 @@ RobotLink* SessionRunner::attach(const LinkSpec& spec, const LinkFactoryOptions&
                                  std::string& error) {
   std::unique_ptr<RobotLink> link;
   try {
-    link = makeRobotLink(spec, m_session.kinematics(), m_session.settings().motion, options);
+    link =
+        makeRobotLink(spec, m_session.robot().kinematics(), m_session.settings().motion, options);
   } catch (const std::exception& e) {
     error = e.what();
     return nullptr;
@@ -64,12 +65,12 @@ std::vector<SessionEvent> SessionRunner::step() {
 void SessionRunner::stopSmoothly(StopReason reason) { m_session.stop(reason); }
 
 bool SessionRunner::atRest() const {
-  const RobotLink* link = m_session.link();
+  const RobotLink* link = m_session.link().get();
   if (!link) return true;
   const LinkStatus status = link->status();
   // A robot that is not exchanging cycles (down, or not reported yet) is moved by nothing.
   if (status.state != LinkState::Connected) return !status.moving;
-  return m_session.settled();
+  return m_session.link().settled();
 }
 
 }  // namespace hg

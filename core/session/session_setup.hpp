@@ -22,7 +22,7 @@ struct Cell;
 inline constexpr double kMaxRealHandTimeoutS = 0.2;
 
 /// A registration carried over from a cell file: restored as unverified
-/// (Session::restoreRegistration).
+/// (PlacementKeeper::restoreRegistration).
 struct RestoredRegistration {
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
   std::string quality;   ///< the gate's verdict as it was accepted

@@ -3,6 +3,7 @@
 /// motion is doing, and the events drivers report (session.hpp).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "core/guidance/end_effector_drag.hpp"
@@ -25,7 +26,7 @@ struct InputId {
   std::string name() const;
 };
 
-/// The input a trajectory replay controls the robot as (Session::beginReplay).
+/// The input a trajectory replay controls the robot as (SessionControl::beginReplay).
 inline constexpr InputId kReplayInput{InputKind::Replay, 0};
 
 enum class StopReason {
@@ -65,7 +66,7 @@ struct PlacementBound {
   bool operator==(const PlacementBound&) const = default;
 };
 
-/// A part of the operator the headset tracks (Session::trackOperator).
+/// A part of the operator the headset tracks (SessionGuard::trackOperator).
 enum class OperatorPart { Head, LeftHand, RightHand };
 
 struct SessionEvent {
@@ -91,6 +92,9 @@ struct SessionEvent {
   Kind kind = Kind::Stopped;
   StopReason reason = StopReason::StopCommand;
   std::string message;
+  /// The input that caused it (taking or giving back control, letting go, its tracking or its
+  /// connection lost); nullopt when none did (the link, collision, a stop, reset or placement).
+  std::optional<InputId> origin;
 };
 
 /// The last drift check of the accepted registration (core/registration/drift_check.hpp): how

@@ -54,7 +54,7 @@ struct ReplaySettings {
   /// The link's collision feed: the replay slows and stops along its path for the operator and
   /// goes on where it stopped once they step back (path_stream.hpp). Null: the operator's pairs
   /// are the safety filter's alone, whose stop ends the replay as a scene stop does.
-  /// Session::replaySettings() fills it.
+  /// SessionControl::replaySettings() fills it.
   std::shared_ptr<const ClearanceFeed> clearance;
 };
 

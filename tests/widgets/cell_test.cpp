@@ -94,7 +94,7 @@ class CellTest : public QObject {
       QVERIFY(list);
       for (unsigned seed : {1u, 2u}) {
         const QString file = m_dir.path() + QString("/path%1.json").arg(seed);
-        saveTrajectory(taughtPath(controller.session()->kinematics(), 30, seed),
+        saveTrajectory(taughtPath(controller.session()->robot().kinematics(), 30, seed),
                        file.toStdString());
         QVERIFY(list->openFile(file));
       }
@@ -125,7 +125,8 @@ class CellTest : public QObject {
     QVERIFY(controller.placement().T_world_base().matrix() == registrationPose().matrix());
     QCOMPARE(controller.placement().acceptedDate(), std::string("2026-12-17T18:00:00Z"));
     QCOMPARE(controller.placement().acceptedFitness(), 0.93);
-    QCOMPARE(controller.session()->registrationQuality(), std::string("RMS 1.8 mm — accepted"));
+    QCOMPARE(controller.session()->placement().registrationQuality(),
+             std::string("RMS 1.8 mm — accepted"));
     QCOMPARE(controller.scans().scan().file, demoScanFile());
     QCOMPARE(window.connectionsPanel()->headsetPortBox()->value(), 9876);
     QCOMPARE(window.connectionsPanel()->headsetAddressEdit()->text(), QString("0.0.0.0"));
@@ -224,7 +225,7 @@ class CellTest : public QObject {
   void inlineTrajectoriesAreListedUnmodified() {
     SessionController controller;
     QVERIFY(startSession(controller, {}).error.empty());
-    const KinematicModel& kin = controller.session()->kinematics();
+    const KinematicModel& kin = controller.session()->robot().kinematics();
     const Trajectory inline_path = taughtPath(kin, 12, 7);
     const Trajectory file_path = taughtPath(kin, 20, 8);
     const QString file = m_dir.path() + "/referenced.json";

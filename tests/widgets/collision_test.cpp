@@ -52,7 +52,7 @@ class CollisionTest : public QObject {
     controller->placement().placeManually(demoPlacement());
     QVERIFY(test::settleCollisionScene(*controller));
     QVERIFY(controller->collisionScanActive());
-    QVERIFY(controller->session()->collisionEnabled());
+    QVERIFY(controller->session()->guard().collisionEnabled());
     QVERIFY(logged(*controller, "Collision checking against the scan (30000 points)"));
 
     // Over the table, then down into it: the wrist would end 8 cm under the table top.
@@ -66,7 +66,7 @@ class CollisionTest : public QObject {
     const double short_of_it = std::abs(controller->measuredJoints()[1] - into[1]);
     QVERIFY2(short_of_it > 0.05, qPrintable(QString::number(short_of_it)));
     QVERIFY(logged(*controller, "blocked by collision"));
-    const ClearanceReport report = controller->session()->collision()->latest();
+    const ClearanceReport report = controller->session()->guard().collision()->latest();
     qInfo("stopped %.3f rad short of the command, %.1f mm from the scan", short_of_it,
           1000 * report.scene_m);
     QVERIFY2(report.scene_m >= 0.02 && report.scene_m < 0.06,
@@ -77,7 +77,7 @@ class CollisionTest : public QObject {
     QVERIFY2(test::maxAbsDiff(controller->commandedJoints(), controller->measuredJoints()) < 2e-3,
              qPrintable(QString::number(
                  test::maxAbsDiff(controller->commandedJoints(), controller->measuredJoints()))));
-    QCOMPARE(static_cast<int>(controller->session()->motionState()),
+    QCOMPARE(static_cast<int>(controller->session()->link().motionState()),
              static_cast<int>(MotionState::Idle));
     const QString line = controller->messages().filter("blocked by collision").last();
     const QRegularExpressionMatch cm =
@@ -99,7 +99,7 @@ class CollisionTest : public QObject {
     controller->placement().setT_world_base(demoPlacement() * Eigen::Translation3d(0.2, 0, 0));
     QVERIFY(test::settleCollisionScene(*controller));
     QVERIFY(!controller->collisionScanActive());
-    QCOMPARE(controller->session()->collision()->world().scanPoints(), std::size_t{0});
+    QCOMPARE(controller->session()->guard().collision()->world().scanPoints(), std::size_t{0});
 
     // With checking off the same command goes into the table: it was the scan that stopped it.
     controller->placement().placeManually(demoPlacement());
@@ -107,7 +107,7 @@ class CollisionTest : public QObject {
     QVERIFY(controller->collisionScanActive());
     controller->setCollisionChecking(false);
     QVERIFY(!controller->collisionScanActive());
-    QVERIFY(!controller->session()->collisionEnabled());
+    QVERIFY(!controller->session()->guard().collisionEnabled());
     QVERIFY(driveTo(*controller, clock, over));
     QVERIFY(driveTo(*controller, clock, into));
     QVERIFY(test::maxAbsDiff(controller->measuredJoints(), into) < 1e-3);
@@ -132,7 +132,9 @@ class CollisionTest : public QObject {
     controller->poll();  // the workstation's own placement was announced when it was made
     QCOMPARE(announced.count(), 1);
 
-    headsetServersView(*controller).acceptRegistration(demoPlacement(), "rms 5.1 mm, fitness 0.88");
+    headsetServersView(*controller)
+        .placement()
+        .acceptRegistration(demoPlacement(), "rms 5.1 mm, fitness 0.88");
     QCOMPARE(controller->messages().filter(rebuilt).size(), 1);  // not before the event is seen
     controller->poll();
     QCOMPARE(announced.count(), 2);
@@ -147,17 +149,19 @@ class CollisionTest : public QObject {
     QCOMPARE(announced.count(), 2);
 
     // The headset relocalised: the placement goes stale, announced and logged once.
-    headsetServersView(*controller).worldReset("the head moved 0.40 m in 0.02 s");
+    headsetServersView(*controller).placement().worldReset("the head moved 0.40 m in 0.02 s");
     controller->poll();
     QCOMPARE(announced.count(), 3);
     QCOMPARE(controller->placement().placement(), Placement::Stale);
     QCOMPARE(controller->messages().filter("The headset's world frame was reset").size(), 1);
-    headsetServersView(*controller).acceptRegistration(demoPlacement(), "rms 5.1 mm, fitness 0.88");
+    headsetServersView(*controller)
+        .placement()
+        .acceptRegistration(demoPlacement(), "rms 5.1 mm, fitness 0.88");
     controller->poll();
     QCOMPARE(announced.count(), 4);
 
     // Moved elsewhere without an accept: announced, and the scan leaves the collision world.
-    headsetServersView(*controller).setT_world_base(off);
+    headsetServersView(*controller).placement().setT_world_base(off);
     controller->poll();
     QCOMPARE(announced.count(), 5);
     QVERIFY(test::settleCollisionScene(*controller));

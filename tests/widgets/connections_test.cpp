@@ -150,7 +150,7 @@ class ConnectionsTest : public QObject {
     QVERIFY(test::waitFor([&] { return m_log->text().contains("Smooth stop"); }));
     QVERIFY2(m_log->text().contains("Robot link: connection lost"), qPrintable(m_log->text()));
     QVERIFY(m_panel->linkText().contains("connection lost"));
-    QVERIFY(m_controller->session()->motionState() != MotionState::Moving);
+    QVERIFY(m_controller->session()->link().motionState() != MotionState::Moving);
     QVERIFY2(test::maxAbsDiff(m_controller->measuredJoints(), target) > 0.1,
              "the robot went on to the target after its link was lost");
     m_controller->robot().disconnectRobot();
@@ -176,7 +176,7 @@ class ConnectionsTest : public QObject {
 
     // A 20 s hold on link 3 drifting sideways, in the base frame (headset-sim converts).
     const Session& session = *m_controller->session();
-    const int link3 = session.kinematics().frameIndex("link_3");
+    const int link3 = session.robot().kinematics().frameIndex("link_3");
     Eigen::Vector3d hand = Eigen::Vector3d::Zero();
     for (const ConvexZone& z : session.guidance().zones().zones())
       if (z.frame == link3) hand = m_controller->measuredPoses()[link3] * z.centroid;
@@ -196,7 +196,7 @@ class ConnectionsTest : public QObject {
     QVERIFY(headset.waitForStarted());
     QVERIFY2(test::waitFor(
                  [&] {
-                   return m_controller->session()->motionState() == MotionState::Moving &&
+                   return m_controller->session()->link().motionState() == MotionState::Moving &&
                           m_panel->controllerText().startsWith("headset");
                  },
                  15000),

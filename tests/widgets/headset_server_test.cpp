@@ -124,18 +124,18 @@ class HeadsetServerTest : public QObject {
     QCOMPARE(row->text(1), QString("Test Headset"));
     QVERIFY2(m_panel->controllerText().contains("Test Headset"),
              qPrintable(m_panel->controllerText()));
-    QCOMPARE(m_controller->session()->controller()->kind, InputKind::Headset);
+    QCOMPARE(m_controller->session()->control().controller()->kind, InputKind::Headset);
 
     // A held right hand on link 3 moves sideways (world +y, the headset's −z): A1 turns.
     const Session& session = *m_controller->session();
-    const int link3 = session.kinematics().frameIndex("link_3");
+    const int link3 = session.robot().kinematics().frameIndex("link_3");
     const ConvexZone* zone = nullptr;
     for (const ConvexZone& z : session.guidance().zones().zones())
       if (z.frame == link3) zone = &z;
     QVERIFY(zone);
     const JointVector q0 = m_controller->measuredJoints();
-    const Eigen::Vector3d start_world =
-        session.T_world_base() * (m_controller->measuredPoses()[link3] * zone->centroid);
+    const Eigen::Vector3d start_world = session.placement().T_world_base() *
+                                        (m_controller->measuredPoses()[link3] * zone->centroid);
     const std::uint64_t before = m_headset->server()->hub().counters().messages;
     auto send_hand = [&](int k, bool hold) {
       const Eigen::Vector3d p = start_world + Eigen::Vector3d(0.0, 0.01 * k, 0.0);
@@ -154,7 +154,7 @@ class HeadsetServerTest : public QObject {
       test::advance(*m_controller, m_clock, 0.02);  // 50 Hz, well within the 100 ms watchdog
     }
     QCOMPARE(m_controller->session()->guidance().heldFrame() >= 0, true);
-    QCOMPARE(m_controller->session()->motionState(), MotionState::Moving);
+    QCOMPARE(m_controller->session()->link().motionState(), MotionState::Moving);
     const double turned = m_controller->measuredJoints()[0] - q0[0];
     qInfo("A1 turned %.2f° during the held hand", turned / kDeg);
     QVERIFY2(std::abs(turned) > 2.0 * kDeg, "the held hand did not move the robot");
@@ -168,7 +168,7 @@ class HeadsetServerTest : public QObject {
     // rests without reaching the hand's last target.
     client.close();
     QVERIFY(test::waitFor([&] { return m_headset->connections().empty(); }));
-    QCOMPARE(m_controller->session()->motionState(), MotionState::Stopping);
+    QCOMPARE(m_controller->session()->link().motionState(), MotionState::Stopping);
     m_controller->poll();
     QVERIFY2(m_log->text().contains("connection_lost"), qPrintable(m_log->text()));
     QCOMPARE(m_panel->deviceList()->topLevelItemCount(), 0);
@@ -176,7 +176,7 @@ class HeadsetServerTest : public QObject {
     bool idle = false;
     for (int i = 0; i < 100 && !idle; ++i) {  // at most 2 s of robot time
       test::advance(*m_controller, m_clock, 0.02);
-      idle = m_controller->session()->motionState() == MotionState::Idle;
+      idle = m_controller->session()->link().motionState() == MotionState::Idle;
     }
     QVERIFY2(idle, "the robot did not come to rest after the headset left");
     test::advance(*m_controller, m_clock, 0.5);

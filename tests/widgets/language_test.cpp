@@ -117,9 +117,11 @@ class LanguageTest : public QObject {
     QVERIFY(patterns.size() > 250);
     QStringList names;
     const Session& session = *controller.session();
-    for (const auto& n : session.kinematics().joint_names) names << QString::fromStdString(n);
-    for (const auto& l : session.model().links) names << QString::fromStdString(l.name);
-    names << QString::fromStdString(session.model().name) << QCoreApplication::applicationName();
+    for (const auto& n : session.robot().kinematics().joint_names)
+      names << QString::fromStdString(n);
+    for (const auto& l : session.robot().model().links) names << QString::fromStdString(l.name);
+    names << QString::fromStdString(session.robot().model().name)
+          << QCoreApplication::applicationName();
     QStringList english;
     auto check = [&](const QString& text, const QString& where) {
       const QString t = QString(text).remove('&').trimmed();

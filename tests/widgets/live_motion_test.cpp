@@ -39,7 +39,7 @@ class LiveMotionTest : public QObject {
   void showsTheTcpSpeedAgainstTheCapAndTheJointsOverTime() {
     GuidancePanel panel(*m_controller);
     LiveMotionView& view = *panel.live();
-    const KinematicModel& kin = m_controller->session()->kinematics();
+    const KinematicModel& kin = m_controller->session()->robot().kinematics();
     KinematicData data(kin);
     test::advance(*m_controller, m_clock, 0.2);
     QCOMPARE(view.speedText(), QString("0 mm/s of 250 mm/s"));

@@ -57,7 +57,7 @@ class MainWindowTest : public QObject {
   }
 
   void constructsOnTheEmbeddedDefault() {
-    QCOMPARE(QString::fromStdString(m_controller->session()->model().name),
+    QCOMPARE(QString::fromStdString(m_controller->session()->robot().model().name),
              QString("kuka_kr5_arc"));
     QVERIFY(m_controller->robot().isSimulated());
     QVERIFY(m_window->windowTitle().contains("kuka_kr5_arc"));
@@ -157,7 +157,7 @@ class MainWindowTest : public QObject {
     // The limits bound the spin boxes: A3 of the KR 5 ends at 158°.
     m_window->robotPanel()->jointSpinBox(2)->setValue(400.0);
     QVERIFY(std::abs(m_controller->commandedJoints()[2] -
-                     m_controller->session()->kinematics().upper[2]) < 1e-3);
+                     m_controller->session()->robot().kinematics().upper[2]) < 1e-3);
     QVERIFY(m_controller->home());
     QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
   }
@@ -187,7 +187,7 @@ class MainWindowTest : public QObject {
     view->setTrajectoryPreview(joints);
     QCOMPARE(view->previewPath().size(), std::size_t(20));
     QCOMPARE(view->previewGhosts(), std::size_t(ViewportWidget::kMaxGhosts));
-    const int tip = m_controller->session()->kinematics().tip_frame;
+    const int tip = m_controller->session()->robot().kinematics().tip_frame;
     const Eigen::Vector3d measured_tip = m_controller->placement().T_world_display() *
                                          m_controller->measuredPoses()[tip].translation();
     QVERIFY((view->previewPath().front() - measured_tip).norm() < 1e-9);
@@ -264,7 +264,7 @@ class MainWindowTest : public QObject {
     QCOMPARE(failed.count(), 1);
     QVERIFY2(failed.at(0).at(0).toString().contains("/nonexistent/robot.urdf"),
              qPrintable(failed.at(0).at(0).toString()));
-    QCOMPARE(QString::fromStdString(m_controller->session()->model().name),
+    QCOMPARE(QString::fromStdString(m_controller->session()->robot().model().name),
              QString("kuka_kr5_arc"));
     QVERIFY(m_window->logPanel()->text().contains("Cannot load /nonexistent/robot.urdf"));
   }

@@ -65,8 +65,9 @@ class PanelsTest : public QObject {
     SyntheticSceneSettings scene_settings;
     scene_settings.seed = 5;
     scene_settings.viewpoints = 2;
-    const SyntheticScene scene = makeSyntheticScene(session.model(), session.kinematics(),
-                                                    m_controller->measuredJoints(), scene_settings);
+    const SyntheticScene scene =
+        makeSyntheticScene(session.robot().model(), session.robot().kinematics(),
+                           m_controller->measuredJoints(), scene_settings);
     QTemporaryDir dir;
     const std::string file = dir.filePath("cell.ply").toStdString();
     saveCloud(file, scene.cloud);
@@ -250,8 +251,9 @@ class PanelsTest : public QObject {
     m_controller->poll();
     // The headset hub's drift watch reports on the session it drives; here the test does.
     Session& session = const_cast<Session&>(*m_controller->session());
-    session.noteDrift({0.0024, 0.1 * M_PI / 180.0, false},
-                      "the spatial map moved 2 mm / 0.1° under the robot (within 10 mm / 1°)");
+    session.placement().noteDrift(
+        {0.0024, 0.1 * M_PI / 180.0, false},
+        "the spatial map moved 2 mm / 0.1° under the robot (within 10 mm / 1°)");
     m_controller->poll();
     QVERIFY2(panel.ruleText().contains(
                  "Last drift check: the spatial map moved 2.4 mm / 0.10° under the robot, within "
@@ -261,8 +263,9 @@ class PanelsTest : public QObject {
                  "Drift check: the spatial map moved 2 mm / 0.1° under the robot (within 10 mm / "
                  "1°)."),
              qPrintable(m_controller->messages().last()));
-    session.noteDrift({0.031, 0.4 * M_PI / 180.0, true},
-                      "the spatial map moved 31 mm / 0.4° under the robot: register again");
+    session.placement().noteDrift(
+        {0.031, 0.4 * M_PI / 180.0, true},
+        "the spatial map moved 31 mm / 0.4° under the robot: register again");
     m_controller->poll();
     QVERIFY2(panel.ruleText().contains("The spatial map moved 31.0 mm / 0.40° under the robot: the "
                                        "registration is stale."),

@@ -65,7 +65,7 @@ class TrajectoryPanelTest : public QObject {
     // sends) holds link 3 and moves sideways; A1 turns.
     QVERIFY(m_panel->startRecording());
     const Session& session = *m_controller->session();
-    const int link3 = session.kinematics().frameIndex("link_3");
+    const int link3 = session.robot().kinematics().frameIndex("link_3");
     const ConvexZone* zone = nullptr;
     for (const ConvexZone& z : session.guidance().zones().zones())
       if (z.frame == link3) zone = &z;
@@ -208,14 +208,15 @@ class TrajectoryPanelTest : public QObject {
     QCOMPARE(replay.state(), ReplayState::Finished);
     QCOMPARE(ghosts, std::size_t(0));  // no ghost left behind at the end of the replay
     disconnect(preview);
-    QVERIFY(!m_controller->session()->controller().has_value());  // given back when finished
+    QVERIFY(
+        !m_controller->session()->control().controller().has_value());  // given back when finished
     QVERIFY(worst < 0.02);
     // A replay whose link goes (disconnect, another robot) ends with it and gives control back.
     QVERIFY2(m_panel->replayBar()->play(), qPrintable(replay.message()));
-    QVERIFY(m_controller->session()->controller().has_value());
+    QVERIFY(m_controller->session()->control().controller().has_value());
     m_controller->robot().disconnectRobot();
     QCOMPARE(replay.state(), ReplayState::Idle);
-    QVERIFY(!m_controller->session()->controller().has_value());
+    QVERIFY(!m_controller->session()->control().controller().has_value());
     replay.tick();  // nothing left that points at the old link
     std::string reconnect_error;
     QVERIFY2(m_controller->robot().connectSimulated(reconnect_error), reconnect_error.c_str());
@@ -301,8 +302,8 @@ class TrajectoryPanelTest : public QObject {
     const std::filesystem::path folder = std::filesystem::path(state.path().toStdString());
     Trajectory taught;
     taught.metadata.name = "before the crash";
-    taught.metadata.robot = m_controller->session()->kinematics().robot_name;
-    taught.metadata.joint_names = m_controller->session()->kinematics().joint_names;
+    taught.metadata.robot = m_controller->session()->robot().kinematics().robot_name;
+    taught.metadata.joint_names = m_controller->session()->robot().kinematics().joint_names;
     taught.metadata.source = "recording";
     taught.metadata.created_utc = "2026-12-17T12:00:00Z";
     for (int i = 0; i < 12; ++i) {
@@ -405,7 +406,7 @@ class TrajectoryPanelTest : public QObject {
     // an envelope of at most 2 × 1000 points that keeps every extreme.
     Trajectory big;
     big.metadata.name = "big";
-    big.metadata.joint_names = m_controller->session()->kinematics().joint_names;
+    big.metadata.joint_names = m_controller->session()->robot().kinematics().joint_names;
     big.interpolation = Interpolation::Pchip;
     constexpr int kWaypoints = 100000;
     double low = 1e9, high = -1e9;
@@ -478,8 +479,8 @@ class TrajectoryPanelTest : public QObject {
     const QRegularExpressionMatch shown = count.match(panel.recordingStatus());
     QVERIFY2(shown.hasMatch(), qPrintable(panel.recordingStatus()));
     QCOMPARE(static_cast<std::size_t>(shown.captured(1).toInt()),
-             m_controller->session()->recordedWaypoints());
-    QVERIFY(m_controller->session()->recordedWaypoints() >= 25);
+             m_controller->session()->link().recordedWaypoints());
+    QVERIFY(m_controller->session()->link().recordedWaypoints() >= 25);
     panel.stopRecording();
     QVERIFY(dot->isHidden());
     QVERIFY(panel.recordingStatus().isEmpty());

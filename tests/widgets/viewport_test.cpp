@@ -25,8 +25,8 @@ namespace {
 QRectF robotScreenRect(const SessionController& c, const OrbitCamera& camera) {
   const Session& s = *c.session();
   double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
-  for (const Link& link : s.model().links) {
-    const int frame = s.kinematics().frameIndex(link.name);
+  for (const Link& link : s.robot().model().links) {
+    const int frame = s.robot().kinematics().frameIndex(link.name);
     for (const LinkGeometry& g : link.visuals) {
       const Eigen::Affine3d T =
           c.placement().T_world_display() * c.measuredPoses()[frame] * g.T_link_geometry;
@@ -121,14 +121,15 @@ class ViewportTest : public QObject {
 
   void mouseDragOnLink3MovesJointsAsTheEnginePredicts() {
     const Session& session = *m_controller->session();
-    const int link3 = session.kinematics().frameIndex("link_3");
+    const int link3 = session.robot().kinematics().frameIndex("link_3");
     QVERIFY(link3 >= 0);
     const QPoint start = linkPixel("link_3");
     QVERIFY2(!start.isNull(), "no pixel of link 3 found");
     std::vector<HandFrame> frames;
     const auto recording = connect(m_controller.get(), &SessionController::handFrameSent, this,
                                    [&](const HandFrame& f) { frames.push_back(f); });
-    GuidanceEngine expected(session.model(), session.kinematics(), session.guidance().settings());
+    GuidanceEngine expected(session.robot().model(), session.robot().kinematics(),
+                            session.guidance().settings());
     expected.reset(session.guidance().joints());
     const JointVector q0 = session.guidance().joints();
 
@@ -137,7 +138,7 @@ class ViewportTest : public QObject {
     for (int k = 1; k <= 12; ++k) path.push_back(start + QPoint(5 * k, -4 * k));
     // Where the press lands on link 3 (computed before the drag moves it).
     const RobotPick pick = pickRobot(
-        session.model(), session.kinematics(), m_controller->measuredPoses(),
+        session.robot().model(), session.robot().kinematics(), m_controller->measuredPoses(),
         m_controller->placement().T_world_display(), camera.rayThrough(start.x(), start.y()));
     QTest::mousePress(m_view.get(), Qt::LeftButton, {}, start);
     QCOMPARE(m_view->teleop().heldFrame(), link3);
@@ -185,7 +186,7 @@ class ViewportTest : public QObject {
     QVERIFY2(test::waitFor(
                  [&] {
                    m_controller->poll();
-                   return m_controller->session()->motionState() == MotionState::Idle;
+                   return m_controller->session()->link().motionState() == MotionState::Idle;
                  },
                  8000),
              "the simulated robot did not come to rest after the release");
@@ -224,7 +225,7 @@ class ViewportTest : public QObject {
   void endEffectorSphereDragTranslatesTheTool() {
     m_controller->setMode(GuidanceMode::EndEffectorDrag);
     const Session& session = *m_controller->session();
-    const int tip = session.kinematics().tip_frame;
+    const int tip = session.robot().kinematics().tip_frame;
     const Eigen::Isometry3d before = session.guidance().kinematics().T_base_link[tip];
     const Eigen::Vector3d c =
         m_view->camera().project(m_view->teleop().layout().T_world_tool.translation());
@@ -376,8 +377,9 @@ class ViewportTest : public QObject {
   /// A pixel near the projected centre of a link's mesh where picking confirms that link.
   QPoint linkPixel(const std::string& name) const {
     const Session& session = *m_controller->session();
-    const int frame = session.kinematics().frameIndex(name);
-    const auto& g = session.model().links[session.model().linkIndex(name)].visuals.front();
+    const int frame = session.robot().kinematics().frameIndex(name);
+    const auto& g =
+        session.robot().model().links[session.robot().model().linkIndex(name)].visuals.front();
     const Eigen::Affine3d T = m_controller->placement().T_world_display() *
                               m_controller->measuredPoses()[frame] * g.T_link_geometry;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();

@@ -55,7 +55,7 @@ bool logged(const SessionController& controller, const QString& text) {
 }
 
 bool withinLimits(const SessionController& controller, const JointVector& q) {
-  const KinematicModel& kin = controller.session()->kinematics();
+  const KinematicModel& kin = controller.session()->robot().kinematics();
   for (int j = 0; j < q.size(); ++j)
     if (q[j] < kin.lower[j] - 1e-9 || q[j] > kin.upper[j] + 1e-9) return false;
   return true;
@@ -106,7 +106,7 @@ class WalkthroughTest : public QObject {
   }
 
   void opensTheDemo() {
-    QCOMPARE(QString::fromStdString(m_controller->session()->model().name),
+    QCOMPARE(QString::fromStdString(m_controller->session()->robot().model().name),
              QString("kuka_kr5_arc"));
     QVERIFY(m_controller->robot().isSimulated());
     QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), test::homePose()) < 1e-6);
@@ -160,7 +160,7 @@ class WalkthroughTest : public QObject {
     raise("dock_guidance");
     action("action_end_effector_drag")->trigger();
     QCOMPARE(m_controller->mode(), GuidanceMode::EndEffectorDrag);
-    const int tip = m_controller->session()->kinematics().tip_frame;
+    const int tip = m_controller->session()->robot().kinematics().tip_frame;
     const JointVector q0 = m_controller->measuredJoints();
     const Eigen::Vector3d tool0 = worldTool(tip);
     // Zoom in on the tool with the wheel, as a user would (the pointer's point stays under it),
@@ -320,7 +320,7 @@ class WalkthroughTest : public QObject {
         QRegularExpression(R"(scan, ([0-9]+[.,][0-9]) cm)").match(line);
     QVERIFY2(cm.hasMatch(), qPrintable(line));
     const double logged_m = QString(cm.captured(1)).replace(',', '.').toDouble() / 100.0;
-    const ClearanceReport report = m_controller->session()->collision()->latest();
+    const ClearanceReport report = m_controller->session()->guard().collision()->latest();
     qInfo("stopped %.3f rad short: %s (monitor: %.1f mm)", short_of_it, qPrintable(line),
           1000 * report.scene_m);
     QVERIFY(report.scene_m >= 0.02 && report.scene_m < 0.06);

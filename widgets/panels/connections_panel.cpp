@@ -227,7 +227,7 @@ ConnectionsPanel::ConnectionsPanel(SessionController& controller, HeadsetServerA
 QString ConnectionsPanel::robotSpec() const { return m_controller.robot().specText(); }
 
 void ConnectionsPanel::showLink() {
-  const bool has_link = m_controller.session() && m_controller.session()->hasLink();
+  const bool has_link = m_controller.session() && m_controller.session()->link().hasLink();
   m_link->setText(linkText());
   m_connect_sim->setEnabled(m_controller.hasSession());
   m_disconnect->setEnabled(has_link);
@@ -253,7 +253,7 @@ QString ConnectionsPanel::linkText() const {
 
 void ConnectionsPanel::showStatistics() {
   if (!isVisible()) return;
-  if (!m_controller.session() || !m_controller.session()->hasLink()) {
+  if (!m_controller.session() || !m_controller.session()->link().hasLink()) {
     m_statistics->setText(tr("No robot link."));
     return;
   }
@@ -333,7 +333,7 @@ QString ConnectionsPanel::fingerprintText() const { return m_fingerprint->text()
 
 QString ConnectionsPanel::controllerText() const {
   const Session* session = m_controller.session();
-  const std::optional<InputId> who = session ? session->controller() : std::nullopt;
+  const std::optional<InputId> who = session ? session->control().controller() : std::nullopt;
   if (!who) return tr("none");
   if (who->kind == InputKind::Headset)
     if (const auto c = m_headset.controllerConnection())

@@ -87,13 +87,13 @@ ControllerFilesDialog::ControllerFilesDialog(SessionController& controller,
   // The start pose: the robot's joints now, editable; core checks them against the limits.
   const Session* session = controller.session();
   const JointVector q = controller.measuredJoints();
-  const int joints = session ? static_cast<int>(session->kinematics().dof()) : 0;
+  const int joints = session ? static_cast<int>(session->robot().kinematics().dof()) : 0;
   for (int i = 0; i < joints; ++i) {
     QDoubleSpinBox* box = makeSpinBox(this, -720.0, 720.0, 1.0, 2, tr(" °"));
     box->setValue(i < q.size() ? q[i] * kDegPerRad : 0.0);
     form->addRow(tr("Start %1:")
                      .arg(QString::fromStdString(
-                         session->kinematics().joint_names[static_cast<std::size_t>(i)])),
+                         session->robot().kinematics().joint_names[static_cast<std::size_t>(i)])),
                  box);
     m_start.push_back(box);
   }
@@ -162,10 +162,10 @@ bool ControllerFilesDialog::writeFiles() {
   settings.start.resize(static_cast<Eigen::Index>(m_start.size()));
   for (std::size_t i = 0; i < m_start.size(); ++i)
     settings.start[static_cast<Eigen::Index>(i)] = m_start[i]->value() / kDegPerRad;
-  settings.robot_name = session->model().name;
+  settings.robot_name = session->robot().model().name;
   if (m_controller.modelFile() != bundledKr5Urdf())
     settings.model_file = m_controller.modelFile().string();
-  const KinematicModel& model = session->kinematics();
+  const KinematicModel& model = session->robot().kinematics();
   if (const std::string problem = validateKukaPackage(model, settings); !problem.empty())
     return fail(QString::fromStdString(problem));
 

@@ -144,7 +144,7 @@ void GuidancePanel::applyFilter() {
 void GuidancePanel::showFrame(const GuidanceOutput& output) {
   const Session* session = m_controller.session();
   if (!session) return;
-  const KinematicModel& kin = session->kinematics();
+  const KinematicModel& kin = session->robot().kinematics();
   if (output.held_frame < 0) {
     m_feedback->setText(tr("Nothing held."));
     return;

@@ -81,7 +81,7 @@ void LiveMotionView::rebuildSeries() {
   m_samples.clear();
   const Session* session = m_controller.session();
   if (!session) return;
-  for (const std::string& name : session->kinematics().joint_names) {
+  for (const std::string& name : session->robot().kinematics().joint_names) {
     auto* series = new QLineSeries;
     series->setName(QString::fromStdString(name));
     m_chart->addSeries(series);
@@ -116,7 +116,7 @@ void LiveMotionView::replot() {
   const Session* session = m_controller.session();
   if (!session || m_samples.empty()) return;
   m_plotted_s = m_samples.back().t_s;
-  const KinematicModel& kin = session->kinematics();
+  const KinematicModel& kin = session->robot().kinematics();
   const double now = m_samples.back().t_s;
   for (std::size_t j = 0; j < m_series.size(); ++j) {
     const double low = kin.lower[static_cast<int>(j)], high = kin.upper[static_cast<int>(j)];

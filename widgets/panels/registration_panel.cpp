@@ -235,14 +235,14 @@ void RegistrationPanel::showRule() {
     return;
   }
   QString how;
-  switch (session->placement()) {
+  switch (session->placement().kind()) {
     case Placement::None:
       how = tr("The robot is not referenced to the scan.");
       break;
     case Placement::Registered:
       how = tr("Registration accepted (%1).")
-                .arg(QString::fromStdString(session->registrationQuality()));
-      if (const auto& drift = session->lastDrift())
+                .arg(QString::fromStdString(session->placement().registrationQuality()));
+      if (const auto& drift = session->placement().lastDrift())
         how += QLatin1Char(' ') + tr("Last drift check: the spatial map moved %1 mm / %2° under "
                                      "the robot, within the bound.")
                                       .arg(localNumber(1000.0 * drift->translation_m, 1),
@@ -253,18 +253,19 @@ void RegistrationPanel::showRule() {
       break;
     case Placement::Unverified:
       how = tr("Registration restored from the cell file (%1), not verified in this session.")
-                .arg(QString::fromStdString(session->registrationQuality()));
+                .arg(QString::fromStdString(session->placement().registrationQuality()));
       break;
     case Placement::Stale:
-      if (session->staleCause() == StopReason::Drift && session->lastDrift())
+      if (session->placement().staleCause() == StopReason::Drift &&
+          session->placement().lastDrift())
         how = tr("The spatial map moved %1 mm / %2° under the robot: the registration is stale.")
-                  .arg(localNumber(1000.0 * session->lastDrift()->translation_m, 1),
-                       localNumber(session->lastDrift()->rotation_rad / kDeg, 2));
+                  .arg(localNumber(1000.0 * session->placement().lastDrift()->translation_m, 1),
+                       localNumber(session->placement().lastDrift()->rotation_rad / kDeg, 2));
       else
         how = tr("The headset's world frame was reset: the registration is stale.");
       break;
   }
-  const std::string why = session->worldInputRefusal();
+  const std::string why = session->placement().worldInputRefusal();
   m_rule->setText(
       why.empty() ? tr("%1 Headset input may move the robot.").arg(how)
                   : tr("%1 Headset input is blocked: %2").arg(how, QString::fromStdString(why)));
@@ -356,7 +357,7 @@ void RegistrationPanel::registrationFinished(const RegistrationJobResult& result
     const Session* session = m_controller.session();
     m_previous.T_world_base = m_controller.placement().T_world_base();
     m_previous.placement = m_controller.placement().placement();
-    m_previous.quality = session ? session->registrationQuality() : std::string();
+    m_previous.quality = session ? session->placement().registrationQuality() : std::string();
     m_previous.bound = m_controller.placement().acceptedBound();
     m_previous.colors = m_controller.scans().scan().colors;
     m_pending = r;

@@ -51,8 +51,8 @@ class RegistrationPanel : public QWidget {
   /// in the user's locale.
   static QString summary(const RegistrationResult& result, const RegistrationSettings& settings,
                          bool awaiting_decision);
-  /// Accepts the shown result (Session::acceptRegistration); false when there is none or the
-  /// gate failed it.
+  /// Accepts the shown result (PlacementKeeper::acceptRegistration); false when there is none
+  /// or the gate failed it.
   bool acceptResult();
   /// Rejects the shown result: the placement before the run comes back.
   bool rejectResult();

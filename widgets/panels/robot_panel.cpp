@@ -133,9 +133,9 @@ void RobotPanel::rebuild() {
     m_model_label->setText(tr("No robot model loaded."));
     return;
   }
-  const KinematicModel& kin = session->kinematics();
+  const KinematicModel& kin = session->robot().kinematics();
   m_model_label->setText(tr("<b>%1</b> — %2 joints<br><small>%3</small>")
-                             .arg(QString::fromStdString(session->model().name))
+                             .arg(QString::fromStdString(session->robot().model().name))
                              .arg(kin.dof())
                              .arg(QString::fromStdString(m_controller.modelFile().string())));
   for (int i = 0; i < kin.dof(); ++i) {
@@ -182,7 +182,7 @@ void RobotPanel::commandFromSpin(int index, double value) {
   if (index >= q.size()) return;
   q[index] = value / m_rows[index].unit;
   const Session* session = m_controller.session();
-  q = session->kinematics().clampToLimits(Eigen::VectorXd(q));
+  q = session->robot().kinematics().clampToLimits(Eigen::VectorXd(q));
   m_controller.commandJoints(q);
 }
 
@@ -209,26 +209,27 @@ void RobotPanel::showMeasured() {
   }
   const Session* session = m_controller.session();
   const auto& poses = m_controller.measuredPoses();
-  if (!session || session->kinematics().tip_frame >= static_cast<int>(poses.size())) {
+  if (!session || session->robot().kinematics().tip_frame >= static_cast<int>(poses.size())) {
     m_tool_pose->clear();
     return;
   }
-  const Eigen::Isometry3d& T = poses[session->kinematics().tip_frame];
+  const Eigen::Isometry3d& T = poses[session->robot().kinematics().tip_frame];
   const Eigen::Vector3d p = T.translation() * 1000.0;
   const Eigen::Matrix3d& R = T.linear();  // KUKA A, B, C: Z-Y-X Euler angles
   const Eigen::Vector3d abc = Eigen::Vector3d(std::atan2(R(1, 0), R(0, 0)),
                                               std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0))),
                                               std::atan2(R(2, 1), R(2, 2))) *
                               kRadToDeg;
-  m_tool_pose->setText(tr("Tool (%1): X %2  Y %3  Z %4 mm\nA %5  B %6  C %7°")
-                           .arg(QString::fromStdString(
-                               session->kinematics().link_names[session->kinematics().tip_frame]))
-                           .arg(localNumber(p.x(), 1))
-                           .arg(localNumber(p.y(), 1))
-                           .arg(localNumber(p.z(), 1))
-                           .arg(localNumber(abc[0], 1))
-                           .arg(localNumber(abc[1], 1))
-                           .arg(localNumber(abc[2], 1)));
+  m_tool_pose->setText(
+      tr("Tool (%1): X %2  Y %3  Z %4 mm\nA %5  B %6  C %7°")
+          .arg(QString::fromStdString(
+              session->robot().kinematics().link_names[session->robot().kinematics().tip_frame]))
+          .arg(localNumber(p.x(), 1))
+          .arg(localNumber(p.y(), 1))
+          .arg(localNumber(p.z(), 1))
+          .arg(localNumber(abc[0], 1))
+          .arg(localNumber(abc[1], 1))
+          .arg(localNumber(abc[2], 1)));
 }
 
 }  // namespace hg

@@ -135,7 +135,7 @@ bool RsiDoctorBox::start() {
   m_cancelled = false;
   m_duration_s = settings.duration_s;
   m_watcher.setFuture(QtConcurrent::run(
-      [settings, model = session->kinematics(), stop = m_stop]() -> RsiDoctorReport {
+      [settings, model = session->robot().kinematics(), stop = m_stop]() -> RsiDoctorReport {
         try {
           return runRsiDoctor(settings, model, stop.get());
         } catch (const std::exception& e) {

@@ -387,7 +387,8 @@ void TrajectoriesPanel::showCurrent() {
   TrajectoryDocument* document = current();
   m_model->setDocument(document);
   if (const Session* session = m_controller.session())
-    m_model->setJointLimits(session->kinematics().lower, session->kinematics().upper);
+    m_model->setJointLimits(session->robot().kinematics().lower,
+                            session->robot().kinematics().upper);
   m_undo->setActiveStack(document ? document->undoStack() : nullptr);
   m_plot->setTrajectory(document ? &document->trajectory() : nullptr);
   m_bar->setDocument(document);
@@ -402,8 +403,8 @@ void TrajectoriesPanel::newTrajectory() {
   if (!session) return;
   Trajectory trajectory;
   trajectory.metadata.name = tr("Untitled %1").arg(m_documents.size() + 1).toStdString();
-  trajectory.metadata.robot = session->kinematics().robot_name;
-  trajectory.metadata.joint_names = session->kinematics().joint_names;
+  trajectory.metadata.robot = session->robot().kinematics().robot_name;
+  trajectory.metadata.joint_names = session->robot().kinematics().joint_names;
   trajectory.metadata.created_utc = utcTimestamp();
   trajectory.metadata.source = "edit";
   trajectory.waypoints.push_back({0.0, m_controller.measuredJoints(), {}});
@@ -580,12 +581,12 @@ bool TrajectoriesPanel::retime() {
   motion.tcp_speed_cap_mps = m_controller.tcpSpeedCap();
   RetimeSettings settings;
   settings.tcp_speed_cap_mps = m_controller.tcpSpeedCap();
-  settings.tcp_model = &session->kinematics();
+  settings.tcp_model = &session->robot().kinematics();
   TrajectoryDocument* document = current();
   if (!document) return false;
   const double before_s = document->trajectory().duration();
   auto command = std::make_unique<RetimeCommand>(
-      MotionLimits::fromModel(session->kinematics(), motion), settings);
+      MotionLimits::fromModel(session->robot().kinematics(), motion), settings);
   const RetimeCommand& done = *command;  // kept by the document's history
   if (!push(std::move(command))) return false;
   m_controller.log(SessionController::Info,

@@ -56,7 +56,7 @@ HandleLayout MouseTeleop::layout() const {
     return layout;
   }
   const auto& poses = m_controller.measuredPoses();
-  const int tip = session->kinematics().tip_frame;
+  const int tip = session->robot().kinematics().tip_frame;
   if (tip < static_cast<int>(poses.size())) {
     layout.T_world_tool.translation() =
         m_controller.placement().T_world_display() * poses[tip].translation();
@@ -101,8 +101,8 @@ Grab MouseTeleop::hitTest(const Ray& ray, int& frame, Eigen::Vector3d& point) co
   const Session* session = m_controller.session();
   if (!session || m_controller.mode() != GuidanceMode::LinkPushPull) return Grab::None;
   const RobotPick pick =
-      pickRobot(session->model(), session->kinematics(), m_controller.measuredPoses(),
-                m_controller.placement().T_world_display(), ray);
+      pickRobot(session->robot().model(), session->robot().kinematics(),
+                m_controller.measuredPoses(), m_controller.placement().T_world_display(), ray);
   if (pick.frame < 0) return Grab::None;
   frame = pick.frame;
   point = pick.point;
@@ -137,7 +137,7 @@ bool MouseTeleop::grabbed(Grab grab, const Ray& ray, const Eigen::Vector3d& poin
     case Grab::EeRotateZ: {
       // Start from the commanded tool pose so the first target does not jump.
       const Session* session = m_controller.session();
-      const int tip = session->kinematics().tip_frame;
+      const int tip = session->robot().kinematics().tip_frame;
       const Eigen::Isometry3d& T_base_tip = session->guidance().kinematics().T_base_link[tip];
       m_ee_start.translation() =
           m_controller.placement().T_world_display() * T_base_tip.translation();

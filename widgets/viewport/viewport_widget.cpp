@@ -147,7 +147,7 @@ void ViewportWidget::updateHint() {
     text =
         tr("Next: open a scan of the cell (File → Open Scan) to register the robot to it, "
            "or drag a robot link to guide it with the mouse.");
-  else if (session->placement() == Placement::None)
+  else if (session->placement().kind() == Placement::None)
     text =
         tr("The scan is in the headset's frame, the robot is not placed in it yet. Next: put "
            "the cyan seed cube on the robot base in the scan (drag it, or type it in the "
@@ -172,7 +172,7 @@ void ViewportWidget::setTrajectoryPreview(const std::vector<Eigen::VectorXd>& jo
   m_preview_path.clear();
   const Session* session = m_controller.session();
   if (session && !joints.empty()) {
-    const KinematicModel& model = session->kinematics();
+    const KinematicModel& model = session->robot().kinematics();
     KinematicData data(model);
     const Eigen::Affine3d T_world_display = m_controller.placement().T_world_display();
     const std::size_t n = joints.size();
@@ -243,13 +243,13 @@ Eigen::AlignedBox3d ViewportWidget::framedBox() const {
   const Session* session = m_controller.session();
   // The scan (and the seed in it) only once the robot is placed in it: until then the scan
   // lies in the headset's frame, often metres from the robot, and would shrink it to a dot.
-  const bool placed = session && session->placement() != Placement::None;
+  const bool placed = session && session->placement().kind() != Placement::None;
   if (placed || !session) box.extend(m_controller.placement().seed().position_m);
   if (session) {
     const auto& poses = m_controller.measuredPoses();
     const Eigen::Affine3d T_world_display = m_controller.placement().T_world_display();
-    for (const Link& link : session->model().links) {
-      const int frame = session->kinematics().frameIndex(link.name);
+    for (const Link& link : session->robot().model().links) {
+      const int frame = session->robot().kinematics().frameIndex(link.name);
       if (frame < 0 || frame >= static_cast<int>(poses.size())) continue;
       for (const LinkGeometry& g : link.visuals) {
         const Eigen::Affine3d T = T_world_display * poses[frame] * g.T_link_geometry;
@@ -306,7 +306,7 @@ void ViewportWidget::paintGL() {
   const Session* session = m_controller.session();
   if (m_robot_dirty && m_renderer->initialized()) {
     if (session)
-      m_renderer->setRobot(session->model(), session->kinematics());
+      m_renderer->setRobot(session->robot().model(), session->robot().kinematics());
     else
       m_renderer->clearRobot();
     m_robot_dirty = false;
@@ -319,8 +319,8 @@ void ViewportWidget::paintGL() {
   std::optional<ClearanceReport> clearance;
   double slow_down_m = 0.0;
   m_tints.clear();
-  if (const CollisionMonitor* monitor = session ? session->collision() : nullptr;
-      monitor && session->collisionEnabled()) {
+  if (const CollisionMonitor* monitor = session ? session->guard().collision() : nullptr;
+      monitor && session->guard().collisionEnabled()) {
     const CollisionWorld& world = monitor->world();
     clearance = monitor->latest();
     slow_down_m = world.settings().clearance.slow_down_m;
@@ -388,8 +388,8 @@ void ViewportWidget::sceneKey(std::vector<double>& key) const {
     key.push_back(static_cast<double>(in_window));
     key.push_back(trace.back().time_s);
   }
-  if (const CollisionMonitor* monitor = session->collision();
-      monitor && session->collisionEnabled()) {
+  if (const CollisionMonitor* monitor = session->guard().collision();
+      monitor && session->guard().collisionEnabled()) {
     const ClearanceReport report = monitor->latest();
     if (const PairClearance* closest = report.closest()) {
       key.push_back(closest->distance_m);

@@ -33,12 +33,12 @@ class Hub : public ::testing::Test {
     SimulatedLinkSettings s;
     s.real_time = false;
     s.initial_joints = test::homePose();
-    auto link = std::make_unique<SimulatedLink>(session->kinematics(), s);
+    auto link = std::make_unique<SimulatedLink>(session->robot().kinematics(), s);
     sim = link.get();
     std::string error;
     ASSERT_TRUE(session->attachLink(std::move(link), error));
     advance(0.02);
-    session->syncGuidanceToRobot();
+    session->link().syncGuidanceToRobot();
     HubSettings hub_settings;
     hub_settings.token = kToken;
     hub = std::make_unique<HeadsetHub>(*session, hub_settings);
@@ -168,7 +168,8 @@ class Hub : public ::testing::Test {
     scene_settings.seed = 11;
     scene_settings.mesh = true;
     scene_settings.points = 60000;
-    return makeSyntheticScene(session.model(), session.kinematics(), q, scene_settings);
+    return makeSyntheticScene(session.robot().model(), session.robot().kinematics(), q,
+                              scene_settings);
   }
   /// … with the KR 5 at home.
   static const SyntheticScene& meshScene(const Session& session) {
@@ -177,7 +178,7 @@ class Hub : public ::testing::Test {
   }
 
   Eigen::Vector3d onLink3() const {
-    const auto& kin = session->kinematics();
+    const auto& kin = session->robot().kinematics();
     return session->guidance().kinematics().T_base_link[kin.frameIndex("link_3")] *
            Eigen::Vector3d(0.15, 0.0, 0.02);
   }
@@ -281,9 +282,10 @@ TEST_F(Hub, AControllingHandGuidesTheRobotLikeTheSession) {
   settings.model_file = test::kr5Urdf();
   Session reference(settings);
   reference.guidance().reset(start);
-  Eigen::Vector3d r =
-      reference.guidance().kinematics().T_base_link[reference.kinematics().frameIndex("link_3")] *
-      Eigen::Vector3d(0.15, 0.0, 0.02);
+  Eigen::Vector3d r = reference.guidance()
+                          .kinematics()
+                          .T_base_link[reference.robot().kinematics().frameIndex("link_3")] *
+                      Eigen::Vector3d(0.15, 0.0, 0.02);
   for (int i = 0; i < 30; ++i) {
     r.z() += 0.002;
     reference.handFrameInBase({InputKind::Track, 0}, {i / 60.0, r, true, -1});
@@ -291,7 +293,7 @@ TEST_F(Hub, AControllingHandGuidesTheRobotLikeTheSession) {
   EXPECT_LT((reference.guidance().joints() - via_hub).norm(), 1e-9);
   // Releasing stops the robot smoothly.
   send(id, hand(p, false, 1.0));
-  EXPECT_EQ(session->motionState(), MotionState::Stopping);
+  EXPECT_EQ(session->link().motionState(), MotionState::Stopping);
 }
 
 TEST_F(Hub, ObserversAndTheOtherHandAreShownOnly) {
@@ -327,7 +329,7 @@ TEST_F(Hub, ClosingTheControllingConnectionStopsTheRobot) {
     stopped |= e.kind == SessionEvent::Kind::Stopped && e.reason == StopReason::ConnectionLost;
   EXPECT_TRUE(stopped);
   EXPECT_FALSE(hub->controller());
-  EXPECT_FALSE(session->controller());
+  EXPECT_FALSE(session->control().controller());
   // Another headset may now take control.
   pair();
 }
@@ -431,28 +433,28 @@ TEST_F(Hub, StreamsTheState) {
 
 TEST_F(Hub, AWorldResetStopsTheRobotAndMakesThePlacementStale) {
   const ConnectionId id = pair();
-  session->acceptRegistration(Eigen::Isometry3d::Identity(), "rms 5.0 mm");
+  session->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 5.0 mm");
   Eigen::Vector3d p = onLink3();
   for (int i = 0; i < 20; ++i) {
     p.z() += 0.003;
     send(id, hand(p, true, i / 60.0));
     advance(1.0 / 60.0);
   }
-  ASSERT_EQ(session->motionState(), MotionState::Moving);
+  ASSERT_EQ(session->link().motionState(), MotionState::Moving);
   hub->takeOutgoing();
   send(id, {{"type", "world_reset"}});
-  EXPECT_EQ(session->placement(), Placement::Stale);
-  EXPECT_EQ(session->motionState(), MotionState::Stopping);
-  EXPECT_FALSE(session->holding());
+  EXPECT_EQ(session->placement().kind(), Placement::Stale);
+  EXPECT_EQ(session->link().motionState(), MotionState::Stopping);
+  EXPECT_FALSE(session->control().holding());
   const json update = only(id);
   EXPECT_EQ(update["type"], "registration");
   EXPECT_EQ(update["status"], "stale");
   EXPECT_EQ(hub->counters().world_resets, 1u);
   EXPECT_EQ(session->counters().world_resets, 1u);
   // The hologram stays where it was; a new accept makes the placement good again.
-  EXPECT_TRUE(session->T_world_base().isApprox(Eigen::Isometry3d::Identity()));
-  session->acceptRegistration(Eigen::Isometry3d::Identity(), "rms 4.0 mm");
-  EXPECT_EQ(session->placement(), Placement::Registered);
+  EXPECT_TRUE(session->placement().T_world_base().isApprox(Eigen::Isometry3d::Identity()));
+  session->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 4.0 mm");
+  EXPECT_EQ(session->placement().kind(), Placement::Registered);
 }
 
 /// A head message at `p_world` (z-up world), as the headset sends it.
@@ -469,14 +471,14 @@ json headAt(const Eigen::Vector3d& p_world, double t) {
 
 TEST_F(Hub, AHeadThatJumpsFasterThanAPersonMovesCountsAsAWorldReset) {
   const ConnectionId id = pair();
-  session->placeManually(Eigen::Isometry3d::Identity());
+  session->placement().placeManually(Eigen::Isometry3d::Identity());
   send(id, headAt({0.0, 0.0, 1.6}, 0.00));
   send(id, headAt({0.2, 0.0, 1.6}, 0.05));  // a quick step: 0.2 m in 50 ms
   send(id, headAt({0.5, 0.0, 1.6}, 0.30));  // walking: 0.3 m in 250 ms
-  EXPECT_EQ(session->placement(), Placement::Manual);
+  EXPECT_EQ(session->placement().kind(), Placement::Manual);
   EXPECT_TRUE(hub->takeOutgoing().empty());
   send(id, headAt({0.9, 0.0, 1.6}, 0.32));  // 0.4 m in 20 ms: the origin moved, not the person
-  EXPECT_EQ(session->placement(), Placement::Stale);
+  EXPECT_EQ(session->placement().kind(), Placement::Stale);
   const json update = only(id);
   EXPECT_EQ(update["status"], "stale");
   EXPECT_EQ(update["message"],
@@ -493,13 +495,13 @@ json handAt(const std::string& side, const Eigen::Vector3d& p_world, bool hold, 
 
 TEST_F(Hub, TheOperatorsHeadAndFreeHandsReachTheSessionInTheBaseFrame) {
   const Eigen::Isometry3d T_world_base(Eigen::Translation3d(1.0, 0.0, 0.0));
-  session->placeManually(T_world_base);
+  session->placement().placeManually(T_world_base);
   // An observer (a replay may run): its head, body and both hands are obstacles.
   const ConnectionId observer = pair("observe");
   send(observer, headAt({0.0, 0.5, 1.6}, 0.0));
   send(observer, handAt("left", {0.2, 0.3, 1.1}, false, 0.0));
   send(observer, handAt("right", {0.2, 0.7, 1.1}, false, 0.0));
-  const OperatorObstacles& seen = session->operatorObstacles();
+  const OperatorObstacles& seen = session->guard().operatorObstacles();
   ASSERT_TRUE(seen.head && seen.body_top && seen.left_hand && seen.right_hand);
   EXPECT_TRUE(seen.head->isApprox(Eigen::Vector3d(-1.0, 0.5, 1.6), 1e-9));
   EXPECT_TRUE(seen.left_hand->isApprox(Eigen::Vector3d(-0.8, 0.3, 1.1), 1e-9));
@@ -509,7 +511,7 @@ TEST_F(Hub, TheOperatorsHeadAndFreeHandsReachTheSessionInTheBaseFrame) {
   EXPECT_EQ(seen.band.slow_down_m, defaults.remote.slow_down_m);
   // Silent for longer than stale_s: dropped.
   advance(0.24);
-  EXPECT_FALSE(session->operatorObstacles().any());
+  EXPECT_FALSE(session->guard().operatorObstacles().any());
   hub->closed(observer);
 
   // A controlling headset guides with its right hand: that hand is exempt, the left one is an
@@ -517,18 +519,21 @@ TEST_F(Hub, TheOperatorsHeadAndFreeHandsReachTheSessionInTheBaseFrame) {
   const ConnectionId id = pair("control");
   send(id, headAt({0.0, 0.5, 1.6}, 1.0));
   send(id, handAt("left", {0.2, 0.3, 1.1}, false, 1.0));
-  EXPECT_TRUE(session->operatorObstacles().head);
-  EXPECT_FALSE(session->operatorObstacles().left_hand) << "between holds the hands are input";
-  EXPECT_EQ(session->operatorObstacles().band.stop_m, defaults.guidance.stop_m);
+  EXPECT_TRUE(session->guard().operatorObstacles().head);
+  EXPECT_FALSE(session->guard().operatorObstacles().left_hand)
+      << "between holds the hands are input";
+  EXPECT_EQ(session->guard().operatorObstacles().band.stop_m, defaults.guidance.stop_m);
   send(id, hand(T_world_base * onLink3(), true, 1.0));
   advance(0.02);
   send(id, handAt("left", {0.2, 0.3, 1.1}, false, 1.02));
-  EXPECT_TRUE(session->operatorObstacles().left_hand);
-  EXPECT_FALSE(session->operatorObstacles().right_hand) << "the guiding hand is no obstacle";
-  EXPECT_EQ(session->operatorObstacles().exempt_frame, session->kinematics().frameIndex("link_3"));
+  EXPECT_TRUE(session->guard().operatorObstacles().left_hand);
+  EXPECT_FALSE(session->guard().operatorObstacles().right_hand)
+      << "the guiding hand is no obstacle";
+  EXPECT_EQ(session->guard().operatorObstacles().exempt_frame,
+            session->robot().kinematics().frameIndex("link_3"));
   // The connection closes: the operator leaves the collision world at once.
   hub->closed(id);
-  EXPECT_FALSE(session->operatorObstacles().any());
+  EXPECT_FALSE(session->guard().operatorObstacles().any());
 }
 
 TEST(HeadsetSeed, TheCubesZAxisPointsOutOfTheRobotsFront) {
@@ -596,15 +601,15 @@ TEST_F(Hub, RegistersTheRobotToAnUploadedMeshAndAcceptsIt) {
       Eigen::Quaterniond(result["T_world_base"]["q"][3], result["T_world_base"]["q"][0],
                          result["T_world_base"]["q"][1], result["T_world_base"]["q"][2])};
   EXPECT_LT(test::poseError(hub->lastRegistration()->T_world_base, headsetToWorld(wire)).mm, 1e-3);
-  EXPECT_EQ(session->placement(), Placement::None);
+  EXPECT_EQ(session->placement().kind(), Placement::None);
   send(id, {{"type", "accept_registration"}});
   EXPECT_EQ(only(id)["status"], "accepted");
-  EXPECT_EQ(session->placement(), Placement::Registered);
-  EXPECT_LT(test::poseError(truth, session->T_world_base()).mm, 5.0);
+  EXPECT_EQ(session->placement().kind(), Placement::Registered);
+  EXPECT_LT(test::poseError(truth, session->placement().T_world_base()).mm, 5.0);
   // The session keeps the bound with the placement (the collision stop adds it).
-  EXPECT_DOUBLE_EQ(session->placementBound().translation_m,
+  EXPECT_DOUBLE_EQ(session->placement().bound().translation_m,
                    hub->lastRegistration()->bound_mm / 1000.0);
-  EXPECT_DOUBLE_EQ(session->placementBound().rotation_rad,
+  EXPECT_DOUBLE_EQ(session->placement().bound().rotation_rad,
                    hub->lastRegistration()->bound_deg * M_PI / 180.0);
 }
 
@@ -614,7 +619,8 @@ TEST_F(Hub, AMeshFromASecondPositionAddsToTheFirstAndTheyRegisterTogether) {
   auto scanned = [&](double azimuth_deg) {
     SyntheticSceneSettings settings = realisticSceneSettings(3);
     settings.view_azimuths_deg = {azimuth_deg};
-    return makeSyntheticScene(session->model(), session->kinematics(), test::homePose(), settings);
+    return makeSyntheticScene(session->robot().model(), session->robot().kinematics(),
+                              test::homePose(), settings);
   };
   const SyntheticScene left = scanned(90.0), right = scanned(-90.0);
   ASSERT_TRUE(left.T_world_base.isApprox(right.T_world_base, 1e-12));  // one cell
@@ -654,7 +660,7 @@ class HubDrift : public Hub {
     const SyntheticScene& scene = meshScene(*session);
     const ConnectionId id = pair();
     chunks = uploadMesh(id, scene.mesh);
-    session->acceptRegistration(scene.T_world_base, "rms 5.0 mm");
+    session->placement().acceptRegistration(scene.T_world_base, "rms 5.0 mm");
     const Eigen::Vector3d p_base = onLink3();
     Eigen::Vector3d p = scene.T_world_base * p_base;
     for (int i = 0; i < 20; ++i) {
@@ -662,7 +668,7 @@ class HubDrift : public Hub {
       send(id, hand(p, true, i / 60.0));
       advance(1.0 / 60.0);
     }
-    EXPECT_EQ(session->motionState(), MotionState::Moving);
+    EXPECT_EQ(session->link().motionState(), MotionState::Moving);
     hub->takeOutgoing();
     return id;
   }
@@ -671,7 +677,7 @@ class HubDrift : public Hub {
   /// simulator is not stepped while the check runs), re-uploaded under the same chunk ids.
   void uploadMovedMap(ConnectionId id, const Eigen::Vector3d& shift) {
     RobotState state;
-    ASSERT_TRUE(session->robotState(state));
+    ASSERT_TRUE(session->link().robotState(state));
     ASSERT_GT((state.position - test::homePose()).cwiseAbs().maxCoeff(), 0.01);  // it moved
     const SyntheticScene now = meshSceneAt(*session, state.position);
     ASSERT_TRUE(now.T_world_base.isApprox(meshScene(*session).T_world_base, 1e-12));
@@ -686,13 +692,14 @@ TEST_F(HubDrift, AMapThatMoved3cmUnderTheRobotStopsItAndMakesTheRegistrationStal
   uploadMovedMap(id, Eigen::Vector3d(0.03, 0.0, 0.0));
   const std::vector<json> out = awaitDriftCheck(1);
   ASSERT_EQ(hub->counters().drift_checks, 1u);
-  EXPECT_EQ(session->placement(), Placement::Stale);
-  EXPECT_EQ(session->staleCause(), StopReason::Drift);
-  EXPECT_EQ(session->motionState(), MotionState::Stopping);
-  EXPECT_FALSE(session->holding());
-  ASSERT_TRUE(session->lastDrift());
-  RecordProperty("drift_mm", std::to_string(1000.0 * session->lastDrift()->translation_m));
-  EXPECT_NEAR(session->lastDrift()->translation_m, 0.03, 0.005);
+  EXPECT_EQ(session->placement().kind(), Placement::Stale);
+  EXPECT_EQ(session->placement().staleCause(), StopReason::Drift);
+  EXPECT_EQ(session->link().motionState(), MotionState::Stopping);
+  EXPECT_FALSE(session->control().holding());
+  ASSERT_TRUE(session->placement().lastDrift());
+  RecordProperty("drift_mm",
+                 std::to_string(1000.0 * session->placement().lastDrift()->translation_m));
+  EXPECT_NEAR(session->placement().lastDrift()->translation_m, 0.03, 0.005);
   json stale;
   for (const json& j : out)
     if (j["type"] == "registration") stale = j;
@@ -715,17 +722,18 @@ TEST_F(HubDrift, AMapThatMoved3cmUnderTheRobotStopsItAndMakesTheRegistrationStal
 
 TEST_F(HubDrift, AMapThatMoved2mmIsRecordedAndTheRobotGoesOn) {
   const ConnectionId id = acceptAndGuide();
-  const Eigen::Isometry3d accepted = session->T_world_base();
+  const Eigen::Isometry3d accepted = session->placement().T_world_base();
   uploadMovedMap(id, Eigen::Vector3d(0.0, 0.002, 0.0));
   const std::vector<json> out = awaitDriftCheck(1);
   ASSERT_EQ(hub->counters().drift_checks, 1u);
-  EXPECT_EQ(session->placement(), Placement::Registered);
-  EXPECT_TRUE(session->holding());
-  EXPECT_TRUE(session->T_world_base().isApprox(accepted));
-  ASSERT_TRUE(session->lastDrift());
-  EXPECT_FALSE(session->lastDrift()->drifted);
-  RecordProperty("drift_mm", std::to_string(1000.0 * session->lastDrift()->translation_m));
-  EXPECT_NEAR(session->lastDrift()->translation_m, 0.002, 0.0015);
+  EXPECT_EQ(session->placement().kind(), Placement::Registered);
+  EXPECT_TRUE(session->control().holding());
+  EXPECT_TRUE(session->placement().T_world_base().isApprox(accepted));
+  ASSERT_TRUE(session->placement().lastDrift());
+  EXPECT_FALSE(session->placement().lastDrift()->drifted);
+  RecordProperty("drift_mm",
+                 std::to_string(1000.0 * session->placement().lastDrift()->translation_m));
+  EXPECT_NEAR(session->placement().lastDrift()->translation_m, 0.002, 0.0015);
   for (const json& j : out) EXPECT_NE(j["type"], "registration") << j.dump();
   hub->broadcastState();
   const json state = json::parse(hub->takeOutgoing().back().text);
@@ -744,7 +752,7 @@ TEST_F(HubDrift, ADriftUploadNeedsAnAcceptedRegistrationAndReplacesOnlyItsIds) {
   EXPECT_EQ(refused["message"],
             "a drift check (mesh_done purpose \"drift\") needs an accepted registration");
   // One changed chunk (id 1) replaces its part; the others stay.
-  session->acceptRegistration(scene.T_world_base, "rms 5.0 mm");
+  session->placement().acceptRegistration(scene.T_world_base, "rms 5.0 mm");
   json vertices = json::array({0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.1, 0.0});
   send(id, {{"type", "mesh"}, {"id", 1}, {"vertices", vertices}, {"indices", {0, 1, 2}}});
   send(id, {{"type", "mesh_done"}, {"purpose", "drift"}});

@@ -97,7 +97,7 @@ TEST(CollisionScene, TheRobotsOwnPointsAreCutAtTheJointsTheRobotReportedOverRsi)
   scan.push_back(*obstacle);
 
   Session session(kr5Settings());
-  session.setCollisionEnabled(false);  // the test reads the world; no worker queries it
+  session.guard().setCollisionEnabled(false);  // the test reads the world; no worker queries it
   SessionRunner runner(session, sceneSettings(/*outliers_off=*/true));
   LinkSpec spec;
   spec.kind = LinkSpec::Kind::Rsi;
@@ -107,12 +107,12 @@ TEST(CollisionScene, TheRobotsOwnPointsAreCutAtTheJointsTheRobotReportedOverRsi)
   RobotLink* link = runner.attach(spec, {}, error);
   ASSERT_NE(link, nullptr) << error;
   const int port = dynamic_cast<RsiLink*>(link)->port();
-  session.placeManually(Eigen::Isometry3d::Identity());
+  session.placement().placeManually(Eigen::Isometry3d::Identity());
   runner.scene().setScan(scan);
   runner.step();
   // Before the controller's first packet nothing is cut at a guess.
   EXPECT_EQ(runner.scene().status(), CollisionScene::Status::WaitingForJoints);
-  EXPECT_EQ(session.collision(), nullptr);
+  EXPECT_EQ(session.guard().collision(), nullptr);
 
   RsiControllerSimSettings controller;
   controller.port = port;
@@ -131,8 +131,9 @@ TEST(CollisionScene, TheRobotsOwnPointsAreCutAtTheJointsTheRobotReportedOverRsi)
   ASSERT_TRUE(report && report->ok) << (report ? report->error : "no report");
   EXPECT_EQ(report->scan_points, own_points + 1);
   EXPECT_EQ(report->own_points, own_points);  // every point on the robot where it stands
-  ASSERT_NE(session.collision(), nullptr);
-  EXPECT_EQ(session.collision()->world().scanPoints(), 1u);  // the obstacle near zeros stays
+  ASSERT_NE(session.guard().collision(), nullptr);
+  EXPECT_EQ(session.guard().collision()->world().scanPoints(),
+            1u);  // the obstacle near zeros stays
   runner.detach();
 }
 
@@ -149,7 +150,7 @@ class SceneOnTheSimulator : public ::testing::Test {
     sim = dynamic_cast<SimulatedLink*>(runner->attach(LinkSpec{}, options, error));
     ASSERT_NE(sim, nullptr) << error;
     sim->step();
-    session->syncGuidanceToRobot();
+    session->link().syncGuidanceToRobot();
   }
 
   /// Installs whatever the scene builds for the session as it stands.
@@ -161,7 +162,7 @@ class SceneOnTheSimulator : public ::testing::Test {
 
   /// The scene distance the collision world measures at `q` (worker off: the test queries).
   double worldSceneDistance(const Eigen::VectorXd& q) {
-    auto& world = const_cast<CollisionWorld&>(session->collision()->world());
+    auto& world = const_cast<CollisionWorld&>(session->guard().collision()->world());
     return world.query(q).scene_m;
   }
 
@@ -171,41 +172,41 @@ class SceneOnTheSimulator : public ::testing::Test {
 };
 
 TEST_F(SceneOnTheSimulator, TheScanFollowsEveryPlacementChangeToItsTruePlace) {
-  session->setCollisionEnabled(false);
+  session->guard().setCollisionEnabled(false);
   const std::vector<Eigen::Vector3f> world_table = table(0.7);
   runner->scene().setScan(world_table);
   settleScene();
   EXPECT_EQ(runner->scene().status(), CollisionScene::Status::WaitingForPlace);
-  EXPECT_EQ(session->collision(), nullptr);
+  EXPECT_EQ(session->guard().collision(), nullptr);
 
   const test::BruteMesh arm = test::posedMovingLinks(test::homePose());
   const Eigen::Isometry3d places[] = {
       Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, -0.15)),  // the table 0.15 m higher
       Eigen::Translation3d(0.1, 0.05, 0.1) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())};
-  session->placeManually(places[0]);
+  session->placement().placeManually(places[0]);
   settleScene();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   EXPECT_NEAR(worldSceneDistance(test::homePose()),
               test::pointsDistance(toBase(world_table, places[0]), arm), 2e-3);
   // A second place, from an accepted registration: the table moves with it.
-  session->acceptRegistration(places[1], "rms 7.9 mm");
+  session->placement().acceptRegistration(places[1], "rms 7.9 mm");
   settleScene();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   const double there = test::pointsDistance(toBase(world_table, places[1]), arm);
   EXPECT_NEAR(worldSceneDistance(test::homePose()), there, 2e-3);
   EXPECT_GT(std::abs(there - test::pointsDistance(toBase(world_table, places[0]), arm)), 0.01);
   // Withdrawn: the table leaves the world.
-  session->setT_world_base(Eigen::Isometry3d(Eigen::Translation3d(5, 0, 0)));
-  EXPECT_EQ(session->placement(), Placement::None);
+  session->placement().setT_world_base(Eigen::Isometry3d(Eigen::Translation3d(5, 0, 0)));
+  EXPECT_EQ(session->placement().kind(), Placement::None);
   settleScene();
   EXPECT_EQ(runner->scene().status(), CollisionScene::Status::WaitingForPlace);
-  EXPECT_EQ(session->collision()->world().scanPoints(), 0u);
+  EXPECT_EQ(session->guard().collision()->world().scanPoints(), 0u);
   EXPECT_EQ(worldSceneDistance(test::homePose()), std::numeric_limits<double>::infinity());
 }
 
 /// The stop distance of the closest scan pair at `q`, and what the placement's bound added.
 PairClearance closestScanPair(const Session& session, const Eigen::VectorXd& q) {
-  auto& world = const_cast<CollisionWorld&>(session.collision()->world());
+  auto& world = const_cast<CollisionWorld&>(session.guard().collision()->world());
   for (const PairClearance& pair : world.query(q).pairs)
     if (pair.object_b == world.scanObject()) return pair;
   return {};
@@ -215,12 +216,12 @@ PairClearance closestScanPair(const Session& session, const Eigen::VectorXd& q) 
 // translation plus its rotation times the distance from the base (the pair's link point, an
 // independent figure: its norm in the base frame); a manual or restored placement adds none.
 TEST_F(SceneOnTheSimulator, OnlyAnAcceptedRegistrationsBoundWidensTheStopAgainstTheScan) {
-  session->setCollisionEnabled(false);
+  session->guard().setCollisionEnabled(false);
   runner->scene().setScan(table(0.7));
   const Eigen::Isometry3d place(Eigen::Translation3d(0.0, 0.0, -0.15));
   const PlacementBound bound{0.012, 0.5 * kDeg};
-  session->acceptRegistration(place, "rms 7.9 mm", bound);
-  EXPECT_EQ(session->placementBound(), bound);
+  session->placement().acceptRegistration(place, "rms 7.9 mm", bound);
+  EXPECT_EQ(session->placement().bound(), bound);
   settleScene();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   const PairClearance accepted = closestScanPair(*session, test::homePose());
@@ -230,17 +231,18 @@ TEST_F(SceneOnTheSimulator, OnlyAnAcceptedRegistrationsBoundWidensTheStopAgainst
   EXPECT_NEAR(accepted.stop_m, 0.02 + accepted.bound_m, 1e-9);
   EXPECT_NEAR(accepted.slow_down_m, 0.10 + accepted.bound_m, 1e-9);
 
-  session->restoreRegistration(place, "rms 7.9 mm", bound);  // unverified: kept, not added
-  EXPECT_EQ(session->placementBound(), bound);
+  session->placement().restoreRegistration(place, "rms 7.9 mm",
+                                           bound);  // unverified: kept, not added
+  EXPECT_EQ(session->placement().bound(), bound);
   settleScene();
   EXPECT_EQ(closestScanPair(*session, test::homePose()).bound_m, 0.0);
   EXPECT_EQ(closestScanPair(*session, test::homePose()).stop_m, 0.02);
 
-  session->acceptRegistration(place, "rms 7.9 mm", bound);
+  session->placement().acceptRegistration(place, "rms 7.9 mm", bound);
   settleScene();
   EXPECT_GT(closestScanPair(*session, test::homePose()).bound_m, 0.012);
-  session->placeManually(place);  // by hand: no bound
-  EXPECT_EQ(session->placementBound(), PlacementBound{});
+  session->placement().placeManually(place);  // by hand: no bound
+  EXPECT_EQ(session->placement().bound(), PlacementBound{});
   settleScene();
   EXPECT_EQ(closestScanPair(*session, test::homePose()).bound_m, 0.0);
   EXPECT_EQ(closestScanPair(*session, test::homePose()).stop_m, 0.02);
@@ -250,12 +252,12 @@ TEST_F(SceneOnTheSimulator, ACommandIntoTheTableIsStoppedWhileTheSceneIsRebuilt)
   const std::vector<Eigen::Vector3f> world_table = table(0.7);
   const Eigen::Isometry3d first(Eigen::Translation3d(0, 0, 0));
   runner->scene().setScan(world_table);
-  session->placeManually(first);
+  session->placement().placeManually(first);
   settleScene();  // the worker runs on the first world
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   // A new accept 1 mm away starts a rebuild; the runner is not stepped until the arm is done,
   // so the new world stays in the making all along and the first one has to guard.
-  session->acceptRegistration(Eigen::Translation3d(0.001, 0, 0) * first, "rms 7.1 mm");
+  session->placement().acceptRegistration(Eigen::Translation3d(0.001, 0, 0) * first, "rms 7.1 mm");
   runner->scene().update();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::Building);
   Eigen::VectorXd into_table = test::homePose();
@@ -269,7 +271,7 @@ TEST_F(SceneOnTheSimulator, ACommandIntoTheTableIsStoppedWhileTheSceneIsRebuilt)
     std::this_thread::sleep_for(std::chrono::milliseconds(4));
   }
   RobotState state;
-  ASSERT_TRUE(session->robotState(state));
+  ASSERT_TRUE(session->link().robotState(state));
   EXPECT_LT(state.position[1], into_table[1] - 0.05) << "the arm went through the table";
   const double clearance =
       test::pointsDistance(toBase(world_table, first), test::posedMovingLinks(state.position));

@@ -109,7 +109,7 @@ class OperatorProtection : public ::testing::Test {
     settings.clock = &clock;
     if (!with_body) settings.operator_protection.body_radius_m = 0.0;
     session = std::make_unique<Session>(settings);
-    session->setCollisionEnabled(false);  // no worker thread: advance() queries in step
+    session->guard().setCollisionEnabled(false);  // no worker thread: advance() queries in step
     CollisionWorldSettings world;
     world.cache_dir = std::filesystem::temp_directory_path() / "hg_operator_test_cache";
     runner = std::make_unique<SessionRunner>(*session, world);
@@ -126,15 +126,15 @@ class OperatorProtection : public ::testing::Test {
     sim = dynamic_cast<SimulatedLink*>(runner->attach(LinkSpec{}, options, error));
     ASSERT_NE(sim, nullptr) << error;
     sim->step();
-    session->syncGuidanceToRobot();
-    session->setTcpSpeedCap(1.0);  // swing fast: the stop has to come from the governor
-    session->placeManually(Eigen::Isometry3d::Identity());
+    session->link().syncGuidanceToRobot();
+    session->link().setTcpSpeedCap(1.0);  // swing fast: the stop has to come from the governor
+    session->placement().placeManually(Eigen::Isometry3d::Identity());
     head = head_at;
-    session->trackOperator(OperatorPart::Head, head);
+    session->guard().trackOperator(OperatorPart::Head, head);
     runner->scene().update();
     runner->scene().finishBuild();
     runner->scene().update();
-    ASSERT_NE(session->collision(), nullptr);
+    ASSERT_NE(session->guard().collision(), nullptr);
   }
 
   /// Advances clock and robot by `seconds`, ticking the session every cycle; the head is sent
@@ -146,14 +146,14 @@ class OperatorProtection : public ::testing::Test {
     const int cycles = static_cast<int>(std::lround(seconds / kCycle));
     for (int i = 0; i < cycles; ++i) {
       clock.advance(kCycle);
-      if (head && i % 5 == 0) session->trackOperator(OperatorPart::Head, head);
+      if (head && i % 5 == 0) session->guard().trackOperator(OperatorPart::Head, head);
       sim->step();
-      if (i % 3 == 0) const_cast<CollisionMonitor*>(session->collision())->updateNow();
+      if (i % 3 == 0) const_cast<CollisionMonitor*>(session->guard().collision())->updateNow();
       for (const SessionEvent& e : runner->step()) events.push_back(e);
       if (each_cycle) each_cycle();
       if (!head || i % 5 != 0) continue;
       RobotState state;
-      ASSERT_TRUE(session->robotState(state));
+      ASSERT_TRUE(session->link().robotState(state));
       for (const auto& [name, mesh] : posedLinks(state.position)) {
         double d = headDistance(mesh, *head);
         if (session->settings().operator_protection.body_radius_m > 0.0)
@@ -166,7 +166,7 @@ class OperatorProtection : public ::testing::Test {
 
   double a1() const {
     RobotState state;
-    return session->robotState(state) ? state.position[0] : NAN;
+    return session->link().robotState(state) ? state.position[0] : NAN;
   }
 
   std::vector<std::string> stopMessages() const {

@@ -1,4 +1,4 @@
-// Operator protection (core/collision/operator_obstacles.hpp, Session::trackOperator) on the
+// Operator protection (core/collision/operator_obstacles.hpp, SessionGuard::trackOperator) on the
 // stepped simulated KR 5 and a stepped clock, against brute-force distances from the head
 // sphere's centre to the posed collision meshes: a joint command that swings the arm through
 // the head stops 0.5 m short of it, resumes once the head moves away or goes silent; while a
@@ -37,14 +37,14 @@ TEST_F(OperatorProtection, ACommandThroughTheHeadStopsHalfAMetreShortAndResumesW
       << stops[0];
   if (m[3] == "head") {
     RobotState state;
-    ASSERT_TRUE(session->robotState(state));
+    ASSERT_TRUE(session->link().robotState(state));
     EXPECT_NEAR(std::stod(m[2]), headDistance(posedLinks(state.position).at(m[1]), *head), 0.02);
   }
   // The head steps out of the way (3 m behind the robot): the command resumes and finishes.
   head = Eigen::Vector3d(-3.0, 0.0, 1.7);
   advance(10.0);
   EXPECT_NEAR(a1(), 60 * kDeg, 1e-3);
-  EXPECT_TRUE(session->settled());
+  EXPECT_TRUE(session->link().settled());
 }
 
 TEST_F(OperatorProtection, AHeadThatGoesSilentIsDroppedAndTheMotionResumes) {
@@ -54,14 +54,14 @@ TEST_F(OperatorProtection, AHeadThatGoesSilentIsDroppedAndTheMotionResumes) {
   advance(6.0);
   const double stopped_at = a1();
   ASSERT_LT(stopped_at, 30 * kDeg);
-  ASSERT_TRUE(session->operatorObstacles().head);
+  ASSERT_TRUE(session->guard().operatorObstacles().head);
   // No head message from now on: still an obstacle for 0.2 s, then dropped.
   head.reset();
   advance(0.16);
-  EXPECT_TRUE(session->operatorObstacles().head);
+  EXPECT_TRUE(session->guard().operatorObstacles().head);
   EXPECT_NEAR(a1(), stopped_at, 1e-6) << "moved while the head was still fresh";
   advance(0.08);
-  EXPECT_FALSE(session->operatorObstacles().head);
+  EXPECT_FALSE(session->guard().operatorObstacles().head);
   advance(10.0);
   EXPECT_NEAR(a1(), 60 * kDeg, 1e-3);
 }
@@ -77,8 +77,8 @@ TEST_F(OperatorProtection, WhileAHeadsetGuidesLink3TheOtherLinksStopATenthOfAMet
   for (const auto& t : wrist.triangles) wrist_centre += t[0] + t[1] + t[2];
   wrist_centre /= 3.0 * static_cast<double>(wrist.triangles.size());
   start(test::homePose(), wrist_centre, /*with_body=*/true);
-  ASSERT_TRUE(session->acquireControl(kHeadset, /*persistent=*/true));
-  const int link3 = session->kinematics().frameIndex("link_3");
+  ASSERT_TRUE(session->control().acquireControl(kHeadset, /*persistent=*/true));
+  const int link3 = session->robot().kinematics().frameIndex("link_3");
   // The hand takes link_3 and pushes it round the base axis at 0.3 m/s, 50 frames a second.
   Eigen::Vector3d hand = link3Centre(test::homePose());
   const double radius = std::hypot(hand.x(), hand.y());
@@ -90,7 +90,7 @@ TEST_F(OperatorProtection, WhileAHeadsetGuidesLink3TheOtherLinksStopATenthOfAMet
     ASSERT_FALSE(out.refused) << out.why;
     advance(0.02, "link_3");
     RobotState state;
-    ASSERT_TRUE(session->robotState(state));
+    ASSERT_TRUE(session->link().robotState(state));
     hand_to_guided = std::min(
         hand_to_guided, test::pointsDistance({hand}, posedLinks(state.position).at("link_3")));
     angle += 0.3 * 0.02 / radius;
@@ -117,7 +117,7 @@ TEST_F(OperatorProtection, WithoutAPlaceTheOperatorCannotBePosedAndTheSessionSay
   sim = dynamic_cast<SimulatedLink*>(runner->attach(LinkSpec{}, options, error));
   ASSERT_NE(sim, nullptr) << error;
   for (int i = 0; i < 20; ++i) {
-    session->trackOperator(OperatorPart::Head, Eigen::Vector3d(1.0, 0.0, 1.7));
+    session->guard().trackOperator(OperatorPart::Head, Eigen::Vector3d(1.0, 0.0, 1.7));
     clock.advance(0.02);
     session->tick();
   }
@@ -131,21 +131,21 @@ TEST_F(OperatorProtection, WithoutAPlaceTheOperatorCannotBePosedAndTheSessionSay
                 "or place the robot)");
     }
   EXPECT_EQ(said, 1);
-  EXPECT_FALSE(session->operatorObstacles().head);
+  EXPECT_FALSE(session->guard().operatorObstacles().head);
   // Placed: the head is posed in the base frame (the base 2 m along world x).
-  session->placeManually(Eigen::Isometry3d(Eigen::Translation3d(2.0, 0.0, 0.0)));
-  session->trackOperator(OperatorPart::Head, Eigen::Vector3d(1.0, 0.0, 1.7));
-  ASSERT_TRUE(session->operatorObstacles().head);
-  EXPECT_TRUE(session->operatorObstacles().head->isApprox(Eigen::Vector3d(-1.0, 0.0, 1.7)));
+  session->placement().placeManually(Eigen::Isometry3d(Eigen::Translation3d(2.0, 0.0, 0.0)));
+  session->guard().trackOperator(OperatorPart::Head, Eigen::Vector3d(1.0, 0.0, 1.7));
+  ASSERT_TRUE(session->guard().operatorObstacles().head);
+  EXPECT_TRUE(session->guard().operatorObstacles().head->isApprox(Eigen::Vector3d(-1.0, 0.0, 1.7)));
   // The body reaches from below the head sphere down to the floor (world z = 0).
-  ASSERT_TRUE(session->operatorObstacles().body_bottom);
-  EXPECT_NEAR(session->operatorObstacles().body_bottom->z(), 0.2, 1e-12);
-  EXPECT_NEAR(session->operatorObstacles().body_top->z(), 1.7 - 0.15 - 0.2, 1e-12);
+  ASSERT_TRUE(session->guard().operatorObstacles().body_bottom);
+  EXPECT_NEAR(session->guard().operatorObstacles().body_bottom->z(), 0.2, 1e-12);
+  EXPECT_NEAR(session->guard().operatorObstacles().body_top->z(), 1.7 - 0.15 - 0.2, 1e-12);
   // A world reset makes the placement stale: the head leaves, said once more.
-  session->worldReset("the head moved 0.6 m in 0.02 s");
-  session->trackOperator(OperatorPart::Head, Eigen::Vector3d(1.0, 0.0, 1.7));
+  session->placement().worldReset("the head moved 0.6 m in 0.02 s");
+  session->guard().trackOperator(OperatorPart::Head, Eigen::Vector3d(1.0, 0.0, 1.7));
   session->tick();
-  EXPECT_FALSE(session->operatorObstacles().head);
+  EXPECT_FALSE(session->guard().operatorObstacles().head);
   said = 0;
   for (const SessionEvent& e : session->takeEvents())
     if (e.kind == SessionEvent::Kind::OperatorUnprotected) {

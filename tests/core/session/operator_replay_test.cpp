@@ -34,8 +34,8 @@ class OperatorReplay : public OperatorProtection {
   Trajectory swing() const {
     Trajectory t;
     t.metadata.name = "swing";
-    t.metadata.robot = session->kinematics().robot_name;
-    t.metadata.joint_names = session->kinematics().joint_names;
+    t.metadata.robot = session->robot().kinematics().robot_name;
+    t.metadata.joint_names = session->robot().kinematics().joint_names;
     for (int k = 0; k <= 4; ++k) {
       Waypoint w;
       w.t_s = k;
@@ -44,28 +44,28 @@ class OperatorReplay : public OperatorProtection {
     }
     RetimeSettings settings;
     settings.tcp_speed_cap_mps = 1.0;
-    settings.tcp_model = &session->kinematics();
+    settings.tcp_model = &session->robot().kinematics();
     const RetimeResult timing = retimeTrajectory(t, limits(), settings);
     EXPECT_EQ(timing.status, RetimeStatus::Ok) << timing.message;
     return applyTimes(t, timing.times, Interpolation::Quintic);
   }
 
   MotionLimits limits() const {
-    return MotionLimits::fromModel(session->kinematics(), session->settings().motion);
+    return MotionLimits::fromModel(session->robot().kinematics(), session->settings().motion);
   }
 
   /// Starts the replay with the session's settings, confirms it at the first waypoint (where
   /// the robot already stands) and records every cycle from then on.
   void play(const Trajectory& t) {
     std::string why;
-    RobotLink* link = session->beginReplay(why);
+    RobotLink* link = session->control().beginReplay(why);
     ASSERT_NE(link, nullptr) << why;
-    replay = std::make_unique<TrajectoryReplay>(*link, t, session->replaySettings());
+    replay = std::make_unique<TrajectoryReplay>(*link, t, session->control().replaySettings());
     ASSERT_TRUE(replay->start(clock.now_s())) << replay->message();
     each_cycle = [this] {
       replay->update(clock.now_s());
       RobotState state;
-      if (!session->robotState(state)) return;
+      if (!session->link().robotState(state)) return;
       Sample sample{state.commanded, NAN, replay->waitingForOperator()};
       if (head && cycles % 5 == 0) {
         sample.head_m = INFINITY;
@@ -202,7 +202,7 @@ TEST_F(OperatorReplay, AReplayThroughTheHeadSlowsStopsHalfAMetreShortAndGoesOnWh
   ASSERT_EQ(replay->state(), ReplayState::Finished) << replay->message();
   EXPECT_LE((samples.back().q - t.waypoints.back().q).cwiseAbs().maxCoeff(), 1e-3);
   RobotState state;
-  ASSERT_TRUE(session->robotState(state));
+  ASSERT_TRUE(session->link().robotState(state));
   EXPECT_LE((Eigen::VectorXd(state.position) - t.waypoints.back().q).cwiseAbs().maxCoeff(), 1e-3);
   // It went on along the path from where it stood: A1 never turned back.
   for (std::size_t k = stopped_at + 1; k < samples.size(); ++k)
@@ -237,15 +237,15 @@ TEST_F(OperatorReplay, AWorldResetEndsAReplayHeldForTheOperator) {
   ASSERT_TRUE(replay->waitingForOperator());
   // The headset relocalised: the placement is stale, the head can no longer be posed, and the
   // replay that waited for it ends instead of going on unguarded.
-  session->worldReset("the head moved 0.6 m in 0.02 s");
+  session->placement().worldReset("the head moved 0.6 m in 0.02 s");
   playOn(2.0);
   EXPECT_EQ(replay->state(), ReplayState::Fault);
   EXPECT_EQ(replay->message().rfind("stopped at t = ", 0), 0u) << replay->message();
   EXPECT_NE(replay->message().find("a stop was requested"), std::string::npos);
-  EXPECT_FALSE(session->operatorObstacles().head);
+  EXPECT_FALSE(session->guard().operatorObstacles().head);
   EXPECT_LT(a1(), 30 * kDeg);
   EXPECT_GE(closest_any, 0.5);
-  EXPECT_TRUE(session->settled());
+  EXPECT_TRUE(session->link().settled());
 }
 
 }  // namespace

@@ -67,13 +67,13 @@ class SessionRules : public ::testing::Test {
     SimulatedLinkSettings s;
     s.real_time = false;
     s.initial_joints = home();
-    auto link = std::make_unique<SimulatedLink>(session->kinematics(), s);
+    auto link = std::make_unique<SimulatedLink>(session->robot().kinematics(), s);
     SimulatedLink& ref = *link;
     std::string error;
     EXPECT_TRUE(session->attachLink(std::move(link), error)) << error;
     sim = &ref;
     advance(0.02);
-    session->syncGuidanceToRobot();
+    session->link().syncGuidanceToRobot();
     return ref;
   }
 
@@ -98,7 +98,7 @@ class SessionRules : public ::testing::Test {
 
   /// A point on link_3's surface region at the current targets (base frame).
   Eigen::Vector3d onLink3() const {
-    const auto& kin = session->kinematics();
+    const auto& kin = session->robot().kinematics();
     return session->guidance().kinematics().T_base_link[kin.frameIndex("link_3")] *
            Eigen::Vector3d(0.2, 0.05, 0.1);
   }
@@ -106,7 +106,7 @@ class SessionRules : public ::testing::Test {
   /// Sends `frames` held frames at 60 Hz from `who` moving 2 mm per frame along +z, stepping
   /// the robot in between. Returns the last outcome.
   SessionInput pushUp(InputId who, int frames, bool world = false) {
-    const int link3 = session->kinematics().frameIndex("link_3");
+    const int link3 = session->robot().kinematics().frameIndex("link_3");
     Eigen::Vector3d hand = onLink3();
     SessionInput out;
     for (int i = 0; i < frames; ++i) {
@@ -138,15 +138,15 @@ TEST_F(SessionRules, HeldFramesFromTheControllerMoveTheRobot) {
   const SessionInput out = pushUp(kMouse, 20);
   EXPECT_FALSE(out.refused);
   EXPECT_GT((session->guidance().joints() - before).norm(), 1e-3);
-  ASSERT_TRUE(session->controller());
-  EXPECT_EQ(*session->controller(), kMouse);  // transient control while holding
-  EXPECT_EQ(session->motionState(), MotionState::Moving);
+  ASSERT_TRUE(session->control().controller());
+  EXPECT_EQ(*session->control().controller(), kMouse);  // transient control while holding
+  EXPECT_EQ(session->link().motionState(), MotionState::Moving);
 }
 
 TEST_F(SessionRules, FramesWithoutHoldNeverMoveAnything) {
   attachSimulated();
   const JointVector before = session->guidance().joints();
-  const int link3 = session->kinematics().frameIndex("link_3");
+  const int link3 = session->robot().kinematics().frameIndex("link_3");
   Eigen::Vector3d hand = onLink3();
   for (int i = 0; i < 60; ++i) {
     hand.z() += 0.003;
@@ -154,15 +154,15 @@ TEST_F(SessionRules, FramesWithoutHoldNeverMoveAnything) {
     advance(1.0 / 60.0);
   }
   EXPECT_EQ(session->guidance().joints(), before);
-  EXPECT_FALSE(session->controller());
-  EXPECT_EQ(session->motionState(), MotionState::Idle);
+  EXPECT_FALSE(session->control().controller());
+  EXPECT_EQ(session->link().motionState(), MotionState::Idle);
 }
 
 TEST_F(SessionRules, OneControllerTheOthersObserve) {
   attachSimulated();
   std::string why;
-  ASSERT_TRUE(session->acquireControl(kHeadset1, /*persistent=*/true, &why));
-  EXPECT_FALSE(session->acquireControl(kHeadset2, true, &why));
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, /*persistent=*/true, &why));
+  EXPECT_FALSE(session->control().acquireControl(kHeadset2, true, &why));
   EXPECT_EQ(why, "headset 1 has control");
   const JointVector before = session->guidance().joints();
   const SessionInput refused = pushUp(kMouse, 5);
@@ -172,8 +172,8 @@ TEST_F(SessionRules, OneControllerTheOthersObserve) {
   EXPECT_EQ(session->counters().refused_frames, 5u);
   // The controller moves it; once it lets go of control, the mouse may.
   EXPECT_FALSE(pushUp(kHeadset1, 5).refused);
-  session->releaseControl(kHeadset1);
-  EXPECT_FALSE(session->controller());
+  session->control().releaseControl(kHeadset1);
+  EXPECT_FALSE(session->control().controller());
   EXPECT_FALSE(pushUp(kMouse, 5).refused);
 }
 
@@ -182,26 +182,27 @@ TEST_F(SessionRules, ReleaseBringsTheRobotToASmoothStopShortOfTheTarget) {
   pushUp(kMouse, 30);
   session->handFrameInBase(kMouse, {clock.now_s(), last_hand, false, -1});
   EXPECT_TRUE(hasStop(session->takeEvents(), StopReason::Released));
-  EXPECT_EQ(session->motionState(), MotionState::Stopping);
-  EXPECT_FALSE(session->controller());  // the mouse gave control back
+  EXPECT_EQ(session->link().motionState(), MotionState::Stopping);
+  EXPECT_FALSE(session->control().controller());  // the mouse gave control back
   double t = 0;
-  while (!session->settled() && t < 5.0) {
+  while (!session->link().settled() && t < 5.0) {
     advance(kCycle);
     t += kCycle;
   }
-  EXPECT_TRUE(session->settled());
+  EXPECT_TRUE(session->link().settled());
   EXPECT_LT(t, 1.0);
-  EXPECT_EQ(session->motionState(), MotionState::Idle);
+  EXPECT_EQ(session->link().motionState(), MotionState::Idle);
   const LinkStatistics stats = link.statistics();
-  const MotionLimits limits = MotionLimits::fromModel(session->kinematics(), MotionSettings{});
+  const MotionLimits limits =
+      MotionLimits::fromModel(session->robot().kinematics(), MotionSettings{});
   EXPECT_LE(stats.peak_acceleration_rad_s2, limits.max_acceleration.maxCoeff() * (1 + 1e-9));
   EXPECT_EQ(session->counters().releases, 1u);
 }
 
 TEST_F(SessionRules, StreamingInputSilentForTheTimeoutIsLostTracking) {
   attachSimulated();
-  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
-  const int link3 = session->kinematics().frameIndex("link_3");
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, true));
+  const int link3 = session->robot().kinematics().frameIndex("link_3");
   Eigen::Vector3d hand = onLink3();
   for (int i = 0; i < 20; ++i) {
     hand.z() += 0.002;
@@ -210,21 +211,21 @@ TEST_F(SessionRules, StreamingInputSilentForTheTimeoutIsLostTracking) {
   }
   session->takeEvents();
   advance(0.084);  // 12 + 84 = 96 ms of silence: still holding
-  EXPECT_TRUE(session->holding());
+  EXPECT_TRUE(session->control().holding());
   EXPECT_FALSE(hasStop(session->takeEvents(), StopReason::TrackingLost));
   advance(0.008);  // past 100 ms
-  EXPECT_FALSE(session->holding());
+  EXPECT_FALSE(session->control().holding());
   EXPECT_TRUE(hasStop(session->takeEvents(), StopReason::TrackingLost));
   EXPECT_EQ(session->counters().input_losses, 1u);
   // A headset keeps control through lost tracking; the next hold starts from the robot.
-  ASSERT_TRUE(session->controller());
-  EXPECT_EQ(*session->controller(), kHeadset1);
+  ASSERT_TRUE(session->control().controller());
+  EXPECT_EQ(*session->control().controller(), kHeadset1);
 }
 
 TEST_F(SessionRules, ALateTickGivesQueuedInputOneMoreTurnButNoMore) {
   attachSimulated();
-  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
-  const int link3 = session->kinematics().frameIndex("link_3");
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, true));
+  const int link3 = session->robot().kinematics().frameIndex("link_3");
   Eigen::Vector3d hand = onLink3();
   for (int i = 0; i < 10; ++i) {
     hand.z() += 0.002;
@@ -234,18 +235,18 @@ TEST_F(SessionRules, ALateTickGivesQueuedInputOneMoreTurnButNoMore) {
   // The driver was not scheduled for 150 ms; the headset's next frame waits in its socket.
   clock.advance(0.15);
   session->tick();
-  EXPECT_TRUE(session->holding());
+  EXPECT_TRUE(session->control().holding());
   session->handFrameInBase(kHeadset1, {clock.now_s(), hand, true, link3});
   advance(0.012);
-  EXPECT_TRUE(session->holding());
+  EXPECT_TRUE(session->control().holding());
   EXPECT_EQ(session->counters().input_losses, 0u);
   // A driver that is late twice running still stops the robot.
   clock.advance(0.15);
   session->tick();
-  EXPECT_TRUE(session->holding());
+  EXPECT_TRUE(session->control().holding());
   clock.advance(0.15);
   session->tick();
-  EXPECT_FALSE(session->holding());
+  EXPECT_FALSE(session->control().holding());
   EXPECT_EQ(session->counters().input_losses, 1u);
 }
 
@@ -253,22 +254,43 @@ TEST_F(SessionRules, TheMouseHasNoWatchdog) {
   attachSimulated();
   pushUp(kMouse, 5);
   advance(1.0);  // a mouse held still sends nothing
-  EXPECT_TRUE(session->holding());
+  EXPECT_TRUE(session->control().holding());
 }
 
 TEST_F(SessionRules, ALostConnectionStopsAndGivesControlBack) {
   attachSimulated();
-  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, true));
   pushUp(kHeadset1, 10);
-  session->inputLost(kHeadset1, StopReason::ConnectionLost);
+  session->release(kHeadset1, StopReason::ConnectionLost);
   EXPECT_TRUE(hasStop(session->takeEvents(), StopReason::ConnectionLost));
-  EXPECT_FALSE(session->controller());
-  EXPECT_EQ(session->motionState(), MotionState::Stopping);
+  EXPECT_FALSE(session->control().controller());
+  EXPECT_EQ(session->link().motionState(), MotionState::Stopping);
+}
+
+TEST_F(SessionRules, EventsNameTheInputThatCausedThem) {
+  attachSimulated();
+  session->takeEvents();
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, /*persistent=*/true));
+  pushUp(kHeadset1, 5);
+  session->release(kHeadset1, StopReason::ConnectionLost);
+  session->stop();  // nobody holds: a stop no input caused
+  session->placement().placeManually(Eigen::Isometry3d::Identity());
+  std::vector<std::pair<SessionEvent::Kind, std::optional<InputId>>> seen;
+  for (const SessionEvent& e : session->takeEvents())
+    if (e.kind != SessionEvent::Kind::RobotLinkChanged) seen.emplace_back(e.kind, e.origin);
+  using Kind = SessionEvent::Kind;
+  const std::vector<std::pair<Kind, std::optional<InputId>>> expected{
+      {Kind::ControlAcquired, kHeadset1},
+      {Kind::Stopped, kHeadset1},
+      {Kind::ControlReleased, kHeadset1},
+      {Kind::Stopped, std::nullopt},
+      {Kind::PlacementChanged, std::nullopt}};
+  EXPECT_EQ(seen, expected);
 }
 
 TEST_F(SessionRules, ALostRobotLinkStopsAndRefusesHolds) {
   FakeRealLink& link = attachFake();
-  session->placeManually(Eigen::Isometry3d::Identity());
+  session->placement().placeManually(Eigen::Isometry3d::Identity());
   pushUp(kMouse, 3);
   const int stops_before = link.stops;
   link.state = LinkState::Lost;
@@ -277,7 +299,7 @@ TEST_F(SessionRules, ALostRobotLinkStopsAndRefusesHolds) {
   const auto events = session->takeEvents();
   EXPECT_TRUE(hasStop(events, StopReason::RobotLinkLost));
   EXPECT_EQ(session->counters().link_losses, 1u);
-  EXPECT_EQ(session->motionState(), MotionState::Fault);
+  EXPECT_EQ(session->link().motionState(), MotionState::Fault);
   const SessionInput refused = pushUp(kMouse, 1);
   EXPECT_TRUE(refused.refused);
   EXPECT_EQ(refused.why, "the robot link is lost");
@@ -290,7 +312,7 @@ TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
   fake_link.reported = false;
   std::string error;
   ASSERT_TRUE(session->attachLink(std::move(link), error));
-  session->placeManually(Eigen::Isometry3d::Identity());
+  session->placement().placeManually(Eigen::Isometry3d::Identity());
   const SessionInput refused = pushUp(kMouse, 3);
   EXPECT_TRUE(refused.refused);
   EXPECT_EQ(refused.why, "the robot link is waiting: the robot has not reported its joints yet");
@@ -303,14 +325,14 @@ TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
   EXPECT_EQ(fake_link.targets, 0);
   // A link that says Connected a cycle before its first state is still waiting to inputs.
   fake_link.state = LinkState::Connected;
-  EXPECT_EQ(session->robotLinkState(), LinkState::Waiting);
+  EXPECT_EQ(session->link().robotLinkState(), LinkState::Waiting);
   // The controller answers with the robot somewhere other than the guidance's start.
   JointVector reported = home();
   reported[0] = 0.3;
   reported[2] = 1.2;
   fake_link.joints = reported;
   fake_link.reported = true;
-  EXPECT_EQ(session->robotLinkState(), LinkState::Connected);
+  EXPECT_EQ(session->link().robotLinkState(), LinkState::Connected);
   advance(kCycle);
   pushUp(kMouse, 1);
   EXPECT_LT((session->guidance().joints() - reported).norm(), 1e-12);
@@ -324,36 +346,36 @@ TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
 TEST_F(SessionRules, AReplayHasControlUntilItEnds) {
   attachSimulated();
   std::string why;
-  ASSERT_NE(session->beginReplay(why), nullptr) << why;
-  EXPECT_EQ(session->controller(), kReplayInput);
+  ASSERT_NE(session->control().beginReplay(why), nullptr) << why;
+  EXPECT_EQ(session->control().controller(), kReplayInput);
   const SessionInput mouse = pushUp(kMouse, 2);
   EXPECT_TRUE(mouse.refused);
   EXPECT_EQ(mouse.why, "replay has control; mouse observes");
   EXPECT_FALSE(session->commandJoints(home(), &why));
   EXPECT_EQ(why, "replay has control");
-  EXPECT_FALSE(session->acquireControl(kHeadset1, /*persistent=*/true, &why));
+  EXPECT_FALSE(session->control().acquireControl(kHeadset1, /*persistent=*/true, &why));
   EXPECT_EQ(why, "replay has control");
-  session->endReplay();
-  EXPECT_FALSE(session->controller().has_value());
+  session->control().endReplay();
+  EXPECT_FALSE(session->control().controller().has_value());
   EXPECT_FALSE(pushUp(kMouse, 2).refused);
   // While an input holds, a replay cannot start; once it lets go, it can.
-  RobotLink* link = session->beginReplay(why);
+  RobotLink* link = session->control().beginReplay(why);
   EXPECT_EQ(link, nullptr);
   EXPECT_EQ(why, "mouse holds the robot");
   session->release(kMouse);
-  EXPECT_NE(session->beginReplay(why), nullptr) << why;
+  EXPECT_NE(session->control().beginReplay(why), nullptr) << why;
   // endReplay gives back only the replay's own control: a headset's stays.
-  session->endReplay();
-  ASSERT_TRUE(session->acquireControl(kHeadset1, /*persistent=*/true));
-  EXPECT_EQ(session->beginReplay(why), nullptr);
+  session->control().endReplay();
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, /*persistent=*/true));
+  EXPECT_EQ(session->control().beginReplay(why), nullptr);
   EXPECT_EQ(why, "headset 1 has control");
-  session->endReplay();
-  EXPECT_EQ(session->controller(), kHeadset1);
+  session->control().endReplay();
+  EXPECT_EQ(session->control().controller(), kHeadset1);
   // Detaching the link ends a replay's control with it (the replay streamed through it).
-  session->releaseControl(kHeadset1);
-  ASSERT_NE(session->beginReplay(why), nullptr) << why;
+  session->control().releaseControl(kHeadset1);
+  ASSERT_NE(session->control().beginReplay(why), nullptr) << why;
   session->detachLink();
-  EXPECT_FALSE(session->controller().has_value());
+  EXPECT_FALSE(session->control().controller().has_value());
 }
 
 TEST_F(SessionRules, StopHaltsAndTheNextHoldStartsFromTheRobot) {
@@ -364,7 +386,7 @@ TEST_F(SessionRules, StopHaltsAndTheNextHoldStartsFromTheRobot) {
   EXPECT_TRUE(hasStop(session->takeEvents(), StopReason::StopCommand));
   advance(1.0);
   RobotState state;
-  ASSERT_TRUE(session->robotState(state));
+  ASSERT_TRUE(session->link().robotState(state));
   EXPECT_GT((state.position - targets).norm(), 1e-4);  // it stopped short
   pushUp(kMouse, 1);
   // The first held frame of the new hold re-synchronised the targets on the stopped robot.
@@ -373,7 +395,7 @@ TEST_F(SessionRules, StopHaltsAndTheNextHoldStartsFromTheRobot) {
 
 TEST_F(SessionRules, HeadsetInputNeedsARegistrationOrManualPlacementForARealRobot) {
   FakeRealLink& link = attachFake();
-  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, true));
   const SessionInput refused = pushUp(kHeadset1, 3, /*world=*/true);
   EXPECT_TRUE(refused.refused);
   EXPECT_NE(refused.why.find("accept a registration, or place the robot by hand"),
@@ -382,14 +404,15 @@ TEST_F(SessionRules, HeadsetInputNeedsARegistrationOrManualPlacementForARealRobo
   const SessionDrag drag = session->dragInWorld(kHeadset1, Eigen::Isometry3d::Identity(), true);
   EXPECT_TRUE(drag.refused);
   // Manual placement unlocks it; a registration does too.
-  session->placeManually(Eigen::Isometry3d::Identity());
+  session->placement().placeManually(Eigen::Isometry3d::Identity());
   EXPECT_FALSE(pushUp(kHeadset1, 3, true).refused);
   EXPECT_GT(link.targets, 0);
-  session->setT_world_base(Eigen::Translation3d(1, 0, 0) * Eigen::Isometry3d::Identity());
-  EXPECT_EQ(session->placement(), Placement::None);
+  session->placement().setT_world_base(Eigen::Translation3d(1, 0, 0) *
+                                       Eigen::Isometry3d::Identity());
+  EXPECT_EQ(session->placement().kind(), Placement::None);
   EXPECT_TRUE(pushUp(kHeadset1, 1, true).refused);
-  session->acceptRegistration(Eigen::Isometry3d::Identity(), "rms 7.9 mm");
-  EXPECT_EQ(session->placement(), Placement::Registered);
+  session->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 7.9 mm");
+  EXPECT_EQ(session->placement().kind(), Placement::Registered);
   EXPECT_FALSE(pushUp(kHeadset1, 1, true).refused);
 }
 
@@ -402,16 +425,18 @@ TEST_F(SessionRules, EveryPlacementChangeIsAnEventForEveryDriver) {
     return out;
   };
   const Eigen::Isometry3d there(Eigen::Translation3d(1, 0, 0));
-  session->acceptRegistration(there, "rms 7.9 mm");
-  session->acceptRegistration(there, "rms 7.1 mm");  // a new accept, though at the same place
+  session->placement().acceptRegistration(there, "rms 7.9 mm");
+  session->placement().acceptRegistration(there,
+                                          "rms 7.1 mm");  // a new accept, though at the same place
   EXPECT_EQ(placementEvents(), (std::vector<std::string>{"accepted", "accepted"}));
-  session->setT_world_base(there);  // where it already is: nothing changes, nothing is said
+  session->placement().setT_world_base(
+      there);  // where it already is: nothing changes, nothing is said
   EXPECT_TRUE(placementEvents().empty());
-  EXPECT_EQ(session->placement(), Placement::Registered);
-  session->setT_world_base(Eigen::Isometry3d::Identity());
-  session->placeManually(there);
+  EXPECT_EQ(session->placement().kind(), Placement::Registered);
+  session->placement().setT_world_base(Eigen::Isometry3d::Identity());
+  session->placement().placeManually(there);
   EXPECT_EQ(placementEvents(), (std::vector<std::string>{"none", "manual"}));
-  EXPECT_EQ(session->placementGeneration(), 4u);  // one per change, whoever reads the events
+  EXPECT_EQ(session->placement().generation(), 4u);  // one per change, whoever reads the events
 }
 
 TEST_F(SessionRules, MouseAndJointCommandsNeedNoRegistration) {
@@ -427,7 +452,7 @@ TEST_F(SessionRules, MouseAndJointCommandsNeedNoRegistration) {
 
 TEST_F(SessionRules, TheSimulatedRobotNeedsNoRegistration) {
   attachSimulated();
-  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, true));
   EXPECT_FALSE(pushUp(kHeadset1, 3, true).refused);
 }
 
@@ -437,8 +462,8 @@ TEST_F(SessionRules, WorldFramesAreTakenIntoTheBaseFrame) {
   // targets as the base-frame motion.
   const Eigen::Isometry3d T_world_base =
       Eigen::Translation3d(1.0, 0.5, 0.2) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
-  session->placeManually(T_world_base);
-  const int link3 = session->kinematics().frameIndex("link_3");
+  session->placement().placeManually(T_world_base);
+  const int link3 = session->robot().kinematics().frameIndex("link_3");
   const JointVector start = session->guidance().joints();
   Eigen::Vector3d hand = onLink3();
   for (int i = 0; i < 10; ++i) {
@@ -471,20 +496,20 @@ TEST_F(SessionRules, JointCommandsAreRefusedWhileAnInputHolds) {
 
 TEST_F(SessionRules, JointCommandsAndReplaysAreRefusedWhileAHeadsetHasControlBetweenPinches) {
   attachSimulated();
-  ASSERT_TRUE(session->acquireControl(kHeadset1, /*persistent=*/true));
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, /*persistent=*/true));
   pushUp(kHeadset1, 3);
   session->handFrameInBase(kHeadset1, {clock.now_s(), last_hand, false, -1});  // lets go
-  ASSERT_FALSE(session->holding());
-  ASSERT_EQ(session->controller(), kHeadset1);  // a headset keeps control between pinches
+  ASSERT_FALSE(session->control().holding());
+  ASSERT_EQ(session->control().controller(), kHeadset1);  // a headset keeps control between pinches
   JointVector q = home();
   q[0] = 0.3;
   std::string why;
   EXPECT_FALSE(session->commandJoints(q, &why));
   EXPECT_EQ(why, "headset 1 has control");
-  EXPECT_EQ(session->beginReplay(why), nullptr);
+  EXPECT_EQ(session->control().beginReplay(why), nullptr);
   EXPECT_EQ(why, "headset 1 has control");
-  EXPECT_EQ(session->controller(), kHeadset1);
-  session->releaseControl(kHeadset1);
+  EXPECT_EQ(session->control().controller(), kHeadset1);
+  session->control().releaseControl(kHeadset1);
   EXPECT_TRUE(session->commandJoints(q, &why)) << why;
 }
 
@@ -493,22 +518,22 @@ TEST_F(SessionRules, AReplayIsRefusedBeforeTheRobotReportedItsJoints) {
   link.state = LinkState::Waiting;
   link.reported = false;
   std::string why;
-  EXPECT_EQ(session->beginReplay(why), nullptr);
+  EXPECT_EQ(session->control().beginReplay(why), nullptr);
   EXPECT_EQ(why, "the robot link is waiting: the robot has not reported its joints yet");
-  EXPECT_FALSE(session->controller().has_value());
+  EXPECT_FALSE(session->control().controller().has_value());
   link.state = LinkState::Connected;
   link.reported = true;
-  EXPECT_NE(session->beginReplay(why), nullptr) << why;
+  EXPECT_NE(session->control().beginReplay(why), nullptr) << why;
 }
 
 TEST_F(SessionRules, ARegistrationRestoredFromACellIsUnverifiedUntilAcceptedAgain) {
   FakeRealLink& link = attachFake();
   const Eigen::Isometry3d T(Eigen::Translation3d(1.0, 0.5, 0.0));
-  session->restoreRegistration(T, "rms 7.9 mm");
-  EXPECT_EQ(session->placement(), Placement::Unverified);
-  EXPECT_EQ(std::string(placementName(session->placement())), "unverified");
-  EXPECT_TRUE(session->T_world_base().isApprox(T));  // the hologram stands where it was
-  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  session->placement().restoreRegistration(T, "rms 7.9 mm");
+  EXPECT_EQ(session->placement().kind(), Placement::Unverified);
+  EXPECT_EQ(std::string(placementName(session->placement().kind())), "unverified");
+  EXPECT_TRUE(session->placement().T_world_base().isApprox(T));  // the hologram stands where it was
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, true));
   const SessionInput refused = pushUp(kHeadset1, 3, /*world=*/true);
   EXPECT_TRUE(refused.refused);
   EXPECT_EQ(refused.why,
@@ -517,7 +542,7 @@ TEST_F(SessionRules, ARegistrationRestoredFromACellIsUnverifiedUntilAcceptedAgai
             "hand, before headset input moves the real robot");
   EXPECT_TRUE(session->dragInWorld(kHeadset1, T, true).refused);
   EXPECT_EQ(link.targets, 0);
-  session->acceptRegistration(T, "rms 7.1 mm");
+  session->placement().acceptRegistration(T, "rms 7.1 mm");
   EXPECT_FALSE(pushUp(kHeadset1, 3, true).refused);
   EXPECT_GT(link.targets, 0);
 }
@@ -525,16 +550,16 @@ TEST_F(SessionRules, ARegistrationRestoredFromACellIsUnverifiedUntilAcceptedAgai
 TEST_F(SessionRules, TheLeashKeepsAFastDragWithinAQuarterSecondOfTheRobot) {
   attachSimulated();
   const MotionLimits limits =
-      MotionLimits::fromModel(session->kinematics(), session->settings().motion);
+      MotionLimits::fromModel(session->robot().kinematics(), session->settings().motion);
   // A fast hand: link_3 pulled 4 cm a frame at 60 Hz (2.4 m/s), far faster than the robot.
-  const int link3 = session->kinematics().frameIndex("link_3");
+  const int link3 = session->robot().kinematics().frameIndex("link_3");
   Eigen::Vector3d hand = onLink3();
   double largest_lead = 0;
   for (int i = 0; i < 40; ++i) {
     hand.y() += 0.04;
     session->handFrameInBase(kMouse, {clock.now_s(), hand, true, link3});
     RobotState state;
-    ASSERT_TRUE(session->robotState(state));
+    ASSERT_TRUE(session->link().robotState(state));
     const JointVector& target = session->guidance().joints();
     for (int j = 0; j < target.size(); ++j) {
       const double lead = std::abs(target[j] - state.commanded[j]) / limits.max_velocity[j];
@@ -549,7 +574,7 @@ TEST_F(SessionRules, TheLeashKeepsAFastDragWithinAQuarterSecondOfTheRobot) {
   session->handFrameInBase(kMouse, {clock.now_s(), hand, false, link3});
   advance(3.0);
   RobotState rest;
-  ASSERT_TRUE(session->robotState(rest));
+  ASSERT_TRUE(session->link().robotState(rest));
   for (int j = 0; j < ghost.size(); ++j)
     EXPECT_LE(std::abs(rest.position[j] - ghost[j]), 0.25 * limits.max_velocity[j] + 1e-6)
         << "joint " << j;
@@ -557,15 +582,15 @@ TEST_F(SessionRules, TheLeashKeepsAFastDragWithinAQuarterSecondOfTheRobot) {
 
 TEST_F(SessionRules, AWorldResetStopsAndRefusesHeadsetInputUntilANewPlacement) {
   FakeRealLink& link = attachFake();
-  session->placeManually(Eigen::Isometry3d::Identity());
-  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  session->placement().placeManually(Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, true));
   EXPECT_FALSE(pushUp(kHeadset1, 3, /*world=*/true).refused);
   const int stops = link.stops;
-  session->worldReset("the head moved 0.40 m in 0.02 s");
+  session->placement().worldReset("the head moved 0.40 m in 0.02 s");
   EXPECT_GT(link.stops, stops);  // a smooth stop
   EXPECT_TRUE(hasStop(session->takeEvents(), StopReason::WorldReset));
-  EXPECT_EQ(session->placement(), Placement::Stale);
-  EXPECT_EQ(std::string(placementName(session->placement())), "stale");
+  EXPECT_EQ(session->placement().kind(), Placement::Stale);
+  EXPECT_EQ(std::string(placementName(session->placement().kind())), "stale");
   const SessionInput refused = pushUp(kHeadset1, 2, true);
   EXPECT_TRUE(refused.refused);
   EXPECT_EQ(refused.why,
@@ -573,36 +598,37 @@ TEST_F(SessionRules, AWorldResetStopsAndRefusesHeadsetInputUntilANewPlacement) {
             "accept again, or place the robot by hand, before headset input moves the real "
             "robot");
   // Mouse and joint commands are not in the headset's frame: they go on.
-  session->releaseControl(kHeadset1);
+  session->control().releaseControl(kHeadset1);
   EXPECT_FALSE(pushUp(kMouse, 2).refused);
   session->release(kMouse);
   // A new placement unlocks headset input again; a reset without a placement changes nothing.
-  session->placeManually(Eigen::Isometry3d::Identity());
-  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  session->placement().placeManually(Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, true));
   EXPECT_FALSE(pushUp(kHeadset1, 2, true).refused);
-  session->setT_world_base(Eigen::Isometry3d(Eigen::Translation3d(1, 0, 0)));
-  session->worldReset("again");
-  EXPECT_EQ(session->placement(), Placement::None);
+  session->placement().setT_world_base(Eigen::Isometry3d(Eigen::Translation3d(1, 0, 0)));
+  session->placement().worldReset("again");
+  EXPECT_EQ(session->placement().kind(), Placement::None);
 }
 
 TEST_F(SessionRules, ADriftBeyondTheBoundStopsAndRefusesHeadsetInputUntilANewAccept) {
   FakeRealLink& link = attachFake();
   // Only an accepted registration is judged by the drift watch.
-  session->placeManually(Eigen::Isometry3d::Identity());
-  session->noteDrift({0.03, 0.0, true}, "ignored");
-  EXPECT_EQ(session->placement(), Placement::Manual);
-  EXPECT_FALSE(session->lastDrift());
-  session->acceptRegistration(Eigen::Isometry3d::Identity(), "rms 5.0 mm");
-  ASSERT_TRUE(session->acquireControl(kHeadset1, true));
+  session->placement().placeManually(Eigen::Isometry3d::Identity());
+  session->placement().noteDrift({0.03, 0.0, true}, "ignored");
+  EXPECT_EQ(session->placement().kind(), Placement::Manual);
+  EXPECT_FALSE(session->placement().lastDrift());
+  session->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 5.0 mm");
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, true));
   EXPECT_FALSE(pushUp(kHeadset1, 3, /*world=*/true).refused);
   session->takeEvents();
   // Within the bound: recorded, an event, and the hold goes on.
   const int stops = link.stops;
-  session->noteDrift({0.002, 0.001, false}, "the spatial map moved 2 mm / 0.1° under the robot");
+  session->placement().noteDrift({0.002, 0.001, false},
+                                 "the spatial map moved 2 mm / 0.1° under the robot");
   EXPECT_EQ(link.stops, stops);
-  EXPECT_TRUE(session->holding());
-  ASSERT_TRUE(session->lastDrift());
-  EXPECT_DOUBLE_EQ(session->lastDrift()->translation_m, 0.002);
+  EXPECT_TRUE(session->control().holding());
+  ASSERT_TRUE(session->placement().lastDrift());
+  EXPECT_DOUBLE_EQ(session->placement().lastDrift()->translation_m, 0.002);
   auto events = session->takeEvents();
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].kind, SessionEvent::Kind::DriftChecked);
@@ -610,13 +636,13 @@ TEST_F(SessionRules, ADriftBeyondTheBoundStopsAndRefusesHeadsetInputUntilANewAcc
   EXPECT_FALSE(pushUp(kHeadset1, 2, true).refused);
   // Beyond: a smooth stop with its own reason, the placement stale, headset input refused.
   const std::string moved = "the spatial map moved 31 mm / 0.4° under the robot: register again";
-  session->noteDrift({0.031, 0.007, true}, moved);
+  session->placement().noteDrift({0.031, 0.007, true}, moved);
   EXPECT_GT(link.stops, stops);
   events = session->takeEvents();
   EXPECT_TRUE(hasStop(events, StopReason::Drift));
   EXPECT_EQ(std::string(stopReasonName(StopReason::Drift)), "drift");
-  EXPECT_EQ(session->placement(), Placement::Stale);
-  EXPECT_EQ(session->staleCause(), StopReason::Drift);
+  EXPECT_EQ(session->placement().kind(), Placement::Stale);
+  EXPECT_EQ(session->placement().staleCause(), StopReason::Drift);
   EXPECT_EQ(session->counters().drift_stops, 1u);
   EXPECT_EQ(session->counters().world_resets, 0u);
   const SessionInput refused = pushUp(kHeadset1, 2, true);
@@ -625,8 +651,8 @@ TEST_F(SessionRules, ADriftBeyondTheBoundStopsAndRefusesHeadsetInputUntilANewAcc
                              "): accept a new registration, or place the robot by hand, before "
                              "headset input moves the real robot");
   // A new accept unlocks headset input and starts without a drift figure.
-  session->acceptRegistration(Eigen::Isometry3d::Identity(), "rms 4.0 mm");
-  EXPECT_FALSE(session->lastDrift());
+  session->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 4.0 mm");
+  EXPECT_FALSE(session->placement().lastDrift());
   EXPECT_FALSE(pushUp(kHeadset1, 2, true).refused);
 }
 
@@ -635,13 +661,13 @@ TEST_F(SessionRules, TheRecorderTapRecordsTheMotion) {
   RecorderSettings settings;
   settings.period_s = 0.05;
   std::string error;
-  ASSERT_TRUE(session->startRecording(settings, error)) << error;
+  ASSERT_TRUE(session->link().startRecording(settings, error)) << error;
   pushUp(kMouse, 60);  // 1 s
-  const auto taught = session->stopRecording();
+  const auto taught = session->link().stopRecording();
   ASSERT_TRUE(taught);
   EXPECT_GE(taught->size(), 18u);
   EXPECT_LE(taught->size(), 23u);
-  EXPECT_FALSE(session->recording());
+  EXPECT_FALSE(session->link().recording());
 }
 
 TEST(LinkFactory, ParsesSpecsAndNamesBadOnes) {

@@ -1,0 +1,100 @@
+#include "core/session/placement_keeper.hpp"
+
+#include "core/session/session.hpp"
+
+namespace hg {
+
+void PlacementKeeper::acceptRegistration(const Eigen::Isometry3d& T_world_base,
+                                         const std::string& quality, const PlacementBound& bound) {
+  place(T_world_base, Placement::Registered, quality, bound);
+}
+
+void PlacementKeeper::placeManually(const Eigen::Isometry3d& T_world_base) {
+  place(T_world_base, Placement::Manual, {}, {});
+}
+
+void PlacementKeeper::restoreRegistration(const Eigen::Isometry3d& T_world_base,
+                                          const std::string& quality, const PlacementBound& bound) {
+  place(T_world_base, Placement::Unverified, quality, bound);
+}
+
+void PlacementKeeper::place(const Eigen::Isometry3d& T_world_base, Placement kind,
+                            const std::string& quality, const PlacementBound& bound) {
+  m_current.T_world_base = T_world_base;
+  m_current.kind = kind;
+  m_current.quality = quality;
+  m_current.bound = bound;
+  m_current.last_drift.reset();
+  announce();
+}
+
+void PlacementKeeper::worldReset(const std::string& why) {
+  ++m_session.m_counters.world_resets;
+  m_session.stop(StopReason::WorldReset);
+  if (m_current.kind == Placement::None || m_current.kind == Placement::Stale) return;
+  m_current.kind = Placement::Stale;
+  m_current.stale_reason = why;
+  m_current.stale_cause = StopReason::WorldReset;
+  announce();
+}
+
+void PlacementKeeper::noteDrift(const DriftFigure& figure, const std::string& summary) {
+  if (m_current.kind != Placement::Registered) return;
+  m_current.last_drift = figure;
+  m_session.emitEvent(SessionEvent::Kind::DriftChecked, StopReason::Drift, summary);
+  if (!figure.drifted) return;
+  ++m_session.m_counters.drift_stops;
+  m_session.stop(StopReason::Drift);
+  m_current.kind = Placement::Stale;
+  m_current.stale_reason = summary;
+  m_current.stale_cause = StopReason::Drift;
+  announce();
+}
+
+void PlacementKeeper::setT_world_base(const Eigen::Isometry3d& T) {
+  if (T.isApprox(m_current.T_world_base, 1e-12)) return;
+  m_current.kind = Placement::None;
+  m_current.quality.clear();
+  m_current.bound = {};
+  m_current.last_drift.reset();
+  m_current.T_world_base = T;
+  announce();
+}
+
+void PlacementKeeper::announce() {
+  ++m_generation;
+  m_session.emitEvent(SessionEvent::Kind::PlacementChanged, StopReason::StopCommand,
+                      placementName(m_current.kind));
+}
+
+bool PlacementKeeper::placed() const {
+  return m_current.kind != Placement::None && m_current.kind != Placement::Stale;
+}
+
+std::string PlacementKeeper::worldInputRefusal() const {
+  const RobotLink* link = m_session.link().get();
+  if (!link || link->simulated()) return {};
+  switch (m_current.kind) {
+    case Placement::Registered:
+    case Placement::Manual:
+      return {};
+    case Placement::Stale:
+      if (m_current.stale_cause == StopReason::Drift)
+        return "the registration is stale (" + m_current.stale_reason +
+               "): accept a new registration, or place the robot by hand, before headset input "
+               "moves the real robot";
+      return "the headset's world frame was reset (" + m_current.stale_reason +
+             "): register and accept again, or place the robot by hand, before headset input "
+             "moves the real robot";
+    case Placement::Unverified:
+      return "the registration restored from the cell file is unverified (the headset's world "
+             "frame is new every session): register and accept again, or place the robot by "
+             "hand, before headset input moves the real robot";
+    case Placement::None:
+      break;
+  }
+  return "the robot is not referenced yet: accept a registration, or place the robot by hand "
+         "(--world-base or manual placement), before headset input moves the real robot";
+}
+
+}  // namespace hg
