@@ -39,7 +39,7 @@ struct CollisionWorldSettings {
   /// counts and the arm also stops short of specks in free space).
   double outlier_radius_m = 0.05;
   int outlier_min_neighbours = 3;
-  /// The scan's placement bound (a registration's 95 % bound, Session::placementBound()): a
+  /// The scan's placement bound (a registration's 95 % bound, PlacementKeeper::bound()): a
   /// scan point r from the base origin may lie up to scan_bound_m + scan_bound_rad · r from
   /// where the placement puts it, so each scan pair's stop and slow-down distances grow by that
   /// (r: the link's closest point's distance from the base plus the pair's distance, which

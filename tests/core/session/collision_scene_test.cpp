@@ -101,7 +101,7 @@ TEST(CollisionScene, TheRobotsOwnPointsAreCutAtTheJointsTheRobotReportedOverRsi)
   scan.push_back(*obstacle);
 
   Session session(kr5Settings());
-  session.setCollisionEnabled(false);  // the test reads the world; no worker queries it
+  session.guard().setCollisionEnabled(false);  // the test reads the world; no worker queries it
   SessionRunner runner(session, sceneSettings(/*outliers_off=*/true));
   LinkSpec spec;
   spec.kind = LinkSpec::Kind::Rsi;
@@ -111,12 +111,12 @@ TEST(CollisionScene, TheRobotsOwnPointsAreCutAtTheJointsTheRobotReportedOverRsi)
   RobotLink* link = runner.attach(spec, {}, error);
   ASSERT_NE(link, nullptr) << error;
   const int port = dynamic_cast<RsiLink*>(link)->port();
-  session.placeManually(Eigen::Isometry3d::Identity());
+  session.placement().placeManually(Eigen::Isometry3d::Identity());
   runner.scene().setScan(scan);
   runner.step();
   // Before the controller's first packet nothing is cut at a guess.
   EXPECT_EQ(runner.scene().status(), CollisionScene::Status::WaitingForJoints);
-  EXPECT_EQ(session.collision(), nullptr);
+  EXPECT_EQ(session.guard().collision(), nullptr);
 
   RsiControllerSimSettings controller;
   controller.port = port;
@@ -135,8 +135,9 @@ TEST(CollisionScene, TheRobotsOwnPointsAreCutAtTheJointsTheRobotReportedOverRsi)
   ASSERT_TRUE(report && report->ok) << (report ? report->error : "no report");
   EXPECT_EQ(report->scan_points, own_points + 1);
   EXPECT_EQ(report->own_points, own_points);  // every point on the robot where it stands
-  ASSERT_NE(session.collision(), nullptr);
-  EXPECT_EQ(session.collision()->world().scanPoints(), 1u);  // the obstacle near zeros stays
+  ASSERT_NE(session.guard().collision(), nullptr);
+  EXPECT_EQ(session.guard().collision()->world().scanPoints(),
+            1u);  // the obstacle near zeros stays
   runner.detach();
 }
 
@@ -159,7 +160,7 @@ class SceneOnTheSimulator : public ::testing::Test {
     sim = dynamic_cast<SimulatedLink*>(runner->attach(LinkSpec{}, options, error));
     ASSERT_NE(sim, nullptr) << error;
     sim->step();
-    session->syncGuidanceToRobot();
+    session->link().syncGuidanceToRobot();
   }
 
   /// Installs whatever the scene builds for the session as it stands.
@@ -171,7 +172,7 @@ class SceneOnTheSimulator : public ::testing::Test {
 
   /// The scene distance the collision world measures at `q` (worker off: the test queries).
   double worldSceneDistance(const Eigen::VectorXd& q) {
-    auto& world = const_cast<CollisionWorld&>(session->collision()->world());
+    auto& world = const_cast<CollisionWorld&>(session->guard().collision()->world());
     return world.query(q).scene_m;
   }
 
@@ -181,41 +182,41 @@ class SceneOnTheSimulator : public ::testing::Test {
 };
 
 TEST_F(SceneOnTheSimulator, TheScanFollowsEveryPlacementChangeToItsTruePlace) {
-  session->setCollisionEnabled(false);
+  session->guard().setCollisionEnabled(false);
   const std::vector<Eigen::Vector3f> world_table = table(0.7);
   runner->scene().setScan(world_table);
   settleScene();
   EXPECT_EQ(runner->scene().status(), CollisionScene::Status::WaitingForPlace);
-  EXPECT_EQ(session->collision(), nullptr);
+  EXPECT_EQ(session->guard().collision(), nullptr);
 
   const test::BruteMesh arm = test::posedMovingLinks(test::homePose());
   const Eigen::Isometry3d places[] = {
       Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, -0.15)),  // the table 0.15 m higher
       Eigen::Translation3d(0.1, 0.05, 0.1) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())};
-  session->placeManually(places[0]);
+  session->placement().placeManually(places[0]);
   settleScene();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   EXPECT_NEAR(worldSceneDistance(test::homePose()),
               test::pointsDistance(toBase(world_table, places[0]), arm), 2e-3);
   // A second place, from an accepted registration: the table moves with it.
-  session->acceptRegistration(places[1], "rms 7.9 mm");
+  session->placement().acceptRegistration(places[1], "rms 7.9 mm");
   settleScene();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   const double there = test::pointsDistance(toBase(world_table, places[1]), arm);
   EXPECT_NEAR(worldSceneDistance(test::homePose()), there, 2e-3);
   EXPECT_GT(std::abs(there - test::pointsDistance(toBase(world_table, places[0]), arm)), 0.01);
   // Withdrawn: the table leaves the world.
-  session->setT_world_base(Eigen::Isometry3d(Eigen::Translation3d(5, 0, 0)));
-  EXPECT_EQ(session->placement(), Placement::None);
+  session->placement().setT_world_base(Eigen::Isometry3d(Eigen::Translation3d(5, 0, 0)));
+  EXPECT_EQ(session->placement().kind(), Placement::None);
   settleScene();
   EXPECT_EQ(runner->scene().status(), CollisionScene::Status::WaitingForPlace);
-  EXPECT_EQ(session->collision()->world().scanPoints(), 0u);
+  EXPECT_EQ(session->guard().collision()->world().scanPoints(), 0u);
   EXPECT_EQ(worldSceneDistance(test::homePose()), std::numeric_limits<double>::infinity());
 }
 
 /// The stop distance of the closest scan pair at `q`, and what the placement's bound added.
 PairClearance closestScanPair(const Session& session, const Eigen::VectorXd& q) {
-  auto& world = const_cast<CollisionWorld&>(session.collision()->world());
+  auto& world = const_cast<CollisionWorld&>(session.guard().collision()->world());
   for (const PairClearance& pair : world.query(q).pairs)
     if (pair.object_b == world.scanObject()) return pair;
   return {};
@@ -225,12 +226,12 @@ PairClearance closestScanPair(const Session& session, const Eigen::VectorXd& q) 
 // translation plus its rotation times the distance from the base (the pair's link point, an
 // independent figure: its norm in the base frame); a manual or restored placement adds none.
 TEST_F(SceneOnTheSimulator, OnlyAnAcceptedRegistrationsBoundWidensTheStopAgainstTheScan) {
-  session->setCollisionEnabled(false);
+  session->guard().setCollisionEnabled(false);
   runner->scene().setScan(table(0.7));
   const Eigen::Isometry3d place(Eigen::Translation3d(0.0, 0.0, -0.15));
   const PlacementBound bound{0.012, 0.5 * kDeg};
-  session->acceptRegistration(place, "rms 7.9 mm", bound);
-  EXPECT_EQ(session->placementBound(), bound);
+  session->placement().acceptRegistration(place, "rms 7.9 mm", bound);
+  EXPECT_EQ(session->placement().bound(), bound);
   settleScene();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   const PairClearance accepted = closestScanPair(*session, test::homePose());
@@ -240,17 +241,18 @@ TEST_F(SceneOnTheSimulator, OnlyAnAcceptedRegistrationsBoundWidensTheStopAgainst
   EXPECT_NEAR(accepted.stop_m, 0.02 + accepted.bound_m, 1e-9);
   EXPECT_NEAR(accepted.slow_down_m, 0.10 + accepted.bound_m, 1e-9);
 
-  session->restoreRegistration(place, "rms 7.9 mm", bound);  // unverified: kept, not added
-  EXPECT_EQ(session->placementBound(), bound);
+  session->placement().restoreRegistration(place, "rms 7.9 mm",
+                                           bound);  // unverified: kept, not added
+  EXPECT_EQ(session->placement().bound(), bound);
   settleScene();
   EXPECT_EQ(closestScanPair(*session, test::homePose()).bound_m, 0.0);
   EXPECT_EQ(closestScanPair(*session, test::homePose()).stop_m, 0.02);
 
-  session->acceptRegistration(place, "rms 7.9 mm", bound);
+  session->placement().acceptRegistration(place, "rms 7.9 mm", bound);
   settleScene();
   EXPECT_GT(closestScanPair(*session, test::homePose()).bound_m, 0.012);
-  session->placeManually(place);  // by hand: no bound
-  EXPECT_EQ(session->placementBound(), PlacementBound{});
+  session->placement().placeManually(place);  // by hand: no bound
+  EXPECT_EQ(session->placement().bound(), PlacementBound{});
   settleScene();
   EXPECT_EQ(closestScanPair(*session, test::homePose()).bound_m, 0.0);
   EXPECT_EQ(closestScanPair(*session, test::homePose()).stop_m, 0.02);
@@ -260,12 +262,12 @@ TEST_F(SceneOnTheSimulator, ACommandIntoTheTableIsStoppedWhileTheSceneIsRebuilt)
   const std::vector<Eigen::Vector3f> world_table = table(0.7);
   const Eigen::Isometry3d first(Eigen::Translation3d(0, 0, 0));
   runner->scene().setScan(world_table);
-  session->placeManually(first);
+  session->placement().placeManually(first);
   settleScene();  // the worker runs on the first world
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   // A new accept 1 mm away starts a rebuild; the runner is not stepped until the arm is done,
   // so the new world stays in the making all along and the first one has to guard.
-  session->acceptRegistration(Eigen::Translation3d(0.001, 0, 0) * first, "rms 7.1 mm");
+  session->placement().acceptRegistration(Eigen::Translation3d(0.001, 0, 0) * first, "rms 7.1 mm");
   runner->scene().update();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::Building);
   Eigen::VectorXd into_table = test::homePose();
@@ -279,7 +281,7 @@ TEST_F(SceneOnTheSimulator, ACommandIntoTheTableIsStoppedWhileTheSceneIsRebuilt)
     std::this_thread::sleep_for(std::chrono::milliseconds(4));
   }
   RobotState state;
-  ASSERT_TRUE(session->robotState(state));
+  ASSERT_TRUE(session->link().robotState(state));
   EXPECT_LT(state.position[1], into_table[1] - 0.05) << "the arm went through the table";
   const double clearance =
       test::pointsDistance(toBase(world_table, first), test::posedMovingLinks(state.position));
@@ -297,7 +299,7 @@ constexpr double kCycleSlack = 0.04;
 /// The closest link-to-scan distance the per-cycle check in the session measures at `q` (the
 /// test thread steps the simulated robot, so it is the check's cycle thread); +inf: no pair.
 double cycleCheckDistance(const Session& session, const Eigen::VectorXd& q) {
-  const auto check = session.collision()->cycleCheck();
+  const auto check = session.guard().collision()->cycleCheck();
   if (!check) return -1.0;
   CycleClearance out;
   check->measure(q, out);
@@ -315,17 +317,17 @@ TEST_F(SceneOnTheSimulator, MotionIsAdmittedOnTheWorldBeforeItsPerCycleCheckJoin
   const std::vector<Eigen::Vector3f> world_table = table(0.7);
   const Eigen::Isometry3d place(Eigen::Translation3d(0.0, 0.0, -0.22));  // 8 cm under the arm
   runner->scene().setScan(world_table);
-  session->placeManually(place);
+  session->placement().placeManually(place);
   runner->step();
   EXPECT_EQ(runner->scene().status(), CollisionScene::Status::Building);
-  EXPECT_FALSE(session->motionHold().empty()) << "nothing guards the scan yet";
+  EXPECT_FALSE(session->guard().motionHold().empty()) << "nothing guards the scan yet";
   // The step that installs the world starts the field; it is looked at from the next step on.
   ASSERT_TRUE(stepUntil(
       *runner, 60.0, [&] { return runner->scene().status() != CollisionScene::Status::Building; }));
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   EXPECT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Building);
-  EXPECT_EQ(session->collision()->cycleCheck(), nullptr);
-  EXPECT_EQ(session->motionHold(), "");
+  EXPECT_EQ(session->guard().collision()->cycleCheck(), nullptr);
+  EXPECT_EQ(session->guard().motionHold(), "");
   Eigen::VectorXd target = test::homePose();
   target[0] += 10 * kDeg;  // A1: along the table, never nearer it
   std::string why;
@@ -335,7 +337,7 @@ TEST_F(SceneOnTheSimulator, MotionIsAdmittedOnTheWorldBeforeItsPerCycleCheckJoin
   for (int k = 0; k < 1500; ++k) {
     sim->step();
     session->tick();
-    ASSERT_TRUE(session->robotState(state));
+    ASSERT_TRUE(session->link().robotState(state));
     if (state.position[0] > test::homePose()[0] + 1 * kDeg) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(4));
   }
@@ -350,7 +352,7 @@ TEST_F(SceneOnTheSimulator, MotionIsAdmittedOnTheWorldBeforeItsPerCycleCheckJoin
   EXPECT_EQ(describeCycleCheck(*report), "per-cycle scan check on (1 cm field)");
   EXPECT_FALSE(runner->scene().takeCycleCheckReport()) << "said once";
   RecordProperty("cycle_check_build_s", std::to_string(report->build_s));
-  ASSERT_TRUE(session->robotState(state));
+  ASSERT_TRUE(session->link().robotState(state));
   const double brute =
       test::pointsDistance(toBase(world_table, place), test::posedMovingLinks(state.position));
   ASSERT_LT(brute, 0.12) << "the table should be within the field's range";
@@ -365,7 +367,7 @@ TEST_F(SceneOnTheSimulator, MotionIsAdmittedOnTheWorldBeforeItsPerCycleCheckJoin
 // newest one.
 TEST_F(SceneOnTheSimulator, APlacementChangeDropsThePerCycleCheckAtOnceAndANewOneComes) {
   start(0.01);
-  session->setCollisionEnabled(false);  // the test measures; no worker, no motion
+  session->guard().setCollisionEnabled(false);  // the test measures; no worker, no motion
   const std::vector<Eigen::Vector3f> world_table = table(0.7);
   const test::BruteMesh arm = test::posedMovingLinks(test::homePose());
   const Eigen::Isometry3d places[] = {Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.20)),
@@ -383,30 +385,30 @@ TEST_F(SceneOnTheSimulator, APlacementChangeDropsThePerCycleCheckAtOnceAndANewOn
     });
   };
   runner->scene().setScan(world_table);
-  session->placeManually(places[0]);
+  session->placement().placeManually(places[0]);
   ASSERT_TRUE(active());
   ASSERT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Active);
-  const auto first = session->collision()->cycleCheck();
+  const auto first = session->guard().collision()->cycleCheck();
   const double first_field = cycleCheckDistance(*session, test::homePose());
   EXPECT_LE(first_field, brute[0]);
   EXPECT_GT(first_field, brute[0] - kCycleSlack);
 
-  session->placeManually(places[1]);
+  session->placement().placeManually(places[1]);
   runner->step();  // the world for places[1] is being built: the old check is gone already
   EXPECT_EQ(runner->scene().status(), CollisionScene::Status::Building);
   EXPECT_NE(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Active);
-  EXPECT_EQ(session->collision()->cycleCheck(), nullptr);
+  EXPECT_EQ(session->guard().collision()->cycleCheck(), nullptr);
   // Once places[1]'s world is in, its field is being built; the place changes again before it
   // is ready: that build is cancelled and the field that joins is places[2]'s.
   ASSERT_TRUE(stepUntil(
       *runner, 60.0, [&] { return runner->scene().status() == CollisionScene::Status::InPlace; }));
   ASSERT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Building);
-  session->placeManually(places[2]);
+  session->placement().placeManually(places[2]);
   runner->step();
-  EXPECT_EQ(session->collision()->cycleCheck(), nullptr);
+  EXPECT_EQ(session->guard().collision()->cycleCheck(), nullptr);
   ASSERT_TRUE(active());
   ASSERT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Active);
-  const auto last = session->collision()->cycleCheck();
+  const auto last = session->guard().collision()->cycleCheck();
   EXPECT_NE(last, first);
   const double last_field = cycleCheckDistance(*session, test::homePose());
   EXPECT_LE(last_field, brute[2]);
@@ -414,7 +416,7 @@ TEST_F(SceneOnTheSimulator, APlacementChangeDropsThePerCycleCheckAtOnceAndANewOn
   EXPECT_GT(first_field, brute[2]) << "the first place's field would not do for the last";
   // Cleared scan: withdrawn at once, before any step.
   runner->scene().clearScan();
-  EXPECT_EQ(session->collision()->cycleCheck(), nullptr);
+  EXPECT_EQ(session->guard().collision()->cycleCheck(), nullptr);
   EXPECT_EQ(runner->scene().cycleCheckStatus(), CollisionScene::CycleCheckStatus::Off);
 }
 
