@@ -43,8 +43,8 @@ TrajectoryDocument::TrajectoryDocument(Trajectory trajectory, const QString& fil
 TrajectoryDocument::~TrajectoryDocument() = default;
 
 QString TrajectoryDocument::push(std::unique_ptr<TrajectoryCommand> command) {
-  if (const std::string why = command->validate(m_trajectory); !why.empty())
-    return QString::fromStdString(why);
+  if (const Result<void> why = command->validate(m_trajectory); !why)
+    return QString::fromStdString(why.error().text());
   m_undo->push(new CoreUndoCommand(*this, std::move(command)));
   return {};
 }

@@ -83,8 +83,8 @@ int replay(const std::vector<std::string>& argv) {
   ReplaySettings settings;  // the session's own once it runs (below)
   settings.speed_override = args.number("speed").value_or(100.0) / 100.0;
   settings.approach_velocity_scale = args.number("approach-speed").value_or(20.0) / 100.0;
-  if (const std::string problem = validateReplaySettings(settings); !problem.empty())
-    throw UsageError(problem);
+  if (const Result<void> problem = validateReplaySettings(settings); !problem)
+    throw UsageError(problem.error().text());
 
   Session session(setup.session);
   if (const auto joints = args.value("joints")) {

@@ -88,8 +88,8 @@ nlohmann::json collisionJson(const Arguments& args, const LoadedRobot& robot,
 /// Throws LoadError naming the file when the trajectory's joints differ from the robot's.
 void requireMatchingJoints(const Trajectory& trajectory, const KinematicModel& model,
                            const std::string& file) {
-  if (const std::string mismatch = compareJoints(trajectory, model); !mismatch.empty())
-    throw LoadError(file, 0, "metadata.joint_names", mismatch);
+  if (const Result<void> mismatch = compareJoints(trajectory, model); !mismatch)
+    throw LoadError(file, 0, "metadata.joint_names", mismatch.error().text());
 }
 
 /// The limits retime and the timing checks use: the online generator's defaults (those the
@@ -271,8 +271,8 @@ int retime(const std::vector<std::string>& argv) {
   settings.tcp_speed_cap_mps = tcpCapOption(args);
   settings.tcp_model = &robot.kinematics;
   const MotionLimits limits = timingLimits(args, robot.kinematics);
-  if (const std::string problem = validateRetime(trajectory, limits, settings); !problem.empty())
-    throw UsageError(problem);
+  if (const Result<void> problem = validateRetime(trajectory, limits, settings); !problem)
+    throw UsageError(problem.error().text());
   const RetimeResult result = retimeTrajectory(trajectory, limits, settings);
   if (result.status != RetimeStatus::Ok) throw LoadError(file, 0, "retime", result.message);
   saveTrajectory(applyTimes(trajectory, result.times, settings.interpolation), out_file);
@@ -316,9 +316,9 @@ int simplify(const std::vector<std::string>& argv) {
   const LoadedRobot robot = trajectoryRobot(args);
   const Trajectory trajectory = loadTrajectory(file);
   requireMatchingJoints(trajectory, robot.kinematics, file);
-  if (const std::string problem = validateSimplify(trajectory, settings, &robot.kinematics);
-      !problem.empty())
-    throw UsageError(problem);
+  if (const Result<void> problem = validateSimplify(trajectory, settings, &robot.kinematics);
+      !problem)
+    throw UsageError(problem.error().text());
   const SimplifyResult result = simplifyTrajectory(trajectory, settings, &robot.kinematics);
   saveTrajectory(keepWaypoints(trajectory, result.kept), out_file);
   printJson({{"out", out_file},
@@ -442,8 +442,8 @@ int exportKrlCommand(const std::vector<std::string>& argv) {
     settings.segment_velocity_percent = retimedVelocityPercents(
         trajectory, Eigen::VectorXd(MotionLimits::fromModel(kin, full_speed).max_velocity));
   }
-  if (const std::string problem = validateKrlExport(trajectory, settings); !problem.empty())
-    throw UsageError(problem);
+  if (const Result<void> problem = validateKrlExport(trajectory, settings); !problem)
+    throw UsageError(problem.error().text());
 
   // Refuse points the robot cannot reach; warn about singularities.
   const CheckResult checks = checkTrajectory(trajectory, kin);

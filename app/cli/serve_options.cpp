@@ -37,8 +37,8 @@ RecorderSettings recorderSettings(const Arguments& args, const std::string& file
     if (settings.mode == RecordingMode::JointDistance) settings.joint_step_rad = *step;
     if (settings.mode == RecordingMode::TcpDistance) settings.tcp_step_m = *step;
   }
-  if (const std::string problem = validateRecorderSettings(settings); !problem.empty())
-    throw UsageError("--record: " + problem);
+  if (const Result<void> problem = validateRecorderSettings(settings); !problem)
+    throw UsageError("--record: " + problem.error().text());
   return settings;
 }
 

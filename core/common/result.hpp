@@ -12,7 +12,9 @@
 ///   use(*loaded);
 
 #include <cassert>
+#include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 
@@ -34,8 +36,13 @@ struct Error {
   std::string where;  ///< the file, field or input it concerns; may be empty
   std::string message;
 
-  /// "<where>: <message>", or the message alone when `where` is empty.
-  std::string text() const { return where.empty() ? message : where + ": " + message; }
+  /// "<where>: <message>", or the message alone when `where` is empty or the message opens
+  /// with it as its subject ("port = 0 must be in 1..65535" with where "port").
+  std::string text() const {
+    const bool named = message.size() > where.size() &&
+                       message.compare(0, where.size(), where) == 0 && message[where.size()] == ' ';
+    return where.empty() || named ? message : where + ": " + message;
+  }
   bool operator==(const Error&) const = default;
 
   /// A loader's exception as a value (kind Parse, where "file[:line]", the element in front).
@@ -105,6 +112,27 @@ inline Result<void> ok() { return {}; }
 /// An Error in one call: `return fail(ErrorKind::InvalidArgument, "speed", "must be > 0");`.
 inline Error fail(ErrorKind kind, std::string where, std::string message) {
   return Error{kind, std::move(where), std::move(message)};
+}
+
+/// An InvalidArgument with no single field (prose that names what is wrong).
+inline Error invalid(std::string message) {
+  return Error{ErrorKind::InvalidArgument, {}, std::move(message)};
+}
+
+/// An InvalidArgument naming `field`, its message the parts as a stream prints them:
+/// `invalid("speed", "speed ", percent, " % must be in (0, 100]")`.
+template <class Part, class... Parts>
+Error invalid(std::string field, const Part& first, const Parts&... rest) {
+  std::ostringstream text;
+  text << first;
+  ((text << rest), ...);
+  return Error{ErrorKind::InvalidArgument, std::move(field), text.str()};
+}
+
+/// "field = value rule" naming `field`: `invalidField("port", 0, " must be in 1..65535")`.
+template <class T>
+Error invalidField(const std::string& field, const T& value, std::string_view rule) {
+  return invalid(field, field, " = ", value, rule);
 }
 
 }  // namespace hg

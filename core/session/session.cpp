@@ -631,8 +631,10 @@ std::string Session::worldInputRefusal() const {
 // --- Recording --------------------------------------------------------------------------------
 
 bool Session::startRecording(const RecorderSettings& settings, std::string& error) {
-  error = validateRecorderSettings(settings);
-  if (!error.empty()) return false;
+  if (const Result<void> valid = validateRecorderSettings(settings); !valid) {
+    error = valid.error().text();
+    return false;
+  }
   m_recorder = std::make_unique<TrajectoryRecorder>(m_kinematics, settings);
   RobotState state;
   if (robotState(state)) m_recorder->addState(state);

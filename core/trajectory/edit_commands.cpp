@@ -11,39 +11,41 @@ std::string plural(int count, const char* noun) {
   return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
 }
 
-/// Empty when [first, first + count) is a non-empty range of the trajectory's waypoints.
-std::string checkRange(const Trajectory& trajectory, int first, int count) {
+/// Ok when [first, first + count) is a non-empty range of the trajectory's waypoints.
+Result<void> checkRange(const Trajectory& trajectory, int first, int count) {
   const int n = static_cast<int>(trajectory.size());
-  if (count < 1) return "the range is empty";
+  if (count < 1) return invalid("the range is empty");
   if (first < 0 || first >= n || count > n - first)
-    return "waypoints " + std::to_string(first) + " … " + std::to_string(first + count - 1) +
-           " lie outside 0 … " + std::to_string(n - 1);
-  return {};
+    return invalid("waypoints " + std::to_string(first) + " … " +
+                   std::to_string(first + count - 1) + " lie outside 0 … " + std::to_string(n - 1));
+  return ok();
 }
 
-std::string checkJoints(const Trajectory& trajectory, const Eigen::VectorXd& q, const char* what) {
+Result<void> checkJoints(const Trajectory& trajectory, const Eigen::VectorXd& q, const char* what) {
   if (q.size() != trajectory.dof())
-    return std::string(what) + " has " + std::to_string(q.size()) + " values, the trajectory has " +
-           std::to_string(trajectory.dof()) + " joints";
-  if (!q.allFinite()) return std::string(what) + " is not finite";
-  return {};
+    return invalid(std::string(what) + " has " + std::to_string(q.size()) +
+                   " values, the trajectory has " + std::to_string(trajectory.dof()) + " joints");
+  if (!q.allFinite()) return invalid(std::string(what) + " is not finite");
+  return ok();
 }
 
-std::string checkStructure(const Trajectory& trajectory) {
+Result<void> checkStructure(const Trajectory& trajectory) {
   const auto problems = validateTrajectory(trajectory);
-  return problems.empty() ? std::string() : describe(problems.front());
+  if (!problems.empty()) return invalid(describe(problems.front()));
+  return ok();
 }
 
-/// Empty when the times strictly increase (edits must keep that, also after rounding).
-std::string checkTimes(const std::vector<double>& times) {
+/// Ok when the times strictly increase (edits must keep that, also after rounding).
+Result<void> checkTimes(const std::vector<double>& times) {
   for (std::size_t k = 0; k < times.size(); ++k) {
     if (!std::isfinite(times[k]) || times[k] < 0.0)
-      return "waypoint " + std::to_string(k) + " would get the time " + std::to_string(times[k]);
+      return invalid("waypoint " + std::to_string(k) + " would get the time " +
+                     std::to_string(times[k]));
     if (k > 0 && !(times[k] > times[k - 1]))
-      return "waypoints " + std::to_string(k - 1) + " and " + std::to_string(k) +
-             " would no longer be in time order";
+      return invalid("waypoints " + std::to_string(k - 1) + " and " + std::to_string(k) +
+                     " would no longer be in time order");
   }
-  return {};
+  return ok();
 }
 
 std::vector<double> timesOf(const Trajectory& trajectory) {
@@ -60,11 +62,11 @@ std::vector<double> timesOf(const Trajectory& trajectory) {
 DeleteWaypointsCommand::DeleteWaypointsCommand(int first, int count)
     : m_first(first), m_count(count) {}
 
-std::string DeleteWaypointsCommand::validate(const Trajectory& trajectory) const {
-  if (std::string problem = checkRange(trajectory, m_first, m_count); !problem.empty())
-    return problem;
-  if (m_count >= static_cast<int>(trajectory.size())) return "at least one waypoint must stay";
-  return {};
+Result<void> DeleteWaypointsCommand::validate(const Trajectory& trajectory) const {
+  if (Result<void> problem = checkRange(trajectory, m_first, m_count); !problem) return problem;
+  if (m_count >= static_cast<int>(trajectory.size()))
+    return invalid("at least one waypoint must stay");
+  return ok();
 }
 
 void DeleteWaypointsCommand::apply(Trajectory& trajectory) {
@@ -87,25 +89,24 @@ std::string DeleteWaypointsCommand::description() const {
 InsertWaypointCommand::InsertWaypointCommand(int index, Waypoint waypoint)
     : m_index(index), m_waypoint(std::move(waypoint)) {}
 
-std::string InsertWaypointCommand::validate(const Trajectory& trajectory) const {
+Result<void> InsertWaypointCommand::validate(const Trajectory& trajectory) const {
   const int n = static_cast<int>(trajectory.size());
   if (m_index < 0 || m_index > n)
-    return "index " + std::to_string(m_index) + " lies outside 0 … " + std::to_string(n);
-  if (std::string problem = checkJoints(trajectory, m_waypoint.q, "q"); !problem.empty())
-    return problem;
+    return invalid("index " + std::to_string(m_index) + " lies outside 0 … " + std::to_string(n));
+  if (Result<void> problem = checkJoints(trajectory, m_waypoint.q, "q"); !problem) return problem;
   if (m_waypoint.measured.size() != 0)
-    if (std::string problem = checkJoints(trajectory, m_waypoint.measured, "measured");
-        !problem.empty())
+    if (Result<void> problem = checkJoints(trajectory, m_waypoint.measured, "measured"); !problem)
       return problem;
   const double t = m_waypoint.t_s;
-  if (!std::isfinite(t) || t < 0.0) return "time " + std::to_string(t) + " is not a time ≥ 0";
+  if (!std::isfinite(t) || t < 0.0)
+    return invalid("time " + std::to_string(t) + " is not a time ≥ 0");
   if (m_index > 0 && !(t > trajectory.waypoints[m_index - 1].t_s))
-    return "time " + std::to_string(t) + " does not come after waypoint " +
-           std::to_string(m_index - 1);
+    return invalid("time " + std::to_string(t) + " does not come after waypoint " +
+                   std::to_string(m_index - 1));
   if (m_index < n && !(t < trajectory.waypoints[m_index].t_s))
-    return "time " + std::to_string(t) + " does not come before waypoint " +
-           std::to_string(m_index);
-  return {};
+    return invalid("time " + std::to_string(t) + " does not come before waypoint " +
+                   std::to_string(m_index));
+  return ok();
 }
 
 void InsertWaypointCommand::apply(Trajectory& trajectory) {
@@ -123,15 +124,14 @@ std::string InsertWaypointCommand::description() const { return "Insert a waypoi
 MoveWaypointsCommand::MoveWaypointsCommand(int first, int count, Eigen::VectorXd offset)
     : m_first(first), m_count(count), m_offset(std::move(offset)) {}
 
-std::string MoveWaypointsCommand::validate(const Trajectory& trajectory) const {
-  if (std::string problem = checkRange(trajectory, m_first, m_count); !problem.empty())
-    return problem;
-  if (std::string problem = checkJoints(trajectory, m_offset, "the offset"); !problem.empty())
+Result<void> MoveWaypointsCommand::validate(const Trajectory& trajectory) const {
+  if (Result<void> problem = checkRange(trajectory, m_first, m_count); !problem) return problem;
+  if (Result<void> problem = checkJoints(trajectory, m_offset, "the offset"); !problem)
     return problem;
   for (int k = m_first; k < m_first + m_count; ++k)
     if (!(trajectory.waypoints[k].q + m_offset).allFinite())
-      return "waypoint " + std::to_string(k) + " would not be finite";
-  return {};
+      return invalid("waypoint " + std::to_string(k) + " would not be finite");
+  return ok();
 }
 
 void MoveWaypointsCommand::apply(Trajectory& trajectory) {
@@ -156,8 +156,8 @@ std::string MoveWaypointsCommand::description() const {
 SetWaypointJointsCommand::SetWaypointJointsCommand(int index, Eigen::VectorXd q)
     : m_index(index), m_q(std::move(q)) {}
 
-std::string SetWaypointJointsCommand::validate(const Trajectory& trajectory) const {
-  if (std::string problem = checkRange(trajectory, m_index, 1); !problem.empty()) return problem;
+Result<void> SetWaypointJointsCommand::validate(const Trajectory& trajectory) const {
+  if (Result<void> problem = checkRange(trajectory, m_index, 1); !problem) return problem;
   return checkJoints(trajectory, m_q, "q");
 }
 
@@ -206,21 +206,22 @@ std::optional<std::vector<double>> RetimeSegmentCommand::newTimes(
   times[m_last] = end;
   for (std::size_t k = static_cast<std::size_t>(m_last) + 1; k < times.size(); ++k)
     times[k] += shift;
-  if (!checkTimes(times).empty()) return std::nullopt;
+  if (!checkTimes(times)) return std::nullopt;
   return times;
 }
 
-std::string RetimeSegmentCommand::validate(const Trajectory& trajectory) const {
-  if (std::string problem = checkStructure(trajectory); !problem.empty()) return problem;
+Result<void> RetimeSegmentCommand::validate(const Trajectory& trajectory) const {
+  if (Result<void> problem = checkStructure(trajectory); !problem) return problem;
   const int n = static_cast<int>(trajectory.size());
   if (m_first < 0 || m_last >= n || m_first >= m_last)
-    return "segment " + std::to_string(m_first) + " … " + std::to_string(m_last) +
-           " is not a range of two or more waypoints within 0 … " + std::to_string(n - 1);
+    return invalid("segment " + std::to_string(m_first) + " … " + std::to_string(m_last) +
+                   " is not a range of two or more waypoints within 0 … " + std::to_string(n - 1));
   if (!(m_duration_s > 0.0) || !std::isfinite(m_duration_s))
-    return "duration " + std::to_string(m_duration_s) + " s must be positive";
+    return invalid("duration " + std::to_string(m_duration_s) + " s must be positive");
   if (!newTimes(trajectory))
-    return "the new times would not increase strictly (duration too short for the rounding)";
-  return {};
+    return invalid(
+        "the new times would not increase strictly (duration too short for the rounding)");
+  return ok();
 }
 
 void RetimeSegmentCommand::transform(Trajectory& trajectory) {
@@ -239,8 +240,8 @@ std::string RetimeSegmentCommand::description() const {
 TrimCommand::TrimCommand(int first, int last, bool shift_to_zero)
     : m_first(first), m_last(last), m_shift(shift_to_zero) {}
 
-std::string TrimCommand::validate(const Trajectory& trajectory) const {
-  if (std::string problem = checkRange(trajectory, m_first, m_last - m_first + 1); !problem.empty())
+Result<void> TrimCommand::validate(const Trajectory& trajectory) const {
+  if (Result<void> problem = checkRange(trajectory, m_first, m_last - m_first + 1); !problem)
     return problem;
   if (m_shift) {
     std::vector<double> times;
@@ -248,7 +249,7 @@ std::string TrimCommand::validate(const Trajectory& trajectory) const {
       times.push_back(trajectory.waypoints[k].t_s - trajectory.waypoints[m_first].t_s);
     return checkTimes(times);
   }
-  return {};
+  return ok();
 }
 
 void TrimCommand::transform(Trajectory& trajectory) {
@@ -269,11 +270,11 @@ std::string TrimCommand::description() const {
 
 SplitCommand::SplitCommand(int index) : m_index(index) {}
 
-std::string SplitCommand::validate(const Trajectory& trajectory) const {
+Result<void> SplitCommand::validate(const Trajectory& trajectory) const {
   const int n = static_cast<int>(trajectory.size());
   if (m_index <= 0 || m_index >= n - 1)
-    return "split index " + std::to_string(m_index) + " must lie inside 1 … " +
-           std::to_string(n - 2);
+    return invalid("split index " + std::to_string(m_index) + " must lie inside 1 … " +
+                   std::to_string(n - 2));
   std::vector<double> tail;
   for (int k = m_index; k < n; ++k)
     tail.push_back(trajectory.waypoints[k].t_s - trajectory.waypoints[m_index].t_s);
@@ -299,14 +300,14 @@ std::string SplitCommand::description() const {
 MergeCommand::MergeCommand(Trajectory other, double gap_s)
     : m_other(std::move(other)), m_gap_s(gap_s) {}
 
-std::string MergeCommand::validate(const Trajectory& trajectory) const {
-  if (std::string problem = checkStructure(m_other); !problem.empty())
-    return "the appended trajectory: " + problem;
-  if (m_other.empty()) return "the appended trajectory has no waypoints";
+Result<void> MergeCommand::validate(const Trajectory& trajectory) const {
+  if (Result<void> problem = checkStructure(m_other); !problem)
+    return invalid("the appended trajectory", problem.error().text());
+  if (m_other.empty()) return invalid("the appended trajectory has no waypoints");
   if (m_other.metadata.joint_names != trajectory.metadata.joint_names)
-    return "the appended trajectory has other joints";
+    return invalid("the appended trajectory has other joints");
   if (!(m_gap_s > 0.0) || !std::isfinite(m_gap_s))
-    return "gap " + std::to_string(m_gap_s) + " s must be positive";
+    return invalid("gap " + std::to_string(m_gap_s) + " s must be positive");
   std::vector<double> times = timesOf(trajectory);
   const double offset =
       (trajectory.empty() ? 0.0 : times.back() + m_gap_s) - m_other.waypoints.front().t_s;
@@ -329,10 +330,10 @@ std::string MergeCommand::description() const {
 
 // ---------------------------------------------------------------------------------------------
 
-std::string ReverseCommand::validate(const Trajectory& trajectory) const {
-  if (std::string problem = checkStructure(trajectory); !problem.empty()) return problem;
-  if (trajectory.size() < 2) return "nothing to reverse: fewer than two waypoints";
-  return {};
+Result<void> ReverseCommand::validate(const Trajectory& trajectory) const {
+  if (Result<void> problem = checkStructure(trajectory); !problem) return problem;
+  if (trajectory.size() < 2) return invalid("nothing to reverse: fewer than two waypoints");
+  return ok();
 }
 
 void ReverseCommand::transform(Trajectory& trajectory) {
@@ -357,7 +358,7 @@ std::string ReverseCommand::description() const { return "Reverse"; }
 SimplifyCommand::SimplifyCommand(const SimplifySettings& settings, const KinematicModel* model)
     : m_settings(settings), m_model(model) {}
 
-std::string SimplifyCommand::validate(const Trajectory& trajectory) const {
+Result<void> SimplifyCommand::validate(const Trajectory& trajectory) const {
   return validateSimplify(trajectory, m_settings, m_model);
 }
 
@@ -377,7 +378,7 @@ std::string SimplifyCommand::description() const {
 
 SmoothCommand::SmoothCommand(const SmoothSettings& settings) : m_settings(settings) {}
 
-std::string SmoothCommand::validate(const Trajectory& trajectory) const {
+Result<void> SmoothCommand::validate(const Trajectory& trajectory) const {
   return validateSmooth(trajectory, m_settings);
 }
 
@@ -400,7 +401,7 @@ std::string SmoothCommand::description() const { return "Smooth"; }
 RetimeCommand::RetimeCommand(const MotionLimits& limits, const RetimeSettings& settings)
     : m_limits(limits), m_settings(settings) {}
 
-std::string RetimeCommand::validate(const Trajectory& trajectory) const {
+Result<void> RetimeCommand::validate(const Trajectory& trajectory) const {
   return validateRetime(trajectory, m_limits, m_settings);
 }
 
@@ -418,16 +419,16 @@ std::string RetimeCommand::description() const {
 
 // ---------------------------------------------------------------------------------------------
 
-std::string TrajectoryHistory::push(Trajectory& trajectory,
-                                    std::unique_ptr<TrajectoryCommand> command) {
-  if (!command) return "no command";
-  if (std::string problem = command->validate(trajectory); !problem.empty()) return problem;
+Result<void> TrajectoryHistory::push(Trajectory& trajectory,
+                                     std::unique_ptr<TrajectoryCommand> command) {
+  if (!command) return invalid("no command");
+  if (Result<void> problem = command->validate(trajectory); !problem) return problem;
   command->apply(trajectory);
   m_commands.resize(m_index);  // drop the redo branch
   if (m_clean > m_index) m_clean = std::numeric_limits<std::size_t>::max();
   m_commands.push_back(std::move(command));
   ++m_index;
-  return {};
+  return ok();
 }
 
 bool TrajectoryHistory::undo(Trajectory& trajectory) {

@@ -3,16 +3,17 @@
 /// the core and the CLI use TrajectoryHistory, the app wraps each command in a QUndoCommand.
 ///
 /// Contract of every command: validate() says whether it can apply to a trajectory (without
-/// touching it); apply() requires an empty validate() and records what undo() needs; undo()
-/// restores the trajectory bitwise (it copies the old values back, it never recomputes them),
-/// and apply() after undo() gives the same result again. Edited waypoints lose their measured
-/// joints (they no longer describe what the robot did); metadata is never changed.
+/// touching it) and why not; apply() requires validate() to succeed and records what undo() needs;
+/// undo() restores the trajectory bitwise (it copies the old values back, it never recomputes
+/// them), and apply() after undo() gives the same result again. Edited waypoints lose their
+/// measured joints (they no longer describe what the robot did); metadata is never changed.
 
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/common/result.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/motion/motion_types.hpp"
 #include "core/trajectory/retime.hpp"
@@ -24,9 +25,9 @@ namespace hg {
 class TrajectoryCommand {
  public:
   virtual ~TrajectoryCommand() = default;
-  /// Empty when apply() may run on `trajectory`; otherwise why not.
-  virtual std::string validate(const Trajectory& trajectory) const = 0;
-  /// Performs the edit (precondition: validate() is empty).
+  /// Success when apply() may run on `trajectory`; otherwise why not.
+  virtual Result<void> validate(const Trajectory& trajectory) const = 0;
+  /// Performs the edit (precondition: validate() succeeds).
   virtual void apply(Trajectory& trajectory) = 0;
   /// Reverts the last apply() on the trajectory it was applied to.
   virtual void undo(Trajectory& trajectory) = 0;
@@ -38,7 +39,7 @@ class TrajectoryCommand {
 class DeleteWaypointsCommand final : public TrajectoryCommand {
  public:
   DeleteWaypointsCommand(int first, int count);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   void apply(Trajectory& trajectory) override;
   void undo(Trajectory& trajectory) override;
   std::string description() const override;
@@ -53,7 +54,7 @@ class DeleteWaypointsCommand final : public TrajectoryCommand {
 class InsertWaypointCommand final : public TrajectoryCommand {
  public:
   InsertWaypointCommand(int index, Waypoint waypoint);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   void apply(Trajectory& trajectory) override;
   void undo(Trajectory& trajectory) override;
   std::string description() const override;
@@ -67,7 +68,7 @@ class InsertWaypointCommand final : public TrajectoryCommand {
 class MoveWaypointsCommand final : public TrajectoryCommand {
  public:
   MoveWaypointsCommand(int first, int count, Eigen::VectorXd offset);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   void apply(Trajectory& trajectory) override;
   void undo(Trajectory& trajectory) override;
   std::string description() const override;
@@ -82,7 +83,7 @@ class MoveWaypointsCommand final : public TrajectoryCommand {
 class SetWaypointJointsCommand final : public TrajectoryCommand {
  public:
   SetWaypointJointsCommand(int index, Eigen::VectorXd q);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   void apply(Trajectory& trajectory) override;
   void undo(Trajectory& trajectory) override;
   std::string description() const override;
@@ -101,7 +102,7 @@ class WholeTrajectoryCommand : public TrajectoryCommand {
   void undo(Trajectory& trajectory) final;
 
  protected:
-  /// The edit itself (precondition: validate() is empty).
+  /// The edit itself (precondition: validate() succeeds).
   virtual void transform(Trajectory& trajectory) = 0;
 
  private:
@@ -114,7 +115,7 @@ class WholeTrajectoryCommand : public TrajectoryCommand {
 class RetimeSegmentCommand final : public WholeTrajectoryCommand {
  public:
   RetimeSegmentCommand(int first, int last, double duration_s);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   std::string description() const override;
 
  protected:
@@ -130,7 +131,7 @@ class RetimeSegmentCommand final : public WholeTrajectoryCommand {
 class TrimCommand final : public WholeTrajectoryCommand {
  public:
   TrimCommand(int first, int last, bool shift_to_zero = true);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   std::string description() const override;
 
  protected:
@@ -146,7 +147,7 @@ class TrimCommand final : public WholeTrajectoryCommand {
 class SplitCommand final : public WholeTrajectoryCommand {
  public:
   explicit SplitCommand(int index);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   std::string description() const override;
   /// The part cut off by the last apply() (metadata copied from the original).
   const Trajectory& tail() const { return m_tail; }
@@ -163,7 +164,7 @@ class SplitCommand final : public WholeTrajectoryCommand {
 class MergeCommand final : public WholeTrajectoryCommand {
  public:
   MergeCommand(Trajectory other, double gap_s);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   std::string description() const override;
 
  protected:
@@ -177,7 +178,7 @@ class MergeCommand final : public WholeTrajectoryCommand {
 /// Reverses the waypoint order; the segment durations are mirrored (the time law runs backwards).
 class ReverseCommand final : public WholeTrajectoryCommand {
  public:
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   std::string description() const override;
 
  protected:
@@ -189,7 +190,7 @@ class ReverseCommand final : public WholeTrajectoryCommand {
 class SimplifyCommand final : public WholeTrajectoryCommand {
  public:
   SimplifyCommand(const SimplifySettings& settings, const KinematicModel* model = nullptr);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   std::string description() const override;
   /// The last apply()'s result (kept indices, deviation).
   const SimplifyResult& result() const { return m_result; }
@@ -207,7 +208,7 @@ class SimplifyCommand final : public WholeTrajectoryCommand {
 class SmoothCommand final : public WholeTrajectoryCommand {
  public:
   explicit SmoothCommand(const SmoothSettings& settings);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   std::string description() const override;
 
  protected:
@@ -221,7 +222,7 @@ class SmoothCommand final : public WholeTrajectoryCommand {
 class RetimeCommand final : public WholeTrajectoryCommand {
  public:
   RetimeCommand(const MotionLimits& limits, const RetimeSettings& settings);
-  std::string validate(const Trajectory& trajectory) const override;
+  Result<void> validate(const Trajectory& trajectory) const override;
   std::string description() const override;
   /// The last apply()'s result.
   const RetimeResult& result() const { return m_result; }
@@ -239,8 +240,8 @@ class RetimeCommand final : public WholeTrajectoryCommand {
 /// discards the redo branch). Not thread-safe.
 class TrajectoryHistory {
  public:
-  /// Validates and applies `command`; returns the validation message (empty: applied and kept).
-  std::string push(Trajectory& trajectory, std::unique_ptr<TrajectoryCommand> command);
+  /// Validates and applies `command` (success: applied and kept), or why it cannot apply.
+  Result<void> push(Trajectory& trajectory, std::unique_ptr<TrajectoryCommand> command);
   /// Undoes the newest applied command; false when there is none.
   bool undo(Trajectory& trajectory);
   /// Re-applies the next undone command; false when there is none.

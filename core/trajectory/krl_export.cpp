@@ -150,47 +150,47 @@ KrlIdentifier sanitizeKrlIdentifier(const std::string& wanted, std::size_t max_l
   return result;
 }
 
-std::string validateKrlExport(const Trajectory& trajectory, const KrlSettings& settings) {
+Result<void> validateKrlExport(const Trajectory& trajectory, const KrlSettings& settings) {
   if (const auto problems = validateTrajectory(trajectory); !problems.empty())
-    return describe(problems.front());
-  if (trajectory.empty()) return "the trajectory has no waypoints";
+    return invalid(describe(problems.front()));
+  if (trajectory.empty()) return invalid("the trajectory has no waypoints");
   if (trajectory.dof() != 6)
-    return "KRL export needs a 6-axis arm (A1 … A6); the trajectory has " +
-           std::to_string(trajectory.dof()) + " joints";
+    return invalid("KRL export needs a 6-axis arm (A1 … A6); the trajectory has " +
+                   std::to_string(trajectory.dof()) + " joints");
   const auto inPercent = [](double v) { return v > 0.0 && v <= 100.0; };
-  std::ostringstream text;
   if (!inPercent(settings.velocity_percent))
-    text << "velocity " << settings.velocity_percent << " % must be in (0, 100]";
-  else if (!inPercent(settings.acceleration_percent))
-    text << "acceleration " << settings.acceleration_percent << " % must be in (0, 100]";
-  else if (!inPercent(settings.approach_velocity_percent))
-    text << "approach velocity " << settings.approach_velocity_percent << " % must be in (0, 100]";
-  else if (settings.approximation_percent != 0.0 &&
-           !(settings.approximation_percent >= 1.0 && settings.approximation_percent <= 100.0))
-    text << "approximation " << settings.approximation_percent
-         << " % must be 0 (off) or in [1, 100]";
-  else if (settings.max_points_per_module < 1)
-    text << "max_points_per_module = " << settings.max_points_per_module << " must be ≥ 1";
-  else if (settings.decimals < 1 || settings.decimals > 6)
-    text << "decimals = " << settings.decimals << " must be in 1 … 6";
-  else if (!(settings.min_step_deg >= 0.0 && std::isfinite(settings.min_step_deg)))
-    text << "min_step_deg = " << settings.min_step_deg << " must be finite and ≥ 0";
-  if (!text.str().empty()) return text.str();
+    return invalid("velocity", "velocity ", settings.velocity_percent, " % must be in (0, 100]");
+  if (!inPercent(settings.acceleration_percent))
+    return invalid("acceleration", "acceleration ", settings.acceleration_percent,
+                   " % must be in (0, 100]");
+  if (!inPercent(settings.approach_velocity_percent))
+    return invalid("approach velocity", "approach velocity ", settings.approach_velocity_percent,
+                   " % must be in (0, 100]");
+  if (settings.approximation_percent != 0.0 &&
+      !(settings.approximation_percent >= 1.0 && settings.approximation_percent <= 100.0))
+    return invalid("approximation", "approximation ", settings.approximation_percent,
+                   " % must be 0 (off) or in [1, 100]");
+  if (settings.max_points_per_module < 1)
+    return invalidField("max_points_per_module", settings.max_points_per_module, " must be ≥ 1");
+  if (settings.decimals < 1 || settings.decimals > 6)
+    return invalidField("decimals", settings.decimals, " must be in 1 … 6");
+  if (!(settings.min_step_deg >= 0.0 && std::isfinite(settings.min_step_deg)))
+    return invalidField("min_step_deg", settings.min_step_deg, " must be finite and ≥ 0");
   const auto& segments = settings.segment_velocity_percent;
   if (!segments.empty() && segments.size() + 1 != trajectory.size())
-    return std::to_string(segments.size()) + " segment velocities for " +
-           std::to_string(trajectory.size()) + " points";
+    return invalid(std::to_string(segments.size()) + " segment velocities for " +
+                   std::to_string(trajectory.size()) + " points");
   for (std::size_t k = 0; k < segments.size(); ++k)
     if (!inPercent(segments[k]))
-      return "segment velocity " + std::to_string(k + 1) + " = " + std::to_string(segments[k]) +
-             " % must be in (0, 100]";
+      return invalid("segment velocity " + std::to_string(k + 1) + " = " +
+                     std::to_string(segments[k]) + " % must be in (0, 100]");
   for (int axis = 0; axis < 6; ++axis) {
     if (std::abs(settings.axes.sign[axis]) != 1.0)
-      return "axis A" + std::to_string(axis + 1) + ": the sign must be +1 or -1";
+      return invalid("axis A" + std::to_string(axis + 1) + ": the sign must be +1 or -1");
     if (!std::isfinite(settings.axes.offset_deg[axis]))
-      return "axis A" + std::to_string(axis + 1) + ": the offset is not finite";
+      return invalid("axis A" + std::to_string(axis + 1) + ": the offset is not finite");
   }
-  return {};
+  return ok();
 }
 
 std::vector<double> retimedVelocityPercents(const Trajectory& trajectory,
@@ -249,8 +249,8 @@ ThinnedPath thinPoints(const Trajectory& trajectory, const KrlSettings& settings
 }  // namespace
 
 KrlProgram exportKrl(const Trajectory& input, const KrlSettings& input_settings) {
-  if (const std::string problem = validateKrlExport(input, input_settings); !problem.empty())
-    throw LoadError("", 0, "KRL export", problem);
+  if (const Result<void> valid = validateKrlExport(input, input_settings); !valid)
+    throw LoadError("", 0, "KRL export", valid.error().text());
   ThinnedPath thin = thinPoints(input, input_settings);
   const Trajectory& trajectory = thin.trajectory;
   KrlSettings settings = input_settings;

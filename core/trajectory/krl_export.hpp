@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/result.hpp"
 #include "core/trajectory/trajectory.hpp"
 
 namespace hg {
@@ -78,9 +79,9 @@ bool isKrlIdentifier(const std::string& name, std::size_t max_length = 24);
 /// "P_", truncates to max_length; empty input gives "HG_TRAJECTORY".
 KrlIdentifier sanitizeKrlIdentifier(const std::string& wanted, std::size_t max_length = 24);
 
-/// Empty when exportKrl() can run: 6 joints, finite values, settings within their ranges, and
+/// Succeeds when exportKrl() can run: 6 joints, finite values, settings within their ranges, and
 /// every mapped angle finite.
-std::string validateKrlExport(const Trajectory& trajectory, const KrlSettings& settings);
+Result<void> validateKrlExport(const Trajectory& trajectory, const KrlSettings& settings);
 
 /// The velocity of each segment of a retimed trajectory as KRL PTP velocities: per segment the
 /// largest of the joints' peak speeds over their maximum speeds (`max_speed_rad_s`, the URDF
@@ -89,7 +90,7 @@ std::string validateKrlExport(const Trajectory& trajectory, const KrlSettings& s
 std::vector<double> retimedVelocityPercents(const Trajectory& trajectory,
                                             const Eigen::VectorXd& max_speed_rad_s);
 
-/// Builds the program text (precondition: validateKrlExport() is empty; throws LoadError if not).
+/// Builds the program text (precondition: validateKrlExport() succeeds; throws LoadError if not).
 KrlProgram exportKrl(const Trajectory& trajectory, const KrlSettings& settings = {});
 
 /// Writes every file into `directory` (created if missing), each atomically.

@@ -19,25 +19,24 @@ bool finiteOfSize(const Eigen::VectorXd& v, int size) { return v.size() == size 
 
 }  // namespace
 
-std::string validateRecorderSettings(const RecorderSettings& settings) {
-  std::ostringstream text;
+Result<void> validateRecorderSettings(const RecorderSettings& settings) {
   if (settings.mode == RecordingMode::Time && !positiveFinite(settings.period_s))
-    text << "period_s = " << settings.period_s << " must be positive";
-  else if (settings.mode == RecordingMode::JointDistance &&
-           !positiveFinite(settings.joint_step_rad))
-    text << "joint_step_rad = " << settings.joint_step_rad << " must be positive";
-  else if (settings.mode == RecordingMode::TcpDistance && !positiveFinite(settings.tcp_step_m))
-    text << "tcp_step_m = " << settings.tcp_step_m << " must be positive";
-  else if (!(settings.autosave_interval_s > 0.0 && settings.autosave_interval_s <= 1.0))
-    text << "autosave_interval_s = " << settings.autosave_interval_s << " must be in (0, 1]";
-  return text.str();
+    return invalidField("period_s", settings.period_s, " must be positive");
+  if (settings.mode == RecordingMode::JointDistance && !positiveFinite(settings.joint_step_rad))
+    return invalidField("joint_step_rad", settings.joint_step_rad, " must be positive");
+  if (settings.mode == RecordingMode::TcpDistance && !positiveFinite(settings.tcp_step_m))
+    return invalidField("tcp_step_m", settings.tcp_step_m, " must be positive");
+  if (!(settings.autosave_interval_s > 0.0 && settings.autosave_interval_s <= 1.0))
+    return invalidField("autosave_interval_s", settings.autosave_interval_s, " must be in (0, 1]");
+  return ok();
 }
 
 struct TrajectoryRecorder::Impl {
   Impl(const KinematicModel& kinematic_model, const RecorderSettings& recorder_settings)
       : model(kinematic_model), settings(recorder_settings), data(kinematic_model) {
-    if (const std::string problem = validateRecorderSettings(settings); !problem.empty())
-      throw LoadError(settings.autosave_file.string(), 0, "recorder settings", problem);
+    if (const Result<void> valid = validateRecorderSettings(settings); !valid)
+      throw LoadError(settings.autosave_file.string(), 0, "recorder settings",
+                      valid.error().text());
     trajectory.metadata.name = settings.name;
     trajectory.metadata.robot = model.robot_name;
     trajectory.metadata.joint_names = model.joint_names;

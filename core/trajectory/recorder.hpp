@@ -19,6 +19,7 @@
 #include <memory>
 #include <string>
 
+#include "core/common/result.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/robot_link.hpp"
 #include "core/trajectory/trajectory.hpp"
@@ -39,8 +40,8 @@ struct RecorderSettings {
   bool sync_to_disk = true;             ///< fdatasync after each write (survives an OS crash too)
 };
 
-/// Empty when usable; otherwise the field and the value that are wrong.
-std::string validateRecorderSettings(const RecorderSettings& settings);
+/// Success when usable; otherwise the Error names the field and the value that are wrong.
+Result<void> validateRecorderSettings(const RecorderSettings& settings);
 
 enum class RecordStatus {
   Recorded,       ///< kept as a waypoint

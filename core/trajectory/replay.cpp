@@ -12,8 +12,8 @@ namespace {
 bool inUnitInterval(double value) { return value > 0.0 && value <= 1.0; }
 
 const ReplaySettings& checked(const ReplaySettings& settings) {
-  if (const std::string problem = validateReplaySettings(settings); !problem.empty())
-    throw LoadError("", 0, "replay settings", problem);
+  if (const Result<void> valid = validateReplaySettings(settings); !valid)
+    throw LoadError("", 0, "replay settings", valid.error().text());
   return settings;
 }
 
@@ -28,21 +28,21 @@ const Trajectory& checked(const Trajectory& trajectory) {
 
 }  // namespace
 
-std::string validateReplaySettings(const ReplaySettings& settings) {
-  std::ostringstream text;
+Result<void> validateReplaySettings(const ReplaySettings& settings) {
   if (!inUnitInterval(settings.approach_velocity_scale))
-    text << "approach_velocity_scale = " << settings.approach_velocity_scale
-         << " must be in (0, 1]";
-  else if (!inUnitInterval(settings.play_velocity_scale))
-    text << "play_velocity_scale = " << settings.play_velocity_scale << " must be in (0, 1]";
-  else if (!inUnitInterval(settings.speed_override))
-    text << "speed_override = " << settings.speed_override << " must be in (0, 1]";
-  else if (!(settings.reached_tolerance_rad > 0.0))
-    text << "reached_tolerance_rad = " << settings.reached_tolerance_rad << " must be positive";
-  else if (!(settings.path_rates.acceleration > 0.0) || !(settings.path_rates.jerk > 0.0))
-    text << "path_rates = {" << settings.path_rates.acceleration << ", " << settings.path_rates.jerk
-         << "} must be positive";
-  return text.str();
+    return invalidField("approach_velocity_scale", settings.approach_velocity_scale,
+                        " must be in (0, 1]");
+  if (!inUnitInterval(settings.play_velocity_scale))
+    return invalidField("play_velocity_scale", settings.play_velocity_scale, " must be in (0, 1]");
+  if (!inUnitInterval(settings.speed_override))
+    return invalidField("speed_override", settings.speed_override, " must be in (0, 1]");
+  if (!(settings.reached_tolerance_rad > 0.0))
+    return invalidField("reached_tolerance_rad", settings.reached_tolerance_rad,
+                        " must be positive");
+  if (!(settings.path_rates.acceleration > 0.0) || !(settings.path_rates.jerk > 0.0))
+    return invalid("path_rates", "path_rates = {", settings.path_rates.acceleration, ", ",
+                   settings.path_rates.jerk, "} must be positive");
+  return ok();
 }
 
 TrajectoryReplay::TrajectoryReplay(RobotLink& link, const Trajectory& trajectory,
@@ -52,8 +52,9 @@ TrajectoryReplay::TrajectoryReplay(RobotLink& link, const Trajectory& trajectory
       m_interpolant(m_trajectory),
       m_settings(checked(settings)),
       m_clock_s(m_interpolant.startTime()) {
-  m_stream_problem = validateTimedPath(m_trajectory);
-  if (m_stream_problem.empty())
+  if (const Result<void> streamable = validateTimedPath(m_trajectory); !streamable)
+    m_stream_problem = streamable.error().text();
+  else
     m_stream =
         std::make_unique<PathStream>(m_trajectory, m_settings.path_rates, m_settings.clearance);
 }

@@ -25,6 +25,7 @@
 #include <memory>
 #include <string>
 
+#include "core/common/result.hpp"
 #include "core/link/robot_link.hpp"
 #include "core/trajectory/interpolation.hpp"
 #include "core/trajectory/path_stream.hpp"
@@ -58,8 +59,8 @@ struct ReplaySettings {
   std::shared_ptr<const ClearanceFeed> clearance;
 };
 
-/// Empty when usable; otherwise the field and value.
-std::string validateReplaySettings(const ReplaySettings& settings);
+/// Success when usable; otherwise the Error names the field and value.
+Result<void> validateReplaySettings(const ReplaySettings& settings);
 
 class TrajectoryReplay {
  public:

@@ -246,48 +246,55 @@ std::vector<double> toppDurations(const Eigen::MatrixXd& q, const std::vector<bo
 
 }  // namespace
 
-std::string validateRetime(const Trajectory& trajectory, const MotionLimits& limits,
-                           const RetimeSettings& settings) {
-  if (trajectory.waypoints.empty()) return "the trajectory has no waypoints";
+Result<void> validateRetime(const Trajectory& trajectory, const MotionLimits& limits,
+                            const RetimeSettings& settings) {
+  if (trajectory.waypoints.empty()) return invalid("the trajectory has no waypoints");
   if (const auto problems = validateTrajectory(trajectory); !problems.empty())
-    return describe(problems.front());
+    return invalid(describe(problems.front()));
   const int dof = trajectory.dof();
   if (limits.max_velocity.size() != dof || limits.max_acceleration.size() != dof ||
       limits.max_jerk.size() != dof)
-    return "the limits have " + std::to_string(limits.max_velocity.size()) +
-           " joints, the trajectory has " + std::to_string(dof);
+    return invalid("the limits have " + std::to_string(limits.max_velocity.size()) +
+                   " joints, the trajectory has " + std::to_string(dof));
   for (int j = 0; j < dof; ++j) {
-    std::ostringstream text;
+    const std::string& joint = trajectory.metadata.joint_names[j];
     if (!positiveFinite(limits.max_velocity[j]))
-      text << "max_velocity of " << trajectory.metadata.joint_names[j] << " = "
-           << limits.max_velocity[j] << " must be positive";
-    else if (!positiveFinite(limits.max_acceleration[j]))
-      text << "max_acceleration of " << trajectory.metadata.joint_names[j] << " = "
-           << limits.max_acceleration[j] << " must be positive";
-    else if (!positiveFinite(limits.max_jerk[j]))
-      text << "max_jerk of " << trajectory.metadata.joint_names[j] << " = " << limits.max_jerk[j]
-           << " must be positive";
-    if (!text.str().empty()) return text.str();
+      return invalid("max_velocity", "max_velocity of ", joint, " = ", limits.max_velocity[j],
+                     " must be positive");
+    if (!positiveFinite(limits.max_acceleration[j]))
+      return invalid("max_acceleration", "max_acceleration of ", joint, " = ",
+                     limits.max_acceleration[j], " must be positive");
+    if (!positiveFinite(limits.max_jerk[j]))
+      return invalid("max_jerk", "max_jerk of ", joint, " = ", limits.max_jerk[j],
+                     " must be positive");
   }
   if (!(settings.speed_percent > 0.0 && settings.speed_percent <= 100.0))
-    return "speed " + std::to_string(settings.speed_percent) + " % must be in (0, 100]";
+    return invalid("speed",
+                   "speed " + std::to_string(settings.speed_percent) + " % must be in (0, 100]");
   if (!positiveFinite(settings.min_segment_s))
-    return "min_segment_s = " + std::to_string(settings.min_segment_s) + " must be positive";
-  if (settings.max_iterations < 1) return "max_iterations must be at least 1";
+    return invalid("min_segment_s", "min_segment_s = " + std::to_string(settings.min_segment_s) +
+                                        " must be positive");
+  if (settings.max_iterations < 1)
+    return invalid("max_iterations", "max_iterations must be at least 1");
   if (!(settings.transition_margin >= 0.0 && settings.transition_margin < 1.0))
-    return "transition_margin = " + std::to_string(settings.transition_margin) +
-           " must be in [0, 1)";
+    return invalid(
+        "transition_margin",
+        "transition_margin = " + std::to_string(settings.transition_margin) + " must be in [0, 1)");
   if (!(settings.tcp_margin >= 0.0 && settings.tcp_margin < 1.0))
-    return "tcp_margin = " + std::to_string(settings.tcp_margin) + " must be in [0, 1)";
-  if (std::isnan(settings.tcp_speed_cap_mps)) return "tcp_speed_cap_mps must be a number";
-  return {};
+    return invalid("tcp_margin",
+                   "tcp_margin = " + std::to_string(settings.tcp_margin) + " must be in [0, 1)");
+  if (std::isnan(settings.tcp_speed_cap_mps))
+    return invalid("tcp_speed_cap_mps", "tcp_speed_cap_mps must be a number");
+  return ok();
 }
 
 RetimeResult retimeTrajectory(const Trajectory& trajectory, const MotionLimits& limits,
                               const RetimeSettings& settings, ProgressSink* progress) {
   RetimeResult result;
-  result.message = validateRetime(trajectory, limits, settings);
-  if (!result.message.empty()) return result;
+  if (const Result<void> valid = validateRetime(trajectory, limits, settings); !valid) {
+    result.message = valid.error().text();
+    return result;
+  }
   const Eigen::MatrixXd q = positionsOf(trajectory);
   const std::size_t segments = trajectory.size() - 1;
   const Interpolation law = settings.interpolation;

@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "core/common/progress.hpp"
+#include "core/common/result.hpp"
 #include "core/motion/motion_types.hpp"
 #include "core/trajectory/trajectory.hpp"
 
@@ -85,10 +86,10 @@ struct RetimeResult {
   int iterations = 0;  ///< Pchip refinement passes used
 };
 
-/// Empty when retimeTrajectory() can run; otherwise the first problem (trajectory structure,
+/// Succeeds when retimeTrajectory() can run; otherwise the first problem (trajectory structure,
 /// limits of the wrong size or not positive, override outside (0, 100], fewer than 1 waypoint).
-std::string validateRetime(const Trajectory& trajectory, const MotionLimits& limits,
-                           const RetimeSettings& settings);
+Result<void> validateRetime(const Trajectory& trajectory, const MotionLimits& limits,
+                            const RetimeSettings& settings);
 
 /// Assigns new times (the trajectory is not modified; see applyTimes()).
 RetimeResult retimeTrajectory(const Trajectory& trajectory, const MotionLimits& limits,

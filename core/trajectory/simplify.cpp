@@ -75,19 +75,20 @@ class Deviation {
 
 }  // namespace
 
-std::string validateSimplify(const Trajectory& trajectory, const SimplifySettings& settings,
-                             const KinematicModel* model) {
+Result<void> validateSimplify(const Trajectory& trajectory, const SimplifySettings& settings,
+                              const KinematicModel* model) {
   if (const auto problems = validateTrajectory(trajectory); !problems.empty())
-    return describe(problems.front());
+    return invalid(describe(problems.front()));
   if (!(settings.tolerance > 0.0) || !std::isfinite(settings.tolerance))
-    return "tolerance " + std::to_string(settings.tolerance) + " must be positive";
+    return invalid("tolerance",
+                   "tolerance " + std::to_string(settings.tolerance) + " must be positive");
   if (settings.space == SimplifySpace::Tcp) {
-    if (!model) return "simplifying in TCP space needs the robot model";
-    if (const std::string mismatch = compareJoints(trajectory, *model); !mismatch.empty())
-      return mismatch;
-    if (settings.tcp_curve_samples < 2) return "tcp_curve_samples must be at least 2";
+    if (!model) return invalid("simplifying in TCP space needs the robot model");
+    if (Result<void> mismatch = compareJoints(trajectory, *model); !mismatch) return mismatch;
+    if (settings.tcp_curve_samples < 2)
+      return invalid("tcp_curve_samples", "tcp_curve_samples must be at least 2");
   }
-  return {};
+  return ok();
 }
 
 SimplifyResult simplifyTrajectory(const Trajectory& trajectory, const SimplifySettings& settings,
@@ -161,16 +162,18 @@ IdleTrim trimIdleEnds(Trajectory& trajectory, double tolerance_rad) {
   return trim;
 }
 
-std::string validateSmooth(const Trajectory& trajectory, const SmoothSettings& settings) {
+Result<void> validateSmooth(const Trajectory& trajectory, const SmoothSettings& settings) {
   if (const auto problems = validateTrajectory(trajectory); !problems.empty())
-    return describe(problems.front());
+    return invalid(describe(problems.front()));
   if (!(settings.strength > 0.0) || !std::isfinite(settings.strength))
-    return "strength " + std::to_string(settings.strength) + " must be positive";
+    return invalid("strength",
+                   "strength " + std::to_string(settings.strength) + " must be positive");
   const int dof = trajectory.dof();
   if ((settings.lower.size() != 0 && settings.lower.size() != dof) ||
       settings.upper.size() != settings.lower.size())
-    return "the clamp limits must both be empty or have " + std::to_string(dof) + " values";
-  return {};
+    return invalid("the clamp limits must both be empty or have " + std::to_string(dof) +
+                   " values");
+  return ok();
 }
 
 Eigen::MatrixXd smoothJoints(const Trajectory& trajectory, const SmoothSettings& settings) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/result.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/trajectory/trajectory.hpp"
 
@@ -27,15 +28,15 @@ struct SimplifyResult {
   double max_deviation = 0.0;  ///< largest distance of a dropped waypoint from the new path
 };
 
-/// Empty when simplifyTrajectory() can run; Tcp needs a model whose joints match.
-std::string validateSimplify(const Trajectory& trajectory, const SimplifySettings& settings,
-                             const KinematicModel* model);
+/// Succeeds when simplifyTrajectory() can run; Tcp needs a model whose joints match.
+Result<void> validateSimplify(const Trajectory& trajectory, const SimplifySettings& settings,
+                              const KinematicModel* model);
 
 /// Ramer–Douglas–Peucker: keeps the fewest waypoints (greedy, as RDP does) such that every
 /// dropped waypoint lies within the tolerance of the path through the kept ones. The path
 /// between kept waypoints is the straight joint-space chord (Joint), or the tip curve that chord
 /// traces (Tcp, sampled at tcp_curve_samples and measured to the sampled polyline). Times of the
-/// kept waypoints are unchanged. Precondition: validateSimplify() is empty.
+/// kept waypoints are unchanged. Precondition: validateSimplify() succeeds.
 SimplifyResult simplifyTrajectory(const Trajectory& trajectory, const SimplifySettings& settings,
                                   const KinematicModel* model = nullptr);
 
@@ -61,13 +62,13 @@ struct SmoothSettings {
   Eigen::VectorXd lower, upper;  ///< clamp the result into these limits (empty: no clamp), rad
 };
 
-/// Empty when smoothJoints() can run.
-std::string validateSmooth(const Trajectory& trajectory, const SmoothSettings& settings);
+/// Succeeds when smoothJoints() can run.
+Result<void> validateSmooth(const Trajectory& trajectory, const SmoothSettings& settings);
 
 /// Jerk-minimising smoothing: per joint, the positions minimising the distance to the originals
 /// plus λ times the squared third differences (the discrete jerk of evenly spaced waypoints),
 /// with the first and last waypoint fixed. Returns dof × n positions; fewer than 4 waypoints are
-/// returned unchanged. Precondition: validateSmooth() is empty.
+/// returned unchanged. Precondition: validateSmooth() succeeds.
 Eigen::MatrixXd smoothJoints(const Trajectory& trajectory, const SmoothSettings& settings);
 
 }  // namespace hg

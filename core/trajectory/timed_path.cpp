@@ -6,22 +6,23 @@
 
 namespace hg {
 
-std::string validateTimedPath(const Trajectory& trajectory) {
-  if (trajectory.empty()) return "the trajectory has no waypoints";
+Result<void> validateTimedPath(const Trajectory& trajectory) {
+  if (trajectory.empty()) return invalid("the trajectory has no waypoints");
   if (const auto problems = validateTrajectory(trajectory); !problems.empty())
-    return describe(problems.front());
+    return invalid(describe(problems.front()));
   if (trajectory.dof() > kMaxJoints)
-    return "the trajectory has " + std::to_string(trajectory.dof()) + " joints; at most " +
-           std::to_string(kMaxJoints) + " are streamed";
+    return invalid("the trajectory has " + std::to_string(trajectory.dof()) + " joints; at most " +
+                   std::to_string(kMaxJoints) + " are streamed");
   if (trajectory.interpolation == Interpolation::Pchip)
-    return "its pchip time law steps the acceleration at every waypoint, so no robot follows it "
-           "exactly; retime it first (handguide-cli trajectory retime writes the quintic law)";
-  return {};
+    return invalid(
+        "its pchip time law steps the acceleration at every waypoint, so no robot follows it "
+        "exactly; retime it first (handguide-cli trajectory retime writes the quintic law)");
+  return ok();
 }
 
 TimedPath::TimedPath(const Trajectory& trajectory) : m_dof(trajectory.dof()) {
-  if (const std::string problem = validateTimedPath(trajectory); !problem.empty())
-    throw LoadError("", 0, "timed path", problem);
+  if (const Result<void> valid = validateTimedPath(trajectory); !valid)
+    throw LoadError("", 0, "timed path", valid.error().text());
   const std::size_t n = trajectory.size();
   m_first = trajectory.waypoints.front().q;
   m_last = trajectory.waypoints.back().q;

@@ -7,14 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "core/common/result.hpp"
 #include "core/motion/joint_vector.hpp"
 #include "core/trajectory/interpolation.hpp"
 #include "core/trajectory/trajectory.hpp"
 
 namespace hg {
 
-/// Empty when TimedPath can hold the trajectory; otherwise why not.
-std::string validateTimedPath(const Trajectory& trajectory);
+/// Succeeds when TimedPath can hold the trajectory; otherwise why not.
+Result<void> validateTimedPath(const Trajectory& trajectory);
 
 class TimedPath {
  public:

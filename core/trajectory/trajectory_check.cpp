@@ -14,22 +14,23 @@ int CheckResult::count(IssueKind kind) const {
                                         [kind](const WaypointIssue& i) { return i.kind == kind; }));
 }
 
-std::string compareJoints(const Trajectory& trajectory, const KinematicModel& model) {
+Result<void> compareJoints(const Trajectory& trajectory, const KinematicModel& model) {
   const auto& names = trajectory.metadata.joint_names;
   if (static_cast<int>(names.size()) != model.dof())
-    return "the trajectory has " + std::to_string(names.size()) + " joints, robot '" +
-           model.robot_name + "' has " + std::to_string(model.dof());
+    return invalid("the trajectory has " + std::to_string(names.size()) + " joints, robot '" +
+                   model.robot_name + "' has " + std::to_string(model.dof()));
   for (int j = 0; j < model.dof(); ++j)
     if (names[j] != model.joint_names[j])
-      return "joint " + std::to_string(j) + " is '" + names[j] + "' in the trajectory but '" +
-             model.joint_names[j] + "' in robot '" + model.robot_name + "'";
-  return {};
+      return invalid("joint " + std::to_string(j) + " is '" + names[j] +
+                     "' in the trajectory but '" + model.joint_names[j] + "' in robot '" +
+                     model.robot_name + "'");
+  return ok();
 }
 
 CheckResult checkTrajectory(const Trajectory& trajectory, const KinematicModel& model,
                             const CheckSettings& settings, const MotionLimits* timing) {
-  if (const std::string mismatch = compareJoints(trajectory, model); !mismatch.empty())
-    throw LoadError("", 0, "trajectory", mismatch);
+  if (const Result<void> mismatch = compareJoints(trajectory, model); !mismatch)
+    throw LoadError("", 0, "trajectory", mismatch.error().text());
   if (const auto problems = validateTrajectory(trajectory); !problems.empty())
     throw LoadError("", 0, "trajectory", describe(problems.front()));
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/result.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/motion/motion_types.hpp"
 #include "core/trajectory/trajectory.hpp"
@@ -42,8 +43,9 @@ struct CheckResult {
   int count(IssueKind kind) const;
 };
 
-/// Empty when the trajectory's joint names equal the model's (same order); otherwise what differs.
-std::string compareJoints(const Trajectory& trajectory, const KinematicModel& model);
+/// Succeeds when the trajectory's joint names equal the model's (same order); otherwise what
+/// differs.
+Result<void> compareJoints(const Trajectory& trajectory, const KinematicModel& model);
 
 /// Checks every waypoint (limits, singularity) and, when `timing` is given, every segment's
 /// velocity/acceleration (and jerk for StopAtWaypoints) against it. Throws LoadError when the

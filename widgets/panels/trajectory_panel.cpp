@@ -604,9 +604,9 @@ bool TrajectoriesPanel::exportKrl(const QString& directory) {
   const Trajectory& trajectory = document->trajectory();
   if (!trajectory.metadata.name.empty()) settings.program_name = trajectory.metadata.name;
   settings.program_name = sanitizeKrlIdentifier(settings.program_name).name;
-  if (const std::string why = validateKrlExport(trajectory, settings); !why.empty()) {
+  if (const Result<void> why = validateKrlExport(trajectory, settings); !why) {
     m_controller.log(SessionController::Error,
-                     tr("Cannot export KRL: %1").arg(QString::fromStdString(why)));
+                     tr("Cannot export KRL: %1").arg(QString::fromStdString(why.error().text())));
     return false;
   }
   try {

@@ -39,6 +39,19 @@ TEST(Result, HoldsMoveOnlyValuesAndVoid) {
   EXPECT_EQ(refused.error().text(), "headset 1 has control");
 }
 
+TEST(Result, AMessageThatOpensWithItsFieldIsShownAsItIs) {
+  const Error port = invalidField("port", 70000, " must be in 1..65535");
+  EXPECT_EQ(port.kind, ErrorKind::InvalidArgument);
+  EXPECT_EQ(port.where, "port");
+  EXPECT_EQ(port.message, "port = 70000 must be in 1..65535");
+  EXPECT_EQ(port.text(), "port = 70000 must be in 1..65535");
+  // A field that only begins the message's first word is not its subject.
+  EXPECT_EQ(invalid("port", "ports are taken").text(), "port: ports are taken");
+  EXPECT_EQ(invalid("motion", "cycle_s = 0 must be positive").text(),
+            "motion: cycle_s = 0 must be positive");
+  EXPECT_EQ(invalid("the trajectory has no waypoints").text(), "the trajectory has no waypoints");
+}
+
 TEST(Result, ALoadErrorKeepsItsFileLineAndElement) {
   const LoadError thrown("robot.urdf", 12, "joint 'a2'", "limit lower > upper");
   const Error e = Error::fromLoadError(thrown);

@@ -9,6 +9,7 @@
 #include "core/trajectory/edit_commands.hpp"
 #include "core/trajectory/interpolation.hpp"
 #include "tests/core/trajectory/trajectory_fixtures.hpp"
+#include "tests/support/error_text.hpp"
 
 namespace hg {
 namespace {
@@ -101,7 +102,7 @@ TEST(EditCommands, RandomSequencesUndoToTheOriginalBitwise) {
       const std::string description = command->description();
       EXPECT_FALSE(description.empty());
       const Trajectory before = t;
-      const std::string problem = history.push(t, std::move(command));
+      const std::string problem = test::errorText(history.push(t, std::move(command)));
       if (!problem.empty()) {
         ++refused;
         ASSERT_TRUE(t == before) << "a refused command changed the trajectory: " << problem;
@@ -134,42 +135,47 @@ TEST(EditCommands, HistoryDropsTheRedoBranchAndTracksTheCleanState) {
   Trajectory t = test::pickAndPlace();
   TrajectoryHistory history;
   history.setClean();
-  EXPECT_TRUE(history.push(t, std::make_unique<ReverseCommand>()).empty());
+  EXPECT_TRUE(test::errorText(history.push(t, std::make_unique<ReverseCommand>())).empty());
   EXPECT_FALSE(history.isClean());
-  EXPECT_TRUE(history.push(t, std::make_unique<DeleteWaypointsCommand>(2, 3)).empty());
+  EXPECT_TRUE(
+      test::errorText(history.push(t, std::make_unique<DeleteWaypointsCommand>(2, 3))).empty());
   EXPECT_EQ(history.undoText(), "Delete 3 waypoints");
   history.undo(t);
   EXPECT_EQ(history.redoText(), "Delete 3 waypoints");
   history.undo(t);
   EXPECT_TRUE(history.isClean());
   history.redo(t);
-  EXPECT_TRUE(history.push(t, std::make_unique<DeleteWaypointsCommand>(0, 1)).empty());
+  EXPECT_TRUE(
+      test::errorText(history.push(t, std::make_unique<DeleteWaypointsCommand>(0, 1))).empty());
   EXPECT_FALSE(history.canRedo());
   EXPECT_EQ(history.count(), 2u);
   EXPECT_EQ(t.size(), 7u);
-  EXPECT_EQ(history.push(t, nullptr), "no command");
+  EXPECT_EQ(test::errorText(history.push(t, nullptr)), "no command");
 }
 
 TEST(EditCommands, DeleteInsertMoveAndSetDoWhatTheySay) {
   Trajectory t = test::pickAndPlace();
   const Trajectory original = t;
   DeleteWaypointsCommand remove(2, 3);
-  ASSERT_EQ(remove.validate(t), "");
+  ASSERT_EQ(test::errorText(remove.validate(t)), "");
   remove.apply(t);
   ASSERT_EQ(t.size(), 5u);
   EXPECT_TRUE(t.waypoints[2] == original.waypoints[5]);
-  EXPECT_EQ(DeleteWaypointsCommand(0, 5).validate(t), "at least one waypoint must stay");
-  EXPECT_EQ(DeleteWaypointsCommand(4, 2).validate(t), "waypoints 4 … 5 lie outside 0 … 4");
+  EXPECT_EQ(test::errorText(DeleteWaypointsCommand(0, 5).validate(t)),
+            "at least one waypoint must stay");
+  EXPECT_EQ(test::errorText(DeleteWaypointsCommand(4, 2).validate(t)),
+            "waypoints 4 … 5 lie outside 0 … 4");
 
   Waypoint w{1.5, original.waypoints[3].q, {}};
   InsertWaypointCommand insert(2, w);
-  ASSERT_EQ(insert.validate(t), "");
+  ASSERT_EQ(test::errorText(insert.validate(t)), "");
   insert.apply(t);
   EXPECT_TRUE(t.waypoints[2] == w);
-  EXPECT_THAT(InsertWaypointCommand(2, {2.5, w.q, {}}).validate(t),
+  EXPECT_THAT(test::errorText(InsertWaypointCommand(2, {2.5, w.q, {}}).validate(t)),
               HasSubstr("does not come before waypoint 2"));
-  EXPECT_THAT(InsertWaypointCommand(1, {1.5, Eigen::VectorXd::Zero(3), {}}).validate(t),
-              HasSubstr("q has 3 values, the trajectory has 6 joints"));
+  EXPECT_THAT(
+      test::errorText(InsertWaypointCommand(1, {1.5, Eigen::VectorXd::Zero(3), {}}).validate(t)),
+      HasSubstr("q has 3 values, the trajectory has 6 joints"));
 
   Eigen::VectorXd offset = Eigen::VectorXd::Constant(6, 0.01);
   MoveWaypointsCommand move(0, 2, offset);
@@ -189,15 +195,17 @@ TEST(EditCommands, DeleteInsertMoveAndSetDoWhatTheySay) {
 TEST(EditCommands, RetimeSegmentStretchesItAndShiftsTheRest) {
   Trajectory t = test::pickAndPlace();  // times 0, 1, …, 6, 7.5
   RetimeSegmentCommand retime(1, 3, 4.0);
-  ASSERT_EQ(retime.validate(t), "");
+  ASSERT_EQ(test::errorText(retime.validate(t)), "");
   retime.apply(t);
   EXPECT_DOUBLE_EQ(t.waypoints[1].t_s, 1.0);
   EXPECT_DOUBLE_EQ(t.waypoints[2].t_s, 3.0);
   EXPECT_DOUBLE_EQ(t.waypoints[3].t_s, 5.0);
   EXPECT_DOUBLE_EQ(t.waypoints[4].t_s, 6.0);
   EXPECT_DOUBLE_EQ(t.waypoints[7].t_s, 9.5);
-  EXPECT_THAT(RetimeSegmentCommand(3, 3, 1.0).validate(t), HasSubstr("is not a range"));
-  EXPECT_THAT(RetimeSegmentCommand(1, 3, 0.0).validate(t), HasSubstr("must be positive"));
+  EXPECT_THAT(test::errorText(RetimeSegmentCommand(3, 3, 1.0).validate(t)),
+              HasSubstr("is not a range"));
+  EXPECT_THAT(test::errorText(RetimeSegmentCommand(1, 3, 0.0).validate(t)),
+              HasSubstr("must be positive"));
 }
 
 TEST(EditCommands, TrimSplitMergeAndReverse) {
@@ -212,24 +220,25 @@ TEST(EditCommands, TrimSplitMergeAndReverse) {
 
   t = original;
   SplitCommand split(3);
-  ASSERT_EQ(split.validate(t), "");
+  ASSERT_EQ(test::errorText(split.validate(t)), "");
   split.apply(t);
   ASSERT_EQ(t.size(), 4u);
   ASSERT_EQ(split.tail().size(), 5u);
   EXPECT_TRUE(split.tail().waypoints[0].q == original.waypoints[3].q);
   EXPECT_EQ(split.tail().waypoints[0].t_s, 0.0);
   EXPECT_EQ(split.tail().waypoints[4].t_s, 4.5);
-  EXPECT_THAT(SplitCommand(0).validate(original), HasSubstr("must lie inside 1 … 6"));
+  EXPECT_THAT(test::errorText(SplitCommand(0).validate(original)),
+              HasSubstr("must lie inside 1 … 6"));
 
   MergeCommand merge(split.tail(), 0.5);
-  ASSERT_EQ(merge.validate(t), "");
+  ASSERT_EQ(test::errorText(merge.validate(t)), "");
   merge.apply(t);
   ASSERT_EQ(t.size(), 9u);
   EXPECT_DOUBLE_EQ(t.waypoints[4].t_s, 3.5);
   EXPECT_DOUBLE_EQ(t.waypoints[8].t_s, 8.0);
   Trajectory other_joints = original;
   other_joints.metadata.joint_names[0] = "x";
-  EXPECT_EQ(MergeCommand(other_joints, 1.0).validate(t),
+  EXPECT_EQ(test::errorText(MergeCommand(other_joints, 1.0).validate(t)),
             "the appended trajectory has other joints");
 
   t = original;
@@ -263,7 +272,7 @@ TEST(EditCommands, SmoothLowersTheDiscreteJerkAndKeepsTheEnds) {
   SmoothSettings settings;
   settings.strength = 50.0;
   SmoothCommand smooth(settings);
-  ASSERT_EQ(smooth.validate(t), "");
+  ASSERT_EQ(test::errorText(smooth.validate(t)), "");
   smooth.apply(t);
   EXPECT_LT(jerkEnergy(t), 0.01 * jerkEnergy(noisy));
   EXPECT_TRUE(t.waypoints.front() == noisy.waypoints.front());
@@ -272,7 +281,7 @@ TEST(EditCommands, SmoothLowersTheDiscreteJerkAndKeepsTheEnds) {
   for (std::size_t i = 0; i < t.size(); ++i)
     worst = std::max(worst, (t.waypoints[i].q - noisy.waypoints[i].q).cwiseAbs().maxCoeff());
   EXPECT_LT(worst, 0.02);  // smoothing, not reshaping
-  EXPECT_THAT(SmoothCommand(SmoothSettings{0.0, {}, {}}).validate(t),
+  EXPECT_THAT(test::errorText(SmoothCommand(SmoothSettings{0.0, {}, {}}).validate(t)),
               HasSubstr("must be positive"));
 }
 

@@ -11,6 +11,7 @@
 #include "core/common/error.hpp"
 #include "core/trajectory/krl_export.hpp"
 #include "tests/core/trajectory/trajectory_fixtures.hpp"
+#include "tests/support/error_text.hpp"
 
 namespace hg {
 namespace {
@@ -251,7 +252,8 @@ TEST(KrlExport, DropsPointsThatDoNotMoveAnyAxisBeyondTheMinimumStep) {
   keep_all.min_step_deg = 0.0;
   EXPECT_EQ(exportKrl(t, keep_all).points, static_cast<int>(t.size()));
   keep_all.min_step_deg = -1.0;
-  EXPECT_EQ(validateKrlExport(t, keep_all), "min_step_deg = -1 must be finite and ≥ 0");
+  EXPECT_EQ(test::errorText(validateKrlExport(t, keep_all)),
+            "min_step_deg = -1 must be finite and ≥ 0");
 }
 
 TEST(KrlExport, RefusesWhatKrlCannotHold) {
@@ -261,18 +263,19 @@ TEST(KrlExport, RefusesWhatKrlCannotHold) {
     t.waypoints.push_back({0.0, Eigen::VectorXd::Zero(7), {}});
     return t;
   }();
-  EXPECT_EQ(validateKrlExport(seven, {}),
+  EXPECT_EQ(test::errorText(validateKrlExport(seven, {})),
             "KRL export needs a 6-axis arm (A1 … A6); the trajectory has 7 joints");
   KrlSettings settings;
   settings.velocity_percent = 0.0;
-  EXPECT_THAT(validateKrlExport(test::pickAndPlace(), settings), HasSubstr("must be in (0, 100]"));
+  EXPECT_THAT(test::errorText(validateKrlExport(test::pickAndPlace(), settings)),
+              HasSubstr("must be in (0, 100]"));
   settings = {};
   settings.approximation_percent = 0.5;
-  EXPECT_THAT(validateKrlExport(test::pickAndPlace(), settings),
+  EXPECT_THAT(test::errorText(validateKrlExport(test::pickAndPlace(), settings)),
               HasSubstr("0 (off) or in [1, 100]"));
   settings = {};
   settings.axes.sign[2] = 0.5;
-  EXPECT_EQ(validateKrlExport(test::pickAndPlace(), settings),
+  EXPECT_EQ(test::errorText(validateKrlExport(test::pickAndPlace(), settings)),
             "axis A3: the sign must be +1 or -1");
   EXPECT_THROW(exportKrl(seven), LoadError);
 }

@@ -9,6 +9,7 @@
 #include "core/trajectory/interpolation.hpp"
 #include "core/trajectory/retime.hpp"
 #include "tests/core/trajectory/trajectory_fixtures.hpp"
+#include "tests/support/error_text.hpp"
 
 namespace hg {
 namespace {
@@ -184,15 +185,20 @@ TEST(Retime, RefusesBadInputAndCanBeCancelled) {
   RetimeSettings settings;
   settings.speed_percent = 0.0;
   EXPECT_EQ(retimeTrajectory(input, kr5Limits(), settings).status, RetimeStatus::InvalidInput);
-  EXPECT_THAT(validateRetime(input, kr5Limits(), settings), HasSubstr("must be in (0, 100]"));
+  EXPECT_THAT(test::errorText(validateRetime(input, kr5Limits(), settings)),
+              HasSubstr("must be in (0, 100]"));
   settings.speed_percent = 150.0;
-  EXPECT_THAT(validateRetime(input, kr5Limits(), settings), HasSubstr("must be in (0, 100]"));
+  EXPECT_THAT(test::errorText(validateRetime(input, kr5Limits(), settings)),
+              HasSubstr("must be in (0, 100]"));
   MotionLimits bad = kr5Limits();
   bad.max_acceleration[2] = -1.0;
-  EXPECT_EQ(validateRetime(input, bad, {}), "max_acceleration of joint_a3 = -1 must be positive");
+  EXPECT_EQ(test::errorText(validateRetime(input, bad, {})),
+            "max_acceleration of joint_a3 = -1 must be positive");
   const MotionLimits seven = MotionLimits::fromModel(test::sevenDof().kinematics, MotionSettings{});
-  EXPECT_EQ(validateRetime(input, seven, {}), "the limits have 7 joints, the trajectory has 6");
-  EXPECT_EQ(validateRetime(Trajectory{}, kr5Limits(), {}), "the trajectory has no waypoints");
+  EXPECT_EQ(test::errorText(validateRetime(input, seven, {})),
+            "the limits have 7 joints, the trajectory has 6");
+  EXPECT_EQ(test::errorText(validateRetime(Trajectory{}, kr5Limits(), {})),
+            "the trajectory has no waypoints");
 
   CancelFlag cancel;
   cancel.cancel();

@@ -10,6 +10,7 @@
 #include "core/trajectory/simplify.hpp"
 #include "core/trajectory/trajectory_check.hpp"
 #include "tests/core/trajectory/trajectory_fixtures.hpp"
+#include "tests/support/error_text.hpp"
 
 namespace hg {
 namespace {
@@ -32,7 +33,7 @@ TEST(Simplify, JointSpaceKeepsEveryDroppedWaypointWithinTheTolerance) {
     const Trajectory t = test::recordedLikeTrajectory(kr5(), rng, 300 + 50 * c);
     SimplifySettings settings;
     settings.tolerance = 0.005 * (1 + c);
-    ASSERT_EQ(validateSimplify(t, settings, nullptr), "");
+    ASSERT_EQ(test::errorText(validateSimplify(t, settings, nullptr)), "");
     const SimplifyResult result = simplifyTrajectory(t, settings);
     ASSERT_GE(result.kept.size(), 2u);
     EXPECT_EQ(result.kept.front(), 0);
@@ -76,7 +77,8 @@ TEST(Simplify, TcpSpaceKeepsEveryDroppedWaypointNearTheTipPath) {
     SimplifySettings settings;
     settings.space = SimplifySpace::Tcp;
     settings.tolerance = 0.002 + 0.003 * c;  // 2 … 11 mm
-    EXPECT_THAT(validateSimplify(t, settings, nullptr), HasSubstr("needs the robot model"));
+    EXPECT_THAT(test::errorText(validateSimplify(t, settings, nullptr)),
+                HasSubstr("needs the robot model"));
     const SimplifyResult result = simplifyTrajectory(t, settings, &kr5());
     EXPECT_LT(result.kept.size(), t.size() / 3);
     // Brute force: each dropped waypoint's tip against 2000 points of the tip curve its chord
@@ -200,11 +202,11 @@ TEST(Checks, FlagSegmentsTooFastForTheLimits) {
 
 TEST(Checks, RefuseAnotherRobotsTrajectory) {
   const Trajectory t = test::pickAndPlace();
-  EXPECT_THAT(compareJoints(t, test::sevenDof().kinematics),
+  EXPECT_THAT(test::errorText(compareJoints(t, test::sevenDof().kinematics)),
               HasSubstr("the trajectory has 6 joints, robot"));
   Trajectory renamed = t;
   renamed.metadata.joint_names[3] = "wrist";
-  EXPECT_THAT(compareJoints(renamed, kr5()),
+  EXPECT_THAT(test::errorText(compareJoints(renamed, kr5())),
               HasSubstr("joint 3 is 'wrist' in the trajectory but 'joint_a4' in robot"));
   EXPECT_THROW(checkTrajectory(renamed, kr5()), LoadError);
 }

@@ -12,6 +12,7 @@
 #include "core/trajectory/timed_path.hpp"
 #include "core/trajectory/trace_check.hpp"
 #include "tests/core/trajectory/trajectory_fixtures.hpp"
+#include "tests/support/error_text.hpp"
 
 namespace hg {
 namespace {
@@ -72,7 +73,7 @@ TEST(QuinticLaw, TimedPathAgreesWithTheInterpolantAndHasContinuousAcceleration) 
   path.evaluate(t.waypoints.back().t_s + 1.0, q, dq, ddq);
   EXPECT_EQ(Eigen::VectorXd(q), t.waypoints.back().q);  // exactly the last waypoint
   t.interpolation = Interpolation::Pchip;
-  EXPECT_THAT(validateTimedPath(t), testing::HasSubstr("retime it first"));
+  EXPECT_THAT(test::errorText(validateTimedPath(t)), testing::HasSubstr("retime it first"));
 }
 
 TEST(QuinticRetime, JerkAndTheTcpCapHoldOnDenseSamplesAndBindSomewhere) {
