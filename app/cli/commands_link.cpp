@@ -107,8 +107,8 @@ int rsiSim(const std::vector<std::string>& argv) {
   settings.malformed_every = countOption(args, "malformed-every", 0);
   settings.switch_port_after = countOption(args, "switch-port-after", 0);
   settings.late_answer_every = countOption(args, "late-answer-every", 0);
-  if (const std::string problem = validateRsiControllerSimSettings(settings); !problem.empty())
-    throw UsageError(problem);
+  if (const Result<void> problem = validateRsiControllerSimSettings(settings); !problem)
+    throw UsageError(problem.error().text());
 
   const LoadedRobot robot = loadRobot(args, /*load_meshes=*/false);
   const auto trace_file = args.value("trace");
@@ -179,10 +179,10 @@ int rsiLink(const std::vector<std::string>& argv) {
   if (const auto type = args.value("sen-type")) setup.robot.sen_type = *type;
   if (const auto bound = args.number("max-correction-deg")) setup.robot.max_correction_deg = *bound;
   Session session(setup.session);
-  if (const std::string problem = validateRsiLinkSettings(
+  if (const Result<void> problem = validateRsiLinkSettings(
           rsiLinkSettings(setup.robot, session.settings().motion), session.kinematics());
-      !problem.empty())
-    throw UsageError(problem);
+      !problem)
+    throw UsageError(problem.error().text());
   const double duration_s = args.number("duration").value_or(10.0);
   if (!(duration_s > 0.0) || !std::isfinite(duration_s))
     throw UsageError("--duration must be a positive number of seconds");

@@ -94,8 +94,8 @@ int rsiDoctor(const std::vector<std::string>& argv) {
     settings.config = loadRsiEthernetConfig(*file);
     if (args.has("sen-type")) throw UsageError("--sen-type comes from --config's SENTYPE");
   }
-  if (const std::string problem = validateRsiDoctorSettings(settings); !problem.empty())
-    throw UsageError(problem);
+  if (const Result<void> problem = validateRsiDoctorSettings(settings); !problem)
+    throw UsageError(problem.error().text());
 
   const RsiDoctorReport report = runRsiDoctor(settings, robot.kinematics);
   if (!report.error.empty()) throw std::runtime_error(report.error);

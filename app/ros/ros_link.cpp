@@ -45,8 +45,8 @@ std::string validateRosLinkSettings(const RosLinkSettings& settings) {
     text << "joint_states_topic = '" << settings.joint_states_topic << "' must be a ROS name";
   else if (!(settings.loss_timeout_s > 0.0 && std::isfinite(settings.loss_timeout_s)))
     text << "loss_timeout_s = " << settings.loss_timeout_s << " must be positive";
-  else if (const std::string motion = validateMotionSettings(settings.motion); !motion.empty())
-    text << "motion: " << motion;
+  else if (const Result<void> motion = validateMotionSettings(settings.motion); !motion)
+    text << "motion: " << motion.error().text();
   return text.str();
 }
 
@@ -152,9 +152,10 @@ RosLink::RosLink(const KinematicModel& model, const RosLinkSettings& settings)
 
 RosLink::~RosLink() { disconnect(); }
 
-bool RosLink::open(std::string& error) {
+Result<void> RosLink::open() {
   Topics& t = *m_topics;
-  if (!start(t.settings.master_uri, error)) return false;
+  if (std::string error; !start(t.settings.master_uri, error))
+    return fail(ErrorKind::Unavailable, "", error);
   t.joined = true;
   t.node = std::make_unique<ros::NodeHandle>();
   t.node->setCallbackQueue(&t.queue);
@@ -169,7 +170,7 @@ bool RosLink::open(std::string& error) {
   t.connected_at = Clock::now();
   publishState(LinkState::Waiting, "waiting for joint states");
   t.timer.start();
-  return true;
+  return ok();
 }
 
 void RosLink::close() {

@@ -54,7 +54,7 @@ class RosLink final : public CyclicLink {
   struct Topics;
   /// Joins the ROS node (ros_runtime.hpp), subscribes and advertises (→ Waiting); false with
   /// `error` (→ Fault) when no master answers.
-  bool open(std::string& error) override;
+  Result<void> open() override;
   void close() override;
   /// One cycle on the link's own deadline: joint states in, the start and loss checks, one
   /// generator step, the command out.

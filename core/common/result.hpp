@@ -43,7 +43,9 @@ struct Error {
                        message.compare(0, where.size(), where) == 0 && message[where.size()] == ' ';
     return where.empty() || named ? message : where + ": " + message;
   }
-  bool operator==(const Error&) const = default;
+  bool operator==(const Error& o) const {  // spelled out: app/ros's transport is C++17
+    return kind == o.kind && where == o.where && message == o.message;
+  }
 
   /// A loader's exception as a value (kind Parse, where "file[:line]", the element in front).
   static Error fromLoadError(const LoadError& e);

@@ -12,8 +12,8 @@ CyclicLink::CyclicLink(const KinematicModel& model, const MotionSettings& motion
 
 CyclicLink::~CyclicLink() { disconnect(); }
 
-bool CyclicLink::connect(std::string& error) {
-  if (m_open) return true;
+Result<void> CyclicLink::connect() {
+  if (m_open) return ok();
   m_motion.mailbox().discardPending();
   // Rejected targets count over the link's life (a refusal before connect() stays counted).
   for (auto* counter : {&m_cycles, &m_late, &m_bad_packets, &m_link_losses, &m_controller_delay})
@@ -26,17 +26,17 @@ bool CyclicLink::connect(std::string& error) {
     const std::lock_guard lock(m_state_mutex);
     m_published = RobotState{};
   }
-  if (!open(error)) {
-    m_open_error = error;
+  if (Result<void> opened = open(); !opened) {
+    m_open_error = opened.error().text();
     publishState(LinkState::Fault, m_open_error.c_str());
-    return false;
+    return opened;
   }
   m_open = true;
   if (m_thread_name != nullptr) {
     m_running.store(true, std::memory_order_release);
     m_thread = std::thread([this] { run(m_thread_name); });
   }
-  return true;
+  return ok();
 }
 
 void CyclicLink::disconnect() {

@@ -47,7 +47,7 @@ class CyclicLink : public RobotLink {
  public:
   ~CyclicLink() override;
 
-  bool connect(std::string& error) final;
+  Result<void> connect() final;
   void disconnect() final;
   bool setTarget(const JointVector& target) final;
   void requestStop() final;
@@ -71,8 +71,8 @@ class CyclicLink : public RobotLink {
   CyclicLink(const KinematicModel& model, const MotionSettings& motion, const char* thread_name);
 
   /// Control thread: starts the transport and publishes the first state (publishState());
-  /// false with `error` when it cannot (the core then publishes Fault with that message).
-  virtual bool open(std::string& error) = 0;
+  /// the Error when it cannot (the core then publishes Fault with its text).
+  virtual Result<void> open() = 0;
   /// Control thread, after the last exchange(): stops the transport.
   virtual void close() = 0;
   /// Cycle thread: one cycle (see the top of this file).

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/common/result.hpp"
 #include "core/motion/joint_vector.hpp"
 
 namespace hg {
@@ -66,8 +67,8 @@ class RobotLink {
  public:
   virtual ~RobotLink() = default;
 
-  /// Starts the link. Returns false and fills `error` when it cannot start (e.g. bad port).
-  virtual bool connect(std::string& error) = 0;
+  /// Starts the link, or says why it cannot (e.g. the port is taken).
+  virtual Result<void> connect() = 0;
   /// Stops the link; the robot is left holding its last setpoint.
   virtual void disconnect() = 0;
 

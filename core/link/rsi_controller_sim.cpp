@@ -123,8 +123,8 @@ class Controller {
     m_cycle = k;
     m_deemed_late = false;
     if (m_settings.switch_port_after > 0 && k == m_settings.switch_port_after &&
-        m_other.connect(m_settings.host, m_settings.port).empty()) {
-      m_socket = &m_other;  // a new source port from now on (once, so the string is no cost)
+        m_other.connect(m_settings.host, m_settings.port)) {
+      m_socket = &m_other;  // a new source port from now on (once, so the Result is no cost)
       m_result.switched_port = true;
     }
     rsi::RobotPacket packet;
@@ -327,50 +327,49 @@ class Controller {
 
 }  // namespace
 
-std::string validateRsiControllerSimSettings(const RsiControllerSimSettings& s) {
-  std::ostringstream text;
-  if (s.port < 1 || s.port > 65535)
-    text << "port = " << s.port << " must be in 1..65535";
-  else if (!(s.cycle_s >= 0.001 && s.cycle_s <= 1.0))
-    text << "cycle_s = " << s.cycle_s << " must be in [0.001, 1]";
-  else if (!std::isfinite(s.duration_s))
-    text << "duration_s = " << s.duration_s << " must be finite";
-  else if (!probability(s.drop_probability))
-    text << "drop_probability = " << s.drop_probability << " must be in [0, 1]";
-  else if (!probability(s.duplicate_probability))
-    text << "duplicate_probability = " << s.duplicate_probability << " must be in [0, 1]";
-  else if (!probability(s.garbage_probability))
-    text << "garbage_probability = " << s.garbage_probability << " must be in [0, 1]";
-  else if (!(s.delay_s >= 0.0 && s.delay_s <= 10.0))
-    text << "delay_s = " << s.delay_s << " must be in [0, 10]";
-  else if (!(s.stall_s >= 0.0 && s.stall_s <= 10.0))
-    text << "stall_s = " << s.stall_s << " must be in [0, 10]";
-  else if (!rsi::isValidSenType(s.sen_type))
-    text << "sen_type = '" << s.sen_type << "' must be 1-32 letters, digits or '_'";
-  else if (!s.receive_layout.empty() &&
-           std::none_of(s.receive_layout.begin(), s.receive_layout.end(),
-                        [](const RsiPacketElement& e) { return e.name == "AK"; }))
-    text << "receive_layout has no AK: the simulator applies axis corrections <AK> only";
-  for (int i = 0; i < rsi::kAxisCount && text.tellp() == 0; ++i) {
+Result<void> validateRsiControllerSimSettings(const RsiControllerSimSettings& s) {
+  if (s.port < 1 || s.port > 65535) return invalidField("port", s.port, " must be in 1..65535");
+  if (!(s.cycle_s >= 0.001 && s.cycle_s <= 1.0))
+    return invalidField("cycle_s", s.cycle_s, " must be in [0.001, 1]");
+  if (!std::isfinite(s.duration_s))
+    return invalidField("duration_s", s.duration_s, " must be finite");
+  if (!probability(s.drop_probability))
+    return invalidField("drop_probability", s.drop_probability, " must be in [0, 1]");
+  if (!probability(s.duplicate_probability))
+    return invalidField("duplicate_probability", s.duplicate_probability, " must be in [0, 1]");
+  if (!probability(s.garbage_probability))
+    return invalidField("garbage_probability", s.garbage_probability, " must be in [0, 1]");
+  if (!(s.delay_s >= 0.0 && s.delay_s <= 10.0))
+    return invalidField("delay_s", s.delay_s, " must be in [0, 10]");
+  if (!(s.stall_s >= 0.0 && s.stall_s <= 10.0))
+    return invalidField("stall_s", s.stall_s, " must be in [0, 10]");
+  if (!rsi::isValidSenType(s.sen_type))
+    return invalid("sen_type", "sen_type = '", s.sen_type, "' must be 1-32 letters, digits or '_'");
+  if (!s.receive_layout.empty() &&
+      std::none_of(s.receive_layout.begin(), s.receive_layout.end(),
+                   [](const RsiPacketElement& e) { return e.name == "AK"; }))
+    return invalid("receive_layout",
+                   "receive_layout has no AK: the simulator applies axis corrections <AK> only");
+  for (int i = 0; i < rsi::kAxisCount; ++i) {
     if (!std::isfinite(s.start_axes_rad[i]) || std::abs(s.start_axes_rad[i]) > 2 * std::numbers::pi)
-      text << "start_axes_rad[A" << i + 1 << "] = " << s.start_axes_rad[i]
-           << " must be finite, within ±2π";
-    else if (!(s.max_correction_deg[i] > 0.0 && s.max_correction_deg[i] <= 360.0))
-      text << "max_correction_deg[A" << i + 1 << "] = " << s.max_correction_deg[i]
-           << " must be in (0, 360]";
+      return invalid("start_axes_rad[A" + std::to_string(i + 1) + "]", "start_axes_rad[A", i + 1,
+                     "] = ", s.start_axes_rad[i], " must be finite, within ±2π");
+    if (!(s.max_correction_deg[i] > 0.0 && s.max_correction_deg[i] <= 360.0))
+      return invalid("max_correction_deg[A" + std::to_string(i + 1) + "]", "max_correction_deg[A",
+                     i + 1, "] = ", s.max_correction_deg[i], " must be in (0, 360]");
   }
-  return text.str();
+  return ok();
 }
 
 RsiControllerSimResult runRsiControllerSim(const RsiControllerSimSettings& settings,
                                            const KinematicModel* model,
                                            const std::atomic<bool>* stop) {
-  if (const std::string problem = validateRsiControllerSimSettings(settings); !problem.empty())
-    throw LoadError("", 0, "RSI controller simulator", problem);
+  if (const Result<void> problem = validateRsiControllerSimSettings(settings); !problem)
+    throw LoadError("", 0, "RSI controller simulator", problem.error().text());
   RsiControllerSimResult result;
   UdpSocket socket;
-  if (std::string problem = socket.connect(settings.host, settings.port); !problem.empty()) {
-    result.error = problem;
+  if (const Result<void> connected = socket.connect(settings.host, settings.port); !connected) {
+    result.error = connected.error().text();
     return result;
   }
   Controller controller(settings, model, socket, result);

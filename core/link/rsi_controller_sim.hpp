@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/result.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/rsi_ethernet_config.hpp"
 #include "core/link/rsi_protocol.hpp"
@@ -74,8 +75,8 @@ struct RsiControllerSimSettings {
   std::size_t trace_capacity = 0;
 };
 
-/// Empty when usable, otherwise the problem (naming the field and the value).
-std::string validateRsiControllerSimSettings(const RsiControllerSimSettings& settings);
+/// Success when usable, otherwise the problem (naming the field and the value).
+Result<void> validateRsiControllerSimSettings(const RsiControllerSimSettings& settings);
 
 struct RsiControllerSimResult {
   std::string error;                ///< set when the socket could not be opened (nothing ran)

@@ -103,29 +103,29 @@ std::vector<LocalAddress> localIpv4Addresses() {
   return out;
 }
 
-std::string validateRsiDoctorSettings(const RsiDoctorSettings& s) {
+Result<void> validateRsiDoctorSettings(const RsiDoctorSettings& s) {
   if (s.port < 1 || s.port > 65535)
-    return "port = " + std::to_string(s.port) + " must be in 1..65535";
+    return invalid("port", "port = " + std::to_string(s.port) + " must be in 1..65535");
   if (!(s.duration_s > 0.0 && s.duration_s <= 3600.0))
-    return "duration_s = " + seconds(s.duration_s) + " must be in (0, 3600]";
+    return invalid("duration_s", "duration_s = " + seconds(s.duration_s) + " must be in (0, 3600]");
   if (!rsi::isValidSenType(s.config ? s.config->sen_type : s.sen_type))
-    return "sen_type must be 1-32 letters, digits or '_'";
+    return invalid("sen_type", "sen_type must be 1-32 letters, digits or '_'");
   if (!(s.late_tolerance >= 0.0 && s.late_tolerance < 1.0))
-    return "late_tolerance must be in [0, 1)";
-  return {};
+    return invalid("late_tolerance", "late_tolerance must be in [0, 1)");
+  return ok();
 }
 
 RsiDoctorReport runRsiDoctor(const RsiDoctorSettings& settings, const KinematicModel& model,
                              const std::atomic<bool>* stop) {
-  if (const std::string problem = validateRsiDoctorSettings(settings); !problem.empty())
-    throw LoadError("", 0, "RSI doctor", problem);
+  if (const Result<void> problem = validateRsiDoctorSettings(settings); !problem)
+    throw LoadError("", 0, "RSI doctor", problem.error().text());
   RsiDoctorObservation o;
   UdpSocket socket;
-  if (std::string problem = socket.bind(settings.bind_address, settings.port,
-                                        /*kernel_timestamps=*/true);
-      !problem.empty()) {
+  if (const Result<void> bound = socket.bind(settings.bind_address, settings.port,
+                                             /*kernel_timestamps=*/true);
+      !bound) {
     RsiDoctorReport report;
-    report.error = problem;
+    report.error = bound.error().text();
     report.listen = settings.bind_address + ":" + std::to_string(settings.port);
     return report;
   }

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/result.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/rsi_ethernet_config.hpp"
 #include "core/link/rsi_link.hpp"
@@ -48,7 +49,7 @@ struct RsiDoctorSettings {
 };
 
 /// Empty when usable; otherwise the problem, naming the field.
-std::string validateRsiDoctorSettings(const RsiDoctorSettings& settings);
+Result<void> validateRsiDoctorSettings(const RsiDoctorSettings& settings);
 
 /// What arrived, as measured.
 struct RsiDoctorObservation {

@@ -27,39 +27,38 @@ constexpr const char* kRejectedStartMessage =
     "the controller's start pose lies outside the model's joint limits (check the axis mapping)";
 
 const RsiLinkSettings& checked(const RsiLinkSettings& settings, const KinematicModel& model) {
-  if (const std::string problem = validateRsiLinkSettings(settings, model); !problem.empty())
-    throw LoadError("", 0, "RSI link settings", problem);
+  if (const Result<void> problem = validateRsiLinkSettings(settings, model); !problem)
+    throw LoadError("", 0, "RSI link settings", problem.error().text());
   return settings;
 }
 
 }  // namespace
 
-std::string validateRsiLinkSettings(const RsiLinkSettings& settings, const KinematicModel& model) {
-  std::ostringstream text;
-  if (model.dof() != rsi::kAxisCount) {
-    text << "robot '" << model.robot_name << "' has " << model.dof()
-         << " joints; RSI drives exactly A1..A6";
-  } else if (!rsi::isValidSenType(settings.sen_type)) {
-    text << "sen_type = '" << settings.sen_type << "' must be 1-32 letters, digits or '_'";
-  } else if (settings.port < 0 || settings.port > 65535) {
-    text << "port = " << settings.port << " must be in 0..65535";
-  } else if (!(settings.loss_timeout_s > 0.0 && std::isfinite(settings.loss_timeout_s))) {
-    text << "loss_timeout_s = " << settings.loss_timeout_s << " must be positive";
-  } else if (const std::string motion = validateMotionSettings(settings.motion); !motion.empty()) {
-    text << "motion: " << motion;
-  } else {
-    for (int i = 0; i < rsi::kAxisCount && text.tellp() == 0; ++i) {
-      const double sign = settings.mapping.sign[i], offset = settings.mapping.offset_deg[i],
-                   bound = settings.max_correction_deg[i];
-      if (sign != 1.0 && sign != -1.0)
-        text << "mapping.sign[A" << i + 1 << "] = " << sign << " must be +1 or -1";
-      else if (!std::isfinite(offset) || std::abs(offset) > 360.0)
-        text << "mapping.offset_deg[A" << i + 1 << "] = " << offset << " must be within ±360";
-      else if (!(bound > 0.0 && bound <= 360.0))
-        text << "max_correction_deg[A" << i + 1 << "] = " << bound << " must be in (0, 360]";
-    }
+Result<void> validateRsiLinkSettings(const RsiLinkSettings& settings, const KinematicModel& model) {
+  if (model.dof() != rsi::kAxisCount)
+    return invalid("robot", "robot '", model.robot_name, "' has ", model.dof(),
+                   " joints; RSI drives exactly A1..A6");
+  if (!rsi::isValidSenType(settings.sen_type))
+    return invalid("sen_type", "sen_type = '", settings.sen_type,
+                   "' must be 1-32 letters, digits or '_'");
+  if (settings.port < 0 || settings.port > 65535)
+    return invalidField("port", settings.port, " must be in 0..65535");
+  if (!(settings.loss_timeout_s > 0.0 && std::isfinite(settings.loss_timeout_s)))
+    return invalidField("loss_timeout_s", settings.loss_timeout_s, " must be positive");
+  if (const Result<void> motion = validateMotionSettings(settings.motion); !motion)
+    return invalid("motion", motion.error().text());
+  for (int i = 0; i < rsi::kAxisCount; ++i) {
+    const std::string axis = "[A" + std::to_string(i + 1) + "]";
+    const double sign = settings.mapping.sign[i], offset = settings.mapping.offset_deg[i],
+                 bound = settings.max_correction_deg[i];
+    if (sign != 1.0 && sign != -1.0)
+      return invalidField("mapping.sign" + axis, sign, " must be +1 or -1");
+    if (!std::isfinite(offset) || std::abs(offset) > 360.0)
+      return invalidField("mapping.offset_deg" + axis, offset, " must be within ±360");
+    if (!(bound > 0.0 && bound <= 360.0))
+      return invalidField("max_correction_deg" + axis, bound, " must be in (0, 360]");
   }
-  return text.str();
+  return ok();
 }
 
 /// The socket, the answer path and the RSI-specific counters.
@@ -90,14 +89,12 @@ RsiLink::RsiLink(const KinematicModel& model, const RsiLinkSettings& settings)
 
 RsiLink::~RsiLink() { disconnect(); }
 
-bool RsiLink::open(std::string& error) {
+Result<void> RsiLink::open() {
   Transport& t = *m_transport;
-  if (std::string problem = t.socket.bind(t.settings.bind_address, t.settings.port,
-                                          /*kernel_timestamps=*/true);
-      !problem.empty()) {
-    error = problem;
-    return false;
-  }
+  if (Result<void> bound = t.socket.bind(t.settings.bind_address, t.settings.port,
+                                         /*kernel_timestamps=*/true);
+      !bound)
+    return bound;
   t.port = t.socket.localPort();
   t.waiting_message = "waiting for the controller on UDP " + t.settings.bind_address + ":" +
                       std::to_string(t.port.load());
@@ -112,7 +109,7 @@ bool RsiLink::open(std::string& error) {
   t.connected_at = t.last_packet = Clock::now();
   t.receiving = false;
   publishState(LinkState::Waiting, t.waiting_message.c_str());
-  return true;
+  return ok();
 }
 
 void RsiLink::close() {

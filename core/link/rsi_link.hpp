@@ -20,6 +20,7 @@
 #include <memory>
 #include <string>
 
+#include "core/common/result.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/cyclic_link.hpp"
 #include "core/link/rsi_protocol.hpp"
@@ -46,7 +47,7 @@ struct RsiLinkSettings {
 };
 
 /// Empty when usable with `model`; otherwise what is wrong, naming the field and the value.
-std::string validateRsiLinkSettings(const RsiLinkSettings& settings, const KinematicModel& model);
+Result<void> validateRsiLinkSettings(const RsiLinkSettings& settings, const KinematicModel& model);
 
 /// Counters beyond LinkStatistics (the RSI-specific ones).
 struct RsiStatistics {
@@ -75,7 +76,7 @@ class RsiLink final : public CyclicLink {
   struct Transport;
   /// Binds the UDP port (→ Waiting); false with `error` (→ Fault) when the address or port
   /// cannot be used.
-  bool open(std::string& error) override;
+  Result<void> open() override;
   void close() override;
   /// One received packet answered, or a poll without one (the loss check).
   CycleOutcome exchange() override;

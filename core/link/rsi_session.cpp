@@ -21,8 +21,8 @@ constexpr int kStaleRunToResync = 3;
 constexpr double kStepSlack_deg = 2e-6;
 
 const RsiLinkSettings& checked(const RsiLinkSettings& settings, const KinematicModel& model) {
-  if (const std::string problem = validateRsiLinkSettings(settings, model); !problem.empty())
-    throw LoadError("", 0, "RSI link settings", problem);
+  if (const Result<void> problem = validateRsiLinkSettings(settings, model); !problem)
+    throw LoadError("", 0, "RSI link settings", problem.error().text());
   return settings;
 }
 

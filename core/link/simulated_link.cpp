@@ -29,7 +29,7 @@ SimulatedLink::SimulatedLink(const KinematicModel& model, const SimulatedLinkSet
 
 SimulatedLink::~SimulatedLink() { disconnect(); }
 
-bool SimulatedLink::open(std::string& /*error*/) {
+Result<void> SimulatedLink::open() {
   // The arm is at rest where the last session left it; pending commands are forgotten.
   motion().restart(m_position);
   m_response.reset(m_position);
@@ -43,7 +43,7 @@ bool SimulatedLink::open(std::string& /*error*/) {
   publish(m_state, /*may_wait=*/true);
   publishState(LinkState::Connected, "");
   m_timer.start();
-  return true;
+  return ok();
 }
 
 CycleOutcome SimulatedLink::exchange() {

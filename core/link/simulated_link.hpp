@@ -38,7 +38,7 @@ class SimulatedLink final : public CyclicLink {
   MotionStatus step();
 
  private:
-  bool open(std::string& error) override;
+  Result<void> open() override;
   void close() override {}
   CycleOutcome exchange() override;
 

@@ -18,7 +18,9 @@ namespace {
 
 static_assert(sizeof(sockaddr_in) <= sizeof(UdpPeer::storage));
 
-std::string systemError(const std::string& what) { return what + ": " + std::strerror(errno); }
+Error systemError(const std::string& what) {
+  return fail(ErrorKind::Io, "", what + ": " + std::strerror(errno));
+}
 
 const sockaddr_in& address(const UdpPeer& peer) {
   return *reinterpret_cast<const sockaddr_in*>(peer.storage.data());
@@ -26,8 +28,9 @@ const sockaddr_in& address(const UdpPeer& peer) {
 
 }  // namespace
 
-std::string resolveUdpPeer(const std::string& host, int port, UdpPeer& peer) {
-  if (port < 0 || port > 65535) return "port " + std::to_string(port) + " is not in 0..65535";
+Result<UdpPeer> resolveUdpPeer(const std::string& host, int port) {
+  if (port < 0 || port > 65535)
+    return invalid("port", "port " + std::to_string(port) + " is not in 0..65535");
   sockaddr_in in{};
   in.sin_family = AF_INET;
   in.sin_port = htons(static_cast<std::uint16_t>(port));
@@ -40,14 +43,15 @@ std::string resolveUdpPeer(const std::string& host, int port, UdpPeer& peer) {
     addrinfo* found = nullptr;
     const int status = getaddrinfo(host.c_str(), nullptr, &hints, &found);
     if (status != 0 || found == nullptr)
-      return "cannot resolve '" + host + "' as an IPv4 address: " + gai_strerror(status);
+      return fail(ErrorKind::NotFound, "",
+                  "cannot resolve '" + host + "' as an IPv4 address: " + gai_strerror(status));
     in.sin_addr = reinterpret_cast<const sockaddr_in*>(found->ai_addr)->sin_addr;
     freeaddrinfo(found);
   }
-  peer = UdpPeer{};
+  UdpPeer peer;
   std::memcpy(peer.storage.data(), &in, sizeof in);
   peer.length = sizeof in;
-  return {};
+  return peer;
 }
 
 std::string toString(const UdpPeer& peer) {
@@ -59,10 +63,11 @@ std::string toString(const UdpPeer& peer) {
 
 UdpSocket::~UdpSocket() { close(); }
 
-std::string UdpSocket::open() {
+Result<void> UdpSocket::open() {
   close();
   m_fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  return m_fd < 0 ? systemError("socket") : std::string();
+  if (m_fd < 0) return systemError("socket");
+  return ok();
 }
 
 void UdpSocket::close() {
@@ -70,34 +75,36 @@ void UdpSocket::close() {
   m_fd = -1;
 }
 
-std::string UdpSocket::bind(const std::string& host, int port, bool kernel_timestamps) {
-  UdpPeer local;
-  if (std::string problem = resolveUdpPeer(host, port, local); !problem.empty()) return problem;
-  if (std::string problem = open(); !problem.empty()) return problem;
+Result<void> UdpSocket::bind(const std::string& host, int port, bool kernel_timestamps) {
+  const Result<UdpPeer> resolved = resolveUdpPeer(host, port);
+  if (!resolved) return resolved.error();
+  const UdpPeer& local = *resolved;
+  if (Result<void> opened = open(); !opened) return opened;
   if (kernel_timestamps) {
     const int on = 1;
     setsockopt(m_fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);  // best effort
   }
   if (::bind(m_fd, reinterpret_cast<const sockaddr*>(local.storage.data()), local.length) != 0) {
-    std::string problem = systemError("cannot bind UDP " + toString(local));
+    Error problem = systemError("cannot bind UDP " + toString(local));
     close();
     return problem;
   }
-  return {};
+  return ok();
 }
 
-std::string UdpSocket::connect(const std::string& host, int port) {
-  UdpPeer remote;
-  if (std::string problem = resolveUdpPeer(host, port, remote); !problem.empty()) return problem;
-  if (port == 0) return "port 0 cannot be connected to";
-  if (std::string problem = open(); !problem.empty()) return problem;
+Result<void> UdpSocket::connect(const std::string& host, int port) {
+  const Result<UdpPeer> resolved = resolveUdpPeer(host, port);
+  if (!resolved) return resolved.error();
+  const UdpPeer& remote = *resolved;
+  if (port == 0) return invalid("port", "port 0 cannot be connected to");
+  if (Result<void> opened = open(); !opened) return opened;
   if (::connect(m_fd, reinterpret_cast<const sockaddr*>(remote.storage.data()), remote.length) !=
       0) {
-    std::string problem = systemError("cannot connect UDP to " + toString(remote));
+    Error problem = systemError("cannot connect UDP to " + toString(remote));
     close();
     return problem;
   }
-  return {};
+  return ok();
 }
 
 int UdpSocket::localPort() const {

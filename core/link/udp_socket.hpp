@@ -1,6 +1,6 @@
 #pragma once
 /// A small POSIX UDP (IPv4) socket for the RSI link and its controller simulator. Opening,
-/// binding and connecting happen at configure time and report problems as text; receive() and
+/// binding and connecting happen at configure time and return a Result; receive() and
 /// send() are for the cyclic path: no allocation, no exceptions, status values only.
 ///
 /// Threading: one thread uses a socket at a time (close() only when no call is running).
@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <span>
 #include <string>
+
+#include "core/common/result.hpp"
 
 namespace hg {
 
@@ -42,11 +44,11 @@ class UdpSocket {
   UdpSocket& operator=(const UdpSocket&) = delete;
 
   /// Binds to `address:port` (IPv4 dotted quad or "localhost"; port 0: any free port).
-  /// `kernel_timestamps` asks for arrival stamps. Returns "" or the problem.
-  std::string bind(const std::string& address, int port, bool kernel_timestamps = false);
+  /// `kernel_timestamps` asks for arrival stamps.
+  Result<void> bind(const std::string& address, int port, bool kernel_timestamps = false);
   /// Binds to a free local port and connects to `host:port`; send() then goes there and only
-  /// its datagrams are received. Returns "" or the problem.
-  std::string connect(const std::string& host, int port);
+  /// its datagrams are received.
+  Result<void> connect(const std::string& host, int port);
   void close();
   bool isOpen() const { return m_fd >= 0; }
   /// The bound local port, 0 when closed.
@@ -60,13 +62,13 @@ class UdpSocket {
   bool send(std::span<const char> data);
 
  private:
-  std::string open();
+  Result<void> open();
 
   int m_fd = -1;
 };
 
-/// Resolves "a.b.c.d" or a host name (IPv4) and a port into a peer; "" or the problem.
-std::string resolveUdpPeer(const std::string& host, int port, UdpPeer& peer);
+/// Resolves "a.b.c.d" or a host name (IPv4) and a port into a peer.
+Result<UdpPeer> resolveUdpPeer(const std::string& host, int port);
 /// "a.b.c.d:port" of a peer.
 std::string toString(const UdpPeer& peer);
 

@@ -20,8 +20,8 @@ constexpr double kScaleDrop = 0.02;
 constexpr double kScaleRise = 0.05;
 
 const MotionSettings& checked(const MotionSettings& settings) {
-  if (const std::string problem = validateMotionSettings(settings); !problem.empty())
-    throw LoadError("", 0, "motion settings", problem);
+  if (const Result<void> valid = validateMotionSettings(settings); !valid)
+    throw LoadError("", 0, "motion settings", valid.error().text());
   return settings;
 }
 

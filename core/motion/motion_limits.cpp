@@ -9,18 +9,16 @@
 namespace hg {
 namespace {
 
-/// "joint 2: max_velocity = -1 must be positive and finite".
-std::string jointProblem(int joint, const char* field, double value, const char* rule) {
-  std::ostringstream text;
-  text << "joint " << joint << ": " << field << " = " << value << ' ' << rule;
-  return text.str();
+/// "joint 2: max_velocity = -1 must be positive and finite" (where "joint 2").
+Error jointProblem(int joint, const char* field, double value, const char* rule) {
+  return invalid("joint " + std::to_string(joint), field, " = ", value, ' ', rule);
 }
 
 }  // namespace
 
 MotionLimits MotionLimits::fromModel(const KinematicModel& model, const MotionSettings& settings) {
-  if (const std::string problem = validateMotionSettings(settings); !problem.empty())
-    throw LoadError("", 0, "motion settings", problem);
+  if (const Result<void> valid = validateMotionSettings(settings); !valid)
+    throw LoadError("", 0, "motion settings", valid.error().text());
   const int dof = model.dof();
   if (dof < 1 || dof > kMaxJoints)
     throw LoadError("", 0, "motion limits",
@@ -40,14 +38,14 @@ MotionLimits MotionLimits::fromModel(const KinematicModel& model, const MotionSe
   return limits;
 }
 
-std::string MotionLimits::validate() const {
+Result<void> MotionLimits::validate() const {
   const int n = dof();
   if (n < 1 || n > kMaxJoints)
-    return "has " + std::to_string(n) + " joints; the motion layer handles 1 to " +
-           std::to_string(kMaxJoints);
+    return invalid("has " + std::to_string(n) + " joints; the motion layer handles 1 to " +
+                   std::to_string(kMaxJoints));
   if (upper.size() != n || max_velocity.size() != n || max_acceleration.size() != n ||
       max_jerk.size() != n)
-    return "lower, upper, max_velocity, max_acceleration and max_jerk differ in size";
+    return invalid("lower, upper, max_velocity, max_acceleration and max_jerk differ in size");
   for (int i = 0; i < n; ++i) {
     if (std::isnan(lower[i]) || lower[i] == INFINITY)
       return jointProblem(i, "lower", lower[i], "must be a number below +inf");
@@ -61,25 +59,26 @@ std::string MotionLimits::validate() const {
     if (!positiveFinite(max_jerk[i]))
       return jointProblem(i, "max_jerk", max_jerk[i], "must be positive and finite");
   }
-  return {};
+  return ok();
 }
 
-std::string validateMotionSettings(const MotionSettings& settings) {
-  std::ostringstream text;
+Result<void> validateMotionSettings(const MotionSettings& settings) {
   if (!positiveFinite(settings.cycle_s))
-    text << "cycle_s = " << settings.cycle_s << " must be positive";
-  else if (!(settings.velocity_fraction > 0.0 && settings.velocity_fraction <= 1.0))
-    text << "velocity_fraction = " << settings.velocity_fraction << " must be in (0, 1]";
-  else if (!positiveFinite(settings.acceleration_per_velocity))
-    text << "acceleration_per_velocity = " << settings.acceleration_per_velocity
-         << " must be positive";
-  else if (!positiveFinite(settings.jerk_per_acceleration))
-    text << "jerk_per_acceleration = " << settings.jerk_per_acceleration << " must be positive";
-  else if (!(settings.position_tolerance_rad > 0.0))
-    text << "position_tolerance_rad = " << settings.position_tolerance_rad << " must be positive";
-  else if (std::isnan(settings.tcp_speed_cap_mps))
-    text << "tcp_speed_cap_mps is NaN (use 0 to switch the cap off)";
-  return text.str();
+    return invalidField("cycle_s", settings.cycle_s, " must be positive");
+  if (!(settings.velocity_fraction > 0.0 && settings.velocity_fraction <= 1.0))
+    return invalidField("velocity_fraction", settings.velocity_fraction, " must be in (0, 1]");
+  if (!positiveFinite(settings.acceleration_per_velocity))
+    return invalidField("acceleration_per_velocity", settings.acceleration_per_velocity,
+                        " must be positive");
+  if (!positiveFinite(settings.jerk_per_acceleration))
+    return invalidField("jerk_per_acceleration", settings.jerk_per_acceleration,
+                        " must be positive");
+  if (!(settings.position_tolerance_rad > 0.0))
+    return invalidField("position_tolerance_rad", settings.position_tolerance_rad,
+                        " must be positive");
+  if (std::isnan(settings.tcp_speed_cap_mps))
+    return invalid("tcp_speed_cap_mps", "tcp_speed_cap_mps is NaN (use 0 to switch the cap off)");
+  return ok();
 }
 
 }  // namespace hg

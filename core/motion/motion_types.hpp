@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "core/common/result.hpp"
 #include "core/motion/joint_vector.hpp"
 
 namespace hg {
@@ -46,13 +47,13 @@ struct MotionLimits {
 
   /// Limits derived from the model and the settings' fractions.
   static MotionLimits fromModel(const KinematicModel& model, const MotionSettings& settings);
-  /// Empty when usable; otherwise what is wrong, naming the joint and the value.
-  std::string validate() const;
+  /// Success when usable; otherwise what is wrong, naming the joint and the value.
+  Result<void> validate() const;
   int dof() const { return static_cast<int>(lower.size()); }
 };
 
-/// Empty when usable; otherwise what is wrong with the settings, naming the field and the value.
-std::string validateMotionSettings(const MotionSettings& settings);
+/// Success when usable; otherwise what is wrong with the settings, naming the field and the value.
+Result<void> validateMotionSettings(const MotionSettings& settings);
 
 enum class MotionStatus {
   Moving,    ///< tracking the target

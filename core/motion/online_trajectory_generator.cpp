@@ -30,10 +30,11 @@ OnlineTrajectoryGenerator::OnlineTrajectoryGenerator(const MotionLimits& limits,
       m_cycle_s(cycle_s),
       m_tolerance_rad(position_tolerance_rad),
       m_dof(limits.dof()) {
-  std::string problem = limits.validate();
-  if (problem.empty() && !(cycle_s > 0.0 && std::isfinite(cycle_s)))
-    problem = "cycle_s = " + std::to_string(cycle_s) + " must be positive";
-  if (!problem.empty()) throw LoadError("", 0, "motion limits", problem);
+  if (const Result<void> valid = limits.validate(); !valid)
+    throw LoadError("", 0, "motion limits", valid.error().text());
+  if (!(cycle_s > 0.0 && std::isfinite(cycle_s)))
+    throw LoadError("", 0, "motion limits",
+                    "cycle_s = " + std::to_string(cycle_s) + " must be positive");
   reset(JointVector::Zero(m_dof));
 }
 

@@ -41,7 +41,10 @@ Session::~Session() {
 
 bool Session::attachLink(std::unique_ptr<RobotLink> link, std::string& error) {
   detachLink();
-  if (!link->connect(error)) return false;
+  if (const Result<void> connected = link->connect(); !connected) {
+    error = connected.error().text();
+    return false;
+  }
   m_link = std::move(link);
   ++m_robot_epoch;
   m_link->setTcpSpeedCap(m_tcp_cap_mps);

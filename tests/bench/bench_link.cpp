@@ -137,9 +137,8 @@ void BM_Loopback(benchmark::State& state) {
     settings.bind_address = "127.0.0.1";
     settings.port = 0;
     hg::RsiLink link(kr5().kinematics, settings);
-    std::string error;
-    if (!link.connect(error)) {
-      state.SkipWithError(error.c_str());
+    if (const hg::Result<void> connected = link.connect(); !connected) {
+      state.SkipWithError(connected.error().text().c_str());
       return;
     }
     hg::RsiControllerSimSettings sim;

@@ -126,8 +126,8 @@ bool RsiDoctorBox::start() {
     showLines({QString::fromStdString(e.what())});
     return false;
   }
-  if (const std::string problem = validateRsiDoctorSettings(settings); !problem.empty()) {
-    showLines({QString::fromStdString(problem)});
+  if (const Result<void> problem = validateRsiDoctorSettings(settings); !problem) {
+    showLines({QString::fromStdString(problem.error().text())});
     return false;
   }
   m_running = true;

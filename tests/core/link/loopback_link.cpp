@@ -9,14 +9,13 @@ LoopbackLink::LoopbackLink(const KinematicModel& model, const LoopbackLinkSettin
 
 LoopbackLink::~LoopbackLink() { disconnect(); }
 
-bool LoopbackLink::open(std::string& error) {
+Result<void> LoopbackLink::open() {
   const MotionLimits& limits = motion().limits();
   if (m_settings.start.size() != limits.lower.size() ||
       !(m_settings.start.array() >= limits.lower.array()).all() ||
       !(m_settings.start.array() <= limits.upper.array()).all()) {
-    error = "loopback link: the start pose must have " + std::to_string(limits.lower.size()) +
-            " joints within the joint limits";
-    return false;
+    return invalid("loopback link", "the start pose must have ", limits.lower.size(),
+                   " joints within the joint limits");
   }
   // At rest at the start pose: the generator starts there, earlier commands are void.
   m_drives = m_settings.start;
@@ -28,7 +27,7 @@ bool LoopbackLink::open(std::string& error) {
   publish(m_state, /*may_wait=*/true);
   publishState(LinkState::Connected, "");
   m_timer.start();
-  return true;
+  return ok();
 }
 
 void LoopbackLink::close() {}  // nothing to release: no socket, no ROS node

@@ -26,7 +26,7 @@ class LoopbackLink final : public CyclicLink {
   void step();
 
  private:
-  bool open(std::string& error) override;
+  Result<void> open() override;
   void close() override;
   CycleOutcome exchange() override;
 

@@ -9,6 +9,7 @@
 
 #include "tests/core/link/link_test_support.hpp"
 #include "tests/core/link/loopback_link.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/robots.hpp"
 
 namespace hg {
@@ -27,8 +28,7 @@ TEST(LoopbackLink, MeasuresEachCommandOneCycleLaterWithinTheLimits) {
   const test::LoopbackLinkSettings settings = stepped();
   test::LoopbackLink link(kr5(), settings);
   const MotionLimits limits = MotionLimits::fromModel(kr5(), settings.motion);
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   EXPECT_EQ(link.status().state, LinkState::Connected);
   std::mt19937 rng(29);
   RobotState state, previous;
@@ -65,8 +65,7 @@ TEST(LoopbackLink, MeasuresEachCommandOneCycleLaterWithinTheLimits) {
 
 TEST(LoopbackLink, StopBringsItToRestAndBadTargetsAreRefusedAndCounted) {
   test::LoopbackLink link(kr5(), stepped());
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   JointVector target = stepped().start;
   target[0] += 1.0;
   ASSERT_TRUE(link.setTarget(target));
@@ -93,7 +92,7 @@ TEST(LoopbackLink, AStartPoseThatDoesNotFitIsAFaultNamingIt) {
   settings.start = JointVector::Zero(3);
   test::LoopbackLink link(kr5(), settings);
   std::string error;
-  EXPECT_FALSE(link.connect(error));
+  error = test::errorText(link.connect());
   const std::string why =
       "loopback link: the start pose must have 6 joints within the joint limits";
   EXPECT_EQ(error, why);
@@ -109,8 +108,7 @@ TEST(LoopbackLink, OnItsOwnThreadItReachesTheTarget) {
   test::LoopbackLinkSettings settings = stepped();
   settings.real_time = true;
   test::LoopbackLink link(kr5(), settings);
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   JointVector target = settings.start;
   target[2] += 0.2;
   ASSERT_TRUE(link.setTarget(target));

@@ -13,6 +13,7 @@
 #include "core/link/rsi_link.hpp"
 #include "core/link/udp_socket.hpp"
 #include "tests/core/link/link_test_support.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/robots.hpp"
 
 namespace hg {
@@ -96,7 +97,7 @@ TEST(RsiLoopback, FourMillisecondCyclesReachTheTarget) {
   const RsiLinkSettings settings = loopbackSettings();
   RsiLink link(kr5(), settings);
   std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   EXPECT_EQ(link.status().state, LinkState::Waiting);
   EXPECT_NE(link.status().message.find("waiting for the controller"), std::string::npos);
   ASSERT_GT(link.port(), 0);
@@ -148,8 +149,7 @@ TEST(RsiLoopback, FourMillisecondCyclesReachTheTarget) {
 TEST(RsiLoopback, TwelveMillisecondCycles) {
   const RsiLinkSettings settings = loopbackSettings(0.012);
   RsiLink link(kr5(), settings);
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   SimThread sim(simSettings(link.port(), 1.5, 0.012));
   ASSERT_TRUE(waitForState(link, LinkState::Connected, 1.0));
   const JointVector target = homeJoints() + JointVector::Constant(6, 0.03);
@@ -165,8 +165,7 @@ TEST(RsiLoopback, TwelveMillisecondCycles) {
 TEST(RsiLoopback, SurvivesDroppedDelayedDuplicatedAndGarbagePackets) {
   const RsiLinkSettings settings = loopbackSettings();
   RsiLink link(kr5(), settings);
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   RsiControllerSimSettings faults = simSettings(link.port(), 3.0);
   faults.drop_probability = 0.02;
   faults.duplicate_probability = 0.02;
@@ -206,8 +205,7 @@ TEST(RsiLoopback, SurvivesDroppedDelayedDuplicatedAndGarbagePackets) {
 TEST(RsiLoopback, AStoppedControllerIsLostAndARestartReconnects) {
   const RsiLinkSettings settings = loopbackSettings();
   RsiLink link(kr5(), settings);
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
 
   // First session: home, a target, then the controller stops sending.
   {
@@ -261,8 +259,7 @@ TEST(RsiLoopback, AControllerSilentPastTheLossTimeoutResumesWithoutAJump) {
   // would, and the link resumes the session instead of starting a new one.
   const RsiLinkSettings settings = loopbackSettings();
   RsiLink link(kr5(), settings);
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   RsiControllerSimSettings stalls = simSettings(link.port(), 2.0);
   stalls.stall_s = 0.150;
   stalls.stall_every = 300;  // once, after 1.2 s
@@ -288,7 +285,7 @@ TEST(RsiLoopback, TheSimulatorStopsRsiWhenNobodyAnswers) {
   int port = 0;
   {
     UdpSocket probe;  // a free port, closed again: nobody listens there
-    ASSERT_EQ(probe.bind("127.0.0.1", 0), "");
+    ASSERT_EQ(test::errorText(probe.bind("127.0.0.1", 0)), "");
     port = probe.localPort();
   }
   RsiControllerSimSettings settings = simSettings(port, 5.0);
@@ -306,8 +303,7 @@ TEST(RsiLoopback, AnswersOfTheWrongTypeDoNotCount) {
   RsiLinkSettings settings = loopbackSettings();
   settings.sen_type = "SomethingElse";
   RsiLink link(kr5(), settings);
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   RsiControllerSimSettings sim = simSettings(link.port(), 5.0);
   sim.timeout = 20;
   const RsiControllerSimResult result = runRsiControllerSim(sim);
@@ -319,11 +315,11 @@ TEST(RsiLoopback, AnswersOfTheWrongTypeDoNotCount) {
 TEST(RsiLoopback, ReportsAPortThatCannotBeBound) {
   RsiLink first(kr5(), loopbackSettings());
   std::string error;
-  ASSERT_TRUE(first.connect(error)) << error;
+  ASSERT_EQ(test::errorText(first.connect()), "");
   RsiLinkSettings same = loopbackSettings();
   same.port = first.port();
   RsiLink second(kr5(), same);
-  EXPECT_FALSE(second.connect(error));
+  error = test::errorText(second.connect());
   EXPECT_EQ(error,
             "cannot bind UDP 127.0.0.1:" + std::to_string(same.port) + ": Address already in use");
   EXPECT_EQ(second.status().state, LinkState::Fault);

@@ -8,6 +8,7 @@
 #include "core/common/error.hpp"
 #include "core/link/command_mailbox.hpp"
 #include "tests/core/link/link_test_support.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/heap_counter.hpp"
 #include "tests/support/robots.hpp"
 
@@ -422,13 +423,13 @@ TEST(RsiSession, RejectsSettingsThatDoNotFit) {
   }
   settings = {};
   settings.sen_type = "no spaces";
-  EXPECT_EQ(validateRsiLinkSettings(settings, kr5()),
+  EXPECT_EQ(test::errorText(validateRsiLinkSettings(settings, kr5())),
             "sen_type = 'no spaces' must be 1-32 letters, digits or '_'");
   settings = {};
-  EXPECT_EQ(validateRsiLinkSettings(settings, test::sevenDof().kinematics),
+  EXPECT_EQ(test::errorText(validateRsiLinkSettings(settings, test::sevenDof().kinematics)),
             "robot 'seven_dof_test_arm' has 7 joints; RSI drives exactly A1..A6");
   settings.max_correction_deg[1] = 0;
-  EXPECT_EQ(validateRsiLinkSettings(settings, kr5()),
+  EXPECT_EQ(test::errorText(validateRsiLinkSettings(settings, kr5())),
             "max_correction_deg[A2] = 0 must be in (0, 360]");
 }
 

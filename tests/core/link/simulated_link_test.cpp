@@ -12,6 +12,7 @@
 #include "core/link/second_order_response.hpp"
 #include "core/link/simulated_link.hpp"
 #include "tests/core/link/link_test_support.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/robots.hpp"
 
 namespace hg {
@@ -75,8 +76,7 @@ TEST(SimulatedLink, ConnectsAndReportsItsState) {
   EXPECT_FALSE(link.latestState(state));
   link.step();  // not connected: nothing happens
   EXPECT_EQ(link.statistics().cycles, 0u);
-  std::string error;
-  ASSERT_TRUE(link.connect(error));
+  ASSERT_EQ(test::errorText(link.connect()), "");
   EXPECT_EQ(link.status().state, LinkState::Connected);
   ASSERT_TRUE(link.latestState(state));
   EXPECT_TRUE(state.valid);
@@ -94,8 +94,7 @@ TEST(SimulatedLink, MeasuredStateLagsAndConvergesOnTheTarget) {
   SimulatedLinkSettings settings = stepped();
   settings.initial_joints = (JointVector(6) << 0.0, -1.2, 1.3, 0.0, 1.0, 0.0).finished();
   SimulatedLink link(kr5(), settings);
-  std::string error;
-  ASSERT_TRUE(link.connect(error));
+  ASSERT_EQ(test::errorText(link.connect()), "");
   const JointVector target = (JointVector(6) << 0.4, -0.9, 1.0, 0.6, 0.7, -0.8).finished();
   ASSERT_TRUE(link.setTarget(target));
   RobotState state;
@@ -129,8 +128,7 @@ TEST(SimulatedLink, NeverExceedsPositionOrVelocityLimits) {
   const MotionLimits limits = MotionLimits::fromModel(kr5(), settings.motion);
   SecondOrderResponse reference(6.0, 0.8, 0.004);
   const double gain = reference.speedGain();
-  std::string error;
-  ASSERT_TRUE(link.connect(error));
+  ASSERT_EQ(test::errorText(link.connect()), "");
   std::mt19937 rng(5);
   RobotState state, previous;
   ASSERT_TRUE(link.latestState(previous));
@@ -167,8 +165,7 @@ TEST(SimulatedLink, NeverExceedsPositionOrVelocityLimits) {
 
 TEST(SimulatedLink, RequestStopBringsItToRest) {
   SimulatedLink link(kr5(), stepped());
-  std::string error;
-  ASSERT_TRUE(link.connect(error));
+  ASSERT_EQ(test::errorText(link.connect()), "");
   const JointVector target = JointVector::Constant(6, 0.8);
   ASSERT_TRUE(link.setTarget(target));
   for (int k = 0; k < 150; ++k) link.step();
@@ -195,8 +192,7 @@ TEST(SimulatedLink, RequestStopBringsItToRest) {
 
 TEST(SimulatedLink, CommandsLandInTheOrderTheyWerePosted) {
   SimulatedLink link(kr5(), stepped());
-  std::string error;
-  ASSERT_TRUE(link.connect(error));
+  ASSERT_EQ(test::errorText(link.connect()), "");
   ASSERT_TRUE(link.setTarget(JointVector::Constant(6, 0.5)));
   link.requestStop();  // after the target: wins
   link.step();
@@ -235,9 +231,8 @@ TEST(SimulatedLink, RealTimeModeKeepsTheClockAndMoves) {
   SimulatedLinkSettings settings;  // real time, 4 ms
   settings.motion.tcp_speed_cap_mps = 0.0;
   SimulatedLink link(kr5(), settings);
-  std::string error;
   const auto start = std::chrono::steady_clock::now();
-  ASSERT_TRUE(link.connect(error));
+  ASSERT_EQ(test::errorText(link.connect()), "");
   const JointVector target = JointVector::Constant(6, 0.1);
   ASSERT_TRUE(link.setTarget(target));
   RobotState state;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/core/link/loopback_link.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/robots.hpp"
 
 namespace hg {
@@ -24,8 +25,7 @@ double bucketSlack_us(double us) { return us < 1024 ? 1.0 : us / 64.0; }
 TEST(TargetLatencyProbe, AKnownDelayIsRecordedAtTheFirstChangedCommand) {
   for (const double delay_s : {0.0005, 0.004, 0.020}) {
     test::LoopbackLink link(kr5(), stepped());  // one histogram per delay
-    std::string error;
-    ASSERT_TRUE(link.connect(error)) << error;
+    ASSERT_EQ(test::errorText(link.connect()), "");
     link.step();  // at rest: the probe has seen the command
     const TargetLatencyProbe& probe = link.latencyProbe();
     const double arrival_s = TargetLatencyProbe::nowSeconds() - delay_s;
@@ -50,8 +50,7 @@ TEST(TargetLatencyProbe, AKnownDelayIsRecordedAtTheFirstChangedCommand) {
 
 TEST(TargetLatencyProbe, TargetsThatChangeNothingOrAreRefusedRecordNothing) {
   test::LoopbackLink link(kr5(), stepped());
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   for (int k = 0; k < 3; ++k) link.step();
   TargetLatencyProbe& probe = link.latencyProbe();
 

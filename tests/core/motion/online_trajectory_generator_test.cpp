@@ -10,6 +10,7 @@
 #include "core/common/error.hpp"
 #include "core/motion/online_trajectory_generator.hpp"
 #include "tests/core/motion/motion_checks.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/robots.hpp"
 
 namespace hg {
@@ -341,7 +342,8 @@ TEST(OnlineTrajectoryGenerator, ConfigurationErrorsNameTheValue) {
   }
   MotionSettings settings;
   settings.velocity_fraction = 1.5;
-  EXPECT_EQ(validateMotionSettings(settings), "velocity_fraction = 1.5 must be in (0, 1]");
+  EXPECT_EQ(test::errorText(validateMotionSettings(settings)),
+            "velocity_fraction = 1.5 must be in (0, 1]");
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ JointVector home() { return test::kr5Home(); }
 /// set its state (Connected, Lost, …).
 class FakeRealLink final : public RobotLink {
  public:
-  bool connect(std::string&) override { return true; }
+  Result<void> connect() override { return ok(); }
   void disconnect() override {}
   bool setTarget(const JointVector& target) override {
     ++targets;

@@ -16,6 +16,7 @@
 #include "core/trajectory/trace_check.hpp"
 #include "tests/core/trajectory/stepped_rsi_link.hpp"
 #include "tests/core/trajectory/trajectory_fixtures.hpp"
+#include "tests/support/error_text.hpp"
 
 namespace hg {
 namespace {
@@ -71,8 +72,7 @@ Replayed replay(const Trajectory& trajectory, double speed, bool disturb, std::m
   link_settings.motion = linkMotion(cap_mps);
   link_settings.initial_joints = trajectory.waypoints.front().q;
   SimulatedLink link(kr5(), link_settings);
-  std::string error;
-  EXPECT_TRUE(link.connect(error)) << error;
+  EXPECT_EQ(test::errorText(link.connect()), "");
   ReplaySettings settings;
   settings.speed_override = speed;
   settings.path_rates = pathStreamRates(MotionLimits::fromModel(kr5(), link_settings.motion),
@@ -198,8 +198,7 @@ Replayed replayOverRsi(const Trajectory& trajectory, double speed, double cap_mp
   RsiLinkSettings rsi_settings;
   rsi_settings.motion = linkMotion(cap_mps);
   test::SteppedRsiLink link(kr5(), rsi_settings, test::homeDeg());
-  std::string error;
-  EXPECT_TRUE(link.connect(error));
+  EXPECT_EQ(test::errorText(link.connect()), "");
   ReplaySettings settings;
   settings.speed_override = speed;
   settings.path_rates = pathStreamRates(MotionLimits::fromModel(kr5(), rsi_settings.motion),

@@ -8,6 +8,7 @@
 #include "core/trajectory/replay.hpp"
 #include "core/trajectory/retime.hpp"
 #include "tests/core/trajectory/trajectory_fixtures.hpp"
+#include "tests/support/error_text.hpp"
 
 namespace hg {
 namespace {
@@ -19,8 +20,7 @@ const KinematicModel& kr5() { return test::kr5().kinematics; }
 /// A stepped simulated KR 5 starting away from the fixture's first waypoint.
 struct Rig {
   explicit Rig(double tcp_cap_mps = 0.0) : link(kr5(), linkSettings(tcp_cap_mps)) {
-    std::string error;
-    EXPECT_TRUE(link.connect(error)) << error;
+    EXPECT_EQ(test::errorText(link.connect()), "");
   }
   /// tcp_cap_mps 0: the trajectory's own timing decides; 0.25: the link's hand-guiding default.
   static SimulatedLinkSettings linkSettings(double tcp_cap_mps = 0.0) {

@@ -23,9 +23,11 @@ class SteppedRsiLink final : public RobotLink {
         m_source(m_session.motion().source()),
         m_controller(m_session, start_deg, settings.motion.cycle_s) {}
 
-  bool connect(std::string& /*error*/) override {
+  Result<void> connect() override {
     step();  // the first packet sets the start pose
-    return m_session.started();
+    if (!m_session.started())
+      return fail(ErrorKind::Unavailable, "", "the first RSI packet did not start the session");
+    return ok();
   }
   void disconnect() override { m_source.detach(); }
   bool setTarget(const JointVector& target) override {
