@@ -50,8 +50,8 @@ int kukaPackage(const std::vector<std::string>& argv) {
   settings.robot_name = robot.model.name;
   if (!args.positionals().empty()) settings.model_file = args.positionals()[0];
   const fs::path out = args.require("out");
-  if (const std::string problem = validateKukaPackage(robot.kinematics, settings); !problem.empty())
-    throw UsageError(problem);
+  if (const Result<void> problem = validateKukaPackage(robot.kinematics, settings); !problem)
+    throw UsageError(problem.error().text());
 
   const KukaPackage package = generateKukaPackage(robot.kinematics, settings);
   std::error_code ec;

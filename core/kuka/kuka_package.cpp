@@ -441,56 +441,67 @@ double controllerAngle(const RsiAxisMapping& m, int axis, double q_rad) {
 
 }  // namespace
 
-std::string validateKukaPackage(const KinematicModel& model, const KukaPackageSettings& s) {
+Result<void> validateKukaPackage(const KinematicModel& model, const KukaPackageSettings& s) {
   if (model.dof() != kAxes)
-    return "the model has " + std::to_string(model.dof()) +
-           " joints; KUKA RSI axis correction needs 6 (A1..A6)";
+    return invalid("the model has " + std::to_string(model.dof()) +
+                   " joints; KUKA RSI axis correction needs 6 (A1..A6)");
   if (!isIpv4Address(s.pc_address))
-    return "pc_address = '" + s.pc_address + "' must be an IPv4 address (the PC's RSI address)";
+    return invalid("pc_address", "pc_address = '" + s.pc_address +
+                                     "' must be an IPv4 address (the PC's RSI address)");
   if (s.pc_address == "0.0.0.0" || s.pc_address == "255.255.255.255")
-    return "pc_address = " + s.pc_address + " is not an address the controller can send to";
+    return invalid("pc_address", "pc_address = " + s.pc_address +
+                                     " is not an address the controller can send to");
   if (s.port < 1 || s.port > 65535)
-    return "port = " + std::to_string(s.port) + " must be in 1..65535";
+    return invalid("port", "port = " + std::to_string(s.port) + " must be in 1..65535");
   if (s.rsi_version != 3 && s.rsi_version != 4)
-    return "rsi_version = " + std::to_string(s.rsi_version) + " must be 3 or 4";
+    return invalid("rsi_version",
+                   "rsi_version = " + std::to_string(s.rsi_version) + " must be 3 or 4");
   if (s.cycle_ms != 4 && s.cycle_ms != 12)
-    return "cycle_ms = " + std::to_string(s.cycle_ms) + " must be 4 (#IPO_FAST) or 12 (#IPO)";
+    return invalid("cycle_ms", "cycle_ms = " + std::to_string(s.cycle_ms) +
+                                   " must be 4 (#IPO_FAST) or 12 (#IPO)");
   if (s.timeout < 1 || s.timeout > 100000)
-    return "timeout = " + std::to_string(s.timeout) + " must be in 1..100000";
+    return invalid("timeout", "timeout = " + std::to_string(s.timeout) + " must be in 1..100000");
   if (!(s.monitor_margin_deg > 0.0 && s.monitor_margin_deg <= 90.0))
-    return "monitor_margin_deg must be in (0, 90]";
+    return invalid("monitor_margin_deg", "monitor_margin_deg must be in (0, 90]");
   if (!(s.start_velocity_percent > 0.0 && s.start_velocity_percent <= 100.0))
-    return "start_velocity_percent must be in (0, 100]";
+    return invalid("start_velocity_percent", "start_velocity_percent must be in (0, 100]");
   if (!isKrlIdentifier(upper(s.name)) || s.name.size() > 24)
-    return "name = '" + s.name + "' must be a KRL identifier (letters, digits, _; at most 24)";
+    return invalid("name", "name = '" + s.name +
+                               "' must be a KRL identifier (letters, digits, _; at most 24)");
   if (!rsi::isValidSenType(s.sen_type))
-    return "sen_type = '" + s.sen_type + "' must be 1-32 letters, digits or '_'";
+    return invalid("sen_type",
+                   "sen_type = '" + s.sen_type + "' must be 1-32 letters, digits or '_'");
   for (int i = 0; i < kAxes; ++i) {
     if (s.mapping.sign[i] != 1.0 && s.mapping.sign[i] != -1.0)
-      return "mapping.sign[A" + std::to_string(i + 1) + "] must be +1 or -1";
+      return invalid("mapping.sign[A" + std::to_string(i + 1) + "]",
+                     "mapping.sign[A" + std::to_string(i + 1) + "] must be +1 or -1");
     if (!std::isfinite(model.lower[i]) || !std::isfinite(model.upper[i]))
-      return "joint " + model.joint_names[i] +
-             " has no finite limits: AXISCORR needs them (give it limits in the URDF)";
+      return invalid("joint " + model.joint_names[i] +
+                     " has no finite limits: AXISCORR needs them (give it limits in the URDF)");
   }
   if (s.start.size() != 0) {
     if (s.start.size() != kAxes)
-      return "start has " + std::to_string(s.start.size()) + " values; the model has 6 joints";
+      return invalid("start", "start has " + std::to_string(s.start.size()) +
+                                  " values; the model has 6 joints");
     for (int i = 0; i < kAxes; ++i) {
       if (!std::isfinite(s.start[i]))
-        return "start[" + model.joint_names[i] + "] is not a finite number";
+        return invalid("start[" + model.joint_names[i] + "]",
+                       "start[" + model.joint_names[i] + "] is not a finite number");
       if (s.start[i] <= model.lower[i] || s.start[i] >= model.upper[i])
-        return "start[" + model.joint_names[i] + "] = " + decimal4(s.start[i] * rsi::kDegPerRad) +
-               " deg must lie inside the joint's limits " +
-               decimal4(model.lower[i] * rsi::kDegPerRad) + " ... " +
-               decimal4(model.upper[i] * rsi::kDegPerRad) + " deg";
+        return invalid("start[" + model.joint_names[i] + "]",
+                       "start[" + model.joint_names[i] +
+                           "] = " + decimal4(s.start[i] * rsi::kDegPerRad) +
+                           " deg must lie inside the joint's limits " +
+                           decimal4(model.lower[i] * rsi::kDegPerRad) + " ... " +
+                           decimal4(model.upper[i] * rsi::kDegPerRad) + " deg");
     }
   }
-  return {};
+  return ok();
 }
 
 KukaPackage generateKukaPackage(const KinematicModel& model, const KukaPackageSettings& s) {
-  if (const std::string problem = validateKukaPackage(model, s); !problem.empty())
-    throw LoadError("", 0, "KUKA package", problem);
+  if (const Result<void> valid = validateKukaPackage(model, s); !valid)
+    throw LoadError("", 0, "KUKA package", valid.error().text());
   KukaPackage p;
   const JointVector start =
       s.start.size() ? s.start

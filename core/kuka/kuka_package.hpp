@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/result.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/link/rsi_link.hpp"
 #include "core/motion/joint_vector.hpp"
@@ -56,10 +57,10 @@ struct KukaPackage {
   std::string app_command;                         ///< the same for the desktop app
 };
 
-/// Empty when generateKukaPackage() can run; otherwise the first problem, naming the setting.
-std::string validateKukaPackage(const KinematicModel& model, const KukaPackageSettings& settings);
+/// Succeeds when generateKukaPackage() can run; otherwise the first problem, naming the setting.
+Result<void> validateKukaPackage(const KinematicModel& model, const KukaPackageSettings& settings);
 
-/// Builds every file's text (throws LoadError when validateKukaPackage() is not empty).
+/// Builds every file's text (throws LoadError when validateKukaPackage() fails).
 KukaPackage generateKukaPackage(const KinematicModel& model, const KukaPackageSettings& settings);
 
 /// Writes every file of `package` into `folder` (created when missing), each atomically, and

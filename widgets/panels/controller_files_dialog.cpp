@@ -166,8 +166,8 @@ bool ControllerFilesDialog::writeFiles() {
   if (m_controller.modelFile() != bundledKr5Urdf())
     settings.model_file = m_controller.modelFile().string();
   const KinematicModel& model = session->kinematics();
-  if (const std::string problem = validateKukaPackage(model, settings); !problem.empty())
-    return fail(QString::fromStdString(problem));
+  if (const Result<void> problem = validateKukaPackage(model, settings); !problem)
+    return fail(QString::fromStdString(problem.error().text()));
 
   std::vector<std::filesystem::path> written;
   try {

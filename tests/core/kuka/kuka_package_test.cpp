@@ -15,6 +15,7 @@
 #include "core/link/rsi_ethernet_config.hpp"
 #include "core/model/model_loader.hpp"
 #include "core/trajectory/krl_export.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
 
@@ -223,20 +224,21 @@ TEST(KukaPackage, AnotherArmsLimitsRelativeToItsHomeAndToAGivenStart) {
 TEST(KukaPackage, ValidationNamesTheSetting) {
   const auto& kr5 = test::kr5();
   KukaPackageSettings s = settingsFor(kr5, 4);
-  EXPECT_EQ(validateKukaPackage(test::sevenDof().kinematics, s),
+  EXPECT_EQ(test::errorText(validateKukaPackage(test::sevenDof().kinematics, s)),
             "the model has 7 joints; KUKA RSI axis correction needs 6 (A1..A6)");
   s.pc_address = "192.168.1";
-  EXPECT_EQ(validateKukaPackage(kr5.kinematics, s),
+  EXPECT_EQ(test::errorText(validateKukaPackage(kr5.kinematics, s)),
             "pc_address = '192.168.1' must be an IPv4 address (the PC's RSI address)");
   s = settingsFor(kr5, 5);
-  EXPECT_EQ(validateKukaPackage(kr5.kinematics, s), "rsi_version = 5 must be 3 or 4");
+  EXPECT_EQ(test::errorText(validateKukaPackage(kr5.kinematics, s)),
+            "rsi_version = 5 must be 3 or 4");
   s = settingsFor(kr5, 4, 8);
-  EXPECT_EQ(validateKukaPackage(kr5.kinematics, s),
+  EXPECT_EQ(test::errorText(validateKukaPackage(kr5.kinematics, s)),
             "cycle_ms = 8 must be 4 (#IPO_FAST) or 12 (#IPO)");
   s = settingsFor(kr5, 4);
   s.start = Eigen::VectorXd::Zero(6);
   s.start[1] = 2.0;  // beyond A2's 65°
-  EXPECT_THAT(validateKukaPackage(kr5.kinematics, s),
+  EXPECT_THAT(test::errorText(validateKukaPackage(kr5.kinematics, s)),
               HasSubstr("start[joint_a2] = 114.5916 deg must lie inside the joint's limits"));
   EXPECT_THROW(generateKukaPackage(kr5.kinematics, s), LoadError);
 }
