@@ -257,10 +257,10 @@ void HeadsetServer::acceptWebSocket() {
     socket->setMaxAllowedIncomingFrameSize(kMaxIncomingMessage);
     const QString host = QString::fromUtf8(socket->request().rawHeader("Host"));
     const QString base = (m_tls ? "https://" : "http://") + hostFor(host);
-    std::string why;
-    const auto id =
-        m_hub->open(socket->peerAddress().toString().toStdString(), base.toStdString(), &why);
+    const Result<ConnectionId> id =
+        m_hub->open(socket->peerAddress().toString().toStdString(), base.toStdString());
     if (!id) {
+      const std::string why = id.error().text();
       socket->close(QWebSocketProtocol::CloseCodePolicyViolated, QString::fromStdString(why));
       socket->deleteLater();
       emit logMessage(tr("Headset refused: %1").arg(QString::fromStdString(why)));

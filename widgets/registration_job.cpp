@@ -94,8 +94,12 @@ bool RegistrationJob::start(const SessionController& controller,
   }
   const Eigen::VectorXd q = controller.measuredJoints();
   const Eigen::Isometry3d guess = controller.placement().seed().T_world_seed();
-  error = validateRegistration(scan, session->kinematics(), q, guess, settings);
-  if (!error.empty()) return false;
+  if (const Result<void> valid =
+          validateRegistration(scan, session->kinematics(), q, guess, settings);
+      !valid) {
+    error = valid.error().text();
+    return false;
+  }
   m_progress = std::make_shared<Progress>();
   // The worker owns copies: the session may load another model meanwhile.
   m_watcher.setFuture(QtConcurrent::run([scan = std::move(scan), model = session->model(),

@@ -67,17 +67,15 @@ HeadsetHub::~HeadsetHub() {
 
 // --- Connections ------------------------------------------------------------------------------
 
-std::optional<ConnectionId> HeadsetHub::open(const std::string& address,
-                                             const std::string& base_url, std::string* why) {
+Result<ConnectionId> HeadsetHub::open(const std::string& address, const std::string& base_url) {
   const auto same_address =
       std::count_if(m_connections.begin(), m_connections.end(),
                     [&](const auto& c) { return c.second.info.address == address; });
   if (static_cast<std::size_t>(same_address) >= m_settings.limits.max_connections_per_address) {
     ++m_counters.connections_refused;
-    if (why)
-      *why = "too many connections from " + address + " (at most " +
-             std::to_string(m_settings.limits.max_connections_per_address) + ")";
-    return std::nullopt;
+    return fail(ErrorKind::Refused, "",
+                "too many connections from " + address + " (at most " +
+                    std::to_string(m_settings.limits.max_connections_per_address) + ")");
   }
   Connection c;
   c.info.id = m_next_id++;
@@ -167,8 +165,7 @@ void HeadsetHub::handle(Connection& c, Message&& message) {
           handleHand(c, m);
         } else if constexpr (std::is_same_v<T, HeadMsg>) {
           if (!admitInput(c)) return;
-          std::string why;
-          if (headJumped(c, m, why)) worldReset(why);
+          if (const auto jump = headJump(c, m)) worldReset(*jump);
           c.info.head = headsetToWorld(m.pose);
           c.head_arrival_s = m_session.now_s();
           if (protects(c)) m_session.trackOperator(OperatorPart::Head, c.info.head->translation());
@@ -476,10 +473,10 @@ void HeadsetHub::handleRegister(Connection& c) {
   const RegistrationSettings settings = scanSettings();
   const JointVector q = robotJointsNow(m_session);
   const Eigen::Isometry3d guess = guessFromSeed(*m_seed);
-  if (const std::string problem =
+  if (const Result<void> valid =
           validateRegistration(scan, m_session.kinematics(), q, guess, settings);
-      !problem.empty()) {
-    refuse(c, "bad_registration_input", problem);
+      !valid) {
+    refuse(c, "bad_registration_input", valid.error().text());
     return;
   }
   m_registration.start(std::move(scan), m_session.model(), m_session.kinematics(), q, guess,
@@ -490,20 +487,19 @@ void HeadsetHub::handleRegister(Connection& c) {
   sendAll(encodeRegistration(update));
 }
 
-bool HeadsetHub::headJumped(Connection& c, const HeadMsg& head, std::string& why) {
+std::optional<std::string> HeadsetHub::headJump(Connection& c, const HeadMsg& head) {
   // Faster than a person moves: the headset relocalised and its origin jumped (PROTOCOL.md).
   constexpr double kHeadJump_m = 0.25, kHeadJump_s = 0.1;
   const Eigen::Vector3d p = headsetToWorld(head.pose).translation();
   const auto last = c.last_head;
   c.last_head = std::make_pair(head.t, p);
-  if (!last) return false;
+  if (!last) return std::nullopt;
   const double dt = head.t - last->first, moved = (p - last->second).norm();
-  if (!(dt >= 0.0 && dt < kHeadJump_s && moved > kHeadJump_m)) return false;
+  if (!(dt >= 0.0 && dt < kHeadJump_s && moved > kHeadJump_m)) return std::nullopt;
   std::ostringstream text;
   text.precision(2);
   text << "the head moved " << std::fixed << moved << " m in " << dt << " s";
-  why = text.str();
-  return true;
+  return text.str();
 }
 
 void HeadsetHub::worldReset(const std::string& why) {

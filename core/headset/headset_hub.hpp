@@ -26,6 +26,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/common/result.hpp"
 #include "core/headset/headset_messages.hpp"
 #include "core/headset/robot_assets.hpp"
 #include "core/link/latency_histogram.hpp"
@@ -111,9 +112,8 @@ class HeadsetHub {
   ~HeadsetHub();
 
   /// A new connection from `address`; `base_url` is how the headset reached us
-  /// ("http://host:port"), for the robot's mesh URLs. nullopt (with `why`) when refused.
-  std::optional<ConnectionId> open(const std::string& address, const std::string& base_url,
-                                   std::string* why = nullptr);
+  /// ("http://host:port"), for the robot's mesh URLs. A Refused error says why it is refused.
+  Result<ConnectionId> open(const std::string& address, const std::string& base_url);
   void receiveText(ConnectionId id, std::string_view text);
   void receiveBinary(ConnectionId id, std::span<const std::uint8_t> bytes);
   /// The transport refused an oversized message (it closes with 1009); counted.
@@ -181,8 +181,9 @@ class HeadsetHub {
   void handleRegister(Connection& c);
   void handleAccept(Connection& c);
   bool admitInput(Connection& c);
-  /// A head pose that moved faster than a person can (kHeadJump_m within kHeadJump_s).
-  bool headJumped(Connection& c, const HeadMsg& head, std::string& why);
+  /// How far and fast the head moved when faster than a person can (kHeadJump_m within
+  /// kHeadJump_s), else nullopt.
+  std::optional<std::string> headJump(Connection& c, const HeadMsg& head);
   void worldReset(const std::string& why);
   bool requireControl(Connection& c, const char* what);
   void refuse(Connection& c, std::string_view code, const std::string& message);

@@ -24,13 +24,13 @@ std::string bound(const DriftSettings& s) {
 
 }  // namespace
 
-std::string validateDriftSettings(const DriftSettings& s) {
+Result<void> validateDriftSettings(const DriftSettings& s) {
   if (!(s.max_translation_m > 0.0) || !std::isfinite(s.max_translation_m))
-    return "the drift bound's translation must be a positive number of metres";
+    return invalid("the drift bound's translation must be a positive number of metres");
   if (!(s.max_rotation_deg > 0.0) || !std::isfinite(s.max_rotation_deg))
-    return "the drift bound's rotation must be a positive number of degrees";
-  if (s.icp_iterations < 1) return "the drift check needs at least 1 ICP iteration";
-  return {};
+    return invalid("the drift bound's rotation must be a positive number of degrees");
+  if (s.icp_iterations < 1) return invalid("the drift check needs at least 1 ICP iteration");
+  return ok();
 }
 
 DriftCheck checkDrift(const Scan& scene, const RobotModel& model, const KinematicModel& kinematics,
@@ -47,8 +47,8 @@ DriftCheck checkDrift(const Scan& scene, const RobotModel& model, const Kinemati
         "the drift check could not judge the new spatial map (" + message + "): register again";
     return check;
   };
-  if (const std::string problem = validateDriftSettings(settings); !problem.empty())
-    return failed(RegistrationStatus::InvalidInput, problem);
+  if (const Result<void> valid = validateDriftSettings(settings); !valid)
+    return failed(RegistrationStatus::InvalidInput, valid.error().text());
   const RegistrationResult at = evaluatePose(scene, model, kinematics, q, T_accepted, registration);
   if (at.status != RegistrationStatus::Ok) return failed(at.status, at.message);
   check.explained = at.explained;

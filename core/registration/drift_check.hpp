@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/common/progress.hpp"
+#include "core/common/result.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/model/robot_model.hpp"
 #include "core/registration/robot_registration.hpp"
@@ -40,8 +41,8 @@ struct DriftCheck {
   std::string summary;
 };
 
-/// Empty when the settings are usable, else one line naming the field.
-std::string validateDriftSettings(const DriftSettings& settings);
+/// Succeeds when the settings are usable, else one line naming the field.
+Result<void> validateDriftSettings(const DriftSettings& settings);
 
 /// Checks `T_accepted` against `scene` (the new spatial map) with the robot at joints `q`.
 DriftCheck checkDrift(const Scan& scene, const RobotModel& model, const KinematicModel& kinematics,

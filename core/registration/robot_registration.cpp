@@ -178,35 +178,38 @@ const char* methodName(RegistrationMethod method) {
   return method == RegistrationMethod::Paper ? "paper" : "ours";
 }
 
-std::string validateRegistration(const Scan& scene, const KinematicModel& kinematics,
-                                 const Eigen::VectorXd& q, const Eigen::Isometry3d& guess,
-                                 const RegistrationSettings& settings) {
+Result<void> validateRegistration(const Scan& scene, const KinematicModel& kinematics,
+                                  const Eigen::VectorXd& q, const Eigen::Isometry3d& guess,
+                                  const RegistrationSettings& settings) {
   const std::string name = scene.file.empty() ? "the scan" : scene.file.string();
-  if (scene.pointCount() == 0) return name + " is empty: no points to register against";
+  if (scene.pointCount() == 0)
+    return invalid(name, name + " is empty: no points to register against");
   if (scene.isMesh()) {
     for (std::size_t i = 0; i < scene.mesh.vertices.size(); ++i)
       if (!scene.mesh.vertices[i].allFinite())
-        return name + ": vertex " + std::to_string(i) + " of " +
-               std::to_string(scene.mesh.vertices.size()) + " is not finite (NaN or infinite)";
+        return invalid(name, "vertex " + std::to_string(i) + " of " +
+                                 std::to_string(scene.mesh.vertices.size()) +
+                                 " is not finite (NaN or infinite)");
   } else if (const long bad = firstNonFinite(scene.cloud); bad >= 0) {
-    return name + ": point " + std::to_string(bad) + " of " + std::to_string(scene.cloud.size()) +
-           " is not finite (NaN or infinite)";
+    return invalid(name, "point " + std::to_string(bad) + " of " +
+                             std::to_string(scene.cloud.size()) +
+                             " is not finite (NaN or infinite)");
   }
   if (q.size() != kinematics.dof())
-    return "expected " + std::to_string(kinematics.dof()) + " joint values, got " +
-           std::to_string(q.size());
-  if (!q.allFinite()) return "the joint values are not all finite";
-  if (!guess.matrix().allFinite()) return "the guess is not finite";
+    return invalid("expected " + std::to_string(kinematics.dof()) + " joint values, got " +
+                   std::to_string(q.size()));
+  if (!q.allFinite()) return invalid("the joint values are not all finite");
+  if (!guess.matrix().allFinite()) return invalid("the guess is not finite");
   const Eigen::Matrix3d R = guess.linear();
   if (!(R.transpose() * R).isIdentity(1e-3) || R.determinant() < 0.0)
-    return "the guess is not a rigid transform (its rotation is not orthonormal)";
+    return invalid("the guess is not a rigid transform (its rotation is not orthonormal)");
   if (settings.head_world && !settings.head_world->allFinite())
-    return "the head position is not finite";
+    return invalid("the head position is not finite");
   if (settings.crop_radius_m < 0.0 || !std::isfinite(settings.crop_radius_m))
-    return "the crop radius must be positive";
-  if (!std::isfinite(settings.mls_radius_m)) return "the MLS radius must be finite";
-  if (settings.model_points < 100) return "at least 100 model points are needed";
-  return {};
+    return invalid("the crop radius must be positive");
+  if (!std::isfinite(settings.mls_radius_m)) return invalid("the MLS radius must be finite");
+  if (settings.model_points < 100) return invalid("at least 100 model points are needed");
+  return ok();
 }
 
 QualityGate qualityGate(const RegistrationResult& result, const RegistrationSettings& settings) {
@@ -269,9 +272,9 @@ RegistrationResult prepareAlignEvaluate(
     result.total_ms = stages.totalMs();
     return result;
   };
-  if (std::string problem = validateRegistration(scene, kinematics, q, guess, settings);
-      !problem.empty())
-    return finish(RegistrationStatus::InvalidInput, problem);
+  if (const Result<void> valid = validateRegistration(scene, kinematics, q, guess, settings);
+      !valid)
+    return finish(RegistrationStatus::InvalidInput, valid.error().text());
   const bool paper = settings.method == RegistrationMethod::Paper;
   try {
     // The model.

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "core/common/progress.hpp"
+#include "core/common/result.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/model/robot_model.hpp"
 #include "core/registration/robot_surface.hpp"
@@ -157,10 +158,10 @@ struct RegistrationResult {
 /// A seed from the user's guess: base origin (world, m) and its yaw about world z (rad).
 Eigen::Isometry3d seedPose(const Eigen::Vector3d& base_origin, double yaw_rad);
 
-/// Checks the inputs without computing anything; empty when they are usable, else one line.
-std::string validateRegistration(const Scan& scene, const KinematicModel& kinematics,
-                                 const Eigen::VectorXd& q, const Eigen::Isometry3d& guess,
-                                 const RegistrationSettings& settings);
+/// Checks the inputs without computing anything; success when they are usable, else one line.
+Result<void> validateRegistration(const Scan& scene, const KinematicModel& kinematics,
+                                  const Eigen::VectorXd& q, const Eigen::Isometry3d& guess,
+                                  const RegistrationSettings& settings);
 
 /// Registers the robot at joints `q` to `scene`, starting from `guess` (T_world_base).
 RegistrationResult registerRobot(const Scan& scene, const RobotModel& model,

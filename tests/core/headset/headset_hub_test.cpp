@@ -12,6 +12,7 @@
 #include "core/headset/headset_hub.hpp"
 #include "core/link/simulated_link.hpp"
 #include "synthetic/synthetic_scene.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
@@ -346,9 +347,8 @@ TEST_F(Hub, LimitsTheInputRate) {
 
 TEST_F(Hub, LimitsConnectionsPerAddress) {
   for (int i = 0; i < 4; ++i) ASSERT_TRUE(hub->open("10.0.0.7", "http://x"));
-  std::string why;
-  EXPECT_FALSE(hub->open("10.0.0.7", "http://x", &why));
-  EXPECT_EQ(why, "too many connections from 10.0.0.7 (at most 4)");
+  EXPECT_EQ(test::errorText(hub->open("10.0.0.7", "http://x")),
+            "too many connections from 10.0.0.7 (at most 4)");
   EXPECT_TRUE(hub->open("10.0.0.8", "http://x"));
 }
 

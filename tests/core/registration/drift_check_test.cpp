@@ -5,6 +5,7 @@
 
 #include "core/registration/drift_check.hpp"
 #include "tests/core/registration/fixtures.hpp"
+#include "tests/support/error_text.hpp"
 
 namespace hg {
 namespace {
@@ -101,16 +102,17 @@ TEST(DriftCheck, ATurnBeyondOneDegreeHasDriftedAndTheBoundIsASetting) {
 TEST(DriftCheck, BadSettingsAndAScanWithoutTheRobotAreNamed) {
   DriftSettings bad;
   bad.max_translation_m = 0.0;
-  EXPECT_EQ(validateDriftSettings(bad),
+  EXPECT_EQ(test::errorText(validateDriftSettings(bad)),
             "the drift bound's translation must be a positive number of metres");
   bad = {};
   bad.max_rotation_deg = -1.0;
-  EXPECT_EQ(validateDriftSettings(bad),
+  EXPECT_EQ(test::errorText(validateDriftSettings(bad)),
             "the drift bound's rotation must be a positive number of degrees");
   bad = {};
   bad.icp_iterations = 0;
-  EXPECT_EQ(validateDriftSettings(bad), "the drift check needs at least 1 ICP iteration");
-  EXPECT_EQ(validateDriftSettings({}), "");
+  EXPECT_EQ(test::errorText(validateDriftSettings(bad)),
+            "the drift check needs at least 1 ICP iteration");
+  EXPECT_EQ(test::errorText(validateDriftSettings({})), "");
   // The robot is not where the scan is any more (moved 50 m): the check cannot judge, and says so.
   const DriftCheck gone =
       check(movedScan(slide(Eigen::Vector3d(50, 0, 0), 0.0, Eigen::Vector3d::Zero())));

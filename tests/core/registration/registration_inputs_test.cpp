@@ -9,6 +9,7 @@
 #include "core/registration/robot_surface.hpp"
 #include "core/registration/surface_sampling.hpp"
 #include "tests/core/registration/fixtures.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/sanitizer.hpp"
 
 namespace hg {
@@ -42,10 +43,10 @@ TEST(RegistrationInputs, NonFinitePointsAreRefusedByIndex) {
   expectInvalid(run(scan, scene.T_world_base), "point 123 of 16000 is not finite");
   scan.cloud.points[123].y() = INFINITY;
   expectInvalid(run(scan, scene.T_world_base), "not finite");
-  EXPECT_NE(
-      validateRegistration(scan, test::kr5().kinematics, test::homePose(), scene.T_world_base, {})
-          .find("not finite"),
-      std::string::npos);
+  EXPECT_NE(test::errorText(validateRegistration(scan, test::kr5().kinematics, test::homePose(),
+                                                 scene.T_world_base, {}))
+                .find("not finite"),
+            std::string::npos);
 }
 
 TEST(RegistrationInputs, APlanarSceneIsRefused) {
