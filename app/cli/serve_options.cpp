@@ -218,7 +218,8 @@ ServeOptions parseServeOptions(const std::vector<std::string>& raw_argv) {
         "registration (--headset)");
   if (!o.joints.empty() && setup.robot.kind != LinkSpec::Kind::Simulated)
     throw UsageError("--joints sets the simulated robot's start only");
-  if (const std::string problem = validateSetup(setup); !problem.empty()) throw UsageError(problem);
+  if (const Result<void> problem = validateSetup(setup); !problem)
+    throw UsageError(problem.error().text());
   return o;
 }
 

@@ -10,7 +10,10 @@ SessionRunner::SessionRunner(Session& session, const CollisionWorldSettings& col
 SessionRunner::~SessionRunner() = default;
 
 bool SessionRunner::start(const SessionSetup& setup, std::string& error) {
-  if (error = validateSetup(setup); !error.empty()) return false;
+  if (const Result<void> valid = validateSetup(setup); !valid) {
+    error = valid.error().text();
+    return false;
+  }
   std::vector<Eigen::Vector3f> scan_points;
   if (!setup.scan_file.empty()) {
     try {

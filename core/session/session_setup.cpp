@@ -7,17 +7,16 @@
 
 namespace hg {
 
-std::string validateSetup(const SessionSetup& setup) {
+Result<void> validateSetup(const SessionSetup& setup) {
   const double timeout = setup.session.hand_timeout_s;
-  if (!(timeout > 0.0) || !std::isfinite(timeout)) return "--hand-timeout must be positive";
+  if (!(timeout > 0.0) || !std::isfinite(timeout))
+    return invalid("--hand-timeout", "--hand-timeout must be positive");
   if (setup.robot.kind != LinkSpec::Kind::Simulated && timeout > kMaxRealHandTimeoutS) {
-    std::ostringstream text;
-    text << "--hand-timeout " << timeout << " s is longer than " << kMaxRealHandTimeoutS
-         << " s, the most a real robot link (" << setup.robot.describe()
-         << ") allows: lost tracking must stop the robot within it";
-    return text.str();
+    return invalid("--hand-timeout", "--hand-timeout ", timeout, " s is longer than ",
+                   kMaxRealHandTimeoutS, " s, the most a real robot link (", setup.robot.describe(),
+                   ") allows: lost tracking must stop the robot within it");
   }
-  return {};
+  return ok();
 }
 
 SessionSetup setupFromCell(const Cell& cell, bool* has_link) {

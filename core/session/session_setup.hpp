@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "core/common/result.hpp"
 #include "core/session/link_factory.hpp"
 #include "core/session/session.hpp"
 
@@ -39,8 +40,8 @@ struct SessionSetup {
   bool collision = true;                             ///< collision checking (with a scan)
 };
 
-/// Empty when usable; otherwise one line naming the option (CLI spelling) and the rule.
-std::string validateSetup(const SessionSetup& setup);
+/// Success when usable; otherwise one line naming the option (CLI spelling) and the rule.
+Result<void> validateSetup(const SessionSetup& setup);
 
 /// A cell's model and package paths, robot link (RSI cycle included), placement (an accepted
 /// registration comes back unverified) and scan. `None` as the cell's link keeps the simulated

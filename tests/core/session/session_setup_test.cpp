@@ -6,6 +6,7 @@
 
 #include "core/cell/cell_file.hpp"
 #include "core/session/session_setup.hpp"
+#include "tests/support/error_text.hpp"
 
 namespace hg {
 namespace {
@@ -20,15 +21,15 @@ SessionSetup withLink(LinkSpec::Kind kind, double hand_timeout_s) {
 }
 
 TEST(SessionSetup, ARealRobotLinkTakesAHandTimeoutOfAtMostTwoTenths) {
-  EXPECT_EQ(validateSetup(withLink(LinkSpec::Kind::Rsi, 0.5)),
+  EXPECT_EQ(test::errorText(validateSetup(withLink(LinkSpec::Kind::Rsi, 0.5))),
             "--hand-timeout 0.5 s is longer than 0.2 s, the most a real robot link (KUKA RSI "
             "0.0.0.0:49152) allows: lost tracking must stop the robot within it");
-  EXPECT_NE(validateSetup(withLink(LinkSpec::Kind::Ros, 0.21)), "");
-  EXPECT_EQ(validateSetup(withLink(LinkSpec::Kind::Rsi, 0.2)), "");
-  EXPECT_EQ(validateSetup(withLink(LinkSpec::Kind::Simulated, 0.5)), "");
-  EXPECT_EQ(validateSetup(withLink(LinkSpec::Kind::Simulated, 0.0)),
+  EXPECT_NE(test::errorText(validateSetup(withLink(LinkSpec::Kind::Ros, 0.21))), "");
+  EXPECT_EQ(test::errorText(validateSetup(withLink(LinkSpec::Kind::Rsi, 0.2))), "");
+  EXPECT_EQ(test::errorText(validateSetup(withLink(LinkSpec::Kind::Simulated, 0.5))), "");
+  EXPECT_EQ(test::errorText(validateSetup(withLink(LinkSpec::Kind::Simulated, 0.0))),
             "--hand-timeout must be positive");
-  EXPECT_EQ(validateSetup(withLink(LinkSpec::Kind::Simulated, std::nan(""))),
+  EXPECT_EQ(test::errorText(validateSetup(withLink(LinkSpec::Kind::Simulated, std::nan("")))),
             "--hand-timeout must be positive");
 }
 
