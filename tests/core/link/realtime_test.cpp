@@ -27,6 +27,7 @@
 #include "core/link/realtime.hpp"
 #include "core/link/rsi_link.hpp"
 #include "core/link/simulated_link.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/sanitizer.hpp"
 
@@ -231,15 +232,14 @@ const KinematicModel& kr5() { return test::kr5().kinematics; }
 
 TEST(CyclicLinkRealtime, TheCycleThreadRunsWhatRealtimeSays) {
   SimulatedLink link(kr5(), SimulatedLinkSettings{});  // real time: the "hg-sim" thread
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   const std::optional<std::filesystem::path> task = findThread("hg-sim");
   ASSERT_TRUE(task.has_value());
   expectSchedulingMatches(link.realtime(), threadScheduling(*task), kCycleThreadPriority);
   link.disconnect();
 
   const NoRealtimeVariable off("1");
-  ASSERT_TRUE(link.connect(error)) << error;  // a new thread, not asked for this time
+  ASSERT_EQ(test::errorText(link.connect()), "");  // a new thread, not asked for this time
   EXPECT_EQ(link.realtime().status, RealtimeStatus::Disabled);
   EXPECT_EQ(threadScheduling(findThread("hg-sim").value()).policy, SCHED_OTHER);
 }
@@ -248,8 +248,7 @@ TEST(CyclicLinkRealtime, ALinkWithoutAThreadAsksForNothing) {
   SimulatedLinkSettings settings;
   settings.real_time = false;
   SimulatedLink link(kr5(), settings);
-  std::string error;
-  ASSERT_TRUE(link.connect(error)) << error;
+  ASSERT_EQ(test::errorText(link.connect()), "");
   EXPECT_EQ(link.realtime().status, RealtimeStatus::NotAsked);
   EXPECT_EQ(link.threadName(), nullptr);
 }
@@ -270,9 +269,8 @@ TEST(CyclicLinkRealtime, CycleThreadsBlockBetweenCycles) {
   rsi_settings.bind_address = "127.0.0.1";
   rsi_settings.port = 0;
   RsiLink rsi(kr5(), rsi_settings);
-  std::string error;
-  ASSERT_TRUE(simulated.connect(error)) << error;
-  ASSERT_TRUE(rsi.connect(error)) << error;
+  ASSERT_EQ(test::errorText(simulated.connect()), "");
+  ASSERT_EQ(test::errorText(rsi.connect()), "");
   const double bound = 0.25;
   EXPECT_LT(cpuShare(findThread("hg-sim").value(), 1.0), bound);
   EXPECT_LT(cpuShare(findThread("hg-rsi").value(), 1.0), bound);
