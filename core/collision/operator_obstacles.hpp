@@ -2,8 +2,8 @@
 /// The operator as moving obstacles of the collision world (core/collision/README.md, "The
 /// operator"): the head (a sphere), the body (a vertical capsule from below the head to the
 /// floor) and the hands that do not guide (small spheres), from the headset's own tracking.
-/// The session poses them in the robot base frame (SessionGuard::trackOperator); the collision world
-/// measures every moving link against them with its own stop and slow-down distances.
+/// The session poses them in the robot base frame (SessionGuard::trackOperator); the collision
+/// world measures every moving link against them with its own stop and slow-down distances.
 
 #include <Eigen/Core>
 #include <optional>
