@@ -26,13 +26,14 @@ constexpr const char* kLostMessage = "no packet from the controller within the l
 constexpr const char* kRejectedStartMessage =
     "the controller's start pose lies outside the model's joint limits (check the axis mapping)";
 
-const RsiLinkSettings& checked(const RsiLinkSettings& settings, const KinematicModel& model) {
+}  // namespace
+
+const RsiLinkSettings& checkedRsiLinkSettings(const RsiLinkSettings& settings,
+                                              const KinematicModel& model) {
   if (const Result<void> problem = validateRsiLinkSettings(settings, model); !problem)
     throw LoadError("", 0, "RSI link settings", problem.error().text());
   return settings;
 }
-
-}  // namespace
 
 Result<void> validateRsiLinkSettings(const RsiLinkSettings& settings, const KinematicModel& model) {
   if (model.dof() != rsi::kAxisCount)
@@ -84,7 +85,7 @@ struct RsiLink::Transport {
 };
 
 RsiLink::RsiLink(const KinematicModel& model, const RsiLinkSettings& settings)
-    : CyclicLink(model, checked(settings, model).motion, "hg-rsi"),
+    : CyclicLink(model, checkedRsiLinkSettings(settings, model).motion, "hg-rsi"),
       m_transport(std::make_unique<Transport>(model, settings, motion())) {}
 
 RsiLink::~RsiLink() { disconnect(); }

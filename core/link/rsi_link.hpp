@@ -46,8 +46,12 @@ struct RsiLinkSettings {
   double loss_timeout_s = 0.1;  ///< no packet for this long → LinkState::Lost
 };
 
-/// Empty when usable with `model`; otherwise what is wrong, naming the field and the value.
+/// Success when usable with `model`; otherwise what is wrong, naming the field and the value.
 Result<void> validateRsiLinkSettings(const RsiLinkSettings& settings, const KinematicModel& model);
+/// `settings` when valid; throws LoadError with validateRsiLinkSettings()'s text otherwise (the
+/// constructors' edge: RsiLink, RsiSession).
+const RsiLinkSettings& checkedRsiLinkSettings(const RsiLinkSettings& settings,
+                                              const KinematicModel& model);
 
 /// Counters beyond LinkStatistics (the RSI-specific ones).
 struct RsiStatistics {

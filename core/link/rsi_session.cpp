@@ -1,4 +1,5 @@
 #include "core/link/rsi_session.hpp"
+#include "core/link/rsi_link.hpp"
 #include "core/link/rsi_protocol.hpp"
 
 #include <algorithm>
@@ -20,12 +21,6 @@ constexpr int kStaleRunToResync = 3;
 /// Slack of the per-cycle step bound: two quanta of the answers' 1e-6 deg resolution.
 constexpr double kStepSlack_deg = 2e-6;
 
-const RsiLinkSettings& checked(const RsiLinkSettings& settings, const KinematicModel& model) {
-  if (const Result<void> problem = validateRsiLinkSettings(settings, model); !problem)
-    throw LoadError("", 0, "RSI link settings", problem.error().text());
-  return settings;
-}
-
 }  // namespace
 
 RsiSession::RsiSession(const KinematicModel& model, const RsiLinkSettings& settings,
@@ -38,7 +33,7 @@ RsiSession::RsiSession(const KinematicModel& model, const RsiLinkSettings& setti
 RsiSession::RsiSession(const KinematicModel& model, const RsiLinkSettings& settings,
                        MotionCycle* motion)
     : m_model(model),
-      m_settings(checked(settings, model)),
+      m_settings(checkedRsiLinkSettings(settings, model)),
       m_own_motion(motion != nullptr ? nullptr
                                      : std::make_unique<MotionCycle>(model, m_settings.motion)),
       m_motion(motion != nullptr ? *motion : *m_own_motion) {
