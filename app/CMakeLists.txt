@@ -19,7 +19,7 @@ if(TARGET handguide_widgets)
   # Qt's imported targets are per directory; see widgets/CMakeLists.txt for the Qt 5 caveat
   # (the versionless targets stay for Qt WebSockets and Qt HTTP Server).
   set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
-  find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent Network WebSockets
+  find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGL Concurrent Network WebSockets
                HttpServer)
   add_executable(handguide gui/main.cpp gui/gui_options.cpp)
   target_link_libraries(handguide PRIVATE handguide::widgets)

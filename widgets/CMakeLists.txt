@@ -4,7 +4,7 @@
 # with PCL's VTK once) defines the versionless qt_ commands too. The versionless targets stay:
 # Qt WebSockets and Qt HTTP Server (through handguide::server) name Qt::Core in their links.
 set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent Network WebSockets
+find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL Concurrent Network WebSockets
              HttpServer Charts)
 find_package(Qt6 QUIET COMPONENTS LinguistTools)
 
@@ -18,11 +18,11 @@ set_target_properties(handguide_widgets PROPERTIES AUTOMOC ON OUTPUT_NAME handgu
 # library files go first and --as-needed drops anything unused; the handguide_links_qt6_only
 # test checks the result.
 set(HG_QT6_FIRST)
-foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Concurrent
+foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::Concurrent
                   Qt6::Network Qt6::WebSockets Qt6::HttpServer Qt6::Charts)
   list(APPEND HG_QT6_FIRST "$<TARGET_LINKER_FILE:${qt_target}>")
 endforeach()
-target_link_libraries(handguide_widgets PUBLIC ${HG_QT6_FIRST} Qt6::OpenGLWidgets Qt6::OpenGL
+target_link_libraries(handguide_widgets PUBLIC ${HG_QT6_FIRST} Qt6::OpenGL
                       Qt6::Widgets Qt6::Concurrent Qt6::Charts handguide::server handguide::core)
 target_link_options(handguide_widgets INTERFACE "LINKER:--as-needed")
 target_compile_definitions(handguide_widgets

@@ -15,9 +15,10 @@ endforeach()
 
 # The viewport's frame time along a fixed camera path (a Qt program: it needs an X server).
 if(TARGET handguide::widgets)
-  find_package(Qt6 REQUIRED COMPONENTS Test)
+  # The bench's old path only (a QOpenGLWidget); the app draws into a native window.
+  find_package(Qt6 REQUIRED COMPONENTS Test OpenGLWidgets)
   add_executable(hg_bench_viewport bench_viewport.cpp)
   target_include_directories(hg_bench_viewport PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(hg_bench_viewport PRIVATE handguide::widgets Qt6::Test)
+  target_link_libraries(hg_bench_viewport PRIVATE handguide::widgets Qt6::OpenGLWidgets Qt6::Test)
   hg_set_warnings(hg_bench_viewport)
 endif()

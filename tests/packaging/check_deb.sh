@@ -41,7 +41,7 @@ field() { dpkg-deb -f "$deb" "$1"; }
 [[ "$(field Version)" == "$version" ]] || fail "Version: $(field Version), want $version"
 [[ "$(field Architecture)" == amd64 ]] || fail "Architecture: $(field Architecture)"
 depends=$(field Depends)
-for d in libc6 libstdc++6 libqt6widgets6 libqt6openglwidgets6 libqt6websockets6 libqt6httpserver6 \
+for d in libc6 libstdc++6 libqt6widgets6 libqt6opengl6 libqt6websockets6 libqt6httpserver6 \
          libassimp5 liburdfdom-model libopencv-objdetect qt6-qpa-plugins qt6-translations-l10n; do
   grep -q "\b$d" <<<"$depends" || fail "Depends lacks $d: $depends"
 done
