@@ -43,7 +43,7 @@ struct Error {
                        message.compare(0, where.size(), where) == 0 && message[where.size()] == ' ';
     return where.empty() || named ? message : where + ": " + message;
   }
-  bool operator==(const Error& o) const {  // spelled out: app/ros's transport is C++17
+  bool operator==(const Error& o) const {  // spelled out: ros_bridge's transport is C++17
     return kind == o.kind && where == o.where && message == o.message;
   }
 
