@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -100,8 +101,11 @@ TEST(CliReplay, RsiReplayPassesEveryTaughtWaypointWithinAHundredthOfADegreeAtAny
     // again, so the path runs a cycle later and no cycle takes a bigger step. A loaded machine
     // may make a few answers late; they may cost the acceleration check (the controller held a
     // cycle), never the path, the speed or the TCP cap.
+    // Each late answer is counted at both ends: by the link (it answered after the cycle) and
+    // by the controller (it arrived after the next packet, stale), so the two agree and their
+    // sum counted every late answer twice.
     const double late =
-        summary["link"]["late_answers"].get<double>() + sim["stale_answers"].get<double>();
+        std::max(summary["link"]["late_answers"].get<double>(), sim["stale_answers"].get<double>());
     ASSERT_LE(late, 25.0) << "more late answers than a loaded machine explains";
     ASSERT_EQ(summary["link"]["link_losses"].get<double>(), 0.0) << replayed.err;
     ASSERT_TRUE(summary["finished"].get<bool>()) << replayed.out << replayed.err;
