@@ -98,6 +98,7 @@ int replay(const std::vector<std::string>& argv) {
   installInterruptHandlers();
   std::string error;
   if (!runner.start(setup, error)) throw UsageError(error);
+  requestRealtime("trajectory replay", session.link().get());
   // The session's path rates and the operator's slow-down and stop, with the speeds asked for.
   const MotionSettings& motion = session.settings().motion;
   {
