@@ -1,5 +1,6 @@
 # cmake -DHANDGUIDE=... -DXVFB_RUN=... -DOUT=... -P check_screenshot.cmake
-# Runs `handguide --screenshot OUT` and checks that OUT is a PNG of a plausible window size.
+# Runs `handguide --screenshot OUT` and checks that OUT is a PNG of a plausible window size, and
+# that the app exits without Qt's warning of a GL resource freed after its context had gone.
 file(REMOVE "${OUT}")
 set(command "${HANDGUIDE}" --screenshot "${OUT}")
 if(XVFB_RUN)
@@ -8,6 +9,9 @@ endif()
 execute_process(COMMAND ${command} RESULT_VARIABLE rc ERROR_VARIABLE err TIMEOUT 90)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "handguide --screenshot failed (${rc}): ${err}")
+endif()
+if(err MATCHES "has not been destroyed")
+  message(FATAL_ERROR "handguide --screenshot left GL resources to a gone context: ${err}")
 endif()
 if(NOT EXISTS "${OUT}")
   message(FATAL_ERROR "handguide --screenshot exited 0 but wrote no ${OUT}")

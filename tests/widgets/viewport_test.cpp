@@ -8,9 +8,11 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QVBoxLayout>
 #include <QWheelEvent>
 #include <QWindow>
 #include <algorithm>
+#include <functional>
 #include <memory>
 #include <random>
 
@@ -56,6 +58,25 @@ int countPixels(const QImage& image, bool (*test)(QRgb), const QRectF& inside = 
       }
   if (in) *in = n_in;
   return n;
+}
+
+QStringList* g_warnings = nullptr;
+QtMessageHandler g_previous_handler = nullptr;
+
+void recordWarning(QtMsgType type, const QMessageLogContext& context, const QString& message) {
+  if (g_warnings && (type == QtWarningMsg || type == QtCriticalMsg)) g_warnings->append(message);
+  if (g_previous_handler) g_previous_handler(type, context, message);
+}
+
+/// Qt's warnings (and critical messages) while `what` runs.
+QStringList warningsDuring(const std::function<void()>& what) {
+  QStringList warnings;
+  g_warnings = &warnings;
+  g_previous_handler = qInstallMessageHandler(recordWarning);
+  what();
+  qInstallMessageHandler(g_previous_handler);
+  g_warnings = nullptr;
+  return warnings;
 }
 
 double median(std::vector<double> v) {
@@ -351,6 +372,42 @@ class ViewportTest : public QObject {
     QVERIFY(m_controller->home());
     QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
     m_view->fitView();
+  }
+
+  void closingFreesTheGlResourcesInTheirContext() {
+    // The app's window goes with the view inside it: the top level's native window goes first
+    // and takes the view's with it, before the view itself is deleted. The view's textures (its
+    // text boxes), buffers and shaders are freed while their context is still current: Qt warns
+    // ("Texture has not been destroyed") of any freed after. Also a view deleted on its own.
+    for (const bool in_window : {true, false}) {
+      auto window = std::make_unique<QWidget>();
+      ViewportWidget* view = nullptr;
+      std::unique_ptr<ViewportWidget> alone;
+      if (in_window) {
+        view = new ViewportWidget(*m_controller, window.get());
+        (new QVBoxLayout(window.get()))->addWidget(view);
+        window->resize(640, 480);
+        window->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window.get()));
+      } else {
+        alone = std::make_unique<ViewportWidget>(*m_controller);
+        view = alone.get();
+        view->resize(640, 480);
+        view->show();
+        QVERIFY(QTest::qWaitForWindowExposed(view));
+      }
+      // A frame on screen and one grabbed: the hint's box is a texture by now.
+      QVERIFY(test::waitFor([&] { return view->framesDrawn() > 0; }));
+      QVERIFY(!view->grabFramebuffer().isNull());
+      QVERIFY(!view->hintText().isEmpty());
+      const QStringList warnings = warningsDuring([&] {
+        window.reset();
+        alone.reset();
+      });
+      QVERIFY2(warnings.isEmpty(), qPrintable((in_window ? QString("closing the window: ")
+                                                         : QString("deleting the view: ")) +
+                                              warnings.join(" | ")));
+    }
   }
 
   void frameTimesAgainstAnEmptyScene() {

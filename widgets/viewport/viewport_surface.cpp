@@ -2,6 +2,7 @@
 
 #include <QCoreApplication>
 #include <QOpenGLContext>
+#include <QPlatformSurfaceEvent>
 
 #include "widgets/viewport/viewport_widget.hpp"
 
@@ -47,11 +48,26 @@ bool ViewportSurface::renderNow() {
   return true;
 }
 
+void ViewportSurface::releaseGl() {
+  if (!m_gl_ready) return;
+  m_gl_ready = false;
+  if (!handle() || !m_context || !m_context->makeCurrent(this)) return;
+  m_view.releaseGl();
+  m_context->doneCurrent();
+}
+
 bool ViewportSurface::event(QEvent* event) {
   switch (event->type()) {
     case QEvent::UpdateRequest:
       renderNow();
       return true;
+    case QEvent::PlatformSurface:
+      // The native window is about to go (its own or a parent's destroy()): the context can
+      // still be made current on it.
+      if (static_cast<QPlatformSurfaceEvent*>(event)->surfaceEventType() ==
+          QPlatformSurfaceEvent::SurfaceAboutToBeDestroyed)
+        releaseGl();
+      return QWindow::event(event);
     // The view handles its input as a widget (and its tests send it there): the window covers
     // it exactly, so the positions hold.
     case QEvent::MouseButtonPress:

@@ -3,7 +3,9 @@
 /// QWidget::createWindowContainer. Its frames swap straight to the window: a QOpenGLWidget's are
 /// drawn into a framebuffer object that Qt then composes with the rest of the window, which on a
 /// software renderer cost more than drawing them (tests/bench/RESULTS.md, "Desktop app
-/// rendering"). Mouse, wheel, enter and leave events go on to the view.
+/// rendering"). Mouse, wheel, enter and leave events go on to the view. The view's GL resources
+/// are freed in the context that made them before the native window goes (releaseGl()): when
+/// the app's window closes, its native window takes this one with it before the view is deleted.
 
 #include <QWindow>
 #include <memory>
@@ -27,6 +29,9 @@ class ViewportSurface : public QWindow {
   void doneCurrent();
   /// Draws a frame and swaps it to the window at once; false when the window is not exposed.
   bool renderNow();
+  /// Frees the view's GL resources (ViewportWidget::releaseGl) with the context current, once;
+  /// the next makeCurrent() initialises them again.
+  void releaseGl();
 
  protected:
   bool event(QEvent* event) override;

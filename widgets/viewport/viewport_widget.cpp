@@ -194,11 +194,10 @@ QSurfaceFormat ViewportWidget::surfaceFormat() {
 }
 
 ViewportWidget::~ViewportWidget() {
-  // The surface (a child of the container) is still there: free the GL side in its context.
-  if (m_renderer->initialized() && m_surface->context() && m_surface->makeCurrent()) {
-    releaseGl();
-    m_surface->doneCurrent();
-  }
+  // The surface (a child of the container) is still there: free the GL side in its context, and
+  // delete the surface while the view it calls back is whole.
+  m_surface->releaseGl();
+  delete m_container;
 }
 
 QOpenGLContext* ViewportWidget::context() const { return m_surface->context(); }
