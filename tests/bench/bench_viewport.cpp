@@ -1,15 +1,18 @@
 // The viewport's frame time on the demo cell: the bundled KR 5 placed in the demo scan at its
 // true pose, the grid and the seed, at 1920 × 1080 along a fixed camera path (one orbit while
-// zooming in and out). Two ways to show the same view, each run twice, interleaved:
-//   window — the product: ViewportWidget's native GL window, its frame swapped to the window
-//            (ViewportWidget::renderNow());
-//   widget — the path before it, kept here only: a QOpenGLWidget drawing the same frame
+// zooming in and out). Three ways to show the same view, each run twice, interleaved:
+//   moving — the product: ViewportWidget's native GL window, its frame swapped to the window
+//            (ViewportWidget::renderNow()), the moving view's reduced frames (half the scan's
+//            points, ViewportWidget::setReduceWhileMoving);
+//   window — the same window drawing every frame in full (the path before it);
+//   widget — the path before that, kept here only: a QOpenGLWidget drawing the same frame
 //            (ViewportWidget::drawFrame into its framebuffer object), which Qt then composes
 //            into its window (QWidget::repaint()).
 // "draw" is the view's own GL work (finished with glFinish, ViewportWidget::setMeasureFrames),
 // "frame" all of it up to the picture in the X server's window, "CPU" this process's (all its
 // threads). "drag lag": a left drag's mouse move handed to Qt until the frame it brought is
-// shown (the view orbits). Not a test: figures only.
+// shown (the view orbits). "rest frame": once the path stops, the frame the view draws by itself
+// at rest ("full" when it is not a reduced one). Not a test: figures only.
 //
 // Run under an X server with Mesa's software renderer (tests/bench/RESULTS.md):
 //   LIBGL_ALWAYS_SOFTWARE=1 QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1920x1200x24"
@@ -89,6 +92,7 @@ class ComposedView : public QOpenGLWidget {
 
 struct Run {
   Stats draw, frame, cpu;
+  int reduced = 0;  ///< frames drawn below full resolution
 };
 
 struct Path {
@@ -96,12 +100,14 @@ struct Path {
   ViewportWidget& view;         ///< whose camera moves and whose frames are counted
   QWidget& shown;               ///< the widget on screen
   std::function<void()> frame;  ///< draws one frame and shows it, synchronously
+  bool reduce = false;          ///< the view's reduced frames while it moves
 };
 
 /// Draws `n` frames along the camera path (after ten of warm-up).
 Run runPath(const Path& path, int n, const Eigen::Vector3d& target, double distance, double yaw,
             double pitch) {
   std::vector<double> draw_ms, frame_ms, cpu_ms;
+  int reduced = 0;
   QElapsedTimer clock;
   for (int i = -10; i < n; ++i) {
     const double t = std::max(0, i) / static_cast<double>(n);
@@ -115,8 +121,21 @@ Run runPath(const Path& path, int n, const Eigen::Vector3d& target, double dista
     draw_ms.push_back(path.view.lastFrameMs());
     frame_ms.push_back(wall_ms);
     cpu_ms.push_back(processCpuMs() - cpu_start_ms);
+    if (path.view.lastFrameReduced()) ++reduced;
   }
-  return Run{stats(draw_ms), stats(frame_ms), stats(cpu_ms)};
+  return Run{stats(draw_ms), stats(frame_ms), stats(cpu_ms), reduced};
+}
+
+/// The frame the view draws by itself once the camera path stopped (its rest timer): "full",
+/// "reduced", or "none" within 2 s.
+const char* restFrame(const ViewportWidget& view) {
+  const std::size_t before = view.framesDrawn();
+  QElapsedTimer clock;
+  clock.start();
+  while (view.framesDrawn() == before && clock.elapsed() < 2000)
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+  if (view.framesDrawn() == before) return "none";
+  return view.lastFrameReduced() ? "reduced" : "full";
 }
 
 /// A left drag from the view's corner (off the robot: it orbits) sent to `receiver` (what the
@@ -193,37 +212,44 @@ int main(int argc, char** argv) {
   view.fitView();
   view.setMeasureFrames(true);
   composed_view.setMeasureFrames(true);
+  composed_view.setReduceWhileMoving(false);
   const OrbitCamera& camera = view.camera();
   const Eigen::Vector3d target = camera.target();
   const double distance = camera.distance(), yaw = camera.yaw(), pitch = camera.pitch();
   composed_view.restoreCamera(target, distance, yaw, pitch);
   view.hide();
 
-  const Path window{"window", view, view, [&] { view.renderNow(); }};
-  const Path widget{"widget", composed_view, composed, [&] { composed.repaint(); }};
+  const Path moving{"moving", view, view, [&] { view.renderNow(); }, true};
+  const Path window{"window", view, view, [&] { view.renderNow(); }, false};
+  const Path widget{"widget", composed_view, composed, [&] { composed.repaint(); }, false};
   const ViewportDisplay shown = view.display();
   const ViewportDisplay nothing{false, false, false, false, false, false};
   struct Row {
     const char* name;
     Run cell, empty;
     Stats lag;
+    const char* rest = nullptr;
+    std::size_t points_moving = 0;
   };
   std::vector<Row> rows;
   for (int round = 0; round < 2; ++round)
-    for (const Path* path : {&widget, &window}) {
+    for (const Path* path : {&widget, &window, &moving}) {
       if (!show(path->shown)) {
         std::fprintf(stderr, "bench_viewport: the %s was never exposed\n", path->name);
         return 1;
       }
-      Row row{path->name, {}, {}, {}};
+      path->view.setReduceWhileMoving(path->reduce);
+      Row row{path->name, {}, {}, {}, nullptr, 0};
       row.cell = runPath(*path, frames, target, distance, yaw, pitch);
+      row.points_moving = path->view.scanPointsDrawn();
+      if (path == &moving) row.rest = restFrame(path->view);
       // The floor: the same path with nothing drawn, only the clear and the way to the screen.
       path->view.setDisplay(nothing);
       row.empty = runPath(*path, std::max(10, frames / 3), target, distance, yaw, pitch);
       path->view.setDisplay(shown);
       path->view.restoreCamera(target, distance, yaw, pitch);
       row.lag = dragLag(*path,
-                        path == &window ? static_cast<QObject&>(*view.surface())
+                        path != &widget ? static_cast<QObject&>(*view.surface())
                                         : static_cast<QObject&>(composed),
                         30);
       rows.push_back(row);
@@ -232,9 +258,8 @@ int main(int argc, char** argv) {
     }
 
   std::printf("OpenGL: %s\n", qPrintable(view.glDescription()));
-  std::printf("scene: %zu scan points (%zu drawn), %d x %d, %d frames per run\n",
-              controller.scans().scan().points.size(), view.scanPointsDrawn(), size.width(),
-              size.height(), frames);
+  std::printf("scene: %zu scan points, %d x %d, %d frames per run\n",
+              controller.scans().scan().points.size(), size.width(), size.height(), frames);
   std::printf("%-34s %10s %10s %10s\n", "median / p95 / max, ms", "median", "p95", "max");
   for (const Row& r : rows) {
     const auto line = [&](const char* what, const Stats& s) {
@@ -248,8 +273,12 @@ int main(int argc, char** argv) {
     line("empty view: frame", r.empty.frame);
     line("empty view: CPU per frame", r.empty.cpu);
     line("drag lag (move to frame)", r.lag);
-    std::printf("%-6s frames per second (median frame): %.1f\n", r.name,
-                1000.0 / r.cell.frame.median_ms);
+    std::printf(
+        "%-6s frames per second (median frame): %.1f; %d of %d frames reduced, %zu scan "
+        "points drawn while moving",
+        r.name, 1000.0 / r.cell.frame.median_ms, r.cell.reduced, frames, r.points_moving);
+    if (r.rest) std::printf("; the rest frame: %s", r.rest);
+    std::printf("\n");
   }
   return 0;
 }

@@ -374,6 +374,56 @@ class ViewportTest : public QObject {
     m_view->fitView();
   }
 
+  void aMovingViewDrawsFewerPointsAndInFullAtRest() {
+    // An orbit drag over the demo scan: once the camera moves from frame to frame the view draws
+    // half of the scan's points on software GL (all of them elsewhere); the frame it draws by
+    // itself once the drag rests, and a grab in the middle of it, draw them all.
+    std::string error;
+    QVERIFY2(m_controller->scans().load(demoScanFile(), error), error.c_str());
+    QVERIFY(!m_view->grabFramebuffer().isNull());
+    QVERIFY(!m_view->lastFrameReduced());
+    const std::size_t all = m_view->scanPointsDrawn();
+    QVERIFY(all > 0 && all <= m_controller->scans().scan().points.size());
+    const auto reducedPoints = static_cast<std::size_t>(
+        std::lround(ViewportWidget::kMovingPointShare * static_cast<double>(all)));
+    const QPoint start(20, m_view->height() - 20);  // off the robot: the drag orbits
+    QTest::mousePress(m_view.get(), Qt::LeftButton, {}, start);
+    int reduced = 0, full = 0;
+    for (int k = 1; k <= 8; ++k) {
+      const std::size_t before = m_view->framesDrawn();
+      QTest::mouseMove(m_view.get(), start + QPoint(12 * k, -6 * k));
+      QVERIFY(test::waitFor([&] { return m_view->framesDrawn() > before; }));
+      if (m_view->lastFrameReduced()) {
+        ++reduced;
+        QCOMPARE(m_view->scanPointsDrawn(), reducedPoints);
+      } else {
+        ++full;
+        QCOMPARE(m_view->scanPointsDrawn(), all);
+      }
+      if (k == 4) {  // a grab while the view moves is drawn in full
+        QVERIFY(!m_view->grabFramebuffer().isNull());
+        QVERIFY(!m_view->lastFrameReduced());
+        QCOMPARE(m_view->scanPointsDrawn(), all);
+      }
+    }
+    qInfo("drag: %d reduced and %d full frames while moving", reduced, full);
+    if (m_view->softwareRendering())
+      QVERIFY2(reduced >= 5, "the moving view drew its frames in full");
+    else
+      QCOMPARE(reduced, 0);
+    // The pointer rests (the button still down): the view draws one full frame by itself.
+    const std::size_t moved = m_view->framesDrawn();
+    QVERIFY2(test::waitFor([&] { return m_view->framesDrawn() > moved; }, 2000) ||
+                 !m_view->lastFrameReduced(),
+             "no frame once the view rested");
+    QVERIFY(!m_view->lastFrameReduced());
+    QCOMPARE(m_view->scanPointsDrawn(), all);
+    QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, start + QPoint(96, -48));
+    m_controller->scans().clear();
+    m_view->setViewPreset(ViewPreset::Front);
+    m_view->fitView();
+  }
+
   void closingFreesTheGlResourcesInTheirContext() {
     // The app's window goes with the view inside it: the top level's native window goes first
     // and takes the view's with it, before the view itself is deleted. The view's textures (its

@@ -4,6 +4,7 @@
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -141,12 +142,6 @@ bool SceneRenderer::defaultContextIsSoftware() {
     return result;
   }();
   return software;
-}
-
-std::size_t SceneRenderer::scanPointsDrawn() const {
-  if (!m_scan.points) return 0;
-  return static_cast<std::size_t>(m_software ? std::min(m_scan.count, kSoftwarePointBudget)
-                                             : m_scan.count);
 }
 
 SceneRenderer::SceneRenderer() = default;
@@ -438,15 +433,19 @@ void SceneRenderer::render(const RenderInput& input) {
                solid.color, input);
     }
   }
+  m_scan_points_drawn = 0;
   if (input.show_scan && m_scan.vao) {
     if (m_scan.points) {
+      const int budget = m_software ? std::min(m_scan.count, kSoftwarePointBudget) : m_scan.count;
+      const float share = std::clamp(input.point_share, 0.0f, 1.0f);
+      m_scan_points_drawn = static_cast<std::size_t>(std::lround(share * budget));
       glUseProgram(m_line_program);
       const Eigen::Matrix4f mvp = toFloat(input.projection * input.view);
       glUniformMatrix4fv(m_u_line_mvp, 1, GL_FALSE, mvp.data());
       glUniform1f(m_u_point_size, input.point_size_px);
       glBindVertexArray(m_scan.vao);
       // The points were uploaded in a shuffled order, so any prefix is a uniform subsample.
-      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(scanPointsDrawn()));
+      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(m_scan_points_drawn));
     } else {
       drawMesh(m_scan, Eigen::Matrix4d::Identity(), {1, 1, 1, 1}, input);
     }

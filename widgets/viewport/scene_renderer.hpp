@@ -28,6 +28,9 @@ struct RenderInput {
   const std::vector<FrameTint>* tints = nullptr;  ///< links mixed with a colour (clearance)
   bool show_scan = true;
   float point_size_px = 2.0f;
+  /// Share of the scan's points drawn (of the budget on software renderers): fewer while the
+  /// view moves, any share a uniform subsample (the points go up shuffled).
+  float point_share = 1.0f;
   const Overlay* overlay = nullptr;
   /// Translucent ghost robots (trajectory preview): per ghost, every frame's pose (base).
   const std::vector<std::vector<Eigen::Isometry3d>>* ghosts = nullptr;
@@ -58,9 +61,9 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
   /// Triangles of the scan as drawn (fewer than the scan's on software renderers above the
   /// triangle budget: the level of detail).
   std::size_t scanTrianglesDrawn() const { return m_scan_triangles_drawn; }
-  /// Points of a cloud scan as drawn: a uniform subsample on software renderers above the point
-  /// budget (the points go up shuffled, so any prefix is one).
-  std::size_t scanPointsDrawn() const;
+  /// Points of a cloud scan drawn in the last frame: a uniform subsample on software renderers
+  /// above the point budget, and fewer while the view moves (RenderInput::point_share).
+  std::size_t scanPointsDrawn() const { return m_scan_points_drawn; }
   /// True on software rasterisers (Mesa llvmpipe/softpipe, SwiftShader): no multisampling,
   /// lighting per vertex, the scan's point and triangle budgets.
   bool software() const { return m_software; }
@@ -104,6 +107,7 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
   bool m_functions_ready = false;
   bool m_software = false;  ///< a software rasteriser (see software())
   std::size_t m_robot_triangles = 0, m_scan_vertices = 0, m_scan_triangles_drawn = 0;
+  std::size_t m_scan_points_drawn = 0;
   std::string m_description;
   std::vector<const Solid*> m_translucent;  ///< this frame's translucent solids, reused
 };

@@ -56,6 +56,9 @@ ViewportWidget::ViewportWidget(SessionController& controller, QWidget* parent)
   // The mouse help, in the main window's status bar while the pointer is over the view.
   setStatusTip(mouseHelp());
   m_clock.start();
+  m_rest_timer.setSingleShot(true);
+  m_rest_timer.setInterval(kRestMs);
+  connect(&m_rest_timer, &QTimer::timeout, this, &ViewportWidget::requestFrame);
   connect(&controller, &SessionController::modelChanged, this, [this] {
     m_robot_dirty = true;
     m_fit_pending = true;  // a model (or a cell) just opened: frame it at the next frame
@@ -220,7 +223,7 @@ QImage ViewportWidget::grabFramebuffer() {
   format.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
   QOpenGLFramebufferObject target(
       QSize(static_cast<int>(width() * dpr), static_cast<int>(height() * dpr)), format);
-  drawFrame(target.handle(), size(), dpr);
+  drawFrame(target.handle(), size(), dpr, true);
   // The window shows the colour channels alone; where translucent parts (the text boxes, the
   // tool's sphere, ghosts) left alpha below one, the image's (premultiplied) pixels are taken
   // as opaque, as on screen.
@@ -339,10 +342,9 @@ void ViewportWidget::releaseGl() {
   m_clearance.releaseGl();
 }
 
-void ViewportWidget::drawFrame(unsigned framebuffer, QSize size, qreal dpr) {
+void ViewportWidget::drawFrame(unsigned framebuffer, QSize size, qreal dpr, bool full_detail) {
   const double start = now();
   QOpenGLFunctions* gl = QOpenGLContext::currentContext()->functions();
-  gl->glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
   m_camera.setViewport(size.width(), size.height());
   if (m_fit_pending) fitView();  // on open, at the view's real size
   const Session* session = m_controller.session();
@@ -390,9 +392,24 @@ void ViewportWidget::drawFrame(unsigned framebuffer, QSize size, qreal dpr) {
   input.show_scan = m_display.scan;
   input.overlay = m_overlay.get();
   input.ghosts = &m_ghosts;
+  const QSize size_px(input.width_px, input.height_px);
+  // A moving view (the camera changed since the last frame and shortly before it, or a drag
+  // moved something) draws fewer of the scan's points; a full frame follows once it rests.
+  const bool changed =
+      m_drag_moved || input.view != m_drawn_view || input.projection != m_drawn_projection;
+  const bool moving = changed && start - m_last_change_s < kMotionWindowS;
+  if (changed) m_last_change_s = start;
+  m_last_reduced = !full_detail && m_reduce_while_moving && moving && m_renderer->software();
+  if (!full_detail) m_drag_moved = false;
+  if (m_last_reduced) {
+    input.point_share = kMovingPointShare;
+    m_rest_timer.start();
+  }
+  gl->glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
   m_renderer->render(input);
+  m_drawn_view = input.view;
+  m_drawn_projection = input.projection;
   if (m_renderer->initialized()) {
-    const QSize size_px(input.width_px, input.height_px);
     m_hint.draw(*m_blitter, QPoint(8, 8), size_px, dpr);
     m_clearance.draw(*m_blitter, QPoint(8, size.height() - m_clearance.size().height() - 8),
                      size_px, dpr);
@@ -574,6 +591,7 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
   const QPointF pos = event->position();
   const QPointF delta = pos - m_last_pos;
   m_last_pos = pos;
+  if (m_drag != Drag::None) m_drag_moved = true;
   switch (m_drag) {
     case Drag::Teleop:
       m_teleop.move(rayAt(pos), now());

@@ -5,12 +5,15 @@
 /// elsewhere orbits, right or middle (or shift+left) pans, the wheel zooms towards the pointer
 /// (mouseHelp(), the view's status tip). The view frames the robot when a model opens.
 /// It draws into a native OpenGL window (ViewportSurface) that fills it, only when what it
-/// shows changed.
+/// shows changed. On software rasterisers a moving view (the camera moving from frame to frame,
+/// something dragged) draws half of the scan's points; the frame after the view rests,
+/// grabFramebuffer() and the screenshots draw them all.
 
 #include <Eigen/Geometry>
 #include <QElapsedTimer>
 #include <QImage>
 #include <QSurfaceFormat>
+#include <QTimer>
 #include <QWidget>
 #include <memory>
 #include <vector>
@@ -117,9 +120,10 @@ class ViewportWidget : public QWidget {
   /// The GL side, for the surface that shows the view (ViewportSurface, or a benchmark's
   /// QOpenGLWidget), each with that surface's context current: initializeGl() once, then
   /// drawFrame() per frame into `framebuffer` (`size` in widget pixels, `dpr` device pixels
-  /// per widget pixel), releaseGl() before the context goes.
+  /// per widget pixel; `full_detail`: never the moving view's reduced frame), releaseGl() before
+  /// the context goes.
   void initializeGl();
-  void drawFrame(unsigned framebuffer, QSize size, qreal dpr);
+  void drawFrame(unsigned framebuffer, QSize size, qreal dpr, bool full_detail = false);
   void releaseGl();
   /// Records that OpenGL is unavailable and says why (glUnavailable).
   void reportGlUnavailable(const QString& reason);
@@ -127,6 +131,16 @@ class ViewportWidget : public QWidget {
   /// glFinish() after each frame so lastFrameMs() measures the whole GL work (benchmarks).
   void setMeasureFrames(bool on) { m_measure = on; }
   double lastFrameMs() const { return m_last_frame_ms; }
+  /// Whether a moving view draws a reduced frame (on software rasterisers; on by default):
+  /// kMovingPointShare of the scan's points (of its budget), a uniform subsample. The view moves
+  /// while the camera changes on frames less than kMotionWindowS apart, or while a drag moves
+  /// something; kRestMs after its last reduced frame it draws a full one.
+  void setReduceWhileMoving(bool on) { m_reduce_while_moving = on; }
+  /// True when the last frame was a moving view's reduced one.
+  bool lastFrameReduced() const { return m_last_reduced; }
+  static constexpr float kMovingPointShare = 0.5f;
+  static constexpr double kMotionWindowS = 0.25;
+  static constexpr int kRestMs = 150;
   /// Scan triangles as drawn (the level of detail on software renderers); 0 before a frame.
   std::size_t scanTrianglesDrawn() const;
   /// Scan points as drawn (the point budget on software renderers); 0 for a mesh or no scan.
@@ -168,6 +182,7 @@ class ViewportWidget : public QWidget {
   std::unique_ptr<SceneRenderer> m_renderer;
   std::unique_ptr<Overlay> m_overlay;
   std::unique_ptr<QOpenGLTextureBlitter> m_blitter;  ///< draws the text boxes
+  QTimer m_rest_timer;                               ///< a full frame once the view rests
   ViewportSurface* m_surface = nullptr;              ///< owned by m_container
   QWidget* m_container = nullptr;
   OrbitCamera m_camera;
@@ -180,6 +195,10 @@ class ViewportWidget : public QWidget {
   int m_hover_frame = -1;
   QElapsedTimer m_clock;
   bool m_measure = false;
+  bool m_reduce_while_moving = true, m_last_reduced = false;
+  bool m_drag_moved = false;      ///< a drag moved the pointer since the last frame
+  double m_last_change_s = -1e9;  ///< when a frame last showed a camera change or a drag
+  Eigen::Matrix4d m_drawn_view = Eigen::Matrix4d::Zero(), m_drawn_projection = m_drawn_view;
   double m_last_frame_ms = 0.0, m_fps = 0.0;
   int m_frames_in_window = 0;
   double m_window_start_s = 0.0;
