@@ -257,6 +257,27 @@ int main(int argc, char** argv) {
       QTest::qWait(100);
     }
 
+  // Where a frame goes: each part of the picture alone in the window, in full and reduced.
+  struct Part {
+    const char* name;
+    ViewportDisplay display;
+    bool reduce;
+    Run run;
+  };
+  std::vector<Part> parts{
+      {"robot", {false, false, false, false, false, true}, false, {}},
+      {"scan", {false, true, false, false, false, false}, false, {}},
+      {"scan (moving)", {false, true, false, false, false, false}, true, {}},
+      {"grid, seed, tracer", {true, false, false, true, true, false}, false, {}}};
+  if (!show(view)) return 1;
+  for (Part& part : parts) {
+    view.setDisplay(part.display);
+    view.setReduceWhileMoving(part.reduce);
+    part.run = runPath(window, std::max(10, frames / 3), target, distance, yaw, pitch);
+  }
+  view.setDisplay(shown);
+  view.hide();
+
   std::printf("OpenGL: %s\n", qPrintable(view.glDescription()));
   std::printf("scene: %zu scan points, %d x %d, %d frames per run\n",
               controller.scans().scan().points.size(), size.width(), size.height(), frames);
@@ -280,5 +301,10 @@ int main(int argc, char** argv) {
     if (r.rest) std::printf("; the rest frame: %s", r.rest);
     std::printf("\n");
   }
+  std::printf("parts alone in the window (each with the empty view's clear, hint and swap):\n");
+  for (const Part& part : parts)
+    std::printf("part   %-27s draw %6.2f / %6.2f, CPU %6.2f / %6.2f\n", part.name,
+                part.run.draw.median_ms, part.run.draw.p95_ms, part.run.cpu.median_ms,
+                part.run.cpu.p95_ms);
   return 0;
 }
