@@ -376,8 +376,9 @@ class ViewportTest : public QObject {
 
   void aMovingViewDrawsFewerPointsAndInFullAtRest() {
     // An orbit drag over the demo scan: once the camera moves from frame to frame the view draws
-    // half of the scan's points on software GL (all of them elsewhere); the frame it draws by
-    // itself once the drag rests, and a grab in the middle of it, draw them all.
+    // half of the scan's points and the robot's coarse meshes on software GL (everything in full
+    // elsewhere); the frame it draws by itself once the drag rests, and a grab in the middle of
+    // it, are full.
     std::string error;
     QVERIFY2(m_controller->scans().load(demoScanFile(), error), error.c_str());
     QVERIFY(!m_view->grabFramebuffer().isNull());
@@ -396,9 +397,29 @@ class ViewportTest : public QObject {
       if (m_view->lastFrameReduced()) {
         ++reduced;
         QCOMPARE(m_view->scanPointsDrawn(), reducedPoints);
+        QVERIFY(m_view->robotTrianglesDrawn() < m_view->robotTriangles() / 2);
+        if (reduced == 3) {
+          // The coarse robot is where the robot is: on the screen, its orange lies in the
+          // robot's projected box.
+          QCoreApplication::processEvents();
+          const QPoint at = m_view->mapToGlobal(QPoint(0, 0));
+          const QImage screen =
+              m_view->screen()
+                  ->grabWindow(0, at.x(), at.y(), m_view->width(), m_view->height())
+                  .toImage()
+                  .convertToFormat(QImage::Format_RGB32);
+          const qreal dpr = screen.width() / static_cast<qreal>(m_view->width());
+          QRectF box = robotScreenRect(*m_controller, m_view->camera());
+          box = QRectF(box.topLeft() * dpr, box.size() * dpr);
+          int inside = 0;
+          const int orange = countPixels(screen, test::isOrange, box, &inside);
+          QVERIFY2(orange > 1000, "the coarse robot is missing from the screen");
+          QVERIFY2(inside >= orange * 0.99, "the coarse robot's orange lies outside its box");
+        }
       } else {
         ++full;
         QCOMPARE(m_view->scanPointsDrawn(), all);
+        QCOMPARE(m_view->robotTrianglesDrawn(), m_view->robotTriangles());
       }
       if (k == 4) {  // a grab while the view moves is drawn in full
         QVERIFY(!m_view->grabFramebuffer().isNull());
@@ -418,6 +439,7 @@ class ViewportTest : public QObject {
              "no frame once the view rested");
     QVERIFY(!m_view->lastFrameReduced());
     QCOMPARE(m_view->scanPointsDrawn(), all);
+    QCOMPARE(m_view->robotTrianglesDrawn(), m_view->robotTriangles());
     QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, start + QPoint(96, -48));
     m_controller->scans().clear();
     m_view->setViewPreset(ViewPreset::Front);

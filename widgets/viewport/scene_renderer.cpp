@@ -113,6 +113,19 @@ void main() { frag_color = v_color; })";
 
 Eigen::Matrix4f toFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
+/// `mesh` clustered to at most `max_triangles` (empty when that leaves it as it is).
+TriangleMesh coarsened(const TriangleMesh& mesh, std::size_t max_triangles) {
+  ScanData scan;
+  scan.points = mesh.vertices;
+  scan.triangles = mesh.triangles;
+  const ScanData lod = clusterVertices(scan, max_triangles);
+  TriangleMesh out;
+  if (lod.triangles.empty() || lod.triangles.size() >= mesh.triangles.size()) return out;
+  out.vertices = lod.points;
+  out.triangles = lod.triangles;
+  return out;
+}
+
 std::uint32_t packColor(const Eigen::Vector4f& c) {
   auto byte = [](float v) {
     return static_cast<std::uint32_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
@@ -281,6 +294,15 @@ void SceneRenderer::setRobot(const RobotModel& model, const KinematicModel& kine
       item.T_link_geometry = Eigen::Affine3d(geometry.T_link_geometry.matrix());
       item.color = geometry.rgba;
       item.mesh = uploadShaded(geometry.mesh);
+      item.triangles = item.coarse_triangles = geometry.mesh.triangles.size();
+      const TriangleMesh coarse = coarsened(
+          geometry.mesh,
+          std::max<std::size_t>(12, static_cast<std::size_t>(kCoarseRobotShare *
+                                                             static_cast<double>(item.triangles))));
+      if (!coarse.empty()) {
+        item.coarse = uploadShaded(coarse);
+        item.coarse_triangles = coarse.triangles.size();
+      }
       m_robot_triangles += geometry.mesh.triangles.size();
       m_robot.push_back(item);
     }
@@ -288,7 +310,10 @@ void SceneRenderer::setRobot(const RobotModel& model, const KinematicModel& kine
 }
 
 void SceneRenderer::clearRobot() {
-  for (auto& item : m_robot) freeMesh(item.mesh);
+  for (auto& item : m_robot) {
+    freeMesh(item.mesh);
+    freeMesh(item.coarse);
+  }
   m_robot.clear();
   m_robot_triangles = 0;
 }
@@ -402,6 +427,7 @@ void SceneRenderer::render(const RenderInput& input) {
 
   glUseProgram(m_mesh_program);
   glVertexAttrib4f(2, 1.0f, 1.0f, 1.0f, 1.0f);  // constant colour; the tint carries it
+  m_robot_triangles_drawn = 0;
   if (input.T_base_link) {
     for (const RobotItem& item : m_robot) {
       if (item.frame >= static_cast<int>(input.T_base_link->size())) continue;
@@ -417,7 +443,9 @@ void SceneRenderer::render(const RenderInput& input) {
         for (const FrameTint& tint : *input.tints)
           if (tint.frame == item.frame)
             color.head<3>() = color.head<3>() * 0.35f + tint.color.head<3>() * 0.65f;
-      drawMesh(item.mesh, T_world.matrix(), color, input);
+      const bool coarse = input.coarse_robot && item.coarse.vao;
+      drawMesh(coarse ? item.coarse : item.mesh, T_world.matrix(), color, input);
+      m_robot_triangles_drawn += coarse ? item.coarse_triangles : item.triangles;
     }
   }
   const Overlay* overlay = input.overlay;
@@ -481,7 +509,8 @@ void SceneRenderer::render(const RenderInput& input) {
         const Eigen::Affine3d T_world = input.T_world_display *
                                         Eigen::Affine3d(poses[item.frame].matrix()) *
                                         item.T_link_geometry;
-        drawMesh(item.mesh, T_world.matrix(), ghost_color, input);
+        drawMesh(input.coarse_robot && item.coarse.vao ? item.coarse : item.mesh, T_world.matrix(),
+                 ghost_color, input);
       }
     glDepthMask(GL_TRUE);
   }

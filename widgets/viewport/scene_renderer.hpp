@@ -31,6 +31,8 @@ struct RenderInput {
   /// Share of the scan's points drawn (of the budget on software renderers): fewer while the
   /// view moves, any share a uniform subsample (the points go up shuffled).
   float point_share = 1.0f;
+  /// The robot's coarse meshes (kCoarseRobotShare of each link's triangles): a moving view.
+  bool coarse_robot = false;
   const Overlay* overlay = nullptr;
   /// Translucent ghost robots (trajectory preview): per ghost, every frame's pose (base).
   const std::vector<std::vector<Eigen::Isometry3d>>* ghosts = nullptr;
@@ -57,6 +59,11 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
   void render(const RenderInput& input);
 
   std::size_t robotTriangles() const { return m_robot_triangles; }
+  /// The robot's triangles drawn in the last frame (fewer with RenderInput::coarse_robot).
+  std::size_t robotTrianglesDrawn() const { return m_robot_triangles_drawn; }
+  /// The share of a link's triangles its coarse mesh keeps at most (vertex clustering,
+  /// mesh_lod.hpp).
+  static constexpr double kCoarseRobotShare = 0.25;
   std::size_t scanVertices() const { return m_scan_vertices; }
   /// Triangles of the scan as drawn (fewer than the scan's on software renderers above the
   /// triangle budget: the level of detail).
@@ -87,6 +94,8 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
     Eigen::Affine3d T_link_geometry = Eigen::Affine3d::Identity();
     Eigen::Vector4f color{0.8f, 0.8f, 0.8f, 1.0f};
     GpuMesh mesh;
+    GpuMesh coarse;  ///< vao 0: the mesh is small enough as it is
+    std::size_t triangles = 0, coarse_triangles = 0;
   };
 
   GpuMesh uploadShaded(const TriangleMesh& mesh);
@@ -107,7 +116,7 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
   bool m_functions_ready = false;
   bool m_software = false;  ///< a software rasteriser (see software())
   std::size_t m_robot_triangles = 0, m_scan_vertices = 0, m_scan_triangles_drawn = 0;
-  std::size_t m_scan_points_drawn = 0;
+  std::size_t m_scan_points_drawn = 0, m_robot_triangles_drawn = 0;
   std::string m_description;
   std::vector<const Solid*> m_translucent;  ///< this frame's translucent solids, reused
 };

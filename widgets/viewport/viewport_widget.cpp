@@ -98,6 +98,12 @@ std::size_t ViewportWidget::scanTrianglesDrawn() const { return m_renderer->scan
 
 std::size_t ViewportWidget::scanPointsDrawn() const { return m_renderer->scanPointsDrawn(); }
 
+std::size_t ViewportWidget::robotTrianglesDrawn() const {
+  return m_renderer->robotTrianglesDrawn();
+}
+
+std::size_t ViewportWidget::robotTriangles() const { return m_renderer->robotTriangles(); }
+
 QString ViewportWidget::hintText() const { return m_hint.text(); }
 
 QString ViewportWidget::clearanceText() const { return m_clearance.text(); }
@@ -394,7 +400,8 @@ void ViewportWidget::drawFrame(unsigned framebuffer, QSize size, qreal dpr, bool
   input.ghosts = &m_ghosts;
   const QSize size_px(input.width_px, input.height_px);
   // A moving view (the camera changed since the last frame and shortly before it, or a drag
-  // moved something) draws fewer of the scan's points; a full frame follows once it rests.
+  // moved something) draws fewer of the scan's points and the robot's coarse meshes; a full
+  // frame follows once it rests.
   const bool changed =
       m_drag_moved || input.view != m_drawn_view || input.projection != m_drawn_projection;
   const bool moving = changed && start - m_last_change_s < kMotionWindowS;
@@ -403,6 +410,7 @@ void ViewportWidget::drawFrame(unsigned framebuffer, QSize size, qreal dpr, bool
   if (!full_detail) m_drag_moved = false;
   if (m_last_reduced) {
     input.point_share = kMovingPointShare;
+    input.coarse_robot = true;
     m_rest_timer.start();
   }
   gl->glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);

@@ -6,8 +6,8 @@
 /// (mouseHelp(), the view's status tip). The view frames the robot when a model opens.
 /// It draws into a native OpenGL window (ViewportSurface) that fills it, only when what it
 /// shows changed. On software rasterisers a moving view (the camera moving from frame to frame,
-/// something dragged) draws half of the scan's points; the frame after the view rests,
-/// grabFramebuffer() and the screenshots draw them all.
+/// something dragged) draws half of the scan's points and the robot's coarse meshes; the frame
+/// after the view rests, grabFramebuffer() and the screenshots draw everything in full.
 
 #include <Eigen/Geometry>
 #include <QElapsedTimer>
@@ -132,7 +132,8 @@ class ViewportWidget : public QWidget {
   void setMeasureFrames(bool on) { m_measure = on; }
   double lastFrameMs() const { return m_last_frame_ms; }
   /// Whether a moving view draws a reduced frame (on software rasterisers; on by default):
-  /// kMovingPointShare of the scan's points (of its budget), a uniform subsample. The view moves
+  /// kMovingPointShare of the scan's points (of its budget), a uniform subsample, and the robot's
+  /// coarse meshes (SceneRenderer::kCoarseRobotShare of each link's triangles). The view moves
   /// while the camera changes on frames less than kMotionWindowS apart, or while a drag moves
   /// something; kRestMs after its last reduced frame it draws a full one.
   void setReduceWhileMoving(bool on) { m_reduce_while_moving = on; }
@@ -145,6 +146,9 @@ class ViewportWidget : public QWidget {
   std::size_t scanTrianglesDrawn() const;
   /// Scan points as drawn (the point budget on software renderers); 0 for a mesh or no scan.
   std::size_t scanPointsDrawn() const;
+  /// The robot's triangles as uploaded, and as drawn in the last frame (fewer while it moves).
+  std::size_t robotTriangles() const;
+  std::size_t robotTrianglesDrawn() const;
   double framesPerSecond() const { return m_fps; }
   /// Frames drawn since the view was made. The view draws only when what it shows changed
   /// (the robot, the camera, the hand tracer, the collision check's closest pair, a setting).
