@@ -3,7 +3,8 @@
 /// Borrel 1993). Each occupied cell becomes one vertex (the mean of its vertices, their mean
 /// colour); triangles whose corners fall in three different cells survive, re-indexed. The
 /// viewport draws the coarse mesh on software rasterisers when a scan exceeds the triangle
-/// budget, so a 1-million-triangle scan stays interactive instead of being dropped.
+/// budget, so a 1-million-triangle scan stays interactive instead of being dropped, and the
+/// robot's coarse link meshes while the view moves (SceneRenderer::kCoarseRobotShare).
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -1,8 +1,9 @@
 #pragma once
 /// The viewport's OpenGL renderer. GLSL 330 core or 300 es shaders through
 /// QOpenGLExtraFunctions, so it runs on desktop GL ≥ 3.3, GLES 3 and Mesa llvmpipe alike.
-/// The robot's visual meshes are uploaded once per model, one buffer per link geometry; a joint
-/// update changes only the per-draw transforms. Every method needs the widget's context current.
+/// The robot's visual meshes are uploaded once per model, one buffer per link geometry (and one
+/// for its coarse copy, drawn while the view moves); a joint update changes only the per-draw
+/// transforms. Every method needs the widget's context current.
 
 #include <QOpenGLExtraFunctions>
 #include <array>
