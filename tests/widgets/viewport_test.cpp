@@ -8,9 +8,11 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QVBoxLayout>
 #include <QWheelEvent>
 #include <QWindow>
 #include <algorithm>
+#include <functional>
 #include <memory>
 #include <random>
 
@@ -56,6 +58,25 @@ int countPixels(const QImage& image, bool (*test)(QRgb), const QRectF& inside = 
       }
   if (in) *in = n_in;
   return n;
+}
+
+QStringList* g_warnings = nullptr;
+QtMessageHandler g_previous_handler = nullptr;
+
+void recordWarning(QtMsgType type, const QMessageLogContext& context, const QString& message) {
+  if (g_warnings && (type == QtWarningMsg || type == QtCriticalMsg)) g_warnings->append(message);
+  if (g_previous_handler) g_previous_handler(type, context, message);
+}
+
+/// Qt's warnings (and critical messages) while `what` runs.
+QStringList warningsDuring(const std::function<void()>& what) {
+  QStringList warnings;
+  g_warnings = &warnings;
+  g_previous_handler = qInstallMessageHandler(recordWarning);
+  what();
+  qInstallMessageHandler(g_previous_handler);
+  g_warnings = nullptr;
+  return warnings;
 }
 
 double median(std::vector<double> v) {
@@ -351,6 +372,114 @@ class ViewportTest : public QObject {
     QVERIFY(m_controller->home());
     QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
     m_view->fitView();
+  }
+
+  void aMovingViewDrawsFewerPointsAndInFullAtRest() {
+    // An orbit drag over the demo scan: once the camera moves from frame to frame the view draws
+    // half of the scan's points and the robot's coarse meshes on software GL (everything in full
+    // elsewhere); the frame it draws by itself once the drag rests, and a grab in the middle of
+    // it, are full.
+    std::string error;
+    QVERIFY2(m_controller->scans().load(demoScanFile(), error), error.c_str());
+    QVERIFY(!m_view->grabFramebuffer().isNull());
+    QVERIFY(!m_view->lastFrameReduced());
+    const std::size_t all = m_view->scanPointsDrawn();
+    QVERIFY(all > 0 && all <= m_controller->scans().scan().points.size());
+    const auto reducedPoints = static_cast<std::size_t>(
+        std::lround(ViewportWidget::kMovingPointShare * static_cast<double>(all)));
+    const QPoint start(20, m_view->height() - 20);  // off the robot: the drag orbits
+    QTest::mousePress(m_view.get(), Qt::LeftButton, {}, start);
+    int reduced = 0, full = 0;
+    for (int k = 1; k <= 8; ++k) {
+      const std::size_t before = m_view->framesDrawn();
+      QTest::mouseMove(m_view.get(), start + QPoint(12 * k, -6 * k));
+      QVERIFY(test::waitFor([&] { return m_view->framesDrawn() > before; }));
+      if (m_view->lastFrameReduced()) {
+        ++reduced;
+        QCOMPARE(m_view->scanPointsDrawn(), reducedPoints);
+        QVERIFY(m_view->robotTrianglesDrawn() < m_view->robotTriangles() / 2);
+        if (reduced == 3) {
+          // The coarse robot is where the robot is: on the screen, its orange lies in the
+          // robot's projected box.
+          QCoreApplication::processEvents();
+          const QPoint at = m_view->mapToGlobal(QPoint(0, 0));
+          const QImage screen =
+              m_view->screen()
+                  ->grabWindow(0, at.x(), at.y(), m_view->width(), m_view->height())
+                  .toImage()
+                  .convertToFormat(QImage::Format_RGB32);
+          const qreal dpr = screen.width() / static_cast<qreal>(m_view->width());
+          QRectF box = robotScreenRect(*m_controller, m_view->camera());
+          box = QRectF(box.topLeft() * dpr, box.size() * dpr);
+          int inside = 0;
+          const int orange = countPixels(screen, test::isOrange, box, &inside);
+          QVERIFY2(orange > 1000, "the coarse robot is missing from the screen");
+          QVERIFY2(inside >= orange * 0.99, "the coarse robot's orange lies outside its box");
+        }
+      } else {
+        ++full;
+        QCOMPARE(m_view->scanPointsDrawn(), all);
+        QCOMPARE(m_view->robotTrianglesDrawn(), m_view->robotTriangles());
+      }
+      if (k == 4) {  // a grab while the view moves is drawn in full
+        QVERIFY(!m_view->grabFramebuffer().isNull());
+        QVERIFY(!m_view->lastFrameReduced());
+        QCOMPARE(m_view->scanPointsDrawn(), all);
+      }
+    }
+    qInfo("drag: %d reduced and %d full frames while moving", reduced, full);
+    if (m_view->softwareRendering())
+      QVERIFY2(reduced >= 5, "the moving view drew its frames in full");
+    else
+      QCOMPARE(reduced, 0);
+    // The pointer rests (the button still down): the view draws one full frame by itself.
+    const std::size_t moved = m_view->framesDrawn();
+    QVERIFY2(test::waitFor([&] { return m_view->framesDrawn() > moved; }, 2000) ||
+                 !m_view->lastFrameReduced(),
+             "no frame once the view rested");
+    QVERIFY(!m_view->lastFrameReduced());
+    QCOMPARE(m_view->scanPointsDrawn(), all);
+    QCOMPARE(m_view->robotTrianglesDrawn(), m_view->robotTriangles());
+    QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, start + QPoint(96, -48));
+    m_controller->scans().clear();
+    m_view->setViewPreset(ViewPreset::Front);
+    m_view->fitView();
+  }
+
+  void closingFreesTheGlResourcesInTheirContext() {
+    // The app's window goes with the view inside it: the top level's native window goes first
+    // and takes the view's with it, before the view itself is deleted. The view's textures (its
+    // text boxes), buffers and shaders are freed while their context is still current: Qt warns
+    // ("Texture has not been destroyed") of any freed after. Also a view deleted on its own.
+    for (const bool in_window : {true, false}) {
+      auto window = std::make_unique<QWidget>();
+      ViewportWidget* view = nullptr;
+      std::unique_ptr<ViewportWidget> alone;
+      if (in_window) {
+        view = new ViewportWidget(*m_controller, window.get());
+        (new QVBoxLayout(window.get()))->addWidget(view);
+        window->resize(640, 480);
+        window->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window.get()));
+      } else {
+        alone = std::make_unique<ViewportWidget>(*m_controller);
+        view = alone.get();
+        view->resize(640, 480);
+        view->show();
+        QVERIFY(QTest::qWaitForWindowExposed(view));
+      }
+      // A frame on screen and one grabbed: the hint's box is a texture by now.
+      QVERIFY(test::waitFor([&] { return view->framesDrawn() > 0; }));
+      QVERIFY(!view->grabFramebuffer().isNull());
+      QVERIFY(!view->hintText().isEmpty());
+      const QStringList warnings = warningsDuring([&] {
+        window.reset();
+        alone.reset();
+      });
+      QVERIFY2(warnings.isEmpty(), qPrintable((in_window ? QString("closing the window: ")
+                                                         : QString("deleting the view: ")) +
+                                              warnings.join(" | ")));
+    }
   }
 
   void frameTimesAgainstAnEmptyScene() {

@@ -1,8 +1,9 @@
 #pragma once
 /// The viewport's OpenGL renderer. GLSL 330 core or 300 es shaders through
 /// QOpenGLExtraFunctions, so it runs on desktop GL ≥ 3.3, GLES 3 and Mesa llvmpipe alike.
-/// The robot's visual meshes are uploaded once per model, one buffer per link geometry; a joint
-/// update changes only the per-draw transforms. Every method needs the widget's context current.
+/// The robot's visual meshes are uploaded once per model, one buffer per link geometry (and one
+/// for its coarse copy, drawn while the view moves); a joint update changes only the per-draw
+/// transforms. Every method needs the widget's context current.
 
 #include <QOpenGLExtraFunctions>
 #include <array>
@@ -28,6 +29,11 @@ struct RenderInput {
   const std::vector<FrameTint>* tints = nullptr;  ///< links mixed with a colour (clearance)
   bool show_scan = true;
   float point_size_px = 2.0f;
+  /// Share of the scan's points drawn (of the budget on software renderers): fewer while the
+  /// view moves, any share a uniform subsample (the points go up shuffled).
+  float point_share = 1.0f;
+  /// The robot's coarse meshes (kCoarseRobotShare of each link's triangles): a moving view.
+  bool coarse_robot = false;
   const Overlay* overlay = nullptr;
   /// Translucent ghost robots (trajectory preview): per ghost, every frame's pose (base).
   const std::vector<std::vector<Eigen::Isometry3d>>* ghosts = nullptr;
@@ -54,13 +60,18 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
   void render(const RenderInput& input);
 
   std::size_t robotTriangles() const { return m_robot_triangles; }
+  /// The robot's triangles drawn in the last frame (fewer with RenderInput::coarse_robot).
+  std::size_t robotTrianglesDrawn() const { return m_robot_triangles_drawn; }
+  /// The share of a link's triangles its coarse mesh keeps at most (vertex clustering,
+  /// mesh_lod.hpp).
+  static constexpr double kCoarseRobotShare = 0.25;
   std::size_t scanVertices() const { return m_scan_vertices; }
   /// Triangles of the scan as drawn (fewer than the scan's on software renderers above the
   /// triangle budget: the level of detail).
   std::size_t scanTrianglesDrawn() const { return m_scan_triangles_drawn; }
-  /// Points of a cloud scan as drawn: a uniform subsample on software renderers above the point
-  /// budget (the points go up shuffled, so any prefix is one).
-  std::size_t scanPointsDrawn() const;
+  /// Points of a cloud scan drawn in the last frame: a uniform subsample on software renderers
+  /// above the point budget, and fewer while the view moves (RenderInput::point_share).
+  std::size_t scanPointsDrawn() const { return m_scan_points_drawn; }
   /// True on software rasterisers (Mesa llvmpipe/softpipe, SwiftShader): no multisampling,
   /// lighting per vertex, the scan's point and triangle budgets.
   bool software() const { return m_software; }
@@ -84,6 +95,8 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
     Eigen::Affine3d T_link_geometry = Eigen::Affine3d::Identity();
     Eigen::Vector4f color{0.8f, 0.8f, 0.8f, 1.0f};
     GpuMesh mesh;
+    GpuMesh coarse;  ///< vao 0: the mesh is small enough as it is
+    std::size_t triangles = 0, coarse_triangles = 0;
   };
 
   GpuMesh uploadShaded(const TriangleMesh& mesh);
@@ -104,6 +117,7 @@ class SceneRenderer : protected QOpenGLExtraFunctions {
   bool m_functions_ready = false;
   bool m_software = false;  ///< a software rasteriser (see software())
   std::size_t m_robot_triangles = 0, m_scan_vertices = 0, m_scan_triangles_drawn = 0;
+  std::size_t m_scan_points_drawn = 0, m_robot_triangles_drawn = 0;
   std::string m_description;
   std::vector<const Solid*> m_translucent;  ///< this frame's translucent solids, reused
 };
