@@ -336,7 +336,7 @@ std::vector<Command> registrationCommands() {
        "  --all-surfaces       use the whole robot surface, not only what the headset saw\n"
        "  --poisson            Poisson-disk instead of uniform sampling of mesh scans\n"
        "  --candidates         list every hypothesis the search refined (diagnostics)\n"
-       "  --min-fitness F      gate: least inlier share of the visible model (default 0.3)\n"
+       "  --min-fitness F      gate: least inlier share of the visible model (default 0.35)\n"
        "  --max-rms-mm R       gate: largest closest-point RMS (default 12)\n"
        "  --min-explained E    gate: least share of the scan near the robot that lies on it\n"
        "                       (default 0.88)\n"

@@ -6,6 +6,7 @@
 
 #include "core/registration/cloud_ops.hpp"
 #include "core/registration/coarse_search.hpp"
+#include "core/registration/map_bend.hpp"
 #include "core/registration/pcl_bridge.hpp"
 #include "core/registration/point_to_plane_icp.hpp"
 #include "core/registration/registration_context.hpp"
@@ -377,6 +378,7 @@ void alignOurs(const Context& c, RegistrationResult& result) {
   winner.iterations += icp.iterations;
   winner.converged = icp.converged;
   expectedPrecision(icp, winner.T, planar, up, result);
+  result.map_bend_mm = 1000.0 * mapBend(c.fine, planes.planes, winner.T.translation(), 2.0);
   c.stages.lap("icp");
 
   result.T_world_base = winner.T;

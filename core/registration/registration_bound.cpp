@@ -7,9 +7,9 @@
 namespace hg {
 namespace {
 
-// Calibrated on the registration bench (tests/bench/RESULTS.md, scenes 100–131 of each variant,
-// user seeds; reported on scenes 0–15): the smallest factors for which the truth lies within the
-// bound for ≥ 95 % of accepted results, at the lowest median bound / error.
+// Calibrated on the registration bench (tests/bench/RESULTS.md, scenes 100–131 of each variant;
+// reported on scenes 0–31): the smallest factors for which the truth lies within the bound for
+// ≥ 95 % of accepted results, at the lowest median bound / error.
 /// σ → 95 %: the normal equations' worst-axis 1σ understates the error (the model's sampling and
 /// visibility bias it, not noise alone; χ² alone would give 2.8), so the factors are measured:
 /// on the ideal variant the translation error reaches 6.4 σ, the rotation error 7 σ.
@@ -17,8 +17,16 @@ constexpr double kTranslationFactor = 6.5;
 constexpr double kRotationFactor = 5.5;
 /// The fused mesh's systematic error as a share of its resolution h: the base origin's, and the
 /// rotation's over the robot's radius.
-constexpr double kSystematicShare = 0.325;
+constexpr double kSystematicShare = 0.08;
 constexpr double kSystematicTurnShare = 0.675;
+/// A fused map's warp moves the robot's surface as it bends the planes around it (map_bend.hpp):
+/// the base origin by up to this many times the planes' RMS bend (issue 27's 1.5 cm warps: the
+/// best rigid fit to the warped robot lies up to 12.7 mm off the truth, the bend 1–3 mm).
+constexpr double kBendFactor = 6.0;
+/// A fused map also moves and turns the robot by what neither the fit nor the bend shows: the
+/// least bound on a mesh, mm and deg.
+constexpr double kMeshShiftMm = 3.0;
+constexpr double kMeshTurnDeg = 0.2;
 
 }  // namespace
 
@@ -43,16 +51,20 @@ double meshResolution(const Scan& scan, const Eigen::Vector3d& centre, double ra
 }
 
 RegistrationBound registrationBound(double sigma_mm, double sigma_deg, double spacing_m,
-                                    double resolution_m, double robot_radius_m) {
+                                    double resolution_m, double robot_radius_m, double bend_m) {
   const double inflation =
       spacing_m > 0.0 && resolution_m > spacing_m ? resolution_m / spacing_m : 1.0;
   const double stat_mm = kTranslationFactor * inflation * sigma_mm;
   const double stat_deg = kRotationFactor * inflation * sigma_deg;
+  if (!(resolution_m > 0.0)) return {stat_mm, stat_deg};  // a cloud: no fused map's errors
   const double sys_mm = 1000.0 * kSystematicShare * resolution_m;
+  const double warp_mm = 1000.0 * kBendFactor * bend_m;
   const double sys_deg = robot_radius_m > 0.0
                              ? 180.0 / M_PI * kSystematicTurnShare * resolution_m / robot_radius_m
                              : 0.0;
-  return {std::hypot(stat_mm, sys_mm), std::hypot(stat_deg, sys_deg)};
+  return {std::sqrt(stat_mm * stat_mm + sys_mm * sys_mm + warp_mm * warp_mm +
+                    kMeshShiftMm * kMeshShiftMm),
+          std::sqrt(stat_deg * stat_deg + sys_deg * sys_deg + kMeshTurnDeg * kMeshTurnDeg)};
 }
 
 }  // namespace hg

@@ -6,7 +6,8 @@
 /// of N correspondences spaced s apart only N·(s/h)² are independent (h: the mesh's median edge
 /// length; a cloud's points are independent, h = s): σ grows by h/s. A TSDF mesh also bends
 /// and shifts the surface by a fraction of its resolution that no fit can see (the synthetic
-/// realistic variant's warp; a headset's fused map): a systematic term proportional to h.
+/// realistic variant's warp; a headset's fused map): a systematic term proportional to h, one
+/// proportional to how far the map's large planes bend (map_bend.hpp) and a least rotation.
 /// The constants were calibrated on the registration bench (tests/bench/RESULTS.md).
 
 #include <Eigen/Core>
@@ -26,8 +27,9 @@ struct RegistrationBound {
 double meshResolution(const Scan& scan, const Eigen::Vector3d& centre, double radius_m);
 
 /// The bound from the fit's 1σ errors (mm, deg), the scan's point spacing and its mesh
-/// resolution (m; 0 for clouds) and the robot's radius (m, the lever of a rotation error).
+/// resolution (m; 0 for clouds, which get no fused map's terms), the robot's radius (m, the lever
+/// of a rotation error) and the RMS bend of the scan's large planes (m, mapBend()).
 RegistrationBound registrationBound(double sigma_mm, double sigma_deg, double spacing_m,
-                                    double resolution_m, double robot_radius_m);
+                                    double resolution_m, double robot_radius_m, double bend_m);
 
 }  // namespace hg

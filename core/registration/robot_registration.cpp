@@ -293,9 +293,10 @@ RegistrationResult prepareAlignEvaluate(
     align(context, result);
     evaluate(context, result);
     if (result.sigma_translation_mm > 0.0) {  // ours' fit: its 95 % bound
-      const RegistrationBound bound = registrationBound(
-          result.sigma_translation_mm, result.sigma_rotation_deg, spacing,
-          meshResolution(scene, result.T_world_base.translation(), model.radius), model.radius);
+      const RegistrationBound bound =
+          registrationBound(result.sigma_translation_mm, result.sigma_rotation_deg, spacing,
+                            meshResolution(scene, result.T_world_base.translation(), model.radius),
+                            model.radius, result.map_bend_mm / 1000.0);
       result.bound_mm = bound.mm;
       result.bound_deg = bound.deg;
     }

@@ -76,7 +76,8 @@ struct RegistrationSettings {
   double trim_fraction = 0.1;      ///< share of the farthest pairs each fine ICP iteration drops
 
   // Quality gate.
-  double min_fitness = 0.3;     ///< inlier share of the visible model points
+  double min_fitness = 0.35;    ///< inlier share of the visible model points (0.35: the bench's
+                                ///< wrong one-sided poses that explain the scan reach 0.34)
   double max_rms_mm = 12.0;     ///< closest-point RMS over the inliers
   double max_ambiguity = 0.85;  ///< runner-up support / best support (ours only)
   double min_explained = 0.88;  ///< of the scan near the posed robot, the share on its surface
@@ -133,8 +134,10 @@ struct RegistrationResult {
   double sigma_rotation_deg = 0.0;    ///< ours: expected 1σ rotation error (worst axis)
   double bound_mm = 0.0;  ///< ours: 95 % bound on the base origin's error (registration_bound.hpp);
                           ///< 0: none (the paper's pipeline, evaluatePose, refinePose)
-  double bound_deg = 0.0;                   ///< ours: 95 % bound on the rotation error; 0: none
-  int iterations = 0;                       ///< ICP iterations of the chosen hypothesis
+  double bound_deg = 0.0;    ///< ours: 95 % bound on the rotation error; 0: none
+  double map_bend_mm = 0.0;  ///< ours: RMS bend of the scan's large planes near the robot
+                             ///< (map_bend.hpp), the map's warp that a rigid fit cannot see
+  int iterations = 0;        ///< ICP iterations of the chosen hypothesis
   std::vector<double> residual_history_mm;  ///< ours: point-to-plane residual RMS of each
                                             ///< iteration of the final alignment (empty for the
                                             ///< paper's pipeline, whose PCL ICP reports none)

@@ -584,7 +584,8 @@ int sweep(int argc, char** argv) {
                   "  [%s scene %d %s] err %.2f mm %.3f deg (fit %.2f mm %.3f deg; base x %.1f y "
                   "%.1f z %.1f mm), fitness "
                   "%.2f rms %.1f amb %.2f floor %d %.0f ms expl %.3f cov %.2f rot %.3f %.3f %.3f "
-                  "conv %d it %d sig %.2f mm %.3f deg bound %.2f mm %.3f deg res %.1f mm acc %d\n",
+                  "conv %d it %d sig %.3f mm %.4f deg bound %.2f mm %.3f deg res %.1f mm "
+                  "inlier %.1f mm bend %.2f mm acc %d\n",
                   name.c_str(), s, seed.label.c_str(), run.error.mm, run.error.deg,
                   run.fit_error.mm, run.fit_error.deg, 1000 * d.x(), 1000 * d.y(), 1000 * d.z(),
                   result.fitness, result.rms_mm, result.ambiguity, result.floor_found,
@@ -592,7 +593,7 @@ int sweep(int argc, char** argv) {
                   rotvec.z(), result.converged, result.iterations, result.sigma_translation_mm,
                   result.sigma_rotation_deg, result.bound_mm, result.bound_deg,
                   1000.0 * hg::meshResolution(scene.scan, result.T_world_base.translation(), 1.5),
-                  result.gate.accepted);
+                  1000.0 * result.inlier_distance_m, result.map_bend_mm, result.gate.accepted);
               if (!std::isnan(run.explained_at_result))
                 std::printf(
                     "  [%s scene %d %s] explained at the result %.3f, at the warp fit %.3f\n",

@@ -183,11 +183,11 @@ class PanelsTest : public QObject {
 
   void showsEnoughDigitsToTellTheFitnessFromItsLimit() {
     RegistrationPanel panel(*m_controller);
-    emit panel.job()->finished(test::fakeRegistrationResult(0.297, 5));  // the limit is 0.30
+    emit panel.job()->finished(test::fakeRegistrationResult(0.347, 5));  // the limit is 0.35
     QVERIFY(panel.hasPendingResult());
-    QVERIFY2(panel.resultText().contains("fails the gate: fitness 0.297 is below 0.300"),
+    QVERIFY2(panel.resultText().contains("fails the gate: fitness 0.347 is below 0.350"),
              qPrintable(panel.resultText()));
-    QVERIFY2(panel.results()->metric("gate").contains("0.297 is below 0.300"),
+    QVERIFY2(panel.results()->metric("gate").contains("0.347 is below 0.350"),
              qPrintable(panel.results()->metric("gate")));
     QVERIFY(!panel.acceptResult());
     QVERIFY(panel.rejectResult());
@@ -196,13 +196,13 @@ class PanelsTest : public QObject {
 
   void aRejectionOnAOneSidedScanSaysWhereToScanFrom() {
     RegistrationPanel panel(*m_controller);
-    RegistrationJobResult job = test::fakeRegistrationResult(0.297, 5);
+    RegistrationJobResult job = test::fakeRegistrationResult(0.347, 5);
     job.registration.side_coverage = {.front = 0.34, .back = 0.42, .left = 0.71, .right = 0.08};
     job.registration.advice = secondViewAdvice(job.registration.side_coverage);
     emit panel.job()->finished(job);
     const QString advice("the scan shows the robot's left side only: scan it from its right");
     QCOMPARE(panel.results()->metric("advice"), advice);
-    QVERIFY2(panel.resultText().endsWith("0.300: the model does not match the scan; " + advice),
+    QVERIFY2(panel.resultText().endsWith("0.350: the model does not match the scan; " + advice),
              qPrintable(panel.resultText()));
     QVERIFY(panel.rejectResult());
     emit panel.job()->finished(test::fakeRegistrationResult(0.9, 5));

@@ -82,6 +82,48 @@ TEST(RealisticRegistration, TheYawRingLeavesAWrongBasinForThePoseThatExplainsThe
   EXPECT_GT(r.explained, 0.8);
 }
 
+TEST(RealisticRegistration, TheBoundCoversTheTruthAndCarriesTheMapsBend) {
+  // Seeds 21 and 22 (accepted from user seeds, above): the truth lies within the 95 % bound,
+  // which holds the bend of the scan's planes (6 × its RMS) and a mesh's least 3 mm and 0.2°.
+  for (std::uint64_t seed : {21u, 22u}) {
+    const SyntheticScene& scene = realistic(seed);
+    const RegistrationResult r =
+        registerRobot(meshScan(scene), test::kr5().model, test::kr5().kinematics, test::homePose(),
+                      test::seedNear(scene.T_world_base, Eigen::Vector3d(0.05, 0.0, 0.0), -10.0));
+    ASSERT_EQ(r.status, RegistrationStatus::Ok) << r.message;
+    const auto e = poseError(scene.T_world_base, r.T_world_base);
+    EXPECT_LE(e.mm, r.bound_mm) << "seed " << seed;
+    EXPECT_LE(e.deg, r.bound_deg) << "seed " << seed;
+    EXPECT_GT(r.map_bend_mm, 0.0) << "seed " << seed;
+    EXPECT_GE(r.bound_mm, 6.0 * r.map_bend_mm) << "seed " << seed;
+    EXPECT_GE(r.bound_mm, 3.0) << "seed " << seed;
+    EXPECT_GE(r.bound_deg, 0.2) << "seed " << seed;
+  }
+}
+
+TEST(RealisticQualityGate, RejectsTheOneSidedWrongPoseOfBenchScene22OnItsFitness) {
+  // Seed 1022 (the registration bench's scene 22): one viewpoint, 16–18 % of the robot covered,
+  // a 2 cm warp. From the bench's user seed the result lies 27 mm and 1.4° off the truth (outside
+  // issue 27's 20 mm / 2°) and explains 0.94 of the scan, but only 0.34 of the visible model
+  // has a scan point near it: under the gate's 0.35, rejected, with the side to scan from.
+  const SyntheticScene& scene = realistic(1022);
+  Rng rng(22 * 977 + 5);  // the bench's userSeed() of scene 22
+  Eigen::Vector3d offset(rng.normal(), rng.normal(), rng.normal());
+  offset = 0.05 * offset.normalized();
+  const Eigen::Vector3d x = scene.T_world_base.linear().col(0);
+  const double yaw =
+      std::atan2(x.y(), x.x()) + (rng.uniform() < 0.5 ? -1.0 : 1.0) * 10.0 * M_PI / 180.0;
+  const RegistrationResult r =
+      registerRobot(meshScan(scene), test::kr5().model, test::kr5().kinematics, test::homePose(),
+                    seedPose(scene.T_world_base.translation() + offset, yaw));
+  ASSERT_EQ(r.status, RegistrationStatus::Ok) << r.message;
+  const auto e = poseError(scene.T_world_base, r.T_world_base);
+  EXPECT_GT(e.mm, 20.0);
+  EXPECT_FALSE(r.gate.accepted);
+  EXPECT_EQ(r.gate.failed, "fitness") << r.gate.reason;
+  EXPECT_FALSE(r.advice.empty());
+}
+
 TEST(RealisticQualityGate, RejectsPosesKnownToBeWrongAndNamesWhy) {
   const SyntheticScene& scene = realistic(21);
   const Scan scan = meshScan(scene);

@@ -1,7 +1,8 @@
 // The 95 % bound's parts (core/registration/registration_bound.hpp) against hand-computed
 // figures: a mesh's resolution is its median edge near the robot, a cloud has none; the bound
-// inflates σ by the mesh's resolution over the scan spacing and adds a systematic term in
-// quadrature. Its calibration is the bench's (tests/bench/RESULTS.md).
+// inflates σ by the mesh's resolution over the scan spacing and adds, on a mesh, a systematic
+// term, the map's bend and a least rotation in quadrature. Its calibration is the bench's
+// (tests/bench/RESULTS.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -36,16 +37,19 @@ TEST(RegistrationBound, AMeshsResolutionIsItsMedianEdgeNearTheRobot) {
 }
 
 TEST(RegistrationBound, InflatesSigmaByTheResolutionOverTheSpacingAndAddsTheMeshsOwnError) {
-  // A cloud: independent points, no systematic term; the calibrated factors 6.5 and 5.5.
-  const RegistrationBound cloud = registrationBound(1.0, 0.1, 0.012, 0.0, 1.4);
+  // A cloud: independent points, no fused map's terms (even with a bend); the factors 6.5, 5.5.
+  const RegistrationBound cloud = registrationBound(1.0, 0.1, 0.012, 0.0, 1.4, 0.002);
   EXPECT_NEAR(cloud.mm, 6.5, 1e-12);
   EXPECT_NEAR(cloud.deg, 0.55, 1e-12);
-  // A 3 cm mesh sampled 1.5 cm apart: σ × 2, and 0.325 × 30 mm, 0.675 × 0.03 / 1.4 rad.
-  const RegistrationBound mesh = registrationBound(1.0, 0.1, 0.015, 0.03, 1.4);
-  EXPECT_NEAR(mesh.mm, std::hypot(13.0, 9.75), 1e-9);
-  EXPECT_NEAR(mesh.deg, std::hypot(1.1, 0.675 * 0.03 / 1.4 * 180.0 / M_PI), 1e-9);
-  // A mesh finer than the spacing inflates nothing.
-  EXPECT_NEAR(registrationBound(1.0, 0.1, 0.02, 0.01, 1.4).mm, std::hypot(6.5, 3.25), 1e-9);
+  // A 3 cm mesh sampled 1.5 cm apart, planes bent by 2 mm RMS: σ × 2; 0.08 × 30 mm, 6 × 2 mm
+  // and the least 3 mm; 0.675 × 0.03 / 1.4 rad and the least 0.2°.
+  const RegistrationBound mesh = registrationBound(1.0, 0.1, 0.015, 0.03, 1.4, 0.002);
+  EXPECT_NEAR(mesh.mm, std::sqrt(13.0 * 13.0 + 2.4 * 2.4 + 12.0 * 12.0 + 3.0 * 3.0), 1e-9);
+  const double turn_deg = 0.675 * 0.03 / 1.4 * 180.0 / M_PI;
+  EXPECT_NEAR(mesh.deg, std::sqrt(1.1 * 1.1 + turn_deg * turn_deg + 0.2 * 0.2), 1e-9);
+  // A mesh finer than the spacing inflates nothing; unbent planes add nothing.
+  EXPECT_NEAR(registrationBound(1.0, 0.1, 0.02, 0.01, 1.4, 0.0).mm,
+              std::sqrt(6.5 * 6.5 + 0.8 * 0.8 + 3.0 * 3.0), 1e-9);
 }
 
 }  // namespace
