@@ -60,6 +60,33 @@
     </message>
 </context>
 <context>
+    <name>hg::CollisionAdapter</name>
+    <message>
+        <source>Collision checking on.</source>
+        <translation>Kollisionsprüfung ein.</translation>
+    </message>
+    <message>
+        <source>Collision checking off.</source>
+        <translation>Kollisionsprüfung aus.</translation>
+    </message>
+    <message>
+        <source>Per-cycle scan check on (%1 cm field).</source>
+        <translation>Scan-Prüfung in jedem Zyklus aktiv (%1-cm-Distanzfeld).</translation>
+    </message>
+    <message>
+        <source>Per-cycle scan check not built: %1</source>
+        <translation>Scan-Prüfung in jedem Zyklus nicht aufgebaut: %1</translation>
+    </message>
+    <message>
+        <source>Collision checking: %1</source>
+        <translation>Kollisionsprüfung: %1</translation>
+    </message>
+    <message>
+        <source>Collision checking against the scan (%1 points): motion slows near it and stops short of it.</source>
+        <translation>Kollisionsprüfung gegen den Scan (%1 Punkte): Bewegungen werden in seiner Nähe langsamer und halten vor ihm an.</translation>
+    </message>
+</context>
+<context>
     <name>hg::ConnectionsPanel</name>
     <message>
         <source>disconnected</source>
@@ -417,6 +444,17 @@ Zuerst %3 lesen: Dort steht, wohin jede Datei auf der Steuerung gehört und wie 
 
 Zuerst %3 lesen: Dort steht, wohin jede Datei auf der Steuerung gehört und wie HandGuide dafür gestartet wird.</numerusform>
         </translation>
+    </message>
+</context>
+<context>
+    <name>hg::GuidanceAdapter</name>
+    <message>
+        <source>Joint command refused: %1</source>
+        <translation>Gelenkbefehl abgelehnt: %1</translation>
+    </message>
+    <message>
+        <source>Moving home.</source>
+        <translation>Fahre in die Grundstellung.</translation>
     </message>
 </context>
 <context>
@@ -1875,14 +1913,6 @@ A %5  B %6  C %7°</translation>
         <translation>%1 (%2 Gelenke) aus %3 geladen</translation>
     </message>
     <message>
-        <source>No robot model is loaded.</source>
-        <translation>Kein Robotermodell geladen.</translation>
-    </message>
-    <message>
-        <source>Moving home.</source>
-        <translation>Fahre in die Grundstellung.</translation>
-    </message>
-    <message>
         <source>Stop: all motion halted.</source>
         <translation>Stopp: alle Bewegungen angehalten.</translation>
     </message>
@@ -1923,26 +1953,6 @@ A %5  B %6  C %7°</translation>
         <translation>Abgelehnt: %1</translation>
     </message>
     <message>
-        <source>Joint command refused: %1</source>
-        <translation>Gelenkbefehl abgelehnt: %1</translation>
-    </message>
-    <message>
-        <source>Collision checking on.</source>
-        <translation>Kollisionsprüfung ein.</translation>
-    </message>
-    <message>
-        <source>Collision checking off.</source>
-        <translation>Kollisionsprüfung aus.</translation>
-    </message>
-    <message>
-        <source>Collision checking: %1</source>
-        <translation>Kollisionsprüfung: %1</translation>
-    </message>
-    <message>
-        <source>Collision checking against the scan (%1 points): motion slows near it and stops short of it.</source>
-        <translation>Kollisionsprüfung gegen den Scan (%1 Punkte): Bewegungen werden in seiner Nähe langsamer und halten vor ihm an.</translation>
-    </message>
-    <message>
         <source>A headset&apos;s registration was accepted: %1</source>
         <translation>Die Registrierung eines Headsets wurde übernommen: %1</translation>
     </message>
@@ -1969,14 +1979,6 @@ A %5  B %6  C %7°</translation>
     <message>
         <source>Drift check: %1. The robot was stopped and the registration is stale; headset input waits for a new accept.</source>
         <translation>Driftprüfung: %1. Der Roboter wurde angehalten und die Registrierung ist veraltet; Headset-Eingaben warten auf eine neue Bestätigung.</translation>
-    </message>
-    <message>
-        <source>Per-cycle scan check on (%1 cm field).</source>
-        <translation>Scan-Prüfung in jedem Zyklus aktiv (%1-cm-Distanzfeld).</translation>
-    </message>
-    <message>
-        <source>Per-cycle scan check not built: %1</source>
-        <translation>Scan-Prüfung in jedem Zyklus nicht aufgebaut: %1</translation>
     </message>
 </context>
 <context>

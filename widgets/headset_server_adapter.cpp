@@ -9,6 +9,7 @@
 #include "core/headset/pairing_token.hpp"
 #include "server/headset_server.hpp"
 #include "widgets/session_controller.hpp"
+#include "widgets/session_slot.hpp"
 
 namespace hg {
 namespace {
@@ -26,8 +27,9 @@ const char* roleKey(headset::Role role) {
 
 }  // namespace
 
-HeadsetServerAdapter::HeadsetServerAdapter(SessionController& controller, QObject* parent)
-    : QObject(parent), m_controller(controller), m_token_file(defaultTokenFile()) {
+HeadsetServerAdapter::HeadsetServerAdapter(const SessionController& controller, SessionSlot& slot,
+                                           QObject* parent)
+    : QObject(parent), m_slot(slot), m_token_file(defaultTokenFile()) {
   connect(&controller, &SessionController::sessionEvents, this,
           &HeadsetServerAdapter::onSessionEvents);
   connect(&controller, &SessionController::stateUpdated, this,
@@ -37,8 +39,8 @@ HeadsetServerAdapter::HeadsetServerAdapter(SessionController& controller, QObjec
   connect(&controller, &SessionController::aboutToChangeModel, this, [this] {
     m_restart_after_model = listening();
     if (m_restart_after_model) {
-      m_controller.log(SessionController::Info,
-                       tr("Headset server: restarting for the new robot model."));
+      emit message(SessionController::Info,
+                   tr("Headset server: restarting for the new robot model."));
       stop();
     }
   });
@@ -84,9 +86,9 @@ bool HeadsetServerAdapter::regenerateToken(std::string& error) {
   }
   m_token.clear();
   if (token(&error).isEmpty()) return false;
-  m_controller.log(SessionController::Info,
-                   tr("Headset server: new pairing token in %1; paired headsets must pair again.")
-                       .arg(QString::fromStdString(m_token_file.string())));
+  emit message(SessionController::Info,
+               tr("Headset server: new pairing token in %1; paired headsets must pair again.")
+                   .arg(QString::fromStdString(m_token_file.string())));
   return true;
 }
 
@@ -99,7 +101,7 @@ std::filesystem::path HeadsetServerAdapter::webClientRoot() {
 
 bool HeadsetServerAdapter::start(const QString& address, quint16 port, std::string& error) {
   stop();
-  Session* session = m_controller.mutableSession();
+  Session* session = m_slot.session.get();
   if (!session) {
     error = tr("No robot model is loaded.").toStdString();
     return false;
@@ -107,8 +109,8 @@ bool HeadsetServerAdapter::start(const QString& address, quint16 port, std::stri
   server::HeadsetServerSettings settings;
   if (!settings.address.setAddress(address)) {
     error = tr("%1 is not an IP address.").arg(address).toStdString();
-    m_controller.log(SessionController::Error,
-                     tr("Headset server: %1").arg(QString::fromStdString(error)));
+    emit message(SessionController::Error,
+                 tr("Headset server: %1").arg(QString::fromStdString(error)));
     return false;
   }
   settings.port = port;
@@ -116,8 +118,8 @@ bool HeadsetServerAdapter::start(const QString& address, quint16 port, std::stri
   headset::HubSettings hub;
   hub.token = token(&error).toStdString();
   if (hub.token.empty()) {
-    m_controller.log(SessionController::Error,
-                     tr("Headset server: %1").arg(QString::fromStdString(error)));
+    emit message(SessionController::Error,
+                 tr("Headset server: %1").arg(QString::fromStdString(error)));
     return false;
   }
   hub.model_load = session->settings().model;
@@ -125,19 +127,19 @@ bool HeadsetServerAdapter::start(const QString& address, quint16 port, std::stri
   m_port_asked = port;
   m_server = std::make_unique<server::HeadsetServer>(*session, std::move(hub), settings);
   connect(m_server.get(), &server::HeadsetServer::logMessage, this,
-          [this](const QString& text) { m_controller.log(SessionController::Info, text); });
+          [this](const QString& text) { emit message(SessionController::Info, text); });
   connect(m_server.get(), &server::HeadsetServer::connectionsChanged, this,
           &HeadsetServerAdapter::onStateUpdated);
   if (!m_server->start(error)) {
     m_server.reset();
-    m_controller.log(SessionController::Error,
-                     tr("Headset server: %1").arg(QString::fromStdString(error)));
+    emit message(SessionController::Error,
+                 tr("Headset server: %1").arg(QString::fromStdString(error)));
     emit serverChanged();
     return false;
   }
   if (m_server->tls())
-    m_controller.log(SessionController::Info,
-                     tr("Headset server TLS fingerprint (SHA-256): %1").arg(fingerprint()));
+    emit message(SessionController::Info,
+                 tr("Headset server TLS fingerprint (SHA-256): %1").arg(fingerprint()));
   emit serverChanged();
   return true;
 }
@@ -149,7 +151,7 @@ void HeadsetServerAdapter::stop() {
   m_server.reset();
   m_traces.clear();
   m_connections_key.clear();
-  if (was_listening) m_controller.log(SessionController::Info, tr("Headset server stopped."));
+  if (was_listening) emit message(SessionController::Info, tr("Headset server stopped."));
   emit serverChanged();
   emit connectionsChanged();
   emit handsChanged();

@@ -25,6 +25,7 @@ class HeadsetServer;
 
 class SessionController;
 struct SessionEvent;
+struct SessionSlot;
 
 /// One headset hand's recent positions (world frame, z up), oldest first.
 struct HeadsetHandTrace {
@@ -39,7 +40,10 @@ class HeadsetServerAdapter : public QObject {
  public:
   /// Where the web headset client served at `/` lives (empty: not built).
   static std::filesystem::path webClientRoot();
-  explicit HeadsetServerAdapter(SessionController& controller, QObject* parent = nullptr);
+  /// `slot` holds the Session and outlives this adapter, which follows `controller`'s signals
+  /// (its events, polls and model changes).
+  HeadsetServerAdapter(const SessionController& controller, SessionSlot& slot,
+                       QObject* parent = nullptr);
   ~HeadsetServerAdapter() override;
 
   /// The pairing token file; default `<app config dir>/headset-token`.
@@ -84,13 +88,15 @@ class HeadsetServerAdapter : public QObject {
   void connectionsChanged();
   /// The headsets' hands moved.
   void handsChanged();
+  /// A line for the session log (SessionController::Level).
+  void message(int level, const QString& text);
 
  private:
   void onSessionEvents(const std::vector<SessionEvent>& events);
   void onStateUpdated();
   void sampleHands();
 
-  SessionController& m_controller;
+  SessionSlot& m_slot;
   std::unique_ptr<server::HeadsetServer> m_server;
   std::filesystem::path m_token_file;
   std::string m_token;

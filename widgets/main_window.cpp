@@ -105,7 +105,7 @@ MainWindow::MainWindow(SessionController& controller, const MainWindowOptions& o
   setWindowTitle(tr("HandGuide"));
   setWindowIcon(QIcon(":/icons/handguide.svg"));
   setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
-  m_headset = new HeadsetServerAdapter(controller, this);
+  m_headset = &controller.headset();
   if (ViewportWidget::platformSupported()) {
     m_viewport = new ViewportWidget(controller, this);
     m_viewport->setHeadset(m_headset);
@@ -339,8 +339,8 @@ void MainWindow::createActions() {
   open_trajectory->setObjectName("action_open_trajectory");
   save_trajectory->setObjectName("action_save_trajectory");
   save_trajectory_as->setObjectName("action_save_trajectory_as");
-  QAction* home =
-      action(tr("&Home"), "home", QKeySequence(tr("Ctrl+H")), [this] { m_controller.home(); });
+  QAction* home = action(tr("&Home"), "home", QKeySequence(tr("Ctrl+H")),
+                         [this] { m_controller.guidance().home(); });
   QAction* connect_sim = action(tr("Connect &Simulated Robot"), "", QKeySequence(), [this] {
     std::string error;
     m_controller.robot().connectSimulated(error);
@@ -438,12 +438,12 @@ void MainWindow::createActions() {
   m_collision_action = new QAction(tr("&Collision Checking"), this);
   m_collision_action->setObjectName("action_collision_checking");
   m_collision_action->setCheckable(true);
-  m_collision_action->setChecked(m_controller.collisionChecking());
+  m_collision_action->setChecked(m_controller.collision().checking());
   m_collision_action->setToolTip(
       tr("Slow down near the scan and near the robot's own links, and stop short of them (the "
          "scan once the robot is placed in it)"));
   connect(m_collision_action, &QAction::toggled, this,
-          [this](bool on) { m_controller.setCollisionChecking(on); });
+          [this](bool on) { m_controller.collision().setChecking(on); });
   robot->addAction(m_collision_action);
   QMenu* guidance = menuBar()->addMenu(tr("&Guidance"));
   guidance->addActions({m_push_pull, m_ee_drag});
@@ -639,7 +639,7 @@ void MainWindow::saveSettings() {
   settings.setValue("connection/robot", m_connections->robotSpec());
   settings.setValue("headset/address", m_connections->headsetAddressEdit()->text());
   settings.setValue("headset/port", m_connections->headsetPortBox()->value());
-  settings.setValue("guidance/tcp_speed_cap_mps", m_controller.tcpSpeedCap());
+  settings.setValue("guidance/tcp_speed_cap_mps", m_controller.robot().tcpSpeedCap());
 }
 
 void MainWindow::restoreSettings() {
@@ -656,7 +656,7 @@ void MainWindow::restoreSettings() {
   if (settings.contains("guidance/tcp_speed_cap_mps")) {
     const double saved = settings.value("guidance/tcp_speed_cap_mps").toDouble();
     const double cap = restoredTcpSpeedCap(saved);
-    m_controller.setTcpSpeedCap(cap);
+    m_controller.robot().setTcpSpeedCap(cap);
     if (cap != saved)
       m_controller.log(SessionController::Info,
                        tr("The TCP speed cap starts at %1 mm/s: a raised cap or no cap lasts "

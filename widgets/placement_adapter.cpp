@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "widgets/session_controller.hpp"
+#include "widgets/session_slot.hpp"
 
 namespace hg {
 
@@ -15,15 +15,16 @@ Eigen::Isometry3d SeedPose::T_world_seed() const {
   return T;
 }
 
-PlacementAdapter::PlacementAdapter(SessionController& owner) : QObject(&owner), m_owner(owner) {}
+PlacementAdapter::PlacementAdapter(SessionSlot& slot, QObject* parent)
+    : QObject(parent), m_slot(slot) {}
 
 const Eigen::Isometry3d& PlacementAdapter::T_world_base() const {
   static const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
-  return m_owner.session() ? m_owner.session()->placement().T_world_base() : identity;
+  return m_slot.session ? m_slot.session->placement().T_world_base() : identity;
 }
 
 void PlacementAdapter::setT_world_base(const Eigen::Isometry3d& T_world_base) {
-  Session* session = m_owner.mutableSession();
+  Session* session = m_slot.session.get();
   if (!session) return;
   session->placement().setT_world_base(T_world_base);
   m_announced_generation = session->placement().generation();
@@ -34,7 +35,7 @@ void PlacementAdapter::acceptRegistration(const Eigen::Isometry3d& T_world_base,
                                           const std::string& quality, double rms_mm, double fitness,
                                           const std::string& date_utc,
                                           const PlacementBound& bound) {
-  Session* session = m_owner.mutableSession();
+  Session* session = m_slot.session.get();
   if (!session) return;
   session->placement().acceptRegistration(T_world_base, quality, bound);
   m_announced_generation = session->placement().generation();
@@ -48,7 +49,7 @@ void PlacementAdapter::restoreRegistration(const Eigen::Isometry3d& T_world_base
                                            const std::string& quality, double rms_mm,
                                            double fitness, const std::string& date_utc,
                                            const PlacementBound& bound) {
-  Session* session = m_owner.mutableSession();
+  Session* session = m_slot.session.get();
   if (!session) return;
   session->placement().restoreRegistration(T_world_base, quality, bound);
   m_announced_generation = session->placement().generation();
@@ -59,11 +60,11 @@ void PlacementAdapter::restoreRegistration(const Eigen::Isometry3d& T_world_base
 }
 
 PlacementBound PlacementAdapter::acceptedBound() const {
-  return m_owner.session() ? m_owner.session()->placement().bound() : PlacementBound{};
+  return m_slot.session ? m_slot.session->placement().bound() : PlacementBound{};
 }
 
 void PlacementAdapter::placeManually(const Eigen::Isometry3d& T_world_base) {
-  Session* session = m_owner.mutableSession();
+  Session* session = m_slot.session.get();
   if (!session) return;
   session->placement().placeManually(T_world_base);
   m_announced_generation = session->placement().generation();
@@ -71,7 +72,7 @@ void PlacementAdapter::placeManually(const Eigen::Isometry3d& T_world_base) {
 }
 
 bool PlacementAdapter::sessionPlacementChanged() {
-  const Session* session = m_owner.session();
+  const Session* session = m_slot.session.get();
   if (!session || session->placement().generation() == m_announced_generation) return false;
   m_announced_generation = session->placement().generation();
   if (placement() == Placement::Registered) {  // accepted elsewhere: dated now, figures unknown
@@ -83,11 +84,11 @@ bool PlacementAdapter::sessionPlacementChanged() {
 }
 
 void PlacementAdapter::sessionReplaced() {
-  m_announced_generation = m_owner.session() ? m_owner.session()->placement().generation() : 0;
+  m_announced_generation = m_slot.session ? m_slot.session->placement().generation() : 0;
 }
 
 Placement PlacementAdapter::placement() const {
-  return m_owner.session() ? m_owner.session()->placement().kind() : Placement::None;
+  return m_slot.session ? m_slot.session->placement().kind() : Placement::None;
 }
 
 void PlacementAdapter::setDisplayScale(double scale) {

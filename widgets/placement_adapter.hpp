@@ -14,7 +14,7 @@
 
 namespace hg {
 
-class SessionController;
+struct SessionSlot;
 
 /// The registration seed (the paper's cube the user places on the robot base): base origin in
 /// the world frame and the rotation about world z.
@@ -29,8 +29,8 @@ class PlacementAdapter : public QObject {
   Q_OBJECT
 
  public:
-  /// `owner` holds the Session and outlives this adapter.
-  explicit PlacementAdapter(SessionController& owner);
+  /// `slot` holds the Session and outlives this adapter.
+  explicit PlacementAdapter(SessionSlot& slot, QObject* parent = nullptr);
 
   /// T_world_base: base coordinates → world (identity without a session).
   const Eigen::Isometry3d& T_world_base() const;
@@ -75,7 +75,7 @@ class PlacementAdapter : public QObject {
   void seedChanged();
 
  private:
-  SessionController& m_owner;
+  SessionSlot& m_slot;
   /// PlacementKeeper::generation() as last announced (by this adapter's own changes or
   /// sessionPlacementChanged()).
   std::uint64_t m_announced_generation = 0;

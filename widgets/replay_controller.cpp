@@ -31,7 +31,7 @@ bool ReplayController::start(const Trajectory& trajectory, double speed_override
     return false;
   }
   std::string why;
-  RobotLink* link = m_controller.beginReplay(why);
+  RobotLink* link = m_controller.guidance().beginReplay(why);
   if (!link) {
     m_message = tr("Replay waits: %1.").arg(QString::fromStdString(why));
     return false;
@@ -43,7 +43,7 @@ bool ReplayController::start(const Trajectory& trajectory, double speed_override
     m_replay = std::make_unique<TrajectoryReplay>(*link, trajectory, settings);
   } catch (const std::exception& e) {
     m_message = QString::fromStdString(e.what());
-    m_controller.endReplay();
+    m_controller.guidance().endReplay();
     return false;
   }
   m_message.clear();
@@ -51,7 +51,7 @@ bool ReplayController::start(const Trajectory& trajectory, double speed_override
   m_state = m_replay->state();
   if (!started) {
     m_message = QString::fromStdString(m_replay->message());
-    m_controller.endReplay();  // the others may guide at once; the fault stays on show
+    m_controller.guidance().endReplay();  // the others may guide at once; the fault stays on show
   }
   m_timer.start();
   emit stateChanged(m_state);
@@ -86,7 +86,7 @@ void ReplayController::stop() {
 
 void ReplayController::finish() {
   m_timer.stop();
-  m_controller.endReplay();
+  m_controller.guidance().endReplay();
   if (m_state != ReplayState::Idle) {
     m_state = ReplayState::Idle;
     emit stateChanged(m_state);
@@ -102,7 +102,7 @@ void ReplayController::tick() {
   if (m_state != before) emit stateChanged(m_state);
   if (m_state == ReplayState::Finished || m_state == ReplayState::Fault) {
     m_timer.stop();
-    m_controller.endReplay();  // the others may guide again; the result stays on show
+    m_controller.guidance().endReplay();  // the others may guide again; the result stays on show
   }
 }
 

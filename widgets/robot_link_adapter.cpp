@@ -2,6 +2,7 @@
 
 #include "core/link/simulated_link.hpp"
 #include "widgets/session_controller.hpp"
+#include "widgets/session_slot.hpp"
 
 namespace hg {
 namespace {
@@ -24,10 +25,11 @@ QString stateName(LinkState state) {
 
 }  // namespace
 
-RobotLinkAdapter::RobotLinkAdapter(SessionController& owner) : QObject(&owner), m_owner(owner) {}
+RobotLinkAdapter::RobotLinkAdapter(SessionSlot& slot, bool sim_real_time, QObject* parent)
+    : QObject(parent), m_slot(slot), m_sim_real_time(sim_real_time) {}
 
 bool RobotLinkAdapter::connectTo(const LinkSpec& spec, std::string& error) {
-  Session* session = m_owner.mutableSession();
+  Session* session = m_slot.session.get();
   const bool simulated = spec.kind == LinkSpec::Kind::Simulated;
   const QString what = simulated ? tr("Simulated robot") : tr("KUKA RSI");
   if (!session) {
@@ -36,28 +38,27 @@ bool RobotLinkAdapter::connectTo(const LinkSpec& spec, std::string& error) {
   }
   LinkFactoryOptions options;
   options.sim_start = session->guidance().joints();
-  options.sim_real_time = m_owner.m_options.sim_real_time;
+  options.sim_real_time = m_sim_real_time;
   emit aboutToChangeLink();  // the runner's attach() detaches the old link first
   m_stepped = nullptr;
   LinkSpec with_cycle = spec;
   if (!simulated) with_cycle.cycle_s = m_rsi_cycle_s;
-  RobotLink* link = m_owner.mutableRunner()->attach(with_cycle, options, error);
+  RobotLink* link = m_slot.runner->attach(with_cycle, options, error);
   if (!link) {
-    m_owner.log(SessionController::Error, tr("%1: %2").arg(what, QString::fromStdString(error)));
+    emit message(SessionController::Error, tr("%1: %2").arg(what, QString::fromStdString(error)));
     return false;
   }
   if (simulated && !options.sim_real_time) m_stepped = dynamic_cast<SimulatedLink*>(link);
   m_spec = spec;
-  session->link().setTcpSpeedCap(m_owner.tcpSpeedCap());
+  session->link().setTcpSpeedCap(m_tcp_cap_mps);
   if (simulated) {
     session->commandJoints(options.sim_start);
-    m_owner.log(SessionController::Info, tr("Connected the simulated robot."));
+    emit message(SessionController::Info, tr("Connected the simulated robot."));
   } else {
-    m_owner.log(
+    emit message(
         SessionController::Info,
         tr("Serving KUKA RSI on %1:%2.").arg(QString::fromStdString(spec.host)).arg(spec.port));
   }
-  m_owner.updateMeasured();
   m_status = session->link().get()->status();
   emit linkChanged();
   return true;
@@ -74,19 +75,17 @@ bool RobotLinkAdapter::connectRsi(const std::string& host, int port, std::string
 }
 
 void RobotLinkAdapter::disconnectRobot() {
-  Session* session = m_owner.mutableSession();
-  if (!session || !session->link().hasLink()) return;
+  if (!connected()) return;
   emit aboutToChangeLink();
   m_stepped = nullptr;
-  m_owner.mutableRunner()->detach();
+  m_slot.runner->detach();
   m_status = LinkStatus{};
-  m_owner.log(SessionController::Info, tr("Disconnected the robot."));
-  m_owner.updateMeasured();
+  emit message(SessionController::Info, tr("Disconnected the robot."));
   emit linkChanged();
 }
 
 bool RobotLinkAdapter::connected() const {
-  return m_owner.session() && m_owner.session()->link().hasLink();
+  return m_slot.session && m_slot.session->link().hasLink();
 }
 
 QString RobotLinkAdapter::name() const {
@@ -102,7 +101,7 @@ QString RobotLinkAdapter::specText() const {
 }
 
 LinkStatistics RobotLinkAdapter::statistics() const {
-  return connected() ? m_owner.session()->link().get()->statistics() : LinkStatistics{};
+  return connected() ? m_slot.session->link().get()->statistics() : LinkStatistics{};
 }
 
 bool RobotLinkAdapter::stepSimulation() {
@@ -111,21 +110,47 @@ bool RobotLinkAdapter::stepSimulation() {
   return true;
 }
 
+void RobotLinkAdapter::setTcpSpeedCap(double cap_mps) {
+  m_tcp_cap_mps = cap_mps;
+  if (m_slot.session) m_slot.session->link().setTcpSpeedCap(cap_mps);
+  emit speedCapChanged();
+}
+
+bool RobotLinkAdapter::startRecording(const RecorderSettings& settings, std::string& error) {
+  if (!m_slot.session) {
+    error = tr("No robot model is loaded.").toStdString();
+    return false;
+  }
+  return m_slot.session->link().startRecording(settings, error);
+}
+
+std::optional<Trajectory> RobotLinkAdapter::stopRecording() {
+  return m_slot.session ? m_slot.session->link().stopRecording() : std::nullopt;
+}
+
+bool RobotLinkAdapter::recording() const {
+  return m_slot.session && m_slot.session->link().recording();
+}
+
+std::size_t RobotLinkAdapter::recordedWaypoints() const {
+  return m_slot.session ? m_slot.session->link().recordedWaypoints() : 0;
+}
+
 void RobotLinkAdapter::poll() {
   if (!connected()) {
     m_status = LinkStatus{};
     return;
   }
   const LinkState before = m_status.state;
-  m_status = m_owner.session()->link().get()->status();
+  m_status = m_slot.session->link().get()->status();
   if (m_status.state == before) return;
   const QString detail =
       m_status.message.empty()
           ? QString()
           : QStringLiteral(" (%1)").arg(QString::fromStdString(m_status.message));
   const bool down = m_status.state == LinkState::Lost || m_status.state == LinkState::Fault;
-  m_owner.log(down ? SessionController::Warning : SessionController::Info,
-              tr("Robot link: %1%2").arg(stateName(m_status.state), detail));
+  emit message(down ? SessionController::Warning : SessionController::Info,
+               tr("Robot link: %1%2").arg(stateName(m_status.state), detail));
   emit linkChanged();
 }
 

@@ -1,28 +1,32 @@
 #pragma once
 /// The GUI's robot link: connects the simulated robot or KUKA RSI through the one link factory
-/// (core/session/link_factory.hpp) into the controller's Session, follows the link's state and
-/// logs its changes. In tests the simulated robot may be stepped (SessionControllerOptions).
+/// (core/session/link_factory.hpp) into the app's Session, follows the link's state and logs its
+/// changes, keeps the TCP speed cap and runs the Session's recorder. In tests the simulated robot
+/// may be stepped (SessionControllerOptions).
 ///
 /// Threading: GUI thread only; the link runs its own cycle thread behind the RobotLink contract.
 
 #include <QObject>
 #include <QString>
+#include <optional>
 #include <string>
 
 #include "core/link/robot_link.hpp"
 #include "core/session/link_factory.hpp"
+#include "core/trajectory/recorder.hpp"
 
 namespace hg {
 
-class SessionController;
 class SimulatedLink;
+struct SessionSlot;
 
 class RobotLinkAdapter : public QObject {
   Q_OBJECT
 
  public:
-  /// `owner` holds the Session and outlives this adapter.
-  explicit RobotLinkAdapter(SessionController& owner);
+  /// `slot` holds the Session and outlives this adapter; `sim_real_time` false: the simulated
+  /// robot moves only when stepped.
+  RobotLinkAdapter(SessionSlot& slot, bool sim_real_time, QObject* parent = nullptr);
 
   /// Connects the link `spec` names, replacing any; false with `error` (also logged).
   bool connectTo(const LinkSpec& spec, std::string& error);
@@ -50,23 +54,40 @@ class RobotLinkAdapter : public QObject {
   /// simulated robot built with SessionControllerOptions::sim_real_time = false.
   bool stepSimulation();
 
- signals:
-  /// The link is about to be detached or replaced: drop everything that points into it.
-  void aboutToChangeLink();
-  void linkChanged();
+  /// TCP speed cap in m/s (≤ 0: off), applied to the link now and at every connect.
+  double tcpSpeedCap() const { return m_tcp_cap_mps; }
+  void setTcpSpeedCap(double cap_mps);
 
- private:
-  friend class SessionController;
-  /// Reads the link's state; logs and signals a change.
+  /// Starts the Session's recorder tap (fed by the controller's poll); false with `error` on bad
+  /// settings.
+  bool startRecording(const RecorderSettings& settings, std::string& error);
+  /// Ends the recording; nullopt when none runs.
+  std::optional<Trajectory> stopRecording();
+  bool recording() const;
+  /// The waypoints of the running recording so far (0 when none runs).
+  std::size_t recordedWaypoints() const;
+
+  /// Reads the link's state; logs and signals a change (SessionController::poll()).
   void poll();
   /// The controller replaced its Session (the old one took its link along).
   void sessionReplaced();
 
-  SessionController& m_owner;
+ signals:
+  /// The link is about to be detached or replaced: drop everything that points into it.
+  void aboutToChangeLink();
+  void linkChanged();
+  void speedCapChanged();
+  /// A line for the session log (SessionController::Level).
+  void message(int level, const QString& text);
+
+ private:
+  SessionSlot& m_slot;
+  bool m_sim_real_time = true;
   LinkSpec m_spec;
   SimulatedLink* m_stepped = nullptr;  ///< the stepped simulated robot, owned by the session
   LinkStatus m_status;
   double m_rsi_cycle_s = 0.004;
+  double m_tcp_cap_mps = 0.25;
 };
 
 }  // namespace hg

@@ -5,7 +5,7 @@
 
 namespace hg {
 
-ScanAdapter::ScanAdapter(SessionController& owner) : QObject(&owner), m_owner(owner) {}
+ScanAdapter::ScanAdapter(QObject* parent) : QObject(parent) {}
 
 bool ScanAdapter::load(const std::filesystem::path& file, std::string& error) {
   try {
@@ -15,14 +15,14 @@ bool ScanAdapter::load(const std::filesystem::path& file, std::string& error) {
     m_floor = findScanFloor(m_scan);
   } catch (const std::exception& e) {
     error = e.what();
-    m_owner.log(SessionController::Error,
-                tr("Cannot load the scan: %1").arg(QString::fromStdString(error)));
+    emit message(SessionController::Error,
+                 tr("Cannot load the scan: %1").arg(QString::fromStdString(error)));
     return false;
   }
-  m_owner.log(SessionController::Info, tr("Loaded scan %1: %2 %3")
-                                           .arg(QString::fromStdString(file.filename().string()))
-                                           .arg(m_scan.points.size())
-                                           .arg(m_scan.isMesh() ? tr("vertices") : tr("points")));
+  emit message(SessionController::Info, tr("Loaded scan %1: %2 %3")
+                                            .arg(QString::fromStdString(file.filename().string()))
+                                            .arg(m_scan.points.size())
+                                            .arg(m_scan.isMesh() ? tr("vertices") : tr("points")));
   emit scanChanged();
   return true;
 }
@@ -44,10 +44,10 @@ void ScanAdapter::setMesh(const TriangleMesh& mesh, const std::string& name) {
   colorByHeight(m_scan);
   m_coloring = ScanColoring::Height;
   m_floor = findScanFloor(m_scan);
-  m_owner.log(SessionController::Info, tr("Took the scan %1: %2 vertices, %3 triangles")
-                                           .arg(QString::fromStdString(name))
-                                           .arg(m_scan.points.size())
-                                           .arg(m_scan.triangles.size()));
+  emit message(SessionController::Info, tr("Took the scan %1: %2 vertices, %3 triangles")
+                                            .arg(QString::fromStdString(name))
+                                            .arg(m_scan.points.size())
+                                            .arg(m_scan.triangles.size()));
   emit scanChanged();
 }
 

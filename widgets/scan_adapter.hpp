@@ -14,8 +14,6 @@
 
 namespace hg {
 
-class SessionController;
-
 /// How the scan's points are coloured: the height ramp it gets on loading, or the distance to
 /// the robot model at a registration's pose (RegistrationJob's distanceColors()).
 enum class ScanColoring { Height, Distance };
@@ -24,8 +22,7 @@ class ScanAdapter : public QObject {
   Q_OBJECT
 
  public:
-  /// `owner` logs for it and outlives it.
-  explicit ScanAdapter(SessionController& owner);
+  explicit ScanAdapter(QObject* parent = nullptr);
 
   /// Loads a spatial scan (world frame). On failure the old scan stays and `error` says why.
   bool load(const std::filesystem::path& file, std::string& error);
@@ -46,9 +43,10 @@ class ScanAdapter : public QObject {
 
  signals:
   void scanChanged();
+  /// A line for the session log (SessionController::Level).
+  void message(int level, const QString& text);
 
  private:
-  SessionController& m_owner;
   ScanData m_scan;
   std::uint64_t m_generation = 0;
   std::optional<Eigen::Vector4d> m_floor;

@@ -48,15 +48,15 @@ class CollisionTest : public QObject {
     std::string error;
     QVERIFY2(controller->scans().load(demoScanFile(), error), error.c_str());
     QVERIFY(test::settleCollisionScene(*controller));
-    QVERIFY(!controller->collisionScanActive());  // no place in the scan yet
+    QVERIFY(!controller->collision().scanActive());  // no place in the scan yet
     controller->placement().placeManually(demoPlacement());
     QVERIFY(test::settleCollisionScene(*controller));
-    QVERIFY(controller->collisionScanActive());
+    QVERIFY(controller->collision().scanActive());
     QVERIFY(controller->session()->guard().collisionEnabled());
     QVERIFY(logged(*controller, "Collision checking against the scan (30000 points)"));
 
     // Over the table, then down into it: the wrist would end 8 cm under the table top.
-    JointVector over = controller->homeJoints(), into = over;
+    JointVector over = controller->guidance().homeJoints(), into = over;
     over[0] = into[0] = -M_PI / 2;
     into[1] = -1.0;
     QVERIFY(driveTo(*controller, clock, over));
@@ -74,9 +74,10 @@ class CollisionTest : public QObject {
     // After the stop the commanded state is the robot's: the panel and the ghost show where it
     // stopped, the motion rests, and the stop line names the clearance measured, not the stop
     // distance.
-    QVERIFY2(test::maxAbsDiff(controller->commandedJoints(), controller->measuredJoints()) < 2e-3,
-             qPrintable(QString::number(
-                 test::maxAbsDiff(controller->commandedJoints(), controller->measuredJoints()))));
+    QVERIFY2(test::maxAbsDiff(controller->guidance().commandedJoints(),
+                              controller->measuredJoints()) < 2e-3,
+             qPrintable(QString::number(test::maxAbsDiff(controller->guidance().commandedJoints(),
+                                                         controller->measuredJoints()))));
     QCOMPARE(static_cast<int>(controller->session()->link().motionState()),
              static_cast<int>(MotionState::Idle));
     const QString line = controller->messages().filter("blocked by collision").last();
@@ -98,15 +99,15 @@ class CollisionTest : public QObject {
     QCOMPARE(controller->messages().size(), messages);
     controller->placement().setT_world_base(demoPlacement() * Eigen::Translation3d(0.2, 0, 0));
     QVERIFY(test::settleCollisionScene(*controller));
-    QVERIFY(!controller->collisionScanActive());
+    QVERIFY(!controller->collision().scanActive());
     QCOMPARE(controller->session()->guard().collision()->world().scanPoints(), std::size_t{0});
 
     // With checking off the same command goes into the table: it was the scan that stopped it.
     controller->placement().placeManually(demoPlacement());
     QVERIFY(test::settleCollisionScene(*controller));
-    QVERIFY(controller->collisionScanActive());
-    controller->setCollisionChecking(false);
-    QVERIFY(!controller->collisionScanActive());
+    QVERIFY(controller->collision().scanActive());
+    controller->collision().setChecking(false);
+    QVERIFY(!controller->collision().scanActive());
     QVERIFY(!controller->session()->guard().collisionEnabled());
     QVERIFY(driveTo(*controller, clock, over));
     QVERIFY(driveTo(*controller, clock, into));
@@ -126,7 +127,7 @@ class CollisionTest : public QObject {
     controller->placement().placeManually(off);
     QCOMPARE(announced.count(), 1);
     QVERIFY(test::settleCollisionScene(*controller));
-    QVERIFY(controller->collisionScanActive());
+    QVERIFY(controller->collision().scanActive());
     const QString rebuilt = "Collision checking against the scan";
     QCOMPARE(controller->messages().filter(rebuilt).size(), 1);
     controller->poll();  // the workstation's own placement was announced when it was made
@@ -140,7 +141,7 @@ class CollisionTest : public QObject {
     QCOMPARE(announced.count(), 2);
     QVERIFY(test::settleCollisionScene(*controller));
     QCOMPARE(controller->messages().filter(rebuilt).size(), 2);  // rebuilt at the new place
-    QVERIFY(controller->collisionScanActive());
+    QVERIFY(controller->collision().scanActive());
     QVERIFY(logged(*controller, "A headset's registration was accepted: rms 5.1 mm, fitness 0.88"));
     QVERIFY(!controller->placement().acceptedDate().empty());
     QCOMPARE(controller->placement().acceptedRmsMm(), -1.0);
@@ -165,7 +166,7 @@ class CollisionTest : public QObject {
     controller->poll();
     QCOMPARE(announced.count(), 5);
     QVERIFY(test::settleCollisionScene(*controller));
-    QVERIFY(!controller->collisionScanActive());
+    QVERIFY(!controller->collision().scanActive());
   }
 
   // Opening a cell for another robot loads the model (carrying the place over) and then accepts
@@ -193,7 +194,7 @@ class CollisionTest : public QObject {
   /// collision worker real time to keep up with the stepped robot.
   static bool driveTo(SessionController& controller, ManualSessionClock& clock,
                       const JointVector& q) {
-    if (!controller.commandJoints(q)) return false;
+    if (!controller.guidance().commandJoints(q)) return false;
     int at_rest = 0;  // held by a collision stop the target stays pending: rest is "still"
     JointVector last = controller.measuredJoints();
     for (int i = 0; i < 3000; ++i) {

@@ -95,7 +95,7 @@ class ConnectionsTest : public QObject {
     m_controller = std::make_unique<SessionController>();  // real time, as the app runs
     std::string error;
     QVERIFY2(m_controller->loadModel(bundledKr5Urdf(), {}, error), error.c_str());
-    m_headset = std::make_unique<HeadsetServerAdapter>(*m_controller);
+    m_headset = &m_controller->headset();
     m_headset->setTokenFile((m_dir.path() + "/headset-token").toStdString());
     m_panel = std::make_unique<ConnectionsPanel>(*m_controller, *m_headset);
     m_log = std::make_unique<LogPanel>(*m_controller);
@@ -105,7 +105,7 @@ class ConnectionsTest : public QObject {
   void cleanupTestCase() {
     m_panel.reset();
     m_log.reset();
-    m_headset.reset();
+    m_headset = nullptr;
     m_controller.reset();
   }
 
@@ -141,7 +141,7 @@ class ConnectionsTest : public QObject {
     // A long joint move; killing the controller mid-move loses the link and stops the motion.
     JointVector target = m_controller->measuredJoints();
     target[0] += 0.8;
-    QVERIFY(m_controller->commandJoints(target));
+    QVERIFY(m_controller->guidance().commandJoints(target));
     QVERIFY(test::waitFor([&] { return m_controller->robot().status().moving; }));
     QVERIFY(m_panel->linkText().contains("moving"));
     controller.kill();
@@ -400,7 +400,7 @@ class ConnectionsTest : public QObject {
   QTemporaryDir m_dir;
   QString m_ethernet_file;  ///< the ETHERNET configuration Controller Files wrote
   std::unique_ptr<SessionController> m_controller;
-  std::unique_ptr<HeadsetServerAdapter> m_headset;
+  HeadsetServerAdapter* m_headset = nullptr;  // the controller's
   std::unique_ptr<ConnectionsPanel> m_panel;
   std::unique_ptr<LogPanel> m_log;
 };

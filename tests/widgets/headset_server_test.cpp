@@ -55,7 +55,7 @@ class HeadsetServerTest : public QObject {
     m_controller = test::steppedKr5(m_clock);
     QVERIFY(m_controller);
     QCOMPARE(m_controller->robot().status().state, LinkState::Connected);
-    m_headset = std::make_unique<HeadsetServerAdapter>(*m_controller);
+    m_headset = &m_controller->headset();
     m_headset->setTokenFile((m_dir.path() + "/headset-token").toStdString());
     m_panel = std::make_unique<ConnectionsPanel>(*m_controller, *m_headset);
     m_log = std::make_unique<LogPanel>(*m_controller);
@@ -65,7 +65,7 @@ class HeadsetServerTest : public QObject {
   void cleanupTestCase() {
     m_panel.reset();
     m_log.reset();
-    m_headset.reset();
+    m_headset = nullptr;
     m_controller.reset();
   }
 
@@ -202,7 +202,7 @@ class HeadsetServerTest : public QObject {
   ManualSessionClock m_clock;
   QTemporaryDir m_dir;
   std::unique_ptr<SessionController> m_controller;
-  std::unique_ptr<HeadsetServerAdapter> m_headset;
+  HeadsetServerAdapter* m_headset = nullptr;  // the controller's
   std::unique_ptr<ConnectionsPanel> m_panel;
   std::unique_ptr<LogPanel> m_log;
 };

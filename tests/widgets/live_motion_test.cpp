@@ -47,7 +47,7 @@ class LiveMotionTest : public QObject {
     // A 40° turn of A1 from the robot panel's path: the arm's tip sweeps a wide arc.
     JointVector target = m_controller->measuredJoints();
     target[0] += 40.0 * kDeg;
-    QVERIFY(m_controller->commandJoints(target));
+    QVERIFY(m_controller->guidance().commandJoints(target));
     double fastest = 0.0, previous = 0.0;
     int compared = 0;
     for (int step = 0; step < 150; ++step) {

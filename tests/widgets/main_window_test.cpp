@@ -144,10 +144,10 @@ class MainWindowTest : public QObject {
 
   void robotPanelFollowsTheCore() {
     // Core → panel: commanded targets appear in the spin boxes and sliders, in degrees.
-    JointVector q = m_controller->homeJoints();
+    JointVector q = m_controller->guidance().homeJoints();
     q[0] = 20 * kDeg;
     q[2] = 70 * kDeg;
-    QVERIFY(m_controller->commandJoints(q));
+    QVERIFY(m_controller->guidance().commandJoints(q));
     QCOMPARE(m_window->robotPanel()->jointSpinBox(0)->value(), 20.0);
     QCOMPARE(m_window->robotPanel()->jointSpinBox(2)->value(), 70.0);
     QCOMPARE(m_window->robotPanel()->jointSlider(0)->value(), 200);
@@ -159,14 +159,14 @@ class MainWindowTest : public QObject {
     }));
     // Panel → core: a spin box sets the session's target.
     m_window->robotPanel()->jointSpinBox(1)->setValue(-80.0);
-    QVERIFY(std::abs(m_controller->commandedJoints()[1] - (-80 * kDeg)) < 1e-9);
-    QVERIFY(std::abs(m_controller->commandedJoints()[0] - 20 * kDeg) < 1e-9);
+    QVERIFY(std::abs(m_controller->guidance().commandedJoints()[1] - (-80 * kDeg)) < 1e-9);
+    QVERIFY(std::abs(m_controller->guidance().commandedJoints()[0] - 20 * kDeg) < 1e-9);
     // The limits bound the spin boxes: A3 of the KR 5 ends at 158°.
     m_window->robotPanel()->jointSpinBox(2)->setValue(400.0);
-    QVERIFY(std::abs(m_controller->commandedJoints()[2] -
+    QVERIFY(std::abs(m_controller->guidance().commandedJoints()[2] -
                      m_controller->session()->robot().kinematics().upper[2]) < 1e-3);
-    QVERIFY(m_controller->home());
-    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    QVERIFY(m_controller->guidance().home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->guidance().homeJoints()));
   }
 
   void levelsTheGridOnTheScanFloorAndSaysWhatToDoNext() {
@@ -228,9 +228,9 @@ class MainWindowTest : public QObject {
 
   void stopHaltsAMotionInProgress() {
     QSignalSpy stopped(m_controller.get(), &SessionController::stopped);
-    JointVector target = m_controller->homeJoints();
+    JointVector target = m_controller->guidance().homeJoints();
     target[0] = 90 * kDeg;  // at the 250 mm/s TCP cap this takes seconds
-    QVERIFY(m_controller->commandJoints(target));
+    QVERIFY(m_controller->guidance().commandJoints(target));
     QVERIFY(test::waitFor([&] { return m_controller->robot().status().moving; }, 2000));
     QTest::qWait(300);
     m_window->stopAction()->trigger();
@@ -255,8 +255,8 @@ class MainWindowTest : public QObject {
       QTest::keyClick(view, Qt::Key_Escape);
       QCOMPARE(stopped.count(), 3);
     }
-    QVERIFY(m_controller->home());
-    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    QVERIFY(m_controller->guidance().home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->guidance().homeJoints()));
   }
 
   void guidancePanelSetsTheEngine() {
@@ -264,7 +264,7 @@ class MainWindowTest : public QObject {
     QCOMPARE(m_controller->session()->guidance().settings().push_pull.gain, 0.5);
     QCOMPARE(m_window->guidancePanel()->tcpCapBox()->value(), 250.0);
     m_window->guidancePanel()->tcpCapBox()->setValue(100.0);
-    QCOMPARE(m_controller->tcpSpeedCap(), 0.1);
+    QCOMPARE(m_controller->robot().tcpSpeedCap(), 0.1);
     m_window->guidancePanel()->tcpCapBox()->setValue(250.0);
     m_window->guidancePanel()->gainBox()->setValue(1.0);
   }

@@ -317,9 +317,9 @@ class PanelsTest : public QObject {
   void recordsSavesAndOpensATrajectory() {
     TrajectoriesPanel panel(*m_controller);
     QVERIFY(panel.startRecording());
-    JointVector target = m_controller->homeJoints();
+    JointVector target = m_controller->guidance().homeJoints();
     target[0] += 0.2;
-    QVERIFY(m_controller->commandJoints(target));
+    QVERIFY(m_controller->guidance().commandJoints(target));
     QVERIFY(test::waitFor([&] { return m_controller->robot().status().moving; }, 2000));
     QVERIFY(test::waitArrived(*m_controller, target));
     QTest::qWait(300);
@@ -338,8 +338,8 @@ class PanelsTest : public QObject {
     QCOMPARE(panel.documents().size(), std::size_t(2));
     QVERIFY(panel.documents()[1]->trajectory().waypoints == recorded.waypoints);
     QVERIFY(!panel.openFile(dir.filePath("missing.json")));
-    QVERIFY(m_controller->home());
-    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    QVERIFY(m_controller->guidance().home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->guidance().homeJoints()));
   }
 
  private:

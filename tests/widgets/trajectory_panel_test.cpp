@@ -187,7 +187,7 @@ class TrajectoryPanelTest : public QObject {
     m_panel->replayBar()->confirmButton()->click();
     QCOMPARE(replay.state(), ReplayState::Playing);
     // The replay has control: the mouse and the robot panel are refused while it plays.
-    QVERIFY(!m_controller->commandJoints(m_controller->homeJoints()));
+    QVERIFY(!m_controller->guidance().commandJoints(m_controller->guidance().homeJoints()));
     QVERIFY(m_controller->messages().back().endsWith(
         "warning: Joint command refused: replay has control"));
     m_controller->handFrame(m_clock.now_s(), Eigen::Vector3d(0.5, 0.0, 0.8), true, 3);
@@ -413,7 +413,7 @@ class TrajectoryPanelTest : public QObject {
     for (int i = 0; i < kWaypoints; ++i) {
       Waypoint w;
       w.t_s = 0.004 * i;
-      w.q = m_controller->homeJoints();
+      w.q = m_controller->guidance().homeJoints();
       w.q[0] = 0.5 * std::sin(0.0021 * i) + (i == 77777 ? 0.3 : 0.0);  // one spike
       low = std::min(low, w.q[0]);
       high = std::max(high, w.q[0]);

@@ -177,8 +177,8 @@ class ViewportTest : public QObject {
     QCoreApplication::sendEvent(surface, &wheel);
     QVERIFY(m_view->camera().distance() < distance);
     QVERIFY(test::waitSettled(*m_controller));
-    QVERIFY(m_controller->home());
-    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    QVERIFY(m_controller->guidance().home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->guidance().homeJoints()));
     m_view->fitView();
   }
 
@@ -257,8 +257,8 @@ class ViewportTest : public QObject {
     QVERIFY2(test::maxAbsDiff(rest, q0) > 0.005, "the robot did not follow the drag");
     QVERIFY2(test::maxAbsDiff(rest, q0) <= test::maxAbsDiff(q, q0) + 1e-3,
              "the robot overshot the commanded joints");
-    QVERIFY(m_controller->home());
-    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    QVERIFY(m_controller->guidance().home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->guidance().homeJoints()));
   }
 
   void stopEndsAMouseHold() {
@@ -274,15 +274,15 @@ class ViewportTest : public QObject {
     m_controller->stop();
     QCOMPARE(m_view->teleop().active(), Grab::None);
     const int before = frames;
-    const JointVector q = m_controller->commandedJoints();
+    const JointVector q = m_controller->guidance().commandedJoints();
     for (int k = 2; k <= 6; ++k) QTest::mouseMove(m_view.get(), start + QPoint(10 * k, -10 * k));
     QTest::mouseRelease(m_view.get(), Qt::LeftButton, {}, start + QPoint(60, -60));
     disconnect(counter);
     QCOMPARE(frames, before);
-    QCOMPARE(m_controller->commandedJoints(), q);
+    QCOMPARE(m_controller->guidance().commandedJoints(), q);
     QVERIFY(test::waitSettled(*m_controller));
-    QVERIFY(m_controller->home());
-    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    QVERIFY(m_controller->guidance().home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->guidance().homeJoints()));
   }
 
   void endEffectorSphereDragTranslatesTheTool() {
@@ -308,8 +308,8 @@ class ViewportTest : public QObject {
     QVERIFY(std::abs(moved.x()) < 1e-3 && std::abs(moved.z()) < 1e-3);
     QVERIFY(Eigen::AngleAxisd(after.linear().transpose() * before.linear()).angle() < 1e-3);
     m_controller->setMode(GuidanceMode::LinkPushPull);
-    QVERIFY(m_controller->home());
-    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    QVERIFY(m_controller->guidance().home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->guidance().homeJoints()));
   }
 
   void drawsOnlyWhenSomethingChanged() {
@@ -333,9 +333,9 @@ class ViewportTest : public QObject {
     }
     QVERIFY2(quiet, "the view at rest kept drawing frames");
     // The robot moves: frames follow it; once it stands still again, they stop.
-    JointVector q = m_controller->homeJoints();
+    JointVector q = m_controller->guidance().homeJoints();
     q[0] += 0.2;
-    QVERIFY(m_controller->commandJoints(q));
+    QVERIFY(m_controller->guidance().commandJoints(q));
     QVERIFY(test::waitArrived(*m_controller, q));
     QVERIFY(waitPolls(3));
     const std::size_t after_motion = m_view->framesDrawn();
@@ -348,8 +348,8 @@ class ViewportTest : public QObject {
                       Qt::NoModifier, Qt::NoScrollPhase, false);
     QApplication::sendEvent(m_view.get(), &wheel);
     QVERIFY(test::waitFor([&] { return m_view->framesDrawn() > after_motion; }));
-    QVERIFY(m_controller->home());
-    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    QVERIFY(m_controller->guidance().home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->guidance().homeJoints()));
     m_view->fitView();
   }
 

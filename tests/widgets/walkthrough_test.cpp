@@ -151,7 +151,7 @@ class WalkthroughTest : public QObject {
     m_registered = m_controller->placement().T_world_base();
     QVERIFY2(m_view->hintText().contains("referenced"), qPrintable(m_view->hintText()));
     QVERIFY(test::settleCollisionScene(*m_controller));
-    QVERIFY(m_controller->collisionScanActive());
+    QVERIFY(m_controller->collision().scanActive());
     frameTheRobot();
     shoot("walkthrough-registered");
   }
@@ -210,7 +210,7 @@ class WalkthroughTest : public QObject {
     step(0.3);
     spin("joint_spin_1")->setValue(spin("joint_spin_1")->value() + 25.0);
     spin("joint_spin_3")->setValue(spin("joint_spin_3")->value() - 20.0);
-    const JointVector taught_end = m_controller->commandedJoints();
+    const JointVector taught_end = m_controller->guidance().commandedJoints();
     QVERIFY(test::maxAbsDiff(taught_end, m_controller->measuredJoints()) > 24 * kDeg);
     step(5.0);
     QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), taught_end) < 1e-3);
@@ -252,7 +252,8 @@ class WalkthroughTest : public QObject {
     // Replay from home: Play approaches the first waypoint, Confirm Start plays the rest.
     button("robot_home")->click();
     step(6.0);
-    QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(), m_controller->homeJoints()) < 1e-3);
+    QVERIFY(test::maxAbsDiff(m_controller->measuredJoints(),
+                             m_controller->guidance().homeJoints()) < 1e-3);
     ReplayController& replay = *panel->replay();
     button("replay_play")->click();
     QCOMPARE(replay.state(), ReplayState::MovingToStart);
@@ -328,7 +329,7 @@ class WalkthroughTest : public QObject {
     QVERIFY(withinLimits(*m_controller, m_controller->measuredJoints()));
     // After the stop the commanded state is the robot's, and the Robot panel shows it.
     const JointVector stopped_at = m_controller->measuredJoints();
-    QVERIFY(test::maxAbsDiff(m_controller->commandedJoints(), stopped_at) < 2e-3);
+    QVERIFY(test::maxAbsDiff(m_controller->guidance().commandedJoints(), stopped_at) < 2e-3);
     QVERIFY2(std::abs(spin("joint_spin_2")->value() - stopped_at[1] / kDeg) < 0.05,
              qPrintable(QString("A2 shows %1°, stopped at %2°")
                             .arg(spin("joint_spin_2")->value())

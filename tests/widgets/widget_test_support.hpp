@@ -61,8 +61,8 @@ inline bool settleCollisionScene(SessionController& controller, int timeout_ms =
   return waitFor(
       [&] {
         controller.poll();
-        return controller.runner() &&
-               controller.runner()->scene().status() != CollisionScene::Status::Building;
+        const CollisionScene* scene = controller.collision().scene();
+        return scene && scene->status() != CollisionScene::Status::Building;
       },
       timeout_ms);
 }

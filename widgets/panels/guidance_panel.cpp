@@ -89,17 +89,19 @@ GuidancePanel::GuidancePanel(SessionController& controller, QWidget* parent)
     m_controller.setMode(index == 1 ? GuidanceMode::EndEffectorDrag : GuidanceMode::LinkPushPull);
   });
   connect(m_gain, &QDoubleSpinBox::valueChanged, &controller,
-          [this](double v) { m_controller.setGain(v); });
+          [this](double v) { m_controller.guidance().setGain(v); });
   connect(m_zone, &QDoubleSpinBox::valueChanged, &controller,
-          [this](double v) { m_controller.setZoneFactor(v); });
+          [this](double v) { m_controller.guidance().setZoneFactor(v); });
   connect(m_tcp_cap, &QDoubleSpinBox::valueChanged, &controller,
-          [this](double v) { m_controller.setTcpSpeedCap(v / 1000.0); });
+          [this](double v) { m_controller.robot().setTcpSpeedCap(v / 1000.0); });
   connect(m_one_euro, &QCheckBox::toggled, this, &GuidancePanel::applyFilter);
   for (QDoubleSpinBox* box : {m_min_cutoff, m_beta, m_deadband, m_max_jump})
     connect(box, &QDoubleSpinBox::valueChanged, this, &GuidancePanel::applyFilter);
   connect(&controller, &SessionController::modelChanged, this, &GuidancePanel::showSettings);
   connect(&controller, &SessionController::modeChanged, this, &GuidancePanel::showSettings);
-  connect(&controller, &SessionController::guidanceSettingsChanged, this,
+  connect(&controller.guidance(), &GuidanceAdapter::settingsChanged, this,
+          &GuidancePanel::showSettings);
+  connect(&controller.robot(), &RobotLinkAdapter::speedCapChanged, this,
           &GuidancePanel::showSettings);
   connect(&controller, &SessionController::guidanceFrame, this, &GuidancePanel::showFrame);
   connect(&controller, &SessionController::dragResult, this, &GuidancePanel::showDrag);
@@ -115,7 +117,7 @@ void GuidancePanel::showSettings() {
       QSignalBlocker(m_one_euro), QSignalBlocker(m_min_cutoff), QSignalBlocker(m_beta),
       QSignalBlocker(m_deadband), QSignalBlocker(m_max_jump),   QSignalBlocker(m_tcp_cap)};
   m_mode->setCurrentIndex(m_controller.mode() == GuidanceMode::EndEffectorDrag ? 1 : 0);
-  m_tcp_cap->setValue(std::max(0.0, m_controller.tcpSpeedCap() * 1000.0));
+  m_tcp_cap->setValue(std::max(0.0, m_controller.robot().tcpSpeedCap() * 1000.0));
   setEnabled(session != nullptr);
   if (!session) return;
   const GuidanceSettings& s = session->guidance().settings();
@@ -138,7 +140,7 @@ void GuidancePanel::applyFilter() {
   filter.beta = m_beta->value();
   filter.deadband_m = m_deadband->value() / 1000.0;
   filter.max_jump_m = m_max_jump->value() / 1000.0;
-  m_controller.setFilterSettings(filter);
+  m_controller.guidance().setFilterSettings(filter);
 }
 
 void GuidancePanel::showFrame(const GuidanceOutput& output) {

@@ -95,7 +95,7 @@ void LiveMotionView::sample() {
   const Session* session = m_controller.session();
   if (!session) return;
   const double speed_mm_s = m_controller.measuredTcpSpeed() * 1000.0;
-  const double cap_mm_s = m_controller.tcpSpeedCap() * 1000.0;
+  const double cap_mm_s = m_controller.robot().tcpSpeedCap() * 1000.0;
   const bool capped = cap_mm_s > 0.0;
   m_speed->setRange(0, capped ? static_cast<int>(std::lround(cap_mm_s)) : 1000);
   m_speed->setValue(std::clamp(static_cast<int>(std::lround(speed_mm_s)), 0, m_speed->maximum()));
@@ -105,7 +105,7 @@ void LiveMotionView::sample() {
       capped ? tr("%1 mm/s of %2 mm/s").arg(localNumber(speed_mm_s, 0), localNumber(cap_mm_s, 0))
              : tr("%1 mm/s (no cap)").arg(localNumber(speed_mm_s, 0)));
 
-  const double now = m_controller.sessionTime();
+  const double now = session->now_s();
   if (!m_samples.empty() && now < m_samples.back().t_s) m_samples.clear();  // a new clock
   m_samples.push_back({now, m_controller.measuredJoints()});
   while (!m_samples.empty() && m_samples.front().t_s < now - kWindowS) m_samples.pop_front();

@@ -75,7 +75,7 @@ RobotPanel::RobotPanel(SessionController& controller, QWidget* parent)
   layout->addStretch(1);
 
   connect(load, &QPushButton::clicked, this, &RobotPanel::browse);
-  connect(home, &QPushButton::clicked, &controller, [this] { m_controller.home(); });
+  connect(home, &QPushButton::clicked, &controller, [this] { m_controller.guidance().home(); });
   connect(&controller, &SessionController::modelChanged, this, &RobotPanel::rebuild);
   connect(&controller, &SessionController::targetsChanged, this, &RobotPanel::showTargets);
   connect(&controller, &SessionController::stateUpdated, this, &RobotPanel::showMeasured);
@@ -178,16 +178,16 @@ void RobotPanel::rebuild() {
 
 void RobotPanel::commandFromSpin(int index, double value) {
   if (m_updating) return;
-  JointVector q = m_controller.commandedJoints();
+  JointVector q = m_controller.guidance().commandedJoints();
   if (index >= q.size()) return;
   q[index] = value / m_rows[index].unit;
   const Session* session = m_controller.session();
   q = session->robot().kinematics().clampToLimits(Eigen::VectorXd(q));
-  m_controller.commandJoints(q);
+  m_controller.guidance().commandJoints(q);
 }
 
 void RobotPanel::showTargets() {
-  const JointVector q = m_controller.commandedJoints();
+  const JointVector q = m_controller.guidance().commandedJoints();
   m_updating = true;
   for (int i = 0; i < static_cast<int>(m_rows.size()) && i < q.size(); ++i) {
     JointRow& row = m_rows[i];

@@ -249,7 +249,7 @@ TrajectoriesPanel::TrajectoriesPanel(SessionController& controller, QWidget* par
 
 TrajectoriesPanel::~TrajectoriesPanel() { m_replay->stop(); }
 
-bool TrajectoriesPanel::recording() const { return m_controller.recording(); }
+bool TrajectoriesPanel::recording() const { return m_controller.robot().recording(); }
 
 bool TrajectoriesPanel::startRecording() {
   if (!m_controller.robot().connected()) {
@@ -268,7 +268,7 @@ bool TrajectoriesPanel::startRecording() {
     settings.autosave_file = m_autosave_folder / ("recording-" + stamp.toStdString() + ".jsonl");
   }
   std::string error;
-  if (!m_controller.startRecording(settings, error)) {
+  if (!m_controller.robot().startRecording(settings, error)) {
     m_controller.log(SessionController::Error,
                      tr("Cannot record: %1").arg(QString::fromStdString(error)));
     return false;
@@ -288,7 +288,7 @@ bool TrajectoriesPanel::startRecording() {
 }
 
 void TrajectoriesPanel::stopRecording() {
-  std::optional<Trajectory> trajectory = m_controller.stopRecording();
+  std::optional<Trajectory> trajectory = m_controller.robot().stopRecording();
   m_record->setChecked(false);
   m_record_timer->stop();
   updateButtons();
@@ -578,9 +578,9 @@ bool TrajectoriesPanel::retime() {
   const Session* session = m_controller.session();
   if (!session) return false;
   MotionSettings motion = session->settings().motion;
-  motion.tcp_speed_cap_mps = m_controller.tcpSpeedCap();
+  motion.tcp_speed_cap_mps = m_controller.robot().tcpSpeedCap();
   RetimeSettings settings;
-  settings.tcp_speed_cap_mps = m_controller.tcpSpeedCap();
+  settings.tcp_speed_cap_mps = m_controller.robot().tcpSpeedCap();
   settings.tcp_model = &session->robot().kinematics();
   TrajectoryDocument* document = current();
   if (!document) return false;
@@ -671,7 +671,7 @@ void TrajectoriesPanel::showRecordingStatus() {
   const QString elapsed =
       QStringLiteral("%1:%2").arg(seconds / 60).arg(seconds % 60, 2, 10, QLatin1Char('0'));
   m_record_status->setText(
-      tr("Recording %1 · %2 waypoints").arg(elapsed).arg(m_controller.recordedWaypoints()));
+      tr("Recording %1 · %2 waypoints").arg(elapsed).arg(m_controller.robot().recordedWaypoints()));
 }
 
 void TrajectoriesPanel::updatePreview() {
