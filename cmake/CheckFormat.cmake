@@ -2,7 +2,8 @@
 # Fails listing every C++ file that differs from its clang-format output.
 file(GLOB_RECURSE files RELATIVE ${SOURCE_DIR}
      ${SOURCE_DIR}/core/*.cpp ${SOURCE_DIR}/core/*.hpp ${SOURCE_DIR}/app/*.cpp ${SOURCE_DIR}/app/*.hpp
-     ${SOURCE_DIR}/widgets/*.cpp ${SOURCE_DIR}/widgets/*.hpp ${SOURCE_DIR}/tests/*.cpp
+     ${SOURCE_DIR}/bridge/*.cpp ${SOURCE_DIR}/bridge/*.hpp ${SOURCE_DIR}/widgets/*.cpp
+     ${SOURCE_DIR}/widgets/*.hpp ${SOURCE_DIR}/tests/*.cpp
      ${SOURCE_DIR}/tests/*.hpp)
 set(bad)
 foreach(file IN LISTS files)

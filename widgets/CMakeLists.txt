@@ -1,5 +1,6 @@
 # handguide::widgets — the Qt widgets of the desktop app: 3D viewport, panels, main window.
-# Links handguide::core (never the other way); no PCL, OpenCV or VTK headers here.
+# Links handguide::bridge and handguide::core (never the other way); no PCL, OpenCV or VTK headers
+# here.
 # Only the Qt6:: targets and the qt6_ commands here: a Qt 5 found elsewhere in the tree (it came
 # with PCL's VTK once) defines the versionless qt_ commands too. The versionless targets stay:
 # Qt WebSockets and Qt HTTP Server (through handguide::server) name Qt::Core in their links.
@@ -23,12 +24,8 @@ foreach(qt_target Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::Concurrent
   list(APPEND HG_QT6_FIRST "$<TARGET_LINKER_FILE:${qt_target}>")
 endforeach()
 target_link_libraries(handguide_widgets PUBLIC ${HG_QT6_FIRST} Qt6::OpenGL
-                      Qt6::Widgets Qt6::Concurrent Qt6::Charts handguide::server handguide::core)
+                      Qt6::Widgets Qt6::Concurrent Qt6::Charts handguide::bridge handguide::core)
 target_link_options(handguide_widgets INTERFACE "LINKER:--as-needed")
-target_compile_definitions(handguide_widgets
-  PRIVATE HG_RESOURCE_DIR="${HG_RESOURCE_DIR}"
-          HG_INSTALLED_RESOURCE_DIR="${CMAKE_INSTALL_PREFIX}/share/handguide"
-          HG_WEB_ROOT="${HG_WEB_ROOT}")
 hg_set_warnings(handguide_widgets)
 
 file(GLOB HG_ICONS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/resources/icons/*.svg")
@@ -39,12 +36,15 @@ qt6_add_resources(handguide_widgets hg_icons PREFIX "/icons"
 file(GLOB HG_TS_FILES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/translations/handguide_*.ts")
 if(Qt6LinguistTools_FOUND AND TARGET Qt6::lrelease AND HG_TS_FILES)
   # The lupdate target (update_translations) scans what translations/update-ts scans: these
-  # widgets and every folder of app/ but the CLI (English by contract).
+  # widgets, the Qt bridge and every folder of app/ but the CLI (English by contract).
   file(GLOB_RECURSE HG_APP_TRANSLATED_SOURCES CONFIGURE_DEPENDS
        "${PROJECT_SOURCE_DIR}/app/*.cpp" "${PROJECT_SOURCE_DIR}/app/*.hpp")
   list(FILTER HG_APP_TRANSLATED_SOURCES EXCLUDE REGEX "/app/cli/")
+  file(GLOB HG_BRIDGE_TRANSLATED_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/bridge/*.cpp"
+       "${PROJECT_SOURCE_DIR}/bridge/*.hpp")
   qt6_add_translations(handguide_widgets TS_FILES ${HG_TS_FILES} RESOURCE_PREFIX "/i18n"
-                      SOURCES ${HG_WIDGETS_SOURCES} ${HG_APP_TRANSLATED_SOURCES}
+                      SOURCES ${HG_WIDGETS_SOURCES} ${HG_BRIDGE_TRANSLATED_SOURCES}
+                              ${HG_APP_TRANSLATED_SOURCES}
                       INCLUDE_DIRECTORIES ${PROJECT_SOURCE_DIR}
                       LUPDATE_OPTIONS -no-obsolete -locations none)
   # The compiled .qm files install beside the resources too (the app uses the embedded ones).
@@ -100,7 +100,6 @@ if(HG_BUILD_TESTS)
   hg_widget_test(live_motion_test)
   hg_widget_test(main_window_test DISPLAY)
   hg_widget_test(cell_test DISPLAY)
-  hg_widget_test(collision_test)
   # Against real peers (handguide-cli rsi-sim and headset-sim) with real-time loops: serial.
   hg_widget_test(connections_test)
   target_compile_definitions(connections_test PRIVATE HG_CLI_PATH="$<TARGET_FILE:handguide-cli>")

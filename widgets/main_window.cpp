@@ -22,21 +22,21 @@
 #include <QUndoGroup>
 #include <algorithm>
 
+#include "bridge/cell_adapter.hpp"
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/number_format.hpp"
+#include "bridge/session_controller.hpp"
+#include "bridge/trajectory_document.hpp"
 #include "core/cell/cell_file.hpp"
 #include "core/common/error.hpp"
 #include "core/trajectory/trajectory_io.hpp"
-#include "widgets/cell_adapter.hpp"
-#include "widgets/headset_server_adapter.hpp"
 #include "widgets/language.hpp"
-#include "widgets/number_format.hpp"
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/guidance_panel.hpp"
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/robot_panel.hpp"
 #include "widgets/panels/text_panels.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
-#include "widgets/session_controller.hpp"
-#include "widgets/trajectory_document.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
 
 namespace hg {

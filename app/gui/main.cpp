@@ -4,13 +4,13 @@
 #include <iostream>
 
 #include "app/gui/gui_options.hpp"
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/session_controller.hpp"
+#include "bridge/startup.hpp"
 #include "core/cell/cell_file.hpp"
-#include "widgets/headset_server_adapter.hpp"
 #include "widgets/language.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
-#include "widgets/session_controller.hpp"
-#include "widgets/startup.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
 
 namespace {

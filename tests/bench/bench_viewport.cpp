@@ -26,11 +26,11 @@
 #include <functional>
 #include <vector>
 
+#include "bridge/placement_adapter.hpp"
+#include "bridge/scan_adapter.hpp"
+#include "bridge/session_controller.hpp"
+#include "bridge/startup.hpp"
 #include "tests/support/registration_truth.hpp"
-#include "widgets/placement_adapter.hpp"
-#include "widgets/scan_adapter.hpp"
-#include "widgets/session_controller.hpp"
-#include "widgets/startup.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
 
 using namespace hg;

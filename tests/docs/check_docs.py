@@ -23,7 +23,7 @@ import unicodedata
 
 ROOT = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else
                        os.path.join(os.path.dirname(__file__), "..", ".."))
-TOP_LEVEL = ("core", "widgets", "app", "resources", "tests", "packaging", "translations", "docs",
+TOP_LEVEL = ("core", "bridge", "widgets", "app", "resources", "tests", "packaging", "translations", "docs",
              "cmake", ".ci")
 PLACEHOLDER = re.compile(r"[<>*…{}$|]|\.\.\.|\bNAME\b|\bFILE\b|\bDIR\b|\bVERSION\b")
 

@@ -23,6 +23,7 @@ LEVELS = [
     ["core/session"],
     ["core/headset"],
     ["server", "ros_bridge", "synthetic"],
+    ["bridge"],
     ["widgets"],
     ["app/cli", "app/gui"],
 ]

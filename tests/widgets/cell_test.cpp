@@ -13,11 +13,14 @@
 #include <memory>
 #include <random>
 
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/registration_job.hpp"
+#include "bridge/resource_paths.hpp"
+#include "bridge/trajectory_document.hpp"
 #include "core/cell/cell_file.hpp"
 #include "core/trajectory/trajectory_io.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "tests/support/registration_truth.hpp"
-#include "widget_test_support.hpp"
-#include "widgets/headset_server_adapter.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/registration_panel.hpp"
@@ -25,9 +28,6 @@
 #include "widgets/panels/robot_panel.hpp"
 #include "widgets/panels/text_panels.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
-#include "widgets/registration_job.hpp"
-#include "widgets/resource_paths.hpp"
-#include "widgets/trajectory_document.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
 
 using namespace hg;

@@ -27,17 +27,17 @@
 #include <numbers>
 #include <thread>
 
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/resource_paths.hpp"
 #include "core/headset/pairing_qr.hpp"
 #include "core/link/rsi_controller_sim.hpp"
-#include "widget_test_support.hpp"
-#include "widgets/headset_server_adapter.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/controller_files_dialog.hpp"
 #include "widgets/panels/latency_meter.hpp"
 #include "widgets/panels/qr_code_view.hpp"
 #include "widgets/panels/rsi_doctor_box.hpp"
 #include "widgets/panels/text_panels.hpp"
-#include "widgets/resource_paths.hpp"
 
 using namespace hg;
 

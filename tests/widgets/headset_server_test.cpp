@@ -18,13 +18,13 @@
 #include <QWebSocket>
 #include <memory>
 
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/resource_paths.hpp"
 #include "core/headset/headset_messages.hpp"
 #include "server/headset_server.hpp"
-#include "widget_test_support.hpp"
-#include "widgets/headset_server_adapter.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/text_panels.hpp"
-#include "widgets/resource_paths.hpp"
 
 using namespace hg;
 

@@ -25,13 +25,13 @@
 #include <QXmlStreamReader>
 #include <memory>
 
-#include "widget_test_support.hpp"
-#include "widgets/headset_server_adapter.hpp"
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/resource_paths.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "widgets/language.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/registration_results.hpp"
-#include "widgets/resource_paths.hpp"
 
 using namespace hg;
 

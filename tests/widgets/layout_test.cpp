@@ -20,14 +20,14 @@
 #include <map>
 #include <memory>
 
-#include "widget_test_support.hpp"
+#include "bridge/registration_job.hpp"
+#include "bridge/trajectory_document.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/collapsible_section.hpp"
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/registration_settings_form.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
-#include "widgets/registration_job.hpp"
-#include "widgets/trajectory_document.hpp"
 
 using namespace hg;
 

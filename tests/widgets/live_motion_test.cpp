@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "core/kinematics/kinematic_model.hpp"
-#include "widget_test_support.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "widgets/panels/guidance_panel.hpp"
 #include "widgets/panels/live_motion_view.hpp"
 

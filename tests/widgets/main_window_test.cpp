@@ -14,15 +14,15 @@
 #include <QWindow>
 #include <memory>
 
+#include "bridge/registration_job.hpp"
+#include "bridge/resource_paths.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "tests/support/registration_truth.hpp"
-#include "widget_test_support.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/guidance_panel.hpp"
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/robot_panel.hpp"
 #include "widgets/panels/text_panels.hpp"
-#include "widgets/registration_job.hpp"
-#include "widgets/resource_paths.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
 
 using namespace hg;

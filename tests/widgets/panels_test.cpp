@@ -10,15 +10,15 @@
 #include <QTest>
 #include <memory>
 
+#include "bridge/registration_job.hpp"
+#include "bridge/trajectory_document.hpp"
 #include "core/registration/scan_io.hpp"
 #include "synthetic/synthetic_scene.hpp"
-#include "widget_test_support.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/registration_results.hpp"
 #include "widgets/panels/registration_settings_form.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
-#include "widgets/registration_job.hpp"
-#include "widgets/trajectory_document.hpp"
 
 using namespace hg;
 

@@ -21,17 +21,17 @@
 #include <fstream>
 #include <memory>
 
+#include "bridge/replay_controller.hpp"
+#include "bridge/resource_paths.hpp"
+#include "bridge/trajectory_document.hpp"
 #include "core/trajectory/interpolation.hpp"
 #include "core/trajectory/trajectory_io.hpp"
-#include "widget_test_support.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "widgets/panels/autosave_recovery_dialog.hpp"
 #include "widgets/panels/joint_plot.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
 #include "widgets/panels/trajectory_replay_bar.hpp"
 #include "widgets/panels/trajectory_table_model.hpp"
-#include "widgets/replay_controller.hpp"
-#include "widgets/resource_paths.hpp"
-#include "widgets/trajectory_document.hpp"
 
 using namespace hg;
 

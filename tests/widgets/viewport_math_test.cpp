@@ -2,9 +2,9 @@
 #include <QTest>
 #include <random>
 
+#include "bridge/resource_paths.hpp"
 #include "core/model/model_loader.hpp"
 #include "core/model/primitives.hpp"
-#include "widgets/resource_paths.hpp"
 #include "widgets/viewport/camera.hpp"
 #include "widgets/viewport/mesh_lod.hpp"
 #include "widgets/viewport/overlay.hpp"

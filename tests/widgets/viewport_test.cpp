@@ -14,9 +14,9 @@
 #include <memory>
 #include <random>
 
+#include "bridge/resource_paths.hpp"
 #include "core/registration/scan_io.hpp"
-#include "widget_test_support.hpp"
-#include "widgets/resource_paths.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "widgets/viewport/picking.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
 

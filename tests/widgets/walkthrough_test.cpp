@@ -30,17 +30,17 @@
 #include <memory>
 #include <thread>
 
+#include "bridge/replay_controller.hpp"
+#include "bridge/trajectory_document.hpp"
 #include "core/collision/collision_monitor.hpp"
 #include "core/headset/pairing_qr.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "tests/support/registration_truth.hpp"
-#include "widget_test_support.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/qr_code_view.hpp"
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
-#include "widgets/replay_controller.hpp"
-#include "widgets/trajectory_document.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
 
 using namespace hg;

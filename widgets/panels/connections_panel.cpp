@@ -15,14 +15,14 @@
 #include <QTreeWidget>
 #include <QVBoxLayout>
 
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/number_format.hpp"
+#include "bridge/session_controller.hpp"
 #include "core/headset/headset_messages.hpp"
-#include "widgets/headset_server_adapter.hpp"
-#include "widgets/number_format.hpp"
 #include "widgets/panels/controller_files_dialog.hpp"
 #include "widgets/panels/latency_meter.hpp"
 #include "widgets/panels/qr_code_view.hpp"
 #include "widgets/panels/rsi_doctor_box.hpp"
-#include "widgets/session_controller.hpp"
 
 namespace hg {
 namespace {

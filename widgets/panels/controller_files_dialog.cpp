@@ -16,12 +16,12 @@
 #include <QVBoxLayout>
 #include <numbers>
 
+#include "bridge/resource_paths.hpp"
+#include "bridge/session_controller.hpp"
 #include "core/common/error.hpp"
 #include "core/kuka/kuka_package.hpp"
 #include "core/link/rsi_doctor.hpp"
 #include "widgets/panels/spin_boxes.hpp"
-#include "widgets/resource_paths.hpp"
-#include "widgets/session_controller.hpp"
 
 namespace hg {
 namespace {

@@ -10,11 +10,11 @@
 #include <QVBoxLayout>
 #include <cmath>
 
-#include "widgets/number_format.hpp"
+#include "bridge/number_format.hpp"
+#include "bridge/session_controller.hpp"
 #include "widgets/panels/joint_bars.hpp"
 #include "widgets/panels/live_motion_view.hpp"
 #include "widgets/panels/spin_boxes.hpp"
-#include "widgets/session_controller.hpp"
 
 namespace hg {
 namespace {

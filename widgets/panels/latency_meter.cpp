@@ -1,5 +1,5 @@
 #include "widgets/panels/latency_meter.hpp"
-#include "widgets/number_format.hpp"
+#include "bridge/number_format.hpp"
 
 #include <QPainter>
 #include <algorithm>

@@ -10,9 +10,9 @@
 #include <QValueAxis>
 #include <algorithm>
 
+#include "bridge/number_format.hpp"
+#include "bridge/session_controller.hpp"
 #include "core/session/session.hpp"
-#include "widgets/number_format.hpp"
-#include "widgets/session_controller.hpp"
 
 namespace hg {
 namespace {

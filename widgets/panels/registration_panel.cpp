@@ -14,14 +14,14 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/number_format.hpp"
+#include "bridge/registration_job.hpp"
+#include "bridge/session_controller.hpp"
 #include "server/headset_server.hpp"
-#include "widgets/headset_server_adapter.hpp"
-#include "widgets/number_format.hpp"
 #include "widgets/panels/collapsible_section.hpp"
 #include "widgets/panels/registration_results.hpp"
 #include "widgets/panels/registration_settings_form.hpp"
-#include "widgets/registration_job.hpp"
-#include "widgets/session_controller.hpp"
 
 namespace hg {
 namespace {

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "bridge/scan_adapter.hpp"
 #include "core/registration/robot_registration.hpp"
 #include "core/session/session_types.hpp"
-#include "widgets/scan_adapter.hpp"
 
 class QDoubleSpinBox;
 class QLabel;

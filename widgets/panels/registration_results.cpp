@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "widgets/number_format.hpp"
+#include "bridge/number_format.hpp"
 
 namespace hg {
 namespace {

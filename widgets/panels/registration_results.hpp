@@ -2,7 +2,7 @@
 /// The readout of one registration result: RMS (mm), fitness, overlap, explained share, the
 /// ambiguity between hypotheses, the 95 % error bound, the time, the gate's verdict, the second
 /// view a one-sided scan needs, and a plot of the ICP's point-to-plane residual per iteration of
-/// the final alignment (Qt Charts). Numbers are in the user's locale (widgets/number_format.hpp).
+/// the final alignment (Qt Charts). Numbers are in the user's locale (bridge/number_format.hpp).
 
 #include <QWidget>
 

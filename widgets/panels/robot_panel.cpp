@@ -14,8 +14,8 @@
 #include <QVBoxLayout>
 #include <cmath>
 
-#include "widgets/number_format.hpp"
-#include "widgets/session_controller.hpp"
+#include "bridge/number_format.hpp"
+#include "bridge/session_controller.hpp"
 
 namespace hg {
 namespace {

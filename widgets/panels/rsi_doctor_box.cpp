@@ -15,8 +15,8 @@
 #include <algorithm>
 #include <exception>
 
+#include "bridge/session_controller.hpp"
 #include "core/common/error.hpp"
-#include "widgets/session_controller.hpp"
 
 namespace hg {
 

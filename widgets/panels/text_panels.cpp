@@ -4,7 +4,7 @@
 #include <QPlainTextEdit>
 #include <QVBoxLayout>
 
-#include "widgets/session_controller.hpp"
+#include "bridge/session_controller.hpp"
 
 namespace hg {
 

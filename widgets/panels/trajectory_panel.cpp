@@ -23,6 +23,10 @@
 #include <optional>
 #include <system_error>
 
+#include "bridge/number_format.hpp"
+#include "bridge/replay_controller.hpp"
+#include "bridge/session_controller.hpp"
+#include "bridge/trajectory_document.hpp"
 #include "core/common/atomic_file.hpp"
 #include "core/trajectory/edit_commands.hpp"
 #include "core/trajectory/interpolation.hpp"
@@ -30,14 +34,10 @@
 #include "core/trajectory/recorder.hpp"
 #include "core/trajectory/simplify.hpp"
 #include "core/trajectory/trajectory_io.hpp"
-#include "widgets/number_format.hpp"
 #include "widgets/panels/autosave_recovery_dialog.hpp"
 #include "widgets/panels/joint_plot.hpp"
 #include "widgets/panels/trajectory_replay_bar.hpp"
 #include "widgets/panels/trajectory_table_model.hpp"
-#include "widgets/replay_controller.hpp"
-#include "widgets/session_controller.hpp"
-#include "widgets/trajectory_document.hpp"
 
 namespace hg {
 namespace {

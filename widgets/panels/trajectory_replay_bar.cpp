@@ -9,8 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "widgets/replay_controller.hpp"
-#include "widgets/trajectory_document.hpp"
+#include "bridge/replay_controller.hpp"
+#include "bridge/trajectory_document.hpp"
 
 namespace hg {
 

@@ -1,7 +1,7 @@
 #include "widgets/panels/trajectory_table_model.hpp"
 
-#include "widgets/number_format.hpp"
-#include "widgets/trajectory_document.hpp"
+#include "bridge/number_format.hpp"
+#include "bridge/trajectory_document.hpp"
 
 namespace hg {
 namespace {

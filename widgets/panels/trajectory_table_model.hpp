@@ -8,9 +8,9 @@
 #include <QAbstractTableModel>
 #include <QPointer>
 
-namespace hg {
+#include "bridge/trajectory_document.hpp"  // QPointer<TrajectoryDocument> needs the whole type
 
-class TrajectoryDocument;
+namespace hg {
 
 class TrajectoryTableModel : public QAbstractTableModel {
   Q_OBJECT

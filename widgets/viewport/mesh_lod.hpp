@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "widgets/scan_data.hpp"
+#include "bridge/scan_data.hpp"
 
 namespace hg {
 

@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "widgets/session_controller.hpp"
+#include "bridge/session_controller.hpp"
 #include "widgets/viewport/camera.hpp"
 
 namespace hg {

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "bridge/scan_data.hpp"
 #include "core/kinematics/kinematic_model.hpp"
 #include "core/model/robot_model.hpp"
-#include "widgets/scan_data.hpp"
 #include "widgets/viewport/overlay.hpp"
 
 namespace hg {

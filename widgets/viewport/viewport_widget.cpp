@@ -11,12 +11,12 @@
 #include <cmath>
 #include <optional>
 
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/number_format.hpp"
+#include "bridge/scan_floor.hpp"
+#include "bridge/session_controller.hpp"
 #include "core/collision/collision_monitor.hpp"
 #include "core/kinematics/kinematic_model.hpp"
-#include "widgets/headset_server_adapter.hpp"
-#include "widgets/number_format.hpp"
-#include "widgets/scan_floor.hpp"
-#include "widgets/session_controller.hpp"
 #include "widgets/viewport/overlay.hpp"
 #include "widgets/viewport/scene_renderer.hpp"
 #include "widgets/viewport/viewport_surface.hpp"

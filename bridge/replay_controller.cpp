@@ -1,6 +1,6 @@
-#include "widgets/replay_controller.hpp"
+#include "bridge/replay_controller.hpp"
 
-#include "widgets/session_controller.hpp"
+#include "bridge/session_controller.hpp"
 
 namespace hg {
 

@@ -20,13 +20,13 @@
 #include <string>
 #include <vector>
 
-#include "widgets/collision_adapter.hpp"
-#include "widgets/guidance_adapter.hpp"
-#include "widgets/headset_server_adapter.hpp"
-#include "widgets/placement_adapter.hpp"
-#include "widgets/robot_link_adapter.hpp"
-#include "widgets/scan_adapter.hpp"
-#include "widgets/session_slot.hpp"
+#include "bridge/collision_adapter.hpp"
+#include "bridge/guidance_adapter.hpp"
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/placement_adapter.hpp"
+#include "bridge/robot_link_adapter.hpp"
+#include "bridge/scan_adapter.hpp"
+#include "bridge/session_slot.hpp"
 
 namespace hg {
 

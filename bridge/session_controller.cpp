@@ -1,4 +1,4 @@
-#include "widgets/session_controller.hpp"
+#include "bridge/session_controller.hpp"
 
 #include <QCoreApplication>
 #include <QDateTime>

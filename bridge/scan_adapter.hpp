@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "bridge/scan_data.hpp"
 #include "core/model/triangle_mesh.hpp"
-#include "widgets/scan_data.hpp"
 
 namespace hg {
 

@@ -1,15 +1,15 @@
-#include "widgets/headset_server_adapter.hpp"
+#include "bridge/headset_server_adapter.hpp"
 
 #include <QHostAddress>
 #include <QStandardPaths>
 #include <system_error>
 
+#include "bridge/session_controller.hpp"
+#include "bridge/session_slot.hpp"
 #include "core/common/install_paths.hpp"
 #include "core/headset/pairing_qr.hpp"
 #include "core/headset/pairing_token.hpp"
 #include "server/headset_server.hpp"
-#include "widgets/session_controller.hpp"
-#include "widgets/session_slot.hpp"
 
 namespace hg {
 namespace {

@@ -1,4 +1,4 @@
-#include "widgets/number_format.hpp"
+#include "bridge/number_format.hpp"
 
 #include <QLocale>
 #include <cmath>

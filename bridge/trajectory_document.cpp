@@ -1,11 +1,11 @@
-#include "widgets/trajectory_document.hpp"
+#include "bridge/trajectory_document.hpp"
 
 #include <QFileInfo>
 #include <QUndoCommand>
 #include <QUndoStack>
 
+#include "bridge/number_format.hpp"
 #include "core/trajectory/trajectory_io.hpp"
-#include "widgets/number_format.hpp"
 
 namespace hg {
 

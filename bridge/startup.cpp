@@ -1,13 +1,13 @@
-#include "widgets/startup.hpp"
+#include "bridge/startup.hpp"
 
 #include <QCoreApplication>
 #include <cmath>
 #include <optional>
 
+#include "bridge/placement_adapter.hpp"
+#include "bridge/resource_paths.hpp"
+#include "bridge/session_controller.hpp"
 #include "core/cell/cell_file.hpp"
-#include "widgets/placement_adapter.hpp"
-#include "widgets/resource_paths.hpp"
-#include "widgets/session_controller.hpp"
 
 namespace hg {
 namespace {

@@ -1,8 +1,8 @@
-#include "widgets/robot_link_adapter.hpp"
+#include "bridge/robot_link_adapter.hpp"
 
+#include "bridge/session_controller.hpp"
+#include "bridge/session_slot.hpp"
 #include "core/link/simulated_link.hpp"
-#include "widgets/session_controller.hpp"
-#include "widgets/session_slot.hpp"
 
 namespace hg {
 namespace {

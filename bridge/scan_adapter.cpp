@@ -1,7 +1,7 @@
-#include "widgets/scan_adapter.hpp"
+#include "bridge/scan_adapter.hpp"
 
-#include "widgets/scan_floor.hpp"
-#include "widgets/session_controller.hpp"
+#include "bridge/scan_floor.hpp"
+#include "bridge/session_controller.hpp"
 
 namespace hg {
 

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "core/collision/collision_monitor.hpp"
-#include "widget_test_support.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 
 using namespace hg;
 
@@ -23,8 +23,8 @@ Eigen::Isometry3d demoPlacement() {
   return T;
 }
 
-/// The Session as the headset server drives it (HeadsetServerAdapter, the controller's friend,
-/// calls it directly; the app hears of it only through the Session's events).
+/// The Session as the headset server drives it (HeadsetServerAdapter, built on the controller's
+/// SessionSlot, calls it directly; the app hears of it only through the Session's events).
 Session& headsetServersView(const SessionController& controller) {
   return const_cast<Session&>(*controller.session());
 }
@@ -210,4 +210,4 @@ class CollisionTest : public QObject {
 };
 
 QTEST_MAIN(CollisionTest)
-#include "collision_test.moc"
+#include "bridge_collision_test.moc"

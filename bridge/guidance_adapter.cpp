@@ -1,8 +1,8 @@
-#include "widgets/guidance_adapter.hpp"
+#include "bridge/guidance_adapter.hpp"
 
+#include "bridge/session_controller.hpp"
+#include "bridge/session_slot.hpp"
 #include "core/kinematics/home_pose.hpp"
-#include "widgets/session_controller.hpp"
-#include "widgets/session_slot.hpp"
 
 namespace hg {
 

@@ -1,4 +1,4 @@
-#include "widgets/scan_floor.hpp"
+#include "bridge/scan_floor.hpp"
 
 #include <cmath>
 

@@ -1,13 +1,13 @@
-#include "widgets/registration_job.hpp"
+#include "bridge/registration_job.hpp"
 
 #include <QtConcurrent/QtConcurrentRun>
 #include <atomic>
 #include <mutex>
 
+#include "bridge/session_controller.hpp"
 #include "core/registration/kd_tree.hpp"
 #include "core/registration/robot_surface.hpp"
 #include "core/registration/surface_sampling.hpp"
-#include "widgets/session_controller.hpp"
 
 namespace hg {
 

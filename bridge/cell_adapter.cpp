@@ -1,11 +1,11 @@
-#include "widgets/cell_adapter.hpp"
+#include "bridge/cell_adapter.hpp"
 
 #include <cmath>
 
+#include "bridge/registration_job.hpp"
+#include "bridge/scan_data.hpp"
+#include "bridge/session_controller.hpp"
 #include "core/session/session_setup.hpp"
-#include "widgets/registration_job.hpp"
-#include "widgets/scan_data.hpp"
-#include "widgets/session_controller.hpp"
 
 namespace hg {
 

@@ -1,4 +1,4 @@
-#include "widgets/resource_paths.hpp"
+#include "bridge/resource_paths.hpp"
 
 #include <cstdlib>
 

@@ -1,4 +1,4 @@
-#include "widgets/scan_data.hpp"
+#include "bridge/scan_data.hpp"
 
 #include <algorithm>
 

@@ -5,7 +5,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 
-#include "widgets/scan_data.hpp"
+#include "bridge/scan_data.hpp"
 
 namespace hg {
 

@@ -1,10 +1,10 @@
-#include "widgets/placement_adapter.hpp"
+#include "bridge/placement_adapter.hpp"
 
 #include "core/trajectory/trajectory.hpp"
 
 #include <cmath>
 
-#include "widgets/session_slot.hpp"
+#include "bridge/session_slot.hpp"
 
 namespace hg {
 

@@ -1,11 +1,11 @@
-#include "widgets/collision_adapter.hpp"
+#include "bridge/collision_adapter.hpp"
 
 #include <cmath>
 
-#include "widgets/number_format.hpp"
-#include "widgets/scan_adapter.hpp"
-#include "widgets/session_controller.hpp"
-#include "widgets/session_slot.hpp"
+#include "bridge/number_format.hpp"
+#include "bridge/scan_adapter.hpp"
+#include "bridge/session_controller.hpp"
+#include "bridge/session_slot.hpp"
 
 namespace hg {
 

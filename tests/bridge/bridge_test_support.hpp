@@ -12,11 +12,11 @@
 
 #include "core/session/session_clock.hpp"
 
+#include "bridge/registration_job.hpp"
+#include "bridge/resource_paths.hpp"
+#include "bridge/session_controller.hpp"
+#include "bridge/startup.hpp"
 #include "core/registration/robot_registration.hpp"
-#include "widgets/registration_job.hpp"
-#include "widgets/resource_paths.hpp"
-#include "widgets/session_controller.hpp"
-#include "widgets/startup.hpp"
 
 namespace hg::test {
 

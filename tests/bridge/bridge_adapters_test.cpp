@@ -1,0 +1,144 @@
+// The SessionController's adapters each drive the Session they were built with: the TCP speed cap
+// reaches the link at every connect and model load, a refused joint command is logged once and an
+// accepted one announced through the controller, a replay's control refuses the robot panel until
+// it is given back, and collision checking switched off stays off across a model load.
+#include <QSignalSpy>
+#include <QTest>
+
+#include "tests/bridge/bridge_test_support.hpp"
+
+using namespace hg;
+
+namespace {
+
+/// The log lines (without their time stamps) that end with `text`.
+int linesEndingWith(const SessionController& controller, const QString& text) {
+  int n = 0;
+  for (const QString& line : controller.messages()) n += line.endsWith(text) ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+class BridgeAdaptersTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void speedCapReachesTheLinkAtEveryConnectAndModelLoad() {
+    ManualSessionClock clock;
+    auto controller = test::steppedKr5(clock);
+    QVERIFY(controller);
+    QSignalSpy changed(&controller->robot(), &RobotLinkAdapter::speedCapChanged);
+    controller->robot().setTcpSpeedCap(0.1);
+    QCOMPARE(changed.count(), 1);
+    QCOMPARE(controller->session()->link().tcpSpeedCap(), 0.1);
+
+    controller->robot().disconnectRobot();
+    controller->robot().setTcpSpeedCap(0.05);
+    std::string error;
+    QVERIFY2(controller->robot().connectSimulated(error), error.c_str());
+    QCOMPARE(controller->session()->link().tcpSpeedCap(), 0.05);
+
+    // A new model means a new Session (and link): it starts with the cap the operator set.
+    QVERIFY2(controller->loadModel(bundledKr5Urdf(), {}, error), error.c_str());
+    QVERIFY(controller->robot().connected());
+    QCOMPARE(controller->session()->link().tcpSpeedCap(), 0.05);
+  }
+
+  void aRefusedJointCommandIsLoggedOnceUntilOneGoesThrough() {
+    ManualSessionClock clock;
+    auto controller = test::steppedKr5(clock);
+    QVERIFY(controller);
+    GuidanceAdapter& guidance = controller->guidance();
+    const KinematicModel& kin = controller->session()->robot().kinematics();
+    JointVector outside = guidance.homeJoints();
+    outside[0] = kin.upper[0] + 0.5;  // A1 half a radian past its upper limit
+    QSignalSpy targets(controller.get(), &SessionController::targetsChanged);
+
+    QVERIFY(!guidance.commandJoints(outside));
+    QVERIFY(!guidance.commandJoints(outside));  // a slider drag sends many
+    const QString refused = "warning: Joint command refused: the joints lie outside the limits";
+    QCOMPARE(linesEndingWith(*controller, refused), 1);
+    QCOMPARE(targets.count(), 0);
+    QVERIFY(test::maxAbsDiff(guidance.commandedJoints(), guidance.homeJoints()) < 1e-12);
+
+    JointVector inside = guidance.homeJoints();
+    inside[0] += 0.2;
+    QVERIFY(guidance.commandJoints(inside));
+    QCOMPARE(targets.count(), 1);  // the robot panel hears of it through the controller
+    QVERIFY(test::maxAbsDiff(guidance.commandedJoints(), inside) < 1e-12);
+    QVERIFY(!guidance.commandJoints(outside));
+    QCOMPARE(linesEndingWith(*controller, refused), 2);
+  }
+
+  void aReplaysControlRefusesTheRobotPanelUntilGivenBack() {
+    ManualSessionClock clock;
+    auto controller = test::steppedKr5(clock);
+    QVERIFY(controller);
+    GuidanceAdapter& guidance = controller->guidance();
+    std::string why;
+    QVERIFY2(guidance.beginReplay(why) == controller->session()->link().get(), why.c_str());
+    QVERIFY(!guidance.home());
+    QCOMPARE(linesEndingWith(*controller, "Joint command refused: replay has control"), 1);
+
+    QSignalSpy targets(controller.get(), &SessionController::targetsChanged);
+    guidance.endReplay();
+    QCOMPARE(targets.count(), 1);
+    QVERIFY(guidance.home());
+    QCOMPARE(linesEndingWith(*controller, "Moving home."), 1);
+  }
+
+  void collisionCheckingOffStaysOffAcrossAModelLoad() {
+    ManualSessionClock clock;
+    auto controller = test::steppedKr5(clock);
+    QVERIFY(controller);
+    std::string error;
+    QVERIFY2(controller->scans().load(demoScanFile(), error), error.c_str());
+    // A placed robot brings the collision world (the runner builds it off the GUI thread).
+    const auto placeAndSettle = [&] {
+      controller->placement().placeManually(Eigen::Isometry3d::Identity());
+      return test::settleCollisionScene(*controller);
+    };
+    QVERIFY(placeAndSettle());
+    QVERIFY(controller->collision().checking());
+    QVERIFY(controller->session()->guard().collisionEnabled());
+    QVERIFY(controller->collision().scanActive());
+    controller->collision().setChecking(false);
+    QVERIFY(!controller->session()->guard().collisionEnabled());
+    QVERIFY(!controller->collision().scanActive());
+    QCOMPARE(linesEndingWith(*controller, "Collision checking off."), 1);
+
+    QVERIFY2(controller->loadModel(bundledKr5Urdf(), {}, error), error.c_str());
+    QVERIFY(placeAndSettle());
+    QVERIFY(!controller->collision().checking());
+    QVERIFY(!controller->session()->guard().collisionEnabled());
+    QVERIFY(!controller->collision().scanActive());
+    controller->collision().setChecking(true);  // the world is there: checking was what was off
+    QVERIFY(controller->session()->guard().collisionEnabled());
+    QVERIFY(controller->collision().scanActive());
+    QCOMPARE(linesEndingWith(*controller, "Collision checking on."), 1);
+  }
+
+  void withoutAModelEveryAdapterRefusesWithOneMessage() {
+    SessionControllerOptions options;
+    options.poll_timer = false;
+    SessionController controller(options);
+    std::string error;
+    QVERIFY(!controller.robot().connectSimulated(error));
+    QCOMPARE(error, std::string("No robot model is loaded."));
+    error.clear();
+    QVERIFY(!controller.robot().startRecording(RecorderSettings{}, error));
+    QCOMPARE(error, std::string("No robot model is loaded."));
+    error.clear();
+    QVERIFY(!controller.headset().start("127.0.0.1", 0, error));
+    QCOMPARE(error, std::string("No robot model is loaded."));
+    QCOMPARE(controller.guidance().beginReplay(error), nullptr);
+    QCOMPARE(error, std::string("no robot model is loaded"));
+    QVERIFY(!controller.guidance().commandJoints(JointVector::Zero(6)));
+    QVERIFY(controller.guidance().commandedJoints().size() == 0);
+    QCOMPARE(controller.collision().scene(), nullptr);
+  }
+};
+
+QTEST_GUILESS_MAIN(BridgeAdaptersTest)
+#include "bridge_adapters_test.moc"
