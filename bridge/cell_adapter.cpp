@@ -81,8 +81,7 @@ Cell captureCell(const SessionController& controller, const CellWindowState& win
     }
     cell.registration = r;
   }
-  const SeedPose& seed = placement.seed();
-  cell.seed = CellSeed{seed.position_m, seed.yaw_rad};
+  cell.seed = placement.seed();
   if (window.registration_result)
     cell.registration_result = cellRegistrationResult(*window.registration_result);
   cell.scan_file = controller.scans().scan().file;
@@ -120,7 +119,7 @@ bool restoreCell(SessionController& controller, const Cell& cell, std::string& e
   } else {
     placement.setT_world_base(Eigen::Isometry3d::Identity());
   }
-  if (cell.seed) placement.setSeed(SeedPose{cell.seed->position_m, cell.seed->yaw_rad});
+  if (cell.seed) placement.setSeed(*cell.seed);
   bool scan_loaded = false;
   if (!setup.scan_file.empty() && controller.scans().scan().file != setup.scan_file) {
     std::string scan_error;

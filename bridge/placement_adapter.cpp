@@ -8,10 +8,10 @@
 
 namespace hg {
 
-Eigen::Isometry3d SeedPose::T_world_seed() const {
+Eigen::Isometry3d T_world_seed(const CellSeed& seed) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = position_m;
-  T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = seed.position_m;
+  T.linear() = Eigen::AngleAxisd(seed.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return T;
 }
 
@@ -101,7 +101,7 @@ Eigen::Affine3d PlacementAdapter::T_world_display() const {
   return Eigen::Affine3d(T_world_base().matrix()) * Eigen::Scaling(m_display_scale);
 }
 
-void PlacementAdapter::setSeed(const SeedPose& seed) {
+void PlacementAdapter::setSeed(const CellSeed& seed) {
   m_seed = seed;
   emit seedChanged();
 }

@@ -10,20 +10,16 @@
 #include <cstdint>
 #include <string>
 
+#include "core/cell/cell_file.hpp"
 #include "core/session/session_types.hpp"
 
 namespace hg {
 
 struct SessionSlot;
 
-/// The registration seed (the paper's cube the user places on the robot base): base origin in
-/// the world frame and the rotation about world z.
-struct SeedPose {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
-  double yaw_rad = 0.0;
-
-  Eigen::Isometry3d T_world_seed() const;
-};
+/// The registration seed (the paper's cube the user places on the robot base, as cell files
+/// keep it) as a pose: its base origin in the world frame, turned by its yaw about world z.
+Eigen::Isometry3d T_world_seed(const CellSeed& seed);
 
 class PlacementAdapter : public QObject {
   Q_OBJECT
@@ -61,8 +57,8 @@ class PlacementAdapter : public QObject {
   void setDisplayScale(double scale);
   /// T_world_base with the display scale: base coordinates → world.
   Eigen::Affine3d T_world_display() const;
-  const SeedPose& seed() const { return m_seed; }
-  void setSeed(const SeedPose& seed);
+  const CellSeed& seed() const { return m_seed; }
+  void setSeed(const CellSeed& seed);
   /// The Session's PlacementChanged event (SessionController::poll()): announces a change made
   /// elsewhere since the last one announced (a headset's accepted registration) and dates it; a
   /// change made through this adapter was announced when it was made. True when it announced.
@@ -80,7 +76,7 @@ class PlacementAdapter : public QObject {
   /// sessionPlacementChanged()).
   std::uint64_t m_announced_generation = 0;
   double m_display_scale = 1.0;
-  SeedPose m_seed;
+  CellSeed m_seed;
   std::string m_accepted_date;
   double m_accepted_rms_mm = -1, m_accepted_fitness = -1;
 };

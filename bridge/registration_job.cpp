@@ -93,7 +93,7 @@ bool RegistrationJob::start(const SessionController& controller,
     scan.cloud.points = data.points;
   }
   const Eigen::VectorXd q = controller.measuredJoints();
-  const Eigen::Isometry3d guess = controller.placement().seed().T_world_seed();
+  const Eigen::Isometry3d guess = T_world_seed(controller.placement().seed());
   if (const Result<void> valid =
           validateRegistration(scan, session->robot().kinematics(), q, guess, settings);
       !valid) {

@@ -20,13 +20,13 @@ std::string translated(const char* text, const std::string& arg) {
 
 /// The demo scan's seed (resources/scans/demo_cell.seed.json, beside the scan), or why there is
 /// none in `error`.
-std::optional<SeedPose> readDemoSeed(const std::filesystem::path& file, QString& error) {
+std::optional<CellSeed> readDemoSeed(const std::filesystem::path& file, QString& error) {
   const Result<CellSeed> seed = loadSeedFile(file);
   if (!seed) {
     error = QString::fromStdString(seed.error().text());
     return std::nullopt;
   }
-  return SeedPose{seed->position_m, seed->yaw_rad};
+  return *seed;
 }
 
 }  // namespace
@@ -68,7 +68,7 @@ StartupResult startSession(SessionController& controller, const StartupRequest& 
       QString why;
       std::filesystem::path seed_file = demoScanFile();
       seed_file.replace_extension(".seed.json");
-      if (const std::optional<SeedPose> seed = readDemoSeed(seed_file, why)) {
+      if (const std::optional<CellSeed> seed = readDemoSeed(seed_file, why)) {
         controller.placement().setSeed(*seed);
         controller.log(SessionController::Info,
                        QCoreApplication::translate(

@@ -143,7 +143,7 @@ class CellTest : public QObject {
     const QString cell_file = m_dir.path() + "/demo/demo.hgcell";
     QDir().mkpath(m_dir.path() + "/demo");
     // Near the demo robot's base (resources/scans/README.md), not the startup's seed.
-    SeedPose seed;
+    CellSeed seed;
     seed.position_m = Eigen::Vector3d(1.0, 0.65, -1.66);
     seed.yaw_rad = 66.0 * M_PI / 180.0;
     const Eigen::Vector3d target(0.9, 0.7, -1.2);

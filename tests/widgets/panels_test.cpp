@@ -74,7 +74,7 @@ class PanelsTest : public QObject {
     std::string error;
     QVERIFY2(m_controller->scans().load(file, error), error.c_str());
     // The seed: the true base 6 cm and 8° off.
-    SeedPose seed;
+    CellSeed seed;
     seed.position_m = scene.T_world_base.translation() + Eigen::Vector3d(0.05, -0.03, 0.0);
     const Eigen::Matrix3d& R = scene.T_world_base.linear();
     seed.yaw_rad = std::atan2(R(1, 0), R(0, 0)) + 8.0 * 3.14159265358979 / 180.0;

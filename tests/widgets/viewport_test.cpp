@@ -79,7 +79,7 @@ class ViewportTest : public QObject {
     // The robot alone: these checks find it on screen, the demo scan would only crowd the view.
     m_controller->scans().clear();
     // The demo's seed by its (unregistered) robot would be out of view.
-    m_controller->placement().setSeed(SeedPose{});
+    m_controller->placement().setSeed(CellSeed{});
     QVERIFY(test::waitSettled(*m_controller));
     m_view = std::make_unique<ViewportWidget>(*m_controller);
     m_view->resize(800, 600);

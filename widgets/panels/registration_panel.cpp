@@ -173,7 +173,7 @@ RegistrationPanel::RegistrationPanel(SessionController& controller, QWidget* par
   connect(m_scale, &QDoubleSpinBox::valueChanged, &controller,
           [this](double s) { m_controller.placement().setDisplayScale(s); });
   connect(to_seed, &QPushButton::clicked, &controller, [this] {
-    m_controller.placement().placeManually(m_controller.placement().seed().T_world_seed());
+    m_controller.placement().placeManually(T_world_seed(m_controller.placement().seed()));
   });
   connect(&controller.placement(), &PlacementAdapter::seedChanged, this,
           &RegistrationPanel::showSeed);
@@ -210,7 +210,7 @@ bool RegistrationPanel::useHeadsetMesh() {
 }
 
 void RegistrationPanel::showSeed() {
-  const SeedPose& seed = m_controller.placement().seed();
+  const CellSeed& seed = m_controller.placement().seed();
   for (int i = 0; i < 4; ++i) {
     const QSignalBlocker block(m_seed[i]);
     m_seed[i]->setValue(i < 3 ? seed.position_m[i] * 1000.0 : seed.yaw_rad / kDeg);
@@ -457,7 +457,7 @@ void RegistrationPanel::keepFocusInRun() {
 }
 
 void RegistrationPanel::applySeed() {
-  SeedPose seed;
+  CellSeed seed;
   seed.position_m =
       Eigen::Vector3d(m_seed[0]->value(), m_seed[1]->value(), m_seed[2]->value()) / 1000.0;
   seed.yaw_rad = m_seed[3]->value() * kDeg;

@@ -43,7 +43,7 @@ MouseTeleop::MouseTeleop(SessionController& controller) : m_controller(controlle
 
 HandleLayout MouseTeleop::layout() const {
   HandleLayout layout;
-  layout.T_world_seed = m_controller.placement().seed().T_world_seed();
+  layout.T_world_seed = T_world_seed(m_controller.placement().seed());
   const Session* session = m_controller.session();
   if (!session) return layout;
   const double scale = m_controller.placement().displayScale();
@@ -200,13 +200,13 @@ void MouseTeleop::move(const Ray& ray, double time_s) {
       const auto t = intersectPlane(ray, m_plane_point, m_plane_normal);
       if (!t) return;
       const Eigen::Vector3d v0 = m_grab_point - m_plane_point, v1 = ray.at(*t) - m_plane_point;
-      SeedPose seed = m_seed_start;
+      CellSeed seed = m_seed_start;
       seed.yaw_rad += std::atan2(m_plane_normal.dot(v0.cross(v1)), v0.dot(v1));
       m_controller.placement().setSeed(seed);
       return;
     }
     default: {
-      SeedPose seed = m_seed_start;
+      CellSeed seed = m_seed_start;
       const double s = closestOnLine(ray, m_plane_point, m_plane_normal);
       seed.position_m += (s - m_grab_point.x()) * m_plane_normal;
       m_controller.placement().setSeed(seed);

@@ -78,7 +78,7 @@ class MouseTeleop {
   Eigen::Vector3d m_hand_world = Eigen::Vector3d::Zero();
   Eigen::Isometry3d m_ee_start = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d m_ee_target = Eigen::Isometry3d::Identity();
-  SeedPose m_seed_start;
+  CellSeed m_seed_start;
   double m_last_time = -1.0;
   bool m_ee_reached = false;
 };
