@@ -3,8 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "ros_bridge/ros_node_transport.hpp"
 #include "core/session/link_factory.hpp"
+#include "ros_bridge/ros_node_transport.hpp"
 
 namespace hg::ros_bridge {
 namespace {
@@ -122,7 +122,8 @@ void RosNode::spinOnce() {
   if (now >= impl.next_state_s) {
     impl.next_state_s = now + 1.0 / impl.settings.state_rate_hz;
     RobotState state;
-    if (impl.session.link().robotState(state)) {
+    if (impl.session.link().robotState(state) &&
+        state.position.size() == impl.session.robot().kinematics().dof()) {
       forwardKinematics(impl.session.robot().kinematics(), impl.data, state.position);
       impl.transport.publishJoints(impl.session.robot().kinematics(), impl.data, state.position,
                                    state.velocity, state.commanded,
@@ -146,6 +147,8 @@ void RosNode::setScan(const std::vector<Eigen::Vector3f>& points_world) {
 void RosNode::noteEvents(const std::vector<SessionEvent>& events) {
   for (const SessionEvent& e : events) {
     if (e.kind == SessionEvent::Kind::Refused) m_impl->last_error = e.message;
+    if (e.kind == SessionEvent::Kind::RobotChanged)
+      m_impl->data = KinematicData(m_impl->session.robot().kinematics());
     if (e.kind == SessionEvent::Kind::Stopped && e.reason != StopReason::Released &&
         e.reason != StopReason::StopCommand)
       m_impl->last_error = "stopped: " + e.message;

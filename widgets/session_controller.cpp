@@ -322,6 +322,8 @@ void SessionController::logEvent(const SessionEvent& e) {
       return;
     case SessionEvent::Kind::RobotLinkChanged:
       return;  // poll() reports the link's state with its detail
+    case SessionEvent::Kind::RobotChanged:
+      return;  // loadModel() logs the model it loads
     case SessionEvent::Kind::CollisionBlocked:
     case SessionEvent::Kind::OperatorUnprotected:
       log(Warning, message);

@@ -56,7 +56,21 @@ Eigen::Isometry3d guessFromSeed(const Eigen::Isometry3d& T_world_seed) {
 }
 
 HeadsetHub::HeadsetHub(Session& session, HubSettings settings)
-    : m_session(session), m_settings(std::move(settings)), m_data(session.robot().kinematics()) {}
+    : m_session(session),
+      m_settings(std::move(settings)),
+      m_robot(session.robot().shared_from_this()),
+      m_data(m_robot->kinematics()) {}
+
+const SessionRobot& HeadsetHub::robot() {
+  if (m_robot.get() == &m_session.robot()) return *m_robot;
+  m_registration.cancel();  // its models are the old robot's
+  m_drift.cancel();
+  m_drift_pending = false;
+  m_robot = m_session.robot().shared_from_this();
+  m_data = KinematicData(m_robot->kinematics());
+  m_assets.clear();
+  return *m_robot;
+}
 
 HeadsetHub::~HeadsetHub() {
   m_registration.cancel();
@@ -439,7 +453,7 @@ void HeadsetHub::tickDriftCheck() {
   const RegistrationSettings settings = scanSettings();
   const JointVector q = robotJointsNow(m_session);
   m_drift_generation = m_session.placement().generation();
-  m_drift.start(std::move(scan), m_session.robot().model(), m_session.robot().kinematics(), q,
+  m_drift.start(std::move(scan), robot().model(), robot().kinematics(), q,
                 m_session.placement().T_world_base(), settings, m_settings.drift);
 }
 
@@ -478,13 +492,12 @@ void HeadsetHub::handleRegister(Connection& c) {
   const JointVector q = robotJointsNow(m_session);
   const Eigen::Isometry3d guess = guessFromSeed(*m_seed);
   if (const Result<void> valid =
-          validateRegistration(scan, m_session.robot().kinematics(), q, guess, settings);
+          validateRegistration(scan, robot().kinematics(), q, guess, settings);
       !valid) {
     refuse(c, "bad_registration_input", valid.error().text());
     return;
   }
-  m_registration.start(std::move(scan), m_session.robot().model(), m_session.robot().kinematics(),
-                       q, guess, settings);
+  m_registration.start(std::move(scan), robot().model(), robot().kinematics(), q, guess, settings);
   m_last_progress_sent = -1.0;
   RegistrationUpdate update;
   update.status = "running";
@@ -544,6 +557,7 @@ void HeadsetHub::handleAccept(Connection& c) {
 }
 
 void HeadsetHub::tick() {
+  robot();  // follows a switched robot before collecting a worker's result
   tickDriftCheck();
   if (m_registration.running()) {
     const double progress = m_registration.progress();
@@ -588,7 +602,7 @@ void HeadsetHub::noteEvents(const std::vector<SessionEvent>& events) {
 }
 
 void HeadsetHub::broadcastState() {
-  const KinematicModel& kin = m_session.robot().kinematics();
+  const KinematicModel& kin = robot().kinematics();
   StateUpdate s;
   s.t = m_session.now_s();
   RobotState robot;
@@ -638,13 +652,13 @@ std::vector<ConnectionInfo> HeadsetHub::connections() const {
 std::optional<ConnectionId> HeadsetHub::controller() const { return m_controller; }
 
 const RobotAssets& HeadsetHub::assets(const std::string& base_url) {
+  robot();  // the assets are of the robot the session drives now
   auto it = m_assets.find(base_url);
   if (it == m_assets.end()) {
     if (m_assets.size() > 16) m_assets.clear();  // a bounded cache of host names
     it = m_assets
-             .emplace(base_url,
-                      buildRobotAssets(m_session.robot().model(), m_session.settings().model_file,
-                                       m_settings.model_load, base_url + "/robot/meshes"))
+             .emplace(base_url, buildRobotAssets(robot().model(), robot().modelFile(),
+                                                 m_settings.model_load, base_url + "/robot/meshes"))
              .first;
   }
   return it->second;

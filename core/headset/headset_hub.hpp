@@ -143,6 +143,9 @@ class HeadsetHub {
   const RobotAssets& assets(const std::string& base_url);
 
  private:
+  /// The robot the session drives now, after a Session::switchRobot(): the workers built for
+  /// the old one are cancelled, its kinematic workspace and assets dropped.
+  const SessionRobot& robot();
   struct Connection {
     ConnectionInfo info;
     std::string base_url;
@@ -199,6 +202,7 @@ class HeadsetHub {
   std::optional<ConnectionId> m_controller;
   std::vector<Outgoing> m_outgoing;
   HubCounters m_counters;
+  std::shared_ptr<const SessionRobot> m_robot;  ///< what m_data, m_assets and the workers are for
   std::map<std::string, RobotAssets> m_assets;
   KinematicData m_data;
 

@@ -44,6 +44,7 @@ void CollisionScene::clearScan() {
 
 CollisionScene::Key CollisionScene::wantedKey() const {
   Key key;  // all zero: the links' own pairs only
+  key.robot = m_session.robot().shared_from_this();
   if (!hasScan() || m_session.placement().kind() == Placement::None) return key;
   key.scan = m_scan_version;
   key.placed = true;
@@ -54,7 +55,17 @@ CollisionScene::Key CollisionScene::wantedKey() const {
   return key;
 }
 
+void CollisionScene::forgetOtherRobot() {
+  if (!m_installed || m_installed->robot.get() == &m_session.robot()) return;
+  m_installed.reset();
+  m_failed.reset();
+  m_cycle_active.reset();
+  m_cycle_failed.reset();
+  m_cycle_links.clear();  // another robot's link samples
+}
+
 void CollisionScene::update() {
+  forgetOtherRobot();
   followCycleCheck();  // before followSession(): a check started by an install waits a step
   followSession();
   dropStaleCycleCheck(wantedKey());
@@ -121,10 +132,11 @@ void CollisionScene::startBuild(const Key& key) {
   world_settings.scan_bound_rad = key.bound.rotation_rad;
   m_building = key;
   m_status = Status::Building;
-  m_build = std::async(
-      std::launch::async,
-      [&model = m_session.robot().model(), &kinematics = m_session.robot().kinematics(),
-       settings = world_settings, points = std::move(points), T_base_world, q_robot]() mutable {
+  m_build =
+      std::async(std::launch::async, [robot = key.robot, settings = world_settings,
+                                      points = std::move(points), T_base_world, q_robot]() mutable {
+        const RobotModel& model = robot->model();
+        const KinematicModel& kinematics = robot->kinematics();
         Built built;
         built.report.scan_points = points.size();
         built.report.with_scan = !points.empty();
@@ -147,6 +159,7 @@ void CollisionScene::startBuild(const Key& key) {
 void CollisionScene::install(Built built) {
   const Key key = *m_building;
   m_building.reset();
+  if (key.robot.get() != &m_session.robot()) return;  // built for the robot switched out
   if (built.report.ok) {
     m_session.guard().setCollisionWorld(std::move(built.world));  // withdraws any cycle check
     m_cycle_active.reset();
@@ -172,22 +185,23 @@ void CollisionScene::startCycleCheck(const Key& key, ScanCycleCheckPlan plan) {
     return;
   }
   auto cancel = std::make_shared<std::atomic<bool>>(false);
-  auto result = std::async(std::launch::async, [&kinematics = m_session.robot().kinematics(),
-                                                plan = std::move(plan), cancel]() {
-    CycleBuilt built;
-    built.report.resolution_m = plan.field.resolution_m;
-    const auto start = std::chrono::steady_clock::now();
-    try {
-      built.check = buildScanCycleCheck(plan, kinematics, cancel.get());
-      built.report.ok = built.check != nullptr;
-    } catch (const std::exception& e) {
-      built.check.reset();
-      built.report.error = e.what();
-    }
-    built.report.build_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return built;
-  });
+  auto result =
+      std::async(std::launch::async, [robot = key.robot, plan = std::move(plan), cancel]() {
+        const KinematicModel& kinematics = robot->kinematics();
+        CycleBuilt built;
+        built.report.resolution_m = plan.field.resolution_m;
+        const auto start = std::chrono::steady_clock::now();
+        try {
+          built.check = buildScanCycleCheck(plan, kinematics, cancel.get());
+          built.report.ok = built.check != nullptr;
+        } catch (const std::exception& e) {
+          built.check.reset();
+          built.report.error = e.what();
+        }
+        built.report.build_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return built;
+      });
   m_cycle_job = CycleJob{key, std::move(cancel), std::move(result)};
 }
 

@@ -46,6 +46,7 @@
 namespace hg {
 
 class Session;
+class SessionRobot;
 
 /// What a finished build did, for the driver to say (once per build).
 struct CollisionSceneReport {
@@ -110,8 +111,10 @@ class CollisionScene {
   std::optional<CycleCheckReport> takeCycleCheckReport();
 
  private:
-  /// What the collision world should hold: the scan's version, the place, the robot's epoch.
+  /// What the collision world should hold: the robot, the scan's version, the place, the
+  /// robot's epoch.
   struct Key {
+    std::shared_ptr<const SessionRobot> robot;  ///< held: a build for it may outlive a switch
     std::uint64_t scan = 0;
     bool placed = false;
     Eigen::Matrix4d T_world_base = Eigen::Matrix4d::Zero();
@@ -134,6 +137,9 @@ class CollisionScene {
     std::future<CycleBuilt> result;
   };
   Key wantedKey() const;
+  /// Forgets the world and the per-cycle check built for a robot the session no longer drives
+  /// (Session::switchRobot dropped them from the guard).
+  void forgetOtherRobot();
   void followSession();
   void startBuild(const Key& key);
   void install(Built built);

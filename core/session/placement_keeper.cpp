@@ -61,6 +61,13 @@ void PlacementKeeper::setT_world_base(const Eigen::Isometry3d& T) {
   announce();
 }
 
+void PlacementKeeper::reset() {
+  const bool had_none = m_current.kind == Placement::None &&
+                        m_current.T_world_base.isApprox(Eigen::Isometry3d::Identity(), 1e-12);
+  m_current = RobotPlacement{};
+  if (!had_none) announce();
+}
+
 void PlacementKeeper::announce() {
   ++m_generation;
   m_session.emitEvent(SessionEvent::Kind::PlacementChanged, StopReason::StopCommand,

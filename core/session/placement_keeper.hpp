@@ -45,6 +45,10 @@ class PlacementKeeper {
   /// resets the placement to None when it changes T_world_base.
   void setT_world_base(const Eigen::Isometry3d& T);
 
+  /// Back to no placement (T_world_base identity, kind None), as in a new session: another
+  /// robot was switched in. A PlacementChanged event unless it had none.
+  void reset();
+
   /// The whole placement as it stands.
   const RobotPlacement& current() const { return m_current; }
   const Eigen::Isometry3d& T_world_base() const { return m_current.T_world_base; }

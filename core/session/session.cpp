@@ -16,9 +16,12 @@ bool isDown(LinkState state) { return state == LinkState::Lost || state == LinkS
 }  // namespace
 
 Session::Session(const SessionSettings& settings)
+    : Session(std::make_shared<SessionRobot>(settings), settings) {}
+
+Session::Session(std::shared_ptr<const SessionRobot> robot, const SessionSettings& settings)
     : m_settings(settings),
       m_clock(settings.clock ? settings.clock : &m_steady_clock),
-      m_robot(std::make_unique<SessionRobot>(settings)),
+      m_robot(std::move(robot)),
       m_guidance(std::make_unique<GuidanceEngine>(m_robot->model(), m_robot->kinematics(),
                                                   settings.guidance)),
       m_link(*this, settings.motion.tcp_speed_cap_mps),
@@ -31,6 +34,51 @@ Session::Session(const SessionSettings& settings)
 Session::~Session() {
   detachLink();
   m_guard.m_collision.reset();
+}
+
+Result<void> Session::switchRobot(std::shared_ptr<const SessionRobot> robot) {
+  if (!robot) return invalid("robot", "there is no robot to switch to");
+  if (m_control.controls(kReplayInput))
+    return fail(ErrorKind::Refused, "robot",
+                "a replay has control: end it before switching the robot");
+  if (m_link.recording())
+    return fail(ErrorKind::Refused, "robot",
+                "a recording is running: stop it before switching the robot (its waypoints are "
+                "the current robot's joints)");
+  // As a new session starts: nothing moves, nobody controls, no link, no place.
+  if (m_control.m_holding) {
+    endHold(StopReason::StopCommand);
+  } else if (RobotLink* link = m_link.m_robot_link.get()) {
+    m_guidance->release();
+    link->requestStop();
+    emitEvent(SessionEvent::Kind::Stopped, StopReason::StopCommand,
+              stopReasonName(StopReason::StopCommand));
+  }
+  if (m_control.m_controller)
+    m_control.releaseControl(*m_control.m_controller, StopReason::StopCommand);
+  if (m_link.hasLink()) {
+    detachLink();
+    emitEvent(SessionEvent::Kind::RobotLinkChanged, StopReason::StopCommand,
+              std::string(linkStateName(LinkState::Disconnected)) + ": the robot was switched");
+  }
+  m_link.m_stopping = false;
+  m_guard.m_collision.reset();  // its world holds the old robot's links
+  m_placement.reset();
+  m_robot = std::move(robot);
+  m_guidance = std::make_unique<GuidanceEngine>(m_robot->model(), m_robot->kinematics(),
+                                                m_settings.guidance);
+  m_settings.model_file = m_robot->modelFile();
+  m_settings.model = m_robot->loadSettings();
+  const RobotModel& model = m_robot->model();
+  m_settings.base_link = model.links[m_robot->chain().base_link].name;
+  m_settings.tip_link = model.links[m_robot->chain().tip_link].name;
+  m_resync_on_next_hold = false;
+  m_adopt_collision_stop = false;
+  m_collision_stops_seen = m_settings.motion.clearance->stops();
+  m_reported_operator_stop = -1;
+  m_operator_resume_said = false;
+  emitEvent(SessionEvent::Kind::RobotChanged, StopReason::StopCommand, m_robot->describe());
+  return ok();
 }
 
 // --- The robot link ---------------------------------------------------------------------------

@@ -101,11 +101,19 @@ struct SessionSettings {
 
 class Session {
  public:
-  /// Loads the model and builds kinematics and guidance. Throws LoadError.
+  /// Drives `robot` (loadSessionRobot(), built from `settings`' model fields) with `settings`.
+  Session(std::shared_ptr<const SessionRobot> robot, const SessionSettings& settings);
+  /// Loads the robot `settings` names and drives it. Throws LoadError.
   explicit Session(const SessionSettings& settings);
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
+
+  /// Drives `robot` from now on, as a new Session would: a smooth stop, control given back, the
+  /// link detached, the placement reset to None, the guidance engine and the collision world
+  /// for the new chain (the runner's scene builds it anew), then a RobotChanged event. Refused
+  /// (nothing changes) without a robot, while a replay has control or a recording runs.
+  Result<void> switchRobot(std::shared_ptr<const SessionRobot> robot);
 
   // --- The robot link -------------------------------------------------------------------------
   /// Takes ownership of a robot link (simulated, RSI, ...) and connects it. Returns false and
@@ -192,7 +200,7 @@ class Session {
   SessionSettings m_settings;
   SteadySessionClock m_steady_clock;
   const SessionClock* m_clock;
-  std::unique_ptr<SessionRobot> m_robot;
+  std::shared_ptr<const SessionRobot> m_robot;
   std::unique_ptr<GuidanceEngine> m_guidance;
   SessionLink m_link;
   SessionControl m_control;

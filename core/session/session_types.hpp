@@ -86,7 +86,8 @@ struct SessionEvent {
     /// The headset tracks the operator, but the robot has no valid place in its world: the
     /// operator is not protected (`message` says why); said once until the robot is placed.
     OperatorUnprotected,
-    DriftChecked  ///< a drift check of the accepted registration (`message`: its summary)
+    DriftChecked,  ///< a drift check of the accepted registration (`message`: its summary)
+    RobotChanged   ///< Session::switchRobot() (`message`: SessionRobot::describe())
   };
   double time_s = 0.0;
   Kind kind = Kind::Stopped;
