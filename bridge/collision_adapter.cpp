@@ -30,9 +30,8 @@ const CollisionScene* CollisionAdapter::scene() const {
   return m_slot.runner ? &m_slot.runner->scene() : nullptr;
 }
 
-void CollisionAdapter::sessionReplaced() {
+void CollisionAdapter::sessionStarted() {
   if (m_slot.session) m_slot.session->guard().setCollisionEnabled(m_checking);
-  m_scene_scan_generation = 0;  // the new scene holds no scan yet
   refreshScan();
 }
 

@@ -31,8 +31,9 @@ class CollisionAdapter : public QObject {
   bool scanActive() const;
   /// The runner's collision scene (null without a session).
   const CollisionScene* scene() const;
-  /// A new Session: it takes the checking switch and, once built, the scan.
-  void sessionReplaced();
+  /// The Session started (the first model loaded): it takes the checking switch and the scan.
+  /// A robot switched in later keeps both (the runner's scene builds the world anew).
+  void sessionStarted();
   /// Logs what the scene's builds did since the last poll (SessionController::poll()).
   void poll();
 

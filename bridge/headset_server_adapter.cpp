@@ -34,22 +34,6 @@ HeadsetServerAdapter::HeadsetServerAdapter(const SessionController& controller, 
           &HeadsetServerAdapter::onSessionEvents);
   connect(&controller, &SessionController::stateUpdated, this,
           &HeadsetServerAdapter::onStateUpdated);
-  // The server refers to the session: it goes before the session is replaced and comes back on
-  // the new one with the same address and port.
-  connect(&controller, &SessionController::aboutToChangeModel, this, [this] {
-    m_restart_after_model = listening();
-    if (m_restart_after_model) {
-      emit message(SessionController::Info,
-                   tr("Headset server: restarting for the new robot model."));
-      stop();
-    }
-  });
-  connect(&controller, &SessionController::modelChanged, this, [this] {
-    if (!m_restart_after_model) return;
-    m_restart_after_model = false;
-    std::string error;
-    start(m_address, m_port_asked, error);
-  });
 }
 
 HeadsetServerAdapter::~HeadsetServerAdapter() { m_server.reset(); }
@@ -123,8 +107,6 @@ bool HeadsetServerAdapter::start(const QString& address, quint16 port, std::stri
     return false;
   }
   hub.model_load = session->settings().model;
-  m_address = address;
-  m_port_asked = port;
   m_server = std::make_unique<server::HeadsetServer>(*session, std::move(hub), settings);
   connect(m_server.get(), &server::HeadsetServer::logMessage, this,
           [this](const QString& text) { emit message(SessionController::Info, text); });

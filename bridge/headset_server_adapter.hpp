@@ -100,9 +100,6 @@ class HeadsetServerAdapter : public QObject {
   std::unique_ptr<server::HeadsetServer> m_server;
   std::filesystem::path m_token_file;
   std::string m_token;
-  QString m_address;
-  quint16 m_port_asked = 0;
-  bool m_restart_after_model = false;
   std::vector<HeadsetHandTrace> m_traces;
   std::string m_connections_key;  ///< what connectionsChanged last reported
 };

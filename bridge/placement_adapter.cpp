@@ -83,10 +83,6 @@ bool PlacementAdapter::sessionPlacementChanged() {
   return true;
 }
 
-void PlacementAdapter::sessionReplaced() {
-  m_announced_generation = m_slot.session ? m_slot.session->placement().generation() : 0;
-}
-
 Placement PlacementAdapter::placement() const {
   return m_slot.session ? m_slot.session->placement().kind() : Placement::None;
 }

@@ -63,8 +63,6 @@ class PlacementAdapter : public QObject {
   /// elsewhere since the last one announced (a headset's accepted registration) and dates it; a
   /// change made through this adapter was announced when it was made. True when it announced.
   bool sessionPlacementChanged();
-  /// A new Session, placed as the controller carried over: nothing to announce of it yet.
-  void sessionReplaced();
 
  signals:
   void placementChanged();

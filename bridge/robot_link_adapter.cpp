@@ -154,7 +154,7 @@ void RobotLinkAdapter::poll() {
   emit linkChanged();
 }
 
-void RobotLinkAdapter::sessionReplaced() {
+void RobotLinkAdapter::robotSwitched() {
   m_stepped = nullptr;
   m_status = LinkStatus{};
 }

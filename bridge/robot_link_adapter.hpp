@@ -69,8 +69,8 @@ class RobotLinkAdapter : public QObject {
 
   /// Reads the link's state; logs and signals a change (SessionController::poll()).
   void poll();
-  /// The controller replaced its Session (the old one took its link along).
-  void sessionReplaced();
+  /// The Session switched robots (SessionController::loadModel()): it detached the link.
+  void robotSwitched();
 
  signals:
   /// The link is about to be detached or replaced: drop everything that points into it.

@@ -2,6 +2,7 @@
 
 #include <QCoreApplication>
 #include <QDateTime>
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/error.hpp"
@@ -54,32 +55,35 @@ void SessionController::logMessagesOf(Adapter* adapter) {
 bool SessionController::loadModel(const std::filesystem::path& file,
                                   const std::vector<std::filesystem::path>& package_paths,
                                   std::string& error) {
-  std::unique_ptr<Session> session;
-  try {
-    SessionSettings settings;
-    settings.model_file = file;
-    settings.model.packages.package_paths = package_paths;
-    settings.motion.tcp_speed_cap_mps = m_robot->tcpSpeedCap();
-    settings.clock = m_options.clock;
-    session = std::make_unique<Session>(settings);
-  } catch (const std::exception& e) {
-    error = e.what();
+  const auto refuse = [&](const std::string& why) {
+    error = why;
     log(Error, tr("Cannot load %1: %2")
-                   .arg(QString::fromStdString(file.string()), QString::fromStdString(error)));
+                   .arg(QString::fromStdString(file.string()), QString::fromStdString(why)));
     return false;
-  }
+  };
+  SessionSettings settings;
+  settings.model_file = file;
+  settings.model.packages.package_paths = package_paths;
+  settings.motion.tcp_speed_cap_mps = m_robot->tcpSpeedCap();
+  settings.clock = m_options.clock;
+  const Result<std::shared_ptr<const SessionRobot>> robot = loadSessionRobot(settings);
+  if (!robot) return refuse(robot.error().text());
   const bool was_simulated = m_robot->isSimulated();
-  const Eigen::Isometry3d T_world_base =
-      m_slot.session ? m_slot.session->placement().T_world_base() : Eigen::Isometry3d::Identity();
-  emit aboutToChangeModel();
-  m_robot->sessionReplaced();
-  m_slot.runner.reset();                // it refers to the old session
-  m_slot.session = std::move(session);  // the old session detaches its link first
-  m_slot.runner = std::make_unique<SessionRunner>(*m_slot.session);
+  std::shared_ptr<const SessionRobot> old;  // lives on while everything lets go of its model
+  if (!m_slot.session) {
+    m_slot.session = std::make_unique<Session>(*robot, settings);
+    m_slot.runner = std::make_unique<SessionRunner>(*m_slot.session);
+    m_collision->sessionStarted();
+  } else {
+    old = m_slot.session->robot().shared_from_this();
+    emit aboutToChangeModel();
+    if (const Result<void> switched = m_slot.session->switchRobot(*robot); !switched) {
+      emit modelChanged();  // the old robot stays: everything shows it again
+      return refuse(switched.error().text());
+    }
+    m_robot->robotSwitched();  // the switch detached the link
+  }
   Session& current = *m_slot.session;
-  current.placement().setT_world_base(T_world_base);
-  m_placement->sessionReplaced();  // the carried-over place is no news (modelChanged follows)
-  m_collision->sessionReplaced();
   m_model_file = file;
   m_measured_data = std::make_unique<KinematicData>(current.robot().kinematics());
   current.commandJoints(m_guidance->homeJoints());
@@ -174,7 +178,16 @@ void SessionController::poll() {
   if (!m_slot.session) return;
   const std::vector<SessionEvent> events = m_slot.runner->step();
   m_collision->poll();
-  for (const SessionEvent& e : events) logEvent(e);
+  // A robot switch stops everything as a new session would start; loadModel() said so. Its
+  // Stopped event comes before its RobotChanged (logEvent() settles m_own_stops there).
+  const auto last_switch = std::find_if(events.rbegin(), events.rend(), [](const SessionEvent& e) {
+    return e.kind == SessionEvent::Kind::RobotChanged;
+  });
+  const auto switch_end = last_switch.base();  // events.begin() when there was no switch
+  for (auto e = events.begin(); e != events.end(); ++e)
+    if (e >= switch_end || e->kind != SessionEvent::Kind::Stopped ||
+        e->reason != StopReason::StopCommand)
+      logEvent(*e);
   if (!events.empty()) emit sessionEvents(events);
   // The session changes its targets by itself too: the robot panel shows where they went.
   if (const JointVector targets = m_guidance->commandedJoints();
@@ -215,7 +228,8 @@ void SessionController::logEvent(const SessionEvent& e) {
     case SessionEvent::Kind::RobotLinkChanged:
       return;  // poll() reports the link's state with its detail
     case SessionEvent::Kind::RobotChanged:
-      return;  // loadModel() logs the model it loads
+      m_own_stops = 0;  // the switch's stop settled every Stop before it
+      return;           // loadModel() logs the model it loads
     case SessionEvent::Kind::CollisionBlocked:
     case SessionEvent::Kind::OperatorUnprotected:
       log(Warning, message);

@@ -57,8 +57,10 @@ class SessionController : public QObject {
   explicit SessionController(const SessionControllerOptions& options, QObject* parent = nullptr);
   ~SessionController() override;
 
-  /// Loads a .urdf/.xacro model and rebuilds the session (reconnecting the simulated robot if
-  /// one was connected). On failure the old session stays and `error` says why.
+  /// Loads a .urdf/.xacro model: the first one starts the Session, every later one is switched
+  /// in (Session::switchRobot; the simulated robot reconnects if it was connected). The Session
+  /// and its adapters stay the same objects for the controller's lifetime. On failure (the file,
+  /// or a switch refused while a recording runs) the old robot stays and `error` says why.
   bool loadModel(const std::filesystem::path& file,
                  const std::vector<std::filesystem::path>& package_paths, std::string& error);
   bool hasSession() const { return m_slot.session != nullptr; }
@@ -111,7 +113,8 @@ class SessionController : public QObject {
   void poll();
 
  signals:
-  /// The session is about to be replaced: drop references into its model now.
+  /// Another robot is about to be switched in: drop references into the old one's model now
+  /// (it lives until modelChanged(), which follows whether or not the switch was refused).
   void aboutToChangeModel();
   void modelChanged();
   void stateUpdated();
@@ -147,7 +150,8 @@ class SessionController : public QObject {
   QStringList m_messages;
   std::deque<HandTracePoint> m_trace;
   std::string m_last_refusal;  ///< the last refusal logged, said once
-  int m_own_stops = 0;         ///< stop() calls whose Stopped event poll() has not seen yet
+  /// stop() calls whose Stopped event poll() has not seen yet (a robot switch settles them).
+  int m_own_stops = 0;
   std::unique_ptr<PlacementAdapter> m_placement;
   std::unique_ptr<ScanAdapter> m_scans;
   std::unique_ptr<RobotLinkAdapter> m_robot;

@@ -611,10 +611,6 @@ Zuerst %3 lesen: Dort steht, wohin jede Datei auf der Steuerung gehört und wie 
 <context>
     <name>hg::HeadsetServerAdapter</name>
     <message>
-        <source>Headset server: restarting for the new robot model.</source>
-        <translation>Headset-Server: Neustart für das neue Robotermodell.</translation>
-    </message>
-    <message>
         <source>Stop the headset server before making a new token.</source>
         <translation>Den Headset-Server stoppen, bevor ein neues Token erzeugt wird.</translation>
     </message>

@@ -1,8 +1,11 @@
-// The SessionController's adapters each drive the Session they were built with: the TCP speed cap
-// reaches the link at every connect and model load, a refused joint command is logged once and an
+// The SessionController's adapters each drive the Session they were built with, one Session for the
+// controller's lifetime: a model load switches its robot (the headset server serving on), a
+// refused switch leaves everything as it was, the TCP speed cap reaches the link at every connect
+// and model load, a refused joint command is logged once and an
 // accepted one announced through the controller, a replay's control refuses the robot panel until
 // it is given back, and collision checking switched off stays off across a model load.
 #include <QSignalSpy>
+#include <QTemporaryDir>
 #include <QTest>
 
 #include "tests/bridge/bridge_test_support.hpp"
@@ -24,6 +27,70 @@ class BridgeAdaptersTest : public QObject {
   Q_OBJECT
 
  private slots:
+  void initTestCase() { test::isolateSettings(); }
+
+  void aModelLoadSwitchesTheRobotOfTheOneSession() {
+    ManualSessionClock clock;
+    auto controller = test::steppedKr5(clock);
+    QVERIFY(controller);
+    const Session* session = controller->session();
+    Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
+    T_world_base.translation() = Eigen::Vector3d(1.0, 2.0, 0.0);
+    controller->placement().placeManually(T_world_base);
+    QTemporaryDir dir;
+    controller->headset().setTokenFile((dir.path() + "/headset-token").toStdString());
+    std::string error;
+    QVERIFY2(controller->headset().start("127.0.0.1", 0, error), error.c_str());
+    const quint16 port = controller->headset().port();
+    QSignalSpy stopped(controller.get(), &SessionController::stopped);
+    QSignalSpy about(controller.get(), &SessionController::aboutToChangeModel);
+
+    QVERIFY2(controller->loadModel(bundledKr5Urdf(), {}, error), error.c_str());
+    test::advance(*controller, clock, 0.1);  // polls the switch's events
+    QCOMPARE(controller->session(), session);
+    QCOMPARE(about.count(), 1);
+    QVERIFY(controller->headset().listening());
+    QCOMPARE(controller->headset().port(), port);
+    // As a new session starts: no place, and the simulated robot connected again.
+    QCOMPARE(controller->placement().placement(), Placement::None);
+    QVERIFY(controller->placement().T_world_base().isApprox(Eigen::Isometry3d::Identity()));
+    QVERIFY(controller->robot().isSimulated());
+    QCOMPARE(controller->robot().status().state, LinkState::Connected);
+    QVERIFY(test::maxAbsDiff(controller->guidance().commandedJoints(),
+                             controller->guidance().homeJoints()) < 1e-12);
+    // The switch's own stop is no Stop from a headset.
+    QCOMPARE(stopped.count(), 0);
+    QCOMPARE(linesEndingWith(*controller, "Stop requested by a headset."), 0);
+    controller->headset().stop();
+  }
+
+  void aModelThatCannotBeLoadedOrSwitchedInLeavesTheRobot() {
+    ManualSessionClock clock;
+    auto controller = test::steppedKr5(clock);
+    QVERIFY(controller);
+    const Session* session = controller->session();
+    std::string error;
+    QVERIFY(!controller->loadModel("/nonexistent/robot.urdf", {}, error));
+    QVERIFY2(error.find("/nonexistent/robot.urdf") != std::string::npos, error.c_str());
+    QCOMPARE(linesEndingWith(*controller, QString::fromStdString(
+                                              "Cannot load /nonexistent/robot.urdf: " + error)),
+             1);
+
+    RecorderSettings recording;
+    QVERIFY2(controller->robot().startRecording(recording, error), error.c_str());
+    QSignalSpy changed(controller.get(), &SessionController::modelChanged);
+    QVERIFY(!controller->loadModel(bundledKr5Urdf(), {}, error));
+    const std::string refused =
+        "robot: a recording is running: stop it before switching the robot (its waypoints are "
+        "the current robot's joints)";
+    QCOMPARE(error, refused);
+    QCOMPARE(changed.count(), 1);  // the panels show the robot that stays
+    QCOMPARE(controller->session(), session);
+    QVERIFY(controller->robot().recording());
+    QCOMPARE(controller->robot().status().state, LinkState::Connected);
+    QVERIFY(controller->robot().stopRecording().has_value());
+  }
+
   void speedCapReachesTheLinkAtEveryConnectAndModelLoad() {
     ManualSessionClock clock;
     auto controller = test::steppedKr5(clock);

@@ -169,7 +169,7 @@ class CollisionTest : public QObject {
     QVERIFY(!controller->collision().scanActive());
   }
 
-  // Opening a cell for another robot loads the model (carrying the place over) and then accepts
+  // Opening a cell for another robot switches it in (the placement starts anew) and then accepts
   // the cell's registration: that is the workstation's own accept, with its figures.
   void anAcceptAfterAModelLoadKeepsItsFigures() {
     ManualSessionClock clock;
