@@ -13,11 +13,14 @@
 #include <memory>
 #include <random>
 
+#include "bridge/headset_server_adapter.hpp"
+#include "bridge/registration_job.hpp"
+#include "bridge/resource_paths.hpp"
+#include "bridge/trajectory_document.hpp"
 #include "core/cell/cell_file.hpp"
 #include "core/trajectory/trajectory_io.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "tests/support/registration_truth.hpp"
-#include "widget_test_support.hpp"
-#include "widgets/headset_server_adapter.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/registration_panel.hpp"
@@ -25,9 +28,6 @@
 #include "widgets/panels/robot_panel.hpp"
 #include "widgets/panels/text_panels.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
-#include "widgets/registration_job.hpp"
-#include "widgets/resource_paths.hpp"
-#include "widgets/trajectory_document.hpp"
 #include "widgets/viewport/viewport_widget.hpp"
 
 using namespace hg;
@@ -143,7 +143,7 @@ class CellTest : public QObject {
     const QString cell_file = m_dir.path() + "/demo/demo.hgcell";
     QDir().mkpath(m_dir.path() + "/demo");
     // Near the demo robot's base (resources/scans/README.md), not the startup's seed.
-    SeedPose seed;
+    CellSeed seed;
     seed.position_m = Eigen::Vector3d(1.0, 0.65, -1.66);
     seed.yaw_rad = 66.0 * M_PI / 180.0;
     const Eigen::Vector3d target(0.9, 0.7, -1.2);

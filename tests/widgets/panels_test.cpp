@@ -10,15 +10,15 @@
 #include <QTest>
 #include <memory>
 
+#include "bridge/registration_job.hpp"
+#include "bridge/trajectory_document.hpp"
 #include "core/registration/scan_io.hpp"
 #include "synthetic/synthetic_scene.hpp"
-#include "widget_test_support.hpp"
+#include "tests/bridge/bridge_test_support.hpp"
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/registration_results.hpp"
 #include "widgets/panels/registration_settings_form.hpp"
 #include "widgets/panels/trajectory_panel.hpp"
-#include "widgets/registration_job.hpp"
-#include "widgets/trajectory_document.hpp"
 
 using namespace hg;
 
@@ -74,7 +74,7 @@ class PanelsTest : public QObject {
     std::string error;
     QVERIFY2(m_controller->scans().load(file, error), error.c_str());
     // The seed: the true base 6 cm and 8° off.
-    SeedPose seed;
+    CellSeed seed;
     seed.position_m = scene.T_world_base.translation() + Eigen::Vector3d(0.05, -0.03, 0.0);
     const Eigen::Matrix3d& R = scene.T_world_base.linear();
     seed.yaw_rad = std::atan2(R(1, 0), R(0, 0)) + 8.0 * 3.14159265358979 / 180.0;
@@ -317,9 +317,9 @@ class PanelsTest : public QObject {
   void recordsSavesAndOpensATrajectory() {
     TrajectoriesPanel panel(*m_controller);
     QVERIFY(panel.startRecording());
-    JointVector target = m_controller->homeJoints();
+    JointVector target = m_controller->guidance().homeJoints();
     target[0] += 0.2;
-    QVERIFY(m_controller->commandJoints(target));
+    QVERIFY(m_controller->guidance().commandJoints(target));
     QVERIFY(test::waitFor([&] { return m_controller->robot().status().moving; }, 2000));
     QVERIFY(test::waitArrived(*m_controller, target));
     QTest::qWait(300);
@@ -338,8 +338,8 @@ class PanelsTest : public QObject {
     QCOMPARE(panel.documents().size(), std::size_t(2));
     QVERIFY(panel.documents()[1]->trajectory().waypoints == recorded.waypoints);
     QVERIFY(!panel.openFile(dir.filePath("missing.json")));
-    QVERIFY(m_controller->home());
-    QVERIFY(test::waitArrived(*m_controller, m_controller->homeJoints()));
+    QVERIFY(m_controller->guidance().home());
+    QVERIFY(test::waitArrived(*m_controller, m_controller->guidance().homeJoints()));
   }
 
  private:

@@ -9,12 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "bridge/scan_data.hpp"
 #include "core/model/triangle_mesh.hpp"
-#include "widgets/scan_data.hpp"
 
 namespace hg {
-
-class SessionController;
 
 /// How the scan's points are coloured: the height ramp it gets on loading, or the distance to
 /// the robot model at a registration's pose (RegistrationJob's distanceColors()).
@@ -24,8 +22,7 @@ class ScanAdapter : public QObject {
   Q_OBJECT
 
  public:
-  /// `owner` logs for it and outlives it.
-  explicit ScanAdapter(SessionController& owner);
+  explicit ScanAdapter(QObject* parent = nullptr);
 
   /// Loads a spatial scan (world frame). On failure the old scan stays and `error` says why.
   bool load(const std::filesystem::path& file, std::string& error);
@@ -46,9 +43,10 @@ class ScanAdapter : public QObject {
 
  signals:
   void scanChanged();
+  /// A line for the session log (SessionController::Level).
+  void message(int level, const QString& text);
 
  private:
-  SessionController& m_owner;
   ScanData m_scan;
   std::uint64_t m_generation = 0;
   std::optional<Eigen::Vector4d> m_floor;

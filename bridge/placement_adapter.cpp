@@ -1,29 +1,30 @@
-#include "widgets/placement_adapter.hpp"
+#include "bridge/placement_adapter.hpp"
 
 #include "core/trajectory/trajectory.hpp"
 
 #include <cmath>
 
-#include "widgets/session_controller.hpp"
+#include "bridge/session_slot.hpp"
 
 namespace hg {
 
-Eigen::Isometry3d SeedPose::T_world_seed() const {
+Eigen::Isometry3d T_world_seed(const CellSeed& seed) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = position_m;
-  T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = seed.position_m;
+  T.linear() = Eigen::AngleAxisd(seed.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return T;
 }
 
-PlacementAdapter::PlacementAdapter(SessionController& owner) : QObject(&owner), m_owner(owner) {}
+PlacementAdapter::PlacementAdapter(SessionSlot& slot, QObject* parent)
+    : QObject(parent), m_slot(slot) {}
 
 const Eigen::Isometry3d& PlacementAdapter::T_world_base() const {
   static const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
-  return m_owner.session() ? m_owner.session()->placement().T_world_base() : identity;
+  return m_slot.session ? m_slot.session->placement().T_world_base() : identity;
 }
 
 void PlacementAdapter::setT_world_base(const Eigen::Isometry3d& T_world_base) {
-  Session* session = m_owner.mutableSession();
+  Session* session = m_slot.session.get();
   if (!session) return;
   session->placement().setT_world_base(T_world_base);
   m_announced_generation = session->placement().generation();
@@ -34,7 +35,7 @@ void PlacementAdapter::acceptRegistration(const Eigen::Isometry3d& T_world_base,
                                           const std::string& quality, double rms_mm, double fitness,
                                           const std::string& date_utc,
                                           const PlacementBound& bound) {
-  Session* session = m_owner.mutableSession();
+  Session* session = m_slot.session.get();
   if (!session) return;
   session->placement().acceptRegistration(T_world_base, quality, bound);
   m_announced_generation = session->placement().generation();
@@ -48,7 +49,7 @@ void PlacementAdapter::restoreRegistration(const Eigen::Isometry3d& T_world_base
                                            const std::string& quality, double rms_mm,
                                            double fitness, const std::string& date_utc,
                                            const PlacementBound& bound) {
-  Session* session = m_owner.mutableSession();
+  Session* session = m_slot.session.get();
   if (!session) return;
   session->placement().restoreRegistration(T_world_base, quality, bound);
   m_announced_generation = session->placement().generation();
@@ -59,11 +60,11 @@ void PlacementAdapter::restoreRegistration(const Eigen::Isometry3d& T_world_base
 }
 
 PlacementBound PlacementAdapter::acceptedBound() const {
-  return m_owner.session() ? m_owner.session()->placement().bound() : PlacementBound{};
+  return m_slot.session ? m_slot.session->placement().bound() : PlacementBound{};
 }
 
 void PlacementAdapter::placeManually(const Eigen::Isometry3d& T_world_base) {
-  Session* session = m_owner.mutableSession();
+  Session* session = m_slot.session.get();
   if (!session) return;
   session->placement().placeManually(T_world_base);
   m_announced_generation = session->placement().generation();
@@ -71,7 +72,7 @@ void PlacementAdapter::placeManually(const Eigen::Isometry3d& T_world_base) {
 }
 
 bool PlacementAdapter::sessionPlacementChanged() {
-  const Session* session = m_owner.session();
+  const Session* session = m_slot.session.get();
   if (!session || session->placement().generation() == m_announced_generation) return false;
   m_announced_generation = session->placement().generation();
   if (placement() == Placement::Registered) {  // accepted elsewhere: dated now, figures unknown
@@ -82,12 +83,8 @@ bool PlacementAdapter::sessionPlacementChanged() {
   return true;
 }
 
-void PlacementAdapter::sessionReplaced() {
-  m_announced_generation = m_owner.session() ? m_owner.session()->placement().generation() : 0;
-}
-
 Placement PlacementAdapter::placement() const {
-  return m_owner.session() ? m_owner.session()->placement().kind() : Placement::None;
+  return m_slot.session ? m_slot.session->placement().kind() : Placement::None;
 }
 
 void PlacementAdapter::setDisplayScale(double scale) {
@@ -100,7 +97,7 @@ Eigen::Affine3d PlacementAdapter::T_world_display() const {
   return Eigen::Affine3d(T_world_base().matrix()) * Eigen::Scaling(m_display_scale);
 }
 
-void PlacementAdapter::setSeed(const SeedPose& seed) {
+void PlacementAdapter::setSeed(const CellSeed& seed) {
   m_seed = seed;
   emit seedChanged();
 }

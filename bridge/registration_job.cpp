@@ -1,13 +1,13 @@
-#include "widgets/registration_job.hpp"
+#include "bridge/registration_job.hpp"
 
 #include <QtConcurrent/QtConcurrentRun>
 #include <atomic>
 #include <mutex>
 
+#include "bridge/session_controller.hpp"
 #include "core/registration/kd_tree.hpp"
 #include "core/registration/robot_surface.hpp"
 #include "core/registration/surface_sampling.hpp"
-#include "widgets/session_controller.hpp"
 
 namespace hg {
 
@@ -93,7 +93,7 @@ bool RegistrationJob::start(const SessionController& controller,
     scan.cloud.points = data.points;
   }
   const Eigen::VectorXd q = controller.measuredJoints();
-  const Eigen::Isometry3d guess = controller.placement().seed().T_world_seed();
+  const Eigen::Isometry3d guess = T_world_seed(controller.placement().seed());
   if (const Result<void> valid =
           validateRegistration(scan, session->robot().kinematics(), q, guess, settings);
       !valid) {

@@ -12,11 +12,11 @@
 
 #include "core/session/session_clock.hpp"
 
+#include "bridge/registration_job.hpp"
+#include "bridge/resource_paths.hpp"
+#include "bridge/session_controller.hpp"
+#include "bridge/startup.hpp"
 #include "core/registration/robot_registration.hpp"
-#include "widgets/registration_job.hpp"
-#include "widgets/resource_paths.hpp"
-#include "widgets/session_controller.hpp"
-#include "widgets/startup.hpp"
 
 namespace hg::test {
 
@@ -61,8 +61,8 @@ inline bool settleCollisionScene(SessionController& controller, int timeout_ms =
   return waitFor(
       [&] {
         controller.poll();
-        return controller.runner() &&
-               controller.runner()->scene().status() != CollisionScene::Status::Building;
+        const CollisionScene* scene = controller.collision().scene();
+        return scene && scene->status() != CollisionScene::Status::Building;
       },
       timeout_ms);
 }
