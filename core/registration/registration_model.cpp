@@ -13,10 +13,15 @@ namespace hg::registration_detail {
 Model buildModel(const RobotModel& robot, const KinematicModel& kinematics,
                  const Eigen::VectorXd& q, const RegistrationSettings& settings,
                  std::size_t samples) {
+  return buildModel(posedRobotMesh(robot, kinematics, q, settings.geometry),
+                    posedRobotMesh(robot, kinematics, q, RobotGeometry::Collision), settings,
+                    samples);
+}
+
+Model buildModel(const TriangleMesh& surface, const TriangleMesh& collision,
+                 const RegistrationSettings& settings, std::size_t samples) {
   Model model;
-  const TriangleMesh surface = posedRobotMesh(robot, kinematics, q, settings.geometry);
-  model.occluder = posedRobotMesh(robot, kinematics, q, RobotGeometry::Collision);
-  if (model.occluder.empty()) model.occluder = surface;
+  model.occluder = collision.empty() ? surface : collision;
   SurfaceSamplingSettings sampling;
   sampling.samples = samples;
   sampling.seed = settings.seed * 7919 + 17;

@@ -28,6 +28,10 @@ struct Model {
 Model buildModel(const RobotModel& robot, const KinematicModel& kinematics,
                  const Eigen::VectorXd& q, const RegistrationSettings& settings,
                  std::size_t samples);
+/// The same from the posed meshes (base frame): the `surface` to sample and the `collision`
+/// one that hides what (the surface itself when empty).
+Model buildModel(const TriangleMesh& surface, const TriangleMesh& collision,
+                 const RegistrationSettings& settings, std::size_t samples);
 
 /// Which of `points` (base frame, with normals) the headset at `head_base` (base frame) could
 /// see: facing it and not hidden by the robot itself.

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/registration/cloud_ops.hpp"
+#include "core/registration/model_cache.hpp"
 #include "core/registration/registration_bound.hpp"
 #include "core/registration/registration_context.hpp"
 #include "core/registration/registration_metrics.hpp"
@@ -255,10 +256,12 @@ RegistrationResult prepareAlignEvaluate(
   try {
     // The model.
     stages.check("model", 0, 1);
-    const Model model = buildModel(robot, kinematics, q, settings, settings.model_points);
+    const std::shared_ptr<const ModelWithTree> cached =
+        cachedModel(robot, kinematics, q, settings, settings.model_points);
+    const Model& model = cached->model;
     if (model.samples.empty())
       return finish(RegistrationStatus::InvalidInput, "the robot model has no surface to register");
-    const KdTree model_tree(model.samples.points);
+    const KdTree& model_tree = cached->tree;
     stages.lap("model");
 
     // The scan around the seed.
