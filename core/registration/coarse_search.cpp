@@ -29,8 +29,15 @@ class ClosenessField {
       const Eigen::Vector3f g = (p - m_origin) / static_cast<float>(cell);
       const int cx = static_cast<int>(g.x()), cy = static_cast<int>(g.y()),
                 cz = static_cast<int>(g.z());
-      for (int x = std::max(0, cx - reach); x <= std::min(m_dims[0] - 1, cx + reach); ++x)
-        for (int y = std::max(0, cy - reach); y <= std::min(m_dims[1] - 1, cy + reach); ++y)
+      // Cells whose x (or x and y) offset alone reaches the kernel are skipped: their d² can
+      // only be larger.
+      const float cellf = static_cast<float>(cell);
+      for (int x = std::max(0, cx - reach); x <= std::min(m_dims[0] - 1, cx + reach); ++x) {
+        const float dx = m_origin.x() + (x + 0.5f) * cellf - p.x();
+        if (dx * dx >= k2) continue;
+        for (int y = std::max(0, cy - reach); y <= std::min(m_dims[1] - 1, cy + reach); ++y) {
+          const float dy = m_origin.y() + (y + 0.5f) * cellf - p.y();
+          if (dx * dx + dy * dy >= k2) continue;
           for (int z = std::max(0, cz - reach); z <= std::min(m_dims[2] - 1, cz + reach); ++z) {
             const Eigen::Vector3f c =
                 m_origin + Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f) * static_cast<float>(cell);
@@ -41,6 +48,8 @@ class ClosenessField {
             std::uint8_t& slot = m_values[index(x, y, z)];
             slot = std::max(slot, v);
           }
+        }
+      }
     }
   }
 
@@ -50,6 +59,8 @@ class ClosenessField {
   std::size_t index(int x, int y, int z) const {
     return (static_cast<std::size_t>(x) * m_dims[1] + y) * m_dims[2] + z;
   }
+  /// The values along z at (x, y), both within the field.
+  const std::uint8_t* row(int x, int y) const { return &m_values[index(x, y, 0)]; }
   std::uint8_t at(int x, int y, int z) const {
     if (x < 0 || y < 0 || z < 0 || x >= m_dims[0] || y >= m_dims[1] || z >= m_dims[2]) return 0;
     return m_values[index(x, y, z)];
@@ -65,20 +76,19 @@ class ClosenessField {
 /// How many of the blurred search's strongest peaks sharpen() re-scores.
 constexpr std::size_t kSharpenedPeaks = 128;
 
-/// The sum of `field` over `points` posed by T, 0..1.
-double fieldScore(const ClosenessField& field, const PointCloud& points,
-                  const Eigen::Isometry3d& T) {
-  const Eigen::Matrix3f R = T.linear().cast<float>();
-  const Eigen::Vector3f t = T.translation().cast<float>();
+/// The mean of `field` over points already turned by a pose's rotation (`rotated` = R·p) and
+/// moved by its translation `t`, 0..1.
+double fieldScore(const ClosenessField& field, const std::vector<Eigen::Vector3f>& rotated,
+                  const Eigen::Vector3f& t) {
   const float inv = 1.0f / static_cast<float>(field.cell());
   long sum = 0;
-  for (const auto& p : points.points) {
-    const Eigen::Vector3f g = (R * p + t - field.origin()) * inv;
+  for (const auto& q : rotated) {
+    const Eigen::Vector3f g = (q + t - field.origin()) * inv;
     sum += field.at(static_cast<int>(std::floor(g.x())), static_cast<int>(std::floor(g.y())),
                     static_cast<int>(std::floor(g.z())));
   }
-  return points.empty() ? 0.0
-                        : static_cast<double>(sum) / (255.0 * static_cast<double>(points.size()));
+  return rotated.empty() ? 0.0
+                         : static_cast<double>(sum) / (255.0 * static_cast<double>(rotated.size()));
 }
 
 /// Re-scores the strongest peaks of the blurred search on a sharp field (2 cm cells, 6 cm
@@ -89,6 +99,7 @@ void sharpen(const Model& model, const PointCloud& scene, const HeadPosition& he
              std::vector<Candidate>& peaks) {
   const ClosenessField field(scene, 0.02, 0.06);
   const std::size_t count = std::min(peaks.size(), kSharpenedPeaks);
+  std::vector<Eigen::Vector3f> rotated;  // a peak's points turned by one of its yaws
   for (std::size_t k = 0; k < count; ++k) {
     if (k % 16 == 0) stages.check("search", k, count);
     Candidate& peak = peaks[k];
@@ -104,12 +115,15 @@ void sharpen(const Model& model, const PointCloud& scene, const HeadPosition& he
       T.linear() =
           peak.T.linear() *
           Eigen::AngleAxisd(dyaw * 5.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      rotated.clear();
+      const Eigen::Matrix3f R = T.linear().cast<float>();
+      for (const auto& p : pts.points) rotated.push_back(R * p);
       const Eigen::Vector3d origin = T.translation();
       for (int a = -1; a <= 1; ++a)
         for (int b = -1; b <= 1; ++b)
           for (int c = -1; c <= 1; ++c) {
             T.translation() = origin + 0.05 * Eigen::Vector3d(a, b, c);
-            const double v = fieldScore(field, pts, T);
+            const double v = fieldScore(field, rotated, T.translation().cast<float>());
             if (v > best) {
               best = v;
               best_T = T;
@@ -160,17 +174,25 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
       base.push_back(static_cast<int>(std::floor(g.y())));
       base.push_back(static_cast<int>(std::floor(g.z())));
     }
+    // Each translation's score is the sum over the points of the field at the moved point:
+    // point by point, over the rows of the field that the moves along z run through (the same
+    // integer sums in another order; outside the field counts 0).
     std::fill(scores.begin(), scores.end(), 0);
-    for (int a = 0; a < side; ++a)
-      for (int b = 0; b < side; ++b)
-        for (int c = 0; c < side; ++c) {
-          const int ox = (a - reach) * step_cells, oy = (b - reach) * step_cells,
-                    oz = (c - reach) * step_cells;
-          int sum = 0;
-          for (std::size_t i = 0; i < base.size(); i += 3)
-            sum += field.at(base[i] + ox, base[i + 1] + oy, base[i + 2] + oz);
-          scores[(static_cast<std::size_t>(a) * side + b) * side + c] = sum;
+    for (std::size_t i = 0; i < base.size(); i += 3)
+      for (int a = 0; a < side; ++a) {
+        const int x = base[i] + (a - reach) * step_cells;
+        if (x < 0 || x >= field.dim(0)) continue;
+        for (int b = 0; b < side; ++b) {
+          const int y = base[i + 1] + (b - reach) * step_cells;
+          if (y < 0 || y >= field.dim(1)) continue;
+          const std::uint8_t* row = field.row(x, y);
+          int* out = &scores[(static_cast<std::size_t>(a) * side + b) * side];
+          for (int c = 0; c < side; ++c) {
+            const int z = base[i + 2] + (c - reach) * step_cells;
+            if (z >= 0 && z < field.dim(2)) out[c] += row[z];
+          }
         }
+      }
     // Local maxima of this yaw's translation grid.
     const double norm = 255.0 * static_cast<double>(pts.size());
     for (int a = 0; a < side; ++a)

@@ -40,6 +40,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <optional>
 #include <string>
@@ -151,6 +152,8 @@ struct Run {
   bool converged = false;  ///< the pipeline reported convergence
   double rms_mm = 0.0;
   double total_ms = 0.0;
+  double cpu_ms =
+      0.0;  ///< the calling thread's CPU time in registerRobot() (the machine's load aside)
   double bound_mm = 0.0;  ///< the result's 95 % bound (ours; 0 for the paper's)
   double bound_deg = 0.0;
   /// Ours, outside the warp fit's tolerance: the gate's explained share (evaluatePose) at the
@@ -161,6 +164,14 @@ struct Run {
   std::string failed;
   std::string label;
 };
+
+/// The calling thread's CPU time, ms: registration runs on the calling thread, so this is what
+/// it costs whatever else the machine runs.
+double threadCpuMs() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return std::nan("");
@@ -226,7 +237,12 @@ void summarise(const char* title, const std::vector<Run>& runs, const PoseError&
       bounded ? 100.0 * covered / bounded : std::nan(""), percentile(ratio_mm, 0.5),
       percentile(ratio_deg, 0.5), wrong_converged, wrong_max, percentile(total, 0.5),
       percentile(total, 0.95));
-  std::string line = "|   stages (median ms):";
+  std::vector<double> cpu;
+  for (const auto& r : runs) cpu.push_back(r.cpu_ms);
+  char cpu_text[48];
+  std::snprintf(cpu_text, sizeof cpu_text,
+                "|   CPU %.1f ms; stages (median ms):", percentile(cpu, 0.5));
+  std::string line = cpu_text;
   for (const auto& [k, v] : stages) {
     char part[64];
     std::snprintf(part, sizeof part, " %s %.1f;", k.c_str(), percentile(v, 0.5));
@@ -532,9 +548,12 @@ int sweep(int argc, char** argv) {
             if (hypotheses > 0) settings.hypotheses = hypotheses;
             settings.level_floor = level_floor;
             if (from_truth) settings.yaw_step_deg = 360.0;
+            const double cpu_before = threadCpuMs();
             const hg::RegistrationResult result =
                 hg::registerRobot(scene.scan, robot.model, robot.kinematics, q, seed.T, settings);
+            const double cpu_ms = threadCpuMs() - cpu_before;
             Run run;
+            run.cpu_ms = cpu_ms;
             run.sweep = seed.sweep;
             run.error = poseError(truth, result.T_world_base);
             run.fit_error = poseError(scene.made.T_world_base_warped, result.T_world_base);
@@ -646,12 +665,17 @@ int sweep(int argc, char** argv) {
         const auto a = table.find(std::string("paper ") + sweep_name);
         const auto b = table.find(std::string("ours ") + sweep_name);
         if (a == table.end() || b == table.end()) continue;
-        std::vector<double> ta, tb;
+        std::vector<double> ta, tb, ca, cb;
         for (const auto& r : a->second) ta.push_back(r.total_ms);
         for (const auto& r : b->second) tb.push_back(r.total_ms);
-        std::printf("speed-up (median end to end, %s seeds): %.1fx (paper %.0f ms, ours %.0f ms)\n",
-                    sweep_name, percentile(ta, 0.5) / percentile(tb, 0.5), percentile(ta, 0.5),
-                    percentile(tb, 0.5));
+        for (const auto& r : a->second) ca.push_back(r.cpu_ms);
+        for (const auto& r : b->second) cb.push_back(r.cpu_ms);
+        std::printf(
+            "speed-up (median end to end, %s seeds): %.1fx (paper %.0f ms, ours %.0f ms); CPU time "
+            "of the calling thread: %.1fx (paper %.0f ms, ours %.0f ms)\n",
+            sweep_name, percentile(ta, 0.5) / percentile(tb, 0.5), percentile(ta, 0.5),
+            percentile(tb, 0.5), percentile(ca, 0.5) / percentile(cb, 0.5), percentile(ca, 0.5),
+            percentile(cb, 0.5));
       }
       std::printf("\n");
       std::fflush(stdout);
