@@ -35,9 +35,11 @@ KdTree::KdTree(const std::vector<Eigen::Vector3f>& points, int leaf_size)
   buildNode(records, 0, static_cast<int>(points.size()), 0);
   m_points.resize(points.size());
   m_index.resize(points.size());
+  m_position.resize(points.size());
   for (std::size_t i = 0; i < records.size(); ++i) {
     m_points[i] = records[i].p;
     m_index[i] = records[i].index;
+    m_position[static_cast<std::size_t>(records[i].index)] = static_cast<int>(i);
   }
 }
 
@@ -102,6 +104,23 @@ void KdTree::search(const Eigen::Vector3f& query, Limit limit, Visit visit) cons
 KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distance2) const {
   Neighbor best{-1, max_distance2};
   if (m_nodes.empty()) return best;
+  search(
+      query, [&] { return best.distance2; },
+      [&](int i, float d2) {
+        if (d2 < best.distance2) best = {i, d2};
+      });
+  if (best.index >= 0) best.index = m_index[best.index];
+  return best;
+}
+
+KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distance2,
+                                 int hint) const {
+  if (hint < 0 || static_cast<std::size_t>(hint) >= m_position.size())
+    return nearest(query, max_distance2);
+  const int at = m_position[static_cast<std::size_t>(hint)];
+  const float d2 = (m_points[static_cast<std::size_t>(at)] - query).squaredNorm();
+  Neighbor best{-1, max_distance2};
+  if (d2 < max_distance2) best = {at, d2};
   search(
       query, [&] { return best.distance2; },
       [&](int i, float d2) {

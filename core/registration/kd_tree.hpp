@@ -27,6 +27,10 @@ class KdTree {
   /// The nearest point strictly closer than sqrt(max_distance2); index −1 when none is.
   Neighbor nearest(const Eigen::Vector3f& query,
                    float max_distance2 = std::numeric_limits<float>::infinity()) const;
+  /// The same, starting from the input point `hint` (an index into the input, or −1): the answer
+  /// is `hint` itself unless another point lies strictly closer. A good hint (the partner of the
+  /// previous ICP iteration) prunes most of the search.
+  Neighbor nearest(const Eigen::Vector3f& query, float max_distance2, int hint) const;
   /// Up to `k` nearest points into `out` (closest first); returns how many were found.
   int knn(const Eigen::Vector3f& query, int k, Neighbor* out,
           float max_distance2 = std::numeric_limits<float>::infinity()) const;
@@ -54,6 +58,7 @@ class KdTree {
   std::vector<Node> m_nodes;
   std::vector<Eigen::Vector3f> m_points;  ///< in tree order
   std::vector<int> m_index;               ///< tree order → input index
+  std::vector<int> m_position;            ///< input index → tree order
   int m_leaf_size = 10;
 };
 

@@ -29,6 +29,9 @@ IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& gu
   pairs.reserve(n);
   std::vector<float> d2s;
   d2s.reserve(n);
+  // Each point's partner of the previous iteration starts its next search (the same pairs,
+  // found sooner).
+  std::vector<int> partner(n, -1);
   const float max_d2 =
       static_cast<float>(settings.max_correspondence_m * settings.max_correspondence_m);
   const double k2 = settings.kernel_scale_m * settings.kernel_scale_m;
@@ -47,7 +50,8 @@ IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& gu
     if (from_model) {
       for (std::size_t i = 0; i < n; ++i) {
         const Eigen::Vector3f p = R * model.points[i] + t;
-        const KdTree::Neighbor nb = problem.scene_tree->nearest(p, max_d2);
+        const KdTree::Neighbor nb = problem.scene_tree->nearest(p, max_d2, partner[i]);
+        partner[i] = nb.index;
         if (nb.index < 0) continue;
         const Eigen::Vector3f& q = scene[nb.index];
         const Eigen::Vector3f nn = R * model.normals[i];
@@ -58,7 +62,8 @@ IcpResult pointToPlaneIcp(const IcpProblem& problem, const Eigen::Isometry3d& gu
       const Eigen::Matrix3f Rt = R.transpose();
       for (std::size_t i = 0; i < n; ++i) {
         const Eigen::Vector3f& q = scene[i];
-        const KdTree::Neighbor nb = problem.model_tree->nearest(Rt * (q - t), max_d2);
+        const KdTree::Neighbor nb = problem.model_tree->nearest(Rt * (q - t), max_d2, partner[i]);
+        partner[i] = nb.index;
         if (nb.index < 0) continue;
         const Eigen::Vector3f p = R * model.points[nb.index] + t;
         const Eigen::Vector3f nn = R * model.normals[nb.index];
