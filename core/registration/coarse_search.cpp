@@ -9,6 +9,9 @@
 namespace hg::registration_detail {
 namespace {
 
+/// max over the scan points of 1 − d²/τ² (an Epanechnikov kernel, as 0..255) on a grid of
+/// `cell`, τ = `kernel`. Only the grid's columns along z that some point reaches are stored (a
+/// scan is a surface: most of its bounding box is empty); the others read 0.
 class ClosenessField {
  public:
   ClosenessField(const PointCloud& scene, double cell, double kernel) : m_cell(cell) {
@@ -22,55 +25,73 @@ class ClosenessField {
     const Eigen::Vector3f size = hi - lo + Eigen::Vector3f::Constant(2 * pad);
     for (int k = 0; k < 3; ++k)
       m_dims[k] = std::max(1, static_cast<int>(std::ceil(size[k] / cell)));
-    m_values.assign(static_cast<std::size_t>(m_dims[0]) * m_dims[1] * m_dims[2], 0);
     const int reach = static_cast<int>(std::ceil(kernel / cell));
     const double k2 = kernel * kernel;
-    for (const auto& p : scene.points) {
-      const Eigen::Vector3f g = (p - m_origin) / static_cast<float>(cell);
+    const float cellf = static_cast<float>(cell);
+    // Each point's cells; those whose x (or x and y) offset alone reaches the kernel are skipped:
+    // their d² can only be larger.
+    auto forCells = [&](const Eigen::Vector3f& p, auto&& column, auto&& visit) {
+      const Eigen::Vector3f g = (p - m_origin) / cellf;
       const int cx = static_cast<int>(g.x()), cy = static_cast<int>(g.y()),
                 cz = static_cast<int>(g.z());
-      // Cells whose x (or x and y) offset alone reaches the kernel are skipped: their d² can
-      // only be larger.
-      const float cellf = static_cast<float>(cell);
       for (int x = std::max(0, cx - reach); x <= std::min(m_dims[0] - 1, cx + reach); ++x) {
         const float dx = m_origin.x() + (x + 0.5f) * cellf - p.x();
         if (dx * dx >= k2) continue;
         for (int y = std::max(0, cy - reach); y <= std::min(m_dims[1] - 1, cy + reach); ++y) {
           const float dy = m_origin.y() + (y + 0.5f) * cellf - p.y();
           if (dx * dx + dy * dy >= k2) continue;
-          for (int z = std::max(0, cz - reach); z <= std::min(m_dims[2] - 1, cz + reach); ++z) {
+          std::uint8_t* values = column(x, y);
+          for (int z = std::max(0, cz - reach); z <= std::min(m_dims[2] - 1, cz + reach); ++z)
+            visit(values, x, y, z);
+        }
+      }
+    };
+    constexpr std::uint32_t kEmpty = 0;  // offsets are 1-based
+    m_columns.assign(static_cast<std::size_t>(m_dims[0]) * m_dims[1], kEmpty);
+    std::uint32_t used = 0;
+    for (const auto& p : scene.points)
+      forCells(
+          p,
+          [&](int x, int y) {
+            std::uint32_t& column = m_columns[static_cast<std::size_t>(x) * m_dims[1] + y];
+            if (column == kEmpty) column = ++used;
+            return nullptr;
+          },
+          [](std::uint8_t*, int, int, int) {});
+    m_values.assign(static_cast<std::size_t>(used) * m_dims[2], 0);
+    for (const auto& p : scene.points)
+      forCells(
+          p, [&](int x, int y) { return const_cast<std::uint8_t*>(row(x, y)); },
+          [&](std::uint8_t* values, int x, int y, int z) {
             const Eigen::Vector3f c =
                 m_origin + Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f) * static_cast<float>(cell);
             const double d2 = (c - p).squaredNorm();
-            if (d2 >= k2) continue;
-            // 1 − d²/τ² (an Epanechnikov kernel), as 0..255.
+            if (d2 >= k2) return;
             const auto v = static_cast<std::uint8_t>(255.0 * (1.0 - d2 / k2));
-            std::uint8_t& slot = m_values[index(x, y, z)];
-            slot = std::max(slot, v);
-          }
-        }
-      }
-    }
+            values[z] = std::max(values[z], v);
+          });
   }
 
   double cell() const { return m_cell; }
   const Eigen::Vector3f& origin() const { return m_origin; }
   int dim(int k) const { return m_dims[k]; }
-  std::size_t index(int x, int y, int z) const {
-    return (static_cast<std::size_t>(x) * m_dims[1] + y) * m_dims[2] + z;
+  /// The values along z at (x, y) (both within the field), nullptr where all are 0.
+  const std::uint8_t* row(int x, int y) const {
+    const std::uint32_t column = m_columns[static_cast<std::size_t>(x) * m_dims[1] + y];
+    return column ? &m_values[static_cast<std::size_t>(column - 1) * m_dims[2]] : nullptr;
   }
-  /// The values along z at (x, y), both within the field.
-  const std::uint8_t* row(int x, int y) const { return &m_values[index(x, y, 0)]; }
   std::uint8_t at(int x, int y, int z) const {
     if (x < 0 || y < 0 || z < 0 || x >= m_dims[0] || y >= m_dims[1] || z >= m_dims[2]) return 0;
-    return m_values[index(x, y, z)];
+    const std::uint8_t* values = row(x, y);
+    return values ? values[z] : 0;
   }
 
  private:
   double m_cell;
   Eigen::Vector3f m_origin;
   int m_dims[3] = {1, 1, 1};
-  std::vector<std::uint8_t> m_values;
+  std::vector<std::uint32_t> m_columns;  ///< per (x, y): 1 + its column in m_values, 0: none
+  std::vector<std::uint8_t> m_values;    ///< the stored columns, m_dims[2] values each
 };
 
 /// How many of the blurred search's strongest peaks sharpen() re-scores.
@@ -186,6 +207,7 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
           const int y = base[i + 1] + (b - reach) * step_cells;
           if (y < 0 || y >= field.dim(1)) continue;
           const std::uint8_t* row = field.row(x, y);
+          if (!row) continue;
           int* out = &scores[(static_cast<std::size_t>(a) * side + b) * side];
           for (int c = 0; c < side; ++c) {
             const int z = base[i + 2] + (c - reach) * step_cells;
