@@ -10,6 +10,24 @@
 
 namespace hg::registration_detail {
 
+std::shared_ptr<const DepthImage> SelfOcclusionMemo::find(const Eigen::Vector3d& head_base) const {
+  const std::lock_guard lock(m_mutex);
+  for (const auto& [head, image] : m_images)
+    if (head == head_base) return image;
+  return nullptr;
+}
+
+void SelfOcclusionMemo::store(const Eigen::Vector3d& head_base,
+                              std::shared_ptr<const DepthImage> depth) {
+  const std::lock_guard lock(m_mutex);
+  if (m_images.size() < kKept) {
+    m_images.emplace_back(head_base, std::move(depth));
+    return;
+  }
+  m_images[m_next] = {head_base, std::move(depth)};
+  m_next = (m_next + 1) % kKept;
+}
+
 Model buildModel(const RobotModel& robot, const KinematicModel& kinematics,
                  const Eigen::VectorXd& q, const RegistrationSettings& settings,
                  std::size_t samples) {
@@ -67,10 +85,17 @@ Model buildModel(const TriangleMesh& surface, const TriangleMesh& collision,
 /// hidden by the robot itself.
 std::vector<char> visibleFrom(const Model& model, const PointCloud& points,
                               const Eigen::Vector3d& head_base) {
-  const double distance = (head_base - model.centre).norm();
-  const double fov = 2.0 * std::atan2(1.1 * model.half_diagonal, std::max(distance, 1e-3));
-  DepthImage depth(DepthCamera::lookAt(head_base, model.centre, std::min(fov, 2.6), 160));
-  depth.render(model.occluder);
+  std::shared_ptr<const DepthImage> image = model.self_occlusion->find(head_base);
+  if (!image) {
+    const double distance = (head_base - model.centre).norm();
+    const double fov = 2.0 * std::atan2(1.1 * model.half_diagonal, std::max(distance, 1e-3));
+    auto rendered = std::make_shared<DepthImage>(
+        DepthCamera::lookAt(head_base, model.centre, std::min(fov, 2.6), 160));
+    rendered->render(model.occluder);
+    model.self_occlusion->store(head_base, rendered);
+    image = std::move(rendered);
+  }
+  const DepthImage& depth = *image;
   const Eigen::Vector3f head = head_base.cast<float>();
   std::vector<char> mask(points.size(), 0);
   for (std::size_t i = 0; i < mask.size(); ++i) {

@@ -3,7 +3,10 @@
 /// voxel levels), and which of its points a headset could see. Used by core/registration only.
 
 #include <Eigen/Geometry>
+#include <memory>
+#include <mutex>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "core/kinematics/kinematic_model.hpp"
@@ -11,7 +14,26 @@
 #include "core/registration/point_cloud.hpp"
 #include "core/registration/robot_registration.hpp"
 
+namespace hg {
+class DepthImage;
+}
+
 namespace hg::registration_detail {
+
+/// The robot's own depth images seen from headset positions (base frame) that came up before: a
+/// registration without a known headset asks for the same few again and again. Thread-safe.
+class SelfOcclusionMemo {
+ public:
+  /// The depth image stored for exactly `head_base`, or nullptr.
+  std::shared_ptr<const DepthImage> find(const Eigen::Vector3d& head_base) const;
+  void store(const Eigen::Vector3d& head_base, std::shared_ptr<const DepthImage> depth);
+
+ private:
+  static constexpr std::size_t kKept = 16;  ///< the oldest give way
+  mutable std::mutex m_mutex;
+  std::vector<std::pair<Eigen::Vector3d, std::shared_ptr<const DepthImage>>> m_images;
+  std::size_t m_next = 0;  ///< where the next image goes once kKept are stored
+};
 
 struct Model {
   TriangleMesh occluder;  ///< what hides what (collision meshes when there are any), base frame
@@ -20,6 +42,7 @@ struct Model {
   double radius = 0.0;         ///< largest distance of the surface from the base origin
   double half_diagonal = 0.0;  ///< of the bounding box
   PointCloud levels[3];        ///< the samples on 8, 4 and 2 cm voxel grids (normals averaged)
+  std::shared_ptr<SelfOcclusionMemo> self_occlusion = std::make_shared<SelfOcclusionMemo>();
 };
 
 /// The robot at joints q, sampled (`samples` points) from its visual or collision surface; only
