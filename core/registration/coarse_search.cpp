@@ -81,7 +81,8 @@ class ClosenessField {
     return column ? &m_values[static_cast<std::size_t>(column - 1) * m_dims[2]] : nullptr;
   }
   std::uint8_t at(int x, int y, int z) const {
-    if (x < 0 || y < 0 || z < 0 || x >= m_dims[0] || y >= m_dims[1] || z >= m_dims[2]) return 0;
+    using U = unsigned;  // one compare per axis: negatives wrap to large values
+    if (U(x) >= U(m_dims[0]) || U(y) >= U(m_dims[1]) || U(z) >= U(m_dims[2])) return 0;
     const std::uint8_t* values = row(x, y);
     return values ? values[z] : 0;
   }
@@ -94,6 +95,12 @@ class ClosenessField {
   std::vector<std::uint8_t> m_values;    ///< the stored columns, m_dims[2] values each
 };
 
+/// std::floor(v) as an int, for |v| well inside int's range (grid coordinates).
+inline int floorToInt(float v) {
+  const int i = static_cast<int>(v);
+  return i - (v < static_cast<float>(i));
+}
+
 /// How many of the blurred search's strongest peaks sharpen() re-scores.
 constexpr std::size_t kSharpenedPeaks = 128;
 
@@ -105,8 +112,7 @@ double fieldScore(const ClosenessField& field, const std::vector<Eigen::Vector3f
   long sum = 0;
   for (const auto& q : rotated) {
     const Eigen::Vector3f g = (q + t - field.origin()) * inv;
-    sum += field.at(static_cast<int>(std::floor(g.x())), static_cast<int>(std::floor(g.y())),
-                    static_cast<int>(std::floor(g.z())));
+    sum += field.at(floorToInt(g.x()), floorToInt(g.y()), floorToInt(g.z()));
   }
   return rotated.empty() ? 0.0
                          : static_cast<double>(sum) / (255.0 * static_cast<double>(rotated.size()));
@@ -209,10 +215,12 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
           const std::uint8_t* row = field.row(x, y);
           if (!row) continue;
           int* out = &scores[(static_cast<std::size_t>(a) * side + b) * side];
-          for (int c = 0; c < side; ++c) {
-            const int z = base[i + 2] + (c - reach) * step_cells;
-            if (z >= 0 && z < field.dim(2)) out[c] += row[z];
-          }
+          // The moves c whose z = z0 + c·step lies within the field.
+          const int z0 = base[i + 2] - reach * step_cells;
+          const int c_begin = z0 >= 0 ? 0 : (-z0 + step_cells - 1) / step_cells;
+          const int c_end =
+              z0 >= field.dim(2) ? 0 : std::min(side, (field.dim(2) - 1 - z0) / step_cells + 1);
+          for (int c = c_begin; c < c_end; ++c) out[c] += row[z0 + c * step_cells];
         }
       }
     // Local maxima of this yaw's translation grid.
