@@ -32,7 +32,8 @@
 // w+c: wrong (against the truth) but stopped on the convergence test; w+max: wrong and stopped on
 // the iteration limit (PCL's hasConverged() is true for both). Per variant and size: the gate on
 // poses known to be wrong (the truth moved by 3–15 cm or turned by 4–180°) and the reasons of
-// rejections.
+// rejections. Times: wall time per registration (`ms`, the stages) and the calling thread's CPU
+// time (`CPU`, also in the speed-up lines), which a loaded machine inflates less.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
