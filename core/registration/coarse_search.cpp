@@ -80,6 +80,25 @@ class ClosenessField {
     const std::uint32_t column = m_columns[static_cast<std::size_t>(x) * m_dims[1] + y];
     return column ? &m_values[static_cast<std::size_t>(column - 1) * m_dims[2]] : nullptr;
   }
+  /// Also stores every column decimated by `step` along z (its values at z = p, p + step, … for
+  /// each phase p), so that strided reads along z become contiguous ones.
+  void decimate(int step) {
+    m_step = step;
+    m_phase_length = (m_dims[2] + step - 1) / step;
+    const std::size_t columns = m_values.size() / static_cast<std::size_t>(m_dims[2]);
+    m_decimated.assign(columns * static_cast<std::size_t>(step * m_phase_length), 0);
+    for (std::size_t j = 0; j < columns; ++j)
+      for (int z = 0; z < m_dims[2]; ++z)
+        m_decimated[(j * step + z % step) * m_phase_length + z / step] =
+            m_values[j * m_dims[2] + z];
+  }
+  /// After decimate(): column (x, y)'s values at z = phase + k·step, k = 0, 1, … (nullptr where
+  /// all are 0).
+  const std::uint8_t* decimated(int x, int y, int phase) const {
+    const std::uint32_t column = m_columns[static_cast<std::size_t>(x) * m_dims[1] + y];
+    if (!column) return nullptr;
+    return &m_decimated[((column - 1) * static_cast<std::size_t>(m_step) + phase) * m_phase_length];
+  }
   std::uint8_t at(int x, int y, int z) const {
     using U = unsigned;  // one compare per axis: negatives wrap to large values
     if (U(x) >= U(m_dims[0]) || U(y) >= U(m_dims[1]) || U(z) >= U(m_dims[2])) return 0;
@@ -91,8 +110,10 @@ class ClosenessField {
   double m_cell;
   Eigen::Vector3f m_origin;
   int m_dims[3] = {1, 1, 1};
-  std::vector<std::uint32_t> m_columns;  ///< per (x, y): 1 + its column in m_values, 0: none
-  std::vector<std::uint8_t> m_values;    ///< the stored columns, m_dims[2] values each
+  std::vector<std::uint32_t> m_columns;   ///< per (x, y): 1 + its column in m_values, 0: none
+  std::vector<std::uint8_t> m_values;     ///< the stored columns, m_dims[2] values each
+  int m_step = 1, m_phase_length = 0;     ///< decimate()'s step and values per phase
+  std::vector<std::uint8_t> m_decimated;  ///< per stored column and phase, m_phase_length values
 };
 
 /// std::floor(v) as an int, for |v| well inside int's range (grid coordinates).
@@ -172,12 +193,13 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
                                     const Eigen::Isometry3d& guess, const HeadPosition& head_world,
                                     const RegistrationSettings& settings, const Stages& stages) {
   const double cell = 0.04, kernel = 0.15, step = 0.1;
-  const ClosenessField field(scene, cell, kernel);
+  ClosenessField field(scene, cell, kernel);
   const PointCloud& coarse_model = model.levels[0];
   const int yaws =
       std::max(1, static_cast<int>(std::lround(360.0 / std::max(1.0, settings.yaw_step_deg))));
   const int reach = static_cast<int>(std::floor(settings.search_extent_m / step + 1e-9));
   const int step_cells = static_cast<int>(std::lround(step / cell));
+  field.decimate(step_cells);
   const int side = 2 * reach + 1;
   std::vector<Candidate> all;
   std::vector<int> base;
@@ -205,24 +227,29 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
     // point by point, over the rows of the field that the moves along z run through (the same
     // integer sums in another order; outside the field counts 0).
     std::fill(scores.begin(), scores.end(), 0);
-    for (std::size_t i = 0; i < base.size(); i += 3)
+    for (std::size_t i = 0; i < base.size(); i += 3) {
+      // The moves c whose z = z0 + c·step lies within the field, read from the column decimated
+      // by the step at z's phase: z = phase + (k0 + c)·step.
+      const int z0 = base[i + 2] - reach * step_cells;
+      const int c_begin = z0 >= 0 ? 0 : (-z0 + step_cells - 1) / step_cells;
+      const int c_end =
+          z0 >= field.dim(2) ? 0 : std::min(side, (field.dim(2) - 1 - z0) / step_cells + 1);
+      if (c_begin >= c_end) continue;
+      const int phase = ((z0 % step_cells) + step_cells) % step_cells;
+      const int k0 = (z0 - phase) / step_cells;
       for (int a = 0; a < side; ++a) {
         const int x = base[i] + (a - reach) * step_cells;
         if (x < 0 || x >= field.dim(0)) continue;
         for (int b = 0; b < side; ++b) {
           const int y = base[i + 1] + (b - reach) * step_cells;
           if (y < 0 || y >= field.dim(1)) continue;
-          const std::uint8_t* row = field.row(x, y);
-          if (!row) continue;
+          const std::uint8_t* column = field.decimated(x, y, phase);
+          if (!column) continue;
           int* out = &scores[(static_cast<std::size_t>(a) * side + b) * side];
-          // The moves c whose z = z0 + c·step lies within the field.
-          const int z0 = base[i + 2] - reach * step_cells;
-          const int c_begin = z0 >= 0 ? 0 : (-z0 + step_cells - 1) / step_cells;
-          const int c_end =
-              z0 >= field.dim(2) ? 0 : std::min(side, (field.dim(2) - 1 - z0) / step_cells + 1);
-          for (int c = c_begin; c < c_end; ++c) out[c] += row[z0 + c * step_cells];
+          for (int c = c_begin; c < c_end; ++c) out[c] += column[k0 + c];
         }
       }
+    }
     // Local maxima of this yaw's translation grid.
     const double norm = 255.0 * static_cast<double>(pts.size());
     for (int a = 0; a < side; ++a)
