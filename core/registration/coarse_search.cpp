@@ -9,6 +9,9 @@
 namespace hg::registration_detail {
 namespace {
 
+/// max over the scan points of 1 − d²/τ² (an Epanechnikov kernel, as 0..255) on a grid of
+/// `cell`, τ = `kernel`. Only the grid's columns along z that some point reaches are stored (a
+/// scan is a surface: most of its bounding box is empty); the others read 0.
 class ClosenessField {
  public:
   ClosenessField(const PointCloud& scene, double cell, double kernel) : m_cell(cell) {
@@ -22,63 +25,118 @@ class ClosenessField {
     const Eigen::Vector3f size = hi - lo + Eigen::Vector3f::Constant(2 * pad);
     for (int k = 0; k < 3; ++k)
       m_dims[k] = std::max(1, static_cast<int>(std::ceil(size[k] / cell)));
-    m_values.assign(static_cast<std::size_t>(m_dims[0]) * m_dims[1] * m_dims[2], 0);
     const int reach = static_cast<int>(std::ceil(kernel / cell));
     const double k2 = kernel * kernel;
-    for (const auto& p : scene.points) {
-      const Eigen::Vector3f g = (p - m_origin) / static_cast<float>(cell);
+    const float cellf = static_cast<float>(cell);
+    // Each point's cells; those whose x (or x and y) offset alone reaches the kernel are skipped:
+    // their d² can only be larger.
+    auto forCells = [&](const Eigen::Vector3f& p, auto&& column, auto&& visit) {
+      const Eigen::Vector3f g = (p - m_origin) / cellf;
       const int cx = static_cast<int>(g.x()), cy = static_cast<int>(g.y()),
                 cz = static_cast<int>(g.z());
-      for (int x = std::max(0, cx - reach); x <= std::min(m_dims[0] - 1, cx + reach); ++x)
-        for (int y = std::max(0, cy - reach); y <= std::min(m_dims[1] - 1, cy + reach); ++y)
-          for (int z = std::max(0, cz - reach); z <= std::min(m_dims[2] - 1, cz + reach); ++z) {
+      for (int x = std::max(0, cx - reach); x <= std::min(m_dims[0] - 1, cx + reach); ++x) {
+        const float dx = m_origin.x() + (x + 0.5f) * cellf - p.x();
+        if (dx * dx >= k2) continue;
+        for (int y = std::max(0, cy - reach); y <= std::min(m_dims[1] - 1, cy + reach); ++y) {
+          const float dy = m_origin.y() + (y + 0.5f) * cellf - p.y();
+          if (dx * dx + dy * dy >= k2) continue;
+          std::uint8_t* values = column(x, y);
+          for (int z = std::max(0, cz - reach); z <= std::min(m_dims[2] - 1, cz + reach); ++z)
+            visit(values, x, y, z);
+        }
+      }
+    };
+    constexpr std::uint32_t kEmpty = 0;  // offsets are 1-based
+    m_columns.assign(static_cast<std::size_t>(m_dims[0]) * m_dims[1], kEmpty);
+    std::uint32_t used = 0;
+    for (const auto& p : scene.points)
+      forCells(
+          p,
+          [&](int x, int y) {
+            std::uint32_t& column = m_columns[static_cast<std::size_t>(x) * m_dims[1] + y];
+            if (column == kEmpty) column = ++used;
+            return nullptr;
+          },
+          [](std::uint8_t*, int, int, int) {});
+    m_values.assign(static_cast<std::size_t>(used) * m_dims[2], 0);
+    for (const auto& p : scene.points)
+      forCells(
+          p, [&](int x, int y) { return const_cast<std::uint8_t*>(row(x, y)); },
+          [&](std::uint8_t* values, int x, int y, int z) {
             const Eigen::Vector3f c =
                 m_origin + Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f) * static_cast<float>(cell);
             const double d2 = (c - p).squaredNorm();
-            if (d2 >= k2) continue;
-            // 1 − d²/τ² (an Epanechnikov kernel), as 0..255.
+            if (d2 >= k2) return;
             const auto v = static_cast<std::uint8_t>(255.0 * (1.0 - d2 / k2));
-            std::uint8_t& slot = m_values[index(x, y, z)];
-            slot = std::max(slot, v);
-          }
-    }
+            values[z] = std::max(values[z], v);
+          });
   }
 
   double cell() const { return m_cell; }
   const Eigen::Vector3f& origin() const { return m_origin; }
   int dim(int k) const { return m_dims[k]; }
-  std::size_t index(int x, int y, int z) const {
-    return (static_cast<std::size_t>(x) * m_dims[1] + y) * m_dims[2] + z;
+  /// The values along z at (x, y) (both within the field), nullptr where all are 0.
+  const std::uint8_t* row(int x, int y) const {
+    const std::uint32_t column = m_columns[static_cast<std::size_t>(x) * m_dims[1] + y];
+    return column ? &m_values[static_cast<std::size_t>(column - 1) * m_dims[2]] : nullptr;
+  }
+  /// Also stores every column decimated by `step` along z (its values at z = p, p + step, … for
+  /// each phase p), so that strided reads along z become contiguous ones.
+  void decimate(int step) {
+    m_step = step;
+    m_phase_length = (m_dims[2] + step - 1) / step;
+    const std::size_t columns = m_values.size() / static_cast<std::size_t>(m_dims[2]);
+    m_decimated.assign(columns * static_cast<std::size_t>(step * m_phase_length), 0);
+    for (std::size_t j = 0; j < columns; ++j)
+      for (int z = 0; z < m_dims[2]; ++z)
+        m_decimated[(j * step + z % step) * m_phase_length + z / step] =
+            m_values[j * m_dims[2] + z];
+  }
+  /// After decimate(): column (x, y)'s values at z = phase + k·step, k = 0, 1, … (nullptr where
+  /// all are 0).
+  const std::uint8_t* decimated(int x, int y, int phase) const {
+    const std::uint32_t column = m_columns[static_cast<std::size_t>(x) * m_dims[1] + y];
+    if (!column) return nullptr;
+    return &m_decimated[((column - 1) * static_cast<std::size_t>(m_step) + phase) * m_phase_length];
   }
   std::uint8_t at(int x, int y, int z) const {
-    if (x < 0 || y < 0 || z < 0 || x >= m_dims[0] || y >= m_dims[1] || z >= m_dims[2]) return 0;
-    return m_values[index(x, y, z)];
+    using U = unsigned;  // one compare per axis: negatives wrap to large values
+    if (U(x) >= U(m_dims[0]) || U(y) >= U(m_dims[1]) || U(z) >= U(m_dims[2])) return 0;
+    const std::uint8_t* values = row(x, y);
+    return values ? values[z] : 0;
   }
 
  private:
   double m_cell;
   Eigen::Vector3f m_origin;
   int m_dims[3] = {1, 1, 1};
-  std::vector<std::uint8_t> m_values;
+  std::vector<std::uint32_t> m_columns;   ///< per (x, y): 1 + its column in m_values, 0: none
+  std::vector<std::uint8_t> m_values;     ///< the stored columns, m_dims[2] values each
+  int m_step = 1, m_phase_length = 0;     ///< decimate()'s step and values per phase
+  std::vector<std::uint8_t> m_decimated;  ///< per stored column and phase, m_phase_length values
 };
+
+/// std::floor(v) as an int, for |v| well inside int's range (grid coordinates).
+inline int floorToInt(float v) {
+  const int i = static_cast<int>(v);
+  return i - (v < static_cast<float>(i));
+}
 
 /// How many of the blurred search's strongest peaks sharpen() re-scores.
 constexpr std::size_t kSharpenedPeaks = 128;
 
-/// The sum of `field` over `points` posed by T, 0..1.
-double fieldScore(const ClosenessField& field, const PointCloud& points,
-                  const Eigen::Isometry3d& T) {
-  const Eigen::Matrix3f R = T.linear().cast<float>();
-  const Eigen::Vector3f t = T.translation().cast<float>();
+/// The mean of `field` over points already turned by a pose's rotation (`rotated` = R·p) and
+/// moved by its translation `t`, 0..1.
+double fieldScore(const ClosenessField& field, const std::vector<Eigen::Vector3f>& rotated,
+                  const Eigen::Vector3f& t) {
   const float inv = 1.0f / static_cast<float>(field.cell());
   long sum = 0;
-  for (const auto& p : points.points) {
-    const Eigen::Vector3f g = (R * p + t - field.origin()) * inv;
-    sum += field.at(static_cast<int>(std::floor(g.x())), static_cast<int>(std::floor(g.y())),
-                    static_cast<int>(std::floor(g.z())));
+  for (const auto& q : rotated) {
+    const Eigen::Vector3f g = (q + t - field.origin()) * inv;
+    sum += field.at(floorToInt(g.x()), floorToInt(g.y()), floorToInt(g.z()));
   }
-  return points.empty() ? 0.0
-                        : static_cast<double>(sum) / (255.0 * static_cast<double>(points.size()));
+  return rotated.empty() ? 0.0
+                         : static_cast<double>(sum) / (255.0 * static_cast<double>(rotated.size()));
 }
 
 /// Re-scores the strongest peaks of the blurred search on a sharp field (2 cm cells, 6 cm
@@ -89,6 +147,7 @@ void sharpen(const Model& model, const PointCloud& scene, const HeadPosition& he
              std::vector<Candidate>& peaks) {
   const ClosenessField field(scene, 0.02, 0.06);
   const std::size_t count = std::min(peaks.size(), kSharpenedPeaks);
+  std::vector<Eigen::Vector3f> rotated;  // a peak's points turned by one of its yaws
   for (std::size_t k = 0; k < count; ++k) {
     if (k % 16 == 0) stages.check("search", k, count);
     Candidate& peak = peaks[k];
@@ -104,12 +163,15 @@ void sharpen(const Model& model, const PointCloud& scene, const HeadPosition& he
       T.linear() =
           peak.T.linear() *
           Eigen::AngleAxisd(dyaw * 5.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      rotated.clear();
+      const Eigen::Matrix3f R = T.linear().cast<float>();
+      for (const auto& p : pts.points) rotated.push_back(R * p);
       const Eigen::Vector3d origin = T.translation();
       for (int a = -1; a <= 1; ++a)
         for (int b = -1; b <= 1; ++b)
           for (int c = -1; c <= 1; ++c) {
             T.translation() = origin + 0.05 * Eigen::Vector3d(a, b, c);
-            const double v = fieldScore(field, pts, T);
+            const double v = fieldScore(field, rotated, T.translation().cast<float>());
             if (v > best) {
               best = v;
               best_T = T;
@@ -131,12 +193,13 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
                                     const Eigen::Isometry3d& guess, const HeadPosition& head_world,
                                     const RegistrationSettings& settings, const Stages& stages) {
   const double cell = 0.04, kernel = 0.15, step = 0.1;
-  const ClosenessField field(scene, cell, kernel);
+  ClosenessField field(scene, cell, kernel);
   const PointCloud& coarse_model = model.levels[0];
   const int yaws =
       std::max(1, static_cast<int>(std::lround(360.0 / std::max(1.0, settings.yaw_step_deg))));
   const int reach = static_cast<int>(std::floor(settings.search_extent_m / step + 1e-9));
   const int step_cells = static_cast<int>(std::lround(step / cell));
+  field.decimate(step_cells);
   const int side = 2 * reach + 1;
   std::vector<Candidate> all;
   std::vector<int> base;
@@ -160,17 +223,33 @@ std::vector<Candidate> coarseSearch(const Model& model, const PointCloud& scene,
       base.push_back(static_cast<int>(std::floor(g.y())));
       base.push_back(static_cast<int>(std::floor(g.z())));
     }
+    // Each translation's score is the sum over the points of the field at the moved point:
+    // point by point, over the rows of the field that the moves along z run through (the same
+    // integer sums in another order; outside the field counts 0).
     std::fill(scores.begin(), scores.end(), 0);
-    for (int a = 0; a < side; ++a)
-      for (int b = 0; b < side; ++b)
-        for (int c = 0; c < side; ++c) {
-          const int ox = (a - reach) * step_cells, oy = (b - reach) * step_cells,
-                    oz = (c - reach) * step_cells;
-          int sum = 0;
-          for (std::size_t i = 0; i < base.size(); i += 3)
-            sum += field.at(base[i] + ox, base[i + 1] + oy, base[i + 2] + oz);
-          scores[(static_cast<std::size_t>(a) * side + b) * side + c] = sum;
+    for (std::size_t i = 0; i < base.size(); i += 3) {
+      // The moves c whose z = z0 + c·step lies within the field, read from the column decimated
+      // by the step at z's phase: z = phase + (k0 + c)·step.
+      const int z0 = base[i + 2] - reach * step_cells;
+      const int c_begin = z0 >= 0 ? 0 : (-z0 + step_cells - 1) / step_cells;
+      const int c_end =
+          z0 >= field.dim(2) ? 0 : std::min(side, (field.dim(2) - 1 - z0) / step_cells + 1);
+      if (c_begin >= c_end) continue;
+      const int phase = ((z0 % step_cells) + step_cells) % step_cells;
+      const int k0 = (z0 - phase) / step_cells;
+      for (int a = 0; a < side; ++a) {
+        const int x = base[i] + (a - reach) * step_cells;
+        if (x < 0 || x >= field.dim(0)) continue;
+        for (int b = 0; b < side; ++b) {
+          const int y = base[i + 1] + (b - reach) * step_cells;
+          if (y < 0 || y >= field.dim(1)) continue;
+          const std::uint8_t* column = field.decimated(x, y, phase);
+          if (!column) continue;
+          int* out = &scores[(static_cast<std::size_t>(a) * side + b) * side];
+          for (int c = c_begin; c < c_end; ++c) out[c] += column[k0 + c];
         }
+      }
+    }
     // Local maxima of this yaw's translation grid.
     const double norm = 255.0 * static_cast<double>(pts.size());
     for (int a = 0; a < side; ++a)
