@@ -1,8 +1,12 @@
 #include "core/session/placement_keeper.hpp"
 
-#include "core/session/session.hpp"
+#include "core/session/session_events.hpp"
 
 namespace hg {
+
+PlacementKeeper::PlacementKeeper(SessionEvents& events, std::function<bool()> real_robot,
+                                 std::function<void(StopReason)> stop)
+    : m_events(events), m_real_robot(std::move(real_robot)), m_stop(std::move(stop)) {}
 
 void PlacementKeeper::acceptRegistration(const Eigen::Isometry3d& T_world_base,
                                          const std::string& quality, const PlacementBound& bound) {
@@ -29,8 +33,7 @@ void PlacementKeeper::place(const Eigen::Isometry3d& T_world_base, Placement kin
 }
 
 void PlacementKeeper::worldReset(const std::string& why) {
-  ++m_session.m_counters.world_resets;
-  m_session.stop(StopReason::WorldReset);
+  m_stop(StopReason::WorldReset);
   if (m_current.kind == Placement::None || m_current.kind == Placement::Stale) return;
   m_current.kind = Placement::Stale;
   m_current.stale_reason = why;
@@ -41,10 +44,9 @@ void PlacementKeeper::worldReset(const std::string& why) {
 void PlacementKeeper::noteDrift(const DriftFigure& figure, const std::string& summary) {
   if (m_current.kind != Placement::Registered) return;
   m_current.last_drift = figure;
-  m_session.emitEvent(SessionEvent::Kind::DriftChecked, StopReason::Drift, summary);
+  m_events.post(SessionEvent::Kind::DriftChecked, StopReason::Drift, summary);
   if (!figure.drifted) return;
-  ++m_session.m_counters.drift_stops;
-  m_session.stop(StopReason::Drift);
+  m_stop(StopReason::Drift);
   m_current.kind = Placement::Stale;
   m_current.stale_reason = summary;
   m_current.stale_cause = StopReason::Drift;
@@ -70,8 +72,8 @@ void PlacementKeeper::reset() {
 
 void PlacementKeeper::announce() {
   ++m_generation;
-  m_session.emitEvent(SessionEvent::Kind::PlacementChanged, StopReason::StopCommand,
-                      placementName(m_current.kind));
+  m_events.post(SessionEvent::Kind::PlacementChanged, StopReason::StopCommand,
+                placementName(m_current.kind));
 }
 
 bool PlacementKeeper::placed() const {
@@ -79,8 +81,7 @@ bool PlacementKeeper::placed() const {
 }
 
 std::string PlacementKeeper::worldInputRefusal() const {
-  const RobotLink* link = m_session.link().get();
-  if (!link || link->simulated()) return {};
+  if (!m_real_robot()) return {};
   switch (m_current.kind) {
     case Placement::Registered:
     case Placement::Manual:

@@ -2,12 +2,14 @@
 /// The session's placement (T_world_base and how it came about): the part of the Session that
 /// keeps it and enforces what each kind unlocks ("registration first", session.hpp). Each
 /// change is a PlacementChanged event, so every driver hears of a headset's accepted
-/// registration (core/headset calls acceptRegistration) as of its own.
+/// registration (core/headset calls acceptRegistration) as of its own. It knows only the event
+/// queue, whether a real robot is attached and how to stop the robot.
 ///
 /// Threading: the session's owner thread, like the Session.
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -15,12 +17,15 @@
 
 namespace hg {
 
-class Session;
+class SessionEvents;
 
 class PlacementKeeper {
  public:
-  /// `session` owns the keeper (its events, counters and stop).
-  explicit PlacementKeeper(Session& session) : m_session(session) {}
+  /// Says its changes to `events`; `real_robot` tells whether a robot link to a real robot is
+  /// attached (world input then waits for a placement); `stop` brings the robot to a smooth
+  /// stop (the Session's stop(), counted by its reason).
+  PlacementKeeper(SessionEvents& events, std::function<bool()> real_robot,
+                  std::function<void(StopReason)> stop);
   PlacementKeeper(const PlacementKeeper&) = delete;
   PlacementKeeper& operator=(const PlacementKeeper&) = delete;
 
@@ -68,7 +73,7 @@ class PlacementKeeper {
   /// The robot has a valid place in the headset's world (not None, not Stale).
   bool placed() const;
   /// Why headset (world-frame) input may not move the robot now; empty when it may (a
-  /// simulated robot, or no link, needs no placement).
+  /// simulated robot, or no link, needs no placement: real_robot false).
   std::string worldInputRefusal() const;
 
  private:
@@ -77,7 +82,9 @@ class PlacementKeeper {
              const PlacementBound& bound);
   void announce();
 
-  Session& m_session;
+  SessionEvents& m_events;
+  std::function<bool()> m_real_robot;
+  std::function<void(StopReason)> m_stop;
   RobotPlacement m_current;
   std::uint64_t m_generation = 0;
 };

@@ -13,27 +13,50 @@ namespace {
 
 bool isDown(LinkState state) { return state == LinkState::Lost || state == LinkState::Fault; }
 
+/// The settings with the collision feed the links and the guard share (made when not given).
+SessionSettings withClearanceFeed(SessionSettings settings) {
+  if (!settings.motion.clearance) settings.motion.clearance = std::make_shared<ClearanceFeed>();
+  return settings;
+}
+
 }  // namespace
 
 Session::Session(const SessionSettings& settings)
     : Session(std::make_shared<SessionRobot>(settings), settings) {}
 
 Session::Session(std::shared_ptr<const SessionRobot> robot, const SessionSettings& settings)
-    : m_settings(settings),
+    : m_settings(withClearanceFeed(settings)),
       m_clock(settings.clock ? settings.clock : &m_steady_clock),
+      m_events(*m_clock),
       m_robot(std::move(robot)),
       m_guidance(std::make_unique<GuidanceEngine>(m_robot->model(), m_robot->kinematics(),
                                                   settings.guidance)),
       m_link(*this, settings.motion.tcp_speed_cap_mps),
       m_control(*this),
-      m_placement(*this),
-      m_guard(*this) {
-  if (!m_settings.motion.clearance) m_settings.motion.clearance = std::make_shared<ClearanceFeed>();
-}
+      m_placement(
+          m_events,
+          [this] {
+            const RobotLink* link = m_link.get();
+            return link && !link->simulated();
+          },
+          [this](StopReason reason) { stopFor(reason); }),
+      m_guard(
+          SessionGuardContext{m_events, m_placement, [this] { return m_control.controller(); },
+                              [this] { return m_control.holding() ? m_guidance->heldFrame() : -1; },
+                              [this] {
+                                if (m_control.holding()) endHold(StopReason::StopCommand);
+                              },
+                              m_settings.operator_protection, m_settings.motion.clearance}) {}
 
 Session::~Session() {
   detachLink();
-  m_guard.m_collision.reset();
+  m_guard.dropCollisionWorld();
+}
+
+void Session::stopFor(StopReason reason) {
+  if (reason == StopReason::WorldReset) ++m_counters.world_resets;
+  if (reason == StopReason::Drift) ++m_counters.drift_stops;
+  stop(reason);
 }
 
 Result<void> Session::switchRobot(std::shared_ptr<const SessionRobot> robot) {
@@ -62,7 +85,7 @@ Result<void> Session::switchRobot(std::shared_ptr<const SessionRobot> robot) {
               std::string(linkStateName(LinkState::Disconnected)) + ": the robot was switched");
   }
   m_link.m_stopping = false;
-  m_guard.m_collision.reset();  // its world holds the old robot's links
+  m_guard.dropCollisionWorld();  // its world holds the old robot's links
   m_placement.reset();
   m_robot = std::move(robot);
   m_guidance = std::make_unique<GuidanceEngine>(m_robot->model(), m_robot->kinematics(),
@@ -135,8 +158,8 @@ bool Session::admitHeld(InputId who, std::string& why) {
     why = kNoJointsYet;
     return false;
   }
-  if (!m_guard.m_motion_hold.empty()) {
-    why = m_guard.m_motion_hold;
+  if (!m_guard.motionHold().empty()) {
+    why = m_guard.motionHold();
     return false;
   }
   if (!control.m_controller) control.acquireControl(who, /*persistent=*/false);
@@ -266,8 +289,8 @@ bool Session::commandJoints(const JointVector& q, std::string* why) {
     if (why) *why = kNoJointsYet;
     return false;
   }
-  if (!m_guard.m_motion_hold.empty()) {
-    if (why) *why = m_guard.m_motion_hold;
+  if (!m_guard.motionHold().empty()) {
+    if (why) *why = m_guard.motionHold();
     return false;
   }
   m_guidance->reset(q);
@@ -417,21 +440,6 @@ void Session::adoptCollisionStop() {
   const bool replaying = m_control.controls(kReplayInput);
   if (!m_control.m_holding && !replaying && m_link.m_robot_link)
     m_link.m_robot_link->setTarget(stopped_at);
-}
-
-// --- Events and state -------------------------------------------------------------------------
-
-std::vector<SessionEvent> Session::takeEvents() {
-  std::vector<SessionEvent> events;
-  events.swap(m_events);
-  return events;
-}
-
-void Session::emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message,
-                        std::optional<InputId> origin) {
-  constexpr std::size_t kMaxPending = 1000;  // a driver that never reads does not grow us
-  if (m_events.size() >= kMaxPending) m_events.erase(m_events.begin());
-  m_events.push_back(SessionEvent{m_clock->now_s(), kind, reason, std::move(message), origin});
 }
 
 void Session::forwardTargets() {

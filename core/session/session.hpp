@@ -72,6 +72,7 @@
 #include "core/session/placement_keeper.hpp"
 #include "core/session/session_clock.hpp"
 #include "core/session/session_control.hpp"
+#include "core/session/session_events.hpp"
 #include "core/session/session_guard.hpp"
 #include "core/session/session_link.hpp"
 #include "core/session/session_robot.hpp"
@@ -151,7 +152,7 @@ class Session {
 
   // --- Events and state -----------------------------------------------------------------------
   /// Events since the last call (stops with their reason, control changes, refusals).
-  std::vector<SessionEvent> takeEvents();
+  std::vector<SessionEvent> takeEvents() { return m_events.take(); }
   const SessionCounters& counters() const { return m_counters; }
   double now_s() const { return m_clock->now_s(); }
   const SessionSettings& settings() const { return m_settings; }
@@ -175,9 +176,7 @@ class Session {
   const SessionGuard& guard() const { return m_guard; }
 
  private:
-  friend class PlacementKeeper;
   friend class SessionControl;
-  friend class SessionGuard;
   friend class SessionLink;
 
   static constexpr const char* kNoJointsYet =
@@ -192,7 +191,11 @@ class Session {
   /// Holds the guidance targets on the leash and hands them to the link.
   void forwardTargets();
   void emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message,
-                 std::optional<InputId> origin = std::nullopt);
+                 std::optional<InputId> origin = std::nullopt) {
+    m_events.post(kind, reason, std::move(message), origin);
+  }
+  /// stop() for a part (a world reset, a drift), counted by its reason.
+  void stopFor(StopReason reason);
   void watchLink();
   void watchCollision();
   void adoptCollisionStop();
@@ -200,6 +203,7 @@ class Session {
   SessionSettings m_settings;
   SteadySessionClock m_steady_clock;
   const SessionClock* m_clock;
+  SessionEvents m_events;
   std::shared_ptr<const SessionRobot> m_robot;
   std::unique_ptr<GuidanceEngine> m_guidance;
   SessionLink m_link;
@@ -209,7 +213,6 @@ class Session {
   double m_last_tick_s = 0.0;
   bool m_previous_tick_late = false;  ///< the watchdog's grace is one late tick, never two
   bool m_resync_on_next_hold = false;
-  std::vector<SessionEvent> m_events;
   SessionCounters m_counters;
   std::uint64_t m_collision_stops_seen = 0;
   bool m_adopt_collision_stop = false;  ///< a collision stop's setpoint is still to be adopted

@@ -1,18 +1,20 @@
 #include "core/session/session_guard.hpp"
 
 #include "core/collision/collision_monitor.hpp"
-#include "core/session/session.hpp"
+#include "core/session/placement_keeper.hpp"
+#include "core/session/session_events.hpp"
 
 namespace hg {
 
-SessionGuard::SessionGuard(Session& session) : m_session(session) {}
+SessionGuard::SessionGuard(SessionGuardContext context) : m_context(std::move(context)) {}
 
 SessionGuard::~SessionGuard() = default;
 
+void SessionGuard::dropCollisionWorld() { m_collision.reset(); }
+
 void SessionGuard::setCollisionWorld(std::unique_ptr<CollisionWorld> world) {
   if (!m_collision) {
-    m_collision =
-        std::make_unique<CollisionMonitor>(std::move(world), m_session.settings().motion.clearance);
+    m_collision = std::make_unique<CollisionMonitor>(std::move(world), m_context.clearance);
   } else {
     m_collision->replaceWorld(std::move(world));
   }
@@ -38,22 +40,21 @@ bool SessionGuard::collisionEnabled() const {
 }
 
 void SessionGuard::holdMotion(const std::string& why) {
-  if (m_session.control().holding() && m_motion_hold.empty())
-    m_session.endHold(StopReason::StopCommand);
+  if (m_motion_hold.empty()) m_context.end_hold();
   m_motion_hold = why;
 }
 
 void SessionGuard::trackOperator(OperatorPart part, const std::optional<Eigen::Vector3d>& p_world) {
   TrackedPart& tracked = m_operator_parts[static_cast<std::size_t>(part)];
   tracked.p_world = p_world && p_world->allFinite() ? p_world : std::nullopt;
-  tracked.time_s = m_session.now_s();
+  tracked.time_s = m_context.events.now_s();
   m_operator_seen = m_operator_seen || tracked.p_world.has_value();
   updateOperator();
 }
 
 void SessionGuard::updateOperator() {
-  const OperatorProtectionSettings& settings = m_session.settings().operator_protection;
-  const double now = m_session.now_s();
+  const OperatorProtectionSettings& settings = m_context.operator_protection;
+  const double now = m_context.events.now_s();
   std::array<std::optional<Eigen::Vector3d>, 3> fresh;
   bool any = false;
   for (std::size_t i = 0; i < fresh.size(); ++i) {
@@ -65,16 +66,15 @@ void SessionGuard::updateOperator() {
   obstacles.head_radius_m = settings.head_radius_m;
   obstacles.body_radius_m = settings.body_radius_m;
   obstacles.hand_radius_m = settings.hand_radius_m;
-  const std::optional<InputId> controller = m_session.control().controller();
+  const std::optional<InputId> controller = m_context.controller();
   const bool headset_guides = controller && controller->kind == InputKind::Headset;
   obstacles.band = headset_guides ? settings.guidance : settings.remote;
-  obstacles.exempt_frame =
-      headset_guides && m_session.control().holding() ? m_session.guidance().heldFrame() : -1;
-  const PlacementKeeper& placement = m_session.placement();
+  obstacles.exempt_frame = headset_guides ? m_context.held_frame() : -1;
+  const PlacementKeeper& placement = m_context.placement;
   const bool placed = placement.placed();
   if (any && !placed && !m_operator_unprotected_said) {
     m_operator_unprotected_said = true;
-    m_session.emitEvent(
+    m_context.events.post(
         SessionEvent::Kind::OperatorUnprotected, StopReason::StopCommand,
         placement.kind() == Placement::Stale
             ? "the operator is not protected: the headset's world frame was reset, so "

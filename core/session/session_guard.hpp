@@ -1,13 +1,15 @@
 #pragma once
 /// What guards a Session's motion, as the session's part: the collision world the worker
 /// queries (core/collision), the motion hold while that world is not there yet, and the
-/// operator a headset tracks ("The operator is an obstacle", session.hpp).
+/// operator a headset tracks ("The operator is an obstacle", session.hpp). It reads who
+/// controls, the placement and the held frame; it says what it finds through the event queue.
 ///
 /// Threading: the session's owner thread, like the Session; the collision worker runs its own
 /// thread behind CollisionMonitor.
 
 #include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,15 +19,27 @@
 
 namespace hg {
 
+class ClearanceFeed;
 class CollisionMonitor;
 class CollisionWorld;
 class CycleClearanceCheck;
-class Session;
+class PlacementKeeper;
+class SessionEvents;
+
+/// What the guard reads and tells: the event queue, the placement, who guides, its settings.
+struct SessionGuardContext {
+  SessionEvents& events;                               ///< OperatorUnprotected, and the clock
+  const PlacementKeeper& placement;                    ///< poses the operator in the base frame
+  std::function<std::optional<InputId>()> controller;  ///< who controls now (the mode's band)
+  std::function<int()> held_frame;  ///< the frame a hold in progress pushes (exempt); -1: none
+  std::function<void()> end_hold;   ///< a smooth stop of the hold in progress, if any
+  OperatorProtectionSettings operator_protection;
+  std::shared_ptr<ClearanceFeed> clearance;  ///< what the collision worker publishes to
+};
 
 class SessionGuard {
  public:
-  /// `session` owns the guard (its clock, settings, events and holds).
-  explicit SessionGuard(Session& session);
+  explicit SessionGuard(SessionGuardContext context);
   ~SessionGuard();
   SessionGuard(const SessionGuard&) = delete;
   SessionGuard& operator=(const SessionGuard&) = delete;
@@ -63,18 +77,19 @@ class SessionGuard {
   /// The operator's obstacles as last handed to the collision worker (base frame).
   const OperatorObstacles& operatorObstacles() const { return m_operator; }
 
- private:
-  friend class Session;
   /// Poses the fresh operator parts in the base frame with the mode's band and hands them to the
-  /// collision worker; drops the stale ones.
+  /// collision worker; drops the stale ones. The Session calls it on every tick and frame.
   void updateOperator();
+  /// Stops the collision worker and drops its world (the Session's robot is switched out).
+  void dropCollisionWorld();
 
+ private:
   struct TrackedPart {
     std::optional<Eigen::Vector3d> p_world;
     double time_s = 0.0;  ///< when it was heard of
   };
 
-  Session& m_session;
+  SessionGuardContext m_context;
   std::unique_ptr<CollisionMonitor> m_collision;
   bool m_collision_enabled = true;
   std::string m_motion_hold;                    ///< holdMotion()'s reason; empty: not held
