@@ -146,7 +146,6 @@ void RosNode::setScan(const std::vector<Eigen::Vector3f>& points_world) {
 
 void RosNode::noteEvents(const std::vector<SessionEvent>& events) {
   for (const SessionEvent& e : events) {
-    if (e.kind == SessionEvent::Kind::Refused) m_impl->last_error = e.message;
     if (e.kind == SessionEvent::Kind::RobotChanged)
       m_impl->data = KinematicData(m_impl->session.robot().kinematics());
     if (e.kind == SessionEvent::Kind::Stopped && e.reason != StopReason::Released &&

@@ -1919,10 +1919,6 @@ A %5  B %6  C %7°</translation>
         <translation>%1 gibt die Steuerung ab.</translation>
     </message>
     <message>
-        <source>Refused: %1</source>
-        <translation>Abgelehnt: %1</translation>
-    </message>
-    <message>
         <source>Joint command refused: %1</source>
         <translation>Gelenkbefehl abgelehnt: %1</translation>
     </message>

@@ -316,10 +316,6 @@ void SessionController::logEvent(const SessionEvent& e) {
     case SessionEvent::Kind::ControlReleased:
       if (message != "mouse") log(Info, tr("%1 gives up control.").arg(message));
       return;
-    case SessionEvent::Kind::Refused:
-      if (e.message != m_last_refusal) log(Warning, tr("Refused: %1").arg(message));
-      m_last_refusal = e.message;
-      return;
     case SessionEvent::Kind::RobotLinkChanged:
       return;  // poll() reports the link's state with its detail
     case SessionEvent::Kind::RobotChanged:

@@ -151,7 +151,8 @@ class Session {
   void tick();
 
   // --- Events and state -----------------------------------------------------------------------
-  /// Events since the last call (stops with their reason, control changes, refusals).
+  /// Events since the last call (stops with their reason, control changes, the link, collision,
+  /// placement). A refusal is no event: it is the refused call's return value.
   std::vector<SessionEvent> takeEvents() { return m_events.take(); }
   const SessionCounters& counters() const { return m_counters; }
   double now_s() const { return m_clock->now_s(); }

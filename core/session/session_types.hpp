@@ -74,7 +74,6 @@ struct SessionEvent {
     Stopped,          ///< a smooth stop began (`reason`)
     ControlAcquired,  ///< `message` names the input
     ControlReleased,
-    Refused,           ///< an input was refused (`message` says why)
     RobotLinkChanged,  ///< the robot link's state changed (`message` names the new state)
     /// Motion braked for a collision (`message`: "blocked by collision: link_4 ↔ scan, 2.0 cm")
     /// or for the operator ("stopped: link_4 0.48 m from the operator's head").
