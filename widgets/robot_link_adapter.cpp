@@ -50,7 +50,7 @@ bool RobotLinkAdapter::connectTo(const LinkSpec& spec, std::string& error) {
   m_spec = spec;
   session->link().setTcpSpeedCap(m_owner.tcpSpeedCap());
   if (simulated) {
-    session->commandJoints(options.sim_start);
+    (void)session->commandJoints(options.sim_start);
     m_owner.log(SessionController::Info, tr("Connected the simulated robot."));
   } else {
     m_owner.log(

@@ -69,7 +69,7 @@ bool SessionController::loadModel(const std::filesystem::path& file,
   refreshCollisionScan();
   m_model_file = file;
   m_measured_data = std::make_unique<KinematicData>(m_session->robot().kinematics());
-  m_session->commandJoints(homeJoints());
+  (void)m_session->commandJoints(homeJoints());
   const RobotModel& model = m_session->robot().model();
   log(Info, tr("Loaded %1 (%2 joints) from %3")
                 .arg(QString::fromStdString(model.name))
@@ -108,8 +108,8 @@ const std::vector<Eigen::Isometry3d>& SessionController::measuredPoses() const {
 
 bool SessionController::commandJoints(const JointVector& q) {
   if (!m_session) return false;
-  std::string why;
-  if (!m_session->commandJoints(q, &why)) {
+  if (const Result<void> sent = m_session->commandJoints(q); !sent) {
+    const std::string why = sent.error().text();
     // A slider drag sends many: the log says it once until a command goes through.
     if (why != m_last_refusal)
       log(Warning, tr("Joint command refused: %1").arg(QString::fromStdString(why)));

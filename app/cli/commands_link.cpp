@@ -211,8 +211,11 @@ int rsiLink(const std::vector<std::string>& argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     runner.step();
     RobotState state;
-    if (target && !target_sent && session.link().robotState(state))
-      target_sent = session.commandJoints(JointVector(*target), &refusal);
+    if (target && !target_sent && session.link().robotState(state)) {
+      const Result<void> sent = session.commandJoints(JointVector(*target));
+      target_sent = sent.has_value();
+      if (!sent) refusal = sent.error().text();
+    }
   }
   if (interruptRequested()) {
     runner.stopSmoothly();

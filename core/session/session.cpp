@@ -106,12 +106,9 @@ Result<void> Session::switchRobot(std::shared_ptr<const SessionRobot> robot) {
 
 // --- The robot link ---------------------------------------------------------------------------
 
-bool Session::attachLink(std::unique_ptr<RobotLink> link, std::string& error) {
+Result<void> Session::attachLink(std::unique_ptr<RobotLink> link) {
   detachLink();
-  if (const Result<void> connected = link->connect(); !connected) {
-    error = connected.error().text();
-    return false;
-  }
+  if (Result<void> connected = link->connect(); !connected) return connected;
   m_link.m_robot_link = std::move(link);
   ++m_link.m_epoch;
   m_link.m_robot_link->setTcpSpeedCap(m_link.m_tcp_cap_mps);
@@ -121,7 +118,7 @@ bool Session::attachLink(std::unique_ptr<RobotLink> link, std::string& error) {
   // A controller that has not answered yet (RSI waits for its first packet): the first hold
   // starts from where the robot turns out to be.
   m_resync_on_next_hold = !m_link.syncGuidanceToRobot();
-  return true;
+  return ok();
 }
 
 void Session::detachLink() {
@@ -268,42 +265,26 @@ SessionDrag Session::dragInWorld(InputId who, const Eigen::Isometry3d& T_world_t
   return dragInBase(who, m_placement.T_world_base().inverse() * T_world_target, hold);
 }
 
-bool Session::commandJoints(const JointVector& q, std::string* why) {
-  if (m_control.m_holding) {
-    if (why) *why = holderHoldsTheRobot();
-    return false;
-  }
+Result<void> Session::commandJoints(const JointVector& q) {
+  if (m_control.m_holding) return fail(ErrorKind::Refused, "", holderHoldsTheRobot());
   // One controller: a headset keeps control between its pinches, a replay while it runs.
-  if (m_control.m_controller) {
-    if (why) *why = m_control.m_controller->name() + " has control";
-    return false;
-  }
+  if (m_control.m_controller)
+    return fail(ErrorKind::Refused, "", m_control.m_controller->name() + " has control");
   const KinematicModel& kinematics = m_robot->kinematics();
-  if (q.size() != kinematics.dof() || !kinematics.withinLimits(q)) {
-    if (why) *why = "the joints lie outside the limits";
-    return false;
-  }
+  if (q.size() != kinematics.dof() || !kinematics.withinLimits(q))
+    return invalid("the joints lie outside the limits");
   // Before the robot reports, a controller drops what it is sent (RSI answers its first packet
   // with the robot where it stands): the next hold must start from the robot, not from q.
-  if (awaitingJoints()) {
-    if (why) *why = kNoJointsYet;
-    return false;
-  }
-  if (!m_guard.motionHold().empty()) {
-    if (why) *why = m_guard.motionHold();
-    return false;
-  }
+  if (awaitingJoints()) return fail(ErrorKind::Unavailable, "", kNoJointsYet);
+  if (!m_guard.motionHold().empty()) return fail(ErrorKind::Refused, "", m_guard.motionHold());
   m_guidance->reset(q);
   m_resync_on_next_hold = false;
   m_adopt_collision_stop = false;  // the operator's new command wins
   m_link.m_stopping = false;
   RobotLink* link = m_link.m_robot_link.get();
-  if (!link) return true;
-  if (!link->setTarget(q)) {
-    if (why) *why = "the robot link refused the target";
-    return false;
-  }
-  return true;
+  if (link && !link->setTarget(q))
+    return fail(ErrorKind::Refused, "", "the robot link refused the target");
+  return ok();
 }
 
 void Session::release(InputId who, StopReason reason) {

@@ -117,10 +117,10 @@ class Session {
   Result<void> switchRobot(std::shared_ptr<const SessionRobot> robot);
 
   // --- The robot link -------------------------------------------------------------------------
-  /// Takes ownership of a robot link (simulated, RSI, ...) and connects it. Returns false and
-  /// fills `error` when it cannot start; the session keeps running without a robot. Drivers
-  /// attach through SessionRunner::attach(), which builds the link from its spec.
-  bool attachLink(std::unique_ptr<RobotLink> link, std::string& error);
+  /// Takes ownership of a robot link (simulated, RSI, ...) and connects it. The link's error
+  /// when it cannot start; the session keeps running without a robot. Drivers attach through
+  /// SessionRunner::attach(), which builds the link from its spec.
+  Result<void> attachLink(std::unique_ptr<RobotLink> link);
   /// Stops and drops the link.
   void detachLink();
 
@@ -139,8 +139,9 @@ class Session {
   SessionDrag dragInWorld(InputId who, const Eigen::Isometry3d& T_world_target, bool hold);
   /// Joint targets in joint space (the robot panel, rsi-link --target): no registration
   /// needed. Refused while any input has control or holds, before the robot reported its
-  /// joints, or outside the limits.
-  bool commandJoints(const JointVector& q, std::string* why = nullptr);
+  /// joints, or outside the limits: the error says which rule (kind Refused, Unavailable or
+  /// InvalidArgument; its text as the user reads it).
+  Result<void> commandJoints(const JointVector& q);
   /// `who` lets go (`reason` Released: the mouse button is released) or its tracking or
   /// connection was lost: a smooth stop if it was holding; a lost connection also gives its
   /// control back.

@@ -49,7 +49,10 @@ RobotLink* SessionRunner::attach(const LinkSpec& spec, const LinkFactoryOptions&
     return nullptr;
   }
   RobotLink* attached = link.get();
-  if (!m_session.attachLink(std::move(link), error)) return nullptr;
+  if (const Result<void> attached_ok = m_session.attachLink(std::move(link)); !attached_ok) {
+    error = attached_ok.error().text();
+    return nullptr;
+  }
   return attached;
 }
 

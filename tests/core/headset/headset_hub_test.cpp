@@ -20,6 +20,11 @@
 namespace hg::headset {
 namespace {
 
+/// The refusal's text as the user reads it; empty when the call was taken.
+std::string whyNot(const Result<void>& result) {
+  return result ? std::string() : result.error().text();
+}
+
 using nlohmann::json;
 constexpr double kCycle = 0.004;
 const std::string kToken = "0123456789abcdef0123456789abcdef";
@@ -36,8 +41,7 @@ class Hub : public ::testing::Test {
     s.initial_joints = test::homePose();
     auto link = std::make_unique<SimulatedLink>(session->robot().kinematics(), s);
     sim = link.get();
-    std::string error;
-    ASSERT_TRUE(session->attachLink(std::move(link), error));
+    ASSERT_EQ(whyNot(session->attachLink(std::move(link))), "");
     advance(0.02);
     session->link().syncGuidanceToRobot();
     HubSettings hub_settings;

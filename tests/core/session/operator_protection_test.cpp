@@ -10,6 +10,11 @@
 namespace hg {
 namespace {
 
+/// The refusal's text as the user reads it; empty when the call was taken.
+std::string whyNot(const Result<void>& result) {
+  return result ? std::string() : result.error().text();
+}
+
 using namespace operator_test;
 
 // The head stands in the path link_3 (the elbow) sweeps at A1 = 30°; the command swings the
@@ -21,7 +26,7 @@ TEST_F(OperatorProtection, ACommandThroughTheHeadStopsHalfAMetreShortAndResumesW
   ASSERT_LT(headDistance(posedLinks(reachingOut(30 * kDeg)).at("link_3"), in_path), 0.0);
   start(reachingOut(-60 * kDeg), in_path, /*with_body=*/false);
   std::string why;
-  ASSERT_TRUE(session->commandJoints(reachingOut(60 * kDeg), &why)) << why;
+  ASSERT_EQ(whyNot(session->commandJoints(reachingOut(60 * kDeg))), "");
   advance(6.0);
   // Stopped short: the arm never came within 0.5 m of the head sphere or the body.
   EXPECT_GE(closest_any, 0.5);
@@ -50,7 +55,7 @@ TEST_F(OperatorProtection, ACommandThroughTheHeadStopsHalfAMetreShortAndResumesW
 TEST_F(OperatorProtection, AHeadThatGoesSilentIsDroppedAndTheMotionResumes) {
   start(reachingOut(-60 * kDeg), inLink3sPath(reachingOut(30 * kDeg)), /*with_body=*/false);
   std::string why;
-  ASSERT_TRUE(session->commandJoints(reachingOut(60 * kDeg), &why)) << why;
+  ASSERT_EQ(whyNot(session->commandJoints(reachingOut(60 * kDeg))), "");
   advance(6.0);
   const double stopped_at = a1();
   ASSERT_LT(stopped_at, 30 * kDeg);

@@ -14,6 +14,11 @@
 namespace hg {
 namespace {
 
+/// The refusal's text as the user reads it; empty when the call was taken.
+std::string whyNot(const Result<void>& result) {
+  return result ? std::string() : result.error().text();
+}
+
 constexpr double kCycle = 0.004;
 const InputId kMouse{InputKind::Mouse, 0};
 const InputId kHeadset1{InputKind::Headset, 1};
@@ -69,8 +74,7 @@ class SessionRules : public ::testing::Test {
     s.initial_joints = home();
     auto link = std::make_unique<SimulatedLink>(session->robot().kinematics(), s);
     SimulatedLink& ref = *link;
-    std::string error;
-    EXPECT_TRUE(session->attachLink(std::move(link), error)) << error;
+    EXPECT_EQ(whyNot(session->attachLink(std::move(link))), "");
     sim = &ref;
     advance(0.02);
     session->link().syncGuidanceToRobot();
@@ -80,8 +84,7 @@ class SessionRules : public ::testing::Test {
   FakeRealLink& attachFake() {
     auto link = std::make_unique<FakeRealLink>();
     FakeRealLink& ref = *link;
-    std::string error;
-    EXPECT_TRUE(session->attachLink(std::move(link), error));
+    EXPECT_EQ(whyNot(session->attachLink(std::move(link))), "");
     fake = &ref;
     return ref;
   }
@@ -310,8 +313,7 @@ TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
   FakeRealLink& fake_link = *link;
   fake_link.state = LinkState::Waiting;
   fake_link.reported = false;
-  std::string error;
-  ASSERT_TRUE(session->attachLink(std::move(link), error));
+  ASSERT_EQ(whyNot(session->attachLink(std::move(link))), "");
   session->placement().placeManually(Eigen::Isometry3d::Identity());
   const SessionInput refused = pushUp(kMouse, 3);
   EXPECT_TRUE(refused.refused);
@@ -319,8 +321,8 @@ TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
   EXPECT_EQ(fake_link.targets, 0);
   EXPECT_EQ(session->counters().refused_frames, 3u);
   // Nor a joint command: the controller would drop it and the next hold start from q.
-  std::string why;
-  EXPECT_FALSE(session->commandJoints(home(), &why));
+  std::string why = whyNot(session->commandJoints(home()));
+  EXPECT_NE(why, "");
   EXPECT_EQ(why, "the robot link is waiting: the robot has not reported its joints yet");
   EXPECT_EQ(fake_link.targets, 0);
   // A link that says Connected a cycle before its first state is still waiting to inputs.
@@ -351,7 +353,8 @@ TEST_F(SessionRules, AReplayHasControlUntilItEnds) {
   const SessionInput mouse = pushUp(kMouse, 2);
   EXPECT_TRUE(mouse.refused);
   EXPECT_EQ(mouse.why, "replay has control; mouse observes");
-  EXPECT_FALSE(session->commandJoints(home(), &why));
+  why = whyNot(session->commandJoints(home()));
+  EXPECT_NE(why, "");
   EXPECT_EQ(why, "replay has control");
   EXPECT_FALSE(session->control().acquireControl(kHeadset1, /*persistent=*/true, &why));
   EXPECT_EQ(why, "replay has control");
@@ -446,7 +449,7 @@ TEST_F(SessionRules, MouseAndJointCommandsNeedNoRegistration) {
   JointVector q = home();
   q[0] = 0.3;
   std::string why;
-  EXPECT_TRUE(session->commandJoints(q, &why)) << why;
+  EXPECT_EQ(whyNot(session->commandJoints(q)), "");
   EXPECT_EQ(link.last_target, q);
 }
 
@@ -484,13 +487,14 @@ TEST_F(SessionRules, WorldFramesAreTakenIntoTheBaseFrame) {
 TEST_F(SessionRules, JointCommandsAreRefusedWhileAnInputHolds) {
   attachSimulated();
   pushUp(kMouse, 3);
-  std::string why;
-  EXPECT_FALSE(session->commandJoints(home(), &why));
+  std::string why = whyNot(session->commandJoints(home()));
+  EXPECT_NE(why, "");
   EXPECT_EQ(why, "mouse holds the robot");
   JointVector outside = home();
   outside[1] = 10.0;
   session->handFrameInBase(kMouse, {clock.now_s(), last_hand, false, -1});
-  EXPECT_FALSE(session->commandJoints(outside, &why));
+  why = whyNot(session->commandJoints(outside));
+  EXPECT_NE(why, "");
   EXPECT_EQ(why, "the joints lie outside the limits");
 }
 
@@ -503,14 +507,14 @@ TEST_F(SessionRules, JointCommandsAndReplaysAreRefusedWhileAHeadsetHasControlBet
   ASSERT_EQ(session->control().controller(), kHeadset1);  // a headset keeps control between pinches
   JointVector q = home();
   q[0] = 0.3;
-  std::string why;
-  EXPECT_FALSE(session->commandJoints(q, &why));
+  std::string why = whyNot(session->commandJoints(q));
+  EXPECT_NE(why, "");
   EXPECT_EQ(why, "headset 1 has control");
   EXPECT_EQ(session->control().beginReplay(why), nullptr);
   EXPECT_EQ(why, "headset 1 has control");
   EXPECT_EQ(session->control().controller(), kHeadset1);
   session->control().releaseControl(kHeadset1);
-  EXPECT_TRUE(session->commandJoints(q, &why)) << why;
+  EXPECT_EQ(whyNot(session->commandJoints(q)), "");
 }
 
 TEST_F(SessionRules, AReplayIsRefusedBeforeTheRobotReportedItsJoints) {

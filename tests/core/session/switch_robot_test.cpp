@@ -16,6 +16,11 @@
 namespace hg {
 namespace {
 
+/// The refusal's text as the user reads it; empty when the call was taken.
+std::string whyNot(const Result<void>& result) {
+  return result ? std::string() : result.error().text();
+}
+
 constexpr double kCycle = 0.004;
 const InputId kMouse{InputKind::Mouse, 0};
 const InputId kHeadset1{InputKind::Headset, 1};
@@ -87,8 +92,7 @@ class SwitchRobot : public ::testing::Test {
     s.initial_joints = start;
     auto link = std::make_unique<SimulatedLink>(session->robot().kinematics(), s);
     sim = link.get();
-    std::string error;
-    EXPECT_TRUE(session->attachLink(std::move(link), error)) << error;
+    EXPECT_EQ(whyNot(session->attachLink(std::move(link))), "");
     advance(0.02);
     session->link().syncGuidanceToRobot();
     return *sim;
@@ -157,21 +161,22 @@ TEST_F(SwitchRobot, AGuidedRobotStopsHandsBackDetachesAndTheSessionStartsAfresh)
   JointVector q(7);
   q << 0.4, -0.3, 0.2, 0.5, -0.2, 0.3, 0.1;
   ASSERT_TRUE(seven->kinematics().withinLimits(q));
-  std::string why;
-  ASSERT_TRUE(session->commandJoints(q, &why)) << why;
+  ASSERT_EQ(whyNot(session->commandJoints(q)), "");
   advance(4.0);
   RobotState state;
   ASSERT_TRUE(session->link().robotState(state));
   EXPECT_LT((state.position - q).cwiseAbs().maxCoeff(), 1e-4);
-  EXPECT_FALSE(session->commandJoints(test::kr5Home(), &why));  // 6 joints: not this robot's
-  EXPECT_EQ(why, "the joints lie outside the limits");
+  const Result<void> six = session->commandJoints(test::kr5Home());  // not this robot's
+  ASSERT_FALSE(six);
+  EXPECT_EQ(six.error().kind, ErrorKind::InvalidArgument);
+  EXPECT_EQ(six.error().text(), "the joints lie outside the limits");
 
   // And back: the KR 5 again, with its home pose.
   sim = nullptr;
   ASSERT_TRUE(session->switchRobot(kr5));
   EXPECT_EQ(session->robot().kinematics().dof(), 6);
   attachSimulated(test::kr5Home());
-  EXPECT_TRUE(session->commandJoints(test::kr5Home(), &why)) << why;
+  EXPECT_EQ(whyNot(session->commandJoints(test::kr5Home())), "");
 }
 
 TEST_F(SwitchRobot, AHeadsetsControlIsGivenBackAndNothingElseIsSaidWithoutALink) {
@@ -223,6 +228,10 @@ TEST_F(SwitchRobot, ARefusedSwitchLeavesEverythingAsItWas) {
             "robot: a replay has control: end it before switching the robot");
   expectUnchanged();
   EXPECT_TRUE(session->control().controller() == kReplayInput);
+  const Result<void> joints = session->commandJoints(test::kr5Home());
+  ASSERT_FALSE(joints);
+  EXPECT_EQ(joints.error().kind, ErrorKind::Refused);
+  EXPECT_EQ(joints.error().text(), "replay has control");
   session->control().endReplay();
   session->takeEvents();
 
