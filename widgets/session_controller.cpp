@@ -223,7 +223,9 @@ bool SessionController::startRecording(const RecorderSettings& settings, std::st
     error = tr("No robot model is loaded.").toStdString();
     return false;
   }
-  return m_session->link().startRecording(settings, error);
+  const Result<void> started = m_session->link().startRecording(settings);
+  if (!started) error = started.error().text();
+  return started.has_value();
 }
 
 std::optional<Trajectory> SessionController::stopRecording() {

@@ -108,9 +108,9 @@ class ServeLoop {
       if (!m_session.guard().motionHold().empty() && now - m_start <= m_options.wait_s) return true;
       m_session.link().syncGuidanceToRobot();
       if (m_options.record) {
-        std::string error;
-        if (!m_session.link().startRecording(*m_options.record, error))
-          throw UsageError("--record: " + error);
+        if (const Result<void> started = m_session.link().startRecording(*m_options.record);
+            !started)
+          throw UsageError("--record: " + started.error().text());
       }
       m_phase = Phase::Running;
       m_running_since = now;

@@ -234,13 +234,13 @@ void HeadsetHub::handleHello(Connection& c, const Hello& hello) {
     return;
   }
   if (hello.role == Role::Control) {
-    std::string why;
-    if (m_controller ||
-        !m_session.control().acquireControl(inputOf(c), /*persistent=*/true, &why)) {
+    const Result<void> acquired =
+        m_controller ? fail(ErrorKind::Refused, "", "another headset controls the robot")
+                     : m_session.control().acquireControl(inputOf(c), /*persistent=*/true);
+    if (!acquired) {
       ++m_counters.pairing_failures;
       close(c.info.id, kCloseControlRefused,
-            (m_controller ? "another headset controls the robot" : why) +
-                "; connect with role \"observe\"");
+            acquired.error().text() + "; connect with role \"observe\"");
       return;
     }
     m_controller = c.info.id;

@@ -159,7 +159,7 @@ bool Session::admitHeld(InputId who, std::string& why) {
     why = m_guard.motionHold();
     return false;
   }
-  if (!control.m_controller) control.acquireControl(who, /*persistent=*/false);
+  if (!control.m_controller) (void)control.acquireControl(who, /*persistent=*/false);  // free
   if (!control.m_holding) {
     control.m_holding = true;
     control.m_streaming_hold = who.streaming();

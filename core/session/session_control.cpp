@@ -6,17 +6,15 @@
 
 namespace hg {
 
-bool SessionControl::acquireControl(InputId who, bool persistent, std::string* why) {
-  if (m_controller && !(*m_controller == who)) {
-    if (why) *why = m_controller->name() + " has control";
-    return false;
-  }
+Result<void> SessionControl::acquireControl(InputId who, bool persistent) {
+  if (m_controller && !(*m_controller == who))
+    return fail(ErrorKind::Refused, "", m_controller->name() + " has control");
   const bool changed = !m_controller;
   m_controller = who;
   m_persistent = m_persistent || persistent;
   if (changed)
     m_session.emitEvent(SessionEvent::Kind::ControlAcquired, StopReason::Released, who.name(), who);
-  return true;
+  return ok();
 }
 
 void SessionControl::releaseControl(InputId who, StopReason reason) {
@@ -45,7 +43,10 @@ RobotLink* SessionControl::beginReplay(std::string& why) {
     why = held;
     return nullptr;
   }
-  if (!acquireControl(kReplayInput, /*persistent=*/true, &why)) return nullptr;
+  if (const Result<void> acquired = acquireControl(kReplayInput, /*persistent=*/true); !acquired) {
+    why = acquired.error().text();
+    return nullptr;
+  }
   return link;
 }
 

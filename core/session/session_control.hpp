@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "core/common/result.hpp"
 #include "core/session/session_types.hpp"
 
 namespace hg {
@@ -23,10 +24,10 @@ class SessionControl {
   SessionControl(const SessionControl&) = delete;
   SessionControl& operator=(const SessionControl&) = delete;
 
-  /// Makes `who` the controller. Refused (false, `why` filled) while another input controls.
-  /// `persistent`: kept until releaseControl() (a headset connection); otherwise given back on
-  /// the next release of the hold (the mouse, a track).
-  bool acquireControl(InputId who, bool persistent, std::string* why = nullptr);
+  /// Makes `who` the controller. Refused ("headset 1 has control") while another input
+  /// controls. `persistent`: kept until releaseControl() (a headset connection); otherwise
+  /// given back on the next release of the hold (the mouse, a track).
+  Result<void> acquireControl(InputId who, bool persistent);
   /// Gives control back; a hold in progress ends with a smooth stop (`reason`).
   void releaseControl(InputId who, StopReason reason = StopReason::Released);
   std::optional<InputId> controller() const { return m_controller; }

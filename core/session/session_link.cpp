@@ -66,15 +66,12 @@ bool SessionLink::syncGuidanceToRobot() {
   return true;
 }
 
-bool SessionLink::startRecording(const RecorderSettings& settings, std::string& error) {
-  if (const Result<void> valid = validateRecorderSettings(settings); !valid) {
-    error = valid.error().text();
-    return false;
-  }
+Result<void> SessionLink::startRecording(const RecorderSettings& settings) {
+  if (Result<void> valid = validateRecorderSettings(settings); !valid) return valid;
   m_recorder = std::make_unique<TrajectoryRecorder>(m_session.robot().kinematics(), settings);
   RobotState state;
   if (robotState(state)) m_recorder->addState(state);
-  return true;
+  return ok();
 }
 
 std::optional<Trajectory> SessionLink::stopRecording() {

@@ -52,8 +52,8 @@ class SessionLink {
   /// while the robot has not reported a state yet.
   bool syncGuidanceToRobot();
 
-  /// Starts the recorder tap (fed by Session::tick()). False with `error` on bad settings.
-  bool startRecording(const RecorderSettings& settings, std::string& error);
+  /// Starts the recorder tap (fed by Session::tick()); the settings' error when they are bad.
+  Result<void> startRecording(const RecorderSettings& settings);
   /// Ends the recording with the latest state and returns it; nullopt when none is running.
   std::optional<Trajectory> stopRecording();
   bool recording() const { return m_recorder != nullptr; }

@@ -163,9 +163,8 @@ TEST_F(SessionRules, FramesWithoutHoldNeverMoveAnything) {
 
 TEST_F(SessionRules, OneControllerTheOthersObserve) {
   attachSimulated();
-  std::string why;
-  ASSERT_TRUE(session->control().acquireControl(kHeadset1, /*persistent=*/true, &why));
-  EXPECT_FALSE(session->control().acquireControl(kHeadset2, true, &why));
+  ASSERT_TRUE(session->control().acquireControl(kHeadset1, /*persistent=*/true));
+  std::string why = whyNot(session->control().acquireControl(kHeadset2, true));
   EXPECT_EQ(why, "headset 1 has control");
   const JointVector before = session->guidance().joints();
   const SessionInput refused = pushUp(kMouse, 5);
@@ -356,7 +355,7 @@ TEST_F(SessionRules, AReplayHasControlUntilItEnds) {
   why = whyNot(session->commandJoints(home()));
   EXPECT_NE(why, "");
   EXPECT_EQ(why, "replay has control");
-  EXPECT_FALSE(session->control().acquireControl(kHeadset1, /*persistent=*/true, &why));
+  why = whyNot(session->control().acquireControl(kHeadset1, /*persistent=*/true));
   EXPECT_EQ(why, "replay has control");
   session->control().endReplay();
   EXPECT_FALSE(session->control().controller().has_value());
@@ -664,8 +663,7 @@ TEST_F(SessionRules, TheRecorderTapRecordsTheMotion) {
   attachSimulated();
   RecorderSettings settings;
   settings.period_s = 0.05;
-  std::string error;
-  ASSERT_TRUE(session->link().startRecording(settings, error)) << error;
+  ASSERT_EQ(whyNot(session->link().startRecording(settings)), "");
   pushUp(kMouse, 60);  // 1 s
   const auto taught = session->link().stopRecording();
   ASSERT_TRUE(taught);

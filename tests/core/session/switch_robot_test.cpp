@@ -194,8 +194,8 @@ TEST_F(SwitchRobot, ARefusedSwitchLeavesEverythingAsItWas) {
   attachSimulated(test::kr5Home());
   const Eigen::Isometry3d place(Eigen::Translation3d(1, 2, 0));
   session->placement().placeManually(place);
+  ASSERT_EQ(whyNot(session->link().startRecording(RecorderSettings{})), "");
   std::string why;
-  ASSERT_TRUE(session->link().startRecording(RecorderSettings{}, why)) << why;
   session->takeEvents();
   const std::uint64_t generation = session->placement().generation();
 
