@@ -16,8 +16,8 @@ JointVector GuidanceAdapter::commandedJoints() const {
 bool GuidanceAdapter::commandJoints(const JointVector& q) {
   Session* session = m_slot.session.get();
   if (!session) return false;
-  std::string why;
-  if (!session->commandJoints(q, &why)) {
+  if (const Result<void> sent = session->commandJoints(q); !sent) {
+    const std::string why = sent.error().text();
     // A slider drag sends many: the log says it once until a command goes through.
     if (why != m_last_refusal)
       emit message(SessionController::Warning,

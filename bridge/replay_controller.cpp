@@ -47,7 +47,7 @@ bool ReplayController::start(const Trajectory& trajectory, double speed_override
     return false;
   }
   m_message.clear();
-  const bool started = m_replay->start(session->now_s());
+  const bool started = m_replay->start(sessionNow_s(*session));
   m_state = m_replay->state();
   if (!started) {
     m_message = QString::fromStdString(m_replay->message());
@@ -96,7 +96,7 @@ void ReplayController::finish() {
 void ReplayController::tick() {
   if (!m_replay || !m_controller.session()) return;
   const ReplayState before = m_state;
-  m_state = m_replay->update(m_controller.session()->now_s());
+  m_state = m_replay->update(sessionNow_s(*m_controller.session()));
   if (m_state == ReplayState::Fault) m_message = QString::fromStdString(m_replay->message());
   emit timeChanged(m_replay->trajectoryTime());
   if (m_state != before) emit stateChanged(m_state);

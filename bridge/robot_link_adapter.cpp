@@ -52,7 +52,7 @@ bool RobotLinkAdapter::connectTo(const LinkSpec& spec, std::string& error) {
   m_spec = spec;
   session->link().setTcpSpeedCap(m_tcp_cap_mps);
   if (simulated) {
-    session->commandJoints(options.sim_start);
+    (void)session->commandJoints(options.sim_start);
     emit message(SessionController::Info, tr("Connected the simulated robot."));
   } else {
     emit message(
@@ -121,7 +121,9 @@ bool RobotLinkAdapter::startRecording(const RecorderSettings& settings, std::str
     error = tr("No robot model is loaded.").toStdString();
     return false;
   }
-  return m_slot.session->link().startRecording(settings, error);
+  const Result<void> started = m_slot.session->link().startRecording(settings);
+  if (!started) error = started.error().text();
+  return static_cast<bool>(started);
 }
 
 std::optional<Trajectory> RobotLinkAdapter::stopRecording() {

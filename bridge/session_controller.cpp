@@ -86,7 +86,7 @@ bool SessionController::loadModel(const std::filesystem::path& file,
   Session& current = *m_slot.session;
   m_model_file = file;
   m_measured_data = std::make_unique<KinematicData>(current.robot().kinematics());
-  current.commandJoints(m_guidance->homeJoints());
+  (void)current.commandJoints(m_guidance->homeJoints());
   const RobotModel& model = current.robot().model();
   log(Info, tr("Loaded %1 (%2 joints) from %3")
                 .arg(QString::fromStdString(model.name))
@@ -220,10 +220,6 @@ void SessionController::logEvent(const SessionEvent& e) {
       return;
     case SessionEvent::Kind::ControlReleased:
       if (message != "mouse") log(Info, tr("%1 gives up control.").arg(message));
-      return;
-    case SessionEvent::Kind::Refused:
-      if (e.message != m_last_refusal) log(Warning, tr("Refused: %1").arg(message));
-      m_last_refusal = e.message;
       return;
     case SessionEvent::Kind::RobotLinkChanged:
       return;  // poll() reports the link's state with its detail

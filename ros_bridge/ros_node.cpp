@@ -36,7 +36,7 @@ struct RosNode::Impl {
       return;
     }
     in_world[side(hand)] = world;
-    const HandFrame f{stamp_s > 0 ? stamp_s : session.now_s(), p, hold[side(hand)], -1};
+    const HandFrame f{stamp_s > 0 ? stamp_s : sessionNow_s(session), p, hold[side(hand)], -1};
     const SessionInput result =
         world ? session.handFrameInWorld(kRosInput, f) : session.handFrameInBase(kRosInput, f);
     guiding = hold[side(hand)] ? std::optional<HandSide>(hand) : std::nullopt;
@@ -51,7 +51,7 @@ struct RosNode::Impl {
   void onHold(HandSide hand, bool value) {
     hold[side(hand)] = value;
     if (value || !guiding || *guiding != hand) return;
-    const HandFrame f{session.now_s(), last_point[side(hand)], false, -1};
+    const HandFrame f{sessionNow_s(session), last_point[side(hand)], false, -1};
     if (in_world[side(hand)])
       session.handFrameInWorld(kRosInput, f);
     else
@@ -118,7 +118,7 @@ void RosNode::spinOnce() {
   Impl& impl = *m_impl;
   if (!impl.started) return;
   impl.transport.spinOnce();
-  const double now = impl.session.now_s();
+  const double now = sessionNow_s(impl.session);
   if (now >= impl.next_state_s) {
     impl.next_state_s = now + 1.0 / impl.settings.state_rate_hz;
     RobotState state;
@@ -146,7 +146,6 @@ void RosNode::setScan(const std::vector<Eigen::Vector3f>& points_world) {
 
 void RosNode::noteEvents(const std::vector<SessionEvent>& events) {
   for (const SessionEvent& e : events) {
-    if (e.kind == SessionEvent::Kind::Refused) m_impl->last_error = e.message;
     if (e.kind == SessionEvent::Kind::RobotChanged)
       m_impl->data = KinematicData(m_impl->session.robot().kinematics());
     if (e.kind == SessionEvent::Kind::Stopped && e.reason != StopReason::Released &&

@@ -1945,10 +1945,6 @@ A %5  B %6  C %7°</translation>
         <translation>%1 gibt die Steuerung ab.</translation>
     </message>
     <message>
-        <source>Refused: %1</source>
-        <translation>Abgelehnt: %1</translation>
-    </message>
-    <message>
         <source>A headset&apos;s registration was accepted: %1</source>
         <translation>Die Registrierung eines Headsets wurde übernommen: %1</translation>
     </message>

@@ -64,7 +64,7 @@ class ServeLoop {
   /// Returns the exit status (0, 4 when the robot never reported, 5 when the robot link was
   /// lost while playing a track or before an interrupted run came to rest).
   int run(QCoreApplication& app) {
-    m_start = m_session.now_s();
+    m_start = sessionNow_s(m_session);
     QTimer timer;
     timer.setTimerType(Qt::PreciseTimer);
     QObject::connect(&timer, &QTimer::timeout, [&] {
@@ -85,7 +85,7 @@ class ServeLoop {
 
   /// One loop step; false when the loop should end.
   bool step() {
-    const double now = m_session.now_s();
+    const double now = sessionNow_s(m_session);
     if (m_phase == Phase::WaitingForRobot) {
       RobotState state;
       if (!m_session.link().robotState(state)) {
@@ -108,9 +108,9 @@ class ServeLoop {
       if (!m_session.guard().motionHold().empty() && now - m_start <= m_options.wait_s) return true;
       m_session.link().syncGuidanceToRobot();
       if (m_options.record) {
-        std::string error;
-        if (!m_session.link().startRecording(*m_options.record, error))
-          throw UsageError("--record: " + error);
+        if (const Result<void> started = m_session.link().startRecording(*m_options.record);
+            !started)
+          throw UsageError("--record: " + started.error().text());
       }
       m_phase = Phase::Running;
       m_running_since = now;

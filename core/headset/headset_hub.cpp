@@ -97,7 +97,7 @@ Result<ConnectionId> HeadsetHub::open(const std::string& address, const std::str
   c.info.address = address;
   c.base_url = base_url;
   c.tokens = m_settings.limits.input_burst;
-  c.last_refill_s = m_session.now_s();
+  c.last_refill_s = sessionNow_s(m_session);
   const ConnectionId id = c.info.id;
   m_connections.emplace(id, std::move(c));
   return id;
@@ -182,7 +182,7 @@ void HeadsetHub::handle(Connection& c, Message&& message) {
           if (!admitInput(c)) return;
           if (const auto jump = headJump(c, m)) worldReset(*jump);
           c.info.head = headsetToWorld(m.pose);
-          c.head_arrival_s = m_session.now_s();
+          c.head_arrival_s = sessionNow_s(m_session);
           if (protects(c))
             m_session.guard().trackOperator(OperatorPart::Head, c.info.head->translation());
           m_heads.push_back(c.info.head->translation());
@@ -234,13 +234,13 @@ void HeadsetHub::handleHello(Connection& c, const Hello& hello) {
     return;
   }
   if (hello.role == Role::Control) {
-    std::string why;
-    if (m_controller ||
-        !m_session.control().acquireControl(inputOf(c), /*persistent=*/true, &why)) {
+    const Result<void> acquired =
+        m_controller ? fail(ErrorKind::Refused, "", "another headset controls the robot")
+                     : m_session.control().acquireControl(inputOf(c), /*persistent=*/true);
+    if (!acquired) {
       ++m_counters.pairing_failures;
       close(c.info.id, kCloseControlRefused,
-            (m_controller ? "another headset controls the robot" : why) +
-                "; connect with role \"observe\"");
+            acquired.error().text() + "; connect with role \"observe\"");
       return;
     }
     m_controller = c.info.id;
@@ -266,7 +266,7 @@ void HeadsetHub::handleHello(Connection& c, const Hello& hello) {
 
 bool HeadsetHub::admitInput(Connection& c) {
   // Token bucket: input_rate_hz sustained, input_burst at once.
-  const double now = m_session.now_s();
+  const double now = sessionNow_s(m_session);
   c.tokens = std::min(m_settings.limits.input_burst,
                       c.tokens + (now - c.last_refill_s) * m_settings.limits.input_rate_hz);
   c.last_refill_s = now;
@@ -318,7 +318,7 @@ void HeadsetHub::guideWithHand(Connection& c, const HandMsg& hand, const Eigen::
   const SessionInput result = m_session.handFrameInWorld(inputOf(c), frame);
   if (probed) probed->latencyProbe().take();  // no target posted: the stamp is void
   if (m_settings.probe_latency && result.guidance.moved)
-    m_hand_to_mailbox.record(1e6 * (m_session.now_s() - hand.t));
+    m_hand_to_mailbox.record(1e6 * (sessionNow_s(m_session) - hand.t));
   c.guiding_hand = hand.hold ? std::optional<Hand>(hand.hand) : std::nullopt;
   if (result.refused) refuse(c, "refused", result.why);
 }
@@ -328,7 +328,7 @@ bool HeadsetHub::protects(const Connection& c) const {
   if (m_controller) return *m_controller == c.info.id;
   // No headset controls (a replay, the desktop, a track): the first paired headset whose head
   // is tracked (connections are ordered by id).
-  const double now = m_session.now_s();
+  const double now = sessionNow_s(m_session);
   const double stale_s = m_session.settings().operator_protection.stale_s;
   for (const auto& [id, other] : m_connections)
     if (other.info.paired && now - other.head_arrival_s <= stale_s) return id == c.info.id;
@@ -604,7 +604,7 @@ void HeadsetHub::noteEvents(const std::vector<SessionEvent>& events) {
 void HeadsetHub::broadcastState() {
   const KinematicModel& kin = robot().kinematics();
   StateUpdate s;
-  s.t = m_session.now_s();
+  s.t = sessionNow_s(m_session);
   RobotState robot;
   const JointVector& targets = m_session.guidance().joints();
   const bool has_state = m_session.link().robotState(robot) && robot.position.size() == kin.dof();
@@ -668,7 +668,7 @@ const RobotAssets& HeadsetHub::assets(const std::string& base_url) {
 
 void HeadsetHub::refuse(Connection& c, std::string_view code, const std::string& message) {
   ++m_counters.refused;
-  const double now = m_session.now_s();
+  const double now = sessionNow_s(m_session);
   if (message == c.last_refusal && now - c.last_refusal_s < kRefusalRepeatS) return;
   c.last_refusal = message;
   c.last_refusal_s = now;

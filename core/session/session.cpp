@@ -13,27 +13,52 @@ namespace {
 
 bool isDown(LinkState state) { return state == LinkState::Lost || state == LinkState::Fault; }
 
+/// The settings with the collision feed the links and the guard share (made when not given).
+SessionSettings withClearanceFeed(SessionSettings settings) {
+  if (!settings.motion.clearance) settings.motion.clearance = std::make_shared<ClearanceFeed>();
+  return settings;
+}
+
 }  // namespace
 
 Session::Session(const SessionSettings& settings)
     : Session(std::make_shared<SessionRobot>(settings), settings) {}
 
 Session::Session(std::shared_ptr<const SessionRobot> robot, const SessionSettings& settings)
-    : m_settings(settings),
+    : m_settings(withClearanceFeed(settings)),
       m_clock(settings.clock ? settings.clock : &m_steady_clock),
+      m_events(*m_clock),
       m_robot(std::move(robot)),
       m_guidance(std::make_unique<GuidanceEngine>(m_robot->model(), m_robot->kinematics(),
                                                   settings.guidance)),
       m_link(*this, settings.motion.tcp_speed_cap_mps),
       m_control(*this),
-      m_placement(*this),
-      m_guard(*this) {
-  if (!m_settings.motion.clearance) m_settings.motion.clearance = std::make_shared<ClearanceFeed>();
+      m_placement(
+          m_events,
+          [this] {
+            const RobotLink* link = m_link.get();
+            return link && !link->simulated();
+          },
+          [this](StopReason reason) { stopFor(reason); }),
+      m_guard(
+          SessionGuardContext{m_events, m_placement, [this] { return m_control.controller(); },
+                              [this] { return m_control.holding() ? m_guidance->heldFrame() : -1; },
+                              [this] {
+                                if (m_control.holding()) endHold(StopReason::StopCommand);
+                              },
+                              m_settings.operator_protection, m_settings.motion.clearance}) {
+  m_settings.clock = m_clock;
 }
 
 Session::~Session() {
   detachLink();
-  m_guard.m_collision.reset();
+  m_guard.dropCollisionWorld();
+}
+
+void Session::stopFor(StopReason reason) {
+  if (reason == StopReason::WorldReset) ++m_counters.world_resets;
+  if (reason == StopReason::Drift) ++m_counters.drift_stops;
+  stop(reason);
 }
 
 Result<void> Session::switchRobot(std::shared_ptr<const SessionRobot> robot) {
@@ -62,7 +87,7 @@ Result<void> Session::switchRobot(std::shared_ptr<const SessionRobot> robot) {
               std::string(linkStateName(LinkState::Disconnected)) + ": the robot was switched");
   }
   m_link.m_stopping = false;
-  m_guard.m_collision.reset();  // its world holds the old robot's links
+  m_guard.dropCollisionWorld();  // its world holds the old robot's links
   m_placement.reset();
   m_robot = std::move(robot);
   m_guidance = std::make_unique<GuidanceEngine>(m_robot->model(), m_robot->kinematics(),
@@ -83,12 +108,9 @@ Result<void> Session::switchRobot(std::shared_ptr<const SessionRobot> robot) {
 
 // --- The robot link ---------------------------------------------------------------------------
 
-bool Session::attachLink(std::unique_ptr<RobotLink> link, std::string& error) {
+Result<void> Session::attachLink(std::unique_ptr<RobotLink> link) {
   detachLink();
-  if (const Result<void> connected = link->connect(); !connected) {
-    error = connected.error().text();
-    return false;
-  }
+  if (Result<void> connected = link->connect(); !connected) return connected;
   m_link.m_robot_link = std::move(link);
   ++m_link.m_epoch;
   m_link.m_robot_link->setTcpSpeedCap(m_link.m_tcp_cap_mps);
@@ -98,7 +120,7 @@ bool Session::attachLink(std::unique_ptr<RobotLink> link, std::string& error) {
   // A controller that has not answered yet (RSI waits for its first packet): the first hold
   // starts from where the robot turns out to be.
   m_resync_on_next_hold = !m_link.syncGuidanceToRobot();
-  return true;
+  return ok();
 }
 
 void Session::detachLink() {
@@ -135,11 +157,11 @@ bool Session::admitHeld(InputId who, std::string& why) {
     why = kNoJointsYet;
     return false;
   }
-  if (!m_guard.m_motion_hold.empty()) {
-    why = m_guard.m_motion_hold;
+  if (!m_guard.motionHold().empty()) {
+    why = m_guard.motionHold();
     return false;
   }
-  if (!control.m_controller) control.acquireControl(who, /*persistent=*/false);
+  if (!control.m_controller) (void)control.acquireControl(who, /*persistent=*/false);  // free
   if (!control.m_holding) {
     control.m_holding = true;
     control.m_streaming_hold = who.streaming();
@@ -245,42 +267,26 @@ SessionDrag Session::dragInWorld(InputId who, const Eigen::Isometry3d& T_world_t
   return dragInBase(who, m_placement.T_world_base().inverse() * T_world_target, hold);
 }
 
-bool Session::commandJoints(const JointVector& q, std::string* why) {
-  if (m_control.m_holding) {
-    if (why) *why = holderHoldsTheRobot();
-    return false;
-  }
+Result<void> Session::commandJoints(const JointVector& q) {
+  if (m_control.m_holding) return fail(ErrorKind::Refused, "", holderHoldsTheRobot());
   // One controller: a headset keeps control between its pinches, a replay while it runs.
-  if (m_control.m_controller) {
-    if (why) *why = m_control.m_controller->name() + " has control";
-    return false;
-  }
+  if (m_control.m_controller)
+    return fail(ErrorKind::Refused, "", m_control.m_controller->name() + " has control");
   const KinematicModel& kinematics = m_robot->kinematics();
-  if (q.size() != kinematics.dof() || !kinematics.withinLimits(q)) {
-    if (why) *why = "the joints lie outside the limits";
-    return false;
-  }
+  if (q.size() != kinematics.dof() || !kinematics.withinLimits(q))
+    return invalid("the joints lie outside the limits");
   // Before the robot reports, a controller drops what it is sent (RSI answers its first packet
   // with the robot where it stands): the next hold must start from the robot, not from q.
-  if (awaitingJoints()) {
-    if (why) *why = kNoJointsYet;
-    return false;
-  }
-  if (!m_guard.m_motion_hold.empty()) {
-    if (why) *why = m_guard.m_motion_hold;
-    return false;
-  }
+  if (awaitingJoints()) return fail(ErrorKind::Unavailable, "", kNoJointsYet);
+  if (!m_guard.motionHold().empty()) return fail(ErrorKind::Refused, "", m_guard.motionHold());
   m_guidance->reset(q);
   m_resync_on_next_hold = false;
   m_adopt_collision_stop = false;  // the operator's new command wins
   m_link.m_stopping = false;
   RobotLink* link = m_link.m_robot_link.get();
-  if (!link) return true;
-  if (!link->setTarget(q)) {
-    if (why) *why = "the robot link refused the target";
-    return false;
-  }
-  return true;
+  if (link && !link->setTarget(q))
+    return fail(ErrorKind::Refused, "", "the robot link refused the target");
+  return ok();
 }
 
 void Session::release(InputId who, StopReason reason) {
@@ -417,21 +423,6 @@ void Session::adoptCollisionStop() {
   const bool replaying = m_control.controls(kReplayInput);
   if (!m_control.m_holding && !replaying && m_link.m_robot_link)
     m_link.m_robot_link->setTarget(stopped_at);
-}
-
-// --- Events and state -------------------------------------------------------------------------
-
-std::vector<SessionEvent> Session::takeEvents() {
-  std::vector<SessionEvent> events;
-  events.swap(m_events);
-  return events;
-}
-
-void Session::emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message,
-                        std::optional<InputId> origin) {
-  constexpr std::size_t kMaxPending = 1000;  // a driver that never reads does not grow us
-  if (m_events.size() >= kMaxPending) m_events.erase(m_events.begin());
-  m_events.push_back(SessionEvent{m_clock->now_s(), kind, reason, std::move(message), origin});
 }
 
 void Session::forwardTargets() {

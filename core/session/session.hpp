@@ -72,6 +72,7 @@
 #include "core/session/placement_keeper.hpp"
 #include "core/session/session_clock.hpp"
 #include "core/session/session_control.hpp"
+#include "core/session/session_events.hpp"
 #include "core/session/session_guard.hpp"
 #include "core/session/session_link.hpp"
 #include "core/session/session_robot.hpp"
@@ -116,10 +117,10 @@ class Session {
   Result<void> switchRobot(std::shared_ptr<const SessionRobot> robot);
 
   // --- The robot link -------------------------------------------------------------------------
-  /// Takes ownership of a robot link (simulated, RSI, ...) and connects it. Returns false and
-  /// fills `error` when it cannot start; the session keeps running without a robot. Drivers
-  /// attach through SessionRunner::attach(), which builds the link from its spec.
-  bool attachLink(std::unique_ptr<RobotLink> link, std::string& error);
+  /// Takes ownership of a robot link (simulated, RSI, ...) and connects it. The link's error
+  /// when it cannot start; the session keeps running without a robot. Drivers attach through
+  /// SessionRunner::attach(), which builds the link from its spec.
+  Result<void> attachLink(std::unique_ptr<RobotLink> link);
   /// Stops and drops the link.
   void detachLink();
 
@@ -138,8 +139,9 @@ class Session {
   SessionDrag dragInWorld(InputId who, const Eigen::Isometry3d& T_world_target, bool hold);
   /// Joint targets in joint space (the robot panel, rsi-link --target): no registration
   /// needed. Refused while any input has control or holds, before the robot reported its
-  /// joints, or outside the limits.
-  bool commandJoints(const JointVector& q, std::string* why = nullptr);
+  /// joints, or outside the limits: the error says which rule (kind Refused, Unavailable or
+  /// InvalidArgument; its text as the user reads it).
+  Result<void> commandJoints(const JointVector& q);
   /// `who` lets go (`reason` Released: the mouse button is released) or its tracking or
   /// connection was lost: a smooth stop if it was holding; a lost connection also gives its
   /// control back.
@@ -150,10 +152,12 @@ class Session {
   void tick();
 
   // --- Events and state -----------------------------------------------------------------------
-  /// Events since the last call (stops with their reason, control changes, refusals).
-  std::vector<SessionEvent> takeEvents();
+  /// Events since the last call (stops with their reason, control changes, the link, collision,
+  /// placement). A refusal is no event: it is the refused call's return value.
+  std::vector<SessionEvent> takeEvents() { return m_events.take(); }
   const SessionCounters& counters() const { return m_counters; }
-  double now_s() const { return m_clock->now_s(); }
+  /// As given, with the model's settings of the robot driven now; `clock` is never null (the
+  /// session's steady clock when none was given): sessionNow_s() reads it.
   const SessionSettings& settings() const { return m_settings; }
 
   // --- The parts ------------------------------------------------------------------------------
@@ -175,9 +179,7 @@ class Session {
   const SessionGuard& guard() const { return m_guard; }
 
  private:
-  friend class PlacementKeeper;
   friend class SessionControl;
-  friend class SessionGuard;
   friend class SessionLink;
 
   static constexpr const char* kNoJointsYet =
@@ -192,7 +194,11 @@ class Session {
   /// Holds the guidance targets on the leash and hands them to the link.
   void forwardTargets();
   void emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message,
-                 std::optional<InputId> origin = std::nullopt);
+                 std::optional<InputId> origin = std::nullopt) {
+    m_events.post(kind, reason, std::move(message), origin);
+  }
+  /// stop() for a part (a world reset, a drift), counted by its reason.
+  void stopFor(StopReason reason);
   void watchLink();
   void watchCollision();
   void adoptCollisionStop();
@@ -200,6 +206,7 @@ class Session {
   SessionSettings m_settings;
   SteadySessionClock m_steady_clock;
   const SessionClock* m_clock;
+  SessionEvents m_events;
   std::shared_ptr<const SessionRobot> m_robot;
   std::unique_ptr<GuidanceEngine> m_guidance;
   SessionLink m_link;
@@ -209,7 +216,6 @@ class Session {
   double m_last_tick_s = 0.0;
   bool m_previous_tick_late = false;  ///< the watchdog's grace is one late tick, never two
   bool m_resync_on_next_hold = false;
-  std::vector<SessionEvent> m_events;
   SessionCounters m_counters;
   std::uint64_t m_collision_stops_seen = 0;
   bool m_adopt_collision_stop = false;  ///< a collision stop's setpoint is still to be adopted
@@ -218,5 +224,8 @@ class Session {
   int m_reported_operator_stop = -1;
   bool m_operator_resume_said = false;  ///< the reported stop's resume was said
 };
+
+/// The time of the session's safety rules now, s (its settings' clock).
+inline double sessionNow_s(const Session& session) { return session.settings().clock->now_s(); }
 
 }  // namespace hg

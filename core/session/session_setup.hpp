@@ -2,7 +2,7 @@
 /// What a driver sets up before anything moves, in one value: the model and the session's
 /// settings, the robot link, the robot's place, the scan and collision checking. The CLI makes
 /// it from its options (app/cli/serve_options.cpp), the desktop app from its options and a cell
-/// file (widgets/cell_adapter.cpp) through setupFromCell(); SessionRunner::start() turns it
+/// file (bridge/cell_adapter.cpp) through setupFromCell(); SessionRunner::start() turns it
 /// into a running session, the same way for every driver.
 
 #include <Eigen/Geometry>

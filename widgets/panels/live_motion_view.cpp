@@ -105,7 +105,7 @@ void LiveMotionView::sample() {
       capped ? tr("%1 mm/s of %2 mm/s").arg(localNumber(speed_mm_s, 0), localNumber(cap_mm_s, 0))
              : tr("%1 mm/s (no cap)").arg(localNumber(speed_mm_s, 0)));
 
-  const double now = session->now_s();
+  const double now = sessionNow_s(*session);
   if (!m_samples.empty() && now < m_samples.back().t_s) m_samples.clear();  // a new clock
   m_samples.push_back({now, m_controller.measuredJoints()});
   while (!m_samples.empty() && m_samples.front().t_s < now - kWindowS) m_samples.pop_front();
