@@ -69,6 +69,15 @@ const SessionRobot& HeadsetHub::robot() {
   m_robot = m_session.robot().shared_from_this();
   m_data = KinematicData(m_robot->kinematics());
   m_assets.clear();
+  // A paired headset shows the old robot (its joints, URDF and meshes came with its welcome):
+  // it reconnects for the new one.
+  std::vector<ConnectionId> paired;
+  for (const auto& [id, c] : m_connections)
+    if (c.info.paired) paired.push_back(id);
+  for (const ConnectionId id : paired)
+    close(id, kCloseRobotChanged,
+          "the workstation switched to the robot " + m_robot->model().name +
+              ": reconnect for its model");
   return *m_robot;
 }
 
@@ -689,6 +698,7 @@ void HeadsetHub::close(ConnectionId to, int code, const std::string& reason) {
       Outgoing{to,
                encodeError(code == kCloseControlRefused       ? "control_refused"
                            : code == kCloseUnsupportedVersion ? "unsupported_version"
+                           : code == kCloseRobotChanged       ? "robot_changed"
                                                               : "unauthorized",
                            reason),
                code, reason});

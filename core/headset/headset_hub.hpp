@@ -46,6 +46,9 @@ enum CloseCode : int {
   kCloseWrongToken = 4001,
   kCloseUnsupportedVersion = 4002,
   kCloseControlRefused = 4003,
+  /// The workstation switched to another robot: the headset reconnects and its new `welcome`
+  /// describes that robot (WebSocket's "going away", as when the workstation stops serving).
+  kCloseRobotChanged = 1001,
   kCloseTooLarge = 1009
 };
 

@@ -11,6 +11,7 @@
 
 #include "core/headset/headset_hub.hpp"
 #include "core/link/simulated_link.hpp"
+#include "core/session/session_robot.hpp"
 #include "synthetic/synthetic_scene.hpp"
 #include "tests/support/error_text.hpp"
 #include "tests/support/registration_truth.hpp"
@@ -317,6 +318,43 @@ TEST_F(Hub, ObserversAndTheOtherHandAreShownOnly) {
   EXPECT_LT((*infos[1].right_hand - p).norm(), 1e-12);
   send(watcher, {{"type", "seed"}, {"pose", {{"p", {0, 0, 0}}, {"q", {0, 0, 0, 1}}}}});
   EXPECT_EQ(only(watcher)["code"], "not_controller");
+}
+
+TEST_F(Hub, ASwitchedRobotClosesEveryPairedHeadsetAndANewConnectionIsWelcomedWithIt) {
+  const ConnectionId controller = pair();
+  const ConnectionId watcher = pair("observe");
+  SessionSettings seven;
+  seven.model_file = test::dataDir() / "robots" / "seven_dof.urdf";
+  seven.clock = &clock;
+  const auto robot = loadSessionRobot(seven);
+  ASSERT_TRUE(robot) << robot.error().text();
+  ASSERT_EQ(whyNot(session->switchRobot(*robot)), "");
+  hub->tick();
+  std::map<ConnectionId, Outgoing> closes;
+  for (const Outgoing& out : hub->takeOutgoing())
+    if (out.close_code != 0) closes[out.to] = out;
+  ASSERT_EQ(closes.size(), 2u);
+  for (const ConnectionId id : {controller, watcher}) {
+    const Outgoing& out = closes.at(id);
+    EXPECT_EQ(out.close_code, 1001);  // WebSocket's "going away": the page reconnects
+    const json e = json::parse(out.text);
+    EXPECT_EQ(e["code"], "robot_changed");
+    EXPECT_EQ(e["message"], "the workstation switched to the robot " + (*robot)->model().name +
+                                ": reconnect for its model");
+    EXPECT_EQ(out.close_reason, e["message"]);
+    hub->closed(id);
+  }
+  EXPECT_FALSE(hub->controller());
+  // The reconnecting headset is welcomed with the robot the session drives now.
+  const ConnectionId again = connect();
+  send(again, {{"type", "hello"}, {"protocol", 1}, {"token", kToken}});
+  const json welcome = only(again);
+  EXPECT_EQ(last_close, 0);
+  EXPECT_EQ(welcome["robot"]["name"], (*robot)->model().name);
+  EXPECT_EQ(welcome["robot"]["joints"].size(), 7u);
+  // Nothing more is closed once the hub follows the new robot.
+  hub->tick();
+  for (const Outgoing& out : hub->takeOutgoing()) EXPECT_EQ(out.close_code, 0);
 }
 
 TEST_F(Hub, ClosingTheControllingConnectionStopsTheRobot) {
