@@ -102,25 +102,18 @@ void KdTree::search(const Eigen::Vector3f& query, Limit limit, Visit visit) cons
 }
 
 KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distance2) const {
-  Neighbor best{-1, max_distance2};
-  if (m_nodes.empty()) return best;
-  search(
-      query, [&] { return best.distance2; },
-      [&](int i, float d2) {
-        if (d2 < best.distance2) best = {i, d2};
-      });
-  if (best.index >= 0) best.index = m_index[best.index];
-  return best;
+  return nearest(query, max_distance2, -1);
 }
 
 KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distance2,
                                  int hint) const {
-  if (hint < 0 || static_cast<std::size_t>(hint) >= m_position.size())
-    return nearest(query, max_distance2);
-  const int at = m_position[static_cast<std::size_t>(hint)];
-  const float d2 = (m_points[static_cast<std::size_t>(at)] - query).squaredNorm();
   Neighbor best{-1, max_distance2};
-  if (d2 < max_distance2) best = {at, d2};
+  if (m_nodes.empty()) return best;
+  if (hint >= 0 && static_cast<std::size_t>(hint) < m_position.size()) {
+    const int at = m_position[static_cast<std::size_t>(hint)];
+    const float d2 = (m_points[static_cast<std::size_t>(at)] - query).squaredNorm();
+    if (d2 < max_distance2) best = {at, d2};
+  }
   search(
       query, [&] { return best.distance2; },
       [&](int i, float d2) {

@@ -21,11 +21,6 @@
 namespace hg::headset {
 namespace {
 
-/// The refusal's text as the user reads it; empty when the call was taken.
-std::string whyNot(const Result<void>& result) {
-  return result ? std::string() : result.error().text();
-}
-
 using nlohmann::json;
 constexpr double kCycle = 0.004;
 const std::string kToken = "0123456789abcdef0123456789abcdef";
@@ -42,7 +37,7 @@ class Hub : public ::testing::Test {
     s.initial_joints = test::homePose();
     auto link = std::make_unique<SimulatedLink>(session->robot().kinematics(), s);
     sim = link.get();
-    ASSERT_EQ(whyNot(session->attachLink(std::move(link))), "");
+    ASSERT_EQ(test::errorText(session->attachLink(std::move(link))), "");
     advance(0.02);
     session->link().syncGuidanceToRobot();
     HubSettings hub_settings;
@@ -328,7 +323,7 @@ TEST_F(Hub, ASwitchedRobotClosesEveryPairedHeadsetAndANewConnectionIsWelcomedWit
   seven.clock = &clock;
   const auto robot = loadSessionRobot(seven);
   ASSERT_TRUE(robot) << robot.error().text();
-  ASSERT_EQ(whyNot(session->switchRobot(*robot)), "");
+  ASSERT_EQ(test::errorText(session->switchRobot(*robot)), "");
   hub->tick();
   std::map<ConnectionId, Outgoing> closes;
   for (const Outgoing& out : hub->takeOutgoing())

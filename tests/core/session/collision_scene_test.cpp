@@ -17,17 +17,13 @@
 #include "core/session/session_runner.hpp"
 #include "tests/support/brute_distance.hpp"
 #include "tests/support/demo_cell.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace hg {
 namespace {
-
-/// The refusal's text as the user reads it; empty when the call was taken.
-std::string whyNot(const Result<void>& result) {
-  return result ? std::string() : result.error().text();
-}
 
 using Clock = std::chrono::steady_clock;
 constexpr double kDeg = M_PI / 180.0;
@@ -278,7 +274,7 @@ TEST_F(SceneOnTheSimulator, ACommandIntoTheTableIsStoppedWhileTheSceneIsRebuilt)
   Eigen::VectorXd into_table = test::homePose();
   into_table[1] += 60 * kDeg;  // A2 forward: the wrist goes down through the table
   std::string why;
-  ASSERT_EQ(whyNot(session->commandJoints(into_table)), "");
+  ASSERT_EQ(test::errorText(session->commandJoints(into_table)), "");
   // Real time for the worker thread: 4 ms steps for up to 6 s.
   for (int k = 0; k < 1500; ++k) {
     sim->step();
@@ -336,7 +332,7 @@ TEST_F(SceneOnTheSimulator, MotionIsAdmittedOnTheWorldBeforeItsPerCycleCheckJoin
   Eigen::VectorXd target = test::homePose();
   target[0] += 10 * kDeg;  // A1: along the table, never nearer it
   std::string why;
-  ASSERT_EQ(whyNot(session->commandJoints(target)), "");
+  ASSERT_EQ(test::errorText(session->commandJoints(target)), "");
   // It moves on the FCL world alone (the worker's snapshot): 4 ms steps until A1 has turned.
   RobotState state;
   for (int k = 0; k < 1500; ++k) {

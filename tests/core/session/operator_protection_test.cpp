@@ -6,14 +6,10 @@
 #include <regex>
 
 #include "tests/core/session/operator_fixture.hpp"
+#include "tests/support/error_text.hpp"
 
 namespace hg {
 namespace {
-
-/// The refusal's text as the user reads it; empty when the call was taken.
-std::string whyNot(const Result<void>& result) {
-  return result ? std::string() : result.error().text();
-}
 
 using namespace operator_test;
 
@@ -26,7 +22,7 @@ TEST_F(OperatorProtection, ACommandThroughTheHeadStopsHalfAMetreShortAndResumesW
   ASSERT_LT(headDistance(posedLinks(reachingOut(30 * kDeg)).at("link_3"), in_path), 0.0);
   start(reachingOut(-60 * kDeg), in_path, /*with_body=*/false);
   std::string why;
-  ASSERT_EQ(whyNot(session->commandJoints(reachingOut(60 * kDeg))), "");
+  ASSERT_EQ(test::errorText(session->commandJoints(reachingOut(60 * kDeg))), "");
   advance(6.0);
   // Stopped short: the arm never came within 0.5 m of the head sphere or the body.
   EXPECT_GE(closest_any, 0.5);
@@ -55,7 +51,7 @@ TEST_F(OperatorProtection, ACommandThroughTheHeadStopsHalfAMetreShortAndResumesW
 TEST_F(OperatorProtection, AHeadThatGoesSilentIsDroppedAndTheMotionResumes) {
   start(reachingOut(-60 * kDeg), inLink3sPath(reachingOut(30 * kDeg)), /*with_body=*/false);
   std::string why;
-  ASSERT_EQ(whyNot(session->commandJoints(reachingOut(60 * kDeg))), "");
+  ASSERT_EQ(test::errorText(session->commandJoints(reachingOut(60 * kDeg))), "");
   advance(6.0);
   const double stopped_at = a1();
   ASSERT_LT(stopped_at, 30 * kDeg);

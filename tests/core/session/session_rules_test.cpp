@@ -8,16 +8,12 @@
 #include "core/link/simulated_link.hpp"
 #include "core/session/link_factory.hpp"
 #include "core/session/session.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace hg {
 namespace {
-
-/// The refusal's text as the user reads it; empty when the call was taken.
-std::string whyNot(const Result<void>& result) {
-  return result ? std::string() : result.error().text();
-}
 
 constexpr double kCycle = 0.004;
 const InputId kMouse{InputKind::Mouse, 0};
@@ -74,7 +70,7 @@ class SessionRules : public ::testing::Test {
     s.initial_joints = home();
     auto link = std::make_unique<SimulatedLink>(session->robot().kinematics(), s);
     SimulatedLink& ref = *link;
-    EXPECT_EQ(whyNot(session->attachLink(std::move(link))), "");
+    EXPECT_EQ(test::errorText(session->attachLink(std::move(link))), "");
     sim = &ref;
     advance(0.02);
     session->link().syncGuidanceToRobot();
@@ -84,7 +80,7 @@ class SessionRules : public ::testing::Test {
   FakeRealLink& attachFake() {
     auto link = std::make_unique<FakeRealLink>();
     FakeRealLink& ref = *link;
-    EXPECT_EQ(whyNot(session->attachLink(std::move(link))), "");
+    EXPECT_EQ(test::errorText(session->attachLink(std::move(link))), "");
     fake = &ref;
     return ref;
   }
@@ -164,7 +160,7 @@ TEST_F(SessionRules, FramesWithoutHoldNeverMoveAnything) {
 TEST_F(SessionRules, OneControllerTheOthersObserve) {
   attachSimulated();
   ASSERT_TRUE(session->control().acquireControl(kHeadset1, /*persistent=*/true));
-  std::string why = whyNot(session->control().acquireControl(kHeadset2, true));
+  std::string why = test::errorText(session->control().acquireControl(kHeadset2, true));
   EXPECT_EQ(why, "headset 1 has control");
   const JointVector before = session->guidance().joints();
   const SessionInput refused = pushUp(kMouse, 5);
@@ -312,7 +308,7 @@ TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
   FakeRealLink& fake_link = *link;
   fake_link.state = LinkState::Waiting;
   fake_link.reported = false;
-  ASSERT_EQ(whyNot(session->attachLink(std::move(link))), "");
+  ASSERT_EQ(test::errorText(session->attachLink(std::move(link))), "");
   session->placement().placeManually(Eigen::Isometry3d::Identity());
   const SessionInput refused = pushUp(kMouse, 3);
   EXPECT_TRUE(refused.refused);
@@ -320,7 +316,7 @@ TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
   EXPECT_EQ(fake_link.targets, 0);
   EXPECT_EQ(session->counters().refused_frames, 3u);
   // Nor a joint command: the controller would drop it and the next hold start from q.
-  std::string why = whyNot(session->commandJoints(home()));
+  std::string why = test::errorText(session->commandJoints(home()));
   EXPECT_NE(why, "");
   EXPECT_EQ(why, "the robot link is waiting: the robot has not reported its joints yet");
   EXPECT_EQ(fake_link.targets, 0);
@@ -352,10 +348,10 @@ TEST_F(SessionRules, AReplayHasControlUntilItEnds) {
   const SessionInput mouse = pushUp(kMouse, 2);
   EXPECT_TRUE(mouse.refused);
   EXPECT_EQ(mouse.why, "replay has control; mouse observes");
-  why = whyNot(session->commandJoints(home()));
+  why = test::errorText(session->commandJoints(home()));
   EXPECT_NE(why, "");
   EXPECT_EQ(why, "replay has control");
-  why = whyNot(session->control().acquireControl(kHeadset1, /*persistent=*/true));
+  why = test::errorText(session->control().acquireControl(kHeadset1, /*persistent=*/true));
   EXPECT_EQ(why, "replay has control");
   session->control().endReplay();
   EXPECT_FALSE(session->control().controller().has_value());
@@ -448,7 +444,7 @@ TEST_F(SessionRules, MouseAndJointCommandsNeedNoRegistration) {
   JointVector q = home();
   q[0] = 0.3;
   std::string why;
-  EXPECT_EQ(whyNot(session->commandJoints(q)), "");
+  EXPECT_EQ(test::errorText(session->commandJoints(q)), "");
   EXPECT_EQ(link.last_target, q);
 }
 
@@ -486,13 +482,13 @@ TEST_F(SessionRules, WorldFramesAreTakenIntoTheBaseFrame) {
 TEST_F(SessionRules, JointCommandsAreRefusedWhileAnInputHolds) {
   attachSimulated();
   pushUp(kMouse, 3);
-  std::string why = whyNot(session->commandJoints(home()));
+  std::string why = test::errorText(session->commandJoints(home()));
   EXPECT_NE(why, "");
   EXPECT_EQ(why, "mouse holds the robot");
   JointVector outside = home();
   outside[1] = 10.0;
   session->handFrameInBase(kMouse, {clock.now_s(), last_hand, false, -1});
-  why = whyNot(session->commandJoints(outside));
+  why = test::errorText(session->commandJoints(outside));
   EXPECT_NE(why, "");
   EXPECT_EQ(why, "the joints lie outside the limits");
 }
@@ -506,14 +502,14 @@ TEST_F(SessionRules, JointCommandsAndReplaysAreRefusedWhileAHeadsetHasControlBet
   ASSERT_EQ(session->control().controller(), kHeadset1);  // a headset keeps control between pinches
   JointVector q = home();
   q[0] = 0.3;
-  std::string why = whyNot(session->commandJoints(q));
+  std::string why = test::errorText(session->commandJoints(q));
   EXPECT_NE(why, "");
   EXPECT_EQ(why, "headset 1 has control");
   EXPECT_EQ(session->control().beginReplay(why), nullptr);
   EXPECT_EQ(why, "headset 1 has control");
   EXPECT_EQ(session->control().controller(), kHeadset1);
   session->control().releaseControl(kHeadset1);
-  EXPECT_EQ(whyNot(session->commandJoints(q)), "");
+  EXPECT_EQ(test::errorText(session->commandJoints(q)), "");
 }
 
 TEST_F(SessionRules, AReplayIsRefusedBeforeTheRobotReportedItsJoints) {
@@ -663,7 +659,7 @@ TEST_F(SessionRules, TheRecorderTapRecordsTheMotion) {
   attachSimulated();
   RecorderSettings settings;
   settings.period_s = 0.05;
-  ASSERT_EQ(whyNot(session->link().startRecording(settings)), "");
+  ASSERT_EQ(test::errorText(session->link().startRecording(settings)), "");
   pushUp(kMouse, 60);  // 1 s
   const auto taught = session->link().stopRecording();
   ASSERT_TRUE(taught);

@@ -10,16 +10,12 @@
 #include "core/session/session_runner.hpp"
 #include "core/trajectory/recorder.hpp"
 #include "tests/support/brute_distance.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace hg {
 namespace {
-
-/// The refusal's text as the user reads it; empty when the call was taken.
-std::string whyNot(const Result<void>& result) {
-  return result ? std::string() : result.error().text();
-}
 
 constexpr double kCycle = 0.004;
 const InputId kMouse{InputKind::Mouse, 0};
@@ -92,7 +88,7 @@ class SwitchRobot : public ::testing::Test {
     s.initial_joints = start;
     auto link = std::make_unique<SimulatedLink>(session->robot().kinematics(), s);
     sim = link.get();
-    EXPECT_EQ(whyNot(session->attachLink(std::move(link))), "");
+    EXPECT_EQ(test::errorText(session->attachLink(std::move(link))), "");
     advance(0.02);
     session->link().syncGuidanceToRobot();
     return *sim;
@@ -161,7 +157,7 @@ TEST_F(SwitchRobot, AGuidedRobotStopsHandsBackDetachesAndTheSessionStartsAfresh)
   JointVector q(7);
   q << 0.4, -0.3, 0.2, 0.5, -0.2, 0.3, 0.1;
   ASSERT_TRUE(seven->kinematics().withinLimits(q));
-  ASSERT_EQ(whyNot(session->commandJoints(q)), "");
+  ASSERT_EQ(test::errorText(session->commandJoints(q)), "");
   advance(4.0);
   RobotState state;
   ASSERT_TRUE(session->link().robotState(state));
@@ -176,7 +172,7 @@ TEST_F(SwitchRobot, AGuidedRobotStopsHandsBackDetachesAndTheSessionStartsAfresh)
   ASSERT_TRUE(session->switchRobot(kr5));
   EXPECT_EQ(session->robot().kinematics().dof(), 6);
   attachSimulated(test::kr5Home());
-  EXPECT_EQ(whyNot(session->commandJoints(test::kr5Home())), "");
+  EXPECT_EQ(test::errorText(session->commandJoints(test::kr5Home())), "");
 }
 
 TEST_F(SwitchRobot, AHeadsetsControlIsGivenBackAndNothingElseIsSaidWithoutALink) {
@@ -194,7 +190,7 @@ TEST_F(SwitchRobot, ARefusedSwitchLeavesEverythingAsItWas) {
   attachSimulated(test::kr5Home());
   const Eigen::Isometry3d place(Eigen::Translation3d(1, 2, 0));
   session->placement().placeManually(place);
-  ASSERT_EQ(whyNot(session->link().startRecording(RecorderSettings{})), "");
+  ASSERT_EQ(test::errorText(session->link().startRecording(RecorderSettings{})), "");
   std::string why;
   session->takeEvents();
   const std::uint64_t generation = session->placement().generation();
