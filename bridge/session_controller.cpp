@@ -86,14 +86,14 @@ bool SessionController::loadModel(const std::filesystem::path& file,
   Session& current = *m_slot.session;
   m_model_file = file;
   m_measured_data = std::make_unique<KinematicData>(current.robot().kinematics());
-  (void)current.commandJoints(m_guidance->homeJoints());
   const RobotModel& model = current.robot().model();
+  const HomePose home = homePose(model, current.robot().kinematics());
+  (void)current.commandJoints(home.q);
   log(Info, tr("Loaded %1 (%2 joints) from %3")
                 .arg(QString::fromStdString(model.name))
                 .arg(current.robot().kinematics().dof())
                 .arg(QString::fromStdString(file.string())));
   for (const auto& warning : model.warnings) log(Warning, QString::fromStdString(warning));
-  const HomePose home = homePose(model, current.robot().kinematics());
   if (home.from_srdf)
     log(Info, tr("Named poses from %1; Home goes to its \"home\".")
                   .arg(QString::fromStdString(model.semantic_file.string())));

@@ -71,14 +71,7 @@ Result<void> Session::switchRobot(std::shared_ptr<const SessionRobot> robot) {
                 "a recording is running: stop it before switching the robot (its waypoints are "
                 "the current robot's joints)");
   // As a new session starts: nothing moves, nobody controls, no link, no place.
-  if (m_control.m_holding) {
-    endHold(StopReason::StopCommand);
-  } else if (RobotLink* link = m_link.m_robot_link.get()) {
-    m_guidance->release();
-    link->requestStop();
-    emitEvent(SessionEvent::Kind::Stopped, StopReason::StopCommand,
-              stopReasonName(StopReason::StopCommand));
-  }
+  if (m_control.m_holding || m_link.hasLink()) brake(StopReason::StopCommand);
   if (m_control.m_controller)
     m_control.releaseControl(*m_control.m_controller, StopReason::StopCommand);
   if (m_link.hasLink()) {
@@ -297,6 +290,10 @@ void Session::release(InputId who, StopReason reason) {
 
 void Session::stop(StopReason reason) {
   if (reason == StopReason::StopCommand) ++m_counters.stops;
+  brake(reason);
+}
+
+void Session::brake(StopReason reason) {
   if (m_control.m_holding) {
     endHold(reason);
     return;

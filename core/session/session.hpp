@@ -191,6 +191,8 @@ class Session {
   /// "<controller> holds the robot" (or "an input …"), the refusal while a hold runs.
   std::string holderHoldsTheRobot() const;
   void endHold(StopReason reason);
+  /// stop() without counting a stop() call: ends a hold, or brakes the robot where it is.
+  void brake(StopReason reason);
   /// Holds the guidance targets on the leash and hands them to the link.
   void forwardTargets();
   void emitEvent(SessionEvent::Kind kind, StopReason reason, std::string message,
