@@ -52,8 +52,8 @@ class RosLink final : public CyclicLink {
 
  private:
   struct Topics;
-  /// Joins the ROS node (ros_runtime.hpp), subscribes and advertises (→ Waiting); false with
-  /// `error` (→ Fault) when no master answers.
+  /// Joins the ROS node (ros_runtime.hpp), subscribes and advertises (→ Waiting); an Error
+  /// (→ Fault) when no master answers.
   Result<void> open() override;
   void close() override;
   /// One cycle on the link's own deadline: joint states in, the start and loss checks, one

@@ -78,7 +78,7 @@ class RsiLink final : public CyclicLink {
 
  private:
   struct Transport;
-  /// Binds the UDP port (→ Waiting); false with `error` (→ Fault) when the address or port
+  /// Binds the UDP port (→ Waiting); an Error naming the address or port (→ Fault) when it
   /// cannot be used.
   Result<void> open() override;
   void close() override;

@@ -429,11 +429,14 @@ int sweep(int argc, char** argv) {
   }
   const auto& robot = hg::test::kr5();
   const Eigen::VectorXd q = homePose();
+  std::string home_deg;  // the SRDF's home, as the header says it
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    home_deg += (i ? "," : "") + std::to_string(static_cast<int>(std::lround(q[i] * 180 / M_PI)));
   std::printf(
-      "# registration sweep: KR 5 arc at home (0,-90,90,0,90,0 deg), noise %.1f mm, table gap "
+      "# registration sweep: KR 5 arc at home (%s deg), noise %.1f mm, table gap "
       "%.2f-%.2f m, "
       "head %s, %d scenes per size\n",
-      noise_mm, gap_min, gap_max,
+      home_deg.c_str(), noise_mm, gap_min, gap_max,
       head_mode == "auto" ? "ideal: from the scan, realistic: default (unknown)"
                           : head_mode.c_str(),
       scenes);

@@ -3,13 +3,13 @@
 //                                    real robot link: RSI to `handguide-cli rsi-sim`)
 //   otherwise                      → mock-server.mjs (protocol only; it does not guide)
 import { spawn } from 'node:child_process';
-import { mkdtempSync, writeFileSync, rmSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync, rmSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { get as httpsGet } from 'node:https';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { startMock } from './mock-server.mjs';
-import { distDir, robotDir, urdfPath, requireWeb } from './paths.mjs';
+import { distDir, robotDir, srdfPath, urdfPath, requireWeb } from './paths.mjs';
 import { fromPose, invert, mul, toPose, T_headset_world, worldBase } from './geometry.mjs';
 
 const WebSocket = requireWeb('ws');
@@ -28,8 +28,19 @@ export const HAND_TIMEOUT_S = 0.5;
 /** The same with a real robot link (`rsi:`), where serve takes at most 0.2 s. */
 export const REAL_ROBOT_HAND_TIMEOUT_S = 0.2;
 
-/** The KUKA home pose A1..A6 = 0, -90, 90, 0, 90, 0 deg. */
-export const HOME = [0, -Math.PI / 2, Math.PI / 2, 0, Math.PI / 2, 0];
+/**
+ * The bundled robot's named pose `name` from its SRDF (`<group_state>`), in the order its joints
+ * are listed there (base to tip, as the URDF's chain), radians.
+ */
+export function srdfPose(name, file = srdfPath) {
+  const text = readFileSync(file, 'utf8');
+  const state = text.match(new RegExp(`<group_state\\s+name="${name}"[^>]*>([\\s\\S]*?)</group_state>`));
+  if (!state) throw new Error(`${file}: no group_state named "${name}"`);
+  return [...state[1].matchAll(/<joint\s+name="[^"]+"\s+value="([^"]+)"/g)].map((m) => Number(m[1]));
+}
+
+/** The KUKA home pose, as the app's Home button and `rsi-sim` read it. */
+export const HOME = srdfPose('home');
 
 /** The robot base 1.4 m in front of the headset origin, its front facing the operator. */
 export const WORLD_BASE = { x: 0, y: 1.4, z: 0, yaw: -90 };
