@@ -496,7 +496,8 @@ int sweep(int argc, char** argv) {
                 judged.rms_mm, judged.explained, judged.gate.accepted ? "ACCEPTED" : "");
         }
         Eigen::Isometry3d base_seed = userSeed(truth, static_cast<std::uint64_t>(s));
-        double explained_at_fit = std::nan("");  // evaluated once, when a result needs it
+        double explained_at_fit = std::nan("");          // evaluated once, when a result needs it
+        std::optional<hg::RegistrationResult> at_truth;  // likewise: the gate's view of the truth
         if (from_truth) {
           const Eigen::Vector3d x = truth.linear().col(0);
           base_seed = hg::seedPose(truth.translation(), std::atan2(x.y(), x.x()));
@@ -619,6 +620,17 @@ int sweep(int argc, char** argv) {
                     "  [%s scene %d %s] explained at the result %.3f, at the warp fit %.3f\n",
                     name.c_str(), s, seed.label.c_str(), run.explained_at_result,
                     run.explained_at_fit);
+              // A wrong result: does the truth explain the scan better (a search failure) or
+              // not (a bias: the best-explaining pose itself is off)?
+              if (!within(run.error, realistic ? kRealisticTolerance : kIdealTolerance)) {
+                if (!at_truth)
+                  at_truth = hg::evaluatePose(scene.scan, robot.model, robot.kinematics, q, truth,
+                                              settings);
+                std::printf(
+                    "  [%s scene %d %s] wrong; at the truth: fitness %.2f expl %.3f acc %d\n",
+                    name.c_str(), s, seed.label.c_str(), at_truth->fitness, at_truth->explained,
+                    at_truth->gate.accepted);
+              }
               const hg::SideCoverage& side = result.side_coverage;
               std::printf(
                   "  [%s scene %d %s] gate %s%s; advice %s; covered front %.2f back %.2f left "
