@@ -84,7 +84,7 @@ TEST(RealisticRegistration, TheYawRingLeavesAWrongBasinForThePoseThatExplainsThe
 
 TEST(RealisticRegistration, TheBoundCoversTheTruthAndCarriesTheMapsBend) {
   // Seeds 21 and 22 (accepted from user seeds, above): the truth lies within the 95 % bound,
-  // which holds the bend of the scan's planes (6 × its RMS) and a mesh's least 3 mm and 0.2°.
+  // which holds the bend of the scan's planes (7 × its RMS) and a mesh's least 3 mm and 0.2°.
   for (std::uint64_t seed : {21u, 22u}) {
     const SyntheticScene& scene = realistic(seed);
     const RegistrationResult r =
@@ -95,7 +95,7 @@ TEST(RealisticRegistration, TheBoundCoversTheTruthAndCarriesTheMapsBend) {
     EXPECT_LE(e.mm, r.bound_mm) << "seed " << seed;
     EXPECT_LE(e.deg, r.bound_deg) << "seed " << seed;
     EXPECT_GT(r.map_bend_mm, 0.0) << "seed " << seed;
-    EXPECT_GE(r.bound_mm, 6.0 * r.map_bend_mm) << "seed " << seed;
+    EXPECT_GE(r.bound_mm, 7.0 * r.map_bend_mm) << "seed " << seed;
     EXPECT_GE(r.bound_mm, 3.0) << "seed " << seed;
     EXPECT_GE(r.bound_deg, 0.2) << "seed " << seed;
   }

@@ -41,10 +41,10 @@ TEST(RegistrationBound, InflatesSigmaByTheResolutionOverTheSpacingAndAddsTheMesh
   const RegistrationBound cloud = registrationBound(1.0, 0.1, 0.012, 0.0, 1.4, 0.002);
   EXPECT_NEAR(cloud.mm, 6.5, 1e-12);
   EXPECT_NEAR(cloud.deg, 0.55, 1e-12);
-  // A 3 cm mesh sampled 1.5 cm apart, planes bent by 2 mm RMS: σ × 2; 0.08 × 30 mm, 6 × 2 mm
+  // A 3 cm mesh sampled 1.5 cm apart, planes bent by 2 mm RMS: σ × 2; 0.08 × 30 mm, 7 × 2 mm
   // and the least 3 mm; 0.675 × 0.03 / 1.4 rad and the least 0.2°.
   const RegistrationBound mesh = registrationBound(1.0, 0.1, 0.015, 0.03, 1.4, 0.002);
-  EXPECT_NEAR(mesh.mm, std::sqrt(13.0 * 13.0 + 2.4 * 2.4 + 12.0 * 12.0 + 3.0 * 3.0), 1e-9);
+  EXPECT_NEAR(mesh.mm, std::sqrt(13.0 * 13.0 + 2.4 * 2.4 + 14.0 * 14.0 + 3.0 * 3.0), 1e-9);
   const double turn_deg = 0.675 * 0.03 / 1.4 * 180.0 / M_PI;
   EXPECT_NEAR(mesh.deg, std::sqrt(1.1 * 1.1 + turn_deg * turn_deg + 0.2 * 0.2), 1e-9);
   // A mesh finer than the spacing inflates nothing; unbent planes add nothing.
