@@ -60,12 +60,9 @@ void GuidanceAdapter::setFilterSettings(const HandFilterSettings& filter) {
   emit settingsChanged();
 }
 
-RobotLink* GuidanceAdapter::beginReplay(std::string& why) {
-  if (!m_slot.session) {
-    why = "no robot model is loaded";
-    return nullptr;
-  }
-  return m_slot.session->control().beginReplay(why);
+Result<RobotLink*> GuidanceAdapter::beginReplay() {
+  if (!m_slot.session) return fail(ErrorKind::Unavailable, "", "no robot model is loaded");
+  return m_slot.session->control().beginReplay();
 }
 
 void GuidanceAdapter::endReplay() {

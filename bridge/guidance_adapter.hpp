@@ -9,6 +9,7 @@
 #include <QString>
 #include <string>
 
+#include "core/common/result.hpp"
 #include "core/guidance/hand_filter.hpp"
 #include "core/motion/joint_vector.hpp"
 
@@ -38,8 +39,9 @@ class GuidanceAdapter : public QObject {
   void setZoneFactor(double factor);
   void setFilterSettings(const HandFilterSettings& filter);
   /// The link a trajectory replay streams through, with control taken for the replay
-  /// (SessionControl::beginReplay); null with `why` without a link or while another input controls.
-  RobotLink* beginReplay(std::string& why);
+  /// (SessionControl::beginReplay); refused without a model or a link, or while another input
+  /// controls.
+  Result<RobotLink*> beginReplay();
   /// After a replay: control is given back and the guidance targets take the robot's setpoint.
   void endReplay();
 

@@ -30,12 +30,12 @@ bool ReplayController::start(const Trajectory& trajectory, double speed_override
     m_message = tr("Replay needs a connected robot.");
     return false;
   }
-  std::string why;
-  RobotLink* link = m_controller.guidance().beginReplay(why);
-  if (!link) {
-    m_message = tr("Replay waits: %1.").arg(QString::fromStdString(why));
+  const Result<RobotLink*> replay_link = m_controller.guidance().beginReplay();
+  if (!replay_link) {
+    m_message = tr("Replay waits: %1.").arg(QString::fromStdString(replay_link.error().text()));
     return false;
   }
+  RobotLink* link = *replay_link;
   // The session's: path rates within the limits, and the operator's slow-down and stop.
   ReplaySettings settings = session->control().replaySettings();
   settings.speed_override = speed_override;

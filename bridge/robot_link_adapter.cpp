@@ -43,11 +43,13 @@ bool RobotLinkAdapter::connectTo(const LinkSpec& spec, std::string& error) {
   m_stepped = nullptr;
   LinkSpec with_cycle = spec;
   if (!simulated) with_cycle.cycle_s = m_rsi_cycle_s;
-  RobotLink* link = m_slot.runner->attach(with_cycle, options, error);
-  if (!link) {
+  const Result<RobotLink*> attached = m_slot.runner->attach(with_cycle, options);
+  if (!attached) {
+    error = attached.error().text();
     emit message(SessionController::Error, tr("%1: %2").arg(what, QString::fromStdString(error)));
     return false;
   }
+  RobotLink* link = *attached;
   if (simulated && !options.sim_real_time) m_stepped = dynamic_cast<SimulatedLink*>(link);
   m_spec = spec;
   session->link().setTcpSpeedCap(m_tcp_cap_mps);

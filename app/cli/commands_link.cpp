@@ -199,8 +199,8 @@ int rsiLink(const std::vector<std::string>& argv) {
 
   SessionRunner runner(session);
   installInterruptHandlers();
-  std::string error;
-  if (!runner.start(setup, error)) throw std::runtime_error(error);
+  if (const Result<void> started = runner.start(setup); !started)
+    throw std::runtime_error(started.error().text());
   requestRealtime("rsi-link", session.link().get());
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
   // --target goes once, after the robot first reported its joints. A controller that restarts

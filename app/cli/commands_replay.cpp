@@ -96,8 +96,8 @@ int replay(const std::vector<std::string>& argv) {
   }
   SessionRunner runner(session);
   installInterruptHandlers();
-  std::string error;
-  if (!runner.start(setup, error)) throw UsageError(error);
+  if (const Result<void> started = runner.start(setup); !started)
+    throw UsageError(started.error().text());
   requestRealtime("trajectory replay", session.link().get());
   // The session's path rates and the operator's slow-down and stop, with the speeds asked for.
   const MotionSettings& motion = session.settings().motion;
@@ -126,8 +126,9 @@ int replay(const std::vector<std::string>& argv) {
   if (const auto report = runner.scene().takeReport(); report && !report->ok)
     throw UsageError("--scan: " + report->error);
 
-  RobotLink* link = session.control().beginReplay(error);
-  if (!link) throw UsageError("replay: " + error);
+  const Result<RobotLink*> replay_link = session.control().beginReplay();
+  if (!replay_link) throw UsageError("replay: " + replay_link.error().text());
+  RobotLink* link = *replay_link;
   const auto start = Clock::now();
   TrajectoryReplay player(*link, trajectory, settings);
   if (!player.start(seconds(start))) throw UsageError("replay: " + player.message());

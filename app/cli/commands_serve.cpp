@@ -284,7 +284,8 @@ int serve(const std::vector<std::string>& argv) {
   SessionRunner runner(session);
   std::string error;
   installInterruptHandlers();
-  if (!runner.start(o.setup, error)) throw UsageError(error);
+  if (const Result<void> started = runner.start(o.setup); !started)
+    throw UsageError(started.error().text());
 #ifdef HG_WITH_ROS
   std::unique_ptr<ros_bridge::RosNode> ros;
   if (o.ros_master) {

@@ -31,8 +31,16 @@ Session::Session(std::shared_ptr<const SessionRobot> robot, const SessionSetting
       m_robot(std::move(robot)),
       m_guidance(std::make_unique<GuidanceEngine>(m_robot->model(), m_robot->kinematics(),
                                                   settings.guidance)),
-      m_link(*this, settings.motion.tcp_speed_cap_mps),
-      m_control(*this),
+      m_link(SessionLinkContext{m_link_slot,
+                                [this]() -> const KinematicModel& { return m_robot->kinematics(); },
+                                [this](const JointVector& q) { m_guidance->reset(q); },
+                                settings.motion.tcp_speed_cap_mps}),
+      m_control(SessionControlContext{
+          m_control_state, m_events, [this](StopReason reason) { endHold(reason); },
+          [this] { return m_link_slot.link.get(); }, [this] { return robotReady(); },
+          [this] { m_link.syncGuidanceToRobot(); },
+          [this]() -> const MotionLimits& { return m_robot->limits(); },
+          m_settings.motion.clearance}),
       m_placement(
           m_events,
           [this] {
@@ -71,15 +79,15 @@ Result<void> Session::switchRobot(std::shared_ptr<const SessionRobot> robot) {
                 "a recording is running: stop it before switching the robot (its waypoints are "
                 "the current robot's joints)");
   // As a new session starts: nothing moves, nobody controls, no link, no place.
-  if (m_control.m_holding || m_link.hasLink()) brake(StopReason::StopCommand);
-  if (m_control.m_controller)
-    m_control.releaseControl(*m_control.m_controller, StopReason::StopCommand);
+  if (m_control_state.holding || m_link.hasLink()) brake(StopReason::StopCommand);
+  if (m_control_state.controller)
+    m_control.releaseControl(*m_control_state.controller, StopReason::StopCommand);
   if (m_link.hasLink()) {
     detachLink();
     emitEvent(SessionEvent::Kind::RobotLinkChanged, StopReason::StopCommand,
               std::string(linkStateName(LinkState::Disconnected)) + ": the robot was switched");
   }
-  m_link.m_stopping = false;
+  m_link_slot.stopping = false;
   m_guard.dropCollisionWorld();  // its world holds the old robot's links
   m_placement.reset();
   m_robot = std::move(robot);
@@ -104,12 +112,12 @@ Result<void> Session::switchRobot(std::shared_ptr<const SessionRobot> robot) {
 Result<void> Session::attachLink(std::unique_ptr<RobotLink> link) {
   detachLink();
   if (Result<void> connected = link->connect(); !connected) return connected;
-  m_link.m_robot_link = std::move(link);
-  ++m_link.m_epoch;
-  m_link.m_robot_link->setTcpSpeedCap(m_link.m_tcp_cap_mps);
-  m_link.m_robot_link->setVelocityScale(m_link.m_velocity_scale);
-  m_link.m_last_state = m_link.m_robot_link->status().state;
-  m_link.m_stopping = false;
+  m_link_slot.link = std::move(link);
+  ++m_link_slot.epoch;
+  m_link_slot.link->setTcpSpeedCap(m_link.tcpSpeedCap());
+  m_link_slot.link->setVelocityScale(m_link.velocityScale());
+  m_link_slot.last_state = m_link_slot.link->status().state;
+  m_link_slot.stopping = false;
   // A controller that has not answered yet (RSI waits for its first packet): the first hold
   // starts from where the robot turns out to be.
   m_resync_on_next_hold = !m_link.syncGuidanceToRobot();
@@ -117,64 +125,56 @@ Result<void> Session::attachLink(std::unique_ptr<RobotLink> link) {
 }
 
 void Session::detachLink() {
-  RobotLink* link = m_link.m_robot_link.get();
+  RobotLink* link = m_link_slot.link.get();
   if (!link) return;
-  if (m_control.m_holding) endHold(StopReason::StopCommand);
+  if (m_control_state.holding) endHold(StopReason::StopCommand);
   m_control.releaseControl(kReplayInput);  // a replay streams through this link only
   link->requestStop();
   link->disconnect();
-  m_link.m_robot_link.reset();
-  m_link.m_last_state = LinkState::Disconnected;
+  m_link_slot.link.reset();
+  m_link_slot.last_state = LinkState::Disconnected;
 }
 
-std::string Session::holderHoldsTheRobot() const {
-  const std::optional<InputId>& controller = m_control.m_controller;
-  return (controller ? controller->name() : std::string("an input")) + " holds the robot";
+Result<void> Session::robotReady() const {
+  // The robot's pose is not known yet: a push or an approach would start from a guess.
+  if (m_link.awaitingJoints()) return fail(ErrorKind::Unavailable, "", kNoJointsYet);
+  if (!m_guard.motionHold().empty()) return fail(ErrorKind::Refused, "", m_guard.motionHold());
+  return ok();
 }
 
 // --- Holds ------------------------------------------------------------------------------------
 
-bool Session::admitHeld(InputId who, std::string& why) {
-  SessionControl& control = m_control;
-  if (control.m_controller && !control.controls(who)) {
-    why = control.m_controller->name() + " has control; " + who.name() + " observes";
-    return false;
-  }
+Result<void> Session::admitHeld(InputId who) {
+  ControlState& control = m_control_state;
+  if (control.controller && !control.controls(who))
+    return fail(ErrorKind::Refused, "",
+                control.controller->name() + " has control; " + who.name() + " observes");
   const RobotLink* link = m_link.get();
-  if (link && isDown(link->status().state)) {
-    why = std::string("the robot link is ") + linkStateName(link->status().state);
-    return false;
-  }
-  // The robot's pose is not known yet: a push would start from a guess.
-  if (awaitingJoints()) {
-    why = kNoJointsYet;
-    return false;
-  }
-  if (!m_guard.motionHold().empty()) {
-    why = m_guard.motionHold();
-    return false;
-  }
-  if (!control.m_controller) (void)control.acquireControl(who, /*persistent=*/false);  // free
-  if (!control.m_holding) {
-    control.m_holding = true;
-    control.m_streaming_hold = who.streaming();
+  if (link && isDown(link->status().state))
+    return fail(ErrorKind::Unavailable, "",
+                std::string("the robot link is ") + linkStateName(link->status().state));
+  if (Result<void> ready = robotReady(); !ready) return ready;
+  if (!control.controller) (void)m_control.acquireControl(who, /*persistent=*/false);  // free
+  if (!control.holding) {
+    control.holding = true;
+    control.streaming_hold = who.streaming();
     // After a stop the robot halted short of the old targets: this hold starts from there.
     if (m_resync_on_next_hold) {
       m_link.syncGuidanceToRobot();
       m_resync_on_next_hold = false;
     }
   }
-  m_link.m_stopping = false;
-  control.m_last_input_s = m_clock->now_s();
-  return true;
+  m_link_slot.stopping = false;
+  control.last_input_s = m_clock->now_s();
+  return ok();
 }
 
 void Session::endHold(StopReason reason) {
-  SessionControl& control = m_control;
-  control.m_holding = false;
+  ControlState& control = m_control_state;
+  control.holding = false;
   m_guidance->release();
-  if (m_link.m_robot_link) m_link.m_robot_link->requestStop();
-  m_link.m_stopping = true;
+  if (m_link_slot.link) m_link_slot.link->requestStop();
+  m_link_slot.stopping = true;
   m_resync_on_next_hold = true;
   if (reason == StopReason::Released) ++m_counters.releases;
   if (reason == StopReason::TrackingLost || reason == StopReason::ConnectionLost)
@@ -183,10 +183,10 @@ void Session::endHold(StopReason reason) {
   const bool by_the_input = reason == StopReason::Released || reason == StopReason::TrackingLost ||
                             reason == StopReason::ConnectionLost;
   emitEvent(SessionEvent::Kind::Stopped, reason, stopReasonName(reason),
-            by_the_input ? control.m_controller : std::nullopt);
-  if (control.m_controller && !control.m_persistent) {
-    const InputId who = *control.m_controller;
-    control.m_controller.reset();
+            by_the_input ? control.controller : std::nullopt);
+  if (control.controller && !control.persistent) {
+    const InputId who = *control.controller;
+    control.controller.reset();
     emitEvent(SessionEvent::Kind::ControlReleased, reason, who.name(), who);
   }
 }
@@ -197,15 +197,16 @@ SessionInput Session::handFrameInBase(InputId who, const HandFrame& frame) {
   SessionInput result;
   const bool from_controller = m_control.controls(who);
   if (!frame.hold) {
-    if (from_controller || !m_control.m_controller) {
-      if (from_controller) m_control.m_last_input_s = m_clock->now_s();
-      if (m_control.m_holding && from_controller) endHold(StopReason::Released);
+    if (from_controller || !m_control_state.controller) {
+      if (from_controller) m_control_state.last_input_s = m_clock->now_s();
+      if (m_control_state.holding && from_controller) endHold(StopReason::Released);
       result.guidance = m_guidance->processHand(frame);
     }
     return result;
   }
-  if (!admitHeld(who, result.why)) {
+  if (Result<void> admitted = admitHeld(who); !admitted) {
     result.refused = true;
+    result.why = admitted.error().text();
     ++m_counters.refused_frames;
     return result;
   }
@@ -237,11 +238,12 @@ SessionDrag Session::dragInBase(InputId who, const Eigen::Isometry3d& T_base_tar
   SessionDrag result;
   const bool from_controller = m_control.controls(who);
   if (!hold) {
-    if (m_control.m_holding && from_controller) endHold(StopReason::Released);
+    if (m_control_state.holding && from_controller) endHold(StopReason::Released);
     return result;
   }
-  if (!admitHeld(who, result.why)) {
+  if (Result<void> admitted = admitHeld(who); !admitted) {
     result.refused = true;
+    result.why = admitted.error().text();
     ++m_counters.refused_frames;
     return result;
   }
@@ -261,22 +263,22 @@ SessionDrag Session::dragInWorld(InputId who, const Eigen::Isometry3d& T_world_t
 }
 
 Result<void> Session::commandJoints(const JointVector& q) {
-  if (m_control.m_holding) return fail(ErrorKind::Refused, "", holderHoldsTheRobot());
+  if (m_control_state.holding)
+    return fail(ErrorKind::Refused, "", m_control_state.holderHoldsTheRobot());
   // One controller: a headset keeps control between its pinches, a replay while it runs.
-  if (m_control.m_controller)
-    return fail(ErrorKind::Refused, "", m_control.m_controller->name() + " has control");
+  if (m_control_state.controller)
+    return fail(ErrorKind::Refused, "", m_control_state.controller->name() + " has control");
   const KinematicModel& kinematics = m_robot->kinematics();
   if (q.size() != kinematics.dof() || !kinematics.withinLimits(q))
     return invalid("the joints lie outside the limits");
   // Before the robot reports, a controller drops what it is sent (RSI answers its first packet
   // with the robot where it stands): the next hold must start from the robot, not from q.
-  if (awaitingJoints()) return fail(ErrorKind::Unavailable, "", kNoJointsYet);
-  if (!m_guard.motionHold().empty()) return fail(ErrorKind::Refused, "", m_guard.motionHold());
+  if (Result<void> ready = robotReady(); !ready) return ready;
   m_guidance->reset(q);
   m_resync_on_next_hold = false;
   m_adopt_collision_stop = false;  // the operator's new command wins
-  m_link.m_stopping = false;
-  RobotLink* link = m_link.m_robot_link.get();
+  m_link_slot.stopping = false;
+  RobotLink* link = m_link_slot.link.get();
   if (link && !link->setTarget(q))
     return fail(ErrorKind::Refused, "", "the robot link refused the target");
   return ok();
@@ -284,7 +286,7 @@ Result<void> Session::commandJoints(const JointVector& q) {
 
 void Session::release(InputId who, StopReason reason) {
   if (!m_control.controls(who)) return;
-  if (m_control.m_holding) endHold(reason);
+  if (m_control_state.holding) endHold(reason);
   if (reason == StopReason::ConnectionLost) m_control.releaseControl(who, reason);
 }
 
@@ -294,13 +296,13 @@ void Session::stop(StopReason reason) {
 }
 
 void Session::brake(StopReason reason) {
-  if (m_control.m_holding) {
+  if (m_control_state.holding) {
     endHold(reason);
     return;
   }
   m_guidance->release();
-  if (m_link.m_robot_link) m_link.m_robot_link->requestStop();
-  m_link.m_stopping = true;
+  if (m_link_slot.link) m_link_slot.link->requestStop();
+  m_link_slot.stopping = true;
   m_resync_on_next_hold = true;
   emitEvent(SessionEvent::Kind::Stopped, reason, stopReasonName(reason));
 }
@@ -314,27 +316,24 @@ void Session::tick() {
   const bool grace = late && !m_previous_tick_late;
   m_previous_tick_late = late;
   m_last_tick_s = now;
-  if (m_control.m_holding && m_control.m_streaming_hold && !grace &&
-      now - m_control.m_last_input_s > m_settings.hand_timeout_s)
-    release(*m_control.m_controller, StopReason::TrackingLost);
+  if (m_control_state.holding && m_control_state.streaming_hold && !grace &&
+      now - m_control_state.last_input_s > m_settings.hand_timeout_s)
+    release(*m_control_state.controller, StopReason::TrackingLost);
   watchLink();
   m_guard.updateOperator();
   watchCollision();
-  if (m_link.m_recorder) {
-    RobotState state;
-    if (m_link.robotState(state)) m_link.m_recorder->addState(state);
-  }
+  m_link.feedRecording();
 }
 
 void Session::watchLink() {
-  RobotLink* link = m_link.m_robot_link.get();
+  RobotLink* link = m_link_slot.link.get();
   if (!link) return;
   const LinkStatus status = link->status();
-  if (m_link.m_stopping && !status.moving) m_link.m_stopping = false;
-  if (status.state == m_link.m_last_state) return;
-  const bool went_down = isDown(status.state) && !isDown(m_link.m_last_state);
-  if (status.state == LinkState::Connected) ++m_link.m_epoch;
-  m_link.m_last_state = status.state;
+  if (m_link_slot.stopping && !status.moving) m_link_slot.stopping = false;
+  if (status.state == m_link_slot.last_state) return;
+  const bool went_down = isDown(status.state) && !isDown(m_link_slot.last_state);
+  if (status.state == LinkState::Connected) ++m_link_slot.epoch;
+  m_link_slot.last_state = status.state;
   std::string message = linkStateName(status.state);
   if (!status.message.empty()) message += ": " + status.message;
   emitEvent(SessionEvent::Kind::RobotLinkChanged, StopReason::RobotLinkLost, message);
@@ -418,12 +417,12 @@ void Session::adoptCollisionStop() {
   const JointVector stopped_at = kinematics.clampToLimits(state.commanded);
   m_guidance->syncJoints(stopped_at);
   const bool replaying = m_control.controls(kReplayInput);
-  if (!m_control.m_holding && !replaying && m_link.m_robot_link)
-    m_link.m_robot_link->setTarget(stopped_at);
+  if (!m_control_state.holding && !replaying && m_link_slot.link)
+    m_link_slot.link->setTarget(stopped_at);
 }
 
 void Session::forwardTargets() {
-  RobotLink* link = m_link.m_robot_link.get();
+  RobotLink* link = m_link_slot.link.get();
   if (!link) return;
   JointVector q = m_guidance->joints();
   const MotionLimits& limits = m_robot->limits();
@@ -431,7 +430,7 @@ void Session::forwardTargets() {
   if (m_settings.leash_s > 0.0 && m_link.robotState(state) && state.commanded.size() == q.size()) {
     bool held_back = false;
     for (int i = 0; i < q.size(); ++i) {
-      const double lead = m_settings.leash_s * limits.max_velocity[i] * m_link.m_velocity_scale;
+      const double lead = m_settings.leash_s * limits.max_velocity[i] * m_link.velocityScale();
       const double leashed = std::clamp(q[i], state.commanded[i] - lead, state.commanded[i] + lead);
       held_back = held_back || leashed != q[i];
       q[i] = leashed;

@@ -48,7 +48,11 @@
 /// (SessionRobot), the link to it (SessionLink), the one-controller arbiter (SessionControl),
 /// the placement (PlacementKeeper) and what guards the motion (SessionGuard: collision world,
 /// motion hold, the operator). Drivers reach them through robot(), link(), control(),
-/// placement() and guard(); the rules between them are enforced here.
+/// placement() and guard(); the rules between them are enforced here. No part holds the
+/// Session: each is given what it needs (the event queue, plain functions, and the LinkSlot and
+/// ControlState the Session owns and alone writes: the attached link it commands, the hold it
+/// begins and ends), so a driver that reaches a part cannot command the robot past these rules,
+/// and each part is built and tested alone (tests/core/session/session_parts_test.cpp).
 ///
 /// Threading: not thread-safe. One owner thread (the GUI thread, the CLI main thread or the
 /// server's event loop) calls every method; the link runs its own cycle thread behind the
@@ -179,17 +183,14 @@ class Session {
   const SessionGuard& guard() const { return m_guard; }
 
  private:
-  friend class SessionControl;
-  friend class SessionLink;
-
   static constexpr const char* kNoJointsYet =
       "the robot link is waiting: the robot has not reported its joints yet";
 
-  bool admitHeld(InputId who, std::string& why);
-  /// A link is attached but the robot has not reported its joints yet.
-  bool awaitingJoints() const { return m_link.awaitingJoints(); }
-  /// "<controller> holds the robot" (or "an input …"), the refusal while a hold runs.
-  std::string holderHoldsTheRobot() const;
+  /// Admits a held frame or drag from `who` and begins (or continues) its hold; the refusal
+  /// says which rule.
+  Result<void> admitHeld(InputId who);
+  /// Whether the robot may be moved now: its joints reported, motion not held.
+  Result<void> robotReady() const;
   void endHold(StopReason reason);
   /// stop() without counting a stop() call: ends a hold, or brakes the robot where it is.
   void brake(StopReason reason);
@@ -211,6 +212,11 @@ class Session {
   SessionEvents m_events;
   std::shared_ptr<const SessionRobot> m_robot;
   std::unique_ptr<GuidanceEngine> m_guidance;
+  // What the Session's rules write and its parts read (session_link.hpp, session_control.hpp):
+  // the attached link, which only the Session commands, and the hold, which only it begins and
+  // ends. Drivers reach the parts, never these.
+  LinkSlot m_link_slot;
+  ControlState m_control_state;
   SessionLink m_link;
   SessionControl m_control;
   PlacementKeeper m_placement;

@@ -3,10 +3,17 @@
 /// see it, the operator's speed limits (kept for every link attached), and the recorder tap on
 /// the robot's states. Commands go through the Session's inputs, never to the link directly.
 ///
+/// Why a LinkSlot: drivers hold the Session and reach this part through Session::link(), so it
+/// must not command the robot. The Session owns the slot (the attached RobotLink and what its
+/// rules note about it) and is the only one that writes it; this part reads it, and its own
+/// writes are the operator's speed limits and the recorder. Built alone (a test) it reads a
+/// slot its owner fills.
+///
 /// Threading: the session's owner thread, like the Session; the link runs its own cycle thread
 /// behind the RobotLink contract.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,24 +24,42 @@
 
 namespace hg {
 
-class Session;
+class KinematicModel;
+
+/// The attached robot link and what the Session notes about it; the Session writes it.
+struct LinkSlot {
+  std::unique_ptr<RobotLink> link;  ///< null: no link
+  /// Counts the times the robot started reporting its joints afresh (SessionLink::robotEpoch).
+  std::uint64_t epoch = 0;
+  LinkState last_state = LinkState::Disconnected;  ///< as the last tick saw it
+  bool stopping = false;  ///< a stop was requested and the link still moves
+};
+
+/// What the link part reads of the robot driven now (the Session switches robots).
+struct SessionLinkContext {
+  const LinkSlot& slot;
+  std::function<const KinematicModel&()> kinematics;  ///< the chain's limits, the recorder's FK
+  std::function<void(const JointVector&)> reset_guidance;  ///< the guidance targets take q
+  double tcp_cap_mps = 0.0;                                ///< the cap until setTcpSpeedCap()
+};
 
 class SessionLink {
  public:
-  /// `session` owns the part; `tcp_cap_mps` is the cap until setTcpSpeedCap().
-  SessionLink(Session& session, double tcp_cap_mps);
+  explicit SessionLink(SessionLinkContext context);
   ~SessionLink();
   SessionLink(const SessionLink&) = delete;
   SessionLink& operator=(const SessionLink&) = delete;
 
   /// Read-only access for drivers (state, status, statistics); null without a link.
-  const RobotLink* get() const { return m_robot_link.get(); }
-  bool hasLink() const { return m_robot_link != nullptr; }
+  const RobotLink* get() const { return m_context.slot.link.get(); }
+  bool hasLink() const { return get() != nullptr; }
   /// Counts the times the robot started reporting its joints afresh: a link attached, or a link
   /// back in Connected after Waiting or Lost (an RSI controller restarted, maybe elsewhere).
-  std::uint64_t robotEpoch() const { return m_epoch; }
+  std::uint64_t robotEpoch() const { return m_context.slot.epoch; }
   /// The latest measured state; false without a link or before its first state.
   bool robotState(RobotState& out) const;
+  /// A link is attached but the robot has not reported its joints yet.
+  bool awaitingJoints() const;
   /// The link's state as inputs should see it: Waiting while the link is up but the robot has
   /// not reported its joints yet (nothing can be guided then); Disconnected without a link.
   LinkState robotLinkState() const;
@@ -54,6 +79,8 @@ class SessionLink {
 
   /// Starts the recorder tap (fed by Session::tick()); the settings' error when they are bad.
   Result<void> startRecording(const RecorderSettings& settings);
+  /// Adds the robot's latest state to a running recording (Session::tick() does, every tick).
+  void feedRecording();
   /// Ends the recording with the latest state and returns it; nullopt when none is running.
   std::optional<Trajectory> stopRecording();
   bool recording() const { return m_recorder != nullptr; }
@@ -61,19 +88,13 @@ class SessionLink {
   std::size_t recordedWaypoints() const;
 
  private:
-  friend class Session;
-  friend class SessionControl;
-  /// A link is attached but the robot has not reported its joints yet.
-  bool awaitingJoints() const;
+  /// The attached link, for the operator's speed limits only; null without a link.
+  RobotLink* limited() const { return m_context.slot.link.get(); }
 
-  Session& m_session;
-  std::unique_ptr<RobotLink> m_robot_link;
+  SessionLinkContext m_context;
   std::unique_ptr<TrajectoryRecorder> m_recorder;
-  std::uint64_t m_epoch = 0;
   double m_tcp_cap_mps;
   double m_velocity_scale = 1.0;
-  LinkState m_last_state = LinkState::Disconnected;
-  bool m_stopping = false;  ///< a stop was requested and the link still moves
 };
 
 }  // namespace hg

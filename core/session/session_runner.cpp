@@ -9,24 +9,22 @@ SessionRunner::SessionRunner(Session& session, const CollisionWorldSettings& col
 
 SessionRunner::~SessionRunner() = default;
 
-bool SessionRunner::start(const SessionSetup& setup, std::string& error) {
-  if (const Result<void> valid = validateSetup(setup); !valid) {
-    error = valid.error().text();
-    return false;
-  }
+Result<void> SessionRunner::start(const SessionSetup& setup) {
+  if (Result<void> valid = validateSetup(setup); !valid) return valid;
   std::vector<Eigen::Vector3f> scan_points;
   if (!setup.scan_file.empty()) {
     try {
       const Scan scan = loadScan(setup.scan_file);
       scan_points = scan.isMesh() ? scan.mesh.vertices : scan.cloud.points;
     } catch (const std::exception& e) {
-      error = std::string("--scan: ") + e.what();
-      return false;
+      return fail(ErrorKind::Io, "--scan", e.what());
     }
   }
-  if (!attach(setup.robot, setup.link, error)) {
-    if (error.rfind("--robot", 0) != 0) error = "--robot: " + error;  // name the option once
-    return false;
+  if (const Result<RobotLink*> attached = attach(setup.robot, setup.link); !attached) {
+    // The option named once: in front, unless the link's message opens with it.
+    Error error = attached.error();
+    const std::string text = error.text();
+    return fail(error.kind, "", text.rfind("--robot", 0) == 0 ? text : "--robot: " + text);
   }
   if (setup.world_base)
     m_session.placement().placeManually(*setup.world_base);
@@ -35,24 +33,20 @@ bool SessionRunner::start(const SessionSetup& setup, std::string& error) {
         setup.registration->T_world_base, setup.registration->quality, setup.registration->bound);
   m_session.guard().setCollisionEnabled(setup.collision);
   if (!scan_points.empty()) m_scene.setScan(std::move(scan_points));
-  return true;
+  return ok();
 }
 
-RobotLink* SessionRunner::attach(const LinkSpec& spec, const LinkFactoryOptions& options,
-                                 std::string& error) {
+Result<RobotLink*> SessionRunner::attach(const LinkSpec& spec, const LinkFactoryOptions& options) {
   std::unique_ptr<RobotLink> link;
   try {
     link =
         makeRobotLink(spec, m_session.robot().kinematics(), m_session.settings().motion, options);
   } catch (const std::exception& e) {
-    error = e.what();
-    return nullptr;
+    return invalid(e.what());
   }
   RobotLink* attached = link.get();
-  if (const Result<void> attached_ok = m_session.attachLink(std::move(link)); !attached_ok) {
-    error = attached_ok.error().text();
-    return nullptr;
-  }
+  if (Result<void> connected = m_session.attachLink(std::move(link)); !connected)
+    return connected.error();
   return attached;
 }
 

@@ -35,15 +35,15 @@ class SessionRunner {
   SessionRunner& operator=(const SessionRunner&) = delete;
 
   /// Attaches the setup's robot link, applies its placement (a manual one wins over a restored
-  /// registration) and collision setting, and loads its scan into the collision scene. False
-  /// with `error` (the option and the problem) when the setup is invalid, the link cannot start
-  /// or the scan cannot be read; nothing is left half-attached.
-  bool start(const SessionSetup& setup, std::string& error);
+  /// registration) and collision setting, and loads its scan into the collision scene. The
+  /// error names the option and the problem when the setup is invalid, the link cannot start
+  /// or the scan cannot be read; nothing is left half-attached then.
+  Result<void> start(const SessionSetup& setup);
   /// Builds the link `spec` names with the session's motion settings and attaches it
   /// (replacing any other). Returns the attached link, for what only its kind offers (stepping a
-  /// simulated robot in a test, RSI's own counters); commands go through the session. Null
-  /// with `error` when it cannot start.
-  RobotLink* attach(const LinkSpec& spec, const LinkFactoryOptions& options, std::string& error);
+  /// simulated robot in a test, RSI's own counters); commands go through the session. The
+  /// link's error when it cannot be built or started.
+  Result<RobotLink*> attach(const LinkSpec& spec, const LinkFactoryOptions& options);
   /// Stops and drops the robot link.
   void detach();
 

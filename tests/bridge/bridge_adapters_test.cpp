@@ -9,6 +9,7 @@
 #include <QTest>
 
 #include "tests/bridge/bridge_test_support.hpp"
+#include "tests/support/error_text.hpp"
 
 using namespace hg;
 
@@ -143,8 +144,9 @@ class BridgeAdaptersTest : public QObject {
     auto controller = test::steppedKr5(clock);
     QVERIFY(controller);
     GuidanceAdapter& guidance = controller->guidance();
-    std::string why;
-    QVERIFY2(guidance.beginReplay(why) == controller->session()->link().get(), why.c_str());
+    const Result<RobotLink*> replay_link = guidance.beginReplay();
+    QVERIFY2(replay_link, test::errorText(replay_link).c_str());
+    QVERIFY(*replay_link == controller->session()->link().get());
     QVERIFY(!guidance.home());
     QCOMPARE(linesEndingWith(*controller, "Joint command refused: replay has control"), 1);
 
@@ -199,8 +201,8 @@ class BridgeAdaptersTest : public QObject {
     error.clear();
     QVERIFY(!controller.headset().start("127.0.0.1", 0, error));
     QCOMPARE(error, std::string("No robot model is loaded."));
-    QCOMPARE(controller.guidance().beginReplay(error), nullptr);
-    QCOMPARE(error, std::string("no robot model is loaded"));
+    QCOMPARE(test::errorText(controller.guidance().beginReplay()),
+             std::string("no robot model is loaded"));
     QVERIFY(!controller.guidance().commandJoints(JointVector::Zero(6)));
     QVERIFY(controller.guidance().commandedJoints().size() == 0);
     QCOMPARE(controller.collision().scene(), nullptr);

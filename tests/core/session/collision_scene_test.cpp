@@ -108,9 +108,9 @@ TEST(CollisionScene, TheRobotsOwnPointsAreCutAtTheJointsTheRobotReportedOverRsi)
   spec.kind = LinkSpec::Kind::Rsi;
   spec.host = "127.0.0.1";
   spec.port = 0;
-  std::string error;
-  RobotLink* link = runner.attach(spec, {}, error);
-  ASSERT_NE(link, nullptr) << error;
+  const Result<RobotLink*> attached = runner.attach(spec, {});
+  ASSERT_TRUE(attached) << attached.error().text();
+  RobotLink* link = *attached;
   const int port = dynamic_cast<RsiLink*>(link)->port();
   session.placement().placeManually(Eigen::Isometry3d::Identity());
   runner.scene().setScan(scan);
@@ -157,9 +157,10 @@ class SceneOnTheSimulator : public ::testing::Test {
     LinkFactoryOptions options;
     options.sim_start = test::homePose();
     options.sim_real_time = false;
-    std::string error;
-    sim = dynamic_cast<SimulatedLink*>(runner->attach(LinkSpec{}, options, error));
-    ASSERT_NE(sim, nullptr) << error;
+    const Result<RobotLink*> attached = runner->attach(LinkSpec{}, options);
+    ASSERT_TRUE(attached) << attached.error().text();
+    sim = dynamic_cast<SimulatedLink*>(*attached);
+    ASSERT_NE(sim, nullptr);
     sim->step();
     session->link().syncGuidanceToRobot();
   }

@@ -122,9 +122,10 @@ class OperatorProtection : public ::testing::Test {
     LinkFactoryOptions options;
     options.sim_start = q;
     options.sim_real_time = false;
-    std::string error;
-    sim = dynamic_cast<SimulatedLink*>(runner->attach(LinkSpec{}, options, error));
-    ASSERT_NE(sim, nullptr) << error;
+    const Result<RobotLink*> attached = runner->attach(LinkSpec{}, options);
+    ASSERT_TRUE(attached) << attached.error().text();
+    sim = dynamic_cast<SimulatedLink*>(*attached);
+    ASSERT_NE(sim, nullptr);
     sim->step();
     session->link().syncGuidanceToRobot();
     session->link().setTcpSpeedCap(1.0);  // swing fast: the stop has to come from the governor

@@ -114,9 +114,10 @@ TEST_F(OperatorProtection, WithoutAPlaceTheOperatorCannotBePosedAndTheSessionSay
   LinkFactoryOptions options;
   options.sim_start = test::homePose();
   options.sim_real_time = false;
-  std::string error;
-  sim = dynamic_cast<SimulatedLink*>(runner->attach(LinkSpec{}, options, error));
-  ASSERT_NE(sim, nullptr) << error;
+  const Result<RobotLink*> attached = runner->attach(LinkSpec{}, options);
+  ASSERT_TRUE(attached) << attached.error().text();
+  sim = dynamic_cast<SimulatedLink*>(*attached);
+  ASSERT_NE(sim, nullptr);
   for (int i = 0; i < 20; ++i) {
     session->guard().trackOperator(OperatorPart::Head, Eigen::Vector3d(1.0, 0.0, 1.7));
     clock.advance(0.02);

@@ -57,10 +57,9 @@ class OperatorReplay : public OperatorProtection {
   /// Starts the replay with the session's settings, confirms it at the first waypoint (where
   /// the robot already stands) and records every cycle from then on.
   void play(const Trajectory& t) {
-    std::string why;
-    RobotLink* link = session->control().beginReplay(why);
-    ASSERT_NE(link, nullptr) << why;
-    replay = std::make_unique<TrajectoryReplay>(*link, t, session->control().replaySettings());
+    const Result<RobotLink*> link = session->control().beginReplay();
+    ASSERT_TRUE(link) << link.error().text();
+    replay = std::make_unique<TrajectoryReplay>(**link, t, session->control().replaySettings());
     ASSERT_TRUE(replay->start(clock.now_s())) << replay->message();
     each_cycle = [this] {
       replay->update(clock.now_s());

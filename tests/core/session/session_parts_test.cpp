@@ -1,13 +1,26 @@
-// The Session's parts built alone, without a Session: the event queue, the placement keeper and
-// the guard, each given only what it needs (a clock, the queue, plain functions for the rest).
-// The stops they ask for, the events they say and the operator they pose are checked against
-// the rules in session.hpp and an independent transform of the tracked points.
+// The Session's parts built alone, without a Session: the event queue, the placement keeper, the
+// guard, the link part and the arbiter, each given only what it needs (a clock, the queue, a
+// LinkSlot or ControlState the test fills as the Session would, plain functions for the rest).
+// The stops they ask for, the events they say, the operator they pose and the link state they
+// report are checked against the rules in session.hpp, an independent transform of the tracked
+// points and the fake link's own values.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "core/motion/clearance_feed.hpp"
+#include "core/motion/motion_types.hpp"
 #include "core/session/placement_keeper.hpp"
+#include "core/session/session_control.hpp"
 #include "core/session/session_events.hpp"
 #include "core/session/session_guard.hpp"
+#include "core/session/session_link.hpp"
+#include "core/trajectory/path_stream.hpp"
+#include "core/trajectory/replay.hpp"
+#include "core/trajectory/retime.hpp"
+#include "tests/support/error_text.hpp"
+#include "tests/support/robots.hpp"
 
 namespace hg {
 namespace {
@@ -164,6 +177,226 @@ TEST(SessionGuardAlone, AMotionHoldEndsTheHoldOnceAndNamesItsReason) {
   EXPECT_EQ(g.guard.motionHold(), "");
   g.guard.holdMotion("again");
   EXPECT_EQ(g.end_holds, 2);
+}
+
+/// A robot link whose state the test sets; it records the operator's limits it is given.
+class FakeLink final : public RobotLink {
+ public:
+  Result<void> connect() override { return ok(); }
+  void disconnect() override {}
+  bool setTarget(const JointVector&) override { return true; }
+  void requestStop() override {}
+  void setVelocityScale(double scale) override { velocity_scale = scale; }
+  void setTcpSpeedCap(double cap_mps) override { tcp_cap_mps = cap_mps; }
+  bool latestState(RobotState& out) const override {
+    if (!reported) return false;
+    out.valid = true;
+    out.stamp_s = 1.0;
+    out.position = position;
+    out.commanded = commanded;
+    out.velocity = velocity;
+    return true;
+  }
+  LinkStatus status() const override { return {state, moving, ""}; }
+  LinkStatistics statistics() const override { return {}; }
+
+  LinkState state = LinkState::Connected;
+  bool reported = false;
+  bool moving = false;
+  JointVector position = JointVector::Zero(6), commanded = JointVector::Zero(6),
+              velocity = JointVector::Zero(6);
+  double velocity_scale = -1.0, tcp_cap_mps = -1.0;  ///< -1: never given
+};
+
+/// The link part alone: the test fills the slot as the Session would; the guidance is a vector.
+struct LinkAlone {
+  LinkSlot slot;
+  std::vector<JointVector> guidance_resets;
+  SessionLink link{
+      SessionLinkContext{slot, []() -> const KinematicModel& { return test::kr5().kinematics; },
+                         [this](const JointVector& q) { guidance_resets.push_back(q); }, 0.25}};
+
+  FakeLink& attachFake() {
+    slot.link = std::make_unique<FakeLink>();
+    return static_cast<FakeLink&>(*slot.link);
+  }
+};
+
+TEST(SessionLinkAlone, ReportsTheLinkAsInputsSeeItAndGivesTheOperatorsLimitsToIt) {
+  LinkAlone l;
+  EXPECT_FALSE(l.link.hasLink());
+  EXPECT_EQ(l.link.robotLinkState(), LinkState::Disconnected);
+  EXPECT_EQ(l.link.motionState(), MotionState::Idle);
+  EXPECT_TRUE(l.link.settled());
+  EXPECT_FALSE(l.link.awaitingJoints());
+  EXPECT_FALSE(l.link.syncGuidanceToRobot());
+  EXPECT_EQ(l.link.tcpSpeedCap(), 0.25);
+  // Out-of-range values are ignored; the rest is kept for the next link.
+  l.link.setVelocityScale(0.0);
+  l.link.setVelocityScale(1.5);
+  EXPECT_EQ(l.link.velocityScale(), 1.0);
+  l.link.setVelocityScale(0.5);
+  l.link.setTcpSpeedCap(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(l.link.tcpSpeedCap(), 0.25);
+  EXPECT_EQ(l.link.velocityScale(), 0.5);
+
+  FakeLink& fake = l.attachFake();
+  EXPECT_EQ(l.link.get(), &fake);
+  EXPECT_EQ(l.link.robotLinkState(), LinkState::Waiting);  // up, no joints reported yet
+  EXPECT_TRUE(l.link.awaitingJoints());
+  l.link.setVelocityScale(0.3);
+  l.link.setTcpSpeedCap(0.1);
+  EXPECT_EQ(fake.velocity_scale, 0.3);
+  EXPECT_EQ(fake.tcp_cap_mps, 0.1);
+
+  fake.reported = true;
+  EXPECT_EQ(l.link.robotLinkState(), LinkState::Connected);
+  EXPECT_TRUE(l.link.settled());
+  fake.position[2] = 2e-4;  // |q - q_cmd| above 1e-4: not resting on the setpoint
+  EXPECT_FALSE(l.link.settled());
+  fake.position[2] = 0.0;
+  fake.velocity[1] = 2e-3;  // |q̇| above 1e-3
+  EXPECT_FALSE(l.link.settled());
+  fake.velocity[1] = 0.0;
+  fake.moving = true;
+  EXPECT_FALSE(l.link.settled());
+  EXPECT_EQ(l.link.motionState(), MotionState::Moving);
+  l.slot.stopping = true;  // the Session asked for a stop
+  EXPECT_EQ(l.link.motionState(), MotionState::Stopping);
+  fake.state = LinkState::Lost;
+  EXPECT_EQ(l.link.motionState(), MotionState::Fault);
+  EXPECT_EQ(l.link.robotLinkState(), LinkState::Lost);
+  l.slot.epoch = 3;
+  EXPECT_EQ(l.link.robotEpoch(), 3u);
+}
+
+TEST(SessionLinkAlone, SyncsTheGuidanceToTheSetpointWithinTheLimitsAndRecordsTheRobot) {
+  LinkAlone l;
+  FakeLink& fake = l.attachFake();
+  fake.reported = true;
+  const KinematicModel& kr5 = test::kr5().kinematics;
+  fake.commanded = 0.5 * (kr5.lower + kr5.upper);
+  fake.commanded[0] = kr5.upper[0] + 0.3;  // a setpoint past a limit reaches the guidance clamped
+  fake.position = fake.commanded + JointVector::Constant(6, 0.01);  // the lagging measurement
+  ASSERT_TRUE(l.link.syncGuidanceToRobot());
+  ASSERT_EQ(l.guidance_resets.size(), 1u);
+  JointVector expected = fake.commanded;
+  expected[0] = kr5.upper[0];
+  EXPECT_EQ(l.guidance_resets[0], expected);
+
+  RecorderSettings no_period;
+  no_period.period_s = 0.0;
+  EXPECT_EQ(test::errorText(l.link.startRecording(no_period)), "period_s = 0 must be positive");
+  EXPECT_FALSE(l.link.recording());
+  EXPECT_EQ(l.link.recordedWaypoints(), 0u);
+  ASSERT_EQ(test::errorText(l.link.startRecording(RecorderSettings{})), "");
+  EXPECT_TRUE(l.link.recording());
+  EXPECT_EQ(l.link.recordedWaypoints(), 1u);  // the robot where the recording starts
+  const std::optional<Trajectory> taught = l.link.stopRecording();
+  ASSERT_TRUE(taught);
+  ASSERT_FALSE(taught->waypoints.empty());
+  EXPECT_EQ(taught->waypoints.front().q, fake.commanded);
+  EXPECT_EQ(taught->waypoints.front().measured, fake.position);
+  EXPECT_FALSE(l.link.recording());
+  EXPECT_FALSE(l.link.stopRecording());
+}
+
+/// The arbiter alone: the hold is the test's (as the Session's), its stop a counted function.
+struct ControlAlone {
+  ManualSessionClock clock;
+  SessionEvents events{clock};
+  ControlState state;
+  std::vector<StopReason> hold_ends;
+  FakeLink fake;
+  RobotLink* link = nullptr;
+  Result<void> ready = ok();
+  int syncs = 0;
+  MotionLimits limits = MotionLimits::fromModel(test::kr5().kinematics, MotionSettings{});
+  std::shared_ptr<ClearanceFeed> clearance = std::make_shared<ClearanceFeed>();
+  SessionControl control{
+      SessionControlContext{state, events,
+                            [this](StopReason reason) {
+                              hold_ends.push_back(reason);
+                              state.holding = false;
+                            },
+                            [this] { return link; }, [this] { return ready; }, [this] { ++syncs; },
+                            [this]() -> const MotionLimits& { return limits; }, clearance}};
+
+  /// Each event as "<kind> <origin>" (control events name their input).
+  std::vector<std::string> said() {
+    std::vector<std::string> out;
+    for (const SessionEvent& e : events.take()) {
+      const bool acquired = e.kind == SessionEvent::Kind::ControlAcquired;
+      out.push_back(std::string(acquired ? "acquired " : "released ") +
+                    (e.origin ? e.origin->name() : "-"));
+    }
+    return out;
+  }
+};
+
+TEST(SessionControlAlone, OneControllerAtATimeAndItsReleaseEndsItsHold) {
+  ControlAlone c;
+  const InputId mouse{InputKind::Mouse, 0};
+  ASSERT_EQ(test::errorText(c.control.acquireControl(mouse, /*persistent=*/false)), "");
+  const Result<void> refused = c.control.acquireControl(kHeadset1, /*persistent=*/true);
+  EXPECT_EQ(test::errorText(refused), "mouse has control");
+  EXPECT_EQ(refused.error().kind, ErrorKind::Refused);
+  EXPECT_EQ(c.control.controller(), mouse);
+  EXPECT_TRUE(c.control.controls(mouse));
+  c.state.holding = true;               // the Session admitted the mouse's hold
+  c.control.releaseControl(kHeadset1);  // not the controller: nothing happens
+  EXPECT_TRUE(c.hold_ends.empty());
+  c.control.releaseControl(mouse, StopReason::TrackingLost);
+  EXPECT_EQ(c.hold_ends, std::vector<StopReason>{StopReason::TrackingLost});
+  EXPECT_FALSE(c.control.controller());
+  EXPECT_FALSE(c.control.holding());
+  EXPECT_EQ(c.said(), (std::vector<std::string>{"acquired mouse", "released mouse"}));
+}
+
+TEST(SessionControlAlone, AReplayStartsOnlyWithALinkNoHoldARobotReadyAndNobodyInControl) {
+  ControlAlone c;
+  Result<RobotLink*> replay = c.control.beginReplay();
+  EXPECT_EQ(test::errorText(replay), "there is no robot link");
+  EXPECT_EQ(replay.error().kind, ErrorKind::Unavailable);
+  c.link = &c.fake;
+  ASSERT_TRUE(c.control.acquireControl(kHeadset1, /*persistent=*/true));
+  c.state.holding = true;
+  EXPECT_EQ(test::errorText(c.control.beginReplay()), "headset 1 holds the robot");
+  c.state.holding = false;
+  c.ready = fail(ErrorKind::Unavailable, "", "the robot link is waiting: not yet");
+  EXPECT_EQ(test::errorText(c.control.beginReplay()), "the robot link is waiting: not yet");
+  c.ready = ok();
+  EXPECT_EQ(test::errorText(c.control.beginReplay()), "headset 1 has control");
+  c.control.releaseControl(kHeadset1);
+  c.said();
+
+  replay = c.control.beginReplay();
+  ASSERT_EQ(test::errorText(replay), "");
+  EXPECT_EQ(*replay, &c.fake);
+  EXPECT_EQ(c.control.controller(), kReplayInput);
+  EXPECT_TRUE(c.state.persistent);  // kept between the replay's phases
+  EXPECT_EQ(c.syncs, 0);
+  c.control.endReplay();
+  EXPECT_FALSE(c.control.controller());
+  EXPECT_EQ(c.syncs, 1);  // the guidance takes the robot's setpoint
+  c.control.endReplay();  // not the replay's control any more: nothing
+  EXPECT_EQ(c.syncs, 1);
+  EXPECT_EQ(c.said(), (std::vector<std::string>{"acquired replay", "released replay"}));
+  EXPECT_TRUE(c.hold_ends.empty());
+}
+
+TEST(SessionControlAlone, ReplaysStartFromTheLimitsOfTheRobotNowAndTheCollisionFeed) {
+  ControlAlone c;
+  const double margin = RetimeSettings{}.transition_margin;
+  const ReplaySettings before = c.control.replaySettings();
+  EXPECT_EQ(before.clearance, c.clearance);
+  EXPECT_EQ(before.path_rates.acceleration, pathStreamRates(c.limits, margin).acceleration);
+  EXPECT_EQ(before.path_rates.jerk, pathStreamRates(c.limits, margin).jerk);
+  c.limits.max_jerk *= 0.5;  // another robot, or other fractions: read when asked
+  c.limits.max_acceleration *= 0.5;
+  const ReplaySettings after = c.control.replaySettings();
+  EXPECT_EQ(after.path_rates.jerk, pathStreamRates(c.limits, margin).jerk);
+  EXPECT_LT(after.path_rates.jerk, before.path_rates.jerk);
 }
 
 }  // namespace

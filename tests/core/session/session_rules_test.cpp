@@ -343,7 +343,7 @@ TEST_F(SessionRules, HoldsWaitForTheRobotsFirstStateAndStartFromIt) {
 TEST_F(SessionRules, AReplayHasControlUntilItEnds) {
   attachSimulated();
   std::string why;
-  ASSERT_NE(session->control().beginReplay(why), nullptr) << why;
+  ASSERT_EQ(test::errorText(session->control().beginReplay()), "");
   EXPECT_EQ(session->control().controller(), kReplayInput);
   const SessionInput mouse = pushUp(kMouse, 2);
   EXPECT_TRUE(mouse.refused);
@@ -357,21 +357,18 @@ TEST_F(SessionRules, AReplayHasControlUntilItEnds) {
   EXPECT_FALSE(session->control().controller().has_value());
   EXPECT_FALSE(pushUp(kMouse, 2).refused);
   // While an input holds, a replay cannot start; once it lets go, it can.
-  RobotLink* link = session->control().beginReplay(why);
-  EXPECT_EQ(link, nullptr);
-  EXPECT_EQ(why, "mouse holds the robot");
+  EXPECT_EQ(test::errorText(session->control().beginReplay()), "mouse holds the robot");
   session->release(kMouse);
-  EXPECT_NE(session->control().beginReplay(why), nullptr) << why;
+  EXPECT_EQ(test::errorText(session->control().beginReplay()), "");
   // endReplay gives back only the replay's own control: a headset's stays.
   session->control().endReplay();
   ASSERT_TRUE(session->control().acquireControl(kHeadset1, /*persistent=*/true));
-  EXPECT_EQ(session->control().beginReplay(why), nullptr);
-  EXPECT_EQ(why, "headset 1 has control");
+  EXPECT_EQ(test::errorText(session->control().beginReplay()), "headset 1 has control");
   session->control().endReplay();
   EXPECT_EQ(session->control().controller(), kHeadset1);
   // Detaching the link ends a replay's control with it (the replay streamed through it).
   session->control().releaseControl(kHeadset1);
-  ASSERT_NE(session->control().beginReplay(why), nullptr) << why;
+  ASSERT_EQ(test::errorText(session->control().beginReplay()), "");
   session->detachLink();
   EXPECT_FALSE(session->control().controller().has_value());
 }
@@ -505,8 +502,7 @@ TEST_F(SessionRules, JointCommandsAndReplaysAreRefusedWhileAHeadsetHasControlBet
   std::string why = test::errorText(session->commandJoints(q));
   EXPECT_NE(why, "");
   EXPECT_EQ(why, "headset 1 has control");
-  EXPECT_EQ(session->control().beginReplay(why), nullptr);
-  EXPECT_EQ(why, "headset 1 has control");
+  EXPECT_EQ(test::errorText(session->control().beginReplay()), "headset 1 has control");
   EXPECT_EQ(session->control().controller(), kHeadset1);
   session->control().releaseControl(kHeadset1);
   EXPECT_EQ(test::errorText(session->commandJoints(q)), "");
@@ -516,13 +512,12 @@ TEST_F(SessionRules, AReplayIsRefusedBeforeTheRobotReportedItsJoints) {
   FakeRealLink& link = attachFake();
   link.state = LinkState::Waiting;
   link.reported = false;
-  std::string why;
-  EXPECT_EQ(session->control().beginReplay(why), nullptr);
-  EXPECT_EQ(why, "the robot link is waiting: the robot has not reported its joints yet");
+  EXPECT_EQ(test::errorText(session->control().beginReplay()),
+            "the robot link is waiting: the robot has not reported its joints yet");
   EXPECT_FALSE(session->control().controller().has_value());
   link.state = LinkState::Connected;
   link.reported = true;
-  EXPECT_NE(session->control().beginReplay(why), nullptr) << why;
+  EXPECT_EQ(test::errorText(session->control().beginReplay()), "");
 }
 
 TEST_F(SessionRules, ARegistrationRestoredFromACellIsUnverifiedUntilAcceptedAgain) {

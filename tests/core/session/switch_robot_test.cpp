@@ -191,7 +191,6 @@ TEST_F(SwitchRobot, ARefusedSwitchLeavesEverythingAsItWas) {
   const Eigen::Isometry3d place(Eigen::Translation3d(1, 2, 0));
   session->placement().placeManually(place);
   ASSERT_EQ(test::errorText(session->link().startRecording(RecorderSettings{})), "");
-  std::string why;
   session->takeEvents();
   const std::uint64_t generation = session->placement().generation();
 
@@ -216,7 +215,7 @@ TEST_F(SwitchRobot, ARefusedSwitchLeavesEverythingAsItWas) {
   EXPECT_TRUE(session->link().recording());
   ASSERT_TRUE(session->link().stopRecording());
 
-  ASSERT_NE(session->control().beginReplay(why), nullptr) << why;
+  ASSERT_EQ(test::errorText(session->control().beginReplay()), "");
   session->takeEvents();
   refused = session->switchRobot(seven);
   ASSERT_FALSE(refused);
