@@ -119,8 +119,9 @@ int rsiSim(const std::vector<std::string>& argv) {
   }
   // This thread plays the controller's clock (a KR C4 keeps it on its own machine).
   requestRealtime("rsi-sim", nullptr, kCycleThreadPriority, "the controller's cycle thread");
-  const RsiControllerSimResult result = runRsiControllerSim(settings, &robot.kinematics);
-  if (!result.error.empty()) throw std::runtime_error(result.error);
+  const Result<RsiControllerSimResult> ran = runRsiControllerSim(settings, &robot.kinematics);
+  if (!ran) throw std::runtime_error(ran.error().text());
+  const RsiControllerSimResult& result = *ran;
   if (trace_file) {
     std::vector<Waypoint> samples;
     samples.reserve(result.trace_deg.size());

@@ -97,8 +97,9 @@ int rsiDoctor(const std::vector<std::string>& argv) {
   if (const Result<void> problem = validateRsiDoctorSettings(settings); !problem)
     throw UsageError(problem.error().text());
 
-  const RsiDoctorReport report = runRsiDoctor(settings, robot.kinematics);
-  if (!report.error.empty()) throw std::runtime_error(report.error);
+  const Result<RsiDoctorReport> ran = runRsiDoctor(settings, robot.kinematics);
+  if (!ran) throw std::runtime_error(ran.error().text());
+  const RsiDoctorReport& report = *ran;
   std::cerr << "rsi-doctor: " << report.verdict << '\n';
   for (const std::string& line : report.details) std::cerr << "  " << line << '\n';
   printJson(reportJson(report));

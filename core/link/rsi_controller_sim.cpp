@@ -362,17 +362,15 @@ Result<void> validateRsiControllerSimSettings(const RsiControllerSimSettings& s)
   return ok();
 }
 
-RsiControllerSimResult runRsiControllerSim(const RsiControllerSimSettings& settings,
-                                           const KinematicModel* model,
-                                           const std::atomic<bool>* stop) {
+Result<RsiControllerSimResult> runRsiControllerSim(const RsiControllerSimSettings& settings,
+                                                   const KinematicModel* model,
+                                                   const std::atomic<bool>* stop) {
   if (const Result<void> problem = validateRsiControllerSimSettings(settings); !problem)
     throw LoadError("", 0, "RSI controller simulator", problem.error().text());
-  RsiControllerSimResult result;
   UdpSocket socket;
-  if (const Result<void> connected = socket.connect(settings.host, settings.port); !connected) {
-    result.error = connected.error().text();
-    return result;
-  }
+  if (Result<void> connected = socket.connect(settings.host, settings.port); !connected)
+    return connected.error();
+  RsiControllerSimResult result;
   Controller controller(settings, model, socket, result);
   controller.run(stop);
   return result;

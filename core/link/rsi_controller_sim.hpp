@@ -78,7 +78,6 @@ struct RsiControllerSimSettings {
 Result<void> validateRsiControllerSimSettings(const RsiControllerSimSettings& settings);
 
 struct RsiControllerSimResult {
-  std::string error;                ///< set when the socket could not be opened (nothing ran)
   std::uint64_t cycles = 0;         ///< packets due (sent or dropped)
   std::uint64_t answers = 0;        ///< answers that made their cycle
   std::uint64_t late_answers = 0;   ///< cycles without a timely valid answer (the Delay counter)
@@ -105,9 +104,9 @@ struct RsiControllerSimResult {
 
 /// Runs the controller until duration_s, `stop`, or the RSI timeout. `model` (optional, 6
 /// joints) fills RIst/RSol by forward kinematics; without it they are zero. Throws LoadError
-/// when the settings are invalid.
-RsiControllerSimResult runRsiControllerSim(const RsiControllerSimSettings& settings,
-                                           const KinematicModel* model = nullptr,
-                                           const std::atomic<bool>* stop = nullptr);
+/// when the settings are invalid; the socket's error (nothing ran) when it cannot be opened.
+Result<RsiControllerSimResult> runRsiControllerSim(const RsiControllerSimSettings& settings,
+                                                   const KinematicModel* model = nullptr,
+                                                   const std::atomic<bool>* stop = nullptr);
 
 }  // namespace hg

@@ -115,20 +115,16 @@ Result<void> validateRsiDoctorSettings(const RsiDoctorSettings& s) {
   return ok();
 }
 
-RsiDoctorReport runRsiDoctor(const RsiDoctorSettings& settings, const KinematicModel& model,
-                             const std::atomic<bool>* stop) {
+Result<RsiDoctorReport> runRsiDoctor(const RsiDoctorSettings& settings, const KinematicModel& model,
+                                     const std::atomic<bool>* stop) {
   if (const Result<void> problem = validateRsiDoctorSettings(settings); !problem)
     throw LoadError("", 0, "RSI doctor", problem.error().text());
   RsiDoctorObservation o;
   UdpSocket socket;
-  if (const Result<void> bound = socket.bind(settings.bind_address, settings.port,
-                                             /*kernel_timestamps=*/true);
-      !bound) {
-    RsiDoctorReport report;
-    report.error = bound.error().text();
-    report.listen = settings.bind_address + ":" + std::to_string(settings.port);
-    return report;
-  }
+  if (Result<void> bound = socket.bind(settings.bind_address, settings.port,
+                                       /*kernel_timestamps=*/true);
+      !bound)
+    return bound.error();
   const std::string sen_type = settings.config ? settings.config->sen_type : settings.sen_type;
   std::array<char, rsi::kMaxDatagramBytes + 1> buffer{};
   std::array<char, rsi::kMaxAnswerBytes> answer{};

@@ -73,8 +73,7 @@ struct RsiDoctorObservation {
 };
 
 struct RsiDoctorReport {
-  std::string error;  ///< the port could not be opened (nothing ran)
-  bool ok = false;    ///< no problem found
+  bool ok = false;  ///< no problem found
   std::string verdict;
   std::vector<std::string> problems;  ///< every problem found, the verdict's first
   std::vector<std::string> details;   ///< the measurements, one line each
@@ -90,9 +89,9 @@ struct RsiDoctorReport {
 };
 
 /// Listens and answers for settings.duration_s, then diagnoses. Throws LoadError when the
-/// settings are invalid; a port that cannot be opened is `error`.
-RsiDoctorReport runRsiDoctor(const RsiDoctorSettings& settings, const KinematicModel& model,
-                             const std::atomic<bool>* stop = nullptr);
+/// settings are invalid; the socket's error (kind Io, nothing ran) when the port cannot be opened.
+Result<RsiDoctorReport> runRsiDoctor(const RsiDoctorSettings& settings, const KinematicModel& model,
+                                     const std::atomic<bool>* stop = nullptr);
 
 /// The verdict from what was observed.
 RsiDoctorReport diagnoseRsi(const RsiDoctorObservation& observed, const RsiDoctorSettings& settings,

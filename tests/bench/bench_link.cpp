@@ -148,7 +148,9 @@ void BM_Loopback(benchmark::State& state) {
     for (int i = 0; i < 6; ++i) sim.start_axes_rad[i] = hg::test::kr5Home()[i];
     sim.timeout = 1u << 30;  // measure, never stop
     hg::RsiControllerSimResult result;
-    std::thread controller([&] { result = hg::runRsiControllerSim(sim, &kr5().kinematics); });
+    std::thread controller([&] {
+      if (auto ran = hg::runRsiControllerSim(sim, &kr5().kinematics)) result = *ran;
+    });
     // Alternate between two targets so that the generator works all the time.
     hg::JointVector a(6), b(6);
     a << 0.3, -1.3, 1.3, 0.4, 1.2, 0.5;

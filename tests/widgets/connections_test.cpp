@@ -21,6 +21,8 @@
 #include <QUdpSocket>
 #include <QXmlStreamReader>
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -31,7 +33,9 @@
 #include "bridge/resource_paths.hpp"
 #include "core/headset/pairing_qr.hpp"
 #include "core/link/rsi_controller_sim.hpp"
+#include "core/link/udp_socket.hpp"
 #include "tests/bridge/bridge_test_support.hpp"
+#include "tests/support/error_text.hpp"
 #include "widgets/panels/connections_panel.hpp"
 #include "widgets/panels/controller_files_dialog.hpp"
 #include "widgets/panels/latency_meter.hpp"
@@ -327,12 +331,12 @@ class ConnectionsTest : public QObject {
     sim.port = port;
     sim.cycle_s = 0.012;
     sim.duration_s = 3.0;
-    RsiControllerSimResult played;
+    Result<RsiControllerSimResult> played = RsiControllerSimResult{};
     std::thread controller([&] { played = runRsiControllerSim(sim); });
     const bool done = test::waitFor([&] { return !doctor->running(); }, 20000);
     controller.join();
     QVERIFY(done);
-    QVERIFY2(played.error.empty(), played.error.c_str());
+    QVERIFY2(played, (played ? std::string() : played.error().text()).c_str());
     const QStringList lines = doctor->resultLines();
     qInfo("Test Connection against RsiControllerSim: %s", qPrintable(lines.join(" | ")));
     QCOMPARE(lines.value(0), QString("all good: the controller sends every 12 ms and takes the "
@@ -371,6 +375,22 @@ class ConnectionsTest : public QObject {
     QVERIFY2(doctor->resultLines().value(0).startsWith(m_dir.path() + "/headset-token"),
              qPrintable(doctor->resultLines().join('\n')));
     doctor->configEdit()->clear();
+  }
+
+  void testConnectionSaysWhyItCannotListen() {
+    UdpSocket taken;  // another program holds the RSI port
+    QCOMPARE(test::errorText(taken.bind("127.0.0.1", 0)), std::string());
+    const int port = taken.localPort();
+    m_panel->rsiHostEdit()->setText("127.0.0.1");
+    m_panel->rsiPortBox()->setValue(port);
+    RsiDoctorBox* doctor = m_panel->doctorBox();
+    doctor->secondsBox()->setValue(0.5);
+    QVERIFY(doctor->start());
+    QVERIFY(test::waitFor([&] { return !doctor->running(); }, 10000));
+    QCOMPARE(doctor->resultLines(),
+             QStringList{QString("Cannot listen on 127.0.0.1:%1: cannot bind UDP 127.0.0.1:%1: %2")
+                             .arg(port)
+                             .arg(QString::fromUtf8(std::strerror(EADDRINUSE)))});
   }
 
   void testConnectionCancelsAndRefusesWhileServing() {

@@ -79,7 +79,7 @@ RsiDoctorBox::RsiDoctorBox(SessionController& controller, const QLineEdit& host,
     else
       start();
   });
-  connect(&m_watcher, &QFutureWatcher<RsiDoctorReport>::finished, this, [this] {
+  connect(&m_watcher, &QFutureWatcher<Result<RsiDoctorReport>>::finished, this, [this] {
     m_tick.stop();
     m_running = false;
     if (m_cancelled)
@@ -134,17 +134,17 @@ bool RsiDoctorBox::start() {
   m_stop = std::make_shared<std::atomic<bool>>(false);
   m_cancelled = false;
   m_duration_s = settings.duration_s;
-  m_watcher.setFuture(QtConcurrent::run(
-      [settings, model = session->robot().kinematics(), stop = m_stop]() -> RsiDoctorReport {
-        try {
-          return runRsiDoctor(settings, model, stop.get());
-        } catch (const std::exception& e) {
-          RsiDoctorReport failed;
-          failed.error = e.what();
-          failed.listen = settings.bind_address + ":" + std::to_string(settings.port);
-          return failed;
-        }
-      }));
+  m_watcher.setFuture(QtConcurrent::run([settings, model = session->robot().kinematics(),
+                                         stop = m_stop]() -> Result<RsiDoctorReport> {
+    const std::string listen = settings.bind_address + ":" + std::to_string(settings.port);
+    try {
+      Result<RsiDoctorReport> ran = runRsiDoctor(settings, model, stop.get());
+      if (!ran) return fail(ran.error().kind, listen, ran.error().message);
+      return ran;
+    } catch (const std::exception& e) {
+      return fail(ErrorKind::InvalidArgument, listen, e.what());
+    }
+  }));
   m_clock.start();
   m_progress->setValue(0);
   m_tick.start();
@@ -163,13 +163,14 @@ void RsiDoctorBox::cancel() {
   m_stop->store(true);
 }
 
-void RsiDoctorBox::showResult(const RsiDoctorReport& report) {
-  if (!report.error.empty()) {
-    showLines(
-        {tr("Cannot listen on %1: %2")
-             .arg(QString::fromStdString(report.listen), QString::fromStdString(report.error))});
+void RsiDoctorBox::showResult(const Result<RsiDoctorReport>& ran) {
+  if (!ran) {
+    showLines({tr("Cannot listen on %1: %2")
+                   .arg(QString::fromStdString(ran.error().where),
+                        QString::fromStdString(ran.error().message))});
     return;
   }
+  const RsiDoctorReport& report = *ran;
   QStringList lines{QString::fromStdString(report.verdict)};
   for (const std::string& line : report.details) lines << QString::fromStdString(line);
   showLines(lines);

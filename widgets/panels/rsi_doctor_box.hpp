@@ -57,7 +57,8 @@ class RsiDoctorBox : public QWidget {
   void finished();
 
  private:
-  void showResult(const RsiDoctorReport& report);
+  /// The report, or why nothing ran (the error's `where` is the address listened on).
+  void showResult(const Result<RsiDoctorReport>& ran);
   void showLines(const QStringList& lines);
   void updateControls();
 
@@ -77,7 +78,7 @@ class RsiDoctorBox : public QWidget {
   double m_duration_s = 0.0;
   QElapsedTimer m_clock;
   QTimer m_tick;
-  QFutureWatcher<RsiDoctorReport> m_watcher;
+  QFutureWatcher<Result<RsiDoctorReport>> m_watcher;
 };
 
 }  // namespace hg

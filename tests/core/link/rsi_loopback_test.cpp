@@ -7,9 +7,12 @@
 // CI machines. The benchmark (hg_bench_link) reports the real figures.
 #include <gtest/gtest.h>
 
+#include <cerrno>
+#include <cstring>
 #include <thread>
 
 #include "core/link/rsi_controller_sim.hpp"
+#include "core/link/rsi_doctor.hpp"
 #include "core/link/rsi_link.hpp"
 #include "core/link/udp_socket.hpp"
 #include "tests/core/link/link_test_support.hpp"
@@ -51,14 +54,17 @@ class SimThread {
     m_stop = true;
     if (m_thread.joinable()) m_thread.join();
   }
+  /// The run's counters; a socket that could not be opened fails the test (empty counters).
   const RsiControllerSimResult& join() {
     m_thread.join();
-    return m_result;
+    EXPECT_EQ(test::errorText(m_result), "");
+    static const RsiControllerSimResult kNothingRan;
+    return m_result ? *m_result : kNothingRan;
   }
 
  private:
   std::atomic<bool> m_stop{false};
-  RsiControllerSimResult m_result;
+  Result<RsiControllerSimResult> m_result = RsiControllerSimResult{};
   std::thread m_thread;
 };
 
@@ -113,7 +119,6 @@ TEST(RsiLoopback, FourMillisecondCyclesReachTheTarget) {
   ASSERT_TRUE(link.setTarget(target));
   const RsiControllerSimResult result = sim.join();
   const RsiStatistics stats = link.rsiStatistics();
-  ASSERT_TRUE(result.error.empty()) << result.error;
 
   EXPECT_FALSE(result.stopped_on_timeout);
   EXPECT_GE(result.cycles, 700u);
@@ -291,8 +296,9 @@ TEST(RsiLoopback, TheSimulatorStopsRsiWhenNobodyAnswers) {
   }
   RsiControllerSimSettings settings = simSettings(port, 5.0);
   settings.timeout = 10;
-  const RsiControllerSimResult result = runRsiControllerSim(settings);
-  ASSERT_TRUE(result.error.empty()) << result.error;
+  const Result<RsiControllerSimResult> ran = runRsiControllerSim(settings);
+  ASSERT_EQ(test::errorText(ran), "");
+  const RsiControllerSimResult& result = *ran;
   EXPECT_TRUE(result.stopped_on_timeout);
   EXPECT_EQ(result.late_answers, 11u);
   EXPECT_EQ(result.cycles, 11u);
@@ -307,7 +313,9 @@ TEST(RsiLoopback, AnswersOfTheWrongTypeDoNotCount) {
   ASSERT_EQ(test::errorText(link.connect()), "");
   RsiControllerSimSettings sim = simSettings(link.port(), 5.0);
   sim.timeout = 20;
-  const RsiControllerSimResult result = runRsiControllerSim(sim);
+  const Result<RsiControllerSimResult> ran = runRsiControllerSim(sim);
+  ASSERT_EQ(test::errorText(ran), "");
+  const RsiControllerSimResult& result = *ran;
   EXPECT_TRUE(result.stopped_on_timeout);
   EXPECT_EQ(result.bad_answers, 21u);
   EXPECT_EQ(result.answers, 0u);
@@ -334,6 +342,29 @@ TEST(RsiLoopback, RejectsTargetsOutsideTheLimits) {
   EXPECT_FALSE(link.setTarget(outside));
   EXPECT_FALSE(link.setTarget(JointVector::Zero(3)));
   EXPECT_EQ(link.statistics().rejected_targets, 2u);
+}
+
+TEST(RsiLoopback, TheDoctorAndTheSimulatorRunNothingWhenTheirSocketCannotBeOpened) {
+  UdpSocket taken;  // the doctor's port, already bound
+  ASSERT_EQ(test::errorText(taken.bind("127.0.0.1", 0)), "");
+  const int port = taken.localPort();
+  RsiDoctorSettings doctor;
+  doctor.bind_address = "127.0.0.1";
+  doctor.port = port;
+  doctor.duration_s = 0.1;
+  const Result<RsiDoctorReport> listened = runRsiDoctor(doctor, kr5());
+  ASSERT_FALSE(listened);
+  EXPECT_EQ(listened.error().kind, ErrorKind::Io);
+  EXPECT_EQ(listened.error().text(),
+            "cannot bind UDP 127.0.0.1:" + std::to_string(port) + ": " + std::strerror(EADDRINUSE));
+  // UDP to the broadcast address needs SO_BROADCAST, which a controller's socket never sets.
+  RsiControllerSimSettings sim = simSettings(49152, 0.1);
+  sim.host = "255.255.255.255";
+  const Result<RsiControllerSimResult> played = runRsiControllerSim(sim);
+  ASSERT_FALSE(played);
+  EXPECT_EQ(played.error().kind, ErrorKind::Io);
+  EXPECT_EQ(played.error().text(),
+            std::string("cannot connect UDP to 255.255.255.255:49152: ") + std::strerror(EACCES));
 }
 
 }  // namespace

@@ -124,7 +124,7 @@ TEST(CollisionScene, TheRobotsOwnPointsAreCutAtTheJointsTheRobotReportedOverRsi)
   controller.duration_s = 0;  // until stopped
   for (int i = 0; i < 6; ++i) controller.start_axes_rad[i] = reported[i];
   std::atomic<bool> stop{false};
-  std::thread robot([&] { runRsiControllerSim(controller, &kin, &stop); });
+  std::thread robot([&] { (void)runRsiControllerSim(controller, &kin, &stop); });
   const bool in_place = stepUntil(runner, 30.0, [&] {
     return runner.scene().status() == CollisionScene::Status::InPlace ||
            runner.scene().status() == CollisionScene::Status::Failed;
