@@ -112,7 +112,8 @@ bool HeadsetServerAdapter::start(const QString& address, quint16 port, std::stri
           [this](const QString& text) { emit message(SessionController::Info, text); });
   connect(m_server.get(), &server::HeadsetServer::connectionsChanged, this,
           &HeadsetServerAdapter::onStateUpdated);
-  if (!m_server->start(error)) {
+  if (const Result<void> started = m_server->start(); !started) {
+    error = started.error().text();
     m_server.reset();
     emit message(SessionController::Error,
                  tr("Headset server: %1").arg(QString::fromStdString(error)));

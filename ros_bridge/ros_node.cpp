@@ -96,7 +96,7 @@ RosNode::RosNode(Session& session, RosNodeSettings settings)
 
 RosNode::~RosNode() { stop(); }
 
-bool RosNode::start(std::string& error) {
+Result<void> RosNode::start() {
   Impl& impl = *m_impl;
   TransportSettings transport;
   transport.master_uri = impl.settings.master_uri;
@@ -110,8 +110,10 @@ bool RosNode::start(std::string& error) {
     ++impl.counters.stops;
     impl.session.stop(StopReason::StopCommand);
   };
+  std::string error;  // the transport is ROS 1's, C++17, in its own style
   impl.started = impl.transport.start(transport, std::move(handlers), error);
-  return impl.started;
+  if (!impl.started) return fail(ErrorKind::Unavailable, "", error);
+  return ok();
 }
 
 void RosNode::spinOnce() {

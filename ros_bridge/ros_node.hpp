@@ -52,9 +52,9 @@ class RosNode {
   RosNode(const RosNode&) = delete;
   RosNode& operator=(const RosNode&) = delete;
 
-  /// Joins the ROS node (ros_runtime.hpp), advertises, subscribes and opens the bag. False with
-  /// `error` when no master answers or the bag cannot be written.
-  bool start(std::string& error);
+  /// Joins the ROS node (ros_runtime.hpp), advertises, subscribes and opens the bag; the error
+  /// says why not (no master answers, the bag cannot be written).
+  Result<void> start();
   /// Owner thread, at ≥ 100 Hz: hand and stop callbacks into the session; publishes at the rates.
   void spinOnce();
   /// The scan to publish (world frame, metres), latched, once per call.

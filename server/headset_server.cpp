@@ -148,7 +148,7 @@ HeadsetServer::HeadsetServer(Session& session, headset::HubSettings hub,
 
 HeadsetServer::~HeadsetServer() { stop(); }
 
-bool HeadsetServer::start(std::string& error) {
+Result<void> HeadsetServer::start() {
   stop();
   m_tls = m_settings.tls == TlsMode::On ||
           (m_settings.tls == TlsMode::Auto && !m_settings.address.isLoopback());
@@ -187,9 +187,8 @@ bool HeadsetServer::start(std::string& error) {
       m_http->sslSetup(cert, key);
       m_fingerprint = QString::fromStdString(identity.fingerprint);
     } catch (const std::exception& e) {
-      error = std::string("TLS: ") + e.what();
       m_http.reset();
-      return false;
+      return fail(ErrorKind::Io, "", std::string("TLS: ") + e.what());
     }
   }
   m_hub_settings.fingerprint = m_fingerprint.toStdString();
@@ -198,11 +197,11 @@ bool HeadsetServer::start(std::string& error) {
           &HeadsetServer::acceptWebSocket);
   m_port = m_http->listen(m_settings.address, m_settings.port);
   if (m_port == 0) {
-    error = "cannot listen on " + m_settings.address.toString().toStdString() + ":" +
-            std::to_string(m_settings.port) + " (the port may be in use)";
     m_http.reset();
     m_hub.reset();
-    return false;
+    return fail(ErrorKind::Io, "",
+                "cannot listen on " + m_settings.address.toString().toStdString() + ":" +
+                    std::to_string(m_settings.port) + " (the port may be in use)");
   }
   const double rate = std::clamp(m_settings.state_rate_hz, 30.0, 60.0);
   m_state_timer.start(static_cast<int>(1000.0 / rate));
@@ -210,7 +209,7 @@ bool HeadsetServer::start(std::string& error) {
   m_page_url =
       QStringLiteral("%1://%2:%3/").arg(m_tls ? "https" : "http", hostFor(QString())).arg(m_port);
   emit logMessage(tr("Headset server listening on %1").arg(url()));
-  return true;
+  return ok();
 }
 
 void HeadsetServer::stop() {

@@ -47,8 +47,8 @@ class HeadsetServer : public QObject {
                 QObject* parent = nullptr);
   ~HeadsetServer() override;
 
-  /// Binds and listens. False with `error` (e.g. the port is taken, the certificate failed).
-  bool start(std::string& error);
+  /// Binds and listens; the error says why not (the port is taken, the certificate failed).
+  Result<void> start();
   void stop();
   bool listening() const;
   quint16 port() const { return m_port; }

@@ -282,7 +282,6 @@ int serve(const std::vector<std::string>& argv) {
   resolveAgainstModel(options, session.robot().model(), session.robot().kinematics());
   const ServeOptions& o = options;
   SessionRunner runner(session);
-  std::string error;
   installInterruptHandlers();
   if (const Result<void> started = runner.start(o.setup); !started)
     throw UsageError(started.error().text());
@@ -293,7 +292,8 @@ int serve(const std::vector<std::string>& argv) {
     settings.master_uri = *o.ros_master;
     settings.bag_file = o.rosbag_file;
     ros = std::make_unique<ros_bridge::RosNode>(session, settings);
-    if (!ros->start(error)) throw UsageError("--ros: " + error);
+    if (const Result<void> joined = ros->start(); !joined)
+      throw UsageError("--ros: " + joined.error().text());
     if (!o.setup.scan_file.empty()) {
       const Scan scan = loadScan(o.setup.scan_file);
       ros->setScan(scan.isMesh() ? scan.mesh.vertices : scan.cloud.points);
@@ -313,7 +313,8 @@ int serve(const std::vector<std::string>& argv) {
     hub.model_load = o.setup.session.model;
     hub.probe_latency = o.headset->probe_latency;
     headset = std::make_unique<server::HeadsetServer>(session, hub, o.headset->server);
-    if (!headset->start(error)) throw UsageError("--headset: " + error);
+    if (const Result<void> listening = headset->start(); !listening)
+      throw UsageError("--headset: " + listening.error().text());
     std::cerr << "handguide-cli serve: headset server on " << headset->url().toStdString()
               << ", page " << headset->pageUrl().toStdString();
     if (headset->tls())

@@ -3,6 +3,11 @@
 // and the motion limits.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <Eigen/Geometry>
 #include <csignal>
 #include <nlohmann/json.hpp>
@@ -72,6 +77,30 @@ TEST(CliServe, ABadRobotIsAClearError) {
   EXPECT_EQ(robot.status, 2);
   EXPECT_EQ(robot.err,
             "handguide-cli serve: --robot must be sim, rsi:HOST:PORT or ros, got 'ur5'\n");
+}
+
+TEST(CliServe, AHeadsetPortInUseIsAClearError) {
+  // Another program listens on the headset's port.
+  const int taken = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(taken, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(taken, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(::listen(taken, 1), 0);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(::getsockname(taken, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  const std::string port = std::to_string(ntohs(address.sin_port));
+  const std::filesystem::path token = test::writeTemp("headset-token", "");
+  std::filesystem::remove(token);  // created by serve
+  const auto served = test::runCli({"serve", "--robot", "sim", "--duration", "0.1", "--headset",
+                                    "127.0.0.1:" + port, "--token-file", token.string()});
+  ::close(taken);
+  EXPECT_EQ(served.status, 2);
+  // The last line (Qt's HTTP server logs its own before it).
+  const std::string said = "handguide-cli serve: --headset: cannot listen on 127.0.0.1:" + port +
+                           " (the port may be in use)\n";
+  EXPECT_TRUE(served.err.ends_with("\n" + said) || served.err == said) << served.err;
 }
 
 TEST(CliServe, AHandTimeoutOverTwoTenthsIsRefusedForARealRobotOnly) {
