@@ -119,8 +119,9 @@ int rsiSim(const std::vector<std::string>& argv) {
   }
   // This thread plays the controller's clock (a KR C4 keeps it on its own machine).
   requestRealtime("rsi-sim", nullptr, kCycleThreadPriority, "the controller's cycle thread");
-  const RsiControllerSimResult result = runRsiControllerSim(settings, &robot.kinematics);
-  if (!result.error.empty()) throw std::runtime_error(result.error);
+  const Result<RsiControllerSimResult> ran = runRsiControllerSim(settings, &robot.kinematics);
+  if (!ran) throw std::runtime_error(ran.error().text());
+  const RsiControllerSimResult& result = *ran;
   if (trace_file) {
     std::vector<Waypoint> samples;
     samples.reserve(result.trace_deg.size());
@@ -199,8 +200,8 @@ int rsiLink(const std::vector<std::string>& argv) {
 
   SessionRunner runner(session);
   installInterruptHandlers();
-  std::string error;
-  if (!runner.start(setup, error)) throw std::runtime_error(error);
+  if (const Result<void> started = runner.start(setup); !started)
+    throw std::runtime_error(started.error().text());
   requestRealtime("rsi-link", session.link().get());
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
   // --target goes once, after the robot first reported its joints. A controller that restarts
