@@ -1,6 +1,9 @@
 #include "core/registration/kd_tree.hpp"
 
 #include <algorithm>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace hg {
 namespace {
@@ -33,11 +36,15 @@ KdTree::KdTree(const std::vector<Eigen::Vector3f>& points, int leaf_size)
   for (std::size_t i = 0; i < points.size(); ++i) records[i] = {points[i], static_cast<int>(i)};
   m_nodes.reserve(2 * points.size() / static_cast<std::size_t>(m_leaf_size) + 2);
   buildNode(records, 0, static_cast<int>(points.size()), 0);
-  m_points.resize(points.size());
+  m_x.assign(points.size() + 3, 0.0f);
+  m_y.assign(points.size() + 3, 0.0f);
+  m_z.assign(points.size() + 3, 0.0f);
   m_index.resize(points.size());
   m_position.resize(points.size());
   for (std::size_t i = 0; i < records.size(); ++i) {
-    m_points[i] = records[i].p;
+    m_x[i] = records[i].p.x();
+    m_y[i] = records[i].p.y();
+    m_z[i] = records[i].p.z();
     m_index[i] = records[i].index;
     m_position[static_cast<std::size_t>(records[i].index)] = static_cast<int>(i);
   }
@@ -88,7 +95,7 @@ void KdTree::search(const Eigen::Vector3f& query, Limit limit, Visit visit) cons
     for (;;) {
       const Node& n = m_nodes[node];
       if (n.dim < 0) {
-        for (int i = n.a; i < n.b; ++i) visit(i, (m_points[i] - query).squaredNorm());
+        for (int i = n.a; i < n.b; ++i) visit(i, distance2(i, query));
         break;
       }
       const float diff = query[n.dim] - n.split;
@@ -105,21 +112,87 @@ KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distanc
   return nearest(query, max_distance2, -1);
 }
 
+float KdTree::distance2(int i, const Eigen::Vector3f& query) const {
+  const auto at = static_cast<std::size_t>(i);
+  const float dx = m_x[at] - query.x(), dy = m_y[at] - query.y(), dz = m_z[at] - query.z();
+  return dx * dx + (dy * dy + dz * dz);
+}
+
+void KdTree::nearestInLeaf(int begin, int end, const Eigen::Vector3f& query, Neighbor& best) const {
+  // The leaf's least distance first (four points at a time), then the first point reaching it:
+  // the same answer as a scan in order that keeps only strictly closer points.
+  float least = best.distance2;
+#if defined(__SSE2__)
+  const __m128 qx = _mm_set1_ps(query.x()), qy = _mm_set1_ps(query.y()),
+               qz = _mm_set1_ps(query.z());
+  const __m128i lane = _mm_set_epi32(3, 2, 1, 0);
+  __m128 low = _mm_set1_ps(least);
+  for (int i = begin; i < end; i += 4) {
+    const auto at = static_cast<std::size_t>(i);
+    const __m128 dx = _mm_sub_ps(_mm_loadu_ps(&m_x[at]), qx);
+    const __m128 dy = _mm_sub_ps(_mm_loadu_ps(&m_y[at]), qy);
+    const __m128 dz = _mm_sub_ps(_mm_loadu_ps(&m_z[at]), qz);
+    const __m128 d2 =
+        _mm_add_ps(_mm_mul_ps(dx, dx), _mm_add_ps(_mm_mul_ps(dy, dy), _mm_mul_ps(dz, dz)));
+    // Lanes past the leaf's end keep `low` (MINPS returns its second operand on NaN too).
+    const __m128 inside = _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_set1_epi32(end - i), lane));
+    low = _mm_min_ps(_mm_or_ps(_mm_and_ps(inside, d2), _mm_andnot_ps(inside, low)), low);
+  }
+  low = _mm_min_ps(low, _mm_shuffle_ps(low, low, _MM_SHUFFLE(1, 0, 3, 2)));
+  low = _mm_min_ps(low, _mm_shuffle_ps(low, low, _MM_SHUFFLE(2, 3, 0, 1)));
+  least = _mm_cvtss_f32(low);
+#else
+  for (int i = begin; i < end; ++i) {
+    const float d2 = distance2(i, query);
+    least = d2 < least ? d2 : least;
+  }
+#endif
+  if (!(least < best.distance2)) return;
+  for (int i = begin; i < end; ++i) {
+    if (distance2(i, query) == least) {
+      best = {i, least};
+      return;
+    }
+  }
+}
+
 KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distance2,
                                  int hint) const {
   Neighbor best{-1, max_distance2};
   if (m_nodes.empty()) return best;
   if (hint >= 0 && static_cast<std::size_t>(hint) < m_position.size()) {
     const int at = m_position[static_cast<std::size_t>(hint)];
-    const float d2 = (m_points[static_cast<std::size_t>(at)] - query).squaredNorm();
+    const float d2 = distance2(at, query);
     if (d2 < max_distance2) best = {at, d2};
   }
-  search(
-      query, [&] { return best.distance2; },
-      [&](int i, float d2) {
-        if (d2 < best.distance2) best = {i, d2};
-      });
-  if (best.index >= 0) best.index = m_index[best.index];
+  // search()'s order with the far child always stacked: a cell whose bound exceeds the best
+  // distance when it is stacked still does when it is taken, so the same leaves are scanned.
+  struct Entry {
+    int node;
+    float bound;
+  };
+  Entry stack[64];  // one far child per level: depth ≤ 61
+  int top = 0;
+  int node = 0;
+  float bound = 0.0f;
+  for (;;) {
+    if (!(bound > best.distance2)) {
+      const Node* n = &m_nodes[static_cast<std::size_t>(node)];
+      while (n->dim >= 0) {
+        const float diff = query[n->dim] - n->split;
+        const bool left = diff < 0.0f;
+        stack[top++] = {left ? n->a : node + 1, std::max(bound, diff * diff)};
+        node = left ? node + 1 : n->a;
+        n = &m_nodes[static_cast<std::size_t>(node)];
+      }
+      nearestInLeaf(n->a, n->b, query, best);
+    }
+    if (top == 0) break;
+    --top;
+    node = stack[top].node;
+    bound = stack[top].bound;
+  }
+  if (best.index >= 0) best.index = m_index[static_cast<std::size_t>(best.index)];
   return best;
 }
 

@@ -22,8 +22,8 @@ class KdTree {
   /// Builds over a copy of `points` (indices refer to this vector).
   explicit KdTree(const std::vector<Eigen::Vector3f>& points, int leaf_size = 10);
 
-  std::size_t size() const { return m_points.size(); }
-  bool empty() const { return m_points.empty(); }
+  std::size_t size() const { return m_index.size(); }
+  bool empty() const { return m_index.empty(); }
   /// The nearest point strictly closer than sqrt(max_distance2); index −1 when none is.
   Neighbor nearest(const Eigen::Vector3f& query,
                    float max_distance2 = std::numeric_limits<float>::infinity()) const;
@@ -50,15 +50,22 @@ class KdTree {
     int index;
   };
   int buildNode(std::vector<Record>& records, int begin, int end, int depth);
+  /// The squared distance of tree point `i` to `query`, x² + (y² + z²) as Eigen's
+  /// `squaredNorm()` sums it, so every query reports the same value to the bit.
+  float distance2(int i, const Eigen::Vector3f& query) const;
+  /// Updates `best` (tree order) to the first point of [begin, end) strictly closer than it.
+  void nearestInLeaf(int begin, int end, const Eigen::Vector3f& query, Neighbor& best) const;
   /// Visits every leaf point whose cell may lie closer than `limit()` (squared; it may shrink as
   /// `visit(tree_index, d2)` sees points), nearest cells first along the way.
   template <class Limit, class Visit>
   void search(const Eigen::Vector3f& query, Limit limit, Visit visit) const;
 
   std::vector<Node> m_nodes;
-  std::vector<Eigen::Vector3f> m_points;  ///< in tree order
-  std::vector<int> m_index;               ///< tree order → input index
-  std::vector<int> m_position;            ///< input index → tree order
+  /// The points in tree order, one array per axis (a leaf's coordinates lie side by side for
+  /// the four-wide distance loop), each padded by three entries past the last point.
+  std::vector<float> m_x, m_y, m_z;
+  std::vector<int> m_index;     ///< tree order → input index
+  std::vector<int> m_position;  ///< input index → tree order
   int m_leaf_size = 10;
 };
 
