@@ -125,18 +125,41 @@ inline int floorToInt(float v) {
 /// How many of the blurred search's strongest peaks sharpen() re-scores.
 constexpr std::size_t kSharpenedPeaks = 128;
 
-/// The mean of `field` over points already turned by a pose's rotation (`rotated` = R·p) and
-/// moved by its translation `t`, 0..1.
-double fieldScore(const ClosenessField& field, const std::vector<Eigen::Vector3f>& rotated,
-                  const Eigen::Vector3f& t) {
+/// sharpen()'s local grid of moves: −5, 0 and +5 cm along each axis of the scan.
+constexpr int kMoves = 3;
+constexpr double kMoveStepM = 0.05;
+
+/// For each of the kMoves³ moves (a, b, c) of the local grid about `origin`, the sum over the
+/// points already turned by a pose's rotation (`rotated` = R·p) of `field` at the moved point,
+/// into `sums[(a·kMoves + b)·kMoves + c]`. A point's cell along x depends on the move's x alone
+/// (and so on), so each point's three cells per axis and nine columns are found once; the sums
+/// are of integers, so the same as move by move.
+void sumMoves(const ClosenessField& field, const std::vector<Eigen::Vector3f>& rotated,
+              const Eigen::Vector3d& origin, long (&sums)[kMoves * kMoves * kMoves]) {
+  std::fill(std::begin(sums), std::end(sums), 0L);
   const float inv = 1.0f / static_cast<float>(field.cell());
-  long sum = 0;
+  const Eigen::Vector3f& o = field.origin();
+  float moved[3][kMoves];  // the translation's coordinates, as (origin + step·(a, b, c)) has them
+  for (int k = 0; k < 3; ++k)
+    for (int m = 0; m < kMoves; ++m)
+      moved[k][m] = static_cast<float>(origin[k] + kMoveStepM * static_cast<double>(m - 1));
+  using U = unsigned;  // one compare per axis: negatives wrap to large values
   for (const auto& q : rotated) {
-    const Eigen::Vector3f g = (q + t - field.origin()) * inv;
-    sum += field.at(floorToInt(g.x()), floorToInt(g.y()), floorToInt(g.z()));
+    int cell[3][kMoves];
+    for (int k = 0; k < 3; ++k)
+      for (int m = 0; m < kMoves; ++m) cell[k][m] = floorToInt((q[k] + moved[k][m] - o[k]) * inv);
+    for (int a = 0; a < kMoves; ++a) {
+      if (U(cell[0][a]) >= U(field.dim(0))) continue;
+      for (int b = 0; b < kMoves; ++b) {
+        if (U(cell[1][b]) >= U(field.dim(1))) continue;
+        const std::uint8_t* values = field.row(cell[0][a], cell[1][b]);
+        if (!values) continue;
+        long* out = &sums[(a * kMoves + b) * kMoves];
+        for (int c = 0; c < kMoves; ++c)
+          if (U(cell[2][c]) < U(field.dim(2))) out[c] += values[cell[2][c]];
+      }
+    }
   }
-  return rotated.empty() ? 0.0
-                         : static_cast<double>(sum) / (255.0 * static_cast<double>(rotated.size()));
 }
 
 /// Re-scores the strongest peaks of the blurred search on a sharp field (2 cm cells, 6 cm
@@ -167,14 +190,20 @@ void sharpen(const Model& model, const PointCloud& scene, const HeadPosition& he
       const Eigen::Matrix3f R = T.linear().cast<float>();
       for (const auto& p : pts.points) rotated.push_back(R * p);
       const Eigen::Vector3d origin = T.translation();
-      for (int a = -1; a <= 1; ++a)
-        for (int b = -1; b <= 1; ++b)
-          for (int c = -1; c <= 1; ++c) {
-            T.translation() = origin + 0.05 * Eigen::Vector3d(a, b, c);
-            const double v = fieldScore(field, rotated, T.translation().cast<float>());
+      long sums[kMoves * kMoves * kMoves];
+      sumMoves(field, rotated, origin, sums);
+      // The field's mean (0..1) per move, the first best kept.
+      for (int a = 0; a < kMoves; ++a)
+        for (int b = 0; b < kMoves; ++b)
+          for (int c = 0; c < kMoves; ++c) {
+            const long sum = sums[(a * kMoves + b) * kMoves + c];
+            const double v = rotated.empty() ? 0.0
+                                             : static_cast<double>(sum) /
+                                                   (255.0 * static_cast<double>(rotated.size()));
             if (v > best) {
               best = v;
               best_T = T;
+              best_T.translation() = origin + kMoveStepM * Eigen::Vector3d(a - 1, b - 1, c - 1);
             }
           }
     }
