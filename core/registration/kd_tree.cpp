@@ -118,15 +118,17 @@ float KdTree::distance2(int i, const Eigen::Vector3f& query) const {
   return dx * dx + (dy * dy + dz * dz);
 }
 
-void KdTree::nearestInLeaf(int begin, int end, const Eigen::Vector3f& query, Neighbor& best) const {
-  // The leaf's least distance first (four points at a time), then the first point reaching it:
-  // the same answer as a scan in order that keeps only strictly closer points.
-  float least = best.distance2;
+inline void KdTree::nearestInLeaf(int begin, int end, const Eigen::Vector3f& query,
+                                  Neighbor& best) const {
 #if defined(__SSE2__)
+  // Four points at a time, each lane keeping its first strictly closer point; of the lanes
+  // holding the least distance the lowest index is the one a scan in order keeps.
   const __m128 qx = _mm_set1_ps(query.x()), qy = _mm_set1_ps(query.y()),
                qz = _mm_set1_ps(query.z());
-  const __m128i lane = _mm_set_epi32(3, 2, 1, 0);
-  __m128 low = _mm_set1_ps(least);
+  __m128 low = _mm_set1_ps(best.distance2);
+  __m128i low_index = _mm_set1_epi32(-1);
+  __m128i index = _mm_add_epi32(_mm_set1_epi32(begin), _mm_set_epi32(3, 2, 1, 0));
+  const __m128i last = _mm_set1_epi32(end - 1);
   for (int i = begin; i < end; i += 4) {
     const auto at = static_cast<std::size_t>(i);
     const __m128 dx = _mm_sub_ps(_mm_loadu_ps(&m_x[at]), qx);
@@ -134,26 +136,30 @@ void KdTree::nearestInLeaf(int begin, int end, const Eigen::Vector3f& query, Nei
     const __m128 dz = _mm_sub_ps(_mm_loadu_ps(&m_z[at]), qz);
     const __m128 d2 =
         _mm_add_ps(_mm_mul_ps(dx, dx), _mm_add_ps(_mm_mul_ps(dy, dy), _mm_mul_ps(dz, dz)));
-    // Lanes past the leaf's end keep `low` (MINPS returns its second operand on NaN too).
-    const __m128 inside = _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_set1_epi32(end - i), lane));
-    low = _mm_min_ps(_mm_or_ps(_mm_and_ps(inside, d2), _mm_andnot_ps(inside, low)), low);
+    // Closer (false on NaN) and within the leaf.
+    const __m128 closer =
+        _mm_andnot_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(index, last)), _mm_cmplt_ps(d2, low));
+    low = _mm_or_ps(_mm_and_ps(closer, d2), _mm_andnot_ps(closer, low));
+    const __m128i taken = _mm_castps_si128(closer);
+    low_index = _mm_or_si128(_mm_and_si128(taken, index), _mm_andnot_si128(taken, low_index));
+    index = _mm_add_epi32(index, _mm_set1_epi32(4));
   }
-  low = _mm_min_ps(low, _mm_shuffle_ps(low, low, _MM_SHUFFLE(1, 0, 3, 2)));
-  low = _mm_min_ps(low, _mm_shuffle_ps(low, low, _MM_SHUFFLE(2, 3, 0, 1)));
-  least = _mm_cvtss_f32(low);
+  alignas(16) float lane_d2[4];
+  alignas(16) int lane_index[4];
+  _mm_store_ps(lane_d2, low);
+  _mm_store_si128(reinterpret_cast<__m128i*>(lane_index), low_index);
+  // A lane's find lies strictly below the best on entry, so a tie is with another lane's find.
+  for (int j = 0; j < 4; ++j) {
+    if (lane_index[j] < 0) continue;
+    if (lane_d2[j] < best.distance2 || (lane_d2[j] == best.distance2 && lane_index[j] < best.index))
+      best = {lane_index[j], lane_d2[j]};
+  }
 #else
   for (int i = begin; i < end; ++i) {
     const float d2 = distance2(i, query);
-    least = d2 < least ? d2 : least;
+    if (d2 < best.distance2) best = {i, d2};
   }
 #endif
-  if (!(least < best.distance2)) return;
-  for (int i = begin; i < end; ++i) {
-    if (distance2(i, query) == least) {
-      best = {i, least};
-      return;
-    }
-  }
 }
 
 KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distance2,
