@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "core/registration/kd_tree.hpp"
 #include "core/registration/random.hpp"
@@ -52,21 +53,57 @@ TriangleMesh cropSphere(const TriangleMesh& mesh, const Eigen::Vector3d& centre,
   return out;
 }
 
+namespace {
+
+using VoxelKey = std::pair<std::uint64_t, std::uint32_t>;  ///< (voxel, point index)
+
+/// Sorts keys given in rising index order by voxel, ties in index order: the order std::sort
+/// gives the pairs. A stable least-significant-digit radix sort over the voxel's low `bits`,
+/// 11 bits a pass.
+void sortByVoxel(std::vector<VoxelKey>& keys, int bits) {
+  constexpr int kDigit = 11;
+  constexpr std::uint64_t kMask = (1u << kDigit) - 1;
+  std::vector<VoxelKey> sorted(keys.size());
+  std::vector<std::size_t> start(kMask + 2);
+  for (int shift = 0; shift < bits; shift += kDigit) {
+    std::fill(start.begin(), start.end(), 0);
+    for (const VoxelKey& k : keys) ++start[((k.first >> shift) & kMask) + 1];
+    for (std::size_t d = 1; d < start.size(); ++d) start[d] += start[d - 1];
+    for (const VoxelKey& k : keys) sorted[start[(k.first >> shift) & kMask]++] = k;
+    keys.swap(sorted);
+  }
+}
+
+int bitWidth(std::uint64_t v) {
+  int bits = 0;
+  for (; v; v >>= 1) ++bits;
+  return bits;
+}
+
+}  // namespace
+
 PointCloud voxelDownsample(const PointCloud& cloud, double voxel_m) {
   if (!(voxel_m > 0.0) || cloud.empty()) return cloud;
   Eigen::Vector3f lo = cloud.points.front();
   for (const auto& p : cloud.points) lo = lo.cwiseMin(p);
   const float inv = static_cast<float>(1.0 / voxel_m);
   // 21 bits per axis: 2,097,152 voxels along each, far beyond any room at millimetre voxels.
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(cloud.size());
+  std::vector<std::uint64_t> cells(3 * cloud.size());
+  std::uint64_t most[3] = {0, 0, 0};
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f g = ((cloud.points[i] - lo) * inv).array().floor();
-    const auto x = static_cast<std::uint64_t>(std::clamp(g.x(), 0.0f, 2097151.0f));
-    const auto y = static_cast<std::uint64_t>(std::clamp(g.y(), 0.0f, 2097151.0f));
-    const auto z = static_cast<std::uint64_t>(std::clamp(g.z(), 0.0f, 2097151.0f));
-    keys[i] = {(x << 42) | (y << 21) | z, static_cast<std::uint32_t>(i)};
+    for (int k = 0; k < 3; ++k) {
+      cells[3 * i + k] = static_cast<std::uint64_t>(std::clamp(g[k], 0.0f, 2097151.0f));
+      most[k] = std::max(most[k], cells[3 * i + k]);
+    }
   }
-  std::sort(keys.begin(), keys.end());
+  // The voxel as (x, y, z) in as few bits as the cloud's extent needs, in the same order.
+  const int y_shift = bitWidth(most[2]), x_shift = y_shift + bitWidth(most[1]);
+  std::vector<VoxelKey> keys(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    keys[i] = {(cells[3 * i] << x_shift) | (cells[3 * i + 1] << y_shift) | cells[3 * i + 2],
+               static_cast<std::uint32_t>(i)};
+  sortByVoxel(keys, x_shift + bitWidth(most[0]));
   PointCloud out;
   const bool normals = cloud.hasNormals();
   for (std::size_t i = 0; i < keys.size();) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "core/registration/kd_tree.hpp"
 #include "core/registration/random.hpp"
@@ -36,6 +37,48 @@ TEST(KdTree, NearestMatchesBruteForce) {
       EXPECT_FLOAT_EQ((points[nb.index] - query).squaredNorm(), best);
       // With a radius: none when the nearest is farther.
       EXPECT_EQ(tree.nearest(query, 0.5f * best).index, -1);
+    }
+  }
+}
+
+// The hinted search (ICP's partner of the previous iteration) answers as a scan of every point
+// in input order would: the least distance, bit for bit as Eigen's squaredNorm() sums it, the
+// hint kept on a tie; among equidistant others the same one as the search without a hint.
+TEST(KdTree, HintedNearestMatchesBruteForceToTheBit) {
+  Rng rng(11);
+  for (int c = 0; c < test::caseCount(20); ++c) {
+    auto points = randomCloud(rng, 1 + rng.below(3000));
+    // Duplicates and points on a 1 cm lattice make exact ties, as voxel grids do.
+    for (std::size_t i = 0; i + 1 < points.size(); i += 7) points[i + 1] = points[i];
+    for (std::size_t i = 3; i < points.size(); i += 11)
+      points[i] = (points[i] * 100.0f).array().round().matrix() / 100.0f;
+    const KdTree tree(points);
+    for (int q = 0; q < 100; ++q) {
+      Eigen::Vector3f query = points[rng.below(points.size())] +
+                              0.02f * Eigen::Vector3f(static_cast<float>(rng.uniform(-1, 1)),
+                                                      static_cast<float>(rng.uniform(-1, 1)),
+                                                      static_cast<float>(rng.uniform(-1, 1)));
+      if (q % 4 == 0) query = (query * 100.0f).array().round().matrix() / 100.0f;
+      float best = std::numeric_limits<float>::infinity();
+      for (const auto& p : points) best = std::min(best, (p - query).squaredNorm());
+      const int hint = static_cast<int>(rng.below(points.size()));
+      const KdTree::Neighbor hinted = tree.nearest(query, 0.05f, hint);
+      const KdTree::Neighbor plain = tree.nearest(query, 0.05f);
+      if (!(best < 0.05f)) {
+        EXPECT_EQ(hinted.index, -1);
+        EXPECT_EQ(plain.index, -1);
+        continue;
+      }
+      ASSERT_GE(hinted.index, 0);
+      ASSERT_GE(plain.index, 0);
+      EXPECT_EQ(hinted.distance2, best);
+      EXPECT_EQ(plain.distance2, best);
+      EXPECT_EQ((points[static_cast<std::size_t>(hinted.index)] - query).squaredNorm(), best);
+      EXPECT_EQ((points[static_cast<std::size_t>(plain.index)] - query).squaredNorm(), best);
+      if ((points[static_cast<std::size_t>(hint)] - query).squaredNorm() == best)
+        EXPECT_EQ(hinted.index, hint);
+      else
+        EXPECT_EQ(hinted.index, plain.index);
     }
   }
 }
