@@ -171,8 +171,9 @@ KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distanc
     const float d2 = distance2(at, query);
     if (d2 < max_distance2) best = {at, d2};
   }
-  // search()'s order with the far child always stacked: a cell whose bound exceeds the best
-  // distance when it is stacked still does when it is taken, so the same leaves are scanned.
+  // search()'s order without its branches: the far child is written to the stack always and
+  // kept when its bound is not above the best distance (as search() stacks it), and a cell whose
+  // bound exceeds the best distance when it is taken is skipped, so the same leaves are scanned.
   struct Entry {
     int node;
     float bound;
@@ -187,7 +188,9 @@ KdTree::Neighbor KdTree::nearest(const Eigen::Vector3f& query, float max_distanc
       while (n->dim >= 0) {
         const float diff = query[n->dim] - n->split;
         const bool left = diff < 0.0f;
-        stack[top++] = {left ? n->a : node + 1, std::max(bound, diff * diff)};
+        const float far_bound = std::max(bound, diff * diff);
+        stack[top] = {left ? n->a : node + 1, far_bound};
+        top += far_bound <= best.distance2 ? 1 : 0;  // kept only if it may hold a closer point
         node = left ? node + 1 : n->a;
         n = &m_nodes[static_cast<std::size_t>(node)];
       }
