@@ -208,7 +208,10 @@ SyntheticScene makeSyntheticScene(const RobotModel& model, const KinematicModel&
         "makeSyntheticScene: the robot has no " +
         std::string(settings.scan_geometry == RobotGeometry::Visual ? "visual" : "collision") +
         " mesh");
-  if (settings.cables) robot.append(scene_detail::dressPack(kinematics, q, realism));
+  if (settings.cables) {
+    scene.dress_pack = scene_detail::dressPack(kinematics, q, realism);
+    robot.append(scene.dress_pack);
+  }
   const Eigen::Isometry3d T_cell_base = baseInCell(settings, realism);
   const float foot_top = static_cast<float>(T_cell_base.translation().z()) + 0.05f;
   if (!T_cell_base.isApprox(Eigen::Isometry3d::Identity())) transformMesh(robot, T_cell_base);

@@ -72,6 +72,9 @@ struct SyntheticScene {
   Eigen::Isometry3d T_world_base_warped = Eigen::Isometry3d::Identity();
   double outlier_fraction = 0.0;  ///< as made
   double warp_m = 0.0;            ///< as made
+  /// The dress pack as made (base frame; empty without one): what the scan shows beside the
+  /// robot that its model lacks (the registration bench's --oracle-dress-pack adds it).
+  TriangleMesh dress_pack;
 };
 
 /// Builds a synthetic scan of the robot at joints `q`. Throws std::invalid_argument on a wrong

@@ -20,6 +20,8 @@
 //   --table-gap MIN,MAX     table gap range, m [0.15,0.3]   --quiet  no per-failure lines
 //   --second-view           realistic one-viewpoint scenes rejected with advice: the same cell
 //                           scanned from the advised side as well, registered again
+//   --oracle-dress-pack     a measurement: the scene's dress pack (the generator's hoses)
+//                           added to the registration's model as a visual of the base link
 //   --realistic-set K=V,... override the realistic variant (voxel, warp, outliers, tilt_deg,
 //                           plinth, cables, collision, grazing_deg) to see what each costs
 // Columns: success = under 10 mm and 1° from the truth (the paper's); fit = the error against
@@ -138,6 +140,21 @@ Scene makeScene(bool realistic, std::size_t points, std::uint64_t seed, double n
   else
     scene.scan.cloud = scene.made.cloud;
   return scene;
+}
+
+/// --oracle-dress-pack: the robot's model with the scene's dress pack (as the generator made it)
+/// as one more visual of the base link, so the registration models the hoses it sees. A
+/// measurement of what the unmodelled dress pack costs; the product's model is the URDF's.
+hg::RobotModel withDressPack(const hg::RobotModel& model, const hg::KinematicModel& kinematics,
+                             const hg::TriangleMesh& dress_pack) {
+  hg::RobotModel out = model;
+  const std::string& base = kinematics.link_names[static_cast<std::size_t>(kinematics.base_frame)];
+  hg::LinkGeometry hoses;
+  hoses.source = "dress pack";
+  hoses.mesh = dress_pack;
+  for (hg::Link& link : out.links)
+    if (link.name == base) link.visuals.push_back(hoses);
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -358,7 +375,7 @@ int sweep(int argc, char** argv) {
   std::string head_mode = "auto";  // auto: ideal from the scan, realistic the default
   std::vector<bool> variants = {false, true};
   bool ours = true, paper = true, quiet = false, user_only = false, from_truth = false,
-       print_all = false, second_view = false;
+       print_all = false, second_view = false, oracle_dress_pack = false;
   double search_extent = -1.0;
   int first_scene = 0;
   double mls_radius = -1.0;
@@ -397,6 +414,8 @@ int sweep(int argc, char** argv) {
       print_all = true;
     else if (a == "--second-view")
       second_view = true;
+    else if (a == "--oracle-dress-pack")
+      oracle_dress_pack = true;
     else if (a == "--no-level-floor")
       level_floor = false;
     else if (a == "--search-extent")
@@ -471,6 +490,10 @@ int sweep(int argc, char** argv) {
                                       : makeScene(false, static_cast<std::size_t>(size), scene_seed,
                                                   noise_mm / 1000.0, gap_min, gap_max);
         const Eigen::Isometry3d& truth = scene.made.T_world_base;
+        const hg::RobotModel model =
+            oracle_dress_pack && !scene.made.dress_pack.empty()
+                ? withDressPack(robot.model, robot.kinematics, scene.made.dress_pack)
+                : robot.model;
         hg::SyntheticSceneSettings made = hg::realisticSceneSettings(scene_seed);
         applyOverrides(made);  // what the realistic scene was made with
         if (print_all && realistic) {
@@ -487,7 +510,7 @@ int sweep(int argc, char** argv) {
           settings.scene_points = static_cast<std::size_t>(size);
           if (scan_head) settings.head_world = scene.made.viewpoints.front();
           const hg::RegistrationResult judged =
-              hg::evaluatePose(scene.scan, robot.model, robot.kinematics, q, wrong, settings);
+              hg::evaluatePose(scene.scan, model, robot.kinematics, q, wrong, settings);
           ++wrong_poses;
           wrong_poses_accepted += judged.gate.accepted;
           ++wrong_pose_reasons[judged.gate.accepted ? "accepted" : judged.gate.failed];
@@ -555,7 +578,7 @@ int sweep(int argc, char** argv) {
             if (from_truth) settings.yaw_step_deg = 360.0;
             const double cpu_before = threadCpuMs();
             const hg::RegistrationResult result =
-                hg::registerRobot(scene.scan, robot.model, robot.kinematics, q, seed.T, settings);
+                hg::registerRobot(scene.scan, model, robot.kinematics, q, seed.T, settings);
             const double cpu_ms = threadCpuMs() - cpu_before;
             Run run;
             run.cpu_ms = cpu_ms;
@@ -573,12 +596,12 @@ int sweep(int argc, char** argv) {
             run.bound_deg = result.bound_deg;
             if (method == RegistrationMethod::Ours && !succeeded(run.fit_error)) {
               if (std::isnan(explained_at_fit))
-                explained_at_fit = hg::evaluatePose(scene.scan, robot.model, robot.kinematics, q,
+                explained_at_fit = hg::evaluatePose(scene.scan, model, robot.kinematics, q,
                                                     scene.made.T_world_base_warped, settings)
                                        .explained;
               run.explained_at_fit = explained_at_fit;
-              run.explained_at_result = hg::evaluatePose(scene.scan, robot.model, robot.kinematics,
-                                                         q, result.T_world_base, settings)
+              run.explained_at_result = hg::evaluatePose(scene.scan, model, robot.kinematics, q,
+                                                         result.T_world_base, settings)
                                             .explained;
             }
             for (const auto& st : result.time_ms) run.stages[st.stage] += st.ms;
@@ -627,8 +650,8 @@ int sweep(int argc, char** argv) {
               // not (a bias: the best-explaining pose itself is off)?
               if (!within(run.error, realistic ? kRealisticTolerance : kIdealTolerance)) {
                 if (!at_truth)
-                  at_truth = hg::evaluatePose(scene.scan, robot.model, robot.kinematics, q, truth,
-                                              settings);
+                  at_truth =
+                      hg::evaluatePose(scene.scan, model, robot.kinematics, q, truth, settings);
                 std::printf(
                     "  [%s scene %d %s] wrong; at the truth: fitness %.2f expl %.3f acc %d\n",
                     name.c_str(), s, seed.label.c_str(), at_truth->fitness, at_truth->explained,

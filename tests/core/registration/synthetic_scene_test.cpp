@@ -1,5 +1,6 @@
 // Synthetic scans: size, ground truth, viewpoints, the table gap, determinism and the mesh form;
-// the realistic variant: a coarse fused mesh, not the model's surface, a tilted or lifted base.
+// the realistic variant: a coarse fused mesh, not the model's surface, a tilted or lifted base,
+// the dress pack it shows kept for the bench.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -148,6 +149,37 @@ TEST(SyntheticScene, RealisticPlinthLiftsTheBaseAndTheSameSeedGivesTheSameMesh) 
   ASSERT_EQ(again.mesh.vertices.size(), scene.mesh.vertices.size());
   for (std::size_t i = 0; i < again.mesh.vertices.size(); i += 97)
     ASSERT_EQ(again.mesh.vertices[i], scene.mesh.vertices[i]);
+}
+
+TEST(SyntheticScene, RealisticDressPackIsKeptBesideTheArmWhereTheScanShowsIt) {
+  // Seed 11 has a dress pack, seed 12 none (realisticSceneSettings: every other seed).
+  ASSERT_TRUE(realisticSceneSettings(11).cables);
+  ASSERT_FALSE(realisticSceneSettings(12).cables);
+  const SyntheticScene& with = realisticScene(11);
+  const SyntheticScene& without = realisticScene(12);
+  ASSERT_FALSE(with.dress_pack.empty());
+  EXPECT_TRUE(without.dress_pack.empty());
+  // Beside the arm (the hoses run 15–19.5 cm off its axis), not on its surface.
+  const PointCloud visual = sampleSurface(posedRobotMesh(test::kr5().model, test::kr5().kinematics,
+                                                         test::homePose(), RobotGeometry::Visual),
+                                          {.samples = 100000});
+  const KdTree robot(visual.points);
+  for (std::size_t i = 0; i < with.dress_pack.vertices.size(); i += 7)
+    ASSERT_GE(robot.nearest(with.dress_pack.vertices[i], 0.3f * 0.3f).index, 0) << i;
+  // The scan shows it: scan points within a voxel of the hoses and 5 cm off the robot, many
+  // more than where the same hoses would lie in the scan without them.
+  const PointCloud hoses = sampleSurface(with.dress_pack, {.samples = 20000});
+  const float voxel = static_cast<float>(realisticSceneSettings(11).fusion_voxel_m);
+  auto onHoses = [&](const SyntheticScene& scene) {
+    const KdTree hose_tree(transformed(hoses, scene.T_world_base).points);
+    const KdTree robot_world(transformed(visual, scene.T_world_base).points);
+    std::size_t n = 0;
+    for (const auto& p : scene.cloud.points)
+      n += hose_tree.nearest(p, voxel * voxel).index >= 0 &&
+           robot_world.nearest(p, 0.05f * 0.05f).index < 0;
+    return n;
+  };
+  EXPECT_GT(onHoses(with), 5 * onHoses(without) + 20);
 }
 
 TEST(SyntheticScene, RejectsAWrongJointCount) {
