@@ -63,24 +63,8 @@ Cell captureCell(const SessionController& controller, const CellWindowState& win
   cell.headset.token_file = window.token_file;
   cell.headset.start_at_open = window.headset_serving;
   const PlacementAdapter& placement = controller.placement();
-  if (session && placement.placement() != Placement::None) {
-    CellRegistration r;
-    r.T_world_base = placement.T_world_base();
-    if (placement.placement() == Placement::Registered ||
-        placement.placement() == Placement::Unverified ||
-        placement.placement() == Placement::Stale) {
-      r.kind = CellRegistration::Kind::Registered;
-      r.quality = session->placement().registrationQuality();
-      r.date_utc = placement.acceptedDate();
-      r.rms_mm = placement.acceptedRmsMm();
-      r.fitness = placement.acceptedFitness();
-      r.bound_mm = 1000.0 * placement.acceptedBound().translation_m;
-      r.bound_deg = placement.acceptedBound().rotation_rad * 180.0 / M_PI;
-    } else {
-      r.kind = CellRegistration::Kind::Manual;
-    }
-    cell.registration = r;
-  }
+  if (session && placement.placement() != Placement::None)
+    cell.registration = placement.current();  // saved as the file keeps it (Cell::registration)
   cell.seed = placement.seed();
   if (window.registration_result)
     cell.registration_result = cellRegistrationResult(*window.registration_result);
@@ -113,9 +97,7 @@ bool restoreCell(SessionController& controller, const Cell& cell, std::string& e
     placement.placeManually(*setup.world_base);
   } else if (setup.registration) {
     // Restored unverified: a headset's world frame is new every session.
-    const CellRegistration& r = *cell.registration;
-    placement.restoreRegistration(r.T_world_base, r.quality, r.rms_mm, r.fitness, r.date_utc,
-                                  setup.registration->bound);
+    placement.restoreRegistration(*setup.registration);
   } else {
     placement.setT_world_base(Eigen::Isometry3d::Identity());
   }

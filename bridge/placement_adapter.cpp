@@ -1,7 +1,5 @@
 #include "bridge/placement_adapter.hpp"
 
-#include "core/trajectory/trajectory.hpp"
-
 #include <cmath>
 
 #include "bridge/session_slot.hpp"
@@ -31,36 +29,25 @@ void PlacementAdapter::setT_world_base(const Eigen::Isometry3d& T_world_base) {
   emit placementChanged();
 }
 
-void PlacementAdapter::acceptRegistration(const Eigen::Isometry3d& T_world_base,
-                                          const std::string& quality, double rms_mm, double fitness,
-                                          const std::string& date_utc,
-                                          const PlacementBound& bound) {
+void PlacementAdapter::acceptRegistration(const RobotPlacement& registration) {
   Session* session = m_slot.session.get();
   if (!session) return;
-  session->placement().acceptRegistration(T_world_base, quality, bound);
+  session->placement().acceptRegistration(registration);
   m_announced_generation = session->placement().generation();
-  m_accepted_date = date_utc.empty() ? utcTimestamp() : date_utc;
-  m_accepted_rms_mm = rms_mm;
-  m_accepted_fitness = fitness;
   emit placementChanged();
 }
 
-void PlacementAdapter::restoreRegistration(const Eigen::Isometry3d& T_world_base,
-                                           const std::string& quality, double rms_mm,
-                                           double fitness, const std::string& date_utc,
-                                           const PlacementBound& bound) {
+void PlacementAdapter::restoreRegistration(const RobotPlacement& registration) {
   Session* session = m_slot.session.get();
   if (!session) return;
-  session->placement().restoreRegistration(T_world_base, quality, bound);
+  session->placement().restoreRegistration(registration);
   m_announced_generation = session->placement().generation();
-  m_accepted_date = date_utc;
-  m_accepted_rms_mm = rms_mm;
-  m_accepted_fitness = fitness;
   emit placementChanged();
 }
 
-PlacementBound PlacementAdapter::acceptedBound() const {
-  return m_slot.session ? m_slot.session->placement().bound() : PlacementBound{};
+const RobotPlacement& PlacementAdapter::current() const {
+  static const RobotPlacement none;
+  return m_slot.session ? m_slot.session->placement().current() : none;
 }
 
 void PlacementAdapter::placeManually(const Eigen::Isometry3d& T_world_base) {
@@ -75,10 +62,6 @@ bool PlacementAdapter::sessionPlacementChanged() {
   const Session* session = m_slot.session.get();
   if (!session || session->placement().generation() == m_announced_generation) return false;
   m_announced_generation = session->placement().generation();
-  if (placement() == Placement::Registered) {  // accepted elsewhere: dated now, figures unknown
-    m_accepted_date = utcTimestamp();
-    m_accepted_rms_mm = m_accepted_fitness = -1;
-  }
   emit placementChanged();
   return true;
 }

@@ -32,23 +32,15 @@ class PlacementAdapter : public QObject {
   const Eigen::Isometry3d& T_world_base() const;
   /// Moves the hologram without unlocking anything (PlacementKeeper::setT_world_base).
   void setT_world_base(const Eigen::Isometry3d& T_world_base);
-  /// An accepted registration (unlocks headset input to a real robot), with its figures
-  /// (< 0: unknown), date (empty: now) and 95 % bound (the Session keeps it; the collision stop
-  /// against the scan adds it), which cell files keep.
-  void acceptRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
-                          double rms_mm = -1, double fitness = -1, const std::string& date_utc = {},
-                          const PlacementBound& bound = {});
-  /// A registration restored from a cell file, with its figures, date and bound: it places the
-  /// robot but unlocks nothing until accepted again (PlacementKeeper::restoreRegistration).
-  void restoreRegistration(const Eigen::Isometry3d& T_world_base, const std::string& quality,
-                           double rms_mm, double fitness, const std::string& date_utc,
-                           const PlacementBound& bound = {});
-  /// The last accepted registration's date (ISO 8601 UTC) and figures.
-  const std::string& acceptedDate() const { return m_accepted_date; }
-  double acceptedRmsMm() const { return m_accepted_rms_mm; }
-  double acceptedFitness() const { return m_accepted_fitness; }
-  /// The registration's 95 % bound as the Session keeps it (zero: none).
-  PlacementBound acceptedBound() const;
+  /// An accepted registration (unlocks headset input to a real robot) with its figures, date
+  /// (empty: now) and quality, as the Session keeps it (PlacementKeeper::acceptRegistration).
+  void acceptRegistration(const RobotPlacement& registration);
+  /// A registration restored from a cell file, with its figures, date and quality: it places
+  /// the robot but unlocks nothing until accepted again (PlacementKeeper::restoreRegistration).
+  void restoreRegistration(const RobotPlacement& registration);
+  /// The Session's placement with the registration's figures, date and quality (none without a
+  /// session).
+  const RobotPlacement& current() const;
   /// The operator's manual placement (teleoperation mode; unlocks headset input too).
   void placeManually(const Eigen::Isometry3d& T_world_base);
   /// How T_world_base came about, as the Session keeps it.
@@ -60,8 +52,8 @@ class PlacementAdapter : public QObject {
   const CellSeed& seed() const { return m_seed; }
   void setSeed(const CellSeed& seed);
   /// The Session's PlacementChanged event (SessionController::poll()): announces a change made
-  /// elsewhere since the last one announced (a headset's accepted registration) and dates it; a
-  /// change made through this adapter was announced when it was made. True when it announced.
+  /// elsewhere since the last one announced (a headset's accepted registration); a change made
+  /// through this adapter was announced when it was made. True when it announced.
   bool sessionPlacementChanged();
 
  signals:
@@ -75,8 +67,6 @@ class PlacementAdapter : public QObject {
   std::uint64_t m_announced_generation = 0;
   double m_display_scale = 1.0;
   CellSeed m_seed;
-  std::string m_accepted_date;
-  double m_accepted_rms_mm = -1, m_accepted_fitness = -1;
 };
 
 }  // namespace hg

@@ -243,7 +243,7 @@ void SessionController::logEvent(const SessionEvent& e) {
       // Announced once, whoever changed it; the collision scene follows in the runner.
       if (!m_placement->sessionPlacementChanged()) return;
       if (m_slot.session->placement().kind() == Placement::Stale &&
-          m_slot.session->placement().staleCause() == StopReason::Drift)
+          m_slot.session->placement().staleCause() == StaleCause::Drift)
         log(Warning, tr("Drift check: %1. The robot was stopped and the registration is stale; "
                         "headset input waits for a new accept.")
                          .arg(QString::fromStdString(m_slot.session->placement().staleReason())));

@@ -14,8 +14,8 @@ find_package(dynamicEDT3D REQUIRED)
 find_package(OpenCV 4.5 REQUIRED COMPONENTS core objdetect)
 
 # One folder per capability; every .cpp in it belongs to the library.
-set(HG_CORE_CAPABILITIES common model kinematics guidance motion link registration trajectory kuka
-    headset collision session cell)
+set(HG_CORE_CAPABILITIES common model kinematics guidance motion link registration trajectory
+    placement kuka headset collision session cell)
 set(HG_CORE_SOURCES)
 foreach(capability IN LISTS HG_CORE_CAPABILITIES)
   file(GLOB capability_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${capability}/*.cpp")

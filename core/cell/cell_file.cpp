@@ -225,27 +225,28 @@ struct Reader {
     return headset;
   }
 
-  CellRegistration registration(const json& value, const std::string& field) const {
+  RobotPlacement registration(const json& value, const std::string& field) const {
     object(value, field);
-    CellRegistration r;
+    RobotPlacement r;
     const std::string kind = string(member(value, "kind", field + ".kind"), field + ".kind");
     if (kind == "registered")
-      r.kind = CellRegistration::Kind::Registered;
+      r.kind = Placement::Registered;
     else if (kind == "manual")
-      r.kind = CellRegistration::Kind::Manual;
+      r.kind = Placement::Manual;
     else
       fail(field + ".kind", "'" + kind + "' is not registered or manual");
     r.T_world_base =
         pose(member(value, "T_world_base", field + ".T_world_base"), field + ".T_world_base");
     r.date_utc = optionalString(value, "date", field);
     r.quality = optionalString(value, "quality", field);
-    if (const json* rms = optional(value, "rms_mm")) r.rms_mm = number(*rms, field + ".rms_mm");
+    RegistrationFigures& f = r.figures;
+    if (const json* rms = optional(value, "rms_mm")) f.rms_mm = number(*rms, field + ".rms_mm");
     if (const json* fitness = optional(value, "fitness"))
-      r.fitness = number(*fitness, field + ".fitness");
+      f.fitness = number(*fitness, field + ".fitness");
     if (const json* b = optional(value, "bound_mm"))
-      r.bound_mm = within(*b, field + ".bound_mm", 0.0, 1e6);
+      f.bound_mm = within(*b, field + ".bound_mm", 0.0, 1e6);
     if (const json* b = optional(value, "bound_deg"))
-      r.bound_deg = within(*b, field + ".bound_deg", 0.0, 180.0);
+      f.bound_deg = within(*b, field + ".bound_deg", 0.0, 180.0);
     return r;
   }
 
@@ -394,17 +395,17 @@ std::string cellText(const Cell& cell, const fs::path& cell_dir, const std::stri
                          {"port", cell.headset.port},
                          {"token_file", portablePath(cell.headset.token_file, cell_dir)},
                          {"start_at_open", cell.headset.start_at_open}};
-  if (cell.registration) {
-    const CellRegistration& r = *cell.registration;
-    document["registration"] = {
-        {"kind", r.kind == CellRegistration::Kind::Registered ? "registered" : "manual"},
-        {"T_world_base", poseJson(r.T_world_base, origin)},
-        {"date", r.date_utc},
-        {"quality", r.quality},
-        {"rms_mm", std::isfinite(r.rms_mm) ? r.rms_mm : -1.0},
-        {"fitness", std::isfinite(r.fitness) ? r.fitness : -1.0},
-        {"bound_mm", std::isfinite(r.bound_mm) ? r.bound_mm : 0.0},
-        {"bound_deg", std::isfinite(r.bound_deg) ? r.bound_deg : 0.0}};
+  if (cell.registration && cell.registration->kind != Placement::None) {
+    const RobotPlacement& r = *cell.registration;
+    const RegistrationFigures& f = r.figures;
+    document["registration"] = {{"kind", r.kind == Placement::Manual ? "manual" : "registered"},
+                                {"T_world_base", poseJson(r.T_world_base, origin)},
+                                {"date", r.date_utc},
+                                {"quality", r.quality},
+                                {"rms_mm", std::isfinite(f.rms_mm) ? f.rms_mm : -1.0},
+                                {"fitness", std::isfinite(f.fitness) ? f.fitness : -1.0},
+                                {"bound_mm", std::isfinite(f.bound_mm) ? f.bound_mm : 0.0},
+                                {"bound_deg", std::isfinite(f.bound_deg) ? f.bound_deg : 0.0}};
   } else {
     document["registration"] = nullptr;
   }

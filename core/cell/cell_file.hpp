@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/common/result.hpp"
+#include "core/placement/robot_placement.hpp"
 #include "core/trajectory/trajectory.hpp"
 
 namespace hg {
@@ -35,19 +36,6 @@ struct CellHeadset {
   int port = 8765;                    ///< its TCP port
   std::filesystem::path token_file;   ///< where the pairing token is kept (never the token)
   bool start_at_open = true;          ///< start the server when the cell opens
-};
-
-/// How the robot was placed in the headset's world, and how well.
-struct CellRegistration {
-  enum class Kind { Registered, Manual };
-  Kind kind = Kind::Registered;
-  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
-  std::string date_utc;  ///< ISO 8601 UTC, when it was accepted
-  std::string quality;   ///< the gate's verdict as the Session keeps it (free text)
-  double rms_mm = -1;    ///< < 0: unknown
-  double fitness = -1;   ///< 0..1; < 0: unknown
-  double bound_mm = 0;   ///< the result's 95 % bound on the base origin's error, mm; 0: none
-  double bound_deg = 0;  ///< its 95 % bound on the rotation error, degrees; 0: none
 };
 
 /// The registration seed: the cube the operator places on the robot base in the scan (world).
@@ -95,7 +83,12 @@ struct Cell {
   std::vector<std::filesystem::path> package_paths;
   CellRobotLink robot_link;
   CellHeadset headset;
-  std::optional<CellRegistration> registration;
+  /// How the robot was placed in the headset's world, and how well (the file's "registration"):
+  /// T_world_base, the kind, the registration's figures, date and quality. Loaded: Registered
+  /// or Manual. Saved: Manual as "manual", Registered, Unverified and Stale as "registered" (a
+  /// restored registration waits for a new accept anyway), None as null; the stale state and
+  /// the drift check are not kept.
+  std::optional<RobotPlacement> registration;
   std::optional<CellSeed> seed;                               ///< none: the app's own
   std::optional<CellRegistrationResult> registration_result;  ///< none: no result shown
   std::filesystem::path scan_file;                            ///< empty: none

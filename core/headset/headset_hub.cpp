@@ -13,19 +13,6 @@ namespace {
 
 constexpr double kRefusalRepeatS = 1.0;  ///< the same refusal is repeated at most once a second
 
-std::string qualityLine(const RegistrationResult& r) {
-  std::ostringstream out;
-  out.precision(3);
-  out << "rms " << r.rms_mm << " mm, fitness " << r.fitness << ", explained " << r.explained
-      << ", ambiguity " << r.ambiguity;
-  return out.str();
-}
-
-/// The result's 95 % bound as the session keeps it with the placement (metres, radians).
-PlacementBound placementBound(const RegistrationResult& r) {
-  return {r.bound_mm / 1000.0, r.bound_deg * M_PI / 180.0};
-}
-
 /// The registration settings with the headset's viewpoint: the mean of the head positions.
 Eigen::Vector3d meanOf(const std::deque<Eigen::Vector3d>& heads) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -551,16 +538,16 @@ void HeadsetHub::handleAccept(Connection& c) {
     refuse(c, "nothing_to_accept", "no registration that passed the quality gate to accept");
     return;
   }
-  m_session.placement().acceptRegistration(m_last_result->T_world_base, qualityLine(*m_last_result),
-                                           placementBound(*m_last_result));
+  m_session.placement().acceptRegistration(registeredPlacement(*m_last_result));
+  const RobotPlacement& accepted = m_session.placement().current();
   RegistrationUpdate update;
   update.status = "accepted";
   update.progress = 1.0;
-  update.T_world_base = m_last_result->T_world_base;
-  update.rms_mm = m_last_result->rms_mm;
-  update.fitness = m_last_result->fitness;
-  update.bound_mm = m_last_result->bound_mm;
-  update.bound_deg = m_last_result->bound_deg;
+  update.T_world_base = accepted.T_world_base;
+  update.rms_mm = accepted.figures.rms_mm;
+  update.fitness = accepted.figures.fitness;
+  update.bound_mm = accepted.figures.bound_mm;
+  update.bound_deg = accepted.figures.bound_deg;
   update.gate = "accepted";
   sendAll(encodeRegistration(update));
 }

@@ -140,7 +140,9 @@ class HeadsetHub {
   const LatencyHistogram& handToMailboxLatency() const { return m_hand_to_mailbox; }
   /// The last completed mesh upload (world frame, z up), for the GUI and tests.
   const std::optional<TriangleMesh>& uploadedMesh() const { return m_uploaded; }
-  /// The last registration result (done, rejected or accepted).
+  /// The last registration result (done, rejected or accepted): the last run, which is not the
+  /// placement. What an accept made of it, with its date, is the session's
+  /// (PlacementKeeper::current()); a later run that is not accepted changes only this.
   const std::optional<RegistrationResult>& lastRegistration() const { return m_last_result; }
   /// The robot's URDF with mesh URLs below `base_url` + "/robot/meshes" (cached per base).
   const RobotAssets& assets(const std::string& base_url);

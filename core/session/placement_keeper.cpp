@@ -1,6 +1,7 @@
 #include "core/session/placement_keeper.hpp"
 
 #include "core/session/session_events.hpp"
+#include "core/trajectory/trajectory.hpp"
 
 namespace hg {
 
@@ -8,26 +9,28 @@ PlacementKeeper::PlacementKeeper(SessionEvents& events, std::function<bool()> re
                                  std::function<void(StopReason)> stop)
     : m_events(events), m_real_robot(std::move(real_robot)), m_stop(std::move(stop)) {}
 
-void PlacementKeeper::acceptRegistration(const Eigen::Isometry3d& T_world_base,
-                                         const std::string& quality, const PlacementBound& bound) {
-  place(T_world_base, Placement::Registered, quality, bound);
+void PlacementKeeper::acceptRegistration(const RobotPlacement& registration) {
+  RobotPlacement accepted = registration;
+  if (accepted.date_utc.empty()) accepted.date_utc = utcTimestamp();
+  place(accepted, Placement::Registered);
 }
 
 void PlacementKeeper::placeManually(const Eigen::Isometry3d& T_world_base) {
-  place(T_world_base, Placement::Manual, {}, {});
+  RobotPlacement manual;
+  manual.T_world_base = T_world_base;
+  place(manual, Placement::Manual);
 }
 
-void PlacementKeeper::restoreRegistration(const Eigen::Isometry3d& T_world_base,
-                                          const std::string& quality, const PlacementBound& bound) {
-  place(T_world_base, Placement::Unverified, quality, bound);
+void PlacementKeeper::restoreRegistration(const RobotPlacement& registration) {
+  place(registration, Placement::Unverified);
 }
 
-void PlacementKeeper::place(const Eigen::Isometry3d& T_world_base, Placement kind,
-                            const std::string& quality, const PlacementBound& bound) {
-  m_current.T_world_base = T_world_base;
+void PlacementKeeper::place(const RobotPlacement& made, Placement kind) {
+  m_current.T_world_base = made.T_world_base;
   m_current.kind = kind;
-  m_current.quality = quality;
-  m_current.bound = bound;
+  m_current.figures = made.figures;
+  m_current.date_utc = made.date_utc;
+  m_current.quality = made.quality;
   m_current.last_drift.reset();
   announce();
 }
@@ -37,7 +40,7 @@ void PlacementKeeper::worldReset(const std::string& why) {
   if (m_current.kind == Placement::None || m_current.kind == Placement::Stale) return;
   m_current.kind = Placement::Stale;
   m_current.stale_reason = why;
-  m_current.stale_cause = StopReason::WorldReset;
+  m_current.stale_cause = StaleCause::WorldReset;
   announce();
 }
 
@@ -49,15 +52,16 @@ void PlacementKeeper::noteDrift(const DriftFigure& figure, const std::string& su
   m_stop(StopReason::Drift);
   m_current.kind = Placement::Stale;
   m_current.stale_reason = summary;
-  m_current.stale_cause = StopReason::Drift;
+  m_current.stale_cause = StaleCause::Drift;
   announce();
 }
 
 void PlacementKeeper::setT_world_base(const Eigen::Isometry3d& T) {
   if (T.isApprox(m_current.T_world_base, 1e-12)) return;
   m_current.kind = Placement::None;
+  m_current.figures = {};
+  m_current.date_utc.clear();
   m_current.quality.clear();
-  m_current.bound = {};
   m_current.last_drift.reset();
   m_current.T_world_base = T;
   announce();
@@ -87,7 +91,7 @@ std::string PlacementKeeper::worldInputRefusal() const {
     case Placement::Manual:
       return {};
     case Placement::Stale:
-      if (m_current.stale_cause == StopReason::Drift)
+      if (m_current.stale_cause == StaleCause::Drift)
         return "the registration is stale (" + m_current.stale_reason +
                "): accept a new registration, or place the robot by hand, before headset input "
                "moves the real robot";

@@ -31,8 +31,7 @@ bool SessionRunner::start(const SessionSetup& setup, std::string& error) {
   if (setup.world_base)
     m_session.placement().placeManually(*setup.world_base);
   else if (setup.registration)
-    m_session.placement().restoreRegistration(
-        setup.registration->T_world_base, setup.registration->quality, setup.registration->bound);
+    m_session.placement().restoreRegistration(*setup.registration);
   m_session.guard().setCollisionEnabled(setup.collision);
   if (!scan_points.empty()) m_scene.setScan(std::move(scan_points));
   return true;

@@ -32,11 +32,8 @@ SessionSetup setupFromCell(const Cell& cell, bool* has_link) {
     setup.session.motion.cycle_s = setup.robot.cycle_s;
   }
   if (cell.registration) {
-    if (cell.registration->kind == CellRegistration::Kind::Registered)
-      setup.registration = RestoredRegistration{
-          cell.registration->T_world_base,
-          cell.registration->quality,
-          {cell.registration->bound_mm / 1000.0, cell.registration->bound_deg * M_PI / 180.0}};
+    if (cell.registration->kind == Placement::Registered)
+      setup.registration = *cell.registration;
     else
       setup.world_base = cell.registration->T_world_base;
   }

@@ -22,22 +22,16 @@ struct Cell;
 /// more (software WebGL in a browser test draws 4–10 frames a second).
 inline constexpr double kMaxRealHandTimeoutS = 0.2;
 
-/// A registration carried over from a cell file: restored as unverified
-/// (PlacementKeeper::restoreRegistration).
-struct RestoredRegistration {
-  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
-  std::string quality;   ///< the gate's verdict as it was accepted
-  PlacementBound bound;  ///< its 95 % bound (kept; an unverified placement adds none)
-};
-
 struct SessionSetup {
   SessionSettings session;                      ///< the model, guidance, motion, hand timeout
   LinkSpec robot;                               ///< which robot link (default: the simulated robot)
   LinkFactoryOptions link;                      ///< the simulated robot's start
   std::optional<Eigen::Isometry3d> world_base;  ///< the operator's manual placement
-  std::optional<RestoredRegistration> registration;  ///< from a cell (ignored with world_base)
-  std::filesystem::path scan_file;                   ///< the collision world's scan; empty: none
-  bool collision = true;                             ///< collision checking (with a scan)
+  /// An accepted registration from a cell, restored as unverified with its figures, date and
+  /// quality (PlacementKeeper::restoreRegistration); ignored with world_base.
+  std::optional<RobotPlacement> registration;
+  std::filesystem::path scan_file;  ///< the collision world's scan; empty: none
+  bool collision = true;            ///< collision checking (with a scan)
 };
 
 /// Success when usable; otherwise one line naming the option (CLI spelling) and the rule.

@@ -52,20 +52,4 @@ const char* motionStateName(MotionState state) {
   return "fault";
 }
 
-const char* placementName(Placement placement) {
-  switch (placement) {
-    case Placement::None:
-      return "none";
-    case Placement::Registered:
-      return "accepted";
-    case Placement::Manual:
-      return "manual";
-    case Placement::Unverified:
-      return "unverified";
-    case Placement::Stale:
-      return "stale";
-  }
-  return "none";
-}
-
 }  // namespace hg

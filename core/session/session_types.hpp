@@ -1,6 +1,7 @@
 #pragma once
 /// The vocabulary of the session's rules: who gives input, why the robot stopped, what the
-/// motion is doing, and the events drivers report (session.hpp).
+/// motion is doing, and the events drivers report (session.hpp); the placement's own
+/// vocabulary is core/placement's.
 
 #include <cstdint>
 #include <optional>
@@ -8,6 +9,7 @@
 
 #include "core/guidance/end_effector_drag.hpp"
 #include "core/guidance/guidance_engine.hpp"
+#include "core/placement/robot_placement.hpp"
 
 namespace hg {
 
@@ -47,25 +49,6 @@ enum class MotionState { Idle, Moving, Stopping, Fault };
 /// "idle", "moving", "stopping", "fault".
 const char* motionStateName(MotionState state);
 
-/// How T_world_base came about. Only Registered and Manual unlock headset input for a real
-/// robot: an Unverified placement (a registration restored from a cell file, made in another
-/// headset session's world frame) places the hologram but waits for a new accept.
-/// A Stale placement was right in a headset world frame that has since been reset (the headset
-/// relocalised): the hologram stays where it was, headset input waits for a new accept.
-enum class Placement { None, Registered, Manual, Unverified, Stale };
-/// "none", "accepted", "manual", "unverified", "stale" (the protocol's `placement` names).
-const char* placementName(Placement placement);
-
-/// A registration's 95 % bound on its error (RegistrationResult::bound_mm, bound_deg), kept with
-/// the placement: the collision stop against the scan adds it while the placement is Registered
-/// (core/session/collision_scene.hpp). Zero: none (a manual placement, a registration without
-/// one).
-struct PlacementBound {
-  double translation_m = 0.0;  ///< of the base origin
-  double rotation_rad = 0.0;
-  bool operator==(const PlacementBound&) const = default;
-};
-
 /// A part of the operator the headset tracks (SessionGuard::trackOperator).
 enum class OperatorPart { Head, LeftHand, RightHand };
 
@@ -95,14 +78,6 @@ struct SessionEvent {
   /// The input that caused it (taking or giving back control, letting go, its tracking or its
   /// connection lost); nullopt when none did (the link, collision, a stop, reset or placement).
   std::optional<InputId> origin;
-};
-
-/// The last drift check of the accepted registration (core/registration/drift_check.hpp): how
-/// far the pose that explains the headset's refined spatial map lies from the accepted one.
-struct DriftFigure {
-  double translation_m = 0.0;
-  double rotation_rad = 0.0;
-  bool drifted = false;  ///< beyond the bound: the robot was stopped, the placement is stale
 };
 
 /// One hand frame's outcome.

@@ -9,6 +9,7 @@
 
 #include "core/collision/collision_monitor.hpp"
 #include "tests/bridge/bridge_test_support.hpp"
+#include "tests/support/placements.hpp"
 
 using namespace hg;
 
@@ -135,7 +136,7 @@ class CollisionTest : public QObject {
 
     headsetServersView(*controller)
         .placement()
-        .acceptRegistration(demoPlacement(), "rms 5.1 mm, fitness 0.88");
+        .acceptRegistration(test::registrationAt(demoPlacement(), "rms 5.1 mm, fitness 0.88"));
     QCOMPARE(controller->messages().filter(rebuilt).size(), 1);  // not before the event is seen
     controller->poll();
     QCOMPARE(announced.count(), 2);
@@ -143,9 +144,9 @@ class CollisionTest : public QObject {
     QCOMPARE(controller->messages().filter(rebuilt).size(), 2);  // rebuilt at the new place
     QVERIFY(controller->collision().scanActive());
     QVERIFY(logged(*controller, "A headset's registration was accepted: rms 5.1 mm, fitness 0.88"));
-    QVERIFY(!controller->placement().acceptedDate().empty());
-    QCOMPARE(controller->placement().acceptedRmsMm(), -1.0);
-    QCOMPARE(controller->placement().acceptedFitness(), -1.0);
+    QVERIFY(!controller->placement().current().date_utc.empty());
+    QCOMPARE(controller->placement().current().figures.rms_mm, -1.0);
+    QCOMPARE(controller->placement().current().figures.fitness, -1.0);
     controller->poll();
     QCOMPARE(announced.count(), 2);
 
@@ -157,7 +158,7 @@ class CollisionTest : public QObject {
     QCOMPARE(controller->messages().filter("The headset's world frame was reset").size(), 1);
     headsetServersView(*controller)
         .placement()
-        .acceptRegistration(demoPlacement(), "rms 5.1 mm, fitness 0.88");
+        .acceptRegistration(test::registrationAt(demoPlacement(), "rms 5.1 mm, fitness 0.88"));
     controller->poll();
     QCOMPARE(announced.count(), 4);
 
@@ -179,13 +180,13 @@ class CollisionTest : public QObject {
     controller->poll();
     std::string error;
     QVERIFY2(controller->loadModel(bundledKr5Urdf(), {}, error), error.c_str());
-    controller->placement().acceptRegistration(demoPlacement(), "from the cell", 4.2, 0.9,
-                                               "2026-01-02T03:04:05Z");
+    controller->placement().acceptRegistration(test::registrationAt(
+        demoPlacement(), "from the cell", {4.2, 0.9, 0, 0}, "2026-01-02T03:04:05Z"));
     QSignalSpy announced(&controller->placement(), &PlacementAdapter::placementChanged);
     controller->poll();
     QCOMPARE(announced.count(), 0);
-    QCOMPARE(controller->placement().acceptedDate(), std::string("2026-01-02T03:04:05Z"));
-    QCOMPARE(controller->placement().acceptedRmsMm(), 4.2);
+    QCOMPARE(controller->placement().current().date_utc, std::string("2026-01-02T03:04:05Z"));
+    QCOMPARE(controller->placement().current().figures.rms_mm, 4.2);
     QVERIFY(!logged(*controller, "A headset's registration was accepted"));
   }
 

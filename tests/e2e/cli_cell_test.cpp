@@ -33,7 +33,8 @@ TEST(CliCell, ServeTakesModelLinkAndRegistrationFromTheCell) {
   Cell cell;
   cell.model_file = test::dataDir() / "robots/seven_dof.urdf";
   cell.robot_link.kind = CellRobotLink::Kind::Simulated;
-  cell.registration = CellRegistration{};
+  cell.registration = RobotPlacement{};
+  cell.registration->kind = Placement::Registered;
   cell.registration->T_world_base = registered();
   cell.registration->quality = "accepted in the test";
   const fs::path file = cellDir() / "seven.hgcell";
@@ -48,7 +49,7 @@ TEST(CliCell, ServeTakesModelLinkAndRegistrationFromTheCell) {
   EXPECT_EQ(summary["link"]["state"], "connected");
 
   // A manual placement in the cell counts as teleoperation mode; --world-base beside wins too.
-  cell.registration->kind = CellRegistration::Kind::Manual;
+  cell.registration->kind = Placement::Manual;
   saveCell(cell, file);
   const auto manual = test::runCli({"serve", "--cell", file.string(), "--duration", "0.1"});
   ASSERT_EQ(manual.status, 0) << manual.err;

@@ -18,7 +18,7 @@ LEVELS = [
     ["core/kinematics"],
     ["core/motion"],
     ["core/registration", "core/guidance", "core/link"],
-    ["core/trajectory"],
+    ["core/trajectory", "core/placement"],
     ["core/kuka", "core/collision", "core/cell"],
     ["core/session"],
     ["core/headset"],

@@ -20,6 +20,7 @@
 #include "core/cell/cell_file.hpp"
 #include "core/trajectory/trajectory_io.hpp"
 #include "tests/bridge/bridge_test_support.hpp"
+#include "tests/support/placements.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "widgets/main_window.hpp"
 #include "widgets/panels/connections_panel.hpp"
@@ -88,8 +89,8 @@ class CellTest : public QObject {
       window.headset()->setTokenFile((m_dir.path() + "/line 3/token").toStdString());
       window.connectionsPanel()->headsetPortBox()->setValue(9876);
       window.connectionsPanel()->headsetAddressEdit()->setText("0.0.0.0");
-      controller.placement().acceptRegistration(registrationPose(), "RMS 1.8 mm — accepted", 1.8,
-                                                0.93, "2026-12-17T18:00:00Z");
+      controller.placement().acceptRegistration(test::registrationAt(
+          registrationPose(), "RMS 1.8 mm — accepted", {1.8, 0.93, 0, 0}, "2026-12-17T18:00:00Z"));
       auto* list = window.findChild<TrajectoriesPanel*>();
       QVERIFY(list);
       for (unsigned seed : {1u, 2u}) {
@@ -106,7 +107,7 @@ class CellTest : public QObject {
     const Cell on_disk = loadCell(cell_file.toStdString());
     QCOMPARE(on_disk.model_file, bundledKr5Urdf());
     QVERIFY(on_disk.registration.has_value());
-    QCOMPARE(on_disk.registration->rms_mm, 1.8);
+    QCOMPARE(on_disk.registration->figures.rms_mm, 1.8);
     QCOMPARE(on_disk.trajectories.size(), std::size_t(2));
 
     SessionController controller;
@@ -123,8 +124,8 @@ class CellTest : public QObject {
     // Restored unverified: a headset's world frame is new every session.
     QCOMPARE(controller.placement().placement(), Placement::Unverified);
     QVERIFY(controller.placement().T_world_base().matrix() == registrationPose().matrix());
-    QCOMPARE(controller.placement().acceptedDate(), std::string("2026-12-17T18:00:00Z"));
-    QCOMPARE(controller.placement().acceptedFitness(), 0.93);
+    QCOMPARE(controller.placement().current().date_utc, std::string("2026-12-17T18:00:00Z"));
+    QCOMPARE(controller.placement().current().figures.fitness, 0.93);
     QCOMPARE(controller.session()->placement().registrationQuality(),
              std::string("RMS 1.8 mm — accepted"));
     QCOMPARE(controller.scans().scan().file, demoScanFile());
@@ -160,7 +161,8 @@ class CellTest : public QObject {
       MainWindow window(controller, options);
       QVERIFY2(window.viewport(), "the camera needs the 3D view (xvfb-run)");
       controller.placement().setSeed(seed);
-      controller.placement().acceptRegistration(test::demoScanTruth(), "RMS 1.8 mm", 1.8, 0.93);
+      controller.placement().acceptRegistration(
+          test::registrationAt(test::demoScanTruth(), "RMS 1.8 mm", {1.8, 0.93, 0, 0}));
       controller.scans().setColors(placedRobotDistanceColors(controller), ScanColoring::Distance);
       colors = controller.scans().scan().colors;
       auto* panel = window.findChild<RegistrationPanel*>();

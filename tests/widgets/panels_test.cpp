@@ -15,6 +15,7 @@
 #include "core/registration/scan_io.hpp"
 #include "synthetic/synthetic_scene.hpp"
 #include "tests/bridge/bridge_test_support.hpp"
+#include "tests/support/placements.hpp"
 #include "widgets/panels/registration_panel.hpp"
 #include "widgets/panels/registration_results.hpp"
 #include "widgets/panels/registration_settings_form.hpp"
@@ -111,8 +112,8 @@ class PanelsTest : public QObject {
     QVERIFY(panel.acceptResult());
     QCOMPARE(m_controller->placement().placement(), Placement::Registered);
     // The session keeps the accepted result's bound with the placement.
-    QCOMPARE(m_controller->placement().acceptedBound().translation_m, r.bound_mm / 1000.0);
-    QCOMPARE(m_controller->placement().acceptedBound().rotation_rad, r.bound_deg * M_PI / 180.0);
+    QCOMPARE(m_controller->placement().current().bound().translation_m, r.bound_mm / 1000.0);
+    QCOMPARE(m_controller->placement().current().bound().rotation_rad, r.bound_deg * M_PI / 180.0);
     QVERIFY(!panel.acceptResult());  // nothing pending any more
     const Eigen::Isometry3d T = m_controller->placement().T_world_base();
     const double position_error = (T.translation() - scene.T_world_base.translation()).norm();
@@ -247,7 +248,8 @@ class PanelsTest : public QObject {
 
   void showsTheDriftFigureAndLogsIt() {
     RegistrationPanel panel(*m_controller);
-    m_controller->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 5.0 mm");
+    m_controller->placement().acceptRegistration(
+        test::registrationAt(Eigen::Isometry3d::Identity(), "rms 5.0 mm"));
     m_controller->poll();
     // The headset hub's drift watch reports on the session it drives; here the test does.
     Session& session = const_cast<Session&>(*m_controller->session());

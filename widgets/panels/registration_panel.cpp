@@ -256,7 +256,7 @@ void RegistrationPanel::showRule() {
                 .arg(QString::fromStdString(session->placement().registrationQuality()));
       break;
     case Placement::Stale:
-      if (session->placement().staleCause() == StopReason::Drift &&
+      if (session->placement().staleCause() == StaleCause::Drift &&
           session->placement().lastDrift())
         how = tr("The spatial map moved %1 mm / %2° under the robot: the registration is stale.")
                   .arg(localNumber(1000.0 * session->placement().lastDrift()->translation_m, 1),
@@ -354,11 +354,7 @@ void RegistrationPanel::registrationFinished(const RegistrationJobResult& result
   if (r.status == RegistrationStatus::Ok) {
     // Preview: the hologram moves to the result (which unlocks nothing) and the scan shows
     // its distance to the model; Reject puts both back.
-    const Session* session = m_controller.session();
-    m_previous.T_world_base = m_controller.placement().T_world_base();
-    m_previous.placement = m_controller.placement().placement();
-    m_previous.quality = session ? session->placement().registrationQuality() : std::string();
-    m_previous.bound = m_controller.placement().acceptedBound();
+    m_previous.placement = m_controller.placement().current();
     m_previous.colors = m_controller.scans().scan().colors;
     m_pending = r;
     m_pending_settings = result.settings;
@@ -396,9 +392,9 @@ bool RegistrationPanel::acceptResult() {
   m_pending.reset();
   const QString quality =
       tr("RMS %1 mm, fitness %2").arg(localNumber(r.rms_mm, 1), localNumber(r.fitness, 2));
-  m_controller.placement().acceptRegistration(
-      r.T_world_base, quality.toStdString(), r.rms_mm, r.fitness, {},
-      PlacementBound{r.bound_mm / 1000.0, r.bound_deg * M_PI / 180.0});
+  RobotPlacement accepted = registeredPlacement(r);
+  accepted.quality = quality.toStdString();  // as the operator read it
+  m_controller.placement().acceptRegistration(accepted);
   m_result->setText(tr("Accepted: %1").arg(summary(r, m_pending_settings, false)));
   m_controller.log(SessionController::Info, tr("Registration accepted: %1").arg(quality));
   updateDecisionButtons();
@@ -411,24 +407,22 @@ bool RegistrationPanel::rejectResult() {
   const RegistrationResult r = *m_pending;
   m_pending.reset();
   PlacementAdapter& placement = m_controller.placement();
-  switch (m_previous.placement) {
+  const RobotPlacement& previous = m_previous.placement;
+  switch (previous.kind) {
     case Placement::Registered:
-      placement.acceptRegistration(m_previous.T_world_base, m_previous.quality, -1, -1, {},
-                                   m_previous.bound);
+      placement.acceptRegistration(previous);
       break;
     case Placement::Manual:
-      placement.placeManually(m_previous.T_world_base);
+      placement.placeManually(previous.T_world_base);
       break;
     case Placement::Stale:  // a stale place is not put back: the robot is unplaced (stricter)
-      placement.setT_world_base(m_previous.T_world_base);
+      placement.setT_world_base(previous.T_world_base);
       break;
     case Placement::Unverified:
-      placement.restoreRegistration(m_previous.T_world_base, m_previous.quality,
-                                    placement.acceptedRmsMm(), placement.acceptedFitness(),
-                                    placement.acceptedDate(), m_previous.bound);
+      placement.restoreRegistration(previous);
       break;
     case Placement::None:
-      placement.setT_world_base(m_previous.T_world_base);
+      placement.setT_world_base(previous.T_world_base);
       break;
   }
   m_controller.scans().setColors(m_previous.colors, m_previous.coloring);

@@ -87,10 +87,7 @@ class RegistrationPanel : public QWidget {
 
   /// The placement before the pending result was previewed, to restore on Reject.
   struct Previous {
-    Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
-    Placement placement = Placement::None;
-    std::string quality;
-    PlacementBound bound;
+    RobotPlacement placement;  ///< as the Session kept it, figures and date included
     std::vector<Eigen::Vector4f> colors;
     ScanColoring coloring = ScanColoring::Height;
   };

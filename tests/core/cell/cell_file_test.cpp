@@ -64,14 +64,15 @@ Cell exampleCell(const fs::path& dir, std::mt19937& rng) {
   cell.headset.port = 9443;
   cell.headset.token_file = dir / "token";
   cell.headset.start_at_open = false;
-  CellRegistration r;
+  RobotPlacement r;
+  r.kind = Placement::Registered;
   r.T_world_base = someRegistration();
   r.date_utc = "2026-12-17T18:00:00Z";
   r.quality = "rms 1.8 mm, fitness 0.93, explained 0.88";
-  r.rms_mm = 1.8;
-  r.fitness = 0.93;
-  r.bound_mm = 14.25;
-  r.bound_deg = 0.625;
+  r.figures.rms_mm = 1.8;
+  r.figures.fitness = 0.93;
+  r.figures.bound_mm = 14.25;
+  r.figures.bound_deg = 0.625;
   cell.registration = r;
   cell.scan_file = dir / "scans/cell.ply";
   const KinematicModel& model = test::kr5().kinematics;
@@ -112,15 +113,15 @@ TEST(CellFile, SaveAndReopenRestoresEverything) {
   EXPECT_FALSE(back.headset.start_at_open);
   EXPECT_EQ(headset::readOrCreateToken(back.headset.token_file), token);
   ASSERT_TRUE(back.registration);
-  EXPECT_EQ(back.registration->kind, CellRegistration::Kind::Registered);
+  EXPECT_EQ(back.registration->kind, Placement::Registered);
   EXPECT_TRUE(back.registration->T_world_base.matrix() == cell.registration->T_world_base.matrix())
       << "the pose must round-trip bitwise";
   EXPECT_EQ(back.registration->date_utc, "2026-12-17T18:00:00Z");
   EXPECT_EQ(back.registration->quality, cell.registration->quality);
-  EXPECT_EQ(back.registration->rms_mm, 1.8);
-  EXPECT_EQ(back.registration->fitness, 0.93);
-  EXPECT_EQ(back.registration->bound_mm, 14.25);
-  EXPECT_EQ(back.registration->bound_deg, 0.625);
+  EXPECT_EQ(back.registration->figures.rms_mm, 1.8);
+  EXPECT_EQ(back.registration->figures.fitness, 0.93);
+  EXPECT_EQ(back.registration->figures.bound_mm, 14.25);
+  EXPECT_EQ(back.registration->figures.bound_deg, 0.625);
   EXPECT_EQ(back.scan_file, cell.scan_file);
   ASSERT_EQ(back.trajectories.size(), 2u);
   EXPECT_TRUE(back.trajectories[0].file.empty());
@@ -252,8 +253,8 @@ TEST(CellFile, OlderDocumentsWithoutTheNewFieldsLoadAsBefore) {
       R"("overlap":0.4,"explained":0.9}})",
       "old.hgcell", "/cells");
   ASSERT_TRUE(placed.registration);
-  EXPECT_EQ(placed.registration->bound_mm, 0.0);
-  EXPECT_EQ(placed.registration->bound_deg, 0.0);
+  EXPECT_EQ(placed.registration->figures.bound_mm, 0.0);
+  EXPECT_EQ(placed.registration->figures.bound_deg, 0.0);
   ASSERT_TRUE(placed.registration_result);
   EXPECT_EQ(placed.registration_result->bound_mm, 0.0);
   // And a cell without them writes none of them.

@@ -14,6 +14,7 @@
 #include "core/session/session_robot.hpp"
 #include "synthetic/synthetic_scene.hpp"
 #include "tests/support/error_text.hpp"
+#include "tests/support/placements.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
@@ -470,7 +471,8 @@ TEST_F(Hub, StreamsTheState) {
 
 TEST_F(Hub, AWorldResetStopsTheRobotAndMakesThePlacementStale) {
   const ConnectionId id = pair();
-  session->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 5.0 mm");
+  session->placement().acceptRegistration(
+      test::registrationAt(Eigen::Isometry3d::Identity(), "rms 5.0 mm"));
   Eigen::Vector3d p = onLink3();
   for (int i = 0; i < 20; ++i) {
     p.z() += 0.003;
@@ -490,7 +492,8 @@ TEST_F(Hub, AWorldResetStopsTheRobotAndMakesThePlacementStale) {
   EXPECT_EQ(session->counters().world_resets, 1u);
   // The hologram stays where it was; a new accept makes the placement good again.
   EXPECT_TRUE(session->placement().T_world_base().isApprox(Eigen::Isometry3d::Identity()));
-  session->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 4.0 mm");
+  session->placement().acceptRegistration(
+      test::registrationAt(Eigen::Isometry3d::Identity(), "rms 4.0 mm"));
   EXPECT_EQ(session->placement().kind(), Placement::Registered);
 }
 
@@ -697,7 +700,7 @@ class HubDrift : public Hub {
     const SyntheticScene& scene = meshScene(*session);
     const ConnectionId id = pair();
     chunks = uploadMesh(id, scene.mesh);
-    session->placement().acceptRegistration(scene.T_world_base, "rms 5.0 mm");
+    session->placement().acceptRegistration(test::registrationAt(scene.T_world_base, "rms 5.0 mm"));
     const Eigen::Vector3d p_base = onLink3();
     Eigen::Vector3d p = scene.T_world_base * p_base;
     for (int i = 0; i < 20; ++i) {
@@ -730,7 +733,7 @@ TEST_F(HubDrift, AMapThatMoved3cmUnderTheRobotStopsItAndMakesTheRegistrationStal
   const std::vector<json> out = awaitDriftCheck(1);
   ASSERT_EQ(hub->counters().drift_checks, 1u);
   EXPECT_EQ(session->placement().kind(), Placement::Stale);
-  EXPECT_EQ(session->placement().staleCause(), StopReason::Drift);
+  EXPECT_EQ(session->placement().staleCause(), StaleCause::Drift);
   EXPECT_EQ(session->link().motionState(), MotionState::Stopping);
   EXPECT_FALSE(session->control().holding());
   ASSERT_TRUE(session->placement().lastDrift());
@@ -789,7 +792,7 @@ TEST_F(HubDrift, ADriftUploadNeedsAnAcceptedRegistrationAndReplacesOnlyItsIds) {
   EXPECT_EQ(refused["message"],
             "a drift check (mesh_done purpose \"drift\") needs an accepted registration");
   // One changed chunk (id 1) replaces its part; the others stay.
-  session->placement().acceptRegistration(scene.T_world_base, "rms 5.0 mm");
+  session->placement().acceptRegistration(test::registrationAt(scene.T_world_base, "rms 5.0 mm"));
   json vertices = json::array({0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.1, 0.0});
   send(id, {{"type", "mesh"}, {"id", 1}, {"vertices", vertices}, {"indices", {0, 1, 2}}});
   send(id, {{"type", "mesh_done"}, {"purpose", "drift"}});

@@ -18,6 +18,7 @@
 #include "tests/support/brute_distance.hpp"
 #include "tests/support/demo_cell.hpp"
 #include "tests/support/error_text.hpp"
+#include "tests/support/placements.hpp"
 #include "tests/support/registration_truth.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
@@ -200,7 +201,7 @@ TEST_F(SceneOnTheSimulator, TheScanFollowsEveryPlacementChangeToItsTruePlace) {
   EXPECT_NEAR(worldSceneDistance(test::homePose()),
               test::pointsDistance(toBase(world_table, places[0]), arm), 2e-3);
   // A second place, from an accepted registration: the table moves with it.
-  session->placement().acceptRegistration(places[1], "rms 7.9 mm");
+  session->placement().acceptRegistration(test::registrationAt(places[1], "rms 7.9 mm"));
   settleScene();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   const double there = test::pointsDistance(toBase(world_table, places[1]), arm);
@@ -230,8 +231,9 @@ TEST_F(SceneOnTheSimulator, OnlyAnAcceptedRegistrationsBoundWidensTheStopAgainst
   session->guard().setCollisionEnabled(false);
   runner->scene().setScan(table(0.7));
   const Eigen::Isometry3d place(Eigen::Translation3d(0.0, 0.0, -0.15));
+  const RegistrationFigures figures{-1, -1, 12.0, 0.5};  // 12 mm, 0.5°
   const PlacementBound bound{0.012, 0.5 * kDeg};
-  session->placement().acceptRegistration(place, "rms 7.9 mm", bound);
+  session->placement().acceptRegistration(test::registrationAt(place, "rms 7.9 mm", figures));
   EXPECT_EQ(session->placement().bound(), bound);
   settleScene();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
@@ -242,14 +244,14 @@ TEST_F(SceneOnTheSimulator, OnlyAnAcceptedRegistrationsBoundWidensTheStopAgainst
   EXPECT_NEAR(accepted.stop_m, 0.02 + accepted.bound_m, 1e-9);
   EXPECT_NEAR(accepted.slow_down_m, 0.10 + accepted.bound_m, 1e-9);
 
-  session->placement().restoreRegistration(place, "rms 7.9 mm",
-                                           bound);  // unverified: kept, not added
+  session->placement().restoreRegistration(
+      test::registrationAt(place, "rms 7.9 mm", figures));  // unverified: kept, not added
   EXPECT_EQ(session->placement().bound(), bound);
   settleScene();
   EXPECT_EQ(closestScanPair(*session, test::homePose()).bound_m, 0.0);
   EXPECT_EQ(closestScanPair(*session, test::homePose()).stop_m, 0.02);
 
-  session->placement().acceptRegistration(place, "rms 7.9 mm", bound);
+  session->placement().acceptRegistration(test::registrationAt(place, "rms 7.9 mm", figures));
   settleScene();
   EXPECT_GT(closestScanPair(*session, test::homePose()).bound_m, 0.012);
   session->placement().placeManually(place);  // by hand: no bound
@@ -268,7 +270,8 @@ TEST_F(SceneOnTheSimulator, ACommandIntoTheTableIsStoppedWhileTheSceneIsRebuilt)
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::InPlace);
   // A new accept 1 mm away starts a rebuild; the runner is not stepped until the arm is done,
   // so the new world stays in the making all along and the first one has to guard.
-  session->placement().acceptRegistration(Eigen::Translation3d(0.001, 0, 0) * first, "rms 7.1 mm");
+  session->placement().acceptRegistration(
+      test::registrationAt(Eigen::Translation3d(0.001, 0, 0) * first, "rms 7.1 mm"));
   runner->scene().update();
   ASSERT_EQ(runner->scene().status(), CollisionScene::Status::Building);
   Eigen::VectorXd into_table = test::homePose();

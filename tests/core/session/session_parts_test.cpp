@@ -8,6 +8,7 @@
 #include "core/session/placement_keeper.hpp"
 #include "core/session/session_events.hpp"
 #include "core/session/session_guard.hpp"
+#include "tests/support/placements.hpp"
 
 namespace hg {
 namespace {
@@ -59,7 +60,8 @@ TEST(PlacementKeeperAlone, AWorldResetStopsTheRobotAndLeavesThePlacementStale) {
   EXPECT_EQ(k.keeper.worldInputRefusal(), "");
   k.real_robot = true;
   const Eigen::Isometry3d T(Eigen::Translation3d(1, 0, 0));
-  k.keeper.acceptRegistration(T, "rms 3.0 mm", {0.004, 0.002});
+  k.keeper.acceptRegistration(
+      test::registrationAt(T, "rms 3.0 mm", {-1, -1, 4.0, 0.002 * 180.0 / M_PI}));  // 4 mm, 2 mrad
   EXPECT_EQ(k.keeper.worldInputRefusal(), "");
   EXPECT_EQ(k.keeper.generation(), 1u);
   k.keeper.worldReset("head jumped 0.6 m");
@@ -89,7 +91,7 @@ TEST(PlacementKeeperAlone, OnlyARegisteredPlacementTakesADriftAndADriftStops) {
   k.keeper.noteDrift({0.05, 0.0, true}, "5.0 cm");
   EXPECT_TRUE(k.stops.empty());
   EXPECT_TRUE(k.said().empty());
-  k.keeper.acceptRegistration(Eigen::Isometry3d::Identity(), "rms 3.0 mm");
+  k.keeper.acceptRegistration(test::registrationAt(Eigen::Isometry3d::Identity(), "rms 3.0 mm"));
   k.said();
   k.keeper.noteDrift({0.001, 0.0, false}, "1.0 mm");
   EXPECT_TRUE(k.stops.empty());

@@ -9,6 +9,7 @@
 #include "core/session/link_factory.hpp"
 #include "core/session/session.hpp"
 #include "tests/support/error_text.hpp"
+#include "tests/support/placements.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
 
@@ -409,7 +410,8 @@ TEST_F(SessionRules, HeadsetInputNeedsARegistrationOrManualPlacementForARealRobo
                                        Eigen::Isometry3d::Identity());
   EXPECT_EQ(session->placement().kind(), Placement::None);
   EXPECT_TRUE(pushUp(kHeadset1, 1, true).refused);
-  session->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 7.9 mm");
+  session->placement().acceptRegistration(
+      test::registrationAt(Eigen::Isometry3d::Identity(), "rms 7.9 mm"));
   EXPECT_EQ(session->placement().kind(), Placement::Registered);
   EXPECT_FALSE(pushUp(kHeadset1, 1, true).refused);
 }
@@ -423,9 +425,10 @@ TEST_F(SessionRules, EveryPlacementChangeIsAnEventForEveryDriver) {
     return out;
   };
   const Eigen::Isometry3d there(Eigen::Translation3d(1, 0, 0));
-  session->placement().acceptRegistration(there, "rms 7.9 mm");
-  session->placement().acceptRegistration(there,
-                                          "rms 7.1 mm");  // a new accept, though at the same place
+  session->placement().acceptRegistration(test::registrationAt(there, "rms 7.9 mm"));
+  session->placement().acceptRegistration(
+      test::registrationAt(there,
+                           "rms 7.1 mm"));  // a new accept, though at the same place
   EXPECT_EQ(placementEvents(), (std::vector<std::string>{"accepted", "accepted"}));
   session->placement().setT_world_base(
       there);  // where it already is: nothing changes, nothing is said
@@ -528,7 +531,7 @@ TEST_F(SessionRules, AReplayIsRefusedBeforeTheRobotReportedItsJoints) {
 TEST_F(SessionRules, ARegistrationRestoredFromACellIsUnverifiedUntilAcceptedAgain) {
   FakeRealLink& link = attachFake();
   const Eigen::Isometry3d T(Eigen::Translation3d(1.0, 0.5, 0.0));
-  session->placement().restoreRegistration(T, "rms 7.9 mm");
+  session->placement().restoreRegistration(test::registrationAt(T, "rms 7.9 mm"));
   EXPECT_EQ(session->placement().kind(), Placement::Unverified);
   EXPECT_EQ(std::string(placementName(session->placement().kind())), "unverified");
   EXPECT_TRUE(session->placement().T_world_base().isApprox(T));  // the hologram stands where it was
@@ -541,7 +544,7 @@ TEST_F(SessionRules, ARegistrationRestoredFromACellIsUnverifiedUntilAcceptedAgai
             "hand, before headset input moves the real robot");
   EXPECT_TRUE(session->dragInWorld(kHeadset1, T, true).refused);
   EXPECT_EQ(link.targets, 0);
-  session->placement().acceptRegistration(T, "rms 7.1 mm");
+  session->placement().acceptRegistration(test::registrationAt(T, "rms 7.1 mm"));
   EXPECT_FALSE(pushUp(kHeadset1, 3, true).refused);
   EXPECT_GT(link.targets, 0);
 }
@@ -616,7 +619,8 @@ TEST_F(SessionRules, ADriftBeyondTheBoundStopsAndRefusesHeadsetInputUntilANewAcc
   session->placement().noteDrift({0.03, 0.0, true}, "ignored");
   EXPECT_EQ(session->placement().kind(), Placement::Manual);
   EXPECT_FALSE(session->placement().lastDrift());
-  session->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 5.0 mm");
+  session->placement().acceptRegistration(
+      test::registrationAt(Eigen::Isometry3d::Identity(), "rms 5.0 mm"));
   ASSERT_TRUE(session->control().acquireControl(kHeadset1, true));
   EXPECT_FALSE(pushUp(kHeadset1, 3, /*world=*/true).refused);
   session->takeEvents();
@@ -641,7 +645,7 @@ TEST_F(SessionRules, ADriftBeyondTheBoundStopsAndRefusesHeadsetInputUntilANewAcc
   EXPECT_TRUE(hasStop(events, StopReason::Drift));
   EXPECT_EQ(std::string(stopReasonName(StopReason::Drift)), "drift");
   EXPECT_EQ(session->placement().kind(), Placement::Stale);
-  EXPECT_EQ(session->placement().staleCause(), StopReason::Drift);
+  EXPECT_EQ(session->placement().staleCause(), StaleCause::Drift);
   EXPECT_EQ(session->counters().drift_stops, 1u);
   EXPECT_EQ(session->counters().world_resets, 0u);
   const SessionInput refused = pushUp(kHeadset1, 2, true);
@@ -650,7 +654,8 @@ TEST_F(SessionRules, ADriftBeyondTheBoundStopsAndRefusesHeadsetInputUntilANewAcc
                              "): accept a new registration, or place the robot by hand, before "
                              "headset input moves the real robot");
   // A new accept unlocks headset input and starts without a drift figure.
-  session->placement().acceptRegistration(Eigen::Isometry3d::Identity(), "rms 4.0 mm");
+  session->placement().acceptRegistration(
+      test::registrationAt(Eigen::Isometry3d::Identity(), "rms 4.0 mm"));
   EXPECT_FALSE(session->placement().lastDrift());
   EXPECT_FALSE(pushUp(kHeadset1, 2, true).refused);
 }

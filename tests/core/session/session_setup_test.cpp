@@ -41,8 +41,8 @@ TEST(SessionSetup, ACellsRegistrationComesBackUnverifiedWithItsLinkAndScan) {
   cell.robot_link.host = "192.168.1.10";
   cell.robot_link.port = 49200;
   cell.robot_link.cycle_ms = 12;
-  CellRegistration r;
-  r.kind = CellRegistration::Kind::Registered;
+  RobotPlacement r;
+  r.kind = Placement::Registered;
   r.T_world_base = Eigen::Translation3d(1, 2, 0) * Eigen::Isometry3d::Identity();
   r.quality = "rms 7.9 mm";
   cell.registration = r;
@@ -62,7 +62,7 @@ TEST(SessionSetup, ACellsRegistrationComesBackUnverifiedWithItsLinkAndScan) {
   EXPECT_EQ(setup.registration->quality, "rms 7.9 mm");
   EXPECT_EQ(setup.scan_file, cell.scan_file);
 
-  cell.registration->kind = CellRegistration::Kind::Manual;
+  cell.registration->kind = Placement::Manual;
   cell.robot_link.kind = CellRobotLink::Kind::None;
   const SessionSetup manual = setupFromCell(cell, &has_link);
   EXPECT_FALSE(has_link);

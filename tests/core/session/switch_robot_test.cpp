@@ -11,6 +11,7 @@
 #include "core/trajectory/recorder.hpp"
 #include "tests/support/brute_distance.hpp"
 #include "tests/support/error_text.hpp"
+#include "tests/support/placements.hpp"
 #include "tests/support/robots.hpp"
 #include "tests/support/test_paths.hpp"
 
@@ -122,8 +123,9 @@ class SwitchRobot : public ::testing::Test {
 
 TEST_F(SwitchRobot, AGuidedRobotStopsHandsBackDetachesAndTheSessionStartsAfresh) {
   attachSimulated(test::kr5Home());
-  session->placement().acceptRegistration(Eigen::Isometry3d(Eigen::Translation3d(1, 2, 0)),
-                                          "rms 4.0 mm", {0.01, 0.01});
+  session->placement().acceptRegistration(
+      test::registrationAt(Eigen::Isometry3d(Eigen::Translation3d(1, 2, 0)), "rms 4.0 mm",
+                           {-1, -1, 10.0, 0.01 * 180.0 / M_PI}));  // 0.01 m, 0.01 rad
   pushLink3Up(10);
   ASSERT_TRUE(session->control().holding());
   session->takeEvents();
