@@ -54,6 +54,7 @@ struct DriftFigure {
   bool drifted = false;  ///< beyond the bound: the robot was stopped, the placement is stale
 };
 
+/// The robot's place in the headset's world, as the session keeps it and a cell file saves it.
 struct RobotPlacement {
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();  ///< base → world
   Placement kind = Placement::None;

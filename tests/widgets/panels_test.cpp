@@ -114,6 +114,10 @@ class PanelsTest : public QObject {
     // The session keeps the accepted result's bound with the placement.
     QCOMPARE(m_controller->placement().current().bound().translation_m, r.bound_mm / 1000.0);
     QCOMPARE(m_controller->placement().current().bound().rotation_rad, r.bound_deg * M_PI / 180.0);
+    // With the result's figures, dated by the accept.
+    const RobotPlacement accepted = m_controller->placement().current();
+    QCOMPARE(accepted.figures, (RegistrationFigures{r.rms_mm, r.fitness, r.bound_mm, r.bound_deg}));
+    QVERIFY(!accepted.date_utc.empty());
     QVERIFY(!panel.acceptResult());  // nothing pending any more
     const Eigen::Isometry3d T = m_controller->placement().T_world_base();
     const double position_error = (T.translation() - scene.T_world_base.translation()).norm();
@@ -143,6 +147,10 @@ class PanelsTest : public QObject {
     QVERIFY(panel.rejectResult());
     QCOMPARE(m_controller->placement().placement(), Placement::Registered);
     QVERIFY(m_controller->placement().T_world_base().isApprox(T, 1e-12));
+    // With its own figures, date and quality, not the rejected run's.
+    QCOMPARE(m_controller->placement().current().figures, accepted.figures);
+    QCOMPARE(m_controller->placement().current().date_utc, accepted.date_utc);
+    QCOMPARE(m_controller->placement().current().quality, accepted.quality);
     QVERIFY(m_controller->scans().scan().colors == colors);
     m_controller->placement().setT_world_base(Eigen::Isometry3d::Identity());
   }
