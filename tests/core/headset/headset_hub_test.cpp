@@ -643,9 +643,20 @@ TEST_F(Hub, RegistersTheRobotToAnUploadedMeshAndAcceptsIt) {
   EXPECT_LT(test::poseError(hub->lastRegistration()->T_world_base, headsetToWorld(wire)).mm, 1e-3);
   EXPECT_EQ(session->placement().kind(), Placement::None);
   send(id, {{"type", "accept_registration"}});
-  EXPECT_EQ(only(id)["status"], "accepted");
+  const json accepted = only(id);
+  EXPECT_EQ(accepted["status"], "accepted");
   EXPECT_EQ(session->placement().kind(), Placement::Registered);
   EXPECT_LT(test::poseError(truth, session->placement().T_world_base()).mm, 5.0);
+  // The accepted placement holds the run's figures, dated; the message says them.
+  const RegistrationResult& run = *hub->lastRegistration();
+  const RobotPlacement& placed = session->placement().current();
+  EXPECT_EQ(placed.figures,
+            (RegistrationFigures{run.rms_mm, run.fitness, run.bound_mm, run.bound_deg}));
+  EXPECT_FALSE(placed.date_utc.empty());
+  EXPECT_EQ(accepted["rms_mm"].get<double>(), run.rms_mm);
+  EXPECT_EQ(accepted["fitness"].get<double>(), run.fitness);
+  EXPECT_EQ(accepted["bound_mm"].get<double>(), run.bound_mm);
+  EXPECT_EQ(accepted["bound_deg"].get<double>(), run.bound_deg);
   // The session keeps the bound with the placement (the collision stop adds it).
   EXPECT_DOUBLE_EQ(session->placement().bound().translation_m,
                    hub->lastRegistration()->bound_mm / 1000.0);
