@@ -29,8 +29,7 @@ Result<void> SessionRunner::start(const SessionSetup& setup) {
   if (setup.world_base)
     m_session.placement().placeManually(*setup.world_base);
   else if (setup.registration)
-    m_session.placement().restoreRegistration(
-        setup.registration->T_world_base, setup.registration->quality, setup.registration->bound);
+    m_session.placement().restoreRegistration(*setup.registration);
   m_session.guard().setCollisionEnabled(setup.collision);
   if (!scan_points.empty()) m_scene.setScan(std::move(scan_points));
   return ok();
