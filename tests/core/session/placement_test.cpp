@@ -95,8 +95,8 @@ TEST(Placement, AnAcceptedRegistrationsFiguresBoundAndDateSurviveACellAndANewSes
   EXPECT_FALSE(has_link);
   Session second(setup.session);
   SessionRunner runner(second);
-  std::string error;
-  ASSERT_TRUE(runner.start(setup, error)) << error;
+  const Result<void> started = runner.start(setup);
+  ASSERT_TRUE(started) << started.error().text();
   const RobotPlacement& restored = second.placement().current();
   EXPECT_EQ(restored.kind, Placement::Unverified);
   EXPECT_TRUE(restored.T_world_base.matrix() == result.T_world_base.matrix())
