@@ -18,6 +18,7 @@
 #include <QSettings>
 #include <QSpinBox>
 #include <QStatusBar>
+#include <QStyle>
 #include <QToolBar>
 #include <QUndoGroup>
 #include <algorithm>
@@ -50,8 +51,10 @@ constexpr int kDockStateVersion = 2;
 constexpr int kMaxRecent = 8;
 /// The window's first size; never more than the screen's available area.
 constexpr QSize kDefaultSize(1440, 900);
-/// The docked panels' share of the default layout's width (the 3D view keeps the rest).
+/// The docked panels' share of the default layout's width (the 3D view keeps the rest), widened
+/// up to kMaxPanelShare when the panels' tab titles need it (a narrow window, a longer language).
 constexpr double kPanelShare = 0.3;
+constexpr double kMaxPanelShare = 0.45;
 
 /// `panel` in a frameless scroll area that fills the dock: a tall panel scrolls instead of
 /// forcing its height (or width) on the window.
@@ -217,8 +220,21 @@ void MainWindow::createDocks() {
   m_panel_dock = robot;
 }
 
+int MainWindow::panelTabsWidth() const {
+  // A tab is its title and the style's padding on both sides; the bar has a frame's overlap.
+  const int padding = style()->pixelMetric(QStyle::PM_TabBarTabHSpace, nullptr, this) +
+                      2 * style()->pixelMetric(QStyle::PM_TabBarTabOverlap, nullptr, this) + 4;
+  int width = fontMetrics().horizontalAdvance(m_panel_dock->windowTitle()) + padding;
+  const QList<QDockWidget*> others = tabifiedDockWidgets(m_panel_dock);
+  for (const QDockWidget* d : others)
+    width += fontMetrics().horizontalAdvance(d->windowTitle()) + padding;
+  return width;
+}
+
 void MainWindow::applyDefaultDockSizes() {
-  resizeDocks({m_panel_dock}, {static_cast<int>(width() * kPanelShare)}, Qt::Horizontal);
+  const int panel = std::clamp(panelTabsWidth(), static_cast<int>(width() * kPanelShare),
+                               static_cast<int>(width() * kMaxPanelShare));
+  resizeDocks({m_panel_dock}, {panel}, Qt::Horizontal);
   resizeDocks({m_log_dock}, {std::min(110, height() / 6)}, Qt::Vertical);
 }
 

@@ -69,9 +69,11 @@ class MainWindow : public QMainWindow {
  private:
   void createActions();
   void createDocks();
-  /// The default layout's split: the tabbed panels take kPanelShare of the width, the 3D view
-  /// the rest; the log a strip below it.
+  /// The default layout's split: the tabbed panels take kPanelShare of the width, or up to
+  /// kMaxPanelShare when their tab titles need more, the 3D view the rest; the log a strip below.
   void applyDefaultDockSizes();
+  /// The width the tabbed panels' tab bar needs to show every title whole, px.
+  int panelTabsWidth() const;
   /// The available area of the window's screen (QScreen::availableGeometry).
   QRect availableArea() const;
   /// Shrinks (and moves) the window into availableArea().

@@ -9,6 +9,7 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QStatusBar>
+#include <QTabBar>
 #include <QTest>
 #include <QToolBar>
 #include <QWindow>
@@ -96,6 +97,25 @@ class MainWindowTest : public QObject {
     QVERIFY2(status.join('|').contains("Mode: link push/pull"), qPrintable(status.join('|')));
     QVERIFY2(status.join('|').contains("Scan: ") || status.join('|').contains("demo scan"),
              qPrintable(status.join('|')));
+  }
+
+  void thePanelsTabsShowTheirWholeTitles() {
+    // The default layout on a desktop screen (this test's virtual 1920 x 1200 one).
+    // The tab bar QMainWindow keeps for the tabbed panels: the one with the Robot tab.
+    QTabBar* bar = nullptr;
+    for (QTabBar* b : m_window->findChildren<QTabBar*>())
+      for (int i = 0; i < b->count(); ++i)
+        if (b->tabText(i) == "Robot") bar = b;
+    QVERIFY(bar);
+    QCOMPARE(bar->count(), 5);
+    int shown = 0;
+    for (int i = 0; i < bar->count(); ++i) shown += bar->tabRect(i).width();
+    // Elided titles ("R…", "Guid…") make the tabs narrower than the bar asks for.
+    QVERIFY2(shown >= bar->sizeHint().width(),
+             qPrintable(QString("tabs %1 px of the %2 px their titles need, window %3 px")
+                            .arg(shown)
+                            .arg(bar->sizeHint().width())
+                            .arg(m_window->width())));
   }
 
   void framesTheRobotAndHelpsWithTheMouse() {
