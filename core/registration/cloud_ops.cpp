@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -74,11 +75,8 @@ void sortByVoxel(std::vector<VoxelKey>& keys, int bits) {
   }
 }
 
-int bitWidth(std::uint64_t v) {
-  int bits = 0;
-  for (; v; v >>= 1) ++bits;
-  return bits;
-}
+/// The bits `v` needs (0 for 0).
+int bitWidth(std::uint64_t v) { return static_cast<int>(std::bit_width(v)); }
 
 }  // namespace
 

@@ -22,9 +22,9 @@ constexpr double kSystematicTurnShare = 0.675;
 /// A fused map's warp moves the robot's surface as it bends the planes around it (map_bend.hpp):
 /// the base origin by up to this many times the planes' RMS bend (issue 27's 1.5 cm warps: the
 /// best rigid fit to the warped robot lies up to 12.7 mm off the truth, the bend 1–3 mm). 6 was
-/// calibrated first; on the bench's calibration scenes after the search's speed-ups the
-/// translation grid's coverage read 94.5 % with it and 95.3 % with 7 (RESULTS.md, "Issue 27:
-/// the failure table").
+/// calibrated first; re-run on the bench's calibration scenes (code 956cfd5) the translation
+/// grid's coverage read 94.5 % with it, not the 95.7 % first recorded (the cause was not found),
+/// and 95.3 % with 7 (RESULTS.md, "Issue 27: the failure table").
 constexpr double kBendFactor = 7.0;
 /// A fused map also moves and turns the robot by what neither the fit nor the bend shows: the
 /// least bound on a mesh, mm and deg.
